@@ -191,3 +191,32 @@ def test_settled_stance_is_reused_with_identical_numbers(front) -> None:
     assert len(sim_run._SETTLED) == 1  # the settled stance was kept
     again = simulate(kick, robot, plan=plan).result
     assert again.to_json() == first.to_json()
+
+
+def test_ball_roll_finished_in_the_field_alone_matches_the_full_scene(front, monkeypatch) -> None:
+    """Once the robot is at rest and the ball rolls away clear of it, the ball's roll continues
+    in the field model; where it stops and when must not move."""
+    from designer.sim import run as sim_run
+
+    kick, robot, plan = front
+    calls = []
+    real = sim_run.roll_out
+
+    def spy(*args, **kwargs):
+        calls.append(args[3])  # first tick of the roll-out
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sim_run, "roll_out", spy)
+    fast = simulate(kick, robot, SimOptions(record=True), plan=plan)
+    assert len(calls) == 1
+    full = simulate(kick, robot, SimOptions(roll_out=False), plan=plan).result
+    assert len(calls) == 1
+    a, b = fast.result, full
+    assert (a.start_time_s, a.total_time_s, a.fell) == (b.start_time_s, b.total_time_s, b.fell)
+    assert np.allclose(a.ball_end_m, b.ball_end_m, atol=0.002)
+    assert abs(a.sim_time_s - b.sim_time_s) <= 0.2
+    rec = fast.recording.arrays
+    assert len(rec["t"]) > calls[0]  # the roll-out's ticks are recorded too
+    assert np.allclose(np.diff(rec["t"]), 1.0 / robot.control_rate)
+    assert np.allclose(rec["ball"][-1, :2], a.ball_end_m, atol=0.01)
+    assert rec["ball"][calls[0] + 5, 0] > rec["ball"][calls[0], 0]  # still rolling forward

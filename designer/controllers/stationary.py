@@ -136,7 +136,8 @@ class StationaryKickController:
             pitch - plan.plan_pitch[k],
         )
         self.last = c
-        q += plan.jacobian[k] @ np.array((c.body_roll, c.body_pitch))
+        if c.body_roll or c.body_pitch:
+            q += plan.jacobian[k] @ np.array((c.body_roll, c.body_pitch))
         rows = plan.support_rows[plan.mode[k]]
         q[rows["ankle_pitch"]] += c.ankle_pitch
         q[rows["knee"]] += c.knee

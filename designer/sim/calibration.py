@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from .world import BALL, add_field
+from .world import BALL, field_spec
 
 STOP_SPEED_MPS = 0.005
 
@@ -35,9 +35,7 @@ def roll_distance(
 ) -> RollResult:
     """Roll a ball at ``speed_mps`` on the turf plane (spinning as it rolls without slipping
     when ``rolling``, else sliding first) and measure where it stops."""
-    spec = mujoco.MjSpec()
-    add_field(spec, diameter_m, mass_kg)
-    model = spec.compile()
+    model = field_spec(diameter_m, mass_kg).compile()
     data = mujoco.MjData(model)
     joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, BALL)
     a, d = model.jnt_qposadr[joint], model.jnt_dofadr[joint]

@@ -57,6 +57,10 @@ class Perturbation:
         s = self.mass_scale[robot_bodies]
         model.body_mass[robot_bodies] *= s
         model.body_inertia[robot_bodies] *= s[:, None]
+        self.apply_friction(model)
+
+    def apply_friction(self, model: mujoco.MjModel) -> None:
+        """Scale all contact friction of ``model`` (a scene or its field) in place."""
         model.geom_friction[:] *= self.friction_scale
         model.pair_friction[:] *= self.friction_scale
 

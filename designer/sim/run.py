@@ -9,7 +9,9 @@ Time 0 is the kick command (the first controller tick after settling). Physics s
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 
 import mujoco
 import numpy as np
@@ -27,6 +29,7 @@ from .support import SupportMeter
 from .world import (
     SETTLE_S,
     Scene,
+    SceneIndex,
     park_ball,
     place_ball,
     place_robot,
@@ -48,6 +51,8 @@ STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 _SETTLED: dict[tuple[int, bytes, bytes], tuple[Scene, FloatArray]] = {}
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
+NO_ZMP = np.full(2, math.nan)
+HANDOVER_HOLD_S = 0.1  # the robot at rest this long before the ball's roll is left to the field
 
 
 @dataclass(frozen=True)
@@ -57,7 +62,9 @@ class SimOptions:
     ``ball_offset`` (dx forward, dy left; m) from where the ball touches the kick foot's edge
     facing the strike (the toe line for a front kick); ``stabilize`` the IMU
     feedback on or off; ``perturbation`` a trial's randomisation; ``push`` an extra push;
-    ``time_limit_s`` (default: kick duration + ``ROLL_LIMIT_S``); ``record`` keep time series.
+    ``time_limit_s`` (default: kick duration + ``ROLL_LIMIT_S``); ``record`` keep time series;
+    ``roll_out`` finish the ball's roll in the field model alone once the robot is at rest and
+    the ball rolls away clear of it (the same physics, several times faster to step).
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -66,6 +73,7 @@ class SimOptions:
     push: Push | None = None
     time_limit_s: float | None = None
     record: bool = False
+    roll_out: bool = True
 
 
 @dataclass(frozen=True)
@@ -89,6 +97,60 @@ def _clear_of_ball(
         ):
             return False
     return True
+
+
+def _at_rest(qvel: FloatArray) -> bool:
+    """The robot's floating base moves slower than the settle thresholds."""
+    v, w = qvel[0:3], qvel[3:6]
+    return math.sqrt(float(w @ w)) < SETTLE_ANG_VEL and math.sqrt(float(v @ v)) < SETTLE_LIN_VEL
+
+
+def _rolling_away(data: mujoco.MjData, ix: SceneIndex) -> bool:
+    """The ball moves away from the torso, in the ground plane."""
+    a, d = ix.ball_qpos, ix.ball_dof
+    away = data.qpos[a : a + 2] - data.xpos[ix.torso_body, :2]
+    return float(away @ data.qvel[d : d + 2]) > 0.0
+
+
+def roll_out(
+    field: mujoco.MjModel,
+    data: mujoco.MjData,
+    ix: SceneIndex,
+    first_tick: int,
+    n_ticks: int,
+    ctrl_dt: float,
+    nsub: int,
+    record: Callable[[float], None] | None = None,
+) -> tuple[float, float | None]:
+    """Continue the ball of the scene ``data`` alone on ``field`` (turf + ball) from control
+    tick ``first_tick`` until it has stopped for ``BALL_STOP_HOLD_S`` or ``n_ticks``; the
+    ball's final state is written back into ``data``. ``record(t)`` is called at the start of
+    every tick, as the scene's loop does. Returns (start time of the last tick s, time the
+    ball stopped s or None)."""
+    a, d = ix.ball_qpos, ix.ball_dof
+    fdata = mujoco.MjData(field)
+    fdata.time = data.time
+    fdata.qpos[:] = data.qpos[a : a + 7]
+    fdata.qvel[:] = data.qvel[d : d + 6]
+    fdata.qacc_warmstart[:] = data.qacc_warmstart[d : d + 6]
+    stopped_since = None
+    t = first_tick * ctrl_dt
+    for tick in range(first_tick, n_ticks):
+        t = tick * ctrl_dt
+        data.qpos[a : a + 7] = fdata.qpos
+        if record is not None:
+            record(t)
+        mujoco.mj_step(field, fdata, nstep=nsub)
+        now = t + ctrl_dt
+        if math.hypot(float(fdata.qvel[0]), float(fdata.qvel[1])) < BALL_STOP_SPEED_MPS:
+            stopped_since = now if stopped_since is None else stopped_since
+            if now - stopped_since >= BALL_STOP_HOLD_S:
+                break
+        else:
+            stopped_since = None
+    data.qpos[a : a + 7] = fdata.qpos
+    data.qvel[d : d + 6] = fdata.qvel
+    return t, stopped_since
 
 
 def _tilted(xmat: FloatArray, limit_cos: float) -> bool:
@@ -155,8 +217,8 @@ def simulate(
     recorder = Recorder(model, robot, n_ticks + 1) if opts.record else None
     meter = SupportMeter(scene, weight)
 
-    is_robot_geom = np.zeros(model.ngeom, dtype=bool)
-    is_robot_geom[ix.robot_geoms] = True
+    touches_ball = np.zeros((model.ngeom, model.ngeom), dtype=bool)  # [g1, g2]: robot-ball
+    touches_ball[ix.ball_geom, ix.robot_geoms] = touches_ball[ix.robot_geoms, ix.ball_geom] = True
     # the P law saturates once the position error exceeds limit / kp
     sat_err = params.torque_limit / params.kp
     max_err = np.zeros(model.nu)
@@ -207,14 +269,12 @@ def simulate(
                 lengths[j] = data.actuator_length
                 if contact_t is None and data.ncon:
                     g = data.contact.geom
-                    hit = (g[:, 0] == ball_geom) | (g[:, 1] == ball_geom)
-                    if hit.any():
-                        others = np.where(g[hit, 0] == ball_geom, g[hit, 1], g[hit, 0])
-                        mine = others[is_robot_geom[others]]
-                        if mine.size:
-                            contact_t = t + (j + 1) * dt
-                            body = model.geom_bodyid[int(mine[0])]
-                            contact_body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
+                    hit = touches_ball[g[:, 0], g[:, 1]].nonzero()[0]
+                    if hit.size:
+                        contact_t = t + (j + 1) * dt
+                        mine = int(g[hit[0]].sum()) - ball_geom  # the robot geom of the pair
+                        body = model.geom_bodyid[mine]
+                        contact_body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
         # servo demand of the period, all steps at once (a bulk step is judged at its end)
         err = np.abs(rows - lengths[: len(rows)])
         np.maximum(max_err, err.max(axis=0), out=max_err)
@@ -233,20 +293,36 @@ def simulate(
             margin = meter.measure(model, data)[1]
             if not math.isnan(margin):
                 zmp_min = min(zmp_min, margin)
-        if controller.done and settled_t is None and fell_t is None:
-            w = data.qvel[3:6]
-            v = data.qvel[0:3]
-            if (
-                math.sqrt(float(w @ w)) < SETTLE_ANG_VEL
-                and math.sqrt(float(v @ v)) < SETTLE_LIN_VEL
-            ):
-                settled_t = now
+        at_rest = controller.done and fell_t is None and _at_rest(data.qvel)
+        if at_rest and settled_t is None:
+            settled_t = now
         if speed < BALL_STOP_SPEED_MPS:
             stopped_since = now if stopped_since is None else stopped_since
         else:
             stopped_since = None
         ball_stopped = stopped_since is not None and now - stopped_since >= BALL_STOP_HOLD_S
         if controller.done and ball_stopped and (settled_t is not None or fell_t is not None):
+            break
+        if (
+            opts.roll_out
+            and at_rest
+            and settled_t is not None
+            and now - settled_t >= HANDOVER_HOLD_S
+            and _rolling_away(data, ix)
+            and _clear_of_ball(model, data, ball_geom, robot_geoms)
+        ):
+            # The robot stands still and the ball rolls away from it: nothing can touch the
+            # ball any more, so the rest of its roll runs in the field model alone (the same
+            # contact parameters; the two motions no longer interact), the robot held still.
+            field = scene.field.__copy__()
+            if pert is not None:
+                pert.apply_friction(field)
+            record = (
+                partial(recorder.add, data=data, sensors=sensors, ctrl=target, zmp=NO_ZMP)
+                if recorder is not None
+                else None
+            )
+            t, stopped_since = roll_out(field, data, ix, tick + 1, n_ticks, ctrl_dt, nsub, record)
             break
     end_t = t + ctrl_dt
     data.xfrc_applied[:] = 0.0

@@ -33,10 +33,13 @@ class SupportMeter:
     def __init__(self, scene: Scene, weight_n: float) -> None:
         self.scene = scene
         ix = scene.index
-        self.floor = ix.floor_geom
-        self.side_of_geom = np.full(scene.model.ngeom, -1)  # 0 left foot, 1 right foot, -1 other
+        ngeom = scene.model.ngeom
+        # side_of_pair[g1, g2]: 0 left foot, 1 right foot on the floor, -1 any other contact
+        self.side_of_pair = np.full((ngeom, ngeom), -1, dtype=np.int8)
         for k, side in enumerate(("left", "right")):
-            self.side_of_geom[np.asarray(ix.foot_geoms[side], dtype=int)] = k
+            feet = np.asarray(ix.foot_geoms[side], dtype=int)
+            self.side_of_pair[ix.floor_geom, feet] = k
+            self.side_of_pair[feet, ix.floor_geom] = k
         self.sites = [ix.sole_sites["left"], ix.sole_sites["right"]]
         self.polygons = [scene.robot.foot_polygon(side) for side in ("left", "right")]
         self.min_force = MIN_FOOT_FORCE_FRACTION * weight_n
@@ -50,31 +53,31 @@ class SupportMeter:
             return np.full(2, math.nan), math.nan
         contact = data.contact
         geom = contact.geom[:n]
-        other = np.where(geom[:, 0] == self.floor, geom[:, 1], -1)
-        other = np.where(geom[:, 1] == self.floor, geom[:, 0], other)
-        side = np.where(other >= 0, self.side_of_geom[other], -1)
+        side = self.side_of_pair[geom[:, 0], geom[:, 1]]
         feet = np.flatnonzero(side >= 0)
         force = np.empty(len(feet))
-        for j, i in enumerate(feet):
-            mujoco.mj_contactForce(model, data, int(i), self._f)
-            force[j] = self._f[0]
+        f = self._f
+        for j, i in enumerate(feet.tolist()):
+            mujoco.mj_contactForce(model, data, i, f)
+            force[j] = f[0]
         total = float(force.sum())
         if total <= self.min_force:
             return np.full(2, math.nan), math.nan
         cop = force @ contact.pos[feet, :2] / total
         per_foot = np.bincount(side[feet], weights=force, minlength=2)
-        corners = []
-        for k in np.flatnonzero(per_foot > self.min_force):
-            site = self.sites[k]
-            R = data.site_xmat[site].reshape(3, 3)
-            corners.append(data.site_xpos[site][:2] + self.polygons[k] @ R[:2, :2].T)
+        corners = [
+            data.site_xpos[site, :2] + poly @ data.site_xmat[site].reshape(3, 3)[:2, :2].T
+            for k, (site, poly) in enumerate(zip(self.sites, self.polygons, strict=True))
+            if per_foot[k] > self.min_force
+        ]
         polygon = corners[0] if len(corners) == 1 else self._hull(np.concatenate(corners))
         return cop, point_margin(polygon.tolist(), float(cop[0]), float(cop[1]))
 
     def _hull(self, points: FloatArray) -> FloatArray:
         """Convex hull of both feet's corners; which corners make the hull is cached while the
-        feet keep their places to 1 mm (the hull itself always uses the exact corners)."""
-        key = np.round(points, 3).tobytes()
+        corners keep their places relative to each other to 1 mm (the hull itself always uses
+        the exact corners)."""
+        key = np.round(points - points[0], 3).tobytes()
         vertices = self._hulls.get(key)
         if vertices is None:
             vertices = self._hulls[key] = ConvexHull(points).vertices

@@ -115,6 +115,13 @@ def add_field(spec: mujoco.MjSpec, diameter_m: float, mass_kg: float) -> None:
     pair.solref = [0.02, 1.0]
 
 
+def field_spec(diameter_m: float, mass_kg: float) -> mujoco.MjSpec:
+    """The field alone: turf and ball, the same contact parameters as the robot's scene."""
+    spec = mujoco.MjSpec()
+    add_field(spec, diameter_m, mass_kg)
+    return spec
+
+
 def build_spec(robot: Robot) -> mujoco.MjSpec:
     """The scene's :class:`mujoco.MjSpec`: platform model + turf + ball (not yet placed)."""
     spec = mujoco.MjSpec.from_file(str(robot.model_path))
@@ -181,6 +188,7 @@ class Scene:
     robot: Robot
     model: mujoco.MjModel
     index: SceneIndex
+    field: mujoco.MjModel  # turf and ball only: the ball's roll once the robot is out of play
 
     @property
     def ball_radius(self) -> float:
@@ -192,6 +200,25 @@ class Scene:
 
 
 _SCENES: dict[int, Scene] = {}
+_SHARED_OPTIONS = (
+    "timestep",
+    "integrator",
+    "cone",
+    "solver",
+    "iterations",
+    "ls_iterations",
+    "tolerance",
+    "ls_tolerance",
+    "impratio",
+    "noslip_iterations",
+    "gravity",
+    "disableflags",
+    "enableflags",
+    "o_margin",
+    "o_solref",
+    "o_solimp",
+    "o_friction",
+)
 
 
 def scene_for(robot: Robot) -> Scene:
@@ -200,7 +227,11 @@ def scene_for(robot: Robot) -> Scene:
     scene = _SCENES.get(id(robot))
     if scene is None or scene.robot is not robot:
         model = build_spec(robot).compile()
-        scene = Scene(robot=robot, model=model, index=_index(model, robot))
+        ball = robot.spec.ball
+        field = field_spec(ball.diameter_m, ball.mass_kg).compile()
+        for name in _SHARED_OPTIONS:  # the robot's model may choose its integrator and solver
+            setattr(field.opt, name, getattr(model.opt, name))
+        scene = Scene(robot=robot, model=model, index=_index(model, robot), field=field)
         _SCENES[id(robot)] = scene
     return scene
 
