@@ -55,21 +55,8 @@ def test_every_shipped_stationary_kick_stays_up_and_moves_the_ball(path: Path) -
         assert travel[0] > 0.05
 
 
-def test_darwin_front_kick_goes_forward_within_15_degrees(front) -> None:
-    """What the MX-28s allow: the joint-space swing at their no-load speed rolls the ball ~1.9 m."""
-    kick, robot, plan = front
-    result = simulate(kick, robot, plan=plan).result
-    assert not result.fell
-    assert result.distance_m >= 1.8
-    assert abs(result.direction_deg) <= 15.0
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 3 asks for 2 m; with joint speeds validated against the MX-28's 5.76 rad/s the"
-    " best robust kick found (differential evolution over the swing) rolls the ball ~1.96 m",
-)
 def test_darwin_front_kick_goes_2_m_straight(front) -> None:
+    """Issue 3: at least 2 m, within 15 degrees of straight (the shipped kick: ~2.4 m at -7)."""
     kick, robot, plan = front
     result = simulate(kick, robot, plan=plan).result
     assert not result.fell
