@@ -74,8 +74,11 @@ def test_robot_stands_settled_at_stance_with_ball_at_toe(robot_id: str) -> None:
     assert centre[2] == pytest.approx(scene.ball_radius)
 
 
-def test_ball_rolled_at_2_mps_stops_after_2_5_to_4_m() -> None:
-    result = roll_distance(2.0)
+@pytest.mark.parametrize("robot_id", list_robots())
+def test_every_platforms_ball_rolled_at_2_mps_stops_after_2_5_to_4_m(robot_id: str) -> None:
+    """The calibration holds for each platform's ball (65 mm street-hockey ball, size-5 ball)."""
+    ball = load_robot(robot_id).spec.ball
+    result = roll_distance(2.0, ball.diameter_m, ball.mass_kg)
     assert result.stopped
     assert 2.5 <= result.distance_m <= 4.0
 

@@ -11,7 +11,7 @@ import numpy as np
 from ..controllers.stationary import StationaryKickController, prepare
 from ..kickfile import load_kick
 from ..platform import load_robot
-from .run import SimOptions, simulate
+from .run import _SETTLED, SimOptions, simulate
 from .sensors import Sensors
 from .world import place_robot, scene_for
 
@@ -40,8 +40,13 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 3) -> dict[str, float]
         best = min(best, time.perf_counter() - t0)
     steps_per_s = n / best
 
-    wall, sim_t = np.inf, 0.0
-    for _ in range(repeats):
+    wall, sim_t, cold = np.inf, 0.0, np.inf
+    for _ in range(repeats):  # with the 0.6 s settle of the stance (first run of a stance)
+        _SETTLED.clear()
+        t0 = time.perf_counter()
+        simulate(kick, robot, SimOptions(), plan=plan)
+        cold = min(cold, time.perf_counter() - t0)
+    for _ in range(repeats):  # the settled stance reused, as when an edited kick is re-run
         t0 = time.perf_counter()
         result = simulate(kick, robot, SimOptions(), plan=plan).result
         w = time.perf_counter() - t0
@@ -68,5 +73,6 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 3) -> dict[str, float]
         "kick_sim_time_s": round(sim_t, 3),
         "kick_wall_time_s": round(wall, 4),
         "kick_x_real_time": round(sim_t / wall, 1),
+        "kick_first_run_wall_time_s": round(cold, 4),
         "controller_step_us": round(step_us, 2),
     }

@@ -22,7 +22,10 @@ from ..platform import Robot
 # Artificial turf (calibration: designer/sim/README.md).
 TURF_SLIDING_FRICTION = 1.0  # foot and ball on turf, Coulomb coefficient
 TURF_TORSIONAL_FRICTION = 0.005  # m
-BALL_ROLLING_FRICTION = 0.0030  # m: rolling-resistance lever arm, ball on turf
+# Rolling resistance, ball on turf: MuJoCo's rolling friction is a lever arm (m); the lever arm
+# over the radius is the dimensionless rolling-resistance coefficient, the same for every ball
+# (a 65 mm ball: 0.0030 m), so that any platform's ball rolls as far at the same speed.
+BALL_ROLLING_RESISTANCE = 0.0030 / 0.0325
 BALL_SOLREF = (0.005, 0.5)  # ball against the robot: firm, restitution ~0.4 (README)
 TIMESTEP_S = 0.002
 SETTLE_S = 0.6
@@ -92,6 +95,7 @@ def add_field(spec: mujoco.MjSpec, diameter_m: float, mass_kg: float) -> None:
     floor.friction = [TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION, 0.0001]
     floor.material = "turf"
     radius = diameter_m / 2
+    rolling = BALL_ROLLING_RESISTANCE * radius
     body = spec.worldbody.add_body()
     body.name = BALL
     body.pos = [1.0, 0.0, radius]
@@ -103,15 +107,15 @@ def add_field(spec: mujoco.MjSpec, diameter_m: float, mass_kg: float) -> None:
     geom.mass = mass_kg
     geom.rgba = [1.0, 0.45, 0.05, 1.0]
     geom.condim = 6
-    geom.friction = [TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION, BALL_ROLLING_FRICTION]
+    geom.friction = [TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION, rolling]
     geom.solref = list(BALL_SOLREF)
     geom.priority = 1  # the ball's parameters govern its contacts with the robot
     pair = spec.add_pair()
     pair.geomname1 = BALL
     pair.geomname2 = FLOOR
     pair.condim = 6
-    mu, tor, roll = TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION, BALL_ROLLING_FRICTION
-    pair.friction = [mu, mu, tor, roll, roll]
+    mu, tor = TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION
+    pair.friction = [mu, mu, tor, rolling, rolling]
     pair.solref = [0.02, 1.0]
 
 
