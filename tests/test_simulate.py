@@ -56,7 +56,7 @@ def test_every_shipped_stationary_kick_stays_up_and_moves_the_ball(path: Path) -
 
 
 def test_darwin_front_kick_goes_2_m_straight(front) -> None:
-    """Issue 3: at least 2 m, within 15 degrees of straight (the shipped kick: 2.38 m at -6.9 degrees)."""
+    """Issue 3: at least 2 m, within 15 degrees of straight (shipped: 2.38 m at -6.9 degrees)."""
     kick, robot, plan = front
     result = simulate(kick, robot, plan=plan).result
     assert not result.fell
