@@ -63,8 +63,9 @@ class SimOptions:
     facing the strike (the toe line for a front kick); ``stabilize`` the IMU
     feedback on or off; ``perturbation`` a trial's randomisation; ``push`` an extra push;
     ``time_limit_s`` (default: kick duration + ``ROLL_LIMIT_S``); ``record`` keep time series;
-    ``roll_out`` finish the ball's roll in the field model alone once the robot is at rest and
-    the ball rolls away clear of it (the same physics, several times faster to step).
+    ``roll_out`` finish the ball's roll in the field model alone once the robot is at rest, no
+    push is to come and the ball rolls away clear of it (the same physics, several times faster
+    to step).
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -134,7 +135,7 @@ def roll_out(
     fdata.qvel[:] = data.qvel[d : d + 6]
     fdata.qacc_warmstart[:] = data.qacc_warmstart[d : d + 6]
     stopped_since = None
-    t = first_tick * ctrl_dt
+    t = (first_tick - 1) * ctrl_dt
     for tick in range(first_tick, n_ticks):
         t = tick * ctrl_dt
         data.qpos[a : a + 7] = fdata.qpos
@@ -308,6 +309,7 @@ def simulate(
             and at_rest
             and settled_t is not None
             and now - settled_t >= HANDOVER_HOLD_S
+            and all(p.time_s + p.duration_s <= now for p in pushes)
             and _rolling_away(data, ix)
             and _clear_of_ball(model, data, ball_geom, robot_geoms)
         ):
