@@ -13,7 +13,7 @@ import threading
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 import mujoco
 import numpy as np
@@ -37,6 +37,11 @@ class ServoSpec(BaseModel):
     stall_torque_nm: float = Field(gt=0, description="N·m")
     speed_limit_rad_s: float = Field(gt=0, description="no-load speed, rad/s")
     kp: float = Field(gt=0, description="position gain, N·m/rad")
+    joint_speed_limits: dict[str, Annotated[float, Field(gt=0)]] = Field(
+        default_factory=dict,
+        description="rad/s at the joint, where it differs from speed_limit_rad_s (a geared or"
+        " another motor)",
+    )
 
 
 class LegsSpec(BaseModel):
@@ -132,7 +137,8 @@ class Robot:
     """A loaded platform: spec, models and everything derived from them.
 
     ``joint_names`` lists the actuated joints in ``model.xml`` order; ``q_stance`` holds their
-    stance angles (rad), ``lower``/``upper`` their limits (rad). ``leg_index[side]`` gives the
+    stance angles (rad), ``lower``/``upper`` their limits (rad), ``speed_limits`` their servos'
+    no-load speeds at the joint (rad/s). ``leg_index[side]`` gives the
     columns of a leg's six joints (hip yaw, roll, pitch, knee, ankle pitch, roll order as listed
     in the platform) in that joint order.
     """
@@ -144,6 +150,7 @@ class Robot:
     joint_names: tuple[str, ...]
     lower: FloatArray = field(repr=False)
     upper: FloatArray = field(repr=False)
+    speed_limits: FloatArray = field(repr=False)
     q_stance: FloatArray = field(repr=False)
     leg_index: dict[str, IntArray] = field(repr=False)
     pin_q_index: IntArray = field(repr=False)
@@ -249,6 +256,11 @@ def _build(folder: Path) -> Robot:
         for name in getattr(spec.legs, side):
             if name not in index:
                 raise PlatformError(f"{where}: legs.{side}: no joint {name!r} in {spec.model}")
+    for name in spec.servo.joint_speed_limits:
+        if name not in index:
+            raise PlatformError(
+                f"{where}: servo.joint_speed_limits: no joint {name!r} in {spec.model}"
+            )
     for pair in spec.legs.coupled:
         for name in pair:
             if name not in index:
@@ -272,6 +284,9 @@ def _build(folder: Path) -> Robot:
     limited = mj_model.jnt_limited[1:].astype(bool)
     lower[~limited] = -np.pi
     upper[~limited] = np.pi
+    speed_limits = np.full(len(joint_names), spec.servo.speed_limit_rad_s)
+    for name, limit in spec.servo.joint_speed_limits.items():
+        speed_limits[index[name]] = limit
     q_stance = np.zeros(len(joint_names))
     for name, deg in spec.stance.joints.items():
         q_stance[index[name]] = np.radians(deg)
@@ -291,6 +306,7 @@ def _build(folder: Path) -> Robot:
         joint_names=joint_names,
         lower=lower,
         upper=upper,
+        speed_limits=speed_limits,
         q_stance=q_stance,
         leg_index={
             side: np.array([index[n] for n in getattr(spec.legs, side)])

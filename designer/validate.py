@@ -221,18 +221,25 @@ def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
     # unreachable samples are reported by check_reach; their stretched legs say nothing of speed
     bad = ~traj.reachable
     speed[bad | np.roll(bad, 1) | np.roll(bad, -1)] = 0.0
-    limit = robot.spec.servo.speed_limit_rad_s
+    limits = robot.speed_limits
+    over = speed > limits
     problems = []
-    for j in np.flatnonzero((speed > limit).any(axis=0)):
+    for j in np.flatnonzero(over.any(axis=0)):
         name = robot.joint_names[j]
-        for s in _first_per_element(traj, speed[:, j] > limit):
+        limit = float(limits[j])
+        whose = (
+            f"joint's {limit:.2f} rad/s"
+            if name in robot.spec.servo.joint_speed_limits
+            else f"{robot.spec.servo.name}'s {limit:.2f} rad/s"
+        )
+        for s in _first_per_element(traj, over[:, j]):
             i = int(traj.element[s])
             peak = float(speed[traj.element == i, j].max())
             problems.append(
                 Problem(
                     _el(i, "duration"),
-                    f"joint {name} would turn at {peak:.2f} rad/s, the {robot.spec.servo.name}'s "
-                    f"limit is {limit:.2f} rad/s: lengthen the element or shorten the motion",
+                    f"joint {name} would turn at {peak:.2f} rad/s, over the {whose} no-load"
+                    " speed: lengthen the element or shorten the motion",
                     element=i,
                 )
             )

@@ -68,7 +68,7 @@ def test_export_command_and_refusal(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     assert main(["export", str(BAD / "too_fast.json"), "-o", str(bad)]) == 1
     assert not bad.exists()
-    assert "limit is 5.76 rad/s" in capsys.readouterr().err
+    assert "MX-28's 5.76 rad/s no-load speed" in capsys.readouterr().err
 
 
 def test_robots_command(capsys):

@@ -97,3 +97,41 @@ def test_clockwise_foot_polygon_is_refused(tmp_path):
     toml.write_text(text[:start] + cw + text[text.index("\n", start) :])
     with pytest.raises(PlatformError, match="counter-clockwise"):
         load_robot("darwin_op", tmp_path)
+
+
+def test_geared_joints_have_their_own_speed_limit():
+    """nimbro_op2x's 2:1 joints turn at half the servo's speed; NAO's roll motors are slower."""
+    nimbro = load_robot("nimbro_op2x")
+    limits = dict(zip(nimbro.joint_names, nimbro.speed_limits, strict=True))
+    assert limits["right_hip_roll"] == pytest.approx(2.04)
+    assert limits["right_knee_pitch"] == pytest.approx(nimbro.spec.servo.speed_limit_rad_s)
+    nao = load_robot("nao")
+    limits = dict(zip(nao.joint_names, nao.speed_limits, strict=True))
+    assert limits["LAnkleRoll"] == pytest.approx(4.53) and limits["LKneePitch"] == 6.96
+
+
+def _with_servo_line(tmp_path, line: str):
+    shutil.copytree(ROOT / "robots" / "darwin_op", tmp_path / "darwin_op")
+    toml = tmp_path / "darwin_op" / "platform.toml"
+    text = toml.read_text()
+    toml.write_text(text.replace("kp = 12.0", "kp = 12.0\n" + line, 1))
+    return tmp_path
+
+
+def test_joint_speed_limit_of_an_unknown_joint_is_refused(tmp_path):
+    folder = _with_servo_line(tmp_path, "joint_speed_limits = { r_kneee = 2.0 }")
+    with pytest.raises(PlatformError, match=r"servo.joint_speed_limits: no joint 'r_kneee'"):
+        load_robot("darwin_op", folder)
+
+
+def test_joint_speed_limit_is_what_validation_checks(tmp_path):
+    from designer.kickfile import load_kick
+    from designer.validate import validate_kick
+
+    folder = _with_servo_line(tmp_path, "joint_speed_limits = { r_knee = 1.0 }")
+    robot = load_robot("darwin_op", folder)
+    kick = load_kick(ROOT / "kicks" / "darwin_op" / "front_right.json")
+    errors = validate_kick(kick, robot).errors
+    slow = [p for p in errors if "r_knee" in p.message]
+    assert slow and all("joint's 1.00 rad/s no-load speed" in p.message for p in slow)
+    assert not [p for p in errors if "r_hip_pitch" in p.message]  # the others keep 5.76

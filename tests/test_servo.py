@@ -55,6 +55,22 @@ def test_goal_moves_no_faster_than_the_speed_limit(robot) -> None:
     assert rows2[-1, a0] == pytest.approx(10 * step)
 
 
+def test_geared_joints_goals_move_at_their_own_speed_limit() -> None:
+    nimbro = load_robot("nimbro_op2x")
+    scene = scene_for(nimbro)
+    params = ServoParams.from_platform(nimbro, scene.model.nu)
+    j = nimbro.joint_names.index("right_hip_roll")
+    k = nimbro.joint_names.index("right_knee_pitch")
+    act = scene.index.act_of_joint
+    assert params.speed_limit[act[j]] == pytest.approx(2.04)
+    assert params.speed_limit[act[k]] == pytest.approx(4.08)
+    bank = ServoBank(params, act, 0.002)
+    bank.reset(np.zeros(len(nimbro.joint_names)))
+    rows = bank.ramp(np.ones(len(nimbro.joint_names)), 5)
+    assert rows[-1, act[j]] == pytest.approx(5 * 2.04 * 0.002)
+    assert rows[-1, act[k]] == pytest.approx(5 * 4.08 * 0.002)
+
+
 def test_torque_limit_caps_the_actuator_force(robot) -> None:
     scene = scene_for(robot)
     model = scene.new_model()

@@ -30,16 +30,17 @@ class ServoParams:
     @classmethod
     def from_platform(cls, robot: Robot, nu: int) -> ServoParams:
         """Gains and torque limits of ``model.xml``'s actuators (per joint, as the platform's
-        author set them; the platform's ``[servo]`` figures where the model sets none), and the
-        platform's speed limit."""
+        author set them; the platform's ``[servo]`` figures where the model sets none), and each
+        joint's speed limit (``[servo] joint_speed_limits``, else ``speed_limit_rad_s``)."""
         s = robot.spec.servo
         m = robot.mj_model
         kp = np.where(m.actuator_gainprm[:nu, 0] > 0, m.actuator_gainprm[:nu, 0], s.kp)
         limited = m.actuator_forcelimited[:nu].astype(bool) & (m.actuator_forcerange[:nu, 1] > 0)
         torque = np.where(limited, m.actuator_forcerange[:nu, 1], s.stall_torque_nm)
-        return cls(
-            kp=kp.copy(), torque_limit=torque.copy(), speed_limit=np.full(nu, s.speed_limit_rad_s)
-        )
+        speed = np.full(nu, s.speed_limit_rad_s)
+        joint = m.actuator_trnid[:nu, 0] - 1  # hinge j of the model is robot joint j - 1
+        speed[joint >= 0] = robot.speed_limits[joint[joint >= 0]]
+        return cls(kp=kp.copy(), torque_limit=torque.copy(), speed_limit=speed)
 
     def scaled(self, kp_scale: FloatArray) -> ServoParams:
         """The same servos with each gain multiplied by ``kp_scale`` (per-trial randomisation)."""
