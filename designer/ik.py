@@ -38,6 +38,7 @@ ACCEPT_M = 1e-4  # numeric IK: largest sole position error accepted as reached, 
 MEMO_SIZE = 50_000  # numeric IK: solutions remembered per solver (about 10 MB)
 ACCEPT_RAD = 0.01  # numeric IK: largest sole rotation error accepted as reached, rad
 _WEIGHTS = np.array([10.0, 10.0, 10.0, 1.0, 1.0, 1.0])  # leftover error goes to rotation
+SUPPORT_WEIGHT = 100.0  # coupled legs: the support sole's residual over the one in the air
 _AXES = ("z", "x", "y", "y", "y", "x")
 
 
@@ -178,11 +179,14 @@ class NumericLegIK:
 
     Residuals are the soles' 6D errors ``log6(T_target⁻¹ · T_sole)`` in the torso frame (base at
     identity). Legs without coupled joints are solved one at a time (6 unknowns, 6 residuals);
-    coupled legs (NAO's shared HipYawPitch) together, with one unknown per coupled pair.
-    Each sample starts from the previous solution, then from fixed bent-knee seeds. Solutions
-    are remembered per target (both soles in the torso frame, bit for bit), so regenerating a kick
-    after an edit re-solves only the samples whose targets changed. One solve runs at a time
-    (the pinocchio data is shared): threads queue on a lock.
+    coupled legs (NAO's shared HipYawPitch) together, with one unknown per coupled pair; when
+    one sole is flat on the ground (z = 0) and the other is not, the grounded sole's residual is
+    weighted ``SUPPORT_WEIGHT`` times, so what the shared joint cannot meet goes to the foot in
+    the air, never to the support foot. Each sample starts from the previous solution, then from
+    fixed bent-knee seeds. Solutions are remembered per target (both soles in the torso frame,
+    bit for bit, and which is on the ground), so regenerating a kick after an edit re-solves
+    only the samples whose targets changed. One solve runs at a time (the pinocchio data is
+    shared): threads queue on a lock.
     """
 
     def __init__(self, robot: Robot, tol: float = 1e-9, max_iter: int = 80) -> None:
@@ -220,6 +224,7 @@ class NumericLegIK:
         turned = [seed + np.tile([a, b, 0, 0, 0, 0], 2) for a in (-0.6, 0.6) for b in (-0.2, 0.2)]
         self.seeds = [np.clip(t, self.lower, self.upper) for t in (seed, *turned)]
         self.hips = {side: self._hip(side) for side in SIDES}
+        self.coupled = bool(robot.spec.legs.coupled)
         self._lock = threading.Lock()
         self._memo: OrderedDict[bytes, tuple[FloatArray, list[tuple[float, float]]]] = OrderedDict()
 
@@ -229,7 +234,11 @@ class NumericLegIK:
         return self.data.oMi[jid].translation.copy()
 
     def _residual(
-        self, q12: FloatArray, sides: tuple[str, ...], targets: dict[str, pin.SE3]
+        self,
+        q12: FloatArray,
+        sides: tuple[str, ...],
+        targets: dict[str, pin.SE3],
+        weights: dict[str, FloatArray],
     ) -> tuple[FloatArray, FloatArray]:
         """Weighted sole errors (6 per side) and their Jacobian w.r.t. the 12 leg joints."""
         q = self.q_base.copy()
@@ -240,10 +249,11 @@ class NumericLegIK:
         J = np.zeros((6 * len(sides), 12))
         for k, side in enumerate(sides):
             fid = self.frames[side]
+            w = weights[side]
             dM = targets[side].actInv(self.data.oMf[fid])
-            err[6 * k : 6 * k + 6] = _WEIGHTS * pin.log6(dM).vector
+            err[6 * k : 6 * k + 6] = w * pin.log6(dM).vector
             Jf = pin.getFrameJacobian(self.model, self.data, fid, pin.LOCAL)
-            J[6 * k : 6 * k + 6] = _WEIGHTS[:, None] * (pin.Jlog6(dM) @ Jf[:, self.v_index])
+            J[6 * k : 6 * k + 6] = w[:, None] * (pin.Jlog6(dM) @ Jf[:, self.v_index])
         return err, J
 
     def solve(self, torso: FloatArray, soles: dict[str, FloatArray]) -> dict[str, LegSolution]:
@@ -256,14 +266,28 @@ class NumericLegIK:
         inv = np.linalg.inv(torso)
         rel = {side: inv @ soles[side] for side in SIDES}
         both = np.concatenate([rel["left"], rel["right"]], axis=1)  # (n, 8, 4): the memo key
+        # 1 / 2: the left / right sole is flat on the ground and the other is not (the support)
+        grounded = {
+            side: (np.abs(soles[side][:, 2, 3]) < 1e-9) & (soles[side][:, 2, 2] > 1 - 1e-12)
+            for side in SIDES
+        }
+        support = np.where(
+            grounded["left"] & ~grounded["right"],
+            1,
+            np.where(grounded["right"] & ~grounded["left"], 2, 0),
+        )
         out = np.zeros((n, 12))
         err_m = {side: np.zeros(n) for side in SIDES}
         err_rad = {side: np.zeros(n) for side in SIDES}
         q12 = self.seeds[0].copy()
         for i in range(n):
-            key = both[i].tobytes()
+            key = both[i].tobytes() + bytes((int(support[i]),))
             hit = self._memo.get(key)
             if hit is None:
+                weights = {
+                    side: _WEIGHTS * (SUPPORT_WEIGHT if self.coupled and support[i] == k else 1.0)
+                    for k, side in enumerate(SIDES, start=1)
+                }
                 targets = {
                     s: pin.SE3(rel[s][i, :3, :3].copy(), rel[s][i, :3, 3].copy()) for s in SIDES
                 }
@@ -271,7 +295,7 @@ class NumericLegIK:
                 guess = 2 * out[i - 1] - out[i - 2] if i >= 2 else q12
                 errors: list[tuple[float, float]] = []
                 for sides, expand in self.groups:
-                    q12, group_errors = self._solve_group(guess, sides, expand, targets)
+                    q12, group_errors = self._solve_group(guess, sides, expand, targets, weights)
                     errors += group_errors
                     guess = q12
                 hit = (q12.copy(), errors)
@@ -300,16 +324,17 @@ class NumericLegIK:
         sides: tuple[str, ...],
         expand: FloatArray,
         targets: dict[str, pin.SE3],
+        weights: dict[str, FloatArray],
     ) -> tuple[FloatArray, list[tuple[float, float]]]:
         """Solve one group from the previous solution, then from the seeds until one is exact."""
         cols = expand.argmax(axis=0)  # the leg joint each unknown stands for
         touched = expand.any(axis=1)
         best: tuple[float, FloatArray, list[tuple[float, float]]] | None = None
         for start in (q12, *self.seeds):
-            z, err = self._lm(q12, start[cols], sides, expand, cols, targets)
+            z, err = self._lm(q12, start[cols], sides, expand, cols, targets, weights)
             full = q12.copy()
             full[touched] = (expand @ z)[touched]
-            errors = _split_errors(err, len(sides))
+            errors = _split_errors(err, sides, weights)
             score = max(e_m / ACCEPT_M + e_rad / ACCEPT_RAD for e_m, e_rad in errors)
             if best is None or score < best[0]:
                 best = (score, full, errors)
@@ -326,6 +351,7 @@ class NumericLegIK:
         expand: FloatArray,
         cols: FloatArray,
         targets: dict[str, pin.SE3],
+        weights: dict[str, FloatArray],
     ) -> tuple[FloatArray, FloatArray]:
         """Levenberg-Marquardt on the unknowns ``z`` (clipped to the joint limits); returns them
         and the final weighted residual. Stops at ``tol``, or when the cost stalls (a coupled leg
@@ -339,7 +365,7 @@ class NumericLegIK:
             return q
 
         z = np.clip(z, lo, hi)
-        err, J = self._residual(full(z), sides, targets)
+        err, J = self._residual(full(z), sides, targets, weights)
         cost = float(err @ err)
         damping = 1e-4
         for _ in range(self.max_iter):
@@ -348,7 +374,7 @@ class NumericLegIK:
             Jz = J @ expand
             step = np.linalg.solve(Jz.T @ Jz + damping * np.eye(Jz.shape[1]), Jz.T @ err)
             z_new = np.clip(z - step, lo, hi)  # stay within joint limits
-            err_new, J_new = self._residual(full(z_new), sides, targets)
+            err_new, J_new = self._residual(full(z_new), sides, targets, weights)
             cost_new = float(err_new @ err_new)
             if cost_new < cost:
                 stalled = cost - cost_new < 1e-9 * cost
@@ -363,11 +389,13 @@ class NumericLegIK:
         return z, err
 
 
-def _split_errors(err: FloatArray, n_sides: int) -> list[tuple[float, float]]:
+def _split_errors(
+    err: FloatArray, sides: tuple[str, ...], weights: dict[str, FloatArray]
+) -> list[tuple[float, float]]:
     """(position m, rotation rad) error norms per side from a weighted residual."""
     out = []
-    for k in range(n_sides):
-        e = err[6 * k : 6 * k + 6] / _WEIGHTS
+    for k, side in enumerate(sides):
+        e = err[6 * k : 6 * k + 6] / weights[side]
         out.append((float(np.linalg.norm(e[:3])), float(np.linalg.norm(e[3:]))))
     return out
 

@@ -119,3 +119,22 @@ def test_numeric_ik_remembers_solutions_and_is_thread_safe():
     for res in results:
         for side in ("left", "right"):
             np.testing.assert_allclose(res[side].q, alone[side].q, atol=1e-9)
+
+
+@pytest.mark.parametrize("support", ["left", "right"])
+def test_shared_hip_joint_leaves_the_support_foot_exact(support):
+    """NAO's HipYawPitch cannot meet a lifted, pitched foot under a shifted torso exactly: what it
+    cannot meet goes to the foot in the air, the sole on the ground is met."""
+    from designer.platform import load_robot
+
+    nao = load_robot("nao")
+    sign = 1.0 if support == "left" else -1.0
+    y = nao.spec.stance.left_foot.y
+    torso = pose_to_transform(np.array([[-0.0055, sign * 0.05, 0.295, 0.0, 0.0, 0.0]]))
+    ground = pose_to_transform(np.array([[0.0, sign * y, 0.0, 0.0, 0.0, 0.0]]))
+    air = pose_to_transform(np.array([[-0.07, -sign * y, 0.06, 0.0, np.radians(30), 0.0]]))
+    swing = "right" if support == "left" else "left"
+    sol = NumericLegIK(nao).solve(torso, {support: ground, swing: air})
+    assert sol[support].error_m[0] < 1e-6 and sol[support].error_rad[0] < 1e-4
+    assert sol[support].reachable[0]
+    assert sol[swing].error_rad[0] > 1e-3  # the leftover
