@@ -103,3 +103,25 @@ def test_point_margin_matches_the_validators_margin():
     for p in rng.uniform(-0.15, 0.15, size=(20, 2)):
         expected = polygon_margin(poly, p[None])[0]
         assert abs(point_margin(poly.tolist(), float(p[0]), float(p[1])) - expected) < 1e-12
+
+
+def test_support_meter_with_the_weight_spread_thin_over_both_feet() -> None:
+    """Neither foot over the support threshold while both together are (a landing or falling
+    robot): a centre of pressure, no margin, no exception."""
+    from designer.sim.support import SupportMeter
+
+    robot = load_robot("darwin_op")
+    scene = scene_for(robot)
+    model = scene.new_model()
+    data = mujoco.MjData(model)
+    traj = generate(_stance_kick("darwin_op"), robot)
+    place_robot(scene, model, data, traj.torso[0], traj.q[0])
+    data.ctrl[scene.index.act_of_joint] = traj.q[0]
+    mujoco.mj_step(model, data, nstep=300)
+    weight = float(model.body_mass[1:].sum()) * 9.81
+    meter = SupportMeter(scene, weight)
+    cop, margin = meter.measure(model, data)
+    assert np.all(np.isfinite(cop)) and margin > 0  # standing on both feet
+    meter.min_force = 0.6 * weight  # each foot carries about half
+    cop, margin = meter.measure(model, data)
+    assert np.all(np.isfinite(cop)) and np.isnan(margin)

@@ -70,6 +70,8 @@ class SupportMeter:
             for k, (site, poly) in enumerate(zip(self.sites, self.polygons, strict=True))
             if per_foot[k] > self.min_force
         ]
+        if not corners:  # weight spread thin over both feet (a robot landing or falling)
+            return cop, math.nan
         polygon = corners[0] if len(corners) == 1 else self._hull(np.concatenate(corners))
         return cop, point_margin(polygon.tolist(), float(cop[0]), float(cop[1]))
 
