@@ -11,7 +11,7 @@ import numpy as np
 from ..controllers.stationary import StationaryKickController, prepare
 from ..kickfile import load_kick
 from ..platform import load_robot
-from .run import _SETTLED, SimOptions, simulate
+from .run import SimOptions, forget_settled_stances, simulate
 from .sensors import Sensors
 from .world import place_robot, scene_for
 
@@ -42,7 +42,7 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 3) -> dict[str, float]
 
     wall, sim_t, cold = np.inf, 0.0, np.inf
     for _ in range(repeats):  # with the 0.6 s settle of the stance (first run of a stance)
-        _SETTLED.clear()
+        forget_settled_stances()
         t0 = time.perf_counter()
         simulate(kick, robot, SimOptions(), plan=plan)
         cold = min(cold, time.perf_counter() - t0)

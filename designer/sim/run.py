@@ -55,6 +55,11 @@ NO_ZMP = np.full(2, math.nan)
 HANDOVER_HOLD_S = 0.1  # the robot at rest this long before the ball's roll is left to the field
 
 
+def forget_settled_stances() -> None:
+    """Drop the saved settled stances: the next run of every stance settles again."""
+    _SETTLED.clear()
+
+
 @dataclass(frozen=True)
 class SimOptions:
     """How to run one kick.
