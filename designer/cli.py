@@ -22,6 +22,7 @@ COMMANDS = (
     "robots",
     "bench",
     "simulate",
+    "tune",
     "render",
     "serve",
 )

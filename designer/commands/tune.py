@@ -1,0 +1,97 @@
+"""``kick-designer tune FILE -o OUT``: search a stationary kick's strike for distance."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from ..errors import KickFileError
+from ..kickfile import save_kick
+from .simulate import load_for_sim
+
+NAME = "tune"
+HELP = (
+    "search a stationary kick's wind-up and strike for ball distance in simulation"
+    " (differential evolution; falls in randomised trials are penalised)"
+)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="kick file (.json)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="tuned kick file to write")
+    p.add_argument("--iterations", type=int, default=10, metavar="N", help="generations (10)")
+    p.add_argument(
+        "--popsize", type=int, default=5, metavar="P", help="candidates per knob per generation (5)"
+    )
+    p.add_argument(
+        "--trials",
+        type=int,
+        default=4,
+        metavar="K",
+        help="randomised trials per candidate; each fall costs 0.5 m of score (4)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the search and the trials (0)")
+    p.add_argument(
+        "--span",
+        nargs=3,
+        type=float,
+        default=(0.01, 8.0, 0.02),
+        metavar=("M", "DEG", "S"),
+        help="search range around each value: metres, degrees, seconds (0.01 8 0.02)",
+    )
+    p.add_argument("--jobs", type=int, default=1, metavar="J", help="processes (1)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..sim.trials import progress_bar
+    from ..tune import tune
+
+    for name in ("iterations", "popsize", "jobs"):
+        if getattr(args, name) < 1:
+            print(f"kick-designer tune: --{name} must be at least 1", file=sys.stderr)
+            return 2
+    if args.trials < 0 or min(args.span) <= 0:
+        print("kick-designer tune: --trials must be >= 0 and --span values > 0", file=sys.stderr)
+        return 2
+    try:
+        kick, robot = load_for_sim(args.file, args.robots)
+    except KickFileError as exc:
+        for p in exc.problems:
+            print(p.format(exc.source), file=sys.stderr)
+        return 1
+    except FileNotFoundError:
+        print(f"kick-designer tune: {args.file}: no such file", file=sys.stderr)
+        return 1
+    with progress_bar(args.iterations, f"tune {robot.id}/{kick.name}") as bar:
+        result = tune(
+            kick,
+            robot,
+            iterations=args.iterations,
+            popsize=args.popsize,
+            trials=args.trials,
+            seed=args.seed,
+            spans=tuple(args.span),
+            jobs=args.jobs,
+            progress=bar.update,
+        )
+    save_kick(result.kick, args.output)
+    doc = {
+        "before": result.before.to_json(),
+        "after": result.after.to_json(),
+        "improved": result.kick is not kick,
+        "evaluations": result.evaluations,
+        "knobs": [k.path for k in result.knobs],
+        "output": args.output,
+    }
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    b, a = result.before, result.after
+    print(f"{robot.id}/{kick.name}: {result.evaluations} candidates simulated")
+    print(f"  before: {b.distance_m:.2f} m, {b.falls}/{b.trials} falls, score {b.value:.2f} m")
+    print(f"  after:  {a.distance_m:.2f} m, {a.falls}/{a.trials} falls, score {a.value:.2f} m")
+    unchanged = "" if doc["improved"] else " (unchanged: nothing beat it)"
+    print(f"  written to {args.output}{unchanged}")
+    return 0

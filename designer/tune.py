@@ -1,0 +1,238 @@
+"""Search a stationary kick's strike for distance.
+
+Differential evolution (:func:`scipy.optimize.differential_evolution`) over the kick foot's
+wind-up and strike poses (the element before the first ``swing``/``joint_swing`` element, and
+that element), the strike's duration and the torso pitch of both. Each candidate kick is
+validated (:func:`designer.validate.validate_kick`: reach, joint limits and speeds, balance) and
+simulated (:func:`designer.sim.run.simulate`); its score, in metres, is
+
+    score = d₀ − FALL_PENALTY_M · (falls in ``trials`` seeded randomised trials)
+
+where d₀ is the ball's distance in the unperturbed run (0 and a fall penalty when it falls), and
+an invalid kick scores ``INVALID_SCORE``. The file's own kick is part of the first population and
+is returned unchanged when nothing scores higher.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.optimize import differential_evolution
+
+from .errors import KickDesignerError, KickFileError
+from .frames import FloatArray
+from .kickfile import Kick, kick_from_dict
+from .platform import Robot, load_robot
+
+FALL_PENALTY_M = 0.5
+INVALID_SCORE = -10.0
+POSE_FIELDS = ("x", "y", "z", "roll", "pitch", "yaw")
+_DIGITS = {"m": 5, "deg": 3, "s": 4}
+
+
+@dataclass(frozen=True)
+class Knob:
+    """One number the search may change: ``elements[element].<body>.<field>``, or the element's
+    ``duration`` when ``body`` is None, within ± ``span`` (in the field's ``unit``)."""
+
+    element: int
+    body: str | None
+    field: str
+    unit: str
+    span: float
+
+    @property
+    def path(self) -> str:
+        inner = f"{self.body}.{self.field}" if self.body else self.field
+        return f"elements[{self.element}].{inner}"
+
+
+@dataclass(frozen=True)
+class Score:
+    """How a candidate did: ``valid`` (validation passed), ``distance_m`` and ``fell`` of the
+    unperturbed run, ``falls`` in ``trials`` randomised trials; ``value`` the score, m."""
+
+    valid: bool
+    distance_m: float = 0.0
+    direction_deg: float | None = None
+    fell: bool = False
+    falls: int = 0
+    trials: int = 0
+
+    @property
+    def value(self) -> float:
+        if not self.valid:
+            return INVALID_SCORE
+        d0 = 0.0 if self.fell else self.distance_m
+        return d0 - FALL_PENALTY_M * (self.falls + int(self.fell))
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "valid": self.valid,
+            "score_m": round(self.value, 6),
+            "distance_m": round(self.distance_m, 6),
+            "direction_deg": None if self.direction_deg is None else round(self.direction_deg, 6),
+            "fell": self.fell,
+            "falls": self.falls,
+            "trials": self.trials,
+        }
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """The best kick found (the original when nothing beat it), its score and the original's."""
+
+    kick: Kick
+    before: Score
+    after: Score
+    knobs: tuple[Knob, ...]
+    evaluations: int
+
+
+def strike_element(kick: Kick) -> int:
+    """Index of the first ``swing`` or ``joint_swing`` element that has an element before it."""
+    for i, element in enumerate(kick.elements):
+        if i > 0 and element.profile in ("swing", "joint_swing"):
+            return i
+    raise KickDesignerError(
+        f"{kick.robot}/{kick.name}: no element with profile 'swing' or 'joint_swing' after the"
+        " first: nothing to tune (the search changes the strike element and the one before it)"
+    )
+
+
+def knobs(
+    kick: Kick, span_m: float = 0.01, span_deg: float = 8.0, span_s: float = 0.02
+) -> tuple[Knob, ...]:
+    """What :func:`tune` changes: the kick foot's pose in the wind-up and the strike element, the
+    strike's duration, the torso pitch of both (half the angle span)."""
+    strike = strike_element(kick)
+    foot = f"{kick.kick_foot}_foot"
+    out: list[Knob] = []
+    for i in (strike - 1, strike):
+        for f in POSE_FIELDS:
+            unit, span = ("m", span_m) if f in ("x", "y", "z") else ("deg", span_deg)
+            out.append(Knob(i, foot, f, unit, span))
+        out.append(Knob(i, "torso", "pitch", "deg", span_deg / 2))
+    out.append(Knob(strike, None, "duration", "s", span_s))
+    return tuple(out)
+
+
+def values(kick: Kick, ks: tuple[Knob, ...]) -> FloatArray:
+    """The knobs' current values in ``kick``."""
+    doc = kick.model_dump()
+    return np.array([_get(doc, k) for k in ks])
+
+
+def with_values(kick: Kick, ks: tuple[Knob, ...], x: FloatArray) -> Kick:
+    """``kick`` with the knobs set to ``x`` (rounded to 10 µm, 0.001° and 0.1 ms); raises
+    :class:`KickFileError` when a value breaks the kick file's rules (a duration ≤ 0)."""
+    doc = kick.model_dump()
+    for k, v in zip(ks, x, strict=True):
+        element = doc["elements"][k.element]
+        target = element[k.body] if k.body else element
+        target[k.field] = round(float(v), _DIGITS[k.unit])
+    return kick_from_dict(doc)
+
+
+def _get(doc: dict[str, Any], k: Knob) -> float:
+    element = doc["elements"][k.element]
+    return float((element[k.body] if k.body else element)[k.field])
+
+
+def evaluate(kick: Kick, robot: Robot, trials: int = 4, seed: int = 0) -> Score:
+    """Validate and simulate ``kick``: the unperturbed run and ``trials`` randomised trials
+    (trial ``i`` perturbed as ``kick-designer simulate --randomize --seed`` does)."""
+    from .controllers.stationary import prepare
+    from .sim.run import SimOptions, simulate
+    from .sim.trials import trial_perturbation
+    from .validate import validate_kick
+
+    plan = prepare(robot, kick)
+    if not validate_kick(kick, robot, plan.trajectory).ok:
+        return Score(valid=False)
+    nominal = simulate(kick, robot, plan=plan).result
+    falls = 0
+    for i in range(trials):
+        options = SimOptions(perturbation=trial_perturbation(robot, plan, seed, i))
+        falls += simulate(kick, robot, options, plan=plan).result.fell
+    return Score(
+        valid=True,
+        distance_m=nominal.distance_m,
+        direction_deg=nominal.direction_deg,
+        fell=nominal.fell,
+        falls=falls,
+        trials=trials,
+    )
+
+
+@dataclass(frozen=True)
+class _Objective:
+    """−score of the kick with the knobs at ``x``; picklable, so scipy can spread it over
+    processes (each loads the robot once, by id)."""
+
+    kick: Kick
+    knobs: tuple[Knob, ...]
+    robot_id: str
+    robots_dir: str
+    trials: int
+    seed: int
+
+    def __call__(self, x: FloatArray) -> float:
+        try:
+            candidate = with_values(self.kick, self.knobs, x)
+        except KickFileError:
+            return -INVALID_SCORE
+        robot = load_robot(self.robot_id, self.robots_dir)
+        return -evaluate(candidate, robot, self.trials, self.seed).value
+
+
+def tune(
+    kick: Kick,
+    robot: Robot,
+    iterations: int = 10,
+    popsize: int = 5,
+    trials: int = 4,
+    seed: int = 0,
+    spans: tuple[float, float, float] = (0.01, 8.0, 0.02),
+    jobs: int = 1,
+    progress: Callable[[], Any] | None = None,
+) -> TuneResult:
+    """Search ``kick`` for distance (see the module docstring). ``iterations`` generations of
+    ``popsize`` × 15 candidates; ``spans`` (m, deg, s) bound each knob around its value in
+    ``kick``; ``jobs`` processes; ``progress()`` is called after each generation."""
+    if kick.type != "stationary":
+        raise KickDesignerError(f"{kick.robot}/{kick.name}: only stationary kicks can be tuned")
+    ks = knobs(kick, *spans)
+    x0 = values(kick, ks)
+    objective = _Objective(kick, ks, robot.id, str(robot.folder.parent), trials, seed)
+    before = evaluate(kick, robot, trials, seed)
+
+    def generation(*_: Any) -> bool:
+        if progress is not None:
+            progress()
+        return False  # never stop early
+
+    res = differential_evolution(
+        objective,
+        [(v - k.span, v + k.span) for v, k in zip(x0, ks, strict=True)],
+        x0=x0,
+        popsize=popsize,
+        maxiter=iterations,
+        tol=0.0,
+        mutation=(0.4, 0.9),
+        recombination=0.7,
+        seed=seed,
+        polish=False,
+        init="latinhypercube",
+        workers=jobs,
+        updating="deferred" if jobs > 1 else "immediate",
+        callback=generation,
+    )
+    best = with_values(kick, ks, res.x)
+    after = evaluate(best, robot, trials, seed)
+    if after.value <= before.value:
+        best, after = kick, before
+    return TuneResult(kick=best, before=before, after=after, knobs=ks, evaluations=int(res.nfev))
