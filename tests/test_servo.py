@@ -11,7 +11,7 @@ import pytest
 from designer.frames import matrix_to_rpy, wxyz_to_matrix
 from designer.platform import load_robot
 from designer.sim.sensors import read_sensors
-from designer.sim.servo import ServoBank, ServoParams, apply_servo_params
+from designer.sim.servo import ServoBank, ServoParams, apply_back_emf, apply_servo_params
 from designer.sim.world import scene_for
 
 
@@ -69,6 +69,19 @@ def test_geared_joints_goals_move_at_their_own_speed_limit() -> None:
     rows = bank.ramp(np.ones(len(nimbro.joint_names)), 5)
     assert rows[-1, act[j]] == pytest.approx(5 * 2.04 * 0.002)
     assert rows[-1, act[k]] == pytest.approx(5 * 4.08 * 0.002)
+
+
+def test_back_emf_damping_is_stall_torque_over_no_load_speed(robot) -> None:
+    scene = scene_for(robot)
+    model = scene.new_model()
+    params = ServoParams.from_platform(robot, model.nu)
+    dof = model.jnt_dofadr[model.actuator_trnid[:, 0]]
+    assert np.allclose(model.dof_damping[dof], 0.3)  # darwin_op's model.xml
+    apply_back_emf(model, params)
+    assert np.allclose(model.dof_damping[dof], 2.5 / 5.76)
+    # at the no-load speed the saturated drive torque and the damping cancel: the DC motor line
+    assert params.torque_limit[0] - model.dof_damping[dof[0]] * 5.76 == pytest.approx(0.0)
+    assert scene.model.dof_damping[dof[0]] == pytest.approx(0.3)  # template untouched
 
 
 def test_torque_limit_caps_the_actuator_force(robot) -> None:

@@ -207,3 +207,16 @@ def test_ball_roll_finished_in_the_field_alone_matches_the_full_scene(front, mon
     assert np.allclose(np.diff(rec["t"]), 1.0 / robot.control_rate)
     assert np.allclose(rec["ball"][-1, :2], a.ball_end_m, atol=0.01)
     assert rec["ball"][calls[0] + 5, 0] > rec["ball"][calls[0], 0]  # still rolling forward
+
+
+def test_dc_motor_servos_kick_slower_and_settle_on_their_own(front) -> None:
+    """Servos that lose torque with speed (``--dc-motor``) swing the leg slower: a slower ball."""
+    from designer.sim import run as sim_run
+
+    kick, robot, plan = front
+    sim_run.forget_settled_stances()
+    default = simulate(kick, robot, plan=plan).result
+    dc = simulate(kick, robot, SimOptions(dc_motor=True), plan=plan).result
+    assert len(sim_run._SETTLED) == 2  # each servo model settles its own stance
+    assert not dc.fell
+    assert dc.ball_speed_mps < 0.85 * default.ball_speed_mps

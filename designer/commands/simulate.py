@@ -28,6 +28,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         ),
     )
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
+    p.add_argument(
+        "--dc-motor",
+        action="store_true",
+        help="servos lose torque linearly with speed, none at the no-load speed (stricter)",
+    )
     p.add_argument("--trials", type=int, default=1, metavar="N", help="number of runs")
     p.add_argument(
         "--randomize",
@@ -85,7 +90,12 @@ def run(args: argparse.Namespace) -> int:
         run_ = simulate(
             kick,
             robot,
-            SimOptions(ball_offset=offset, stabilize=stabilize, record=bool(args.record)),
+            SimOptions(
+                ball_offset=offset,
+                stabilize=stabilize,
+                record=bool(args.record),
+                dc_motor=args.dc_motor,
+            ),
         )
         if args.record and run_.recording is not None:
             run_.recording.save(args.record)
@@ -106,6 +116,7 @@ def run(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             robots_dir=args.robots,
             progress=bar.update,
+            dc_motor=args.dc_motor,
         )
     if args.record:
         from ..controllers.stationary import prepare
@@ -116,7 +127,13 @@ def run(args: argparse.Namespace) -> int:
         rec = simulate(
             kick,
             robot,
-            SimOptions(ball_offset=offset, stabilize=stabilize, perturbation=pert, record=True),
+            SimOptions(
+                ball_offset=offset,
+                stabilize=stabilize,
+                perturbation=pert,
+                record=True,
+                dc_motor=args.dc_motor,
+            ),
             plan=plan,
         )
         if rec.recording is not None:

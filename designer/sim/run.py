@@ -24,7 +24,7 @@ from .perturb import Perturbation, Push
 from .record import Recorder, Recording
 from .result import SimResult
 from .sensors import read_sensors
-from .servo import ServoBank, ServoParams, apply_servo_params
+from .servo import ServoBank, ServoParams, apply_back_emf, apply_servo_params
 from .support import SupportMeter
 from .world import (
     SETTLE_S,
@@ -48,7 +48,7 @@ MIN_TRAVEL_FOR_HEADING_M = 0.01
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 # Settled stance states of unperturbed runs, per scene and stance: re-simulating an edited kick
 # (same stance) skips the 0.6 s settle. Perturbed trials change the model and always settle.
-_SETTLED: dict[tuple[int, bytes, bytes], tuple[Scene, FloatArray]] = {}
+_SETTLED: dict[tuple[int, bool, bytes, bytes], tuple[Scene, FloatArray]] = {}
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
 NO_ZMP = np.full(2, math.nan)
@@ -70,7 +70,9 @@ class SimOptions:
     ``time_limit_s`` (default: kick duration + ``ROLL_LIMIT_S``); ``record`` keep time series;
     ``roll_out`` finish the ball's roll in the field model alone once the robot is at rest, no
     push is to come and the ball rolls away clear of it (the same physics, several times faster
-    to step).
+    to step); ``dc_motor`` servos that lose torque linearly with speed, to none at their no-load
+    speed (:func:`designer.sim.servo.apply_back_emf`): a stricter check than the default, whose
+    servos keep their full torque up to the speed limit.
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -80,6 +82,7 @@ class SimOptions:
     time_limit_s: float | None = None
     record: bool = False
     roll_out: bool = True
+    dc_motor: bool = False
 
 
 @dataclass(frozen=True)
@@ -180,6 +183,8 @@ def simulate(
         pert.apply(model, _robot_bodies(scene))
         params = params.scaled(pert.kp_scale)
     apply_servo_params(model, params)
+    if opts.dc_motor:
+        apply_back_emf(model, params)
     data = mujoco.MjData(model)
     dt = float(model.opt.timestep)
     ctrl_dt = 1.0 / robot.control_rate
@@ -190,7 +195,11 @@ def simulate(
 
     # settle at the stance, then put the ball in front of the kick foot
     servo.reset(traj.q[0])
-    key = None if pert is not None else (id(scene), traj.q[0].tobytes(), traj.torso[0].tobytes())
+    key = (
+        None
+        if pert is not None
+        else (id(scene), opts.dc_motor, traj.q[0].tobytes(), traj.torso[0].tobytes())
+    )
     settled = _SETTLED.get(key) if key is not None else None
     if settled is None or settled[0] is not scene:
         place_robot(scene, model, data, traj.torso[0], traj.q[0])

@@ -56,6 +56,16 @@ def apply_servo_params(model: mujoco.MjModel, params: ServoParams) -> None:
     model.actuator_forcerange[:, 1] = params.torque_limit
 
 
+def apply_back_emf(model: mujoco.MjModel, params: ServoParams) -> None:
+    """Raise each actuated joint's damping to at least ``torque_limit / speed_limit``
+    (N·m·s/rad): a DC motor's back-EMF. With the P law's torque limit τ_s this bounds the drive
+    torque by the motor line τ ≤ τ_s·(1 − ω/ω₀), zero at the no-load speed ω₀ (in place)."""
+    dof = model.jnt_dofadr[model.actuator_trnid[: len(params.kp), 0]]
+    model.dof_damping[dof] = np.maximum(
+        model.dof_damping[dof], params.torque_limit / params.speed_limit
+    )
+
+
 class ServoBank:
     """The speed-limited goal of every servo, in actuator order (rad).
 

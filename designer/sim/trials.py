@@ -37,6 +37,7 @@ class TrialSpec:
     randomize: bool
     stabilize: bool
     ball_offset: tuple[float, float]
+    dc_motor: bool = False
 
 
 def single_support_window(kick: Kick) -> tuple[float, float]:
@@ -82,7 +83,12 @@ def run_trial(spec: TrialSpec) -> SimResult:
     robot = load_robot(spec.robot_id, spec.robots_dir)
     plan = _plan(robot, spec.kick_json)
     pert = trial_perturbation(robot, plan, spec.seed, spec.index) if spec.randomize else None
-    options = SimOptions(ball_offset=spec.ball_offset, stabilize=spec.stabilize, perturbation=pert)
+    options = SimOptions(
+        ball_offset=spec.ball_offset,
+        stabilize=spec.stabilize,
+        perturbation=pert,
+        dc_motor=spec.dc_motor,
+    )
     return simulate(plan.kick, robot, options, plan=plan).result
 
 
@@ -102,9 +108,11 @@ def run_trials(
     jobs: int | None = None,
     robots_dir: str | None = None,
     progress: Callable[[int], Any] | None = None,
+    dc_motor: bool = False,
 ) -> list[SimResult]:
     """Run ``trials`` trials on ``jobs`` processes (default: every core; 1 runs in-process);
-    results in trial order. ``progress(k)`` is called as each trial finishes."""
+    results in trial order. ``progress(k)`` is called as each trial finishes; ``dc_motor`` as in
+    :class:`designer.sim.run.SimOptions`."""
     kick_json = dump_kick(kick)
     specs = [
         TrialSpec(
@@ -116,6 +124,7 @@ def run_trials(
             randomize,
             stabilize,
             ball_offset,
+            dc_motor,
         )
         for i in range(trials)
     ]
