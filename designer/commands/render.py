@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import KickFileError
-
 NAME = "render"
 HELP = "render the simulated kick off-screen to an .mp4 or .gif (OSMesa or EGL)"
 
@@ -31,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
     from ..sim.render import RenderError, write_video
     from ..sim.run import SimOptions, simulate
     from ..sim.world import scene_for
-    from .simulate import load_for_sim
+    from .simulate import load_or_report
 
     if not str(args.output).lower().endswith((".mp4", ".gif")):
         print(
@@ -39,15 +37,10 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
-    try:
-        kick, robot = load_for_sim(args.file, args.robots)
-    except KickFileError as exc:
-        for p in exc.problems:
-            print(p.format(exc.source), file=sys.stderr)
+    loaded = load_or_report(NAME, args.file, args.robots)
+    if loaded is None:
         return 1
-    except FileNotFoundError:
-        print(f"kick-designer render: {args.file}: no such file", file=sys.stderr)
-        return 1
+    kick, robot = loaded
     offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
     run_ = simulate(
         kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)

@@ -61,10 +61,17 @@ def load_for_sim(path: str, robots: str | None) -> tuple[Kick, Robot]:
     return kick, load_robot(kick.robot, robots)
 
 
-def _problems(exc: KickFileError) -> int:
-    for p in exc.problems:
-        print(p.format(exc.source), file=sys.stderr)
-    return 1
+def load_or_report(command: str, path: str, robots: str | None) -> tuple[Kick, Robot] | None:
+    """:func:`load_for_sim`, or None after printing why (the file's problems, a missing file)
+    on stderr; the command then exits 1."""
+    try:
+        return load_for_sim(path, robots)
+    except KickFileError as exc:
+        for p in exc.problems:
+            print(p.format(exc.source), file=sys.stderr)
+    except FileNotFoundError:
+        print(f"kick-designer {command}: {path}: no such file", file=sys.stderr)
+    return None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -77,13 +84,10 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs is not None and args.jobs < 1:
         print("kick-designer simulate: --jobs must be at least 1", file=sys.stderr)
         return 2
-    try:
-        kick, robot = load_for_sim(args.file, args.robots)
-    except KickFileError as exc:
-        return _problems(exc)
-    except FileNotFoundError:
-        print(f"kick-designer simulate: {args.file}: no such file", file=sys.stderr)
+    loaded = load_or_report(NAME, args.file, args.robots)
+    if loaded is None:
         return 1
+    kick, robot = loaded
     offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
     stabilize = not args.no_stabilizer
     if args.trials == 1 and not args.randomize:

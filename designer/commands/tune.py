@@ -6,9 +6,8 @@ import argparse
 import json
 import sys
 
-from ..errors import KickFileError
 from ..kickfile import save_kick
-from .simulate import load_for_sim
+from .simulate import load_or_report
 
 NAME = "tune"
 HELP = (
@@ -55,15 +54,10 @@ def run(args: argparse.Namespace) -> int:
     if args.trials < 0 or min(args.span) <= 0:
         print("kick-designer tune: --trials must be >= 0 and --span values > 0", file=sys.stderr)
         return 2
-    try:
-        kick, robot = load_for_sim(args.file, args.robots)
-    except KickFileError as exc:
-        for p in exc.problems:
-            print(p.format(exc.source), file=sys.stderr)
+    loaded = load_or_report(NAME, args.file, args.robots)
+    if loaded is None:
         return 1
-    except FileNotFoundError:
-        print(f"kick-designer tune: {args.file}: no such file", file=sys.stderr)
-        return 1
+    kick, robot = loaded
     with progress_bar(args.iterations, f"tune {robot.id}/{kick.name}") as bar:
         result = tune(
             kick,
