@@ -225,6 +225,15 @@ class NumericLegIK:
         self.seeds = [np.clip(t, self.lower, self.upper) for t in (seed, *turned)]
         self.hips = {side: self._hip(side) for side in SIDES}
         self.coupled = bool(robot.spec.legs.coupled)
+        # residual weights per side, by support code (0 none or both, 1 left, 2 right on the
+        # ground): only a coupled pair of legs has a leftover to place
+        self._weights = tuple(
+            {
+                side: _WEIGHTS * (SUPPORT_WEIGHT if self.coupled and code == k else 1.0)
+                for k, side in enumerate(SIDES, start=1)
+            }
+            for code in range(3)
+        )
         self._lock = threading.Lock()
         self._memo: OrderedDict[bytes, tuple[FloatArray, list[tuple[float, float]]]] = OrderedDict()
 
@@ -267,27 +276,23 @@ class NumericLegIK:
         rel = {side: inv @ soles[side] for side in SIDES}
         both = np.concatenate([rel["left"], rel["right"]], axis=1)  # (n, 8, 4): the memo key
         # 1 / 2: the left / right sole is flat on the ground and the other is not (the support)
-        grounded = {
-            side: (np.abs(soles[side][:, 2, 3]) < 1e-9) & (soles[side][:, 2, 2] > 1 - 1e-12)
-            for side in SIDES
-        }
-        support = np.where(
-            grounded["left"] & ~grounded["right"],
-            1,
-            np.where(grounded["right"] & ~grounded["left"], 2, 0),
-        )
+        support = np.zeros(n, dtype=np.uint8)
+        if self.coupled:
+            grounded = {
+                side: (np.abs(soles[side][:, 2, 3]) < 1e-9) & (soles[side][:, 2, 2] > 1 - 1e-12)
+                for side in SIDES
+            }
+            support[grounded["left"] & ~grounded["right"]] = 1
+            support[grounded["right"] & ~grounded["left"]] = 2
         out = np.zeros((n, 12))
         err_m = {side: np.zeros(n) for side in SIDES}
         err_rad = {side: np.zeros(n) for side in SIDES}
         q12 = self.seeds[0].copy()
         for i in range(n):
-            key = both[i].tobytes() + bytes((int(support[i]),))
+            key = both[i].tobytes() + support[i].tobytes()
             hit = self._memo.get(key)
             if hit is None:
-                weights = {
-                    side: _WEIGHTS * (SUPPORT_WEIGHT if self.coupled and support[i] == k else 1.0)
-                    for k, side in enumerate(SIDES, start=1)
-                }
+                weights = self._weights[support[i]]
                 targets = {
                     s: pin.SE3(rel[s][i, :3, :3].copy(), rel[s][i, :3, 3].copy()) for s in SIDES
                 }

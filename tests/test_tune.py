@@ -74,3 +74,5 @@ def test_cli_tune_writes_the_tuned_kick(tmp_path, capsys) -> None:
     assert load_kick(out).elements[3].duration != 0.3
     assert main([*args, "--iterations", "0"]) == 2
     assert "--iterations must be at least 1" in capsys.readouterr().err
+    assert main([*args, "--span", "0.01", "0", "0.1"]) == 2
+    assert "--span DEG = 0.0: must be > 0" in capsys.readouterr().err

@@ -51,9 +51,13 @@ def run(args: argparse.Namespace) -> int:
         if getattr(args, name) < 1:
             print(f"kick-designer tune: --{name} must be at least 1", file=sys.stderr)
             return 2
-    if args.trials < 0 or min(args.span) <= 0:
-        print("kick-designer tune: --trials must be >= 0 and --span values > 0", file=sys.stderr)
+    if args.trials < 0:
+        print(f"kick-designer tune: --trials {args.trials}: must be 0 or more", file=sys.stderr)
         return 2
+    for unit, value in zip(("M", "DEG", "S"), args.span, strict=True):
+        if value <= 0:
+            print(f"kick-designer tune: --span {unit} = {value}: must be > 0", file=sys.stderr)
+            return 2
     loaded = load_or_report(NAME, args.file, args.robots)
     if loaded is None:
         return 1
