@@ -63,6 +63,23 @@ class UnknownRobotError(PlatformError):
         )
 
 
+class WorkLimitError(KickDesignerError):
+    """Work that exceeds a bound of :mod:`designer.limits`; ``field`` names what to change."""
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        self.message = message
+        super().__init__(message)
+
+    @property
+    def problems(self) -> list[Problem]:
+        return [Problem(self.field, self.message)]
+
+
+class CancelledError(KickDesignerError):
+    """Work stopped because its requester went away (or pressed Cancel)."""
+
+
 class UnreachableError(KickDesignerError):
     """A foot pose the leg cannot reach, with the leg length it would need."""
 

@@ -26,6 +26,7 @@ from .interpolate import (
     swing_shape,
 )
 from .kickfile import BODIES, Kick, Pose
+from .limits import check_samples
 from .platform import Robot
 from .zmp import cart_table_zmp
 
@@ -177,10 +178,12 @@ def _apply_joint_swings(
 def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     """Generate ``kick`` on ``robot`` at ``rate`` Hz (default: the platform's control rate).
 
+    Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SAMPLES`.
     Never raises for unreachable poses: those samples are marked in ``legs[side].reachable``
     and :func:`designer.validate.validate_kick` reports them.
     """
     rate = float(rate or robot.control_rate)
+    check_samples(kick.duration, rate)
     stance = stance_of(robot)
     velocities, swing_ends = _joint_swings(kick, robot, keyframes(kick, stance))
     path = interpolate(kick, stance, rate, velocities)

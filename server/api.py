@@ -26,6 +26,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from designer.errors import KickFileError, PlatformError, Problem, UnknownRobotError
 from designer.export import FORMATS, export_bytes
 from designer.kickfile import Kick, dump_kick, kick_schema, parse_kick
+from designer.limits import MAX_SAMPLES
 from designer.platform import Robot, list_robots, load_robot
 from designer.trajectory import Trajectory, generate
 from designer.validate import validate_kick
@@ -35,7 +36,6 @@ from .limits import MAX_BODY_BYTES, BodyLimitMiddleware
 from .store import KickStore, StoreError, check_name
 
 STATIC_DIR = Path(__file__).resolve().parent.parent / "static"
-MAX_SAMPLES = 100_000
 MAX_TRIALS = 20
 _KICK_BODY = {
     "required": True,

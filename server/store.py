@@ -345,6 +345,16 @@ class KickStore:
             (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode(),
         )
 
+    def save_result_if_unchanged(self, kick: Kick, result: dict[str, Any]) -> bool:
+        """Remember ``result`` as the figures of the stored ``<robot>/<name>`` when the stored
+        bytes are exactly ``kick``'s (so figures never attach to another version); True if
+        saved."""
+        stored = self.read(kick.robot, kick.name)
+        if stored is None or stored[0] != dump_kick(kick).encode("utf-8"):
+            return False
+        self.save_result(kick.robot, kick.name, stored[1], result)
+        return True
+
     def last_result(self, robot: str, name: str) -> dict[str, Any] | None:
         """``{"revision", "saved", "result"}`` of the last simulation, or None."""
         try:

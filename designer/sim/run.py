@@ -19,6 +19,7 @@ import numpy as np
 from ..controllers.stationary import Plan, StationaryKickController, prepare
 from ..frames import FloatArray
 from ..kickfile import Kick
+from ..limits import check_simulation
 from ..platform import Robot
 from .perturb import Perturbation, Push
 from .record import Recorder, Recording
@@ -169,7 +170,11 @@ def _tilted(xmat: FloatArray, limit_cos: float) -> bool:
 def simulate(
     kick: Kick, robot: Robot, options: SimOptions | None = None, plan: Plan | None = None
 ) -> Run:
-    """Simulate ``kick`` on ``robot``; never raises for what the physics does (falls, misses)."""
+    """Simulate ``kick`` on ``robot``; never raises for what the physics does (falls, misses).
+
+    Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`.
+    """
+    check_simulation(kick.duration, 1, field="duration")
     opts = options or SimOptions()
     scene = scene_for(robot)
     ix = scene.index

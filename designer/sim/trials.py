@@ -9,6 +9,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import sys
+import threading
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -17,7 +18,9 @@ from typing import Any
 import numpy as np
 
 from ..controllers.stationary import Plan, prepare
+from ..errors import CancelledError
 from ..kickfile import Kick, dump_kick, parse_kick
+from ..limits import check_simulation
 from ..platform import Robot, load_robot
 from . import perturb
 from .result import SimResult, stats
@@ -109,10 +112,13 @@ def run_trials(
     robots_dir: str | None = None,
     progress: Callable[[int], Any] | None = None,
     dc_motor: bool = False,
+    cancel: threading.Event | None = None,
 ) -> list[SimResult]:
     """Run ``trials`` trials on ``jobs`` processes (default: every core; 1 runs in-process);
     results in trial order. ``progress(k)`` is called as each trial finishes; ``dc_motor`` as in
-    :class:`designer.sim.run.SimOptions`."""
+    :class:`designer.sim.run.SimOptions`. Bounded by :func:`designer.limits.check_simulation`;
+    once ``cancel`` is set no further trial starts and :class:`CancelledError` is raised."""
+    check_simulation(kick.duration, trials)
     kick_json = dump_kick(kick)
     specs = [
         TrialSpec(
@@ -132,6 +138,8 @@ def run_trials(
     if jobs == 1:
         out = []
         for s in specs:
+            if cancel is not None and cancel.is_set():
+                raise CancelledError(f"cancelled after {len(out)} of {trials} trials")
             out.append(run_trial(s))
             if progress:
                 progress(1)
@@ -144,6 +152,11 @@ def run_trials(
             results[futures[fut]] = fut.result()
             if progress:
                 progress(1)
+            if cancel is not None and cancel.is_set():
+                for f in futures:
+                    f.cancel()
+                done = sum(r is not None for r in results)
+                raise CancelledError(f"cancelled after {done} of {trials} trials")
     return [r for r in results if r is not None]
 
 

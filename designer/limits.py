@@ -1,0 +1,53 @@
+"""Bounds on the work one request, command or editor action may start.
+
+Every compute path (generation, validation, export, simulation, trials) goes through these
+checks, so a kick that is legal as a file (up to 200 elements of 10 s) cannot make the library
+compute for minutes. The bounds are generous for real kicks: a 4 s kick at 100 Hz is 401
+samples and about 6 simulated seconds.
+"""
+
+from __future__ import annotations
+
+import math
+
+from .errors import WorkLimitError
+
+MAX_SAMPLES = 20_000
+"""Trajectory samples one generation may compute (duration × rate + 1)."""
+
+MAX_SIM_SECONDS = 400.0
+"""Simulated seconds one simulation request may run, all trials together (s)."""
+
+SIM_OVERHEAD_S = 6.0
+"""Simulated seconds a kick costs beyond its own duration: the settle before it and the ball's
+roll after it, at most (s)."""
+
+
+def samples_for(duration_s: float, rate_hz: float) -> int:
+    """Samples of a trajectory ``duration_s`` long at ``rate_hz``: ⌊duration·rate⌋ + 1."""
+    return math.floor(duration_s * rate_hz) + 1
+
+
+def check_samples(duration_s: float, rate_hz: float, field: str = "rate") -> int:
+    """The sample count, or :class:`WorkLimitError` when it exceeds :data:`MAX_SAMPLES`."""
+    n = samples_for(duration_s, rate_hz)
+    if n > MAX_SAMPLES:
+        raise WorkLimitError(
+            field,
+            f"rate {rate_hz:g} Hz × duration {duration_s:g} s = {n} samples; "
+            f"the limit is {MAX_SAMPLES} samples",
+        )
+    return n
+
+
+def check_simulation(duration_s: float, runs: int, field: str = "trials") -> float:
+    """Simulated seconds of ``runs`` simulations of a kick ``duration_s`` long, or
+    :class:`WorkLimitError` when they exceed :data:`MAX_SIM_SECONDS`."""
+    seconds = (duration_s + SIM_OVERHEAD_S) * max(1, runs)
+    if seconds > MAX_SIM_SECONDS:
+        raise WorkLimitError(
+            field,
+            f"{runs} run(s) × ({duration_s:g} s kick + {SIM_OVERHEAD_S:g} s settle and roll) = "
+            f"{seconds:g} simulated s; the limit is {MAX_SIM_SECONDS:g} s",
+        )
+    return seconds
