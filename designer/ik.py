@@ -29,8 +29,9 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
+from .cache import RobotCache, freeze, readonly
 from .errors import PlatformError, UnreachableError
-from .frames import BoolArray, FloatArray
+from .frames import BoolArray, FloatArray, IntArray
 from .platform import Robot
 
 SIDES = ("left", "right")
@@ -116,11 +117,13 @@ def leg_geometry(robot: Robot, side: str) -> LegGeometry:
     sole = R0.T @ (d.site_xpos[site] - p0)
     if not np.allclose(R0.T @ d.site_xmat[site].reshape(3, 3), np.eye(3), atol=1e-9):
         raise PlatformError(f"{where}: site {side}_sole must be aligned with the torso at q = 0")
-    return LegGeometry(
-        hip=hip,
-        thigh=float(hip[2] - knee[2]),
-        shank=float(knee[2] - ankle[2]),
-        ankle_to_sole=sole - ankle,
+    return freeze(
+        LegGeometry(
+            hip=hip,
+            thigh=float(hip[2] - knee[2]),
+            shank=float(knee[2] - ankle[2]),
+            ankle_to_sole=sole - ankle,
+        )
     )
 
 
@@ -212,6 +215,7 @@ class NumericLegIK:
                 free.append(i)
         expand = E[:, free]
         # groups of (sides, rows of the residual, the 12 -> group map)
+        self.groups: list[tuple[tuple[str, ...], FloatArray]]
         if robot.spec.legs.coupled:
             self.groups = [(SIDES, expand)]
         else:
@@ -234,6 +238,8 @@ class NumericLegIK:
             }
             for code in range(3)
         )
+        shared = (self.v_index, self.q_index, self.groups, self.lower, self.upper)
+        freeze((*shared, self.q_base, self.seeds, self.hips, self._weights))
         self._lock = threading.Lock()
         self._memo: OrderedDict[bytes, tuple[FloatArray, list[tuple[float, float]]]] = OrderedDict()
 
@@ -303,7 +309,7 @@ class NumericLegIK:
                     q12, group_errors = self._solve_group(guess, sides, expand, targets, weights)
                     errors += group_errors
                     guess = q12
-                hit = (q12.copy(), errors)
+                hit = (readonly(q12.copy()), errors)
                 self._memo[key] = hit
                 if len(self._memo) > MEMO_SIZE:
                     self._memo.popitem(last=False)
@@ -332,7 +338,7 @@ class NumericLegIK:
         weights: dict[str, FloatArray],
     ) -> tuple[FloatArray, list[tuple[float, float]]]:
         """Solve one group from the previous solution, then from the seeds until one is exact."""
-        cols = expand.argmax(axis=0)  # the leg joint each unknown stands for
+        cols: IntArray = expand.argmax(axis=0)  # the leg joint each unknown stands for
         touched = expand.any(axis=1)
         best: tuple[float, FloatArray, list[tuple[float, float]]] | None = None
         for start in (q12, *self.seeds):
@@ -354,7 +360,7 @@ class NumericLegIK:
         z: FloatArray,
         sides: tuple[str, ...],
         expand: FloatArray,
-        cols: FloatArray,
+        cols: IntArray,
         targets: dict[str, pin.SE3],
         weights: dict[str, FloatArray],
     ) -> tuple[FloatArray, FloatArray]:
@@ -441,14 +447,14 @@ def leg_ik(
     return solution
 
 
-_SOLVERS: dict[int, AnalyticLegIK | NumericLegIK] = {}
+SOLVER_CACHE_ROBOTS = 8
+"""Robots whose IK solver is kept (least recently used first out)."""
+
+_SOLVERS: RobotCache[AnalyticLegIK | NumericLegIK] = RobotCache(
+    "IK solvers", 1, SOLVER_CACHE_ROBOTS
+)
 
 
 def solver_for(robot: Robot) -> AnalyticLegIK | NumericLegIK:
-    """The cached solver of ``robot`` (robots are cached and immutable, so keyed by identity)."""
-    key = id(robot)
-    solver = _SOLVERS.get(key)
-    if solver is None or solver.robot is not robot:
-        solver = make_ik(robot)
-        _SOLVERS[key] = solver
-    return solver
+    """The cached solver of ``robot`` (keyed by :attr:`Robot.key`, built once, thread-safe)."""
+    return _SOLVERS.get(robot, lambda: make_ik(robot))

@@ -7,12 +7,16 @@ it.
 
 from __future__ import annotations
 
+import itertools
 import os
 import re
 import threading
 import tomllib
+from collections import OrderedDict
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Annotated, Literal
 
 import mujoco
@@ -20,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from .cache import readonly
 from .errors import PlatformError, UnknownRobotError
 from .frames import FloatArray, IntArray
 from .kickfile import NAME_PATTERN, Pose
@@ -132,7 +137,13 @@ class PlatformSpec(BaseModel):
     stabilizer: StabilizerSpec
 
 
-@dataclass(frozen=True)
+_SERIALS = itertools.count(1)  # Robot.serial: never reused, unlike id()
+
+FileState = tuple[int, ...]
+RobotKey = tuple[str, str, FileState, int]
+
+
+@dataclass(frozen=True, eq=False)
 class Robot:
     """A loaded platform: spec, models and everything derived from them.
 
@@ -140,7 +151,11 @@ class Robot:
     stance angles (rad), ``lower``/``upper`` their limits (rad), ``speed_limits`` their servos'
     no-load speeds at the joint (rad/s). ``leg_index[side]`` gives the
     columns of a leg's six joints (hip yaw, roll, pitch, knee, ankle pitch, roll order as listed
-    in the platform) in that joint order.
+    in the platform) in that joint order. ``files_state`` is the state of ``platform.toml`` and
+    the model file it was read from (:func:`file_state`).
+
+    A robot is shared between threads: its arrays are read-only and ``leg_index`` is a read-only
+    mapping. Robots compare (and hash) by identity; :attr:`key` identifies one in caches.
     """
 
     spec: PlatformSpec
@@ -152,10 +167,27 @@ class Robot:
     upper: FloatArray = field(repr=False)
     speed_limits: FloatArray = field(repr=False)
     q_stance: FloatArray = field(repr=False)
-    leg_index: dict[str, IntArray] = field(repr=False)
+    leg_index: Mapping[str, IntArray] = field(repr=False)
     pin_q_index: IntArray = field(repr=False)
     mass: float
     leg_length: float
+    files_state: FileState = ()
+    serial: int = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        for name in ("lower", "upper", "speed_limits", "q_stance", "pin_q_index"):
+            readonly(getattr(self, name))
+        for index in self.leg_index.values():
+            readonly(index)
+        object.__setattr__(self, "leg_index", MappingProxyType(dict(self.leg_index)))
+        object.__setattr__(self, "serial", next(_SERIALS))
+
+    @property
+    def key(self) -> RobotKey:
+        """The robot's identity for caches of what is derived from it: platform id, folder,
+        files' state and :attr:`serial` (unique to this object, so a copy made with
+        :func:`dataclasses.replace` is another robot)."""
+        return (self.spec.id, str(self.folder), self.files_state, self.serial)
 
     @property
     def id(self) -> str:
@@ -213,7 +245,7 @@ def _read_spec(folder: Path) -> PlatformSpec:
     return spec
 
 
-def _build(folder: Path) -> Robot:
+def _build(folder: Path, files_state: FileState = ()) -> Robot:
     spec = _read_spec(folder)
     model_path = folder / spec.model
     try:
@@ -315,6 +347,7 @@ def _build(folder: Path) -> Robot:
         pin_q_index=np.array(pin_index),
         mass=float(sum(pin_model.inertias[i].mass for i in range(pin_model.njoints))),
         leg_length=leg_length,
+        files_state=files_state,
     )
 
 
@@ -343,21 +376,38 @@ def list_robots(path: str | os.PathLike[str] | None = None) -> list[str]:
     return sorted(p.name for p in root.iterdir() if (p / "platform.toml").is_file())
 
 
-_CACHE: dict[Path, tuple[tuple[int, ...], Robot]] = {}
+ROBOT_CACHE_SIZE = 16
+"""Platform folders whose loaded robot is kept (least recently used first out)."""
+
+_CACHE: OrderedDict[Path, Robot] = OrderedDict()
 _CACHE_LOCK = threading.Lock()
 
 
-def _stamp(folder: Path, model: str) -> tuple[int, ...]:
+def file_state(folder: Path, model: str) -> FileState:
+    """(modification time ns, size, inode) of ``platform.toml`` and ``model`` in ``folder``:
+    changes whenever either file is edited or replaced; ``()`` when one cannot be read."""
     try:
-        return tuple((folder / f).stat().st_mtime_ns for f in ("platform.toml", model))
+        out: list[int] = []
+        for name in ("platform.toml", model):
+            st = (folder / name).stat()
+            out += [st.st_mtime_ns, st.st_size, st.st_ino]
+        return tuple(out)
     except OSError:
         return ()
+
+
+def _model_name(folder: Path) -> str:
+    try:
+        return _read_spec(folder).model
+    except PlatformError:
+        return "model.xml"
 
 
 def load_robot(robot_id: str, robots: str | os.PathLike[str] | None = None) -> Robot:
     """Load platform ``robot_id`` from ``robots`` (:func:`robots_dir`), cached per file state.
 
-    A cached platform is reused while its ``platform.toml`` and model file are unchanged.
+    A cached platform is reused while its ``platform.toml`` and model file are unchanged
+    (:func:`file_state`); the last ``ROBOT_CACHE_SIZE`` folders are kept.
     """
     root = robots_dir(robots)
     folder = (root / robot_id).resolve()
@@ -365,8 +415,13 @@ def load_robot(robot_id: str, robots: str | os.PathLike[str] | None = None) -> R
         raise UnknownRobotError(robot_id, list_robots(root))
     with _CACHE_LOCK:
         cached = _CACHE.get(folder)
-        if cached is not None and cached[0] == _stamp(folder, cached[1].spec.model):
-            return cached[1]
-        robot = _build(folder)
-        _CACHE[folder] = (_stamp(folder, robot.spec.model), robot)
+        if cached is not None and cached.files_state == file_state(folder, cached.spec.model):
+            _CACHE.move_to_end(folder)
+            return cached
+        # the state is read before the files: an edit during the build is seen next time
+        robot = _build(folder, file_state(folder, _model_name(folder)))
+        _CACHE[folder] = robot
+        _CACHE.move_to_end(folder)
+        while len(_CACHE) > ROBOT_CACHE_SIZE:
+            _CACHE.popitem(last=False)
         return robot

@@ -7,6 +7,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
+from .cache import freeze
 from .frames import (
     BoolArray,
     FloatArray,
@@ -39,7 +40,8 @@ class Trajectory:
     joint angles, rad; ``left_foot``, ``torso``, ``right_foot`` (n, 6) poses in the stance frame
     (m, rad); ``com`` (n, 3) full-body centre of mass, m; ``zmp`` (n, 2) cart-table ZMP, m;
     ``element`` (n,) element index of each sample; ``boundaries`` element start times + end, s;
-    ``legs`` the IK results (reach figures, reachable masks).
+    ``legs`` the IK results (reach figures, reachable masks). Its arrays are read-only (a
+    trajectory is shared by the threads of the editor and cached in plans): copy to change one.
     """
 
     rate: float
@@ -85,7 +87,8 @@ def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray
 def joint_trajectory(
     robot: Robot, path: PoseTrajectory
 ) -> tuple[FloatArray, dict[str, LegSolution]]:
-    """Joint angles (n, nj) for a pose trajectory: leg IK, other joints at their stance angles."""
+    """Joint angles (n, nj) for a pose trajectory: leg IK, other joints at their stance angles
+    (a new, writable array)."""
     T = pose_to_transform(path.poses)
     soles = {"left": T[:, 0], "right": T[:, 2]}
     legs = solver_for(robot).solve(T[:, 1], soles)
@@ -137,11 +140,14 @@ def _apply_joint_swings(
     q: FloatArray,
     legs: dict[str, LegSolution],
     ends: dict[int, tuple[FloatArray, FloatArray, bool]],
-) -> dict[str, LegSolution]:
+) -> tuple[PoseTrajectory, FloatArray, dict[str, LegSolution]]:
     """Make each ``joint_swing`` a joint-space motion of the kick leg (q0 → q1 on the swing
     profile, ending at joint speed q̇1 = 2·(q1 − q0)/d), followed in the next element by the
     joint-space follow-through ``T_b·q̇1·h10(t/T_b)`` on top of that element's IK (T_b a quarter of
-    its duration); the kick foot's poses there become their forward kinematics."""
+    its duration); the kick foot's poses there become their forward kinematics.
+
+    Returns new objects (pose trajectory, joint angles, leg solutions): ``path``, ``q`` and
+    ``legs`` are left as they are."""
     side = kick.kick_foot
     body = BODIES.index(f"{side}_foot")
     # joints shared with the support leg (NAO's HipYawPitch) keep the Cartesian IK's value
@@ -169,10 +175,16 @@ def _apply_joint_swings(
             leg_q[np.ix_(after, free)] += (brake * h10[:, None] * qd)[:, free]
             changed.append(after)
     sel = np.concatenate(changed)
+    q = q.copy()
     q[np.ix_(sel, cols)] = leg_q[np.ix_(sel, free)]
     torso = pose_to_transform(path.poses[sel, 1])
-    path.poses[sel, body] = transform_to_pose(torso @ sole_in_torso(robot, side, leg_q[sel]))
-    return {**legs, side: replace(sol, q=leg_q, reachable=reachable)}
+    poses = path.poses.copy()
+    poses[sel, body] = transform_to_pose(torso @ sole_in_torso(robot, side, leg_q[sel]))
+    return (
+        replace(path, poses=poses),
+        q,
+        {**legs, side: replace(sol, q=leg_q, reachable=reachable)},
+    )
 
 
 def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
@@ -186,23 +198,25 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     check_samples(kick.duration, rate)
     stance = stance_of(robot)
     velocities, swing_ends = _joint_swings(kick, robot, keyframes(kick, stance))
-    path = interpolate(kick, stance, rate, velocities)
+    path = freeze(interpolate(kick, stance, rate, velocities))
     q, legs = joint_trajectory(robot, path)
     if swing_ends:
-        legs = _apply_joint_swings(kick, robot, path, q, legs, swing_ends)
+        path, q, legs = _apply_joint_swings(kick, robot, path, q, legs, swing_ends)
     T_torso = pose_to_transform(path.poses[:, 1])
     com = center_of_mass(robot, T_torso, q)
-    return Trajectory(
-        rate=rate,
-        t=path.t,
-        joint_names=robot.joint_names,
-        q=q,
-        left_foot=path.poses[:, 0],
-        torso=path.poses[:, 1],
-        right_foot=path.poses[:, 2],
-        com=com,
-        zmp=cart_table_zmp(path.t, com),
-        element=path.element,
-        boundaries=path.boundaries,
-        legs=legs,
+    return freeze(
+        Trajectory(
+            rate=rate,
+            t=path.t,
+            joint_names=robot.joint_names,
+            q=q,
+            left_foot=path.poses[:, 0],
+            torso=path.poses[:, 1],
+            right_foot=path.poses[:, 2],
+            com=com,
+            zmp=cart_table_zmp(path.t, com),
+            element=path.element,
+            boundaries=path.boundaries,
+            legs=legs,
+        )
     )

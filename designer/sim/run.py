@@ -16,6 +16,7 @@ from functools import partial
 import mujoco
 import numpy as np
 
+from ..cache import RobotCache, readonly
 from ..controllers.stationary import Plan, StationaryKickController, prepare
 from ..frames import FloatArray
 from ..kickfile import Kick
@@ -47,9 +48,11 @@ SETTLE_LIN_VEL = 0.02  # m/s
 FALL_TILT_DEG = 45.0
 MIN_TRAVEL_FOR_HEADING_M = 0.01
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
-# Settled stance states of unperturbed runs, per scene and stance: re-simulating an edited kick
-# (same stance) skips the 0.6 s settle. Perturbed trials change the model and always settle.
-_SETTLED: dict[tuple[int, bool, bytes, bytes], tuple[Scene, FloatArray]] = {}
+# Settled stance states of unperturbed runs (read-only), per robot, servo model and stance:
+# re-simulating an edited kick (same stance) skips the 0.6 s settle. Perturbed trials change
+# the model and always settle.
+SETTLED_PER_ROBOT = 4
+_SETTLED: RobotCache[FloatArray] = RobotCache("settled stances", SETTLED_PER_ROBOT, 8)
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
 NO_ZMP = np.full(2, math.nan)
@@ -200,24 +203,24 @@ def simulate(
 
     # settle at the stance, then put the ball in front of the kick foot
     servo.reset(traj.q[0])
-    key = (
-        None
-        if pert is not None
-        else (id(scene), opts.dc_motor, traj.q[0].tobytes(), traj.torso[0].tobytes())
-    )
-    settled = _SETTLED.get(key) if key is not None else None
-    if settled is None or settled[0] is not scene:
+
+    def settle() -> FloatArray:
         place_robot(scene, model, data, traj.torso[0], traj.q[0])
         park_ball(scene, data)
         data.ctrl[:] = servo.goal
         mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
-        settled = (scene, np.empty(mujoco.mj_stateSize(model, STATE)))
-        mujoco.mj_getState(model, data, settled[1], STATE)
-        if key is not None:
-            _SETTLED[key] = settled
+        state = np.empty(mujoco.mj_stateSize(model, STATE))
+        mujoco.mj_getState(model, data, state, STATE)
+        return readonly(state)
+
+    if pert is not None:
+        settled = settle()
+    else:
+        stance = (opts.dc_motor, traj.q[0].tobytes(), traj.torso[0].tobytes())
+        settled = _SETTLED.get(robot, settle, stance)
     # every run starts from the saved state, settled just now or earlier: identical numbers
     mujoco.mj_resetData(model, data)
-    mujoco.mj_setState(model, data, settled[1], STATE)
+    mujoco.mj_setState(model, data, settled, STATE)
     mujoco.mj_forward(model, data)
     offset = np.asarray(opts.ball_offset, dtype=float)
     if pert is not None:

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from ..cache import RobotCache, freeze
 from ..controllers.stationary import Plan, prepare
 from ..errors import CancelledError
 from ..kickfile import Kick, dump_kick, parse_kick
@@ -68,17 +69,13 @@ def trial_perturbation(robot: Robot, plan: Plan, seed: int, index: int) -> pertu
     )
 
 
-_PLANS: dict[tuple[int, str], Plan] = {}
+PLANS_PER_ROBOT = 2
+# Prepared plans (read-only) of the kicks a worker runs trials of, per robot and kick file text.
+_PLANS: RobotCache[Plan] = RobotCache("trial plans", PLANS_PER_ROBOT, 2)
 
 
 def _plan(robot: Robot, kick_json: str) -> Plan:
-    key = (id(robot), kick_json)
-    plan = _PLANS.get(key)
-    if plan is None:
-        plan = prepare(robot, parse_kick(kick_json))
-        _PLANS.clear()
-        _PLANS[key] = plan
-    return plan
+    return _PLANS.get(robot, lambda: freeze(prepare(robot, parse_kick(kick_json))), kick_json)
 
 
 def run_trial(spec: TrialSpec) -> SimResult:

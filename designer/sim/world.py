@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..cache import RobotCache, freeze
 from ..frames import FloatArray, matrix_to_xyzw, pose_to_transform, xyzw_to_wxyz
 from ..kickfile import Kick
 from ..platform import Robot
@@ -203,7 +204,10 @@ class Scene:
         return self.model.__copy__()
 
 
-_SCENES: dict[int, Scene] = {}
+SCENE_CACHE_ROBOTS = 8
+"""Robots whose compiled scene is kept (least recently used first out)."""
+
+_SCENES: RobotCache[Scene] = RobotCache("scenes", 1, SCENE_CACHE_ROBOTS)
 _SHARED_OPTIONS = (
     "timestep",
     "integrator",
@@ -225,19 +229,19 @@ _SHARED_OPTIONS = (
 )
 
 
+def _build_scene(robot: Robot) -> Scene:
+    model = build_spec(robot).compile()
+    ball = robot.spec.ball
+    field = field_spec(ball.diameter_m, ball.mass_kg).compile()
+    for name in _SHARED_OPTIONS:  # the robot's model may choose its integrator and solver
+        setattr(field.opt, name, getattr(model.opt, name))
+    return Scene(robot=robot, model=model, index=freeze(_index(model, robot)), field=field)
+
+
 def scene_for(robot: Robot) -> Scene:
-    """The cached scene of ``robot`` (robots are immutable and cached per folder, so keyed by
-    identity, as :func:`designer.ik.solver_for` does)."""
-    scene = _SCENES.get(id(robot))
-    if scene is None or scene.robot is not robot:
-        model = build_spec(robot).compile()
-        ball = robot.spec.ball
-        field = field_spec(ball.diameter_m, ball.mass_kg).compile()
-        for name in _SHARED_OPTIONS:  # the robot's model may choose its integrator and solver
-            setattr(field.opt, name, getattr(model.opt, name))
-        scene = Scene(robot=robot, model=model, index=_index(model, robot), field=field)
-        _SCENES[id(robot)] = scene
-    return scene
+    """The cached scene of ``robot`` (keyed by :attr:`designer.platform.Robot.key`, built once,
+    thread-safe); its index arrays are read-only, its models are copied by each run."""
+    return _SCENES.get(robot, lambda: _build_scene(robot))
 
 
 def place_robot(
