@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: test lint serve bench clean
+.PHONY: test lint typecheck serve bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,7 +18,10 @@ lint: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 
-test: $(STAMP) lint
+typecheck: $(STAMP)
+	$(BIN)/mypy designer tests
+
+test: $(STAMP) lint typecheck
 	$(BIN)/pytest -n 2
 
 serve: $(STAMP)
@@ -28,4 +31,4 @@ bench: $(STAMP)
 	$(BIN)/kick-designer bench
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache
+	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache .mypy_cache

@@ -36,7 +36,15 @@ class Problem:
 
 
 class KickDesignerError(Exception):
-    """Base class of every error this library raises on purpose."""
+    """Base class of every error this library raises on purpose (as mink has ``MinkError``).
+
+    ``message`` is the whole message, naming the field or file, the value and the rule; it is
+    what ``str(error)`` gives and what a user interface shows.
+    """
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
 
 
 class KickFileError(KickDesignerError):
@@ -68,7 +76,6 @@ class WorkLimitError(KickDesignerError):
 
     def __init__(self, field: str, message: str) -> None:
         self.field = field
-        self.message = message
         super().__init__(message)
 
     @property
@@ -78,6 +85,27 @@ class WorkLimitError(KickDesignerError):
 
 class CancelledError(KickDesignerError):
     """Work stopped because its requester went away (or pressed Cancel)."""
+
+
+class ExportFormatError(KickDesignerError, ValueError):
+    """An export format that :mod:`designer.export` does not write."""
+
+    def __init__(self, fmt: str, known: tuple[str, ...]) -> None:
+        self.format = fmt
+        self.known = known
+        super().__init__(f"format {fmt!r}: choose one of {', '.join(known)}")
+
+
+class ControllerStateError(KickDesignerError, RuntimeError):
+    """A controller used before it was given what it needs (a plan)."""
+
+
+class TuneError(KickDesignerError):
+    """A kick that :mod:`designer.tune` cannot search (not stationary, no strike element)."""
+
+
+class TrialWorkerError(KickDesignerError):
+    """A worker process of the trial pool died (killed, out of memory) while running trials."""
 
 
 class UnreachableError(KickDesignerError):

@@ -16,6 +16,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from .errors import ExportFormatError
 from .kickfile import Kick
 from .trajectory import Trajectory
 
@@ -88,4 +89,4 @@ def export_bytes(kick: Kick, traj: Trajectory, fmt: ExportFormat) -> bytes:
         return to_json(kick, traj).encode()
     if fmt == "npz":
         return to_npz(kick, traj)
-    raise ValueError(f"format {fmt!r}: choose one of {', '.join(FORMATS)}")
+    raise ExportFormatError(fmt, FORMATS)

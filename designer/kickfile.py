@@ -125,7 +125,7 @@ def kick_schema() -> dict[str, Any]:
 # ---------------------------------------------------------------------------- reading
 
 
-class _DuplicateKeys(dict):  # type: ignore[type-arg]
+class _DuplicateKeys(dict[str, Any]):
     """A JSON object that remembers the keys it saw twice."""
 
     duplicates: list[str]

@@ -20,12 +20,13 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.optimize import differential_evolution
+from scipy.optimize import Bounds, differential_evolution
 
-from .errors import KickDesignerError, KickFileError
+from .errors import KickFileError, TuneError
 from .frames import FloatArray
 from .kickfile import Kick, kick_from_dict
 from .platform import Robot, load_robot
+from .sim.pool import PoolMap
 
 FALL_PENALTY_M = 0.5
 INVALID_SCORE = -10.0
@@ -97,7 +98,7 @@ def strike_element(kick: Kick) -> int:
     for i, element in enumerate(kick.elements):
         if i > 0 and element.profile in ("swing", "joint_swing"):
             return i
-    raise KickDesignerError(
+    raise TuneError(
         f"{kick.robot}/{kick.name}: no element with profile 'swing' or 'joint_swing' after the"
         " first: nothing to tune (the search changes the strike element and the one before it)"
     )
@@ -202,22 +203,23 @@ def tune(
 ) -> TuneResult:
     """Search ``kick`` for distance (see the module docstring). ``iterations`` generations of
     ``popsize`` × 15 candidates; ``spans`` (m, deg, s) bound each knob around its value in
-    ``kick``; ``jobs`` processes; ``progress()`` is called after each generation."""
+    ``kick``; ``jobs`` candidates at a time on the shared worker pool (:mod:`designer.sim.pool`),
+    1 in this process; ``progress()`` is called after each generation."""
     if kick.type != "stationary":
-        raise KickDesignerError(f"{kick.robot}/{kick.name}: only stationary kicks can be tuned")
+        raise TuneError(f"{kick.robot}/{kick.name}: only stationary kicks can be tuned")
     ks = knobs(kick, *spans)
     x0 = values(kick, ks)
     objective = _Objective(kick, ks, robot.id, str(robot.folder.parent), trials, seed)
     before = evaluate(kick, robot, trials, seed)
 
-    def generation(*_: Any) -> bool:
+    def generation(*_: Any) -> None:  # returns nothing: never stops early
         if progress is not None:
             progress()
-        return False  # never stop early
 
+    span = np.array([k.span for k in ks])
     res = differential_evolution(
         objective,
-        [(v - k.span, v + k.span) for v, k in zip(x0, ks, strict=True)],
+        Bounds(x0 - span, x0 + span),
         x0=x0,
         popsize=popsize,
         maxiter=iterations,
@@ -227,7 +229,7 @@ def tune(
         seed=seed,
         polish=False,
         init="latinhypercube",
-        workers=jobs,
+        workers=PoolMap(jobs) if jobs > 1 else 1,
         updating="deferred" if jobs > 1 else "immediate",
         callback=generation,
     )

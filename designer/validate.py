@@ -157,7 +157,7 @@ def check_reach(robot: Robot, traj: Trajectory) -> list[Problem]:
             else:
                 rule = f"no leg configuration reaches the pose ({_t(traj, s)})"
             problems.append(Problem(_el(i, body), f"unreachable for {robot.id}: {rule}", element=i))
-        if sol.error_rad is not None:
+        if sol.error_rad is not None and sol.error_m is not None:
             off = sol.reachable & ((sol.error_rad > 1e-4) | (sol.error_m > 1e-6))
             for s in _first_per_element(traj, off):
                 i = int(traj.element[s])

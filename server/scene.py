@@ -95,7 +95,7 @@ class RobotView:
         self.data = mujoco.MjData(self.model)
         with self.client.atomic():
             # env 0: the kinematic preview; env 1: the simulated robot, beside it (or parked)
-            self.mj = ViserMujocoScene(self.client, self.model, num_envs=2)  # type: ignore[arg-type]
+            self.mj = ViserMujocoScene(self.client, self.model, num_envs=2)
             self._xpos = np.zeros((2, self.model.nbody, 3))
             self._xmat = np.tile(np.eye(3), (2, self.model.nbody, 1, 1))
             self.sim_offset = np.array([0.0, -SIM_OFFSET_LEGS * robot.leg_length, 0.0])

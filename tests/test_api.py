@@ -53,7 +53,7 @@ def edited(data: bytes, duration: float) -> bytes:
     return json.dumps(doc).encode()
 
 
-def assert_error(r, status: int) -> dict:  # type: ignore[no-untyped-def]
+def assert_error(r, status: int) -> dict:
     assert r.status_code == status, r.text
     assert r.headers["content-type"].startswith("application/json")
     body = r.json()

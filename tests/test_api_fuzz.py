@@ -8,6 +8,7 @@ from __future__ import annotations
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import schemathesis
 from hypothesis import HealthCheck, settings
@@ -36,7 +37,9 @@ def test_no_server_errors(case: schemathesis.Case) -> None:
     case.validate_response(response, checks=[not_a_server_error])
     assert response.status_code < 500, f"{case.method} {case.formatted_path}: {response.text}"
     if response.status_code >= 400:
-        content_type = response.headers.get("content-type") or response.headers.get("Content-Type")
+        content_type: Any = response.headers.get("content-type") or response.headers.get(
+            "Content-Type"
+        )
         if isinstance(content_type, list):
             content_type = content_type[0]
         assert str(content_type).startswith("application/json"), response.text

@@ -97,7 +97,12 @@ def test_numeric_ik_remembers_solutions_and_is_thread_safe():
     first = ik.solve(T["torso"], soles)
     calls = []
     original = ik._solve_group
-    ik._solve_group = lambda *a: calls.append(1) or original(*a)
+
+    def counting(*a):
+        calls.append(1)
+        return original(*a)
+
+    ik._solve_group = counting  # type: ignore[method-assign]
     again = ik.solve(T["torso"], soles)
     assert calls == []  # every target remembered
     for side in ("left", "right"):
@@ -135,6 +140,9 @@ def test_shared_hip_joint_leaves_the_support_foot_exact(support):
     air = pose_to_transform(np.array([[-0.07, -sign * y, 0.06, 0.0, np.radians(30), 0.0]]))
     swing = "right" if support == "left" else "left"
     sol = NumericLegIK(nao).solve(torso, {support: ground, swing: air})
-    assert sol[support].error_m[0] < 1e-6 and sol[support].error_rad[0] < 1e-4
+    ground_m, ground_rad = sol[support].error_m, sol[support].error_rad
+    air_rad = sol[swing].error_rad
+    assert ground_m is not None and ground_rad is not None and air_rad is not None
+    assert ground_m[0] < 1e-6 and ground_rad[0] < 1e-4
     assert sol[support].reachable[0]
-    assert sol[swing].error_rad[0] > 1e-3  # the leftover
+    assert air_rad[0] > 1e-3  # the leftover

@@ -13,6 +13,7 @@ def test_every_platform_has_a_valid_front_kick_pair(robot_id):
     for name in ("front_right", "front_left"):
         kick, report = check_file(KICKS / robot_id / f"{name}.json")
         assert report.ok, [p.format() for p in report.errors]
+        assert kick is not None
         assert kick.robot == robot_id and kick.name == name
 
 
@@ -26,6 +27,6 @@ def test_darwin_front_kick_follows_the_authors_shape():
 
 def test_darwin_has_a_side_kick():
     kick, report = check_file(KICKS / "darwin_op" / "side_right.json")
-    assert report.ok
+    assert report.ok and kick is not None
     swing = next(e for e in kick.elements if e.profile == "swing")
     assert abs(swing.right_foot.y) > abs(swing.right_foot.x)

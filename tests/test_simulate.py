@@ -61,7 +61,7 @@ def test_darwin_front_kick_goes_2_m_straight(front) -> None:
     result = simulate(kick, robot, plan=plan).result
     assert not result.fell
     assert result.distance_m >= 2.0
-    assert abs(result.direction_deg) <= 15.0
+    assert result.direction_deg is not None and abs(result.direction_deg) <= 15.0
 
 
 def test_json_has_the_promised_keys_first(front) -> None:
@@ -80,7 +80,7 @@ def test_twenty_randomised_trials_fall_at_most_once(front) -> None:
     doc = summarize(results)
     assert doc["trials"] == 20 and len(doc["runs"]) == 20
     assert doc["falls"] <= 1
-    pushes = {r.perturbation["push"]["force_n"][1] for r in results}
+    pushes = {r.perturbation["push"]["force_n"][1] for r in results if r.perturbation}
     assert len(pushes) > 1  # every trial really was perturbed differently
 
 
@@ -119,6 +119,7 @@ def test_record_holds_the_time_series(front, tmp_path) -> None:
     kick, robot, plan = front
     run = simulate(kick, robot, SimOptions(record=True), plan=plan)
     out = tmp_path / "run.npz"
+    assert run.recording is not None
     run.recording.save(out)
     with np.load(out) as z:
         n = len(z["t"])
@@ -202,6 +203,7 @@ def test_ball_roll_finished_in_the_field_alone_matches_the_full_scene(front, mon
     assert (a.start_time_s, a.total_time_s, a.fell) == (b.start_time_s, b.total_time_s, b.fell)
     assert np.allclose(a.ball_end_m, b.ball_end_m, atol=0.002)
     assert abs(a.sim_time_s - b.sim_time_s) <= 0.2
+    assert fast.recording is not None
     rec = fast.recording.arrays
     assert len(rec["t"]) > calls[0]  # the roll-out's ticks are recorded too
     assert np.allclose(np.diff(rec["t"]), 1.0 / robot.control_rate)

@@ -45,6 +45,7 @@ def run(args: argparse.Namespace) -> int:
     run_ = simulate(
         kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
     )
+    assert run_.recording is not None  # record=True
     try:
         n = write_video(
             args.output,

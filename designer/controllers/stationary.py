@@ -16,6 +16,7 @@ from typing import Protocol
 
 import numpy as np
 
+from ..errors import ControllerStateError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
@@ -122,7 +123,7 @@ class StationaryKickController:
         """One control tick: joint targets (nj,), rad; after the end, the final pose."""
         plan = self.plan
         if plan is None:
-            raise RuntimeError("reset() the controller with a plan first")
+            raise ControllerStateError("reset() the controller with a plan first")
         k = min(self.tick, len(plan.trajectory.t) - 1)
         self.tick += 1
         q = plan.targets[k].copy()

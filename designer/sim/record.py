@@ -14,6 +14,7 @@ import io
 import json
 import os
 from dataclasses import dataclass
+from typing import Any, cast
 
 import mujoco
 import numpy as np
@@ -34,7 +35,7 @@ class Recording:
 
     def to_bytes(self) -> bytes:
         buf = io.BytesIO()
-        np.savez_compressed(buf, **self.arrays)
+        np.savez_compressed(buf, **cast(dict[str, Any], self.arrays))
         return buf.getvalue()
 
     def save(self, path: str | os.PathLike[str]) -> None:

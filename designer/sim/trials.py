@@ -1,17 +1,16 @@
-"""Randomised trials of one kick, spread over processes.
+"""Randomised trials of one kick, spread over the shared worker pool (:mod:`.pool`).
 
 Trial ``i`` of seed ``s`` draws its perturbation from ``numpy.random.default_rng([s, i])``, so
-the same seed gives the same numbers whatever the number of jobs.
+the same seed gives the same numbers whatever the number of jobs, in-process or in the pool.
 """
 
 from __future__ import annotations
 
-import multiprocessing
-import os
 import sys
 import threading
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, Future, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,11 +18,11 @@ import numpy as np
 
 from ..cache import RobotCache, freeze
 from ..controllers.stationary import Plan, prepare
-from ..errors import CancelledError
+from ..errors import CancelledError, TrialWorkerError
 from ..kickfile import Kick, dump_kick, parse_kick
 from ..limits import check_simulation
 from ..platform import Robot, load_robot
-from . import perturb
+from . import perturb, pool
 from .result import SimResult, stats
 from .run import SimOptions, simulate
 from .world import scene_for
@@ -47,13 +46,12 @@ class TrialSpec:
 def single_support_window(kick: Kick) -> tuple[float, float]:
     """Start and end (s) of the kick's single-support part (the whole kick if none)."""
     t = 0.0
-    start, end = None, None
+    window: tuple[float, float] | None = None
     for e in kick.elements:
         if e.support != "double":
-            start = t if start is None else start
-            end = t + e.duration
+            window = (t if window is None else window[0], t + e.duration)
         t += e.duration
-    return (start, end) if start is not None else (0.0, t)
+    return window if window is not None else (0.0, t)
 
 
 def trial_perturbation(robot: Robot, plan: Plan, seed: int, index: int) -> perturb.Perturbation:
@@ -92,9 +90,8 @@ def run_trial(spec: TrialSpec) -> SimResult:
     return simulate(plan.kick, robot, options, plan=plan).result
 
 
-def _context() -> multiprocessing.context.BaseContext:
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+CANCEL_POLL_S = 0.1
+"""How often a wait for trials checks the cancel event (s)."""
 
 
 def run_trials(
@@ -111,10 +108,13 @@ def run_trials(
     dc_motor: bool = False,
     cancel: threading.Event | None = None,
 ) -> list[SimResult]:
-    """Run ``trials`` trials on ``jobs`` processes (default: every core; 1 runs in-process);
-    results in trial order. ``progress(k)`` is called as each trial finishes; ``dc_motor`` as in
-    :class:`designer.sim.run.SimOptions`. Bounded by :func:`designer.limits.check_simulation`;
-    once ``cancel`` is set no further trial starts and :class:`CancelledError` is raised."""
+    """Run ``trials`` trials, at most ``jobs`` at a time (default: one per core) on the shared
+    worker pool (:mod:`designer.sim.pool`); ``jobs=1`` runs them in this process. Results in
+    trial order, the same numbers either way. ``progress(k)`` is called as each trial finishes;
+    ``dc_motor`` as in :class:`designer.sim.run.SimOptions`. Bounded by
+    :func:`designer.limits.check_simulation`. Once ``cancel`` is set no further trial starts
+    (queued ones are cancelled; running ones finish in the pool, their results dropped) and
+    :class:`CancelledError` is raised."""
     check_simulation(kick.duration, trials)
     kick_json = dump_kick(kick)
     specs = [
@@ -131,9 +131,9 @@ def run_trials(
         )
         for i in range(trials)
     ]
-    jobs = max(1, min(jobs or os.cpu_count() or 1, trials))
+    jobs = max(1, min(jobs or pool.workers(), trials))
     if jobs == 1:
-        out = []
+        out: list[SimResult] = []
         for s in specs:
             if cancel is not None and cancel.is_set():
                 raise CancelledError(f"cancelled after {len(out)} of {trials} trials")
@@ -141,19 +141,40 @@ def run_trials(
             if progress:
                 progress(1)
         return out
-    results: list[SimResult | None] = [None] * trials
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=_context()) as pool:
-        futures = {pool.submit(run_trial, s): s.index for s in specs}
+    return _run_on_pool(specs, jobs, progress, cancel)
 
-        for fut in as_completed(futures):
-            results[futures[fut]] = fut.result()
-            if progress:
-                progress(1)
+
+def _run_on_pool(
+    specs: list[TrialSpec],
+    jobs: int,
+    progress: Callable[[int], Any] | None,
+    cancel: threading.Event | None,
+) -> list[SimResult]:
+    """Run ``specs`` on the shared pool, keeping at most ``jobs`` of them submitted."""
+    executor = pool.shared_pool()
+    results: list[SimResult | None] = [None] * len(specs)
+    queue = list(reversed(specs))
+    running: dict[Future[SimResult], int] = {}
+    done_count = 0
+    try:
+        while queue or running:
             if cancel is not None and cancel.is_set():
-                for f in futures:
-                    f.cancel()
-                done = sum(r is not None for r in results)
-                raise CancelledError(f"cancelled after {done} of {trials} trials")
+                raise CancelledError(f"cancelled after {done_count} of {len(specs)} trials")
+            while queue and len(running) < jobs:
+                spec = queue.pop()
+                running[executor.submit(run_trial, spec)] = spec.index
+            finished, _ = wait(running, timeout=CANCEL_POLL_S, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                results[running.pop(fut)] = fut.result()
+                done_count += 1
+                if progress:
+                    progress(1)
+    except BrokenProcessPool as exc:
+        pool.discard(executor)
+        raise TrialWorkerError(f"a trial worker died: {exc}") from None
+    finally:
+        for fut in running:
+            fut.cancel()
     return [r for r in results if r is not None]
 
 

@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from ..cache import RobotCache, freeze
+from ..errors import PlatformError
 from ..frames import FloatArray, matrix_to_xyzw, pose_to_transform, xyzw_to_wxyz
 from ..kickfile import Kick
 from ..platform import Robot
@@ -138,7 +139,8 @@ def _index(model: mujoco.MjModel, robot: Robot) -> SceneIndex:
     def nid(kind: mujoco.mjtObj, name: str) -> int:
         i = mujoco.mj_name2id(model, kind, name)
         if i < 0:
-            raise KeyError(name)
+            what = mujoco.mju_type2Str(kind)
+            raise PlatformError(f"{robot.model_path}: the scene needs a {what} named {name!r}")
         return i
 
     J, B, G, S = (
