@@ -60,6 +60,11 @@ class RobotCache(Generic[V]):
         with self._lock:
             self._entries.clear()
 
+    def values(self) -> list[V]:
+        """Every cached value, least recently used first (a snapshot)."""
+        with self._lock:
+            return [v for inner in self._entries.values() for v in inner.values()]
+
     def peek(self, robot: Robot, sub: Hashable = None) -> V | None:
         """The cached value, or None; does not build and does not count as a use."""
         with self._lock:
