@@ -1,0 +1,103 @@
+"""One exception base: every error the library raises on purpose is a KickDesignerError."""
+
+from __future__ import annotations
+
+import ast
+import builtins
+import importlib
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from designer import errors
+from designer.controllers.stationary import StationaryKickController
+from designer.errors import (
+    ControllerStateError,
+    ExportFormatError,
+    KickDesignerError,
+    PlatformError,
+    TuneError,
+)
+from designer.export import export_bytes
+from designer.kickfile import Kick, kick_from_dict
+from designer.platform import Robot, load_robot
+from designer.sim.sensors import Sensors
+from designer.sim.world import scene_for
+from designer.trajectory import generate
+from designer.tune import tune
+
+from .conftest import ROOT
+
+DESIGNER = ROOT / "designer"
+# CLI commands turn what they raise into an exit status and a message themselves
+CLI = DESIGNER / "commands"
+
+
+def _raised_names(path: Path) -> list[tuple[int, str]]:
+    """(line, class name) of every ``raise Name(...)`` in a module."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call):
+            func = node.exc.func
+            if isinstance(func, ast.Name):
+                out.append((node.lineno, func.id))
+    return out
+
+
+def test_every_error_raised_on_purpose_derives_from_kick_designer_error() -> None:
+    wrong = []
+    for path in sorted(DESIGNER.rglob("*.py")):
+        if CLI in path.parents:
+            continue
+        module_name = ".".join(path.relative_to(ROOT).with_suffix("").parts)
+        module = importlib.import_module(module_name.removesuffix(".__init__"))
+        for line, name in _raised_names(path):
+            cls = getattr(module, name, None) or getattr(builtins, name, None)
+            if not (isinstance(cls, type) and issubclass(cls, KickDesignerError)):
+                wrong.append(f"{path.relative_to(ROOT)}:{line}: raise {name}")
+    assert wrong == []
+
+
+def test_every_error_class_has_its_message() -> None:
+    classes = [
+        c for c in vars(errors).values() if isinstance(c, type) and issubclass(c, KickDesignerError)
+    ]
+    assert len(classes) >= 10
+    err = ExportFormatError("xml", ("csv", "json", "npz"))
+    assert err.message == str(err) == "format 'xml': choose one of csv, json, npz"
+
+
+def test_an_unknown_export_format_is_a_typed_error(darwin: Robot, front_right: Kick) -> None:
+    traj = generate(front_right, darwin)
+    with pytest.raises(ExportFormatError) as info:
+        export_bytes(front_right, traj, "xml")  # type: ignore[arg-type]
+    assert isinstance(info.value, KickDesignerError) and isinstance(info.value, ValueError)
+    assert info.value.message == "format 'xml': choose one of csv, json, npz"
+
+
+def test_a_controller_without_a_plan_is_a_typed_error(darwin: Robot) -> None:
+    controller = StationaryKickController(darwin)
+    sensors = Sensors(0.0, darwin.q_stance, np.zeros(3), np.array([0, 0, 9.81]), np.eye(4)[0])
+    with pytest.raises(ControllerStateError, match=r"^reset\(\) the controller with a plan first$"):
+        controller.step(sensors)
+
+
+def test_a_kick_without_a_strike_cannot_be_tuned(darwin: Robot, front_right: Kick) -> None:
+    doc = front_right.model_dump()
+    for element in doc["elements"]:
+        element["profile"] = "smooth"
+    kick = kick_from_dict(doc)
+    with pytest.raises(TuneError, match="no element with profile 'swing' or 'joint_swing'"):
+        tune(kick, darwin, iterations=1, popsize=1, trials=0)
+
+
+def test_a_model_without_the_imu_sensors_is_a_platform_error(tmp_path: Path) -> None:
+    root = tmp_path / "robots"
+    shutil.copytree(ROOT / "robots" / "darwin_op", root / "darwin_op")
+    model = root / "darwin_op" / "model.xml"
+    model.write_text(model.read_text().replace('name="imu_gyro"', 'name="gyro"'))
+    robot = load_robot("darwin_op", root)
+    with pytest.raises(PlatformError, match="the scene needs a sensor named 'imu_gyro'"):
+        scene_for(robot)

@@ -1,0 +1,103 @@
+"""Randomised trials on the shared worker pool (designer.sim.trials, designer.sim.pool)."""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+import threading
+from typing import Any
+
+import pytest
+
+from designer import platform
+from designer.errors import CancelledError, KickDesignerError, TrialWorkerError
+from designer.kickfile import Kick
+from designer.platform import Robot
+from designer.sim import pool
+from designer.sim.trials import run_trials, summarize
+
+HANG_GUARD_S = 300.0  # not a timing: a deadlocked worker never finishes
+
+
+def test_pool_results_equal_in_process_results_for_a_seed(darwin: Robot, front_right: Kick) -> None:
+    here = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=1))
+    pooled = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=2))
+    assert pooled == here
+    assert pooled["distance_m"]["std"] > 0  # the trials really were perturbed
+
+
+def test_workers_never_fork_a_multi_threaded_parent() -> None:
+    assert pool.start_method() in ("forkserver", "spawn")
+    assert pool.context().get_start_method() != "fork"
+
+
+def test_trials_start_while_another_thread_holds_a_lock(darwin: Robot, front_right: Kick) -> None:
+    """A forked worker inherits every lock in the state the parent's other threads hold it: a
+    worker forked while a request thread is inside load_robot waits for that lock forever."""
+    done = threading.Event()
+    out: list[Any] = []
+
+    def trials() -> None:
+        try:
+            out.append(run_trials(front_right, darwin, 2, seed=1, jobs=2))
+        except BaseException as exc:  # reported below
+            out.append(exc)
+        finally:
+            done.set()
+
+    with platform._CACHE_LOCK:  # as a request thread loading a robot would
+        worker = threading.Thread(target=trials, daemon=True)
+        worker.start()
+        finished = done.wait(HANG_GUARD_S)
+    if not finished:  # free the test run: kill the deadlocked workers
+        for child in multiprocessing.active_children():
+            os.kill(child.pid or 0, signal.SIGKILL)
+        worker.join(60)
+    assert finished, "the trial workers deadlocked on a lock inherited through fork"
+    assert isinstance(out[0], list) and len(out[0]) == 2
+
+
+def test_a_cancel_set_before_the_call_starts_no_trial(darwin: Robot, front_right: Kick) -> None:
+    cancel = threading.Event()
+    cancel.set()
+    started: list[int] = []
+    with pytest.raises(CancelledError, match="cancelled after 0 of 4 trials"):
+        run_trials(front_right, darwin, 4, jobs=2, cancel=cancel, progress=started.append)
+    assert started == []
+
+
+def test_cancelling_stops_queued_trials_and_the_pool_stays_usable(
+    darwin: Robot, front_right: Kick
+) -> None:
+    cancel = threading.Event()
+    finished: list[int] = []
+
+    def progress(k: int) -> None:
+        finished.append(k)
+        cancel.set()  # the client went away after the first result
+
+    with pytest.raises(CancelledError) as info:
+        run_trials(front_right, darwin, 12, jobs=2, cancel=cancel, progress=progress)
+    assert isinstance(info.value, KickDesignerError)
+    assert len(finished) < 12
+    assert len(run_trials(front_right, darwin, 2, jobs=2)) == 2
+
+
+def test_a_killed_worker_is_a_clear_error_and_the_next_call_gets_a_new_pool(
+    darwin: Robot, front_right: Kick
+) -> None:
+    def kill_workers(_: int) -> None:
+        for child in multiprocessing.active_children():
+            os.kill(child.pid or 0, signal.SIGKILL)
+
+    with pytest.raises(TrialWorkerError, match="a trial worker died"):
+        run_trials(front_right, darwin, 6, jobs=2, progress=kill_workers)
+    assert len(run_trials(front_right, darwin, 2, jobs=2)) == 2
+
+
+def test_the_pool_is_shared_between_calls(darwin: Robot, front_right: Kick) -> None:
+    run_trials(front_right, darwin, 2, jobs=2)
+    first = pool.shared_pool()
+    run_trials(front_right, darwin, 2, jobs=2)
+    assert pool.shared_pool() is first
