@@ -155,7 +155,9 @@ class Robot:
     the model file it was read from (:func:`file_state`).
 
     A robot is shared between threads: its arrays are read-only and ``leg_index`` is a read-only
-    mapping. Robots compare (and hash) by identity; :attr:`key` identifies one in caches.
+    mapping; ``mj_model`` and ``pin_model`` cannot be frozen, so never change them (copy the
+    MuJoCo model, give pinocchio its own ``createData()``). Robots compare (and hash) by
+    identity; :attr:`key` identifies one in caches.
     """
 
     spec: PlatformSpec
