@@ -11,13 +11,13 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
-from pathlib import Path
+import re
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .errors import KickFileError, Problem
+from .files import FileTooLargeError, atomic_write, read_regular
 
 FORMAT = "kick-designer.kick/1"
 MAX_FILE_BYTES = 1024 * 1024
@@ -124,11 +124,51 @@ def kick_schema() -> dict[str, Any]:
 
 # ---------------------------------------------------------------------------- reading
 
+MAX_JSON_DEPTH = 32
+"""Nesting levels a kick file may have (it needs 4: file, elements, element, pose)."""
+MAX_NUMBER_DIGITS = 64
+"""Digits a number in a kick file may have (a double needs at most 17 significant ones)."""
+MAX_PROBLEMS = 50
+"""Problems reported per file; beyond it one more problem says how many were left out."""
+MAX_EXCERPT = 80
+"""Characters of the input a problem message quotes, at most."""
+
+
+def excerpt(value: Any, limit: int = MAX_EXCERPT) -> str:
+    """``repr(value)`` cut to ``limit`` characters (``…`` and the full length when cut)."""
+    if isinstance(value, str) and len(value) > 4 * limit:
+        value = value[: 4 * limit]  # never repr a megabyte to keep 80 characters of it
+        text = repr(value)
+    elif isinstance(value, (dict, list)) and len(value) > limit:
+        text = f"<{type(value).__name__} of {len(value)} items>"
+    else:
+        text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 1]}…"
+
+
+def cap_problems(problems: list[Problem], limit: int = MAX_PROBLEMS) -> list[Problem]:
+    """The first ``limit`` problems, and one more saying how many were left out."""
+    if len(problems) <= limit:
+        return problems
+    return [
+        *problems[:limit],
+        Problem("", f"... and {len(problems) - limit} more problems (the first {limit} shown)"),
+    ]
+
 
 class _DuplicateKeys(dict):  # type: ignore[type-arg]
     """A JSON object that remembers the keys it saw twice."""
 
     duplicates: list[str]
+
+
+class _LongNumber:
+    """A JSON number with more than :data:`MAX_NUMBER_DIGITS` digits, kept as its text."""
+
+    __slots__ = ("text",)
+
+    def __init__(self, text: str) -> None:
+        self.text = text
 
 
 def _object_pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
@@ -141,6 +181,18 @@ def _object_pairs(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     return obj
 
 
+def _digits(text: str) -> int:
+    return sum(c.isdigit() for c in text)
+
+
+def _parse_int(text: str) -> int | _LongNumber:
+    return int(text) if len(text) <= MAX_NUMBER_DIGITS else _LongNumber(text)
+
+
+def _parse_float(text: str) -> float | _LongNumber:
+    return float(text) if _digits(text) <= MAX_NUMBER_DIGITS else _LongNumber(text)
+
+
 def _reject_constant(name: str) -> float:
     # NaN and Infinity parse to a non-finite float, which the model rejects with its path.
     return float(name.replace("Infinity", "inf"))
@@ -149,22 +201,100 @@ def _reject_constant(name: str) -> float:
 def _join(path: str, key: str | int) -> str:
     if isinstance(key, int):
         return f"{path}[{key}]"
+    key = key if len(key) <= MAX_EXCERPT else f"{key[: MAX_EXCERPT - 1]}…"
     return f"{path}.{key}" if path else key
 
 
-def _find_duplicates(value: Any, path: str = "") -> list[Problem]:
-    problems: list[Problem] = []
-    if isinstance(value, dict):
-        for key in getattr(value, "duplicates", []):
-            problems.append(
-                Problem(_join(path, key), f"duplicate key {key!r}: each key may appear once")
+_STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"?', re.DOTALL)
+_TOKENS = re.compile(r'\s*(?:("(?:[^"\\]|\\.)*"?)|([{}\[\],:])|([^\s{}\[\],:"]+))', re.DOTALL)
+_BRACKET_DELTA = {"[": 1, "{": 1, "]": -1, "}": -1}
+
+
+def _too_deep(text: str) -> bool:
+    """Whether brackets outside strings nest deeper than :data:`MAX_JSON_DEPTH` (no recursion:
+    one scan of the text with strings removed)."""
+    brackets = re.sub(r"[^\[\]{}]+", "", _STRINGS.sub("", text))
+    depth = 0
+    for c in brackets:
+        depth += _BRACKET_DELTA[c]
+        if depth > MAX_JSON_DEPTH:
+            return True
+    return False
+
+
+def _depth_problem(text: str) -> Problem:
+    """The path of the first container nested deeper than :data:`MAX_JSON_DEPTH`, found by an
+    iterative token scan (keys and indices as far as the text is well-formed)."""
+    stack: list[list[Any]] = []  # [is_object, key or index, expecting a key]
+    for m in _TOKENS.finditer(text):
+        string, punct = m.group(1), m.group(2)
+        if punct in ("{", "["):
+            if len(stack) >= MAX_JSON_DEPTH:
+                break
+            stack.append([punct == "{", None if punct == "{" else 0, punct == "{"])
+        elif punct in ("}", "]"):
+            if stack:
+                stack.pop()
+        elif punct == ",":
+            if stack:
+                if stack[-1][0]:
+                    stack[-1][2] = True
+                else:
+                    stack[-1][1] += 1
+        elif punct == ":":
+            if stack and stack[-1][0]:
+                stack[-1][2] = False
+        elif string is not None and stack and stack[-1][0] and stack[-1][2]:
+            try:
+                stack[-1][1] = json.loads(string)
+            except ValueError:
+                stack[-1][1] = string.strip('"')
+    path = ""
+    for _, key, _ in stack:
+        if key is None:
+            break
+        path = _join(path, key)
+    return Problem(
+        path,
+        f"nesting deeper than {MAX_JSON_DEPTH} levels (a kick file needs 4): refused before "
+        "parsing",
+    )
+
+
+def _walk(doc: Any) -> tuple[list[Problem], list[Problem]]:
+    """(duplicate-key problems, number and nesting problems) of a parsed document, found
+    iteratively with their JSON paths."""
+    duplicates: list[Problem] = []
+    fatal: list[Problem] = []
+    todo: list[tuple[Any, str, int]] = [(doc, "", 1)]
+    while todo:
+        value, path, depth = todo.pop()
+        if isinstance(value, _LongNumber):
+            fatal.append(
+                Problem(
+                    path,
+                    f"a number of {_digits(value.text)} digits ({excerpt(value.text, 24)}): "
+                    f"numbers may have at most {MAX_NUMBER_DIGITS} digits",
+                    element=_element_of(path),
+                )
             )
-        for key, child in value.items():
-            problems.extend(_find_duplicates(child, _join(path, key)))
-    elif isinstance(value, list):
-        for i, child in enumerate(value):
-            problems.extend(_find_duplicates(child, _join(path, i)))
-    return problems
+        elif isinstance(value, (dict, list)):
+            if depth > MAX_JSON_DEPTH:
+                fatal.append(Problem(path, f"nesting deeper than {MAX_JSON_DEPTH} levels"))
+                continue
+            if isinstance(value, dict):
+                for key in getattr(value, "duplicates", []):
+                    duplicates.append(
+                        Problem(
+                            _join(path, key),
+                            f"duplicate key {excerpt(key)}: each key may appear once",
+                        )
+                    )
+                items = [(_join(path, str(k)), v) for k, v in value.items()]
+            else:
+                items = [(_join(path, i), v) for i, v in enumerate(value)]
+            todo.extend((v, p, depth + 1) for p, v in reversed(items))
+    return duplicates, fatal
 
 
 def _loc_to_path(loc: tuple[int | str, ...]) -> str:
@@ -176,7 +306,10 @@ def _loc_to_path(loc: tuple[int | str, ...]) -> str:
 
 def _element_of(path: str) -> int | None:
     if path.startswith("elements["):
-        return int(path[len("elements[") : path.index("]")])
+        try:
+            return int(path[len("elements[") : path.index("]")])
+        except ValueError:
+            return None
     return None
 
 
@@ -196,76 +329,112 @@ def _pydantic_problems(error: ValidationError) -> list[Problem]:
         path = _loc_to_path(loc)
         kind = item["type"]
         if kind == "extra_forbidden":
-            message = f"unknown field {loc[-1]!r}"
+            message = f"unknown field {excerpt(str(loc[-1]))}"
         elif kind == "missing":
             message = f"missing required field {loc[-1]!r}"
         elif kind in _BOUNDS:
             unit = _UNITS.get(str(loc[-1]), "")
             limit = next(iter(item["ctx"].values()))
             message = (
-                f"{item['input']!r}{unit} breaks the rule: must be {_BOUNDS[kind]} {limit}{unit}"
+                f"{excerpt(item['input'])}{unit} breaks the rule: must be {_BOUNDS[kind]} "
+                f"{limit}{unit}"
             )
         else:
-            message = f"{item['msg'][0].lower()}{item['msg'][1:]} (got {item['input']!r})"
+            msg = item["msg"][:200]
+            message = f"{msg[0].lower()}{msg[1:]} (got {excerpt(item['input'])})"
         problems.append(Problem(path, message, element=_element_of(path)))
     return problems
 
 
-def parse_kick(data: bytes | str, source: str | None = None) -> Kick:
-    """Parse kick JSON text; raise :class:`KickFileError` listing every problem found."""
-    raw = data.encode() if isinstance(data, str) else data
+def _refuse(problems: list[Problem], source: str | None) -> KickFileError:
+    return KickFileError(cap_problems(problems), source)
+
+
+def too_large(size: int) -> Problem:
+    """The problem of a file of ``size`` bytes over :data:`MAX_FILE_BYTES`."""
+    return Problem("", f"file is {size} bytes, the limit is {MAX_FILE_BYTES} (1 MiB)")
+
+
+def parse_json(data: bytes | str, source: str | None = None) -> Any:
+    """Parse JSON text within this module's bounds: UTF-8, at most :data:`MAX_FILE_BYTES`,
+    :data:`MAX_JSON_DEPTH` levels and :data:`MAX_NUMBER_DIGITS` digits a number (a longer one
+    is kept as a marker that :func:`kick_from_dict` reports with its path). Raise
+    :class:`KickFileError` otherwise; never ``RecursionError`` or ``ValueError``."""
+    raw = data.encode("utf-8", "surrogatepass") if isinstance(data, str) else data
     if len(raw) > MAX_FILE_BYTES:
-        raise KickFileError(
-            [Problem("", f"file is {len(raw)} bytes, the limit is {MAX_FILE_BYTES} (1 MiB)")],
-            source,
-        )
+        raise _refuse([too_large(len(raw))], source)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise KickFileError(
+        raise _refuse(
             [Problem("", f"not UTF-8 text: byte {exc.start} is invalid")], source
         ) from None
+    if _too_deep(text):
+        raise _refuse([_depth_problem(text)], source)
     try:
-        doc = json.loads(text, object_pairs_hook=_object_pairs, parse_constant=_reject_constant)
+        return json.loads(
+            text,
+            object_pairs_hook=_object_pairs,
+            parse_constant=_reject_constant,
+            parse_int=_parse_int,
+            parse_float=_parse_float,
+        )
     except json.JSONDecodeError as exc:
-        raise KickFileError(
+        raise _refuse(
             [Problem("", f"malformed JSON at line {exc.lineno} column {exc.colno}: {exc.msg}")],
             source,
         ) from None
-    return kick_from_dict(doc, source)
+    except (ValueError, RecursionError) as exc:  # pragma: no cover - the checks above prevent it
+        raise _refuse([Problem("", f"unreadable JSON: {excerpt(str(exc))}")], source) from None
+
+
+def parse_kick(data: bytes | str, source: str | None = None) -> Kick:
+    """Parse kick JSON text; raise :class:`KickFileError` listing every problem found (at most
+    :data:`MAX_PROBLEMS`, each quoting at most :data:`MAX_EXCERPT` characters of the input)."""
+    return kick_from_dict(parse_json(data, source), source)
 
 
 def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
     """Build a :class:`Kick` from parsed JSON; raise :class:`KickFileError` on any problem."""
-    problems = _find_duplicates(doc)
+    problems, fatal = _walk(doc)
+    if fatal:
+        raise _refuse(fatal + problems, source)
     if not isinstance(doc, dict):
-        raise KickFileError([Problem("", "a kick file must hold a JSON object")], source)
+        raise _refuse([Problem("", "a kick file must hold a JSON object")], source)
     fmt = doc.get("format")
     if "format" in doc and fmt != FORMAT:
         problems.append(
-            Problem("format", f"unknown format version {fmt!r}: this tool reads {FORMAT!r}")
+            Problem("format", f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r}")
         )
-        raise KickFileError(problems, source)
+        raise _refuse(problems, source)
     try:
         kick = Kick.model_validate(doc)
     except ValidationError as exc:
         problems.extend(_pydantic_problems(exc))
-        raise KickFileError(problems, source) from None
+        raise _refuse(problems, source) from None
     if problems:
-        raise KickFileError(problems, source)
+        raise _refuse(problems, source)
     return kick
 
 
+def read_kick_bytes(path: str | os.PathLike[str], display: str | None = None) -> bytes:
+    """The bytes of a kick file, read safely (:func:`designer.files.read_regular`): a file over
+    :data:`MAX_FILE_BYTES` is :class:`KickFileError` (not read); a missing file, a folder, a
+    FIFO or a link loop is :class:`~designer.files.FileAccessError`."""
+    shown = display if display is not None else os.fspath(path)
+    try:
+        return read_regular(path, limit=MAX_FILE_BYTES, display=shown).data
+    except FileTooLargeError as exc:
+        raise KickFileError([too_large(exc.size)], shown) from None
+
+
 def load_kick(path: str | os.PathLike[str]) -> Kick:
-    """Read and check a kick file (the file itself, not yet against its robot)."""
-    path = Path(path)
-    size = path.stat().st_size
-    if size > MAX_FILE_BYTES:
-        raise KickFileError(
-            [Problem("", f"file is {size} bytes, the limit is {MAX_FILE_BYTES} (1 MiB)")],
-            str(path),
-        )
-    return parse_kick(path.read_bytes(), str(path))
+    """Read and check a kick file (the file itself, not yet against its robot).
+
+    :class:`KickFileError` for a bad kick file (too large included);
+    :class:`~designer.files.FileAccessError` when it cannot be read as a file.
+    """
+    return parse_kick(read_kick_bytes(path), os.fspath(path))
 
 
 # ---------------------------------------------------------------------------- writing
@@ -293,31 +462,8 @@ def dump_kick(kick: Kick) -> str:
     return json.dumps(doc, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
 
-def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` so that readers see the old file or the new one, never a mix.
-
-    A temporary file in the same folder is written, flushed and fsynced, then renamed over
-    ``path``; the folder is fsynced so the rename survives a crash.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    dir_fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
-
-
 def save_kick(kick: Kick, path: str | os.PathLike[str]) -> None:
-    """Save ``kick`` atomically in the stable format of :func:`dump_kick`."""
+    """Save ``kick`` atomically in the stable format of :func:`dump_kick`
+    (:func:`designer.files.atomic_write`: the folder must exist, a link is not written
+    through, a replaced file keeps its mode)."""
     atomic_write(path, dump_kick(kick).encode("utf-8"))

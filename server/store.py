@@ -11,16 +11,29 @@ belong to.
 Robot ids and kick names must match :data:`designer.kickfile.NAME_PATTERN` (lower-case ASCII
 letters, digits, ``_`` and ``-``): no ``..``, slash, absolute path or odd Unicode reaches the
 file system.
+
+The store holds regular files and folders only, and never follows a symbolic link inside its
+root: every folder below the root is opened component by component with ``O_NOFOLLOW``
+(:func:`designer.files.open_subfolder`), files are read with :func:`designer.files.read_regular`
+(regular files only, size checked before reading) and written with
+:func:`designer.files.atomic_write_at` (a link at the target is refused). A link, FIFO, folder
+named ``x.json`` or oversized file in the store is listed as an invalid kick
+(:class:`InvalidKickError`), and a write onto one is refused (:class:`UnsafeFileError`). Messages
+name files relative to the store's root (``darwin_op/front_right.json``), never by their
+absolute path.
 """
 
 from __future__ import annotations
 
 import calendar
 import contextlib
+import errno
 import fcntl
 import hashlib
 import json
+import os
 import re
+import stat
 import threading
 import time
 from collections.abc import Iterator
@@ -28,8 +41,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from designer.errors import KickFileError, Problem
-from designer.kickfile import NAME_PATTERN, Kick, atomic_write, dump_kick, parse_kick
+from designer.errors import KickDesignerError, KickFileError, Problem
+from designer.files import (
+    FileAccessError,
+    FileContents,
+    FileTooLargeError,
+    atomic_write_at,
+    kind_problem,
+    open_folder,
+    open_subfolder,
+    read_regular,
+)
+from designer.kickfile import MAX_FILE_BYTES, NAME_PATTERN, Kick, dump_kick, parse_json, parse_kick
 
 HISTORY_KEEP = 20
 HISTORY_DIR = ".history"
@@ -38,7 +61,7 @@ _NAME_RE = re.compile(NAME_PATTERN.removeprefix("^").removesuffix("$"))
 _HISTORY_RE = re.compile(r"[0-9]{8}T[0-9]{6}\.[0-9]{6}Z-[0-9a-f]{16}")
 
 
-class StoreError(Exception):
+class StoreError(KickDesignerError):
     """Base class of the store's refusals; ``status`` is the HTTP status it maps to."""
 
     status = 400
@@ -76,7 +99,23 @@ class PreconditionRequiredError(StoreError):
 
 
 class InvalidKickError(StoreError):
+    """A file in the store that is not a valid kick file (or not a readable regular file)."""
+
     status = 422
+
+
+class UnsafeFileError(StoreError):
+    """A write refused because the target (or a folder on its way) is a symbolic link or not a
+    regular file/folder: the store never writes through a link."""
+
+    status = 409
+
+
+class StoreIOError(StoreError):
+    """The file system refused a read or write (disk full, permissions): nothing was changed
+    beyond what the message says."""
+
+    status = 503
 
 
 def _stamp(now: float) -> str:
@@ -141,91 +180,219 @@ class HistoryEntry:
 class KickStore:
     """The kick library rooted at ``root``; safe to share between threads and processes.
 
-    A process-wide lock plus an ``fcntl`` lock file (``.history/.lock``) make every
-    check-then-write atomic, so two writers holding the same revision cannot both win.
+    A process-wide lock plus an ``fcntl`` lock file (``.history/.lock``, opened without
+    following links) make every check-then-write atomic, so two writers holding the same
+    revision cannot both win.
     """
 
     def __init__(self, root: str | Path) -> None:
         self.root = Path(root).resolve()
         self._lock = threading.RLock()
 
-    # ------------------------------------------------------------------ paths
-
-    def _inside(self, path: Path) -> Path:
-        resolved = path.resolve()
-        if not resolved.is_relative_to(self.root):
-            raise BadNameError(f"{path} is outside the store")
-        return resolved
+    # ------------------------------------------------------------------ paths and folders
 
     def path(self, robot: str, name: str) -> Path:
+        """Where ``<robot>/<name>.json`` lives (names checked; links are not resolved)."""
         check_name(robot, "robot")
         check_name(name, "name")
-        return self._inside(self.root / robot / f"{name}.json")
+        return self.root / robot / f"{name}.json"
 
-    def _history_dir(self, robot: str, name: str) -> Path:
-        return self._inside(self.root / HISTORY_DIR / robot / name)
+    @contextlib.contextmanager
+    def _folder(self, parts: tuple[str, ...], *, create: bool) -> Iterator[int | None]:
+        """A descriptor of ``root/parts...`` (no link followed below the root), or None when it
+        is missing and not created; :class:`FileAccessError` if a component is a link or not a
+        folder."""
+        if create:
+            try:
+                self.root.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise StoreIOError(
+                    f"the kick store folder cannot be created: {exc.strerror}"
+                ) from None
+        try:
+            root_fd = open_folder(self.root, display="the kick store's folder")
+        except FileAccessError as exc:
+            if exc.missing:
+                yield None
+                return
+            raise StoreIOError(str(exc)) from None
+        try:
+            try:
+                fd = open_subfolder(root_fd, parts, create=create)
+            except FileAccessError as exc:
+                if exc.missing and not create:
+                    yield None
+                    return
+                raise
+            try:
+                yield fd
+            finally:
+                os.close(fd)
+        finally:
+            os.close(root_fd)
 
-    def _results_path(self, robot: str, name: str) -> Path:
-        return self._inside(self.root / RESULTS_DIR / robot / f"{name}.json")
+    @contextlib.contextmanager
+    def _writing(self, what: str) -> Iterator[None]:
+        """Turn file-system refusals during a write into :class:`StoreError`."""
+        try:
+            yield
+        except FileAccessError as exc:
+            raise UnsafeFileError(
+                f"{exc}: nothing was written ({what})", [Problem("", str(exc))]
+            ) from None
+        except OSError as exc:
+            raise StoreIOError(
+                f"{what} failed: {exc.strerror or type(exc).__name__}; the stored kick is unchanged"
+            ) from None
 
     @contextlib.contextmanager
     def _locked(self) -> Iterator[None]:
         with self._lock:
-            lock_dir = self.root / HISTORY_DIR
-            lock_dir.mkdir(parents=True, exist_ok=True)
-            with open(lock_dir / ".lock", "a+b") as f:
-                fcntl.flock(f.fileno(), fcntl.LOCK_EX)
+            with (
+                self._writing("taking the store's lock"),
+                self._folder((HISTORY_DIR,), create=True) as hist,
+            ):
+                assert hist is not None
+                flags = os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC
+                try:
+                    fd = os.open(".lock", flags, 0o666, dir_fd=hist)
+                except OSError as exc:
+                    if exc.errno == errno.ELOOP:
+                        raise FileAccessError(
+                            f"{HISTORY_DIR}/.lock",
+                            "is a symbolic link: the lock file must be a regular file",
+                        ) from None
+                    raise
+            try:
+                problem = kind_problem(os.fstat(fd).st_mode)
+                if problem is not None:
+                    raise UnsafeFileError(f"{HISTORY_DIR}/.lock {problem}: nothing was written")
+                fcntl.flock(fd, fcntl.LOCK_EX)
                 try:
                     yield
                 finally:
-                    fcntl.flock(f.fileno(), fcntl.LOCK_UN)
+                    fcntl.flock(fd, fcntl.LOCK_UN)
+            finally:
+                os.close(fd)
 
     # ------------------------------------------------------------------ reading
 
     def robots(self) -> list[str]:
-        """Robot folders that hold kicks (names matching the pattern), sorted."""
-        if not self.root.is_dir():
-            return []
-        return sorted(
-            p.name for p in self.root.iterdir() if p.is_dir() and _NAME_RE.fullmatch(p.name)
-        )
+        """Robot folders (real folders, not links, with names matching the pattern), sorted."""
+        with (
+            contextlib.suppress(StoreError, FileAccessError, OSError),
+            self._folder((), create=False) as fd,
+        ):
+            if fd is None:
+                return []
+            out = []
+            with os.scandir(fd) as entries:
+                for e in entries:
+                    if _NAME_RE.fullmatch(e.name) and e.is_dir(follow_symlinks=False):
+                        out.append(e.name)
+            return sorted(out)
+        return []
 
     def names(self, robot: str) -> list[str]:
-        """Kick names stored for ``robot``, sorted."""
+        """Kick names stored for ``robot``, sorted: every ``<name>.json`` entry with a valid name,
+        whatever it is (a link, folder or FIFO named so is listed, and :meth:`get` says what is
+        wrong with it). A robot folder that is missing, a link or a file holds no kicks."""
         check_name(robot, "robot")
-        folder = self._inside(self.root / robot)
-        if not folder.is_dir():
-            return []
-        return sorted(
-            p.stem
-            for p in folder.glob("*.json")
-            if p.is_file() and _NAME_RE.fullmatch(p.stem) is not None
-        )
+        with (
+            contextlib.suppress(StoreError, FileAccessError, OSError),
+            self._folder((robot,), create=False) as fd,
+        ):
+            if fd is None:
+                return []
+            out = []
+            for entry in os.listdir(fd):
+                stem = entry.removesuffix(".json")
+                if entry.endswith(".json") and _NAME_RE.fullmatch(stem):
+                    out.append(stem)
+            return sorted(out)
+        return []
+
+    def _read_file(self, robot: str, name: str) -> FileContents | None:
+        """The stored file's bytes, None if missing; :class:`InvalidKickError` if it is not a
+        readable regular file within the size limit."""
+        shown = f"{robot}/{name}.json"
+        try:
+            with self._folder((robot,), create=False) as fd:
+                if fd is None:
+                    return None
+                return read_regular(
+                    f"{name}.json",
+                    limit=MAX_FILE_BYTES,
+                    display=shown,
+                    dir_fd=fd,
+                    follow_symlinks=False,
+                )
+        except FileTooLargeError as exc:
+            raise InvalidKickError(
+                f"{shown} is not a valid kick file", [Problem("", exc.reason)]
+            ) from None
+        except FileAccessError as exc:
+            if exc.missing:
+                return None
+            raise InvalidKickError(
+                f"{exc}: not a readable kick file", [Problem("", f"{exc.display}: {exc.reason}")]
+            ) from None
 
     def read(self, robot: str, name: str) -> tuple[bytes, str] | None:
-        """The stored bytes and revision, or None if there is no such kick."""
-        try:
-            data = self.path(robot, name).read_bytes()
-        except FileNotFoundError:
+        """The stored bytes and revision, or None if there is no such kick
+        (:class:`InvalidKickError` if the entry is a link, folder, FIFO or oversized file)."""
+        check_name(robot, "robot")
+        check_name(name, "name")
+        contents = self._read_file(robot, name)
+        if contents is None:
             return None
-        return data, revision_of(data)
+        return contents.data, revision_of(contents.data)
 
     def get(self, robot: str, name: str) -> StoredKick:
         """The stored kick; :class:`NotFoundError`, or :class:`InvalidKickError` if the file on
-        disk is not a valid kick file (edited by hand, say)."""
-        path = self.path(robot, name)
-        try:
-            data = path.read_bytes()
-            modified = path.stat().st_mtime
-        except FileNotFoundError:
-            raise NotFoundError(f"no kick {robot}/{name} in the store") from None
+        disk is not a valid kick file (edited by hand, say) or not a regular file."""
+        check_name(robot, "robot")
+        check_name(name, "name")
+        contents = self._read_file(robot, name)
+        if contents is None:
+            raise NotFoundError(f"no kick {robot}/{name} in the store")
+        data = contents.data
         try:
             kick = parse_kick(data, f"{robot}/{name}.json")
         except KickFileError as exc:
             raise InvalidKickError(
                 f"{robot}/{name}.json is not a valid kick file", exc.problems
             ) from None
-        return StoredKick(robot, name, kick, data, revision_of(data), modified)
+        return StoredKick(robot, name, kick, data, revision_of(data), contents.modified)
+
+    def _current_for_write(self, fd: int, robot: str, name: str) -> tuple[bytes, str] | None:
+        """The bytes and revision a write to ``<robot>/<name>.json`` would replace (in the
+        robot folder ``fd``), or None; :class:`FileAccessError` for a link or a non-regular
+        file there, which the store never replaces."""
+        shown = f"{robot}/{name}.json"
+        try:
+            st = os.stat(f"{name}.json", dir_fd=fd, follow_symlinks=False)
+        except FileNotFoundError:
+            return None
+        if stat.S_ISLNK(st.st_mode):
+            raise FileAccessError(
+                shown,
+                "is a symbolic link: the store does not write through links (replace it "
+                "by a regular file or remove it on disk)",
+            )
+        try:
+            data = read_regular(
+                f"{name}.json",
+                limit=MAX_FILE_BYTES,
+                display=shown,
+                dir_fd=fd,
+                follow_symlinks=False,
+            ).data
+        except FileAccessError as exc:
+            if exc.missing:
+                return None
+            raise FileAccessError(shown, f"{exc.reason}: the store will not replace it") from None
+        return data, revision_of(data)
 
     # ------------------------------------------------------------------ writing
 
@@ -234,17 +401,24 @@ class KickStore:
 
         ``if_match`` is the revision being replaced (``*``: whatever is there). Creating a new
         kick needs none; replacing needs one, and it must be current (else
-        :class:`ConflictError`, nothing written).
+        :class:`ConflictError`, nothing written). A link or non-regular file at the name, or a
+        robot folder that is a link or a file, is refused (:class:`UnsafeFileError`).
         """
+        robot, name = check_name(kick.robot, "robot"), check_name(kick.name, "name")
         data = dump_kick(kick).encode("utf-8")
-        path = self.path(kick.robot, kick.name)
         expected = normalize_etag(if_match)
-        with self._locked():
-            current = self.read(kick.robot, kick.name)
+        shown = f"{robot}/{name}.json"
+        with (
+            self._locked(),
+            self._writing(f"saving {shown}"),
+            self._folder((robot,), create=True) as fd,
+        ):
+            assert fd is not None
+            current = self._current_for_write(fd, robot, name)
             if current is None:
                 if expected not in (None, "*"):
                     raise ConflictError(
-                        f"{kick.robot}/{kick.name} was deleted since revision {expected} was "
+                        f"{robot}/{name} was deleted since revision {expected} was "
                         f"read: nothing was written",
                         None,
                     )
@@ -252,75 +426,86 @@ class KickStore:
                 old, rev = current
                 if expected is None:
                     raise PreconditionRequiredError(
-                        f"{kick.robot}/{kick.name} exists (revision {rev}): replacing it needs "
+                        f"{robot}/{name} exists (revision {rev}): replacing it needs "
                         f"If-Match with the revision you read"
                     )
                 if expected not in ("*", rev):
                     raise ConflictError(
-                        f"{kick.robot}/{kick.name} changed since revision {expected} was read "
+                        f"{robot}/{name} changed since revision {expected} was read "
                         f"(now {rev}): nothing was written",
                         rev,
                     )
                 if old == data:
                     return rev, False
-                self._keep(kick.robot, kick.name, old)
-            atomic_write(path, data)
+                self._keep(robot, name, old)
+            atomic_write_at(fd, f"{name}.json", data, shown)
         return revision_of(data), current is None
 
     def delete(self, robot: str, name: str, if_match: str | None) -> None:
         """Delete a kick, keeping its last version in the history; revision-checked."""
-        path = self.path(robot, name)
+        check_name(robot, "robot")
+        check_name(name, "name")
         expected = normalize_etag(if_match)
-        with self._locked():
-            current = self.read(robot, name)
-            if current is None:
-                raise NotFoundError(f"no kick {robot}/{name} in the store")
-            old, rev = current
-            if expected is None:
-                raise PreconditionRequiredError(
-                    f"deleting {robot}/{name} needs If-Match with its revision ({rev})"
-                )
-            if expected not in ("*", rev):
-                raise ConflictError(
-                    f"{robot}/{name} changed since revision {expected} was read (now {rev}): "
-                    f"nothing was deleted",
-                    rev,
-                )
-            self._keep(robot, name, old)
-            path.unlink()
-            self._results_path(robot, name).unlink(missing_ok=True)
+        with self._locked(), self._writing(f"deleting {robot}/{name}.json"):
+            with self._folder((robot,), create=False) as fd:
+                current = None if fd is None else self._current_for_write(fd, robot, name)
+                if fd is None or current is None:
+                    raise NotFoundError(f"no kick {robot}/{name} in the store")
+                old, rev = current
+                if expected is None:
+                    raise PreconditionRequiredError(
+                        f"deleting {robot}/{name} needs If-Match with its revision ({rev})"
+                    )
+                if expected not in ("*", rev):
+                    raise ConflictError(
+                        f"{robot}/{name} changed since revision {expected} was read (now {rev}): "
+                        f"nothing was deleted",
+                        rev,
+                    )
+                self._keep(robot, name, old)
+                os.unlink(f"{name}.json", dir_fd=fd)
+            with self._folder((RESULTS_DIR, robot), create=False) as rfd:
+                if rfd is not None:
+                    with contextlib.suppress(FileNotFoundError):
+                        os.unlink(f"{name}.json", dir_fd=rfd)
 
     # ------------------------------------------------------------------ history
 
     def _keep(self, robot: str, name: str, data: bytes) -> None:
-        folder = self._history_dir(robot, name)
-        folder.mkdir(parents=True, exist_ok=True)
-        now = time.time()
-        entry = folder / f"{_stamp(now)}-{revision_of(data)}.json"
-        while entry.exists():  # two saves within a microsecond
-            now += 1e-6
-            entry = folder / f"{_stamp(now)}-{revision_of(data)}.json"
-        atomic_write(entry, data)
-        for old in self._entries(folder)[HISTORY_KEEP:]:
-            old.unlink(missing_ok=True)
-
-    @staticmethod
-    def _entries(folder: Path) -> list[Path]:
-        if not folder.is_dir():
-            return []
-        files = [p for p in folder.glob("*.json") if _HISTORY_RE.fullmatch(p.stem)]
-        return sorted(files, key=lambda p: p.stem, reverse=True)
+        with self._folder((HISTORY_DIR, robot, name), create=True) as fd:
+            assert fd is not None
+            now = time.time()
+            entry = f"{_stamp(now)}-{revision_of(data)}.json"
+            while _exists(fd, entry):  # two saves within a microsecond
+                now += 1e-6
+                entry = f"{_stamp(now)}-{revision_of(data)}.json"
+            atomic_write_at(fd, entry, data, f"{HISTORY_DIR}/{robot}/{name}/{entry}")
+            for old in _entries(fd)[HISTORY_KEEP:]:
+                with contextlib.suppress(FileNotFoundError):
+                    os.unlink(f"{old}.json", dir_fd=fd)
 
     def history(self, robot: str, name: str) -> list[HistoryEntry]:
-        """Replaced versions of a kick, newest first."""
+        """Replaced versions of a kick, newest first (regular files only)."""
         check_name(robot, "robot")
         check_name(name, "name")
         out = []
-        for p in self._entries(self._history_dir(robot, name)):
-            stamp, rev = p.stem.rsplit("-", 1)
-            saved = calendar.timegm(time.strptime(stamp[:15], "%Y%m%dT%H%M%S"))
-            saved += float("0" + stamp[15:-1])
-            out.append(HistoryEntry(p.stem, rev, saved, p.stat().st_size))
+        try:
+            with self._folder((HISTORY_DIR, robot, name), create=False) as fd:
+                if fd is None:
+                    return []
+                for stem in _entries(fd):
+                    try:
+                        st = os.stat(f"{stem}.json", dir_fd=fd, follow_symlinks=False)
+                    except OSError:
+                        continue
+                    if not stat.S_ISREG(st.st_mode):
+                        continue
+                    stamp, rev = stem.rsplit("-", 1)
+                    saved = calendar.timegm(time.strptime(stamp[:15], "%Y%m%dT%H%M%S"))
+                    saved += float("0" + stamp[15:-1])
+                    out.append(HistoryEntry(stem, rev, saved, st.st_size))
+        except (FileAccessError, OSError):
+            return []
         return out
 
     def read_history(self, robot: str, name: str, entry: str) -> bytes:
@@ -328,37 +513,85 @@ class KickStore:
         check_name(robot, "robot")
         check_name(name, "name")
         if not isinstance(entry, str) or _HISTORY_RE.fullmatch(entry) is None:
-            raise BadNameError(f"history entry {entry!r} is not an entry id")
-        path = self._inside(self._history_dir(robot, name) / f"{entry}.json")
+            raise BadNameError(f"history entry {entry!r:.80} is not an entry id")
+        missing = NotFoundError(f"no history entry {entry} for {robot}/{name}")
         try:
-            return path.read_bytes()
-        except FileNotFoundError:
-            raise NotFoundError(f"no history entry {entry} for {robot}/{name}") from None
+            with self._folder((HISTORY_DIR, robot, name), create=False) as fd:
+                if fd is None:
+                    raise missing
+                return read_regular(
+                    f"{entry}.json",
+                    limit=MAX_FILE_BYTES,
+                    display=f"{HISTORY_DIR}/{robot}/{name}/{entry}.json",
+                    dir_fd=fd,
+                    follow_symlinks=False,
+                ).data
+        except FileAccessError as exc:
+            if exc.missing:
+                raise missing from None
+            raise InvalidKickError(f"{exc}: not a readable history entry") from None
 
     # ------------------------------------------------------------------ results
 
     def save_result(self, robot: str, name: str, revision: str, result: dict[str, Any]) -> None:
         """Remember the simulated figures of revision ``revision`` of a kick."""
+        check_name(robot, "robot")
+        check_name(name, "name")
         doc = {"revision": revision, "saved": time.time(), "result": result}
-        atomic_write(
-            self._results_path(check_name(robot, "robot"), check_name(name, "name")),
-            (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode(),
-        )
+        data = (json.dumps(doc, indent=2, allow_nan=False) + "\n").encode()
+        shown = f"{RESULTS_DIR}/{robot}/{name}.json"
+        with (
+            self._writing(f"saving {shown}"),
+            self._folder((RESULTS_DIR, robot), create=True) as fd,
+        ):
+            assert fd is not None
+            atomic_write_at(fd, f"{name}.json", data, shown)
 
     def save_result_if_unchanged(self, kick: Kick, result: dict[str, Any]) -> bool:
         """Remember ``result`` as the figures of the stored ``<robot>/<name>`` when the stored
         bytes are exactly ``kick``'s (so figures never attach to another version); True if
         saved."""
-        stored = self.read(kick.robot, kick.name)
+        try:
+            stored = self.read(kick.robot, kick.name)
+        except StoreError:
+            return False
         if stored is None or stored[0] != dump_kick(kick).encode("utf-8"):
             return False
         self.save_result(kick.robot, kick.name, stored[1], result)
         return True
 
     def last_result(self, robot: str, name: str) -> dict[str, Any] | None:
-        """``{"revision", "saved", "result"}`` of the last simulation, or None."""
+        """``{"revision", "saved", "result"}`` of the last simulation, or None (also when the
+        file is unreadable or not what this store writes)."""
+        check_name(robot, "robot")
+        check_name(name, "name")
         try:
-            doc = json.loads(self._results_path(robot, name).read_text())
-        except (FileNotFoundError, ValueError):
+            with self._folder((RESULTS_DIR, robot), create=False) as fd:
+                if fd is None:
+                    return None
+                data = read_regular(
+                    f"{name}.json", limit=MAX_FILE_BYTES, dir_fd=fd, follow_symlinks=False
+                ).data
+            doc = parse_json(data)
+            json.dumps(doc, allow_nan=False)  # only what this store writes: plain JSON
+        except (StoreError, KickFileError, FileAccessError, OSError, TypeError, ValueError):
             return None
-        return doc if isinstance(doc, dict) else None
+        return dict(doc) if isinstance(doc, dict) else None
+
+
+def _exists(dir_fd: int, name: str) -> bool:
+    try:
+        os.stat(name, dir_fd=dir_fd, follow_symlinks=False)
+    except FileNotFoundError:
+        return False
+    return True
+
+
+def _entries(dir_fd: int) -> list[str]:
+    """History entry ids in the folder ``dir_fd``, newest first."""
+    stems = [
+        n.removesuffix(".json")
+        for n in os.listdir(dir_fd)
+        if n.endswith(".json") and _HISTORY_RE.fullmatch(n.removesuffix(".json"))
+    ]
+    return sorted(stems, reverse=True)
