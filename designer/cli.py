@@ -1,18 +1,24 @@
 """The ``kick-designer`` command line: one module per subcommand in :mod:`designer.commands`.
 
 Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args) -> int``.
-Every subcommand takes ``--robots DIR``. Errors this library raises on purpose are printed as one
-message (exit 2), never as a traceback.
+Every subcommand takes ``--robots DIR``. Exit codes: 0 done; 1 an invalid kick file or kick, or
+work beyond :mod:`designer.limits`; 2 an I/O or usage error (a missing or unreadable file, a bad
+option). Errors this library raises on purpose are printed as one message, never as a
+traceback; options must be spelt out (no abbreviations), and a misspelt one shows the usage of
+the subcommand it was given to.
 """
 
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
 import sys
 from collections.abc import Sequence
 
-from .errors import KickDesignerError
+from .errors import KickDesignerError, KickFileError, WorkLimitError
+from .files import FileAccessError
+from .kickfile import cap_problems
 
 COMMANDS = (
     "validate",
@@ -29,7 +35,7 @@ COMMANDS = (
 
 
 def _common() -> argparse.ArgumentParser:
-    common = argparse.ArgumentParser(add_help=False)
+    common = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
     common.add_argument(
         "--robots",
         metavar="DIR",
@@ -43,6 +49,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="kick-designer",
         description="Design, validate, simulate and export humanoid robot kicks.",
+        epilog="exit codes: 0 done, 1 invalid kick (or too much work), 2 I/O or usage error",
+        allow_abbrev=False,
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     common = _common()
@@ -53,22 +61,61 @@ def build_parser() -> argparse.ArgumentParser:
             if exc.name and exc.name.startswith("designer.commands"):
                 continue  # command not installed in this build
             raise
-        p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP, parents=[common])
+        p = sub.add_parser(
+            module.NAME,
+            help=module.HELP,
+            description=module.HELP,
+            parents=[common],
+            allow_abbrev=False,
+        )
         module.add_arguments(p)
-        p.set_defaults(_run=module.run)
+        p.set_defaults(_run=module.run, _parser=p)
     return parser
+
+
+def _unknown(sub: argparse.ArgumentParser, extras: list[str]) -> str:
+    """``unrecognized arguments: ...``, with the closest option when one is near."""
+    known = [s for a in sub._actions for s in a.option_strings]
+    hints = []
+    for arg in extras:
+        if arg.startswith("--"):
+            close = difflib.get_close_matches(arg.split("=", 1)[0], known, n=1)
+            if close:
+                hints.append(f"{arg}: did you mean {close[0]}?")
+    message = f"unrecognized arguments: {' '.join(extras)}"
+    return message + ("" if not hints else " (" + "; ".join(hints) + ")")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extras = parser.parse_known_args(argv)
+    if extras:
+        sub = getattr(args, "_parser", parser)
+        sub.error(_unknown(sub, extras))  # exits 2 with the subcommand's usage
     try:
         return int(args._run(args))
-    except KickDesignerError as exc:
+    except KickFileError as exc:
+        for p in cap_problems(exc.problems):
+            print(p.format(exc.source), file=sys.stderr)
+        what = exc.source or "the kick"
+        print(f"kick-designer {args.command}: {what} is invalid", file=sys.stderr)
+        return 1
+    except WorkLimitError as exc:
+        where = f"{exc.field}: " if exc.field else ""
+        print(f"kick-designer {args.command}: {where}{exc.message}", file=sys.stderr)
+        return 1
+    except FileAccessError as exc:
         print(f"kick-designer {args.command}: {exc}", file=sys.stderr)
         return 2
+    except KickDesignerError as exc:
+        first, *rest = str(exc).splitlines() or [type(exc).__name__]
+        print(f"kick-designer {args.command}: {first}", file=sys.stderr)
+        for line in rest:
+            print(f"  {line}", file=sys.stderr)
+        return 2
     except OSError as exc:
-        print(f"kick-designer {args.command}: {exc}", file=sys.stderr)
+        name = f"{exc.filename}: " if exc.filename else ""
+        print(f"kick-designer {args.command}: {name}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import shutil
+import stat
 import threading
 from pathlib import Path
 
@@ -155,3 +157,120 @@ def test_results_are_kept_with_their_revision(store: KickStore) -> None:
     assert doc["revision"] == rev
     assert doc["result"] == {"distance_m": 1.5}
     assert store.last_result("darwin_op", "front_left") is None
+
+
+# ---------------------------------------------------------------------------- hostile files
+
+
+def test_store_error_is_a_kick_designer_error() -> None:
+    from designer.errors import KickDesignerError
+    from server.store import StoreError
+
+    assert issubclass(StoreError, KickDesignerError)
+
+
+def test_listing_survives_hand_made_trouble(store: KickStore, tmp_path: Path) -> None:
+    """A folder named x.json, a FIFO, a 2 GiB sparse file, a link loop, a robot 'folder' that
+    is a file: none raises anything but StoreError, each is refused with a relative path."""
+    from server.store import InvalidKickError, StoreError
+
+    folder = store.root / "darwin_op"
+    (folder / "dir_kick.json").mkdir()
+    os.mkfifo(folder / "fifo_kick.json")
+    with open(folder / "huge.json", "wb") as f:
+        f.truncate(2 * 1024**3)
+    (folder / "loop.json").symlink_to("loop.json")
+    (folder / "alias.json").symlink_to("front_right.json")
+    (store.root / "filebot").write_text("not a folder")
+    names = store.names("darwin_op")
+    for bad in ("dir_kick", "fifo_kick", "huge", "loop", "alias"):
+        assert bad in names
+        with pytest.raises(InvalidKickError) as info:
+            store.get("darwin_op", bad)
+        text = info.value.message + " ".join(p.message for p in info.value.problems)
+        assert str(tmp_path) not in text and f"darwin_op/{bad}.json" in text
+    assert "2147483648 bytes" in str(
+        pytest.raises(StoreError, store.get, "darwin_op", "huge").value.problems
+    )
+    assert "filebot" not in store.robots()
+    assert store.names("filebot") == []
+    with pytest.raises(StoreError):
+        store.get("filebot", "front_right")
+    assert store.get("darwin_op", "front_right").kick.name == "front_right"
+
+
+def test_put_through_a_link_is_refused(store: KickStore) -> None:
+    from server.store import UnsafeFileError
+
+    folder = store.root / "darwin_op"
+    before = (folder / "front_right.json").read_bytes()
+    (folder / "alias.json").symlink_to("front_right.json")
+    kick = store.get("darwin_op", "front_right").kick.model_copy(
+        update={"name": "alias", "description": "overwritten?"}
+    )
+    with pytest.raises(UnsafeFileError, match="symbolic link"):
+        store.put(kick, "*")
+    assert (folder / "front_right.json").read_bytes() == before
+    assert (folder / "alias.json").is_symlink()
+    with pytest.raises(UnsafeFileError):
+        store.delete("darwin_op", "alias", "*")
+
+
+def test_robot_folder_link_and_file_are_refused_for_writes(
+    store: KickStore, tmp_path: Path
+) -> None:
+    from server.store import UnsafeFileError
+
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (store.root / "linkbot").symlink_to(outside)
+    (store.root / "filebot").write_text("x")
+    kick = store.get("darwin_op", "front_right").kick
+    for robot in ("linkbot", "filebot"):
+        with pytest.raises(UnsafeFileError) as info:
+            store.put(kick.model_copy(update={"robot": robot}), None)
+        assert str(tmp_path) not in info.value.message
+    assert list(outside.iterdir()) == []
+
+
+def test_lock_file_link_is_refused(store: KickStore, tmp_path: Path) -> None:
+    from server.store import UnsafeFileError
+
+    hist = store.root / ".history"
+    hist.mkdir(exist_ok=True)
+    (hist / ".lock").unlink(missing_ok=True)
+    target = tmp_path / "created_outside"
+    (hist / ".lock").symlink_to(target)
+    stored = store.get("darwin_op", "front_right")
+    with pytest.raises(UnsafeFileError, match="lock"):
+        store.put(longer(stored.kick, 0.9), stored.revision)
+    assert not target.exists()
+    assert store.get("darwin_op", "front_right").data == stored.data
+
+
+def test_history_folder_link_is_not_followed(store: KickStore, tmp_path: Path) -> None:
+    from server.store import UnsafeFileError
+
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    (store.root / ".history" / "darwin_op").mkdir(parents=True, exist_ok=True)
+    (store.root / ".history" / "darwin_op" / "front_right").symlink_to(outside)
+    stored = store.get("darwin_op", "front_right")
+    with pytest.raises(UnsafeFileError):
+        store.put(longer(stored.kick, 0.9), stored.revision)
+    assert list(outside.iterdir()) == []
+    assert store.get("darwin_op", "front_right").data == stored.data
+
+
+def test_save_keeps_the_mode_of_the_replaced_file(store: KickStore) -> None:
+    path = store.root / "darwin_op" / "front_right.json"
+    path.chmod(0o644)
+    stored = store.get("darwin_op", "front_right")
+    store.put(longer(stored.kick, 0.9), stored.revision)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644
+    old = os.umask(0o022)
+    try:
+        store.put(stored.kick.model_copy(update={"name": "brand_new"}), None)
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((store.root / "darwin_op" / "brand_new.json").stat().st_mode) == 0o644

@@ -6,10 +6,10 @@ import argparse
 import sys
 
 from ..export import FORMATS, export_bytes
-from ..kickfile import atomic_write
 from ..platform import load_robot
 from ..trajectory import generate
 from ..validate import check_file
+from .common import OUTPUT_HELP, fail, print_problems, write_output
 
 NAME = "export"
 HELP = "export a valid kick as a joint trajectory for a robot's motion player"
@@ -25,8 +25,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--format", choices=FORMATS, default="csv", help="output format (default csv)")
     p.add_argument(
-        "-o", "--output", required=True, metavar="OUT", help="file to write ('-' for stdout)"
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUT",
+        help=f"file to write ('-' for stdout). {OUTPUT_HELP}",
     )
+    p.add_argument("--force", action="store_true", help="replace a read-only OUT")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -37,14 +42,11 @@ def run(args: argparse.Namespace) -> int:
         return 2
     kick, report = check_file(args.file, args.robots)
     if kick is None or not report.ok:
-        for p in report.errors:
-            print(p.format(args.file), file=sys.stderr)
-        print(f"kick-designer export: {args.file} is invalid: nothing exported", file=sys.stderr)
-        return 1
+        print_problems(report.errors, args.file)
+        return fail(NAME, f"{args.file} is invalid: nothing exported", 1)
     robot = load_robot(kick.robot, args.robots)
     data = export_bytes(kick, generate(kick, robot, args.rate), args.format)
     if args.output == "-":
         sys.stdout.buffer.write(data)
-    else:
-        atomic_write(args.output, data)
-    return 0
+        return 0
+    return write_output(NAME, args.output, data, force=args.force)

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
-from ..errors import KickFileError
-from ..kickfile import load_kick, save_kick
+from ..kickfile import dump_kick
 from ..mirror import mirror_kick
+from .common import OUTPUT_HELP, load_or_exit, write_output
 
 NAME = "mirror"
 HELP = "mirror a kick left/right (y, roll, yaw negated; left and right swapped)"
@@ -15,15 +14,14 @@ HELP = "mirror a kick left/right (y, roll, yaw negated; left and right swapped)"
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", metavar="IN", help="kick file to mirror")
-    p.add_argument("output", metavar="OUT", help="kick file to write")
+    p.add_argument("output", metavar="OUT", help=f"kick file to write. {OUTPUT_HELP}")
+    p.add_argument("--force", action="store_true", help="replace a read-only OUT")
     p.add_argument("--name", help="name of the mirrored kick (default: left/right swapped)")
 
 
 def run(args: argparse.Namespace) -> int:
-    try:
-        kick = load_kick(args.input)
-    except KickFileError as exc:
-        print(exc, file=sys.stderr)
-        return 1
-    save_kick(mirror_kick(kick, args.name), args.output)
-    return 0
+    kick = load_or_exit(NAME, args.input)
+    if isinstance(kick, int):
+        return kick
+    data = dump_kick(mirror_kick(kick, args.name)).encode("utf-8")
+    return write_output(NAME, args.output, data, force=args.force)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .simulate import add_force, ball_offset_or_exit, load_or_report
+
 NAME = "render"
 HELP = "render the simulated kick off-screen to an .mp4 or .gif (OSMesa or EGL)"
 
@@ -23,13 +25,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="ball placement, m (forward, left), from touching the kick foot's striking edge",
     )
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
+    add_force(p)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..sim.render import RenderError, write_video
     from ..sim.run import SimOptions, simulate
     from ..sim.world import scene_for
-    from .simulate import load_or_report
 
     if not str(args.output).lower().endswith((".mp4", ".gif")):
         print(
@@ -37,11 +39,13 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
-    loaded = load_or_report(NAME, args.file, args.robots)
-    if loaded is None:
-        return 1
+    loaded = load_or_report(NAME, args.file, args.robots, args.force)
+    if isinstance(loaded, int):
+        return loaded
     kick, robot = loaded
-    offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
+    offset = ball_offset_or_exit(NAME, kick, robot, args.ball_offset)
+    if isinstance(offset, int):
+        return offset
     run_ = simulate(
         kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
     )

@@ -6,9 +6,9 @@ import argparse
 import json
 import sys
 
-from ..errors import KickDesignerError, KickFileError
-from ..kickfile import Kick, load_kick
-from ..platform import Robot, load_robot
+from ..kickfile import Kick
+from ..platform import Robot
+from .common import EXIT_USAGE, fail, load_checked, plural
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -33,7 +33,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="servos lose torque linearly with speed, none at the no-load speed (stricter)",
     )
-    p.add_argument("--trials", type=int, default=1, metavar="N", help="number of runs")
+    p.add_argument(
+        "--trials",
+        type=int,
+        default=1,
+        metavar="N",
+        help="number of runs; more than 1 needs --randomize (N unperturbed runs are identical)",
+    )
     p.add_argument(
         "--randomize",
         action="store_true",
@@ -44,6 +50,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--jobs", type=int, default=None, metavar="J", help="processes (default: all cores)"
     )
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_force(p)
     p.add_argument(
         "--record",
         metavar="OUT.npz",
@@ -51,27 +58,38 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
-def load_for_sim(path: str, robots: str | None) -> tuple[Kick, Robot]:
-    """The kick and its robot; :class:`KickFileError` or a clear :class:`KickDesignerError`."""
-    kick = load_kick(path)
-    if kick.type != "stationary":
-        raise KickDesignerError(
-            f"{path}: a {kick.type!r} kick: the simulator plays stationary kicks only"
+def add_force(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="run a kick that fails validation (its problems are printed as warnings)",
+    )
+
+
+def ball_offset_or_exit(
+    command: str, kick: Kick, robot: Robot, values: tuple[float, float]
+) -> tuple[float, float] | int:
+    """The ``--ball-offset`` as floats, or exit 2 after saying why it puts the ball into a foot
+    (:func:`designer.sim.placement.ball_offset_problem`)."""
+    from ..sim.placement import ball_offset_problem
+
+    offset = (float(values[0]), float(values[1]))
+    if not all(abs(v) <= 1.0 for v in offset):
+        return fail(
+            command, f"--ball-offset {offset[0]:g} {offset[1]:g}: each must be in [-1, 1] m"
         )
-    return kick, load_robot(kick.robot, robots)
+    problem = ball_offset_problem(robot, kick, offset)
+    if problem is not None:
+        return fail(command, problem)
+    return offset
 
 
-def load_or_report(command: str, path: str, robots: str | None) -> tuple[Kick, Robot] | None:
-    """:func:`load_for_sim`, or None after printing why (the file's problems, a missing file)
-    on stderr; the command then exits 1."""
-    try:
-        return load_for_sim(path, robots)
-    except KickFileError as exc:
-        for p in exc.problems:
-            print(p.format(exc.source), file=sys.stderr)
-    except FileNotFoundError:
-        print(f"kick-designer {command}: {path}: no such file", file=sys.stderr)
-    return None
+def load_or_report(
+    command: str, path: str, robots: str | None, force: bool = False
+) -> tuple[Kick, Robot] | int:
+    """The stationary kick at ``path`` and its robot, validated; or an exit code after printing
+    why not (2: missing or unreadable file, 1: invalid kick unless ``force``)."""
+    return load_checked(command, path, robots, force=force)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -84,11 +102,20 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs is not None and args.jobs < 1:
         print("kick-designer simulate: --jobs must be at least 1", file=sys.stderr)
         return 2
-    loaded = load_or_report(NAME, args.file, args.robots)
-    if loaded is None:
-        return 1
+    if args.trials > 1 and not args.randomize:
+        return fail(
+            NAME,
+            f"--trials {args.trials} without --randomize would run {args.trials} identical "
+            "simulations: add --randomize to perturb each trial",
+            EXIT_USAGE,
+        )
+    loaded = load_or_report(NAME, args.file, args.robots, args.force)
+    if isinstance(loaded, int):
+        return loaded
     kick, robot = loaded
-    offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
+    offset = ball_offset_or_exit(NAME, kick, robot, args.ball_offset)
+    if isinstance(offset, int):
+        return offset
     stabilize = not args.no_stabilizer
     if args.trials == 1 and not args.randomize:
         run_ = simulate(
@@ -152,13 +179,13 @@ def run(args: argparse.Namespace) -> int:
         return "n/a" if x["mean"] is None else f"{x['mean']:.2f} ± {x['std']:.2f}"
 
     print(
-        f"{robot.id}/{kick.name}: {doc['trials']} trials"
+        f"{robot.id}/{kick.name}: {plural(doc['trials'], 'trial')}"
         f"{' (randomised, seed ' + str(args.seed) + ')' if args.randomize else ''},"
-        f" {doc['falls']} falls, stabiliser {'on' if stabilize else 'off'}"
+        f" {plural(doc['falls'], 'fall')}, stabiliser {'on' if stabilize else 'off'}"
     )
     print(f"  distance {ms(d)} m, start time {ms(s)} s, total time {ms(tt)} s")
     print(
         f"  direction {ms(doc['direction_deg'])} deg, ball speed {ms(doc['ball_speed_mps'])} m/s,"
-        f" torque warnings in {doc['torque_warnings']} trials"
+        f" torque warnings in {plural(doc['torque_warnings'], 'trial')}"
     )
     return 0

@@ -6,8 +6,9 @@ import argparse
 import json
 import sys
 
-from ..kickfile import save_kick
-from .simulate import load_or_report
+from ..kickfile import dump_kick
+from .common import OUTPUT_HELP, check_output, write_output
+from .simulate import add_force, load_or_report
 
 NAME = "tune"
 HELP = (
@@ -18,7 +19,13 @@ HELP = (
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="kick file (.json)")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="tuned kick file to write")
+    p.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUT",
+        help=f"tuned kick file to write. {OUTPUT_HELP}",
+    )
     p.add_argument("--iterations", type=int, default=10, metavar="N", help="generations (10)")
     p.add_argument(
         "--popsize", type=int, default=5, metavar="P", help="candidates per knob per generation (5)"
@@ -41,6 +48,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--jobs", type=int, default=1, metavar="J", help="processes (1)")
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_force(p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -58,9 +66,12 @@ def run(args: argparse.Namespace) -> int:
         if value <= 0:
             print(f"kick-designer tune: --span {unit} = {value}: must be > 0", file=sys.stderr)
             return 2
-    loaded = load_or_report(NAME, args.file, args.robots)
-    if loaded is None:
-        return 1
+    code = check_output(NAME, args.output, force=args.force)
+    if code:
+        return code
+    loaded = load_or_report(NAME, args.file, args.robots, args.force)
+    if isinstance(loaded, int):
+        return loaded
     kick, robot = loaded
     with progress_bar(args.iterations, f"tune {robot.id}/{kick.name}") as bar:
         result = tune(
@@ -74,7 +85,9 @@ def run(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             progress=bar.update,
         )
-    save_kick(result.kick, args.output)
+    code = write_output(NAME, args.output, dump_kick(result.kick).encode("utf-8"), force=args.force)
+    if code:
+        return code
     doc = {
         "before": result.before.to_json(),
         "after": result.after.to_json(),

@@ -1,0 +1,124 @@
+"""What the subcommands share: plurals, checked kick loading, and output files.
+
+Exit codes of every command: 0 done, 1 an invalid kick (or work beyond
+:mod:`designer.limits`), 2 an I/O or usage error (a missing or unreadable file, a bad option).
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import sys
+
+from ..errors import KickFileError, Problem
+from ..files import FileAccessError, atomic_write
+from ..kickfile import Kick, cap_problems, load_kick
+from ..platform import Robot, load_robot
+
+EXIT_INVALID = 1
+EXIT_USAGE = 2
+
+OUTPUT_HELP = (
+    "An existing OUT is replaced atomically and keeps its permissions; a read-only OUT is "
+    "refused unless --force; a symbolic link at OUT is refused (never written through); the "
+    "folder of OUT must exist (it is not created)."
+)
+
+
+def plural(n: int, word: str, many: str | None = None) -> str:
+    """``"1 error"``, ``"2 errors"``, ``"0 errors"``."""
+    return f"{n} {word if n == 1 else (many or word + 's')}"
+
+
+def fail(command: str, message: str, code: int = EXIT_USAGE) -> int:
+    """Print ``kick-designer COMMAND: message`` on stderr; return ``code``."""
+    print(f"kick-designer {command}: {message}", file=sys.stderr)
+    return code
+
+
+def print_problems(problems: list[Problem], source: str | None) -> None:
+    for p in cap_problems(problems):
+        print(p.format(source), file=sys.stderr)
+
+
+def load_checked(
+    command: str, path: str, robots: str | None, *, force: bool, stationary: bool = True
+) -> tuple[Kick, Robot] | int:
+    """The kick at ``path`` and its robot, validated against it; or the exit code after
+    printing why not on stderr: 2 for a missing or unreadable file, 1 for a kick that fails
+    validation (unless ``force``: then its problems are printed as warnings and it is used)."""
+    from ..validate import validate_kick
+
+    try:
+        kick = load_kick(path)
+    except FileAccessError as exc:
+        return fail(command, str(exc))
+    except KickFileError as exc:
+        print_problems(exc.problems, exc.source)
+        return fail(command, f"{path} is not a valid kick file", EXIT_INVALID)
+    if stationary and kick.type != "stationary":
+        return fail(
+            command, f"{path}: a {kick.type!r} kick: the simulator plays stationary kicks only"
+        )
+    robot = load_robot(kick.robot, robots)
+    report = validate_kick(kick, robot)
+    if not report.ok:
+        if not force:
+            print_problems(report.errors, path)
+            return fail(
+                command,
+                f"{path} fails validation ({plural(len(report.errors), 'error')}): not run "
+                "(--force runs it anyway)",
+                EXIT_INVALID,
+            )
+        for p in cap_problems(report.errors):
+            print(f"warning (--force): {p.format(path)}", file=sys.stderr)
+    return kick, robot
+
+
+def is_read_only(path: str | os.PathLike[str]) -> bool:
+    """Whether an existing regular file has no write permission (for anyone, or for us)."""
+    try:
+        st = os.stat(path, follow_symlinks=False)
+    except OSError:
+        return False
+    if not stat.S_ISREG(st.st_mode):
+        return False
+    return st.st_mode & 0o222 == 0 or not os.access(path, os.W_OK)
+
+
+def check_output(command: str, path: str, *, force: bool) -> int:
+    """0 if ``path`` may be written as :data:`OUTPUT_HELP` says, else 2 after printing why not
+    (checked before long work, so that its result is not lost)."""
+    if is_read_only(path) and not force:
+        return fail(command, f"{path} is read-only: not replaced (--force replaces it)")
+    if os.path.islink(path):
+        return fail(command, f"{path} is a symbolic link: refusing to write through it")
+    folder = os.path.dirname(path) or "."
+    if not os.path.isdir(folder):
+        return fail(command, f"{path}: its folder {folder} does not exist")
+    return 0
+
+
+def write_output(command: str, path: str, data: bytes, *, force: bool) -> int:
+    """Write ``data`` to ``path`` as :data:`OUTPUT_HELP` says; 0, or 2 after printing why not."""
+    if is_read_only(path) and not force:
+        return fail(command, f"{path} is read-only: not replaced (--force replaces it)")
+    try:
+        atomic_write(path, data)
+    except FileAccessError as exc:
+        return fail(command, str(exc))
+    except OSError as exc:
+        return fail(command, f"{path}: {exc.strerror or exc}")
+    return 0
+
+
+def load_or_exit(command: str, path: str) -> Kick | int:
+    """The kick file at ``path`` (not checked against its robot), or an exit code."""
+    try:
+        return load_kick(path)
+    except FileAccessError as exc:
+        return fail(command, str(exc))
+    except KickFileError as exc:
+        print_problems(exc.problems, exc.source)
+        return fail(command, f"{path} is not a valid kick file", EXIT_INVALID)
