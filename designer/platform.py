@@ -21,6 +21,7 @@ import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .errors import PlatformError, UnknownRobotError
+from .files import FileAccessError, kind_problem, read_regular
 from .frames import FloatArray, IntArray
 from .kickfile import NAME_PATTERN, Pose
 
@@ -196,46 +197,74 @@ def _format_validation(error: ValidationError, where: str) -> str:
     return "\n".join(lines)
 
 
+MAX_PLATFORM_BYTES = 1024 * 1024
+"""Size limit of ``platform.toml`` (bytes)."""
+
+
+def _shown(folder: Path, name: str = "") -> str:
+    """A platform file as messages name it: relative to the platforms folder (``op3/model.xml``),
+    never the absolute path."""
+    return f"{folder.name}/{name}" if name else folder.name
+
+
 def _read_spec(folder: Path) -> PlatformSpec:
     path = folder / "platform.toml"
+    where = _shown(folder, "platform.toml")
     try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise PlatformError(f"{folder}: no platform.toml") from None
+        raw = read_regular(path, limit=MAX_PLATFORM_BYTES, display=where).data
+    except FileAccessError as exc:
+        if exc.missing:
+            raise PlatformError(f"{_shown(folder)}: no platform.toml") from None
+        raise PlatformError(str(exc)) from None
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise PlatformError(f"{where}: not UTF-8 text: byte {exc.start} is invalid") from None
     except tomllib.TOMLDecodeError as exc:
-        raise PlatformError(f"{path}: {exc}") from None
+        raise PlatformError(f"{where}: {exc}") from None
+    except RecursionError:
+        raise PlatformError(f"{where}: nested too deeply") from None
     try:
         spec = PlatformSpec.model_validate(data)
     except ValidationError as exc:
-        raise PlatformError(_format_validation(exc, str(path))) from None
+        raise PlatformError(_format_validation(exc, where)) from None
     if spec.id != folder.name:
-        raise PlatformError(f"{path}: id {spec.id!r} differs from its folder name {folder.name!r}")
+        raise PlatformError(f"{where}: id {spec.id!r} differs from its folder name {folder.name!r}")
     return spec
 
 
 def _build(folder: Path) -> Robot:
     spec = _read_spec(folder)
     model_path = folder / spec.model
+    shown_model = _shown(folder, spec.model)
+    try:
+        st = model_path.stat()
+    except OSError as exc:
+        raise PlatformError(f"{shown_model}: {exc.strerror or exc}") from None
+    problem = kind_problem(st.st_mode)
+    if problem is not None:  # a FIFO would block the model loader
+        raise PlatformError(f"{shown_model}: {problem}")
     try:
         mj_model = mujoco.MjModel.from_xml_path(str(model_path))
         pin_model = pin.buildModelFromMJCF(str(model_path))
     except (ValueError, RuntimeError, OSError) as exc:
-        raise PlatformError(f"{model_path}: {exc}") from None
+        text = str(exc).replace(str(folder.parent) + os.sep, "")
+        raise PlatformError(f"{shown_model}: {text}") from None
 
-    where = str(folder / "platform.toml")
+    where = _shown(folder, "platform.toml")
     if mj_model.njnt < 1 or mj_model.jnt_type[0] != mujoco.mjtJoint.mjJNT_FREE:
-        raise PlatformError(f"{model_path}: the root body must carry a free joint")
+        raise PlatformError(f"{shown_model}: the root body must carry a free joint")
     if mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_BODY, mj_model.jnt_bodyid[0]) != "torso":
-        raise PlatformError(f"{model_path}: the free joint's body must be named 'torso'")
+        raise PlatformError(f"{shown_model}: the free joint's body must be named 'torso'")
     for site in REQUIRED_SITES:
         if mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_SITE, site) < 0:
-            raise PlatformError(f"{model_path}: missing site {site!r}")
+            raise PlatformError(f"{shown_model}: missing site {site!r}")
     joint_names = tuple(
         mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(1, mj_model.njnt)
     )
     for j in range(1, mj_model.njnt):
         if mj_model.jnt_type[j] != mujoco.mjtJoint.mjJNT_HINGE:
-            raise PlatformError(f"{model_path}: joint {joint_names[j - 1]!r} is not a hinge")
+            raise PlatformError(f"{shown_model}: joint {joint_names[j - 1]!r} is not a hinge")
     actuated = {
         mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_JOINT, mj_model.actuator_trnid[a, 0])
         for a in range(mj_model.nu)
@@ -246,10 +275,10 @@ def _build(folder: Path) -> Robot:
             mj_model, mujoco.mjtObj.mjOBJ_JOINT, mj_model.actuator_trnid[a, 0]
         )
         if name != target:
-            raise PlatformError(f"{model_path}: actuator {name!r} must be named after its joint")
+            raise PlatformError(f"{shown_model}: actuator {name!r} must be named after its joint")
     missing = [j for j in joint_names if j not in actuated]
     if missing:
-        raise PlatformError(f"{model_path}: joints without a position actuator: {missing}")
+        raise PlatformError(f"{shown_model}: joints without a position actuator: {missing}")
 
     index = {name: i for i, name in enumerate(joint_names)}
     for side in ("left", "right"):
@@ -294,7 +323,7 @@ def _build(folder: Path) -> Robot:
     pin_index = []
     for name in joint_names:
         if not pin_model.existJointName(name):
-            raise PlatformError(f"{model_path}: pinocchio does not see joint {name!r}")
+            raise PlatformError(f"{shown_model}: pinocchio does not see joint {name!r}")
         pin_index.append(pin_model.joints[pin_model.getJointId(name)].idx_q)
 
     leg_length = _leg_length(mj_model, spec)
@@ -340,7 +369,13 @@ def list_robots(path: str | os.PathLike[str] | None = None) -> list[str]:
     root = robots_dir(path)
     if not root.is_dir():
         return []
-    return sorted(p.name for p in root.iterdir() if (p / "platform.toml").is_file())
+    try:
+        entries = list(root.iterdir())
+    except OSError:
+        return []
+    return sorted(
+        p.name for p in entries if NAME_RE.match(p.name) and (p / "platform.toml").is_file()
+    )
 
 
 _CACHE: dict[Path, tuple[tuple[int, ...], Robot]] = {}

@@ -501,7 +501,7 @@ class KickStore:
                     if not stat.S_ISREG(st.st_mode):
                         continue
                     stamp, rev = stem.rsplit("-", 1)
-                    saved = calendar.timegm(time.strptime(stamp[:15], "%Y%m%dT%H%M%S"))
+                    saved = float(calendar.timegm(time.strptime(stamp[:15], "%Y%m%dT%H%M%S")))
                     saved += float("0" + stamp[15:-1])
                     out.append(HistoryEntry(stem, rev, saved, st.st_size))
         except (FileAccessError, OSError):

@@ -1,8 +1,14 @@
 import json
+import os
+import shutil
+import stat
 import subprocess
 import sys
 
+import pytest
+
 from designer.cli import main
+from designer.commands.common import plural
 from designer.commands.schema import schema_text
 from designer.kickfile import load_kick
 
@@ -88,3 +94,188 @@ def test_robots_option_points_elsewhere(tmp_path, capsys):
 def test_robots_folder_that_does_not_exist(capsys):
     assert main(["robots", "--robots", "/no/such/folder"]) == 2
     assert "no such folder" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------------------- hostile files
+
+
+def _run(*args: str, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    """The command line in a subprocess (a hang fails the test instead of stalling it)."""
+    return subprocess.run(
+        [sys.executable, "-m", "designer.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        cwd=ROOT,
+    )
+
+
+def test_validate_folder_with_fifo_loop_deep_and_huge_numbers(tmp_path):
+    folder = tmp_path / "kicks"
+    folder.mkdir()
+    shutil.copy(KICKS / "darwin_op" / "front_right.json", folder / "good.json")
+    os.mkfifo(folder / "pipe.json")
+    (folder / "loop.json").symlink_to("loop.json")
+    (folder / "deep.json").write_text("[" * 10_000 + "]" * 10_000)
+    (folder / "digits.json").write_text('{"format": ' + "1" * 5000 + "}")
+    proc = _run("validate", str(folder))
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 2, out  # unreadable files: an I/O error
+    assert "Traceback" not in out
+    assert f"{folder / 'pipe.json'}: cannot be read: is a FIFO" in out
+    assert f"{folder / 'loop.json'}: cannot be read: symbolic link loop" in out
+    assert "nesting deeper than 32 levels" in out
+    assert f"{folder / 'digits.json'}: format: a number of 5000 digits" in out
+    assert "numbers may have at most 64 digits" in out
+    assert f"{folder / 'good.json'}: ok" in out  # the rest of the folder is still checked
+    assert "5 files, 2 invalid, 2 unreadable" in proc.stderr
+    # without the unreadable ones: invalid files give exit 1
+    (folder / "pipe.json").unlink()
+    (folder / "loop.json").unlink()
+    assert _run("validate", str(folder)).returncode == 1
+
+
+def test_validate_usage_errors(tmp_path, capsys):
+    (tmp_path / "empty").mkdir()
+    assert main(["validate", str(tmp_path / "empty")]) == 2
+    assert "holds no kick files" in capsys.readouterr().err
+    (tmp_path / "x.json").mkdir()
+    assert main(["validate", str(tmp_path / "x.json")]) == 2
+    assert "is a folder, not a kick file" in capsys.readouterr().err
+
+
+def test_validate_strict_says_what_failed_and_plurals(capsys):
+    path = str(KICKS / "darwin_op" / "front_right.json")  # valid, with one warning
+    assert main(["validate", path]) == 0
+    captured = capsys.readouterr()
+    assert f"{path}: ok (1 warning)" in captured.out
+    assert "1 file, 0 invalid" in captured.err
+    assert main(["validate", "--strict", path]) == 1
+    captured = capsys.readouterr()
+    assert f"{path}: fails --strict (1 warning, listed above)" in captured.out
+    assert "warning: " in captured.out and "ok" not in captured.out
+    assert main(["validate", str(BAD / "zero_duration.json")]) == 1
+    assert "invalid (1 error)" in capsys.readouterr().out
+
+
+def test_plural():
+    assert plural(1, "fall") == "1 fall"
+    assert plural(0, "fall") == "0 falls"
+    assert plural(2, "trial") == "2 trials"
+
+
+def test_export_output_rules(tmp_path, capsys):
+    kick = str(KICKS / "darwin_op" / "front_right.json")
+    read_only = tmp_path / "ro.csv"
+    read_only.write_text("keep")
+    read_only.chmod(0o444)
+    assert main(["export", kick, "-o", str(read_only)]) == 2
+    assert "read-only" in capsys.readouterr().err
+    assert read_only.read_text() == "keep"
+    assert main(["export", kick, "-o", str(read_only), "--force"]) == 0
+    assert read_only.read_text().startswith("time,")
+    assert stat.S_IMODE(read_only.stat().st_mode) == 0o444  # its mode is kept
+    target = tmp_path / "target.csv"
+    target.write_text("keep")
+    (tmp_path / "link.csv").symlink_to(target)
+    assert main(["export", kick, "-o", str(tmp_path / "link.csv")]) == 2
+    assert "symbolic link" in capsys.readouterr().err
+    assert target.read_text() == "keep"
+    assert main(["export", kick, "-o", str(tmp_path / "missing" / "k.csv")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert not (tmp_path / "missing").exists()
+    old = os.umask(0o022)
+    try:
+        assert main(["export", kick, "-o", str(tmp_path / "new.csv")]) == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "new.csv").stat().st_mode) == 0o644
+
+
+def test_export_help_says_what_happens_to_links_and_folders(capsys):
+    with pytest.raises(SystemExit):
+        main(["export", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "symbolic link at OUT is refused" in text
+    assert "folder of OUT must exist" in text
+    assert "--force" in text
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["validate", "{f}"],
+        ["export", "{f}", "-o", "{out}"],
+        ["mirror", "{f}", "{out}"],
+        ["simulate", "{f}"],
+        ["render", "{f}", "-o", "{out}.mp4"],
+        ["tune", "{f}", "-o", "{out}"],
+    ],
+)
+def test_missing_file_is_exit_2_with_one_line(args, tmp_path, capsys):
+    missing = str(tmp_path / "no_such.json")
+    argv = [a.format(f=missing, out=tmp_path / "out") for a in args]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no such file" in err[0] and "Errno" not in err[0], err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["simulate", "{f}"], ["render", "{f}", "-o", "{out}.mp4"], ["tune", "{f}", "-o", "{out}"]],
+)
+def test_sim_commands_refuse_invalid_kicks(args, tmp_path, capsys):
+    argv = [a.format(f=BAD / "too_fast.json", out=tmp_path / "out") for a in args]
+    assert main(argv) == 1
+    err = capsys.readouterr().err
+    assert "over the Dynamixel MX-28's 5.76 rad/s no-load speed" in err
+    assert "fails validation (5 errors): not run (--force runs it anyway)" in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_misspelt_option_shows_the_subcommands_usage(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["simulate", str(KICKS / "darwin_op" / "front_right.json"), "--trails", "5"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("usage: kick-designer simulate")
+    assert "did you mean --trials?" in err
+    with pytest.raises(SystemExit):  # no abbreviations: --tri is not --trials
+        main(["simulate", str(KICKS / "darwin_op" / "front_right.json"), "--tri", "5"])
+    assert "usage: kick-designer simulate" in capsys.readouterr().err
+
+
+def test_trials_without_randomize_is_refused(capsys):
+    kick = str(KICKS / "darwin_op" / "front_right.json")
+    assert main(["simulate", kick, "--trials", "5"]) == 2
+    assert "5 identical simulations" in capsys.readouterr().err
+
+
+def test_ball_offset_into_the_foot_is_refused_with_the_limit(capsys):
+    kick = str(KICKS / "darwin_op" / "front_right.json")
+    assert main(["simulate", kick, "--ball-offset", "-0.01", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "puts the ball 10.0 mm into the right foot" in err
+    assert "DX ≥ 0.0000 m" in err and "radius 0.0325 m" in err
+    side = str(KICKS / "darwin_op" / "side_right.json")
+    assert main(["render", side, "-o", "x.mp4", "--ball-offset", "0", "0.01"]) == 2
+    assert "DY ≤ 0.0000 m" in capsys.readouterr().err
+
+
+def _long_kick(tmp_path) -> str:
+    doc = json.loads((KICKS / "darwin_op" / "front_right.json").read_text())
+    last = dict(doc["elements"][-1], support="double", duration=10.0, profile="smooth")
+    doc["elements"] += [last] * 30  # 300 s more: beyond MAX_SAMPLES at 100 Hz
+    path = tmp_path / "long.json"
+    path.write_text(json.dumps(doc))
+    return str(path)
+
+
+@pytest.mark.parametrize("command", ["export", "simulate"])
+def test_work_limit_is_exit_1_with_one_line(command, tmp_path, capsys):
+    argv = [command, _long_kick(tmp_path)]
+    if command == "export":
+        argv += ["-o", str(tmp_path / "out.csv")]
+    assert main(argv) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "the limit is 20000 samples" in err[0], err

@@ -1,5 +1,6 @@
 import json
 import os
+import stat
 from pathlib import Path
 
 import pytest
@@ -118,3 +119,127 @@ def test_schema_has_units_and_matches_published_copy():
     assert schema["properties"]["format"]["const"] == FORMAT
     published = json.loads((ROOT / "kicks" / "kick.schema.json").read_text())
     assert published == schema
+
+
+# ---------------------------------------------------------------------------- hostile input
+
+
+def _front_right_text() -> str:
+    return (KICKS / "darwin_op" / "front_right.json").read_text()
+
+
+def test_deep_nesting_is_a_problem_not_a_recursion_error():
+    for text in ("[" * 10_000 + "]" * 10_000, "{" + '"a":' * 0 + "[" * 100_000):
+        with pytest.raises(KickFileError) as info:
+            parse_kick(text)
+        (problem,) = info.value.problems
+        assert f"nesting deeper than {kickfile.MAX_JSON_DEPTH} levels" in problem.message
+
+
+def test_deep_nesting_inside_a_field_names_the_field():
+    deep = "[" * 1000 + "]" * 1000
+    text = _front_right_text().replace('"description": "', f'"description": {deep}, "x": "', 1)
+    with pytest.raises(KickFileError) as info:
+        parse_kick(text)
+    (problem,) = info.value.problems
+    assert problem.path.startswith("description[0]")
+    assert "nesting deeper than" in problem.message
+    # a bracket inside a string is text, not nesting
+    doc = json.loads(_front_right_text())
+    doc["description"] = "]" * 50 + "[" * 50
+    assert parse_kick(json.dumps(doc)).description == doc["description"]
+
+
+def test_huge_numbers_name_their_path_and_the_rule():
+    doc = json.loads(_front_right_text())
+    doc["elements"][2]["torso"]["x"] = 12345
+    text = json.dumps(doc).replace("12345", "1" * 5000, 1)
+    with pytest.raises(KickFileError) as info:
+        parse_kick(text)
+    (problem,) = info.value.problems
+    assert problem.path == "elements[2].torso.x" and problem.element == 2
+    assert f"numbers may have at most {kickfile.MAX_NUMBER_DIGITS} digits" in problem.message
+    assert len(problem.message) < 200
+    text = json.dumps(doc).replace("12345", "0." + "3" * 5000, 1)
+    with pytest.raises(KickFileError, match="at most 64 digits"):
+        parse_kick(text)
+    with pytest.raises(KickFileError, match="5000 digits"):
+        parse_kick("9" * 5000)
+
+
+def test_problem_count_and_excerpts_are_capped():
+    dup = "{" + ",".join(['"a":1'] * 100_000) + "}"
+    with pytest.raises(KickFileError) as info:
+        parse_kick(dup)
+    problems = info.value.problems
+    assert len(problems) == kickfile.MAX_PROBLEMS + 1
+    assert "more problems" in problems[-1].message
+    assert len(str(info.value)) < 10_000
+    doc = json.loads(_front_right_text())
+    doc["elements"][0]["label"] = "x" * 300_000
+    doc["name"] = "Y" * 300_000
+    doc["z" * 100_000] = 1
+    with pytest.raises(KickFileError) as info:
+        parse_kick(json.dumps(doc))
+    for p in info.value.problems:
+        assert len(p.message) < 400 and len(p.path) < 200, p
+
+
+def test_lone_surrogate_text_is_a_kick_file_error():
+    with pytest.raises(KickFileError, match="not UTF-8"):
+        parse_kick('{"name": "\ud800"}')
+
+
+def test_fifo_and_folder_are_refused_without_reading(tmp_path):
+    from designer.files import FileAccessError
+
+    fifo = tmp_path / "pipe.json"
+    os.mkfifo(fifo)
+    with pytest.raises(FileAccessError, match="FIFO"):
+        load_kick(fifo)  # would block forever in read_bytes()
+    (tmp_path / "dir.json").mkdir()
+    with pytest.raises(FileAccessError, match="folder"):
+        load_kick(tmp_path / "dir.json")
+    with pytest.raises(FileAccessError, match="no such file"):
+        load_kick(tmp_path / "missing.json")
+    loop = tmp_path / "loop.json"
+    loop.symlink_to(loop)
+    with pytest.raises(FileAccessError, match="loop"):
+        load_kick(loop)
+
+
+def test_huge_sparse_file_is_refused_by_its_size(tmp_path):
+    huge = tmp_path / "huge.json"
+    with open(huge, "wb") as f:
+        f.truncate(2 * 1024**3)
+    with pytest.raises(KickFileError, match="2147483648 bytes, the limit is 1048576"):
+        load_kick(huge)
+
+
+def test_save_keeps_the_replaced_mode_else_the_umask_default(tmp_path, front_right):
+    out = tmp_path / "k.json"
+    old = os.umask(0o022)
+    try:
+        save_kick(front_right, out)
+        assert stat.S_IMODE(out.stat().st_mode) == 0o644  # mkstemp's 0600 before
+        out.chmod(0o664)
+        save_kick(front_right.model_copy(update={"description": "changed"}), out)
+        assert stat.S_IMODE(out.stat().st_mode) == 0o664
+        assert load_kick(out).description == "changed"
+    finally:
+        os.umask(old)
+
+
+def test_save_refuses_a_link_and_a_missing_folder(tmp_path, front_right):
+    from designer.files import FileAccessError
+
+    target = tmp_path / "target.json"
+    target.write_text("keep me")
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    with pytest.raises(FileAccessError, match="symbolic link"):
+        save_kick(front_right, link)
+    assert target.read_text() == "keep me" and link.is_symlink()
+    with pytest.raises(FileAccessError, match="does not exist"):
+        save_kick(front_right, tmp_path / "no" / "such" / "k.json")
+    assert not (tmp_path / "no").exists()

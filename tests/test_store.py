@@ -189,9 +189,9 @@ def test_listing_survives_hand_made_trouble(store: KickStore, tmp_path: Path) ->
             store.get("darwin_op", bad)
         text = info.value.message + " ".join(p.message for p in info.value.problems)
         assert str(tmp_path) not in text and f"darwin_op/{bad}.json" in text
-    assert "2147483648 bytes" in str(
-        pytest.raises(StoreError, store.get, "darwin_op", "huge").value.problems
-    )
+    with pytest.raises(StoreError) as huge:
+        store.get("darwin_op", "huge")
+    assert "2147483648 bytes" in str(huge.value.problems)
     assert "filebot" not in store.robots()
     assert store.names("filebot") == []
     with pytest.raises(StoreError):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .common import OUTPUT_HELP, check_output, fail
 from .simulate import add_force, ball_offset_or_exit, load_or_report
 
 NAME = "render"
@@ -13,7 +14,13 @@ HELP = "render the simulated kick off-screen to an .mp4 or .gif (OSMesa or EGL)"
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="kick file (.json)")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output .mp4 or .gif")
+    p.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUT",
+        help=f"output .mp4 or .gif. {OUTPUT_HELP}",
+    )
     p.add_argument("--size", nargs=2, type=int, default=(640, 480), metavar=("W", "H"))
     p.add_argument("--fps", type=float, default=30.0)
     p.add_argument(
@@ -25,7 +32,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="ball placement, m (forward, left), from touching the kick foot's striking edge",
     )
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
-    add_force(p)
+    add_force(p, "; also replace a read-only OUT")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,6 +46,9 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
+    code = check_output(NAME, args.output, force=args.force)
+    if code:
+        return code
     loaded = load_or_report(NAME, args.file, args.robots, args.force)
     if isinstance(loaded, int):
         return loaded
@@ -49,6 +59,8 @@ def run(args: argparse.Namespace) -> int:
     run_ = simulate(
         kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
     )
+    if run_.recording is None:  # pragma: no cover - record=True always records
+        return fail(NAME, "the simulation recorded nothing")
     try:
         n = write_video(
             args.output,

@@ -58,11 +58,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
-def add_force(p: argparse.ArgumentParser) -> None:
+def add_force(p: argparse.ArgumentParser, more: str = "") -> None:
     p.add_argument(
         "--force",
         action="store_true",
-        help="run a kick that fails validation (its problems are printed as warnings)",
+        help=f"run a kick that fails validation (its problems are printed as warnings){more}",
     )
 
 

@@ -48,7 +48,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--jobs", type=int, default=1, metavar="J", help="processes (1)")
     p.add_argument("--json", action="store_true", help="print JSON")
-    add_force(p)
+    add_force(p, "; also replace a read-only OUT")
 
 
 def run(args: argparse.Namespace) -> int:

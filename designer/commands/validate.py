@@ -17,6 +17,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..errors import WorkLimitError
 from ..files import FileAccessError
 from ..kickfile import cap_problems
 from ..validate import Report, check_file
@@ -105,6 +106,8 @@ def check(path: Path, robots: str | None) -> Outcome:
         _, report = check_file(path, robots)
     except FileAccessError as exc:
         return Outcome(path, unreadable=exc.reason)
+    except WorkLimitError as exc:  # a kick too long to check: invalid, with the bound
+        return Outcome(path, Report(errors=exc.problems))
     except OSError as exc:
         return Outcome(path, unreadable=exc.strerror or str(exc))
     return Outcome(path, report)
