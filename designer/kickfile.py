@@ -12,6 +12,7 @@ import json
 import math
 import os
 import re
+from itertools import accumulate
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -186,11 +187,15 @@ def _digits(text: str) -> int:
 
 
 def _parse_int(text: str) -> int | _LongNumber:
-    return int(text) if len(text) <= MAX_NUMBER_DIGITS else _LongNumber(text)
+    if len(text) <= MAX_NUMBER_DIGITS or _digits(text) <= MAX_NUMBER_DIGITS:
+        return int(text)
+    return _LongNumber(text)
 
 
 def _parse_float(text: str) -> float | _LongNumber:
-    return float(text) if _digits(text) <= MAX_NUMBER_DIGITS else _LongNumber(text)
+    if len(text) <= MAX_NUMBER_DIGITS or _digits(text) <= MAX_NUMBER_DIGITS:
+        return float(text)
+    return _LongNumber(text)
 
 
 def _reject_constant(name: str) -> float:
@@ -205,21 +210,18 @@ def _join(path: str, key: str | int) -> str:
     return f"{path}.{key}" if path else key
 
 
-_STRINGS = re.compile(r'"(?:[^"\\]|\\.)*"?', re.DOTALL)
+_STRINGS = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"?', re.DOTALL)
 _TOKENS = re.compile(r'\s*(?:("(?:[^"\\]|\\.)*"?)|([{}\[\],:])|([^\s{}\[\],:"]+))', re.DOTALL)
+_NOT_BRACKETS = re.compile(r"[^\[\]{}]+")
+_LONG_RUN = re.compile(rf"[0-9.eE+\-]{{{MAX_NUMBER_DIGITS + 1},}}")
 _BRACKET_DELTA = {"[": 1, "{": 1, "]": -1, "}": -1}
 
 
-def _too_deep(text: str) -> bool:
-    """Whether brackets outside strings nest deeper than :data:`MAX_JSON_DEPTH` (no recursion:
-    one scan of the text with strings removed)."""
-    brackets = re.sub(r"[^\[\]{}]+", "", _STRINGS.sub("", text))
-    depth = 0
-    for c in brackets:
-        depth += _BRACKET_DELTA[c]
-        if depth > MAX_JSON_DEPTH:
-            return True
-    return False
+def _too_deep(outside_strings: str) -> bool:
+    """Whether brackets nest deeper than :data:`MAX_JSON_DEPTH` in ``outside_strings`` (JSON
+    text with its strings removed): one scan, no recursion."""
+    brackets = _NOT_BRACKETS.sub("", outside_strings)
+    return max(accumulate(map(_BRACKET_DELTA.__getitem__, brackets)), default=0) > MAX_JSON_DEPTH
 
 
 def _depth_problem(text: str) -> Problem:
@@ -263,10 +265,11 @@ def _depth_problem(text: str) -> Problem:
 
 def _walk(doc: Any) -> tuple[list[Problem], list[Problem]]:
     """(duplicate-key problems, number and nesting problems) of a parsed document, found
-    iteratively with their JSON paths."""
+    iteratively with their JSON paths (plain numbers and strings are skipped, not visited)."""
     duplicates: list[Problem] = []
     fatal: list[Problem] = []
     todo: list[tuple[Any, str, int]] = [(doc, "", 1)]
+    nested = (dict, list, _LongNumber)
     while todo:
         value, path, depth = todo.pop()
         if isinstance(value, _LongNumber):
@@ -278,22 +281,23 @@ def _walk(doc: Any) -> tuple[list[Problem], list[Problem]]:
                     element=_element_of(path),
                 )
             )
-        elif isinstance(value, (dict, list)):
-            if depth > MAX_JSON_DEPTH:
-                fatal.append(Problem(path, f"nesting deeper than {MAX_JSON_DEPTH} levels"))
-                continue
-            if isinstance(value, dict):
-                for key in getattr(value, "duplicates", []):
-                    duplicates.append(
-                        Problem(
-                            _join(path, key),
-                            f"duplicate key {excerpt(key)}: each key may appear once",
-                        )
+            continue
+        if depth > MAX_JSON_DEPTH:
+            fatal.append(Problem(path, f"nesting deeper than {MAX_JSON_DEPTH} levels"))
+            continue
+        if isinstance(value, dict):
+            for key in getattr(value, "duplicates", ()):
+                duplicates.append(
+                    Problem(
+                        _join(path, key), f"duplicate key {excerpt(key)}: each key may appear once"
                     )
-                items = [(_join(path, str(k)), v) for k, v in value.items()]
-            else:
-                items = [(_join(path, i), v) for i, v in enumerate(value)]
-            todo.extend((v, p, depth + 1) for p, v in reversed(items))
+                )
+            children = [(_join(path, str(k)), v) for k, v in value.items() if isinstance(v, nested)]
+        elif isinstance(value, list):
+            children = [(_join(path, i), v) for i, v in enumerate(value) if isinstance(v, nested)]
+        else:
+            continue
+        todo.extend((v, p, depth + 1) for p, v in reversed(children))
     return duplicates, fatal
 
 
@@ -369,15 +373,17 @@ def parse_json(data: bytes | str, source: str | None = None) -> Any:
         raise _refuse(
             [Problem("", f"not UTF-8 text: byte {exc.start} is invalid")], source
         ) from None
-    if _too_deep(text):
+    # JSON text outside its strings (without backslashes, the pieces between quotes alternate)
+    outside_strings = "".join(text.split('"')[::2]) if "\\" not in text else _STRINGS.sub("", text)
+    if _too_deep(outside_strings):
         raise _refuse([_depth_problem(text)], source)
+    # Number hooks only when a long run of number characters exists outside strings.
+    hooks: dict[str, Any] = {}
+    if _LONG_RUN.search(outside_strings):
+        hooks = {"parse_int": _parse_int, "parse_float": _parse_float}
     try:
         return json.loads(
-            text,
-            object_pairs_hook=_object_pairs,
-            parse_constant=_reject_constant,
-            parse_int=_parse_int,
-            parse_float=_parse_float,
+            text, object_pairs_hook=_object_pairs, parse_constant=_reject_constant, **hooks
         )
     except json.JSONDecodeError as exc:
         raise _refuse(

@@ -146,8 +146,9 @@ def test_deep_nesting_inside_a_field_names_the_field():
     assert "nesting deeper than" in problem.message
     # a bracket inside a string is text, not nesting
     doc = json.loads(_front_right_text())
-    doc["description"] = "]" * 50 + "[" * 50
-    assert parse_kick(json.dumps(doc)).description == doc["description"]
+    for text in ("]" * 50 + "[" * 50, '"\\' + "[" * 50 + '\\"'):  # quotes, backslashes
+        doc["description"] = text
+        assert parse_kick(json.dumps(doc)).description == text
 
 
 def test_huge_numbers_name_their_path_and_the_rule():
