@@ -279,3 +279,11 @@ def test_work_limit_is_exit_1_with_one_line(command, tmp_path, capsys):
     assert main(argv) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "the limit is 20000 samples" in err[0], err
+
+
+def test_mirror_refuses_a_bad_name(tmp_path, capsys):
+    out = tmp_path / "m.json"
+    src = str(KICKS / "darwin_op" / "front_right.json")
+    assert main(["mirror", src, str(out), "--name", "Bad Name"]) == 2
+    assert "--name 'Bad Name'" in capsys.readouterr().err
+    assert not out.exists()

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import re
 
-from ..kickfile import dump_kick
+from ..kickfile import NAME_PATTERN, dump_kick, parse_kick
 from ..mirror import mirror_kick
-from .common import OUTPUT_HELP, load_or_exit, write_output
+from .common import OUTPUT_HELP, fail, load_or_exit, write_output
 
 NAME = "mirror"
 HELP = "mirror a kick left/right (y, roll, yaw negated; left and right swapped)"
@@ -20,8 +21,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.name is not None and re.fullmatch(NAME_PATTERN, args.name) is None:
+        return fail(
+            NAME,
+            f"--name {args.name!r:.80}: use 1-64 lower-case ASCII letters, digits, '_' or '-', "
+            "starting with a letter or digit",
+        )
     kick = load_or_exit(NAME, args.input)
     if isinstance(kick, int):
         return kick
-    data = dump_kick(mirror_kick(kick, args.name)).encode("utf-8")
+    text = dump_kick(mirror_kick(kick, args.name))
+    parse_kick(text, args.output)  # the mirrored kick is a valid file (KickFileError: exit 1)
+    data = text.encode("utf-8")
     return write_output(NAME, args.output, data, force=args.force)
