@@ -8,7 +8,7 @@ import sys
 
 from ..kickfile import Kick
 from ..platform import Robot
-from .common import EXIT_USAGE, fail, load_checked, plural
+from .common import EXIT_USAGE, OUTPUT_HELP, check_output, fail, load_checked, plural, write_output
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -54,7 +54,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--record",
         metavar="OUT.npz",
-        help="save the time series (of the first trial) for playback and plots",
+        help="save the time series (of the first trial) for playback and plots. "
+        + OUTPUT_HELP.replace("OUT", "OUT.npz"),
     )
 
 
@@ -109,6 +110,10 @@ def run(args: argparse.Namespace) -> int:
             "simulations: add --randomize to perturb each trial",
             EXIT_USAGE,
         )
+    if args.record:
+        code = check_output(NAME, args.record, force=args.force)
+        if code:
+            return code
     loaded = load_or_report(NAME, args.file, args.robots, args.force)
     if isinstance(loaded, int):
         return loaded
@@ -129,7 +134,9 @@ def run(args: argparse.Namespace) -> int:
             ),
         )
         if args.record and run_.recording is not None:
-            run_.recording.save(args.record)
+            code = write_output(NAME, args.record, run_.recording.to_bytes(), force=args.force)
+            if code:
+                return code
         if args.json:
             print(json.dumps(run_.result.to_json(), indent=2))
         else:
@@ -168,7 +175,9 @@ def run(args: argparse.Namespace) -> int:
             plan=plan,
         )
         if rec.recording is not None:
-            rec.recording.save(args.record)
+            code = write_output(NAME, args.record, rec.recording.to_bytes(), force=args.force)
+            if code:
+                return code
     doc = summarize(results)
     if args.json:
         print(json.dumps(doc, indent=2))
