@@ -4,6 +4,7 @@ import shutil
 import stat
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -287,3 +288,18 @@ def test_mirror_refuses_a_bad_name(tmp_path, capsys):
     assert main(["mirror", src, str(out), "--name", "Bad Name"]) == 2
     assert "--name 'Bad Name'" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_validate_json_lists_unreadable_files(tmp_path, capsys):
+    shutil.copy(KICKS / "darwin_op" / "front_right.json", tmp_path / "good.json")
+    os.mkfifo(tmp_path / "pipe.json")
+    assert main(["validate", "--json", str(tmp_path)]) == 2
+    doc = json.loads(capsys.readouterr().out)
+    by_file = {Path(f["file"]).name: f for f in doc["files"]}
+    assert doc["valid"] is False
+    assert by_file["good.json"]["valid"] is True
+    assert by_file["pipe.json"] == {
+        "file": str(tmp_path / "pipe.json"),
+        "valid": False,
+        "unreadable": "is a FIFO (named pipe), not a regular file",
+    }
