@@ -5,13 +5,22 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .common import OUTPUT_HELP, check_output, fail
+from .simulate import add_force, ball_offset_or_exit, load_or_report
+
 NAME = "render"
 HELP = "render the simulated kick off-screen to an .mp4 or .gif (OSMesa or EGL)"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="kick file (.json)")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output .mp4 or .gif")
+    p.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="OUT",
+        help=f"output .mp4 or .gif. {OUTPUT_HELP}",
+    )
     p.add_argument("--size", nargs=2, type=int, default=(640, 480), metavar=("W", "H"))
     p.add_argument("--fps", type=float, default=30.0)
     p.add_argument(
@@ -23,13 +32,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="ball placement, m (forward, left), from touching the kick foot's striking edge",
     )
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
+    add_force(p, "; also replace a read-only OUT")
 
 
 def run(args: argparse.Namespace) -> int:
     from ..sim.render import RenderError, write_video
     from ..sim.run import SimOptions, simulate
     from ..sim.world import scene_for
-    from .simulate import load_or_report
 
     if not str(args.output).lower().endswith((".mp4", ".gif")):
         print(
@@ -37,15 +46,21 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
-    loaded = load_or_report(NAME, args.file, args.robots)
-    if loaded is None:
-        return 1
+    code = check_output(NAME, args.output, force=args.force)
+    if code:
+        return code
+    loaded = load_or_report(NAME, args.file, args.robots, args.force)
+    if isinstance(loaded, int):
+        return loaded
     kick, robot = loaded
-    offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
+    offset = ball_offset_or_exit(NAME, kick, robot, args.ball_offset)
+    if isinstance(offset, int):
+        return offset
     run_ = simulate(
         kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
     )
-    assert run_.recording is not None  # record=True
+    if run_.recording is None:  # pragma: no cover - record=True always records
+        return fail(NAME, "the simulation recorded nothing")
     try:
         n = write_video(
             args.output,
