@@ -71,7 +71,7 @@ def ball_offset_problem(robot: Robot, kick: Kick, offset: tuple[float, float]) -
     lo, hi = along, max(along, 0.0) + 0.5  # lo: inside a foot; hi: clear of both
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        if _worst(robot, kick, tuple(rest + mid * u))[0] >= -TOLERANCE_M:  # type: ignore[arg-type]
+        if _worst(robot, kick, tuple(rest + mid * u))[0] >= -TOLERANCE_M:
             hi = mid
         else:
             lo = mid
