@@ -76,6 +76,19 @@ class WorkLimitError(KickDesignerError):
         return [Problem(self.field, self.message)]
 
 
+class OptionError(KickDesignerError):
+    """An option out of its range (a simulation's time step, say); ``field`` names it."""
+
+    def __init__(self, field: str, message: str) -> None:
+        self.field = field
+        self.message = message
+        super().__init__(message)
+
+    @property
+    def problems(self) -> list[Problem]:
+        return [Problem(self.field, self.message)]
+
+
 class CancelledError(KickDesignerError):
     """Work stopped because its requester went away (or pressed Cancel)."""
 

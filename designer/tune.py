@@ -26,6 +26,7 @@ from .errors import KickDesignerError, KickFileError
 from .frames import FloatArray
 from .kickfile import Kick, kick_from_dict
 from .platform import Robot, load_robot
+from .strike import first_strike
 
 FALL_PENALTY_M = 0.5
 INVALID_SCORE = -10.0
@@ -94,9 +95,9 @@ class TuneResult:
 
 def strike_element(kick: Kick) -> int:
     """Index of the first ``swing`` or ``joint_swing`` element that has an element before it."""
-    for i, element in enumerate(kick.elements):
-        if i > 0 and element.profile in ("swing", "joint_swing"):
-            return i
+    index = first_strike(kick)
+    if index is not None:
+        return index
     raise KickDesignerError(
         f"{kick.robot}/{kick.name}: no element with profile 'swing' or 'joint_swing' after the"
         " first: nothing to tune (the search changes the strike element and the one before it)"

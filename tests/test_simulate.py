@@ -219,4 +219,28 @@ def test_dc_motor_servos_kick_slower_and_settle_on_their_own(front) -> None:
     dc = simulate(kick, robot, SimOptions(dc_motor=True), plan=plan).result
     assert len(sim_run._SETTLED) == 2  # each servo model settles its own stance
     assert not dc.fell
-    assert dc.ball_speed_mps < 0.85 * default.ball_speed_mps
+    # converged step (issue 9): ball 1.69 against 1.95 m/s, 1.66 against 2.21 m (the 0.85 bar
+    # on the speed was set at the unconverged 2 ms step: 1.32 against 2.38 m there)
+    assert dc.ball_speed_mps < 0.9 * default.ball_speed_mps
+    assert dc.distance_m < 0.85 * default.distance_m
+
+
+def test_support_foot_figures_and_a_single_push(front, capsys) -> None:
+    """``support_tilt_max_deg`` and ``cop_margin_min_m`` over single support; ``--push T FX FY``
+    pushes once (world frame, N): 20 N to the left for 0.1 s in single support topples the
+    unstabilised robot, whose support foot otherwise stays flat with its CoP inside."""
+    kick, robot, plan = front
+    calm = simulate(kick, robot, SimOptions(stabilize=False), plan=plan).result
+    assert not calm.fell
+    assert calm.support_tilt_max_deg is not None and calm.support_tilt_max_deg <= 2.0
+    assert calm.cop_margin_min_m is not None and calm.cop_margin_min_m >= 0.005
+    args = ["simulate", str(FRONT), "--json", "--no-stabilizer", "--push", "1.2", "0", "20"]
+    assert main(args) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["fell"] is True
+    assert doc["support_tilt_max_deg"] > 10.0
+    assert doc["cop_margin_min_m"] < calm.cop_margin_min_m
+    for bad, said in ((["-1", "0", "0"], "push time -1 s"), (["1", "inf", "0"], "push force FX")):
+        assert main(["simulate", str(FRONT), "--push", *bad]) == 2
+        err = capsys.readouterr().err
+        assert said in err and "Traceback" not in err

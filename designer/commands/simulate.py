@@ -33,6 +33,27 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="servos lose torque linearly with speed, none at the no-load speed (stricter)",
     )
+    p.add_argument(
+        "--timestep",
+        type=float,
+        default=None,
+        metavar="S",
+        help=(
+            "physics step, s (default 0.001); steps are 8x finer while the ball is within reach"
+            " of the robot (single runs only)"
+        ),
+    )
+    p.add_argument(
+        "--push",
+        nargs=3,
+        type=float,
+        metavar=("T", "FX", "FY"),
+        default=None,
+        help=(
+            "push the torso at T s after the kick command with the force FX FY, N (world frame:"
+            " x forward, y left) for 0.1 s (single runs only)"
+        ),
+    )
     p.add_argument("--trials", type=int, default=1, metavar="N", help="number of runs")
     p.add_argument(
         "--randomize",
@@ -75,6 +96,7 @@ def load_or_report(command: str, path: str, robots: str | None) -> tuple[Kick, R
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..sim.perturb import single_push
     from ..sim.run import SimOptions, simulate
     from ..sim.trials import progress_bar, run_trials, summarize
 
@@ -90,7 +112,17 @@ def run(args: argparse.Namespace) -> int:
     kick, robot = loaded
     offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
     stabilize = not args.no_stabilizer
-    if args.trials == 1 and not args.randomize:
+    single = args.trials == 1 and not args.randomize
+    for given, option in ((args.timestep, "--timestep"), (args.push, "--push")):
+        if given is not None and not single:
+            print(
+                f"kick-designer simulate: {option} applies to single runs only"
+                " (not with --trials or --randomize)",
+                file=sys.stderr,
+            )
+            return 2
+    if single:
+        push = single_push(*args.push) if args.push is not None else None
         run_ = simulate(
             kick,
             robot,
@@ -99,6 +131,8 @@ def run(args: argparse.Namespace) -> int:
                 stabilize=stabilize,
                 record=bool(args.record),
                 dc_motor=args.dc_motor,
+                timestep=args.timestep,
+                push=push,
             ),
         )
         if args.record and run_.recording is not None:

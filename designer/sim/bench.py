@@ -1,5 +1,6 @@
 """Simulator figures for ``kick-designer bench``: physics steps per second, closed-loop speed as
-a multiple of real time, and the stationary controller's step time."""
+a multiple of real time (at the default step and at the old 2 ms step without finer impact
+steps, for comparison), and the stationary controller's step time."""
 
 from __future__ import annotations
 
@@ -11,9 +12,11 @@ import numpy as np
 from ..controllers.stationary import StationaryKickController, prepare
 from ..kickfile import load_kick
 from ..platform import load_robot
-from .run import SimOptions, forget_settled_stances, simulate
+from .run import IMPACT_SUBSTEPS, SimOptions, forget_settled_stances, simulate
 from .sensors import Sensors
-from .world import place_robot, scene_for
+from .world import TIMESTEP_S, place_robot, scene_for
+
+OLD_TIMESTEP_S = 0.002  # the step before issue 9 (no finer steps at the impact)
 
 
 def _kick_path(robot_id: str) -> str:
@@ -40,18 +43,28 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 3) -> dict[str, float]
         best = min(best, time.perf_counter() - t0)
     steps_per_s = n / best
 
-    wall, sim_t, cold = np.inf, 0.0, np.inf
+    cold = np.inf
     for _ in range(repeats):  # with the 0.6 s settle of the stance (first run of a stance)
         forget_settled_stances()
         t0 = time.perf_counter()
         simulate(kick, robot, SimOptions(), plan=plan)
         cold = min(cold, time.perf_counter() - t0)
-    for _ in range(repeats):  # the settled stance reused, as when an edited kick is re-run
-        t0 = time.perf_counter()
-        result = simulate(kick, robot, SimOptions(), plan=plan).result
-        w = time.perf_counter() - t0
-        if w < wall:
-            wall, sim_t = w, result.sim_time_s
+
+    def warm(options: SimOptions) -> tuple[float, float]:
+        """Best wall time (s) and its simulated time (s), the settled stance reused (as when
+        an edited kick is re-run)."""
+        simulate(kick, robot, options, plan=plan)  # settles this step's stance once
+        wall, sim_t = np.inf, 0.0
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            result = simulate(kick, robot, options, plan=plan).result
+            w = time.perf_counter() - t0
+            if w < wall:
+                wall, sim_t = w, result.sim_time_s
+        return wall, sim_t
+
+    wall, sim_t = warm(SimOptions())
+    old_wall, old_sim_t = warm(SimOptions(timestep=OLD_TIMESTEP_S, impact_substeps=1))
 
     controller = StationaryKickController(robot)
     controller.reset(plan)
@@ -73,6 +86,10 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 3) -> dict[str, float]
         "kick_sim_time_s": round(sim_t, 3),
         "kick_wall_time_s": round(wall, 4),
         "kick_x_real_time": round(sim_t / wall, 1),
+        "timestep_ms": TIMESTEP_S * 1e3,
+        "impact_timestep_ms": TIMESTEP_S / IMPACT_SUBSTEPS * 1e3,
+        "kick_x_real_time_old_2ms_step": round(old_sim_t / old_wall, 1),
+        "kick_wall_time_s_old_2ms_step": round(old_wall, 4),
         "kick_first_run_wall_time_s": round(cold, 4),
         "controller_step_us": round(step_us, 2),
     }

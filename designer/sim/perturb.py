@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..errors import OptionError
 from ..frames import FloatArray
 from ..platform import Robot
 
@@ -72,6 +73,25 @@ class Perturbation:
             "ball_offset_m": list(self.ball_offset_m),
             "push": self.push.to_json() if self.push else None,
         }
+
+
+MAX_PUSH_FORCE_N = 10_000.0  # beyond any push a kick is judged under
+
+
+def single_push(time_s: float, fx_n: float, fy_n: float) -> Push:
+    """One push of (``fx_n``, ``fy_n``, 0) N in the world frame on the torso from ``time_s`` s
+    after the kick command, for ``PUSH_DURATION_S``; :class:`designer.errors.OptionError`
+    naming ``push`` for a time before the kick command or a force that is not a finite number
+    up to ``MAX_PUSH_FORCE_N`` in size."""
+    if not (math.isfinite(time_s) and time_s >= 0.0):
+        raise OptionError("push", f"push time {time_s:g} s: must be a number ≥ 0")
+    for name, value in (("FX", fx_n), ("FY", fy_n)):
+        if not (math.isfinite(value) and abs(value) <= MAX_PUSH_FORCE_N):
+            raise OptionError(
+                "push",
+                f"push force {name} {value:g} N: must be a number within ±{MAX_PUSH_FORCE_N:g} N",
+            )
+    return Push(time_s=float(time_s), force_n=(float(fx_n), float(fy_n), 0.0))
 
 
 def platform_push_impulse(robot: Robot, com_height_m: float) -> float:

@@ -16,6 +16,8 @@ METRIC_KEYS = (
     "fell",
     "max_torque_ratio",
     "zmp_margin_min_m",
+    "cop_margin_min_m",
+    "support_tilt_max_deg",
 )
 
 
@@ -37,7 +39,16 @@ class SimResult:
     settled); ``fell`` torso below the platform's ``fall_height_m`` or tilted past 45°;
     ``max_torque_ratio`` peak torque the servos' P law asked for over their stall torque (> 1:
     the servo saturated and could not follow); ``zmp_margin_min_m`` least distance of the
-    measured centre of pressure inside the support polygon during the kick.
+    measured centre of pressure inside the polygon of the bearing feet's outlines (as they lie,
+    tilted or not) over the whole kick: never below 0, since the centre of pressure cannot
+    leave the contact patch, and exactly 0 whenever a foot rocks on an edge.
+
+    Single support (the kick's elements that stand on one foot, while the other foot bears no
+    weight), judged at every control tick: ``cop_margin_min_m`` least signed distance (m, > 0
+    inside) of the centre of pressure to the edge of the support foot's sole outline, in the
+    sole's plane: how far the pressure could still move before the foot tips (0 while it rocks
+    on an edge); ``support_tilt_max_deg`` the largest angle between the support sole's normal
+    and the vertical (0: flat on the ground). None when no tick was in single support.
     """
 
     distance_m: float
@@ -48,6 +59,8 @@ class SimResult:
     fell: bool
     max_torque_ratio: float
     zmp_margin_min_m: float | None
+    cop_margin_min_m: float | None = None
+    support_tilt_max_deg: float | None = None
     # more detail
     kick: str = ""
     robot: str = ""
@@ -95,6 +108,8 @@ class SimResult:
             + (f" ({self.max_torque_joint})" if self.max_torque_joint else "")
             + f", saturated {self.saturated_time_s:.2f} s;"
             f" min ZMP margin {f(self.zmp_margin_min_m, 'm', '.4f')}",
+            f"  single support: min CoP margin {f(self.cop_margin_min_m, 'm', '.4f')},"
+            f" max sole tilt {f(self.support_tilt_max_deg, 'deg', '.1f')}",
         ]
         lines += [f"  warning: {w}" for w in self.warnings]
         return "\n".join(lines)

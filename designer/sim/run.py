@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from ..controllers.stationary import Plan, StationaryKickController, prepare
+from ..errors import OptionError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import check_simulation
@@ -26,9 +27,10 @@ from .record import Recorder, Recording
 from .result import SimResult
 from .sensors import read_sensors
 from .servo import ServoBank, ServoParams, apply_back_emf, apply_servo_params
-from .support import SupportMeter
+from .support import SupportMeter, single_support_spans
 from .world import (
     SETTLE_S,
+    TIMESTEP_S,
     Scene,
     SceneIndex,
     park_ball,
@@ -49,11 +51,25 @@ MIN_TRAVEL_FOR_HEADING_M = 0.01
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 # Settled stance states of unperturbed runs, per scene and stance: re-simulating an edited kick
 # (same stance) skips the 0.6 s settle. Perturbed trials change the model and always settle.
-_SETTLED: dict[tuple[int, bool, bytes, bytes], tuple[Scene, FloatArray]] = {}
+_SETTLED: dict[tuple[int, bool, float, bytes, bytes], tuple[Scene, FloatArray]] = {}
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
 NO_ZMP = np.full(2, math.nan)
+IMPACT_SUBSTEPS = 8  # physics steps per base step while the ball is within reach of the robot
+MIN_TIMESTEP_S = 2e-5  # finer steps cost minutes per kick and resolve nothing more
 HANDOVER_HOLD_S = 0.1  # the robot at rest this long before the ball's roll is left to the field
+
+
+def check_timestep(timestep_s: float, control_period_s: float) -> float:
+    """``timestep_s`` if it lies in [``MIN_TIMESTEP_S``, the control period]; else
+    :class:`designer.errors.OptionError` naming ``timestep``."""
+    if not (math.isfinite(timestep_s) and MIN_TIMESTEP_S <= timestep_s <= control_period_s):
+        raise OptionError(
+            "timestep",
+            f"timestep {timestep_s:g} s: must be between {MIN_TIMESTEP_S:g} s and the control"
+            f" period {control_period_s:g} s",
+        )
+    return float(timestep_s)
 
 
 def forget_settled_stances() -> None:
@@ -84,6 +100,8 @@ class SimOptions:
     record: bool = False
     roll_out: bool = True
     dc_motor: bool = False
+    timestep: float | None = None
+    impact_substeps: int = IMPACT_SUBSTEPS
 
 
 @dataclass(frozen=True)
@@ -190,11 +208,12 @@ def simulate(
     apply_servo_params(model, params)
     if opts.dc_motor:
         apply_back_emf(model, params)
-    data = mujoco.MjData(model)
-    dt = float(model.opt.timestep)
     ctrl_dt = 1.0 / robot.control_rate
+    dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
     nsub = max(1, round(ctrl_dt / dt))
-    ctrl_dt = nsub * dt
+    ctrl_dt = nsub * dt  # a whole number of physics steps per control period
+    model.opt.timestep = dt
+    data = mujoco.MjData(model)
     servo = ServoBank(params, ix.act_of_joint, dt)
     weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
 
@@ -203,7 +222,7 @@ def simulate(
     key = (
         None
         if pert is not None
-        else (id(scene), opts.dc_motor, traj.q[0].tobytes(), traj.torso[0].tobytes())
+        else (id(scene), opts.dc_motor, dt, traj.q[0].tobytes(), traj.torso[0].tobytes())
     )
     settled = _SETTLED.get(key) if key is not None else None
     if settled is None or settled[0] is not scene:
@@ -242,9 +261,11 @@ def simulate(
     # the P law saturates once the position error exceeds limit / kp
     sat_err = params.torque_limit / params.kp
     max_err = np.zeros(model.nu)
-    lengths = np.zeros((nsub, model.nu))
+    substeps = opts.impact_substeps
+    fine_dt = dt / substeps
+    lengths = np.zeros((nsub * substeps, model.nu))
     robot_geoms = np.asarray(ix.robot_geoms)
-    saturated_steps = 0
+    saturated_s = 0.0
     ball_geom, ball_q, ball_v = ix.ball_geom, ix.ball_qpos, ix.ball_dof
     fall_cos = math.cos(math.radians(FALL_TILT_DEG))
     fall_z = robot.spec.fall_height_m
@@ -256,6 +277,8 @@ def simulate(
     settled_t: float | None = None
     stopped_since: float | None = None
     zmp_min = math.inf
+    spans = list(single_support_spans(kick))  # still to come, judged at each tick's end
+    cop_min, tilt_max = math.inf, -math.inf
     zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
     t = 0.0
     tick = 0
@@ -263,7 +286,10 @@ def simulate(
         t = tick * ctrl_dt
         sensors = read_sensors(ix, data, t)
         target = controller.step(sensors)
-        rows = servo.ramp(target, nsub)
+        near = substeps > 1 and not _clear_of_ball(model, data, ball_geom, robot_geoms)
+        step_dt, n_steps = (fine_dt, nsub * substeps) if near else (dt, nsub)
+        model.opt.timestep = step_dt
+        rows = servo.ramp(target, n_steps, step_dt)
         if pushes:
             force = np.zeros(3)
             for p in pushes:
@@ -275,11 +301,12 @@ def simulate(
             recorder.add(t, data, sensors, target, cop)
         constant = np.array_equal(rows[0], rows[-1])
         if constant and (
-            contact_t is not None or _clear_of_ball(model, data, ball_geom, robot_geoms)
+            contact_t is not None
+            or (not near and _clear_of_ball(model, data, ball_geom, robot_geoms))
         ):
             # goals reached and no ball contact can start within the period: one MuJoCo call
             data.ctrl[:] = rows[-1]
-            mujoco.mj_step(model, data, nstep=nsub)
+            mujoco.mj_step(model, data, nstep=n_steps)
             lengths[:] = data.actuator_length
             rows = rows[-1:]
         else:
@@ -291,7 +318,7 @@ def simulate(
                     g = data.contact.geom
                     hit = touches_ball[g[:, 0], g[:, 1]].nonzero()[0]
                     if hit.size:
-                        contact_t = t + (j + 1) * dt
+                        contact_t = t + (j + 1) * step_dt
                         mine = int(g[hit[0]].sum()) - ball_geom  # the robot geom of the pair
                         body = model.geom_bodyid[mine]
                         contact_body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
@@ -299,7 +326,7 @@ def simulate(
         err = np.abs(rows - lengths[: len(rows)])
         np.maximum(max_err, err.max(axis=0), out=max_err)
         over = (err > sat_err).any(axis=1)
-        saturated_steps += int(over.sum()) * (nsub if len(rows) == 1 and nsub > 1 else 1)
+        saturated_s += int(over.sum()) * step_dt * (n_steps if len(rows) == 1 else 1)
         now = t + ctrl_dt
         ball_vel = data.qvel[ball_v : ball_v + 2]
         speed = math.hypot(float(ball_vel[0]), float(ball_vel[1]))
@@ -309,6 +336,13 @@ def simulate(
             torso_z = float(data.site_xpos[ix.torso_site][2])
             if torso_z < fall_z or _tilted(data.xmat[ix.torso_body], fall_cos):
                 fell_t = now
+        if fell_t is None and spans:
+            while spans and now > spans[0][1] + 1e-9:
+                spans.pop(0)
+            if spans and now >= spans[0][0] - 1e-9:
+                margin, tilt = meter.single_support(model, data, spans[0][2])
+                if not math.isnan(margin):
+                    cop_min, tilt_max = min(cop_min, margin), max(tilt_max, tilt)
         if fell_t is None and now <= duration and tick % zmp_every == 0:
             margin = meter.measure(model, data)[1]
             if not math.isnan(margin):
@@ -336,6 +370,7 @@ def simulate(
             # ball any more, so the rest of its roll runs in the field model alone (the same
             # contact parameters; the two motions no longer interact), the robot held still.
             field = scene.field.__copy__()
+            field.opt.timestep = dt
             if pert is not None:
                 pert.apply_friction(field)
             record = (
@@ -347,6 +382,7 @@ def simulate(
             break
     end_t = t + ctrl_dt
     data.xfrc_applied[:] = 0.0
+    model.opt.timestep = dt
 
     ball1 = data.qpos[ball_q : ball_q + 3].copy()
     travel = ball1[:2] - ball0[:2]
@@ -370,7 +406,7 @@ def simulate(
         warnings.append(
             f"servo {worst_joint} was asked for {max_ratio[worst]:.2f} x its stall torque"
             f" ({robot.spec.servo.name}, {robot.spec.servo.stall_torque_nm} N·m):"
-            f" it saturated for {saturated_steps * dt:.2f} s in all"
+            f" it saturated for {saturated_s:.2f} s in all"
         )
     if contact_t is None:
         warnings.append("the robot never touched the ball")
@@ -383,13 +419,15 @@ def simulate(
         fell=fell_t is not None,
         max_torque_ratio=float(max_ratio[worst]),
         zmp_margin_min_m=zmp_min if math.isfinite(zmp_min) else None,
+        cop_margin_min_m=cop_min if math.isfinite(cop_min) else None,
+        support_tilt_max_deg=tilt_max if math.isfinite(tilt_max) else None,
         kick=kick.name,
         robot=robot.id,
         stabilized=opts.stabilize,
         ball_stopped=stopped_since is not None,
         contact_body=contact_body,
         max_torque_joint=worst_joint,
-        saturated_time_s=saturated_steps * dt,
+        saturated_time_s=saturated_s,
         torque_warning=torque_warning,
         fall_time_s=fell_t,
         sim_time_s=end_t,

@@ -77,22 +77,26 @@ class ServoBank:
         self.act_of_joint = act_of_joint
         self.dt = dt
         self.goal = np.zeros(len(params.kp))
-        self._step_max = params.speed_limit * dt
-        self._reach: dict[int, FloatArray] = {}
+        self._reach: dict[tuple[int, float], FloatArray] = {}
 
     def reset(self, q_joint_order: FloatArray) -> None:
         """Goals at the current joint angles (``robot.joint_names`` order), so nothing moves."""
         self.goal = np.zeros(len(self.params.kp))
         self.goal[self.act_of_joint] = q_joint_order
 
-    def ramp(self, target_joint_order: FloatArray, nsub: int) -> FloatArray:
-        """Actuator targets (nsub, nu) for the next ``nsub`` physics steps: each goal moves toward
-        ``target_joint_order`` (rad) by at most ``speed_limit · dt`` per step."""
+    def ramp(
+        self, target_joint_order: FloatArray, nsub: int, dt: float | None = None
+    ) -> FloatArray:
+        """Actuator targets (nsub, nu) for the next ``nsub`` physics steps of ``dt`` s (default:
+        the bank's step): each goal moves toward ``target_joint_order`` (rad) by at most
+        ``speed_limit · dt`` per step."""
         target = np.empty_like(self.goal)
         target[self.act_of_joint] = target_joint_order
-        reach = self._reach.get(nsub)
+        step = self.dt if dt is None else dt
+        reach = self._reach.get((nsub, step))
         if reach is None:
-            reach = self._reach[nsub] = self._step_max * np.arange(1, nsub + 1)[:, None]
+            step_max = self.params.speed_limit * step
+            reach = self._reach[(nsub, step)] = step_max * np.arange(1, nsub + 1)[:, None]
         delta = target - self.goal
         rows = self.goal + np.minimum(np.maximum(delta, -reach), reach)
         self.goal = rows[-1].copy()

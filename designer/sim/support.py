@@ -9,6 +9,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from ..frames import FloatArray
+from ..kickfile import Kick
 from .world import Scene
 
 MIN_FOOT_FORCE_FRACTION = 0.02  # of the robot's weight, for a foot to count as supporting
@@ -25,6 +26,18 @@ def point_margin(polygon: list[list[float]], x: float, y: float) -> float:
         best = min(best, (ex * (y - y0) - ey * (x - x0)) / math.hypot(ex, ey))
         x0, y0 = x1, y1
     return best
+
+
+def single_support_spans(kick: Kick) -> tuple[tuple[float, float, str], ...]:
+    """(start s, end s, support side) of each element of ``kick`` that stands on one foot, in
+    kick time (0 at the kick command)."""
+    spans = []
+    t = 0.0
+    for element in kick.elements:
+        if element.support in ("left", "right"):
+            spans.append((t, t + element.duration, str(element.support)))
+        t += element.duration
+    return tuple(spans)
 
 
 class SupportMeter:
@@ -74,6 +87,41 @@ class SupportMeter:
             return cop, math.nan
         polygon = corners[0] if len(corners) == 1 else self._hull(np.concatenate(corners))
         return cop, point_margin(polygon.tolist(), float(cop[0]), float(cop[1]))
+
+    def single_support(
+        self, model: mujoco.MjModel, data: mujoco.MjData, side: str
+    ) -> tuple[float, float]:
+        """(margin m, tilt deg) of the ``side`` foot standing alone now.
+
+        margin: the signed distance (> 0 inside) of the centre of pressure of the foot's ground
+        contacts to the edge of its sole outline, both in the sole's own plane (0 when the foot
+        rocks on an edge: the pressure is all on it); tilt: the angle between the sole's normal
+        and the vertical. Both NaN unless the foot bears weight and the other foot none (over
+        ``MIN_FOOT_FORCE_FRACTION`` of the robot's weight)."""
+        n = data.ncon
+        if n == 0:
+            return math.nan, math.nan
+        k = 0 if side == "left" else 1
+        geom = data.contact.geom[:n]
+        on = self.side_of_pair[geom[:, 0], geom[:, 1]]
+        f = self._f
+        force = {0: 0.0, 1: 0.0}
+        moment = np.zeros(2)
+        for i in np.flatnonzero(on >= 0).tolist():
+            mujoco.mj_contactForce(model, data, i, f)
+            force[int(on[i])] += f[0]
+            if on[i] == k:
+                moment += f[0] * data.contact.pos[i, :2]
+        if force[k] <= self.min_force or force[1 - k] > self.min_force:
+            return math.nan, math.nan
+        site = self.sites[k]
+        R = data.site_xmat[site].reshape(3, 3)
+        # the centre of pressure (on the ground) seen from the sole, in the sole's plane
+        cop = np.array([*(moment / force[k]), 0.0])
+        local = R.T @ (cop - data.site_xpos[site])
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2])))))
+        margin = point_margin(self.polygons[k].tolist(), float(local[0]), float(local[1]))
+        return margin, tilt
 
     def _hull(self, points: FloatArray) -> FloatArray:
         """Convex hull of both feet's corners; which corners make the hull is cached while the

@@ -18,6 +18,7 @@ import numpy as np
 from ..frames import FloatArray, matrix_to_xyzw, pose_to_transform, xyzw_to_wxyz
 from ..kickfile import Kick
 from ..platform import Robot
+from ..strike import first_strike
 
 # Artificial turf (calibration: designer/sim/README.md).
 TURF_SLIDING_FRICTION = 1.0  # foot and ball on turf, Coulomb coefficient
@@ -27,7 +28,7 @@ TURF_TORSIONAL_FRICTION = 0.005  # m
 # (a 65 mm ball: 0.0030 m), so that any platform's ball rolls as far at the same speed.
 BALL_ROLLING_RESISTANCE = 0.0030 / 0.0325
 BALL_SOLREF = (0.005, 0.5)  # ball against the robot: firm, restitution ~0.4 (README)
-TIMESTEP_S = 0.002
+TIMESTEP_S = 0.001  # s; ball contacts step IMPACT_SUBSTEPS times finer (designer/sim/run.py)
 SETTLE_S = 0.6
 
 FLOOR = "floor"
@@ -263,19 +264,18 @@ def toe_line(scene: Scene, data: mujoco.MjData, side: str) -> tuple[float, float
 
 
 def strike_axis(kick: Kick) -> tuple[float, float]:
-    """Unit (x, y) along which the kick foot strikes: its travel during the first ``swing``
-    element, snapped to forward or sideways (forward when the kick has no swing element)."""
+    """Unit (x, y) along which the kick foot strikes: its travel during the strike element
+    (:func:`designer.strike.first_strike`: the first ``swing`` or ``joint_swing`` after another
+    element), snapped to forward or sideways (forward when the kick has no strike element)."""
+    index = first_strike(kick)
+    if index is None:
+        return (1.0, 0.0)
     body = f"{kick.kick_foot}_foot"
-    prev = None
-    for element in kick.elements:
-        if element.profile == "swing" and prev is not None:
-            p0, p1 = prev.pose(body), element.pose(body)
-            dx, dy = p1.x - p0.x, p1.y - p0.y
-            if abs(dy) > abs(dx):
-                return (0.0, 1.0 if dy > 0 else -1.0)
-            return (1.0 if dx >= 0 else -1.0, 0.0)
-        prev = element
-    return (1.0, 0.0)
+    p0, p1 = kick.elements[index - 1].pose(body), kick.elements[index].pose(body)
+    dx, dy = p1.x - p0.x, p1.y - p0.y
+    if abs(dy) > abs(dx):
+        return (0.0, 1.0 if dy > 0 else -1.0)
+    return (1.0 if dx >= 0 else -1.0, 0.0)
 
 
 def place_ball(
