@@ -2,8 +2,9 @@
 ball until it stops, and measure (see :class:`designer.sim.result.SimResult`).
 
 Time 0 is the kick command (the first controller tick after settling). Physics steps at
-``TIMESTEP_S``; the controller runs every ``1 / control_rate`` s and sees only
-:class:`designer.sim.sensors.Sensors`.
+``TIMESTEP_S`` (``SimOptions.timestep``), ``IMPACT_SUBSTEPS`` times finer in the control periods
+in which the robot could meet the ball (the impact converges: designer/sim/README.md); the
+controller runs every ``1 / control_rate`` s and sees only :class:`designer.sim.sensors.Sensors`.
 """
 
 from __future__ import annotations
@@ -56,6 +57,8 @@ ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
 NO_ZMP = np.full(2, math.nan)
 IMPACT_SUBSTEPS = 8  # physics steps per base step while the ball is within reach of the robot
+MAX_IMPACT_SUBSTEPS = 64
+IMPACT_REACH_M = 0.005  # margin of the finer steps' window beyond the motion of one period
 MIN_TIMESTEP_S = 2e-5  # finer steps cost minutes per kick and resolve nothing more
 HANDOVER_HOLD_S = 0.1  # the robot at rest this long before the ball's roll is left to the field
 
@@ -89,7 +92,10 @@ class SimOptions:
     push is to come and the ball rolls away clear of it (the same physics, several times faster
     to step); ``dc_motor`` servos that lose torque linearly with speed, to none at their no-load
     speed (:func:`designer.sim.servo.apply_back_emf`): a stricter check than the default, whose
-    servos keep their full torque up to the speed limit.
+    servos keep their full torque up to the speed limit; ``timestep`` the physics step, s
+    (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
+    :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``
+    in every control period in which a robot geom could meet the ball (1: no finer steps).
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -125,6 +131,20 @@ def _clear_of_ball(
         ):
             return False
     return True
+
+
+def _ball_within_reach(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    ball_geom: int,
+    robot_geoms: np.ndarray,
+    reach: FloatArray,
+) -> bool:
+    """True when some robot geom ``robot_geoms[i]`` is nearer the ball than ``reach[i]`` (m)."""
+    for g, r in zip(robot_geoms.tolist(), reach.tolist(), strict=True):
+        if mujoco.mj_geomDistance(model, data, ball_geom, g, r, None) < r:
+            return True
+    return False
 
 
 def _at_rest(qvel: FloatArray) -> bool:
@@ -262,6 +282,11 @@ def simulate(
     sat_err = params.torque_limit / params.kp
     max_err = np.zeros(model.nu)
     substeps = opts.impact_substeps
+    if not (isinstance(substeps, int) and 1 <= substeps <= MAX_IMPACT_SUBSTEPS):
+        raise OptionError(
+            "impact_substeps",
+            f"impact_substeps {substeps!r}: must be a whole number from 1 to {MAX_IMPACT_SUBSTEPS}",
+        )
     fine_dt = dt / substeps
     lengths = np.zeros((nsub * substeps, model.nu))
     robot_geoms = np.asarray(ix.robot_geoms)
@@ -270,6 +295,8 @@ def simulate(
     fall_cos = math.cos(math.radians(FALL_TILT_DEG))
     fall_z = robot.spec.fall_height_m
 
+    last_geom_pos = data.geom_xpos[robot_geoms].copy()
+    last_ball_pos = data.qpos[ball_q : ball_q + 3].copy()
     contact_t: float | None = None
     contact_body: str | None = None
     ball_speed = 0.0
@@ -286,7 +313,16 @@ def simulate(
         t = tick * ctrl_dt
         sensors = read_sensors(ix, data, t)
         target = controller.step(sensors)
-        near = substeps > 1 and not _clear_of_ball(model, data, ball_geom, robot_geoms)
+        # finer steps while a robot geom could meet the ball within the period: it is nearer
+        # than twice what it and the ball moved in the last period, plus a margin
+        geom_pos = data.geom_xpos[robot_geoms]
+        moved = np.linalg.norm(geom_pos - last_geom_pos, axis=1) + np.linalg.norm(
+            data.qpos[ball_q : ball_q + 3] - last_ball_pos
+        )
+        last_geom_pos, last_ball_pos = geom_pos.copy(), data.qpos[ball_q : ball_q + 3].copy()
+        near = substeps > 1 and _ball_within_reach(
+            model, data, ball_geom, robot_geoms, IMPACT_REACH_M + 2.0 * moved
+        )
         step_dt, n_steps = (fine_dt, nsub * substeps) if near else (dt, nsub)
         model.opt.timestep = step_dt
         rows = servo.ramp(target, n_steps, step_dt)
