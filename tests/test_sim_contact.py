@@ -45,6 +45,10 @@ def test_timestep_reaches_mujoco_and_bad_ones_are_refused() -> None:
         with pytest.raises(OptionError) as err:
             simulate(kick, robot, SimOptions(timestep=bad))
         assert err.value.field == "timestep" and "timestep" in str(err.value)
+    for bad_substeps in (0, 1000):
+        with pytest.raises(OptionError) as err:
+            simulate(kick, robot, SimOptions(impact_substeps=bad_substeps))
+        assert err.value.field == "impact_substeps"
 
 
 def test_impact_substeps_change_the_strike_only() -> None:
