@@ -2,8 +2,9 @@
 ball until it stops, and measure (see :class:`designer.sim.result.SimResult`).
 
 Time 0 is the kick command (the first controller tick after settling). Physics steps at
-``TIMESTEP_S``; the controller runs every ``1 / control_rate`` s and sees only
-:class:`designer.sim.sensors.Sensors`.
+``TIMESTEP_S`` (``SimOptions.timestep``), ``IMPACT_SUBSTEPS`` times finer in the control periods
+in which the robot could meet the ball (the impact converges: designer/sim/README.md); the
+controller runs every ``1 / control_rate`` s and sees only :class:`designer.sim.sensors.Sensors`.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 
 from ..cache import RobotCache, readonly
 from ..controllers.stationary import Plan, StationaryKickController, prepare
+from ..errors import OptionError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import check_simulation
@@ -27,9 +29,10 @@ from .record import Recorder, Recording
 from .result import SimResult
 from .sensors import read_sensors
 from .servo import ServoBank, ServoParams, apply_back_emf, apply_servo_params
-from .support import SupportMeter
+from .support import SupportMeter, single_support_spans
 from .world import (
     SETTLE_S,
+    TIMESTEP_S,
     Scene,
     SceneIndex,
     park_ball,
@@ -56,7 +59,23 @@ _SETTLED: RobotCache[FloatArray] = RobotCache("settled stances", SETTLED_PER_ROB
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
 NO_ZMP = np.full(2, math.nan)
+IMPACT_SUBSTEPS = 8  # physics steps per base step while the ball is within reach of the robot
+MAX_IMPACT_SUBSTEPS = 64
+IMPACT_REACH_M = 0.005  # margin of the finer steps' window beyond the motion of one period
+MIN_TIMESTEP_S = 2e-5  # finer steps cost minutes per kick and resolve nothing more
 HANDOVER_HOLD_S = 0.1  # the robot at rest this long before the ball's roll is left to the field
+
+
+def check_timestep(timestep_s: float, control_period_s: float) -> float:
+    """``timestep_s`` if it lies in [``MIN_TIMESTEP_S``, the control period]; else
+    :class:`designer.errors.OptionError` naming ``timestep``."""
+    if not (math.isfinite(timestep_s) and MIN_TIMESTEP_S <= timestep_s <= control_period_s):
+        raise OptionError(
+            "timestep",
+            f"timestep {timestep_s:g} s: must be between {MIN_TIMESTEP_S:g} s and the control"
+            f" period {control_period_s:g} s",
+        )
+    return float(timestep_s)
 
 
 def forget_settled_stances() -> None:
@@ -76,7 +95,10 @@ class SimOptions:
     push is to come and the ball rolls away clear of it (the same physics, several times faster
     to step); ``dc_motor`` servos that lose torque linearly with speed, to none at their no-load
     speed (:func:`designer.sim.servo.apply_back_emf`): a stricter check than the default, whose
-    servos keep their full torque up to the speed limit.
+    servos keep their full torque up to the speed limit; ``timestep`` the physics step, s
+    (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
+    :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``
+    in every control period in which a robot geom could meet the ball (1: no finer steps).
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -87,6 +109,8 @@ class SimOptions:
     record: bool = False
     roll_out: bool = True
     dc_motor: bool = False
+    timestep: float | None = None
+    impact_substeps: int = IMPACT_SUBSTEPS
 
 
 @dataclass(frozen=True)
@@ -110,6 +134,20 @@ def _clear_of_ball(
         ):
             return False
     return True
+
+
+def _ball_within_reach(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    ball_geom: int,
+    robot_geoms: np.ndarray,
+    reach: FloatArray,
+) -> bool:
+    """True when some robot geom ``robot_geoms[i]`` is nearer the ball than ``reach[i]`` (m)."""
+    for g, r in zip(robot_geoms.tolist(), reach.tolist(), strict=True):
+        if mujoco.mj_geomDistance(model, data, ball_geom, g, r, None) < r:
+            return True
+    return False
 
 
 def _at_rest(qvel: FloatArray) -> bool:
@@ -193,11 +231,12 @@ def simulate(
     apply_servo_params(model, params)
     if opts.dc_motor:
         apply_back_emf(model, params)
-    data = mujoco.MjData(model)
-    dt = float(model.opt.timestep)
     ctrl_dt = 1.0 / robot.control_rate
+    dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
     nsub = max(1, round(ctrl_dt / dt))
-    ctrl_dt = nsub * dt
+    ctrl_dt = nsub * dt  # a whole number of physics steps per control period
+    model.opt.timestep = dt
+    data = mujoco.MjData(model)
     servo = ServoBank(params, ix.act_of_joint, dt)
     weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
 
@@ -216,7 +255,7 @@ def simulate(
     if pert is not None:
         settled = settle()
     else:
-        stance = (opts.dc_motor, traj.q[0].tobytes(), traj.torso[0].tobytes())
+        stance = (opts.dc_motor, dt, traj.q[0].tobytes(), traj.torso[0].tobytes())
         settled = _SETTLED.get(robot, settle, stance)
     # every run starts from the saved state, settled just now or earlier: identical numbers
     mujoco.mj_resetData(model, data)
@@ -245,13 +284,22 @@ def simulate(
     # the P law saturates once the position error exceeds limit / kp
     sat_err = params.torque_limit / params.kp
     max_err = np.zeros(model.nu)
-    lengths = np.zeros((nsub, model.nu))
+    substeps = opts.impact_substeps
+    if not (isinstance(substeps, int) and 1 <= substeps <= MAX_IMPACT_SUBSTEPS):
+        raise OptionError(
+            "impact_substeps",
+            f"impact_substeps {substeps!r}: must be a whole number from 1 to {MAX_IMPACT_SUBSTEPS}",
+        )
+    fine_dt = dt / substeps
+    lengths = np.zeros((nsub * substeps, model.nu))
     robot_geoms = np.asarray(ix.robot_geoms)
-    saturated_steps = 0
+    saturated_s = 0.0
     ball_geom, ball_q, ball_v = ix.ball_geom, ix.ball_qpos, ix.ball_dof
     fall_cos = math.cos(math.radians(FALL_TILT_DEG))
     fall_z = robot.spec.fall_height_m
 
+    last_geom_pos = data.geom_xpos[robot_geoms].copy()
+    last_ball_pos = data.qpos[ball_q : ball_q + 3].copy()
     contact_t: float | None = None
     contact_body: str | None = None
     ball_speed = 0.0
@@ -259,6 +307,8 @@ def simulate(
     settled_t: float | None = None
     stopped_since: float | None = None
     zmp_min = math.inf
+    spans = list(single_support_spans(kick))  # still to come, judged at each tick's end
+    cop_min, tilt_max = math.inf, -math.inf
     zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
     t = 0.0
     tick = 0
@@ -266,7 +316,19 @@ def simulate(
         t = tick * ctrl_dt
         sensors = read_sensors(ix, data, t)
         target = controller.step(sensors)
-        rows = servo.ramp(target, nsub)
+        # finer steps while a robot geom could meet the ball within the period: it is nearer
+        # than twice what it and the ball moved in the last period, plus a margin
+        geom_pos = data.geom_xpos[robot_geoms]
+        moved = np.linalg.norm(geom_pos - last_geom_pos, axis=1) + np.linalg.norm(
+            data.qpos[ball_q : ball_q + 3] - last_ball_pos
+        )
+        last_geom_pos, last_ball_pos = geom_pos.copy(), data.qpos[ball_q : ball_q + 3].copy()
+        near = substeps > 1 and _ball_within_reach(
+            model, data, ball_geom, robot_geoms, IMPACT_REACH_M + 2.0 * moved
+        )
+        step_dt, n_steps = (fine_dt, nsub * substeps) if near else (dt, nsub)
+        model.opt.timestep = step_dt
+        rows = servo.ramp(target, n_steps, step_dt)
         if pushes:
             force = np.zeros(3)
             for p in pushes:
@@ -278,11 +340,12 @@ def simulate(
             recorder.add(t, data, sensors, target, cop)
         constant = np.array_equal(rows[0], rows[-1])
         if constant and (
-            contact_t is not None or _clear_of_ball(model, data, ball_geom, robot_geoms)
+            contact_t is not None
+            or (not near and _clear_of_ball(model, data, ball_geom, robot_geoms))
         ):
             # goals reached and no ball contact can start within the period: one MuJoCo call
             data.ctrl[:] = rows[-1]
-            mujoco.mj_step(model, data, nstep=nsub)
+            mujoco.mj_step(model, data, nstep=n_steps)
             lengths[:] = data.actuator_length
             rows = rows[-1:]
         else:
@@ -294,7 +357,7 @@ def simulate(
                     g = data.contact.geom
                     hit = touches_ball[g[:, 0], g[:, 1]].nonzero()[0]
                     if hit.size:
-                        contact_t = t + (j + 1) * dt
+                        contact_t = t + (j + 1) * step_dt
                         mine = int(g[hit[0]].sum()) - ball_geom  # the robot geom of the pair
                         body = model.geom_bodyid[mine]
                         contact_body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, body)
@@ -302,7 +365,7 @@ def simulate(
         err = np.abs(rows - lengths[: len(rows)])
         np.maximum(max_err, err.max(axis=0), out=max_err)
         over = (err > sat_err).any(axis=1)
-        saturated_steps += int(over.sum()) * (nsub if len(rows) == 1 and nsub > 1 else 1)
+        saturated_s += int(over.sum()) * step_dt * (n_steps if len(rows) == 1 else 1)
         now = t + ctrl_dt
         ball_vel = data.qvel[ball_v : ball_v + 2]
         speed = math.hypot(float(ball_vel[0]), float(ball_vel[1]))
@@ -312,6 +375,13 @@ def simulate(
             torso_z = float(data.site_xpos[ix.torso_site][2])
             if torso_z < fall_z or _tilted(data.xmat[ix.torso_body], fall_cos):
                 fell_t = now
+        if fell_t is None and spans:
+            while spans and now > spans[0][1] + 1e-9:
+                spans.pop(0)
+            if spans and now >= spans[0][0] - 1e-9:
+                margin, tilt = meter.single_support(model, data, spans[0][2])
+                if not math.isnan(margin):
+                    cop_min, tilt_max = min(cop_min, margin), max(tilt_max, tilt)
         if fell_t is None and now <= duration and tick % zmp_every == 0:
             margin = meter.measure(model, data)[1]
             if not math.isnan(margin):
@@ -339,6 +409,7 @@ def simulate(
             # ball any more, so the rest of its roll runs in the field model alone (the same
             # contact parameters; the two motions no longer interact), the robot held still.
             field = scene.field.__copy__()
+            field.opt.timestep = dt
             if pert is not None:
                 pert.apply_friction(field)
             record = (
@@ -350,6 +421,7 @@ def simulate(
             break
     end_t = t + ctrl_dt
     data.xfrc_applied[:] = 0.0
+    model.opt.timestep = dt
 
     ball1 = data.qpos[ball_q : ball_q + 3].copy()
     travel = ball1[:2] - ball0[:2]
@@ -373,7 +445,7 @@ def simulate(
         warnings.append(
             f"servo {worst_joint} was asked for {max_ratio[worst]:.2f} x its stall torque"
             f" ({robot.spec.servo.name}, {robot.spec.servo.stall_torque_nm} N·m):"
-            f" it saturated for {saturated_steps * dt:.2f} s in all"
+            f" it saturated for {saturated_s:.2f} s in all"
         )
     if contact_t is None:
         warnings.append("the robot never touched the ball")
@@ -386,13 +458,15 @@ def simulate(
         fell=fell_t is not None,
         max_torque_ratio=float(max_ratio[worst]),
         zmp_margin_min_m=zmp_min if math.isfinite(zmp_min) else None,
+        cop_margin_min_m=cop_min if math.isfinite(cop_min) else None,
+        support_tilt_max_deg=tilt_max if math.isfinite(tilt_max) else None,
         kick=kick.name,
         robot=robot.id,
         stabilized=opts.stabilize,
         ball_stopped=stopped_since is not None,
         contact_body=contact_body,
         max_torque_joint=worst_joint,
-        saturated_time_s=saturated_steps * dt,
+        saturated_time_s=saturated_s,
         torque_warning=torque_warning,
         fall_time_s=fell_t,
         sim_time_s=end_t,
