@@ -7,13 +7,16 @@ and a playback time series (robot ``qpos`` and ball position against time).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from designer.errors import CancelledError
 from designer.kickfile import Kick
+from designer.limits import check_simulation
 from designer.platform import Robot
 from designer.sim.record import qpos_names
 from designer.sim.run import SimOptions, simulate
@@ -49,16 +52,36 @@ def robot_qpos(robot: Robot, sim_qpos: np.ndarray, sim_names: list[str]) -> np.n
     return sim_qpos[:, cols]
 
 
+def runs_for(trials: int) -> int:
+    """Simulations :func:`run` makes for ``trials``: the recorded one, plus the trials if > 1."""
+    return 1 + (trials if trials > 1 else 0)
+
+
+def check_work(kick: Kick, trials: int) -> None:
+    """:class:`designer.errors.WorkLimitError` (field ``trials``) when :func:`run` would
+    simulate more than :data:`designer.limits.MAX_SIM_SECONDS` in all."""
+    check_simulation(kick.duration, runs_for(trials), field="trials")
+
+
 def run(
-    kick: Kick, robot: Robot, trials: int = 1, seed: int = 0, progress: Progress | None = None
+    kick: Kick,
+    robot: Robot,
+    trials: int = 1,
+    seed: int = 0,
+    progress: Progress | None = None,
+    cancel: threading.Event | None = None,
 ) -> SimOutcome:
     """Simulate ``kick`` on ``robot`` (recorded, for playback); with ``trials`` > 1, also run
     that many randomised trials (seeded) and report their statistics.
 
     ``progress(fraction)`` is called as the parts finish. Runs in the caller's thread: the
-    server calls it from a worker thread so it stays responsive.
+    server calls it from a worker thread so it stays responsive. Bounded by :func:`check_work`;
+    once ``cancel`` is set nothing more starts (:class:`designer.errors.CancelledError`): it is
+    checked before the simulation, before the trials and, by
+    :func:`designer.sim.trials.run_trials`, between trials.
     """
-    parts = 1 + (trials if trials > 1 else 0)
+    check_work(kick, trials)
+    parts = runs_for(trials)
     done = 0
 
     def step(k: int = 1) -> None:
@@ -67,6 +90,8 @@ def run(
         if progress is not None:
             progress(done / parts)
 
+    if cancel is not None and cancel.is_set():
+        raise CancelledError("cancelled before the simulation started")
     run_ = simulate(kick, robot, SimOptions(record=True))
     step()
     figures = run_.result.to_json()
@@ -79,8 +104,16 @@ def run(
         outcome.qpos = robot_qpos(robot, np.asarray(arrays["qpos"]), names)
         outcome.ball = np.asarray(arrays["ball"], dtype=float)
     if trials > 1:
+        if cancel is not None and cancel.is_set():
+            raise CancelledError(f"cancelled before the {trials} trials started")
         results = run_trials(
-            kick, robot, trials, seed=seed, randomize=True, progress=lambda k: step(k)
+            kick,
+            robot,
+            trials,
+            seed=seed,
+            randomize=True,
+            progress=lambda k: step(k),
+            cancel=cancel,
         )
         stats = summarize(results)
         outcome.trials = stats.pop("runs")

@@ -19,6 +19,8 @@ from server.api import create_app
 from .conftest import KICKS, ROOT
 
 BAD_KICKS = ROOT / "tests" / "bad_kicks"
+BASE = "http://127.0.0.1:8000"
+JSON = {"Content-Type": "application/json"}
 
 
 @pytest.fixture
@@ -39,7 +41,8 @@ def client(kicks_dir: Path, opened: list[tuple[str, str]]) -> Iterator[TestClien
         editor_url="http://127.0.0.1:9999/",
         open_in_editor=lambda r, n: opened.append((r, n)),
     )
-    with TestClient(app) as c:
+    # a JSON client on the address the server listens on (the Host header is checked)
+    with TestClient(app, base_url=BASE, headers=JSON) as c:
         yield c
 
 

@@ -1,0 +1,1 @@
+"""The API's routers, one module per tag: robots, kicks, compute, pages (and the offline docs)."""

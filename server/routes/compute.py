@@ -1,0 +1,109 @@
+"""``/api/validate``, ``/api/generate``, ``/api/simulate``: the core's computations on a kick sent
+in the body. Each is one bounded job (:mod:`designer.limits`, :class:`server.jobs.JobLimiter`)
+run off the event loop; a simulation stops starting trials once its client has gone."""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from fastapi import APIRouter, Query, Request
+
+from designer.errors import CancelledError, KickFileError
+from designer.kickfile import parse_kick
+from designer.limits import check_samples
+from designer.trajectory import generate
+from designer.validate import validate_kick
+
+from .. import simulation
+from ..errors import ApiError, problems_json, report_json
+from ..serialize import trajectory_json
+from ..state import get_state, parse_body, robot_or_error, run_job
+from .kicks import KICK_BODY
+
+MAX_TRIALS = 20
+_BUSY = {503: {"description": "every compute slot is busy: retry after Retry-After seconds"}}
+_TYPE = {415: {"description": "the body is not application/json"}}
+
+router = APIRouter(prefix="/api", tags=["compute"])
+
+
+@router.post(
+    "/validate",
+    summary="Validate a kick file: the file itself, then against its robot",
+    openapi_extra={"requestBody": KICK_BODY},
+    responses=_BUSY | _TYPE,
+)
+async def post_validate(request: Request) -> dict[str, Any]:
+    state = get_state(request)
+    body = await request.body()
+
+    def work(_: threading.Event) -> dict[str, Any]:
+        try:
+            kick = parse_kick(body)
+        except KickFileError as exc:
+            return {"valid": False, "errors": problems_json(exc.problems, state.scrub)} | {
+                "warnings": []
+            }
+        try:
+            r = robot_or_error(state, kick.robot)
+        except ApiError as exc:
+            return {"valid": False, "errors": problems_json(exc.problems, state.scrub)} | {
+                "warnings": []
+            }
+        return report_json(validate_kick(kick, r), state.scrub)
+
+    return await run_job(request, "validation", work)
+
+
+@router.post(
+    "/generate",
+    summary="Generate the joint trajectory, COM and ZMP of a kick",
+    openapi_extra={"requestBody": KICK_BODY},
+    responses=_BUSY | _TYPE,
+)
+async def post_generate(
+    request: Request,
+    rate: float | None = Query(default=None, ge=1, le=2000, description="samples/s"),
+) -> dict[str, Any]:
+    state = get_state(request)
+    body = await request.body()
+
+    def work(_: threading.Event) -> dict[str, Any]:
+        kick = parse_body(body)
+        r = robot_or_error(state, kick.robot)
+        rate_hz = rate or r.control_rate
+        check_samples(kick.duration, rate_hz, "rate")
+        return trajectory_json(kick, generate(kick, r, rate_hz))
+
+    return await run_job(request, "generation", work)
+
+
+@router.post(
+    "/simulate",
+    summary="Simulate a kick in MuJoCo with a ball (trials > 1: randomised trials)",
+    openapi_extra={"requestBody": KICK_BODY},
+    responses=_BUSY | _TYPE,
+)
+async def post_simulate(
+    request: Request,
+    trials: int = Query(default=1, ge=1, le=MAX_TRIALS, description="randomised trials"),
+    seed: int = Query(default=0, ge=0, le=2**31 - 1, description="randomisation seed"),
+) -> dict[str, Any]:
+    state = get_state(request)
+    body = await request.body()
+
+    def work(cancel: threading.Event) -> dict[str, Any]:
+        kick = parse_body(body)
+        r = robot_or_error(state, kick.robot)
+        simulation.check_work(kick, trials)
+        report = validate_kick(kick, r)
+        if not report.ok:
+            raise ApiError(422, "invalid kick", "the kick is invalid: not simulated", report.errors)
+        if cancel.is_set():
+            raise CancelledError("the client left before the simulation started")
+        doc = simulation.run(kick, r, trials=trials, seed=seed, cancel=cancel).summary()
+        state.store.save_result_if_unchanged(kick, doc)
+        return doc
+
+    return await run_job(request, "simulation", work, cancellable=True)
