@@ -22,7 +22,7 @@ from designer.platform import robots_dir as default_robots_dir
 from .errors import ApiError, CatchAllMiddleware, PathScrubber, error_response, install_handlers
 from .jobs import JobLimiter
 from .limits import MAX_BODY_BYTES, BodyLimitMiddleware
-from .middleware import LOOPBACK_HOSTS, RequestGuard
+from .middleware import LOOPBACK_HOSTS, RequestGuard, host_patterns
 from .routes import compute, kicks, pages, robots
 from .state import AppState
 from .store import KickStore
@@ -66,6 +66,8 @@ def create_app(
     """
     if token is not None and TOKEN_PATTERN.fullmatch(token) is None:
         raise ValueError("token: use 1-256 letters, digits or '._~-' (secrets.token_urlsafe)")
+    hosts = tuple(allowed_hosts) if allowed_hosts is not None else LOOPBACK_HOSTS
+    host_patterns([h for h in hosts if h != "*"])  # ValueError now, not at the first request
     robots_path = str(robots_dir) if robots_dir is not None else None
     store = KickStore(kicks_dir)
     scrub = PathScrubber([(store.root, ""), (default_robots_dir(robots_path), "robots/")])
@@ -96,7 +98,7 @@ def create_app(
     app.add_middleware(BodyLimitMiddleware, limit=MAX_BODY_BYTES)
     app.add_middleware(
         RequestGuard,
-        allowed_hosts=tuple(allowed_hosts) if allowed_hosts is not None else LOOPBACK_HOSTS,
+        allowed_hosts=hosts,
         token=token,
     )
     app.add_middleware(CatchAllMiddleware)

@@ -208,7 +208,7 @@ class RequestGuard:
         if origin is not None:
             parts = urlsplit(origin) if origin != "null" else None
             own = (host[0], host[1] if host[1] is not None else _default_port(scheme))
-            if parts is not None and parts.scheme in ("http", "https"):
+            if parts is not None and parts.scheme == scheme:
                 theirs = split_host(parts.netloc)
                 if theirs is not None:
                     port = theirs[1] if theirs[1] is not None else _default_port(parts.scheme)

@@ -364,3 +364,94 @@ def test_simulate_and_landing_figures(client: TestClient) -> None:
     assert trials.status_code == 200
     assert trials.json()["result"]["trials"]["trials"] == 2
     assert len(trials.json()["trials"]) == 2
+
+
+# ---------------------------------------------------------------------------- no 500, ever
+
+
+def _no_server_paths(text: str, kicks_dir: Path) -> None:
+    for path in (str(kicks_dir), str(kicks_dir.parent), str(ROOT), "/tmp/", "/home/", "/usr/"):
+        assert path not in text
+
+
+def test_bad_files_in_the_store_are_listed_as_invalid(client: TestClient, kicks_dir: Path) -> None:
+    robot = kicks_dir / "darwin_op"
+    (robot / "deep.json").write_text("[" * 10_000 + "]" * 10_000)
+    (robot / "broken.json").write_text("{not json")
+    (robot / "folder.json").mkdir()
+    r = client.get("/api/kicks", params={"robot": "darwin_op"})
+    assert r.status_code == 200, r.text
+    listing = {k["name"]: k for k in r.json()}
+    assert {"front_right", "deep", "broken"} <= set(listing)
+    assert listing["front_right"]["revision"]
+    for name in ("deep", "broken"):
+        assert listing[name]["error"]
+        assert listing[name]["problems"]
+    assert client.get("/api/kicks").status_code == 200
+    _no_server_paths(r.text, kicks_dir)
+
+
+@pytest.mark.parametrize("make", ["directory", "robot_file"])
+def test_odd_store_entries_get_4xx_without_paths(
+    client: TestClient, kicks_dir: Path, make: str
+) -> None:
+    if make == "directory":
+        (kicks_dir / "darwin_op" / "folder.json").mkdir()
+        url = "/api/kicks/darwin_op/folder"
+    else:
+        shutil.rmtree(kicks_dir / "op3")
+        (kicks_dir / "op3").write_text("not a folder")
+        url = "/api/kicks/op3/front_right"
+    for r in (client.get(url), client.get(url + "/export")):
+        assert 400 <= r.status_code < 500, r.text
+        assert r.headers["content-type"].startswith("application/json")
+        _no_server_paths(r.text, kicks_dir)
+        assert "Error" not in r.json()["detail"]  # no exception class names or text
+
+
+def test_error_bodies_are_bounded(client: TestClient) -> None:
+    """An 883 KB body of duplicate keys came back as 8.7 MB."""
+    dup = b"{" + b",".join([b'"format": "kick-designer.kick/1"'] * 27_000) + b"}"
+    assert len(dup) > 800_000
+    for r in (
+        client.post("/api/validate", content=dup),
+        client.post("/api/generate", content=dup),
+        client.put("/api/kicks/darwin_op/front_right", content=dup),
+    ):
+        assert len(r.content) < 20_000, (r.request.url, len(r.content))
+        body = r.json()
+        problems = body.get("problems", body.get("errors"))
+        assert any("duplicate key" in p["message"] for p in problems)
+        assert "more" in problems[-1]["message"]
+
+
+def test_unexpected_exceptions_leave_no_trace_in_the_body(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    from server.errors import CatchAllMiddleware
+
+    async def broken(scope, receive, send):  # type: ignore[no-untyped-def]
+        raise RuntimeError("secret /home/someone/kicks/x.json")
+
+    r = TestClient(CatchAllMiddleware(broken)).get("/")
+    assert r.status_code == 500
+    assert r.headers["connection"] == "close"
+    assert r.json()["error"] == "internal error"
+    assert "secret" not in r.text and "/home" not in r.text
+    assert "RuntimeError: secret" in caplog.text  # the traceback goes to the log (stderr)
+
+
+def test_docs_use_local_assets(client: TestClient) -> None:
+    page = client.get("/docs")
+    assert page.status_code == 200
+    assert "http://" not in page.text and "https://" not in page.text
+    for asset in ("swagger-ui-bundle.js", "swagger-ui.css"):
+        assert f"/docs-assets/{asset}" in page.text
+        r = client.get(f"/docs-assets/{asset}")
+        assert r.status_code == 200
+        assert len(r.content) > 10_000
+    redoc = client.get("/redoc")
+    assert redoc.status_code == 200
+    assert "/docs-assets/redoc.standalone.js" in redoc.text
+    assert "fonts.googleapis" not in redoc.text
+    assert_error(client.get("/docs-assets/..%2Fcore.py"), 404)

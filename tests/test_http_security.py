@@ -1,0 +1,231 @@
+"""The API answers only its own pages: Host checked (DNS rebinding), bodies only JSON (no
+``no-cors`` fetch or HTML form reaches an endpoint), no cross-origin state changes, CORS closed,
+and an optional token on every request."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from server.api import create_app
+
+from .conftest import KICKS
+
+BASE = "http://127.0.0.1:8000"
+JSON = {"Content-Type": "application/json"}
+FRONT_RIGHT = (KICKS / "darwin_op" / "front_right.json").read_bytes()
+BODY_ENDPOINTS = [
+    ("POST", "/api/validate"),
+    ("POST", "/api/generate"),
+    ("POST", "/api/simulate"),
+    ("PUT", "/api/kicks/darwin_op/front_right"),
+]
+
+
+@pytest.fixture
+def kicks_dir(tmp_path: Path) -> Path:
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    return tmp_path / "kicks"
+
+
+@pytest.fixture
+def client(kicks_dir: Path) -> Iterator[TestClient]:
+    with TestClient(create_app(kicks_dir), base_url=BASE) as c:
+        yield c
+
+
+def error_of(r, status: int) -> dict:  # type: ignore[no-untyped-def]
+    assert r.status_code == status, r.text
+    assert r.headers["content-type"].startswith("application/json")
+    body = r.json()
+    assert body["error"] and body["detail"]
+    return body
+
+
+def nothing_written(kicks_dir: Path) -> bool:
+    on_disk = (kicks_dir / "darwin_op" / "front_right.json").read_bytes()
+    return on_disk == FRONT_RIGHT and not (kicks_dir / ".results").exists()
+
+
+# ---------------------------------------------------------------------------- Host
+
+
+@pytest.mark.parametrize(
+    "host", ["attacker.example", "attacker.example:8000", "127.0.0.1.attacker.example", ""]
+)
+def test_foreign_host_is_refused(client: TestClient, kicks_dir: Path, host: str) -> None:
+    etag = client.get("/api/kicks/darwin_op/front_right").headers["etag"]
+    h = {"Host": host}
+    body = error_of(client.get("/api/kicks", headers=h), 400)
+    assert "Host" in body["detail"]
+    error_of(client.get("/", headers=h), 400)
+    error_of(
+        client.put(
+            "/api/kicks/darwin_op/front_right",
+            content=FRONT_RIGHT.replace(b'"duration": 0.', b'"duration": 1.', 1),
+            headers=h | JSON | {"If-Match": etag},
+        ),
+        400,
+    )
+    error_of(client.delete("/api/kicks/darwin_op/front_right", headers=h | {"If-Match": etag}), 400)
+    error_of(client.post("/api/simulate", content=FRONT_RIGHT, headers=h | JSON), 400)
+    assert nothing_written(kicks_dir)
+
+
+@pytest.mark.parametrize("host", ["127.0.0.1:8000", "localhost:8000", "[::1]:8000", "LOCALHOST"])
+def test_loopback_hosts_are_served(client: TestClient, host: str) -> None:
+    assert client.get("/api/robots", headers={"Host": host}).status_code == 200
+
+
+def test_allowed_hosts_with_port(kicks_dir: Path) -> None:
+    app = create_app(kicks_dir, allowed_hosts=["192.168.1.5:8000", "designer.local"])
+    with TestClient(app, base_url="http://192.168.1.5:8000") as c:
+        assert c.get("/api/robots").status_code == 200
+        assert c.get("/api/robots", headers={"Host": "designer.local:1234"}).status_code == 200
+        error_of(c.get("/api/robots", headers={"Host": "192.168.1.5:9000"}), 400)
+        error_of(c.get("/api/robots", headers={"Host": "127.0.0.1:8000"}), 400)
+    with pytest.raises(ValueError, match="allowed host"):
+        create_app(kicks_dir, allowed_hosts=["http://x/"])
+
+
+# ---------------------------------------------------------------------------- Content-Type
+
+
+@pytest.mark.parametrize(
+    "content_type",
+    [
+        None,
+        "text/plain",
+        "text/plain;charset=UTF-8",
+        "application/x-www-form-urlencoded",
+        "multipart/form-data; boundary=x",
+        "application/jsonp",
+    ],
+)
+@pytest.mark.parametrize(("method", "url"), BODY_ENDPOINTS)
+def test_bodies_must_be_json(
+    client: TestClient, kicks_dir: Path, method: str, url: str, content_type: str | None
+) -> None:
+    etag = client.get("/api/kicks/darwin_op/front_right").headers["etag"]
+    headers = {"If-Match": etag} | ({"Content-Type": content_type} if content_type else {})
+    body = error_of(client.request(method, url, content=FRONT_RIGHT, headers=headers), 415)
+    assert "application/json" in body["detail"]
+    assert nothing_written(kicks_dir)
+
+
+def test_json_with_charset_is_accepted(client: TestClient) -> None:
+    r = client.post(
+        "/api/validate",
+        content=FRONT_RIGHT,
+        headers={"Content-Type": "application/json; charset=utf-8"},
+    )
+    assert r.status_code == 200, r.text
+
+
+# ---------------------------------------------------------------------------- Origin and CORS
+
+
+@pytest.mark.parametrize(
+    "origin", ["http://attacker.example", "null", "http://127.0.0.1:9999", "https://127.0.0.1:8000"]
+)
+def test_foreign_origin_cannot_change_state(
+    client: TestClient, kicks_dir: Path, origin: str
+) -> None:
+    etag = client.get("/api/kicks/darwin_op/front_right").headers["etag"]
+    h = JSON | {"Origin": origin, "If-Match": etag}
+    changed = FRONT_RIGHT.replace(b'"duration": 0.', b'"duration": 1.', 1)
+    body = error_of(client.put("/api/kicks/darwin_op/front_right", content=changed, headers=h), 403)
+    assert "Origin" in body["detail"]
+    error_of(client.post("/api/simulate", content=FRONT_RIGHT, headers=h), 403)
+    error_of(client.delete("/api/kicks/darwin_op/front_right", headers=h), 403)
+    assert nothing_written(kicks_dir)
+
+
+def test_cross_site_fetch_metadata_is_refused(client: TestClient, kicks_dir: Path) -> None:
+    h = JSON | {"Sec-Fetch-Site": "cross-site"}
+    error_of(client.post("/api/simulate", content=FRONT_RIGHT, headers=h), 403)
+    assert nothing_written(kicks_dir)
+
+
+def test_own_origin_may_change_state(client: TestClient, kicks_dir: Path) -> None:
+    doc = json.loads(FRONT_RIGHT)
+    doc["name"] = "mine"
+    h = JSON | {"Origin": BASE, "Sec-Fetch-Site": "same-origin"}
+    r = client.put("/api/kicks/darwin_op/mine", content=json.dumps(doc), headers=h)
+    assert r.status_code == 201, r.text
+    assert (kicks_dir / "darwin_op" / "mine.json").is_file()
+
+
+def test_cors_stays_closed(client: TestClient) -> None:
+    h = {"Origin": "http://attacker.example"}
+    r = client.get("/api/kicks", headers=h)
+    assert r.status_code == 200
+    assert "access-control-allow-origin" not in r.headers
+    preflight = client.options(
+        "/api/kicks/darwin_op/front_right",
+        headers=h | {"Access-Control-Request-Method": "PUT"},
+    )
+    assert preflight.status_code >= 400
+    assert not any(k.startswith("access-control-") for k in preflight.headers)
+
+
+def test_security_headers(client: TestClient) -> None:
+    for r in (client.get("/"), client.get("/api/robots"), client.get("/api/nothing")):
+        assert r.headers["x-content-type-options"] == "nosniff"
+        assert r.headers["x-frame-options"] == "DENY"
+        assert r.headers["referrer-policy"] == "no-referrer"
+
+
+# ---------------------------------------------------------------------------- token
+
+
+@pytest.fixture
+def guarded(kicks_dir: Path) -> Iterator[TestClient]:
+    app = create_app(kicks_dir, token="s3cret-Token_1")
+    with TestClient(app, base_url=BASE) as c:
+        yield c
+
+
+@pytest.mark.parametrize(
+    "url", ["/", "/api/robots", "/api/kicks", "/docs", "/openapi.json", "/static/index.html"]
+)
+def test_token_is_required(guarded: TestClient, url: str) -> None:
+    body = error_of(guarded.get(url), 401)
+    assert "token" in body["detail"]
+    assert guarded.get(url).headers["www-authenticate"].startswith("Bearer")
+    error_of(guarded.get(url, headers={"Authorization": "Bearer wrong"}), 401)
+    error_of(guarded.get(url, params={"token": "s3cret-Token_"}), 401)
+
+
+def test_token_in_header_or_query(guarded: TestClient, kicks_dir: Path) -> None:
+    auth = {"Authorization": "Bearer s3cret-Token_1"}
+    assert guarded.get("/api/robots", headers=auth).status_code == 200
+    assert guarded.get("/api/robots", params={"token": "s3cret-Token_1"}).status_code == 200
+    guarded.cookies.clear()  # that GET set the cookie
+    error_of(guarded.post("/api/validate", content=FRONT_RIGHT, headers=JSON), 401)
+    r = guarded.post("/api/validate", content=FRONT_RIGHT, headers=JSON | auth)
+    assert r.status_code == 200, r.text
+
+
+def test_landing_page_with_token_sets_a_strict_cookie(guarded: TestClient) -> None:
+    page = guarded.get("/", params={"token": "s3cret-Token_1"})
+    assert page.status_code == 200
+    cookie = page.headers["set-cookie"]
+    assert cookie.startswith("kick_designer_token=s3cret-Token_1")
+    assert "HttpOnly" in cookie
+    assert "SameSite=Strict" in cookie
+    # the page's own requests and links now carry it
+    assert guarded.get("/api/kicks").status_code == 200
+    assert guarded.get("/docs").status_code == 200
+    guarded.cookies.clear()
+    error_of(guarded.get("/api/kicks"), 401)
+
+
+def test_token_must_be_url_safe(kicks_dir: Path) -> None:
+    with pytest.raises(ValueError, match="token"):
+        create_app(kicks_dir, token="a;b")
