@@ -69,7 +69,7 @@ def create_app(
     hosts = tuple(allowed_hosts) if allowed_hosts is not None else LOOPBACK_HOSTS
     host_patterns([h for h in hosts if h != "*"])  # ValueError now, not at the first request
     robots_path = str(robots_dir) if robots_dir is not None else None
-    store = KickStore(kicks_dir)
+    store = KickStore(os.fspath(kicks_dir))
     scrub = PathScrubber([(store.root, ""), (default_robots_dir(robots_path), "robots/")])
     state = AppState(
         store=store,

@@ -217,8 +217,9 @@ def install_handlers(app: FastAPI, scrub: PathScrubber) -> None:
             detail = f"no endpoint {request.method} {request.url.path}: see /docs"
         elif exc.status_code == 405:
             detail = f"{request.method} is not allowed on {request.url.path}: see /docs"
+        headers = dict(exc.headers) if exc.headers else None
         return error_response(
-            exc.status_code, str(exc.detail).lower(), detail, headers=exc.headers, scrub=scrub
+            exc.status_code, str(exc.detail).lower(), detail, headers=headers, scrub=scrub
         )
 
 

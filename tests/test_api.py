@@ -8,10 +8,13 @@ import json
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
+import httpx
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
+from starlette.types import Receive, Scope, Send
 
 from designer.kickfile import parse_kick
 from server.api import create_app
@@ -56,10 +59,10 @@ def edited(data: bytes, duration: float) -> bytes:
     return json.dumps(doc).encode()
 
 
-def assert_error(r, status: int) -> dict:  # type: ignore[no-untyped-def]
+def assert_error(r: httpx.Response, status: int) -> dict[str, Any]:
     assert r.status_code == status, r.text
     assert r.headers["content-type"].startswith("application/json")
-    body = r.json()
+    body: dict[str, Any] = r.json()
     assert set(body) >= {"error", "detail", "problems"}
     assert body["detail"]
     return body
@@ -430,7 +433,7 @@ def test_unexpected_exceptions_leave_no_trace_in_the_body(
 ) -> None:
     from server.errors import CatchAllMiddleware
 
-    async def broken(scope, receive, send):  # type: ignore[no-untyped-def]
+    async def broken(scope: Scope, receive: Receive, send: Send) -> None:
         raise RuntimeError("secret /home/someone/kicks/x.json")
 
     r = TestClient(CatchAllMiddleware(broken)).get("/")

@@ -8,7 +8,9 @@ import json
 import shutil
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
+import httpx
 import pytest
 from fastapi.testclient import TestClient
 
@@ -39,10 +41,10 @@ def client(kicks_dir: Path) -> Iterator[TestClient]:
         yield c
 
 
-def error_of(r, status: int) -> dict:  # type: ignore[no-untyped-def]
+def error_of(r: httpx.Response, status: int) -> dict[str, Any]:
     assert r.status_code == status, r.text
     assert r.headers["content-type"].startswith("application/json")
-    body = r.json()
+    body: dict[str, Any] = r.json()
     assert body["error"] and body["detail"]
     return body
 

@@ -18,6 +18,7 @@ import httpx
 import pytest
 import uvicorn
 from fastapi.testclient import TestClient
+from starlette.types import Message, Scope
 
 from designer.errors import CancelledError
 from designer.kickfile import parse_kick
@@ -163,7 +164,7 @@ def test_simulation_already_cancelled_does_not_start() -> None:
         simulation.run(parse_kick(FRONT_RIGHT), load_robot("darwin_op"), trials=4, cancel=cancel)
 
 
-def _scope(path: str, query: bytes, body: bytes) -> dict[str, Any]:
+def _scope(path: str, query: bytes, body: bytes) -> Scope:
     return {
         "type": "http",
         "asgi": {"version": "3.0"},
@@ -188,15 +189,15 @@ def test_dropped_simulate_request_runs_nothing(kicks_dir: Path) -> None:
     """The client sends ``/api/simulate?trials=4`` and is gone before the job starts."""
     jobs = JobLimiter(1)
     app = create_app(kicks_dir, jobs=jobs)
-    messages: list[dict[str, Any]] = [{"type": "http.request", "body": FRONT_RIGHT}]
-    sent: list[dict[str, Any]] = []
+    messages: list[Message] = [{"type": "http.request", "body": FRONT_RIGHT}]
+    sent: list[Message] = []
 
-    async def receive() -> dict[str, Any]:
+    async def receive() -> Message:
         if messages:
             return messages.pop(0)
         return {"type": "http.disconnect"}
 
-    async def send(message: dict[str, Any]) -> None:
+    async def send(message: Message) -> None:
         sent.append(message)
 
     anyio.run(app, _scope("/api/simulate", b"trials=4", FRONT_RIGHT), receive, send)

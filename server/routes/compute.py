@@ -22,8 +22,10 @@ from ..state import get_state, parse_body, robot_or_error, run_job
 from .kicks import KICK_BODY
 
 MAX_TRIALS = 20
-_BUSY = {503: {"description": "every compute slot is busy: retry after Retry-After seconds"}}
-_TYPE = {415: {"description": "the body is not application/json"}}
+_RESPONSES: dict[int | str, dict[str, Any]] = {
+    415: {"description": "the body is not application/json"},
+    503: {"description": "every compute slot is busy: retry after Retry-After seconds"},
+}
 
 router = APIRouter(prefix="/api", tags=["compute"])
 
@@ -32,7 +34,7 @@ router = APIRouter(prefix="/api", tags=["compute"])
     "/validate",
     summary="Validate a kick file: the file itself, then against its robot",
     openapi_extra={"requestBody": KICK_BODY},
-    responses=_BUSY | _TYPE,
+    responses=_RESPONSES,
 )
 async def post_validate(request: Request) -> dict[str, Any]:
     state = get_state(request)
@@ -60,7 +62,7 @@ async def post_validate(request: Request) -> dict[str, Any]:
     "/generate",
     summary="Generate the joint trajectory, COM and ZMP of a kick",
     openapi_extra={"requestBody": KICK_BODY},
-    responses=_BUSY | _TYPE,
+    responses=_RESPONSES,
 )
 async def post_generate(
     request: Request,
@@ -83,7 +85,7 @@ async def post_generate(
     "/simulate",
     summary="Simulate a kick in MuJoCo with a ball (trials > 1: randomised trials)",
     openapi_extra={"requestBody": KICK_BODY},
-    responses=_BUSY | _TYPE,
+    responses=_RESPONSES,
 )
 async def post_simulate(
     request: Request,
