@@ -85,17 +85,21 @@ def _validate_throughput(url: str, body: bytes) -> dict[str, float]:
 
     counts = [0] * CLIENTS
     errors = [0] * CLIENTS
+    busy = [0] * CLIENTS  # 503: beyond the server's compute slots (one per core), by design
     stop = threading.Event()
     go = threading.Barrier(CLIENTS + 1)
 
     def worker(i: int) -> None:
-        with httpx.Client(base_url=url, timeout=30) as c:
+        headers = {"Content-Type": "application/json"}
+        with httpx.Client(base_url=url, timeout=30, headers=headers) as c:
             c.post("/api/validate", content=body)  # warm-up, connection open
             go.wait()
             while not stop.is_set():
                 r = c.post("/api/validate", content=body)
                 if r.status_code == 200:
                     counts[i] += 1
+                elif r.status_code == 503:
+                    busy[i] += 1
                 else:
                     errors[i] += 1
 
@@ -113,6 +117,7 @@ def _validate_throughput(url: str, body: bytes) -> dict[str, float]:
         "validate_rps": sum(counts) / elapsed,
         "validate_clients": float(CLIENTS),
         "validate_errors": float(sum(errors)),
+        "validate_busy_503": float(sum(busy)),
     }
 
 
