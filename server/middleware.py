@@ -8,10 +8,11 @@
 2. With a token, the request must carry it (401): ``Authorization: Bearer <token>``, the
    ``kick_designer_token`` cookie, or ``?token=<token>``; a GET authenticated by ``?token=`` sets
    that cookie (HttpOnly, SameSite=Strict), so the page's own requests and links carry it.
-3. A state-changing method (POST, PUT, DELETE, PATCH) with a foreign ``Origin`` (or
-   ``Sec-Fetch-Site: cross-site``) is refused (403): another web page cannot drive the API even
-   with a ``no-cors`` fetch or an HTML form. CORS stays closed: no response carries
-   ``Access-Control-Allow-Origin``.
+3. A state-changing method (POST, PUT, DELETE, PATCH) with a foreign ``Origin`` is refused
+   (403): another web page cannot drive the API even with a ``no-cors`` fetch or an HTML form;
+   nor may another site's page load anything but a page by navigation
+   (``Sec-Fetch-Site: cross-site``: no ``<img>`` or ``fetch`` of ``/api``, no link to
+   ``/open/...``). CORS stays closed: no response carries ``Access-Control-Allow-Origin``.
 4. A request body must be ``application/json`` (415): the content types a plain HTML form or a
    ``no-cors`` fetch can send (``text/plain``, form encodings) never reach an endpoint.
 
@@ -141,6 +142,15 @@ class RequestGuard:
                 return
             set_cookie = how == "query" and method == "GET"
 
+        if self._cross_site_fetch(headers, method, str(scope.get("path", ""))):
+            await self._refuse(
+                send,
+                403,
+                "cross-site request refused",
+                "another site's page may link to the designer's pages, not call its API",
+            )
+            return
+
         if method not in SAFE_METHODS:
             refusal = self._cross_origin(headers, host, scheme)
             if refusal is not None:
@@ -221,6 +231,17 @@ class RequestGuard:
         if headers.get("sec-fetch-site", "").lower() == "cross-site":
             return "a cross-site request may not change the designer's state"
         return None
+
+    @staticmethod
+    def _cross_site_fetch(headers: Headers, method: str, path: str) -> bool:
+        """A browser's cross-site request that is not a plain navigation to a page (an
+        ``<img>``, ``<script>`` or ``fetch`` from another site, or a link to ``/open/...``,
+        which changes what the editor opens). Browsers without fetch metadata send none of
+        these headers: the Origin and Content-Type checks still hold for them."""
+        if headers.get("sec-fetch-site", "").lower() != "cross-site":
+            return False
+        navigation = headers.get("sec-fetch-mode", "").lower() == "navigate"
+        return method not in SAFE_METHODS or not navigation or path.startswith("/open/")
 
     @staticmethod
     def _has_body(headers: Headers) -> bool:

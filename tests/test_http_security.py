@@ -152,6 +152,15 @@ def test_cross_site_fetch_metadata_is_refused(client: TestClient, kicks_dir: Pat
     h = JSON | {"Sec-Fetch-Site": "cross-site"}
     error_of(client.post("/api/simulate", content=FRONT_RIGHT, headers=h), 403)
     assert nothing_written(kicks_dir)
+    # another site's <img src> or fetch of the API, or a link that opens a kick in the editor
+    no_cors = {"Sec-Fetch-Site": "cross-site", "Sec-Fetch-Mode": "no-cors"}
+    error_of(client.get("/api/kicks/darwin_op/front_right/export", headers=no_cors), 403)
+    link = {"Sec-Fetch-Site": "cross-site", "Sec-Fetch-Mode": "navigate"}
+    error_of(client.get("/open/darwin_op/front_right", headers=link, follow_redirects=False), 403)
+    # a link from another site to the landing page still works
+    assert client.get("/", headers=link).status_code == 200
+    same = {"Sec-Fetch-Site": "same-origin", "Sec-Fetch-Mode": "cors"}
+    assert client.get("/api/kicks", headers=same).status_code == 200
 
 
 def test_own_origin_may_change_state(client: TestClient, kicks_dir: Path) -> None:
