@@ -40,7 +40,7 @@ MAX_PATH = 120
 
 _SYSTEM_PATH = re.compile(
     r"(?<![\w.])/(?:home|root|tmp|var|usr|opt|srv|mnt|media|work|private|Users|etc|proc|run)"
-    r"(?:/[^\s'\"`:,;)\]}]*)?"
+    r"(?:/[^\s'\"`:,;)\]}]*|(?![\w.-]))"
 )
 
 

@@ -458,3 +458,16 @@ def test_docs_use_local_assets(client: TestClient) -> None:
     assert "/docs-assets/redoc.standalone.js" in redoc.text
     assert "fonts.googleapis" not in redoc.text
     assert_error(client.get("/docs-assets/..%2Fcore.py"), 404)
+
+
+def test_server_paths_are_scrubbed(kicks_dir: Path) -> None:
+    from server.errors import PathScrubber
+
+    scrub = PathScrubber([(kicks_dir, "")])
+    assert scrub(f"{kicks_dir}/darwin_op/x.json is outside the store") == (
+        "darwin_op/x.json is outside the store"
+    )
+    assert "/home" not in scrub("cannot open /home/someone/robots/nao/model.xml")
+    assert scrub("no endpoint GET /api/running: see /docs") == (
+        "no endpoint GET /api/running: see /docs"
+    )
