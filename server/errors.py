@@ -165,9 +165,6 @@ def _etag(rev: str) -> str:
     return f'"{rev}"'
 
 
-_STORE_TITLES = {404: "not found", 409: "conflict", 422: "bad name", 428: "If-Match required"}
-
-
 def install_handlers(app: FastAPI, scrub: PathScrubber) -> None:
     """Register the handlers mapping the project's errors to JSON bodies."""
 
@@ -181,8 +178,9 @@ def install_handlers(app: FastAPI, scrub: PathScrubber) -> None:
     async def _store_error(_: Request, exc: StoreError) -> JSONResponse:
         current = getattr(exc, "current", None)
         headers = {"ETag": _etag(current)} if current else None
-        title = _STORE_TITLES.get(exc.status, "refused")
-        return error_response(exc.status, title, exc.message, exc.problems, headers, scrub=scrub)
+        return error_response(
+            exc.status, exc.title, exc.message, exc.problems, headers, scrub=scrub
+        )
 
     @app.exception_handler(WorkLimitError)
     async def _work_limit(_: Request, exc: WorkLimitError) -> JSONResponse:

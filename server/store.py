@@ -62,9 +62,11 @@ _HISTORY_RE = re.compile(r"[0-9]{8}T[0-9]{6}\.[0-9]{6}Z-[0-9a-f]{16}")
 
 
 class StoreError(KickDesignerError):
-    """Base class of the store's refusals; ``status`` is the HTTP status it maps to."""
+    """Base class of the store's refusals; ``status`` is the HTTP status it maps to and
+    ``title`` the one-line ``error`` of the API's body."""
 
     status = 400
+    title = "refused"
 
     def __init__(self, message: str, problems: list[Problem] | None = None) -> None:
         super().__init__(message)
@@ -76,16 +78,19 @@ class BadNameError(StoreError):
     """A robot id or kick name that breaks the name pattern."""
 
     status = 422
+    title = "bad name"
 
 
 class NotFoundError(StoreError):
     status = 404
+    title = "not found"
 
 
 class ConflictError(StoreError):
     """The stored revision is not the one the writer read: nothing was written."""
 
     status = 409
+    title = "conflict"
 
     def __init__(self, message: str, current: str | None) -> None:
         super().__init__(message)
@@ -96,12 +101,14 @@ class PreconditionRequiredError(StoreError):
     """Replacing or deleting without saying which revision is replaced."""
 
     status = 428
+    title = "If-Match required"
 
 
 class InvalidKickError(StoreError):
     """A file in the store that is not a valid kick file (or not a readable regular file)."""
 
     status = 422
+    title = "invalid stored kick"
 
 
 class UnsafeFileError(StoreError):
@@ -109,6 +116,7 @@ class UnsafeFileError(StoreError):
     regular file/folder: the store never writes through a link."""
 
     status = 409
+    title = "unsafe file"
 
 
 class StoreIOError(StoreError):
@@ -116,6 +124,7 @@ class StoreIOError(StoreError):
     beyond what the message says."""
 
     status = 503
+    title = "storage unavailable"
 
 
 def _stamp(now: float) -> str:

@@ -392,6 +392,9 @@ def test_bad_files_in_the_store_are_listed_as_invalid(client: TestClient, kicks_
         assert listing[name]["problems"]
     assert client.get("/api/kicks").status_code == 200
     _no_server_paths(r.text, kicks_dir)
+    one = client.get("/api/kicks/darwin_op/broken")
+    assert one.status_code == 422
+    assert one.json()["error"] == "invalid stored kick"  # titled by its class, not its status
 
 
 @pytest.mark.parametrize("make", ["directory", "robot_file"])
