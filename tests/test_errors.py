@@ -6,6 +6,7 @@ import ast
 import builtins
 import importlib
 import shutil
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -55,6 +56,8 @@ def test_every_error_raised_on_purpose_derives_from_kick_designer_error() -> Non
         module = importlib.import_module(module_name.removesuffix(".__init__"))
         for line, name in _raised_names(path):
             cls = getattr(module, name, None) or getattr(builtins, name, None)
+            if callable(cls) and not isinstance(cls, type):  # a factory: its return type
+                cls = typing.get_type_hints(cls).get("return")
             if not (isinstance(cls, type) and issubclass(cls, KickDesignerError)):
                 wrong.append(f"{path.relative_to(ROOT)}:{line}: raise {name}")
     assert wrong == []
