@@ -71,7 +71,8 @@ def test_cli_timestep(capsys) -> None:
     assert main(["simulate", str(FRONT), "--timestep", "0.5"]) == 2
     err = capsys.readouterr().err
     assert "timestep 0.5 s" in err and "Traceback" not in err
-    assert main(["simulate", str(FRONT), "--timestep", "0.001", "--trials", "2"]) == 2
+    args = ["simulate", str(FRONT), "--timestep", "0.001", "--trials", "2", "--randomize"]
+    assert main(args) == 2
     assert "single runs only" in capsys.readouterr().err
 
 
