@@ -1,29 +1,38 @@
 """One process serving the designer: uvicorn (FastAPI, the API and landing page) and viser.
 
 viser is not an ASGI app, so it listens on its own port; both share the store and the core.
+Both answer only the addresses they were started on (``Host``), and viser's websocket only the
+designer's own pages (``Origin``, :mod:`server.viser_guard`). Bound to anything but loopback,
+both require an access token (given, or generated and put in the printed URLs).
 """
 
 from __future__ import annotations
 
+import inspect
 import os
+import secrets
 import socket
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import uvicorn
 import viser
 
+from . import addresses
 from .api import create_app
 from .editor import EditorContext, install
 from .store import KickStore
+from .viser_guard import MAX_TABS, Guard, Policy, start_viser
 
 DEFAULT_KICKS = Path(__file__).resolve().parent.parent / "kicks"
 
 
 @dataclass
 class Designer:
-    """A running designer: ``url`` (HTTP: API and landing page) and ``editor_url`` (viser)."""
+    """A running designer: ``url`` (HTTP: API and landing page) and ``editor_url`` (viser),
+    both with ``?token=`` when a token is required; ``urls``/``editor_urls`` every address it
+    is reached at (a wildcard host: each of this machine's addresses)."""
 
     url: str
     editor_url: str
@@ -31,6 +40,10 @@ class Designer:
     http_server: uvicorn.Server
     http_thread: threading.Thread | None
     context: EditorContext
+    guard: Guard
+    token: str | None = None
+    urls: list[str] = field(default_factory=list)
+    editor_urls: list[str] = field(default_factory=list)
 
     def stop(self) -> None:
         self.http_server.should_exit = True
@@ -39,8 +52,20 @@ class Designer:
         self.viser_server.stop()
 
 
-def _display_host(host: str) -> str:
-    return "127.0.0.1" if host in ("0.0.0.0", "::", "") else host
+def access_token(host: str, token: str | None) -> str | None:
+    """The token the designer requires: ``token`` if given, else a generated one
+    (``secrets.token_urlsafe``) for a host that is not loopback, else None."""
+    if token:
+        return token
+    return None if addresses.is_loopback(host) else secrets.token_urlsafe(16)
+
+
+def _api_options(token: str | None, hosts: frozenset[str]) -> dict[str, object]:
+    """``allowed_hosts`` and ``token`` for :func:`server.api.create_app`, when it takes them
+    (the API's own checks; passed through as keywords)."""
+    wanted = {"allowed_hosts": sorted(hosts), "token": token}
+    params = inspect.signature(create_app).parameters
+    return {k: v for k, v in wanted.items() if k in params}
 
 
 def start(
@@ -52,36 +77,73 @@ def start(
     open_robot: str = "darwin_op",
     open_kick: str = "front_right",
     background: bool = True,
+    token: str | None = None,
+    max_tabs: int = MAX_TABS,
 ) -> Designer:
     """Start viser, then uvicorn (port 0: a free port). ``background=False``: caller runs
-    ``designer.http_server.run(sockets=...)`` itself (see :func:`serve_forever`)."""
+    ``designer.http_server.run(sockets=...)`` itself (see :func:`serve_forever`).
+
+    ``token``: required of every client (page, websocket, API); on a host that is not loopback
+    one is generated when none is given. ``max_tabs``: editor tabs served at once."""
     kicks = Path(kicks_dir) if kicks_dir is not None else DEFAULT_KICKS
     robots = str(robots_dir) if robots_dir is not None else None
+    token = access_token(host, token)
+    hosts = addresses.accepted_hosts(host)
     ctx = EditorContext(
         store=KickStore(kicks), robots_dir=robots, default_robot=open_robot, default_kick=open_kick
     )
-    vs = viser.ViserServer(host=host, port=viser_port, verbose=False)
+    guard = Guard()
+    vs = start_viser(host, viser_port, guard)
     install(vs, ctx)
-    editor_url = f"http://{_display_host(host)}:{vs.get_port()}/"
-    app = create_app(kicks, robots, editor_url=editor_url, open_in_editor=ctx.request_open)
+    vport = vs.get_port()
+    query = f"?token={token}" if token else ""
+    shown = addresses.display_addresses(host)
+    editor_urls = [addresses.url(h, vport, "/" + query) for h in shown]
     family = socket.AF_INET6 if ":" in host else socket.AF_INET
     sock = socket.socket(family, socket.SOCK_STREAM)
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    sock.bind((host, port))
+    try:
+        sock.bind((host, port))
+    except OSError:
+        sock.close()
+        vs.stop()
+        raise
     actual = sock.getsockname()[1]
+    origins = frozenset(addresses.url(h, p, "").lower() for h in hosts for p in (vport, actual))
+    guard.set_policy(
+        Policy(
+            hosts=hosts,
+            origins=origins,
+            token=token,
+            cookie=f"kick_designer_token_{vport}",
+            max_tabs=max_tabs,
+        )
+    )
+    app = create_app(
+        kicks,
+        robots,
+        editor_url=editor_urls[0],
+        open_in_editor=ctx.request_open,
+        **_api_options(token, hosts),  # type: ignore[arg-type]
+    )
     config = uvicorn.Config(app, log_level="warning", access_log=False)
     server = uvicorn.Server(config)
     thread = None
     if background:
         thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
         thread.start()
+    urls = [addresses.url(h, actual, "/" + query) for h in shown]
     designer = Designer(
-        url=f"http://{_display_host(host)}:{actual}/",
-        editor_url=editor_url,
+        url=urls[0],
+        editor_url=editor_urls[0],
         viser_server=vs,
         http_server=server,
         http_thread=thread,
         context=ctx,
+        guard=guard,
+        token=token,
+        urls=urls,
+        editor_urls=editor_urls,
     )
     designer._socket = sock  # type: ignore[attr-defined]
     return designer

@@ -827,6 +827,10 @@ def install(server: viser.ViserServer, ctx: EditorContext) -> None:
         tab = EditorTab(client, ctx)
         with ctx.lock:
             ctx.tabs[client.client_id] = tab
+        if client.client_id not in server.get_clients():  # it closed while being built
+            with ctx.lock:
+                ctx.tabs.pop(client.client_id, None)
+            tab.close()
 
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:
