@@ -21,7 +21,7 @@ import viser
 
 from . import addresses
 from .api import create_app
-from .editor import EditorContext, install
+from .editor import BEFOREUNLOAD_SCRIPT, EditorContext, install
 from .store import KickStore
 from .viser_guard import MAX_TABS, Guard, Policy, start_viser
 
@@ -117,6 +117,7 @@ def start(
             token=token,
             cookie=f"kick_designer_token_{vport}",
             max_tabs=max_tabs,
+            page_head=BEFOREUNLOAD_SCRIPT,
         )
     )
     app = create_app(

@@ -15,18 +15,18 @@ element's 22 fields are shown.
 
 from __future__ import annotations
 
-import json
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, TypeVar, assert_never, get_args
 
 import numpy as np
 import viser
 
 from designer.errors import KickDesignerError, Problem
-from designer.kickfile import BODIES, POSE_FIELDS, dump_kick
+from designer.kickfile import BODIES, POSE_FIELDS, Profile, dump_kick
+from designer.limits import check_simulation
 from designer.platform import list_robots, load_robot
 
 from . import simulation
@@ -37,6 +37,42 @@ from .store import ConflictError, KickStore, StoreError, check_name
 MAX_PROBLEM_BUTTONS = 16
 PLAY_FPS = 30.0
 LEG_JOINT_DEFAULT = 3  # the knee
+MAX_MESSAGE_CHARS = 400
+
+TopButton = Literal["Undo", "Redo", "Save"]
+ElementOp = Literal["◀", "▶", "Add", "Insert", "Dup", "Del", "↑", "↓"]
+FileButton = Literal["Open", "New", "Revert", "Save", "Save as", "Download", "Mirror"]
+TOP_BUTTONS: tuple[TopButton, ...] = get_args(TopButton)
+ELEMENT_OPS: tuple[ElementOp, ...] = get_args(ElementOp)
+FILE_BUTTONS: tuple[FileButton, ...] = get_args(FileButton)
+PROFILES: tuple[Profile, ...] = get_args(Profile)
+
+UNSAVED_TEXT = "unsaved changes"
+"""The header's words (in bold) while the tab has unsaved changes."""
+
+UNSAVED_CHECK = (
+    f'Array.from(document.querySelectorAll("strong")).some(e => e.textContent === "{UNSAVED_TEXT}")'
+)
+"""JavaScript: true while the page shows unsaved changes."""
+
+BEFOREUNLOAD_SCRIPT = (
+    '<script>addEventListener("beforeunload", e => {'
+    f"if ({UNSAVED_CHECK}) {{ e.preventDefault(); e.returnValue = ''; }}"
+    "});</script>"
+)
+"""Added to viser's page (:class:`server.viser_guard.Policy` ``page_head``): the browser asks
+before leaving or reloading a tab with unsaved changes. viser runs no script sent to the GUI
+(``add_html`` content is inserted as inert HTML), so the page's own script reads the header."""
+
+_Choice = TypeVar("_Choice", bound=str)
+
+
+def _pick(value: object, options: tuple[_Choice, ...]) -> _Choice:
+    """``value`` as one of ``options`` (a button's label), else :class:`EditError`."""
+    for option in options:
+        if value == option:
+            return option
+    raise EditError(f"unknown action {value!r}")
 
 
 @dataclass
@@ -67,6 +103,11 @@ def _short(text: str, n: int = 70) -> str:
     return text if len(text) <= n else text[: n - 1] + "…"
 
 
+def _count(n: int, noun: str) -> str:
+    """``1 error``, ``2 errors``."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 class EditorTab:
     """The GUI, scene and session of one browser tab."""
 
@@ -80,26 +121,33 @@ class EditorTab:
         self.sim_outcome: simulation.SimOutcome | None = None
         self.sim_thread: threading.Thread | None = None
         self.last_message = ""
-        self.timings: list[float] = []
+        self.modal: Any = None
         self._play_thread: threading.Thread | None = None
-        self.session = self._initial_session()
+        self._shown_name: tuple[str, str] | None = None
+        self.session, opening_problem = self._initial_session()
         client.scene.set_up_direction("+z")
         size = self.session.robot.leg_length / 0.22
         client.camera.position = (0.55 * size, -0.75 * size, 0.45 * size)
         client.camera.look_at = (0.0, 0.0, 0.14 * size)
         self.view = RobotView(client, self.session.robot, self._on_gizmo)
         self._build_gui()
-        self.refresh(selection=True)
+        self.refresh()
+        if opening_problem:
+            self.say(opening_problem, error=True)
 
-    def _initial_session(self) -> EditorSession:
+    def _initial_session(self) -> tuple[EditorSession, str]:
+        """The session on the kick asked for (the landing page's link, else the default), or a
+        new kick and the reason the one asked for could not be opened."""
         wanted = self.ctx.take_pending() or (self.ctx.default_robot, self.ctx.default_kick)
         try:
-            return EditorSession.open(self.ctx.store, *wanted, robots_dir=self.ctx.robots_dir)
-        except (StoreError, KickDesignerError):
+            return EditorSession.open(self.ctx.store, *wanted, robots_dir=self.ctx.robots_dir), ""
+        except (StoreError, KickDesignerError) as exc:
+            problem = exc.message if isinstance(exc, StoreError | EditError) else str(exc)
             robot_id = wanted[0] if wanted[0] in list_robots(self.ctx.robots_dir) else None
             robot_id = robot_id or list_robots(self.ctx.robots_dir)[0]
             robot = load_robot(robot_id, self.ctx.robots_dir)
-            return EditorSession.blank(robot, robots_dir=self.ctx.robots_dir)
+            session = EditorSession.blank(robot, robots_dir=self.ctx.robots_dir)
+            return session, f"{wanted[0]}/{wanted[1]} not opened: {problem}"
 
     # ------------------------------------------------------------------ building
 
@@ -108,7 +156,7 @@ class EditorTab:
         gui.configure_theme(control_width="large", dark_mode=False)
         self.status = gui.add_markdown("")
         self.message = gui.add_markdown("")
-        row = gui.add_button_group("Edit", ("Undo", "Redo", "Save"))
+        row = gui.add_button_group("Edit", TOP_BUTTONS)
         row.on_click(self._guard(self._on_top_button))
         self.top_buttons = row
         with gui.add_folder("Timeline"):
@@ -141,7 +189,7 @@ class EditorTab:
         self.table = gui.add_markdown("")
         self.element_pick = gui.add_dropdown("Element", ("0",), initial_value="0")
         self.element_pick.on_update(self._input(lambda v: self.session.select(int(v.split()[0]))))
-        ops = gui.add_button_group("", ("◀", "▶", "Add", "Insert", "Dup", "Del", "↑", "↓"))
+        ops = gui.add_button_group("", ELEMENT_OPS)
         ops.on_click(self._guard(self._on_element_op))
         self.element_ops = ops
         self.fields: dict[str, Any] = {}
@@ -152,9 +200,7 @@ class EditorTab:
         self.fields["duration"] = gui.add_number(
             "Duration (s)", initial_value=0.5, min=0.001, max=10.0, step=0.01
         )
-        self.fields["profile"] = gui.add_dropdown(
-            "Profile", ("smooth", "swing"), initial_value="smooth"
-        )
+        self.fields["profile"] = gui.add_dropdown("Profile", PROFILES, initial_value="smooth")
         for name in ("label", "support", "duration", "profile"):
             self.fields[name].on_update(self._field_cb(name))
         for body in BODIES:
@@ -241,6 +287,7 @@ class EditorTab:
             "Show simulated robot and ball (beside the preview)", initial_value=False
         )
         self.sim_show.on_update(self._guard(self._on_sim_show))
+        self.sim_stale = gui.add_markdown("")
         self.sim_md = gui.add_markdown("")
 
     def _build_file(self) -> None:
@@ -284,9 +331,11 @@ class EditorTab:
                     fn(event)
                 except EditError as exc:
                     self.say(exc.message, error=True)
-                    self.refresh(selection=True)
-                except (StoreError, KickDesignerError) as exc:
-                    self.say(getattr(exc, "message", str(exc)), error=True)
+                    self.refresh()
+                except StoreError as exc:
+                    self.say(exc.message, error=True)
+                except KickDesignerError as exc:
+                    self.say(str(exc), error=True)
 
         return cb
 
@@ -297,7 +346,7 @@ class EditorTab:
             if event.client is None:
                 return
             fn(event.target.value)
-            self.refresh(selection=True)
+            self.refresh()
 
         return self._guard(cb)
 
@@ -316,17 +365,17 @@ class EditorTab:
         try:
             self.session.set_field(self.session.selected, path, value)
         except EditError:
-            self.refresh(selection=True)  # put the field back to the kick's value
+            self.refresh()  # put the field back to the kick's value
             raise
         self.say("")
         self.refresh(validate=False)
         elapsed = time.perf_counter() - t0
-        self.timings.append(elapsed)
         self.refresh_validation()
         return elapsed
 
     def say(self, text: str, error: bool = False) -> None:
         """Show a message in the panel (and as a notification for errors)."""
+        text = _short(text, MAX_MESSAGE_CHARS)
         self.last_message = text
         self.message.content = (f"**! {text}**" if error else f"*{text}*") if text else ""
         if error:
@@ -339,8 +388,9 @@ class EditorTab:
 
     # ------------------------------------------------------------------ refresh
 
-    def refresh(self, selection: bool = False, validate: bool = True) -> None:
-        """Regenerate and redraw: plots, robot, markers, path, gizmos, table, fields."""
+    def refresh(self, validate: bool = True) -> None:
+        """Regenerate and redraw: plots, robot, markers, path, gizmos, table, fields, the
+        simulation panel (marked out of date after an edit) and every field showing the name."""
         s = self.session
         p = s.preview(validate=False)
         traj = p.traj
@@ -356,6 +406,8 @@ class EditorTab:
             self._update_table()
             self._update_fields()
             self._update_status()
+            self._update_sim_panel()
+            self._follow_name()
         self.client.flush()
         if validate:
             self.refresh_validation()
@@ -370,7 +422,8 @@ class EditorTab:
         else:
             lines.append(
                 f"{'**valid**' if report.ok else '**INVALID**'}: "
-                f"{len(report.errors)} errors, {len(report.warnings)} warnings"
+                f"{_count(len(report.errors), 'error')}, "
+                f"{_count(len(report.warnings), 'warning')}"
             )
         if report.com_margin_min_m is not None:
             lines.append(
@@ -397,15 +450,37 @@ class EditorTab:
             self._update_status(report)
 
     def _update_status(self, report: Any = None) -> None:
+        """The header: robot / name, revision, unsaved changes, and the validation state
+        (``report``, else the current kick's when it has been validated)."""
         s = self.session
+        report = report if report is not None else s.preview(validate=False).report
         rev = s.origin.revision if s.origin else "not saved"
-        dirty = " · **unsaved changes**" if s.dirty else ""
+        dirty = f" · **{UNSAVED_TEXT}**" if s.dirty else ""
         state = ""
         if report is not None:
-            state = " · valid" if report.ok else f" · **{len(report.errors)} errors**"
+            state = " · valid" if report.ok else f" · **{_count(len(report.errors), 'error')}**"
         self.status.content = (
             f"**{s.robot.id} / {s.kick.name}** ({s.kick.type}, {s.kick.kick_foot} foot, "
             f"{s.kick.duration:.2f} s) · revision `{rev}`{dirty}{state}"
+        )
+
+    def _follow_name(self) -> None:
+        """Every field showing the kick's name follows the kick (Mirror, Undo, Upload...)."""
+        s = self.session
+        shown = (s.robot.id, s.kick.name)
+        if shown != self._shown_name:
+            self._shown_name = shown
+            self.new_name.value = s.kick.name
+            self._refresh_kick_list()
+
+    def _update_sim_panel(self) -> None:
+        o = self.sim_outcome
+        stale = o is not None and o.kick != self.session.kick
+        self.sim_stale.content = (
+            "**Out of date**: the kick changed since this simulation (its robot and ball are "
+            "hidden); Simulate again, or Undo back to the simulated kick."
+            if stale
+            else ""
         )
 
     def _update_plots(self) -> None:
@@ -469,12 +544,13 @@ class EditorTab:
         self.kick_foot.value = s.kick.kick_foot
 
     def _sim_visible(self) -> bool:
+        """True when the simulated robot is shown: asked for, and simulated on this kick."""
         o = self.sim_outcome
         return (
             self.show_simulated
             and o is not None
             and o.t is not None
-            and o.kick is self.session.kick
+            and o.kick == self.session.kick
         )
 
     def _timeline_end(self) -> float:
@@ -486,11 +562,14 @@ class EditorTab:
         return end
 
     def _show_time(self, t: float) -> None:
+        """Show time ``t`` (s, up to the timeline's end): the preview at its sample (its last
+        after the kick's end) and the simulated robot and ball when shown."""
         s = self.session
         traj = s.preview(validate=False).traj
+        t = float(np.clip(t, 0.0, self._timeline_end()))
         k = int(np.clip(round(t * traj.rate), 0, len(traj.t) - 1))
-        if self.show_simulated and self.sim_outcome is not None and self.sim_outcome.t is not None:
-            o = self.sim_outcome
+        o = self.sim_outcome
+        if self._sim_visible() and o is not None and o.t is not None:
             j = int(np.clip(np.searchsorted(o.t, t), 0, len(o.t) - 1))
             self.view.show_sim(
                 o.qpos[j] if o.qpos is not None else None, o.ball[j] if o.ball is not None else None
@@ -498,32 +577,29 @@ class EditorTab:
         else:
             self.view.show_sim(None, None)
         self.view.show_sample(s.kick, traj, k)  # the kinematic preview, beside the simulation
-        self.scrubber.value = round(float(traj.t[k]), 4)
+        self.scrubber.value = round(t, 4)
         e = int(traj.element[k])
         label = s.kick.elements[e].label or ""
-        self.now_md.content = f"t = {traj.t[k]:.2f} s · element **{e}** {label}"
+        after = " (after the kick: the simulated ball rolls on)" if t > traj.t[-1] + 1e-9 else ""
+        self.now_md.content = f"t = {t:.2f} s · element **{e}** {label}{after}"
 
     # ------------------------------------------------------------------ handlers
 
     def _on_top_button(self, event: Any) -> None:
-        which = event.target.value
-        if which == "Undo":
-            if not self.session.undo():
-                self.say("nothing to undo")
-        elif which == "Redo":
-            if not self.session.redo():
-                self.say("nothing to redo")
-        elif which == "Save":
-            self.save()
-            return
-        self._after_structural()
-
-    def _after_structural(self) -> None:
-        self.end_playback_if_needed()
-        self.refresh(selection=True)
-
-    def end_playback_if_needed(self) -> None:
-        pass
+        which = _pick(event.target.value, TOP_BUTTONS)
+        match which:
+            case "Undo":
+                if not self.session.undo():
+                    self.say("nothing to undo")
+            case "Redo":
+                if not self.session.redo():
+                    self.say("nothing to redo")
+            case "Save":
+                self.save()
+                return
+            case _:
+                assert_never(which)
+        self.refresh()
 
     def _on_scrub(self, event: Any) -> None:
         if event.client is None:
@@ -536,25 +612,28 @@ class EditorTab:
     def _on_element_op(self, event: Any) -> None:
         s = self.session
         i = s.selected
-        op = event.target.value
-        if op == "◀":
-            s.select(max(0, i - 1))
-        elif op == "▶":
-            s.select(min(len(s.kick.elements) - 1, i + 1))
-        elif op == "Add":
-            s.add_element()
-        elif op == "Insert":
-            s.insert_element(i)
-        elif op == "Dup":
-            s.duplicate_element(i)
-        elif op == "Del":
-            s.delete_element(i)
-        elif op == "↑":
-            s.move_element(i, -1)
-        elif op == "↓":
-            s.move_element(i, +1)
+        op = _pick(event.target.value, ELEMENT_OPS)
+        match op:
+            case "◀":
+                s.select(max(0, i - 1))
+            case "▶":
+                s.select(min(len(s.kick.elements) - 1, i + 1))
+            case "Add":
+                s.add_element()
+            case "Insert":
+                s.insert_element(i)
+            case "Dup":
+                s.duplicate_element(i)
+            case "Del":
+                s.delete_element(i)
+            case "↑":
+                s.move_element(i, -1)
+            case "↓":
+                s.move_element(i, +1)
+            case _:
+                assert_never(op)
         self.say("")
-        self.refresh(selection=True)
+        self.refresh()
 
     def _problem_click(self, i: int) -> Callable[[Any], None]:
         def cb(_: Any) -> None:
@@ -563,7 +642,7 @@ class EditorTab:
                 self.session.select(element)
                 traj = self.session.preview(validate=False).traj
                 self.t_now = float(traj.boundaries[element])
-                self.refresh(selection=True)
+                self.refresh()
 
         return cb
 
@@ -600,13 +679,7 @@ class EditorTab:
     def _play_loop(self) -> None:
         start_wall = time.monotonic()
         with self.lock:
-            duration = float(self.session.preview(validate=False).traj.t[-1])
-            if (
-                self.show_simulated
-                and self.sim_outcome is not None
-                and self.sim_outcome.t is not None
-            ):
-                duration = float(self.sim_outcome.t[-1])
+            duration = self._timeline_end()
             start_t = 0.0 if self.t_now >= duration - 1e-6 else self.t_now
         while self.playing:
             t = start_t + (time.monotonic() - start_wall)
@@ -647,35 +720,82 @@ class EditorTab:
         self.history_pick.value = ids[0]
 
     def _on_file_button(self, event: Any) -> None:
-        which = event.target.value
-        if which == "Open":
-            self.open_kick(self.robot_pick.value, self.kick_pick.value)
-        elif which == "New":
-            name = check_name(self.new_name.value, "name")
-            robot = load_robot(self.robot_pick.value, self.ctx.robots_dir)
-            self._replace_session(EditorSession.blank(robot, name, self.ctx.robots_dir))
-            self.say(f"new kick {robot.id}/{name}: edit it, then Save")
-        elif which == "Revert":
-            self.session.revert(self.ctx.store)
-            self.say("reverted to the stored version")
-            self.refresh(selection=True)
-        elif which == "Save":
-            self.save()
-        elif which == "Save as":
-            self.save(name=self.new_name.value)
-        elif which == "Download":
-            data = dump_kick(self.session.kick).encode()
-            self.client.send_file_download(f"{self.session.kick.name}.json", data)
-            self.say(f"downloaded {self.session.kick.name}.json")
-        elif which == "Mirror":
-            self.session.mirror()
-            self.say(f"mirrored: now {self.session.kick.name} ({self.session.kick.kick_foot} foot)")
-            self.refresh(selection=True)
+        which = _pick(event.target.value, FILE_BUTTONS)
+        s = self.session
+        match which:
+            case "Open":
+                robot, name = self.robot_pick.value, self.kick_pick.value
+                self._unless_unsaved(f"Open {robot}/{name}", lambda: self.open_kick(robot, name))
+            case "New":
+                name = check_name(self.new_name.value, "name")
+                robot_id = self.robot_pick.value
+                self._unless_unsaved(
+                    f"New {robot_id}/{name}", lambda: self.new_kick(robot_id, name)
+                )
+            case "Revert":
+                self._unless_unsaved("Revert to the stored version", self.revert)
+            case "Save":
+                self.save()
+            case "Save as":
+                self.save(name=self.new_name.value)
+            case "Download":
+                data = dump_kick(s.kick).encode()
+                self.client.send_file_download(f"{s.kick.name}.json", data)
+                self.say(f"downloaded {s.kick.name}.json")
+            case "Mirror":
+                s.mirror()
+                self.say(f"mirrored: now {s.kick.name} ({s.kick.kick_foot} foot)")
+                self.refresh()
+            case _:
+                assert_never(which)
+
+    def confirm(self, title: str, text: str, action: str, then: Callable[[], None]) -> None:
+        """Ask in a modal; ``then()`` runs (under the tab lock) only if ``action`` is clicked."""
+        gui = self.client.gui
+        if self.modal is not None:
+            self.modal.close()
+        with gui.add_modal(title) as modal:
+            gui.add_markdown(text)
+            row = gui.add_button_group("", (action, "Cancel"))
+        self.modal = modal
+
+        def clicked(event: Any) -> None:
+            modal.close()
+            if self.modal is modal:
+                self.modal = None
+            if event.target.value == action:
+                then()
+
+        row.on_click(self._guard(clicked))
+
+    def _unless_unsaved(self, what: str, then: Callable[[], None]) -> None:
+        """Run ``then`` now, or after the user agrees to drop the tab's unsaved changes."""
+        s = self.session
+        if not s.dirty:
+            then()
+            return
+        self.confirm(
+            "Unsaved changes",
+            f"**{s.robot.id}/{s.kick.name}** has unsaved changes. {what} drops them "
+            "(Save or Save as first to keep them).",
+            "Drop the changes",
+            then,
+        )
 
     def open_kick(self, robot: str, name: str) -> None:
         session = EditorSession.open(self.ctx.store, robot, name, self.ctx.robots_dir)
         self._replace_session(session)
         self.say(f"opened {robot}/{name}")
+
+    def new_kick(self, robot_id: str, name: str) -> None:
+        robot = load_robot(robot_id, self.ctx.robots_dir)
+        self._replace_session(EditorSession.blank(robot, name, self.ctx.robots_dir))
+        self.say(f"new kick {robot.id}/{name}: edit it, then Save")
+
+    def revert(self) -> None:
+        self.session.revert(self.ctx.store)
+        self.say("reverted to the stored version")
+        self.refresh()
 
     def _replace_session(self, session: EditorSession) -> None:
         old_robot = self.session.robot
@@ -685,9 +805,7 @@ class EditorTab:
         self.t_now = 0.0
         if session.robot is not old_robot:
             self._robot_changed()
-        self.new_name.value = session.kick.name
-        self._refresh_kick_list()
-        self.refresh(selection=True)
+        self.refresh()
 
     def _robot_changed(self) -> None:
         s = self.session
@@ -698,11 +816,25 @@ class EditorTab:
         self.joint_pick.value = self._default_joint(names)
         self.robot_pick.value = s.robot.id
 
-    def save(self, name: str | None = None) -> None:
+    def save(self, name: str | None = None, replace: str | None = None) -> None:
+        """Save (``name`` None) or Save as ``name``; Save as onto an existing kick asks first
+        (and then replaces only the revision the user was asked about)."""
         s = self.session
         try:
-            rev = s.save(self.ctx.store, name=name)
+            rev = s.save(self.ctx.store, name=name, replace=replace)
         except ConflictError as exc:
+            target = f"{s.robot.id}/{name or s.kick.name}"
+            current = exc.current
+            if name is not None and current is not None and replace is None:
+                self.confirm(
+                    f"Replace {target}?",
+                    f"**{target}** already exists (revision `{current}`). Replace it with "
+                    f"this kick ({s.kick.kick_foot} foot)? The replaced version stays in its "
+                    "history.",
+                    f"Replace {name}",
+                    lambda: self.save(name=name, replace=current),
+                )
+                return
             self.say(
                 f"not saved: {exc.message}. Your edits are kept; Save as another name, or "
                 f"Revert to load the stored version.",
@@ -710,11 +842,11 @@ class EditorTab:
             )
             return
         report = s.preview().report
-        extra = "" if report is None or report.ok else f" ({len(report.errors)} validation errors)"
+        n = 0 if report is None else len(report.errors)
+        extra = f" ({_count(n, 'validation error')})" if n else ""
         self.say(f"saved {s.robot.id}/{s.kick.name} as revision {rev}{extra}")
         self._refresh_kick_list()
-        self.new_name.value = s.kick.name
-        self._update_status(report)
+        self.refresh(validate=False)
 
     def _on_upload(self, event: Any) -> None:
         f = event.target.value
@@ -727,8 +859,8 @@ class EditorTab:
         if self.session.robot is not old_robot:
             self._robot_changed()
         n = len(report.errors)
-        self.say(f"uploaded {f.name}" + (f": {n} validation errors" if n else ": valid"))
-        self.refresh(selection=True)
+        self.say(f"uploaded {f.name}" + (f": {_count(n, 'validation error')}" if n else ": valid"))
+        self.refresh()
 
     def _retarget(self) -> None:
         src = self.session.robot.id
@@ -737,11 +869,11 @@ class EditorTab:
         n = len(report.errors)
         self.say(
             f"retargeted from {src} to {self.session.robot.id}: "
-            + (f"{n} validation errors there" if n else "valid there")
+            + (f"{_count(n, 'validation error')} there" if n else "valid there")
             + ". Save as to keep it."
         )
         self._refresh_kick_list()
-        self.refresh(selection=True)
+        self.refresh()
 
     def _restore(self) -> None:
         entry = self.history_pick.value
@@ -750,7 +882,7 @@ class EditorTab:
             return
         self.session.restore(self.ctx.store, entry)
         self.say(f"restored version {entry} into the editor: Save to keep it, Undo to go back")
-        self.refresh(selection=True)
+        self.refresh()
 
     # ------------------------------------------------------------------ simulation
 
@@ -765,6 +897,7 @@ class EditorTab:
         kick, robot = self.session.kick, self.session.robot
         trials = int(self.sim_trials.value)
         seed = int(self.sim_seed.value)
+        check_simulation(kick.duration, 1 + (trials if trials > 1 else 0))  # shown if refused
         self.sim_progress.value = 0.0
         self.sim_progress.visible = True
         self.sim_button.disabled = True
@@ -776,9 +909,10 @@ class EditorTab:
         def work() -> None:
             try:
                 outcome = simulation.run(kick, robot, trials=trials, seed=seed, progress=progress)
-            except Exception as exc:
+            except Exception as exc:  # shown in the panel: the tab goes on either way
+                why = str(exc) if isinstance(exc, KickDesignerError) else type(exc).__name__
                 with self.lock:
-                    self.sim_md.content = f"**simulation failed:** {type(exc).__name__}: {exc}"
+                    self.sim_md.content = f"**simulation failed:** {_short(why, 300)}"
                     self.sim_button.disabled = False
                     self.sim_progress.visible = False
                 return
@@ -788,20 +922,15 @@ class EditorTab:
                 self.sim_button.disabled = False
                 self.sim_progress.value = 100.0
                 self.sim_progress.visible = False
-                self._remember_result(kick, outcome)
+                self.ctx.store.save_result_if_unchanged(kick, outcome.summary())
                 if outcome.t is not None:
                     self.sim_show.value = True
                     self.show_simulated = True
                     self.t_now = 0.0
-                    self.refresh(validate=False)
+                self.refresh(validate=False)
 
         self.sim_thread = threading.Thread(target=work, daemon=True)
         self.sim_thread.start()
-
-    def _remember_result(self, kick: Any, outcome: simulation.SimOutcome) -> None:
-        stored = self.ctx.store.read(kick.robot, kick.name)
-        if stored is not None and stored[0] == dump_kick(kick).encode():
-            self.ctx.store.save_result(kick.robot, kick.name, stored[1], outcome.summary())
 
     def _on_sim_show(self, event: Any) -> None:
         if event.client is None:
@@ -813,10 +942,6 @@ class EditorTab:
 
     def close(self) -> None:
         self.playing = False
-
-    def state_json(self) -> dict[str, Any]:
-        """A snapshot for tests and the benchmark."""
-        return json.loads(dump_kick(self.session.kick)) | {"_selected": self.session.selected}
 
 
 def install(server: viser.ViserServer, ctx: EditorContext) -> None:

@@ -10,13 +10,12 @@ the same :class:`~server.store.KickStore` and revision check.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from designer.errors import KickFileError, Problem
+from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimitError
 from designer.kickfile import BODIES, FORMAT, POSE_FIELDS, Element, Kick, kick_from_dict, parse_kick
 from designer.mirror import mirror_kick
 from designer.platform import Robot, load_robot
@@ -29,7 +28,7 @@ from .store import ConflictError, KickStore, NotFoundError, StoreError, check_na
 UNDO_LIMIT = 100
 
 
-class EditError(Exception):
+class EditError(KickDesignerError):
     """An edit refused: ``problems`` are the core's messages; the kick is unchanged."""
 
     def __init__(self, message: str, problems: list[Problem] | None = None) -> None:
@@ -70,7 +69,6 @@ class EditorSession:
     _redo: list[tuple[Kick, Robot, int]] = field(default_factory=list)
     _coalesce: Any = None
     _preview: Preview | None = None
-    listeners: list[Callable[[str], None]] = field(default_factory=list)
 
     # ------------------------------------------------------------------ construction
 
@@ -81,19 +79,24 @@ class EditorSession:
         """A session on the stored kick ``robot_id/name``."""
         stored = store.get(robot_id, name)
         robot = load_robot(robot_id, robots_dir)
-        return cls(
+        session = cls(
             robot=robot,
             kick=stored.kick,
             origin=Origin(robot_id, name, stored.revision),
             robots_dir=robots_dir,
             saved_kick=stored.kick,
         )
+        session._preview = Preview(stored.kick, _generate(stored.kick, robot, "cannot open"))
+        return session
 
     @classmethod
     def blank(
         cls, robot: Robot, name: str = "new_kick", robots_dir: str | None = None
     ) -> EditorSession:
-        return cls(robot=robot, kick=blank_kick(robot, name), robots_dir=robots_dir)
+        """A session on a new kick holding the robot's stance (not yet in the store: no changes
+        to lose until it is edited)."""
+        kick = blank_kick(robot, name)
+        return cls(robot=robot, kick=kick, robots_dir=robots_dir, saved_kick=kick)
 
     # ------------------------------------------------------------------ state
 
@@ -110,10 +113,6 @@ class EditorSession:
     def can_redo(self) -> bool:
         return bool(self._redo)
 
-    def _notify(self, what: str) -> None:
-        for cb in list(self.listeners):
-            cb(what)
-
     def preview(self, validate: bool = True) -> Preview:
         """The trajectory (and report) of the current kick, computed once per kick."""
         p = self._preview
@@ -126,9 +125,19 @@ class EditorSession:
 
     # ------------------------------------------------------------------ edits
 
-    def _replace(self, kick: Kick, coalesce: Any = None, robot: Robot | None = None) -> None:
+    def _replace(
+        self,
+        kick: Kick,
+        coalesce: Any = None,
+        robot: Robot | None = None,
+        traj: Trajectory | None = None,
+    ) -> None:
+        """Make ``kick`` the working copy (an undo step), its trajectory generated first: work
+        beyond :mod:`designer.limits` is refused (:class:`EditError`) and nothing changes."""
         if kick == self.kick and robot is None:
             return
+        if traj is None:
+            traj = _generate(kick, robot or self.robot, "refused")
         if coalesce is None or coalesce != self._coalesce or not self._undo:
             self._undo.append((self.kick, self.robot, self.selected))
             del self._undo[:-UNDO_LIMIT]
@@ -138,7 +147,7 @@ class EditorSession:
         if robot is not None:
             self.robot = robot
         self.selected = min(self.selected, len(kick.elements) - 1)
-        self._notify("kick")
+        self._preview = Preview(kick, traj)
 
     def end_gesture(self) -> None:
         """Close a coalesced gesture (a gizmo drag): the next edit is a new undo step."""
@@ -192,31 +201,30 @@ class EditorSession:
     def _apply_checked(self, kick: Kick, element: int, coalesce: Any) -> None:
         """Apply ``kick`` unless it makes element ``element`` unreachable (refused)."""
         before = self.preview(validate=False).traj
-        traj = generate(kick, self.robot)
+        traj = _generate(kick, self.robot, "refused")
         sel = traj.element == element
         was = before.element == element
         if (~traj.reachable[sel]).any() and not (~before.reachable[was]).any():
             problems = [p for p in check_reach(self.robot, traj) if p.element == element]
             message = problems[0].format() if problems else f"elements[{element}]: unreachable"
             raise EditError(f"refused: {message}", problems)
-        self._replace(kick, coalesce)
-        self._preview = Preview(kick, traj)
+        self._replace(kick, coalesce, traj=traj)
 
     def _check_index(self, i: int) -> None:
         if not 0 <= i < len(self.kick.elements):
             raise EditError(f"element {i} does not exist (the kick has {len(self.kick.elements)})")
 
     def _with_elements(self, elements: list[Element], selected: int) -> None:
-        if not 1 <= len(elements) <= 200:
-            raise EditError(f"a kick holds 1 to 200 elements, not {len(elements)}")
-        self._replace(self.kick.model_copy(update={"elements": elements}))
-        self.selected = max(0, min(selected, len(elements) - 1))
-        self._notify("selection")
+        """Replace the element list, validated as a whole kick (the format's element limit
+        included), and select element ``selected``."""
+        doc = self.kick.model_dump(mode="python")
+        doc["elements"] = [e.model_dump(mode="python") for e in elements]
+        self._replace(self._rebuild(doc))
+        self.selected = max(0, min(selected, len(self.kick.elements) - 1))
 
     def select(self, i: int) -> None:
         self._check_index(i)
         self.selected = i
-        self._notify("selection")
 
     def add_element(self) -> None:
         """Append a copy of the last element holding its end pose for 0.5 s (double support)."""
@@ -270,9 +278,7 @@ class EditorSession:
         self._replace(kick, robot=dst)
         self.origin = None
         self.saved_kick = None
-        self._preview = None
-        self._notify("robot")
-        return self.preview().report  # type: ignore[return-value]
+        return self._report()
 
     def undo(self) -> bool:
         if not self._undo:
@@ -291,11 +297,9 @@ class EditorSession:
         return True
 
     def _swap(self, kick: Kick, robot: Robot, sel: int) -> None:
-        changed_robot = robot is not self.robot
         self.kick, self.robot = kick, robot
         self.selected = min(sel, len(kick.elements) - 1)
         self._coalesce = None
-        self._notify("robot" if changed_robot else "kick")
 
     def load_bytes(self, data: bytes) -> Report:
         """Replace the working copy with an uploaded kick file, validated first.
@@ -309,50 +313,60 @@ class EditorSession:
             raise EditError(f"upload refused: {exc.problems[0].format()}", exc.problems) from None
         try:
             robot = load_robot(kick.robot, self.robots_dir)
-        except Exception as exc:
+        except KickDesignerError as exc:
             raise EditError(f"upload refused: robot: {exc}", [Problem("robot", str(exc))]) from None
-        report = validate_kick(kick, robot)
+        traj = _generate(kick, robot, "upload refused")
         changed = robot.id != self.robot.id
-        self._replace(kick, robot=robot if changed else None)
+        self._replace(kick, robot=robot if changed else None, traj=traj)
         self.origin = None
         self.saved_kick = None
-        if changed:
-            self._notify("robot")
+        return self._report()
+
+    def _report(self) -> Report:
+        report = self.preview().report
+        assert report is not None
         return report
 
     # ------------------------------------------------------------------ store
 
-    def save(self, store: KickStore, name: str | None = None) -> str:
-        """Save to the store (``name``: Save as). Returns the new revision.
+    def save(self, store: KickStore, name: str | None = None, replace: str | None = None) -> str:
+        """Save to the store; returns the new revision.
 
-        Saving over the version this session read passes its revision as ``If-Match``; a newer
-        version saved meanwhile (another tab, the API) makes this a :class:`ConflictError`
-        and nothing is written; the working copy is kept as it is.
+        Save (``name`` None) writes the working copy under its own name: over the version this
+        session read, with that revision as ``If-Match`` (a newer version saved meanwhile, by
+        another tab or the API, is a :class:`ConflictError`); any other existing file of that
+        name is refused (:class:`ConflictError` with its ``current`` revision). Save as
+        (``name``) writes a copy under ``name``: an existing file of that name is refused the
+        same way unless ``replace`` is its current revision (the user confirmed overwriting the
+        version they were shown). Refused, nothing is written and the working copy is kept.
         """
         kick = self.kick
         if name is not None:
             check_name(name, "name")
             if name != kick.name:
                 kick = kick.model_copy(update={"name": name})
-        if_match: str | None
-        if self.origin is not None and (self.origin.robot, self.origin.name) == (
+        stored = store.read(kick.robot, kick.name)
+        own = self.origin is not None and (self.origin.robot, self.origin.name) == (
             kick.robot,
             kick.name,
-        ):
+        )
+        if_match: str | None = None
+        if name is None and own:
+            assert self.origin is not None
             if_match = self.origin.revision
-        else:
-            if_match = None  # a new file: refused if one exists (428) unless overwriting
-            if store.read(kick.robot, kick.name) is not None:
+        elif stored is not None:
+            if replace is None:
                 raise ConflictError(
-                    f"{kick.robot}/{kick.name} already exists: open it or Save as another name",
-                    None,
+                    f"{kick.robot}/{kick.name} already exists (revision {stored[1]}): "
+                    f"nothing was written",
+                    stored[1],
                 )
+            if_match = replace
         rev, _ = store.put(kick, if_match)
         if kick is not self.kick:
             self._replace(kick)
         self.origin = Origin(kick.robot, kick.name, rev)
         self.saved_kick = self.kick
-        self._notify("saved")
         return rev
 
     def revert(self, store: KickStore) -> None:
@@ -378,12 +392,14 @@ class EditorSession:
             raise EditError(f"history entry {entry} is unreadable", exc.problems) from None
         self._replace(kick.model_copy(update={"name": self.kick.name}))
 
-    def refresh_origin(self, store: KickStore) -> None:
-        """Re-read the stored revision (after a conflict the user chose to overwrite)."""
-        if self.origin is None:
-            return
-        current = store.read(self.origin.robot, self.origin.name)
-        self.origin.revision = current[1] if current else None
+
+def _generate(kick: Kick, robot: Robot, refused: str) -> Trajectory:
+    """The kick's trajectory, or :class:`EditError` (``refused: <rule>``) when it exceeds the
+    work bounds of :mod:`designer.limits`."""
+    try:
+        return generate(kick, robot)
+    except WorkLimitError as exc:
+        raise EditError(f"{refused}: {exc.field}: {exc.message}", exc.problems) from None
 
 
 def blank_kick(robot: Robot, name: str = "new_kick") -> Kick:

@@ -109,7 +109,10 @@ def markdown(outcome: SimOutcome) -> str:
         lines.append(f"- warning: {w}")
     stats = outcome.figures.get("trials")
     if isinstance(stats, dict):
-        lines.append(f"**{stats.get('trials')} randomised trials**: {stats.get('falls')} falls")
+        falls = stats.get("falls")
+        fell = "1 fall" if falls == 1 else f"{falls} falls"
+        lines.append("")  # a paragraph of its own, not a continuation of the last bullet
+        lines.append(f"**{stats.get('trials')} randomised trials**: {fell}")
         for key in ("distance_m", "start_time_s", "total_time_s", "direction_deg"):
             value = stats.get(key)
             if isinstance(value, dict):

@@ -25,6 +25,7 @@ retrying, so the tab connects by itself when another one closes.
 
 from __future__ import annotations
 
+import gzip
 import http
 import http.cookies
 import secrets
@@ -59,13 +60,15 @@ class GuardError(KickDesignerError):
 class Policy:
     """Who may connect. ``hosts``: accepted ``Host`` names (lower-case, no port, IPv6 without
     brackets); ``origins``: accepted websocket ``Origin`` values (``http://host:port``);
-    ``token``: required when not None; ``cookie``: the cookie carrying it."""
+    ``token``: required when not None; ``cookie``: the cookie carrying it; ``page_head``: HTML
+    added to the head of viser's page (a script of the designer's own)."""
 
     hosts: frozenset[str]
     origins: frozenset[str]
     token: str | None = None
     cookie: str = "kick_designer_token"
     max_tabs: int = MAX_TABS
+    page_head: str = ""
 
 
 def _host_name(value: str) -> str | None:
@@ -154,6 +157,7 @@ class Guard:
         self._lock = threading.Lock()
         self._open = 0
         self.refused: list[str] = []  # the last refusals, newest last (at most 20)
+        self._pages: dict[tuple[bytes, str], bytes] = {}
 
     def set_policy(self, policy: Policy) -> None:
         self.policy = policy
@@ -180,6 +184,8 @@ class Guard:
                 return connection.respond(http.HTTPStatus.FORBIDDEN, reason + "\n")
             response = inner(connection, request) if inner is not None else None
             assert policy is not None
+            if isinstance(response, Response) and policy.page_head:
+                self._add_head(response, policy.page_head)
             if (
                 isinstance(response, Response)
                 and policy.token is not None
@@ -191,6 +197,25 @@ class Guard:
             return response
 
         return process_request
+
+    def _add_head(self, response: Response, head: str) -> None:
+        """Insert ``head`` after ``<head>`` of an HTML page (gzipped or not), in place."""
+        if response.status_code != 200 or "text/html" not in response.headers.get(
+            "Content-Type", ""
+        ):
+            return
+        encoding = response.headers.get("Content-Encoding", "identity")
+        key = (response.body[:64] + response.body[-64:], encoding)
+        body = self._pages.get(key)
+        if body is None:
+            html = gzip.decompress(response.body) if encoding == "gzip" else response.body
+            html = html.replace(b"<head>", b"<head>" + head.encode(), 1)
+            body = gzip.compress(html) if encoding == "gzip" else html
+            with self._lock:
+                self._pages[key] = body
+        response.body = body
+        del response.headers["Content-Length"]  # Headers holds every value set: replace it
+        response.headers["Content-Length"] = str(len(body))
 
     def wrap_handler(self, inner: Handler) -> Handler:
         """viser's connection handler, refused (closed with a reason) beyond the tab limit."""

@@ -7,6 +7,7 @@ screenshot is saved under ``tests/artifacts/``.
 
 from __future__ import annotations
 
+import re
 import shutil
 import time
 from collections.abc import Callable, Iterator
@@ -17,6 +18,7 @@ import pytest
 from designer.kickfile import parse_kick
 from server.bench import BROWSER_ARGS as ARGS
 from server.bench import CHROMIUM
+from server.editor import UNSAVED_TEXT
 
 from .conftest import KICKS, ROOT
 
@@ -187,3 +189,134 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
         tab.refresh(validate=False)
     assert tab._sim_visible()
     assert tab.view.sim_ball.visible
+
+
+def unsaved(page: Any) -> Any:
+    """The header's bold "unsaved changes" (what the page's beforeunload script looks for)."""
+    return page.locator("strong").filter(has_text=re.compile(f"^{UNSAVED_TEXT}$")).first
+
+
+def file_tab(page: Any) -> None:
+    page.get_by_role("tab", name="File").click()
+
+
+def text_field(page: Any, label: str) -> Any:
+    """A viser text input (its label is not tied to the input): the first input after it."""
+    return page.locator(f"xpath=//label[normalize-space()='{label}']/following::input[1]").first
+
+
+def test_profile_dropdown_shows_the_elements_own(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    assert tuple(tab.fields["profile"].options) == ("smooth", "swing", "joint_swing")
+    for _ in range(3):
+        page.get_by_role("button", name="▶", exact=True).click()
+    wait_for(lambda: tab.session.selected == 3, "element 3 (the strike) selected")
+    assert tab.session.kick.elements[3].profile == "joint_swing"
+    profile = page.get_by_label("Profile", exact=True)
+    wait_for(lambda: profile.input_value() == "joint_swing", "the Profile field to say joint_swing")
+
+
+def test_mirror_then_save_as_asks_before_replacing(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    right = designer.kicks_dir / "darwin_op" / "front_right.json"
+    before = right.read_bytes()
+    file_tab(page)
+    page.get_by_role("button", name="Mirror", exact=True).click()
+    wait_for(lambda: tab.session.kick.name == "front_left", "the mirror")
+    name = text_field(page, "Name")
+    wait_for(lambda: name.input_value() == "front_left", "the Name field to follow the kick")
+    # the name the kick was opened under, typed back: Save as asks, Cancel writes nothing
+    name.fill("front_right")
+    name.press("Enter")
+    wait_for(lambda: tab.new_name.value == "front_right", "the typed name")
+    page.get_by_role("button", name="Save as", exact=True).click()
+    page.get_by_text("Replace darwin_op/front_right?").wait_for(timeout=30000)
+    page.get_by_role("button", name="Cancel", exact=True).click()
+    page.get_by_text("Replace darwin_op/front_right?").wait_for(state="hidden", timeout=30000)
+    assert right.read_bytes() == before
+    assert tab.session.dirty
+    # Save (not as) under the mirrored name is refused: front_left exists
+    page.get_by_role("button", name="Save", exact=True).last.click()
+    page.get_by_text("already exists").first.wait_for(timeout=30000)
+    assert parse_kick(right.read_bytes()).kick_foot == "right"
+
+
+def test_open_with_unsaved_changes_asks_and_the_page_warns(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    set_number(page, "Duration (s)", 0.7)
+    wait_for(lambda: tab.session.dirty, "the edit")
+    unsaved(page).wait_for(timeout=30000)
+    file_tab(page)
+    page.get_by_role("button", name="Open", exact=True).click()
+    page.get_by_text("has unsaved changes").first.wait_for(timeout=30000)
+    page.get_by_role("button", name="Cancel", exact=True).click()
+    assert tab.session.kick.elements[0].duration == 0.7
+    page.get_by_role("button", name="New", exact=True).click()
+    page.get_by_role("button", name="Drop the changes", exact=True).click()
+    wait_for(lambda: not tab.session.dirty and len(tab.session.kick.elements) == 1, "New")
+    unsaved(page).wait_for(state="detached", timeout=30000)
+    # edited again: leaving the page asks (beforeunload)
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 0.8)
+    unsaved(page).wait_for(timeout=30000)
+    with page.expect_event("dialog", timeout=30000) as dialog:
+        page.close(run_before_unload=True)
+    assert dialog.value.type == "beforeunload"
+    dialog.value.accept()
+
+
+def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(lambda: tab.sim_outcome is not None, "the simulation", timeout=120)
+    page.get_by_text("Simulation result").first.wait_for(timeout=30000)
+    outcome = tab.sim_outcome
+    kick_end = tab.session.kick.duration
+    assert outcome.t[-1] > kick_end + 1.0  # the ball rolls on after the kick
+    wait_for(lambda: tab.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range")
+    assert "valid" in tab.status.content  # the header keeps its validation state
+    # Play from just before the kick's end runs on past it
+    with tab.lock:
+        tab.t_now = kick_end - 0.1
+    page.get_by_role("button", name="Play", exact=True).click()
+    wait_for(lambda: tab.t_now > kick_end + 0.3, "playback past the kick's end", timeout=20)
+    assert tab.scrubber.value > kick_end + 0.2
+    page.get_by_role("button", name="Pause", exact=True).click()
+    wait_for(lambda: not tab.playing, "pause")
+    assert tab.view.sim_ball.visible
+    # an edit: the result is marked out of date and the simulated robot and ball hidden
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 0.66)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.66, "the edit")
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_text("Out of date").first.wait_for(timeout=30000)
+    assert not tab.view.sim_ball.visible
+    assert tab.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
+
+
+def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None:
+    from server.app import start
+
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    d = start(
+        host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks", token="tk", max_tabs=1
+    )
+    contexts = [browser.new_context() for _ in range(3)]
+    try:
+        bare = contexts[0].new_page()
+        response = bare.goto(d.editor_url.split("?")[0])
+        assert response.status == 403
+        assert "access token" in bare.content()
+        first = contexts[1].new_page()
+        first.goto(d.editor_url)
+        first.get_by_text("darwin_op / front_right").first.wait_for(timeout=30000)
+        assert len(d.context.tabs) == 1
+        second = contexts[2].new_page()
+        second.goto(d.editor_url)
+        second.get_by_text("already serves 1 editor tabs").first.wait_for(timeout=30000)
+        assert len(d.context.tabs) == 1
+    finally:
+        for c in contexts:
+            c.close()
+        d.stop()
