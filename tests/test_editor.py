@@ -214,3 +214,72 @@ def test_mirror_and_retarget(session: EditorSession) -> None:
 def test_blank_kick_is_valid(session: EditorSession) -> None:
     kick = blank_kick(session.robot, "fresh")
     assert validate_kick(kick, session.robot).ok
+
+
+def test_mirror_then_save_as_the_old_name_is_refused(
+    session: EditorSession, store: KickStore
+) -> None:
+    right = store.path("darwin_op", "front_right")
+    before = right.read_bytes()
+    session.mirror()
+    assert session.kick.name == "front_left"
+    with pytest.raises(ConflictError) as err:  # the name it was opened under: asks, not writes
+        session.save(store, name="front_right")
+    assert err.value.current == store.get("darwin_op", "front_right").revision
+    assert right.read_bytes() == before
+    with pytest.raises(ConflictError):  # Save under the mirrored name: front_left exists
+        session.save(store)
+    # confirmed (the revision the user was shown): replaced, the old version kept in history
+    session.save(store, name="front_right", replace=err.value.current)
+    assert parse_kick(right.read_bytes()).kick_foot == "left"
+    assert store.history("darwin_op", "front_right")
+    # a revision that is no longer current is refused
+    with pytest.raises(ConflictError):
+        session.save(store, name="front_left", replace="0" * 16)
+
+
+def test_element_list_edits_validate_as_a_kick(session: EditorSession) -> None:
+    doc = json.loads(dump_kick(session.kick))
+    doc["elements"] = [doc["elements"][0]] * 200
+    full = EditorSession(robot=session.robot, kick=parse_kick(json.dumps(doc)))
+    with pytest.raises(EditError) as err:
+        full.duplicate_element(0)
+    assert err.value.problems[0].path == "elements"
+    assert "200" in err.value.message and len(full.kick.elements) == 200
+
+
+def test_work_beyond_the_limits_is_refused_not_raised(session: EditorSession) -> None:
+    session.set_field(0, "duration", 10.0)
+    kick = session.kick
+    with pytest.raises(EditError) as err:
+        for _ in range(25):  # each adds 10 s: beyond MAX_SAMPLES at 100 Hz within 19
+            kick = session.kick
+            session.duplicate_element(0)
+    assert "samples" in err.value.message and "limit" in err.value.message
+    assert session.kick is kick  # unchanged, and still drawable
+    assert session.preview(validate=False).kick is kick
+
+
+def test_a_new_kick_has_no_unsaved_changes_until_edited(session: EditorSession) -> None:
+    fresh = EditorSession.blank(session.robot, "fresh")
+    assert not fresh.dirty
+    fresh.set_field(0, "duration", 0.6)
+    assert fresh.dirty
+
+
+def test_editor_errors_share_the_project_base() -> None:
+    from designer.errors import KickDesignerError
+
+    assert issubclass(EditError, KickDesignerError)
+
+
+def test_trial_summary_is_its_own_paragraph_with_plurals() -> None:
+    from server.simulation import SimOutcome, markdown
+
+    figures = {"distance_m": 2.0, "warnings": ["ZMP left the polygon"]}
+    text = markdown(SimOutcome(figures | {"trials": {"trials": 20, "falls": 1}}))
+    lines = text.splitlines()
+    i = next(k for k, line in enumerate(lines) if "randomised trials" in line)
+    assert lines[i - 1] == "" and lines[i - 2].startswith("- warning")
+    assert lines[i].endswith(": 1 fall")
+    assert markdown(SimOutcome(figures | {"trials": {"trials": 20, "falls": 0}})).count("0 falls")
