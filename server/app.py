@@ -15,6 +15,7 @@ import socket
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import uvicorn
 import viser
@@ -44,6 +45,7 @@ class Designer:
     token: str | None = None
     urls: list[str] = field(default_factory=list)
     editor_urls: list[str] = field(default_factory=list)
+    kicks_dir: Path | None = None
 
     def stop(self) -> None:
         self.http_server.should_exit = True
@@ -60,7 +62,7 @@ def access_token(host: str, token: str | None) -> str | None:
     return None if addresses.is_loopback(host) else secrets.token_urlsafe(16)
 
 
-def _api_options(token: str | None, hosts: frozenset[str]) -> dict[str, object]:
+def _api_options(token: str | None, hosts: frozenset[str]) -> dict[str, Any]:
     """``allowed_hosts`` and ``token`` for :func:`server.api.create_app`, when it takes them
     (the API's own checks; passed through as keywords)."""
     wanted = {"allowed_hosts": sorted(hosts), "token": token}
@@ -125,7 +127,7 @@ def start(
         robots,
         editor_url=editor_urls[0],
         open_in_editor=ctx.request_open,
-        **_api_options(token, hosts),  # type: ignore[arg-type]
+        **_api_options(token, hosts),
     )
     config = uvicorn.Config(app, log_level="warning", access_log=False)
     server = uvicorn.Server(config)
@@ -145,6 +147,7 @@ def start(
         token=token,
         urls=urls,
         editor_urls=editor_urls,
+        kicks_dir=kicks,
     )
     designer._socket = sock  # type: ignore[attr-defined]
     return designer

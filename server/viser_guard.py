@@ -205,14 +205,16 @@ class Guard:
         ):
             return
         encoding = response.headers.get("Content-Encoding", "identity")
-        key = (response.body[:64] + response.body[-64:], encoding)
-        body = self._pages.get(key)
-        if body is None:
-            html = gzip.decompress(response.body) if encoding == "gzip" else response.body
+        original = bytes(response.body)
+        key = (original[:64] + original[-64:], encoding)
+        cached = self._pages.get(key)
+        if cached is None:
+            html = gzip.decompress(original) if encoding == "gzip" else original
             html = html.replace(b"<head>", b"<head>" + head.encode(), 1)
-            body = gzip.compress(html) if encoding == "gzip" else html
+            cached = gzip.compress(html) if encoding == "gzip" else html
             with self._lock:
-                self._pages[key] = body
+                self._pages[key] = cached
+        body = cached
         response.body = body
         del response.headers["Content-Length"]  # Headers holds every value set: replace it
         response.headers["Content-Length"] = str(len(body))

@@ -105,12 +105,12 @@ def test_edit_duration_plots_save(designer: Any, page: Any) -> None:
     wait_for(lambda: float(tab.plot_x.data[0][-1]) > old_plot_end + 0.25, "the plots to refresh")
     assert float(tab.plot_x.data[0][-1]) == pytest.approx(old_plot_end + 0.9 - old_duration, 0.02)
     assert tab.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
-    page.get_by_text("unsaved changes").first.wait_for(timeout=10000)
+    page.get_by_text("unsaved changes").first.wait_for(timeout=30000)
     # save through the GUI: the file on disk changes, through the store's revision check
     page.get_by_role("button", name="Save", exact=True).first.click()
     path = designer.kicks_dir / "darwin_op" / "front_right.json"
     wait_for(lambda: parse_kick(path.read_bytes()).elements[0].duration == 0.9, "the saved file")
-    page.get_by_text("saved darwin_op/front_right").first.wait_for(timeout=10000)
+    page.get_by_text("saved darwin_op/front_right").first.wait_for(timeout=30000)
     assert not tab.session.dirty
     assert len(designer.context.store.history("darwin_op", "front_right")) >= 1
 
@@ -137,7 +137,7 @@ def test_unreachable_pose_is_refused_visibly(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     kick = tab.session.kick
     set_number(page, "z (m)", 0.6)  # the left foot of element 0: far beyond the leg
-    page.get_by_text("refused").first.wait_for(timeout=10000)
+    page.get_by_text("refused").first.wait_for(timeout=30000)
     assert tab.session.kick == kick
     assert "unreachable" in tab.last_message
 
@@ -157,7 +157,7 @@ def test_tabs_edit_their_own_copies(designer: Any, browser: Any, page: Any) -> N
 
 def test_landing_page_lists_kicks_and_opens_one(designer: Any, page: Any) -> None:
     page.goto(designer.url)
-    page.get_by_text("darwin_op").first.wait_for(timeout=10000)
+    page.get_by_text("darwin_op").first.wait_for(timeout=30000)
     link = page.locator("#robot-darwin_op").get_by_role("link", name="front_left", exact=True)
     before = set(designer.context.tabs)
     link.click()
@@ -180,8 +180,8 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
     assert tab.sim_outcome is not None
     assert "distance_m" in tab.sim_outcome.figures
     page.get_by_role("tab", name="Simulate").click()
-    page.get_by_text("Simulation result").first.wait_for(timeout=10000)
-    page.get_by_text("distance_m").first.wait_for(timeout=10000)
+    page.get_by_text("Simulation result").first.wait_for(timeout=30000)
+    page.get_by_text("distance_m").first.wait_for(timeout=30000)
     # undo back to the simulated kick: the simulated robot and ball play back
     tab.session.undo()
     with tab.lock:

@@ -67,7 +67,7 @@ def test_serve_prints_urls_with_the_token(tmp_path: Path) -> None:
     )
     try:
         assert proc.stdout is not None
-        lines = []
+        lines: list[str] = []
         while not any("API at" in line for line in lines):
             line = proc.stdout.readline()
             assert line, proc.stderr.read() if proc.stderr else "serve exited"

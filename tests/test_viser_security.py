@@ -17,6 +17,7 @@ import viser
 import zstandard
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 from websockets.sync.client import ClientConnection, connect
+from websockets.sync.connection import Connection
 
 from server.app import Designer, access_token, start
 
@@ -98,7 +99,7 @@ def decode(frame: bytes) -> list[dict[str, Any]]:
     return list(msgspec.msgpack.decode(raw)["messages"])
 
 
-def gui_text(conn: ClientConnection, wanted: str, timeout: float = 30.0) -> bool:
+def gui_text(conn: Connection, wanted: str, timeout: float = 30.0) -> bool:
     """Read frames until a GUI message (a markdown, an update of one) holds ``wanted``."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
