@@ -425,11 +425,13 @@ class EditorTab:
                 f"{_count(len(report.errors), 'error')}, "
                 f"{_count(len(report.warnings), 'warning')}"
             )
-        if report.com_margin_min_m is not None:
-            lines.append(
-                f"COM margin min {report.com_margin_min_m * 1000:.1f} mm, "
-                f"ZMP margin min {report.zmp_margin_min_m * 1000:.1f} mm"
-            )
+        margins = [
+            f"{what} margin min {value * 1000:.1f} mm"
+            for what, value in (("COM", report.com_margin_min_m), ("ZMP", report.zmp_margin_min_m))
+            if value is not None
+        ]
+        if margins:
+            lines.append(", ".join(margins))
         for p in items:
             tag = "error" if p.severity == "error" else "warning"
             lines.append(f"- **{tag}** `{p.path or '(kick)'}`: {p.message}")

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimitError
-from designer.kickfile import BODIES, FORMAT, POSE_FIELDS, Element, Kick, kick_from_dict, parse_kick
+from designer.kickfile import BODIES, POSE_FIELDS, Element, Kick, kick_from_dict, parse_kick
 from designer.mirror import mirror_kick
 from designer.platform import Robot, load_robot
 from designer.retarget import retarget
@@ -242,7 +242,14 @@ class EditorSession:
         else:
             poses = {b: els[i - 1].pose(b) for b in BODIES}
         support = els[i].support if els[i].support != "double" else "double"
-        new = Element(label="new", support=support, duration=0.3, **poses)
+        new = Element(
+            label="new",
+            support=support,
+            duration=0.3,
+            left_foot=poses["left_foot"],
+            torso=poses["torso"],
+            right_foot=poses["right_foot"],
+        )
         self._with_elements([*els[:i], new, *els[i:]], i)
 
     def duplicate_element(self, i: int) -> None:
@@ -405,15 +412,22 @@ def _generate(kick: Kick, robot: Robot, refused: str) -> Trajectory:
 def blank_kick(robot: Robot, name: str = "new_kick") -> Kick:
     """A one-element kick holding the robot's stance for 0.5 s."""
     check_name(name, "name")
-    stance = {b: robot.stance_pose(b) for b in BODIES}
+    stand = Element(
+        label="stand",
+        support="double",
+        duration=0.5,
+        left_foot=robot.stance_pose("left_foot"),
+        torso=robot.stance_pose("torso"),
+        right_foot=robot.stance_pose("right_foot"),
+    )
     return Kick(
-        format=FORMAT,
+        format="kick-designer.kick/1",
         name=name,
         robot=robot.id,
         type="stationary",
         kick_foot="right",
         description="",
-        elements=[Element(label="stand", support="double", duration=0.5, **stance)],
+        elements=[stand],
     )
 
 
