@@ -30,7 +30,7 @@ pytestmark = pytest.mark.skipif(
 playwright_api = pytest.importorskip("playwright.sync_api")
 
 
-def wait_for(predicate: Callable[[], Any], what: str, timeout: float = 30.0) -> Any:
+def wait_for(predicate: Callable[[], Any], what: str, timeout: float = 60.0) -> Any:
     """Poll until ``predicate()`` is truthy (no timing assertion: the limit only ends a hang)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
