@@ -8,14 +8,12 @@ both require an access token (given, or generated and put in the printed URLs).
 
 from __future__ import annotations
 
-import inspect
 import os
 import secrets
 import socket
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 import uvicorn
 import viser
@@ -23,6 +21,7 @@ import viser
 from . import addresses
 from .api import create_app
 from .editor import BEFOREUNLOAD_SCRIPT, EditorContext, install
+from .jobs import JobLimiter
 from .store import KickStore
 from .viser_guard import MAX_TABS, Guard, Policy, start_viser
 
@@ -62,14 +61,6 @@ def access_token(host: str, token: str | None) -> str | None:
     return None if addresses.is_loopback(host) else secrets.token_urlsafe(16)
 
 
-def _api_options(token: str | None, hosts: frozenset[str]) -> dict[str, Any]:
-    """``allowed_hosts`` and ``token`` for :func:`server.api.create_app`, when it takes them
-    (the API's own checks; passed through as keywords)."""
-    wanted = {"allowed_hosts": sorted(hosts), "token": token}
-    params = inspect.signature(create_app).parameters
-    return {k: v for k, v in wanted.items() if k in params}
-
-
 def start(
     host: str = "127.0.0.1",
     port: int = 8000,
@@ -91,8 +82,13 @@ def start(
     robots = str(robots_dir) if robots_dir is not None else None
     token = access_token(host, token)
     hosts = addresses.accepted_hosts(host)
+    jobs = JobLimiter()  # one set of compute slots for the API and every editor tab
     ctx = EditorContext(
-        store=KickStore(kicks), robots_dir=robots, default_robot=open_robot, default_kick=open_kick
+        store=KickStore(kicks),
+        robots_dir=robots,
+        default_robot=open_robot,
+        default_kick=open_kick,
+        jobs=jobs,
     )
     guard = Guard()
     vs = start_viser(host, viser_port, guard)
@@ -127,7 +123,9 @@ def start(
         robots,
         editor_url=editor_urls[0],
         open_in_editor=ctx.request_open,
-        **_api_options(token, hosts),
+        allowed_hosts=[f"[{h}]:{actual}" if ":" in h else f"{h}:{actual}" for h in sorted(hosts)],
+        token=token,
+        jobs=jobs,
     )
     config = uvicorn.Config(app, log_level="warning", access_log=False)
     server = uvicorn.Server(config)

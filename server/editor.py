@@ -26,10 +26,10 @@ import viser
 
 from designer.errors import KickDesignerError, Problem
 from designer.kickfile import BODIES, POSE_FIELDS, Profile, dump_kick
-from designer.limits import check_simulation
 from designer.platform import list_robots, load_robot
 
 from . import simulation
+from .jobs import JobLimiter
 from .scene import RobotView
 from .session import EditError, EditorSession, support_bounds
 from .store import ConflictError, KickStore, StoreError, check_name
@@ -86,6 +86,8 @@ class EditorContext:
     pending: list[tuple[float, str, str]] = field(default_factory=list)
     lock: threading.Lock = field(default_factory=threading.Lock)
     tabs: dict[int, EditorTab] = field(default_factory=dict)
+    jobs: JobLimiter = field(default_factory=JobLimiter)
+    """The compute slots, shared with the HTTP API when both run in one process."""
 
     def request_open(self, robot: str, name: str) -> None:
         """Open ``robot/name`` in the next tab that connects (the landing page's links)."""
@@ -120,6 +122,7 @@ class EditorTab:
         self.show_simulated = False
         self.sim_outcome: simulation.SimOutcome | None = None
         self.sim_thread: threading.Thread | None = None
+        self.closed = threading.Event()
         self.last_message = ""
         self.modal: Any = None
         self._play_thread: threading.Thread | None = None
@@ -899,7 +902,14 @@ class EditorTab:
         kick, robot = self.session.kick, self.session.robot
         trials = int(self.sim_trials.value)
         seed = int(self.sim_seed.value)
-        check_simulation(kick.duration, 1 + (trials if trials > 1 else 0))  # shown if refused
+        simulation.check_work(kick, trials)  # a WorkLimitError is shown by the caller
+        if not self.ctx.jobs.try_acquire():
+            self.say(
+                f"all {self.ctx.jobs.slots} compute slots are busy (other tabs or API clients): "
+                "try again in a moment",
+                True,
+            )
+            return
         self.sim_progress.value = 0.0
         self.sim_progress.visible = True
         self.sim_button.disabled = True
@@ -910,7 +920,9 @@ class EditorTab:
 
         def work() -> None:
             try:
-                outcome = simulation.run(kick, robot, trials=trials, seed=seed, progress=progress)
+                outcome = simulation.run(
+                    kick, robot, trials=trials, seed=seed, progress=progress, cancel=self.closed
+                )
             except Exception as exc:  # shown in the panel: the tab goes on either way
                 why = str(exc) if isinstance(exc, KickDesignerError) else type(exc).__name__
                 with self.lock:
@@ -918,6 +930,8 @@ class EditorTab:
                     self.sim_button.disabled = False
                     self.sim_progress.visible = False
                 return
+            finally:
+                self.ctx.jobs.release()
             with self.lock:
                 self.sim_outcome = outcome
                 self.sim_md.content = simulation.markdown(outcome)
@@ -944,6 +958,7 @@ class EditorTab:
 
     def close(self) -> None:
         self.playing = False
+        self.closed.set()  # a running simulation starts no further trial
 
 
 def install(server: viser.ViserServer, ctx: EditorContext) -> None:

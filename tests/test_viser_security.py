@@ -8,6 +8,8 @@ import shutil
 import socket
 import struct
 import time
+import urllib.error
+import urllib.request
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -225,3 +227,27 @@ def test_a_host_that_is_not_loopback_gets_a_token() -> None:
     assert access_token("0.0.0.0", None) != generated
     assert access_token("192.168.1.5", "mine") == "mine"
     assert access_token("127.0.0.1", "mine") == "mine"
+
+
+def test_the_api_and_the_editor_share_one_set_of_compute_slots(designer: Designer) -> None:
+    """With every slot held (as by editor tabs simulating), the API answers 503, not a job."""
+    jobs = designer.context.jobs
+    held = 0
+    while jobs.try_acquire():
+        held += 1
+    try:
+        body = (KICKS / "darwin_op" / "front_right.json").read_bytes()
+        request = urllib.request.Request(
+            f"http://127.0.0.1:{api_port(designer)}/api/simulate",
+            data=body,
+            headers={"Content-Type": "application/json"},
+            method="POST",
+        )
+        with pytest.raises(urllib.error.HTTPError) as refused:
+            urllib.request.urlopen(request, timeout=30)
+        assert refused.value.code == 503
+        assert refused.value.headers["Retry-After"]
+    finally:
+        for _ in range(held):
+            jobs.release()
+    assert held >= 1
