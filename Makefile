@@ -19,7 +19,7 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check .
 
 typecheck: $(STAMP)
-	$(BIN)/mypy designer tests
+	$(BIN)/mypy designer server tests
 
 test: $(STAMP) lint typecheck
 	$(BIN)/pytest -n 2

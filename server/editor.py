@@ -23,6 +23,7 @@ from typing import Any, Literal, TypeVar, assert_never, get_args
 
 import numpy as np
 import viser
+from viser import uplot
 
 from designer.errors import KickDesignerError, Problem
 from designer.kickfile import BODIES, POSE_FIELDS, Profile, dump_kick
@@ -217,15 +218,15 @@ class EditorTab:
 
     def _build_plots(self) -> None:
         gui = self.client.gui
-        x_scale = {"x": {"time": False, "auto": True}}
-        axes = ({"label": "t (s)"}, {"label": "m"})
+        x_scale: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
+        axes: tuple[uplot.Axis, ...] = ({"label": "t (s)"}, {"label": "m"})
 
-        def series(*labels_colors: tuple[str, str, bool]) -> tuple[dict[str, Any], ...]:
-            out: list[dict[str, Any]] = [{"label": "t (s)"}]
+        def series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
+            out: list[uplot.Series] = [{"label": "t (s)"}]
             for label, color, dashed in labels_colors:
-                s: dict[str, Any] = {"label": label, "stroke": color, "width": 2}
+                s: uplot.Series = {"label": label, "stroke": color, "width": 2}
                 if dashed:
-                    s["dash"] = [6, 4]
+                    s["dash"] = (6.0, 4.0)
                     s["width"] = 1
                 out.append(s)
             return tuple(out)

@@ -86,10 +86,10 @@ class RobotView:
                 mg.handle.remove()
             for h in self.mj.site_handles_by_group.values():
                 h.remove()
-            for h in self.mj._fixed_geom_handles.values():
-                h.remove()
-            for h in self.mj._fixed_site_handles.values():
-                h.remove()
+            for fixed in self.mj._fixed_geom_handles.values():
+                fixed.remove()
+            for site in self.mj._fixed_site_handles.values():
+                site.remove()
         self.robot = robot
         self.model = copy.copy(robot.mj_model)  # mjviser rescales vis settings in place
         self.data = mujoco.MjData(self.model)

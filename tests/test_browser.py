@@ -48,7 +48,6 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     root = tmp_path_factory.mktemp("browser")
     shutil.copytree(KICKS, root / "kicks")
     d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks")
-    d.kicks_dir = root / "kicks"  # type: ignore[attr-defined]
     yield d
     d.stop()
 
