@@ -31,6 +31,22 @@ DEFAULT_ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 _SPEC = ConfigDict(extra="forbid", frozen=True)
 
 
+class MotorSpec(BaseModel):
+    """The servo's DC motor at the platform's supply voltage (``[servo.motor]``), for the
+    default servo model (:mod:`designer.sim.servo`): figures at the servo's horn, per servo.
+
+    ``armature_kgm2`` the rotor's inertia reflected through the gearbox (rotor inertia x gear
+    ratio²), ``frictionloss_nm`` the dry friction at the horn; either, left out, keeps the
+    model's joint value. Sources in ``robots/<id>/README.md``."""
+
+    model_config = _SPEC
+    supply_v: float = Field(gt=0, description="V")
+    stall_torque_nm: float = Field(gt=0, description="N·m at supply_v")
+    no_load_speed_rad_s: float = Field(gt=0, description="rad/s at supply_v")
+    armature_kgm2: float | None = Field(default=None, ge=0, description="kg·m²")
+    frictionloss_nm: float | None = Field(default=None, ge=0, description="N·m")
+
+
 class ServoSpec(BaseModel):
     model_config = _SPEC
     name: str
@@ -41,6 +57,11 @@ class ServoSpec(BaseModel):
         default_factory=dict,
         description="rad/s at the joint, where it differs from speed_limit_rad_s (a geared or"
         " another motor)",
+    )
+    motor: MotorSpec | None = Field(
+        default=None,
+        description="the DC motor at the supply voltage; absent: stall_torque_nm and"
+        " speed_limit_rad_s are taken as the motor line's ends",
     )
 
 

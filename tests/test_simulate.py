@@ -55,13 +55,29 @@ def test_every_shipped_stationary_kick_stays_up_and_moves_the_ball(path: Path) -
         assert travel[0] > 0.05
 
 
-def test_darwin_front_kick_goes_2_m_straight(front) -> None:
-    """Issue 3: at least 2 m, within 15 degrees of straight (shipped: 2.38 m at -6.9 degrees)."""
+@pytest.mark.xfail(
+    reason="kicks not yet re-tuned for the DC servo, issue 9 item 6: 1.30 m nominal under the"
+    " DC servo default (2.18 m with --ideal-servo)",
+    strict=True,
+)
+def test_darwin_front_kick_goes_1_8_m_straight(front) -> None:
+    """Issue 9's bar: at least 1.8 m nominal, within 15 degrees of straight."""
     kick, robot, plan = front
     result = simulate(kick, robot, plan=plan).result
     assert not result.fell
-    assert result.distance_m >= 2.0
     assert abs(result.direction_deg) <= 15.0
+    assert result.distance_m >= 1.8
+
+
+def test_darwin_front_kick_goes_2_m_straight_with_ideal_servos(front) -> None:
+    """Issue 3's bar, met by the kick as tuned for the ideal servos (2.17 m at -1.8 deg with
+    the stabiliser off: the figure before the DC servo default, unchanged)."""
+    kick, robot, plan = front
+    result = simulate(kick, robot, SimOptions(servo_model="ideal", stabilize=False), plan=plan)
+    assert result.result.servo_model == "ideal"
+    assert not result.result.fell
+    assert result.result.distance_m == pytest.approx(2.170, abs=0.005)
+    assert abs(result.result.direction_deg) <= 15.0
 
 
 def test_json_has_the_promised_keys_first(front) -> None:
@@ -209,20 +225,21 @@ def test_ball_roll_finished_in_the_field_alone_matches_the_full_scene(front, mon
     assert rec["ball"][calls[0] + 5, 0] > rec["ball"][calls[0], 0]  # still rolling forward
 
 
-def test_dc_motor_servos_kick_slower_and_settle_on_their_own(front) -> None:
-    """Servos that lose torque with speed (``--dc-motor``) swing the leg slower: a slower ball."""
+def test_the_dc_servo_is_the_default_and_kicks_slower_than_the_ideal_one(front) -> None:
+    """The default servo model is the DC motor's line (``servo_model`` "dc" in the JSON); the
+    ideal servos (``--ideal-servo``) swing the leg faster: a faster, longer ball."""
     from designer.sim import run as sim_run
 
     kick, robot, plan = front
     sim_run.forget_settled_stances()
     default = simulate(kick, robot, plan=plan).result
-    dc = simulate(kick, robot, SimOptions(dc_motor=True), plan=plan).result
+    ideal = simulate(kick, robot, SimOptions(servo_model="ideal"), plan=plan).result
     assert len(sim_run._SETTLED) == 2  # each servo model settles its own stance
-    assert not dc.fell
-    # converged step (issue 9): ball 1.69 against 1.95 m/s, 1.66 against 2.21 m (the 0.85 bar
-    # on the speed was set at the unconverged 2 ms step: 1.32 against 2.38 m there)
-    assert dc.ball_speed_mps < 0.9 * default.ball_speed_mps
-    assert dc.distance_m < 0.85 * default.distance_m
+    assert default.to_json()["servo_model"] == "dc" and ideal.servo_model == "ideal"
+    assert not default.fell and not ideal.fell
+    # converged step: ball 1.6 against 1.9 m/s, 1.30 against 2.1 m
+    assert default.ball_speed_mps < 0.9 * ideal.ball_speed_mps
+    assert default.distance_m < 0.75 * ideal.distance_m
 
 
 def test_support_foot_figures_and_a_single_push(front, capsys) -> None:

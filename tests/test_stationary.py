@@ -90,7 +90,8 @@ def test_gyro_feedback_signs_and_switch(setup) -> None:
     quiet = targets(True, (0.0, 0.0, 0.0))
     assert np.allclose(quiet, plan.targets[k_single], atol=1e-3)
     forward = targets(True, (0.0, 1.0, 0.0))  # pitching forward at 1 rad/s
-    assert forward[ankle] > quiet[ankle] + 0.05  # support ankle pushes the body back
+    # support ankle pushes the body back: gain 0.04 rad per rad/s, alpha 0.6
+    assert forward[ankle] > quiet[ankle] + 0.02
     assert forward[kick_ankle] == pytest.approx(quiet[kick_ankle], abs=1e-3)
     right = targets(True, (1.0, 0.0, 0.0))  # rolling right
     assert right[ankle_roll] > quiet[ankle_roll] + 0.05

@@ -29,10 +29,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
     p.add_argument(
-        "--dc-motor",
+        "--ideal-servo",
         action="store_true",
-        help="servos lose torque linearly with speed, none at the no-load speed (stricter)",
+        help=(
+            "servos with their full stall torque at any speed (the model before issue 9; the"
+            " default is the DC motor's torque-speed line at the supply voltage; single runs"
+            " only)"
+        ),
     )
+    p.add_argument("--dc-motor", action="store_true", help=argparse.SUPPRESS)  # the default now
     p.add_argument(
         "--timestep",
         type=float,
@@ -113,7 +118,12 @@ def run(args: argparse.Namespace) -> int:
     offset = (float(args.ball_offset[0]), float(args.ball_offset[1]))
     stabilize = not args.no_stabilizer
     single = args.trials == 1 and not args.randomize
-    for given, option in ((args.timestep, "--timestep"), (args.push, "--push")):
+    ideal = args.ideal_servo or None
+    for given, option in (
+        (args.timestep, "--timestep"),
+        (args.push, "--push"),
+        (ideal, "--ideal-servo"),
+    ):
         if given is not None and not single:
             print(
                 f"kick-designer simulate: {option} applies to single runs only"
@@ -130,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
                 ball_offset=offset,
                 stabilize=stabilize,
                 record=bool(args.record),
-                dc_motor=args.dc_motor,
+                servo_model="ideal" if args.ideal_servo else "dc",
                 timestep=args.timestep,
                 push=push,
             ),

@@ -42,6 +42,8 @@ class SimResult:
     measured centre of pressure inside the polygon of the bearing feet's outlines (as they lie,
     tilted or not) over the whole kick: never below 0, since the centre of pressure cannot
     leave the contact patch, and exactly 0 whenever a foot rocks on an edge.
+    ``servo_model`` the servo model simulated (``"dc"``: the motor's torque–speed line;
+    ``"ideal"``: full torque at any speed; :mod:`designer.sim.servo`).
 
     Single support (the kick's elements that stand on one foot, while the other foot bears no
     weight), judged at every control tick: ``cop_margin_min_m`` least signed distance (m, > 0
@@ -65,6 +67,7 @@ class SimResult:
     kick: str = ""
     robot: str = ""
     stabilized: bool = True
+    servo_model: str = "dc"
     ball_stopped: bool = True
     contact_body: str | None = None
     max_torque_joint: str | None = None
@@ -99,7 +102,7 @@ class SimResult:
 
         lines = [
             f"{self.robot}/{self.kick}: {'FELL' if self.fell else 'stayed up'}"
-            f" (stabiliser {'on' if self.stabilized else 'off'})",
+            f" (stabiliser {'on' if self.stabilized else 'off'}, {self.servo_model} servos)",
             f"  ball: {f(self.distance_m, 'm')} at {f(self.direction_deg, 'deg', '+.1f')},"
             f" {f(self.ball_speed_mps, 'm/s')} after contact"
             + ("" if self.ball_stopped else " (still rolling at the time limit)"),

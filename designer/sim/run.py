@@ -27,7 +27,7 @@ from .perturb import Perturbation, Push
 from .record import Recorder, Recording
 from .result import SimResult
 from .sensors import read_sensors
-from .servo import ServoBank, ServoParams, apply_back_emf, apply_servo_params
+from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
 from .support import SupportMeter, single_support_spans
 from .world import (
     SETTLE_S,
@@ -52,7 +52,7 @@ MIN_TRAVEL_FOR_HEADING_M = 0.01
 STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 # Settled stance states of unperturbed runs, per scene and stance: re-simulating an edited kick
 # (same stance) skips the 0.6 s settle. Perturbed trials change the model and always settle.
-_SETTLED: dict[tuple[int, bool, float, bytes, bytes], tuple[Scene, FloatArray]] = {}
+_SETTLED: dict[tuple[int, str, float, bytes, bytes], tuple[Scene, FloatArray]] = {}
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
 NO_ZMP = np.full(2, math.nan)
@@ -90,9 +90,11 @@ class SimOptions:
     ``time_limit_s`` (default: kick duration + ``ROLL_LIMIT_S``); ``record`` keep time series;
     ``roll_out`` finish the ball's roll in the field model alone once the robot is at rest, no
     push is to come and the ball rolls away clear of it (the same physics, several times faster
-    to step); ``dc_motor`` servos that lose torque linearly with speed, to none at their no-load
-    speed (:func:`designer.sim.servo.apply_back_emf`): a stricter check than the default, whose
-    servos keep their full torque up to the speed limit; ``timestep`` the physics step, s
+    to step); ``servo_model`` ``"dc"`` (default: the servo's DC motor at the supply voltage,
+    torque falling linearly with speed to none at the no-load speed) or ``"ideal"`` (full
+    torque up to the speed limit, the model before issue 9; :mod:`designer.sim.servo`);
+    ``dc_motor`` kept for callers of the former opt-in (the DC model is now the default; it has
+    no effect); ``timestep`` the physics step, s
     (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
     :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``
     in every control period in which a robot geom could meet the ball (1: no finer steps).
@@ -106,6 +108,7 @@ class SimOptions:
     record: bool = False
     roll_out: bool = True
     dc_motor: bool = False
+    servo_model: ServoModel = "dc"
     timestep: float | None = None
     impact_substeps: int = IMPACT_SUBSTEPS
 
@@ -221,13 +224,12 @@ def simulate(
     pert = opts.perturbation
 
     model = scene.new_model()
-    params = ServoParams.from_platform(robot, model.nu)
+    servo_model = check_servo_model(opts.servo_model)
+    params = ServoParams.from_platform(robot, model.nu, servo_model)
     if pert is not None:
         pert.apply(model, _robot_bodies(scene))
         params = params.scaled(pert.kp_scale)
     apply_servo_params(model, params)
-    if opts.dc_motor:
-        apply_back_emf(model, params)
     ctrl_dt = 1.0 / robot.control_rate
     dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
     nsub = max(1, round(ctrl_dt / dt))
@@ -242,7 +244,7 @@ def simulate(
     key = (
         None
         if pert is not None
-        else (id(scene), opts.dc_motor, dt, traj.q[0].tobytes(), traj.torso[0].tobytes())
+        else (id(scene), servo_model, dt, traj.q[0].tobytes(), traj.torso[0].tobytes())
     )
     settled = _SETTLED.get(key) if key is not None else None
     if settled is None or settled[0] is not scene:
@@ -441,7 +443,7 @@ def simulate(
     if torque_warning:
         warnings.append(
             f"servo {worst_joint} was asked for {max_ratio[worst]:.2f} x its stall torque"
-            f" ({robot.spec.servo.name}, {robot.spec.servo.stall_torque_nm} N·m):"
+            f" ({robot.spec.servo.name}, {params.torque_limit[worst]:.3g} N·m at the joint):"
             f" it saturated for {saturated_s:.2f} s in all"
         )
     if contact_t is None:
@@ -460,6 +462,7 @@ def simulate(
         kick=kick.name,
         robot=robot.id,
         stabilized=opts.stabilize,
+        servo_model=servo_model,
         ball_stopped=stopped_since is not None,
         contact_body=contact_body,
         max_torque_joint=worst_joint,

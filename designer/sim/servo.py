@@ -1,37 +1,77 @@
 """Position servos: the platform's gain, torque limit and speed limit on MuJoCo actuators.
 
-A Dynamixel-style servo is a P controller on the joint angle whose output saturates at the
-stall torque, and whose internal goal moves toward the commanded angle no faster than the
-servo's moving speed. Here the torque law and the saturation are MuJoCo ``position`` actuators
-(``kp``, ``forcerange``); the speed limit is applied to the actuator targets at every physics
-step (:meth:`ServoBank.ramp`).
+A Dynamixel-style servo is a P controller on the joint angle whose output is the PWM duty of a
+DC motor, and whose internal goal moves toward the commanded angle no faster than the servo's
+moving speed (:meth:`ServoBank.ramp`). Two models (``SimOptions.servo_model``):
+
+``"dc"`` (the default), the motor's physics: the duty ``u = clip(k·e, ±1)`` puts ``u·V`` on the
+winding and the back-EMF takes ``ke·ω`` off it, so the torque at the horn is
+``τ = τ_stall·u − (τ_stall/ω₀)·ω``: the MuJoCo ``position`` actuator gives
+``clip(kp·e, ±τ_stall)`` and the joint's damping ``τ_stall/ω₀`` (N·m·s/rad) the back-EMF.
+At full duty the torque follows the motor line ``τ ≤ τ_stall·(1 − ω/ω₀)``, zero at the no-load
+speed ω₀, and every torque in ``[−τ_stall·(1 + ω/ω₀), τ_stall·(1 − ω/ω₀)]`` is reachable; a
+servo holding still (ω = 0) has its full stall torque, and one that is back-driven resists with
+the same slope, as a winding driven by an H-bridge does. The stall torque and no-load speed
+are the motor's at the platform's supply voltage (``[servo.motor]``), the rotor's reflected
+inertia is the joint's ``armature`` and the gearbox's dry friction its ``frictionloss``.
+
+``"ideal"`` (``--ideal-servo``): the model before issue 9, full torque ``[servo]
+stall_torque_nm`` at any speed and the joint damping, armature and friction of ``model.xml``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Literal
 
 import mujoco
 import numpy as np
 
+from ..errors import OptionError
 from ..frames import FloatArray
 from ..platform import Robot
+
+ServoModel = Literal["dc", "ideal"]
+SERVO_MODELS: tuple[ServoModel, ...] = ("dc", "ideal")
+
+
+def check_servo_model(name: str) -> ServoModel:
+    """``name`` if it is a servo model, else :class:`designer.errors.OptionError`."""
+    if name not in SERVO_MODELS:
+        raise OptionError(
+            "servo_model", f"servo_model {name!r}: must be one of {', '.join(SERVO_MODELS)}"
+        )
+    return name  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
 class ServoParams:
-    """Per-actuator servo figures, in actuator order: ``kp`` (N·m/rad), ``torque_limit`` (N·m),
-    ``speed_limit`` (rad/s)."""
+    """Per-actuator servo figures, in actuator order: ``kp`` (N·m/rad), ``torque_limit`` (N·m,
+    the stall torque), ``speed_limit`` (rad/s, the no-load speed); for the DC model also the
+    actuated joints' ``damping`` (back-EMF, N·m·s/rad), ``armature`` (kg·m²) and
+    ``frictionloss`` (N·m), where None keeps the model's value. ``model`` names the servo
+    model."""
 
     kp: FloatArray
     torque_limit: FloatArray
     speed_limit: FloatArray
+    damping: FloatArray | None = None
+    armature: FloatArray | None = None
+    frictionloss: FloatArray | None = None
+    model: ServoModel = "ideal"
 
     @classmethod
-    def from_platform(cls, robot: Robot, nu: int) -> ServoParams:
+    def from_platform(cls, robot: Robot, nu: int, servo_model: ServoModel = "dc") -> ServoParams:
         """Gains and torque limits of ``model.xml``'s actuators (per joint, as the platform's
         author set them; the platform's ``[servo]`` figures where the model sets none), and each
-        joint's speed limit (``[servo] joint_speed_limits``, else ``speed_limit_rad_s``)."""
+        joint's speed limit (``[servo] joint_speed_limits``, else ``speed_limit_rad_s``).
+
+        ``"dc"``: every actuator's torque limit and speed limit scaled from ``[servo]``'s to
+        ``[servo.motor]``'s (the supply voltage's) stall torque and no-load speed, so a joint
+        driven by several servos or through a gear keeps its multiple; damping = torque limit
+        / speed limit; armature and friction of ``[servo.motor]`` times the joint's gain
+        multiple (servos × gear², from ``kp``) and torque multiple (servos × gear)."""
+        check_servo_model(servo_model)
         s = robot.spec.servo
         m = robot.mj_model
         kp = np.where(m.actuator_gainprm[:nu, 0] > 0, m.actuator_gainprm[:nu, 0], s.kp)
@@ -40,30 +80,57 @@ class ServoParams:
         speed = np.full(nu, s.speed_limit_rad_s)
         joint = m.actuator_trnid[:nu, 0] - 1  # hinge j of the model is robot joint j - 1
         speed[joint >= 0] = robot.speed_limits[joint[joint >= 0]]
-        return cls(kp=kp.copy(), torque_limit=torque.copy(), speed_limit=speed)
+        if servo_model == "ideal":
+            return cls(kp=kp.copy(), torque_limit=torque.copy(), speed_limit=speed)
+        motor = s.motor
+        torque_multiple = torque / s.stall_torque_nm
+        gain_multiple = kp / s.kp
+        if motor is not None:
+            torque = torque_multiple * motor.stall_torque_nm
+            speed = speed * (motor.no_load_speed_rad_s / s.speed_limit_rad_s)
+        armature = frictionloss = None
+        if motor is not None and motor.armature_kgm2 is not None:
+            armature = gain_multiple * motor.armature_kgm2
+        if motor is not None and motor.frictionloss_nm is not None:
+            frictionloss = torque_multiple * motor.frictionloss_nm
+        return cls(
+            kp=kp.copy(),
+            torque_limit=torque.copy(),
+            speed_limit=speed,
+            damping=torque / speed,
+            armature=armature,
+            frictionloss=frictionloss,
+            model="dc",
+        )
 
     def scaled(self, kp_scale: FloatArray) -> ServoParams:
         """The same servos with each gain multiplied by ``kp_scale`` (per-trial randomisation)."""
-        return ServoParams(self.kp * kp_scale, self.torque_limit, self.speed_limit)
+        return replace(self, kp=self.kp * kp_scale)
 
 
 def apply_servo_params(model: mujoco.MjModel, params: ServoParams) -> None:
-    """Write gains and torque limits into ``model``'s position actuators (in place)."""
-    model.actuator_gainprm[:, 0] = params.kp
-    model.actuator_biasprm[:, 1] = -params.kp
-    model.actuator_forcelimited[:] = 1
-    model.actuator_forcerange[:, 0] = -params.torque_limit
-    model.actuator_forcerange[:, 1] = params.torque_limit
+    """Write gains and torque limits into ``model``'s position actuators, and for the DC model
+    the back-EMF damping, armature and friction of their joints (in place)."""
+    nu = len(params.kp)
+    model.actuator_gainprm[:nu, 0] = params.kp
+    model.actuator_biasprm[:nu, 1] = -params.kp
+    model.actuator_forcelimited[:nu] = 1
+    model.actuator_forcerange[:nu, 0] = -params.torque_limit
+    model.actuator_forcerange[:nu, 1] = params.torque_limit
+    dof = model.jnt_dofadr[model.actuator_trnid[:nu, 0]]
+    if params.damping is not None:
+        model.dof_damping[dof] = params.damping
+    if params.armature is not None:
+        model.dof_armature[dof] = params.armature
+    if params.frictionloss is not None:
+        model.dof_frictionloss[dof] = params.frictionloss
 
 
-def apply_back_emf(model: mujoco.MjModel, params: ServoParams) -> None:
-    """Raise each actuated joint's damping to at least ``torque_limit / speed_limit``
-    (N·m·s/rad): a DC motor's back-EMF. With the P law's torque limit τ_s this bounds the drive
-    torque by the motor line τ ≤ τ_s·(1 − ω/ω₀), zero at the no-load speed ω₀ (in place)."""
-    dof = model.jnt_dofadr[model.actuator_trnid[: len(params.kp), 0]]
-    model.dof_damping[dof] = np.maximum(
-        model.dof_damping[dof], params.torque_limit / params.speed_limit
-    )
+def motor_line(params: ServoParams, velocity: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(least, greatest) torque (N·m) each actuator's motor can give at joint ``velocity``
+    (rad/s): ``τ_stall·(∓1 − ω/ω₀)``, the duty at its limits."""
+    back_emf = params.torque_limit * np.asarray(velocity) / params.speed_limit
+    return -params.torque_limit - back_emf, params.torque_limit - back_emf
 
 
 class ServoBank:
