@@ -261,3 +261,12 @@ def test_support_foot_figures_and_a_single_push(front, capsys) -> None:
         assert main(["simulate", str(FRONT), "--push", *bad]) == 2
         err = capsys.readouterr().err
         assert said in err and "Traceback" not in err
+
+
+def test_cli_names_the_servo_model_and_ideal_servo_is_single_run_only(capsys) -> None:
+    assert main(["simulate", str(FRONT), "--json", "--no-stabilizer", "--ideal-servo"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["servo_model"] == "ideal"
+    assert doc["distance_m"] == pytest.approx(2.170, abs=0.005)  # the figure before issue 9
+    assert main(["simulate", str(FRONT), "--ideal-servo", "--trials", "2"]) == 2
+    assert "--ideal-servo applies to single runs only" in capsys.readouterr().err
