@@ -5,10 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import TYPE_CHECKING
 
 from ..kickfile import Kick
 from ..platform import Robot
 from .common import EXIT_USAGE, OUTPUT_HELP, check_output, fail, load_checked, plural, write_output
+
+if TYPE_CHECKING:
+    from ..sim.servo import ServoModel
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -29,9 +33,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
     p.add_argument(
-        "--dc-motor",
+        "--ideal-servo",
         action="store_true",
-        help="servos lose torque linearly with speed, none at the no-load speed (stricter)",
+        help=(
+            "servos with their full stall torque at any speed (the model before issue 9; the"
+            " default is the DC motor's torque-speed line at the supply voltage; single runs"
+            " only)"
+        ),
     )
     p.add_argument(
         "--timestep",
@@ -145,6 +153,7 @@ def run(args: argparse.Namespace) -> int:
         return offset
     stabilize = not args.no_stabilizer
     single = args.trials == 1 and not args.randomize
+    servo_model: ServoModel = "ideal" if args.ideal_servo else "dc"
     for given, option in ((args.timestep, "--timestep"), (args.push, "--push")):
         if given is not None and not single:
             print(
@@ -162,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
                 ball_offset=offset,
                 stabilize=stabilize,
                 record=bool(args.record),
-                dc_motor=args.dc_motor,
+                servo_model=servo_model,
                 timestep=args.timestep,
                 push=push,
             ),
@@ -188,7 +197,7 @@ def run(args: argparse.Namespace) -> int:
             jobs=args.jobs,
             robots_dir=args.robots,
             progress=bar.update,
-            dc_motor=args.dc_motor,
+            servo_model=servo_model,
         )
     if args.record:
         from ..controllers.stationary import prepare
@@ -204,7 +213,7 @@ def run(args: argparse.Namespace) -> int:
                 stabilize=stabilize,
                 perturbation=pert,
                 record=True,
-                dc_motor=args.dc_motor,
+                servo_model=servo_model,
             ),
             plan=plan,
         )

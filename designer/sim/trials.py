@@ -25,6 +25,7 @@ from ..platform import Robot, load_robot
 from . import perturb, pool
 from .result import SimResult, stats
 from .run import SimOptions, simulate
+from .servo import ServoModel
 from .world import scene_for
 
 
@@ -40,7 +41,7 @@ class TrialSpec:
     randomize: bool
     stabilize: bool
     ball_offset: tuple[float, float]
-    dc_motor: bool = False
+    servo_model: ServoModel = "dc"
 
 
 def single_support_window(kick: Kick) -> tuple[float, float]:
@@ -85,7 +86,7 @@ def run_trial(spec: TrialSpec) -> SimResult:
         ball_offset=spec.ball_offset,
         stabilize=spec.stabilize,
         perturbation=pert,
-        dc_motor=spec.dc_motor,
+        servo_model=spec.servo_model,
     )
     return simulate(plan.kick, robot, options, plan=plan).result
 
@@ -105,13 +106,13 @@ def run_trials(
     jobs: int | None = None,
     robots_dir: str | None = None,
     progress: Callable[[int], Any] | None = None,
-    dc_motor: bool = False,
+    servo_model: ServoModel = "dc",
     cancel: threading.Event | None = None,
 ) -> list[SimResult]:
     """Run ``trials`` trials, at most ``jobs`` at a time (default: one per core) on the shared
     worker pool (:mod:`designer.sim.pool`); ``jobs=1`` runs them in this process. Results in
     trial order, the same numbers either way. ``progress(k)`` is called as each trial finishes;
-    ``dc_motor`` as in :class:`designer.sim.run.SimOptions`. Bounded by
+    ``servo_model`` as in :class:`designer.sim.run.SimOptions`. Bounded by
     :func:`designer.limits.check_simulation`. Once ``cancel`` is set no further trial starts
     (queued ones are cancelled; running ones finish in the pool, their results dropped) and
     :class:`CancelledError` is raised."""
@@ -127,7 +128,7 @@ def run_trials(
             randomize,
             stabilize,
             ball_offset,
-            dc_motor,
+            servo_model,
         )
         for i in range(trials)
     ]
