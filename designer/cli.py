@@ -16,7 +16,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from .errors import KickDesignerError, KickFileError, WorkLimitError
+from .errors import KickDesignerError, KickFileError, NotPlayableError, WorkLimitError
 from .files import FileAccessError
 from .kickfile import cap_problems
 
@@ -99,6 +99,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(p.format(exc.source), file=sys.stderr)
         what = exc.source or "the kick"
         print(f"kick-designer {args.command}: {what} is invalid", file=sys.stderr)
+        return 1
+    except NotPlayableError as exc:  # the kick's own type: like an invalid kick
+        print(f"kick-designer {args.command}: {exc.message}", file=sys.stderr)
         return 1
     except WorkLimitError as exc:
         where = f"{exc.field}: " if exc.field else ""

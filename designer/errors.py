@@ -96,6 +96,14 @@ class OptionError(KickDesignerError):
         return [Problem(self.field, self.message)]
 
 
+class NotPlayableError(KickDesignerError):
+    """A kick whose type (``walk_kick``, ``preview``) has no controller in this version."""
+
+    @property
+    def problems(self) -> list[Problem]:
+        return [Problem("type", self.message)]
+
+
 class CancelledError(KickDesignerError):
     """Work stopped because its requester went away (or pressed Cancel)."""
 

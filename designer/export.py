@@ -18,6 +18,7 @@ import numpy as np
 
 from .errors import ExportFormatError
 from .kickfile import Kick
+from .playable import check_playable
 from .trajectory import Trajectory
 
 TRAJECTORY_FORMAT = "kick-designer.trajectory/1"
@@ -82,7 +83,9 @@ def to_npz(kick: Kick, traj: Trajectory) -> bytes:
 
 
 def export_bytes(kick: Kick, traj: Trajectory, fmt: ExportFormat) -> bytes:
-    """The trajectory in format ``fmt`` (see module docstring)."""
+    """The trajectory in format ``fmt`` (see module docstring);
+    :class:`designer.errors.NotPlayableError` for a type without a controller yet."""
+    check_playable(kick)
     if fmt == "csv":
         return to_csv(traj).encode()
     if fmt == "json":

@@ -19,6 +19,7 @@ from .errors import KickFileError, PlatformError, Problem, UnknownRobotError
 from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
 from .kickfile import BODIES, POSE_FIELDS, Kick, load_kick, parse_kick
 from .platform import Robot, load_robot
+from .playable import not_playable
 from .trajectory import Trajectory, generate
 
 SUPPORT_TOLERANCE_M = 1e-6
@@ -101,7 +102,7 @@ def check_support(kick: Kick, robot: Robot) -> list[Problem]:
 def check_kick_shape(kick: Kick) -> list[Problem]:
     """Warnings about the element sequence as a whole."""
     other = "left" if kick.kick_foot == "right" else "right"
-    warnings = []
+    warnings = [p for p in (not_playable(kick),) if p is not None]
     if not any(e.support == other for e in kick.elements):
         warnings.append(
             Problem(

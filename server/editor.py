@@ -28,6 +28,7 @@ from viser import uplot
 from designer.errors import KickDesignerError, Problem
 from designer.kickfile import BODIES, POSE_FIELDS, Profile, dump_kick
 from designer.platform import list_robots, load_robot
+from designer.playable import check_playable
 
 from . import simulation
 from .jobs import JobLimiter
@@ -903,7 +904,8 @@ class EditorTab:
         kick, robot = self.session.kick, self.session.robot
         trials = int(self.sim_trials.value)
         seed = int(self.sim_seed.value)
-        simulation.check_work(kick, trials)  # a WorkLimitError is shown by the caller
+        check_playable(kick)  # refusals are shown by the caller (_guard)
+        simulation.check_work(kick, trials)
         if not self.ctx.jobs.try_acquire():
             self.say(
                 f"all {self.ctx.jobs.slots} compute slots are busy (other tabs or API clients): "

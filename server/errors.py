@@ -186,6 +186,13 @@ def install_handlers(app: FastAPI, scrub: PathScrubber) -> None:
     async def _work_limit(_: Request, exc: WorkLimitError) -> JSONResponse:
         return error_response(422, "too much work", exc.message, exc.problems, scrub=scrub)
 
+    @app.exception_handler(KickDesignerError)
+    async def _refused(_: Request, exc: KickDesignerError) -> JSONResponse:
+        # any other refusal the core raises on purpose (a kick type without a controller, say):
+        # the client's to fix; the more specific handlers above and below win by class
+        problems = getattr(exc, "problems", None)
+        return error_response(422, "refused", exc.message, problems, scrub=scrub)
+
     @app.exception_handler(BusyError)
     async def _busy(_: Request, exc: BusyError) -> JSONResponse:
         headers = {"Retry-After": str(exc.retry_after_s)}

@@ -42,11 +42,13 @@ def print_problems(problems: list[Problem], source: str | None) -> None:
 
 
 def load_checked(
-    command: str, path: str, robots: str | None, *, force: bool, stationary: bool = True
+    command: str, path: str, robots: str | None, *, force: bool
 ) -> tuple[Kick, Robot] | int:
     """The kick at ``path`` and its robot, validated against it; or the exit code after
     printing why not on stderr: 2 for a missing or unreadable file, 1 for a kick that fails
-    validation (unless ``force``: then its problems are printed as warnings and it is used)."""
+    validation (unless ``force``: then its problems are printed as warnings and it is used) or
+    whose type has no controller yet."""
+    from ..playable import not_playable
     from ..validate import validate_kick
 
     try:
@@ -56,10 +58,9 @@ def load_checked(
     except KickFileError as exc:
         print_problems(exc.problems, exc.source)
         return fail(command, f"{path} is not a valid kick file", EXIT_INVALID)
-    if stationary and kick.type != "stationary":
-        return fail(
-            command, f"{path}: a {kick.type!r} kick: the simulator plays stationary kicks only"
-        )
+    unplayable = not_playable(kick)
+    if unplayable is not None:
+        return fail(command, f"{path}: {unplayable.message}", EXIT_INVALID)
     robot = load_robot(kick.robot, robots)
     report = validate_kick(kick, robot)
     if not report.ok:

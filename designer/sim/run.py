@@ -24,6 +24,7 @@ from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import check_simulation
 from ..platform import Robot
+from ..playable import check_playable
 from .perturb import Perturbation, Push
 from .record import Recorder, Recording
 from .result import SimResult
@@ -214,8 +215,10 @@ def simulate(
 ) -> Run:
     """Simulate ``kick`` on ``robot``; never raises for what the physics does (falls, misses).
 
-    Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`.
+    Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`
+    and :class:`designer.errors.NotPlayableError` for a kick type without a controller yet.
     """
+    check_playable(kick)
     check_simulation(kick.duration, 1, field="duration")
     opts = options or SimOptions()
     scene = scene_for(robot)

@@ -22,6 +22,7 @@ from ..errors import CancelledError, TrialWorkerError
 from ..kickfile import Kick, dump_kick, parse_kick
 from ..limits import check_simulation
 from ..platform import Robot, load_robot
+from ..playable import check_playable
 from . import perturb, pool
 from .result import SimResult, stats
 from .run import SimOptions, simulate
@@ -116,6 +117,7 @@ def run_trials(
     :func:`designer.limits.check_simulation`. Once ``cancel`` is set no further trial starts
     (queued ones are cancelled; running ones finish in the pool, their results dropped) and
     :class:`CancelledError` is raised."""
+    check_playable(kick)
     check_simulation(kick.duration, trials)
     kick_json = dump_kick(kick)
     specs = [

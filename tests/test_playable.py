@@ -1,0 +1,88 @@
+"""Kick types without a controller yet (walk_kick, preview) are said to be so everywhere."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from designer.cli import main
+from designer.errors import NotPlayableError
+from designer.export import export_bytes
+from designer.kickfile import Kick, dump_kick, load_kick
+from designer.platform import load_robot
+from designer.playable import PLAYABLE_TYPES, check_playable
+from designer.sim.run import simulate
+from designer.trajectory import generate
+from designer.validate import validate_kick
+from server.api import create_app
+
+from .conftest import KICKS
+
+FRONT = KICKS / "darwin_op" / "front_right.json"
+UNPLAYABLE = ("walk_kick", "preview")
+
+
+def relabelled(kind: str) -> Kick:
+    return load_kick(FRONT).model_copy(update={"type": kind})
+
+
+def test_only_the_stationary_controller_exists() -> None:
+    assert frozenset({"stationary"}) == PLAYABLE_TYPES
+    check_playable(load_kick(FRONT))  # no error
+
+
+@pytest.mark.parametrize("kind", UNPLAYABLE)
+def test_validation_warns_that_the_type_is_not_playable(kind: str) -> None:
+    kick = relabelled(kind)
+    report = validate_kick(kick, load_robot(kick.robot))
+    said = [p for p in report.warnings if p.path == "type"]
+    assert said and "not yet playable" in said[0].message and repr(kind) in said[0].message
+
+
+@pytest.mark.parametrize("kind", UNPLAYABLE)
+def test_export_and_simulation_refuse_the_type(kind: str) -> None:
+    kick = relabelled(kind)
+    robot = load_robot(kick.robot)
+    with pytest.raises(NotPlayableError, match="not yet playable"):
+        export_bytes(kick, generate(kick, robot), "csv")
+    with pytest.raises(NotPlayableError, match="not yet playable"):
+        simulate(kick, robot)
+
+
+def test_the_cli_refuses_with_the_reason(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "walk.json"
+    path.write_text(dump_kick(relabelled("walk_kick")))
+    assert main(["validate", str(path)]) == 0  # a valid element table, with its warning
+    assert "not yet playable" in capsys.readouterr().out
+    assert main(["validate", "--strict", str(path)]) == 1
+    capsys.readouterr()
+    out = tmp_path / "walk.csv"
+    assert main(["export", str(path), "-o", str(out)]) == 1
+    assert "not yet playable" in capsys.readouterr().err and not out.exists()
+    assert main(["simulate", str(path)]) == 1
+    assert "not yet playable" in capsys.readouterr().err
+
+
+def test_the_api_refuses_with_422(tmp_path: Path) -> None:
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    kick = relabelled("preview")
+    (tmp_path / "kicks" / "darwin_op" / "front_right.json").write_text(dump_kick(kick))
+    app = create_app(tmp_path / "kicks")
+    headers = {"Content-Type": "application/json"}
+    with TestClient(app, base_url="http://127.0.0.1:8000", headers=headers) as c:
+        body = json.dumps(json.loads(dump_kick(kick)))
+        for r in (
+            c.post("/api/simulate", content=body),
+            c.get("/api/kicks/darwin_op/front_right/export"),
+        ):
+            assert r.status_code == 422, r.text
+            assert "not yet playable" in r.json()["detail"]
+            assert r.json()["problems"][0]["path"] == "type"
+        report = c.post("/api/validate", content=body).json()
+        assert any(w["path"] == "type" for w in report["warnings"])
