@@ -29,6 +29,7 @@ COMMANDS = (
     "bench",
     "simulate",
     "tune",
+    "robustness",
     "render",
     "serve",
 )

@@ -18,6 +18,11 @@ MAX_SAMPLES = 20_000
 MAX_SIM_SECONDS = 400.0
 """Simulated seconds one simulation request may run, all trials together (s)."""
 
+MAX_ROBUSTNESS_SIM_SECONDS = 2_000.0
+"""Simulated seconds one ``robustness`` grid may run (s): its default grid is 156 runs (30
+placements and 48 pushes, each with and without the stabiliser), about 1,450 s for a 3.3 s kick;
+the bound is raised for that command only."""
+
 SIM_OVERHEAD_S = 6.0
 """Simulated seconds a kick costs beyond its own duration: the settle before it and the ball's
 roll after it, at most (s)."""
@@ -40,14 +45,16 @@ def check_samples(duration_s: float, rate_hz: float, field: str = "rate") -> int
     return n
 
 
-def check_simulation(duration_s: float, runs: int, field: str = "trials") -> float:
+def check_simulation(
+    duration_s: float, runs: int, field: str = "trials", limit_s: float = MAX_SIM_SECONDS
+) -> float:
     """Simulated seconds of ``runs`` simulations of a kick ``duration_s`` long, or
-    :class:`WorkLimitError` when they exceed :data:`MAX_SIM_SECONDS`."""
+    :class:`WorkLimitError` when they exceed ``limit_s`` (default :data:`MAX_SIM_SECONDS`)."""
     seconds = (duration_s + SIM_OVERHEAD_S) * max(1, runs)
-    if seconds > MAX_SIM_SECONDS:
+    if seconds > limit_s:
         raise WorkLimitError(
             field,
             f"{runs} run(s) × ({duration_s:g} s kick + {SIM_OVERHEAD_S:g} s settle and roll) = "
-            f"{seconds:g} simulated s; the limit is {MAX_SIM_SECONDS:g} s",
+            f"{seconds:g} simulated s; the limit is {limit_s:g} s",
         )
     return seconds

@@ -6,14 +6,19 @@ Exit codes of every command: 0 done, 1 an invalid kick (or work beyond
 
 from __future__ import annotations
 
+import argparse
 import os
 import stat
 import sys
+from typing import TYPE_CHECKING
 
 from ..errors import KickFileError, Problem
 from ..files import FileAccessError, atomic_write
 from ..kickfile import Kick, cap_problems, load_kick
 from ..platform import Robot, load_robot
+
+if TYPE_CHECKING:
+    from ..sim.pool import Executor
 
 EXIT_INVALID = 1
 EXIT_USAGE = 2
@@ -122,3 +127,24 @@ def load_or_exit(command: str, path: str) -> Kick | int:
     except KickFileError as exc:
         print_problems(exc.problems, exc.source)
         return fail(command, f"{path} is not a valid kick file", EXIT_INVALID)
+
+
+def add_ray(p: argparse.ArgumentParser) -> None:
+    """``--ray ADDRESS``: run on a Ray cluster instead of this machine's process pool."""
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        default=None,
+        help=(
+            "run on the Ray cluster at ADDRESS ('auto', HOST:6379, ray://HOST:10001) or 'local'"
+            " (a Ray instance on this machine) instead of the local process pool; needs the"
+            " cluster extra (pip install -e '.[cluster]'); same numbers for the same seed"
+        ),
+    )
+
+
+def executor_of(args: argparse.Namespace) -> Executor:
+    """The executor ``--ray`` chose (:func:`designer.sim.pool.executor`)."""
+    from ..sim.pool import executor
+
+    return executor(getattr(args, "ray", None))

@@ -1,7 +1,11 @@
 """Seeded per-trial perturbations: what differs between two real robots, fields and kicks.
 
-Link masses ±10 %, friction ±30 %, ball placement ±1 cm, servo gains ±10 %, and a lateral push
-whose size scales with the platform (see :func:`platform_push`).
+Every randomised trial draws (designer/sim/README.md, "Randomised trials", gives the sources):
+link masses ±10 %, friction ±30 %, servo gains ±10 %; the ball ±2 cm in depth (along the strike
+axis) and in side (across it) and ±10° of bearing (the ball turned about the torso: the
+robot's heading error), the authors' alignment tolerance; a lateral push sized from the
+capture-point limit (:func:`platform_push_impulse`); gyro white noise and a constant bias per
+axis (MEMS gyro datasheet figures); and one control period of sensor latency.
 """
 
 from __future__ import annotations
@@ -18,10 +22,23 @@ from ..platform import Robot
 
 MASS_RANGE = 0.10
 FRICTION_RANGE = 0.30
-BALL_OFFSET_RANGE_M = 0.01
 GAIN_RANGE = 0.10
+BALL_DEPTH_RANGE_M = 0.02  # along the strike axis; a ball pushed into the foot ends touching it
+BALL_SIDE_RANGE_M = 0.02  # across the strike axis
+BALL_BEARING_RANGE_DEG = 10.0  # the ball turned about the torso's vertical axis
 PUSH_DURATION_S = 0.1
-PUSH_DV_FRACTION = 0.04  # push Δv as a fraction of sqrt(g · stance COM height)
+PUSH_CAPTURE_FRACTION = 0.25
+"""The trial push's Δv as a fraction of the capture-point limit ω·w/2 (see
+:func:`capture_limit_mps`)."""
+GYRO_NOISE_RPS = math.radians(0.05)
+"""Gyro white noise, rad/s rms per sample and axis: InvenSense MPU-6050 datasheet, total RMS
+noise 0.05 °/s (100 Hz bandwidth)."""
+GYRO_BIAS_RANGE_RPS = math.radians(1.0)
+"""Residual gyro bias, rad/s per axis (uniform ±): the MPU-6050's zero-rate output drifts
+±20 °/s over −40…85 °C (0.16 °/s per °C); ±1 °/s is the drift of ~6 °C of warm-up after the
+robot's standstill calibration."""
+SENSOR_DELAY_TICKS = 1
+"""Control periods by which a trial's controller sees its sensors late."""
 GRAVITY = 9.81
 
 
@@ -45,13 +62,22 @@ class Push:
 class Perturbation:
     """One trial's changes. ``mass_scale`` (nbody,) and ``kp_scale`` (nu,) multiply the model's
     body masses/inertias and servo gains; ``friction_scale`` all contact friction;
-    ``ball_offset_m`` adds to the caller's ball offset (dx, dy)."""
+    ``ball_offset_m`` adds to the caller's ball offset (dx forward, dy left; world frame, m);
+    ``ball_bearing_deg`` then turns the ball about the torso's vertical axis (counter-clockwise
+    seen from above); ``gyro_bias_rps`` (3,) and Gaussian noise of ``gyro_noise_rps`` rms (from
+    ``numpy.random.default_rng(noise_seed)``) add to every gyro reading (rad/s, IMU frame);
+    the controller sees the sensors of ``sensor_delay_ticks`` control periods before."""
 
     mass_scale: FloatArray
     friction_scale: float
     kp_scale: FloatArray
     ball_offset_m: tuple[float, float]
     push: Push | None
+    ball_bearing_deg: float = 0.0
+    gyro_bias_rps: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    gyro_noise_rps: float = 0.0
+    noise_seed: int = 0
+    sensor_delay_ticks: int = 0
 
     def apply(self, model: mujoco.MjModel, robot_bodies: np.ndarray) -> None:
         """Scale masses and friction of ``model`` in place (gains go through ServoParams)."""
@@ -71,8 +97,16 @@ class Perturbation:
             "mass_scale_range": [float(self.mass_scale.min()), float(self.mass_scale.max())],
             "kp_scale_range": [float(self.kp_scale.min()), float(self.kp_scale.max())],
             "ball_offset_m": list(self.ball_offset_m),
+            "ball_bearing_deg": self.ball_bearing_deg,
+            "gyro_bias_rps": list(self.gyro_bias_rps),
+            "gyro_noise_rps": self.gyro_noise_rps,
+            "sensor_delay_ticks": self.sensor_delay_ticks,
             "push": self.push.to_json() if self.push else None,
         }
+
+    def gyro_noise(self) -> np.random.Generator:
+        """The generator of this trial's gyro noise (a new one per run: the same sequence)."""
+        return np.random.default_rng(self.noise_seed)
 
 
 MAX_PUSH_FORCE_N = 10_000.0  # beyond any push a kick is judged under
@@ -94,10 +128,21 @@ def single_push(time_s: float, fx_n: float, fy_n: float) -> Push:
     return Push(time_s=float(time_s), force_n=(float(fx_n), float(fy_n), 0.0))
 
 
+def capture_limit_mps(robot: Robot, com_height_m: float) -> float:
+    """The largest sideways COM velocity the robot can take on one foot without stepping,
+    m/s: the linear inverted pendulum's capture point ξ = x + v/ω (ω = √(g/h), h the COM
+    height) must stay on the sole, so from the COM over the sole's centre v ≤ ω·w/2 with w the
+    sole's width (its outline's extent across the foot)."""
+    poly = robot.foot_polygon("left")
+    half_width = 0.5 * float(poly[:, 1].max() - poly[:, 1].min())
+    return half_width * math.sqrt(GRAVITY / com_height_m)
+
+
 def platform_push_impulse(robot: Robot, com_height_m: float) -> float:
     """Lateral push impulse of the platform's size, N·s: mass × Δv with
-    Δv = PUSH_DV_FRACTION · sqrt(g · COM height), the velocity scale of the inverted pendulum."""
-    return robot.mass * PUSH_DV_FRACTION * math.sqrt(GRAVITY * com_height_m)
+    Δv = PUSH_CAPTURE_FRACTION · :func:`capture_limit_mps` (a quarter of what the robot could
+    take on one foot without stepping; the robustness grid's 3–5× straddles that limit)."""
+    return robot.mass * PUSH_CAPTURE_FRACTION * capture_limit_mps(robot, com_height_m)
 
 
 def lateral_push(
@@ -115,19 +160,31 @@ def sample(
     nu: int,
     push_window_s: tuple[float, float],
     com_height_m: float,
+    strike_axis: tuple[float, float] = (1.0, 0.0),
 ) -> Perturbation:
-    """Draw one trial's perturbation; the push starts uniformly within ``push_window_s``."""
+    """Draw one trial's perturbation; the push starts uniformly within ``push_window_s``; the
+    ball's depth and side are along and across ``strike_axis`` (unit x, y)."""
     mass = rng.uniform(1 - MASS_RANGE, 1 + MASS_RANGE, nbody)
     friction = float(rng.uniform(1 - FRICTION_RANGE, 1 + FRICTION_RANGE))
     kp = rng.uniform(1 - GAIN_RANGE, 1 + GAIN_RANGE, nu)
-    dx, dy = (float(v) for v in rng.uniform(-BALL_OFFSET_RANGE_M, BALL_OFFSET_RANGE_M, 2))
+    depth = float(rng.uniform(-BALL_DEPTH_RANGE_M, BALL_DEPTH_RANGE_M))
+    side = float(rng.uniform(-BALL_SIDE_RANGE_M, BALL_SIDE_RANGE_M))
+    bearing = float(rng.uniform(-BALL_BEARING_RANGE_DEG, BALL_BEARING_RANGE_DEG))
     t0, t1 = push_window_s
     t = float(rng.uniform(t0, max(t0, t1 - PUSH_DURATION_S)))
     sign = float(rng.choice((-1.0, 1.0)))
+    bias = rng.uniform(-GYRO_BIAS_RANGE_RPS, GYRO_BIAS_RANGE_RPS, 3)
+    noise_seed = int(rng.integers(2**63))
+    ux, uy = strike_axis
     return Perturbation(
         mass_scale=mass,
         friction_scale=friction,
         kp_scale=kp,
-        ball_offset_m=(dx, dy),
+        ball_offset_m=(depth * ux - side * uy, depth * uy + side * ux),
         push=lateral_push(robot, com_height_m, t, sign),
+        ball_bearing_deg=bearing,
+        gyro_bias_rps=(float(bias[0]), float(bias[1]), float(bias[2])),
+        gyro_noise_rps=GYRO_NOISE_RPS,
+        noise_seed=noise_seed,
+        sensor_delay_ticks=SENSOR_DELAY_TICKS,
     )

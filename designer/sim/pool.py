@@ -6,6 +6,11 @@ and loads a platform once, not once per request. Workers start with ``forkserver
 platform has it, else ``spawn``: never ``fork``, which copies a multi-threaded server's locks in
 whatever state its other threads hold them. The forkserver preloads :mod:`designer.sim.trials`,
 so a new worker starts with the libraries already imported.
+
+Where a batch of runs goes is chosen in one place, :func:`executor`: an :class:`Executor` maps a
+picklable function over items, in order, on the local pool (:class:`LocalExecutor`, the
+default) or on a Ray cluster (:class:`RayExecutor`, ``--ray ADDRESS``, the ``cluster`` extra).
+Every run is a pure function of its item, so both give the same numbers.
 """
 
 from __future__ import annotations
@@ -14,10 +19,13 @@ import atexit
 import multiprocessing
 import os
 import threading
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from multiprocessing.context import BaseContext
-from typing import TypeVar, cast
+from typing import Any, Protocol, TypeVar, cast
+
+from ..errors import CancelledError, OptionError, TrialWorkerError
 
 A = TypeVar("A")
 R = TypeVar("R")
@@ -75,32 +83,195 @@ def shutdown() -> None:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-class PoolMap:
-    """``map(func, items)`` on the shared pool with at most ``jobs`` items submitted at a time,
-    results in order: the ``workers`` argument of :func:`scipy.optimize.differential_evolution`
-    (``func`` and the items must pickle)."""
+CANCEL_POLL_S = 0.1
+"""How often a wait for runs checks the cancel event (s)."""
 
-    def __init__(self, jobs: int) -> None:
-        self.jobs = max(1, jobs)
+Progress = Callable[[int], Any]
 
-    def __call__(self, func: Callable[[A], R], items: Iterable[A]) -> list[R]:
-        executor = shared_pool()
+
+class Executor(Protocol):
+    """Runs ``func`` over ``items``, results in the items' order."""
+
+    @property
+    def name(self) -> str:
+        """``"pool"`` or ``"ray ADDRESS"``: where the runs go (for reports)."""
+        ...
+
+    def map(
+        self,
+        func: Callable[[A], R],
+        items: Sequence[A],
+        *,
+        jobs: int | None = None,
+        progress: Progress | None = None,
+        cancel: threading.Event | None = None,
+        what: str = "runs",
+    ) -> list[R]:
+        """``[func(x) for x in items]`` with at most ``jobs`` running at a time (default: all
+        workers); ``progress(1)`` as each finishes. Once ``cancel`` is set no further item
+        starts and :class:`designer.errors.CancelledError` ("cancelled after k of n
+        ``what``") is raised; a worker that dies raises
+        :class:`designer.errors.TrialWorkerError`."""
+        ...
+
+
+class LocalExecutor:
+    """The shared process pool of this machine (:func:`shared_pool`); ``jobs=1`` runs the items
+    in this process."""
+
+    name = "pool"
+
+    def map(
+        self,
+        func: Callable[[A], R],
+        items: Sequence[A],
+        *,
+        jobs: int | None = None,
+        progress: Progress | None = None,
+        cancel: threading.Event | None = None,
+        what: str = "runs",
+    ) -> list[R]:
         todo = list(items)
-        out: list[R | None] = [None] * len(todo)
+        jobs = max(1, min(jobs or workers(), len(todo) or 1))
+        if jobs == 1:
+            out: list[R] = []
+            for item in todo:
+                if cancel is not None and cancel.is_set():
+                    raise CancelledError(f"cancelled after {len(out)} of {len(todo)} {what}")
+                out.append(func(item))
+                if progress:
+                    progress(1)
+            return out
+        executor = shared_pool()
+        results: list[R | None] = [None] * len(todo)
         running: dict[Future[R], int] = {}
-        nxt = 0
+        nxt = done = 0
         try:
             while nxt < len(todo) or running:
-                while nxt < len(todo) and len(running) < self.jobs:
+                if cancel is not None and cancel.is_set():
+                    raise CancelledError(f"cancelled after {done} of {len(todo)} {what}")
+                while nxt < len(todo) and len(running) < jobs:
                     running[executor.submit(func, todo[nxt])] = nxt
                     nxt += 1
-                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                finished, _ = wait(running, timeout=CANCEL_POLL_S, return_when=FIRST_COMPLETED)
                 for fut in finished:
-                    out[running.pop(fut)] = fut.result()
+                    results[running.pop(fut)] = fut.result()
+                    done += 1
+                    if progress:
+                        progress(1)
+        except BrokenProcessPool as exc:
+            discard(executor)
+            raise TrialWorkerError(f"a trial worker died: {exc}") from None
         finally:
             for fut in running:
                 fut.cancel()
-        return cast(list[R], out)  # every slot is filled
+        return cast(list[R], results)  # every slot is filled
+
+
+def _apply(func: Callable[[A], R], item: A) -> R:
+    return func(item)
+
+
+RAY_LOCAL = "local"
+"""``--ray local``: start a Ray instance on this machine (one CPU per core, no dashboard)."""
+
+
+class RayExecutor:
+    """Runs on a Ray cluster: ``address`` as :func:`ray.init` takes it (``"auto"``,
+    ``"ray://HOST:10001"``, ``"HOST:6379"``) or :data:`RAY_LOCAL`. Every node needs the same
+    kick-designer code and robot folders at the same paths as this machine (an installed
+    package, a shared file system or one image). Ray is connected on first use and stays
+    connected until the program exits."""
+
+    def __init__(self, address: str) -> None:
+        self.address = address
+        self.name = f"ray {address}"
+
+    def _ray(self) -> Any:
+        try:
+            import ray
+        except ImportError:
+            raise OptionError(
+                "ray",
+                f"--ray {self.address}: Ray is not installed (pip install -e '.[cluster]')",
+            ) from None
+        if not ray.is_initialized():
+            kw: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+            if self.address == RAY_LOCAL:
+                kw["num_cpus"] = workers()
+            else:
+                kw["address"] = self.address
+            try:
+                ray.init(**kw)
+            except Exception as exc:  # ray raises ConnectionError, ValueError, RuntimeError...
+                raise OptionError(
+                    "ray", f"--ray {self.address}: cannot connect to Ray: {exc}"
+                ) from None
+        return ray
+
+    def map(
+        self,
+        func: Callable[[A], R],
+        items: Sequence[A],
+        *,
+        jobs: int | None = None,
+        progress: Progress | None = None,
+        cancel: threading.Event | None = None,
+        what: str = "runs",
+    ) -> list[R]:
+        ray = self._ray()
+        todo = list(items)
+        if jobs is None:
+            jobs = max(1, int(ray.cluster_resources().get("CPU", 1)))
+        remote = ray.remote(_apply)
+        func_ref = ray.put(func)
+        results: list[R | None] = [None] * len(todo)
+        running: dict[Any, int] = {}
+        nxt = done = 0
+        try:
+            while nxt < len(todo) or running:
+                if cancel is not None and cancel.is_set():
+                    raise CancelledError(f"cancelled after {done} of {len(todo)} {what}")
+                while nxt < len(todo) and len(running) < max(1, jobs):
+                    running[remote.remote(func_ref, todo[nxt])] = nxt
+                    nxt += 1
+                finished, _ = ray.wait(list(running), num_returns=1, timeout=CANCEL_POLL_S)
+                for ref in finished:
+                    results[running.pop(ref)] = ray.get(ref)
+                    done += 1
+                    if progress:
+                        progress(1)
+        except ray.exceptions.RayError as exc:
+            raise TrialWorkerError(f"a Ray worker failed: {exc}") from None
+        finally:
+            for ref in running:
+                ray.cancel(ref)
+        return cast(list[R], results)
+
+
+def executor(ray_address: str | None = None) -> Executor:
+    """Where runs go: the local pool, or the Ray cluster at ``ray_address`` (see
+    :class:`RayExecutor`). The one place the commands choose it."""
+    return LocalExecutor() if not ray_address else RayExecutor(ray_address)
+
+
+class ExecutorMap:
+    """``map(func, items)`` on ``executor`` with at most ``jobs`` at a time, results in order:
+    the ``workers`` argument of :func:`scipy.optimize.differential_evolution`."""
+
+    def __init__(self, executor: Executor, jobs: int | None) -> None:
+        self.executor = executor
+        self.jobs = jobs
+
+    def __call__(self, func: Callable[[A], R], items: Iterable[A]) -> list[R]:
+        return self.executor.map(func, list(items), jobs=self.jobs, what="candidates")
+
+
+class PoolMap(ExecutorMap):
+    """:class:`ExecutorMap` on the local pool (``jobs=1``: in this process)."""
+
+    def __init__(self, jobs: int) -> None:
+        super().__init__(LocalExecutor(), max(1, jobs))
 
 
 atexit.register(shutdown)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 
 import mujoco
@@ -27,7 +27,7 @@ from ..platform import Robot
 from .perturb import Perturbation, Push
 from .record import Recorder, Recording
 from .result import SimResult
-from .sensors import read_sensors
+from .sensors import Sensors, read_sensors
 from .servo import ServoBank, ServoParams, apply_back_emf, apply_servo_params
 from .support import SupportMeter, single_support_spans
 from .world import (
@@ -204,6 +204,37 @@ def roll_out(
     return t, stopped_since
 
 
+def imu_error(sensors: Sensors, pert: Perturbation, noise: np.random.Generator | None) -> Sensors:
+    """``sensors`` with the trial's gyro bias and (when ``noise`` is given) white noise of
+    ``pert.gyro_noise_rps`` rms added to the gyro (rad/s, IMU frame)."""
+    gyro = sensors.gyro + np.asarray(pert.gyro_bias_rps)
+    if noise is not None:
+        gyro = gyro + noise.normal(0.0, pert.gyro_noise_rps, 3)
+    return replace(sensors, gyro=gyro)
+
+
+def ball_offset_turned(
+    scene: Scene,
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    side: str,
+    axis: tuple[float, float],
+    offset: FloatArray,
+    pert: Perturbation,
+) -> FloatArray:
+    """The ball offset (dx, dy; m) that puts the ball at ``offset`` from touching the ``side``
+    foot's striking edge, turned by ``pert.ball_bearing_deg`` about the torso's vertical axis,
+    and then moved out along ``axis`` until it no longer lies inside the foot (a robot that
+    walks too close nudges the ball ahead of its toe)."""
+    c0 = place_ball(scene, model, data, side, (0.0, 0.0), axis)[:2]
+    pivot = data.xpos[scene.index.torso_body, :2]
+    a = math.radians(pert.ball_bearing_deg)
+    R = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    turned = pivot + R @ (c0 + offset - pivot) - c0
+    u = np.asarray(axis, dtype=float)
+    return turned - min(float(turned @ u), 0.0) * u
+
+
 def _tilted(xmat: FloatArray, limit_cos: float) -> bool:
     return xmat[8] < limit_cos  # torso z axis against world z
 
@@ -262,12 +293,13 @@ def simulate(
     mujoco.mj_setState(model, data, settled, STATE)
     mujoco.mj_forward(model, data)
     offset = np.asarray(opts.ball_offset, dtype=float)
+    axis = strike_axis(kick)
     if pert is not None:
-        offset = offset + np.asarray(pert.ball_offset_m)
-        u = np.asarray(strike_axis(kick))
-        offset -= min(float(offset @ u), 0.0) * u  # never inside the foot
+        offset = ball_offset_turned(
+            scene, model, data, kick.kick_foot, axis, offset + pert.ball_offset_m, pert
+        )
     ball0 = place_ball(
-        scene, model, data, kick.kick_foot, (float(offset[0]), float(offset[1])), strike_axis(kick)
+        scene, model, data, kick.kick_foot, (float(offset[0]), float(offset[1])), axis
     )
 
     controller = StationaryKickController(robot, stabilize=opts.stabilize)
@@ -312,9 +344,18 @@ def simulate(
     zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
     t = 0.0
     tick = 0
+    gyro_noise = pert.gyro_noise() if pert is not None and pert.gyro_noise_rps > 0 else None
+    delay = pert.sensor_delay_ticks if pert is not None else 0
+    seen: list[Sensors] = []  # the last delay + 1 readings, oldest first
     for tick in range(n_ticks):
         t = tick * ctrl_dt
         sensors = read_sensors(ix, data, t)
+        if pert is not None:
+            sensors = imu_error(sensors, pert, gyro_noise)
+            seen.append(sensors)
+            if len(seen) > delay + 1:
+                seen.pop(0)
+            sensors = seen[0]  # the controller sees the reading of `delay` periods ago
         target = controller.step(sensors)
         # finer steps while a robot geom could meet the ball within the period: it is nearer
         # than twice what it and the ball moved in the last period, plus a margin

@@ -1,4 +1,5 @@
-"""Randomised trials of one kick, spread over the shared worker pool (:mod:`.pool`).
+"""Randomised trials of one kick, spread over the shared worker pool or a Ray cluster
+(:mod:`.pool`).
 
 Trial ``i`` of seed ``s`` draws its perturbation from ``numpy.random.default_rng([s, i])``, so
 the same seed gives the same numbers whatever the number of jobs, in-process or in the pool.
@@ -9,8 +10,6 @@ from __future__ import annotations
 import sys
 import threading
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Future, wait
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from typing import Any
 
@@ -18,14 +17,13 @@ import numpy as np
 
 from ..cache import RobotCache, freeze
 from ..controllers.stationary import Plan, prepare
-from ..errors import CancelledError, TrialWorkerError
 from ..kickfile import Kick, dump_kick, parse_kick
 from ..limits import check_simulation
 from ..platform import Robot, load_robot
 from . import perturb, pool
 from .result import SimResult, stats
 from .run import SimOptions, simulate
-from .world import scene_for
+from .world import scene_for, strike_axis
 
 
 @dataclass(frozen=True)
@@ -64,6 +62,7 @@ def trial_perturbation(robot: Robot, plan: Plan, seed: int, index: int) -> pertu
         scene.model.nu,
         single_support_window(plan.kick),
         float(plan.trajectory.com[0, 2]),
+        strike_axis(plan.kick),
     )
 
 
@@ -72,14 +71,15 @@ PLANS_PER_ROBOT = 2
 _PLANS: RobotCache[Plan] = RobotCache("trial plans", PLANS_PER_ROBOT, 2)
 
 
-def _plan(robot: Robot, kick_json: str) -> Plan:
+def cached_plan(robot: Robot, kick_json: str) -> Plan:
+    """The prepared plan (read-only) of the kick file text ``kick_json``, cached per robot."""
     return _PLANS.get(robot, lambda: freeze(prepare(robot, parse_kick(kick_json))), kick_json)
 
 
 def run_trial(spec: TrialSpec) -> SimResult:
     """Run one trial (in whichever process)."""
     robot = load_robot(spec.robot_id, spec.robots_dir)
-    plan = _plan(robot, spec.kick_json)
+    plan = cached_plan(robot, spec.kick_json)
     pert = trial_perturbation(robot, plan, spec.seed, spec.index) if spec.randomize else None
     options = SimOptions(
         ball_offset=spec.ball_offset,
@@ -88,10 +88,6 @@ def run_trial(spec: TrialSpec) -> SimResult:
         dc_motor=spec.dc_motor,
     )
     return simulate(plan.kick, robot, options, plan=plan).result
-
-
-CANCEL_POLL_S = 0.1
-"""How often a wait for trials checks the cancel event (s)."""
 
 
 def run_trials(
@@ -107,14 +103,15 @@ def run_trials(
     progress: Callable[[int], Any] | None = None,
     dc_motor: bool = False,
     cancel: threading.Event | None = None,
+    executor: pool.Executor | None = None,
 ) -> list[SimResult]:
-    """Run ``trials`` trials, at most ``jobs`` at a time (default: one per core) on the shared
-    worker pool (:mod:`designer.sim.pool`); ``jobs=1`` runs them in this process. Results in
-    trial order, the same numbers either way. ``progress(k)`` is called as each trial finishes;
-    ``dc_motor`` as in :class:`designer.sim.run.SimOptions`. Bounded by
-    :func:`designer.limits.check_simulation`. Once ``cancel`` is set no further trial starts
-    (queued ones are cancelled; running ones finish in the pool, their results dropped) and
-    :class:`CancelledError` is raised."""
+    """Run ``trials`` trials, at most ``jobs`` at a time (default: one per worker) on
+    ``executor`` (default: the shared worker pool, :mod:`designer.sim.pool`, where ``jobs=1``
+    runs them in this process; or a Ray cluster). Results in trial order, the same numbers
+    wherever they run. ``progress(k)`` is called as each trial finishes; ``dc_motor`` as in
+    :class:`designer.sim.run.SimOptions`. Bounded by :func:`designer.limits.check_simulation`.
+    Once ``cancel`` is set no further trial starts (queued ones are cancelled; running ones
+    finish, their results dropped) and :class:`CancelledError` is raised."""
     check_simulation(kick.duration, trials)
     kick_json = dump_kick(kick)
     specs = [
@@ -131,51 +128,8 @@ def run_trials(
         )
         for i in range(trials)
     ]
-    jobs = max(1, min(jobs or pool.workers(), trials))
-    if jobs == 1:
-        out: list[SimResult] = []
-        for s in specs:
-            if cancel is not None and cancel.is_set():
-                raise CancelledError(f"cancelled after {len(out)} of {trials} trials")
-            out.append(run_trial(s))
-            if progress:
-                progress(1)
-        return out
-    return _run_on_pool(specs, jobs, progress, cancel)
-
-
-def _run_on_pool(
-    specs: list[TrialSpec],
-    jobs: int,
-    progress: Callable[[int], Any] | None,
-    cancel: threading.Event | None,
-) -> list[SimResult]:
-    """Run ``specs`` on the shared pool, keeping at most ``jobs`` of them submitted."""
-    executor = pool.shared_pool()
-    results: list[SimResult | None] = [None] * len(specs)
-    queue = list(reversed(specs))
-    running: dict[Future[SimResult], int] = {}
-    done_count = 0
-    try:
-        while queue or running:
-            if cancel is not None and cancel.is_set():
-                raise CancelledError(f"cancelled after {done_count} of {len(specs)} trials")
-            while queue and len(running) < jobs:
-                spec = queue.pop()
-                running[executor.submit(run_trial, spec)] = spec.index
-            finished, _ = wait(running, timeout=CANCEL_POLL_S, return_when=FIRST_COMPLETED)
-            for fut in finished:
-                results[running.pop(fut)] = fut.result()
-                done_count += 1
-                if progress:
-                    progress(1)
-    except BrokenProcessPool as exc:
-        pool.discard(executor)
-        raise TrialWorkerError(f"a trial worker died: {exc}") from None
-    finally:
-        for fut in running:
-            fut.cancel()
-    return [r for r in results if r is not None]
+    runner = executor or pool.LocalExecutor()
+    return runner.map(run_trial, specs, jobs=jobs, progress=progress, cancel=cancel, what="trials")
 
 
 def summarize(results: list[SimResult]) -> dict[str, Any]:
