@@ -26,7 +26,7 @@ from .errors import KickFileError, TuneError
 from .frames import FloatArray
 from .kickfile import Kick, kick_from_dict
 from .platform import Robot, load_robot
-from .sim.pool import PoolMap
+from .sim.pool import Executor, ExecutorMap, LocalExecutor
 from .strike import first_strike
 
 FALL_PENALTY_M = 0.5
@@ -199,13 +199,17 @@ def tune(
     trials: int = 4,
     seed: int = 0,
     spans: tuple[float, float, float] = (0.01, 8.0, 0.02),
-    jobs: int = 1,
+    jobs: int | None = 1,
     progress: Callable[[], Any] | None = None,
+    executor: Executor | None = None,
 ) -> TuneResult:
     """Search ``kick`` for distance (see the module docstring). ``iterations`` generations of
     ``popsize`` × 15 candidates; ``spans`` (m, deg, s) bound each knob around its value in
-    ``kick``; ``jobs`` candidates at a time on the shared worker pool (:mod:`designer.sim.pool`),
-    1 in this process; ``progress()`` is called after each generation."""
+    ``kick``; ``jobs`` candidates at a time on ``executor`` (default: the shared worker pool,
+    :mod:`designer.sim.pool`; there ``jobs=1`` evaluates them in this process; None: one per
+    worker); ``progress()`` is called after each generation. On any executor with more than
+    one job at a time the population is updated once per generation (scipy's ``deferred``), so
+    the pool and Ray find the same kick for the same seed."""
     if kick.type != "stationary":
         raise TuneError(f"{kick.robot}/{kick.name}: only stationary kicks can be tuned")
     ks = knobs(kick, *spans)
@@ -218,6 +222,7 @@ def tune(
             progress()
 
     span = np.array([k.span for k in ks])
+    parallel = executor is not None or jobs is None or jobs > 1
     res = differential_evolution(
         objective,
         Bounds(x0 - span, x0 + span),
@@ -230,8 +235,8 @@ def tune(
         seed=seed,
         polish=False,
         init="latinhypercube",
-        workers=PoolMap(jobs) if jobs > 1 else 1,
-        updating="deferred" if jobs > 1 else "immediate",
+        workers=ExecutorMap(executor or LocalExecutor(), jobs) if parallel else 1,
+        updating="deferred" if parallel else "immediate",
         callback=generation,
     )
     best = with_values(kick, ks, res.x)

@@ -8,7 +8,17 @@ import sys
 
 from ..kickfile import Kick
 from ..platform import Robot
-from .common import EXIT_USAGE, OUTPUT_HELP, check_output, fail, load_checked, plural, write_output
+from .common import (
+    EXIT_USAGE,
+    OUTPUT_HELP,
+    add_ray,
+    check_output,
+    executor_of,
+    fail,
+    load_checked,
+    plural,
+    write_output,
+)
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -64,13 +74,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--randomize",
         action="store_true",
-        help="perturb each trial: masses ±10%%, friction ±30%%, ball ±1 cm, gains ±10%%, a push",
+        help=(
+            "perturb each trial: masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth"
+            " and side and ±10° of bearing, a side push, gyro noise and bias, one control period"
+            " of sensor latency (designer/sim/README.md)"
+        ),
     )
     p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
     p.add_argument(
         "--jobs", type=int, default=None, metavar="J", help="processes (default: all cores)"
     )
     p.add_argument("--json", action="store_true", help="print JSON")
+    add_ray(p)
     add_force(p)
     p.add_argument(
         "--record",
@@ -153,6 +168,10 @@ def run(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
             return 2
+    if single and args.ray:
+        return fail(
+            NAME, "--ray runs randomised trials (--trials N --randomize); a single run runs here"
+        )
     if single:
         push = single_push(*args.push) if args.push is not None else None
         run_ = simulate(
@@ -189,6 +208,7 @@ def run(args: argparse.Namespace) -> int:
             robots_dir=args.robots,
             progress=bar.update,
             dc_motor=args.dc_motor,
+            executor=executor_of(args),
         )
     if args.record:
         from ..controllers.stationary import prepare

@@ -7,7 +7,7 @@ import json
 import sys
 
 from ..kickfile import dump_kick
-from .common import OUTPUT_HELP, check_output, write_output
+from .common import OUTPUT_HELP, add_ray, check_output, executor_of, write_output
 from .simulate import add_force, load_or_report
 
 NAME = "tune"
@@ -46,7 +46,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar=("M", "DEG", "S"),
         help="search range around each value: metres, degrees, seconds (0.01 8 0.02)",
     )
-    p.add_argument("--jobs", type=int, default=1, metavar="J", help="processes (1)")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="J",
+        help="candidates at a time (default: 1 locally, every CPU of the cluster with --ray)",
+    )
+    add_ray(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     add_force(p, "; also replace a read-only OUT")
 
@@ -56,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from ..tune import tune
 
     for name in ("iterations", "popsize", "jobs"):
-        if getattr(args, name) < 1:
+        if getattr(args, name) is not None and getattr(args, name) < 1:
             print(f"kick-designer tune: --{name} must be at least 1", file=sys.stderr)
             return 2
     if args.trials < 0:
@@ -82,8 +89,9 @@ def run(args: argparse.Namespace) -> int:
             trials=args.trials,
             seed=args.seed,
             spans=tuple(args.span),
-            jobs=args.jobs,
+            jobs=args.jobs if args.jobs is not None or args.ray else 1,
             progress=bar.update,
+            executor=executor_of(args) if args.ray else None,
         )
     code = write_output(NAME, args.output, dump_kick(result.kick).encode("utf-8"), force=args.force)
     if code:
