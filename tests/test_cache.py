@@ -54,14 +54,14 @@ def test_plan_cache_is_not_fooled_by_an_id_reused_after_a_robot_is_freed(
     col = darwin.joint_names.index("l_el")
     a = _with_arm(darwin, "l_el", -0.2)
     freed_id = id(a)
-    assert sim_trials._plan(a, kick_json).trajectory.q[0, col] == pytest.approx(-0.2)
+    assert sim_trials.cached_plan(a, kick_json).trajectory.q[0, col] == pytest.approx(-0.2)
     ik._SOLVERS.clear()  # nothing else holds robot a
     del a  # freed now (reference counting): its memory is the next robot's
     others = [_with_arm(darwin, "l_el", -0.9) for _ in range(20)]
     b = next((r for r in others if id(r) == freed_id), None)
     if b is None:
         pytest.skip("the allocator did not reuse the freed robot's id")
-    assert sim_trials._plan(b, kick_json).trajectory.q[0, col] == pytest.approx(-0.9)
+    assert sim_trials.cached_plan(b, kick_json).trajectory.q[0, col] == pytest.approx(-0.9)
 
 
 def test_an_edited_platform_frees_the_robot_it_replaces_from_every_cache(
@@ -81,7 +81,7 @@ def test_an_edited_platform_frees_the_robot_it_replaces_from_every_cache(
             first = weakref.ref(robot)
         else:
             assert robot is not first()  # the edit was seen
-        plan = sim_trials._plan(robot, kick_json)
+        plan = sim_trials.cached_plan(robot, kick_json)
         simulate(plan.kick, robot, SHORT, plan=plan)
         del robot, plan
     gc.collect()
@@ -220,7 +220,7 @@ def test_generated_trajectories_are_read_only(darwin: Robot, front_right: Kick) 
 
 
 def test_cached_plans_and_settled_stances_are_read_only(darwin: Robot, front_right: Kick) -> None:
-    plan = sim_trials._plan(darwin, dump_kick(front_right))
+    plan = sim_trials.cached_plan(darwin, dump_kick(front_right))
     for array in (plan.targets, plan.jacobian, plan.trajectory.q, plan.mode):
         _assert_read_only(array)
     sim_run.forget_settled_stances()

@@ -1,0 +1,67 @@
+"""Trials, robustness and tune on a local Ray instance give the pool's numbers (the cluster
+extra; skipped when Ray is not installed, as in `make test`)."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from designer.cli import main
+from designer.kickfile import Kick
+from designer.platform import Robot
+from designer.sim import pool
+from designer.sim.robustness import Grid, robustness
+from designer.sim.trials import run_trials, summarize
+from designer.tune import tune
+from tests.conftest import KICKS
+
+ray = pytest.importorskip("ray")
+
+
+@pytest.fixture(scope="module")
+def cluster() -> Iterator[pool.Executor]:
+    executor = pool.executor(pool.RAY_LOCAL)
+    yield executor
+    ray.shutdown()
+
+
+def test_trials_on_ray_equal_the_pool(
+    cluster: pool.Executor, darwin: Robot, front_right: Kick
+) -> None:
+    on_ray = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=2, executor=cluster))
+    pooled = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=2))
+    assert on_ray == pooled
+    assert pooled["distance_m"]["std"] > 0
+
+
+def test_robustness_on_ray_equals_the_pool(
+    cluster: pool.Executor, darwin: Robot, front_right: Kick
+) -> None:
+    grid = Grid(depths_m=(0.02,), sides_m=(0.01,), push_scales=(4.0,), push_times=1)
+    on_ray = robustness(front_right, darwin, grid, seed=3, jobs=2, executor=cluster)
+    pooled = robustness(front_right, darwin, grid, seed=3, jobs=2)
+    assert on_ray.to_json() == pooled.to_json()
+
+
+def test_tune_on_ray_equals_the_pool(
+    cluster: pool.Executor, darwin: Robot, front_right: Kick
+) -> None:
+    kw: dict[str, Any] = {"iterations": 1, "popsize": 1, "trials": 0, "seed": 2, "jobs": 2}
+    on_ray = tune(front_right, darwin, executor=cluster, **kw)
+    pooled = tune(front_right, darwin, **kw)
+    assert on_ray.after == pooled.after and on_ray.kick == pooled.kick
+    assert on_ray.evaluations == pooled.evaluations > 15
+
+
+def test_simulate_ray_local_option(
+    cluster: pool.Executor, capsys: pytest.CaptureFixture[str]
+) -> None:
+    kick = str(KICKS / "darwin_op" / "front_right.json")
+    argv = ["simulate", kick, "--trials", "2", "--randomize", "--seed", "4", "--json"]
+    assert main([*argv, "--ray", "local"]) == 0
+    on_ray = json.loads(capsys.readouterr().out)
+    assert main(argv) == 0
+    assert json.loads(capsys.readouterr().out) == on_ray
