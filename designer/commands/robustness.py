@@ -89,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     grid = Grid.even(*args.grid)
     check_grid(kick, grid)  # WorkLimitError: exit 1 before anything runs
     runner = executor_of(args)
-    with progress_bar(grid.runs, f"robustness {robot.id}/{kick.name}") as bar:
+    with progress_bar(grid.runs, f"robustness {robot.id}/{kick.name}", "run") as bar:
         report = robustness(
             kick,
             robot,

@@ -25,7 +25,7 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing.context import BaseContext
 from typing import Any, Protocol, TypeVar, cast
 
-from ..errors import CancelledError, OptionError, TrialWorkerError
+from ..errors import CancelledError, KickDesignerError, OptionError, TrialWorkerError
 
 A = TypeVar("A")
 R = TypeVar("R")
@@ -241,6 +241,8 @@ class RayExecutor:
                     done += 1
                     if progress:
                         progress(1)
+        except KickDesignerError:
+            raise  # raised on purpose inside the run (Ray re-raises it as its own class)
         except ray.exceptions.RayError as exc:
             raise TrialWorkerError(f"a Ray worker failed: {exc}") from None
         finally:

@@ -147,10 +147,10 @@ def summarize(results: list[SimResult]) -> dict[str, Any]:
     }
 
 
-def progress_bar(total: int, label: str) -> Any:
+def progress_bar(total: int, label: str, unit: str = "trial") -> Any:
     """A tqdm bar on stderr when it is a terminal, else a silent stand-in."""
     from tqdm import tqdm
 
     return tqdm(
-        total=total, desc=label, file=sys.stderr, disable=not sys.stderr.isatty(), unit="trial"
+        total=total, desc=label, file=sys.stderr, disable=not sys.stderr.isatty(), unit=unit
     )
