@@ -280,7 +280,8 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
         tab.t_now = kick_end - 0.1
     page.get_by_role("button", name="Play", exact=True).click()
     wait_for(lambda: tab.t_now > kick_end + 0.3, "playback past the kick's end", timeout=20)
-    assert tab.scrubber.value > kick_end + 0.2
+    # the slider follows the playback a frame later
+    wait_for(lambda: tab.scrubber.value > kick_end + 0.2, "the slider past the kick's end")
     page.get_by_role("button", name="Pause", exact=True).click()
     wait_for(lambda: not tab.playing, "pause")
     assert tab.view.sim_ball.visible

@@ -94,6 +94,12 @@ def test_json_has_the_promised_keys_first(front) -> None:
 def test_twenty_randomised_trials_fall_at_most_once(front) -> None:
     kick, robot, _ = front
     results = run_trials(kick, robot, 20, seed=7, randomize=True, jobs=2)
+    assert summarize(results)["falls"] <= 1
+
+
+def test_twenty_randomised_unstabilised_trials_fall_at_most_once(front) -> None:
+    kick, robot, _ = front
+    results = run_trials(kick, robot, 20, seed=7, randomize=True, stabilize=False, jobs=2)
     doc = summarize(results)
     assert doc["trials"] == 20 and len(doc["runs"]) == 20
     assert doc["falls"] <= 1
