@@ -22,7 +22,7 @@ from typing import Annotated, Literal
 import mujoco
 import numpy as np
 import pinocchio as pin
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .cache import readonly
 from .errors import PlatformError, UnknownRobotError
@@ -77,15 +77,98 @@ class BallSpec(BaseModel):
     mass_kg: float = Field(default=0.055, gt=0)
 
 
+Range = tuple[float, float]
+
+
 class WalkSpec(BaseModel):
-    model_config = ConfigDict(extra="allow", frozen=True)
-    t_step_s: float = Field(gt=0)
-    t_zmp_s: float = Field(gt=0)
-    ph_single: tuple[float, float]
-    body_height_m: float = Field(gt=0)
-    body_tilt_deg: float
-    foot_y_m: float = Field(gt=0)
-    step_height_m: float = Field(gt=0)
+    """The analytic-ZMP walk's parameters (``[walk]``; the paper's authors' ``Config_*_Walk``).
+
+    Units in the names: m, deg, s. Step limits and deltas are per step, as the authors give
+    them; :attr:`velocity_limits` and :attr:`acceleration_limits` turn them into SI rates.
+    ``foot_x_m``: the torso's offset behind the COM point the LIPM moves (the authors' footX:
+    the torso site sits ``-foot_x_m`` ahead of it); ``support_x_m``/``support_y_m``: the
+    single-support ZMP point from the support sole centre (y toward the body's middle);
+    ``stance_limit_*``: the swing foot's pose relative to the support foot (y: the feet's
+    separation; yaw: how far the feet may splay, toward the inside turned negative).
+    The ``step_*`` limits are optional so platforms without a tuned walk still load; the walk
+    refuses them (:meth:`require_limits`).
+    """
+
+    model_config = _SPEC
+    t_step_s: float = Field(gt=0, le=5, description="step period, s")
+    t_zmp_s: float = Field(gt=0, le=5, description="LIPM time constant sqrt(z/g), s")
+    ph_single: tuple[float, float] = Field(description="single-support phase (start, end)")
+    body_height_m: float = Field(gt=0, description="torso site height while walking, m")
+    body_tilt_deg: float = Field(ge=-45, le=45, description="torso pitch while walking, deg")
+    foot_x_m: float = Field(default=0.0, ge=-0.5, le=0.5)
+    foot_y_m: float = Field(gt=0, description="sole centre from the walk's mid line, m")
+    support_x_m: float = Field(default=0.0, ge=-0.5, le=0.5)
+    support_y_m: float = Field(default=0.0, ge=-0.5, le=0.5)
+    step_height_m: float = Field(gt=0, le=1, description="swing foot lift at mid-swing, m")
+    hip_roll_compensation_deg: float = Field(default=0.0, ge=0, le=20)
+    step_limit_x_m: Range | None = Field(default=None, description="m per step (back, fwd)")
+    step_limit_y_m: Range | None = Field(default=None, description="m per step (right, left)")
+    step_limit_yaw_deg: Range | None = Field(default=None, description="deg per step")
+    step_delta_x_m: float | None = Field(default=None, gt=0, description="m per step per step")
+    step_delta_y_m: float | None = Field(default=None, gt=0, description="m per step per step")
+    step_delta_yaw_deg: float | None = Field(default=None, gt=0, description="deg/step/step")
+    stance_limit_x_m: Range = (-0.10, 0.10)
+    stance_limit_y_m: Range = (0.07, 0.20)
+    stance_limit_yaw_deg: Range = (0.0, 30.0)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> WalkSpec:
+        ph1, ph2 = self.ph_single
+        if not 0.0 < ph1 < ph2 < 1.0:
+            raise ValueError(f"ph_single {list(self.ph_single)}: needs 0 < start < end < 1")
+        for name in ("step_limit_x_m", "step_limit_y_m", "step_limit_yaw_deg"):
+            r = getattr(self, name)
+            if r is not None and not r[0] <= 0.0 <= r[1]:
+                raise ValueError(f"{name} {list(r)}: needs low <= 0 <= high")
+        for name in ("stance_limit_x_m", "stance_limit_y_m", "stance_limit_yaw_deg"):
+            r = getattr(self, name)
+            if not r[0] <= r[1]:
+                raise ValueError(f"{name} {list(r)}: needs low <= high")
+        return self
+
+    def require_limits(self, where: str = "walk") -> None:
+        """Raise :class:`PlatformError` naming the first missing velocity limit or delta."""
+        for name in (
+            "step_limit_x_m",
+            "step_limit_y_m",
+            "step_limit_yaw_deg",
+            "step_delta_x_m",
+            "step_delta_y_m",
+            "step_delta_yaw_deg",
+        ):
+            if getattr(self, name) is None:
+                raise PlatformError(
+                    f"{where}.{name}: not set: the walk needs the platform's velocity limits and"
+                    " accelerations (per step)"
+                )
+
+    @property
+    def velocity_limits(self) -> tuple[FloatArray, FloatArray]:
+        """(lowest, highest) walk velocity (vx m/s, vy m/s, vyaw rad/s): step limits / t_step."""
+        self.require_limits()
+        assert self.step_limit_x_m and self.step_limit_y_m and self.step_limit_yaw_deg
+        lo = np.array(
+            [self.step_limit_x_m[0], self.step_limit_y_m[0], np.radians(self.step_limit_yaw_deg[0])]
+        )
+        hi = np.array(
+            [self.step_limit_x_m[1], self.step_limit_y_m[1], np.radians(self.step_limit_yaw_deg[1])]
+        )
+        return lo / self.t_step_s, hi / self.t_step_s
+
+    @property
+    def acceleration_limits(self) -> FloatArray:
+        """Largest change of velocity (m/s², m/s², rad/s²): step deltas / t_step²."""
+        self.require_limits()
+        assert self.step_delta_x_m and self.step_delta_y_m and self.step_delta_yaw_deg
+        d = np.array(
+            [self.step_delta_x_m, self.step_delta_y_m, np.radians(self.step_delta_yaw_deg)]
+        )
+        return d / self.t_step_s**2
 
 
 class GainSpec(BaseModel):

@@ -1,0 +1,25 @@
+"""The analytic-ZMP walk (paper section V.A): per-step ZMP and COM (:mod:`.zmp`), steps
+(:mod:`.step`), the step planner (:mod:`.planner`), the step queue with its COM handover
+(:mod:`.queue`), swing feet (:mod:`.swing`), sampled poses (:mod:`.sample`) and the
+controller (:mod:`.controller`)."""
+
+from .controller import WalkController, joint_targets
+from .planner import StepPlanner, WalkCommandError
+from .queue import Handover, Played, StepQueue
+from .step import Step
+from .zmp import ComSegment, ComState, continuous_segment, nominal_segment
+
+__all__ = [
+    "ComSegment",
+    "ComState",
+    "Handover",
+    "Played",
+    "Step",
+    "StepPlanner",
+    "StepQueue",
+    "WalkCommandError",
+    "WalkController",
+    "continuous_segment",
+    "joint_targets",
+    "nominal_segment",
+]

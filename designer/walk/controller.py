@@ -1,0 +1,190 @@
+"""The walk controller (paper section V.A), free of any simulator.
+
+:class:`WalkController` has the stationary kick controller's shape: :meth:`~WalkController.reset`
+then :meth:`~WalkController.step` once every ``1 / control_rate`` seconds, which returns the
+joint targets (rad, ``robot.joint_names`` order). Between them: the velocity command
+(:meth:`~WalkController.set_command`, :meth:`~WalkController.start`,
+:meth:`~WalkController.stop`), the :class:`~designer.walk.planner.StepPlanner` that turns it into
+steps, the :class:`~designer.walk.queue.StepQueue` whose analytic COM moves the torso, the swing
+feet, and the leg IK (:func:`designer.ik.solver_for`). Starting makes one weight-shift step in
+place; stopping closes the feet and lets the COM come to rest. The open-loop hip roll
+compensation of the paper's authors' walk (``hip_roll_compensation_deg`` added to the support
+hip's roll during single support, faded in and out over a tenth of it) can be switched off.
+The walk's world frame is the stance frame at :meth:`~WalkController.reset`: origin midway
+between the feet, x forward, y left, z up.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..frames import FloatArray, pose_to_transform
+from ..ik import LegSolution, solver_for
+from ..platform import Robot
+from .planner import StepPlanner
+from .queue import Played, StepQueue
+from .sample import SUPPORTS, WalkPoses, walk_poses
+from .se2 import pose_relative
+from .step import Pose2, Side, Step, other
+
+COMPENSATION_FADE = 0.1
+"""Fraction of single support over which the hip roll compensation fades in and out."""
+
+
+def _pose(a: ArrayLike) -> Pose2:
+    v = np.asarray(a, dtype=float)
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def joint_targets(
+    robot: Robot, poses: WalkPoses, compensate: bool = True
+) -> tuple[FloatArray, dict[str, LegSolution]]:
+    """Joint targets (n, nj) rad for sampled walk poses: leg IK of torso and soles, other joints
+    at their stance angles, plus the hip roll compensation (``compensate``)."""
+    left, torso, right = (pose_to_transform(p) for p in (poses.left, poses.torso, poses.right))
+    legs = solver_for(robot).solve(torso, {"left": left, "right": right})
+    q = np.repeat(robot.q_stance[None], len(poses.t), axis=0)
+    for side, sol in legs.items():
+        q[:, robot.leg_index[side]] = sol.q
+    comp = np.radians(robot.spec.walk.hip_roll_compensation_deg)
+    if compensate and comp:
+        s = poses.single
+        fade = np.clip(np.minimum(s, 1.0 - s) / COMPENSATION_FADE, 0.0, 1.0)
+        for code, sign in ((1, 1.0), (2, -1.0)):
+            rows = poses.support == code
+            col = robot.leg_index[SUPPORTS[code]][1]
+            q[rows, col] += sign * comp * fade[rows]
+    return q, legs
+
+
+class WalkController:
+    """Walks ``robot`` (needs ``[walk]`` with its limits) at a commanded velocity."""
+
+    def __init__(self, robot: Robot, compensate: bool = True) -> None:
+        spec = robot.spec.walk
+        spec.require_limits(f"{robot.id}/platform.toml: walk")
+        self.robot = robot
+        self.spec = spec
+        self.compensate = compensate
+        self.dt = 1.0 / robot.control_rate
+        self.planner = StepPlanner(spec)
+        self.queue = StepQueue(spec.t_zmp_s)
+        self.last_poses: WalkPoses | None = None
+        self.reset()
+
+    def reset(self, origin: ArrayLike = (0.0, 0.0, 0.0), command: ArrayLike = (0, 0, 0)) -> None:
+        """Stand still in the walk's stance about planar pose ``origin`` (m, m, rad), COM at
+        rest over the torso point; ``command`` is taken when :meth:`start` is called."""
+        left, right = self.planner.stance(origin)
+        torso = self.planner.torso_point(left, right)
+        self.queue.reset(_pose(left), _pose(right), torso[:2])
+        self.command = self.planner.clamp(command)
+        self.velocity = np.zeros(3)
+        self.active = False
+        self.stopping = False
+        self._start_steps = 0
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
+        """The walk velocity (m/s, m/s, rad/s) in the feet's midpoint frame, clamped to the
+        platform's limits; reached at its acceleration limits."""
+        self.command = self.planner.clamp((vx, vy, vyaw))
+
+    def start(self) -> None:
+        """Start walking (one weight-shift step in place first) at the current command."""
+        if not self.active:
+            self.active = True
+            self._start_steps = 1
+        self.stopping = False
+
+    def stop(self) -> None:
+        """Stop: slow down, close the feet, come to rest."""
+        self.stopping = True
+
+    @property
+    def time(self) -> float:
+        """Walk time, s since :meth:`reset`."""
+        return self.queue.time
+
+    def _tail(self) -> tuple[Pose2, Pose2, Pose2, Side | None]:
+        q = self.queue
+        last: Step | None = q.pending[-1] if q.pending else None
+        if last is None and q.current is not None:
+            last = q.current.step
+        if last is None:
+            torso = self.planner.torso_point(q.left, q.right)
+            return q.left, q.right, _pose(torso), q.last_support
+        return last.left_end, last.right_end, last.torso_end, last.support
+
+    def _feet_together(self, left: Pose2, right: Pose2) -> bool:
+        rel = pose_relative(left, right)
+        return bool(np.allclose(rel, (0.0, 2 * self.spec.foot_y_m, 0.0), atol=1e-9))
+
+    def _next_step(self) -> Step | None:
+        """The step after the last queued one, or ``None`` (standing, or stopped)."""
+        if not self.active:
+            return None
+        left, right, torso, last = self._tail()
+        support: Side = "left" if last is None else other(last)
+        if self._start_steps > 0:
+            self._start_steps -= 1
+            return self.planner.step(
+                support, left, right, torso, np.zeros(3), step_height=0.0, kind="start"
+            )
+        if self.stopping:
+            self.velocity = self.planner.ramp(self.velocity, np.zeros(3))
+            if np.any(self.velocity) or not self._feet_together(left, right):
+                return self.planner.step(
+                    support, left, right, torso, self.velocity, kind="stop",
+                    together=not np.any(self.velocity),
+                )  # fmt: skip
+            self.active = False
+            self.stopping = False
+            return None
+        self.velocity = self.planner.ramp(self.velocity, self.command)
+        return self.planner.step(support, left, right, torso, self.velocity)
+
+    def current(self) -> Played | None:
+        """The step being played (``None`` when standing)."""
+        return self.queue.current
+
+    def poses(self) -> WalkPoses:
+        """Sole and torso poses now (one sample)."""
+        q = self.queue
+        if q.current is not None:
+            return walk_poses(self.spec, [q.current], [q.time])
+        state = q.state()
+        foot = np.zeros((1, 6))
+        left, right, torso = foot.copy(), foot.copy(), foot.copy()
+        left[0, [0, 1, 5]] = q.left
+        right[0, [0, 1, 5]] = q.right
+        yaw = q.torso_yaw
+        torso[0] = (
+            state.position[0] - self.spec.foot_x_m * np.cos(yaw),
+            state.position[1] - self.spec.foot_x_m * np.sin(yaw),
+            self.spec.body_height_m,
+            0.0,
+            np.radians(self.spec.body_tilt_deg),
+            yaw,
+        )
+        return WalkPoses(
+            t=np.array([q.time]),
+            left=left,
+            torso=torso,
+            right=right,
+            com=state.position[None].copy(),
+            com_velocity=state.velocity[None].copy(),
+            zmp=state.zmp[None].copy(),
+            support=np.zeros(1, dtype=int),
+            single=np.zeros(1),
+            support_side=np.zeros(1, dtype=int),
+        )
+
+    def step(self, sensors: object | None = None) -> FloatArray:
+        """One control tick: the joint targets (nj,) rad for now, then time moves on by ``dt``.
+        ``sensors`` (gyro, accel) are not used yet: the walk runs open loop."""
+        poses = self.poses()
+        self.last_poses = poses
+        q, _ = joint_targets(self.robot, poses, self.compensate)
+        self.queue.advance(self.dt, self._next_step)
+        return q[0]

@@ -1,0 +1,144 @@
+"""The step planner: where the next step goes for an omnidirectional velocity command.
+
+A command ``(vx, vy, vyaw)`` (m/s, m/s, rad/s) in the frame of the feet's midpoint is clamped to
+the platform's velocity limits and reached at most at its acceleration limits (both from
+``[walk]``: :attr:`designer.platform.WalkSpec.velocity_limits`, ``acceleration_limits``; the
+velocity changes once per step, by at most ``acceleration·t_step``). A step of period ``T`` at
+velocity ``v`` moves the midpoint by ``d = v·T``; the swing foot goes ``foot_y`` beside the
+midpoint one and a half steps ahead (``u0 ⊕ d ⊕ d/2``), clamped relative to the support foot to
+the stance limits (forward reach, feet separation, splay). The torso point ``C`` of a double
+support is the midpoint of the two support points (``support_x``, ``±support_y`` from each sole),
+the single-support ZMP the support foot's. Poses are planar (:mod:`designer.walk.se2`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import KickDesignerError
+from ..frames import FloatArray
+from ..platform import WalkSpec
+from .se2 import interpolate, pose_global, pose_relative
+from .step import Pose2, Side, Step, other
+
+
+class WalkCommandError(KickDesignerError, ValueError):
+    """A velocity command that is not three finite numbers."""
+
+
+def _pose(a: ArrayLike) -> Pose2:
+    v = np.asarray(a, dtype=float)
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+@dataclass(frozen=True)
+class StepPlanner:
+    """Plans steps for ``spec`` (a platform's ``[walk]``; needs its limits)."""
+
+    spec: WalkSpec
+
+    def __post_init__(self) -> None:
+        self.spec.require_limits()
+
+    @property
+    def period(self) -> float:
+        return self.spec.t_step_s
+
+    def clamp(self, command: ArrayLike) -> FloatArray:
+        """``command`` (3,) clamped to the velocity limits; refuses non-finite values."""
+        c = np.asarray(command, dtype=float)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise WalkCommandError(
+                f"command {np.asarray(command).tolist()}: must be 3 finite numbers (vx m/s,"
+                " vy m/s, vyaw rad/s)"
+            )
+        lo, hi = self.spec.velocity_limits
+        return np.clip(c, lo, hi)
+
+    def ramp(self, current: ArrayLike, command: ArrayLike) -> FloatArray:
+        """The next step's velocity: ``current`` moved toward the clamped ``command`` by at most
+        ``acceleration·t_step`` per component."""
+        cur = np.asarray(current, dtype=float)
+        dv = self.spec.acceleration_limits * self.period
+        return np.asarray(cur + np.clip(self.clamp(command) - cur, -dv, dv))
+
+    def support_point(self, side: Side, foot: ArrayLike) -> FloatArray:
+        """The single-support ZMP point (3,) of sole pose ``foot`` (3,)."""
+        sy = self.spec.support_y_m if side == "left" else -self.spec.support_y_m
+        return pose_global((self.spec.support_x_m, sy, 0.0), foot)
+
+    def torso_point(self, left: ArrayLike, right: ArrayLike, shift: float = 0.5) -> FloatArray:
+        """The torso point C (3,) between two support points (``shift`` 0: left, 1: right)."""
+        a, b = self.support_point("left", left), self.support_point("right", right)
+        return interpolate([shift], a, b)[0]
+
+    def stance(self, origin: ArrayLike = (0.0, 0.0, 0.0)) -> tuple[FloatArray, FloatArray]:
+        """Left and right sole poses (3,) of the walk's stance about the planar pose ``origin``."""
+        y = self.spec.foot_y_m
+        return pose_global((0.0, y, 0.0), origin), pose_global((0.0, -y, 0.0), origin)
+
+    def swing_target(
+        self, support: Side, left: ArrayLike, right: ArrayLike, velocity: ArrayLike
+    ) -> FloatArray:
+        """Where the swing foot lands (3,) at ``velocity`` (3,), within the stance limits."""
+        sp = self.spec
+        d = np.asarray(velocity, dtype=float) * self.period
+        mid = interpolate([0.5], left, right)[0]
+        ahead = pose_global(0.5 * d, pose_global(d, mid))
+        swing = other(support)
+        sign = 1.0 if swing == "left" else -1.0
+        target = pose_global((0.0, sign * sp.foot_y_m, 0.0), ahead)
+        base = np.asarray(left if support == "left" else right, dtype=float)
+        rel = pose_relative(target, base)
+        rel[0] = np.clip(rel[0], *sp.stance_limit_x_m)
+        lo_y, hi_y = sp.stance_limit_y_m
+        rel[1] = sign * np.clip(sign * rel[1], lo_y, hi_y)
+        lo_a, hi_a = np.radians(sp.stance_limit_yaw_deg)
+        rel[2] = sign * np.clip(sign * rel[2], lo_a, hi_a)
+        return pose_global(rel, base)
+
+    def step(
+        self,
+        support: Side,
+        left: ArrayLike,
+        right: ArrayLike,
+        torso: ArrayLike,
+        velocity: ArrayLike,
+        *,
+        period: float | None = None,
+        step_height: float | None = None,
+        kind: str = "walk",
+        together: bool = False,
+    ) -> Step:
+        """The step on ``support`` from feet ``left``, ``right`` and torso point ``torso`` (3,)
+        at ``velocity`` (3,); ``together`` closes the feet (the swing foot beside the support
+        foot at ``2·foot_y``) instead, for stopping."""
+        left, right = np.asarray(left, dtype=float), np.asarray(right, dtype=float)
+        swing = other(support)
+        if together:
+            sign = 1.0 if swing == "left" else -1.0
+            base = left if support == "left" else right
+            target = pose_global((0.0, sign * 2 * self.spec.foot_y_m, 0.0), base)
+        else:
+            target = self.swing_target(support, left, right, velocity)
+        point = self.support_point(support, left if support == "left" else right)
+        zmp = (float(point[0]), float(point[1]))
+        left_end = target if swing == "left" else left
+        right_end = target if swing == "right" else right
+        return Step(
+            support=support,
+            period=self.period if period is None else period,
+            left_start=_pose(left),
+            right_start=_pose(right),
+            left_end=_pose(left_end),
+            right_end=_pose(right_end),
+            torso_start=_pose(torso),
+            torso_end=_pose(self.torso_point(left_end, right_end)),
+            zmp=zmp,
+            step_height=self.spec.step_height_m if step_height is None else step_height,
+            ph_single=self.spec.ph_single,
+            kind=kind,
+        )
