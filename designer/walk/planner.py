@@ -4,9 +4,13 @@ A command ``(vx, vy, vyaw)`` (m/s, m/s, rad/s) in the frame of the feet's midpoi
 the platform's velocity limits and reached at most at its acceleration limits (both from
 ``[walk]``: :attr:`designer.platform.WalkSpec.velocity_limits`, ``acceleration_limits``; the
 velocity changes once per step, by at most ``acceleration·t_step``). A step of period ``T`` at
-velocity ``v`` moves the midpoint by ``d = v·T``; the swing foot goes ``foot_y`` beside the
-midpoint one and a half steps ahead (``u0 ⊕ d ⊕ d/2``), clamped relative to the support foot to
-the stance limits (forward reach, feet separation, splay). The torso point ``C`` of a double
+velocity ``v`` moves the feet's midpoint by ``d = v·T``: the swing foot lands where the support
+foot is carried by ``d`` about the walk's centre line (``support ⊕ (0, ±foot_y) ⊕ d/2 ⊕ d/2 ⊕
+(0, ±foot_y)``), clamped relative to the support foot to the stance limits (forward reach, feet
+separation, splay). Sideways and turning, only the foot on the side of the motion can lead:
+it takes ``2·d_y`` (``2·d_yaw``) and the other foot closes up. Over two steps the midpoint then
+moves by the mean of their ``d``: the commanded velocity, never beyond the limits. The torso
+point ``C`` of a double
 support is the midpoint of the two support points (``support_x``, ``±support_y`` from each sole),
 the single-support ZMP the support foot's. Poses are planar (:mod:`designer.walk.se2`).
 """
@@ -86,10 +90,14 @@ class StepPlanner:
         """Where the swing foot lands (3,) at ``velocity`` (3,), within the stance limits."""
         sp = self.spec
         d = np.asarray(velocity, dtype=float) * self.period
-        mid = interpolate([0.5], left, right)[0]
-        ahead = pose_global(0.5 * d, pose_global(d, mid))
         swing = other(support)
         sign = 1.0 if swing == "left" else -1.0
+        foot = np.asarray(left if support == "left" else right, dtype=float)
+        # sideways and turning, the leading foot takes two steps' worth, the trailing one closes
+        for k in (1, 2):
+            d[k] = 2.0 * d[k] if sign * d[k] > 0 else 0.0
+        centre = pose_global((0.0, sign * sp.foot_y_m, 0.0), foot)
+        ahead = pose_global(0.5 * d, pose_global(0.5 * d, centre))
         target = pose_global((0.0, sign * sp.foot_y_m, 0.0), ahead)
         base = np.asarray(left if support == "left" else right, dtype=float)
         rel = pose_relative(target, base)
