@@ -171,6 +171,7 @@ def test_queue_hands_the_com_over_and_takes_it_back(darwin):
     queue = c2.queue
     assert queue.walking and queue.pending
     current = queue.current
+    assert current is not None
     handover = queue.hand_over()
     assert not queue.pending
     assert handover.time == pytest.approx(current.time + current.step.period)
