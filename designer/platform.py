@@ -80,6 +80,11 @@ class BallSpec(BaseModel):
 Range = tuple[float, float]
 
 
+class SpecValueError(PlatformError, ValueError):
+    """A ``platform.toml`` value against its rule (raised inside validation, which names the
+    table and field)."""
+
+
 class WalkSpec(BaseModel):
     """The analytic-ZMP walk's parameters (``[walk]``; the paper's authors' ``Config_*_Walk``).
 
@@ -120,15 +125,15 @@ class WalkSpec(BaseModel):
     def _ordered(self) -> WalkSpec:
         ph1, ph2 = self.ph_single
         if not 0.0 < ph1 < ph2 < 1.0:
-            raise ValueError(f"ph_single {list(self.ph_single)}: needs 0 < start < end < 1")
+            raise SpecValueError(f"ph_single {list(self.ph_single)}: needs 0 < start < end < 1")
         for name in ("step_limit_x_m", "step_limit_y_m", "step_limit_yaw_deg"):
             r = getattr(self, name)
             if r is not None and not r[0] <= 0.0 <= r[1]:
-                raise ValueError(f"{name} {list(r)}: needs low <= 0 <= high")
+                raise SpecValueError(f"{name} {list(r)}: needs low <= 0 <= high")
         for name in ("stance_limit_x_m", "stance_limit_y_m", "stance_limit_yaw_deg"):
             r = getattr(self, name)
             if not r[0] <= r[1]:
-                raise ValueError(f"{name} {list(r)}: needs low <= high")
+                raise SpecValueError(f"{name} {list(r)}: needs low <= high")
         return self
 
     def require_limits(self, where: str = "walk") -> None:

@@ -10,6 +10,7 @@ from designer import load_robot
 from designer.frames import pose_to_transform
 from designer.trajectory import base_configuration
 from designer.walk import WalkController
+from designer.walk.controller import joint_targets
 from designer.walk.sample import walk_poses
 
 
@@ -98,7 +99,6 @@ def test_joint_targets_put_the_feet_where_the_steps_say(darwin, command):
 
 
 def test_targets_are_reachable_and_within_joint_limits(darwin):
-    from designer.walk.controller import joint_targets
 
     c, _, _ = _run(darwin, (0.25, 0.05, 0.4), 3.0)
     t = np.arange(0, c.time - 1e-9, 0.005)
@@ -140,3 +140,36 @@ def test_hip_roll_compensation_is_added_to_the_support_hip_only(darwin):
     assert np.max(diff[support == 1, l_roll]) == pytest.approx(comp)
     assert np.min(diff[support == 2, r_roll]) == pytest.approx(-comp)
     assert np.all(diff[support == 0] == 0.0)
+
+
+def test_com_match_puts_the_full_body_com_over_the_analytic_com(darwin):
+    from designer.trajectory import center_of_mass
+    from designer.walk.controller import match_com
+
+    c, _, _ = _run(darwin, (0.15, 0.03, 0.3), 2.0)
+    t = np.arange(0.0, c.time - 1e-9, 0.02)
+    planned = walk_poses(c.spec, c.queue.played(), t)
+    before = center_of_mass(
+        darwin, pose_to_transform(planned.torso), joint_targets(darwin, planned, False)[0]
+    )
+    matched = match_com(darwin, planned)
+    q, legs = joint_targets(darwin, matched, compensate=False)
+    com = center_of_mass(darwin, pose_to_transform(matched.torso), q)
+    assert np.max(np.linalg.norm(before[:, :2] - planned.com, axis=1)) > 0.005  # foot_x is off
+    assert np.max(np.linalg.norm(com[:, :2] - planned.com, axis=1)) < 1e-5
+    assert all(sol.reachable.all() for sol in legs.values())
+    np.testing.assert_array_equal(matched.left, planned.left)
+    np.testing.assert_array_equal(matched.torso[:, 2:], planned.torso[:, 2:])
+    # the controller with com_match plays the same feet, through the same IK
+    c2 = WalkController(darwin, compensate=False, com_match=True)
+    c2.set_command(0.15, 0.0, 0.0)
+    c2.start()
+    qs, torso, left = [], [], []
+    for _ in range(150):
+        qs.append(c2.step())
+        torso.append(c2.last_poses.torso[0])
+        left.append(c2.last_poses.left[0])
+    fk = _soles_by_fk(darwin, np.array(torso), np.array(qs))
+    np.testing.assert_allclose(
+        fk[:, 0, :3, 3], pose_to_transform(np.array(left))[:, :3, 3], atol=1e-6
+    )

@@ -4,7 +4,8 @@
 controller (:mod:`.controller`)."""
 
 from .controller import WalkController, joint_targets
-from .planner import StepPlanner, WalkCommandError
+from .errors import WalkCommandError, WalkError
+from .planner import StepPlanner
 from .queue import Handover, Played, StepQueue
 from .step import Step
 from .zmp import ComSegment, ComState, continuous_segment, nominal_segment
@@ -19,6 +20,7 @@ __all__ = [
     "StepQueue",
     "WalkCommandError",
     "WalkController",
+    "WalkError",
     "continuous_segment",
     "joint_targets",
     "nominal_segment",

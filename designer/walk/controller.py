@@ -10,11 +10,16 @@ feet, and the leg IK (:func:`designer.ik.solver_for`). Starting makes one weight
 place; stopping closes the feet and lets the COM come to rest. The open-loop hip roll
 compensation of the paper's authors' walk (``hip_roll_compensation_deg`` added to the support
 hip's roll during single support, faded in and out over a tenth of it) can be switched off.
-The walk's world frame is the stance frame at :meth:`~WalkController.reset`: origin midway
-between the feet, x forward, y left, z up.
+By default the torso keeps the authors' fixed ``foot_x`` offset from the analytic COM point;
+with ``com_match`` it is placed so that the model's full-body COM lies over it
+(:func:`match_com`), which needs more leg reach (darwin_op: every target reachable up to
+0.15 m/s forward with the authors' body height). The walk's world frame is the stance frame at
+:meth:`~WalkController.reset`: origin midway between the feet, x forward, y left, z up.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -22,6 +27,7 @@ from numpy.typing import ArrayLike
 from ..frames import FloatArray, pose_to_transform
 from ..ik import LegSolution, solver_for
 from ..platform import Robot
+from ..trajectory import center_of_mass
 from .planner import StepPlanner
 from .queue import Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
@@ -58,15 +64,34 @@ def joint_targets(
     return q, legs
 
 
+COM_ITERATIONS = 6
+"""Fixed-point iterations of :func:`match_com` (each shrinks the COM error about fivefold)."""
+
+
+def match_com(robot: Robot, poses: WalkPoses, iterations: int = COM_ITERATIONS) -> WalkPoses:
+    """``poses`` with the torso moved in the ground plane so that the full-body COM (pinocchio,
+    legs by IK) lies over the analytic COM point: ``torso_xy += com_plan − com_xy`` repeated
+    ``iterations`` times, from the ``foot_x`` offset as first guess. Torso height, angles and
+    feet are kept."""
+    torso = poses.torso.copy()
+    for _ in range(iterations):
+        trial = replace(poses, torso=torso)
+        q, _ = joint_targets(robot, trial, compensate=False)
+        com = center_of_mass(robot, pose_to_transform(torso), q)
+        torso[:, :2] += poses.com - com[:, :2]
+    return replace(poses, torso=torso)
+
+
 class WalkController:
     """Walks ``robot`` (needs ``[walk]`` with its limits) at a commanded velocity."""
 
-    def __init__(self, robot: Robot, compensate: bool = True) -> None:
+    def __init__(self, robot: Robot, compensate: bool = True, com_match: bool = False) -> None:
         spec = robot.spec.walk
         spec.require_limits(f"{robot.id}/platform.toml: walk")
         self.robot = robot
         self.spec = spec
         self.compensate = compensate
+        self.com_match = com_match
         self.dt = 1.0 / robot.control_rate
         self.planner = StepPlanner(spec)
         self.queue = StepQueue(spec.t_zmp_s)
@@ -184,6 +209,8 @@ class WalkController:
         """One control tick: the joint targets (nj,) rad for now, then time moves on by ``dt``.
         ``sensors`` (gyro, accel) are not used yet: the walk runs open loop."""
         poses = self.poses()
+        if self.com_match:
+            poses = match_com(self.robot, poses)
         self.last_poses = poses
         q, _ = joint_targets(self.robot, poses, self.compensate)
         self.queue.advance(self.dt, self._next_step)

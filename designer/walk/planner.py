@@ -22,15 +22,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import KickDesignerError
 from ..frames import FloatArray
 from ..platform import WalkSpec
+from .errors import WalkCommandError
 from .se2 import interpolate, pose_global, pose_relative
 from .step import Pose2, Side, Step, other
-
-
-class WalkCommandError(KickDesignerError, ValueError):
-    """A velocity command that is not three finite numbers."""
 
 
 def _pose(a: ArrayLike) -> Pose2:

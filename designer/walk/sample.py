@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray, IntArray
 from ..platform import WalkSpec
+from .errors import WalkError
 from .queue import Played
 from .se2 import wrap
 from .swing import foot_poses, single_support_phase
@@ -84,7 +85,7 @@ def walk_poses(spec: WalkSpec, played: Sequence[Played], t: ArrayLike) -> WalkPo
         torso[mask, 1] = x[:, 1] - spec.foot_x_m * np.sin(yaw)
         torso[mask, 5] = yaw
     if not done.all():
-        raise ValueError(f"times outside the played steps: {t[~done][:3].tolist()} s")
+        raise WalkError(f"times outside the played steps: {t[~done][:3].tolist()} s")
     torso[:, 2] = spec.body_height_m
     torso[:, 4] = np.radians(spec.body_tilt_deg)
     return WalkPoses(t, left, torso, right, com, vel, zmp, support, single, side)

@@ -44,6 +44,7 @@ from numpy.typing import ArrayLike
 
 from ..cache import readonly
 from ..frames import FloatArray
+from .errors import WalkError
 
 
 @dataclass(frozen=True)
@@ -146,7 +147,7 @@ def _vec(v: ArrayLike) -> FloatArray:
 def _times(period: float, tau: float, ph_single: tuple[float, float]) -> tuple[float, float]:
     ph1, ph2 = ph_single
     if not (period > 0 and tau > 0 and 0.0 < ph1 < ph2 < 1.0):
-        raise ValueError(f"bad step timing: period {period}, tau {tau}, ph_single {ph_single}")
+        raise WalkError(f"bad step timing: period {period}, tau {tau}, ph_single {ph_single}")
     return ph1 * period, ph2 * period
 
 
