@@ -167,8 +167,10 @@ def test_com_match_puts_the_full_body_com_over_the_analytic_com(darwin):
     qs, torso, left = [], [], []
     for _ in range(150):
         qs.append(c2.step())
-        torso.append(c2.last_poses.torso[0])
-        left.append(c2.last_poses.left[0])
+        last = c2.last_poses
+        assert last is not None
+        torso.append(last.torso[0])
+        left.append(last.left[0])
     fk = _soles_by_fk(darwin, np.array(torso), np.array(qs))
     np.testing.assert_allclose(
         fk[:, 0, :3, 3], pose_to_transform(np.array(left))[:, :3, 3], atol=1e-6
