@@ -80,11 +80,16 @@ def bench_core(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
         analytic = AnalyticLegIK(robot)
         a_s = timed(lambda: analytic.solve(T[:, 1], soles), 50)
         out["ik_analytic_us_per_sample"] = a_s / n * 1e6
-    numeric = NumericLegIK(robot)
     sub = slice(0, min(n, 100))
     n_sub = len(range(*sub.indices(n)))
-    num_s = timed(lambda: numeric.solve(T[sub, 1], {k: v[sub] for k, v in soles.items()}), 3)
-    out["ik_numeric_us_per_sample"] = num_s / n_sub * 1e6
+    sub_soles = {k: v[sub] for k, v in soles.items()}
+    numeric = NumericLegIK(robot)
+    # a solver remembers its solutions per target: time first solves on a fresh solver each call
+    # (its construction, a few pinocchio data objects, is included), then remembered ones
+    first_s = timed(lambda: NumericLegIK(robot).solve(T[sub, 1], sub_soles), 3)
+    out["ik_numeric_us_per_sample"] = first_s / n_sub * 1e6
+    again_s = timed(lambda: numeric.solve(T[sub, 1], sub_soles), 3)
+    out["ik_numeric_remembered_us_per_sample"] = again_s / n_sub * 1e6
     if "ik_analytic_us_per_sample" in out:
         out["ik_numeric_over_analytic"] = (
             out["ik_numeric_us_per_sample"] / out["ik_analytic_us_per_sample"]
