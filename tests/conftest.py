@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -12,6 +15,18 @@ from designer.platform import Robot, list_robots, load_robot
 ROOT = Path(__file__).resolve().parent.parent
 KICKS = ROOT / "kicks"
 ROBOT_IDS = list_robots()
+
+
+def wait_for(predicate: Callable[[], Any], what: str, timeout: float = 60.0) -> Any:
+    """Poll until ``predicate()`` is truthy (no timing assertion: the limit only ends a hang on
+    a loaded machine)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
 
 
 @pytest.fixture(scope="session")

@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import re
 import shutil
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from typing import Any
 
 import pytest
@@ -20,7 +19,7 @@ from server.bench import BROWSER_ARGS as ARGS
 from server.bench import CHROMIUM
 from server.editor import UNSAVED_TEXT
 
-from .conftest import KICKS, ROOT
+from .conftest import KICKS, ROOT, wait_for
 
 ARTIFACTS = ROOT / "tests" / "artifacts"
 
@@ -28,17 +27,6 @@ pytestmark = pytest.mark.skipif(
     not CHROMIUM.exists(), reason="Debian's chromium is not installed at /usr/bin/chromium"
 )
 playwright_api = pytest.importorskip("playwright.sync_api")
-
-
-def wait_for(predicate: Callable[[], Any], what: str, timeout: float = 60.0) -> Any:
-    """Poll until ``predicate()`` is truthy (no timing assertion: the limit only ends a hang)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 @pytest.fixture(scope="module")

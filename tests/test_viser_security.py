@@ -23,7 +23,7 @@ from websockets.sync.connection import Connection
 
 from server.app import Designer, access_token, start
 
-from .conftest import KICKS
+from .conftest import KICKS, wait_for
 
 PROTOCOL = f"viser-v{viser.__version__}"
 CAMERA = {
@@ -38,17 +38,6 @@ CAMERA = {
     "look_at": [0.0, 0.0, 0.0],
     "up_direction": [0.0, 0.0, 1.0],
 }
-
-
-def wait_for(predicate: Callable[[], Any], what: str, timeout: float = 30.0) -> Any:
-    """Poll until ``predicate()`` is truthy (the limit only ends a hang)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def _start(tmp: Any, **kwargs: Any) -> Designer:
