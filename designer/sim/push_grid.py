@@ -25,6 +25,7 @@ from .perturb import PUSH_DURATION_S, lateral_push
 from .run import SimOptions, simulate
 from .servo import ServoModel
 from .support import single_support_spans
+from .trials import single_support_window
 
 PUSH_SCALES = (3.0, 4.0, 5.0)
 PUSH_TIMES = 8
@@ -45,17 +46,24 @@ def grid_pushes(
 ) -> tuple[GridPush, ...]:
     """The grid's pushes in (scale, time, direction) order; :class:`KickDesignerError` for a
     kick without single support."""
-    spans = single_support_spans(kick)
-    if not spans:
+    if not single_support_spans(kick):
         raise KickDesignerError(f"kick {kick.name!r}: no single support to push in")
-    t0, t1 = spans[0][0], max(spans[0][0], spans[-1][1] - PUSH_DURATION_S)
-    times = np.linspace(t0, t1, n_times)
     return tuple(
-        GridPush(float(s), round(float(t), 4), sign)
+        GridPush(float(s), t, sign)
         for s in scales
-        for t in times
+        for t in push_times(kick, n_times)
         for sign in (-1.0, 1.0)
     )
+
+
+def push_times(kick: Kick, n: int) -> tuple[float, ...]:
+    """``n`` push start times (s after the kick command) spread evenly over the kick's
+    single-support window, each push ending inside it (one: the middle)."""
+    t0, t1 = single_support_window(kick)
+    t1 = max(t0, t1 - PUSH_DURATION_S)
+    if n == 1:
+        return (round(0.5 * (t0 + t1), 6),)
+    return tuple(round(float(t), 6) for t in np.linspace(t0, t1, n))
 
 
 def falls_under(

@@ -37,14 +37,13 @@ from ..limits import MAX_ROBUSTNESS_SIM_SECONDS, check_simulation
 from ..platform import Robot, load_robot
 from . import pool
 from .perturb import PUSH_DURATION_S, Push, lateral_push
+from .push_grid import PUSH_SCALES, PUSH_TIMES, push_times
 from .run import SimOptions, simulate
-from .trials import cached_plan, single_support_window, trial_perturbation
+from .trials import cached_plan, trial_perturbation
 from .world import strike_axis
 
 DEPTHS_M = (-0.01, 0.0, 0.01, 0.02, 0.03, 0.04)
 SIDES_M = (-0.02, -0.01, 0.0, 0.01, 0.02)
-PUSH_SCALES = (3.0, 4.0, 5.0)
-PUSH_TIMES = 8
 DIRECTIONS = (1.0, -1.0)  # push to the robot's left (+y), then to its right
 STABILIZER = (True, False)
 
@@ -77,16 +76,6 @@ class Grid:
         placements = len(self.depths_m) * len(self.sides_m)
         pushes = len(DIRECTIONS) * len(self.push_scales) * self.push_times
         return len(STABILIZER) * (placements + pushes)
-
-
-def push_times(kick: Kick, n: int) -> tuple[float, ...]:
-    """``n`` push start times (s after the kick command) spread evenly over the kick's
-    single-support window, each push ending inside it (one: the middle)."""
-    t0, t1 = single_support_window(kick)
-    t1 = max(t0, t1 - PUSH_DURATION_S)
-    if n == 1:
-        return (round(0.5 * (t0 + t1), 6),)
-    return tuple(round(float(t), 6) for t in np.linspace(t0, t1, n))
 
 
 @dataclass(frozen=True)

@@ -25,6 +25,7 @@ from . import perturb, pool
 from .result import SimResult, stats
 from .run import SimOptions, simulate
 from .servo import ServoModel
+from .support import single_support_spans
 from .world import scene_for, strike_axis
 
 
@@ -45,13 +46,8 @@ class TrialSpec:
 
 def single_support_window(kick: Kick) -> tuple[float, float]:
     """Start and end (s) of the kick's single-support part (the whole kick if none)."""
-    t = 0.0
-    window: tuple[float, float] | None = None
-    for e in kick.elements:
-        if e.support != "double":
-            window = (t if window is None else window[0], t + e.duration)
-        t += e.duration
-    return window if window is not None else (0.0, t)
+    spans = single_support_spans(kick)
+    return (spans[0][0], spans[-1][1]) if spans else (0.0, kick.duration)
 
 
 def trial_perturbation(robot: Robot, plan: Plan, seed: int, index: int) -> perturb.Perturbation:
