@@ -117,6 +117,7 @@ class StepQueue:
         self.torso_yaw = float(interpolate([0.5], left, right)[0, 2])
         self.last_support: Side | None = None
         self._standing = (0.0, standing_segment(self.tau, com, (0.0, 0.0)))
+        self._resumed: Handover | None = None
 
     def push(self, steps: Step | Iterable[Step]) -> None:
         """Queue ``steps`` after those waiting."""
@@ -151,6 +152,9 @@ class StepQueue:
                     break
                 self.pending.append(step)
         state = self.state(time)
+        if self._resumed is not None and abs(time - self._resumed.time) < 1e-12:
+            state = self._resumed.state  # keeps its ZMP, so ẍ = (x − p)/τ² is continuous too
+        self._resumed = None
         if not self.pending:
             self.current = None
             self._standing = (time, standing_segment(self.tau, state.position, state.velocity))
@@ -206,7 +210,8 @@ class StepQueue:
 
     def resume(self, handover: Handover) -> None:
         """Take the COM back from another sub-controller: stand at ``handover``'s time, feet and
-        COM state; the next pushed step continues from that position and velocity."""
+        COM state; the next pushed step continues from that position and velocity, and, when it
+        starts at once, from the handover's ZMP (so from its acceleration too)."""
         self.pending.clear()
         self.current = None
         self.time = handover.time
@@ -220,6 +225,7 @@ class StepQueue:
             standing_segment(self.tau, s.position, s.velocity),
         )
         del s_time
+        self._resumed = handover
 
     def played(self) -> Sequence[Played]:
         """Every step played since :meth:`reset`, in order (the current one last)."""
