@@ -95,4 +95,27 @@ def bench_core(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
             out["ik_numeric_us_per_sample"] / out["ik_analytic_us_per_sample"]
         )
     out["n_joints"] = float(len(robot.joint_names))
+    out.update(bench_preview(robot))
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_preview(robot: Robot, horizon: int = 150) -> dict[str, float]:
+    """ZMP preview control (ms): computing the gains of eq. 12 for ``horizon`` samples at the
+    robot's control period and walk t_zmp (the DARE and the preview gains, bypassing the
+    cache), and solving eq. 15's finite-horizon problem over a 0.85 s kick plus the horizon."""
+    from .preview import PreviewParams, _gains
+    from .preview_boundary import solve_boundary
+
+    period = 1.0 / robot.control_rate
+    params = PreviewParams(period, robot.spec.walk.t_zmp_s, horizon)
+    gains_s = timed(lambda: _gains.__wrapped__(params), 10)
+    n = round(0.85 / period) + horizon
+    ref = np.zeros((n, 2))
+    ref[: n // 3, 1] = 0.04
+    switch = round(0.85 / period)
+    solve_s = timed(lambda: solve_boundary(params, ref, np.zeros((3, 2)), switch, np.zeros(3)), 10)
+    return {
+        f"preview_gains_ms_n{horizon}": gains_s * 1e3,
+        "preview_boundary_solve_ms": solve_s * 1e3,
+        "preview_boundary_samples": float(n),
+    }

@@ -245,3 +245,19 @@ def test_cli_bad_option_exits_2_with_a_message(capsys, extra, message):
     err = capsys.readouterr().err
     assert message in err
     assert "Traceback" not in err
+
+
+def test_bench_has_its_preview_rows():
+    """``kick-designer bench`` reports the gain computation for N = 150 and the eq. 15 solve
+    (figures only: no timing is asserted)."""
+    from designer.bench import bench_preview
+    from designer.platform import load_robot
+
+    figures = bench_preview(load_robot("darwin_op"))
+    assert set(figures) == {
+        "preview_gains_ms_n150",
+        "preview_boundary_solve_ms",
+        "preview_boundary_samples",
+    }
+    assert figures["preview_boundary_samples"] == 235.0
+    assert all(v > 0 for v in figures.values())
