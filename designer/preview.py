@@ -243,6 +243,21 @@ class PreviewRun:
         return np.asarray(self.zmp - self.reference)
 
 
+def as_axes(value: ArrayLike, shape: tuple[int, ...], field: str) -> FloatArray:
+    """``value`` as a finite float array of ``shape`` (its last axis the axes); one value per
+    row (``value.ndim == len(shape) − 1``) serves every axis. :class:`PreviewError` if not."""
+    a = np.asarray(value, dtype=float)
+    if a.ndim == len(shape) - 1:
+        a = a[..., None]
+    try:
+        out = np.array(np.broadcast_to(a, shape))
+    except ValueError:
+        raise PreviewError(field, f"shape {a.shape}", f"must broadcast to {shape}") from None
+    if not np.all(np.isfinite(out)):
+        raise PreviewError(field, "non-finite values", "must be finite")
+    return out
+
+
 def _reference(reference: ArrayLike) -> FloatArray:
     ref = np.asarray(reference, dtype=float)
     if ref.ndim == 1:
@@ -281,13 +296,12 @@ def track(
     n, m = ref.shape
     model = gains.model
     N = gains.params.horizon
-    x = np.zeros((3, m))
     if state is None:
+        x = np.zeros((3, m))
         x[0] = ref[0]
     else:
-        s = np.asarray(state, dtype=float)
-        x[:] = s.reshape(3, -1) if s.ndim == 1 and m == 1 else np.broadcast_to(s, (3, m))
-    u = np.zeros(m) if jerk is None else np.broadcast_to(np.asarray(jerk, float), (m,)).copy()
+        x = as_axes(state, (3, m), "state")
+    u = np.zeros(m) if jerk is None else as_axes(jerk, (m,), "jerk")
     x_prev = np.linalg.solve(model.A, x - np.multiply.outer(model.B, u))
     padded = np.concatenate([ref[:1], ref, np.repeat(ref[-1:], N, axis=0)])  # index k+1 = ref k
     window = np.lib.stride_tricks.sliding_window_view(padded, N, axis=0)  # (len, m, N)

@@ -28,8 +28,14 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .cache import readonly
-from .frames import FloatArray
-from .preview import MAX_REFERENCE_SAMPLES, PreviewError, PreviewParams, PreviewRun, cart_table
+from .preview import (
+    MAX_REFERENCE_SAMPLES,
+    PreviewError,
+    PreviewParams,
+    PreviewRun,
+    as_axes,
+    cart_table,
+)
 
 
 @dataclass(frozen=True)
@@ -54,19 +60,6 @@ DEFAULT_WEIGHTS = BoundaryWeights()
 
 NO_BOUNDARY = BoundaryWeights(0.0, 0.0, 0.0)
 """No boundary terms: equation 11 alone, over the finite horizon."""
-
-
-def _as_axes(value: ArrayLike, shape: tuple[int, ...], field: str) -> FloatArray:
-    a = np.asarray(value, dtype=float)
-    if a.ndim == len(shape) - 1:
-        a = a[..., None]
-    try:
-        out = np.array(np.broadcast_to(a, shape))
-    except ValueError:
-        raise PreviewError(field, f"shape {a.shape}", f"must broadcast to {shape}") from None
-    if not np.all(np.isfinite(out)):
-        raise PreviewError(field, "non-finite values", "must be finite")
-    return out
 
 
 def solve_boundary(
@@ -100,9 +93,9 @@ def solve_boundary(
         raise PreviewError("switch", switch, "must be a sample index")
     if not 0 < switch < n:
         raise PreviewError("switch", switch, f"must be in [1, {n - 1}] (the reference's samples)")
-    x0 = _as_axes(state, (3, m), "state")
-    goal = _as_axes(target, (3, m), "target")
-    u0 = _as_axes(jerk, (m,), "jerk")
+    x0 = as_axes(state, (3, m), "state")
+    goal = as_axes(target, (3, m), "target")
+    u0 = as_axes(jerk, (m,), "jerk")
 
     model = cart_table(params.period, params.t_zmp)
     A, B, C = model.A, model.B, model.C
