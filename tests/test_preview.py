@@ -267,7 +267,7 @@ def test_track_takes_one_state_for_both_axes_and_refuses_a_bad_one():
     g = preview_gains(T, TZMP, N)
     ref = np.zeros((20, 2))
     run = track(g, ref, [0.01, 0.0, 0.0])
-    np.testing.assert_allclose(run.state[0], [[0.01, 0.01], [0, 0], [0, 0]])
+    np.testing.assert_allclose(run.state[0], np.array([[0.01, 0.01], [0.0, 0.0], [0.0, 0.0]]))
     with pytest.raises(PreviewError, match="state"):
         track(g, ref, [0.0, 1.0])
     with pytest.raises(PreviewError, match="jerk"):
