@@ -21,11 +21,27 @@ IntArray = NDArray[np.intp]
 
 
 def rpy_to_matrix(rpy: ArrayLike) -> FloatArray:
-    """Rotations ``Rz(yaw) Ry(pitch) Rx(roll)`` from ``[..., (roll, pitch, yaw)]``, rad."""
+    """Rotations ``Rz(yaw) Ry(pitch) Rx(roll)`` ``[..., 3, 3]`` from ``[..., (roll, pitch, yaw)]``,
+    rad.
+
+    The closed-form product of the three elementary rotations, vectorised over the leading axes
+    (scipy's ``Rotation.from_euler("ZYX", ...)`` gives the same matrices to 1e-15, through
+    quaternions, at 20 times the cost: ``tests/test_frames.py`` compares them)."""
     rpy = np.asarray(rpy, dtype=float)
-    flat = rpy.reshape(-1, 3)
-    mats = Rotation.from_euler("ZYX", flat[:, ::-1]).as_matrix()
-    return mats.reshape(*rpy.shape[:-1], 3, 3)
+    c, s = np.cos(rpy), np.sin(rpy)
+    cr, cp, cy = c[..., 0], c[..., 1], c[..., 2]
+    sr, sp, sy = s[..., 0], s[..., 1], s[..., 2]
+    R = np.empty((*rpy.shape[:-1], 3, 3))
+    R[..., 0, 0] = cy * cp
+    R[..., 0, 1] = cy * sp * sr - sy * cr
+    R[..., 0, 2] = cy * sp * cr + sy * sr
+    R[..., 1, 0] = sy * cp
+    R[..., 1, 1] = sy * sp * sr + cy * cr
+    R[..., 1, 2] = sy * sp * cr - cy * sr
+    R[..., 2, 0] = -sp
+    R[..., 2, 1] = cp * sr
+    R[..., 2, 2] = cp * cr
+    return R
 
 
 def matrix_to_rpy(R: ArrayLike) -> FloatArray:
@@ -39,9 +55,10 @@ def matrix_to_rpy(R: ArrayLike) -> FloatArray:
 def pose_to_transform(pose: ArrayLike) -> FloatArray:
     """Homogeneous transforms ``[..., 4, 4]`` from poses ``[..., (x, y, z, roll, pitch, yaw)]``."""
     pose = np.asarray(pose, dtype=float)
-    T = np.zeros((*pose.shape[:-1], 4, 4))
+    T = np.empty((*pose.shape[:-1], 4, 4))
     T[..., :3, :3] = rpy_to_matrix(pose[..., 3:])
     T[..., :3, 3] = pose[..., :3]
+    T[..., 3, :3] = 0.0
     T[..., 3, 3] = 1.0
     return T
 

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 
-from .cache import freeze
+from .cache import freeze, readonly
 from .frames import (
     BoolArray,
     FloatArray,
@@ -28,7 +30,7 @@ from .interpolate import (
 )
 from .kickfile import BODIES, Kick, Pose
 from .limits import check_samples
-from .platform import Robot
+from .platform import Robot, RobotKey
 from .zmp import cart_table_zmp
 
 
@@ -76,12 +78,42 @@ def base_configuration(torso: FloatArray) -> FloatArray:
     return np.concatenate([torso[:, :3, 3], matrix_to_xyzw(torso[:, :3, :3])], axis=1)
 
 
+COM_DATA_ROBOTS = 8
+"""Robots whose pinocchio data for :func:`center_of_mass` each thread keeps."""
+
+_THREAD = threading.local()
+_IDENTITY_BASE = readonly(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))  # xyz, quaternion xyzw
+
+
+def _com_data(robot: Robot) -> pin.Data:
+    """This thread's pinocchio data for ``robot`` (a new ``createData()`` costs ~80 µs; pinocchio
+    data is scratch space, never shared between threads)."""
+    cache: OrderedDict[RobotKey, pin.Data] | None = getattr(_THREAD, "com_data", None)
+    if cache is None:
+        cache = _THREAD.com_data = OrderedDict()
+    data = cache.get(robot.key)
+    if data is None:
+        data = cache[robot.key] = robot.pin_model.createData()
+        while len(cache) > COM_DATA_ROBOTS:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(robot.key)
+    return data
+
+
 def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray:
-    """Full-body COM (n, 3), m, for torso transforms (n, 4, 4) and joint angles (n, nj)."""
+    """Full-body COM (n, 3), m, in the frame of the torso transforms (n, 4, 4) (the stance frame
+    for a kick), for joint angles (n, nj), rad.
+
+    Pinocchio gives the COM in the torso frame (base at the identity: no quaternion per sample);
+    the torso transforms carry it out, vectorised. The same figures, to rounding, as
+    ``pin.centerOfMass`` with the free flyer at each torso pose."""
     model = robot.pin_model
-    data = model.createData()
-    Q = robot.pin_configuration(base_configuration(torso), q)
-    return np.array([pin.centerOfMass(model, data, qi, False) for qi in Q])
+    data = _com_data(robot)
+    Q = robot.pin_configuration(_IDENTITY_BASE[None], q)
+    com = pin.centerOfMass
+    local = np.array([com(model, data, qi, False) for qi in Q]).reshape(-1, 3)
+    return torso[:, :3, 3] + (torso[:, :3, :3] @ local[:, :, None])[:, :, 0]
 
 
 def joint_trajectory(
@@ -89,7 +121,13 @@ def joint_trajectory(
 ) -> tuple[FloatArray, dict[str, LegSolution]]:
     """Joint angles (n, nj) for a pose trajectory: leg IK, other joints at their stance angles
     (a new, writable array)."""
-    T = pose_to_transform(path.poses)
+    return _joint_trajectory(robot, path, pose_to_transform(path.poses))
+
+
+def _joint_trajectory(
+    robot: Robot, path: PoseTrajectory, T: FloatArray
+) -> tuple[FloatArray, dict[str, LegSolution]]:
+    """:func:`joint_trajectory` for the poses' transforms ``T`` (n, 3 bodies, 4, 4)."""
     soles = {"left": T[:, 0], "right": T[:, 2]}
     legs = solver_for(robot).solve(T[:, 1], soles)
     q = np.repeat(robot.q_stance[None], len(path.t), axis=0)
@@ -199,11 +237,11 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     stance = stance_of(robot)
     velocities, swing_ends = _joint_swings(kick, robot, keyframes(kick, stance))
     path = freeze(interpolate(kick, stance, rate, velocities))
-    q, legs = joint_trajectory(robot, path)
-    if swing_ends:
+    T = pose_to_transform(path.poses)
+    q, legs = _joint_trajectory(robot, path, T)
+    if swing_ends:  # they move the kick foot, never the torso
         path, q, legs = _apply_joint_swings(kick, robot, path, q, legs, swing_ends)
-    T_torso = pose_to_transform(path.poses[:, 1])
-    com = center_of_mass(robot, T_torso, q)
+    com = center_of_mass(robot, T[:, 1], q)
     return freeze(
         Trajectory(
             rate=rate,

@@ -36,3 +36,38 @@ def test_quaternion_orders():
     wxyz = xyzw_to_wxyz(xyzw)
     assert abs(wxyz[0]) == abs(xyzw[3])
     np.testing.assert_allclose(wxyz_to_xyzw(wxyz), xyzw)
+
+
+def test_closed_form_rotations_equal_scipy_to_1e12():
+    """The closed-form ``Rz·Ry·Rx`` against scipy's Euler rotations, over random angles
+    (gimbal lock and beyond ±π included) and any leading shape."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(12)
+    rpy = rng.uniform(-2 * np.pi, 2 * np.pi, size=(4, 250, 3))
+    rpy[0, :10, 1] = np.pi / 2  # gimbal lock
+    rpy[0, 10:20, 1] = -np.pi / 2
+    rpy[1, :10] = 0.0
+    expected = Rotation.from_euler("ZYX", rpy.reshape(-1, 3)[:, ::-1]).as_matrix()
+    got = rpy_to_matrix(rpy)
+    assert got.shape == (4, 250, 3, 3)
+    np.testing.assert_allclose(got.reshape(-1, 3, 3), expected, rtol=0, atol=1e-12)
+    assert rpy_to_matrix([0.1, 0.2, 0.3]).shape == (3, 3)
+    np.testing.assert_allclose(
+        rpy_to_matrix([0.1, 0.2, 0.3]),
+        Rotation.from_euler("ZYX", [0.3, 0.2, 0.1]).as_matrix(),
+        rtol=0,
+        atol=1e-12,
+    )
+
+
+def test_transforms_are_homogeneous_with_scipy_rotations():
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(3)
+    poses = np.concatenate([rng.normal(size=(40, 3)), rng.uniform(-4, 4, (40, 3))], axis=1)
+    T = pose_to_transform(poses)
+    np.testing.assert_array_equal(T[:, 3], np.tile([0.0, 0.0, 0.0, 1.0], (40, 1)))
+    np.testing.assert_array_equal(T[:, :3, 3], poses[:, :3])
+    expected = Rotation.from_euler("ZYX", poses[:, :2:-1]).as_matrix()
+    np.testing.assert_allclose(T[:, :3, :3], expected, rtol=0, atol=1e-12)

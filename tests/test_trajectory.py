@@ -118,3 +118,58 @@ def test_unreachable_joint_swing_end_marks_the_swing_element(darwin, front_right
     elements[i] = far
     traj = generate(front_right.model_copy(update={"elements": elements}), darwin)
     assert not traj.legs["right"].reachable[traj.element == i].any()
+
+
+def _reference_com(robot, torso_poses, q):
+    """The COM straight from pinocchio: the free flyer at each torso pose (scipy's Euler
+    rotation and quaternion), one ``pin.centerOfMass`` a sample on a fresh data object."""
+    import pinocchio as pin
+    from scipy.spatial.transform import Rotation
+
+    model = robot.pin_model
+    data = model.createData()
+    xyzw = Rotation.from_euler("ZYX", torso_poses[:, :2:-1]).as_quat()
+    out = []
+    for pose, quat, qi in zip(torso_poses, xyzw, q, strict=True):
+        config = pin.neutral(model)
+        config[:3], config[3:7] = pose[:3], quat
+        config[robot.pin_q_index] = qi
+        out.append(pin.centerOfMass(model, data, config, False).copy())
+    return np.array(out)
+
+
+def test_generated_com_equals_pinocchio_with_the_free_flyer_to_1e12(robot):
+    """generate's COM (computed in the torso frame, carried out by the closed-form torso
+    rotations) against pinocchio with the base at each torso pose, rotations from scipy."""
+    kick = load_kick(KICKS / robot.id / "front_right.json")
+    traj = generate(kick, robot, rate=100)
+    np.testing.assert_allclose(
+        traj.com, _reference_com(robot, traj.torso, traj.q), rtol=0, atol=1e-12
+    )
+
+
+def test_center_of_mass_at_random_configurations_equals_pinocchio(darwin):
+    from designer.trajectory import center_of_mass
+
+    rng = np.random.default_rng(5)
+    n = 60
+    poses = np.concatenate([rng.normal(size=(n, 3)), rng.uniform(-3, 3, (n, 3))], axis=1)
+    q = rng.uniform(darwin.lower, darwin.upper, size=(n, len(darwin.joint_names)))
+    got = center_of_mass(darwin, pose_to_transform(poses), q)
+    np.testing.assert_allclose(got, _reference_com(darwin, poses, q), rtol=0, atol=1e-12)
+
+
+def test_com_scratch_data_is_kept_per_thread_and_robot(darwin):
+    """The pinocchio data behind center_of_mass is made once per robot in each thread, never
+    shared between threads."""
+    import threading
+
+    from designer.trajectory import _com_data
+
+    here = _com_data(darwin)
+    assert _com_data(darwin) is here
+    other: list[object] = []
+    worker = threading.Thread(target=lambda: other.append(_com_data(darwin)))
+    worker.start()
+    worker.join()
+    assert other[0] is not here
