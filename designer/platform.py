@@ -28,6 +28,7 @@ from .cache import readonly
 from .errors import PlatformError, UnknownRobotError
 from .files import FileAccessError, kind_problem, read_regular
 from .frames import FloatArray, IntArray
+from .joint_map import JointMap, JointMapSpec, resolve_joint_map
 from .kickfile import NAME_PATTERN, Pose
 
 REQUIRED_SITES = ("torso", "left_sole", "right_sole", "imu")
@@ -245,6 +246,11 @@ class PlatformSpec(BaseModel):
     ball: BallSpec = BallSpec()
     walk: WalkSpec
     stabilizer: StabilizerSpec
+    joint_map: JointMapSpec | None = Field(
+        default=None,
+        description="the robot's own joint names, signs, zeros and servo units"
+        " (designer/joint_map.py); absent: exports in model units only",
+    )
 
 
 _SERIALS = itertools.count(1)  # Robot.serial: never reused, unlike id()
@@ -262,7 +268,8 @@ class Robot:
     no-load speeds at the joint (rad/s). ``leg_index[side]`` gives the
     columns of a leg's six joints (hip yaw, roll, pitch, knee, ankle pitch, roll order as listed
     in the platform) in that joint order. ``files_state`` is the state of ``platform.toml`` and
-    the model file it was read from (:func:`file_state`).
+    the model file it was read from (:func:`file_state`). ``joint_map`` maps the joints to the
+    robot's own names and servo units (:mod:`designer.joint_map`), None without ``[joint_map]``.
 
     A robot is shared between threads: its arrays are read-only and ``leg_index`` is a read-only
     mapping; ``mj_model`` and ``pin_model`` cannot be frozen, so never change them (copy the
@@ -284,6 +291,7 @@ class Robot:
     mass: float
     leg_length: float
     files_state: FileState = ()
+    joint_map: JointMap | None = field(default=None, repr=False)
     serial: int = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -470,6 +478,9 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
         pin_index.append(pin_model.joints[pin_model.getJointId(name)].idx_q)
 
     leg_length = _leg_length(mj_model, spec)
+    joint_map = (
+        None if spec.joint_map is None else resolve_joint_map(spec.joint_map, joint_names, where)
+    )
     return Robot(
         spec=spec,
         folder=folder,
@@ -488,6 +499,7 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
         mass=float(sum(pin_model.inertias[i].mass for i in range(pin_model.njoints))),
         leg_length=leg_length,
         files_state=files_state,
+        joint_map=joint_map,
     )
 
 

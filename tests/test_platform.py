@@ -135,3 +135,19 @@ def test_joint_speed_limit_is_what_validation_checks(tmp_path):
     slow = [p for p in errors if "r_knee" in p.message]
     assert slow and all("joint's 1.00 rad/s no-load speed" in p.message for p in slow)
     assert not [p for p in errors if "r_hip_pitch" in p.message]  # the others keep 5.76
+
+
+@pytest.mark.parametrize("robot_id", ROBOT_IDS)
+def test_every_platform_maps_every_joint_to_the_robot_with_sources(robot_id):
+    """[joint_map] names each model joint on the real robot; its README cites the sources."""
+    robot = load_robot(robot_id)
+    jm = robot.joint_map
+    assert jm is not None, f"{robot_id}: no [joint_map]"
+    assert jm.model_names == robot.joint_names
+    assert len(set(jm.names)) == len(jm.names)
+    assert set(np.unique(jm.sign)) <= {-1.0, 1.0}
+    # the stance maps into the servos' range
+    ticks = jm.to_robot(robot.q_stance[None])
+    assert ticks.shape == (1, len(robot.joint_names))
+    readme = (ROOT / "robots" / robot_id / "README.md").read_text()
+    assert "## Joint map" in readme, f"{robot_id}: README.md has no 'Joint map' section"

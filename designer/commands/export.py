@@ -1,11 +1,12 @@
-"""``kick-designer export FILE --rate HZ --format csv|json|npz -o OUT``."""
+"""``kick-designer export FILE --rate HZ --format csv|json|npz|ros2 --units model|robot -o OUT``."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from ..export import FORMATS, export_bytes
+from ..export import FORMATS, UNITS, export_bytes
+from ..joint_map import JointMapError
 from ..platform import load_robot
 from ..trajectory import generate
 from ..validate import check_file
@@ -23,7 +24,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         help="samples per second (default: the platform's control rate)",
     )
-    p.add_argument("--format", choices=FORMATS, default="csv", help="output format (default csv)")
+    p.add_argument(
+        "--format",
+        choices=FORMATS,
+        default="csv",
+        help="output format (default csv; ros2: a trajectory_msgs/JointTrajectory as YAML)",
+    )
+    p.add_argument(
+        "--units",
+        choices=UNITS,
+        default="model",
+        help="joint names and units: the model's (rad, default) or the robot's own from its"
+        " platform's [joint_map] (names, signs, zeros, servo units such as Dynamixel ticks)",
+    )
     p.add_argument(
         "-o",
         "--output",
@@ -45,7 +58,12 @@ def run(args: argparse.Namespace) -> int:
         print_problems(report.errors, args.file)
         return fail(NAME, f"{args.file} is invalid: nothing exported", 1)
     robot = load_robot(kick.robot, args.robots)
-    data = export_bytes(kick, generate(kick, robot, args.rate), args.format)
+    traj = generate(kick, robot, args.rate)
+    try:
+        data = export_bytes(kick, traj, args.format, args.units, robot.joint_map)
+    except JointMapError as exc:
+        print(f"{args.file}: {exc.field}: {exc.message}", file=sys.stderr)
+        return fail(NAME, f"{args.file}: nothing exported", 1)
     if args.output == "-":
         sys.stdout.buffer.write(data)
         return 0

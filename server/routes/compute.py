@@ -1,21 +1,24 @@
-"""``/api/validate``, ``/api/generate``, ``/api/simulate``: the core's computations on a kick sent
-in the body. Each is one bounded job (:mod:`designer.limits`, :class:`server.jobs.JobLimiter`)
-run off the event loop; a simulation stops starting trials once its client has gone."""
+"""``/api/validate``, ``/api/generate``, ``/api/simulate``, ``/api/export``: the core's
+computations on a kick sent in the body. Each is one bounded job (:mod:`designer.limits`,
+:class:`server.jobs.JobLimiter`) run off the event loop; a simulation stops starting trials once
+its client has gone. An export answers with the file as an attachment (a plain download)."""
 
 from __future__ import annotations
 
 import threading
-from typing import Any
+from typing import Any, Literal
 
 from fastapi import APIRouter, Query, Request
+from fastapi.responses import Response
 
 from designer.errors import CancelledError, KickFileError
-from designer.kickfile import parse_kick
+from designer.kickfile import Kick, parse_kick
 from designer.limits import check_samples
 from designer.trajectory import generate
 from designer.validate import validate_kick
 
 from .. import simulation
+from ..downloads import download, export_file
 from ..errors import ApiError, problems_json, report_json
 from ..serialize import trajectory_json
 from ..state import get_state, parse_body, robot_or_error, run_job
@@ -109,3 +112,39 @@ async def post_simulate(
         return doc
 
     return await run_job(request, "simulation", work, cancellable=True)
+
+
+@router.post(
+    "/export",
+    summary="Export a valid kick (sent in the body) as a joint trajectory download: csv, json, "
+    "npz or ROS 2 trajectory_msgs/JointTrajectory YAML, in the model's units or the robot's own",
+    openapi_extra={"requestBody": KICK_BODY},
+    response_class=Response,
+    responses=_RESPONSES
+    | {
+        200: {
+            "description": "the file, as an attachment (Content-Disposition)",
+            "content": {"text/csv": {}, "application/zip": {}, "application/yaml": {}},
+        }
+    },
+)
+async def post_export(
+    request: Request,
+    format: Literal["csv", "json", "npz", "ros2"] = Query(default="csv"),
+    rate: float | None = Query(default=None, ge=1, le=2000, description="samples/s"),
+    units: Literal["model", "robot"] = Query(
+        default="model", description="model: rad, model joint names; robot: the joint map's"
+    ),
+) -> Response:
+    """The same file as ``kick-designer export`` writes (:func:`designer.export.export_bytes`);
+    422 for an invalid kick (nothing exported), or robot units the platform cannot give."""
+    state = get_state(request)
+    body = await request.body()
+
+    def work(_: threading.Event) -> tuple[bytes, Kick]:
+        kick = parse_body(body)
+        r = robot_or_error(state, kick.robot)
+        return export_file(kick, r, format, units, rate, f"kick {kick.name!r}"), kick
+
+    data, kick = await run_job(request, "export", work)
+    return download(data, kick.robot, kick.name, format, units)

@@ -11,12 +11,10 @@ from fastapi import APIRouter, Header, Query, Request
 from fastapi.responses import JSONResponse, Response
 
 from designer.errors import KickDesignerError, Problem
-from designer.export import FORMATS, export_bytes
 from designer.kickfile import Kick, kick_schema
-from designer.limits import check_samples
-from designer.trajectory import generate
 from designer.validate import validate_kick
 
+from ..downloads import download, export_file
 from ..errors import ApiError, problems_json, report_json
 from ..serialize import kick_entry
 from ..state import AppState, State, get_state, parse_body, robot_or_error, run_job
@@ -29,8 +27,6 @@ KICK_BODY = {
     "Content-Type: application/json",
     "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Kick"}}},
 }
-MEDIA = {"csv": "text/csv", "json": "application/json", "npz": "application/zip"}
-assert set(FORMATS) == set(MEDIA)
 
 router = APIRouter(tags=["kicks"])
 
@@ -159,7 +155,8 @@ def get_history_entry(robot: str, name: str, entry: str, state: State) -> Respon
 
 @router.get(
     "/api/kicks/{robot}/{name}/export",
-    summary="Export a valid stored kick as a joint trajectory (csv, json or npz)",
+    summary="Export a valid stored kick as a joint trajectory (csv, json, npz or ROS 2 YAML), "
+    "in the model's units or the robot's own (its platform's joint map), as a download",
     response_class=Response,
     responses={503: {"description": "every compute slot is busy"}},
 )
@@ -167,32 +164,22 @@ async def export_kick(
     robot: str,
     name: str,
     request: Request,
-    format: Literal["csv", "json", "npz"] = Query(default="csv"),
+    format: Literal["csv", "json", "npz", "ros2"] = Query(default="csv"),
     rate: float | None = Query(default=None, ge=1, le=2000, description="samples/s"),
+    units: Literal["model", "robot"] = Query(
+        default="model", description="model: rad, model joint names; robot: the joint map's"
+    ),
 ) -> Response:
     state = get_state(request)
 
     def work(_: threading.Event) -> tuple[bytes, str]:
         stored = state.store.get(robot, name)
         r = robot_or_error(state, robot)
-        rate_hz = rate or r.control_rate
-        check_samples(stored.kick.duration, rate_hz, "rate")
-        report = validate_kick(stored.kick, r)
-        if not report.ok:
-            raise ApiError(
-                422, "invalid kick", f"{robot}/{name} is invalid: nothing exported", report.errors
-            )
-        return export_bytes(stored.kick, generate(stored.kick, r, rate_hz), format), stored.revision
+        data = export_file(stored.kick, r, format, units, rate, f"{robot}/{name}")
+        return data, stored.revision
 
     data, revision = await run_job(request, f"exporting {robot}/{name}", work)
-    return Response(
-        data,
-        media_type=MEDIA[format],
-        headers={
-            "Content-Disposition": f'attachment; filename="{robot}_{name}.{format}"',
-            "ETag": etag(revision),
-        },
-    )
+    return download(data, robot, name, format, units, {"ETag": etag(revision)})
 
 
 @router.get("/api/schema", summary="The JSON Schema of kick files")
