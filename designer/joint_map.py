@@ -52,6 +52,11 @@ class JointMapError(KickDesignerError):
         return [Problem(self.field, self.message)]
 
 
+class JointMapSpecError(PlatformError, ValueError):
+    """A ``[joint_map]`` value against its rule (raised inside validation, which names the
+    table and field)."""
+
+
 class JointEntrySpec(BaseModel):
     """One model joint on the robot: ``[joint_map.joints]``, ``model_name = {name, id, sign,
     offset_deg}``."""
@@ -83,15 +88,17 @@ class JointMapSpec(BaseModel):
         if self.units == "ticks":
             missing = [f for f in _TICK_FIELDS if f not in given]
             if missing:
-                raise ValueError(f"units 'ticks' needs {', '.join(missing)}")
+                raise JointMapSpecError(f"units 'ticks' needs {', '.join(missing)}")
             assert self.tick_min is not None and self.tick_max is not None
             if not self.tick_min <= (self.tick_centre or 0) <= self.tick_max:
-                raise ValueError(
+                raise JointMapSpecError(
                     f"tick_centre {self.tick_centre}: must be within tick_min {self.tick_min}"
                     f" and tick_max {self.tick_max}"
                 )
         elif given:
-            raise ValueError(f"{', '.join(given)}: only for units 'ticks', not {self.units!r}")
+            raise JointMapSpecError(
+                f"{', '.join(given)}: only for units 'ticks', not {self.units!r}"
+            )
         return self
 
 

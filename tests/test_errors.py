@@ -77,7 +77,7 @@ def test_an_unknown_export_format_is_a_typed_error(darwin: Robot, front_right: K
     with pytest.raises(ExportFormatError) as info:
         export_bytes(front_right, traj, "xml")  # type: ignore[arg-type]
     assert isinstance(info.value, KickDesignerError) and isinstance(info.value, ValueError)
-    assert info.value.message == "format 'xml': choose one of csv, json, npz"
+    assert info.value.message == "format 'xml': choose one of csv, json, npz, ros2"
 
 
 def test_a_controller_without_a_plan_is_a_typed_error(darwin: Robot) -> None:
