@@ -102,7 +102,7 @@ class JointMapSpec(BaseModel):
         return self
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class JointMap:
     """A platform's joint map resolved against its model: one column per model joint, in
     ``model.xml`` order (``model_names``). ``names`` the robot's own names, ``ids`` the servo
