@@ -344,6 +344,11 @@ def _format_validation(error: ValidationError, where: str) -> str:
     lines = []
     for item in error.errors(include_url=False):
         loc = ".".join(str(k) for k in item["loc"])
+        got = item.get("input")
+        if loc.startswith("joint_map.") and isinstance(got, str | int | float | bool):
+            # the joint map's rules name the value that broke them
+            lines.append(f"{where}: {loc}: {str(got)[:80]!r} breaks the rule: {item['msg']}")
+            continue
         lines.append(f"{where}: {loc}: {item['msg']}")
     return "\n".join(lines)
 

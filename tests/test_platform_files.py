@@ -79,16 +79,20 @@ def _edit_joint_map(robots: Path, old: str, new: str) -> None:
         (
             'name = "L_KNEE", id = 14, sign = -1',
             'name = "L_KNEE", id = 14, sign = 2',
-            "joint_map.joints.l_knee.sign: Input should be -1 or 1",
+            "joint_map.joints.l_knee.sign: '2' breaks the rule: Input should be -1 or 1",
         ),
         ("tick_centre = 2048\n", "", "units 'ticks' needs tick_centre"),
         ('units = "ticks"', 'units = "rad"', "tick_min, tick_max: only for units 'ticks'"),
-        ('units = "ticks"', 'units = "steps"', "joint_map.units: Input should be 'rad'"),
+        (
+            'units = "ticks"',
+            'units = "steps"',
+            "joint_map.units: 'steps' breaks the rule: Input should be 'rad', 'deg' or 'ticks'",
+        ),
         ("tick_centre = 2048", "tick_centre = 5000", "tick_centre 5000: must be within"),
         (
             'name = "L_KNEE"',
             'name = "L KNEE"',
-            "joint_map.joints.l_knee.name: String should match pattern",
+            "joint_map.joints.l_knee.name: 'L KNEE' breaks the rule: String should match pattern",
         ),
         ("sign = -1 }", "sign = -1, offset = 3 }", "Extra inputs are not permitted"),
     ],
