@@ -107,7 +107,9 @@ def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray
 
     Pinocchio gives the COM in the torso frame (base at the identity: no quaternion per sample);
     the torso transforms carry it out, vectorised. The same figures, to rounding, as
-    ``pin.centerOfMass`` with the free flyer at each torso pose."""
+    ``pin.centerOfMass`` with the free flyer at each torso pose. One pinocchio call a sample
+    (≈ 1.2 µs): pinocchio 4 has no batched centre of mass (its ``ModelPool`` runs ABA, RNEA and
+    collisions in parallel only)."""
     model = robot.pin_model
     data = _com_data(robot)
     Q = robot.pin_configuration(_IDENTITY_BASE[None], q)
