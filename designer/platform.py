@@ -106,6 +106,30 @@ class SpecValueError(PlatformError, ValueError):
     table and field)."""
 
 
+class GainSpec(BaseModel):
+    model_config = _SPEC
+    alpha: float = Field(ge=0, le=1)
+    gain: float
+    deadband: float = Field(ge=0)
+    max_deg: float = Field(ge=0)
+
+
+class WalkImuSpec(BaseModel):
+    """The walk's gyro feedback (``[walk.imu]``; the authors' ``walk.*ImuParam*``), channels as
+    ``{alpha, gain, deadband, max_deg}`` with gains in rad per rad/s and the deadband in rad:
+    ``ankle`` and ``knee`` turn the pitch rate, ``ankle_roll`` and ``hip_roll`` the roll rate
+    (rad/s, in the support foot's yaw) into offsets of the support leg's joints (of both legs
+    in double support, pitch channels only). ``gyro_factor`` records the authors' raw-unit
+    conversion (designer/walk/README.md)."""
+
+    model_config = _SPEC
+    gyro_factor: float = 1.0
+    ankle: GainSpec
+    knee: GainSpec
+    ankle_roll: GainSpec | None = None
+    hip_roll: GainSpec | None = None
+
+
 class WalkSpec(BaseModel):
     """The analytic-ZMP walk's parameters (``[walk]``; the paper's authors' ``Config_*_Walk``).
 
@@ -141,6 +165,7 @@ class WalkSpec(BaseModel):
     stance_limit_x_m: Range = (-0.10, 0.10)
     stance_limit_y_m: Range = (0.07, 0.20)
     stance_limit_yaw_deg: Range = (0.0, 30.0)
+    imu: WalkImuSpec | None = Field(default=None, description="gyro feedback; None: open loop")
 
     @model_validator(mode="after")
     def _ordered(self) -> WalkSpec:
@@ -195,14 +220,6 @@ class WalkSpec(BaseModel):
             [self.step_delta_x_m, self.step_delta_y_m, np.radians(self.step_delta_yaw_deg)]
         )
         return d / self.t_step_s**2
-
-
-class GainSpec(BaseModel):
-    model_config = _SPEC
-    alpha: float = Field(ge=0, le=1)
-    gain: float
-    deadband: float = Field(ge=0)
-    max_deg: float = Field(ge=0)
 
 
 class StabilizerSpec(BaseModel):

@@ -25,7 +25,7 @@ def test_swing_foot_reaches_the_step_height_at_mid_swing(step):
     poses, _ = foot_poses(step, "right", t)
     mid = (ph1 + ph2) / 2 * step.period
     at_mid, _ = foot_poses(step, "right", [mid])
-    assert step.step_height == 0.035
+    assert step.step_height == load_robot("darwin_op").spec.walk.step_height_m > 0
     assert at_mid[0, 2] == pytest.approx(step.step_height, abs=1e-15)
     assert poses[:, 2].max() == pytest.approx(step.step_height, abs=1e-12)
     assert poses[:, 2].min() == 0.0

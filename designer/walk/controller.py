@@ -20,10 +20,12 @@ with ``com_match`` it is placed so that the model's full-body COM lies over it
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..controllers.stabilizer import Channel
 from ..frames import FloatArray, pose_to_transform
 from ..ik import LegSolution, solver_for
 from ..platform import Robot
@@ -31,8 +33,16 @@ from ..trajectory import center_of_mass
 from .planner import StepPlanner
 from .queue import Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
-from .se2 import pose_relative
+from .se2 import pose_relative, wrap
 from .step import Pose2, Side, Step, other
+
+
+class SensorSample(Protocol):
+    """What the walk reads from the robot: the IMU's angular velocity."""
+
+    @property
+    def gyro(self) -> FloatArray: ...  # rad/s, IMU (torso) frame
+
 
 COMPENSATION_FADE = 0.1
 """Fraction of single support over which the hip roll compensation fades in and out."""
@@ -82,16 +92,86 @@ def match_com(robot: Robot, poses: WalkPoses, iterations: int = COM_ITERATIONS) 
     return replace(poses, torso=torso)
 
 
-class WalkController:
-    """Walks ``robot`` (needs ``[walk]`` with its limits) at a commanded velocity."""
+class GyroFeedback:
+    """The authors' walk gyro feedback (``[walk.imu]``, their ``motion_legs``): the IMU's roll
+    and pitch rates (rad/s), turned into the support foot's yaw, each through a
+    ``{alpha, gain, deadband, max}`` channel (:class:`designer.controllers.stabilizer.Channel`)
+    into offsets (rad) of the support leg's hip roll, knee, ankle pitch and ankle roll; standing,
+    the knee and ankle pitch offsets go to both legs. Signs as the stationary kick's: a forward
+    pitch rate (ω_y > 0) adds to the ankle pitch and knee angles."""
 
-    def __init__(self, robot: Robot, compensate: bool = True, com_match: bool = False) -> None:
+    def __init__(self, robot: Robot) -> None:
+        imu = robot.spec.walk.imu
+        self.robot = robot
+        self.ankle = Channel(imu.ankle) if imu is not None else None
+        self.knee = Channel(imu.knee) if imu is not None else None
+        self.ankle_roll = Channel(imu.ankle_roll) if imu and imu.ankle_roll else None
+        self.hip_roll = Channel(imu.hip_roll) if imu and imu.hip_roll else None
+        self.last = np.zeros(4)  # hip roll, knee, ankle pitch, ankle roll (rad)
+
+    @property
+    def enabled(self) -> bool:
+        return self.ankle is not None
+
+    def reset(self) -> None:
+        for c in (self.ankle, self.knee, self.ankle_roll, self.hip_roll):
+            if c is not None:
+                c.reset()
+        self.last = np.zeros(4)
+
+    def apply(self, q: FloatArray, gyro: ArrayLike, yaw: float, support: str | None) -> None:
+        """Add the feedback to joint targets ``q`` (nj,) rad in place: ``gyro`` (3,) rad/s in
+        the IMU (torso) frame, ``yaw`` the support foot's yaw relative to the torso (rad),
+        ``support`` the support leg (``None``: standing on both)."""
+        w = np.asarray(gyro, dtype=float)
+        c, s = np.cos(yaw), np.sin(yaw)
+        roll = float(w[0] * c - w[1] * s)
+        pitch = float(w[1] * c - w[0] * s)
+
+        def out(ch: Channel | None, x: float) -> float:
+            return ch.update(x) if ch is not None else 0.0
+
+        shift = np.array(
+            [
+                out(self.hip_roll, roll),
+                out(self.knee, pitch),
+                out(self.ankle, pitch),
+                out(self.ankle_roll, roll),
+            ]
+        )
+        self.last = shift
+        index = self.robot.leg_index
+        if support is None:
+            for side in ("left", "right"):
+                q[index[side][3]] += shift[1]
+                q[index[side][4]] += shift[2]
+            return
+        leg = index[support]
+        q[leg[1]] += shift[0]
+        q[leg[3]] += shift[1]
+        q[leg[4]] += shift[2]
+        q[leg[5]] += shift[3]
+
+
+class WalkController:
+    """Walks ``robot`` (needs ``[walk]`` with its limits) at a commanded velocity; with
+    ``feedback`` (and ``[walk.imu]``) the gyro feedback of :class:`GyroFeedback` is added to
+    the joint targets whenever :meth:`step` is given sensors."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        compensate: bool = True,
+        com_match: bool = False,
+        feedback: bool = True,
+    ) -> None:
         spec = robot.spec.walk
         spec.require_limits(f"{robot.id}/platform.toml: walk")
         self.robot = robot
         self.spec = spec
         self.compensate = compensate
         self.com_match = com_match
+        self.feedback = GyroFeedback(robot) if feedback else None
         self.dt = 1.0 / robot.control_rate
         self.planner = StepPlanner(spec)
         self.queue = StepQueue(spec.t_zmp_s)
@@ -109,6 +189,8 @@ class WalkController:
         self.active = False
         self.stopping = False
         self._start_steps = 0
+        if self.feedback is not None:
+            self.feedback.reset()
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None:
         """The walk velocity (m/s, m/s, rad/s) in the feet's midpoint frame, clamped to the
@@ -205,13 +287,25 @@ class WalkController:
             support_side=np.zeros(1, dtype=int),
         )
 
-    def step(self, sensors: object | None = None) -> FloatArray:
+    def step(self, sensors: SensorSample | None = None) -> FloatArray:
         """One control tick: the joint targets (nj,) rad for now, then time moves on by ``dt``.
-        ``sensors`` (gyro, accel) are not used yet: the walk runs open loop."""
+        ``sensors`` (its ``gyro``, rad/s in the IMU frame) feed :class:`GyroFeedback`; without
+        them the walk runs open loop."""
         poses = self.poses()
         if self.com_match:
             poses = match_com(self.robot, poses)
         self.last_poses = poses
         q, _ = joint_targets(self.robot, poses, self.compensate)
+        out = q[0]
+        fb = self.feedback
+        if sensors is not None and fb is not None and fb.enabled:
+            current = self.queue.current
+            support: Side | None = current.step.support if current is not None else None
+            if support is None:
+                yaw = float(wrap(0.5 * (poses.left[0, 5] + poses.right[0, 5]) - poses.torso[0, 5]))
+            else:
+                foot = poses.left if support == "left" else poses.right
+                yaw = float(wrap(foot[0, 5] - poses.torso[0, 5]))
+            fb.apply(out, sensors.gyro, yaw, support)
         self.queue.advance(self.dt, self._next_step)
-        return q[0]
+        return out

@@ -1,0 +1,360 @@
+"""One simulated walk: the :class:`~designer.walk.WalkController` driving the robot in MuJoCo.
+
+The same scene as the kick simulation (:func:`designer.sim.world.scene_for`: the platform on
+turf, the ball parked out of the way), the same servos (:mod:`designer.sim.servo`, the DC motor
+model by default) and sensors (:mod:`designer.sim.sensors`). The robot is placed at the walk's
+stance, let settle for ``SETTLE_S``, then plays the commands in order: each
+:class:`WalkCommand` is a velocity (vx m/s, vy m/s, vyaw rad/s, in the feet's midpoint frame)
+held for ``seconds``; a non-zero command starts the walk (one weight-shift step first), a zero
+command stops it (the feet close and the robot stands), and after the last command the walk is
+stopped and given up to ``STOP_LIMIT_S`` to come to rest. Time 0 is the first command.
+
+The result (:class:`WalkResult`) measures the torso site in the world frame (= the walk's
+stance frame at time 0): straight-line displacement, heading change (unwrapped, so a half turn
+is 180°), mean speed, falls (torso below ``fall_height_m`` or tilted past 45°, as the kick
+simulation judges), and the least margin of the measured centre of pressure inside the
+support polygon of the bearing feet (:class:`designer.sim.support.SupportMeter`, sampled at
+50 Hz, as the kick simulation reports it).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field, replace
+
+import mujoco
+import numpy as np
+
+from ..errors import OptionError
+from ..frames import FloatArray
+from ..limits import check_simulation
+from ..platform import Robot
+from ..walk import WalkController
+from ..walk.controller import joint_targets, match_com
+from ..walk.errors import WalkCommandError
+from . import perturb
+from .perturb import Perturbation
+from .record import Recorder, Recording, qpos_names
+from .run import FALL_TILT_DEG, ZMP_SAMPLE_S, check_timestep, imu_error
+from .sensors import Sensors, read_sensors
+from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
+from .support import SupportMeter
+from .world import SETTLE_S, TIMESTEP_S, Scene, park_ball, place_robot, scene_for
+
+STOP_LIMIT_S = 3.0
+"""After the last command: time allowed for the walk to stop and the robot to come to rest."""
+REST_HOLD_S = 0.3
+"""The robot counts as at rest once the walk has stopped and this time has passed."""
+MAX_COMMANDS = 100
+MAX_COMMAND_SECONDS = 120.0
+
+
+@dataclass(frozen=True)
+class WalkCommand:
+    """Walk at ``vx`` m/s forward, ``vy`` m/s left, ``vyaw`` rad/s (counter-clockwise) for
+    ``seconds`` s; all zero: stand (stop the walk)."""
+
+    vx: float
+    vy: float
+    vyaw: float
+    seconds: float
+
+    @property
+    def moving(self) -> bool:
+        return bool(self.vx or self.vy or self.vyaw)
+
+
+def check_commands(robot: Robot, commands: Sequence[WalkCommand]) -> tuple[WalkCommand, ...]:
+    """``commands`` if every value is a finite number within the platform's walk limits (and the
+    durations positive, at most ``MAX_COMMAND_SECONDS`` each, ``MAX_COMMANDS`` of them), else
+    :class:`designer.walk.errors.WalkCommandError` naming the command, field, value and limit."""
+    if not commands:
+        raise WalkCommandError("commands: give at least one command (VX VY VYAW SECONDS)")
+    if len(commands) > MAX_COMMANDS:
+        raise WalkCommandError(f"commands: {len(commands)} given, at most {MAX_COMMANDS}")
+    lo, hi = robot.spec.walk.velocity_limits
+    units = ("m/s", "m/s", "rad/s")
+    for i, c in enumerate(commands):
+        for k, name in enumerate(("vx", "vy", "vyaw")):
+            v = float(getattr(c, name))
+            if not math.isfinite(v) or not (lo[k] - 1e-9 <= v <= hi[k] + 1e-9):
+                raise WalkCommandError(
+                    f"command {i + 1} {name} {v:g} {units[k]}: must lie within"
+                    f" [{lo[k]:.4g}, {hi[k]:.4g}] {units[k]} ({robot.id}'s [walk] limits)"
+                )
+        s = float(c.seconds)
+        if not (math.isfinite(s) and 0.0 < s <= MAX_COMMAND_SECONDS):
+            raise WalkCommandError(
+                f"command {i + 1} seconds {s:g}: must be > 0 and ≤ {MAX_COMMAND_SECONDS:g} s"
+            )
+    return tuple(commands)
+
+
+def walk_duration(commands: Sequence[WalkCommand]) -> float:
+    """Simulated seconds a walk may take: the commands and the stop allowance (settle apart)."""
+    return float(sum(c.seconds for c in commands)) + STOP_LIMIT_S
+
+
+@dataclass(frozen=True)
+class WalkOptions:
+    """How to run one walk: ``feedback`` the walk's gyro feedback (``[walk.imu]``) on or off;
+    ``compensate`` the authors' hip roll compensation; ``com_match`` place the torso so the
+    model's COM lies over the analytic one (:func:`designer.walk.controller.match_com`);
+    ``perturbation`` a randomised trial's changes (masses, friction, gains, push, gyro error,
+    latency); ``servo_model`` ``"dc"`` or ``"ideal"``; ``timestep`` the physics step (s);
+    ``record`` keep time series."""
+
+    feedback: bool = True
+    compensate: bool = True
+    com_match: bool = False
+    perturbation: Perturbation | None = None
+    servo_model: ServoModel = "dc"
+    timestep: float | None = None
+    record: bool = False
+
+
+@dataclass(frozen=True)
+class WalkResult:
+    """One walk. Lengths m, angles deg, times s (from the first command), speeds m/s.
+
+    ``distance_m`` straight-line displacement of the torso site on the ground from time 0 to
+    the end; ``displacement_m`` the same as (dx, dy) in the start frame (x forward, y left);
+    ``heading_change_deg`` the torso's yaw change (unwrapped, + counter-clockwise);
+    ``mean_speed_mps`` ``distance_m`` over the commanded time; ``fell`` / ``fall_time_s``;
+    ``zmp_margin_min_m`` least signed distance of the measured centre of pressure inside the
+    bearing feet's support polygon (None when never measured); ``steps`` steps played;
+    ``stopped`` the walk had stopped and the robot stood at the end; ``commanded_s`` the
+    commands' total time; ``sim_time_s`` simulated time after settling.
+    """
+
+    robot: str
+    distance_m: float
+    displacement_m: tuple[float, float]
+    heading_change_deg: float
+    mean_speed_mps: float
+    fell: bool
+    fall_time_s: float | None
+    zmp_margin_min_m: float | None
+    steps: int
+    stopped: bool
+    commanded_s: float
+    sim_time_s: float
+    feedback: bool
+    servo_model: str
+    commands: tuple[tuple[float, float, float, float], ...]
+    perturbation: dict[str, object] | None = None
+
+    def to_json(self) -> dict[str, object]:
+        d = asdict(self)
+
+        def num(x: object) -> object:
+            if isinstance(x, float):
+                return round(x, 6) if math.isfinite(x) else None
+            if isinstance(x, (list, tuple)):
+                return [num(v) for v in x]
+            return x
+
+        return {k: num(v) for k, v in d.items()}
+
+
+@dataclass(frozen=True)
+class WalkRun:
+    result: WalkResult
+    recording: Recording | None = field(default=None, repr=False)
+
+
+def _robot_bodies(scene: Scene) -> np.ndarray:
+    bodies = np.arange(1, scene.model.nbody)
+    return bodies[bodies != scene.index.ball_body]
+
+
+def _yaw(xmat: FloatArray) -> float:
+    return math.atan2(float(xmat[3]), float(xmat[0]))
+
+
+def walk_trial_perturbation(robot: Robot, seed: int, index: int, duration_s: float) -> Perturbation:
+    """Trial ``index`` of ``seed``: :func:`designer.sim.perturb.sample`'s masses, friction,
+    gains, gyro bias and noise, latency and lateral push (at a uniform time within the
+    commands' ``duration_s``); the ball is not used."""
+    scene = scene_for(robot)
+    rng = np.random.default_rng([seed, index])
+    z = robot.spec.walk.t_zmp_s**2 * perturb.GRAVITY
+    pert = perturb.sample(rng, robot, scene.model.nbody, scene.model.nu, (0.5, duration_s), z)
+    return replace(pert, ball_offset_m=(0.0, 0.0), ball_bearing_deg=0.0)
+
+
+def simulate_walk(
+    robot: Robot, commands: Sequence[WalkCommand], options: WalkOptions | None = None
+) -> WalkRun:
+    """Walk ``robot`` through ``commands`` in MuJoCo; never raises for what the physics does.
+
+    Raises :class:`designer.walk.errors.WalkCommandError` for a command beyond the limits and
+    :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`."""
+    commands = check_commands(robot, commands)
+    check_simulation(walk_duration(commands), 1, field="commands")
+    opts = options or WalkOptions()
+    pert = opts.perturbation
+    scene = scene_for(robot)
+    ix = scene.index
+    model = scene.new_model()
+    servo_model = check_servo_model(opts.servo_model)
+    params = ServoParams.from_platform(robot, model.nu, servo_model)
+    if pert is not None:
+        pert.apply(model, _robot_bodies(scene))
+        params = params.scaled(pert.kp_scale)
+    apply_servo_params(model, params)
+    ctrl_dt = 1.0 / robot.control_rate
+    dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
+    nsub = max(1, round(ctrl_dt / dt))
+    model.opt.timestep = dt
+    data = mujoco.MjData(model)
+    servo = ServoBank(params, ix.act_of_joint, dt)
+    weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
+
+    walk = WalkController(
+        robot, compensate=opts.compensate, com_match=opts.com_match, feedback=opts.feedback
+    )
+    walk.reset()
+    poses = walk.poses()
+    torso0 = poses.torso[0]
+    if opts.com_match:
+        poses = match_com(robot, poses)
+        torso0 = poses.torso[0]
+    q0 = joint_targets(robot, poses, compensate=False)[0][0]
+    servo.reset(q0)
+    place_robot(scene, model, data, torso0, q0)
+    park_ball(scene, data)
+    data.ctrl[:] = servo.goal
+    mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
+
+    commanded = float(sum(c.seconds for c in commands))
+    limit = commanded + STOP_LIMIT_S
+    n_ticks = math.ceil(limit / ctrl_dt - 1e-9)
+    ends = np.cumsum([c.seconds for c in commands])
+    recorder = Recorder(model, robot, n_ticks + 1) if opts.record else None
+    meter = SupportMeter(scene, weight)
+    fall_cos = math.cos(math.radians(FALL_TILT_DEG))
+    fall_z = robot.spec.fall_height_m
+    zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
+    start_xy = data.site_xpos[ix.torso_site, :2].copy()
+    yaw0 = last_yaw = _yaw(data.xmat[ix.torso_body])
+    turned = 0.0
+    fell_t: float | None = None
+    zmp_min = math.inf
+    gyro_noise = pert.gyro_noise() if pert is not None and pert.gyro_noise_rps > 0 else None
+    delay = pert.sensor_delay_ticks if pert is not None else 0
+    push = pert.push if pert is not None else None
+    seen: list[Sensors] = []
+    stopped_at: float | None = None
+    current = -1
+    t = 0.0
+    tick = 0
+    for tick in range(n_ticks):
+        t = tick * ctrl_dt
+        k = int(np.searchsorted(ends, t + 1e-9, side="right"))
+        if k != current:
+            current = k
+            if k < len(commands) and commands[k].moving:
+                c = commands[k]
+                walk.set_command(c.vx, c.vy, c.vyaw)
+                walk.start()
+            else:
+                walk.stop()
+        sensors = read_sensors(ix, data, t)
+        if pert is not None:
+            sensors = imu_error(sensors, pert, gyro_noise)
+            seen.append(sensors)
+            if len(seen) > delay + 1:
+                seen.pop(0)
+            sensors = seen[0]
+        target = walk.step(sensors)
+        rows = servo.ramp(target, nsub, dt)
+        if push is not None:
+            on = push.active(t)
+            data.xfrc_applied[ix.torso_body, :3] = push.force_n if on else (0.0, 0.0, 0.0)
+        if recorder is not None:
+            cop = meter.measure(model, data)[0]
+            recorder.add(t, data, sensors, target, cop)
+        for j in range(nsub):
+            data.ctrl[:] = rows[j]
+            mujoco.mj_step(model, data)
+        now = t + ctrl_dt
+        yaw = _yaw(data.xmat[ix.torso_body])
+        turned += (yaw - last_yaw + math.pi) % (2 * math.pi) - math.pi
+        last_yaw = yaw
+        if fell_t is None:
+            torso_z = float(data.site_xpos[ix.torso_site][2])
+            if torso_z < fall_z or data.xmat[ix.torso_body][8] < fall_cos:
+                fell_t = now
+                break
+        if tick % zmp_every == 0:
+            margin = meter.measure(model, data)[1]
+            if not math.isnan(margin):
+                zmp_min = min(zmp_min, margin)
+        if k >= len(commands):
+            if not walk.active and walk.current() is None:
+                stopped_at = now if stopped_at is None else stopped_at
+                if now - stopped_at >= REST_HOLD_S:
+                    break
+            else:
+                stopped_at = None
+    data.xfrc_applied[:] = 0.0
+    end_xy = data.site_xpos[ix.torso_site, :2]
+    d = end_xy - start_xy
+    c0, s0 = math.cos(yaw0), math.sin(yaw0)
+    local = (c0 * float(d[0]) + s0 * float(d[1]), -s0 * float(d[0]) + c0 * float(d[1]))
+    distance = float(math.hypot(*d))
+    result = WalkResult(
+        robot=robot.id,
+        distance_m=distance,
+        displacement_m=local,
+        heading_change_deg=math.degrees(turned),
+        mean_speed_mps=distance / commanded,
+        fell=fell_t is not None,
+        fall_time_s=fell_t,
+        zmp_margin_min_m=zmp_min if math.isfinite(zmp_min) else None,
+        steps=len(walk.queue.played()),
+        stopped=fell_t is None and stopped_at is not None,
+        commanded_s=commanded,
+        sim_time_s=t + ctrl_dt,
+        feedback=bool(opts.feedback and robot.spec.walk.imu is not None),
+        servo_model=servo_model,
+        commands=tuple((c.vx, c.vy, c.vyaw, c.seconds) for c in commands),
+        perturbation=pert.to_json() if pert is not None else None,
+    )
+    recording = _recording(recorder, result) if recorder is not None else None
+    return WalkRun(result=result, recording=recording)
+
+
+def _recording(recorder: Recorder, result: WalkResult) -> Recording:
+    """The recorder's arrays (:mod:`designer.sim.record`'s names; ``zmp`` the measured centre of
+    pressure) with the walk's ``result`` JSON, ``robot`` and ``commands`` (n, 4)."""
+    n = recorder.n
+    a = recorder.ball_adr
+    return Recording(
+        arrays={
+            "t": recorder.t[:n].copy(),
+            "qpos": recorder.qpos[:n].copy(),
+            "ctrl": recorder.ctrl[:n].copy(),
+            "ball": recorder.qpos[:n, a : a + 3].copy(),
+            "com": recorder.com[:n].copy(),
+            "zmp": recorder.zmp[:n].copy(),
+            "gyro": recorder.gyro[:n].copy(),
+            "accel": recorder.accel[:n].copy(),
+            "imu_quat": recorder.quat[:n].copy(),
+            "joint_names": np.array(recorder.robot.joint_names),
+            "qpos_names": np.array(qpos_names(recorder.model)),
+            "result": np.array(json.dumps(result.to_json())),
+            "commands": np.array(result.commands, dtype=float).reshape(-1, 4),
+            "robot": np.array(result.robot),
+        }
+    )
+
+
+def check_trials(trials: int) -> int:
+    """``trials`` if a whole number from 1 up, else :class:`OptionError` naming ``trials``."""
+    if not (isinstance(trials, int) and trials >= 1):
+        raise OptionError("trials", f"trials {trials!r}: must be a whole number ≥ 1")
+    return trials
