@@ -32,6 +32,7 @@ COMMANDS = (
     "robustness",
     "render",
     "serve",
+    "walk",
 )
 
 

@@ -27,9 +27,9 @@ from dataclasses import asdict, dataclass, field, replace
 import mujoco
 import numpy as np
 
-from ..errors import OptionError
+from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
-from ..limits import check_simulation
+from ..limits import MAX_SIM_SECONDS
 from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
@@ -95,6 +95,22 @@ def check_commands(robot: Robot, commands: Sequence[WalkCommand]) -> tuple[WalkC
 def walk_duration(commands: Sequence[WalkCommand]) -> float:
     """Simulated seconds a walk may take: the commands and the stop allowance (settle apart)."""
     return float(sum(c.seconds for c in commands)) + STOP_LIMIT_S
+
+
+def check_walk_work(commands: Sequence[WalkCommand], runs: int, field: str) -> float:
+    """Simulated seconds of ``runs`` walks through ``commands`` (with the settle and the stop
+    allowance), or :class:`designer.errors.WorkLimitError` naming ``field`` beyond
+    :data:`designer.limits.MAX_SIM_SECONDS`."""
+    each = walk_duration(commands) + SETTLE_S
+    seconds = each * runs
+    if seconds > MAX_SIM_SECONDS:
+        raise WorkLimitError(
+            field,
+            f"{runs} walk(s) × ({walk_duration(commands) - STOP_LIMIT_S:g} s of commands +"
+            f" {STOP_LIMIT_S + SETTLE_S:g} s settle and stop) = {seconds:g} simulated s;"
+            f" the limit is {MAX_SIM_SECONDS:g} s",
+        )
+    return seconds
 
 
 @dataclass(frozen=True)
@@ -193,7 +209,7 @@ def simulate_walk(
     Raises :class:`designer.walk.errors.WalkCommandError` for a command beyond the limits and
     :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`."""
     commands = check_commands(robot, commands)
-    check_simulation(walk_duration(commands), 1, field="commands")
+    check_walk_work(commands, 1, "commands")
     opts = options or WalkOptions()
     pert = opts.perturbation
     scene = scene_for(robot)
@@ -358,3 +374,55 @@ def check_trials(trials: int) -> int:
     if not (isinstance(trials, int) and trials >= 1):
         raise OptionError("trials", f"trials {trials!r}: must be a whole number ≥ 1")
     return trials
+
+
+@dataclass(frozen=True)
+class WalkTrials:
+    """Randomised trials of one command list: ``runs`` in trial order, and their summary."""
+
+    runs: tuple[WalkResult, ...]
+
+    @property
+    def falls(self) -> int:
+        return sum(r.fell for r in self.runs)
+
+    def to_json(self) -> dict[str, object]:
+        dist = np.array([r.distance_m for r in self.runs])
+        head = np.array([r.heading_change_deg for r in self.runs])
+        return {
+            "trials": len(self.runs),
+            "falls": self.falls,
+            "distance_m": {
+                "mean": round(float(dist.mean()), 6),
+                "std": round(float(dist.std()), 6),
+            },
+            "heading_change_deg": {
+                "mean": round(float(head.mean()), 6),
+                "std": round(float(head.std()), 6),
+            },
+            "runs": [r.to_json() for r in self.runs],
+        }
+
+
+def walk_trials(
+    robot: Robot,
+    commands: Sequence[WalkCommand],
+    trials: int,
+    seed: int = 0,
+    randomize: bool = True,
+    options: WalkOptions | None = None,
+) -> WalkTrials:
+    """``trials`` walks through ``commands``; with ``randomize`` trial ``i`` draws its
+    perturbation from ``numpy.random.default_rng([seed, i])`` (:func:`walk_trial_perturbation`),
+    without it every trial is the nominal walk. Bounded by :data:`designer.limits.MAX_SIM_SECONDS`
+    for all trials together (:class:`designer.errors.WorkLimitError` naming ``trials``)."""
+    commands = check_commands(robot, commands)
+    check_trials(trials)
+    check_walk_work(commands, trials, "trials")
+    opts = options or WalkOptions()
+    duration = float(sum(c.seconds for c in commands))
+    runs = []
+    for i in range(trials):
+        pert = walk_trial_perturbation(robot, seed, i, duration) if randomize else None
+        runs.append(simulate_walk(robot, commands, replace(opts, perturbation=pert)).result)
+    return WalkTrials(runs=tuple(runs))

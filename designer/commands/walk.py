@@ -1,0 +1,136 @@
+"""``kick-designer walk --robot ID --command VX VY VYAW SECONDS ...``: walk in MuJoCo."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import replace
+
+from .common import EXIT_INVALID, EXIT_USAGE, OUTPUT_HELP, check_output, fail, plural, write_output
+
+NAME = "walk"
+HELP = "walk a robot in MuJoCo through velocity commands: distance, heading, speed, falls"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--robot", required=True, metavar="ID", help="platform id (kick-designer robots)"
+    )
+    p.add_argument(
+        "--command",
+        dest="commands",
+        nargs=4,
+        type=float,
+        action="append",
+        required=True,
+        metavar=("VX", "VY", "VYAW", "SECONDS"),
+        help=(
+            "walk at VX m/s forward, VY m/s left, VYAW rad/s (counter-clockwise) for SECONDS s;"
+            " repeat for more (run in order); 0 0 0 stands still (stops the walk); after the last"
+            " the walk stops"
+        ),
+    )
+    p.add_argument("--no-feedback", action="store_true", help="switch the walk's gyro feedback off")
+    p.add_argument(
+        "--trials",
+        type=int,
+        default=1,
+        metavar="N",
+        help="number of runs; more than 1 needs --randomize (N unperturbed runs are identical)",
+    )
+    p.add_argument(
+        "--randomize",
+        action="store_true",
+        help=(
+            "perturb each trial: masses ±10%%, friction ±30%%, gains ±10%%, a side push, gyro"
+            " noise and bias, one control period of sensor latency (designer/sim/README.md)"
+        ),
+    )
+    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--force", action="store_true", help="replace a read-only --record file")
+    p.add_argument(
+        "--record",
+        metavar="OUT.npz",
+        help="save the time series (of the first trial) for playback and plots. "
+        + OUTPUT_HELP.replace("OUT", "OUT.npz"),
+    )
+
+
+def _summary(r: object) -> str:
+    from ..sim.walk_run import WalkResult
+
+    assert isinstance(r, WalkResult)
+    dx, dy = r.displacement_m
+    margin = "n/a" if r.zmp_margin_min_m is None else f"{1000 * r.zmp_margin_min_m:.1f} mm"
+    fell = f"FELL at {r.fall_time_s:.2f} s" if r.fell else "no fall"
+    return (
+        f"{r.robot}: {r.distance_m:.3f} m ({dx:+.3f} forward, {dy:+.3f} left), heading"
+        f" {r.heading_change_deg:+.1f} deg, mean speed {r.mean_speed_mps:.3f} m/s over"
+        f" {r.commanded_s:g} s, {plural(r.steps, 'step')}, {fell},"
+        f" {'stopped' if r.stopped else 'not stopped'}, least CoP margin {margin}"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..platform import load_robot
+    from ..sim.walk_run import (
+        WalkCommand,
+        WalkOptions,
+        check_commands,
+        simulate_walk,
+        walk_trials,
+    )
+    from ..walk.errors import WalkCommandError
+
+    if args.trials < 1:
+        return fail(NAME, f"--trials {args.trials}: must be at least 1")
+    if args.trials > 1 and not args.randomize:
+        return fail(
+            NAME,
+            f"--trials {args.trials} without --randomize would run {args.trials} identical "
+            "walks: add --randomize to perturb each trial",
+            EXIT_USAGE,
+        )
+    if args.record:
+        code = check_output(NAME, args.record, force=args.force)
+        if code:
+            return code
+    robot = load_robot(args.robot, args.robots)
+    commands = [WalkCommand(*c) for c in args.commands]
+    try:
+        check_commands(robot, commands)
+    except WalkCommandError as exc:
+        return fail(NAME, exc.message, EXIT_INVALID)
+    options = WalkOptions(feedback=not args.no_feedback)
+    if args.trials == 1 and not args.randomize:
+        done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
+        if args.record and done.recording is not None:
+            code = write_output(NAME, args.record, done.recording.to_bytes(), force=args.force)
+            if code:
+                return code
+        print(json.dumps(done.result.to_json(), indent=2) if args.json else _summary(done.result))
+        return 0
+    trials = walk_trials(robot, commands, args.trials, args.seed, args.randomize, options)
+    if args.record:
+        from ..sim.walk_run import walk_trial_perturbation
+
+        duration = float(sum(c.seconds for c in commands))
+        pert = walk_trial_perturbation(robot, args.seed, 0, duration)
+        rec = simulate_walk(robot, commands, replace(options, perturbation=pert, record=True))
+        if rec.recording is not None:
+            code = write_output(NAME, args.record, rec.recording.to_bytes(), force=args.force)
+            if code:
+                return code
+    doc = trials.to_json()
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    d, h = doc["distance_m"], doc["heading_change_deg"]
+    assert isinstance(d, dict) and isinstance(h, dict)
+    print(
+        f"{robot.id}: {plural(len(trials.runs), 'trial')} (randomised, seed {args.seed}),"
+        f" {plural(trials.falls, 'fall')}; distance {d['mean']:.3f} ± {d['std']:.3f} m,"
+        f" heading {h['mean']:+.1f} ± {h['std']:.1f} deg"
+    )
+    return 0
