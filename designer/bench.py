@@ -96,3 +96,42 @@ def bench_core(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
         )
     out["n_joints"] = float(len(robot.joint_names))
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_walk(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
+    """Walk figures for ``robot_id``: the walk controller's time per control step (µs, with its
+    gyro feedback, walking at 0.15 m/s), and a walk in MuJoCo (3 s of commands at 0.15 m/s, the
+    settle and the stop included) as a multiple of real time."""
+    from dataclasses import dataclass
+
+    from .sim.walk_run import WalkCommand, simulate_walk
+    from .sim.world import SETTLE_S
+    from .walk import WalkController
+
+    @dataclass(frozen=True)
+    class _Gyro:
+        gyro: np.ndarray
+
+    robot = load_robot(robot_id, robots)
+    walk = WalkController(robot)
+    walk.set_command(0.15, 0.0, 0.0)
+    walk.start()
+    sensors = _Gyro(np.array([0.05, -0.05, 0.0]))
+    for _ in range(50):  # past the start step
+        walk.step(sensors)
+    n = 500
+    step_s = timed(lambda: [walk.step(sensors) for _ in range(n)], 3) / n
+    commands = [WalkCommand(0.15, 0.0, 0.0, 3.0)]
+    wall = np.inf
+    sim_s = 0.0
+    for _ in range(2):
+        t0 = time.perf_counter()
+        result = simulate_walk(robot, commands).result
+        wall = min(wall, time.perf_counter() - t0)
+        sim_s = result.sim_time_s + SETTLE_S
+    out = {
+        "walk_controller_step_us": step_s * 1e6,
+        "walk_sim_x_realtime": sim_s / wall,
+        "walk_sim_distance_m": result.distance_m,
+    }
+    return {k: float(np.round(v, 4)) for k, v in out.items()}
