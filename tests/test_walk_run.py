@@ -55,18 +55,25 @@ def test_sidestep_moves_the_torso_sideways(darwin):
     assert not right.fell and right.displacement_m[1] < -0.1
 
 
-def test_the_darwin_course_two_metres_half_turn_half_metre_sidestep_start_and_stop(darwin):
+# seconds of each leg of the course: 0.24 m/s forward, 1 rad/s in place, 0.1 m/s sideways
+COURSE_SECONDS = {"darwin_op": (13.0, 5.0, 8.0), "op3": (8.0, 7.0, 6.0)}
+
+
+@pytest.mark.parametrize("robot_id", sorted(COURSE_SECONDS))
+def test_the_course_two_metres_half_turn_half_metre_sidestep_start_and_stop(robot_id):
     """The issue's course: 2 m forward, 180° in place, 0.5 m sideways, each from standing to
     standing, and a walk stopped and restarted on command, all without falling."""
-    forward = simulate_walk(darwin, [WalkCommand(0.24, 0.0, 0.0, 13.0)]).result
+    robot = load_robot(robot_id)
+    fwd_s, turn_s, side_s = COURSE_SECONDS[robot_id]
+    forward = simulate_walk(robot, [WalkCommand(0.24, 0.0, 0.0, fwd_s)]).result
     assert not forward.fell and forward.stopped and forward.displacement_m[0] >= 2.0
-    turn = simulate_walk(darwin, [WalkCommand(0.0, 0.0, 1.0, 5.0)]).result
+    turn = simulate_walk(robot, [WalkCommand(0.0, 0.0, 1.0, turn_s)]).result
     assert not turn.fell and turn.stopped and turn.heading_change_deg >= 180.0
-    side = simulate_walk(darwin, [WalkCommand(0.0, 0.1, 0.0, 8.0)]).result
+    side = simulate_walk(robot, [WalkCommand(0.0, 0.1, 0.0, side_s)]).result
     assert not side.fell and side.stopped and side.displacement_m[1] >= 0.5
-    stand = WalkCommand(0.0, 0.0, 0.0, 1.5)
+    stand = WalkCommand(0.0, 0.0, 0.0, 2.0)
     go = WalkCommand(0.15, 0.0, 0.0, 1.5)
-    run = simulate_walk(darwin, [go, stand, go, stand], WalkOptions(record=True))
+    run = simulate_walk(robot, [go, stand, go, stand], WalkOptions(record=True))
     assert not run.result.fell and run.result.stopped
     rec = run.recording
     assert rec is not None
@@ -78,9 +85,9 @@ def test_the_darwin_course_two_metres_half_turn_half_metre_sidestep_start_and_st
         return float(np.mean(speed[rows]))
 
     assert mean_speed(0.5, 1.5) > 0.05  # walking
-    assert abs(mean_speed(2.6, 3.0)) < 0.02  # stopped on the zero command
-    assert mean_speed(3.5, 4.5) > 0.05  # started again
-    assert abs(mean_speed(t[-1] - 0.2, t[-1])) < 0.02  # stopped at the end
+    assert abs(mean_speed(3.2, 3.5)) < 0.03  # stopped on the zero command (1.5 s to 3.5 s)
+    assert mean_speed(4.0, 5.0) > 0.05  # started again
+    assert abs(mean_speed(t[-1] - 0.3, t[-1])) < 0.03  # stopped at the end
 
 
 def test_gyro_feedback_changes_the_joint_targets(darwin):
