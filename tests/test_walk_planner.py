@@ -41,10 +41,10 @@ def test_walk_table_refuses_bad_values_naming_them(spec):
 
 
 def test_platform_without_velocity_limits_is_refused_by_name():
-    op3 = load_robot("op3")
-    assert op3.spec.walk.step_limit_x_m is None
-    with pytest.raises(PlatformError, match=r"op3/platform\.toml: walk\.step_limit_x_m: not set"):
-        WalkController(op3)
+    nao = load_robot("nao")
+    assert nao.spec.walk.step_limit_x_m is None
+    with pytest.raises(PlatformError, match=r"nao/platform\.toml: walk\.step_limit_x_m: not set"):
+        WalkController(nao)
 
 
 def test_commands_are_clamped_to_the_velocity_limits(spec):
