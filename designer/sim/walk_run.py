@@ -34,6 +34,7 @@ from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError
+from ..walk.step import Side, Step
 from . import perturb
 from .perturb import Perturbation
 from .record import Recorder, Recording, qpos_names
@@ -120,7 +121,9 @@ class WalkOptions:
     model's COM lies over the analytic one (:func:`designer.walk.controller.match_com`);
     ``perturbation`` a randomised trial's changes (masses, friction, gains, push, gyro error,
     latency); ``servo_model`` ``"dc"`` or ``"ideal"``; ``timestep`` the physics step (s);
-    ``record`` keep time series."""
+    ``record`` keep time series; ``kick`` ``(time s, foot)``: a front walk-kick
+    (:meth:`designer.walk.WalkController.kick`) triggered at that time, with a ball put in front
+    of the kick foot where the kick step will meet it (see :func:`place_kick_ball`)."""
 
     feedback: bool = True
     compensate: bool = True
@@ -129,6 +132,7 @@ class WalkOptions:
     servo_model: ServoModel = "dc"
     timestep: float | None = None
     record: bool = False
+    kick: tuple[float, Side] | None = None
 
 
 @dataclass(frozen=True)
@@ -161,6 +165,9 @@ class WalkResult:
     servo_model: str
     commands: tuple[tuple[float, float, float, float], ...]
     perturbation: dict[str, object] | None = None
+    ball_distance_m: float | None = None
+    ball_direction_deg: float | None = None
+    ball_contact_s: float | None = None
 
     def to_json(self) -> dict[str, object]:
         d = asdict(self)
@@ -199,6 +206,41 @@ def walk_trial_perturbation(robot: Robot, seed: int, index: int, duration_s: flo
     z = robot.spec.walk.t_zmp_s**2 * perturb.GRAVITY
     pert = perturb.sample(rng, robot, scene.model.nbody, scene.model.nu, (0.5, duration_s), z)
     return replace(pert, ball_offset_m=(0.0, 0.0), ball_bearing_deg=0.0)
+
+
+BALL_CONTACT_BEFORE_M = 0.01
+"""The ball is put this far behind where the kick foot's toe is at its peak speed: the foot
+meets it just before (the ball's place is known exactly, as after perfect alignment)."""
+
+
+def place_kick_ball(
+    scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, planned_torso: FloatArray, step: Step
+) -> FloatArray:
+    """Put the ball at rest where the kick ``step``'s swing foot meets it: its ``via`` pose
+    (walk frame) carried into the world by the robot's actual torso pose against the planned
+    one (``planned_torso`` (6,) now), the ball's centre ``BALL_CONTACT_BEFORE_M`` short of
+    touching the toe line. Returns the centre (3,), m."""
+    ix = scene.index
+    assert step.via is not None
+    torso_xy = data.site_xpos[ix.torso_site, :2]
+    yaw = _yaw(data.xmat[ix.torso_body])
+    dyaw = yaw - float(planned_torso[5])
+    c, s = math.cos(dyaw), math.sin(dyaw)
+    rel = np.asarray(step.via[:2]) - np.asarray(planned_torso[:2])
+    via_xy = torso_xy + np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1]])
+    via_yaw = step.via[2] + dyaw
+    poly = scene.robot.foot_polygon(step.swing)
+    reach = float(poly[:, 0].max()) + scene.ball_radius - BALL_CONTACT_BEFORE_M
+    centre = np.array(
+        [via_xy[0] + reach * math.cos(via_yaw), via_xy[1] + reach * math.sin(via_yaw), 0.0]
+    )
+    centre[2] = scene.ball_radius
+    a, d = ix.ball_qpos, ix.ball_dof
+    data.qpos[a : a + 3] = centre
+    data.qpos[a + 3 : a + 7] = (1.0, 0.0, 0.0, 0.0)
+    data.qvel[d : d + 6] = 0.0
+    mujoco.mj_forward(model, data)
+    return centre
 
 
 def simulate_walk(
@@ -267,8 +309,23 @@ def simulate_walk(
     current = -1
     t = 0.0
     tick = 0
+    kick_at = opts.kick[0] if opts.kick is not None else None
+    ball0: FloatArray | None = None
+    kick_yaw = 0.0
+    contact_t: float | None = None
+    a, bd = ix.ball_qpos, ix.ball_dof
+    touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
+    touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
     for tick in range(n_ticks):
         t = tick * ctrl_dt
+        if opts.kick is not None and kick_at is not None and t >= kick_at - 1e-9:
+            walk.kick(opts.kick[1])
+            kick_at = None
+        if opts.kick is not None and ball0 is None and kick_at is None:
+            step = next((s for s in walk.queue.pending if s.via is not None), None)
+            if step is not None and walk.last_poses is not None:
+                ball0 = place_kick_ball(scene, model, data, walk.last_poses.torso[0], step)
+                kick_yaw = _yaw(data.xmat[ix.torso_body])
         k = int(np.searchsorted(ends, t + 1e-9, side="right"))
         if k != current:
             current = k
@@ -296,6 +353,10 @@ def simulate_walk(
         for j in range(nsub):
             data.ctrl[:] = rows[j]
             mujoco.mj_step(model, data)
+            if ball0 is not None and contact_t is None and data.ncon:
+                g = data.contact.geom[: data.ncon]
+                if touches[g[:, 0], g[:, 1]].any():
+                    contact_t = t + (j + 1) * dt
         now = t + ctrl_dt
         yaw = _yaw(data.xmat[ix.torso_body])
         turned += (yaw - last_yaw + math.pi) % (2 * math.pi) - math.pi
@@ -322,6 +383,13 @@ def simulate_walk(
     c0, s0 = math.cos(yaw0), math.sin(yaw0)
     local = (c0 * float(d[0]) + s0 * float(d[1]), -s0 * float(d[0]) + c0 * float(d[1]))
     distance = float(math.hypot(*d))
+    ball_distance = ball_direction = None
+    if ball0 is not None:
+        travel = data.qpos[a : a + 2] - ball0[:2]
+        ball_distance = float(math.hypot(*travel))
+        heading = math.atan2(float(travel[1]), float(travel[0])) - kick_yaw
+        ball_direction = math.degrees((heading + math.pi) % (2 * math.pi) - math.pi)
+    del bd
     result = WalkResult(
         robot=robot.id,
         distance_m=distance,
@@ -339,6 +407,9 @@ def simulate_walk(
         servo_model=servo_model,
         commands=tuple((c.vx, c.vy, c.vyaw, c.seconds) for c in commands),
         perturbation=pert.to_json() if pert is not None else None,
+        ball_distance_m=ball_distance,
+        ball_direction_deg=ball_direction,
+        ball_contact_s=contact_t,
     )
     recording = _recording(recorder, result) if recorder is not None else None
     return WalkRun(result=result, recording=recording)

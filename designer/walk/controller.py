@@ -19,6 +19,7 @@ with ``com_match`` it is placed so that the model's full-body COM lies over it
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import replace
 from typing import Protocol
 
@@ -30,6 +31,8 @@ from ..frames import FloatArray, pose_to_transform
 from ..ik import LegSolution, solver_for
 from ..platform import Robot
 from ..trajectory import center_of_mass
+from .errors import WalkError
+from .kick import FrontWalkKick, front_kick_steps
 from .planner import StepPlanner
 from .queue import Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
@@ -189,6 +192,9 @@ class WalkController:
         self.active = False
         self.stopping = False
         self._start_steps = 0
+        self._kick: Side | None = None
+        self._kick_spec: FrontWalkKick | None = None
+        self._script: deque[Step] = deque()
         if self.feedback is not None:
             self.feedback.reset()
 
@@ -207,6 +213,24 @@ class WalkController:
     def stop(self) -> None:
         """Stop: slow down, close the feet, come to rest."""
         self.stopping = True
+
+    def kick(self, foot: Side, kick: FrontWalkKick | None = None) -> None:
+        """Front walk-kick with ``foot`` (paper section IV; :mod:`designer.walk.kick`): its
+        steps are queued as soon as a step on ``foot`` comes next (at most one normal step
+        first), then walking resumes at the command. Starts the walk when standing."""
+        if foot not in ("left", "right"):
+            raise WalkError(f"kick foot {foot!r}: must be 'left' or 'right'")
+        self._kick = foot
+        self._kick_spec = kick
+        self.start()
+
+    @property
+    def kicking(self) -> bool:
+        """True from :meth:`kick` until the kick's last step has been played."""
+        current = self.queue.current
+        busy = current is not None and current.step.kind.startswith("kick")
+        pending = any(s.kind.startswith("kick") for s in self.queue.pending)
+        return self._kick is not None or bool(self._script) or busy or pending
 
     @property
     def time(self) -> float:
@@ -231,8 +255,15 @@ class WalkController:
         """The step after the last queued one, or ``None`` (standing, or stopped)."""
         if not self.active:
             return None
+        if self._script:
+            return self._script.popleft()
         left, right, torso, last = self._tail()
         support: Side = "left" if last is None else other(last)
+        if self._kick is not None and self._start_steps == 0 and support == self._kick:
+            steps = front_kick_steps(self.planner, self._kick, left, right, torso, self._kick_spec)
+            self._kick = None
+            self._script.extend(steps[1:])
+            return steps[0]
         if self._start_steps > 0:
             self._start_steps -= 1
             return self.planner.step(

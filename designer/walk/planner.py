@@ -128,7 +128,36 @@ class StepPlanner:
             target = pose_global((0.0, sign * 2 * self.spec.foot_y_m, 0.0), base)
         else:
             target = self.swing_target(support, left, right, velocity)
-        point = self.support_point(support, left if support == "left" else right)
+        return self.step_to(
+            support, left, right, torso, target, period=period, step_height=step_height, kind=kind
+        )
+
+    def step_to(
+        self,
+        support: Side,
+        left: ArrayLike,
+        right: ArrayLike,
+        torso: ArrayLike,
+        target: ArrayLike,
+        *,
+        period: float | None = None,
+        step_height: float | None = None,
+        kind: str = "walk",
+        support_mod: tuple[float, float] = (0.0, 0.0),
+        via: ArrayLike | None = None,
+        strike_phase: float = 0.6,
+    ) -> Step:
+        """The step on ``support`` that puts the swing foot at planar pose ``target`` (3,), no
+        limits applied; ``support_mod`` (x forward, y outward from the body's middle; m) moves
+        the single-support ZMP point in the support sole's frame; ``via`` makes it a kick step
+        (:class:`~designer.walk.step.Step`)."""
+        left, right = np.asarray(left, dtype=float), np.asarray(right, dtype=float)
+        swing = other(support)
+        base = left if support == "left" else right
+        outward = 1.0 if support == "left" else -1.0
+        point = pose_global(
+            (support_mod[0], outward * support_mod[1], 0.0), self.support_point(support, base)
+        )
         zmp = (float(point[0]), float(point[1]))
         left_end = target if swing == "left" else left
         right_end = target if swing == "right" else right
@@ -145,4 +174,6 @@ class StepPlanner:
             step_height=self.spec.step_height_m if step_height is None else step_height,
             ph_single=self.spec.ph_single,
             kind=kind,
+            via=None if via is None else _pose(via),
+            strike_phase=strike_phase,
         )

@@ -29,7 +29,10 @@ class Step:
     feet (L_i, R_i, L_{i+1}, R_{i+1}); ``torso_start``/``torso_end`` C_i and C_{i+1} (x, y of
     the COM point, yaw of the torso); ``zmp`` the support point (x, y), m; ``step_height`` the
     swing foot's lift at mid-swing (m; 0 for a weight shift in place); ``ph_single`` the
-    single-support phase (φ1, φ2); ``kind`` a label (``walk``, ``start``, ``stop``, ...).
+    single-support phase (φ1, φ2); ``kind`` a label (``walk``, ``start``, ``stop``,
+    ``kick``, ...). A kick step (the walk-kick, paper section IV) also has ``via``: the swing
+    foot's planar pose where it meets the ball, reached at single-support phase
+    ``strike_phase`` at its peak speed (:func:`designer.walk.swing.foot_poses`).
     """
 
     support: Side
@@ -44,6 +47,8 @@ class Step:
     step_height: float
     ph_single: tuple[float, float]
     kind: str = "walk"
+    via: Pose2 | None = None
+    strike_phase: float = 0.6
 
     @property
     def swing(self) -> Side:

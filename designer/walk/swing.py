@@ -41,9 +41,78 @@ def lift_profile(s: FloatArray) -> tuple[FloatArray, FloatArray]:
     return 64 * s**3 * (1 - s) ** 3, 192 * s**2 * (1 - s) ** 2 * (1 - 2 * s)
 
 
+def strike_profile(u: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """g(u) = 2u³ − u⁴ and dg/du on [0, 1]: from rest (zero velocity and acceleration) to the
+    end at its peak rate 2 (twice the mean) with zero acceleration: a foot that meets the ball
+    at its fastest."""
+    return 2 * u**3 - u**4, 6 * u**2 - 4 * u**3
+
+
+def brake_profile(w: FloatArray, v0: float) -> tuple[FloatArray, FloatArray]:
+    """The quintic b(w) on [0, 1] with b(0) = 0, b'(0) = ``v0``, b''(0) = 0 and b(1) = 1,
+    b'(1) = b''(1) = 0 (w and b in units of the span, v0 in span per unit w), and db/dw: the
+    follow-through after the strike, braking to rest at the landing pose."""
+    # b = v0·w + c3·w³ + c4·w⁴ + c5·w⁵ with the three end conditions
+    A = np.array([[1.0, 1.0, 1.0], [3.0, 4.0, 5.0], [6.0, 12.0, 20.0]])
+    c3, c4, c5 = np.linalg.solve(A, np.array([1.0 - v0, -v0, 0.0]))
+    b = v0 * w + c3 * w**3 + c4 * w**4 + c5 * w**5
+    db = v0 + 3 * c3 * w**2 + 4 * c4 * w**3 + 5 * c5 * w**4
+    return b, db
+
+
+def kick_poses(step: Step, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """(poses, velocities) (n, 6) of a kick step's swing foot: in single support it goes from
+    its start pose to ``step.via`` by :func:`strike_profile` (at its peak speed when it gets
+    there, at phase ``strike_phase``), then on by :func:`brake_profile` (its velocity carried
+    on, braked to rest) to its end pose; it lifts as a walking step does."""
+    assert step.via is not None
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    start = np.asarray(step.foot_start(step.swing), dtype=float)
+    via = np.asarray(step.via, dtype=float)
+    end = np.asarray(step.foot_end(step.swing), dtype=float)
+    s, rate = single_support_phase(step, t)
+    sk = step.strike_phase
+    first = s < sk
+    u = np.clip(s / sk, 0.0, 1.0)
+    w = np.clip((s - sk) / (1.0 - sk), 0.0, 1.0)
+    d1 = via - start
+    d1[2] = wrap(d1[2])
+    d2 = end - via
+    d2[2] = wrap(d2[2])
+    g, dg = strike_profile(u)
+    # the strike's velocity at the ball (per unit s), as a multiple of the brake span (per unit w)
+    v_strike = 2.0 * d1 / sk * (1.0 - sk)
+    poses = np.zeros((len(t), 6))
+    vel = np.zeros((len(t), 6))
+    out = np.zeros((len(t), 3))
+    dout = np.zeros((len(t), 3))
+    out[first] = start + g[first, None] * d1
+    dout[first] = (dg[first, None] / sk) * d1
+    later = ~first
+    for k in range(3):
+        span = d2[k]
+        if abs(span) > 1e-12:
+            b, db = brake_profile(w[later], float(v_strike[k] / span))
+            out[later, k] = via[k] + b * span
+            dout[later, k] = db * span / (1.0 - sk)
+        else:  # no net motion on this axis: the strike velocity braked to rest and back
+            v = float(v_strike[k])
+            ww = w[later]
+            out[later, k] = via[k] + v * ww * (1 - ww) ** 3
+            dout[later, k] = v * ((1 - ww) ** 3 - 3 * ww * (1 - ww) ** 2) / (1.0 - sk)
+    out[:, 2] = wrap(out[:, 2])
+    v_lift, dv = lift_profile(s)
+    poses[:, [0, 1, 5]] = out
+    poses[:, 2] = step.step_height * v_lift
+    vel[:, [0, 1, 5]] = dout * rate[:, None]
+    vel[:, 2] = step.step_height * dv * rate
+    return poses, vel
+
+
 def foot_poses(step: Step, side: Side, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """(poses, velocities) (n, 6) of foot ``side`` during ``step`` at times ``t`` (n,) s: the
-    support foot stays at its start pose; the swing foot follows the curves above."""
+    support foot stays at its start pose; the swing foot follows the curves above (a kick
+    step's, :func:`kick_poses`)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     start, end = np.asarray(step.foot_start(side)), np.asarray(step.foot_end(side))
     poses = np.zeros((len(t), 6))
@@ -51,6 +120,8 @@ def foot_poses(step: Step, side: Side, t: ArrayLike) -> tuple[FloatArray, FloatA
     if side == step.support:
         poses[:, [0, 1, 5]] = start
         return poses, vel
+    if step.via is not None:
+        return kick_poses(step, t)
     s, rate = single_support_phase(step, t)
     h, dh = ground_profile(s)
     v, dv = lift_profile(s)

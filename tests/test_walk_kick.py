@@ -1,0 +1,99 @@
+"""The front walk-kick (paper section IV): its steps in the queue, the kick foot's swing, and
+the kick in MuJoCo."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from designer import load_robot
+from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
+from designer.walk import StepPlanner, WalkController
+from designer.walk.errors import WalkError
+from designer.walk.kick import FrontWalkKick, front_kick_steps
+from designer.walk.se2 import pose_relative
+from designer.walk.swing import foot_poses
+
+
+@pytest.fixture(scope="module")
+def darwin():
+    return load_robot("darwin_op")
+
+
+def test_kick_steps_follow_the_authors_sequence(darwin):
+    planner = StepPlanner(darwin.spec.walk)
+    left, right = planner.stance()
+    torso = planner.torso_point(left, right)
+    k = FrontWalkKick()
+    support, kick, after = front_kick_steps(planner, "right", left, right, torso, k)
+    assert (support.support, kick.support, after.support) == ("right", "left", "right")
+    assert support.period == 0.30 and kick.period == 0.40
+    assert kick.via is not None and kick.kind == "kick" and support.via is None
+    # offsets from the foot standing
+    np.testing.assert_allclose(pose_relative(support.left_end, right)[0], k.support_ahead)
+    np.testing.assert_allclose(pose_relative(kick.via, kick.left_start)[0], k.strike_ahead)
+    np.testing.assert_allclose(pose_relative(kick.right_end, kick.left_start)[0], k.land_ahead)
+    # the ZMP of the kick step moved forward and outward (left, for the left support foot)
+    sx, sy = kick.zmp
+    base = np.array(kick.left_start[:2])
+    assert sx - base[0] == pytest.approx(planner.spec.support_x_m + 0.02)
+    assert sy - base[1] == pytest.approx(planner.spec.support_y_m + 0.02)
+
+
+def test_kick_foot_is_fastest_at_the_ball(darwin):
+    planner = StepPlanner(darwin.spec.walk)
+    left, right = planner.stance()
+    _, kick, _ = front_kick_steps(planner, "right", left, right, planner.torso_point(left, right))
+    t = np.linspace(0.0, kick.period, 4001)
+    poses, vel = foot_poses(kick, "right", t)
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    ph1, ph2 = kick.ph_single
+    t_strike = (ph1 + kick.strike_phase * (ph2 - ph1)) * kick.period
+    i = int(np.argmax(speed))
+    assert t[i] == pytest.approx(t_strike, abs=2e-3)  # the speed peaks at the ball
+    at = foot_poses(kick, "right", [t_strike])[0][0]
+    assert kick.via is not None
+    np.testing.assert_allclose(at[[0, 1]], kick.via[:2], atol=1e-12)
+    # velocity is continuous (finite differences agree) and zero at lift-off and landing
+    np.testing.assert_allclose(np.gradient(poses[:, 0], t), vel[:, 0], atol=0.02 * speed.max())
+    assert np.allclose(vel[[0, -1]], 0.0)
+    np.testing.assert_allclose(poses[-1, [0, 1, 5]], kick.right_end, atol=1e-12)
+
+
+def test_the_kick_enters_the_queue_and_walking_resumes(darwin):
+    walk = WalkController(darwin)
+    walk.set_command(0.1, 0.0, 0.0)
+    walk.start()
+    for _ in range(60):
+        walk.step()
+    walk.kick("left")
+    assert walk.kicking
+    kinds = []
+    for _ in range(250):
+        walk.step()
+        current = walk.current()
+        kinds.append(current.step.kind if current else None)
+    seen = [k for i, k in enumerate(kinds) if i == 0 or k != kinds[i - 1]]
+    i = seen.index("kick_support")
+    assert seen[i : i + 4] == ["kick_support", "kick", "kick_after", "walk"]
+    assert seen.index("kick_support") <= 2  # at most one normal step first
+    assert not walk.kicking and walk.active
+    with pytest.raises(WalkError, match="kick foot"):
+        walk.kick("middle")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("foot", ["right", "left"])
+def test_walk_kick_moves_the_ball_forward_without_falling(darwin, foot):
+    run = simulate_walk(
+        darwin, [WalkCommand(0.1, 0.0, 0.0, 4.0)], WalkOptions(kick=(1.5, foot), record=True)
+    )
+    r = run.result
+    assert not r.fell and r.stopped
+    assert r.ball_contact_s is not None and 1.5 < r.ball_contact_s < 3.0
+    assert r.ball_distance_m is not None and r.ball_distance_m > 0.08
+    assert r.ball_direction_deg is not None and abs(r.ball_direction_deg) < 15.0
+    # walking resumed after the kick: the torso moves on
+    assert run.recording is not None
+    t, x = run.recording.arrays["t"], run.recording.arrays["qpos"][:, 0]
+    after = (t > r.ball_contact_s + 0.5) & (t < 4.0)
+    assert float(np.polyfit(t[after], x[after], 1)[0]) > 0.04
