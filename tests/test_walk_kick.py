@@ -79,7 +79,7 @@ def test_the_kick_enters_the_queue_and_walking_resumes(darwin):
     assert seen.index("kick_support") <= 2  # at most one normal step first
     assert not walk.kicking and walk.active
     with pytest.raises(WalkError, match="kick foot"):
-        walk.kick("middle")  # type: ignore[arg-type]
+        walk.kick("middle")
 
 
 @pytest.mark.parametrize("foot", ["right", "left"])
