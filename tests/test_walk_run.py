@@ -139,5 +139,8 @@ def test_walk_command_json_and_errors(capsys, tmp_path):
     assert main(["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"] * 1
                 + ["--trials", "3"]) == 2  # fmt: skip
     assert "--randomize" in capsys.readouterr().err
+    assert main(["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"]
+                + ["--kick", "9", "right"]) == 2  # fmt: skip
+    assert "--kick TIME 9" in capsys.readouterr().err
     assert main(["walk", "--robot", "nosuch", "--command", "0.1", "0", "0", "1"]) == 2
     assert "unknown robot" in capsys.readouterr().err

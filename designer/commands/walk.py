@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from dataclasses import replace
 
 from .common import EXIT_INVALID, EXIT_USAGE, OUTPUT_HELP, check_output, fail, plural, write_output
@@ -28,6 +29,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             "walk at VX m/s forward, VY m/s left, VYAW rad/s (counter-clockwise) for SECONDS s;"
             " repeat for more (run in order); 0 0 0 stands still (stops the walk); after the last"
             " the walk stops"
+        ),
+    )
+    p.add_argument(
+        "--kick",
+        nargs=2,
+        metavar=("TIME", "FOOT"),
+        default=None,
+        help=(
+            "a front walk-kick with FOOT (left or right) triggered TIME s after the first"
+            " command, at a ball put where the kick step meets it"
         ),
     )
     p.add_argument("--no-feedback", action="store_true", help="switch the walk's gyro feedback off")
@@ -64,11 +75,18 @@ def _summary(r: object) -> str:
     dx, dy = r.displacement_m
     margin = "n/a" if r.zmp_margin_min_m is None else f"{1000 * r.zmp_margin_min_m:.1f} mm"
     fell = f"FELL at {r.fall_time_s:.2f} s" if r.fell else "no fall"
+    ball = ""
+    if r.ball_distance_m is not None:
+        touched = (
+            "never touched" if r.ball_contact_s is None else f"hit at {r.ball_contact_s:.2f} s"
+        )
+        direction = r.ball_direction_deg or 0.0
+        ball = f"; ball {r.ball_distance_m:.3f} m at {direction:+.1f} deg ({touched})"
     return (
         f"{r.robot}: {r.distance_m:.3f} m ({dx:+.3f} forward, {dy:+.3f} left), heading"
         f" {r.heading_change_deg:+.1f} deg, mean speed {r.mean_speed_mps:.3f} m/s over"
         f" {r.commanded_s:g} s, {plural(r.steps, 'step')}, {fell},"
-        f" {'stopped' if r.stopped else 'not stopped'}, least CoP margin {margin}"
+        f" {'stopped' if r.stopped else 'not stopped'}, least CoP margin {margin}{ball}"
     )
 
 
@@ -102,7 +120,20 @@ def run(args: argparse.Namespace) -> int:
         check_commands(robot, commands)
     except WalkCommandError as exc:
         return fail(NAME, exc.message, EXIT_INVALID)
-    options = WalkOptions(feedback=not args.no_feedback)
+    kick = None
+    if args.kick is not None:
+        when, foot = args.kick
+        try:
+            at = float(when)
+        except ValueError:
+            at = math.nan
+        total = sum(c.seconds for c in commands)
+        if not (math.isfinite(at) and 0.0 <= at <= total):
+            return fail(NAME, f"--kick TIME {when}: must be a number from 0 to {total:g} s")
+        if foot not in ("left", "right"):
+            return fail(NAME, f"--kick FOOT {foot!r}: must be left or right")
+        kick = (at, foot)
+    options = WalkOptions(feedback=not args.no_feedback, kick=kick)
     if args.trials == 1 and not args.randomize:
         done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
         if args.record and done.recording is not None:
