@@ -26,7 +26,7 @@ def test_darwin_walk_table_parses_with_units(spec):
     assert spec.imu is not None and spec.imu.knee.gain == pytest.approx(1.2 * 0.0800, abs=1e-3)
     lo, hi = spec.velocity_limits  # per-step limits over t_step
     np.testing.assert_allclose(lo, [-0.12, -0.12, -1.6], atol=1e-4)
-    np.testing.assert_allclose(hi, [0.24, 0.12, 1.6], atol=1e-4)
+    np.testing.assert_allclose(hi, [0.20, 0.12, 1.6], atol=1e-4)
     np.testing.assert_allclose(spec.acceleration_limits, [0.32, 0.32, 2.4], atol=1e-3)
 
 

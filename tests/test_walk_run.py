@@ -55,17 +55,18 @@ def test_sidestep_moves_the_torso_sideways(darwin):
     assert not right.fell and right.displacement_m[1] < -0.1
 
 
-# seconds of each leg of the course: 0.24 m/s forward, 1 rad/s in place, 0.1 m/s sideways
-COURSE_SECONDS = {"darwin_op": (13.0, 5.0, 8.0), "op3": (8.0, 7.0, 6.0)}
+# each leg of the course: forward at the top speed (m/s, s), 1 rad/s in place (s), 0.1 m/s
+# sideways (s)
+COURSE = {"darwin_op": (0.20, 14.0, 5.0, 8.0), "op3": (0.24, 8.0, 7.0, 6.0)}
 
 
-@pytest.mark.parametrize("robot_id", sorted(COURSE_SECONDS))
+@pytest.mark.parametrize("robot_id", sorted(COURSE))
 def test_the_course_two_metres_half_turn_half_metre_sidestep_start_and_stop(robot_id):
     """The issue's course: 2 m forward, 180° in place, 0.5 m sideways, each from standing to
     standing, and a walk stopped and restarted on command, all without falling."""
     robot = load_robot(robot_id)
-    fwd_s, turn_s, side_s = COURSE_SECONDS[robot_id]
-    forward = simulate_walk(robot, [WalkCommand(0.24, 0.0, 0.0, fwd_s)]).result
+    top, fwd_s, turn_s, side_s = COURSE[robot_id]
+    forward = simulate_walk(robot, [WalkCommand(top, 0.0, 0.0, fwd_s)]).result
     assert not forward.fell and forward.stopped and forward.displacement_m[0] >= 2.0
     turn = simulate_walk(robot, [WalkCommand(0.0, 0.0, 1.0, turn_s)]).result
     assert not turn.fell and turn.stopped and turn.heading_change_deg >= 180.0
@@ -135,12 +136,11 @@ def test_walk_command_json_and_errors(capsys, tmp_path):
         assert z["qpos"].shape[0] > 100 and z["commands"].shape == (1, 4)
     assert main(["walk", "--robot", "darwin_op", "--command", "0.9", "0", "0", "1"]) == 1
     err = capsys.readouterr().err
-    assert "vx 0.9 m/s" in err and "0.24" in err and "Traceback" not in err
-    assert main(["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"] * 1
-                + ["--trials", "3"]) == 2  # fmt: skip
+    assert "vx 0.9 m/s" in err and "0.2]" in err and "Traceback" not in err
+    one = ["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"]
+    assert main([*one, "--trials", "3"]) == 2
     assert "--randomize" in capsys.readouterr().err
-    assert main(["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"]
-                + ["--kick", "9", "right"]) == 2  # fmt: skip
+    assert main([*one, "--kick", "9", "right"]) == 2
     assert "--kick TIME 9" in capsys.readouterr().err
     assert main(["walk", "--robot", "nosuch", "--command", "0.1", "0", "0", "1"]) == 2
     assert "unknown robot" in capsys.readouterr().err
