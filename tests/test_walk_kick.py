@@ -82,10 +82,13 @@ def test_the_kick_enters_the_queue_and_walking_resumes(darwin):
         walk.kick("middle")
 
 
-@pytest.mark.parametrize("foot", ["right", "left"])
-def test_walk_kick_moves_the_ball_forward_without_falling(darwin, foot):
+@pytest.mark.parametrize(
+    ("robot_id", "foot"), [("darwin_op", "right"), ("darwin_op", "left"), ("op3", "right")]
+)
+def test_walk_kick_moves_the_ball_forward_without_falling(robot_id, foot):
+    robot = load_robot(robot_id)
     run = simulate_walk(
-        darwin, [WalkCommand(0.1, 0.0, 0.0, 4.0)], WalkOptions(kick=(1.5, foot), record=True)
+        robot, [WalkCommand(0.1, 0.0, 0.0, 4.0)], WalkOptions(kick=(1.5, foot), record=True)
     )
     r = run.result
     assert not r.fell and r.stopped

@@ -123,6 +123,17 @@ def test_randomised_trials_are_seeded(darwin):
     assert a.runs[0].perturbation is not None
 
 
+def test_a_few_randomised_trials_walk_without_falling(darwin):
+    """The bench's 20 trials in small: perturbed masses, friction, gains, a side push, gyro
+    error and latency; a short walk at 0.15 m/s stands them all."""
+    trials = walk_trials(darwin, [WalkCommand(0.15, 0.0, 0.0, 2.0)], 3, seed=1)
+    assert trials.falls == 0
+    assert all(r.perturbation is not None and r.perturbation["push"] for r in trials.runs)
+    assert all(r.displacement_m[0] > 0.1 for r in trials.runs)
+    doc = trials.to_json()
+    assert doc["trials"] == 3 and doc["falls"] == 0 and len(doc["runs"]) == 3  # type: ignore[arg-type]
+
+
 def test_walk_command_json_and_errors(capsys, tmp_path):
     out = tmp_path / "walk.npz"
     args = ["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1", "--json"]
