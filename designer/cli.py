@@ -33,6 +33,7 @@ COMMANDS = (
     "render",
     "serve",
     "preview_gains",
+    "walk",
 )
 
 
