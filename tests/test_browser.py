@@ -84,14 +84,14 @@ def set_number(page: Any, label: str, value: float, nth: int = 0) -> None:
 def test_edit_duration_plots_save(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     assert tab.session.kick.name == "front_right"
-    old_plot_end = float(tab.plot_x.data[0][-1])
+    old_plot_end = float(tab.plots.h.x.data[0][-1])
     old_duration = tab.session.kick.elements[0].duration
     set_number(page, "Duration (s)", 0.9)
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.9, "the duration edit")
     # the server regenerated: plots and timeline cover the longer kick
-    wait_for(lambda: float(tab.plot_x.data[0][-1]) > old_plot_end + 0.25, "the plots to refresh")
-    assert float(tab.plot_x.data[0][-1]) == pytest.approx(old_plot_end + 0.9 - old_duration, 0.02)
-    assert tab.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
+    wait_for(lambda: float(tab.plots.h.x.data[0][-1]) > old_plot_end + 0.25, "the plots to refresh")
+    assert float(tab.plots.h.x.data[0][-1]) == pytest.approx(old_plot_end + 0.9 - old_duration, 0.02)
+    assert tab.player.h.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
     page.get_by_text("unsaved changes").first.wait_for(timeout=30000)
     # save through the GUI: the file on disk changes, through the store's revision check
     page.get_by_role("button", name="Save", exact=True).first.click()
@@ -163,18 +163,18 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
     page.get_by_role("tab", name="Edit").click()
     set_number(page, "Duration (s)", 0.65)
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.65, "an edit during the run")
-    wait_for(lambda: tab.sim_outcome is not None, "the simulation result", timeout=120)
-    assert tab.sim_outcome is not None
-    assert "distance_m" in tab.sim_outcome.figures
+    wait_for(lambda: tab.simulate.outcome is not None, "the simulation result", timeout=120)
+    assert tab.simulate.outcome is not None
+    assert "distance_m" in tab.simulate.outcome.figures
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
     page.get_by_text("distance_m").first.wait_for(timeout=30000)
     # undo back to the simulated kick: the simulated robot and ball play back
     tab.session.undo()
     with tab.lock:
-        tab.show_simulated = True
+        tab.simulate.show = True
         tab.refresh(validate=False)
-    assert tab._sim_visible()
+    assert tab.sim_visible()
     assert tab.view.sim_ball.visible
 
 
@@ -194,7 +194,7 @@ def text_field(page: Any, label: str) -> Any:
 
 def test_profile_dropdown_shows_the_elements_own(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
-    assert tuple(tab.fields["profile"].options) == ("smooth", "swing", "joint_swing")
+    assert tuple(tab.element.h.fields["profile"].options) == ("smooth", "swing", "joint_swing")
     for _ in range(3):
         page.get_by_role("button", name="▶", exact=True).click()
     wait_for(lambda: tab.session.selected == 3, "element 3 (the strike) selected")
@@ -215,7 +215,7 @@ def test_mirror_then_save_as_asks_before_replacing(designer: Any, page: Any) -> 
     # the name the kick was opened under, typed back: Save as asks, Cancel writes nothing
     name.fill("front_right")
     name.press("Enter")
-    wait_for(lambda: tab.new_name.value == "front_right", "the typed name")
+    wait_for(lambda: tab.files.h.new_name.value == "front_right", "the typed name")
     page.get_by_role("button", name="Save as", exact=True).click()
     page.get_by_text("Replace darwin_op/front_right?").wait_for(timeout=30000)
     page.get_by_role("button", name="Cancel", exact=True).click()
@@ -256,22 +256,22 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_role("button", name="Simulate", exact=True).click()
-    wait_for(lambda: tab.sim_outcome is not None, "the simulation", timeout=120)
+    wait_for(lambda: tab.simulate.outcome is not None, "the simulation", timeout=120)
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
-    outcome = tab.sim_outcome
+    outcome = tab.simulate.outcome
     kick_end = tab.session.kick.duration
     assert outcome.t[-1] > kick_end + 1.0  # the ball rolls on after the kick
-    wait_for(lambda: tab.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range")
-    assert "valid" in tab.status.content  # the header keeps its validation state
+    wait_for(lambda: tab.player.h.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range")
+    assert "valid" in tab.header.h.status.content  # the header keeps its validation state
     # Play from just before the kick's end runs on past it
     with tab.lock:
-        tab.t_now = kick_end - 0.1
+        tab.player.t = kick_end - 0.1
     page.get_by_role("button", name="Play", exact=True).click()
-    wait_for(lambda: tab.t_now > kick_end + 0.3, "playback past the kick's end", timeout=20)
+    wait_for(lambda: tab.player.t > kick_end + 0.3, "playback past the kick's end", timeout=20)
     # the slider follows the playback a frame later
-    wait_for(lambda: tab.scrubber.value > kick_end + 0.2, "the slider past the kick's end")
+    wait_for(lambda: tab.player.h.scrubber.value > kick_end + 0.2, "the slider past the kick's end")
     page.get_by_role("button", name="Pause", exact=True).click()
-    wait_for(lambda: not tab.playing, "pause")
+    wait_for(lambda: not tab.player.playing, "pause")
     assert tab.view.sim_ball.visible
     # an edit: the result is marked out of date and the simulated robot and ball hidden
     page.get_by_role("tab", name="Edit").click()
@@ -280,7 +280,7 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_text("Out of date").first.wait_for(timeout=30000)
     assert not tab.view.sim_ball.visible
-    assert tab.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
+    assert tab.player.h.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
 
 
 def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None:

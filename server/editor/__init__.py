@@ -1,0 +1,21 @@
+"""The viser editor: one :class:`EditorTab` per browser tab, built in ``on_client_connect``.
+
+The package holds one module per part of a tab: :mod:`.tab` (the wiring: session, scene, lock,
+refresh), :mod:`.player` (the timeline and playback), :mod:`.context` (what all tabs share),
+:mod:`.common` (labels, the page's script) and one module per panel in :mod:`.panels`
+(``header``, ``kick_table``, ``element``, ``plots``, ``check``, ``simulate``, ``files``), each
+with its GUI handles in a frozen dataclass.
+"""
+
+from .common import BEFOREUNLOAD_SCRIPT, UNSAVED_CHECK, UNSAVED_TEXT
+from .context import EditorContext
+from .tab import EditorTab, install
+
+__all__ = [
+    "BEFOREUNLOAD_SCRIPT",
+    "UNSAVED_CHECK",
+    "UNSAVED_TEXT",
+    "EditorContext",
+    "EditorTab",
+    "install",
+]

@@ -1,0 +1,94 @@
+"""The Check tab: the validation report (errors, warnings, COM and ZMP margins) and one button
+per problem that selects its element and moves the timeline to the element's start."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import viser
+
+from ..common import count, short
+
+if TYPE_CHECKING:
+    from ..tab import EditorTab
+
+MAX_PROBLEM_BUTTONS = 16
+
+
+@dataclass(frozen=True)
+class CheckHandles:
+    report: viser.GuiMarkdownHandle
+    problems: tuple[viser.GuiButtonHandle, ...]
+
+
+class Check:
+    """Validates the session's kick and shows the report."""
+
+    def __init__(self, tab: EditorTab) -> None:
+        self.tab = tab
+        gui = tab.client.gui
+        self.h = CheckHandles(
+            report=gui.add_markdown(""),
+            problems=tuple(
+                gui.add_button(f"problem {i}", visible=False) for i in range(MAX_PROBLEM_BUTTONS)
+            ),
+        )
+        for i, b in enumerate(self.h.problems):
+            b.on_click(tab.guard(self._problem_click(i)))
+        self._elements: list[int | None] = [None] * MAX_PROBLEM_BUTTONS
+
+    def _problem_click(self, i: int) -> Callable[[Any], None]:
+        def cb(_: Any) -> None:
+            tab = self.tab
+            element = self._elements[i]
+            if element is not None and element < len(tab.session.kick.elements):
+                tab.session.select(element)
+                traj = tab.session.preview(validate=False).traj
+                tab.player.t = float(traj.boundaries[element])
+                tab.refresh()
+
+        return cb
+
+    def refresh(self) -> None:
+        """Validate (cached by the session) and show the report, the table's problem counts and
+        the header's state."""
+        tab = self.tab
+        report = tab.session.preview(validate=True).report
+        assert report is not None
+        items = [*report.errors, *report.warnings]
+        lines = []
+        if report.ok and not report.warnings:
+            lines.append("**valid**, no warnings")
+        else:
+            lines.append(
+                f"{'**valid**' if report.ok else '**INVALID**'}: "
+                f"{count(len(report.errors), 'error')}, "
+                f"{count(len(report.warnings), 'warning')}"
+            )
+        margins = [
+            f"{what} margin min {value * 1000:.1f} mm"
+            for what, value in (("COM", report.com_margin_min_m), ("ZMP", report.zmp_margin_min_m))
+            if value is not None
+        ]
+        if margins:
+            lines.append(", ".join(margins))
+        for p in items:
+            tag = "error" if p.severity == "error" else "warning"
+            lines.append(f"- **{tag}** `{p.path or '(kick)'}`: {p.message}")
+        with tab.client.atomic():
+            self.h.report.content = "\n".join(lines)
+            for i, b in enumerate(self.h.problems):
+                if i < len(items):
+                    p = items[i]
+                    mark = "[error]" if p.severity == "error" else "[warning]"
+                    where = f"E{p.element}" if p.element is not None else "kick"
+                    b.label = short(f"{mark} {where} · {p.path}: {p.message}", 60)
+                    b.hint = p.message
+                    b.visible = True
+                    self._elements[i] = p.element
+                else:
+                    b.visible = False
+            tab.kick_table.update(report.errors + report.warnings)
+            tab.header.update(report)

@@ -1,0 +1,90 @@
+"""The header: the status line (robot / kick, revision, unsaved, validity), the message line
+and the Undo / Redo / Save buttons."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
+
+import viser
+
+from ..common import MAX_MESSAGE_CHARS, UNSAVED_TEXT, count, pick, short
+
+if TYPE_CHECKING:
+    from ..tab import EditorTab
+
+TopButton = Literal["Undo", "Redo", "Save"]
+TOP_BUTTONS: tuple[TopButton, ...] = get_args(TopButton)
+
+
+@dataclass(frozen=True)
+class HeaderHandles:
+    status: viser.GuiMarkdownHandle
+    message: viser.GuiMarkdownHandle
+    buttons: viser.GuiButtonGroupHandle
+
+
+class Header:
+    """Status, message and the top buttons of one tab."""
+
+    def __init__(self, tab: EditorTab) -> None:
+        self.tab = tab
+        gui = tab.client.gui
+        self.last_message = ""
+        self.h = HeaderHandles(
+            status=gui.add_markdown(""),
+            message=gui.add_markdown(""),
+            buttons=gui.add_button_group("Edit", TOP_BUTTONS),
+        )
+        self.h.buttons.on_click(tab.guard(self._on_click))
+
+    def _on_click(self, event: Any) -> None:
+        tab = self.tab
+        which = pick(event.target.value, TOP_BUTTONS)
+        match which:
+            case "Undo":
+                self.undo()
+            case "Redo":
+                self.redo()
+            case "Save":
+                tab.files.save()
+            case _:
+                assert_never(which)
+
+    def undo(self) -> None:
+        if not self.tab.session.undo():
+            self.say("nothing to undo")
+        self.tab.refresh()
+
+    def redo(self) -> None:
+        if not self.tab.session.redo():
+            self.say("nothing to redo")
+        self.tab.refresh()
+
+    def say(self, text: str, error: bool = False) -> None:
+        """Show a message in the panel (and as a notification for errors)."""
+        text = short(text, MAX_MESSAGE_CHARS)
+        self.last_message = text
+        self.h.message.content = (f"**! {text}**" if error else f"*{text}*") if text else ""
+        if error:
+            self.tab.client.add_notification(
+                "Refused" if "refused" in text.lower() else "Problem",
+                text,
+                color="red",
+                auto_close_seconds=8.0,
+            )
+
+    def update(self, report: Any = None) -> None:
+        """The status line: robot / name, revision, unsaved changes, and the validation state
+        (``report``, else the current kick's when it has been validated)."""
+        s = self.tab.session
+        report = report if report is not None else s.preview(validate=False).report
+        rev = s.origin.revision if s.origin else "not saved"
+        dirty = f" · **{UNSAVED_TEXT}**" if s.dirty else ""
+        state = ""
+        if report is not None:
+            state = " · valid" if report.ok else f" · **{count(len(report.errors), 'error')}**"
+        self.h.status.content = (
+            f"**{s.robot.id} / {s.kick.name}** ({s.kick.type}, {s.kick.kick_foot} foot, "
+            f"{s.kick.duration:.2f} s) · revision `{rev}`{dirty}{state}"
+        )

@@ -1,0 +1,105 @@
+"""The timeline of one tab: the time slider, Play/Pause and the "now" line, and the playback
+thread that moves the time at wall-clock speed (:data:`PLAY_FPS` frames a second)."""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import viser
+
+if TYPE_CHECKING:
+    from .tab import EditorTab
+
+PLAY_FPS = 30.0
+
+
+@dataclass(frozen=True)
+class TimelineHandles:
+    scrubber: viser.GuiSliderHandle[float]
+    play: viser.GuiButtonHandle
+    now: viser.GuiMarkdownHandle
+
+
+class Player:
+    """The tab's time ``t`` (s, 0 at the kick command) and its playback."""
+
+    def __init__(self, tab: EditorTab) -> None:
+        self.tab = tab
+        self.t = 0.0
+        self.playing = False
+        self._thread: threading.Thread | None = None
+        gui = tab.client.gui
+        with gui.add_folder("Timeline"):
+            self.h = TimelineHandles(
+                scrubber=gui.add_slider("Time (s)", min=0.0, max=1.0, step=0.01, initial_value=0.0),
+                play=gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY),
+                now=gui.add_markdown(""),
+            )
+        self.h.scrubber.on_update(tab.guard(self._on_scrub))
+        self.h.play.on_click(tab.guard(lambda _: self.toggle()))
+
+    def set_range(self, end: float, rate: float) -> None:
+        """The slider's range, 0…``end`` s, in steps of one sample at ``rate`` Hz."""
+        self.h.scrubber.max = max(end, 0.01)
+        self.h.scrubber.step = 1.0 / rate
+        self.t = min(self.t, end)
+
+    def show(self, t: float, text: str) -> None:
+        """Put the slider at ``t`` and the "now" line to ``text``."""
+        self.h.scrubber.value = round(t, 4)
+        self.h.now.content = text
+
+    def _on_scrub(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.t = float(event.target.value)
+        with self.tab.client.atomic():
+            self.tab.show_time(self.t)
+            self.tab.kick_table.update()
+
+    def _set_button(self, playing: bool) -> None:
+        self.h.play.label = "Pause" if playing else "Play"
+        self.h.play.icon = viser.Icon.PLAYER_PAUSE if playing else viser.Icon.PLAYER_PLAY
+
+    def toggle(self) -> None:
+        """Play from the current time (from 0 when at the end), or pause."""
+        if self.playing:
+            self.playing = False
+            self._set_button(False)
+            return
+        self.playing = True
+        self._set_button(True)
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._thread.start()
+
+    def stop(self) -> None:
+        self.playing = False
+
+    def _loop(self) -> None:
+        tab = self.tab
+        start_wall = time.monotonic()
+        with tab.lock:
+            duration = tab.timeline_end()
+            start_t = 0.0 if self.t >= duration - 1e-6 else self.t
+        while self.playing:
+            t = start_t + (time.monotonic() - start_wall)
+            with tab.lock:
+                if t >= duration:
+                    t = duration
+                self.t = t
+                try:
+                    with tab.client.atomic():
+                        tab.show_time(t)
+                        tab.kick_table.update()
+                except Exception:
+                    self.playing = False
+                    return
+            if t >= duration:
+                with tab.lock:
+                    self.playing = False
+                    self._set_button(False)
+                return
+            time.sleep(1.0 / PLAY_FPS)

@@ -1,0 +1,251 @@
+"""One browser tab of the editor: its session, scene, panels and timeline, and their wiring.
+
+Every handle is made on ``client.gui`` / ``client.scene``, so tabs never share state; each tab
+owns an :class:`~server.session.EditorSession` (its copy of the kick, undo/redo) and a lock
+(``lock``) that every callback, the playback thread and the simulation's worker take. Handles
+are created once per tab (each panel's in its ``__init__``) and updated in place; an edit
+regenerates the trajectory and sends the plots, robot, markers and table in one
+``client.atomic()`` batch, then validates and updates the Check panel.
+
+Layout: the header (status, message, Undo/Redo/Save), the timeline, then the tabs of
+:data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields), *Plots*,
+*Check*, *Simulate* and *File*. The Live tab (issue 10) is added to :data:`TABS` as its own
+module, ``panels/live.py``.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+import viser
+
+from designer.errors import KickDesignerError
+from designer.platform import list_robots, load_robot
+
+from ..scene import RobotView
+from ..session import EditError, EditorSession
+from ..store import StoreError
+from .context import EditorContext
+from .panels.check import Check
+from .panels.element import ElementPanel
+from .panels.files import Files
+from .panels.header import Header
+from .panels.kick_table import KickTable
+from .panels.plots import Plots
+from .panels.simulate import Simulate
+from .player import Player
+
+
+class EditorTab:
+    """The GUI, scene and session of one browser tab."""
+
+    def __init__(self, client: viser.ClientHandle, ctx: EditorContext) -> None:
+        self.client = client
+        self.ctx = ctx
+        self.lock = threading.RLock()
+        self.closed = threading.Event()
+        self.session, opening_problem = self._initial_session()
+        client.scene.set_up_direction("+z")
+        size = self.session.robot.leg_length / 0.22
+        client.camera.position = (0.55 * size, -0.75 * size, 0.45 * size)
+        client.camera.look_at = (0.0, 0.0, 0.14 * size)
+        self.view = RobotView(client, self.session.robot, self._on_gizmo)
+        gui = client.gui
+        gui.configure_theme(control_width="large", dark_mode=False)
+        self.header = Header(self)
+        self.player = Player(self)
+        tabs = gui.add_tab_group()
+        with tabs.add_tab("Edit", viser.Icon.PENCIL):
+            self.kick_table = KickTable(self)
+            self.element = ElementPanel(self)
+        with tabs.add_tab("Plots", viser.Icon.CHART_LINE):
+            self.plots = Plots(self)
+        with tabs.add_tab("Check", viser.Icon.CHECKLIST):
+            self.check = Check(self)
+        with tabs.add_tab("Simulate", viser.Icon.BALL_FOOTBALL):
+            self.simulate = Simulate(self)
+        with tabs.add_tab("File", viser.Icon.FOLDER):
+            self.files = Files(self)
+        self.refresh()
+        if opening_problem:
+            self.say(opening_problem, error=True)
+
+    def _initial_session(self) -> tuple[EditorSession, str]:
+        """The session on the kick asked for (the landing page's link, else the default), or a
+        new kick and the reason the one asked for could not be opened."""
+        wanted = self.ctx.take_pending() or (self.ctx.default_robot, self.ctx.default_kick)
+        try:
+            return EditorSession.open(self.ctx.store, *wanted, robots_dir=self.ctx.robots_dir), ""
+        except (StoreError, KickDesignerError) as exc:
+            problem = exc.message if isinstance(exc, StoreError | EditError) else str(exc)
+            robot_id = wanted[0] if wanted[0] in list_robots(self.ctx.robots_dir) else None
+            robot_id = robot_id or list_robots(self.ctx.robots_dir)[0]
+            robot = load_robot(robot_id, self.ctx.robots_dir)
+            session = EditorSession.blank(robot, robots_dir=self.ctx.robots_dir)
+            return session, f"{wanted[0]}/{wanted[1]} not opened: {problem}"
+
+    # ------------------------------------------------------------------ callback plumbing
+
+    def guard(self, fn: Callable[[Any], None]) -> Callable[[Any], None]:
+        """Run a callback under the tab lock; user-visible errors become messages."""
+
+        def cb(event: Any) -> None:
+            with self.lock:
+                try:
+                    fn(event)
+                except EditError as exc:
+                    self.say(exc.message, error=True)
+                    self.refresh()
+                except StoreError as exc:
+                    self.say(exc.message, error=True)
+                except KickDesignerError as exc:
+                    self.say(str(exc), error=True)
+
+        return cb
+
+    def on_input(self, fn: Callable[[Any], None]) -> Callable[[Any], None]:
+        """A callback for an input: acts only on the user's changes, not the server's."""
+
+        def cb(event: Any) -> None:
+            if event.client is None:
+                return
+            fn(event.target.value)
+            self.refresh()
+
+        return self.guard(cb)
+
+    def say(self, text: str, error: bool = False) -> None:
+        """Show a message in the header (and as a notification for errors)."""
+        self.header.say(text, error)
+
+    @property
+    def last_message(self) -> str:
+        return self.header.last_message
+
+    def edit_field(self, path: str, value: Any) -> float:
+        """Set a field of the selected element (see :meth:`ElementPanel.edit`); returns the
+        edit-to-preview time, s."""
+        return self.element.edit(path, value)
+
+    # ------------------------------------------------------------------ refresh
+
+    def refresh(self, validate: bool = True) -> None:
+        """Regenerate and redraw: plots, robot, markers, path, gizmos, table, fields, the
+        simulation panel (marked out of date after an edit) and every field showing the name."""
+        s = self.session
+        traj = s.preview(validate=False).traj
+        with self.client.atomic():
+            self.player.set_range(self.timeline_end(), traj.rate)
+            self.plots.update()
+            self.view.show_path(s.kick, traj)
+            self.view.place_gizmos(s.kick, s.selected)
+            self.show_time(self.player.t)
+            self.kick_table.update()
+            self.element.update()
+            self.kick_table.update_kick_fields()
+            self.header.update()
+            self.simulate.update()
+            self.files.follow_name()
+        self.client.flush()
+        if validate:
+            self.refresh_validation()
+
+    def refresh_validation(self) -> None:
+        self.check.refresh()
+
+    def sim_visible(self) -> bool:
+        """True when the simulated robot is shown: asked for, and simulated on this kick."""
+        return self.simulate.visible()
+
+    def timeline_end(self) -> float:
+        """The timeline's end, s: the kick, or the simulated recording when it is shown."""
+        end = float(self.session.preview(validate=False).traj.t[-1])
+        o = self.simulate.outcome
+        if self.sim_visible() and o is not None and o.t is not None:
+            end = max(end, float(o.t[-1]))
+        return end
+
+    def show_time(self, t: float) -> None:
+        """Show time ``t`` (s, up to the timeline's end): the preview at its sample (its last
+        after the kick's end) and the simulated robot and ball when shown."""
+        s = self.session
+        traj = s.preview(validate=False).traj
+        t = float(np.clip(t, 0.0, self.timeline_end()))
+        k = int(np.clip(round(t * traj.rate), 0, len(traj.t) - 1))
+        o = self.simulate.outcome
+        if self.sim_visible() and o is not None and o.t is not None:
+            j = int(np.clip(np.searchsorted(o.t, t), 0, len(o.t) - 1))
+            self.view.show_sim(
+                o.qpos[j] if o.qpos is not None else None, o.ball[j] if o.ball is not None else None
+            )
+        else:
+            self.view.show_sim(None, None)
+        self.view.show_sample(s.kick, traj, k)  # the kinematic preview, beside the simulation
+        e = int(traj.element[k])
+        label = s.kick.elements[e].label or ""
+        after = " (after the kick: the simulated ball rolls on)" if t > traj.t[-1] + 1e-9 else ""
+        self.player.show(t, f"t = {t:.2f} s · element **{e}** {label}{after}")
+
+    # ------------------------------------------------------------------ session changes
+
+    def replace_session(self, session: EditorSession) -> None:
+        """Edit ``session`` from now on (Open, New): the simulation is dropped, time is 0."""
+        old_robot = self.session.robot
+        self.session = session
+        self.simulate.forget()
+        self.player.t = 0.0
+        if session.robot is not old_robot:
+            self.robot_changed()
+        self.refresh()
+
+    def robot_changed(self) -> None:
+        """Rebuild what depends on the robot: its scene, the joint picker, the robot picker."""
+        self.view.build(self.session.robot)
+        self.plots.robot_changed()
+        self.files.robot_changed()
+
+    def _on_gizmo(self, body: str, phase: str, pose: tuple[float, ...]) -> None:
+        with self.lock:
+            s = self.session
+            if phase == "start":
+                s.end_gesture()
+                return
+            try:
+                s.set_pose(s.selected, body, pose, coalesce=("drag", s.selected, body))
+                self.say("")
+            except EditError as exc:
+                self.say(exc.message, error=phase == "end")
+                self.view.place_gizmos(s.kick, s.selected)  # snap back: refused, visibly
+            if phase == "end":
+                s.end_gesture()
+            self.refresh(validate=phase == "end")
+
+    # ------------------------------------------------------------------ teardown
+
+    def close(self) -> None:
+        self.player.stop()
+        self.closed.set()  # a running simulation starts no further trial
+
+
+def install(server: viser.ViserServer, ctx: EditorContext) -> None:
+    """Give every tab that connects to ``server`` its own :class:`EditorTab`."""
+
+    @server.on_client_connect
+    def _(client: viser.ClientHandle) -> None:
+        tab = EditorTab(client, ctx)
+        with ctx.lock:
+            ctx.tabs[client.client_id] = tab
+        if client.client_id not in server.get_clients():  # it closed while being built
+            with ctx.lock:
+                ctx.tabs.pop(client.client_id, None)
+            tab.close()
+
+    @server.on_client_disconnect
+    def _(client: viser.ClientHandle) -> None:
+        with ctx.lock:
+            tab = ctx.tabs.pop(client.client_id, None)
+        if tab is not None:
+            tab.close()
