@@ -90,7 +90,9 @@ def test_edit_duration_plots_save(designer: Any, page: Any) -> None:
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.9, "the duration edit")
     # the server regenerated: plots and timeline cover the longer kick
     wait_for(lambda: float(tab.plots.h.x.data[0][-1]) > old_plot_end + 0.25, "the plots to refresh")
-    assert float(tab.plots.h.x.data[0][-1]) == pytest.approx(old_plot_end + 0.9 - old_duration, 0.02)
+    assert float(tab.plots.h.x.data[0][-1]) == pytest.approx(
+        old_plot_end + 0.9 - old_duration, 0.02
+    )
     assert tab.player.h.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
     page.get_by_text("unsaved changes").first.wait_for(timeout=30000)
     # save through the GUI: the file on disk changes, through the store's revision check
@@ -261,7 +263,9 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     outcome = tab.simulate.outcome
     kick_end = tab.session.kick.duration
     assert outcome.t[-1] > kick_end + 1.0  # the ball rolls on after the kick
-    wait_for(lambda: tab.player.h.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range")
+    wait_for(
+        lambda: tab.player.h.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range"
+    )
     assert "valid" in tab.header.h.status.content  # the header keeps its validation state
     # Play from just before the kick's end runs on past it
     with tab.lock:
@@ -308,3 +312,44 @@ def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None
         for c in contexts:
             c.close()
         d.stop()
+
+
+def simulate_tab_robustness(page: Any) -> None:
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_text("Robustness", exact=True).first.click()  # open the folder
+    page.get_by_role("button", name="Robustness", exact=True).wait_for(timeout=30000)
+
+
+def test_robustness_heat_map_appears_after_the_run(designer: Any, page: Any) -> None:
+    from server.editor.panels.robustness import GRIDS
+
+    tab = open_editor(designer, page)
+    quick = next(iter(GRIDS))  # the nominal ball and one push: 6 runs
+    with tab.lock:
+        tab.robustness.h.grid.value = quick
+    simulate_tab_robustness(page)
+    images_before = page.locator("img").count()
+    page.get_by_role("button", name="Robustness", exact=True).click()
+    wait_for(lambda: tab.robustness.report is not None, "the robustness grid", timeout=180)
+    report = tab.robustness.report
+    assert report.placement_distance_m.shape == (2, 1, 1)
+    assert report.push_distance_m.shape == (2, 2, 1, 1)
+    page.get_by_text("side pushes:").first.wait_for(timeout=30000)
+    wait_for(lambda: page.locator("img").count() > images_before, "the heat map image")
+    assert tab.robustness.h.image.visible
+    assert tab.robustness.h.image.image.shape[0] > 100  # the plot, not the 1-pixel placeholder
+    assert designer.context.jobs.running == 0  # its compute slot is given back
+
+
+def test_robustness_run_can_be_cancelled(designer: Any, page: Any) -> None:
+    from server.editor.panels.robustness import GRIDS
+
+    tab = open_editor(designer, page)
+    with tab.lock:
+        tab.robustness.h.grid.value = list(GRIDS)[-1]  # the full grid: 156 runs
+    simulate_tab_robustness(page)
+    page.get_by_role("button", name="Robustness", exact=True).click()
+    page.get_by_role("button", name="Cancel robustness", exact=True).click()
+    page.get_by_text("robustness cancelled").first.wait_for(timeout=60000)
+    assert tab.robustness.report is None
+    wait_for(lambda: designer.context.jobs.running == 0, "the compute slot to be released")

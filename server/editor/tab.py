@@ -35,6 +35,7 @@ from .panels.files import Files
 from .panels.header import Header
 from .panels.kick_table import KickTable
 from .panels.plots import Plots
+from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
 from .player import Player
 
@@ -67,6 +68,7 @@ class EditorTab:
             self.check = Check(self)
         with tabs.add_tab("Simulate", viser.Icon.BALL_FOOTBALL):
             self.simulate = Simulate(self)
+            self.robustness = RobustnessPanel(self)
         with tabs.add_tab("File", viser.Icon.FOLDER):
             self.files = Files(self)
         self.refresh()
@@ -228,6 +230,7 @@ class EditorTab:
     def close(self) -> None:
         self.player.stop()
         self.closed.set()  # a running simulation starts no further trial
+        self.robustness.cancel()  # nor a robustness grid a further run
 
 
 def install(server: viser.ViserServer, ctx: EditorContext) -> None:

@@ -12,9 +12,9 @@ import viser
 from designer.kickfile import dump_kick
 from designer.platform import list_robots, load_robot
 
-from ..common import count, pick
 from ...session import EditorSession
 from ...store import ConflictError, check_name
+from ..common import count, pick
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
