@@ -353,3 +353,39 @@ def test_robustness_run_can_be_cancelled(designer: Any, page: Any) -> None:
     page.get_by_text("robustness cancelled").first.wait_for(timeout=60000)
     assert tab.robustness.report is None
     wait_for(lambda: designer.context.jobs.running == 0, "the compute slot to be released")
+
+
+def element_row(page: Any, i: int) -> Any:
+    """The element table's row button of element ``i`` (its label starts with the markers)."""
+    return page.get_by_role("button").filter(has_text=re.compile(rf"^[▶•]*\s*{i} · ")).first
+
+
+def test_table_rows_select_and_the_legend_explains_them(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    assert tab.session.selected == 0
+    page.get_by_text("the number of validation problems in it").first.wait_for(timeout=30000)
+    page.get_by_text("marks the selected element").first.wait_for(timeout=30000)
+    element_row(page, 2).click()
+    wait_for(lambda: tab.session.selected == 2, "element 2 selected by its row")
+    wait_for(lambda: element_row(page, 2).inner_text().startswith("▶"), "the row marked ▶")
+    label = text_field(page, "Label")
+    wait_for(lambda: label.input_value() == tab.session.kick.elements[2].label, "its fields")
+
+
+def test_selecting_an_element_puts_the_robot_under_its_gizmos(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    element_row(page, 3).click()  # the strike: its gizmos at the strike's end poses
+    wait_for(lambda: tab.session.selected == 3, "element 3 selected")
+    traj = tab.session.preview(validate=False).traj
+    wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[4]), "the timeline moved")
+    k = round(tab.player.t * traj.rate)
+    for body in ("left_foot", "torso", "right_foot"):
+        drawn = traj.pose(body)[k, :3]  # where the previewed robot's body is now
+        # within the foot's travel in half a sample at the strike's peak speed (the end time
+        # falls between samples); at time 0 the kick foot's gizmo was centimetres from the foot
+        assert tab.view.gizmo(body).position == pytest.approx(drawn, abs=0.006), body
+    at_start = traj.pose("right_foot")[0, :3]
+    assert abs(tab.view.gizmo("right_foot").position - at_start).max() > 0.03
+    # the element dropdown's ▶ and the Check panel's problems select the same way
+    page.get_by_role("button", name="◀", exact=True).click()
+    wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[3]), "◀ moves the timeline")

@@ -162,6 +162,17 @@ class EditorTab:
         """True when the simulated robot is shown: asked for, and simulated on this kick."""
         return self.simulate.visible()
 
+    def select(self, i: int) -> None:
+        """Select element ``i`` and move the timeline to its end, where the robot stands in the
+        element's target poses: the gizmos sit on the bodies they move."""
+        self.session.select(i)
+        self.player.t = self.element_end(self.session.selected)
+        self.refresh()
+
+    def element_end(self, i: int) -> float:
+        """The end time of element ``i``, s."""
+        return float(self.session.preview(validate=False).traj.boundaries[i + 1])
+
     def timeline_end(self) -> float:
         """The timeline's end, s: the kick, or the simulated recording when it is shown."""
         end = float(self.session.preview(validate=False).traj.t[-1])

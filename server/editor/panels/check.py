@@ -1,5 +1,5 @@
 """The Check tab: the validation report (errors, warnings, COM and ZMP margins) and one button
-per problem that selects its element and moves the timeline to the element's start."""
+per problem that selects its element (the timeline moves to the element's end)."""
 
 from __future__ import annotations
 
@@ -44,10 +44,7 @@ class Check:
             tab = self.tab
             element = self._elements[i]
             if element is not None and element < len(tab.session.kick.elements):
-                tab.session.select(element)
-                traj = tab.session.preview(validate=False).traj
-                tab.player.t = float(traj.boundaries[element])
-                tab.refresh()
+                tab.select(element)
 
         return cb
 

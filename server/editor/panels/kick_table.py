@@ -3,8 +3,9 @@ picker and the element operations (previous, next, add, insert, duplicate, delet
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
+from typing import TYPE_CHECKING, Any, Literal, TypeVar, assert_never, get_args
 
 import numpy as np
 import viser
@@ -16,6 +17,18 @@ from ..common import pick, short
 if TYPE_CHECKING:
     from ..tab import EditorTab
 
+LEGEND = (
+    "Click a row to select its element (or use ← / → on the page). Each row: **#** the "
+    "element's number · its label · **support**, the foot on the ground (*left*, *right*, or "
+    "*double*: both) · its duration in **s** · **!** the number of validation problems in it "
+    "(see Check). **▶** marks the selected element (its fields below, its target poses as the "
+    "gizmos in the 3D view, the timeline at its end), **•** the element playing at the "
+    "timeline's time."
+)
+"""What the element table's columns and markers mean (shown above the rows)."""
+
+_H = TypeVar("_H")
+
 ElementOp = Literal["◀", "▶", "Add", "Insert", "Dup", "Del", "↑", "↓"]
 ELEMENT_OPS: tuple[ElementOp, ...] = get_args(ElementOp)
 
@@ -24,7 +37,8 @@ ELEMENT_OPS: tuple[ElementOp, ...] = get_args(ElementOp)
 class KickTableHandles:
     kick_type: viser.GuiDropdownHandle[str]
     kick_foot: viser.GuiDropdownHandle[str]
-    table: viser.GuiMarkdownHandle
+    rows_folder: viser.GuiFolderHandle
+    legend: viser.GuiMarkdownHandle
     element_pick: viser.GuiDropdownHandle[str]
     ops: viser.GuiButtonGroupHandle
 
@@ -42,16 +56,42 @@ class KickTable:
                 "Kick type", ("stationary", "walk_kick", "preview"), initial_value=k.type
             ),
             kick_foot=gui.add_dropdown("Kick foot", ("left", "right"), initial_value=k.kick_foot),
-            table=gui.add_markdown(""),
+            rows_folder=(folder := gui.add_folder("Elements")),
+            legend=_in(folder, lambda: gui.add_markdown(LEGEND)),
             element_pick=gui.add_dropdown("Element", ("0",), initial_value="0"),
             ops=gui.add_button_group("", ELEMENT_OPS),
         )
         s = lambda: tab.session  # noqa: E731 - the session is replaced on Open / New
         self.h.kick_type.on_update(tab.on_input(lambda v: s().set_kick_field("type", v)))
         self.h.kick_foot.on_update(tab.on_input(lambda v: s().set_kick_field("kick_foot", v)))
-        self.h.element_pick.on_update(tab.on_input(lambda v: s().select(int(v.split()[0]))))
+        self.h.element_pick.on_update(tab.guard(self._on_pick))
         self.h.ops.on_click(tab.guard(self._on_op))
-        self._problems: list[Problem] = []
+        self.rows: list[viser.GuiButtonHandle] = []
+        """One button per element, in order (made and removed as the kick grows or shrinks)."""
+        self._problems: tuple[Any, list[Problem]] = (None, [])
+
+    def _on_pick(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.tab.select(int(str(event.target.value).split()[0]))
+
+    def _row_click(self, i: int) -> Callable[[Any], None]:
+        def cb(_: Any) -> None:
+            if i < len(self.tab.session.kick.elements):
+                self.tab.select(i)
+
+        return self.tab.guard(cb)
+
+    def _fit_rows(self, n: int) -> None:
+        """Exactly ``n`` row buttons."""
+        gui = self.tab.client.gui
+        while len(self.rows) > n:
+            self.rows.pop().remove()
+        with self.h.rows_folder:
+            while len(self.rows) < n:
+                b = gui.add_button(f"row {len(self.rows)}")
+                b.on_click(self._row_click(len(self.rows)))
+                self.rows.append(b)
 
     def _on_op(self, event: Any) -> None:
         self.apply(pick(event.target.value, ELEMENT_OPS))
@@ -62,9 +102,11 @@ class KickTable:
         i = s.selected
         match op:
             case "◀":
-                s.select(max(0, i - 1))
+                self.tab.select(max(0, i - 1))
+                return
             case "▶":
-                s.select(min(len(s.kick.elements) - 1, i + 1))
+                self.tab.select(min(len(s.kick.elements) - 1, i + 1))
+                return
             case "Add":
                 s.add_element()
             case "Insert":
@@ -88,24 +130,39 @@ class KickTable:
         self.h.kick_foot.value = k.kick_foot
 
     def update(self, problems: list[Problem] | None = None) -> None:
-        """Redraw the table (``problems``: the latest validation's, for the ``!`` column)."""
+        """Redraw the rows (``problems``: the latest validation's, for the ``!`` column; kept
+        while the kick is unchanged)."""
         s = self.tab.session
+        if problems is not None:
+            self._problems = (s.kick, problems)
+        known = self._problems[1] if self._problems[0] == s.kick else []
         counts: dict[int, int] = {}
-        for p in problems or []:
+        for p in known:
             if p.element is not None:
                 counts[p.element] = counts.get(p.element, 0) + 1
         traj = s.preview(validate=False).traj
         k = int(np.clip(round(self.tab.player.t * traj.rate), 0, len(traj.t) - 1))
         playing = int(traj.element[k])
-        rows = ["| | # | label | support | s | ! |", "|---|---|---|---|---|---|"]
-        for i, e in enumerate(s.kick.elements):
+        self._fit_rows(len(s.kick.elements))
+        for i, (e, b) in enumerate(zip(s.kick.elements, self.rows, strict=True)):
             mark = ("▶" if i == s.selected else "") + ("•" if i == playing else "")
-            label = short(e.label or "—", 28).replace("|", "/")
-            flag = f"{counts[i]}" if i in counts else ""
-            row = f"| {mark} | {i} | {label} | {e.support} | {e.duration:g} | {flag} |"
-            rows.append(row.replace(f"| {i} |", f"| **{i}** |") if i == s.selected else row)
-        self.h.table.content = "\n".join(rows)
+            flag = f" · ! {counts[i]}" if i in counts else ""
+            label = f"{mark} {i} · {short(e.label or '—', 28)} · {e.support} · {e.duration:g} s"
+            label = (label + flag).strip()
+            color: Literal["blue", "gray"] | None = None
+            if i == s.selected or i == playing:
+                color = "blue" if i == s.selected else "gray"
+            if b.label != label:
+                b.label = label
+            if b.color != color:
+                b.color = color
         options = tuple(f"{i} {short(e.label, 24)}" for i, e in enumerate(s.kick.elements))
         if tuple(self.h.element_pick.options) != options:
             self.h.element_pick.options = options
         self.h.element_pick.value = options[s.selected]
+
+
+def _in(folder: viser.GuiFolderHandle, make: Callable[[], _H]) -> _H:
+    """``make()`` inside ``folder``."""
+    with folder:
+        return make()
