@@ -20,7 +20,7 @@ import viser
 
 from . import addresses
 from .api import create_app
-from .editor import BEFOREUNLOAD_SCRIPT, EditorContext, install
+from .editor import PAGE_SCRIPT, EditorContext, install
 from .jobs import JobLimiter
 from .store import KickStore
 from .viser_guard import MAX_TABS, Guard, Policy, start_viser
@@ -115,7 +115,7 @@ def start(
             token=token,
             cookie=f"kick_designer_token_{vport}",
             max_tabs=max_tabs,
-            page_head=BEFOREUNLOAD_SCRIPT,
+            page_head=PAGE_SCRIPT,
         )
     )
     app = create_app(

@@ -25,6 +25,7 @@ retrying, so the tab connects by itself when another one closes.
 
 from __future__ import annotations
 
+import dataclasses
 import gzip
 import http
 import http.cookies
@@ -41,6 +42,10 @@ from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request, Response
 
 from designer.errors import KickDesignerError
+
+PAGE_PREFIXES = ("/kick/",)
+"""Paths served as viser's page too (the editor's ``/kick/<robot>/<name>`` addresses: the page
+opens its websocket at its own path, which tells the editor the kick to open)."""
 
 MAX_TABS = 8
 """Editor tabs (websocket connections) served at once."""
@@ -182,6 +187,9 @@ class Guard:
             if reason is not None:
                 self._note(reason)
                 return connection.respond(http.HTTPStatus.FORBIDDEN, reason + "\n")
+            if not is_websocket(request) and request.path.startswith(PAGE_PREFIXES):
+                query = urlsplit(request.path).query
+                request = dataclasses.replace(request, path="/" + (f"?{query}" if query else ""))
             response = inner(connection, request) if inner is not None else None
             assert policy is not None
             if isinstance(response, Response) and policy.page_head:

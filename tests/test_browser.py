@@ -170,7 +170,7 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
     assert "distance_m" in tab.simulate.outcome.figures
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
-    page.get_by_text("distance_m").first.wait_for(timeout=30000)
+    page.get_by_text("Ball speed").first.wait_for(timeout=30000)  # read as a designer reads it
     # undo back to the simulated kick: the simulated robot and ball play back
     tab.session.undo()
     with tab.lock:
@@ -389,3 +389,83 @@ def test_selecting_an_element_puts_the_robot_under_its_gizmos(designer: Any, pag
     # the element dropdown's ▶ and the Check panel's problems select the same way
     page.get_by_role("button", name="◀", exact=True).click()
     wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[3]), "◀ moves the timeline")
+
+
+def test_keys_undo_redo_play_and_step_elements(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    before = tab.session.kick
+    set_number(page, "Duration (s)", 0.77)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.77, "the edit")
+    page.evaluate("document.activeElement.blur()")  # no field has the focus
+    page.keyboard.press("Control+z")
+    wait_for(lambda: tab.session.kick == before, "Ctrl+Z undoes")
+    page.keyboard.press("Control+Shift+z")
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.77, "Ctrl+Shift+Z redoes")
+    page.keyboard.press("Control+z")
+    wait_for(lambda: tab.session.kick == before, "undone again")
+    page.keyboard.press("Control+y")
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.77, "Ctrl+Y redoes")
+    page.keyboard.press("ArrowRight")
+    wait_for(lambda: tab.session.selected == 1, "→ selects the next element")
+    page.keyboard.press("ArrowRight")
+    wait_for(lambda: tab.session.selected == 2, "→ again")
+    page.keyboard.press("ArrowLeft")
+    wait_for(lambda: tab.session.selected == 1, "← selects the previous element")
+    page.keyboard.press("Space")
+    wait_for(lambda: tab.player.playing, "Space plays")
+    page.keyboard.press("Space")
+    wait_for(lambda: not tab.player.playing, "Space pauses")
+    # typed into a field, the keys are the field's
+    name = text_field(page, "Label")
+    name.click()
+    name.press("ArrowLeft")
+    name.press("Space")
+    assert tab.session.selected == 1 and not tab.player.playing
+
+
+def page_path(page: Any) -> str:
+    """The page's address path as the page sees it (``history.replaceState`` included)."""
+    return str(page.evaluate("location.pathname"))
+
+
+def test_the_address_keeps_the_open_kick_across_a_reload(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    wait_for(lambda: page_path(page) == "/kick/darwin_op/front_right", "the address")
+    with tab.lock:
+        tab.files.open_kick("darwin_op", "side_right")
+    wait_for(lambda: page_path(page) == "/kick/darwin_op/side_right", "the address follows")
+    before = set(designer.context.tabs)
+    page.reload()
+    new = wait_for(lambda: set(designer.context.tabs) - before, "the reloaded tab")
+    again = designer.context.tabs[next(iter(new))]
+    assert (again.session.robot.id, again.session.kick.name) == ("darwin_op", "side_right")
+    page.get_by_text("darwin_op / side_right").first.wait_for(timeout=30000)
+
+
+def test_landing_links_open_the_kick_in_the_tab_that_follows_them(
+    designer: Any, browser: Any, page: Any
+) -> None:
+    page.goto(designer.url)
+    link = page.locator("#robot-darwin_op").get_by_role("link", name="side_right", exact=True)
+    link.wait_for(timeout=30000)
+    assert "/kick/darwin_op/side_right" in (link.get_attribute("href") or "")
+    other = browser.new_context()
+    try:
+        before = set(designer.context.tabs)
+        link.click()  # this tab follows the link while another opens the plain editor
+        plain = other.new_page()
+        plain.goto(designer.editor_url)
+        new = wait_for(
+            lambda: (
+                len(set(designer.context.tabs) - before) == 2
+                and set(designer.context.tabs) - before
+            ),
+            "both tabs",
+        )
+        opened = {designer.context.tabs[c].session.kick.name for c in new}
+        assert opened == {"side_right", "front_right"}
+        page.get_by_text("darwin_op / side_right").first.wait_for(timeout=60000)
+        plain.get_by_text("darwin_op / front_right").first.wait_for(timeout=60000)
+        assert page_path(page) == "/kick/darwin_op/side_right"
+    finally:
+        other.close()

@@ -283,3 +283,44 @@ def test_trial_summary_is_its_own_paragraph_with_plurals() -> None:
     assert lines[i - 1] == "" and lines[i - 2].startswith("- warning")
     assert lines[i].endswith(": 1 fall")
     assert markdown(SimOutcome(figures | {"trials": {"trials": 20, "falls": 0}})).count("0 falls")
+
+
+def test_simulation_result_reads_as_a_designer_reads_it() -> None:
+    from server.simulation import FAIL, PASS, WARN, SimOutcome, markdown
+
+    figures = {
+        "distance_m": 2.384,
+        "direction_deg": -3.04,
+        "ball_speed_mps": 3.1,
+        "start_time_s": 0.85,
+        "total_time_s": None,
+        "fell": True,
+        "fall_time_s": 2.1,
+        "max_torque_ratio": 1.12,
+        "max_torque_joint": "r_knee",
+        "zmp_margin_min_m": -0.0,
+        "cop_margin_min_m": 0.0108,
+        "support_tilt_max_deg": 5.5,
+        "servo_model": "dc",
+        "stabilized": True,
+    }
+    text = markdown(SimOutcome(figures))
+    for raw in ("distance_m", "zmp_margin_min_m", "ball_speed_mps", "-0.000"):
+        assert raw not in text, raw
+    rows = {line.split("|")[2].strip(): line for line in text.splitlines() if line.count("|") >= 4}
+    assert "2.38 m" in rows["Distance"]
+    assert "3.0° right of forward" in rows["Direction"]
+    assert "3.10 m/s" in rows["Ball speed"]
+    assert FAIL in rows["Fall"] and "2.10 s" in rows["Fall"]
+    assert (
+        WARN in rows["Peak servo torque"] and "112 % of stall, r_knee" in rows["Peak servo torque"]
+    )
+    assert PASS in rows["Balance margin"] and "10.8 mm" in rows["Balance margin"]
+    assert FAIL in rows["Support foot tilt"] and "5.5°" in rows["Support foot tilt"]
+    assert "0.0 mm" in rows["ZMP margin"]
+    assert "the robot fell" in text.splitlines()[0]
+    stood = markdown(SimOutcome(figures | {"fell": False, "total_time_s": 3.2}))
+    fall_row = next(line for line in stood.splitlines() if "| Fall |" in line)
+    assert "the robot stood" in stood and PASS in fall_row and "none" in fall_row
+    stats = {"trials": 5, "falls": 0, "distance_m": {"mean": 2.1, "std": 0.15, "n": 5}}
+    assert "- distance: 2.10 ± 0.15 m (5 runs)" in markdown(SimOutcome(figures | {"trials": stats}))

@@ -7,15 +7,25 @@ refresh), :mod:`.player` (the timeline and playback), :mod:`.context` (what all 
 with its GUI handles in a frozen dataclass.
 """
 
-from .common import BEFOREUNLOAD_SCRIPT, UNSAVED_CHECK, UNSAVED_TEXT
+from .common import (
+    BEFOREUNLOAD_SCRIPT,
+    KICK_PATH_PREFIX,
+    PAGE_SCRIPT,
+    UNSAVED_CHECK,
+    UNSAVED_TEXT,
+    kick_from_path,
+)
 from .context import EditorContext
 from .tab import EditorTab, install
 
 __all__ = [
     "BEFOREUNLOAD_SCRIPT",
+    "KICK_PATH_PREFIX",
+    "PAGE_SCRIPT",
     "UNSAVED_CHECK",
     "UNSAVED_TEXT",
     "EditorContext",
     "EditorTab",
     "install",
+    "kick_from_path",
 ]

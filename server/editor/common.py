@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from typing import TypeVar
 
 from ..session import EditError
@@ -24,6 +25,68 @@ BEFOREUNLOAD_SCRIPT = (
 """Added to viser's page (:class:`server.viser_guard.Policy` ``page_head``): the browser asks
 before leaving or reloading a tab with unsaved changes. viser runs no script sent to the GUI
 (``add_html`` content is inserted as inert HTML), so the page's own script reads the header."""
+
+KEYS_SCRIPT = """<script>(() => {
+  const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
+    ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName) || t.getAttribute("role") === "slider");
+  const click = label => {
+    const b = Array.from(document.querySelectorAll("button"))
+      .find(b => b.textContent.trim() === label && !b.disabled);
+    if (b) b.click();
+    return b !== undefined;
+  };
+  addEventListener("keydown", e => {
+    if (typing(e.target) || e.altKey || e.metaKey) return;
+    const k = e.key.toLowerCase();
+    let done = false;
+    if (e.ctrlKey && k === "z") done = click(e.shiftKey ? "Redo" : "Undo");
+    else if (e.ctrlKey && k === "y") done = click("Redo");
+    else if (e.ctrlKey) return;
+    else if (e.code === "Space") done = click("Play") || click("Pause");
+    else if (e.key === "ArrowLeft") done = click("◀");
+    else if (e.key === "ArrowRight") done = click("▶");
+    if (done) { e.preventDefault(); e.stopImmediatePropagation(); }
+  }, true);
+  addEventListener("keyup", e => {
+    if (e.code === "Space" && !typing(e.target)) e.preventDefault();
+  }, true);
+})();</script>"""
+"""Added to viser's page: the editor's keys, as desktop editors have them. Ctrl+Z undo,
+Ctrl+Shift+Z or Ctrl+Y redo, Space play/pause, ← / → the previous / next element (viser's
+own camera keeps W/A/S/D/Q/E and ↑ / ↓). They click the GUI's own buttons (Undo, Redo,
+Play/Pause, ◀, ▶), so the server sees the same events as a click; keys typed into a field are
+the field's."""
+
+KICK_PATH_PREFIX = "/kick/"
+"""The editor's page at ``/kick/<robot>/<name>`` opens that kick (:func:`kick_from_path`)."""
+
+_NAME = "[a-z0-9][a-z0-9_-]{0,63}"
+_KICK_PATH = re.compile(rf"{re.escape(KICK_PATH_PREFIX)}({_NAME})/({_NAME})/?")
+
+URL_SCRIPT = (
+    "<script>setInterval(() => {"
+    'const shown = Array.from(document.querySelectorAll("strong")).map(e => e.textContent)'
+    f".find(t => /^{_NAME} \\/ {_NAME}$/.test(t));"
+    "if (!shown) return;"
+    f'const path = "{KICK_PATH_PREFIX}" + shown.replace(" / ", "/");'
+    "if (location.pathname !== path) "
+    'history.replaceState(null, "", path + location.search + location.hash);'
+    "}, 250);</script>"
+)
+"""Added to viser's page: the address bar follows the kick the tab shows (the header's
+``robot / name``) as ``/kick/<robot>/<name>``, so a reload, a bookmark or a copied link opens
+that kick again, in that tab."""
+
+PAGE_SCRIPT = BEFOREUNLOAD_SCRIPT + KEYS_SCRIPT + URL_SCRIPT
+"""Everything the designer adds to viser's page."""
+
+
+def kick_from_path(path: str) -> tuple[str, str] | None:
+    """``(robot, name)`` of an editor address ``/kick/<robot>/<name>`` (query ignored), else
+    None."""
+    m = _KICK_PATH.fullmatch(path.partition("?")[0])
+    return (m.group(1), m.group(2)) if m else None
+
 
 _Choice = TypeVar("_Choice", bound=str)
 

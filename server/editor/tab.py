@@ -28,6 +28,7 @@ from designer.platform import list_robots, load_robot
 from ..scene import RobotView
 from ..session import EditError, EditorSession
 from ..store import StoreError
+from .common import kick_from_path
 from .context import EditorContext
 from .panels.check import Check
 from .panels.element import ElementPanel
@@ -43,12 +44,17 @@ from .player import Player
 class EditorTab:
     """The GUI, scene and session of one browser tab."""
 
-    def __init__(self, client: viser.ClientHandle, ctx: EditorContext) -> None:
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        ctx: EditorContext,
+        wanted: tuple[str, str] | None = None,
+    ) -> None:
         self.client = client
         self.ctx = ctx
         self.lock = threading.RLock()
         self.closed = threading.Event()
-        self.session, opening_problem = self._initial_session()
+        self.session, opening_problem = self._initial_session(wanted)
         client.scene.set_up_direction("+z")
         size = self.session.robot.leg_length / 0.22
         client.camera.position = (0.55 * size, -0.75 * size, 0.45 * size)
@@ -75,10 +81,13 @@ class EditorTab:
         if opening_problem:
             self.say(opening_problem, error=True)
 
-    def _initial_session(self) -> tuple[EditorSession, str]:
-        """The session on the kick asked for (the landing page's link, else the default), or a
-        new kick and the reason the one asked for could not be opened."""
-        wanted = self.ctx.take_pending() or (self.ctx.default_robot, self.ctx.default_kick)
+    def _initial_session(self, wanted: tuple[str, str] | None) -> tuple[EditorSession, str]:
+        """The session on the kick asked for (``wanted``: the page's address; else one asked
+        for through ``/open``, else the default), or a new kick and the reason the one asked
+        for could not be opened."""
+        wanted = (
+            wanted or self.ctx.take_pending() or (self.ctx.default_robot, self.ctx.default_kick)
+        )
         try:
             return EditorSession.open(self.ctx.store, *wanted, robots_dir=self.ctx.robots_dir), ""
         except (StoreError, KickDesignerError) as exc:
@@ -244,12 +253,21 @@ class EditorTab:
         self.robustness.cancel()  # nor a robustness grid a further run
 
 
+def requested_kick(server: viser.ViserServer, client: viser.ClientHandle) -> tuple[str, str] | None:
+    """The kick named by the address ``client``'s page was opened at (``/kick/<robot>/<name>``:
+    viser's client opens its websocket at its page's path), else None."""
+    live = getattr(getattr(server, "_websock_server", None), "_live_connections", {})
+    connection = live.get(client.client_id)
+    request = getattr(connection, "request", None)
+    return kick_from_path(request.path) if request is not None else None
+
+
 def install(server: viser.ViserServer, ctx: EditorContext) -> None:
     """Give every tab that connects to ``server`` its own :class:`EditorTab`."""
 
     @server.on_client_connect
     def _(client: viser.ClientHandle) -> None:
-        tab = EditorTab(client, ctx)
+        tab = EditorTab(client, ctx, requested_kick(server, client))
         with ctx.lock:
             ctx.tabs[client.client_id] = tab
         if client.client_id not in server.get_clients():  # it closed while being built

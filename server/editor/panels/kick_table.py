@@ -149,9 +149,9 @@ class KickTable:
             flag = f" · ! {counts[i]}" if i in counts else ""
             label = f"{mark} {i} · {short(e.label or '—', 28)} · {e.support} · {e.duration:g} s"
             label = (label + flag).strip()
-            color: Literal["blue", "gray"] | None = None
+            color: Literal["blue", "cyan", "gray"] = "gray"
             if i == s.selected or i == playing:
-                color = "blue" if i == s.selected else "gray"
+                color = "blue" if i == s.selected else "cyan"
             if b.label != label:
                 b.label = label
             if b.color != color:
