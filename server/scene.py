@@ -11,7 +11,9 @@ move existing handles. Quaternions here are viser's (w, x, y, z); conversions go
 from __future__ import annotations
 
 import copy
+import itertools
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
@@ -29,6 +31,7 @@ from designer.frames import (
 )
 from designer.kickfile import BODIES, Kick
 from designer.platform import Robot
+from designer.sim.world import strike_axis
 from designer.trajectory import Trajectory
 from designer.validate import support_polygon
 
@@ -54,6 +57,108 @@ def viser_to_pose(position: np.ndarray, wxyz: np.ndarray) -> tuple[float, ...]:
     R = wxyz_to_matrix(wxyz)
     rpy = np.degrees(matrix_to_rpy(R))
     return tuple(float(v) for v in (*np.asarray(position, dtype=float), *rpy))
+
+
+@dataclass(frozen=True)
+class Field:
+    """A soccer field's markings (m): length and width inside the touch and goal lines, goal
+    width and depth, goal area and penalty area (length × width), penalty mark (from the goal
+    line), centre circle diameter, border strip and line width.
+
+    From the leagues' rule books: the RoboCup Humanoid League Laws of the Game 2023/24, Law 1
+    (KidSize and AdultSize tables) and the RoboCup Standard Platform League rules 2024, section
+    1.1 (NAO)."""
+
+    length: float
+    width: float
+    goal_width: float
+    goal_depth: float
+    goal_area: tuple[float, float]
+    penalty_area: tuple[float, float]
+    penalty_mark: float
+    centre_circle: float
+    border: float
+    line: float = 0.05
+
+
+FIELDS = {
+    "kid": Field(9.0, 6.0, 2.6, 0.6, (1.0, 3.0), (2.0, 5.0), 1.5, 1.5, 1.0),
+    "teen": Field(9.0, 6.0, 2.6, 0.6, (1.0, 3.0), (2.0, 5.0), 1.5, 1.5, 1.0),
+    "adult": Field(14.0, 9.0, 2.6, 0.6, (1.0, 4.0), (3.0, 6.0), 2.1, 3.0, 1.0),
+    "spl": Field(9.0, 6.0, 1.5, 0.5, (0.6, 2.2), (1.65, 4.0), 1.3, 1.5, 0.7),
+}
+"""The field of each platform size class (:attr:`designer.platform.PlatformSpec.size_class`)."""
+
+TURF_COLOR = (60, 140, 70)
+LINE_COLOR = (250, 250, 250)
+BALL_COLOR = (255, 140, 0)
+CIRCLE_SEGMENTS = 64
+
+
+def field_of(robot: Robot) -> Field:
+    """The field ``robot`` plays on (the KidSize field when its size class is unknown)."""
+    return FIELDS.get(str(getattr(robot.spec, "size_class", "kid")), FIELDS["kid"])
+
+
+def field_centre(field: Field) -> np.ndarray:
+    """Where the field's centre lies in the stance frame (m): the robot stands on the penalty
+    mark of the goal ahead of it (+x), facing it, as for a penalty kick."""
+    return np.array([field.penalty_mark - field.length / 2, 0.0])
+
+
+def field_lines(field: Field) -> np.ndarray:
+    """The field's lines as segments (n, 2, 3) on the ground (stance frame, m): touch and goal
+    lines, halfway line, centre circle and mark, goal and penalty areas, penalty marks, goals."""
+    a, b = field.length / 2, field.width / 2
+    segs: list[tuple[tuple[float, float], tuple[float, float]]] = []
+
+    def rect(x0: float, y0: float, x1: float, y1: float) -> None:
+        segs.extend(
+            [((x0, y0), (x1, y0)), ((x1, y0), (x1, y1)), ((x1, y1), (x0, y1)), ((x0, y1), (x0, y0))]
+        )
+
+    def cross(x: float, y: float, half: float = 0.05) -> None:
+        segs.extend([((x - half, y), (x + half, y)), ((x, y - half), (x, y + half))])
+
+    rect(-a, -b, a, b)
+    segs.append(((0.0, -b), (0.0, b)))
+    cross(0.0, 0.0)
+    r = field.centre_circle / 2
+    angles = np.linspace(0.0, 2 * np.pi, CIRCLE_SEGMENTS + 1)
+    for t0, t1 in itertools.pairwise(angles):
+        segs.append(((r * np.cos(t0), r * np.sin(t0)), (r * np.cos(t1), r * np.sin(t1))))
+    for sign in (1.0, -1.0):
+        for depth, width in (field.goal_area, field.penalty_area):
+            rect(sign * a, -width / 2, sign * (a - depth), width / 2)
+        cross(sign * (a - field.penalty_mark), 0.0)
+        rect(sign * a, -field.goal_width / 2, sign * (a + field.goal_depth), field.goal_width / 2)
+    centre = field_centre(field)
+    pts = np.array(segs, dtype=float) + centre
+    return np.concatenate([pts, np.full((len(segs), 2, 1), 0.001)], axis=2)
+
+
+def ball_at_kick(robot: Robot, kick: Kick, traj: Trajectory) -> np.ndarray:
+    """The ball's centre (m, stance frame) where the simulation puts it: at rest on the ground,
+    touching the kick foot's edge that faces the strike axis at the kick's start
+    (:func:`designer.sim.world.place_ball`, with the foot at its planned start pose)."""
+    side = kick.kick_foot
+    pose = traj.pose(f"{side}_foot")[0]
+    yaw = float(pose[5])
+    R = np.array([[np.cos(yaw), -np.sin(yaw)], [np.sin(yaw), np.cos(yaw)]])
+    corners = robot.foot_polygon(side) @ R.T
+    u = np.asarray(strike_axis(kick), dtype=float)
+    reach = float((corners @ u).max())
+    r = robot.spec.ball.diameter_m / 2
+    xy = pose[:2] + (reach + r) * u
+    return np.array([xy[0], xy[1], r])
+
+
+def robot_height(model: mujoco.MjModel, data: mujoco.MjData) -> float:
+    """The top of the robot's geoms above the ground at ``data``'s pose (m; planes left out)."""
+    body = model.geom_type != mujoco.mjtGeom.mjGEOM_PLANE
+    if not body.any():
+        return 0.0
+    return float((data.geom_xpos[body, 2] + model.geom_rbound[body]).max())
 
 
 SIM_OFFSET_LEGS = 2.0  # the simulated robot stands this many leg lengths to the preview's right
@@ -131,10 +236,30 @@ class RobotView:
                 thickness=2.0,
                 thickness_units="screen",
             )
+            self.field = field_of(robot)
+            f = self.field
+            centre = field_centre(f)
+            self.turf = scene.add_box(
+                "/field/turf",
+                color=TURF_COLOR,
+                dimensions=(f.length + 2 * f.border, f.width + 2 * f.border, 0.01),
+                position=(float(centre[0]), float(centre[1]), -0.0051),
+            )
+            self.field_lines = scene.add_line_segments(
+                "/field/lines",
+                field_lines(f),
+                colors=LINE_COLOR,
+                thickness=f.line,
+                thickness_units="world",
+            )
+            self.ball = scene.add_icosphere(
+                "/ball", radius=robot.spec.ball.diameter_m / 2, color=BALL_COLOR
+            )
+            self._nodes += [self.turf, self.field_lines, self.ball]
             self.sim_ball = scene.add_icosphere(
                 "/sim/ball",
                 radius=robot.spec.ball.diameter_m / 2,
-                color=(255, 140, 0),
+                color=BALL_COLOR,
                 visible=False,
             )
             self._nodes += [self.com, self.com_ground, self.zmp, self.polygon, self.path]
@@ -217,6 +342,26 @@ class RobotView:
         self.path.points = np.stack([pts[:-1], pts[1:]], axis=1)
         color = COLORS[f"{kick.kick_foot}_foot"]
         self.path.colors = np.broadcast_to(np.array(color, dtype=np.uint8), (PATH_POINTS - 1, 2, 3))
+
+    def place_ball(self, kick: Kick, traj: Trajectory) -> None:
+        """The ball where the kick meets it (:func:`ball_at_kick`), before any simulation."""
+        assert self.robot is not None
+        self.ball.position = ball_at_kick(self.robot, kick, traj)
+
+    def frame(self, traj: Trajectory) -> None:
+        """Point the tab's camera at the whole robot (standing at the kick's start) and the ball,
+        from the front right and above, at a distance that fits the robot in the view."""
+        self.data.qpos[:] = self.qpos_at(traj, 0)
+        mujoco.mj_kinematics(self.model, self.data)
+        height = max(robot_height(self.model, self.data), 0.1)
+        camera = self.client.camera
+        fov = float(camera.fov or np.radians(75.0))
+        target = np.array([0.1 * height, 0.0, 0.4 * height])
+        direction = np.array([0.55, -0.75, 0.35])
+        direction /= np.linalg.norm(direction)
+        distance = 1.1 * height / np.tan(fov / 2)
+        camera.position = target + distance * direction
+        camera.look_at = target
 
     def place_gizmos(self, kick: Kick, element: int) -> None:
         """Put the gizmos on the element's target poses."""

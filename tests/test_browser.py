@@ -469,3 +469,57 @@ def test_landing_links_open_the_kick_in_the_tab_that_follows_them(
         assert page_path(page) == "/kick/darwin_op/side_right"
     finally:
         other.close()
+
+
+def in_view(camera: Any, point: Any, margin: float = 0.9) -> bool:
+    """True when ``point`` (m) lies within the camera's vertical field of view (times
+    ``margin``) around its viewing direction (+z of its OpenCV-convention frame, ``wxyz``)."""
+    import numpy as np
+
+    from designer.frames import wxyz_to_matrix
+
+    eye = np.asarray(camera.position, dtype=float)
+    ahead = wxyz_to_matrix(np.asarray(camera.wxyz, dtype=float))[:, 2]
+    to = np.asarray(point, dtype=float) - eye
+    cos = float(ahead @ to / np.linalg.norm(ahead) / np.linalg.norm(to))
+    return bool(np.degrees(np.arccos(np.clip(cos, -1, 1))) < margin * np.degrees(camera.fov) / 2)
+
+
+def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) -> None:
+    import numpy as np
+
+    from server.scene import FIELDS
+
+    tab = open_editor(designer, page)
+    view = tab.view
+    # the turf and the KidSize field's lines at true scale: 9 m × 6 m inside the lines
+    lines = np.asarray(view.field_lines.points)
+    field = FIELDS["kid"]
+    assert lines[..., 0].max() - lines[..., 0].min() == pytest.approx(
+        field.length + 2 * field.goal_depth
+    )
+    assert lines[..., 1].max() - lines[..., 1].min() == pytest.approx(field.width)
+    assert np.asarray(view.turf.dimensions)[:2] == pytest.approx(
+        (field.length + 2 * field.border, field.width + 2 * field.border)
+    )
+    # the ball waits in front of the kick foot (right), on the ground, before any simulation
+    assert tab.simulate.outcome is None
+    ball = np.asarray(view.ball.position)
+    foot = tab.session.preview(validate=False).traj.right_foot[0]
+    radius = tab.session.robot.spec.ball.diameter_m / 2
+    assert ball[2] == pytest.approx(radius)
+    assert ball[1] == pytest.approx(foot[1], abs=1e-6)
+    assert radius < ball[0] - foot[0] < radius + 0.1
+    # opening the big robot's kick frames it: head, feet and ball in view
+    with tab.lock:
+        tab.files.open_kick("nimbro_op2x", "front_right")
+    page.get_by_text("nimbro_op2x / front_right").first.wait_for(timeout=60000)
+    traj = tab.session.preview(validate=False).traj
+    head = (0.0, 0.0, 1.2 * float(traj.torso[0, 2]))  # above the torso site
+    points = [head, traj.right_foot[0, :3], traj.left_foot[0, :3], view.ball.position]
+    camera = tab.client.camera
+    try:
+        wait_for(lambda: all(in_view(camera, p) for p in points), "the robot in view", 30)
+    except AssertionError as exc:
+        seen = [in_view(camera, p) for p in points]
+        raise AssertionError(f"{seen}: camera {camera.position} {camera.wxyz}") from exc

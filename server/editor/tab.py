@@ -56,10 +56,8 @@ class EditorTab:
         self.closed = threading.Event()
         self.session, opening_problem = self._initial_session(wanted)
         client.scene.set_up_direction("+z")
-        size = self.session.robot.leg_length / 0.22
-        client.camera.position = (0.55 * size, -0.75 * size, 0.45 * size)
-        client.camera.look_at = (0.0, 0.0, 0.14 * size)
         self.view = RobotView(client, self.session.robot, self._on_gizmo)
+        self.view.frame(self.session.preview(validate=False).traj)
         gui = client.gui
         gui.configure_theme(control_width="large", dark_mode=False)
         self.header = Header(self)
@@ -152,6 +150,7 @@ class EditorTab:
             self.player.set_range(self.timeline_end(), traj.rate)
             self.plots.update()
             self.view.show_path(s.kick, traj)
+            self.view.place_ball(s.kick, traj)
             self.view.place_gizmos(s.kick, s.selected)
             self.show_time(self.player.t)
             self.kick_table.update()
@@ -221,11 +220,15 @@ class EditorTab:
         self.player.t = 0.0
         if session.robot is not old_robot:
             self.robot_changed()
+        else:
+            self.view.frame(session.preview(validate=False).traj)
         self.refresh()
 
     def robot_changed(self) -> None:
-        """Rebuild what depends on the robot: its scene, the joint picker, the robot picker."""
+        """Rebuild what depends on the robot: its scene (framed by the camera), the joint
+        picker, the robot picker."""
         self.view.build(self.session.robot)
+        self.view.frame(self.session.preview(validate=False).traj)
         self.plots.robot_changed()
         self.files.robot_changed()
 
