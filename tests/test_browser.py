@@ -84,14 +84,16 @@ def set_number(page: Any, label: str, value: float, nth: int = 0) -> None:
 def test_edit_duration_plots_save(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     assert tab.session.kick.name == "front_right"
-    old_plot_end = float(tab.plot_x.data[0][-1])
+    old_plot_end = float(tab.plots.h.x.data[0][-1])
     old_duration = tab.session.kick.elements[0].duration
     set_number(page, "Duration (s)", 0.9)
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.9, "the duration edit")
     # the server regenerated: plots and timeline cover the longer kick
-    wait_for(lambda: float(tab.plot_x.data[0][-1]) > old_plot_end + 0.25, "the plots to refresh")
-    assert float(tab.plot_x.data[0][-1]) == pytest.approx(old_plot_end + 0.9 - old_duration, 0.02)
-    assert tab.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
+    wait_for(lambda: float(tab.plots.h.x.data[0][-1]) > old_plot_end + 0.25, "the plots to refresh")
+    assert float(tab.plots.h.x.data[0][-1]) == pytest.approx(
+        old_plot_end + 0.9 - old_duration, 0.02
+    )
+    assert tab.player.h.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
     page.get_by_text("unsaved changes").first.wait_for(timeout=30000)
     # save through the GUI: the file on disk changes, through the store's revision check
     page.get_by_role("button", name="Save", exact=True).first.click()
@@ -163,18 +165,18 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
     page.get_by_role("tab", name="Edit").click()
     set_number(page, "Duration (s)", 0.65)
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.65, "an edit during the run")
-    wait_for(lambda: tab.sim_outcome is not None, "the simulation result", timeout=120)
-    assert tab.sim_outcome is not None
-    assert "distance_m" in tab.sim_outcome.figures
+    wait_for(lambda: tab.simulate.outcome is not None, "the simulation result", timeout=120)
+    assert tab.simulate.outcome is not None
+    assert "distance_m" in tab.simulate.outcome.figures
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
-    page.get_by_text("distance_m").first.wait_for(timeout=30000)
+    page.get_by_text("Ball speed").first.wait_for(timeout=30000)  # read as a designer reads it
     # undo back to the simulated kick: the simulated robot and ball play back
     tab.session.undo()
     with tab.lock:
-        tab.show_simulated = True
+        tab.simulate.show = True
         tab.refresh(validate=False)
-    assert tab._sim_visible()
+    assert tab.sim_visible()
     assert tab.view.sim_ball.visible
 
 
@@ -194,7 +196,7 @@ def text_field(page: Any, label: str) -> Any:
 
 def test_profile_dropdown_shows_the_elements_own(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
-    assert tuple(tab.fields["profile"].options) == ("smooth", "swing", "joint_swing")
+    assert tuple(tab.element.h.fields["profile"].options) == ("smooth", "swing", "joint_swing")
     for _ in range(3):
         page.get_by_role("button", name="▶", exact=True).click()
     wait_for(lambda: tab.session.selected == 3, "element 3 (the strike) selected")
@@ -215,7 +217,7 @@ def test_mirror_then_save_as_asks_before_replacing(designer: Any, page: Any) -> 
     # the name the kick was opened under, typed back: Save as asks, Cancel writes nothing
     name.fill("front_right")
     name.press("Enter")
-    wait_for(lambda: tab.new_name.value == "front_right", "the typed name")
+    wait_for(lambda: tab.files.h.new_name.value == "front_right", "the typed name")
     page.get_by_role("button", name="Save as", exact=True).click()
     page.get_by_text("Replace darwin_op/front_right?").wait_for(timeout=30000)
     page.get_by_role("button", name="Cancel", exact=True).click()
@@ -256,22 +258,24 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_role("button", name="Simulate", exact=True).click()
-    wait_for(lambda: tab.sim_outcome is not None, "the simulation", timeout=120)
+    wait_for(lambda: tab.simulate.outcome is not None, "the simulation", timeout=120)
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
-    outcome = tab.sim_outcome
+    outcome = tab.simulate.outcome
     kick_end = tab.session.kick.duration
     assert outcome.t[-1] > kick_end + 1.0  # the ball rolls on after the kick
-    wait_for(lambda: tab.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range")
-    assert "valid" in tab.status.content  # the header keeps its validation state
+    wait_for(
+        lambda: tab.player.h.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range"
+    )
+    assert "valid" in tab.header.h.status.content  # the header keeps its validation state
     # Play from just before the kick's end runs on past it
     with tab.lock:
-        tab.t_now = kick_end - 0.1
+        tab.player.t = kick_end - 0.1
     page.get_by_role("button", name="Play", exact=True).click()
-    wait_for(lambda: tab.t_now > kick_end + 0.3, "playback past the kick's end", timeout=20)
+    wait_for(lambda: tab.player.t > kick_end + 0.3, "playback past the kick's end", timeout=20)
     # the slider follows the playback a frame later
-    wait_for(lambda: tab.scrubber.value > kick_end + 0.2, "the slider past the kick's end")
+    wait_for(lambda: tab.player.h.scrubber.value > kick_end + 0.2, "the slider past the kick's end")
     page.get_by_role("button", name="Pause", exact=True).click()
-    wait_for(lambda: not tab.playing, "pause")
+    wait_for(lambda: not tab.player.playing, "pause")
     assert tab.view.sim_ball.visible
     # an edit: the result is marked out of date and the simulated robot and ball hidden
     page.get_by_role("tab", name="Edit").click()
@@ -280,7 +284,7 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_text("Out of date").first.wait_for(timeout=30000)
     assert not tab.view.sim_ball.visible
-    assert tab.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
+    assert tab.player.h.scrubber.max == pytest.approx(tab.session.kick.duration, abs=0.02)
 
 
 def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None:
@@ -308,3 +312,214 @@ def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None
         for c in contexts:
             c.close()
         d.stop()
+
+
+def simulate_tab_robustness(page: Any) -> None:
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_text("Robustness", exact=True).first.click()  # open the folder
+    page.get_by_role("button", name="Robustness", exact=True).wait_for(timeout=30000)
+
+
+def test_robustness_heat_map_appears_after_the_run(designer: Any, page: Any) -> None:
+    from server.editor.panels.robustness import GRIDS
+
+    tab = open_editor(designer, page)
+    quick = next(iter(GRIDS))  # the nominal ball and one push: 6 runs
+    with tab.lock:
+        tab.robustness.h.grid.value = quick
+    simulate_tab_robustness(page)
+    images_before = page.locator("img").count()
+    page.get_by_role("button", name="Robustness", exact=True).click()
+    wait_for(lambda: tab.robustness.report is not None, "the robustness grid", timeout=180)
+    report = tab.robustness.report
+    assert report.placement_distance_m.shape == (2, 1, 1)
+    assert report.push_distance_m.shape == (2, 2, 1, 1)
+    page.get_by_text("side pushes:").first.wait_for(timeout=30000)
+    wait_for(lambda: page.locator("img").count() > images_before, "the heat map image")
+    assert tab.robustness.h.image.visible
+    assert tab.robustness.h.image.image.shape[0] > 100  # the plot, not the 1-pixel placeholder
+    assert designer.context.jobs.running == 0  # its compute slot is given back
+
+
+def test_robustness_run_can_be_cancelled(designer: Any, page: Any) -> None:
+    from server.editor.panels.robustness import GRIDS
+
+    tab = open_editor(designer, page)
+    with tab.lock:
+        tab.robustness.h.grid.value = list(GRIDS)[-1]  # the full grid: 156 runs
+    simulate_tab_robustness(page)
+    page.get_by_role("button", name="Robustness", exact=True).click()
+    page.get_by_role("button", name="Cancel robustness", exact=True).click()
+    page.get_by_text("robustness cancelled").first.wait_for(timeout=60000)
+    assert tab.robustness.report is None
+    wait_for(lambda: designer.context.jobs.running == 0, "the compute slot to be released")
+
+
+def element_row(page: Any, i: int) -> Any:
+    """The element table's row button of element ``i`` (its label starts with the markers)."""
+    return page.get_by_role("button").filter(has_text=re.compile(rf"^[▶•]*\s*{i} · ")).first
+
+
+def test_table_rows_select_and_the_legend_explains_them(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    assert tab.session.selected == 0
+    page.get_by_text("the number of validation problems in it").first.wait_for(timeout=30000)
+    page.get_by_text("marks the selected element").first.wait_for(timeout=30000)
+    element_row(page, 2).click()
+    wait_for(lambda: tab.session.selected == 2, "element 2 selected by its row")
+    wait_for(lambda: element_row(page, 2).inner_text().startswith("▶"), "the row marked ▶")
+    label = text_field(page, "Label")
+    wait_for(lambda: label.input_value() == tab.session.kick.elements[2].label, "its fields")
+
+
+def test_selecting_an_element_puts_the_robot_under_its_gizmos(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    element_row(page, 3).click()  # the strike: its gizmos at the strike's end poses
+    wait_for(lambda: tab.session.selected == 3, "element 3 selected")
+    traj = tab.session.preview(validate=False).traj
+    wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[4]), "the timeline moved")
+    k = round(tab.player.t * traj.rate)
+    for body in ("left_foot", "torso", "right_foot"):
+        drawn = traj.pose(body)[k, :3]  # where the previewed robot's body is now
+        # within the foot's travel in half a sample at the strike's peak speed (the end time
+        # falls between samples); at time 0 the kick foot's gizmo was centimetres from the foot
+        assert tab.view.gizmo(body).position == pytest.approx(drawn, abs=0.006), body
+    at_start = traj.pose("right_foot")[0, :3]
+    assert abs(tab.view.gizmo("right_foot").position - at_start).max() > 0.03
+    # the element dropdown's ▶ and the Check panel's problems select the same way
+    page.get_by_role("button", name="◀", exact=True).click()
+    wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[3]), "◀ moves the timeline")
+
+
+def test_keys_undo_redo_play_and_step_elements(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    before = tab.session.kick
+    set_number(page, "Duration (s)", 0.77)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.77, "the edit")
+    page.evaluate("document.activeElement.blur()")  # no field has the focus
+    page.keyboard.press("Control+z")
+    wait_for(lambda: tab.session.kick == before, "Ctrl+Z undoes")
+    page.keyboard.press("Control+Shift+z")
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.77, "Ctrl+Shift+Z redoes")
+    page.keyboard.press("Control+z")
+    wait_for(lambda: tab.session.kick == before, "undone again")
+    page.keyboard.press("Control+y")
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.77, "Ctrl+Y redoes")
+    page.keyboard.press("ArrowRight")
+    wait_for(lambda: tab.session.selected == 1, "→ selects the next element")
+    page.keyboard.press("ArrowRight")
+    wait_for(lambda: tab.session.selected == 2, "→ again")
+    page.keyboard.press("ArrowLeft")
+    wait_for(lambda: tab.session.selected == 1, "← selects the previous element")
+    page.keyboard.press("Space")
+    wait_for(lambda: tab.player.playing, "Space plays")
+    page.keyboard.press("Space")
+    wait_for(lambda: not tab.player.playing, "Space pauses")
+    # typed into a field, the keys are the field's
+    name = text_field(page, "Label")
+    name.click()
+    name.press("ArrowLeft")
+    name.press("Space")
+    assert tab.session.selected == 1 and not tab.player.playing
+
+
+def page_path(page: Any) -> str:
+    """The page's address path as the page sees it (``history.replaceState`` included)."""
+    return str(page.evaluate("location.pathname"))
+
+
+def test_the_address_keeps_the_open_kick_across_a_reload(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    wait_for(lambda: page_path(page) == "/kick/darwin_op/front_right", "the address")
+    with tab.lock:
+        tab.files.open_kick("darwin_op", "side_right")
+    wait_for(lambda: page_path(page) == "/kick/darwin_op/side_right", "the address follows")
+    before = set(designer.context.tabs)
+    page.reload()
+    new = wait_for(lambda: set(designer.context.tabs) - before, "the reloaded tab")
+    again = designer.context.tabs[next(iter(new))]
+    assert (again.session.robot.id, again.session.kick.name) == ("darwin_op", "side_right")
+    page.get_by_text("darwin_op / side_right").first.wait_for(timeout=30000)
+
+
+def test_landing_links_open_the_kick_in_the_tab_that_follows_them(
+    designer: Any, browser: Any, page: Any
+) -> None:
+    page.goto(designer.url)
+    link = page.locator("#robot-darwin_op").get_by_role("link", name="side_right", exact=True)
+    link.wait_for(timeout=30000)
+    assert "/kick/darwin_op/side_right" in (link.get_attribute("href") or "")
+    other = browser.new_context()
+    try:
+        before = set(designer.context.tabs)
+        link.click()  # this tab follows the link while another opens the plain editor
+        plain = other.new_page()
+        plain.goto(designer.editor_url)
+        new = wait_for(
+            lambda: (
+                len(set(designer.context.tabs) - before) == 2
+                and set(designer.context.tabs) - before
+            ),
+            "both tabs",
+        )
+        opened = {designer.context.tabs[c].session.kick.name for c in new}
+        assert opened == {"side_right", "front_right"}
+        page.get_by_text("darwin_op / side_right").first.wait_for(timeout=60000)
+        plain.get_by_text("darwin_op / front_right").first.wait_for(timeout=60000)
+        assert page_path(page) == "/kick/darwin_op/side_right"
+    finally:
+        other.close()
+
+
+def in_view(camera: Any, point: Any, margin: float = 0.9) -> bool:
+    """True when ``point`` (m) lies within the camera's vertical field of view (times
+    ``margin``) around its viewing direction (+z of its OpenCV-convention frame, ``wxyz``)."""
+    import numpy as np
+
+    from designer.frames import wxyz_to_matrix
+
+    eye = np.asarray(camera.position, dtype=float)
+    ahead = wxyz_to_matrix(np.asarray(camera.wxyz, dtype=float))[:, 2]
+    to = np.asarray(point, dtype=float) - eye
+    cos = float(ahead @ to / np.linalg.norm(ahead) / np.linalg.norm(to))
+    return bool(np.degrees(np.arccos(np.clip(cos, -1, 1))) < margin * np.degrees(camera.fov) / 2)
+
+
+def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) -> None:
+    import numpy as np
+
+    from server.scene import FIELDS
+
+    tab = open_editor(designer, page)
+    view = tab.view
+    # the turf and the KidSize field's lines at true scale: 9 m × 6 m inside the lines
+    lines = np.asarray(view.field_lines.points)
+    field = FIELDS["kid"]
+    assert lines[..., 0].max() - lines[..., 0].min() == pytest.approx(
+        field.length + 2 * field.goal_depth
+    )
+    assert lines[..., 1].max() - lines[..., 1].min() == pytest.approx(field.width)
+    assert np.asarray(view.turf.dimensions)[:2] == pytest.approx(
+        (field.length + 2 * field.border, field.width + 2 * field.border)
+    )
+    # the ball waits in front of the kick foot (right), on the ground, before any simulation
+    assert tab.simulate.outcome is None
+    ball = np.asarray(view.ball.position)
+    foot = tab.session.preview(validate=False).traj.right_foot[0]
+    radius = tab.session.robot.spec.ball.diameter_m / 2
+    assert ball[2] == pytest.approx(radius)
+    assert ball[1] == pytest.approx(foot[1], abs=1e-6)
+    assert radius < ball[0] - foot[0] < radius + 0.1
+    # opening the big robot's kick frames it: head, feet and ball in view
+    with tab.lock:
+        tab.files.open_kick("nimbro_op2x", "front_right")
+    page.get_by_text("nimbro_op2x / front_right").first.wait_for(timeout=60000)
+    traj = tab.session.preview(validate=False).traj
+    head = (0.0, 0.0, 1.2 * float(traj.torso[0, 2]))  # above the torso site
+    points = [head, traj.right_foot[0, :3], traj.left_foot[0, :3], view.ball.position]
+    camera = tab.client.camera
+    try:
+        wait_for(lambda: all(in_view(camera, p) for p in points), "the robot in view", 30)
+    except AssertionError as exc:
+        seen = [in_view(camera, p) for p in points]
+        raise AssertionError(f"{seen}: camera {camera.position} {camera.wxyz}") from exc
