@@ -19,12 +19,14 @@ def spec():
 
 
 def test_darwin_walk_table_parses_with_units(spec):
-    assert spec.t_step_s == 0.25 and spec.t_zmp_s == 0.165 and spec.ph_single == (0.1, 0.9)
-    assert spec.foot_x_m == -0.020 and spec.support_y_m == 0.010
+    # the authors' values, and those fitted in MuJoCo (platform.toml says which)
+    assert spec.t_step_s == 0.25 and spec.t_zmp_s == 0.140 and spec.ph_single == (0.1, 0.9)
+    assert spec.foot_x_m == 0.0 and spec.support_y_m == 0.010
     assert spec.hip_roll_compensation_deg == 4.0
-    lo, hi = spec.velocity_limits  # the authors' per-step limits over t_step
+    assert spec.imu is not None and spec.imu.knee.gain == pytest.approx(1.2 * 0.0800, abs=1e-3)
+    lo, hi = spec.velocity_limits  # per-step limits over t_step
     np.testing.assert_allclose(lo, [-0.12, -0.12, -1.6], atol=1e-4)
-    np.testing.assert_allclose(hi, [0.32, 0.12, 1.6], atol=1e-4)
+    np.testing.assert_allclose(hi, [0.24, 0.12, 1.6], atol=1e-4)
     np.testing.assert_allclose(spec.acceleration_limits, [0.32, 0.32, 2.4], atol=1e-3)
 
 
@@ -39,10 +41,10 @@ def test_walk_table_refuses_bad_values_naming_them(spec):
 
 
 def test_platform_without_velocity_limits_is_refused_by_name():
-    op3 = load_robot("op3")
-    assert op3.spec.walk.step_limit_x_m is None
-    with pytest.raises(PlatformError, match=r"op3/platform\.toml: walk\.step_limit_x_m: not set"):
-        WalkController(op3)
+    nao = load_robot("nao")
+    assert nao.spec.walk.step_limit_x_m is None
+    with pytest.raises(PlatformError, match=r"nao/platform\.toml: walk\.step_limit_x_m: not set"):
+        WalkController(nao)
 
 
 def test_commands_are_clamped_to_the_velocity_limits(spec):
