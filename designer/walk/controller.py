@@ -20,6 +20,7 @@ with ``com_match`` it is placed so that the model's full-body COM lies over it
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import Protocol
 
@@ -34,7 +35,7 @@ from ..trajectory import center_of_mass
 from .errors import WalkError
 from .kick import FrontWalkKick, front_kick_steps
 from .planner import StepPlanner
-from .queue import Played, StepQueue
+from .queue import Handover, Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
 from .se2 import pose_relative, wrap
 from .step import Pose2, Side, Step, other
@@ -195,6 +196,7 @@ class WalkController:
         self._kick: Side | None = None
         self._kick_spec: FrontWalkKick | None = None
         self._script: deque[Step] = deque()
+        self._held = False
         if self.feedback is not None:
             self.feedback.reset()
 
@@ -253,7 +255,7 @@ class WalkController:
 
     def _next_step(self) -> Step | None:
         """The step after the last queued one, or ``None`` (standing, or stopped)."""
-        if not self.active:
+        if not self.active or self._held:
             return None
         if self._script:
             return self._script.popleft()
@@ -281,6 +283,24 @@ class WalkController:
             return None
         self.velocity = self.planner.ramp(self.velocity, self.command)
         return self.planner.step(support, left, right, torso, self.velocity)
+
+    def hand_over(self) -> Handover:
+        """Hand the COM to another sub-controller (the preview kick,
+        :mod:`designer.controllers.hybrid`) at the end of the current step: no step is planned
+        after it until :meth:`resume`. Returns the queue's :meth:`~StepQueue.hand_over`."""
+        self._held = True
+        return self.queue.hand_over()
+
+    def resume(self, handover: Handover, steps: Sequence[Step], velocity: ArrayLike) -> None:
+        """Take the COM back from another sub-controller at ``handover`` (its time, feet and
+        COM state) and walk on: ``steps`` first (the reactive steps it planned for), then at
+        the command, ramped from ``velocity`` (3,)."""
+        self.queue.resume(handover)
+        self.queue.push(list(steps))
+        self.velocity = np.asarray(velocity, dtype=float).copy()
+        self._held = False
+        self.active = True
+        self.queue.advance(0.0, self._next_step)  # the first step starts now
 
     def current(self) -> Played | None:
         """The step being played (``None`` when standing)."""

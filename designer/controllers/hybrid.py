@@ -1,0 +1,204 @@
+"""The hybrid controller (paper section V): the analytic walk with the ZMP preview kick.
+
+:class:`HybridController` has the other controllers' shape: :meth:`~HybridController.reset`,
+then :meth:`~HybridController.step` once every ``1 / control_rate`` s, which returns the joint
+targets (rad, ``robot.joint_names`` order); no simulator inside. It walks with a
+:class:`~designer.walk.WalkController` (its commands pass through: :meth:`set_command`,
+:meth:`start`, :meth:`stop`). :meth:`~HybridController.preview_kick` triggers a kick file of type
+``preview``: at the end of the next walk step on the kick foot (so that the kick stands on the
+other foot) the walk hands its COM over (eq. 13) to the ZMP preview sub-controller, which plays
+the kick's long step (:func:`designer.preview_kick.plan_preview_kick`: feet from the file's
+elements, ZMP reference at the support polygon's centre, equation 15 towards the walk's state)
+and hands the COM back (eq. 14) to the walk, which walks on at its command, all without
+stopping. The plan is made once, when the walk hands over (one tick of a few ms); the kick's
+ticks then only index it and add the walk's gyro feedback.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..frames import FloatArray
+from ..kickfile import Kick
+from ..platform import Robot
+from ..preview_handover import walk_jerk
+from ..preview_kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
+from ..trajectory import Trajectory, generate
+from ..walk import WalkController
+from ..walk.controller import SensorSample
+from ..walk.queue import Played, StepQueue
+from ..walk.sample import SUPPORTS, WalkPoses
+from ..walk.se2 import wrap
+from ..walk.step import Side, Step
+
+Mode = Literal["walk", "handing_over", "preview"]
+
+
+class HybridController:
+    """Walks ``robot`` and plays preview kicks in the walk (see the module). ``compensate``,
+    ``com_match``, ``feedback``: the walk's options (:class:`~designer.walk.WalkController`);
+    the hip roll compensation and the gyro feedback apply to the kick too."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        compensate: bool = True,
+        com_match: bool = False,
+        feedback: bool = True,
+    ) -> None:
+        self.robot = robot
+        self.walk = WalkController(robot, compensate, com_match, feedback)
+        self.compensate = compensate
+        self.dt = self.walk.dt
+        self.reset()
+
+    # --- the walk's interface -------------------------------------------------------------
+    def reset(self, origin: ArrayLike = (0.0, 0.0, 0.0), command: ArrayLike = (0, 0, 0)) -> None:
+        """Stand still in the walk's stance about planar pose ``origin`` (m, m, rad)."""
+        self.walk.reset(origin, command)
+        self.mode: Mode = "walk"
+        self._kick: Kick | None = None
+        self._trajectory: Trajectory | None = None
+        self.plan: PreviewKickPlan | None = None
+        self.plans: list[PreviewKickPlan] = []
+        self.trigger_time: float | None = None
+        self._k = 0
+        self.last_poses: WalkPoses | None = None
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
+        self.walk.set_command(vx, vy, vyaw)
+
+    def start(self) -> None:
+        self.walk.start()
+
+    def stop(self) -> None:
+        self.walk.stop()
+
+    def kick(self, foot: Side) -> None:
+        """The walk's own front walk-kick (paper IV), unchanged."""
+        self.walk.kick(foot)
+
+    @property
+    def queue(self) -> StepQueue:
+        """The walk's step queue."""
+        return self.walk.queue
+
+    @property
+    def active(self) -> bool:
+        return self.walk.active or self.mode != "walk"
+
+    def current(self) -> Played | None:
+        return self.walk.current() if self.mode == "walk" else None
+
+    @property
+    def time(self) -> float:
+        """Controller time, s since :meth:`reset` (the walk's clock)."""
+        if self.mode == "preview" and self.plan is not None:
+            return self.plan.start.time + self._k * self.dt
+        return self.walk.time
+
+    # --- the preview kick -----------------------------------------------------------------
+    def preview_kick(self, kick: Kick, trajectory: Trajectory | None = None) -> None:
+        """Trigger ``kick`` (type ``preview``): it starts at the end of the next walk step on the
+        kick foot (or the one after, when that step ends within this tick); the walk is started
+        when standing. ``trajectory``: the kick generated at the control rate (default: here)."""
+        if kick.type != "preview":
+            raise PreviewKickError(f"type: {kick.type!r}: a preview kick has type 'preview'")
+        if kick.robot != self.robot.id:
+            raise PreviewKickError(f"robot: {kick.robot!r}: this controller drives {self.robot.id}")
+        if self.kicking:
+            raise PreviewKickError("kick: a preview kick is already under way")
+        kick_support(kick)
+        self._kick = kick
+        self._trajectory = trajectory or generate(kick, self.robot, self.robot.control_rate)
+        self.trigger_time = self.time
+        self.walk.start()
+
+    @property
+    def kicking(self) -> bool:
+        """True from :meth:`preview_kick` until the walk has taken the COM back."""
+        return self._kick is not None or self.mode != "walk"
+
+    def strike_step(self) -> Step | None:
+        """The planned kick's strike as a step with ``via`` (the kick foot's planar pose where
+        it meets the ball), once planned; ``None`` before."""
+        return self.plan.strike_step() if self.plan is not None and self.kicking else None
+
+    def _try_hand_over(self) -> None:
+        kick = self._kick
+        walk = self.walk
+        current = walk.queue.current
+        if kick is None or current is None or current.step.kind != "walk":
+            return
+        if current.step.support != kick.kick_foot:
+            return
+        t_end = current.time + current.step.period
+        if t_end - walk.time < self.dt - 1e-9:
+            return  # ends within this tick: too late to plan for it
+        handover = walk.hand_over()
+        jerk = walk_jerk(handover.state, list(current.segment.n), walk.spec.t_zmp_s)
+        self.plan = plan_preview_kick(
+            kick,
+            self.robot,
+            handover,
+            walk.planner,
+            list(walk.velocity),
+            jerk,
+            compensate=self.compensate,
+            trajectory=self._trajectory,
+        )
+        self.plans.append(self.plan)
+        self._kick = None
+        self.mode = "handing_over"
+
+    def step(self, sensors: SensorSample | None = None) -> FloatArray:
+        """One control tick: the joint targets (nj,) rad for now, then time moves on by ``dt``.
+        ``sensors`` (``gyro`` rad/s, IMU frame) feed the walk's gyro feedback, in the kick too."""
+        if self.mode == "walk" and self._kick is not None:
+            self._try_hand_over()
+        plan = self.plan
+        at_switch = plan is not None and abs(self.walk.time - plan.start.time) < 1e-9
+        if self.mode == "handing_over" and at_switch:
+            self.mode = "preview"
+            self._k = 0
+        if self.mode == "preview" and plan is not None:
+            if self._k >= plan.switch:
+                self.walk.resume(plan.finish, plan.resume_steps[:2], plan.velocity)
+                self.mode = "walk"
+            else:
+                return self._preview_step(plan, sensors)
+        out = self.walk.step(sensors)
+        self.last_poses = self.walk.last_poses
+        return out
+
+    def _preview_step(self, plan: PreviewKickPlan, sensors: SensorSample | None) -> FloatArray:
+        k = self._k
+        p = plan.poses
+        self.last_poses = WalkPoses(
+            t=p.t[k : k + 1],
+            left=p.left[k : k + 1],
+            torso=p.torso[k : k + 1],
+            right=p.right[k : k + 1],
+            com=p.com[k : k + 1],
+            com_velocity=p.com_velocity[k : k + 1],
+            zmp=p.zmp[k : k + 1],
+            support=p.support[k : k + 1],
+            single=p.single[k : k + 1],
+            support_side=p.support_side[k : k + 1],
+        )
+        out = np.array(plan.q[k], dtype=float)
+        fb = self.walk.feedback
+        if sensors is not None and fb is not None and fb.enabled:
+            code = int(p.support[k])
+            support: Side | None = None if code == 0 else SUPPORTS[code]  # type: ignore[assignment]
+            if support is None:
+                yaw = float(wrap(0.5 * (p.left[k, 5] + p.right[k, 5]) - p.torso[k, 5]))
+            else:
+                foot = p.left if support == "left" else p.right
+                yaw = float(wrap(foot[k, 5] - p.torso[k, 5]))
+            fb.apply(out, sensors.gyro, yaw, support)
+        self._k += 1
+        return out

@@ -1,0 +1,384 @@
+"""The preview kick's plan (paper section V.D): a kick file's elements as one long kick step of
+the ZMP preview sub-controller, between two switches with the analytic walk.
+
+A kick file of type ``preview`` describes the feet with the stationary kick's KICK_i elements
+(:mod:`designer.kickfile`), sampled by :func:`designer.trajectory.generate` at the control rate
+(profiles ``smooth``, ``swing``, ``joint_swing`` as for the stationary kick). Here:
+
+- **Feet**: the file's poses are read relative to the **support foot** of the kick (the foot
+  standing in its single-support elements): the kick foot's pose in the support sole's frame is
+  the file's ``inv(T_support)·T_kick`` at every sample, carried into the walk's world frame by
+  the support sole's pose at the handover (it does not move). Element 0 starts from the feet
+  as the walk left them, not from the file's stance: the kick foot's planar offset (x, y, yaw in
+  the support sole's frame) from the file's first pose is faded out over element 0 on a
+  minimum-jerk curve, so the kick foot leaves the ground from where it stood. The file's last
+  pose of the kick foot is where it lands; the walk resumes from there.
+- **Torso**: its x, y follow the preview COM (the walk's ``foot_x`` offset ahead of it, as the
+  walk places it), faded over element 0 to, and over the last element back from, the torso
+  that puts the model's full-body COM over the preview COM
+  (:func:`designer.walk.controller.match_com`); its height, roll, pitch and yaw are the walk's
+  (``body_height_m``, 0, ``body_tilt_deg``, the handover's yaw) plus the file's change from the
+  platform's stance torso (so a kick file that starts and ends at the stance torso joins the
+  walk without a jump). The file's torso x, y are not used: the preview controller places the
+  COM.
+- **ZMP reference** (the paper: "the center of the current support polygon"): the support
+  sole's centre in a ``left``/``right`` element, the midpoint of both soles in a ``double``
+  one; each change of reference is a linear ramp over ``RAMP_S`` (or the element, if
+  shorter), the first from the walk's ZMP at the handover.
+- **COM**: equation 15 (:func:`designer.preview_boundary.solve_boundary`) from the walk's COM
+  state at the handover (eq. 13), with ``copies`` reactive walk steps at the walk velocity after
+  the kick in the reference, pulled at the switch back (the kick's end) to the state the walk
+  expects at the start of the first of them (eq. 14), as :func:`designer.preview_handover.
+  plan_preview` does for walk steps.
+
+Positions m, angles rad, times s on the walk's clock; planar poses ``(x, y, yaw)``; 6D poses
+``(x, y, z, roll, pitch, yaw)``; all in the walk's world frame.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .cache import readonly
+from .errors import KickDesignerError
+from .frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
+from .kickfile import Kick
+from .platform import Robot
+from .preview import PreviewParams, PreviewRun
+from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights, solve_boundary
+from .preview_handover import copies_for, reactive_steps, step_reference, walk_entry_state
+from .trajectory import Trajectory, generate
+from .walk.controller import joint_targets, match_com
+from .walk.planner import StepPlanner
+from .walk.queue import Handover
+from .walk.sample import SUPPORTS, WalkPoses
+from .walk.step import Pose2, Side, Step, other
+from .walk.zmp import ComState
+
+RAMP_S = 0.05
+"""Duration (s) of the ZMP reference's ramp between two support polygons' centres."""
+PREVIEW_S = 1.5
+"""The authors' preview horizon (s): N = PREVIEW_S / T samples."""
+SWING_PROFILES = ("swing", "joint_swing")
+
+
+class PreviewKickError(KickDesignerError, ValueError):
+    """A kick that the preview sub-controller cannot play (the message names the field)."""
+
+
+def kick_support(kick: Kick) -> Side:
+    """The standing foot of a preview kick: the support of its single-support elements (they
+    must all stand on the same foot, the other one than ``kick_foot``)."""
+    sides = {e.support for e in kick.elements if e.support != "double"}
+    standing = other(kick.kick_foot)
+    if sides != {standing}:
+        raise PreviewKickError(
+            f"elements[].support: a preview kick with the {kick.kick_foot} foot stands on the"
+            f" {standing} foot in its single-support elements (found {sorted(sides) or 'none'})"
+        )
+    return standing
+
+
+def strike_element(kick: Kick) -> int:
+    """Index of the element at whose end the kick foot meets the ball: the last ``swing`` or
+    ``joint_swing`` element (they end at the foot's peak speed), else the element where the kick
+    foot is farthest ahead of the support foot."""
+    swings = [i for i, e in enumerate(kick.elements) if e.profile in SWING_PROFILES]
+    if swings:
+        return swings[-1]
+    standing = other(kick.kick_foot)
+    ahead = [
+        getattr(e, f"{kick.kick_foot}_foot").x - getattr(e, f"{standing}_foot").x
+        for e in kick.elements
+    ]
+    return int(np.argmax(ahead))
+
+
+def _planar_transform(p: ArrayLike) -> FloatArray:
+    v = np.asarray(p, dtype=float)
+    return pose_to_transform(np.array([v[0], v[1], 0.0, 0.0, 0.0, v[2]]))
+
+
+def _min_jerk(s: FloatArray) -> FloatArray:
+    s = np.clip(s, 0.0, 1.0)
+    return np.asarray(s**3 * (10 - 15 * s + 6 * s**2))
+
+
+def _centre(code: int, left: FloatArray, right: FloatArray) -> FloatArray:
+    if code == 1:
+        return left[:2].copy()
+    if code == 2:
+        return right[:2].copy()
+    return 0.5 * (left[:2] + right[:2])
+
+
+@dataclass(frozen=True)
+class KickSamples:
+    """The kick's samples at the control period before the COM is known: ``left``, ``right``
+    (n, 6) sole poses; ``torso_offset`` (n, 4) the file's torso change from the stance (z m,
+    roll, pitch, yaw rad); ``support`` (n,) index into :data:`~designer.walk.sample.SUPPORTS`
+    (the element's support); ``element`` (n,) element index; ``reference`` (n, 2) the ZMP
+    reference; ``n`` = samples of the kick (the switch back is sample n)."""
+
+    left: FloatArray
+    right: FloatArray
+    torso_offset: FloatArray
+    support: IntArray
+    element: IntArray
+    reference: FloatArray
+    strike: int
+
+    @property
+    def n(self) -> int:
+        return len(self.element)
+
+
+def kick_samples(
+    kick: Kick, robot: Robot, start: Handover, trajectory: Trajectory | None = None
+) -> KickSamples:
+    """Sample ``kick`` (type ``preview``) at ``robot``'s control period from the walk's
+    ``start`` handover (feet, ZMP): feet relative to the support foot, torso offsets and ZMP
+    reference as the module describes. ``trajectory``: the kick's generated trajectory at the
+    control rate (default: generated here)."""
+    standing = kick_support(kick)
+    dt = 1.0 / robot.control_rate
+    n = round(kick.duration / dt)
+    if n < 2:
+        raise PreviewKickError(f"duration: {kick.duration:g} s is shorter than two control periods")
+    traj = trajectory if trajectory is not None else generate(kick, robot, robot.control_rate)
+    idx = np.minimum(np.arange(n), len(traj.t) - 1)
+    file_feet = {"left": traj.left_foot[idx], "right": traj.right_foot[idx]}
+    T_sup_file = pose_to_transform(file_feet[standing])
+    T_kick_file = pose_to_transform(file_feet[kick.kick_foot])
+    rel = transform_to_pose(np.linalg.inv(T_sup_file) @ T_kick_file)  # (n, 6) in support sole
+    # fade the walk's planar offset of the kick foot out over element 0
+    sup_w = start.left if standing == "left" else start.right
+    kick_w = start.left if kick.kick_foot == "left" else start.right
+    walk_rel = transform_to_pose(
+        np.linalg.inv(_planar_transform(sup_w)) @ _planar_transform(kick_w)
+    )
+    delta = walk_rel[[0, 1, 5]] - rel[0, [0, 1, 5]]
+    delta[2] = math.remainder(float(delta[2]), 2 * math.pi)
+    t = idx * dt
+    first = float(traj.boundaries[1])
+    fade = 1.0 - _min_jerk(t / first)
+    rel[:, [0, 1, 5]] += fade[:, None] * delta
+    T_sup_w = _planar_transform(sup_w)
+    kick_world = transform_to_pose(T_sup_w[None] @ pose_to_transform(rel))
+    sup_world = np.repeat(transform_to_pose(T_sup_w)[None], n, axis=0)
+    feet = {standing: sup_world, kick.kick_foot: kick_world}
+    stance = robot.stance_pose("torso")
+    torso_file = traj.torso[idx]
+    offset = np.stack(
+        [
+            torso_file[:, 2] - stance.z,
+            torso_file[:, 3] - math.radians(stance.roll),
+            torso_file[:, 4] - math.radians(stance.pitch),
+            torso_file[:, 5] - math.radians(stance.yaw),
+        ],
+        axis=1,
+    )
+    element = np.asarray(traj.element[idx], dtype=int)
+    codes = np.array([SUPPORTS.index(e.support) for e in kick.elements], dtype=int)
+    support = codes[element]
+    # ZMP reference: each element's support centre, ramps between them
+    reference = np.zeros((n, 2))
+    previous = np.asarray(start.state.zmp, dtype=float)
+    ramp = max(1, round(RAMP_S / dt))
+    for e in range(len(kick.elements)):
+        rows = np.flatnonzero(element == e)
+        if not len(rows):
+            continue
+        a = rows[0]
+        centre = _centre(codes[e], feet["left"][a], feet["right"][a])
+        m = min(ramp, len(rows))
+        w = np.minimum((np.arange(len(rows)) + 1) / m, 1.0)
+        reference[rows] = previous + w[:, None] * (centre - previous)
+        previous = centre
+    strike_e = strike_element(kick)
+    strike = min(n - 1, round(float(traj.boundaries[strike_e + 1]) / dt))
+    return KickSamples(
+        left=readonly(feet["left"]),
+        right=readonly(feet["right"]),
+        torso_offset=readonly(offset),
+        support=readonly(support),
+        element=readonly(element),
+        reference=readonly(reference),
+        strike=strike,
+    )
+
+
+@dataclass(frozen=True)
+class PreviewKickPlan:
+    """The preview kick from the switch in to the switch back and on past it.
+
+    ``start`` the walk's handover (eq. 13's state at ``start.time``); ``samples`` the kick's
+    feet and reference; ``resume_steps`` the reactive walk steps after it; ``run`` the COM over
+    the kick and those steps (``run.state[k]`` at ``start.time + k·dt``); ``switch`` the
+    sample of the switch back (= ``samples.n``); ``target`` the walk's expected state there
+    (eq. 14); ``finish`` what the walk resumes from (the preview's COM state at the switch and
+    the feet the kick leaves); ``poses`` the kick's sole, torso, COM and ZMP samples (n);
+    ``q`` (n, nj) the joint targets (rad) before feedback; ``velocity`` the walk velocity
+    (m/s, m/s, rad/s) of the reactive steps."""
+
+    kick: Kick
+    start: Handover
+    samples: KickSamples
+    resume_steps: tuple[Step, ...]
+    dt: float
+    run: PreviewRun
+    switch: int
+    target: ComState
+    finish: Handover
+    poses: WalkPoses
+    q: FloatArray
+    velocity: tuple[float, float, float]
+
+    def state_at(self, k: int) -> ComState:
+        """The preview COM at sample ``k`` (x, y per field)."""
+        x = self.run.state[k]
+        return ComState(position=x[0], velocity=x[1], acceleration=x[2], zmp=self.run.zmp[k])
+
+    @property
+    def strike_time(self) -> float:
+        """When the kick foot meets the ball (its peak speed), s on the walk's clock."""
+        return self.start.time + self.samples.strike * self.dt
+
+    @property
+    def end_time(self) -> float:
+        """The switch back to the walk, s on the walk's clock."""
+        return self.finish.time
+
+    def strike_step(self) -> Step:
+        """A :class:`~designer.walk.step.Step` whose ``via`` is the kick foot's planar pose at
+        the strike (for :func:`designer.sim.walk_run.place_kick_ball`), its ``support`` the
+        standing foot."""
+        k = self.samples.strike
+        foot = self.samples.left if self.kick.kick_foot == "left" else self.samples.right
+        via = (float(foot[k, 0]), float(foot[k, 1]), float(foot[k, 5]))
+        last = self.resume_steps[0]
+        return replace(last, support=other(self.kick.kick_foot), via=via, kind="preview_kick")
+
+
+def _pose2(a: ArrayLike) -> Pose2:
+    v = np.asarray(a, dtype=float)
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def plan_preview_kick(
+    kick: Kick,
+    robot: Robot,
+    start: Handover,
+    planner: StepPlanner,
+    velocity: Sequence[float],
+    jerk: ArrayLike = (0.0, 0.0),
+    *,
+    weights: BoundaryWeights = DEFAULT_WEIGHTS,
+    copies: int | None = None,
+    compensate: bool = True,
+    trajectory: Trajectory | None = None,
+) -> PreviewKickPlan:
+    """Plan ``kick`` (type ``preview``) taken over from the walk at ``start`` (its
+    :meth:`~designer.walk.queue.StepQueue.hand_over`, with the walk's ``jerk`` (2,) m/s³ there),
+    handing back to ``planner``'s walk at ``velocity`` (3,) (m/s, m/s, rad/s) after it, with
+    ``copies`` reactive steps in the ZMP queue (default: the preview horizon's, plus one) and
+    equation 15's ``weights``. ``compensate``: the walk's hip roll compensation in the targets.
+    The handover's last support must be the kick foot (the kick stands on the other)."""
+    if kick.type != "preview":
+        raise PreviewKickError(f"type: {kick.type!r}: the preview sub-controller plays 'preview'")
+    standing = kick_support(kick)
+    if start.last_support != kick.kick_foot:
+        raise PreviewKickError(
+            f"handover: the walk's last step stood on {start.last_support!r}; a {standing}-foot"
+            f" preview kick takes over after a step on the {kick.kick_foot} foot"
+        )
+    spec = robot.spec.walk
+    dt = 1.0 / robot.control_rate
+    tau = spec.t_zmp_s
+    params = PreviewParams(dt, tau, max(1, round(PREVIEW_S / dt)))
+    samples = kick_samples(kick, robot, start, trajectory)
+    n = samples.n
+    left_end = _pose2(samples.left[-1, [0, 1, 5]])
+    right_end = _pose2(samples.right[-1, [0, 1, 5]])
+    # the kick foot lands at the file's last pose: the walk's first step stands on it
+    torso_end = (*samples.reference[-1], start.torso_yaw)
+    n_copies = copies_for(params, planner.period) if copies is None else copies
+    resume = reactive_steps(
+        planner, left_end, right_end, _pose2(torso_end), standing, velocity, n_copies
+    )
+    reference = np.concatenate([samples.reference, step_reference(resume, tau, dt)])
+    target = walk_entry_state(resume[0], tau)
+    s0 = start.state
+    state = np.stack([s0.position, s0.velocity, s0.acceleration])
+    goal = np.stack([target.position, target.velocity, target.acceleration])
+    run = solve_boundary(params, reference, state, n, goal, weights, jerk=jerk)
+    x = run.state[n]
+    finish = Handover(
+        time=start.time + n * dt,
+        state=ComState(position=x[0], velocity=x[1], acceleration=x[2], zmp=run.zmp[n]),
+        left=left_end,
+        right=right_end,
+        torso_yaw=start.torso_yaw,
+        last_support=standing,
+    )
+    poses = _kick_poses(robot, start, samples, run, dt)
+    q, _ = joint_targets(robot, poses, compensate)
+    return PreviewKickPlan(
+        kick, start, samples, tuple(resume), dt, run, n, target, finish, poses, readonly(q),
+        _pose2(velocity),
+    )  # fmt: skip
+
+
+def _kick_poses(
+    robot: Robot, start: Handover, samples: KickSamples, run: PreviewRun, dt: float
+) -> WalkPoses:
+    """The kick's sole and torso poses (n samples): the torso over the preview COM as the
+    module describes (faded to and from the COM-matched torso)."""
+    spec = robot.spec.walk
+    n = samples.n
+    com = np.asarray(run.state[:n, 0])
+    vel = np.asarray(run.state[:n, 1])
+    off = samples.torso_offset
+    yaw = start.torso_yaw + off[:, 3]
+    torso = np.zeros((n, 6))
+    torso[:, 0] = com[:, 0] - spec.foot_x_m * np.cos(yaw)
+    torso[:, 1] = com[:, 1] - spec.foot_x_m * np.sin(yaw)
+    torso[:, 2] = spec.body_height_m + off[:, 0]
+    torso[:, 3] = off[:, 1]
+    torso[:, 4] = math.radians(spec.body_tilt_deg) + off[:, 2]
+    torso[:, 5] = yaw
+    single_rows = np.flatnonzero(samples.support != 0)
+    single = np.zeros(n)
+    if len(single_rows):
+        a, b = single_rows[0], single_rows[-1] + 1
+        single[a:b] = (np.arange(b - a) + 0.5) / (b - a)
+    code = SUPPORTS.index(other(start.last_support or "left"))
+    t = np.asarray(start.time + np.arange(n) * dt, dtype=float)
+    poses = WalkPoses(
+        t=t,
+        left=np.asarray(samples.left).copy(),
+        torso=torso,
+        right=np.asarray(samples.right).copy(),
+        com=com.copy(),
+        com_velocity=vel.copy(),
+        zmp=np.asarray(run.zmp[:n]).copy(),
+        support=np.asarray(samples.support).copy(),
+        single=single,
+        support_side=np.full(n, code, dtype=int),
+    )
+    matched = match_com(robot, poses)
+    # fade in over element 0, out over the last element
+    el = samples.element
+    first_end = int(np.flatnonzero(el == el[0])[-1]) + 1
+    last_start = int(np.flatnonzero(el == el[-1])[0])
+    k = np.arange(n)
+    w_in = _min_jerk((k + 1) / max(first_end, 1))
+    w_out = 1.0 - _min_jerk((k - last_start + 1) / max(n - last_start, 1))
+    w = np.minimum(w_in, np.where(k >= last_start, w_out, 1.0))
+    torso[:, :2] += w[:, None] * (matched.torso[:, :2] - torso[:, :2])
+    return replace(poses, torso=torso)
