@@ -20,6 +20,7 @@ from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
 from .kickfile import BODIES, POSE_FIELDS, Kick, load_kick, parse_kick
 from .platform import Robot, load_robot
 from .playable import not_playable
+from .preview_validate import check_preview_balance
 from .trajectory import Trajectory, generate
 
 SUPPORT_TOLERANCE_M = 1e-6
@@ -419,6 +420,8 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     balance_errors, balance_warnings, com_min, zmp_min = check_balance(kick, robot, traj)
     errors += balance_errors
     warnings += balance_warnings
+    if kick.type == "preview":  # the preview COM's rule (designer.preview_validate)
+        errors += check_preview_balance(kick, robot, traj)[0]
     return Report(errors, warnings, com_margin_min_m=com_min, zmp_margin_min_m=zmp_min)
 
 

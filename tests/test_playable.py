@@ -1,4 +1,6 @@
-"""Kick types without a controller yet (walk_kick, preview) are said to be so everywhere."""
+"""Kick types without a controller (walk_kick) are said to be so everywhere; preview kicks are
+played by the hybrid walk controller and refused, with where they are played, by the stationary
+one (simulate, export, the API)."""
 
 from __future__ import annotations
 
@@ -23,16 +25,28 @@ from server.api import create_app
 from .conftest import KICKS
 
 FRONT = KICKS / "darwin_op" / "front_right.json"
-UNPLAYABLE = ("walk_kick", "preview")
+UNPLAYABLE = ("walk_kick",)
+PREVIEW = KICKS / "darwin_op" / "preview_front_right.json"
+ELSEWHERE = {"walk_kick": "not yet playable", "preview": "played by the hybrid walk controller"}
 
 
 def relabelled(kind: str) -> Kick:
     return load_kick(FRONT).model_copy(update={"type": kind})
 
 
-def test_only_the_stationary_controller_exists() -> None:
-    assert frozenset({"stationary"}) == PLAYABLE_TYPES
+def test_the_stationary_and_preview_controllers_exist() -> None:
+    assert frozenset({"stationary", "preview"}) == PLAYABLE_TYPES
     check_playable(load_kick(FRONT))  # no error
+    check_playable(load_kick(PREVIEW), "preview")
+    with pytest.raises(NotPlayableError, match="played by the stationary kick controller"):
+        check_playable(load_kick(FRONT), "preview")
+
+
+def test_a_preview_kick_validates_without_the_type_warning() -> None:
+    kick = load_kick(PREVIEW)
+    report = validate_kick(kick, load_robot(kick.robot))
+    assert report.ok, report.errors
+    assert not [p for p in report.warnings if p.path == "type"]
 
 
 @pytest.mark.parametrize("kind", UNPLAYABLE)
@@ -43,13 +57,13 @@ def test_validation_warns_that_the_type_is_not_playable(kind: str) -> None:
     assert said and "not yet playable" in said[0].message and repr(kind) in said[0].message
 
 
-@pytest.mark.parametrize("kind", UNPLAYABLE)
+@pytest.mark.parametrize("kind", [*UNPLAYABLE, "preview"])
 def test_export_and_simulation_refuse_the_type(kind: str) -> None:
     kick = relabelled(kind)
     robot = load_robot(kick.robot)
-    with pytest.raises(NotPlayableError, match="not yet playable"):
+    with pytest.raises(NotPlayableError, match=ELSEWHERE[kind]):
         export_bytes(kick, generate(kick, robot), "csv")
-    with pytest.raises(NotPlayableError, match="not yet playable"):
+    with pytest.raises(NotPlayableError, match=ELSEWHERE[kind]):
         simulate(kick, robot)
 
 
@@ -82,7 +96,5 @@ def test_the_api_refuses_with_422(tmp_path: Path) -> None:
             c.get("/api/kicks/darwin_op/front_right/export"),
         ):
             assert r.status_code == 422, r.text
-            assert "not yet playable" in r.json()["detail"]
+            assert ELSEWHERE["preview"] in r.json()["detail"]
             assert r.json()["problems"][0]["path"] == "type"
-        report = c.post("/api/validate", content=body).json()
-        assert any(w["path"] == "type" for w in report["warnings"])

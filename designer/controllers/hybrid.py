@@ -90,6 +90,12 @@ class HybridController:
     def active(self) -> bool:
         return self.walk.active or self.mode != "walk"
 
+    def poses(self) -> WalkPoses:
+        """Sole and torso poses now (one sample), the walk's or the kick's."""
+        if self.mode == "preview" and self.plan is not None:
+            return _sample(self.plan.poses, min(self._k, self.plan.switch - 1))
+        return self.walk.poses()
+
     def current(self) -> Played | None:
         return self.walk.current() if self.mode == "walk" else None
 
@@ -177,18 +183,7 @@ class HybridController:
     def _preview_step(self, plan: PreviewKickPlan, sensors: SensorSample | None) -> FloatArray:
         k = self._k
         p = plan.poses
-        self.last_poses = WalkPoses(
-            t=p.t[k : k + 1],
-            left=p.left[k : k + 1],
-            torso=p.torso[k : k + 1],
-            right=p.right[k : k + 1],
-            com=p.com[k : k + 1],
-            com_velocity=p.com_velocity[k : k + 1],
-            zmp=p.zmp[k : k + 1],
-            support=p.support[k : k + 1],
-            single=p.single[k : k + 1],
-            support_side=p.support_side[k : k + 1],
-        )
+        self.last_poses = _sample(p, k)
         out = np.array(plan.q[k], dtype=float)
         fb = self.walk.feedback
         if sensors is not None and fb is not None and fb.enabled:
@@ -202,3 +197,19 @@ class HybridController:
             fb.apply(out, sensors.gyro, yaw, support)
         self._k += 1
         return out
+
+
+def _sample(p: WalkPoses, k: int) -> WalkPoses:
+    """Sample ``k`` of ``p`` as one-sample poses."""
+    return WalkPoses(
+        t=p.t[k : k + 1],
+        left=p.left[k : k + 1],
+        torso=p.torso[k : k + 1],
+        right=p.right[k : k + 1],
+        com=p.com[k : k + 1],
+        com_velocity=p.com_velocity[k : k + 1],
+        zmp=p.zmp[k : k + 1],
+        support=p.support[k : k + 1],
+        single=p.single[k : k + 1],
+        support_side=p.support_side[k : k + 1],
+    )

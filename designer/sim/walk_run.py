@@ -27,8 +27,10 @@ from dataclasses import asdict, dataclass, field, replace
 import mujoco
 import numpy as np
 
+from ..controllers.hybrid import HybridController
 from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
+from ..kickfile import Kick
 from ..limits import MAX_SIM_SECONDS
 from ..platform import Robot
 from ..walk import WalkController
@@ -133,6 +135,10 @@ class WalkOptions:
     timestep: float | None = None
     record: bool = False
     kick: tuple[float, Side] | None = None
+    preview_kick: tuple[float, Kick] | None = None
+    """``(time s, kick)``: a preview kick (a kick file of type ``preview``) triggered at that
+    time, played by :class:`designer.controllers.hybrid.HybridController` (the walk with the
+    ZMP preview sub-controller), the ball put where its kick foot strikes."""
 
 
 @dataclass(frozen=True)
@@ -243,6 +249,19 @@ def place_kick_ball(
     return centre
 
 
+def _controller(robot: Robot, opts: WalkOptions) -> WalkController | HybridController:
+    """The walk, or with a preview kick the hybrid controller around it."""
+    kind = HybridController if opts.preview_kick is not None else WalkController
+    return kind(robot, compensate=opts.compensate, com_match=opts.com_match, feedback=opts.feedback)
+
+
+def _kick_step(walk: WalkController | HybridController) -> Step | None:
+    """The planned kick step with its strike pose ``via`` (``None`` until planned)."""
+    if isinstance(walk, HybridController):
+        return walk.strike_step()
+    return next((s for s in walk.queue.pending if s.via is not None), None)
+
+
 def simulate_walk(
     robot: Robot, commands: Sequence[WalkCommand], options: WalkOptions | None = None
 ) -> WalkRun:
@@ -271,9 +290,7 @@ def simulate_walk(
     servo = ServoBank(params, ix.act_of_joint, dt)
     weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
 
-    walk = WalkController(
-        robot, compensate=opts.compensate, com_match=opts.com_match, feedback=opts.feedback
-    )
+    walk = _controller(robot, opts)
     walk.reset()
     poses = walk.poses()
     torso0 = poses.torso[0]
@@ -309,7 +326,7 @@ def simulate_walk(
     current = -1
     t = 0.0
     tick = 0
-    kick_at = opts.kick[0] if opts.kick is not None else None
+    kick_at = next((k[0] for k in (opts.kick, opts.preview_kick) if k is not None), None)
     ball0: FloatArray | None = None
     kick_yaw = 0.0
     contact_t: float | None = None
@@ -321,8 +338,12 @@ def simulate_walk(
         if opts.kick is not None and kick_at is not None and t >= kick_at - 1e-9:
             walk.kick(opts.kick[1])
             kick_at = None
-        if opts.kick is not None and ball0 is None and kick_at is None:
-            step = next((s for s in walk.queue.pending if s.via is not None), None)
+        if opts.preview_kick is not None and kick_at is not None and t >= kick_at - 1e-9:
+            assert isinstance(walk, HybridController)
+            walk.preview_kick(opts.preview_kick[1])
+            kick_at = None
+        if (opts.kick or opts.preview_kick) is not None and ball0 is None and kick_at is None:
+            step = _kick_step(walk)
             if step is not None and walk.last_poses is not None:
                 ball0 = place_kick_ball(scene, model, data, walk.last_poses.torso[0], step)
                 kick_yaw = _yaw(data.xmat[ix.torso_body])
