@@ -7,6 +7,7 @@ import json
 import math
 from dataclasses import replace
 
+from . import walk_preview
 from .common import EXIT_INVALID, EXIT_USAGE, OUTPUT_HELP, check_output, fail, plural, write_output
 
 NAME = "walk"
@@ -41,6 +42,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             " command, at a ball put where the kick step meets it"
         ),
     )
+    walk_preview.add_arguments(p)  # --preview-kick TIME FILE, --plot OUT.png
     p.add_argument("--no-feedback", action="store_true", help="switch the walk's gyro feedback off")
     p.add_argument(
         "--trials",
@@ -133,7 +135,10 @@ def run(args: argparse.Namespace) -> int:
         if foot not in ("left", "right"):
             return fail(NAME, f"--kick FOOT {foot!r}: must be left or right")
         kick = (at, foot)
-    options = WalkOptions(feedback=not args.no_feedback, kick=kick)
+    preview = walk_preview.parse(NAME, args, sum(c.seconds for c in commands), robot.id)
+    if isinstance(preview, int):
+        return preview
+    options = WalkOptions(feedback=not args.no_feedback, kick=kick, preview_kick=preview)
     if args.trials == 1 and not args.randomize:
         done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
         if args.record and done.recording is not None:
@@ -141,6 +146,14 @@ def run(args: argparse.Namespace) -> int:
             if code:
                 return code
         print(json.dumps(done.result.to_json(), indent=2) if args.json else _summary(done.result))
+        if preview is not None:
+            line, code = walk_preview.report(
+                NAME, args, robot, list(commands), *preview, done.result.ball_contact_s
+            )
+            if not args.json:
+                print(line)
+            if code:
+                return code
         return 0
     trials = walk_trials(robot, commands, args.trials, args.seed, args.randomize, options)
     if args.record:
