@@ -158,3 +158,54 @@ def bench_walk(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
         "walk_sim_distance_m": result.distance_m,
     }
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
+    """The hybrid controller (paper V) on ``robot_id``'s shipped ``preview_front_right`` kick,
+    walking at 0.12 m/s with gyro feedback: its time per control step (µs) while walking and
+    while the preview sub-controller plays the kick, the trigger (the kick generated at the
+    control rate, ms) and the tick that hands over (the preview plan: eq. 15, COM matching and
+    the kick's IK, ms)."""
+    from dataclasses import dataclass
+    from pathlib import Path
+
+    from .controllers.hybrid import HybridController
+    from .kickfile import load_kick
+
+    @dataclass(frozen=True)
+    class _Gyro:
+        gyro: np.ndarray
+
+    robot = load_robot(robot_id, robots)
+    kicks = Path(__file__).resolve().parent.parent / "kicks"
+    kick = load_kick(kicks / robot.id / "preview_front_right.json")
+    sensors = _Gyro(np.array([0.05, -0.05, 0.0]))
+    walk_s: list[float] = []
+    preview_s: list[float] = []
+    trigger_s = plan_s = 0.0
+    for _ in range(2):
+        h = HybridController(robot)
+        h.set_command(0.12, 0.0, 0.0)
+        h.start()
+        for i in range(400):
+            if i == 100:
+                t0 = time.perf_counter()
+                h.preview_kick(kick)
+                trigger_s = time.perf_counter() - t0
+            before = h.mode
+            t0 = time.perf_counter()
+            h.step(sensors)
+            dt = time.perf_counter() - t0
+            if before == "walk" and h.mode == "handing_over":
+                plan_s = dt
+            elif h.mode == "preview" and before == "preview":
+                preview_s.append(dt)
+            elif h.mode == "walk" and i > 50:
+                walk_s.append(dt)
+    out = {
+        "hybrid_walk_step_us": float(np.median(walk_s)) * 1e6,
+        "hybrid_preview_step_us": float(np.median(preview_s)) * 1e6,
+        "hybrid_trigger_ms": trigger_s * 1e3,
+        "hybrid_handover_plan_ms": plan_s * 1e3,
+    }
+    return {k: float(np.round(v, 4)) for k, v in out.items()}
