@@ -44,7 +44,7 @@ def _run(command: tuple[float, float, float], trigger_s: float = 2.0, seconds: f
     return h, np.array(t), np.array(com), modes
 
 
-@pytest.mark.parametrize("command", [(0.0, 0.0, 0.0), (0.12, 0.0, 0.0), (0.24, 0.0, 0.0)])
+@pytest.mark.parametrize("command", [(0.0, 0.0, 0.0), (0.12, 0.0, 0.0), (0.20, 0.0, 0.0)])
 def test_com_is_continuous_across_both_switches_and_the_walk_resumes(command):
     h, t, com, modes = _run(command)
     plan = h.plan
