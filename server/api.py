@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 from fastapi import FastAPI
 
@@ -38,7 +38,6 @@ def create_app(
     kicks_dir: str | os.PathLike[str],
     robots_dir: str | os.PathLike[str] | None = None,
     editor_url: str | None = None,
-    open_in_editor: Callable[[str, str], None] | None = None,
     *,
     allowed_hosts: Sequence[str] | None = None,
     token: str | None = None,
@@ -46,8 +45,8 @@ def create_app(
 ) -> FastAPI:
     """The FastAPI app serving ``kicks_dir`` for the robots in ``robots_dir``.
 
-    ``editor_url`` is the viser editor's address (the landing page links to it);
-    ``open_in_editor(robot, name)`` asks the editor to open a kick in the next tab that connects.
+    ``editor_url`` is the viser editor's address (the landing page links to it; ``/open/ROBOT/NAME``
+    redirects to the editor's page for that kick, ``/kick/ROBOT/NAME``).
 
     ``allowed_hosts``: the values of the ``Host`` header the app answers, each ``host`` (any
     port) or ``host:port`` (IPv6 in brackets: ``[::1]:8000``); pass the addresses the server
@@ -75,7 +74,6 @@ def create_app(
         store=store,
         robots_dir=robots_path,
         editor_url=editor_url,
-        open_in_editor=open_in_editor,
         jobs=jobs if jobs is not None else JobLimiter(),
         scrub=scrub,
     )

@@ -122,7 +122,6 @@ def start(
         kicks,
         robots,
         editor_url=editor_urls[0],
-        open_in_editor=ctx.request_open,
         allowed_hosts=[f"[{h}]:{actual}" if ":" in h else f"{h}:{actual}" for h in sorted(hosts)],
         token=token,
         jobs=jobs,

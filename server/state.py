@@ -35,7 +35,6 @@ class AppState:
     store: KickStore
     robots_dir: str | None = None
     editor_url: str | None = None
-    open_in_editor: Callable[[str, str], None] | None = None
     jobs: JobLimiter = field(default_factory=JobLimiter)
     scrub: PathScrubber = field(default_factory=PathScrubber)
     started: float = field(default_factory=time.time)

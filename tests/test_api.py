@@ -33,17 +33,8 @@ def kicks_dir(tmp_path: Path) -> Path:
 
 
 @pytest.fixture
-def opened() -> list[tuple[str, str]]:
-    return []
-
-
-@pytest.fixture
-def client(kicks_dir: Path, opened: list[tuple[str, str]]) -> Iterator[TestClient]:
-    app = create_app(
-        kicks_dir,
-        editor_url="http://127.0.0.1:9999/",
-        open_in_editor=lambda r, n: opened.append((r, n)),
-    )
+def client(kicks_dir: Path) -> Iterator[TestClient]:
+    app = create_app(kicks_dir, editor_url="http://127.0.0.1:9999/")
     # a JSON client on the address the server listens on (the Host header is checked)
     with TestClient(app, base_url=BASE, headers=JSON) as c:
         yield c
@@ -337,14 +328,14 @@ def test_simulate_refuses_invalid_kick(client: TestClient) -> None:
     )
 
 
-def test_landing_page_and_open_link(client: TestClient, opened: list[tuple[str, str]]) -> None:
+def test_landing_page_and_open_link(client: TestClient) -> None:
     page = client.get("/")
     assert page.status_code == 200
     assert "text/html" in page.headers["content-type"]
     r = client.get("/open/darwin_op/front_left", follow_redirects=False)
     assert r.status_code == 303
-    assert r.headers["location"] == "http://127.0.0.1:9999/"
-    assert opened == [("darwin_op", "front_left")]
+    # the kick's own editor page, so the tab that follows the link opens it (no shared queue)
+    assert r.headers["location"] == "http://127.0.0.1:9999/kick/darwin_op/front_left"
     assert_error(client.get("/open/darwin_op/nope", follow_redirects=False), 404)
     assert client.get("/api/editor").json() == {"url": "http://127.0.0.1:9999/"}
 

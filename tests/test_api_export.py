@@ -28,9 +28,7 @@ URL = "/api/kicks/darwin_op/front_right/export"
 def client(tmp_path: Path) -> Iterator[TestClient]:
     kicks_dir = tmp_path / "kicks"
     shutil.copytree(KICKS, kicks_dir)
-    app = create_app(
-        kicks_dir, editor_url="http://127.0.0.1:9999/", open_in_editor=lambda r, n: None
-    )
+    app = create_app(kicks_dir, editor_url="http://127.0.0.1:9999/")
     with TestClient(app, base_url=BASE, headers=JSON) as c:
         yield c
 

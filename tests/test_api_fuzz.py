@@ -29,7 +29,6 @@ shutil.copytree(KICKS, _TMP / "kicks")
 APP = create_app(
     _TMP / "kicks",
     editor_url="http://127.0.0.1:1/",
-    open_in_editor=lambda r, n: None,
     allowed_hosts=["testserver"],
 )
 schema = schemathesis.openapi.from_asgi("/openapi.json", APP)

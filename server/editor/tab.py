@@ -80,12 +80,10 @@ class EditorTab:
             self.say(opening_problem, error=True)
 
     def _initial_session(self, wanted: tuple[str, str] | None) -> tuple[EditorSession, str]:
-        """The session on the kick asked for (``wanted``: the page's address; else one asked
-        for through ``/open``, else the default), or a new kick and the reason the one asked
-        for could not be opened."""
-        wanted = (
-            wanted or self.ctx.take_pending() or (self.ctx.default_robot, self.ctx.default_kick)
-        )
+        """The session on the kick asked for (``wanted``: the page's address, ``/kick/ROBOT/NAME``,
+        where ``/open`` links redirect; else the default), or a new kick and the reason the one
+        asked for could not be opened."""
+        wanted = wanted or (self.ctx.default_robot, self.ctx.default_kick)
         try:
             return EditorSession.open(self.ctx.store, *wanted, robots_dir=self.ctx.robots_dir), ""
         except (StoreError, KickDesignerError) as exc:

@@ -49,11 +49,11 @@ def get_editor(state: State) -> dict[str, Any]:
 
 @router.get("/open/{robot}/{name}", summary="Open a kick in the editor")
 def open_kick(robot: str, name: str, state: State) -> Response:
-    state.store.get(robot, name)
-    if state.editor_url is None or state.open_in_editor is None:
+    if state.editor_url is None:
         raise ApiError(409, "no editor", "the viser editor is not running in this server")
-    state.open_in_editor(robot, name)
-    return RedirectResponse(state.editor_url, status_code=303)
+    stored = state.store.get(robot, name)
+    target = f"{state.editor_url.rstrip('/')}/kick/{stored.robot}/{stored.name}"
+    return RedirectResponse(target, status_code=303)
 
 
 @router.get("/", include_in_schema=False)
