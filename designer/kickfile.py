@@ -1,9 +1,14 @@
-"""Kick file format ``kick-designer.kick/1``: the element table of the paper's equation (1).
+"""Kick file formats ``kick-designer.kick/1`` and ``/2``: the element table of the paper's
+equation (1); version 2 adds the walk-kick's step sequence (``walk``, :mod:`designer.walkkick`).
 
 A kick is a list of elements; each element names its support foot and duration and gives the
 target poses of the left foot (site ``left_sole``), the torso (site ``torso``) and the right foot
 (site ``right_sole``) at the END of the element, in the stance frame (see :mod:`designer.frames`).
 Element 0 starts from the robot's stance pose.
+
+Version 2 is version 1 plus the optional field ``walk`` (a :class:`~designer.walkkick.WalkKickSpec`,
+only for type ``walk_kick``, whose element table may then be empty); version 1 files load
+unchanged.
 """
 
 from __future__ import annotations
@@ -15,12 +20,17 @@ import re
 from itertools import accumulate
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .errors import KickFileError, Problem
 from .files import FileTooLargeError, atomic_write, read_regular
+from .walkkick import WalkKickSpec
 
 FORMAT = "kick-designer.kick/1"
+"""The element-table format (stationary kicks and every file without ``walk``)."""
+FORMAT_V2 = "kick-designer.kick/2"
+"""Version 2: a ``walk_kick`` with its step sequence in ``walk``."""
+FORMATS = (FORMAT, FORMAT_V2)
 MAX_FILE_BYTES = 1024 * 1024
 MAX_DURATION_S = 10.0
 NAME_PATTERN = r"^[a-z0-9][a-z0-9_\-]{0,63}$"
@@ -97,7 +107,9 @@ class Kick(BaseModel):
         json_schema_extra={"$schema": "https://json-schema.org/draft/2020-12/schema"},
     )
 
-    format: Literal["kick-designer.kick/1"] = Field(description="file format and version")
+    format: Literal["kick-designer.kick/1", "kick-designer.kick/2"] = Field(
+        description="file format and version (2: a walk_kick with its step sequence in 'walk')"
+    )
     name: str = Field(pattern=NAME_PATTERN, description="kick name, also the file name")
     robot: str = Field(pattern=NAME_PATTERN, description="platform id (a folder of robots/)")
     type: Literal["stationary", "walk_kick", "preview"] = Field(
@@ -106,8 +118,30 @@ class Kick(BaseModel):
     kick_foot: Literal["left", "right"] = Field(description="the foot that strikes the ball")
     description: str = Field(default="", max_length=4000, description="free text")
     elements: list[Element] = Field(
-        min_length=1, max_length=200, description="kick elements, played in order"
+        max_length=200,
+        description="kick elements, played in order (at least one; empty only beside 'walk')",
     )
+    walk: WalkKickSpec | None = Field(
+        default=None,
+        description="format 2, type walk_kick: the step sequence played inside the walk "
+        "(metres, seconds, degrees; designer.walkkick)",
+    )
+
+    @model_validator(mode="after")
+    def _versions(self) -> Kick:
+        if self.walk is not None:
+            if self.format != FORMAT_V2:
+                raise ValueError(f"'walk' needs format {FORMAT_V2!r} (got {self.format!r})")
+            if self.type != "walk_kick":
+                raise ValueError(f"'walk' is for type 'walk_kick' (got {self.type!r})")
+        elif not self.elements:
+            raise ValueError("elements: at least 1 element (none given), unless 'walk' is given")
+        return self
+
+    @property
+    def is_walk_kick(self) -> bool:
+        """A walk-kick with its step sequence (format 2): played by the walk controller."""
+        return self.walk is not None
 
     @property
     def duration(self) -> float:
@@ -119,7 +153,7 @@ def kick_schema() -> dict[str, Any]:
     """The JSON Schema of kick files (draft 2020-12), with units in the descriptions."""
     schema = Kick.model_json_schema()
     schema["$id"] = "https://kick-designer.dev/kick.schema.json"
-    schema["title"] = "kick-designer kick file, format kick-designer.kick/1"
+    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1 and /2"
     return schema
 
 
@@ -323,7 +357,20 @@ _BOUNDS = {
     "less_than": "<",
     "less_than_equal": "≤",
 }
-_UNITS = {"x": " m", "y": " m", "z": " m", "roll": "°", "pitch": "°", "yaw": "°", "duration": " s"}
+_UNITS = {
+    "x": " m",
+    "y": " m",
+    "z": " m",
+    "roll": "°",
+    "pitch": "°",
+    "yaw": "°",
+    "duration": " s",
+    "period": " s",
+    "ahead": " m",
+    "height": " m",
+    "strike_ahead": " m",
+    "land_ahead": " m",
+}
 
 
 def _pydantic_problems(error: ValidationError) -> list[Problem]:
@@ -400,6 +447,39 @@ def parse_kick(data: bytes | str, source: str | None = None) -> Kick:
     return kick_from_dict(parse_json(data, source), source)
 
 
+def _version_problems(doc: dict[str, Any]) -> list[Problem]:
+    """What format 2's rules refuse, with paths: ``walk`` only in format 2 and type walk_kick,
+    an empty element table only beside ``walk``."""
+    problems = []
+    walk = doc.get("walk")
+    if walk is not None:
+        if doc.get("format") != FORMAT_V2:
+            problems.append(
+                Problem(
+                    "walk",
+                    f"a walk-kick step sequence needs format {FORMAT_V2!r} (the file says "
+                    f"{excerpt(doc.get('format'))})",
+                )
+            )
+        if doc.get("type") != "walk_kick":
+            problems.append(
+                Problem(
+                    "walk",
+                    f"a step sequence is for type 'walk_kick' (the file says "
+                    f"{excerpt(doc.get('type'))})",
+                )
+            )
+    elif isinstance(doc.get("elements"), list) and not doc["elements"]:
+        problems.append(
+            Problem(
+                "elements",
+                "[]: should have at least 1 item (an element), unless the file is a walk-kick "
+                "with its step sequence ('walk', format 2)",
+            )
+        )
+    return problems
+
+
 def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
     """Build a :class:`Kick` from parsed JSON; raise :class:`KickFileError` on any problem."""
     problems, fatal = _walk(doc)
@@ -408,10 +488,17 @@ def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
     if not isinstance(doc, dict):
         raise _refuse([Problem("", "a kick file must hold a JSON object")], source)
     fmt = doc.get("format")
-    if "format" in doc and fmt != FORMAT:
+    if "format" in doc and fmt not in FORMATS:
         problems.append(
-            Problem("format", f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r}")
+            Problem(
+                "format",
+                f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r} and "
+                f"{FORMAT_V2!r}",
+            )
         )
+        raise _refuse(problems, source)
+    problems.extend(_version_problems(doc))
+    if problems:
         raise _refuse(problems, source)
     try:
         kick = Kick.model_validate(doc)
@@ -461,6 +548,8 @@ def _clean(value: Any) -> Any:
 def dump_kick(kick: Kick) -> str:
     """Stable JSON text: fields in schema order, 2-space indent, trailing newline."""
     doc = _clean(kick.model_dump(mode="json"))
+    if doc.get("walk") is None:
+        doc.pop("walk", None)
     for element in doc["elements"]:
         for body in BODIES:
             element[body] = {k: float(element[body][k]) for k in POSE_FIELDS}

@@ -405,9 +405,12 @@ def check_collisions(robot: Robot, traj: Trajectory) -> list[Problem]:
 def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> Report:
     """Check ``kick`` against ``robot`` (see module docstring); ``traj`` reuses a generation."""
     errors: list[Problem] = []
-    warnings: list[Problem] = check_kick_shape(kick)
     if kick.robot != robot.id:
         errors.append(Problem("robot", f"{kick.robot!r} is not the robot {robot.id!r} checked"))
+    if kick.is_walk_kick:
+        walk_errors, walk_warnings = _walk_kick_problems(kick, robot)
+        return Report(errors + walk_errors, walk_warnings)
+    warnings: list[Problem] = check_kick_shape(kick)
     errors += check_support(kick, robot)
     traj = traj if traj is not None else generate(kick, robot)
     reach = check_reach(robot, traj)
@@ -420,6 +423,18 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     errors += balance_errors
     warnings += balance_warnings
     return Report(errors, warnings, com_margin_min_m=com_min, zmp_margin_min_m=zmp_min)
+
+
+def _walk_kick_problems(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:
+    """A walk-kick's step sequence checked along its motion (:mod:`designer.walkkick_motion`):
+    (errors, warnings)."""
+    from .walkkick_motion import check_walk_kick
+
+    if robot.spec.walk.step_limit_x_m is None:
+        problem = Problem("robot", f"{robot.id} does not walk: its [walk] has no velocity limits")
+        return [problem], []
+    errors, warnings, _ = check_walk_kick(kick, robot)
+    return errors, warnings
 
 
 def _robot_or_problem(

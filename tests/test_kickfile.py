@@ -116,7 +116,7 @@ def test_schema_has_units_and_matches_published_copy():
     assert "metres" in pose["x"]["description"] and "degrees" in pose["yaw"]["description"]
     element = schema["$defs"]["Element"]["properties"]
     assert "seconds" in element["duration"]["description"]
-    assert schema["properties"]["format"]["const"] == FORMAT
+    assert FORMAT in schema["properties"]["format"]["enum"]
     published = json.loads((ROOT / "kicks" / "kick.schema.json").read_text())
     assert published == schema
 

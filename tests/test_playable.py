@@ -1,4 +1,5 @@
-"""Kick types without a controller yet (walk_kick, preview) are said to be so everywhere."""
+"""Kick types without a controller yet (preview; a walk_kick without its step sequence) are said
+to be so everywhere; a walk-kick file (format 2) plays inside the walk only."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from designer.errors import NotPlayableError
 from designer.export import export_bytes
 from designer.kickfile import Kick, dump_kick, load_kick
 from designer.platform import load_robot
-from designer.playable import PLAYABLE_TYPES, check_playable
+from designer.playable import PLAYABLE_TYPES, check_playable, not_playable
 from designer.sim.run import simulate
 from designer.trajectory import generate
 from designer.validate import validate_kick
@@ -30,9 +31,22 @@ def relabelled(kind: str) -> Kick:
     return load_kick(FRONT).model_copy(update={"type": kind})
 
 
-def test_only_the_stationary_controller_exists() -> None:
-    assert frozenset({"stationary"}) == PLAYABLE_TYPES
+def test_the_stationary_and_walk_kick_controllers_exist() -> None:
+    assert frozenset({"stationary", "walk_kick"}) == PLAYABLE_TYPES
     check_playable(load_kick(FRONT))  # no error
+
+
+def test_a_walk_kick_file_is_playable_but_only_inside_the_walk(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    kick = load_kick(KICKS / "darwin_op" / "walk_front_right.json")
+    assert not_playable(kick) is None
+    report = validate_kick(kick, load_robot(kick.robot))
+    assert report.ok and not [p for p in report.warnings if p.path == "type"]
+    with pytest.raises(NotPlayableError, match="kick-designer play"):
+        simulate(kick, load_robot(kick.robot))
+    assert main(["simulate", str(KICKS / "darwin_op" / "walk_front_right.json")]) == 1
+    assert "plays inside the walk" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("kind", UNPLAYABLE)

@@ -53,7 +53,7 @@ def load_checked(
     printing why not on stderr: 2 for a missing or unreadable file, 1 for a kick that fails
     validation (unless ``force``: then its problems are printed as warnings and it is used) or
     whose type has no controller yet."""
-    from ..playable import not_playable
+    from ..playable import not_playable, walk_kick_elsewhere
     from ..validate import validate_kick
 
     try:
@@ -66,6 +66,9 @@ def load_checked(
     unplayable = not_playable(kick)
     if unplayable is not None:
         return fail(command, f"{path}: {unplayable.message}", EXIT_INVALID)
+    elsewhere = walk_kick_elsewhere(kick)
+    if elsewhere is not None and command != "play":
+        return fail(command, f"{path}: {elsewhere}", EXIT_INVALID)
     robot = load_robot(kick.robot, robots)
     report = validate_kick(kick, robot)
     if not report.ok:

@@ -34,6 +34,7 @@ from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError
+from ..walk.kick import FrontWalkKick
 from ..walk.step import Side, Step
 from . import perturb
 from .perturb import Perturbation
@@ -123,7 +124,9 @@ class WalkOptions:
     latency); ``servo_model`` ``"dc"`` or ``"ideal"``; ``timestep`` the physics step (s);
     ``record`` keep time series; ``kick`` ``(time s, foot)``: a front walk-kick
     (:meth:`designer.walk.WalkController.kick`) triggered at that time, with a ball put in front
-    of the kick foot where the kick step will meet it (see :func:`place_kick_ball`)."""
+    of the kick foot where the kick step will meet it (see :func:`place_kick_ball`);
+    ``walk_kick`` that kick's steps (a walk-kick file's, :func:`designer.walkkick.front_walk_kick`;
+    ``None``: the defaults)."""
 
     feedback: bool = True
     compensate: bool = True
@@ -133,6 +136,7 @@ class WalkOptions:
     timestep: float | None = None
     record: bool = False
     kick: tuple[float, Side] | None = None
+    walk_kick: FrontWalkKick | None = None
 
 
 @dataclass(frozen=True)
@@ -319,7 +323,7 @@ def simulate_walk(
     for tick in range(n_ticks):
         t = tick * ctrl_dt
         if opts.kick is not None and kick_at is not None and t >= kick_at - 1e-9:
-            walk.kick(opts.kick[1])
+            walk.kick(opts.kick[1], opts.walk_kick)
             kick_at = None
         if opts.kick is not None and ball0 is None and kick_at is None:
             step = next((s for s in walk.queue.pending if s.via is not None), None)

@@ -1,0 +1,149 @@
+"""The walk-kick in a kick file (format ``kick-designer.kick/2``, type ``walk_kick``).
+
+A walk-kick (paper section IV) is not an element table: it is a step sequence played inside
+the walk (:mod:`designer.walk.kick`). The file holds the three steps and the kick step's swing,
+in the frame of the foot standing (x forward, y toward the other foot), metres, degrees and
+seconds:
+
+- ``support_step``: a step on the kick foot of ``period`` s in which the other foot lands
+  ``ahead`` m in front of it;
+- ``kick_step``: a step on the other foot of ``period`` s, its single-support ZMP moved by
+  ``zmp_shift`` (m forward, m outward), in which the kick foot swings: lifted ``swing.height`` m,
+  it meets the ball ``swing.strike_ahead`` m ahead of the standing foot at single-support phase
+  ``swing.strike_phase`` (at its peak speed) and lands ``swing.land_ahead`` m ahead;
+- ``close_step``: a step of the walk's period in which the standing foot closes up ``ahead`` m
+  in front of the landed kick foot;
+- ``alignment``: the tolerances (m, m, deg) within which the ball must lie from the nominal kick
+  point before the kick starts (:mod:`designer.walk.align`), the authors' 0.02 m, 0.01 m, 10°.
+
+:func:`front_walk_kick` turns it into the controller's :class:`~designer.walk.kick.FrontWalkKick`:
+the file's numbers are the controller's (one source of truth).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated
+
+from pydantic import BaseModel, ConfigDict, Field
+
+if TYPE_CHECKING:  # designer.walk needs the platform, which needs the kick file module
+    from .walk.kick import FrontWalkKick
+
+_STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
+
+Period = Annotated[float, Field(gt=0.05, le=2.0)]
+Ahead = Annotated[float, Field(ge=-0.2, le=0.3)]
+
+
+class ZmpShift(BaseModel):
+    """The kick step's single-support ZMP shift in the standing sole's frame, metres."""
+
+    model_config = _STRICT
+
+    x: float = Field(ge=-0.1, le=0.1, description="forward shift, metres")
+    y: float = Field(ge=-0.1, le=0.1, description="outward shift (away from the body), metres")
+
+
+class SupportStep(BaseModel):
+    """The step on the kick foot that brings the other foot beside the ball."""
+
+    model_config = _STRICT
+
+    period: Period = Field(description="step period t_STEP, seconds, in (0.05, 2]")
+    ahead: Ahead = Field(description="the other foot lands this far ahead of the kick foot, m")
+
+
+class Swing(BaseModel):
+    """The kick foot's swing in the kick step: its key poses, height and strike."""
+
+    model_config = _STRICT
+
+    height: float = Field(ge=0.0, le=0.15, description="the kick foot's lift, metres")
+    strike_ahead: Ahead = Field(
+        description="where the foot meets the ball: metres ahead of the standing foot"
+    )
+    land_ahead: Ahead = Field(description="where the kick foot lands: metres ahead of it")
+    strike_phase: float = Field(
+        gt=0.0,
+        lt=1.0,
+        description="single-support phase (0..1) at which the foot meets the ball at its peak "
+        "speed (the speed rises as 2u^3 - u^4 to the strike, then brakes to the landing)",
+    )
+
+
+class KickStep(BaseModel):
+    """The step on the other foot in which the kick foot strikes."""
+
+    model_config = _STRICT
+
+    period: Period = Field(description="step period t_STEP, seconds, in (0.05, 2]")
+    zmp_shift: ZmpShift = Field(description="single-support ZMP shift, metres (supportMod)")
+    swing: Swing = Field(description="the kick foot's swing")
+
+
+class CloseStep(BaseModel):
+    """The step after the kick (at the walk's period) in which the standing foot closes up."""
+
+    model_config = _STRICT
+
+    ahead: Ahead = Field(description="the standing foot lands this far ahead of the kick foot, m")
+
+
+class Alignment(BaseModel):
+    """How far the ball may lie from the nominal kick point when the kick starts (the support
+    step absorbs the rest); beyond it correcting steps come first."""
+
+    model_config = _STRICT
+
+    x: float = Field(default=0.02, gt=0.0, le=0.1, description="forward tolerance, metres")
+    y: float = Field(default=0.01, gt=0.0, le=0.1, description="sideways tolerance, metres")
+    yaw: float = Field(default=10.0, gt=0.0, le=45.0, description="angle tolerance, degrees")
+
+
+class WalkKickSpec(BaseModel):
+    """A front walk-kick: the support, kick and close-up steps, and the alignment tolerances."""
+
+    model_config = _STRICT
+
+    kind: str = Field(default="front", pattern="^front$", description="'front' (section IV)")
+    support_step: SupportStep
+    kick_step: KickStep
+    close_step: CloseStep
+    alignment: Alignment = Field(default_factory=Alignment)
+
+
+def front_walk_kick(spec: WalkKickSpec) -> FrontWalkKick:
+    """The controller's step sequence for the file's ``spec`` (same numbers, same units)."""
+    from .walk.kick import FrontWalkKick
+
+    k = spec.kick_step
+    return FrontWalkKick(
+        support_period=spec.support_step.period,
+        support_ahead=spec.support_step.ahead,
+        kick_period=k.period,
+        kick_height=k.swing.height,
+        support_mod=(k.zmp_shift.x, k.zmp_shift.y),
+        strike_ahead=k.swing.strike_ahead,
+        land_ahead=k.swing.land_ahead,
+        after_ahead=spec.close_step.ahead,
+        strike_phase=k.swing.strike_phase,
+    )
+
+
+def spec_of(kick: FrontWalkKick) -> WalkKickSpec:
+    """The file description of the controller's ``kick`` (inverse of :func:`front_walk_kick`)."""
+    height = kick.kick_height if kick.kick_height is not None else 0.0
+    return WalkKickSpec(
+        support_step=SupportStep(period=kick.support_period, ahead=kick.support_ahead),
+        kick_step=KickStep(
+            period=kick.kick_period,
+            zmp_shift=ZmpShift(x=kick.support_mod[0], y=kick.support_mod[1]),
+            swing=Swing(
+                height=height,
+                strike_ahead=kick.strike_ahead,
+                land_ahead=kick.land_ahead,
+                strike_phase=kick.strike_phase,
+            ),
+        ),
+        close_step=CloseStep(ahead=kick.after_ahead),
+    )

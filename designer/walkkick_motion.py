@@ -1,0 +1,157 @@
+"""A walk-kick file's motion without a simulator: the walk controller's joint targets from a
+standing start, and the checks ``validate`` runs on them.
+
+:func:`walk_kick_motion` starts :class:`~designer.walk.WalkController` standing in the stance
+frame, triggers the file's kick at once and steps it open loop (no sensors) until the kick's
+last step has been played: the start step, at most one normal step, the support, kick and
+close-up steps. That joint trajectory (rad, model joint order, at the control rate) is what
+``export`` writes for a walk-kick and what :func:`check_walk_kick` checks: every sample within
+the legs' reach and joint limits, joint speeds within the servos' no-load speeds, each step's
+swing foot within the walk's stance limits (``[walk]`` ``stance_limit_*``) along the sequence.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import KickDesignerError, Problem
+from .frames import FloatArray
+from .kickfile import Kick
+from .platform import Robot
+from .walk import WalkController
+from .walk.controller import joint_targets
+from .walk.se2 import pose_relative
+from .walk.step import Step
+from .walkkick import front_walk_kick
+
+MAX_TICKS = 5000
+"""Control ticks a walk-kick may take from standing (far beyond the five steps it needs)."""
+
+
+class WalkKickMotionError(KickDesignerError):
+    """The file is not a walk-kick with a step sequence (format 2)."""
+
+
+@dataclass(frozen=True)
+class WalkKickMotion:
+    """Joint targets ``q`` (n, nj) rad at times ``t`` (n,) s from a standing start, the
+    ``reachable`` (n,) flag of the legs' IK, the kick's ``steps`` and their start times (s)."""
+
+    t: FloatArray
+    q: FloatArray
+    reachable: np.ndarray
+    steps: tuple[Step, ...]
+    step_times: tuple[float, ...]
+
+
+def walk_kick_motion(kick: Kick, robot: Robot) -> WalkKickMotion:
+    """The walk-kick ``kick`` played by the walk controller of ``robot`` from standing (see the
+    module docstring); :class:`WalkKickMotionError` for a file without ``walk``."""
+    if kick.walk is None:
+        raise WalkKickMotionError(
+            f"{kick.name}: not a walk-kick with a step sequence (format kick-designer.kick/2)"
+        )
+    walk = WalkController(robot, feedback=False)
+    walk.kick(kick.kick_foot, front_walk_kick(kick.walk))
+    ts, qs, ok = [], [], []
+    seen_kick = False
+    for _ in range(MAX_TICKS):
+        t = walk.time
+        walk.step()
+        assert walk.last_poses is not None
+        q, legs = joint_targets(robot, walk.last_poses, walk.compensate)
+        ts.append(t)
+        qs.append(q[0])
+        ok.append(bool(all(sol.reachable[0] for sol in legs.values())))
+        seen_kick = seen_kick or walk.kicking
+        if seen_kick and not walk.kicking:
+            break
+    played = walk.queue.played()
+    return WalkKickMotion(
+        t=np.asarray(ts),
+        q=np.asarray(qs),
+        reachable=np.asarray(ok),
+        steps=tuple(p.step for p in played),
+        step_times=tuple(float(p.time) for p in played),
+    )
+
+
+_STEP_PATHS = {
+    "kick_support": "walk.support_step.ahead",
+    "kick": "walk.kick_step.swing.land_ahead",
+    "kick_after": "walk.close_step.ahead",
+}
+
+
+def check_walk_kick(
+    kick: Kick, robot: Robot
+) -> tuple[list[Problem], list[Problem], WalkKickMotion]:
+    """(errors, warnings, motion) of the walk-kick ``kick`` on ``robot``: errors for reach and
+    joint limits along the whole sequence and the steps' stance limits; a joint target turning
+    faster than its servo's no-load speed is a warning (the strike is meant to be as fast as the
+    servos go: they saturate, and ``play`` simulates what they reach). Each names its field,
+    value and rule."""
+    motion = walk_kick_motion(kick, robot)
+    problems: list[Problem] = []
+    warnings: list[Problem] = []
+    if not motion.reachable.all():
+        s = int(np.flatnonzero(~motion.reachable)[0])
+        problems.append(
+            Problem("walk", f"unreachable for {robot.id} at t={motion.t[s]:.2f} s from standing")
+        )
+    for j, name in enumerate(robot.joint_names):
+        col = motion.q[:, j]
+        lo, hi = robot.lower[j], robot.upper[j]
+        if col.min() < lo - 1e-9 or col.max() > hi + 1e-9:
+            worst = col.min() if col.min() < lo - 1e-9 else col.max()
+            problems.append(
+                Problem(
+                    "walk",
+                    f"joint {name} would reach {np.degrees(worst):.1f}°, its limit is "
+                    f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]°",
+                )
+            )
+    if len(motion.t) > 1:
+        speed = np.abs(np.diff(motion.q, axis=0)) / np.diff(motion.t)[:, None]
+        for j, name in enumerate(robot.joint_names):
+            top = float(speed[:, j].max())
+            if top > robot.speed_limits[j] * (1 + 1e-6):
+                s = int(speed[:, j].argmax())
+                warnings.append(
+                    Problem(
+                        "walk.kick_step.period",
+                        f"joint {name}'s target turns at {top:.2f} rad/s at t={motion.t[s]:.2f} s"
+                        f" from standing, over its servo's no-load speed of "
+                        f"{robot.speed_limits[j]:.2f} rad/s: the servo lags its target there",
+                        severity="warning",
+                    )
+                )
+    sp = robot.spec.walk
+    for step in motion.steps:
+        path = _STEP_PATHS.get(step.kind)
+        if path is None:
+            continue
+        base = step.foot_end(step.support)
+        rel = pose_relative(step.foot_end(step.swing), base)
+        lo_x, hi_x = sp.stance_limit_x_m
+        if not lo_x - 1e-9 <= rel[0] <= hi_x + 1e-9:
+            problems.append(
+                Problem(
+                    path,
+                    f"the {step.kind} step puts the {step.swing} foot {rel[0]:.3f} m ahead of the"
+                    f" {step.support} foot: {robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
+                )
+            )
+        if step.via is not None:
+            via = pose_relative(step.via, base)
+            if not lo_x - 1e-9 <= via[0] <= hi_x + 1e-9:
+                problems.append(
+                    Problem(
+                        "walk.kick_step.swing.strike_ahead",
+                        f"the strike point {via[0]:.3f} m ahead of the {step.support} foot: "
+                        f"{robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
+                    )
+                )
+    return problems, warnings, motion
