@@ -158,3 +158,29 @@ def bench_walk(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
         "walk_sim_distance_m": result.distance_m,
     }
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
+    """``play`` figures for ``robot_id``'s shipped front walk-kick (right foot): one nominal play
+    from 0.5 m at a 20° bearing as a multiple of real time (settle included), and its ball
+    distance (m), start and total time (s)."""
+    from pathlib import Path
+
+    from .kickfile import load_kick
+    from .sim.play import play
+    from .sim.world import SETTLE_S
+
+    robot = load_robot(robot_id, robots)
+    kick = load_kick(
+        Path(__file__).resolve().parent.parent / "kicks" / robot_id / "walk_front_right.json"
+    )
+    t0 = time.perf_counter()
+    result = play(kick, robot, 0.5, 20.0)
+    wall = time.perf_counter() - t0
+    out = {
+        "play_x_realtime": (result.sim_time_s + SETTLE_S) / wall,
+        "play_distance_m": result.distance_m if result.distance_m is not None else np.nan,
+        "play_start_time_s": result.start_time_s if result.start_time_s is not None else np.nan,
+        "play_total_time_s": result.total_time_s if result.total_time_s is not None else np.nan,
+    }
+    return {k: float(np.round(v, 4)) for k, v in out.items()}

@@ -34,6 +34,7 @@ COMMANDS = (
     "serve",
     "preview_gains",
     "walk",
+    "play",
 )
 
 

@@ -16,13 +16,16 @@ OPTIONAL = (
     ("simulation", "designer.sim.bench", "bench_sim"),
     ("web", "server.bench", "bench_web"),
     ("walk", "designer.bench", "bench_walk"),
+    ("play", "designer.bench", "bench_play"),
 )
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--robot", default="darwin_op", help="platform to measure (default darwin_op)")
-    p.add_argument("--only", choices=["core", "simulation", "web", "walk"], help="run one section")
+    p.add_argument(
+        "--only", choices=["core", "simulation", "web", "walk", "play"], help="run one section"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

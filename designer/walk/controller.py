@@ -194,6 +194,7 @@ class WalkController:
         self._start_steps = 0
         self._kick: Side | None = None
         self._kick_spec: FrontWalkKick | None = None
+        self._kick_target: Pose2 | None = None
         self._script: deque[Step] = deque()
         if self.feedback is not None:
             self.feedback.reset()
@@ -214,14 +215,19 @@ class WalkController:
         """Stop: slow down, close the feet, come to rest."""
         self.stopping = True
 
-    def kick(self, foot: Side, kick: FrontWalkKick | None = None) -> None:
+    def kick(
+        self, foot: Side, kick: FrontWalkKick | None = None, support_target: Pose2 | None = None
+    ) -> None:
         """Front walk-kick with ``foot`` (paper section IV; :mod:`designer.walk.kick`): its
         steps are queued as soon as a step on ``foot`` comes next (at most one normal step
-        first), then walking resumes at the command. Starts the walk when standing."""
+        first), then walking resumes at the command. Starts the walk when standing.
+        ``support_target`` (planar pose, walk frame): where the support step puts the other
+        foot, corrected from the ball (online alignment, :mod:`designer.walk.align`)."""
         if foot not in ("left", "right"):
             raise WalkError(f"kick foot {foot!r}: must be 'left' or 'right'")
         self._kick = foot
         self._kick_spec = kick
+        self._kick_target = support_target
         self.start()
 
     @property
@@ -260,7 +266,9 @@ class WalkController:
         left, right, torso, last = self._tail()
         support: Side = "left" if last is None else other(last)
         if self._kick is not None and self._start_steps == 0 and support == self._kick:
-            steps = front_kick_steps(self.planner, self._kick, left, right, torso, self._kick_spec)
+            steps = front_kick_steps(
+                self.planner, self._kick, left, right, torso, self._kick_spec, self._kick_target
+            )
             self._kick = None
             self._script.extend(steps[1:])
             return steps[0]

@@ -60,15 +60,18 @@ def front_kick_steps(
     right: ArrayLike,
     torso: ArrayLike,
     kick: FrontWalkKick | None = None,
+    support_target: Pose2 | None = None,
 ) -> list[Step]:
     """The three steps of a front walk-kick with ``kick_foot``, from feet ``left``, ``right``
-    and torso point ``torso`` (planar poses): the first stands on ``kick_foot``."""
+    and torso point ``torso`` (planar poses): the first stands on ``kick_foot``.
+    ``support_target``: where the support step puts the other foot (online alignment);
+    ``None``: ``support_ahead`` in front of the kick foot."""
     k = kick or FrontWalkKick()
     feet = {"left": np.asarray(left, dtype=float), "right": np.asarray(right, dtype=float)}
     standing = other(kick_foot)
     steps = []
     # 1. support step: on the kick foot, the other foot lands ahead of it
-    target = _ahead(planner, feet[kick_foot], kick_foot, k.support_ahead)
+    target = support_target or _ahead(planner, feet[kick_foot], kick_foot, k.support_ahead)
     s1 = planner.step_to(
         kick_foot, feet["left"], feet["right"], torso, target,
         period=k.support_period, kind="kick_support",

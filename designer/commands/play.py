@@ -1,0 +1,101 @@
+"""``kick-designer play FILE [--approach 0.5] [--trials N --randomize] [--seed S] [--json]``:
+walk to the ball, align and kick with the file's controller, walk after the ball."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from .common import EXIT_INVALID, EXIT_USAGE, fail, load_checked, plural
+
+NAME = "play"
+HELP = (
+    "walk to a ball, align and kick with a walk-kick file inside the walk (MuJoCo): distance,"
+    " direction, start and total time, falls"
+)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", metavar="FILE", help="a walk_kick file (format kick-designer.kick/2)")
+    p.add_argument(
+        "--approach",
+        type=float,
+        default=0.5,
+        metavar="M",
+        help="start this far from the ball, m (default 0.5)",
+    )
+    p.add_argument("--trials", type=int, default=1, metavar="N", help="number of plays")
+    p.add_argument(
+        "--randomize",
+        action="store_true",
+        help=(
+            "each trial: the ball's bearing uniform within ±30 deg, and the walk's perturbation"
+            " (masses, friction, gains, a side push, gyro noise and bias, latency)"
+        ),
+    )
+    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
+    p.add_argument("--force", action="store_true", help="play a kick that fails validation")
+    p.add_argument("--json", action="store_true", help="print JSON")
+
+
+def _fmt(x: float | None, spec: str, unit: str) -> str:
+    return "n/a" if x is None else f"{x:{spec}} {unit}"
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..errors import KickDesignerError
+    from ..sim.play import PlayResult, play, play_trials, summarize
+
+    if args.trials < 1:
+        return fail(NAME, f"--trials {args.trials}: must be at least 1")
+    if args.trials > 1 and not args.randomize:
+        return fail(
+            NAME,
+            f"--trials {args.trials} without --randomize would run {args.trials} identical "
+            "plays: add --randomize",
+            EXIT_USAGE,
+        )
+    if not (math.isfinite(args.approach) and 0.0 <= args.approach <= 3.0):
+        return fail(NAME, f"--approach {args.approach:g}: must lie within [0, 3] m", EXIT_USAGE)
+    loaded = load_checked(NAME, args.file, args.robots, force=args.force)
+    if isinstance(loaded, int):
+        return loaded
+    kick, robot = loaded
+    try:
+        if args.trials == 1 and not args.randomize:
+            result: PlayResult = play(kick, robot, args.approach)
+            if args.json:
+                print(json.dumps(result.to_json(), indent=2))
+            else:
+                fell = f"FELL at {result.fall_time_s:.2f} s" if result.fell else "no fall"
+                print(
+                    f"{kick.name} on {robot.id}: ball {_fmt(result.distance_m, '.3f', 'm')} at"
+                    f" {_fmt(result.direction_deg, '+.1f', 'deg')}, start"
+                    f" {_fmt(result.start_time_s, '.2f', 's')}, total"
+                    f" {_fmt(result.total_time_s, '.2f', 's')}, aligned at"
+                    f" {_fmt(result.align_time_s, '.2f', 's')}, {fell}"
+                )
+            return 0
+        results = play_trials(kick, robot, args.trials, args.approach, args.seed, args.randomize)
+    except KickDesignerError as exc:
+        return fail(NAME, str(exc), EXIT_INVALID)
+    doc = summarize(results)
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    d, s, t = doc["distance_m"], doc["start_time_s"], doc["total_time_s"]
+    assert isinstance(d, dict) and isinstance(s, dict) and isinstance(t, dict)
+
+    def ms(x: dict[str, object], unit: str) -> str:
+        if x["mean"] is None:
+            return "n/a"
+        return f"{x['mean']:.3f} ± {x['std']:.3f} {unit}"
+
+    print(
+        f"{kick.name} on {robot.id}: {plural(len(results), 'trial')}"
+        f"{' (randomised, seed ' + str(args.seed) + ')' if args.randomize else ''},"
+        f" {plural(int(str(doc['falls'])), 'fall')}, {doc['kicked']} kicked; distance {ms(d, 'm')},"
+        f" start {ms(s, 's')}, total {ms(t, 's')}"
+    )
+    return 0

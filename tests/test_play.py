@@ -1,0 +1,116 @@
+"""``kick-designer play``: walk to the ball, align online and kick inside the walk (MuJoCo)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from designer.cli import main
+from designer.kickfile import load_kick
+from designer.platform import load_robot
+from designer.sim.play import PlayError, play
+from designer.sim.world import scene_for
+from designer.walk.align import Tolerance, kick_point, standing_target
+from designer.walk.kick import FrontWalkKick
+from designer.walk.planner import StepPlanner
+from designer.walk.se2 import pose_global
+from designer.walkkick import front_walk_kick
+
+from .conftest import KICKS
+
+WALK_RIGHT = KICKS / "darwin_op" / "walk_front_right.json"
+
+
+def test_the_target_puts_the_strike_point_on_the_ball() -> None:
+    k = FrontWalkKick()
+    ball = (0.3, -0.05)
+    target = standing_target(ball, 0.3, "right", k, 0.035, 0.06, 0.04)
+    # the kick foot strikes strike_ahead ahead of the standing foot, 2·foot_y to its right
+    via = pose_global((k.strike_ahead, -0.07, 0.0), target)
+    toe = pose_global((0.06 + 0.04 - 0.05, 0.0, 0.0), via)
+    assert toe[:2] == pytest.approx(ball)
+    assert target[2] == pytest.approx(0.3)
+    nominal = kick_point(pose_global((0.0, 0.0, 0.0), (0, 0, 0)), "right", k, 0.035, 0.06, 0.04)
+    assert nominal[1] == pytest.approx(0.0) and nominal[0] > k.support_ahead
+
+
+def test_tolerances_are_the_authors() -> None:
+    tol = Tolerance()
+    assert (tol.x_m, tol.y_m, tol.yaw_deg) == (0.02, 0.01, 10.0)
+    assert tol.holds((0.019, -0.009, 0.17)) and not tol.holds((0.0, 0.011, 0.0))
+    spec = load_kick(WALK_RIGHT).walk
+    assert spec is not None and (spec.alignment.x, spec.alignment.y) == (0.02, 0.01)
+
+
+# a handful of the ±5 cm, ±20° grid (the report has all 27 placements)
+PLACEMENTS = [(0.0, 0.0, 0.0), (0.05, 0.05, -20.0), (-0.05, -0.05, 20.0), (0.05, -0.05, 20.0)]
+
+
+@pytest.mark.parametrize(("dx", "dy", "dth"), PLACEMENTS)
+def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
+    dx: float, dy: float, dth: float
+) -> None:
+    robot = load_robot("darwin_op")
+    kick = load_kick(WALK_RIGHT)
+    assert kick.walk is not None
+    _, right = StepPlanner(robot.spec.walk).stance()
+    toe = float(robot.foot_polygon("right")[:, 0].max())
+    nominal = kick_point(
+        right, "right", front_walk_kick(kick.walk), robot.spec.walk.foot_y_m, toe,
+        scene_for(robot).ball_radius,
+    )  # fmt: skip
+    r = play(kick, robot, ball_xy=(nominal[0] + dx, nominal[1] + dy), direction_deg=dth)
+    assert not r.fell and r.kicked
+    assert r.distance_m is not None and r.distance_m > 0.2
+    assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
+
+
+def test_the_shipped_front_walk_kick_meets_the_papers_times() -> None:
+    robot = load_robot("darwin_op")
+    r = play(load_kick(WALK_RIGHT), robot, approach=0.5, bearing_deg=20.0)
+    assert not r.fell and r.kicked
+    assert r.start_time_s is not None and r.start_time_s <= 1.0
+    assert r.total_time_s is not None and r.total_time_s <= 1.3
+    assert r.distance_m is not None and r.distance_m > 0.2
+
+
+def test_play_cli_json_and_refusals(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["play", str(WALK_RIGHT), "--approach", "0.2", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    for key in ("distance_m", "direction_deg", "start_time_s", "total_time_s", "fell"):
+        assert key in doc
+    assert main(["play", str(WALK_RIGHT), "--approach", "9"]) == 2
+    assert "--approach 9" in capsys.readouterr().err
+    assert main(["play", str(WALK_RIGHT), "--trials", "3"]) == 2
+    assert "--randomize" in capsys.readouterr().err
+    assert main(["play", str(KICKS / "darwin_op" / "front_right.json")]) == 1
+    assert "stationary" in capsys.readouterr().err
+
+
+def test_a_stationary_file_is_refused_by_name() -> None:
+    with pytest.raises(PlayError, match="type 'stationary'"):
+        play(load_kick(KICKS / "darwin_op" / "front_right.json"), load_robot("darwin_op"))
+
+
+def test_trials_are_shaped_like_simulate_trials() -> None:
+    from designer.sim.play import play_trials, summarize
+
+    kick = load_kick(WALK_RIGHT)
+    runs = play_trials(kick, load_robot("darwin_op"), 2, approach=0.3, seed=1, jobs=1)
+    doc = summarize(runs)
+    assert doc["trials"] == 2 and isinstance(doc["falls"], int)
+    for key in ("distance_m", "start_time_s", "total_time_s"):
+        figure = doc[key]
+        assert isinstance(figure, dict) and {"mean", "std"} <= set(figure)
+    bearings = [r.bearing_deg for r in runs]
+    assert all(abs(b) <= 30.0 for b in bearings) and bearings[0] != bearings[1]
+
+
+def test_work_is_bounded() -> None:
+    from designer.errors import WorkLimitError
+    from designer.sim.play import play_trials
+
+    with pytest.raises(WorkLimitError, match="limit is 400 s") as info:
+        play_trials(load_kick(WALK_RIGHT), load_robot("darwin_op"), 500)
+    assert info.value.field == "trials"
