@@ -20,7 +20,7 @@ import re
 from itertools import accumulate
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .errors import KickFileError, Problem
 from .files import FileTooLargeError, atomic_write, read_regular
@@ -126,17 +126,6 @@ class Kick(BaseModel):
         description="format 2, type walk_kick: the step sequence played inside the walk "
         "(metres, seconds, degrees; designer.walkkick)",
     )
-
-    @model_validator(mode="after")
-    def _versions(self) -> Kick:
-        if self.walk is not None:
-            if self.format != FORMAT_V2:
-                raise ValueError(f"'walk' needs format {FORMAT_V2!r} (got {self.format!r})")
-            if self.type != "walk_kick":
-                raise ValueError(f"'walk' is for type 'walk_kick' (got {self.type!r})")
-        elif not self.elements:
-            raise ValueError("elements: at least 1 element (none given), unless 'walk' is given")
-        return self
 
     @property
     def is_walk_kick(self) -> bool:

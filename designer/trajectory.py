@@ -230,10 +230,15 @@ def _apply_joint_swings(
 def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     """Generate ``kick`` on ``robot`` at ``rate`` Hz (default: the platform's control rate).
 
-    Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SAMPLES`.
+    Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SAMPLES`,
+    :class:`designer.errors.NotPlayableError` for a walk-kick file (no element table).
     Never raises for unreachable poses: those samples are marked in ``legs[side].reachable``
     and :func:`designer.validate.validate_kick` reports them.
     """
+    if not kick.elements:  # a walk-kick file (format 2): no element table to generate
+        from .playable import check_playable
+
+        check_playable(kick)
     rate = float(rate or robot.control_rate)
     check_samples(kick.duration, rate)
     stance = stance_of(robot)

@@ -55,6 +55,8 @@ def test_accelerating_com_moves_zmp_backwards():
 def test_every_platform_generates_its_kicks(robot):
     for path in (KICKS / robot.id).glob("*.json"):
         kick = load_kick(path)
+        if kick.is_walk_kick:  # a step sequence, played inside the walk (tests/test_walkkick.py)
+            continue
         traj = generate(kick, robot)
         assert traj.reachable.all(), path
         assert traj.rate == robot.control_rate
