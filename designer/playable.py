@@ -1,13 +1,20 @@
 """Which kick types this version can play, and by which controller.
 
-The format names the paper's three controllers (``stationary``, ``walk_kick``, ``preview``).
-Two play kick files: the stationary kick controller (:mod:`designer.controllers.stationary`:
-``simulate``, ``export``, the API and the editor) plays ``stationary`` kicks, and the hybrid
-controller (:mod:`designer.controllers.hybrid`: the analytic walk with the ZMP preview
-sub-controller, ``kick-designer walk --preview-kick TIME FILE``) plays ``preview`` kicks from the
-walk. The walk-kick (paper IV) is built into the walk (``walk --kick TIME FOOT``) and plays no
-kick file, so a ``walk_kick`` file is still only an element table. A kick is refused by a
-consumer whose controller does not play its type, with the reason and where it is played.
+The format names the paper's three controllers (``stationary``, ``walk_kick``, ``preview``), and
+each has one now:
+
+- ``stationary``: the stationary kick controller (:mod:`designer.controllers.stationary`:
+  ``simulate``, ``export``, the API and the editor) plays its element table;
+- ``walk_kick``: with its step sequence (format 2, field ``walk``) it plays inside the walk
+  (``kick-designer play FILE``; its joint targets from a standing start:
+  :func:`designer.walkkick_motion.walk_kick_motion`); a ``walk_kick`` that is only an element
+  table is not playable;
+- ``preview``: the hybrid controller (:mod:`designer.controllers.hybrid`: the analytic walk with
+  the ZMP preview sub-controller, ``kick-designer walk --preview-kick TIME FILE``) plays it from
+  the walk.
+
+A kick is refused by a consumer whose controller does not play it, with the reason and where it
+is played.
 """
 
 from __future__ import annotations
@@ -15,38 +22,65 @@ from __future__ import annotations
 from .errors import NotPlayableError, Problem
 from .kickfile import Kick
 
-PLAYABLE_TYPES: frozenset[str] = frozenset({"stationary", "preview"})
-"""Kick types some controller of this version plays."""
+PLAYABLE_TYPES: frozenset[str] = frozenset({"stationary", "walk_kick", "preview"})
+"""Kick types some controller of this version plays (``walk_kick``: with its ``walk`` sequence)."""
 
 PLAYED_BY: dict[str, str] = {
     "stationary": "the stationary kick controller (kick-designer simulate, export, the editor)",
+    "walk_kick": (
+        "the walk (kick-designer play FILE; its joint targets from a standing start:"
+        " designer.walkkick_motion.walk_kick_motion)"
+    ),
     "preview": "the hybrid walk controller (kick-designer walk --preview-kick TIME FILE)",
 }
 """Where each playable type is played."""
 
 
 def not_playable(kick: Kick) -> Problem | None:
-    """A warning for a kick whose type no controller plays (path ``type``), else None."""
+    """A warning for a kick that no controller plays (path ``type``), else None."""
+    if kick.type == "walk_kick" and not kick.is_walk_kick:
+        return Problem(
+            "type",
+            "type 'walk_kick' is not yet playable as an element table: the walk-kick controller "
+            "plays the step sequence of format kick-designer.kick/2 (field 'walk'), which this "
+            "file lacks, so it is checked as an element table and cannot be simulated or exported",
+            severity="warning",
+        )
     if kick.type in PLAYABLE_TYPES:
         return None
     return Problem(
         "type",
-        f"type {kick.type!r} is not yet playable: this version plays 'stationary' kicks with the"
-        f" stationary kick controller and 'preview' kicks from the walk, so the kick is checked"
-        f" as an element table (without a COM rule) and cannot be simulated or exported",
+        f"type {kick.type!r} is not yet playable: no controller of this version plays it, so the"
+        f" kick is checked as an element table (without a COM rule) and cannot be simulated or"
+        f" exported",
         severity="warning",
+    )
+
+
+def walk_kick_elsewhere(kick: Kick) -> str | None:
+    """Why a walk-kick (format 2) cannot be simulated or exported as an element table, or None."""
+    if not kick.is_walk_kick:
+        return None
+    return (
+        f"{kick.name} is a walk-kick (type 'walk_kick'): it plays inside the walk, not as an "
+        "element table: use `kick-designer play FILE` (its joint targets from a standing start: "
+        "designer.walkkick_motion.walk_kick_motion)"
     )
 
 
 def check_playable(kick: Kick, controller: str = "stationary") -> None:
     """:class:`designer.errors.NotPlayableError` unless ``controller`` (a key of
     :data:`PLAYED_BY`; default the stationary one, which ``simulate``, ``export``, the API and
-    the editor use) plays ``kick``'s type."""
+    the editor use) plays ``kick``."""
     problem = not_playable(kick)
     if problem is not None:
         raise NotPlayableError(problem.message)
-    if kick.type != controller:
-        raise NotPlayableError(
-            f"type {kick.type!r} is played by {PLAYED_BY[kick.type]}, not by"
-            f" {PLAYED_BY.get(controller, controller)}"
-        )
+    if kick.type == controller:
+        return
+    elsewhere = walk_kick_elsewhere(kick)
+    if elsewhere is not None:
+        raise NotPlayableError(elsewhere)
+    raise NotPlayableError(
+        f"type {kick.type!r} is played by {PLAYED_BY[kick.type]}, not by"
+        f" {PLAYED_BY.get(controller, controller)}"
+    )

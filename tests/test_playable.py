@@ -1,6 +1,7 @@
-"""Kick types without a controller (walk_kick) are said to be so everywhere; preview kicks are
-played by the hybrid walk controller and refused, with where they are played, by the stationary
-one (simulate, export, the API)."""
+"""Kick types without a controller (a walk_kick without its step sequence) are said to be so
+everywhere; preview kicks are played by the hybrid walk controller and walk-kick files (format 2)
+inside the walk, and both are refused, with where they are played, by the stationary one
+(simulate, export, the API)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from designer.errors import NotPlayableError
 from designer.export import export_bytes
 from designer.kickfile import Kick, dump_kick, load_kick
 from designer.platform import load_robot
-from designer.playable import PLAYABLE_TYPES, check_playable
+from designer.playable import PLAYABLE_TYPES, check_playable, not_playable
 from designer.sim.run import simulate
 from designer.trajectory import generate
 from designer.validate import validate_kick
@@ -34,12 +35,25 @@ def relabelled(kind: str) -> Kick:
     return load_kick(FRONT).model_copy(update={"type": kind})
 
 
-def test_the_stationary_and_preview_controllers_exist() -> None:
-    assert frozenset({"stationary", "preview"}) == PLAYABLE_TYPES
+def test_the_three_controllers_exist() -> None:
+    assert frozenset({"stationary", "walk_kick", "preview"}) == PLAYABLE_TYPES
     check_playable(load_kick(FRONT))  # no error
     check_playable(load_kick(PREVIEW), "preview")
     with pytest.raises(NotPlayableError, match="played by the stationary kick controller"):
         check_playable(load_kick(FRONT), "preview")
+
+
+def test_a_walk_kick_file_is_playable_but_only_inside_the_walk(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    kick = load_kick(KICKS / "darwin_op" / "walk_front_right.json")
+    assert not_playable(kick) is None
+    report = validate_kick(kick, load_robot(kick.robot))
+    assert report.ok and not [p for p in report.warnings if p.path == "type"]
+    with pytest.raises(NotPlayableError, match="kick-designer play"):
+        simulate(kick, load_robot(kick.robot))
+    assert main(["simulate", str(KICKS / "darwin_op" / "walk_front_right.json")]) == 1
+    assert "plays inside the walk" in capsys.readouterr().err
 
 
 def test_a_preview_kick_validates_without_the_type_warning() -> None:

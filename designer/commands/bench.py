@@ -17,6 +17,7 @@ OPTIONAL = (
     ("web", "server.bench", "bench_web"),
     ("walk", "designer.bench", "bench_walk"),
     ("hybrid", "designer.bench", "bench_hybrid"),
+    ("play", "designer.bench", "bench_play"),
 )
 
 
@@ -24,7 +25,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--robot", default="darwin_op", help="platform to measure (default darwin_op)")
     p.add_argument(
-        "--only", choices=["core", "simulation", "web", "walk", "hybrid"], help="run one section"
+        "--only",
+        choices=["core", "simulation", "web", "walk", "hybrid", "play"],
+        help="run one section",
     )
 
 

@@ -36,6 +36,7 @@ from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError
+from ..walk.kick import FrontWalkKick
 from ..walk.step import Side, Step
 from . import perturb
 from .perturb import Perturbation
@@ -125,7 +126,9 @@ class WalkOptions:
     latency); ``servo_model`` ``"dc"`` or ``"ideal"``; ``timestep`` the physics step (s);
     ``record`` keep time series; ``kick`` ``(time s, foot)``: a front walk-kick
     (:meth:`designer.walk.WalkController.kick`) triggered at that time, with a ball put in front
-    of the kick foot where the kick step will meet it (see :func:`place_kick_ball`)."""
+    of the kick foot where the kick step will meet it (see :func:`place_kick_ball`);
+    ``walk_kick`` that kick's steps (a walk-kick file's, :func:`designer.walkkick.front_walk_kick`;
+    ``None``: the defaults)."""
 
     feedback: bool = True
     compensate: bool = True
@@ -139,6 +142,7 @@ class WalkOptions:
     """``(time s, kick)``: a preview kick (a kick file of type ``preview``) triggered at that
     time, played by :class:`designer.controllers.hybrid.HybridController` (the walk with the
     ZMP preview sub-controller), the ball put where its kick foot strikes."""
+    walk_kick: FrontWalkKick | None = None
 
 
 @dataclass(frozen=True)
@@ -336,7 +340,7 @@ def simulate_walk(
     for tick in range(n_ticks):
         t = tick * ctrl_dt
         if opts.kick is not None and kick_at is not None and t >= kick_at - 1e-9:
-            walk.kick(opts.kick[1])
+            walk.kick(opts.kick[1], opts.walk_kick)
             kick_at = None
         if opts.preview_kick is not None and kick_at is not None and t >= kick_at - 1e-9:
             assert isinstance(walk, HybridController)
