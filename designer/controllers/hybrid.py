@@ -29,10 +29,11 @@ from ..preview_kick import PreviewKickError, PreviewKickPlan, kick_support, plan
 from ..trajectory import Trajectory, generate
 from ..walk import WalkController
 from ..walk.controller import SensorSample
+from ..walk.kick import FrontWalkKick
 from ..walk.queue import Played, StepQueue
 from ..walk.sample import SUPPORTS, WalkPoses
 from ..walk.se2 import wrap
-from ..walk.step import Side, Step
+from ..walk.step import Pose2, Side, Step
 
 Mode = Literal["walk", "handing_over", "preview"]
 
@@ -77,9 +78,12 @@ class HybridController:
     def stop(self) -> None:
         self.walk.stop()
 
-    def kick(self, foot: Side) -> None:
-        """The walk's own front walk-kick (paper IV), unchanged."""
-        self.walk.kick(foot)
+    def kick(
+        self, foot: Side, kick: FrontWalkKick | None = None, support_target: Pose2 | None = None
+    ) -> None:
+        """The walk's own front walk-kick (paper IV), unchanged: see
+        :meth:`designer.walk.WalkController.kick`."""
+        self.walk.kick(foot, kick, support_target)
 
     @property
     def queue(self) -> StepQueue:
