@@ -4,20 +4,32 @@ Differential evolution (:func:`scipy.optimize.differential_evolution`) over the 
 wind-up and strike poses (the element before the first ``swing``/``joint_swing`` element, and
 that element), the strike's duration and the torso pitch of both. Each candidate kick is
 validated (:func:`designer.validate.validate_kick`: reach, joint limits and speeds, balance) and
-simulated (:func:`designer.sim.run.simulate`); its score, in metres, is
+simulated (:func:`designer.sim.run.simulate`): the unperturbed run and ``trials`` seeded
+randomised trials (trial ``i`` perturbed as ``kick-designer simulate --randomize --seed`` does).
+Its score, in metres, is one of (``score``):
 
-    score = d₀ − FALL_PENALTY_M · (falls in ``trials`` seeded randomised trials)
+    "nominal":  score = d₀ − FALL_PENALTY_M · falls − rock
+    "trials":   score = mean(aᵢ) − FALL_PENALTY_M · falls − rock
 
-where d₀ is the ball's distance in the unperturbed run (0 and a fall penalty when it falls), and
-an invalid kick scores ``INVALID_SCORE``. The file's own kick is part of the first population and
-is returned unchanged when nothing scores higher.
+where d₀ is the ball's distance in the unperturbed run, aᵢ the ball's travel along the kick's
+strike axis in trial i (:func:`designer.sim.world.strike_axis`: forward for a front kick, so a
+ball rolling 2 m at 12° off counts 1.96 m; a run that falls counts 0 m), ``falls`` counts the
+falls of all those runs, and ``rock = ROCK_PENALTY_M · max(0, 1 − m / MIN_COP_MARGIN_M)`` with
+m the unperturbed run's least centre-of-pressure margin in single support
+(``cop_margin_min_m``): a kick that rocks its support foot onto an edge (m = 0) costs 0.5 m, one
+that keeps 5 mm nothing. Without trials both modes are the nominal score; an invalid kick
+scores ``INVALID_SCORE``. ``"trials"`` (the default) rewards a kick that goes far wherever the
+ball lies within the randomisation's ±2 cm and ±10°, not one tuned onto the nominal placement.
+Every candidate sees the same trials (same seed), so their scores differ only by the kick. The
+file's own kick is part of the first population and is returned unchanged when nothing scores
+higher.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from scipy.optimize import Bounds, differential_evolution
@@ -30,9 +42,13 @@ from .sim.pool import Executor, ExecutorMap, LocalExecutor
 from .strike import first_strike
 
 FALL_PENALTY_M = 0.5
+ROCK_PENALTY_M = 0.5
+MIN_COP_MARGIN_M = 0.005
 INVALID_SCORE = -10.0
 POSE_FIELDS = ("x", "y", "z", "roll", "pitch", "yaw")
 _DIGITS = {"m": 5, "deg": 3, "s": 4}
+ScoreMode = Literal["nominal", "trials"]
+SCORE_MODES: tuple[ScoreMode, ...] = ("nominal", "trials")
 
 
 @dataclass(frozen=True)
@@ -55,7 +71,11 @@ class Knob:
 @dataclass(frozen=True)
 class Score:
     """How a candidate did: ``valid`` (validation passed), ``distance_m`` and ``fell`` of the
-    unperturbed run, ``falls`` in ``trials`` randomised trials; ``value`` the score, m."""
+    unperturbed run, ``falls`` in ``trials`` randomised trials and ``trial_mean_m`` the mean of
+    their ball travel along the strike axis (m, a fallen trial counting 0; None without
+    trials); ``cop_margin_m`` the unperturbed run's least centre-of-pressure margin in single
+    support (m; None: never on one foot); ``value`` the score (m) by ``mode`` (module
+    docstring)."""
 
     valid: bool
     distance_m: float = 0.0
@@ -63,13 +83,20 @@ class Score:
     fell: bool = False
     falls: int = 0
     trials: int = 0
+    trial_mean_m: float | None = None
+    mode: ScoreMode = "trials"
+    cop_margin_m: float | None = None
 
     @property
     def value(self) -> float:
         if not self.valid:
             return INVALID_SCORE
-        d0 = 0.0 if self.fell else self.distance_m
-        return d0 - FALL_PENALTY_M * (self.falls + int(self.fell))
+        penalty = FALL_PENALTY_M * (self.falls + int(self.fell))
+        if self.cop_margin_m is not None:
+            penalty += ROCK_PENALTY_M * max(0.0, 1.0 - self.cop_margin_m / MIN_COP_MARGIN_M)
+        if self.mode == "trials" and self.trial_mean_m is not None:
+            return self.trial_mean_m - penalty
+        return (0.0 if self.fell else self.distance_m) - penalty
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -80,6 +107,9 @@ class Score:
             "fell": self.fell,
             "falls": self.falls,
             "trials": self.trials,
+            "trial_mean_m": None if self.trial_mean_m is None else round(self.trial_mean_m, 6),
+            "score": self.mode,
+            "cop_margin_m": None if self.cop_margin_m is None else round(self.cop_margin_m, 6),
         }
 
 
@@ -144,22 +174,38 @@ def _get(doc: dict[str, Any], k: Knob) -> float:
     return float((element[k.body] if k.body else element)[k.field])
 
 
-def evaluate(kick: Kick, robot: Robot, trials: int = 4, seed: int = 0) -> Score:
+def check_score_mode(mode: str) -> ScoreMode:
+    """``mode`` if it is a score mode, else :class:`TuneError`."""
+    if mode not in SCORE_MODES:
+        raise TuneError(f"score {mode!r}: must be one of {', '.join(SCORE_MODES)}")
+    return mode
+
+
+def evaluate(
+    kick: Kick, robot: Robot, trials: int = 4, seed: int = 0, score: ScoreMode = "trials"
+) -> Score:
     """Validate and simulate ``kick``: the unperturbed run and ``trials`` randomised trials
-    (trial ``i`` perturbed as ``kick-designer simulate --randomize --seed`` does)."""
+    (trial ``i`` perturbed as ``kick-designer simulate --randomize --seed`` does), scored by
+    ``score`` (module docstring)."""
     from .controllers.stationary import prepare
     from .sim.run import SimOptions, simulate
     from .sim.trials import trial_perturbation
+    from .sim.world import strike_axis
     from .validate import validate_kick
 
+    axis = np.asarray(strike_axis(kick))
     plan = prepare(robot, kick)
     if not validate_kick(kick, robot, plan.trajectory).ok:
         return Score(valid=False)
     nominal = simulate(kick, robot, plan=plan).result
     falls = 0
+    distances: list[float] = []
     for i in range(trials):
         options = SimOptions(perturbation=trial_perturbation(robot, plan, seed, i))
-        falls += simulate(kick, robot, options, plan=plan).result.fell
+        run = simulate(kick, robot, options, plan=plan).result
+        falls += run.fell
+        travel = np.subtract(run.ball_end_m, run.ball_start_m) @ axis
+        distances.append(0.0 if run.fell else float(travel))
     return Score(
         valid=True,
         distance_m=nominal.distance_m,
@@ -167,6 +213,9 @@ def evaluate(kick: Kick, robot: Robot, trials: int = 4, seed: int = 0) -> Score:
         fell=nominal.fell,
         falls=falls,
         trials=trials,
+        trial_mean_m=sum(distances) / trials if trials else None,
+        mode=score,
+        cop_margin_m=None if nominal.fell else nominal.cop_margin_min_m,
     )
 
 
@@ -181,6 +230,7 @@ class _Objective:
     robots_dir: str
     trials: int
     seed: int
+    score: ScoreMode = "trials"
 
     def __call__(self, x: FloatArray) -> float:
         try:
@@ -188,7 +238,7 @@ class _Objective:
         except KickFileError:
             return -INVALID_SCORE
         robot = load_robot(self.robot_id, self.robots_dir)
-        return -evaluate(candidate, robot, self.trials, self.seed).value
+        return -evaluate(candidate, robot, self.trials, self.seed, self.score).value
 
 
 def tune(
@@ -196,26 +246,29 @@ def tune(
     robot: Robot,
     iterations: int = 10,
     popsize: int = 5,
-    trials: int = 4,
+    trials: int = 8,
     seed: int = 0,
     spans: tuple[float, float, float] = (0.01, 8.0, 0.02),
     jobs: int | None = 1,
     progress: Callable[[], Any] | None = None,
     executor: Executor | None = None,
+    score: ScoreMode = "trials",
 ) -> TuneResult:
     """Search ``kick`` for distance (see the module docstring). ``iterations`` generations of
     ``popsize`` × 15 candidates; ``spans`` (m, deg, s) bound each knob around its value in
     ``kick``; ``jobs`` candidates at a time on ``executor`` (default: the shared worker pool,
     :mod:`designer.sim.pool`; there ``jobs=1`` evaluates them in this process; None: one per
-    worker); ``progress()`` is called after each generation. On any executor with more than
-    one job at a time the population is updated once per generation (scipy's ``deferred``), so
-    the pool and Ray find the same kick for the same seed."""
+    worker); ``progress()`` is called after each generation; ``score`` what is maximised
+    (``"trials"``: the mean travel over the trials; module docstring). On any executor with
+    more than one job at a time the population is updated once per generation (scipy's
+    ``deferred``), so the pool and Ray find the same kick for the same seed."""
     if kick.type != "stationary":
         raise TuneError(f"{kick.robot}/{kick.name}: only stationary kicks can be tuned")
+    score = check_score_mode(score)
     ks = knobs(kick, *spans)
     x0 = values(kick, ks)
-    objective = _Objective(kick, ks, robot.id, str(robot.folder.parent), trials, seed)
-    before = evaluate(kick, robot, trials, seed)
+    objective = _Objective(kick, ks, robot.id, str(robot.folder.parent), trials, seed, score)
+    before = evaluate(kick, robot, trials, seed, score)
 
     def generation(*_: Any) -> None:  # returns nothing: never stops early
         if progress is not None:
@@ -240,7 +293,7 @@ def tune(
         callback=generation,
     )
     best = with_values(kick, ks, res.x)
-    after = evaluate(best, robot, trials, seed)
+    after = evaluate(best, robot, trials, seed, score)
     if after.value <= before.value:
         best, after = kick, before
     return TuneResult(kick=best, before=before, after=after, knobs=ks, evaluations=int(res.nfev))

@@ -215,14 +215,17 @@ def check_coupling(robot: Robot, traj: Trajectory) -> list[Problem]:
 
 
 def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
-    """Joint speeds within the servo's no-load speed."""
+    """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
+    voltage (:func:`designer.sim.servo.joint_speed_limits`, what the simulated servo reaches)."""
+    from .sim.servo import joint_speed_limits
+
     if len(traj.t) < 2:
         return []
     speed = np.abs(np.gradient(traj.q, traj.t, axis=0))
     # unreachable samples are reported by check_reach; their stretched legs say nothing of speed
     bad = ~traj.reachable
     speed[bad | np.roll(bad, 1) | np.roll(bad, -1)] = 0.0
-    limits = robot.speed_limits
+    limits = joint_speed_limits(robot)
     over = speed > limits
     problems = []
     for j in np.flatnonzero(over.any(axis=0)):

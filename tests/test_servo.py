@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -17,9 +18,12 @@ from designer.sim.servo import (
     ServoParams,
     apply_servo_params,
     check_servo_model,
+    joint_speed_limits,
     motor_line,
 )
 from designer.sim.world import scene_for
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module")
@@ -215,3 +219,38 @@ def test_imu_sensors_read_gravity_and_rotation(robot) -> None:
     assert s.gyro[1] == pytest.approx(0.5, abs=1e-6)
     assert matrix_to_rpy(wxyz_to_matrix(s.quat))[1] == pytest.approx(angle, abs=1e-6)
     assert s.q.shape == (len(robot.joint_names),)
+
+
+def test_validation_and_sag_compensation_use_the_simulated_motor_figures(robot) -> None:
+    """One source of truth, ``[servo.motor]``: validation's joint-speed limit is the DC servo's
+    no-load speed at the pack voltage (5.24 rad/s, not the 12 V 5.76), and the sag compensation
+    asks no servo for more than its stall torque there (2.3 N·m, not the 12 V 2.5)."""
+    from designer.controllers.compensation import sag_offsets
+    from designer.kickfile import kick_from_dict, load_kick
+    from designer.trajectory import generate
+    from designer.validate import check_speed
+
+    nu = robot.mj_model.nu
+    dc = ServoParams.from_platform(robot, nu)
+    act = scene_for(robot).index.act_of_joint
+    assert np.allclose(joint_speed_limits(robot), 5.24)
+    assert np.allclose(dc.speed_limit[act], joint_speed_limits(robot))
+    assert np.allclose(joint_speed_limits(robot, "ideal"), 5.76)
+    kp = np.full(len(robot.joint_names), robot.spec.servo.kp)
+    assert np.allclose(sag_offsets(robot, np.full(len(kp), 5.0)), 2.3 / kp)
+    assert np.allclose(dc.torque_limit[act], 2.3)
+
+    doc = load_kick(ROOT / "kicks" / "darwin_op" / "side_right.json").model_dump()
+    strike = next(i for i, e in enumerate(doc["elements"]) if e["profile"] == "swing")
+
+    def peak(duration: float) -> tuple[float, list[str]]:
+        doc["elements"][strike]["duration"] = round(duration, 4)
+        traj = generate(kick_from_dict(doc), robot)
+        fast = np.abs(np.gradient(traj.q, traj.t, axis=0))[traj.element == strike].max()
+        return float(fast), [p.message for p in check_speed(robot, traj)]
+
+    d = doc["elements"][strike]["duration"]
+    top, _ = peak(d)
+    top, problems = peak(d * top / 5.5)  # a joint at about 5.5 rad/s: within 12 V, not 11.1 V
+    assert 5.3 < top < 5.7
+    assert any("over the Dynamixel MX-28's 5.24 rad/s no-load speed" in m for m in problems)

@@ -11,7 +11,18 @@ from designer.cli import main
 from designer.errors import KickDesignerError
 from designer.kickfile import kick_from_dict, load_kick
 from designer.platform import load_robot
-from designer.tune import knobs, strike_element, tune, values
+from designer.sim.trials import run_trials
+from designer.tune import (
+    FALL_PENALTY_M,
+    MIN_COP_MARGIN_M,
+    ROCK_PENALTY_M,
+    Score,
+    evaluate,
+    knobs,
+    strike_element,
+    tune,
+    values,
+)
 from designer.validate import validate_kick
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -40,7 +51,9 @@ def test_knobs_are_the_kick_foot_in_the_wind_up_and_the_strike() -> None:
 def test_tune_finds_a_longer_kick_and_changes_only_its_knobs() -> None:
     robot = load_robot("darwin_op")
     slow = _slowed()
-    result = tune(slow, robot, iterations=2, popsize=1, trials=0, spans=(0.01, 8.0, 0.1))
+    result = tune(
+        slow, robot, iterations=2, popsize=1, trials=0, spans=(0.01, 8.0, 0.1), score="nominal"
+    )
     assert result.after.value > result.before.value + 0.2
     assert result.after.distance_m > result.before.distance_m
     assert validate_kick(result.kick, robot).ok
@@ -76,3 +89,41 @@ def test_cli_tune_writes_the_tuned_kick(tmp_path, capsys) -> None:
     assert "--iterations must be at least 1" in capsys.readouterr().err
     assert main([*args, "--span", "0.01", "0", "0.1"]) == 2
     assert "--span DEG = 0.0: must be > 0" in capsys.readouterr().err
+
+
+def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
+    """``score="trials"`` (the default) scores the mean over the same randomised trials that
+    ``simulate --trials K --randomize --seed S`` runs (the ball's travel along the strike axis,
+    forward for a front kick), not the nominal run."""
+    robot = load_robot("darwin_op")
+    kick = load_kick(FRONT)
+    runs = run_trials(kick, robot, 3, seed=5, randomize=True, jobs=1)
+    ahead = [0.0 if r.fell else r.ball_end_m[0] - r.ball_start_m[0] for r in runs]
+    mean = sum(ahead) / 3
+    assert all(a <= r.distance_m + 1e-9 for a, r in zip(ahead, runs, strict=True))
+    falls = sum(r.fell for r in runs)
+    score = evaluate(kick, robot, trials=3, seed=5)
+    assert score.mode == "trials" and score.trials == 3 and score.falls == falls
+    assert score.trial_mean_m == pytest.approx(mean, abs=1e-12)
+    assert score.cop_margin_m is not None and score.cop_margin_m >= MIN_COP_MARGIN_M
+    assert score.value == pytest.approx(mean - FALL_PENALTY_M * (falls + score.fell))
+    assert abs(score.value - score.distance_m) > 1e-6  # not the nominal run's distance
+    nominal = evaluate(kick, robot, trials=3, seed=5, score="nominal")
+    assert nominal.value == pytest.approx(score.distance_m - FALL_PENALTY_M * falls)
+    assert score.to_json()["trial_mean_m"] == pytest.approx(mean, abs=1e-6)
+
+
+def test_cli_tune_score_option(tmp_path, capsys) -> None:
+    out = tmp_path / "tuned.json"
+    args = ["tune", str(FRONT), "-o", str(out), "--iterations", "1", "--popsize", "1"]
+    assert main([*args, "--score", "mean"]) == 2
+    assert "invalid choice: 'mean'" in capsys.readouterr().err
+
+
+def test_a_support_foot_on_its_edge_costs_score() -> None:
+    flat = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.006)
+    rocking = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.0)
+    half = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.0025)
+    assert flat.value == pytest.approx(1.5)
+    assert rocking.value == pytest.approx(1.5 - ROCK_PENALTY_M)
+    assert half.value == pytest.approx(1.5 - ROCK_PENALTY_M / 2)

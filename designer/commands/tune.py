@@ -13,7 +13,7 @@ from .simulate import add_force, load_or_report
 NAME = "tune"
 HELP = (
     "search a stationary kick's wind-up and strike for ball distance in simulation"
-    " (differential evolution; falls in randomised trials are penalised)"
+    " (differential evolution; by default the mean over randomised trials, falls penalised)"
 )
 
 
@@ -33,9 +33,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--trials",
         type=int,
-        default=4,
+        default=8,
         metavar="K",
-        help="randomised trials per candidate; each fall costs 0.5 m of score (4)",
+        help="randomised trials per candidate; each fall costs 0.5 m of score (8)",
+    )
+    p.add_argument(
+        "--score",
+        choices=("trials", "nominal"),
+        default="trials",
+        help=(
+            "what the search maximises: 'trials' the mean distance over the K trials (the"
+            " default; with --trials 0 the nominal), 'nominal' the unperturbed run's distance;"
+            " falls cost 0.5 m either way"
+        ),
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the search and the trials (0)")
     p.add_argument(
@@ -92,6 +102,7 @@ def run(args: argparse.Namespace) -> int:
             jobs=args.jobs if args.jobs is not None or args.ray else 1,
             progress=bar.update,
             executor=executor_of(args) if args.ray else None,
+            score=args.score,
         )
     code = write_output(NAME, args.output, dump_kick(result.kick).encode("utf-8"), force=args.force)
     if code:
@@ -109,8 +120,12 @@ def run(args: argparse.Namespace) -> int:
         return 0
     b, a = result.before, result.after
     print(f"{robot.id}/{kick.name}: {result.evaluations} candidates simulated")
-    print(f"  before: {b.distance_m:.2f} m, {b.falls}/{b.trials} falls, score {b.value:.2f} m")
-    print(f"  after:  {a.distance_m:.2f} m, {a.falls}/{a.trials} falls, score {a.value:.2f} m")
+    for label, s in (("before:", b), ("after: ", a)):
+        mean = "" if s.trial_mean_m is None else f", trial mean {s.trial_mean_m:.2f} m"
+        print(
+            f"  {label} {s.distance_m:.2f} m nominal{mean}, {s.falls}/{s.trials} falls,"
+            f" score {s.value:.2f} m ({s.mode})"
+        )
     unchanged = "" if doc["improved"] else " (unchanged: nothing beat it)"
     print(f"  written to {args.output}{unchanged}")
     return 0

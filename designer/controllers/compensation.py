@@ -61,7 +61,11 @@ def holding_torques(robot: Robot, traj: Trajectory, supports: list[str]) -> Floa
 
 def joint_servo_figures(robot: Robot) -> tuple[FloatArray, FloatArray]:
     """(kp N·m/rad, torque limit N·m) per joint in ``robot.joint_names`` order: the model's
-    position actuators, else the platform's ``[servo]``."""
+    position actuators, else the platform's ``[servo]``; the torque limit is the default (DC)
+    servo model's, the motor's stall torque at the supply voltage
+    (:func:`designer.sim.servo.joint_torque_scale`), the most a simulated servo can hold."""
+    from ..sim.servo import joint_torque_scale
+
     m = robot.mj_model
     s = robot.spec.servo
     kp = np.full(len(robot.joint_names), s.kp)
@@ -76,7 +80,7 @@ def joint_servo_figures(robot: Robot) -> tuple[FloatArray, FloatArray]:
             kp[i] = m.actuator_gainprm[a, 0]
         if m.actuator_forcelimited[a] and m.actuator_forcerange[a, 1] > 0:
             limit[i] = m.actuator_forcerange[a, 1]
-    return kp, limit
+    return kp, limit * joint_torque_scale("dc", robot)
 
 
 def sag_offsets(robot: Robot, torques: FloatArray) -> FloatArray:

@@ -27,12 +27,43 @@ from typing import Literal
 import mujoco
 import numpy as np
 
+from ..cache import readonly
 from ..errors import OptionError
 from ..frames import FloatArray
 from ..platform import Robot
 
 ServoModel = Literal["dc", "ideal"]
 SERVO_MODELS: tuple[ServoModel, ...] = ("dc", "ideal")
+
+
+def supply_scales(robot: Robot) -> tuple[float, float]:
+    """(torque, speed) factors from ``[servo]``'s figures to ``[servo.motor]``'s, the motor's
+    stall torque and no-load speed at the platform's supply voltage (1, 1 without a motor):
+    the one place that says what the DC servo model makes of ``[servo]``."""
+    s = robot.spec.servo
+    if s.motor is None:
+        return 1.0, 1.0
+    return (
+        s.motor.stall_torque_nm / s.stall_torque_nm,
+        s.motor.no_load_speed_rad_s / s.speed_limit_rad_s,
+    )
+
+
+def joint_speed_limits(robot: Robot, servo_model: ServoModel = "dc") -> FloatArray:
+    """Each joint's no-load speed (rad/s, ``robot.joint_names`` order) under ``servo_model``:
+    ``[servo] speed_limit_rad_s`` (or ``joint_speed_limits``), scaled for ``"dc"`` to the
+    motor's no-load speed at the supply voltage. Validation checks kicks against the DC
+    figures, the speed the simulated servo reaches at best."""
+    check_servo_model(servo_model)
+    scale = supply_scales(robot)[1] if servo_model == "dc" else 1.0
+    return readonly(robot.speed_limits * scale)
+
+
+def joint_torque_scale(servo_model: ServoModel, robot: Robot) -> float:
+    """Factor from ``model.xml``'s actuator torque limits (the servos' ``[servo]`` stall
+    torque) to ``servo_model``'s: the motor's stall torque at the supply voltage for ``"dc"``."""
+    check_servo_model(servo_model)
+    return supply_scales(robot)[0] if servo_model == "dc" else 1.0
 
 
 def check_servo_model(name: str) -> ServoModel:
@@ -85,9 +116,9 @@ class ServoParams:
         motor = s.motor
         torque_multiple = torque / s.stall_torque_nm
         gain_multiple = kp / s.kp
-        if motor is not None:
-            torque = torque_multiple * motor.stall_torque_nm
-            speed = speed * (motor.no_load_speed_rad_s / s.speed_limit_rad_s)
+        torque_scale, speed_scale = supply_scales(robot)
+        torque = torque * torque_scale
+        speed = speed * speed_scale
         armature = frictionloss = None
         if motor is not None and motor.armature_kgm2 is not None:
             armature = gain_multiple * motor.armature_kgm2
