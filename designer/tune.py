@@ -12,8 +12,9 @@ Its score, in metres, is one of (``score``):
     "trials":   score = mean(aᵢ) − FALL_PENALTY_M · falls − rock
 
 where d₀ is the ball's distance in the unperturbed run, aᵢ the ball's travel along the kick's
-strike axis in trial i (:func:`designer.sim.world.strike_axis`: forward for a front kick, so a
-ball rolling 2 m at 12° off counts 1.96 m; a run that falls counts 0 m), ``falls`` counts the
+strike axis in trial i (:func:`designer.sim.world.strike_axis`: forward for a front kick) less
+``ACROSS_WEIGHT`` times its travel across it, so a ball rolling 2 m at 12° off counts
+1.96 − 0.5 · 0.42 = 1.75 m (a run that falls counts 0 m), ``falls`` counts the
 falls of all those runs, and ``rock = ROCK_PENALTY_M · max(0, 1 − m / MIN_COP_MARGIN_M)`` with
 m the unperturbed run's least centre-of-pressure margin in single support
 (``cop_margin_min_m``): a kick that rocks its support foot onto an edge (m = 0) costs 0.5 m, one
@@ -43,6 +44,7 @@ from .strike import first_strike
 
 FALL_PENALTY_M = 0.5
 ROCK_PENALTY_M = 0.5
+ACROSS_WEIGHT = 0.5
 MIN_COP_MARGIN_M = 0.005
 INVALID_SCORE = -10.0
 POSE_FIELDS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -72,10 +74,10 @@ class Knob:
 class Score:
     """How a candidate did: ``valid`` (validation passed), ``distance_m`` and ``fell`` of the
     unperturbed run, ``falls`` in ``trials`` randomised trials and ``trial_mean_m`` the mean of
-    their ball travel along the strike axis (m, a fallen trial counting 0; None without
-    trials); ``cop_margin_m`` the unperturbed run's least centre-of-pressure margin in single
-    support (m; None: never on one foot); ``value`` the score (m) by ``mode`` (module
-    docstring)."""
+    their ball travel along the strike axis less ``ACROSS_WEIGHT`` × the travel across it (m, a
+    fallen trial counting 0; None without trials); ``cop_margin_m`` the unperturbed run's least
+    centre-of-pressure margin in single support (m; None: never on one foot); ``value`` the
+    score (m) by ``mode`` (module docstring)."""
 
     valid: bool
     distance_m: float = 0.0
@@ -204,8 +206,9 @@ def evaluate(
         options = SimOptions(perturbation=trial_perturbation(robot, plan, seed, i))
         run = simulate(kick, robot, options, plan=plan).result
         falls += run.fell
-        travel = np.subtract(run.ball_end_m, run.ball_start_m) @ axis
-        distances.append(0.0 if run.fell else float(travel))
+        travel = np.subtract(run.ball_end_m, run.ball_start_m)
+        along, across = travel @ axis, abs(travel @ (-axis[1], axis[0]))
+        distances.append(0.0 if run.fell else float(along - ACROSS_WEIGHT * across))
     return Score(
         valid=True,
         distance_m=nominal.distance_m,

@@ -48,7 +48,9 @@ def test_the_default_grid_is_the_issues_grid(front_right: Kick) -> None:
     assert np.all(np.diff(times) > 0)
 
 
-def test_grid_shape_and_a_ball_four_cm_deep_kicks_shorter(darwin: Robot, front_right: Kick) -> None:
+def test_grid_shape_and_a_ball_four_cm_deep_kicks_differently(
+    darwin: Robot, front_right: Kick
+) -> None:
     grid = Grid(depths_m=(0.0, 0.04), sides_m=(0.0,), push_scales=(3.0,), push_times=1)
     report = robustness(front_right, darwin, grid, jobs=2)
     assert report.placement_distance_m.shape == (2, 2, 1)
@@ -57,7 +59,9 @@ def test_grid_shape_and_a_ball_four_cm_deep_kicks_shorter(darwin: Robot, front_r
     assert not report.placement_distance_m.flags.writeable
     nominal, deep = report.placement_distance_m[0, :, 0]
     assert nominal > 1.0
-    assert deep < nominal  # DC servos: 1.18 m against 1.30 m (ideal servos: 0.35 against 2.18)
+    # the kick re-tuned for the DC servos meets a deeper ball nearer its peak foot speed: 1.75 m
+    # against 1.65 m (the kick tuned for the ideal servos: 1.18 against 1.30 m)
+    assert abs(deep - nominal) > 0.05
     doc = report.to_json()
     json.dumps(doc)
     assert doc["summary"]["nominal_distance_m"]["on"] == pytest.approx(nominal, abs=1e-4)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from designer.cli import main
@@ -13,6 +14,7 @@ from designer.kickfile import kick_from_dict, load_kick
 from designer.platform import load_robot
 from designer.sim.trials import run_trials
 from designer.tune import (
+    ACROSS_WEIGHT,
     FALL_PENALTY_M,
     MIN_COP_MARGIN_M,
     ROCK_PENALTY_M,
@@ -94,11 +96,15 @@ def test_cli_tune_writes_the_tuned_kick(tmp_path, capsys) -> None:
 def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
     """``score="trials"`` (the default) scores the mean over the same randomised trials that
     ``simulate --trials K --randomize --seed S`` runs (the ball's travel along the strike axis,
-    forward for a front kick), not the nominal run."""
+    forward for a front kick, less half its travel sideways), not the nominal run."""
     robot = load_robot("darwin_op")
     kick = load_kick(FRONT)
     runs = run_trials(kick, robot, 3, seed=5, randomize=True, jobs=1)
-    ahead = [0.0 if r.fell else r.ball_end_m[0] - r.ball_start_m[0] for r in runs]
+    travel = [np.subtract(r.ball_end_m, r.ball_start_m) for r in runs]
+    ahead = [
+        0.0 if r.fell else t[0] - ACROSS_WEIGHT * abs(t[1])
+        for r, t in zip(runs, travel, strict=True)
+    ]
     mean = sum(ahead) / 3
     assert all(a <= r.distance_m + 1e-9 for a, r in zip(ahead, runs, strict=True))
     falls = sum(r.fell for r in runs)
@@ -116,7 +122,9 @@ def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
 def test_cli_tune_score_option(tmp_path, capsys) -> None:
     out = tmp_path / "tuned.json"
     args = ["tune", str(FRONT), "-o", str(out), "--iterations", "1", "--popsize", "1"]
-    assert main([*args, "--score", "mean"]) == 2
+    with pytest.raises(SystemExit) as exit_:
+        main([*args, "--score", "mean"])
+    assert exit_.value.code == 2
     assert "invalid choice: 'mean'" in capsys.readouterr().err
 
 
