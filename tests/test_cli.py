@@ -75,7 +75,7 @@ def test_export_command_and_refusal(tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     assert main(["export", str(BAD / "too_fast.json"), "-o", str(bad)]) == 1
     assert not bad.exists()
-    assert "MX-28's 5.76 rad/s no-load speed" in capsys.readouterr().err
+    assert "MX-28's 5.24 rad/s no-load speed" in capsys.readouterr().err
 
 
 def test_robots_command(capsys):
@@ -229,7 +229,7 @@ def test_sim_commands_refuse_invalid_kicks(args, tmp_path, capsys):
     argv = [a.format(f=BAD / "too_fast.json", out=tmp_path / "out") for a in args]
     assert main(argv) == 1
     err = capsys.readouterr().err
-    assert "over the Dynamixel MX-28's 5.76 rad/s no-load speed" in err
+    assert "over the Dynamixel MX-28's 5.24 rad/s no-load speed" in err
     assert "fails validation (5 errors): not run (--force runs it anyway)" in err
     assert not list(tmp_path.iterdir())
 

@@ -133,5 +133,7 @@ def test_joint_speed_limit_is_what_validation_checks(tmp_path):
     kick = load_kick(ROOT / "kicks" / "darwin_op" / "front_right.json")
     errors = validate_kick(kick, robot).errors
     slow = [p for p in errors if "r_knee" in p.message]
-    assert slow and all("joint's 1.00 rad/s no-load speed" in p.message for p in slow)
-    assert not [p for p in errors if "r_hip_pitch" in p.message]  # the others keep 5.76
+    # [servo] speeds are the 12 V figures; validation checks the DC servo's at the pack voltage,
+    # scaled like every joint's by [servo.motor] (5.24 / 5.76): 1.0 rad/s becomes 0.91
+    assert slow and all("joint's 0.91 rad/s no-load speed" in p.message for p in slow)
+    assert not [p for p in errors if "r_hip_pitch" in p.message]  # the others keep 5.24

@@ -19,7 +19,7 @@ ROBOT_LEVEL = {
     "support_moves": ("elements[2].left_foot.x", "the left foot supports the robot"),
     "feet_collide": ("elements[1]", "the legs collide"),
     "com_outside": ("elements[1].torso", "outside the support polygon (left support"),
-    "too_fast": ("elements[3].duration", "MX-28's 5.76 rad/s no-load speed"),
+    "too_fast": ("elements[3].duration", "MX-28's 5.24 rad/s no-load speed"),
     "joint_limit": ("elements[3].right_foot", "joint r_hip_yaw would reach 71.7°, its limit is"),
 }
 
