@@ -30,9 +30,9 @@ def test_darwin_front_kick_distance_holds_at_a_4x_finer_step() -> None:
     c = convergence(kick, load_robot(kick.robot))
     assert c.offsets_m == OFFSETS_M and c.timestep_s == TIMESTEP_S and c.refine == 4
     assert c.within(0.03), list(zip(c.coarse_m, c.fine_m, strict=True))
-    # under the DC servo default (issue 9 item 2) the kick, tuned for the ideal servos, rolls
-    # 1.30-1.38 m: item 6 re-tunes it to the issue's 1.8 m bar
-    assert min(c.coarse_m) >= 1.2
+    # the kick re-tuned for the DC servos (issue 9 item 6) rolls 1.65 m touching the toe and
+    # farther with the ball deeper (the kick tuned for the ideal servos: 1.30-1.38 m)
+    assert min(c.coarse_m) >= 1.5
 
 
 def test_timestep_reaches_mujoco_and_bad_ones_are_refused() -> None:
