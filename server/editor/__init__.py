@@ -10,13 +10,17 @@ with its GUI handles in a frozen dataclass.
 from .common import (
     BEFOREUNLOAD_SCRIPT,
     KICK_PATH_PREFIX,
-    PAGE_SCRIPT,
     UNSAVED_CHECK,
     UNSAVED_TEXT,
     kick_from_path,
 )
+from .common import PAGE_SCRIPT as EDITOR_SCRIPT
 from .context import EditorContext
+from .live import LIVE_KEYS_SCRIPT
 from .tab import EditorTab, install
+
+PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT
+"""Everything the designer adds to viser's page: the editor's scripts and the Live tab's keys."""
 
 __all__ = [
     "BEFOREUNLOAD_SCRIPT",

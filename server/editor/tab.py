@@ -30,6 +30,7 @@ from ..session import EditError, EditorSession
 from ..store import StoreError
 from .common import kick_from_path
 from .context import EditorContext
+from .live import LivePanel
 from .panels.check import Check
 from .panels.element import ElementPanel
 from .panels.files import Files
@@ -75,6 +76,8 @@ class EditorTab:
             self.robustness = RobustnessPanel(self)
         with tabs.add_tab("File", viser.Icon.FOLDER):
             self.files = Files(self)
+        with tabs.add_tab("Live", viser.Icon.WALK):
+            self.live = LivePanel(self)
         self.refresh()
         if opening_problem:
             self.say(opening_problem, error=True)
@@ -231,6 +234,7 @@ class EditorTab:
         self.view.frame(self.session.preview(validate=False).traj)
         self.plots.robot_changed()
         self.files.robot_changed()
+        self.live.robot_changed()
 
     def _on_gizmo(self, body: str, phase: str, pose: tuple[float, ...]) -> None:
         with self.lock:
@@ -252,6 +256,7 @@ class EditorTab:
 
     def close(self) -> None:
         self.player.stop()
+        self.live.close()
         self.closed.set()  # a running simulation starts no further trial
         self.robustness.cancel()  # nor a robustness grid a further run
 

@@ -1,0 +1,381 @@
+"""The Live tab: the tab's robot walks in MuJoCo in real time on the server, drawn in its scene.
+
+Each browser tab runs its own :class:`designer.sim.live.LiveWalk` in a background thread that
+holds one of the server's compute slots (:class:`server.jobs.JobLimiter`, shared with the API
+and the other tabs) while it runs: Start is refused with a message when none is free, and
+Pause, a robot change and the tab's disconnection stop the thread and give the slot back.
+The thread steps the simulation by the wall-clock time since its last frame (so it runs at real
+time while the machine keeps up; it skips time rather than lag behind) and redraws the robot,
+ball, COM, measured ZMP (centre of pressure) and support polygon in one ``client.atomic()``
+batch at ``FRAME_HZ``.
+
+Drive: the vx, vy, vyaw sliders (within the platform's [walk] limits) or the keys (the page's
+:data:`LIVE_KEYS_SCRIPT` clicks the W/A/S/D/Q/E/X buttons while the Live tab is shown: W/S
+forward/back, A/D left/right, Q/E turn left/right, each press a quarter of the limit; X stops).
+Clicking the ground places the ball there; Kick left / Kick right trigger the controller's front
+walk-kick (it cannot steer to the ball yet: the ball is put where the kick step meets it, see
+:mod:`designer.sim.live`), and each kick's result (ball distance and direction) is listed as it
+comes to rest. Only platforms with a walk (darwin_op, op3) can go live; others get a message.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import threading
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import viser
+
+from designer.sim.live import LiveState, LiveWalk, has_walk
+from designer.walk.step import Side
+
+from ..scene import POLYGON_SEGMENTS, closed_loop
+
+if TYPE_CHECKING:
+    from .tab import EditorTab
+
+FRAME_HZ = 30.0
+"""Scene updates a second while live."""
+KEY_FRACTION = 0.25
+"""One key press changes its velocity by this fraction of the platform's limit."""
+KEYS = ("W", "A", "S", "D", "Q", "E", "X")
+MAX_KICKS_SHOWN = 8
+
+LIVE_KEYS_SCRIPT = """<script>(() => {
+  const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
+    ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName) || t.getAttribute("role") === "slider");
+  addEventListener("keydown", e => {
+    if (typing(e.target) || e.altKey || e.metaKey || e.ctrlKey) return;
+    const k = e.key.toUpperCase();
+    if (!"WASDQEX".includes(k) || k.length !== 1) return;
+    const b = Array.from(document.querySelectorAll("button"))
+      .find(b => b.textContent.trim() === k && !b.disabled && b.offsetParent !== null);
+    if (!b) return;
+    b.click();
+    e.preventDefault(); e.stopImmediatePropagation();
+  }, true);
+})();</script>"""
+"""Added to viser's page: while the Live tab is shown (its W/A/S/D/Q/E/X buttons are on the
+page), those keys click them instead of moving viser's camera; elsewhere the camera keeps
+them."""
+
+
+@dataclass(frozen=True)
+class LiveHandles:
+    status: viser.GuiMarkdownHandle
+    start: viser.GuiButtonHandle
+    pause: viser.GuiButtonHandle
+    reset: viser.GuiButtonHandle
+    vx: viser.GuiSliderHandle[float]
+    vy: viser.GuiSliderHandle[float]
+    vyaw: viser.GuiSliderHandle[float]
+    keys: viser.GuiButtonGroupHandle
+    kick: viser.GuiButtonGroupHandle
+    readout: viser.GuiMarkdownHandle
+    kicks: viser.GuiMarkdownHandle
+
+
+class LivePanel:
+    """The Live tab of one browser tab: its simulation, thread and compute slot."""
+
+    def __init__(self, tab: EditorTab) -> None:
+        self.tab = tab
+        self.sim: LiveWalk | None = None
+        self.lock = threading.Lock()  # the simulation: the thread and the callbacks
+        self.running = threading.Event()
+        self.thread: threading.Thread | None = None
+        self.results: list[str] = []
+        self._last_kick: Any = None
+        self.frames = 0
+        self.sim_seconds = 0.0
+        self.wall_seconds = 0.0
+        self.compute_seconds = 0.0
+        gui = tab.client.gui
+        lo, hi = self._limits()
+        self.h = LiveHandles(
+            status=gui.add_markdown(""),
+            start=gui.add_button("Start live", icon=viser.Icon.PLAYER_PLAY),
+            pause=gui.add_button("Pause live", icon=viser.Icon.PLAYER_PAUSE, disabled=True),
+            reset=gui.add_button("Reset live", icon=viser.Icon.REFRESH),
+            vx=gui.add_slider("vx (m/s)", min=lo[0], max=hi[0], step=0.005, initial_value=0.0),
+            vy=gui.add_slider("vy (m/s)", min=lo[1], max=hi[1], step=0.005, initial_value=0.0),
+            vyaw=gui.add_slider("vyaw (rad/s)", min=lo[2], max=hi[2], step=0.01, initial_value=0.0),
+            keys=gui.add_button_group("Keys", KEYS),
+            kick=gui.add_button_group("Walk-kick", ("Kick left", "Kick right")),
+            readout=gui.add_markdown(""),
+            kicks=gui.add_markdown(""),
+        )
+        h = self.h
+        h.start.on_click(tab.guard(lambda _: self.start()))
+        h.pause.on_click(tab.guard(lambda _: self.pause()))
+        h.reset.on_click(tab.guard(lambda _: self.reset()))
+        for s in (h.vx, h.vy, h.vyaw):
+            s.on_update(tab.guard(self._on_slider))
+        h.keys.on_click(tab.guard(lambda e: self.key(str(e.target.value))))
+        h.kick.on_click(
+            tab.guard(lambda e: self.kick("left" if "left" in e.target.value else "right"))
+        )
+        self._show_status()
+
+    # ------------------------------------------------------------------ helpers
+
+    def _limits(self) -> tuple[np.ndarray, np.ndarray]:
+        robot = self.tab.session.robot
+        if not has_walk(robot):
+            return np.array([-0.1, -0.1, -0.5]), np.array([0.1, 0.1, 0.5])
+        lo, hi = robot.spec.walk.velocity_limits
+        return np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+
+    def _show_status(self, extra: str = "") -> None:
+        robot = self.tab.session.robot
+        if not has_walk(robot):
+            text = (
+                f"**{robot.id} has no walk** (its [walk] has no velocity limits): only"
+                " darwin_op and op3 walk live."
+            )
+        elif self.running.is_set():
+            text = "**live**: walking in MuJoCo in real time; click the ground to place the ball."
+        elif self.sim is not None:
+            text = "**paused**"
+        else:
+            text = "Start walks the robot in MuJoCo in real time (one compute slot)."
+        self.h.status.content = text + (f"\n\n{extra}" if extra else "")
+
+    def _ensure_sim(self) -> LiveWalk:
+        robot = self.tab.session.robot
+        if self.sim is None or self.sim.robot is not robot:
+            self.sim = LiveWalk(robot)
+            self._last_kick = None
+        return self.sim
+
+    # ------------------------------------------------------------------ actions
+
+    def start(self) -> None:
+        """Start (or resume) the live walk in its thread, within one compute slot."""
+        if self.running.is_set():
+            return
+        robot = self.tab.session.robot
+        if not has_walk(robot):
+            self._show_status()
+            self.tab.say(f"{robot.id} has no walk: only darwin_op and op3 walk live", error=True)
+            return
+        jobs = self.tab.ctx.jobs
+        if not jobs.try_acquire():
+            msg = (
+                f"the server is busy: {jobs.slots} of {jobs.slots} compute job(s) are running;"
+                " the live walk was not started, try again when one ends"
+            )
+            self._show_status(msg)
+            self.tab.say(msg, error=True)
+            return
+        try:
+            with self.lock:
+                self._ensure_sim()
+                self._set_command()
+            self.running.set()
+            self.thread = threading.Thread(target=self._run, name="live-walk", daemon=True)
+            self.thread.start()
+        except BaseException:
+            self.running.clear()
+            jobs.release()
+            raise
+        self.tab.client.scene.on_click()(self._on_ground_click)
+        self.h.start.disabled = True
+        self.h.pause.disabled = False
+        self._show_status()
+
+    def pause(self) -> None:
+        """Stop the thread (the simulation is kept: Start resumes it) and free the slot."""
+        self._stop_thread()
+        self.h.start.disabled = False
+        self.h.pause.disabled = True
+        self._show_status()
+
+    def _stop_thread(self) -> None:
+        if not self.running.is_set():
+            return
+        self.running.clear()
+        thread = self.thread
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(timeout=5.0)
+        self.thread = None
+        with contextlib.suppress(Exception):  # the client may be gone (disconnect)
+            self.tab.client.scene.remove_click_callback()
+
+    def reset(self) -> None:
+        """The robot back at its stance, the ball parked, the command zero."""
+        with self.lock:
+            self._ensure_sim().reset()
+            self._last_kick = None
+            self.results.clear()
+            for s in (self.h.vx, self.h.vy, self.h.vyaw):
+                s.value = 0.0
+            state = self._ensure_sim().state()
+        self.h.kicks.content = ""
+        self._draw(state)
+
+    def close(self) -> None:
+        """The tab closed: stop the thread, free the slot."""
+        self._stop_thread()
+
+    def robot_changed(self) -> None:
+        """Another robot was opened: the live walk stops and is dropped; the sliders follow
+        the new robot's limits."""
+        self.pause()
+        with self.lock:
+            self.sim = None
+        lo, hi = self._limits()
+        for k, s in enumerate((self.h.vx, self.h.vy, self.h.vyaw)):
+            s.value = 0.0
+            s.min, s.max = float(lo[k]), float(hi[k])
+        self._show_status()
+
+    def _on_slider(self, event: Any) -> None:
+        if event.client is None:
+            return
+        with self.lock:
+            if self.sim is not None:
+                self._set_command()
+
+    def _set_command(self) -> None:
+        assert self.sim is not None
+        self.sim.set_command(
+            float(self.h.vx.value), float(self.h.vy.value), float(self.h.vyaw.value)
+        )
+
+    def key(self, key: str) -> None:
+        """One key press: W/S vx ±, A/D vy ±, Q/E vyaw ± (a quarter of the limit), X stop."""
+        lo, hi = self._limits()
+        step = KEY_FRACTION * np.maximum(hi, -lo)
+        moves = {"W": (0, 1), "S": (0, -1), "A": (1, 1), "D": (1, -1), "Q": (2, 1), "E": (2, -1)}
+        sliders = (self.h.vx, self.h.vy, self.h.vyaw)
+        if key == "X":
+            for s in sliders:
+                s.value = 0.0
+        elif key in moves:
+            k, sign = moves[key]
+            v = float(sliders[k].value) + sign * float(step[k])
+            sliders[k].value = float(np.clip(round(v, 6), lo[k], hi[k]))
+        else:
+            return
+        with self.lock:
+            if self.sim is not None:
+                self._set_command()
+
+    def kick(self, foot: Side) -> None:
+        """A front walk-kick with ``foot`` (the live walk must be running)."""
+        if not self.running.is_set():
+            self.tab.say("start the live walk first: the kick is played by the walk", error=True)
+            return
+        with self.lock:
+            assert self.sim is not None
+            self.sim.kick(foot)
+        self._show_status(f"{foot} walk-kick queued: the ball is put where the kick step meets it")
+
+    def place_ball(self, xy: tuple[float, float]) -> None:
+        """Put the live ball at ``xy`` (m, world frame)."""
+        with self.lock:
+            self._ensure_sim().place_ball(xy)
+
+    def _on_ground_click(self, event: Any) -> None:
+        o = np.asarray(event.ray_origin, dtype=float)
+        d = np.asarray(event.ray_direction, dtype=float)
+        if d[2] >= -1e-6:
+            return  # the ray never meets the ground
+        s = -o[2] / d[2]
+        p = o + s * d
+        if not (math.isfinite(p[0]) and math.isfinite(p[1])):
+            return
+        self.place_ball((float(p[0]), float(p[1])))
+
+    # ------------------------------------------------------------------ the thread
+
+    def _run(self) -> None:
+        """Step by the wall clock and draw at ``FRAME_HZ`` until paused or the tab closes."""
+        jobs = self.tab.ctx.jobs
+        period = 1.0 / FRAME_HZ
+        last = time.perf_counter()
+        owed = 0.0
+        try:
+            while self.running.is_set() and not self.tab.closed.is_set():
+                now = time.perf_counter()
+                owed = min(owed + now - last, 0.25)
+                self.wall_seconds += now - last
+                last = now
+                with self.lock:
+                    sim = self.sim
+                    if sim is None:
+                        break
+                    ticks = sim.step(owed)
+                    owed -= ticks * sim.ctrl_dt
+                    self.sim_seconds += ticks * sim.ctrl_dt
+                    state = sim.state()
+                self.compute_seconds += time.perf_counter() - now
+                if self.tab.lock.acquire(timeout=period):  # a callback may be pausing us
+                    try:
+                        if self.running.is_set():
+                            self._draw(state)
+                    finally:
+                        self.tab.lock.release()
+                self.frames += 1
+                time.sleep(max(0.0, period - (time.perf_counter() - now)))
+        except Exception:  # a dead client: stop quietly
+            pass
+        finally:
+            self.running.clear()
+            jobs.release()
+
+    @property
+    def speed(self) -> float:
+        """Simulated over wall-clock seconds while live (1 when keeping up)."""
+        return self.sim_seconds / self.wall_seconds if self.wall_seconds > 0 else 0.0
+
+    @property
+    def headroom(self) -> float:
+        """Simulated seconds per second of stepping and reading (how far beyond 1× the machine
+        could run)."""
+        return self.sim_seconds / self.compute_seconds if self.compute_seconds > 0 else 0.0
+
+    def _draw(self, s: LiveState) -> None:
+        view = self.tab.view
+        client = self.tab.client
+        with client.atomic():
+            view.show_sim(None, None)
+            view.show_qpos(np.asarray(s.qpos))
+            view.ball.position = np.array(s.ball)
+            view.com.position = np.array(s.com)
+            view.com_ground.position = (float(s.com[0]), float(s.com[1]), 0.002)
+            if np.isfinite(s.zmp).all():
+                view.zmp.position = (float(s.zmp[0]), float(s.zmp[1]), 0.003)
+            if len(s.support):
+                view.polygon.points = closed_loop(np.asarray(s.support), POLYGON_SEGMENTS, 0.001)
+            zmp = (
+                f"({s.zmp[0]:+.3f}, {s.zmp[1]:+.3f}) m"
+                if np.isfinite(s.zmp).all()
+                else "— (no foot bears weight)"
+            )
+            fell = " · **fell** (Reset)" if s.fell else ""
+            self.h.readout.content = (
+                f"t = {s.t:.2f} s · speed {self.speed:.2f}× real time (could run"
+                f" {self.headroom:.1f}×){fell}\n\n"
+                f"torso ({s.torso[0]:+.3f}, {s.torso[1]:+.3f}) m, yaw"
+                f" {math.degrees(s.torso[2]):+.1f}°\n\n"
+                f"COM ({s.com[0]:+.3f}, {s.com[1]:+.3f}, {s.com[2]:.3f}) m · ZMP {zmp}\n\n"
+                f"command vx {s.command[0]:+.3f} m/s, vy {s.command[1]:+.3f} m/s, vyaw"
+                f" {s.command[2]:+.2f} rad/s" + (" · kicking" if s.kicking else "")
+            )
+            k = s.kick
+            if k is not None and k.done and k is not self._last_kick:
+                self._last_kick = k
+                how = "gave up (ball never came to rest)" if k.timed_out else "ball rolled"
+                self.results.insert(
+                    0,
+                    f"- {k.foot} walk-kick: {how} **{k.distance_m:.2f} m** at"
+                    f" {k.direction_deg:+.1f}°",
+                )
+                del self.results[MAX_KICKS_SHOWN:]
+                self.h.kicks.content = "**Kicks** (newest first)\n\n" + "\n".join(self.results)

@@ -1,0 +1,81 @@
+"""designer.sim.live: the walk stepped live (commands move the torso, a walk-kick moves the
+ball, bad commands are refused by name)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from designer.platform import load_robot
+from designer.sim.live import LiveWalk, has_walk
+from designer.walk.errors import WalkCommandError
+
+
+@pytest.fixture(scope="module")
+def live() -> LiveWalk:
+    return LiveWalk(load_robot("darwin_op"))
+
+
+def test_forward_command_moves_the_torso_forward(live: LiveWalk) -> None:
+    live.reset()
+    x0, y0, _ = live.state().torso
+    live.set_command(0.15, 0.0, 0.0)
+    for _ in range(12):
+        live.step(0.25)
+    s = live.state()
+    assert not s.fell
+    assert s.t == pytest.approx(3.0, abs=0.02)
+    assert s.torso[0] - x0 > 0.15  # walked forward
+    assert abs(s.torso[1] - y0) < 0.05
+    assert s.walking and s.support.shape[1] == 2
+    assert s.qpos.flags.writeable is False
+
+
+def test_turn_command_turns(live: LiveWalk) -> None:
+    live.reset()
+    hi = live.limits[1][2]
+    live.set_command(0.0, 0.0, float(hi))
+    for _ in range(12):
+        live.step(0.25)
+    assert math.degrees(live.state().torso[2]) > 10.0
+
+
+def test_walk_kick_moves_the_ball_and_reports_it(live: LiveWalk) -> None:
+    live.reset()
+    live.set_command(0.1, 0.0, 0.0)
+    live.step(0.25)
+    live.step(0.25)
+    live.kick("right")
+    for _ in range(80):
+        live.step(0.25)
+        if live.kick_outcome is not None and live.kick_outcome.done:
+            break
+    k = live.kick_outcome
+    assert k is not None and k.done and not k.timed_out
+    assert k.foot == "right"
+    assert k.distance_m > 0.05
+    assert abs(k.direction_deg) < 45.0
+    moved = math.hypot(k.end[0] - k.start[0], k.end[1] - k.start[1])
+    assert moved == pytest.approx(k.distance_m)
+
+
+def test_place_ball_puts_it_on_the_ground(live: LiveWalk) -> None:
+    live.reset()
+    ball = live.place_ball((1.0, -0.5))
+    assert ball[0] == pytest.approx(1.0) and ball[1] == pytest.approx(-0.5)
+    assert ball[2] == pytest.approx(live.scene.ball_radius)
+
+
+def test_command_beyond_the_limits_is_refused_by_name(live: LiveWalk) -> None:
+    with pytest.raises(WalkCommandError, match=r"vx 5 m/s: must lie within .*darwin_op"):
+        live.set_command(5.0, 0.0, 0.0)
+    with pytest.raises(WalkCommandError, match="vyaw nan"):
+        live.set_command(0.0, 0.0, float("nan"))
+
+
+def test_only_walking_platforms_go_live() -> None:
+    assert has_walk(load_robot("op3"))
+    assert not has_walk(load_robot("nao"))
+    with pytest.raises(WalkCommandError, match="nao: has no walk"):
+        LiveWalk(load_robot("nao"))
