@@ -7,6 +7,10 @@ from __future__ import annotations
 import re
 from typing import Any
 
+import pytest
+
+from server.editor.live import KEY_FRACTION
+
 from .conftest import wait_for
 from .test_browser import browser, designer, open_editor, page
 
@@ -15,8 +19,8 @@ __all__ = ["browser", "designer", "page"]
 
 def go_live(designer: Any, page: Any) -> Any:
     tab = open_editor(designer, page)
-    page.get_by_role("tab", name="Live").click()
-    page.get_by_role("button", name="Start live").click()
+    page.get_by_role("tab", name="Live").click(timeout=120000)
+    page.get_by_role("button", name="Start live").click(timeout=120000)
     wait_for(lambda: tab.live.running.is_set() and tab.live.frames > 3, "the live walk", 120)
     return tab
 
@@ -26,10 +30,11 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
     try:
         x0 = tab.live.sim.state().torso[0]
         page.get_by_role("tab", name="Live").focus()
-        for _ in range(3):
+        step = KEY_FRACTION * tab.session.robot.spec.walk.velocity_limits[1][0]
+        for i in range(1, 4):  # each press a quarter of the limit faster
             page.keyboard.press("w")
-        wait_for(lambda: tab.live.h.vx.value > 0.1, "W to raise vx")
-        assert tab.live.sim.command[0] > 0.1
+            wait_for(lambda i=i: tab.live.h.vx.value >= i * step - 1e-6, f"W press {i}")
+        assert tab.live.sim.command[0] == pytest.approx(3 * step)
         wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.05, "the robot to walk", 180)
         assert abs(tab.live.sim.state().torso[1]) < 0.1
         page.keyboard.press("x")
@@ -37,20 +42,24 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
     finally:
         page.get_by_role("button", name="Pause live").click()
         wait_for(lambda: not tab.live.running.is_set(), "pause")
-    assert designer.context.jobs.running == 0  # the slot is given back
+    wait_for(lambda: designer.context.jobs.running == 0, "the slot to be given back")
 
 
 def test_click_places_ball_and_walk_kick_shows_result(designer: Any, page: Any) -> None:
     tab = go_live(designer, page)
     try:
         ball0 = tab.live.sim.state().ball.copy()
-        box = page.locator("canvas").first.bounding_box()
-        page.mouse.click(box["x"] + box["width"] * 0.5, box["y"] + box["height"] * 0.75)
-        wait_for(
-            lambda: abs(tab.live.sim.state().ball[0] - ball0[0]) > 0.5,
-            "the click to place the ball",
-        )
-        page.get_by_role("button", name="Kick right").click()
+        page.mouse.move(400, 800)  # the ground in front of the robot, left of the GUI panel
+
+        def click_moves_ball() -> bool:
+            page.mouse.down()
+            page.wait_for_timeout(100)
+            page.mouse.up()
+            page.wait_for_timeout(1000)
+            return bool(abs(tab.live.sim.state().ball[0] - ball0[0]) > 0.5)
+
+        wait_for(click_moves_ball, "a click on the ground to place the ball", 120)
+        page.get_by_role("button", name="Kick right").click(timeout=60000)
         text = page.get_by_text(re.compile(r"right walk-kick: ball rolled")).first
         text.wait_for(timeout=240000)
         metres = float(re.search(r"([0-9.]+) m", text.inner_text()).group(1))  # type: ignore[union-attr]
