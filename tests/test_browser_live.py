@@ -33,7 +33,8 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
         step = KEY_FRACTION * tab.session.robot.spec.walk.velocity_limits[1][0]
         for i in range(1, 4):  # each press a quarter of the limit faster
             page.keyboard.press("w")
-            wait_for(lambda i=i: tab.live.h.vx.value >= i * step - 1e-6, f"W press {i}")
+            want = i * step - 1e-6
+            wait_for(lambda: tab.live.h.vx.value >= want, f"W press {i}")  # noqa: B023
         assert tab.live.sim.command[0] == pytest.approx(3 * step)
         wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.05, "the robot to walk", 180)
         assert abs(tab.live.sim.state().torso[1]) < 0.1
