@@ -35,7 +35,7 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
             page.keyboard.press("w")
             want = i * step - 1e-6
             wait_for(lambda: tab.live.h.vx.value >= want, f"W press {i}")  # noqa: B023
-        assert tab.live.sim.command[0] == pytest.approx(3 * step)
+        wait_for(lambda: tab.live.sim.command[0] == pytest.approx(3 * step), "vx commanded")
         wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.05, "the robot to walk", 180)
         assert abs(tab.live.sim.state().torso[1]) < 0.1
         page.keyboard.press("x")
