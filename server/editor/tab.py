@@ -9,8 +9,8 @@ regenerates the trajectory and sends the plots, robot, markers and table in one
 
 Layout: the header (status, message, Undo/Redo/Save), the timeline, then the tabs of
 :data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields), *Plots*,
-*Check*, *Simulate* and *File*. The Live tab (issue 10) is added to :data:`TABS` as its own
-module, ``panels/live.py``.
+*Check*, *Simulate*, *File* and *Live* (the robot walking in MuJoCo: its own module,
+:mod:`server.editor.live`).
 """
 
 from __future__ import annotations

@@ -5,5 +5,5 @@ made in the panel's ``__init__``.
 and element operations), ``element`` (the selected element's fields), ``plots``, ``check``
 (validation), ``simulate`` (simulation, trials, robustness) and ``files`` (open, save, upload,
 mirror, retarget, history). The Live tab (a robot walking in MuJoCo, issue 10) is its own
-module beside these, ``live.py``, wired into :data:`server.editor.tab.TABS` like the others.
+module beside the package, :mod:`server.editor.live`.
 """
