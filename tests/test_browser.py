@@ -61,14 +61,20 @@ def page(browser: Any, request: pytest.FixtureRequest) -> Iterator[Any]:
     context.close()
 
 
+PAGE_WAIT_MS = 90000
+"""How long a page may take to appear (ms) before a test gives up."""
+
+
 def open_editor(designer: Any, page: Any) -> Any:
     """Open a new editor tab and return its server-side :class:`EditorTab`."""
     before = set(designer.context.tabs)
     page.goto(designer.editor_url)
     new = wait_for(lambda: set(designer.context.tabs) - before, "the editor tab to connect")
     tab = designer.context.tabs[next(iter(new))]
+    # a hang guard, not a timing bar: with two tabs drawing the field in software WebGL on a
+    # 2-core machine that also runs MuJoCo tests, a page can take over 30 s to appear
     page.get_by_text(f"{tab.session.robot.id} / {tab.session.kick.name}").first.wait_for(
-        timeout=30000
+        timeout=PAGE_WAIT_MS
     )
     return tab
 
