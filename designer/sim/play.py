@@ -35,8 +35,8 @@ from ..walk.controller import joint_targets
 from ..walk.se2 import pose_global, pose_relative
 from ..walkkick import front_walk_kick
 from .perturb import Perturbation
-from .run import FALL_TILT_DEG, check_timestep, imu_error
-from .sensors import Sensors, read_sensors
+from .run import FALL_TILT_DEG, ImuChannel, check_timestep
+from .sensors import read_sensors
 from .servo import ServoBank, ServoParams, apply_servo_params
 from .world import SETTLE_S, TIMESTEP_S, Scene, place_robot, scene_for
 
@@ -168,14 +168,8 @@ def play(
     fall_cos = math.cos(math.radians(FALL_TILT_DEG))
     fall_z = robot.spec.fall_height_m
     a = ix.ball_qpos
-    gyro_noise = (
-        perturbation.gyro_noise()
-        if perturbation is not None and perturbation.gyro_noise_rps > 0
-        else None
-    )
-    delay = perturbation.sensor_delay_ticks if perturbation is not None else 0
+    imu = ImuChannel(perturbation)
     push = perturbation.push if perturbation is not None else None
-    seen: list[Sensors] = []
     align_t = contact_t = walking_t = fell_t = None
     ball0: np.ndarray | None = None
     t = 0.0
@@ -202,13 +196,7 @@ def play(
                 walk.set_command(AFTER_SPEED, 0.0, 0.0)
         elif walking_t is not None and t >= walking_t + after_s:
             break
-        sensors = read_sensors(ix, data, t)
-        if perturbation is not None:
-            sensors = imu_error(sensors, perturbation, gyro_noise)
-            seen.append(sensors)
-            if len(seen) > delay + 1:
-                seen.pop(0)
-            sensors = seen[0]
+        sensors = imu.read(read_sensors(ix, data, t))
         target = walk.step(sensors)
         rows = servo.ramp(target, nsub, dt)
         if push is not None:

@@ -10,6 +10,7 @@ controller runs every ``1 / control_rate`` s and sees only :class:`designer.sim.
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import partial
@@ -215,6 +216,25 @@ def imu_error(sensors: Sensors, pert: Perturbation, noise: np.random.Generator |
     return replace(sensors, gyro=gyro)
 
 
+class ImuChannel:
+    """What a controller reads of the IMU in a run: without a perturbation the reading itself;
+    with one, the reading with the trial's gyro bias and noise (:func:`imu_error`), seen
+    ``pert.sensor_delay_ticks`` control periods late. One per run (the noise restarts with it)."""
+
+    def __init__(self, pert: Perturbation | None) -> None:
+        self._pert = pert
+        self._noise = pert.gyro_noise() if pert is not None and pert.gyro_noise_rps > 0 else None
+        delay = pert.sensor_delay_ticks if pert is not None else 0
+        self._seen: deque[Sensors] = deque(maxlen=delay + 1)  # oldest first
+
+    def read(self, sensors: Sensors) -> Sensors:
+        """The reading the controller sees this period, given the true one."""
+        if self._pert is None:
+            return sensors
+        self._seen.append(imu_error(sensors, self._pert, self._noise))
+        return self._seen[0]
+
+
 def ball_offset_turned(
     scene: Scene,
     model: mujoco.MjModel,
@@ -347,18 +367,10 @@ def simulate(
     zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
     t = 0.0
     tick = 0
-    gyro_noise = pert.gyro_noise() if pert is not None and pert.gyro_noise_rps > 0 else None
-    delay = pert.sensor_delay_ticks if pert is not None else 0
-    seen: list[Sensors] = []  # the last delay + 1 readings, oldest first
+    imu = ImuChannel(pert)
     for tick in range(n_ticks):
         t = tick * ctrl_dt
-        sensors = read_sensors(ix, data, t)
-        if pert is not None:
-            sensors = imu_error(sensors, pert, gyro_noise)
-            seen.append(sensors)
-            if len(seen) > delay + 1:
-                seen.pop(0)
-            sensors = seen[0]  # the controller sees the reading of `delay` periods ago
+        sensors = imu.read(read_sensors(ix, data, t))
         target = controller.step(sensors)
         # finer steps while a robot geom could meet the ball within the period: it is nearer
         # than twice what it and the ball moved in the last period, plus a margin

@@ -41,8 +41,8 @@ from ..walk.step import Side, Step
 from . import perturb
 from .perturb import Perturbation
 from .record import Recorder, Recording, qpos_names
-from .run import FALL_TILT_DEG, ZMP_SAMPLE_S, check_timestep, imu_error
-from .sensors import Sensors, read_sensors
+from .run import FALL_TILT_DEG, ZMP_SAMPLE_S, ImuChannel, check_timestep
+from .sensors import read_sensors
 from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
 from .support import SupportMeter
 from .world import SETTLE_S, TIMESTEP_S, Scene, park_ball, place_robot, scene_for
@@ -322,10 +322,8 @@ def simulate_walk(
     turned = 0.0
     fell_t: float | None = None
     zmp_min = math.inf
-    gyro_noise = pert.gyro_noise() if pert is not None and pert.gyro_noise_rps > 0 else None
-    delay = pert.sensor_delay_ticks if pert is not None else 0
+    imu = ImuChannel(pert)
     push = pert.push if pert is not None else None
-    seen: list[Sensors] = []
     stopped_at: float | None = None
     current = -1
     t = 0.0
@@ -360,13 +358,7 @@ def simulate_walk(
                 walk.start()
             else:
                 walk.stop()
-        sensors = read_sensors(ix, data, t)
-        if pert is not None:
-            sensors = imu_error(sensors, pert, gyro_noise)
-            seen.append(sensors)
-            if len(seen) > delay + 1:
-                seen.pop(0)
-            sensors = seen[0]
+        sensors = imu.read(read_sensors(ix, data, t))
         target = walk.step(sensors)
         rows = servo.ramp(target, nsub, dt)
         if push is not None:
