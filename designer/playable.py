@@ -4,14 +4,16 @@ The format names the paper's three controllers (``stationary``, ``walk_kick``, `
 each has one now:
 
 - ``stationary``: the stationary kick controller (:mod:`designer.controllers.stationary`:
-  ``simulate``, ``export``, the API and the editor) plays its element table;
+  ``simulate``, ``export``, the API and the editor) plays its element table; ``kick-designer
+  play FILE`` walks to the ball, stops the walk and plays it with the same controller
+  (:class:`designer.controllers.approach.StationaryApproach`);
 - ``walk_kick``: with its step sequence (format 2, field ``walk``) it plays inside the walk
   (``kick-designer play FILE``; its joint targets from a standing start:
   :func:`designer.walkkick_motion.walk_kick_motion`); a ``walk_kick`` that is only an element
   table is not playable;
 - ``preview``: the hybrid controller (:mod:`designer.controllers.hybrid`: the analytic walk with
-  the ZMP preview sub-controller, ``kick-designer walk --preview-kick TIME FILE``) plays it from
-  the walk.
+  the ZMP preview sub-controller, ``kick-designer walk --preview-kick TIME FILE``, and
+  ``kick-designer play FILE`` aligned to the ball) plays it from the walk.
 
 A kick is refused by a consumer whose controller does not play it, with the reason and where it
 is played.
@@ -26,12 +28,18 @@ PLAYABLE_TYPES: frozenset[str] = frozenset({"stationary", "walk_kick", "preview"
 """Kick types some controller of this version plays (``walk_kick``: with its ``walk`` sequence)."""
 
 PLAYED_BY: dict[str, str] = {
-    "stationary": "the stationary kick controller (kick-designer simulate, export, the editor)",
+    "stationary": (
+        "the stationary kick controller (kick-designer simulate, export, the editor; from the"
+        " walk after a stop: kick-designer play FILE)"
+    ),
     "walk_kick": (
         "the walk (kick-designer play FILE; its joint targets from a standing start:"
         " designer.walkkick_motion.walk_kick_motion)"
     ),
-    "preview": "the hybrid walk controller (kick-designer walk --preview-kick TIME FILE)",
+    "preview": (
+        "the hybrid walk controller (kick-designer play FILE, kick-designer walk"
+        " --preview-kick TIME FILE)"
+    ),
 }
 """Where each playable type is played."""
 

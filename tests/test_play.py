@@ -84,13 +84,42 @@ def test_play_cli_json_and_refusals(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--approach 9" in capsys.readouterr().err
     assert main(["play", str(WALK_RIGHT), "--trials", "3"]) == 2
     assert "--randomize" in capsys.readouterr().err
-    assert main(["play", str(KICKS / "darwin_op" / "front_right.json")]) == 1
-    assert "stationary" in capsys.readouterr().err
 
 
-def test_a_stationary_file_is_refused_by_name() -> None:
-    with pytest.raises(PlayError, match="type 'stationary'"):
-        play(load_kick(KICKS / "darwin_op" / "front_right.json"), load_robot("darwin_op"))
+def test_a_walk_kick_without_its_steps_is_refused_by_name() -> None:
+    kick = load_kick(WALK_RIGHT).model_copy(update={"walk": None})
+    with pytest.raises(PlayError, match="type 'walk_kick' without its step sequence"):
+        play(kick, load_robot("darwin_op"))
+
+
+STATIONARY_RIGHT = KICKS / "darwin_op" / "front_right.json"
+PREVIEW_RIGHT = KICKS / "darwin_op" / "preview_front_right.json"
+
+
+def test_a_stationary_file_stops_kicks_and_walks_on() -> None:
+    robot = load_robot("darwin_op")
+    walk_kick = play(load_kick(WALK_RIGHT), robot, approach=0.5)
+    r = play(load_kick(STATIONARY_RIGHT), robot, approach=0.5)
+    assert r.type == "stationary" and not r.fell and r.kicked
+    # kicked forward, farther than the walk-kick
+    assert r.distance_m is not None and r.distance_m > 1.0
+    assert r.direction_deg is not None and abs(r.direction_deg) < 25.0
+    assert walk_kick.distance_m is not None and r.distance_m > walk_kick.distance_m
+    # the stop, the move to the kick's stance, the kick and the way back take their time
+    assert r.start_time_s is not None and r.total_time_s is not None
+    assert walk_kick.total_time_s is not None
+    assert r.total_time_s > 3.0 * walk_kick.total_time_s
+    assert r.start_time_s > 2.0 and r.total_time_s > r.start_time_s
+
+
+def test_a_preview_file_kicks_inside_the_walk() -> None:
+    robot = load_robot("darwin_op")
+    r = play(load_kick(PREVIEW_RIGHT), robot, approach=0.5, bearing_deg=-20.0)
+    assert r.type == "preview" and not r.fell and r.kicked
+    assert r.distance_m is not None and r.distance_m > 0.05
+    assert r.direction_deg is not None and abs(r.direction_deg) < 20.0
+    assert r.start_time_s is not None and r.start_time_s <= 1.0
+    assert r.total_time_s is not None and r.total_time_s <= 1.3
 
 
 def test_trials_are_shaped_like_simulate_trials() -> None:

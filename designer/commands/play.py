@@ -11,13 +11,18 @@ from .common import EXIT_INVALID, EXIT_USAGE, fail, load_checked, plural
 
 NAME = "play"
 HELP = (
-    "walk to a ball, align and kick with a walk-kick file inside the walk (MuJoCo): distance,"
+    "walk to a ball, align and kick with the file's controller (stationary: stop and kick;"
+    " walk_kick and preview: inside the walk), walk after the ball (MuJoCo): distance,"
     " direction, start and total time, falls"
 )
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("file", metavar="FILE", help="a walk_kick file (format kick-designer.kick/2)")
+    p.add_argument(
+        "file",
+        metavar="FILE",
+        help="a stationary, walk_kick (format kick-designer.kick/2) or preview kick file",
+    )
     p.add_argument(
         "--approach",
         type=float,

@@ -30,12 +30,17 @@ from ..kickfile import Kick
 from ..limits import check_simulation
 from ..platform import Robot
 from ..walk import WalkController
-from ..walk.align import Aligner, Tolerance
 from ..walk.controller import joint_targets
 from ..walk.se2 import pose_global, pose_relative
-from ..walkkick import front_walk_kick
 from .perturb import Perturbation
-from .run import FALL_TILT_DEG, ImuChannel, check_timestep
+from .run import (
+    BALL_STOP_SPEED_MPS,
+    FALL_TILT_DEG,
+    ROLL_LIMIT_S,
+    ImuChannel,
+    check_timestep,
+    roll_out,
+)
 from .sensors import read_sensors
 from .servo import ServoBank, ServoParams, apply_servo_params
 from .world import SETTLE_S, TIMESTEP_S, Scene, place_robot, scene_for
@@ -49,7 +54,12 @@ AFTER_SPEED = 0.05
 MAX_BEARING_DEG = 30.0
 """Randomised trials: the ball's bearing at the start lies within ± this."""
 PLAY_SECONDS = APPROACH_LIMIT_S + AFTER_S + 2.0
-"""Simulated seconds one play may take at most (approach, kick and the walk after the ball)."""
+"""Simulated seconds one play of a walk-kick or preview kick may take at most (approach, kick
+and the walk after the ball); a stationary kick's: :func:`play_seconds`."""
+STOP_ALLOWANCE_S = 1.5
+"""A stationary kick: simulated seconds allowed for the walk's stop."""
+PLAYED_TYPES = ("stationary", "walk_kick", "preview")
+"""The kick types ``play`` runs (a ``walk_kick`` with its step sequence)."""
 
 
 class PlayError(KickDesignerError):
@@ -97,15 +107,55 @@ def _put_ball(scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, xy: np.n
 
 
 def check_play_kick(kick: Kick, robot: Robot) -> None:
-    """:class:`PlayError` unless ``kick`` is a walk-kick with its step sequence for a walking
-    ``robot`` (a stationary kick file is not played inside the walk yet)."""
-    if not kick.is_walk_kick:
+    """:class:`PlayError` unless some controller plays ``kick`` from the walk (a ``stationary``
+    or ``preview`` file, or a ``walk_kick`` with its step sequence) on a walking ``robot``."""
+    if kick.type == "walk_kick" and not kick.is_walk_kick:
         raise PlayError(
-            f"{kick.name}: type {kick.type!r}: play runs walk-kick files (type 'walk_kick', "
-            "format kick-designer.kick/2); the stationary kick after a stop is not built yet"
+            f"{kick.name}: type 'walk_kick' without its step sequence (field 'walk', format"
+            " kick-designer.kick/2): the walk-kick controller has nothing to play"
+        )
+    if kick.type not in PLAYED_TYPES:
+        raise PlayError(
+            f"{kick.name}: type {kick.type!r}: play runs the types {', '.join(PLAYED_TYPES)}"
         )
     if robot.spec.walk.step_limit_x_m is None:
         raise PlayError(f"{robot.id} does not walk: its [walk] has no velocity limits")
+    if kick.robot != robot.id:
+        raise PlayError(f"{kick.name}: robot {kick.robot!r}: this play runs {robot.id}")
+
+
+def play_seconds(kick: Kick) -> float:
+    """Simulated seconds one play of ``kick`` may take at most: :data:`APPROACH_LIMIT_S`, the
+    kick (a stationary kick: its duration, the stop, the settle and both transitions), the walk
+    after the ball and an allowance of 2 s."""
+    if kick.type == "stationary":
+        from ..controllers.approach import SETTLE_S as STAND_S
+        from ..controllers.approach import TRANSITION_S
+
+        kick_s = kick.duration + STAND_S + 2 * TRANSITION_S + STOP_ALLOWANCE_S
+        return APPROACH_LIMIT_S + kick_s + AFTER_S + 2.0
+    return PLAY_SECONDS
+
+
+def _roll_out(
+    scene: Scene,
+    data: mujoco.MjData,
+    ctrl_dt: float,
+    nsub: int,
+    dt: float,
+    perturbation: Perturbation | None,
+) -> None:
+    """The ball's roll after the play, on the field alone, until it stops (it is beyond the
+    robot's reach by then; the robot is left where it is)."""
+    ix = scene.index
+    d = ix.ball_dof
+    if math.hypot(*data.qvel[d : d + 2]) < BALL_STOP_SPEED_MPS:
+        return
+    field = scene.field.__copy__()
+    field.opt.timestep = dt
+    if perturbation is not None:
+        perturbation.apply_friction(field)
+    roll_out(field, data, ix, 0, math.ceil(ROLL_LIMIT_S / ctrl_dt), ctrl_dt, nsub)
 
 
 def play(
@@ -118,16 +168,17 @@ def play(
     perturbation: Perturbation | None = None,
     after_s: float = AFTER_S,
 ) -> PlayResult:
-    """Play ``kick`` (a walk-kick file) on ``robot`` from ``approach`` m before the ball at
-    ``bearing_deg`` (or the ball at ``ball_xy``, m in the stance frame), to be kicked toward
-    ``direction_deg`` (the stance frame's x is 0). Never raises for what the physics does."""
+    """Play ``kick`` (a ``walk_kick``, ``stationary`` or ``preview`` file) on ``robot`` from
+    ``approach`` m before the ball at ``bearing_deg`` (or the ball at ``ball_xy``, m in the
+    stance frame), to be kicked toward ``direction_deg`` (the stance frame's x is 0). Never
+    raises for what the physics does."""
+    from ..controllers.approach import approach_for
+
     check_play_kick(kick, robot)
     if not (math.isfinite(approach) and 0.0 <= approach <= 3.0):
         raise OptionError("approach", f"approach {approach!r} m: must lie within [0, 3] m")
-    check_simulation(PLAY_SECONDS, 1, "approach")
-    assert kick.walk is not None
-    spec = front_walk_kick(kick.walk)
-    tol = Tolerance(kick.walk.alignment.x, kick.walk.alignment.y, kick.walk.alignment.yaw)
+    limit_s = play_seconds(kick)
+    check_simulation(limit_s, 1, "approach")
     scene = scene_for(robot)
     ix = scene.index
     model = scene.new_model()
@@ -145,9 +196,10 @@ def play(
     data = mujoco.MjData(model)
     servo = ServoBank(params, ix.act_of_joint, dt)
 
-    walk = WalkController(robot)
-    walk.reset()
-    poses = walk.poses()
+    controller = approach_for(robot, kick, scene.ball_radius)
+    stance = WalkController(robot)
+    stance.reset()
+    poses = stance.poses()
     q0 = joint_targets(robot, poses, compensate=False)[0][0]
     servo.reset(q0)
     place_robot(scene, model, data, poses.torso[0], q0)
@@ -161,8 +213,6 @@ def play(
     mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
     direction = math.radians(direction_deg)
 
-    toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
-    aligner = Aligner(walk, kick.kick_foot, spec, toe, scene.ball_radius, tol)
     touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
     touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
     fall_cos = math.cos(math.radians(FALL_TILT_DEG))
@@ -172,32 +222,35 @@ def play(
     push = perturbation.push if perturbation is not None else None
     align_t = contact_t = walking_t = fell_t = None
     ball0: np.ndarray | None = None
+    attempts = 0
     t = 0.0
-    walk.start()
-    n_ticks = math.ceil(PLAY_SECONDS / ctrl_dt)
+    controller.start()
+    n_ticks = math.ceil(limit_s / ctrl_dt)
     for tick in range(n_ticks):
         t = tick * ctrl_dt
-        if walking_t is None and not aligner.triggered and t > APPROACH_LIMIT_S:
+        if walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
             break
-        if not aligner.triggered and walk.last_poses is not None:
+        planned = controller.planned_torso
+        if walking_t is None and planned is not None:
             # the ball relative to the robot (torso site), carried into the walk's frame
-            planned = walk.last_poses.torso[0]
             actual = (*data.site_xpos[ix.torso_site, :2], _yaw(data.xmat[ix.torso_body]))
             bxy = data.qpos[a : a + 2]
             rel = pose_relative((float(bxy[0]), float(bxy[1]), direction), actual)
             seen_ball = pose_global(rel, (planned[0], planned[1], planned[5]))
-            d = aligner.update(seen_ball[:2], float(seen_ball[2]))
-            if d.triggered:
-                align_t = t
+            controller.update(seen_ball[:2], float(seen_ball[2]))
+            if controller.triggered and controller.attempts != attempts:
+                # alignment reached (again, when a stationary kick stood out of the tolerances
+                # and re-aligned: its figures count from the alignment that started the kick)
+                attempts = controller.attempts
+                align_t, contact_t = t, None
                 ball0 = data.qpos[a : a + 2].copy()
-        elif walking_t is None and aligner.triggered and align_t is not None:
-            if not walk.kicking and t > align_t:
+            if controller.walking_again and align_t is not None:
                 walking_t = t
-                walk.set_command(AFTER_SPEED, 0.0, 0.0)
+                controller.set_command(AFTER_SPEED, 0.0, 0.0)
         elif walking_t is not None and t >= walking_t + after_s:
             break
         sensors = imu.read(read_sensors(ix, data, t))
-        target = walk.step(sensors)
+        target = controller.step(sensors)
         rows = servo.ramp(target, nsub, dt)
         if push is not None:
             on = push.active(t)
@@ -215,6 +268,8 @@ def play(
             break
     distance = heading = None
     if ball0 is not None:
+        data.xfrc_applied[:] = 0.0
+        _roll_out(scene, data, ctrl_dt, nsub, dt, perturbation)
         travel = data.qpos[a : a + 2] - ball0
         distance = float(math.hypot(*travel))
         if distance > 1e-3:
@@ -299,7 +354,7 @@ def play_trials(
 
     check_play_kick(kick, robot)
     check_trials(trials)
-    check_simulation(PLAY_SECONDS, trials, "trials")
+    check_simulation(play_seconds(kick), trials, "trials")
     text = dump_kick(kick)
     specs = [
         PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize)

@@ -1,0 +1,516 @@
+"""Walking to a ball and kicking it with each of the paper's three controllers (``play``).
+
+An approach controller has the other controllers' shape, free of any simulator: each control
+tick :meth:`Approach.update` with the ball's position (m, walk frame) and the intended kick
+direction (rad, walk frame), then :meth:`Approach.step` with the sensors, which returns the
+joint targets (rad, ``robot.joint_names`` order). It walks toward the ball (correcting steps,
+:func:`designer.walk.align.correcting_command`), starts the kick once aligned within the
+tolerances (``triggered``, the paper's "alignment reached"), and reports ``walking_again`` once
+the robot walks after the ball again. Three kinds:
+
+- :class:`WalkKickApproach` (``walk_kick`` files): the front walk-kick inside the walk, aligned
+  online by :class:`designer.walk.align.Aligner` (paper IV).
+- :class:`StationaryApproach` (``stationary`` files), as the paper's authors' kick state
+  (UPennalizers ``BasicKick.lua``: ``walk.stop()``, wait until the walk stands, play the kick
+  from the walk's stance, return to the walk's stance, walk on): the walk is stopped where its
+  stop puts the kick foot's striking edge :data:`STATIONARY_GAP_M` short of the ball (the stop
+  is predicted exactly from the step planner, :func:`predict_stop`), the robot stands for
+  :data:`SETTLE_S`, moves from the walk's stance to the kick file's stance in
+  :data:`TRANSITION_S` (torso and soles interpolated in the feet's midpoint frame on a
+  minimum-jerk curve, leg IK, the kick's sag compensation faded in), plays the kick with
+  :class:`designer.controllers.stationary.StationaryKickController` on the plan of
+  :func:`designer.controllers.stationary.prepare` (the path ``simulate`` plays), moves back to
+  the walk's stance in :data:`TRANSITION_S` and starts walking. Standing, the alignment is
+  checked once more; out of the tolerances (the robot slipped) it walks again to correct.
+- :class:`PreviewApproach` (``preview`` files): the hybrid controller
+  (:class:`designer.controllers.hybrid.HybridController`: walk → preview kick → walk without
+  stopping), triggered at a walk step on the kick foot whose landing of the other foot (the
+  kick's support) lies within the tolerances of where the kick's strike meets the ball.
+
+Planar poses ``(x, y, yaw)`` m, m, rad in the walk's frame (:mod:`designer.walk.se2`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..frames import FloatArray, pose_to_transform
+from ..ik import solver_for
+from ..kickfile import Kick
+from ..platform import Robot
+from ..trajectory import generate
+from ..walk import WalkController
+from ..walk.align import Aligner, Tolerance, correcting_command
+from ..walk.controller import SensorSample as WalkSensors
+from ..walk.planner import StepPlanner
+from ..walk.sample import WalkPoses
+from ..walk.se2 import pose_global, pose_relative
+from ..walk.step import Pose2, Side, other
+from .hybrid import HybridController
+from .stationary import Plan, SensorSample, StationaryKickController, prepare
+
+STATIONARY_GAP_M = 0.01
+"""The stationary kick: the walk stops with the kick foot's striking edge this far short of the
+ball (``simulate`` puts the ball touching it; a stop into the ball would push it)."""
+STATIONARY_TOLERANCE = Tolerance(0.01, 0.01, 10.0)
+"""The stationary kick's alignment tolerances (m forward, m sideways, deg): ±0.01 m about the
+gap keeps the ball between touching the foot and 0.02 m ahead of it."""
+PREVIEW_CONTACT_BEFORE_M = 0.01
+"""The preview kick: the ball's place is where the kick foot's toe at the strike pose lies this
+far inside the ball's near side (as ``walk --preview-kick`` puts it:
+:data:`designer.sim.walk_run.BALL_CONTACT_BEFORE_M`)."""
+SETTLE_S = 0.2
+"""The stationary kick: standing after the walk's stop before the move to the kick's stance, s."""
+TRANSITION_S = 0.4
+"""The stationary kick: the move from the walk's stance to the kick's and back, s each."""
+
+Phase = Literal["approach", "stopping", "settle", "to_kick", "kick", "to_walk", "walking"]
+
+
+class Sensors(SensorSample, WalkSensors, Protocol):
+    """Gyro (rad/s) and accelerometer (m/s²), IMU frame (:class:`designer.sim.sensors.Sensors`)."""
+
+
+class Approach(Protocol):
+    """What ``play`` drives (see the module)."""
+
+    @property
+    def triggered(self) -> bool:
+        """The alignment has been reached and the kick started."""
+        ...
+
+    @property
+    def walking_again(self) -> bool:
+        """After the kick, the robot walks (after the ball) again."""
+        ...
+
+    @property
+    def attempts(self) -> int:
+        """How often the alignment has been reached (a stationary kick re-aligns when it stands
+        out of the tolerances): the last one started the kick."""
+        ...
+
+    @property
+    def planned_torso(self) -> FloatArray | None:
+        """The planned torso pose (6,) now (walk frame), ``None`` before the first step."""
+        ...
+
+    def start(self) -> None: ...
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None: ...
+
+    def update(self, ball_xy: ArrayLike, direction: float) -> None: ...
+
+    def step(self, sensors: Sensors) -> FloatArray: ...
+
+
+def _pose(a: ArrayLike) -> Pose2:
+    v = np.asarray(a, dtype=float)
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def _min_jerk(s: float) -> float:
+    s = min(max(s, 0.0), 1.0)
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+def _tail(walk: WalkController) -> tuple[Pose2, Pose2, Pose2, Side | None]:
+    """Feet (left, right), torso point and support after the last queued step."""
+    q = walk.queue
+    last = q.pending[-1] if q.pending else (q.current.step if q.current is not None else None)
+    if last is None:
+        torso = walk.planner.torso_point(q.left, q.right)
+        return q.left, q.right, _pose(torso), q.last_support
+    return last.left_end, last.right_end, last.torso_end, last.support
+
+
+def predict_stop(walk: WalkController) -> tuple[Pose2, Pose2]:
+    """Where the feet (left, right) stand once the walk, stopped now, has come to rest: the
+    steps the walk's stop plans after those already queued (velocity ramped down at the
+    acceleration limits, then the feet closed), played on the planner alone."""
+    planner: StepPlanner = walk.planner
+    left, right, torso, last = _tail(walk)
+    if not walk.active:
+        return left, right
+    v = np.asarray(walk.velocity, dtype=float)
+    for _ in range(64):
+        support: Side = "left" if last is None else other(last)
+        v = planner.ramp(v, np.zeros(3))
+        together = bool(np.allclose(pose_relative(left, right), (0, 2 * walk.spec.foot_y_m, 0)))
+        if not np.any(v) and together:
+            break
+        s = planner.step(support, left, right, torso, v, kind="stop", together=not np.any(v))
+        left, right, torso, last = s.left_end, s.right_end, s.torso_end, s.support
+    return left, right
+
+
+def _reach(robot: Robot, side: Side, axis: ArrayLike) -> float:
+    """How far the ``side`` sole's edge facing ``axis`` (unit, sole frame) lies from its centre."""
+    u = np.asarray(axis, dtype=float)
+    return float((robot.foot_polygon(side)[:, :2] @ u).max())
+
+
+class WalkKickApproach:
+    """A ``walk_kick`` file: the walk with the online-aligned front walk-kick (paper IV)."""
+
+    def __init__(self, robot: Robot, kick: Kick, ball_radius: float) -> None:
+        from ..walkkick import front_walk_kick
+
+        assert kick.walk is not None
+        self.walk = WalkController(robot)
+        spec = front_walk_kick(kick.walk)
+        a = kick.walk.alignment
+        toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
+        self.aligner = Aligner(
+            self.walk, kick.kick_foot, spec, toe, ball_radius, Tolerance(a.x, a.y, a.yaw)
+        )
+        self._after = False
+
+    @property
+    def triggered(self) -> bool:
+        return self.aligner.triggered
+
+    @property
+    def walking_again(self) -> bool:
+        return self._after
+
+    @property
+    def attempts(self) -> int:
+        return int(self.triggered)
+
+    @property
+    def planned_torso(self) -> FloatArray | None:
+        p = self.walk.last_poses
+        return None if p is None else p.torso[0]
+
+    def start(self) -> None:
+        self.walk.start()
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
+        self.walk.set_command(vx, vy, vyaw)
+
+    def update(self, ball_xy: ArrayLike, direction: float) -> None:
+        if not self.aligner.triggered:
+            self.aligner.update(ball_xy, direction)
+        elif not self._after and not self.walk.kicking:
+            self._after = True
+
+    def step(self, sensors: Sensors) -> FloatArray:
+        return self.walk.step(sensors)
+
+
+class PreviewApproach:
+    """A ``preview`` file: the hybrid controller, its preview kick triggered on alignment."""
+
+    def __init__(
+        self, robot: Robot, kick: Kick, ball_radius: float, tolerance: Tolerance | None = None
+    ) -> None:
+        from ..preview_kick import kick_support, strike_element
+
+        self.robot = robot
+        self.kick = kick
+        self.hybrid = HybridController(robot)
+        self.tolerance = tolerance or Tolerance()
+        self.trajectory = generate(kick, robot, robot.control_rate)
+        self.support: Side = kick_support(kick)
+        # the kick foot at the strike in the support sole's frame (the file's poses)
+        traj = self.trajectory
+        k = min(
+            len(traj.t) - 1, round(float(traj.boundaries[strike_element(kick) + 1]) * traj.rate)
+        )
+        sup = traj.left_foot if self.support == "left" else traj.right_foot
+        kf = traj.left_foot if kick.kick_foot == "left" else traj.right_foot
+        s, f = sup[k], kf[k]
+        strike = pose_relative((f[0], f[1], f[5]), (s[0], s[1], s[5]))
+        reach = _reach(robot, kick.kick_foot, (1.0, 0.0)) + ball_radius - PREVIEW_CONTACT_BEFORE_M
+        self.ball_from_support = pose_global((reach, 0.0, 0.0), strike)
+        """The ball (x, y) and kick direction (yaw) in the support sole's frame at the strike."""
+        self._triggered = False
+        self._after = False
+
+    @property
+    def walk(self) -> WalkController:
+        return self.hybrid.walk
+
+    @property
+    def triggered(self) -> bool:
+        return self._triggered
+
+    @property
+    def walking_again(self) -> bool:
+        return self._after
+
+    @property
+    def attempts(self) -> int:
+        return int(self._triggered)
+
+    @property
+    def planned_torso(self) -> FloatArray | None:
+        p = self.hybrid.last_poses
+        return None if p is None else p.torso[0]
+
+    def start(self) -> None:
+        self.hybrid.start()
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
+        self.hybrid.set_command(vx, vy, vyaw)
+
+    def support_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
+        """Where the kick's support sole must stand (3,) for the ball at ``ball_xy`` kicked
+        toward ``direction``."""
+        b = np.asarray(ball_xy, dtype=float)
+        inverse = pose_relative((0.0, 0.0, 0.0), self.ball_from_support)
+        return pose_global(inverse, (float(b[0]), float(b[1]), direction))
+
+    def update(self, ball_xy: ArrayLike, direction: float) -> None:
+        if self._triggered:
+            if not self._after and not self.hybrid.kicking:
+                self._after = True
+            return
+        walk = self.walk
+        target = self.support_target(ball_xy, direction)
+        current = walk.queue.current
+        foot_y = walk.spec.foot_y_m
+        kick_foot = self.kick.kick_foot
+        sign = 1.0 if self.support == "left" else -1.0
+        if (
+            current is not None
+            and current.step.kind == "walk"
+            and current.step.support == kick_foot
+            and current.time + current.step.period - walk.time >= 2 * walk.dt - 1e-9
+        ):
+            # this step lands the kick's support foot: the kick follows it, if aligned there
+            landing = current.step.foot_end(self.support)
+            if self.tolerance.holds(pose_relative(target, landing)):
+                self.hybrid.preview_kick(self.kick, self.trajectory)
+                self._triggered = True
+                return
+        left, right, _, _ = _tail(walk)
+        base = left if kick_foot == "left" else right
+        nominal = pose_global((0.0, sign * 2.0 * foot_y, 0.0), base)
+        error = pose_relative(target, nominal)
+        walk.set_command(*correcting_command(error, walk.spec.t_step_s))
+        walk.start()
+
+    def step(self, sensors: Sensors) -> FloatArray:
+        return self.hybrid.step(sensors)
+
+
+class StationaryApproach:
+    """A ``stationary`` file: walk to the ball, stop, the stationary kick, walk on (see the
+    module). ``phase`` says where it is; ``kick_started`` the time (s, this controller's clock
+    from the first :meth:`step`) the kick's plan started."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        kick: Kick,
+        ball_radius: float,
+        plan: Plan | None = None,
+        tolerance: Tolerance = STATIONARY_TOLERANCE,
+        gap: float = STATIONARY_GAP_M,
+    ) -> None:
+        from ..sim.world import strike_axis
+
+        self.robot = robot
+        self.kick = kick
+        self.walk = WalkController(robot)
+        self.plan = plan if plan is not None else prepare(robot, kick)
+        self.kicker = StationaryKickController(robot)
+        self.tolerance = tolerance
+        self.dt = 1.0 / robot.control_rate
+        axis = np.asarray(strike_axis(kick), dtype=float)
+        reach = _reach(robot, kick.kick_foot, axis) + ball_radius + gap
+        # the ball (x, y) and its direction (yaw) in the kick sole's frame
+        self.ball_from_foot = (
+            float(reach * axis[0]),
+            float(reach * axis[1]),
+            math.atan2(float(axis[1]), float(axis[0])),
+        )
+        self.phase: Phase = "approach"
+        self._phase_t = 0.0
+        self._t = 0.0
+        self._after = False
+        self._last_walk: FloatArray | None = None
+        self._from: tuple[FloatArray, FloatArray, FloatArray] | None = None
+        self._planned: FloatArray | None = None
+        self._ball: tuple[FloatArray, float] | None = None
+        self.kick_started: float | None = None
+        self.stops = 0
+
+    @property
+    def triggered(self) -> bool:
+        return self.phase != "approach"
+
+    @property
+    def walking_again(self) -> bool:
+        return self._after
+
+    @property
+    def attempts(self) -> int:
+        return self.stops
+
+    @property
+    def planned_torso(self) -> FloatArray | None:
+        if self._planned is not None:
+            return self._planned
+        p = self.walk.last_poses
+        return None if p is None else p.torso[0]
+
+    def start(self) -> None:
+        self.walk.start()
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
+        self.walk.set_command(vx, vy, vyaw)
+
+    def foot_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
+        """Where the kick sole must stand (3,) for the ball at ``ball_xy`` kicked toward
+        ``direction``."""
+        b = np.asarray(ball_xy, dtype=float)
+        inverse = pose_relative((0.0, 0.0, 0.0), self.ball_from_foot)
+        return pose_global(inverse, (float(b[0]), float(b[1]), direction))
+
+    def _kick_foot(self, left: Pose2, right: Pose2) -> Pose2:
+        return left if self.kick.kick_foot == "left" else right
+
+    def update(self, ball_xy: ArrayLike, direction: float) -> None:
+        self._ball = (np.asarray(ball_xy, dtype=float).copy(), direction)
+        if self.phase != "approach":
+            return
+        walk = self.walk
+        target = self.foot_target(ball_xy, direction)
+        left, right = predict_stop(walk)
+        error = pose_relative(target, self._kick_foot(left, right))
+        if walk.active and self.tolerance.holds(error):
+            walk.stop()
+            self.stops += 1
+            self._enter("stopping")
+            return
+        walk.set_command(*correcting_command(error, walk.spec.t_step_s))
+        walk.start()
+
+    def _enter(self, phase: Phase) -> None:
+        self.phase = phase
+        self._phase_t = self._t
+
+    def _stance_poses(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The walk's standing torso and soles (6,) each, in the feet's midpoint frame."""
+        p = self.walk.poses()
+        mid = _midpoint(p)
+        return tuple(_in_frame(x[0], mid) for x in (p.torso, p.left, p.right))  # type: ignore[return-value]
+
+    def _kick_pose(self, k: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The kick's torso and soles (6,) at sample ``k``, in its feet's midpoint frame."""
+        tr = self.plan.trajectory
+        left, right = tr.left_foot[k], tr.right_foot[k]
+        mid = _pose(0.5 * (left[[0, 1, 5]] + right[[0, 1, 5]]))
+        return tuple(_in_frame(x, mid) for x in (tr.torso[k], left, right))  # type: ignore[return-value]
+
+    def _transition(
+        self, a: tuple[FloatArray, ...], b: tuple[FloatArray, ...], s: float
+    ) -> FloatArray:
+        """Joint targets (nj,) a fraction ``s`` (min-jerk) of the way from stance ``a`` to ``b``
+        (torso, left, right in the midpoint frame), by leg IK."""
+        w = _min_jerk(s)
+        torso, left, right = ((1.0 - w) * x + w * y for x, y in zip(a, b, strict=True))
+        legs = solver_for(self.robot).solve(
+            pose_to_transform(torso[None]),
+            {"left": pose_to_transform(left[None]), "right": pose_to_transform(right[None])},
+        )
+        q = self.robot.q_stance.copy()
+        for side, sol in legs.items():
+            q[self.robot.leg_index[side]] = sol.q[0]
+        return q
+
+    def _walk_step(self, sensors: Sensors) -> FloatArray:
+        out = self.walk.step(sensors)
+        self._last_walk = out
+        return out
+
+    def step(self, sensors: Sensors) -> FloatArray:
+        t = self._t
+        self._t += self.dt
+        elapsed = t - self._phase_t
+        plan = self.plan
+        sag0 = plan.targets[0] - plan.trajectory.q[0]
+        sag1 = plan.targets[-1] - plan.trajectory.q[-1]
+        if self.phase in ("approach", "walking"):
+            return self._walk_step(sensors)
+        if self.phase == "stopping":
+            if self.walk.active or self.walk.current() is not None:
+                return self._walk_step(sensors)
+            self._enter("settle")
+            elapsed = 0.0
+        if self.phase == "settle":
+            if elapsed < SETTLE_S:
+                return self._walk_step(sensors)
+            if not self._aligned_standing():
+                self._enter("approach")  # slipped out of the tolerances: correcting steps
+                self.walk.start()
+                return self._walk_step(sensors)
+            self._planned = self.walk.poses().torso[0].copy()
+            self._from = self._stance_poses()
+            self._enter("to_kick")
+            elapsed = 0.0
+        assert self._from is not None
+        if self.phase == "to_kick":
+            s = (elapsed + self.dt) / TRANSITION_S
+            if s <= 1.0 + 1e-9:
+                q = self._transition(self._from, self._kick_pose(0), s)
+                return q + _min_jerk(s) * sag0
+            self.kicker.reset(plan)
+            self.kick_started = t
+            self._enter("kick")
+        if self.phase == "kick":
+            if not self.kicker.done:
+                return self.kicker.step(sensors)
+            self._enter("to_walk")
+            elapsed = 0.0
+        if self.phase == "to_walk":
+            s = (elapsed + self.dt) / TRANSITION_S
+            last = len(plan.trajectory.t) - 1
+            q = self._transition(self._kick_pose(last), self._from, s)
+            if s < 1.0 - 1e-9:
+                return q + (1.0 - _min_jerk(s)) * sag1
+            self._planned = None
+            self._enter("walking")
+            self._after = True
+            self.walk.start()
+            return q
+        return self._walk_step(sensors)
+
+    def _aligned_standing(self) -> bool:
+        """Standing: the kick sole (planned) within the tolerances of the ball's (seen) target."""
+        if self._ball is None:
+            return True
+        q = self.walk.queue
+        target = self.foot_target(*self._ball)
+        return self.tolerance.holds(pose_relative(target, self._kick_foot(q.left, q.right)))
+
+
+def _midpoint(p: WalkPoses) -> Pose2:
+    left, right = p.left[0], p.right[0]
+    yaw = math.atan2(math.sin(left[5]) + math.sin(right[5]), math.cos(left[5]) + math.cos(right[5]))
+    return (float(0.5 * (left[0] + right[0])), float(0.5 * (left[1] + right[1])), yaw)
+
+
+def _in_frame(pose: ArrayLike, frame: Pose2) -> FloatArray:
+    """A 6D pose (x, y, z, roll, pitch, yaw) seen from the planar ``frame``."""
+    p = np.asarray(pose, dtype=float).copy()
+    rel = pose_relative((p[0], p[1], p[5]), frame)
+    p[0], p[1], p[5] = rel
+    return p
+
+
+def approach_for(robot: Robot, kick: Kick, ball_radius: float) -> Approach:
+    """The approach controller of ``kick``'s type (``walk_kick`` with its step sequence,
+    ``stationary`` or ``preview``)."""
+    if kick.type == "stationary":
+        return StationaryApproach(robot, kick, ball_radius)
+    if kick.type == "preview":
+        return PreviewApproach(robot, kick, ball_radius)
+    return WalkKickApproach(robot, kick, ball_radius)
