@@ -35,6 +35,7 @@ COMMANDS = (
     "preview_gains",
     "walk",
     "play",
+    "compare",
 )
 
 

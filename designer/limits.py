@@ -23,6 +23,11 @@ MAX_ROBUSTNESS_SIM_SECONDS = 2_000.0
 placements and 48 pushes, each with and without the stabiliser), about 1,450 s for a 3.3 s kick;
 the bound is raised for that command only."""
 
+MAX_COMPARE_SIM_SECONDS = 2_500.0
+"""Simulated seconds one ``compare`` may run (s): each trial plays the three controllers' kicks
+(at most about 63 s together, counting each play's whole approach allowance: 20 trials are
+about 1,260 s); the bound is raised for that command only."""
+
 SIM_OVERHEAD_S = 6.0
 """Simulated seconds a kick costs beyond its own duration: the settle before it and the ball's
 roll after it, at most (s)."""

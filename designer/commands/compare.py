@@ -1,0 +1,105 @@
+"""``kick-designer compare --robot ID [--trials N] [--seed S] [--json] [--plot OUT.png]
+[--ray ADDRESS]``: Table I of the paper in simulation (:mod:`designer.sim.compare`)."""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+
+from .common import EXIT_INVALID, EXIT_USAGE, add_ray, check_output, executor_of, fail, write_output
+
+NAME = "compare"
+HELP = (
+    "Table I in simulation: walk to a ball and kick it with each controller's shipped kick"
+    " (stationary, walk-kick, preview), N randomised trials each: distance, start and total"
+    " time, falls, beside the paper's"
+)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", default="darwin_op", help="platform (default darwin_op)")
+    p.add_argument(
+        "--trials", type=int, default=20, metavar="N", help="randomised plays per controller (20)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
+    p.add_argument(
+        "--approach",
+        type=float,
+        default=0.5,
+        metavar="M",
+        help="start this far from the ball, m (default 0.5)",
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="J",
+        help="plays at a time (default: one per worker; 1 runs them in this process)",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument(
+        "--plot",
+        metavar="OUT.png",
+        default=None,
+        help=(
+            "write the box plot of distances (paper Fig. 8) to OUT.png and the preview kick's"
+            " COM and ZMP across the switches (paper Fig. 6) to OUT.figure6.png"
+        ),
+    )
+    p.add_argument("--force", action="store_true", help="replace read-only plot files")
+    add_ray(p)
+
+
+def run(args: argparse.Namespace) -> int:
+    import math
+
+    from ..errors import KickDesignerError
+    from ..platform import load_robot
+    from ..sim.compare import compare, figure6_of, figure6_path, figure8_png, shipped_kicks
+    from ..sim.trials import progress_bar
+
+    if args.trials < 1:
+        return fail(NAME, f"--trials {args.trials}: must be at least 1", EXIT_USAGE)
+    if args.jobs is not None and args.jobs < 1:
+        return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
+    if not (math.isfinite(args.approach) and 0.0 <= args.approach <= 3.0):
+        return fail(NAME, f"--approach {args.approach:g}: must lie within [0, 3] m", EXIT_USAGE)
+    if args.plot:
+        if importlib.util.find_spec("matplotlib") is None:
+            return fail(NAME, "--plot needs matplotlib: pip install -e '.[plot]'")
+        for path in (args.plot, str(figure6_path(args.plot))):
+            code = check_output(NAME, path, force=args.force)
+            if code:
+                return code
+    try:
+        robot = load_robot(args.robot, args.robots)
+        kicks = shipped_kicks(robot)
+        with progress_bar(3 * args.trials, f"compare {robot.id}", "play") as bar:
+            result = compare(
+                robot,
+                args.trials,
+                args.seed,
+                kicks=kicks,
+                approach=args.approach,
+                executor=executor_of(args),
+                jobs=args.jobs,
+                progress=bar.update,
+            )
+    except KickDesignerError as exc:
+        return fail(NAME, str(exc), EXIT_INVALID)
+    if args.plot:
+        code = write_output(NAME, args.plot, figure8_png(result), force=args.force)
+        if code:
+            return code
+        fig6 = str(figure6_path(args.plot))
+        code = write_output(NAME, fig6, figure6_of(robot, kicks["preview"]), force=args.force)
+        if code:
+            return code
+    if args.json:
+        print(json.dumps(result.to_json(), indent=2))
+    else:
+        print(result.table())
+        if args.plot:
+            print(f"wrote {args.plot} (Fig. 8) and {figure6_path(args.plot)} (Fig. 6)")
+    return 0
