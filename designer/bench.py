@@ -235,3 +235,31 @@ def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
         "play_total_time_s": result.total_time_s if result.total_time_s is not None else np.nan,
     }
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_compare(
+    robot_id: str = "darwin_op", robots: str | None = None, trials: int = 2
+) -> dict[str, float]:
+    """``compare`` on ``robot_id`` with ``trials`` randomised trials per controller (its shipped
+    stationary, walk-kick and preview kicks) on the local pool: the wall time (s), the
+    simulated time played (s, settles included) as a multiple of the wall time, and the mean
+    distance (m) and total time (s) of each controller."""
+    from .sim.compare import CONTROLLERS, compare
+    from .sim.world import SETTLE_S
+
+    robot = load_robot(robot_id, robots)
+    t0 = time.perf_counter()
+    result = compare(robot, trials, seed=0)
+    wall = time.perf_counter() - t0
+    simulated = sum(r.sim_time_s + SETTLE_S for runs in result.results.values() for r in runs)
+    out = {
+        f"compare_wall_s_trials{trials}": wall,
+        "compare_sim_x_wall": simulated / wall,
+    }
+    for c in CONTROLLERS:
+        s = result.summary(c)
+        for key, name in (("distance_m", "distance_m"), ("total_time_s", "total_s")):
+            figure = s[key]
+            mean = figure.get("mean") if isinstance(figure, dict) else None
+            out[f"compare_{c}_{name}"] = float(mean) if isinstance(mean, (int, float)) else np.nan
+    return {k: float(np.round(v, 4)) for k, v in out.items()}

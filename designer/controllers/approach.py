@@ -68,6 +68,19 @@ SETTLE_S = 0.2
 TRANSITION_S = 0.4
 """The stationary kick: the move from the walk's stance to the kick's and back, s each."""
 
+APPROACH_SPEED = (0.12, 0.05, 0.6)
+"""The fastest the approach walks (vx m/s, vy m/s, vyaw rad/s, each ±; within the platform's
+limits): the correcting steps toward a ball far away would otherwise walk and turn at the
+walk's top speeds at once, where a randomised robot falls on the way."""
+
+
+def approach_command(error: ArrayLike, period: float) -> FloatArray:
+    """The correcting walk velocity (:func:`designer.walk.align.correcting_command`) within
+    :data:`APPROACH_SPEED`."""
+    cap = np.asarray(APPROACH_SPEED, dtype=float)
+    return np.asarray(np.clip(correcting_command(error, period), -cap, cap))
+
+
 Phase = Literal["approach", "stopping", "settle", "to_kick", "kick", "to_walk", "walking"]
 
 
@@ -196,6 +209,9 @@ class WalkKickApproach:
     def update(self, ball_xy: ArrayLike, direction: float) -> None:
         if not self.aligner.triggered:
             self.aligner.update(ball_xy, direction)
+            if not self.aligner.triggered:
+                cap = np.asarray(APPROACH_SPEED, dtype=float)
+                self.walk.set_command(*np.clip(self.walk.command, -cap, cap))
         elif not self._after and not self.walk.kicking:
             self._after = True
 
@@ -293,7 +309,7 @@ class PreviewApproach:
         base = left if kick_foot == "left" else right
         nominal = pose_global((0.0, sign * 2.0 * foot_y, 0.0), base)
         error = pose_relative(target, nominal)
-        walk.set_command(*correcting_command(error, walk.spec.t_step_s))
+        walk.set_command(*approach_command(error, walk.spec.t_step_s))
         walk.start()
 
     def step(self, sensors: Sensors) -> FloatArray:
@@ -390,7 +406,7 @@ class StationaryApproach:
             self.stops += 1
             self._enter("stopping")
             return
-        walk.set_command(*correcting_command(error, walk.spec.t_step_s))
+        walk.set_command(*approach_command(error, walk.spec.t_step_s))
         walk.start()
 
     def _enter(self, phase: Phase) -> None:
