@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -28,7 +29,7 @@ def test_compare_plays_each_controller_and_reports_like_simulate_trials() -> Non
     done: list[int] = []
     result = compare(robot, trials=1, seed=3, jobs=1, progress=done.append)
     assert sum(done) == 3
-    doc = result.to_json()
+    doc: dict[str, Any] = result.to_json()
     assert list(doc) == ["stationary", "walk_kick", "preview"]
     for controller in CONTROLLERS:
         s = doc[controller]
