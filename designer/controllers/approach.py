@@ -102,6 +102,12 @@ class Approach(Protocol):
         ...
 
     @property
+    def default_direction(self) -> float:
+        """The kick's own direction (rad) from the robot's heading, to kick toward when ``play``
+        is given none (0 for a front kick; a side kick's sideways, so the robot faces ahead)."""
+        ...
+
+    @property
     def attempts(self) -> int:
         """How often the alignment has been reached (a stationary kick re-aligns when it stands
         out of the tolerances): the last one started the kick."""
@@ -196,6 +202,10 @@ class WalkKickApproach:
         return int(self.triggered)
 
     @property
+    def default_direction(self) -> float:
+        return 0.0  # the front walk-kick
+
+    @property
     def planned_torso(self) -> FloatArray | None:
         p = self.walk.last_poses
         return None if p is None else p.torso[0]
@@ -263,6 +273,10 @@ class PreviewApproach:
     @property
     def attempts(self) -> int:
         return int(self._triggered)
+
+    @property
+    def default_direction(self) -> float:
+        return float(self.ball_from_support[2])
 
     @property
     def planned_torso(self) -> FloatArray | None:
@@ -369,6 +383,10 @@ class StationaryApproach:
     @property
     def attempts(self) -> int:
         return self.stops
+
+    @property
+    def default_direction(self) -> float:
+        return self.ball_from_foot[2]
 
     @property
     def planned_torso(self) -> FloatArray | None:

@@ -2,19 +2,25 @@
 
 The robot stands at the walk's stance (the scene of :func:`designer.sim.world.scene_for`, the
 DC servos), the ball ``approach`` m ahead of the feet's midpoint at ``bearing`` (deg, + to the
-left), to be kicked toward the robot's starting heading (world +x). After settling, the robot
-walks to the ball under :class:`designer.walk.align.Aligner` (the ball's position relative to
-the robot, from the simulator: perfect perception), aligns within the kick file's tolerances
-and kicks inside the walk (a ``walk_kick`` file: its step sequence), then walks after the ball
-at ``AFTER_SPEED`` m/s for ``AFTER_S`` s.
+left), to be kicked toward the robot's starting heading (world +x; a side kick sideways). After
+settling, the approach controller of the file's type (:mod:`designer.controllers.approach`:
+the ball's position relative to the robot from the simulator, perfect perception) walks to the
+ball, aligns within the tolerances and kicks: a ``walk_kick`` file inside the walk (its step
+sequence), a ``stationary`` file after stopping the walk (the stationary kick controller, as
+``simulate`` plays it), a ``preview`` file with the hybrid controller (walk → preview kick →
+walk); then the robot walks after the ball at ``AFTER_SPEED`` m/s for ``AFTER_S`` s, and the
+ball's roll is finished on the field alone until it stops.
 
 Figures (:class:`PlayResult`), times in s from the first command: ``align_time_s`` when the
-alignment is reached (the kick is started); ``start_time_s`` alignment reached → the kick foot
-meets the ball (first contact); ``total_time_s`` alignment reached → walking after the ball
-again (the kick's last step, the close-up, has been played and the queue plays walking steps);
-``distance_m`` the ball's travel on the ground from the trigger to the end; ``direction_deg``
-its direction against the intended one (+ to the left); ``fell`` as the kick simulation
-judges it (torso below ``fall_height_m`` or tilted past 45°).
+alignment is reached (the kick is started; a stationary kick: the walk's stop is commanded, and
+when it stood out of the tolerances and aligned again, the last time); ``start_time_s``
+alignment reached → the kick foot meets the ball (first contact); ``total_time_s`` alignment
+reached → walking after the ball again (a walk-kick: the kick's last step, the close-up, has
+been played and the queue plays walking steps; a preview kick: the walk has taken the COM back;
+a stationary kick: back at the walk's stance and the walk started); ``distance_m`` the ball's
+travel on the ground from the alignment to where it stops; ``direction_deg`` its direction
+against the intended one (+ to the left); ``fell`` as the kick simulation judges it (torso
+below ``fall_height_m`` or tilted past 45°).
 """
 
 from __future__ import annotations
@@ -163,15 +169,19 @@ def play(
     robot: Robot,
     approach: float = 0.5,
     bearing_deg: float = 0.0,
-    direction_deg: float = 0.0,
+    direction_deg: float | None = None,
     ball_xy: tuple[float, float] | None = None,
     perturbation: Perturbation | None = None,
     after_s: float = AFTER_S,
+    timestep: float | None = None,
 ) -> PlayResult:
     """Play ``kick`` (a ``walk_kick``, ``stationary`` or ``preview`` file) on ``robot`` from
     ``approach`` m before the ball at ``bearing_deg`` (or the ball at ``ball_xy``, m in the
-    stance frame), to be kicked toward ``direction_deg`` (the stance frame's x is 0). Never
-    raises for what the physics does."""
+    stance frame), to be kicked toward ``direction_deg`` (the stance frame's x is 0; ``None``:
+    the kick's own direction from the starting heading, 0 for a front kick, sideways for a side
+    kick, so the robot keeps facing ahead). ``timestep``: the physics step, s (default the
+    scene's 1 ms; :func:`designer.sim.run.check_timestep`). Never raises for what the physics
+    does."""
     from ..controllers.approach import approach_for
 
     check_play_kick(kick, robot)
@@ -190,7 +200,7 @@ def play(
         params = params.scaled(perturbation.kp_scale)
     apply_servo_params(model, params)
     ctrl_dt = 1.0 / robot.control_rate
-    dt = check_timestep(TIMESTEP_S, ctrl_dt)
+    dt = check_timestep(TIMESTEP_S if timestep is None else timestep, ctrl_dt)
     nsub = max(1, round(ctrl_dt / dt))
     model.opt.timestep = dt
     data = mujoco.MjData(model)
@@ -211,7 +221,10 @@ def play(
     _put_ball(scene, model, data, ball)
     data.ctrl[:] = servo.goal
     mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
-    direction = math.radians(direction_deg)
+    if direction_deg is None:
+        direction = controller.default_direction
+    else:
+        direction = math.radians(direction_deg)
 
     touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
     touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
@@ -305,6 +318,7 @@ class PlaySpec:
     seed: int
     index: int
     randomize: bool
+    timestep: float | None = None
 
 
 def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbation]:
@@ -326,9 +340,9 @@ def run_play_trial(spec: PlaySpec) -> PlayResult:
     robot = load_robot(spec.robot_id, spec.robots_dir)
     kick = parse_kick(spec.kick_json)
     if not spec.randomize:
-        return play(kick, robot, spec.approach)
+        return play(kick, robot, spec.approach, timestep=spec.timestep)
     bearing, pert = trial_setup(robot, spec.seed, spec.index)
-    return play(kick, robot, spec.approach, bearing, perturbation=pert)
+    return play(kick, robot, spec.approach, bearing, perturbation=pert, timestep=spec.timestep)
 
 
 def check_trials(trials: int) -> int:
@@ -346,6 +360,7 @@ def play_trials(
     seed: int = 0,
     randomize: bool = True,
     jobs: int | None = None,
+    timestep: float | None = None,
 ) -> list[PlayResult]:
     """``trials`` plays on the local pool (:mod:`designer.sim.pool`), in trial order; bounded
     by :func:`designer.limits.check_simulation` for all of them (each :data:`PLAY_SECONDS`)."""
@@ -357,7 +372,7 @@ def play_trials(
     check_simulation(play_seconds(kick), trials, "trials")
     text = dump_kick(kick)
     specs = [
-        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize)
+        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize, timestep)
         for i in range(trials)
     ]
     return pool.LocalExecutor().map(run_play_trial, specs, jobs=jobs, what="plays")
