@@ -65,3 +65,12 @@ def test_simulate_ray_local_option(
     on_ray = json.loads(capsys.readouterr().out)
     assert main(argv) == 0
     assert json.loads(capsys.readouterr().out) == on_ray
+
+
+def test_compare_on_ray_equals_the_pool(cluster: pool.Executor, darwin: Robot) -> None:
+    from designer.sim.compare import compare
+
+    on_ray = compare(darwin, trials=1, seed=5, jobs=2, executor=cluster)
+    pooled = compare(darwin, trials=1, seed=5, jobs=2)
+    assert on_ray.executor == "ray local" and pooled.executor == "pool"
+    assert on_ray.to_json() == pooled.to_json()
