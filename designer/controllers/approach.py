@@ -365,7 +365,6 @@ class StationaryApproach:
         self._phase_t = 0.0
         self._t = 0.0
         self._after = False
-        self._last_walk: FloatArray | None = None
         self._from: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self._planned: FloatArray | None = None
         self._ball: tuple[FloatArray, float] | None = None
@@ -461,9 +460,7 @@ class StationaryApproach:
         return q
 
     def _walk_step(self, sensors: Sensors) -> FloatArray:
-        out = self.walk.step(sensors)
-        self._last_walk = out
-        return out
+        return self.walk.step(sensors)
 
     def step(self, sensors: Sensors) -> FloatArray:
         t = self._t
