@@ -1,38 +1,45 @@
 """The walk-kick in a kick file (format ``kick-designer.kick/2``, type ``walk_kick``).
 
 A walk-kick (paper section IV) is not an element table: it is a step sequence played inside
-the walk (:mod:`designer.walk.kick`). The file holds the three steps and the kick step's swing,
-in the frame of the foot standing (x forward, y toward the other foot), metres, degrees and
-seconds:
+the walk (:mod:`designer.walk.kick`). ``kind`` says which: ``front`` (the kick foot swings
+forward, its toe meets the ball, which leaves along the feet) or ``side`` (the paper's "two
+normal steps and one special step": the kick foot swings outward and its outer edge pushes the
+ball away to its side, at 90° to the feet). The file holds the three steps and the kick step's
+swing, in the frame of the foot standing (x forward; ``out`` offsets are beyond the walk's
+feet separation ``2·foot_y``, away from the other foot), metres, degrees and seconds:
 
 - ``support_step``: a step on the kick foot of ``period`` s in which the other foot lands
-  ``ahead`` m in front of it;
+  ``ahead`` m in front of it (and ``out`` m further away than the walk's separation);
 - ``kick_step``: a step on the other foot of ``period`` s, its single-support ZMP moved by
   ``zmp_shift`` (m forward, m outward), in which the kick foot swings: lifted ``swing.height`` m,
-  it meets the ball ``swing.strike_ahead`` m ahead of the standing foot at single-support phase
-  ``swing.strike_phase`` (at its peak speed) and lands ``swing.land_ahead`` m ahead;
+  it meets the ball ``swing.strike_ahead`` m ahead of the standing foot and ``strike_out`` m
+  beyond the separation at single-support phase ``swing.strike_phase`` (at its peak speed) and
+  lands ``swing.land_ahead`` m ahead, ``land_out`` m out;
 - ``close_step``: a step of the walk's period in which the standing foot closes up ``ahead`` m
   in front of the landed kick foot;
 - ``alignment``: the tolerances (m, m, deg) within which the ball must lie from the nominal kick
   point before the kick starts (:mod:`designer.walk.align`), the authors' 0.02 m, 0.01 m, 10°.
 
 :func:`front_walk_kick` turns it into the controller's :class:`~designer.walk.kick.FrontWalkKick`:
-the file's numbers are the controller's (one source of truth).
+the file's numbers are the controller's (one source of truth). The ``out`` offsets default to 0
+and ``kind`` to ``front``: every earlier format 2 file loads unchanged (a reader before the side
+kick refuses ``kind: side`` by name).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 if TYPE_CHECKING:  # designer.walk needs the platform, which needs the kick file module
-    from .walk.kick import FrontWalkKick
+    from .walk.kick import WalkKick
 
 _STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
 
 Period = Annotated[float, Field(gt=0.05, le=2.0)]
 Ahead = Annotated[float, Field(ge=-0.2, le=0.3)]
+Out = Annotated[float, Field(ge=-0.05, le=0.15)]
 
 
 class ZmpShift(BaseModel):
@@ -51,6 +58,10 @@ class SupportStep(BaseModel):
 
     period: Period = Field(description="step period t_STEP, seconds, in (0.05, 2]")
     ahead: Ahead = Field(description="the other foot lands this far ahead of the kick foot, m")
+    out: Out = Field(
+        default=0.0,
+        description="and this far beyond the walk's feet separation (away from it), m",
+    )
 
 
 class Swing(BaseModel):
@@ -62,7 +73,15 @@ class Swing(BaseModel):
     strike_ahead: Ahead = Field(
         description="where the foot meets the ball: metres ahead of the standing foot"
     )
+    strike_out: Out = Field(
+        default=0.0,
+        description="where the foot meets the ball: metres beyond the walk's feet separation, "
+        "away from the standing foot (a side kick swings outward)",
+    )
     land_ahead: Ahead = Field(description="where the kick foot lands: metres ahead of it")
+    land_out: Out = Field(
+        default=0.0, description="where the kick foot lands: metres beyond the separation"
+    )
     strike_phase: float = Field(
         gt=0.0,
         lt=1.0,
@@ -101,23 +120,29 @@ class Alignment(BaseModel):
 
 
 class WalkKickSpec(BaseModel):
-    """A front walk-kick: the support, kick and close-up steps, and the alignment tolerances."""
+    """A walk-kick (front or side): the support, kick and close-up steps, and the alignment
+    tolerances."""
 
     model_config = _STRICT
 
-    kind: str = Field(default="front", pattern="^front$", description="'front' (section IV)")
+    kind: Literal["front", "side"] = Field(
+        default="front",
+        description="'front': the toe meets the ball, which leaves along the feet; 'side': the "
+        "kick foot swings outward, its outer edge pushes the ball to its side (section IV)",
+    )
     support_step: SupportStep
     kick_step: KickStep
     close_step: CloseStep
     alignment: Alignment = Field(default_factory=Alignment)
 
 
-def front_walk_kick(spec: WalkKickSpec) -> FrontWalkKick:
-    """The controller's step sequence for the file's ``spec`` (same numbers, same units)."""
-    from .walk.kick import FrontWalkKick
+def front_walk_kick(spec: WalkKickSpec) -> WalkKick:
+    """The controller's step sequence (:class:`~designer.walk.kick.WalkKick`, front or side)
+    for the file's ``spec`` (same numbers, same units)."""
+    from .walk.kick import WalkKick
 
     k = spec.kick_step
-    return FrontWalkKick(
+    return WalkKick(
         support_period=spec.support_step.period,
         support_ahead=spec.support_step.ahead,
         kick_period=k.period,
@@ -127,21 +152,34 @@ def front_walk_kick(spec: WalkKickSpec) -> FrontWalkKick:
         land_ahead=k.swing.land_ahead,
         after_ahead=spec.close_step.ahead,
         strike_phase=k.swing.strike_phase,
+        kind=spec.kind,
+        support_out=spec.support_step.out,
+        strike_out=k.swing.strike_out,
+        land_out=k.swing.land_out,
     )
 
 
-def spec_of(kick: FrontWalkKick) -> WalkKickSpec:
+walk_kick_of = front_walk_kick
+"""The controller's steps for a file's ``walk`` (front or side; :func:`front_walk_kick`)."""
+
+
+def spec_of(kick: WalkKick) -> WalkKickSpec:
     """The file description of the controller's ``kick`` (inverse of :func:`front_walk_kick`)."""
     height = kick.kick_height if kick.kick_height is not None else 0.0
     return WalkKickSpec(
-        support_step=SupportStep(period=kick.support_period, ahead=kick.support_ahead),
+        kind=kick.kind,
+        support_step=SupportStep(
+            period=kick.support_period, ahead=kick.support_ahead, out=kick.support_out
+        ),
         kick_step=KickStep(
             period=kick.kick_period,
             zmp_shift=ZmpShift(x=kick.support_mod[0], y=kick.support_mod[1]),
             swing=Swing(
                 height=height,
                 strike_ahead=kick.strike_ahead,
+                strike_out=kick.strike_out,
                 land_ahead=kick.land_ahead,
+                land_out=kick.land_out,
                 strike_phase=kick.strike_phase,
             ),
         ),

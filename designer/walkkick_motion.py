@@ -7,7 +7,8 @@ last step has been played: the start step, at most one normal step, the support,
 close-up steps. That joint trajectory (rad, model joint order, at the control rate) is what
 ``export`` writes for a walk-kick and what :func:`check_walk_kick` checks: every sample within
 the legs' reach and joint limits, joint speeds within the servos' no-load speeds, each step's
-swing foot within the walk's stance limits (``[walk]`` ``stance_limit_*``) along the sequence.
+swing foot (and the kick foot at the strike) within the walk's stance limits (``[walk]``
+``stance_limit_x_m`` ahead, ``stance_limit_y_m`` apart) along the sequence, front or side.
 """
 
 from __future__ import annotations
@@ -83,6 +84,11 @@ _STEP_PATHS = {
     "kick": "walk.kick_step.swing.land_ahead",
     "kick_after": "walk.close_step.ahead",
 }
+_OUT_PATHS = {
+    "kick_support": "walk.support_step.out",
+    "kick": "walk.kick_step.swing.land_out",
+    "kick_after": "walk.close_step.ahead",
+}
 
 
 def check_walk_kick(
@@ -144,6 +150,17 @@ def check_walk_kick(
                     f" {step.support} foot: {robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
                 )
             )
+        sign = 1.0 if step.swing == "left" else -1.0
+        lo_y, hi_y = sp.stance_limit_y_m
+        apart = sign * float(rel[1])
+        if not lo_y - 1e-9 <= apart <= hi_y + 1e-9:
+            problems.append(
+                Problem(
+                    _OUT_PATHS[step.kind],
+                    f"the {step.kind} step puts the feet {apart:.3f} m apart: {robot.id}'s "
+                    f"stance_limit_y_m is [{lo_y}, {hi_y}] m",
+                )
+            )
         if step.via is not None:
             via = pose_relative(step.via, base)
             if not lo_x - 1e-9 <= via[0] <= hi_x + 1e-9:
@@ -152,6 +169,15 @@ def check_walk_kick(
                         "walk.kick_step.swing.strike_ahead",
                         f"the strike point {via[0]:.3f} m ahead of the {step.support} foot: "
                         f"{robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
+                    )
+                )
+            apart = sign * float(via[1])
+            if not lo_y - 1e-9 <= apart <= hi_y + 1e-9:
+                problems.append(
+                    Problem(
+                        "walk.kick_step.swing.strike_out",
+                        f"the strike point {apart:.3f} m beside the {step.support} foot: "
+                        f"{robot.id}'s stance_limit_y_m is [{lo_y}, {hi_y}] m",
                     )
                 )
     return problems, warnings, motion

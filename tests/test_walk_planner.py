@@ -10,6 +10,7 @@ from designer import load_robot
 from designer.errors import KickDesignerError, PlatformError
 from designer.platform import WalkSpec
 from designer.walk import StepPlanner, WalkCommandError, WalkController
+from designer.walk.planner import TURN_SLOWDOWN_RAD
 from designer.walk.se2 import pose_relative
 
 
@@ -50,13 +51,29 @@ def test_platform_without_velocity_limits_is_refused_by_name():
 def test_commands_are_clamped_to_the_velocity_limits(spec):
     planner = StepPlanner(spec)
     lo, hi = spec.velocity_limits
-    np.testing.assert_allclose(planner.clamp((5.0, 5.0, 50.0)), hi)
-    np.testing.assert_allclose(planner.clamp((-5.0, -5.0, -50.0)), lo)
+    np.testing.assert_allclose(planner.clamp((5.0, 0.0, 0.0)), (hi[0], 0.0, 0.0))
+    np.testing.assert_allclose(planner.clamp((-5.0, 0.0, 0.0)), (lo[0], 0.0, 0.0))
+    np.testing.assert_allclose(planner.clamp((0.0, 5.0, 50.0))[[0, 2]], (0.0, hi[2]))
+    np.testing.assert_allclose(planner.clamp((0.0, -5.0, -50.0))[2], lo[2])
     np.testing.assert_allclose(planner.clamp((0.1, -0.05, 0.3)), (0.1, -0.05, 0.3))
     for bad in ((np.nan, 0, 0), (0, np.inf, 0), (1, 2)):
         with pytest.raises(WalkCommandError, match="command") as info:
             planner.clamp(bad)
         assert isinstance(info.value, KickDesignerError)
+
+
+def test_forward_and_sideways_at_once_step_no_further_than_forward_and_less_turning(spec):
+    """The authors' set_velocity: the planar step is at most the forward limit long, times
+    1 - |turn per step| / vaFactor (the approach to a ball asks for all three at once)."""
+    planner = StepPlanner(spec)
+    _, hi = spec.velocity_limits
+    both = planner.clamp((5.0, 5.0, 0.0))
+    assert np.hypot(both[0], both[1]) == pytest.approx(hi[0])
+    assert both[1] / both[0] == pytest.approx(hi[1] / hi[0])  # the direction is kept
+    turning = planner.clamp((5.0, 5.0, 50.0))
+    factor = 1.0 - hi[2] * spec.t_step_s / TURN_SLOWDOWN_RAD
+    assert np.hypot(turning[0], turning[1]) == pytest.approx(hi[0] * factor)
+    assert turning[2] == pytest.approx(hi[2])
 
 
 def test_velocity_ramps_within_the_acceleration_limits(spec):
@@ -72,8 +89,10 @@ def test_velocity_ramps_within_the_acceleration_limits(spec):
     assert np.all(steps <= dv_max + 1e-12)
     lo, hi = spec.velocity_limits
     assert np.all(seen_a >= lo - 1e-12) and np.all(seen_a <= hi + 1e-12)
-    np.testing.assert_allclose(seen_a[8], hi)  # reached, then reversed to the other limit
-    np.testing.assert_allclose(seen_a[-1], lo)
+    # reached, then reversed to the other limit (the planar part slowed for the turn)
+    np.testing.assert_allclose(seen_a[8], planner.clamp((1.0, 0.5, 2.0)))
+    np.testing.assert_allclose(seen_a[-1], planner.clamp((-1.0, -0.5, -2.0)))
+    assert seen_a[8][2] == pytest.approx(hi[2]) and seen_a[-1][2] == pytest.approx(lo[2])
 
 
 def _walk(command, seconds=4.0):

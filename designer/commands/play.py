@@ -35,6 +35,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         ),
     )
     p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
+    p.add_argument(
+        "--timestep",
+        type=float,
+        default=None,
+        metavar="S",
+        help="physics step, s (default the scene's 0.001; at most the control period)",
+    )
     p.add_argument("--force", action="store_true", help="play a kick that fails validation")
     p.add_argument("--json", action="store_true", help="print JSON")
 
@@ -64,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
     kick, robot = loaded
     try:
         if args.trials == 1 and not args.randomize:
-            result: PlayResult = play(kick, robot, args.approach)
+            result: PlayResult = play(kick, robot, args.approach, timestep=args.timestep)
             if args.json:
                 print(json.dumps(result.to_json(), indent=2))
             else:
@@ -77,7 +84,10 @@ def run(args: argparse.Namespace) -> int:
                     f" {_fmt(result.align_time_s, '.2f', 's')}, {fell}"
                 )
             return 0
-        results = play_trials(kick, robot, args.trials, args.approach, args.seed, args.randomize)
+        results = play_trials(
+            kick, robot, args.trials, args.approach, args.seed, args.randomize,
+            timestep=args.timestep,
+        )  # fmt: skip
     except KickDesignerError as exc:
         return fail(NAME, str(exc), EXIT_INVALID)
     doc = summarize(results)

@@ -113,14 +113,19 @@ def play(
     robot: Robot,
     approach: float = 0.5,
     bearing_deg: float = 0.0,
-    direction_deg: float = 0.0,
+    direction_deg: float | None = None,
     ball_xy: tuple[float, float] | None = None,
     perturbation: Perturbation | None = None,
     after_s: float = AFTER_S,
+    timestep: float | None = None,
 ) -> PlayResult:
     """Play ``kick`` (a walk-kick file) on ``robot`` from ``approach`` m before the ball at
     ``bearing_deg`` (or the ball at ``ball_xy``, m in the stance frame), to be kicked toward
-    ``direction_deg`` (the stance frame's x is 0). Never raises for what the physics does."""
+    ``direction_deg`` (the stance frame's x is 0; ``None``: the kick's own direction from the
+    starting heading, 0 for a front kick, ∓90° for a side kick to the right or left, so the
+    alignment's target keeps the robot facing ahead). ``timestep``: the physics step, s (default
+    the scene's 1 ms; :func:`designer.sim.run.check_timestep`). Never raises for what the
+    physics does."""
     check_play_kick(kick, robot)
     if not (math.isfinite(approach) and 0.0 <= approach <= 3.0):
         raise OptionError("approach", f"approach {approach!r} m: must lie within [0, 3] m")
@@ -139,7 +144,7 @@ def play(
         params = params.scaled(perturbation.kp_scale)
     apply_servo_params(model, params)
     ctrl_dt = 1.0 / robot.control_rate
-    dt = check_timestep(TIMESTEP_S, ctrl_dt)
+    dt = check_timestep(TIMESTEP_S if timestep is None else timestep, ctrl_dt)
     nsub = max(1, round(ctrl_dt / dt))
     model.opt.timestep = dt
     data = mujoco.MjData(model)
@@ -159,7 +164,10 @@ def play(
     _put_ball(scene, model, data, ball)
     data.ctrl[:] = servo.goal
     mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
-    direction = math.radians(direction_deg)
+    if direction_deg is None:  # a side kick's target: the ball sideways, the robot facing ahead
+        direction = spec.ball_angle(kick.kick_foot)
+    else:
+        direction = math.radians(direction_deg)
 
     toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
     aligner = Aligner(walk, kick.kick_foot, spec, toe, scene.ball_radius, tol)
@@ -250,6 +258,7 @@ class PlaySpec:
     seed: int
     index: int
     randomize: bool
+    timestep: float | None = None
 
 
 def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbation]:
@@ -271,9 +280,9 @@ def run_play_trial(spec: PlaySpec) -> PlayResult:
     robot = load_robot(spec.robot_id, spec.robots_dir)
     kick = parse_kick(spec.kick_json)
     if not spec.randomize:
-        return play(kick, robot, spec.approach)
+        return play(kick, robot, spec.approach, timestep=spec.timestep)
     bearing, pert = trial_setup(robot, spec.seed, spec.index)
-    return play(kick, robot, spec.approach, bearing, perturbation=pert)
+    return play(kick, robot, spec.approach, bearing, perturbation=pert, timestep=spec.timestep)
 
 
 def check_trials(trials: int) -> int:
@@ -291,6 +300,7 @@ def play_trials(
     seed: int = 0,
     randomize: bool = True,
     jobs: int | None = None,
+    timestep: float | None = None,
 ) -> list[PlayResult]:
     """``trials`` plays on the local pool (:mod:`designer.sim.pool`), in trial order; bounded
     by :func:`designer.limits.check_simulation` for all of them (each :data:`PLAY_SECONDS`)."""
@@ -302,7 +312,7 @@ def play_trials(
     check_simulation(PLAY_SECONDS, trials, "trials")
     text = dump_kick(kick)
     specs = [
-        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize)
+        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize, timestep)
         for i in range(trials)
     ]
     return pool.LocalExecutor().map(run_play_trial, specs, jobs=jobs, what="plays")

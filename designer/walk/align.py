@@ -1,12 +1,14 @@
-"""Online alignment of the front walk-kick to the ball (paper section IV).
+"""Online alignment of a walk-kick to the ball (paper section IV).
 
 When a kick is wanted, the support step's target is corrected from the ball's position relative
-to the robot: the support step puts the standing foot where the kick foot, swinging
-``strike_ahead`` m ahead of it, meets the ball with its toe, facing the intended kick direction
-(:func:`standing_target`). The kick starts only when that target lies within the tolerances of
-where the support step would put the foot anyway (:func:`nominal_standing`; the authors: 0.02 m
-in x, 0.01 m in y, 10°); otherwise correcting steps come first: the walk is commanded toward the
-target (:func:`correcting_command`) and the check repeats at each step boundary.
+to the robot: the support step puts the standing foot where the kick foot, swinging to its
+strike point (``strike_ahead`` m ahead of it, ``strike_out`` beyond the walk's separation),
+meets the ball: a front kick with its toe, facing the intended kick direction; a side kick with
+its outer edge, the feet at 90° to the intended direction (:func:`standing_target`). The kick
+starts only when that target lies within the tolerances of where the support step would put the
+foot anyway (:func:`nominal_standing`; the authors: 0.02 m in x, 0.01 m in y, 10°); otherwise
+correcting steps come first: the walk is commanded toward the target
+(:func:`correcting_command`) and the check repeats at each step boundary.
 
 All poses are planar ``(x, y, yaw)`` (m, m, rad) in the walk's frame
 (:mod:`designer.walk.se2`); the ball's position is given in the same frame.
@@ -22,7 +24,7 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from .controller import WalkController
-from .kick import FrontWalkKick
+from .kick import WalkKick
 from .se2 import pose_global, pose_relative
 from .step import Pose2, Side, other
 
@@ -30,6 +32,10 @@ STRIKE_DEPTH_M = 0.05
 """The toe's planned strike point lies this far inside the ball (fitted in MuJoCo on darwin_op's
 DC servos, which leave the swinging foot several cm short of its target: aimed 0.01 m in, the
 foot barely reaches the ball, 0.02 m of travel; 0.03 m: 0.27 m; 0.05 m: 0.41 m)."""
+SIDE_STRIKE_DEPTH_M = 0.02
+"""A side kick's planned strike point lies this far inside the ball: the kick foot's outer edge
+at the strike, from the ball's centre, is ``ball_radius − SIDE_STRIKE_DEPTH_M`` (fitted in
+MuJoCo, designer/walk/README.md)."""
 COMMAND_GAIN = 0.8
 """Correcting steps: this fraction of the error is commanded per two steps."""
 
@@ -57,46 +63,73 @@ def _side_sign(kick_foot: Side) -> float:
     return 1.0 if kick_foot == "left" else -1.0
 
 
+def ball_offset(
+    kick: WalkKick,
+    kick_foot: Side,
+    foot_y: float,
+    toe_m: float,
+    ball_radius: float,
+    half_width_m: float = 0.0,
+) -> FloatArray:
+    """Where the ball's centre lies (2,) m in the standing foot's frame when the kick foot
+    meets it at its strike pose: front, ``toe_m + ball_radius − STRIKE_DEPTH_M`` ahead of the
+    strike pose (its toe in the ball); side, ``half_width_m + ball_radius −
+    SIDE_STRIKE_DEPTH_M`` beyond its outer edge (away from the standing foot)."""
+    sign = _side_sign(kick_foot)
+    strike = (kick.strike_ahead, sign * (2.0 * foot_y + kick.strike_out))
+    if kick.kind == "side":
+        reach = half_width_m + ball_radius - SIDE_STRIKE_DEPTH_M
+        return np.array([strike[0], strike[1] + sign * reach])
+    reach = toe_m + ball_radius - STRIKE_DEPTH_M
+    return np.array([strike[0] + reach, strike[1]])
+
+
 def standing_target(
     ball_xy: ArrayLike,
     direction: float,
     kick_foot: Side,
-    kick: FrontWalkKick,
+    kick: WalkKick,
     foot_y: float,
     toe_m: float,
     ball_radius: float,
+    half_width_m: float = 0.0,
 ) -> FloatArray:
     """The standing (non-kick) foot's pose (3,) after the support step for a ball at
     ``ball_xy`` (m) kicked toward ``direction`` (rad): the kick foot's strike pose lies
-    ``strike_ahead`` ahead and ``2·foot_y`` beside it, its toe (``toe_m`` ahead of the sole
-    centre) ``STRIKE_DEPTH_M`` into the ball of radius ``ball_radius``."""
-    reach = kick.strike_ahead + toe_m + ball_radius - STRIKE_DEPTH_M
-    local = (-reach, -_side_sign(kick_foot) * 2.0 * foot_y, 0.0)
+    ``strike_ahead`` ahead and ``2·foot_y + strike_out`` beside it, the ball at
+    :func:`ball_offset` from it; the standing foot faces ``direction`` less the kick's
+    :meth:`~designer.walk.kick.WalkKick.ball_angle` (a side kick: 90° to it)."""
+    offset = ball_offset(kick, kick_foot, foot_y, toe_m, ball_radius, half_width_m)
+    yaw = direction - kick.ball_angle(kick_foot)
     b = np.asarray(ball_xy, dtype=float)
-    return pose_global(local, (float(b[0]), float(b[1]), direction))
+    c, s = math.cos(yaw), math.sin(yaw)
+    x = float(b[0]) - (c * offset[0] - s * offset[1])
+    y = float(b[1]) - (s * offset[0] + c * offset[1])
+    return np.asarray(pose_global((0.0, 0.0, 0.0), (x, y, yaw)))
 
 
 def kick_point(
     kick_foot_pose: ArrayLike,
     kick_foot: Side,
-    kick: FrontWalkKick,
+    kick: WalkKick,
     foot_y: float,
     toe_m: float,
     ball_radius: float,
+    half_width_m: float = 0.0,
 ) -> FloatArray:
     """The nominal ball position (2,) m: where the uncorrected kick from a kick foot at
     ``kick_foot_pose`` meets the ball (the inverse of :func:`standing_target`)."""
     standing = nominal_standing(kick_foot_pose, kick_foot, kick, foot_y)
-    reach = kick.strike_ahead + toe_m + ball_radius - STRIKE_DEPTH_M
-    return pose_global((reach, _side_sign(kick_foot) * 2.0 * foot_y, 0.0), standing)[:2]
+    offset = ball_offset(kick, kick_foot, foot_y, toe_m, ball_radius, half_width_m)
+    return pose_global((float(offset[0]), float(offset[1]), 0.0), standing)[:2]
 
 
 def nominal_standing(
-    kick_foot_pose: ArrayLike, kick_foot: Side, kick: FrontWalkKick, foot_y: float
+    kick_foot_pose: ArrayLike, kick_foot: Side, kick: WalkKick, foot_y: float
 ) -> FloatArray:
     """Where the uncorrected support step puts the standing foot (3,): ``support_ahead`` in
-    front of the kick foot at ``kick_foot_pose``, ``2·foot_y`` beside it."""
-    local = (kick.support_ahead, -_side_sign(kick_foot) * 2.0 * foot_y, 0.0)
+    front of the kick foot at ``kick_foot_pose``, ``2·foot_y + support_out`` beside it."""
+    local = (kick.support_ahead, -_side_sign(kick_foot) * (2.0 * foot_y + kick.support_out), 0.0)
     return pose_global(local, kick_foot_pose)
 
 
@@ -128,7 +161,7 @@ class Decision:
 
 
 class Aligner:
-    """Aligns a front walk-kick with ``kick_foot`` (steps ``kick``) to a ball: call
+    """Aligns a walk-kick with ``kick_foot`` (steps ``kick``, front or side) to a ball: call
     :meth:`update` every control tick before :meth:`WalkController.step`; it commands the walk
     toward the alignment and starts the kick (once) at a step boundary where the next step is
     the support step and the target lies within ``tolerance``."""
@@ -137,7 +170,7 @@ class Aligner:
         self,
         walk: WalkController,
         kick_foot: Side,
-        kick: FrontWalkKick,
+        kick: WalkKick,
         toe_m: float,
         ball_radius: float,
         tolerance: Tolerance | None = None,
@@ -148,6 +181,8 @@ class Aligner:
         self.toe_m = toe_m
         self.ball_radius = ball_radius
         self.tolerance = tolerance or Tolerance()
+        poly = walk.robot.foot_polygon(kick_foot)
+        self.half_width_m = float(np.abs(poly[:, 1]).max())
         self.triggered = False
 
     def check(self, ball_xy: ArrayLike, direction: float) -> Decision:
@@ -158,7 +193,7 @@ class Aligner:
         foot = left if self.kick_foot == "left" else right
         target = standing_target(
             ball_xy, direction, self.kick_foot, self.kick, spec.foot_y_m, self.toe_m,
-            self.ball_radius,
+            self.ball_radius, self.half_width_m,
         )  # fmt: skip
         nominal = nominal_standing(foot, self.kick_foot, self.kick, spec.foot_y_m)
         error = pose_relative(target, nominal)

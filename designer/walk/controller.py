@@ -33,7 +33,7 @@ from ..ik import LegSolution, solver_for
 from ..platform import Robot
 from ..trajectory import center_of_mass
 from .errors import WalkError
-from .kick import FrontWalkKick, front_kick_steps
+from .kick import WalkKick, walk_kick_steps
 from .planner import StepPlanner
 from .queue import Handover, Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
@@ -194,7 +194,7 @@ class WalkController:
         self.stopping = False
         self._start_steps = 0
         self._kick: Side | None = None
-        self._kick_spec: FrontWalkKick | None = None
+        self._kick_spec: WalkKick | None = None
         self._kick_target: Pose2 | None = None
         self._script: deque[Step] = deque()
         self._held = False
@@ -218,9 +218,10 @@ class WalkController:
         self.stopping = True
 
     def kick(
-        self, foot: Side, kick: FrontWalkKick | None = None, support_target: Pose2 | None = None
+        self, foot: Side, kick: WalkKick | None = None, support_target: Pose2 | None = None
     ) -> None:
-        """Front walk-kick with ``foot`` (paper section IV; :mod:`designer.walk.kick`): its
+        """Walk-kick with ``foot`` (paper section IV; :mod:`designer.walk.kick`; ``kick``:
+        its steps, front or side, default the front kick's): its
         steps are queued as soon as a step on ``foot`` comes next (at most one normal step
         first), then walking resumes at the command. Starts the walk when standing.
         ``support_target`` (planar pose, walk frame): where the support step puts the other
@@ -268,7 +269,7 @@ class WalkController:
         left, right, torso, last = self._tail()
         support: Side = "left" if last is None else other(last)
         if self._kick is not None and self._start_steps == 0 and support == self._kick:
-            steps = front_kick_steps(
+            steps = walk_kick_steps(
                 self.planner, self._kick, left, right, torso, self._kick_spec, self._kick_target
             )
             self._kick = None

@@ -28,6 +28,11 @@ from .errors import WalkCommandError
 from .se2 import interpolate, pose_global, pose_relative
 from .step import Pose2, Side, Step, other
 
+TURN_SLOWDOWN_RAD = 0.6
+"""The authors' ``vaFactor`` (rad per step; UPennalizers ``Walk.lua`` ``set_velocity``): turning
+at ``a`` rad per step the planar step may be at most ``(1 − |a|/TURN_SLOWDOWN_RAD)`` of the
+forward limit long."""
+
 
 def _pose(a: ArrayLike) -> Pose2:
     v = np.asarray(a, dtype=float)
@@ -48,7 +53,12 @@ class StepPlanner:
         return self.spec.t_step_s
 
     def clamp(self, command: ArrayLike) -> FloatArray:
-        """``command`` (3,) clamped to the velocity limits; refuses non-finite values."""
+        """``command`` (3,) clamped to the velocity limits, then, as the authors' walk does
+        (``set_velocity``: "slow down when turning"), its planar part scaled so that its
+        magnitude stays within the forward limit times ``1 − |vyaw·t_step| /``
+        :data:`TURN_SLOWDOWN_RAD`: walking forward and sideways at once (an approach to the
+        ball) never steps further than walking straight, and less while turning. Refuses
+        non-finite values."""
         c = np.asarray(command, dtype=float)
         if c.shape != (3,) or not np.all(np.isfinite(c)):
             raise WalkCommandError(
@@ -56,7 +66,13 @@ class StepPlanner:
                 " vy m/s, vyaw rad/s)"
             )
         lo, hi = self.spec.velocity_limits
-        return np.clip(c, lo, hi)
+        out = np.clip(c, lo, hi)
+        factor = max(0.0, 1.0 - abs(float(out[2])) * self.period / TURN_SLOWDOWN_RAD)
+        magnitude = float(np.hypot(out[0], out[1]))
+        top = float(hi[0]) * factor
+        if magnitude > top:
+            out[:2] *= top / magnitude
+        return np.asarray(out)
 
     def ramp(self, current: ArrayLike, command: ArrayLike) -> FloatArray:
         """The next step's velocity: ``current`` moved toward the clamped ``command`` by at most
