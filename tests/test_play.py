@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import pytest
 
@@ -11,8 +12,8 @@ from designer.kickfile import load_kick
 from designer.platform import load_robot
 from designer.sim.play import PlayError, play
 from designer.sim.world import scene_for
-from designer.walk.align import Tolerance, kick_point, standing_target
-from designer.walk.kick import FrontWalkKick
+from designer.walk.align import SIDE_STRIKE_DEPTH_M, Tolerance, kick_point, standing_target
+from designer.walk.kick import FrontWalkKick, side_walk_kick
 from designer.walk.planner import StepPlanner
 from designer.walk.se2 import pose_global
 from designer.walkkick import front_walk_kick
@@ -20,6 +21,7 @@ from designer.walkkick import front_walk_kick
 from .conftest import KICKS
 
 WALK_RIGHT = KICKS / "darwin_op" / "walk_front_right.json"
+SIDE_RIGHT = KICKS / "darwin_op" / "walk_side_right.json"
 
 
 def test_the_target_puts_the_strike_point_on_the_ball() -> None:
@@ -63,6 +65,70 @@ def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
     r = play(kick, robot, ball_xy=(nominal[0] + dx, nominal[1] + dy), direction_deg=dth)
     assert not r.fell and r.kicked
     assert r.distance_m is not None and r.distance_m > 0.2
+    assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
+
+
+def _nominal_ball(robot_id: str, path: object, foot: str) -> tuple[float, float]:
+    """Where the uncorrected kick of file ``path`` from the walk's stance meets the ball."""
+    robot = load_robot(robot_id)
+    kick = load_kick(path)  # type: ignore[arg-type]
+    assert kick.walk is not None
+    left, right = StepPlanner(robot.spec.walk).stance()
+    poly = robot.foot_polygon(foot)
+    nominal = kick_point(
+        right if foot == "right" else left, foot, front_walk_kick(kick.walk),  # type: ignore[arg-type]
+        robot.spec.walk.foot_y_m, float(poly[:, 0].max()), scene_for(robot).ball_radius,
+        float(abs(poly[:, 1]).max()),
+    )  # fmt: skip
+    return float(nominal[0]), float(nominal[1])
+
+
+def test_the_side_target_puts_the_outer_edge_on_the_ball() -> None:
+    """A side kick's alignment: the standing foot faces 90° from the kick direction, the kick
+    foot's outer edge at the strike lies SIDE_STRIKE_DEPTH_M inside the ball."""
+    k = side_walk_kick()
+    ball, direction = (0.3, -0.05), -math.pi / 2 + 0.2  # to the right, turned 0.2 rad left
+    target = standing_target(ball, direction, "right", k, 0.035, 0.052, 0.0325, 0.033)
+    assert target[2] == pytest.approx(0.2)  # the feet at 90° to the kick direction
+    via = pose_global((k.strike_ahead, -(0.07 + k.strike_out), 0.0), target)
+    edge = pose_global((0.0, -0.033, 0.0), via)
+    centre = pose_global((0.0, -(0.0325 - SIDE_STRIKE_DEPTH_M), 0.0), edge)
+    assert centre[:2] == pytest.approx(ball)
+
+
+@pytest.mark.parametrize(
+    ("robot_id", "foot"), [("darwin_op", "right"), ("darwin_op", "left"), ("op3", "right")]
+)
+def test_the_side_walk_kick_kicks_the_ball_sideways(robot_id: str, foot: str) -> None:
+    """From 0.5 m at 20°, walking up facing ahead, the ball leaves to the kick foot's side
+    (90° from the starting heading, within 15°) and the robot walks on without falling."""
+    robot = load_robot(robot_id)
+    kick = load_kick(KICKS / robot_id / f"walk_side_{foot}.json")
+    r = play(kick, robot, approach=0.5, bearing_deg=20.0)
+    assert not r.fell and r.kicked
+    assert r.distance_m is not None and r.distance_m > 0.1
+    assert r.direction_deg is not None and abs(r.direction_deg) < 15.0  # from ∓90°
+    assert r.start_time_s is not None and r.start_time_s <= 1.0
+    # the paper's bar on darwin_op (0.25 s steps); op3 walks 0.30 s steps
+    assert r.total_time_s is not None and r.total_time_s <= (
+        1.3 if robot_id == "darwin_op" else 1.35
+    )
+
+
+# the side kick's share of the ±5 cm, ±20° grid (the report has all 27 placements)
+SIDE_PLACEMENTS = [(0.05, -0.05, 20.0), (-0.05, 0.05, -20.0), (0.0, 0.05, 20.0)]
+
+
+@pytest.mark.parametrize(("dx", "dy", "dth"), SIDE_PLACEMENTS)
+def test_balls_around_the_side_kick_point_are_kicked_sideways(
+    dx: float, dy: float, dth: float
+) -> None:
+    robot = load_robot("darwin_op")
+    kick = load_kick(SIDE_RIGHT)
+    x, y = _nominal_ball("darwin_op", SIDE_RIGHT, "right")
+    r = play(kick, robot, ball_xy=(x + dx, y + dy), direction_deg=-90.0 + dth)
+    assert not r.fell and r.kicked
+    assert r.distance_m is not None and r.distance_m > 0.1
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
 
 

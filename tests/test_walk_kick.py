@@ -10,7 +10,7 @@ from designer import load_robot
 from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
 from designer.walk import StepPlanner, WalkController
 from designer.walk.errors import WalkError
-from designer.walk.kick import FrontWalkKick, front_kick_steps
+from designer.walk.kick import FrontWalkKick, front_kick_steps, side_walk_kick, walk_kick_steps
 from designer.walk.se2 import pose_relative
 from designer.walk.swing import foot_poses
 
@@ -100,3 +100,67 @@ def test_walk_kick_moves_the_ball_forward_without_falling(robot_id, foot):
     t, x = run.recording.arrays["t"], run.recording.arrays["qpos"][:, 0]
     after = (t > r.ball_contact_s + 0.5) & (t < 4.0)
     assert float(np.polyfit(t[after], x[after], 1)[0]) > 0.04
+
+
+@pytest.mark.parametrize("foot", ["right", "left"])
+def test_side_kick_steps_swing_the_kick_foot_straight_outward(darwin, foot):
+    """The side walk-kick (paper section IV, "two normal steps and one special step"): the
+    support step puts the standing foot beside the kick foot, the kick step swings the kick foot
+    outward, fastest at the ball and moving away from the standing foot there, and the close-up
+    step brings the standing foot back beside it."""
+    planner = StepPlanner(darwin.spec.walk)
+    left, right = planner.stance()
+    k = side_walk_kick()
+    assert k.kind == "side" and k.strike_out > 0
+    support, kick, after = walk_kick_steps(
+        planner, foot, left, right, planner.torso_point(left, right), k
+    )
+    standing = "left" if foot == "right" else "right"
+    out = -1.0 if foot == "right" else 1.0  # the kick foot's outward direction (y)
+    assert (support.support, kick.support, after.support) == (foot, standing, foot)
+    assert (support.kind, kick.kind, after.kind) == ("kick_support", "kick", "kick_after")
+    sep = 2 * planner.spec.foot_y_m
+    stand = kick.foot_start(standing)
+    np.testing.assert_allclose(
+        pose_relative(stand, support.foot_start(foot)), (0.0, -out * sep, 0.0), atol=1e-12
+    )
+    assert kick.via is not None
+    via = pose_relative(kick.via, stand)
+    np.testing.assert_allclose(via, (k.strike_ahead, out * (sep + k.strike_out), 0.0), atol=1e-12)
+    land = pose_relative(kick.foot_end(foot), stand)
+    np.testing.assert_allclose(land, (k.land_ahead, out * (sep + k.land_out), 0.0), atol=1e-12)
+    t = np.linspace(0.0, kick.period, 4001)
+    _, vel = foot_poses(kick, foot, t)
+    ph1, ph2 = kick.ph_single
+    t_strike = (ph1 + kick.strike_phase * (ph2 - ph1)) * kick.period
+    i = int(np.argmin(np.abs(t - t_strike)))
+    vx, vy = vel[i, 0], vel[i, 1]
+    assert out * vy > 0.1 and abs(vx) < 1e-9  # straight outward, at speed
+    assert np.hypot(vel[:, 0], vel[:, 1]).argmax() == pytest.approx(i, abs=10)
+    np.testing.assert_allclose(
+        pose_relative(after.foot_end(standing), after.foot_end(foot)),
+        (0.0, -out * sep, 0.0),
+        atol=1e-12,
+    )
+    assert k.ball_angle(foot) == pytest.approx(out * np.pi / 2)
+    assert FrontWalkKick().ball_angle(foot) == 0.0
+
+
+def test_the_walk_plays_a_side_kick_and_walks_on(darwin):
+    walk = WalkController(darwin)
+    walk.set_command(0.1, 0.0, 0.0)
+    walk.start()
+    for _ in range(60):
+        walk.step()
+    walk.kick("right", side_walk_kick())
+    kicks = []
+    for _ in range(250):
+        walk.step()
+        current = walk.current()
+        if current is not None and current.step.kind == "kick":
+            kicks.append(current.step)
+    assert kicks and kicks[0].via is not None
+    # the strike point lies outward of the kick foot's start, level with it
+    rel = pose_relative(kicks[0].via, kicks[0].foot_start("right"))
+    assert rel[1] < -0.03 and abs(rel[0]) < 1e-9
+    assert not walk.kicking and walk.active

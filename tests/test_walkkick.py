@@ -4,12 +4,14 @@ controller playing the file's numbers."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 from typing import Any
 
 import pytest
 
 from designer.errors import KickFileError
 from designer.kickfile import FORMAT, FORMAT_V2, dump_kick, kick_schema, load_kick, parse_kick
+from designer.mirror import mirror_kick
 from designer.platform import load_robot
 from designer.validate import validate_kick
 from designer.walk.kick import FrontWalkKick, front_kick_steps
@@ -20,7 +22,8 @@ from designer.walkkick_motion import walk_kick_motion
 
 from .conftest import KICKS
 
-WALK_KICKS = sorted(KICKS.glob("*/walk_front_*.json"))
+WALK_KICKS = sorted(KICKS.glob("*/walk_*.json"))
+SIDE_KICKS = sorted(KICKS.glob("*/walk_side_*.json"))
 
 
 def _doc(name: str = "darwin_op/walk_front_right.json") -> dict[str, Any]:
@@ -38,6 +41,8 @@ def test_shipped_walk_kicks_load_and_round_trip() -> None:
     names = {f"{p.parent.name}/{p.name}" for p in WALK_KICKS}
     assert {"darwin_op/walk_front_right.json", "darwin_op/walk_front_left.json"} <= names
     assert {"op3/walk_front_right.json", "op3/walk_front_left.json"} <= names
+    for robot in ("darwin_op", "op3"):
+        assert {f"{robot}/walk_side_right.json", f"{robot}/walk_side_left.json"} <= names
     for path in WALK_KICKS:
         kick = load_kick(path)
         assert kick.format == FORMAT_V2 and kick.type == "walk_kick" and kick.is_walk_kick
@@ -157,3 +162,87 @@ def test_the_motion_from_standing_plays_the_whole_sequence() -> None:
     assert kinds[i : i + 3] == ["kick_support", "kick", "kick_after"]
     assert motion.q.shape == (len(motion.t), len(robot.joint_names))
     assert motion.reachable.all()
+
+
+@pytest.mark.parametrize("path", SIDE_KICKS, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_side_walk_kick_files_are_the_controllers_side_kick(path: Any) -> None:
+    """A side walk-kick file (kind 'side'): its numbers become the controller's side kick,
+    and back; left and right files are mirror images."""
+    kick = load_kick(path)
+    assert kick.walk is not None and kick.walk.kind == "side"
+    spec = front_walk_kick(kick.walk)
+    assert spec.kind == "side"
+    assert spec.strike_out == kick.walk.kick_step.swing.strike_out > 0.0
+    assert spec.land_out == kick.walk.kick_step.swing.land_out
+    assert spec.support_out == kick.walk.support_step.out
+    assert spec_of(spec) == kick.walk
+    assert kick.kick_foot in path.stem
+    other = path.with_name(path.name.replace(kick.kick_foot, "@")).name.replace(
+        "@", "left" if kick.kick_foot == "right" else "right"
+    )
+    assert mirror_kick(kick).walk == load_kick(path.with_name(other)).walk
+
+
+def test_a_front_file_without_the_side_fields_still_loads() -> None:
+    """Format 2 files written before the side kick (no 'out' offsets) load as front kicks."""
+    doc = _doc()
+    del doc["walk"]["support_step"]["out"]
+    del doc["walk"]["kick_step"]["swing"]["strike_out"]
+    del doc["walk"]["kick_step"]["swing"]["land_out"]
+    del doc["walk"]["kind"]
+    kick = parse_kick(json.dumps(doc))
+    assert kick.walk is not None and kick.walk.kind == "front"
+    assert kick.walk.kick_step.swing.strike_out == 0.0
+
+
+@pytest.mark.parametrize(
+    ("where", "value", "path", "fragment"),
+    [
+        (("kind",), "back", "walk.kind", "'front' or 'side'"),
+        (("kick_step", "swing", "strike_out"), 0.5, "walk.kick_step.swing.strike_out", "0.5"),
+        (("support_step", "out"), "wide", "walk.support_step.out", "valid number"),
+    ],
+)
+def test_bad_side_values_are_named(
+    where: tuple[str, ...], value: object, path: str, fragment: str
+) -> None:
+    doc = _doc("darwin_op/walk_side_right.json")
+    node = doc["walk"]
+    for key in where[:-1]:
+        node = node[key]
+    node[where[-1]] = value
+    problems = _problems(doc)
+    assert any(p == path and fragment in m for p, m in problems), problems
+
+
+def test_validate_checks_the_feet_separation_along_a_side_kick() -> None:
+    kick = load_kick(KICKS / "darwin_op" / "walk_side_right.json")
+    robot = load_robot("darwin_op")
+    assert kick.walk is not None
+    swing = kick.walk.kick_step.swing.model_copy(update={"strike_out": 0.14, "land_out": 0.14})
+    wide = kick.walk.model_copy(
+        update={"kick_step": kick.walk.kick_step.model_copy(update={"swing": swing})}
+    )
+    report = validate_kick(kick.model_copy(update={"walk": wide}), robot)
+    by_path = {p.path: p.message for p in report.errors}
+    assert "walk.kick_step.swing.strike_out" in by_path, report.errors
+    assert "stance_limit_y_m" in by_path["walk.kick_step.swing.strike_out"]
+    assert "walk.kick_step.swing.land_out" in by_path
+
+
+def test_schema_describes_the_side_kick() -> None:
+    defs = kick_schema()["$defs"]
+    kind = defs["WalkKickSpec"]["properties"]["kind"]
+    assert set(kind["enum"]) == {"front", "side"} and "outer edge" in kind["description"]
+    assert "metres" in defs["Swing"]["properties"]["strike_out"]["description"]
+
+
+def test_export_refuses_a_side_walk_kick_naming_play(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from designer.cli import main
+
+    path = KICKS / "darwin_op" / "walk_side_right.json"
+    out = tmp_path / "side.csv"
+    assert main(["export", str(path), "--format", "csv", "-o", str(out)]) == 1
+    assert "kick-designer play" in capsys.readouterr().err and not out.exists()

@@ -38,6 +38,13 @@ at the strike, from the ball's centre, is ``ball_radius − SIDE_STRIKE_DEPTH_M`
 MuJoCo, designer/walk/README.md)."""
 COMMAND_GAIN = 0.8
 """Correcting steps: this fraction of the error is commanded per two steps."""
+SIDE_HOLD_BACK_M = 0.20
+"""A side kick's correcting steps aim this far behind the target (m, along the standing foot)
+until the sideways error is within :data:`SIDE_HOLD_Y_M`: the ball lies beside the kick foot
+at the kick, so walking level with it before the feet are lined up kicks it ahead (op3 dribbled
+the ball 0.6 m and never aligned, approaching from 20°)."""
+SIDE_HOLD_Y_M = 0.03
+"""See :data:`SIDE_HOLD_BACK_M` (m)."""
 
 
 @dataclass(frozen=True)
@@ -220,6 +227,9 @@ class Aligner:
             )
             self.triggered = True
             return Decision(d.error, True, True, d.target)
-        walk.set_command(*correcting_command(d.error, walk.spec.t_step_s))
+        error = d.error
+        if self.kick.kind == "side" and abs(float(error[1])) > SIDE_HOLD_Y_M:
+            error = np.array([min(float(error[0]), float(error[0]) - SIDE_HOLD_BACK_M), *error[1:]])
+        walk.set_command(*correcting_command(error, walk.spec.t_step_s))
         walk.start()
         return d

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .planner import StepPlanner
-from .se2 import pose_global
+from .se2 import pose_global, pose_relative
 from .step import Pose2, Side, Step, other
 
 
@@ -80,15 +80,17 @@ FrontWalkKick = WalkKick
 SIDE_DEFAULTS: dict[str, float | tuple[float, float]] = {
     "support_ahead": 0.0,
     "strike_ahead": 0.0,
-    "strike_out": 0.04,
+    "strike_out": 0.06,
     "land_ahead": 0.0,
-    "land_out": 0.02,
+    "land_out": 0.08,
     "after_ahead": 0.0,
     "support_mod": (0.0, 0.01),
 }
 """The side walk-kick's offsets (fitted in MuJoCo, designer/walk/README.md): the standing foot
-lands beside the kick foot, which swings 0.04 m straight outward to the ball and lands 0.02 m
-out; the close-up step brings the standing foot back beside it."""
+lands beside the kick foot, which swings 0.06 m straight outward to the ball and lands 0.08 m
+out (beyond the strike: a landing short of it brakes and returns the foot faster than it
+struck); the close-up step brings the standing foot back beside it. The kick step's ZMP 1 cm
+outward, as darwin_op's front kick's."""
 
 
 def side_walk_kick(**changes: Any) -> WalkKick:
@@ -133,7 +135,12 @@ def walk_kick_steps(
     steps.append(s1)
     feet[standing] = np.asarray(target)
     # 2. kick step: on the other foot, the kick foot strikes at `via` and lands
-    via = _beside(planner, feet[standing], standing, k.strike_ahead, k.strike_out)
+    x_strike = k.strike_ahead
+    if k.kind == "side":  # straight outward from where the aligned support step left it
+        x_strike += float(pose_relative(feet[kick_foot], feet[standing])[0]) + k.support_ahead
+    via = _beside(planner, feet[standing], standing, x_strike, k.strike_out)
+    if k.kind == "side":  # the outer edge aims the ball: the foot does not turn as it strikes
+        via = (via[0], via[1], float(feet[kick_foot][2]))
     land = _beside(planner, feet[standing], standing, k.land_ahead, k.land_out)
     s2 = planner.step_to(
         standing, feet["left"], feet["right"], s1.torso_end, land,
