@@ -141,6 +141,23 @@ def test_the_shipped_front_walk_kick_meets_the_papers_times() -> None:
     assert r.distance_m is not None and r.distance_m > 0.2
 
 
+# randomised plays that fell before the walk-kick's fixes (issue: 5 falls in 20 at seed 0):
+# (seed, trial): 0/7 on the way (a diagonal approach at the forward and sideways limits at once),
+# 11/3 after the kick (the kick step's ZMP 3 mm inside the sole's outer edge)
+FELL_BEFORE = [(0, 7), (11, 3)]
+
+
+@pytest.mark.parametrize(("seed", "index"), FELL_BEFORE)
+def test_randomised_plays_that_fell_before_now_stand(seed: int, index: int) -> None:
+    from designer.sim.play import trial_setup
+
+    robot = load_robot("darwin_op")
+    bearing, pert = trial_setup(robot, seed, index)
+    r = play(load_kick(WALK_RIGHT), robot, 0.5, bearing, perturbation=pert)
+    assert not r.fell and r.kicked
+    assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
+
+
 def test_play_cli_json_and_refusals(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["play", str(WALK_RIGHT), "--approach", "0.2", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
@@ -180,3 +197,9 @@ def test_work_is_bounded() -> None:
     with pytest.raises(WorkLimitError, match="limit is 400 s") as info:
         play_trials(load_kick(WALK_RIGHT), load_robot("darwin_op"), 500)
     assert info.value.field == "trials"
+
+
+def test_play_timestep_is_checked(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["play", str(WALK_RIGHT), "--timestep", "0.5"]) == 1
+    err = capsys.readouterr().err
+    assert "timestep 0.5 s" in err and "control period" in err

@@ -12,6 +12,7 @@ from designer.walk import StepPlanner, WalkController
 from designer.walk.errors import WalkError
 from designer.walk.kick import FrontWalkKick, front_kick_steps, side_walk_kick, walk_kick_steps
 from designer.walk.se2 import pose_relative
+from designer.walk.step import Side
 from designer.walk.swing import foot_poses
 
 
@@ -115,7 +116,7 @@ def test_side_kick_steps_swing_the_kick_foot_straight_outward(darwin, foot):
     support, kick, after = walk_kick_steps(
         planner, foot, left, right, planner.torso_point(left, right), k
     )
-    standing = "left" if foot == "right" else "right"
+    standing: Side = "left" if foot == "right" else "right"
     out = -1.0 if foot == "right" else 1.0  # the kick foot's outward direction (y)
     assert (support.support, kick.support, after.support) == (foot, standing, foot)
     assert (support.kind, kick.kind, after.kind) == ("kick_support", "kick", "kick_after")
