@@ -174,7 +174,7 @@ def _reach(robot: Robot, side: Side, axis: ArrayLike) -> float:
 
 
 class WalkKickApproach:
-    """A ``walk_kick`` file: the walk with the online-aligned front walk-kick (paper IV)."""
+    """A ``walk_kick`` file: the walk with the online-aligned front or side walk-kick (paper IV)."""
 
     def __init__(self, robot: Robot, kick: Kick, ball_radius: float) -> None:
         from ..walkkick import front_walk_kick
@@ -187,6 +187,7 @@ class WalkKickApproach:
         self.aligner = Aligner(
             self.walk, kick.kick_foot, spec, toe, ball_radius, Tolerance(a.x, a.y, a.yaw)
         )
+        self._direction = spec.ball_angle(kick.kick_foot)
         self._after = False
 
     @property
@@ -203,7 +204,7 @@ class WalkKickApproach:
 
     @property
     def default_direction(self) -> float:
-        return 0.0  # the front walk-kick
+        return self._direction  # 0 for a front walk-kick, sideways for a side walk-kick
 
     @property
     def planned_torso(self) -> FloatArray | None:
