@@ -318,8 +318,9 @@ class RobotView:
         self._xpos[1] = self._xpos[0] - np.array([0.0, 0.0, PARK_DEPTH_M])
         self._xmat[1] = self._xmat[0]
 
-    def show_sample(self, kick: Kick, traj: Trajectory, k: int) -> None:
-        """Robot, COM, ZMP and support polygon at sample ``k``."""
+    def show_sample(self, kick: Kick, traj: Trajectory, k: int, support: str | None = None) -> None:
+        """Robot, COM, ZMP and support polygon at sample ``k`` (``support``: ``double``,
+        ``left`` or ``right``; by default the support of the sample's element)."""
         assert self.robot is not None
         k = int(np.clip(k, 0, len(traj.t) - 1))
         with self.client.atomic():
@@ -328,10 +329,9 @@ class RobotView:
             self.com.position = com
             self.com_ground.position = (com[0], com[1], 0.002)
             self.zmp.position = (traj.zmp[k, 0], traj.zmp[k, 1], 0.003)
-            element = kick.elements[int(traj.element[k])]
-            poly = support_polygon(
-                self.robot, element.support, traj.left_foot[k], traj.right_foot[k]
-            )
+            if support is None:
+                support = kick.elements[int(traj.element[k])].support
+            poly = support_polygon(self.robot, support, traj.left_foot[k], traj.right_foot[k])
             self.polygon.points = closed_loop(poly, POLYGON_SEGMENTS, z=0.001)
 
     def show_path(self, kick: Kick, traj: Trajectory) -> None:
@@ -364,13 +364,21 @@ class RobotView:
         camera.look_at = target
 
     def place_gizmos(self, kick: Kick, element: int) -> None:
-        """Put the gizmos on the element's target poses."""
+        """Put the gizmos on the element's target poses (and show them)."""
         e = kick.elements[element]
         for body in BODIES:
             pos, wxyz = pose_to_viser(e.pose(body).as_tuple())
             g = self._gizmos[body]
             g.position = pos
             g.wxyz = wxyz
+            if not g.visible:
+                g.visible = True
+
+    def hide_gizmos(self) -> None:
+        """Hide the gizmos (a kick without element poses: a walk-kick's step sequence)."""
+        for g in self._gizmos.values():
+            if g.visible:
+                g.visible = False
 
     def gizmo(self, body: str) -> Any:
         return self._gizmos[body]

@@ -10,8 +10,8 @@ the same :class:`~server.store.KickStore` and revision check.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,9 +21,18 @@ from designer.mirror import mirror_kick
 from designer.platform import Robot, load_robot
 from designer.retarget import retarget
 from designer.trajectory import Trajectory, generate
-from designer.validate import Report, check_reach, element_support_polygons, validate_kick
+from designer.validate import (
+    Report,
+    check_reach,
+    element_support_polygons,
+    support_polygon,
+    validate_kick,
+)
 
 from .store import ConflictError, KickStore, NotFoundError, StoreError, check_name
+
+if TYPE_CHECKING:
+    from .editor.walk_preview import WalkKickPreview
 
 UNDO_LIMIT = 100
 
@@ -44,6 +53,9 @@ class Preview:
     kick: Kick
     traj: Trajectory
     report: Report | None = None
+    walk: WalkKickPreview | None = None
+    """A walk-kick file's play from standing (:mod:`server.editor.walk_preview`): ``traj`` is
+    its ``traj``, its "elements" the steps played."""
 
 
 @dataclass
@@ -86,7 +98,7 @@ class EditorSession:
             robots_dir=robots_dir,
             saved_kick=stored.kick,
         )
-        session._preview = Preview(stored.kick, _generate(stored.kick, robot, "cannot open"))
+        session._preview = _preview_of(stored.kick, robot, "cannot open")
         return session
 
     @classmethod
@@ -117,9 +129,9 @@ class EditorSession:
         """The trajectory (and report) of the current kick, computed once per kick."""
         p = self._preview
         if p is None or p.kick is not self.kick:
-            p = Preview(self.kick, generate(self.kick, self.robot))
+            p = _preview_of(self.kick, self.robot, "cannot preview")
         if validate and p.report is None:
-            p = Preview(p.kick, p.traj, validate_kick(p.kick, self.robot, p.traj))
+            p = replace(p, report=validate_kick(p.kick, self.robot, p.traj))
         self._preview = p
         return p
 
@@ -136,8 +148,11 @@ class EditorSession:
         beyond :mod:`designer.limits` is refused (:class:`EditError`) and nothing changes."""
         if kick == self.kick and robot is None:
             return
-        if traj is None:
-            traj = _generate(kick, robot or self.robot, "refused")
+        preview = (
+            Preview(kick, traj)
+            if traj is not None
+            else _preview_of(kick, robot or self.robot, "refused")
+        )
         if coalesce is None or coalesce != self._coalesce or not self._undo:
             self._undo.append((self.kick, self.robot, self.selected))
             del self._undo[:-UNDO_LIMIT]
@@ -146,8 +161,8 @@ class EditorSession:
         self.kick = kick
         if robot is not None:
             self.robot = robot
-        self.selected = min(self.selected, len(kick.elements) - 1)
-        self._preview = Preview(kick, traj)
+        self.selected = max(0, min(self.selected, len(kick.elements) - 1))
+        self._preview = preview
 
     def end_gesture(self) -> None:
         """Close a coalesced gesture (a gizmo drag): the next edit is a new undo step."""
@@ -176,6 +191,36 @@ class EditorSession:
         else:
             raise EditError(f"elements[{element}].{path}: not an editable field")
         self._apply_checked(self._rebuild(doc), element, coalesce)
+
+    def set_walk_field(self, path: str, value: Any, coalesce: Any = None) -> None:
+        """Set ``walk.<path>`` of a walk-kick file's step sequence (``support_step.period``,
+        ``kick_step.swing.height``, ``alignment.yaw``...; m, s, deg as the format says), checked
+        by the format's own rules (the field, the value and the rule named when refused). The
+        robot's checks (reach, joint limits, stance limits along the sequence) are the
+        validation's, as ``kick-designer validate`` runs them: an edit may pass through an
+        invalid state, shown in Check."""
+        if self.kick.walk is None:
+            raise EditError(
+                f"walk.{path}: {self.kick.name} has no step sequence (only walk-kick files of "
+                "format kick-designer.kick/2 do)"
+            )
+        doc = self.kick.model_dump(mode="python")
+        node: Any = doc["walk"]
+        parts = path.split(".")
+        for part in parts[:-1]:
+            node = node.get(part) if isinstance(node, dict) else None
+        leaf = parts[-1]
+        if not isinstance(node, dict) or leaf not in node or isinstance(node[leaf], dict):
+            raise EditError(f"walk.{path}: not an editable field of the step sequence")
+        if isinstance(node[leaf], float):
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                raise EditError(f"walk.{path}: {value!r} is not a number") from None
+            node[leaf] = number
+        else:
+            node[leaf] = value
+        self._replace(self._rebuild(doc), coalesce)
 
     def set_kick_field(self, path: str, value: Any) -> None:
         """Set a top-level field: ``type``, ``kick_foot``, ``description``."""
@@ -305,7 +350,7 @@ class EditorSession:
 
     def _swap(self, kick: Kick, robot: Robot, sel: int) -> None:
         self.kick, self.robot = kick, robot
-        self.selected = min(sel, len(kick.elements) - 1)
+        self.selected = max(0, min(sel, len(kick.elements) - 1))
         self._coalesce = None
 
     def load_bytes(self, data: bytes) -> Report:
@@ -322,9 +367,10 @@ class EditorSession:
             robot = load_robot(kick.robot, self.robots_dir)
         except KickDesignerError as exc:
             raise EditError(f"upload refused: robot: {exc}", [Problem("robot", str(exc))]) from None
-        traj = _generate(kick, robot, "upload refused")
+        preview = _preview_of(kick, robot, "upload refused")
         changed = robot.id != self.robot.id
-        self._replace(kick, robot=robot if changed else None, traj=traj)
+        self._replace(kick, robot=robot if changed else None, traj=preview.traj)
+        self._preview = preview
         self.origin = None
         self.saved_kick = None
         return self._report()
@@ -400,6 +446,21 @@ class EditorSession:
         self._replace(kick.model_copy(update={"name": self.kick.name}))
 
 
+def _preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:
+    """The preview of ``kick``: its generated trajectory, or for a walk-kick file (format 2) its
+    play from standing (:func:`server.editor.walk_preview.walk_kick_preview`); what cannot be
+    previewed is an :class:`EditError` (``refused: <reason>``)."""
+    if not kick.is_walk_kick:
+        return Preview(kick, _generate(kick, robot, refused))
+    from .editor.walk_preview import walk_kick_preview
+
+    try:
+        walk = walk_kick_preview(kick, robot)
+    except KickDesignerError as exc:
+        raise EditError(f"{refused}: walk: {exc}", [Problem("walk", str(exc))]) from None
+    return Preview(kick, walk.traj, walk=walk)
+
+
 def _generate(kick: Kick, robot: Robot, refused: str) -> Trajectory:
     """The kick's trajectory, or :class:`EditError` (``refused: <rule>``) when it exceeds the
     work bounds of :mod:`designer.limits`."""
@@ -431,9 +492,17 @@ def blank_kick(robot: Robot, name: str = "new_kick") -> Kick:
     )
 
 
-def support_bounds(kick: Kick, robot: Robot, traj: Trajectory) -> np.ndarray:
-    """Per-sample bounds (n, 4: x min, x max, y min, y max) of the support polygon, m."""
+def support_bounds(
+    kick: Kick, robot: Robot, traj: Trajectory, walk: WalkKickPreview | None = None
+) -> np.ndarray:
+    """Per-sample bounds (n, 4: x min, x max, y min, y max) of the support polygon, m (a
+    walk-kick's, ``walk``, from the support of each of its samples)."""
     out = np.empty((len(traj.t), 4))
+    if walk is not None:
+        for k in range(len(traj.t)):
+            poly = support_polygon(robot, walk.support_at(k), traj.left_foot[k], traj.right_foot[k])
+            out[k] = [poly[:, 0].min(), poly[:, 0].max(), poly[:, 1].min(), poly[:, 1].max()]
+        return out
     for sel, poly in element_support_polygons(kick, robot, traj):
         out[sel] = [poly[:, 0].min(), poly[:, 0].max(), poly[:, 1].min(), poly[:, 1].max()]
     return out

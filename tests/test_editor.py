@@ -6,6 +6,7 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from designer.kickfile import dump_kick, parse_kick
@@ -324,3 +325,93 @@ def test_simulation_result_reads_as_a_designer_reads_it() -> None:
     assert "the robot stood" in stood and PASS in fall_row and "none" in fall_row
     stats = {"trials": 5, "falls": 0, "distance_m": {"mean": 2.1, "std": 0.15, "n": 5}}
     assert "- distance: 2.10 ± 0.15 m (5 runs)" in markdown(SimOutcome(figures | {"trials": stats}))
+
+
+# ---------------------------------------------------------------------- walk-kick files
+
+
+@pytest.fixture
+def walk_session(store: KickStore) -> EditorSession:
+    return EditorSession.open(store, "darwin_op", "walk_front_right")
+
+
+def test_a_walk_kick_file_opens_with_its_play_from_standing(walk_session: EditorSession) -> None:
+    from designer.walkkick_motion import walk_kick_motion
+
+    s = walk_session
+    p = s.preview()
+    assert s.kick.is_walk_kick and not s.kick.elements and p.walk is not None
+    motion = walk_kick_motion(s.kick, s.robot)
+    # the timeline's joint targets are the walk-kick's motion from standing, sample by sample
+    assert (p.traj.t == motion.t).all() and (p.traj.q == motion.q).all()
+    kinds = [step.kind for step in p.walk.steps]
+    assert kinds[-3:] == ["kick_support", "kick", "kick_after"]
+    assert len(p.traj.boundaries) == len(p.walk.steps) + 1
+    assert set(p.traj.element.tolist()) == set(range(len(p.walk.steps)))
+    # the kick foot swings in the kick step, standing on the other foot
+    kick_step = kinds.index("kick")
+    swing = p.traj.right_foot[p.traj.element == kick_step]
+    assert swing[:, 2].max() > 0.01
+    assert p.walk.support_at(int(np.flatnonzero(p.traj.element == kick_step)[10])) == "left"
+    # the ball lies ahead of the kick foot, where the kick step strikes
+    assert p.walk.ball[0] > p.traj.right_foot[0, 0] + 0.05
+    assert p.report is not None and p.report.ok
+    assert p.report.to_json() == validate_kick(s.kick, s.robot).to_json()  # the CLI's checks
+
+
+def test_a_walk_kick_edit_is_checked_by_the_formats_rules(walk_session: EditorSession) -> None:
+    s = walk_session
+    kick = s.kick
+    with pytest.raises(EditError) as err:
+        s.set_walk_field("kick_step.period", 5.0)
+    assert "walk.kick_step.period" in err.value.message and "5.0" in err.value.message
+    with pytest.raises(EditError) as err:
+        s.set_walk_field("kick_step.swing.wobble", 0.1)
+    assert "not an editable field" in err.value.message
+    with pytest.raises(EditError):
+        s.set_walk_field("support_step.period", "fast")
+    assert s.kick is kick and not s.can_undo
+    before = s.preview().traj.t[-1]
+    s.set_walk_field("kick_step.period", 0.5)  # a longer kick step: the play lasts longer
+    assert s.kick.walk is not None and s.kick.walk.kick_step.period == 0.5
+    assert s.dirty and s.preview().traj.t[-1] == pytest.approx(before + 0.1, abs=0.011)
+    # a lift the hip cannot reach: accepted, and the validation says why, as the CLI does
+    s.set_walk_field("kick_step.swing.height", 0.04)
+    report = s.preview().report
+    assert report is not None and not report.ok
+    assert any(p.path == "walk" and "hip_pitch" in p.message for p in report.errors)
+    assert s.undo() and s.undo()
+    assert s.kick == kick and not s.dirty
+
+
+def test_a_walk_kick_saves_through_the_store(walk_session: EditorSession, store: KickStore) -> None:
+    other = EditorSession.open(store, "darwin_op", "walk_front_right")
+    s = walk_session
+    s.set_walk_field("support_step.ahead", 0.05)
+    rev = s.save(store)
+    assert not s.dirty
+    path = store.path("darwin_op", "walk_front_right")
+    saved = parse_kick(path.read_bytes())
+    assert saved.format == "kick-designer.kick/2" and saved.walk is not None
+    assert saved.walk.support_step.ahead == 0.05 and saved.walk == s.kick.walk
+    assert dump_kick(saved) == path.read_text()  # stable bytes: load → save is the identity
+    other.set_walk_field("close_step.ahead", 0.02)
+    with pytest.raises(ConflictError):
+        other.save(store)  # the other tab read an older revision: refused, nothing written
+    assert store.get("darwin_op", "walk_front_right").revision == rev
+    assert other.dirty and other.kick.walk is not None and other.kick.walk.close_step.ahead == 0.02
+
+
+def test_a_preview_kick_opens_as_its_element_table(store: KickStore) -> None:
+    from server.editor.panels.kick_table import type_note
+    from server.editor.panels.plots import planned
+
+    s = EditorSession.open(store, "darwin_op", "preview_front_right")
+    p = s.preview()
+    assert s.kick.type == "preview" and p.walk is None and len(s.kick.elements) > 1
+    assert p.report is not None and p.report.ok
+    assert "hybrid walk" in type_note(s.kick)
+    plan = planned(p, s.robot)  # the plots' preview COM and reference ZMP
+    assert plan is not None and plan[0] == "preview"
+    assert plan[1].shape == (len(p.traj.t), 2) and plan[2].shape == (len(p.traj.t), 2)
+    assert np.isfinite(plan[1]).all()

@@ -39,7 +39,9 @@ from .panels.kick_table import KickTable
 from .panels.plots import Plots
 from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
+from .panels.walk_steps import WalkSteps
 from .player import Player
+from .walk_preview import step_label
 
 
 class EditorTab:
@@ -67,6 +69,7 @@ class EditorTab:
         with tabs.add_tab("Edit", viser.Icon.PENCIL):
             self.kick_table = KickTable(self)
             self.element = ElementPanel(self)
+            self.walk_steps = WalkSteps(self)
         with tabs.add_tab("Plots", viser.Icon.CHART_LINE):
             self.plots = Plots(self)
         with tabs.add_tab("Check", viser.Icon.CHECKLIST):
@@ -146,16 +149,22 @@ class EditorTab:
         """Regenerate and redraw: plots, robot, markers, path, gizmos, table, fields, the
         simulation panel (marked out of date after an edit) and every field showing the name."""
         s = self.session
-        traj = s.preview(validate=False).traj
+        preview = s.preview(validate=False)
+        traj = preview.traj
         with self.client.atomic():
             self.player.set_range(self.timeline_end(), traj.rate)
             self.plots.update()
             self.view.show_path(s.kick, traj)
-            self.view.place_ball(s.kick, traj)
-            self.view.place_gizmos(s.kick, s.selected)
+            if preview.walk is not None:  # a walk-kick: no element poses to drag
+                self.view.ball.position = preview.walk.ball
+                self.view.hide_gizmos()
+            else:
+                self.view.place_ball(s.kick, traj)
+                self.view.place_gizmos(s.kick, s.selected)
             self.show_time(self.player.t)
             self.kick_table.update()
             self.element.update()
+            self.walk_steps.update()
             self.kick_table.update_kick_fields()
             self.header.update()
             self.simulate.update()
@@ -174,6 +183,8 @@ class EditorTab:
     def select(self, i: int) -> None:
         """Select element ``i`` and move the timeline to its end, where the robot stands in the
         element's target poses: the gizmos sit on the bodies they move."""
+        if not self.session.kick.elements:
+            return  # a walk-kick: its steps are not elements
         self.session.select(i)
         self.player.t = self.element_end(self.session.selected)
         self.refresh()
@@ -194,7 +205,8 @@ class EditorTab:
         """Show time ``t`` (s, up to the timeline's end): the preview at its sample (its last
         after the kick's end) and the simulated robot and ball when shown."""
         s = self.session
-        traj = s.preview(validate=False).traj
+        preview = s.preview(validate=False)
+        traj = preview.traj
         t = float(np.clip(t, 0.0, self.timeline_end()))
         k = int(np.clip(round(t * traj.rate), 0, len(traj.t) - 1))
         o = self.simulate.outcome
@@ -205,10 +217,16 @@ class EditorTab:
             )
         else:
             self.view.show_sim(None, None)
-        self.view.show_sample(s.kick, traj, k)  # the kinematic preview, beside the simulation
         e = int(traj.element[k])
-        label = s.kick.elements[e].label or ""
         after = " (after the kick: the simulated ball rolls on)" if t > traj.t[-1] + 1e-9 else ""
+        if preview.walk is not None:
+            support = preview.walk.support_at(k)
+            self.view.show_sample(s.kick, traj, k, support)
+            step = step_label(preview.walk.steps[e])
+            self.player.show(t, f"t = {t:.2f} s · step **{e}** {step} ({support} support){after}")
+            return
+        self.view.show_sample(s.kick, traj, k)  # the kinematic preview, beside the simulation
+        label = s.kick.elements[e].label or ""
         self.player.show(t, f"t = {t:.2f} s · element **{e}** {label}{after}")
 
     # ------------------------------------------------------------------ session changes

@@ -22,11 +22,18 @@ PROFILES: tuple[Profile, ...] = get_args(Profile)
 
 @dataclass(frozen=True)
 class ElementHandles:
+    folder: viser.GuiFolderHandle
+    """Holds them all (hidden for a kick without elements: a walk-kick's step sequence)."""
     fields: dict[str, Any]
     """By path: ``label``, ``support``, ``duration``, ``profile``, ``<body>.<x|y|z|roll|...>``."""
 
 
 def _build(gui: viser.GuiApi) -> ElementHandles:
+    with gui.add_folder("Selected element") as folder:
+        return ElementHandles(folder=folder, fields=_build_fields(gui))
+
+
+def _build_fields(gui: viser.GuiApi) -> dict[str, Any]:
     fields: dict[str, Any] = {
         "label": gui.add_text("Label", initial_value=""),
         "support": gui.add_dropdown("Support", ("double", "left", "right"), initial_value="double"),
@@ -43,7 +50,7 @@ def _build(gui: viser.GuiApi) -> ElementHandles:
                 fields[f"{body}.{f}"] = gui.add_number(
                     f"{f} ({unit})", initial_value=0.0, step=step
                 )
-    return ElementHandles(fields=fields)
+    return fields
 
 
 class ElementPanel:
@@ -81,6 +88,11 @@ class ElementPanel:
 
     def update(self) -> None:
         s = self.tab.session
+        shown = bool(s.kick.elements)
+        if self.h.folder.visible != shown:
+            self.h.folder.visible = shown
+        if not shown:
+            return
         e = s.kick.elements[s.selected]
         f = self.h.fields
         f["label"].value = e.label

@@ -80,11 +80,14 @@ class Header:
         s = self.tab.session
         report = report if report is not None else s.preview(validate=False).report
         rev = s.origin.revision if s.origin else "not saved"
+        duration = s.kick.duration
+        if s.kick.is_walk_kick:  # its steps from standing, as the timeline plays them
+            duration = float(s.preview(validate=False).traj.t[-1])
         dirty = f" · **{UNSAVED_TEXT}**" if s.dirty else ""
         state = ""
         if report is not None:
             state = " · valid" if report.ok else f" · **{count(len(report.errors), 'error')}**"
         self.h.status.content = (
             f"**{s.robot.id} / {s.kick.name}** ({s.kick.type}, {s.kick.kick_foot} foot, "
-            f"{s.kick.duration:.2f} s) · revision `{rev}`{dirty}{state}"
+            f"{duration:.2f} s) · revision `{rev}`{dirty}{state}"
         )

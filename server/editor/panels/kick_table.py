@@ -11,6 +11,8 @@ import numpy as np
 import viser
 
 from designer.errors import Problem
+from designer.kickfile import Kick
+from designer.playable import not_playable
 
 from ..common import pick, short
 
@@ -37,6 +39,7 @@ ELEMENT_OPS: tuple[ElementOp, ...] = get_args(ElementOp)
 class KickTableHandles:
     kick_type: viser.GuiDropdownHandle[str]
     kick_foot: viser.GuiDropdownHandle[str]
+    note: viser.GuiMarkdownHandle
     rows_folder: viser.GuiFolderHandle
     legend: viser.GuiMarkdownHandle
     element_pick: viser.GuiDropdownHandle[str]
@@ -56,6 +59,7 @@ class KickTable:
                 "Kick type", ("stationary", "walk_kick", "preview"), initial_value=k.type
             ),
             kick_foot=gui.add_dropdown("Kick foot", ("left", "right"), initial_value=k.kick_foot),
+            note=gui.add_markdown(""),
             rows_folder=(folder := gui.add_folder("Elements")),
             legend=_in(folder, lambda: gui.add_markdown(LEGEND)),
             element_pick=gui.add_dropdown("Element", ("0",), initial_value="0"),
@@ -128,6 +132,9 @@ class KickTable:
         k = self.tab.session.kick
         self.h.kick_type.value = k.type
         self.h.kick_foot.value = k.kick_foot
+        note = type_note(k)
+        if self.h.note.content != note:
+            self.h.note.content = note
 
     def update(self, problems: list[Problem] | None = None) -> None:
         """Redraw the rows (``problems``: the latest validation's, for the ``!`` column; kept
@@ -135,6 +142,12 @@ class KickTable:
         s = self.tab.session
         if problems is not None:
             self._problems = (s.kick, problems)
+        table = bool(s.kick.elements)  # a walk-kick file has its steps instead (WalkSteps)
+        for handle in (self.h.rows_folder, self.h.element_pick, self.h.ops):
+            if handle.visible != table:
+                handle.visible = table
+        if not table:
+            return
         known = self._problems[1] if self._problems[0] == s.kick else []
         counts: dict[int, int] = {}
         for p in known:
@@ -160,6 +173,27 @@ class KickTable:
         if tuple(self.h.element_pick.options) != options:
             self.h.element_pick.options = options
         self.h.element_pick.value = options[s.selected]
+
+
+def type_note(kick: Kick) -> str:
+    """What the editor does with ``kick``'s type, and where it is played."""
+    if kick.is_walk_kick:
+        return (
+            "*A walk-kick (format 2): its step sequence is played inside the walk. The timeline "
+            "plays the walk controller's joint targets from a standing start "
+            "(`designer.walkkick_motion`); Simulate runs `play` in MuJoCo.*"
+        )
+    problem = not_playable(kick)
+    if problem is not None:
+        return f"*{problem.message}*"
+    if kick.type == "preview":
+        return (
+            "*A preview kick: its elements are played by the hybrid walk controller from the "
+            "walk (walk → ZMP preview → walk, paper V.D: `kick-designer walk --preview-kick TIME "
+            "FILE`); the timeline plays them standing from the stance, and Check applies the "
+            "preview COM rule. Simulate plays stationary kicks only.*"
+        )
+    return ""
 
 
 def _in(folder: viser.GuiFolderHandle, make: Callable[[], _H]) -> _H:

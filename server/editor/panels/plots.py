@@ -1,5 +1,11 @@
 """The Plots tab: COM and ZMP against the support polygon's bounds (x forward, y left; m) and
-one leg joint's angle against its limits (degrees), over the kick's time (s)."""
+one leg joint's angle against its limits (degrees), over the kick's time (s).
+
+Beside the full-body COM and its cart-table ZMP, a kick played from the walk shows its
+controller's plan (dashed): a walk-kick file the walk's analytic COM and reference ZMP (paper eqs.
+3-4), a ``preview`` kick the preview COM and the reference ZMP of the ZMP preview sub-controller
+played standing (:func:`designer.preview_validate.standing_preview`, what Check's preview rule
+judges; the paper's Figure 6 in the walk is ``kick-designer walk --preview-kick ... --plot``)."""
 
 from __future__ import annotations
 
@@ -10,7 +16,13 @@ import numpy as np
 import viser
 from viser import uplot
 
-from ...session import support_bounds
+from designer.errors import KickDesignerError
+from designer.frames import FloatArray
+from designer.kickfile import Kick
+from designer.platform import Robot
+from designer.preview_validate import standing_preview
+
+from ...session import Preview, support_bounds
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -31,15 +43,49 @@ def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
     return tuple(out)
 
 
+def _com_zmp_series(axis: str, plan: str | None) -> tuple[uplot.Series, ...]:
+    """The COM/ZMP plot's series; with ``plan`` (its name: ``walk``, ``preview``) the plan's
+    COM and reference ZMP too."""
+    extra = (
+        ((f"{plan} COM {axis}", "#8040c0", True), (f"reference ZMP {axis}", "#108030", True))
+        if plan
+        else ()
+    )
+    return _series(
+        (f"COM {axis}", "#d0309f", False),
+        (f"ZMP {axis}", "#20a050", False),
+        (f"support {axis} min", "#888888", True),
+        (f"support {axis} max", "#888888", True),
+        *extra,
+    )
+
+
+def planned(preview: Preview, robot: Robot) -> tuple[str, FloatArray, FloatArray] | None:
+    """(name, COM (n, 2), reference ZMP (n, 2)) of the plan the kick's controller follows, at
+    the preview's samples (m, stance frame), or None (a stationary kick; a preview kick whose
+    plan cannot be made: Check says why)."""
+    if preview.walk is not None:
+        return "walk", preview.walk.planned_com, preview.walk.reference_zmp
+    if preview.kick.type != "preview":
+        return None
+    try:
+        run, lead = standing_preview(preview.kick, robot, preview.traj)
+    except KickDesignerError:
+        return None
+    n = len(preview.traj.t)
+    com = run.state[lead : lead + n, 0, :]
+    ref = run.reference[lead : lead + n]
+    if len(com) < n:  # hold the last sample to the trajectory's end
+        pad = n - len(com)
+        com = np.concatenate([com, np.repeat(com[-1:], pad, axis=0)])
+        ref = np.concatenate([ref, np.repeat(ref[-1:], pad, axis=0)])
+    return "preview", com, ref
+
+
 def _com_zmp_plot(gui: viser.GuiApi, axis: str, direction: str) -> viser.GuiUplotHandle:
     return gui.add_uplot(
         tuple(np.zeros(2) for _ in range(5)),
-        _series(
-            (f"COM {axis}", "#d0309f", False),
-            (f"ZMP {axis}", "#20a050", False),
-            (f"support {axis} min", "#888888", True),
-            (f"support {axis} max", "#888888", True),
-        ),
+        _com_zmp_series(axis, None),
         title=f"COM and ZMP, {axis} (m) — {direction}",
         scales=_X_SCALE,
         axes=({"label": "t (s)"}, {"label": "m"}),
@@ -80,6 +126,7 @@ class Plots:
             ),
         )
         self.h.joint.on_update(tab.guard(lambda _: self.update_joint()))
+        self._plan: tuple[Kick | None, tuple[str, FloatArray, FloatArray] | None] = (None, None)
 
     def _joint_names(self) -> tuple[str, ...]:
         legs = self.tab.session.robot.spec.legs
@@ -99,11 +146,22 @@ class Plots:
 
     def update(self) -> None:
         s = self.tab.session
-        traj = s.preview(validate=False).traj
-        b = support_bounds(s.kick, s.robot, traj)
+        preview = s.preview(validate=False)
+        traj = preview.traj
+        b = support_bounds(s.kick, s.robot, traj, preview.walk)
         t = traj.t
-        self.h.x.data = (t, traj.com[:, 0], traj.zmp[:, 0], b[:, 0], b[:, 1])
-        self.h.y.data = (t, traj.com[:, 1], traj.zmp[:, 1], b[:, 2], b[:, 3])
+        if self._plan[0] is not s.kick:
+            self._plan = (s.kick, planned(preview, s.robot))
+        plan = self._plan[1]
+        for axis, handle, lo in (("x", self.h.x, 0), ("y", self.h.y, 2)):
+            a = 0 if axis == "x" else 1
+            data = [t, traj.com[:, a], traj.zmp[:, a], b[:, lo], b[:, lo + 1]]
+            if plan is not None:
+                data += [plan[1][:, a], plan[2][:, a]]
+            series = _com_zmp_series(axis, plan[0] if plan is not None else None)
+            if tuple(handle.series) != series:
+                handle.series = series
+            handle.data = tuple(data)
         self.update_joint()
 
     def update_joint(self) -> None:

@@ -1,6 +1,8 @@
 """The Simulate tab: simulate the kick in MuJoCo (and randomised trials) in a worker thread,
 within the server's compute slots and work limits, then play the simulated robot and ball back
-beside the preview."""
+beside the preview. A walk-kick file is played as ``kick-designer play`` plays it
+(:func:`designer.sim.play.play`: from 0.5 m before the ball, walk to it, align, kick inside the
+walk; randomised trials with Trials > 1) and its figures shown."""
 
 from __future__ import annotations
 
@@ -12,7 +14,16 @@ import numpy as np
 import viser
 
 from designer.errors import KickDesignerError
+from designer.limits import check_simulation
 from designer.playable import check_playable
+from designer.sim.play import (
+    PLAY_SECONDS,
+    PlayResult,
+    check_play_kick,
+    play,
+    play_trials,
+    summarize,
+)
 
 from ... import simulation
 from ..common import short
@@ -91,6 +102,9 @@ class Simulate:
         kick, robot = tab.session.kick, tab.session.robot
         trials = int(h.trials.value)
         seed = int(h.seed.value)
+        if kick.is_walk_kick:
+            self._start_play(trials, seed)
+            return
         check_playable(kick)  # refusals are shown by the caller (tab.guard)
         simulation.check_work(kick, trials)
         jobs = tab.ctx.jobs
@@ -139,8 +153,98 @@ class Simulate:
         self.thread = threading.Thread(target=work, daemon=True)
         self.thread.start()
 
+    def _start_play(self, trials: int, seed: int) -> None:
+        """Play the walk-kick file in MuJoCo (``play``: approach, alignment, kick) in a worker
+        thread within one compute slot; ``trials`` > 1 runs that many randomised plays."""
+        tab = self.tab
+        h = self.h
+        kick, robot = tab.session.kick, tab.session.robot
+        check_play_kick(kick, robot)
+        check_simulation(PLAY_SECONDS, trials, "trials")
+        jobs = tab.ctx.jobs
+        if not jobs.try_acquire():
+            tab.say(
+                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
+                "try again in a moment",
+                True,
+            )
+            return
+        h.progress.value = 0.0
+        h.progress.visible = True
+        h.run.disabled = True
+        h.result.content = (
+            f"playing {kick.name} ({trials} play(s)): walking to the ball 0.5 m ahead, "
+            "aligning, kicking…"
+        )
+
+        def work() -> None:
+            try:
+                if trials == 1:
+                    text = play_markdown(play(kick, robot, DEFAULT_APPROACH_M))
+                else:
+                    results = play_trials(kick, robot, trials, DEFAULT_APPROACH_M, seed, jobs=1)
+                    text = play_trials_markdown(summarize(results), seed)
+            except Exception as exc:  # shown in the panel: the tab goes on either way
+                why = str(exc) if isinstance(exc, KickDesignerError) else type(exc).__name__
+                text = f"**play failed:** {short(why, 300)}"
+            finally:
+                jobs.release()
+            with tab.lock:
+                h.result.content = text
+                h.run.disabled = False
+                h.progress.value = 100.0
+                h.progress.visible = False
+
+        self.thread = threading.Thread(target=work, daemon=True)
+        self.thread.start()
+
     def _on_show(self, event: Any) -> None:
         if event.client is None:
             return
         self.show = bool(event.target.value) and self.outcome is not None
         self.tab.refresh(validate=False)
+
+
+DEFAULT_APPROACH_M = 0.5
+"""Where ``play`` puts the ball: this far ahead of the feet (the paper's approach)."""
+
+
+def _fmt(value: object, unit: str, digits: int = 2) -> str:
+    return f"{value:.{digits}f} {unit}" if isinstance(value, float) else "—"
+
+
+def play_markdown(r: PlayResult) -> str:
+    """One play's figures as a designer reads them (m, deg, s)."""
+    verdict = "**fell**" if r.fell else ("kicked" if r.kicked else "**never met the ball**")
+    return "\n".join(
+        [
+            f"**Play** ({r.approach_m:.2f} m approach at {r.bearing_deg:+.0f}°): {verdict}",
+            f"- ball distance: {_fmt(r.distance_m, 'm')}, direction "
+            f"{_fmt(r.direction_deg, '°', 1)} from the intended",
+            f"- aligned after {_fmt(r.align_time_s, 's')} of walking",
+            f"- start time (aligned → foot meets ball): {_fmt(r.start_time_s, 's')}",
+            f"- total time (aligned → walking after the ball): {_fmt(r.total_time_s, 's')}",
+        ]
+    )
+
+
+def play_trials_markdown(doc: dict[str, Any], seed: int) -> str:
+    """The figures of randomised plays (``summarize``'s document): mean ± std."""
+
+    def ms(key: str, unit: str) -> str:
+        st = doc[key]
+        assert isinstance(st, dict)
+        if st.get("mean") is None:
+            return "—"
+        return f"{st['mean']:.2f} ± {st['std']:.2f} {unit} (n = {st['n']})"
+
+    return "\n".join(
+        [
+            f"**{doc['trials']} randomised plays** (seed {seed}): {doc['kicked']} kicked, "
+            f"{doc['falls']} fell",
+            f"- ball distance: {ms('distance_m', 'm')}",
+            f"- direction: {ms('direction_deg', '°')}",
+            f"- start time: {ms('start_time_s', 's')}",
+            f"- total time: {ms('total_time_s', 's')}",
+        ]
+    )
