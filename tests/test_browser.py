@@ -529,3 +529,50 @@ def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) 
     except AssertionError as exc:
         seen = [in_view(camera, p) for p in points]
         raise AssertionError(f"{seen}: camera {camera.position} {camera.wxyz}") from exc
+
+
+def open_path(designer: Any, page: Any, path: str) -> Any:
+    """Open the editor at ``path`` (``/kick/<robot>/<name>``) and return its tab."""
+    from urllib.parse import urlsplit, urlunsplit
+
+    before = set(designer.context.tabs)
+    page.goto(urlunsplit(urlsplit(designer.editor_url)._replace(path=path)))
+    new = wait_for(lambda: set(designer.context.tabs) - before, "the editor tab to connect")
+    return designer.context.tabs[next(iter(new))]
+
+
+def test_a_walk_kick_file_opens_with_its_steps_edits_and_saves(designer: Any, page: Any) -> None:
+    tab = open_path(designer, page, "/kick/darwin_op/walk_front_right")
+    page.get_by_text("darwin_op / walk_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    assert tab.session.kick.name == "walk_front_right" and not tab.last_message
+    # the step table: the steps the walk plays from standing, the kick step among them
+    page.get_by_role("button", name=re.compile(r"^\d · kick step · left · 0\.40 s")).wait_for(
+        timeout=30000
+    )
+    end = tab.player.h.scrubber.max
+    assert end == pytest.approx(float(tab.session.preview(validate=False).traj.t[-1]))
+    # an edit of the kick step's period: the play from standing is longer by as much
+    set_number(page, "period (s)", 0.5, nth=1)  # the support step's is the first
+    wait_for(
+        lambda: tab.session.kick.walk is not None and tab.session.kick.walk.kick_step.period == 0.5,
+        "the period edit",
+    )
+    wait_for(lambda: tab.player.h.scrubber.max > end + 0.05, "the timeline to follow")
+    page.get_by_role("button", name=re.compile(r"kick step · left · 0\.50 s")).wait_for(
+        timeout=30000
+    )
+    # a value the format refuses: the field, the value and the rule are shown; nothing changes
+    set_number(page, "period (s)", 5.0, nth=1)
+    page.get_by_text(re.compile(r"walk\.kick_step\.period: 5\.0 s breaks the rule")).first.wait_for(
+        timeout=30000
+    )
+    assert tab.session.kick.walk.kick_step.period == 0.5  # type: ignore[union-attr]
+    page.get_by_role("button", name="Save", exact=True).first.click()
+    path = designer.kicks_dir / "darwin_op" / "walk_front_right.json"
+
+    def saved_period() -> float | None:
+        walk = parse_kick(path.read_bytes()).walk
+        return walk.kick_step.period if walk is not None else None
+
+    wait_for(lambda: saved_period() == 0.5, "the saved file")
+    assert not tab.session.dirty

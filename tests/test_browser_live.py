@@ -1,5 +1,6 @@
 """The Live tab in Chromium: the W key drives the robot forward in the server's simulation;
-a click on the ground places the ball; a walk-kick's result is shown as the ball comes to rest.
+a click on the ground places the ball; a walk-kick file picked from the library is aligned to
+the ball (the robot walks there) and kicked, its result shown as the ball comes to rest.
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
     wait_for(lambda: designer.context.jobs.running == 0, "the slot to be given back")
 
 
-def test_click_places_ball_and_walk_kick_shows_result(designer: Any, page: Any) -> None:
+def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, page: Any) -> None:
     tab = go_live(designer, page)
     try:
         ball0 = tab.live.sim.state().ball.copy()
@@ -60,13 +61,25 @@ def test_click_places_ball_and_walk_kick_shows_result(designer: Any, page: Any) 
             return bool(abs(tab.live.sim.state().ball[0] - ball0[0]) > 0.5)
 
         wait_for(click_moves_ball, "a click on the ground to place the ball", 120)
-        page.get_by_role("button", name="Kick right").click(timeout=60000)
-        text = page.get_by_text(re.compile(r"right walk-kick: ball rolled")).first
+        ball = tab.live.sim.state().ball.copy()
+        # the picker lists the library's walk-kick files of the robot
+        picker = page.get_by_label("Walk-kick", exact=True)
+        picker.click()
+        page.get_by_role("option", name="walk_front_left").click()
+        wait_for(lambda: tab.live.h.kick_file.value == "walk_front_left", "the kick picked")
+        assert set(tab.live.h.kick_file.options) >= {"walk_front_left", "walk_front_right"}
+        page.get_by_role("button", name="Kick the ball").click(timeout=60000)
+        wait_for(lambda: tab.live.sim.state().aligning == "walk_front_left", "the alignment")
+        text = page.get_by_text(re.compile(r"walk_front_left: ball rolled")).first
         text.wait_for(timeout=240000)
         metres = float(re.search(r"([0-9.]+) m", text.inner_text()).group(1))  # type: ignore[union-attr]
+        assert "aligned after" in text.inner_text()
         k = tab.live.sim.kick_outcome
-        assert k is not None and k.done and k.distance_m > 0.05
-        assert metres == round(k.distance_m, 2)
+        assert k is not None and k.done and k.kick == "walk_front_left" and not k.failed
+        assert k.distance_m > 0.05 and metres == round(k.distance_m, 2)
+        # the robot walked to the ball where the click put it, and kicked it from there
+        assert k.start[0] == pytest.approx(ball[0], abs=0.01)
+        assert k.start[1] == pytest.approx(ball[1], abs=0.01)
     finally:
         page.get_by_role("button", name="Pause live").click()
         wait_for(lambda: not tab.live.running.is_set(), "pause")

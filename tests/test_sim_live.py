@@ -7,9 +7,12 @@ import math
 
 import pytest
 
+from designer.kickfile import load_kick
 from designer.platform import load_robot
-from designer.sim.live import LiveWalk, has_walk
+from designer.sim.live import LiveKickError, LiveWalk, has_walk
 from designer.walk.errors import WalkCommandError
+
+from .conftest import KICKS
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +49,7 @@ def test_walk_kick_moves_the_ball_and_reports_it(live: LiveWalk) -> None:
     live.set_command(0.1, 0.0, 0.0)
     live.step(0.25)
     live.step(0.25)
-    live.kick("right")
+    live.kick_in_place("right")
     for _ in range(80):
         live.step(0.25)
         if live.kick_outcome is not None and live.kick_outcome.done:
@@ -79,3 +82,61 @@ def test_only_walking_platforms_go_live() -> None:
     assert not has_walk(load_robot("nao"))
     with pytest.raises(WalkCommandError, match="nao: has no walk"):
         LiveWalk(load_robot("nao"))
+
+
+def run_kick(live: LiveWalk, seconds: float = 40.0) -> None:
+    for _ in range(round(seconds / 0.25)):
+        live.step(0.25)
+        if live.kick_outcome is not None and live.kick_outcome.done:
+            return
+
+
+@pytest.mark.parametrize(
+    ("name", "ball"), [("walk_front_right", (0.5, 0.1)), ("walk_front_left", (0.0, 0.6))]
+)
+def test_a_library_walk_kick_walks_to_the_ball_aligns_and_kicks_it_on(
+    live: LiveWalk, name: str, ball: tuple[float, float]
+) -> None:
+    live.reset()
+    kick = load_kick(KICKS / "darwin_op" / f"{name}.json")
+    live.place_ball(ball)
+    live.kick(kick)
+    live.step(0.25)
+    s = live.state()
+    assert s.aligning == name and s.kicking and s.align_error is not None
+    run_kick(live)
+    k = live.kick_outcome
+    assert k is not None and k.done and not k.failed and not k.timed_out and not live.fell
+    assert k.kick == name and k.foot == kick.kick_foot
+    # kicked from where the user put it (not moved to the foot), on along the robot→ball line
+    assert k.start[:2] == pytest.approx(ball, abs=0.005)
+    assert k.distance_m > 0.2 and abs(k.direction_deg) < 15.0
+    bearing = math.degrees(math.atan2(ball[1], ball[0]))
+    travel = math.degrees(math.atan2(k.end[1] - k.start[1], k.end[0] - k.start[0]))
+    assert abs(travel - bearing) < 20.0
+    # the robot aligned first (it had to walk there) and met the ball within play's bar
+    assert k.align_time_s is not None and k.align_time_s > 1.0
+    assert k.start_time_s is not None and k.start_time_s < 1.0
+    assert not live.state().kicking and live.state().aligning == ""
+
+
+def test_a_live_kick_refuses_what_it_cannot_play(live: LiveWalk) -> None:
+    live.reset()
+    with pytest.raises(LiveKickError, match="front_right: type 'stationary'"):
+        live.kick(load_kick(KICKS / "darwin_op" / "front_right.json"))
+    with pytest.raises(LiveKickError, match="op3 kick"):
+        live.kick(load_kick(KICKS / "op3" / "walk_front_right.json"))
+    live.place_ball((5.0, 0.0))
+    with pytest.raises(LiveKickError, match=r"the ball lies 5\.0 m .* within 3 m"):
+        live.kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"))
+
+
+def test_a_new_command_cancels_an_alignment_and_it_is_reported(live: LiveWalk) -> None:
+    live.reset()
+    live.place_ball((0.8, -0.3))
+    live.kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"))
+    live.step(0.25)
+    live.set_command(0.0, 0.0, 0.5)
+    k = live.kick_outcome
+    assert k is not None and k.done and k.failed == "cancelled by a new command"
+    assert k.distance_m == 0.0 and not live.state().aligning

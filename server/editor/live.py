@@ -12,10 +12,17 @@ batch at ``FRAME_HZ``.
 Drive: the vx, vy, vyaw sliders (within the platform's [walk] limits) or the keys (the page's
 :data:`LIVE_KEYS_SCRIPT` clicks the W/A/S/D/Q/E/X buttons while the Live tab is shown: W/S
 forward/back, A/D left/right, Q/E turn left/right, each press a quarter of the limit; X stops).
-Clicking the ground places the ball there; Kick left / Kick right trigger the controller's front
-walk-kick (it cannot steer to the ball yet: the ball is put where the kick step meets it, see
-:mod:`designer.sim.live`), and each kick's result (ball distance and direction) is listed as it
-comes to rest. Only platforms with a walk (darwin_op, op3) can go live; others get a message.
+Clicking the ground places the ball there. The kick picker lists the robot's walk-kick files
+in the library (type ``walk_kick``, format 2: front and side, left and right, whatever the store
+holds; read again at each Start and robot change), and *Kick the ball* plays the one picked at
+the ball where it lies, as ``play`` does: the robot walks to it and aligns within the file's
+tolerances (:class:`designer.walk.align.Aligner`), then kicks inside the walk and walks on at
+the command (:meth:`designer.sim.live.LiveWalk.kick`). Each kick's result (ball distance and
+direction, alignment and start times, or why nothing was kicked) is listed as the ball comes to
+rest. The rolling plots show the last ``PLOT_SECONDS`` of the COM and the measured ZMP (centre
+of pressure) against the support polygon's bounds, relative to the torso (x forward, y left, m),
+updated ``PLOT_HZ`` times a second. Only platforms with a walk (darwin_op, op3) can go live;
+others get a message.
 """
 
 from __future__ import annotations
@@ -29,11 +36,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import viser
+from viser import uplot
 
+from designer.errors import KickDesignerError
+from designer.kickfile import Kick
 from designer.sim.live import LiveState, LiveWalk, has_walk
-from designer.walk.step import Side
 
 from ..scene import POLYGON_SEGMENTS, closed_loop
+from ..store import StoreError
 
 if TYPE_CHECKING:
     from .tab import EditorTab
@@ -44,6 +54,11 @@ KEY_FRACTION = 0.25
 """One key press changes its velocity by this fraction of the platform's limit."""
 KEYS = ("W", "A", "S", "D", "Q", "E", "X")
 MAX_KICKS_SHOWN = 8
+PLOT_SECONDS = 5.0
+"""The rolling plots show this much of the latest simulated time, s."""
+PLOT_HZ = 4.0
+"""Rolling plot updates a second (each sends the plotted window)."""
+NO_KICKS = "(no walk-kick files)"
 
 LIVE_KEYS_SCRIPT = """<script>(() => {
   const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
@@ -74,9 +89,47 @@ class LiveHandles:
     vy: viser.GuiSliderHandle[float]
     vyaw: viser.GuiSliderHandle[float]
     keys: viser.GuiButtonGroupHandle
-    kick: viser.GuiButtonGroupHandle
+    kick_file: viser.GuiDropdownHandle[str]
+    kick: viser.GuiButtonHandle
     readout: viser.GuiMarkdownHandle
     kicks: viser.GuiMarkdownHandle
+    plot_x: viser.GuiUplotHandle
+    plot_y: viser.GuiUplotHandle
+
+
+def _rolling_plot(gui: viser.GuiApi, axis: str, direction: str) -> viser.GuiUplotHandle:
+    series: tuple[uplot.Series, ...] = (
+        {"label": "t (s)"},
+        {"label": f"COM {axis}", "stroke": "#d0309f", "width": 2},
+        {"label": f"ZMP {axis}", "stroke": "#20a050", "width": 2},
+        {"label": f"support {axis} min", "stroke": "#888888", "width": 1, "dash": (6.0, 4.0)},
+        {"label": f"support {axis} max", "stroke": "#888888", "width": 1, "dash": (6.0, 4.0)},
+    )
+    return gui.add_uplot(
+        tuple(np.zeros(2) for _ in range(5)),
+        series,
+        title=f"Live COM and ZMP, {axis} (m, from the torso) — {direction}",
+        scales={"x": {"time": False, "auto": True}},
+        axes=({"label": "t (s)"}, {"label": "m"}),
+        aspect=2.0,
+    )
+
+
+def torso_frame(s: LiveState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The COM (2,), the measured ZMP (2,; NaN when no foot bears weight) and the support
+    polygon's bounds (4: x min, x max, y min, y max; NaN when no foot is down) of ``s``
+    relative to the torso (x forward along its heading, y left), m."""
+    c, si = math.cos(s.torso[2]), math.sin(s.torso[2])
+    rot = np.array([[c, si], [-si, c]])  # world → torso heading
+    origin = np.array(s.torso[:2])
+    com = rot @ (np.asarray(s.com[:2]) - origin)
+    zmp = rot @ (np.asarray(s.zmp) - origin) if np.isfinite(s.zmp).all() else np.full(2, np.nan)
+    if len(s.support):
+        pts = (np.asarray(s.support) - origin) @ rot.T
+        bounds = np.array([pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max()])
+    else:
+        bounds = np.full(4, np.nan)
+    return com, zmp, bounds
 
 
 class LivePanel:
@@ -105,9 +158,12 @@ class LivePanel:
             vy=gui.add_slider("vy (m/s)", min=lo[1], max=hi[1], step=0.005, initial_value=0.0),
             vyaw=gui.add_slider("vyaw (rad/s)", min=lo[2], max=hi[2], step=0.01, initial_value=0.0),
             keys=gui.add_button_group("Keys", KEYS),
-            kick=gui.add_button_group("Walk-kick", ("Kick left", "Kick right")),
+            kick_file=gui.add_dropdown("Walk-kick", (NO_KICKS,), initial_value=NO_KICKS),
+            kick=gui.add_button("Kick the ball", icon=viser.Icon.BALL_FOOTBALL),
             readout=gui.add_markdown(""),
             kicks=gui.add_markdown(""),
+            plot_x=_rolling_plot(gui, "x", "forward"),
+            plot_y=_rolling_plot(gui, "y", "left"),
         )
         h = self.h
         h.start.on_click(tab.guard(lambda _: self.start()))
@@ -116,9 +172,11 @@ class LivePanel:
         for s in (h.vx, h.vy, h.vyaw):
             s.on_update(tab.guard(self._on_slider))
         h.keys.on_click(tab.guard(lambda e: self.key(str(e.target.value))))
-        h.kick.on_click(
-            tab.guard(lambda e: self.kick("left" if "left" in e.target.value else "right"))
-        )
+        h.kick.on_click(tab.guard(lambda _: self.kick(str(self.h.kick_file.value))))
+        self._trace: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
+        """(t, COM, ZMP, support bounds) per frame, torso frame (:func:`torso_frame`)."""
+        self._last_plot = -math.inf
+        self.refresh_kicks()
         self._show_status()
 
     # ------------------------------------------------------------------ helpers
@@ -145,6 +203,33 @@ class LivePanel:
             text = "Start walks the robot in MuJoCo in real time (one compute slot)."
         self.h.status.content = text + (f"\n\n{extra}" if extra else "")
 
+    def library_kicks(self) -> dict[str, Kick]:
+        """The robot's walk-kick files in the store (type ``walk_kick`` with a step sequence),
+        by name; files the store cannot read are left out."""
+        store = self.tab.ctx.store
+        robot = self.tab.session.robot.id
+        out: dict[str, Kick] = {}
+        for name in store.names(robot):
+            try:
+                kick = store.get(robot, name).kick
+            except (StoreError, KickDesignerError):
+                continue
+            if kick.is_walk_kick:
+                out[name] = kick
+        return out
+
+    def refresh_kicks(self) -> None:
+        """The kick picker lists the library's walk-kick files for the robot (the one picked
+        kept when it is still there, else the first right-foot front kick, else the first)."""
+        names = tuple(self.library_kicks()) or (NO_KICKS,)
+        picked = self.h.kick_file.value
+        if tuple(self.h.kick_file.options) != names:
+            self.h.kick_file.options = names
+        if picked not in names:
+            front = [n for n in names if "front" in n and "right" in n]
+            picked = front[0] if front else names[0]
+        self.h.kick_file.value = picked
+
     def _ensure_sim(self) -> LiveWalk:
         robot = self.tab.session.robot
         if self.sim is None or self.sim.robot is not robot:
@@ -163,6 +248,7 @@ class LivePanel:
             self._show_status()
             self.tab.say(f"{robot.id} has no walk: only darwin_op and op3 walk live", error=True)
             return
+        self.refresh_kicks()
         jobs = self.tab.ctx.jobs
         if not jobs.try_acquire():
             msg = (
@@ -216,6 +302,7 @@ class LivePanel:
                 s.value = 0.0
             state = self._ensure_sim().state()
         self.h.kicks.content = ""
+        self._trace.clear()
         self._draw(state)
 
     def close(self) -> None:
@@ -232,6 +319,8 @@ class LivePanel:
         for k, s in enumerate((self.h.vx, self.h.vy, self.h.vyaw)):
             s.value = 0.0
             s.min, s.max = float(lo[k]), float(hi[k])
+        self._trace.clear()
+        self.refresh_kicks()
         self._show_status()
 
     def _on_slider(self, event: Any) -> None:
@@ -266,15 +355,32 @@ class LivePanel:
             if self.sim is not None:
                 self._set_command()
 
-    def kick(self, foot: Side) -> None:
-        """A front walk-kick with ``foot`` (the live walk must be running)."""
+    def kick(self, name: str) -> None:
+        """Kick the ball where it lies with the library's walk-kick file ``name``: walk to it,
+        align, kick (the live walk must be running). Refusals are shown as messages."""
         if not self.running.is_set():
             self.tab.say("start the live walk first: the kick is played by the walk", error=True)
             return
+        kicks = self.library_kicks()
+        kick = kicks.get(name)
+        if kick is None:
+            self.refresh_kicks()
+            self.tab.say(
+                f"{name!r} is not a walk-kick file of {self.tab.session.robot.id} in the library"
+                + (f" (it holds {', '.join(kicks)})" if kicks else " (it holds none)"),
+                error=True,
+            )
+            return
         with self.lock:
             assert self.sim is not None
-            self.sim.kick(foot)
-        self._show_status(f"{foot} walk-kick queued: the ball is put where the kick step meets it")
+            self.sim.kick(kick)  # a LiveKickError is the tab's message (tab.guard)
+        self._show_status(
+            f"**{name}**: walking to the ball and aligning within its tolerances "
+            f"(±{kick.walk.alignment.x:g} m, ±{kick.walk.alignment.y:g} m, "
+            f"±{kick.walk.alignment.yaw:g}°), then kicking"
+            if kick.walk is not None
+            else name
+        )
 
     def place_ball(self, xy: tuple[float, float]) -> None:
         """Put the live ball at ``xy`` (m, world frame)."""
@@ -366,16 +472,73 @@ class LivePanel:
                 f" {math.degrees(s.torso[2]):+.1f}°\n\n"
                 f"COM ({s.com[0]:+.3f}, {s.com[1]:+.3f}, {s.com[2]:.3f}) m · ZMP {zmp}\n\n"
                 f"command vx {s.command[0]:+.3f} m/s, vy {s.command[1]:+.3f} m/s, vyaw"
-                f" {s.command[2]:+.2f} rad/s" + (" · kicking" if s.kicking else "")
+                f" {s.command[2]:+.2f} rad/s"
+                + (" · kicking" if s.kicking else "")
+                + (aligning_text(s) if s.aligning else "")
             )
             k = s.kick
             if k is not None and k.done and k is not self._last_kick:
                 self._last_kick = k
-                how = "gave up (ball never came to rest)" if k.timed_out else "ball rolled"
-                self.results.insert(
-                    0,
-                    f"- {k.foot} walk-kick: {how} **{k.distance_m:.2f} m** at"
-                    f" {k.direction_deg:+.1f}°",
-                )
+                self.results.insert(0, kick_text(k))
                 del self.results[MAX_KICKS_SHOWN:]
                 self.h.kicks.content = "**Kicks** (newest first)\n\n" + "\n".join(self.results)
+                self._show_status()  # the kick's own line is done
+            self._plot(s)
+
+    def _plot(self, s: LiveState) -> None:
+        """Record the frame; redraw the rolling plots at ``PLOT_HZ``."""
+        com, zmp, bounds = torso_frame(s)
+        if self._trace and s.t < self._trace[-1][0]:
+            self._trace.clear()  # reset: time starts again
+        self._trace.append((s.t, com, zmp, bounds))
+        while self._trace and self._trace[0][0] < s.t - PLOT_SECONDS:
+            self._trace.pop(0)
+        now = time.monotonic()
+        if now - self._last_plot < 1.0 / PLOT_HZ or len(self._trace) < 2:
+            return
+        self._last_plot = now
+        t = np.array([row[0] for row in self._trace])
+        c = np.array([row[1] for row in self._trace])
+        z = filled(np.array([row[2] for row in self._trace]))
+        b = filled(np.array([row[3] for row in self._trace]))
+        self.h.plot_x.data = (t, c[:, 0], z[:, 0], b[:, 0], b[:, 1])
+        self.h.plot_y.data = (t, c[:, 1], z[:, 1], b[:, 2], b[:, 3])
+
+
+def filled(a: np.ndarray) -> np.ndarray:
+    """``a`` (n, k) with each NaN replaced by the latest finite value above it in its column (0
+    before any): the plots draw no gaps (no foot bearing weight, for a frame)."""
+    out = np.array(a, dtype=float)
+    for j in range(out.shape[1]):
+        col = out[:, j]
+        ok = np.isfinite(col)
+        idx = np.where(ok, np.arange(len(col)), 0)
+        np.maximum.accumulate(idx, out=idx)
+        col[:] = np.where(ok[idx], col[idx], 0.0)
+    return out
+
+
+def aligning_text(s: LiveState) -> str:
+    """The readout's line while a kick is being aligned: its file and alignment error."""
+    e = s.align_error
+    err = (
+        f": error ({e[0]:+.3f} m, {e[1]:+.3f} m, {math.degrees(e[2]):+.1f}°)"
+        if e is not None
+        else ""
+    )
+    return f"\n\naligning **{s.aligning}** to the ball{err}"
+
+
+def kick_text(k: Any) -> str:
+    """One line of the kick list: the file (or foot), the ball's travel and direction, the
+    alignment and start times (s) — or why nothing was kicked."""
+    what = k.kick or f"{k.foot} walk-kick"
+    if k.failed:
+        return f"- {what}: **not kicked**: {k.failed}"
+    how = "gave up (ball never came to rest)" if k.timed_out else "ball rolled"
+    times = ""
+    if k.align_time_s is not None:
+        times = f" · aligned after {k.align_time_s:.2f} s"
+        if k.start_time_s is not None:
+            times += f", met the ball {k.start_time_s:.2f} s later"
+    return f"- {what}: {how} **{k.distance_m:.2f} m** at {k.direction_deg:+.1f}°{times}"
