@@ -566,7 +566,7 @@ def test_a_walk_kick_file_opens_with_its_steps_edits_and_saves(designer: Any, pa
     page.get_by_text(re.compile(r"walk\.kick_step\.period: 5\.0 s breaks the rule")).first.wait_for(
         timeout=30000
     )
-    assert tab.session.kick.walk.kick_step.period == 0.5  # type: ignore[union-attr]
+    assert tab.session.kick.walk.kick_step.period == 0.5
     page.get_by_role("button", name="Save", exact=True).first.click()
     path = designer.kicks_dir / "darwin_op" / "walk_front_right.json"
 
