@@ -121,6 +121,70 @@ def _validate_throughput(url: str, body: bytes) -> dict[str, float]:
     }
 
 
+LIVE_S = 10.0
+"""Wall-clock seconds the live walk is measured for, with a Chromium tab attached."""
+
+
+def _live_speed(designer: object) -> dict[str, float]:
+    """The Live tab with a Chromium tab attached: simulated over wall-clock seconds while the
+    robot walks forward for ``LIVE_S`` (1 when it keeps up with real time), the stepping's
+    headroom, and one aligned library walk-kick (darwin_op ``walk_front_right``, the ball 0.5 m
+    ahead and 0.1 m left): its alignment time, start time (aligned → ball met) and distance."""
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        return {}
+    if not CHROMIUM.exists():
+        return {}
+    ctx = designer.context  # type: ignore[attr-defined]
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=BROWSER_ARGS)
+        try:
+            page = browser.new_page()
+            before = set(ctx.tabs)
+            page.goto(designer.editor_url)  # type: ignore[attr-defined]
+            deadline = time.monotonic() + 60
+            while not set(ctx.tabs) - before and time.monotonic() < deadline:
+                time.sleep(0.05)
+            tab = ctx.tabs[next(iter(set(ctx.tabs) - before))]
+            live = tab.live
+            with tab.lock:
+                live.start()
+                live.h.vx.value = 0.1
+                with live.lock:
+                    live.sim.set_command(0.1, 0.0, 0.0)
+            t0 = time.monotonic()
+            sim0, wall0 = live.sim_seconds, live.wall_seconds
+            time.sleep(LIVE_S)
+            speed = (live.sim_seconds - sim0) / max(live.wall_seconds - wall0, 1e-9)
+            headroom = live.headroom
+            with tab.lock:
+                live.reset()
+                live.place_ball((0.5, 0.1))
+                live.kick("walk_front_right")
+            deadline = time.monotonic() + 120
+            outcome = None
+            while time.monotonic() < deadline:
+                outcome = live.sim.kick_outcome
+                if outcome is not None and outcome.done:
+                    break
+                time.sleep(0.1)
+            with tab.lock:
+                live.pause()
+            out = {
+                "live_speed_x": speed,
+                "live_headroom_x": headroom,
+                "live_s": time.monotonic() - t0,
+            }
+            if outcome is not None and outcome.done and not outcome.failed:
+                out["live_kick_distance_m"] = outcome.distance_m
+                out["live_kick_align_s"] = float(outcome.align_time_s or float("nan"))
+                out["live_kick_start_s"] = float(outcome.start_time_s or float("nan"))
+            return out
+        finally:
+            browser.close()
+
+
 def bench_web() -> dict[str, float]:
     """Run both measurements on a private copy of the kick library; figures by name."""
     from .app import DEFAULT_KICKS, start
@@ -131,6 +195,7 @@ def bench_web() -> dict[str, float]:
         designer = start(port=0, viser_port=0, kicks_dir=tmp / "kicks")
         try:
             out = _edit_latency(designer)
+            out |= _live_speed(designer)
             body = (tmp / "kicks" / "darwin_op" / "front_right.json").read_bytes()
             # the 8 clients run in another process, so they do not share the server's GIL
             ctx = multiprocessing.get_context("spawn")

@@ -551,6 +551,9 @@ def test_a_walk_kick_file_opens_with_its_steps_edits_and_saves(designer: Any, pa
     )
     end = tab.player.h.scrubber.max
     assert end == pytest.approx(float(tab.session.preview(validate=False).traj.t[-1]))
+    # the plots: the walk's analytic COM and reference ZMP beside the full-body COM and ZMP
+    labels = [series.get("label") for series in tab.plots.h.x.series]
+    assert labels[-2:] == ["walk COM x", "reference ZMP x"] and len(tab.plots.h.x.data) == 7
     # an edit of the kick step's period: the play from standing is longer by as much
     set_number(page, "period (s)", 0.5, nth=1)  # the support step's is the first
     wait_for(

@@ -8,6 +8,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
+import numpy as np
 import pytest
 
 from server.editor.live import KEY_FRACTION
@@ -80,6 +81,12 @@ def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, 
         # the robot walked to the ball where the click put it, and kicked it from there
         assert k.start[0] == pytest.approx(ball[0], abs=0.01)
         assert k.start[1] == pytest.approx(ball[1], abs=0.01)
+        # the rolling plots: the COM and measured ZMP over the last seconds, inside the support
+        # polygon's bounds most of the time (relative to the torso)
+        t, com_x, zmp_x, lo_x, hi_x = (np.asarray(a) for a in tab.live.h.plot_x.data)
+        assert len(t) > 20 and t[-1] - t[0] > 2.0 and np.all(np.diff(t) > 0)
+        assert np.isfinite(com_x).all() and np.abs(com_x).max() < 0.1
+        assert np.isfinite(zmp_x).all() and np.mean((lo_x <= zmp_x) & (zmp_x <= hi_x)) > 0.8
     finally:
         page.get_by_role("button", name="Pause live").click()
         wait_for(lambda: not tab.live.running.is_set(), "pause")

@@ -3,8 +3,9 @@
 The package holds one module per part of a tab: :mod:`.tab` (the wiring: session, scene, lock,
 refresh), :mod:`.player` (the timeline and playback), :mod:`.context` (what all tabs share),
 :mod:`.common` (labels, the page's script) and one module per panel in :mod:`.panels`
-(``header``, ``kick_table``, ``element``, ``plots``, ``check``, ``simulate``, ``files``), each
-with its GUI handles in a frozen dataclass.
+(``header``, ``kick_table``, ``element``, ``walk_steps``, ``plots``, ``check``, ``simulate``,
+``files``), each with its GUI handles in a frozen dataclass; :mod:`.walk_preview` plays a
+walk-kick file (format 2) from standing for the timeline, plots and scene.
 """
 
 from .common import (

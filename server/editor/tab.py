@@ -8,7 +8,8 @@ regenerates the trajectory and sends the plots, robot, markers and table in one
 ``client.atomic()`` batch, then validates and updates the Check panel.
 
 Layout: the header (status, message, Undo/Redo/Save), the timeline, then the tabs of
-:data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields), *Plots*,
+:data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields; a walk-kick
+file's step table and step sequence instead), *Plots*,
 *Check*, *Simulate*, *File* and *Live* (the robot walking in MuJoCo: its own module,
 :mod:`server.editor.live`).
 """
