@@ -136,6 +136,8 @@ def test_a_new_command_cancels_an_alignment_and_it_is_reported(live: LiveWalk) -
     live.place_ball((0.8, -0.3))
     live.kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"))
     live.step(0.25)
+    live.set_command(0.0, 0.0, 0.0)  # the command it had (Start, Pause, Start): the kick goes on
+    assert live.state().aligning == "walk_front_right"
     live.set_command(0.0, 0.0, 0.5)
     k = live.kick_outcome
     assert k is not None and k.done and k.failed == "cancelled by a new command"

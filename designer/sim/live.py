@@ -19,9 +19,10 @@ toward the alignment (correcting steps) and starts the kick inside the walk, at 
 once the support step's target lies within the file's tolerances. The kick is aimed along the
 line from the robot to the ball at the request (it kicks the ball on, away from the robot). A
 request the robot cannot align within ``ALIGN_LIMIT_S`` is given up; a new velocity command
-cancels one not yet started. After the kick the walk goes on at the last command. The kick's
-result (:class:`KickOutcome`) is the ball's travel from the kick's start until it has come to
-rest, with the alignment and start times as ``play`` measures them.
+cancels one not yet started (the same command again does not). After the kick the walk goes on
+at the last command. The kick's result (:class:`KickOutcome`) is the ball's travel from the
+kick's start until it has come to rest, with the alignment and start times as ``play`` measures
+them.
 :meth:`LiveWalk.kick_in_place` keeps the earlier behaviour (the ball put where the kick step
 meets it, :func:`designer.sim.walk_run.place_kick_ball`, as ``walk --kick`` does).
 """
@@ -226,10 +227,13 @@ class LiveWalk:
                     f"{name} {v:g} {units[k]}: must lie within [{lo[k]:.4g}, {hi[k]:.4g}]"
                     f" {units[k]} ({self.robot.id}'s [walk] limits)"
                 )
+        changed = values != self.command
         self.command = values
-        if self._request is not None and self._request.align_t is None:
+        if changed and self._request is not None and self._request.align_t is None:
             self._end_request("cancelled by a new command")
-        self._resume_command()
+            self._resume_command()
+        elif self._request is None:  # while a kick is aligned or played, the kick walks
+            self._resume_command()
 
     def _resume_command(self) -> None:
         """Walk at the last command (stopped when it is zero)."""
