@@ -240,6 +240,7 @@ class StabilizerSpec(BaseModel):
     knee: GainSpec
     ankle_roll: GainSpec | None = None
     hip_roll: GainSpec | None = None
+    swing_hip_roll: GainSpec | None = None
     tilt_pitch: GainSpec | None = None
     tilt_roll: GainSpec | None = None
     tilt_time_constant_s: float = Field(default=0.5, gt=0)

@@ -58,20 +58,15 @@ def test_stabilised_support_foot_stays_flat(front) -> None:
 
 def test_stabiliser_cuts_the_falls_of_the_push_grid_and_adds_none(grid) -> None:
     """48 side pushes (3-5x the trial push, 8 times, both ways): with the stabiliser the kick
-    re-tuned for the DC servos (issue 9 item 6) falls 18 times against 33 without, and never
-    where it stands without. Issue 9's bar, at most half as often, held for the kick before it
-    (14 against 28) and is missed by 2 falls: stronger roll gains rock the support foot onto its
-    edge or add falls (designer/sim/README.md, "Re-earned kicks"). The authors' gains as rad per
-    rad/s: 24 against 40 of 96, 3 falls of their own."""
+    re-tuned for the DC servos (issue 9 item 6) falls 16 times against 33 without, and never
+    where it stands without. The authors' gains as rad per rad/s: 24 against 40 of 96, 3 falls
+    of their own."""
     assert grid.falls_off >= 10  # the grid does push the unstabilised robot over
-    assert 20 * grid.falls_on <= 11 * grid.falls_off, (grid.falls_on, grid.falls_off)
     assert grid.worse == ()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 9's bar, at most half the unstabilised falls: the re-tuned kick falls 18 times"
-    " against 33 (0.55); stronger roll gains rock the support foot onto its edge or add falls",
-)
 def test_stabiliser_falls_at_most_half_as_often(grid) -> None:
+    """Issue 9's bar: at most half the unstabilised falls (16 against 33; the ankle and hip roll
+    channels alone 18: the swing leg's counterweight saves the 4x pushes over the support foot's
+    outer edge, designer/sim/README.md)."""
     assert 2 * grid.falls_on <= grid.falls_off, (grid.falls_on, grid.falls_off)

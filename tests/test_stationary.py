@@ -99,6 +99,36 @@ def test_gyro_feedback_signs_and_switch(setup) -> None:
     assert np.allclose(off, plan.targets[k_single])
 
 
+def test_swing_leg_abducts_only_toward_the_support_foots_outer_edge(setup) -> None:
+    """The swing channel (darwin_op: 0.5 rad per rad/s of θ̇ + ω·θ_err, alpha 0.9): on the left
+    foot, rolling left (ω_x < 0, over the outer edge) swings the right leg out (its hip roll
+    more negative); rolling right, toward the swing leg, leaves it alone; the support leg's
+    hip roll takes no part in it."""
+    robot, _, plan, _ = setup
+    k_single = int(np.flatnonzero(plan.mode == 1)[0])  # left support
+    swing_hip = robot.leg_index["right"][1]
+
+    def targets(gyro) -> np.ndarray:
+        c = StationaryKickController(robot)
+        c.reset(plan)
+        for _ in range(k_single):
+            c.step(_level(plan.plan_pitch[0]))
+        return c.step(_S(gyro=gyro, accel=_level(plan.plan_pitch[k_single]).accel))
+
+    quiet = targets((0.0, 0.0, 0.0))
+    left = targets((-1.0, 0.0, 0.0))
+    assert left[swing_hip] < quiet[swing_hip] - 0.4  # 0.9 * 0.5 rad outward
+    right = targets((1.0, 0.0, 0.0))
+    assert right[swing_hip] == pytest.approx(quiet[swing_hip], abs=1e-6)
+    double = StationaryKickController(robot)
+    double.reset(plan)
+    out = double.step(_S(gyro=(-1.0, 0.0, 0.0), accel=_level(plan.plan_pitch[0]).accel))
+    # in double support both hips take the support legs' hip roll channel only
+    d_right = out[swing_hip] - plan.targets[0, swing_hip]
+    d_left = out[robot.leg_index["left"][1]] - plan.targets[0, robot.leg_index["left"][1]]
+    assert plan.mode[0] == 0 and d_right == pytest.approx(d_left) and abs(d_right) < 0.1
+
+
 def test_channel_gain_deadband_limit_and_filter() -> None:
     ch = Channel(GainSpec(alpha=0.5, gain=2.0, deadband=0.1, max_deg=40.0))
     assert ch.update(0.01) == 0.0  # inside the deadband

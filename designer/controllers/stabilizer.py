@@ -62,6 +62,7 @@ class Correction:
     knee: float = 0.0
     ankle_roll: float = 0.0
     hip_roll: float = 0.0
+    swing_hip_roll: float = 0.0
     body_roll: float = 0.0
     body_pitch: float = 0.0
 
@@ -79,6 +80,7 @@ class Stabilizer:
         self.knee = _channel(spec.knee)
         self.ankle_roll = _channel(spec.ankle_roll)
         self.hip_roll = _channel(spec.hip_roll)
+        self.swing_hip_roll = _channel(spec.swing_hip_roll)
         self.tilt_pitch = _channel(spec.tilt_pitch)
         self.tilt_roll = _channel(spec.tilt_roll)
         self._all = (
@@ -86,6 +88,7 @@ class Stabilizer:
             self.knee,
             self.ankle_roll,
             self.hip_roll,
+            self.swing_hip_roll,
             self.tilt_pitch,
             self.tilt_roll,
         )
@@ -95,14 +98,26 @@ class Stabilizer:
             c.reset()
 
     def update(
-        self, gyro_roll: float, gyro_pitch: float, roll_error: float, pitch_error: float
+        self,
+        gyro_roll: float,
+        gyro_pitch: float,
+        roll_error: float,
+        pitch_error: float,
+        swing_outward: float = 0.0,
+        omega: float = 0.0,
     ) -> Correction:
-        """One control tick: rates in rad/s (IMU frame), tilt errors in rad."""
+        """One control tick: rates in rad/s (IMU frame), tilt errors in rad; ``swing_outward``
+        is the sign of the swing leg's hip roll that abducts it (+1 the left leg, −1 the right,
+        0 in double support): the swing channel sees the roll rate only while the body rolls
+        toward the support foot's outer edge, and then abducts the swing leg."""
+        capture = gyro_roll + omega * roll_error
+        outward = capture if swing_outward * capture > 0.0 else 0.0
         return Correction(
             ankle_pitch=self.ankle.update(gyro_pitch),
             knee=self.knee.update(gyro_pitch),
             ankle_roll=self.ankle_roll.update(gyro_roll),
             hip_roll=self.hip_roll.update(gyro_roll),
+            swing_hip_roll=self.swing_hip_roll.update(outward),
             body_roll=-self.tilt_roll.update(roll_error),
             body_pitch=-self.tilt_pitch.update(pitch_error),
         )

@@ -11,6 +11,7 @@ the encoders and IMU every ``1 / rate`` seconds and send what it returns to the 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -21,12 +22,17 @@ from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
 from ..trajectory import Trajectory, generate
+from ..zmp import GRAVITY
 from .compensation import holding_torques, sag_offsets
 from .sensitivity import body_rotation_jacobian, support_labels
 from .stabilizer import Correction, Stabilizer
 from .tilt import TiltEstimator
 
 _LEG_SLOTS = {"hip_roll": 1, "knee": 3, "ankle_pitch": 4, "ankle_roll": 5}
+_MODES = ("double", "left", "right")  # support modes, Plan.mode's values index this
+# per support mode, the sign of the swing leg's hip roll that abducts it (joint axes +x: the
+# right leg swings out at a negative angle, the left at a positive one)
+_SWING_OUTWARD = (0.0, -1.0, 1.0)
 
 
 class SensorSample(Protocol):
@@ -54,10 +60,17 @@ class Plan:
 
 
 def _support_rows(robot: Robot, legs: tuple[str, ...]) -> dict[str, np.ndarray]:
-    return {
+    """Joint columns per slot of the support leg(s), and ``swing_hip_roll``: the hip roll of
+    the other leg in single support (none in double support)."""
+    rows = {
         slot: np.array([robot.leg_index[side][k] for side in legs], dtype=int)
         for slot, k in _LEG_SLOTS.items()
     }
+    swing = [side for side in ("left", "right") if side not in legs]
+    rows["swing_hip_roll"] = np.array(
+        [robot.leg_index[side][_LEG_SLOTS["hip_roll"]] for side in swing], dtype=int
+    )
+    return rows
 
 
 def prepare(
@@ -70,7 +83,7 @@ def prepare(
     targets = traj.q.copy()
     if compensate:
         targets += sag_offsets(robot, holding_torques(robot, traj, supports))
-    modes = ("double", "left", "right")
+    modes = _MODES
     rows = tuple(_support_rows(robot, ("left", "right") if m == "double" else (m,)) for m in modes)
     return Plan(
         kick=kick,
@@ -82,6 +95,12 @@ def prepare(
         plan_roll=traj.torso[:, 3].copy(),
         plan_pitch=traj.torso[:, 4].copy(),
     )
+
+
+def pendulum_rate(plan: Plan) -> float:
+    """ω = √(g / z) of the linear inverted pendulum at the plan's first COM height z (1/s):
+    the capture point of a body tilted θ and rolling at θ̇ is θ + θ̇/ω ahead of it."""
+    return math.sqrt(GRAVITY / max(float(plan.trajectory.com[0, 2]), 1e-3))
 
 
 class StationaryKickController:
@@ -96,6 +115,7 @@ class StationaryKickController:
         self.stabilizer = Stabilizer(spec)
         self.tilt = TiltEstimator(self.dt, spec.tilt_time_constant_s)
         self.plan: Plan | None = None
+        self.omega = 0.0
         self.tick = 0
         self.last = Correction()
 
@@ -104,6 +124,7 @@ class StationaryKickController:
         if stabilize is not None:
             self.stabilize = stabilize
         self.plan = plan
+        self.omega = pendulum_rate(plan)
         self.tick = 0
         self.stabilizer.reset()
         self.tilt.reset()
@@ -135,6 +156,8 @@ class StationaryKickController:
             float(sensors.gyro[1]),
             roll - plan.plan_roll[k],
             pitch - plan.plan_pitch[k],
+            _SWING_OUTWARD[int(plan.mode[k])],
+            self.omega,
         )
         self.last = c
         if c.body_roll or c.body_pitch:
@@ -144,4 +167,5 @@ class StationaryKickController:
         q[rows["knee"]] += c.knee
         q[rows["ankle_roll"]] += c.ankle_roll
         q[rows["hip_roll"]] += c.hip_roll
+        q[rows["swing_hip_roll"]] += c.swing_hip_roll
         return q
