@@ -235,3 +235,30 @@ def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
         "play_total_time_s": result.total_time_s if result.total_time_s is not None else np.nan,
     }
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
+    """The push grid (issue 9, :mod:`designer.sim.push_grid`) on ``robot_id``'s shipped front
+    kick (right foot), serially on one core: falls with and without the stabiliser, falls only
+    with it, and the grid's wall time (s) and runs per second."""
+    from pathlib import Path
+
+    from .kickfile import load_kick
+    from .sim.push_grid import push_grid
+
+    robot = load_robot(robot_id, robots)
+    kick = load_kick(
+        Path(__file__).resolve().parent.parent / "kicks" / robot_id / "front_right.json"
+    )
+    t0 = time.perf_counter()
+    grid = push_grid(kick, robot)
+    wall = time.perf_counter() - t0
+    out = {
+        "push_grid_pushes": float(len(grid.pushes)),
+        "push_grid_falls_stabilized": float(grid.falls_on),
+        "push_grid_falls_unstabilized": float(grid.falls_off),
+        "push_grid_falls_only_stabilized": float(len(grid.worse)),
+        "push_grid_wall_time_s": wall,
+        "push_grid_runs_per_s": 2 * len(grid.pushes) / wall,
+    }
+    return {k: float(np.round(v, 4)) for k, v in out.items()}

@@ -58,7 +58,7 @@ def test_stabilised_support_foot_stays_flat(front) -> None:
 
 def test_stabiliser_cuts_the_falls_of_the_push_grid_and_adds_none(grid) -> None:
     """48 side pushes (3-5x the trial push, 8 times, both ways): with the stabiliser the kick
-    re-tuned for the DC servos (issue 9 item 6) falls 16 times against 33 without, and never
+    re-tuned for the DC servos (issue 9 item 6) falls 15 times against 33 without, and never
     where it stands without. The authors' gains as rad per rad/s: 24 against 40 of 96, 3 falls
     of their own."""
     assert grid.falls_off >= 10  # the grid does push the unstabilised robot over
@@ -66,7 +66,7 @@ def test_stabiliser_cuts_the_falls_of_the_push_grid_and_adds_none(grid) -> None:
 
 
 def test_stabiliser_falls_at_most_half_as_often(grid) -> None:
-    """Issue 9's bar: at most half the unstabilised falls (16 against 33; the ankle and hip roll
-    channels alone 18: the swing leg's counterweight saves the 4x pushes over the support foot's
-    outer edge, designer/sim/README.md)."""
+    """Issue 9's bar: at most half the unstabilised falls (15 against 33; the authors' ankle and
+    hip channels alone fall 18 times: the swing leg's counterweight, ``swing_hip_roll``, saves
+    the 4x pushes over the support foot's outer edge; designer/sim/README.md)."""
     assert 2 * grid.falls_on <= grid.falls_off, (grid.falls_on, grid.falls_off)

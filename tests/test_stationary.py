@@ -100,7 +100,8 @@ def test_gyro_feedback_signs_and_switch(setup) -> None:
 
 
 def test_swing_leg_abducts_only_toward_the_support_foots_outer_edge(setup) -> None:
-    """The swing channel (darwin_op: 0.5 rad per rad/s of θ̇ + ω·θ_err, alpha 0.9): on the left
+    """The swing channel (darwin_op: 0.8 rad per rad/s of θ̇ + ω·θ_err less 0.24 rad, alpha 0.9,
+    so 0.5 rad at 1 rad/s): on the left
     foot, rolling left (ω_x < 0, over the outer edge) swings the right leg out (its hip roll
     more negative); rolling right, toward the swing leg, leaves it alone; the support leg's
     hip roll takes no part in it."""
@@ -117,7 +118,7 @@ def test_swing_leg_abducts_only_toward_the_support_foots_outer_edge(setup) -> No
 
     quiet = targets((0.0, 0.0, 0.0))
     left = targets((-1.0, 0.0, 0.0))
-    assert left[swing_hip] < quiet[swing_hip] - 0.4  # 0.9 * 0.5 rad outward
+    assert left[swing_hip] < quiet[swing_hip] - 0.4  # 0.9 * (0.8 - 0.24) rad outward
     right = targets((1.0, 0.0, 0.0))
     assert right[swing_hip] == pytest.approx(quiet[swing_hip], abs=1e-6)
     double = StationaryKickController(robot)

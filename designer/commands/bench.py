@@ -18,6 +18,7 @@ OPTIONAL = (
     ("walk", "designer.bench", "bench_walk"),
     ("hybrid", "designer.bench", "bench_hybrid"),
     ("play", "designer.bench", "bench_play"),
+    ("push_grid", "designer.bench", "bench_push_grid"),
 )
 
 
@@ -26,7 +27,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--robot", default="darwin_op", help="platform to measure (default darwin_op)")
     p.add_argument(
         "--only",
-        choices=["core", "simulation", "web", "walk", "hybrid", "play"],
+        choices=["core", "simulation", "web", "walk", "hybrid", "play", "push_grid"],
         help="run one section",
     )
 
