@@ -19,6 +19,7 @@ OPTIONAL = (
     ("hybrid", "designer.bench", "bench_hybrid"),
     ("play", "designer.bench", "bench_play"),
     ("compare", "designer.bench", "bench_compare"),
+    ("push_grid", "designer.bench", "bench_push_grid"),
 )
 
 
@@ -27,7 +28,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--robot", default="darwin_op", help="platform to measure (default darwin_op)")
     p.add_argument(
         "--only",
-        choices=["core", "simulation", "web", "walk", "hybrid", "play", "compare"],
+        choices=["core", "simulation", "web", "walk", "hybrid", "play", "compare", "push_grid"],
         help="run one section",
     )
 
