@@ -209,7 +209,8 @@ def export_bytes(
     :class:`designer.errors.ExportFormatError` / :class:`designer.errors.OptionError` for an
     unknown format or units, :class:`designer.joint_map.JointMapError` for robot units without
     a joint map or with a servo value out of range."""
-    check_playable(kick)
+    # a preview kick's trajectory is the hybrid controller's (designer.preview_motion)
+    check_playable(kick, "preview" if kick.type == "preview" else "stationary")
     if fmt not in FORMATS:
         raise ExportFormatError(fmt, FORMATS)
     if units not in UNITS:

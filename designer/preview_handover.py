@@ -49,10 +49,31 @@ def _samples(period: float, dt: float, field: str) -> int:
     return n
 
 
-def step_reference(steps: Sequence[Step], tau: float, dt: float) -> FloatArray:
+def step_reference(
+    steps: Sequence[Step], tau: float, dt: float, whole_periods: bool = True
+) -> FloatArray:
     """The ZMP reference (n, 2) m of ``steps`` played one after another, sampled every ``dt``
     s from the first one's start: each step's trapezoid (eq. 3) from ``torso_start`` through
-    its support point to ``torso_end``. Each period must be a whole number of ``dt``."""
+    its support point to ``torso_end``. ``whole_periods``: each period must be a whole number
+    of ``dt`` (else :class:`~designer.preview.PreviewError`); without, the steps are sampled on
+    the ``dt`` grid from the first one's start wherever their boundaries fall (op3's 0.30 s
+    steps at 8 ms), ``round(Σ periods / dt)`` samples."""
+    if not steps:
+        raise PreviewError("steps", "[]", "must hold at least one step")
+    if not whole_periods:
+        starts = np.concatenate([[0.0], np.cumsum([s.period for s in steps])])
+        t = np.arange(round(float(starts[-1]) / dt)) * dt
+        which = np.clip(np.searchsorted(starts, t + 1e-9, side="right") - 1, 0, len(steps) - 1)
+        out = np.zeros((len(t), 2))
+        for i, step in enumerate(steps):
+            rows = which == i
+            if rows.any():
+                seg = nominal_segment(
+                    step.period, tau, step.ph_single, step.torso_start[:2], step.zmp,
+                    step.torso_end[:2],
+                )  # fmt: skip
+                out[rows] = seg.zmp(t[rows] - starts[i])
+        return out
     parts = []
     for i, step in enumerate(steps):
         k = _samples(step.period, dt, f"steps[{i}].period")
@@ -60,8 +81,6 @@ def step_reference(steps: Sequence[Step], tau: float, dt: float) -> FloatArray:
             step.period, tau, step.ph_single, step.torso_start[:2], step.zmp, step.torso_end[:2]
         )
         parts.append(seg.zmp(np.arange(k) * dt))
-    if not parts:
-        raise PreviewError("steps", "[]", "must hold at least one step")
     return np.concatenate(parts)
 
 

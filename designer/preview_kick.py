@@ -60,6 +60,12 @@ from .walk.sample import SUPPORTS, WalkPoses
 from .walk.step import Pose2, Side, Step, other
 from .walk.zmp import ComState
 
+BALL_AHEAD_M = 0.01
+"""The kick's strike point (:func:`strike_in_support`, :meth:`PreviewKickPlan.strike_step`'s
+``via``, where the simulation puts the ball 1 cm short of the toe line:
+:data:`designer.sim.walk_run.BALL_CONTACT_BEFORE_M`) lies this far ahead of the kick foot's
+stance pose, so the ball touches the toe line of a kick foot at its stance, where the
+stationary kick's simulation puts it; the swing, aimed past it, meets it at its peak speed."""
 RAMP_S = 0.05
 """Duration (s) of the ZMP reference's ramp between two support polygons' centres."""
 PREVIEW_S = 1.5
@@ -99,6 +105,28 @@ def strike_element(kick: Kick) -> int:
     return int(np.argmax(ahead))
 
 
+def strike_in_support(kick: Kick, robot: Robot) -> Pose2:
+    """Where the preview kick meets the ball, relative to its support sole (planar pose x m
+    forward, y m left, yaw rad, in the support sole's frame): the kick foot's stance pose
+    relative to the support foot's (the platform's stance, where the kick's elements start)
+    moved :data:`BALL_AHEAD_M` forward: the ball (1 cm short of the toe line there, as the
+    simulation puts it) touches the toe of the kick foot at its stance. This is the alignment
+    target of a preview kick (the support foot's pose that puts the ball there)."""
+    standing = kick_support(kick)
+    sup = robot.stance_pose(f"{standing}_foot")
+    kf = robot.stance_pose(f"{kick.kick_foot}_foot")
+    rel = transform_to_pose(
+        np.linalg.inv(_planar_transform((sup.x, sup.y, math.radians(sup.yaw))))
+        @ _planar_transform((kf.x, kf.y, math.radians(kf.yaw)))
+    )
+    yaw = float(rel[5])
+    return (
+        float(rel[0]) + BALL_AHEAD_M * math.cos(yaw),
+        float(rel[1]) + BALL_AHEAD_M * math.sin(yaw),
+        yaw,
+    )
+
+
 def _planar_transform(p: ArrayLike) -> FloatArray:
     v = np.asarray(p, dtype=float)
     return pose_to_transform(np.array([v[0], v[1], 0.0, 0.0, 0.0, v[2]]))
@@ -123,7 +151,9 @@ class KickSamples:
     (n, 6) sole poses; ``torso_offset`` (n, 4) the file's torso change from the stance (z m,
     roll, pitch, yaw rad); ``support`` (n,) index into :data:`~designer.walk.sample.SUPPORTS`
     (the element's support); ``element`` (n,) element index; ``reference`` (n, 2) the ZMP
-    reference; ``n`` = samples of the kick (the switch back is sample n)."""
+    reference; ``n`` = samples of the kick (the switch back is sample n); ``strike`` the
+    sample at the end of the strike element (:func:`strike_element`); ``strike_in_support``
+    where the kick meets the ball, in the support sole's frame (:func:`strike_in_support`)."""
 
     left: FloatArray
     right: FloatArray
@@ -132,6 +162,7 @@ class KickSamples:
     element: IntArray
     reference: FloatArray
     strike: int
+    strike_in_support: Pose2
 
     @property
     def n(self) -> int:
@@ -210,6 +241,7 @@ def kick_samples(
         element=readonly(element),
         reference=readonly(reference),
         strike=strike,
+        strike_in_support=strike_in_support(kick, robot),
     )
 
 
@@ -254,13 +286,23 @@ class PreviewKickPlan:
         """The switch back to the walk, s on the walk's clock."""
         return self.finish.time
 
+    @property
+    def strike_in_support(self) -> Pose2:
+        """:func:`strike_in_support` of the kick (the ball's point in the support sole's
+        frame)."""
+        return self.samples.strike_in_support
+
     def strike_step(self) -> Step:
-        """A :class:`~designer.walk.step.Step` whose ``via`` is the kick foot's planar pose at
-        the strike (for :func:`designer.sim.walk_run.place_kick_ball`), its ``support`` the
-        standing foot."""
-        k = self.samples.strike
-        foot = self.samples.left if self.kick.kick_foot == "left" else self.samples.right
-        via = (float(foot[k, 0]), float(foot[k, 1]), float(foot[k, 5]))
+        """A :class:`~designer.walk.step.Step` whose ``via`` is the kick foot's planar pose
+        where it meets the ball (for :func:`designer.sim.walk_run.place_kick_ball`): its pose at
+        the file's stance relative to the support foot moved :data:`BALL_AHEAD_M` forward
+        (:func:`strike_in_support`) (the swing aims past it, as the stationary kick's does, so
+        that the lagging servos bring the foot through the ball at its peak speed); its
+        ``support`` the standing foot."""
+        sup = self.samples.left if self.kick.kick_foot == "right" else self.samples.right
+        world = _planar_transform(sup[0, [0, 1, 5]]) @ _planar_transform(self.strike_in_support)
+        b = transform_to_pose(world)
+        via = (float(b[0]), float(b[1]), float(b[5]))
         last = self.resume_steps[0]
         return replace(last, support=other(self.kick.kick_foot), via=via, kind="preview_kick")
 
@@ -311,7 +353,9 @@ def plan_preview_kick(
     resume = reactive_steps(
         planner, left_end, right_end, _pose2(torso_end), standing, velocity, n_copies
     )
-    reference = np.concatenate([samples.reference, step_reference(resume, tau, dt)])
+    reference = np.concatenate(
+        [samples.reference, step_reference(resume, tau, dt, whole_periods=False)]
+    )
     target = walk_entry_state(resume[0], tau)
     s0 = start.state
     state = np.stack([s0.position, s0.velocity, s0.acceleration])

@@ -24,9 +24,11 @@ Margins m in the stance frame; times s from the kick's start.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
-from .errors import Problem
+from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kickfile import Kick
 from .platform import Robot
@@ -130,3 +132,36 @@ def check_preview_balance(
                 )
             )
     return errors, float(com_margin.min()), zmp_min
+
+
+def check_preview_motion(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:
+    """(errors, warnings) of the preview kick along what the hybrid controller plays from
+    standing (:func:`designer.preview_motion.preview_kick_motion`, the kick's samples): reach
+    and joint limits, coupled joints and the legs apart are errors, joint speeds beyond the
+    servos' no-load speeds warnings. A preview kick's feet are the file's relative to the
+    support foot and its torso the walk's posture plus the file's change from the stance, so
+    these are checked on that motion, not on the element table (whose torso stands at the
+    platform's stance height)."""
+    from .preview_motion import kick_part, preview_kick_motion
+    from .validate import check_collisions, check_coupling, check_reach, check_speed
+
+    if robot.spec.walk.step_limit_x_m is None:
+        problem = Problem("robot", f"{robot.id} does not walk: its [walk] has no velocity limits")
+        return [problem], []
+    try:
+        kick_support(kick)  # else check_preview_balance names the problem
+    except PreviewKickError:
+        return [], []
+    try:
+        motion = kick_part(preview_kick_motion(kick, robot))
+    except KickDesignerError as exc:
+        return [Problem("elements", str(exc))], []
+    reach = check_reach(robot, motion)
+    errors = [p for p in reach if p.severity == "error"]
+    warnings = [p for p in reach if p.severity == "warning"]
+    errors += check_coupling(robot, motion)
+    # the swing is meant to be as fast as the servos go: they saturate there, and the
+    # simulation plays what they reach (as for a walk-kick's strike)
+    warnings += [replace(p, severity="warning") for p in check_speed(robot, motion)]
+    errors += check_collisions(robot, motion)
+    return errors, warnings

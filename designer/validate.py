@@ -20,7 +20,7 @@ from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
 from .kickfile import BODIES, POSE_FIELDS, Kick, load_kick, parse_kick
 from .platform import Robot, load_robot
 from .playable import not_playable
-from .preview_validate import check_preview_balance
+from .preview_validate import check_preview_balance, check_preview_motion
 from .trajectory import Trajectory, generate
 
 SUPPORT_TOLERANCE_M = 1e-6
@@ -417,6 +417,15 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     warnings: list[Problem] = check_kick_shape(kick)
     errors += check_support(kick, robot)
     traj = traj if traj is not None else generate(kick, robot)
+    if kick.type == "preview":  # checked along the hybrid controller's motion, its own COM rule
+        motion_errors, motion_warnings = check_preview_motion(kick, robot)
+        balance = check_preview_balance(kick, robot, traj)
+        return Report(
+            errors + motion_errors + balance[0],
+            warnings + motion_warnings,
+            com_margin_min_m=balance[1],
+            zmp_margin_min_m=balance[2],
+        )
     reach = check_reach(robot, traj)
     errors += [p for p in reach if p.severity == "error"]
     warnings += [p for p in reach if p.severity == "warning"]
@@ -426,8 +435,6 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     balance_errors, balance_warnings, com_min, zmp_min = check_balance(kick, robot, traj)
     errors += balance_errors
     warnings += balance_warnings
-    if kick.type == "preview":  # the preview COM's rule (designer.preview_validate)
-        errors += check_preview_balance(kick, robot, traj)[0]
     return Report(errors, warnings, com_margin_min_m=com_min, zmp_margin_min_m=zmp_min)
 
 

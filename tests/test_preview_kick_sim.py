@@ -1,4 +1,5 @@
-"""The preview kick from the walk in MuJoCo, its CLI option and Figure 6."""
+"""The preview kick from the walk in MuJoCo: its strength and speed (issue 11), its CLI option and
+Figure 6."""
 
 from __future__ import annotations
 
@@ -10,21 +11,31 @@ import pytest
 from designer import load_kick, load_robot
 from designer.cli import main
 from designer.preview_figure import MODES, figure6_png, hybrid_trace
-from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
+from designer.sim.walk_run import WalkCommand, WalkOptions, WalkResult, simulate_walk
 
 from .conftest import KICKS
 
 KICK = KICKS / "darwin_op" / "preview_front_right.json"
 TRIGGER_S = 1.5
-BALL_BAR_M = 0.15  # the walk-kick (paper IV) reaches 0.17 m on darwin_op; the walk alone 0
+WALK = (0.12, 0.0, 0.0, 3.5)
+STATIONARY_M = 1.65  # darwin_op front_right under `simulate` (README, "Simulation")
+BALL_BAR_M = 0.6  # > 0.36 of the stationary kick; the kick before this issue's tuning: 0.21 m
+NEAR_BAR_M = 0.55  # the ball 1 cm nearer or farther, or 1 cm aside
+START_BAR_S = 1.0  # from alignment: the walk step before the kick, then the kick to the ball
+TOTAL_BAR_S = 1.3  # from alignment to walking again
+CONVERGED = 0.05  # relative change of the distance at a 4x finer physics step
+
+
+def _kick(path: Path, offset: tuple[float, float] = (0.0, 0.0), **kw: object) -> WalkResult:
+    kick = load_kick(path)
+    robot = load_robot(kick.robot)
+    opts = WalkOptions(preview_kick=(TRIGGER_S, kick), ball_offset_m=offset, **kw)  # type: ignore[arg-type]
+    return simulate_walk(robot, [WalkCommand(*WALK)], opts).result
 
 
 @pytest.fixture(scope="module")
-def kicked():
-    robot = load_robot("darwin_op")
-    kick = load_kick(KICK)
-    opts = WalkOptions(preview_kick=(TRIGGER_S, kick))
-    return simulate_walk(robot, [WalkCommand(0.12, 0.0, 0.0, 3.5)], opts).result
+def kicked() -> WalkResult:
+    return _kick(KICK)
 
 
 def test_the_preview_kick_from_the_walk_kicks_the_ball_without_a_fall(kicked) -> None:
@@ -34,14 +45,60 @@ def test_the_preview_kick_from_the_walk_kicks_the_ball_without_a_fall(kicked) ->
     r = kicked
     assert not r.fell and r.stopped
     assert r.ball_contact_s is not None and TRIGGER_S < r.ball_contact_s < TRIGGER_S + 1.5
-    assert r.ball_distance_m is not None and r.ball_distance_m >= BALL_BAR_M
+    assert r.ball_distance_m is not None and r.ball_distance_m >= BALL_BAR_M, r.ball_distance_m
+    assert r.ball_distance_m >= 0.36 * STATIONARY_M
     assert r.ball_direction_deg is not None and abs(r.ball_direction_deg) < 20.0
     assert r.displacement_m[0] > 0.15  # it walked on after the kick (0.12 m/s, the kick 1 s)
 
 
+def test_the_preview_kick_is_as_fast_as_the_paper_asks(kicked) -> None:
+    """From alignment (the walk step on the kick foot before the handover) the ball is hit
+    within START_BAR_S and the robot walks again within TOTAL_BAR_S (paper: 0.70 / 0.97 s)."""
+    robot = load_robot("darwin_op")
+    trace = hybrid_trace(robot, [WALK], load_kick(KICK), TRIGGER_S)
+    assert trace.switch_in_s is not None and trace.switch_out_s is not None
+    aligned = trace.switch_in_s - robot.spec.walk.t_step_s
+    assert kicked.ball_contact_s is not None
+    assert kicked.ball_contact_s - aligned <= START_BAR_S
+    assert trace.switch_out_s - aligned <= TOTAL_BAR_S
+
+
+@pytest.mark.parametrize(
+    "offset", [(0.01, 0.0), (-0.01, 0.0), (0.0, 0.01)], ids=["far", "near", "aside"]
+)
+def test_the_strength_holds_when_the_ball_moves_a_centimetre(offset) -> None:
+    r = _kick(KICK, offset)
+    assert not r.fell
+    assert r.ball_distance_m is not None and r.ball_distance_m >= NEAR_BAR_M, r.ball_distance_m
+
+
+def test_the_distance_converges_at_a_finer_physics_step(kicked) -> None:
+    fine = _kick(KICK, timestep=0.00025)
+    assert kicked.ball_distance_m is not None and fine.ball_distance_m is not None
+    change = abs(kicked.ball_distance_m - fine.ball_distance_m) / fine.ball_distance_m
+    assert change < CONVERGED, (kicked.ball_distance_m, fine.ball_distance_m)
+
+
+def test_the_left_preview_kick_mirrors_the_right() -> None:
+    r = _kick(KICKS / "darwin_op" / "preview_front_left.json")
+    assert not r.fell and r.stopped
+    assert r.ball_distance_m is not None and r.ball_distance_m >= BALL_BAR_M
+    assert r.ball_direction_deg is not None and abs(r.ball_direction_deg) < 20.0
+
+
+@pytest.mark.parametrize("foot", ["right", "left"])
+def test_op3_kicks_from_its_walk_without_a_fall(foot: str) -> None:
+    """The other walking platform: op3's 0.30 s steps are no whole number of its 8 ms control
+    periods, so its kick starts at the first tick after the walk hands over."""
+    r = _kick(KICKS / "op3" / f"preview_front_{foot}.json")
+    assert not r.fell and r.stopped
+    assert r.ball_contact_s is not None
+    assert r.ball_distance_m is not None and r.ball_distance_m >= 0.3, r.ball_distance_m
+
+
 def test_figure6_shows_a_continuous_com_across_both_switches(tmp_path: Path) -> None:
     robot = load_robot("darwin_op")
-    trace = hybrid_trace(robot, [(0.12, 0.0, 0.0, 3.5)], load_kick(KICK), TRIGGER_S)
+    trace = hybrid_trace(robot, [WALK], load_kick(KICK), TRIGGER_S)
     assert trace.switch_in_s is not None and trace.switch_out_s is not None
     preview = trace.mode == MODES.index("preview")
     assert preview.any() and not preview[-1]

@@ -12,11 +12,11 @@ from designer.trajectory import generate
 
 from .conftest import KICKS
 
-PREVIEWS = sorted((KICKS / "darwin_op").glob("preview_*.json"))
+PREVIEWS = sorted(KICKS.glob("*/preview_*.json"))
 RIGHT = KICKS / "darwin_op" / "preview_front_right.json"
 
 
-@pytest.mark.parametrize("path", PREVIEWS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", PREVIEWS, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_shipped_preview_kicks_keep_the_preview_com_over_the_support(path) -> None:
     kick = load_kick(path)
     robot = load_robot(kick.robot)

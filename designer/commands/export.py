@@ -58,7 +58,19 @@ def run(args: argparse.Namespace) -> int:
         print_problems(report.errors, args.file)
         return fail(NAME, f"{args.file} is invalid: nothing exported", 1)
     robot = load_robot(kick.robot, args.robots)
-    traj = generate(kick, robot, args.rate)
+    if kick.type == "preview":
+        # the hybrid controller's joint targets from standing, at its control rate
+        if args.rate is not None and args.rate != robot.control_rate:
+            return fail(
+                NAME,
+                f"--rate {args.rate:g}: a preview kick is exported at the hybrid controller's"
+                f" control rate, {robot.control_rate:g} Hz for {robot.id} (omit --rate)",
+            )
+        from ..preview_motion import preview_kick_motion
+
+        traj = preview_kick_motion(kick, robot)
+    else:
+        traj = generate(kick, robot, args.rate)
     try:
         data = export_bytes(kick, traj, args.format, args.units, robot.joint_map)
     except JointMapError as exc:

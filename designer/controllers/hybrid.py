@@ -113,7 +113,7 @@ class HybridController:
     # --- the preview kick -----------------------------------------------------------------
     def preview_kick(self, kick: Kick, trajectory: Trajectory | None = None) -> None:
         """Trigger ``kick`` (type ``preview``): it starts at the end of the next walk step on the
-        kick foot (or the one after, when that step ends within this tick); the walk is started
+        kick foot (or the one after, when that step ends at this tick); the walk is started
         when standing. ``trajectory``: the kick generated at the control rate (default: here)."""
         if kick.type != "preview":
             raise PreviewKickError(f"type: {kick.type!r}: a preview kick has type 'preview'")
@@ -146,8 +146,8 @@ class HybridController:
         if current.step.support != kick.kick_foot:
             return
         t_end = current.time + current.step.period
-        if t_end - walk.time < self.dt - 1e-9:
-            return  # ends within this tick: too late to plan for it
+        if t_end - walk.time < 1e-9:
+            return  # ends now: too late to plan for it
         handover = walk.hand_over()
         jerk = walk_jerk(handover.state, list(current.segment.n), walk.spec.t_zmp_s)
         self.plan = plan_preview_kick(
@@ -170,7 +170,9 @@ class HybridController:
         if self.mode == "walk" and self._kick is not None:
             self._try_hand_over()
         plan = self.plan
-        at_switch = plan is not None and abs(self.walk.time - plan.start.time) < 1e-9
+        # the first tick at or after the handover (a step's end falls between two ticks when
+        # the step period is not a whole number of control periods: op3's 0.30 s at 8 ms)
+        at_switch = plan is not None and self.walk.time >= plan.start.time - 1e-9
         if self.mode == "handing_over" and at_switch:
             self.mode = "preview"
             self._k = 0

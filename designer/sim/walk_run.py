@@ -37,11 +37,19 @@ from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError
 from ..walk.kick import FrontWalkKick
-from ..walk.step import Side, Step
+from ..walk.step import Side, Step, other
 from . import perturb
 from .perturb import Perturbation
 from .record import Recorder, Recording, qpos_names
-from .run import FALL_TILT_DEG, ZMP_SAMPLE_S, ImuChannel, check_timestep
+from .run import (
+    FALL_TILT_DEG,
+    IMPACT_REACH_M,
+    IMPACT_SUBSTEPS,
+    ZMP_SAMPLE_S,
+    ImuChannel,
+    _ball_within_reach,
+    check_timestep,
+)
 from .sensors import read_sensors
 from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
 from .support import SupportMeter
@@ -143,6 +151,9 @@ class WalkOptions:
     time, played by :class:`designer.controllers.hybrid.HybridController` (the walk with the
     ZMP preview sub-controller), the ball put where its kick foot strikes."""
     walk_kick: FrontWalkKick | None = None
+    ball_offset_m: tuple[float, float] = (0.0, 0.0)
+    """With a kick: the ball moved by (forward, left) m in the kick foot's frame from where
+    :func:`place_kick_ball` puts it (the check that a kick's figure holds near its ball)."""
 
 
 @dataclass(frozen=True)
@@ -224,12 +235,18 @@ meets it just before (the ball's place is known exactly, as after perfect alignm
 
 
 def place_kick_ball(
-    scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, planned_torso: FloatArray, step: Step
+    scene: Scene,
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    planned_torso: FloatArray,
+    step: Step,
+    offset: tuple[float, float] = (0.0, 0.0),
 ) -> FloatArray:
     """Put the ball at rest where the kick ``step``'s swing foot meets it: its ``via`` pose
     (walk frame) carried into the world by the robot's actual torso pose against the planned
     one (``planned_torso`` (6,) now), the ball's centre ``BALL_CONTACT_BEFORE_M`` short of
-    touching the toe line. Returns the centre (3,), m."""
+    touching the toe line, then moved by ``offset`` (forward, left; m, in that pose's frame).
+    Returns the centre (3,), m."""
     ix = scene.index
     assert step.via is not None
     torso_xy = data.site_xpos[ix.torso_site, :2]
@@ -239,10 +256,51 @@ def place_kick_ball(
     rel = np.asarray(step.via[:2]) - np.asarray(planned_torso[:2])
     via_xy = torso_xy + np.array([c * rel[0] - s * rel[1], s * rel[0] + c * rel[1]])
     via_yaw = step.via[2] + dyaw
-    poly = scene.robot.foot_polygon(step.swing)
-    reach = float(poly[:, 0].max()) + scene.ball_radius - BALL_CONTACT_BEFORE_M
+    return _put_ball(scene, model, data, via_xy, via_yaw, step.swing, offset)
+
+
+def place_preview_ball(
+    scene: Scene,
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    walk: HybridController,
+    offset: tuple[float, float] = (0.0, 0.0),
+) -> FloatArray:
+    """Put the ball at rest where the preview kick planned in ``walk`` meets it, as after
+    perfect alignment: its strike point relative to the support sole
+    (:func:`designer.preview_kick.strike_in_support`) carried into the world by the support
+    sole's actual pose (call it once the kick has taken over: the support foot stands), the
+    ball's centre ``BALL_CONTACT_BEFORE_M`` short of touching the toe line there, then moved by
+    ``offset`` (forward, left; m). Returns the centre (3,), m."""
+    plan = walk.plan
+    assert plan is not None
+    standing = other(plan.kick.kick_foot)
+    site = scene.index.sole_sites[standing]
+    xy = data.site_xpos[site, :2]
+    yaw = _yaw(data.site_xmat[site])
+    sx, sy, syaw = plan.strike_in_support
+    c, s = math.cos(yaw), math.sin(yaw)
+    via_xy = xy + np.array([c * sx - s * sy, s * sx + c * sy])
+    return _put_ball(scene, model, data, via_xy, yaw + syaw, plan.kick.kick_foot, offset)
+
+
+def _put_ball(
+    scene: Scene,
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    via_xy: FloatArray,
+    via_yaw: float,
+    side: Side,
+    offset: tuple[float, float],
+) -> FloatArray:
+    """The ball at rest ``BALL_CONTACT_BEFORE_M`` short of touching the toe line of the
+    ``side`` foot at planar pose (``via_xy``, ``via_yaw``), moved by ``offset``; its centre."""
+    ix = scene.index
+    poly = scene.robot.foot_polygon(side)
+    ahead = float(poly[:, 0].max()) + scene.ball_radius - BALL_CONTACT_BEFORE_M + offset[0]
+    c, s = math.cos(via_yaw), math.sin(via_yaw)
     centre = np.array(
-        [via_xy[0] + reach * math.cos(via_yaw), via_xy[1] + reach * math.sin(via_yaw), 0.0]
+        [via_xy[0] + ahead * c - offset[1] * s, via_xy[1] + ahead * s + offset[1] * c, 0.0]
     )
     centre[2] = scene.ball_radius
     a, d = ix.ball_qpos, ix.ball_dof
@@ -333,6 +391,10 @@ def simulate_walk(
     kick_yaw = 0.0
     contact_t: float | None = None
     a, bd = ix.ball_qpos, ix.ball_dof
+    robot_geoms = np.asarray(ix.robot_geoms)
+    fine_ball = opts.preview_kick is not None
+    last_geom_pos = data.geom_xpos[robot_geoms].copy()
+    last_ball_pos = data.qpos[ix.ball_qpos : ix.ball_qpos + 3].copy()
     touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
     touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
     for tick in range(n_ticks):
@@ -344,10 +406,11 @@ def simulate_walk(
             assert isinstance(walk, HybridController)
             walk.preview_kick(opts.preview_kick[1])
             kick_at = None
-        if (opts.kick or opts.preview_kick) is not None and ball0 is None and kick_at is None:
+        if opts.kick is not None and ball0 is None and kick_at is None:
             step = _kick_step(walk)
             if step is not None and walk.last_poses is not None:
-                ball0 = place_kick_ball(scene, model, data, walk.last_poses.torso[0], step)
+                torso = walk.last_poses.torso[0]
+                ball0 = place_kick_ball(scene, model, data, torso, step, opts.ball_offset_m)
                 kick_yaw = _yaw(data.xmat[ix.torso_body])
         k = int(np.searchsorted(ends, t + 1e-9, side="right"))
         if k != current:
@@ -360,20 +423,40 @@ def simulate_walk(
                 walk.stop()
         sensors = imu.read(read_sensors(ix, data, t))
         target = walk.step(sensors)
-        rows = servo.ramp(target, nsub, dt)
+        if isinstance(walk, HybridController) and ball0 is None and walk.mode == "preview":
+            # the kick has taken over: its support foot stands, the ball goes where it strikes
+            ball0 = place_preview_ball(scene, model, data, walk, opts.ball_offset_m)
+            kick_yaw = _yaw(data.xmat[ix.torso_body])
+        # a preview kick's ball: physics steps IMPACT_SUBSTEPS times finer in the control
+        # periods in which a robot geom could meet it (nearer than twice what it and the ball
+        # moved in the last period, plus a margin), as simulate does: the impact converges
+        geom_pos = data.geom_xpos[robot_geoms]
+        ball_pos = data.qpos[a : a + 3]
+        near = False
+        if fine_ball and ball0 is not None:
+            moved = np.linalg.norm(geom_pos - last_geom_pos, axis=1) + np.linalg.norm(
+                ball_pos - last_ball_pos
+            )
+            near = _ball_within_reach(
+                model, data, ix.ball_geom, robot_geoms, IMPACT_REACH_M + 2.0 * moved
+            )
+        last_geom_pos, last_ball_pos = geom_pos.copy(), ball_pos.copy()
+        step_dt, n_steps = (dt / IMPACT_SUBSTEPS, nsub * IMPACT_SUBSTEPS) if near else (dt, nsub)
+        model.opt.timestep = step_dt
+        rows = servo.ramp(target, n_steps, step_dt)
         if push is not None:
             on = push.active(t)
             data.xfrc_applied[ix.torso_body, :3] = push.force_n if on else (0.0, 0.0, 0.0)
         if recorder is not None:
             cop = meter.measure(model, data)[0]
             recorder.add(t, data, sensors, target, cop)
-        for j in range(nsub):
+        for j in range(n_steps):
             data.ctrl[:] = rows[j]
             mujoco.mj_step(model, data)
             if ball0 is not None and contact_t is None and data.ncon:
                 g = data.contact.geom[: data.ncon]
                 if touches[g[:, 0], g[:, 1]].any():
-                    contact_t = t + (j + 1) * dt
+                    contact_t = t + (j + 1) * step_dt
         now = t + ctrl_dt
         yaw = _yaw(data.xmat[ix.torso_body])
         turned += (yaw - last_yaw + math.pi) % (2 * math.pi) - math.pi

@@ -1,0 +1,150 @@
+"""A preview kick's motion without a simulator: the hybrid controller's joint targets from a
+standing start, what ``export`` writes for a kick file of type ``preview``.
+
+:func:`preview_kick_motion` resets :class:`~designer.controllers.hybrid.HybridController` standing
+in the stance frame, triggers the file's kick at once (the walk starts in place, the kick takes
+over at the end of the first walk step on the kick foot) and steps it open loop (no sensors)
+until the walk has taken the COM back and played ``AFTER_STEPS`` steps after the kick, then stops
+the walk and plays on until the robot stands. Its samples are a
+:class:`~designer.trajectory.Trajectory` at the platform's control rate, like a stationary kick's
+(:func:`designer.trajectory.generate`), so that :func:`designer.export.export_bytes` writes it in
+every format: ``q`` the controller's joint targets (rad, model order; the walk's hip roll
+compensation included), the feet and torso poses (m, rad) in the stance frame at the reset, ``com``
+the planned COM (x, y of the walk's or the preview's COM; z the cart-table height
+``t_zmp² · g``), ``zmp`` the planned ZMP, ``element`` the kick element played (-1 while walking),
+``boundaries`` the kick's element start times and end on the trajectory's clock.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from .cache import readonly
+from .controllers.hybrid import HybridController
+from .errors import KickDesignerError
+from .kickfile import Kick
+from .platform import Robot
+from .trajectory import Trajectory
+from .walk.controller import joint_targets
+from .walk.sample import WalkPoses
+
+AFTER_STEPS = 2
+"""Walk steps played after the kick before the walk is stopped."""
+MAX_TICKS = 3000
+"""Control ticks a preview kick may take from standing (30 s at 100 Hz: far beyond it)."""
+GRAVITY = 9.81
+
+
+class PreviewMotionError(KickDesignerError):
+    """The hybrid controller did not finish the kick from standing (the message says why)."""
+
+
+def _concat(samples: list[WalkPoses]) -> WalkPoses:
+    return WalkPoses(
+        t=np.concatenate([s.t for s in samples]),
+        left=np.concatenate([s.left for s in samples]),
+        torso=np.concatenate([s.torso for s in samples]),
+        right=np.concatenate([s.right for s in samples]),
+        com=np.concatenate([s.com for s in samples]),
+        com_velocity=np.concatenate([s.com_velocity for s in samples]),
+        zmp=np.concatenate([s.zmp for s in samples]),
+        support=np.concatenate([s.support for s in samples]),
+        single=np.concatenate([s.single for s in samples]),
+        support_side=np.concatenate([s.support_side for s in samples]),
+    )
+
+
+def preview_kick_motion(kick: Kick, robot: Robot) -> Trajectory:
+    """The preview kick ``kick`` played by ``robot``'s hybrid controller from standing, as a
+    trajectory at the control rate (see the module docstring). Raises
+    :class:`designer.preview_kick.PreviewKickError` for a kick the controller refuses and
+    :class:`PreviewMotionError` if it has not finished within ``MAX_TICKS``."""
+    h = HybridController(robot, feedback=False)
+    h.reset()
+    h.preview_kick(kick)
+    q: list[np.ndarray] = []
+    poses: list[WalkPoses] = []
+    after = None
+    stopped = False
+    for _ in range(MAX_TICKS):
+        out = h.step()
+        assert h.last_poses is not None
+        q.append(out)
+        poses.append(h.last_poses)
+        plan = h.plan
+        if plan is not None and not h.kicking and after is None:
+            after = len(h.queue.played())
+        if after is not None and not stopped and len(h.queue.played()) >= after + AFTER_STEPS:
+            h.stop()
+            stopped = True
+        if stopped and not h.active and h.current() is None:
+            break
+    else:
+        raise PreviewMotionError(
+            f"{kick.name}: the hybrid controller had not finished the kick after {MAX_TICKS}"
+            " control ticks from standing"
+        )
+    plan = h.plan
+    assert plan is not None
+    all_poses = _concat(poses)
+    _, legs = joint_targets(robot, all_poses, h.compensate)
+    dt = 1.0 / robot.control_rate
+    n = len(q)
+    t = np.arange(n) * dt
+    height = robot.spec.walk.t_zmp_s**2 * GRAVITY
+    com = np.column_stack([all_poses.com, np.full(n, height)])
+    edges = np.concatenate([[0.0], np.cumsum([e.duration for e in kick.elements])])
+    boundaries = plan.start.time + edges
+    k = np.rint((t - plan.start.time) / dt).astype(int)
+    inside = (k >= 0) & (k < plan.switch)
+    element = np.full(n, -1, dtype=int)
+    element[inside] = plan.samples.element[k[inside]]
+    return Trajectory(
+        rate=float(robot.control_rate),
+        t=readonly(t),
+        joint_names=tuple(robot.joint_names),
+        q=readonly(np.asarray(q)),
+        left_foot=readonly(all_poses.left),
+        torso=readonly(all_poses.torso),
+        right_foot=readonly(all_poses.right),
+        com=readonly(com),
+        zmp=readonly(np.asarray(all_poses.zmp)),
+        element=readonly(element),
+        boundaries=readonly(boundaries),
+        legs=legs,
+    )
+
+
+def kick_part(motion: Trajectory) -> Trajectory:
+    """The samples of ``motion`` (a :func:`preview_kick_motion`) inside the kick (``element``
+    ≥ 0): what the file's elements make the hybrid controller play, for validation."""
+    rows = np.flatnonzero(np.asarray(motion.element) >= 0)
+
+    def cut(a: np.ndarray | None) -> np.ndarray | None:
+        return None if a is None else readonly(np.asarray(a)[rows])
+
+    legs = {
+        side: replace(
+            sol,
+            q=readonly(np.asarray(sol.q)[rows]),
+            needed=readonly(np.asarray(sol.needed)[rows]),
+            reachable=readonly(np.asarray(sol.reachable)[rows]),
+            error_m=cut(sol.error_m),
+            error_rad=cut(sol.error_rad),
+        )
+        for side, sol in motion.legs.items()
+    }
+    return replace(
+        motion,
+        t=readonly(np.asarray(motion.t)[rows]),
+        q=readonly(np.asarray(motion.q)[rows]),
+        left_foot=readonly(np.asarray(motion.left_foot)[rows]),
+        torso=readonly(np.asarray(motion.torso)[rows]),
+        right_foot=readonly(np.asarray(motion.right_foot)[rows]),
+        com=readonly(np.asarray(motion.com)[rows]),
+        zmp=readonly(np.asarray(motion.zmp)[rows]),
+        element=readonly(np.asarray(motion.element)[rows]),
+        legs=legs,
+    )
