@@ -94,6 +94,7 @@ def _summary(r: object) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..platform import load_robot
+    from ..sim.run import check_timestep
     from ..sim.walk_run import (
         WalkCommand,
         WalkOptions,
@@ -138,7 +139,18 @@ def run(args: argparse.Namespace) -> int:
     preview = walk_preview.parse(NAME, args, sum(c.seconds for c in commands), robot.id)
     if isinstance(preview, int):
         return preview
-    options = WalkOptions(feedback=not args.no_feedback, kick=kick, preview_kick=preview)
+    from ..errors import OptionError
+
+    offset = (0.0, 0.0) if args.ball_offset is None else tuple(args.ball_offset)
+    options = WalkOptions(
+        feedback=not args.no_feedback, kick=kick, preview_kick=preview, timestep=args.timestep,
+        ball_offset_m=offset,  # type: ignore[arg-type]
+    )  # fmt: skip
+    if args.timestep is not None:
+        try:
+            check_timestep(args.timestep, 1.0 / robot.control_rate)
+        except OptionError as exc:
+            return fail(NAME, f"--timestep {args.timestep:g}: {exc.message}")
     if args.trials == 1 and not args.randomize:
         done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
         if args.record and done.recording is not None:

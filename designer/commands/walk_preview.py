@@ -1,5 +1,6 @@
-"""``walk --preview-kick TIME FILE [--plot OUT.png]``: the preview kick from the walk (its
-options, checks and report lines; the ``walk`` command calls these)."""
+"""``walk --preview-kick TIME FILE [--ball-offset DX DY] [--timestep S] [--plot OUT.png]``: the
+preview kick from the walk (its options, checks and report lines; the ``walk`` command calls
+these)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ from .common import EXIT_INVALID, OUTPUT_HELP, check_output, fail, load_checked,
 
 if TYPE_CHECKING:
     from ..kickfile import Kick
+
+MAX_BALL_OFFSET_M = 0.05
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -26,6 +29,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             " sub-controller for the kick step and back, at a ball put where the kick foot"
             " strikes"
         ),
+    )
+    p.add_argument(
+        "--ball-offset",
+        nargs=2,
+        type=float,
+        default=None,
+        metavar=("DX", "DY"),
+        help="with --preview-kick: move the ball DX m forward and DY m left of where the kick"
+        " meets it (the check that a kick's figure holds near its ball; at most 0.05 m each)",
+    )
+    p.add_argument(
+        "--timestep",
+        type=float,
+        default=None,
+        metavar="S",
+        help="physics step, s (default 0.001; a preview kick's ball contact steps 8x finer)",
     )
     p.add_argument(
         "--plot",
@@ -44,7 +63,16 @@ def parse(
     if args.preview_kick is None:
         if args.plot:
             return fail(name, "--plot draws the preview kick's Figure 6: give --preview-kick")
+        if args.ball_offset is not None:
+            return fail(name, "--ball-offset moves the preview kick's ball: give --preview-kick")
         return None
+    if args.ball_offset is not None and not all(
+        math.isfinite(v) and abs(v) <= MAX_BALL_OFFSET_M for v in args.ball_offset
+    ):
+        dx, dy = args.ball_offset
+        return fail(
+            name, f"--ball-offset {dx:g} {dy:g}: each must be a number within ±{MAX_BALL_OFFSET_M} m"
+        )
     if args.kick is not None:
         return fail(name, "--kick and --preview-kick: give one kick")
     when, path = args.preview_kick

@@ -45,10 +45,13 @@ from .run import (
     FALL_TILT_DEG,
     IMPACT_REACH_M,
     IMPACT_SUBSTEPS,
+    ROLL_LIMIT_S,
     ZMP_SAMPLE_S,
     ImuChannel,
     _ball_within_reach,
+    _clear_of_ball,
     check_timestep,
+    roll_out,
 )
 from .sensors import read_sensors
 from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
@@ -478,6 +481,15 @@ def simulate_walk(
             else:
                 stopped_at = None
     data.xfrc_applied[:] = 0.0
+    if fine_ball and ball0 is not None and _clear_of_ball(model, data, ix.ball_geom, robot_geoms):
+        # the walk is over and the ball may still roll: the rest of its roll in the field
+        # model alone (nothing touches it any more), as simulate finishes a kick's ball
+        field = scene.field.__copy__()
+        field.opt.timestep = dt
+        if pert is not None:
+            pert.apply_friction(field)
+        ticks = tick + 1 + math.ceil(ROLL_LIMIT_S / ctrl_dt)
+        roll_out(field, data, ix, tick + 1, ticks, ctrl_dt, nsub)
     end_xy = data.site_xpos[ix.torso_site, :2]
     d = end_xy - start_xy
     c0, s0 = math.cos(yaw0), math.sin(yaw0)
