@@ -141,10 +141,10 @@ def run(args: argparse.Namespace) -> int:
         return preview
     from ..errors import OptionError
 
-    offset = (0.0, 0.0) if args.ball_offset is None else tuple(args.ball_offset)
+    dx, dy = (0.0, 0.0) if args.ball_offset is None else args.ball_offset
     options = WalkOptions(
         feedback=not args.no_feedback, kick=kick, preview_kick=preview, timestep=args.timestep,
-        ball_offset_m=offset,  # type: ignore[arg-type]
+        ball_offset_m=(float(dx), float(dy)),
     )  # fmt: skip
     if args.timestep is not None:
         try:

@@ -70,9 +70,8 @@ def parse(
         math.isfinite(v) and abs(v) <= MAX_BALL_OFFSET_M for v in args.ball_offset
     ):
         dx, dy = args.ball_offset
-        return fail(
-            name, f"--ball-offset {dx:g} {dy:g}: each must be a number within ±{MAX_BALL_OFFSET_M} m"
-        )
+        rule = f"each must be a number within ±{MAX_BALL_OFFSET_M} m"
+        return fail(name, f"--ball-offset {dx:g} {dy:g}: {rule}")
     if args.kick is not None:
         return fail(name, "--kick and --preview-kick: give one kick")
     when, path = args.preview_kick
