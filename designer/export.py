@@ -201,16 +201,19 @@ def export_bytes(
     fmt: ExportFormat,
     units: ExportUnits = "model",
     joint_map: JointMap | None = None,
+    played_by: str = "stationary",
 ) -> bytes:
     """The trajectory in format ``fmt`` and ``units`` (see module docstring); ``joint_map``
     (the robot's, :attr:`designer.platform.Robot.joint_map`) is needed for ``units="robot"``.
+    ``played_by``: the controller whose trajectory ``traj`` is (a key of
+    :data:`designer.playable.PLAYED_BY`: ``"preview"`` for a preview kick's hybrid motion,
+    :func:`designer.preview_motion.preview_kick_motion`); a kick it does not play is refused.
 
     Raises :class:`designer.errors.NotPlayableError` for a type without a controller yet,
     :class:`designer.errors.ExportFormatError` / :class:`designer.errors.OptionError` for an
     unknown format or units, :class:`designer.joint_map.JointMapError` for robot units without
     a joint map or with a servo value out of range."""
-    # a preview kick's trajectory is the hybrid controller's (designer.preview_motion)
-    check_playable(kick, "preview" if kick.type == "preview" else "stationary")
+    check_playable(kick, played_by)
     if fmt not in FORMATS:
         raise ExportFormatError(fmt, FORMATS)
     if units not in UNITS:

@@ -55,10 +55,10 @@ def test_the_motion_is_the_hybrid_controllers_targets(motion) -> None:
 
 def test_export_writes_the_preview_kick_in_every_format(motion, tmp_path: Path) -> None:
     kick, traj = motion
-    text = export_bytes(kick, traj, "csv").decode()
+    text = export_bytes(kick, traj, "csv", played_by="preview").decode()
     data = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1)
     np.testing.assert_allclose(data[:, 1:], traj.q, atol=1e-8)
-    doc = json.loads(export_bytes(kick, traj, "json"))
+    doc = json.loads(export_bytes(kick, traj, "json", played_by="preview"))
     assert doc["type"] == "preview" and doc["samples"] == len(traj.t)
     assert doc["element"][0] == -1 and max(doc["element"]) == len(kick.elements) - 1
     out = tmp_path / "p.csv"
@@ -112,3 +112,14 @@ def test_the_strike_point_is_the_kick_foots_stance_toe() -> None:
     assert x == pytest.approx(0.01) and y == pytest.approx(-0.074) and yaw == 0.0
     left = load_kick(KICKS / "darwin_op" / "preview_front_left.json")
     assert strike_in_support(left, robot)[1] == pytest.approx(0.074)
+
+
+@pytest.mark.parametrize(
+    "path", sorted(KICKS.glob("*/preview_*.json")), ids=lambda p: f"{p.parent.name}/{p.stem}"
+)
+def test_every_shipped_preview_kick_is_reachable_along_its_motion(path: Path) -> None:
+    kick = load_kick(path)
+    robot = load_robot(kick.robot)
+    part = kick_part(preview_kick_motion(kick, robot))
+    assert part.reachable.all()
+    assert np.all(part.q >= robot.lower - 1e-9) and np.all(part.q <= robot.upper + 1e-9)

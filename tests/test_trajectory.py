@@ -58,6 +58,8 @@ def test_every_platform_generates_its_kicks(robot):
         if kick.is_walk_kick:  # a step sequence, played inside the walk (tests/test_walkkick.py)
             continue
         traj = generate(kick, robot)
+        if kick.type == "preview":  # its torso is the walk's posture plus the file's change,
+            continue  # reachable along the hybrid motion (tests/test_preview_motion.py)
         assert traj.reachable.all(), path
         assert traj.rate == robot.control_rate
         assert isinstance(kick, Kick)

@@ -72,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         traj = generate(kick, robot, args.rate)
     try:
-        data = export_bytes(kick, traj, args.format, args.units, robot.joint_map)
+        played_by = "preview" if kick.type == "preview" else "stationary"
+        data = export_bytes(kick, traj, args.format, args.units, robot.joint_map, played_by)
     except JointMapError as exc:
         print(f"{args.file}: {exc.field}: {exc.message}", file=sys.stderr)
         return fail(NAME, f"{args.file}: nothing exported", 1)
