@@ -185,8 +185,9 @@ class WalkKickApproach:
         a = kick.walk.alignment
         toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
         self.aligner = Aligner(
-            self.walk, kick.kick_foot, spec, toe, ball_radius, Tolerance(a.x, a.y, a.yaw)
-        )
+            self.walk, kick.kick_foot, spec, toe, ball_radius, Tolerance(a.x, a.y, a.yaw),
+            speed=APPROACH_SPEED,
+        )  # fmt: skip
         self._direction = spec.ball_angle(kick.kick_foot)
         self._after = False
 

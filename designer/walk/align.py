@@ -38,13 +38,25 @@ at the strike, from the ball's centre, is ``ball_radius − SIDE_STRIKE_DEPTH_M`
 MuJoCo, designer/walk/README.md)."""
 COMMAND_GAIN = 0.8
 """Correcting steps: this fraction of the error is commanded per two steps."""
-SIDE_HOLD_BACK_M = 0.20
-"""A side kick's correcting steps aim this far behind the target (m, along the standing foot)
-until the sideways error is within :data:`SIDE_HOLD_Y_M`: the ball lies beside the kick foot
-at the kick, so walking level with it before the feet are lined up kicks it ahead (op3 dribbled
-the ball 0.6 m and never aligned, approaching from 20°)."""
+SIDE_CLEAR_M = 0.03
+"""A side kick's correcting steps keep the kick foot this far (m) clear of the ball: the ball lies
+beside the kick foot at the kick, so walking level with it before the feet are lined up kicks
+it ahead (op3 dribbled the ball 0.6 m and never aligned, approaching from 20°). Beside the
+ball by more than :data:`SIDE_HOLD_Y_M`, the aim lies ``toe + ball radius + SIDE_CLEAR_M``
+behind the target (:meth:`Aligner.side_aim`)."""
 SIDE_HOLD_Y_M = 0.03
-"""See :data:`SIDE_HOLD_BACK_M` (m)."""
+"""How far (m) the feet may stand toward the ball's side of the target and walk level with it:
+the ball then clears the kick foot's outer edge by ``strike_out − SIDE_STRIKE_DEPTH_M −
+SIDE_HOLD_Y_M`` (0.01 m). From there to twice it the hold-back grows to its full size
+(a funnel: a step that crosses it does not make the aim jump)."""
+SIDE_TRIGGER_SPEED_MPS = 0.05
+"""A side kick starts only when the walk's planned velocity is within this (m/s, planar)."""
+SIDE_NEAR_M = 0.10
+"""A side kick's route (:func:`route_command`): within this distance (m) of the aim the robot
+turns to the target's heading; beyond twice it, it may walk turned toward the aim."""
+SIDE_TURN_MAX_RAD = 0.6
+"""A side kick's route: the most (rad) it turns away from the target's heading to walk to a
+far aim at its fastest."""
 
 
 @dataclass(frozen=True)
@@ -156,6 +168,41 @@ def correcting_command(error: ArrayLike, period: float, gain: float = COMMAND_GA
     return np.asarray(error, dtype=float) * gain / (2.0 * period)
 
 
+def route_command(
+    error: ArrayLike,
+    period: float,
+    speed: ArrayLike,
+    gain: float = COMMAND_GAIN,
+    near: float = SIDE_NEAR_M,
+    turn_max: float = SIDE_TURN_MAX_RAD,
+) -> FloatArray:
+    """The walk velocity (vx m/s, vy m/s, vyaw rad/s) that walks straight to the aim
+    ``error`` (m, m, rad, seen from the nominal standing pose) within ``speed`` (the largest
+    |vx|, |vy|, |vyaw|). The planar part is :func:`correcting_command`'s, scaled down as a
+    whole (its direction kept: clipping each axis would walk the diagonal, then sideways only,
+    the walk's slowest). Farther than ``2·near`` the robot turns (at most ``turn_max`` off the
+    aim's heading) so that the aim lies within the diagonal of ``speed`` (vx and vy both at
+    their caps: the fastest the walk goes); within ``near`` it turns to the aim's heading,
+    in between it blends."""
+    e = np.asarray(error, dtype=float)
+    cap = np.abs(np.asarray(speed, dtype=float))
+    v = correcting_command(e, period, gain)
+    planar = v[:2]
+    scale = max(1.0, *(abs(float(planar[k])) / float(cap[k]) for k in (0, 1) if cap[k] > 0.0))
+    planar = planar / scale
+    distance = math.hypot(float(e[0]), float(e[1]))
+    yaw = float(e[2])
+    if distance > 1e-9 and e[0] > 0.0:
+        bearing = math.atan2(float(e[1]), float(e[0]))
+        diagonal = math.atan2(float(cap[1]), float(cap[0]))
+        want = min(max(yaw, bearing - diagonal), bearing + diagonal)
+        want = min(max(want, yaw - turn_max), yaw + turn_max)
+        far = min(max((distance - near) / near, 0.0), 1.0)
+        yaw += far * (want - yaw)
+    vyaw = min(max(yaw * gain / (2.0 * period), -float(cap[2])), float(cap[2]))
+    return np.array([float(planar[0]), float(planar[1]), vyaw])
+
+
 @dataclass(frozen=True)
 class Decision:
     """One alignment check: ``error`` (3,) target from nominal (m, m, rad), ``aligned`` within
@@ -181,6 +228,7 @@ class Aligner:
         toe_m: float,
         ball_radius: float,
         tolerance: Tolerance | None = None,
+        speed: ArrayLike | None = None,
     ) -> None:
         self.walk = walk
         self.kick_foot: Side = kick_foot
@@ -190,6 +238,12 @@ class Aligner:
         self.tolerance = tolerance or Tolerance()
         poly = walk.robot.foot_polygon(kick_foot)
         self.half_width_m = float(np.abs(poly[:, 1]).max())
+        lo, hi = walk.spec.velocity_limits
+        self.speed = np.asarray(
+            np.minimum(np.abs(lo), np.abs(hi)) if speed is None else np.abs(np.asarray(speed)),
+            dtype=float,
+        )
+        self.speed.flags.writeable = False
         self.triggered = False
 
     def check(self, ball_xy: ArrayLike, direction: float) -> Decision:
@@ -219,7 +273,13 @@ class Aligner:
             walk.queue.time + walk.dt >= current.time + current.step.period - 1e-9
         )
         next_support = "left" if support is None else other(support)
-        if d.aligned and boundary and next_support == self.kick_foot and walk.active:
+        if (
+            d.aligned
+            and boundary
+            and next_support == self.kick_foot
+            and walk.active
+            and (self.kick.kind != "side" or self.slow_enough())
+        ):
             walk.kick(
                 self.kick_foot,
                 self.kick,
@@ -227,9 +287,50 @@ class Aligner:
             )
             self.triggered = True
             return Decision(d.error, True, True, d.target)
-        error = d.error
-        if self.kick.kind == "side" and abs(float(error[1])) > SIDE_HOLD_Y_M:
-            error = np.array([min(float(error[0]), float(error[0]) - SIDE_HOLD_BACK_M), *error[1:]])
-        walk.set_command(*correcting_command(error, walk.spec.t_step_s))
+        if self.kick.kind == "side":
+            aim = self.side_aim(self.route_error(d.target))
+            walk.set_command(*route_command(aim, walk.spec.t_step_s, self.speed))
+        else:
+            walk.set_command(*correcting_command(d.error, walk.spec.t_step_s))
         walk.start()
         return d
+
+    def slow_enough(self) -> bool:
+        """Whether the walk's planned velocity (the last step's) lies within
+        :data:`SIDE_TRIGGER_SPEED_MPS`: a side kick started walking faster strikes the ball
+        with the foot's heel half (op3 overshoots its planned steps forward)."""
+        v = self.walk.velocity
+        return math.hypot(float(v[0]), float(v[1])) <= SIDE_TRIGGER_SPEED_MPS + 1e-9
+
+    def route_error(self, target: ArrayLike) -> FloatArray:
+        """The standing ``target`` (3,) seen as the feet's midpoint (3,): where the feet's
+        midpoint must stand at the support step, from the midpoint of the feet after the last
+        step queued (m, m, rad). Unlike :meth:`check`'s error, seen from the kick foot, it does
+        not jump with the steps' parity (walking sideways or turning, only the leading foot
+        moves ahead)."""
+        left, right, _ = tail_feet(self.walk)
+        k = self.kick
+        sign = _side_sign(self.kick_foot)
+        mid_target = pose_global(
+            (-0.5 * k.support_ahead, sign * (self.walk.spec.foot_y_m + 0.5 * k.support_out), 0.0),
+            target,
+        )
+        yaw = math.atan2(
+            math.sin(left[2]) + math.sin(right[2]), math.cos(left[2]) + math.cos(right[2])
+        )
+        mid = (0.5 * (left[0] + right[0]), 0.5 * (left[1] + right[1]), yaw)
+        return np.asarray(pose_relative(mid_target, mid))
+
+    def side_aim(self, error: ArrayLike) -> FloatArray:
+        """Where a side kick's correcting steps aim (3,), seen from the robot (``error``: the
+        target seen from it, :meth:`route_error`): the target, or up to ``toe + ball radius +``
+        :data:`SIDE_CLEAR_M` behind it (along the target's heading) while the robot stands
+        more than :data:`SIDE_HOLD_Y_M` beside it on the ball's side (the kick foot would walk
+        into the ball): approaching from there, the feet line up with the ball behind it."""
+        e = np.asarray(error, dtype=float)
+        robot = pose_relative((0.0, 0.0, 0.0), e)  # the robot in the target's frame
+        # the ball lies on the kick foot's side of the target
+        beside = _side_sign(self.kick_foot) * float(robot[1])
+        funnel = min(max((beside - SIDE_HOLD_Y_M) / SIDE_HOLD_Y_M, 0.0), 1.0)
+        hold = funnel * (self.toe_m + self.ball_radius + SIDE_CLEAR_M)
+        return np.asarray(pose_global((-hold, 0.0, 0.0), e))
