@@ -12,7 +12,18 @@ from designer.kickfile import load_kick
 from designer.platform import load_robot
 from designer.sim.play import PlayError, play
 from designer.sim.world import scene_for
-from designer.walk.align import SIDE_STRIKE_DEPTH_M, Tolerance, kick_point, standing_target
+from designer.walk import WalkController
+from designer.walk.align import (
+    SIDE_CLEAR_M,
+    SIDE_HOLD_Y_M,
+    SIDE_STRIKE_DEPTH_M,
+    Aligner,
+    Tolerance,
+    correcting_command,
+    kick_point,
+    route_command,
+    standing_target,
+)
 from designer.walk.kick import FrontWalkKick, side_walk_kick
 from designer.walk.planner import StepPlanner
 from designer.walk.se2 import pose_global
@@ -109,10 +120,44 @@ def test_the_side_walk_kick_kicks_the_ball_sideways(robot_id: str, foot: str) ->
     assert r.distance_m is not None and r.distance_m > 0.1
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0  # from ∓90°
     assert r.start_time_s is not None and r.start_time_s <= 1.0
+    # within the capped approach (0.12 m/s forward at most): 0.5 m takes darwin_op 6 s ahead
+    assert r.align_time_s is not None and r.align_time_s <= 8.0
     # the paper's bar on darwin_op (0.25 s steps); op3 walks 0.30 s steps
     assert r.total_time_s is not None and r.total_time_s <= (
         1.3 if robot_id == "darwin_op" else 1.35
     )
+
+
+def test_the_side_route_walks_straight_at_the_fastest_the_caps_allow() -> None:
+    """Far off, the route keeps the aim's direction (clipping each axis would walk the
+    diagonal, then sideways only: 5+ s from 0.5 m at 20°) and turns toward the aim so that it
+    lies within the caps' diagonal; near, it turns to the target's heading."""
+    cap, period = (0.12, 0.05, 0.6), 0.25
+    far = route_command((0.45, 0.30, 0.0), period, cap)
+    assert far[0] == pytest.approx(0.075) and far[1] == pytest.approx(0.05)  # 0.45 : 0.30
+    # turning left until the aim lies on the diagonal (vx and vy both at their caps)
+    turn = math.atan2(0.30, 0.45) - math.atan2(0.05, 0.12)
+    assert far[2] == pytest.approx(turn * 0.8 / (2 * period))
+    ahead = route_command((0.45, 0.0, 0.0), period, cap)
+    assert ahead.tolist() == pytest.approx([0.12, 0.0, 0.0])
+    near = route_command((0.03, 0.01, -0.1), period, cap)
+    assert near == pytest.approx(correcting_command((0.03, 0.01, -0.1), period))
+    assert near[2] < 0.0  # to the target's heading, not the aim's bearing
+
+
+def test_the_side_aim_holds_back_only_on_the_balls_side() -> None:
+    """A right side kick: the ball lies right of the kick foot; standing right of the target
+    (the ball's side), the aim lies behind it, growing from SIDE_HOLD_Y_M to twice it."""
+    robot = load_robot("darwin_op")
+    toe = float(robot.foot_polygon("right")[:, 0].max())
+    radius = scene_for(robot).ball_radius
+    aligner = Aligner(WalkController(robot), "right", side_walk_kick(), toe, radius)
+    hold = toe + radius + SIDE_CLEAR_M
+    assert aligner.side_aim((0.3, 0.2, 0.0)) == pytest.approx([0.3 - hold, 0.2, 0.0])
+    half = aligner.side_aim((0.3, 1.5 * SIDE_HOLD_Y_M, 0.0))
+    assert half == pytest.approx([0.3 - 0.5 * hold, 1.5 * SIDE_HOLD_Y_M, 0.0])
+    assert aligner.side_aim((0.3, SIDE_HOLD_Y_M, 0.0)) == pytest.approx([0.3, SIDE_HOLD_Y_M, 0.0])
+    assert aligner.side_aim((0.3, -0.2, 0.0)) == pytest.approx([0.3, -0.2, 0.0])
 
 
 # the side kick's share of the ±5 cm, ±20° grid (the report has all 27 placements)

@@ -8,7 +8,10 @@ its outer edge, the feet at 90° to the intended direction (:func:`standing_targ
 starts only when that target lies within the tolerances of where the support step would put the
 foot anyway (:func:`nominal_standing`; the authors: 0.02 m in x, 0.01 m in y, 10°); otherwise
 correcting steps come first: the walk is commanded toward the target
-(:func:`correcting_command`) and the check repeats at each step boundary.
+(:func:`correcting_command`) and the check repeats at each step boundary. A side kick's
+correcting steps follow a route within the walk's (or the approach's) speed caps
+(:func:`route_command`, toward :meth:`Aligner.side_aim`: behind the target while beside the
+ball), and it starts only once the walk is slow (:data:`SIDE_TRIGGER_SPEED_MPS`).
 
 All poses are planar ``(x, y, yaw)`` (m, m, rad) in the walk's frame
 (:mod:`designer.walk.se2`); the ball's position is given in the same frame.
