@@ -120,6 +120,22 @@ def test_a_library_walk_kick_walks_to_the_ball_aligns_and_kicks_it_on(
     assert not live.state().kicking and live.state().aligning == ""
 
 
+def test_a_library_side_walk_kick_kicks_across_the_line_to_the_ball(live: LiveWalk) -> None:
+    """A side walk-kick file from the library: the ball leaves to the kick foot's side of the
+    robot→ball line (the robot walks up facing the ball), not along it."""
+    live.reset()
+    kick = load_kick(KICKS / "darwin_op" / "walk_side_right.json")
+    ball = (0.5, 0.0)
+    live.place_ball(ball)
+    live.kick(kick)
+    run_kick(live)
+    k = live.kick_outcome
+    assert k is not None and k.done and not k.failed and not k.timed_out and not live.fell
+    assert k.distance_m > 0.1 and abs(k.direction_deg) < 15.0
+    travel = math.degrees(math.atan2(k.end[1] - k.start[1], k.end[0] - k.start[0]))
+    assert abs(travel - (-90.0)) < 20.0  # to the right of the robot→ball line (0°)
+
+
 def test_a_live_kick_refuses_what_it_cannot_play(live: LiveWalk) -> None:
     live.reset()
     with pytest.raises(LiveKickError, match="front_right: type 'stationary'"):

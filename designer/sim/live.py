@@ -285,10 +285,11 @@ class LiveWalk:
         spec = kick.walk
         tol = Tolerance(spec.alignment.x, spec.alignment.y, spec.alignment.yaw)
         toe = float(self.robot.foot_polygon(kick.kick_foot)[:, 0].max())
-        aligner = Aligner(
-            self.walk, kick.kick_foot, front_walk_kick(spec), toe, self.scene.ball_radius, tol
-        )
-        direction = math.atan2(float(ball[1] - torso[1]), float(ball[0] - torso[0]))
+        steps = front_walk_kick(spec)
+        aligner = Aligner(self.walk, kick.kick_foot, steps, toe, self.scene.ball_radius, tol)
+        # a front kick along the line from the robot to the ball, a side kick across it
+        line = math.atan2(float(ball[1] - torso[1]), float(ball[0] - torso[0]))
+        direction = line + steps.ball_angle(kick.kick_foot)
         self._request = _Request(kick, aligner, direction, self.t)
         self.kick_outcome = None
         self.walk.start()
