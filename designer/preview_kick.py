@@ -63,9 +63,14 @@ from .walk.zmp import ComState
 BALL_AHEAD_M = 0.01
 """The kick's strike point (:func:`strike_in_support`, :meth:`PreviewKickPlan.strike_step`'s
 ``via``, where the simulation puts the ball 1 cm short of the toe line:
-:data:`designer.sim.walk_run.BALL_CONTACT_BEFORE_M`) lies this far ahead of the kick foot's
+:data:`BALL_CONTACT_BEFORE_M`) lies this far ahead of the kick foot's
 stance pose, so the ball touches the toe line of a kick foot at its stance, where the
 stationary kick's simulation puts it; the swing, aimed past it, meets it at its peak speed."""
+BALL_CONTACT_BEFORE_M = 0.01
+"""The ball is put (and aimed at) this far behind the toe line of the kick foot where it meets
+the ball: its centre ``toe + radius - BALL_CONTACT_BEFORE_M`` ahead of the sole's centre, so
+the foot meets it just before (:func:`ball_in_support`; the walk-kick's ball in
+:func:`designer.sim.walk_run.place_kick_ball` too)."""
 RAMP_S = 0.05
 """Duration (s) of the ZMP reference's ramp between two support polygons' centres."""
 PREVIEW_S = 1.5
@@ -125,6 +130,20 @@ def strike_in_support(kick: Kick, robot: Robot) -> Pose2:
         float(rel[1]) + BALL_AHEAD_M * math.sin(yaw),
         yaw,
     )
+
+
+def ball_in_support(kick: Kick, robot: Robot, ball_radius: float) -> Pose2:
+    """Where the preview kick meets the ball, in its support sole's frame: the ball's centre
+    (x m forward, y m left) and the kick's direction (yaw rad) at the kick foot's strike point
+    (:func:`strike_in_support`), the centre :data:`BALL_CONTACT_BEFORE_M` short of touching the
+    kick foot's toe line there (``ball_radius`` m). The one answer for both where ``walk
+    --preview-kick`` puts the ball (:func:`designer.sim.walk_run.place_preview_ball`) and where
+    ``play`` aligns the support foot to it
+    (:class:`designer.controllers.approach.PreviewApproach`)."""
+    x, y, yaw = strike_in_support(kick, robot)
+    toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
+    ahead = toe + ball_radius - BALL_CONTACT_BEFORE_M
+    return (x + ahead * math.cos(yaw), y + ahead * math.sin(yaw), yaw)
 
 
 def _planar_transform(p: ArrayLike) -> FloatArray:

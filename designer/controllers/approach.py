@@ -25,7 +25,8 @@ the robot walks after the ball again. Three kinds:
 - :class:`PreviewApproach` (``preview`` files): the hybrid controller
   (:class:`designer.controllers.hybrid.HybridController`: walk → preview kick → walk without
   stopping), triggered at a walk step on the kick foot whose landing of the other foot (the
-  kick's support) lies within the tolerances of where the kick's strike meets the ball.
+  kick's support) lies within the tolerances of where the kick meets the ball
+  (:func:`designer.preview_kick.ball_in_support`).
 
 Planar poses ``(x, y, yaw)`` m, m, rad in the walk's frame (:mod:`designer.walk.se2`).
 """
@@ -59,10 +60,6 @@ ball (``simulate`` puts the ball touching it; a stop into the ball would push it
 STATIONARY_TOLERANCE = Tolerance(0.01, 0.01, 10.0)
 """The stationary kick's alignment tolerances (m forward, m sideways, deg): ±0.01 m about the
 gap keeps the ball between touching the foot and 0.02 m ahead of it."""
-PREVIEW_CONTACT_BEFORE_M = 0.01
-"""The preview kick: the ball's place is where the kick foot's toe at the strike pose lies this
-far inside the ball's near side (as ``walk --preview-kick`` puts it:
-:data:`designer.sim.walk_run.BALL_CONTACT_BEFORE_M`)."""
 SETTLE_S = 0.2
 """The stationary kick: standing after the walk's stop before the move to the kick's stance, s."""
 TRANSITION_S = 0.4
@@ -236,7 +233,7 @@ class PreviewApproach:
     def __init__(
         self, robot: Robot, kick: Kick, ball_radius: float, tolerance: Tolerance | None = None
     ) -> None:
-        from ..preview_kick import kick_support, strike_element
+        from ..preview_kick import ball_in_support, kick_support
 
         self.robot = robot
         self.kick = kick
@@ -244,18 +241,10 @@ class PreviewApproach:
         self.tolerance = tolerance or Tolerance()
         self.trajectory = generate(kick, robot, robot.control_rate)
         self.support: Side = kick_support(kick)
-        # the kick foot at the strike in the support sole's frame (the file's poses)
-        traj = self.trajectory
-        k = min(
-            len(traj.t) - 1, round(float(traj.boundaries[strike_element(kick) + 1]) * traj.rate)
-        )
-        sup = traj.left_foot if self.support == "left" else traj.right_foot
-        kf = traj.left_foot if kick.kick_foot == "left" else traj.right_foot
-        s, f = sup[k], kf[k]
-        strike = pose_relative((f[0], f[1], f[5]), (s[0], s[1], s[5]))
-        reach = _reach(robot, kick.kick_foot, (1.0, 0.0)) + ball_radius - PREVIEW_CONTACT_BEFORE_M
-        self.ball_from_support = pose_global((reach, 0.0, 0.0), strike)
-        """The ball (x, y) and kick direction (yaw) in the support sole's frame at the strike."""
+        self.ball_from_support: Pose2 = ball_in_support(kick, robot, ball_radius)
+        """The ball (x, y) and kick direction (yaw) in the support sole's frame where the kick
+        meets it (:func:`designer.preview_kick.ball_in_support`, where ``walk --preview-kick``
+        puts the ball)."""
         self._triggered = False
         self._after = False
 

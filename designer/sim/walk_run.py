@@ -33,6 +33,7 @@ from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import MAX_SIM_SECONDS
 from ..platform import Robot
+from ..preview_kick import BALL_CONTACT_BEFORE_M, ball_in_support
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError
@@ -232,11 +233,6 @@ def walk_trial_perturbation(robot: Robot, seed: int, index: int, duration_s: flo
     return replace(pert, ball_offset_m=(0.0, 0.0), ball_bearing_deg=0.0)
 
 
-BALL_CONTACT_BEFORE_M = 0.01
-"""The ball is put this far behind where the kick foot's toe is at its peak speed: the foot
-meets it just before (the ball's place is known exactly, as after perfect alignment)."""
-
-
 def place_kick_ball(
     scene: Scene,
     model: mujoco.MjModel,
@@ -270,21 +266,21 @@ def place_preview_ball(
     offset: tuple[float, float] = (0.0, 0.0),
 ) -> FloatArray:
     """Put the ball at rest where the preview kick planned in ``walk`` meets it, as after
-    perfect alignment: its strike point relative to the support sole
-    (:func:`designer.preview_kick.strike_in_support`) carried into the world by the support
-    sole's actual pose (call it once the kick has taken over: the support foot stands), the
-    ball's centre ``BALL_CONTACT_BEFORE_M`` short of touching the toe line there, then moved by
-    ``offset`` (forward, left; m). Returns the centre (3,), m."""
+    perfect alignment: the ball's place relative to the support sole
+    (:func:`designer.preview_kick.ball_in_support`, the one ``play`` aligns to) carried into
+    the world by the support sole's actual pose (call it once the kick has taken over: the
+    support foot stands), then moved by ``offset`` (forward, left; m, along the kick's
+    direction). Returns the centre (3,), m."""
     plan = walk.plan
     assert plan is not None
     standing = other(plan.kick.kick_foot)
     site = scene.index.sole_sites[standing]
     xy = data.site_xpos[site, :2]
     yaw = _yaw(data.site_xmat[site])
-    sx, sy, syaw = plan.strike_in_support
+    bx, by, byaw = ball_in_support(plan.kick, scene.robot, scene.ball_radius)
     c, s = math.cos(yaw), math.sin(yaw)
-    via_xy = xy + np.array([c * sx - s * sy, s * sx + c * sy])
-    return _put_ball(scene, model, data, via_xy, yaw + syaw, plan.kick.kick_foot, offset)
+    ball_xy = xy + np.array([c * bx - s * by, s * bx + c * by])
+    return _rest_ball(scene, model, data, ball_xy, yaw + byaw, offset)
 
 
 def _put_ball(
@@ -298,14 +294,32 @@ def _put_ball(
 ) -> FloatArray:
     """The ball at rest ``BALL_CONTACT_BEFORE_M`` short of touching the toe line of the
     ``side`` foot at planar pose (``via_xy``, ``via_yaw``), moved by ``offset``; its centre."""
-    ix = scene.index
     poly = scene.robot.foot_polygon(side)
-    ahead = float(poly[:, 0].max()) + scene.ball_radius - BALL_CONTACT_BEFORE_M + offset[0]
+    ahead = float(poly[:, 0].max()) + scene.ball_radius - BALL_CONTACT_BEFORE_M
     c, s = math.cos(via_yaw), math.sin(via_yaw)
+    ball_xy = np.asarray(via_xy, dtype=float) + ahead * np.array([c, s])
+    return _rest_ball(scene, model, data, ball_xy, via_yaw, offset)
+
+
+def _rest_ball(
+    scene: Scene,
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    ball_xy: FloatArray,
+    yaw: float,
+    offset: tuple[float, float],
+) -> FloatArray:
+    """The ball at rest on the ground at ``ball_xy`` (m, world) moved by ``offset`` (forward,
+    left; m, in the frame turned by ``yaw`` rad); its centre (3,), m."""
+    ix = scene.index
+    c, s = math.cos(yaw), math.sin(yaw)
     centre = np.array(
-        [via_xy[0] + ahead * c - offset[1] * s, via_xy[1] + ahead * s + offset[1] * c, 0.0]
+        [
+            ball_xy[0] + offset[0] * c - offset[1] * s,
+            ball_xy[1] + offset[0] * s + offset[1] * c,
+            scene.ball_radius,
+        ]
     )
-    centre[2] = scene.ball_radius
     a, d = ix.ball_qpos, ix.ball_dof
     data.qpos[a : a + 3] = centre
     data.qpos[a + 3 : a + 7] = (1.0, 0.0, 0.0, 0.0)
