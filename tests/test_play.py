@@ -195,11 +195,36 @@ def test_a_stationary_file_stops_kicks_and_walks_on() -> None:
     assert r.start_time_s > 2.0 and r.total_time_s > r.start_time_s
 
 
+def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
+    """play aligns the support foot to the ball's place ``walk --preview-kick`` uses (one
+    function): 1 cm inside the toe line of the kick foot at its stance beside the support foot,
+    kicked straight ahead, not the swing's end pose (aimed past the ball, turned)."""
+    from designer.controllers.approach import PreviewApproach
+    from designer.preview_kick import BALL_AHEAD_M, BALL_CONTACT_BEFORE_M, ball_in_support
+
+    robot = load_robot("darwin_op")
+    kick = load_kick(PREVIEW_RIGHT)
+    radius = scene_for(robot).ball_radius
+    a = PreviewApproach(robot, kick, radius)
+    assert a.ball_from_support == pytest.approx(ball_in_support(kick, robot, radius))
+    left, right = robot.stance_pose("left_foot"), robot.stance_pose("right_foot")
+    toe = float(robot.foot_polygon("right")[:, 0].max())
+    x, y, yaw = a.ball_from_support
+    assert x == pytest.approx(
+        right.x - left.x + BALL_AHEAD_M + toe + radius - BALL_CONTACT_BEFORE_M
+    )
+    assert y == pytest.approx(right.y - left.y) and yaw == pytest.approx(0.0)
+    assert a.default_direction == pytest.approx(0.0)
+    support = a.support_target((0.5, 0.1), 0.0)
+    assert support == pytest.approx((0.5 - x, 0.1 - y, 0.0))
+
+
 def test_a_preview_file_kicks_inside_the_walk() -> None:
+    """From 0.5 m at -20°, nearly as far as ``walk --preview-kick`` kicks it (0.88 m)."""
     robot = load_robot("darwin_op")
     r = play(load_kick(PREVIEW_RIGHT), robot, approach=0.5, bearing_deg=-20.0)
     assert r.type == "preview" and not r.fell and r.kicked
-    assert r.distance_m is not None and r.distance_m > 0.05
+    assert r.distance_m is not None and r.distance_m > 0.6
     assert r.direction_deg is not None and abs(r.direction_deg) < 20.0
     assert r.start_time_s is not None and r.start_time_s <= 1.0
     assert r.total_time_s is not None and r.total_time_s <= 1.3
