@@ -578,4 +578,4 @@ def test_a_walk_kick_file_opens_with_its_steps_edits_and_saves(designer: Any, pa
         return walk.kick_step.period if walk is not None else None
 
     wait_for(lambda: saved_period() == 0.5, "the saved file")
-    assert not tab.session.dirty
+    wait_for(lambda: not tab.session.dirty, "the session marked saved")  # after the write
