@@ -33,6 +33,7 @@ from .common import kick_from_path
 from .context import EditorContext
 from .live import LivePanel
 from .panels.check import Check
+from .panels.compare import ComparePanel
 from .panels.element import ElementPanel
 from .panels.files import Files
 from .panels.header import Header
@@ -78,6 +79,7 @@ class EditorTab:
         with tabs.add_tab("Simulate", viser.Icon.BALL_FOOTBALL):
             self.simulate = Simulate(self)
             self.robustness = RobustnessPanel(self)
+            self.compare = ComparePanel(self)
         with tabs.add_tab("File", viser.Icon.FOLDER):
             self.files = Files(self)
         with tabs.add_tab("Live", viser.Icon.WALK):
@@ -276,6 +278,7 @@ class EditorTab:
         self.live.close()
         self.closed.set()  # a running simulation starts no further trial
         self.robustness.cancel()  # nor a robustness grid a further run
+        self.compare.cancel()  # nor a comparison a further play
 
 
 def requested_kick(server: viser.ViserServer, client: viser.ClientHandle) -> tuple[str, str] | None:

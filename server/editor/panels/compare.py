@@ -1,0 +1,198 @@
+"""The Simulate tab's Compare view: the paper's Table I in simulation, the ``play`` approach with
+each of the three kick controllers over randomised trials (:func:`designer.sim.compare.compare`,
+the ``kick-designer compare`` command's function), run in a worker thread within one of the
+server's compute slots and the compare work bound, cancelable, shown as a table beside the
+paper's figures and the Figure 8 box plot of the ball distances (m)."""
+
+from __future__ import annotations
+
+import importlib.util
+import threading
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import viser
+
+from designer.errors import CancelledError, KickDesignerError
+from designer.sim.compare import (
+    CONTROLLERS,
+    LABELS,
+    PAPER,
+    Comparison,
+    compare,
+    compare_seconds,
+    figure8_png,
+    shipped_kicks,
+)
+from designer.sim.play import check_trials
+
+from ..common import short
+from .robustness import png_to_array
+
+if TYPE_CHECKING:
+    from ..tab import EditorTab
+
+DEFAULT_TRIALS = 5
+MAX_PANEL_TRIALS = 20
+
+
+def table_markdown(result: Comparison) -> str:
+    """Table I as markdown: each controller's falls and mean ± std distance (m), start and
+    total time (s) over its trials, beside the paper's means."""
+
+    def ms(x: object, digits: int = 2) -> str:
+        if not isinstance(x, dict) or x.get("mean") is None:
+            return "n/a"
+        return f"{x['mean']:.{digits}f} ± {x['std']:.{digits}f}"
+
+    lines = [
+        f"**Compare** ({result.robot}: {result.trials} randomised trial(s) per controller, "
+        f"seed {result.seed}, ball {result.approach_m:g} m ahead within ±30°)",
+        "",
+        "| controller | falls | distance m | start s | total s | paper distance / start / total |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in CONTROLLERS:
+        s = result.summary(c)
+        p = PAPER[c]
+        lines.append(
+            f"| {LABELS[c]} ({result.kicks[c]}) | {s['falls']}/{s['trials']} | "
+            f"{ms(s['distance_m'])} | {ms(s['start_time_s'])} | {ms(s['total_time_s'])} | "
+            f"{p['distance_m']:.2f} / {p['start_time_s']:.2f} / {p['total_time_s']:.2f} |"
+        )
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True)
+class CompareHandles:
+    trials: viser.GuiNumberHandle[int]
+    run: viser.GuiButtonHandle
+    cancel: viser.GuiButtonHandle
+    progress: Any  # viser.GuiProgressBarHandle (not exported by viser)
+    result: viser.GuiMarkdownHandle
+    image: viser.GuiImageHandle
+
+
+class ComparePanel:
+    """The compare run of one tab: its worker thread, cancel event and last comparison."""
+
+    def __init__(self, tab: EditorTab) -> None:
+        self.tab = tab
+        self.result: Comparison | None = None
+        self.png: bytes | None = None  # the last Figure 8, as shown
+        self.thread: threading.Thread | None = None
+        self.cancel_event = threading.Event()
+        gui = tab.client.gui
+        with gui.add_folder("Compare", expand_by_default=False):
+            self.h = CompareHandles(
+                trials=gui.add_number(
+                    "Trials per controller",
+                    initial_value=DEFAULT_TRIALS,
+                    min=1,
+                    max=MAX_PANEL_TRIALS,
+                    step=1,
+                ),
+                run=gui.add_button("Compare", icon=viser.Icon.SCALE),
+                cancel=gui.add_button("Cancel compare", visible=False, color="red"),
+                progress=gui.add_progress_bar(0.0, visible=False, animated=True),
+                result=gui.add_markdown(""),
+                image=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
+            )
+        self.h.run.on_click(tab.guard(lambda _: self.start()))
+        self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
+
+    def running(self) -> bool:
+        return self.thread is not None and self.thread.is_alive()
+
+    def cancel(self) -> None:
+        """Start no further play of the comparison (the running one finishes)."""
+        self.cancel_event.set()
+        if self.running():
+            self.h.result.content = "cancelling…"
+
+    def start(self) -> None:
+        """Compare the tab robot's three shipped kicks over the chosen trials in a worker
+        thread (refused, with the reason, when the robot lacks one of them, the trials are
+        out of 1–20 or beyond the work bound, or every compute slot is busy)."""
+        tab, h = self.tab, self.h
+        if self.running() or tab.closed.is_set():
+            tab.say("a compare run is already going")
+            return
+        robot = tab.session.robot
+        trials = int(h.trials.value)
+        if not 1 <= trials <= MAX_PANEL_TRIALS:
+            tab.say(f"trials {trials}: must be 1 to {MAX_PANEL_TRIALS}", True)
+            return
+        check_trials(trials)
+        compare_seconds(shipped_kicks(robot), trials)  # CompareError / WorkLimitError
+        jobs = tab.ctx.jobs
+        if not jobs.try_acquire():
+            tab.say(
+                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
+                "try again in a moment",
+                True,
+            )
+            return
+        self.cancel_event = cancel = threading.Event()
+        total = trials * len(CONTROLLERS)
+        done = 0
+
+        def progress(k: int) -> None:
+            nonlocal done
+            done += k
+            h.progress.value = float(np.clip(100.0 * done / total, 0, 100))
+
+        h.progress.value = 0.0
+        h.progress.visible = True
+        h.run.disabled = True
+        h.cancel.visible = True
+        h.result.content = f"running {total} plays…"
+        plot = importlib.util.find_spec("matplotlib") is not None
+
+        def work() -> None:
+            image: np.ndarray | None = None
+            png: bytes | None = None
+            try:
+                result = compare(
+                    robot,
+                    trials,
+                    seed=0,
+                    jobs=1,  # one compute slot: one play at a time, in this process
+                    progress=progress,
+                    cancel=cancel,  # set by Cancel, and when the tab closes
+                )
+                if plot:
+                    png = figure8_png(result)
+                    image = png_to_array(png)
+            except Exception as exc:  # shown in the panel: the tab goes on either way
+                if isinstance(exc, CancelledError):
+                    text = f"**compare cancelled:** {exc}"
+                elif isinstance(exc, KickDesignerError):
+                    text = f"**compare failed:** {short(str(exc), 300)}"
+                else:
+                    text = f"**compare failed:** {type(exc).__name__}"
+                with tab.lock:
+                    h.result.content = text
+                    self._idle()
+                return
+            finally:
+                jobs.release()
+            with tab.lock:
+                self.result, self.png = result, png
+                text = table_markdown(result)
+                if image is None:
+                    text += "\n\n(no Figure 8: matplotlib, the `plot` extra, is not installed)"
+                else:
+                    h.image.image = image
+                    h.image.visible = True
+                h.result.content = text
+                self._idle()
+
+        self.thread = threading.Thread(target=work, daemon=True)
+        self.thread.start()
+
+    def _idle(self) -> None:
+        self.h.run.disabled = False
+        self.h.cancel.visible = False
+        self.h.progress.visible = False
