@@ -6,7 +6,6 @@ paper's figures and the Figure 8 box plot of the ball distances (m)."""
 
 from __future__ import annotations
 
-import importlib.util
 import threading
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -14,7 +13,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import viser
 
-from designer.errors import CancelledError, KickDesignerError
 from designer.sim.compare import (
     CONTROLLERS,
     LABELS,
@@ -27,8 +25,7 @@ from designer.sim.compare import (
 )
 from designer.sim.play import check_trials
 
-from ..common import short
-from .robustness import png_to_array
+from ..background import PanelRun, Progress
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -81,8 +78,6 @@ class ComparePanel:
         self.tab = tab
         self.result: Comparison | None = None
         self.png: bytes | None = None  # the last Figure 8, as shown
-        self.thread: threading.Thread | None = None
-        self.cancel_event = threading.Event()
         gui = tab.client.gui
         with gui.add_folder("Compare", expand_by_default=False):
             self.h = CompareHandles(
@@ -99,100 +94,55 @@ class ComparePanel:
                 result=gui.add_markdown(""),
                 image=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
             )
+        h = self.h
+        self.job: PanelRun[Comparison] = PanelRun(
+            tab, "compare", h.run, h.cancel, h.progress, h.result, h.image
+        )
         self.h.run.on_click(tab.guard(lambda _: self.start()))
         self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
 
+    @property
+    def thread(self) -> threading.Thread | None:
+        return self.job.thread
+
     def running(self) -> bool:
-        return self.thread is not None and self.thread.is_alive()
+        return self.job.running()
 
     def cancel(self) -> None:
         """Start no further play of the comparison (the running one finishes)."""
-        self.cancel_event.set()
-        if self.running():
-            self.h.result.content = "cancelling…"
+        self.job.cancel()
 
     def start(self) -> None:
         """Compare the tab robot's three shipped kicks over the chosen trials in a worker
         thread (refused, with the reason, when the robot lacks one of them, the trials are
         out of 1–20 or beyond the work bound, or every compute slot is busy)."""
-        tab, h = self.tab, self.h
+        tab = self.tab
         if self.running() or tab.closed.is_set():
             tab.say("a compare run is already going")
             return
         robot = tab.session.robot
-        trials = int(h.trials.value)
+        trials = int(self.h.trials.value)
         if not 1 <= trials <= MAX_PANEL_TRIALS:
             tab.say(f"trials {trials}: must be 1 to {MAX_PANEL_TRIALS}", True)
             return
         check_trials(trials)
         compare_seconds(shipped_kicks(robot), trials)  # CompareError / WorkLimitError
-        jobs = tab.ctx.jobs
-        if not jobs.try_acquire():
-            tab.say(
-                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
-                "try again in a moment",
-                True,
+
+        def compute(
+            progress: Progress, cancel: threading.Event, plot: bool
+        ) -> tuple[Comparison, bytes | None]:
+            result = compare(
+                robot,
+                trials,
+                seed=0,
+                jobs=1,  # one compute slot: one play at a time, in this process
+                progress=progress,
+                cancel=cancel,  # set by Cancel, and when the tab closes
             )
-            return
-        self.cancel_event = cancel = threading.Event()
-        total = trials * len(CONTROLLERS)
-        done = 0
+            return result, figure8_png(result) if plot else None
 
-        def progress(k: int) -> None:
-            nonlocal done
-            done += k
-            h.progress.value = float(np.clip(100.0 * done / total, 0, 100))
+        def finish(result: Comparison, png: bytes | None) -> str:
+            self.result, self.png = result, png
+            return table_markdown(result)
 
-        h.progress.value = 0.0
-        h.progress.visible = True
-        h.run.disabled = True
-        h.cancel.visible = True
-        h.result.content = f"running {total} plays…"
-        plot = importlib.util.find_spec("matplotlib") is not None
-
-        def work() -> None:
-            image: np.ndarray | None = None
-            png: bytes | None = None
-            try:
-                result = compare(
-                    robot,
-                    trials,
-                    seed=0,
-                    jobs=1,  # one compute slot: one play at a time, in this process
-                    progress=progress,
-                    cancel=cancel,  # set by Cancel, and when the tab closes
-                )
-                if plot:
-                    png = figure8_png(result)
-                    image = png_to_array(png)
-            except Exception as exc:  # shown in the panel: the tab goes on either way
-                if isinstance(exc, CancelledError):
-                    text = f"**compare cancelled:** {exc}"
-                elif isinstance(exc, KickDesignerError):
-                    text = f"**compare failed:** {short(str(exc), 300)}"
-                else:
-                    text = f"**compare failed:** {type(exc).__name__}"
-                with tab.lock:
-                    h.result.content = text
-                    self._idle()
-                return
-            finally:
-                jobs.release()
-            with tab.lock:
-                self.result, self.png = result, png
-                text = table_markdown(result)
-                if image is None:
-                    text += "\n\n(no Figure 8: matplotlib, the `plot` extra, is not installed)"
-                else:
-                    h.image.image = image
-                    h.image.visible = True
-                h.result.content = text
-                self._idle()
-
-        self.thread = threading.Thread(target=work, daemon=True)
-        self.thread.start()
-
-    def _idle(self) -> None:
-        self.h.run.disabled = False
-        self.h.cancel.visible = False
-        self.h.progress.visible = False
+        self.job.start(trials * len(CONTROLLERS), "plays", compute, finish, "no Figure 8")

@@ -5,7 +5,6 @@ the server's compute slots and the robustness work bound, cancelable, shown as a
 
 from __future__ import annotations
 
-import importlib.util
 import threading
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -13,11 +12,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import viser
 
-from designer.errors import CancelledError, KickDesignerError
 from designer.playable import check_playable
 from designer.sim.robustness import Grid, Robustness, check_grid, plot_png, robustness
 
-from ..common import short
+from ..background import PanelRun, Progress
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -43,13 +41,6 @@ GRIDS: dict[str, Grid] = {
 and the command's default grid."""
 
 DEFAULT_GRID = list(GRIDS)[1]
-
-
-def png_to_array(png: bytes) -> np.ndarray:
-    """An (h, w, 3 or 4) uint8 image from PNG bytes (imageio, viser's own dependency)."""
-    import imageio.v3 as iio
-
-    return np.asarray(iio.imread(png, extension=".png"))
 
 
 def summary_markdown(report: Robustness) -> str:
@@ -85,8 +76,6 @@ class RobustnessPanel:
     def __init__(self, tab: EditorTab) -> None:
         self.tab = tab
         self.report: Robustness | None = None
-        self.thread: threading.Thread | None = None
-        self.cancel_event = threading.Event()
         gui = tab.client.gui
         with gui.add_folder("Robustness", expand_by_default=False):
             self.h = RobustnessHandles(
@@ -97,24 +86,29 @@ class RobustnessPanel:
                 result=gui.add_markdown(""),
                 image=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
             )
+        h = self.h
+        self.job: PanelRun[Robustness] = PanelRun(
+            tab, "robustness", h.run, h.cancel, h.progress, h.result, h.image
+        )
         self.h.run.on_click(tab.guard(lambda _: self.start()))
         self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
 
+    @property
+    def thread(self) -> threading.Thread | None:
+        return self.job.thread
+
     def running(self) -> bool:
-        return self.thread is not None and self.thread.is_alive()
+        return self.job.running()
 
     def cancel(self) -> None:
         """Start no further run of the grid (the running one finishes)."""
-        self.cancel_event.set()
-        if self.running():
-            self.cancel_event.set()
-            self.h.result.content = "cancelling…"
+        self.job.cancel()
 
     def start(self) -> None:
         """Run the chosen grid on the kick in a worker thread (refused, with the reason, when
         the kick is invalid or not playable, the grid beyond the work bound, or every compute
         slot busy)."""
-        tab, h = self.tab, self.h
+        tab = self.tab
         if self.running() or tab.closed.is_set():
             tab.say("a robustness run is already going")
             return
@@ -123,74 +117,26 @@ class RobustnessPanel:
             tab.say("the kick is invalid: fix the errors in Check before the robustness run", True)
             return
         kick, robot = tab.session.kick, tab.session.robot
-        grid = GRIDS.get(h.grid.value, GRIDS[DEFAULT_GRID])
+        grid = GRIDS.get(self.h.grid.value, GRIDS[DEFAULT_GRID])
         check_playable(kick)
         check_grid(kick, grid)
-        jobs = tab.ctx.jobs
-        if not jobs.try_acquire():
-            tab.say(
-                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
-                "try again in a moment",
-                True,
+
+        def compute(
+            progress: Progress, cancel: threading.Event, plot: bool
+        ) -> tuple[Robustness, bytes | None]:
+            result = robustness(
+                kick,
+                robot,
+                grid,
+                jobs=1,  # one compute slot: one run at a time, in this process
+                progress=progress,
+                cancel=cancel,  # set by Cancel, and when the tab closes
+                robots_dir=tab.ctx.robots_dir,
             )
-            return
-        self.cancel_event = cancel = threading.Event()
-        done = 0
+            return result, plot_png(result) if plot else None
 
-        def progress(k: int) -> None:
-            nonlocal done
-            done += k
-            h.progress.value = float(np.clip(100.0 * done / grid.runs, 0, 100))
+        def finish(result: Robustness, png: bytes | None) -> str:
+            self.report = result
+            return summary_markdown(result)
 
-        h.progress.value = 0.0
-        h.progress.visible = True
-        h.run.disabled = True
-        h.cancel.visible = True
-        h.result.content = f"running {grid.runs} simulations…"
-        plot = importlib.util.find_spec("matplotlib") is not None
-
-        def work() -> None:
-            image: np.ndarray | None = None
-            try:
-                result = robustness(
-                    kick,
-                    robot,
-                    grid,
-                    jobs=1,  # one compute slot: one run at a time, in this process
-                    progress=progress,
-                    cancel=cancel,  # set by Cancel, and when the tab closes
-                    robots_dir=tab.ctx.robots_dir,
-                )
-                if plot:
-                    image = png_to_array(plot_png(result))
-            except Exception as exc:  # shown in the panel: the tab goes on either way
-                if isinstance(exc, CancelledError):
-                    text = f"**robustness cancelled:** {exc}"
-                elif isinstance(exc, KickDesignerError):
-                    text = f"**robustness failed:** {short(str(exc), 300)}"
-                else:
-                    text = f"**robustness failed:** {type(exc).__name__}"
-                with tab.lock:
-                    h.result.content = text
-                    self._idle()
-                return
-            finally:
-                jobs.release()
-            with tab.lock:
-                self.report = result
-                text = summary_markdown(result)
-                if image is None:
-                    text += "\n\n(no heat map: matplotlib, the `plot` extra, is not installed)"
-                else:
-                    h.image.image = image
-                    h.image.visible = True
-                h.result.content = text
-                self._idle()
-
-        self.thread = threading.Thread(target=work, daemon=True)
-        self.thread.start()
-
-    def _idle(self) -> None:
-        self.h.run.disabled = False
-        self.h.cancel.visible = False
-        self.h.progress.visible = False
+        self.job.start(grid.runs, "simulations", compute, finish, "no heat map")

@@ -1,0 +1,140 @@
+"""A panel's background run (the Simulate tab's Robustness and Compare views): one worker thread
+within one of the server's compute slots, cancelable, driving the panel's run and cancel buttons,
+its progress bar (per cent of ``total`` units), its markdown result and its figure (a PNG)."""
+
+from __future__ import annotations
+
+import importlib.util
+import threading
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
+
+import numpy as np
+import viser
+
+from designer.errors import CancelledError, KickDesignerError
+
+from .common import short
+
+if TYPE_CHECKING:
+    from .tab import EditorTab
+
+T = TypeVar("T")
+
+Progress = Callable[[int], None]
+"""Called with the units (runs, plays) just finished."""
+
+Compute = Callable[[Progress, threading.Event, bool], tuple[T, bytes | None]]
+"""The work, in the worker thread: ``(progress, cancel, plot)`` → the result and its figure (PNG
+bytes; ``plot`` False when matplotlib, the ``plot`` extra, is missing: then None)."""
+
+
+def png_to_array(png: bytes) -> np.ndarray:
+    """An (h, w, 3 or 4) uint8 image from PNG bytes (imageio, viser's own dependency)."""
+    import imageio.v3 as iio
+
+    return np.asarray(iio.imread(png, extension=".png"))
+
+
+class PanelRun(Generic[T]):
+    """One panel's worker thread, its cancel event, and the handles it drives."""
+
+    def __init__(
+        self,
+        tab: EditorTab,
+        name: str,
+        run: viser.GuiButtonHandle,
+        cancel: viser.GuiButtonHandle,
+        progress: Any,  # viser.GuiProgressBarHandle (not exported by viser)
+        result: viser.GuiMarkdownHandle,
+        image: viser.GuiImageHandle,
+    ) -> None:
+        self.tab, self.name = tab, name
+        self.run, self.cancel_button = run, cancel
+        self.progress, self.result, self.image = progress, result, image
+        self.thread: threading.Thread | None = None
+        self.cancel_event = threading.Event()
+
+    def running(self) -> bool:
+        return self.thread is not None and self.thread.is_alive()
+
+    def cancel(self) -> None:
+        """Start no further unit of the run (the running one finishes)."""
+        self.cancel_event.set()
+        if self.running():
+            self.result.content = "cancelling…"
+
+    def start(
+        self,
+        total: int,
+        noun: str,
+        compute: Compute[T],
+        finish: Callable[[T, bytes | None], str],
+        no_figure: str,
+    ) -> bool:
+        """Run ``compute`` (``total`` units of ``noun``) in a worker thread holding one compute
+        slot; ``finish`` (under the tab's lock) keeps the result and gives the markdown shown,
+        followed by ``no_figure`` when there is no figure. False, with the reason said, when a
+        run is going or every compute slot is busy."""
+        tab = self.tab
+        if self.running() or tab.closed.is_set():
+            tab.say(f"a {self.name} run is already going")
+            return False
+        jobs = tab.ctx.jobs
+        if not jobs.try_acquire():
+            tab.say(
+                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
+                "try again in a moment",
+                True,
+            )
+            return False
+        self.cancel_event = cancel = threading.Event()
+        done = 0
+
+        def progress(k: int) -> None:
+            nonlocal done
+            done += k
+            self.progress.value = float(np.clip(100.0 * done / max(total, 1), 0, 100))
+
+        self.progress.value = 0.0
+        self.progress.visible = True
+        self.run.disabled = True
+        self.cancel_button.visible = True
+        self.result.content = f"running {total} {noun}…"
+        plot = importlib.util.find_spec("matplotlib") is not None
+
+        def work() -> None:
+            try:
+                result, png = compute(progress, cancel, plot)
+                image = None if png is None else png_to_array(png)
+            except Exception as exc:  # shown in the panel: the tab goes on either way
+                if isinstance(exc, CancelledError):
+                    text = f"**{self.name} cancelled:** {exc}"
+                elif isinstance(exc, KickDesignerError):
+                    text = f"**{self.name} failed:** {short(str(exc), 300)}"
+                else:
+                    text = f"**{self.name} failed:** {type(exc).__name__}"
+                with tab.lock:
+                    self.result.content = text
+                    self._idle()
+                return
+            finally:
+                jobs.release()
+            with tab.lock:
+                text = finish(result, png)
+                if image is None:
+                    text += f"\n\n({no_figure}: matplotlib, the `plot` extra, is not installed)"
+                else:
+                    self.image.image = image
+                    self.image.visible = True
+                self.result.content = text
+                self._idle()
+
+        self.thread = threading.Thread(target=work, daemon=True)
+        self.thread.start()
+        return True
+
+    def _idle(self) -> None:
+        self.run.disabled = False
+        self.cancel_button.visible = False
+        self.progress.visible = False
