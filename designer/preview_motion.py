@@ -28,7 +28,7 @@ from .kickfile import Kick
 from .platform import Robot
 from .trajectory import Trajectory
 from .walk.controller import joint_targets
-from .walk.sample import WalkPoses
+from .walk.sample import WalkPoses, concat_poses
 
 AFTER_STEPS = 2
 """Walk steps played after the kick before the walk is stopped."""
@@ -39,21 +39,6 @@ GRAVITY = 9.81
 
 class PreviewMotionError(KickDesignerError):
     """The hybrid controller did not finish the kick from standing (the message says why)."""
-
-
-def _concat(samples: list[WalkPoses]) -> WalkPoses:
-    return WalkPoses(
-        t=np.concatenate([s.t for s in samples]),
-        left=np.concatenate([s.left for s in samples]),
-        torso=np.concatenate([s.torso for s in samples]),
-        right=np.concatenate([s.right for s in samples]),
-        com=np.concatenate([s.com for s in samples]),
-        com_velocity=np.concatenate([s.com_velocity for s in samples]),
-        zmp=np.concatenate([s.zmp for s in samples]),
-        support=np.concatenate([s.support for s in samples]),
-        single=np.concatenate([s.single for s in samples]),
-        support_side=np.concatenate([s.support_side for s in samples]),
-    )
 
 
 def preview_kick_motion(kick: Kick, robot: Robot) -> Trajectory:
@@ -88,7 +73,7 @@ def preview_kick_motion(kick: Kick, robot: Robot) -> Trajectory:
         )
     plan = h.plan
     assert plan is not None
-    all_poses = _concat(poses)
+    all_poses = concat_poses(poses)
     _, legs = joint_targets(robot, all_poses, h.compensate)
     dt = 1.0 / robot.control_rate
     n = len(q)

@@ -11,7 +11,7 @@ and rad, in the walk's world frame; COM and ZMP (n, 2) m.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -42,6 +42,13 @@ class WalkPoses:
     support: IntArray
     single: FloatArray
     support_side: IntArray  # (n,) 1 left, 2 right: the step's support foot (0 never)
+
+
+def concat_poses(samples: Sequence[WalkPoses]) -> WalkPoses:
+    """The samples of ``samples`` one after the other (each field concatenated along n)."""
+    return WalkPoses(
+        **{f.name: np.concatenate([getattr(s, f.name) for s in samples]) for f in fields(WalkPoses)}
+    )
 
 
 def walk_poses(spec: WalkSpec, played: Sequence[Played], t: ArrayLike) -> WalkPoses:

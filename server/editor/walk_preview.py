@@ -30,7 +30,7 @@ from designer.trajectory import Trajectory, center_of_mass
 from designer.walk import WalkController
 from designer.walk.align import STRIKE_DEPTH_M
 from designer.walk.controller import joint_targets
-from designer.walk.sample import SUPPORTS, WalkPoses
+from designer.walk.sample import SUPPORTS, WalkPoses, concat_poses
 from designer.walk.step import Step
 from designer.walkkick import front_walk_kick
 from designer.walkkick_motion import MAX_TICKS, WalkKickMotionError
@@ -66,21 +66,6 @@ class WalkKickPreview:
     def support_at(self, k: int) -> str:
         """The support of sample ``k``: ``double``, ``left`` or ``right``."""
         return SUPPORTS[int(self.support[k])]
-
-
-def _stack(samples: list[WalkPoses]) -> WalkPoses:
-    return WalkPoses(
-        t=np.concatenate([s.t for s in samples]),
-        left=np.concatenate([s.left for s in samples]),
-        torso=np.concatenate([s.torso for s in samples]),
-        right=np.concatenate([s.right for s in samples]),
-        com=np.concatenate([s.com for s in samples]),
-        com_velocity=np.concatenate([s.com_velocity for s in samples]),
-        zmp=np.concatenate([s.zmp for s in samples]),
-        support=np.concatenate([s.support for s in samples]),
-        single=np.concatenate([s.single for s in samples]),
-        support_side=np.concatenate([s.support_side for s in samples]),
-    )
 
 
 def _ball(robot: Robot, kick: Kick, steps: tuple[Step, ...]) -> FloatArray:
@@ -121,7 +106,7 @@ def walk_kick_preview(kick: Kick, robot: Robot) -> WalkKickPreview:
         seen_kick = seen_kick or walk.kicking
         if seen_kick and not walk.kicking:
             break
-    poses = _stack(samples)
+    poses = concat_poses(samples)
     t = np.asarray(ts)
     q, legs = joint_targets(robot, poses, walk.compensate)
     played = walk.queue.played()
