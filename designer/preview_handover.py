@@ -151,6 +151,28 @@ class PreviewPlan:
         return ComState(position=x[0], velocity=x[1], acceleration=x[2], zmp=self.run.zmp[k])
 
 
+def hand_back(
+    params: PreviewParams,
+    reference: ArrayLike,
+    start: Handover,
+    switch: int,
+    entry: Step,
+    weights: BoundaryWeights = DEFAULT_WEIGHTS,
+    jerk: ArrayLike = (0.0, 0.0),
+) -> tuple[PreviewRun, ComState, ComState]:
+    """Equation 15 over the ZMP ``reference`` (n, 2) m from ``start``'s COM state (eq. 13, with
+    the walk's ``jerk`` m/s³ before it) toward the walk's entry state into ``entry`` (eq. 14)
+    at sample ``switch``: the run, that target, and the COM state the run reaches there."""
+    target = walk_entry_state(entry, params.t_zmp)
+    s0 = start.state
+    state = np.stack([s0.position, s0.velocity, s0.acceleration])
+    goal = np.stack([target.position, target.velocity, target.acceleration])
+    run = solve_boundary(params, reference, state, switch, goal, weights, jerk=jerk)
+    x = run.state[switch]
+    reached = ComState(position=x[0], velocity=x[1], acceleration=x[2], zmp=run.zmp[switch])
+    return run, target, reached
+
+
 def plan_preview(
     start: Handover,
     steps: Sequence[Step],
@@ -189,15 +211,10 @@ def plan_preview(
     )
     switch = sum(_samples(s.period, dt, f"steps[{i}].period") for i, s in enumerate(steps))
     reference = step_reference([*steps, *resume], tau, dt)
-    target = walk_entry_state(resume[0], tau)
-    s0 = start.state
-    state = np.stack([s0.position, s0.velocity, s0.acceleration])
-    goal = np.stack([target.position, target.velocity, target.acceleration])
-    run = solve_boundary(params, reference, state, switch, goal, weights, jerk=jerk)
-    x = run.state[switch]
+    run, target, reached = hand_back(params, reference, start, switch, resume[0], weights, jerk)
     finish = Handover(
         time=start.time + switch * dt,
-        state=ComState(position=x[0], velocity=x[1], acceleration=x[2], zmp=run.zmp[switch]),
+        state=reached,
         left=last.left_end,
         right=last.right_end,
         torso_yaw=last.torso_end[2],

@@ -50,8 +50,8 @@ from .frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
 from .kickfile import Kick
 from .platform import Robot
 from .preview import PreviewParams, PreviewRun
-from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights, solve_boundary
-from .preview_handover import copies_for, reactive_steps, step_reference, walk_entry_state
+from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights
+from .preview_handover import copies_for, hand_back, reactive_steps, step_reference
 from .trajectory import Trajectory, generate
 from .walk.controller import joint_targets, match_com
 from .walk.planner import StepPlanner
@@ -375,15 +375,10 @@ def plan_preview_kick(
     reference = np.concatenate(
         [samples.reference, step_reference(resume, tau, dt, whole_periods=False)]
     )
-    target = walk_entry_state(resume[0], tau)
-    s0 = start.state
-    state = np.stack([s0.position, s0.velocity, s0.acceleration])
-    goal = np.stack([target.position, target.velocity, target.acceleration])
-    run = solve_boundary(params, reference, state, n, goal, weights, jerk=jerk)
-    x = run.state[n]
+    run, target, reached = hand_back(params, reference, start, n, resume[0], weights, jerk)
     finish = Handover(
         time=start.time + n * dt,
-        state=ComState(position=x[0], velocity=x[1], acceleration=x[2], zmp=run.zmp[n]),
+        state=reached,
         left=left_end,
         right=right_end,
         torso_yaw=start.torso_yaw,
