@@ -3,9 +3,10 @@
 Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args) -> int``.
 Every subcommand takes ``--robots DIR``. Exit codes: 0 done; 1 an invalid kick file or kick, or
 work beyond :mod:`designer.limits`; 2 an I/O or usage error (a missing or unreadable file, a bad
-option). Errors this library raises on purpose are printed as one message, never as a
-traceback; options must be spelt out (no abbreviations), and a misspelt one shows the usage of
-the subcommand it was given to.
+option); 141 the reader of its output went away (``kick-designer walk ... | head -1``), which
+ends it quietly as a killed-by-SIGPIPE command would. Errors this library raises on purpose
+are printed as one message, never as a traceback; options must be spelt out (no
+abbreviations), and a misspelt one shows the usage of the subcommand it was given to.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -92,6 +94,18 @@ def _unknown(sub: argparse.ArgumentParser, extras: list[str]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one subcommand; the exit code (see the module). Its output is flushed here, so that a
+    reader gone away (``| head -1``) ends it quietly with 141 instead of a message at exit."""
+    code = _main(argv)
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
+    return code
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args, extras = parser.parse_known_args(argv)
     if extras:
@@ -121,12 +135,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         for line in rest:
             print(f"  {line}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
     except OSError as exc:
         name = f"{exc.filename}: " if exc.filename else ""
         print(f"kick-designer {args.command}: {name}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at the null device, so that the interpreter's flush at exit does not write
+    to the closed pipe again (Python's documented SIGPIPE handling)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
 
 
 if __name__ == "__main__":

@@ -303,3 +303,19 @@ def test_validate_json_lists_unreadable_files(tmp_path, capsys):
         "valid": False,
         "unreadable": "is a FIFO (named pipe), not a regular file",
     }
+
+
+def test_a_reader_that_goes_away_ends_the_command_quietly():
+    """``kick-designer schema | head -c 1``: the pipe closes before the schema is written; the
+    command ends with 141 (as a SIGPIPE-killed command) and prints nothing to stderr."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "designer.cli", "schema"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=ROOT,
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # before the interpreter has started: every write meets a closed pipe
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141
+    assert err == ""
