@@ -246,10 +246,19 @@ def test_misspelt_option_shows_the_subcommands_usage(capsys):
     assert "usage: kick-designer simulate" in capsys.readouterr().err
 
 
-def test_trials_without_randomize_is_refused(capsys):
-    kick = str(KICKS / "darwin_op" / "front_right.json")
-    assert main(["simulate", kick, "--trials", "5"]) == 2
-    assert "5 identical simulations" in capsys.readouterr().err
+@pytest.mark.parametrize(
+    ("args", "runs"),
+    [
+        (["simulate", str(KICKS / "darwin_op" / "front_right.json")], "simulations"),
+        (["play", str(KICKS / "darwin_op" / "walk_front_right.json")], "plays"),
+        (["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"], "walks"),
+    ],
+)
+def test_trials_without_randomize_or_below_one_are_refused(args, runs, capsys):
+    assert main([*args, "--trials", "5"]) == 2
+    assert f"5 identical {runs}: add --randomize" in capsys.readouterr().err
+    assert main([*args, "--trials", "0"]) == 2
+    assert "--trials 0: must be at least 1" in capsys.readouterr().err
 
 
 def test_ball_offset_into_the_foot_is_refused_with_the_limit(capsys):

@@ -41,6 +41,34 @@ def fail(command: str, message: str, code: int = EXIT_USAGE) -> int:
     return code
 
 
+def add_trials(p: argparse.ArgumentParser, perturbs: str) -> None:
+    """``--trials N``, ``--randomize`` (each trial perturbed as ``perturbs`` says) and
+    ``--seed S``, as every command with randomised trials has them."""
+    p.add_argument(
+        "--trials",
+        type=int,
+        default=1,
+        metavar="N",
+        help="number of runs; more than 1 needs --randomize (N unperturbed runs are identical)",
+    )
+    p.add_argument("--randomize", action="store_true", help=f"perturb each trial: {perturbs}")
+    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
+
+
+def check_trials(command: str, args: argparse.Namespace, runs: str) -> int:
+    """0 when ``args.trials`` (see :func:`add_trials`) is at least 1 and, above 1, randomised;
+    else the usage exit code after saying why (``runs``: what the command runs, plural)."""
+    if args.trials < 1:
+        return fail(command, f"--trials {args.trials}: must be at least 1")
+    if args.trials > 1 and not args.randomize:
+        return fail(
+            command,
+            f"--trials {args.trials} without --randomize would run {args.trials} identical "
+            f"{runs}: add --randomize to perturb each trial",
+        )
+    return 0
+
+
 def print_problems(problems: list[Problem], source: str | None) -> None:
     for p in cap_problems(problems):
         print(p.format(source), file=sys.stderr)

@@ -7,7 +7,7 @@ import argparse
 import json
 import math
 
-from .common import EXIT_INVALID, EXIT_USAGE, fail, load_checked, plural
+from .common import EXIT_INVALID, EXIT_USAGE, add_trials, check_trials, fail, load_checked, plural
 
 NAME = "play"
 HELP = (
@@ -30,16 +30,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="M",
         help="start this far from the ball, m (default 0.5)",
     )
-    p.add_argument("--trials", type=int, default=1, metavar="N", help="number of plays")
-    p.add_argument(
-        "--randomize",
-        action="store_true",
-        help=(
-            "each trial: the ball's bearing uniform within ±30 deg, and the walk's perturbation"
-            " (masses, friction, gains, a side push, gyro noise and bias, latency)"
-        ),
+    add_trials(
+        p,
+        "the ball's bearing uniform within ±30 deg, and the walk's perturbation (masses,"
+        " friction, gains, a side push, gyro noise and bias, latency)",
     )
-    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
     p.add_argument(
         "--timestep",
         type=float,
@@ -59,15 +54,9 @@ def run(args: argparse.Namespace) -> int:
     from ..errors import KickDesignerError
     from ..sim.play import PlayResult, play, play_trials, summarize
 
-    if args.trials < 1:
-        return fail(NAME, f"--trials {args.trials}: must be at least 1")
-    if args.trials > 1 and not args.randomize:
-        return fail(
-            NAME,
-            f"--trials {args.trials} without --randomize would run {args.trials} identical "
-            "plays: add --randomize",
-            EXIT_USAGE,
-        )
+    code = check_trials(NAME, args, "plays")
+    if code:
+        return code
     if not (math.isfinite(args.approach) and 0.0 <= args.approach <= 3.0):
         return fail(NAME, f"--approach {args.approach:g}: must lie within [0, 3] m", EXIT_USAGE)
     loaded = load_checked(NAME, args.file, args.robots, force=args.force)

@@ -10,10 +10,11 @@ from typing import TYPE_CHECKING
 from ..kickfile import Kick
 from ..platform import Robot
 from .common import (
-    EXIT_USAGE,
     OUTPUT_HELP,
     add_ray,
+    add_trials,
     check_output,
+    check_trials,
     executor_of,
     fail,
     load_checked,
@@ -72,23 +73,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             " x forward, y left) for 0.1 s (single runs only)"
         ),
     )
-    p.add_argument(
-        "--trials",
-        type=int,
-        default=1,
-        metavar="N",
-        help="number of runs; more than 1 needs --randomize (N unperturbed runs are identical)",
+    add_trials(
+        p,
+        "masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth and side and ±10° of"
+        " bearing, a side push, gyro noise and bias, one control period of sensor latency"
+        " (designer/sim/README.md)",
     )
-    p.add_argument(
-        "--randomize",
-        action="store_true",
-        help=(
-            "perturb each trial: masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth"
-            " and side and ±10° of bearing, a side push, gyro noise and bias, one control period"
-            " of sensor latency (designer/sim/README.md)"
-        ),
-    )
-    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
     p.add_argument(
         "--jobs", type=int, default=None, metavar="J", help="processes (default: all cores)"
     )
@@ -142,19 +132,12 @@ def run(args: argparse.Namespace) -> int:
     from ..sim.run import SimOptions, simulate
     from ..sim.trials import progress_bar, run_trials, summarize
 
-    if args.trials < 1:
-        print("kick-designer simulate: --trials must be at least 1", file=sys.stderr)
-        return 2
     if args.jobs is not None and args.jobs < 1:
         print("kick-designer simulate: --jobs must be at least 1", file=sys.stderr)
         return 2
-    if args.trials > 1 and not args.randomize:
-        return fail(
-            NAME,
-            f"--trials {args.trials} without --randomize would run {args.trials} identical "
-            "simulations: add --randomize to perturb each trial",
-            EXIT_USAGE,
-        )
+    code = check_trials(NAME, args, "simulations")
+    if code:
+        return code
     if args.record:
         code = check_output(NAME, args.record, force=args.force)
         if code:

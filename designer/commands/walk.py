@@ -8,7 +8,16 @@ import math
 from dataclasses import replace
 
 from . import walk_preview
-from .common import EXIT_INVALID, EXIT_USAGE, OUTPUT_HELP, check_output, fail, plural, write_output
+from .common import (
+    EXIT_INVALID,
+    OUTPUT_HELP,
+    add_trials,
+    check_output,
+    check_trials,
+    fail,
+    plural,
+    write_output,
+)
 
 NAME = "walk"
 HELP = "walk a robot in MuJoCo through velocity commands: distance, heading, speed, falls"
@@ -44,22 +53,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     walk_preview.add_arguments(p)  # --preview-kick TIME FILE, --plot OUT.png
     p.add_argument("--no-feedback", action="store_true", help="switch the walk's gyro feedback off")
-    p.add_argument(
-        "--trials",
-        type=int,
-        default=1,
-        metavar="N",
-        help="number of runs; more than 1 needs --randomize (N unperturbed runs are identical)",
+    add_trials(
+        p,
+        "masses ±10%%, friction ±30%%, gains ±10%%, a side push, gyro noise and bias, one"
+        " control period of sensor latency (designer/sim/README.md)",
     )
-    p.add_argument(
-        "--randomize",
-        action="store_true",
-        help=(
-            "perturb each trial: masses ±10%%, friction ±30%%, gains ±10%%, a side push, gyro"
-            " noise and bias, one control period of sensor latency (designer/sim/README.md)"
-        ),
-    )
-    p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--force", action="store_true", help="replace a read-only --record file")
     p.add_argument(
@@ -104,15 +102,9 @@ def run(args: argparse.Namespace) -> int:
     )
     from ..walk.errors import WalkCommandError
 
-    if args.trials < 1:
-        return fail(NAME, f"--trials {args.trials}: must be at least 1")
-    if args.trials > 1 and not args.randomize:
-        return fail(
-            NAME,
-            f"--trials {args.trials} without --randomize would run {args.trials} identical "
-            "walks: add --randomize to perturb each trial",
-            EXIT_USAGE,
-        )
+    code = check_trials(NAME, args, "walks")
+    if code:
+        return code
     if args.record:
         code = check_output(NAME, args.record, force=args.force)
         if code:
