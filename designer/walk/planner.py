@@ -82,7 +82,11 @@ class StepPlanner:
         return np.asarray(cur + np.clip(self.clamp(command) - cur, -dv, dv))
 
     def support_point(self, side: Side, foot: ArrayLike) -> FloatArray:
-        """The single-support ZMP point (3,) of sole pose ``foot`` (3,)."""
+        """The single-support ZMP point (3,) of sole pose ``foot`` (3,): ``(support_x_m,
+        ±support_y_m)`` in the sole's frame, + for the left foot, so a positive ``support_y_m``
+        moves it outward, as the authors' walk does (UPennalizers ``Walk_2015.lua``:
+        ``pose_global({supportX, supportY, 0}, uLeft)``, ``{supportX, -supportY, 0}`` for
+        ``uRight``)."""
         sy = self.spec.support_y_m if side == "left" else -self.spec.support_y_m
         return pose_global((self.spec.support_x_m, sy, 0.0), foot)
 
