@@ -243,7 +243,7 @@ def bench_compare(
     """``compare`` on ``robot_id`` with ``trials`` randomised trials per controller (its shipped
     stationary, walk-kick and preview kicks) on the local pool: the wall time (s), the
     simulated time played (s, settles included) as a multiple of the wall time, and the mean
-    distance (m) and total time (s) of each controller."""
+    distance (m), start and total time (s) of each controller."""
     from .sim.compare import CONTROLLERS, compare
     from .sim.world import SETTLE_S
 
@@ -258,7 +258,11 @@ def bench_compare(
     }
     for c in CONTROLLERS:
         s = result.summary(c)
-        for key, name in (("distance_m", "distance_m"), ("total_time_s", "total_s")):
+        for key, name in (
+            ("distance_m", "distance_m"),
+            ("start_time_s", "start_s"),
+            ("total_time_s", "total_s"),
+        ):
             figure = s[key]
             mean = figure.get("mean") if isinstance(figure, dict) else None
             out[f"compare_{c}_{name}"] = float(mean) if isinstance(mean, (int, float)) else np.nan

@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import inspect
 import json
 
 from ..bench import bench_core
+from .common import fail
 
 NAME = "bench"
 HELP = "measure generation, IK, simulation and editor speed on this machine"
 
-# (section, module, function): optional benchmarks of later layers
+# (section, module, function): optional benchmarks of later layers; each is called with the
+# keyword arguments of ROBOT_ARGS that it names (bench_web measures the server's default kicks)
 OPTIONAL = (
     ("simulation", "designer.sim.bench", "bench_sim"),
     ("web", "server.bench", "bench_web"),
@@ -21,6 +24,7 @@ OPTIONAL = (
     ("compare", "designer.bench", "bench_compare"),
     ("push_grid", "designer.bench", "bench_push_grid"),
 )
+ROBOT_ARGS = ("robot_id", "robots", "trials")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -31,9 +35,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         choices=["core", "simulation", "web", "walk", "hybrid", "play", "compare", "push_grid"],
         help="run one section",
     )
+    p.add_argument(
+        "--trials",
+        type=int,
+        default=2,
+        metavar="N",
+        help=(
+            "randomised trials per controller of the compare section (default 2; 20 gives the"
+            " issue's Table I figures, about 4 min on one core)"
+        ),
+    )
 
 
 def run(args: argparse.Namespace) -> int:
+    if not 1 <= args.trials <= 100:
+        return fail(NAME, f"--trials {args.trials}: must lie within [1, 100]")
+    given = {"robot_id": args.robot, "robots": args.robots, "trials": args.trials}
     results: dict[str, dict[str, float]] = {}
     if args.only in (None, "core"):
         results["core"] = bench_core(args.robot, args.robots)
@@ -44,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
             fn = getattr(importlib.import_module(module), func)
         except (ModuleNotFoundError, AttributeError):
             continue
-        results[section] = fn()
+        takes = inspect.signature(fn).parameters
+        results[section] = fn(**{k: given[k] for k in ROBOT_ARGS if k in takes})
     if args.json:
         print(json.dumps(results, indent=2))
     else:
