@@ -83,6 +83,10 @@ def test_compare_view_shows_the_three_controllers_and_figure8(host: Host) -> Non
     assert "| falls |" in text and "4.11" in text  # markdown table, the paper's figure beside
     assert panel.png is not None and panel.png.startswith(PNG)
     assert panel.h.image.visible and panel.h.image.image.shape[0] > 100
+    # Figure 6 beside it: the shipped preview kick's COM and ZMP across the switches
+    assert panel.png6 is not None and panel.png6.startswith(PNG) and panel.png6 != panel.png
+    assert panel.h.figure6.visible and panel.h.figure6.image.shape[0] > 100
+    assert "Figure 6" in text
     assert host.ctx.jobs.running == 0  # the compute slot is given back
 
 

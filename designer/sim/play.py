@@ -43,6 +43,7 @@ from .run import (
     BALL_STOP_SPEED_MPS,
     FALL_TILT_DEG,
     ROLL_LIMIT_S,
+    ImpactWindow,
     ImuChannel,
     check_timestep,
     roll_out,
@@ -238,6 +239,7 @@ def play(
     attempts = 0
     t = 0.0
     controller.start()
+    window = ImpactWindow(data, ix)
     n_ticks = math.ceil(limit_s / ctrl_dt)
     for tick in range(n_ticks):
         t = tick * ctrl_dt
@@ -264,17 +266,20 @@ def play(
             break
         sensors = imu.read(read_sensors(ix, data, t))
         target = controller.step(sensors)
-        rows = servo.ramp(target, nsub, dt)
+        # physics steps finer in the control periods in which a robot geom could meet the
+        # ball, as simulate and walk --preview-kick step (the impact converges)
+        step_dt, n_steps, _ = window.steps(model, data, dt, nsub)
+        rows = servo.ramp(target, n_steps, step_dt)
         if push is not None:
             on = push.active(t)
             data.xfrc_applied[ix.torso_body, :3] = push.force_n if on else (0.0, 0.0, 0.0)
-        for j in range(nsub):
+        for j in range(n_steps):
             data.ctrl[:] = rows[j]
             mujoco.mj_step(model, data)
             if align_t is not None and contact_t is None and data.ncon:
                 g = data.contact.geom[: data.ncon]
                 if touches[g[:, 0], g[:, 1]].any():
-                    contact_t = t + (j + 1) * dt
+                    contact_t = t + (j + 1) * step_dt
         torso_z = float(data.site_xpos[ix.torso_site][2])
         if torso_z < fall_z or data.xmat[ix.torso_body][8] < fall_cos:
             fell_t = t + ctrl_dt

@@ -153,6 +153,56 @@ def _ball_within_reach(
     return False
 
 
+class ImpactWindow:
+    """Where the physics steps finer: a robot geom could meet the ball within the next control
+    period (it is nearer than ``IMPACT_REACH_M`` plus twice what it and the ball moved in the
+    last period). The one rule of ``simulate``, ``walk --preview-kick`` and ``play``: an impact
+    stepped at ``TIMESTEP_S`` does not converge (the ball's speed changes by several per cent
+    at half the step), at ``IMPACT_SUBSTEPS`` times finer it does (designer/sim/README.md).
+    Keeps the last period's geom and ball positions (world frame, m)."""
+
+    def __init__(
+        self, data: mujoco.MjData, index: SceneIndex, substeps: int = IMPACT_SUBSTEPS
+    ) -> None:
+        if not (isinstance(substeps, int) and 1 <= substeps <= MAX_IMPACT_SUBSTEPS):
+            raise OptionError(
+                "impact_substeps",
+                f"impact_substeps {substeps!r}: must be a whole number from 1 to"
+                f" {MAX_IMPACT_SUBSTEPS}",
+            )
+        self.substeps = substeps
+        self._geoms = np.asarray(index.robot_geoms)
+        self._ball_geom = index.ball_geom
+        self._ball_q = index.ball_qpos
+        self._last_geoms = data.geom_xpos[self._geoms].copy()
+        self._last_ball = data.qpos[self._ball_q : self._ball_q + 3].copy()
+
+    def near(self, model: mujoco.MjModel, data: mujoco.MjData, watch: bool = True) -> bool:
+        """True when the coming control period should step finer; call once a period, before
+        stepping it (``watch`` False: the ball is not in play, only the positions are kept)."""
+        geoms = data.geom_xpos[self._geoms]
+        ball = data.qpos[self._ball_q : self._ball_q + 3]
+        moved = np.linalg.norm(geoms - self._last_geoms, axis=1) + np.linalg.norm(
+            ball - self._last_ball
+        )
+        self._last_geoms, self._last_ball = geoms.copy(), ball.copy()
+        if not watch or self.substeps == 1:
+            return False
+        return _ball_within_reach(
+            model, data, self._ball_geom, self._geoms, IMPACT_REACH_M + 2.0 * moved
+        )
+
+    def steps(
+        self, model: mujoco.MjModel, data: mujoco.MjData, dt: float, nsub: int, watch: bool = True
+    ) -> tuple[float, int, bool]:
+        """The coming period's physics step (s) and number of steps, and whether it is finer;
+        sets ``model.opt.timestep``."""
+        near = self.near(model, data, watch)
+        step_dt, n = (dt / self.substeps, nsub * self.substeps) if near else (dt, nsub)
+        model.opt.timestep = step_dt
+        return step_dt, n, near
+
+
 def _at_rest(qvel: FloatArray) -> bool:
     """The robot's floating base moves slower than the settle thresholds."""
     v, w = qvel[0:3], qvel[3:6]
@@ -339,13 +389,8 @@ def simulate(
     # the P law saturates once the position error exceeds limit / kp
     sat_err = params.torque_limit / params.kp
     max_err = np.zeros(model.nu)
-    substeps = opts.impact_substeps
-    if not (isinstance(substeps, int) and 1 <= substeps <= MAX_IMPACT_SUBSTEPS):
-        raise OptionError(
-            "impact_substeps",
-            f"impact_substeps {substeps!r}: must be a whole number from 1 to {MAX_IMPACT_SUBSTEPS}",
-        )
-    fine_dt = dt / substeps
+    window = ImpactWindow(data, ix, opts.impact_substeps)
+    substeps = window.substeps
     lengths = np.zeros((nsub * substeps, model.nu))
     robot_geoms = np.asarray(ix.robot_geoms)
     saturated_s = 0.0
@@ -353,8 +398,6 @@ def simulate(
     fall_cos = math.cos(math.radians(FALL_TILT_DEG))
     fall_z = robot.spec.fall_height_m
 
-    last_geom_pos = data.geom_xpos[robot_geoms].copy()
-    last_ball_pos = data.qpos[ball_q : ball_q + 3].copy()
     contact_t: float | None = None
     contact_body: str | None = None
     ball_speed = 0.0
@@ -372,18 +415,7 @@ def simulate(
         t = tick * ctrl_dt
         sensors = imu.read(read_sensors(ix, data, t))
         target = controller.step(sensors)
-        # finer steps while a robot geom could meet the ball within the period: it is nearer
-        # than twice what it and the ball moved in the last period, plus a margin
-        geom_pos = data.geom_xpos[robot_geoms]
-        moved = np.linalg.norm(geom_pos - last_geom_pos, axis=1) + np.linalg.norm(
-            data.qpos[ball_q : ball_q + 3] - last_ball_pos
-        )
-        last_geom_pos, last_ball_pos = geom_pos.copy(), data.qpos[ball_q : ball_q + 3].copy()
-        near = substeps > 1 and _ball_within_reach(
-            model, data, ball_geom, robot_geoms, IMPACT_REACH_M + 2.0 * moved
-        )
-        step_dt, n_steps = (fine_dt, nsub * substeps) if near else (dt, nsub)
-        model.opt.timestep = step_dt
+        step_dt, n_steps, near = window.steps(model, data, dt, nsub)
         rows = servo.ramp(target, n_steps, step_dt)
         if pushes:
             force = np.zeros(3)

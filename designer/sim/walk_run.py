@@ -44,12 +44,10 @@ from .perturb import Perturbation
 from .record import Recorder, Recording, qpos_names
 from .run import (
     FALL_TILT_DEG,
-    IMPACT_REACH_M,
-    IMPACT_SUBSTEPS,
     ROLL_LIMIT_S,
     ZMP_SAMPLE_S,
+    ImpactWindow,
     ImuChannel,
-    _ball_within_reach,
     _clear_of_ball,
     check_timestep,
     roll_out,
@@ -410,8 +408,7 @@ def simulate_walk(
     a, bd = ix.ball_qpos, ix.ball_dof
     robot_geoms = np.asarray(ix.robot_geoms)
     fine_ball = opts.preview_kick is not None
-    last_geom_pos = data.geom_xpos[robot_geoms].copy()
-    last_ball_pos = data.qpos[ix.ball_qpos : ix.ball_qpos + 3].copy()
+    window = ImpactWindow(data, ix)
     touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
     touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
     for tick in range(n_ticks):
@@ -444,22 +441,9 @@ def simulate_walk(
             # the kick has taken over: its support foot stands, the ball goes where it strikes
             ball0 = place_preview_ball(scene, model, data, walk, opts.ball_offset_m)
             kick_yaw = _yaw(data.xmat[ix.torso_body])
-        # a preview kick's ball: physics steps IMPACT_SUBSTEPS times finer in the control
-        # periods in which a robot geom could meet it (nearer than twice what it and the ball
-        # moved in the last period, plus a margin), as simulate does: the impact converges
-        geom_pos = data.geom_xpos[robot_geoms]
-        ball_pos = data.qpos[a : a + 3]
-        near = False
-        if fine_ball and ball0 is not None:
-            moved = np.linalg.norm(geom_pos - last_geom_pos, axis=1) + np.linalg.norm(
-                ball_pos - last_ball_pos
-            )
-            near = _ball_within_reach(
-                model, data, ix.ball_geom, robot_geoms, IMPACT_REACH_M + 2.0 * moved
-            )
-        last_geom_pos, last_ball_pos = geom_pos.copy(), ball_pos.copy()
-        step_dt, n_steps = (dt / IMPACT_SUBSTEPS, nsub * IMPACT_SUBSTEPS) if near else (dt, nsub)
-        model.opt.timestep = step_dt
+        # a preview kick's ball: physics steps finer in the control periods in which a robot
+        # geom could meet it, as simulate and play do (the impact converges)
+        step_dt, n_steps, _ = window.steps(model, data, dt, nsub, fine_ball and ball0 is not None)
         rows = servo.ramp(target, n_steps, step_dt)
         if push is not None:
             on = push.active(t)

@@ -35,6 +35,7 @@ from .live import LivePanel
 from .panels.check import Check
 from .panels.compare import ComparePanel
 from .panels.element import ElementPanel
+from .panels.figure6 import Figure6Plots
 from .panels.files import Files
 from .panels.header import Header
 from .panels.kick_table import KickTable
@@ -74,6 +75,7 @@ class EditorTab:
             self.walk_steps = WalkSteps(self)
         with tabs.add_tab("Plots", viser.Icon.CHART_LINE):
             self.plots = Plots(self)
+            self.figure6 = Figure6Plots(self)  # a preview kick's Fig. 6 (hidden otherwise)
         with tabs.add_tab("Check", viser.Icon.CHECKLIST):
             self.check = Check(self)
         with tabs.add_tab("Simulate", viser.Icon.BALL_FOOTBALL):
@@ -157,6 +159,7 @@ class EditorTab:
         with self.client.atomic():
             self.player.set_range(self.timeline_end(), traj.rate)
             self.plots.update()
+            self.figure6.update()
             self.view.show_path(s.kick, traj)
             if preview.walk is not None:  # a walk-kick: no element poses to drag
                 self.view.ball.position = preview.walk.ball

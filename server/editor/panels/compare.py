@@ -2,7 +2,10 @@
 each of the three kick controllers over randomised trials (:func:`designer.sim.compare.compare`,
 the ``kick-designer compare`` command's function), run in a worker thread within one of the
 server's compute slots and the compare work bound, cancelable, shown as a table beside the
-paper's figures and the Figure 8 box plot of the ball distances (m)."""
+paper's figures, the Figure 8 box plot of the ball distances (m) and Figure 6 (the shipped
+preview kick's planned COM and ZMP, x and y in m over s, across the switches walk → preview
+sub-controller → walk: :func:`designer.sim.compare.figure6_of`, what ``compare --plot`` writes
+beside Figure 8)."""
 
 from __future__ import annotations
 
@@ -20,12 +23,13 @@ from designer.sim.compare import (
     Comparison,
     compare,
     compare_seconds,
+    figure6_of,
     figure8_png,
     shipped_kicks,
 )
 from designer.sim.play import check_trials
 
-from ..background import PanelRun, Progress
+from ..background import PanelRun, Progress, png_to_array
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -69,6 +73,7 @@ class CompareHandles:
     progress: Any  # viser.GuiProgressBarHandle (not exported by viser)
     result: viser.GuiMarkdownHandle
     image: viser.GuiImageHandle
+    figure6: viser.GuiImageHandle
 
 
 class ComparePanel:
@@ -78,6 +83,7 @@ class ComparePanel:
         self.tab = tab
         self.result: Comparison | None = None
         self.png: bytes | None = None  # the last Figure 8, as shown
+        self.png6: bytes | None = None  # the last Figure 6, as shown
         gui = tab.client.gui
         with gui.add_folder("Compare", expand_by_default=False):
             self.h = CompareHandles(
@@ -93,6 +99,7 @@ class ComparePanel:
                 progress=gui.add_progress_bar(0.0, visible=False, animated=True),
                 result=gui.add_markdown(""),
                 image=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
+                figure6=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
             )
         h = self.h
         self.job: PanelRun[Comparison] = PanelRun(
@@ -126,7 +133,10 @@ class ComparePanel:
             tab.say(f"trials {trials}: must be 1 to {MAX_PANEL_TRIALS}", True)
             return
         check_trials(trials)
-        compare_seconds(shipped_kicks(robot), trials)  # CompareError / WorkLimitError
+        kicks = shipped_kicks(robot)  # CompareError naming a missing file
+        compare_seconds(kicks, trials)  # WorkLimitError
+        preview_kick = kicks["preview"]
+        figure6: list[bytes] = []
 
         def compute(
             progress: Progress, cancel: threading.Event, plot: bool
@@ -139,10 +149,21 @@ class ComparePanel:
                 progress=progress,
                 cancel=cancel,  # set by Cancel, and when the tab closes
             )
+            if plot:  # Figure 6 needs no simulator: the hybrid controller's own plan
+                figure6.append(figure6_of(robot, preview_kick))
             return result, figure8_png(result) if plot else None
 
         def finish(result: Comparison, png: bytes | None) -> str:
             self.result, self.png = result, png
-            return table_markdown(result)
+            self.png6 = figure6[0] if figure6 else None
+            if self.png6 is not None:
+                self.h.figure6.image = png_to_array(self.png6)
+                self.h.figure6.visible = True
+            return table_markdown(result) + (
+                "\n\n*Below: Figure 8, the ball distances; then Figure 6, the preview kick's "
+                "COM and ZMP across the switches walk → preview sub-controller → walk.*"
+                if self.png6 is not None
+                else ""
+            )
 
         self.job.start(trials * len(CONTROLLERS), "plays", compute, finish, "no Figure 8")
