@@ -60,7 +60,7 @@ from .walk.sample import SUPPORTS, WalkPoses
 from .walk.step import Pose2, Side, Step, other
 from .walk.zmp import ComState
 
-BALL_AHEAD_M = 0.01
+BALL_AHEAD_M = 0.0
 """The kick's strike point (:func:`strike_in_support`, :meth:`PreviewKickPlan.strike_step`'s
 ``via``, where the simulation puts the ball 1 cm short of the toe line:
 :data:`BALL_CONTACT_BEFORE_M`) lies this far ahead of the kick foot's

@@ -278,7 +278,35 @@ def place_preview_ball(
     bx, by, byaw = ball_in_support(plan.kick, scene.robot, scene.ball_radius)
     c, s = math.cos(yaw), math.sin(yaw)
     ball_xy = xy + np.array([c * bx - s * by, s * bx + c * by])
-    return _rest_ball(scene, model, data, ball_xy, yaw + byaw, offset)
+    centre = _rest_ball(scene, model, data, ball_xy, yaw + byaw, offset)
+    return _clear_of_robot(scene, model, data, centre, yaw + byaw)
+
+
+BALL_PLACE_CLEARANCE_M = 0.0005
+"""A placed ball that would overlap the robot is moved this far clear of it."""
+
+
+def _clear_of_robot(
+    scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, centre: FloatArray, yaw: float
+) -> FloatArray:
+    """The ball at ``centre`` moved forward along ``yaw`` (rad) until no robot geom overlaps it
+    (:data:`BALL_PLACE_CLEARANCE_M` clear): where a ball the robot walked up to would lie. The
+    preview kick's ball lies 1 cm inside the toe line of the kick foot's stance; a kick foot
+    standing level with the support foot (walking in place, or the ball moved nearer) would
+    overlap it, and MuJoCo would fire the ball out of the foot. Returns the centre (3,), m."""
+    ix = scene.index
+    a = ix.ball_qpos
+    geoms = np.asarray(ix.robot_geoms).tolist()
+    direction = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    reach = scene.ball_radius
+    for _ in range(20):
+        gap = min(mujoco.mj_geomDistance(model, data, ix.ball_geom, g, reach, None) for g in geoms)
+        if gap >= BALL_PLACE_CLEARANCE_M:
+            break
+        centre = centre + (BALL_PLACE_CLEARANCE_M - gap + 1e-4) * direction
+        data.qpos[a : a + 3] = centre
+        mujoco.mj_forward(model, data)
+    return np.asarray(centre)
 
 
 def _put_ball(
