@@ -38,8 +38,9 @@ Positions m, angles rad, times s on the walk's clock; planar poses ``(x, y, yaw)
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from types import MappingProxyType
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -60,12 +61,21 @@ from .walk.sample import SUPPORTS, WalkPoses
 from .walk.step import Pose2, Side, Step, other
 from .walk.zmp import ComState
 
-BALL_AHEAD_M = 0.0
+BALL_AHEAD_M = 0.01
 """The kick's strike point (:func:`strike_in_support`, :meth:`PreviewKickPlan.strike_step`'s
 ``via``, where the simulation puts the ball 1 cm short of the toe line:
 :data:`BALL_CONTACT_BEFORE_M`) lies this far ahead of the kick foot's
 stance pose, so the ball touches the toe line of a kick foot at its stance, where the
-stationary kick's simulation puts it; the swing, aimed past it, meets it at its peak speed."""
+stationary kick's simulation puts it; the swing, aimed past it, meets it at its peak speed.
+A platform in :data:`BALL_AHEAD_BY_ROBOT` uses its own figure."""
+BALL_AHEAD_BY_ROBOT: Mapping[str, float] = MappingProxyType({"darwin_op": 0.0})
+""":data:`BALL_AHEAD_M` per platform, m, fitted in MuJoCo to the shipped preview kick's swing:
+darwin_op's kick foot lags its joint-space targets by ~30 ms (~5 cm at 1.5 m/s, the servos at
+stall torque) and peaks about 1 cm before the stance toe line, so its ball lies 1 cm inside
+that line (0.0: ball 1.44 / 1.44 / 1.43 m with it 1 cm nearer / there / 1 cm farther walking
+in place, 1.34 / 1.34 / 1.39 m at 0.12 m/s; at the toe line, 0.01, the play approach's 1-2 cm
+short alignment put it past the peak: 1.05 m). op3's swing peaks at its toe line (0.01: 1.32 m
+at 0.12 m/s, 1.15 m at 0.0)."""
 BALL_CONTACT_BEFORE_M = 0.01
 """The ball is put (and aimed at) this far behind the toe line of the kick foot where it meets
 the ball: its centre ``toe + radius - BALL_CONTACT_BEFORE_M`` ahead of the sole's centre, so
@@ -114,9 +124,10 @@ def strike_in_support(kick: Kick, robot: Robot) -> Pose2:
     """Where the preview kick meets the ball, relative to its support sole (planar pose x m
     forward, y m left, yaw rad, in the support sole's frame): the kick foot's stance pose
     relative to the support foot's (the platform's stance, where the kick's elements start)
-    moved :data:`BALL_AHEAD_M` forward: the ball (1 cm short of the toe line there, as the
-    simulation puts it) touches the toe of the kick foot at its stance. This is the alignment
-    target of a preview kick (the support foot's pose that puts the ball there)."""
+    moved :func:`ball_ahead` forward (:data:`BALL_AHEAD_M`: the ball, 1 cm short of the toe
+    line there as the simulation puts it, touches the toe of the kick foot at its stance).
+    This is the alignment target of a preview kick (the support foot's pose that puts the ball
+    there)."""
     standing = kick_support(kick)
     sup = robot.stance_pose(f"{standing}_foot")
     kf = robot.stance_pose(f"{kick.kick_foot}_foot")
@@ -125,11 +136,18 @@ def strike_in_support(kick: Kick, robot: Robot) -> Pose2:
         @ _planar_transform((kf.x, kf.y, math.radians(kf.yaw)))
     )
     yaw = float(rel[5])
+    ahead = ball_ahead(robot)
     return (
-        float(rel[0]) + BALL_AHEAD_M * math.cos(yaw),
-        float(rel[1]) + BALL_AHEAD_M * math.sin(yaw),
+        float(rel[0]) + ahead * math.cos(yaw),
+        float(rel[1]) + ahead * math.sin(yaw),
         yaw,
     )
+
+
+def ball_ahead(robot: Robot) -> float:
+    """How far (m) the strike point lies ahead of the kick foot's stance pose on ``robot``:
+    :data:`BALL_AHEAD_BY_ROBOT`, else :data:`BALL_AHEAD_M`."""
+    return BALL_AHEAD_BY_ROBOT.get(robot.id, BALL_AHEAD_M)
 
 
 def ball_in_support(kick: Kick, robot: Robot, ball_radius: float) -> Pose2:
@@ -314,7 +332,7 @@ class PreviewKickPlan:
     def strike_step(self) -> Step:
         """A :class:`~designer.walk.step.Step` whose ``via`` is the kick foot's planar pose
         where it meets the ball (for :func:`designer.sim.walk_run.place_kick_ball`): its pose at
-        the file's stance relative to the support foot moved :data:`BALL_AHEAD_M` forward
+        the file's stance relative to the support foot moved :func:`ball_ahead` forward
         (:func:`strike_in_support`) (the swing aims past it, as the stationary kick's does, so
         that the lagging servos bring the foot through the ball at its peak speed); its
         ``support`` the standing foot."""

@@ -245,7 +245,7 @@ def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
     function): 1 cm inside the toe line of the kick foot at its stance beside the support foot,
     kicked straight ahead, not the swing's end pose (aimed past the ball, turned)."""
     from designer.controllers.approach import PreviewApproach
-    from designer.preview_kick import BALL_AHEAD_M, BALL_CONTACT_BEFORE_M, ball_in_support
+    from designer.preview_kick import BALL_CONTACT_BEFORE_M, ball_ahead, ball_in_support
 
     robot = load_robot("darwin_op")
     kick = load_kick(PREVIEW_RIGHT)
@@ -256,7 +256,7 @@ def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
     toe = float(robot.foot_polygon("right")[:, 0].max())
     x, y, yaw = a.ball_from_support
     assert x == pytest.approx(
-        right.x - left.x + BALL_AHEAD_M + toe + radius - BALL_CONTACT_BEFORE_M
+        right.x - left.x + ball_ahead(robot) + toe + radius - BALL_CONTACT_BEFORE_M
     )
     assert y == pytest.approx(right.y - left.y) and yaw == pytest.approx(0.0)
     assert a.default_direction == pytest.approx(0.0)
@@ -264,12 +264,17 @@ def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
     assert support == pytest.approx((0.5 - x, 0.1 - y, 0.0))
 
 
+STATIONARY_PLAY_M = 1.79  # front_right's mean over compare --trials 20 (README, Table I)
+
+
 def test_a_preview_file_kicks_inside_the_walk() -> None:
-    """From 0.5 m at -20°, nearly as far as ``walk --preview-kick`` kicks it (0.88 m)."""
+    """From 0.5 m at -20°, at least 0.7 of the stationary kick's distance in ``compare`` (issue
+    11's bar; measured 1.45 m, 0.81 of it; 0.81 m before the follow-through), within the
+    paper's times."""
     robot = load_robot("darwin_op")
     r = play(load_kick(PREVIEW_RIGHT), robot, approach=0.5, bearing_deg=-20.0)
     assert r.type == "preview" and not r.fell and r.kicked
-    assert r.distance_m is not None and r.distance_m > 0.6
+    assert r.distance_m is not None and r.distance_m >= 0.7 * STATIONARY_PLAY_M, r.distance_m
     assert r.direction_deg is not None and abs(r.direction_deg) < 20.0
     assert r.start_time_s is not None and r.start_time_s <= 1.0
     assert r.total_time_s is not None and r.total_time_s <= 1.3

@@ -19,8 +19,9 @@ KICK = KICKS / "darwin_op" / "preview_front_right.json"
 TRIGGER_S = 1.5
 WALK = (0.12, 0.0, 0.0, 3.5)
 STATIONARY_M = 1.65  # darwin_op front_right under `simulate` (README, "Simulation")
-BALL_BAR_M = 0.6  # > 0.36 of the stationary kick; the kick before this issue's tuning: 0.21 m
-NEAR_BAR_M = 0.55  # the ball 1 cm nearer or farther, or 1 cm aside
+RATIO_BAR = 0.7  # issue 11: the preview kick reaches 0.7 of the stationary distance
+BALL_BAR_M = RATIO_BAR * STATIONARY_M  # measured 1.34 m (0.88 m before the follow-through)
+NEAR_BAR_M = 1.0  # the ball 1 cm nearer or farther, or 1 cm aside (measured 1.29-1.40 m)
 START_BAR_S = 1.0  # from alignment: the walk step before the kick, then the kick to the ball
 TOTAL_BAR_S = 1.3  # from alignment to walking again
 CONVERGED = 0.05  # relative change of the distance at a 4x finer physics step
@@ -46,7 +47,6 @@ def test_the_preview_kick_from_the_walk_kicks_the_ball_without_a_fall(kicked) ->
     assert not r.fell and r.stopped
     assert r.ball_contact_s is not None and TRIGGER_S < r.ball_contact_s < TRIGGER_S + 1.5
     assert r.ball_distance_m is not None and r.ball_distance_m >= BALL_BAR_M, r.ball_distance_m
-    assert r.ball_distance_m >= 0.36 * STATIONARY_M
     assert r.ball_direction_deg is not None and abs(r.ball_direction_deg) < 20.0
     assert r.displacement_m[0] > 0.15  # it walked on after the kick (0.12 m/s, the kick 1 s)
 
@@ -68,6 +68,19 @@ def test_the_preview_kick_is_as_fast_as_the_paper_asks(kicked) -> None:
 )
 def test_the_strength_holds_when_the_ball_moves_a_centimetre(offset) -> None:
     r = _kick(KICK, offset)
+    assert not r.fell
+    assert r.ball_distance_m is not None and r.ball_distance_m >= NEAR_BAR_M, r.ball_distance_m
+
+
+def test_standing_the_ball_placed_nearer_is_put_clear_of_the_kick_foot() -> None:
+    """Standing, the kick foot stands level with the support foot and the ball's place (1 cm
+    inside the kick foot's stance toe line) 1 cm nearer would overlap it: the ball is put where
+    a ball the robot walked up to would lie, touching the toe, and the kick still reaches the
+    bar (before: MuJoCo fired the overlapping ball out of the foot, 0.16 m)."""
+    kick = load_kick(KICK)
+    robot = load_robot("darwin_op")
+    opts = WalkOptions(preview_kick=(TRIGGER_S, kick), ball_offset_m=(-0.01, 0.0))
+    r = simulate_walk(robot, [WalkCommand(0.0, 0.0, 0.0, 3.5)], opts).result
     assert not r.fell
     assert r.ball_distance_m is not None and r.ball_distance_m >= NEAR_BAR_M, r.ball_distance_m
 
