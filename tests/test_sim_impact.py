@@ -10,10 +10,12 @@ import pytest
 from designer import load_robot
 from designer.errors import OptionError
 from designer.sim.run import IMPACT_SUBSTEPS, ImpactWindow
-from designer.sim.world import TIMESTEP_S, scene_for
+from designer.sim.world import TIMESTEP_S, Scene, scene_for
 
 
-def _ball_at(scene, model, data, xyz) -> None:  # type: ignore[no-untyped-def]
+def _ball_at(
+    scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, xyz: tuple[float, float, float]
+) -> None:
     a = scene.index.ball_qpos
     data.qpos[a : a + 3] = xyz
     data.qpos[a + 3 : a + 7] = (1.0, 0.0, 0.0, 0.0)
