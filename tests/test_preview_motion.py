@@ -109,9 +109,13 @@ def test_the_strike_point_is_the_kick_foots_stance_toe() -> None:
     kick = load_kick(KICK)
     robot = load_robot(kick.robot)
     x, y, yaw = strike_in_support(kick, robot)
-    assert x == pytest.approx(0.01) and y == pytest.approx(-0.074) and yaw == 0.0
+    # darwin_op's strike point is the kick foot's stance pose (BALL_AHEAD_BY_ROBOT: its ball 1 cm
+    # inside the stance toe line, where its lagging foot peaks); op3's 1 cm ahead of it
+    assert x == pytest.approx(0.0) and y == pytest.approx(-0.074) and yaw == 0.0
     left = load_kick(KICKS / "darwin_op" / "preview_front_left.json")
     assert strike_in_support(left, robot)[1] == pytest.approx(0.074)
+    op3 = load_kick(KICKS / "op3" / "preview_front_right.json")
+    assert strike_in_support(op3, load_robot("op3"))[0] == pytest.approx(0.01)
 
 
 @pytest.mark.parametrize(
