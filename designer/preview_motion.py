@@ -133,3 +133,20 @@ def kick_part(motion: Trajectory) -> Trajectory:
         element=readonly(np.asarray(motion.element)[rows]),
         legs=legs,
     )
+
+
+def played_kick(kick: Kick, robot: Robot) -> Trajectory:
+    """What the hybrid controller plays of ``kick``'s elements from standing (:func:`kick_part`
+    of :func:`preview_kick_motion`) on the element table's clock: time 0 at the kick's first
+    element, ``boundaries`` the elements' start times and the kick's end (s); poses in the
+    stance frame at the reset (m, rad). A preview file's element poses are the walk's posture
+    plus a change, relative to the support foot (:mod:`designer.preview_kick`), so the table
+    itself, solved at the platform's stance height, is no posture the robot takes (darwin_op's
+    torso 0.314 m over the ground is beyond its legs' reach): this is what the editor shows."""
+    part = kick_part(preview_kick_motion(kick, robot))
+    t0 = float(part.t[0])
+    return replace(
+        part,
+        t=readonly(np.asarray(part.t) - t0),
+        boundaries=readonly(np.asarray(part.boundaries) - float(part.boundaries[0])),
+    )

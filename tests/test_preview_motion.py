@@ -127,3 +127,43 @@ def test_every_shipped_preview_kick_is_reachable_along_its_motion(path: Path) ->
     part = kick_part(preview_kick_motion(kick, robot))
     assert part.reachable.all()
     assert np.all(part.q >= robot.lower - 1e-9) and np.all(part.q <= robot.upper + 1e-9)
+
+
+def test_the_played_elements_reach_where_the_table_at_stance_height_does_not() -> None:
+    """A darwin_op preview file's element table, solved at the platform's stance height, asks
+    the support leg for more than its reach (the torso 0.314 m up: the walk's height plus the
+    file's change); what the hybrid controller plays of it, on the table's clock, reaches and
+    is what the editor draws (server.editor.tab.EditorTab.drawn)."""
+    from typing import Any, cast
+
+    from designer.preview_motion import played_kick
+    from designer.trajectory import generate
+    from server.editor.tab import EditorTab
+
+    kick = load_kick(KICK)
+    robot = load_robot(kick.robot)
+    table = generate(kick, robot, robot.control_rate)
+    assert not table.legs["left"].reachable.all()  # the stretched legs the view showed
+    played = played_kick(kick, robot)
+    assert all(sol.reachable.all() for sol in played.legs.values())
+    assert played.t[0] == 0.0 and played.t[-1] == pytest.approx(kick.duration, abs=0.011)
+    assert np.allclose(played.boundaries, table.boundaries, atol=1e-9)
+    assert (played.element[0], played.element[-1]) == (0, len(kick.elements) - 1)
+    # the torso where the controller puts it: the walk's height plus the file's change
+    walk = robot.spec.walk
+    rise = kick.elements[1].torso.z - robot.stance_pose("torso").z
+    assert played.torso[30, 2] == pytest.approx(walk.body_height_m + rise, abs=1e-6)
+
+    class Host:
+        _played = None
+
+        class session:  # noqa: N801
+            pass
+
+    host = Host()
+    host.session.robot = robot  # type: ignore[attr-defined]
+    drawn = EditorTab.drawn(cast(Any, host), kick, table)
+    assert drawn is not table and np.array_equal(drawn.q, played.q)
+    assert EditorTab.drawn(cast(Any, host), kick, table) is drawn  # once per kick
+    stationary = load_kick(KICKS / "darwin_op" / "front_right.json")
+    assert EditorTab.drawn(cast(Any, host), stationary, table) is table

@@ -24,7 +24,10 @@ import numpy as np
 import viser
 
 from designer.errors import KickDesignerError
+from designer.kickfile import Kick
 from designer.platform import list_robots, load_robot
+from designer.preview_motion import played_kick
+from designer.trajectory import Trajectory
 
 from ..scene import RobotView
 from ..session import EditError, EditorSession
@@ -61,6 +64,7 @@ class EditorTab:
         self.lock = threading.RLock()
         self.closed = threading.Event()
         self.session, opening_problem = self._initial_session(wanted)
+        self._played: tuple[Kick, Trajectory] | None = None  # a preview kick's played motion
         client.scene.set_up_direction("+z")
         self.view = RobotView(client, self.session.robot, self._on_gizmo)
         self.view.frame(self.session.preview(validate=False).traj)
@@ -231,9 +235,28 @@ class EditorTab:
             step = step_label(preview.walk.steps[e])
             self.player.show(t, f"t = {t:.2f} s · step **{e}** {step} ({support} support){after}")
             return
-        self.view.show_sample(s.kick, traj, k)  # the kinematic preview, beside the simulation
+        shown = self.drawn(s.kick, traj)  # the kinematic preview, beside the simulation
+        self.view.show_sample(
+            s.kick, shown, int(np.clip(round(t * shown.rate), 0, len(shown.t) - 1))
+        )
         label = s.kick.elements[e].label or ""
         self.player.show(t, f"t = {t:.2f} s · element **{e}** {label}{after}")
+
+    def drawn(self, kick: Kick, traj: Trajectory) -> Trajectory:
+        """The samples the robot is drawn from: ``traj``, but for a ``preview`` kick what the
+        hybrid controller plays of its elements from standing
+        (:func:`designer.preview_motion.played_kick`, on the element table's clock; computed
+        once per kick): its element poses are the walk's posture plus a change, relative to
+        the support foot, and solved at the platform's stance height they stretch the legs."""
+        if kick.type != "preview":
+            return traj
+        if self._played is None or self._played[0] is not kick:
+            try:
+                played = played_kick(kick, self.session.robot)
+            except KickDesignerError:  # the controller refuses it: Check says why
+                played = traj
+            self._played = (kick, played)
+        return self._played[1]
 
     # ------------------------------------------------------------------ session changes
 
