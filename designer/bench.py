@@ -242,8 +242,9 @@ def bench_compare(
 ) -> dict[str, float]:
     """``compare`` on ``robot_id`` with ``trials`` randomised trials per controller (its shipped
     stationary, walk-kick and preview kicks) on the local pool: the wall time (s), the
-    simulated time played (s, settles included) as a multiple of the wall time, and the mean
-    distance (m) and total time (s) of each controller."""
+    simulated time played (s, settles included) as a multiple of the wall time, the mean
+    distance (m) and total time (s) of each controller, and the preview kick's mean distance
+    over the stationary kick's (issue 11's bar: ≥ 0.7 over 20 trials)."""
     from .sim.compare import CONTROLLERS, compare
     from .sim.world import SETTLE_S
 
@@ -262,6 +263,10 @@ def bench_compare(
             figure = s[key]
             mean = figure.get("mean") if isinstance(figure, dict) else None
             out[f"compare_{c}_{name}"] = float(mean) if isinstance(mean, (int, float)) else np.nan
+    stationary = out["compare_stationary_distance_m"]
+    out["compare_preview_over_stationary"] = (
+        out["compare_preview_distance_m"] / stationary if stationary > 0 else np.nan
+    )
     return {k: float(np.round(v, 4)) for k, v in out.items()}
 
 

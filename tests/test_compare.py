@@ -99,3 +99,5 @@ def test_bench_has_its_compare_rows() -> None:
     figures = bench_compare(trials=1)
     assert figures["compare_wall_s_trials1"] > 0.0 and figures["compare_sim_x_wall"] > 0.0
     assert figures["compare_stationary_total_s"] > figures["compare_walk_kick_total_s"]
+    ratio = figures["compare_preview_distance_m"] / figures["compare_stationary_distance_m"]
+    assert figures["compare_preview_over_stationary"] == pytest.approx(ratio, abs=1e-3)
