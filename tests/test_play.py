@@ -264,12 +264,12 @@ def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
     assert support == pytest.approx((0.5 - x, 0.1 - y, 0.0))
 
 
-STATIONARY_PLAY_M = 1.79  # front_right's mean over compare --trials 20 (README, Table I)
+STATIONARY_PLAY_M = 1.85  # front_right's mean over compare --trials 20 (README, Table I)
 
 
 def test_a_preview_file_kicks_inside_the_walk() -> None:
     """From 0.5 m at -20°, at least 0.7 of the stationary kick's distance in ``compare`` (issue
-    11's bar; measured 1.45 m, 0.81 of it; 0.81 m before the follow-through), within the
+    11's bar; measured 1.45 m, 0.78 of it; 0.81 m before the follow-through), within the
     paper's times."""
     robot = load_robot("darwin_op")
     r = play(load_kick(PREVIEW_RIGHT), robot, approach=0.5, bearing_deg=-20.0)
