@@ -15,6 +15,7 @@ from designer.platform import list_robots, load_robot
 from ...session import EditorSession
 from ...store import ConflictError, check_name
 from ..common import count, pick
+from .export import ExportPanel
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -83,6 +84,7 @@ class Files:
         s = tab.session
         robots = tuple(list_robots(tab.ctx.robots_dir))
         self.h = _build(tab.client.gui, robots, s.robot.id, s.kick.name)
+        self.export = ExportPanel(tab)
         h = self.h
         h.robot.on_update(tab.guard(lambda _: self.refresh_kick_list()))
         for row in (h.open_row, h.save_row, h.io_row):
@@ -122,6 +124,7 @@ class Files:
 
     def robot_changed(self) -> None:
         self.h.robot.value = self.tab.session.robot.id
+        self.export.robot_changed()
 
     # ------------------------------------------------------------------ buttons
 
@@ -145,7 +148,7 @@ class Files:
                 self.save(name=self.h.new_name.value)
             case "Download":
                 data = dump_kick(s.kick).encode()
-                tab.client.send_file_download(f"{s.kick.name}.json", data)
+                tab.client.send_file_download(f"{s.kick.name}.json", data, save_immediately=True)
                 tab.say(f"downloaded {s.kick.name}.json")
             case "Mirror":
                 s.mirror()

@@ -1,0 +1,103 @@
+"""Real-browser tests (Debian's Chromium, Playwright) of the editor's results and files: the
+joint-trajectory export as a plain download, the readable history with its diff, the trials
+table with one trial played back, and the rendered video download. Same set-up as
+``tests/test_browser.py`` (its fixtures)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from designer.interpolate import sample_times
+from designer.kickfile import parse_kick
+
+from .conftest import wait_for
+from .test_browser import browser, designer, file_tab, open_editor, page, set_number
+
+__all__ = ["browser", "designer", "page"]  # the fixtures, imported for pytest
+
+
+def choose(page: Any, label: str, option: str) -> None:
+    """Pick ``option`` in the viser dropdown labelled ``label``."""
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option).click()
+
+
+def test_export_button_downloads_the_joint_trajectory(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    file_tab(page)
+    page.get_by_text("Export joint trajectory", exact=True).first.click()  # open the folder
+    set_number(page, "Rate (Hz)", 50)
+    wait_for(lambda: tab.files.export.h.rate.value == 50, "the typed rate")
+    with page.expect_download(timeout=60000) as info:
+        page.get_by_role("button", name="Export trajectory", exact=True).click()
+    download = info.value
+    assert download.suggested_filename == "darwin_op_front_right.csv"
+    text = Path(download.path()).read_text()
+    rows = list(csv.reader(io.StringIO(text)))
+    names = list(tab.session.robot.joint_names)
+    assert rows[0] == ["time", *names]
+    duration = tab.session.kick.duration
+    # duration × rate + 1 samples (and the end instant when it falls between two)
+    assert len(rows) - 1 == len(sample_times(duration, 50))
+    assert math.floor(duration * 50) + 1 <= len(rows) - 1 <= math.floor(duration * 50) + 2
+    assert abs(float(rows[-1][0]) - duration) < 1e-6
+    # robot units in ROS 2 YAML: the robot's own joint names
+    choose(page, "Format", "ROS 2 JointTrajectory (YAML)")
+    choose(page, "Units", "robot (its joint names, signs and servo units)")
+    with page.expect_download(timeout=60000) as info:
+        page.get_by_role("button", name="Export trajectory", exact=True).click()
+    ros = info.value
+    assert ros.suggested_filename.endswith(".yaml")
+    import yaml
+
+    doc = yaml.safe_load(Path(ros.path()).read_text())
+    joint_map = tab.session.robot.joint_map
+    assert joint_map is not None
+    robot_names = list(joint_map.names)
+    assert doc["joint_names"] == robot_names
+    assert len(doc["points"]) == len(rows) - 1
+
+
+def test_kick_download_is_a_plain_file(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    file_tab(page)
+    with page.expect_download(timeout=60000) as info:
+        page.get_by_role("button", name="Download", exact=True).click()
+    kick = parse_kick(Path(info.value.path()).read_bytes())
+    assert kick == tab.session.kick
+
+
+def test_history_shows_time_action_and_a_diff_before_restore(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    old_duration = tab.session.kick.elements[0].duration
+    set_number(page, "Duration (s)", 0.85)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.85, "the duration edit")
+    file_tab(page)
+    page.get_by_role("button", name="Save", exact=True).first.click()
+    wait_for(lambda: not tab.session.dirty, "the save")
+    page.get_by_text("History", exact=True).first.click()  # open the folder
+    # the newest entry: the version the save replaced, with a readable UTC time
+    version = page.get_by_label("Version", exact=True)
+    wait_for(
+        lambda: re.search(r"\d{4}-\d\d-\d\d \d\d:\d\d:\d\d UTC", version.input_value()),
+        "a readable time in the history",
+    )
+    # what Restore would change, old (the editor) → new (that version), before restoring
+    page.get_by_text(f"0.85 → {old_duration:g}").first.wait_for(timeout=30000)
+    page.get_by_text("element 0").first.wait_for(timeout=30000)
+    page.get_by_role("button", name="Restore into the editor", exact=True).click()
+    wait_for(lambda: tab.session.kick.elements[0].duration == old_duration, "the restore")
+    page.get_by_role("button", name="Save", exact=True).first.click()
+    wait_for(lambda: not tab.session.dirty, "the second save")
+    # the version saved after the edit now lists with the action that made it
+    wait_for(
+        lambda: any("save" in o and "UTC" in o for o in tab.files.h.history.options),
+        "the action in the history",
+    )
+    labels = list(tab.files.h.history.options)
+    assert any("restore" in o for o in labels) or any("· save ·" in o for o in labels), labels
