@@ -382,8 +382,15 @@ class EditorSession:
 
     # ------------------------------------------------------------------ store
 
-    def save(self, store: KickStore, name: str | None = None, replace: str | None = None) -> str:
-        """Save to the store; returns the new revision.
+    def save(
+        self,
+        store: KickStore,
+        name: str | None = None,
+        replace: str | None = None,
+        action: str = "save",
+    ) -> str:
+        """Save to the store; returns the new revision. ``action`` is the author's action the
+        store records for the new revision (its history lists it).
 
         Save (``name`` None) writes the working copy under its own name: over the version this
         session read, with that revision as ``If-Match`` (a newer version saved meanwhile, by
@@ -415,7 +422,7 @@ class EditorSession:
                     stored[1],
                 )
             if_match = replace
-        rev, _ = store.put(kick, if_match)
+        rev, _ = store.put(kick, if_match, action)
         if kick is not self.kick:
             self._replace(kick)
         self.origin = Origin(kick.robot, kick.name, rev)

@@ -56,6 +56,11 @@ from designer.kickfile import MAX_FILE_BYTES, NAME_PATTERN, Kick, dump_kick, par
 
 HISTORY_KEEP = 20
 HISTORY_DIR = ".history"
+ACTIONS_FILE = "actions.json"
+"""In each kick's history folder: how each stored revision was made, ``{revision: {"action",
+"saved"}}`` (the author's action as the saver named it, and when, POSIX s), for the revisions
+still stored. History entries saved before it was written list without an action."""
+MAX_ACTION_CHARS = 120
 RESULTS_DIR = ".results"
 _NAME_RE = re.compile(NAME_PATTERN.removeprefix("^").removesuffix("$"))
 _HISTORY_RE = re.compile(r"[0-9]{8}T[0-9]{6}\.[0-9]{6}Z-[0-9a-f]{16}")
@@ -175,15 +180,27 @@ class StoredKick:
 
 @dataclass(frozen=True)
 class HistoryEntry:
-    """One replaced version: ``id`` names it, ``saved`` is when it was replaced (POSIX s)."""
+    """One replaced version: ``id`` names it, ``saved`` is when it was replaced (POSIX s);
+    ``action`` how that version was made (``save``, ``save as after retarget from darwin_op``,
+    ...) and ``created`` when (POSIX s), None where the store did not record it (versions saved
+    before it did)."""
 
     id: str
     revision: str
     saved: float
     size: int
+    action: str | None = None
+    created: float | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {"id": self.id, "revision": self.revision, "saved": self.saved, "size": self.size}
+        return {
+            "id": self.id,
+            "revision": self.revision,
+            "saved": self.saved,
+            "size": self.size,
+            "action": self.action,
+            "created": self.created,
+        }
 
 
 class KickStore:
@@ -405,8 +422,10 @@ class KickStore:
 
     # ------------------------------------------------------------------ writing
 
-    def put(self, kick: Kick, if_match: str | None) -> tuple[str, bool]:
+    def put(self, kick: Kick, if_match: str | None, action: str = "save") -> tuple[str, bool]:
         """Store ``kick`` as ``<kick.robot>/<kick.name>.json``; return (revision, created).
+        ``action`` (the author's: ``save``, ``save as after upload``, ...; cut to
+        :data:`MAX_ACTION_CHARS`) is recorded for the new revision (:data:`ACTIONS_FILE`).
 
         ``if_match`` is the revision being replaced (``*``: whatever is there). Creating a new
         kick needs none; replacing needs one, and it must be current (else
@@ -448,6 +467,7 @@ class KickStore:
                     return rev, False
                 self._keep(robot, name, old)
             atomic_write_at(fd, f"{name}.json", data, shown)
+            self._record_action(robot, name, revision_of(data), action)
         return revision_of(data), current is None
 
     def delete(self, robot: str, name: str, if_match: str | None) -> None:
@@ -493,6 +513,41 @@ class KickStore:
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(f"{old}.json", dir_fd=fd)
 
+    def _actions(self, fd: int) -> dict[str, dict[str, Any]]:
+        """The action log of the history folder ``fd`` (empty when absent or unreadable)."""
+        try:
+            data = read_regular(
+                ACTIONS_FILE, limit=MAX_FILE_BYTES, dir_fd=fd, follow_symlinks=False
+            ).data
+            doc = json.loads(data)
+        except (FileAccessError, OSError, ValueError):
+            return {}
+        if not isinstance(doc, dict):
+            return {}
+        return {
+            k: v
+            for k, v in doc.items()
+            if isinstance(v, dict)
+            and isinstance(v.get("action"), str)
+            and isinstance(v.get("saved"), int | float)
+        }
+
+    def _record_action(self, robot: str, name: str, revision: str, action: str) -> None:
+        """Remember how ``revision`` was made (under the store lock), keeping the log to the
+        revisions still stored. A failure to write it loses the note, never the save."""
+        text = " ".join(str(action).split())[:MAX_ACTION_CHARS] or "save"
+        with (
+            contextlib.suppress(StoreError, FileAccessError, OSError),
+            self._folder((HISTORY_DIR, robot, name), create=True) as fd,
+        ):
+            assert fd is not None
+            log = self._actions(fd)
+            log[revision] = {"action": text, "saved": time.time()}
+            keep = {stem.rsplit("-", 1)[1] for stem in _entries(fd)} | {revision}
+            log = {k: v for k, v in log.items() if k in keep}
+            data = (json.dumps(log, indent=1, sort_keys=True) + "\n").encode()
+            atomic_write_at(fd, ACTIONS_FILE, data, f"{HISTORY_DIR}/{robot}/{name}/{ACTIONS_FILE}")
+
     def history(self, robot: str, name: str) -> list[HistoryEntry]:
         """Replaced versions of a kick, newest first (regular files only)."""
         check_name(robot, "robot")
@@ -502,6 +557,7 @@ class KickStore:
             with self._folder((HISTORY_DIR, robot, name), create=False) as fd:
                 if fd is None:
                     return []
+                log = self._actions(fd)
                 for stem in _entries(fd):
                     try:
                         st = os.stat(f"{stem}.json", dir_fd=fd, follow_symlinks=False)
@@ -512,7 +568,20 @@ class KickStore:
                     stamp, rev = stem.rsplit("-", 1)
                     saved = float(calendar.timegm(time.strptime(stamp[:15], "%Y%m%dT%H%M%S")))
                     saved += float("0" + stamp[15:-1])
-                    out.append(HistoryEntry(stem, rev, saved, st.st_size))
+                    made = log.get(rev, {})
+                    created = made.get("saved")
+                    if created is not None and created > saved:  # the note of a later save
+                        made, created = {}, None
+                    out.append(
+                        HistoryEntry(
+                            stem,
+                            rev,
+                            saved,
+                            st.st_size,
+                            made.get("action"),
+                            None if created is None else float(created),
+                        )
+                    )
         except (FileAccessError, OSError):
             return []
         return out

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import stat
@@ -274,3 +275,31 @@ def test_save_keeps_the_mode_of_the_replaced_file(store: KickStore) -> None:
     finally:
         os.umask(old)
     assert stat.S_IMODE((store.root / "darwin_op" / "brand_new.json").stat().st_mode) == 0o644
+
+
+def test_history_lists_the_action_that_made_each_version(store: KickStore) -> None:
+    base = store.get("darwin_op", "front_right")
+    rev, _ = store.put(longer(base.kick, 0.7), base.revision, "save after retarget from nao")
+    rev, _ = store.put(longer(base.kick, 0.8), rev, "save")
+    newest, oldest = store.history("darwin_op", "front_right")
+    # the version saved with the retarget note, replaced by the last save
+    assert newest.action == "save after retarget from nao"
+    assert newest.created is not None and newest.created <= newest.saved
+    assert newest.to_json()["action"] == "save after retarget from nao"
+    # the shipped file was never saved through the store: listed, without an action
+    assert oldest.revision == base.revision
+    assert oldest.action is None and oldest.created is None
+    # the log keeps only revisions still stored, and is no history entry itself
+    log = store.root / ".history" / "darwin_op" / "front_right" / "actions.json"
+    assert set(json.loads(log.read_text())) == {rev, newest.revision}
+
+
+def test_an_unreadable_action_log_loses_the_notes_never_the_history(store: KickStore) -> None:
+    base = store.get("darwin_op", "front_right")
+    rev, _ = store.put(longer(base.kick, 0.7), base.revision, "save")
+    log = store.root / ".history" / "darwin_op" / "front_right" / "actions.json"
+    log.write_text("[not json")
+    store.put(longer(base.kick, 0.8), rev, "save as after upload of x.json")
+    entries = store.history("darwin_op", "front_right")
+    assert len(entries) == 2 and entries[0].action is None  # its note was lost with the log
+    assert json.loads(log.read_text())[revision_of(dump_kick(longer(base.kick, 0.8)).encode())]

@@ -111,7 +111,7 @@ async def put_kick(
         if bad:
             raise ApiError(422, "kick does not match its URL", bad[0].message, bad)
         report = validate_kick(kick, robot_or_error(state, robot))
-        rev, created = state.store.put(kick, if_match)
+        rev, created = state.store.put(kick, if_match, "save through the API")
         return rev, created, report_json(report, state.scrub)
 
     rev, created, report = await run_job(request, f"saving {robot}/{name}", work)

@@ -1,5 +1,6 @@
 """The File tab: robot and kick pickers, Open / New / Revert, Save / Save as (asking before
-replacing), Download, Mirror, Upload, Retarget and History (restore an earlier version)."""
+replacing), Download, Mirror, Upload, Retarget, History (each earlier version by its time, the
+author's action and revision, and what Restore would change) and the joint-trajectory export."""
 
 from __future__ import annotations
 
@@ -9,13 +10,15 @@ from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
 
 import viser
 
-from designer.kickfile import dump_kick
+from designer.errors import KickFileError
+from designer.kickfile import Kick, dump_kick, parse_kick
 from designer.platform import list_robots, load_robot
 
 from ...session import EditorSession
-from ...store import ConflictError, check_name
-from ..common import count, pick
+from ...store import ConflictError, StoreError, check_name
+from ..common import count, pick, short
 from .export import ExportPanel
+from .history import history_labels, restore_preview
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -38,6 +41,7 @@ class FileHandles:
     retarget_time: viser.GuiCheckboxHandle
     retarget: viser.GuiButtonHandle
     history: viser.GuiDropdownHandle[str]
+    history_diff: viser.GuiMarkdownHandle
     restore: viser.GuiButtonHandle
 
 
@@ -57,6 +61,7 @@ def _build(gui: viser.GuiApi, robots: tuple[str, ...], robot: str, name: str) ->
         retarget = gui.add_button("Retarget")
     with gui.add_folder("History", expand_by_default=False):
         history = gui.add_dropdown("Version", ("",), initial_value="")
+        history_diff = gui.add_markdown("")
         restore = gui.add_button("Restore into the editor")
     return FileHandles(
         robot_pick,
@@ -70,6 +75,7 @@ def _build(gui: viser.GuiApi, robots: tuple[str, ...], robot: str, name: str) ->
         retarget_time,
         retarget,
         history,
+        history_diff,
         restore,
     )
 
@@ -81,6 +87,12 @@ class Files:
         self.tab = tab
         self.modal: Any = None
         self._shown_name: tuple[str, str] | None = None
+        self.actions: list[str] = []
+        """The author's actions on the kick since it was opened or saved (mirror, upload,
+        retarget, restore, ...): recorded with the next save."""
+        self._history: dict[str, str] = {}  # entry id by the label shown
+        self._version: tuple[str, Kick] | None = None  # the entry id picked, its kick
+        self._diffed: tuple[str, Kick] | None = None  # (entry id, editor kick) last diffed
         s = tab.session
         robots = tuple(list_robots(tab.ctx.robots_dir))
         self.h = _build(tab.client.gui, robots, s.robot.id, s.kick.name)
@@ -92,6 +104,7 @@ class Files:
         h.upload.on_upload(tab.guard(self._on_upload))
         h.retarget.on_click(tab.guard(lambda _: self._retarget()))
         h.restore.on_click(tab.guard(lambda _: self._restore()))
+        h.history.on_update(tab.guard(lambda _: self.update_history_diff()))
         self.refresh_kick_list()
 
     # ------------------------------------------------------------------ lists
@@ -106,12 +119,44 @@ class Files:
         self.refresh_history()
 
     def refresh_history(self) -> None:
+        """List the stored kick's earlier versions (time, action, revision), newest first."""
         tab = self.tab
         o = tab.session.origin
         entries = tab.ctx.store.history(o.robot, o.name) if o else []
-        ids = tuple(e.id for e in entries) or ("",)
-        self.h.history.options = ids
-        self.h.history.value = ids[0]
+        self._history = history_labels(entries)
+        labels = tuple(self._history) or ("",)
+        self.h.history.options = labels
+        self.h.history.value = labels[0]
+        self.update_history_diff()
+
+    def history_entry(self) -> str | None:
+        """The id of the version picked in History, None when there is none."""
+        return self._history.get(self.h.history.value)
+
+    def update_history_diff(self) -> None:
+        """Show what Restore would change (the editor's kick → the picked version); read
+        from the store once per entry, diffed again only when the kick changed."""
+        tab = self.tab
+        entry, o = self.history_entry(), tab.session.origin
+        if entry is None or o is None:
+            self._diffed = None
+            self.h.history_diff.content = "" if o is None else "no earlier versions stored"
+            return
+        kick = tab.session.kick
+        if self._diffed is not None and self._diffed[0] == entry and self._diffed[1] is kick:
+            return
+        if self._version is None or self._version[0] != entry:
+            try:
+                data = tab.ctx.store.read_history(o.robot, o.name, entry)
+                version = parse_kick(data, entry)
+            except (StoreError, KickFileError) as exc:
+                self._diffed = None
+                self.h.history_diff.content = f"this version cannot be read: {short(str(exc))}"
+                return
+            self._version = (entry, version)
+        version = self._version[1].model_copy(update={"name": kick.name})
+        self._diffed = (entry, kick)
+        self.h.history_diff.content = restore_preview(kick, version, self.h.history.value)
 
     def follow_name(self) -> None:
         """Every field showing the kick's name follows the kick (Mirror, Undo, Upload...)."""
@@ -121,6 +166,8 @@ class Files:
             self._shown_name = shown
             self.h.new_name.value = s.kick.name
             self.refresh_kick_list()
+        else:
+            self.update_history_diff()
 
     def robot_changed(self) -> None:
         self.h.robot.value = self.tab.session.robot.id
@@ -152,6 +199,7 @@ class Files:
                 tab.say(f"downloaded {s.kick.name}.json")
             case "Mirror":
                 s.mirror()
+                self.actions.append("mirror")
                 tab.say(f"mirrored: now {s.kick.name} ({s.kick.kick_foot} foot)")
                 tab.refresh()
             case _:
@@ -193,18 +241,21 @@ class Files:
     def open_kick(self, robot: str, name: str) -> None:
         tab = self.tab
         session = EditorSession.open(tab.ctx.store, robot, name, tab.ctx.robots_dir)
+        self.actions = []
         tab.replace_session(session)
         tab.say(f"opened {robot}/{name}")
 
     def new_kick(self, robot_id: str, name: str) -> None:
         tab = self.tab
         robot = load_robot(robot_id, tab.ctx.robots_dir)
+        self.actions = ["new kick"]
         tab.replace_session(EditorSession.blank(robot, name, tab.ctx.robots_dir))
         tab.say(f"new kick {robot.id}/{name}: edit it, then Save")
 
     def revert(self) -> None:
         tab = self.tab
         tab.session.revert(tab.ctx.store)
+        self.actions = []
         tab.say("reverted to the stored version")
         tab.refresh()
 
@@ -214,7 +265,7 @@ class Files:
         tab = self.tab
         s = tab.session
         try:
-            rev = s.save(tab.ctx.store, name=name, replace=replace)
+            rev = s.save(tab.ctx.store, name=name, replace=replace, action=self.action(name))
         except ConflictError as exc:
             target = f"{s.robot.id}/{name or s.kick.name}"
             current = exc.current
@@ -234,12 +285,20 @@ class Files:
                 error=True,
             )
             return
+        self.actions = []
         report = s.preview().report
         n = 0 if report is None else len(report.errors)
         extra = f" ({count(n, 'validation error')})" if n else ""
         tab.say(f"saved {s.robot.id}/{s.kick.name} as revision {rev}{extra}")
         self.refresh_kick_list()
         tab.refresh(validate=False)
+
+    def action(self, name: str | None) -> str:
+        """The author's action a save records: ``save`` or ``save as``, and what was done to
+        the kick since it was opened or last saved (``save as after retarget from nao``)."""
+        what = "save" if name is None else "save as"
+        done = list(dict.fromkeys(self.actions))  # once each, in order
+        return what + (" after " + ", ".join(done) if done else "")
 
     def _on_upload(self, event: Any) -> None:
         tab = self.tab
@@ -250,6 +309,7 @@ class Files:
             return
         old_robot = tab.session.robot
         report = tab.session.load_bytes(data)
+        self.actions.append(f"upload of {short(f.name, 40)}")
         if tab.session.robot is not old_robot:
             tab.robot_changed()
         n = len(report.errors)
@@ -260,6 +320,7 @@ class Files:
         tab = self.tab
         src = tab.session.robot.id
         report = tab.session.retarget(self.h.retarget_to.value, self.h.retarget_time.value)
+        self.actions.append(f"retarget from {src}")
         tab.robot_changed()
         n = len(report.errors)
         tab.say(
@@ -272,10 +333,14 @@ class Files:
 
     def _restore(self) -> None:
         tab = self.tab
-        entry = self.h.history.value
-        if not entry:
+        entry = self.history_entry()
+        if entry is None:
             tab.say("no earlier versions stored")
             return
+        label = self.h.history.value
         tab.session.restore(tab.ctx.store, entry)
-        tab.say(f"restored version {entry} into the editor: Save to keep it, Undo to go back")
+        self.actions.append(f"restore of {label.split(' · ')[0]}")
+        tab.say(
+            f"restored the version of {label} into the editor: Save to keep it, Undo to go back"
+        )
         tab.refresh()

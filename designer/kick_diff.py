@@ -1,0 +1,112 @@
+"""What changed between two versions of a kick, field by field: the editor's history preview
+("Restore would change …") reads it. Pure functions on the kicks' JSON documents (the stored
+form, :func:`designer.kickfile.dump_kick`): positions in metres, angles in degrees, durations in
+seconds, as the file holds them."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .kickfile import Kick, dump_kick
+
+MISSING = "(none)"
+"""Shown for a field or element one of the two versions does not have."""
+
+
+@dataclass(frozen=True)
+class Change:
+    """One changed field: ``where`` (``element 3 (kick) · right_foot.x``, ``description``,
+    ``walk.steps[1].x``), its value ``old`` and ``new`` as text (:data:`MISSING` when absent)."""
+
+    where: str
+    old: str
+    new: str
+
+    def line(self) -> str:
+        return f"{self.where}: {self.old} → {self.new}"
+
+
+def _text(value: Any, limit: int = 40) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, float):
+        return f"{value:g}" if math.isfinite(value) else str(value)
+    if isinstance(value, int):
+        return str(value)
+    text = value if isinstance(value, str) else json.dumps(value, ensure_ascii=False)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _walk(old: Any, new: Any, path: str, out: list[tuple[str, Any, Any]]) -> None:
+    """Append (path, old, new) for every leaf that differs (``...`` for a missing side)."""
+    if isinstance(old, dict) and isinstance(new, dict):
+        for key in list(old) + [k for k in new if k not in old]:
+            sub = f"{path}.{key}" if path else str(key)
+            _walk(old.get(key, ...), new.get(key, ...), sub, out)
+    elif isinstance(old, list) and isinstance(new, list):
+        for i in range(max(len(old), len(new))):
+            _walk(
+                old[i] if i < len(old) else ...,
+                new[i] if i < len(new) else ...,
+                f"{path}[{i}]",
+                out,
+            )
+    elif old != new or type(old) is not type(new):
+        if isinstance(old, int | float) and isinstance(new, int | float) and old == new:
+            return  # 1 and 1.0: the same number
+        out.append((path, old, new))
+
+
+def _doc(kick: Kick) -> dict[str, Any]:
+    doc = json.loads(dump_kick(kick))
+    assert isinstance(doc, dict)
+    return doc
+
+
+def kick_changes(old: Kick, new: Kick) -> list[Change]:
+    """The fields that differ from ``old`` to ``new``, in file order; elements by position
+    (``element i (label)``, a whole element added or removed as one change)."""
+    a, b = _doc(old), _doc(new)
+    changes: list[Change] = []
+    olds, news = a.pop("elements", []), b.pop("elements", [])
+    for i in range(max(len(olds), len(news))):
+        e_old = olds[i] if i < len(olds) else None
+        e_new = news[i] if i < len(news) else None
+        label = (e_new or e_old or {}).get("label") or ""
+        where = f"element {i}" + (f" ({label})" if label else "")
+        if e_old is None or e_new is None:
+            changes.append(Change(where, _element(e_old), _element(e_new)))
+            continue
+        found: list[tuple[str, Any, Any]] = []
+        _walk(e_old, e_new, "", found)
+        changes += [Change(f"{where} · {p}", _show(o), _show(n)) for p, o, n in found]
+    found = []
+    _walk(a, b, "", found)
+    changes += [Change(p, _show(o), _show(n)) for p, o, n in found]
+    return changes
+
+
+def _element(e: dict[str, Any] | None) -> str:
+    """An element added or removed, as one value: its support and duration."""
+    return (
+        MISSING if e is None else f"an element ({e.get('support')}, {_text(e.get('duration'))} s)"
+    )
+
+
+def _show(value: Any) -> str:
+    return MISSING if value is ... else _text(value)
+
+
+def changes_markdown(changes: list[Change], limit: int = 20) -> str:
+    """A markdown list of at most ``limit`` changes (and how many more), or "no change"."""
+    if not changes:
+        return "- no change: the same kick"
+    lines = [f"- {c.line()}" for c in changes[:limit]]
+    if len(changes) > limit:
+        lines.append(f"- … and {len(changes) - limit} more")
+    return "\n".join(lines)

@@ -1,0 +1,49 @@
+"""The File tab's History, as a designer reads it: each stored earlier version by its time (UTC),
+the author's action that made it (as the store recorded it at save time) and its revision, and
+what Restore would change (field by field, the editor's kick → that version) before restoring."""
+
+from __future__ import annotations
+
+import time
+
+from designer.kick_diff import changes_markdown, kick_changes
+from designer.kickfile import Kick
+
+from ...store import HistoryEntry
+
+NOT_RECORDED = "action not recorded"
+"""Shown for versions saved before the store recorded actions."""
+
+
+def utc(t: float) -> str:
+    """``2026-12-14 20:32:35 UTC`` from POSIX seconds."""
+    return time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime(t))
+
+
+def history_label(entry: HistoryEntry) -> str:
+    """``2026-12-14 20:32:35 UTC · save after retarget from nao · 7ebf12ab``: when the version
+    was saved and by which action; without a recorded action, when it was replaced."""
+    if entry.action is not None and entry.created is not None:
+        return f"{utc(entry.created)} · {entry.action} · {entry.revision[:8]}"
+    return f"{utc(entry.saved)} (replaced) · {NOT_RECORDED} · {entry.revision[:8]}"
+
+
+def history_labels(entries: list[HistoryEntry]) -> dict[str, str]:
+    """Entry id by label, newest first; labels made unique (``#2``) where two would match."""
+    out: dict[str, str] = {}
+    for e in entries:
+        label = history_label(e)
+        n = 2
+        while label in out:
+            label = f"{history_label(e)} #{n}"
+            n += 1
+        out[label] = e.id
+    return out
+
+
+def restore_preview(current: Kick, version: Kick, label: str) -> str:
+    """What Restore would change in the editor (``current`` → ``version``), as markdown."""
+    changes = kick_changes(current, version)
+    head = f"**Restore {label}** would change (editor now → that version), {len(changes)} field"
+    head += "" if len(changes) == 1 else "s"
+    return head + ":\n\n" + changes_markdown(changes)
