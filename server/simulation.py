@@ -7,30 +7,34 @@ and a playback time series (robot ``qpos`` and ball position against time).
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
-from designer.errors import CancelledError
+from designer.errors import CancelledError, OptionError
 from designer.kickfile import Kick
 from designer.limits import check_simulation
 from designer.platform import Robot
-from designer.sim.record import qpos_names
+from designer.sim.record import Recording, qpos_names
 from designer.sim.run import SimOptions, simulate
-from designer.sim.trials import run_trials, summarize
+from designer.sim.trials import replay_trial, run_trials, summarize
 
 Progress = Callable[[float], None]
 
 
 @dataclass
 class SimOutcome:
-    """One simulation (or a set of randomised trials): figures and, for trial 0, playback.
+    """One simulation (or a set of randomised trials): figures and the playback of one run,
+    the unperturbed one (``shown`` None) or trial ``shown`` re-simulated (:func:`replay`).
 
     ``t`` (n,) s; ``qpos`` (n, nq) the robot's MuJoCo qpos (free joint first); ``ball`` (n, 3)
-    ball centre, m, world frame.
+    ball centre, m, world frame; ``recording`` the shown run's whole recording (for a video);
+    ``seed`` the trials' seed; ``shown_figures`` the figures of the run played back as it
+    was re-simulated (the same as its row's: a trial is deterministic in its seed and index).
     """
 
     figures: dict[str, Any]
@@ -39,6 +43,10 @@ class SimOutcome:
     t: np.ndarray | None = None
     qpos: np.ndarray | None = None
     ball: np.ndarray | None = None
+    recording: Recording | None = None
+    seed: int = 0
+    shown: int | None = None
+    shown_figures: dict[str, Any] | None = None
 
     def summary(self) -> dict[str, Any]:
         return {"result": self.figures, "trials": self.trials}
@@ -96,13 +104,8 @@ def run(
     step()
     figures = run_.result.to_json()
     outcome = SimOutcome(figures=figures, kick=kick, trials=[])
-    rec = run_.recording
-    if rec is not None:
-        arrays = rec.arrays
-        names = [str(n) for n in arrays["qpos_names"]]
-        outcome.t = np.asarray(arrays["t"], dtype=float)
-        outcome.qpos = robot_qpos(robot, np.asarray(arrays["qpos"]), names)
-        outcome.ball = np.asarray(arrays["ball"], dtype=float)
+    outcome.seed = seed
+    _play(outcome, robot, run_.recording)
     if trials > 1:
         if cancel is not None and cancel.is_set():
             raise CancelledError(f"cancelled before the {trials} trials started")
@@ -119,6 +122,106 @@ def run(
         outcome.trials = stats.pop("runs")
         outcome.figures = figures | {"trials": stats}
     return outcome
+
+
+def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None) -> None:
+    """Make ``rec`` the run ``outcome`` plays back."""
+    outcome.recording = rec
+    if rec is None:
+        outcome.t = outcome.qpos = outcome.ball = None
+        return
+    arrays = rec.arrays
+    names = [str(n) for n in arrays["qpos_names"]]
+    outcome.t = np.asarray(arrays["t"], dtype=float)
+    outcome.qpos = robot_qpos(robot, np.asarray(arrays["qpos"]), names)
+    outcome.ball = np.asarray(arrays["ball"], dtype=float)
+
+
+def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
+    """``outcome`` playing back trial ``index`` (re-simulated, recorded, by
+    :func:`designer.sim.trials.replay_trial`: the trial's seed and index give the same
+    perturbation, so the same run), or the unperturbed run (``index`` None: simulated again,
+    recorded). Figures and trials are ``outcome``'s; :class:`designer.errors.OptionError` for a
+    trial it does not have."""
+    kick = outcome.kick
+    if kick is None:
+        raise OptionError("trial", "nothing was simulated: Simulate first")
+    if index is not None and not 0 <= index < len(outcome.trials):
+        raise OptionError(
+            "trial", f"trial {index + 1}: this simulation has {len(outcome.trials)} trial(s)"
+        )
+    if index is None:
+        run_ = simulate(kick, robot, SimOptions(record=True))
+    else:
+        run_ = replay_trial(kick, robot, outcome.seed, index)
+    again = replace(outcome, shown=index, shown_figures=run_.result.to_json())
+    _play(again, robot, run_.recording)
+    return again
+
+
+def perturbation_summary(p: dict[str, Any] | None) -> str:
+    """One trial's perturbation (:meth:`designer.sim.perturb.Perturbation.to_json`) in a few
+    words: the push, the ball's offset and bearing, friction and mass scale."""
+    if not p:
+        return "none"
+    parts = []
+    push = p.get("push")
+    if isinstance(push, dict):
+        fx, fy = (push.get("force_n") or [0.0, 0.0])[:2]
+        parts.append(f"push {math.hypot(fx, fy):.1f} N at {push.get('time_s', 0.0):.2f} s")
+    off = p.get("ball_offset_m") or [0.0, 0.0]
+    parts.append(f"ball {off[0] * 100:+.1f}/{off[1] * 100:+.1f} cm")
+    bearing = p.get("ball_bearing_deg")
+    if isinstance(bearing, int | float):
+        parts.append(f"{bearing:+.1f}°")
+    friction = p.get("friction_scale")
+    if isinstance(friction, int | float):
+        parts.append(f"friction ×{friction:.2f}")
+    mass = p.get("mass_scale_range")
+    if isinstance(mass, list) and len(mass) == 2:
+        parts.append(f"mass ×{mass[0]:.2f}–{mass[1]:.2f}")
+    return ", ".join(parts)
+
+
+def run_label(outcome: SimOutcome, index: int | None) -> str:
+    """``nominal (unperturbed)`` or ``trial 3 (fell)``: a run as the panel's picker names it."""
+    if index is None:
+        fell = bool(outcome.figures.get("fell"))
+        return "nominal (unperturbed)" + (" (fell)" if fell else "")
+    run = outcome.trials[index]
+    return f"trial {index + 1}" + (" (fell)" if run.get("fell") else "")
+
+
+def trials_markdown(outcome: SimOutcome) -> str:
+    """The table of runs: the unperturbed one, then each randomised trial (distance, direction,
+    fell, start and total time, perturbation), the one played back marked ▶."""
+    if not outcome.trials:
+        return ""
+    lines = [
+        f"**Runs** (trials of seed {outcome.seed}; ▶ the one played back; pick one below to "
+        "play it back)",
+        "",
+        "| | run | distance | direction | fell | start | total | perturbation |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    runs: list[tuple[int | None, dict[str, Any]]] = [(None, outcome.figures)]
+    runs += list(enumerate(outcome.trials))
+    for index, f in runs:
+        mark = "▶" if index == outcome.shown else ""
+        name = "nominal" if index is None else f"trial {index + 1}"
+        fell = f"{FAIL} fell" if f.get("fell") else "no"
+        lines.append(
+            f"| {mark} | {name} | {_unit(f, 'distance_m', 'm')} | "
+            f"{_unit(f, 'direction_deg', '°', 1)} | {fell} | {_unit(f, 'start_time_s', 's')} | "
+            f"{_unit(f, 'total_time_s', 's')} | "
+            f"{'—' if index is None else perturbation_summary(f.get('perturbation'))} |"
+        )
+    return "\n".join(lines)
+
+
+def _unit(figures: dict[str, Any], key: str, unit: str, digits: int = 2) -> str:
+    value = _num(figures, key)
+    return "—" if value is None else f"{value:.{digits}f} {unit}"
 
 
 PASS, WARN, FAIL = "🟢", "🟠", "🔴"

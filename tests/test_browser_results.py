@@ -14,6 +14,7 @@ from typing import Any
 
 from designer.interpolate import sample_times
 from designer.kickfile import parse_kick
+from server.simulation import run_label as simulation_label
 
 from .conftest import wait_for
 from .test_browser import browser, designer, file_tab, open_editor, page, set_number
@@ -101,3 +102,48 @@ def test_history_shows_time_action_and_a_diff_before_restore(designer: Any, page
     )
     labels = list(tab.files.h.history.options)
     assert any("restore" in o for o in labels) or any("· save ·" in o for o in labels), labels
+
+
+def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    page.get_by_role("tab", name="Simulate").click()
+    set_number(page, "Trials", 3)
+    set_number(page, "Seed", 7)
+    wait_for(lambda: tab.simulate.h.trials.value == 3 and tab.simulate.h.seed.value == 7, "trials")
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    # a long run can be cancelled: the button shows while it runs
+    page.get_by_role("button", name="Cancel simulation", exact=True).wait_for(timeout=30000)
+    wait_for(lambda: tab.simulate.outcome is not None, "the trials", timeout=300)
+    o = tab.simulate.outcome
+    assert o is not None and len(o.trials) == 3
+    # the table of runs: one row per trial, with the figures and the perturbation
+    page.get_by_text("Runs", exact=True).first.wait_for(timeout=30000)
+    row = page.locator("tr").filter(has_text="trial 2").first
+    row.wait_for(timeout=30000)
+    assert "push" in row.inner_text() and " m" in row.inner_text()
+    # play trial 2 back: re-simulated from seed 7, index 1 — the same run as its row
+    choose(page, "Run", simulation_label(o, 1))
+    page.get_by_role("button", name="Play back this run", exact=True).click()
+    wait_for(
+        lambda: tab.simulate.outcome is not None and tab.simulate.outcome.shown == 1,
+        "trial 2 played back",
+        timeout=300,
+    )
+    again = tab.simulate.outcome
+    assert again is not None and again.shown_figures is not None
+    for key in ("distance_m", "direction_deg", "fell", "start_time_s", "total_time_s"):
+        assert again.shown_figures[key] == o.trials[1][key], key
+    assert again.t is not None and tab.sim_visible()
+    assert tab.player.h.scrubber.max >= float(again.t[-1]) - 0.05  # the timeline holds it
+    page.get_by_text("Played back: trial 2").first.wait_for(timeout=30000)
+    # render that run: an MP4 arrives as a download, and plays in the page
+    choose(page, "Video size", "320 × 240")
+    with page.expect_download(timeout=600000) as info:
+        page.get_by_role("button", name="Render video", exact=True).click()
+    video = info.value
+    assert video.suggested_filename == "darwin_op_front_right_trial2.mp4"
+    data = Path(video.path()).read_bytes()
+    assert data[4:8] == b"ftyp"  # an MP4 (ISO base media) file
+    page.locator("video").first.wait_for(state="attached", timeout=30000)
+    assert tab.simulate.video is not None and tab.simulate.video.data == data
+    assert designer.context.jobs.running == 0  # every compute slot given back

@@ -16,7 +16,7 @@ from designer.errors import CancelledError, KickDesignerError, TrialWorkerError
 from designer.kickfile import Kick
 from designer.platform import Robot
 from designer.sim import pool
-from designer.sim.trials import run_trials, summarize
+from designer.sim.trials import replay_trial, run_trials, summarize
 
 HANG_GUARD_S = 300.0  # not a timing: a deadlocked worker never finishes
 
@@ -114,3 +114,15 @@ def test_tune_maps_candidates_over_the_shared_pool_in_order() -> None:
     pooled = differential_evolution(rosen, bounds, workers=pool.PoolMap(2), **kw)
     here = differential_evolution(rosen, bounds, workers=map, **kw)
     assert np.array_equal(pooled.x, here.x)
+
+
+def test_a_replayed_trial_is_the_same_run_recorded(darwin: Robot, front_right: Kick) -> None:
+    ran = run_trials(front_right, darwin, 2, seed=5, jobs=1)
+    again = replay_trial(front_right, darwin, seed=5, index=1)
+    assert again.result == ran[1]  # the same perturbation, the same figures
+    assert again.result.perturbation is not None
+    assert again.recording is not None
+    t = again.recording.arrays["t"]
+    assert t[-1] == pytest.approx(again.result.sim_time_s, abs=0.05)
+    with pytest.raises(KickDesignerError, match="trial -1"):
+        replay_trial(front_right, darwin, seed=5, index=-1)

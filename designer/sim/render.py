@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterator
+import threading
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from ..errors import KickDesignerError
+from ..errors import CancelledError, KickDesignerError
 from .record import Recording
 from .world import Scene
 
@@ -97,8 +98,12 @@ def write_video(
     recording: Recording,
     size: tuple[int, int] = DEFAULT_SIZE,
     fps: float = DEFAULT_FPS,
+    progress: Callable[[int], object] | None = None,
+    cancel: threading.Event | None = None,
 ) -> int:
-    """Write ``recording`` to ``path`` (.mp4 or .gif); returns the number of frames."""
+    """Write ``recording`` to ``path`` (.mp4 or .gif); returns the number of frames.
+    ``progress(1)`` is called after each frame; once ``cancel`` is set no further frame is
+    drawn and :class:`designer.errors.CancelledError` is raised (the file left unfinished)."""
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".mp4", ".gif"):
@@ -121,8 +126,12 @@ def write_video(
     count = 0
     try:
         for frame in frames(scene, recording, size, fps):
+            if cancel is not None and cancel.is_set():
+                raise CancelledError(f"video cancelled after {count} frame(s)")
             writer.append_data(frame)
             count += 1
+            if progress is not None:
+                progress(1)
     finally:
         writer.close()
     return count

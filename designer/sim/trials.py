@@ -17,13 +17,14 @@ import numpy as np
 
 from ..cache import RobotCache, freeze
 from ..controllers.stationary import Plan, prepare
+from ..errors import OptionError
 from ..kickfile import Kick, dump_kick, parse_kick
 from ..limits import check_simulation
 from ..platform import Robot, load_robot
 from ..playable import check_playable
 from . import perturb, pool
 from .result import SimResult, stats
-from .run import SimOptions, simulate
+from .run import Run, SimOptions, simulate
 from .servo import ServoModel
 from .support import single_support_spans
 from .world import scene_for, strike_axis
@@ -64,6 +65,9 @@ def trial_perturbation(robot: Robot, plan: Plan, seed: int, index: int) -> pertu
     )
 
 
+MAX_TRIAL_INDEX = 10_000
+"""Trials of one seed a replay may name (0 … this − 1)."""
+
 PLANS_PER_ROBOT = 2
 # Prepared plans (read-only) of the kicks a worker runs trials of, per robot and kick file text.
 _PLANS: RobotCache[Plan] = RobotCache("trial plans", PLANS_PER_ROBOT, 2)
@@ -74,8 +78,9 @@ def cached_plan(robot: Robot, kick_json: str) -> Plan:
     return _PLANS.get(robot, lambda: freeze(prepare(robot, parse_kick(kick_json))), kick_json)
 
 
-def run_trial(spec: TrialSpec) -> SimResult:
-    """Run one trial (in whichever process)."""
+def trial_run(spec: TrialSpec, record: bool = False) -> Run:
+    """Run one trial (in whichever process); ``record`` keeps its time series (the same run:
+    recording changes no figure)."""
     robot = load_robot(spec.robot_id, spec.robots_dir)
     plan = cached_plan(robot, spec.kick_json)
     pert = trial_perturbation(robot, plan, spec.seed, spec.index) if spec.randomize else None
@@ -84,8 +89,69 @@ def run_trial(spec: TrialSpec) -> SimResult:
         stabilize=spec.stabilize,
         perturbation=pert,
         servo_model=spec.servo_model,
+        record=record,
     )
-    return simulate(plan.kick, robot, options, plan=plan).result
+    return simulate(plan.kick, robot, options, plan=plan)
+
+
+def run_trial(spec: TrialSpec) -> SimResult:
+    """Run one trial (in whichever process): its figures."""
+    return trial_run(spec).result
+
+
+def trial_specs(
+    kick: Kick,
+    robot: Robot,
+    trials: int,
+    seed: int = 0,
+    randomize: bool = True,
+    stabilize: bool = True,
+    ball_offset: tuple[float, float] = (0.0, 0.0),
+    robots_dir: str | None = None,
+    servo_model: ServoModel = "dc",
+) -> list[TrialSpec]:
+    """The specs of trials 0 … ``trials`` − 1 of ``seed`` (what :func:`run_trials` runs)."""
+    kick_json = dump_kick(kick)
+    return [
+        TrialSpec(
+            kick_json,
+            robot.id,
+            robots_dir or str(robot.folder.parent),
+            seed,
+            i,
+            randomize,
+            stabilize,
+            ball_offset,
+            servo_model,
+        )
+        for i in range(trials)
+    ]
+
+
+def replay_trial(
+    kick: Kick,
+    robot: Robot,
+    seed: int,
+    index: int,
+    randomize: bool = True,
+    stabilize: bool = True,
+    ball_offset: tuple[float, float] = (0.0, 0.0),
+    robots_dir: str | None = None,
+    servo_model: ServoModel = "dc",
+) -> Run:
+    """Trial ``index`` of :func:`run_trials` with ``seed`` (and the same options) run again in
+    this process, recorded: the same perturbation and the same figures, with its time series
+    for playback or a video."""
+    if not 0 <= index < MAX_TRIAL_INDEX:
+        raise OptionError(
+            "trial", f"trial {index}: must be a number from 0 to {MAX_TRIAL_INDEX - 1}"
+        )
+    check_playable(kick)
+    check_simulation(kick.duration, 1)
+    specs = trial_specs(
+        kick, robot, index + 1, seed, randomize, stabilize, ball_offset, robots_dir, servo_model
+    )
+    return trial_run(specs[index], record=True)
 
 
 def run_trials(
@@ -112,21 +178,9 @@ def run_trials(
     finish, their results dropped) and :class:`CancelledError` is raised."""
     check_playable(kick)
     check_simulation(kick.duration, trials)
-    kick_json = dump_kick(kick)
-    specs = [
-        TrialSpec(
-            kick_json,
-            robot.id,
-            robots_dir or str(robot.folder.parent),
-            seed,
-            i,
-            randomize,
-            stabilize,
-            ball_offset,
-            servo_model,
-        )
-        for i in range(trials)
-    ]
+    specs = trial_specs(
+        kick, robot, trials, seed, randomize, stabilize, ball_offset, robots_dir, servo_model
+    )
     runner = executor or pool.LocalExecutor()
     return runner.map(run_trial, specs, jobs=jobs, progress=progress, cancel=cancel, what="trials")
 

@@ -1,6 +1,7 @@
-"""A panel's background run (the Simulate tab's Robustness and Compare views): one worker thread
-within one of the server's compute slots, cancelable, driving the panel's run and cancel buttons,
-its progress bar (per cent of ``total`` units), its markdown result and its figure (a PNG)."""
+"""A panel's background run (the Simulate tab's simulation, trial playback and video, its
+Robustness and Compare views): one worker thread within one of the server's compute slots,
+cancelable, driving the panel's run and cancel buttons, its progress bar (per cent of ``total``
+units), its markdown result and its figure (a PNG; panels without one pass no image)."""
 
 from __future__ import annotations
 
@@ -47,11 +48,13 @@ class PanelRun(Generic[T]):
         cancel: viser.GuiButtonHandle,
         progress: Any,  # viser.GuiProgressBarHandle (not exported by viser)
         result: viser.GuiMarkdownHandle,
-        image: viser.GuiImageHandle,
+        image: viser.GuiImageHandle | None,
+        also: tuple[viser.GuiButtonHandle, ...] = (),
     ) -> None:
         self.tab, self.name = tab, name
         self.run, self.cancel_button = run, cancel
         self.progress, self.result, self.image = progress, result, image
+        self.also = also  # further buttons disabled while a run goes (other uses of the run)
         self.thread: threading.Thread | None = None
         self.cancel_event = threading.Event()
 
@@ -98,14 +101,15 @@ class PanelRun(Generic[T]):
 
         self.progress.value = 0.0
         self.progress.visible = True
-        self.run.disabled = True
+        for button in (self.run, *self.also):
+            button.disabled = True
         self.cancel_button.visible = True
         self.result.content = f"running {total} {noun}…"
         plot = importlib.util.find_spec("matplotlib") is not None
 
         def work() -> None:
             try:
-                result, png = compute(progress, cancel, plot)
+                result, png = compute(progress, cancel, plot and self.image is not None)
                 image = None if png is None else png_to_array(png)
             except Exception as exc:  # shown in the panel: the tab goes on either way
                 if isinstance(exc, CancelledError):
@@ -122,7 +126,9 @@ class PanelRun(Generic[T]):
                 jobs.release()
             with tab.lock:
                 text = finish(result, png)
-                if image is None:
+                if self.image is None:
+                    pass  # a panel without a figure
+                elif image is None:
                     text += f"\n\n({no_figure}: matplotlib, the `plot` extra, is not installed)"
                 else:
                     self.image.image = image
@@ -135,6 +141,7 @@ class PanelRun(Generic[T]):
         return True
 
     def _idle(self) -> None:
-        self.run.disabled = False
+        for button in (self.run, *self.also):
+            button.disabled = False
         self.cancel_button.visible = False
         self.progress.visible = False

@@ -276,7 +276,8 @@ class EditorTab:
     def close(self) -> None:
         self.player.stop()
         self.live.close()
-        self.closed.set()  # a running simulation starts no further trial
+        self.closed.set()
+        self.simulate.cancel()  # a running simulation starts no further trial, a video no frame
         self.robustness.cancel()  # nor a robustness grid a further run
         self.compare.cancel()  # nor a comparison a further play
 

@@ -6,14 +6,17 @@ walk; randomised trials with Trials > 1) and its figures shown."""
 
 from __future__ import annotations
 
+import base64
+import tempfile
 import threading
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import viser
 
-from designer.errors import KickDesignerError
+from designer.errors import CancelledError
 from designer.limits import check_simulation
 from designer.playable import check_playable
 from designer.sim.play import (
@@ -24,12 +27,28 @@ from designer.sim.play import (
     play_trials,
     summarize,
 )
+from designer.sim.render import frame_times, write_video
+from designer.sim.world import scene_for
 
 from ... import simulation
-from ..common import short
+from ...session import EditError
+from ..background import PanelRun, Progress
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
+
+
+VIDEO_SIZES: dict[str, tuple[int, int]] = {
+    "320 × 240": (320, 240),
+    "480 × 360": (480, 360),
+    "640 × 480": (640, 480),
+}
+"""The video sizes offered (px): software OpenGL draws a 480 × 360 frame in about 0.3 s."""
+DEFAULT_VIDEO_SIZE = "480 × 360"
+VIDEO_FPS = 25.0
+MAX_INLINE_VIDEO_BYTES = 4 * 1024 * 1024
+"""A video up to this size is also shown in the page (sent once more, inline); larger ones are
+only downloaded."""
 
 
 @dataclass(frozen=True)
@@ -37,39 +56,102 @@ class SimulateHandles:
     trials: viser.GuiNumberHandle[int]
     seed: viser.GuiNumberHandle[int]
     run: viser.GuiButtonHandle
+    cancel: viser.GuiButtonHandle
     progress: Any  # viser.GuiProgressBarHandle (not exported by viser)
     show: viser.GuiCheckboxHandle
     stale: viser.GuiMarkdownHandle
     result: viser.GuiMarkdownHandle
+    runs: viser.GuiMarkdownHandle
+    run_pick: viser.GuiDropdownHandle[str]
+    play_run: viser.GuiButtonHandle
+    video_size: viser.GuiDropdownHandle[str]
+    render: viser.GuiButtonHandle
+    render_cancel: viser.GuiButtonHandle
+    render_progress: Any
+    video_status: viser.GuiMarkdownHandle
+    video_download: viser.GuiButtonHandle
+    video: viser.GuiHtmlHandle
+
+
+@dataclass(frozen=True)
+class Video:
+    """A rendered video: the MP4's bytes, its file name and what it shows."""
+
+    data: bytes
+    name: str
+    frames: int
+    shows: str
 
 
 class Simulate:
-    """The simulation of one tab: its outcome, whether it is shown, its worker thread."""
+    """The simulation of one tab: its outcome, whether it is shown, its background runs (the
+    simulation or a trial's playback; the video)."""
 
     def __init__(self, tab: EditorTab) -> None:
         self.tab = tab
         self.outcome: simulation.SimOutcome | None = None
         self.show = False
-        self.thread: threading.Thread | None = None
+        self.video: Video | None = None
         gui = tab.client.gui
         self.h = SimulateHandles(
             trials=gui.add_number("Trials", initial_value=1, min=1, max=20, step=1),
             seed=gui.add_number("Seed", initial_value=0, min=0, max=2**31 - 1, step=1),
             run=gui.add_button("Simulate", icon=viser.Icon.PLAYER_PLAY),
+            cancel=gui.add_button("Cancel simulation", visible=False, color="red"),
             progress=gui.add_progress_bar(0.0, visible=False, animated=True),
             show=gui.add_checkbox(
                 "Show simulated robot and ball (beside the preview)", initial_value=False
             ),
             stale=gui.add_markdown(""),
             result=gui.add_markdown(""),
+            runs=gui.add_markdown(""),
+            run_pick=gui.add_dropdown("Run", (NOMINAL,), initial_value=NOMINAL, visible=False),
+            play_run=gui.add_button("Play back this run", visible=False),
+            video_size=gui.add_dropdown(
+                "Video size", tuple(VIDEO_SIZES), initial_value=DEFAULT_VIDEO_SIZE
+            ),
+            render=gui.add_button("Render video", icon=viser.Icon.MOVIE, disabled=True),
+            render_cancel=gui.add_button("Cancel video", visible=False, color="red"),
+            render_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
+            video_status=gui.add_markdown(""),
+            video_download=gui.add_button(
+                "Download video", icon=viser.Icon.DOWNLOAD, visible=False
+            ),
+            video=gui.add_html("", visible=False),
         )
-        self.h.run.on_click(tab.guard(lambda _: self.start()))
-        self.h.show.on_update(tab.guard(self._on_show))
+        h = self.h
+        self.job: PanelRun[Any] = PanelRun(
+            tab, "simulation", h.run, h.cancel, h.progress, h.result, None, also=(h.play_run,)
+        )
+        self.video_job: PanelRun[Video] = PanelRun(
+            tab, "video", h.render, h.render_cancel, h.render_progress, h.video_status, None
+        )
+        h.run.on_click(tab.guard(lambda _: self.start()))
+        h.cancel.on_click(tab.guard(lambda _: self.job.cancel()))
+        h.play_run.on_click(tab.guard(lambda _: self.play_back(self.picked())))
+        h.render.on_click(tab.guard(lambda _: self.render()))
+        h.render_cancel.on_click(tab.guard(lambda _: self.video_job.cancel()))
+        h.video_download.on_click(tab.guard(lambda _: self.download_video()))
+        h.show.on_update(tab.guard(self._on_show))
+
+    @property
+    def thread(self) -> threading.Thread | None:
+        """The simulation's (or the playback's) worker thread."""
+        return self.job.thread
+
+    def running(self) -> bool:
+        return self.job.running()
+
+    def cancel(self) -> None:
+        """Start no further part of the simulation or the video (the tab closes, or Cancel)."""
+        self.job.cancel()
+        self.video_job.cancel()
 
     def forget(self) -> None:
         """Drop the outcome (another kick or robot was opened)."""
         self.outcome = None
         self.show = False
+        self._show_runs()
 
     def visible(self) -> bool:
         """True when the simulated robot is shown: asked for, and simulated on this kick."""
@@ -86,13 +168,16 @@ class Simulate:
             if stale
             else ""
         )
+        self.h.render.disabled = (
+            o is None or o.recording is None or stale or self.video_job.running()
+        )
 
     def start(self) -> None:
         """Start the simulation in a worker thread (refused, with the reason, when invalid,
         not playable, beyond the work limits or when every compute slot is busy)."""
         tab = self.tab
         h = self.h
-        if self.thread is not None and self.thread.is_alive():
+        if self.running():
             tab.say("a simulation is already running")
             return
         report = tab.session.preview().report
@@ -107,102 +192,205 @@ class Simulate:
             return
         check_playable(kick)  # refusals are shown by the caller (tab.guard)
         simulation.check_work(kick, trials)
-        jobs = tab.ctx.jobs
-        if not jobs.try_acquire():
-            tab.say(
-                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
-                "try again in a moment",
-                True,
+        parts = simulation.runs_for(trials)
+
+        def compute(
+            progress: Progress, cancel: threading.Event, _: bool
+        ) -> tuple[simulation.SimOutcome, None]:
+            done = 0
+
+            def fraction(f: float) -> None:
+                nonlocal done
+                now = round(f * parts)
+                progress(now - done)
+                done = now
+
+            outcome = simulation.run(
+                kick, robot, trials=trials, seed=seed, progress=fraction, cancel=cancel
             )
+            return outcome, None
+
+        def finish(outcome: simulation.SimOutcome, _: bytes | None) -> str:
+            self.outcome = outcome
+            tab.ctx.store.save_result_if_unchanged(kick, outcome.summary())
+            if outcome.t is not None:
+                h.show.value = True
+                self.show = True
+                tab.player.t = 0.0
+            self._show_runs()
+            tab.refresh(validate=False)
+            return simulation.markdown(outcome)
+
+        self.job.start(parts, "simulation(s)", compute, finish, "")
+
+    # ------------------------------------------------------------------ runs
+
+    def _show_runs(self) -> None:
+        """The table of runs and the picker of the run to play back (with trials only)."""
+        o = self.outcome
+        h = self.h
+        has_trials = o is not None and bool(o.trials)
+        h.runs.content = simulation.trials_markdown(o) if o is not None else ""
+        h.run_pick.visible = h.play_run.visible = has_trials
+        if o is not None and has_trials:
+            labels = self.run_labels()
+            h.run_pick.options = tuple(labels)
+            shown = next(k for k, v in labels.items() if v == o.shown)
+            h.run_pick.value = shown
+
+    def run_labels(self) -> dict[str, int | None]:
+        """The runs to play back, by label: the unperturbed run (None), then trial i (0-based
+        index, labelled from 1)."""
+        o = self.outcome
+        if o is None:
+            return {}
+        out: dict[str, int | None] = {simulation.run_label(o, None): None}
+        for i in range(len(o.trials)):
+            out[simulation.run_label(o, i)] = i
+        return out
+
+    def picked(self) -> int | None:
+        """The run picked for playback (None: the unperturbed run)."""
+        labels = self.run_labels()
+        if self.h.run_pick.value not in labels:
+            raise EditError("pick a run to play back: Simulate with Trials > 1 first")
+        return labels[self.h.run_pick.value]
+
+    def play_back(self, index: int | None) -> None:
+        """Re-simulate run ``index`` (a trial, from the seed and its index: the same
+        perturbation and figures; None: the unperturbed run) recorded, in a worker thread in a
+        compute slot, then play it in the scene on the timeline."""
+        tab = self.tab
+        o = self.outcome
+        if o is None or o.kick is None:
+            tab.say("nothing simulated yet: Simulate first", True)
             return
-        h.progress.value = 0.0
-        h.progress.visible = True
-        h.run.disabled = True
-        h.result.content = f"simulating {trials} trial(s)…"
+        if o.kick != tab.session.kick:
+            tab.say("the kick changed since the simulation: Simulate again first", True)
+            return
+        robot = tab.session.robot
+        label = simulation.run_label(o, index)
 
-        def progress(fraction: float) -> None:
-            h.progress.value = float(np.clip(fraction * 100.0, 0, 100))
+        def compute(
+            progress: Progress, cancel: threading.Event, _: bool
+        ) -> tuple[simulation.SimOutcome, None]:
+            if cancel.is_set():
+                raise CancelledError("cancelled before the run started")
+            again = simulation.replay(o, robot, index)
+            progress(1)
+            return again, None
 
-        def work() -> None:
-            try:
-                outcome = simulation.run(
-                    kick, robot, trials=trials, seed=seed, progress=progress, cancel=tab.closed
+        def finish(again: simulation.SimOutcome, _: bytes | None) -> str:
+            self.outcome = again
+            h = self.h
+            h.show.value = True
+            self.show = True
+            tab.player.t = 0.0
+            self._show_runs()
+            tab.refresh(validate=False)
+            return (
+                simulation.markdown(again)
+                + f"\n\n**Played back: {label}** (re-simulated from seed {again.seed}); "
+                "press Play or move the timeline."
+            )
+
+        self.job.start(1, f"re-simulation of {label}", compute, finish, "")
+
+    # ------------------------------------------------------------------ video
+
+    def render(self) -> None:
+        """Render the shown run (the simulated kick, or the trial played back) to an MP4 in a
+        worker thread in a compute slot (cancelable, one frame at a time), then send it to the
+        browser as a download and show it in the page."""
+        tab = self.tab
+        o = self.outcome
+        if o is None or o.recording is None or o.kick != tab.session.kick:
+            tab.say("nothing simulated on this kick: Simulate first, then Render video", True)
+            return
+        rec = o.recording
+        robot = tab.session.robot
+        size = VIDEO_SIZES.get(self.h.video_size.value, VIDEO_SIZES[DEFAULT_VIDEO_SIZE])
+        frames = len(frame_times(np.asarray(rec.arrays["t"]), VIDEO_FPS))
+        label = simulation.run_label(o, o.shown)
+        suffix = "" if o.shown is None else f"_trial{o.shown + 1}"
+        name = f"{robot.id}_{o.kick.name if o.kick else 'kick'}{suffix}.mp4"
+
+        def compute(progress: Progress, cancel: threading.Event, _: bool) -> tuple[Video, None]:
+            with tempfile.TemporaryDirectory(prefix="kick-video-") as folder:
+                path = Path(folder) / "video.mp4"
+                n = write_video(
+                    path, scene_for(robot), rec, size, VIDEO_FPS, progress=progress, cancel=cancel
                 )
-            except Exception as exc:  # shown in the panel: the tab goes on either way
-                why = str(exc) if isinstance(exc, KickDesignerError) else type(exc).__name__
-                with tab.lock:
-                    h.result.content = f"**simulation failed:** {short(why, 300)}"
-                    h.run.disabled = False
-                    h.progress.visible = False
-                return
-            finally:
-                jobs.release()
-            with tab.lock:
-                self.outcome = outcome
-                h.result.content = simulation.markdown(outcome)
-                h.run.disabled = False
-                h.progress.value = 100.0
-                h.progress.visible = False
-                tab.ctx.store.save_result_if_unchanged(kick, outcome.summary())
-                if outcome.t is not None:
-                    h.show.value = True
-                    self.show = True
-                    tab.player.t = 0.0
-                tab.refresh(validate=False)
+                return Video(path.read_bytes(), name, n, label), None
 
-        self.thread = threading.Thread(target=work, daemon=True)
-        self.thread.start()
+        def finish(video: Video, _: bytes | None) -> str:
+            self.video = video
+            self.download_video()
+            h = self.h
+            h.video_download.visible = True
+            if len(video.data) <= MAX_INLINE_VIDEO_BYTES:
+                b64 = base64.b64encode(video.data).decode("ascii")
+                h.video.content = (
+                    f'<video controls loop muted playsinline style="width:100%" '
+                    f'src="data:video/mp4;base64,{b64}"></video>'
+                )
+                h.video.visible = True
+            return (
+                f"**Video** of {label}: {video.frames} frames, {size[0]} × {size[1]} px at "
+                f"{VIDEO_FPS:g} fps, {len(video.data) / 1024:.0f} KiB; downloaded as "
+                f"`{video.name}`"
+            )
+
+        w, h_ = size
+        self.video_job.start(frames, f"frames ({w} × {h_} px)", compute, finish, "")
+        self.update()
+
+    def download_video(self) -> None:
+        """Send the last rendered video to the browser as a file (saved at once)."""
+        video = self.video
+        if video is None:
+            self.tab.say("no video rendered yet: Render video first", True)
+            return
+        self.tab.client.send_file_download(video.name, video.data, save_immediately=True)
+        self.tab.say(f"downloaded {video.name} ({len(video.data) / 1024:.0f} KiB)")
+
+    # ------------------------------------------------------------------ walk-kick files
 
     def _start_play(self, trials: int, seed: int) -> None:
         """Play the walk-kick file in MuJoCo (``play``: approach, alignment, kick) in a worker
         thread within one compute slot; ``trials`` > 1 runs that many randomised plays."""
         tab = self.tab
-        h = self.h
         kick, robot = tab.session.kick, tab.session.robot
         check_play_kick(kick, robot)
         check_simulation(PLAY_SECONDS, trials, "trials")
-        jobs = tab.ctx.jobs
-        if not jobs.try_acquire():
-            tab.say(
-                f"all {jobs.slots} compute slots are busy (other tabs or API clients): "
-                "try again in a moment",
-                True,
-            )
-            return
-        h.progress.value = 0.0
-        h.progress.visible = True
-        h.run.disabled = True
-        h.result.content = (
-            f"playing {kick.name} ({trials} play(s)): walking to the ball 0.5 m ahead, "
-            "aligning, kicking…"
+
+        def compute(progress: Progress, cancel: threading.Event, _: bool) -> tuple[str, None]:
+            if cancel.is_set():
+                raise CancelledError("cancelled before the play started")
+            if trials == 1:
+                text = play_markdown(play(kick, robot, DEFAULT_APPROACH_M))
+            else:
+                results = play_trials(kick, robot, trials, DEFAULT_APPROACH_M, seed, jobs=1)
+                text = play_trials_markdown(summarize(results), seed)
+            progress(trials)
+            return text, None
+
+        self.job.start(
+            trials,
+            f"play(s) of {kick.name}: walking to the ball 0.5 m ahead, aligning, kicking",
+            compute,
+            lambda text, _: text,
+            "",
         )
-
-        def work() -> None:
-            try:
-                if trials == 1:
-                    text = play_markdown(play(kick, robot, DEFAULT_APPROACH_M))
-                else:
-                    results = play_trials(kick, robot, trials, DEFAULT_APPROACH_M, seed, jobs=1)
-                    text = play_trials_markdown(summarize(results), seed)
-            except Exception as exc:  # shown in the panel: the tab goes on either way
-                why = str(exc) if isinstance(exc, KickDesignerError) else type(exc).__name__
-                text = f"**play failed:** {short(why, 300)}"
-            finally:
-                jobs.release()
-            with tab.lock:
-                h.result.content = text
-                h.run.disabled = False
-                h.progress.value = 100.0
-                h.progress.visible = False
-
-        self.thread = threading.Thread(target=work, daemon=True)
-        self.thread.start()
 
     def _on_show(self, event: Any) -> None:
         if event.client is None:
             return
         self.show = bool(event.target.value) and self.outcome is not None
         self.tab.refresh(validate=False)
+
+
+NOMINAL = "nominal (unperturbed)"
 
 
 DEFAULT_APPROACH_M = 0.5
