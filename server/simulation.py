@@ -194,15 +194,15 @@ def run_label(outcome: SimOutcome, index: int | None) -> str:
 
 def trials_markdown(outcome: SimOutcome) -> str:
     """The table of runs: the unperturbed one, then each randomised trial (distance, direction,
-    fell, start and total time, perturbation), the one played back marked ▶."""
+    fell, start and total time), the one played back marked ▶; then each trial's perturbation."""
     if not outcome.trials:
         return ""
     lines = [
         f"**Runs** (trials of seed {outcome.seed}; ▶ the one played back; pick one below to "
         "play it back)",
         "",
-        "| | run | distance | direction | fell | start | total | perturbation |",
-        "|---|---|---|---|---|---|---|---|",
+        "| | run | distance m | direction ° | fell | start s | total s |",
+        "|---|---|---|---|---|---|---|",
     ]
     runs: list[tuple[int | None, dict[str, Any]]] = [(None, outcome.figures)]
     runs += list(enumerate(outcome.trials))
@@ -211,17 +211,18 @@ def trials_markdown(outcome: SimOutcome) -> str:
         name = "nominal" if index is None else f"trial {index + 1}"
         fell = f"{FAIL} fell" if f.get("fell") else "no"
         lines.append(
-            f"| {mark} | {name} | {_unit(f, 'distance_m', 'm')} | "
-            f"{_unit(f, 'direction_deg', '°', 1)} | {fell} | {_unit(f, 'start_time_s', 's')} | "
-            f"{_unit(f, 'total_time_s', 's')} | "
-            f"{'—' if index is None else perturbation_summary(f.get('perturbation'))} |"
+            f"| {mark} | {name} | {_unit(f, 'distance_m')} | {_unit(f, 'direction_deg', 1)} | "
+            f"{fell} | {_unit(f, 'start_time_s')} | {_unit(f, 'total_time_s')} |"
         )
+    lines += ["", "Perturbations (the nominal run has none):"]
+    for i, f in enumerate(outcome.trials):
+        lines.append(f"- trial {i + 1}: {perturbation_summary(f.get('perturbation'))}")
     return "\n".join(lines)
 
 
-def _unit(figures: dict[str, Any], key: str, unit: str, digits: int = 2) -> str:
+def _unit(figures: dict[str, Any], key: str, digits: int = 2) -> str:
     value = _num(figures, key)
-    return "—" if value is None else f"{value:.{digits}f} {unit}"
+    return "—" if value is None else f"{value:.{digits}f}"
 
 
 PASS, WARN, FAIL = "🟢", "🟠", "🔴"

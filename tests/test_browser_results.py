@@ -12,14 +12,31 @@ import re
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from designer.interpolate import sample_times
 from designer.kickfile import parse_kick
 from server.simulation import run_label as simulation_label
 
 from .conftest import wait_for
-from .test_browser import browser, designer, file_tab, open_editor, page, set_number
+from .test_browser import (
+    PAGE_WAIT_MS,
+    browser,
+    designer,
+    file_tab,
+    open_editor,
+    page,
+    set_number,
+)
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, imported for pytest
+
+
+@pytest.fixture(autouse=True)
+def patient(page: Any) -> None:
+    """A hang guard, not a timing bar: with software WebGL on 2 loaded cores an input can take
+    over 30 s (Playwright's default) to settle after a tab switch."""
+    page.set_default_timeout(PAGE_WAIT_MS)
 
 
 def choose(page: Any, label: str, option: str) -> None:
@@ -120,7 +137,10 @@ def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, 
     page.get_by_text("Runs", exact=True).first.wait_for(timeout=30000)
     row = page.locator("tr").filter(has_text="trial 2").first
     row.wait_for(timeout=30000)
-    assert "push" in row.inner_text() and " m" in row.inner_text()
+    assert f"{o.trials[1]['distance_m']:.2f}" in row.inner_text()
+    perturbation = page.locator("li").filter(has_text="trial 2: push").first
+    perturbation.wait_for(timeout=30000)
+    assert "friction ×" in perturbation.inner_text()
     # play trial 2 back: re-simulated from seed 7, index 1 — the same run as its row
     choose(page, "Run", simulation_label(o, 1))
     page.get_by_role("button", name="Play back this run", exact=True).click()
