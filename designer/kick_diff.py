@@ -1,7 +1,7 @@
 """What changed between two versions of a kick, field by field: the editor's history preview
-("Restore would change …") reads it. Pure functions on the kicks' JSON documents (the stored
-form, :func:`designer.kickfile.dump_kick`): positions in metres, angles in degrees, durations in
-seconds, as the file holds them."""
+("Restore would change …") reads it. Pure functions on the kicks' JSON documents (the fields
+of the file): positions in metres, angles in degrees, durations in seconds, as the file holds
+them."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .kickfile import Kick, dump_kick
+from .kickfile import Kick
 
 MISSING = "(none)"
 """Shown for a field or element one of the two versions does not have."""
@@ -62,21 +62,17 @@ def _walk(old: Any, new: Any, path: str, out: list[tuple[str, Any, Any]]) -> Non
         out.append((path, old, new))
 
 
-def _doc(kick: Kick) -> dict[str, Any]:
-    doc = json.loads(dump_kick(kick))
-    assert isinstance(doc, dict)
-    return doc
-
-
 def kick_changes(old: Kick, new: Kick) -> list[Change]:
     """The fields that differ from ``old`` to ``new``, in file order; elements by position
-    (``element i (label)``, a whole element added or removed as one change)."""
-    a, b = _doc(old), _doc(new)
+    (``element i (label)``, a whole element added or removed as one change). Equal elements
+    are skipped unread (an edit changes one element: a diff costs little per refresh)."""
     changes: list[Change] = []
-    olds, news = a.pop("elements", []), b.pop("elements", [])
+    olds, news = old.elements, new.elements
     for i in range(max(len(olds), len(news))):
-        e_old = olds[i] if i < len(olds) else None
-        e_new = news[i] if i < len(news) else None
+        e_old = olds[i].model_dump(mode="json") if i < len(olds) else None
+        if i < len(olds) and i < len(news) and olds[i] == news[i]:
+            continue
+        e_new = news[i].model_dump(mode="json") if i < len(news) else None
         label = (e_new or e_old or {}).get("label") or ""
         where = f"element {i}" + (f" ({label})" if label else "")
         if e_old is None or e_new is None:
@@ -86,7 +82,13 @@ def kick_changes(old: Kick, new: Kick) -> list[Change]:
         _walk(e_old, e_new, "", found)
         changes += [Change(f"{where} · {p}", _show(o), _show(n)) for p, o, n in found]
     found = []
-    _walk(a, b, "", found)
+    rest = {"elements"}
+    _walk(
+        old.model_dump(mode="json", exclude=rest),
+        new.model_dump(mode="json", exclude=rest),
+        "",
+        found,
+    )
     changes += [Change(p, _show(o), _show(n)) for p, o, n in found]
     return changes
 
