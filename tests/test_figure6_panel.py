@@ -74,7 +74,8 @@ def test_figure6_follows_an_edit_and_hides_for_a_stationary_kick(host: Host) -> 
     panel.update()
     before = panel.trace
     assert before is not None and before.switch_out_s is not None
-    host.session.set_field(0, "duration", 0.35)  # a 0.1 s longer lift: a longer kick step
+    lift = host.session.kick.elements[0].duration
+    host.session.set_field(0, "duration", lift + 0.1)  # a 0.1 s longer lift: a longer kick step
     panel.update()
     after = panel.trace
     assert after is not None and after.switch_out_s is not None
