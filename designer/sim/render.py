@@ -55,13 +55,68 @@ def frame_times(t: np.ndarray, fps: float) -> np.ndarray:
     return np.clip(np.searchsorted(t, want), 0, len(t) - 1)
 
 
+FOLLOW_SPAN_LEGS = 8.0
+"""The camera keeps robot and ball in view while they are at most this many leg lengths apart;
+beyond, it follows the ball (and the robot leaves the picture)."""
+
+VIEW_MARGIN = 0.7
+"""The share of the vertical half field of view that the followed points may fill."""
+
+CAMERA_AZIMUTH_DEG = -125.0
+CAMERA_ELEVATION_DEG = -20.0
+
+
+def follow_camera(
+    robot_xy: np.ndarray, ball: np.ndarray, leg_length: float, fovy_deg: float
+) -> tuple[np.ndarray, float]:
+    """The free camera's look-at point (m, world frame) and distance (m) that keep the ball
+    (centre ``ball``, m) in view with the robot (its torso's ground point ``robot_xy``, m), or,
+    once they are more than :data:`FOLLOW_SPAN_LEGS` leg lengths apart, the ball and the point
+    that far back towards the robot. The two points sit within :data:`VIEW_MARGIN` of the half
+    field of view (``fovy_deg``, MuJoCo's ``vis.global.fovy``) seen from any azimuth, and never
+    closer than the robot's framing at the start (1.1 × ``leg_length`` / 0.22 m)."""
+    scale = leg_length / 0.22
+    b = np.asarray(ball, dtype=float)[:2]
+    back = np.asarray(robot_xy, dtype=float)[:2] - b
+    span = FOLLOW_SPAN_LEGS * leg_length
+    gap = float(np.linalg.norm(back))
+    if gap > span:
+        back *= span / gap
+    centre = b + back / 2
+    half = float(np.linalg.norm(back)) / 2
+    # a point ``half`` from the look-at point is seen at most asin(half / distance) off-axis
+    reach = half / math.sin(VIEW_MARGIN * math.radians(fovy_deg) / 2)
+    distance = max(1.1 * scale, reach)
+    return np.array([centre[0], centre[1], 0.12 * scale]), distance
+
+
+def cameras(
+    scene: Scene, recording: Recording, fps: float = DEFAULT_FPS
+) -> Iterator[tuple[int, mujoco.MjvCamera]]:
+    """For each video frame at ``fps``: the recording's tick index and the free camera that
+    films it (:func:`follow_camera`: robot and ball, then the ball)."""
+    a = recording.arrays
+    robot = scene.robot
+    fovy = float(scene.model.vis.global_.fovy)
+    for i in frame_times(a["t"], fps):
+        camera = mujoco.MjvCamera()
+        camera.azimuth = CAMERA_AZIMUTH_DEG
+        camera.elevation = CAMERA_ELEVATION_DEG
+        robot_xy = a["qpos"][i, :2]  # the robot's free joint (its root body) comes first
+        lookat, distance = follow_camera(robot_xy, a["ball"][i], robot.leg_length, fovy)
+        camera.lookat[:] = lookat
+        camera.distance = distance
+        yield int(i), camera
+
+
 def frames(
     scene: Scene,
     recording: Recording,
     size: tuple[int, int] = DEFAULT_SIZE,
     fps: float = DEFAULT_FPS,
 ) -> Iterator[np.ndarray]:
-    """RGB frames (h, w, 3) uint8 of ``recording``, a camera following robot and ball."""
+    """RGB frames (h, w, 3) uint8 of ``recording``, the camera following robot and ball
+    (:func:`cameras`)."""
     _ensure_gl()
     model = scene.model
     data = mujoco.MjData(model)
@@ -73,18 +128,10 @@ def frames(
     except Exception as exc:
         raise RenderError(f"cannot open an off-screen OpenGL context: {exc}") from None
     a = recording.arrays
-    scale = scene.robot.leg_length / 0.22
-    camera = mujoco.MjvCamera()
-    camera.azimuth = -125.0
-    camera.elevation = -20.0
-    camera.distance = 1.1 * scale
     try:
-        for i in frame_times(a["t"], fps):
+        for i, camera in cameras(scene, recording, fps):
             data.qpos[:] = a["qpos"][i]
             mujoco.mj_forward(model, data)
-            ball_x = float(a["ball"][i, 0])
-            camera.lookat[:] = (0.5 * min(ball_x, 4.0), 0.0, 0.12 * scale)
-            camera.distance = (1.1 + 0.35 * max(0.0, ball_x)) * scale
             renderer.update_scene(data, camera=camera)
             yield renderer.render().copy()
     finally:
