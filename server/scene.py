@@ -176,6 +176,9 @@ class RobotView:
         self.robot: Robot | None = None
         self.mj: ViserMujocoScene | None = None
         self.sim_ball: Any = None
+        self._follow: tuple[np.ndarray, float] | None = None
+        """While following: the camera's offset from its look-at point (m) and that point's
+        height (m), as they were when following began."""
         self.build(robot)
 
     # ------------------------------------------------------------------ construction
@@ -362,6 +365,28 @@ class RobotView:
         distance = 1.1 * height / np.tan(fov / 2)
         camera.position = target + distance * direction
         camera.look_at = target
+        self._follow = None  # a follow goes on from this view
+
+    def follow(self, point: np.ndarray) -> None:
+        """Point the tab's camera at ``point`` (m, stance frame) horizontally, from the view it
+        had when following began (:meth:`unfollow` ends it; the next call takes the camera's
+        view again): its look-at point moves over ``point`` at its height, its position keeps
+        its offset from it (the *Follow ball* camera). The view is kept here, not read back
+        from the browser each frame: the browser's camera reports lag the moves sent to it."""
+        camera = self.client.camera
+        if self._follow is None:
+            look_at = np.asarray(camera.look_at, dtype=float)
+            self._follow = (np.asarray(camera.position, dtype=float) - look_at, float(look_at[2]))
+        offset, height = self._follow
+        p = np.asarray(point, dtype=float)
+        target = np.array([p[0], p[1], height])
+        with self.client.atomic():
+            camera.look_at = target
+            camera.position = target + offset
+
+    def unfollow(self) -> None:
+        """Stop following: the next :meth:`follow` starts from the camera's view then."""
+        self._follow = None
 
     def place_gizmos(self, kick: Kick, element: int) -> None:
         """Put the gizmos on the element's target poses (and show them)."""

@@ -30,7 +30,9 @@ class SimOutcome:
     """One simulation (or a set of randomised trials): figures and, for trial 0, playback.
 
     ``t`` (n,) s; ``qpos`` (n, nq) the robot's MuJoCo qpos (free joint first); ``ball`` (n, 3)
-    ball centre, m, world frame.
+    ball centre, m, world frame; ``com`` (n, 3) the robot's centre of mass and ``zmp`` (n, 2)
+    its measured centre of pressure (NaN while no foot touches the ground), m, world frame (the
+    stance frame of the kick's start).
     """
 
     figures: dict[str, Any]
@@ -39,6 +41,8 @@ class SimOutcome:
     t: np.ndarray | None = None
     qpos: np.ndarray | None = None
     ball: np.ndarray | None = None
+    com: np.ndarray | None = None
+    zmp: np.ndarray | None = None
 
     def summary(self) -> dict[str, Any]:
         return {"result": self.figures, "trials": self.trials}
@@ -103,6 +107,8 @@ def run(
         outcome.t = np.asarray(arrays["t"], dtype=float)
         outcome.qpos = robot_qpos(robot, np.asarray(arrays["qpos"]), names)
         outcome.ball = np.asarray(arrays["ball"], dtype=float)
+        outcome.com = np.asarray(arrays["com"], dtype=float)
+        outcome.zmp = np.asarray(arrays["zmp"], dtype=float)
     if trials > 1:
         if cancel is not None and cancel.is_set():
             raise CancelledError(f"cancelled before the {trials} trials started")

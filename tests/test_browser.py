@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import re
 import shutil
-from collections.abc import Iterator
-from typing import Any
+from collections.abc import Callable, Iterator
+from typing import Any, TypeVar
 
 import pytest
 
-from designer.kickfile import parse_kick
+from designer.kickfile import BODIES, parse_kick
 from server.bench import BROWSER_ARGS as ARGS
 from server.bench import CHROMIUM
 from server.editor import UNSAVED_TEXT
@@ -22,6 +22,7 @@ from server.editor import UNSAVED_TEXT
 from .conftest import KICKS, ROOT, wait_for
 
 ARTIFACTS = ROOT / "tests" / "artifacts"
+T = TypeVar("T")
 
 pytestmark = pytest.mark.skipif(
     not CHROMIUM.exists(), reason="Debian's chromium is not installed at /usr/bin/chromium"
@@ -378,23 +379,44 @@ def test_table_rows_select_and_the_legend_explains_them(designer: Any, page: Any
     wait_for(lambda: label.input_value() == tab.session.kick.elements[2].label, "its fields")
 
 
+def locked(tab: Any, read: Callable[[], T]) -> T:
+    """``read()`` under the tab's lock: a callback (a click's selection and its redraw) holds
+    the lock from its first change to its last, so what is read is before it or after it,
+    never in between."""
+    with tab.lock:
+        return read()
+
+
 def test_selecting_an_element_puts_the_robot_under_its_gizmos(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
-    element_row(page, 3).click()  # the strike: its gizmos at the strike's end poses
-    wait_for(lambda: tab.session.selected == 3, "element 3 selected")
     traj = tab.session.preview(validate=False).traj
-    wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[4]), "the timeline moved")
-    k = round(tab.player.t * traj.rate)
-    for body in ("left_foot", "torso", "right_foot"):
+    element_row(page, 3).click()  # the strike: its gizmos at the strike's end poses
+    # the click's callback selects, moves the timeline, then redraws (gizmos last): wait for
+    # all of it under the tab's lock (read unlocked, the selection and the time can already be
+    # set while the gizmos still sit on element 0's poses)
+    wait_for(
+        lambda: locked(
+            tab,
+            lambda: tab.session.selected == 3 and tab.player.t == pytest.approx(traj.boundaries[4]),
+        ),
+        "element 3 selected and the timeline at its end",
+    )
+    with tab.lock:
+        k = round(tab.player.t * traj.rate)
+        gizmos = {body: tab.view.gizmo(body).position.copy() for body in BODIES}
+    for body in BODIES:
         drawn = traj.pose(body)[k, :3]  # where the previewed robot's body is now
         # within the foot's travel in half a sample at the strike's peak speed (the end time
         # falls between samples); at time 0 the kick foot's gizmo was centimetres from the foot
-        assert tab.view.gizmo(body).position == pytest.approx(drawn, abs=0.006), body
+        assert gizmos[body] == pytest.approx(drawn, abs=0.006), body
     at_start = traj.pose("right_foot")[0, :3]
-    assert abs(tab.view.gizmo("right_foot").position - at_start).max() > 0.03
+    assert abs(gizmos["right_foot"] - at_start).max() > 0.03
     # the element dropdown's ▶ and the Check panel's problems select the same way
     page.get_by_role("button", name="◀", exact=True).click()
-    wait_for(lambda: tab.player.t == pytest.approx(traj.boundaries[3]), "◀ moves the timeline")
+    wait_for(
+        lambda: locked(tab, lambda: tab.player.t == pytest.approx(traj.boundaries[3])),
+        "◀ moves the timeline",
+    )
 
 
 def test_keys_undo_redo_play_and_step_elements(designer: Any, page: Any) -> None:
@@ -579,3 +601,199 @@ def test_a_walk_kick_file_opens_with_its_steps_edits_and_saves(designer: Any, pa
 
     wait_for(lambda: saved_period() == 0.5, "the saved file")
     wait_for(lambda: not tab.session.dirty, "the session marked saved")  # after the write
+
+
+PLOTS_JS = (
+    "Object.values((window.__viserTestpoints || {}).uplots || {}).map(e => e.chart)"
+    ".filter(c => c.series.length && c.series[0].label === 'kick time (s)' && c.bbox.width > 0)"
+)
+"""JavaScript: the page's uPlot charts over the kick's time (viser keeps each chart in
+``__viserTestpoints``), drawn (laid out, not in a hidden tab)."""
+
+CURSOR_TIME_JS = (
+    "(l => l && l.style.display !== 'none' ? c.posToVal(parseFloat(l.style.left), 'x') : null)"
+    "(c.over.querySelector('.kd-time-cursor'))"
+)
+"""JavaScript, of a chart ``c``: the time (s) where its cursor line is drawn, else null."""
+
+EDGE_INK_JS = """(() => {
+  const cv = c.ctx.canvas, W = cv.width, H = cv.height;
+  const d = c.ctx.getImageData(0, 0, W, H).data, ink = (x, y) => d[4 * (y * W + x) + 3] > 96;
+  let n = 0;
+  for (let x = 0; x < W; x++) n += ink(x, 0) + ink(x, H - 1);
+  for (let y = 0; y < H; y++) n += ink(0, y) + ink(W - 1, y);
+  return n;
+})()"""
+"""JavaScript, of a chart ``c``: the inked pixels on its canvas's outermost ring. The canvas
+clips what is drawn beyond it, so a tick label (or a curve) cut by the plot's edge leaves ink
+there; a plot whose labels all fit leaves none."""
+
+
+def kick_plots(page: Any, expr: str) -> list[Any]:
+    """``expr`` (JavaScript, of a chart ``c``) for each plot over the kick's time in the page."""
+    return list(page.evaluate(f"{PLOTS_JS}.map(c => {expr})"))
+
+
+def plots_tab(page: Any, n: int = 4) -> None:
+    """Show the Plots tab and wait for its ``n`` plots to be laid out."""
+    page.get_by_role("tab", name="Plots").click()
+    wait_for(lambda: len(kick_plots(page, "1")) == n, f"the {n} plots drawn", timeout=120)
+
+
+def scrub(page: Any, fraction: float) -> None:
+    """Click the timeline's slider track at ``fraction`` of its length (a user's scrub)."""
+    track = page.locator(
+        "xpath=//label[normalize-space()='Time (s)']"
+        "/following::*[contains(@class, 'mantine-Slider-track')][1]"
+    )
+    box = track.bounding_box()
+    assert box is not None
+    page.mouse.click(box["x"] + fraction * box["width"], box["y"] + box["height"] / 2)
+
+
+def cursors_at(page: Any, t: float, tol: float = 0.02) -> bool:
+    """True when every plot's cursor line is drawn at ``t`` (s, within ``tol``: about a pixel)."""
+    times = kick_plots(page, CURSOR_TIME_JS)
+    return bool(times) and all(x is not None and abs(x - t) < tol for x in times)
+
+
+def test_plot_cursors_follow_the_timeline_on_scrub_and_playback(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    plots_tab(page)
+    wait_for(lambda: cursors_at(page, 0.0), "the cursors at time 0")
+    end = tab.player.h.scrubber.max
+    scrub(page, 0.6)  # the user drags the timeline: the plots' cursors go with it
+    wait_for(lambda: abs(tab.player.t - 0.6 * end) < 0.05 * end, "the scrub on the server")
+    wait_for(lambda: cursors_at(page, tab.player.t), "the cursors at the scrubbed time")
+    scrub(page, 0.25)
+    wait_for(lambda: abs(tab.player.t - 0.25 * end) < 0.05 * end, "the scrub back")
+    wait_for(lambda: cursors_at(page, tab.player.t), "the cursors back with it")
+    # playback: the cursors move on with the time. Sampled as the page draws them: with
+    # software WebGL on a loaded machine a page may draw a frame every few seconds, so the
+    # kick is made longer (its first element 5 s) for the cursors to be seen while it plays
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 5.0)
+    wait_for(lambda: tab.player.h.scrubber.max > end + 4, "the longer kick")
+    end = tab.player.h.scrubber.max
+    plots_tab(page)
+    scrub(page, 0.0)
+    wait_for(lambda: tab.player.t == 0.0, "the scrub to the start")
+    page.get_by_role("button", name="Play", exact=True).click()
+    seen: list[float] = []
+
+    def sample() -> bool:
+        playing = tab.player.playing
+        times = kick_plots(page, CURSOR_TIME_JS)
+        if playing and times and all(x is not None for x in times):
+            assert max(times) - min(times) < 0.05  # the plots agree with each other
+            seen.append(times[0])
+        return not playing and cursors_at(page, end)
+
+    wait_for(sample, "the playback to the end and the cursors with it", timeout=120)
+    assert seen == sorted(seen), seen  # forward only
+    assert any(0.05 < x < end - 0.05 for x in seen), seen  # drawn while it played
+
+
+def test_plots_show_elements_the_whole_kick_leg_and_unclipped_labels(
+    designer: Any, page: Any
+) -> None:
+    import numpy as np
+
+    tab = open_editor(designer, page)
+    plots_tab(page)
+    traj = tab.session.preview(validate=False).traj
+    leg = list(tab.session.robot.spec.legs.right)  # front_right: the right leg kicks
+    titles = kick_plots(page, "c.root.querySelector('.u-title').textContent")
+    labels = kick_plots(page, "c.series.slice(1).map(s => s.label)")
+    # every joint of the kick leg at once, each labelled, in degrees and in its range
+    assert labels[titles.index("Kick leg joints (°)")] == leg
+    ranges = next(i for i, t in enumerate(titles) if t.startswith("Kick leg joints in their range"))
+    assert labels[ranges] == [*leg, "lower limit", "upper limit"]
+    drawn = kick_plots(page, "Array.from(c.data[4])")  # the fourth series: the knee
+    index = tab.session.robot.joint_names.index(leg[3])
+    assert drawn[titles.index("Kick leg joints (°)")] == pytest.approx(
+        np.degrees(traj.q[:, index]), abs=1e-9
+    )
+    # the element boundaries: dashed grid lines at each element's start and the kick's end,
+    # the element numbers above
+    axes = kick_plots(
+        page, "c.axes.map(a => ({splits: a._splits, values: a._values, grid: a.grid.show}))"
+    )
+    n = len(tab.session.kick.elements)
+    for title, plot in zip(titles, axes, strict=True):
+        grids = [a for a in plot if a["grid"] and a["splits"] == pytest.approx(traj.boundaries)]
+        assert grids, f"{title}: no grid line at the element boundaries"
+        assert any(a["values"] == [str(i) for i in range(n)] for a in plot), title
+    # no tick label (nor anything else) is cut by a plot's edge
+    assert kick_plots(page, EDGE_INK_JS) == [0] * 4, titles
+
+
+def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
+    designer: Any, page: Any
+) -> None:
+    import types
+
+    import numpy as np
+
+    tab = open_editor(designer, page)
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(lambda: locked(tab, tab.sim_visible), "the simulation shown", timeout=180)
+    o = tab.simulate.outcome
+    # the COM and ZMP plots: the simulated COM and measured ZMP, from the run the Simulate
+    # panel shows, over the planned ones and on to the simulation's end (the ball's roll)
+    with tab.lock:
+        labels = [series.get("label") for series in tab.plots.h.x.series]
+        data = [np.asarray(d) for d in tab.plots.h.x.data]
+    assert labels[1:3] == ["COM x", "ZMP x"] and labels[-2:] == [
+        "simulated COM x",
+        "simulated ZMP x",
+    ]
+    t = data[0]
+    assert t[-1] == pytest.approx(o.t[-1], abs=0.011)
+    assert data[-2] == pytest.approx(np.interp(t, o.t, o.com[:, 0]))
+    measured = np.isfinite(o.zmp[:, 0])
+    kick = t <= o.t[measured][-1]
+    assert data[-1][kick] == pytest.approx(np.interp(t[kick], o.t[measured], o.zmp[measured, 0]))
+    plots_tab(page)
+    wait_for(
+        lambda: "simulated COM x" in kick_plots(page, "c.series.map(s => s.label)")[0],
+        "the simulated COM drawn in the page",
+    )
+    # Follow ball: the camera keeps the simulated ball in view as the kick plays
+    camera = tab.client.camera
+    start = types.SimpleNamespace(
+        position=camera.position.copy(), wxyz=camera.wxyz.copy(), fov=camera.fov
+    )
+    ball_end = o.ball[-1] + tab.view.sim_offset
+    assert not in_view(start, ball_end)  # the ball rolls out of the opening view
+    page.locator(
+        "xpath=//label[normalize-space()='Follow ball']/following::input[@type='checkbox'][1]"
+    ).check()
+    wait_for(lambda: tab.player.following, "Follow ball on")
+    with tab.lock:
+        tab.player.t = 0.0
+    page.get_by_role("button", name="Play", exact=True).click()
+    ball_start = o.ball[0] + tab.view.sim_offset
+    samples: list[tuple[float, bool]] = []
+
+    def sample() -> bool:
+        if tab.player.playing:
+            with tab.lock:
+                ball = tab.view.sim_ball.position.copy()
+            if np.linalg.norm(ball[:2] - ball_start[:2]) > 0.05:  # kicked, rolling
+                samples.append((tab.player.t, in_view(camera, ball, margin=1.0)))
+        return not tab.player.playing and tab.player.t > o.t[-1] - 0.02
+
+    wait_for(sample, "the playback to the simulation's end", timeout=120)
+    assert samples and all(seen for _, seen in samples), samples
+    wait_for(lambda: in_view(camera, ball_end), "the ball at rest in view")
+    assert camera.look_at[:2] == pytest.approx(ball_end[:2], abs=0.01)
+    # an edit: the simulated curves go with the simulated robot
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 0.7)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.7, "the edit")
+    with tab.lock:
+        labels = [series.get("label") for series in tab.plots.h.x.series]
+    assert "simulated COM x" not in labels
+    assert len(tab.plots.h.x.data[0]) == len(tab.session.preview(validate=False).traj.t)

@@ -18,10 +18,12 @@ from .common import (
 from .common import PAGE_SCRIPT as EDITOR_SCRIPT
 from .context import EditorContext
 from .live import LIVE_KEYS_SCRIPT
+from .panels.plots import PLOT_CURSOR_SCRIPT
 from .tab import EditorTab, install
 
-PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT
-"""Everything the designer adds to viser's page: the editor's scripts and the Live tab's keys."""
+PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT + PLOT_CURSOR_SCRIPT
+"""Everything the designer adds to viser's page: the editor's scripts, the Live tab's keys and
+the plots' time cursor."""
 
 __all__ = [
     "BEFOREUNLOAD_SCRIPT",

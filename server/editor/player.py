@@ -1,5 +1,6 @@
-"""The timeline of one tab: the time slider, Play/Pause and the "now" line, and the playback
-thread that moves the time at wall-clock speed (:data:`PLAY_FPS` frames a second)."""
+"""The timeline of one tab: the time slider, Play/Pause, the "now" line and the *Follow ball*
+camera toggle, and the playback thread that moves the time at wall-clock speed
+(:data:`PLAY_FPS` frames a second)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,9 @@ if TYPE_CHECKING:
     from .tab import EditorTab
 
 PLAY_FPS = 30.0
+TIME_LABEL = "Time (s)"
+"""The time slider's label (the plots' cursor script finds the slider by it)."""
+FOLLOW_LABEL = "Follow ball"
 
 
 @dataclass(frozen=True)
@@ -21,6 +25,7 @@ class TimelineHandles:
     scrubber: viser.GuiSliderHandle[float]
     play: viser.GuiButtonHandle
     now: viser.GuiMarkdownHandle
+    follow: viser.GuiCheckboxHandle
 
 
 class Player:
@@ -34,12 +39,31 @@ class Player:
         gui = tab.client.gui
         with gui.add_folder("Timeline"):
             self.h = TimelineHandles(
-                scrubber=gui.add_slider("Time (s)", min=0.0, max=1.0, step=0.01, initial_value=0.0),
+                scrubber=gui.add_slider(TIME_LABEL, min=0.0, max=1.0, step=0.01, initial_value=0.0),
                 play=gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY),
                 now=gui.add_markdown(""),
+                follow=gui.add_checkbox(
+                    FOLLOW_LABEL,
+                    initial_value=False,
+                    hint="Keep the simulated ball in view: the camera moves with it as the "
+                    "simulated kick plays (orbit and zoom as usual).",
+                ),
             )
         self.h.scrubber.on_update(tab.guard(self._on_scrub))
         self.h.play.on_click(tab.guard(lambda _: self.toggle()))
+        self.h.follow.on_update(tab.guard(self._on_follow))
+
+    @property
+    def following(self) -> bool:
+        """True when the camera follows the simulated ball."""
+        return bool(self.h.follow.value)
+
+    def _on_follow(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.tab.view.unfollow()  # from the camera's view now
+        if self.following:
+            self.tab.show_time(self.t)  # onto the ball now, not at the next frame
 
     def set_range(self, end: float, rate: float) -> None:
         """The slider's range, 0…``end`` s, in steps of one sample at ``rate`` Hz."""
@@ -72,6 +96,7 @@ class Player:
             return
         self.playing = True
         self._set_button(True)
+        self.tab.view.unfollow()  # Follow ball starts from the view the user left
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
 

@@ -218,6 +218,8 @@ class EditorTab:
             self.view.show_sim(
                 o.qpos[j] if o.qpos is not None else None, o.ball[j] if o.ball is not None else None
             )
+            if self.player.following and o.ball is not None:
+                self.view.follow(self.view.sim_ball.position)  # the ball as drawn
         else:
             self.view.show_sim(None, None)
         e = int(traj.element[k])

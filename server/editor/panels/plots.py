@@ -1,14 +1,28 @@
-"""The Plots tab: COM and ZMP against the support polygon's bounds (x forward, y left; m) and
-one leg joint's angle against its limits (degrees), over the kick's time (s).
+"""The Plots tab, over the kick's time (s, 0 at the kick command): COM and ZMP against the
+support polygon's bounds (x forward, y left; m, stance frame), and every joint of the kick leg at
+once, in degrees and as a share of its range (0 % its lower limit, 100 % its upper one).
+
+Every plot shows the element boundaries (dashed vertical lines, the element numbers above
+them: a top axis whose ticks are the boundaries) and the timeline's time as a vertical cursor.
+The cursor is drawn in the browser by :data:`PLOT_CURSOR_SCRIPT` from the timeline slider's
+value, so it follows a scrub as it is dragged and the playback at its frame rate without a
+redraw of the plots' data.
 
 Beside the full-body COM and its cart-table ZMP, a kick played from the walk shows its
 controller's plan (dashed): a walk-kick file the walk's analytic COM and reference ZMP (paper eqs.
 3-4), a ``preview`` kick the preview COM and the reference ZMP of the ZMP preview sub-controller
 played standing (:func:`designer.preview_validate.standing_preview`, what Check's preview rule
-judges; the paper's Figure 6 in the walk is ``kick-designer walk --preview-kick ... --plot``)."""
+judges; the paper's Figure 6 in the walk is ``kick-designer walk --preview-kick ... --plot``).
+While the simulated robot is shown (Simulate, on the kick as it is), the simulated COM and
+measured ZMP (the MuJoCo recording's, the same run the Simulate panel reports) are drawn over
+the planned ones, and the plots run to the simulation's end like the timeline (the planned
+curves hold their last sample: the robot stands in its end pose; the simulation measures the
+ZMP while the kick plays, its last value is held after); an edit hides them with the simulated
+robot."""
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -23,17 +37,71 @@ from designer.platform import Robot
 from designer.preview_validate import standing_preview
 
 from ...session import Preview, support_bounds
+from ..player import TIME_LABEL
 
 if TYPE_CHECKING:
+    from ...simulation import SimOutcome
     from ..tab import EditorTab
 
-LEG_JOINT_DEFAULT = 3  # the knee
+KICK_TIME_LABEL = "kick time (s)"
+"""The x series' label of every plot over the kick's time: :data:`PLOT_CURSOR_SCRIPT` draws the
+timeline's cursor on the plots whose x series carries it."""
+
+CURSOR_CLASS = "kd-time-cursor"
+"""The CSS class of the cursor line the page script adds to each plot."""
+
+CURSOR_COLOR = "#e8590c"
+BOUNDARY_COLOR = "#8a8a8a"
+JOINT_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2")
+SIM_COM_COLOR = "#7a1060"
+SIM_ZMP_COLOR = "#0b5d2a"
+
+PADDING = (4, 28, 0, 0)
+"""Plot padding (top, right, bottom, left; CSS px): room for the last tick label on the right."""
+
+Y_AXIS_SIZE = 62.0
+"""The y axis's width (CSS px): ticks, their labels ("-0.025", "-100") and the axis label."""
 
 _X_SCALE: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
+_CURSOR: uplot.Cursor = {"sync": {"key": "kick-designer-plots"}}  # hover one, all follow
+
+PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
+  const timeline = () => document.evaluate(
+    "//label[normalize-space()='{TIME_LABEL}']/following::*[@role='slider'][1]",
+    document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+  const draw = () => {{
+    const charts = (window.__viserTestpoints || {{}}).uplots || {{}};
+    const slider = timeline();
+    const t = slider ? parseFloat(slider.getAttribute("aria-valuenow")) : NaN;
+    for (const entry of Object.values(charts)) {{
+      const chart = entry.chart;
+      if (!chart.series.length || chart.series[0].label !== "{KICK_TIME_LABEL}") continue;
+      let line = chart.over.querySelector(".{CURSOR_CLASS}");
+      if (!line) {{
+        line = document.createElement("div");
+        line.className = "{CURSOR_CLASS}";
+        line.style.cssText = "position:absolute;top:0;bottom:0;width:0;z-index:5;" +
+          "border-left:2px solid {CURSOR_COLOR};pointer-events:none";
+        chart.over.appendChild(line);
+      }}
+      const x = Number.isFinite(t) ? chart.valToPos(t, "x") : NaN;
+      const shown = Number.isFinite(x) && x >= 0 && x <= chart.over.clientWidth;
+      line.style.display = shown ? "" : "none";
+      if (shown) line.style.left = x + "px";
+      line.dataset.t = String(t);
+    }}
+    requestAnimationFrame(draw);
+  }};
+  requestAnimationFrame(draw);
+}})();</script>"""
+"""Added to viser's page: a vertical line in every plot over the kick's time at the timeline
+slider's value (its ``aria-valuenow``, so it moves as the slider is dragged and as the server
+moves it during playback). viser keeps each uPlot chart in ``window.__viserTestpoints.uplots``;
+viser runs no script sent to the GUI, so the page's own script draws the line."""
 
 
 def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
-    out: list[uplot.Series] = [{"label": "t (s)"}]
+    out: list[uplot.Series] = [{"label": KICK_TIME_LABEL}]
     for label, color, dashed in labels_colors:
         s: uplot.Series = {"label": label, "stroke": color, "width": 2}
         if dashed:
@@ -43,20 +111,65 @@ def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
     return tuple(out)
 
 
-def _com_zmp_series(axis: str, plan: str | None) -> tuple[uplot.Series, ...]:
+def com_zmp_series(axis: str, plan: str | None, simulated: bool) -> tuple[uplot.Series, ...]:
     """The COM/ZMP plot's series; with ``plan`` (its name: ``walk``, ``preview``) the plan's
-    COM and reference ZMP too."""
-    extra = (
-        ((f"{plan} COM {axis}", "#8040c0", True), (f"reference ZMP {axis}", "#108030", True))
-        if plan
-        else ()
-    )
+    COM and reference ZMP too, and with ``simulated`` the simulated COM and measured ZMP."""
+    extra: tuple[tuple[str, str, bool], ...] = ()
+    if plan:
+        extra += (
+            (f"{plan} COM {axis}", "#8040c0", True),
+            (f"reference ZMP {axis}", "#108030", True),
+        )
+    if simulated:
+        extra += (
+            (f"simulated COM {axis}", SIM_COM_COLOR, False),
+            (f"simulated ZMP {axis}", SIM_ZMP_COLOR, False),
+        )
     return _series(
         (f"COM {axis}", "#d0309f", False),
         (f"ZMP {axis}", "#20a050", False),
         (f"support {axis} min", "#888888", True),
         (f"support {axis} max", "#888888", True),
         *extra,
+    )
+
+
+def joint_series(names: tuple[str, ...], limits: bool) -> tuple[uplot.Series, ...]:
+    """One series per kick-leg joint (labelled with its name), and with ``limits`` the dashed
+    0 % and 100 % lines of the range plot."""
+    colored = [(n, JOINT_COLORS[i % len(JOINT_COLORS)], False) for i, n in enumerate(names)]
+    if limits:
+        colored += [("lower limit", "#c03030", True), ("upper limit", "#c03030", True)]
+    return _series(*colored)
+
+
+def element_axes(boundaries: FloatArray, y_label: str) -> tuple[uplot.Axis, ...]:
+    """The axes of a plot over the kick's time: time below, ``y_label`` on the left, and above
+    the element boundaries (``boundaries``: element start times and the end, s) as ticks and
+    dashed grid lines, with each element's number over its middle."""
+    b = [round(float(v), 6) for v in boundaries]
+    mids = [round((b0 + b1) / 2, 6) for b0, b1 in itertools.pairwise(b)]
+    return (
+        {"label": KICK_TIME_LABEL},
+        {"label": y_label, "size": Y_AXIS_SIZE},
+        {
+            "scale": "x",
+            "side": 0,
+            "size": 6.0,
+            "splits": tuple(b),
+            "values": tuple("" for _ in b),
+            "grid": {"show": True, "stroke": BOUNDARY_COLOR, "width": 1.0, "dash": (4.0, 3.0)},
+            "ticks": {"show": True, "stroke": BOUNDARY_COLOR, "size": 6.0},
+        },
+        {
+            "scale": "x",
+            "side": 0,
+            "size": 16.0,
+            "splits": tuple(mids),
+            "values": tuple(str(i) for i in range(len(mids))),
+            "grid": {"show": False},
+            "ticks": {"show": False},
+        },
     )
 
 
@@ -82,14 +195,54 @@ def planned(preview: Preview, robot: Robot) -> tuple[str, FloatArray, FloatArray
     return "preview", com, ref
 
 
-def _com_zmp_plot(gui: viser.GuiApi, axis: str, direction: str) -> viser.GuiUplotHandle:
+@dataclass(frozen=True)
+class Simulated:
+    """The simulated COM (n, 2) and measured ZMP (n, 2; m, stance frame) resampled at the
+    plots' times ``t`` (n,) s, which run on past the kick to the simulation's end."""
+
+    t: FloatArray
+    com: FloatArray
+    zmp: FloatArray | None
+
+
+def resample_simulation(outcome: SimOutcome, t_kick: FloatArray, rate: float) -> Simulated | None:
+    """The recording's COM and ZMP of ``outcome`` at the kick's sample times ``t_kick`` and on,
+    at ``rate`` Hz, to the recording's end (None without a recording). Ticks where no ZMP was
+    measured (NaN: no foot on the ground) are bridged linearly; no measured ZMP at all: None."""
+    if outcome.t is None or outcome.com is None:
+        return None
+    ts = np.asarray(outcome.t, dtype=float)
+    more = int(np.floor((ts[-1] - t_kick[-1]) * rate + 1e-9))
+    t = np.concatenate([t_kick, t_kick[-1] + np.arange(1, max(more, 0) + 1) / rate])
+    com = np.stack([np.interp(t, ts, outcome.com[:, a]) for a in range(2)], axis=1)
+    zmp = None
+    if outcome.zmp is not None:
+        ok = np.isfinite(outcome.zmp).all(axis=1)
+        if ok.any():
+            zmp = np.stack([np.interp(t, ts[ok], outcome.zmp[ok, a]) for a in range(2)], axis=1)
+    return Simulated(t=t, com=com, zmp=zmp)
+
+
+def hold(values: FloatArray, n: int) -> FloatArray:
+    """``values`` (m, ...) extended to ``n`` rows by repeating its last row."""
+    extra = n - len(values)
+    if extra <= 0:
+        return values
+    return np.concatenate([values, np.repeat(values[-1:], extra, axis=0)])
+
+
+def _plot(
+    gui: viser.GuiApi, title: str, series: tuple[uplot.Series, ...], y_label: str
+) -> viser.GuiUplotHandle:
     return gui.add_uplot(
-        tuple(np.zeros(2) for _ in range(5)),
-        _com_zmp_series(axis, None),
-        title=f"COM and ZMP, {axis} (m) — {direction}",
+        tuple(np.zeros(2) for _ in series),
+        series,
+        title=title,
         scales=_X_SCALE,
-        axes=({"label": "t (s)"}, {"label": "m"}),
-        aspect=1.6,
+        axes=element_axes(np.array([0.0, 1.0]), y_label),
+        cursor=_CURSOR,
+        padding=PADDING,
+        aspect=1.5,
     )
 
 
@@ -97,84 +250,100 @@ def _com_zmp_plot(gui: viser.GuiApi, axis: str, direction: str) -> viser.GuiUplo
 class PlotHandles:
     x: viser.GuiUplotHandle
     y: viser.GuiUplotHandle
-    joint: viser.GuiDropdownHandle[str]
-    q: viser.GuiUplotHandle
+    joints: viser.GuiUplotHandle
+    ranges: viser.GuiUplotHandle
 
 
 class Plots:
-    """The tab's plots, redrawn from the session's preview."""
+    """The tab's plots, redrawn from the session's preview (and the simulation when shown)."""
 
     def __init__(self, tab: EditorTab) -> None:
         self.tab = tab
         gui = tab.client.gui
-        names = self._joint_names()
+        names = self.kick_leg()
         self.h = PlotHandles(
-            x=_com_zmp_plot(gui, "x", "forward"),
-            y=_com_zmp_plot(gui, "y", "left"),
-            joint=gui.add_dropdown("Joint", names, initial_value=self._default_joint(names)),
-            q=gui.add_uplot(
-                tuple(np.zeros(2) for _ in range(4)),
-                _series(
-                    ("angle", "#3070e0", False),
-                    ("lower", "#c03030", True),
-                    ("upper", "#c03030", True),
-                ),
-                title="Joint angle against its limits (°)",
-                scales=_X_SCALE,
-                axes=({"label": "t (s)"}, {"label": "°"}),
-                aspect=1.6,
+            x=_plot(gui, "COM and ZMP, x (m) — forward", com_zmp_series("x", None, False), "m"),
+            y=_plot(gui, "COM and ZMP, y (m) — left", com_zmp_series("y", None, False), "m"),
+            joints=_plot(gui, "Kick leg joints (°)", joint_series(names, False), "°"),
+            ranges=_plot(
+                gui,
+                "Kick leg joints in their range (%: 0 lower limit, 100 upper)",
+                joint_series(names, True),
+                "% of range",
             ),
         )
-        self.h.joint.on_update(tab.guard(lambda _: self.update_joint()))
         self._plan: tuple[Kick | None, tuple[str, FloatArray, FloatArray] | None] = (None, None)
+        self._sim: tuple[object, Kick | None, Simulated | None] = (None, None, None)
+        self._bounds: tuple[float, ...] = ()
 
-    def _joint_names(self) -> tuple[str, ...]:
-        legs = self.tab.session.robot.spec.legs
-        return tuple(legs.left + legs.right)
-
-    def _default_joint(self, names: tuple[str, ...]) -> str:
+    def kick_leg(self) -> tuple[str, ...]:
+        """The kick leg's joint names (``[legs]`` of ``platform.toml``, hip to ankle)."""
         s = self.tab.session
         legs = s.robot.spec.legs
-        kick_leg = legs.right if s.kick.kick_foot == "right" else legs.left
-        return kick_leg[LEG_JOINT_DEFAULT] if kick_leg[LEG_JOINT_DEFAULT] in names else names[0]
+        return tuple(legs.right if s.kick.kick_foot == "right" else legs.left)
 
     def robot_changed(self) -> None:
-        """The joint picker lists the new robot's leg joints."""
-        names = self._joint_names()
-        self.h.joint.options = names
-        self.h.joint.value = self._default_joint(names)
+        """Nothing to rebuild: :meth:`update` labels the new robot's joints."""
+
+    def simulated(self) -> Simulated | None:
+        """The shown simulation's COM and ZMP at the plots' times, or None when the simulated
+        robot is not shown (none run, hidden, or the kick edited since)."""
+        o = self.tab.simulate.outcome
+        if o is None or not self.tab.sim_visible():
+            return None
+        traj = self.tab.session.preview(validate=False).traj
+        if self._sim[0] is not o or self._sim[1] is not self.tab.session.kick:
+            self._sim = (o, self.tab.session.kick, resample_simulation(o, traj.t, traj.rate))
+        return self._sim[2]
 
     def update(self) -> None:
         s = self.tab.session
         preview = s.preview(validate=False)
         traj = preview.traj
         b = support_bounds(s.kick, s.robot, traj, preview.walk)
-        t = traj.t
         if self._plan[0] is not s.kick:
             self._plan = (s.kick, planned(preview, s.robot))
         plan = self._plan[1]
+        sim = self.simulated()
+        t = sim.t if sim is not None else traj.t
+        n = len(t)
         for axis, handle, lo in (("x", self.h.x, 0), ("y", self.h.y, 2)):
             a = 0 if axis == "x" else 1
-            data = [t, traj.com[:, a], traj.zmp[:, a], b[:, lo], b[:, lo + 1]]
+            data = [t, hold(traj.com[:, a], n), hold(traj.zmp[:, a], n)]
+            data += [hold(b[:, lo], n), hold(b[:, lo + 1], n)]
             if plan is not None:
-                data += [plan[1][:, a], plan[2][:, a]]
-            series = _com_zmp_series(axis, plan[0] if plan is not None else None)
-            if tuple(handle.series) != series:
-                handle.series = series
-            handle.data = tuple(data)
-        self.update_joint()
+                data += [hold(plan[1][:, a], n), hold(plan[2][:, a], n)]
+            simulated = sim is not None
+            if sim is not None:
+                zmp = sim.zmp[:, a] if sim.zmp is not None else hold(traj.zmp[:, a], n)
+                data += [sim.com[:, a], zmp]
+            self._set(handle, data, com_zmp_series(axis, plan[0] if plan else None, simulated))
+        names = self.kick_leg()
+        index = [s.robot.joint_names.index(name) for name in names]
+        q = hold(np.degrees(traj.q[:, index]), n)
+        lower = np.degrees(s.robot.lower[index])
+        upper = np.degrees(s.robot.upper[index])
+        self._set(self.h.joints, [t, *q.T], joint_series(names, False))
+        share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
+        limits = [np.zeros(n), np.full(n, 100.0)]
+        self._set(self.h.ranges, [t, *share.T, *limits], joint_series(names, True))
+        bounds = tuple(round(float(v), 6) for v in traj.boundaries)
+        if bounds != self._bounds:  # new axes rebuild the charts: only when the elements moved
+            self._bounds = bounds
+            for handle, unit in (
+                (self.h.x, "m"),
+                (self.h.y, "m"),
+                (self.h.joints, "°"),
+                (self.h.ranges, "% of range"),
+            ):
+                handle.axes = element_axes(traj.boundaries, unit)
 
-    def update_joint(self) -> None:
-        s = self.tab.session
-        traj = s.preview(validate=False).traj
-        name = self.h.joint.value
-        if name not in s.robot.joint_names:
-            return
-        j = s.robot.joint_names.index(name)
-        n = len(traj.t)
-        self.h.q.data = (
-            traj.t,
-            np.degrees(traj.q[:, j]),
-            np.full(n, np.degrees(s.robot.lower[j])),
-            np.full(n, np.degrees(s.robot.upper[j])),
-        )
+    @staticmethod
+    def _set(
+        handle: viser.GuiUplotHandle, data: list[FloatArray], series: tuple[uplot.Series, ...]
+    ) -> None:
+        """Send ``data`` (and ``series`` when they changed) to ``handle`` (the caller's
+        ``client.atomic()`` sends both in one batch)."""
+        if tuple(handle.series) != series:
+            handle.series = series
+        handle.data = tuple(np.ascontiguousarray(d, dtype=np.float64) for d in data)
