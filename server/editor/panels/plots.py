@@ -346,4 +346,4 @@ class Plots:
         ``client.atomic()`` sends both in one batch)."""
         if tuple(handle.series) != series:
             handle.series = series
-        handle.data = tuple(np.ascontiguousarray(d, dtype=np.float64) for d in data)
+        handle.data = tuple(data)  # viser casts (copies) each array to float64
