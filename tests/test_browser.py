@@ -575,7 +575,7 @@ def test_a_walk_kick_file_opens_with_its_steps_edits_and_saves(designer: Any, pa
     assert end == pytest.approx(float(tab.session.preview(validate=False).traj.t[-1]))
     # the plots: the walk's analytic COM and reference ZMP beside the full-body COM and ZMP
     labels = [series.get("label") for series in tab.plots.h.x.series]
-    assert labels[-2:] == ["walk COM x", "reference ZMP x"] and len(tab.plots.h.x.data) == 7
+    assert labels[-2:] == ["walk COM x", "reference ZMP x"] and len(tab.plots.h.x.data) == 8
     # an edit of the kick step's period: the play from standing is longer by as much
     set_number(page, "period (s)", 0.5, nth=1)  # the support step's is the first
     wait_for(
@@ -636,7 +636,7 @@ def kick_plots(page: Any, expr: str) -> list[Any]:
 
 def plots_tab(page: Any, n: int = 4) -> None:
     """Show the Plots tab and wait for its ``n`` plots to be laid out."""
-    page.get_by_role("tab", name="Plots").click()
+    page.get_by_role("tab", name="Plots").click(timeout=PAGE_WAIT_MS)  # a hang guard
     wait_for(lambda: len(kick_plots(page, "1")) == n, f"the {n} plots drawn", timeout=120)
 
 
@@ -668,9 +668,10 @@ def test_plot_cursors_follow_the_timeline_on_scrub_and_playback(designer: Any, p
     scrub(page, 0.25)
     wait_for(lambda: abs(tab.player.t - 0.25 * end) < 0.05 * end, "the scrub back")
     wait_for(lambda: cursors_at(page, tab.player.t), "the cursors back with it")
-    # playback: the cursors move on with the time. Sampled as the page draws them: with
-    # software WebGL on a loaded machine a page may draw a frame every few seconds, so the
-    # kick is made longer (its first element 5 s) for the cursors to be seen while it plays
+    # playback: the cursors go on with the time the playback moves. Paused halfway (a page
+    # drawing software WebGL on a loaded machine may draw a frame every few seconds, so what
+    # it shows while playing is not sampled): the cursors stand where the playback stopped.
+    # The kick made longer (its first element 5 s): time for the pause on a loaded machine
     page.get_by_role("tab", name="Edit").click()
     set_number(page, "Duration (s)", 5.0)
     wait_for(lambda: tab.player.h.scrubber.max > end + 4, "the longer kick")
@@ -679,19 +680,16 @@ def test_plot_cursors_follow_the_timeline_on_scrub_and_playback(designer: Any, p
     scrub(page, 0.0)
     wait_for(lambda: tab.player.t == 0.0, "the scrub to the start")
     page.get_by_role("button", name="Play", exact=True).click()
-    seen: list[float] = []
-
-    def sample() -> bool:
-        playing = tab.player.playing
-        times = kick_plots(page, CURSOR_TIME_JS)
-        if playing and times and all(x is not None for x in times):
-            assert max(times) - min(times) < 0.05  # the plots agree with each other
-            seen.append(times[0])
-        return not playing and cursors_at(page, end)
-
-    wait_for(sample, "the playback to the end and the cursors with it", timeout=120)
-    assert seen == sorted(seen), seen  # forward only
-    assert any(0.05 < x < end - 0.05 for x in seen), seen  # drawn while it played
+    wait_for(lambda: tab.player.t > 1.0, "the playback past 1 s", timeout=60)
+    with tab.lock:  # paused at once (a click could land seconds later in a slow page)
+        tab.player.toggle()
+        paused = tab.player.t
+    assert 1.0 < paused < end - 0.5
+    wait_for(lambda: cursors_at(page, paused), "the cursors where the playback paused")
+    # played on to the end: the cursors at the end
+    page.get_by_role("button", name="Play", exact=True).click()
+    wait_for(lambda: not tab.player.playing and tab.player.t >= end - 1e-6, "the end", 60)
+    wait_for(lambda: cursors_at(page, end), "the cursors at the end")
 
 
 def test_plots_show_elements_the_whole_kick_leg_and_unclipped_labels(
@@ -706,24 +704,25 @@ def test_plots_show_elements_the_whole_kick_leg_and_unclipped_labels(
     titles = kick_plots(page, "c.root.querySelector('.u-title').textContent")
     labels = kick_plots(page, "c.series.slice(1).map(s => s.label)")
     # every joint of the kick leg at once, each labelled, in degrees and in its range
-    assert labels[titles.index("Kick leg joints (°)")] == leg
+    assert labels[titles.index("Kick leg joints (°)")] == ["element", *leg]
     ranges = next(i for i, t in enumerate(titles) if t.startswith("Kick leg joints in their range"))
-    assert labels[ranges] == [*leg, "lower limit", "upper limit"]
-    drawn = kick_plots(page, "Array.from(c.data[4])")  # the fourth series: the knee
+    assert labels[ranges] == ["element", *leg, "lower limit", "upper limit"]
+    drawn = kick_plots(page, "Array.from(c.data[5])")  # the knee (after t and element)
     index = tab.session.robot.joint_names.index(leg[3])
     assert drawn[titles.index("Kick leg joints (°)")] == pytest.approx(
         np.degrees(traj.q[:, index]), abs=1e-9
     )
-    # the element boundaries: dashed grid lines at each element's start and the kick's end,
-    # the element numbers above
-    axes = kick_plots(
-        page, "c.axes.map(a => ({splits: a._splits, values: a._values, grid: a.grid.show}))"
+    # the element boundaries: dashed lines at each element's start (its number there) and at
+    # the kick's end, within a sample and a pixel
+    lines = kick_plots(
+        page,
+        "Array.from(c.over.querySelectorAll('.kd-element-boundary'))"
+        ".map(l => [c.posToVal(parseFloat(l.style.left), 'x'), l.dataset.element || null])",
     )
     n = len(tab.session.kick.elements)
-    for title, plot in zip(titles, axes, strict=True):
-        grids = [a for a in plot if a["grid"] and a["splits"] == pytest.approx(traj.boundaries)]
-        assert grids, f"{title}: no grid line at the element boundaries"
-        assert any(a["values"] == [str(i) for i in range(n)] for a in plot), title
+    for title, drawn_lines in zip(titles, lines, strict=True):
+        assert [x for x, _ in drawn_lines] == pytest.approx(traj.boundaries, abs=0.03), title
+        assert [e for _, e in drawn_lines] == [*(str(i) for i in range(n)), None], title
     # no tick label (nor anything else) is cut by a plot's edge
     assert kick_plots(page, EDGE_INK_JS) == [0] * 4, titles
 
@@ -745,7 +744,7 @@ def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
     with tab.lock:
         labels = [series.get("label") for series in tab.plots.h.x.series]
         data = [np.asarray(d) for d in tab.plots.h.x.data]
-    assert labels[1:3] == ["COM x", "ZMP x"] and labels[-2:] == [
+    assert labels[2:4] == ["COM x", "ZMP x"] and labels[-2:] == [
         "simulated COM x",
         "simulated ZMP x",
     ]

@@ -2,11 +2,11 @@
 support polygon's bounds (x forward, y left; m, stance frame), and every joint of the kick leg at
 once, in degrees and as a share of its range (0 % its lower limit, 100 % its upper one).
 
-Every plot shows the element boundaries (dashed vertical lines, the element numbers above
-them: a top axis whose ticks are the boundaries) and the timeline's time as a vertical cursor.
-The cursor is drawn in the browser by :data:`PLOT_CURSOR_SCRIPT` from the timeline slider's
-value, so it follows a scrub as it is dragged and the playback at its frame rate without a
-redraw of the plots' data.
+Every plot shows the element boundaries (dashed vertical lines, each element's number at its
+start) and the timeline's time as a vertical cursor, both drawn in the browser by
+:data:`PLOT_CURSOR_SCRIPT`: the boundaries from a hidden series of each sample's element index,
+the cursor from the timeline slider's value, so it follows a scrub as it is dragged and the
+playback at its frame rate without a redraw of the plots' data.
 
 Beside the full-body COM and its cart-table ZMP, a kick played from the walk shows its
 controller's plan (dashed): a walk-kick file the walk's analytic COM and reference ZMP (paper eqs.
@@ -22,7 +22,6 @@ robot."""
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -56,8 +55,9 @@ JOINT_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"
 SIM_COM_COLOR = "#7a1060"
 SIM_ZMP_COLOR = "#0b5d2a"
 
-PADDING = (4, 28, 0, 0)
-"""Plot padding (top, right, bottom, left; CSS px): room for the last tick label on the right."""
+PADDING = (10, 28, 0, 0)
+"""Plot padding (top, right, bottom, left; CSS px): room for the top tick label (centred on
+its tick) and the last one on the right."""
 
 Y_AXIS_SIZE = 62.0
 """The y axis's width (CSS px): ticks, their labels ("-0.025", "-100") and the axis label."""
@@ -65,10 +65,53 @@ Y_AXIS_SIZE = 62.0
 _X_SCALE: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
 _CURSOR: uplot.Cursor = {"sync": {"key": "kick-designer-plots"}}  # hover one, all follow
 
+ELEMENT_LABEL = "element"
+"""The label of each plot's hidden series holding the element index of each sample (-1 after
+the kick's end): :data:`PLOT_CURSOR_SCRIPT` draws the element boundaries from it."""
+
+BOUNDARY_CLASS = "kd-element-boundary"
+"""The CSS class of the boundary lines (and their element numbers) the page script draws."""
+
 PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
   const timeline = () => document.evaluate(
     "//label[normalize-space()='{TIME_LABEL}']/following::*[@role='slider'][1]",
     document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+  const line = (chart, cls, css) => {{
+    const el = document.createElement("div");
+    el.className = cls;
+    el.style.cssText = "position:absolute;top:0;bottom:0;width:0;pointer-events:none;" + css;
+    chart.over.appendChild(el);
+    return el;
+  }};
+  const boundaries = chart => {{
+    const k = chart.series.findIndex(s => s.label === "{ELEMENT_LABEL}");
+    if (k < 0) return;
+    const x = chart.data[0], e = chart.data[k];
+    const key = [x, e, chart.scales.x.min, chart.scales.x.max, chart.over.clientWidth];
+    if (chart._kdKey && key.every((v, i) => v === chart._kdKey[i])) return;
+    chart._kdKey = key;
+    chart.over.querySelectorAll(".{BOUNDARY_CLASS}").forEach(el => el.remove());
+    const at = [];  // [time, number of the element starting there, or null at the kick's end]
+    for (let i = 0; i < x.length; i++) {{
+      if (i === 0 || e[i] !== e[i - 1]) at.push([x[i], e[i] >= 0 ? e[i] : null]);
+    }}
+    if (x.length && e[x.length - 1] >= 0) at.push([x[x.length - 1], null]);
+    for (const [t, n] of at) {{
+      const px = chart.valToPos(t, "x");
+      if (!(px >= 0 && px <= chart.over.clientWidth)) continue;
+      const el = line(chart, "{BOUNDARY_CLASS}", "border-left:1px dashed {BOUNDARY_COLOR};" +
+        "z-index:4");
+      el.style.left = px + "px";
+      el.dataset.t = String(t);
+      if (n !== null) {{
+        el.dataset.element = String(n);
+        el.textContent = String(n);
+        el.style.font = "10px sans-serif";
+        el.style.color = "{BOUNDARY_COLOR}";
+        el.style.paddingLeft = "2px";
+      }}
+    }}
+  }};
   const draw = () => {{
     const charts = (window.__viserTestpoints || {{}}).uplots || {{}};
     const slider = timeline();
@@ -76,32 +119,32 @@ PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
     for (const entry of Object.values(charts)) {{
       const chart = entry.chart;
       if (!chart.series.length || chart.series[0].label !== "{KICK_TIME_LABEL}") continue;
-      let line = chart.over.querySelector(".{CURSOR_CLASS}");
-      if (!line) {{
-        line = document.createElement("div");
-        line.className = "{CURSOR_CLASS}";
-        line.style.cssText = "position:absolute;top:0;bottom:0;width:0;z-index:5;" +
-          "border-left:2px solid {CURSOR_COLOR};pointer-events:none";
-        chart.over.appendChild(line);
-      }}
+      boundaries(chart);
+      const cursor = chart.over.querySelector(".{CURSOR_CLASS}") ||
+        line(chart, "{CURSOR_CLASS}", "z-index:5;border-left:2px solid {CURSOR_COLOR}");
       const x = Number.isFinite(t) ? chart.valToPos(t, "x") : NaN;
       const shown = Number.isFinite(x) && x >= 0 && x <= chart.over.clientWidth;
-      line.style.display = shown ? "" : "none";
-      if (shown) line.style.left = x + "px";
-      line.dataset.t = String(t);
+      cursor.style.display = shown ? "" : "none";
+      if (shown) cursor.style.left = x + "px";
+      cursor.dataset.t = String(t);
     }}
     requestAnimationFrame(draw);
   }};
   requestAnimationFrame(draw);
 }})();</script>"""
-"""Added to viser's page: a vertical line in every plot over the kick's time at the timeline
-slider's value (its ``aria-valuenow``, so it moves as the slider is dragged and as the server
-moves it during playback). viser keeps each uPlot chart in ``window.__viserTestpoints.uplots``;
-viser runs no script sent to the GUI, so the page's own script draws the line."""
+"""Added to viser's page: in every plot over the kick's time, the element boundaries (dashed
+lines, each element's number at its start) and a vertical cursor at the timeline slider's
+value (its ``aria-valuenow``, so it moves as the slider is dragged and as the server moves it
+during playback). viser keeps each uPlot chart in ``window.__viserTestpoints.uplots``; viser
+runs no script sent to the GUI, so the page's own script draws them, as DOM lines over the
+chart: an edit sends data only (new axes would rebuild the charts and drop the user's zoom)."""
 
 
 def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
-    out: list[uplot.Series] = [{"label": KICK_TIME_LABEL}]
+    out: list[uplot.Series] = [
+        {"label": KICK_TIME_LABEL},
+        {"label": ELEMENT_LABEL, "show": False, "scale": ELEMENT_LABEL, "stroke": BOUNDARY_COLOR},
+    ]
     for label, color, dashed in labels_colors:
         s: uplot.Series = {"label": label, "stroke": color, "width": 2}
         if dashed:
@@ -143,34 +186,9 @@ def joint_series(names: tuple[str, ...], limits: bool) -> tuple[uplot.Series, ..
     return _series(*colored)
 
 
-def element_axes(boundaries: FloatArray, y_label: str) -> tuple[uplot.Axis, ...]:
-    """The axes of a plot over the kick's time: time below, ``y_label`` on the left, and above
-    the element boundaries (``boundaries``: element start times and the end, s) as ticks and
-    dashed grid lines, with each element's number over its middle."""
-    b = [round(float(v), 6) for v in boundaries]
-    mids = [round((b0 + b1) / 2, 6) for b0, b1 in itertools.pairwise(b)]
-    return (
-        {"label": KICK_TIME_LABEL},
-        {"label": y_label, "size": Y_AXIS_SIZE},
-        {
-            "scale": "x",
-            "side": 0,
-            "size": 6.0,
-            "splits": tuple(b),
-            "values": tuple("" for _ in b),
-            "grid": {"show": True, "stroke": BOUNDARY_COLOR, "width": 1.0, "dash": (4.0, 3.0)},
-            "ticks": {"show": True, "stroke": BOUNDARY_COLOR, "size": 6.0},
-        },
-        {
-            "scale": "x",
-            "side": 0,
-            "size": 16.0,
-            "splits": tuple(mids),
-            "values": tuple(str(i) for i in range(len(mids))),
-            "grid": {"show": False},
-            "ticks": {"show": False},
-        },
-    )
+def plot_axes(y_label: str) -> tuple[uplot.Axis, ...]:
+    """The axes of a plot over the kick's time: time below, ``y_label`` on the left."""
+    return ({"label": KICK_TIME_LABEL}, {"label": y_label, "size": Y_AXIS_SIZE})
 
 
 def planned(preview: Preview, robot: Robot) -> tuple[str, FloatArray, FloatArray] | None:
@@ -239,7 +257,7 @@ def _plot(
         series,
         title=title,
         scales=_X_SCALE,
-        axes=element_axes(np.array([0.0, 1.0]), y_label),
+        axes=plot_axes(y_label),
         cursor=_CURSOR,
         padding=PADDING,
         aspect=1.5,
@@ -274,7 +292,6 @@ class Plots:
         )
         self._plan: tuple[Kick | None, tuple[str, FloatArray, FloatArray] | None] = (None, None)
         self._sim: tuple[object, Kick | None, Simulated | None] = (None, None, None)
-        self._bounds: tuple[float, ...] = ()
 
     def kick_leg(self) -> tuple[str, ...]:
         """The kick leg's joint names (``[legs]`` of ``platform.toml``, hip to ankle)."""
@@ -307,9 +324,11 @@ class Plots:
         sim = self.simulated()
         t = sim.t if sim is not None else traj.t
         n = len(t)
+        element = np.full(n, -1.0)  # -1: after the kick (the simulation's roll)
+        element[: len(traj.t)] = traj.element
         for axis, handle, lo in (("x", self.h.x, 0), ("y", self.h.y, 2)):
             a = 0 if axis == "x" else 1
-            data = [t, hold(traj.com[:, a], n), hold(traj.zmp[:, a], n)]
+            data = [t, element, hold(traj.com[:, a], n), hold(traj.zmp[:, a], n)]
             data += [hold(b[:, lo], n), hold(b[:, lo + 1], n)]
             if plan is not None:
                 data += [hold(plan[1][:, a], n), hold(plan[2][:, a], n)]
@@ -323,20 +342,10 @@ class Plots:
         q = hold(np.degrees(traj.q[:, index]), n)
         lower = np.degrees(s.robot.lower[index])
         upper = np.degrees(s.robot.upper[index])
-        self._set(self.h.joints, [t, *q.T], joint_series(names, False))
+        self._set(self.h.joints, [t, element, *q.T], joint_series(names, False))
         share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
         limits = [np.zeros(n), np.full(n, 100.0)]
-        self._set(self.h.ranges, [t, *share.T, *limits], joint_series(names, True))
-        bounds = tuple(round(float(v), 6) for v in traj.boundaries)
-        if bounds != self._bounds:  # new axes rebuild the charts: only when the elements moved
-            self._bounds = bounds
-            for handle, unit in (
-                (self.h.x, "m"),
-                (self.h.y, "m"),
-                (self.h.joints, "°"),
-                (self.h.ranges, "% of range"),
-            ):
-                handle.axes = element_axes(traj.boundaries, unit)
+        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, True))
 
     @staticmethod
     def _set(
