@@ -32,9 +32,11 @@ class SimOutcome:
     the unperturbed one (``shown`` None) or trial ``shown`` re-simulated (:func:`replay`).
 
     ``t`` (n,) s; ``qpos`` (n, nq) the robot's MuJoCo qpos (free joint first); ``ball`` (n, 3)
-    ball centre, m, world frame; ``recording`` the shown run's whole recording (for a video);
-    ``seed`` the trials' seed; ``shown_figures`` the figures of the run played back as it
-    was re-simulated (the same as its row's: a trial is deterministic in its seed and index).
+    ball centre, m, world frame; ``com`` (n, 3) the robot's centre of mass and ``zmp`` (n, 2)
+    its measured centre of pressure (NaN while no foot touches the ground), m, world frame (the
+    stance frame of the kick's start); ``recording`` the shown run's whole recording (for a
+    video); ``seed`` the trials' seed; ``shown_figures`` the figures of the run played back as
+    it was re-simulated (the same as its row's: a trial is deterministic in its seed and index).
     """
 
     figures: dict[str, Any]
@@ -47,6 +49,8 @@ class SimOutcome:
     seed: int = 0
     shown: int | None = None
     shown_figures: dict[str, Any] | None = None
+    com: np.ndarray | None = None
+    zmp: np.ndarray | None = None
 
     def summary(self) -> dict[str, Any]:
         return {"result": self.figures, "trials": self.trials}
@@ -128,13 +132,15 @@ def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None) -> None:
     """Make ``rec`` the run ``outcome`` plays back."""
     outcome.recording = rec
     if rec is None:
-        outcome.t = outcome.qpos = outcome.ball = None
+        outcome.t = outcome.qpos = outcome.ball = outcome.com = outcome.zmp = None
         return
     arrays = rec.arrays
     names = [str(n) for n in arrays["qpos_names"]]
     outcome.t = np.asarray(arrays["t"], dtype=float)
     outcome.qpos = robot_qpos(robot, np.asarray(arrays["qpos"]), names)
     outcome.ball = np.asarray(arrays["ball"], dtype=float)
+    outcome.com = np.asarray(arrays["com"], dtype=float)
+    outcome.zmp = np.asarray(arrays["zmp"], dtype=float)
 
 
 def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
