@@ -1,6 +1,7 @@
 """The Live tab in Chromium: the W key drives the robot forward in the server's simulation;
 a click on the ground places the ball; a walk-kick file picked from the library is aligned to
-the ball (the robot walks there) and kicked, its result shown as the ball comes to rest.
+the ball (the robot walks there) and kicked, its result shown as the ball comes to rest; a
+stationary kick file picked there stops the walk, kicks and reports its result.
 """
 
 from __future__ import annotations
@@ -64,15 +65,22 @@ def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, 
         wait_for(click_moves_ball, "a click on the ground to place the ball", 120)
         ball = tab.live.sim.state().ball.copy()
         # the picker lists the library's walk-kick files of the robot
-        picker = page.get_by_label("Walk-kick", exact=True)
+        picker = page.get_by_label("Kick", exact=True)
         picker.click()
-        page.get_by_role("option", name="walk_front_left").click()
-        wait_for(lambda: tab.live.h.kick_file.value == "walk_front_left", "the kick picked")
-        assert set(tab.live.h.kick_file.options) >= {"walk_front_left", "walk_front_right"}
+        page.get_by_role("option", name="walk_front_left (walk-kick, front)").click()
+        wait_for(lambda: tab.live.h.kick_file.value.startswith("walk_front_left"), "the pick")
+        assert set(tab.live.h.kick_file.options) >= {
+            "walk_front_left (walk-kick, front)",
+            "walk_side_right (walk-kick, side)",
+            "front_right (stationary)",
+            "preview_front_right (preview)",
+        }
         page.get_by_role("button", name="Kick the ball").click(timeout=60000)
         wait_for(lambda: tab.live.sim.state().aligning == "walk_front_left", "the alignment")
-        text = page.get_by_text(re.compile(r"walk_front_left: ball rolled")).first
-        text.wait_for(timeout=240000)
+        wait_for(lambda: tab.live.results, "the kick's result", 300)
+        assert "walk_front_left (walk_kick): ball rolled" in tab.live.results[0], tab.live.results
+        text = page.get_by_text(re.compile(r"walk_front_left \(walk_kick\): ball rolled")).first
+        text.wait_for(timeout=60000)
         metres = float(re.search(r"([0-9.]+) m", text.inner_text()).group(1))  # type: ignore[union-attr]
         assert "aligned after" in text.inner_text()
         k = tab.live.sim.kick_outcome
@@ -87,6 +95,37 @@ def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, 
         assert len(t) > 20 and t[-1] - t[0] > 2.0 and np.all(np.diff(t) > 0)
         assert np.isfinite(com_x).all() and np.abs(com_x).max() < 0.1
         assert np.isfinite(zmp_x).all() and np.mean((lo_x <= zmp_x) & (zmp_x <= hi_x)) > 0.8
+    finally:
+        page.get_by_role("button", name="Pause live").click()
+        wait_for(lambda: not tab.live.running.is_set(), "pause")
+
+
+def test_a_stationary_kick_from_the_live_tab_shows_its_result(designer: Any, page: Any) -> None:
+    """The ball placed (server side: the click is the test above), the stationary front_right
+    picked and kicked from the page: the walk stops, kicks, walks on; the result's line."""
+    tab = go_live(designer, page)
+    try:
+        with tab.lock:
+            tab.live.place_ball((0.2, -0.03))
+        picker = page.get_by_label("Kick", exact=True)
+        picker.click()
+        page.get_by_role("option", name="front_right (stationary)").click()
+        wait_for(lambda: tab.live.h.kick_file.value == "front_right (stationary)", "the pick")
+        page.get_by_role("button", name="Kick the ball").click(timeout=60000)
+        wait_for(lambda: tab.live.sim.request is not None, "the kick request", 60)
+        wait_for(lambda: tab.live.results, "the kick's result", 300)
+        assert "front_right (stationary): ball rolled" in tab.live.results[0], tab.live.results
+        text = page.get_by_text(re.compile(r"front_right \(stationary\): ball rolled")).first
+        text.wait_for(timeout=60000)
+        line = text.inner_text()
+        metres = float(re.search(r"([0-9.]+) m", line).group(1))  # type: ignore[union-attr]
+        assert "aligned after" in line and "met the ball" in line and "walking again" in line
+        k = tab.live.sim.kick_outcome
+        assert k is not None and k.done and k.kick == "front_right" and not k.failed
+        assert k.type == "stationary" and not tab.live.sim.fell
+        assert k.distance_m > 1.0 and abs(k.direction_deg) < 15.0
+        assert metres == round(k.distance_m, 2)
+        assert k.start_time_s is not None and k.start_time_s > 2.0
     finally:
         page.get_by_role("button", name="Pause live").click()
         wait_for(lambda: not tab.live.running.is_set(), "pause")

@@ -1,5 +1,5 @@
-"""designer.sim.live: the walk stepped live (commands move the torso, a walk-kick moves the
-ball, bad commands are refused by name)."""
+"""designer.sim.live: the walk stepped live (commands move the torso, every kick type of the
+library moves the ball with play's controllers, bad commands are refused by name)."""
 
 from __future__ import annotations
 
@@ -138,13 +138,76 @@ def test_a_library_side_walk_kick_kicks_across_the_line_to_the_ball(live: LiveWa
 
 def test_a_live_kick_refuses_what_it_cannot_play(live: LiveWalk) -> None:
     live.reset()
-    with pytest.raises(LiveKickError, match="front_right: type 'stationary'"):
-        live.kick(load_kick(KICKS / "darwin_op" / "front_right.json"))
+    bare = load_kick(KICKS / "darwin_op" / "walk_front_right.json").model_copy(
+        update={"walk": None}
+    )
+    with pytest.raises(LiveKickError, match="without its step sequence"):
+        live.kick(bare)
     with pytest.raises(LiveKickError, match="op3 kick"):
         live.kick(load_kick(KICKS / "op3" / "walk_front_right.json"))
     live.place_ball((5.0, 0.0))
     with pytest.raises(LiveKickError, match=r"the ball lies 5\.0 m .* within 3 m"):
         live.kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"))
+
+
+def test_a_stationary_kick_stops_the_walk_kicks_and_walks_on(live: LiveWalk) -> None:
+    """A stationary file from the Live tab: play's StationaryApproach on the live walk (the walk
+    stops, settles, the stationary kick, the walk starts again at the command)."""
+    live.reset()
+    live.set_command(0.05, 0.0, 0.0)
+    kick = load_kick(KICKS / "darwin_op" / "front_right.json")
+    live.place_ball((0.2, -0.03))
+    live.kick(kick)
+    live.step(0.25)
+    assert live.state().aligning == "front_right" and live.state().phase == "aligning"
+    with pytest.raises(LiveKickError, match="front_left refused: front_right is under way"):
+        live.kick(load_kick(KICKS / "darwin_op" / "front_left.json"))
+    stood = False
+    for _ in range(160):
+        live.step(0.25)
+        r = live.request
+        if r is not None and r.walking_t is None and r.aligned and not live.walk.active:
+            stood = True  # the walk stopped for the kick
+        if live.kick_outcome is not None and live.kick_outcome.done:
+            break
+    k = live.kick_outcome
+    assert stood and k is not None and k.done and not k.failed and not live.fell
+    assert k.kick == "front_right" and k.type == "stationary"
+    assert k.distance_m > 1.0 and abs(k.direction_deg) < 15.0
+    assert k.start[:2] == pytest.approx((0.2, -0.03), abs=0.005)
+    # play's times: the stop, settle, the move to the kick's stance and the swing come first
+    assert k.start_time_s is not None and k.start_time_s > 2.0
+    assert k.total_time_s is not None and k.total_time_s > k.start_time_s
+    # then the walk went on at the command
+    assert live.walk.active and live.state().phase == ""
+    x0 = live.state().torso[0]
+    for _ in range(8):
+        live.step(0.25)
+    assert live.state().torso[0] - x0 > 0.02 and not live.fell
+
+
+def test_a_preview_kick_kicks_inside_the_walk(live: LiveWalk) -> None:
+    """A preview file from the Live tab: play's PreviewApproach on the live walk's hybrid
+    controller (walk, preview kick, walk, without stopping)."""
+    live.reset()
+    kick = load_kick(KICKS / "darwin_op" / "preview_front_right.json")
+    live.place_ball((0.3, 0.0))
+    live.kick(kick)
+    walked = True
+    for _ in range(120):
+        live.step(0.25)
+        r = live.request
+        if r is not None and r.aligned and r.walking_t is None:
+            walked = walked and live.hybrid.active
+        if live.kick_outcome is not None and live.kick_outcome.done:
+            break
+    k = live.kick_outcome
+    assert k is not None and k.done and not k.failed and not live.fell
+    assert k.kick == "preview_front_right" and k.type == "preview"
+    assert walked and len(live.hybrid.plans) == 1  # the hybrid controller's preview kick
+    assert k.distance_m > 0.4 and abs(k.direction_deg) < 15.0
+    assert k.start_time_s is not None and k.start_time_s <= 1.0
+    assert k.total_time_s is not None and k.total_time_s <= 1.5
 
 
 def test_a_new_command_cancels_an_alignment_and_it_is_reported(live: LiveWalk) -> None:

@@ -115,6 +115,18 @@ class Approach(Protocol):
         """The planned torso pose (6,) now (walk frame), ``None`` before the first step."""
         ...
 
+    @property
+    def align_error(self) -> FloatArray | None:
+        """The latest alignment error (3,): the target seen from where the walk would put the
+        foot anyway (m, m, rad; ``None`` before the first :meth:`update`)."""
+        ...
+
+    @property
+    def hybrid(self) -> HybridController:
+        """The walk controller it drives (the hybrid controller: the walk, and the preview
+        kick's sub-controller); a caller that walks on after :attr:`walking_again` steps it."""
+        ...
+
     def start(self) -> None: ...
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None: ...
@@ -173,11 +185,14 @@ def _reach(robot: Robot, side: Side, axis: ArrayLike) -> float:
 class WalkKickApproach:
     """A ``walk_kick`` file: the walk with the online-aligned front or side walk-kick (paper IV)."""
 
-    def __init__(self, robot: Robot, kick: Kick, ball_radius: float) -> None:
+    def __init__(
+        self, robot: Robot, kick: Kick, ball_radius: float, hybrid: HybridController | None = None
+    ) -> None:
         from ..walkkick import front_walk_kick
 
         assert kick.walk is not None
-        self.walk = WalkController(robot)
+        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
+        self.walk = self.hybrid.walk
         spec = front_walk_kick(kick.walk)
         a = kick.walk.alignment
         toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
@@ -187,6 +202,7 @@ class WalkKickApproach:
         )  # fmt: skip
         self._direction = spec.ball_angle(kick.kick_foot)
         self._after = False
+        self._error: FloatArray | None = None
 
     @property
     def triggered(self) -> bool:
@@ -205,6 +221,10 @@ class WalkKickApproach:
         return self._direction  # 0 for a front walk-kick, sideways for a side walk-kick
 
     @property
+    def align_error(self) -> FloatArray | None:
+        return self._error
+
+    @property
     def planned_torso(self) -> FloatArray | None:
         p = self.walk.last_poses
         return None if p is None else p.torso[0]
@@ -217,7 +237,7 @@ class WalkKickApproach:
 
     def update(self, ball_xy: ArrayLike, direction: float) -> None:
         if not self.aligner.triggered:
-            self.aligner.update(ball_xy, direction)
+            self._error = self.aligner.update(ball_xy, direction).error
             if not self.aligner.triggered:
                 cap = np.asarray(APPROACH_SPEED, dtype=float)
                 self.walk.set_command(*np.clip(self.walk.command, -cap, cap))
@@ -225,20 +245,25 @@ class WalkKickApproach:
             self._after = True
 
     def step(self, sensors: Sensors) -> FloatArray:
-        return self.walk.step(sensors)
+        return self.hybrid.step(sensors)
 
 
 class PreviewApproach:
     """A ``preview`` file: the hybrid controller, its preview kick triggered on alignment."""
 
     def __init__(
-        self, robot: Robot, kick: Kick, ball_radius: float, tolerance: Tolerance | None = None
+        self,
+        robot: Robot,
+        kick: Kick,
+        ball_radius: float,
+        tolerance: Tolerance | None = None,
+        hybrid: HybridController | None = None,
     ) -> None:
         from ..preview_kick import ball_in_support, kick_support
 
         self.robot = robot
         self.kick = kick
-        self.hybrid = HybridController(robot)
+        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
         self.tolerance = tolerance or Tolerance()
         self.trajectory = generate(kick, robot, robot.control_rate)
         self.support: Side = kick_support(kick)
@@ -248,10 +273,15 @@ class PreviewApproach:
         puts the ball)."""
         self._triggered = False
         self._after = False
+        self._error: FloatArray | None = None
 
     @property
     def walk(self) -> WalkController:
         return self.hybrid.walk
+
+    @property
+    def align_error(self) -> FloatArray | None:
+        return self._error
 
     @property
     def triggered(self) -> bool:
@@ -306,7 +336,8 @@ class PreviewApproach:
         ):
             # this step lands the kick's support foot: the kick follows it, if aligned there
             landing = current.step.foot_end(self.support)
-            if self.tolerance.holds(pose_relative(target, landing)):
+            self._error = np.asarray(pose_relative(target, landing))
+            if self.tolerance.holds(self._error):
                 self.hybrid.preview_kick(self.kick, self.trajectory)
                 self._triggered = True
                 return
@@ -314,6 +345,7 @@ class PreviewApproach:
         base = left if kick_foot == "left" else right
         nominal = pose_global((0.0, sign * 2.0 * foot_y, 0.0), base)
         error = pose_relative(target, nominal)
+        self._error = np.asarray(error)
         walk.set_command(*approach_command(error, walk.spec.t_step_s))
         walk.start()
 
@@ -334,12 +366,14 @@ class StationaryApproach:
         plan: Plan | None = None,
         tolerance: Tolerance = STATIONARY_TOLERANCE,
         gap: float = STATIONARY_GAP_M,
+        hybrid: HybridController | None = None,
     ) -> None:
         from ..sim.world import strike_axis
 
         self.robot = robot
         self.kick = kick
-        self.walk = WalkController(robot)
+        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
+        self.walk = self.hybrid.walk
         self.plan = plan if plan is not None else prepare(robot, kick)
         self.kicker = StationaryKickController(robot)
         self.tolerance = tolerance
@@ -361,6 +395,7 @@ class StationaryApproach:
         self._ball: tuple[FloatArray, float] | None = None
         self.kick_started: float | None = None
         self.stops = 0
+        self._error: FloatArray | None = None
 
     @property
     def triggered(self) -> bool:
@@ -377,6 +412,10 @@ class StationaryApproach:
     @property
     def default_direction(self) -> float:
         return self.ball_from_foot[2]
+
+    @property
+    def align_error(self) -> FloatArray | None:
+        return self._error
 
     @property
     def planned_torso(self) -> FloatArray | None:
@@ -409,6 +448,7 @@ class StationaryApproach:
         target = self.foot_target(ball_xy, direction)
         left, right = predict_stop(walk)
         error = pose_relative(target, self._kick_foot(left, right))
+        self._error = np.asarray(error)
         if walk.active and self.tolerance.holds(error):
             walk.stop()
             self.stops += 1
@@ -451,7 +491,7 @@ class StationaryApproach:
         return q
 
     def _walk_step(self, sensors: Sensors) -> FloatArray:
-        return self.walk.step(sensors)
+        return self.hybrid.step(sensors)
 
     def step(self, sensors: Sensors) -> FloatArray:
         t = self._t
@@ -528,11 +568,29 @@ def _in_frame(pose: ArrayLike, frame: Pose2) -> FloatArray:
     return p
 
 
-def approach_for(robot: Robot, kick: Kick, ball_radius: float) -> Approach:
+def approach_for(
+    robot: Robot, kick: Kick, ball_radius: float, hybrid: HybridController | None = None
+) -> Approach:
     """The approach controller of ``kick``'s type (``walk_kick`` with its step sequence,
-    ``stationary`` or ``preview``)."""
+    ``stationary`` or ``preview``): the one construction ``play`` and the live walk share.
+    ``hybrid``: the walk to drive from where it is now (the live walk's); default a new one,
+    standing at the walk's stance (``play``)."""
     if kick.type == "stationary":
-        return StationaryApproach(robot, kick, ball_radius)
+        return StationaryApproach(robot, kick, ball_radius, hybrid=hybrid)
     if kick.type == "preview":
-        return PreviewApproach(robot, kick, ball_radius)
-    return WalkKickApproach(robot, kick, ball_radius)
+        return PreviewApproach(robot, kick, ball_radius, hybrid=hybrid)
+    return WalkKickApproach(robot, kick, ball_radius, hybrid=hybrid)
+
+
+def seen_ball(
+    ball_xy: ArrayLike, direction: float, actual_torso: ArrayLike, planned_torso: ArrayLike
+) -> FloatArray:
+    """The ball (x, y) and the kick direction (3,) as the controller sees them (walk frame,
+    m, m, rad): the ball at ``ball_xy`` (world, m) to be kicked toward ``direction`` (world,
+    rad), relative to the torso's actual planar pose ``actual_torso`` (x, y, yaw; world),
+    carried onto its planned pose ``planned_torso`` (6,: x, y, z, roll, pitch, yaw; walk
+    frame). Perfect perception, as ``play`` and the live walk feed :meth:`Approach.update`."""
+    b = np.asarray(ball_xy, dtype=float)
+    p = np.asarray(planned_torso, dtype=float)
+    rel = pose_relative((float(b[0]), float(b[1]), direction), _pose(actual_torso))
+    return np.asarray(pose_global(rel, (float(p[0]), float(p[1]), float(p[5]))))

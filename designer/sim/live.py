@@ -10,19 +10,23 @@ front walk-kick can change at any tick.
 Frames: the world frame is the walk's stance frame at :meth:`LiveWalk.reset` (origin on the
 ground between the feet, x forward, y left, z up); lengths m, angles rad, times s since reset.
 
-A kick (:meth:`LiveWalk.kick`) plays a walk-kick file of the robot's library (type
-``walk_kick``, format 2: its step sequence and alignment tolerances) at the ball where it lies,
-as ``kick-designer play`` does (:mod:`designer.sim.play`): the ball's position relative to the
-robot (the simulator's: perfect perception, carried into the walk's frame through the torso's
-actual against planned pose) feeds :class:`designer.walk.align.Aligner`, which commands the walk
-toward the alignment (correcting steps) and starts the kick inside the walk, at a step boundary,
-once the support step's target lies within the file's tolerances. The kick is aimed along the
-line from the robot to the ball at the request (it kicks the ball on, away from the robot). A
-request the robot cannot align within ``ALIGN_LIMIT_S`` is given up; a new velocity command
-cancels one not yet started (the same command again does not). After the kick the walk goes on
-at the last command. The kick's result (:class:`KickOutcome`) is the ball's travel from the
-kick's start until it has come to rest, with the alignment and start times as ``play`` measures
-them.
+A kick (:meth:`LiveWalk.kick`) plays any playable kick file of the robot's library at the ball
+where it lies, with the controller ``kick-designer play`` uses (:mod:`designer.sim.play`): the
+approach controller of the file's type (:func:`designer.controllers.approach.approach_for`,
+given the live walk's own controller to drive from where it walks now) — a ``walk_kick`` file
+(front or side) aligned online and kicked inside the walk; a ``stationary`` file: the walk
+stops, settles, the stationary kick controller plays the kick, the walk starts again; a
+``preview`` file: the hybrid controller's preview kick inside the walk. The ball's position
+relative to the robot is the simulator's (perfect perception, carried into the walk's frame by
+:func:`designer.controllers.approach.seen_ball`, as ``play``). The kick is aimed from the
+robot's torso to the ball at the request, turned by the kick's own direction (a front kick
+kicks the ball on, away from the robot; a side kick across that line, to the kick foot's side).
+A request the robot cannot align within ``ALIGN_LIMIT_S`` (plus the ball's distance at the
+approach's forward speed cap) is given up; a new velocity command
+cancels one not yet aligned (the same command again does not). Once the controller walks again
+after the kick, the walk goes on at the last command. The kick's result (:class:`KickOutcome`)
+is the ball's travel from the alignment until it has come to rest, with ``play``'s alignment,
+start and total times.
 :meth:`LiveWalk.kick_in_place` keeps the earlier behaviour (the ball put where the kick step
 meets it, :func:`designer.sim.walk_run.place_kick_ball`, as ``walk --kick`` does).
 """
@@ -30,23 +34,23 @@ meets it, :func:`designer.sim.walk_run.place_kick_ball`, as ``walk --kick`` does
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 from scipy.spatial import ConvexHull
 
+from ..controllers.approach import APPROACH_SPEED, Approach, approach_for, seen_ball
+from ..controllers.hybrid import HybridController
 from ..errors import KickDesignerError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
 from ..walk import WalkController
-from ..walk.align import Aligner, Tolerance
 from ..walk.controller import joint_targets
 from ..walk.errors import WalkCommandError
-from ..walk.se2 import pose_global, pose_relative
 from ..walk.step import Side
-from ..walkkick import front_walk_kick
+from .play import PlayError, check_play_kick
 from .run import FALL_TILT_DEG, check_timestep
 from .sensors import read_sensors
 from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
@@ -62,8 +66,12 @@ BALL_REST_SPEED_MPS = 0.02
 BALL_REST_HOLD_S = 0.3
 KICK_TIMEOUT_S = 15.0
 """A kick whose ball never moved or never stops is given up (and reported) after this time."""
+MISS_HOLD_S = 1.0
+"""A kick whose ball has not moved this long (s) after the robot walks again missed it."""
 ALIGN_LIMIT_S = 10.0
-"""A kick request not aligned within this much simulated time is given up (``play``'s limit)."""
+"""A kick request not aligned within this much simulated time (``play``'s limit), plus the
+time the ball's distance takes at the approach's forward speed cap
+(:data:`designer.controllers.approach.APPROACH_SPEED`), is given up."""
 MAX_BALL_DISTANCE_M = 3.0
 """A kick request needs the ball within this distance of the robot (``play``'s longest
 approach)."""
@@ -81,16 +89,26 @@ def has_walk(robot: Robot) -> bool:
     return all(getattr(w, n) is not None for n in names + deltas)
 
 
+def kick_kind(kick: Kick) -> str:
+    """What plays ``kick``, for a picker: ``stationary``, ``walk-kick, front`` / ``side``,
+    ``preview``."""
+    if kick.type == "walk_kick" and kick.walk is not None:
+        return f"walk-kick, {kick.walk.kind}"
+    return kick.type
+
+
 @dataclass(frozen=True)
 class KickOutcome:
-    """One live walk-kick: ``foot``; ``start`` the ball's centre (3,) m when the kick started
+    """One live kick: ``foot``; ``start`` the ball's centre (3,) m when the kick started
     (aligned) or where the kick step met it; ``end`` where it came to rest (3,) m;
     ``distance_m`` its straight-line travel; ``direction_deg`` its heading against the intended
     one (+ left); ``done`` the ball has come to rest (else still rolling, or given up:
-    ``timed_out``). An aligned kick (:meth:`LiveWalk.kick`) also has ``kick`` the file's name,
-    ``align_time_s`` request → aligned (the kick starts), ``start_time_s`` aligned → the foot
-    meets the ball (None if it never did), and ``failed`` why nothing was kicked ("" when it
-    was: not aligned in time, cancelled by a command, the robot fell)."""
+    ``timed_out``). A library kick (:meth:`LiveWalk.kick`) also has ``kick`` the file's name,
+    ``type`` its type, ``align_time_s`` request → aligned (the kick starts; a stationary kick:
+    its stop is commanded), and ``play``'s ``start_time_s`` aligned → the foot meets the ball
+    (None if it never did) and ``total_time_s`` aligned → walking again (None before), and
+    ``failed`` why nothing was kicked ("" when it was: not aligned in time, cancelled by a
+    command, the robot fell, the foot missed the ball)."""
 
     foot: Side
     start: tuple[float, float, float]
@@ -103,18 +121,33 @@ class KickOutcome:
     align_time_s: float | None = None
     start_time_s: float | None = None
     failed: str = ""
+    type: str = ""
+    total_time_s: float | None = None
 
 
 @dataclass
 class _Request:
-    """An aligned kick in progress (mutable: the live walk's own state)."""
+    """A library kick in progress (mutable: the live walk's own state): its approach
+    controller drives the walk until ``walking_t``; its ball is watched until it rests."""
 
     kick: Kick
-    aligner: Aligner
+    approach: Approach
     direction: float
     asked_t: float
+    limit_s: float
+    """Simulated seconds the alignment may take."""
+    attempts: int = 0
     align_t: float | None = None
     contact_t: float | None = None
+    walking_t: float | None = None
+    ball0: FloatArray | None = None
+    rest_since: float | None = None
+    moved: bool = False
+
+    @property
+    def aligned(self) -> bool:
+        """The approach has reached the alignment (the kick is under way)."""
+        return self.approach.triggered
 
 
 @dataclass(frozen=True)
@@ -126,9 +159,10 @@ class LiveState:
     centre of pressure (2,) (NaN when no foot bears weight); ``support`` the support polygon of
     the feet on the ground (k, 2) (empty when none); ``ball`` the ball's centre (3,);
     ``command`` (vx m/s, vy m/s, vyaw rad/s); ``walking``; ``kicking``; ``fell``; ``kick`` the
-    last kick's outcome (None before any); ``aligning`` the name of the walk-kick file being
+    last kick's outcome (None before any); ``aligning`` the name of the kick file being
     aligned to the ball ("" when none), ``align_error`` its latest alignment error (m, m, rad;
-    None when none)."""
+    None when none); ``phase`` where a library kick is ("" none, ``aligning``, ``kicking``,
+    ``rolling``: the robot walks again, the ball has not come to rest)."""
 
     t: float
     qpos: FloatArray
@@ -144,6 +178,7 @@ class LiveState:
     kick: KickOutcome | None
     aligning: str = ""
     align_error: tuple[float, float, float] | None = None
+    phase: str = ""
 
 
 def _ro(a: np.ndarray) -> FloatArray:
@@ -154,6 +189,10 @@ def _ro(a: np.ndarray) -> FloatArray:
 
 def _yaw(xmat: FloatArray) -> float:
     return math.atan2(float(xmat[3]), float(xmat[0]))
+
+
+def _xyz(a: FloatArray) -> tuple[float, float, float]:
+    return (float(a[0]), float(a[1]), float(a[2]))
 
 
 class LiveWalk:
@@ -186,12 +225,16 @@ class LiveWalk:
 
     # ------------------------------------------------------------------ control
 
+    @property
+    def walk(self) -> WalkController:
+        """The walk (the hybrid controller's)."""
+        return self.hybrid.walk
+
     def reset(self) -> None:
         """The robot standing at the walk's stance (settled), the ball parked behind it, the
         command zero, time 0."""
         self.data = mujoco.MjData(self.model)
-        self.walk = WalkController(self.robot)
-        self.walk.reset()
+        self.hybrid = HybridController(self.robot)
         poses = self.walk.poses()
         q0 = joint_targets(self.robot, poses, compensate=False)[0][0]
         self.servo = ServoBank(self.params, self.scene.index.act_of_joint, self.dt)
@@ -211,13 +254,17 @@ class LiveWalk:
         self._rest_since: float | None = None
         self._moved = False
         self._request: _Request | None = None
-        self._kicked: _Request | None = None
-        """The aligned kick whose ball is being watched (its request, until the ball rests)."""
-        self._align_error: tuple[float, float, float] | None = None
+
+    @property
+    def request(self) -> _Request | None:
+        """The library kick in progress (until its ball has come to rest), or ``None``."""
+        return self._request
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None:
         """Walk at (vx m/s forward, vy m/s left, vyaw rad/s); all zero stops the walk.
-        :class:`WalkCommandError` names a value that is not finite or beyond the [walk] limits."""
+        :class:`WalkCommandError` names a value that is not finite or beyond the [walk] limits.
+        While a library kick is aligned and played its controller walks; the command is taken
+        when it walks again. A new command cancels a kick not yet aligned."""
         lo, hi = self.limits
         units = ("m/s", "m/s", "rad/s")
         values = (float(vx), float(vy), float(vyaw))
@@ -229,10 +276,11 @@ class LiveWalk:
                 )
         changed = values != self.command
         self.command = values
-        if changed and self._request is not None and self._request.align_t is None:
+        r = self._request
+        if changed and r is not None and r.walking_t is None and not r.aligned:
             self._end_request("cancelled by a new command")
             self._resume_command()
-        elif self._request is None:  # while a kick is aligned or played, the kick walks
+        elif r is None or r.walking_t is not None:  # while a kick is aligned or played, it walks
             self._resume_command()
 
     def _resume_command(self) -> None:
@@ -258,21 +306,34 @@ class LiveWalk:
         return _ro(self.data.qpos[a : a + 3])
 
     def kick(self, kick: Kick) -> None:
-        """Kick the ball where it lies with the walk-kick file ``kick`` (type ``walk_kick``,
-        format 2, for this robot): walk to it, align within the file's tolerances, kick (see the
-        module's docstring). :class:`LiveKickError` for another file, a fallen robot, a kick
-        already under way or a ball farther than ``MAX_BALL_DISTANCE_M``."""
-        if not kick.is_walk_kick or kick.walk is None:
-            raise LiveKickError(
-                f"{kick.name}: type {kick.type!r}: the live walk kicks with walk-kick files "
-                "(type 'walk_kick', format kick-designer.kick/2)"
-            )
+        """Kick the ball where it lies with the library file ``kick`` (any type ``play`` plays:
+        ``stationary``, ``walk_kick`` with its step sequence, ``preview``; for this robot):
+        walk to it, align, kick with the file's controller, walk on (see the module's
+        docstring). :class:`LiveKickError` for another file, a fallen robot, a kick already
+        under way or a ball farther than ``MAX_BALL_DISTANCE_M``."""
         if kick.robot != self.robot.id:
             raise LiveKickError(f"{kick.name} is a {kick.robot} kick, not {self.robot.id}'s")
+        try:
+            check_play_kick(kick, self.robot)
+        except PlayError as e:
+            raise LiveKickError(str(e)) from None
         if self.fell:
             raise LiveKickError("the robot has fallen: Reset first")
-        if self._request is not None or self._kick_ball is not None or self.walk.kicking:
-            raise LiveKickError("a kick is under way: wait for its result")
+        r = self._request
+        if r is not None:
+            where = (
+                "being aligned"
+                if not r.aligned
+                else "being kicked"
+                if r.walking_t is None
+                else "rolling"
+            )
+            raise LiveKickError(
+                f"{kick.name} refused: {r.kick.name} is under way (its ball {where}): "
+                "wait for its result"
+            )
+        if self._kick_ball is not None or self._kick_foot is not None or self.walk.kicking:
+            raise LiveKickError(f"{kick.name} refused: a kick is under way: wait for its result")
         ix = self.scene.index
         torso = self.data.site_xpos[ix.torso_site, :2]
         ball = self.data.qpos[ix.ball_qpos : ix.ball_qpos + 2]
@@ -282,26 +343,24 @@ class LiveWalk:
                 f"the ball lies {gap:.1f} m from the robot: place it within "
                 f"{MAX_BALL_DISTANCE_M:g} m (click the ground)"
             )
-        spec = kick.walk
-        tol = Tolerance(spec.alignment.x, spec.alignment.y, spec.alignment.yaw)
-        toe = float(self.robot.foot_polygon(kick.kick_foot)[:, 0].max())
-        steps = front_walk_kick(spec)
-        aligner = Aligner(self.walk, kick.kick_foot, steps, toe, self.scene.ball_radius, tol)
-        # a front kick along the line from the robot to the ball, a side kick across it
+        approach = approach_for(self.robot, kick, self.scene.ball_radius, hybrid=self.hybrid)
+        # along the line from the robot to the ball, turned by the kick's own direction
         line = math.atan2(float(ball[1] - torso[1]), float(ball[0] - torso[0]))
-        direction = line + steps.ball_angle(kick.kick_foot)
-        self._request = _Request(kick, aligner, direction, self.t)
+        direction = line + approach.default_direction
+        limit = ALIGN_LIMIT_S + gap / APPROACH_SPEED[0]
+        self._request = _Request(kick, approach, direction, self.t, limit)
         self.kick_outcome = None
-        self.walk.start()
+        approach.start()
 
     def kick_in_place(self, foot: Side) -> None:
         """The controller's front walk-kick with ``foot`` at once, unaligned (starts the walk
         when standing); the ball is put where the kick step meets it (see the module's
         docstring)."""
+        if self._request is not None:
+            raise LiveKickError(f"{self._request.kick.name} is under way: wait for its result")
         self.walk.kick(foot)
         self._kick_foot = foot
         self._kick_ball = None
-        self._kicked = None
         self.kick_outcome = None
 
     # ------------------------------------------------------------------ stepping
@@ -316,48 +375,47 @@ class LiveWalk:
             self._tick()
         return ticks
 
-    def _align(self) -> None:
-        """One alignment check of the kick request (before the walk's tick, as ``play``)."""
-        r = self._request
-        assert r is not None
+    def _ball(self) -> FloatArray:
+        a = self.scene.index.ball_qpos
+        return self.data.qpos[a : a + 3]
+
+    def _drive(self, r: _Request) -> None:
+        """One tick of the library kick's approach controller, before the controller's step
+        (as ``play``): the ball seen, the alignment and walking-again times."""
         ix = self.scene.index
         data = self.data
-        if r.align_t is not None:
-            if not self.walk.kicking:  # the kick's last step played: walk on at the command
-                self._request = None
-                self._resume_command()
-            return
-        if self.t - r.asked_t > ALIGN_LIMIT_S:
-            self._end_request(f"not aligned within {ALIGN_LIMIT_S:g} s")
+        approach = r.approach
+        if not approach.triggered and self.t - r.asked_t > r.limit_s:
+            self._end_request(f"not aligned within {r.limit_s:.1f} s")
             self._resume_command()
             return
-        if self.walk.last_poses is None:
+        planned = approach.planned_torso
+        if planned is None:
             return
-        planned = self.walk.last_poses.torso[0]
         actual = (*data.site_xpos[ix.torso_site, :2], _yaw(data.xmat[ix.torso_body]))
-        bxy = data.qpos[ix.ball_qpos : ix.ball_qpos + 2]
-        rel = pose_relative((float(bxy[0]), float(bxy[1]), r.direction), actual)
-        seen = pose_global(rel, (planned[0], planned[1], planned[5]))
-        d = r.aligner.update(seen[:2], float(seen[2]))
-        self._align_error = (float(d.error[0]), float(d.error[1]), float(d.error[2]))
-        if d.triggered:
-            r.align_t = self.t
-            self._kicked = r
-            self._kick_foot = r.kick.kick_foot
-            self._kick_ball = _ro(data.qpos[ix.ball_qpos : ix.ball_qpos + 3])
-            self._kick_yaw = r.direction
-            self._kick_t = self.t
-            self._rest_since = None
-            self._moved = False
-            self._align_error = None
+        seen = seen_ball(self._ball()[:2], r.direction, actual, planned)
+        approach.update(seen[:2], float(seen[2]))
+        if approach.triggered and approach.attempts != r.attempts:
+            # aligned (again: a stationary kick that stood out of the tolerances re-aligns;
+            # its figures count from the alignment that started the kick, as play's)
+            r.attempts = approach.attempts
+            r.align_t, r.contact_t = self.t, None
+            r.ball0 = _ro(self._ball())
+            r.moved, r.rest_since = False, None
+        if approach.walking_again and r.align_t is not None:
+            r.walking_t = self.t
+            self._resume_command()
 
-    def _end_request(self, why: str) -> None:
-        """Give the kick request up (nothing kicked), reporting ``why``."""
+    def _end_request(self, why: str, kicked: bool = False) -> None:
+        """Give the kick request up, reporting ``why`` (nothing kicked, unless ``kicked``:
+        the ball's travel so far is reported)."""
         r = self._request
         assert r is not None
-        ix = self.scene.index
-        ball = self.data.qpos[ix.ball_qpos : ix.ball_qpos + 3]
-        at = (float(ball[0]), float(ball[1]), float(ball[2]))
+        self._request = None
+        if kicked and r.ball0 is not None:
+            self.kick_outcome = self._outcome(r, done=True, failed=why)
+            return
+        at = _xyz(self._ball())
         self.kick_outcome = KickOutcome(
             foot=r.kick.kick_foot,
             start=at,
@@ -367,15 +425,16 @@ class LiveWalk:
             done=True,
             kick=r.kick.name,
             failed=why,
+            type=r.kick.type,
         )
-        self._request = None
-        self._align_error = None
 
     def _tick(self) -> None:
         ix = self.scene.index
         model, data = self.model, self.data
-        if self._request is not None:
-            self._align()
+        r = self._request
+        if r is not None and r.walking_t is None:
+            self._drive(r)
+            r = self._request
         elif self._kick_foot is not None and self._kick_ball is None:
             step = next((s for s in self.walk.queue.pending if s.via is not None), None)
             if step is not None and self.walk.last_poses is not None:
@@ -386,27 +445,88 @@ class LiveWalk:
                 self._kick_t = self.t
                 self._rest_since = None
                 self._moved = False
-        target = self.walk.step(read_sensors(ix, data, self.t))
+        sensors = read_sensors(ix, data, self.t)
+        if r is not None and r.walking_t is None:
+            target = r.approach.step(sensors)
+        else:
+            target = self.hybrid.step(sensors)
         rows = self.servo.ramp(target, self.nsub, self.dt)
-        watch = self._request is not None and self._request.align_t is not None
+        watch = r is not None and r.align_t is not None and r.contact_t is None
         for j in range(self.nsub):
             data.ctrl[:] = rows[j]
             mujoco.mj_step(model, data)
             if watch and data.ncon:
-                assert self._request is not None
+                assert r is not None
                 g = data.contact.geom[: data.ncon]
-                if self._request.contact_t is None and self._touch[g[:, 0], g[:, 1]].any():
-                    self._request.contact_t = self.t + (j + 1) * self.dt
+                if r.contact_t is None and self._touch[g[:, 0], g[:, 1]].any():
+                    r.contact_t = self.t + (j + 1) * self.dt
         self.t += self.ctrl_dt
         torso_z = float(data.site_xpos[ix.torso_site][2])
         if torso_z < self.robot.spec.fall_height_m or data.xmat[ix.torso_body][8] < math.cos(
             math.radians(FALL_TILT_DEG)
         ):
             self.fell = True
-            if self._request is not None and self._request.align_t is None:
-                self._end_request("the robot fell before the kick")
+            if r is not None:
+                if r.align_t is None:
+                    self._end_request("the robot fell before the kick")
+                elif r.walking_t is None:
+                    self._end_request("the robot fell during the kick", kicked=True)
+                else:
+                    self._end_request("the robot fell after the kick", kicked=True)
+                return
+        if r is not None and r.ball0 is not None:
+            self._watch_request(r)
         if self._kick_ball is not None:
             self._watch_ball()
+
+    def _outcome(self, r: _Request, done: bool, failed: str = "") -> KickOutcome:
+        """The library kick ``r``'s result now (its ball's travel since the alignment)."""
+        assert r.ball0 is not None and r.align_t is not None
+        pos = self._ball()
+        travel = pos[:2] - r.ball0[:2]
+        distance = float(math.hypot(*travel))
+        heading = math.atan2(float(travel[1]), float(travel[0])) - r.direction
+        direction = math.degrees((heading + math.pi) % (2 * math.pi) - math.pi)
+        return KickOutcome(
+            foot=r.kick.kick_foot,
+            start=_xyz(r.ball0),
+            end=_xyz(pos),
+            distance_m=distance,
+            direction_deg=direction if r.moved else 0.0,
+            done=done,
+            timed_out=False,
+            kick=r.kick.name,
+            align_time_s=r.align_t - r.asked_t,
+            start_time_s=None if r.contact_t is None else r.contact_t - r.align_t,
+            failed=failed,
+            type=r.kick.type,
+            total_time_s=None if r.walking_t is None else r.walking_t - r.align_t,
+        )
+
+    def _watch_request(self, r: _Request) -> None:
+        """The library kick's ball since the alignment: done once it has come to rest and the
+        robot walks again (a ball that never moved: missed)."""
+        assert r.ball0 is not None and r.align_t is not None
+        d = self.scene.index.ball_dof
+        speed = float(np.linalg.norm(self.data.qvel[d : d + 2]))
+        if float(math.hypot(*(self._ball()[:2] - r.ball0[:2]))) > 0.01:
+            r.moved = True
+        if r.moved and speed < BALL_REST_SPEED_MPS:
+            r.rest_since = self.t if r.rest_since is None else r.rest_since
+        else:
+            r.rest_since = None
+        rested = r.rest_since is not None and self.t - r.rest_since >= BALL_REST_HOLD_S
+        if r.walking_t is not None and rested:
+            self._request = None
+            self.kick_outcome = self._outcome(r, done=True)
+        elif r.walking_t is not None and not r.moved and self.t - r.walking_t >= MISS_HOLD_S:
+            why = "the foot missed the ball" if r.contact_t is None else "the ball barely moved"
+            self._end_request(why, kicked=True)
+        elif self.t - r.align_t > KICK_TIMEOUT_S:
+            self._request = None
+            self.kick_outcome = replace(self._outcome(r, done=True), timed_out=True)
+        else:
+            self.kick_outcome = self._outcome(r, done=False)
 
     def _watch_ball(self) -> None:
         assert self._kick_ball is not None and self._kick_foot is not None
@@ -427,27 +547,16 @@ class LiveWalk:
             self._rest_since = None
         done = self._rest_since is not None and self.t - self._rest_since >= BALL_REST_HOLD_S
         timed_out = not done and self.t - self._kick_t > KICK_TIMEOUT_S
-        r = self._kicked
         self.kick_outcome = KickOutcome(
             foot=self._kick_foot,
-            start=(float(self._kick_ball[0]), float(self._kick_ball[1]), float(self._kick_ball[2])),
-            end=(float(pos[0]), float(pos[1]), float(pos[2])),
+            start=_xyz(self._kick_ball),
+            end=_xyz(pos),
             distance_m=distance,
             direction_deg=direction if self._moved else 0.0,
             done=done or timed_out,
             timed_out=timed_out,
-            kick=r.kick.name if r is not None else "",
-            align_time_s=(
-                r.align_t - r.asked_t if r is not None and r.align_t is not None else None
-            ),
-            start_time_s=(
-                r.contact_t - r.align_t
-                if r is not None and r.align_t is not None and r.contact_t is not None
-                else None
-            ),
         )
         if done or timed_out:
-            self._kicked = None
             self._kick_ball = None
             self._kick_foot = None
 
@@ -479,6 +588,13 @@ class LiveWalk:
         torso = data.site_xpos[ix.torso_site]
         cop = self.meter.measure(self.model, data)[0]
         a = ix.ball_qpos
+        r = self._request
+        phase, err = "", None
+        if r is not None:
+            phase = "aligning" if not r.aligned else "kicking" if r.walking_t is None else "rolling"
+            e = r.approach.align_error
+            if phase == "aligning" and e is not None:
+                err = (float(e[0]), float(e[1]), float(e[2]))
         return LiveState(
             t=self.t,
             qpos=_ro(data.qpos),
@@ -489,15 +605,10 @@ class LiveWalk:
             ball=_ro(data.qpos[a : a + 3]),
             command=self.command,
             walking=bool(self.walk.active),
-            kicking=bool(
-                self.walk.kicking or self._kick_ball is not None or self._request is not None
-            ),
+            kicking=bool(self.walk.kicking or self._kick_ball is not None or r is not None),
             fell=self.fell,
             kick=self.kick_outcome,
-            aligning=(
-                self._request.kick.name
-                if self._request is not None and self._request.align_t is None
-                else ""
-            ),
-            align_error=self._align_error,
+            aligning=r.kick.name if r is not None and not r.aligned else "",
+            align_error=err,
+            phase=phase,
         )

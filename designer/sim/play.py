@@ -37,7 +37,6 @@ from ..limits import check_simulation
 from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets
-from ..walk.se2 import pose_global, pose_relative
 from .perturb import Perturbation
 from .run import (
     BALL_STOP_SPEED_MPS,
@@ -182,7 +181,7 @@ def play(
     kick, so the robot keeps facing ahead). ``timestep``: the physics step, s (default the
     scene's 1 ms; :func:`designer.sim.run.check_timestep`). Never raises for what the physics
     does."""
-    from ..controllers.approach import approach_for
+    from ..controllers.approach import approach_for, seen_ball
 
     check_play_kick(kick, robot)
     if not (math.isfinite(approach) and 0.0 <= approach <= 3.0):
@@ -247,10 +246,8 @@ def play(
         if walking_t is None and planned is not None:
             # the ball relative to the robot (torso site), carried into the walk's frame
             actual = (*data.site_xpos[ix.torso_site, :2], _yaw(data.xmat[ix.torso_body]))
-            bxy = data.qpos[a : a + 2]
-            rel = pose_relative((float(bxy[0]), float(bxy[1]), direction), actual)
-            seen_ball = pose_global(rel, (planned[0], planned[1], planned[5]))
-            controller.update(seen_ball[:2], float(seen_ball[2]))
+            seen = seen_ball(data.qpos[a : a + 2], direction, actual, planned)
+            controller.update(seen[:2], float(seen[2]))
             if controller.triggered and controller.attempts != attempts:
                 # alignment reached (again, when a stationary kick stood out of the tolerances
                 # and re-aligned: its figures count from the alignment that started the kick)

@@ -12,14 +12,18 @@ batch at ``FRAME_HZ``.
 Drive: the vx, vy, vyaw sliders (within the platform's [walk] limits) or the keys (the page's
 :data:`LIVE_KEYS_SCRIPT` clicks the W/A/S/D/Q/E/X buttons while the Live tab is shown: W/S
 forward/back, A/D left/right, Q/E turn left/right, each press a quarter of the limit; X stops).
-Clicking the ground places the ball there. The kick picker lists the robot's walk-kick files
-in the library (type ``walk_kick``, format 2: front and side, left and right, whatever the store
-holds; read again at each Start and robot change), and *Kick the ball* plays the one picked at
-the ball where it lies, as ``play`` does: the robot walks to it and aligns within the file's
-tolerances (:class:`designer.walk.align.Aligner`), then kicks inside the walk and walks on at
-the command (:meth:`designer.sim.live.LiveWalk.kick`). Each kick's result (ball distance and
-direction, alignment and start times, or why nothing was kicked) is listed as the ball comes to
-rest. The rolling plots show the last ``PLOT_SECONDS`` of the COM and the measured ZMP (centre
+Clicking the ground places the ball there. The kick picker lists every kick file of the robot in
+the library that ``play`` plays, with its type (``stationary``; ``walk-kick, front`` / ``side``:
+format 2 with its step sequence; ``preview``; left and right, whatever the store holds; read
+again at each Start and robot change), and *Kick the ball* plays the one picked at the ball
+where it lies with the approach controller ``play`` uses
+(:func:`designer.controllers.approach.approach_for`, :meth:`designer.sim.live.LiveWalk.kick`):
+the robot walks to the ball and aligns; a walk-kick kicks inside the walk, a stationary kick
+stops the walk, settles, kicks and walks on, a preview kick is the hybrid controller's; then the
+robot walks on at the command. Each kick's result (ball distance and direction, ``play``'s
+alignment, start and total times, or why nothing was kicked) is listed as the ball comes to
+rest; a request while a kick is under way is refused with a message. The rolling plots show
+the last ``PLOT_SECONDS`` of the COM and the measured ZMP (centre
 of pressure) against the support polygon's bounds, relative to the torso (x forward, y left, m),
 updated ``PLOT_HZ`` times a second. Only platforms with a walk (darwin_op, op3) can go live;
 others get a message.
@@ -40,7 +44,8 @@ from viser import uplot
 
 from designer.errors import KickDesignerError
 from designer.kickfile import Kick
-from designer.sim.live import LiveState, LiveWalk, has_walk
+from designer.sim.live import LiveState, LiveWalk, has_walk, kick_kind
+from designer.sim.play import check_play_kick
 
 from ..scene import POLYGON_SEGMENTS, closed_loop
 from ..store import StoreError
@@ -58,7 +63,7 @@ PLOT_SECONDS = 5.0
 """The rolling plots show this much of the latest simulated time, s."""
 PLOT_HZ = 4.0
 """Rolling plot updates a second (each sends the plotted window)."""
-NO_KICKS = "(no walk-kick files)"
+NO_KICKS = "(no playable kick files)"
 
 LIVE_KEYS_SCRIPT = """<script>(() => {
   const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
@@ -158,7 +163,7 @@ class LivePanel:
             vy=gui.add_slider("vy (m/s)", min=lo[1], max=hi[1], step=0.005, initial_value=0.0),
             vyaw=gui.add_slider("vyaw (rad/s)", min=lo[2], max=hi[2], step=0.01, initial_value=0.0),
             keys=gui.add_button_group("Keys", KEYS),
-            kick_file=gui.add_dropdown("Walk-kick", (NO_KICKS,), initial_value=NO_KICKS),
+            kick_file=gui.add_dropdown("Kick", (NO_KICKS,), initial_value=NO_KICKS),
             kick=gui.add_button("Kick the ball", icon=viser.Icon.BALL_FOOTBALL),
             readout=gui.add_markdown(""),
             kicks=gui.add_markdown(""),
@@ -176,6 +181,8 @@ class LivePanel:
         self._trace: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
         """(t, COM, ZMP, support bounds) per frame, torso frame (:func:`torso_frame`)."""
         self._last_plot = -math.inf
+        self._labels: dict[str, str] = {}
+        """The picker's labels (``name (type)``) → kick names."""
         self.refresh_kicks()
         self._show_status()
 
@@ -204,29 +211,32 @@ class LivePanel:
         self.h.status.content = text + (f"\n\n{extra}" if extra else "")
 
     def library_kicks(self) -> dict[str, Kick]:
-        """The robot's walk-kick files in the store (type ``walk_kick`` with a step sequence),
-        by name; files the store cannot read are left out."""
+        """The robot's kick files in the store that ``play`` plays (``stationary``,
+        ``walk_kick`` with its step sequence, ``preview``), by name; files the store cannot
+        read are left out."""
         store = self.tab.ctx.store
-        robot = self.tab.session.robot.id
+        robot = self.tab.session.robot
         out: dict[str, Kick] = {}
-        for name in store.names(robot):
+        for name in store.names(robot.id):
             try:
-                kick = store.get(robot, name).kick
+                kick = store.get(robot.id, name).kick
+                check_play_kick(kick, robot)
             except (StoreError, KickDesignerError):
                 continue
-            if kick.is_walk_kick:
-                out[name] = kick
+            out[name] = kick
         return out
 
     def refresh_kicks(self) -> None:
-        """The kick picker lists the library's walk-kick files for the robot (the one picked
-        kept when it is still there, else the first right-foot front kick, else the first)."""
-        names = tuple(self.library_kicks()) or (NO_KICKS,)
+        """The kick picker lists the library's playable kick files for the robot, each as
+        ``name (type)`` (the one picked kept when it is still there, else the first right-foot
+        front walk-kick, else the first)."""
+        self._labels = {kick_label(k): n for n, k in self.library_kicks().items()}
+        names = tuple(self._labels) or (NO_KICKS,)
         picked = self.h.kick_file.value
         if tuple(self.h.kick_file.options) != names:
             self.h.kick_file.options = names
         if picked not in names:
-            front = [n for n in names if "front" in n and "right" in n]
+            front = [n for n in names if n.startswith("walk_front_right")]
             picked = front[0] if front else names[0]
         self.h.kick_file.value = picked
 
@@ -356,31 +366,27 @@ class LivePanel:
                 self._set_command()
 
     def kick(self, name: str) -> None:
-        """Kick the ball where it lies with the library's walk-kick file ``name``: walk to it,
-        align, kick (the live walk must be running). Refusals are shown as messages."""
+        """Kick the ball where it lies with the library's kick file ``name`` (or its picker
+        label ``name (type)``): walk to it, align, kick with its controller (the live walk must
+        be running). Refusals are shown as messages."""
         if not self.running.is_set():
             self.tab.say("start the live walk first: the kick is played by the walk", error=True)
             return
+        name = self._labels.get(name, name)
         kicks = self.library_kicks()
         kick = kicks.get(name)
         if kick is None:
             self.refresh_kicks()
             self.tab.say(
-                f"{name!r} is not a walk-kick file of {self.tab.session.robot.id} in the library"
-                + (f" (it holds {', '.join(kicks)})" if kicks else " (it holds none)"),
+                f"{name!r} is not a playable kick file of {self.tab.session.robot.id} in the"
+                " library" + (f" (it holds {', '.join(kicks)})" if kicks else " (it holds none)"),
                 error=True,
             )
             return
         with self.lock:
             assert self.sim is not None
             self.sim.kick(kick)  # a LiveKickError is the tab's message (tab.guard)
-        self._show_status(
-            f"**{name}**: walking to the ball and aligning within its tolerances "
-            f"(±{kick.walk.alignment.x:g} m, ±{kick.walk.alignment.y:g} m, "
-            f"±{kick.walk.alignment.yaw:g}°), then kicking"
-            if kick.walk is not None
-            else name
-        )
+        self._show_status(f"**{name}** ({kick_kind(kick)}): {kick_plan(kick)}")
 
     def place_ball(self, xy: tuple[float, float]) -> None:
         """Put the live ball at ``xy`` (m, world frame)."""
@@ -473,7 +479,7 @@ class LivePanel:
                 f"COM ({s.com[0]:+.3f}, {s.com[1]:+.3f}, {s.com[2]:.3f}) m · ZMP {zmp}\n\n"
                 f"command vx {s.command[0]:+.3f} m/s, vy {s.command[1]:+.3f} m/s, vyaw"
                 f" {s.command[2]:+.2f} rad/s"
-                + (" · kicking" if s.kicking else "")
+                + (f" · {s.phase}" if s.phase else " · kicking" if s.kicking else "")
                 + (aligning_text(s) if s.aligning else "")
             )
             k = s.kick
@@ -529,11 +535,37 @@ def aligning_text(s: LiveState) -> str:
     return f"\n\naligning **{s.aligning}** to the ball{err}"
 
 
+def kick_label(kick: Kick) -> str:
+    """The picker's line for ``kick``: its name and what plays it."""
+    return f"{kick.name} ({kick_kind(kick)})"
+
+
+def kick_plan(kick: Kick) -> str:
+    """What the robot does for ``kick`` (the status line while it runs)."""
+    from designer.controllers.approach import STATIONARY_TOLERANCE as T
+
+    if kick.type == "stationary":
+        return (
+            f"walking to the ball, stopping within ±{T.x_m:g} m, ±{T.y_m:g} m, ±{T.yaw_deg:g}°"
+            " of the kick's place, settling, kicking, then walking on"
+        )
+    if kick.type == "preview":
+        return (
+            "walking to the ball; the preview kick inside the walk once the support step is aligned"
+        )
+    a = kick.walk.alignment if kick.walk is not None else None
+    tol = f" (±{a.x:g} m, ±{a.y:g} m, ±{a.yaw:g}°)" if a is not None else ""
+    return f"walking to the ball and aligning within its tolerances{tol}, then kicking in the walk"
+
+
 def kick_text(k: Any) -> str:
-    """One line of the kick list: the file (or foot), the ball's travel and direction, the
-    alignment and start times (s) — or why nothing was kicked."""
+    """One line of the kick list: the file (or foot) and its type, the ball's travel and
+    direction, the alignment, start and total times (s, ``play``'s) — or why nothing was
+    kicked."""
     what = k.kick or f"{k.foot} walk-kick"
-    if k.failed:
+    if k.type:
+        what += f" ({k.type})"
+    if k.failed and k.distance_m <= 0.01:
         return f"- {what}: **not kicked**: {k.failed}"
     how = "gave up (ball never came to rest)" if k.timed_out else "ball rolled"
     times = ""
@@ -541,4 +573,7 @@ def kick_text(k: Any) -> str:
         times = f" · aligned after {k.align_time_s:.2f} s"
         if k.start_time_s is not None:
             times += f", met the ball {k.start_time_s:.2f} s later"
-    return f"- {what}: {how} **{k.distance_m:.2f} m** at {k.direction_deg:+.1f}°{times}"
+        if k.total_time_s is not None:
+            times += f", walking again {k.total_time_s:.2f} s after the alignment"
+    tail = f" · {k.failed}" if k.failed else ""
+    return f"- {what}: {how} **{k.distance_m:.2f} m** at {k.direction_deg:+.1f}°{times}{tail}"
