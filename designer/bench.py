@@ -237,6 +237,38 @@ def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
     return {k: float(np.round(v, 4)) for k, v in out.items()}
 
 
+def bench_play_side(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
+    """``play`` figures for ``robot_id``'s shipped side walk-kick (right foot, the ball kicked
+    to the robot's right), beside :func:`bench_play`'s front kick: one nominal play from 0.5 m
+    at a 20° bearing as a multiple of real time (settle included), its ball distance (m),
+    direction against sideways (deg), start and total time (s)."""
+    from pathlib import Path
+
+    from .kickfile import load_kick
+    from .sim.play import play
+    from .sim.world import SETTLE_S
+
+    robot = load_robot(robot_id, robots)
+    kick = load_kick(
+        Path(__file__).resolve().parent.parent / "kicks" / robot_id / "walk_side_right.json"
+    )
+    t0 = time.perf_counter()
+    result = play(kick, robot, 0.5, 20.0)
+    wall = time.perf_counter() - t0
+
+    def num(x: float | None) -> float:
+        return x if x is not None else np.nan
+
+    out = {
+        "play_side_x_realtime": (result.sim_time_s + SETTLE_S) / wall,
+        "play_side_distance_m": num(result.distance_m),
+        "play_side_direction_deg": num(result.direction_deg),
+        "play_side_start_time_s": num(result.start_time_s),
+        "play_side_total_time_s": num(result.total_time_s),
+    }
+    return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
 def bench_compare(
     robot_id: str = "darwin_op", robots: str | None = None, trials: int = 2
 ) -> dict[str, float]:

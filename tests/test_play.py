@@ -56,16 +56,19 @@ def test_tolerances_are_the_authors() -> None:
     assert spec is not None and (spec.alignment.x, spec.alignment.y) == (0.02, 0.01)
 
 
-# a handful of the ±5 cm, ±20° grid (the report has all 27 placements)
+# a handful of the ±5 cm, ±20° grid (the report has all 27 placements), on both walking
+# platforms (op3 aligned at none of (-0.05, -0.05, 20), (-0.05, 0.05, ±20), (0, -0.05, 20)
+# before the gait-cycle sighting: its torso's sway made the sighting alternate by 2.5 cm)
 PLACEMENTS = [(0.0, 0.0, 0.0), (0.05, 0.05, -20.0), (-0.05, -0.05, 20.0), (0.05, -0.05, 20.0)]
 
 
+@pytest.mark.parametrize("robot_id", ["darwin_op", "op3"])
 @pytest.mark.parametrize(("dx", "dy", "dth"), PLACEMENTS)
 def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
-    dx: float, dy: float, dth: float
+    robot_id: str, dx: float, dy: float, dth: float
 ) -> None:
-    robot = load_robot("darwin_op")
-    kick = load_kick(WALK_RIGHT)
+    robot = load_robot(robot_id)
+    kick = load_kick(KICKS / robot_id / "walk_front_right.json")
     assert kick.walk is not None
     _, right = StepPlanner(robot.spec.walk).stance()
     toe = float(robot.foot_polygon("right")[:, 0].max())
@@ -76,6 +79,20 @@ def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
     r = play(kick, robot, ball_xy=(nominal[0] + dx, nominal[1] + dy), direction_deg=dth)
     assert not r.fell and r.kicked
     assert r.distance_m is not None and r.distance_m > 0.2
+    assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
+
+
+@pytest.mark.parametrize(("bearing", "floor"), [(20.0, 0.3), (-20.0, 0.1)])
+def test_op3_front_walk_kick_aligns_from_half_a_metre_at_20_degrees(
+    bearing: float, floor: float
+) -> None:
+    """The capped approach from 0.5 m at +20° never aligned op3 before (the sighting's sway,
+    the approach closing x before y and walking level with the ball). At -20° its foot meets
+    the ball late (op3 overshoots its planned steps forward): kicked, but shorter."""
+    robot = load_robot("op3")
+    r = play(load_kick(KICKS / "op3" / "walk_front_right.json"), robot, 0.5, bearing)
+    assert not r.fell and r.kicked and r.align_time_s is not None
+    assert r.distance_m is not None and r.distance_m > floor
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
 
 

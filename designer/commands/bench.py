@@ -18,6 +18,7 @@ OPTIONAL = (
     ("walk", "designer.bench", "bench_walk"),
     ("hybrid", "designer.bench", "bench_hybrid"),
     ("play", "designer.bench", "bench_play"),
+    ("play_side", "designer.bench", "bench_play_side"),
     ("compare", "designer.bench", "bench_compare"),
     ("push_grid", "designer.bench", "bench_push_grid"),
 )
@@ -28,7 +29,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--robot", default="darwin_op", help="platform to measure (default darwin_op)")
     p.add_argument(
         "--only",
-        choices=["core", "simulation", "web", "walk", "hybrid", "play", "compare", "push_grid"],
+        choices=[
+            "core",
+            "simulation",
+            "web",
+            "walk",
+            "hybrid",
+            "play",
+            "play_side",
+            "compare",
+            "push_grid",
+        ],
         help="run one section",
     )
 

@@ -8,8 +8,9 @@ joint targets (rad, ``robot.joint_names`` order). It walks toward the ball (corr
 tolerances (``triggered``, the paper's "alignment reached"), and reports ``walking_again`` once
 the robot walks after the ball again. Three kinds:
 
-- :class:`WalkKickApproach` (``walk_kick`` files): the front walk-kick inside the walk, aligned
-  online by :class:`designer.walk.align.Aligner` (paper IV).
+- :class:`WalkKickApproach` (``walk_kick`` files): the front or side walk-kick inside the walk,
+  aligned online by :class:`designer.walk.align.Aligner` (paper IV) on the ball's sighting
+  averaged over the last gait cycle (:class:`GaitAverage`).
 - :class:`StationaryApproach` (``stationary`` files), as the paper's authors' kick state
   (UPennalizers ``BasicKick.lua``: ``walk.stop()``, wait until the walk stands, play the kick
   from the walk's stance, return to the walk's stance, walk on): the walk is stopped where its
@@ -69,6 +70,30 @@ APPROACH_SPEED = (0.12, 0.05, 0.6)
 """The fastest the approach walks (vx m/s, vy m/s, vyaw rad/s, each ±; within the platform's
 limits): the correcting steps toward a ball far away would otherwise walk and turn at the
 walk's top speeds at once, where a randomised robot falls on the way."""
+
+
+class GaitAverage:
+    """The ball's place and the kick direction as seen over the last gait cycle (two steps of
+    ``period`` s at ``dt`` s a tick): the mean of the walk-frame sightings (m, m; the direction,
+    rad, as a circular mean). The walk frame is fixed to the ground, so a ball at rest is seen in
+    one place but for the torso's sway against its plan (perfect perception through the torso
+    site): on op3 the torso sways ±1.2 cm sideways beyond the plan, so the sighting alternates
+    by 2.5 cm with the steps' parity, more than the 1 cm tolerance, and the kick step, always
+    judged at one parity, never aligned. A gait cycle's mean cancels the sway."""
+
+    def __init__(self, period: float, dt: float) -> None:
+        self.n = max(1, round(2.0 * period / dt))
+        self._xy: list[FloatArray] = []
+        self._dir: list[float] = []
+
+    def add(self, ball_xy: ArrayLike, direction: float) -> tuple[FloatArray, float]:
+        """Record one sighting; the mean over the cycle (or what it has seen so far)."""
+        self._xy.append(np.asarray(ball_xy, dtype=float)[:2].copy())
+        self._dir.append(float(direction))
+        del self._xy[: -self.n], self._dir[: -self.n]
+        mean = np.mean(self._xy, axis=0)
+        angle = math.atan2(sum(math.sin(a) for a in self._dir), sum(math.cos(a) for a in self._dir))
+        return mean, angle
 
 
 def approach_command(error: ArrayLike, period: float) -> FloatArray:
@@ -203,6 +228,7 @@ class WalkKickApproach:
         self._direction = spec.ball_angle(kick.kick_foot)
         self._after = False
         self._error: FloatArray | None = None
+        self.sighting = GaitAverage(self.walk.spec.t_step_s, self.walk.dt)
 
     @property
     def triggered(self) -> bool:
@@ -237,7 +263,8 @@ class WalkKickApproach:
 
     def update(self, ball_xy: ArrayLike, direction: float) -> None:
         if not self.aligner.triggered:
-            self._error = self.aligner.update(ball_xy, direction).error
+            ball, toward = self.sighting.add(ball_xy, direction)
+            self._error = self.aligner.update(ball, toward).error
             if not self.aligner.triggered:
                 cap = np.asarray(APPROACH_SPEED, dtype=float)
                 self.walk.set_command(*np.clip(self.walk.command, -cap, cap))

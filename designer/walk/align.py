@@ -54,6 +54,8 @@ SIDE_HOLD_Y_M`` (0.01 m). From there to twice it the hold-back grows to its full
 (a funnel: a step that crosses it does not make the aim jump)."""
 SIDE_TRIGGER_SPEED_MPS = 0.05
 """A side kick starts only when the walk's planned velocity is within this (m/s, planar)."""
+TRIGGER_TURN_RAD_S = 0.10
+"""A walk-kick starts only when the walk's planned turn rate is within this (rad/s)."""
 SIDE_NEAR_M = 0.10
 """A side kick's route (:func:`route_command`): within this distance (m) of the aim the robot
 turns to the target's heading; beyond twice it, it may walk turned toward the aim."""
@@ -171,6 +173,20 @@ def correcting_command(error: ArrayLike, period: float, gain: float = COMMAND_GA
     return np.asarray(error, dtype=float) * gain / (2.0 * period)
 
 
+def capped_command(
+    error: ArrayLike, period: float, speed: ArrayLike, gain: float = COMMAND_GAIN
+) -> FloatArray:
+    """:func:`correcting_command` within ``speed`` (the largest |vx|, |vy|, |vyaw|), its
+    planar part scaled down as a whole: the feet walk straight at the target (clipping each
+    axis would close the larger error first and walk level with a ball still beside the feet,
+    into it)."""
+    cap = np.abs(np.asarray(speed, dtype=float))
+    v = correcting_command(error, period, gain)
+    scale = max(1.0, *(abs(float(v[k])) / float(cap[k]) for k in (0, 1) if cap[k] > 0.0))
+    vyaw = min(max(float(v[2]), -float(cap[2])), float(cap[2]))
+    return np.array([float(v[0]) / scale, float(v[1]) / scale, vyaw])
+
+
 def route_command(
     error: ArrayLike,
     period: float,
@@ -282,6 +298,7 @@ class Aligner:
             and next_support == self.kick_foot
             and walk.active
             and (self.kick.kind != "side" or self.slow_enough())
+            and self.turning_slowly()
         ):
             walk.kick(
                 self.kick_foot,
@@ -294,9 +311,15 @@ class Aligner:
             aim = self.side_aim(self.route_error(d.target))
             walk.set_command(*route_command(aim, walk.spec.t_step_s, self.speed))
         else:
-            walk.set_command(*correcting_command(d.error, walk.spec.t_step_s))
+            walk.set_command(*capped_command(d.error, walk.spec.t_step_s, self.speed))
         walk.start()
         return d
+
+    def turning_slowly(self) -> bool:
+        """Whether the walk's planned turn rate (the last step's) lies within
+        :data:`TRIGGER_TURN_RAD_S`: a walk-kick started while still turning fast falls (darwin_op
+        from a ball 0.3 m to its right, turning at 0.23 rad/s)."""
+        return abs(float(self.walk.velocity[2])) <= TRIGGER_TURN_RAD_S + 1e-9
 
     def slow_enough(self) -> bool:
         """Whether the walk's planned velocity (the last step's) lies within
