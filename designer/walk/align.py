@@ -11,7 +11,9 @@ correcting steps come first: the walk is commanded toward the target
 (:func:`correcting_command`) and the check repeats at each step boundary. A side kick's
 correcting steps follow a route within the walk's (or the approach's) speed caps
 (:func:`route_command`, toward :meth:`Aligner.side_aim`: behind the target while beside the
-ball), and it starts only once the walk is slow (:data:`SIDE_TRIGGER_SPEED_MPS`).
+ball), and it starts only once the walk is slow (:data:`SIDE_TRIGGER_SPEED_MPS`). A front
+kick's correcting steps walk straight at the target within the caps (:func:`capped_command`).
+Either kick starts only while the walk turns slowly (:data:`TRIGGER_TURN_RAD_S`).
 
 All poses are planar ``(x, y, yaw)`` (m, m, rad) in the walk's frame
 (:mod:`designer.walk.se2`); the ball's position is given in the same frame.
