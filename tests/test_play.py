@@ -82,17 +82,14 @@ def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
 
 
-@pytest.mark.parametrize(("bearing", "floor"), [(20.0, 0.3), (-20.0, 0.1)])
-def test_op3_front_walk_kick_aligns_from_half_a_metre_at_20_degrees(
-    bearing: float, floor: float
-) -> None:
+@pytest.mark.parametrize("bearing", [20.0, -20.0])
+def test_op3_front_walk_kick_aligns_from_half_a_metre_at_20_degrees(bearing: float) -> None:
     """The capped approach from 0.5 m at +20° never aligned op3 before (the sighting's sway,
-    the approach closing x before y and walking level with the ball). At -20° its foot meets
-    the ball late (op3 overshoots its planned steps forward): kicked, but shorter."""
+    the approach closing x before y and walking level with the ball)."""
     robot = load_robot("op3")
     r = play(load_kick(KICKS / "op3" / "walk_front_right.json"), robot, 0.5, bearing)
     assert not r.fell and r.kicked and r.align_time_s is not None
-    assert r.distance_m is not None and r.distance_m > floor
+    assert r.distance_m is not None and r.distance_m > 0.3
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
 
 

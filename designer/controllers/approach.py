@@ -73,27 +73,38 @@ walk's top speeds at once, where a randomised robot falls on the way."""
 
 
 class GaitAverage:
-    """The ball's place and the kick direction as seen over the last gait cycle (two steps of
-    ``period`` s at ``dt`` s a tick): the mean of the walk-frame sightings (m, m; the direction,
-    rad, as a circular mean). The walk frame is fixed to the ground, so a ball at rest is seen in
-    one place but for the torso's sway against its plan (perfect perception through the torso
-    site): on op3 the torso sways ±1.2 cm sideways beyond the plan, so the sighting alternates
-    by 2.5 cm with the steps' parity, more than the 1 cm tolerance, and the kick step, always
-    judged at one parity, never aligned. A gait cycle's mean cancels the sway."""
+    """The ball's place and the kick direction as seen over the last gait cycles (two steps of
+    ``period`` s at ``dt`` s a tick each), walk frame (m, m; the direction rad). The walk frame
+    is fixed to the ground, so a ball at rest is seen in one place but for the torso's sway
+    against its plan (perfect perception through the torso site) and the walk's slow drift from
+    its plan (steps longer or shorter than planned). On op3 the torso sways ±1.2 cm sideways
+    beyond the plan, so the sighting alternates by 2.5 cm with the steps' parity, more than the
+    1 cm tolerance, and the kick step, always judged at one parity, never aligned. A cycle's mean
+    cancels the sway but lags the drift by half a cycle; the estimate is the last cycle's mean
+    carried on by half the change from the cycle before (no lag for a steady drift)."""
 
     def __init__(self, period: float, dt: float) -> None:
         self.n = max(1, round(2.0 * period / dt))
         self._xy: list[FloatArray] = []
         self._dir: list[float] = []
 
+    @staticmethod
+    def _mean(xy: list[FloatArray], angles: list[float]) -> tuple[FloatArray, float]:
+        a = math.atan2(sum(math.sin(x) for x in angles), sum(math.cos(x) for x in angles))
+        return np.mean(xy, axis=0), a
+
     def add(self, ball_xy: ArrayLike, direction: float) -> tuple[FloatArray, float]:
-        """Record one sighting; the mean over the cycle (or what it has seen so far)."""
+        """Record one sighting; the estimate (ball (2,), direction) from the cycles seen."""
         self._xy.append(np.asarray(ball_xy, dtype=float)[:2].copy())
         self._dir.append(float(direction))
-        del self._xy[: -self.n], self._dir[: -self.n]
-        mean = np.mean(self._xy, axis=0)
-        angle = math.atan2(sum(math.sin(a) for a in self._dir), sum(math.cos(a) for a in self._dir))
-        return mean, angle
+        n = self.n
+        del self._xy[: -2 * n], self._dir[: -2 * n]
+        if len(self._xy) < 2 * n:
+            return self._mean(self._xy[-n:], self._dir[-n:])
+        xy1, a1 = self._mean(self._xy[n:], self._dir[n:])
+        xy0, a0 = self._mean(self._xy[:n], self._dir[:n])
+        turn = (a1 - a0 + math.pi) % (2.0 * math.pi) - math.pi
+        return xy1 + 0.5 * (xy1 - xy0), a1 + 0.5 * turn
 
 
 def approach_command(error: ArrayLike, period: float) -> FloatArray:
