@@ -21,11 +21,15 @@ from .kickfile import BODIES, POSE_FIELDS, Kick, load_kick, parse_kick
 from .platform import Robot, load_robot
 from .playable import not_playable
 from .preview_validate import check_preview_balance, check_preview_motion
-from .trajectory import Trajectory, generate
+from .trajectory import Trajectory, base_configuration, generate
+from .zmp import multibody_zmp
 
 SUPPORT_TOLERANCE_M = 1e-6
 SUPPORT_TOLERANCE_DEG = 1e-4
 COM_WARNING_MARGIN_M = 0.005
+ZMP_TOLERANCE_M = 0.0
+"""The multibody ZMP may not leave the support polygon at all (m): outside it, the centre of
+pressure a flat foot needs lies beyond its edge, and the foot rolls."""
 GROUND_TOLERANCE_M = 1e-4
 
 
@@ -309,11 +313,14 @@ def support_margins(kick: Kick, robot: Robot, traj: Trajectory, points: FloatArr
 def check_balance(
     kick: Kick, robot: Robot, traj: Trajectory
 ) -> tuple[list[Problem], list[Problem], float, float]:
-    """COM over the support polygon (stationary kicks: an error), ZMP inside it (a warning)."""
+    """COM over the support polygon (stationary kicks: an error), the multibody ZMP inside it
+    (a warning, :func:`designer.zmp.multibody_zmp`: outside, the support foot would roll over
+    its edge)."""
     errors: list[Problem] = []
     warnings: list[Problem] = []
     com_margin = support_margins(kick, robot, traj, traj.com[:, :2])
-    zmp_margin = support_margins(kick, robot, traj, traj.zmp)
+    zmp = trajectory_zmp(robot, traj)
+    zmp_margin = support_margins(kick, robot, traj, zmp)
     need = robot.spec.com_margin_m
     for i, element in enumerate(kick.elements):
         sel = np.flatnonzero(traj.element == i)
@@ -341,17 +348,49 @@ def check_balance(
                 )
             )
         z = int(sel[np.argmin(zmp_margin[sel])])
-        if zmp_margin[z] < 0:
-            warnings.append(
-                Problem(
-                    _el(i, "duration"),
-                    f"ZMP {-zmp_margin[z]:.3f} m outside the support polygon ({where}, "
-                    f"{_t(traj, z)}): the motion is too fast to stay balanced",
-                    severity="warning",
-                    element=i,
-                )
-            )
+        if zmp_margin[z] < -ZMP_TOLERANCE_M:
+            warnings.append(_zmp_warning(kick, traj, i, z, float(-zmp_margin[z]), zmp[z]))
     return errors, warnings, float(com_margin.min()), float(zmp_margin.min())
+
+
+def trajectory_zmp(robot: Robot, traj: Trajectory) -> FloatArray:
+    """The multibody ZMP (n, 2), m, stance frame, of a generated kick (free flyer at the torso
+    poses): :func:`designer.zmp.multibody_zmp`."""
+    base = base_configuration(pose_to_transform(np.asarray(traj.torso)))
+    return multibody_zmp(robot, traj.t, robot.pin_configuration(base, np.asarray(traj.q)))
+
+
+def _zmp_warning(
+    kick: Kick, traj: Trajectory, i: int, s: int, outside: float, zmp: FloatArray
+) -> Problem:
+    """The ZMP warning for element ``i`` at its worst sample ``s`` (``outside`` m beyond the
+    polygon): where, how far, what moves it, and the duration that would bring it back in.
+
+    The ZMP's offset from the COM's ground projection, ``|p − c|``, grows with the horizontal
+    accelerations, which scale as 1/duration² for the same path: a duration ×√(|p − c| /
+    (|p − c| − outside)) brings it inside (a lower bound when the offset is not all the
+    element's own motion)."""
+    element = kick.elements[i]
+    offset = float(np.linalg.norm(zmp - traj.com[s, :2]))
+    sel = traj.element == i
+    acc = np.gradient(np.gradient(traj.com[:, :2], traj.t, axis=0), traj.t, axis=0)
+    peak_acc = float(np.linalg.norm(acc[sel], axis=1).max())
+    if offset > outside:
+        longer = element.duration * float(np.sqrt(offset / (offset - outside)))
+        fix = (
+            f"lengthen elements[{i}] from {element.duration:.3f} s to at least {longer:.3f} s, "
+            f"or move its bodies less (its COM accelerates at up to {peak_acc:.2f} m/s²)"
+        )
+    else:  # the COM itself is outside: no speed brings the ZMP in
+        fix = f"move the torso over the {element.support} support (the COM is outside too)"
+    return Problem(
+        _el(i, "duration"),
+        f"ZMP {outside * 1000:.1f} mm outside the support polygon ({element.support} support, "
+        f"{_t(traj, s)}; it is {offset * 1000:.1f} mm from the COM's ground point): the support "
+        f"foot would roll over its edge. {fix}",
+        severity="warning",
+        element=i,
+    )
 
 
 def _leg_geoms(model: mujoco.MjModel, first_joint: str) -> set[int]:

@@ -4,14 +4,29 @@ Cart-table (LIPM) ZMP of a centre-of-mass trajectory c(t)::
 
     p_xy = c_xy − c_z · c̈_xy / (c̈_z + g)
 
-with accelerations by second-order finite differences over the samples.
+with accelerations by second-order finite differences over the samples. It lumps the whole mass
+at the COM: a swing leg accelerating near the ground moves it as if that mass were at the COM's
+height, so during a kick's strike it overstates the ZMP's excursion (by 3–12 cm on the shipped
+kicks).
+
+Multibody ZMP (:func:`multibody_zmp`): the same moment balance with the rate of the centroidal
+angular momentum L_G (pinocchio, every body's own inertia and motion) added::
+
+    p_x = c_x − (c_z · ṗ_x + L̇_y) / (ṗ_z + m·g)
+    p_y = c_y − (c_z · ṗ_y − L̇_x) / (ṗ_z + m·g)
+
+(ṗ the rate of the linear momentum, N; L̇ N·m, about the COM, world axes). It is the point of
+the ground where the contact forces' horizontal moment vanishes: the centre of pressure a flat
+foot needs, which must lie inside the support polygon for the foot not to roll over its edge.
 """
 
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from .frames import FloatArray
+from .platform import Robot
 
 GRAVITY = 9.81  # m/s²
 
@@ -22,3 +37,33 @@ def cart_table_zmp(t: FloatArray, com: FloatArray) -> FloatArray:
         return com[:, :2].copy()
     acc = np.gradient(np.gradient(com, t, axis=0, edge_order=2), t, axis=0, edge_order=2)
     return com[:, :2] - com[:, 2:3] * acc[:, :2] / (acc[:, 2:3] + GRAVITY)
+
+
+def multibody_zmp(robot: Robot, t: FloatArray, configurations: FloatArray) -> FloatArray:
+    """Multibody ZMP (n, 2) on the ground, m, of pinocchio configurations (n, nq) of ``robot``
+    (free flyer in the stance frame, z up) sampled at ``t`` (n,) s; see the module docstring.
+
+    Velocities are finite differences on the configuration manifold (``pin.difference``) between
+    samples, the centroidal momentum (``pin.computeCentroidalMomentum``) is taken at each
+    interval's midpoint (``pin.interpolate``), and its rate at each sample is the difference of
+    the two neighbouring midpoints' (second order); the first and last samples take their
+    neighbour's rate. Fewer than three samples: the COM's ground projection."""
+    model = robot.pin_model
+    data = model.createData()
+    n = len(t)
+    com = np.array([pin.centerOfMass(model, data, qi, False) for qi in configurations])
+    if n < 3:
+        return com[:, :2].copy()
+    dt = np.diff(t)
+    momentum = np.empty((n - 1, 6))
+    for k in range(n - 1):
+        v = pin.difference(model, configurations[k], configurations[k + 1]) / dt[k]
+        mid = pin.interpolate(model, configurations[k], configurations[k + 1], 0.5)
+        momentum[k] = pin.computeCentroidalMomentum(model, data, mid, v).vector
+    rate = np.empty((n, 6))
+    rate[1:-1] = np.diff(momentum, axis=0) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
+    rate[0], rate[-1] = rate[1], rate[-2]
+    force_z = rate[:, 2] + robot.mass * GRAVITY
+    px = com[:, 0] - (com[:, 2] * rate[:, 0] + rate[:, 4]) / force_z
+    py = com[:, 1] - (com[:, 2] * rate[:, 1] - rate[:, 3]) / force_z
+    return np.stack([px, py], axis=1)

@@ -111,3 +111,39 @@ def test_coupled_joints_stay_equal_even_in_a_joint_swing():
     broken = check_coupling(robot, type(traj)(**{**traj.__dict__, "q": q}))
     assert broken and "share one motor" in broken[0].message
     assert broken[0].element == int(traj.element[100])
+
+
+STATIONARY = sorted(
+    p for p in KICKS.glob("*/*.json") if json.loads(p.read_text())["type"] == "stationary"
+)
+
+
+@pytest.mark.parametrize("path", STATIONARY, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_shipped_stationary_kicks_keep_the_zmp_on_the_support(path):
+    """The multibody ZMP (the centre of pressure the support foot needs) stays inside the support
+    polygon on every shipped stationary kick: no ZMP warning (the cart-table model's, which lumps
+    the swing leg at the COM's height, left it by 2-9 cm during the strike)."""
+    _, report = check_file(path)
+    assert report.ok, [p.format() for p in report.errors]
+    assert not [w for w in report.warnings if "ZMP" in w.message]
+    assert report.zmp_margin_min_m is not None and report.zmp_margin_min_m > 0.0
+
+
+def test_a_too_fast_element_gets_a_zmp_warning_saying_what_to_do(darwin, front_right):
+    elements = list(front_right.elements)
+    elements[0] = elements[0].model_copy(update={"duration": 0.3})  # the torso shift, was 0.6 s
+    fast = front_right.model_copy(update={"elements": elements})
+    report = validate_kick(fast, darwin)
+    warned = [w for w in report.warnings if "ZMP" in w.message]
+    assert len(warned) == 1, [w.format() for w in report.warnings]
+    w = warned[0]
+    assert w.path == "elements[0].duration" and w.element == 0
+    assert "mm outside the support polygon (double support, t=0." in w.message
+    assert "the support foot would roll over its edge" in w.message
+    assert "lengthen elements[0] from 0.300 s to at least" in w.message
+    assert "m/s²" in w.message
+    longer = float(w.message.split("to at least ")[1].split(" s")[0])
+    # the duration it names (a lower bound) with 10 % more brings the ZMP back in
+    elements[0] = elements[0].model_copy(update={"duration": longer * 1.1})
+    fixed = validate_kick(front_right.model_copy(update={"elements": elements}), darwin)
+    assert not [w for w in fixed.warnings if "ZMP" in w.message]

@@ -1,0 +1,66 @@
+"""The multibody ZMP (pinocchio's centroidal momentum) against pinocchio's RNEA base wrench."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from designer.frames import pose_to_transform
+from designer.kickfile import Kick
+from designer.platform import Robot
+from designer.trajectory import base_configuration, generate
+from designer.zmp import cart_table_zmp, multibody_zmp
+
+
+def _rnea_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    """ZMP from the free flyer's inverse-dynamics wrench (RNEA), interior samples only."""
+    model = robot.pin_model
+    data = model.createData()  # pinocchio's gravity: −9.81 m/s² along z
+    out = []
+    for k in range(1, len(t) - 1):
+        h0, h1 = t[k] - t[k - 1], t[k + 1] - t[k]
+        v0 = pin.difference(model, Q[k - 1], Q[k]) / h0
+        v1 = pin.difference(model, Q[k], Q[k + 1]) / h1
+        v = 0.5 * (v0 + v1)
+        a = (v1 - v0) / (0.5 * (h0 + h1))
+        tau = pin.rnea(model, data, Q[k], v, a)
+        base = pin.XYZQUATToSE3(Q[k][:7])  # (rnea leaves data.oMi as it was)
+        f = base.rotation @ tau[:3]
+        n = base.rotation @ tau[3:6] + np.cross(base.translation, f)
+        out.append((-n[1] / f[2], n[0] / f[2]))
+    return np.array(out)
+
+
+def test_multibody_zmp_matches_inverse_dynamics(front_right: Kick, darwin: Robot) -> None:
+    traj = generate(front_right, darwin, rate=400)
+    Q = darwin.pin_configuration(
+        base_configuration(pose_to_transform(np.asarray(traj.torso))), np.asarray(traj.q)
+    )
+    ours = multibody_zmp(darwin, traj.t, Q)[1:-1]
+    rnea = _rnea_zmp(darwin, traj.t, Q)
+    # two algorithms, two finite-difference stencils: the same point within 0.1 mm
+    assert np.abs(ours - rnea).max() < 1e-4
+
+
+def test_at_rest_the_zmp_is_below_the_com(darwin: Robot) -> None:
+    q = np.repeat(darwin.q_stance[None], 5, axis=0)
+    base = np.tile([0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 1.0], (5, 1))
+    Q = darwin.pin_configuration(base, q)
+    t = np.linspace(0.0, 0.04, 5)
+    zmp = multibody_zmp(darwin, t, Q)
+    data = darwin.pin_model.createData()
+    com = pin.centerOfMass(darwin.pin_model, data, Q[0], False)
+    np.testing.assert_allclose(zmp, np.tile(com[:2], (5, 1)), atol=1e-9)
+
+
+def test_the_strike_moves_the_cart_table_zmp_far_more(front_right: Kick, darwin: Robot) -> None:
+    """The cart-table model lumps the swinging leg at the COM's height: during the strike its
+    ZMP runs centimetres further from the COM than the multibody one."""
+    traj = generate(front_right, darwin)
+    Q = darwin.pin_configuration(
+        base_configuration(pose_to_transform(np.asarray(traj.torso))), np.asarray(traj.q)
+    )
+    strike = np.asarray(traj.element) == 4
+    mb = multibody_zmp(darwin, traj.t, Q)[strike] - traj.com[strike, :2]
+    ct = cart_table_zmp(traj.t, traj.com)[strike] - traj.com[strike, :2]
+    assert np.linalg.norm(ct, axis=1).max() > np.linalg.norm(mb, axis=1).max() + 0.02
