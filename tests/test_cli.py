@@ -145,8 +145,11 @@ def test_validate_usage_errors(tmp_path, capsys):
     assert "is a folder, not a kick file" in capsys.readouterr().err
 
 
-def test_validate_strict_says_what_failed_and_plurals(capsys):
-    path = str(KICKS / "darwin_op" / "front_right.json")  # valid, with one warning
+def test_validate_strict_says_what_failed_and_plurals(capsys, tmp_path):
+    data = json.loads((KICKS / "darwin_op" / "front_right.json").read_text())
+    data["elements"][0]["duration"] = 0.3  # a fast torso shift: valid, with one ZMP warning
+    path = str(tmp_path / "front_right.json")
+    Path(path).write_text(json.dumps(data))
     assert main(["validate", path]) == 0
     captured = capsys.readouterr()
     assert f"{path}: ok (1 warning)" in captured.out
