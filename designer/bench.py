@@ -290,3 +290,43 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
         "push_grid_runs_per_s": 2 * len(grid.pushes) / wall,
     }
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+def bench_retarget(robots: str | None = None) -> dict[str, float]:
+    """Retarget (scale, fit, validate: :func:`designer.retarget.retarget`) every shipped
+    stationary kick to every other platform, once each (the first of a pair solves its IK
+    afresh): per destination the wall time of its slowest pair (s), the total (s), and how
+    many pairs validate there."""
+    import json
+    from pathlib import Path
+
+    from .kickfile import load_kick
+    from .platform import list_robots
+    from .retarget import retarget
+
+    folder = Path(__file__).resolve().parent.parent / "kicks"
+    kicks = [
+        load_kick(p)
+        for p in sorted(folder.glob("*/*.json"))
+        if json.loads(p.read_text()).get("type") == "stationary"
+    ]
+    out: dict[str, float] = {}
+    pairs = valid = 0
+    total = 0.0
+    for dst_id in list_robots(robots):
+        dst = load_robot(dst_id, robots)
+        worst = 0.0
+        for kick in kicks:
+            if kick.robot == dst_id:
+                continue
+            src = load_robot(kick.robot, robots)
+            t0 = time.perf_counter()
+            result = retarget(kick, src, dst)
+            wall = time.perf_counter() - t0
+            worst, total = max(worst, wall), total + wall
+            pairs, valid = pairs + 1, valid + int(result.ok)
+        out[f"retarget_to_{dst_id}_max_s"] = worst
+    out["retarget_matrix_total_s"] = total
+    out["retarget_matrix_pairs"] = float(pairs)
+    out["retarget_matrix_valid"] = float(valid)
+    return {k: float(np.round(v, 4)) for k, v in out.items()}

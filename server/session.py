@@ -19,7 +19,7 @@ from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimit
 from designer.kickfile import BODIES, POSE_FIELDS, Element, Kick, kick_from_dict, parse_kick
 from designer.mirror import mirror_kick
 from designer.platform import Robot, load_robot
-from designer.retarget import retarget
+from designer.retarget import Retargeted, retarget
 from designer.trajectory import Trajectory, generate
 from designer.validate import (
     Report,
@@ -322,15 +322,18 @@ class EditorSession:
         """Mirror left/right in place (the name swaps left/right; Save as to keep both)."""
         self._replace(mirror_kick(self.kick))
 
-    def retarget(self, robot_id: str, scale_time: bool = False) -> Report:
-        """Copy the kick to another platform (scaled), then validate it there."""
+    def retarget(self, robot_id: str, scale_time: bool = False) -> Retargeted:
+        """Copy the kick to another platform: scaled, fitted within its limits and validated
+        there (:func:`designer.retarget.retarget`); what fitting changed is in
+        ``adjustments``, what it could not fix in ``unresolved`` (and the Check panel)."""
         check_name(robot_id, "robot")
         dst = load_robot(robot_id, self.robots_dir)
-        kick = retarget(self.kick, self.robot, dst, scale_time=scale_time)
-        self._replace(kick, robot=dst)
+        result = retarget(self.kick, self.robot, dst, scale_time=scale_time)
+        self._replace(result.kick, robot=dst)
         self.origin = None
         self.saved_kick = None
-        return self._report()
+        self._report()
+        return result
 
     def undo(self) -> bool:
         if not self._undo:

@@ -465,3 +465,18 @@ def test_server_paths_are_scrubbed(kicks_dir: Path) -> None:
     assert scrub("no endpoint GET /api/running: see /docs") == (
         "no endpoint GET /api/running: see /docs"
     )
+
+
+def test_retarget_lands_a_valid_kick_and_says_what_it_fitted(client: TestClient) -> None:
+    r = client.post("/api/retarget?to=op3", content=front_right_bytes())
+    assert r.status_code == 200, r.text
+    doc = r.json()
+    assert doc["kick"]["robot"] == "op3"
+    assert doc["report"]["valid"] and doc["unresolved"] == []
+    assert doc["adjustments"] and doc["adjustments"][0].startswith("elements[")
+    again = client.post("/api/validate", content=json.dumps(doc["kick"]).encode()).json()
+    assert again["valid"], again["errors"]
+    body = assert_error(
+        client.post("/api/retarget?to=terminator", content=front_right_bytes()), 404
+    )
+    assert "terminator" in body["detail"]

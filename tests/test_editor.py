@@ -204,10 +204,12 @@ def test_mirror_and_retarget(session: EditorSession) -> None:
     assert session.kick.name == "front_left"
     session.undo()
     assert session.kick.kick_foot == "right"
-    report = session.retarget("op3")
+    result = session.retarget("op3")
     assert session.robot.id == "op3"
     assert session.kick.robot == "op3"
-    assert report.to_json() == validate_kick(session.kick, session.robot).to_json()
+    assert result.kick == session.kick
+    assert result.report.to_json() == validate_kick(session.kick, session.robot).to_json()
+    assert result.report.ok and result.adjustments  # fitted to op3's reach and knee speed
     session.undo()
     assert session.robot.id == "darwin_op"
 

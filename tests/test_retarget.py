@@ -1,30 +1,56 @@
-"""Retargeting kicks between platforms: scaling, support kept, validated on the new robot."""
+"""Retargeting kicks between platforms: scaling, then fitting within the new robot's limits,
+validated there (every shipped stationary kick to every other platform)."""
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 import pytest
 
-from designer.kickfile import Kick, kick_from_dict
+from designer.kickfile import Kick, kick_from_dict, load_kick
 from designer.platform import Robot, list_robots, load_robot
-from designer.retarget import retarget, stance_width
+from designer.retarget import fit_kick, retarget, scale_kick, stance_width
 from designer.validate import check_support, validate_kick
 
+from .conftest import KICKS
+
 OTHERS = [r for r in list_robots() if r != "darwin_op"]
+NUMERIC = {r for r in list_robots() if load_robot(r).spec.legs.ik == "numeric"}
+
+
+def _stationary() -> list[Path]:
+    return sorted(
+        p for p in KICKS.glob("*/*.json") if json.loads(p.read_text())["type"] == "stationary"
+    )
+
+
+# every shipped stationary kick to every other platform; the left kicks are the right ones'
+# mirrors (tests/test_mirror.py), so to the numeric-IK platforms (seconds each) only the right
+# ones go
+MATRIX = [
+    (path, dst)
+    for path in _stationary()
+    for dst in list_robots()
+    if dst != path.parent.name and not (dst in NUMERIC and path.stem.endswith("_left"))
+]
 
 
 def test_same_robot_is_identity(front_right: Kick, darwin: Robot) -> None:
-    out = retarget(front_right, darwin, darwin)
+    out = scale_kick(front_right, darwin, darwin)
     for a, b in zip(out.elements, front_right.elements, strict=True):
         for body in ("left_foot", "torso", "right_foot"):
             assert a.pose(body).as_tuple() == pytest.approx(b.pose(body).as_tuple(), abs=1e-12)
+    fitted = retarget(front_right, darwin, darwin)
+    assert fitted.ok and fitted.adjustments == ()  # a valid kick is left as it is
+    assert fitted.kick.elements == front_right.elements
 
 
 @pytest.mark.parametrize("dst_id", OTHERS)
 def test_scaled_by_leg_length_and_width(front_right: Kick, darwin: Robot, dst_id: str) -> None:
     dst = load_robot(dst_id)
-    out = retarget(front_right, darwin, dst)
+    out = scale_kick(front_right, darwin, dst)
     assert out.robot == dst_id
     kick_from_dict(out.model_dump(mode="json"))  # still a valid kick file
     s = dst.leg_length / darwin.leg_length
@@ -42,13 +68,57 @@ def test_scaled_by_leg_length_and_width(front_right: Kick, darwin: Robot, dst_id
         assert a.torso.z - t_dst.z == pytest.approx((b.torso.z - t_src.z) * s)
     # the supporting feet stay put on the new robot: no support errors
     assert check_support(out, dst) == []
-    report = validate_kick(out, dst)
-    assert all(p.element is not None or p.path for p in report.errors)
 
 
 def test_scale_time_uses_froude(front_right: Kick, darwin: Robot) -> None:
     dst = load_robot(OTHERS[0]) if OTHERS else darwin
-    out = retarget(front_right, darwin, dst, scale_time=True, name="scaled")
+    out = scale_kick(front_right, darwin, dst, scale_time=True, name="scaled")
     s = dst.leg_length / darwin.leg_length
     assert out.name == "scaled"
     assert out.duration == pytest.approx(front_right.duration * math.sqrt(s))
+
+
+@pytest.mark.parametrize(
+    ("path", "dst_id"), MATRIX, ids=[f"{p.parent.name}/{p.stem}->{d}" for p, d in MATRIX]
+)
+def test_every_shipped_kick_retargets_to_a_valid_kick(path: Path, dst_id: str) -> None:
+    kick = load_kick(path)
+    src, dst = load_robot(kick.robot), load_robot(dst_id)
+    result = retarget(kick, src, dst)
+    assert result.kick.robot == dst_id
+    again = validate_kick(result.kick, dst)  # what validate says of the kick handed back
+    assert again.ok, [p.format() for p in again.errors]
+    assert result.report.to_json() == again.to_json()
+    assert result.unresolved == ()
+    kick_from_dict(result.kick.model_dump(mode="json"))  # a well-formed file
+    scaled = scale_kick(kick, src, dst)
+    if not validate_kick(scaled, dst).ok:  # it had to be fitted: each change is said
+        assert result.adjustments
+        assert all(a.startswith("elements[") for a in result.adjustments)
+        assert "Fitted to" in result.kick.description
+
+
+def test_darwin_to_nao_was_unreachable_and_is_fitted(front_right: Kick, darwin: Robot) -> None:
+    nao = load_robot("nao")
+    scaled = validate_kick(scale_kick(front_right, darwin, nao), nao)
+    assert sum("unreachable for nao" in p.message for p in scaled.errors) == 14
+    result = retarget(front_right, darwin, nao)
+    assert result.ok
+    # the swing keeps its strike: the kick foot still ends the joint swing ahead of the stance
+    strike = result.kick.elements[3].right_foot
+    assert strike.x - nao.stance_pose("right_foot").x > 0.02
+
+
+def test_what_cannot_be_fitted_is_explained_per_element(front_right: Kick, darwin: Robot) -> None:
+    nimbro = load_robot("nimbro_op2x")
+    scaled = scale_kick(front_right, darwin, nimbro)
+    result = fit_kick(scaled, nimbro, max_rounds=0)  # no rounds: its knees stay too fast
+    assert not result.ok
+    elements = [p.element for p in result.unresolved]
+    assert len(elements) == len(set(elements))  # one explanation per element
+    assert {p.element for p in result.report.errors} == set(elements)
+    for p in result.unresolved:
+        assert p.path == f"elements[{p.element}]"
+        assert p.message.startswith("cannot be fitted to nimbro_op2x: ")
+        assert "(tried: torso step" in p.message
+    assert any("no-load speed" in p.message for p in result.unresolved)

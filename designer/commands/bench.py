@@ -20,6 +20,7 @@ OPTIONAL = (
     ("play", "designer.bench", "bench_play"),
     ("compare", "designer.bench", "bench_compare"),
     ("push_grid", "designer.bench", "bench_push_grid"),
+    ("retarget", "designer.bench", "bench_retarget"),
 )
 
 
@@ -28,7 +29,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--robot", default="darwin_op", help="platform to measure (default darwin_op)")
     p.add_argument(
         "--only",
-        choices=["core", "simulation", "web", "walk", "hybrid", "play", "compare", "push_grid"],
+        choices=[
+            "core",
+            "simulation",
+            "web",
+            "walk",
+            "hybrid",
+            "play",
+            "compare",
+            "push_grid",
+            "retarget",
+        ],
         help="run one section",
     )
 

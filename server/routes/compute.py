@@ -1,5 +1,5 @@
-"""``/api/validate``, ``/api/generate``, ``/api/simulate``, ``/api/export``: the core's
-computations on a kick sent in the body. Each is one bounded job (:mod:`designer.limits`,
+"""``/api/validate``, ``/api/generate``, ``/api/simulate``, ``/api/export``, ``/api/retarget``:
+the core's computations on a kick sent in the body. Each is one bounded job (:mod:`designer.limits`,
 :class:`server.jobs.JobLimiter`) run off the event loop; a simulation stops starting trials once
 its client has gone. An export answers with the file as an attachment (a plain download)."""
 
@@ -14,6 +14,7 @@ from fastapi.responses import Response
 from designer.errors import CancelledError, KickFileError
 from designer.kickfile import Kick, parse_kick
 from designer.limits import check_samples
+from designer.retarget import retarget
 from designer.trajectory import generate
 from designer.validate import validate_kick
 
@@ -148,3 +149,35 @@ async def post_export(
 
     data, kick = await run_job(request, "export", work)
     return download(data, kick.robot, kick.name, format, units)
+
+
+@router.post(
+    "/retarget",
+    summary="Retarget a kick to another platform: scaled, fitted within its limits, validated",
+    openapi_extra={"requestBody": KICK_BODY},
+    responses=_RESPONSES,
+)
+async def post_retarget(
+    request: Request,
+    to: str = Query(description="the destination robot's id"),
+    scale_time: bool = Query(default=False, description="scale durations by √(leg ratio)"),
+) -> dict[str, Any]:
+    """The kick on ``to`` (``kick``), its validation there (``report``), what fitting changed
+    per element (``adjustments``) and, if it is still invalid, why per element
+    (``unresolved``). The same function as the editor's Retarget."""
+    state = get_state(request)
+    body = await request.body()
+
+    def work(_: threading.Event) -> dict[str, Any]:
+        kick = parse_body(body)
+        src = robot_or_error(state, kick.robot)
+        dst = robot_or_error(state, to)
+        result = retarget(kick, src, dst, scale_time=scale_time)
+        return {
+            "kick": result.kick.model_dump(mode="json"),
+            "report": report_json(result.report, state.scrub),
+            "adjustments": list(result.adjustments),
+            "unresolved": problems_json(list(result.unresolved), state.scrub),
+        }
+
+    return await run_job(request, "retarget", work)

@@ -256,13 +256,16 @@ class Files:
     def _retarget(self) -> None:
         tab = self.tab
         src = tab.session.robot.id
-        report = tab.session.retarget(self.h.retarget_to.value, self.h.retarget_time.value)
+        result = tab.session.retarget(self.h.retarget_to.value, self.h.retarget_time.value)
         tab.robot_changed()
-        n = len(report.errors)
+        n = len(result.report.errors)
+        fitted = len(result.adjustments)
         tab.say(
-            f"retargeted from {src} to {tab.session.robot.id}: "
+            f"retargeted from {src} to {tab.session.robot.id}"
+            + (f", {count(fitted, 'element')} fitted to its limits" if fitted else "")
+            + ": "
             + (f"{count(n, 'validation error')} there" if n else "valid there")
-            + ". Save as to keep it."
+            + ". Save as to keep it (the description lists what was fitted)."
         )
         self.refresh_kick_list()
         tab.refresh()
