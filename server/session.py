@@ -1,8 +1,14 @@
 """One editing session (one browser tab): its own copy of a kick, undo/redo, selection, preview.
 
 Pure logic with no web code, so it is tested without a browser. Every edit builds a new
-:class:`~designer.kickfile.Kick` through the core's own checks (:func:`kick_from_dict`), so a bad
-value is refused with the core's message naming the field, the value and the rule. The preview
+:class:`~designer.kickfile.Kick` through the core's own checks (:func:`kick_from_dict`), so a value
+that breaks the file format's rules (its type, range or units) is refused with the core's message
+naming the field, the value and the rule, and nothing changes. A well-formed value that the robot
+cannot play (an unreachable pose, a joint limit, a joint too fast, the COM off its support) is
+accepted, as it is in an uploaded file: the kick passes through an invalid state, and its
+validation errors are shown (Check panel, the element's fields marked) until an edit fixes them.
+Save writes an invalid kick too, as ``PUT /api/kicks/...`` does, and says how many validation
+errors it has; what plays a kick (Simulate, export) refuses it while it is invalid. The preview
 (:class:`Preview`) is the core's :func:`~designer.trajectory.generate` and
 :func:`~designer.validate.validate_kick`, the same calls the HTTP API makes; saving goes through
 the same :class:`~server.store.KickStore` and revision check.
@@ -23,7 +29,6 @@ from designer.retarget import Retargeted, retarget
 from designer.trajectory import Trajectory, generate
 from designer.validate import (
     Report,
-    check_reach,
     element_support_polygons,
     support_polygon,
     validate_kick,
@@ -183,14 +188,14 @@ class EditorSession:
         target = doc["elements"][element]
         parts = path.split(".")
         if len(parts) == 2 and parts[0] in BODIES and parts[1] in POSE_FIELDS:
-            target[parts[0]][parts[1]] = float(value)
+            target[parts[0]][parts[1]] = _number(value, f"elements[{element}].{path}")
         elif len(parts) == 1 and parts[0] in ("duration",):
-            target["duration"] = float(value)
+            target["duration"] = _number(value, f"elements[{element}].duration")
         elif len(parts) == 1 and parts[0] in ("support", "profile", "label"):
             target[parts[0]] = value
         else:
             raise EditError(f"elements[{element}].{path}: not an editable field")
-        self._apply_checked(self._rebuild(doc), element, coalesce)
+        self._replace(self._rebuild(doc), coalesce)
 
     def set_walk_field(self, path: str, value: Any, coalesce: Any = None) -> None:
         """Set ``walk.<path>`` of a walk-kick file's step sequence (``support_step.period``,
@@ -233,27 +238,22 @@ class EditorSession:
     def set_pose(
         self, element: int, body: str, pose: tuple[float, ...], coalesce: Any = None
     ) -> None:
-        """Set a whole 6D pose (m, degrees) of an element, refusing unreachable ones."""
+        """Set a whole 6D pose (m, degrees) of an element (an unreachable one is accepted and
+        reported by validation, as a typed value is)."""
         self._check_index(element)
         if body not in BODIES:
             raise EditError(f"{body!r} is not one of {', '.join(BODIES)}")
         doc = self.kick.model_dump(mode="python")
+        if len(pose) != len(POSE_FIELDS):
+            raise EditError(
+                f"elements[{element}].{body}: {len(pose)} values, a pose has "
+                f"{len(POSE_FIELDS)} ({', '.join(POSE_FIELDS)})"
+            )
         doc["elements"][element][body] = {
-            k: float(v) for k, v in zip(POSE_FIELDS, pose, strict=True)
+            k: _number(v, f"elements[{element}].{body}.{k}")
+            for k, v in zip(POSE_FIELDS, pose, strict=True)
         }
-        self._apply_checked(self._rebuild(doc), element, coalesce)
-
-    def _apply_checked(self, kick: Kick, element: int, coalesce: Any) -> None:
-        """Apply ``kick`` unless it makes element ``element`` unreachable (refused)."""
-        before = self.preview(validate=False).traj
-        traj = _generate(kick, self.robot, "refused")
-        sel = traj.element == element
-        was = before.element == element
-        if (~traj.reachable[sel]).any() and not (~before.reachable[was]).any():
-            problems = [p for p in check_reach(self.robot, traj) if p.element == element]
-            message = problems[0].format() if problems else f"elements[{element}]: unreachable"
-            raise EditError(f"refused: {message}", problems)
-        self._replace(kick, coalesce, traj=traj)
+        self._replace(self._rebuild(doc), coalesce)
 
     def _check_index(self, i: int) -> None:
         if not 0 <= i < len(self.kick.elements):
@@ -447,6 +447,23 @@ class EditorSession:
         except KickFileError as exc:
             raise EditError(f"history entry {entry} is unreadable", exc.problems) from None
         self._replace(kick.model_copy(update={"name": self.kick.name}))
+
+
+def _number(value: Any, path: str) -> float:
+    """``value`` as a float, or :class:`EditError` naming ``path``, the value and the rule (the
+    format's range checks follow in :func:`kick_from_dict`)."""
+    if isinstance(value, bool):
+        raise EditError(f"{path}: {value!r} is not a number")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise EditError(f"{path}: {short_repr(value)} is not a number") from None
+
+
+def short_repr(value: Any) -> str:
+    """``repr(value)``, at most 80 characters."""
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:

@@ -128,15 +128,6 @@ def test_pose_field_moves_ik_preview_and_gizmo(designer: Any, page: Any) -> None
     assert tab.view.gizmo("right_foot").position[0] != pytest.approx(before_gizmo[0])
 
 
-def test_unreachable_pose_is_refused_visibly(designer: Any, page: Any) -> None:
-    tab = open_editor(designer, page)
-    kick = tab.session.kick
-    set_number(page, "z (m)", 0.6)  # the left foot of element 0: far beyond the leg
-    page.get_by_text("refused").first.wait_for(timeout=30000)
-    assert tab.session.kick == kick
-    assert "unreachable" in tab.last_message
-
-
 def test_tabs_edit_their_own_copies(designer: Any, browser: Any, page: Any) -> None:
     a = open_editor(designer, page)
     other = browser.new_context(viewport={"width": 1400, "height": 1000})

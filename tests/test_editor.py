@@ -55,17 +55,39 @@ def test_bad_value_is_refused_with_the_core_message(session: EditorSession) -> N
     assert not session.can_undo
 
 
-def test_unreachable_pose_is_refused_not_applied(session: EditorSession) -> None:
+def test_unreachable_value_is_kept_with_the_errors_an_upload_gets(
+    session: EditorSession,
+) -> None:
+    """A well-formed value the robot cannot play is accepted (an undoable edit) and shown as
+    validation errors, exactly as the same kick uploaded is; values breaking the format's rules
+    are refused (test_bad_value_is_refused_with_the_core_message)."""
     kick = session.kick
+    session.set_field(3, "right_foot.z", 0.5)  # far beyond a 0.22 m leg
+    assert session.kick.elements[3].right_foot.z == 0.5
+    typed = session.preview().report
+    assert typed is not None and not typed.ok
+    reach = [p for p in typed.errors if "unreachable" in p.message]
+    assert reach and reach[0].path == "elements[3].right_foot" and reach[0].element == 3
+    edited = session.kick
+    uploaded = EditorSession.blank(session.robot)
+    up = uploaded.load_bytes(json.dumps(edited.model_dump(mode="json")).encode())
+    assert up.to_json() == typed.to_json()  # the same errors, the same paths
+    assert session.undo() and session.kick == kick
+    session.set_pose(3, "right_foot", (0.4, -0.04, 0.1, 0, 0, 0))  # a gizmo: the same rule
+    report = session.preview().report
+    assert report is not None and any(p.path == "elements[3].right_foot" for p in report.errors)
     with pytest.raises(EditError) as err:
-        session.set_field(3, "right_foot.z", 0.5)  # far beyond a 0.22 m leg
-    assert "refused" in err.value.message
-    assert "unreachable" in err.value.message
-    assert err.value.problems and err.value.problems[0].element == 3
-    assert session.kick is kick
-    with pytest.raises(EditError):
-        session.set_pose(3, "right_foot", (0.4, -0.04, 0.1, 0, 0, 0))
-    assert session.kick is kick
+        session.set_field(3, "right_foot.z", "high")
+    assert err.value.message == "elements[3].right_foot.z: 'high' is not a number"
+
+
+def test_save_writes_an_invalid_kick_as_the_api_does(
+    session: EditorSession, store: KickStore
+) -> None:
+    session.set_field(3, "right_foot.z", 0.5)
+    session.save(store, name="too_high")
+    stored = store.read("darwin_op", "too_high")
+    assert stored is not None and parse_kick(stored[0]).elements[3].right_foot.z == 0.5
 
 
 def test_validation_names_the_element(session: EditorSession) -> None:

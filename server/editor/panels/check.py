@@ -88,4 +88,5 @@ class Check:
                 else:
                     b.visible = False
             tab.kick_table.update(report.errors + report.warnings)
+            tab.element.mark(report.errors)
             tab.header.update(report)

@@ -1,5 +1,11 @@
 """The selected element's fields: label, support, duration, profile, and the 6D target pose of
-each body (left foot, torso, right foot; m and degrees, stance frame)."""
+each body (left foot, torso, right foot; m and degrees, stance frame).
+
+A value that breaks the file format's rules is refused (the field is put back, the message names
+the field, the value and the rule); a well-formed value the robot cannot play is kept, and the
+validation's errors on the selected element are shown here: the body's folder and the field are
+marked ``⚠`` (the field's hint holds the message) and the list below the fields says why, as
+they are for an uploaded file with the same problem (:mod:`server.session`)."""
 
 from __future__ import annotations
 
@@ -10,6 +16,7 @@ from typing import TYPE_CHECKING, Any, get_args
 
 import viser
 
+from designer.errors import Problem
 from designer.kickfile import BODIES, POSE_FIELDS, Profile
 
 from ...session import EditError
@@ -20,20 +27,35 @@ if TYPE_CHECKING:
 PROFILES: tuple[Profile, ...] = get_args(Profile)
 
 
+MARK = "⚠"
+"""Prefixed to the folder of a body, and to the hint of a field, that an error names."""
+
+
 @dataclass(frozen=True)
 class ElementHandles:
     folder: viser.GuiFolderHandle
     """Holds them all (hidden for a kick without elements: a walk-kick's step sequence)."""
     fields: dict[str, Any]
     """By path: ``label``, ``support``, ``duration``, ``profile``, ``<body>.<x|y|z|roll|...>``."""
+    bodies: dict[str, viser.GuiFolderHandle]
+    """Each body's pose folder."""
+    problems: viser.GuiMarkdownHandle
+    """The selected element's validation errors (empty when it has none)."""
+
+
+def _title(body: str) -> str:
+    return body.replace("_", " ").title()
 
 
 def _build(gui: viser.GuiApi) -> ElementHandles:
     with gui.add_folder("Selected element") as folder:
-        return ElementHandles(folder=folder, fields=_build_fields(gui))
+        bodies: dict[str, viser.GuiFolderHandle] = {}
+        fields = _build_fields(gui, bodies)
+        problems = gui.add_markdown("")
+        return ElementHandles(folder=folder, fields=fields, bodies=bodies, problems=problems)
 
 
-def _build_fields(gui: viser.GuiApi) -> dict[str, Any]:
+def _build_fields(gui: viser.GuiApi, bodies: dict[str, viser.GuiFolderHandle]) -> dict[str, Any]:
     fields: dict[str, Any] = {
         "label": gui.add_text("Label", initial_value=""),
         "support": gui.add_dropdown("Support", ("double", "left", "right"), initial_value="double"),
@@ -43,7 +65,7 @@ def _build_fields(gui: viser.GuiApi) -> dict[str, Any]:
         "profile": gui.add_dropdown("Profile", PROFILES, initial_value="smooth"),
     }
     for body in BODIES:
-        with gui.add_folder(body.replace("_", " ").title()):
+        with gui.add_folder(_title(body)) as bodies[body]:
             for f in POSE_FIELDS:
                 unit = "m" if f in "xyz" else "°"
                 step = 0.001 if f in "xyz" else 0.5
@@ -103,3 +125,43 @@ class ElementPanel:
             pose = e.pose(body)
             for name in POSE_FIELDS:
                 f[f"{body}.{name}"].value = getattr(pose, name)
+        report = s.preview(validate=False).report  # validated already: mark this element
+        if report is not None:
+            self.mark(report.errors)
+
+    def mark(self, errors: list[Problem]) -> None:
+        """Mark what the validation ``errors`` name in the selected element: the fields (their
+        hint), the bodies' folders and the list under the fields."""
+        s = self.tab.session
+        if not s.kick.elements:
+            return
+        prefix = f"elements[{s.selected}]"
+        mine = [p for p in errors if p.path == prefix or p.path.startswith(prefix + ".")]
+        hints: dict[str, list[str]] = {}
+        bodies: set[str] = set()
+        for p in mine:
+            rest = p.path[len(prefix) + 1 :]
+            body, _, name = rest.partition(".")
+            if body in BODIES:
+                bodies.add(body)
+                for f in (name,) if name in POSE_FIELDS else POSE_FIELDS:
+                    hints.setdefault(f"{body}.{f}", []).append(p.message)
+            elif rest in self.h.fields:
+                hints.setdefault(rest, []).append(p.message)
+        for path, handle in self.h.fields.items():
+            hint = f"{MARK} " + " | ".join(hints[path]) if path in hints else None
+            if handle.hint != hint:
+                handle.hint = hint
+        for body, folder in self.h.bodies.items():
+            label = f"{MARK} {_title(body)}" if body in bodies else _title(body)
+            if folder.label != label:
+                folder.label = label
+        lines = [f"- {MARK} `{p.path}`: {p.message}" for p in mine]
+        content = (
+            f"**{len(mine)} error{'s' if len(mine) != 1 else ''} in this element** (kept: the "
+            "kick is invalid until they are fixed):\n" + "\n".join(lines)
+            if mine
+            else ""
+        )
+        if self.h.problems.content != content:
+            self.h.problems.content = content
