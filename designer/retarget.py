@@ -185,15 +185,13 @@ def _swing_foot(element: Element) -> str | None:
     return None
 
 
-def _shrink(pose: Pose, stance: Pose, pos: float, ang: float, rise: float | None = None) -> Pose:
-    """``pose`` with its offsets from ``stance`` scaled: positions by ``pos``, angles by ``ang``;
-    with ``rise`` the z offset's positive part by ``rise`` instead."""
-    dz = pose.z - stance.z
-    z = stance.z + (min(dz, 0.0) + rise * max(dz, 0.0) if rise is not None else pos * dz)
+def _shrink(pose: Pose, stance: Pose, pos: float, ang: float) -> Pose:
+    """``pose`` with its offsets from ``stance`` scaled: positions by ``pos``, angles by
+    ``ang``."""
     return Pose(
         x=stance.x + pos * (pose.x - stance.x),
         y=stance.y + pos * (pose.y - stance.y),
-        z=z,
+        z=stance.z + pos * (pose.z - stance.z),
         roll=stance.roll + ang * (pose.roll - stance.roll),
         pitch=stance.pitch + ang * (pose.pitch - stance.pitch),
         yaw=stance.yaw + ang * (pose.yaw - stance.yaw),
