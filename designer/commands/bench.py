@@ -24,6 +24,7 @@ OPTIONAL = (
     ("play_side", "designer.bench", "bench_play_side"),
     ("compare", "designer.bench", "bench_compare"),
     ("push_grid", "designer.bench", "bench_push_grid"),
+    ("retarget", "designer.bench", "bench_retarget"),
 )
 ROBOT_ARGS = ("robot_id", "robots", "trials")
 
@@ -43,6 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             "play_side",
             "compare",
             "push_grid",
+            "retarget",
         ],
         help="run one section",
     )
