@@ -73,9 +73,14 @@ BOUNDARY_CLASS = "kd-element-boundary"
 """The CSS class of the boundary lines (and their element numbers) the page script draws."""
 
 PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
-  const timeline = () => document.evaluate(
-    "//label[normalize-space()='{TIME_LABEL}']/following::*[@role='slider'][1]",
-    document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+  let found = null;  // the time slider, looked up again only once it left the page
+  const timeline = () => {{
+    if (found && found.isConnected) return found;
+    found = document.evaluate(
+      "//label[normalize-space()='{TIME_LABEL}']/following::*[@role='slider'][1]",
+      document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+    return found;
+  }};
   const line = (chart, cls, css) => {{
     const el = document.createElement("div");
     el.className = cls;
