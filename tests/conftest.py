@@ -17,16 +17,22 @@ KICKS = ROOT / "kicks"
 ROBOT_IDS = list_robots()
 
 
-def wait_for(predicate: Callable[[], Any], what: str, timeout: float = 60.0) -> Any:
+def wait_for(
+    predicate: Callable[[], Any],
+    what: str,
+    timeout: float = 60.0,
+    state: Callable[[], str] | None = None,
+) -> Any:
     """Poll until ``predicate()`` is truthy (no timing assertion: the limit only ends a hang on
-    a loaded machine)."""
+    a loaded machine); on timeout the error says ``state()``, what was seen instead."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         value = predicate()
         if value:
             return value
         time.sleep(0.05)
-    raise AssertionError(f"timed out waiting for {what}")
+    seen = f" ({state()})" if state is not None else ""
+    raise AssertionError(f"timed out waiting for {what}{seen}")
 
 
 @pytest.fixture(scope="session")

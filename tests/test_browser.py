@@ -70,7 +70,16 @@ def open_editor(designer: Any, page: Any) -> Any:
     """Open a new editor tab and return its server-side :class:`EditorTab`."""
     before = set(designer.context.tabs)
     page.goto(designer.editor_url)
-    new = wait_for(lambda: set(designer.context.tabs) - before, "the editor tab to connect")
+    guard = designer.guard
+    new = wait_for(
+        lambda: set(designer.context.tabs) - before,
+        "the editor tab to connect",
+        timeout=PAGE_WAIT_MS / 1000,
+        state=lambda: (
+            f"{guard.open_tabs} websocket(s) open, {len(designer.context.tabs)} tab(s) built,"
+            f" last refusals {guard.refused[-3:]}"
+        ),
+    )
     tab = designer.context.tabs[next(iter(new))]
     # a hang guard, not a timing bar: with two tabs drawing the field in software WebGL on a
     # 2-core machine that also runs MuJoCo tests, a page can take over 30 s to appear
