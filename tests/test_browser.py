@@ -714,17 +714,31 @@ def test_plots_show_elements_the_whole_kick_leg_and_unclipped_labels(
     )
     # the element boundaries: dashed lines at each element's start (its number there) and at
     # the kick's end, within a sample and a pixel
-    lines = kick_plots(
-        page,
-        "Array.from(c.over.querySelectorAll('.kd-element-boundary'))"
-        ".map(l => [c.posToVal(parseFloat(l.style.left), 'x'), l.dataset.element || null])",
-    )
     n = len(tab.session.kick.elements)
-    for title, drawn_lines in zip(titles, lines, strict=True):
-        assert [x for x, _ in drawn_lines] == pytest.approx(traj.boundaries, abs=0.03), title
-        assert [e for _, e in drawn_lines] == [*(str(i) for i in range(n)), None], title
-    # no tick label (nor anything else) is cut by a plot's edge
-    assert kick_plots(page, EDGE_INK_JS) == [0] * 4, titles
+    numbers = [*(str(i) for i in range(n)), None]
+
+    def boundaries_drawn() -> bool:
+        # the page script draws them after the data has arrived: poll (a loaded machine lags)
+        lines = kick_plots(
+            page,
+            "Array.from(c.over.querySelectorAll('.kd-element-boundary'))"
+            ".map(l => [c.posToVal(parseFloat(l.style.left), 'x'), l.dataset.element || null])",
+        )
+        return len(lines) == 4 and all(
+            len(drawn) == len(traj.boundaries)
+            and np.allclose([x for x, _ in drawn], traj.boundaries, atol=0.03)
+            and [e for _, e in drawn] == numbers
+            for drawn in lines
+        )
+
+    wait_for(boundaries_drawn, "every plot's element boundaries at the elements' starts")
+    # no tick label (nor anything else) is cut by a plot's edge (polled: a redraw may be under
+    # way)
+    wait_for(
+        lambda: kick_plots(page, EDGE_INK_JS) == [0] * 4,
+        "no ink on the plots' edges",
+        state=lambda: f"edge ink {kick_plots(page, EDGE_INK_JS)} in {titles}",
+    )
 
 
 def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
