@@ -138,17 +138,22 @@ def test_pose_field_moves_ik_preview_and_gizmo(designer: Any, page: Any) -> None
     assert tab.view.gizmo("right_foot").position[0] != pytest.approx(before_gizmo[0])
 
 
-def test_tabs_edit_their_own_copies(designer: Any, browser: Any, page: Any) -> None:
-    a = open_editor(designer, page)
-    other = browser.new_context(viewport={"width": 1400, "height": 1000})
+def test_tabs_edit_their_own_copies(page: Any, tmp_path: Any) -> None:
+    """Two tabs of one browser on a designer of their own (no tab of another test counts
+    toward its tab limit): each edits its own copy."""
+    from server.app import start
+
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks")
     try:
-        b = open_editor(designer, other.new_page())
+        a = open_editor(d, page)
+        b = open_editor(d, page.context.new_page())
         set_number(page, "Duration (s)", 0.75)
         wait_for(lambda: a.session.kick.elements[0].duration == 0.75, "tab A's edit")
         assert b.session.kick.elements[0].duration != 0.75
         assert a.view is not b.view
     finally:
-        other.close()
+        d.stop()
 
 
 def test_landing_page_lists_kicks_and_opens_one(designer: Any, page: Any) -> None:
