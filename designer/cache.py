@@ -127,6 +127,8 @@ def freeze(value: T) -> T:
 
 
 def _freeze(value: Any, seen: set[int]) -> None:
+    if value is None or isinstance(value, str | float | int):
+        return
     if id(value) in seen:
         return
     seen.add(id(value))

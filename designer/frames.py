@@ -20,6 +20,26 @@ BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.intp]
 
 
+def _rotation_rows(rpy: FloatArray) -> FloatArray:
+    """The nine entries of ``Rz(yaw) Ry(pitch) Rx(roll)``, row-major, as (9, m) for angles
+    (m, 3), rad."""
+    c, s = np.cos(rpy.T), np.sin(rpy.T)  # (3, m): rows contiguous for the products below
+    cr, cp, cy = c
+    sr, sp, sy = s
+    cysp, sysp = cy * sp, sy * sp
+    out = np.empty((9, rpy.shape[0]))
+    out[0] = cy * cp
+    out[1] = cysp * sr - sy * cr
+    out[2] = cysp * cr + sy * sr
+    out[3] = sy * cp
+    out[4] = sysp * sr + cy * cr
+    out[5] = sysp * cr - cy * sr
+    np.negative(sp, out=out[6])
+    out[7] = cp * sr
+    out[8] = cp * cr
+    return out
+
+
 def rpy_to_matrix(rpy: ArrayLike) -> FloatArray:
     """Rotations ``Rz(yaw) Ry(pitch) Rx(roll)`` ``[..., 3, 3]`` from ``[..., (roll, pitch, yaw)]``,
     rad.
@@ -28,20 +48,8 @@ def rpy_to_matrix(rpy: ArrayLike) -> FloatArray:
     (scipy's ``Rotation.from_euler("ZYX", ...)`` gives the same matrices to 1e-15, through
     quaternions, at 20 times the cost: ``tests/test_frames.py`` compares them)."""
     rpy = np.asarray(rpy, dtype=float)
-    c, s = np.cos(rpy), np.sin(rpy)
-    cr, cp, cy = c[..., 0], c[..., 1], c[..., 2]
-    sr, sp, sy = s[..., 0], s[..., 1], s[..., 2]
-    R = np.empty((*rpy.shape[:-1], 3, 3))
-    R[..., 0, 0] = cy * cp
-    R[..., 0, 1] = cy * sp * sr - sy * cr
-    R[..., 0, 2] = cy * sp * cr + sy * sr
-    R[..., 1, 0] = sy * cp
-    R[..., 1, 1] = sy * sp * sr + cy * cr
-    R[..., 1, 2] = sy * sp * cr - cy * sr
-    R[..., 2, 0] = -sp
-    R[..., 2, 1] = cp * sr
-    R[..., 2, 2] = cp * cr
-    return R
+    rows = _rotation_rows(rpy.reshape(-1, 3))
+    return np.ascontiguousarray(rows.T).reshape(*rpy.shape[:-1], 3, 3)
 
 
 def matrix_to_rpy(R: ArrayLike) -> FloatArray:
@@ -55,12 +63,14 @@ def matrix_to_rpy(R: ArrayLike) -> FloatArray:
 def pose_to_transform(pose: ArrayLike) -> FloatArray:
     """Homogeneous transforms ``[..., 4, 4]`` from poses ``[..., (x, y, z, roll, pitch, yaw)]``."""
     pose = np.asarray(pose, dtype=float)
-    T = np.empty((*pose.shape[:-1], 4, 4))
-    T[..., :3, :3] = rpy_to_matrix(pose[..., 3:])
-    T[..., :3, 3] = pose[..., :3]
-    T[..., 3, :3] = 0.0
-    T[..., 3, 3] = 1.0
-    return T
+    flat = pose.reshape(-1, 6)
+    R = _rotation_rows(flat[:, 3:])
+    T = np.empty((16, flat.shape[0]))
+    T[[0, 1, 2, 4, 5, 6, 8, 9, 10]] = R
+    T[[3, 7, 11]] = flat[:, :3].T
+    T[12:15] = 0.0
+    T[15] = 1.0
+    return np.ascontiguousarray(T.T).reshape(*pose.shape[:-1], 4, 4)
 
 
 def transform_to_pose(T: ArrayLike) -> FloatArray:

@@ -139,42 +139,41 @@ class AnalyticLegIK:
         return {side: self.solve_leg(side, torso, soles[side]) for side in SIDES}
 
     def solve_leg(self, side: str, torso: FloatArray, sole: FloatArray) -> LegSolution:
+        """Joint angles (n, 6) of one leg, rad, for torso and sole transforms (n, 4, 4).
+
+        With r the hip point seen from the ankle in the foot frame, the knee closes the
+        triangle thigh–shank–|r|, the ankle roll and pitch point the leg at the hip, and the hip
+        takes the rest of the rotation ``Rtᵀ·Rf·Rx(−ankle_roll)·Ry(−knee−ankle_pitch)``, read as
+        ``Rz(yaw)·Rx(roll)·Ry(pitch)`` (only the five entries that angles need are formed)."""
         g = self.geometry[side]
         Rt, pt = torso[:, :3, :3], torso[:, :3, 3]
         Rf, pf = sole[:, :3, :3], sole[:, :3, 3]
-        hip = pt + Rt @ g.hip
-        ankle = pf - Rf @ g.ankle_to_sole
-        r = np.einsum("nji,nj->ni", Rf, hip - ankle)
-        needed = np.linalg.norm(r, axis=1)
+        r = np.einsum("nji,nj->ni", Rf, pt + Rt @ g.hip - pf + Rf @ g.ankle_to_sole)
+        needed = np.sqrt(np.einsum("ni,ni->n", r, r))
         A, B = g.thigh, g.shank
         reachable = (needed <= A + B + 1e-12) & (needed >= abs(A - B))
         C = np.clip(needed, abs(A - B) + 1e-12, A + B)
         knee = np.pi - np.arccos(np.clip((A * A + B * B - C * C) / (2 * A * B), -1.0, 1.0))
-        ankle_roll = np.arctan2(r[:, 1], r[:, 2])
-        alpha = np.arcsin(np.clip(A * np.sin(np.pi - knee) / C, -1.0, 1.0))
-        ankle_pitch = -np.arctan2(r[:, 0], np.sign(r[:, 2]) * np.hypot(r[:, 1], r[:, 2])) - alpha
-        R = np.einsum("nji,njk->nik", Rt, Rf) @ _rot_x(-ankle_roll) @ _rot_y(-knee - ankle_pitch)
-        yaw = np.arctan2(-R[:, 0, 1], R[:, 1, 1])
-        roll = np.arctan2(R[:, 2, 1], -R[:, 0, 1] * np.sin(yaw) + R[:, 1, 1] * np.cos(yaw))
-        pitch = np.arctan2(-R[:, 2, 0], R[:, 2, 2])
+        rx, ry, rz = r[:, 0], r[:, 1], r[:, 2]
+        ankle_roll = np.arctan2(ry, rz)
+        alpha = np.arcsin(np.clip(A * np.sin(knee) / C, -1.0, 1.0))
+        ankle_pitch = -np.arctan2(rx, np.sign(rz) * np.hypot(ry, rz)) - alpha
+        M = np.matmul(Rt.transpose(0, 2, 1), Rf)
+        ca, sa = np.cos(ankle_roll), -np.sin(ankle_roll)
+        b = -knee - ankle_pitch
+        cb, sb = np.cos(b), np.sin(b)
+        # R = M·Rx(a)·Ry(b), a = −ankle_roll: the entries R01, R11, R21, R20, R22
+        r01 = M[:, 0, 1] * ca + M[:, 0, 2] * sa
+        r11 = M[:, 1, 1] * ca + M[:, 1, 2] * sa
+        r21 = M[:, 2, 1] * ca + M[:, 2, 2] * sa
+        k2 = M[:, 2, 1] * sa - M[:, 2, 2] * ca
+        r20 = M[:, 2, 0] * cb + k2 * sb
+        r22 = M[:, 2, 0] * sb - k2 * cb
+        yaw = np.arctan2(-r01, r11)
+        roll = np.arctan2(r21, -r01 * np.sin(yaw) + r11 * np.cos(yaw))
+        pitch = np.arctan2(-r20, r22)
         q = np.stack([yaw, roll, pitch, knee, ankle_pitch, ankle_roll], axis=1)
         return LegSolution(q=q, needed=needed, reach=A + B, reachable=reachable)
-
-
-def _rot_x(a: FloatArray) -> FloatArray:
-    c, s = np.cos(a), np.sin(a)
-    R = np.zeros((a.shape[0], 3, 3))
-    R[:, 0, 0] = 1.0
-    R[:, 1, 1], R[:, 1, 2], R[:, 2, 1], R[:, 2, 2] = c, -s, s, c
-    return R
-
-
-def _rot_y(a: FloatArray) -> FloatArray:
-    c, s = np.cos(a), np.sin(a)
-    R = np.zeros((a.shape[0], 3, 3))
-    R[:, 1, 1] = 1.0
-    R[:, 0, 0], R[:, 0, 2], R[:, 2, 0], R[:, 2, 2] = c, s, -s, c
-    return R
 
 
 class NumericLegIK:

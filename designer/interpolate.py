@@ -108,11 +108,15 @@ def interpolate(
     brake = BRAKE_FRACTION * d
     tb = np.clip((t - bounds[idx]) / brake, 0.0, 1.0)
     h10 = tb - 6 * tb**3 + 8 * tb**4 - 3 * tb**5
-    w = lambda h: h[:, None, None]  # noqa: E731
-    poses = (
-        w(h00) * key[idx]
-        + w(h01) * key[idx + 1]
-        + w(brake * h10) * vel[idx]
-        + w(d * h11) * vel[idx + 1]
-    )
+    # each sample mixes two keyframes and two boundary velocities: one (n, 2k+2) weight matrix
+    # against the stacked keyframes and velocities, a single matrix product
+    k1 = len(key)
+    weights = np.zeros((len(t), 2 * k1))
+    rows = np.arange(len(t))
+    weights[rows, idx] = h00
+    weights[rows, idx + 1] = h01
+    weights[rows, k1 + idx] = brake * h10
+    weights[rows, k1 + idx + 1] = d * h11
+    basis = np.concatenate([key.reshape(k1, -1), vel.reshape(k1, -1)])
+    poses = (weights @ basis).reshape(len(t), *key.shape[1:])
     return PoseTrajectory(t=t, poses=poses, element=idx, boundaries=bounds)

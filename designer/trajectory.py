@@ -9,7 +9,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from .cache import freeze, readonly
+from .cache import RobotCache, freeze, readonly
 from .frames import (
     BoolArray,
     FloatArray,
@@ -85,19 +85,66 @@ _THREAD = threading.local()
 _IDENTITY_BASE = readonly(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))  # xyz, quaternion xyzw
 
 
-def _com_data(robot: Robot) -> pin.Data:
-    """This thread's pinocchio data for ``robot`` (a new ``createData()`` costs ~80 µs; pinocchio
-    data is scratch space, never shared between threads)."""
-    cache: OrderedDict[RobotKey, pin.Data] | None = getattr(_THREAD, "com_data", None)
+@dataclass(frozen=True)
+class LegsModel:
+    """The robot with every joint but the legs' locked at its stance angle (pinocchio's
+    ``buildReducedModel``): the same centre of mass for configurations whose other joints stand
+    at the stance, from 12 moving joints instead of all of them. ``joints`` (12,) are the columns
+    of the robot's joint vector that it takes, in its configuration order after the free flyer;
+    ``others`` the columns it locks."""
+
+    model: pin.Model
+    joints: IntArray
+    others: IntArray
+
+
+_LEGS_MODELS: RobotCache[LegsModel] = RobotCache("legs-only pinocchio models")
+
+
+def legs_model(robot: Robot) -> LegsModel:
+    """``robot``'s :class:`LegsModel` (built once per robot)."""
+    return _LEGS_MODELS.get(robot, lambda: _build_legs_model(robot))
+
+
+def _build_legs_model(robot: Robot) -> LegsModel:
+    model = pin.Model(robot.pin_model)
+    # MJCF sites and bodies named like a body or a joint (``torso``) make frames of the same
+    # name, which buildReducedModel cannot tell apart: in the copy, the second of a name and on
+    # get their frame type as a suffix (the COM does not use frames)
+    seen: set[str] = set()
+    for i, frame in enumerate(model.frames):
+        if frame.name in seen:
+            frame.name = f"{frame.name}#{frame.type}"
+            model.frames[i] = frame
+        seen.add(frame.name)
+    legs = set(robot.spec.legs.left) | set(robot.spec.legs.right)
+    locked = [n for n in robot.joint_names if n not in legs]
+    reference = robot.pin_configuration(_IDENTITY_BASE[None], robot.q_stance[None])[0]
+    reduced = pin.buildReducedModel(model, [model.getJointId(n) for n in locked], reference)
+    column = {n: i for i, n in enumerate(robot.joint_names)}
+    kept = sorted((reduced.joints[reduced.getJointId(n)].idx_q, n) for n in legs)
+    return LegsModel(
+        model=reduced,
+        joints=readonly(np.array([column[n] for _, n in kept])),
+        others=readonly(np.array([column[n] for n in locked], dtype=np.intp)),
+    )
+
+
+def _com_data(robot: Robot, model: pin.Model, which: str) -> pin.Data:
+    """This thread's pinocchio data of ``model``, ``robot``'s model ``which`` (a new
+    ``createData()`` costs ~80 µs; pinocchio data is scratch space, never shared between
+    threads)."""
+    cache: OrderedDict[tuple[RobotKey, str], pin.Data] | None = getattr(_THREAD, "com_data", None)
     if cache is None:
         cache = _THREAD.com_data = OrderedDict()
-    data = cache.get(robot.key)
+    key = (robot.key, which)
+    data = cache.get(key)
     if data is None:
-        data = cache[robot.key] = robot.pin_model.createData()
-        while len(cache) > COM_DATA_ROBOTS:
+        data = cache[key] = model.createData()
+        while len(cache) > 2 * COM_DATA_ROBOTS:
             cache.popitem(last=False)
     else:
-        cache.move_to_end(robot.key)
+        cache.move_to_end(key)
     return data
 
 
@@ -108,11 +155,21 @@ def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray
     Pinocchio gives the COM in the torso frame (base at the identity: no quaternion per sample);
     the torso transforms carry it out, vectorised. The same figures, to rounding, as
     ``pin.centerOfMass`` with the free flyer at each torso pose. One pinocchio call a sample
-    (≈ 1.2 µs): pinocchio 4 has no batched centre of mass (its ``ModelPool`` runs ABA, RNEA and
-    collisions in parallel only)."""
-    model = robot.pin_model
-    data = _com_data(robot)
-    Q = robot.pin_configuration(_IDENTITY_BASE[None], q)
+    (≈ 1.5 µs): pinocchio 4 has no batched centre of mass (its ``ModelPool`` runs ABA, RNEA and
+    collisions in parallel only). When every joint but the legs' stands at its stance angle (a
+    kick, a walk), the call is on :func:`legs_model` (a fifth faster)."""
+    legs = legs_model(robot)
+    if np.array_equal(
+        q[:, legs.others], np.broadcast_to(robot.q_stance[legs.others], (len(q), len(legs.others)))
+    ):
+        model, which = legs.model, "legs"
+        Q = np.empty((len(q), model.nq))
+        Q[:, :7] = _IDENTITY_BASE
+        Q[:, 7:] = q[:, legs.joints]
+    else:
+        model, which = robot.pin_model, "full"
+        Q = robot.pin_configuration(_IDENTITY_BASE[None], q)
+    data = _com_data(robot, model, which)
     com = pin.centerOfMass
     local = np.array([com(model, data, qi, False) for qi in Q]).reshape(-1, 3)
     return torso[:, :3, 3] + (torso[:, :3, :3] @ local[:, :, None])[:, :, 0]
@@ -243,7 +300,7 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     check_samples(kick.duration, rate)
     stance = stance_of(robot)
     velocities, swing_ends = _joint_swings(kick, robot, keyframes(kick, stance))
-    path = freeze(interpolate(kick, stance, rate, velocities))
+    path = interpolate(kick, stance, rate, velocities)  # frozen with the trajectory
     T = pose_to_transform(path.poses)
     q, legs = _joint_trajectory(robot, path, T)
     if swing_ends:  # they move the kick foot, never the torso

@@ -35,7 +35,13 @@ def cart_table_zmp(t: FloatArray, com: FloatArray) -> FloatArray:
     """ZMP (n, 2) on the ground (m) of the COM trajectory ``com`` (n, 3) sampled at ``t`` (s)."""
     if len(t) < 3:
         return com[:, :2].copy()
-    acc = np.gradient(np.gradient(com, t, axis=0, edge_order=2), t, axis=0, edge_order=2)
+    dt = np.diff(t)
+    # evenly sampled (every kick whose duration is a whole number of samples): numpy's uniform
+    # stencil, the same figures as with the sample times at a third of the cost
+    spacing: FloatArray | float = float(dt[0]) if np.ptp(dt) <= 1e-12 * dt[0] else t
+    acc = np.gradient(
+        np.gradient(com, spacing, axis=0, edge_order=2), spacing, axis=0, edge_order=2
+    )
     return com[:, :2] - com[:, 2:3] * acc[:, :2] / (acc[:, 2:3] + GRAVITY)
 
 

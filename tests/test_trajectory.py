@@ -170,10 +170,29 @@ def test_com_scratch_data_is_kept_per_thread_and_robot(darwin):
 
     from designer.trajectory import _com_data
 
-    here = _com_data(darwin)
-    assert _com_data(darwin) is here
+    model = darwin.pin_model
+    here = _com_data(darwin, model, "full")
+    assert _com_data(darwin, model, "full") is here
     other: list[object] = []
-    worker = threading.Thread(target=lambda: other.append(_com_data(darwin)))
+    worker = threading.Thread(target=lambda: other.append(_com_data(darwin, model, "full")))
     worker.start()
     worker.join()
     assert other[0] is not here
+
+
+def test_legs_only_model_gives_the_full_com_at_stance_arms(robot):
+    """With every joint but the legs' at its stance angle, center_of_mass runs on the reduced
+    model (12 leg joints after the free flyer): the COM is pinocchio's full-model one."""
+    from designer.trajectory import center_of_mass, legs_model
+
+    legs = legs_model(robot)
+    assert legs.model.nq == 7 + 12
+    assert sorted(np.concatenate([legs.joints, legs.others])) == list(range(len(robot.q_stance)))
+    rng = np.random.default_rng(9)
+    n = 40
+    q = np.repeat(robot.q_stance[None], n, axis=0)
+    cols = np.concatenate([robot.leg_index["left"], robot.leg_index["right"]])
+    q[:, cols] = rng.uniform(robot.lower[cols], robot.upper[cols], size=(n, len(cols)))
+    poses = np.concatenate([rng.normal(size=(n, 3)), rng.uniform(-3, 3, (n, 3))], axis=1)
+    got = center_of_mass(robot, pose_to_transform(poses), q)
+    np.testing.assert_allclose(got, _reference_com(robot, poses, q), rtol=0, atol=1e-12)
