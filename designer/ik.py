@@ -414,7 +414,7 @@ def sole_in_torso(robot: Robot, side: str, q_leg: FloatArray) -> FloatArray:
     """Forward kinematics (pinocchio): sole transforms (n, 4, 4) in the torso frame for the
     ``side`` leg's joint angles ``q_leg`` (n, 6), rad; the other joints at their stance angles."""
     model = robot.pin_model
-    data = model.createData()
+    data = _fk_data(robot)
     fid = model.getFrameId(f"{side}_sole", pin.FrameType.OP_FRAME)
     q = pin.neutral(model)
     q[robot.pin_q_index] = robot.q_stance
@@ -422,9 +422,21 @@ def sole_in_torso(robot: Robot, side: str, q_leg: FloatArray) -> FloatArray:
     out = np.empty((len(q_leg), 4, 4))
     for i, qi in enumerate(q_leg):
         q[cols] = qi
-        pin.framesForwardKinematics(model, data, q)
-        out[i] = data.oMf[fid].homogeneous
+        pin.forwardKinematics(model, data, q)
+        out[i] = pin.updateFramePlacement(model, data, fid).homogeneous
     return out
+
+
+_FK = threading.local()
+
+
+def _fk_data(robot: Robot) -> pin.Data:
+    """This thread's pinocchio data for :func:`sole_in_torso` on ``robot`` (scratch space; one
+    robot's kept, a ``createData()`` costs ~80 µs)."""
+    held: tuple[object, pin.Data] | None = getattr(_FK, "data", None)
+    if held is None or held[0] != robot.key:
+        held = _FK.data = (robot.key, robot.pin_model.createData())
+    return held[1]
 
 
 def make_ik(robot: Robot) -> AnalyticLegIK | NumericLegIK:
