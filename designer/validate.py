@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 from scipy.spatial import ConvexHull
 
+from .cache import RobotCache, readonly
 from .errors import KickFileError, PlatformError, Problem, UnknownRobotError
 from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
 from .kickfile import BODIES, POSE_FIELDS, Kick, load_kick, parse_kick
@@ -255,8 +256,23 @@ def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
     return problems
 
 
+SUPPORT_POLYGONS_PER_ROBOT = 512
+"""Support polygons :func:`support_polygon` keeps per robot (by support and sole poses: an edit
+that moves no foot, and every sample of a double support whose feet stand still, reuse them)."""
+
+_SUPPORT_POLYGONS: RobotCache[FloatArray] = RobotCache(
+    "support polygons", SUPPORT_POLYGONS_PER_ROBOT, 8
+)
+
+
 def support_polygon(robot: Robot, support: str, left: FloatArray, right: FloatArray) -> FloatArray:
-    """Support polygon vertices (k, 2) in the ground plane for sole poses (6,) in m/rad."""
+    """Support polygon vertices (k, 2) in the ground plane for sole poses (6,) in m/rad
+    (read-only: shared)."""
+    key = (support, *np.asarray(left, dtype=float).tolist(), *np.asarray(right).tolist())
+    return _SUPPORT_POLYGONS.get(robot, lambda: _support_polygon(robot, support, left, right), key)
+
+
+def _support_polygon(robot: Robot, support: str, left: FloatArray, right: FloatArray) -> FloatArray:
     points = []
     for side, pose in (("left", left), ("right", right)):
         if support in (side, "double"):
@@ -264,7 +280,7 @@ def support_polygon(robot: Robot, support: str, left: FloatArray, right: FloatAr
             poly = robot.foot_polygon(side)
             points.append(poly @ T[:2, :2].T + T[:2, 3])
     pts = np.concatenate(points)
-    return pts if len(points) == 1 else convex_hull(pts)
+    return readonly(pts if len(points) == 1 else convex_hull(pts))
 
 
 def polygon_margin(vertices: FloatArray, points: FloatArray) -> FloatArray:
