@@ -1,0 +1,86 @@
+"""The README's editor screenshot: ``python -m server.screenshot [OUT.png] [--kick ROBOT/NAME]``.
+
+Starts a designer on a private copy of the kick library, opens the kick in headless Chromium
+(Debian's ``chromium``, software WebGL) at 1600 × 900, selects an element so that its gizmos
+show, plays the timeline to that element's end and saves the page as a PNG (default
+``static/editor.png``, which the README shows).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from .bench import BROWSER_ARGS, CHROMIUM
+
+DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
+VIEWPORT = {"width": 1600, "height": 900}
+PAGE_WAIT_S = 120.0
+SETTLE_S = 4.0
+"""Time for the page to draw the scene after the last update (s): software WebGL is slow."""
+
+
+def take(out: Path, robot: str, kick: str, element: int) -> None:
+    """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out``."""
+    from playwright.sync_api import sync_playwright
+
+    from .app import DEFAULT_KICKS, start
+
+    tmp = Path(tempfile.mkdtemp(prefix="kick-shot-"))
+    try:
+        shutil.copytree(DEFAULT_KICKS, tmp / "kicks")
+        designer = start(
+            port=0, viser_port=0, kicks_dir=tmp / "kicks", open_robot=robot, open_kick=kick
+        )
+        try:
+            with sync_playwright() as p:
+                browser = p.chromium.launch(
+                    executable_path=str(CHROMIUM), headless=True, args=BROWSER_ARGS
+                )
+                try:
+                    page = browser.new_page(viewport=VIEWPORT)
+                    page.goto(designer.editor_url)
+                    ctx = designer.context
+                    deadline = time.monotonic() + PAGE_WAIT_S
+                    while not ctx.tabs and time.monotonic() < deadline:
+                        time.sleep(0.1)
+                    if not ctx.tabs:
+                        raise SystemExit("the editor tab never connected")
+                    page.get_by_text(f"{robot} / {kick}").first.wait_for(timeout=PAGE_WAIT_S * 1000)
+                    tab = next(iter(ctx.tabs.values()))
+                    with tab.lock:
+                        tab.select(min(element, len(tab.session.kick.elements) - 1))
+                    # viser's "software WebGL" notice is about this headless browser, not the
+                    # editor: close it
+                    notices = page.locator(".mantine-Notification-closeButton")
+                    for i in range(notices.count()):
+                        notices.nth(i).click()
+                    time.sleep(SETTLE_S)
+                    out.parent.mkdir(parents=True, exist_ok=True)
+                    page.screenshot(path=str(out))
+                finally:
+                    browser.close()
+        finally:
+            designer.stop()
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m server.screenshot", description=__doc__)
+    parser.add_argument("out", nargs="?", type=Path, default=DEFAULT_OUT, help="PNG to write")
+    parser.add_argument("--kick", default="darwin_op/front_right", help="ROBOT/NAME to open")
+    parser.add_argument("--element", type=int, default=2, help="element to select (from 0)")
+    args = parser.parse_args(argv)
+    robot, _, name = args.kick.partition("/")
+    if not name:
+        parser.error(f"--kick {args.kick!r}: give ROBOT/NAME, e.g. darwin_op/front_right")
+    take(args.out, robot, name, args.element)
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main()
