@@ -17,7 +17,7 @@ from pathlib import Path
 from .bench import BROWSER_ARGS, CHROMIUM
 
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
-VIEWPORT = {"width": 1600, "height": 900}
+WIDTH, HEIGHT = 1600, 900
 PAGE_WAIT_S = 120.0
 SETTLE_S = 4.0
 """Time for the page to draw the scene after the last update (s): software WebGL is slow."""
@@ -41,7 +41,7 @@ def take(out: Path, robot: str, kick: str, element: int) -> None:
                     executable_path=str(CHROMIUM), headless=True, args=BROWSER_ARGS
                 )
                 try:
-                    page = browser.new_page(viewport=VIEWPORT)
+                    page = browser.new_page(viewport={"width": WIDTH, "height": HEIGHT})
                     page.goto(designer.editor_url)
                     ctx = designer.context
                     deadline = time.monotonic() + PAGE_WAIT_S
