@@ -145,3 +145,22 @@ class PanelRun(Generic[T]):
             button.disabled = False
         self.cancel_button.visible = False
         self.progress.visible = False
+
+
+class RunPanel:
+    """A panel whose work runs in one :class:`PanelRun` (``job``): the tab asks it, as it
+    asks every such panel, for the run's thread, whether it runs, and to cancel it."""
+
+    job: PanelRun[Any]
+
+    @property
+    def thread(self) -> threading.Thread | None:
+        """The run's worker thread (None before the first run)."""
+        return self.job.thread
+
+    def running(self) -> bool:
+        return self.job.running()
+
+    def cancel(self) -> None:
+        """Start no further unit of the run (the running one finishes)."""
+        self.job.cancel()

@@ -29,7 +29,7 @@ from designer.sim.compare import (
 )
 from designer.sim.play import check_trials
 
-from ..background import PanelRun, Progress, png_to_array
+from ..background import PanelRun, Progress, RunPanel, png_to_array
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -76,7 +76,7 @@ class CompareHandles:
     figure6: viser.GuiImageHandle
 
 
-class ComparePanel:
+class ComparePanel(RunPanel):
     """The compare run of one tab: its worker thread, cancel event and last comparison."""
 
     def __init__(self, tab: EditorTab) -> None:
@@ -107,17 +107,6 @@ class ComparePanel:
         )
         self.h.run.on_click(tab.guard(lambda _: self.start()))
         self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
-
-    @property
-    def thread(self) -> threading.Thread | None:
-        return self.job.thread
-
-    def running(self) -> bool:
-        return self.job.running()
-
-    def cancel(self) -> None:
-        """Start no further play of the comparison (the running one finishes)."""
-        self.job.cancel()
 
     def start(self) -> None:
         """Compare the tab robot's three shipped kicks over the chosen trials in a worker

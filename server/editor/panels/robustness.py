@@ -15,7 +15,7 @@ import viser
 from designer.playable import check_playable
 from designer.sim.robustness import Grid, Robustness, check_grid, plot_png, robustness
 
-from ..background import PanelRun, Progress
+from ..background import PanelRun, Progress, RunPanel
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -70,7 +70,7 @@ class RobustnessHandles:
     image: viser.GuiImageHandle
 
 
-class RobustnessPanel:
+class RobustnessPanel(RunPanel):
     """The robustness run of one tab: its worker thread, cancel event and last report."""
 
     def __init__(self, tab: EditorTab) -> None:
@@ -92,17 +92,6 @@ class RobustnessPanel:
         )
         self.h.run.on_click(tab.guard(lambda _: self.start()))
         self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
-
-    @property
-    def thread(self) -> threading.Thread | None:
-        return self.job.thread
-
-    def running(self) -> bool:
-        return self.job.running()
-
-    def cancel(self) -> None:
-        """Start no further run of the grid (the running one finishes)."""
-        self.job.cancel()
 
     def start(self) -> None:
         """Run the chosen grid on the kick in a worker thread (refused, with the reason, when

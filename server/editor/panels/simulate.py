@@ -32,7 +32,7 @@ from designer.sim.world import scene_for
 
 from ... import simulation
 from ...session import EditError
-from ..background import PanelRun, Progress
+from ..background import PanelRun, Progress, RunPanel
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -83,7 +83,7 @@ class Video:
     shows: str
 
 
-class Simulate:
+class Simulate(RunPanel):
     """The simulation of one tab: its outcome, whether it is shown, its background runs (the
     simulation or a trial's playback; the video)."""
 
@@ -133,14 +133,6 @@ class Simulate:
         h.render_cancel.on_click(tab.guard(lambda _: self.video_job.cancel()))
         h.video_download.on_click(tab.guard(lambda _: self.download_video()))
         h.show.on_update(tab.guard(self._on_show))
-
-    @property
-    def thread(self) -> threading.Thread | None:
-        """The simulation's (or the playback's) worker thread."""
-        return self.job.thread
-
-    def running(self) -> bool:
-        return self.job.running()
 
     def cancel(self) -> None:
         """Start no further part of the simulation or the video (the tab closes, or Cancel)."""
