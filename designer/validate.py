@@ -42,6 +42,9 @@ class Report:
     warnings: list[Problem] = field(default_factory=list)
     com_margin_min_m: float | None = None
     zmp_margin_min_m: float | None = None
+    zmp: FloatArray | None = field(default=None, repr=False, compare=False)
+    """The multibody ZMP (n, 2) the balance rule judged, m, stance frame, at the trajectory's
+    samples (stationary kicks; None for the others and in JSON)."""
 
     @property
     def ok(self) -> bool:
@@ -326,9 +329,19 @@ def support_margins(kick: Kick, robot: Robot, traj: Trajectory, points: FloatArr
     return margin
 
 
-def check_balance(
-    kick: Kick, robot: Robot, traj: Trajectory
-) -> tuple[list[Problem], list[Problem], float, float]:
+@dataclass(frozen=True)
+class Balance:
+    """What :func:`check_balance` found: its problems, the smallest COM and ZMP margins inside
+    the support polygon (m, negative outside) and the multibody ZMP (n, 2) it judged, m."""
+
+    errors: list[Problem]
+    warnings: list[Problem]
+    com_margin_min_m: float
+    zmp_margin_min_m: float
+    zmp: FloatArray
+
+
+def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
     """COM over the support polygon (stationary kicks: an error), the multibody ZMP inside it
     (a warning, :func:`designer.zmp.multibody_zmp`: outside, the support foot would roll over
     its edge)."""
@@ -366,7 +379,7 @@ def check_balance(
         z = int(sel[np.argmin(zmp_margin[sel])])
         if zmp_margin[z] < -ZMP_TOLERANCE_M:
             warnings.append(_zmp_warning(kick, traj, i, z, float(-zmp_margin[z]), zmp[z]))
-    return errors, warnings, float(com_margin.min()), float(zmp_margin.min())
+    return Balance(errors, warnings, float(com_margin.min()), float(zmp_margin.min()), zmp)
 
 
 def trajectory_zmp(robot: Robot, traj: Trajectory) -> FloatArray:
@@ -487,10 +500,14 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     errors += check_coupling(robot, traj)
     errors += check_speed(robot, traj)
     errors += check_collisions(robot, traj)
-    balance_errors, balance_warnings, com_min, zmp_min = check_balance(kick, robot, traj)
-    errors += balance_errors
-    warnings += balance_warnings
-    return Report(errors, warnings, com_margin_min_m=com_min, zmp_margin_min_m=zmp_min)
+    found = check_balance(kick, robot, traj)
+    return Report(
+        errors + found.errors,
+        warnings + found.warnings,
+        com_margin_min_m=found.com_margin_min_m,
+        zmp_margin_min_m=found.zmp_margin_min_m,
+        zmp=readonly(found.zmp),
+    )
 
 
 def _walk_kick_problems(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:

@@ -8,11 +8,15 @@ start) and the timeline's time as a vertical cursor, both drawn in the browser b
 the cursor from the timeline slider's value, so it follows a scrub as it is dragged and the
 playback at its frame rate without a redraw of the plots' data.
 
-Beside the full-body COM and its cart-table ZMP, a kick played from the walk shows its
-controller's plan (dashed): a walk-kick file the walk's analytic COM and reference ZMP (paper eqs.
-3-4), a ``preview`` kick the preview COM and the reference ZMP of the ZMP preview sub-controller
-played standing (:func:`designer.preview_validate.standing_preview`, what Check's preview rule
-judges; the paper's Figure 6 in the walk is ``kick-designer walk --preview-kick ... --plot``).
+Beside the full-body COM and its cart-table ZMP, a stationary kick shows the multibody ZMP
+that Check's balance rule judges (:func:`designer.zmp.multibody_zmp`, with every body's angular
+momentum: a swing leg moves it less than the cart-table model says), drawn once the edit is
+validated (the cart-table ZMP until then, for the few milliseconds validation takes). A kick
+played from the walk shows its controller's plan (dashed): a walk-kick file the walk's analytic
+COM and reference ZMP (paper eqs. 3-4), a ``preview`` kick the preview COM and the reference
+ZMP of the ZMP preview sub-controller played standing
+(:func:`designer.preview_validate.standing_preview`, what Check's preview rule judges; the
+paper's Figure 6 in the walk is ``kick-designer walk --preview-kick ... --plot``).
 While the simulated robot is shown (Simulate, on the kick as it is), the simulated COM and
 measured ZMP (the MuJoCo recording's, the same run the Simulate panel reports) are drawn over
 the planned ones, and the plots run to the simulation's end like the timeline (the planned
@@ -54,6 +58,7 @@ BOUNDARY_COLOR = "#8a8a8a"
 JOINT_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2")
 SIM_COM_COLOR = "#7a1060"
 SIM_ZMP_COLOR = "#0b5d2a"
+MULTIBODY_ZMP_COLOR = "#1c7ed6"
 
 PADDING = (10, 28, 0, 0)
 """Plot padding (top, right, bottom, left; CSS px): room for the top tick label (centred on
@@ -159,10 +164,15 @@ def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
     return tuple(out)
 
 
-def com_zmp_series(axis: str, plan: str | None, simulated: bool) -> tuple[uplot.Series, ...]:
-    """The COM/ZMP plot's series; with ``plan`` (its name: ``walk``, ``preview``) the plan's
-    COM and reference ZMP too, and with ``simulated`` the simulated COM and measured ZMP."""
+def com_zmp_series(
+    axis: str, plan: str | None, simulated: bool, multibody: bool = False
+) -> tuple[uplot.Series, ...]:
+    """The COM/ZMP plot's series; with ``multibody`` the multibody ZMP Check judges, with
+    ``plan`` (its name: ``walk``, ``preview``) the plan's COM and reference ZMP too, and with
+    ``simulated`` the simulated COM and measured ZMP."""
     extra: tuple[tuple[str, str, bool], ...] = ()
+    if multibody:
+        extra += ((f"multibody ZMP {axis}", MULTIBODY_ZMP_COLOR, False),)
     if plan:
         extra += (
             (f"{plan} COM {axis}", "#8040c0", True),
@@ -331,17 +341,24 @@ class Plots:
         n = len(t)
         element = np.full(n, -1.0)  # -1: after the kick (the simulation's roll)
         element[: len(traj.t)] = traj.element
+        # a stationary kick's multibody ZMP, once validated (until then, the cart-table one)
+        multibody = preview.walk is None and s.kick.type == "stationary"
+        report = preview.report
+        judged = report.zmp if report is not None and report.zmp is not None else traj.zmp
         for axis, handle, lo in (("x", self.h.x, 0), ("y", self.h.y, 2)):
             a = 0 if axis == "x" else 1
             data = [t, element, hold(traj.com[:, a], n), hold(traj.zmp[:, a], n)]
             data += [hold(b[:, lo], n), hold(b[:, lo + 1], n)]
+            if multibody:
+                data.append(hold(judged[:, a], n))
             if plan is not None:
                 data += [hold(plan[1][:, a], n), hold(plan[2][:, a], n)]
             simulated = sim is not None
             if sim is not None:
                 zmp = sim.zmp[:, a] if sim.zmp is not None else hold(traj.zmp[:, a], n)
                 data += [sim.com[:, a], zmp]
-            self._set(handle, data, com_zmp_series(axis, plan[0] if plan else None, simulated))
+            series = com_zmp_series(axis, plan[0] if plan else None, simulated, multibody)
+            self._set(handle, data, series)
         names = self.kick_leg()
         index = [s.robot.joint_names.index(name) for name in names]
         q = hold(np.degrees(traj.q[:, index]), n)

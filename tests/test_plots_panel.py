@@ -1,0 +1,89 @@
+"""The Plots tab's COM/ZMP plots (server.editor.panels.plots) on a real viser server, no
+browser: a stationary kick draws the multibody ZMP that Check judges once it is validated;
+the other kick types do not."""
+
+from __future__ import annotations
+
+import shutil
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any, cast
+
+import numpy as np
+import pytest
+import viser
+
+from server.editor.panels.plots import Plots
+from server.session import EditorSession
+from server.store import KickStore
+
+from .conftest import KICKS
+
+
+class Host:
+    """What the panel uses of an editor tab: a real viser server's GUI, the session, and no
+    simulation shown."""
+
+    def __init__(self, server: viser.ViserServer, session: EditorSession) -> None:
+        self.client = server
+        self.session = session
+        self.lock = threading.RLock()
+        self.simulate = SimpleNamespace(outcome=None)
+
+    def sim_visible(self) -> bool:
+        return False
+
+
+@pytest.fixture
+def server() -> Iterator[viser.ViserServer]:
+    s = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        yield s
+    finally:
+        s.stop()
+
+
+@pytest.fixture
+def store(tmp_path: Path) -> KickStore:
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    return KickStore(tmp_path / "kicks")
+
+
+def _labels(handle: Any) -> list[str]:
+    return [s["label"] for s in handle.series]
+
+
+def test_a_stationary_kick_plots_the_multibody_zmp_check_judged(
+    server: viser.ViserServer, store: KickStore
+) -> None:
+    session = EditorSession.open(store, "darwin_op", "front_right")
+    plots = Plots(cast(Any, Host(server, session)))
+    session.set_field(3, "duration", 0.2)  # a fresh edit: not validated yet
+    plots.update()
+    for axis, handle in (("x", plots.h.x), ("y", plots.h.y)):
+        labels = _labels(handle)
+        assert labels[2:4] == [f"COM {axis}", f"ZMP {axis}"]
+        assert f"multibody ZMP {axis}" in labels
+    k = _labels(plots.h.x).index("multibody ZMP x")
+    cart = np.asarray(plots.h.x.data[3])
+    np.testing.assert_array_equal(np.asarray(plots.h.x.data[k]), cart)  # until validated
+    report = session.preview(validate=True).report
+    assert report is not None and report.zmp is not None
+    plots.update()
+    for a, handle in enumerate((plots.h.x, plots.h.y)):
+        np.testing.assert_allclose(np.asarray(handle.data[k]), report.zmp[:, a], atol=1e-12)
+    # the strike's swing leg: the two models part by millimetres or more
+    assert np.abs(np.asarray(plots.h.x.data[k]) - cart).max() > 1e-3
+
+
+def test_walk_and_preview_kicks_plot_no_multibody_zmp(
+    server: viser.ViserServer, store: KickStore
+) -> None:
+    for name in ("walk_front_right", "preview_front_right"):
+        session = EditorSession.open(store, "darwin_op", name)
+        plots = Plots(cast(Any, Host(server, session)))
+        session.preview(validate=True)
+        plots.update()
+        assert "multibody ZMP x" not in _labels(plots.h.x), name
