@@ -126,6 +126,11 @@ class EditorSession:
     def can_undo(self) -> bool:
         return bool(self._undo)
 
+    def in_effect(self, kick: Kick) -> bool:
+        """True when ``kick`` (an earlier working copy) is the working copy or one that undo
+        goes back through: what made it is still part of the kick (an undone step is not)."""
+        return kick is self.kick or any(k is kick for k, _, _ in self._undo)
+
     @property
     def can_redo(self) -> bool:
         return bool(self._redo)

@@ -439,3 +439,21 @@ def test_a_preview_kick_opens_as_its_element_table(store: KickStore) -> None:
     assert plan is not None and plan[0] == "preview"
     assert plan[1].shape == (len(p.traj.t), 2) and plan[2].shape == (len(p.traj.t), 2)
     assert np.isfinite(plan[1]).all()
+
+
+def test_an_undone_mirror_is_not_recorded_with_the_save(session: EditorSession) -> None:
+    """The action a save records names what is still in the kick: a mirror undone is not,
+    redone it is again, and an edit after it keeps it."""
+    from designer.kickfile import Kick
+    from server.editor.panels.files import save_action
+
+    session.mirror()
+    actions: list[tuple[str, Kick | None]] = [("mirror", session.kick)]
+    assert session.in_effect(session.kick)
+    assert save_action(None, actions, session) == "save after mirror"
+    session.undo()
+    assert save_action(None, actions, session) == "save"
+    session.redo()
+    session.set_field(0, "duration", 0.7)
+    assert save_action("x", actions, session) == "save as after mirror"
+    assert save_action(None, [("new kick", None)], session) == "save after new kick"

@@ -87,9 +87,10 @@ class Files:
         self.tab = tab
         self.modal: Any = None
         self._shown_name: tuple[str, str] | None = None
-        self.actions: list[str] = []
+        self.actions: list[tuple[str, Kick | None]] = []
         """The author's actions on the kick since it was opened or saved (mirror, upload,
-        retarget, restore, ...): recorded with the next save."""
+        retarget, restore, ...), each with the working copy it made (None: the session's
+        start): recorded with the next save unless undone."""
         self._history: dict[str, str] = {}  # entry id by the label shown
         self._version: tuple[str, Kick] | None = None  # the entry id picked, its kick
         self._diffed: tuple[str, Kick] | None = None  # (entry id, editor kick) last diffed
@@ -199,7 +200,7 @@ class Files:
                 tab.say(f"downloaded {s.kick.name}.json")
             case "Mirror":
                 s.mirror()
-                self.actions.append("mirror")
+                self.actions.append(("mirror", s.kick))
                 tab.say(f"mirrored: now {s.kick.name} ({s.kick.kick_foot} foot)")
                 tab.refresh()
             case _:
@@ -248,7 +249,7 @@ class Files:
     def new_kick(self, robot_id: str, name: str) -> None:
         tab = self.tab
         robot = load_robot(robot_id, tab.ctx.robots_dir)
-        self.actions = ["new kick"]
+        self.actions = [("new kick", None)]
         tab.replace_session(EditorSession.blank(robot, name, tab.ctx.robots_dir))
         tab.say(f"new kick {robot.id}/{name}: edit it, then Save")
 
@@ -294,11 +295,8 @@ class Files:
         tab.refresh(validate=False)
 
     def action(self, name: str | None) -> str:
-        """The author's action a save records: ``save`` or ``save as``, and what was done to
-        the kick since it was opened or last saved (``save as after retarget from nao``)."""
-        what = "save" if name is None else "save as"
-        done = list(dict.fromkeys(self.actions))  # once each, in order
-        return what + (" after " + ", ".join(done) if done else "")
+        """The author's action a save records: see :func:`save_action`."""
+        return save_action(name, self.actions, self.tab.session)
 
     def _on_upload(self, event: Any) -> None:
         tab = self.tab
@@ -309,7 +307,7 @@ class Files:
             return
         old_robot = tab.session.robot
         report = tab.session.load_bytes(data)
-        self.actions.append(f"upload of {short(f.name, 40)}")
+        self.actions.append((f"upload of {short(f.name, 40)}", tab.session.kick))
         if tab.session.robot is not old_robot:
             tab.robot_changed()
         n = len(report.errors)
@@ -320,7 +318,7 @@ class Files:
         tab = self.tab
         src = tab.session.robot.id
         result = tab.session.retarget(self.h.retarget_to.value, self.h.retarget_time.value)
-        self.actions.append(f"retarget from {src}")
+        self.actions.append((f"retarget from {src}", tab.session.kick))
         tab.robot_changed()
         n = len(result.report.errors)
         fitted = len(result.adjustments)
@@ -342,8 +340,21 @@ class Files:
             return
         label = self.h.history.value
         tab.session.restore(tab.ctx.store, entry)
-        self.actions.append(f"restore of {label.split(' · ')[0]}")
+        self.actions.append((f"restore of {label.split(' · ')[0]}", tab.session.kick))
         tab.say(
             f"restored the version of {label} into the editor: Save to keep it, Undo to go back"
         )
         tab.refresh()
+
+
+def save_action(
+    name: str | None, actions: list[tuple[str, Kick | None]], session: EditorSession
+) -> str:
+    """The author's action a save (``name`` None) or save as records: ``save`` or ``save as``,
+    and what was done to the kick since it was opened or last saved and is still in it (an
+    undone mirror is not): ``save as after retarget from nao``. ``actions``: each action with
+    the working copy it made (None: the session's start, always in effect)."""
+    what = "save" if name is None else "save as"
+    kept = [a for a, made in actions if made is None or session.in_effect(made)]
+    done = list(dict.fromkeys(kept))  # once each, in order
+    return what + (" after " + ", ".join(done) if done else "")
