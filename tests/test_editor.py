@@ -457,3 +457,16 @@ def test_an_undone_mirror_is_not_recorded_with_the_save(session: EditorSession) 
     session.set_field(0, "duration", 0.7)
     assert save_action("x", actions, session) == "save as after mirror"
     assert save_action(None, [("new kick", None)], session) == "save after new kick"
+
+
+def test_the_element_at_its_end_is_the_one_playing(session: EditorSession) -> None:
+    """Selecting an element moves the timeline to its end: the table's • and the time readout
+    name that element there (its target poses), not the next one."""
+    from server.editor.common import element_at
+
+    b = session.preview(validate=False).traj.boundaries
+    assert element_at(b, 0.0) == 0
+    for i in range(len(b) - 1):
+        assert element_at(b, float(b[i + 1])) == i
+        assert element_at(b, float(b[i + 1]) + 0.005) == min(i + 1, len(b) - 2)
+    assert element_at(b, float(b[-1]) + 3.0) == len(b) - 2  # the simulated ball rolls on

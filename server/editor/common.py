@@ -5,6 +5,10 @@ from __future__ import annotations
 import re
 from typing import TypeVar
 
+import numpy as np
+
+from designer.frames import FloatArray
+
 from ..session import EditError
 
 MAX_MESSAGE_CHARS = 400
@@ -107,3 +111,12 @@ def short(text: str, n: int = 70) -> str:
 def count(n: int, noun: str) -> str:
     """``1 error``, ``2 errors``."""
     return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
+def element_at(boundaries: FloatArray, t: float) -> int:
+    """The element playing at time ``t`` (s) of a kick whose elements start at
+    ``boundaries[:-1]`` and end at ``boundaries[1:]``: the one whose interval (start, end]
+    holds ``t`` (element 0 at t = 0; the last one after the end). At an element's end the robot
+    stands in that element's target poses, so the element is that one, not the next."""
+    i = int(np.searchsorted(boundaries, t, side="left")) - 1
+    return int(np.clip(i, 0, len(boundaries) - 2))

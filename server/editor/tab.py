@@ -32,7 +32,7 @@ from designer.trajectory import Trajectory
 from ..scene import RobotView
 from ..session import EditError, EditorSession
 from ..store import StoreError
-from .common import kick_from_path
+from .common import element_at, kick_from_path
 from .context import EditorContext
 from .live import LivePanel
 from .panels.check import Check
@@ -241,6 +241,7 @@ class EditorTab:
         self.view.show_sample(
             s.kick, shown, int(np.clip(round(t * shown.rate), 0, len(shown.t) - 1))
         )
+        e = element_at(traj.boundaries, t)
         label = s.kick.elements[e].label or ""
         self.player.show(t, f"t = {t:.2f} s · element **{e}** {label}{after}")
 

@@ -7,14 +7,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, TypeVar, assert_never, get_args
 
-import numpy as np
 import viser
 
 from designer.errors import Problem
 from designer.kickfile import Kick
 from designer.playable import not_playable
 
-from ..common import pick, short
+from ..common import element_at, pick, short
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -154,8 +153,7 @@ class KickTable:
             if p.element is not None:
                 counts[p.element] = counts.get(p.element, 0) + 1
         traj = s.preview(validate=False).traj
-        k = int(np.clip(round(self.tab.player.t * traj.rate), 0, len(traj.t) - 1))
-        playing = int(traj.element[k])
+        playing = element_at(traj.boundaries, self.tab.player.t)
         self._fit_rows(len(s.kick.elements))
         for i, (e, b) in enumerate(zip(s.kick.elements, self.rows, strict=True)):
             mark = ("▶" if i == s.selected else "") + ("•" if i == playing else "")
