@@ -3,14 +3,15 @@
 The viewer's world frame is the stance frame (:mod:`designer.frames`: origin on the ground
 between the feet, x forward, y left, z up; metres). The robot is drawn with mjviser's
 :class:`ViserMujocoScene` built on the tab's own ``client`` (its ``scene``/``atomic``/``flush``
-are all mjviser uses), so every tab has its own robot. Scene nodes are created once; edits only
-move existing handles. Quaternions here are viser's (w, x, y, z); conversions go through
-:mod:`designer.frames`.
+are all mjviser uses), so every tab has its own robot. Where the platform has a mesh set
+(:mod:`server.meshes`), the robot is drawn with its meshes and the model's primitive geoms (its
+collision shapes) are shown instead on request (:meth:`RobotView.show_collision`). Scene nodes
+are created once (meshes included); edits only move existing handles. Quaternions here are
+viser's (w, x, y, z); conversions go through :mod:`designer.frames`.
 """
 
 from __future__ import annotations
 
-import copy
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -34,6 +35,8 @@ from designer.platform import Robot
 from designer.sim.world import strike_axis
 from designer.trajectory import Trajectory
 from designer.validate import support_polygon
+
+from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
 
 PATH_POINTS = 200
 POLYGON_SEGMENTS = 12
@@ -176,6 +179,8 @@ class RobotView:
         self.robot: Robot | None = None
         self.mj: ViserMujocoScene | None = None
         self.sim_ball: Any = None
+        self.has_meshes = False
+        self.collision_shown = False
         self._follow: tuple[np.ndarray, float] | None = None
         """While following: the camera's offset from its look-at point (m) and that point's
         height (m), as they were when following began."""
@@ -199,11 +204,13 @@ class RobotView:
             for site in self.mj._fixed_site_handles.values():
                 site.remove()
         self.robot = robot
-        self.model = copy.copy(robot.mj_model)  # mjviser rescales vis settings in place
+        # a copy of its own (mjviser rescales vis settings in place), with the meshes if any
+        self.model, self.has_meshes = model_to_draw(robot)
         self.data = mujoco.MjData(self.model)
         with self.client.atomic():
             # env 0: the kinematic preview; env 1: the simulated robot, beside it (or parked)
             self.mj = ViserMujocoScene(self.client, self.model, num_envs=2)
+            self._set_geom_groups()
             self._xpos = np.zeros((2, self.model.nbody, 3))
             self._xmat = np.tile(np.eye(3), (2, self.model.nbody, 1, 1))
             self.sim_offset = np.array([0.0, -SIM_OFFSET_LEGS * robot.leg_length, 0.0])
@@ -277,6 +284,22 @@ class RobotView:
                 g.on_update(self._gizmo_callback(body))
                 self._gizmos[body] = g
                 self._nodes.append(g)
+
+    def _set_geom_groups(self) -> None:
+        """Meshes, or the primitive geoms when asked for or when there are no meshes."""
+        assert self.mj is not None
+        primitives = self.collision_shown or not self.has_meshes
+        self.mj.geom_groups_visible[PRIMITIVE_GROUP] = primitives
+        self.mj.geom_groups_visible[MESH_GROUP] = self.has_meshes and not primitives
+        self.mj._sync_visibilities()
+
+    def show_collision(self, shown: bool) -> None:
+        """Draw the model's primitive geoms (its collision shapes and simple visuals) instead of
+        its meshes (``shown``), or the meshes again. A robot without meshes always shows its
+        primitives."""
+        self.collision_shown = bool(shown)
+        with self.client.atomic():
+            self._set_geom_groups()
 
     def _gizmo_callback(self, body: str) -> Callable[[Any], None]:
         def cb(event: Any) -> None:

@@ -1,5 +1,6 @@
-"""The timeline of one tab: the time slider, Play/Pause, the "now" line and the *Follow ball*
-camera toggle, and the playback thread that moves the time at wall-clock speed
+"""The timeline of one tab: the time slider, Play/Pause, the "now" line, the *Follow ball*
+camera toggle and the *Collision shapes* toggle (the model's primitive geoms instead of the
+robot's meshes), and the playback thread that moves the time at wall-clock speed
 (:data:`PLAY_FPS` frames a second)."""
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ PLAY_FPS = 30.0
 TIME_LABEL = "Time (s)"
 """The time slider's label (the plots' cursor script finds the slider by it)."""
 FOLLOW_LABEL = "Follow ball"
+COLLISION_LABEL = "Collision shapes"
 
 
 @dataclass(frozen=True)
@@ -26,6 +28,7 @@ class TimelineHandles:
     play: viser.GuiButtonHandle
     now: viser.GuiMarkdownHandle
     follow: viser.GuiCheckboxHandle
+    collision: viser.GuiCheckboxHandle
 
 
 class Player:
@@ -48,10 +51,32 @@ class Player:
                     hint="Keep the simulated ball in view: the camera moves with it as the "
                     "simulated kick plays (orbit and zoom as usual).",
                 ),
+                collision=gui.add_checkbox(
+                    COLLISION_LABEL,
+                    initial_value=False,
+                    hint="Draw the model's primitive geoms (the shapes MuJoCo collides, and its "
+                    "simple visuals) instead of the robot's meshes. On and greyed out for a robot "
+                    "without licensed meshes here.",
+                ),
             )
         self.h.scrubber.on_update(tab.guard(self._on_scrub))
         self.h.play.on_click(tab.guard(lambda _: self.toggle()))
         self.h.follow.on_update(tab.guard(self._on_follow))
+        self.h.collision.on_update(tab.guard(self._on_collision))
+        self.robot_changed()
+
+    def robot_changed(self) -> None:
+        """The *Collision shapes* toggle for the tab's robot: off and enabled when the robot is
+        drawn with meshes; on and disabled when its primitives are all there is to draw."""
+        view = self.tab.view
+        c = self.h.collision
+        c.disabled = not view.has_meshes
+        c.value = view.collision_shown or not view.has_meshes
+
+    def _on_collision(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.tab.view.show_collision(bool(self.h.collision.value))
 
     @property
     def following(self) -> bool:

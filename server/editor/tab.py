@@ -279,6 +279,7 @@ class EditorTab:
         picker, the robot picker."""
         self.view.build(self.session.robot)
         self.view.frame(self.session.preview(validate=False).traj)
+        self.player.robot_changed()
         self.plots.robot_changed()
         self.files.robot_changed()
         self.live.robot_changed()

@@ -1,0 +1,82 @@
+"""Chromium: the OP3 drawn with its meshes, the *Collision shapes* toggle showing its primitives.
+
+Uses the real mesh set when one is found (``KICK_DESIGNER_MESHES`` or ``shared/meshes``), else a
+small set of cubes made here (the files are not shipped): the drawing and the toggle are the
+same code either way."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from collections.abc import Iterator
+from typing import Any
+
+import pytest
+
+from designer.platform import load_robot
+from server.editor.player import COLLISION_LABEL
+from server.meshes import ENV_VAR, MESH_GROUP, PRIMITIVE_GROUP, find_mesh_set
+
+from .conftest import KICKS, wait_for
+from .test_browser import PAGE_WAIT_MS, browser, open_path, page  # noqa: F401  (fixtures)
+from .test_browser import pytestmark as pytestmark
+from .test_meshes import write_small_set
+
+
+@pytest.fixture(scope="module")
+def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    from server.app import start
+
+    root = tmp_path_factory.mktemp("browser_meshes")
+    shutil.copytree(KICKS, root / "kicks")
+    old = os.environ.get(ENV_VAR)
+    if find_mesh_set(load_robot("op3")) is None:
+        write_small_set("op3", root / "meshes")
+        os.environ[ENV_VAR] = str(root / "meshes")
+    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks")
+    yield d
+    d.stop()
+    if old is None:
+        os.environ.pop(ENV_VAR, None)
+    else:
+        os.environ[ENV_VAR] = old
+
+
+def shown_groups(view: Any) -> dict[int, bool]:
+    """Per geom group drawn on moving bodies: whether any of its batched nodes is visible."""
+    out: dict[int, bool] = {}
+    for mg in view.mj._mesh_groups:
+        out[mg.group_id] = out.get(mg.group_id, False) or bool(mg.handle.visible)
+    return out
+
+
+def test_op3_meshes_and_the_collision_toggle(designer: Any, page: Any) -> None:  # noqa: F811
+    tab = open_path(designer, page, "/kick/op3/front_right")
+    page.get_by_text("op3 / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    view = tab.view
+    assert view.has_meshes
+    # one batched node per distinct mesh, every manifest body carrying one; meshes shown
+    meshes = find_mesh_set(tab.session.robot)
+    assert meshes is not None
+    mesh_nodes = [mg for mg in view.mj._mesh_groups if mg.group_id == MESH_GROUP]
+    drawn = {view.model.body(b).name for mg in mesh_nodes for b in mg.body_ids}
+    assert drawn == {p.body for p in meshes.parts}
+    assert shown_groups(view) == {MESH_GROUP: True, PRIMITIVE_GROUP: False}
+    box = page.get_by_label(COLLISION_LABEL, exact=True)
+    assert box.is_enabled() and not box.is_checked()
+    # the toggle: the primitives (collision shapes) instead of the meshes, and back
+    box.click()
+    wait_for(lambda: shown_groups(view) == {MESH_GROUP: False, PRIMITIVE_GROUP: True}, "shapes")
+    # the meshes were sent once: the toggle only hides nodes, it makes none
+    assert [mg.handle for mg in view.mj._mesh_groups if mg.group_id == MESH_GROUP] == [
+        mg.handle for mg in mesh_nodes
+    ]
+    box.click()
+    wait_for(lambda: shown_groups(view) == {MESH_GROUP: True, PRIMITIVE_GROUP: False}, "meshes")
+    # a robot without meshes: its primitives, the toggle on and greyed out
+    with tab.lock:
+        tab.files.open_kick("darwin_op", "front_right")
+    page.get_by_text("darwin_op / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    assert not view.has_meshes
+    assert shown_groups(view)[PRIMITIVE_GROUP]
+    wait_for(lambda: box.is_disabled() and box.is_checked(), "the toggle greyed out")
