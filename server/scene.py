@@ -286,12 +286,18 @@ class RobotView:
                 self._nodes.append(g)
 
     def _set_geom_groups(self) -> None:
-        """Meshes, or the primitive geoms when asked for or when there are no meshes."""
-        assert self.mj is not None
+        """Meshes, or the primitive geoms when asked for or when there are no meshes. mjviser
+        moves only visible nodes, so the ones shown are re-posed from its last body poses."""
+        mj = self.mj
+        assert mj is not None
         primitives = self.collision_shown or not self.has_meshes
-        self.mj.geom_groups_visible[PRIMITIVE_GROUP] = primitives
-        self.mj.geom_groups_visible[MESH_GROUP] = self.has_meshes and not primitives
-        self.mj._sync_visibilities()
+
+        def mutate() -> None:
+            mj.geom_groups_visible[PRIMITIVE_GROUP] = primitives
+            mj.geom_groups_visible[MESH_GROUP] = self.has_meshes and not primitives
+            mj._sync_visibilities()
+
+        mj._apply_visualization_change(mutate)
 
     def show_collision(self, shown: bool) -> None:
         """Draw the model's primitive geoms (its collision shapes and simple visuals) instead of

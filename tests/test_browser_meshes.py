@@ -50,6 +50,22 @@ def shown_groups(view: Any) -> dict[int, bool]:
     return out
 
 
+def posed_on_bodies(view: Any, group: int) -> bool:
+    """Whether every visible node of ``group`` sits on its bodies' current poses (env 0: the
+    preview robot; env 1 the simulated one, beside it or parked)."""
+    import numpy as np
+
+    with view.mj._update_lock:
+        xpos = view.mj._last_body_xpos
+        for mg in view.mj._mesh_groups:
+            if mg.group_id != group or not mg.handle.visible:
+                continue
+            want = xpos[:, mg.body_ids, :].reshape(-1, 3)
+            if not np.allclose(np.asarray(mg.handle.batched_positions), want, atol=1e-9):
+                return False
+    return True
+
+
 def test_op3_meshes_and_the_collision_toggle(designer: Any, page: Any) -> None:  # noqa: F811
     tab = open_path(designer, page, "/kick/op3/front_right")
     page.get_by_text("op3 / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
@@ -65,14 +81,22 @@ def test_op3_meshes_and_the_collision_toggle(designer: Any, page: Any) -> None: 
     box = page.get_by_label(COLLISION_LABEL, exact=True)
     assert box.is_enabled() and not box.is_checked()
     # the toggle: the primitives (collision shapes) instead of the meshes, and back
+    assert posed_on_bodies(view, MESH_GROUP)
     box.click()
     wait_for(lambda: shown_groups(view) == {MESH_GROUP: False, PRIMITIVE_GROUP: True}, "shapes")
+    # the shapes shown sit on the robot's bodies (hidden nodes are not moved while hidden)
+    with tab.lock:
+        assert posed_on_bodies(view, PRIMITIVE_GROUP)
     # the meshes were sent once: the toggle only hides nodes, it makes none
     assert [mg.handle for mg in view.mj._mesh_groups if mg.group_id == MESH_GROUP] == [
         mg.handle for mg in mesh_nodes
     ]
+    with tab.lock:
+        tab.show_time(1.0)  # the robot moves while the meshes are hidden
     box.click()
     wait_for(lambda: shown_groups(view) == {MESH_GROUP: True, PRIMITIVE_GROUP: False}, "meshes")
+    with tab.lock:
+        assert posed_on_bodies(view, MESH_GROUP)
     # a robot without meshes: its primitives, the toggle on and greyed out
     with tab.lock:
         tab.files.open_kick("darwin_op", "front_right")
