@@ -17,6 +17,8 @@ physics model; tested). Physics never uses it.
 
 from __future__ import annotations
 
+import copy
+import logging
 import os
 import tomllib
 from dataclasses import dataclass
@@ -27,6 +29,8 @@ import mujoco
 import numpy as np
 
 from designer.platform import Robot
+
+log = logging.getLogger(__name__)
 
 MANIFEST = "meshes.toml"
 ENV_VAR = "KICK_DESIGNER_MESHES"
@@ -119,13 +123,14 @@ def mesh_roots(robots_dir: Path) -> list[Path]:
     return roots
 
 
-def find_mesh_set(robot: Robot) -> MeshSet | None:
-    """The robot's mesh set: its manifest, with every file found in one root; else None."""
+def find_mesh_set(robot: Robot, roots: tuple[Path, ...] | None = None) -> MeshSet | None:
+    """The robot's mesh set: its manifest, with every file found in one of ``roots`` (by
+    default :func:`mesh_roots`); else None."""
     manifest = robot.folder / MANIFEST
     if not manifest.is_file():
         return None
     parts = read_manifest(manifest)
-    for root in mesh_roots(robot.folder.parent):
+    for root in roots if roots is not None else mesh_roots(robot.folder.parent):
         folder = root / robot.id
         if all((folder / p.file).is_file() for p in parts):
             return MeshSet(robot.id, folder, parts)
@@ -162,16 +167,21 @@ def view_model(robot: Robot, meshes: MeshSet) -> mujoco.MjModel:
 
 
 @lru_cache(maxsize=8)
-def _cached_view_model(robot: Robot, folder: Path) -> mujoco.MjModel | None:
-    meshes = find_mesh_set(robot)
-    return None if meshes is None else view_model(robot, meshes)
+def _cached_view_model(robot: Robot, roots: tuple[Path, ...]) -> mujoco.MjModel | None:
+    try:
+        meshes = find_mesh_set(robot, roots)
+        return None if meshes is None else view_model(robot, meshes)
+    except (MeshManifestError, ValueError, OSError) as exc:  # MuJoCo: ValueError on a bad STL
+        log.warning("%s: drawn without meshes: %s", robot.id, exc)
+        return None
 
 
 def model_to_draw(robot: Robot) -> tuple[mujoco.MjModel, bool]:
-    """A model for one tab's view (its own copy) and whether it carries the robot's meshes."""
-    import copy
-
-    base = _cached_view_model(robot, robot.folder)
+    """A model for one tab's view (its own copy: mjviser changes a model's visual settings in
+    place) and whether it carries the robot's meshes. A manifest or mesh file that cannot be
+    used leaves the primitives (and a warning in the log)."""
+    roots = tuple(mesh_roots(robot.folder.parent))
+    base = _cached_view_model(robot, roots)
     if base is None:
         return copy.copy(robot.mj_model), False
     return copy.copy(base), True

@@ -5,6 +5,7 @@ The mesh files are not in the repository: placement is checked on the real set w
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import mujoco
@@ -79,6 +80,21 @@ def test_an_incomplete_set_leaves_the_primitives(small_op3: Path) -> None:
     next(small_op3.glob("*.stl")).unlink()
     assert find_mesh_set(load_robot("op3")) is None
     assert find_mesh_set(load_robot("darwin_op")) is None  # no manifest
+
+
+def test_a_broken_mesh_file_leaves_the_primitives(
+    small_op3: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from server.meshes import model_to_draw
+
+    robot = load_robot("op3")
+    assert model_to_draw(robot)[1]
+    other = tmp_path / "broken"  # a new root: not the model cached for the first
+    shutil.copytree(small_op3, other / "op3")
+    next((other / "op3").glob("*.stl")).write_bytes(b"not an STL")
+    monkeypatch.setenv(ENV_VAR, str(other))
+    model, has_meshes = model_to_draw(robot)
+    assert not has_meshes and model.ngeom == robot.mj_model.ngeom
 
 
 def test_a_malformed_manifest_names_field_and_rule(tmp_path: Path) -> None:
