@@ -2,8 +2,8 @@
 
 Starts a designer on a private copy of the kick library, opens the kick in headless Chromium
 (Debian's ``chromium``, software WebGL) at 1600 × 900, selects an element so that its gizmos
-show, plays the timeline to that element's end and saves the page as a PNG (default
-``static/editor.png``, which the README shows).
+show (the timeline moves to that element's end) and saves the page as a 256-colour PNG
+(default ``static/editor.png``, which the README shows).
 """
 
 from __future__ import annotations
@@ -60,13 +60,24 @@ def take(out: Path, robot: str, kick: str, element: int) -> None:
                         notices.nth(i).click()
                     time.sleep(SETTLE_S)
                     out.parent.mkdir(parents=True, exist_ok=True)
-                    page.screenshot(path=str(out))
+                    _save_small(page.screenshot(), out)
                 finally:
                     browser.close()
         finally:
             designer.stop()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _save_small(png: bytes, out: Path) -> None:
+    """Write the screenshot ``png`` to ``out`` in 256 colours (Pillow, which viser's mjviser
+    and matplotlib install): half the bytes, for the repository."""
+    import io
+
+    from PIL import Image
+
+    image = Image.open(io.BytesIO(png)).convert("RGB")
+    image.quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(out, optimize=True)
 
 
 def main(argv: list[str] | None = None) -> None:
