@@ -82,37 +82,39 @@ def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
 
 
-def test_the_left_kick_from_the_walks_start_waits_for_the_feet_together() -> None:
-    """darwin_op's left walk-kick at (+5 cm, 0, 0°) fell (the one fall of the 27 placements):
-    the walk starts standing on the left foot, so the left kick's support step can follow one
-    step earlier than the right's, while the walk still runs at its start's 0.089 m/s; the feet
-    then stood 0.022 m apart, the support step swung 0.097 m and its foot landed 3.5 cm short,
-    toe first. The kick now waits for the feet within the tolerances of side by side (the
-    authors' check_walkkick), as the mirrored right kick did by its parity."""
+# darwin_op's left kick at (+5 cm, 0, 0°) and (+4 cm, 0, 0°) fell before the sighting gate (the
+# one fall of the 27 placements; the mirrored right kick stood by the parity of the walk's start)
+START_PLACEMENTS = [(0.05, 0.0), (0.04, 0.0)]
+
+
+@pytest.mark.parametrize(("dx", "dy"), START_PLACEMENTS)
+def test_a_left_kick_close_to_the_start_waits_out_the_walks_first_cycles(
+    dx: float, dy: float
+) -> None:
+    """The walk starts standing on the left foot, so a left kick's support step could follow
+    one step earlier than the right's: the third step after standing, the walk still at its
+    start's 0.07-0.09 m/s; its swing foot landed 3.5 cm short, toe first, and the robot fell in
+    the kick step. The kick now waits for two whole gait cycles of sighting (1.0 s)."""
     from designer.sim.align_grid import GridSpec, Placement, kicked, play_placement
 
     path = KICKS / "darwin_op" / "walk_front_left.json"
-    r = play_placement(GridSpec(path.read_text(), "darwin_op", None, Placement(0.05, 0.0, 0.0)))
+    r = play_placement(GridSpec(path.read_text(), "darwin_op", None, Placement(dx, dy, 0.0)))
     assert kicked(r) and not r.fell
+    assert r.align_time_s is not None and r.align_time_s >= 1.0
     assert r.distance_m is not None and r.distance_m > 0.3
     assert r.start_time_s is not None and r.start_time_s <= 1.0
     assert r.total_time_s is not None and r.total_time_s <= 1.3
 
 
-def test_the_front_aligner_refuses_feet_apart() -> None:
-    """The trigger's feet check: side by side holds; the left foot 0.022 m ahead does not."""
-    from designer.walk.align import Aligner
+def test_the_sighting_is_complete_after_two_gait_cycles() -> None:
+    from designer.controllers.approach import GaitAverage
 
-    robot = load_robot("darwin_op")
-    walk = WalkController(robot)
-    aligner = Aligner(walk, "left", FrontWalkKick(), 0.06, 0.04)
-    assert aligner.feet_together()
-    left, right = walk.queue.left, walk.queue.right
-    walk.queue.left = (left[0] + 0.022, left[1], left[2])
-    assert not aligner.feet_together()
-    walk.queue.left = (left[0] + 0.019, left[1], left[2])
-    assert aligner.feet_together()
-    walk.queue.left, walk.queue.right = left, right
+    g = GaitAverage(0.25, 0.01)  # 50 ticks a cycle
+    for k in range(99):
+        g.add((0.2, 0.0), 0.0)
+        assert not g.complete, k
+    g.add((0.2, 0.0), 0.0)
+    assert g.complete
 
 
 @pytest.mark.parametrize("bearing", [20.0, -20.0])

@@ -93,6 +93,13 @@ class GaitAverage:
         a = math.atan2(sum(math.sin(x) for x in angles), sum(math.cos(x) for x in angles))
         return np.mean(xy, axis=0), a
 
+    @property
+    def complete(self) -> bool:
+        """Whether two whole gait cycles have been seen (the estimate carries the last cycle's
+        mean on by the change from the cycle before; with less it is one cycle's mean, or less,
+        lagging the walk's drift)."""
+        return len(self._xy) >= 2 * self.n
+
     def add(self, ball_xy: ArrayLike, direction: float) -> tuple[FloatArray, float]:
         """Record one sighting; the estimate (ball (2,), direction) from the cycles seen."""
         self._xy.append(np.asarray(ball_xy, dtype=float)[:2].copy())
@@ -275,7 +282,10 @@ class WalkKickApproach:
     def update(self, ball_xy: ArrayLike, direction: float) -> None:
         if not self.aligner.triggered:
             ball, toward = self.sighting.add(ball_xy, direction)
-            self._error = self.aligner.update(ball, toward).error
+            # the kick waits for two whole gait cycles of sighting: started within the walk's
+            # first cycles (from standing) darwin_op's left kick fell (module docstring)
+            start = self.sighting.complete
+            self._error = self.aligner.update(ball, toward, start).error
             if not self.aligner.triggered:
                 cap = np.asarray(APPROACH_SPEED, dtype=float)
                 self.walk.set_command(*np.clip(self.walk.command, -cap, cap))

@@ -281,9 +281,10 @@ class Aligner:
         error = pose_relative(target, nominal)
         return Decision(error, self.tolerance.holds(error), False, target)
 
-    def update(self, ball_xy: ArrayLike, direction: float) -> Decision:
+    def update(self, ball_xy: ArrayLike, direction: float, may_start: bool = True) -> Decision:
         """Command the walk toward the alignment; start the kick when aligned at a step boundary
-        whose next planned step is the support step on the kick foot."""
+        whose next planned step is the support step on the kick foot, if ``may_start`` (the
+        caller's own gate: ``play``'s approach waits for a complete sighting)."""
         d = self.check(ball_xy, direction)
         if self.triggered:
             return d
@@ -295,11 +296,12 @@ class Aligner:
         )
         next_support = "left" if support is None else other(support)
         if (
-            d.aligned
+            may_start
+            and d.aligned
             and boundary
             and next_support == self.kick_foot
             and walk.active
-            and (self.slow_enough() if self.kick.kind == "side" else self.feet_together())
+            and (self.kick.kind != "side" or self.slow_enough())
             and self.turning_slowly()
         ):
             walk.kick(
@@ -316,19 +318,6 @@ class Aligner:
             walk.set_command(*capped_command(d.error, walk.spec.t_step_s, self.speed))
         walk.start()
         return d
-
-    def feet_together(self) -> bool:
-        """Whether the feet after the last step queued (where the support step starts) stand
-        within the tolerances of side by side: the left foot against the right foot's pose
-        carried ``2·foot_y`` to its left, as the authors' walk checks before a walk-kick's
-        first step (UPennalizers ``Walk_2015.lua`` ``check_walkkick``: ``uFootErr``, 0.02 m,
-        0.01 m, 10°; otherwise steps first). Walking at ``v`` the feet stand ``v·t_step``
-        apart, which the support step adds to its swing: a front kick started from darwin_op's
-        walk still at its start's 0.089 m/s (feet 0.022 m apart, a 0.097 m support step) landed
-        that foot 3.5 cm short, toe first, and the robot fell in the kick step."""
-        left, right, _ = tail_feet(self.walk)
-        beside = pose_global((0.0, 2.0 * self.walk.spec.foot_y_m, 0.0), right)
-        return self.tolerance.holds(pose_relative(left, beside))
 
     def turning_slowly(self) -> bool:
         """Whether the walk's planned turn rate (the last step's) lies within
