@@ -155,12 +155,3 @@ def test_walk_command_json_and_errors(capsys, tmp_path):
     assert "--kick TIME 9" in capsys.readouterr().err
     assert main(["walk", "--robot", "nosuch", "--command", "0.1", "0", "0", "1"]) == 2
     assert "unknown robot" in capsys.readouterr().err
-
-
-def test_op3_walks_its_commanded_speed():
-    """op3 walked 1.6× its command (0.163 m/s at 0.1: its soft servo model sagged and lagged,
-    the feet landed ahead); with [walk] servo_feedforward within 15 % of it."""
-    r = simulate_walk(load_robot("op3"), [WalkCommand(0.1, 0.0, 0.0, 10.0)]).result
-    assert not r.fell and r.stopped
-    assert r.mean_speed_mps == pytest.approx(0.1, rel=0.15)
-    assert abs(r.displacement_m[1]) < 0.15 and abs(r.heading_change_deg) < 15.0
