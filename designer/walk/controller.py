@@ -182,8 +182,7 @@ class ServoFeedforward:
     damping). Per tick: ``τ`` holding the planned pose with the body accelerated as the LIPM's
     COM (:func:`designer.controllers.compensation.walk_sag_offsets`: the support foot's wrench
     puts the ZMP where the plan has it) and ``q̇`` the planned joint velocity (the IK targets'
-    backward difference over one tick), times :func:`servo_lead_s`. In a walk-kick's
-    steps the sag only (their swings are fitted against the lag). op3's soft XM430 model
+    backward difference over one tick), times :func:`servo_lead_s`. op3's soft XM430 model
     (kp 21.1 N·m/rad) otherwise sagged 3° standing and lagged ~0.1 s in the swing, and walked
     1.6× its command (designer/walk/README.md)."""
 
@@ -199,15 +198,14 @@ class ServoFeedforward:
         self._last: FloatArray | None = None
         self._last_t = -1.0
 
-    def offsets(self, poses: WalkPoses, q: FloatArray, lead: bool = True) -> FloatArray:
-        """Offsets (nj,) rad for the one-sample ``poses`` whose IK targets are ``q`` (nj,);
-        ``lead``: with the lag's (else the sag's only)."""
+    def offsets(self, poses: WalkPoses, q: FloatArray) -> FloatArray:
+        """Offsets (nj,) rad for the one-sample ``poses`` whose IK targets are ``q`` (nj,)."""
         from ..controllers.compensation import walk_sag_offsets
 
         tau = self.robot.spec.walk.t_zmp_s
         out = walk_sag_offsets(self.robot, poses, q[None], self.data, tau)[0]
         t = float(poses.t[0])
-        if lead and self._last is not None and abs(t - self._last_t - self.dt) < 1e-9:
+        if self._last is not None and abs(t - self._last_t - self.dt) < 1e-9:
             qd = (q - self._last) / self.dt
             out[self.legs] += self.lead[self.legs] * qd[self.legs]
         self._last, self._last_t = q.copy(), t
@@ -418,11 +416,7 @@ class WalkController:
         q, _ = joint_targets(self.robot, poses, self.compensate)
         out = q[0]
         if self.feedforward is not None:
-            # a walk-kick's steps get the sag only: their swings are fitted against the lag
-            # (op3's side kicks with the lead went 27-33° off, with the sag only within 8.3°)
-            current = self.queue.current
-            kicking = current is not None and current.step.kind.startswith("kick")
-            out = out + self.feedforward.offsets(poses, out, lead=not kicking)
+            out = out + self.feedforward.offsets(poses, out)
         fb = self.feedback
         if sensors is not None and fb is not None and fb.enabled:
             current = self.queue.current
