@@ -167,11 +167,6 @@ class WalkSpec(BaseModel):
     stance_limit_y_m: Range = (0.07, 0.20)
     stance_limit_yaw_deg: Range = (0.0, 30.0)
     imu: WalkImuSpec | None = Field(default=None, description="gyro feedback; None: open loop")
-    servo_feedforward: bool = Field(
-        default=False,
-        description="add the servos' sag (tau/kp) and back-EMF lag (kd/kp * qdot) to the legs'"
-        " targets (designer/walk/README.md)",
-    )
 
     @model_validator(mode="after")
     def _ordered(self) -> WalkSpec:

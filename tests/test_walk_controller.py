@@ -175,36 +175,3 @@ def test_com_match_puts_the_full_body_com_over_the_analytic_com(darwin):
     np.testing.assert_allclose(
         fk[:, 0, :3, 3], pose_to_transform(np.array(left))[:, :3, 3], atol=1e-6
     )
-
-
-def test_op3_feeds_its_servos_sag_and_lag_forward():
-    """op3's [walk] servo_feedforward: standing, the targets add the sag ``τ/kp`` (the knees
-    bent further under the body's weight); walking, the legs' targets lead by ``kd/kp·q̇``
-    (0.040 s: the XM430 model's back-EMF over its gain). darwin_op's walk is left as it was."""
-    from designer.walk.controller import servo_lead_s
-
-    op3 = load_robot("op3")
-    assert op3.spec.walk.servo_feedforward
-    assert not load_robot("darwin_op").spec.walk.servo_feedforward
-    assert WalkController(load_robot("darwin_op")).feedforward is None
-    lead = servo_lead_s(op3)
-    assert lead[op3.leg_index["left"]] == pytest.approx(0.0403, abs=5e-4)
-    plain = WalkController(op3, feedback=False)
-    plain.feedforward = None
-    fed = WalkController(op3, feedback=False)
-    q0, q1 = plain.step(), fed.step()
-    knee = op3.leg_index["left"][3]
-    assert abs(q1[knee] - q0[knee]) > np.radians(0.5)  # the sag under half the weight
-    for w in (plain, fed):
-        w.set_command(0.1, 0.0, 0.0)
-        w.start()
-    diff = []
-    for _ in range(int(1.5 / plain.dt)):
-        a, b = plain.step(), fed.step()
-        diff.append(b - a)
-    d = np.array(diff)
-    legs = np.concatenate([op3.leg_index["left"], op3.leg_index["right"]])
-    others = np.setdiff1d(np.arange(len(op3.joint_names)), legs)
-    assert np.abs(d[:, legs]).max() > np.radians(3.0)  # the swing's lead
-    # the arms and head get their sag only (the lead is the legs'): a fraction of a degree
-    assert 0.0 < np.abs(d[:, others]).max() < np.radians(0.5)

@@ -10,13 +10,7 @@ the robot walks after the ball again. Three kinds:
 
 - :class:`WalkKickApproach` (``walk_kick`` files): the front or side walk-kick inside the walk,
   aligned online by :class:`designer.walk.align.Aligner` (paper IV) on the ball's sighting
-  averaged over the last gait cycle (:class:`GaitAverage`), started only once two whole gait
-  cycles have been seen (:attr:`GaitAverage.complete`; from standing, 1.0 s on darwin_op): the
-  walk starts standing on the left foot, so a left kick's support step could follow as the
-  third step after standing, the walk still at its start's 0.07–0.09 m/s, and darwin_op's left
-  kick fell there (at (+4 cm, 0, 0°) and (+5 cm, 0, 0°) from the kick point, its support step's
-  swing foot landing 3.5 cm short, toe first), where the right kick, one step later by the
-  parity, stood.
+  averaged over the last gait cycle (:class:`GaitAverage`).
 - :class:`StationaryApproach` (``stationary`` files), as the paper's authors' kick state
   (UPennalizers ``BasicKick.lua``: ``walk.stop()``, wait until the walk stands, play the kick
   from the walk's stance, return to the walk's stance, walk on): the walk is stopped where its

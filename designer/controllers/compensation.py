@@ -18,7 +18,6 @@ import pinocchio as pin
 from ..frames import FloatArray, pose_to_transform
 from ..platform import Robot
 from ..trajectory import Trajectory, base_configuration
-from ..walk.sample import SUPPORTS, WalkPoses
 
 SIDES = ("left", "right")
 
@@ -26,53 +25,24 @@ SIDES = ("left", "right")
 def load_share(traj: Trajectory) -> FloatArray:
     """Fraction (n,) of the weight on the left foot in double support: where the planned COM
     projects on the segment from the right foot to the left foot, clipped to [0, 1]."""
-    return _share(traj.left_foot, traj.right_foot, traj.com)
-
-
-def _share(left_foot: FloatArray, right_foot: FloatArray, com: FloatArray) -> FloatArray:
-    left, right = left_foot[:, :2], right_foot[:, :2]
+    left, right = traj.left_foot[:, :2], traj.right_foot[:, :2]
     axis = left - right
-    along = np.einsum("ij,ij->i", com[:, :2] - right, axis)
+    along = np.einsum("ij,ij->i", traj.com[:, :2] - right, axis)
     return np.clip(along / np.maximum(np.einsum("ij,ij->i", axis, axis), 1e-12), 0.0, 1.0)
 
 
 def holding_torques(robot: Robot, traj: Trajectory, supports: list[str]) -> FloatArray:
     """Joint torques (n, nj), N·m, ``robot.joint_names`` order, holding each sample static."""
-    return pose_holding_torques(
-        robot, traj.torso, traj.q, supports, load_share(traj), robot.pin_model.createData()
-    )
-
-
-def pose_holding_torques(
-    robot: Robot,
-    torso: FloatArray,
-    q_joints: FloatArray,
-    supports: list[str],
-    share: FloatArray,
-    data: pin.Data,
-    acceleration: FloatArray | None = None,
-) -> FloatArray:
-    """:func:`holding_torques` of poses given as arrays: ``torso`` (n, 6) poses, ``q_joints``
-    (n, nj) rad, ``supports`` ``"left"``/``"right"``/``"double"`` each, ``share`` (n,) the
-    left foot's fraction of the weight in double support; ``data`` pinocchio's for
-    ``robot.pin_model`` (the caller's own, for threads). ``acceleration`` (n, 2) m/s²: the
-    body's planned horizontal acceleration (world), the whole robot accelerated with it (the
-    LIPM's), so the feet's wrenches put the ZMP where that acceleration needs it instead of
-    under the COM."""
     model = robot.pin_model
+    data = model.createData()
     frames = {s: model.getFrameId(f"{s}_sole", pin.FrameType.OP_FRAME) for s in SIDES}
     v_index = np.array([model.joints[model.getJointId(n)].idx_v for n in robot.joint_names])
-    base = base_configuration(pose_to_transform(torso))
-    Q = robot.pin_configuration(base, q_joints)
-    out = np.zeros(q_joints.shape)
+    base = base_configuration(pose_to_transform(traj.torso))
+    Q = robot.pin_configuration(base, traj.q)
+    share = load_share(traj)
+    out = np.zeros(traj.q.shape)
     for i, (q, support) in enumerate(zip(Q, supports, strict=True)):
-        if acceleration is None:
-            g = pin.computeGeneralizedGravity(model, data, q)
-        else:
-            a = np.zeros(model.nv)
-            rot = pose_to_transform(torso[i : i + 1])[0, :3, :3]
-            a[:3] = rot.T @ np.array([acceleration[i, 0], acceleration[i, 1], 0.0])
-            g = pin.rnea(model, data, q, np.zeros(model.nv), a)
+        g = pin.computeGeneralizedGravity(model, data, q)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         feet = SIDES if support == "double" else (support,)
@@ -111,21 +81,6 @@ def joint_servo_figures(robot: Robot) -> tuple[FloatArray, FloatArray]:
         if m.actuator_forcelimited[a] and m.actuator_forcerange[a, 1] > 0:
             limit[i] = m.actuator_forcerange[a, 1]
     return kp, limit * joint_torque_scale("dc", robot)
-
-
-def walk_sag_offsets(
-    robot: Robot, poses: WalkPoses, q: FloatArray, data: pin.Data, tau: float | None = None
-) -> FloatArray:
-    """Sag offsets (n, nj) rad for walk poses ``poses`` with joint angles ``q`` (n, nj): the
-    single-support foot (``poses.support``) or both feet (double support, the load shared as
-    the planned COM lies between them) carry the weight."""
-    supports = [SUPPORTS[int(k)] for k in poses.support]
-    share = _share(poses.left, poses.right, poses.com)
-    acc = None
-    if tau is not None:
-        acc = (poses.com - poses.zmp) / tau**2
-    torques = pose_holding_torques(robot, poses.torso, q, supports, share, data, acc)
-    return sag_offsets(robot, torques)
 
 
 def sag_offsets(robot: Robot, torques: FloatArray) -> FloatArray:

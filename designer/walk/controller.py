@@ -157,61 +157,6 @@ class GyroFeedback:
         q[leg[5]] += shift[3]
 
 
-def servo_lead_s(robot: Robot) -> FloatArray:
-    """Each joint's first-order servo lag (nj,) s, ``robot.joint_names`` order: the default (DC)
-    servo model's back-EMF damping over its gain, ``kd/kp`` with ``kd = τ_stall/ω₀`` at the
-    supply voltage (:class:`designer.sim.servo.ServoParams`; op3 0.040 s, darwin_op 0.037 s).
-    A position servo moving at ``q̇`` lags its target by ``kd·q̇/kp``."""
-    from ..sim.servo import ServoParams
-
-    m = robot.mj_model
-    p = ServoParams.from_platform(robot, m.nu, "dc")
-    assert p.damping is not None
-    lead = np.zeros(len(robot.joint_names))
-    for a in range(m.nu):
-        j = int(m.actuator_trnid[a, 0]) - 1  # hinge j of the model is robot joint j - 1
-        if 0 <= j < len(lead):
-            lead[j] = float(p.damping[a] / p.kp[a])
-    return lead
-
-
-class ServoFeedforward:
-    """The servos' steady errors, fed forward into the legs' targets (``[walk]
-    servo_feedforward``): a position servo pushes only when off its target, so it sags by
-    ``τ/kp`` under the torque the pose needs and, moving, lags by ``kd·q̇/kp`` (its back-EMF
-    damping). Per tick: ``τ`` holding the planned pose with the body accelerated as the LIPM's
-    COM (:func:`designer.controllers.compensation.walk_sag_offsets`: the support foot's wrench
-    puts the ZMP where the plan has it) and ``q̇`` the planned joint velocity (the IK targets'
-    backward difference over one tick), times :func:`servo_lead_s`. op3's soft XM430 model
-    (kp 21.1 N·m/rad) otherwise sagged 3° standing and lagged ~0.1 s in the swing, and walked
-    1.6× its command (designer/walk/README.md)."""
-
-    def __init__(self, robot: Robot) -> None:
-        self.robot = robot
-        self.data = robot.pin_model.createData()
-        self.lead = servo_lead_s(robot)
-        self.legs = np.concatenate([robot.leg_index["left"], robot.leg_index["right"]])
-        self.dt = 1.0 / robot.control_rate
-        self.reset()
-
-    def reset(self) -> None:
-        self._last: FloatArray | None = None
-        self._last_t = -1.0
-
-    def offsets(self, poses: WalkPoses, q: FloatArray) -> FloatArray:
-        """Offsets (nj,) rad for the one-sample ``poses`` whose IK targets are ``q`` (nj,)."""
-        from ..controllers.compensation import walk_sag_offsets
-
-        tau = self.robot.spec.walk.t_zmp_s
-        out = walk_sag_offsets(self.robot, poses, q[None], self.data, tau)[0]
-        t = float(poses.t[0])
-        if self._last is not None and abs(t - self._last_t - self.dt) < 1e-9:
-            qd = (q - self._last) / self.dt
-            out[self.legs] += self.lead[self.legs] * qd[self.legs]
-        self._last, self._last_t = q.copy(), t
-        return np.asarray(out)
-
-
 class WalkController:
     """Walks ``robot`` (needs ``[walk]`` with its limits) at a commanded velocity; with
     ``feedback`` (and ``[walk.imu]``) the gyro feedback of :class:`GyroFeedback` is added to
@@ -231,7 +176,6 @@ class WalkController:
         self.compensate = compensate
         self.com_match = com_match
         self.feedback = GyroFeedback(robot) if feedback else None
-        self.feedforward = ServoFeedforward(robot) if spec.servo_feedforward else None
         self.dt = 1.0 / robot.control_rate
         self.planner = StepPlanner(spec)
         self.queue = StepQueue(spec.t_zmp_s)
@@ -256,8 +200,6 @@ class WalkController:
         self._held = False
         if self.feedback is not None:
             self.feedback.reset()
-        if self.feedforward is not None:
-            self.feedforward.reset()
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None:
         """The walk velocity (m/s, m/s, rad/s) in the feet's midpoint frame, clamped to the
@@ -415,8 +357,6 @@ class WalkController:
         self.last_poses = poses
         q, _ = joint_targets(self.robot, poses, self.compensate)
         out = q[0]
-        if self.feedforward is not None:
-            out = out + self.feedforward.offsets(poses, out)
         fb = self.feedback
         if sensors is not None and fb is not None and fb.enabled:
             current = self.queue.current
