@@ -356,3 +356,21 @@ def test_play_timestep_is_checked(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["play", str(WALK_RIGHT), "--timestep", "0.5"]) == 1
     err = capsys.readouterr().err
     assert "timestep 0.5 s" in err and "control period" in err
+
+
+def test_the_alignment_grid_is_the_issues_27_placements(capsys: pytest.CaptureFixture[str]) -> None:
+    """``python -m designer.sim.align_grid``: ±5 cm in x and y, ±20° about the kick point; a
+    file that is no walk-kick is refused by name."""
+    from designer.sim.align_grid import main as grid_main
+    from designer.sim.align_grid import nominal_ball, placements
+
+    grid = placements()
+    assert len(grid) == 27 and len(set(grid)) == 27
+    assert {p.dx for p in grid} == {p.dy for p in grid} == {-0.05, 0.0, 0.05}
+    assert {p.dth for p in grid} == {-20.0, 0.0, 20.0}
+    robot = load_robot("darwin_op")
+    assert nominal_ball(load_kick(WALK_RIGHT), robot) == pytest.approx(
+        _nominal_ball("darwin_op", WALK_RIGHT, "right")
+    )
+    assert grid_main([str(STATIONARY_RIGHT)]) == 2
+    assert "not a walk-kick file" in capsys.readouterr().err
