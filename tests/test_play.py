@@ -82,6 +82,41 @@ def test_balls_around_the_kick_point_are_kicked_in_the_intended_direction(
     assert r.direction_deg is not None and abs(r.direction_deg) < 15.0
 
 
+# darwin_op's left kick at (+5 cm, 0, 0°) and (+4 cm, 0, 0°) fell before the sighting gate (the
+# one fall of the 27 placements; the mirrored right kick stood by the parity of the walk's start)
+START_PLACEMENTS = [(0.05, 0.0), (0.04, 0.0)]
+
+
+@pytest.mark.parametrize(("dx", "dy"), START_PLACEMENTS)
+def test_a_left_kick_close_to_the_start_waits_out_the_walks_first_cycles(
+    dx: float, dy: float
+) -> None:
+    """The walk starts standing on the left foot, so a left kick's support step could follow
+    one step earlier than the right's: the third step after standing, the walk still at its
+    start's 0.07-0.09 m/s; its swing foot landed 3.5 cm short, toe first, and the robot fell in
+    the kick step. The kick now waits for two whole gait cycles of sighting (1.0 s)."""
+    from designer.sim.align_grid import GridSpec, Placement, kicked, play_placement
+
+    path = KICKS / "darwin_op" / "walk_front_left.json"
+    r = play_placement(GridSpec(path.read_text(), "darwin_op", None, Placement(dx, dy, 0.0)))
+    assert kicked(r) and not r.fell
+    assert r.align_time_s is not None and r.align_time_s >= 1.0
+    assert r.distance_m is not None and r.distance_m > 0.3
+    assert r.start_time_s is not None and r.start_time_s <= 1.0
+    assert r.total_time_s is not None and r.total_time_s <= 1.3
+
+
+def test_the_sighting_is_complete_after_two_gait_cycles() -> None:
+    from designer.controllers.approach import GaitAverage
+
+    g = GaitAverage(0.25, 0.01)  # 50 ticks a cycle
+    for k in range(99):
+        g.add((0.2, 0.0), 0.0)
+        assert not g.complete, k
+    g.add((0.2, 0.0), 0.0)
+    assert g.complete
+
+
 @pytest.mark.parametrize("bearing", [20.0, -20.0])
 def test_op3_front_walk_kick_aligns_from_half_a_metre_at_20_degrees(bearing: float) -> None:
     """The capped approach from 0.5 m at +20° never aligned op3 before (the sighting's sway,
@@ -321,3 +356,21 @@ def test_play_timestep_is_checked(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["play", str(WALK_RIGHT), "--timestep", "0.5"]) == 1
     err = capsys.readouterr().err
     assert "timestep 0.5 s" in err and "control period" in err
+
+
+def test_the_alignment_grid_is_the_issues_27_placements(capsys: pytest.CaptureFixture[str]) -> None:
+    """``python -m designer.sim.align_grid``: ±5 cm in x and y, ±20° about the kick point; a
+    file that is no walk-kick is refused by name."""
+    from designer.sim.align_grid import main as grid_main
+    from designer.sim.align_grid import nominal_ball, placements
+
+    grid = placements()
+    assert len(grid) == 27 and len(set(grid)) == 27
+    assert {p.dx for p in grid} == {p.dy for p in grid} == {-0.05, 0.0, 0.05}
+    assert {p.dth for p in grid} == {-20.0, 0.0, 20.0}
+    robot = load_robot("darwin_op")
+    assert nominal_ball(load_kick(WALK_RIGHT), robot) == pytest.approx(
+        _nominal_ball("darwin_op", WALK_RIGHT, "right")
+    )
+    assert grid_main([str(STATIONARY_RIGHT)]) == 2
+    assert "not a walk-kick file" in capsys.readouterr().err

@@ -281,9 +281,10 @@ class Aligner:
         error = pose_relative(target, nominal)
         return Decision(error, self.tolerance.holds(error), False, target)
 
-    def update(self, ball_xy: ArrayLike, direction: float) -> Decision:
+    def update(self, ball_xy: ArrayLike, direction: float, may_start: bool = True) -> Decision:
         """Command the walk toward the alignment; start the kick when aligned at a step boundary
-        whose next planned step is the support step on the kick foot."""
+        whose next planned step is the support step on the kick foot, if ``may_start`` (the
+        caller's own gate: ``play``'s approach waits for a complete sighting)."""
         d = self.check(ball_xy, direction)
         if self.triggered:
             return d
@@ -295,7 +296,8 @@ class Aligner:
         )
         next_support = "left" if support is None else other(support)
         if (
-            d.aligned
+            may_start
+            and d.aligned
             and boundary
             and next_support == self.kick_foot
             and walk.active
