@@ -135,24 +135,68 @@ class AnalyticLegIK:
         self.geometry = {side: leg_geometry(robot, side) for side in SIDES}
 
     def solve(self, torso: FloatArray, soles: dict[str, FloatArray]) -> dict[str, LegSolution]:
-        """Joint angles of both legs for torso and sole transforms (n, 4, 4)."""
-        return {side: self.solve_leg(side, torso, soles[side]) for side in SIDES}
+        """Joint angles of both legs for torso and sole transforms (n, 4, 4), in one vectorised
+        pass over both legs' samples."""
+        n = len(torso)
+        legs = [self.geometry[side] for side in SIDES]
+        both = self._solve(
+            np.concatenate([torso, torso]),
+            np.concatenate([soles[side] for side in SIDES]),
+            np.repeat([g.hip for g in legs], n, axis=0),
+            np.repeat([g.ankle_to_sole for g in legs], n, axis=0),
+            np.repeat([g.thigh for g in legs], n),
+            np.repeat([g.shank for g in legs], n),
+        )
+        return {
+            side: LegSolution(
+                q=both[0][k * n : (k + 1) * n],
+                needed=both[1][k * n : (k + 1) * n],
+                reach=g.reach,
+                reachable=both[2][k * n : (k + 1) * n],
+            )
+            for k, (side, g) in enumerate(zip(SIDES, legs, strict=True))
+        }
 
     def solve_leg(self, side: str, torso: FloatArray, sole: FloatArray) -> LegSolution:
-        """Joint angles (n, 6) of one leg, rad, for torso and sole transforms (n, 4, 4).
+        """Joint angles (n, 6) of the ``side`` leg, rad, for torso and sole transforms
+        (n, 4, 4)."""
+        g = self.geometry[side]
+        n = len(torso)
+        q, needed, reachable = self._solve(
+            torso,
+            sole,
+            np.broadcast_to(g.hip, (n, 3)),
+            np.broadcast_to(g.ankle_to_sole, (n, 3)),
+            np.full(n, g.thigh),
+            np.full(n, g.shank),
+        )
+        return LegSolution(q=q, needed=needed, reach=g.reach, reachable=reachable)
+
+    @staticmethod
+    def _solve(
+        torso: FloatArray,
+        sole: FloatArray,
+        hip: FloatArray,
+        ankle_to_sole: FloatArray,
+        A: FloatArray,
+        B: FloatArray,
+    ) -> tuple[FloatArray, FloatArray, BoolArray]:
+        """Joint angles (m, 6), the hip-to-ankle distance needed (m,) and reachability (m,) per
+        sample, each with its own leg dimensions: hip point and ankle-to-sole offset (m, 3) and
+        thigh and shank lengths (m,), metres.
 
         With r the hip point seen from the ankle in the foot frame, the knee closes the
         triangle thigh–shank–|r|, the ankle roll and pitch point the leg at the hip, and the hip
         takes the rest of the rotation ``Rtᵀ·Rf·Rx(−ankle_roll)·Ry(−knee−ankle_pitch)``, read as
         ``Rz(yaw)·Rx(roll)·Ry(pitch)`` (only the five entries that angles need are formed)."""
-        g = self.geometry[side]
         Rt, pt = torso[:, :3, :3], torso[:, :3, 3]
         Rf, pf = sole[:, :3, :3], sole[:, :3, 3]
-        r = np.einsum("nji,nj->ni", Rf, pt + Rt @ g.hip - pf + Rf @ g.ankle_to_sole)
+        hip_w = pt + np.einsum("nij,nj->ni", Rt, hip)
+        ankle_w = pf - np.einsum("nij,nj->ni", Rf, ankle_to_sole)
+        r = np.einsum("nji,nj->ni", Rf, hip_w - ankle_w)
         needed = np.sqrt(np.einsum("ni,ni->n", r, r))
-        A, B = g.thigh, g.shank
-        reachable = (needed <= A + B + 1e-12) & (needed >= abs(A - B))
-        C = np.clip(needed, abs(A - B) + 1e-12, A + B)
+        reachable = (needed <= A + B + 1e-12) & (needed >= np.abs(A - B))
+        C = np.clip(needed, np.abs(A - B) + 1e-12, A + B)
         knee = np.pi - np.arccos(np.clip((A * A + B * B - C * C) / (2 * A * B), -1.0, 1.0))
         rx, ry, rz = r[:, 0], r[:, 1], r[:, 2]
         ankle_roll = np.arctan2(ry, rz)
@@ -173,7 +217,7 @@ class AnalyticLegIK:
         roll = np.arctan2(r21, -r01 * np.sin(yaw) + r11 * np.cos(yaw))
         pitch = np.arctan2(-r20, r22)
         q = np.stack([yaw, roll, pitch, knee, ankle_pitch, ankle_roll], axis=1)
-        return LegSolution(q=q, needed=needed, reach=A + B, reachable=reachable)
+        return q, needed, reachable
 
 
 class NumericLegIK:
