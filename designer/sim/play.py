@@ -26,7 +26,9 @@ below ``fall_height_m`` or tilted past 45°).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+import threading
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -38,6 +40,7 @@ from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from .perturb import Perturbation
+from .record import Recorder, Recording
 from .run import (
     BALL_STOP_SPEED_MPS,
     FALL_TILT_DEG,
@@ -66,6 +69,9 @@ STOP_ALLOWANCE_S = 1.5
 """A stationary kick: simulated seconds allowed for the walk's stop."""
 PLAYED_TYPES = ("stationary", "walk_kick", "preview")
 """The kick types ``play`` runs (a ``walk_kick`` with its step sequence)."""
+RECORD_RATE_HZ = 50.0
+"""A recorded play keeps the state at about this rate (every k-th control period, k the
+control rate / this, rounded): enough for playback and a 25 fps video, not every tick."""
 
 
 class PlayError(KickDesignerError):
@@ -99,6 +105,16 @@ class PlayResult:
             return x
 
         return {k: num(v) for k, v in asdict(self).items()}
+
+
+@dataclass(frozen=True)
+class PlayRun:
+    """One play: its figures and, when recorded, its time series (:mod:`.record`'s arrays, at
+    about :data:`RECORD_RATE_HZ`; ``t`` s from the first command, the approach included; ``zmp``
+    not measured, NaN)."""
+
+    result: PlayResult
+    recording: Recording | None = field(default=None, repr=False)
 
 
 def _yaw(xmat: np.ndarray) -> float:
@@ -150,9 +166,11 @@ def _roll_out(
     nsub: int,
     dt: float,
     perturbation: Perturbation | None,
+    record: Callable[[float], None] | None = None,
 ) -> None:
     """The ball's roll after the play, on the field alone, until it stops (it is beyond the
-    robot's reach by then; the robot is left where it is)."""
+    robot's reach by then; the robot is left where it is); ``record(t)`` as
+    :func:`designer.sim.run.roll_out` calls it (``t`` from the roll's start)."""
     ix = scene.index
     d = ix.ball_dof
     if math.hypot(*data.qvel[d : d + 2]) < BALL_STOP_SPEED_MPS:
@@ -161,7 +179,7 @@ def _roll_out(
     field.opt.timestep = dt
     if perturbation is not None:
         perturbation.apply_friction(field)
-    roll_out(field, data, ix, 0, math.ceil(ROLL_LIMIT_S / ctrl_dt), ctrl_dt, nsub)
+    roll_out(field, data, ix, 0, math.ceil(ROLL_LIMIT_S / ctrl_dt), ctrl_dt, nsub, record)
 
 
 def play(
@@ -175,13 +193,40 @@ def play(
     after_s: float = AFTER_S,
     timestep: float | None = None,
 ) -> PlayResult:
+    """The figures of one play (:func:`play_run` unrecorded)."""
+    return play_run(
+        kick,
+        robot,
+        approach,
+        bearing_deg,
+        direction_deg,
+        ball_xy,
+        perturbation,
+        after_s,
+        timestep,
+    ).result
+
+
+def play_run(
+    kick: Kick,
+    robot: Robot,
+    approach: float = 0.5,
+    bearing_deg: float = 0.0,
+    direction_deg: float | None = None,
+    ball_xy: tuple[float, float] | None = None,
+    perturbation: Perturbation | None = None,
+    after_s: float = AFTER_S,
+    timestep: float | None = None,
+    record: bool = False,
+) -> PlayRun:
     """Play ``kick`` (a ``walk_kick``, ``stationary`` or ``preview`` file) on ``robot`` from
     ``approach`` m before the ball at ``bearing_deg`` (or the ball at ``ball_xy``, m in the
     stance frame), to be kicked toward ``direction_deg`` (the stance frame's x is 0; ``None``:
     the kick's own direction from the starting heading, 0 for a front kick, sideways for a side
     kick, so the robot keeps facing ahead). ``timestep``: the physics step, s (default the
-    scene's 1 ms; :func:`designer.sim.run.check_timestep`). Never raises for what the physics
-    does."""
+    scene's 1 ms; :func:`designer.sim.run.check_timestep`). ``record`` keeps the time series
+    (:class:`PlayRun`; it only reads the state: the figures are the same). Never raises for
+    what the physics does."""
     from ..controllers.approach import approach_for, seen_ball
 
     check_play_kick(kick, robot)
@@ -240,6 +285,10 @@ def play(
     controller.start()
     window = ImpactWindow(data, ix)
     n_ticks = math.ceil(limit_s / ctrl_dt)
+    every = max(1, round(robot.control_rate / RECORD_RATE_HZ))
+    roll_ticks = math.ceil(ROLL_LIMIT_S / ctrl_dt)
+    recorder = Recorder(model, robot, (n_ticks + roll_ticks) // every + 3) if record else None
+    no_zmp = np.full(2, math.nan)
     for tick in range(n_ticks):
         t = tick * ctrl_dt
         if walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
@@ -263,6 +312,8 @@ def play(
             break
         sensors = imu.read(read_sensors(ix, data, t))
         target = controller.step(sensors)
+        if recorder is not None and tick % every == 0:
+            recorder.add(t, data, sensors, target, no_zmp)
         # physics steps finer in the control periods in which a robot geom could meet the
         # ball, as simulate and walk --preview-kick step (the impact converges)
         step_dt, n_steps, _ = window.steps(model, data, dt, nsub)
@@ -284,13 +335,22 @@ def play(
     distance = heading = None
     if ball0 is not None:
         data.xfrc_applied[:] = 0.0
-        _roll_out(scene, data, ctrl_dt, nsub, dt, perturbation)
+        t_end = t + ctrl_dt
+        if recorder is not None:
+            recorder.add(t_end, data, sensors, target, no_zmp)  # where the play ended
+
+        def record_roll(t_roll: float) -> None:
+            k = round(t_roll / ctrl_dt)
+            if recorder is not None and k > 0 and k % every == 0:
+                recorder.add(t_end + t_roll, data, sensors, target, no_zmp)
+
+        _roll_out(scene, data, ctrl_dt, nsub, dt, perturbation, record_roll if recorder else None)
         travel = data.qpos[a : a + 2] - ball0
         distance = float(math.hypot(*travel))
         if distance > 1e-3:
             ang = math.atan2(float(travel[1]), float(travel[0])) - direction
             heading = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
-    return PlayResult(
+    result = PlayResult(
         robot=robot.id,
         kick=kick.name,
         type=kick.type,
@@ -307,6 +367,9 @@ def play(
         sim_time_s=t + ctrl_dt,
         perturbation=perturbation.to_json() if perturbation is not None else None,
     )
+    if recorder is not None and ball0 is None:
+        recorder.add(t + ctrl_dt, data, sensors, target, no_zmp)  # where the play ended
+    return PlayRun(result, recorder.finish(result, kick) if recorder is not None else None)
 
 
 @dataclass(frozen=True)
@@ -334,17 +397,73 @@ def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbatio
     return bearing, walk_trial_perturbation(robot, seed, index, 3.0)
 
 
-def run_play_trial(spec: PlaySpec) -> PlayResult:
-    """One play trial (in a worker): nominal, or randomised by :func:`trial_setup`."""
+def play_trial_run(spec: PlaySpec, record: bool = False) -> PlayRun:
+    """One play trial (in whichever process): nominal, or randomised by :func:`trial_setup`
+    (deterministic in the seed and index); ``record`` keeps its time series (the same figures)."""
     from ..kickfile import parse_kick
     from ..platform import load_robot
 
     robot = load_robot(spec.robot_id, spec.robots_dir)
     kick = parse_kick(spec.kick_json)
     if not spec.randomize:
-        return play(kick, robot, spec.approach, timestep=spec.timestep)
+        return play_run(kick, robot, spec.approach, timestep=spec.timestep, record=record)
     bearing, pert = trial_setup(robot, spec.seed, spec.index)
-    return play(kick, robot, spec.approach, bearing, perturbation=pert, timestep=spec.timestep)
+    return play_run(
+        kick,
+        robot,
+        spec.approach,
+        bearing,
+        perturbation=pert,
+        timestep=spec.timestep,
+        record=record,
+    )
+
+
+def run_play_trial(spec: PlaySpec) -> PlayResult:
+    """One play trial (in a worker): its figures."""
+    return play_trial_run(spec).result
+
+
+def _play_specs(
+    kick: Kick,
+    robot: Robot,
+    trials: int,
+    approach: float,
+    seed: int,
+    randomize: bool,
+    timestep: float | None,
+) -> list[PlaySpec]:
+    from ..kickfile import dump_kick
+
+    text = dump_kick(kick)
+    return [
+        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize, timestep)
+        for i in range(trials)
+    ]
+
+
+def replay_play_trial(
+    kick: Kick,
+    robot: Robot,
+    seed: int,
+    index: int,
+    approach: float = 0.5,
+    randomize: bool = True,
+    timestep: float | None = None,
+) -> PlayRun:
+    """Trial ``index`` of :func:`play_trials` with ``seed`` (and the same options) played
+    again in this process, recorded: the same bearing and perturbation (:func:`trial_setup`),
+    so the same figures, with its time series for playback or a video."""
+    from .trials import MAX_TRIAL_INDEX
+
+    if not (isinstance(index, int) and 0 <= index < MAX_TRIAL_INDEX):
+        raise OptionError(
+            "trial", f"trial {index!r}: must be a number from 0 to {MAX_TRIAL_INDEX - 1}"
+        )
+    check_play_kick(kick, robot)
+    check_simulation(play_seconds(kick), 1, "trial")
+    spec = _play_specs(kick, robot, 1, approach, seed, randomize, timestep)[0]
+    return play_trial_run(replace(spec, index=index), record=True)
 
 
 def check_trials(trials: int) -> int:
@@ -363,21 +482,22 @@ def play_trials(
     randomize: bool = True,
     jobs: int | None = None,
     timestep: float | None = None,
+    progress: Callable[[int], object] | None = None,
+    cancel: threading.Event | None = None,
 ) -> list[PlayResult]:
     """``trials`` plays on the local pool (:mod:`designer.sim.pool`), in trial order; bounded
-    by :func:`designer.limits.check_simulation` for all of them (each :data:`PLAY_SECONDS`)."""
-    from ..kickfile import dump_kick
+    by :func:`designer.limits.check_simulation` for all of them (each :data:`PLAY_SECONDS`).
+    ``progress(k)`` as plays finish; once ``cancel`` is set no further play starts
+    (:class:`designer.errors.CancelledError`), as in :func:`designer.sim.trials.run_trials`."""
     from . import pool
 
     check_play_kick(kick, robot)
     check_trials(trials)
     check_simulation(play_seconds(kick), trials, "trials")
-    text = dump_kick(kick)
-    specs = [
-        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize, timestep)
-        for i in range(trials)
-    ]
-    return pool.LocalExecutor().map(run_play_trial, specs, jobs=jobs, what="plays")
+    specs = _play_specs(kick, robot, trials, approach, seed, randomize, timestep)
+    return pool.LocalExecutor().map(
+        run_play_trial, specs, jobs=jobs, progress=progress, cancel=cancel, what="plays"
+    )
 
 
 def summarize(results: list[PlayResult]) -> dict[str, object]:

@@ -5,7 +5,8 @@ MuJoCo generalised positions (robot free joint, joints, ball free joint); ``ctrl
 controller joint targets, rad, ``joint_names`` order; ``ball`` (n, 3) ball centre, m; ``com``
 (n, 3) robot centre of mass, m; ``zmp`` (n, 2) measured centre of pressure, m (NaN when not
 measured); ``gyro`` (n, 3) rad/s, ``accel`` (n, 3) m/s², ``imu_quat`` (n, 4) w x y z. Also
-``joint_names``, ``qpos_names`` and ``result`` (the JSON of the run's SimResult).
+``joint_names``, ``qpos_names`` and ``result`` (the JSON of the run's figures: a SimResult,
+or a play's PlayResult).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import io
 import json
 import os
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any, Protocol, cast
 
 import mujoco
 import numpy as np
@@ -22,9 +23,14 @@ import numpy as np
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
-from .result import SimResult
 from .sensors import Sensors
 from .world import BALL
+
+
+class Figures(Protocol):
+    """A run's figures (:class:`designer.sim.result.SimResult`, a play's PlayResult)."""
+
+    def to_json(self) -> Any: ...
 
 
 @dataclass(frozen=True)
@@ -91,7 +97,7 @@ class Recorder:
         self.quat[i] = sensors.quat
         self.n += 1
 
-    def finish(self, result: SimResult, kick: Kick) -> Recording:
+    def finish(self, result: Figures, kick: Kick) -> Recording:
         n = self.n
         a = self.ball_adr
         return Recording(
