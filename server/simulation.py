@@ -11,7 +11,7 @@ import math
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -19,6 +19,14 @@ from designer.errors import CancelledError, OptionError
 from designer.kickfile import Kick
 from designer.limits import check_simulation
 from designer.platform import Robot
+from designer.sim.play import (
+    PLAY_SECONDS,
+    check_play_kick,
+    play_run,
+    play_trials,
+    replay_play_trial,
+)
+from designer.sim.play import summarize as summarize_plays
 from designer.sim.record import Recording, qpos_names
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import replay_trial, run_trials, summarize
@@ -37,6 +45,10 @@ class SimOutcome:
     stance frame of the kick's start); ``recording`` the shown run's whole recording (for a
     video); ``seed`` the trials' seed; ``shown_figures`` the figures of the run played back as
     it was re-simulated (the same as its row's: a trial is deterministic in its seed and index).
+
+    A walk-kick file's plays (:func:`run_play`): ``play_approach_m`` the ball's distance at the
+    start, m; ``t`` from the play's first command (the approach walk, the kick, the ball's roll:
+    not the kick preview's clock, so ``com`` and ``zmp`` are None and the plots show none).
     """
 
     figures: dict[str, Any]
@@ -51,6 +63,7 @@ class SimOutcome:
     shown_figures: dict[str, Any] | None = None
     com: np.ndarray | None = None
     zmp: np.ndarray | None = None
+    play_approach_m: float | None = None
 
     def summary(self) -> dict[str, Any]:
         return {"result": self.figures, "trials": self.trials}
@@ -128,8 +141,64 @@ def run(
     return outcome
 
 
-def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None) -> None:
-    """Make ``rec`` the run ``outcome`` plays back."""
+PLAY_APPROACH_M = 0.5
+"""Where a walk-kick file's play puts the ball: this far ahead of the feet (the paper's
+approach, as ``kick-designer play`` does by default)."""
+
+
+def check_play_work(kick: Kick, robot: Robot, trials: int) -> None:
+    """:class:`designer.sim.play.PlayError` when ``kick`` cannot be played on ``robot``;
+    :class:`designer.errors.WorkLimitError` (field ``trials``) when :func:`run_play` would
+    simulate more than :data:`designer.limits.MAX_SIM_SECONDS` in all."""
+    check_play_kick(kick, robot)
+    check_simulation(PLAY_SECONDS, runs_for(trials), field="trials")
+
+
+def run_play(
+    kick: Kick,
+    robot: Robot,
+    trials: int = 1,
+    seed: int = 0,
+    progress: Progress | None = None,
+    cancel: threading.Event | None = None,
+    approach: float = PLAY_APPROACH_M,
+) -> SimOutcome:
+    """Play the walk-kick file ``kick`` on ``robot`` as ``kick-designer play`` does
+    (:func:`designer.sim.play.play_run`: ``approach`` m before the ball, walk to it, align,
+    kick inside the walk), recorded for playback; with ``trials`` > 1 also that many randomised
+    plays of ``seed`` (:func:`designer.sim.play.play_trials`, in this thread). ``progress`` and
+    ``cancel`` as in :func:`run`; bounded by :func:`check_play_work`."""
+    check_play_work(kick, robot, trials)
+    parts = runs_for(trials)
+    done = 0
+
+    def step(k: int = 1) -> None:
+        nonlocal done
+        done += k
+        if progress is not None:
+            progress(done / parts)
+
+    if cancel is not None and cancel.is_set():
+        raise CancelledError("cancelled before the play started")
+    run_ = play_run(kick, robot, approach, record=True)
+    step()
+    figures = run_.result.to_json()
+    outcome = SimOutcome(figures=figures, kick=kick, seed=seed, play_approach_m=approach)
+    _play(outcome, robot, run_.recording, plots=False)
+    if trials > 1:
+        if cancel is not None and cancel.is_set():
+            raise CancelledError(f"cancelled before the {trials} plays started")
+        results = play_trials(
+            kick, robot, trials, approach, seed, jobs=1, progress=step, cancel=cancel
+        )
+        stats = summarize_plays(results)
+        outcome.trials = cast(list[dict[str, Any]], stats.pop("runs"))
+        outcome.figures = figures | {"trials": stats}
+    return outcome
+
+
+def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None, plots: bool = True) -> None:
+    """Make ``rec`` the run ``outcome`` plays back (``plots``: its COM and ZMP too)."""
     outcome.recording = rec
     if rec is None:
         outcome.t = outcome.qpos = outcome.ball = outcome.com = outcome.zmp = None
@@ -139,16 +208,17 @@ def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None) -> None:
     outcome.t = np.asarray(arrays["t"], dtype=float)
     outcome.qpos = robot_qpos(robot, np.asarray(arrays["qpos"]), names)
     outcome.ball = np.asarray(arrays["ball"], dtype=float)
-    outcome.com = np.asarray(arrays["com"], dtype=float)
-    outcome.zmp = np.asarray(arrays["zmp"], dtype=float)
+    outcome.com = np.asarray(arrays["com"], dtype=float) if plots else None
+    outcome.zmp = np.asarray(arrays["zmp"], dtype=float) if plots else None
 
 
 def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
     """``outcome`` playing back trial ``index`` (re-simulated, recorded, by
     :func:`designer.sim.trials.replay_trial`: the trial's seed and index give the same
     perturbation, so the same run), or the unperturbed run (``index`` None: simulated again,
-    recorded). Figures and trials are ``outcome``'s; :class:`designer.errors.OptionError` for a
-    trial it does not have."""
+    recorded); a walk-kick file's play trial by :func:`designer.sim.play.replay_play_trial`.
+    Figures and trials are ``outcome``'s; :class:`designer.errors.OptionError` for a trial it
+    does not have."""
     kick = outcome.kick
     if kick is None:
         raise OptionError("trial", "nothing was simulated: Simulate first")
@@ -156,6 +226,15 @@ def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
         raise OptionError(
             "trial", f"trial {index + 1}: this simulation has {len(outcome.trials)} trial(s)"
         )
+    approach = outcome.play_approach_m
+    if approach is not None:  # a walk-kick file's play
+        if index is None:
+            played = play_run(kick, robot, approach, record=True)
+        else:
+            played = replay_play_trial(kick, robot, outcome.seed, index, approach)
+        again = replace(outcome, shown=index, shown_figures=played.result.to_json())
+        _play(again, robot, played.recording, plots=False)
+        return again
     if index is None:
         run_ = simulate(kick, robot, SimOptions(record=True))
     else:
@@ -222,7 +301,9 @@ def trials_markdown(outcome: SimOutcome) -> str:
         )
     lines += ["", "Perturbations (the nominal run has none):"]
     for i, f in enumerate(outcome.trials):
-        lines.append(f"- trial {i + 1}: {perturbation_summary(f.get('perturbation'))}")
+        bearing = _num(f, "bearing_deg") if outcome.play_approach_m is not None else None
+        ball = "" if bearing is None else f"ball at {bearing:+.1f}°; "
+        lines.append(f"- trial {i + 1}: {ball}{perturbation_summary(f.get('perturbation'))}")
     return "\n".join(lines)
 
 
@@ -356,12 +437,104 @@ def markdown(outcome: SimOutcome) -> str:
         lines.append("*" + ", ".join(setup) + "* · " + LEGEND)
     for w in f.get("warnings") or []:
         lines.append(f"- warning: {w}")
-    stats = f.get("trials")
+    lines += _trials_lines(f.get("trials"))
+    return "\n".join(lines)
+
+
+def play_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """(colour or "", figure, value with its unit and meaning) rows of one play's figures
+    (:class:`designer.sim.play.PlayResult`'s JSON)."""
+    fell = bool(figures.get("fell"))
+    kicked = bool(figures.get("kicked"))
+    rows: list[tuple[str, str, str]] = []
+    distance = _num(figures, "distance_m")
+    rows.append(
+        (
+            "" if fell or distance is None else PASS,
+            "Distance",
+            f"**{distance:.2f} m** (ball, alignment to rest)" if distance is not None else "n/a",
+        )
+    )
+    rows.append(("", "Direction", _direction(_num(figures, "direction_deg"))))
+    align = _num(figures, "align_time_s")
+    rows.append(
+        (
+            "" if align is not None else FAIL,
+            "Aligned after",
+            f"{align:.2f} s of walking to the ball" if align is not None else "never aligned",
+        )
+    )
+    start = _num(figures, "start_time_s")
+    rows.append(
+        (
+            "" if kicked else FAIL,
+            "Start time",
+            f"{start:.2f} s (aligned → foot meets ball)" if start is not None else "no contact",
+        )
+    )
+    total = _num(figures, "total_time_s")
+    rows.append(
+        (
+            PASS if total is not None else (FAIL if fell else WARN),
+            "Total time",
+            f"{total:.2f} s (aligned → walking after the ball)"
+            if total is not None
+            else "did not walk on",
+        )
+    )
+    fall_t = _num(figures, "fall_time_s")
+    rows.append(
+        (
+            FAIL if fell else PASS,
+            "Fall",
+            (f"**fell** at {fall_t:.2f} s" if fall_t is not None else "**fell**")
+            if fell
+            else "none",
+        )
+    )
+    return rows
+
+
+def play_markdown(outcome: SimOutcome) -> str:
+    """A walk-kick file's play as a designer reads it: the setup, a table of figures with
+    units and a pass/fail colour, and the randomised plays' statistics."""
+    f = outcome.figures
+    fell, kicked = bool(f.get("fell")), bool(f.get("kicked"))
+    verdict = (
+        f"{FAIL} the robot fell"
+        if fell
+        else (f"{PASS} kicked" if kicked else f"{FAIL} never met the ball")
+    )
+    approach = _num(f, "approach_m")
+    bearing = _num(f, "bearing_deg") or 0.0
+    where = f" ({approach:.2f} m approach at {bearing:+.0f}°)" if approach is not None else ""
+    lines = [
+        f"**Play**{where}: walk to the ball, align, kick inside the walk · {verdict}",
+        "",
+        "| | figure | value |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {c} | {name} | {value} |" for c, name, value in play_rows(f)]
+    lines += _trials_lines(f.get("trials"), "plays")
+    return "\n".join(lines)
+
+
+def outcome_markdown(outcome: SimOutcome) -> str:
+    """:func:`play_markdown` for a walk-kick file's play, else :func:`markdown`."""
+    return play_markdown(outcome) if outcome.play_approach_m is not None else markdown(outcome)
+
+
+def _trials_lines(stats: Any, what: str = "trials") -> list[str]:
+    """The randomised trials' (or plays') statistics: falls, then mean ± std of each figure."""
+    lines: list[str] = []
     if isinstance(stats, dict):
         falls = stats.get("falls")
         fell_text = "1 fall" if falls == 1 else f"{falls} falls"
+        kicked = stats.get("kicked")
+        if isinstance(kicked, int):
+            fell_text = f"{kicked} kicked, {fell_text}"
         lines.append("")  # a paragraph of its own, not a continuation of the last bullet
-        lines.append(f"**{stats.get('trials')} randomised trials**: {fell_text}")
+        lines.append(f"**{stats.get('trials')} randomised {what}**: {fell_text}")
         for key, name, unit in (
             ("distance_m", "distance", "m"),
             ("start_time_s", "start time", "s"),
@@ -371,7 +544,7 @@ def markdown(outcome: SimOutcome) -> str:
             stat = stats.get(key)
             if isinstance(stat, dict):
                 lines.append(f"- {name}: {_stats(stat, unit)}")
-    return "\n".join(lines)
+    return lines
 
 
 def _stats(value: dict[str, Any], unit: str) -> str:

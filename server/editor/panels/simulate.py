@@ -1,14 +1,17 @@
 """The Simulate tab: simulate the kick in MuJoCo (and randomised trials) in a worker thread,
 within the server's compute slots and work limits, then play the simulated robot and ball back
 beside the preview. A walk-kick file is played as ``kick-designer play`` plays it
-(:func:`designer.sim.play.play`: from 0.5 m before the ball, walk to it, align, kick inside the
-walk; randomised trials with Trials > 1) and its figures shown."""
+(:func:`server.simulation.run_play`: from 0.5 m before the ball, walk to it, align, kick inside
+the walk; randomised plays with Trials > 1), recorded: the robot walking to the ball and kicking
+is played back in the scene on the timeline (the play's clock, from its first command), its
+runs listed and any one played back again or rendered to a video, as a simulation's."""
 
 from __future__ import annotations
 
 import base64
 import tempfile
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -17,16 +20,7 @@ import numpy as np
 import viser
 
 from designer.errors import CancelledError
-from designer.limits import check_simulation
 from designer.playable import check_playable
-from designer.sim.play import (
-    PLAY_SECONDS,
-    PlayResult,
-    check_play_kick,
-    play,
-    play_trials,
-    summarize,
-)
 from designer.sim.render import frame_times, write_video
 from designer.sim.world import scene_for
 
@@ -180,10 +174,18 @@ class Simulate(RunPanel):
         trials = int(h.trials.value)
         seed = int(h.seed.value)
         if kick.is_walk_kick:
-            self._start_play(trials, seed)
-            return
-        check_playable(kick)  # refusals are shown by the caller (tab.guard)
-        simulation.check_work(kick, trials)
+            # a walk-kick file: played as ``kick-designer play`` plays it, recorded
+            simulation.check_play_work(kick, robot, trials)
+            runner: Callable[..., simulation.SimOutcome] = simulation.run_play
+            what = (
+                f"play(s) of {kick.name}: walking to the ball "
+                f"{simulation.PLAY_APPROACH_M:g} m ahead, aligning, kicking"
+            )
+        else:
+            check_playable(kick)  # refusals are shown by the caller (tab.guard)
+            simulation.check_work(kick, trials)
+            runner = simulation.run
+            what = "simulation(s)"
         parts = simulation.runs_for(trials)
 
         def compute(
@@ -197,7 +199,7 @@ class Simulate(RunPanel):
                 progress(now - done)
                 done = now
 
-            outcome = simulation.run(
+            outcome = runner(
                 kick, robot, trials=trials, seed=seed, progress=fraction, cancel=cancel
             )
             return outcome, None
@@ -211,9 +213,9 @@ class Simulate(RunPanel):
                 tab.player.t = 0.0
             self._show_runs()
             tab.refresh(validate=False)
-            return simulation.markdown(outcome)
+            return simulation.outcome_markdown(outcome)
 
-        self.job.start(parts, "simulation(s)", compute, finish, "")
+        self.job.start(parts, what, compute, finish, "")
 
     # ------------------------------------------------------------------ runs
 
@@ -281,7 +283,7 @@ class Simulate(RunPanel):
             self._show_runs()
             tab.refresh(validate=False)
             return (
-                simulation.markdown(again)
+                simulation.outcome_markdown(again)
                 + f"\n\n**Played back: {label}** (re-simulated from seed {again.seed}); "
                 "press Play or move the timeline."
             )
@@ -346,35 +348,6 @@ class Simulate(RunPanel):
         self.tab.client.send_file_download(video.name, video.data, save_immediately=True)
         self.tab.say(f"downloaded {video.name} ({len(video.data) / 1024:.0f} KiB)")
 
-    # ------------------------------------------------------------------ walk-kick files
-
-    def _start_play(self, trials: int, seed: int) -> None:
-        """Play the walk-kick file in MuJoCo (``play``: approach, alignment, kick) in a worker
-        thread within one compute slot; ``trials`` > 1 runs that many randomised plays."""
-        tab = self.tab
-        kick, robot = tab.session.kick, tab.session.robot
-        check_play_kick(kick, robot)
-        check_simulation(PLAY_SECONDS, trials, "trials")
-
-        def compute(progress: Progress, cancel: threading.Event, _: bool) -> tuple[str, None]:
-            if cancel.is_set():
-                raise CancelledError("cancelled before the play started")
-            if trials == 1:
-                text = play_markdown(play(kick, robot, DEFAULT_APPROACH_M))
-            else:
-                results = play_trials(kick, robot, trials, DEFAULT_APPROACH_M, seed, jobs=1)
-                text = play_trials_markdown(summarize(results), seed)
-            progress(trials)
-            return text, None
-
-        self.job.start(
-            trials,
-            f"play(s) of {kick.name}: walking to the ball 0.5 m ahead, aligning, kicking",
-            compute,
-            lambda text, _: text,
-            "",
-        )
-
     def _on_show(self, event: Any) -> None:
         if event.client is None:
             return
@@ -383,48 +356,3 @@ class Simulate(RunPanel):
 
 
 NOMINAL = "nominal (unperturbed)"
-
-
-DEFAULT_APPROACH_M = 0.5
-"""Where ``play`` puts the ball: this far ahead of the feet (the paper's approach)."""
-
-
-def _fmt(value: object, unit: str, digits: int = 2) -> str:
-    return f"{value:.{digits}f} {unit}" if isinstance(value, float) else "—"
-
-
-def play_markdown(r: PlayResult) -> str:
-    """One play's figures as a designer reads them (m, deg, s)."""
-    verdict = "**fell**" if r.fell else ("kicked" if r.kicked else "**never met the ball**")
-    return "\n".join(
-        [
-            f"**Play** ({r.approach_m:.2f} m approach at {r.bearing_deg:+.0f}°): {verdict}",
-            f"- ball distance: {_fmt(r.distance_m, 'm')}, direction "
-            f"{_fmt(r.direction_deg, '°', 1)} from the intended",
-            f"- aligned after {_fmt(r.align_time_s, 's')} of walking",
-            f"- start time (aligned → foot meets ball): {_fmt(r.start_time_s, 's')}",
-            f"- total time (aligned → walking after the ball): {_fmt(r.total_time_s, 's')}",
-        ]
-    )
-
-
-def play_trials_markdown(doc: dict[str, Any], seed: int) -> str:
-    """The figures of randomised plays (``summarize``'s document): mean ± std."""
-
-    def ms(key: str, unit: str) -> str:
-        st = doc[key]
-        assert isinstance(st, dict)
-        if st.get("mean") is None:
-            return "—"
-        return f"{st['mean']:.2f} ± {st['std']:.2f} {unit} (n = {st['n']})"
-
-    return "\n".join(
-        [
-            f"**{doc['trials']} randomised plays** (seed {seed}): {doc['kicked']} kicked, "
-            f"{doc['falls']} fell",
-            f"- ball distance: {ms('distance_m', 'm')}",
-            f"- direction: {ms('direction_deg', '°')}",
-            f"- start time: {ms('start_time_s', 's')}",
-            f"- total time: {ms('total_time_s', 's')}",
-        ]
-    )
