@@ -6,6 +6,7 @@ and any run played back again with its row's figures; the video renderer takes t
 from __future__ import annotations
 
 import shutil
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -13,6 +14,8 @@ from typing import Any
 import msgspec
 import numpy as np
 import pytest
+from websockets.exceptions import ConnectionClosed
+from websockets.sync.client import ClientConnection
 
 from designer.kickfile import load_kick
 from designer.sim.play import play
@@ -29,13 +32,23 @@ from .test_viser_security import CAMERA, own_origin, ws
 
 @pytest.fixture
 def tab(tmp_path: Path) -> Iterator[EditorTab]:
-    """An editor tab (a websocket client connected to the designer) on walk_front_right."""
+    """An editor tab (a websocket client connected to the designer) on walk_front_right
+    (opened on the default kick, front_right, first)."""
     shutil.copytree(KICKS, tmp_path / "kicks")
     d: Designer = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks")
     try:
         with ws(d, own_origin(d)) as conn:
             conn.send(msgspec.msgpack.encode(CAMERA))
+            # read what the tab sends (the scene on every redraw), as a page does: an unread
+            # socket fills up and its close waits for the close timeout
+            threading.Thread(target=_drain, args=(conn,), daemon=True).start()
             t: EditorTab = wait_for(lambda: next(iter(d.context.tabs.values()), None), "the tab")
+            with t.lock:
+                t.simulate.start()  # the element-table kick, as before: a simulation
+            _finish(t)
+            o = t.simulate.outcome
+            assert o is not None and o.play_approach_m is None and o.com is not None
+            assert "**Simulation result**" in t.simulate.h.result.content
             with t.lock:
                 t.replace_session(
                     EditorSession.open(d.context.store, "darwin_op", "walk_front_right")
@@ -43,6 +56,14 @@ def tab(tmp_path: Path) -> Iterator[EditorTab]:
             yield t
     finally:
         d.stop()
+
+
+def _drain(conn: ClientConnection) -> None:
+    try:
+        while True:
+            conn.recv()
+    except ConnectionClosed:
+        pass
 
 
 def _finish(tab: EditorTab) -> None:
