@@ -19,6 +19,7 @@ import json
 import sys
 from dataclasses import dataclass
 
+from ..errors import KickDesignerError, NotPlayableError
 from ..kickfile import Kick, dump_kick, load_kick, parse_kick
 from ..platform import Robot, load_robot
 from .play import PlayResult, check_play_kick, play
@@ -166,7 +167,7 @@ def align_grid(
 
     check_play_kick(kick, robot)
     if kick.walk is None:
-        raise ValueError(f"{kick.name}: not a walk-kick with its step sequence")
+        raise NotPlayableError(f"{kick.name}: not a walk-kick with its step sequence")
     grid = placements()
     text = dump_kick(kick)
     specs = [GridSpec(text, robot.id, str(robot.folder.parent), p, timestep) for p in grid]
@@ -183,11 +184,15 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     docs = []
     for path in args.kicks:
-        kick = load_kick(path)
-        if not kick.is_walk_kick:
-            print(f"{path}: not a walk-kick file (type {kick.type!r})", file=sys.stderr)
+        try:
+            kick = load_kick(path)
+            if not kick.is_walk_kick:
+                print(f"{path}: not a walk-kick file (type {kick.type!r})", file=sys.stderr)
+                return 2
+            grid = align_grid(kick, load_robot(kick.robot), args.jobs, args.timestep)
+        except KickDesignerError as exc:
+            print(exc, file=sys.stderr)
             return 2
-        grid = align_grid(kick, load_robot(kick.robot), args.jobs, args.timestep)
         if args.json:
             docs.append(grid.to_json())
         else:
