@@ -127,6 +127,54 @@ def _robot_bodies(scene: Scene) -> np.ndarray:
     return bodies[bodies != scene.index.ball_body]
 
 
+@dataclass(frozen=True)
+class ServoedModel:
+    """A fresh copy of a scene's model, its servos applied: what one run steps.
+
+    ``params`` the platform's servo parameters (scaled by the run's perturbation, if any);
+    ``servo`` their bank, reset by the caller; ``dt`` the physics step (s); ``nsub`` whole
+    physics steps per control period; ``weight_n`` the robot's weight (N, the ball excluded)."""
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    params: ServoParams
+    servo: ServoBank
+    servo_model: ServoModel
+    dt: float
+    nsub: int
+    weight_n: float
+
+
+def servoed_model(
+    scene: Scene,
+    robot: Robot,
+    servo_model: str,
+    perturbation: Perturbation | None,
+    timestep: float | None,
+) -> ServoedModel:
+    """A new model of ``scene`` for ``robot``: ``perturbation`` applied to its bodies and servo
+    gains, the servos of ``servo_model`` (:func:`designer.sim.servo.check_servo_model`) and the
+    physics step ``timestep`` (s; default ``TIMESTEP_S``, checked by :func:`check_timestep`
+    against the control period ``1 / robot.control_rate``)."""
+    ix = scene.index
+    model = scene.new_model()
+    checked = check_servo_model(servo_model)
+    params = ServoParams.from_platform(robot, model.nu, checked)
+    bodies = _robot_bodies(scene)
+    if perturbation is not None:
+        perturbation.apply(model, bodies)
+        params = params.scaled(perturbation.kp_scale)
+    apply_servo_params(model, params)
+    ctrl_dt = 1.0 / robot.control_rate
+    dt = check_timestep(timestep if timestep is not None else TIMESTEP_S, ctrl_dt)
+    nsub = max(1, round(ctrl_dt / dt))
+    model.opt.timestep = dt
+    data = mujoco.MjData(model)
+    servo = ServoBank(params, ix.act_of_joint, dt)
+    weight = float(model.body_mass[bodies].sum()) * 9.81
+    return ServoedModel(model, data, params, servo, checked, dt, nsub, weight)
+
+
 def _clear_of_ball(
     model: mujoco.MjModel, data: mujoco.MjData, ball_geom: int, robot_geoms: np.ndarray
 ) -> bool:
@@ -328,21 +376,10 @@ def simulate(
     traj = plan.trajectory
     pert = opts.perturbation
 
-    model = scene.new_model()
-    servo_model = check_servo_model(opts.servo_model)
-    params = ServoParams.from_platform(robot, model.nu, servo_model)
-    if pert is not None:
-        pert.apply(model, _robot_bodies(scene))
-        params = params.scaled(pert.kp_scale)
-    apply_servo_params(model, params)
-    ctrl_dt = 1.0 / robot.control_rate
-    dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
-    nsub = max(1, round(ctrl_dt / dt))
+    built = servoed_model(scene, robot, opts.servo_model, pert, opts.timestep)
+    model, data, params, servo = built.model, built.data, built.params, built.servo
+    servo_model, dt, nsub, weight = built.servo_model, built.dt, built.nsub, built.weight_n
     ctrl_dt = nsub * dt  # a whole number of physics steps per control period
-    model.opt.timestep = dt
-    data = mujoco.MjData(model)
-    servo = ServoBank(params, ix.act_of_joint, dt)
-    weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
 
     # settle at the stance, then put the ball in front of the kick foot
     servo.reset(traj.q[0])

@@ -49,13 +49,13 @@ from .run import (
     ImpactWindow,
     ImuChannel,
     _clear_of_ball,
-    check_timestep,
     roll_out,
+    servoed_model,
 )
 from .sensors import read_sensors
-from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
+from .servo import ServoModel
 from .support import SupportMeter
-from .world import SETTLE_S, TIMESTEP_S, Scene, park_ball, place_robot, scene_for
+from .world import SETTLE_S, Scene, park_ball, place_robot, scene_for
 
 STOP_LIMIT_S = 3.0
 """After the last command: time allowed for the walk to stop and the robot to come to rest."""
@@ -380,20 +380,10 @@ def simulate_walk(
     pert = opts.perturbation
     scene = scene_for(robot)
     ix = scene.index
-    model = scene.new_model()
-    servo_model = check_servo_model(opts.servo_model)
-    params = ServoParams.from_platform(robot, model.nu, servo_model)
-    if pert is not None:
-        pert.apply(model, _robot_bodies(scene))
-        params = params.scaled(pert.kp_scale)
-    apply_servo_params(model, params)
-    ctrl_dt = 1.0 / robot.control_rate
-    dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
-    nsub = max(1, round(ctrl_dt / dt))
-    model.opt.timestep = dt
-    data = mujoco.MjData(model)
-    servo = ServoBank(params, ix.act_of_joint, dt)
-    weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
+    built = servoed_model(scene, robot, opts.servo_model, pert, opts.timestep)
+    model, data, servo = built.model, built.data, built.servo
+    servo_model, dt, nsub, weight = built.servo_model, built.dt, built.nsub, built.weight_n
+    ctrl_dt = 1.0 / robot.control_rate  # not rounded to whole physics steps (as before)
 
     walk = _controller(robot, opts)
     walk.reset()
