@@ -115,6 +115,48 @@ class Executor(Protocol):
         ...
 
 
+H = TypeVar("H")
+
+
+def _windowed(
+    todo: Sequence[A],
+    jobs: int,
+    *,
+    submit: Callable[[A], H],
+    finished: Callable[[list[H]], Iterable[H]],
+    result: Callable[[H], R],
+    drop: Callable[[H], Any],
+    progress: Progress | None,
+    cancel: threading.Event | None,
+    what: str,
+) -> list[R]:
+    """The results of ``todo`` in order, with at most ``jobs`` items in flight: ``submit(item)``
+    starts one and gives its handle, ``finished(handles)`` waits at most
+    :data:`CANCEL_POLL_S` (s) and gives those done, ``result(handle)`` its value (re-raising
+    what the run raised) and ``drop(handle)`` cancels one still in flight (every one left when
+    this returns or raises). ``progress(1)`` as each finishes; once ``cancel`` is set,
+    :class:`designer.errors.CancelledError` ("cancelled after k of n ``what``")."""
+    results: list[R | None] = [None] * len(todo)
+    running: dict[H, int] = {}
+    nxt = done = 0
+    try:
+        while nxt < len(todo) or running:
+            if cancel is not None and cancel.is_set():
+                raise CancelledError(f"cancelled after {done} of {len(todo)} {what}")
+            while nxt < len(todo) and len(running) < jobs:
+                running[submit(todo[nxt])] = nxt
+                nxt += 1
+            for handle in finished(list(running)):
+                results[running.pop(handle)] = result(handle)
+                done += 1
+                if progress:
+                    progress(1)
+    finally:
+        for handle in running:
+            drop(handle)
+    return cast(list[R], results)  # every slot is filled
+
+
 class LocalExecutor:
     """The shared process pool of this machine (:func:`shared_pool`); ``jobs=1`` runs the items
     in this process."""
@@ -143,29 +185,25 @@ class LocalExecutor:
                     progress(1)
             return out
         executor = shared_pool()
-        results: list[R | None] = [None] * len(todo)
-        running: dict[Future[R], int] = {}
-        nxt = done = 0
+
+        def finished(running: list[Future[R]]) -> Iterable[Future[R]]:
+            return wait(running, timeout=CANCEL_POLL_S, return_when=FIRST_COMPLETED)[0]
+
         try:
-            while nxt < len(todo) or running:
-                if cancel is not None and cancel.is_set():
-                    raise CancelledError(f"cancelled after {done} of {len(todo)} {what}")
-                while nxt < len(todo) and len(running) < jobs:
-                    running[executor.submit(func, todo[nxt])] = nxt
-                    nxt += 1
-                finished, _ = wait(running, timeout=CANCEL_POLL_S, return_when=FIRST_COMPLETED)
-                for fut in finished:
-                    results[running.pop(fut)] = fut.result()
-                    done += 1
-                    if progress:
-                        progress(1)
+            return _windowed(
+                todo,
+                jobs,
+                submit=lambda item: executor.submit(func, item),
+                finished=finished,
+                result=lambda fut: fut.result(),
+                drop=lambda fut: fut.cancel(),
+                progress=progress,
+                cancel=cancel,
+                what=what,
+            )
         except BrokenProcessPool as exc:
             discard(executor)
             raise TrialWorkerError(f"a trial worker died: {exc}") from None
-        finally:
-            for fut in running:
-                fut.cancel()
-        return cast(list[R], results)  # every slot is filled
 
 
 def _apply(func: Callable[[A], R], item: A) -> R:
@@ -225,30 +263,22 @@ class RayExecutor:
             jobs = max(1, int(ray.cluster_resources().get("CPU", 1)))
         remote = ray.remote(_apply)
         func_ref = ray.put(func)
-        results: list[R | None] = [None] * len(todo)
-        running: dict[Any, int] = {}
-        nxt = done = 0
         try:
-            while nxt < len(todo) or running:
-                if cancel is not None and cancel.is_set():
-                    raise CancelledError(f"cancelled after {done} of {len(todo)} {what}")
-                while nxt < len(todo) and len(running) < max(1, jobs):
-                    running[remote.remote(func_ref, todo[nxt])] = nxt
-                    nxt += 1
-                finished, _ = ray.wait(list(running), num_returns=1, timeout=CANCEL_POLL_S)
-                for ref in finished:
-                    results[running.pop(ref)] = ray.get(ref)
-                    done += 1
-                    if progress:
-                        progress(1)
+            return _windowed(
+                todo,
+                max(1, jobs),
+                submit=lambda item: remote.remote(func_ref, item),
+                finished=lambda refs: ray.wait(refs, num_returns=1, timeout=CANCEL_POLL_S)[0],
+                result=ray.get,
+                drop=ray.cancel,
+                progress=progress,
+                cancel=cancel,
+                what=what,
+            )
         except KickDesignerError:
             raise  # raised on purpose inside the run (Ray re-raises it as its own class)
         except ray.exceptions.RayError as exc:
             raise TrialWorkerError(f"a Ray worker failed: {exc}") from None
-        finally:
-            for ref in running:
-                ray.cancel(ref)
-        return cast(list[R], results)
 
 
 def executor(ray_address: str | None = None) -> Executor:
