@@ -22,11 +22,12 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import ASGIApp, Receive, Scope, Send
 
 from designer.errors import CancelledError, KickDesignerError, Problem, WorkLimitError
 
 from .jobs import BusyError
+from .limits import TrackedSend
 from .store import StoreError
 
 LOG = logging.getLogger("kick_designer.api")
@@ -254,19 +255,12 @@ class CatchAllMiddleware:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        started = False
-
-        async def tracking_send(message: Message) -> None:
-            nonlocal started
-            if message["type"] == "http.response.start":
-                started = True
-            await send(message)
-
+        tracked = TrackedSend(send)
         try:
-            await self.app(scope, receive, tracking_send)
+            await self.app(scope, receive, tracked)
         except Exception as exc:
             LOG.exception("unexpected error in %s %s", scope.get("method"), scope.get("path"))
-            if started:
+            if tracked.started:
                 raise
             status, title, detail = unexpected_status(exc)
             body, headers = error_body(status, title, detail)

@@ -25,6 +25,21 @@ def _error_body(limit: int, size: int | None) -> bytes:
     ).encode()
 
 
+class TrackedSend:
+    """An ASGI ``send`` that passes every message on to ``send`` and records in ``started``
+    whether the response has started (its ``http.response.start`` went out): after that a
+    middleware can no longer answer with a response of its own."""
+
+    def __init__(self, send: Send) -> None:
+        self.send = send
+        self.started = False
+
+    async def __call__(self, message: Message) -> None:
+        if message["type"] == "http.response.start":
+            self.started = True
+        await self.send(message)
+
+
 class BodyLimitMiddleware:
     """Answers 413 when ``Content-Length`` or the streamed body exceeds ``limit`` bytes."""
 
@@ -47,7 +62,6 @@ class BodyLimitMiddleware:
                 await self._refuse(send, size)
                 return
         seen = 0
-        started = False
 
         async def limited_receive() -> Message:
             nonlocal seen
@@ -58,16 +72,11 @@ class BodyLimitMiddleware:
                     raise _TooLargeError
             return message
 
-        async def tracking_send(message: Message) -> None:
-            nonlocal started
-            if message["type"] == "http.response.start":
-                started = True
-            await send(message)
-
+        tracked = TrackedSend(send)
         try:
-            await self.app(scope, limited_receive, tracking_send)
+            await self.app(scope, limited_receive, tracked)
         except _TooLargeError:
-            if not started:
+            if not tracked.started:
                 await self._refuse(send, None)
 
     async def _refuse(self, send: Send, size: int | None) -> None:
