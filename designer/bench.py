@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from statistics import median
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,6 +16,9 @@ from .kickfile import Element, Kick, Pose, Profile, Support
 from .platform import Robot, load_robot
 from .trajectory import generate, stance_of
 from .validate import validate_kick
+
+if TYPE_CHECKING:
+    from .sim.play import PlayResult
 
 
 def timed(fn: Callable[[], object], repeat: int) -> float:
@@ -211,10 +215,10 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     return {k: float(np.round(v, 4)) for k, v in out.items()}
 
 
-def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
-    """``play`` figures for ``robot_id``'s shipped front walk-kick (right foot): one nominal play
-    from 0.5 m at a 20° bearing as a multiple of real time (settle included), and its ball
-    distance (m), start and total time (s)."""
+def _timed_play(robot_id: str, robots: str | None, file: str) -> tuple[PlayResult, float]:
+    """One nominal play of ``robot_id``'s shipped kick ``file`` (``kicks/ROBOT/FILE``) from
+    0.5 m at a 20° bearing: its result and the simulated time (s, settle included) over the
+    wall time (s) it took."""
     from pathlib import Path
 
     from .kickfile import load_kick
@@ -222,14 +226,20 @@ def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
     from .sim.world import SETTLE_S
 
     robot = load_robot(robot_id, robots)
-    kick = load_kick(
-        Path(__file__).resolve().parent.parent / "kicks" / robot_id / "walk_front_right.json"
-    )
+    kick = load_kick(Path(__file__).resolve().parent.parent / "kicks" / robot_id / file)
     t0 = time.perf_counter()
     result = play(kick, robot, 0.5, 20.0)
     wall = time.perf_counter() - t0
+    return result, (result.sim_time_s + SETTLE_S) / wall
+
+
+def bench_play(robot_id: str = "darwin_op", robots: str | None = None) -> dict[str, float]:
+    """``play`` figures for ``robot_id``'s shipped front walk-kick (right foot): one nominal play
+    from 0.5 m at a 20° bearing as a multiple of real time (settle included), and its ball
+    distance (m), start and total time (s)."""
+    result, realtime = _timed_play(robot_id, robots, "walk_front_right.json")
     out = {
-        "play_x_realtime": (result.sim_time_s + SETTLE_S) / wall,
+        "play_x_realtime": realtime,
         "play_distance_m": result.distance_m if result.distance_m is not None else np.nan,
         "play_start_time_s": result.start_time_s if result.start_time_s is not None else np.nan,
         "play_total_time_s": result.total_time_s if result.total_time_s is not None else np.nan,
@@ -242,25 +252,13 @@ def bench_play_side(robot_id: str = "darwin_op", robots: str | None = None) -> d
     to the robot's right), beside :func:`bench_play`'s front kick: one nominal play from 0.5 m
     at a 20° bearing as a multiple of real time (settle included), its ball distance (m),
     direction against sideways (deg), start and total time (s)."""
-    from pathlib import Path
-
-    from .kickfile import load_kick
-    from .sim.play import play
-    from .sim.world import SETTLE_S
-
-    robot = load_robot(robot_id, robots)
-    kick = load_kick(
-        Path(__file__).resolve().parent.parent / "kicks" / robot_id / "walk_side_right.json"
-    )
-    t0 = time.perf_counter()
-    result = play(kick, robot, 0.5, 20.0)
-    wall = time.perf_counter() - t0
+    result, realtime = _timed_play(robot_id, robots, "walk_side_right.json")
 
     def num(x: float | None) -> float:
         return x if x is not None else np.nan
 
     out = {
-        "play_side_x_realtime": (result.sim_time_s + SETTLE_S) / wall,
+        "play_side_x_realtime": realtime,
         "play_side_distance_m": num(result.distance_m),
         "play_side_direction_deg": num(result.direction_deg),
         "play_side_start_time_s": num(result.start_time_s),
