@@ -6,7 +6,7 @@ its client has gone. An export answers with the file as an attachment (a plain d
 from __future__ import annotations
 
 import threading
-from typing import Any, Literal
+from typing import Any
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
@@ -23,7 +23,7 @@ from ..downloads import download, export_file
 from ..errors import ApiError, problems_json, report_json
 from ..serialize import trajectory_json
 from ..state import get_state, parse_body, robot_or_error, run_job
-from .kicks import KICK_BODY
+from .kicks import KICK_BODY, FormatQuery, RateQuery, UnitsQuery
 
 MAX_TRIALS = 20
 _RESPONSES: dict[int | str, dict[str, Any]] = {
@@ -70,7 +70,7 @@ async def post_validate(request: Request) -> dict[str, Any]:
 )
 async def post_generate(
     request: Request,
-    rate: float | None = Query(default=None, ge=1, le=2000, description="samples/s"),
+    rate: RateQuery = None,
 ) -> dict[str, Any]:
     state = get_state(request)
     body = await request.body()
@@ -131,11 +131,9 @@ async def post_simulate(
 )
 async def post_export(
     request: Request,
-    format: Literal["csv", "json", "npz", "ros2"] = Query(default="csv"),
-    rate: float | None = Query(default=None, ge=1, le=2000, description="samples/s"),
-    units: Literal["model", "robot"] = Query(
-        default="model", description="model: rad, model joint names; robot: the joint map's"
-    ),
+    format: FormatQuery = "csv",
+    rate: RateQuery = None,
+    units: UnitsQuery = "model",
 ) -> Response:
     """The same file as ``kick-designer export`` writes (:func:`designer.export.export_bytes`);
     422 for an invalid kick (nothing exported), or robot units the platform cannot give."""

@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import logging
 import threading
-from typing import Any, Literal
+from typing import Annotated, Any
 
 from fastapi import APIRouter, Header, Query, Request
 from fastapi.responses import JSONResponse, Response
 
 from designer.errors import KickDesignerError, Problem
+from designer.export import ExportFormat, ExportUnits
 from designer.kickfile import Kick, kick_schema
 from designer.validate import validate_kick
 
@@ -27,6 +28,16 @@ KICK_BODY = {
     "Content-Type: application/json",
     "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Kick"}}},
 }
+
+FormatQuery = Annotated[ExportFormat, Query()]
+"""An export's ``format`` query parameter (both export routes)."""
+RateQuery = Annotated[float | None, Query(ge=1, le=2000, description="samples/s")]
+"""A ``rate`` query parameter, samples/s (default: the robot's control rate)."""
+UnitsQuery = Annotated[
+    ExportUnits,
+    Query(description="model: rad, model joint names; robot: the joint map's"),
+]
+"""An export's ``units`` query parameter (both export routes)."""
 
 router = APIRouter(tags=["kicks"])
 
@@ -164,11 +175,9 @@ async def export_kick(
     robot: str,
     name: str,
     request: Request,
-    format: Literal["csv", "json", "npz", "ros2"] = Query(default="csv"),
-    rate: float | None = Query(default=None, ge=1, le=2000, description="samples/s"),
-    units: Literal["model", "robot"] = Query(
-        default="model", description="model: rad, model joint names; robot: the joint map's"
-    ),
+    format: FormatQuery = "csv",
+    rate: RateQuery = None,
+    units: UnitsQuery = "model",
 ) -> Response:
     state = get_state(request)
 
