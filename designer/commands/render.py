@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from .common import OUTPUT_HELP, check_output, fail
-from .simulate import add_force, ball_offset_or_exit, load_or_report
+from .simulate import add_force, load_placed
 
 NAME = "render"
 HELP = "render the simulated kick off-screen to an .mp4 or .gif (OSMesa or EGL)"
@@ -49,13 +49,10 @@ def run(args: argparse.Namespace) -> int:
     code = check_output(NAME, args.output, force=args.force)
     if code:
         return code
-    loaded = load_or_report(NAME, args.file, args.robots, args.force)
-    if isinstance(loaded, int):
-        return loaded
-    kick, robot = loaded
-    offset = ball_offset_or_exit(NAME, kick, robot, args.ball_offset)
-    if isinstance(offset, int):
-        return offset
+    placed = load_placed(NAME, args)
+    if isinstance(placed, int):
+        return placed
+    kick, robot, offset = placed
     run_ = simulate(
         kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
     )

@@ -127,6 +127,22 @@ def load_or_report(
     return load_checked(command, path, robots, force=force)
 
 
+def load_placed(
+    command: str, args: argparse.Namespace
+) -> tuple[Kick, Robot, tuple[float, float]] | int:
+    """``args.file``'s kick, its robot (:func:`load_or_report` with ``args.robots`` and
+    ``args.force``) and the checked ``args.ball_offset`` (m, forward and left:
+    :func:`ball_offset_or_exit`); or the exit code after printing why not."""
+    loaded = load_or_report(command, args.file, args.robots, args.force)
+    if isinstance(loaded, int):
+        return loaded
+    kick, robot = loaded
+    offset = ball_offset_or_exit(command, kick, robot, args.ball_offset)
+    if isinstance(offset, int):
+        return offset
+    return kick, robot, offset
+
+
 def run(args: argparse.Namespace) -> int:
     from ..sim.perturb import single_push
     from ..sim.run import SimOptions, simulate
@@ -142,13 +158,10 @@ def run(args: argparse.Namespace) -> int:
         code = check_output(NAME, args.record, force=args.force)
         if code:
             return code
-    loaded = load_or_report(NAME, args.file, args.robots, args.force)
-    if isinstance(loaded, int):
-        return loaded
-    kick, robot = loaded
-    offset = ball_offset_or_exit(NAME, kick, robot, args.ball_offset)
-    if isinstance(offset, int):
-        return offset
+    placed = load_placed(NAME, args)
+    if isinstance(placed, int):
+        return placed
+    kick, robot, offset = placed
     stabilize = not args.no_stabilizer
     single = args.trials == 1 and not args.randomize
     servo_model: ServoModel = "ideal" if args.ideal_servo else "dc"
