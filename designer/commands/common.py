@@ -7,6 +7,7 @@ Exit codes of every command: 0 done, 1 an invalid kick (or work beyond
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import stat
 import sys
@@ -66,6 +67,29 @@ def check_trials(command: str, args: argparse.Namespace, runs: str) -> int:
             f"--trials {args.trials} without --randomize would run {args.trials} identical "
             f"{runs}: add --randomize to perturb each trial",
         )
+    return 0
+
+
+MAX_APPROACH_M = 3.0
+"""The farthest a play may start from the ball (m)."""
+
+
+def add_approach(p: argparse.ArgumentParser) -> None:
+    """``--approach M``: how far from the ball a play starts (m, default 0.5)."""
+    p.add_argument(
+        "--approach",
+        type=float,
+        default=0.5,
+        metavar="M",
+        help="start this far from the ball, m (default 0.5)",
+    )
+
+
+def check_approach(command: str, approach: float) -> int:
+    """0 when ``approach`` (m, see :func:`add_approach`) lies within [0, ``MAX_APPROACH_M``];
+    else the usage exit code after saying so."""
+    if not (math.isfinite(approach) and 0.0 <= approach <= MAX_APPROACH_M):
+        return fail(command, f"--approach {approach:g}: must lie within [0, {MAX_APPROACH_M:g}] m")
     return 0
 
 

@@ -7,7 +7,17 @@ import argparse
 import importlib.util
 import json
 
-from .common import EXIT_INVALID, EXIT_USAGE, add_ray, check_output, executor_of, fail, write_output
+from .common import (
+    EXIT_INVALID,
+    EXIT_USAGE,
+    add_approach,
+    add_ray,
+    check_approach,
+    check_output,
+    executor_of,
+    fail,
+    write_output,
+)
 
 NAME = "compare"
 HELP = (
@@ -23,13 +33,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--trials", type=int, default=20, metavar="N", help="randomised plays per controller (20)"
     )
     p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
-    p.add_argument(
-        "--approach",
-        type=float,
-        default=0.5,
-        metavar="M",
-        help="start this far from the ball, m (default 0.5)",
-    )
+    add_approach(p)
     p.add_argument(
         "--jobs",
         type=int,
@@ -52,8 +56,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import math
-
     from ..errors import KickDesignerError
     from ..platform import load_robot
     from ..sim.compare import compare, figure6_of, figure6_path, figure8_png, shipped_kicks
@@ -63,8 +65,9 @@ def run(args: argparse.Namespace) -> int:
         return fail(NAME, f"--trials {args.trials}: must be at least 1", EXIT_USAGE)
     if args.jobs is not None and args.jobs < 1:
         return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
-    if not (math.isfinite(args.approach) and 0.0 <= args.approach <= 3.0):
-        return fail(NAME, f"--approach {args.approach:g}: must lie within [0, 3] m", EXIT_USAGE)
+    code = check_approach(NAME, args.approach)
+    if code:
+        return code
     if args.plot:
         if importlib.util.find_spec("matplotlib") is None:
             return fail(NAME, "--plot needs matplotlib: pip install -e '.[plot]'")

@@ -5,9 +5,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
-from .common import EXIT_INVALID, EXIT_USAGE, add_trials, check_trials, fail, load_checked, plural
+from .common import (
+    EXIT_INVALID,
+    add_approach,
+    add_trials,
+    check_approach,
+    check_trials,
+    fail,
+    load_checked,
+    plural,
+)
 
 NAME = "play"
 HELP = (
@@ -23,13 +31,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="FILE",
         help="a stationary, walk_kick (format kick-designer.kick/2) or preview kick file",
     )
-    p.add_argument(
-        "--approach",
-        type=float,
-        default=0.5,
-        metavar="M",
-        help="start this far from the ball, m (default 0.5)",
-    )
+    add_approach(p)
     add_trials(
         p,
         "the ball's bearing uniform within ±30 deg, and the walk's perturbation (masses,"
@@ -57,8 +59,9 @@ def run(args: argparse.Namespace) -> int:
     code = check_trials(NAME, args, "plays")
     if code:
         return code
-    if not (math.isfinite(args.approach) and 0.0 <= args.approach <= 3.0):
-        return fail(NAME, f"--approach {args.approach:g}: must lie within [0, 3] m", EXIT_USAGE)
+    code = check_approach(NAME, args.approach)
+    if code:
+        return code
     loaded = load_checked(NAME, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
