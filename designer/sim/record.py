@@ -97,24 +97,30 @@ class Recorder:
         self.quat[i] = sensors.quat
         self.n += 1
 
-    def finish(self, result: Figures, kick: Kick) -> Recording:
+    def series(self, result: Figures) -> dict[str, np.ndarray]:
+        """The samples recorded so far, copied: ``t`` (s), ``qpos``, ``ctrl``, ``ball`` (its
+        free joint's position, world frame, m), ``com`` and ``zmp`` (world frame, m), ``gyro``,
+        ``accel`` and ``imu_quat`` (the IMU's readings), the model's ``joint_names`` and
+        ``qpos_names``, and ``result`` (its JSON text): what every recording holds."""
         n = self.n
         a = self.ball_adr
+        return {
+            "t": self.t[:n].copy(),
+            "qpos": self.qpos[:n].copy(),
+            "ctrl": self.ctrl[:n].copy(),
+            "ball": self.qpos[:n, a : a + 3].copy(),
+            "com": self.com[:n].copy(),
+            "zmp": self.zmp[:n].copy(),
+            "gyro": self.gyro[:n].copy(),
+            "accel": self.accel[:n].copy(),
+            "imu_quat": self.quat[:n].copy(),
+            "joint_names": np.array(self.robot.joint_names),
+            "qpos_names": np.array(qpos_names(self.model)),
+            "result": np.array(json.dumps(result.to_json())),
+        }
+
+    def finish(self, result: Figures, kick: Kick) -> Recording:
         return Recording(
-            arrays={
-                "t": self.t[:n].copy(),
-                "qpos": self.qpos[:n].copy(),
-                "ctrl": self.ctrl[:n].copy(),
-                "ball": self.qpos[:n, a : a + 3].copy(),
-                "com": self.com[:n].copy(),
-                "zmp": self.zmp[:n].copy(),
-                "gyro": self.gyro[:n].copy(),
-                "accel": self.accel[:n].copy(),
-                "imu_quat": self.quat[:n].copy(),
-                "joint_names": np.array(self.robot.joint_names),
-                "qpos_names": np.array(qpos_names(self.model)),
-                "result": np.array(json.dumps(result.to_json())),
-                "kick": np.array(kick.name),
-                "robot": np.array(self.robot.id),
-            }
+            arrays=self.series(result)
+            | {"kick": np.array(kick.name), "robot": np.array(self.robot.id)}
         )

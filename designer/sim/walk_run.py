@@ -19,7 +19,6 @@ support polygon of the bearing feet (:class:`designer.sim.support.SupportMeter`,
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
@@ -41,7 +40,7 @@ from ..walk.kick import FrontWalkKick
 from ..walk.step import Side, Step, other
 from . import perturb
 from .perturb import Perturbation
-from .record import Recorder, Recording, qpos_names
+from .record import Recorder, Recording
 from .run import (
     FALL_TILT_DEG,
     ROLL_LIMIT_S,
@@ -546,22 +545,9 @@ def simulate_walk(
 def _recording(recorder: Recorder, result: WalkResult) -> Recording:
     """The recorder's arrays (:mod:`designer.sim.record`'s names; ``zmp`` the measured centre of
     pressure) with the walk's ``result`` JSON, ``robot`` and ``commands`` (n, 4)."""
-    n = recorder.n
-    a = recorder.ball_adr
     return Recording(
-        arrays={
-            "t": recorder.t[:n].copy(),
-            "qpos": recorder.qpos[:n].copy(),
-            "ctrl": recorder.ctrl[:n].copy(),
-            "ball": recorder.qpos[:n, a : a + 3].copy(),
-            "com": recorder.com[:n].copy(),
-            "zmp": recorder.zmp[:n].copy(),
-            "gyro": recorder.gyro[:n].copy(),
-            "accel": recorder.accel[:n].copy(),
-            "imu_quat": recorder.quat[:n].copy(),
-            "joint_names": np.array(recorder.robot.joint_names),
-            "qpos_names": np.array(qpos_names(recorder.model)),
-            "result": np.array(json.dumps(result.to_json())),
+        arrays=recorder.series(result)
+        | {
             "commands": np.array(result.commands, dtype=float).reshape(-1, 4),
             "robot": np.array(result.robot),
         }
