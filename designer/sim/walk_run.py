@@ -210,11 +210,6 @@ class WalkRun:
     recording: Recording | None = field(default=None, repr=False)
 
 
-def _robot_bodies(scene: Scene) -> np.ndarray:
-    bodies = np.arange(1, scene.model.nbody)
-    return bodies[bodies != scene.index.ball_body]
-
-
 def _yaw(xmat: FloatArray) -> float:
     return math.atan2(float(xmat[3]), float(xmat[0]))
 
