@@ -6,10 +6,12 @@ its client has gone. An export answers with the file as an attachment (a plain d
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from typing import Any
 
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
+from fastapi.types import DecoratedCallable
 
 from designer.errors import CancelledError, KickFileError
 from designer.kickfile import Kick, parse_kick
@@ -34,12 +36,24 @@ _RESPONSES: dict[int | str, dict[str, Any]] = {
 router = APIRouter(prefix="/api", tags=["compute"])
 
 
-@router.post(
-    "/validate",
-    summary="Validate a kick file: the file itself, then against its robot",
-    openapi_extra={"requestBody": KICK_BODY},
-    responses=_RESPONSES,
-)
+def _kick_post(
+    path: str,
+    summary: str,
+    responses: dict[int | str, dict[str, Any]] | None = None,
+    **extra: Any,
+) -> Callable[[DecoratedCallable], DecoratedCallable]:
+    """``router.post(path)`` for a computation on a kick sent in the body: the body described
+    as :data:`server.routes.kicks.KICK_BODY`, the 415 and 503 answers plus ``responses``."""
+    return router.post(
+        path,
+        summary=summary,
+        openapi_extra={"requestBody": KICK_BODY},
+        responses=_RESPONSES | (responses or {}),
+        **extra,
+    )
+
+
+@_kick_post("/validate", "Validate a kick file: the file itself, then against its robot")
 async def post_validate(request: Request) -> dict[str, Any]:
     state = get_state(request)
     body = await request.body()
@@ -62,12 +76,7 @@ async def post_validate(request: Request) -> dict[str, Any]:
     return await run_job(request, "validation", work)
 
 
-@router.post(
-    "/generate",
-    summary="Generate the joint trajectory, COM and ZMP of a kick",
-    openapi_extra={"requestBody": KICK_BODY},
-    responses=_RESPONSES,
-)
+@_kick_post("/generate", "Generate the joint trajectory, COM and ZMP of a kick")
 async def post_generate(
     request: Request,
     rate: RateQuery = None,
@@ -85,12 +94,7 @@ async def post_generate(
     return await run_job(request, "generation", work)
 
 
-@router.post(
-    "/simulate",
-    summary="Simulate a kick in MuJoCo with a ball (trials > 1: randomised trials)",
-    openapi_extra={"requestBody": KICK_BODY},
-    responses=_RESPONSES,
-)
+@_kick_post("/simulate", "Simulate a kick in MuJoCo with a ball (trials > 1: randomised trials)")
 async def post_simulate(
     request: Request,
     trials: int = Query(default=1, ge=1, le=MAX_TRIALS, description="randomised trials"),
@@ -115,14 +119,12 @@ async def post_simulate(
     return await run_job(request, "simulation", work, cancellable=True)
 
 
-@router.post(
+@_kick_post(
     "/export",
-    summary="Export a valid kick (sent in the body) as a joint trajectory download: csv, json, "
+    "Export a valid kick (sent in the body) as a joint trajectory download: csv, json, "
     "npz or ROS 2 trajectory_msgs/JointTrajectory YAML, in the model's units or the robot's own",
-    openapi_extra={"requestBody": KICK_BODY},
     response_class=Response,
-    responses=_RESPONSES
-    | {
+    responses={
         200: {
             "description": "the file, as an attachment (Content-Disposition)",
             "content": {"text/csv": {}, "application/zip": {}, "application/yaml": {}},
@@ -149,11 +151,8 @@ async def post_export(
     return download(data, kick.robot, kick.name, format, units)
 
 
-@router.post(
-    "/retarget",
-    summary="Retarget a kick to another platform: scaled, fitted within its limits, validated",
-    openapi_extra={"requestBody": KICK_BODY},
-    responses=_RESPONSES,
+@_kick_post(
+    "/retarget", "Retarget a kick to another platform: scaled, fitted within its limits, validated"
 )
 async def post_retarget(
     request: Request,
