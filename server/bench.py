@@ -16,9 +16,12 @@ import shutil
 import tempfile
 import threading
 import time
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from pathlib import Path
 from statistics import median
+from typing import Any
 
 import numpy as np
 
@@ -42,35 +45,51 @@ def _percentile(values: list[float], q: float) -> float:
     return float(np.percentile(np.asarray(values), q))
 
 
-def _edit_latency(designer: object) -> dict[str, float]:
+def _chromium_ready() -> bool:
+    """Whether the browser figures can be taken: playwright installed and Debian's Chromium at
+    :data:`CHROMIUM`."""
     try:
-        from playwright.sync_api import sync_playwright
+        import playwright.sync_api  # noqa: F401
     except ImportError:
-        return {}
-    if not CHROMIUM.exists():
-        return {}
+        return False
+    return CHROMIUM.exists()
+
+
+@contextmanager
+def _editor_tab(designer: object) -> Iterator[Any]:
+    """The editor tab (:class:`server.editor.EditorTab`) that a new headless Chromium page
+    opened on ``designer``'s editor connects (waited for up to 60 s); the browser is closed on
+    leaving."""
+    from playwright.sync_api import sync_playwright
+
     ctx = designer.context  # type: ignore[attr-defined]
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=BROWSER_ARGS)
         try:
             page = browser.new_page()
+            before = set(ctx.tabs)
             page.goto(designer.editor_url)  # type: ignore[attr-defined]
             deadline = time.monotonic() + 60
-            while not ctx.tabs and time.monotonic() < deadline:
+            while not set(ctx.tabs) - before and time.monotonic() < deadline:
                 time.sleep(0.05)
-            tab = next(iter(ctx.tabs.values()))
-            with tab.lock:
-                while len(tab.session.kick.elements) > 6:
-                    tab.session.delete_element(len(tab.session.kick.elements) - 2)
-                tab.refresh()
-                tab.session.select(0)
-                preview, total = [], []
-                for i in range(EDITS):
-                    t0 = time.perf_counter()
-                    preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
-                    total.append(time.perf_counter() - t0)
+            yield ctx.tabs[next(iter(set(ctx.tabs) - before))]
         finally:
             browser.close()
+
+
+def _edit_latency(designer: object) -> dict[str, float]:
+    if not _chromium_ready():
+        return {}
+    with _editor_tab(designer) as tab, tab.lock:
+        while len(tab.session.kick.elements) > 6:
+            tab.session.delete_element(len(tab.session.kick.elements) - 2)
+        tab.refresh()
+        tab.session.select(0)
+        preview, total = [], []
+        for i in range(EDITS):
+            t0 = time.perf_counter()
+            preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
+            total.append(time.perf_counter() - t0)
     ms = 1000.0
     return {
         "edit_to_preview_median_ms": median(preview) * ms,
@@ -130,59 +149,43 @@ def _live_speed(designer: object) -> dict[str, float]:
     robot walks forward for ``LIVE_S`` (1 when it keeps up with real time), the stepping's
     headroom, and one aligned library walk-kick (darwin_op ``walk_front_right``, the ball 0.5 m
     ahead and 0.1 m left): its alignment time, start time (aligned → ball met) and distance."""
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
+    if not _chromium_ready():
         return {}
-    if not CHROMIUM.exists():
-        return {}
-    ctx = designer.context  # type: ignore[attr-defined]
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=str(CHROMIUM), headless=True, args=BROWSER_ARGS)
-        try:
-            page = browser.new_page()
-            before = set(ctx.tabs)
-            page.goto(designer.editor_url)  # type: ignore[attr-defined]
-            deadline = time.monotonic() + 60
-            while not set(ctx.tabs) - before and time.monotonic() < deadline:
-                time.sleep(0.05)
-            tab = ctx.tabs[next(iter(set(ctx.tabs) - before))]
-            live = tab.live
-            with tab.lock:
-                live.start()
-                live.h.vx.value = 0.1
-                with live.lock:
-                    live.sim.set_command(0.1, 0.0, 0.0)
-            t0 = time.monotonic()
-            sim0, wall0 = live.sim_seconds, live.wall_seconds
-            time.sleep(LIVE_S)
-            speed = (live.sim_seconds - sim0) / max(live.wall_seconds - wall0, 1e-9)
-            headroom = live.headroom
-            with tab.lock:
-                live.reset()
-                live.place_ball((0.5, 0.1))
-                live.kick("walk_front_right")
-            deadline = time.monotonic() + 120
-            outcome = None
-            while time.monotonic() < deadline:
-                outcome = live.sim.kick_outcome
-                if outcome is not None and outcome.done:
-                    break
-                time.sleep(0.1)
-            with tab.lock:
-                live.pause()
-            out = {
-                "live_speed_x": speed,
-                "live_headroom_x": headroom,
-                "live_s": time.monotonic() - t0,
-            }
-            if outcome is not None and outcome.done and not outcome.failed:
-                out["live_kick_distance_m"] = outcome.distance_m
-                out["live_kick_align_s"] = float(outcome.align_time_s or float("nan"))
-                out["live_kick_start_s"] = float(outcome.start_time_s or float("nan"))
-            return out
-        finally:
-            browser.close()
+    with _editor_tab(designer) as tab:
+        live = tab.live
+        with tab.lock:
+            live.start()
+            live.h.vx.value = 0.1
+            with live.lock:
+                live.sim.set_command(0.1, 0.0, 0.0)
+        t0 = time.monotonic()
+        sim0, wall0 = live.sim_seconds, live.wall_seconds
+        time.sleep(LIVE_S)
+        speed = (live.sim_seconds - sim0) / max(live.wall_seconds - wall0, 1e-9)
+        headroom = live.headroom
+        with tab.lock:
+            live.reset()
+            live.place_ball((0.5, 0.1))
+            live.kick("walk_front_right")
+        deadline = time.monotonic() + 120
+        outcome = None
+        while time.monotonic() < deadline:
+            outcome = live.sim.kick_outcome
+            if outcome is not None and outcome.done:
+                break
+            time.sleep(0.1)
+        with tab.lock:
+            live.pause()
+        out = {
+            "live_speed_x": speed,
+            "live_headroom_x": headroom,
+            "live_s": time.monotonic() - t0,
+        }
+        if outcome is not None and outcome.done and not outcome.failed:
+            out["live_kick_distance_m"] = outcome.distance_m
+            out["live_kick_align_s"] = float(outcome.align_time_s or float("nan"))
+            out["live_kick_start_s"] = float(outcome.start_time_s or float("nan"))
+        return out
 
 
 def bench_web() -> dict[str, float]:
