@@ -19,7 +19,6 @@ support polygon of the bearing feet (:class:`designer.sim.support.SupportMeter`,
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
@@ -41,7 +40,7 @@ from ..walk.kick import FrontWalkKick
 from ..walk.step import Side, Step, other
 from . import perturb
 from .perturb import Perturbation
-from .record import Recorder, Recording, qpos_names
+from .record import Recorder, Recording
 from .run import (
     FALL_TILT_DEG,
     ROLL_LIMIT_S,
@@ -49,13 +48,13 @@ from .run import (
     ImpactWindow,
     ImuChannel,
     _clear_of_ball,
-    check_timestep,
     roll_out,
+    servoed_model,
 )
 from .sensors import read_sensors
-from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
+from .servo import ServoModel
 from .support import SupportMeter
-from .world import SETTLE_S, TIMESTEP_S, Scene, park_ball, place_robot, scene_for
+from .world import SETTLE_S, Scene, park_ball, place_robot, scene_for
 
 STOP_LIMIT_S = 3.0
 """After the last command: time allowed for the walk to stop and the robot to come to rest."""
@@ -209,11 +208,6 @@ class WalkResult:
 class WalkRun:
     result: WalkResult
     recording: Recording | None = field(default=None, repr=False)
-
-
-def _robot_bodies(scene: Scene) -> np.ndarray:
-    bodies = np.arange(1, scene.model.nbody)
-    return bodies[bodies != scene.index.ball_body]
 
 
 def _yaw(xmat: FloatArray) -> float:
@@ -380,20 +374,10 @@ def simulate_walk(
     pert = opts.perturbation
     scene = scene_for(robot)
     ix = scene.index
-    model = scene.new_model()
-    servo_model = check_servo_model(opts.servo_model)
-    params = ServoParams.from_platform(robot, model.nu, servo_model)
-    if pert is not None:
-        pert.apply(model, _robot_bodies(scene))
-        params = params.scaled(pert.kp_scale)
-    apply_servo_params(model, params)
-    ctrl_dt = 1.0 / robot.control_rate
-    dt = check_timestep(opts.timestep if opts.timestep is not None else TIMESTEP_S, ctrl_dt)
-    nsub = max(1, round(ctrl_dt / dt))
-    model.opt.timestep = dt
-    data = mujoco.MjData(model)
-    servo = ServoBank(params, ix.act_of_joint, dt)
-    weight = float(model.body_mass[_robot_bodies(scene)].sum()) * 9.81
+    built = servoed_model(scene, robot, opts.servo_model, pert, opts.timestep)
+    model, data, servo = built.model, built.data, built.servo
+    servo_model, dt, nsub, weight = built.servo_model, built.dt, built.nsub, built.weight_n
+    ctrl_dt = 1.0 / robot.control_rate  # not rounded to whole physics steps (as before)
 
     walk = _controller(robot, opts)
     walk.reset()
@@ -556,22 +540,9 @@ def simulate_walk(
 def _recording(recorder: Recorder, result: WalkResult) -> Recording:
     """The recorder's arrays (:mod:`designer.sim.record`'s names; ``zmp`` the measured centre of
     pressure) with the walk's ``result`` JSON, ``robot`` and ``commands`` (n, 4)."""
-    n = recorder.n
-    a = recorder.ball_adr
     return Recording(
-        arrays={
-            "t": recorder.t[:n].copy(),
-            "qpos": recorder.qpos[:n].copy(),
-            "ctrl": recorder.ctrl[:n].copy(),
-            "ball": recorder.qpos[:n, a : a + 3].copy(),
-            "com": recorder.com[:n].copy(),
-            "zmp": recorder.zmp[:n].copy(),
-            "gyro": recorder.gyro[:n].copy(),
-            "accel": recorder.accel[:n].copy(),
-            "imu_quat": recorder.quat[:n].copy(),
-            "joint_names": np.array(recorder.robot.joint_names),
-            "qpos_names": np.array(qpos_names(recorder.model)),
-            "result": np.array(json.dumps(result.to_json())),
+        arrays=recorder.series(result)
+        | {
             "commands": np.array(result.commands, dtype=float).reshape(-1, 4),
             "robot": np.array(result.robot),
         }
