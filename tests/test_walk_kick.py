@@ -165,3 +165,28 @@ def test_the_walk_plays_a_side_kick_and_walks_on(darwin):
     rel = pose_relative(kicks[0].via, kicks[0].foot_start("right"))
     assert rel[1] < -0.03 and abs(rel[0]) < 1e-9
     assert not walk.kicking and walk.active
+
+
+@pytest.mark.parametrize("foot", ["right", "left"])
+def test_darwins_follow_through_does_not_pull_the_foot_back_through_the_ball(darwin, foot):
+    """The shipped darwin_op front walk-kicks land where they strike: after the strike point
+    the kick foot's planned path turns back by under 2 cm (1.7 cm from the stance). Landing
+    2 cm behind the strike, it turned back 4.8 cm (5.3 cm in play) and the lagging foot was
+    braked on the ball (designer/walk/README.md)."""
+    from designer.kickfile import load_kick
+    from designer.walkkick import front_walk_kick
+
+    from .conftest import KICKS
+
+    kick = load_kick(KICKS / "darwin_op" / f"walk_front_{foot}.json")
+    assert kick.walk is not None
+    planner = StepPlanner(darwin.spec.walk)
+    left, right = planner.stance()
+    spec = front_walk_kick(kick.walk)
+    _, step, _ = front_kick_steps(planner, foot, left, right, planner.torso_point(left, right), spec)
+    t = np.linspace(0.0, step.period, 4001)
+    poses, _ = foot_poses(step, foot, t)
+    standing = step.foot_start(step.support)
+    ahead = np.array([pose_relative((p[0], p[1], p[5]), standing)[0] for p in poses])
+    assert ahead.max() - ahead[-1] < 0.02
+    assert ahead[-1] == pytest.approx(spec.strike_ahead)
