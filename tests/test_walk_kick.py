@@ -183,7 +183,9 @@ def test_darwins_follow_through_does_not_pull_the_foot_back_through_the_ball(dar
     planner = StepPlanner(darwin.spec.walk)
     left, right = planner.stance()
     spec = front_walk_kick(kick.walk)
-    _, step, _ = front_kick_steps(planner, foot, left, right, planner.torso_point(left, right), spec)
+    _, step, _ = front_kick_steps(
+        planner, foot, left, right, planner.torso_point(left, right), spec
+    )
     t = np.linspace(0.0, step.period, 4001)
     poses, _ = foot_poses(step, foot, t)
     standing = step.foot_start(step.support)
