@@ -26,14 +26,25 @@ def _stationary() -> list[Path]:
     )
 
 
-# every shipped stationary kick to every other platform; the left kicks are the right ones'
-# mirrors (tests/test_mirror.py), so to the numeric-IK platforms (seconds each) only the right
-# ones go
+# every shipped stationary kick to every other analytic-IK platform; to the numeric-IK ones
+# (up to 20 s a pair) the reference platform's right kicks (front and side: the left kicks
+# are their mirrors, tests/test_mirror.py), darwin_op/front_right -> nao in
+# test_darwin_to_nao_was_unreachable_and_is_fitted. Every pair (the left kicks and the other
+# platforms' to nao and nimbro_op2x too) is retargeted by ``kick-designer bench --only
+# retarget`` (retarget_matrix_valid of retarget_matrix_pairs)
 MATRIX = [
     (path, dst)
     for path in _stationary()
     for dst in list_robots()
-    if dst != path.parent.name and not (dst in NUMERIC and path.stem.endswith("_left"))
+    if dst != path.parent.name
+    and not (
+        dst in NUMERIC
+        and (
+            path.stem.endswith("_left")
+            or path.parent.name != "darwin_op"
+            or (path.stem, dst) == ("front_right", "nao")
+        )
+    )
 ]
 
 
@@ -104,6 +115,14 @@ def test_darwin_to_nao_was_unreachable_and_is_fitted(front_right: Kick, darwin: 
     assert sum("unreachable for nao" in p.message for p in scaled.errors) == 14
     result = retarget(front_right, darwin, nao)
     assert result.ok
+    # what the matrix test asserts of every pair (this pair's retarget is the slowest there)
+    again = validate_kick(result.kick, nao)
+    assert again.ok, [p.format() for p in again.errors]
+    assert result.report.to_json() == again.to_json()
+    assert result.unresolved == ()
+    kick_from_dict(result.kick.model_dump(mode="json"))
+    assert result.adjustments and all(a.startswith("elements[") for a in result.adjustments)
+    assert "Fitted to" in result.kick.description
     # the swing keeps its strike: the kick foot still ends the joint swing ahead of the stance
     strike = result.kick.elements[3].right_foot
     assert strike.x - nao.stance_pose("right_foot").x > 0.02
