@@ -52,6 +52,9 @@ def browser() -> Iterator[Any]:
 @pytest.fixture
 def page(browser: Any, request: pytest.FixtureRequest) -> Iterator[Any]:
     context = browser.new_context(viewport={"width": 1400, "height": 1000})
+    # a hang guard, not a timing bar: a page drawing software WebGL on 2 loaded cores draws a
+    # frame every second or two, and a click waits for two (Playwright's "stable" check)
+    context.set_default_timeout(PAGE_WAIT_MS)
     pg = context.new_page()
     failures = request.session.testsfailed
     yield pg
@@ -206,17 +209,6 @@ def text_field(page: Any, label: str) -> Any:
     return page.locator(f"xpath=//label[normalize-space()='{label}']/following::input[1]").first
 
 
-def test_profile_dropdown_shows_the_elements_own(designer: Any, page: Any) -> None:
-    tab = open_editor(designer, page)
-    assert tuple(tab.element.h.fields["profile"].options) == ("smooth", "swing", "joint_swing")
-    for _ in range(3):
-        page.get_by_role("button", name="▶", exact=True).click()
-    wait_for(lambda: tab.session.selected == 3, "element 3 (the strike) selected")
-    assert tab.session.kick.elements[3].profile == "joint_swing"
-    profile = page.get_by_label("Profile", exact=True)
-    wait_for(lambda: profile.input_value() == "joint_swing", "the Profile field to say joint_swing")
-
-
 def test_mirror_then_save_as_asks_before_replacing(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     right = designer.kicks_dir / "darwin_op" / "front_right.json"
@@ -307,6 +299,8 @@ def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None
         host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks", token="tk", max_tabs=1
     )
     contexts = [browser.new_context() for _ in range(3)]
+    for c in contexts:
+        c.set_default_timeout(PAGE_WAIT_MS)  # a hang guard (see the page fixture)
     try:
         bare = contexts[0].new_page()
         response = bare.goto(d.editor_url.split("?")[0])
@@ -314,11 +308,11 @@ def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None
         assert "access token" in bare.content()
         first = contexts[1].new_page()
         first.goto(d.editor_url)
-        first.get_by_text("darwin_op / front_right").first.wait_for(timeout=30000)
+        first.get_by_text("darwin_op / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
         assert len(d.context.tabs) == 1
         second = contexts[2].new_page()
         second.goto(d.editor_url)
-        second.get_by_text("already serves 1 editor tabs").first.wait_for(timeout=30000)
+        second.get_by_text("already serves 1 editor tabs").first.wait_for(timeout=PAGE_WAIT_MS)
         assert len(d.context.tabs) == 1
     finally:
         for c in contexts:
@@ -372,18 +366,6 @@ def element_row(page: Any, i: int) -> Any:
     return page.get_by_role("button").filter(has_text=re.compile(rf"^[▶•]*\s*{i} · ")).first
 
 
-def test_table_rows_select_and_the_legend_explains_them(designer: Any, page: Any) -> None:
-    tab = open_editor(designer, page)
-    assert tab.session.selected == 0
-    page.get_by_text("the number of validation problems in it").first.wait_for(timeout=30000)
-    page.get_by_text("marks the selected element").first.wait_for(timeout=30000)
-    element_row(page, 2).click()
-    wait_for(lambda: tab.session.selected == 2, "element 2 selected by its row")
-    wait_for(lambda: element_row(page, 2).inner_text().startswith("▶"), "the row marked ▶")
-    label = text_field(page, "Label")
-    wait_for(lambda: label.input_value() == tab.session.kick.elements[2].label, "its fields")
-
-
 def locked(tab: Any, read: Callable[[], T]) -> T:
     """``read()`` under the tab's lock: a callback (a click's selection and its redraw) holds
     the lock from its first change to its last, so what is read is before it or after it,
@@ -392,13 +374,28 @@ def locked(tab: Any, read: Callable[[], T]) -> T:
         return read()
 
 
-def test_selecting_an_element_puts_the_robot_under_its_gizmos(designer: Any, page: Any) -> None:
+def test_rows_dropdown_and_legend_select_elements_under_their_gizmos(
+    designer: Any, page: Any
+) -> None:
+    """One editor tab, three ways to select an element: the table's rows (the legend explains
+    their markers), the element dropdown's ◀ and ▶ (the timeline goes with them), and the
+    robot drawn under the selected element's gizmos; the Profile field shows the element's
+    own profile."""
     tab = open_editor(designer, page)
+    assert tab.session.selected == 0
+    assert tuple(tab.element.h.fields["profile"].options) == ("smooth", "swing", "joint_swing")
+    page.get_by_text("the number of validation problems in it").first.wait_for(timeout=30000)
+    page.get_by_text("marks the selected element").first.wait_for(timeout=30000)
+    element_row(page, 2).click()
+    wait_for(lambda: tab.session.selected == 2, "element 2 selected by its row")
+    wait_for(lambda: element_row(page, 2).inner_text().startswith("▶"), "the row marked ▶")
+    label = text_field(page, "Label")
+    wait_for(lambda: label.input_value() == tab.session.kick.elements[2].label, "its fields")
     traj = tab.session.preview(validate=False).traj
     element_row(page, 3).click()  # the strike: its gizmos at the strike's end poses
     # the click's callback selects, moves the timeline, then redraws (gizmos last): wait for
     # all of it under the tab's lock (read unlocked, the selection and the time can already be
-    # set while the gizmos still sit on element 0's poses)
+    # set while the gizmos still sit on element 2's poses)
     wait_for(
         lambda: locked(
             tab,
@@ -416,12 +413,18 @@ def test_selecting_an_element_puts_the_robot_under_its_gizmos(designer: Any, pag
         assert gizmos[body] == pytest.approx(drawn, abs=0.006), body
     at_start = traj.pose("right_foot")[0, :3]
     assert abs(gizmos["right_foot"] - at_start).max() > 0.03
-    # the element dropdown's ▶ and the Check panel's problems select the same way
+    # the element dropdown's ◀ and ▶ select the same way, the timeline with them
     page.get_by_role("button", name="◀", exact=True).click()
     wait_for(
         lambda: locked(tab, lambda: tab.player.t == pytest.approx(traj.boundaries[3])),
         "◀ moves the timeline",
     )
+    wait_for(lambda: tab.session.selected == 2, "◀ selects element 2")
+    page.get_by_role("button", name="▶", exact=True).click()
+    wait_for(lambda: tab.session.selected == 3, "▶ selects element 3 (the strike)")
+    assert tab.session.kick.elements[3].profile == "joint_swing"
+    profile = page.get_by_label("Profile", exact=True)
+    wait_for(lambda: profile.input_value() == "joint_swing", "the Profile field to say joint_swing")
 
 
 def test_keys_undo_redo_play_and_step_elements(designer: Any, page: Any) -> None:
@@ -662,44 +665,11 @@ def cursors_at(page: Any, t: float, tol: float = 0.02) -> bool:
     return bool(times) and all(x is not None and abs(x - t) < tol for x in times)
 
 
-def test_plot_cursors_follow_the_timeline_on_scrub_and_playback(designer: Any, page: Any) -> None:
-    tab = open_editor(designer, page)
-    plots_tab(page)
-    wait_for(lambda: cursors_at(page, 0.0), "the cursors at time 0")
-    end = tab.player.h.scrubber.max
-    scrub(page, 0.6)  # the user drags the timeline: the plots' cursors go with it
-    wait_for(lambda: abs(tab.player.t - 0.6 * end) < 0.05 * end, "the scrub on the server")
-    wait_for(lambda: cursors_at(page, tab.player.t), "the cursors at the scrubbed time")
-    scrub(page, 0.25)
-    wait_for(lambda: abs(tab.player.t - 0.25 * end) < 0.05 * end, "the scrub back")
-    wait_for(lambda: cursors_at(page, tab.player.t), "the cursors back with it")
-    # playback: the cursors go on with the time the playback moves. Paused halfway (a page
-    # drawing software WebGL on a loaded machine may draw a frame every few seconds, so what
-    # it shows while playing is not sampled): the cursors stand where the playback stopped.
-    # The kick made longer (its first element 5 s): time for the pause on a loaded machine
-    page.get_by_role("tab", name="Edit").click()
-    set_number(page, "Duration (s)", 5.0)
-    wait_for(lambda: tab.player.h.scrubber.max > end + 4, "the longer kick")
-    end = tab.player.h.scrubber.max
-    plots_tab(page)
-    scrub(page, 0.0)
-    wait_for(lambda: tab.player.t == 0.0, "the scrub to the start")
-    page.get_by_role("button", name="Play", exact=True).click()
-    wait_for(lambda: tab.player.t > 1.0, "the playback past 1 s", timeout=60)
-    with tab.lock:  # paused at once (a click could land seconds later in a slow page)
-        tab.player.toggle()
-        paused = tab.player.t
-    assert 1.0 < paused < end - 0.5
-    wait_for(lambda: cursors_at(page, paused), "the cursors where the playback paused")
-    # played on to the end: the cursors at the end
-    page.get_by_role("button", name="Play", exact=True).click()
-    wait_for(lambda: not tab.player.playing and tab.player.t >= end - 1e-6, "the end", 60)
-    wait_for(lambda: cursors_at(page, end), "the cursors at the end")
-
-
-def test_plots_show_elements_the_whole_kick_leg_and_unclipped_labels(
+def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_timeline(
     designer: Any, page: Any
 ) -> None:
+    """One editor tab's Plots: every joint of the kick leg, the element boundaries and no
+    clipped label; then the cursors follow the timeline on a scrub and on playback."""
     import numpy as np
 
     tab = open_editor(designer, page)
@@ -744,6 +714,37 @@ def test_plots_show_elements_the_whole_kick_leg_and_unclipped_labels(
         "no ink on the plots' edges",
         state=lambda: f"edge ink {kick_plots(page, EDGE_INK_JS)} in {titles}",
     )
+    # the cursors: with the timeline at time 0, then scrubbed and played
+    wait_for(lambda: cursors_at(page, 0.0), "the cursors at time 0")
+    end = tab.player.h.scrubber.max
+    scrub(page, 0.6)  # the user drags the timeline: the plots' cursors go with it
+    wait_for(lambda: abs(tab.player.t - 0.6 * end) < 0.05 * end, "the scrub on the server")
+    wait_for(lambda: cursors_at(page, tab.player.t), "the cursors at the scrubbed time")
+    scrub(page, 0.25)
+    wait_for(lambda: abs(tab.player.t - 0.25 * end) < 0.05 * end, "the scrub back")
+    wait_for(lambda: cursors_at(page, tab.player.t), "the cursors back with it")
+    # playback: the cursors go on with the time the playback moves. Paused halfway (a page
+    # drawing software WebGL on a loaded machine may draw a frame every few seconds, so what
+    # it shows while playing is not sampled): the cursors stand where the playback stopped.
+    # The kick made longer (its first element 5 s): time for the pause on a loaded machine
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 5.0)
+    wait_for(lambda: tab.player.h.scrubber.max > end + 4, "the longer kick")
+    end = tab.player.h.scrubber.max
+    plots_tab(page)
+    scrub(page, 0.0)
+    wait_for(lambda: tab.player.t == 0.0, "the scrub to the start")
+    page.get_by_role("button", name="Play", exact=True).click()
+    wait_for(lambda: tab.player.t > 1.0, "the playback past 1 s", timeout=60)
+    with tab.lock:  # paused at once (a click could land seconds later in a slow page)
+        tab.player.toggle()
+        paused = tab.player.t
+    assert 1.0 < paused < end - 0.5
+    wait_for(lambda: cursors_at(page, paused), "the cursors where the playback paused")
+    # played on to the end: the cursors at the end
+    page.get_by_role("button", name="Play", exact=True).click()
+    wait_for(lambda: not tab.player.playing and tab.player.t >= end - 1e-6, "the end", 60)
+    wait_for(lambda: cursors_at(page, end), "the cursors at the end")
 
 
 def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(

@@ -45,9 +45,15 @@ def choose(page: Any, label: str, option: str) -> None:
     page.get_by_role("option", name=option).click()
 
 
-def test_export_button_downloads_the_joint_trajectory(designer: Any, page: Any) -> None:
+def test_kick_download_and_the_export_button_send_plain_files(designer: Any, page: Any) -> None:
+    """One editor tab's File tab: the kick's download is the kick; the export button sends
+    the joint trajectory as CSV, then as ROS 2 YAML in the robot's units."""
     tab = open_editor(designer, page)
     file_tab(page)
+    with page.expect_download(timeout=60000) as info:
+        page.get_by_role("button", name="Download", exact=True).click()
+    kick = parse_kick(Path(info.value.path()).read_bytes())
+    assert kick == tab.session.kick
     page.get_by_text("Export joint trajectory", exact=True).first.click()  # open the folder
     set_number(page, "Rate (Hz)", 50)
     wait_for(lambda: tab.files.export.h.rate.value == 50, "the typed rate")
@@ -79,15 +85,6 @@ def test_export_button_downloads_the_joint_trajectory(designer: Any, page: Any) 
     robot_names = list(joint_map.names)
     assert doc["joint_names"] == robot_names
     assert len(doc["points"]) == len(rows) - 1
-
-
-def test_kick_download_is_a_plain_file(designer: Any, page: Any) -> None:
-    tab = open_editor(designer, page)
-    file_tab(page)
-    with page.expect_download(timeout=60000) as info:
-        page.get_by_role("button", name="Download", exact=True).click()
-    kick = parse_kick(Path(info.value.path()).read_bytes())
-    assert kick == tab.session.kick
 
 
 def test_history_shows_time_action_and_a_diff_before_restore(designer: Any, page: Any) -> None:
