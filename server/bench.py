@@ -1,16 +1,20 @@
 """Web figures for ``kick-designer bench``: edit-to-preview latency and validation throughput.
 
 * ``edit_to_preview_*_ms``: a real editor tab (headless Chromium connected to viser) on a
-  6-element kick; 200 duration edits through :meth:`EditorTab.edit_field`: the time from the
+  6-element kick, once the page has drawn its GUI; after 20 warm-up edits, 200 duration edits
+  through :meth:`EditorTab.edit_field`: the time from the
   field's change to the regenerated trajectory, plots, robot, markers, table and fields being
   sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the validation
   panel's update.
+* ``gc_pause_max_ms``: the longest garbage-collector pause during those edits (the start's
+  objects frozen, as ``serve`` does: :func:`server.app.freeze_startup_objects`).
 * ``validate_rps``: ``POST /api/validate`` requests per second with 8 concurrent clients on
   loopback (front_right, 1.5 s of load after a warm-up), the clients in a separate process.
 """
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import shutil
 import tempfile
@@ -27,6 +31,7 @@ import numpy as np
 
 CHROMIUM = Path("/usr/bin/chromium")
 EDITS = 200
+WARMUP_EDITS = 20
 CLIENTS = 8
 LOAD_S = 1.5
 BROWSER_ARGS = [
@@ -56,6 +61,25 @@ def _chromium_ready() -> bool:
 
 
 @contextmanager
+def _gc_pauses() -> Iterator[list[float]]:
+    """The garbage collector's pauses (s) while the block runs."""
+    pauses: list[float] = []
+    started = [0.0]
+
+    def watch(phase: str, info: dict[str, int]) -> None:
+        if phase == "start":
+            started[0] = time.perf_counter()
+        else:
+            pauses.append(time.perf_counter() - started[0])
+
+    gc.callbacks.append(watch)
+    try:
+        yield pauses
+    finally:
+        gc.callbacks.remove(watch)
+
+
+@contextmanager
 def _editor_tab(designer: object) -> Iterator[Any]:
     """The editor tab (:class:`server.editor.EditorTab`) that a new headless Chromium page
     opened on ``designer``'s editor connects (waited for up to 60 s); the browser is closed on
@@ -72,7 +96,12 @@ def _editor_tab(designer: object) -> Iterator[Any]:
             deadline = time.monotonic() + 60
             while not set(ctx.tabs) - before and time.monotonic() < deadline:
                 time.sleep(0.05)
-            yield ctx.tabs[next(iter(set(ctx.tabs) - before))]
+            tab = ctx.tabs[next(iter(set(ctx.tabs) - before))]
+            # the page has drawn its GUI (the header names the open kick): edits are measured
+            # against an editor in use, not against the page's load
+            header = f"{tab.session.robot.id} / {tab.session.kick.name}"
+            page.get_by_text(header).first.wait_for(timeout=60000)
+            yield tab
         finally:
             browser.close()
 
@@ -85,13 +114,17 @@ def _edit_latency(designer: object) -> dict[str, float]:
             tab.session.delete_element(len(tab.session.kick.elements) - 2)
         tab.refresh()
         tab.session.select(0)
+        for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
+            tab.edit_field("duration", 0.6 + 0.001 * i)
         preview, total = [], []
-        for i in range(EDITS):
-            t0 = time.perf_counter()
-            preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
-            total.append(time.perf_counter() - t0)
+        with _gc_pauses() as pauses:
+            for i in range(EDITS):
+                t0 = time.perf_counter()
+                preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
+                total.append(time.perf_counter() - t0)
     ms = 1000.0
     return {
+        "gc_pause_max_ms": max(pauses, default=0.0) * ms,
         "edit_to_preview_median_ms": median(preview) * ms,
         "edit_to_preview_p95_ms": _percentile(preview, 95) * ms,
         "edit_with_validation_median_ms": median(total) * ms,
@@ -190,12 +223,13 @@ def _live_speed(designer: object) -> dict[str, float]:
 
 def bench_web() -> dict[str, float]:
     """Run both measurements on a private copy of the kick library; figures by name."""
-    from .app import DEFAULT_KICKS, start
+    from .app import DEFAULT_KICKS, freeze_startup_objects, start
 
     tmp = Path(tempfile.mkdtemp(prefix="kick-bench-"))
     try:
         shutil.copytree(DEFAULT_KICKS, tmp / "kicks")
         designer = start(port=0, viser_port=0, kicks_dir=tmp / "kicks")
+        freeze_startup_objects()  # as `serve` does
         try:
             out = _edit_latency(designer)
             out |= _live_speed(designer)

@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 import viser
 from mjviser import ViserMujocoScene
+from numpy.typing import ArrayLike
 
 from designer.frames import (
     matrix_to_rpy,
@@ -48,11 +49,12 @@ COLORS = {
 }
 
 
-def pose_to_viser(pose_deg: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
-    """(position m, wxyz) of a kick-file pose (x, y, z m; roll, pitch, yaw degrees)."""
+def pose_to_viser(pose_deg: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """(positions m, wxyz) of kick-file poses ``[..., (x, y, z m; roll, pitch, yaw degrees)]``:
+    ``[..., 3]`` and ``[..., 4]``."""
     p = np.asarray(pose_deg, dtype=float)
-    R = rpy_to_matrix(np.radians(p[3:]))
-    return p[:3].copy(), xyzw_to_wxyz(matrix_to_xyzw(R))
+    R = rpy_to_matrix(np.radians(p[..., 3:]))
+    return p[..., :3].copy(), xyzw_to_wxyz(matrix_to_xyzw(R))
 
 
 def viser_to_pose(position: np.ndarray, wxyz: np.ndarray) -> tuple[float, ...]:
@@ -420,8 +422,8 @@ class RobotView:
     def place_gizmos(self, kick: Kick, element: int) -> None:
         """Put the gizmos on the element's target poses (and show them)."""
         e = kick.elements[element]
-        for body in BODIES:
-            pos, wxyz = pose_to_viser(e.pose(body).as_tuple())
+        positions, quats = pose_to_viser([e.pose(body).as_tuple() for body in BODIES])
+        for body, pos, wxyz in zip(BODIES, positions, quats, strict=True):
             g = self._gizmos[body]
             g.position = pos
             g.wxyz = wxyz
