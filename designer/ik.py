@@ -157,21 +157,6 @@ class AnalyticLegIK:
             for k, (side, g) in enumerate(zip(SIDES, legs, strict=True))
         }
 
-    def solve_leg(self, side: str, torso: FloatArray, sole: FloatArray) -> LegSolution:
-        """Joint angles (n, 6) of the ``side`` leg, rad, for torso and sole transforms
-        (n, 4, 4)."""
-        g = self.geometry[side]
-        n = len(torso)
-        q, needed, reachable = self._solve(
-            torso,
-            sole,
-            np.broadcast_to(g.hip, (n, 3)),
-            np.broadcast_to(g.ankle_to_sole, (n, 3)),
-            np.full(n, g.thigh),
-            np.full(n, g.shank),
-        )
-        return LegSolution(q=q, needed=needed, reach=g.reach, reachable=reachable)
-
     @staticmethod
     def _solve(
         torso: FloatArray,

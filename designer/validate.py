@@ -271,7 +271,11 @@ _SUPPORT_POLYGONS: RobotCache[FloatArray] = RobotCache(
 def support_polygon(robot: Robot, support: str, left: FloatArray, right: FloatArray) -> FloatArray:
     """Support polygon vertices (k, 2) in the ground plane for sole poses (6,) in m/rad
     (read-only: shared)."""
-    key = (support, *np.asarray(left, dtype=float).tolist(), *np.asarray(right).tolist())
+    key = (
+        support,
+        *np.asarray(left, dtype=float).tolist(),
+        *np.asarray(right, dtype=float).tolist(),
+    )
     return _SUPPORT_POLYGONS.get(robot, lambda: _support_polygon(robot, support, left, right), key)
 
 

@@ -20,9 +20,9 @@ from designer.kickfile import Kick
 from designer.limits import check_simulation
 from designer.platform import Robot
 from designer.sim.play import (
-    PLAY_SECONDS,
     check_play_kick,
     play_run,
+    play_seconds,
     play_trials,
     replay_play_trial,
 )
@@ -151,7 +151,7 @@ def check_play_work(kick: Kick, robot: Robot, trials: int) -> None:
     :class:`designer.errors.WorkLimitError` (field ``trials``) when :func:`run_play` would
     simulate more than :data:`designer.limits.MAX_SIM_SECONDS` in all."""
     check_play_kick(kick, robot)
-    check_simulation(PLAY_SECONDS, runs_for(trials), field="trials")
+    check_simulation(play_seconds(kick), runs_for(trials), field="trials")
 
 
 def run_play(
@@ -371,16 +371,7 @@ def result_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
             else "did not settle in stance",
         )
     )
-    fall_t = _num(figures, "fall_time_s")
-    rows.append(
-        (
-            FAIL if fell else PASS,
-            "Fall",
-            (f"**fell** at {fall_t:.2f} s" if fall_t is not None else "**fell**")
-            if fell
-            else "none",
-        )
-    )
+    rows.append(_fall_row(figures))
     torque = _num(figures, "max_torque_ratio")
     if torque is not None:
         joint = figures.get("max_torque_joint")
@@ -441,6 +432,14 @@ def markdown(outcome: SimOutcome) -> str:
     return "\n".join(lines)
 
 
+def _fall_row(figures: dict[str, Any]) -> tuple[str, str, str]:
+    """The "Fall" row of a simulation's or a play's figures: none, or when it fell (s)."""
+    fall_t = _num(figures, "fall_time_s")
+    if not figures.get("fell"):
+        return PASS, "Fall", "none"
+    return FAIL, "Fall", f"**fell** at {fall_t:.2f} s" if fall_t is not None else "**fell**"
+
+
 def play_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
     """(colour or "", figure, value with its unit and meaning) rows of one play's figures
     (:class:`designer.sim.play.PlayResult`'s JSON)."""
@@ -482,16 +481,7 @@ def play_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
             else "did not walk on",
         )
     )
-    fall_t = _num(figures, "fall_time_s")
-    rows.append(
-        (
-            FAIL if fell else PASS,
-            "Fall",
-            (f"**fell** at {fall_t:.2f} s" if fall_t is not None else "**fell**")
-            if fell
-            else "none",
-        )
-    )
+    rows.append(_fall_row(figures))
     return rows
 
 

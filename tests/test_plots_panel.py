@@ -71,7 +71,7 @@ def test_a_stationary_kick_plots_the_multibody_zmp_check_judged(
     np.testing.assert_array_equal(np.asarray(plots.h.x.data[k]), cart)  # until validated
     report = session.preview(validate=True).report
     assert report is not None and report.zmp is not None
-    plots.update()
+    plots.validated()  # what Check calls once it has validated
     for a, handle in enumerate((plots.h.x, plots.h.y)):
         np.testing.assert_allclose(np.asarray(handle.data[k]), report.zmp[:, a], atol=1e-12)
     # the strike's swing leg: the two models part by millimetres or more

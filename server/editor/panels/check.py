@@ -75,7 +75,7 @@ class Check:
             tag = "error" if p.severity == "error" else "warning"
             lines.append(f"- **{tag}** `{p.path or '(kick)'}`: {p.message}")
         with tab.client.atomic():
-            tab.plots.update()  # the multibody ZMP the report judged
+            tab.plots.validated()  # the multibody ZMP the report judged
             self.h.report.content = "\n".join(lines)
             for i, b in enumerate(self.h.problems):
                 if i < len(items):

@@ -328,6 +328,17 @@ class Plots:
             self._sim = (o, self.tab.session.kick, resample_simulation(o, traj.t, traj.rate))
         return self._sim[2]
 
+    def shows_multibody_zmp(self) -> bool:
+        """True when the COM/ZMP plots carry the multibody ZMP Check judges (a stationary
+        kick's element table)."""
+        s = self.tab.session
+        return s.kick.type == "stationary" and bool(s.kick.elements)
+
+    def validated(self) -> None:
+        """The kick was validated: draw the multibody ZMP the report judged, if shown."""
+        if self.shows_multibody_zmp():
+            self.update()
+
     def update(self) -> None:
         s = self.tab.session
         preview = s.preview(validate=False)
@@ -342,7 +353,7 @@ class Plots:
         element = np.full(n, -1.0)  # -1: after the kick (the simulation's roll)
         element[: len(traj.t)] = traj.element
         # a stationary kick's multibody ZMP, once validated (until then, the cart-table one)
-        multibody = preview.walk is None and s.kick.type == "stationary"
+        multibody = self.shows_multibody_zmp()
         report = preview.report
         judged = report.zmp if report is not None and report.zmp is not None else traj.zmp
         for axis, handle, lo in (("x", self.h.x, 0), ("y", self.h.y, 2)):
