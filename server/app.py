@@ -73,12 +73,15 @@ def start(
     background: bool = True,
     token: str | None = None,
     max_tabs: int = MAX_TABS,
+    full_lighting: bool = True,
 ) -> Designer:
     """Start viser, then uvicorn (port 0: a free port). ``background=False``: caller runs
     ``designer.http_server.run(sockets=...)`` itself (see :func:`serve_forever`).
 
     ``token``: required of every client (page, websocket, API); on a host that is not loopback
-    one is generated when none is given. ``max_tabs``: editor tabs served at once."""
+    one is generated when none is given. ``max_tabs``: editor tabs served at once.
+    ``full_lighting``: whether new tabs draw shadows and environment light (off for browsers
+    without a GPU)."""
     kicks = Path(kicks_dir) if kicks_dir is not None else DEFAULT_KICKS
     robots = str(robots_dir) if robots_dir is not None else None
     token = access_token(host, token)
@@ -90,6 +93,7 @@ def start(
         default_robot=open_robot,
         default_kick=open_kick,
         jobs=jobs,
+        full_lighting=full_lighting,
     )
     guard = Guard()
     vs = start_viser(host, viser_port, guard)

@@ -183,6 +183,7 @@ class RobotView:
         self.sim_ball: Any = None
         self.has_meshes = False
         self.collision_shown = False
+        self.full_lighting = True
         self._follow: tuple[np.ndarray, float] | None = None
         """While following: the camera's offset from its look-at point (m) and that point's
         height (m), as they were when following began."""
@@ -308,6 +309,17 @@ class RobotView:
         self.collision_shown = bool(shown)
         with self.client.atomic():
             self._set_geom_groups()
+
+    def set_lighting(self, full: bool) -> None:
+        """Full lighting (``full``): viser's default lights casting shadows and its city
+        environment map (image-based light and reflections). Plain: the same lights, without
+        shadows or environment map (darker colours), which a browser drawing WebGL in software
+        (no GPU) draws 15-20 times as fast (2 → 45 frames a second here)."""
+        self.full_lighting = bool(full)
+        scene = self.client.scene
+        with self.client.atomic():
+            scene.configure_default_lights(enabled=True, cast_shadow=self.full_lighting)
+            scene.configure_environment_map("city" if self.full_lighting else None)
 
     def _gizmo_callback(self, body: str) -> Callable[[Any], None]:
         def cb(event: Any) -> None:

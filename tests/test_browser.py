@@ -36,7 +36,7 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
 
     root = tmp_path_factory.mktemp("browser")
     shutil.copytree(KICKS, root / "kicks")
-    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks")
+    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks", full_lighting=False)
     yield d
     d.stop()
 
@@ -147,7 +147,9 @@ def test_tabs_edit_their_own_copies(page: Any, tmp_path: Any) -> None:
     from server.app import start
 
     shutil.copytree(KICKS, tmp_path / "kicks")
-    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks")
+    d = start(
+        host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks", full_lighting=False
+    )
     try:
         a = open_editor(d, page)
         b = open_editor(d, page.context.new_page())
@@ -296,7 +298,13 @@ def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None
 
     shutil.copytree(KICKS, tmp_path / "kicks")
     d = start(
-        host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks", token="tk", max_tabs=1
+        host="127.0.0.1",
+        port=0,
+        viser_port=0,
+        kicks_dir=tmp_path / "kicks",
+        token="tk",
+        max_tabs=1,
+        full_lighting=False,
     )
     contexts = [browser.new_context() for _ in range(3)]
     for c in contexts:
@@ -779,6 +787,15 @@ def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
         lambda: "simulated COM x" in kick_plots(page, "c.series.map(s => s.label)")[0],
         "the simulated COM drawn in the page",
     )
+    # this designer opens tabs in plain lighting (software WebGL); the toggle turns full on
+    lighting = page.locator(
+        "xpath=//label[normalize-space()='Full lighting']/following::input[@type='checkbox'][1]"
+    )
+    assert not lighting.is_checked() and not tab.view.full_lighting
+    lighting.check()
+    wait_for(lambda: tab.view.full_lighting, "full lighting")
+    lighting.uncheck()
+    wait_for(lambda: not tab.view.full_lighting, "plain lighting")
     # Follow ball: the camera keeps the simulated ball in view as the kick plays
     camera = tab.client.camera
     start = types.SimpleNamespace(

@@ -33,7 +33,7 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     if find_mesh_set(load_robot("op3")) is None:
         write_small_set("op3", root / "meshes")
         os.environ[ENV_VAR] = str(root / "meshes")
-    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks")
+    d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks", full_lighting=False)
     yield d
     d.stop()
     if old is None:

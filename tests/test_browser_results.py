@@ -166,13 +166,21 @@ def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, 
     assert designer.context.jobs.running == 0  # every compute slot given back
 
 
+def press(page: Any, name: str) -> None:
+    """Click the button ``name`` once it shows, without Playwright's wait for a still layout: a
+    Cancel button sits under a progress bar that moves with every update."""
+    button = page.get_by_role("button", name=name, exact=True)
+    button.wait_for(state="visible")
+    button.dispatch_event("click")
+
+
 def test_cancel_a_long_trials_run_and_a_video(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
     set_number(page, "Trials", 20)
     wait_for(lambda: tab.simulate.h.trials.value == 20, "the trials")
     page.get_by_role("button", name="Simulate", exact=True).click()
-    page.get_by_role("button", name="Cancel simulation", exact=True).click(timeout=60000)
+    press(page, "Cancel simulation")
     page.get_by_text("simulation cancelled").first.wait_for(timeout=300000)
     assert tab.simulate.outcome is None
     wait_for(lambda: designer.context.jobs.running == 0, "the compute slot given back")
@@ -183,7 +191,7 @@ def test_cancel_a_long_trials_run_and_a_video(designer: Any, page: Any) -> None:
     wait_for(lambda: tab.simulate.outcome is not None, "the simulation", timeout=300)
     choose(page, "Video size", "640 × 480")
     page.get_by_role("button", name="Render video", exact=True).click(timeout=60000)
-    page.get_by_role("button", name="Cancel video", exact=True).click(timeout=60000)
+    press(page, "Cancel video")
     page.get_by_text("video cancelled").first.wait_for(timeout=300000)
     assert tab.simulate.video is None
     wait_for(lambda: designer.context.jobs.running == 0, "the compute slot given back")

@@ -42,7 +42,14 @@ CAMERA = {
 
 def _start(tmp: Any, **kwargs: Any) -> Designer:
     shutil.copytree(KICKS, tmp / "kicks")
-    return start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp / "kicks", **kwargs)
+    return start(
+        host="127.0.0.1",
+        port=0,
+        viser_port=0,
+        kicks_dir=tmp / "kicks",
+        full_lighting=False,
+        **kwargs,
+    )
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,5 @@
-"""``kick-designer serve [--host H] [--port P] [--viser-port V] [--kicks DIR] [--token T]``.
+"""``kick-designer serve [--host H] [--port P] [--viser-port V] [--kicks DIR] [--token T]
+[--plain-lighting]``.
 
 One process: the HTTP API and landing page (FastAPI on ``--port``, default 8000) and the viser
 3D editor (``--viser-port``, default 8080), with darwin_op's front kick open. Loopback only
@@ -45,6 +46,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         help="access token every client must present (?token=T in the URL, then a cookie); "
         "default: none on loopback, a generated one on any other host",
+    )
+    p.add_argument(
+        "--plain-lighting",
+        dest="full_lighting",
+        action="store_false",
+        help="tabs open without shadows and environment light (each tab can turn them on): for "
+        "browsers without a GPU, which draw full lighting in software at a few frames a second",
     )
 
 
@@ -119,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
             open_kick=kick,
             background=False,
             token=args.token,
+            full_lighting=args.full_lighting,
         )
     except OSError as exc:
         return _fail(f"cannot listen on {args.host}: {exc.strerror or exc}")

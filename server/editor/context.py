@@ -25,3 +25,6 @@ class EditorContext:
     tabs: dict[int, EditorTab] = field(default_factory=dict)
     jobs: JobLimiter = field(default_factory=JobLimiter)
     """The compute slots, shared with the HTTP API when both run in one process."""
+    full_lighting: bool = True
+    """Whether a new tab draws shadows and environment light (its *Full lighting* toggle's
+    first value; off for browsers drawing WebGL in software)."""

@@ -1,7 +1,7 @@
 """The timeline of one tab: the time slider, Play/Pause, the "now" line, the *Follow ball*
-camera toggle and the *Collision shapes* toggle (the model's primitive geoms instead of the
-robot's meshes), and the playback thread that moves the time at wall-clock speed
-(:data:`PLAY_FPS` frames a second)."""
+camera toggle, the *Collision shapes* toggle (the model's primitive geoms instead of the
+robot's meshes) and the *Full lighting* toggle, and the playback thread that moves the time
+at wall-clock speed (:data:`PLAY_FPS` frames a second)."""
 
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ TIME_LABEL = "Time (s)"
 """The time slider's label (the plots' cursor script finds the slider by it)."""
 FOLLOW_LABEL = "Follow ball"
 COLLISION_LABEL = "Collision shapes"
+LIGHTING_LABEL = "Full lighting"
 
 
 @dataclass(frozen=True)
@@ -29,6 +30,7 @@ class TimelineHandles:
     now: viser.GuiMarkdownHandle
     follow: viser.GuiCheckboxHandle
     collision: viser.GuiCheckboxHandle
+    lighting: viser.GuiCheckboxHandle
 
 
 class Player:
@@ -58,11 +60,20 @@ class Player:
                     "simple visuals) instead of the robot's meshes. On and greyed out for a robot "
                     "without licensed meshes here.",
                 ),
+                lighting=gui.add_checkbox(
+                    LIGHTING_LABEL,
+                    initial_value=tab.ctx.full_lighting,
+                    hint="Shadows and the environment's light and reflections. Turn it off on a "
+                    "machine without a GPU: drawn in software, it costs most of each frame.",
+                ),
             )
         self.h.scrubber.on_update(tab.guard(self._on_scrub))
         self.h.play.on_click(tab.guard(lambda _: self.toggle()))
         self.h.follow.on_update(tab.guard(self._on_follow))
         self.h.collision.on_update(tab.guard(self._on_collision))
+        self.h.lighting.on_update(tab.guard(self._on_lighting))
+        if not tab.ctx.full_lighting:
+            tab.view.set_lighting(False)
         self.robot_changed()
 
     def robot_changed(self) -> None:
@@ -77,6 +88,11 @@ class Player:
         if event.client is None:
             return
         self.tab.view.show_collision(bool(self.h.collision.value))
+
+    def _on_lighting(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.tab.view.set_lighting(bool(self.h.lighting.value))
 
     @property
     def following(self) -> bool:
