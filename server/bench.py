@@ -5,7 +5,8 @@
   through :meth:`EditorTab.edit_field`: the time from the
   field's change to the regenerated trajectory, plots, robot, markers, table and fields being
   sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the validation
-  panel's update.
+  panel's update. Measured with the tab in plain lighting, then again in full lighting
+  (``*_full_lighting``), where this machine's software WebGL draws on the server's cores.
 * ``gc_pause_max_ms``: the longest garbage-collector pause during those edits (the start's
   objects frozen, as ``serve`` does: :func:`server.app.freeze_startup_objects`).
 * ``validate_rps``: ``POST /api/validate`` requests per second with 8 concurrent clients on
@@ -34,6 +35,9 @@ EDITS = 200
 WARMUP_EDITS = 20
 CLIENTS = 8
 LOAD_S = 1.5
+LIGHTING_SETTLE_S = 12.0
+"""How long (s) the page draws in a new lighting before edits are measured: software WebGL
+takes about 10 s to prepare the environment map."""
 BROWSER_ARGS = [
     "--no-sandbox",
     "--disable-background-networking",
@@ -107,13 +111,30 @@ def _editor_tab(designer: object) -> Iterator[Any]:
 
 
 def _edit_latency(designer: object) -> dict[str, float]:
+    """Field edits in an editor tab with a browser attached, in plain lighting (the figures
+    without suffix: software WebGL then takes little of the machine's cores, as a GPU would)
+    and again in full lighting (``_full_lighting``: this machine's software WebGL drawing
+    shadows and the environment map on the cores the server runs on)."""
     if not _chromium_ready():
         return {}
-    with _editor_tab(designer) as tab, tab.lock:
-        while len(tab.session.kick.elements) > 6:
-            tab.session.delete_element(len(tab.session.kick.elements) - 2)
-        tab.refresh()
-        tab.session.select(0)
+    out: dict[str, float] = {}
+    with _editor_tab(designer) as tab:
+        with tab.lock:
+            while len(tab.session.kick.elements) > 6:
+                tab.session.delete_element(len(tab.session.kick.elements) - 2)
+            tab.refresh()
+            tab.session.select(0)
+        for full, suffix in ((False, ""), (True, "_full_lighting")):
+            with tab.lock:
+                tab.view.set_lighting(full)
+            time.sleep(LIGHTING_SETTLE_S)  # the page's first frames in the new lighting
+            out |= {k + suffix: v for k, v in _edits(tab).items()}
+    return out
+
+
+def _edits(tab: Any) -> dict[str, float]:
+    """:data:`EDITS` duration edits of ``tab`` (after :data:`WARMUP_EDITS`): milliseconds."""
+    with tab.lock:
         for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
             tab.edit_field("duration", 0.6 + 0.001 * i)
         preview, total = [], []

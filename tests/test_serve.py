@@ -87,3 +87,21 @@ def test_serve_prints_urls_with_the_token(tmp_path: Path) -> None:
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
+
+
+@pytest.mark.parametrize(("argv", "full"), [([], True), (["--plain-lighting"], False)])
+def test_plain_lighting_reaches_the_designer(
+    argv: list[str], full: bool, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--plain-lighting`` opens every tab without shadows and environment map."""
+    import server.app
+
+    seen: dict[str, Any] = {}
+
+    def start(**kwargs: Any) -> Any:
+        seen.update(kwargs)
+        raise OSError("not started: the arguments were all this test needed")
+
+    monkeypatch.setattr(server.app, "start", start)
+    assert main(["serve", "--port", "0", "--viser-port", "0", *argv]) == 2
+    assert seen["full_lighting"] is full
