@@ -2,11 +2,11 @@
 
 * ``edit_to_preview_*_ms``: a real editor tab (headless Chromium connected to viser) on a
   6-element kick, once the page has drawn its GUI; after 20 warm-up edits, 200 duration edits
-  through :meth:`EditorTab.edit_field`: the time from the
-  field's change to the regenerated trajectory, plots, robot, markers, table and fields being
-  sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the validation
-  panel's update. Measured with the tab in plain lighting, then again in full lighting
-  (``*_full_lighting``), where this machine's software WebGL draws on the server's cores.
+  through :meth:`EditorTab.edit_field`, one every 50 ms (a held key's repeat rate): the time
+  from the field's change to the regenerated trajectory, plots, robot, markers, table and
+  fields being sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the
+  validation panel's update. Measured with the tab in plain lighting, then again in full
+  lighting (``*_full_lighting``: this machine's software WebGL draws on the server's cores).
 * ``gc_pause_max_ms``: the longest garbage-collector pause during those edits (the start's
   objects frozen, as ``serve`` does: :func:`server.app.freeze_startup_objects`).
 * ``validate_rps``: ``POST /api/validate`` requests per second with 8 concurrent clients on
@@ -35,6 +35,10 @@ EDITS = 200
 WARMUP_EDITS = 20
 CLIENTS = 8
 LOAD_S = 1.5
+EDIT_INTERVAL_S = 0.05
+"""Time between two measured edits (s): a key held down repeats about 30 times a second, and
+typing is slower; back-to-back edits would measure the tab's throughput, each edit queued
+behind the sending of the one before."""
 LIGHTING_SETTLE_S = 12.0
 """How long (s) the page draws in a new lighting before edits are measured: software WebGL
 takes about 10 s to prepare the environment map."""
@@ -133,13 +137,19 @@ def _edit_latency(designer: object) -> dict[str, float]:
 
 
 def _edits(tab: Any) -> dict[str, float]:
-    """:data:`EDITS` duration edits of ``tab`` (after :data:`WARMUP_EDITS`): milliseconds."""
-    with tab.lock:
-        for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
+    """:data:`EDITS` duration edits of ``tab`` (after :data:`WARMUP_EDITS`), one every
+    :data:`EDIT_INTERVAL_S`: milliseconds."""
+    for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
+        with tab.lock:
             tab.edit_field("duration", 0.6 + 0.001 * i)
-        preview, total = [], []
-        with _gc_pauses() as pauses:
-            for i in range(EDITS):
+        time.sleep(EDIT_INTERVAL_S)
+    preview, total = [], []
+    with _gc_pauses() as pauses:
+        next_edit = time.perf_counter()
+        for i in range(EDITS):
+            time.sleep(max(next_edit - time.perf_counter(), 0.0))
+            next_edit += EDIT_INTERVAL_S
+            with tab.lock:
                 t0 = time.perf_counter()
                 preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
                 total.append(time.perf_counter() - t0)

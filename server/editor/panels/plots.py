@@ -335,11 +335,13 @@ class Plots:
         return s.kick.type == "stationary" and bool(s.kick.elements)
 
     def validated(self) -> None:
-        """The kick was validated: draw the multibody ZMP the report judged, if shown."""
+        """The kick was validated: draw the multibody ZMP the report judged, if shown (the
+        COM/ZMP plots only: the joints' are unchanged)."""
         if self.shows_multibody_zmp():
-            self.update()
+            self.update(joints=False)
 
-    def update(self) -> None:
+    def update(self, joints: bool = True) -> None:
+        """Redraw the COM/ZMP plots and, with ``joints``, the kick leg's joint plots."""
         s = self.tab.session
         preview = s.preview(validate=False)
         traj = preview.traj
@@ -370,6 +372,8 @@ class Plots:
                 data += [sim.com[:, a], zmp]
             series = com_zmp_series(axis, plan[0] if plan else None, simulated, multibody)
             self._set(handle, data, series)
+        if not joints:
+            return
         names = self.kick_leg()
         index = [s.robot.joint_names.index(name) for name in names]
         q = hold(np.degrees(traj.q[:, index]), n)
