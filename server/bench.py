@@ -2,7 +2,7 @@
 
 * ``edit_to_preview_*_ms``: a real editor tab (headless Chromium connected to viser) on a
   6-element kick, once the page has drawn its GUI; after 20 warm-up edits, 200 duration edits
-  through :meth:`EditorTab.edit_field`, one every 50 ms (a held key's repeat rate): the time
+  through :meth:`EditorTab.edit_field`, back to back (the tab's lock held): the time
   from the field's change to the regenerated trajectory, plots, robot, markers, table and
   fields being sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the
   validation panel's update. Measured with the tab in plain lighting, then again in full
@@ -35,10 +35,6 @@ EDITS = 200
 WARMUP_EDITS = 20
 CLIENTS = 8
 LOAD_S = 1.5
-EDIT_INTERVAL_S = 0.05
-"""Time between two measured edits (s): a key held down repeats about 30 times a second, and
-typing is slower; back-to-back edits would measure the tab's throughput, each edit queued
-behind the sending of the one before."""
 LIGHTING_SETTLE_S = 12.0
 """How long (s) the page draws in a new lighting before edits are measured: software WebGL
 takes about 10 s to prepare the environment map."""
@@ -137,19 +133,14 @@ def _edit_latency(designer: object) -> dict[str, float]:
 
 
 def _edits(tab: Any) -> dict[str, float]:
-    """:data:`EDITS` duration edits of ``tab`` (after :data:`WARMUP_EDITS`), one every
-    :data:`EDIT_INTERVAL_S`: milliseconds."""
-    for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
-        with tab.lock:
+    """:data:`EDITS` duration edits of ``tab``, back to back after :data:`WARMUP_EDITS`, the
+    tab's lock held throughout: milliseconds."""
+    with tab.lock:
+        for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
             tab.edit_field("duration", 0.6 + 0.001 * i)
-        time.sleep(EDIT_INTERVAL_S)
-    preview, total = [], []
-    with _gc_pauses() as pauses:
-        next_edit = time.perf_counter()
-        for i in range(EDITS):
-            time.sleep(max(next_edit - time.perf_counter(), 0.0))
-            next_edit += EDIT_INTERVAL_S
-            with tab.lock:
+        preview, total = [], []
+        with _gc_pauses() as pauses:
+            for i in range(EDITS):
                 t0 = time.perf_counter()
                 preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
                 total.append(time.perf_counter() - t0)
@@ -259,7 +250,8 @@ def bench_web() -> dict[str, float]:
     tmp = Path(tempfile.mkdtemp(prefix="kick-bench-"))
     try:
         shutil.copytree(DEFAULT_KICKS, tmp / "kicks")
-        designer = start(port=0, viser_port=0, kicks_dir=tmp / "kicks")
+        # plain lighting first, as `serve --plain-lighting` opens tabs; full lighting after
+        designer = start(port=0, viser_port=0, kicks_dir=tmp / "kicks", full_lighting=False)
         freeze_startup_objects()  # as `serve` does
         try:
             out = _edit_latency(designer)
