@@ -112,9 +112,9 @@ def _editor_tab(designer: object) -> Iterator[Any]:
 
 def _edit_latency(designer: object) -> dict[str, float]:
     """Field edits in an editor tab with a browser attached, in plain lighting (the figures
-    without suffix: software WebGL then takes little of the machine's cores, as a GPU would)
-    and again in full lighting (``_full_lighting``: this machine's software WebGL drawing
-    shadows and the environment map on the cores the server runs on)."""
+    without suffix: software WebGL then takes less of the machine's cores, 0.4 of a core idle
+    against 1.2) and again in full lighting (``_full_lighting``: this machine's software WebGL
+    drawing shadows and the environment map on the cores the server runs on)."""
     if not _chromium_ready():
         return {}
     out: dict[str, float] = {}
