@@ -7,6 +7,8 @@
   fields being sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the
   validation panel's update. Measured with the tab in plain lighting, then again in full
   lighting (``*_full_lighting``: this machine's software WebGL draws on the server's cores).
+  ``edit_spaced_*_ms``: the same in plain lighting with a 100 ms pause before each edit, as
+  typed.
 * ``gc_pause_max_ms``: the longest garbage-collector pause during those edits (the start's
   objects frozen, as ``serve`` does: :func:`server.app.freeze_startup_objects`).
 * ``validate_rps``: ``POST /api/validate`` requests per second with 8 concurrent clients on
@@ -35,6 +37,10 @@ EDITS = 200
 WARMUP_EDITS = 20
 CLIENTS = 8
 LOAD_S = 1.5
+TYPED_INTERVAL_S = 0.1
+"""The pause before each edit of the ``edit_spaced_*`` figures (s): ten keystrokes a second. On
+this VM the server's own work takes 1.5-2 times as long after such a pause as back to back, with
+or without a browser attached (the process's caches and core go cold while it sleeps)."""
 LIGHTING_SETTLE_S = 12.0
 """How long (s) the page draws in a new lighting before edits are measured: software WebGL
 takes about 10 s to prepare the environment map."""
@@ -129,21 +135,33 @@ def _edit_latency(designer: object) -> dict[str, float]:
                 tab.view.set_lighting(full)
             time.sleep(LIGHTING_SETTLE_S)  # the page's first frames in the new lighting
             out |= {k + suffix: v for k, v in _edits(tab).items()}
+            if not full:  # as typed: a pause before each edit
+                spaced = _edits(tab, TYPED_INTERVAL_S)
+                out |= {
+                    k.replace("edit_", "edit_spaced_"): v for k, v in spaced.items() if "edit" in k
+                }
     return out
 
 
-def _edits(tab: Any) -> dict[str, float]:
-    """:data:`EDITS` duration edits of ``tab``, back to back after :data:`WARMUP_EDITS`, the
-    tab's lock held throughout: milliseconds."""
+def _edits(tab: Any, interval: float = 0.0) -> dict[str, float]:
+    """:data:`EDITS` duration edits of ``tab`` after :data:`WARMUP_EDITS`: back to back, the
+    tab's lock held throughout, or with ``interval`` s of pause before each (the lock given
+    back meanwhile). Milliseconds."""
     with tab.lock:
         for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
             tab.edit_field("duration", 0.6 + 0.001 * i)
-        preview, total = [], []
-        with _gc_pauses() as pauses:
-            for i in range(EDITS):
-                t0 = time.perf_counter()
-                preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
-                total.append(time.perf_counter() - t0)
+    preview, total = [], []
+    with _gc_pauses() as pauses, tab.lock:
+        for i in range(EDITS):
+            if interval > 0:
+                tab.lock.release()
+                try:
+                    time.sleep(interval)
+                finally:
+                    tab.lock.acquire()
+            t0 = time.perf_counter()
+            preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
+            total.append(time.perf_counter() - t0)
     ms = 1000.0
     return {
         "gc_pause_max_ms": max(pauses, default=0.0) * ms,
