@@ -182,7 +182,11 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
     page.get_by_role("tab", name="Edit").click()
     set_number(page, "Duration (s)", 0.65)
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.65, "an edit during the run")
-    wait_for(lambda: tab.simulate.outcome is not None, "the simulation result", timeout=120)
+    wait_for(
+        lambda: locked(tab, lambda: tab.simulate.outcome is not None),
+        "the simulation result",
+        timeout=120,
+    )
     assert tab.simulate.outcome is not None
     assert "distance_m" in tab.simulate.outcome.figures
     page.get_by_role("tab", name="Simulate").click()
@@ -264,7 +268,9 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_role("button", name="Simulate", exact=True).click()
-    wait_for(lambda: tab.simulate.outcome is not None, "the simulation", timeout=120)
+    wait_for(
+        lambda: locked(tab, lambda: tab.simulate.outcome is not None), "the simulation", timeout=120
+    )
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
     outcome = tab.simulate.outcome
     kick_end = tab.session.kick.duration

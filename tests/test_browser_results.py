@@ -24,6 +24,7 @@ from .test_browser import (
     browser,
     designer,
     file_tab,
+    locked,
     open_editor,
     page,
     set_number,
@@ -127,7 +128,9 @@ def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, 
     page.get_by_role("button", name="Simulate", exact=True).click()
     # a long run can be cancelled: the button shows while it runs
     page.get_by_role("button", name="Cancel simulation", exact=True).wait_for(timeout=30000)
-    wait_for(lambda: tab.simulate.outcome is not None, "the trials", timeout=300)
+    wait_for(
+        lambda: locked(tab, lambda: tab.simulate.outcome is not None), "the trials", timeout=300
+    )
     o = tab.simulate.outcome
     assert o is not None and len(o.trials) == 3
     # the table of runs: one row per trial, with the figures and the perturbation
@@ -142,7 +145,9 @@ def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, 
     choose(page, "Run", simulation_label(o, 1))
     page.get_by_role("button", name="Play back this run", exact=True).click()
     wait_for(
-        lambda: tab.simulate.outcome is not None and tab.simulate.outcome.shown == 1,
+        lambda: locked(
+            tab, lambda: tab.simulate.outcome is not None and tab.simulate.outcome.shown == 1
+        ),
         "trial 2 played back",
         timeout=300,
     )
@@ -188,7 +193,9 @@ def test_cancel_a_long_trials_run_and_a_video(designer: Any, page: Any) -> None:
     set_number(page, "Trials", 1)
     wait_for(lambda: tab.simulate.h.trials.value == 1, "one trial")
     page.get_by_role("button", name="Simulate", exact=True).click()
-    wait_for(lambda: tab.simulate.outcome is not None, "the simulation", timeout=300)
+    wait_for(
+        lambda: locked(tab, lambda: tab.simulate.outcome is not None), "the simulation", timeout=300
+    )
     choose(page, "Video size", "640 × 480")
     page.get_by_role("button", name="Render video", exact=True).click(timeout=60000)
     press(page, "Cancel video")
