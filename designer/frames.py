@@ -6,11 +6,13 @@ y left, z up. A 6D pose is ``(x, y, z, roll, pitch, yaw)``: metres, and angles a
 library hold radians.
 
 Quaternions: MuJoCo and viser use ``(w, x, y, z)``; pinocchio and scipy use ``(x, y, z, w)``.
-Convert only with :func:`wxyz_to_xyzw` and :func:`xyzw_to_wxyz`.
+Convert only with :func:`wxyz_to_xyzw` and :func:`xyzw_to_wxyz`; :func:`rpy_to_wxyz` and
+:func:`matrix_to_wxyz` give MuJoCo/viser order directly, :func:`matrix_to_xyzw` pinocchio's.
 """
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
@@ -53,11 +55,52 @@ def rpy_to_matrix(rpy: ArrayLike) -> FloatArray:
 
 
 def matrix_to_rpy(R: ArrayLike) -> FloatArray:
-    """Inverse of :func:`rpy_to_matrix`: ``[..., (roll, pitch, yaw)]`` in rad."""
+    """Inverse of :func:`rpy_to_matrix`: ``[..., (roll, pitch, yaw)]`` in rad, pitch within
+    [-pi/2, pi/2], for rotation matrices ``[..., 3, 3]``.
+
+    With ``R = Rz(yaw) Ry(pitch) Rx(roll)``: ``yaw = atan2(R10, R00)``, ``pitch = atan2(-R20,
+    hypot(R21, R22))``, ``roll = atan2(R21, R22)``; at gimbal lock (``|cos pitch| < 1e-9``) roll
+    is 0 and ``yaw = atan2(-R01, R11)``, scipy's convention there. Closed form, vectorised: the
+    same angles as scipy's ``Rotation.from_matrix(R).as_euler("ZYX")`` (to 1e-12,
+    ``tests/test_frames.py``) without its per-call cost (~0.15 ms)."""
     R = np.asarray(R, dtype=float)
-    flat = R.reshape(-1, 3, 3)
-    ypr = Rotation.from_matrix(flat).as_euler("ZYX")
-    return ypr[:, ::-1].reshape(*R.shape[:-2], 3)
+    r00, r01, r10, r11 = R[..., 0, 0], R[..., 0, 1], R[..., 1, 0], R[..., 1, 1]
+    r20, r21, r22 = R[..., 2, 0], R[..., 2, 1], R[..., 2, 2]
+    cos_pitch = np.hypot(r21, r22)
+    locked = cos_pitch < 1e-9
+    out = np.empty(R.shape[:-1])
+    out[..., 0] = np.where(locked, 0.0, np.arctan2(r21, r22))
+    out[..., 1] = np.arctan2(-r20, cos_pitch)
+    out[..., 2] = np.where(locked, np.arctan2(-r01, r11), np.arctan2(r10, r00))
+    return out
+
+
+def rpy_to_wxyz(rpy: ArrayLike) -> FloatArray:
+    """Quaternions ``[..., (w, x, y, z)]`` (MuJoCo/viser order) of ``Rz(yaw) Ry(pitch) Rx(roll)``
+    for ``[..., (roll, pitch, yaw)]``, rad: the product ``q_z(yaw) q_y(pitch) q_x(roll)`` of the
+    half-angle quaternions, closed form (scipy's ``from_euler("ZYX", ...).as_quat()`` up to
+    sign, ``tests/test_frames.py``)."""
+    half = 0.5 * np.asarray(rpy, dtype=float)
+    c, s = np.cos(half), np.sin(half)
+    cr, cp, cy = c[..., 0], c[..., 1], c[..., 2]
+    sr, sp, sy = s[..., 0], s[..., 1], s[..., 2]
+    return np.stack(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ],
+        axis=-1,
+    )
+
+
+def matrix_to_wxyz(R: ArrayLike) -> FloatArray:
+    """The quaternion ``(w, x, y, z)`` (MuJoCo/viser order) of one rotation matrix (3, 3), by
+    MuJoCo's ``mju_mat2Quat`` (a batch: :func:`matrix_to_xyzw`)."""
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(R, dtype=float).reshape(9))
+    return quat
 
 
 def pose_to_transform(pose: ArrayLike) -> FloatArray:

@@ -25,11 +25,10 @@ from numpy.typing import ArrayLike
 
 from designer.frames import (
     matrix_to_rpy,
-    matrix_to_xyzw,
+    matrix_to_wxyz,
     pose_to_transform,
-    rpy_to_matrix,
+    rpy_to_wxyz,
     wxyz_to_matrix,
-    xyzw_to_wxyz,
 )
 from designer.kickfile import BODIES, Kick
 from designer.platform import Robot
@@ -53,8 +52,7 @@ def pose_to_viser(pose_deg: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """(positions m, wxyz) of kick-file poses ``[..., (x, y, z m; roll, pitch, yaw degrees)]``:
     ``[..., 3]`` and ``[..., 4]``."""
     p = np.asarray(pose_deg, dtype=float)
-    R = rpy_to_matrix(np.radians(p[..., 3:]))
-    return p[..., :3].copy(), xyzw_to_wxyz(matrix_to_xyzw(R))
+    return p[..., :3].copy(), rpy_to_wxyz(np.radians(p[..., 3:]))
 
 
 def viser_to_pose(position: np.ndarray, wxyz: np.ndarray) -> tuple[float, ...]:
@@ -338,7 +336,7 @@ class RobotView:
         T_body = T_site @ self._site_to_body
         qpos = np.zeros(self.model.nq)
         qpos[:3] = T_body[:3, 3]
-        qpos[3:7] = xyzw_to_wxyz(matrix_to_xyzw(T_body[:3, :3]))
+        qpos[3:7] = matrix_to_wxyz(T_body[:3, :3])
         qpos[self._qadr] = traj.q[k]
         return qpos
 

@@ -1,10 +1,13 @@
 import numpy as np
+import pytest
 
 from designer.frames import (
     matrix_to_rpy,
+    matrix_to_wxyz,
     matrix_to_xyzw,
     pose_to_transform,
     rpy_to_matrix,
+    rpy_to_wxyz,
     transform_to_pose,
     wxyz_to_xyzw,
     xyzw_to_wxyz,
@@ -71,3 +74,38 @@ def test_transforms_are_homogeneous_with_scipy_rotations():
     np.testing.assert_array_equal(T[:, :3, 3], poses[:, :3])
     expected = Rotation.from_euler("ZYX", poses[:, :2:-1]).as_matrix()
     np.testing.assert_allclose(T[:, :3, :3], expected, rtol=0, atol=1e-12)
+
+
+def test_closed_form_inverse_and_quaternions_equal_scipy():
+    """:func:`matrix_to_rpy` against scipy's ``as_euler("ZYX")`` (gimbal lock included: roll 0,
+    scipy's convention there), :func:`rpy_to_wxyz` and :func:`matrix_to_wxyz` against scipy's
+    quaternions (up to sign), over random angles and any leading shape."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(21)
+    rpy = rng.uniform(-2 * np.pi, 2 * np.pi, size=(3, 200, 3))
+    rpy[0, :10, 1] = np.pi / 2  # gimbal lock
+    rpy[0, 10:20, 1] = -np.pi / 2
+    R = rpy_to_matrix(rpy)
+    scipy_rot = Rotation.from_matrix(R.reshape(-1, 3, 3))
+    got = matrix_to_rpy(R)
+    assert got.shape == (3, 200, 3)
+    flat = got.reshape(-1, 3)
+    locked = np.abs(np.abs(flat[:, 1]) - np.pi / 2) < 1e-6
+    assert locked.sum() == 20
+    with pytest.warns(UserWarning, match="Gimbal lock"):  # scipy says so and sets roll to 0
+        expected = scipy_rot.as_euler("ZYX")[:, ::-1]
+    np.testing.assert_allclose(flat[~locked], expected[~locked], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(flat[locked, 0], 0.0, atol=1e-12)
+    # at gimbal lock the angles differ from scipy's but give the same rotation
+    np.testing.assert_allclose(rpy_to_matrix(flat), R.reshape(-1, 3, 3), rtol=0, atol=1e-12)
+
+    def same_up_to_sign(a, b):
+        sign = np.sign(np.sum(a * b, axis=-1, keepdims=True))
+        np.testing.assert_allclose(a * sign, b, rtol=0, atol=1e-12)
+
+    expected_wxyz = xyzw_to_wxyz(scipy_rot.as_quat())
+    wxyz = rpy_to_wxyz(rpy)
+    assert wxyz.shape == (3, 200, 4)
+    same_up_to_sign(wxyz.reshape(-1, 4), expected_wxyz)
+    same_up_to_sign(np.array([matrix_to_wxyz(m) for m in R.reshape(-1, 3, 3)]), expected_wxyz)

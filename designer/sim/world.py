@@ -17,7 +17,7 @@ import numpy as np
 
 from ..cache import RobotCache, freeze
 from ..errors import PlatformError
-from ..frames import FloatArray, matrix_to_xyzw, pose_to_transform, xyzw_to_wxyz
+from ..frames import FloatArray, matrix_to_wxyz, pose_to_transform
 from ..kickfile import Kick
 from ..platform import Robot
 from ..strike import first_strike
@@ -254,7 +254,7 @@ def place_robot(
     joints at ``q`` (rad, ``robot.joint_names`` order), at rest."""
     T = pose_to_transform(np.asarray(torso_pose, dtype=float))
     data.qpos[:3] = T[:3, 3]
-    data.qpos[3:7] = xyzw_to_wxyz(matrix_to_xyzw(T[:3, :3]))
+    data.qpos[3:7] = matrix_to_wxyz(T[:3, :3])
     data.qpos[scene.index.joint_qpos] = q
     data.qvel[:] = 0.0
     mujoco.mj_forward(model, data)
