@@ -14,13 +14,14 @@ import tempfile
 import time
 from pathlib import Path
 
-from .bench import BROWSER_ARGS, CHROMIUM
+from .bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
 
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
 WIDTH, HEIGHT = 1600, 900
 PAGE_WAIT_S = 120.0
-SETTLE_S = 4.0
-"""Time for the page to draw the scene after the last update (s): software WebGL is slow."""
+SETTLE_S = LIGHTING_SETTLE_S
+"""Time for the page to draw the scene after the last update (s): the editor opens in full
+lighting, whose environment map software WebGL takes about 10 s to prepare."""
 
 
 def take(out: Path, robot: str, kick: str, element: int) -> None:
