@@ -40,7 +40,8 @@ LOAD_S = 1.5
 TYPED_INTERVAL_S = 0.1
 """The pause before each edit of the ``edit_spaced_*`` figures (s): ten keystrokes a second. On
 this VM the server's own work takes 1.5-2 times as long after such a pause as back to back, with
-or without a browser attached (the process's caches and core go cold while it sleeps)."""
+or without a browser attached (measured; the likely cause, not measured: the process's caches and
+the core's clock go cold while it sleeps)."""
 LIGHTING_SETTLE_S = 12.0
 """How long (s) the page draws in a new lighting before edits are measured: software WebGL
 takes about 10 s to prepare the environment map."""
