@@ -388,9 +388,10 @@ def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
 
 def trajectory_zmp(robot: Robot, traj: Trajectory) -> FloatArray:
     """The multibody ZMP (n, 2), m, stance frame, of a generated kick (free flyer at the torso
-    poses): :func:`designer.zmp.multibody_zmp`."""
+    poses, the trajectory's COM): :func:`designer.zmp.multibody_zmp`."""
     base = base_configuration(pose_to_transform(np.asarray(traj.torso)))
-    return multibody_zmp(robot, traj.t, robot.pin_configuration(base, np.asarray(traj.q)))
+    Q = robot.pin_configuration(base, np.asarray(traj.q))
+    return multibody_zmp(robot, traj.t, Q, np.asarray(traj.com))
 
 
 def _zmp_warning(

@@ -45,9 +45,13 @@ def cart_table_zmp(t: FloatArray, com: FloatArray) -> FloatArray:
     return com[:, :2] - com[:, 2:3] * acc[:, :2] / (acc[:, 2:3] + GRAVITY)
 
 
-def multibody_zmp(robot: Robot, t: FloatArray, configurations: FloatArray) -> FloatArray:
+def multibody_zmp(
+    robot: Robot, t: FloatArray, configurations: FloatArray, com: FloatArray | None = None
+) -> FloatArray:
     """Multibody ZMP (n, 2) on the ground, m, of pinocchio configurations (n, nq) of ``robot``
     (free flyer in the stance frame, z up) sampled at ``t`` (n,) s; see the module docstring.
+    ``com`` (n, 3), m: the configurations' centre of mass when the caller has it (a generated
+    trajectory's), else computed here.
 
     Velocities are finite differences on the configuration manifold (``pin.difference``) between
     samples, the centroidal momentum (``pin.computeCentroidalMomentum``) is taken at each
@@ -57,7 +61,8 @@ def multibody_zmp(robot: Robot, t: FloatArray, configurations: FloatArray) -> Fl
     model = robot.pin_model
     data = model.createData()
     n = len(t)
-    com = np.array([pin.centerOfMass(model, data, qi, False) for qi in configurations])
+    if com is None:
+        com = np.array([pin.centerOfMass(model, data, qi, False) for qi in configurations])
     if n < 3:
         return com[:, :2].copy()
     dt = np.diff(t)

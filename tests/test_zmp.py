@@ -9,6 +9,7 @@ from designer.frames import pose_to_transform
 from designer.kickfile import Kick
 from designer.platform import Robot
 from designer.trajectory import base_configuration, generate
+from designer.validate import trajectory_zmp
 from designer.zmp import cart_table_zmp, multibody_zmp
 
 
@@ -64,3 +65,15 @@ def test_the_strike_moves_the_cart_table_zmp_far_more(front_right: Kick, darwin:
     mb = multibody_zmp(darwin, traj.t, Q)[strike] - traj.com[strike, :2]
     ct = cart_table_zmp(traj.t, traj.com)[strike] - traj.com[strike, :2]
     assert np.linalg.norm(ct, axis=1).max() > np.linalg.norm(mb, axis=1).max() + 0.02
+
+
+def test_a_trajectorys_own_com_gives_the_same_zmp(front_right: Kick, darwin: Robot) -> None:
+    """Validation passes the generated trajectory's COM (on the legs-only model) instead of
+    recomputing it: the same multibody ZMP."""
+    traj = generate(front_right, darwin)
+    Q = darwin.pin_configuration(
+        base_configuration(pose_to_transform(np.asarray(traj.torso))), np.asarray(traj.q)
+    )
+    np.testing.assert_allclose(
+        trajectory_zmp(darwin, traj), multibody_zmp(darwin, traj.t, Q), rtol=0, atol=1e-9
+    )
