@@ -35,6 +35,7 @@ Planar poses ``(x, y, yaw)`` m, m, rad in the walk's frame (:mod:`designer.walk.
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 from typing import Literal, Protocol
 
 import numpy as np
@@ -225,7 +226,63 @@ def _reach(robot: Robot, side: Side, axis: ArrayLike) -> float:
     return float((robot.foot_polygon(side)[:, :2] @ u).max())
 
 
-class WalkKickApproach:
+class _ApproachBase(ABC):
+    """What the three approach controllers share: the hybrid controller they drive (``hybrid``,
+    its walk ``walk``), the thin delegations to it (:meth:`start`, :meth:`set_command`,
+    :meth:`step`) and the state :class:`Approach` reports (``walking_again``, ``align_error``,
+    ``planned_torso``, ``attempts``). ``hybrid``: the walk to drive from where it is now;
+    default a new one for ``robot``, standing at the walk's stance."""
+
+    def __init__(self, robot: Robot, hybrid: HybridController | None) -> None:
+        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
+        self.walk: WalkController = self.hybrid.walk
+        self._after = False
+        self._error: FloatArray | None = None
+
+    @property
+    @abstractmethod
+    def triggered(self) -> bool:
+        """The alignment has been reached and the kick started."""
+
+    @property
+    def walking_again(self) -> bool:
+        """After the kick, the robot walks (after the ball) again."""
+        return self._after
+
+    @property
+    def attempts(self) -> int:
+        """How often the alignment has been reached: once the kick started (1), else 0."""
+        return int(self.triggered)
+
+    @property
+    def align_error(self) -> FloatArray | None:
+        """The latest alignment error (3,; m, m, rad), ``None`` before the first update."""
+        return self._error
+
+    def _last_poses(self) -> WalkPoses | None:
+        """The poses (one sample, walk frame) the last :meth:`step` played: the walk's."""
+        return self.walk.last_poses
+
+    @property
+    def planned_torso(self) -> FloatArray | None:
+        """The planned torso pose (6,; m, rad) now (walk frame), ``None`` before the first step."""
+        p = self._last_poses()
+        return None if p is None else p.torso[0]
+
+    def start(self) -> None:
+        """Start the walk (it stands until then)."""
+        self.walk.start()
+
+    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
+        """The walk's velocity command (m/s, m/s, rad/s)."""
+        self.walk.set_command(vx, vy, vyaw)
+
+    def step(self, sensors: Sensors) -> FloatArray:
+        """One control tick of the hybrid controller: the joint targets (nj,) rad."""
+        return self.hybrid.step(sensors)
+
+
+class WalkKickApproach(_ApproachBase):
     """A ``walk_kick`` file: the walk with the online-aligned front or side walk-kick (paper IV)."""
 
     def __init__(
@@ -234,8 +291,7 @@ class WalkKickApproach:
         from ..walkkick import front_walk_kick
 
         assert kick.walk is not None
-        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
-        self.walk = self.hybrid.walk
+        super().__init__(robot, hybrid)
         spec = front_walk_kick(kick.walk)
         a = kick.walk.alignment
         toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
@@ -244,8 +300,6 @@ class WalkKickApproach:
             speed=APPROACH_SPEED,
         )  # fmt: skip
         self._direction = spec.ball_angle(kick.kick_foot)
-        self._after = False
-        self._error: FloatArray | None = None
         self.sighting = GaitAverage(self.walk.spec.t_step_s, self.walk.dt)
 
     @property
@@ -253,31 +307,8 @@ class WalkKickApproach:
         return self.aligner.triggered
 
     @property
-    def walking_again(self) -> bool:
-        return self._after
-
-    @property
-    def attempts(self) -> int:
-        return int(self.triggered)
-
-    @property
     def default_direction(self) -> float:
         return self._direction  # 0 for a front walk-kick, sideways for a side walk-kick
-
-    @property
-    def align_error(self) -> FloatArray | None:
-        return self._error
-
-    @property
-    def planned_torso(self) -> FloatArray | None:
-        p = self.walk.last_poses
-        return None if p is None else p.torso[0]
-
-    def start(self) -> None:
-        self.walk.start()
-
-    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
-        self.walk.set_command(vx, vy, vyaw)
 
     def update(self, ball_xy: ArrayLike, direction: float) -> None:
         if not self.aligner.triggered:
@@ -292,11 +323,8 @@ class WalkKickApproach:
         elif not self._after and not self.walk.kicking:
             self._after = True
 
-    def step(self, sensors: Sensors) -> FloatArray:
-        return self.hybrid.step(sensors)
 
-
-class PreviewApproach:
+class PreviewApproach(_ApproachBase):
     """A ``preview`` file: the hybrid controller, its preview kick triggered on alignment."""
 
     def __init__(
@@ -309,9 +337,9 @@ class PreviewApproach:
     ) -> None:
         from ..preview_kick import ball_in_support, kick_support
 
+        super().__init__(robot, hybrid)
         self.robot = robot
         self.kick = kick
-        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
         self.tolerance = tolerance or Tolerance()
         self.trajectory = generate(kick, robot, robot.control_rate)
         self.support: Side = kick_support(kick)
@@ -320,43 +348,19 @@ class PreviewApproach:
         meets it (:func:`designer.preview_kick.ball_in_support`, where ``walk --preview-kick``
         puts the ball)."""
         self._triggered = False
-        self._after = False
-        self._error: FloatArray | None = None
-
-    @property
-    def walk(self) -> WalkController:
-        return self.hybrid.walk
-
-    @property
-    def align_error(self) -> FloatArray | None:
-        return self._error
 
     @property
     def triggered(self) -> bool:
         return self._triggered
 
     @property
-    def walking_again(self) -> bool:
-        return self._after
-
-    @property
-    def attempts(self) -> int:
-        return int(self._triggered)
-
-    @property
     def default_direction(self) -> float:
         return float(self.ball_from_support[2])
 
-    @property
-    def planned_torso(self) -> FloatArray | None:
-        p = self.hybrid.last_poses
-        return None if p is None else p.torso[0]
-
-    def start(self) -> None:
-        self.hybrid.start()
-
-    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
-        self.hybrid.set_command(vx, vy, vyaw)
+    def _last_poses(self) -> WalkPoses | None:
+        """The poses the last :meth:`step` played: the hybrid controller's (the preview kick's
+        samples while it plays, else the walk's)."""
+        return self.hybrid.last_poses
 
     def support_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
         """Where the kick's support sole must stand (3,) for the ball at ``ball_xy`` kicked
@@ -397,11 +401,8 @@ class PreviewApproach:
         walk.set_command(*approach_command(error, walk.spec.t_step_s))
         walk.start()
 
-    def step(self, sensors: Sensors) -> FloatArray:
-        return self.hybrid.step(sensors)
 
-
-class StationaryApproach:
+class StationaryApproach(_ApproachBase):
     """A ``stationary`` file: walk to the ball, stop, the stationary kick, walk on (see the
     module). ``phase`` says where it is; ``kick_started`` the time (s, this controller's clock
     from the first :meth:`step`) the kick's plan started."""
@@ -418,10 +419,9 @@ class StationaryApproach:
     ) -> None:
         from ..sim.world import strike_axis
 
+        super().__init__(robot, hybrid)
         self.robot = robot
         self.kick = kick
-        self.hybrid = hybrid if hybrid is not None else HybridController(robot)
-        self.walk = self.hybrid.walk
         self.plan = plan if plan is not None else prepare(robot, kick)
         self.kicker = StationaryKickController(robot)
         self.tolerance = tolerance
@@ -437,21 +437,15 @@ class StationaryApproach:
         self.phase: Phase = "approach"
         self._phase_t = 0.0
         self._t = 0.0
-        self._after = False
         self._from: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self._planned: FloatArray | None = None
         self._ball: tuple[FloatArray, float] | None = None
         self.kick_started: float | None = None
         self.stops = 0
-        self._error: FloatArray | None = None
 
     @property
     def triggered(self) -> bool:
         return self.phase != "approach"
-
-    @property
-    def walking_again(self) -> bool:
-        return self._after
 
     @property
     def attempts(self) -> int:
@@ -462,21 +456,10 @@ class StationaryApproach:
         return self.ball_from_foot[2]
 
     @property
-    def align_error(self) -> FloatArray | None:
-        return self._error
-
-    @property
     def planned_torso(self) -> FloatArray | None:
         if self._planned is not None:
             return self._planned
-        p = self.walk.last_poses
-        return None if p is None else p.torso[0]
-
-    def start(self) -> None:
-        self.walk.start()
-
-    def set_command(self, vx: float, vy: float, vyaw: float) -> None:
-        self.walk.set_command(vx, vy, vyaw)
+        return super().planned_torso
 
     def foot_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
         """Where the kick sole must stand (3,) for the ball at ``ball_xy`` kicked toward
