@@ -354,22 +354,12 @@ def result_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
     if speed is not None:
         rows.append(("", "Ball speed", f"{speed:.2f} m/s (peak, just after contact)"))
     start = _num(figures, "start_time_s")
+    start_colour = "" if start is not None else FAIL
     rows.append(
-        (
-            "" if start is not None else FAIL,
-            "Start time",
-            f"{start:.2f} s (kick command → ball contact)" if start is not None else "no contact",
-        )
+        _seconds_row(start_colour, "Start time", start, "kick command → ball contact", "no contact")
     )
-    total = _num(figures, "total_time_s")
     rows.append(
-        (
-            PASS if total is not None else (FAIL if fell else WARN),
-            "Total time",
-            f"{total:.2f} s (kick command → settled in stance)"
-            if total is not None
-            else "did not settle in stance",
-        )
+        _total_time_row(figures, "kick command → settled in stance", "did not settle in stance")
     )
     rows.append(_fall_row(figures))
     torque = _num(figures, "max_torque_ratio")
@@ -432,6 +422,23 @@ def markdown(outcome: SimOutcome) -> str:
     return "\n".join(lines)
 
 
+def _seconds_row(
+    colour: str, name: str, seconds: float | None, meaning: str, missing: str
+) -> tuple[str, str, str]:
+    """A (colour, figure, value) row of a time: ``seconds`` (s, two decimals) with its
+    ``meaning`` in brackets, or the text ``missing`` when there is none."""
+    return colour, name, f"{seconds:.2f} s ({meaning})" if seconds is not None else missing
+
+
+def _total_time_row(figures: dict[str, Any], meaning: str, missing: str) -> tuple[str, str, str]:
+    """The "Total time" row of a simulation's or a play's figures (``total_time_s``, s): passed
+    when there is one, else failed if the robot fell, near the bar if it stood; ``meaning`` and
+    ``missing`` as :func:`_seconds_row`."""
+    total = _num(figures, "total_time_s")
+    colour = PASS if total is not None else (FAIL if figures.get("fell") else WARN)
+    return _seconds_row(colour, "Total time", total, meaning, missing)
+
+
 def _fall_row(figures: dict[str, Any]) -> tuple[str, str, str]:
     """The "Fall" row of a simulation's or a play's figures: none, or when it fell (s)."""
     fall_t = _num(figures, "fall_time_s")
@@ -464,23 +471,11 @@ def play_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
         )
     )
     start = _num(figures, "start_time_s")
+    start_colour = "" if kicked else FAIL
     rows.append(
-        (
-            "" if kicked else FAIL,
-            "Start time",
-            f"{start:.2f} s (aligned → foot meets ball)" if start is not None else "no contact",
-        )
+        _seconds_row(start_colour, "Start time", start, "aligned → foot meets ball", "no contact")
     )
-    total = _num(figures, "total_time_s")
-    rows.append(
-        (
-            PASS if total is not None else (FAIL if fell else WARN),
-            "Total time",
-            f"{total:.2f} s (aligned → walking after the ball)"
-            if total is not None
-            else "did not walk on",
-        )
-    )
+    rows.append(_total_time_row(figures, "aligned → walking after the ball", "did not walk on"))
     rows.append(_fall_row(figures))
     return rows
 
