@@ -77,6 +77,22 @@ def robot_qpos(robot: Robot, sim_qpos: np.ndarray, sim_names: list[str]) -> np.n
     return sim_qpos[:, cols]
 
 
+class _Parts:
+    """Counts the simulations of a run as they finish (``parts`` in all) and reports the
+    fraction done (0 to 1) to ``progress``, if any."""
+
+    def __init__(self, parts: int, progress: Progress | None) -> None:
+        self.parts = parts
+        self.progress = progress
+        self.done = 0
+
+    def step(self, k: int = 1) -> None:
+        """``k`` more simulations have finished."""
+        self.done += k
+        if self.progress is not None:
+            self.progress(self.done / self.parts)
+
+
 def runs_for(trials: int) -> int:
     """Simulations :func:`run` makes for ``trials``: the recorded one, plus the trials if > 1."""
     return 1 + (trials if trials > 1 else 0)
@@ -106,15 +122,7 @@ def run(
     :func:`designer.sim.trials.run_trials`, between trials.
     """
     check_work(kick, trials)
-    parts = runs_for(trials)
-    done = 0
-
-    def step(k: int = 1) -> None:
-        nonlocal done
-        done += k
-        if progress is not None:
-            progress(done / parts)
-
+    step = _Parts(runs_for(trials), progress).step
     if cancel is not None and cancel.is_set():
         raise CancelledError("cancelled before the simulation started")
     run_ = simulate(kick, robot, SimOptions(record=True))
@@ -132,7 +140,7 @@ def run(
             trials,
             seed=seed,
             randomize=True,
-            progress=lambda k: step(k),
+            progress=step,
             cancel=cancel,
         )
         stats = summarize(results)
@@ -169,15 +177,7 @@ def run_play(
     plays of ``seed`` (:func:`designer.sim.play.play_trials`, in this thread). ``progress`` and
     ``cancel`` as in :func:`run`; bounded by :func:`check_play_work`."""
     check_play_work(kick, robot, trials)
-    parts = runs_for(trials)
-    done = 0
-
-    def step(k: int = 1) -> None:
-        nonlocal done
-        done += k
-        if progress is not None:
-            progress(done / parts)
-
+    step = _Parts(runs_for(trials), progress).step
     if cancel is not None and cancel.is_set():
         raise CancelledError("cancelled before the play started")
     run_ = play_run(kick, robot, approach, record=True)
