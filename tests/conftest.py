@@ -2,15 +2,21 @@
 
 from __future__ import annotations
 
+import shutil
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pytest
 
 from designer.kickfile import Kick, load_kick
 from designer.platform import Robot, list_robots, load_robot
+
+if TYPE_CHECKING:
+    import viser
+
+    from server.store import KickStore
 
 ROOT = Path(__file__).resolve().parent.parent
 KICKS = ROOT / "kicks"
@@ -48,3 +54,25 @@ def front_right() -> Kick:
 @pytest.fixture(params=ROBOT_IDS)
 def robot(request: pytest.FixtureRequest) -> Robot:
     return load_robot(request.param)
+
+
+@pytest.fixture
+def kick_store(tmp_path: Path) -> KickStore:
+    """A kick store on a copy of the shipped kicks (``tmp_path / "kicks"``), free to edit."""
+    from server.store import KickStore
+
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    return KickStore(tmp_path / "kicks")
+
+
+@pytest.fixture
+def viser_server() -> Iterator[viser.ViserServer]:
+    """A real viser server on a free local port (127.0.0.1, no browser), stopped after the
+    test: what an editor panel's GUI is built on."""
+    import viser
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        yield server
+    finally:
+        server.stop()

@@ -3,10 +3,8 @@ the three controllers' table and Figure 8, cancel, and the refusals."""
 
 from __future__ import annotations
 
-import shutil
 import threading
-from collections.abc import Callable, Iterator
-from pathlib import Path
+from collections.abc import Callable
 from typing import Any, cast
 
 import pytest
@@ -17,8 +15,6 @@ from server.editor.context import EditorContext
 from server.editor.panels.compare import ComparePanel
 from server.session import EditorSession
 from server.store import KickStore
-
-from .conftest import KICKS
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -50,13 +46,8 @@ class Host:
 
 
 @pytest.fixture
-def host(tmp_path: Path) -> Iterator[Host]:
-    shutil.copytree(KICKS, tmp_path / "kicks")
-    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    try:
-        yield Host(server, KickStore(tmp_path / "kicks"))
-    finally:
-        server.stop()
+def host(kick_store: KickStore, viser_server: viser.ViserServer) -> Host:
+    return Host(viser_server, kick_store)
 
 
 def panel_of(host: Host) -> ComparePanel:

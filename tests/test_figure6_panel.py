@@ -4,10 +4,7 @@ preview → walk, follows an edit, and hides for the other kick types."""
 
 from __future__ import annotations
 
-import shutil
 import threading
-from collections.abc import Iterator
-from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
@@ -18,8 +15,6 @@ from designer.preview_figure import MODES
 from server.editor.panels.figure6 import Figure6Plots
 from server.session import EditorSession
 from server.store import KickStore
-
-from .conftest import KICKS
 
 
 class Host:
@@ -33,13 +28,8 @@ class Host:
 
 
 @pytest.fixture
-def host(tmp_path: Path) -> Iterator[Host]:
-    shutil.copytree(KICKS, tmp_path / "kicks")
-    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    try:
-        yield Host(server, KickStore(tmp_path / "kicks"))
-    finally:
-        server.stop()
+def host(kick_store: KickStore, viser_server: viser.ViserServer) -> Host:
+    return Host(viser_server, kick_store)
 
 
 def test_a_preview_kick_shows_figure6_across_both_switches(host: Host) -> None:

@@ -4,22 +4,16 @@ the other kick types do not."""
 
 from __future__ import annotations
 
-import shutil
 import threading
-from collections.abc import Iterator
-from pathlib import Path
 from types import SimpleNamespace
 from typing import Any, cast
 
 import numpy as np
-import pytest
 import viser
 
 from server.editor.panels.plots import Plots
 from server.session import EditorSession
 from server.store import KickStore
-
-from .conftest import KICKS
 
 
 class Host:
@@ -36,30 +30,15 @@ class Host:
         return False
 
 
-@pytest.fixture
-def server() -> Iterator[viser.ViserServer]:
-    s = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    try:
-        yield s
-    finally:
-        s.stop()
-
-
-@pytest.fixture
-def store(tmp_path: Path) -> KickStore:
-    shutil.copytree(KICKS, tmp_path / "kicks")
-    return KickStore(tmp_path / "kicks")
-
-
 def _labels(handle: Any) -> list[str]:
     return [s["label"] for s in handle.series]
 
 
 def test_a_stationary_kick_plots_the_multibody_zmp_check_judged(
-    server: viser.ViserServer, store: KickStore
+    viser_server: viser.ViserServer, kick_store: KickStore
 ) -> None:
-    session = EditorSession.open(store, "darwin_op", "front_right")
-    plots = Plots(cast(Any, Host(server, session)))
+    session = EditorSession.open(kick_store, "darwin_op", "front_right")
+    plots = Plots(cast(Any, Host(viser_server, session)))
     session.set_field(3, "duration", 0.2)  # a fresh edit: not validated yet
     plots.update()
     for axis, handle in (("x", plots.h.x), ("y", plots.h.y)):
@@ -79,11 +58,11 @@ def test_a_stationary_kick_plots_the_multibody_zmp_check_judged(
 
 
 def test_walk_and_preview_kicks_plot_no_multibody_zmp(
-    server: viser.ViserServer, store: KickStore
+    viser_server: viser.ViserServer, kick_store: KickStore
 ) -> None:
     for name in ("walk_front_right", "preview_front_right"):
-        session = EditorSession.open(store, "darwin_op", name)
-        plots = Plots(cast(Any, Host(server, session)))
+        session = EditorSession.open(kick_store, "darwin_op", name)
+        plots = Plots(cast(Any, Host(viser_server, session)))
         session.preview(validate=True)
         plots.update()
         assert "multibody ZMP x" not in _labels(plots.h.x), name
