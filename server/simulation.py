@@ -77,6 +77,22 @@ def robot_qpos(robot: Robot, sim_qpos: np.ndarray, sim_names: list[str]) -> np.n
     return sim_qpos[:, cols]
 
 
+class _Parts:
+    """Counts the simulations of a run as they finish (``parts`` in all) and reports the
+    fraction done (0 to 1) to ``progress``, if any."""
+
+    def __init__(self, parts: int, progress: Progress | None) -> None:
+        self.parts = parts
+        self.progress = progress
+        self.done = 0
+
+    def step(self, k: int = 1) -> None:
+        """``k`` more simulations have finished."""
+        self.done += k
+        if self.progress is not None:
+            self.progress(self.done / self.parts)
+
+
 def runs_for(trials: int) -> int:
     """Simulations :func:`run` makes for ``trials``: the recorded one, plus the trials if > 1."""
     return 1 + (trials if trials > 1 else 0)
@@ -106,15 +122,7 @@ def run(
     :func:`designer.sim.trials.run_trials`, between trials.
     """
     check_work(kick, trials)
-    parts = runs_for(trials)
-    done = 0
-
-    def step(k: int = 1) -> None:
-        nonlocal done
-        done += k
-        if progress is not None:
-            progress(done / parts)
-
+    step = _Parts(runs_for(trials), progress).step
     if cancel is not None and cancel.is_set():
         raise CancelledError("cancelled before the simulation started")
     run_ = simulate(kick, robot, SimOptions(record=True))
@@ -132,7 +140,7 @@ def run(
             trials,
             seed=seed,
             randomize=True,
-            progress=lambda k: step(k),
+            progress=step,
             cancel=cancel,
         )
         stats = summarize(results)
@@ -169,15 +177,7 @@ def run_play(
     plays of ``seed`` (:func:`designer.sim.play.play_trials`, in this thread). ``progress`` and
     ``cancel`` as in :func:`run`; bounded by :func:`check_play_work`."""
     check_play_work(kick, robot, trials)
-    parts = runs_for(trials)
-    done = 0
-
-    def step(k: int = 1) -> None:
-        nonlocal done
-        done += k
-        if progress is not None:
-            progress(done / parts)
-
+    step = _Parts(runs_for(trials), progress).step
     if cancel is not None and cancel.is_set():
         raise CancelledError("cancelled before the play started")
     run_ = play_run(kick, robot, approach, record=True)
@@ -354,22 +354,12 @@ def result_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
     if speed is not None:
         rows.append(("", "Ball speed", f"{speed:.2f} m/s (peak, just after contact)"))
     start = _num(figures, "start_time_s")
+    start_colour = "" if start is not None else FAIL
     rows.append(
-        (
-            "" if start is not None else FAIL,
-            "Start time",
-            f"{start:.2f} s (kick command → ball contact)" if start is not None else "no contact",
-        )
+        _seconds_row(start_colour, "Start time", start, "kick command → ball contact", "no contact")
     )
-    total = _num(figures, "total_time_s")
     rows.append(
-        (
-            PASS if total is not None else (FAIL if fell else WARN),
-            "Total time",
-            f"{total:.2f} s (kick command → settled in stance)"
-            if total is not None
-            else "did not settle in stance",
-        )
+        _total_time_row(figures, "kick command → settled in stance", "did not settle in stance")
     )
     rows.append(_fall_row(figures))
     torque = _num(figures, "max_torque_ratio")
@@ -432,6 +422,23 @@ def markdown(outcome: SimOutcome) -> str:
     return "\n".join(lines)
 
 
+def _seconds_row(
+    colour: str, name: str, seconds: float | None, meaning: str, missing: str
+) -> tuple[str, str, str]:
+    """A (colour, figure, value) row of a time: ``seconds`` (s, two decimals) with its
+    ``meaning`` in brackets, or the text ``missing`` when there is none."""
+    return colour, name, f"{seconds:.2f} s ({meaning})" if seconds is not None else missing
+
+
+def _total_time_row(figures: dict[str, Any], meaning: str, missing: str) -> tuple[str, str, str]:
+    """The "Total time" row of a simulation's or a play's figures (``total_time_s``, s): passed
+    when there is one, else failed if the robot fell, near the bar if it stood; ``meaning`` and
+    ``missing`` as :func:`_seconds_row`."""
+    total = _num(figures, "total_time_s")
+    colour = PASS if total is not None else (FAIL if figures.get("fell") else WARN)
+    return _seconds_row(colour, "Total time", total, meaning, missing)
+
+
 def _fall_row(figures: dict[str, Any]) -> tuple[str, str, str]:
     """The "Fall" row of a simulation's or a play's figures: none, or when it fell (s)."""
     fall_t = _num(figures, "fall_time_s")
@@ -464,23 +471,11 @@ def play_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
         )
     )
     start = _num(figures, "start_time_s")
+    start_colour = "" if kicked else FAIL
     rows.append(
-        (
-            "" if kicked else FAIL,
-            "Start time",
-            f"{start:.2f} s (aligned → foot meets ball)" if start is not None else "no contact",
-        )
+        _seconds_row(start_colour, "Start time", start, "aligned → foot meets ball", "no contact")
     )
-    total = _num(figures, "total_time_s")
-    rows.append(
-        (
-            PASS if total is not None else (FAIL if fell else WARN),
-            "Total time",
-            f"{total:.2f} s (aligned → walking after the ball)"
-            if total is not None
-            else "did not walk on",
-        )
-    )
+    rows.append(_total_time_row(figures, "aligned → walking after the ball", "did not walk on"))
     rows.append(_fall_row(figures))
     return rows
 
