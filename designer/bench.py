@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from pathlib import Path
 from statistics import median
 from typing import TYPE_CHECKING
 
@@ -19,6 +20,9 @@ from .validate import validate_kick
 
 if TYPE_CHECKING:
     from .sim.play import PlayResult
+
+_KICKS = Path(__file__).resolve().parent.parent / "kicks"
+"""The shipped kick library (``kicks/ROBOT/NAME.json``)."""
 
 
 def timed(fn: Callable[[], object], repeat: int) -> float:
@@ -99,8 +103,28 @@ def bench_core(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
             out["ik_numeric_us_per_sample"] / out["ik_analytic_us_per_sample"]
         )
     out["n_joints"] = float(len(robot.joint_names))
+    out.update(_bench_shipped(robot))
     out.update(bench_preview(robot))
     return {k: float(np.round(v, 4)) for k, v in out.items()}
+
+
+SHIPPED_KICK = "front_right.json"
+"""The shipped kick whose generation ``bench core`` also times (the editor's first kick, with
+a joint-space swing)."""
+
+
+def _bench_shipped(robot: Robot) -> dict[str, float]:
+    """Generation (ms) of the robot's shipped :data:`SHIPPED_KICK` at its control rate, and
+    its samples, when the kick library has one."""
+    from .kickfile import load_kick
+
+    path = _KICKS / robot.id / SHIPPED_KICK
+    if not path.is_file():
+        return {}
+    kick = load_kick(path)
+    gen_s = timed(lambda: generate(kick, robot), 50)
+    n = len(generate(kick, robot).t)
+    return {"generate_front_right_ms": gen_s * 1e3, "front_right_samples": float(n)}
 
 
 def bench_preview(robot: Robot, horizon: int = 150) -> dict[str, float]:
@@ -171,7 +195,6 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     control rate, ms) and the tick that hands over (the preview plan: eq. 15, COM matching and
     the kick's IK, ms)."""
     from dataclasses import dataclass
-    from pathlib import Path
 
     from .controllers.hybrid import HybridController
     from .kickfile import load_kick
@@ -181,8 +204,7 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
         gyro: np.ndarray
 
     robot = load_robot(robot_id, robots)
-    kicks = Path(__file__).resolve().parent.parent / "kicks"
-    kick = load_kick(kicks / robot.id / "preview_front_right.json")
+    kick = load_kick(_KICKS / robot.id / "preview_front_right.json")
     sensors = _Gyro(np.array([0.05, -0.05, 0.0]))
     walk_s: list[float] = []
     preview_s: list[float] = []
@@ -219,14 +241,12 @@ def _timed_play(robot_id: str, robots: str | None, file: str) -> tuple[PlayResul
     """One nominal play of ``robot_id``'s shipped kick ``file`` (``kicks/ROBOT/FILE``) from
     0.5 m at a 20° bearing: its result and the simulated time (s, settle included) over the
     wall time (s) it took."""
-    from pathlib import Path
-
     from .kickfile import load_kick
     from .sim.play import play
     from .sim.world import SETTLE_S
 
     robot = load_robot(robot_id, robots)
-    kick = load_kick(Path(__file__).resolve().parent.parent / "kicks" / robot_id / file)
+    kick = load_kick(_KICKS / robot_id / file)
     t0 = time.perf_counter()
     result = play(kick, robot, 0.5, 20.0)
     wall = time.perf_counter() - t0
@@ -308,15 +328,12 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
     """The push grid (issue 9, :mod:`designer.sim.push_grid`) on ``robot_id``'s shipped front
     kick (right foot), serially on one core: falls with and without the stabiliser, falls only
     with it, and the grid's wall time (s) and runs per second."""
-    from pathlib import Path
 
     from .kickfile import load_kick
     from .sim.push_grid import push_grid
 
     robot = load_robot(robot_id, robots)
-    kick = load_kick(
-        Path(__file__).resolve().parent.parent / "kicks" / robot_id / "front_right.json"
-    )
+    kick = load_kick(_KICKS / robot_id / "front_right.json")
     t0 = time.perf_counter()
     grid = push_grid(kick, robot)
     wall = time.perf_counter() - t0
@@ -337,13 +354,12 @@ def bench_retarget(robots: str | None = None) -> dict[str, float]:
     afresh): per destination the wall time of its slowest pair (s), the total (s), and how
     many pairs validate there."""
     import json
-    from pathlib import Path
 
     from .kickfile import load_kick
     from .platform import list_robots
     from .retarget import retarget
 
-    folder = Path(__file__).resolve().parent.parent / "kicks"
+    folder = _KICKS
     kicks = [
         load_kick(p)
         for p in sorted(folder.glob("*/*.json"))
