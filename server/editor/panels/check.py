@@ -9,12 +9,44 @@ from typing import TYPE_CHECKING, Any
 
 import viser
 
+from designer.validate import Report
+
 from ..common import count, short
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
 
 MAX_PROBLEM_BUTTONS = 16
+
+
+def report_markdown(report: Report) -> str:
+    """The Check tab's text of a validation ``report``: the verdict with its error and warning
+    counts, the COM and ZMP margins (mm), each its own paragraph, then one list item a
+    problem (its severity, the field it names, its message)."""
+    if report.ok and not report.warnings:
+        verdict = "**valid**, no warnings"
+    else:
+        verdict = (
+            f"{'**valid**' if report.ok else '**INVALID**'}: "
+            f"{count(len(report.errors), 'error')}, "
+            f"{count(len(report.warnings), 'warning')}"
+        )
+    paragraphs = [verdict]
+    margins = [
+        f"{what} margin min {value * 1000:.1f} mm"
+        for what, value in (("COM", report.com_margin_min_m), ("ZMP", report.zmp_margin_min_m))
+        if value is not None
+    ]
+    if margins:
+        paragraphs.append(", ".join(margins))
+    problems = [
+        f"- **{'error' if p.severity == 'error' else 'warning'}** `{p.path or '(kick)'}`: "
+        f"{p.message}"
+        for p in [*report.errors, *report.warnings]
+    ]
+    if problems:
+        paragraphs.append("\n".join(problems))
+    return "\n\n".join(paragraphs)
 
 
 @dataclass(frozen=True)
@@ -55,28 +87,9 @@ class Check:
         report = tab.session.preview(validate=True).report
         assert report is not None
         items = [*report.errors, *report.warnings]
-        lines = []
-        if report.ok and not report.warnings:
-            lines.append("**valid**, no warnings")
-        else:
-            lines.append(
-                f"{'**valid**' if report.ok else '**INVALID**'}: "
-                f"{count(len(report.errors), 'error')}, "
-                f"{count(len(report.warnings), 'warning')}"
-            )
-        margins = [
-            f"{what} margin min {value * 1000:.1f} mm"
-            for what, value in (("COM", report.com_margin_min_m), ("ZMP", report.zmp_margin_min_m))
-            if value is not None
-        ]
-        if margins:
-            lines.append(", ".join(margins))
-        for p in items:
-            tag = "error" if p.severity == "error" else "warning"
-            lines.append(f"- **{tag}** `{p.path or '(kick)'}`: {p.message}")
         with tab.client.atomic():
             tab.plots.validated()  # the multibody ZMP the report judged
-            self.h.report.content = "\n".join(lines)
+            self.h.report.content = report_markdown(report)
             for i, b in enumerate(self.h.problems):
                 if i < len(items):
                     p = items[i]
