@@ -58,6 +58,21 @@ FRAME_HZ = 30.0
 KEY_FRACTION = 0.25
 """One key press changes its velocity by this fraction of the platform's limit."""
 KEYS = ("W", "A", "S", "D", "Q", "E", "X")
+SLIDER_STEPS = (0.005, 0.005, 0.01)
+"""The vx (m/s), vy (m/s) and vyaw (rad/s) sliders' steps."""
+
+
+def slider_range(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The sliders' (lowest, highest) values: the velocity limits ``lo``, ``hi`` (vx, vy m/s,
+    vyaw rad/s) rounded inward to the sliders' steps (:data:`SLIDER_STEPS`), so that every
+    value a slider shows and sends is on its step grid and within the limits (darwin_op's
+    22.9183° a step gives 1.599999 rad/s: the slider ends at 1.59)."""
+    steps = np.asarray(SLIDER_STEPS)
+    low = np.ceil(np.asarray(lo, dtype=float) / steps - 1e-9) * steps
+    high = np.floor(np.asarray(hi, dtype=float) / steps + 1e-9) * steps
+    return np.round(low, 6), np.round(high, 6)
+
+
 MAX_KICKS_SHOWN = 8
 PLOT_SECONDS = 5.0
 """The rolling plots show this much of the latest simulated time, s."""
@@ -159,9 +174,15 @@ class LivePanel:
             start=gui.add_button("Start live", icon=viser.Icon.PLAYER_PLAY),
             pause=gui.add_button("Pause live", icon=viser.Icon.PLAYER_PAUSE, disabled=True),
             reset=gui.add_button("Reset live", icon=viser.Icon.REFRESH),
-            vx=gui.add_slider("vx (m/s)", min=lo[0], max=hi[0], step=0.005, initial_value=0.0),
-            vy=gui.add_slider("vy (m/s)", min=lo[1], max=hi[1], step=0.005, initial_value=0.0),
-            vyaw=gui.add_slider("vyaw (rad/s)", min=lo[2], max=hi[2], step=0.01, initial_value=0.0),
+            vx=gui.add_slider(
+                "vx (m/s)", min=lo[0], max=hi[0], step=SLIDER_STEPS[0], initial_value=0.0
+            ),
+            vy=gui.add_slider(
+                "vy (m/s)", min=lo[1], max=hi[1], step=SLIDER_STEPS[1], initial_value=0.0
+            ),
+            vyaw=gui.add_slider(
+                "vyaw (rad/s)", min=lo[2], max=hi[2], step=SLIDER_STEPS[2], initial_value=0.0
+            ),
             keys=gui.add_button_group("Keys", KEYS),
             kick_file=gui.add_dropdown("Kick", (NO_KICKS,), initial_value=NO_KICKS),
             kick=gui.add_button("Kick the ball", icon=viser.Icon.BALL_FOOTBALL),
@@ -189,11 +210,11 @@ class LivePanel:
     # ------------------------------------------------------------------ helpers
 
     def _limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """The sliders' ranges (:func:`slider_range` of the robot's walk velocity limits)."""
         robot = self.tab.session.robot
         if not has_walk(robot):
             return np.array([-0.1, -0.1, -0.5]), np.array([0.1, 0.1, 0.5])
-        lo, hi = robot.spec.walk.velocity_limits
-        return np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+        return slider_range(*robot.spec.walk.velocity_limits)
 
     def _show_status(self, extra: str = "") -> None:
         robot = self.tab.session.robot
