@@ -41,6 +41,19 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
         wait_for(lambda: tab.live.sim.command[0] == pytest.approx(3 * step), "vx commanded")
         wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.05, "the robot to walk", 180)
         assert abs(tab.live.sim.state().torso[1]) < 0.1
+        # Follow robot (on by default): the camera looks at the torso as it walks; the page
+        # reports the camera it was sent a frame later
+        assert tab.live.h.follow.value
+        look0 = tab.client.camera.look_at.copy()
+        wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.12, "the robot to walk on", 180)
+
+        def camera_on_torso() -> bool:
+            with tab.lock:
+                torso = tab.live.sim.state().torso
+            return bool(np.abs(tab.client.camera.look_at[:2] - torso[:2]).max() < 0.02)
+
+        wait_for(camera_on_torso, "the camera to follow the robot")
+        assert tab.client.camera.look_at[0] - look0[0] > 0.04
         page.keyboard.press("x")
         wait_for(lambda: tab.live.sim.command == (0.0, 0.0, 0.0), "X to stop")
     finally:

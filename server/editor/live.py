@@ -12,7 +12,10 @@ batch at ``FRAME_HZ``.
 Drive: the vx, vy, vyaw sliders (within the platform's [walk] limits) or the keys (the page's
 :data:`LIVE_KEYS_SCRIPT` clicks the W/A/S/D/Q/E/X buttons while the Live tab is shown: W/S
 forward/back, A/D left/right, Q/E turn left/right, each press a quarter of the limit; X stops).
-Clicking the ground places the ball there. The kick picker lists every kick file of the robot in
+Clicking the ground places the ball there. *Follow robot* (on by default) moves the camera
+with the robot's torso, keeping the view it had when the walk started; starting the walk hides
+the editor's gizmos (an editor refresh shows them again).
+The kick picker lists every kick file of the robot in
 the library that ``play`` plays, with its type (``stationary``; ``walk-kick, front`` / ``side``:
 format 2 with its step sequence; ``preview``; left and right, whatever the store holds; read
 again at each Start and robot change), and *Kick the ball* plays the one picked at the ball
@@ -58,6 +61,7 @@ FRAME_HZ = 30.0
 KEY_FRACTION = 0.25
 """One key press changes its velocity by this fraction of the platform's limit."""
 KEYS = ("W", "A", "S", "D", "Q", "E", "X")
+FOLLOW_LABEL = "Follow robot"
 SLIDER_STEPS = (0.005, 0.005, 0.01)
 """The vx (m/s), vy (m/s) and vyaw (rad/s) sliders' steps."""
 
@@ -111,6 +115,7 @@ class LiveHandles:
     keys: viser.GuiButtonGroupHandle
     kick_file: viser.GuiDropdownHandle[str]
     kick: viser.GuiButtonHandle
+    follow: viser.GuiCheckboxHandle
     readout: viser.GuiMarkdownHandle
     kicks: viser.GuiMarkdownHandle
     plot_x: viser.GuiUplotHandle
@@ -186,6 +191,12 @@ class LivePanel:
             keys=gui.add_button_group("Keys", KEYS),
             kick_file=gui.add_dropdown("Kick", (NO_KICKS,), initial_value=NO_KICKS),
             kick=gui.add_button("Kick the ball", icon=viser.Icon.BALL_FOOTBALL),
+            follow=gui.add_checkbox(
+                FOLLOW_LABEL,
+                initial_value=True,
+                hint="The camera keeps the walking robot in view, from the view it had when the "
+                "walk started. Turn it off to move the camera freely.",
+            ),
             readout=gui.add_markdown(""),
             kicks=gui.add_markdown(""),
             plot_x=_rolling_plot(gui, "x", "forward"),
@@ -199,6 +210,7 @@ class LivePanel:
             s.on_update(tab.guard(self._on_slider))
         h.keys.on_click(tab.guard(lambda e: self.key(str(e.target.value))))
         h.kick.on_click(tab.guard(lambda _: self.kick(str(self.h.kick_file.value))))
+        h.follow.on_update(tab.guard(lambda _: self.tab.view.unfollow()))
         self._trace: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
         """(t, COM, ZMP, support bounds) per frame, torso frame (:func:`torso_frame`)."""
         self._last_plot = -math.inf
@@ -301,6 +313,9 @@ class LivePanel:
             jobs.release()
             raise
         self.tab.client.scene.on_click()(self._on_ground_click)
+        view = self.tab.view
+        view.unfollow()  # Follow robot keeps the camera's view as it is now
+        view.hide_gizmos()  # the editor's element poses: nothing the live robot follows
         self.h.start.disabled = True
         self.h.pause.disabled = False
         self._show_status()
@@ -486,6 +501,8 @@ class LivePanel:
                 view.zmp.position = (float(s.zmp[0]), float(s.zmp[1]), 0.003)
             if len(s.support):
                 view.polygon.points = closed_loop(np.asarray(s.support), POLYGON_SEGMENTS, 0.001)
+            if self.h.follow.value:
+                view.follow(np.array([s.torso[0], s.torso[1], 0.0]))
             zmp = (
                 f"({s.zmp[0]:+.3f}, {s.zmp[1]:+.3f}) m"
                 if np.isfinite(s.zmp).all()
