@@ -15,8 +15,8 @@ forward/back, A/D left/right, Q/E turn left/right, each press a quarter of the l
 Clicking the ground places the ball there. *Follow robot* (on by default) moves the camera
 with the robot's torso, keeping the view it had when the walk started; starting the walk hides
 the editor's gizmos (an editor refresh shows them again).
-The kick picker lists every kick file of the robot in
-the library that ``play`` plays, with its type (``stationary``; ``walk-kick, front`` / ``side``:
+The kick picker lists every kick file of the robot in the library that ``play`` plays, with
+its type (``stationary``; ``walk-kick, front`` / ``side``:
 format 2 with its step sequence; ``preview``; left and right, whatever the store holds; read
 again at each Start and robot change), and *Kick the ball* plays the one picked at the ball
 where it lies with the approach controller ``play`` uses
