@@ -135,6 +135,11 @@ class WalkKickSpec(BaseModel):
     close_step: CloseStep
     alignment: Alignment = Field(default_factory=Alignment)
 
+    def duration(self, walk_period: float) -> float:
+        """The sequence's time, s: the support and kick steps' periods and the close-up step's,
+        which is the walk's step period ``walk_period`` (s)."""
+        return self.support_step.period + self.kick_step.period + walk_period
+
 
 def front_walk_kick(spec: WalkKickSpec) -> WalkKick:
     """The controller's step sequence (:class:`~designer.walk.kick.WalkKick`, front or side)

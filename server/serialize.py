@@ -83,11 +83,28 @@ def robot_detail(robot: Robot) -> dict[str, Any]:
     }
 
 
-def kick_entry(stored: StoredKick, last: dict[str, Any] | None) -> dict[str, Any]:
-    """A stored kick as the listing shows it; ``last`` is its last simulation, if any."""
+WALK_KICK_STEPS = 3
+"""A walk-kick file's steps: support, kick and close-up (``designer.walkkick.WalkKickSpec``)."""
+
+
+def kick_entry(
+    stored: StoredKick, last: dict[str, Any] | None, robot: Robot | None = None
+) -> dict[str, Any]:
+    """A stored kick as the listing shows it; ``last`` is its last simulation, if any.
+
+    ``elements`` counts the element table, ``steps`` a walk-kick's step sequence (None for
+    the others); ``duration_s`` is the element table's, or a walk-kick's sequence at
+    ``robot``'s walk period (:meth:`designer.walkkick.WalkKickSpec.duration`; None without
+    the robot)."""
     k = stored.kick
     if last is not None:
         last = last | {"current": last.get("revision") == stored.revision}
+    duration: float | None = round(k.duration, 6)
+    steps = None
+    if k.walk is not None:
+        steps = WALK_KICK_STEPS
+        period = robot.spec.walk.t_step_s if robot is not None else None
+        duration = round(k.walk.duration(period), 6) if period is not None else None
     return {
         "robot": stored.robot,
         "name": stored.name,
@@ -96,7 +113,8 @@ def kick_entry(stored: StoredKick, last: dict[str, Any] | None) -> dict[str, Any
         "kick_foot": k.kick_foot,
         "description": k.description,
         "elements": len(k.elements),
-        "duration_s": round(k.duration, 6),
+        "steps": steps,
+        "duration_s": duration,
         "modified": stored.modified,
         "last_simulation": last,
         "editor": f"/open/{stored.robot}/{stored.name}",

@@ -17,6 +17,7 @@ from fastapi.testclient import TestClient
 from starlette.types import Receive, Scope, Send
 
 from designer.kickfile import parse_kick
+from designer.platform import load_robot
 from server.api import create_app
 
 from .conftest import KICKS, ROOT
@@ -82,6 +83,16 @@ def test_list_and_get_kicks(client: TestClient) -> None:
     fr = next(k for k in listing if k["name"] == "front_right")
     assert fr["editor"] == "/open/darwin_op/front_right"
     assert fr["duration_s"] == pytest.approx(parse_kick(front_right_bytes()).duration)
+    assert fr["steps"] is None and fr["elements"] == 7
+    # a walk-kick: no element table, its step sequence's length (the close-up step at the
+    # walk's period) instead of a duration of 0
+    wk = next(k for k in listing if k["name"] == "walk_front_right")
+    spec = parse_kick((KICKS / "darwin_op" / "walk_front_right.json").read_bytes()).walk
+    assert spec is not None and wk["elements"] == 0 and wk["steps"] == 3
+    period = load_robot("darwin_op").spec.walk.t_step_s
+    assert wk["duration_s"] == pytest.approx(
+        spec.support_step.period + spec.kick_step.period + period
+    )
     everything = client.get("/api/kicks").json()
     assert len(everything) >= len(listing)
     assert_error(client.get("/api/kicks", params={"robot": "nobody"}), 404)

@@ -10,9 +10,10 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Header, Query, Request
 from fastapi.responses import JSONResponse, Response
 
-from designer.errors import KickDesignerError, Problem
+from designer.errors import KickDesignerError, PlatformError, Problem
 from designer.export import ExportFormat, ExportUnits
 from designer.kickfile import Kick, kick_schema
+from designer.platform import Robot, load_robot
 from designer.validate import validate_kick
 
 from ..downloads import download, export_file
@@ -50,11 +51,15 @@ def kick_listing(state: AppState, robot: str) -> list[dict[str, Any]]:
     """The stored kicks of ``robot``; a file that cannot be read or parsed is listed with its
     ``error`` and ``problems``, never fatal to the listing."""
     out = []
+    try:
+        platform: Robot | None = load_robot(robot, state.robots_dir)
+    except (PlatformError, OSError):  # listed without what needs it (a walk-kick's duration)
+        platform = None
     for name in state.store.names(robot):
         item: dict[str, Any] = {"robot": robot, "name": name}
         try:
             stored = state.store.get(robot, name)
-            out.append(kick_entry(stored, state.store.last_result(robot, name)))
+            out.append(kick_entry(stored, state.store.last_result(robot, name), platform))
         except StoreError as exc:
             problems = problems_json(exc.problems, state.scrub)
             out.append(item | {"error": state.scrub(exc.message)[:300], "problems": problems})
