@@ -83,8 +83,9 @@ class WorkLimitError(KickDesignerError):
         return [Problem(self.field, self.message)]
 
 
-class OptionError(KickDesignerError):
-    """An option out of its range (a simulation's time step, say); ``field`` names it."""
+class FieldError(KickDesignerError):
+    """An error about one named thing: ``field`` names it, ``message`` states the value and
+    the rule; :attr:`problems` gives it as one :class:`Problem`."""
 
     def __init__(self, field: str, message: str) -> None:
         self.field = field
@@ -94,6 +95,10 @@ class OptionError(KickDesignerError):
     @property
     def problems(self) -> list[Problem]:
         return [Problem(self.field, self.message)]
+
+
+class OptionError(FieldError):
+    """An option out of its range (a simulation's time step, say); ``field`` names it."""
 
 
 class NotPlayableError(KickDesignerError):

@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .cache import readonly
-from .errors import KickDesignerError, PlatformError, Problem
+from .errors import FieldError, PlatformError
 from .frames import FloatArray
 
 ROBOT_JOINT_NAME = r"^[A-Za-z][A-Za-z0-9_]{0,63}$"
@@ -38,18 +38,9 @@ _TICK_FIELDS = ("ticks_per_turn", "tick_centre", "tick_min", "tick_max")
 _SPEC = ConfigDict(extra="forbid", frozen=True)
 
 
-class JointMapError(KickDesignerError):
+class JointMapError(FieldError):
     """A trajectory that the robot's joint map cannot express (no map, or a servo value out of
     its range); ``field`` names what to change."""
-
-    def __init__(self, field: str, message: str) -> None:
-        self.field = field
-        self.message = message
-        super().__init__(message)
-
-    @property
-    def problems(self) -> list[Problem]:
-        return [Problem(self.field, self.message)]
 
 
 class JointMapSpecError(PlatformError, ValueError):

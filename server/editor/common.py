@@ -3,15 +3,38 @@
 from __future__ import annotations
 
 import re
-from typing import TypeVar
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
+import viser
 
 from designer.frames import FloatArray
 
 from ..session import EditError
 
 MAX_MESSAGE_CHARS = 400
+
+
+def fit_rows(
+    gui: viser.GuiApi,
+    folder: viser.GuiFolderHandle,
+    rows: list[viser.GuiButtonHandle],
+    n: int,
+    label: str,
+    on_click: Callable[[int], Callable[[Any], None]],
+) -> None:
+    """Make ``rows`` (a table's row buttons in ``folder``) exactly ``n`` long: the last ones
+    removed, or new ones added, labelled ``f"{label} {i}"`` until their text is set, each
+    calling ``on_click(i)``'s callback."""
+    while len(rows) > n:
+        rows.pop().remove()
+    with folder:
+        while len(rows) < n:
+            b = gui.add_button(f"{label} {len(rows)}")
+            b.on_click(on_click(len(rows)))
+            rows.append(b)
+
 
 UNSAVED_TEXT = "unsaved changes"
 """The header's words (in bold) while the tab has unsaved changes."""

@@ -13,7 +13,7 @@ from designer.errors import Problem
 from designer.kickfile import Kick
 from designer.playable import not_playable
 
-from ..common import element_at, pick, short
+from ..common import element_at, fit_rows, pick, short
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -87,14 +87,7 @@ class KickTable:
 
     def _fit_rows(self, n: int) -> None:
         """Exactly ``n`` row buttons."""
-        gui = self.tab.client.gui
-        while len(self.rows) > n:
-            self.rows.pop().remove()
-        with self.h.rows_folder:
-            while len(self.rows) < n:
-                b = gui.add_button(f"row {len(self.rows)}")
-                b.on_click(self._row_click(len(self.rows)))
-                self.rows.append(b)
+        fit_rows(self.tab.client.gui, self.h.rows_folder, self.rows, n, "row", self._row_click)
 
     def _on_op(self, event: Any) -> None:
         self.apply(pick(event.target.value, ELEMENT_OPS))

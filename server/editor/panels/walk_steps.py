@@ -26,6 +26,7 @@ import viser
 from pydantic import BaseModel
 
 from ...session import EditError
+from ..common import fit_rows
 from ..walk_preview import step_label
 
 if TYPE_CHECKING:
@@ -157,14 +158,8 @@ class WalkSteps:
         return self.tab.guard(cb)
 
     def _fit_rows(self, n: int) -> None:
-        gui = self.tab.client.gui
-        while len(self.rows) > n:
-            self.rows.pop().remove()
-        with self.h.rows_folder:
-            while len(self.rows) < n:
-                b = gui.add_button(f"step {len(self.rows)}")
-                b.on_click(self._row_click(len(self.rows)))
-                self.rows.append(b)
+        """Exactly ``n`` row buttons."""
+        fit_rows(self.tab.client.gui, self.h.rows_folder, self.rows, n, "step", self._row_click)
 
     # ------------------------------------------------------------------ editing
 
