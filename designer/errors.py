@@ -71,30 +71,21 @@ class UnknownRobotError(PlatformError):
         )
 
 
-class WorkLimitError(KickDesignerError):
-    """Work that exceeds a bound of :mod:`designer.limits`; ``field`` names what to change."""
-
-    def __init__(self, field: str, message: str) -> None:
-        self.field = field
-        super().__init__(message)
-
-    @property
-    def problems(self) -> list[Problem]:
-        return [Problem(self.field, self.message)]
-
-
 class FieldError(KickDesignerError):
     """An error about one named thing: ``field`` names it, ``message`` states the value and
     the rule; :attr:`problems` gives it as one :class:`Problem`."""
 
     def __init__(self, field: str, message: str) -> None:
         self.field = field
-        self.message = message
         super().__init__(message)
 
     @property
     def problems(self) -> list[Problem]:
         return [Problem(self.field, self.message)]
+
+
+class WorkLimitError(FieldError):
+    """Work that exceeds a bound of :mod:`designer.limits`; ``field`` names what to change."""
 
 
 class OptionError(FieldError):
