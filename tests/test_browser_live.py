@@ -20,6 +20,13 @@ from .test_browser import browser, designer, open_editor, page
 __all__ = ["browser", "designer", "page"]
 
 
+def live_state(tab: Any) -> Any:
+    """The live simulation's state, read under its lock: the live thread steps MuJoCo's data
+    under it, and a read between two of its steps' writes crashed the process (a segfault)."""
+    with tab.live.lock:
+        return tab.live.sim.state()
+
+
 def go_live(designer: Any, page: Any) -> Any:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Live").click(timeout=120000)
@@ -31,7 +38,7 @@ def go_live(designer: Any, page: Any) -> Any:
 def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
     tab = go_live(designer, page)
     try:
-        x0 = tab.live.sim.state().torso[0]
+        x0 = live_state(tab).torso[0]
         page.get_by_role("tab", name="Live").focus()
         step = KEY_FRACTION * tab.session.robot.spec.walk.velocity_limits[1][0]
         for i in range(1, 4):  # each press a quarter of the limit faster
@@ -39,17 +46,16 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
             want = i * step - 1e-6
             wait_for(lambda: tab.live.h.vx.value >= want, f"W press {i}")  # noqa: B023
         wait_for(lambda: tab.live.sim.command[0] == pytest.approx(3 * step), "vx commanded")
-        wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.05, "the robot to walk", 180)
-        assert abs(tab.live.sim.state().torso[1]) < 0.1
+        wait_for(lambda: live_state(tab).torso[0] - x0 > 0.05, "the robot to walk", 180)
+        assert abs(live_state(tab).torso[1]) < 0.1
         # Follow robot (on by default): the camera looks at the torso as it walks; the page
         # reports the camera it was sent a frame later
         assert tab.live.h.follow.value
         look0 = tab.client.camera.look_at.copy()
-        wait_for(lambda: tab.live.sim.state().torso[0] - x0 > 0.12, "the robot to walk on", 180)
+        wait_for(lambda: live_state(tab).torso[0] - x0 > 0.12, "the robot to walk on", 180)
 
         def camera_on_torso() -> bool:
-            with tab.lock:
-                torso = tab.live.sim.state().torso
+            torso = live_state(tab).torso
             return bool(np.abs(tab.client.camera.look_at[:2] - torso[:2]).max() < 0.02)
 
         wait_for(camera_on_torso, "the camera to follow the robot")
@@ -65,7 +71,7 @@ def test_w_key_walks_the_robot_forward(designer: Any, page: Any) -> None:
 def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, page: Any) -> None:
     tab = go_live(designer, page)
     try:
-        ball0 = tab.live.sim.state().ball.copy()
+        ball0 = live_state(tab).ball.copy()
         page.mouse.move(400, 800)  # the ground in front of the robot, left of the GUI panel
 
         def click_moves_ball() -> bool:
@@ -73,10 +79,10 @@ def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, 
             page.wait_for_timeout(100)
             page.mouse.up()
             page.wait_for_timeout(1000)
-            return bool(abs(tab.live.sim.state().ball[0] - ball0[0]) > 0.5)
+            return bool(abs(live_state(tab).ball[0] - ball0[0]) > 0.5)
 
         wait_for(click_moves_ball, "a click on the ground to place the ball", 120)
-        ball = tab.live.sim.state().ball.copy()
+        ball = live_state(tab).ball.copy()
         # the picker lists the library's walk-kick files of the robot
         picker = page.get_by_label("Kick", exact=True)
         picker.click()
@@ -89,7 +95,7 @@ def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, 
             "preview_front_right (preview)",
         }
         page.get_by_role("button", name="Kick the ball").click(timeout=60000)
-        wait_for(lambda: tab.live.sim.state().aligning == "walk_front_left", "the alignment")
+        wait_for(lambda: live_state(tab).aligning == "walk_front_left", "the alignment")
         wait_for(lambda: tab.live.results, "the kick's result", 300)
         assert "walk_front_left (walk_kick): ball rolled" in tab.live.results[0], tab.live.results
         text = page.get_by_text(re.compile(r"walk_front_left \(walk_kick\): ball rolled")).first
