@@ -34,7 +34,8 @@ if TYPE_CHECKING:
 
 LEGEND = (
     "A **walk-kick**: a step sequence played inside the walk (paper IV), here from a standing "
-    "start by the walk controller. Each row: **#** · the step · the foot standing (support) · its "
+    "start by the walk controller. Each row: **#** · the step · the foot standing (its support "
+    "foot; each step begins and ends in double support, as the timeline's readout says) · its "
     "period in **s** · **@** its start time (s). Click a row to move the timeline there. "
     "The numbers below are the file's (m, s, deg; in the standing foot's frame, x forward); "
     "Check validates them along the whole sequence, as `kick-designer validate` does. "
