@@ -96,9 +96,11 @@ def check_walk_kick(
 ) -> tuple[list[Problem], list[Problem], WalkKickMotion]:
     """(errors, warnings, motion) of the walk-kick ``kick`` on ``robot``: errors for reach and
     joint limits along the whole sequence and the steps' stance limits; a joint target turning
-    faster than its servo's no-load speed is a warning (the strike is meant to be as fast as the
-    servos go: they saturate, and ``play`` simulates what they reach). Each names its field,
-    value and rule."""
+    faster than its servo's no-load speed (at the supply voltage, as
+    :func:`designer.validate.check_speed` judges an element table's:
+    :func:`designer.sim.servo.joint_speed_limits`) is a warning (the strike is meant to be as
+    fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
+    its field, value and rule."""
     motion = walk_kick_motion(kick, robot)
     problems: list[Problem] = []
     warnings: list[Problem] = []
@@ -120,17 +122,20 @@ def check_walk_kick(
                 )
             )
     if len(motion.t) > 1:
+        from .sim.servo import joint_speed_limits
+
+        limits = joint_speed_limits(robot)  # the DC servo's, as check_speed judges a table's
         speed = np.abs(np.diff(motion.q, axis=0)) / np.diff(motion.t)[:, None]
         for j, name in enumerate(robot.joint_names):
             top = float(speed[:, j].max())
-            if top > robot.speed_limits[j] * (1 + 1e-6):
+            if top > limits[j] * (1 + 1e-6):
                 s = int(speed[:, j].argmax())
                 warnings.append(
                     Problem(
                         "walk.kick_step.period",
                         f"joint {name}'s target turns at {top:.2f} rad/s at t={motion.t[s]:.2f} s"
                         f" from standing, over its servo's no-load speed of "
-                        f"{robot.speed_limits[j]:.2f} rad/s: the servo lags its target there",
+                        f"{limits[j]:.2f} rad/s: the servo lags its target there",
                         severity="warning",
                     )
                 )
