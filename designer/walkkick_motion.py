@@ -84,11 +84,23 @@ _STEP_PATHS = {
     "kick": "walk.kick_step.swing.land_ahead",
     "kick_after": "walk.close_step.ahead",
 }
+_PERIOD_PATHS = {
+    "kick_support": "walk.support_step.period",
+    "kick": "walk.kick_step.period",
+    "kick_after": "walk.close_step.ahead",  # the close-up step runs at the walk's period
+}
+"""The file's field a speed warning names for a peak in each kind of step (steps of the walk
+itself, before and after the sequence, name ``walk``)."""
 _OUT_PATHS = {
     "kick_support": "walk.support_step.out",
     "kick": "walk.kick_step.swing.land_out",
     "kick_after": "walk.close_step.ahead",
 }
+
+
+def _step_at(motion: WalkKickMotion, t: float) -> int:
+    """The index of the step of ``motion`` playing at ``t`` (s from standing)."""
+    return max(0, int(np.searchsorted(motion.step_times, t, side="right")) - 1)
 
 
 def check_walk_kick(
@@ -130,12 +142,13 @@ def check_walk_kick(
             top = float(speed[:, j].max())
             if top > limits[j] * (1 + 1e-6):
                 s = int(speed[:, j].argmax())
+                step = motion.steps[_step_at(motion, float(motion.t[s]))]
                 warnings.append(
                     Problem(
-                        "walk.kick_step.period",
+                        _PERIOD_PATHS.get(step.kind, "walk"),
                         f"joint {name}'s target turns at {top:.2f} rad/s at t={motion.t[s]:.2f} s"
-                        f" from standing, over its servo's no-load speed of "
-                        f"{limits[j]:.2f} rad/s: the servo lags its target there",
+                        f" from standing (the {step.name}), over its servo's no-load speed"
+                        f" of {limits[j]:.2f} rad/s: the servo lags its target there",
                         severity="warning",
                     )
                 )

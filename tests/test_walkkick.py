@@ -135,8 +135,15 @@ def test_walk_kick_speed_warnings_judge_the_dc_servo_as_element_tables_are() -> 
     limit = float(joint_speed_limits(robot)[robot.joint_names.index("r_knee")])
     assert limit == pytest.approx(5.24, abs=0.01)
     report = validate_kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"), robot)
-    speed = [w.message for w in report.warnings if "no-load speed" in w.message]
-    assert speed and all(f"no-load speed of {limit:.2f} rad/s" in m for m in speed), speed
+    speed = [w for w in report.warnings if "no-load speed" in w.message]
+    assert speed and all(f"no-load speed of {limit:.2f} rad/s" in w.message for w in speed)
+    # each names the step it happens in, and that step's field: the kick leg's in the kick
+    # step, the standing leg's as it closes up (they all named walk.kick_step.period)
+    by_path = {w.path for w in speed}
+    assert by_path == {"walk.kick_step.period", "walk.close_step.ahead"}, speed
+    for w in speed:
+        step = "(the kick step)" if w.path == "walk.kick_step.period" else "(the close-up step)"
+        assert step in w.message, w.message
 
 
 def test_validate_checks_reach_and_stance_limits_along_the_sequence() -> None:

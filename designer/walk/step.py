@@ -21,6 +21,17 @@ def other(side: Side) -> Side:
     return "right" if side == "left" else "left"
 
 
+STEP_NAMES = {
+    "start": "start (weight shift)",
+    "walk": "walk step",
+    "kick_support": "support step",
+    "kick": "kick step",
+    "kick_after": "close-up step",
+    "stop": "stop step",
+}
+"""How messages and the editor's step table name each ``Step.kind``."""
+
+
 @dataclass(frozen=True)
 class Step:
     """A step: ``support`` foot stays, the other swings from its start to its end pose.
@@ -54,6 +65,11 @@ class Step:
     def swing(self) -> Side:
         """The foot that moves."""
         return other(self.support)
+
+    @property
+    def name(self) -> str:
+        """The step's name (:data:`STEP_NAMES`; its ``kind`` if unnamed)."""
+        return STEP_NAMES.get(self.kind, self.kind)
 
     def foot_start(self, side: Side) -> Pose2:
         return self.left_start if side == "left" else self.right_start

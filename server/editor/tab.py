@@ -47,7 +47,6 @@ from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
 from .panels.walk_steps import WalkSteps
 from .player import Player
-from .walk_preview import step_label
 
 
 class EditorTab:
@@ -234,7 +233,7 @@ class EditorTab:
         if preview.walk is not None:
             support = preview.walk.support_at(k)
             self.view.show_sample(s.kick, traj, k, support)
-            step = step_label(preview.walk.steps[e])
+            step = preview.walk.steps[e].name
             self.player.show(t, f"t = {t:.2f} s · step **{e}** {step} ({support} support){after}")
             return
         shown = self.drawn(s.kick, traj)  # the kinematic preview, beside the simulation

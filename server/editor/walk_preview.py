@@ -36,16 +36,6 @@ from designer.walkkick import front_walk_kick
 from designer.walkkick_motion import MAX_TICKS, WalkKickMotionError
 from designer.zmp import cart_table_zmp
 
-STEP_LABELS = {
-    "start": "start (weight shift)",
-    "walk": "walk step",
-    "kick_support": "support step",
-    "kick": "kick step",
-    "kick_after": "close-up step",
-    "stop": "stop step",
-}
-"""How the step table names each kind of step the walk plays."""
-
 
 @dataclass(frozen=True)
 class WalkKickPreview:
@@ -140,8 +130,3 @@ def walk_kick_preview(kick: Kick, robot: Robot) -> WalkKickPreview:
             ball=_ball(robot, kick, steps),
         )
     )
-
-
-def step_label(step: Step) -> str:
-    """A step's name in the step table."""
-    return STEP_LABELS.get(step.kind, step.kind)

@@ -27,7 +27,6 @@ from pydantic import BaseModel
 
 from ...session import EditError
 from ..common import fit_rows
-from ..walk_preview import step_label
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -205,8 +204,7 @@ class WalkSteps:
             start = float(traj.boundaries[i])
             mark = "•" if i == playing else ""
             label = (
-                f"{mark} {i} · {step_label(step)} · {step.support} · {step.period:.2f} s"
-                f" @ {start:.2f}"
+                f"{mark} {i} · {step.name} · {step.support} · {step.period:.2f} s @ {start:.2f}"
             ).strip()
             color: Literal["cyan", "gray"] = "cyan" if i == playing else "gray"
             if b.label != label:
