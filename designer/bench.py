@@ -328,7 +328,6 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
     """The push grid (issue 9, :mod:`designer.sim.push_grid`) on ``robot_id``'s shipped front
     kick (right foot), serially on one core: falls with and without the stabiliser, falls only
     with it, and the grid's wall time (s) and runs per second."""
-
     from .kickfile import load_kick
     from .sim.push_grid import push_grid
 
@@ -359,10 +358,9 @@ def bench_retarget(robots: str | None = None) -> dict[str, float]:
     from .platform import list_robots
     from .retarget import retarget
 
-    folder = _KICKS
     kicks = [
         load_kick(p)
-        for p in sorted(folder.glob("*/*.json"))
+        for p in sorted(_KICKS.glob("*/*.json"))
         if json.loads(p.read_text()).get("type") == "stationary"
     ]
     out: dict[str, float] = {}
