@@ -4,7 +4,8 @@ Every stored version has a revision, the first 16 hex digits of the SHA-256 of i
 HTTP ``ETag``). Replacing or deleting a kick needs the revision it was read at (``If-Match``): a
 stale one is refused with :class:`ConflictError` and nothing is written. Saves are atomic
 (:func:`designer.kickfile.atomic_write`); each replaced or deleted version is kept under
-``kicks/.history/<robot>/<name>/`` (newest :data:`HISTORY_KEEP` per kick). The last simulated
+``kicks/.history/<robot>/<name>/``: the oldest (the kick's first stored version) for good, plus
+the newest :data:`HISTORY_KEEP` (:func:`history_to_prune`). The last simulated
 figures of a kick are kept under ``kicks/.results/<robot>/<name>.json`` with the revision they
 belong to.
 
@@ -55,6 +56,7 @@ from designer.files import (
 from designer.kickfile import MAX_FILE_BYTES, NAME_PATTERN, Kick, dump_kick, parse_json, parse_kick
 
 HISTORY_KEEP = 20
+"""Replaced versions kept per kick besides the first one (newest first)."""
 HISTORY_DIR = ".history"
 ACTIONS_FILE = "actions.json"
 """In each kick's history folder: how each stored revision was made, ``{revision: {"action",
@@ -191,6 +193,8 @@ class HistoryEntry:
     size: int
     action: str | None = None
     created: float | None = None
+    first: bool = False
+    """The oldest version kept, which the store never prunes (:func:`history_to_prune`)."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -200,6 +204,7 @@ class HistoryEntry:
             "size": self.size,
             "action": self.action,
             "created": self.created,
+            "first": self.first,
         }
 
 
@@ -509,7 +514,7 @@ class KickStore:
                 now += 1e-6
                 entry = f"{_stamp(now)}-{revision_of(data)}.json"
             atomic_write_at(fd, entry, data, f"{HISTORY_DIR}/{robot}/{name}/{entry}")
-            for old in _entries(fd)[HISTORY_KEEP:]:
+            for old in history_to_prune(_entries(fd)):
                 with contextlib.suppress(FileNotFoundError):
                     os.unlink(f"{old}.json", dir_fd=fd)
 
@@ -549,7 +554,8 @@ class KickStore:
             atomic_write_at(fd, ACTIONS_FILE, data, f"{HISTORY_DIR}/{robot}/{name}/{ACTIONS_FILE}")
 
     def history(self, robot: str, name: str) -> list[HistoryEntry]:
-        """Replaced versions of a kick, newest first (regular files only)."""
+        """Replaced versions of a kick, newest first (regular files only); the last one, the
+        oldest kept, is marked ``first``."""
         check_name(robot, "robot")
         check_name(name, "name")
         out = []
@@ -558,7 +564,8 @@ class KickStore:
                 if fd is None:
                     return []
                 log = self._actions(fd)
-                for stem in _entries(fd):
+                stems = _entries(fd)
+                for stem in stems:
                     try:
                         st = os.stat(f"{stem}.json", dir_fd=fd, follow_symlinks=False)
                     except OSError:
@@ -580,6 +587,7 @@ class KickStore:
                             st.st_size,
                             made.get("action"),
                             None if created is None else float(created),
+                            first=stem == stems[-1],
                         )
                     )
         except (FileAccessError, OSError):
@@ -663,6 +671,19 @@ def _exists(dir_fd: int, name: str) -> bool:
     except FileNotFoundError:
         return False
     return True
+
+
+def history_to_prune(entries: list[str]) -> list[str]:
+    """Of a kick's history entry ids (newest first), those to delete: all but the newest
+    :data:`HISTORY_KEEP` and the oldest.
+
+    The oldest is kept for good because it is the kick's original (the version its first
+    replacement replaced): a count of newest versions alone lets any burst of saves (a script
+    saving in a loop) push it out, and a time window (keep a day's) would either grow without
+    bound under such a burst or still lose the original once the window passes. This keeps at
+    most ``HISTORY_KEEP + 1`` files per kick whatever the rate of saves, and the original always.
+    """
+    return entries[HISTORY_KEEP:-1]
 
 
 def _entries(dir_fd: int) -> list[str]:

@@ -491,3 +491,22 @@ def test_retarget_lands_a_valid_kick_and_says_what_it_fitted(client: TestClient)
         client.post("/api/retarget?to=terminator", content=front_right_bytes()), 404
     )
     assert "terminator" in body["detail"]
+
+
+def test_the_first_version_outlives_many_saves_and_restores(client: TestClient) -> None:
+    url = "/api/kicks/darwin_op/front_right"
+    first = client.get(url)
+    etag = first.headers["etag"]
+    for i in range(25):
+        r = client.put(url, content=edited(first.content, 0.5 + 0.01 * i), headers={"If-Match": etag})
+        assert r.status_code == 200, r.text
+        etag = r.headers["etag"]
+    history = client.get(f"{url}/history").json()
+    oldest = history[-1]
+    assert oldest["first"] is True and not any(e["first"] for e in history[:-1])
+    assert oldest["revision"] == first.headers["etag"].strip('"')
+    kept = client.get(f"{url}/history/{oldest['id']}")
+    assert kept.content == first.content
+    restored = client.put(url, content=kept.content, headers={"If-Match": etag})
+    assert restored.status_code == 200, restored.text
+    assert client.get(url).content == first.content

@@ -92,12 +92,31 @@ def test_history_is_bounded_newest_first(store: KickStore) -> None:
     for d in durations:
         rev, _ = store.put(longer(base.kick, d), rev)
     entries = store.history("darwin_op", "front_right")
-    assert len(entries) == HISTORY_KEEP
+    assert len(entries) == HISTORY_KEEP + 1  # the newest HISTORY_KEEP and the first
     newest = parse_kick(store.read_history("darwin_op", "front_right", entries[0].id))
     assert newest.elements[0].duration == durations[-2]  # the version replaced last
-    oldest = parse_kick(store.read_history("darwin_op", "front_right", entries[-1].id))
-    assert oldest.elements[0].duration == durations[-2 - HISTORY_KEEP + 1]
+    oldest_recent = parse_kick(store.read_history("darwin_op", "front_right", entries[-2].id))
+    assert oldest_recent.elements[0].duration == durations[-2 - HISTORY_KEEP + 1]
     assert [e.saved for e in entries] == sorted((e.saved for e in entries), reverse=True)
+    assert [e.first for e in entries] == [False] * HISTORY_KEEP + [True]
+
+
+def test_repeated_saves_keep_the_first_version_restorable(store: KickStore) -> None:
+    original = store.get("darwin_op", "front_right")
+    rev = original.revision
+    for i in range(25):
+        rev, _ = store.put(longer(original.kick, round(0.5 + 0.01 * i, 2)), rev)
+    entries = store.history("darwin_op", "front_right")
+    first = entries[-1]
+    assert first.first and first.revision == original.revision
+    assert store.read_history("darwin_op", "front_right", first.id) == original.data
+    # restoring it is a save of its bytes, which keeps it (and the first) in the history
+    restored = parse_kick(store.read_history("darwin_op", "front_right", first.id))
+    rev, _ = store.put(restored, rev, "restore")
+    assert store.get("darwin_op", "front_right").data == original.data
+    assert rev == original.revision
+    after = store.history("darwin_op", "front_right")
+    assert len(after) == HISTORY_KEEP + 1 and after[-1].id == first.id
 
 
 @pytest.mark.parametrize(

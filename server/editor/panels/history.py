@@ -13,6 +13,8 @@ from ...store import HistoryEntry
 
 NOT_RECORDED = "action not recorded"
 """Shown for versions saved before the store recorded actions."""
+FIRST = " · first kept (never pruned)"
+"""Ends the label of the oldest kept version (:attr:`HistoryEntry.first`)."""
 
 
 def utc(t: float) -> str:
@@ -22,10 +24,12 @@ def utc(t: float) -> str:
 
 def history_label(entry: HistoryEntry) -> str:
     """``2026-12-14 20:32:35 UTC · save after retarget from nao · 7ebf12ab``: when the version
-    was saved and by which action; without a recorded action, when it was replaced."""
+    was saved and by which action; without a recorded action, when it was replaced. The oldest
+    kept version, which the store never prunes, ends in :data:`FIRST`."""
+    mark = FIRST if entry.first else ""
     if entry.action is not None and entry.created is not None:
-        return f"{utc(entry.created)} · {entry.action} · {entry.revision[:8]}"
-    return f"{utc(entry.saved)} (replaced) · {NOT_RECORDED} · {entry.revision[:8]}"
+        return f"{utc(entry.created)} · {entry.action} · {entry.revision[:8]}{mark}"
+    return f"{utc(entry.saved)} (replaced) · {NOT_RECORDED} · {entry.revision[:8]}{mark}"
 
 
 def history_labels(entries: list[HistoryEntry]) -> dict[str, str]:
