@@ -498,7 +498,9 @@ def test_the_first_version_outlives_many_saves_and_restores(client: TestClient) 
     first = client.get(url)
     etag = first.headers["etag"]
     for i in range(25):
-        r = client.put(url, content=edited(first.content, 0.5 + 0.01 * i), headers={"If-Match": etag})
+        r = client.put(
+            url, content=edited(first.content, 0.5 + 0.01 * i), headers={"If-Match": etag}
+        )
         assert r.status_code == 200, r.text
         etag = r.headers["etag"]
     history = client.get(f"{url}/history").json()

@@ -7,27 +7,33 @@ Exit codes of every command: 0 done, 1 an invalid kick (or work beyond
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import stat
 import sys
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from ..errors import KickFileError, Problem
-from ..files import FileAccessError, atomic_write
-from ..kickfile import Kick, cap_problems, load_kick
+from ..files import FileAccessError, atomic_write, read_regular
+from ..kickfile import FORMAT, MAX_FILE_BYTES, Kick, cap_problems, load_kick
 from ..platform import Robot, load_robot
 
 if TYPE_CHECKING:
     from ..sim.pool import Executor
 
+KICK_FORMAT_PREFIX = FORMAT.rsplit("/", 1)[0] + "/"
+"""How every kick format's name begins (:data:`designer.kickfile.FORMATS`)."""
+
 EXIT_INVALID = 1
 EXIT_USAGE = 2
 
 OUTPUT_HELP = (
-    "An existing OUT is replaced atomically and keeps its permissions; a read-only OUT is "
-    "refused unless --force; a symbolic link at OUT is refused (never written through); the "
-    "folder of OUT must exist (it is not created)."
+    "An existing OUT is replaced atomically and keeps its permissions; the input file is never "
+    "replaced; an existing kick file or a read-only OUT is refused unless --force; a symbolic "
+    "link at OUT is refused (never written through); the folder of OUT must exist (it is not "
+    "created)."
 )
 
 
@@ -148,11 +154,56 @@ def is_read_only(path: str | os.PathLike[str]) -> bool:
     return st.st_mode & 0o222 == 0 or not os.access(path, os.W_OK)
 
 
-def check_output(command: str, path: str, *, force: bool) -> int:
-    """0 if ``path`` may be written as :data:`OUTPUT_HELP` says, else 2 after printing why not
-    (checked before long work, so that its result is not lost)."""
-    if is_read_only(path) and not force:
-        return fail(command, f"{path} is read-only: not replaced (--force replaces it)")
+def is_kick_file(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is a regular file holding a kick file's JSON object (its ``format`` is a
+    kick format, or it names a ``robot`` and a ``type``), valid or not: someone's work, which
+    an output is not written over unasked. A FIFO, folder or unreadable file is not one (and
+    nothing blocks: :func:`designer.files.read_regular`)."""
+    try:
+        doc = json.loads(read_regular(path, limit=MAX_FILE_BYTES).data)
+    except (FileAccessError, ValueError, RecursionError):
+        return False
+    if not isinstance(doc, dict):
+        return False
+    fmt = doc.get("format")
+    return (isinstance(fmt, str) and fmt.startswith(KICK_FORMAT_PREFIX)) or {
+        "robot",
+        "type",
+    } <= doc.keys()
+
+
+def _is_same_file(a: str | os.PathLike[str], b: str | os.PathLike[str]) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        return os.path.abspath(a) == os.path.abspath(b)
+
+
+def output_refusal(path: str, *, force: bool, inputs: Sequence[str] = ()) -> str | None:
+    """Why ``path`` must not be replaced by a command's output, or None: it is one of the
+    command's ``inputs`` (never, even with ``force``: the output would destroy what it was made
+    from), or, unless ``force``, an existing kick file or a read-only file. Any other existing
+    file is replaced: outputs (CSV, video, plots, recordings) are made to be remade, as a
+    compiler's ``-o`` is, while a kick file is a designer's work."""
+    for source in inputs:
+        if _is_same_file(path, source):
+            return f"{path} is the input file {source}: not replaced (write to another file)"
+    if force:
+        return None
+    if is_kick_file(path):
+        return f"{path} is an existing kick file: not replaced (--force replaces it)"
+    if is_read_only(path):
+        return f"{path} is read-only: not replaced (--force replaces it)"
+    return None
+
+
+def check_output(command: str, path: str, *, force: bool, inputs: Sequence[str] = ()) -> int:
+    """0 if ``path`` may be written as :data:`OUTPUT_HELP` says (:func:`output_refusal`, with
+    the command's ``inputs``), else 2 after printing why not (checked before long work, so
+    that its result is not lost)."""
+    refusal = output_refusal(path, force=force, inputs=inputs)
+    if refusal is not None:
+        return fail(command, refusal)
     if os.path.islink(path):
         return fail(command, f"{path} is a symbolic link: refusing to write through it")
     folder = os.path.dirname(path) or "."
@@ -161,10 +212,14 @@ def check_output(command: str, path: str, *, force: bool) -> int:
     return 0
 
 
-def write_output(command: str, path: str, data: bytes, *, force: bool) -> int:
-    """Write ``data`` to ``path`` as :data:`OUTPUT_HELP` says; 0, or 2 after printing why not."""
-    if is_read_only(path) and not force:
-        return fail(command, f"{path} is read-only: not replaced (--force replaces it)")
+def write_output(
+    command: str, path: str, data: bytes, *, force: bool, inputs: Sequence[str] = ()
+) -> int:
+    """Write ``data`` to ``path`` as :data:`OUTPUT_HELP` says (:func:`output_refusal`, with the
+    command's ``inputs``); 0, or 2 after printing why not."""
+    refusal = output_refusal(path, force=force, inputs=inputs)
+    if refusal is not None:
+        return fail(command, refusal)
     try:
         atomic_write(path, data)
     except FileAccessError as exc:

@@ -44,7 +44,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="OUT",
         help=f"file to write ('-' for stdout). {OUTPUT_HELP}",
     )
-    p.add_argument("--force", action="store_true", help="replace a read-only OUT")
+    p.add_argument(
+        "--force", action="store_true", help="replace a read-only OUT or an existing kick file"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -80,4 +82,4 @@ def run(args: argparse.Namespace) -> int:
     if args.output == "-":
         sys.stdout.buffer.write(data)
         return 0
-    return write_output(NAME, args.output, data, force=args.force)
+    return write_output(NAME, args.output, data, force=args.force, inputs=[args.file])

@@ -16,7 +16,9 @@ HELP = "mirror a kick left/right (y, roll, yaw negated; left and right swapped)"
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("input", metavar="IN", help="kick file to mirror")
     p.add_argument("output", metavar="OUT", help=f"kick file to write. {OUTPUT_HELP}")
-    p.add_argument("--force", action="store_true", help="replace a read-only OUT")
+    p.add_argument(
+        "--force", action="store_true", help="replace a read-only OUT or an existing kick file"
+    )
     p.add_argument("--name", help="name of the mirrored kick (default: left/right swapped)")
 
 
@@ -33,4 +35,4 @@ def run(args: argparse.Namespace) -> int:
     text = dump_kick(mirror_kick(kick, args.name))
     parse_kick(text, args.output)  # the mirrored kick is a valid file (KickFileError: exit 1)
     data = text.encode("utf-8")
-    return write_output(NAME, args.output, data, force=args.force)
+    return write_output(NAME, args.output, data, force=args.force, inputs=[args.input])

@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
-    code = check_output(NAME, args.output, force=args.force)
+    code = check_output(NAME, args.output, force=args.force, inputs=[args.file])
     if code:
         return code
     placed = load_placed(NAME, args)

@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         if importlib.util.find_spec("matplotlib") is None:
             return fail(NAME, "--plot needs matplotlib: pip install -e '.[plot]'")
-        code = check_output(NAME, args.plot, force=args.force)
+        code = check_output(NAME, args.plot, force=args.force, inputs=[args.file])
         if code:
             return code
     loaded = load_checked(NAME, args.file, args.robots, force=args.force)
@@ -101,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
             robots_dir=args.robots,
         )
     if args.plot:
-        code = write_output(NAME, args.plot, plot_png(report), force=args.force)
+        code = write_output(NAME, args.plot, plot_png(report), force=args.force, inputs=[args.file])
         if code:
             return code
     doc = report.to_json()

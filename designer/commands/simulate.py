@@ -155,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
     if code:
         return code
     if args.record:
-        code = check_output(NAME, args.record, force=args.force)
+        code = check_output(NAME, args.record, force=args.force, inputs=[args.file])
         if code:
             return code
     placed = load_placed(NAME, args)
@@ -192,7 +192,9 @@ def run(args: argparse.Namespace) -> int:
             ),
         )
         if args.record and run_.recording is not None:
-            code = write_output(NAME, args.record, run_.recording.to_bytes(), force=args.force)
+            code = write_output(
+                NAME, args.record, run_.recording.to_bytes(), force=args.force, inputs=[args.file]
+            )
             if code:
                 return code
         if args.json:
@@ -234,7 +236,9 @@ def run(args: argparse.Namespace) -> int:
             plan=plan,
         )
         if rec.recording is not None:
-            code = write_output(NAME, args.record, rec.recording.to_bytes(), force=args.force)
+            code = write_output(
+                NAME, args.record, rec.recording.to_bytes(), force=args.force, inputs=[args.file]
+            )
             if code:
                 return code
     doc = summarize(results)

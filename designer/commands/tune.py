@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         if value <= 0:
             print(f"kick-designer tune: --span {unit} = {value}: must be > 0", file=sys.stderr)
             return 2
-    code = check_output(NAME, args.output, force=args.force)
+    code = check_output(NAME, args.output, force=args.force, inputs=[args.file])
     if code:
         return code
     loaded = load_or_report(NAME, args.file, args.robots, args.force)
@@ -104,7 +104,8 @@ def run(args: argparse.Namespace) -> int:
             executor=executor_of(args) if args.ray else None,
             score=args.score,
         )
-    code = write_output(NAME, args.output, dump_kick(result.kick).encode("utf-8"), force=args.force)
+    data = dump_kick(result.kick).encode("utf-8")
+    code = write_output(NAME, args.output, data, force=args.force, inputs=[args.file])
     if code:
         return code
     doc = {

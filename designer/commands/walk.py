@@ -106,7 +106,9 @@ def run(args: argparse.Namespace) -> int:
     if code:
         return code
     if args.record:
-        code = check_output(NAME, args.record, force=args.force)
+        code = check_output(
+            NAME, args.record, force=args.force, inputs=walk_preview.preview_input(args)
+        )
         if code:
             return code
     robot = load_robot(args.robot, args.robots)
@@ -146,7 +148,13 @@ def run(args: argparse.Namespace) -> int:
     if args.trials == 1 and not args.randomize:
         done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
         if args.record and done.recording is not None:
-            code = write_output(NAME, args.record, done.recording.to_bytes(), force=args.force)
+            code = write_output(
+                NAME,
+                args.record,
+                done.recording.to_bytes(),
+                force=args.force,
+                inputs=walk_preview.preview_input(args),
+            )
             if code:
                 return code
         print(json.dumps(done.result.to_json(), indent=2) if args.json else _summary(done.result))
@@ -167,7 +175,13 @@ def run(args: argparse.Namespace) -> int:
         pert = walk_trial_perturbation(robot, args.seed, 0, duration)
         rec = simulate_walk(robot, commands, replace(options, perturbation=pert, record=True))
         if rec.recording is not None:
-            code = write_output(NAME, args.record, rec.recording.to_bytes(), force=args.force)
+            code = write_output(
+                NAME,
+                args.record,
+                rec.recording.to_bytes(),
+                force=args.force,
+                inputs=walk_preview.preview_input(args),
+            )
             if code:
                 return code
     doc = trials.to_json()

@@ -54,6 +54,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
+def preview_input(args: argparse.Namespace) -> list[str]:
+    """The ``--preview-kick`` FILE as the command's input (none without it): an output never
+    replaces it."""
+    return [] if args.preview_kick is None else [args.preview_kick[1]]
+
+
 def parse(
     name: str, args: argparse.Namespace, total_s: float, robot_id: str
 ) -> tuple[float, Kick] | int | None:
@@ -82,7 +88,7 @@ def parse(
     if not (math.isfinite(at) and 0.0 <= at <= total_s):
         return fail(name, f"--preview-kick TIME {when}: must be a number from 0 to {total_s:g} s")
     if args.plot:
-        code = check_output(name, args.plot, force=args.force)
+        code = check_output(name, args.plot, force=args.force, inputs=[path])
         if code:
             return code
     loaded = load_checked(name, path, args.robots, force=False)
@@ -125,7 +131,9 @@ def report(
             f" {trace.switch_out_s - at:.2f} s"
         )
     if args.plot:
-        code = write_output(name, args.plot, figure6_png(trace), force=args.force)
+        code = write_output(
+            name, args.plot, figure6_png(trace), force=args.force, inputs=preview_input(args)
+        )
         if code:
             return line, code
     return line, 0
