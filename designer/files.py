@@ -11,6 +11,11 @@ permission bits; a new one gets the umask's default (``0o666 & ~umask``). Folder
 (the kick store's) are opened one component at a time with ``O_NOFOLLOW``
 (:func:`open_subfolder`), so no link inside the tree redirects a read or a write.
 
+A file named inside a folder by someone else's text (a model's ``<mesh file=...>``, a mesh set's
+file names) is judged with :func:`regular_file_inside` before anything opens it: a relative path
+that stays inside the folder once links are resolved, naming a regular file (``stat`` only, so a
+FIFO is refused without being opened).
+
 Errors are :class:`FileAccessError` (a :class:`~designer.errors.KickDesignerError`) naming the
 file as the caller displays it (``display``), never by an absolute path the caller did not give.
 """
@@ -24,6 +29,7 @@ import secrets
 import stat
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
 
 from .errors import KickDesignerError
 
@@ -150,6 +156,41 @@ def read_regular(
         raise FileAccessError(shown, _os_reason(exc, nofollow=not follow_symlinks)) from None
     finally:
         os.close(fd)
+
+
+def regular_file_inside(
+    folder: str | os.PathLike[str], relative: str, display: str | None = None
+) -> Path:
+    """The real path of the regular file ``relative`` (a relative path, ``/``-separated) below
+    ``folder``, links resolved; :class:`FileAccessError` naming ``display`` (default
+    ``relative``) if ``relative`` is empty or absolute, if it leads out of ``folder`` (by ``..``
+    or by a symbolic link anywhere on its way), or if what it names is missing or not a regular
+    file (a FIFO, device, socket or folder). Judged with ``stat`` only: nothing is opened, so
+    nothing blocks."""
+    shown = display if display is not None else relative
+    if not relative or "\x00" in relative:
+        raise FileAccessError(shown, "is not a file name")
+    if PurePosixPath(relative).is_absolute() or os.path.isabs(relative):
+        raise FileAccessError(
+            shown, "is an absolute path: only a path relative to its folder, inside it, is read"
+        )
+    root = os.path.realpath(folder)
+    real = os.path.realpath(os.path.join(root, relative))
+    if os.path.commonpath([root, real]) != root or real == root:
+        raise FileAccessError(
+            shown,
+            "leads out of its folder (by '..' or a symbolic link): only files inside it are read",
+        )
+    try:
+        st = os.stat(real)
+    except FileNotFoundError:
+        raise FileAccessError(shown, "no such file", missing=True) from None
+    except OSError as exc:
+        raise FileAccessError(shown, _os_reason(exc, nofollow=False)) from None
+    problem = kind_problem(st.st_mode)
+    if problem is not None:
+        raise FileAccessError(shown, problem)
+    return Path(real)
 
 
 def open_folder(path: str | os.PathLike[str], display: str | None = None) -> int:

@@ -5,9 +5,11 @@ licence) and, for each mesh file, the MJCF body it is drawn on and its pose in t
 (``pos`` m, ``quat`` w x y z; the mesh's vertices are in metres in its own frame). The mesh
 files themselves are not in this repository (data taken from other repositories is kept out of
 its commits): they are looked for in ``<root>/<robot id>/``, the roots being the folders named in
-``KICK_DESIGNER_MESHES`` (``os.pathsep``-separated), then every ``shared/meshes`` folder beside the
-robots folder or one of its parents (the project's shared data). A robot whose manifest is
-missing, or whose files are not all found, is drawn with its primitive geoms only.
+``KICK_DESIGNER_MESHES`` (``os.pathsep``-separated), then the project's shared data,
+:data:`SHARED_MESHES` (``shared/meshes`` beside the repository's folder), and no other folder. A
+mesh file counts only if it is a regular file inside its root once links are resolved
+(:func:`designer.files.regular_file_inside`: no link out of the root, no FIFO). A robot whose
+manifest is missing, or whose files are not all found, is drawn with its primitive geoms only.
 
 :func:`view_model` builds the model the editor draws: the robot's own ``model.xml`` plus one
 mesh geom per manifest entry in :data:`MESH_GROUP`, with no contact (``contype``/``conaffinity``
@@ -28,6 +30,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from designer.files import FileAccessError, regular_file_inside
 from designer.platform import Robot
 
 log = logging.getLogger(__name__)
@@ -112,28 +115,39 @@ def read_manifest(path: Path) -> tuple[MeshPart, ...]:
     return tuple(parts)
 
 
-def mesh_roots(robots_dir: Path) -> list[Path]:
-    """Folders searched for ``<robot id>/`` mesh folders, in order (see the module docstring)."""
+SHARED_MESHES = Path(__file__).resolve().parent.parent.parent / "shared" / "meshes"
+"""The project's shared mesh sets: ``<repository root>/../shared/meshes``."""
+
+
+def mesh_roots() -> list[Path]:
+    """Folders searched for ``<robot id>/`` mesh folders, in order: those in
+    ``KICK_DESIGNER_MESHES``, then :data:`SHARED_MESHES` if it is a folder."""
     roots = [Path(p) for p in os.environ.get(ENV_VAR, "").split(os.pathsep) if p]
-    here = robots_dir.resolve()
-    for parent in (here, *here.parents):
-        candidate = parent / "shared" / "meshes"
-        if candidate.is_dir():
-            roots.append(candidate)
+    if SHARED_MESHES.is_dir():
+        roots.append(SHARED_MESHES)
     return roots
+
+
+def _complete_in(root: Path, robot_id: str, parts: tuple[MeshPart, ...]) -> bool:
+    """Whether every part's file is a regular file in ``root/robot_id`` and inside ``root``."""
+    try:
+        for p in parts:
+            regular_file_inside(root, f"{robot_id}/{p.file}")
+    except FileAccessError:
+        return False
+    return True
 
 
 def find_mesh_set(robot: Robot, roots: tuple[Path, ...] | None = None) -> MeshSet | None:
     """The robot's mesh set: its manifest, with every file found in one of ``roots`` (by
-    default :func:`mesh_roots`); else None."""
+    default :func:`mesh_roots`) as a regular file inside that root; else None."""
     manifest = robot.folder / MANIFEST
     if not manifest.is_file():
         return None
     parts = read_manifest(manifest)
-    for root in roots if roots is not None else mesh_roots(robot.folder.parent):
-        folder = root / robot.id
-        if all((folder / p.file).is_file() for p in parts):
-            return MeshSet(robot.id, folder, parts)
+    for root in roots if roots is not None else mesh_roots():
+        if _complete_in(root, robot.id, parts):
+            return MeshSet(robot.id, root / robot.id, parts)
     return None
 
 
@@ -180,7 +194,7 @@ def model_to_draw(robot: Robot) -> tuple[mujoco.MjModel, bool]:
     """A model for one tab's view (its own copy: mjviser changes a model's visual settings in
     place) and whether it carries the robot's meshes. A manifest or mesh file that cannot be
     used leaves the primitives (and a warning in the log)."""
-    roots = tuple(mesh_roots(robot.folder.parent))
+    roots = tuple(mesh_roots())
     base = _cached_view_model(robot, roots)
     if base is None:
         return copy.copy(robot.mj_model), False
