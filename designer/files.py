@@ -171,16 +171,11 @@ def regular_file_inside(
     if not relative or "\x00" in relative:
         raise FileAccessError(shown, "is not a file name")
     if PurePosixPath(relative).is_absolute() or os.path.isabs(relative):
-        raise FileAccessError(
-            shown, "is an absolute path: only a path relative to its folder, inside it, is read"
-        )
+        raise FileAccessError(shown, "is an absolute path")
     root = os.path.realpath(folder)
     real = os.path.realpath(os.path.join(root, relative))
     if os.path.commonpath([root, real]) != root or real == root:
-        raise FileAccessError(
-            shown,
-            "leads out of its folder (by '..' or a symbolic link): only files inside it are read",
-        )
+        raise FileAccessError(shown, "leads out of its folder (by '..' or a symbolic link)")
     try:
         st = os.stat(real)
     except FileNotFoundError:

@@ -15,27 +15,32 @@ import tomllib
 from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 from types import MappingProxyType
 from typing import Annotated, Literal
 
 import mujoco
 import numpy as np
 import pinocchio as pin
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .cache import readonly
 from .errors import PlatformError, UnknownRobotError
-from .files import FileAccessError, kind_problem, read_regular
+from .files import FileAccessError, read_regular
 from .frames import FloatArray, IntArray
 from .joint_map import JointMap, JointMapSpec, resolve_joint_map
 from .kickfile import NAME_PATTERN, Pose
+from .mjcf_files import check_model_files
 
 REQUIRED_SITES = ("torso", "left_sole", "right_sole", "imu")
 NAME_RE = re.compile(NAME_PATTERN)
 DEFAULT_ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 
 _SPEC = ConfigDict(extra="forbid", frozen=True)
+MODEL_RULE = (
+    "must be a relative path to a file inside the platform folder ('model.xml', 'mjcf/robot.xml'):"
+    " no absolute path, no '..', no backslash"
+)
 
 
 class MotorSpec(BaseModel):
@@ -253,7 +258,11 @@ class PlatformSpec(BaseModel):
     id: str = Field(pattern=NAME_PATTERN)
     name: str
     size_class: Literal["kid", "teen", "adult", "spl"]
-    model: str = "model.xml"
+    model: str = Field(
+        default="model.xml",
+        description="the MJCF file, a relative path inside the platform folder (no absolute"
+        " path, no '..')",
+    )
     control_rate_hz: float = Field(gt=0, le=2000)
     com_margin_m: float = Field(ge=0)
     fall_height_m: float = Field(gt=0)
@@ -269,6 +278,20 @@ class PlatformSpec(BaseModel):
         description="the robot's own joint names, signs, zeros and servo units"
         " (designer/joint_map.py); absent: exports in model units only",
     )
+
+    @field_validator("model")
+    @classmethod
+    def _inside(cls, value: str) -> str:
+        parts = PurePosixPath(value).parts
+        if (
+            not value
+            or PurePosixPath(value).is_absolute()
+            or os.path.isabs(value)
+            or "\\" in value
+            or ".." in parts
+        ):
+            raise SpecValueError(MODEL_RULE)
+        return value
 
 
 _SERIALS = itertools.count(1)  # Robot.serial: never reused, unlike id()
@@ -335,6 +358,13 @@ class Robot:
     def model_path(self) -> Path:
         return self.folder / self.spec.model
 
+    def model_spec(self) -> mujoco.MjSpec:
+        """A fresh :class:`mujoco.MjSpec` of the platform's model, its files checked first
+        (:func:`designer.mjcf_files.check_model_files`: a file swapped for a FIFO or a link out
+        of the folder since the robot was loaded is refused, :class:`PlatformError`)."""
+        check_model_files(self.folder, self.spec.model, self.folder.name)
+        return mujoco.MjSpec.from_file(str(self.model_path))
+
     @property
     def control_rate(self) -> float:
         return self.spec.control_rate_hz
@@ -363,6 +393,9 @@ def _format_validation(error: ValidationError, where: str) -> str:
     for item in error.errors(include_url=False):
         loc = ".".join(str(k) for k in item["loc"])
         got = item.get("input")
+        if loc == "model" and isinstance(got, str):
+            lines.append(f"{where}: model: {got[:200]!r} breaks the rule: {MODEL_RULE}")
+            continue
         if loc.startswith("joint_map.") and isinstance(got, str | int | float | bool):
             # the joint map's rules name the value that broke them
             lines.append(f"{where}: {loc}: {str(got)[:80]!r} breaks the rule: {item['msg']}")
@@ -411,13 +444,7 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
     spec = _read_spec(folder)
     model_path = folder / spec.model
     shown_model = _shown(folder, spec.model)
-    try:
-        st = model_path.stat()
-    except OSError as exc:
-        raise PlatformError(f"{shown_model}: {exc.strerror or exc}") from None
-    problem = kind_problem(st.st_mode)
-    if problem is not None:  # a FIFO would block the model loader
-        raise PlatformError(f"{shown_model}: {problem}")
+    check_model_files(folder, spec.model, folder.name)  # a FIFO would block the loaders
     try:
         mj_model = mujoco.MjModel.from_xml_path(str(model_path))
         pin_model = pin.buildModelFromMJCF(str(model_path))

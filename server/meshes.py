@@ -30,6 +30,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from designer.errors import PlatformError
 from designer.files import FileAccessError, regular_file_inside
 from designer.platform import Robot
 
@@ -154,7 +155,7 @@ def find_mesh_set(robot: Robot, roots: tuple[Path, ...] | None = None) -> MeshSe
 def view_model(robot: Robot, meshes: MeshSet) -> mujoco.MjModel:
     """The robot's model with the mesh geoms added (group :data:`MESH_GROUP`, no contact, no
     mass); a fresh model each call (mjviser changes a model's visual settings in place)."""
-    spec = mujoco.MjSpec.from_file(str(robot.model_path))
+    spec = robot.model_spec()
     for i, part in enumerate(meshes.parts):
         body = spec.body(part.body)
         if body is None:
@@ -185,7 +186,8 @@ def _cached_view_model(robot: Robot, roots: tuple[Path, ...]) -> mujoco.MjModel 
     try:
         meshes = find_mesh_set(robot, roots)
         return None if meshes is None else view_model(robot, meshes)
-    except (MeshManifestError, ValueError, OSError) as exc:  # MuJoCo: ValueError on a bad STL
+    # MuJoCo raises ValueError on a bad STL
+    except (MeshManifestError, PlatformError, ValueError, OSError) as exc:
         log.warning("%s: drawn without meshes: %s", robot.id, exc)
         return None
 

@@ -131,7 +131,7 @@ def field_spec(diameter_m: float, mass_kg: float) -> mujoco.MjSpec:
 
 def build_spec(robot: Robot) -> mujoco.MjSpec:
     """The scene's :class:`mujoco.MjSpec`: platform model + turf + ball (not yet placed)."""
-    spec = mujoco.MjSpec.from_file(str(robot.model_path))
+    spec = robot.model_spec()
     add_field(spec, robot.spec.ball.diameter_m, robot.spec.ball.mass_kg)
     return spec
 
