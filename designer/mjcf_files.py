@@ -31,6 +31,8 @@ MAX_MODEL_BYTES = 16 * 1024 * 1024
 """Size limit of each MJCF file (the model and what it includes), bytes."""
 MAX_INCLUDE_DEPTH = 16
 """How deeply includes (and ``<model>`` assets) may nest."""
+MAX_MODEL_FILES = 256
+"""How many MJCF files one model may read in all (each file is read once, as MuJoCo allows)."""
 MESH_TAGS = frozenset({"mesh", "hfield", "skin", "flexcomp"})
 """Elements whose files lie under the compiler's ``meshdir``."""
 SOURCE_TAGS = frozenset({"include", "model"})
@@ -66,6 +68,7 @@ class _Walk:
     def __init__(self, folder: Path, display_prefix: str) -> None:
         self.folder = folder
         self.prefix = display_prefix
+        self.read: set[str] = set()  # XML files read (relative paths), each once
 
     def shown(self, relative: str) -> str:
         return f"{self.prefix}/{posixpath.normpath(relative)}" if self.prefix else relative
@@ -96,6 +99,11 @@ class _Walk:
 
     def read_tree(self, relative: str, where: str, what: str) -> ET.Element:
         shown = self.shown(relative)
+        if relative in self.read:  # as MuJoCo: "already included"
+            raise PlatformError(f"{where}: {what}: {shown} is read twice (each file once)")
+        if len(self.read) >= MAX_MODEL_FILES:
+            raise PlatformError(f"{where}: {what}: more than {MAX_MODEL_FILES} MJCF files")
+        self.read.add(relative)
         try:
             data = read_regular(
                 regular_file_inside(self.folder, relative, shown),
@@ -119,7 +127,7 @@ class _Walk:
         main_dir = posixpath.dirname(relative)
         root = self.read_tree(relative, where, what)
         elements: list[tuple[ET.Element, str, str]] = []  # element, file naming it, its folder
-        self.expand(root, relative, main_dir, elements, depth, set())
+        self.expand(root, relative, main_dir, elements, depth)
         dirs = _Dirs()
         for el, source, _ in elements:
             if el.tag == "compiler":
@@ -169,7 +177,6 @@ class _Walk:
         main_dir: str,
         out: list[tuple[ET.Element, str, str]],
         depth: int,
-        seen: set[str],
     ) -> None:
         """Every element of the tree at ``el`` in document order, includes replaced by what
         they include, each with the file (relative path) it is written in and that file's
@@ -185,10 +192,10 @@ class _Walk:
             found = self.candidates([main_dir, source_dir], "", value, what, where)
             if not found:
                 raise _rule(where, what, "names no file")
-            if depth >= MAX_INCLUDE_DEPTH or found[0] in seen:
-                raise PlatformError(f"{where}: {what}: includes nest too deeply or repeat")
+            if depth >= MAX_INCLUDE_DEPTH:
+                raise PlatformError(f"{where}: {what}: includes nest too deeply")
             tree = self.read_tree(found[0], where, what)
-            self.expand(tree, found[0], main_dir, out, depth + 1, seen | {found[0]})
+            self.expand(tree, found[0], main_dir, out, depth + 1)
 
 
 def check_model_files(folder: Path, model: str, display_prefix: str = "") -> Path:

@@ -228,6 +228,14 @@ def test_a_file_outside_the_folder_is_refused(robots: Path, xml: str, reason: st
     assert "must be a regular file inside the platform folder" in text
 
 
+def test_an_include_cycle_is_refused(robots: Path) -> None:
+    folder = _plant(robots, '<include file="loop.xml"/>')
+    (folder / "loop.xml").write_text('<mujoco><include file="loop.xml"/></mujoco>')
+    assert "darwin_op/loop.xml: <include file='loop.xml'>: darwin_op/loop.xml is read twice" in (
+        _refused(robots)
+    )
+
+
 @pytest.mark.parametrize("model", ["/etc/hostname", "../../etc/hostname", "../op3/model.xml"])
 def test_a_model_path_outside_the_folder_is_refused(robots: Path, model: str) -> None:
     toml = robots / "darwin_op" / "platform.toml"
