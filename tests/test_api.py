@@ -5,7 +5,9 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import shutil
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -512,3 +514,31 @@ def test_the_first_version_outlives_many_saves_and_restores(client: TestClient) 
     restored = client.put(url, content=kept.content, headers={"If-Match": etag})
     assert restored.status_code == 200, restored.text
     assert client.get(url).content == first.content
+
+
+def test_a_robot_whose_model_names_a_fifo_is_listed_broken_and_blocks_nothing(
+    kicks_dir: Path, tmp_path: Path
+) -> None:
+    robots = tmp_path / "robots"
+    for rid in ("darwin_op", "op3"):
+        shutil.copytree(ROOT / "robots" / rid, robots / rid)
+    model = robots / "darwin_op" / "model.xml"
+    model.write_text(model.read_text().replace("</mujoco>", '<include file="x.xml"/></mujoco>'))
+    os.mkfifo(robots / "darwin_op" / "x.xml")
+    app = create_app(kicks_dir, robots_dir=robots, editor_url="http://127.0.0.1:9999/")
+    answers: list[httpx.Response] = []
+
+    def ask() -> None:
+        with TestClient(app, base_url=BASE, headers=JSON) as c:
+            answers.append(c.get("/api/robots"))
+            answers.append(c.get("/api/robots/darwin_op"))
+            answers.append(c.get("/api/robots/op3"))  # a later load still answers
+
+    worker = threading.Thread(target=ask, daemon=True)
+    worker.start()
+    worker.join(timeout=120)  # hang guard, not a timing assertion
+    assert len(answers) == 3, "the server blocked"
+    listed = {r["id"]: r for r in answers[0].json()}
+    assert "is a FIFO" in listed["darwin_op"]["error"] and "error" not in listed["op3"]
+    assert 400 <= answers[1].status_code < 500 and "is a FIFO" in answers[1].text
+    assert answers[2].status_code == 200
