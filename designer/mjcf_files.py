@@ -5,15 +5,15 @@ cube texture's ``fileright`` ... ``fileback``: every attribute whose name begins
 ``mesh``, ``hfield``, ``texture``, ``skin``, ``flexcomp`` or a ``<model>`` asset, under the
 ``<compiler>``'s ``meshdir``, ``texturedir`` and ``assetdir``. The model loaders open them as
 named, so a FIFO blocks them for good and an absolute path or a ``..`` reads any file the user
-can read. :func:`check_model_files` walks the model as MuJoCo does (includes expanded, the last
-``<compiler>`` setting in document order winning) and requires every file it would open to be a
-regular file inside the platform folder once links are resolved
-(:func:`designer.files.regular_file_inside`: ``stat`` only, so nothing blocks), each XML file
-within :data:`MAX_MODEL_BYTES`.
+can read. :func:`check_model_files` walks the model as MuJoCo does (includes expanded) and
+requires every file it could open to be a regular file inside the platform folder once links are
+resolved (:func:`designer.files.regular_file_inside`: ``stat`` only, so nothing blocks), each
+XML file within :data:`MAX_MODEL_BYTES`.
 
 Where MuJoCo may look in more than one place (an include or asset named in an included file is
-looked for beside the main model, then beside the including file), every place that exists must
-pass. Files are judged just before loading; one swapped for a FIFO in between is not caught.
+looked for beside the main model, then beside the including file; an asset under any folder a
+``<compiler>`` names, or without one), every place where something exists must pass. Files are
+judged just before loading: one swapped for a FIFO in between is not caught.
 """
 
 from __future__ import annotations
@@ -21,7 +21,6 @@ from __future__ import annotations
 import os
 import posixpath
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from pathlib import Path
 
 from .errors import PlatformError
@@ -37,15 +36,6 @@ MESH_TAGS = frozenset({"mesh", "hfield", "skin", "flexcomp"})
 """Elements whose files lie under the compiler's ``meshdir``."""
 SOURCE_TAGS = frozenset({"include", "model"})
 """Elements naming another MJCF file (relative to the model's folder, no compiler folder)."""
-
-
-@dataclass(frozen=True)
-class _Dirs:
-    """The compiler's asset folders of one model (as written; ``""`` when unset)."""
-
-    meshdir: str = ""
-    texturedir: str = ""
-    strippath: bool = False
 
 
 def _rule(shown: str, what: str, reason: str) -> PlatformError:
@@ -128,47 +118,55 @@ class _Walk:
         root = self.read_tree(relative, where, what)
         elements: list[tuple[ET.Element, str, str]] = []  # element, file naming it, its folder
         self.expand(root, relative, main_dir, elements, depth)
-        dirs = _Dirs()
-        for el, source, _ in elements:
-            if el.tag == "compiler":
-                shown = self.shown(source)
-                assetdir = el.get("assetdir")
-                if assetdir is not None:
-                    assetdir = _relative_dir(assetdir, "assetdir", shown)
-                    dirs = _Dirs(assetdir, assetdir, dirs.strippath)
-                for attr in ("meshdir", "texturedir"):
-                    value = el.get(attr)
-                    if value is not None:
-                        d = {"meshdir": dirs.meshdir, "texturedir": dirs.texturedir}
-                        d[attr] = _relative_dir(value, attr, shown)
-                        dirs = _Dirs(d["meshdir"], d["texturedir"], dirs.strippath)
-                if el.get("strippath") is not None:
-                    dirs = _Dirs(dirs.meshdir, dirs.texturedir, el.get("strippath") == "true")
+        mesh_dirs, texture_dirs, strip = self.compiler(elements)
         for el, source, source_dir in elements:
             for attr, value in el.attrib.items():
                 if not attr.startswith("file"):
                     continue
                 what = f"<{el.tag} {attr}={value!r:.120}>"
                 where_el = self.shown(source)
-                if el.tag in SOURCE_TAGS:
-                    subdirs = [""]
-                elif el.tag == "texture":
-                    subdirs = [dirs.texturedir]
-                elif el.tag in MESH_TAGS:
-                    subdirs = [dirs.meshdir]
-                else:
-                    subdirs = list(dict.fromkeys([dirs.meshdir, dirs.texturedir, ""]))
                 if posixpath.isabs(value) or os.path.isabs(value):
                     raise _rule(where_el, what, "is an absolute path")
-                stripped = dirs.strippath and el.tag not in SOURCE_TAGS
-                name = posixpath.basename(value) if stripped else value
+                if el.tag in SOURCE_TAGS:
+                    subdirs, names = [""], [value]
+                else:
+                    subdirs = {
+                        "texture": texture_dirs,
+                        **dict.fromkeys(MESH_TAGS, mesh_dirs),
+                    }.get(el.tag, [*mesh_dirs, *texture_dirs])
+                    names = [value, posixpath.basename(value)] if strip else [value]
                 found: list[str] = []
-                for sub in subdirs:
-                    found += self.candidates([main_dir, source_dir], sub, name, what, where_el)
+                for sub in dict.fromkeys(subdirs):
+                    for name in dict.fromkeys(names):
+                        found += self.candidates([main_dir, source_dir], sub, name, what, where_el)
                 if el.tag == "model" and found:
                     if depth >= MAX_INCLUDE_DEPTH:
                         raise PlatformError(f"{where_el}: {what}: models nest too deeply")
                     self.model(found[0], where_el, what, depth + 1)
+
+    def compiler(
+        self, elements: list[tuple[ET.Element, str, str]]
+    ) -> tuple[list[str], list[str], bool]:
+        """The folders MuJoCo may take mesh and texture files from (every ``meshdir`` or
+        ``assetdir``, resp. ``texturedir`` or ``assetdir``, any ``<compiler>`` sets, and the
+        model's own folder: checking all of them spares following which setting wins), and
+        whether any ``<compiler strippath="true">`` may drop the files' folders."""
+        mesh_dirs, texture_dirs, strip = [""], [""], False
+        for el, source, _ in elements:
+            if el.tag != "compiler":
+                continue
+            for attr, into in (
+                ("meshdir", [mesh_dirs]),
+                ("texturedir", [texture_dirs]),
+                ("assetdir", [mesh_dirs, texture_dirs]),
+            ):
+                value = el.get(attr)
+                if value is not None:
+                    checked = _relative_dir(value, attr, self.shown(source))
+                    for dirs in into:
+                        dirs.append(checked)
+            strip = strip or el.get("strippath") == "true"
+        return mesh_dirs, texture_dirs, strip
 
     def expand(
         self,
