@@ -228,6 +228,24 @@ def test_a_file_outside_the_folder_is_refused(robots: Path, xml: str, reason: st
     assert "must be a regular file inside the platform folder" in text
 
 
+@pytest.mark.parametrize(
+    ("xml", "fifo"),
+    [
+        ('<compiler assetdir="a"/><asset><texture name="t" type="2d" file="t.png"/></asset>',
+         "a/t.png"),
+        ('<compiler texturedir="tx"/><asset><texture name="t" type="2d" file="t.png"/></asset>',
+         "tx/t.png"),
+        ('<compiler meshdir="m" strippath="true"/><asset><mesh name="m" file="deep/x.stl"/>'
+         "</asset>", "m/x.stl"),
+    ],
+)  # fmt: skip
+def test_compiler_folders_are_followed(robots: Path, xml: str, fifo: str) -> None:
+    folder = _plant(robots, xml)
+    (folder / fifo).parent.mkdir(parents=True, exist_ok=True)
+    os.mkfifo(folder / fifo)
+    assert f"(darwin_op/{fifo}) is a FIFO" in _refused(robots)
+
+
 def test_an_include_cycle_is_refused(robots: Path) -> None:
     folder = _plant(robots, '<include file="loop.xml"/>')
     (folder / "loop.xml").write_text('<mujoco><include file="loop.xml"/></mujoco>')
