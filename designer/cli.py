@@ -38,6 +38,7 @@ COMMANDS = (
     "walk",
     "play",
     "compare",
+    "meshes",
 )
 
 

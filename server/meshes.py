@@ -2,7 +2,9 @@
 
 A platform folder may hold ``meshes.toml``: the source of a mesh set (repository, commit,
 licence) and, for each mesh file, the MJCF body it is drawn on and its pose in that body's frame
-(``pos`` m, ``quat`` w x y z; the mesh's vertices are in metres in its own frame). The mesh
+(``pos`` m, ``quat`` w x y z; the mesh's vertices are in metres in its own frame), and
+(``primitives``) the bodies the set has no mesh for, drawn among the meshes by their own
+primitive geoms. The mesh
 files themselves are not in this repository (data taken from other repositories is kept out of
 its commits): they are looked for in ``<root>/<robot id>/``, the roots being the folders named in
 ``KICK_DESIGNER_MESHES`` (``os.pathsep``-separated), then the project's shared data,
@@ -116,6 +118,22 @@ def read_manifest(path: Path) -> tuple[MeshPart, ...]:
     return tuple(parts)
 
 
+def read_primitive_bodies(path: Path) -> tuple[str, ...]:
+    """A manifest's ``primitives``: names of the MJCF bodies its set has no mesh for (e.g. a
+    forearm the vendor drew as boxes), drawn with the meshes by copies of their primitive geoms;
+    ``()`` when absent. :class:`MeshManifestError` when it is not a list of names."""
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise MeshManifestError(f"{path.name}: not TOML: {exc}") from None
+    value = data.get("primitives", [])
+    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+        raise MeshManifestError(
+            f"{path.name}: 'primitives' must be a list of MJCF body names, got {value!r}"
+        )
+    return tuple(value)
+
+
 SHARED_MESHES = Path(__file__).resolve().parent.parent.parent / "shared" / "meshes"
 """The project's shared mesh sets: ``<repository root>/../shared/meshes``."""
 
@@ -154,7 +172,8 @@ def find_mesh_set(robot: Robot, roots: tuple[Path, ...] | None = None) -> MeshSe
 
 def view_model(robot: Robot, meshes: MeshSet) -> mujoco.MjModel:
     """The robot's model with the mesh geoms added (group :data:`MESH_GROUP`, no contact, no
-    mass); a fresh model each call (mjviser changes a model's visual settings in place)."""
+    mass), and copies of the ``primitives`` bodies' geoms in that group; a fresh model each call
+    (mjviser changes a model's visual settings in place)."""
     spec = robot.model_spec()
     for i, part in enumerate(meshes.parts):
         body = spec.body(part.body)
@@ -178,6 +197,28 @@ def view_model(robot: Robot, meshes: MeshSet) -> mujoco.MjModel:
         geom.conaffinity = 0
         geom.mass = 0.0
         geom.density = 0.0
+    default_rgba = meshes.parts[0].rgba if meshes.parts else DEFAULT_RGBA
+    for name in read_primitive_bodies(robot.folder / MANIFEST):
+        body = spec.body(name)
+        if body is None:
+            raise MeshManifestError(
+                f"{MANIFEST} primitives: body {name!r} is not in {robot.spec.model}"
+            )
+        for k, shape in enumerate([g for g in body.geoms if g.group == PRIMITIVE_GROUP]):
+            copy_ = body.add_geom(
+                name=f"visual_{name}_{k}",
+                type=shape.type,
+                size=shape.size,
+                pos=shape.pos,
+                quat=shape.quat,
+                fromto=shape.fromto,
+            )
+            copy_.rgba = default_rgba
+            copy_.group = MESH_GROUP
+            copy_.contype = 0
+            copy_.conaffinity = 0
+            copy_.mass = 0.0
+            copy_.density = 0.0
     return spec.compile()
 
 
