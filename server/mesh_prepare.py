@@ -68,11 +68,12 @@ class PreparePlan:
 
 @dataclass(frozen=True)
 class PreparedMesh:
-    """One mesh written: its faces before and after decimation, and its extent (m)."""
+    """One mesh written: its faces before and after decimation, the budget, its extent (m)."""
 
     file: str
     source_faces: int
     faces: int
+    budget: int
     extent_m: float
 
 
@@ -144,11 +145,12 @@ def find_source(source_dir: Path, name: str) -> Path:
 
 
 def convert(source: Path, scale: float, units: str, faces: int) -> tuple[trimesh.Trimesh, int]:
-    """The mesh in ``source`` in metres, decimated to at most ``faces`` triangles, and its
-    number of faces before; :class:`MeshPrepareError` for a file that is not a mesh or whose
-    size says its units are not ``units``."""
+    """The mesh in ``source`` in metres, decimated towards ``faces`` triangles, and its number
+    of faces before; :class:`MeshPrepareError` for a file that is not a mesh or whose size says
+    its units are not ``units``. The decimation stops above the budget on a mesh of many small
+    open parts (ROBOTIS' DARwIn-OP body.STL keeps about 4200): the caller reports it."""
     try:
-        mesh = trimesh.load(source, force="mesh")
+        mesh = trimesh.load(source, force="mesh", process=True)  # vertices merged
     except (ValueError, NotImplementedError, OSError, KeyError, IndexError) as exc:
         raise MeshPrepareError(f"{source}: not a mesh file trimesh can read ({exc})") from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
@@ -161,8 +163,12 @@ def convert(source: Path, scale: float, units: str, faces: int) -> tuple[trimesh
             f"{source}: {extent:.4g} m across in metres from source_units = {units!r}; a robot "
             f"link is {low} to {high} m: the file's units are not {units!r}"
         )
+    # degenerate and repeated faces dropped: what lets the decimation reach its budget on CAD
+    # exports (trimesh's validate, without its normal repair)
+    mesh.update_faces(mesh.nondegenerate_faces())
+    mesh.update_faces(mesh.unique_faces())
+    mesh.remove_unreferenced_vertices()
     before = len(mesh.faces)
-    mesh.merge_vertices()
     if len(mesh.faces) > faces:
         mesh = mesh.simplify_quadric_decimation(face_count=faces)
     return mesh, before
@@ -188,7 +194,7 @@ def prepare(robot: Robot, source_dir: Path, out_root: Path) -> tuple[Path, list[
             mesh, before = convert(sources[f.file], plan.scale, plan.units, plan.faces)
             mesh.export(work / f.file, file_type="stl")
             extent = float(np.max(mesh.extents))
-            written.append(PreparedMesh(f.file, before, len(mesh.faces), extent))
+            written.append(PreparedMesh(f.file, before, len(mesh.faces), plan.faces, extent))
         for name, path in licences.items():
             shutil.copyfile(path, work / Path(name).name)
         _replace_folder(work, target)

@@ -28,6 +28,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "their licence files as the set the editor draws.",
         allow_abbrev=False,
     )
+    prep.add_argument(
+        "--robots",
+        metavar="DIR",
+        default=argparse.SUPPRESS,  # `meshes --robots DIR prepare` as well: not overwritten
+        help="folder of robot platforms (default: the shipped robots/, or $KICK_DESIGNER_ROBOTS)",
+    )
     prep.add_argument("--robot", required=True, help="robot id (a folder of --robots)")
     prep.add_argument("source_dir", metavar="SOURCE_DIR", help="folder of the source files")
     prep.add_argument(
@@ -61,6 +67,10 @@ def run(args: argparse.Namespace) -> int:
     except (MeshPrepareError, MeshManifestError) as exc:
         return fail(NAME, f"prepare: {exc}")
     for m in written:
-        print(f"{m.file}: {m.source_faces} -> {m.faces} faces, {m.extent_m * 1000:.1f} mm across")
+        over = "" if m.faces <= m.budget else f" (the decimation stops above {m.budget})"
+        print(
+            f"{m.file}: {m.source_faces} -> {m.faces} faces{over}, "
+            f"{m.extent_m * 1000:.1f} mm across"
+        )
     print(f"wrote {len(written)} meshes to {folder}")
     return 0
