@@ -1,8 +1,9 @@
-"""Chromium: the OP3 drawn with its meshes, the *Collision shapes* toggle showing its primitives.
+"""Chromium: the OP3 and the DARwIn-OP drawn with their meshes, the *Collision shapes* toggle
+showing their primitives.
 
-Uses the real mesh set when one is found (``KICK_DESIGNER_MESHES`` or ``shared/meshes``), else a
-small set of cubes made here (the files are not shipped): the drawing and the toggle are the
-same code either way."""
+Uses the real mesh sets when found (``KICK_DESIGNER_MESHES`` or ``shared/meshes``), else small
+sets of cubes made here (the files are not shipped): the drawing and the toggle are the same code
+either way."""
 
 from __future__ import annotations
 
@@ -15,12 +16,19 @@ import pytest
 
 from designer.platform import load_robot
 from server.editor.player import COLLISION_LABEL
-from server.meshes import ENV_VAR, MESH_GROUP, PRIMITIVE_GROUP, find_mesh_set
+from server.meshes import (
+    ENV_VAR,
+    MANIFEST,
+    MESH_GROUP,
+    PRIMITIVE_GROUP,
+    find_mesh_set,
+    read_primitive_bodies,
+)
 
 from .conftest import KICKS, wait_for
 from .test_browser import PAGE_WAIT_MS, browser, open_path, page  # noqa: F401  (fixtures)
 from .test_browser import pytestmark as pytestmark
-from .test_meshes import write_small_set
+from .test_meshes import WITH_MESHES, write_small_set
 
 
 @pytest.fixture(scope="module")
@@ -30,9 +38,11 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     root = tmp_path_factory.mktemp("browser_meshes")
     shutil.copytree(KICKS, root / "kicks")
     old = os.environ.get(ENV_VAR)
-    if find_mesh_set(load_robot("op3")) is None:
-        write_small_set("op3", root / "meshes")
-        os.environ[ENV_VAR] = str(root / "meshes")
+    missing = [r for r in WITH_MESHES if find_mesh_set(load_robot(r)) is None]
+    for robot_id in missing:
+        write_small_set(robot_id, root / "meshes")
+    if missing:
+        os.environ[ENV_VAR] = os.pathsep.join([str(root / "meshes"), *([old] if old else [])])
     d = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=root / "kicks", full_lighting=False)
     yield d
     d.stop()
@@ -40,6 +50,16 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
         os.environ.pop(ENV_VAR, None)
     else:
         os.environ[ENV_VAR] = old
+
+
+def drawn_bodies(view: Any) -> set[str]:
+    """Names of the bodies the mesh group's nodes are drawn on."""
+    return {
+        view.model.body(b).name
+        for mg in view.mj._mesh_groups
+        if mg.group_id == MESH_GROUP
+        for b in mg.body_ids
+    }
 
 
 def shown_groups(view: Any) -> dict[int, bool]:
@@ -75,8 +95,7 @@ def test_op3_meshes_and_the_collision_toggle(designer: Any, page: Any) -> None: 
     meshes = find_mesh_set(tab.session.robot)
     assert meshes is not None
     mesh_nodes = [mg for mg in view.mj._mesh_groups if mg.group_id == MESH_GROUP]
-    drawn = {view.model.body(b).name for mg in mesh_nodes for b in mg.body_ids}
-    assert drawn == {p.body for p in meshes.parts}
+    assert drawn_bodies(view) == {p.body for p in meshes.parts}
     assert shown_groups(view) == {MESH_GROUP: True, PRIMITIVE_GROUP: False}
     box = page.get_by_label(COLLISION_LABEL, exact=True)
     assert box.is_enabled() and not box.is_checked()
@@ -97,10 +116,24 @@ def test_op3_meshes_and_the_collision_toggle(designer: Any, page: Any) -> None: 
     wait_for(lambda: shown_groups(view) == {MESH_GROUP: True, PRIMITIVE_GROUP: False}, "meshes")
     with tab.lock:
         assert posed_on_bodies(view, MESH_GROUP)
-    # a robot without meshes: its primitives, the toggle on and greyed out
+    # the DARwIn-OP: its meshes, and its lower arms (no mesh in its set) by their own shapes
     with tab.lock:
         tab.files.open_kick("darwin_op", "front_right")
     page.get_by_text("darwin_op / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    wait_for(lambda: tab.view.has_meshes, "darwin_op's meshes")
+    view = tab.view
+    meshes = find_mesh_set(tab.session.robot)
+    assert meshes is not None
+    kept = set(read_primitive_bodies(tab.session.robot.folder / MANIFEST))
+    assert kept and drawn_bodies(view) == {p.body for p in meshes.parts} | kept
+    assert shown_groups(view) == {MESH_GROUP: True, PRIMITIVE_GROUP: False}
+    assert posed_on_bodies(view, MESH_GROUP)
+    wait_for(lambda: box.is_enabled() and not box.is_checked(), "the toggle enabled")
+    # a robot without meshes (NAO: none may be shared): its primitives, the toggle greyed out
+    with tab.lock:
+        tab.files.open_kick("nao", "front_right")
+    page.get_by_text("nao / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    view = tab.view
     assert not view.has_meshes
     assert shown_groups(view)[PRIMITIVE_GROUP]
     wait_for(lambda: box.is_disabled() and box.is_checked(), "the toggle greyed out")
