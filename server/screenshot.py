@@ -24,8 +24,9 @@ SETTLE_S = LIGHTING_SETTLE_S
 lighting, whose environment map software WebGL takes about 10 s to prepare."""
 
 
-def take(out: Path, robot: str, kick: str, element: int) -> None:
-    """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out``."""
+def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) -> None:
+    """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out`` (its
+    gizmos hidden unless ``gizmos``)."""
     from playwright.sync_api import sync_playwright
 
     from .app import DEFAULT_KICKS, start
@@ -54,6 +55,8 @@ def take(out: Path, robot: str, kick: str, element: int) -> None:
                     tab = next(iter(ctx.tabs.values()))
                     with tab.lock:
                         tab.select(min(element, len(tab.session.kick.elements) - 1))
+                        if not gizmos:
+                            tab.view.hide_gizmos()
                     # viser's "software WebGL" notice is about this headless browser, not the
                     # editor: close it
                     notices = page.locator(".mantine-Notification-closeButton")
@@ -86,11 +89,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("out", nargs="?", type=Path, default=DEFAULT_OUT, help="PNG to write")
     parser.add_argument("--kick", default="darwin_op/front_right", help="ROBOT/NAME to open")
     parser.add_argument("--element", type=int, default=2, help="element to select (from 0)")
+    parser.add_argument(
+        "--no-gizmos", dest="gizmos", action="store_false", help="hide the element's gizmos"
+    )
     args = parser.parse_args(argv)
     robot, _, name = args.kick.partition("/")
     if not name:
         parser.error(f"--kick {args.kick!r}: give ROBOT/NAME, e.g. darwin_op/front_right")
-    take(args.out, robot, name, args.element)
+    take(args.out, robot, name, args.element, args.gizmos)
     print(args.out)
 
 
