@@ -43,6 +43,12 @@ pos = [0, 0, -0.02]
 """
 
 
+def load(path: Path) -> trimesh.Trimesh:
+    mesh = trimesh.load(path, force="mesh")
+    assert isinstance(mesh, trimesh.Trimesh)
+    return mesh
+
+
 def ball_mm() -> trimesh.Trimesh:
     return trimesh.creation.icosphere(subdivisions=4, radius=30.0)  # 5120 faces, mm
 
@@ -82,8 +88,7 @@ def test_prepare_scales_decimates_and_copies_the_licence(
     assert folder == out / "darwin_op"
     assert sorted(p.name for p in folder.iterdir()) == [LICENCE, "ball.stl", "box.stl"]
     assert (folder / LICENCE).read_bytes() == (sources / LICENCE).read_bytes()
-    ball = trimesh.load(folder / "ball.stl", force="mesh")
-    box = trimesh.load(folder / "box.stl", force="mesh")
+    ball, box = load(folder / "ball.stl"), load(folder / "box.stl")
     # metres, the shape kept: bounds within 0.6 mm (1 % of 60 mm) of the source's / 1000
     np.testing.assert_allclose(ball.bounds, ball_mm().bounds / 1000, atol=0.0006)
     np.testing.assert_allclose(box.bounds, box_mm().bounds / 1000, atol=1e-9)
@@ -114,7 +119,7 @@ def test_the_command_writes_to_the_first_lookup_root(
     assert main(args) == 0
     assert (first / "darwin_op" / "ball.stl").is_file() and not second.exists()
     out = capsys.readouterr().out
-    assert f"ball.stl: 5120 -> " in out and f"wrote 2 meshes to {first / 'darwin_op'}" in out
+    assert "ball.stl: 5120 -> " in out and f"wrote 2 meshes to {first / 'darwin_op'}" in out
     # -o: elsewhere; and a second run replaces the set
     assert main([*args, "-o", str(second)]) == 0
     assert main([*args, "-o", str(second)]) == 0
@@ -171,7 +176,7 @@ def test_bad_sources_are_refused_by_name_and_leave_the_set(
 
 
 def test_a_robot_without_a_manifest_is_refused(tmp_path: Path) -> None:
-    with pytest.raises(MeshPrepareError, match="nao: no meshes.toml"):
+    with pytest.raises(MeshPrepareError, match=r"nao: no meshes\.toml"):
         prepare(load_robot("nao"), tmp_path, tmp_path / "out")
 
 

@@ -272,8 +272,9 @@ def urdf_poses(robot: Robot, urdf: Path) -> dict[str, tuple[np.ndarray, np.ndarr
     """Each link's pose (pos m, quat w x y z) in its MJCF body's frame, derived from the URDF
     as ``robots/darwin_op/meshes.toml`` says: the two models put one over the other at the
     hips, then each link moved perpendicular to its joint axis onto the MJCF joint's axis."""
-    import pinocchio as pin
     import tomllib
+
+    import pinocchio as pin
 
     pm = pin.buildModelFromUrdf(str(urdf))
     pd = pm.createData()
