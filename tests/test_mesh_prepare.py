@@ -15,13 +15,12 @@ import numpy as np
 import pytest
 import trimesh
 
-import server.meshes
 from designer.cli import main
 from designer.platform import load_robot
 from server.mesh_prepare import MeshPrepareError, prepare
 from server.meshes import ENV_VAR, find_mesh_set, view_model
 
-from .test_meshes import ROBOTS, env_roots_only
+from .test_meshes import ROBOTS, isolate
 
 LICENCE = "LICENSE.test"
 FACES = 1000
@@ -61,8 +60,7 @@ def box_mm() -> trimesh.Trimesh:
 def robots(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     """A robots folder whose darwin_op names the two sources above (lookup confined to the
     test's folders)."""
-    monkeypatch.delenv(ENV_VAR, raising=False)
-    monkeypatch.setattr(server.meshes, "mesh_roots", env_roots_only)
+    isolate(monkeypatch, tmp_path)
     root = tmp_path / "robots"
     shutil.copytree(ROBOTS / "darwin_op", root / "darwin_op")
     (root / "darwin_op" / "meshes.toml").write_text(MANIFEST)
