@@ -11,12 +11,24 @@ from __future__ import annotations
 
 import contextlib
 import ipaddress
+import re
 import socket
 import struct
 import sys
 
 LOOPBACK_NAMES = ("127.0.0.1", "localhost", "::1")
+TOKEN_PATTERN = re.compile(r"[A-Za-z0-9._~-]{1,256}")
+"""Characters an access token may hold (those of ``secrets.token_urlsafe``): it travels in the
+printed URLs (``?token=``) and a cookie unescaped."""
+TOKEN_RULE = "1-256 letters, digits or '._~-' (as secrets.token_urlsafe makes)"
 WILDCARDS = ("0.0.0.0", "::", "")
+
+
+def token_problem(token: str) -> str | None:
+    """Why ``token`` cannot be an access token (it breaks :data:`TOKEN_RULE`), or None."""
+    if TOKEN_PATTERN.fullmatch(token) is None:
+        return f"{token[:40]!r}: must be {TOKEN_RULE}"
+    return None
 
 
 def is_wildcard(host: str) -> bool:

@@ -12,7 +12,6 @@ the problems are the core's own messages, naming the field, the value and the ru
 from __future__ import annotations
 
 import os
-import re
 from collections.abc import Sequence
 
 from fastapi import FastAPI
@@ -22,17 +21,13 @@ from designer.platform import robots_dir as default_robots_dir
 from .errors import ApiError, CatchAllMiddleware, PathScrubber, error_response, install_handlers
 from .jobs import JobLimiter
 from .limits import MAX_BODY_BYTES, BodyLimitMiddleware
+from .addresses import token_problem
 from .middleware import LOOPBACK_HOSTS, RequestGuard, host_patterns
 from .routes import compute, kicks, pages, robots
 from .state import AppState
 from .store import KickStore
 
 __all__ = ["ApiError", "AppState", "create_app", "error_response"]
-
-TOKEN_PATTERN = re.compile(r"[A-Za-z0-9._~-]{1,256}")
-"""Characters a token may hold (those of ``secrets.token_urlsafe``): safe in a URL and a
-cookie."""
-
 
 def create_app(
     kicks_dir: str | os.PathLike[str],
@@ -63,8 +58,8 @@ def create_app(
     simulation, saving); share one with the editor. Default: one slot per core; a request
     beyond it gets 503 with ``Retry-After``.
     """
-    if token is not None and TOKEN_PATTERN.fullmatch(token) is None:
-        raise ValueError("token: use 1-256 letters, digits or '._~-' (secrets.token_urlsafe)")
+    if token is not None and (problem := token_problem(token)) is not None:
+        raise ValueError(f"token: {problem}")
     hosts = tuple(allowed_hosts) if allowed_hosts is not None else LOOPBACK_HOSTS
     host_patterns([h for h in hosts if h != "*"])  # ValueError now, not at the first request
     robots_path = str(robots_dir) if robots_dir is not None else None

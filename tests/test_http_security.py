@@ -237,6 +237,22 @@ def test_landing_page_with_token_sets_a_strict_cookie(guarded: TestClient) -> No
     error_of(guarded.get("/api/kicks"), 401)
 
 
+def test_open_link_keeps_the_token_after_the_kick_path(kicks_dir: Path) -> None:
+    """In token mode ``/open/ROBOT/NAME`` leads to ``/kick/ROBOT/NAME?token=T``, not into the
+    token (``/?token=T/kick/...``, which the editor refuses)."""
+    editor = "http://127.0.0.1:8080/?token=s3cret-Token_1"
+    app = create_app(kicks_dir, editor_url=editor, token="s3cret-Token_1")
+    with TestClient(app, base_url=BASE) as c:
+        r = c.get(
+            "/open/darwin_op/front_left",
+            headers={"Authorization": "Bearer s3cret-Token_1"},
+            follow_redirects=False,
+        )
+    assert r.status_code == 303
+    expected = "http://127.0.0.1:8080/kick/darwin_op/front_left?token=s3cret-Token_1"
+    assert r.headers["location"] == expected
+
+
 def test_token_must_be_url_safe(kicks_dir: Path) -> None:
     with pytest.raises(ValueError, match="token"):
         create_app(kicks_dir, token="a;b")

@@ -29,7 +29,6 @@ from .conftest import KICKS, ROOT
         (["--kick", "scissor_kick"], "known kicks: front_left, front_right"),
         (["--robot", "op3", "--kick", "nope"], "known kicks: "),
         (["--port", "70000"], "not a port"),
-        (["--token", " "], "--token"),
     ],
 )
 def test_unknown_robot_or_kick_is_a_usage_error(
@@ -39,6 +38,20 @@ def test_unknown_robot_or_kick_is_a_usage_error(
     err = capsys.readouterr().err
     assert named in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("token", ["a b", " ", "", "t;ok", "x" * 257])
+def test_a_token_outside_the_rule_is_refused_with_the_rule(
+    token: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["serve", "--port", "0", "--viser-port", "0", "--token", token])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("kick-designer serve: error: argument --token: ")
+    assert repr(token[:40]) in last and "letters, digits or '._~-'" in last
 
 
 def test_a_wildcard_host_prints_real_addresses_and_a_warning() -> None:

@@ -43,9 +43,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--token",
+        type=access_token,
         default=None,
-        help="access token every client must present (?token=T in the URL, then a cookie); "
-        "default: none on loopback, a generated one on any other host",
+        help="access token every client must present (?token=T in the URL, then a cookie): "
+        "letters, digits and ._~- ; default: none on loopback, a generated one on any other host",
     )
     p.add_argument(
         "--plain-lighting",
@@ -54,6 +55,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="tabs open without shadows and environment light (each tab can turn them on): for "
         "browsers without a GPU, which draw full lighting in software at a few frames a second",
     )
+
+
+def access_token(value: str) -> str:
+    """``--token``'s value, or :class:`argparse.ArgumentTypeError` naming the rule it breaks
+    (argparse then prints one usage line and exits 2)."""
+    from server.addresses import token_problem
+
+    problem = token_problem(value)
+    if problem is not None:
+        raise argparse.ArgumentTypeError(problem)
+    return value
 
 
 def _fail(message: str) -> int:
@@ -103,8 +115,6 @@ def run(args: argparse.Namespace) -> int:
         value = getattr(args, name)
         if not 0 <= value <= 65535:
             return _fail(f"--{name.replace('_', '-')} {value}: not a port")
-    if args.token is not None and not args.token.strip():
-        return _fail("--token: must not be empty")
     try:
         from server.app import DEFAULT_KICKS, serve_forever, start
     except ImportError as exc:

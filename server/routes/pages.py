@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib.resources
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit, urlunsplit
 
 from fastapi import APIRouter, Request
 from fastapi.openapi.docs import (
@@ -52,8 +53,15 @@ def open_kick(robot: str, name: str, state: State) -> Response:
     if state.editor_url is None:
         raise ApiError(409, "no editor", "the viser editor is not running in this server")
     stored = state.store.get(robot, name)
-    target = f"{state.editor_url.rstrip('/')}/kick/{stored.robot}/{stored.name}"
-    return RedirectResponse(target, status_code=303)
+    return RedirectResponse(kick_page(state.editor_url, stored.robot, stored.name), 303)
+
+
+def kick_page(editor_url: str, robot: str, name: str) -> str:
+    """The editor's page for ``robot``/``name``: ``editor_url`` with the path
+    ``/kick/ROBOT/NAME`` and its query (``?token=T``) kept after it."""
+    parts = urlsplit(editor_url)
+    path = f"{parts.path.rstrip('/')}/kick/{robot}/{name}"
+    return urlunsplit(parts._replace(path=path))
 
 
 @router.get("/", include_in_schema=False)
