@@ -32,6 +32,7 @@ import errno
 import fcntl
 import hashlib
 import json
+import logging
 import os
 import re
 import stat
@@ -64,6 +65,7 @@ ACTIONS_FILE = "actions.json"
 still stored. History entries saved before it was written list without an action."""
 MAX_ACTION_CHARS = 120
 RESULTS_DIR = ".results"
+LOG = logging.getLogger("kick_designer.store")
 _NAME_RE = re.compile(NAME_PATTERN.removeprefix("^").removesuffix("$"))
 _HISTORY_RE = re.compile(r"[0-9]{8}T[0-9]{6}\.[0-9]{6}Z-[0-9a-f]{16}")
 
@@ -636,14 +638,19 @@ class KickStore:
     def save_result_if_unchanged(self, kick: Kick, result: dict[str, Any]) -> bool:
         """Remember ``result`` as the figures of the stored ``<robot>/<name>`` when the stored
         bytes are exactly ``kick``'s (so figures never attach to another version); True if
-        saved."""
+        saved. Best effort: a cache that cannot be written (a read-only or blocked
+        ``.results``) is logged as a warning and gives False, never an error."""
         try:
             stored = self.read(kick.robot, kick.name)
         except StoreError:
             return False
         if stored is None or stored[0] != dump_kick(kick).encode("utf-8"):
             return False
-        self.save_result(kick.robot, kick.name, stored[1], result)
+        try:
+            self.save_result(kick.robot, kick.name, stored[1], result)
+        except StoreError as exc:
+            LOG.warning("simulation result not cached: %s", exc.message)
+            return False
         return True
 
     def last_result(self, robot: str, name: str) -> dict[str, Any] | None:

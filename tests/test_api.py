@@ -373,6 +373,29 @@ def test_simulate_and_landing_figures(client: TestClient) -> None:
     assert len(trials.json()["trials"]) == 2
 
 
+@pytest.mark.parametrize("block", ["file", "symlink"])
+def test_simulate_answers_when_the_result_cache_cannot_be_written(
+    client: TestClient, kicks_dir: Path, block: str, caplog: pytest.LogCaptureFixture
+) -> None:
+    """The result cache is best effort: a ``.results`` that is a file (the write fails: it was
+    503) or a symbolic link (refused as unsafe: it was 409) costs a warning, not the answer."""
+    results = kicks_dir / ".results"
+    if block == "file":
+        results.write_text("not a folder\n")
+    else:
+        (kicks_dir.parent / "elsewhere").mkdir()
+        results.symlink_to(kicks_dir.parent / "elsewhere")
+    with caplog.at_level("WARNING", logger="kick_designer.store"):
+        r = client.post("/api/simulate", content=front_right_bytes())
+    assert r.status_code == 200, r.text
+    assert r.json()["result"]["distance_m"] > 0.05
+    assert any("not cached" in m and ".results" in m for m in caplog.messages)
+    if block == "symlink":
+        assert results.is_symlink() and not any((kicks_dir.parent / "elsewhere").iterdir())
+    else:
+        assert results.read_text() == "not a folder\n"
+
+
 # ---------------------------------------------------------------------------- no 500, ever
 
 
