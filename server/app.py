@@ -11,13 +11,17 @@ from __future__ import annotations
 import gc
 import os
 import secrets
+import signal
 import socket
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import FrameType
 
 import uvicorn
 import viser
+
+from designer.sim import pool
 
 from . import addresses
 from .api import create_app
@@ -26,6 +30,8 @@ from .jobs import JobLimiter
 from .store import KickStore
 from .viser_guard import MAX_TABS, Guard, Policy, start_viser
 
+GRACEFUL_S = 10
+"""How long a stopping server waits for requests still running (s) before closing them."""
 DEFAULT_KICKS = Path(__file__).resolve().parent.parent / "kicks"
 
 
@@ -107,6 +113,7 @@ def start(
     sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
         sock.bind((host, port))
+        sock.listen(2048)  # uvicorn's backlog: a client may connect once the URL is printed
     except OSError:
         sock.close()
         vs.stop()
@@ -131,7 +138,9 @@ def start(
         token=token,
         jobs=jobs,
     )
-    config = uvicorn.Config(app, log_level="warning", access_log=False)
+    config = uvicorn.Config(
+        app, log_level="warning", access_log=False, timeout_graceful_shutdown=GRACEFUL_S
+    )
     server = uvicorn.Server(config)
     thread = None
     if background:
@@ -165,10 +174,21 @@ def freeze_startup_objects() -> None:
     gc.freeze()
 
 
+def _interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt
+
+
 def serve_forever(designer: Designer) -> None:
-    """Run uvicorn in this thread until interrupted, then stop viser."""
+    """Run uvicorn in this thread until SIGINT or SIGTERM (both raise
+    :class:`KeyboardInterrupt` once uvicorn has shut down), then stop viser and the trial pool
+    (its forkserver, resource tracker and workers). SIGTERM's default action would end the
+    process at once, skipping every ``finally`` and ``atexit``: the pool's processes then
+    outlived it."""
     freeze_startup_objects()
+    previous = signal.signal(signal.SIGTERM, _interrupt)
     try:
         designer.http_server.run(sockets=[designer._socket])  # type: ignore[attr-defined]
     finally:
+        signal.signal(signal.SIGTERM, previous)
         designer.viser_server.stop()
+        pool.shutdown()
