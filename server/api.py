@@ -18,16 +18,17 @@ from fastapi import FastAPI
 
 from designer.platform import robots_dir as default_robots_dir
 
+from .addresses import token_problem
 from .errors import ApiError, CatchAllMiddleware, PathScrubber, error_response, install_handlers
 from .jobs import JobLimiter
 from .limits import MAX_BODY_BYTES, BodyLimitMiddleware
-from .addresses import token_problem
 from .middleware import LOOPBACK_HOSTS, RequestGuard, host_patterns
 from .routes import compute, kicks, pages, robots
 from .state import AppState
 from .store import KickStore
 
 __all__ = ["ApiError", "AppState", "create_app", "error_response"]
+
 
 def create_app(
     kicks_dir: str | os.PathLike[str],

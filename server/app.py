@@ -26,6 +26,7 @@ from designer.sim import pool
 from . import addresses
 from .api import create_app
 from .editor import PAGE_SCRIPT, EditorContext, install
+from .http_protocol import HeaderDeadlineProtocol
 from .jobs import JobLimiter
 from .store import KickStore
 from .viser_guard import MAX_TABS, Guard, Policy, start_viser
@@ -139,7 +140,11 @@ def start(
         jobs=jobs,
     )
     config = uvicorn.Config(
-        app, log_level="warning", access_log=False, timeout_graceful_shutdown=GRACEFUL_S
+        app,
+        http=HeaderDeadlineProtocol,
+        log_level="warning",
+        access_log=False,
+        timeout_graceful_shutdown=GRACEFUL_S,
     )
     server = uvicorn.Server(config)
     thread = None

@@ -22,6 +22,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.requests import ClientDisconnect
 from starlette.types import ASGIApp, Receive, Scope, Send
 
 from designer.errors import CancelledError, KickDesignerError, Problem, WorkLimitError
@@ -258,6 +259,13 @@ class CatchAllMiddleware:
         tracked = TrackedSend(send)
         try:
             await self.app(scope, receive, tracked)
+        except ClientDisconnect:
+            # the client left before its body was all sent: nobody to answer, nothing wrong here
+            LOG.warning(
+                "client left during %s %s (its request body cut short): nothing done",
+                scope.get("method"),
+                scope.get("path"),
+            )
         except Exception as exc:
             LOG.exception("unexpected error in %s %s", scope.get("method"), scope.get("path"))
             if tracked.started:

@@ -6,6 +6,9 @@ from __future__ import annotations
 
 import json
 import shutil
+import socket
+import time
+import urllib.request
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -15,6 +18,8 @@ import pytest
 from fastapi.testclient import TestClient
 
 from server.api import create_app
+from server.app import Designer, start
+from server.http_protocol import HeaderDeadlineProtocol
 
 from .conftest import KICKS
 
@@ -256,3 +261,93 @@ def test_open_link_keeps_the_token_after_the_kick_path(kicks_dir: Path) -> None:
 def test_token_must_be_url_safe(kicks_dir: Path) -> None:
     with pytest.raises(ValueError, match="token"):
         create_app(kicks_dir, token="a;b")
+
+
+# ---------------------------------------------------------------------------- slow clients
+
+
+@pytest.fixture
+def served(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Designer, int]]:
+    """A real designer (uvicorn on a loopback port) whose header deadline is 1 s."""
+    monkeypatch.setattr(HeaderDeadlineProtocol, "header_timeout", 1.0)
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    d = start(port=0, viser_port=0, kicks_dir=tmp_path / "kicks", full_lighting=False)
+    try:
+        yield d, int(d.url.rsplit(":", 1)[1].split("/")[0])
+    finally:
+        d.stop()
+
+
+def _closed_within(sock: socket.socket, seconds: float) -> bool:
+    """True when the server closes ``sock`` (EOF or reset) within ``seconds``."""
+    sock.settimeout(seconds)
+    try:
+        while sock.recv(4096):
+            pass
+    except TimeoutError:
+        return False
+    except ConnectionResetError:
+        pass
+    return True
+
+
+def test_partial_headers_are_cut_off(served: tuple[Designer, int]) -> None:
+    """Clients that send part of their headers and stop, or trickle them a byte at a time, are
+    closed after the header deadline; the API keeps answering meanwhile."""
+    _, port = served
+    host = f"Host: 127.0.0.1:{port}\r\n".encode()
+    stalled = [socket.create_connection(("127.0.0.1", port)) for _ in range(30)]
+    trickle = socket.create_connection(("127.0.0.1", port))
+    try:
+        for s in stalled:
+            s.sendall(b"GET /api/robots HTTP/1.1\r\n" + host[:10])
+        t0 = time.monotonic()
+        request = b"GET /api/robots HTTP/1.1\r\n" + host + b"X-Slow: " + b"a" * 100
+        sent = 0
+        while time.monotonic() - t0 < 2.5 and sent < len(request):  # a byte every 0.1 s
+            try:
+                trickle.sendall(request[sent : sent + 1])
+            except (BrokenPipeError, ConnectionResetError):
+                break
+            sent += 1
+            time.sleep(0.1)
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/api/robots", timeout=10) as r:
+            assert r.status == 200
+        assert all(_closed_within(s, 3.0) for s in stalled)
+        assert _closed_within(trickle, 3.0)
+        assert sent < len(request)  # cut off before it ever finished its headers
+        # a kept-alive connection owes the deadline for its next request too
+        again = socket.create_connection(("127.0.0.1", port))
+        with again:
+            again.sendall(b"GET /api/robots HTTP/1.1\r\n" + host + b"\r\n")
+            again.settimeout(10)
+            assert again.recv(12).startswith(b"HTTP/1.1 200")
+            again.sendall(b"GET /api/robots HTTP/1.1\r\n")
+            assert _closed_within(again, 8.0)
+    finally:
+        for s in [*stalled, trickle]:
+            s.close()
+
+
+def test_a_client_that_leaves_mid_body_is_one_log_line(
+    served: tuple[Designer, int], caplog: pytest.LogCaptureFixture
+) -> None:
+    _, port = served
+    with caplog.at_level("WARNING"):
+        s = socket.create_connection(("127.0.0.1", port))
+        s.sendall(
+            f"POST /api/validate HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+            'Content-Type: application/json\r\nContent-Length: 5000\r\n\r\n{"format":'.encode()
+        )
+        time.sleep(0.3)
+        s.close()
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and not any(
+            "left" in r.getMessage() for r in caplog.records
+        ):
+            time.sleep(0.05)
+    mine = [r for r in caplog.records if r.name.startswith(("kick_designer", "uvicorn"))]
+    assert [r.getMessage() for r in mine] == [
+        "client left during POST /api/validate (its request body cut short): nothing done"
+    ]
+    assert mine[0].exc_info is None
