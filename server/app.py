@@ -8,6 +8,7 @@ both require an access token (given, or generated and put in the printed URLs).
 
 from __future__ import annotations
 
+import functools
 import gc
 import os
 import secrets
@@ -26,6 +27,7 @@ from designer.sim import pool
 from . import addresses
 from .api import create_app
 from .editor import PAGE_SCRIPT, EditorContext, install
+from .editor.tab import tell_tab
 from .http_protocol import HeaderDeadlineProtocol
 from .jobs import JobLimiter
 from .store import KickStore
@@ -105,6 +107,7 @@ def start(
     guard = Guard()
     vs = start_viser(host, viser_port, guard)
     install(vs, ctx)
+    guard.on_refused = functools.partial(tell_tab, vs, ctx)
     vport = vs.get_port()
     query = f"?token={token}" if token else ""
     shown = addresses.display_addresses(host)

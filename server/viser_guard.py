@@ -21,27 +21,44 @@ Refusals (HTTP 403 with a one-line text body, before any GUI message is sent):
 A tab beyond :attr:`Policy.max_tabs` is accepted and closed at once with code 1002 and a reason:
 viser's client shows a 1002 close's reason as a "Connection rejected" notification, and keeps
 retrying, so the tab connects by itself when another one closes.
+
+What a tab sends is metered before viser reads it (:class:`MeteredConnection`, the connection
+viser's handler is given, with :class:`Limits`): a message beyond ``max_message_bytes`` is
+refused by ``websockets`` itself (``max_size``: close 1009, before it is buffered); more
+messages than the token bucket allows (``rate`` a second, ``burst`` at once) or a message that
+is not viser's msgpack closes the tab with 1002 and the reason. File uploads (viser's upload
+button) are checked as their parts arrive: a declared size beyond ``max_upload_bytes``, more
+parts than ``max_upload_parts``, parts adding up to more than was declared, or more than
+``max_uploads`` transfers open at once: the transfer's messages are dropped from then on (viser
+keeps at most what it was given, and frees it when the tab closes) and
+:attr:`Guard.on_refused` is told why, for the tab to show.
 """
 
 from __future__ import annotations
 
+import asyncio
 import dataclasses
 import gzip
 import http
 import http.cookies
 import secrets
 import threading
+import time
 from collections.abc import Awaitable, Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
+import msgspec
 import viser
 import websockets.asyncio.server as ws_server
 from websockets.asyncio.server import ServerConnection
+from websockets.exceptions import ConnectionClosedError
+from websockets.frames import Close
 from websockets.http11 import Request, Response
 
 from designer.errors import KickDesignerError
+from designer.kickfile import MAX_FILE_BYTES
 
 PAGE_PREFIXES = ("/kick/",)
 """Paths served as viser's page too (the editor's ``/kick/<robot>/<name>`` addresses: the page
@@ -62,11 +79,29 @@ class GuardError(KickDesignerError):
 
 
 @dataclass(frozen=True)
+class Limits:
+    """What one tab may send. ``max_message_bytes``: one websocket message (viser's upload
+    button sends 512 KiB parts); ``rate``, ``burst``: messages a second, and at once (viser's
+    client throttles each GUI input to one update per 50 ms and the camera to one per 20 ms);
+    ``max_upload_bytes``: one uploaded file (the kick file limit); ``max_upload_parts``: parts
+    of one upload; ``max_uploads``: uploads in progress at once."""
+
+    max_message_bytes: int = MAX_FILE_BYTES + 64 * 1024
+    """(Given to :func:`start_viser`: ``websockets`` enforces it.)"""
+    rate: float = 200.0
+    burst: int = 400
+    max_upload_bytes: int = MAX_FILE_BYTES
+    max_upload_parts: int = 16
+    max_uploads: int = 2
+
+
+@dataclass(frozen=True)
 class Policy:
     """Who may connect. ``hosts``: accepted ``Host`` names (lower-case, no port, IPv6 without
     brackets); ``origins``: accepted websocket ``Origin`` values (``http://host:port``);
     ``token``: required when not None; ``cookie``: the cookie carrying it; ``page_head``: HTML
-    added to the head of viser's page (a script of the designer's own)."""
+    added to the head of viser's page (a script of the designer's own); ``limits``: what a tab
+    may send."""
 
     hosts: frozenset[str]
     origins: frozenset[str]
@@ -74,6 +109,7 @@ class Policy:
     cookie: str = "kick_designer_token"
     max_tabs: int = MAX_TABS
     page_head: str = ""
+    limits: Limits = field(default_factory=Limits)
 
 
 def _host_name(value: str) -> str | None:
@@ -150,6 +186,177 @@ def refusal(policy: Policy | None, request: Request) -> str | None:
     return None
 
 
+class _Kind(msgspec.Struct):
+    type: str
+
+
+class _Upload(msgspec.Struct):
+    """The fields of viser's ``FileTransferStartUpload`` and ``FileTransferPart`` checked here."""
+
+    type: str
+    transfer_uuid: str
+    filename: str = ""
+    size_bytes: int = 0
+    part_count: int = 0
+    part_index: int = -1
+    content: bytes = b""
+
+
+_START = "FileTransferStartUpload"
+_PART = "FileTransferPart"
+
+
+@dataclass
+class _Transfer:
+    name: str
+    size: int
+    parts: int
+    received: int = 0
+    seen: set[int] = field(default_factory=set)
+    refused: bool = False
+    passed: bool = False  # its start reached viser, which buffers its parts until complete
+
+    @property
+    def held(self) -> bool:
+        """viser holds parts of it (a refused one's until the tab closes)."""
+        return self.passed and len(self.seen) < self.parts
+
+
+class Meter:
+    """One tab's message budget and its uploads in progress (see :class:`Limits`).
+
+    :meth:`check` gives, for each message as received: ``("pass", "")``, ``("drop", why)`` (a
+    refused upload's message: viser must not see it; ``why`` is set once, for the tab to be
+    told) or ``("close", why)``."""
+
+    MAX_REFUSED = 64
+    """Refused transfers remembered (their later parts are dropped); beyond it: close."""
+
+    def __init__(self, limits: Limits, clock: Callable[[], float] = time.monotonic) -> None:
+        self.limits = limits
+        self._clock = clock
+        self._tokens = float(limits.burst)
+        self._at = clock()
+        self._transfers: dict[str, _Transfer] = {}
+
+    def _spend(self) -> bool:
+        now = self._clock()
+        self._tokens = min(
+            float(self.limits.burst), self._tokens + (now - self._at) * self.limits.rate
+        )
+        self._at = now
+        if self._tokens < 1.0:
+            return False
+        self._tokens -= 1.0
+        return True
+
+    def check(self, raw: bytes | str) -> tuple[str, str]:
+        if not self._spend():
+            return "close", (
+                f"this tab sent more than {self.limits.burst} messages at once "
+                f"({self.limits.rate:.0f} a second): reconnecting"
+            )
+        if not isinstance(raw, bytes):
+            return "close", "this tab sent a text message: viser's client sends only binary ones"
+        try:
+            kind = msgspec.msgpack.decode(raw, type=_Kind).type
+            if kind not in (_START, _PART):
+                return "pass", ""
+            upload = msgspec.msgpack.decode(raw, type=_Upload)
+        except (msgspec.DecodeError, msgspec.ValidationError):
+            return "close", "this tab sent a message that is not viser's: reconnecting"
+        if kind == _START:
+            return self._start(upload)
+        return self._part(upload)
+
+    def _refuse(self, transfer: _Transfer, why: str) -> tuple[str, str]:
+        transfer.refused = True
+        return "drop", f"upload refused: {transfer.name[:60]} {why}"
+
+    def _start(self, m: _Upload) -> tuple[str, str]:
+        lim = self.limits
+        if m.transfer_uuid in self._transfers:
+            return "drop", ""
+        if len(self._transfers) >= self.MAX_REFUSED:
+            return "close", "this tab started too many uploads: reconnecting"
+        t = _Transfer(m.filename or "the file", m.size_bytes, m.part_count)
+        self._transfers[m.transfer_uuid] = t
+        held = sum(x.held for x in self._transfers.values())
+        if held >= lim.max_uploads and m.size_bytes != 0:  # an empty one is finished at once
+            return self._refuse(t, f"(at most {lim.max_uploads} uploads at once)")
+        if not 0 <= m.size_bytes <= lim.max_upload_bytes:
+            return self._refuse(
+                t,
+                f"is {m.size_bytes} bytes; the limit is {lim.max_upload_bytes / 2**20:g} MiB",
+            )
+        if not (m.part_count > 0 or m.size_bytes == 0) or m.part_count > min(
+            lim.max_upload_parts, max(1, m.size_bytes)
+        ):
+            return self._refuse(t, f"comes in {m.part_count} parts, more than it needs")
+        t.passed = True
+        if m.part_count == 0:  # an empty file: viser finishes it now
+            del self._transfers[m.transfer_uuid]
+        return "pass", ""
+
+    def _part(self, m: _Upload) -> tuple[str, str]:
+        t = self._transfers.get(m.transfer_uuid)
+        if t is None or t.refused:
+            return "drop", ""  # viser ignores a part of no transfer it knows
+        if not 0 <= m.part_index < t.parts or m.part_index in t.seen:
+            return "drop", ""  # viser drops these too
+        t.received += len(m.content)
+        if t.received > t.size:
+            return self._refuse(t, f"sent more than the {t.size} bytes it declared")
+        t.seen.add(m.part_index)
+        if len(t.seen) == t.parts:
+            del self._transfers[m.transfer_uuid]  # complete: viser hands it to the tab
+        return "pass", ""
+
+
+_CLOSING: set[asyncio.Task[None]] = set()
+"""Closing handshakes under way (held so that they are not garbage-collected)."""
+
+
+class MeteredConnection:
+    """The connection viser's handler is given: ``connection`` with :meth:`recv` passing only
+    what ``meter`` lets through (everything else is ``connection``'s own)."""
+
+    def __init__(
+        self,
+        connection: ServerConnection,
+        meter: Meter,
+        on_refused: Callable[[Any, str], None] | None,
+    ) -> None:
+        self._connection = connection
+        self._meter = meter
+        self._on_refused = on_refused
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._connection, name)
+
+    def _tell(self, why: str) -> None:
+        if why and self._on_refused is not None:
+            asyncio.get_running_loop().run_in_executor(None, self._on_refused, self, why)
+
+    async def recv(self, decode: bool | None = None) -> Any:
+        while True:
+            raw = await self._connection.recv(decode)
+            verdict, why = self._meter.check(raw)
+            if verdict == "pass":
+                return raw
+            if verdict == "close":
+                # closed now for viser (its handler ends, the tab closes and what it queued is
+                # dropped), the closing handshake in the background: awaiting it here waited
+                # up to its 10 s timeout for a client too busy sending to read
+                closing = asyncio.get_running_loop().create_task(
+                    self._connection.close(TAB_LIMIT_CLOSE_CODE, why)
+                )
+                _CLOSING.add(closing)
+                closing.add_done_callback(_CLOSING.discard)
+                raise ConnectionClosedError(None, Close(TAB_LIMIT_CLOSE_CODE, why))
+            self._tell(why)
+
+
 class Guard:
     """Checks every request to viser against a :class:`Policy` and counts the open tabs.
 
@@ -163,6 +370,9 @@ class Guard:
         self._open = 0
         self.refused: list[str] = []  # the last refusals, newest last (at most 20)
         self._pages: dict[tuple[bytes, str], bytes] = {}
+        self.on_refused: Callable[[Any, str], None] | None = None
+        """Called (in a worker thread) with the connection viser was given and the reason
+        when a tab's upload is refused: the editor shows it in that tab."""
 
     def set_policy(self, policy: Policy) -> None:
         self.policy = policy
@@ -228,7 +438,8 @@ class Guard:
         response.headers["Content-Length"] = str(len(body))
 
     def wrap_handler(self, inner: Handler) -> Handler:
-        """viser's connection handler, refused (closed with a reason) beyond the tab limit."""
+        """viser's connection handler, refused (closed with a reason) beyond the tab limit, given
+        the connection as a :class:`MeteredConnection`."""
 
         async def handler(connection: ServerConnection) -> None:
             limit = self.policy.max_tabs if self.policy is not None else 0
@@ -244,8 +455,10 @@ class Guard:
                 self._note(reason)
                 await connection.close(TAB_LIMIT_CLOSE_CODE, reason)
                 return
+            limits = self.policy.limits if self.policy is not None else Limits()
+            metered = MeteredConnection(connection, Meter(limits), self.on_refused)
             try:
-                await inner(connection)
+                await inner(metered)  # type: ignore[arg-type]
             finally:
                 with self._lock:
                     self._open -= 1
@@ -257,15 +470,20 @@ _PATCH_LOCK = threading.Lock()
 _VISER_HANDLER = "WebsockServer._background_worker.<locals>.ws_handler"
 
 
-def start_viser(host: str, port: int, guard: Guard) -> viser.ViserServer:
+def start_viser(
+    host: str, port: int, guard: Guard, max_message_bytes: int = Limits.max_message_bytes
+) -> viser.ViserServer:
     """A started :class:`viser.ViserServer` on ``host:port`` whose page and websocket go
-    through ``guard``; :class:`GuardError` (nothing left running) if viser could not be hooked."""
+    through ``guard``, refusing websocket messages beyond ``max_message_bytes`` (viser's own
+    limit is 50 MiB); :class:`GuardError` (nothing left running) if viser could not be
+    hooked."""
     original = ws_server.serve
     hooked: list[bool] = []
 
     def serve(handler: Any, *args: Any, **kwargs: Any) -> Any:
         if getattr(handler, "__qualname__", "") == _VISER_HANDLER:
             kwargs["process_request"] = guard.wrap_process_request(kwargs.get("process_request"))
+            kwargs["max_size"] = max_message_bytes
             handler = guard.wrap_handler(handler)
             hooked.append(True)
         return original(handler, *args, **kwargs)

@@ -22,6 +22,7 @@ from websockets.sync.client import ClientConnection, connect
 from websockets.sync.connection import Connection
 
 from server.app import Designer, access_token, start
+from server.viser_guard import Limits, Meter
 
 from .conftest import KICKS, wait_for
 
@@ -247,3 +248,189 @@ def test_the_api_and_the_editor_share_one_set_of_compute_slots(designer: Designe
         for _ in range(held):
             jobs.release()
     assert held >= 1
+
+
+# ---------------------------------------------------------------------------- what a tab sends
+
+
+def gui_uuid(conn: Connection, kind: str, label: str, timeout: float = 30.0) -> str:
+    """The uuid of the first GUI element of message type ``kind`` labelled ``label``."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        frame = conn.recv(timeout=max(0.1, deadline - time.monotonic()))
+        assert isinstance(frame, bytes)
+        for m in decode(frame):
+            if m.get("type") == kind and m.get("props", {}).get("label") == label:
+                return str(m["uuid"])
+    raise AssertionError(f"no {kind} {label!r}")
+
+
+def send(conn: Connection, **message: Any) -> None:
+    conn.send(msgspec.msgpack.encode(message))
+
+
+def upload_start(conn: Connection, button: str, transfer: str, size: int, parts: int) -> None:
+    send(
+        conn,
+        type="FileTransferStartUpload",
+        source_component_uuid=button,
+        transfer_uuid=transfer,
+        filename="kick.json",
+        mime_type="application/json",
+        size_bytes=size,
+        part_count=parts,
+    )
+
+
+def upload_part(conn: Connection, button: str, transfer: str, index: int, content: bytes) -> None:
+    send(
+        conn,
+        type="FileTransferPart",
+        source_component_uuid=button,
+        transfer_uuid=transfer,
+        part_index=index,
+        content=content,
+    )
+
+
+def the_tab(d: Designer, before: set[int]) -> Any:
+    wait_for(lambda: set(d.context.tabs) - before, "the tab")
+    return d.context.tabs[next(iter(set(d.context.tabs) - before))]
+
+
+def buffered(tab: Any) -> int:
+    """Bytes viser holds for the tab's uploads in progress."""
+    states = tab.client.gui._current_file_upload_states
+    return sum(len(p) for s in list(states.values()) for p in s["parts"].values())
+
+
+class Clock:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def __call__(self) -> float:
+        return self.t
+
+
+def test_the_meter_allows_a_burst_then_the_rate() -> None:
+    clock = Clock()
+    meter = Meter(Limits(rate=10.0, burst=5), clock)
+    message = msgspec.msgpack.encode(CAMERA)
+    assert [meter.check(message)[0] for _ in range(6)] == ["pass"] * 5 + ["close"]
+    clock.t = 0.25  # 2.5 messages' worth
+    assert [meter.check(message)[0] for _ in range(3)] == ["pass", "pass", "close"]
+    assert "more than 5 messages at once" in meter.check(message)[1]
+    assert meter.check(b"\xc1")[0] == "close"  # not msgpack
+    assert Meter(Limits()).check("text")[0] == "close"
+
+
+def _start_msg(transfer: str, size: int, parts: int) -> bytes:
+    return msgspec.msgpack.encode(
+        {"type": "FileTransferStartUpload", "transfer_uuid": transfer, "filename": "k.json"}
+        | {"size_bytes": size, "part_count": parts, "mime_type": "", "source_component_uuid": "b"}
+    )
+
+
+def _part_msg(transfer: str, index: int, content: bytes) -> bytes:
+    return msgspec.msgpack.encode(
+        {"type": "FileTransferPart", "transfer_uuid": transfer, "part_index": index}
+        | {"content": content, "source_component_uuid": "b"}
+    )
+
+
+def test_the_meter_checks_uploads_as_their_parts_arrive() -> None:
+    meter = Meter(Limits(max_upload_bytes=1000, max_upload_parts=4, max_uploads=2))
+    # declared too big, or in too many parts: refused at the start, its parts never pass
+    verdict, why = meter.check(_start_msg("big", 25 << 20, 50))
+    assert verdict == "drop" and "is 26214400 bytes; the limit is" in why
+    assert meter.check(_part_msg("big", 0, b"x" * 500)) == ("drop", "")
+    assert meter.check(_start_msg("many", 1000, 1000))[0] == "drop"
+    assert meter.check(_start_msg("zero", 10, 0))[0] == "drop"
+    # parts adding up to more than declared: refused at the part that overflows
+    assert meter.check(_start_msg("lie", 600, 2)) == ("pass", "")
+    assert meter.check(_part_msg("lie", 0, b"x" * 500)) == ("pass", "")
+    verdict, why = meter.check(_part_msg("lie", 1, b"x" * 500))
+    assert verdict == "drop" and "more than the 600 bytes it declared" in why
+    assert meter.check(_part_msg("lie", 1, b"x" * 100)) == ("drop", "")
+    # a part of no transfer, a repeated one, one out of range: dropped
+    assert meter.check(_part_msg("nobody", 0, b"x"))[0] == "drop"
+    assert meter.check(_start_msg("ok", 10, 2)) == ("pass", "")
+    assert meter.check(_part_msg("ok", 0, b"x" * 5)) == ("pass", "")
+    assert meter.check(_part_msg("ok", 0, b"x" * 5)) == ("drop", "")
+    assert meter.check(_part_msg("ok", 7, b"x" * 5)) == ("drop", "")
+    # "lie" (held by viser until the tab closes) and "ok" are two uploads: a third waits
+    verdict, why = meter.check(_start_msg("third", 10, 1))
+    assert verdict == "drop" and "at most 2 uploads at once" in why
+    assert meter.check(_part_msg("ok", 1, b"x" * 5)) == ("pass", "")  # "ok" complete
+    assert meter.check(_start_msg("fourth", 10, 1)) == ("pass", "")
+    assert meter.check(_start_msg("empty", 0, 0)) == ("pass", "")
+
+
+def test_an_oversized_upload_is_refused_as_it_arrives(designer: Designer) -> None:
+    """A declared 25 MiB upload in 1000 parts is refused at its start and none of its parts is
+    buffered; parts beyond the declared size are refused as they come; a message beyond the
+    limit closes the tab (1009); what viser buffered is freed when the tab closes."""
+    wait_for(lambda: not designer.context.tabs, "earlier tabs to close")
+    with ws(designer, own_origin(designer)) as conn:
+        conn.send(msgspec.msgpack.encode(CAMERA))
+        button = gui_uuid(conn, "GuiUploadButtonMessage", "Upload kick (JSON)")
+        tab = the_tab(designer, set())
+        upload_start(conn, button, "t-big", 25 << 20, 1000)
+        for i in range(8):
+            upload_part(conn, button, "t-big", i, b"\0" * (512 * 1024))
+        assert gui_text(conn, "upload refused: kick.json is 26214400 bytes")
+        assert buffered(tab) == 0
+        upload_start(conn, button, "t-lie", 600_000, 2)
+        upload_part(conn, button, "t-lie", 0, b"\0" * (512 * 1024))
+        upload_part(conn, button, "t-lie", 1, b"\0" * (512 * 1024))
+        assert gui_text(conn, "sent more than the 600000 bytes it declared")
+        assert buffered(tab) == 512 * 1024  # the one part within what it declared
+        states = tab.client.gui._current_file_upload_states
+        upload_part(conn, button, "t-lie", 1, b"\0" * (2 << 20))
+        with pytest.raises(ConnectionClosed) as err:
+            while True:
+                conn.recv(timeout=10)
+        assert err.value.rcvd is not None and err.value.rcvd.code == 1009
+    wait_for(lambda: not designer.context.tabs, "the tab to close")
+    assert not states  # freed with the tab
+
+
+def test_an_upload_within_the_limits_reaches_the_tab(designer: Designer) -> None:
+    wait_for(lambda: not designer.context.tabs, "earlier tabs to close")
+    data = (KICKS / "darwin_op" / "front_left.json").read_bytes()
+    with ws(designer, own_origin(designer)) as conn:
+        conn.send(msgspec.msgpack.encode(CAMERA))
+        button = gui_uuid(conn, "GuiUploadButtonMessage", "Upload kick (JSON)")
+        the_tab(designer, set())  # built: its Upload button has its callback
+        upload_start(conn, button, "t-ok", len(data), 2)
+        half = len(data) // 2
+        upload_part(conn, button, "t-ok", 0, data[:half])
+        upload_part(conn, button, "t-ok", 1, data[half:])
+        assert gui_text(conn, "uploaded kick.json")
+
+
+def test_a_message_flood_closes_the_tab_and_its_queue(designer: Designer) -> None:
+    """12,000 GUI updates sent at once: the tab is closed with the reason once the burst is
+    spent, what it had queued is dropped with it, and the next tab is served as usual."""
+    wait_for(lambda: not designer.context.tabs, "earlier tabs to close")
+    with ws(designer, own_origin(designer)) as conn:
+        conn.send(msgspec.msgpack.encode(CAMERA))
+        duration = gui_uuid(conn, "GuiNumberMessage", "Duration (s)")
+        tab = the_tab(designer, set())
+        sent = 0
+        with pytest.raises(ConnectionClosed) as err:
+            for i in range(12_000):
+                send(conn, type="GuiUpdateMessage", uuid=duration, updates={"value": 0.3 + i % 2})
+                sent += 1
+            while True:
+                conn.recv(timeout=30)
+        assert err.value.rcvd is not None and err.value.rcvd.code == 1002
+        assert "more than 400 messages at once" in err.value.rcvd.reason
+    wait_for(lambda: not designer.context.tabs, "the flooding tab to close")
+    assert tab.closed.is_set()
+    ran: list[bool] = []
+    tab.guard(lambda _: ran.append(True))(None)  # what is still queued for it does nothing
+    assert not ran
+    with ws(designer, own_origin(designer)) as again:
+        again.send(msgspec.msgpack.encode(CAMERA))
+        assert gui_text(again, "front_right")

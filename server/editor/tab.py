@@ -62,6 +62,11 @@ class EditorTab:
         self.ctx = ctx
         self.lock = threading.RLock()
         self.closed = threading.Event()
+        with self.lock:  # a callback (its input's message can come at once) waits for the tab
+            self._build(client, wanted)
+
+    def _build(self, client: viser.ClientHandle, wanted: tuple[str, str] | None) -> None:
+        """Make the tab's scene, panels and first view (under the tab lock)."""
         self.session, opening_problem = self._initial_session(wanted)
         self._played: tuple[Kick, Trajectory] | None = None  # a preview kick's played motion
         client.scene.set_up_direction("+z")
@@ -111,10 +116,15 @@ class EditorTab:
     # ------------------------------------------------------------------ callback plumbing
 
     def guard(self, fn: Callable[[Any], None]) -> Callable[[Any], None]:
-        """Run a callback under the tab lock; user-visible errors become messages."""
+        """Run a callback under the tab lock; user-visible errors become messages. Once the tab
+        is closed, callbacks still queued (a flood of GUI messages) do nothing."""
 
         def cb(event: Any) -> None:
+            if self.closed.is_set():
+                return
             with self.lock:
+                if self.closed.is_set():
+                    return
                 try:
                     fn(event)
                 except EditError as exc:
@@ -318,6 +328,17 @@ def requested_kick(server: viser.ViserServer, client: viser.ClientHandle) -> tup
     connection = live.get(client.client_id)
     request = getattr(connection, "request", None)
     return kick_from_path(request.path) if request is not None else None
+
+
+def tell_tab(server: viser.ViserServer, ctx: EditorContext, connection: object, text: str) -> None:
+    """Show ``text`` as an error in the tab whose websocket is ``connection`` (as viser holds
+    it), if that tab is still open."""
+    live = getattr(getattr(server, "_websock_server", None), "_live_connections", {})
+    client_id = next((cid for cid, conn in list(live.items()) if conn is connection), None)
+    with ctx.lock:
+        tab = ctx.tabs.get(client_id) if client_id is not None else None
+    if tab is not None:
+        tab.guard(lambda _: tab.say(text, error=True))(None)
 
 
 def install(server: viser.ViserServer, ctx: EditorContext) -> None:
