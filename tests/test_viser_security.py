@@ -10,6 +10,7 @@ import struct
 import time
 import urllib.error
 import urllib.request
+import weakref
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -434,3 +435,29 @@ def test_a_message_flood_closes_the_tab_and_its_queue(designer: Designer) -> Non
     with ws(designer, own_origin(designer)) as again:
         again.send(msgspec.msgpack.encode(CAMERA))
         assert gui_text(again, "front_right")
+
+
+def _tab_refs(d: Designer) -> list[weakref.ref[Any]]:
+    """Weak references to the open tab, its session, scene and client handle (no strong one is
+    left in the caller's frame)."""
+    tab = the_tab(d, set())
+    return [weakref.ref(x) for x in (tab, tab.session, tab.view, tab.client)]
+
+
+def test_a_closed_tab_leaves_nothing_behind(designer: Designer) -> None:
+    """Tabs opened and closed leave no tab, session, scene or client handle alive, and viser no
+    per-client state: the collection the guard runs once viser is done with a tab frees them
+    (they hold each other through callbacks), with no collection by the test."""
+    wait_for(lambda: not designer.context.tabs, "earlier tabs to close")
+    websock = designer.viser_server._websock_server
+    refs: list[weakref.ref[Any]] = []
+    for _ in range(3):
+        with ws(designer, own_origin(designer)) as conn:
+            conn.send(msgspec.msgpack.encode(CAMERA))
+            assert gui_text(conn, "front_right")
+            refs += _tab_refs(designer)
+        wait_for(lambda: not designer.context.tabs, "the tab to close")
+    wait_for(lambda: all(r() is None for r in refs), "the closed tabs to be freed")
+    assert not designer.viser_server.get_clients()
+    assert not websock._client_state_from_id and not websock._live_connections
+    assert designer.guard.open_tabs == 0

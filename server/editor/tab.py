@@ -29,6 +29,7 @@ from designer.platform import list_robots, load_robot
 from designer.preview_motion import played_kick
 from designer.trajectory import Trajectory
 
+from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
 from ..store import StoreError
@@ -360,3 +361,5 @@ def install(server: viser.ViserServer, ctx: EditorContext) -> None:
             tab = ctx.tabs.pop(client.client_id, None)
         if tab is not None:
             tab.close()
+            del tab
+            release_soon()  # what the tab held, back to the operating system
