@@ -1,0 +1,356 @@
+"""Golden-file test: the CLI's figures, byte for byte, as they were recorded on today's code.
+
+The safety net of issue 20 (the move of the code into layered packages): for every case below
+the command is run through the installed ``kick-designer`` entry point's ``main`` (in this
+process, with argv; no subprocess) from the repository's root, and its exit code, stdout, stderr
+and (for ``export``) output file are compared with ``tests/golden/``:
+
+* ``simulate --json`` of every shipped stationary kick (and one ``--trials 2 --randomize``);
+* ``play --json`` of every shipped walk-kick and preview file;
+* ``compare --trials 2 --json`` (darwin_op, the default robot, and op3);
+* ``export`` of every shipped kick in every format and both units (a walk-kick's refusal too);
+* ``validate --json kicks`` (the library);
+* ``bench --only core --json``: its sample counts, durations and joint count.
+
+Everything is compared exactly except the values of the keys in :data:`NOT_COMPARED`, which
+are wall-clock timings of this host (their keys and order are still compared). JSON stdout is
+stored parsed (the golden keeps the command's key order); it is stored so only when the
+command printed exactly ``json.dumps(doc, indent=2)``, so the bytes are still fixed. Exports
+are stored as their size and sha256, an ``.npz`` as each array's dtype, shape and sha256 of its
+bytes (the zip itself holds write times), with a few whole CSV files in
+``tests/golden/export/whole/`` so that a failure can be read as a diff.
+
+The figures come from floating point: the goldens are tied to this machine kind's builds of
+MuJoCo, pinocchio, numpy and scipy (x86-64, the versions ``make venv`` installs). Another
+build may differ in the last digits, which this test reports as a difference.
+
+Regenerate with ``python -m tests.golden_update`` (it renders every case twice, in two fresh
+processes in opposite orders, and writes only when both agree; ``--subprocess`` makes the second
+render run each command as its own ``kick-designer`` process). Regenerating is a reviewed
+decision, taken when a figure is meant to change and said so in the commit; never a way to make
+this test pass.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import difflib
+import hashlib
+import io
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import warnings
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from importlib.metadata import entry_points
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+GOLDEN = ROOT / "tests" / "golden"
+WHOLE = GOLDEN / "export" / "whole"
+
+NOT_COMPARED: dict[str, frozenset[str]] = {
+    # command: keys of its --json (at any depth) whose values are wall-clock figures of the host
+    "bench": frozenset(
+        {
+            "generate_ms",
+            "generate_x_realtime",
+            "validate_ms",
+            "ik_analytic_us_per_sample",
+            "ik_numeric_us_per_sample",
+            "ik_numeric_remembered_us_per_sample",
+            "ik_numeric_over_analytic",
+            "generate_front_right_ms",
+            "preview_gains_ms_n150",
+            "preview_boundary_solve_ms",
+        }
+    ),
+}
+"""What is not compared, and nothing else: the value of each of these keys becomes
+:data:`TIMING` (each must occur in its command's output, so the list cannot go stale)."""
+TIMING = "<wall time: not compared>"
+TMP = "$TMP"
+"""Stands for the temporary folder of an export's output file in its stdout and stderr."""
+
+FORMATS = ("csv", "json", "npz", "ros2")
+UNITS = ("model", "robot")
+WHOLE_CSV = (
+    ("darwin_op", "front_left", "model"),
+    ("darwin_op", "front_left", "robot"),
+    ("op3", "preview_front_left", "model"),
+)
+"""Exports also kept whole (robot, kick, units), in CSV: readable diffs of a failure."""
+COMPARE_ROBOTS = ("darwin_op", "op3")
+
+
+@dataclass(frozen=True)
+class Step:
+    """One command: its argv (paths relative to the repository) and, for ``export``, the
+    format and units of the output file it writes (``-o``, appended when run)."""
+
+    argv: tuple[str, ...]
+    export: tuple[str, str] | None = None
+
+
+@dataclass(frozen=True)
+class Case:
+    """Commands whose records are kept together in ``tests/golden/<name>.json``."""
+
+    name: str
+    steps: tuple[Step, ...]
+
+    @property
+    def golden(self) -> Path:
+        return GOLDEN / f"{self.name}.json"
+
+
+def shipped_kicks() -> list[tuple[str, str, str]]:
+    """(robot, kick, type) of every kick file in ``kicks/``, sorted (read as plain JSON, so
+    that the test does not depend on where the library keeps its loader)."""
+    found = []
+    for path in sorted((ROOT / "kicks").glob("*/*.json")):
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        found.append((path.parent.name, path.stem, str(doc.get("type", "stationary"))))
+    return found
+
+
+def kick_path(robot: str, kick: str) -> str:
+    return f"kicks/{robot}/{kick}.json"
+
+
+def robot_option(robot: str) -> tuple[str, ...]:
+    """``--robot ROBOT``, or nothing for compare's default robot (the issue's own command)."""
+    return () if robot == "darwin_op" else ("--robot", robot)
+
+
+def cases() -> list[Case]:
+    """Every case of the golden test (see the module docstring)."""
+    kicks = shipped_kicks()
+    out = [
+        Case(f"simulate/{r}.{k}", (Step(("simulate", "--json", kick_path(r, k))),))
+        for r, k, t in kicks
+        if t == "stationary"
+    ]
+    out.append(
+        Case(
+            "simulate/darwin_op.front_left.trials2",
+            (
+                Step(
+                    ("simulate", "--json", "--trials", "2", "--randomize", "--seed", "0")
+                    + (kick_path("darwin_op", "front_left"),)
+                ),
+            ),
+        )
+    )
+    out += [
+        Case(f"play/{r}.{k}", (Step(("play", "--json", kick_path(r, k))),))
+        for r, k, t in kicks
+        if t in ("walk_kick", "preview")
+    ]
+    out += [
+        Case(f"compare/{r}", (Step(("compare", "--trials", "2", "--json", *robot_option(r))),))
+        for r in COMPARE_ROBOTS
+    ]
+    out += [
+        Case(
+            f"export/{r}.{k}",
+            tuple(
+                Step(("export", "--format", f, "--units", u, kick_path(r, k)), (f, u))
+                for f in FORMATS
+                for u in UNITS
+            ),
+        )
+        for r, k, _ in kicks
+    ]
+    out.append(Case("validate/kicks", (Step(("validate", "--json", "kicks")),)))
+    out.append(Case("bench/core", (Step(("bench", "--only", "core", "--json")),)))
+    return out
+
+
+Runner = Callable[[list[str]], tuple[int, str, str]]
+
+
+def cli_main() -> Callable[[list[str]], int]:
+    """The ``main`` of the installed ``kick-designer`` console script (``pyproject.toml``'s
+    ``[project.scripts]``), wherever the code keeps it."""
+    (script,) = entry_points(group="console_scripts", name="kick-designer")
+    main: Callable[[list[str]], int] = script.load()
+    return main
+
+
+def run_in_process(argv: list[str]) -> tuple[int, str, str]:
+    """Exit code, stdout and stderr of ``kick-designer ARGV`` run in this process (stdout and
+    stderr are not terminals, as in a pipe; Python warnings are kept out of stderr)."""
+    main = cli_main()
+    out_bytes, err_bytes = io.BytesIO(), io.BytesIO()
+    out = io.TextIOWrapper(out_bytes, encoding="utf-8", newline="\n")
+    err = io.TextIOWrapper(err_bytes, encoding="utf-8", newline="\n")
+    with (
+        contextlib.redirect_stdout(out),
+        contextlib.redirect_stderr(err),
+        warnings.catch_warnings(record=True),
+    ):
+        try:
+            code = main(argv)
+        except SystemExit as exc:  # argparse's usage errors
+            code = exc.code if isinstance(exc.code, int) else 2
+    out.flush()
+    err.flush()
+    return code, out_bytes.getvalue().decode(), err_bytes.getvalue().decode()
+
+
+def run_subprocess(argv: list[str]) -> tuple[int, str, str]:
+    """Exit code, stdout and stderr of the ``kick-designer`` script beside this Python."""
+    script = Path(sys.executable).parent / "kick-designer"
+    done = subprocess.run(
+        [str(script), *argv], cwd=ROOT, capture_output=True, env=cli_env(), check=False
+    )
+    return done.returncode, done.stdout.decode(), done.stderr.decode()
+
+
+def cli_env() -> dict[str, str]:
+    """The environment the commands run in: this one without ``KICK_DESIGNER_ROBOTS`` (the
+    shipped robots/)."""
+    return {k: v for k, v in os.environ.items() if k != "KICK_DESIGNER_ROBOTS"}
+
+
+@contextlib.contextmanager
+def at_root() -> Iterator[None]:
+    """In the repository's root, without ``KICK_DESIGNER_ROBOTS``."""
+    saved = os.environ.pop("KICK_DESIGNER_ROBOTS", None)
+    try:
+        with contextlib.chdir(ROOT):
+            yield
+    finally:
+        if saved is not None:
+            os.environ["KICK_DESIGNER_ROBOTS"] = saved
+
+
+def strip(command: str, doc: Any) -> Any:
+    """``doc`` with the values of :data:`NOT_COMPARED`'s keys for ``command`` replaced by
+    :data:`TIMING`; each of them must occur."""
+    keys = NOT_COMPARED.get(command, frozenset())
+    seen: set[str] = set()
+
+    def walk(x: Any) -> Any:
+        if isinstance(x, dict):
+            seen.update(keys & x.keys())
+            return {k: TIMING if k in keys else walk(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [walk(v) for v in x]
+        return x
+
+    stripped = walk(doc)
+    missing = keys - seen
+    if missing:
+        raise AssertionError(f"{command}: NOT_COMPARED names keys it no longer prints: {missing}")
+    return stripped
+
+
+def digest(data: bytes) -> dict[str, Any]:
+    return {"bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+
+
+def npz_digest(data: bytes) -> dict[str, Any]:
+    """Each array of an ``.npz`` (in its order): dtype, shape and the sha256 of its bytes (C
+    order); the ``meta`` string array also whole."""
+    arrays: dict[str, Any] = {}
+    with np.load(io.BytesIO(data), allow_pickle=False) as npz:
+        for name in npz.files:
+            a = npz[name]
+            arrays[name] = {
+                "dtype": a.dtype.str,
+                "shape": list(a.shape),
+                "sha256": hashlib.sha256(np.ascontiguousarray(a).tobytes()).hexdigest(),
+            }
+            if name == "meta":
+                arrays[name]["value"] = json.loads(str(a))
+    return {"arrays": arrays}
+
+
+def record(step: Step, run: Runner, tmp: Path) -> tuple[dict[str, Any], bytes | None]:
+    """What ``step`` gives, in the form the goldens keep, and an export's raw bytes."""
+    argv = list(step.argv)
+    out_file = None
+    if step.export is not None:
+        out_file = tmp / f"out.{step.export[0]}"
+        out_file.unlink(missing_ok=True)
+        argv = [*argv[:1], "-o", str(out_file), *argv[1:]]
+    code, stdout, stderr = run(argv)
+    rec: dict[str, Any] = {"argv": list(step.argv), "exit_code": code}
+    stdout, stderr = stdout.replace(str(tmp), TMP), stderr.replace(str(tmp), TMP)
+    try:
+        doc = json.loads(stdout)
+    except ValueError:
+        doc = None
+    if doc is not None and json.dumps(doc, indent=2) + "\n" == stdout:
+        rec["stdout_json"] = strip(step.argv[0], doc)
+    else:
+        rec["stdout"] = stdout
+    rec["stderr"] = stderr
+    data = None
+    if out_file is not None and out_file.exists():
+        data = out_file.read_bytes()
+        rec["output"] = npz_digest(data) if step.export[0] == "npz" else digest(data)
+    return rec, data
+
+
+def whole_name(robot: str, kick: str, units: str) -> str:
+    return f"{robot}.{kick}.{units}.csv"
+
+
+def render(case: Case, run: Runner) -> tuple[str, dict[str, bytes]]:
+    """The golden text of ``case`` and the whole files it keeps (name → bytes)."""
+    records: list[dict[str, Any]] = []
+    whole: dict[str, bytes] = {}
+    with tempfile.TemporaryDirectory(prefix="golden-") as tmp, at_root():
+        for step in case.steps:
+            rec, data = record(step, run, Path(tmp))
+            records.append(rec)
+            if step.export is not None and step.export[0] == "csv" and data is not None:
+                robot, kick = Path(step.argv[-1]).parent.name, Path(step.argv[-1]).stem
+                if (robot, kick, step.export[1]) in WHOLE_CSV:
+                    whole[whole_name(robot, kick, step.export[1])] = data
+    return json.dumps(records, indent=1, ensure_ascii=False) + "\n", whole
+
+
+def diff(expected: str, actual: str, what: str, lines: int = 60) -> str:
+    """The first ``lines`` lines of the unified diff golden → now."""
+    out = difflib.unified_diff(
+        expected.splitlines(), actual.splitlines(), f"golden {what}", f"now {what}", lineterm=""
+    )
+    shown = [line for _, line in zip(range(lines), out, strict=False)]
+    return "\n".join(shown)
+
+
+CASES = cases()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
+def test_command_gives_its_golden_bytes(case: Case) -> None:
+    """The case's commands give what was recorded (``python -m tests.golden_update`` records)."""
+    assert case.golden.is_file(), f"no golden {case.golden}: python -m tests.golden_update"
+    text, whole = render(case, run_in_process)
+    expected = case.golden.read_text(encoding="utf-8")
+    assert text == expected, f"{case.name} changed:\n{diff(expected, text, case.name)}"
+    for name, data in whole.items():
+        kept = (WHOLE / name).read_bytes()
+        assert data == kept, f"{name} changed:\n{diff(kept.decode(), data.decode(), name)}"
+
+
+def test_goldens_are_the_cases() -> None:
+    """Every case has its golden and every golden file its case (a shipped kick added or
+    removed changes the set: regenerate, reviewed)."""
+    kept = {p.relative_to(GOLDEN).as_posix() for p in GOLDEN.rglob("*.json")}
+    wanted = {c.golden.relative_to(GOLDEN).as_posix() for c in CASES}
+    assert kept - wanted == set(), "goldens without a case"
+    assert wanted - kept == set(), "cases without a golden (python -m tests.golden_update)"
+    assert {p.name for p in WHOLE.glob("*.csv")} == {whole_name(*w) for w in WHOLE_CSV}
