@@ -102,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
             print("not deterministic, nothing written:", *bad, sep="\n  ", file=sys.stderr)
             return 1
         install(first)
-    print(f"wrote {len(files(GOLDEN))} files under {GOLDEN.relative_to(ROOT)}", file=sys.stderr)
+        print(f"wrote {len(files(first))} files under {GOLDEN.relative_to(ROOT)}", file=sys.stderr)
     return 0
 
 

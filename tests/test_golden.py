@@ -138,15 +138,11 @@ def cases() -> list[Case]:
         for r, k, t in kicks
         if t == "stationary"
     ]
+    trials = ("simulate", "--json", "--trials", "2", "--randomize", "--seed", "0")
     out.append(
         Case(
             "simulate/darwin_op.front_left.trials2",
-            (
-                Step(
-                    ("simulate", "--json", "--trials", "2", "--randomize", "--seed", "0")
-                    + (kick_path("darwin_op", "front_left"),)
-                ),
-            ),
+            (Step((*trials, kick_path("darwin_op", "front_left"))),),
         )
     )
     out += [
@@ -278,9 +274,10 @@ def npz_digest(data: bytes) -> dict[str, Any]:
 def record(step: Step, run: Runner, tmp: Path) -> tuple[dict[str, Any], bytes | None]:
     """What ``step`` gives, in the form the goldens keep, and an export's raw bytes."""
     argv = list(step.argv)
-    out_file = None
+    out_file, fmt = None, None
     if step.export is not None:
-        out_file = tmp / f"out.{step.export[0]}"
+        fmt = step.export[0]
+        out_file = tmp / f"out.{fmt}"
         out_file.unlink(missing_ok=True)
         argv = [*argv[:1], "-o", str(out_file), *argv[1:]]
     code, stdout, stderr = run(argv)
@@ -298,7 +295,7 @@ def record(step: Step, run: Runner, tmp: Path) -> tuple[dict[str, Any], bytes | 
     data = None
     if out_file is not None and out_file.exists():
         data = out_file.read_bytes()
-        rec["output"] = npz_digest(data) if step.export[0] == "npz" else digest(data)
+        rec["output"] = npz_digest(data) if fmt == "npz" else digest(data)
     return rec, data
 
 
@@ -354,3 +351,14 @@ def test_goldens_are_the_cases() -> None:
     assert kept - wanted == set(), "goldens without a case"
     assert wanted - kept == set(), "cases without a golden (python -m tests.golden_update)"
     assert {p.name for p in WHOLE.glob("*.csv")} == {whole_name(*w) for w in WHOLE_CSV}
+
+
+def test_a_key_not_compared_must_be_printed() -> None:
+    """A key of :data:`NOT_COMPARED` that a command no longer prints is an error, not a silent
+    no-op (the list says exactly what is not compared)."""
+    kept = {"core": {"samples": 401.0, **dict.fromkeys(NOT_COMPARED["bench"], 1.0)}}
+    assert strip("bench", kept)["core"] == {"samples": 401.0} | dict.fromkeys(
+        NOT_COMPARED["bench"], TIMING
+    )
+    with pytest.raises(AssertionError, match="generate_ms"):
+        strip("bench", {"core": {k: 1.0 for k in NOT_COMPARED["bench"] - {"generate_ms"}}})
