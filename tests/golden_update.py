@@ -13,9 +13,7 @@ why in the commit; never to make the golden test pass.
 from __future__ import annotations
 
 import argparse
-import filecmp
 import shutil
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -25,8 +23,10 @@ from tests.test_golden import (
     GOLDEN,
     ROOT,
     WHOLE,
-    cli_env,
+    differing,
+    files,
     render,
+    render_fresh,
     run_in_process,
     run_subprocess,
 )
@@ -48,32 +48,10 @@ def render_into(folder: Path, *, reverse: bool, subprocesses: bool) -> None:
         print(f"rendered {case.name}", file=sys.stderr)
 
 
-def files(folder: Path) -> set[str]:
-    return {p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file()}
-
-
-def differing(a: Path, b: Path) -> list[str]:
-    """Files that are not byte-identical in ``a`` and ``b`` (or only in one)."""
-    names = files(a) | files(b)
-    return sorted(
-        n
-        for n in names
-        if not ((a / n).is_file() and (b / n).is_file())
-        or not filecmp.cmp(a / n, b / n, shallow=False)
-    )
-
-
-def child(folder: Path, *options: str) -> None:
-    """Render into ``folder`` in a fresh interpreter (``--render``)."""
-    cmd = [sys.executable, "-m", "tests.golden_update", "--render", str(folder), *options]
-    subprocess.run(cmd, cwd=ROOT, env=cli_env(), check=True)
-
-
 def install(rendered: Path) -> None:
     """Replace the goldens with ``rendered``'s files (goldens without a case are removed)."""
     for old in files(GOLDEN) - files(rendered):
-        if old.endswith((".json", ".csv")):
-            (GOLDEN / old).unlink()
+        (GOLDEN / old).unlink()
     for name in sorted(files(rendered)):
         target = GOLDEN / name
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -93,10 +71,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.render:
         render_into(Path(args.render), reverse=args.reverse, subprocesses=args.subprocess)
         return 0
+    second_render = "--subprocess" if args.subprocess else "--reverse"
     with tempfile.TemporaryDirectory(prefix="golden-update-") as tmp:
         first, second = Path(tmp, "first"), Path(tmp, "second")
-        child(first)
-        child(second, "--subprocess" if args.subprocess else "--reverse")
+        for folder, options in ((first, ()), (second, (second_render,))):
+            print(f"rendering every case {' '.join(options) or 'in order'} ...", file=sys.stderr)
+            done = render_fresh(folder, *options)
+            if done.returncode != 0:
+                print(done.stderr, file=sys.stderr)
+                return 1
         bad = differing(first, second)
         if bad:
             print("not deterministic, nothing written:", *bad, sep="\n  ", file=sys.stderr)

@@ -1,9 +1,10 @@
 """Golden-file test: the CLI's figures, byte for byte, as they were recorded on today's code.
 
 The safety net of issue 20 (the move of the code into layered packages): for every case below
-the command is run through the installed ``kick-designer`` entry point's ``main`` (in this
-process, with argv; no subprocess) from the repository's root, and its exit code, stdout, stderr
-and (for ``export``) output file are compared with ``tests/golden/``:
+the command is run through the installed ``kick-designer`` entry point's ``main`` (called with
+argv, from the repository's root; all cases in one fresh interpreter that runs nothing else, see
+:func:`test_cli_gives_its_golden_bytes`), and its exit code, stdout, stderr and (for ``export``)
+output file are compared with ``tests/golden/``:
 
 * ``simulate --json`` of every shipped stationary kick (and one ``--trials 2 --randomize``);
 * ``play --json`` of every shipped walk-kick and preview file;
@@ -330,17 +331,57 @@ def diff(expected: str, actual: str, what: str, lines: int = 60) -> str:
 CASES = cases()
 
 
+def files(folder: Path) -> set[str]:
+    """The golden files under ``folder`` (``.json`` and ``.csv``), relative, in posix form."""
+    return {
+        p.relative_to(folder).as_posix()
+        for p in folder.rglob("*")
+        if p.is_file() and p.suffix in (".json", ".csv")
+    }
+
+
+def differing(a: Path, b: Path) -> list[str]:
+    """Golden files that differ in bytes between ``a`` and ``b``, or are only in one."""
+    names = files(a) | files(b)
+    return sorted(
+        n
+        for n in names
+        if not ((a / n).is_file() and (b / n).is_file())
+        or (a / n).read_bytes() != (b / n).read_bytes()
+    )
+
+
+def render_fresh(folder: Path, *options: str) -> subprocess.CompletedProcess[str]:
+    """Render every case into ``folder`` in a fresh interpreter that runs nothing else
+    (``python -m tests.golden_update --render FOLDER``): the library's caches then hold only
+    what these cases put there, in their order (see :func:`test_cli_gives_its_golden_bytes`)."""
+    cmd = [sys.executable, "-m", "tests.golden_update", "--render", str(folder), *options]
+    return subprocess.run(cmd, cwd=ROOT, env=cli_env(), capture_output=True, text=True, check=False)
+
+
+CASES = cases()
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
-def test_command_gives_its_golden_bytes(case: Case) -> None:
-    """The case's commands give what was recorded (``python -m tests.golden_update`` records)."""
-    assert case.golden.is_file(), f"no golden {case.golden}: python -m tests.golden_update"
-    text, whole = render(case, run_in_process)
-    expected = case.golden.read_text(encoding="utf-8")
-    assert text == expected, f"{case.name} changed:\n{diff(expected, text, case.name)}"
-    for name, data in whole.items():
-        kept = (WHOLE / name).read_bytes()
-        assert data == kept, f"{name} changed:\n{diff(kept.decode(), data.decode(), name)}"
+def test_cli_gives_its_golden_bytes(tmp_path: Path) -> None:
+    """Every case's commands give what was recorded (``python -m tests.golden_update``).
+
+    They run in one fresh interpreter, not in pytest's: a command's last digits may depend on
+    what the process computed before (the numeric leg IK remembers its solutions and warm-starts
+    from them, so NAO's joint angles move by up to 1.4e-10 rad after other NAO kicks were
+    solved in the same process, which an exported CSV shows), and under ``pytest -n`` a worker
+    has run other tests first."""
+    done = render_fresh(tmp_path)
+    assert done.returncode == 0, f"rendering failed:\n{done.stderr[-4000:]}"
+    bad = differing(GOLDEN, tmp_path)
+    shown = []
+    for name in bad[:5]:
+        kept, now = GOLDEN / name, tmp_path / name
+        if not kept.is_file() or not now.is_file():
+            shown.append(f"{name}: {'no golden' if now.is_file() else 'no case'}")
+            continue
+        shown.append(diff(kept.read_text(encoding="utf-8"), now.read_text(encoding="utf-8"), name))
+    assert not bad, f"{len(bad)} golden files differ: {', '.join(bad)}\n" + "\n".join(shown)
 
 
 def test_goldens_are_the_cases() -> None:
