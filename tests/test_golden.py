@@ -14,9 +14,9 @@ output file are compared with ``tests/golden/``:
 * ``bench --only core --json``: its sample counts, durations and joint count.
 
 Everything is compared exactly except the values of the keys in :data:`NOT_COMPARED`, which
-are wall-clock timings of this host (their keys and order are still compared). JSON stdout is
-stored parsed (the golden keeps the command's key order); it is stored so only when the
-command printed exactly ``json.dumps(doc, indent=2)``, so the bytes are still fixed. Exports
+are wall-clock timings of this host (their keys and order are still compared). A JSON stdout is
+kept parsed, in the command's key order, when the command printed exactly
+``json.dumps(doc, indent=2)`` (so its bytes are still fixed), else as text. Exports
 are stored as their size and sha256, an ``.npz`` as each array's dtype, shape and sha256 of its
 bytes (the zip itself holds write times), with a few whole CSV files in
 ``tests/golden/export/whole/`` so that a failure can be read as a diff.
@@ -94,7 +94,7 @@ COMPARE_ROBOTS = ("darwin_op", "op3")
 @dataclass(frozen=True)
 class Step:
     """One command: its argv (paths relative to the repository) and, for ``export``, the
-    format and units of the output file it writes (``-o``, appended when run)."""
+    format and units of the output file it writes (``-o OUT`` is added when run)."""
 
     argv: tuple[str, ...]
     export: tuple[str, str] | None = None
@@ -117,6 +117,8 @@ def shipped_kicks() -> list[tuple[str, str, str]]:
     that the test does not depend on where the library keeps its loader)."""
     found = []
     for path in sorted((ROOT / "kicks").glob("*/*.json")):
+        if path.parent.name.startswith("."):  # kicks/.history/: the editor's replaced versions
+            continue
         doc = json.loads(path.read_text(encoding="utf-8"))
         found.append((path.parent.name, path.stem, str(doc.get("type", "stationary"))))
     return found
