@@ -102,13 +102,3 @@ def _element(e: dict[str, Any] | None) -> str:
 
 def _show(value: Any) -> str:
     return MISSING if value is ... else _text(value)
-
-
-def changes_markdown(changes: list[Change], limit: int = 20) -> str:
-    """A markdown list of at most ``limit`` changes (and how many more), or "no change"."""
-    if not changes:
-        return "- no change: the same kick"
-    lines = [f"- {c.line()}" for c in changes[:limit]]
-    if len(changes) > limit:
-        lines.append(f"- … and {len(changes) - limit} more")
-    return "\n".join(lines)

@@ -31,6 +31,8 @@ from designer.sim.record import Recording, qpos_names
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import replay_trial, run_trials, summarize
 
+from .markdown import EMPTY, Markdown, text
+
 Progress = Callable[[float], None]
 
 
@@ -277,11 +279,11 @@ def run_label(outcome: SimOutcome, index: int | None) -> str:
     return f"trial {index + 1}" + (" (fell)" if run.get("fell") else "")
 
 
-def trials_markdown(outcome: SimOutcome) -> str:
+def trials_markdown(outcome: SimOutcome) -> Markdown:
     """The table of runs: the unperturbed one, then each randomised trial (distance, direction,
     fell, start and total time), the one played back marked ▶; then each trial's perturbation."""
     if not outcome.trials:
-        return ""
+        return EMPTY
     lines = [
         f"**Runs** (trials of seed {outcome.seed}; ▶ the one played back; pick one below to "
         "play it back)",
@@ -304,7 +306,7 @@ def trials_markdown(outcome: SimOutcome) -> str:
         bearing = _num(f, "bearing_deg") if outcome.play_approach_m is not None else None
         ball = "" if bearing is None else f"ball at {bearing:+.1f}°; "
         lines.append(f"- trial {i + 1}: {ball}{perturbation_summary(f.get('perturbation'))}")
-    return "\n".join(lines)
+    return Markdown("\n".join(lines))  # numbers and the designer's words only
 
 
 def _unit(figures: dict[str, Any], key: str, digits: int = 2) -> str:
@@ -365,7 +367,7 @@ def result_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
     torque = _num(figures, "max_torque_ratio")
     if torque is not None:
         joint = figures.get("max_torque_joint")
-        where = f", {joint}" if joint else ""
+        where = f", {text(joint)}" if joint else ""
         rows.append(
             (
                 PASS if torque <= 1.0 else WARN,
@@ -397,7 +399,7 @@ def result_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
     return rows
 
 
-def markdown(outcome: SimOutcome) -> str:
+def markdown(outcome: SimOutcome) -> Markdown:
     """The figures as a designer reads them, for the Simulate panel: a table of figures with
     units and a pass/fail colour, the setup, warnings, and the trials' statistics."""
     f = outcome.figures
@@ -413,13 +415,13 @@ def markdown(outcome: SimOutcome) -> str:
     if "stabilized" in f:
         setup.append("stabiliser on" if f["stabilized"] else "stabiliser off")
     if f.get("contact_body"):
-        setup.append(f"ball struck by {f['contact_body']}")
+        setup.append(f"ball struck by {text(f['contact_body'])}")
     if setup:
         lines.append("*" + ", ".join(setup) + "* · " + LEGEND)
     for w in f.get("warnings") or []:
-        lines.append(f"- warning: {w}")
+        lines.append(f"- warning: {text(w)}")
     lines += _trials_lines(f.get("trials"))
-    return "\n".join(lines)
+    return Markdown("\n".join(lines))  # the model's names and the warnings escaped
 
 
 def _seconds_row(
@@ -480,7 +482,7 @@ def play_rows(figures: dict[str, Any]) -> list[tuple[str, str, str]]:
     return rows
 
 
-def play_markdown(outcome: SimOutcome) -> str:
+def play_markdown(outcome: SimOutcome) -> Markdown:
     """A walk-kick file's play as a designer reads it: the setup, a table of figures with
     units and a pass/fail colour, and the randomised plays' statistics."""
     f = outcome.figures
@@ -501,10 +503,10 @@ def play_markdown(outcome: SimOutcome) -> str:
     ]
     lines += [f"| {c} | {name} | {value} |" for c, name, value in play_rows(f)]
     lines += _trials_lines(f.get("trials"), "plays")
-    return "\n".join(lines)
+    return Markdown("\n".join(lines))  # numbers and the designer's words only
 
 
-def outcome_markdown(outcome: SimOutcome) -> str:
+def outcome_markdown(outcome: SimOutcome) -> Markdown:
     """:func:`play_markdown` for a walk-kick file's play, else :func:`markdown`."""
     return play_markdown(outcome) if outcome.play_approach_m is not None else markdown(outcome)
 

@@ -15,7 +15,8 @@ import viser
 
 from designer.errors import CancelledError, KickDesignerError
 
-from .common import short
+from ..markdown import Markdown, md
+from .common import set_markdown, short
 
 if TYPE_CHECKING:
     from .tab import EditorTab
@@ -65,14 +66,14 @@ class PanelRun(Generic[T]):
         """Start no further unit of the run (the running one finishes)."""
         self.cancel_event.set()
         if self.running():
-            self.result.content = "cancelling…"
+            set_markdown(self.result, md("cancelling…"))
 
     def start(
         self,
         total: int,
         noun: str,
         compute: Compute[T],
-        finish: Callable[[T, bytes | None], str],
+        finish: Callable[[T, bytes | None], Markdown],
         no_figure: str,
     ) -> bool:
         """Run ``compute`` (``total`` units of ``noun``) in a worker thread holding one compute
@@ -104,7 +105,7 @@ class PanelRun(Generic[T]):
         for button in (self.run, *self.also):
             button.disabled = True
         self.cancel_button.visible = True
-        self.result.content = f"running {total} {noun}…"
+        set_markdown(self.result, md("running {} {}…", total, noun))
         plot = importlib.util.find_spec("matplotlib") is not None
 
         def work() -> None:
@@ -113,13 +114,13 @@ class PanelRun(Generic[T]):
                 image = None if png is None else png_to_array(png)
             except Exception as exc:  # shown in the panel: the tab goes on either way
                 if isinstance(exc, CancelledError):
-                    text = f"**{self.name} cancelled:** {exc}"
+                    text = md("**{} cancelled:** {}", self.name, exc)
                 elif isinstance(exc, KickDesignerError):
-                    text = f"**{self.name} failed:** {short(str(exc), 300)}"
+                    text = md("**{} failed:** {}", self.name, short(str(exc), 300))
                 else:
-                    text = f"**{self.name} failed:** {type(exc).__name__}"
+                    text = md("**{} failed:** {}", self.name, type(exc).__name__)
                 with tab.lock:
-                    self.result.content = text
+                    set_markdown(self.result, text)
                     self._idle()
                 return
             finally:
@@ -129,11 +130,15 @@ class PanelRun(Generic[T]):
                 if self.image is None:
                     pass  # a panel without a figure
                 elif image is None:
-                    text += f"\n\n({no_figure}: matplotlib, the `plot` extra, is not installed)"
+                    text = md(
+                        "{}\n\n({}: matplotlib, the `plot` extra, is not installed)",
+                        text,
+                        no_figure,
+                    )
                 else:
                     self.image.image = image
                     self.image.visible = True
-                self.result.content = text
+                set_markdown(self.result, text)
                 self._idle()
 
         self.thread = threading.Thread(target=work, daemon=True)

@@ -11,9 +11,31 @@ import viser
 
 from designer.frames import FloatArray
 
+from ..markdown import EMPTY, Markdown
 from ..session import EditError
 
 MAX_MESSAGE_CHARS = 400
+
+
+def add_markdown(
+    gui: viser.GuiApi, content: Markdown = EMPTY, visible: bool = True
+) -> viser.GuiMarkdownHandle:
+    """A markdown block showing ``content`` (built by :mod:`server.markdown`: text from elsewhere
+    escaped). The editor makes its markdown blocks only here and through :func:`set_markdown`."""
+    return gui.add_markdown(content, visible=visible)
+
+
+def set_markdown(handle: viser.GuiMarkdownHandle, content: Markdown) -> None:
+    """Show ``content`` (:class:`~server.markdown.Markdown`) in ``handle``; sent only if it
+    changed."""
+    if handle.content != content:
+        handle.content = content
+
+
+def set_html(handle: viser.GuiHtmlHandle, html: str) -> None:
+    """Show ``html`` in an HTML block: the designer's own markup only, no text from elsewhere
+    (there is no escaping here; an HTML block is for media the server made)."""
+    handle.content = html
 
 
 def fit_rows(

@@ -50,8 +50,10 @@ from designer.kickfile import Kick
 from designer.sim.live import LiveState, LiveWalk, has_walk, kick_kind
 from designer.sim.play import check_play_kick
 
+from ..markdown import EMPTY, Markdown, join, md
 from ..scene import POLYGON_SEGMENTS, closed_loop
 from ..store import StoreError
+from .common import add_markdown, set_markdown
 
 if TYPE_CHECKING:
     from .tab import EditorTab
@@ -166,7 +168,7 @@ class LivePanel:
         self.lock = threading.Lock()  # the simulation: the thread and the callbacks
         self.running = threading.Event()
         self.thread: threading.Thread | None = None
-        self.results: list[str] = []
+        self.results: list[Markdown] = []
         self._last_kick: Any = None
         self.frames = 0
         self.sim_seconds = 0.0
@@ -175,7 +177,7 @@ class LivePanel:
         gui = tab.client.gui
         lo, hi = self._limits()
         self.h = LiveHandles(
-            status=gui.add_markdown(""),
+            status=add_markdown(gui),
             start=gui.add_button("Start live", icon=viser.Icon.PLAYER_PLAY),
             pause=gui.add_button("Pause live", icon=viser.Icon.PLAYER_PAUSE, disabled=True),
             reset=gui.add_button("Reset live", icon=viser.Icon.REFRESH),
@@ -197,8 +199,8 @@ class LivePanel:
                 hint="The camera keeps the walking robot in view, from the view it had when the "
                 "walk started. Turn it off to move the camera freely.",
             ),
-            readout=gui.add_markdown(""),
-            kicks=gui.add_markdown(""),
+            readout=add_markdown(gui),
+            kicks=add_markdown(gui),
             plot_x=_rolling_plot(gui, "x", "forward"),
             plot_y=_rolling_plot(gui, "y", "left"),
         )
@@ -228,20 +230,23 @@ class LivePanel:
             return np.array([-0.1, -0.1, -0.5]), np.array([0.1, 0.1, 0.5])
         return slider_range(*robot.spec.walk.velocity_limits)
 
-    def _show_status(self, extra: str = "") -> None:
+    def _show_status(self, extra: Markdown = EMPTY) -> None:
         robot = self.tab.session.robot
         if not has_walk(robot):
-            text = (
-                f"**{robot.id} has no walk** (its [walk] has no velocity limits): only"
-                " darwin_op and op3 walk live."
+            text = md(
+                "**{} has no walk** (its [walk] has no velocity limits): only darwin_op and op3 "
+                "walk live.",
+                robot.id,
             )
         elif self.running.is_set():
-            text = "**live**: walking in MuJoCo in real time; click the ground to place the ball."
+            text = md(
+                "**live**: walking in MuJoCo in real time; click the ground to place the ball."
+            )
         elif self.sim is not None:
-            text = "**paused**"
+            text = md("**paused**")
         else:
-            text = "Start walks the robot in MuJoCo in real time (one compute slot)."
-        self.h.status.content = text + (f"\n\n{extra}" if extra else "")
+            text = md("Start walks the robot in MuJoCo in real time (one compute slot).")
+        set_markdown(self.h.status, md("{}\n\n{}", text, extra) if extra else text)
 
     def library_kicks(self) -> dict[str, Kick]:
         """The robot's kick files in the store that ``play`` plays (``stationary``,
@@ -298,7 +303,7 @@ class LivePanel:
                 f"the server is busy: {jobs.slots} of {jobs.slots} compute job(s) are running;"
                 " the live walk was not started, try again when one ends"
             )
-            self._show_status(msg)
+            self._show_status(md("{}", msg))
             self.tab.say(msg, error=True)
             return
         try:
@@ -347,7 +352,7 @@ class LivePanel:
             for s in (self.h.vx, self.h.vy, self.h.vyaw):
                 s.value = 0.0
             state = self._ensure_sim().state()
-        self.h.kicks.content = ""
+        set_markdown(self.h.kicks, EMPTY)
         self._trace.clear()
         self._draw(state)
 
@@ -422,7 +427,7 @@ class LivePanel:
         with self.lock:
             assert self.sim is not None
             self.sim.kick(kick)  # a LiveKickError is the tab's message (tab.guard)
-        self._show_status(f"**{name}** ({kick_kind(kick)}): {kick_plan(kick)}")
+        self._show_status(md("**{}** ({}): {}", name, kick_kind(kick), kick_plan(kick)))
 
     def place_ball(self, xy: tuple[float, float]) -> None:
         """Put the live ball at ``xy`` (m, world frame)."""
@@ -509,7 +514,7 @@ class LivePanel:
                 else "— (no foot bears weight)"
             )
             fell = " · **fell** (Reset)" if s.fell else ""
-            self.h.readout.content = (
+            readout = Markdown(  # numbers and the walk's own words
                 f"t = {s.t:.2f} s · speed {self.speed:.2f}× real time (could run"
                 f" {self.headroom:.1f}×){fell}\n\n"
                 f"torso ({s.torso[0]:+.3f}, {s.torso[1]:+.3f}) m, yaw"
@@ -517,15 +522,18 @@ class LivePanel:
                 f"COM ({s.com[0]:+.3f}, {s.com[1]:+.3f}, {s.com[2]:.3f}) m · ZMP {zmp}\n\n"
                 f"command vx {s.command[0]:+.3f} m/s, vy {s.command[1]:+.3f} m/s, vyaw"
                 f" {s.command[2]:+.2f} rad/s"
-                + (f" · {s.phase}" if s.phase else " · kicking" if s.kicking else "")
-                + (aligning_text(s) if s.aligning else "")
             )
+            phase = md(" · {}", s.phase) if s.phase else md(" · kicking") if s.kicking else EMPTY
+            aligning = aligning_text(s) if s.aligning else EMPTY
+            set_markdown(self.h.readout, md("{}{}{}", readout, phase, aligning))
             k = s.kick
             if k is not None and k.done and k is not self._last_kick:
                 self._last_kick = k
                 self.results.insert(0, kick_text(k))
                 del self.results[MAX_KICKS_SHOWN:]
-                self.h.kicks.content = "**Kicks** (newest first)\n\n" + "\n".join(self.results)
+                set_markdown(
+                    self.h.kicks, md("**Kicks** (newest first)\n\n{}", join("\n", self.results))
+                )
                 self._show_status()  # the kick's own line is done
             self._plot(s)
 
@@ -562,7 +570,7 @@ def filled(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def aligning_text(s: LiveState) -> str:
+def aligning_text(s: LiveState) -> Markdown:
     """The readout's line while a kick is being aligned: its file and alignment error."""
     e = s.align_error
     err = (
@@ -570,7 +578,7 @@ def aligning_text(s: LiveState) -> str:
         if e is not None
         else ""
     )
-    return f"\n\naligning **{s.aligning}** to the ball{err}"
+    return md("\n\naligning **{}** to the ball{}", s.aligning, Markdown(err))  # err: numbers
 
 
 def kick_label(kick: Kick) -> str:
@@ -596,7 +604,7 @@ def kick_plan(kick: Kick) -> str:
     return f"walking to the ball and aligning within its tolerances{tol}, then kicking in the walk"
 
 
-def kick_text(k: Any) -> str:
+def kick_text(k: Any) -> Markdown:
     """One line of the kick list: the file (or foot) and its type, the ball's travel and
     direction, the alignment, start and total times (s, ``play``'s) — or why nothing was
     kicked."""
@@ -604,7 +612,7 @@ def kick_text(k: Any) -> str:
     if k.type:
         what += f" ({k.type})"
     if k.failed and k.distance_m <= 0.01:
-        return f"- {what}: **not kicked**: {k.failed}"
+        return md("- {}: **not kicked**: {}", what, k.failed)
     how = "gave up (ball never came to rest)" if k.timed_out else "ball rolled"
     times = ""
     if k.align_time_s is not None:
@@ -613,5 +621,13 @@ def kick_text(k: Any) -> str:
             times += f", met the ball {k.start_time_s:.2f} s later"
         if k.total_time_s is not None:
             times += f", walking again {k.total_time_s:.2f} s after the alignment"
-    tail = f" · {k.failed}" if k.failed else ""
-    return f"- {what}: {how} **{k.distance_m:.2f} m** at {k.direction_deg:+.1f}°{times}{tail}"
+    tail = md(" · {}", k.failed) if k.failed else EMPTY
+    return md(
+        "- {}: {} **{:.2f} m** at {:+.1f}°{}{}",
+        what,
+        how,
+        k.distance_m,
+        k.direction_deg,
+        Markdown(times),  # numbers and the designer's words
+        tail,
+    )

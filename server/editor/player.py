@@ -12,6 +12,9 @@ from typing import TYPE_CHECKING, Any
 
 import viser
 
+from ..markdown import Markdown
+from .common import add_markdown, set_markdown
+
 if TYPE_CHECKING:
     from .tab import EditorTab
 
@@ -46,7 +49,7 @@ class Player:
             self.h = TimelineHandles(
                 scrubber=gui.add_slider(TIME_LABEL, min=0.0, max=1.0, step=0.01, initial_value=0.0),
                 play=gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY),
-                now=gui.add_markdown(""),
+                now=add_markdown(gui),
                 follow=gui.add_checkbox(
                     FOLLOW_LABEL,
                     initial_value=False,
@@ -112,10 +115,10 @@ class Player:
         self.h.scrubber.step = 1.0 / rate
         self.t = min(self.t, end)
 
-    def show(self, t: float, text: str) -> None:
+    def show(self, t: float, text: Markdown) -> None:
         """Put the slider at ``t`` and the "now" line to ``text``."""
         self.h.scrubber.value = round(t, 4)
-        self.h.now.content = text
+        set_markdown(self.h.now, text)
 
     def _on_scrub(self, event: Any) -> None:
         if event.client is None:

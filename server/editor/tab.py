@@ -29,6 +29,7 @@ from designer.platform import list_robots, load_robot
 from designer.preview_motion import played_kick
 from designer.trajectory import Trajectory
 
+from ..markdown import md
 from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
@@ -245,7 +246,9 @@ class EditorTab:
             support = preview.walk.support_at(k)
             self.view.show_sample(s.kick, traj, k, support)
             step = preview.walk.steps[e].name
-            self.player.show(t, f"t = {t:.2f} s · step **{e}** {step} ({support} support){after}")
+            self.player.show(
+                t, md("t = {:.2f} s · step **{}** {} ({} support){}", t, e, step, support, after)
+            )
             return
         shown = self.drawn(s.kick, traj)  # the kinematic preview, beside the simulation
         self.view.show_sample(
@@ -253,7 +256,7 @@ class EditorTab:
         )
         e = element_at(traj.boundaries, t)
         label = s.kick.elements[e].label or ""
-        self.player.show(t, f"t = {t:.2f} s · element **{e}** {label}{after}")
+        self.player.show(t, md("t = {:.2f} s · element **{}** {}{}", t, e, label, after))
 
     def drawn(self, kick: Kick, traj: Trajectory) -> Trajectory:
         """The samples the robot is drawn from: ``traj``, but for a ``preview`` kick what the

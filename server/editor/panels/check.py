@@ -11,7 +11,8 @@ import viser
 
 from designer.validate import Report
 
-from ..common import count, short
+from ...markdown import Markdown, code, join, md
+from ..common import add_markdown, count, set_markdown, short
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -19,34 +20,39 @@ if TYPE_CHECKING:
 MAX_PROBLEM_BUTTONS = 16
 
 
-def report_markdown(report: Report) -> str:
+def report_markdown(report: Report) -> Markdown:
     """The Check tab's text of a validation ``report``: the verdict with its error and warning
     counts, the COM and ZMP margins (mm), each its own paragraph, then one list item a
     problem (its severity, the field it names, its message)."""
     if report.ok and not report.warnings:
-        verdict = "**valid**, no warnings"
+        verdict = md("**valid**, no warnings")
     else:
-        verdict = (
-            f"{'**valid**' if report.ok else '**INVALID**'}: "
-            f"{count(len(report.errors), 'error')}, "
-            f"{count(len(report.warnings), 'warning')}"
+        verdict = md(
+            "**{}**: {}, {}",
+            "valid" if report.ok else "INVALID",
+            count(len(report.errors), "error"),
+            count(len(report.warnings), "warning"),
         )
     paragraphs = [verdict]
     margins = [
-        f"{what} margin min {value * 1000:.1f} mm"
+        md("{} margin min {:.1f} mm", what, value * 1000)
         for what, value in (("COM", report.com_margin_min_m), ("ZMP", report.zmp_margin_min_m))
         if value is not None
     ]
     if margins:
-        paragraphs.append(", ".join(margins))
+        paragraphs.append(join(", ", margins))
     problems = [
-        f"- **{'error' if p.severity == 'error' else 'warning'}** `{p.path or '(kick)'}`: "
-        f"{p.message}"
+        md(
+            "- **{}** {}: {}",
+            "error" if p.severity == "error" else "warning",
+            code(p.path or "(kick)"),
+            p.message,
+        )
         for p in [*report.errors, *report.warnings]
     ]
     if problems:
-        paragraphs.append("\n".join(problems))
-    return "\n\n".join(paragraphs)
+        paragraphs.append(join("\n", problems))
+    return join("\n\n", paragraphs)
 
 
 @dataclass(frozen=True)
@@ -62,7 +68,7 @@ class Check:
         self.tab = tab
         gui = tab.client.gui
         self.h = CheckHandles(
-            report=gui.add_markdown(""),
+            report=add_markdown(gui),
             problems=tuple(
                 gui.add_button(f"problem {i}", visible=False) for i in range(MAX_PROBLEM_BUTTONS)
             ),
@@ -89,7 +95,7 @@ class Check:
         items = [*report.errors, *report.warnings]
         with tab.client.atomic():
             tab.plots.validated()  # the multibody ZMP the report judged
-            self.h.report.content = report_markdown(report)
+            set_markdown(self.h.report, report_markdown(report))
             for i, b in enumerate(self.h.problems):
                 if i < len(items):
                     p = items[i]

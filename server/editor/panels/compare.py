@@ -29,7 +29,9 @@ from designer.sim.compare import (
 )
 from designer.sim.play import check_trials
 
+from ...markdown import Markdown, join, md
 from ..background import PanelRun, Progress, RunPanel, png_to_array
+from ..common import add_markdown
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -38,7 +40,7 @@ DEFAULT_TRIALS = 5
 MAX_PANEL_TRIALS = 20
 
 
-def table_markdown(result: Comparison) -> str:
+def table_markdown(result: Comparison) -> Markdown:
     """Table I as markdown: each controller's falls and mean ± std distance (m), start and
     total time (s) over its trials, beside the paper's means."""
 
@@ -48,21 +50,40 @@ def table_markdown(result: Comparison) -> str:
         return f"{x['mean']:.{digits}f} ± {x['std']:.{digits}f}"
 
     lines = [
-        f"**Compare** ({result.robot}: {result.trials} randomised trial(s) per controller, "
-        f"seed {result.seed}, ball {result.approach_m:g} m ahead within ±30°)",
-        "",
-        "| controller | falls | distance m | start s | total s | paper distance / start / total |",
-        "|---|---|---|---|---|---|",
+        md(
+            "**Compare** ({}: {} randomised trial(s) per controller, seed {}, ball {:g} m ahead "
+            "within ±30°)",
+            result.robot,
+            result.trials,
+            result.seed,
+            result.approach_m,
+        ),
+        Markdown(""),
+        Markdown(
+            "| controller | falls | distance m | start s | total s "
+            "| paper distance / start / total |"
+        ),
+        Markdown("|---|---|---|---|---|---|"),
     ]
     for c in CONTROLLERS:
         s = result.summary(c)
         p = PAPER[c]
         lines.append(
-            f"| {LABELS[c]} ({result.kicks[c]}) | {s['falls']}/{s['trials']} | "
-            f"{ms(s['distance_m'])} | {ms(s['start_time_s'])} | {ms(s['total_time_s'])} | "
-            f"{p['distance_m']:.2f} / {p['start_time_s']:.2f} / {p['total_time_s']:.2f} |"
+            md(
+                "| {} ({}) | {}/{} | {} | {} | {} | {:.2f} / {:.2f} / {:.2f} |",
+                LABELS[c],
+                result.kicks[c],
+                s["falls"],
+                s["trials"],
+                Markdown(ms(s["distance_m"])),  # numbers
+                Markdown(ms(s["start_time_s"])),
+                Markdown(ms(s["total_time_s"])),
+                p["distance_m"],
+                p["start_time_s"],
+                p["total_time_s"],
+            )
         )
-    return "\n".join(lines)
+    return join("\n", lines)
 
 
 @dataclass(frozen=True)
@@ -97,7 +118,7 @@ class ComparePanel(RunPanel):
                 run=gui.add_button("Compare", icon=viser.Icon.SCALE),
                 cancel=gui.add_button("Cancel compare", visible=False, color="red"),
                 progress=gui.add_progress_bar(0.0, visible=False, animated=True),
-                result=gui.add_markdown(""),
+                result=add_markdown(gui),
                 image=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
                 figure6=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
             )
@@ -142,17 +163,18 @@ class ComparePanel(RunPanel):
                 figure6.append(figure6_of(robot, preview_kick))
             return result, figure8_png(result) if plot else None
 
-        def finish(result: Comparison, png: bytes | None) -> str:
+        def finish(result: Comparison, png: bytes | None) -> Markdown:
             self.result, self.png = result, png
             self.png6 = figure6[0] if figure6 else None
             if self.png6 is not None:
                 self.h.figure6.image = png_to_array(self.png6)
                 self.h.figure6.visible = True
-            return table_markdown(result) + (
-                "\n\n*Below: Figure 8, the ball distances; then Figure 6, the preview kick's "
-                "COM and ZMP across the switches walk → preview sub-controller → walk.*"
-                if self.png6 is not None
-                else ""
+            if self.png6 is None:
+                return table_markdown(result)
+            return md(
+                "{}\n\n*Below: Figure 8, the ball distances; then Figure 6, the preview kick's "
+                "COM and ZMP across the switches walk → preview sub-controller → walk.*",
+                table_markdown(result),
             )
 
         self.job.start(trials * len(CONTROLLERS), "plays", compute, finish, "no Figure 8")

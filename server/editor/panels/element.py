@@ -19,7 +19,9 @@ import viser
 from designer.errors import Problem
 from designer.kickfile import BODIES, POSE_FIELDS, Profile
 
+from ...markdown import EMPTY, code, join, md
 from ...session import EditError
+from ..common import add_markdown, set_markdown
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -51,7 +53,7 @@ def _build(gui: viser.GuiApi) -> ElementHandles:
     with gui.add_folder("Selected element") as folder:
         bodies: dict[str, viser.GuiFolderHandle] = {}
         fields = _build_fields(gui, bodies)
-        problems = gui.add_markdown("")
+        problems = add_markdown(gui)
         return ElementHandles(folder=folder, fields=fields, bodies=bodies, problems=problems)
 
 
@@ -156,12 +158,16 @@ class ElementPanel:
             label = f"{MARK} {_title(body)}" if body in bodies else _title(body)
             if folder.label != label:
                 folder.label = label
-        lines = [f"- {MARK} `{p.path}`: {p.message}" for p in mine]
+        lines = join("\n", (md("- {} {}: {}", MARK, code(p.path), p.message) for p in mine))
         content = (
-            f"**{len(mine)} error{'s' if len(mine) != 1 else ''} in this element** (kept: the "
-            "kick is invalid until they are fixed):\n" + "\n".join(lines)
+            md(
+                "**{} error{} in this element** (kept: the kick is invalid until they are "
+                "fixed):\n{}",
+                len(mine),
+                "s" if len(mine) != 1 else "",
+                lines,
+            )
             if mine
-            else ""
+            else EMPTY
         )
-        if self.h.problems.content != content:
-            self.h.problems.content = content
+        set_markdown(self.h.problems, content)

@@ -25,6 +25,9 @@ from designer.kickfile import Kick
 from designer.preview_figure import MODES, HybridTrace, hybrid_trace
 from designer.sim.compare import FIGURE6_TRIGGER_S, FIGURE6_WALK
 
+from ...markdown import Markdown, md
+from ..common import add_markdown, set_markdown
+
 if TYPE_CHECKING:
     from ..tab import EditorTab
 
@@ -46,17 +49,20 @@ def trace_of(kick: Kick, tab: EditorTab) -> HybridTrace:
     return hybrid_trace(tab.session.robot, [FIGURE6_WALK], kick, FIGURE6_TRIGGER_S)
 
 
-def caption(trace: HybridTrace | None, problem: str = "") -> str:
+def caption(trace: HybridTrace | None, problem: str = "") -> Markdown:
     """The times of the switches (s), or why there is no trace."""
     if trace is None:
-        return f"*Figure 6: not planned: {problem}*"
+        return md("*Figure 6: not planned: {}*", problem)
     if trace.switch_in_s is None:
-        return "*Figure 6: the walk played no preview kick (it was not triggered)*"
-    return (
-        f"*Figure 6 (walking {FIGURE6_WALK[0]:g} m/s): kick triggered at "
-        f"{trace.trigger_s:.2f} s, the walk hands over at {trace.switch_in_s:.2f} s, strike "
-        f"at {trace.strike_s:.2f} s, the walk takes the COM back at "
-        f"{trace.switch_out_s:.2f} s.*"
+        return Markdown("*Figure 6: the walk played no preview kick (it was not triggered)*")
+    return md(
+        "*Figure 6 (walking {:g} m/s): kick triggered at {:.2f} s, the walk hands over at "
+        "{:.2f} s, strike at {:.2f} s, the walk takes the COM back at {:.2f} s.*",
+        FIGURE6_WALK[0],
+        trace.trigger_s,
+        trace.switch_in_s,
+        trace.strike_s,
+        trace.switch_out_s,
     )
 
 
@@ -89,8 +95,9 @@ class Figure6Plots:
             )
 
         self.h = Figure6Handles(
-            title=gui.add_markdown(
-                "**Figure 6**: the hybrid controller's COM and ZMP across the switches",
+            title=add_markdown(
+                gui,
+                Markdown("**Figure 6**: the hybrid controller's COM and ZMP across the switches"),
                 visible=False,
             ),
             x=com_zmp("x", "forward"),
@@ -104,7 +111,7 @@ class Figure6Plots:
                 aspect=3.0,
                 visible=False,
             ),
-            caption=gui.add_markdown("", visible=False),
+            caption=add_markdown(gui, visible=False),
         )
         self.trace: HybridTrace | None = None
         self._kick: Kick | None = None
@@ -128,13 +135,13 @@ class Figure6Plots:
             self.trace = trace_of(kick, self.tab)
         except KickDesignerError as exc:
             self.trace = None
-            self.h.caption.content = caption(None, str(exc))
+            set_markdown(self.h.caption, caption(None, str(exc)))
             return
         tr = self.trace
         self.h.x.data = (tr.t, tr.com[:, 0], tr.zmp[:, 0])
         self.h.y.data = (tr.t, tr.com[:, 1], tr.zmp[:, 1])
         self.h.mode.data = (tr.t, tr.mode.astype(float))
-        self.h.caption.content = caption(tr)
+        set_markdown(self.h.caption, caption(tr))
 
 
 __all__ = ["MODES", "Figure6Plots", "caption", "trace_of"]

@@ -14,9 +14,10 @@ from designer.errors import KickFileError
 from designer.kickfile import Kick, dump_kick, parse_kick
 from designer.platform import list_robots, load_robot
 
+from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditorSession
 from ...store import ConflictError, StoreError, check_name
-from ..common import count, pick, short
+from ..common import add_markdown, count, pick, set_markdown, short
 from .export import ExportPanel
 from .history import history_labels, restore_preview
 
@@ -61,7 +62,7 @@ def _build(gui: viser.GuiApi, robots: tuple[str, ...], robot: str, name: str) ->
         retarget = gui.add_button("Retarget")
     with gui.add_folder("History", expand_by_default=False):
         history = gui.add_dropdown("Version", ("",), initial_value="")
-        history_diff = gui.add_markdown("")
+        history_diff = add_markdown(gui)
         restore = gui.add_button("Restore into the editor")
     return FileHandles(
         robot_pick,
@@ -141,7 +142,9 @@ class Files:
         entry, o = self.history_entry(), tab.session.origin
         if entry is None or o is None:
             self._diffed = None
-            self.h.history_diff.content = "" if o is None else "no earlier versions stored"
+            set_markdown(
+                self.h.history_diff, EMPTY if o is None else Markdown("no earlier versions stored")
+            )
             return
         kick = tab.session.kick
         if self._diffed is not None and self._diffed[0] == entry and self._diffed[1] is kick:
@@ -152,12 +155,14 @@ class Files:
                 version = parse_kick(data, entry)
             except (StoreError, KickFileError) as exc:
                 self._diffed = None
-                self.h.history_diff.content = f"this version cannot be read: {short(str(exc))}"
+                set_markdown(
+                    self.h.history_diff, md("this version cannot be read: {}", short(str(exc)))
+                )
                 return
             self._version = (entry, version)
         version = self._version[1].model_copy(update={"name": kick.name})
         self._diffed = (entry, kick)
-        self.h.history_diff.content = restore_preview(kick, version, self.h.history.value)
+        set_markdown(self.h.history_diff, restore_preview(kick, version, self.h.history.value))
 
     def follow_name(self) -> None:
         """Every field showing the kick's name follows the kick (Mirror, Undo, Upload...)."""
@@ -206,13 +211,14 @@ class Files:
             case _:
                 assert_never(which)
 
-    def confirm(self, title: str, text: str, action: str, then: Callable[[], None]) -> None:
-        """Ask in a modal; ``then()`` runs (under the tab lock) only if ``action`` is clicked."""
+    def confirm(self, title: str, text: Markdown, action: str, then: Callable[[], None]) -> None:
+        """Ask in a modal (``title`` and ``action`` plain text, ``text`` markdown); ``then()``
+        runs (under the tab lock) only if ``action`` is clicked."""
         gui = self.tab.client.gui
         if self.modal is not None:
             self.modal.close()
         with gui.add_modal(title) as modal:
-            gui.add_markdown(text)
+            add_markdown(gui, text)
             row = gui.add_button_group("", (action, "Cancel"))
         self.modal = modal
 
@@ -233,8 +239,13 @@ class Files:
             return
         self.confirm(
             "Unsaved changes",
-            f"**{s.robot.id}/{s.kick.name}** has unsaved changes. {what} drops them "
-            "(Save or Save as first to keep them).",
+            md(
+                "**{}/{}** has unsaved changes. {} drops them (Save or Save as first to keep "
+                "them).",
+                s.robot.id,
+                s.kick.name,
+                what,
+            ),
             "Drop the changes",
             then,
         )
@@ -273,9 +284,13 @@ class Files:
             if name is not None and current is not None and replace is None:
                 self.confirm(
                     f"Replace {target}?",
-                    f"**{target}** already exists (revision `{current}`). Replace it with "
-                    f"this kick ({s.kick.kick_foot} foot)? The replaced version stays in its "
-                    "history.",
+                    md(
+                        "**{}** already exists (revision {}). Replace it with this kick ({} "
+                        "foot)? The replaced version stays in its history.",
+                        target,
+                        code(current),
+                        s.kick.kick_foot,
+                    ),
                     f"Replace {name}",
                     lambda: self.save(name=name, replace=current),
                 )

@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
 
 import viser
 
-from ..common import MAX_MESSAGE_CHARS, UNSAVED_TEXT, count, pick, short
+from ...markdown import EMPTY, code, md
+from ..common import MAX_MESSAGE_CHARS, UNSAVED_TEXT, add_markdown, count, pick, set_markdown, short
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -32,8 +33,8 @@ class Header:
         gui = tab.client.gui
         self.last_message = ""
         self.h = HeaderHandles(
-            status=gui.add_markdown(""),
-            message=gui.add_markdown(""),
+            status=add_markdown(gui),
+            message=add_markdown(gui),
             buttons=gui.add_button_group("Edit", TOP_BUTTONS),
         )
         self.h.buttons.on_click(tab.guard(self._on_click))
@@ -62,10 +63,12 @@ class Header:
         self.tab.refresh()
 
     def say(self, text: str, error: bool = False) -> None:
-        """Show a message in the panel (and as a notification for errors)."""
+        """Show a message (plain text, shown as it is) in the panel (and as a notification for
+        errors)."""
         text = short(text, MAX_MESSAGE_CHARS)
         self.last_message = text
-        self.h.message.content = (f"**! {text}**" if error else f"*{text}*") if text else ""
+        shown = (md("**! {}**", text) if error else md("*{}*", text)) if text else EMPTY
+        set_markdown(self.h.message, shown)
         if error:
             self.tab.client.add_notification(
                 "Refused" if "refused" in text.lower() else "Problem",
@@ -83,11 +86,23 @@ class Header:
         duration = s.kick.duration
         if s.kick.is_walk_kick:  # its steps from standing, as the timeline plays them
             duration = float(s.preview(validate=False).traj.t[-1])
-        dirty = f" · **{UNSAVED_TEXT}**" if s.dirty else ""
-        state = ""
+        dirty = md(" · **{}**", UNSAVED_TEXT) if s.dirty else EMPTY
+        state = EMPTY
         if report is not None:
-            state = " · valid" if report.ok else f" · **{count(len(report.errors), 'error')}**"
-        self.h.status.content = (
-            f"**{s.robot.id} / {s.kick.name}** ({s.kick.type}, {s.kick.kick_foot} foot, "
-            f"{duration:.2f} s) · revision `{rev}`{dirty}{state}"
+            state = (
+                md(" · valid") if report.ok else md(" · **{}**", count(len(report.errors), "error"))
+            )
+        set_markdown(
+            self.h.status,
+            md(
+                "**{} / {}** ({}, {} foot, {:.2f} s) · revision {}{}{}",
+                s.robot.id,
+                s.kick.name,
+                s.kick.type,
+                s.kick.kick_foot,
+                duration,
+                code(rev),
+                dirty,
+                state,
+            ),
         )

@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import time
 
-from designer.kick_diff import changes_markdown, kick_changes
+from designer.kick_diff import Change, kick_changes
 from designer.kickfile import Kick
 
+from ...markdown import Markdown, join, md
 from ...store import HistoryEntry
 
 NOT_RECORDED = "action not recorded"
@@ -45,9 +46,27 @@ def history_labels(entries: list[HistoryEntry]) -> dict[str, str]:
     return out
 
 
-def restore_preview(current: Kick, version: Kick, label: str) -> str:
+MAX_CHANGES_SHOWN = 20
+
+
+def changes_markdown(changes: list[Change], limit: int = MAX_CHANGES_SHOWN) -> Markdown:
+    """A markdown list of at most ``limit`` changes (and how many more), or "no change"; the
+    fields' values shown as they are (escaped)."""
+    if not changes:
+        return Markdown("- no change: the same kick")
+    lines = [md("- {}", c.line()) for c in changes[:limit]]
+    if len(changes) > limit:
+        lines.append(md("- … and {} more", len(changes) - limit))
+    return join("\n", lines)
+
+
+def restore_preview(current: Kick, version: Kick, label: str) -> Markdown:
     """What Restore would change in the editor (``current`` → ``version``), as markdown."""
     changes = kick_changes(current, version)
-    head = f"**Restore {label}** would change (editor now → that version), {len(changes)} field"
-    head += "" if len(changes) == 1 else "s"
-    return head + ":\n\n" + changes_markdown(changes)
+    return md(
+        "**Restore {}** would change (editor now → that version), {} field{}:\n\n{}",
+        label,
+        len(changes),
+        "" if len(changes) == 1 else "s",
+        changes_markdown(changes),
+    )

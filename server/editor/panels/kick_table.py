@@ -13,12 +13,13 @@ from designer.errors import Problem
 from designer.kickfile import Kick
 from designer.playable import not_playable
 
-from ..common import element_at, fit_rows, pick, short
+from ...markdown import EMPTY, Markdown, md
+from ..common import add_markdown, element_at, fit_rows, pick, set_markdown, short
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
 
-LEGEND = (
+LEGEND = Markdown(
     "Click a row to select its element (or use ← / → on the page). Each row: **#** the "
     "element's number · its label · **support**, the foot on the ground (*left*, *right*, or "
     "*double*: both) · its duration in **s** · **!** the number of validation problems in it "
@@ -58,9 +59,9 @@ class KickTable:
                 "Kick type", ("stationary", "walk_kick", "preview"), initial_value=k.type
             ),
             kick_foot=gui.add_dropdown("Kick foot", ("left", "right"), initial_value=k.kick_foot),
-            note=gui.add_markdown(""),
+            note=add_markdown(gui),
             rows_folder=(folder := gui.add_folder("Elements")),
-            legend=_in(folder, lambda: gui.add_markdown(LEGEND)),
+            legend=_in(folder, lambda: add_markdown(gui, LEGEND)),
             element_pick=gui.add_dropdown("Element", ("0",), initial_value="0"),
             ops=gui.add_button_group("", ELEMENT_OPS),
         )
@@ -124,9 +125,7 @@ class KickTable:
         k = self.tab.session.kick
         self.h.kick_type.value = k.type
         self.h.kick_foot.value = k.kick_foot
-        note = type_note(k)
-        if self.h.note.content != note:
-            self.h.note.content = note
+        set_markdown(self.h.note, type_note(k))
 
     def update(self, problems: list[Problem] | None = None) -> None:
         """Redraw the rows (``problems``: the latest validation's, for the ``!`` column; kept
@@ -166,25 +165,25 @@ class KickTable:
         self.h.element_pick.value = options[s.selected]
 
 
-def type_note(kick: Kick) -> str:
+def type_note(kick: Kick) -> Markdown:
     """What the editor does with ``kick``'s type, and where it is played."""
     if kick.is_walk_kick:
-        return (
+        return Markdown(
             "*A walk-kick (format 2): its step sequence is played inside the walk. The timeline "
             "plays the walk controller's joint targets from a standing start "
             "(`designer.walkkick_motion`); Simulate runs `play` in MuJoCo.*"
         )
     problem = not_playable(kick)
     if problem is not None:
-        return f"*{problem.message}*"
+        return md("*{}*", problem.message)
     if kick.type == "preview":
-        return (
+        return Markdown(
             "*A preview kick: its elements are played by the hybrid walk controller from the "
             "walk (walk → ZMP preview → walk, paper V.D: `kick-designer walk --preview-kick TIME "
             "FILE`); the timeline plays them standing from the stance, and Check applies the "
             "preview COM rule. Simulate plays stationary kicks only.*"
         )
-    return ""
+    return EMPTY
 
 
 def _in(folder: viser.GuiFolderHandle, make: Callable[[], _H]) -> _H:

@@ -15,7 +15,9 @@ import viser
 from designer.playable import check_playable
 from designer.sim.robustness import Grid, Robustness, check_grid, plot_png, robustness
 
+from ...markdown import Markdown
 from ..background import PanelRun, Progress, RunPanel
+from ..common import add_markdown
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -43,7 +45,7 @@ and the command's default grid."""
 DEFAULT_GRID = list(GRIDS)[1]
 
 
-def summary_markdown(report: Robustness) -> str:
+def summary_markdown(report: Robustness) -> Markdown:
     """The grids' fall counts and the nominal distance, stabiliser on and off."""
     s = report.summary()
     pf, sf = s["placement_falls"], s["push_falls"]
@@ -57,7 +59,7 @@ def summary_markdown(report: Robustness) -> str:
     nominal = s.get("nominal_distance_m")
     if nominal:
         lines.append(f"- nominal ball: {nominal['on']:.2f} m with, {nominal['off']:.2f} m without")
-    return "\n".join(lines)
+    return Markdown("\n".join(lines))  # counts and distances only
 
 
 @dataclass(frozen=True)
@@ -83,7 +85,7 @@ class RobustnessPanel(RunPanel):
                 run=gui.add_button("Robustness", icon=viser.Icon.GRID_DOTS),
                 cancel=gui.add_button("Cancel robustness", visible=False, color="red"),
                 progress=gui.add_progress_bar(0.0, visible=False, animated=True),
-                result=gui.add_markdown(""),
+                result=add_markdown(gui),
                 image=gui.add_image(np.zeros((1, 1, 3), np.uint8), format="png", visible=False),
             )
         h = self.h
@@ -124,7 +126,7 @@ class RobustnessPanel(RunPanel):
             )
             return result, plot_png(result) if plot else None
 
-        def finish(result: Robustness, png: bytes | None) -> str:
+        def finish(result: Robustness, png: bytes | None) -> Markdown:
             self.report = result
             return summary_markdown(result)
 

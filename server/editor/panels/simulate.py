@@ -25,8 +25,10 @@ from designer.sim.render import frame_times, write_video
 from designer.sim.world import scene_for
 
 from ... import simulation
+from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditError
 from ..background import PanelRun, Progress, RunPanel
+from ..common import add_markdown, set_html, set_markdown
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -96,9 +98,9 @@ class Simulate(RunPanel):
             show=gui.add_checkbox(
                 "Show simulated robot and ball (beside the preview)", initial_value=False
             ),
-            stale=gui.add_markdown(""),
-            result=gui.add_markdown(""),
-            runs=gui.add_markdown(""),
+            stale=add_markdown(gui),
+            result=add_markdown(gui),
+            runs=add_markdown(gui),
             run_pick=gui.add_dropdown("Run", (NOMINAL,), initial_value=NOMINAL, visible=False),
             play_run=gui.add_button("Play back this run", visible=False),
             video_size=gui.add_dropdown(
@@ -107,7 +109,7 @@ class Simulate(RunPanel):
             render=gui.add_button("Render video", icon=viser.Icon.MOVIE, disabled=True),
             render_cancel=gui.add_button("Cancel video", visible=False, color="red"),
             render_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
-            video_status=gui.add_markdown(""),
+            video_status=add_markdown(gui),
             video_download=gui.add_button(
                 "Download video", icon=viser.Icon.DOWNLOAD, visible=False
             ),
@@ -148,11 +150,14 @@ class Simulate(RunPanel):
         """Mark the result out of date when the kick changed since it was simulated."""
         o = self.outcome
         stale = o is not None and o.kick != self.tab.session.kick
-        self.h.stale.content = (
-            "**Out of date**: the kick changed since this simulation (its robot and ball are "
-            "hidden); Simulate again, or Undo back to the simulated kick."
+        set_markdown(
+            self.h.stale,
+            Markdown(
+                "**Out of date**: the kick changed since this simulation (its robot and ball are "
+                "hidden); Simulate again, or Undo back to the simulated kick."
+            )
             if stale
-            else ""
+            else EMPTY,
         )
         self.h.render.disabled = (
             o is None or o.recording is None or stale or self.video_job.running()
@@ -204,7 +209,7 @@ class Simulate(RunPanel):
             )
             return outcome, None
 
-        def finish(outcome: simulation.SimOutcome, _: bytes | None) -> str:
+        def finish(outcome: simulation.SimOutcome, _: bytes | None) -> Markdown:
             self.outcome = outcome
             tab.ctx.store.save_result_if_unchanged(kick, outcome.summary())
             if outcome.t is not None:
@@ -224,7 +229,7 @@ class Simulate(RunPanel):
         o = self.outcome
         h = self.h
         has_trials = o is not None and bool(o.trials)
-        h.runs.content = simulation.trials_markdown(o) if o is not None else ""
+        set_markdown(h.runs, simulation.trials_markdown(o) if o is not None else EMPTY)
         h.run_pick.visible = h.play_run.visible = has_trials
         if o is not None and has_trials:
             labels = self.run_labels()
@@ -274,7 +279,7 @@ class Simulate(RunPanel):
             progress(1)
             return again, None
 
-        def finish(again: simulation.SimOutcome, _: bytes | None) -> str:
+        def finish(again: simulation.SimOutcome, _: bytes | None) -> Markdown:
             self.outcome = again
             h = self.h
             h.show.value = True
@@ -282,10 +287,12 @@ class Simulate(RunPanel):
             tab.player.t = 0.0
             self._show_runs()
             tab.refresh(validate=False)
-            return (
-                simulation.outcome_markdown(again)
-                + f"\n\n**Played back: {label}** (re-simulated from seed {again.seed}); "
-                "press Play or move the timeline."
+            return md(
+                "{}\n\n**Played back: {}** (re-simulated from seed {}); press Play or move the "
+                "timeline.",
+                simulation.outcome_markdown(again),
+                label,
+                again.seed,
             )
 
         self.job.start(1, f"re-simulation of {label}", compute, finish, "")
@@ -317,22 +324,28 @@ class Simulate(RunPanel):
                 )
                 return Video(path.read_bytes(), name, n, label), None
 
-        def finish(video: Video, _: bytes | None) -> str:
+        def finish(video: Video, _: bytes | None) -> Markdown:
             self.video = video
             self.download_video()
             h = self.h
             h.video_download.visible = True
             if len(video.data) <= MAX_INLINE_VIDEO_BYTES:
                 b64 = base64.b64encode(video.data).decode("ascii")
-                h.video.content = (
-                    f'<video controls loop muted playsinline style="width:100%" '
-                    f'src="data:video/mp4;base64,{b64}"></video>'
+                set_html(
+                    h.video,
+                    '<video controls loop muted playsinline style="width:100%" '
+                    f'src="data:video/mp4;base64,{b64}"></video>',
                 )
                 h.video.visible = True
-            return (
-                f"**Video** of {label}: {video.frames} frames, {size[0]} × {size[1]} px at "
-                f"{VIDEO_FPS:g} fps, {len(video.data) / 1024:.0f} KiB; downloaded as "
-                f"`{video.name}`"
+            return md(
+                "**Video** of {}: {} frames, {} × {} px at {:g} fps, {:.0f} KiB; downloaded as {}",
+                label,
+                video.frames,
+                size[0],
+                size[1],
+                VIDEO_FPS,
+                len(video.data) / 1024,
+                code(video.name),
             )
 
         w, h_ = size

@@ -25,13 +25,14 @@ from typing import TYPE_CHECKING, Any, Literal
 import viser
 from pydantic import BaseModel
 
+from ...markdown import Markdown
 from ...session import EditError
-from ..common import fit_rows
+from ..common import add_markdown, fit_rows
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
 
-LEGEND = (
+LEGEND = Markdown(
     "A **walk-kick**: a step sequence played inside the walk (paper IV), here from a standing "
     "start by the walk controller. Each row: **#** · the step · the foot standing (its support "
     "foot; each step begins and ends in double support, as the timeline's readout says) · its "
@@ -94,7 +95,7 @@ class WalkSteps:
         self.tab = tab
         gui = tab.client.gui
         with gui.add_folder("Walk-kick steps", visible=False) as folder:
-            legend = gui.add_markdown(LEGEND)
+            legend = add_markdown(gui, LEGEND)
             rows_folder = gui.add_folder("Steps played")
             fields_folder = gui.add_folder("Step sequence")
         self.h = WalkStepsHandles(folder, legend, rows_folder, fields_folder)
