@@ -16,8 +16,10 @@
 4. A request body must be ``application/json`` (415): the content types a plain HTML form or a
    ``no-cors`` fetch can send (``text/plain``, form encodings) never reach an endpoint.
 
-Every response gets ``X-Content-Type-Options: nosniff``, ``X-Frame-Options: DENY`` and
-``Referrer-Policy: no-referrer`` (a token in the page's URL does not leak to links).
+Every response gets ``X-Content-Type-Options: nosniff``, ``X-Frame-Options: DENY``,
+``Referrer-Policy: no-referrer`` (a token in the page's URL does not leak to links) and the
+Content-Security-Policy :data:`API_CSP`: no framing, requests to this origin only, no plugins,
+``<base>`` or form posts elsewhere.
 """
 
 from __future__ import annotations
@@ -38,10 +40,28 @@ LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]")
 TOKEN_COOKIE = "kick_designer_token"
 JSON_TYPES = ("application/json",)
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS", "TRACE"})
+API_CSP = "; ".join(
+    (
+        "default-src 'self'",
+        "script-src 'self' 'unsafe-inline'",  # the landing page's and Swagger UI's own scripts
+        "style-src 'self' 'unsafe-inline'",
+        "img-src 'self' data: blob:",
+        "worker-src 'self' blob:",  # ReDoc
+        "connect-src 'self'",
+        "object-src 'none'",
+        "base-uri 'none'",
+        "form-action 'self'",
+        "frame-ancestors 'none'",
+    )
+)
+"""The API's pages (landing page, /docs, /redoc) put no text from elsewhere into markup (the
+landing page builds its table with ``textContent``): their inline scripts are allowed, their
+requests kept to this origin and their framing refused."""
 _SECURITY_HEADERS = [
     (b"x-content-type-options", b"nosniff"),
     (b"x-frame-options", b"DENY"),
     (b"referrer-policy", b"no-referrer"),
+    (b"content-security-policy", API_CSP.encode()),
 ]
 
 

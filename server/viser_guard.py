@@ -32,22 +32,41 @@ parts than ``max_upload_parts``, parts adding up to more than was declared, or m
 ``max_uploads`` transfers open at once: the transfer's messages are dropped from then on (viser
 keeps at most what it was given, and frees it when the tab closes) and
 :attr:`Guard.on_refused` is told why, for the tab to show.
+
+The page runs only its own scripts and talks only to its own server (:class:`PageTemplate`):
+
+- every response carries a Content-Security-Policy, ``X-Frame-Options: DENY``,
+  ``X-Content-Type-Options: nosniff`` and ``Referrer-Policy: no-referrer``; the page's policy
+  (:func:`page_csp`) allows scripts only with the response's nonce (viser's loader, the
+  designer's ``page_head`` scripts, and the module script the loader creates, which the guard
+  gives the nonce by patching the loader's text), WebAssembly (the loader's zstd decoder),
+  connections to its own origin only (``connect-src 'self'``: the websocket), images and media
+  from itself, ``data:`` and ``blob:``, no frames, no plugins, no ``<base>``, no form posts, and
+  no framing (``frame-ancestors 'none'``);
+- a page address naming another server (:data:`SERVER_PARAMS`: viser's client connects to
+  ``?websocket=``'s address and fetches ``?playbackPath=``'s recording) is redirected to itself
+  without them.
+
+If viser's page no longer has the shape the patch expects, :func:`start_viser` refuses to start
+the editor (:class:`GuardError`).
 """
 
 from __future__ import annotations
 
 import asyncio
 import dataclasses
-import gzip
 import http
 import http.cookies
+import re
 import secrets
 import threading
 import time
+import zlib
 from collections.abc import Awaitable, Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
-from urllib.parse import parse_qs, urlsplit
+from urllib.parse import parse_qs, parse_qsl, urlencode, urlsplit
 
 import msgspec
 import viser
@@ -69,6 +88,57 @@ MAX_TABS = 8
 
 TOKEN_PARAM = "token"
 TAB_LIMIT_CLOSE_CODE = 1002  # the one close code viser's client shows the reason of
+
+SERVER_PARAMS = frozenset({"websocket", "playbackPath"})
+"""Query parameters viser's client reads as a server to talk to: ``websocket`` (the websocket
+address it connects to instead of the page's own) and ``playbackPath`` (a recording it fetches
+and plays instead of connecting). A page address holding one is redirected without them."""
+
+VISER_PAGE = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
+"""The page viser serves (its only file: every other path is a 404)."""
+
+_LOADER_MODULE = b'e.type="module";'
+"""In viser's loader script: where it makes the ``<script type="module">`` holding the client
+(``textContent`` set from the decompressed bundle); the guard gives it the nonce there."""
+
+_NONCE_SLOT = b"\0"  # where the nonce goes in a page template (a page holds no NUL)
+
+NONCE_BYTES = 18
+"""Random bytes of a page's nonce (24 URL-safe base64 characters)."""
+
+SECURITY_HEADERS = (
+    ("X-Frame-Options", "DENY"),
+    ("X-Content-Type-Options", "nosniff"),
+    ("Referrer-Policy", "no-referrer"),
+)
+"""Sent with every response of the editor's port (the page, refusals, 404s)."""
+
+OTHER_CSP = "default-src 'none'; frame-ancestors 'none'; base-uri 'none'; form-action 'none'"
+"""The policy of every response but the page (a refusal's text, a 404): nothing runs."""
+
+
+def page_csp(nonce: str) -> str:
+    """The page's Content-Security-Policy with script nonce ``nonce``: what viser's client needs
+    (WebAssembly, ``blob:`` workers, ``data:``/``blob:`` images, media and fetches, inline
+    styles of its CSS-in-JS) and nothing else."""
+    return "; ".join(
+        (
+            "default-src 'none'",
+            f"script-src 'nonce-{nonce}' 'wasm-unsafe-eval'",
+            "style-src 'self' 'unsafe-inline'",
+            "img-src 'self' data: blob:",
+            "font-src 'self' data:",
+            "media-src 'self' data: blob:",
+            "connect-src 'self' data: blob:",
+            "worker-src 'self' blob:",
+            "frame-src 'none'",
+            "object-src 'none'",
+            "base-uri 'none'",
+            "form-action 'none'",
+            "frame-ancestors 'none'",
+        )
+    )
+
 
 ProcessRequest = Callable[[ServerConnection, Request], Any]
 Handler = Callable[[ServerConnection], Awaitable[None]]
@@ -110,6 +180,101 @@ class Policy:
     max_tabs: int = MAX_TABS
     page_head: str = ""
     limits: Limits = field(default_factory=Limits)
+
+
+def _deflate(data: bytes) -> bytes:
+    """``data`` as raw deflate blocks ending on a byte boundary (a sync flush): such pieces
+    joined, then :data:`_DEFLATE_END`, are one deflate stream."""
+    c = zlib.compressobj(6, zlib.DEFLATED, -zlib.MAX_WBITS)
+    return c.compress(data) + c.flush(zlib.Z_SYNC_FLUSH)
+
+
+_DEFLATE_END = zlib.compressobj(6, zlib.DEFLATED, -zlib.MAX_WBITS).flush()  # an empty last block
+_GZIP_HEADER = b"\x1f\x8b\x08\x00\x00\x00\x00\x00\x00\xff"  # deflate, no name, no time
+
+
+@dataclass(frozen=True)
+class PageTemplate:
+    """viser's page with the designer's ``<head>`` scripts, split at each place a response's
+    nonce goes (every ``<script>`` tag's ``nonce`` attribute, and the module script viser's
+    loader creates); each part also deflated once, so a gzipped page costs only its nonces'
+    compression."""
+
+    parts: tuple[bytes, ...]
+    deflated: tuple[bytes, ...]
+
+    @classmethod
+    def build(cls, page: bytes, head: str = "") -> PageTemplate:
+        """The template of viser's ``page`` with ``head`` (``<script>`` tags without
+        attributes) after its ``<head>``; :class:`GuardError` if the page is not the shape
+        the nonces are put in (one ``<head>``, one ``<script`` tag: the loader, one place where
+        it makes the module script)."""
+        problems = [
+            f"{count} {what!r} (expected 1)"
+            for what, count in (
+                ("<head>", page.count(b"<head>")),
+                ("<script", page.count(b"<script")),
+                (_LOADER_MODULE.decode(), page.count(_LOADER_MODULE)),
+            )
+            if count != 1
+        ]
+        if _NONCE_SLOT in page:
+            problems.append("a NUL byte in the page")
+        if head.count("<script") != head.count("<script>"):
+            problems.append("a page_head script tag with attributes")
+        if problems:
+            raise GuardError(
+                f"viser {viser.__version__}'s page is not the shape the editor's "
+                f"Content-Security-Policy patches ({'; '.join(problems)}): the editor is not "
+                "started"
+            )
+        slot = b'nonce="' + _NONCE_SLOT + b'"'
+        html = page.replace(b"<script", b"<script " + slot, 1)
+        html = html.replace(_LOADER_MODULE, _LOADER_MODULE + b"e.nonce=" + slot[6:] + b";", 1)
+        own = head.encode().replace(b"<script>", b"<script " + slot + b">")
+        html = html.replace(b"<head>", b"<head>" + own, 1)
+        parts = tuple(html.split(_NONCE_SLOT))
+        return cls(parts=parts, deflated=tuple(_deflate(p) for p in parts))
+
+    def render(self, nonce: str) -> bytes:
+        """The page with ``nonce`` (URL-safe base64) in every slot."""
+        return nonce.encode().join(self.parts)
+
+    def render_gzip(self, nonce: str) -> bytes:
+        """:meth:`render`, gzipped."""
+        n = nonce.encode()
+        crc = 0
+        for i, part in enumerate(self.parts):
+            crc = zlib.crc32(part, crc if i == 0 else zlib.crc32(n, crc))
+        size = sum(map(len, self.parts)) + len(n) * (len(self.parts) - 1)
+        body = _deflate(n).join(self.deflated) + _DEFLATE_END
+        trailer = crc.to_bytes(4, "little") + (size & 0xFFFFFFFF).to_bytes(4, "little")
+        return _GZIP_HEADER + body + trailer
+
+
+def _secure(response: Response, csp: str) -> Response:
+    """``response`` with :data:`SECURITY_HEADERS` and the Content-Security-Policy ``csp``."""
+    for name, value in (*SECURITY_HEADERS, ("Content-Security-Policy", csp)):
+        if name in response.headers:
+            del response.headers[name]
+        response.headers[name] = value
+    return response
+
+
+_SAFE_PATH = re.compile(r"/(?:[A-Za-z0-9_.~-]+/?)*")
+
+
+def without_server_params(path: str) -> str | None:
+    """``path`` (a page request's path and query) without :data:`SERVER_PARAMS`, or None when
+    it names none. The path is kept only if it is a plain one (else ``/``: never a redirect to
+    ``//elsewhere``)."""
+    parts = urlsplit(path)
+    query = parse_qsl(parts.query, keep_blank_values=True)
+    if not any(k in SERVER_PARAMS for k, _ in query):
+        return None
+    kept = urlencode([(k, v) for k, v in query if k not in SERVER_PARAMS])
+    where = parts.path if _SAFE_PATH.fullmatch(parts.path) else "/"
+    return where + (f"?{kept}" if kept else "")
 
 
 def _host_name(value: str) -> str | None:
@@ -369,12 +534,16 @@ class Guard:
         self._lock = threading.Lock()
         self._open = 0
         self.refused: list[str] = []  # the last refusals, newest last (at most 20)
-        self._pages: dict[tuple[bytes, str], bytes] = {}
+        self.viser_page: bytes | None = None  # viser's page, checked (:func:`start_viser`)
+        self.page: PageTemplate | None = None  # the page served, with the policy's head
         self.on_refused: Callable[[Any, str], None] | None = None
         """Called (in a worker thread) with the connection viser was given and the reason
         when a tab's upload is refused: the editor shows it in that tab."""
 
     def set_policy(self, policy: Policy) -> None:
+        """Serve by ``policy`` from now on (:class:`GuardError` if its ``page_head`` cannot be
+        given nonces)."""
+        self.page = PageTemplate.build(self.viser_page or VISER_PAGE.read_bytes(), policy.page_head)
         self.policy = policy
 
     @property
@@ -388,22 +557,33 @@ class Guard:
             del self.refused[:-20]
 
     def wrap_process_request(self, inner: ProcessRequest | None) -> ProcessRequest:
-        """``process_request`` refusing what :func:`refusal` refuses, then viser's; a page
-        opened with a valid ``?token=`` gets the token cookie."""
+        """``process_request`` refusing what :func:`refusal` refuses and redirecting a page
+        address that names another server (:func:`without_server_params`), then viser's, with
+        the page's nonces and every response's security headers; a page opened with a valid
+        ``?token=`` gets the token cookie."""
 
         def process_request(connection: ServerConnection, request: Request) -> Any:
             policy = self.policy
             reason = refusal(policy, request)
             if reason is not None:
                 self._note(reason)
-                return connection.respond(http.HTTPStatus.FORBIDDEN, reason + "\n")
-            if not is_websocket(request) and request.path.startswith(PAGE_PREFIXES):
+                refused = connection.respond(http.HTTPStatus.FORBIDDEN, reason + "\n")
+                return _secure(refused, OTHER_CSP)
+            page = not is_websocket(request)
+            own = without_server_params(request.path) if page else None
+            if own is not None:
+                moved = connection.respond(
+                    http.HTTPStatus.FOUND, "this editor connects only to its own server\n"
+                )
+                moved.headers["Location"] = own
+                return _secure(moved, OTHER_CSP)
+            if page and request.path.startswith(PAGE_PREFIXES):
                 query = urlsplit(request.path).query
                 request = dataclasses.replace(request, path="/" + (f"?{query}" if query else ""))
             response = inner(connection, request) if inner is not None else None
             assert policy is not None
-            if isinstance(response, Response) and policy.page_head:
-                self._add_head(response, policy.page_head)
+            if isinstance(response, Response):
+                self._serve_page(response)
             if (
                 isinstance(response, Response)
                 and policy.token is not None
@@ -416,26 +596,24 @@ class Guard:
 
         return process_request
 
-    def _add_head(self, response: Response, head: str) -> None:
-        """Insert ``head`` after ``<head>`` of an HTML page (gzipped or not), in place."""
-        if response.status_code != 200 or "text/html" not in response.headers.get(
+    def _serve_page(self, response: Response) -> None:
+        """viser's response, in place: its page (the one HTML it serves) replaced by
+        :attr:`page` with a new nonce and :func:`page_csp`; anything else gets
+        :data:`OTHER_CSP`; both the security headers."""
+        is_page = response.status_code == 200 and "text/html" in response.headers.get(
             "Content-Type", ""
-        ):
+        )
+        if not is_page or self.page is None:
+            _secure(response, OTHER_CSP)
             return
-        encoding = response.headers.get("Content-Encoding", "identity")
-        original = bytes(response.body)
-        key = (original[:64] + original[-64:], encoding)
-        cached = self._pages.get(key)
-        if cached is None:
-            html = gzip.decompress(original) if encoding == "gzip" else original
-            html = html.replace(b"<head>", b"<head>" + head.encode(), 1)
-            cached = gzip.compress(html) if encoding == "gzip" else html
-            with self._lock:
-                self._pages[key] = cached
-        body = cached
+        nonce = secrets.token_urlsafe(NONCE_BYTES)
+        gzipped = response.headers.get("Content-Encoding", "identity") == "gzip"
+        body = self.page.render_gzip(nonce) if gzipped else self.page.render(nonce)
         response.body = body
         del response.headers["Content-Length"]  # Headers holds every value set: replace it
         response.headers["Content-Length"] = str(len(body))
+        response.headers["Cache-Control"] = "no-store"  # a nonce serves one response
+        _secure(response, page_csp(nonce))
 
     def wrap_handler(self, inner: Handler) -> Handler:
         """viser's connection handler, refused (closed with a reason) beyond the tab limit, given
@@ -488,6 +666,8 @@ def start_viser(
             hooked.append(True)
         return original(handler, *args, **kwargs)
 
+    guard.viser_page = VISER_PAGE.read_bytes() if VISER_PAGE.is_file() else b""
+    PageTemplate.build(guard.viser_page)  # GuardError before anything starts
     with _PATCH_LOCK:
         ws_server.serve = serve  # type: ignore[misc, assignment]
         try:

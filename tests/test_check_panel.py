@@ -5,6 +5,7 @@ from __future__ import annotations
 from designer.errors import Problem
 from designer.validate import Report
 from server.editor.panels.check import report_markdown
+from server.markdown import text
 
 
 def test_the_verdict_the_margins_and_the_problems_are_separate_paragraphs() -> None:
@@ -24,6 +25,6 @@ def test_the_verdict_the_margins_and_the_problems_are_separate_paragraphs() -> N
     assert verdict == "**INVALID**: 1 error, 1 warning"
     assert margins == "COM margin min -1.0 mm"
     assert problems.split("\n") == [
-        "- **error** `elements[2].right_foot.x`: 0.3 m: beyond the leg's reach",
+        "- **error** `elements[2].right_foot.x`: " + text("0.3 m: beyond the leg's reach"),
         "- **warning** `(kick)`: a warning about the whole kick",
     ]

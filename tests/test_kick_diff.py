@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from designer.kick_diff import MISSING, changes_markdown, kick_changes
+from designer.kick_diff import MISSING, kick_changes
 from designer.kickfile import Kick, load_kick
 
 from .conftest import KICKS
@@ -14,7 +14,6 @@ def kick() -> Kick:
 
 def test_same_kick_has_no_change() -> None:
     assert kick_changes(kick(), kick()) == []
-    assert "no change" in changes_markdown([])
 
 
 def test_changed_fields_are_named_old_to_new() -> None:
@@ -45,5 +44,3 @@ def test_added_and_removed_elements_are_one_change_each() -> None:
     assert changes[0].new == MISSING and changes[0].old.startswith("an element (")
     back = kick_changes(new, old)
     assert back[0].old == MISSING
-    text = changes_markdown(changes * 30, limit=20)
-    assert text.count("\n- ") == 20 and "… and 10 more" in text
