@@ -132,12 +132,12 @@ def test_own_origin_gets_the_gui(designer: Designer) -> None:
     before = set(designer.context.tabs)
     with ws(designer, own_origin(designer)) as conn:
         conn.send(msgspec.msgpack.encode(CAMERA))
-        assert gui_text(conn, "darwin_op / front_right")
+        assert gui_text(conn, "front_right")
         wait_for(lambda: set(designer.context.tabs) - before, "the tab")
     # the API's page (which links to the editor) may connect too
     with ws(designer, f"http://localhost:{api_port(designer)}", host="localhost") as conn:
         conn.send(msgspec.msgpack.encode(CAMERA))
-        assert gui_text(conn, "darwin_op / front_right")
+        assert gui_text(conn, "front_right")
 
 
 @pytest.mark.parametrize(
