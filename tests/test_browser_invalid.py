@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from designer.kickfile import dump_kick
+from server.markdown import text
 
 from .conftest import wait_for
 from .test_browser import browser, designer, open_editor, page, set_number
@@ -36,7 +37,7 @@ def test_typed_unreachable_value_shows_the_errors_an_upload_shows(
     # shown, not refused: the element's folder and fields are marked, the reason listed
     page.get_by_text("⚠ Right Foot").first.wait_for(timeout=30000)
     page.get_by_text("in this element").first.wait_for(timeout=30000)
-    assert "unreachable for darwin_op" in tab.element.h.problems.content
+    assert text("unreachable for darwin_op") in tab.element.h.problems.content  # escaped
     assert "unreachable for darwin_op" in (tab.element.h.fields["right_foot.z"].hint or "")
     assert "refused" not in tab.last_message
     typed = _errors(tab)
