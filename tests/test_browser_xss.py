@@ -173,7 +173,11 @@ def test_a_kick_holding_markup_opens_with_its_text_shown_as_text(
     for i, mark in enumerate(marks):
         with tab.lock:
             tab.select(i)
-        wait_for(lambda m=mark: text(m) in tab.player.h.now.content, f"element {i}'s line")
+
+        def in_line(line: str = text(mark)) -> bool:
+            return line in tab.player.h.now.content
+
+        wait_for(in_line, f"element {i}'s line")
         page.locator("p", has_text=mark).first.wait_for(timeout=PAGE_WAIT_MS)
     page.get_by_role("tab", name="File").click()
     page.get_by_text("History", exact=True).first.click()
@@ -225,7 +229,11 @@ def test_a_refused_upload_quoting_markup_shows_it_as_text(
         doc = json.loads(dump_kick(payload_kick(beacon, "xss_refused")))
         doc["elements"][0]["support"] = mark
         upload(page, "refused.json", json.dumps(doc).encode())
-        wait_for(lambda m=mark: m in tab.last_message, "the refusal")
+
+        def refused(quoted: str = mark) -> bool:
+            return quoted in tab.last_message
+
+        wait_for(refused, "the refusal")
         assert tab.last_message.startswith("upload refused: elements[0].support")
         page.locator("strong", has_text=mark).first.wait_for(timeout=PAGE_WAIT_MS)
         assert tab.session.kick == before

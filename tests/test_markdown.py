@@ -93,8 +93,11 @@ def _calls(tree: ast.AST) -> list[tuple[int, str]]:
     ``x.content = ...``."""
     found = []
     for node in ast.walk(tree):
-        is_call = isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-        if is_call and node.func.attr in ("add_markdown", "add_html"):
+        if (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Attribute)
+            and node.func.attr in ("add_markdown", "add_html")
+        ):
             found.append((node.lineno, f"{node.func.attr}(...)"))
         targets: list[ast.expr] = []
         if isinstance(node, ast.Assign):
@@ -103,7 +106,7 @@ def _calls(tree: ast.AST) -> list[tuple[int, str]]:
             targets = [node.target]
         for t in targets:
             if isinstance(t, ast.Attribute) and t.attr == "content":
-                found.append((node.lineno, ".content = ..."))
+                found.append((t.lineno, ".content = ..."))
     return found
 
 

@@ -71,7 +71,7 @@ def table_markdown(result: Comparison) -> Markdown:
         lines.append(
             md(
                 "| {} ({}) | {}/{} | {} | {} | {} | {:.2f} / {:.2f} / {:.2f} |",
-                LABELS[c],
+                Markdown(LABELS[c]),  # the designer's words
                 result.kicks[c],
                 s["falls"],
                 s["trials"],
