@@ -195,6 +195,8 @@ def test_security_headers(client: TestClient) -> None:
         assert r.headers["x-content-type-options"] == "nosniff"
         assert r.headers["x-frame-options"] == "DENY"
         assert r.headers["referrer-policy"] == "no-referrer"
+        csp = r.headers["content-security-policy"]
+        assert "frame-ancestors 'none'" in csp and "connect-src 'self'" in csp
 
 
 # ---------------------------------------------------------------------------- token
