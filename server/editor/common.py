@@ -1,4 +1,5 @@
-"""Small things every panel of the editor uses: labels, message helpers, the page's script."""
+"""Small things every panel of the editor uses: labels, message helpers, its markdown blocks
+(made and set only here, from :class:`server.markdown.Markdown`), the page's script."""
 
 from __future__ import annotations
 
@@ -72,8 +73,9 @@ BEFOREUNLOAD_SCRIPT = (
     "});</script>"
 )
 """Added to viser's page (:class:`server.viser_guard.Policy` ``page_head``): the browser asks
-before leaving or reloading a tab with unsaved changes. viser runs no script sent to the GUI
-(``add_html`` content is inserted as inert HTML), so the page's own script reads the header."""
+before leaving or reloading a tab with unsaved changes. No script sent to the GUI runs (the
+page's Content-Security-Policy runs only the page's own, :mod:`server.viser_guard`), so the
+page's own script reads the header."""
 
 KEYS_SCRIPT = """<script>(() => {
   const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
