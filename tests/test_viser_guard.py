@@ -128,3 +128,16 @@ def test_a_page_of_another_shape_is_refused(change: Any, named: str) -> None:
 def test_a_head_script_with_attributes_is_refused() -> None:
     with pytest.raises(GuardError, match="attributes"):
         PageTemplate.build(VISER_PAGE.read_bytes(), '<script src="x.js"></script>')
+
+
+def test_the_editor_does_not_start_on_a_page_of_another_shape(
+    tmp_path: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A viser whose page the guard cannot give nonces: no editor (not one without the policy)."""
+    import server.viser_guard as guard_module
+
+    changed = tmp_path / "index.html"
+    changed.write_bytes(VISER_PAGE.read_bytes().replace(b'e.type="module";', b"e.type='module';"))
+    monkeypatch.setattr(guard_module, "VISER_PAGE", changed)
+    with pytest.raises(GuardError, match="not started"):
+        guard_module.start_viser("127.0.0.1", 0, guard_module.Guard())
