@@ -338,7 +338,8 @@ def test_simulation_result_reads_as_a_designer_reads_it() -> None:
     assert "3.10 m/s" in rows["Ball speed"]
     assert FAIL in rows["Fall"] and "2.10 s" in rows["Fall"]
     assert (
-        WARN in rows["Peak servo torque"] and "112 % of stall, r_knee" in rows["Peak servo torque"]
+        WARN in rows["Peak servo torque"]
+        and "112 % of stall, r\\_knee" in rows["Peak servo torque"]  # the name escaped
     )
     assert PASS in rows["Balance margin"] and "10.8 mm" in rows["Balance margin"]
     assert FAIL in rows["Support foot tilt"] and "5.5°" in rows["Support foot tilt"]
