@@ -23,6 +23,7 @@ from websockets.sync.client import ClientConnection, connect
 from websockets.sync.connection import Connection
 
 from server.app import Designer, access_token, start
+from server.markdown import text
 from server.viser_guard import Limits, Meter
 
 from .conftest import KICKS, wait_for
@@ -99,8 +100,22 @@ def decode(frame: bytes) -> list[dict[str, Any]]:
     return list(msgspec.msgpack.decode(raw)["messages"])
 
 
+def _strings(value: Any) -> Iterator[str]:
+    """Every string in a decoded message (its values, nested)."""
+    if isinstance(value, str):
+        yield value
+    elif isinstance(value, dict):
+        for v in value.values():
+            yield from _strings(v)
+    elif isinstance(value, list | tuple):
+        for v in value:
+            yield from _strings(v)
+
+
 def gui_text(conn: Connection, wanted: str, timeout: float = 30.0) -> bool:
-    """Read frames until a GUI message (a markdown, an update of one) holds ``wanted``."""
+    """Read frames until a GUI message (a markdown, an update of one) holds ``wanted``, as
+    text or as markdown (escaped: :func:`server.markdown.text`)."""
+    forms = (wanted, text(wanted))
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         try:
@@ -109,7 +124,9 @@ def gui_text(conn: Connection, wanted: str, timeout: float = 30.0) -> bool:
             return False
         assert isinstance(frame, bytes)
         for m in decode(frame):
-            if str(m.get("type")).startswith("Gui") and wanted in str(m):
+            if str(m.get("type")).startswith("Gui") and any(
+                f in v for v in _strings(m) for f in forms
+            ):
                 return True
     return False
 
