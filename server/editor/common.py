@@ -1,4 +1,5 @@
-"""Small things every panel of the editor uses: labels, message helpers, the page's script."""
+"""Small things every panel of the editor uses: labels, message helpers, its markdown blocks
+(made and set only here, from :class:`server.markdown.Markdown`), the page's script."""
 
 from __future__ import annotations
 
@@ -11,9 +12,31 @@ import viser
 
 from designer.frames import FloatArray
 
+from ..markdown import EMPTY, Markdown
 from ..session import EditError
 
 MAX_MESSAGE_CHARS = 400
+
+
+def add_markdown(
+    gui: viser.GuiApi, content: Markdown = EMPTY, visible: bool = True
+) -> viser.GuiMarkdownHandle:
+    """A markdown block showing ``content`` (built by :mod:`server.markdown`: text from elsewhere
+    escaped). The editor makes its markdown blocks only here and through :func:`set_markdown`."""
+    return gui.add_markdown(content, visible=visible)
+
+
+def set_markdown(handle: viser.GuiMarkdownHandle, content: Markdown) -> None:
+    """Show ``content`` (:class:`~server.markdown.Markdown`) in ``handle``; sent only if it
+    changed."""
+    if handle.content != content:
+        handle.content = content
+
+
+def set_html(handle: viser.GuiHtmlHandle, html: str) -> None:
+    """Show ``html`` in an HTML block: the designer's own markup only, no text from elsewhere
+    (there is no escaping here; an HTML block is for media the server made)."""
+    handle.content = html
 
 
 def fit_rows(
@@ -50,8 +73,9 @@ BEFOREUNLOAD_SCRIPT = (
     "});</script>"
 )
 """Added to viser's page (:class:`server.viser_guard.Policy` ``page_head``): the browser asks
-before leaving or reloading a tab with unsaved changes. viser runs no script sent to the GUI
-(``add_html`` content is inserted as inert HTML), so the page's own script reads the header."""
+before leaving or reloading a tab with unsaved changes. No script sent to the GUI runs (the
+page's Content-Security-Policy runs only the page's own, :mod:`server.viser_guard`), so the
+page's own script reads the header."""
 
 KEYS_SCRIPT = """<script>(() => {
   const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
