@@ -13,7 +13,8 @@ import numpy as np
 from .frames import pose_to_transform
 from .ik import AnalyticLegIK, NumericLegIK
 from .interpolate import interpolate
-from .kickfile import Element, Kick, Pose, Profile, Support
+from .kick.model import Pose
+from .kickfile import Element, Kick, Profile, Support
 from .platform import Robot, load_robot
 from .trajectory import generate, stance_of
 from .validate import validate_kick

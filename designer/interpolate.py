@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .frames import FloatArray, IntArray
-from .kickfile import BODIES, Kick, Pose
+from .kick.model import Pose
+from .kickfile import BODIES, Kick
 
 SWING_SPEEDUP = 2.0
 BRAKE_FRACTION = 0.25

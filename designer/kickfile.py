@@ -6,9 +6,10 @@ target poses of the left foot (site ``left_sole``), the torso (site ``torso``) a
 (site ``right_sole``) at the END of the element, in the stance frame (see :mod:`designer.frames`).
 Element 0 starts from the robot's stance pose.
 
-Version 2 is version 1 plus the optional field ``walk`` (a :class:`~designer.walkkick.WalkKickSpec`,
-only for type ``walk_kick``, whose element table may then be empty); version 1 files load
-unchanged.
+Version 2 is version 1 plus the optional field ``walk`` (a
+:class:`~designer.kick.walk_spec.WalkKickSpec`, only for type ``walk_kick``, whose element
+table may then be empty); version 1 files load unchanged. The pose and the name rule are
+:mod:`designer.kick.model`'s.
 """
 
 from __future__ import annotations
@@ -18,13 +19,14 @@ import math
 import os
 import re
 from itertools import accumulate
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from .errors import KickFileError, Problem
 from .files import FileTooLargeError, atomic_write, read_regular
-from .walkkick import WalkKickSpec
+from .kick.model import NAME_PATTERN, POSE_FIELDS, STRICT, Pose
+from .kick.walk_spec import WalkKickSpec
 
 FORMAT = "kick-designer.kick/1"
 """The element-table format (stationary kicks and every file without ``walk``)."""
@@ -33,42 +35,16 @@ FORMAT_V2 = "kick-designer.kick/2"
 FORMATS = (FORMAT, FORMAT_V2)
 MAX_FILE_BYTES = 1024 * 1024
 MAX_DURATION_S = 10.0
-NAME_PATTERN = r"^[a-z0-9][a-z0-9_\-]{0,63}$"
-POSE_FIELDS = ("x", "y", "z", "roll", "pitch", "yaw")
 BODIES = ("left_foot", "torso", "right_foot")
 
 Support = Literal["left", "right", "double"]
 Profile = Literal["smooth", "swing", "joint_swing"]
-Metres = Annotated[float, Field(ge=-5.0, le=5.0)]
-Degrees = Annotated[float, Field(ge=-180.0, le=180.0)]
-
-_STRICT = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
-
-
-class Pose(BaseModel):
-    """A 6D pose in the stance frame: metres and degrees, R = Rz(yaw)·Ry(pitch)·Rx(roll)."""
-
-    model_config = _STRICT
-
-    x: Metres = Field(description="forward position, metres (stance frame)")
-    y: Metres = Field(description="leftward position, metres (stance frame)")
-    z: Metres = Field(description="height above the ground, metres (stance frame)")
-    roll: Degrees = Field(description="rotation about x, degrees, in [-180, 180]")
-    pitch: Degrees = Field(description="rotation about y, degrees, in [-180, 180]")
-    yaw: Degrees = Field(description="rotation about z, degrees, in [-180, 180]")
-
-    def as_tuple(self) -> tuple[float, float, float, float, float, float]:
-        return (self.x, self.y, self.z, self.roll, self.pitch, self.yaw)
-
-    @classmethod
-    def from_tuple(cls, values: Any) -> Pose:
-        return cls(**{k: float(v) for k, v in zip(POSE_FIELDS, values, strict=True)})
 
 
 class Element(BaseModel):
     """One kick element KICK_i: support foot, duration, and the three target poses."""
 
-    model_config = _STRICT
+    model_config = STRICT
 
     label: str = Field(default="", max_length=200, description="what the element does")
     support: Support = Field(description="the foot (or feet) on the ground during the element")

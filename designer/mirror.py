@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import re
 
-from .kickfile import Kick, Pose
+from .kick.model import Pose
+from .kickfile import Kick
 
 _SWAP = {"left": "right", "right": "left", "double": "double"}
 _WORDS = re.compile(r"\b(left|right|Left|Right|LEFT|RIGHT)\b")

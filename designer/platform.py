@@ -29,7 +29,7 @@ from .errors import PlatformError, UnknownRobotError
 from .files import FileAccessError, read_regular
 from .frames import FloatArray, IntArray
 from .joint_map import JointMap, JointMapSpec, resolve_joint_map
-from .kickfile import NAME_PATTERN, Pose
+from .kick.model import NAME_PATTERN, Pose
 from .mjcf_files import check_model_files
 
 REQUIRED_SITES = ("torso", "left_sole", "right_sole", "imu")

@@ -35,7 +35,10 @@ from .platform import Robot
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import solve_boundary
 from .preview_kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
+from .preview_motion import kick_part, preview_kick_motion
+from .support_polygon import polygon_margin, support_polygon
 from .trajectory import Trajectory
+from .trajectory_checks import check_collisions, check_coupling, check_reach, check_speed
 from .walk.queue import Handover
 from .walk.zmp import ComState
 
@@ -79,8 +82,6 @@ def check_preview_balance(
     """The errors of the module's rule for a ``preview`` kick, with the least COM margin in the
     feet's polygon and the least ZMP margin in single support (m; ``None`` when not computed).
     ``traj`` must be generated at the platform's control rate (else nothing is checked)."""
-    from .validate import polygon_margin, support_polygon
-
     if abs(traj.rate - robot.control_rate) > 1e-9:
         return [], None, None
     try:
@@ -142,9 +143,6 @@ def check_preview_motion(kick: Kick, robot: Robot) -> tuple[list[Problem], list[
     support foot and its torso the walk's posture plus the file's change from the stance, so
     these are checked on that motion, not on the element table (whose torso stands at the
     platform's stance height)."""
-    from .preview_motion import kick_part, preview_kick_motion
-    from .validate import check_collisions, check_coupling, check_reach, check_speed
-
     if robot.spec.walk.step_limit_x_m is None:
         problem = Problem("robot", f"{robot.id} does not walk: its [walk] has no velocity limits")
         return [problem], []

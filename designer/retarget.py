@@ -52,10 +52,12 @@ from .errors import Problem
 from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
 from .ik import AnalyticLegIK, NumericLegIK, solver_for
 from .interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
-from .kickfile import BODIES, MAX_DURATION_S, Element, Kick, Pose
+from .kick.model import Pose
+from .kickfile import BODIES, MAX_DURATION_S, Element, Kick
 from .platform import Robot, RobotKey
+from .support_polygon import element_support_polygons, polygon_margin
 from .trajectory import Trajectory, generate, stance_of
-from .validate import Report, element_support_polygons, polygon_margin, validate_kick
+from .validate import Report, validate_kick
 
 
 def stance_width(robot: Robot) -> float:

@@ -28,9 +28,11 @@ from .interpolate import (
     keyframes,
     swing_shape,
 )
-from .kickfile import BODIES, Kick, Pose
+from .kick.model import Pose
+from .kickfile import BODIES, Kick
 from .limits import check_samples
 from .platform import Robot, RobotKey
+from .playable import check_playable
 from .zmp import cart_table_zmp
 
 
@@ -293,8 +295,6 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     and :func:`designer.validate.validate_kick` reports them.
     """
     if not kick.elements:  # a walk-kick file (format 2): no element table to generate
-        from .playable import check_playable
-
         check_playable(kick)
     rate = float(rate or robot.control_rate)
     check_samples(kick.duration, rate)

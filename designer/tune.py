@@ -37,6 +37,7 @@ from scipy.optimize import Bounds, differential_evolution
 
 from .errors import KickFileError, TuneError
 from .frames import FloatArray
+from .kick.model import POSE_FIELDS
 from .kickfile import Kick, kick_from_dict
 from .platform import Robot, load_robot
 from .sim.pool import Executor, ExecutorMap, LocalExecutor
@@ -47,7 +48,6 @@ ROCK_PENALTY_M = 0.5
 ACROSS_WEIGHT = 0.5
 MIN_COP_MARGIN_M = 0.005
 INVALID_SCORE = -10.0
-POSE_FIELDS = ("x", "y", "z", "roll", "pitch", "yaw")
 _DIGITS = {"m": 5, "deg": 3, "s": 4}
 ScoreMode = Literal["nominal", "trials"]
 SCORE_MODES: tuple[ScoreMode, ...] = ("nominal", "trials")

@@ -33,8 +33,8 @@ from designer.frames import (
 from designer.kickfile import BODIES, Kick
 from designer.platform import Robot
 from designer.sim.world import strike_axis
+from designer.support_polygon import support_polygon
 from designer.trajectory import Trajectory
-from designer.validate import support_polygon
 
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
 

@@ -22,17 +22,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimitError
-from designer.kickfile import BODIES, POSE_FIELDS, Element, Kick, kick_from_dict, parse_kick
+from designer.kick.model import POSE_FIELDS
+from designer.kickfile import BODIES, Element, Kick, kick_from_dict, parse_kick
 from designer.mirror import mirror_kick
 from designer.platform import Robot, load_robot
 from designer.retarget import Retargeted, retarget
+from designer.support_polygon import element_support_polygons, support_polygon
 from designer.trajectory import Trajectory, generate
-from designer.validate import (
-    Report,
-    element_support_polygons,
-    support_polygon,
-    validate_kick,
-)
+from designer.validate import Report, validate_kick
 
 from .store import ConflictError, KickStore, NotFoundError, StoreError, check_name
 

@@ -9,7 +9,7 @@ the newest :data:`HISTORY_KEEP` (:func:`history_to_prune`). The last simulated
 figures of a kick are kept under ``kicks/.results/<robot>/<name>.json`` with the revision they
 belong to.
 
-Robot ids and kick names must match :data:`designer.kickfile.NAME_PATTERN` (lower-case ASCII
+Robot ids and kick names must match :data:`designer.kick.model.NAME_PATTERN` (lower-case ASCII
 letters, digits, ``_`` and ``-``): no ``..``, slash, absolute path or odd Unicode reaches the
 file system.
 
@@ -54,7 +54,8 @@ from designer.files import (
     open_subfolder,
     read_regular,
 )
-from designer.kickfile import MAX_FILE_BYTES, NAME_PATTERN, Kick, dump_kick, parse_json, parse_kick
+from designer.kick.model import NAME_PATTERN
+from designer.kickfile import MAX_FILE_BYTES, Kick, dump_kick, parse_json, parse_kick
 
 HISTORY_KEEP = 20
 """Replaced versions kept per kick besides the first one (newest first)."""

@@ -228,7 +228,7 @@ def test_validation_and_sag_compensation_use_the_simulated_motor_figures(robot) 
     from designer.controllers.compensation import sag_offsets
     from designer.kickfile import kick_from_dict, load_kick
     from designer.trajectory import generate
-    from designer.validate import check_speed
+    from designer.trajectory_checks import check_speed
 
     nu = robot.mj_model.nu
     dc = ServoParams.from_platform(robot, nu)

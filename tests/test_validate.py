@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from designer.kickfile import parse_kick
-from designer.validate import check_bytes, check_file, polygon_margin, validate_kick
+from designer.support_polygon import polygon_margin
+from designer.validate import check_bytes, check_file, validate_kick
 
 from .conftest import KICKS
 from .test_kickfile import BAD
@@ -95,7 +96,7 @@ def test_coupled_joints_stay_equal_even_in_a_joint_swing():
     from designer.kickfile import load_kick
     from designer.platform import load_robot
     from designer.trajectory import generate
-    from designer.validate import check_coupling
+    from designer.trajectory_checks import check_coupling
 
     robot = load_robot("nao")
     kick = load_kick(KICKS / "nao" / "front_right.json")

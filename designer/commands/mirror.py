@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import re
 
-from ..kickfile import NAME_PATTERN, dump_kick, parse_kick
+from ..kick.model import NAME_PATTERN
+from ..kickfile import dump_kick, parse_kick
 from ..mirror import mirror_kick
 from .common import OUTPUT_HELP, fail, load_or_exit, write_output
 

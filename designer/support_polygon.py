@@ -1,0 +1,87 @@
+"""Support polygons of a kick's feet on the ground (m, stance frame) and the signed margin of
+ground points inside them (m, positive inside)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import ConvexHull
+
+from .cache import RobotCache, readonly
+from .frames import FloatArray, IntArray, pose_to_transform
+from .kickfile import Kick
+from .platform import Robot
+from .trajectory import Trajectory
+
+SUPPORT_POLYGONS_PER_ROBOT = 512
+"""Support polygons :func:`support_polygon` keeps per robot (by support and sole poses: an edit
+that moves no foot, and every sample of a double support whose feet stand still, reuse them)."""
+
+_SUPPORT_POLYGONS: RobotCache[FloatArray] = RobotCache(
+    "support polygons", SUPPORT_POLYGONS_PER_ROBOT, 8
+)
+
+
+def support_polygon(robot: Robot, support: str, left: FloatArray, right: FloatArray) -> FloatArray:
+    """Support polygon vertices (k, 2) in the ground plane for sole poses (6,) in m/rad
+    (read-only: shared)."""
+    key = (
+        support,
+        *np.asarray(left, dtype=float).tolist(),
+        *np.asarray(right, dtype=float).tolist(),
+    )
+    return _SUPPORT_POLYGONS.get(robot, lambda: _support_polygon(robot, support, left, right), key)
+
+
+def _support_polygon(robot: Robot, support: str, left: FloatArray, right: FloatArray) -> FloatArray:
+    points = []
+    for side, pose in (("left", left), ("right", right)):
+        if support in (side, "double"):
+            T = pose_to_transform(pose)
+            poly = robot.foot_polygon(side)
+            points.append(poly @ T[:2, :2].T + T[:2, 3])
+    pts = np.concatenate(points)
+    return readonly(pts if len(points) == 1 else convex_hull(pts))
+
+
+def polygon_margin(vertices: FloatArray, points: FloatArray) -> FloatArray:
+    """Signed distance (n,) of points (n, 2) inside a convex polygon whose vertices (k, 2) run
+    counter-clockwise: > 0 inside (the distance to the nearest edge), m.
+
+    With unit outward edge normals n_j, margin = −max_j n_j·(p − v_j).
+    """
+    edges = np.roll(vertices, -1, axis=0) - vertices
+    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    offsets = np.einsum("kd,kd->k", normals, vertices)
+    return -(points @ normals.T - offsets).max(axis=1)
+
+
+def convex_hull(points: FloatArray) -> FloatArray:
+    """Vertices (k, 2) of the convex hull of ground points (n, 2), counter-clockwise (Qhull)."""
+    return points[ConvexHull(points).vertices]
+
+
+def element_support_polygons(
+    kick: Kick, robot: Robot, traj: Trajectory
+) -> list[tuple[IntArray, FloatArray]]:
+    """Per element: its samples (indices) and its support polygon (k, 2), m, from the sole poses
+    at the element's end (a supporting foot does not move, see
+    :func:`designer.validate.check_support`)."""
+    out = []
+    for i, element in enumerate(kick.elements):
+        sel = np.flatnonzero(traj.element == i)
+        if sel.size:
+            last = sel[-1]
+            poly = support_polygon(
+                robot, element.support, traj.left_foot[last], traj.right_foot[last]
+            )
+            out.append((sel, poly))
+    return out
+
+
+def support_margins(kick: Kick, robot: Robot, traj: Trajectory, points: FloatArray) -> FloatArray:
+    """Margin (n,) of ground points inside each sample's support polygon, m."""
+    margin = np.empty(len(traj.t))
+    for sel, poly in element_support_polygons(kick, robot, traj):
+        margin[sel] = polygon_margin(poly, points[sel])
+    return margin

@@ -1,0 +1,194 @@
+"""The checks of a generated trajectory that every kick type's rule shares
+(:mod:`designer.validate`, :mod:`designer.preview_validate`): reach and joint limits, joints
+driven by one motor, joint speeds, and the legs apart. Each problem names the element's JSON
+path, the bad value and the rule; angles in the messages are degrees, speeds rad/s."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from .errors import Problem
+from .frames import BoolArray
+from .platform import Robot
+from .trajectory import Trajectory
+
+
+def element_path(i: int, body: str | None = None) -> str:
+    """The JSON path of element ``i`` of a kick file (of its ``body`` when given)."""
+    return f"elements[{i}]" + (f".{body}" if body else "")
+
+
+def time_of(traj: Trajectory, sample: int) -> str:
+    """``t=… s``: the time of ``sample`` of ``traj``, as problem messages give it."""
+    return f"t={traj.t[sample]:.2f} s"
+
+
+def _first_per_element(traj: Trajectory, mask: BoolArray) -> list[int]:
+    """The first flagged sample of each element that has one."""
+    samples = np.flatnonzero(mask)
+    if samples.size == 0:
+        return []
+    _, first = np.unique(traj.element[samples], return_index=True)
+    return [int(s) for s in samples[first]]
+
+
+def check_reach(robot: Robot, traj: Trajectory) -> list[Problem]:
+    """Every sample reachable by both legs, within joint limits (and warnings of IK residuals)."""
+    problems = []
+    for side in ("left", "right"):
+        sol = traj.legs[side]
+        body = f"{side}_foot"
+        for s in _first_per_element(traj, ~sol.reachable):
+            i = int(traj.element[s])
+            in_element = (traj.element == i) & ~sol.reachable
+            worst = float(sol.needed[in_element].max())
+            if worst > sol.reach:
+                rule = f"the leg would need {worst:.3f} m, its reach is {sol.reach:.3f} m"
+            else:
+                rule = f"no leg configuration reaches the pose ({time_of(traj, s)})"
+            problems.append(
+                Problem(element_path(i, body), f"unreachable for {robot.id}: {rule}", element=i)
+            )
+        if sol.error_rad is not None and sol.error_m is not None:
+            off = sol.reachable & ((sol.error_rad > 1e-4) | (sol.error_m > 1e-6))
+            for s in _first_per_element(traj, off):
+                i = int(traj.element[s])
+                sel = (traj.element == i) & sol.reachable
+                problems.append(
+                    Problem(
+                        element_path(i, body),
+                        f"met only within {sol.error_m[sel].max() * 1000:.2f} mm and "
+                        f"{np.degrees(sol.error_rad[sel].max()):.2f}°: {robot.id}'s coupled hip "
+                        f"joints cannot reach both feet exactly",
+                        severity="warning",
+                        element=i,
+                    )
+                )
+    ok = traj.reachable[:, None]
+    low = (traj.q < robot.lower - 1e-9) & ok
+    high = (traj.q > robot.upper + 1e-9) & ok
+    for j, name in enumerate(robot.joint_names):
+        bad = low[:, j] | high[:, j]
+        for s in _first_per_element(traj, bad):
+            i = int(traj.element[s])
+            in_element = traj.element == i
+            values = np.degrees(traj.q[in_element, j])
+            worst = values.min() if low[in_element, j].any() else values.max()
+            side = "left" if j in robot.leg_index["left"] else "right"
+            problems.append(
+                Problem(
+                    element_path(i, f"{side}_foot"),
+                    f"joint {name} would reach {worst:.1f}°, its limit is "
+                    f"[{np.degrees(robot.lower[j]):.1f}, {np.degrees(robot.upper[j]):.1f}]°",
+                    element=i,
+                )
+            )
+    return problems
+
+
+def check_coupling(robot: Robot, traj: Trajectory) -> list[Problem]:
+    """Joints driven by one motor (``legs.coupled``) hold the same angle at every sample."""
+    problems = []
+    for a, b in robot.spec.legs.coupled:
+        ia, ib = robot.joint_names.index(a), robot.joint_names.index(b)
+        apart = np.abs(traj.q[:, ia] - traj.q[:, ib]) > 1e-9
+        for s in _first_per_element(traj, apart):
+            i = int(traj.element[s])
+            problems.append(
+                Problem(
+                    element_path(i),
+                    f"joints {a} and {b} share one motor but would differ by "
+                    f"{np.degrees(abs(traj.q[s, ia] - traj.q[s, ib])):.2f}° ({time_of(traj, s)})",
+                    element=i,
+                )
+            )
+    return problems
+
+
+def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
+    """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
+    voltage (:func:`designer.sim.servo.joint_speed_limits`, what the simulated servo reaches)."""
+    from .sim.servo import joint_speed_limits
+
+    if len(traj.t) < 2:
+        return []
+    speed = np.abs(np.gradient(traj.q, traj.t, axis=0))
+    # unreachable samples are reported by check_reach; their stretched legs say nothing of speed
+    bad = ~traj.reachable
+    speed[bad | np.roll(bad, 1) | np.roll(bad, -1)] = 0.0
+    limits = joint_speed_limits(robot)
+    over = speed > limits
+    problems = []
+    for j in np.flatnonzero(over.any(axis=0)):
+        name = robot.joint_names[j]
+        limit = float(limits[j])
+        whose = (
+            f"joint's {limit:.2f} rad/s"
+            if name in robot.spec.servo.joint_speed_limits
+            else f"{robot.spec.servo.name}'s {limit:.2f} rad/s"
+        )
+        for s in _first_per_element(traj, over[:, j]):
+            i = int(traj.element[s])
+            peak = float(speed[traj.element == i, j].max())
+            problems.append(
+                Problem(
+                    element_path(i, "duration"),
+                    f"joint {name} would turn at {peak:.2f} rad/s, over the {whose} no-load"
+                    " speed: lengthen the element or shorten the motion",
+                    element=i,
+                )
+            )
+    return problems
+
+
+def _leg_geoms(model: mujoco.MjModel, first_joint: str) -> set[int]:
+    root = model.jnt_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, first_joint)]
+    bodies = {root}
+    for b in range(model.nbody):
+        parent = b
+        while parent > 0:
+            if parent == root:
+                bodies.add(b)
+                break
+            parent = model.body_parentid[parent]
+    return {
+        g for g in range(model.ngeom) if model.geom_bodyid[g] in bodies and model.geom_contype[g]
+    }
+
+
+def check_collisions(robot: Robot, traj: Trajectory) -> list[Problem]:
+    """The legs (feet included) do not touch each other at any sample (MuJoCo collision)."""
+    model = robot.mj_model
+    data = mujoco.MjData(model)
+    left = list(_leg_geoms(model, robot.spec.legs.left[0]))
+    right = list(_leg_geoms(model, robot.spec.legs.right[0]))
+    across = np.zeros((model.ngeom, model.ngeom), dtype=bool)
+    across[np.ix_(left, right)] = True
+    across |= across.T
+    n = len(traj.t)
+    hits = np.zeros(n, dtype=bool)
+    depth = np.zeros(n)
+    data.qpos[:7] = (0, 0, 0, 1, 0, 0, 0)  # self-collision does not depend on the base pose
+    for s in range(n):
+        data.qpos[7:] = traj.q[s]
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_collision(model, data)
+        if data.ncon:
+            pairs = data.contact.geom[: data.ncon]
+            mask = across[pairs[:, 0], pairs[:, 1]]
+            if mask.any():
+                hits[s] = True
+                depth[s] = float(-data.contact.dist[: data.ncon][mask].min())
+    problems = []
+    for s in _first_per_element(traj, hits):
+        i = int(traj.element[s])
+        problems.append(
+            Problem(
+                element_path(i),
+                f"the legs collide ({time_of(traj, s)}, "
+                f"{depth[traj.element == i].max() * 1000:.1f} mm deep): move the feet apart",
+                element=i,
+            )
+        )
+    return problems
