@@ -6,14 +6,54 @@ Public API::
     kick = load_kick("kicks/darwin_op/front_right.json")
     robot = load_robot(kick.robot)
     traj = generate(kick, robot, rate=100)
+
+The names below load on first use (a module ``__getattr__``), so that importing a part of the
+library (``designer.errors``, the command line's ``--help``) loads only what that part needs.
+
+Holds the core library; its modules and packages import only from ``designer`` itself, the
+standard library and the numeric and robotics libraries (numpy, scipy, pydantic, MuJoCo,
+pinocchio), never from ``server`` (the command line's ``serve`` and ``meshes`` subcommands start
+it from inside their ``run``).
 """
 
-from .errors import KickDesignerError, KickFileError, PlatformError, Problem, UnknownRobotError
-from .kickfile import Element, Kick, Pose, dump_kick, load_kick, parse_kick, save_kick
-from .mirror import mirror_kick
-from .platform import Robot, list_robots, load_robot
-from .trajectory import Trajectory, generate
-from .validate import Report, check_file, validate_kick
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .errors import KickDesignerError, KickFileError, PlatformError, Problem, UnknownRobotError
+    from .kick.model import Pose
+    from .kickfile import Element, Kick, dump_kick, load_kick, parse_kick, save_kick
+    from .mirror import mirror_kick
+    from .platform import Robot, list_robots, load_robot
+    from .trajectory import Trajectory, generate
+    from .validate import Report, check_file, validate_kick
+
+_MODULE_OF = {
+    "Element": "kickfile",
+    "Kick": "kickfile",
+    "KickDesignerError": "errors",
+    "KickFileError": "errors",
+    "PlatformError": "errors",
+    "Pose": "kick.model",
+    "Problem": "errors",
+    "Report": "validate",
+    "Robot": "platform",
+    "Trajectory": "trajectory",
+    "UnknownRobotError": "errors",
+    "check_file": "validate",
+    "dump_kick": "kickfile",
+    "generate": "trajectory",
+    "list_robots": "platform",
+    "load_kick": "kickfile",
+    "load_robot": "platform",
+    "mirror_kick": "mirror",
+    "parse_kick": "kickfile",
+    "save_kick": "kickfile",
+    "validate_kick": "validate",
+}
+"""Each public name and the module of ``designer`` that defines it."""
 
 __all__ = [
     "Element",
@@ -38,3 +78,18 @@ __all__ = [
     "save_kick",
     "validate_kick",
 ]
+"""The public API: the names of :data:`_MODULE_OF`."""
+
+
+def __getattr__(name: str) -> Any:
+    """The public ``name``, imported from its module on first use (then kept here)."""
+    module = _MODULE_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

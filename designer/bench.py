@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -14,8 +16,10 @@ from .frames import pose_to_transform
 from .ik import AnalyticLegIK, NumericLegIK
 from .interpolate import interpolate
 from .kick.model import Pose
-from .kickfile import Element, Kick, Profile, Support
-from .platform import Robot, load_robot
+from .kickfile import Element, Kick, Profile, Support, load_kick
+from .platform import Robot, list_robots, load_robot
+from .preview import PreviewParams, _gains
+from .preview_boundary import solve_boundary
 from .trajectory import generate, stance_of
 from .validate import validate_kick
 
@@ -109,6 +113,29 @@ def bench_core(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
     return {k: float(np.round(v, 4)) for k, v in out.items()}
 
 
+CLI_STARTS = 5
+"""Process starts :func:`bench_cli` takes the median of (after one warm-up start)."""
+
+
+def cli_command() -> list[str]:
+    """The argv that starts the installed ``kick-designer`` (the console script beside this
+    interpreter; ``python -m designer.cli`` where there is none)."""
+    script = Path(sys.executable).with_name("kick-designer")
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "designer.cli"]
+
+
+def bench_cli() -> dict[str, float]:
+    """``cli_startup_s``: the wall time of ``kick-designer --help`` started as a new process
+    (the interpreter, the imports of the command line and its parser), s, the median of
+    :data:`CLI_STARTS` starts."""
+    argv = [*cli_command(), "--help"]
+
+    def start() -> None:
+        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    return {"cli_startup_s": float(np.round(timed(start, CLI_STARTS), 4))}
+
+
 SHIPPED_KICK = "front_right.json"
 """The shipped kick whose generation ``bench core`` also times (the editor's first kick, with
 a joint-space swing)."""
@@ -117,8 +144,6 @@ a joint-space swing)."""
 def _bench_shipped(robot: Robot) -> dict[str, float]:
     """Generation (ms) of the robot's shipped :data:`SHIPPED_KICK` at its control rate, and
     its samples, when the kick library has one."""
-    from .kickfile import load_kick
-
     path = _KICKS / robot.id / SHIPPED_KICK
     if not path.is_file():
         return {}
@@ -132,9 +157,6 @@ def bench_preview(robot: Robot, horizon: int = 150) -> dict[str, float]:
     """ZMP preview control (ms): computing the gains of eq. 12 for ``horizon`` samples at the
     robot's control period and walk t_zmp (the DARE and the preview gains, bypassing the
     cache), and solving eq. 15's finite-horizon problem over a 0.85 s kick plus the horizon."""
-    from .preview import PreviewParams, _gains
-    from .preview_boundary import solve_boundary
-
     period = 1.0 / robot.control_rate
     params = PreviewParams(period, robot.spec.walk.t_zmp_s, horizon)
     gains_s = timed(lambda: _gains.__wrapped__(params), 10)
@@ -198,7 +220,6 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     from dataclasses import dataclass
 
     from .controllers.hybrid import HybridController
-    from .kickfile import load_kick
 
     @dataclass(frozen=True)
     class _Gyro:
@@ -242,7 +263,6 @@ def _timed_play(robot_id: str, robots: str | None, file: str) -> tuple[PlayResul
     """One nominal play of ``robot_id``'s shipped kick ``file`` (``kicks/ROBOT/FILE``) from
     0.5 m at a 20° bearing: its result and the simulated time (s, settle included) over the
     wall time (s) it took."""
-    from .kickfile import load_kick
     from .sim.play import play
     from .sim.world import SETTLE_S
 
@@ -329,7 +349,6 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
     """The push grid (issue 9, :mod:`designer.sim.push_grid`) on ``robot_id``'s shipped front
     kick (right foot), serially on one core: falls with and without the stabiliser, falls only
     with it, and the grid's wall time (s) and runs per second."""
-    from .kickfile import load_kick
     from .sim.push_grid import push_grid
 
     robot = load_robot(robot_id, robots)
@@ -355,8 +374,6 @@ def bench_retarget(robots: str | None = None) -> dict[str, float]:
     many pairs validate there."""
     import json
 
-    from .kickfile import load_kick
-    from .platform import list_robots
     from .retarget import retarget
 
     kicks = [

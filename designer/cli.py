@@ -53,7 +53,10 @@ def _common() -> argparse.ArgumentParser:
     return common
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The command line's parser: every subcommand with its help line, and the arguments of
+    ``command``'s only (of every subcommand when None). A subcommand's module loads what its
+    arguments need in ``add_arguments``, so that ``kick-designer --help`` loads none of it."""
     parser = argparse.ArgumentParser(
         prog="kick-designer",
         description="Design, validate, simulate and export humanoid robot kicks.",
@@ -76,7 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
             parents=[common],
             allow_abbrev=False,
         )
-        module.add_arguments(p)
+        if command is None or command == module.NAME:
+            module.add_arguments(p)
         p.set_defaults(_run=module.run, _parser=p)
     return parser
 
@@ -106,8 +110,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     return code
 
 
+def _command_of(argv: Sequence[str]) -> str:
+    """The subcommand ``argv`` names: its first argument that is not an option (the parser's
+    only options before the subcommand are ``-h`` and ``--help``), or ``""``."""
+    return next((arg for arg in argv if not arg.startswith("-")), "")
+
+
 def _main(argv: Sequence[str] | None) -> int:
-    parser = build_parser()
+    parser = build_parser(_command_of(sys.argv[1:] if argv is None else argv))
     args, extras = parser.parse_known_args(argv)
     if extras:
         sub = getattr(args, "_parser", parser)

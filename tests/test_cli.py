@@ -55,6 +55,33 @@ def test_every_subcommand_has_help(capsys):
         assert "--robots" in capsys.readouterr().out
 
 
+def test_every_subcommand_has_help_and_its_arguments_only_in_its_own_parser(capsys):
+    from designer.cli import COMMANDS, build_parser
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--help"])
+    assert exc.value.code == 0
+    listed = capsys.readouterr().out
+    assert all(name.replace("_", "-") in listed for name in COMMANDS)
+    for name in ("export", "preview-gains"):
+        with pytest.raises(SystemExit):
+            main([name, "--help"])
+        assert "--robots" in capsys.readouterr().out
+    argv = ["export", "k.json", "-o", "out.json", "--format", "json"]
+    assert build_parser("export").parse_args(argv).format == "json"
+    assert build_parser().parse_args(argv).format == "json"
+    with pytest.raises(SystemExit):  # the parser of --help alone: export's arguments not added
+        build_parser("").parse_args(argv)
+    capsys.readouterr()
+
+
+def test_bench_cli_section_times_the_help_start(capsys):
+    assert main(["bench", "--only", "cli", "--json"]) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert list(figures) == ["cli"] and list(figures["cli"]) == ["cli_startup_s"]
+    assert figures["cli"]["cli_startup_s"] > 0
+
+
 def test_schema_command_matches_published_copy(capsys):
     assert main(["schema"]) == 0
     assert capsys.readouterr().out == (ROOT / "kicks" / "kick.schema.json").read_text()

@@ -37,12 +37,22 @@ CLI = DESIGNER / "commands"
 
 
 def _raised_names(path: Path) -> list[tuple[int, str]]:
-    """(line, class name) of every ``raise Name(...)`` in a module."""
+    """(line, class name) of every ``raise Name(...)`` in a module, but the ``AttributeError``
+    of a module's ``__getattr__`` (Python's attribute protocol asks for that one)."""
+    tree = ast.parse(path.read_text())
+    protocol = {
+        id(node)
+        for f in tree.body
+        if isinstance(f, ast.FunctionDef) and f.name == "__getattr__"
+        for node in ast.walk(f)
+    }
     out = []
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in ast.walk(tree):
         if isinstance(node, ast.Raise) and isinstance(node.exc, ast.Call):
             func = node.exc.func
             if isinstance(func, ast.Name):
+                if id(node) in protocol and func.id == "AttributeError":
+                    continue
                 out.append((node.lineno, func.id))
     return out
 

@@ -7,7 +7,6 @@ import importlib
 import inspect
 import json
 
-from ..bench import bench_core
 from .common import fail
 
 NAME = "bench"
@@ -16,6 +15,7 @@ HELP = "measure generation, IK, simulation and editor speed on this machine"
 # (section, module, function): optional benchmarks of later layers; each is called with the
 # keyword arguments of ROBOT_ARGS that it names (bench_web measures the server's default kicks)
 OPTIONAL = (
+    ("cli", "designer.bench", "bench_cli"),
     ("simulation", "designer.sim.bench", "bench_sim"),
     ("web", "server.bench", "bench_web"),
     ("walk", "designer.bench", "bench_walk"),
@@ -36,6 +36,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--only",
         choices=[
             "core",
+            "cli",
             "simulation",
             "web",
             "walk",
@@ -63,6 +64,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if not 1 <= args.trials <= 100:
         return fail(NAME, f"--trials {args.trials}: must lie within [1, 100]")
+    from ..bench import bench_core
+
     given = {"robot_id": args.robot, "robots": args.robots, "trials": args.trials}
     results: dict[str, dict[str, float]] = {}
     if args.only in (None, "core"):

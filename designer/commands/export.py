@@ -5,11 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..export import FORMATS, UNITS, export_bytes
-from ..joint_map import JointMapError
-from ..platform import load_robot
-from ..trajectory import generate
-from ..validate import check_file
 from .common import OUTPUT_HELP, fail, print_problems, write_output
 
 NAME = "export"
@@ -17,6 +12,8 @@ HELP = "export a valid kick as a joint trajectory for a robot's motion player"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    from ..export import FORMATS, UNITS
+
     p.add_argument("file", metavar="FILE", help="kick file")
     p.add_argument(
         "--rate",
@@ -50,6 +47,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..export import export_bytes
+    from ..joint_map import JointMapError
+    from ..platform import load_robot
+    from ..trajectory import generate
+    from ..validate import check_file
+
     if args.rate is not None and not 1 <= args.rate <= 2000:
         print(
             f"kick-designer export: --rate {args.rate:g}: must be in [1, 2000] Hz", file=sys.stderr

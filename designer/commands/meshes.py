@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..platform import load_robot
 from .common import fail
 
 NAME = "meshes"
@@ -54,6 +53,8 @@ def run(args: argparse.Namespace) -> int:
         return fail(
             NAME, f"needs the web extra ({exc.name} is not installed): pip install '.[web]'"
         )
+    from ..platform import load_robot
+
     robot = load_robot(args.robot, args.robots)
     if args.out is not None:
         out = Path(args.out)

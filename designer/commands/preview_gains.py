@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import TYPE_CHECKING
 
-from ..preview import MAX_HORIZON, PreviewError, PreviewGains, preview_gains
 from .common import fail
+
+if TYPE_CHECKING:
+    from ..preview import PreviewGains
 
 NAME = "preview-gains"
 HELP = (
@@ -21,6 +24,8 @@ PER_LINE = 4
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
+    from ..preview import MAX_HORIZON
+
     p.add_argument("--period", type=float, required=True, metavar="T", help="control period (s)")
     p.add_argument(
         "--t-zmp",
@@ -65,6 +70,8 @@ def gains_text(gains: PreviewGains) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..preview import PreviewError, preview_gains
+
     try:
         gains = preview_gains(
             args.period, args.t_zmp, args.horizon, qe=args.qe, qx=args.qx, r=args.r

@@ -7,7 +7,6 @@ import json
 import sys
 
 from ..errors import PlatformError
-from ..platform import list_robots, load_robot, robots_dir
 
 NAME = "robots"
 HELP = "list the robot platforms (mass, leg length, DOF, control rate)"
@@ -18,6 +17,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def summary(robot_id: str, robots: str | None) -> dict[str, object]:
+    from ..platform import load_robot
+
     robot = load_robot(robot_id, robots)
     return {
         "id": robot.id,
@@ -33,6 +34,8 @@ def summary(robot_id: str, robots: str | None) -> dict[str, object]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..platform import list_robots, robots_dir
+
     root = robots_dir(args.robots)
     if not root.is_dir():
         print(f"kick-designer robots: --robots {root}: no such folder", file=sys.stderr)

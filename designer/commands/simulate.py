@@ -7,8 +7,6 @@ import json
 import sys
 from typing import TYPE_CHECKING
 
-from ..kickfile import Kick
-from ..platform import Robot
 from .common import (
     OUTPUT_HELP,
     add_ray,
@@ -23,6 +21,8 @@ from .common import (
 )
 
 if TYPE_CHECKING:
+    from ..kickfile import Kick
+    from ..platform import Robot
     from ..sim.servo import ServoModel
 
 NAME = "simulate"
@@ -119,21 +119,13 @@ def ball_offset_or_exit(
     return offset
 
 
-def load_or_report(
-    command: str, path: str, robots: str | None, force: bool = False
-) -> tuple[Kick, Robot] | int:
-    """The stationary kick at ``path`` and its robot, validated; or an exit code after printing
-    why not (2: missing or unreadable file, 1: invalid kick unless ``force``)."""
-    return load_checked(command, path, robots, force=force)
-
-
 def load_placed(
     command: str, args: argparse.Namespace
 ) -> tuple[Kick, Robot, tuple[float, float]] | int:
-    """``args.file``'s kick, its robot (:func:`load_or_report` with ``args.robots`` and
-    ``args.force``) and the checked ``args.ball_offset`` (m, forward and left:
+    """``args.file``'s kick, its robot (:func:`~designer.commands.common.load_checked` with
+    ``args.robots`` and ``args.force``) and the checked ``args.ball_offset`` (m, forward and left:
     :func:`ball_offset_or_exit`); or the exit code after printing why not."""
-    loaded = load_or_report(command, args.file, args.robots, args.force)
+    loaded = load_checked(command, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
     kick, robot = loaded

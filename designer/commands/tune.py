@@ -7,8 +7,8 @@ import json
 import sys
 
 from ..kickfile import dump_kick
-from .common import OUTPUT_HELP, add_ray, check_output, executor_of, write_output
-from .simulate import add_force, load_or_report
+from .common import OUTPUT_HELP, add_ray, check_output, executor_of, load_checked, write_output
+from .simulate import add_force
 
 NAME = "tune"
 HELP = (
@@ -86,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     code = check_output(NAME, args.output, force=args.force, inputs=[args.file])
     if code:
         return code
-    loaded = load_or_report(NAME, args.file, args.robots, args.force)
+    loaded = load_checked(NAME, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
     kick, robot = loaded

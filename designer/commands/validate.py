@@ -16,12 +16,15 @@ import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..errors import WorkLimitError
 from ..files import FileAccessError
 from ..kickfile import cap_problems
-from ..validate import Report, check_file
 from .common import EXIT_INVALID, EXIT_USAGE, fail, plural
+
+if TYPE_CHECKING:
+    from ..validate import Report
 
 NAME = "validate"
 HELP = "check kick files (or folders of them, recursively) against the format and their robots"
@@ -102,6 +105,8 @@ class Outcome:
 
 
 def check(path: Path, robots: str | None) -> Outcome:
+    from ..validate import Report, check_file
+
     try:
         _, report = check_file(path, robots)
     except FileAccessError as exc:

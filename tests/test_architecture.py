@@ -1,0 +1,243 @@
+"""The packages' import graph has no cycle, and ``designer``'s public API loads on first use.
+
+The graph is read from the source with :mod:`ast`: every ``import`` and ``from ... import`` of a
+module, at module level or inside a function, is an edge to the module it names (``from a
+import b`` to ``a.b`` when that is a module, else to ``a``) and to that module's enclosing
+packages (importing ``a.b.c`` runs ``a/b/__init__.py``), but not to the importer's own
+enclosing packages (Python has loaded them before the importer). Imports under ``if
+TYPE_CHECKING:`` are left out: they never run.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from .conftest import ROOT
+
+Graph = dict[str, set[str]]
+
+
+def _modules(root: Path, package: str) -> dict[str, tuple[Path, bool]]:
+    """Dotted name → (file, is a package) of every module of ``package`` under ``root``."""
+    found = {}
+    for path in sorted((root / package).rglob("*.py")):
+        parts = list(path.relative_to(root).with_suffix("").parts)
+        is_package = parts[-1] == "__init__"
+        found[".".join(parts[:-1] if is_package else parts)] = (path, is_package)
+    return found
+
+
+def _is_type_checking(test: ast.expr) -> bool:
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
+
+
+def _imports(tree: ast.AST) -> Iterator[ast.Import | ast.ImportFrom]:
+    """Every import statement of ``tree`` that can run (not under ``if TYPE_CHECKING:``)."""
+    todo: list[ast.AST] = [tree]
+    while todo:
+        node = todo.pop()
+        if isinstance(node, ast.If) and _is_type_checking(node.test):
+            todo.extend(node.orelse)
+            continue
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
+        todo.extend(ast.iter_child_nodes(node))
+
+
+def _imported(node: ast.Import | ast.ImportFrom, module: str, is_package: bool) -> list[str]:
+    """The dotted names ``node`` (in ``module``) imports: modules or, for ``from a import b``
+    where ``a.b`` is not a module, ``a``."""
+    if isinstance(node, ast.Import):
+        return [alias.name for alias in node.names]
+    if node.level:
+        base = module.split(".") if is_package else module.split(".")[:-1]
+        base = base[: len(base) - (node.level - 1)]
+        prefix = ".".join(base + ([node.module] if node.module else []))
+    else:
+        prefix = node.module or ""
+    return [prefix, *(f"{prefix}.{alias.name}" for alias in node.names)]
+
+
+def import_graph(root: Path, package: str) -> Graph:
+    """Module → the modules of ``package`` it imports (see the module docstring)."""
+    modules = _modules(root, package)
+    graph: Graph = {}
+    for name, (path, is_package) in modules.items():
+        targets: set[str] = set()
+        for node in _imports(ast.parse(path.read_text(encoding="utf-8"), str(path))):
+            for target in _imported(node, name, is_package):
+                if target not in modules:
+                    continue
+                parts = target.split(".")
+                for i in range(1, len(parts) + 1):
+                    enclosing = ".".join(parts[:i])
+                    if enclosing in modules and not (name + ".").startswith(enclosing + "."):
+                        targets.add(enclosing)
+        targets.discard(name)
+        graph[name] = targets
+    return graph
+
+
+def cycles(graph: Graph) -> list[list[str]]:
+    """One cycle (``[a, b, ..., a]``) through each strongly connected group of modules that
+    import each other (Tarjan's algorithm, then the shortest way back to its first member)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    groups: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = []
+            while True:
+                w = stack.pop()
+                group.append(w)
+                if w == v:
+                    break
+            if len(group) > 1:
+                groups.append(sorted(group))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    found = []
+    for group in groups:
+        start, members = group[0], set(group)
+        came_from: dict[str, str] = {}  # breadth first from start, until it is reached again
+        frontier = [start]
+        while start not in came_from:
+            reached = []
+            for v in frontier:
+                for w in sorted(graph[v] & members):
+                    if w not in came_from:
+                        came_from[w] = v
+                        reached.append(w)
+            frontier = reached
+        back, v = [], came_from[start]
+        while v != start:
+            back.append(v)
+            v = came_from[v]
+        found.append([start, *reversed(back), start])
+    return found
+
+
+@pytest.mark.parametrize(
+    "package",
+    [
+        "designer",
+        pytest.param(
+            "server",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="server/editor/tab.py and its panels import each other, and session.py"
+                " the editor package (issue 20, item 4: the panels' narrow contract)",
+            ),
+        ),
+    ],
+)
+def test_no_import_cycle(package: str) -> None:
+    found = cycles(import_graph(ROOT, package))
+    assert found == [], "import cycles:\n" + "\n".join(" → ".join(c) for c in found)
+
+
+def _write(root: Path, files: dict[str, str]) -> None:
+    for name, text in files.items():
+        path = root / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+
+
+def test_a_cycle_through_a_function_and_a_package_is_found(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        {
+            "pkg/__init__.py": "",
+            "pkg/a.py": "from .sub.b import B\n",
+            "pkg/sub/__init__.py": "from .c import C\n",
+            "pkg/sub/b.py": "B = 1\n",
+            "pkg/sub/c.py": "def f():\n    from .. import a\n",
+            "pkg/d.py": "import typing\nif typing.TYPE_CHECKING:\n    from . import a\n",
+        },
+    )
+    graph = import_graph(tmp_path, "pkg")
+    assert graph["pkg.a"] == {"pkg.sub", "pkg.sub.b"}  # importing sub.b runs sub/__init__
+    assert graph["pkg.d"] == set()  # TYPE_CHECKING imports never run
+    assert graph["pkg.sub.b"] == set()  # its own package is not an edge
+    assert cycles(graph) == [["pkg.a", "pkg.sub", "pkg.sub.c", "pkg.a"]]
+
+
+def test_no_cycle_is_reported_in_a_layered_package(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        {
+            "pkg/__init__.py": "",
+            "pkg/base.py": "import json\n",
+            "pkg/top.py": "import pkg.base\nfrom pkg import base\n",
+        },
+    )
+    graph = import_graph(tmp_path, "pkg")
+    assert graph["pkg.top"] == {"pkg.base"}
+    assert cycles(graph) == []
+
+
+def _fresh(code: str) -> object:
+    """What ``code`` (which prints one JSON document) prints, run in a new interpreter."""
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    return json.loads(done.stdout)
+
+
+HEAVY = ("mujoco", "pinocchio", "scipy", "designer.platform", "designer.validate")
+
+
+def test_importing_designer_loads_none_of_its_modules() -> None:
+    loaded = _fresh(
+        "import json, sys, designer; print(json.dumps(sorted(m for m in sys.modules"
+        " if m.startswith('designer.') or m in ('mujoco', 'pinocchio', 'scipy'))))"
+    )
+    assert loaded == []
+
+
+def test_the_public_api_resolves_each_name_from_its_module() -> None:
+    import importlib
+
+    import designer
+
+    assert designer.__all__ == sorted(designer._MODULE_OF)
+    for name, module in designer._MODULE_OF.items():
+        value = getattr(designer, name)
+        assert value is getattr(importlib.import_module(f"designer.{module}"), name)
+    assert set(designer.__all__) <= set(dir(designer))
+    with pytest.raises(AttributeError, match="no attribute 'load_kicks'"):
+        designer.load_kicks  # noqa: B018
+
+
+def test_help_loads_no_simulator_kinematics_or_validation() -> None:
+    loaded = _fresh(
+        "import contextlib, io, json, sys\n"
+        "from designer.cli import main\n"
+        "out = io.StringIO()\n"
+        "with contextlib.redirect_stdout(out), contextlib.suppress(SystemExit):\n"
+        "    main(['--help'])\n"
+        f"print(json.dumps([m for m in {HEAVY!r} if m in sys.modules] + ["
+        "'COMMAND' in out.getvalue()]))"
+    )
+    assert loaded == [True]
