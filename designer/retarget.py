@@ -55,6 +55,7 @@ from .interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
 from .kick.model import Pose
 from .kickfile import BODIES, MAX_DURATION_S, Element, Kick
 from .platform import Robot, RobotKey
+from .sim.servo import joint_speed_limits
 from .support_polygon import element_support_polygons, polygon_margin
 from .trajectory import Trajectory, generate, stance_of
 from .validate import Report, validate_kick
@@ -367,8 +368,6 @@ def _interior_failures(kick: Kick, robot: Robot) -> set[int]:
 def _speed_factors(kick: Kick, robot: Robot, traj: Trajectory) -> dict[int, float]:
     """Per element whose joints are too fast: the factor to lengthen it by (the follow-through
     after a swing counts against the swing)."""
-    from .sim.servo import joint_speed_limits
-
     if len(traj.t) < 2:
         return {}
     speed = np.abs(np.gradient(traj.q, traj.t, axis=0))

@@ -11,6 +11,7 @@ import numpy as np
 from .errors import Problem
 from .frames import BoolArray
 from .platform import Robot
+from .sim.servo import joint_speed_limits
 from .trajectory import Trajectory
 
 
@@ -109,8 +110,6 @@ def check_coupling(robot: Robot, traj: Trajectory) -> list[Problem]:
 def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
     """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
     voltage (:func:`designer.sim.servo.joint_speed_limits`, what the simulated servo reaches)."""
-    from .sim.servo import joint_speed_limits
-
     if len(traj.t) < 2:
         return []
     speed = np.abs(np.gradient(traj.q, traj.t, axis=0))

@@ -35,13 +35,18 @@ from typing import Any, Literal
 import numpy as np
 from scipy.optimize import Bounds, differential_evolution
 
+from .controllers.stationary import prepare
 from .errors import KickFileError, TuneError
 from .frames import FloatArray
 from .kick.model import POSE_FIELDS
 from .kickfile import Kick, kick_from_dict
 from .platform import Robot, load_robot
 from .sim.pool import Executor, ExecutorMap, LocalExecutor
+from .sim.run import SimOptions, simulate
+from .sim.trials import trial_perturbation
+from .sim.world import strike_axis
 from .strike import first_strike
+from .validate import validate_kick
 
 FALL_PENALTY_M = 0.5
 ROCK_PENALTY_M = 0.5
@@ -189,12 +194,6 @@ def evaluate(
     """Validate and simulate ``kick``: the unperturbed run and ``trials`` randomised trials
     (trial ``i`` perturbed as ``kick-designer simulate --randomize --seed`` does), scored by
     ``score`` (module docstring)."""
-    from .controllers.stationary import prepare
-    from .sim.run import SimOptions, simulate
-    from .sim.trials import trial_perturbation
-    from .sim.world import strike_axis
-    from .validate import validate_kick
-
     axis = np.asarray(strike_axis(kick))
     plan = prepare(robot, kick)
     if not validate_kick(kick, robot, plan.trajectory).ok:

@@ -21,6 +21,7 @@ from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kickfile import Kick
 from .platform import Robot
+from .sim.servo import joint_speed_limits
 from .walk import WalkController
 from .walk.controller import joint_targets
 from .walk.se2 import pose_relative
@@ -134,8 +135,6 @@ def check_walk_kick(
                 )
             )
     if len(motion.t) > 1:
-        from .sim.servo import joint_speed_limits
-
         limits = joint_speed_limits(robot)  # the DC servo's, as check_speed judges a table's
         speed = np.abs(np.diff(motion.q, axis=0)) / np.diff(motion.t)[:, None]
         for j, name in enumerate(robot.joint_names):

@@ -22,7 +22,12 @@ from dataclasses import dataclass
 from ..errors import KickDesignerError, NotPlayableError
 from ..kickfile import Kick, dump_kick, load_kick, parse_kick
 from ..platform import Robot, load_robot
+from ..walk.align import kick_point
+from ..walk.planner import StepPlanner
+from ..walkkick import front_walk_kick
+from . import pool
 from .play import PlayResult, check_play_kick, play
+from .world import scene_for
 
 OFFSETS_M = (-0.05, 0.0, 0.05)
 """The ball's offsets from the nominal kick point, m, in x and in y (the issue's ±5 cm)."""
@@ -35,11 +40,6 @@ DIRECTION_TOLERANCE_DEG = 15.0
 def nominal_ball(kick: Kick, robot: Robot) -> tuple[float, float]:
     """Where the uncorrected walk-kick ``kick`` from the walk's stance meets the ball (x, y),
     m in the stance frame."""
-    from ..walk.align import kick_point
-    from ..walk.planner import StepPlanner
-    from ..walkkick import front_walk_kick
-    from .world import scene_for
-
     assert kick.walk is not None
     foot = kick.kick_foot
     left, right = StepPlanner(robot.spec.walk).stance()
@@ -163,8 +163,6 @@ def align_grid(
     kick: Kick, robot: Robot, jobs: int | None = None, timestep: float | None = None
 ) -> AlignGrid:
     """Play every placement of :func:`placements` for walk-kick ``kick`` on the local pool."""
-    from . import pool
-
     check_play_kick(kick, robot)
     if kick.walk is None:
         raise NotPlayableError(f"{kick.name}: not a walk-kick with its step sequence")
