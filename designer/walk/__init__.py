@@ -1,7 +1,11 @@
 """The analytic-ZMP walk (paper section V.A): per-step ZMP and COM (:mod:`.zmp`), steps
 (:mod:`.step`), the step planner (:mod:`.planner`), the step queue with its COM handover
 (:mod:`.queue`), swing feet (:mod:`.swing`), sampled poses (:mod:`.sample`) and the
-controller (:mod:`.controller`)."""
+controller (:mod:`.controller`).
+
+May import: designer's base modules (errors, cache, frames), the robot model (platform, ik,
+trajectory) and :mod:`designer.controllers.stabilizer` (the feedback channel); not the kick
+file format (:mod:`designer.kickfile`), nor :mod:`designer.sim` (no MuJoCo run)."""
 
 from .controller import WalkController, joint_targets
 from .errors import WalkCommandError, WalkError
