@@ -10,10 +10,10 @@ Public API::
 The names below load on first use (a module ``__getattr__``), so that importing a part of the
 library (``designer.errors``, the command line's ``--help``) loads only what that part needs.
 
-Holds the core library; its modules and packages import only from ``designer`` itself, the
-standard library and the numeric and robotics libraries (numpy, scipy, pydantic, MuJoCo,
-pinocchio), never from ``server`` (the command line's ``serve`` and ``meshes`` subcommands start
-it from inside their ``run``).
+Holds the core library; its modules and packages import ``designer`` itself, the standard
+library and the numeric and robotics libraries (numpy, scipy, pydantic, PyYAML, MuJoCo,
+pinocchio; matplotlib, imageio, tqdm and ray inside the functions that need them), never
+``server`` (the command line's ``serve`` and ``meshes`` load it inside their ``run``).
 """
 
 from __future__ import annotations
