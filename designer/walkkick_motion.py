@@ -21,6 +21,7 @@ from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kickfile import Kick
 from .platform import Robot
+from .sim.servo import joint_speed_limits
 from .walk import WalkController
 from .walk.controller import joint_targets
 from .walk.se2 import pose_relative
@@ -109,7 +110,7 @@ def check_walk_kick(
     """(errors, warnings, motion) of the walk-kick ``kick`` on ``robot``: errors for reach and
     joint limits along the whole sequence and the steps' stance limits; a joint target turning
     faster than its servo's no-load speed (at the supply voltage, as
-    :func:`designer.validate.check_speed` judges an element table's:
+    :func:`designer.trajectory_checks.check_speed` judges an element table's:
     :func:`designer.sim.servo.joint_speed_limits`) is a warning (the strike is meant to be as
     fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
     its field, value and rule."""
@@ -134,8 +135,6 @@ def check_walk_kick(
                 )
             )
     if len(motion.t) > 1:
-        from .sim.servo import joint_speed_limits
-
         limits = joint_speed_limits(robot)  # the DC servo's, as check_speed judges a table's
         speed = np.abs(np.diff(motion.q, axis=0)) / np.diff(motion.t)[:, None]
         for j, name in enumerate(robot.joint_names):
