@@ -98,7 +98,7 @@ def test_click_places_ball_and_aligned_library_kick_shows_result(designer: Any, 
         page.get_by_role("button", name="Kick the ball").click(timeout=60000)
         wait_for(lambda: live_state(tab).aligning == "walk_front_left", "the alignment")
         wait_for(lambda: tab.live.results, "the kick's result", 300)
-        assert md_text("walk_front_left (walk_kick): ball rolled") in tab.live.results[0]
+        assert md_text("walk_front_left (walk_kick)") + ": ball rolled" in tab.live.results[0]
         text = page.get_by_text(re.compile(r"walk_front_left \(walk_kick\): ball rolled")).first
         text.wait_for(timeout=60000)
         metres = float(re.search(r"([0-9.]+) m", text.inner_text()).group(1))  # type: ignore[union-attr]
@@ -134,7 +134,7 @@ def test_a_stationary_kick_from_the_live_tab_shows_its_result(designer: Any, pag
         page.get_by_role("button", name="Kick the ball").click(timeout=60000)
         wait_for(lambda: tab.live.sim.request is not None, "the kick request", 60)
         wait_for(lambda: tab.live.results, "the kick's result", 300)
-        assert md_text("front_right (stationary): ball rolled") in tab.live.results[0]
+        assert md_text("front_right (stationary)") + ": ball rolled" in tab.live.results[0]
         text = page.get_by_text(re.compile(r"front_right \(stationary\): ball rolled")).first
         text.wait_for(timeout=60000)
         line = text.inner_text()
