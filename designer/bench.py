@@ -6,6 +6,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from statistics import median
 from typing import TYPE_CHECKING
@@ -28,6 +29,14 @@ if TYPE_CHECKING:
 
 _KICKS = Path(__file__).resolve().parent.parent / "kicks"
 """The shipped kick library (``kicks/ROBOT/NAME.json``)."""
+
+
+@dataclass(frozen=True)
+class _Imu:
+    """A constant IMU reading for the controllers' step timings: rad/s and m/s², IMU frame."""
+
+    gyro: np.ndarray
+    accel: np.ndarray
 
 
 def timed(fn: Callable[[], object], repeat: int) -> float:
@@ -176,21 +185,16 @@ def bench_walk(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
     """Walk figures for ``robot_id``: the walk controller's time per control step (µs, with its
     gyro feedback, walking at 0.15 m/s), and a walk in MuJoCo (3 s of commands at 0.15 m/s, the
     settle and the stop included) as a multiple of real time."""
-    from dataclasses import dataclass
 
     from .sim.walk_run import WalkCommand, simulate_walk
     from .sim.world import SETTLE_S
     from .walk import WalkController
 
-    @dataclass(frozen=True)
-    class _Gyro:
-        gyro: np.ndarray
-
     robot = load_robot(robot_id, robots)
     walk = WalkController(robot)
     walk.set_command(0.15, 0.0, 0.0)
     walk.start()
-    sensors = _Gyro(np.array([0.05, -0.05, 0.0]))
+    sensors = _Imu(np.array([0.05, -0.05, 0.0]), np.array([0.0, 0.0, 9.81]))
     for _ in range(50):  # past the start step
         walk.step(sensors)
     n = 500
@@ -217,17 +221,12 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     while the preview sub-controller plays the kick, the trigger (the kick generated at the
     control rate, ms) and the tick that hands over (the preview plan: eq. 15, COM matching and
     the kick's IK, ms)."""
-    from dataclasses import dataclass
 
     from .controllers.hybrid import HybridController
 
-    @dataclass(frozen=True)
-    class _Gyro:
-        gyro: np.ndarray
-
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot.id / "preview_front_right.json")
-    sensors = _Gyro(np.array([0.05, -0.05, 0.0]))
+    sensors = _Imu(np.array([0.05, -0.05, 0.0]), np.array([0.0, 0.0, 9.81]))
     walk_s: list[float] = []
     preview_s: list[float] = []
     trigger_s = plan_s = 0.0

@@ -45,7 +45,7 @@ MODEL_RULE = (
 
 class MotorSpec(BaseModel):
     """The servo's DC motor at the platform's supply voltage (``[servo.motor]``), for the
-    default servo model (:mod:`designer.sim.servo`): figures at the servo's horn, per servo.
+    default servo model (:mod:`designer.servo_line`): figures at the servo's horn, per servo.
 
     ``armature_kgm2`` the rotor's inertia reflected through the gearbox (rotor inertia x gear
     ratio²), ``frictionloss_nm`` the dry friction at the horn; either, left out, keeps the

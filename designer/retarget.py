@@ -55,7 +55,7 @@ from .interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
 from .kick.model import Pose
 from .kickfile import BODIES, MAX_DURATION_S, Element, Kick
 from .platform import Robot, RobotKey
-from .sim.servo import joint_speed_limits
+from .servo_line import joint_speed_limits
 from .support_polygon import element_support_polygons, polygon_margin
 from .trajectory import Trajectory, generate, stance_of
 from .validate import Report, validate_kick

@@ -32,7 +32,7 @@ from designer.frames import (
 )
 from designer.kickfile import BODIES, Kick
 from designer.platform import Robot
-from designer.sim.world import strike_axis
+from designer.strike import strike_axis
 from designer.support_polygon import support_polygon
 from designer.trajectory import Trajectory
 

@@ -14,7 +14,7 @@ from designer.platform import Robot
 from designer.sim import perturb
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import trial_perturbation
-from designer.sim.world import strike_axis
+from designer.strike import strike_axis
 from tests.conftest import KICKS
 
 

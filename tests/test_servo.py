@@ -12,15 +12,15 @@ import pytest
 from designer.errors import OptionError
 from designer.frames import matrix_to_rpy, wxyz_to_matrix
 from designer.platform import load_robot
-from designer.sim.sensors import read_sensors
-from designer.sim.servo import (
+from designer.servo_line import (
     ServoBank,
     ServoParams,
-    apply_servo_params,
     check_servo_model,
     joint_speed_limits,
     motor_line,
 )
+from designer.sim.sensors import read_sensors
+from designer.sim.servo import apply_servo_params
 from designer.sim.world import scene_for
 
 ROOT = Path(__file__).resolve().parent.parent

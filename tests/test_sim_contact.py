@@ -15,7 +15,8 @@ from designer.kickfile import kick_from_dict, load_kick
 from designer.platform import load_robot
 from designer.sim.convergence import OFFSETS_M, convergence
 from designer.sim.run import IMPACT_SUBSTEPS, SimOptions, simulate
-from designer.sim.world import TIMESTEP_S, strike_axis
+from designer.sim.world import TIMESTEP_S
+from designer.strike import strike_axis
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"

@@ -17,7 +17,7 @@ from designer.sim.perturb import lateral_push
 from designer.sim.result import METRIC_KEYS
 from designer.sim.run import SimOptions, forget_settled_stances, simulate
 from designer.sim.trials import run_trials, summarize
-from designer.sim.world import strike_axis
+from designer.strike import strike_axis
 from designer.validate import validate_kick
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-import designer.controllers as controllers_pkg
 from designer.controllers.compensation import holding_torques
 from designer.controllers.sensitivity import support_labels
 from designer.controllers.stabilizer import Channel
@@ -16,6 +16,8 @@ from designer.controllers.stationary import StationaryKickController, prepare
 from designer.controllers.tilt import TiltEstimator
 from designer.kickfile import load_kick
 from designer.platform import GainSpec, load_robot
+
+from .import_graph import ROOT, module_files, reachable
 
 KICK = Path(__file__).resolve().parent.parent / "kicks" / "darwin_op" / "front_right.json"
 G = 9.81
@@ -39,16 +41,44 @@ def setup():
     return robot, kick, prepare(robot, kick), prepare(robot, kick, compensate=False)
 
 
+MODEL_LOADERS = {
+    "designer.frames",
+    "designer.ik",
+    "designer.platform",
+    "designer.trajectory_checks",
+}
+"""The modules a controller reaches that use MuJoCo, as a library only: the robot model parsed
+from ``model.xml``, its kinematics and a rotation conversion, a trajectory's collision check."""
+
+
 def test_no_mujoco_inside_the_controllers() -> None:
-    for path in Path(controllers_pkg.__file__).parent.glob("*.py"):
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom):
-                names = [node.module or ""]
-            assert not any(n.split(".")[0] == "mujoco" for n in names), path.name
+    """Transitively: nothing the controllers import (at any depth, function-local imports too)
+    is the simulator (``designer.sim``), none of their own modules imports MuJoCo, and MuJoCo
+    is reached only through the robot model's modules."""
+    graph = reachable("designer", "designer.controllers")
+    assert "designer.controllers.stationary" in graph and "designer.walk.controller" in graph
+    assert not [m for m in graph if m.startswith("designer.sim")]
+
+    def uses_mujoco(m: str) -> bool:
+        return any(n.split(".")[0] == "mujoco" for n in graph[m])
+
+    assert not [m for m in graph if m.startswith("designer.controllers") and uses_mujoco(m)]
+    assert {m for m in graph if uses_mujoco(m)} <= MODEL_LOADERS
+
+
+def test_the_controllers_load_no_simulator() -> None:
+    """At run time, in a fresh interpreter: importing every controller loads no module of
+    ``designer.sim``."""
+    names = [m for m in module_files("designer") if m.startswith("designer.controllers.")]
+    code = (
+        "import importlib, sys\n"
+        f"for m in {names!r}: importlib.import_module(m)\n"
+        "print(sorted(m for m in sys.modules if m.startswith('designer.sim')))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert out.stdout.strip() == "[]"
 
 
 def test_open_loop_plays_the_trajectory_then_holds(setup) -> None:

@@ -23,7 +23,7 @@ from .common import (
 if TYPE_CHECKING:
     from ..kickfile import Kick
     from ..platform import Robot
-    from ..sim.servo import ServoModel
+    from ..servo_line import ServoModel
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"

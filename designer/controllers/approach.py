@@ -45,16 +45,17 @@ from ..frames import FloatArray, pose_to_transform
 from ..ik import solver_for
 from ..kickfile import Kick
 from ..platform import Robot
+from ..strike import strike_axis
 from ..trajectory import generate
 from ..walk import WalkController
 from ..walk.align import Aligner, Tolerance, correcting_command
-from ..walk.controller import SensorSample as WalkSensors
 from ..walk.planner import StepPlanner
 from ..walk.sample import WalkPoses
 from ..walk.se2 import pose_global, pose_relative
 from ..walk.step import Pose2, Side, other
 from .hybrid import HybridController
-from .stationary import Plan, SensorSample, StationaryKickController, prepare
+from .protocol import SensorSample
+from .stationary import Plan, StationaryKickController, prepare
 
 STATIONARY_GAP_M = 0.01
 """The stationary kick: the walk stops with the kick foot's striking edge this far short of the
@@ -125,10 +126,6 @@ def approach_command(error: ArrayLike, period: float) -> FloatArray:
 Phase = Literal["approach", "stopping", "settle", "to_kick", "kick", "to_walk", "walking"]
 
 
-class Sensors(SensorSample, WalkSensors, Protocol):
-    """Gyro (rad/s) and accelerometer (m/s²), IMU frame (:class:`designer.sim.sensors.Sensors`)."""
-
-
 class Approach(Protocol):
     """What ``play`` drives (see the module)."""
 
@@ -177,7 +174,7 @@ class Approach(Protocol):
 
     def update(self, ball_xy: ArrayLike, direction: float) -> None: ...
 
-    def step(self, sensors: Sensors) -> FloatArray: ...
+    def step(self, sensors: SensorSample) -> FloatArray: ...
 
 
 def _pose(a: ArrayLike) -> Pose2:
@@ -277,7 +274,7 @@ class _ApproachBase(ABC):
         """The walk's velocity command (m/s, m/s, rad/s)."""
         self.walk.set_command(vx, vy, vyaw)
 
-    def step(self, sensors: Sensors) -> FloatArray:
+    def step(self, sensors: SensorSample) -> FloatArray:
         """One control tick of the hybrid controller: the joint targets (nj,) rad."""
         return self.hybrid.step(sensors)
 
@@ -417,8 +414,6 @@ class StationaryApproach(_ApproachBase):
         gap: float = STATIONARY_GAP_M,
         hybrid: HybridController | None = None,
     ) -> None:
-        from ..sim.world import strike_axis
-
         super().__init__(robot, hybrid)
         self.robot = robot
         self.kick = kick
@@ -521,10 +516,10 @@ class StationaryApproach(_ApproachBase):
             q[self.robot.leg_index[side]] = sol.q[0]
         return q
 
-    def _walk_step(self, sensors: Sensors) -> FloatArray:
+    def _walk_step(self, sensors: SensorSample) -> FloatArray:
         return self.hybrid.step(sensors)
 
-    def step(self, sensors: Sensors) -> FloatArray:
+    def step(self, sensors: SensorSample) -> FloatArray:
         t = self._t
         self._t += self.dt
         elapsed = t - self._phase_t

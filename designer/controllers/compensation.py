@@ -17,6 +17,7 @@ import pinocchio as pin
 
 from ..frames import FloatArray, pose_to_transform
 from ..platform import Robot
+from ..servo_line import joint_torque_scale
 from ..trajectory import Trajectory, base_configuration
 
 SIDES = ("left", "right")
@@ -63,8 +64,7 @@ def joint_servo_figures(robot: Robot) -> tuple[FloatArray, FloatArray]:
     """(kp N·m/rad, torque limit N·m) per joint in ``robot.joint_names`` order: the model's
     position actuators, else the platform's ``[servo]``; the torque limit is the default (DC)
     servo model's, the motor's stall torque at the supply voltage
-    (:func:`designer.sim.servo.joint_torque_scale`), the most a simulated servo can hold."""
-    from ..sim.servo import joint_torque_scale
+    (:func:`designer.servo_line.joint_torque_scale`), the most a simulated servo can hold."""
 
     m = robot.mj_model
     s = robot.spec.servo

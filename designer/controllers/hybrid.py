@@ -28,12 +28,12 @@ from ..preview_handover import walk_jerk
 from ..preview_kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
 from ..trajectory import Trajectory, generate
 from ..walk import WalkController
-from ..walk.controller import SensorSample
 from ..walk.kick import FrontWalkKick
 from ..walk.queue import Played, StepQueue
 from ..walk.sample import SUPPORTS, WalkPoses
 from ..walk.se2 import wrap
 from ..walk.step import Pose2, Side, Step
+from .protocol import SensorSample
 
 Mode = Literal["walk", "handing_over", "preview"]
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 
@@ -24,6 +23,7 @@ from ..platform import Robot
 from ..trajectory import Trajectory, generate
 from ..zmp import GRAVITY
 from .compensation import holding_torques, sag_offsets
+from .protocol import SensorSample
 from .sensitivity import body_rotation_jacobian, support_labels
 from .stabilizer import Correction, Stabilizer
 from .tilt import TiltEstimator
@@ -33,16 +33,6 @@ _MODES = ("double", "left", "right")  # support modes, Plan.mode's values index 
 # per support mode, the sign of the swing leg's hip roll that abducts it (joint axes +x: the
 # right leg swings out at a negative angle, the left at a positive one)
 _SWING_OUTWARD = (0.0, -1.0, 1.0)
-
-
-class SensorSample(Protocol):
-    """What the controller reads each tick (see :class:`designer.sim.sensors.Sensors`)."""
-
-    @property
-    def gyro(self) -> FloatArray: ...  # rad/s, IMU frame
-
-    @property
-    def accel(self) -> FloatArray: ...  # m/s², IMU frame, +g upward at rest
 
 
 @dataclass(frozen=True)

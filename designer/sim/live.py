@@ -46,6 +46,7 @@ from ..errors import KickDesignerError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
+from ..servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from ..walk.errors import WalkCommandError
@@ -53,7 +54,7 @@ from ..walk.step import Side
 from .play import PlayError, check_play_kick
 from .run import FALL_TILT_DEG, check_timestep
 from .sensors import read_sensors
-from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
+from .servo import apply_servo_params
 from .support import SupportMeter
 from .walk_run import place_kick_ball
 from .world import SETTLE_S, TIMESTEP_S, park_ball, place_robot, scene_for

@@ -15,7 +15,7 @@ import numpy as np
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
-from .world import strike_axis
+from ..strike import strike_axis
 
 TOLERANCE_M = 1e-9
 

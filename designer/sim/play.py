@@ -37,6 +37,7 @@ from ..errors import KickDesignerError, OptionError
 from ..kickfile import Kick
 from ..limits import check_simulation
 from ..platform import Robot
+from ..servo_line import ServoBank, ServoParams
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from .perturb import Perturbation
@@ -51,7 +52,7 @@ from .run import (
     roll_out,
 )
 from .sensors import read_sensors
-from .servo import ServoBank, ServoParams, apply_servo_params
+from .servo import apply_servo_params
 from .world import SETTLE_S, TIMESTEP_S, Scene, place_robot, scene_for
 
 APPROACH_LIMIT_S = 10.0

@@ -21,9 +21,9 @@ from ..controllers.stationary import Plan, prepare
 from ..errors import KickDesignerError
 from ..kickfile import Kick, load_kick
 from ..platform import Robot, load_robot
+from ..servo_line import ServoModel
 from .perturb import PUSH_DURATION_S, lateral_push
 from .run import SimOptions, simulate
-from .servo import ServoModel
 from .support import single_support_spans
 from .trials import single_support_window
 

@@ -35,12 +35,12 @@ from ..frames import FloatArray
 from ..kickfile import Kick, dump_kick
 from ..limits import MAX_ROBUSTNESS_SIM_SECONDS, check_simulation
 from ..platform import Robot, load_robot
+from ..strike import strike_axis
 from . import pool
 from .perturb import PUSH_DURATION_S, Push, lateral_push
 from .push_grid import PUSH_SCALES, PUSH_TIMES, push_times
 from .run import SimOptions, simulate
 from .trials import cached_plan, trial_perturbation
-from .world import strike_axis
 
 DEPTHS_M = (-0.01, 0.0, 0.01, 0.02, 0.03, 0.04)
 SIDES_M = (-0.02, -0.01, 0.0, 0.01, 0.02)

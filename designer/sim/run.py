@@ -26,11 +26,13 @@ from ..kickfile import Kick
 from ..limits import check_simulation
 from ..platform import Robot
 from ..playable import check_playable
+from ..servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
+from ..strike import strike_axis
 from .perturb import Perturbation, Push
 from .record import Recorder, Recording
 from .result import SimResult
 from .sensors import Sensors, read_sensors
-from .servo import ServoBank, ServoModel, ServoParams, apply_servo_params, check_servo_model
+from .servo import apply_servo_params
 from .support import SupportMeter, single_support_spans
 from .world import (
     SETTLE_S,
@@ -41,7 +43,6 @@ from .world import (
     place_ball,
     place_robot,
     scene_for,
-    strike_axis,
 )
 
 ROLL_LIMIT_S = 15.0  # time allowed after the kick for the ball to stop
@@ -97,7 +98,7 @@ class SimOptions:
     push is to come and the ball rolls away clear of it (the same physics, several times faster
     to step); ``servo_model`` ``"dc"`` (default: the servo's DC motor at the supply voltage,
     torque falling linearly with speed to none at the no-load speed) or ``"ideal"`` (full
-    torque up to the speed limit, the model before issue 9; :mod:`designer.sim.servo`);
+    torque up to the speed limit, the model before issue 9; :mod:`designer.servo_line`);
     ``timestep`` the physics step, s
     (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
     :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``
@@ -153,7 +154,7 @@ def servoed_model(
     timestep: float | None,
 ) -> ServoedModel:
     """A new model of ``scene`` for ``robot``: ``perturbation`` applied to its bodies and servo
-    gains, the servos of ``servo_model`` (:func:`designer.sim.servo.check_servo_model`) and the
+    gains, the servos of ``servo_model`` (:func:`designer.servo_line.check_servo_model`) and the
     physics step ``timestep`` (s; default ``TIMESTEP_S``, checked by :func:`check_timestep`
     against the control period ``1 / robot.control_rate``)."""
     ix = scene.index
@@ -424,7 +425,7 @@ def simulate(
     touches_ball = np.zeros((model.ngeom, model.ngeom), dtype=bool)  # [g1, g2]: robot-ball
     touches_ball[ix.ball_geom, ix.robot_geoms] = touches_ball[ix.robot_geoms, ix.ball_geom] = True
     # the P law saturates once the position error exceeds limit / kp
-    sat_err = params.torque_limit / params.kp
+    sat_err = servo.saturation_error
     max_err = np.zeros(model.nu)
     window = ImpactWindow(data, ix, opts.impact_substeps)
     substeps = window.substeps

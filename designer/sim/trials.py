@@ -22,12 +22,13 @@ from ..kickfile import Kick, dump_kick, parse_kick
 from ..limits import check_simulation
 from ..platform import Robot, load_robot
 from ..playable import check_playable
+from ..servo_line import ServoModel
+from ..strike import strike_axis
 from . import perturb, pool
 from .result import SimResult, stats
 from .run import Run, SimOptions, simulate
-from .servo import ServoModel
 from .support import single_support_spans
-from .world import scene_for, strike_axis
+from .world import scene_for
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """One simulated walk: the :class:`~designer.walk.WalkController` driving the robot in MuJoCo.
 
 The same scene as the kick simulation (:func:`designer.sim.world.scene_for`: the platform on
-turf, the ball parked out of the way), the same servos (:mod:`designer.sim.servo`, the DC motor
+turf, the ball parked out of the way), the same servos (:mod:`designer.servo_line`, the DC motor
 model by default) and sensors (:mod:`designer.sim.sensors`). The robot is placed at the walk's
 stance, let settle for ``SETTLE_S``, then plays the commands in order: each
 :class:`WalkCommand` is a velocity (vx m/s, vy m/s, vyaw rad/s, in the feet's midpoint frame)
@@ -33,6 +33,7 @@ from ..kickfile import Kick
 from ..limits import MAX_SIM_SECONDS
 from ..platform import Robot
 from ..preview_kick import BALL_CONTACT_BEFORE_M, ball_in_support
+from ..servo_line import ServoModel
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError
@@ -52,7 +53,6 @@ from .run import (
     servoed_model,
 )
 from .sensors import read_sensors
-from .servo import ServoModel
 from .support import SupportMeter
 from .world import SETTLE_S, Scene, park_ball, place_robot, scene_for
 

@@ -18,9 +18,7 @@ import numpy as np
 from ..cache import RobotCache, freeze
 from ..errors import PlatformError
 from ..frames import FloatArray, matrix_to_wxyz, pose_to_transform
-from ..kickfile import Kick
 from ..platform import Robot
-from ..strike import first_strike
 
 # Artificial turf (calibration: designer/sim/README.md).
 TURF_SLIDING_FRICTION = 1.0  # foot and ball on turf, Coulomb coefficient
@@ -267,21 +265,6 @@ def toe_line(scene: Scene, data: mujoco.MjData, side: str) -> tuple[float, float
     poly = scene.robot.foot_polygon(side)
     corners = data.site_xpos[site][None, :2] + poly @ R[:2, :2].T
     return float(corners[:, 0].max()), float(data.site_xpos[site][1])
-
-
-def strike_axis(kick: Kick) -> tuple[float, float]:
-    """Unit (x, y) along which the kick foot strikes: its travel during the strike element
-    (:func:`designer.strike.first_strike`: the first ``swing`` or ``joint_swing`` after another
-    element), snapped to forward or sideways (forward when the kick has no strike element)."""
-    index = first_strike(kick)
-    if index is None:
-        return (1.0, 0.0)
-    body = f"{kick.kick_foot}_foot"
-    p0, p1 = kick.elements[index - 1].pose(body), kick.elements[index].pose(body)
-    dx, dy = p1.x - p0.x, p1.y - p0.y
-    if abs(dy) > abs(dx):
-        return (0.0, 1.0 if dy > 0 else -1.0)
-    return (1.0 if dx >= 0 else -1.0, 0.0)
 
 
 def place_ball(

@@ -22,11 +22,11 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..controllers.protocol import SensorSample
 from ..controllers.stabilizer import Channel
 from ..frames import FloatArray, pose_to_transform
 from ..ik import LegSolution, solver_for
@@ -39,14 +39,6 @@ from .queue import Handover, Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
 from .se2 import pose_relative, wrap
 from .step import Pose2, Side, Step, other
-
-
-class SensorSample(Protocol):
-    """What the walk reads from the robot: the IMU's angular velocity."""
-
-    @property
-    def gyro(self) -> FloatArray: ...  # rad/s, IMU (torso) frame
-
 
 COMPENSATION_FADE = 0.1
 """Fraction of single support over which the hip roll compensation fades in and out."""
