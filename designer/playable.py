@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from .errors import NotPlayableError, Problem
 from .kickfile import Kick
+from .platform import Robot
 
 PLAYABLE_TYPES: frozenset[str] = frozenset({"stationary", "walk_kick", "preview"})
 """Kick types some controller of this version plays (``walk_kick``: with its ``walk`` sequence)."""
@@ -92,3 +93,22 @@ def check_playable(kick: Kick, controller: str = "stationary") -> None:
         f"type {kick.type!r} is played by {PLAYED_BY[kick.type]}, not by"
         f" {PLAYED_BY.get(controller, controller)}"
     )
+
+
+WALK_FIELDS = (
+    "step_limit_x_m",
+    "step_limit_y_m",
+    "step_limit_yaw_deg",
+    "step_delta_x_m",
+    "step_delta_y_m",
+    "step_delta_yaw_deg",
+)
+"""The ``[walk]`` figures the walk needs (its velocity limits and accelerations, per step)."""
+
+
+def walk_refusal(robot: Robot) -> str | None:
+    """Why ``robot`` cannot walk (its ``[walk]`` lacks a velocity limit or delta), or None when
+    it can: the one message of ``play``, the live walk and validation."""
+    if all(getattr(robot.spec.walk, name) is not None for name in WALK_FIELDS):
+        return None
+    return f"{robot.id} does not walk: its [walk] has no velocity limits"

@@ -32,6 +32,7 @@ from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kickfile import Kick
 from .platform import Robot
+from .playable import walk_refusal
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import solve_boundary
 from .preview_kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
@@ -143,9 +144,9 @@ def check_preview_motion(kick: Kick, robot: Robot) -> tuple[list[Problem], list[
     support foot and its torso the walk's posture plus the file's change from the stance, so
     these are checked on that motion, not on the element table (whose torso stands at the
     platform's stance height)."""
-    if robot.spec.walk.step_limit_x_m is None:
-        problem = Problem("robot", f"{robot.id} does not walk: its [walk] has no velocity limits")
-        return [problem], []
+    refusal = walk_refusal(robot)
+    if refusal is not None:
+        return [Problem("robot", refusal)], []
     try:
         kick_support(kick)  # else check_preview_balance names the problem
     except PreviewKickError:

@@ -22,7 +22,7 @@ from .frames import FloatArray, pose_to_transform
 from .kick.model import POSE_FIELDS
 from .kickfile import BODIES, Kick, load_kick, parse_kick
 from .platform import Robot, load_robot
-from .playable import not_playable
+from .playable import not_playable, walk_refusal
 from .preview_validate import check_preview_balance, check_preview_motion
 from .support_polygon import support_margins
 from .trajectory import Trajectory, base_configuration, generate
@@ -280,9 +280,9 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
 def _walk_kick_problems(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:
     """A walk-kick's step sequence checked along its motion (:mod:`designer.walkkick_motion`):
     (errors, warnings)."""
-    if robot.spec.walk.step_limit_x_m is None:
-        problem = Problem("robot", f"{robot.id} does not walk: its [walk] has no velocity limits")
-        return [problem], []
+    refusal = walk_refusal(robot)
+    if refusal is not None:
+        return [Problem("robot", refusal)], []
     errors, warnings, _ = check_walk_kick(kick, robot)
     return errors, warnings
 

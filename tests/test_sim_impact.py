@@ -1,4 +1,4 @@
-"""designer.sim.run.ImpactWindow: the one rule for finer physics steps near the ball that
+"""designer.sim.loop.ImpactWindow: the one rule for finer physics steps near the ball that
 simulate, walk --preview-kick and play share."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import pytest
 
 from designer import load_robot
 from designer.errors import OptionError
-from designer.sim.run import IMPACT_SUBSTEPS, ImpactWindow
+from designer.sim.loop import IMPACT_SUBSTEPS, ImpactWindow
 from designer.sim.world import TIMESTEP_S, Scene, scene_for
 
 

@@ -80,7 +80,9 @@ def test_command_beyond_the_limits_is_refused_by_name(live: LiveWalk) -> None:
 def test_only_walking_platforms_go_live() -> None:
     assert has_walk(load_robot("op3"))
     assert not has_walk(load_robot("nao"))
-    with pytest.raises(WalkCommandError, match="nao: has no walk"):
+    with pytest.raises(
+        WalkCommandError, match=r"nao does not walk: its \[walk\] has no velocity limits"
+    ):
         LiveWalk(load_robot("nao"))
 
 

@@ -92,7 +92,7 @@ def _summary(r: object) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from ..platform import load_robot
-    from ..sim.run import check_timestep
+    from ..sim.loop import check_timestep
     from ..sim.walk_run import (
         WalkCommand,
         WalkOptions,

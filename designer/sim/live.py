@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-import mujoco
 import numpy as np
 from scipy.spatial import ConvexHull
 
@@ -46,18 +45,17 @@ from ..errors import KickDesignerError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..platform import Robot
-from ..servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
+from ..playable import walk_refusal
+from ..servo_line import ServoModel, check_servo_model
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from ..walk.errors import WalkCommandError
 from ..walk.step import Side
+from .loop import Loop, servoed_model, settle
 from .play import PlayError, check_play_kick
-from .run import FALL_TILT_DEG, check_timestep
-from .sensors import read_sensors
-from .servo import apply_servo_params
 from .support import SupportMeter
 from .walk_run import place_kick_ball
-from .world import SETTLE_S, TIMESTEP_S, park_ball, place_robot, scene_for
+from .world import put_ball, scene_for
 
 MAX_STEP_S = 0.25
 """At most this much simulated time per :meth:`LiveWalk.step` call: a caller that fell behind
@@ -83,11 +81,9 @@ class LiveKickError(KickDesignerError):
 
 
 def has_walk(robot: Robot) -> bool:
-    """True when ``robot``'s ``[walk]`` has the velocity limits the walk needs."""
-    w = robot.spec.walk
-    names = ("step_limit_x_m", "step_limit_y_m", "step_limit_yaw_deg")
-    deltas = ("step_delta_x_m", "step_delta_y_m", "step_delta_yaw_deg")
-    return all(getattr(w, n) is not None for n in names + deltas)
+    """True when ``robot``'s ``[walk]`` has the velocity limits the walk needs
+    (:func:`designer.playable.walk_refusal`)."""
+    return walk_refusal(robot) is None
 
 
 def kick_kind(kick: Kick) -> str:
@@ -201,27 +197,14 @@ class LiveWalk:
     lock around every call)."""
 
     def __init__(self, robot: Robot, servo_model: ServoModel = "dc") -> None:
-        if not has_walk(robot):
-            raise WalkCommandError(f"{robot.id}: has no walk (its [walk] has no velocity limits)")
+        refusal = walk_refusal(robot)
+        if refusal is not None:
+            raise WalkCommandError(refusal)
         self.robot = robot
         self.scene = scene_for(robot)
-        self.model = self.scene.new_model()
-        self.params = ServoParams.from_platform(
-            robot, self.model.nu, check_servo_model(servo_model)
-        )
-        apply_servo_params(self.model, self.params)
+        self.servo_model = check_servo_model(servo_model)
         self.ctrl_dt = 1.0 / robot.control_rate
-        self.dt = check_timestep(TIMESTEP_S, self.ctrl_dt)
-        self.nsub = max(1, round(self.ctrl_dt / self.dt))
-        self.model.opt.timestep = self.dt
         self.limits = robot.spec.walk.velocity_limits
-        ix = self.scene.index
-        bodies = np.arange(1, self.model.nbody)
-        bodies = bodies[bodies != ix.ball_body]
-        self.meter = SupportMeter(self.scene, float(self.model.body_mass[bodies].sum()) * 9.81)
-        self._touch = np.zeros((self.model.ngeom, self.model.ngeom), dtype=bool)
-        self._touch[ix.ball_geom, ix.robot_geoms] = True
-        self._touch[ix.robot_geoms, ix.ball_geom] = True
         self.reset()
 
     # ------------------------------------------------------------------ control
@@ -234,16 +217,14 @@ class LiveWalk:
     def reset(self) -> None:
         """The robot standing at the walk's stance (settled), the ball parked behind it, the
         command zero, time 0."""
-        self.data = mujoco.MjData(self.model)
+        self.built = built = servoed_model(self.scene, self.robot, self.servo_model)
+        self.model, self.data = built.model, built.data
+        self.meter = SupportMeter(self.scene, built.weight_n)
         self.hybrid = HybridController(self.robot)
         poses = self.walk.poses()
-        q0 = joint_targets(self.robot, poses, compensate=False)[0][0]
-        self.servo = ServoBank(self.params, self.scene.index.act_of_joint, self.dt)
-        self.servo.reset(q0)
-        place_robot(self.scene, self.model, self.data, poses.torso[0], q0)
-        park_ball(self.scene, self.data)
-        self.data.ctrl[:] = self.servo.goal
-        mujoco.mj_step(self.model, self.data, nstep=max(1, round(SETTLE_S / self.dt)))
+        settle(built, poses.torso[0], joint_targets(self.robot, poses, compensate=False)[0][0])
+        # the live walk steps at the base step throughout (no finer steps at the ball)
+        self.loop = Loop(built, impact_substeps=1)
         self.t = 0.0
         self.command = (0.0, 0.0, 0.0)
         self.fell = False
@@ -298,12 +279,8 @@ class LiveWalk:
         x, y = (float(v) for v in xy)
         if not (math.isfinite(x) and math.isfinite(y)):
             raise WalkCommandError(f"ball position ({x:g}, {y:g}): must be finite")
-        ix = self.scene.index
-        a, d = ix.ball_qpos, ix.ball_dof
-        r = self.scene.ball_radius
-        self.data.qpos[a : a + 7] = (x, y, r, 1.0, 0.0, 0.0, 0.0)
-        self.data.qvel[d : d + 6] = 0.0
-        mujoco.mj_forward(self.model, self.data)
+        put_ball(self.scene, self.model, self.data, (x, y))
+        a = self.scene.index.ball_qpos
         return _ro(self.data.qpos[a : a + 3])
 
     def kick(self, kick: Kick) -> None:
@@ -430,42 +407,20 @@ class LiveWalk:
         )
 
     def _tick(self) -> None:
-        ix = self.scene.index
-        model, data = self.model, self.data
+        loop = self.loop
         r = self._request
         if r is not None and r.walking_t is None:
             self._drive(r)
             r = self._request
         elif self._kick_foot is not None and self._kick_ball is None:
-            step = next((s for s in self.walk.queue.pending if s.via is not None), None)
-            if step is not None and self.walk.last_poses is not None:
-                self._kick_ball = place_kick_ball(
-                    self.scene, model, data, self.walk.last_poses.torso[0], step
-                ).copy()
-                self._kick_yaw = _yaw(data.xmat[ix.torso_body])
-                self._kick_t = self.t
-                self._rest_since = None
-                self._moved = False
-        sensors = read_sensors(ix, data, self.t)
-        if r is not None and r.walking_t is None:
-            target = r.approach.step(sensors)
-        else:
-            target = self.hybrid.step(sensors)
-        rows = self.servo.ramp(target, self.nsub, self.dt)
-        watch = r is not None and r.align_t is not None and r.contact_t is None
-        for j in range(self.nsub):
-            data.ctrl[:] = rows[j]
-            mujoco.mj_step(model, data)
-            if watch and data.ncon:
-                assert r is not None
-                g = data.contact.geom[: data.ncon]
-                if r.contact_t is None and self._touch[g[:, 0], g[:, 1]].any():
-                    r.contact_t = self.t + (j + 1) * self.dt
+            self._place_kick_ball()
+        controller = r.approach if r is not None and r.walking_t is None else self.hybrid
+        loop.watch_contact = r is not None and r.align_t is not None and r.contact_t is None
+        period = loop.tick(controller, self.t)
+        if r is not None and period.contact_t is not None:
+            r.contact_t = period.contact_t
         self.t += self.ctrl_dt
-        torso_z = float(data.site_xpos[ix.torso_site][2])
-        if torso_z < self.robot.spec.fall_height_m or data.xmat[ix.torso_body][8] < math.cos(
-            math.radians(FALL_TILT_DEG)
-        ):
+        if loop.fallen():
             self.fell = True
             if r is not None:
                 if r.align_t is None:
@@ -479,6 +434,18 @@ class LiveWalk:
             self._watch_request(r)
         if self._kick_ball is not None:
             self._watch_ball()
+
+    def _place_kick_ball(self) -> None:
+        """An unaligned walk-kick's ball put where its kick step meets it, once planned."""
+        step = next((s for s in self.walk.queue.pending if s.via is not None), None)
+        if step is not None and self.walk.last_poses is not None:
+            data = self.data
+            torso = self.walk.last_poses.torso[0]
+            self._kick_ball = place_kick_ball(self.scene, self.model, data, torso, step).copy()
+            self._kick_yaw = _yaw(data.xmat[self.scene.index.torso_body])
+            self._kick_t = self.t
+            self._rest_since = None
+            self._moved = False
 
     def _outcome(self, r: _Request, done: bool, failed: str = "") -> KickOutcome:
         """The library kick ``r``'s result now (its ball's travel since the alignment)."""

@@ -29,31 +29,34 @@ import math
 import threading
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
+from functools import partial
 
-import mujoco
 import numpy as np
 
+from ..controllers.approach import SETTLE_S as STAND_S
+from ..controllers.approach import TRANSITION_S, Approach, approach_for, seen_ball
 from ..errors import KickDesignerError, OptionError
+from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import check_simulation
 from ..platform import Robot
-from ..servo_line import ServoBank, ServoParams
+from ..playable import walk_refusal
 from ..walk import WalkController
 from ..walk.controller import joint_targets
-from .perturb import Perturbation
-from .record import Recorder, Recording
-from .run import (
+from .loop import (
     BALL_STOP_SPEED_MPS,
-    FALL_TILT_DEG,
     ROLL_LIMIT_S,
-    ImpactWindow,
-    ImuChannel,
-    check_timestep,
+    Loop,
+    Period,
+    ServoedModel,
     roll_out,
+    servoed_model,
+    settle,
 )
-from .sensors import read_sensors
-from .servo import apply_servo_params
-from .world import SETTLE_S, TIMESTEP_S, Scene, place_robot, scene_for
+from .perturb import Perturbation
+from .record import NO_ZMP, Recorder, Recording
+from .sensors import Sensors
+from .world import scene_for
 
 APPROACH_LIMIT_S = 10.0
 """Simulated seconds the robot has to reach the alignment before the run gives up."""
@@ -122,13 +125,6 @@ def _yaw(xmat: np.ndarray) -> float:
     return math.atan2(float(xmat[3]), float(xmat[0]))
 
 
-def _put_ball(scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, xy: np.ndarray) -> None:
-    a, d = scene.index.ball_qpos, scene.index.ball_dof
-    data.qpos[a : a + 7] = (float(xy[0]), float(xy[1]), scene.ball_radius, 1.0, 0.0, 0.0, 0.0)
-    data.qvel[d : d + 6] = 0.0
-    mujoco.mj_forward(model, data)
-
-
 def check_play_kick(kick: Kick, robot: Robot) -> None:
     """:class:`PlayError` unless some controller plays ``kick`` from the walk (a ``stationary``
     or ``preview`` file, or a ``walk_kick`` with its step sequence) on a walking ``robot``."""
@@ -141,8 +137,9 @@ def check_play_kick(kick: Kick, robot: Robot) -> None:
         raise PlayError(
             f"{kick.name}: type {kick.type!r}: play runs the types {', '.join(PLAYED_TYPES)}"
         )
-    if robot.spec.walk.step_limit_x_m is None:
-        raise PlayError(f"{robot.id} does not walk: its [walk] has no velocity limits")
+    refusal = walk_refusal(robot)
+    if refusal is not None:
+        raise PlayError(refusal)
     if kick.robot != robot.id:
         raise PlayError(f"{kick.name}: robot {kick.robot!r}: this play runs {robot.id}")
 
@@ -152,35 +149,9 @@ def play_seconds(kick: Kick) -> float:
     kick (a stationary kick: its duration, the stop, the settle and both transitions), the walk
     after the ball and an allowance of 2 s."""
     if kick.type == "stationary":
-        from ..controllers.approach import SETTLE_S as STAND_S
-        from ..controllers.approach import TRANSITION_S
-
         kick_s = kick.duration + STAND_S + 2 * TRANSITION_S + STOP_ALLOWANCE_S
         return APPROACH_LIMIT_S + kick_s + AFTER_S + 2.0
     return PLAY_SECONDS
-
-
-def _roll_out(
-    scene: Scene,
-    data: mujoco.MjData,
-    ctrl_dt: float,
-    nsub: int,
-    dt: float,
-    perturbation: Perturbation | None,
-    record: Callable[[float], None] | None = None,
-) -> None:
-    """The ball's roll after the play, on the field alone, until it stops (it is beyond the
-    robot's reach by then; the robot is left where it is); ``record(t)`` as
-    :func:`designer.sim.run.roll_out` calls it (``t`` from the roll's start)."""
-    ix = scene.index
-    d = ix.ball_dof
-    if math.hypot(*data.qvel[d : d + 2]) < BALL_STOP_SPEED_MPS:
-        return
-    field = scene.field.__copy__()
-    field.opt.timestep = dt
-    if perturbation is not None:
-        perturbation.apply_friction(field)
-    roll_out(field, data, ix, 0, math.ceil(ROLL_LIMIT_S / ctrl_dt), ctrl_dt, nsub, record)
 
 
 def play(
@@ -208,6 +179,81 @@ def play(
     ).result
 
 
+@dataclass
+class _PlayState:
+    """One play's running figures between ticks (times s from the first command)."""
+
+    direction: float
+    attempts: int = 0
+    align_t: float | None = None
+    contact_t: float | None = None
+    walking_t: float | None = None
+    fell_t: float | None = None
+    ball0: FloatArray | None = None
+
+    def since_align(self, t: float | None) -> float | None:
+        """``t`` counted from the alignment (None when either is)."""
+        return None if t is None or self.align_t is None else t - self.align_t
+
+
+def _drive(controller: Approach, st: _PlayState, loop: Loop, t: float, after_s: float) -> bool:
+    """Before the tick at ``t``: the ball seen by the approach, the alignment and walking-again
+    times; True when the play is over (not aligned in time, or walked after the ball)."""
+    data, ix = loop.data, loop.index
+    if st.walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
+        return True
+    planned = controller.planned_torso
+    if st.walking_t is None and planned is not None:
+        # the ball relative to the robot (torso site), carried into the walk's frame
+        actual = (*data.site_xpos[ix.torso_site, :2], _yaw(data.xmat[ix.torso_body]))
+        a = ix.ball_qpos
+        seen = seen_ball(data.qpos[a : a + 2], st.direction, actual, planned)
+        controller.update(seen[:2], float(seen[2]))
+        if controller.triggered and controller.attempts != st.attempts:
+            # alignment reached (again, when a stationary kick stood out of the tolerances
+            # and re-aligned: its figures count from the alignment that started the kick)
+            st.attempts = controller.attempts
+            st.align_t, st.contact_t = t, None
+            st.ball0 = data.qpos[a : a + 2].copy()
+        if controller.walking_again and st.align_t is not None:
+            st.walking_t = t
+            controller.set_command(AFTER_SPEED, 0.0, 0.0)
+    elif st.walking_t is not None and t >= st.walking_t + after_s:
+        return True
+    return False
+
+
+def _play_start(
+    kick: Kick,
+    robot: Robot,
+    ball: FloatArray,
+    perturbation: Perturbation | None,
+    timestep: float | None,
+) -> tuple[ServoedModel, Approach]:
+    """The servoed model with the robot settled at the walk's stance and the ball at rest at
+    ``ball`` (m, stance frame), and the approach controller of ``kick``'s type."""
+    scene = scene_for(robot)
+    built = servoed_model(scene, robot, "dc", perturbation, timestep)
+    controller = approach_for(robot, kick, scene.ball_radius)
+    stance = WalkController(robot)
+    stance.reset()
+    poses = stance.poses()
+    q0 = joint_targets(robot, poses, compensate=False)[0][0]
+    settle(built, poses.torso[0], q0, ball)
+    return built, controller
+
+
+def _ball_start(
+    approach: float, bearing_deg: float, ball_xy: tuple[float, float] | None
+) -> FloatArray:
+    """The ball's start (x, y), m, stance frame: ``ball_xy``, else ``approach`` m ahead at
+    ``bearing_deg``."""
+    if ball_xy is not None:
+        return np.asarray(ball_xy, dtype=float)
+    b = math.radians(bearing_deg)
+    return np.array([approach * math.cos(b), approach * math.sin(b)])
+
+
 def play_run(
     kick: Kick,
     robot: Robot,
@@ -225,152 +271,144 @@ def play_run(
     stance frame), to be kicked toward ``direction_deg`` (the stance frame's x is 0; ``None``:
     the kick's own direction from the starting heading, 0 for a front kick, sideways for a side
     kick, so the robot keeps facing ahead). ``timestep``: the physics step, s (default the
-    scene's 1 ms; :func:`designer.sim.run.check_timestep`). ``record`` keeps the time series
+    scene's 1 ms; :func:`designer.sim.loop.check_timestep`). ``record`` keeps the time series
     (:class:`PlayRun`; it only reads the state: the figures are the same). Never raises for
     what the physics does."""
-    from ..controllers.approach import approach_for, seen_ball
-
     check_play_kick(kick, robot)
     if not (math.isfinite(approach) and 0.0 <= approach <= 3.0):
         raise OptionError("approach", f"approach {approach!r} m: must lie within [0, 3] m")
     limit_s = play_seconds(kick)
     check_simulation(limit_s, 1, "approach")
-    scene = scene_for(robot)
-    ix = scene.index
-    model = scene.new_model()
-    params = ServoParams.from_platform(robot, model.nu, "dc")
-    bodies = np.arange(1, model.nbody)
-    bodies = bodies[bodies != ix.ball_body]
-    if perturbation is not None:
-        perturbation.apply(model, bodies)
-        params = params.scaled(perturbation.kp_scale)
-    apply_servo_params(model, params)
-    ctrl_dt = 1.0 / robot.control_rate
-    dt = check_timestep(TIMESTEP_S if timestep is None else timestep, ctrl_dt)
-    nsub = max(1, round(ctrl_dt / dt))
-    model.opt.timestep = dt
-    data = mujoco.MjData(model)
-    servo = ServoBank(params, ix.act_of_joint, dt)
-
-    controller = approach_for(robot, kick, scene.ball_radius)
-    stance = WalkController(robot)
-    stance.reset()
-    poses = stance.poses()
-    q0 = joint_targets(robot, poses, compensate=False)[0][0]
-    servo.reset(q0)
-    place_robot(scene, model, data, poses.torso[0], q0)
-    if ball_xy is None:
-        b = math.radians(bearing_deg)
-        ball = np.array([approach * math.cos(b), approach * math.sin(b)])
-    else:
-        ball = np.asarray(ball_xy, dtype=float)
-    _put_ball(scene, model, data, ball)
-    data.ctrl[:] = servo.goal
-    mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
+    ball = _ball_start(approach, bearing_deg, ball_xy)
+    built, controller = _play_start(kick, robot, ball, perturbation, timestep)
     if direction_deg is None:
         direction = controller.default_direction
     else:
         direction = math.radians(direction_deg)
-
-    touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
-    touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
-    fall_cos = math.cos(math.radians(FALL_TILT_DEG))
-    fall_z = robot.spec.fall_height_m
-    a = ix.ball_qpos
-    imu = ImuChannel(perturbation)
+    st = _PlayState(direction)
     push = perturbation.push if perturbation is not None else None
-    align_t = contact_t = walking_t = fell_t = None
-    ball0: np.ndarray | None = None
-    attempts = 0
-    t = 0.0
     controller.start()
-    window = ImpactWindow(data, ix)
+    loop = Loop(built, perturbation, [push] if push is not None else [])
+    ctrl_dt = 1.0 / robot.control_rate
     n_ticks = math.ceil(limit_s / ctrl_dt)
     every = max(1, round(robot.control_rate / RECORD_RATE_HZ))
     roll_ticks = math.ceil(ROLL_LIMIT_S / ctrl_dt)
-    recorder = Recorder(model, robot, (n_ticks + roll_ticks) // every + 3) if record else None
-    no_zmp = np.full(2, math.nan)
-    for tick in range(n_ticks):
-        t = tick * ctrl_dt
-        if walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
-            break
-        planned = controller.planned_torso
-        if walking_t is None and planned is not None:
-            # the ball relative to the robot (torso site), carried into the walk's frame
-            actual = (*data.site_xpos[ix.torso_site, :2], _yaw(data.xmat[ix.torso_body]))
-            seen = seen_ball(data.qpos[a : a + 2], direction, actual, planned)
-            controller.update(seen[:2], float(seen[2]))
-            if controller.triggered and controller.attempts != attempts:
-                # alignment reached (again, when a stationary kick stood out of the tolerances
-                # and re-aligned: its figures count from the alignment that started the kick)
-                attempts = controller.attempts
-                align_t, contact_t = t, None
-                ball0 = data.qpos[a : a + 2].copy()
-            if controller.walking_again and align_t is not None:
-                walking_t = t
-                controller.set_command(AFTER_SPEED, 0.0, 0.0)
-        elif walking_t is not None and t >= walking_t + after_s:
-            break
-        sensors = imu.read(read_sensors(ix, data, t))
-        target = controller.step(sensors)
-        if recorder is not None and tick % every == 0:
-            recorder.add(t, data, sensors, target, no_zmp)
-        # physics steps finer in the control periods in which a robot geom could meet the
-        # ball, as simulate and walk --preview-kick step (the impact converges)
-        step_dt, n_steps, _ = window.steps(model, data, dt, nsub)
-        rows = servo.ramp(target, n_steps, step_dt)
-        if push is not None:
-            on = push.active(t)
-            data.xfrc_applied[ix.torso_body, :3] = push.force_n if on else (0.0, 0.0, 0.0)
-        for j in range(n_steps):
-            data.ctrl[:] = rows[j]
-            mujoco.mj_step(model, data)
-            if align_t is not None and contact_t is None and data.ncon:
-                g = data.contact.geom[: data.ncon]
-                if touches[g[:, 0], g[:, 1]].any():
-                    contact_t = t + (j + 1) * step_dt
-        torso_z = float(data.site_xpos[ix.torso_site][2])
-        if torso_z < fall_z or data.xmat[ix.torso_body][8] < fall_cos:
-            fell_t = t + ctrl_dt
-            break
-    distance = heading = None
-    if ball0 is not None:
-        data.xfrc_applied[:] = 0.0
-        t_end = t + ctrl_dt
-        if recorder is not None:
-            recorder.add(t_end, data, sensors, target, no_zmp)  # where the play ended
+    recorder = Recorder(built.model, robot, (n_ticks + roll_ticks) // every + 3) if record else None
+    t, last = _play_ticks(loop, controller, st, recorder, every, n_ticks, ctrl_dt, after_s)
+    distance, heading = _play_end(loop, st, recorder, every, last, t + ctrl_dt, perturbation)
+    end = (t + ctrl_dt, distance, heading)
+    result = _play_result(
+        kick, robot, ball, approach if ball_xy is None else None, st, end, perturbation
+    )
+    if recorder is not None and st.ball0 is None:
+        recorder.add(t + ctrl_dt, loop.data, last.sensors, last.target, NO_ZMP)  # where it ended
+    return PlayRun(result, recorder.finish(result, kick) if recorder is not None else None)
 
-        def record_roll(t_roll: float) -> None:
-            k = round(t_roll / ctrl_dt)
-            if recorder is not None and k > 0 and k % every == 0:
-                recorder.add(t_end + t_roll, data, sensors, target, no_zmp)
 
-        _roll_out(scene, data, ctrl_dt, nsub, dt, perturbation, record_roll if recorder else None)
-        travel = data.qpos[a : a + 2] - ball0
-        distance = float(math.hypot(*travel))
-        if distance > 1e-3:
-            ang = math.atan2(float(travel[1]), float(travel[0])) - direction
-            heading = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
-    result = PlayResult(
+def _play_result(
+    kick: Kick,
+    robot: Robot,
+    ball: FloatArray,
+    approach: float | None,
+    st: _PlayState,
+    end: tuple[float, float | None, float | None],
+    perturbation: Perturbation | None,
+) -> PlayResult:
+    """The play's figures: ``ball`` its start (m), ``approach`` the distance asked for (None:
+    the ball's own), ``end`` (simulated time s, the ball's travel m, its direction deg)."""
+    sim_time, distance, heading = end
+    return PlayResult(
         robot=robot.id,
         kick=kick.name,
         type=kick.type,
-        approach_m=float(math.hypot(*ball)) if ball_xy is not None else approach,
+        approach_m=float(math.hypot(*ball)) if approach is None else approach,
         bearing_deg=math.degrees(math.atan2(ball[1], ball[0])),
         distance_m=distance,
         direction_deg=heading,
-        align_time_s=align_t,
-        start_time_s=None if contact_t is None or align_t is None else contact_t - align_t,
-        total_time_s=None if walking_t is None or align_t is None else walking_t - align_t,
-        fell=fell_t is not None,
-        fall_time_s=fell_t,
-        kicked=contact_t is not None,
-        sim_time_s=t + ctrl_dt,
+        align_time_s=st.align_t,
+        start_time_s=st.since_align(st.contact_t),
+        total_time_s=st.since_align(st.walking_t),
+        fell=st.fell_t is not None,
+        fall_time_s=st.fell_t,
+        kicked=st.contact_t is not None,
+        sim_time_s=sim_time,
         perturbation=perturbation.to_json() if perturbation is not None else None,
     )
-    if recorder is not None and ball0 is None:
-        recorder.add(t + ctrl_dt, data, sensors, target, no_zmp)  # where the play ended
-    return PlayRun(result, recorder.finish(result, kick) if recorder is not None else None)
+
+
+def _play_ticks(
+    loop: Loop,
+    controller: Approach,
+    st: _PlayState,
+    recorder: Recorder | None,
+    every: int,
+    n_ticks: int,
+    ctrl_dt: float,
+    after_s: float,
+) -> tuple[float, Period]:
+    """The play's control ticks until it is over or the robot fell; returns the start time of
+    the last tick (s) and the last period stepped."""
+
+    def before_physics(t: float, tick: int, sensors: Sensors, target: FloatArray) -> None:
+        if recorder is not None and tick % every == 0:
+            recorder.add(t, loop.data, sensors, target, NO_ZMP)
+
+    t = 0.0
+    last: Period | None = None
+    for tick in range(n_ticks):
+        t = tick * ctrl_dt
+        if _drive(controller, st, loop, t, after_s):
+            break
+        # physics steps finer in the control periods in which a robot geom could meet the
+        # ball, as simulate and walk --preview-kick step (the impact converges)
+        loop.watch_contact = st.align_t is not None and st.contact_t is None
+        last = loop.tick(controller, t, partial(before_physics, t, tick))
+        if last.contact_t is not None:
+            st.contact_t = last.contact_t
+        if loop.fallen():
+            st.fell_t = t + ctrl_dt
+            break
+    assert last is not None
+    return t, last
+
+
+def _play_end(
+    loop: Loop,
+    st: _PlayState,
+    recorder: Recorder | None,
+    every: int,
+    last: Period,
+    t_end: float,
+    perturbation: Perturbation | None,
+) -> tuple[float | None, float | None]:
+    """After the play: the ball's roll finished on the field alone (it is beyond the robot's
+    reach by then; the robot is left where it is), recorded at ``every`` ticks from ``t_end``;
+    its travel from the alignment (m) and direction against the intended one (deg)."""
+    if st.ball0 is None:
+        return None, None
+    data, ix, built = loop.data, loop.index, loop.built
+    data.xfrc_applied[:] = 0.0
+    ctrl_dt = 1.0 / built.scene.robot.control_rate
+    if recorder is not None:
+        recorder.add(t_end, data, last.sensors, last.target, NO_ZMP)  # where the play ended
+
+    def record_roll(t_roll: float) -> None:
+        k = round(t_roll / ctrl_dt)
+        if recorder is not None and k > 0 and k % every == 0:
+            recorder.add(t_end + t_roll, data, last.sensors, last.target, NO_ZMP)
+
+    d = ix.ball_dof
+    if math.hypot(*data.qvel[d : d + 2]) >= BALL_STOP_SPEED_MPS:
+        n = math.ceil(ROLL_LIMIT_S / ctrl_dt)
+        rec = record_roll if recorder is not None else None
+        roll_out(built.scene, data, perturbation, 0, n, ctrl_dt, built.nsub, built.dt, rec)
+    travel = data.qpos[ix.ball_qpos : ix.ball_qpos + 2] - st.ball0
+    distance = float(math.hypot(*travel))
+    heading = None
+    if distance > 1e-3:
+        ang = math.atan2(float(travel[1]), float(travel[0])) - st.direction
+        heading = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
+    return distance, heading
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import os
 from dataclasses import dataclass
 from typing import Any, Protocol, cast
@@ -25,6 +26,10 @@ from ..kickfile import Kick
 from ..platform import Robot
 from .sensors import Sensors
 from .world import BALL
+
+NO_ZMP = np.full(2, math.nan)
+"""A sample's ``zmp`` when it is not measured (read-only)."""
+NO_ZMP.flags.writeable = False
 
 
 class Figures(Protocol):

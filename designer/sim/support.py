@@ -13,6 +13,7 @@ from ..kickfile import Kick
 from .world import Scene
 
 MIN_FOOT_FORCE_FRACTION = 0.02  # of the robot's weight, for a foot to count as supporting
+ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 
 
 def point_margin(polygon: list[list[float]], x: float, y: float) -> float:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, replace
+from functools import partial
 
 import mujoco
 import numpy as np
@@ -40,21 +41,12 @@ from ..walk.errors import WalkCommandError
 from ..walk.kick import FrontWalkKick
 from ..walk.step import Side, Step, other
 from . import perturb
+from .loop import ROLL_LIMIT_S, Loop, clear_of_ball, roll_out, servoed_model, settle
 from .perturb import Perturbation
 from .record import Recorder, Recording
-from .run import (
-    FALL_TILT_DEG,
-    ROLL_LIMIT_S,
-    ZMP_SAMPLE_S,
-    ImpactWindow,
-    ImuChannel,
-    _clear_of_ball,
-    roll_out,
-    servoed_model,
-)
-from .sensors import read_sensors
-from .support import SupportMeter
-from .world import SETTLE_S, Scene, park_ball, place_robot, scene_for
+from .sensors import Sensors
+from .support import ZMP_SAMPLE_S, SupportMeter
+from .world import SETTLE_S, Scene, put_ball, scene_for
 
 STOP_LIMIT_S = 3.0
 """After the last command: time allowed for the walk to stop and the robot to come to rest."""
@@ -331,7 +323,6 @@ def _rest_ball(
 ) -> FloatArray:
     """The ball at rest on the ground at ``ball_xy`` (m, world) moved by ``offset`` (forward,
     left; m, in the frame turned by ``yaw`` rad); its centre (3,), m."""
-    ix = scene.index
     c, s = math.cos(yaw), math.sin(yaw)
     centre = np.array(
         [
@@ -340,11 +331,7 @@ def _rest_ball(
             scene.ball_radius,
         ]
     )
-    a, d = ix.ball_qpos, ix.ball_dof
-    data.qpos[a : a + 3] = centre
-    data.qpos[a + 3 : a + 7] = (1.0, 0.0, 0.0, 0.0)
-    data.qvel[d : d + 6] = 0.0
-    mujoco.mj_forward(model, data)
+    put_ball(scene, model, data, centre[:2])
     return centre
 
 
@@ -361,6 +348,107 @@ def _kick_step(walk: WalkController | HybridController) -> Step | None:
     return next((s for s in walk.queue.pending if s.via is not None), None)
 
 
+def _stance(
+    robot: Robot, walk: WalkController | HybridController, com_match: bool
+) -> tuple[FloatArray, FloatArray]:
+    """The walk's first torso pose (6,) and joint angles (rad): where the robot settles."""
+    poses = walk.poses()
+    if com_match:
+        poses = match_com(robot, poses)
+    q0 = joint_targets(robot, poses, compensate=False)[0][0]
+    return poses.torso[0], q0
+
+
+@dataclass
+class _WalkState:
+    """One walk's running figures between ticks (times s from the first command)."""
+
+    start_xy: FloatArray
+    yaw0: float
+    kick_at: float | None
+    last_yaw: float = 0.0
+    turned: float = 0.0
+    fell_t: float | None = None
+    zmp_min: float = math.inf
+    stopped_at: float | None = None
+    current: int = -1
+    ball0: FloatArray | None = None
+    kick_yaw: float = 0.0
+    contact_t: float | None = None
+
+
+def _trigger_kick(
+    walk: WalkController | HybridController, opts: WalkOptions, st: _WalkState, loop: Loop, t: float
+) -> None:
+    """At the kick's time, the kick requested; a walk-kick's ball put where its step meets it
+    once the step is planned."""
+    if st.kick_at is not None and t >= st.kick_at - 1e-9:
+        if opts.kick is not None:
+            walk.kick(opts.kick[1], opts.walk_kick)
+        elif opts.preview_kick is not None:
+            assert isinstance(walk, HybridController)
+            walk.preview_kick(opts.preview_kick[1])
+        st.kick_at = None
+    if opts.kick is not None and st.ball0 is None and st.kick_at is None:
+        step = _kick_step(walk)
+        if step is not None and walk.last_poses is not None:
+            torso = walk.last_poses.torso[0]
+            scene, model, data = loop.built.scene, loop.model, loop.data
+            st.ball0 = place_kick_ball(scene, model, data, torso, step, opts.ball_offset_m)
+            st.kick_yaw = _yaw(data.xmat[loop.index.torso_body])
+
+
+def _follow_commands(
+    walk: WalkController | HybridController,
+    commands: Sequence[WalkCommand],
+    ends: FloatArray,
+    st: _WalkState,
+    t: float,
+) -> int:
+    """The command in force at ``t`` given to the walk when it changes; its index."""
+    k = int(np.searchsorted(ends, t + 1e-9, side="right"))
+    if k != st.current:
+        st.current = k
+        if k < len(commands) and commands[k].moving:
+            c = commands[k]
+            walk.set_command(c.vx, c.vy, c.vyaw)
+            walk.start()
+        else:
+            walk.stop()
+    return k
+
+
+def _walk_over(
+    loop: Loop,
+    walk: WalkController | HybridController,
+    st: _WalkState,
+    zmp: SupportMeter | None,
+    stop: bool,
+    now: float,
+) -> bool:
+    """The period ending at ``now`` judged: the turn, the fall, the centre of pressure's margin
+    (``zmp`` given: sampled now), the rest after the last command (``stop``); True when the
+    walk is over."""
+    yaw = _yaw(loop.data.xmat[loop.index.torso_body])
+    st.turned += (yaw - st.last_yaw + math.pi) % (2 * math.pi) - math.pi
+    st.last_yaw = yaw
+    if st.fell_t is None and loop.fallen():
+        st.fell_t = now
+        return True
+    if zmp is not None:
+        margin = zmp.measure(loop.model, loop.data)[1]
+        if not math.isnan(margin):
+            st.zmp_min = min(st.zmp_min, margin)
+    if stop:
+        if not walk.active and walk.current() is None:
+            st.stopped_at = now if st.stopped_at is None else st.stopped_at
+            if now - st.stopped_at >= REST_HOLD_S:
+                return True
+        else:
+            st.stopped_at = None
+    return False
+
+
 def simulate_walk(
     robot: Robot, commands: Sequence[WalkCommand], options: WalkOptions | None = None
 ) -> WalkRun:
@@ -372,169 +460,123 @@ def simulate_walk(
     check_walk_work(commands, 1, "commands")
     opts = options or WalkOptions()
     pert = opts.perturbation
-    scene = scene_for(robot)
-    ix = scene.index
-    built = servoed_model(scene, robot, opts.servo_model, pert, opts.timestep)
-    model, data, servo = built.model, built.data, built.servo
-    servo_model, dt, nsub, weight = built.servo_model, built.dt, built.nsub, built.weight_n
-    ctrl_dt = 1.0 / robot.control_rate  # not rounded to whole physics steps (as before)
-
+    built = servoed_model(scene_for(robot), robot, opts.servo_model, pert, opts.timestep)
     walk = _controller(robot, opts)
     walk.reset()
-    poses = walk.poses()
-    torso0 = poses.torso[0]
-    if opts.com_match:
-        poses = match_com(robot, poses)
-        torso0 = poses.torso[0]
-    q0 = joint_targets(robot, poses, compensate=False)[0][0]
-    servo.reset(q0)
-    place_robot(scene, model, data, torso0, q0)
-    park_ball(scene, data)
-    data.ctrl[:] = servo.goal
-    mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / dt)))
-
-    commanded = float(sum(c.seconds for c in commands))
-    limit = commanded + STOP_LIMIT_S
-    n_ticks = math.ceil(limit / ctrl_dt - 1e-9)
-    ends = np.cumsum([c.seconds for c in commands])
-    recorder = Recorder(model, robot, n_ticks + 1) if opts.record else None
-    meter = SupportMeter(scene, weight)
-    fall_cos = math.cos(math.radians(FALL_TILT_DEG))
-    fall_z = robot.spec.fall_height_m
-    zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
-    start_xy = data.site_xpos[ix.torso_site, :2].copy()
-    yaw0 = last_yaw = _yaw(data.xmat[ix.torso_body])
-    turned = 0.0
-    fell_t: float | None = None
-    zmp_min = math.inf
-    imu = ImuChannel(pert)
-    push = pert.push if pert is not None else None
-    stopped_at: float | None = None
-    current = -1
-    t = 0.0
-    tick = 0
+    settle(built, *_stance(robot, walk, opts.com_match))
+    ctrl_dt = 1.0 / robot.control_rate  # not rounded to whole physics steps (as before)
+    n_ticks = math.ceil(walk_duration(commands) / ctrl_dt - 1e-9)
+    recorder = Recorder(built.model, robot, n_ticks + 1) if opts.record else None
+    meter = SupportMeter(built.scene, built.weight_n)
+    ix, data = built.scene.index, built.data
+    yaw0 = _yaw(data.xmat[ix.torso_body])
     kick_at = next((k[0] for k in (opts.kick, opts.preview_kick) if k is not None), None)
-    ball0: FloatArray | None = None
-    kick_yaw = 0.0
-    contact_t: float | None = None
-    a, bd = ix.ball_qpos, ix.ball_dof
+    st = _WalkState(data.site_xpos[ix.torso_site, :2].copy(), yaw0, kick_at, last_yaw=yaw0)
+    push = pert.push if pert is not None else None
+    loop = Loop(built, pert, [push] if push is not None else [])
+    tick = _walk_ticks(loop, walk, commands, st, opts, recorder, meter, n_ticks, ctrl_dt)
+    loop.end()
     robot_geoms = np.asarray(ix.robot_geoms)
-    fine_ball = opts.preview_kick is not None
-    window = ImpactWindow(data, ix)
-    touches = np.zeros((model.ngeom, model.ngeom), dtype=bool)
-    touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
-    for tick in range(n_ticks):
-        t = tick * ctrl_dt
-        if opts.kick is not None and kick_at is not None and t >= kick_at - 1e-9:
-            walk.kick(opts.kick[1], opts.walk_kick)
-            kick_at = None
-        if opts.preview_kick is not None and kick_at is not None and t >= kick_at - 1e-9:
-            assert isinstance(walk, HybridController)
-            walk.preview_kick(opts.preview_kick[1])
-            kick_at = None
-        if opts.kick is not None and ball0 is None and kick_at is None:
-            step = _kick_step(walk)
-            if step is not None and walk.last_poses is not None:
-                torso = walk.last_poses.torso[0]
-                ball0 = place_kick_ball(scene, model, data, torso, step, opts.ball_offset_m)
-                kick_yaw = _yaw(data.xmat[ix.torso_body])
-        k = int(np.searchsorted(ends, t + 1e-9, side="right"))
-        if k != current:
-            current = k
-            if k < len(commands) and commands[k].moving:
-                c = commands[k]
-                walk.set_command(c.vx, c.vy, c.vyaw)
-                walk.start()
-            else:
-                walk.stop()
-        sensors = imu.read(read_sensors(ix, data, t))
-        target = walk.step(sensors)
-        if isinstance(walk, HybridController) and ball0 is None and walk.mode == "preview":
-            # the kick has taken over: its support foot stands, the ball goes where it strikes
-            ball0 = place_preview_ball(scene, model, data, walk, opts.ball_offset_m)
-            kick_yaw = _yaw(data.xmat[ix.torso_body])
-        # a preview kick's ball: physics steps finer in the control periods in which a robot
-        # geom could meet it, as simulate and play do (the impact converges)
-        step_dt, n_steps, _ = window.steps(model, data, dt, nsub, fine_ball and ball0 is not None)
-        rows = servo.ramp(target, n_steps, step_dt)
-        if push is not None:
-            on = push.active(t)
-            data.xfrc_applied[ix.torso_body, :3] = push.force_n if on else (0.0, 0.0, 0.0)
-        if recorder is not None:
-            cop = meter.measure(model, data)[0]
-            recorder.add(t, data, sensors, target, cop)
-        for j in range(n_steps):
-            data.ctrl[:] = rows[j]
-            mujoco.mj_step(model, data)
-            if ball0 is not None and contact_t is None and data.ncon:
-                g = data.contact.geom[: data.ncon]
-                if touches[g[:, 0], g[:, 1]].any():
-                    contact_t = t + (j + 1) * step_dt
-        now = t + ctrl_dt
-        yaw = _yaw(data.xmat[ix.torso_body])
-        turned += (yaw - last_yaw + math.pi) % (2 * math.pi) - math.pi
-        last_yaw = yaw
-        if fell_t is None:
-            torso_z = float(data.site_xpos[ix.torso_site][2])
-            if torso_z < fall_z or data.xmat[ix.torso_body][8] < fall_cos:
-                fell_t = now
-                break
-        if tick % zmp_every == 0:
-            margin = meter.measure(model, data)[1]
-            if not math.isnan(margin):
-                zmp_min = min(zmp_min, margin)
-        if k >= len(commands):
-            if not walk.active and walk.current() is None:
-                stopped_at = now if stopped_at is None else stopped_at
-                if now - stopped_at >= REST_HOLD_S:
-                    break
-            else:
-                stopped_at = None
-    data.xfrc_applied[:] = 0.0
-    if fine_ball and ball0 is not None and _clear_of_ball(model, data, ix.ball_geom, robot_geoms):
+    if (
+        opts.preview_kick is not None
+        and st.ball0 is not None
+        and clear_of_ball(built.model, data, ix.ball_geom, robot_geoms)
+    ):
         # the walk is over and the ball may still roll: the rest of its roll in the field
         # model alone (nothing touches it any more), as simulate finishes a kick's ball
-        field = scene.field.__copy__()
-        field.opt.timestep = dt
-        if pert is not None:
-            pert.apply_friction(field)
         ticks = tick + 1 + math.ceil(ROLL_LIMIT_S / ctrl_dt)
-        roll_out(field, data, ix, tick + 1, ticks, ctrl_dt, nsub)
-    end_xy = data.site_xpos[ix.torso_site, :2]
-    d = end_xy - start_xy
-    c0, s0 = math.cos(yaw0), math.sin(yaw0)
+        roll_out(built.scene, data, pert, tick + 1, ticks, ctrl_dt, built.nsub, built.dt)
+    result = _walk_result(robot, commands, opts, loop, walk, st, tick * ctrl_dt + ctrl_dt)
+    recording = _recording(recorder, result) if recorder is not None else None
+    return WalkRun(result=result, recording=recording)
+
+
+def _walk_ticks(
+    loop: Loop,
+    walk: WalkController | HybridController,
+    commands: Sequence[WalkCommand],
+    st: _WalkState,
+    opts: WalkOptions,
+    recorder: Recorder | None,
+    meter: SupportMeter,
+    n_ticks: int,
+    ctrl_dt: float,
+) -> int:
+    """The walk's control ticks until it is over; returns the last tick's index."""
+    ends = np.cumsum([c.seconds for c in commands])
+    zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
+    fine_ball = opts.preview_kick is not None
+    scene, model, data = loop.built.scene, loop.model, loop.data
+
+    def before_physics(t: float, sensors: Sensors, target: FloatArray) -> None:
+        if isinstance(walk, HybridController) and st.ball0 is None and walk.mode == "preview":
+            # the kick has taken over: its support foot stands, the ball goes where it strikes
+            st.ball0 = place_preview_ball(scene, model, data, walk, opts.ball_offset_m)
+            st.kick_yaw = _yaw(data.xmat[loop.index.torso_body])
+        # a preview kick's ball: physics steps finer in the control periods in which a robot
+        # geom could meet it, as simulate and play do (the impact converges)
+        loop.fine = fine_ball and st.ball0 is not None
+        loop.watch_contact = st.ball0 is not None and st.contact_t is None
+        if recorder is not None:
+            recorder.add(t, data, sensors, target, meter.measure(model, data)[0])
+
+    tick = 0
+    for tick in range(n_ticks):
+        t = tick * ctrl_dt
+        _trigger_kick(walk, opts, st, loop, t)
+        k = _follow_commands(walk, commands, ends, st, t)
+        period = loop.tick(walk, t, partial(before_physics, t))
+        if period.contact_t is not None:
+            st.contact_t = period.contact_t
+        zmp = meter if tick % zmp_every == 0 else None
+        if _walk_over(loop, walk, st, zmp, k >= len(commands), t + ctrl_dt):
+            break
+    return tick
+
+
+def _walk_result(
+    robot: Robot,
+    commands: Sequence[WalkCommand],
+    opts: WalkOptions,
+    loop: Loop,
+    walk: WalkController | HybridController,
+    st: _WalkState,
+    end_t: float,
+) -> WalkResult:
+    """The walk's figures once it has ended at ``end_t`` (s)."""
+    data, ix, pert = loop.data, loop.index, opts.perturbation
+    d = data.site_xpos[ix.torso_site, :2] - st.start_xy
+    c0, s0 = math.cos(st.yaw0), math.sin(st.yaw0)
     local = (c0 * float(d[0]) + s0 * float(d[1]), -s0 * float(d[0]) + c0 * float(d[1]))
     distance = float(math.hypot(*d))
+    commanded = float(sum(c.seconds for c in commands))
     ball_distance = ball_direction = None
-    if ball0 is not None:
-        travel = data.qpos[a : a + 2] - ball0[:2]
+    if st.ball0 is not None:
+        travel = data.qpos[ix.ball_qpos : ix.ball_qpos + 2] - st.ball0[:2]
         ball_distance = float(math.hypot(*travel))
-        heading = math.atan2(float(travel[1]), float(travel[0])) - kick_yaw
+        heading = math.atan2(float(travel[1]), float(travel[0])) - st.kick_yaw
         ball_direction = math.degrees((heading + math.pi) % (2 * math.pi) - math.pi)
-    del bd
-    result = WalkResult(
+    return WalkResult(
         robot=robot.id,
         distance_m=distance,
         displacement_m=local,
-        heading_change_deg=math.degrees(turned),
+        heading_change_deg=math.degrees(st.turned),
         mean_speed_mps=distance / commanded,
-        fell=fell_t is not None,
-        fall_time_s=fell_t,
-        zmp_margin_min_m=zmp_min if math.isfinite(zmp_min) else None,
+        fell=st.fell_t is not None,
+        fall_time_s=st.fell_t,
+        zmp_margin_min_m=st.zmp_min if math.isfinite(st.zmp_min) else None,
         steps=len(walk.queue.played()),
-        stopped=fell_t is None and stopped_at is not None,
+        stopped=st.fell_t is None and st.stopped_at is not None,
         commanded_s=commanded,
-        sim_time_s=t + ctrl_dt,
+        sim_time_s=end_t,
         feedback=bool(opts.feedback and robot.spec.walk.imu is not None),
-        servo_model=servo_model,
+        servo_model=loop.built.servo_model,
         commands=tuple((c.vx, c.vy, c.vyaw, c.seconds) for c in commands),
         perturbation=pert.to_json() if pert is not None else None,
         ball_distance_m=ball_distance,
         ball_direction_deg=ball_direction,
-        ball_contact_s=contact_t,
+        ball_contact_s=st.contact_t,
     )
-    recording = _recording(recorder, result) if recorder is not None else None
-    return WalkRun(result=result, recording=recording)
 
 
 def _recording(recorder: Recorder, result: WalkResult) -> Recording:

@@ -28,7 +28,7 @@ TURF_TORSIONAL_FRICTION = 0.005  # m
 # (a 65 mm ball: 0.0030 m), so that any platform's ball rolls as far at the same speed.
 BALL_ROLLING_RESISTANCE = 0.0030 / 0.0325
 BALL_SOLREF = (0.005, 0.5)  # ball against the robot: firm, restitution ~0.4 (README)
-TIMESTEP_S = 0.001  # s; ball contacts step IMPACT_SUBSTEPS times finer (designer/sim/run.py)
+TIMESTEP_S = 0.001  # s; ball contacts step IMPACT_SUBSTEPS times finer (designer/sim/loop.py)
 SETTLE_S = 0.6
 
 FLOOR = "floor"
@@ -293,6 +293,16 @@ def place_ball(
     data.qvel[d : d + 6] = 0.0
     mujoco.mj_forward(model, data)
     return centre
+
+
+def put_ball(
+    scene: Scene, model: mujoco.MjModel, data: mujoco.MjData, xy: tuple[float, float] | FloatArray
+) -> None:
+    """The ball at rest on the ground at ``xy`` (m, world frame), the scene recomputed."""
+    a, d = scene.index.ball_qpos, scene.index.ball_dof
+    data.qpos[a : a + 7] = (float(xy[0]), float(xy[1]), scene.ball_radius, 1.0, 0.0, 0.0, 0.0)
+    data.qvel[d : d + 6] = 0.0
+    mujoco.mj_forward(model, data)
 
 
 def park_ball(scene: Scene, data: mujoco.MjData) -> None:

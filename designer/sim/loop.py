@@ -1,0 +1,446 @@
+"""The simulation loop, once: the servoed model a run steps and one control tick.
+
+:func:`servoed_model` builds what a run steps (a copy of the scene's model, the platform's
+servos written into it, a trial's perturbation applied, the physics step checked);
+:func:`settle` stands the robot at a pose under its servos. :meth:`Loop.tick` is one control
+period: the sensors (the IMU as a trial's perturbation makes it read, :class:`ImuChannel`),
+the controller's step (:class:`designer.controllers.protocol.Controller`), the servo goals
+ramped toward its targets, the pushes on the torso, and the physics steps of the period,
+``IMPACT_SUBSTEPS`` times finer while a robot geom could meet the ball (:class:`ImpactWindow`),
+watching for the first robot–ball contact; :meth:`Loop.fallen` is the fall test. ``simulate``,
+the walk, ``play`` and the live walk are configurations of it (designer/sim/README.md). Once
+nothing can touch the ball any more, :func:`roll_out` finishes its roll on the field alone.
+
+Units: s, m, rad; world frame.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+
+import mujoco
+import numpy as np
+
+from ..controllers.protocol import Controller
+from ..errors import OptionError
+from ..frames import FloatArray
+from ..platform import Robot
+from ..servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
+from .perturb import Perturbation, Push
+from .sensors import Sensors, read_sensors
+from .servo import apply_servo_params
+from .world import SETTLE_S, TIMESTEP_S, Scene, SceneIndex, park_ball, place_robot, put_ball
+
+IMPACT_SUBSTEPS = 8  # physics steps per base step while the ball is within reach of the robot
+MAX_IMPACT_SUBSTEPS = 64
+IMPACT_REACH_M = 0.005  # margin of the finer steps' window beyond the motion of one period
+MIN_TIMESTEP_S = 2e-5  # finer steps cost minutes per kick and resolve nothing more
+BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
+FALL_TILT_DEG = 45.0
+"""A robot whose torso is tilted past this from the vertical (or below ``fall_height_m``) fell."""
+FALL_COS = math.cos(math.radians(FALL_TILT_DEG))
+ROLL_LIMIT_S = 15.0  # time allowed after the kick for the ball to stop
+BALL_STOP_SPEED_MPS = 0.01
+BALL_STOP_HOLD_S = 0.2
+
+
+def check_timestep(timestep_s: float, control_period_s: float) -> float:
+    """``timestep_s`` if it lies in [``MIN_TIMESTEP_S``, the control period]; else
+    :class:`designer.errors.OptionError` naming ``timestep``."""
+    if not (math.isfinite(timestep_s) and MIN_TIMESTEP_S <= timestep_s <= control_period_s):
+        raise OptionError(
+            "timestep",
+            f"timestep {timestep_s:g} s: must be between {MIN_TIMESTEP_S:g} s and the control"
+            f" period {control_period_s:g} s",
+        )
+    return float(timestep_s)
+
+
+@dataclass(frozen=True)
+class ServoedModel:
+    """A fresh copy of a scene's model, its servos applied: what one run steps.
+
+    ``params`` the platform's servo parameters (scaled by the run's perturbation, if any);
+    ``servo`` their bank, reset by :func:`settle`; ``dt`` the physics step (s); ``nsub`` whole
+    physics steps per control period; ``weight_n`` the robot's weight (N, the ball excluded)."""
+
+    scene: Scene
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    params: ServoParams
+    servo: ServoBank
+    servo_model: ServoModel
+    dt: float
+    nsub: int
+    weight_n: float
+
+
+def robot_bodies(scene: Scene) -> np.ndarray:
+    """The scene's body ids of the robot (the world and the ball excluded)."""
+    bodies = np.arange(1, scene.model.nbody)
+    return bodies[bodies != scene.index.ball_body]
+
+
+def servoed_model(
+    scene: Scene,
+    robot: Robot,
+    servo_model: str = "dc",
+    perturbation: Perturbation | None = None,
+    timestep: float | None = None,
+) -> ServoedModel:
+    """A new model of ``scene`` for ``robot``: ``perturbation`` applied to its bodies and servo
+    gains, the servos of ``servo_model`` (:func:`designer.servo_line.check_servo_model`) and the
+    physics step ``timestep`` (s; default ``TIMESTEP_S``, checked by :func:`check_timestep`
+    against the control period ``1 / robot.control_rate``)."""
+    model = scene.new_model()
+    checked = check_servo_model(servo_model)
+    params = ServoParams.from_platform(robot, model.nu, checked)
+    bodies = robot_bodies(scene)
+    if perturbation is not None:
+        perturbation.apply(model, bodies)
+        params = params.scaled(perturbation.kp_scale)
+    apply_servo_params(model, params)
+    ctrl_dt = 1.0 / robot.control_rate
+    dt = check_timestep(timestep if timestep is not None else TIMESTEP_S, ctrl_dt)
+    nsub = max(1, round(ctrl_dt / dt))
+    model.opt.timestep = dt
+    data = mujoco.MjData(model)
+    servo = ServoBank(params, scene.index.act_of_joint, dt)
+    weight = float(model.body_mass[bodies].sum()) * 9.81
+    return ServoedModel(scene, model, data, params, servo, checked, dt, nsub, weight)
+
+
+def settle(
+    built: ServoedModel,
+    torso: FloatArray,
+    q: FloatArray,
+    ball_xy: tuple[float, float] | FloatArray | None = None,
+) -> None:
+    """Stand the robot of ``built`` at ``torso`` (x, y, z, roll, pitch, yaw) and joint angles
+    ``q`` (rad, ``robot.joint_names`` order), its servo goals there, the ball at rest at
+    ``ball_xy`` (m; None: parked behind the robot), and step ``SETTLE_S`` s under the servos."""
+    scene, model, data = built.scene, built.model, built.data
+    built.servo.reset(q)
+    place_robot(scene, model, data, torso, q)
+    if ball_xy is None:
+        park_ball(scene, data)
+    else:
+        put_ball(scene, model, data, ball_xy)
+    data.ctrl[:] = built.servo.goal
+    mujoco.mj_step(model, data, nstep=max(1, round(SETTLE_S / built.dt)))
+
+
+def clear_of_ball(
+    model: mujoco.MjModel, data: mujoco.MjData, ball_geom: int, robot_geoms: np.ndarray
+) -> bool:
+    """True when every robot geom is over ``BALL_CLEARANCE_M`` from the ball."""
+    for g in robot_geoms:
+        if mujoco.mj_geomDistance(model, data, ball_geom, int(g), BALL_CLEARANCE_M, None) < (
+            BALL_CLEARANCE_M
+        ):
+            return False
+    return True
+
+
+def _ball_within_reach(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    ball_geom: int,
+    robot_geoms: np.ndarray,
+    reach: FloatArray,
+) -> bool:
+    """True when some robot geom ``robot_geoms[i]`` is nearer the ball than ``reach[i]`` (m)."""
+    for g, r in zip(robot_geoms.tolist(), reach.tolist(), strict=True):
+        if mujoco.mj_geomDistance(model, data, ball_geom, g, r, None) < r:
+            return True
+    return False
+
+
+class ImpactWindow:
+    """Where the physics steps finer: a robot geom could meet the ball within the next control
+    period (it is nearer than ``IMPACT_REACH_M`` plus twice what it and the ball moved in the
+    last period). An impact stepped at ``TIMESTEP_S`` does not converge (the ball's speed
+    changes by several per cent at half the step), at ``IMPACT_SUBSTEPS`` times finer it does
+    (designer/sim/README.md). Keeps the last period's geom and ball positions (world frame, m)."""
+
+    def __init__(
+        self, data: mujoco.MjData, index: SceneIndex, substeps: int = IMPACT_SUBSTEPS
+    ) -> None:
+        if not (isinstance(substeps, int) and 1 <= substeps <= MAX_IMPACT_SUBSTEPS):
+            raise OptionError(
+                "impact_substeps",
+                f"impact_substeps {substeps!r}: must be a whole number from 1 to"
+                f" {MAX_IMPACT_SUBSTEPS}",
+            )
+        self.substeps = substeps
+        self._geoms = np.asarray(index.robot_geoms)
+        self._ball_geom = index.ball_geom
+        self._ball_q = index.ball_qpos
+        self._last_geoms = data.geom_xpos[self._geoms].copy()
+        self._last_ball = data.qpos[self._ball_q : self._ball_q + 3].copy()
+
+    def near(self, model: mujoco.MjModel, data: mujoco.MjData, watch: bool = True) -> bool:
+        """True when the coming control period should step finer; call once a period, before
+        stepping it (``watch`` False: the ball is not in play, only the positions are kept)."""
+        geoms = data.geom_xpos[self._geoms]
+        ball = data.qpos[self._ball_q : self._ball_q + 3]
+        moved = np.linalg.norm(geoms - self._last_geoms, axis=1) + np.linalg.norm(
+            ball - self._last_ball
+        )
+        self._last_geoms, self._last_ball = geoms.copy(), ball.copy()
+        if not watch or self.substeps == 1:
+            return False
+        return _ball_within_reach(
+            model, data, self._ball_geom, self._geoms, IMPACT_REACH_M + 2.0 * moved
+        )
+
+    def steps(
+        self, model: mujoco.MjModel, data: mujoco.MjData, dt: float, nsub: int, watch: bool = True
+    ) -> tuple[float, int, bool]:
+        """The coming period's physics step (s) and number of steps, and whether it is finer;
+        sets ``model.opt.timestep``."""
+        near = self.near(model, data, watch)
+        step_dt, n = (dt / self.substeps, nsub * self.substeps) if near else (dt, nsub)
+        model.opt.timestep = step_dt
+        return step_dt, n, near
+
+
+def imu_error(sensors: Sensors, pert: Perturbation, noise: np.random.Generator | None) -> Sensors:
+    """``sensors`` with the trial's gyro bias and (when ``noise`` is given) white noise of
+    ``pert.gyro_noise_rps`` rms added to the gyro (rad/s, IMU frame)."""
+    gyro = sensors.gyro + np.asarray(pert.gyro_bias_rps)
+    if noise is not None:
+        gyro = gyro + noise.normal(0.0, pert.gyro_noise_rps, 3)
+    return replace(sensors, gyro=gyro)
+
+
+class ImuChannel:
+    """What a controller reads of the IMU in a run: without a perturbation the reading itself;
+    with one, the reading with the trial's gyro bias and noise (:func:`imu_error`), seen
+    ``pert.sensor_delay_ticks`` control periods late. One per run (the noise restarts with it)."""
+
+    def __init__(self, pert: Perturbation | None) -> None:
+        self._pert = pert
+        self._noise = pert.gyro_noise() if pert is not None and pert.gyro_noise_rps > 0 else None
+        delay = pert.sensor_delay_ticks if pert is not None else 0
+        self._seen: deque[Sensors] = deque(maxlen=delay + 1)  # oldest first
+
+    def read(self, sensors: Sensors) -> Sensors:
+        """The reading the controller sees this period, given the true one."""
+        if self._pert is None:
+            return sensors
+        self._seen.append(imu_error(sensors, self._pert, self._noise))
+        return self._seen[0]
+
+
+class ServoDemand:
+    """What the servos' P law asked for over a run: per actuator the largest position error
+    |goal − q| (rad), and the time (s) in which some servo was asked for more than its stall
+    torque (an error beyond :attr:`designer.servo_line.ServoBank.saturation_error`)."""
+
+    def __init__(self, servo: ServoBank, rows: int) -> None:
+        self.saturation_error = servo.saturation_error
+        nu = len(self.saturation_error)
+        self.max_error = np.zeros(nu)
+        self.lengths = np.zeros((rows, nu))
+        """The actuators' positions after each physics step of the period (rad)."""
+        self.saturated_s = 0.0
+
+    def add(self, rows: FloatArray, step_dt: float, n_steps: int) -> None:
+        """Judge the period's goals ``rows`` (one row: ``n_steps`` steps in one call, judged at
+        their end) against :attr:`lengths`."""
+        err = np.abs(rows - self.lengths[: len(rows)])
+        np.maximum(self.max_error, err.max(axis=0), out=self.max_error)
+        over = (err > self.saturation_error).any(axis=1)
+        self.saturated_s += int(over.sum()) * step_dt * (n_steps if len(rows) == 1 else 1)
+
+    @property
+    def ratio(self) -> FloatArray:
+        """Per actuator, the largest P torque asked for over the stall torque."""
+        return self.max_error / self.saturation_error
+
+
+def push_force(pushes: Sequence[Push], t: float) -> FloatArray:
+    """The sum of the ``pushes`` active at ``t`` (3,), N, world frame."""
+    force = np.zeros(3)
+    for p in pushes:
+        if p.active(t):
+            force += p.force_n
+    return force
+
+
+@dataclass(frozen=True)
+class Period:
+    """One control period stepped: the ``sensors`` the controller saw and its ``target`` (rad,
+    ``robot.joint_names`` order); ``near`` the physics stepped finer; ``contact_t`` the time (s)
+    of the first robot–ball contact in it while watched (None: none), ``contact_geom`` its
+    robot geom (-1: none)."""
+
+    sensors: Sensors
+    target: FloatArray
+    near: bool
+    contact_t: float | None
+    contact_geom: int
+
+
+class Loop:
+    """One run's control ticks on ``built``: ``perturbation`` (its IMU error; its push among
+    ``pushes``, the forces on the torso), ``impact_substeps`` (1: never finer), and ``bulk``
+    (a period whose goals stay put and in which no ball contact can start is stepped in one
+    MuJoCo call; ``demand`` then judges it at its end). Set before a tick: :attr:`fine` (the
+    ball is in play: step finer near it) and :attr:`watch_contact` (look for robot–ball
+    contacts). Create it once the ball is placed (the impact window starts from there)."""
+
+    def __init__(
+        self,
+        built: ServoedModel,
+        perturbation: Perturbation | None = None,
+        pushes: Sequence[Push] = (),
+        impact_substeps: int = IMPACT_SUBSTEPS,
+        bulk: bool = False,
+        demand: bool = False,
+    ) -> None:
+        self.built = built
+        self.index = ix = built.scene.index
+        self.model, self.data, self.servo = built.model, built.data, built.servo
+        self.imu = ImuChannel(perturbation)
+        self.window = ImpactWindow(built.data, ix, impact_substeps)
+        self.pushes = tuple(pushes)
+        self.bulk = bulk
+        self.demand = (
+            ServoDemand(built.servo, built.nsub * self.window.substeps) if demand else None
+        )
+        self.fine = True
+        self.watch_contact = False
+        self.fall_z = built.scene.robot.spec.fall_height_m
+        self._robot_geoms = np.asarray(ix.robot_geoms)
+        touches = np.zeros((self.model.ngeom, self.model.ngeom), dtype=bool)  # [g1, g2]
+        touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
+        self._touches = touches
+
+    def tick(
+        self,
+        controller: Controller,
+        t: float,
+        before_physics: Callable[[Sensors, FloatArray], None] | None = None,
+    ) -> Period:
+        """The control period starting at ``t`` (s): sensors, ``controller.step``, then
+        ``before_physics(sensors, target)`` (a recorder, a ball placed), then the physics."""
+        sensors = self.imu.read(read_sensors(self.index, self.data, t))
+        target = controller.step(sensors)
+        if before_physics is not None:
+            before_physics(sensors, target)
+        return self.physics(sensors, target, t)
+
+    def physics(self, sensors: Sensors, target: FloatArray, t: float) -> Period:
+        """Step the control period starting at ``t`` toward ``target`` (see :meth:`tick`)."""
+        model, data, built = self.model, self.data, self.built
+        step_dt, n_steps, near = self.window.steps(model, data, built.dt, built.nsub, self.fine)
+        rows = self.servo.ramp(target, n_steps, step_dt)
+        if self.pushes:
+            data.xfrc_applied[self.index.torso_body, :3] = push_force(self.pushes, t)
+        watch = self.watch_contact
+        contact_t, geom = None, -1
+        if (
+            self.bulk
+            and np.array_equal(rows[0], rows[-1])
+            and (
+                not watch
+                or (
+                    not near and clear_of_ball(model, data, self.index.ball_geom, self._robot_geoms)
+                )
+            )
+        ):
+            # goals reached and no ball contact can start within the period: one MuJoCo call
+            data.ctrl[:] = rows[-1]
+            mujoco.mj_step(model, data, nstep=n_steps)
+            if self.demand is not None:
+                self.demand.lengths[:] = data.actuator_length
+            rows = rows[-1:]
+        else:
+            contact_t, geom = self._steps(rows, t, step_dt, watch)
+        if self.demand is not None:
+            self.demand.add(rows, step_dt, n_steps)
+        return Period(sensors, target, near, contact_t, geom)
+
+    def _steps(
+        self, rows: FloatArray, t: float, step_dt: float, watch: bool
+    ) -> tuple[float | None, int]:
+        """One physics step per row of servo goals; the first robot–ball contact (time s, robot
+        geom) when ``watch``."""
+        model, data = self.model, self.data
+        lengths = self.demand.lengths if self.demand is not None else None
+        contact_t, geom = None, -1
+        for j in range(len(rows)):
+            data.ctrl[:] = rows[j]
+            mujoco.mj_step(model, data)
+            if lengths is not None:
+                lengths[j] = data.actuator_length
+            if watch and contact_t is None and data.ncon:
+                g = data.contact.geom
+                hit = self._touches[g[:, 0], g[:, 1]].nonzero()[0]
+                if hit.size:
+                    contact_t = t + (j + 1) * step_dt
+                    geom = int(g[hit[0]].sum()) - self.index.ball_geom  # the pair's robot geom
+        return contact_t, geom
+
+    def fallen(self) -> bool:
+        """The fall test: the torso site below the platform's ``fall_height_m`` or the torso
+        tilted past ``FALL_TILT_DEG``."""
+        data, ix = self.data, self.index
+        torso_z = float(data.site_xpos[ix.torso_site][2])
+        return torso_z < self.fall_z or data.xmat[ix.torso_body][8] < FALL_COS
+
+    def end(self) -> None:
+        """After the last tick: the pushes off, the base physics step back."""
+        self.data.xfrc_applied[:] = 0.0
+        self.model.opt.timestep = self.built.dt
+
+
+def roll_out(
+    scene: Scene,
+    data: mujoco.MjData,
+    perturbation: Perturbation | None,
+    first_tick: int,
+    n_ticks: int,
+    ctrl_dt: float,
+    nsub: int,
+    dt: float,
+    record: Callable[[float], None] | None = None,
+) -> tuple[float, float | None]:
+    """Continue the ball of the scene ``data`` alone on the scene's field (turf + ball, the
+    physics step ``dt``, ``perturbation``'s friction) from control tick ``first_tick`` until
+    it has stopped for ``BALL_STOP_HOLD_S`` or ``n_ticks``; the ball's final state is written
+    back into ``data``. ``record(t)`` is called at the start of every tick, as the scene's loop
+    does. Returns (start time of the last tick s, time the ball stopped s or None)."""
+    field = scene.field.__copy__()
+    field.opt.timestep = dt
+    if perturbation is not None:
+        perturbation.apply_friction(field)
+    a, d = scene.index.ball_qpos, scene.index.ball_dof
+    fdata = mujoco.MjData(field)
+    fdata.time = data.time
+    fdata.qpos[:] = data.qpos[a : a + 7]
+    fdata.qvel[:] = data.qvel[d : d + 6]
+    fdata.qacc_warmstart[:] = data.qacc_warmstart[d : d + 6]
+    stopped_since = None
+    t = (first_tick - 1) * ctrl_dt
+    for tick in range(first_tick, n_ticks):
+        t = tick * ctrl_dt
+        data.qpos[a : a + 7] = fdata.qpos
+        if record is not None:
+            record(t)
+        mujoco.mj_step(field, fdata, nstep=nsub)
+        now = t + ctrl_dt
+        if math.hypot(float(fdata.qvel[0]), float(fdata.qvel[1])) < BALL_STOP_SPEED_MPS:
+            stopped_since = now if stopped_since is None else stopped_since
+            if now - stopped_since >= BALL_STOP_HOLD_S:
+                break
+        else:
+            stopped_since = None
+    data.qpos[a : a + 7] = fdata.qpos
+    data.qvel[d : d + 6] = fdata.qvel
+    return t, stopped_since
