@@ -20,6 +20,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -272,8 +273,7 @@ def push_force(pushes: Sequence[Push], t: float) -> FloatArray:
     return force
 
 
-@dataclass(frozen=True)
-class Period:
+class Period(NamedTuple):
     """One control period stepped: the ``sensors`` the controller saw and its ``target`` (rad,
     ``robot.joint_names`` order); ``near`` the physics stepped finer; ``contact_t`` the time (s)
     of the first robot–ball contact in it while watched (None: none), ``contact_geom`` its
@@ -320,6 +320,7 @@ class Loop:
         touches = np.zeros((self.model.ngeom, self.model.ngeom), dtype=bool)  # [g1, g2]
         touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
         self._touches = touches
+        self._ctrl, self._length = self.data.ctrl, self.data.actuator_length
 
     def tick(
         self,
@@ -358,7 +359,7 @@ class Loop:
             data.ctrl[:] = rows[-1]
             mujoco.mj_step(model, data, nstep=n_steps)
             if self.demand is not None:
-                self.demand.lengths[:] = data.actuator_length
+                self.demand.lengths[:] = self._length
             rows = rows[-1:]
         else:
             contact_t, geom = self._steps(rows, t, step_dt, watch)
@@ -371,14 +372,15 @@ class Loop:
     ) -> tuple[float | None, int]:
         """One physics step per row of servo goals; the first robot–ball contact (time s, robot
         geom) when ``watch``."""
-        model, data = self.model, self.data
+        model, data, step = self.model, self.data, mujoco.mj_step
+        ctrl, length = self._ctrl, self._length  # views of data's own arrays
         lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
         for j in range(len(rows)):
-            data.ctrl[:] = rows[j]
-            mujoco.mj_step(model, data)
+            ctrl[:] = rows[j]
+            step(model, data)
             if lengths is not None:
-                lengths[j] = data.actuator_length
+                lengths[j] = length
             if watch and contact_t is None and data.ncon:
                 g = data.contact.geom
                 hit = self._touches[g[:, 0], g[:, 1]].nonzero()[0]

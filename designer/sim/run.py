@@ -193,11 +193,10 @@ class _KickWatch:
         self.zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
 
     def contact(self, loop: Loop, period: Period) -> None:
-        """The first robot–ball contact, if the period had it: its time and robot body."""
-        if period.contact_t is not None:
-            self.contact_t = period.contact_t
-            body = loop.model.geom_bodyid[period.contact_geom]
-            self.contact_body = mujoco.mj_id2name(loop.model, mujoco.mjtObj.mjOBJ_BODY, body)
+        """The first robot–ball contact, in ``period``: its time and robot body."""
+        self.contact_t = period.contact_t
+        body = loop.model.geom_bodyid[period.contact_geom]
+        self.contact_body = mujoco.mj_id2name(loop.model, mujoco.mjtObj.mjOBJ_BODY, body)
 
     def measure(self, loop: Loop, tick: int, now: float, done: bool) -> bool:
         """The period ending at ``now`` judged (``done``: the controller has sent its last
@@ -240,14 +239,14 @@ class _KickWatch:
         return done and stopped and (self.settled_t is not None or self.fell_t is not None)
 
 
-def _hand_over(loop: Loop, watch: _KickWatch, at_rest: bool, now: float, roll_out_on: bool) -> bool:
-    """The robot has stood still ``HANDOVER_HOLD_S``, no push is to come and the ball rolls
-    away clear of it: nothing can touch the ball any more, so the rest of its roll may run in
-    the field model alone (the same contact parameters; the two motions no longer interact)."""
+def _hand_over(loop: Loop, watch: _KickWatch, now: float, roll_out_on: bool) -> bool:
+    """The robot, at rest now, has stood still ``HANDOVER_HOLD_S``, no push is to come and the
+    ball rolls away clear of it: nothing can touch the ball any more, so the rest of its roll
+    may run in the field model alone (the same contact parameters; the motions no longer
+    interact)."""
     ix = loop.index
     return (
         roll_out_on
-        and at_rest
         and watch.settled_t is not None
         and now - watch.settled_t >= HANDOVER_HOLD_S
         and all(p.time_s + p.duration_s <= now for p in loop.pushes)
@@ -303,21 +302,22 @@ def _kick_ticks(
     data, meter, duration = loop.data, watch.meter, watch.duration
 
     def record(t: float, sensors: Sensors, target: FloatArray) -> None:
-        if recorder is not None:
-            cop = meter.measure(loop.model, data)[0] if t <= duration else np.full(2, math.nan)
-            recorder.add(t, data, sensors, target, cop)
+        assert recorder is not None
+        cop = meter.measure(loop.model, data)[0] if t <= duration else np.full(2, math.nan)
+        recorder.add(t, data, sensors, target, cop)
 
     t = 0.0
     for tick in range(n_ticks):
         t = tick * ctrl_dt
         loop.watch_contact = watch.contact_t is None
-        period = loop.tick(controller, t, partial(record, t))
-        watch.contact(loop, period)
+        period = loop.tick(controller, t, partial(record, t) if recorder is not None else None)
+        if period.contact_t is not None:
+            watch.contact(loop, period)
         now = t + ctrl_dt
         at_rest = watch.measure(loop, tick, now, controller.done)
         if watch.over(now, controller.done):
             break
-        if _hand_over(loop, watch, at_rest, now, opts.roll_out):
+        if at_rest and _hand_over(loop, watch, now, opts.roll_out):
             rec = (
                 partial(
                     recorder.add, data=data, sensors=period.sensors, ctrl=period.target, zmp=NO_ZMP
