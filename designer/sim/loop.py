@@ -188,9 +188,9 @@ class ImpactWindow:
         stepping it (``watch`` False: the ball is not in play, only the positions are kept)."""
         geoms = data.geom_xpos[self._geoms]
         ball = data.qpos[self._ball_q : self._ball_q + 3]
-        moved = np.linalg.norm(geoms - self._last_geoms, axis=1) + np.linalg.norm(
-            ball - self._last_ball
-        )
+        # numpy.linalg.norm's own sums (the same numbers), without its per-call overhead
+        d, b = geoms - self._last_geoms, ball - self._last_ball
+        moved = np.sqrt(np.add.reduce(d * d, axis=1)) + math.sqrt(b.dot(b))
         self._last_geoms, self._last_ball = geoms.copy(), ball.copy()
         if not watch or self.substeps == 1:
             return False
