@@ -14,7 +14,8 @@ from designer.errors import OptionError
 from designer.kickfile import kick_from_dict, load_kick
 from designer.platform import load_robot
 from designer.sim.convergence import OFFSETS_M, convergence
-from designer.sim.run import IMPACT_SUBSTEPS, SimOptions, simulate
+from designer.sim.loop import IMPACT_SUBSTEPS
+from designer.sim.run import SimOptions, simulate
 from designer.sim.world import TIMESTEP_S
 from designer.strike import strike_axis
 

@@ -12,7 +12,8 @@ import numpy as np
 from ..controllers.stationary import StationaryKickController, prepare
 from ..kickfile import load_kick
 from ..platform import load_robot
-from .run import IMPACT_SUBSTEPS, SimOptions, forget_settled_stances, simulate
+from .loop import IMPACT_SUBSTEPS
+from .run import SimOptions, forget_settled_stances, simulate
 from .sensors import Sensors
 from .world import TIMESTEP_S, place_robot, scene_for
 

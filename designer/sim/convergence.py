@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from ..controllers.stationary import prepare
 from ..kickfile import Kick, load_kick
 from ..platform import Robot, load_robot
-from .run import IMPACT_SUBSTEPS, SimOptions, simulate
+from .loop import IMPACT_SUBSTEPS
+from .run import SimOptions, simulate
 from .world import TIMESTEP_S
 
 OFFSETS_M = (0.0, 0.003, 0.006, 0.010)  # forward ball offsets of the check

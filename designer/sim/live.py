@@ -2,10 +2,10 @@
 
 :class:`LiveWalk` holds one MuJoCo data and one :class:`~designer.walk.WalkController` and
 advances them by as much simulated time as it is asked for (:meth:`LiveWalk.step`), so a caller
-that steps by the wall-clock time since its last call runs the robot at real time. The scene,
-servos and sensors are :mod:`designer.sim.walk_run`'s (:func:`designer.sim.world.scene_for`,
-the DC servo model, :func:`designer.sim.sensors.read_sensors`); the commands, the ball and the
-front walk-kick can change at any tick.
+that steps by the wall-clock time since its last call runs the robot at real time. Each tick is
+:class:`designer.sim.loop.Loop`'s, as in :mod:`designer.sim.walk_run` (the scene of
+:func:`designer.sim.world.scene_for`, the DC servo model, the base physics step throughout: no
+finer steps at the ball); the commands, the ball and the front walk-kick can change at any tick.
 
 Frames: the world frame is the walk's stance frame at :meth:`LiveWalk.reset` (origin on the
 ground between the feet, x forward, y left, z up); lengths m, angles rad, times s since reset.
