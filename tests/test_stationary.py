@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +18,8 @@ from designer.controllers.tilt import TiltEstimator
 from designer.kickfile import load_kick
 from designer.platform import GainSpec, load_robot
 
-from .import_graph import ROOT, module_files, reachable
+from .conftest import ROOT
+from .test_architecture import import_graph
 
 KICK = Path(__file__).resolve().parent.parent / "kicks" / "darwin_op" / "front_right.json"
 G = 9.81
@@ -41,6 +43,32 @@ def setup():
     return robot, kick, prepare(robot, kick), prepare(robot, kick, compensate=False)
 
 
+def _reached(graph: dict[str, set[str]], start: str) -> set[str]:
+    """The modules that importing the package ``start`` and its modules loads, at any depth."""
+    todo = [m for m in graph if m == start or m.startswith(start + ".")]
+    seen: set[str] = set()
+    while todo:
+        m = todo.pop()
+        if m not in seen:
+            seen.add(m)
+            todo.extend(graph[m])
+    return seen
+
+
+def _imports_mujoco(module: str) -> bool:
+    """``module``'s source imports MuJoCo (anywhere in it)."""
+    path = ROOT.joinpath(*module.split(".")).with_suffix(".py")
+    if not path.exists():
+        path = ROOT.joinpath(*module.split("."), "__init__.py")
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
+        if isinstance(node, ast.ImportFrom) and not node.level:
+            names = [node.module or ""]
+        if any(n.split(".")[0] == "mujoco" for n in names):
+            return True
+    return False
+
+
 MODEL_LOADERS = {
     "designer.frames",
     "designer.ik",
@@ -48,28 +76,27 @@ MODEL_LOADERS = {
     "designer.trajectory_checks",
 }
 """The modules a controller reaches that use MuJoCo, as a library only: the robot model parsed
-from ``model.xml``, its kinematics and a rotation conversion, a trajectory's collision check."""
+from ``model.xml``, its kinematics, a rotation conversion, a trajectory's collision check."""
 
 
 def test_no_mujoco_inside_the_controllers() -> None:
-    """Transitively: nothing the controllers import (at any depth, function-local imports too)
-    is the simulator (``designer.sim``), none of their own modules imports MuJoCo, and MuJoCo
-    is reached only through the robot model's modules."""
-    graph = reachable("designer", "designer.controllers")
-    assert "designer.controllers.stationary" in graph and "designer.walk.controller" in graph
-    assert not [m for m in graph if m.startswith("designer.sim")]
-
-    def uses_mujoco(m: str) -> bool:
-        return any(n.split(".")[0] == "mujoco" for n in graph[m])
-
-    assert not [m for m in graph if m.startswith("designer.controllers") and uses_mujoco(m)]
-    assert {m for m in graph if uses_mujoco(m)} <= MODEL_LOADERS
+    """Transitively (:func:`tests.test_architecture.import_graph`, function-local imports too):
+    nothing the controllers import, at any depth, is the simulator (``designer.sim``), none of
+    their own modules imports MuJoCo, and MuJoCo is reached only through the robot model's."""
+    reached = _reached(import_graph(ROOT, "designer"), "designer.controllers")
+    assert {"designer.controllers.stationary", "designer.walk.controller"} <= reached
+    assert sorted(m for m in reached if m.startswith("designer.sim")) == []
+    mujoco_users = {m for m in reached if _imports_mujoco(m)}
+    assert sorted(m for m in mujoco_users if m.startswith("designer.controllers")) == []
+    assert mujoco_users <= MODEL_LOADERS, sorted(mujoco_users - MODEL_LOADERS)
 
 
 def test_the_controllers_load_no_simulator() -> None:
     """At run time, in a fresh interpreter: importing every controller loads no module of
     ``designer.sim``."""
-    names = [m for m in module_files("designer") if m.startswith("designer.controllers.")]
+    names = sorted(
+        m for m in import_graph(ROOT, "designer") if m.startswith("designer.controllers.")
+    )
     code = (
         "import importlib, sys\n"
         f"for m in {names!r}: importlib.import_module(m)\n"
