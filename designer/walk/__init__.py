@@ -4,7 +4,8 @@
 controller (:mod:`.controller`).
 
 May import: designer's base modules (errors, cache, frames), the robot model (platform, ik,
-trajectory) and :mod:`designer.controllers.stabilizer` (the feedback channel); not the kick
+trajectory), :mod:`designer.controllers.stabilizer` (the feedback channel) and
+:mod:`designer.controllers.protocol` (the sensors it reads); not the kick
 file format (:mod:`designer.kickfile`), nor :mod:`designer.sim` (no MuJoCo run)."""
 
 from .controller import WalkController, joint_targets
