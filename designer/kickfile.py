@@ -498,10 +498,14 @@ def load_kick(path: str | os.PathLike[str]) -> Kick:
 # ---------------------------------------------------------------------------- writing
 
 
+SAVED_DIGITS = 9
+"""Decimals a saved kick file keeps of every float (1e-9: nanometres, nanodegrees)."""
+
+
 def _clean(value: Any) -> Any:
-    """Round floats to 1e-9 (nanometres, nanodegrees) so saved files carry no float noise."""
+    """Round floats to :data:`SAVED_DIGITS` decimals so saved files carry no float noise."""
     if isinstance(value, float):
-        r = round(value, 9)
+        r = round(value, SAVED_DIGITS)
         return 0.0 if r == 0 else r
     if isinstance(value, dict):
         return {k: _clean(v) for k, v in value.items()}

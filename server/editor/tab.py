@@ -36,6 +36,7 @@ from ..session import EditError, EditorSession
 from ..store import StoreError
 from .common import element_at, kick_from_path
 from .context import EditorContext
+from .inputs import enforce_rules
 from .live import LivePanel
 from .panels.check import Check
 from .panels.compare import ComparePanel
@@ -77,6 +78,7 @@ class EditorTab:
         gui = client.gui
         gui.configure_theme(control_width="large", dark_mode=False)
         self.header = Header(self)
+        self.rules = enforce_rules(gui, self._refused)
         self.player = Player(self)
         tabs = gui.add_tab_group()
         with tabs.add_tab("Edit", viser.Icon.PENCIL):
@@ -149,6 +151,13 @@ class EditorTab:
             self.refresh()
 
         return self.guard(cb)
+
+    def _refused(self, message: str) -> None:
+        """An update the page sent that broke its input's rules (:mod:`server.editor.inputs`):
+        said, and every field shown again from the kick."""
+        with self.lock:
+            self.say(message, error=True)
+            self.refresh(validate=False)
 
     def say(self, text: str, error: bool = False) -> None:
         """Show a message in the header (and as a notification for errors)."""

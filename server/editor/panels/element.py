@@ -23,6 +23,7 @@ from designer.kickfile import BODIES, Profile
 from ...markdown import EMPTY, code, join, md
 from ...session import EditError
 from ..common import add_markdown, set_markdown
+from ..inputs import number_input
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -62,8 +63,8 @@ def _build_fields(gui: viser.GuiApi, bodies: dict[str, viser.GuiFolderHandle]) -
     fields: dict[str, Any] = {
         "label": gui.add_text("Label", initial_value=""),
         "support": gui.add_dropdown("Support", ("double", "left", "right"), initial_value="double"),
-        "duration": gui.add_number(
-            "Duration (s)", initial_value=0.5, min=0.001, max=10.0, step=0.01
+        "duration": number_input(
+            gui, "Duration (s)", initial_value=0.5, min=0.001, max=10.0, step=0.01
         ),
         "profile": gui.add_dropdown("Profile", PROFILES, initial_value="smooth"),
     }
@@ -72,8 +73,8 @@ def _build_fields(gui: viser.GuiApi, bodies: dict[str, viser.GuiFolderHandle]) -
             for f in POSE_FIELDS:
                 unit = "m" if f in "xyz" else "°"
                 step = 0.001 if f in "xyz" else 0.5
-                fields[f"{body}.{f}"] = gui.add_number(
-                    f"{f} ({unit})", initial_value=0.0, step=step
+                fields[f"{body}.{f}"] = number_input(
+                    gui, f"{f} ({unit})", initial_value=0.0, step=step
                 )
     return fields
 
@@ -86,6 +87,11 @@ class ElementPanel:
         self.h = _build(tab.client.gui)
         for path, handle in self.h.fields.items():
             handle.on_update(self._field_cb(path))
+            tab.rules.name(handle, self._name(path))
+
+    def _name(self, path: str) -> Callable[[], str]:
+        """The field's name in a refusal: ``elements[<selected>].<path>``."""
+        return lambda: f"elements[{self.tab.session.selected}].{path}"
 
     def _field_cb(self, path: str) -> Callable[[Any], None]:
         def cb(event: Any) -> None:

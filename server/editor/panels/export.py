@@ -17,6 +17,7 @@ from designer.export import FORMATS, UNITS, ExportFormat, ExportUnits, download_
 
 from ...downloads import export_file
 from ..common import pick
+from ..inputs import number_input
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -63,7 +64,8 @@ class ExportPanel:
                 units=gui.add_dropdown(
                     "Units", tuple(UNIT_LABELS), initial_value=next(iter(UNIT_LABELS))
                 ),
-                rate=gui.add_number(
+                rate=number_input(
+                    gui,
                     "Rate (Hz)",
                     initial_value=float(tab.session.robot.control_rate),
                     min=1.0,

@@ -28,6 +28,7 @@ from pydantic import BaseModel
 from ...markdown import Markdown
 from ...session import EditError
 from ..common import add_markdown, fit_rows
+from ..inputs import number_input
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -110,6 +111,7 @@ class WalkSteps:
     def _build_fields(self, fields: list[tuple[str, Any, str]]) -> None:
         """Inputs for ``fields`` (path, value, description), grouped by section."""
         for old in self.fields.values():
+            self.tab.rules.forget(old)
             old.remove()
         for folder in self._sections:
             folder.remove()
@@ -132,13 +134,15 @@ class WalkSteps:
                     handle = gui.add_text(leaf, initial_value=value, hint=description or None)
                 else:
                     unit, step = _unit(path)
-                    handle = gui.add_number(
+                    handle = number_input(
+                        gui,
                         f"{leaf} ({unit})",
                         initial_value=float(value),
                         step=step,
                         hint=description or None,
                     )
             handle.on_update(self._field_cb(path))
+            self.tab.rules.name(handle, lambda path=path: f"walk.{path}")
             self.fields[path] = handle
 
     def _field_cb(self, path: str) -> Callable[[Any], None]:
