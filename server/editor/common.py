@@ -108,6 +108,50 @@ own camera keeps W/A/S/D/Q/E and ↑ / ↓). They click the GUI's own buttons (U
 Play/Pause, ◀, ▶), so the server sees the same events as a click; keys typed into a field are
 the field's."""
 
+NUMBER_FIELDS_SCRIPT = r"""<script>(() => {
+  const numeric = t => t instanceof HTMLInputElement &&
+    t.classList.contains("mantine-NumberInput-input");
+  const label = t => (t.id && document.querySelector(`label[for="${CSS.escape(t.id)}"]`)
+    ?.textContent) || "number";
+  const shown = new WeakMap(), typed = new WeakMap();
+  const isNumber = v => v.trim() !== "" && Number.isFinite(Number(v));
+  addEventListener("focusin", e => {
+    if (numeric(e.target)) { shown.set(e.target, e.target.value); typed.delete(e.target); }
+  }, true);
+  addEventListener("beforeinput", e => {
+    const t = e.target;
+    if (!numeric(t)) return;
+    if (e.data == null || /^[0-9.eE+-]*$/.test(e.data)) {
+      typed.delete(t); t.setCustomValidity(""); return;
+    }
+    e.preventDefault();
+    const text = (typed.get(t) || "") + e.data;
+    typed.set(t, text);
+    t.setCustomValidity(`${label(t)}: '${text}' is not a number`);
+    t.reportValidity();
+  }, true);
+  addEventListener("input", e => {
+    if (numeric(e.target) && isNumber(e.target.value)) shown.set(e.target, e.target.value);
+  }, true);
+  addEventListener("focusout", e => {
+    const t = e.target;
+    if (!numeric(t)) return;
+    t.setCustomValidity("");
+    typed.delete(t);
+    if (t.value.trim() === "" && shown.get(t)) {
+      Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set
+        .call(t, shown.get(t));
+      t.dispatchEvent(new Event("input", { bubbles: true }));
+    }
+  }, true);
+})();</script>"""
+"""Added to viser's page: a number field takes only a number's characters. viser's number input
+drops any other character, and one typed over a selection blanked the field with no word; now
+the keystroke is refused before it changes the field, which keeps its value and says why
+(``z (m): 'high' is not a number``, the characters refused in a row); a field left empty shows
+its last number again. A websocket client that sends a non-number is refused by the server
+(:mod:`server.editor.inputs`)."""
+
 KICK_PATH_PREFIX = "/kick/"
 """The editor's page at ``/kick/<robot>/<name>`` opens that kick (:func:`kick_from_path`)."""
 
@@ -128,7 +172,7 @@ URL_SCRIPT = (
 ``robot / name``) as ``/kick/<robot>/<name>``, so a reload, a bookmark or a copied link opens
 that kick again, in that tab."""
 
-PAGE_SCRIPT = BEFOREUNLOAD_SCRIPT + KEYS_SCRIPT + URL_SCRIPT
+PAGE_SCRIPT = BEFOREUNLOAD_SCRIPT + KEYS_SCRIPT + NUMBER_FIELDS_SCRIPT + URL_SCRIPT
 """Everything the designer adds to viser's page."""
 
 

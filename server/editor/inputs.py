@@ -6,7 +6,8 @@ websocket client sends what it likes (Trials = 21, −5, ``"high"`` for a number
 progress bar). :func:`enforce_rules` checks every value update of a tab's GUI before viser
 stores it: a value outside its input's rules is refused, the rule named
 (``elements[3].right_foot.z: 'high' is not a number``), and the page's field is put back to
-the value the server holds; no panel sees it.
+the value the server holds (a number outside ``[min, max]`` is not put back: see
+:data:`OUT_OF_RANGE`); no panel sees it.
 
 viser's number input limits both what it shows and what can be typed to its ``precision``
 (derived from ``step``: 3 decimals for a 0.001 step, 1 for 0.5), so a typed 0.2198 became 0.219
@@ -51,14 +52,21 @@ def number_input(
     return handle
 
 
+OUT_OF_RANGE = "out of range: "
+"""Starts the rule of a number outside its input's ``[min, max]``: the page's number input sends
+such a value while it is being typed (0 on the way to 0.25) and brings it into range itself when
+it loses focus, so the server refuses it without putting it back (a put-back would arrive after
+the next keystrokes and overwrite them)."""
+
+
 def _number_rule(handle: viser.GuiNumberHandle[Any] | viser.GuiSliderHandle[Any], value: Any) -> str:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         return f"{short(repr(value), 60)} is not a number"
     lo, hi, step = handle.min, handle.max, handle.step
     if lo is not None and value < lo:
-        return f"{value:g} is below the minimum, {lo:g}"
+        return f"{OUT_OF_RANGE}{value:g} is below the minimum, {lo:g}"
     if hi is not None and value > hi:
-        return f"{value:g} is above the maximum, {hi:g}"
+        return f"{OUT_OF_RANGE}{value:g} is above the maximum, {hi:g}"
     if isinstance(handle.value, int) and not isinstance(handle.value, bool):
         base = lo if lo is not None else 0
         if (value - base) / step != round((value - base) / step):
@@ -123,10 +131,11 @@ class InputRules:
             await self._viser(client_id, message)
             return
         self.count += 1
-        # the page shows what it sent: put it back to the value the server holds
-        self.gui._websock_interface.queue_message(
-            _messages.GuiUpdateMessage(message.uuid, {"value": handle._impl.value})
-        )
+        if not problem.startswith(OUT_OF_RANGE):
+            # the page shows what it sent: put it back to the value the server holds
+            self.gui._websock_interface.queue_message(
+                _messages.GuiUpdateMessage(message.uuid, {"value": handle._impl.value})
+            )
         name_fn = self.names.get(message.uuid)
         name = name_fn() if name_fn is not None else str(getattr(handle, "label", "") or "input")
         text = f"{name}: {problem}; refused"

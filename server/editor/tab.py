@@ -154,10 +154,9 @@ class EditorTab:
 
     def _refused(self, message: str) -> None:
         """An update the page sent that broke its input's rules (:mod:`server.editor.inputs`):
-        said, and every field shown again from the kick."""
+        said (the field is put back by the check itself)."""
         with self.lock:
             self.say(message, error=True)
-            self.refresh(validate=False)
 
     def say(self, text: str, error: bool = False) -> None:
         """Show a message in the header (and as a notification for errors)."""
