@@ -15,7 +15,7 @@ import viser
 
 from designer.errors import CancelledError, KickDesignerError
 
-from ..markdown import Markdown, md
+from ..markdown import EMPTY, Markdown, md
 from .common import set_markdown, short
 
 if TYPE_CHECKING:
@@ -58,6 +58,8 @@ class PanelRun(Generic[T]):
         self.also = also  # further buttons disabled while a run goes (other uses of the run)
         self.thread: threading.Thread | None = None
         self.cancel_event = threading.Event()
+        self.generation = 0
+        """Bumped by :meth:`clear`: a run started before finishes without showing anything."""
 
     def running(self) -> bool:
         return self.thread is not None and self.thread.is_alive()
@@ -67,6 +69,15 @@ class PanelRun(Generic[T]):
         self.cancel_event.set()
         if self.running():
             set_markdown(self.result, md("cancelling…"))
+
+    def clear(self) -> None:
+        """Forget the run's result (another kick was opened): a running run is cancelled and
+        shows nothing when it ends; the result text and figure are emptied."""
+        self.cancel_event.set()
+        self.generation += 1
+        set_markdown(self.result, EMPTY)
+        if self.image is not None:
+            self.image.visible = False
 
     def start(
         self,
@@ -93,6 +104,7 @@ class PanelRun(Generic[T]):
             )
             return False
         self.cancel_event = cancel = threading.Event()
+        generation = self.generation
         done = 0
 
         def progress(k: int) -> None:
@@ -120,12 +132,16 @@ class PanelRun(Generic[T]):
                 else:
                     text = md("**{} failed:** {}", self.name, type(exc).__name__)
                 with tab.lock:
-                    set_markdown(self.result, text)
+                    if generation == self.generation:
+                        set_markdown(self.result, text)
                     self._idle()
                 return
             finally:
                 jobs.release()
             with tab.lock:
+                if generation != self.generation:  # cleared: another kick is open
+                    self._idle()
+                    return
                 text = finish(result, png)
                 if self.image is None:
                     pass  # a panel without a figure
@@ -169,3 +185,8 @@ class RunPanel:
     def cancel(self) -> None:
         """Start no further unit of the run (the running one finishes)."""
         self.job.cancel()
+
+    def forget(self) -> None:
+        """Drop the result (what it was computed on is no longer open): see
+        :meth:`PanelRun.clear`."""
+        self.job.clear()

@@ -285,10 +285,12 @@ class EditorTab:
     # ------------------------------------------------------------------ session changes
 
     def replace_session(self, session: EditorSession) -> None:
-        """Edit ``session`` from now on (Open, New): the simulation is dropped, time is 0."""
+        """Edit ``session`` from now on (Open, New): the simulation and robustness results
+        are dropped (and the comparison when the robot changes), time is 0."""
         old_robot = self.session.robot
         self.session = session
         self.simulate.forget()
+        self.robustness.forget()
         self.player.t = 0.0
         if session.robot is not old_robot:
             self.robot_changed()
@@ -302,6 +304,7 @@ class EditorTab:
         self.view.build(self.session.robot)
         self.view.frame(self.session.preview(validate=False).traj)
         self.player.robot_changed()
+        self.compare.forget()
         self.plots.robot_changed()
         self.files.robot_changed()
         self.live.robot_changed()

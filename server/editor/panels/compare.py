@@ -129,6 +129,13 @@ class ComparePanel(RunPanel):
         self.h.run.on_click(tab.guard(lambda _: self.start()))
         self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
 
+    def forget(self) -> None:
+        """Drop the last comparison (another robot was opened: it compared that robot's
+        shipped kicks, whichever kick is open)."""
+        self.job.clear()
+        self.result = self.png = self.png6 = None
+        self.h.figure6.visible = False
+
     def start(self) -> None:
         """Compare the tab robot's three shipped kicks over the chosen trials in a worker
         thread (refused, with the reason, when the robot lacks one of them, the trials are

@@ -95,6 +95,11 @@ class RobustnessPanel(RunPanel):
         self.h.run.on_click(tab.guard(lambda _: self.start()))
         self.h.cancel.on_click(tab.guard(lambda _: self.cancel()))
 
+    def forget(self) -> None:
+        """Drop the last report (another kick was opened)."""
+        self.job.clear()
+        self.report = None
+
     def start(self) -> None:
         """Run the chosen grid on the kick in a worker thread (refused, with the reason, when
         the kick is invalid or not playable, the grid beyond the work bound, or every compute

@@ -136,10 +136,19 @@ class Simulate(RunPanel):
         self.video_job.cancel()
 
     def forget(self) -> None:
-        """Drop the outcome (another kick or robot was opened)."""
+        """Drop the outcome, its result, runs and video (another kick or robot was opened): a
+        simulation or video still running is cancelled and shows nothing."""
+        self.job.clear()
+        self.video_job.clear()
         self.outcome = None
         self.show = False
+        self.video = None
+        h = self.h
+        h.show.value = False
+        set_html(h.video, "")
+        h.video.visible = h.video_download.visible = False
         self._show_runs()
+        self.update()
 
     def visible(self) -> bool:
         """True when the simulated robot is shown: asked for, and simulated on this kick."""
