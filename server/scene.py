@@ -182,9 +182,9 @@ class RobotView:
         self.has_meshes = False
         self.collision_shown = False
         self.full_lighting = True
-        self._follow: tuple[np.ndarray, float] | None = None
-        """While following: the camera's offset from its look-at point (m) and that point's
-        height (m), as they were when following began."""
+        self._follow: tuple[np.ndarray, np.ndarray] | None = None
+        """While following: the camera's position and look-at point (m) when following began
+        (the view :meth:`restore_view` returns to)."""
         self.build(robot)
 
     # ------------------------------------------------------------------ construction
@@ -409,25 +409,42 @@ class RobotView:
         self._follow = None  # a follow goes on from this view
 
     def follow(self, point: np.ndarray) -> None:
-        """Point the tab's camera at ``point`` (m, stance frame) horizontally, from the view it
-        had when following began (:meth:`unfollow` ends it; the next call takes the camera's
-        view again): its look-at point moves over ``point`` at its height, its position keeps
-        its offset from it (the *Follow ball* camera). The view is kept here, not read back
-        from the browser each frame: the browser's camera reports lag the moves sent to it."""
+        """Point the tab's camera at ``point`` (m, stance frame) horizontally, keeping the view
+        the user has now relative to its look-at point (their zoom and orbit, read from the
+        camera each call: position and look-at come as one pair, from the browser's last
+        report or from the last move sent, so a report that lags the moves sent still gives
+        the same offset). The look-at point moves over ``point`` at the height it had when
+        following began; the view before that is kept for :meth:`restore_view`
+        (:meth:`unfollow` forgets it)."""
         camera = self.client.camera
+        position = np.asarray(camera.position, dtype=float).copy()
+        look_at = np.asarray(camera.look_at, dtype=float).copy()
         if self._follow is None:
-            look_at = np.asarray(camera.look_at, dtype=float)
-            self._follow = (np.asarray(camera.position, dtype=float) - look_at, float(look_at[2]))
-        offset, height = self._follow
+            self._follow = (position, look_at)
+        height = float(self._follow[1][2])
+        offset = position - look_at
         p = np.asarray(point, dtype=float)
         target = np.array([p[0], p[1], height])
         with self.client.atomic():
-            camera.look_at = target
+            # viser moves the look-at point with the position: the position first, then the
+            # look-at point, or the camera looks past the ball by the position's move
             camera.position = target + offset
+            camera.look_at = target
 
     def unfollow(self) -> None:
-        """Stop following: the next :meth:`follow` starts from the camera's view then."""
+        """Stop following, the camera left where it is: the next :meth:`follow` begins again
+        from the camera's view then."""
         self._follow = None
+
+    def restore_view(self) -> None:
+        """Stop following and put the camera back to the view it had when following began."""
+        if self._follow is not None:
+            position, look_at = self._follow
+            self._follow = None
+            camera = self.client.camera
+            with self.client.atomic():
+                camera.position = position
+                camera.look_at = look_at
 
     def place_gizmos(self, kick: Kick, element: int) -> None:
         """Put the gizmos on the element's target poses (and show them)."""

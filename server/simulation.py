@@ -66,6 +66,11 @@ class SimOutcome:
     com: np.ndarray | None = None
     zmp: np.ndarray | None = None
     play_approach_m: float | None = None
+    step_t: np.ndarray | None = None
+    """A play's steps as the walk played them (:func:`designer.sim.play.step_arrays`): the start
+    of each, s on ``t``'s clock (None for a kick simulated alone)."""
+    step_names: tuple[str, ...] = ()
+    step_supports: tuple[str, ...] = ()
 
     def summary(self) -> dict[str, Any]:
         return {"result": self.figures, "trials": self.trials}
@@ -212,6 +217,38 @@ def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None, plots: bool 
     outcome.ball = np.asarray(arrays["ball"], dtype=float)
     outcome.com = np.asarray(arrays["com"], dtype=float) if plots else None
     outcome.zmp = np.asarray(arrays["zmp"], dtype=float) if plots else None
+    if "step_t" in arrays:
+        outcome.step_t = np.asarray(arrays["step_t"], dtype=float)
+        outcome.step_names = tuple(str(n) for n in arrays["step_name"])
+        outcome.step_supports = tuple(str(n) for n in arrays["step_support"])
+    else:
+        outcome.step_t, outcome.step_names, outcome.step_supports = None, (), ()
+
+
+def play_readout(outcome: SimOutcome, t: float) -> str | None:
+    """What a recorded play is doing at ``t`` (s, the play's clock), from its own recorded
+    steps and times (not the preview's clock): ``walking to the ball`` before the alignment,
+    ``kicking`` until it walks on, then ``walking on``, and after the play's end ``the ball
+    rolls on``; with the walk's step then, numbered from the play's first. None for an
+    outcome without recorded steps."""
+    if outcome.step_t is None or len(outcome.step_t) == 0:
+        return None
+    figures = outcome.shown_figures or outcome.figures
+    align = figures.get("align_time_s")
+    total = figures.get("total_time_s")
+    end = figures.get("sim_time_s")
+    i = max(int(np.searchsorted(outcome.step_t, t, side="right")) - 1, 0)
+    name, support = outcome.step_names[i], outcome.step_supports[i]
+    step = f"step **{i}** {name}" + ("" if support == "double" else f" ({support} support)")
+    if isinstance(end, int | float) and t > end + 1e-9:
+        return f"after the play: the ball rolls on (last: {step})"
+    if not isinstance(align, int | float) or t < align:
+        phase = "walking to the ball"
+    elif not isinstance(total, int | float) or t < align + total:
+        phase = "kicking"
+    else:
+        phase = "walking on"
+    return f"{phase} · {step}"
 
 
 def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:

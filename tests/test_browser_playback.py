@@ -6,8 +6,23 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+import pytest
+
 from .conftest import wait_for
-from .test_browser import browser, designer, file_tab, locked, open_editor, page, set_number
+from .test_browser import (
+    PAGE_WAIT_MS,
+    browser,
+    designer,
+    file_tab,
+    in_view,
+    locked,
+    open_editor,
+    open_path,
+    page,
+    scrub,
+    set_number,
+)
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with tests/test_browser.py
 
@@ -38,3 +53,79 @@ def test_opening_another_kick_clears_the_simulation_results(designer: Any, page:
     assert tab.simulate.h.render.disabled and not tab.simulate.h.video.visible
     assert tab.simulate.h.show.value is False
     page.get_by_text(first_line[:30]).first.wait_for(state="detached", timeout=30000)
+
+
+def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page: Any) -> None:
+    tab = open_path(designer, page, "/kick/darwin_op/walk_front_right")
+    page.get_by_text("darwin_op / walk_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(lambda: locked(tab, tab.sim_visible), "the play shown", timeout=300)
+    o = tab.simulate.outcome
+    align, contact = o.figures["align_time_s"], o.figures["align_time_s"] + o.figures["start_time_s"]
+    assert o.step_t is not None and align > 1.0
+    end = tab.player.h.scrubber.max
+    for wanted, phase in ((0.5 * align, "walking to the ball"), (contact - 0.1, "kicking")):
+        scrub(page, wanted / end)
+        wait_for(lambda: abs(tab.player.t - wanted) < 0.3, f"the timeline near {wanted:.2f} s")
+        with tab.lock:
+            t, text = tab.player.t, tab.player.h.now.content
+        # the step the play's walk was in at t, from its recorded step starts
+        i = int(np.searchsorted(o.step_t, t, side="right")) - 1
+        assert f"play: {phase} · step **{i}** {o.step_names[i]}" in text, (t, text)
+        page.get_by_text(f"{phase} · step {i} {o.step_names[i]}").first.wait_for(timeout=30000)
+    assert o.step_names[i] != "close-up step"  # the robot has not met the ball yet
+
+
+def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(lambda: locked(tab, tab.sim_visible), "the simulation shown", timeout=180)
+    o = tab.simulate.outcome
+    camera = tab.client.camera
+    before = (camera.position.copy(), camera.look_at.copy())
+    follow = page.locator(
+        "xpath=//label[normalize-space()='Follow ball']/following::input[@type='checkbox'][1]"
+    )
+    follow.check()
+    wait_for(lambda: tab.player.following, "Follow ball on")
+    # zoom out with the mouse wheel over the scene, as a user does
+    distance = float(np.linalg.norm(camera.position - camera.look_at))
+    box = page.locator("canvas").first.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    for _ in range(5):
+        page.mouse.wheel(0, 400)
+    wait_for(
+        lambda: np.linalg.norm(camera.position - camera.look_at) > 1.5 * distance, "zoomed out"
+    )
+    with tab.lock:
+        tab.player.t = 0.0
+    page.get_by_role("button", name="Play", exact=True).click()
+    samples: list[tuple[float, bool, float]] = []
+
+    def sample() -> bool:
+        if tab.player.playing:
+            with tab.lock:
+                ball = tab.view.sim_ball.position.copy()
+                seen = in_view(camera, ball, margin=1.0)
+                d = float(np.linalg.norm(camera.position - camera.look_at))
+            samples.append((tab.player.t, seen, d))
+        return not tab.player.playing and tab.player.t > o.t[-1] - 0.02
+
+    wait_for(sample, "the playback to the simulation's end", timeout=120)
+    assert samples and all(seen for _, seen, _ in samples), samples
+    zoomed = samples[0][2]  # the zoom as it settled (the wheel's zoom eases out)
+    assert zoomed > 1.5 * distance  # the user's zoom, not the view from before it
+    assert all(abs(d - zoomed) < 0.05 * zoomed for _, _, d in samples), samples  # kept
+    ball_end = o.ball[-1] + tab.view.sim_offset
+    assert camera.look_at[:2] == pytest.approx(ball_end[:2], abs=0.01)
+    # unticked: the camera goes back to the view from before Follow ball was ticked
+    follow.uncheck()
+    wait_for(lambda: not tab.player.following, "Follow ball off")
+    wait_for(
+        lambda: np.allclose(camera.position, before[0], atol=1e-3)
+        and np.allclose(camera.look_at, before[1], atol=1e-3),
+        "the view from before",
+        state=lambda: f"{camera.position} {camera.look_at}, before {before}",
+    )

@@ -39,6 +39,7 @@ from ..limits import check_simulation
 from ..platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets
+from ..walk.queue import Played
 from .perturb import Perturbation
 from .record import Recorder, Recording
 from .run import (
@@ -289,6 +290,8 @@ def play_run(
     roll_ticks = math.ceil(ROLL_LIMIT_S / ctrl_dt)
     recorder = Recorder(model, robot, (n_ticks + roll_ticks) // every + 3) if record else None
     no_zmp = np.full(2, math.nan)
+    steps: list[tuple[float, str, str]] = []  # (start s, name, support) of each step played
+    last_step: object = _NOT_STARTED
     for tick in range(n_ticks):
         t = tick * ctrl_dt
         if walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
@@ -312,6 +315,11 @@ def play_run(
             break
         sensors = imu.read(read_sensors(ix, data, t))
         target = controller.step(sensors)
+        if recorder is not None:
+            played = controller.walk.current()
+            if played is not last_step:
+                last_step = played
+                steps.append(_step_label(t, played))
         if recorder is not None and tick % every == 0:
             recorder.add(t, data, sensors, target, no_zmp)
         # physics steps finer in the control periods in which a robot geom could meet the
@@ -369,7 +377,32 @@ def play_run(
     )
     if recorder is not None and ball0 is None:
         recorder.add(t + ctrl_dt, data, sensors, target, no_zmp)  # where the play ended
-    return PlayRun(result, recorder.finish(result, kick) if recorder is not None else None)
+    recording = recorder.finish(result, kick) if recorder is not None else None
+    if recording is not None:
+        recording.arrays.update(step_arrays(steps))
+    return PlayRun(result, recording)
+
+
+_NOT_STARTED = object()
+
+
+def _step_label(t: float, played: Played | None) -> tuple[float, str, str]:
+    """(start s, name, support foot) of the walk step ``played`` from ``t`` (``standing``,
+    double support, when the walk stands)."""
+    if played is None:
+        return (t, "standing", "double")
+    return (t, played.step.name, played.step.support)
+
+
+def step_arrays(steps: list[tuple[float, str, str]]) -> dict[str, np.ndarray]:
+    """A recorded play's steps as recording arrays: ``step_t`` (k,) the start of each step the
+    walk played (s, the play's clock), ``step_name`` and ``step_support`` (k,) its name
+    (:data:`designer.walk.step.STEP_NAMES`, or ``standing``) and support foot."""
+    return {
+        "step_t": np.array([s[0] for s in steps], dtype=float),
+        "step_name": np.array([s[1] for s in steps], dtype=str),
+        "step_support": np.array([s[2] for s in steps], dtype=str),
+    }
 
 
 @dataclass(frozen=True)

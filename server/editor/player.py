@@ -54,7 +54,8 @@ class Player:
                     FOLLOW_LABEL,
                     initial_value=False,
                     hint="Keep the simulated ball in view: the camera moves with it as the "
-                    "simulated kick plays (orbit and zoom as usual).",
+                    "simulated kick plays, keeping your zoom and orbit around it. Unticked, "
+                    "the camera goes back to the view from before.",
                 ),
                 collision=gui.add_checkbox(
                     COLLISION_LABEL,
@@ -105,9 +106,11 @@ class Player:
     def _on_follow(self, event: Any) -> None:
         if event.client is None:
             return
-        self.tab.view.unfollow()  # from the camera's view now
         if self.following:
+            self.tab.view.unfollow()  # from the camera's view now
             self.tab.show_time(self.t)  # onto the ball now, not at the next frame
+        else:
+            self.tab.view.restore_view()  # back to the view from before Follow ball
 
     def set_range(self, end: float, rate: float) -> None:
         """The slider's range, 0…``end`` s, in steps of one sample at ``rate`` Hz."""
@@ -140,7 +143,6 @@ class Player:
             return
         self.playing = True
         self._set_button(True)
-        self.tab.view.unfollow()  # Follow ball starts from the view the user left
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
 

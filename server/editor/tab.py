@@ -33,6 +33,7 @@ from ..markdown import md
 from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
+from ..simulation import play_readout
 from ..store import StoreError
 from .common import element_at, kick_from_path
 from .context import EditorContext
@@ -253,6 +254,10 @@ class EditorTab:
         if preview.walk is not None:
             support = preview.walk.support_at(k)
             self.view.show_sample(s.kick, traj, k, support)
+            played = play_readout(o, t) if self.sim_visible() and o is not None else None
+            if played is not None:  # the recorded play, on its own clock and steps
+                self.player.show(t, f"t = {t:.2f} s · play: {played}")
+                return
             step = preview.walk.steps[e].name
             self.player.show(
                 t, md("t = {:.2f} s · step **{}** {} ({} support){}", t, e, step, support, after)
