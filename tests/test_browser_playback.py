@@ -55,6 +55,12 @@ def test_opening_another_kick_clears_the_simulation_results(designer: Any, page:
     page.get_by_text(first_line[:30]).first.wait_for(state="detached", timeout=30000)
 
 
+def _scrub_to(page: Any, tab: Any, t: float, end: float) -> None:
+    """Click the timeline at ``t`` of ``end`` s; wait until the tab's time is near it."""
+    scrub(page, t / end)
+    wait_for(lambda: abs(tab.player.t - t) < 0.3, f"the timeline near {t:.2f} s")
+
+
 def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page: Any) -> None:
     tab = open_path(designer, page, "/kick/darwin_op/walk_front_right")
     page.get_by_text("darwin_op / walk_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
@@ -62,12 +68,14 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
     page.get_by_role("button", name="Simulate", exact=True).click()
     wait_for(lambda: locked(tab, tab.sim_visible), "the play shown", timeout=300)
     o = tab.simulate.outcome
-    align, contact = o.figures["align_time_s"], o.figures["align_time_s"] + o.figures["start_time_s"]
+    align, contact = (
+        o.figures["align_time_s"],
+        o.figures["align_time_s"] + o.figures["start_time_s"],
+    )
     assert o.step_t is not None and align > 1.0
     end = tab.player.h.scrubber.max
     for wanted, phase in ((0.5 * align, "walking to the ball"), (contact - 0.1, "kicking")):
-        scrub(page, wanted / end)
-        wait_for(lambda: abs(tab.player.t - wanted) < 0.3, f"the timeline near {wanted:.2f} s")
+        _scrub_to(page, tab, wanted, end)
         with tab.lock:
             t, text = tab.player.t, tab.player.h.now.content
         # the step the play's walk was in at t, from its recorded step starts
@@ -124,8 +132,10 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     follow.uncheck()
     wait_for(lambda: not tab.player.following, "Follow ball off")
     wait_for(
-        lambda: np.allclose(camera.position, before[0], atol=1e-3)
-        and np.allclose(camera.look_at, before[1], atol=1e-3),
+        lambda: (
+            np.allclose(camera.position, before[0], atol=1e-3)
+            and np.allclose(camera.look_at, before[1], atol=1e-3)
+        ),
         "the view from before",
         state=lambda: f"{camera.position} {camera.look_at}, before {before}",
     )

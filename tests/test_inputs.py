@@ -11,8 +11,8 @@ import msgspec
 import pytest
 import viser
 
-from server.app import Designer
 from designer.kickfile import SAVED_DIGITS
+from server.app import Designer
 from server.editor.inputs import number_input, rule_broken
 
 from .conftest import wait_for
@@ -29,6 +29,14 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Designer]:
 def _update(conn: Any, handle: Any, updates: dict[str, Any]) -> None:
     message = {"type": "GuiUpdateMessage", "uuid": handle._impl.uuid, "updates": updates}
     conn.send(msgspec.msgpack.encode(message))
+
+
+def _refused(tab: Any, conn: Any, handle: Any, updates: dict[str, Any], message: str) -> None:
+    """Send ``updates`` for ``handle``; wait until they are refused, saying ``message``."""
+    seen = tab.rules.count
+    _update(conn, handle, updates)
+    wait_for(lambda: tab.rules.count > seen, f"{updates} refused")
+    wait_for(lambda: message in tab.last_message, message, state=lambda: tab.last_message)
 
 
 def test_values_outside_an_inputs_rules_are_refused_on_the_server(designer: Designer) -> None:
@@ -55,10 +63,7 @@ def test_values_outside_an_inputs_rules_are_refused_on_the_server(designer: Desi
             (tab.simulate.h.progress, {"value": 50.0}, "is not set by the page; refused"),
         ]
         for handle, updates, message in cases:
-            seen = tab.rules.count
-            _update(conn, handle, updates)
-            wait_for(lambda: tab.rules.count > seen, f"{updates} refused")
-            wait_for(lambda: message in tab.last_message, message, state=lambda: tab.last_message)
+            _refused(tab, conn, handle, updates, message)
         assert trials.value == 1 and trials.max == 20
         assert tab.session.kick.elements[0].right_foot.z == z_before
         assert not tab.simulate.running()  # nothing was started

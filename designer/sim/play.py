@@ -316,7 +316,7 @@ def play_run(
         sensors = imu.read(read_sensors(ix, data, t))
         target = controller.step(sensors)
         if recorder is not None:
-            played = controller.walk.current()
+            played = controller.hybrid.walk.current()
             if played is not last_step:
                 last_step = played
                 steps.append(_step_label(t, played))

@@ -24,6 +24,7 @@ from typing import Any
 
 import viser
 from viser import _messages
+from viser.infra import ClientId
 
 from designer.kickfile import SAVED_DIGITS
 
@@ -38,8 +39,8 @@ def number_input(
     label: str,
     initial_value: float,
     *,
-    min: float | None = None,  # noqa: A002 (viser's keyword)
-    max: float | None = None,  # noqa: A002
+    min: float | None = None,
+    max: float | None = None,
     step: float,
     hint: str | None = None,
 ) -> viser.GuiNumberHandle[float]:
@@ -59,7 +60,9 @@ it loses focus, so the server refuses it without putting it back (a put-back wou
 the next keystrokes and overwrite them)."""
 
 
-def _number_rule(handle: viser.GuiNumberHandle[Any] | viser.GuiSliderHandle[Any], value: Any) -> str:
+def _number_rule(
+    handle: viser.GuiNumberHandle[Any] | viser.GuiSliderHandle[Any], value: Any
+) -> str:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         return f"{short(repr(value), 60)} is not a number"
     lo, hi, step = handle.min, handle.max, handle.step
@@ -117,7 +120,7 @@ class InputRules:
         """Drop ``handle``'s name (it is removed)."""
         self.names.pop(handle._impl.uuid, None)
 
-    async def _checked(self, client_id: int, message: _messages.GuiUpdateMessage) -> None:
+    async def _checked(self, client_id: ClientId, message: _messages.GuiUpdateMessage) -> None:
         handle = self.gui._gui_input_handle_from_uuid.get(message.uuid)
         if handle is None or handle._impl.removed:
             return
