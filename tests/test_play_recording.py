@@ -42,6 +42,29 @@ def test_a_recorded_play_has_the_same_figures_and_its_time_series() -> None:
     assert a["qpos"][k, 0] - a["qpos"][0, 0] > 0.1
 
 
+def test_a_recorded_play_keeps_the_steps_its_walk_played() -> None:
+    robot = load_robot("darwin_op")
+    kick = load_kick(WALK_RIGHT)
+    run = play_run(kick, robot, 0.5, record=True)
+    r = run.result
+    assert run.recording is not None and r.align_time_s is not None
+    assert r.start_time_s is not None and r.total_time_s is not None
+    a = run.recording.arrays
+    starts, names = a["step_t"], [str(n) for n in a["step_name"]]
+    assert starts[0] == 0.0 and np.all(np.diff(starts) > 0)
+    assert len(names) == len(starts) == len(a["step_support"])
+
+    def at(t: float) -> str:
+        return names[int(np.searchsorted(starts, t, side="right")) - 1]
+
+    # walking to the ball until the alignment; the ball met in the kick step; walking on after
+    assert {at(t) for t in np.arange(0.3, r.align_time_s, 0.1)} == {"walk step"}
+    assert at(r.align_time_s + r.start_time_s) == "kick step"
+    assert "close-up step" in names and at(r.align_time_s + r.total_time_s + 0.05) == "walk step"
+    supports = {str(s) for s in a["step_support"]}
+    assert supports <= {"left", "right", "double"}
+
+
 def test_a_replayed_play_trial_has_its_rows_figures() -> None:
     robot = load_robot("darwin_op")
     kick = load_kick(WALK_RIGHT)
