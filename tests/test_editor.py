@@ -471,3 +471,36 @@ def test_the_element_at_its_end_is_the_one_playing(session: EditorSession) -> No
         assert element_at(b, float(b[i + 1])) == i
         assert element_at(b, float(b[i + 1]) + 0.005) == min(i + 1, len(b) - 2)
     assert element_at(b, float(b[-1]) + 3.0) == len(b) - 2  # the simulated ball rolls on
+
+
+def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
+    import numpy as np
+
+    from server.simulation import SimOutcome, play_readout
+
+    figures = {"align_time_s": 4.5, "total_time_s": 1.2, "sim_time_s": 6.7}
+    o = SimOutcome(
+        figures=figures,
+        step_t=np.array([0.0, 0.24, 4.74, 5.04, 5.44, 5.69]),
+        step_names=(
+            "start (weight shift)",
+            "walk step",
+            "support step",
+            "kick step",
+            "close-up step",
+            "walk step",
+        ),
+        step_supports=("left", "right", "right", "left", "right", "left"),
+    )
+    assert (
+        play_readout(o, 0.1)
+        == "walking to the ball · step **0** start (weight shift) (left support)"
+    )
+    assert play_readout(o, 4.0) == "walking to the ball · step **1** walk step (right support)"
+    assert play_readout(o, 5.0) == "kicking · step **2** support step (right support)"
+    assert play_readout(o, 5.3) == "kicking · step **3** kick step (left support)"
+    assert play_readout(o, 6.0) == "walking on · step **5** walk step (left support)"
+    assert play_readout(o, 7.0) == (
+        "after the play: the ball rolls on (last: step **5** walk step (left support))"
+    )
+    assert play_readout(SimOutcome(figures={}), 1.0) is None  # a kick simulated alone
