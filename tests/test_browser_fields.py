@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 from .conftest import wait_for
-from .test_browser import browser, designer, open_editor, page
+from .test_browser import PAGE_WAIT_MS, browser, designer, open_editor, open_path, page
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with tests/test_browser.py
 
@@ -78,3 +78,26 @@ def test_a_non_number_is_refused_and_the_field_keeps_its_value(designer: Any, pa
     z.press("Tab")
     wait_for(lambda: z.input_value() == "0.02435", "the number back")
     assert tab.session.kick == before
+
+
+def test_a_step_period_typed_key_by_key_is_kept_and_shown(designer: Any, page: Any) -> None:
+    tab = open_path(designer, page, "/kick/darwin_op/walk_front_right")
+    page.get_by_text("darwin_op / walk_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    period = page.get_by_label("period (s)", exact=True).nth(1)  # the kick step's
+
+    def kept() -> float:
+        walk = tab.session.kick.walk
+        assert walk is not None
+        return walk.kick_step.period
+
+    # on the way to 0.37 the field sends 0, which the format refuses (a period is over 0.05 s):
+    # refused, and not put back over the keystrokes that followed
+    _type(period, "0.37")
+    wait_for(lambda: kept() == 0.37, "0.37 s kept", state=lambda: f"{kept()} {tab.last_message}")
+    page.wait_for_timeout(1500)  # past any put-back
+    assert period.input_value() == "0.37" and kept() == 0.37
+    # a value the format refuses, typed and left: said, and put back once the field is quiet
+    _type(period, "5")
+    page.get_by_text("walk.kick_step.period: 5.0 s breaks the rule").first.wait_for(timeout=30000)
+    wait_for(lambda: period.input_value() == "0.37", "put back", state=period.input_value)
+    assert kept() == 0.37

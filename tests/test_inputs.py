@@ -50,8 +50,8 @@ def test_values_outside_an_inputs_rules_are_refused_on_the_server(designer: Desi
         z = tab.element.h.fields["right_foot.z"]
         z_before = tab.session.kick.elements[0].right_foot.z
         cases: list[tuple[Any, dict[str, Any], str]] = [
-            (trials, {"value": 21}, "Trials: out of range: 21 is above the maximum, 20; refused"),
-            (trials, {"value": -5}, "Trials: out of range: -5 is below the minimum, 1; refused"),
+            (trials, {"value": 21}, "Trials: 21 is above the maximum, 20; refused"),
+            (trials, {"value": -5}, "Trials: -5 is below the minimum, 1; refused"),
             (trials, {"value": 2.5}, "Trials: 2.5 is not a whole number of steps of 1 from 1"),
             (trials, {"max": 1000}, "Trials: the page may set only the value, not max"),
             (z, {"value": "high"}, "elements[0].right_foot.z: 'high' is not a number; refused"),
@@ -82,5 +82,5 @@ def test_rules_name_the_value_and_the_rule(viser_server: viser.ViserServer) -> N
     assert rule_broken(gui.add_button("Go"), False) == "False is not a button press"
     duration = number_input(gui, "Duration (s)", 0.5, min=0.001, max=10.0, step=0.01)
     assert rule_broken(duration, 0.2198) == ""  # a float field: any value in range, off-step
-    assert rule_broken(duration, 0.0) == "out of range: 0 is below the minimum, 0.001"
+    assert rule_broken(duration, 0.0) == "0 is below the minimum, 0.001"
     assert duration.precision == SAVED_DIGITS  # shown and typed to the kick file's precision

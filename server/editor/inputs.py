@@ -6,8 +6,8 @@ websocket client sends what it likes (Trials = 21, −5, ``"high"`` for a number
 progress bar). :func:`enforce_rules` checks every value update of a tab's GUI before viser
 stores it: a value outside its input's rules is refused, the rule named
 (``elements[3].right_foot.z: 'high' is not a number``), and the page's field is put back to
-the value the server holds (a number outside ``[min, max]`` is not put back: see
-:data:`OUT_OF_RANGE`); no panel sees it.
+the value the server holds (once the field is quiet: :data:`PUT_BACK_AFTER_S`); no panel sees
+it. The panels put a value the format refuses back the same way (:meth:`InputRules.put_back`).
 
 viser's number input limits both what it shows and what can be typed to its ``precision``
 (derived from ``step``: 3 decimals for a 0.001 step, 1 for 0.5), so a typed 0.2198 became 0.219
@@ -19,6 +19,7 @@ is shown, retyped, changes nothing; ``step`` is then only what an arrow key adds
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -53,11 +54,11 @@ def number_input(
     return handle
 
 
-OUT_OF_RANGE = "out of range: "
-"""Starts the rule of a number outside its input's ``[min, max]``: the page's number input sends
-such a value while it is being typed (0 on the way to 0.25) and brings it into range itself when
-it loses focus, so the server refuses it without putting it back (a put-back would arrive after
-the next keystrokes and overwrite them)."""
+PUT_BACK_AFTER_S = 0.5
+"""A refused value is put back on the page once its field has sent nothing newer for this long
+(s): the page sends a number field's value at every keystroke, so on the way to 0.45 it sends
+0 (refused: a period is over 0.05 s); a put-back sent at once arrives after the next keystrokes
+and overwrites them, so the page would show 0.4 while the kick holds 0.45."""
 
 
 def _number_rule(
@@ -67,9 +68,9 @@ def _number_rule(
         return f"{short(repr(value), 60)} is not a number"
     lo, hi, step = handle.min, handle.max, handle.step
     if lo is not None and value < lo:
-        return f"{OUT_OF_RANGE}{value:g} is below the minimum, {lo:g}"
+        return f"{value:g} is below the minimum, {lo:g}"
     if hi is not None and value > hi:
-        return f"{OUT_OF_RANGE}{value:g} is above the maximum, {hi:g}"
+        return f"{value:g} is above the maximum, {hi:g}"
     if isinstance(handle.value, int) and not isinstance(handle.value, bool):
         base = lo if lo is not None else 0
         if (value - base) / step != round((value - base) / step):
@@ -102,12 +103,16 @@ class InputRules:
     input's field name for messages (by handle id, called when a message is made), else its
     label is used."""
 
-    def __init__(self, gui: viser.GuiApi, refused: Refused) -> None:
+    def __init__(self, gui: viser.GuiApi, refused: Refused, closed: threading.Event) -> None:
         self.gui = gui
         self.refused = refused
+        self.closed = closed
+        """Set when the tab closes: nothing more is sent."""
         self.names: dict[str, Callable[[], str]] = {}
         self.count = 0
         """Updates refused so far."""
+        self._sent: dict[str, int] = {}
+        """Value updates the page sent, by handle id."""
         self._viser = gui._handle_gui_updates
         gui._websock_interface.unregister_handler(_messages.GuiUpdateMessage, self._viser)
         gui._websock_interface.register_handler(_messages.GuiUpdateMessage, self._checked)
@@ -120,7 +125,28 @@ class InputRules:
         """Drop ``handle``'s name (it is removed)."""
         self.names.pop(handle._impl.uuid, None)
 
+    def put_back(self, handle: Any, value: Any) -> None:
+        """Hold ``value`` for ``handle`` (the server's value again, at once: a redraw sends it
+        nothing) and send it to the page once the field has sent nothing newer for
+        :data:`PUT_BACK_AFTER_S` (a newer value, kept or refused, decides instead)."""
+        uuid = handle._impl.uuid
+        handle._impl.value = value
+        seen = self._sent.get(uuid, 0)
+
+        def send() -> None:
+            if self._sent.get(uuid, 0) == seen and not (
+                handle._impl.removed or self.closed.is_set()
+            ):
+                self.gui._websock_interface.queue_message(
+                    _messages.GuiUpdateMessage(uuid, {"value": handle._impl.value})
+                )
+
+        timer = threading.Timer(PUT_BACK_AFTER_S, send)
+        timer.daemon = True
+        timer.start()
+
     async def _checked(self, client_id: ClientId, message: _messages.GuiUpdateMessage) -> None:
+        self._sent[message.uuid] = self._sent.get(message.uuid, 0) + 1
         handle = self.gui._gui_input_handle_from_uuid.get(message.uuid)
         if handle is None or handle._impl.removed:
             return
@@ -134,20 +160,16 @@ class InputRules:
             await self._viser(client_id, message)
             return
         self.count += 1
-        if not problem.startswith(OUT_OF_RANGE):
-            # the page shows what it sent: put it back to the value the server holds
-            self.gui._websock_interface.queue_message(
-                _messages.GuiUpdateMessage(message.uuid, {"value": handle._impl.value})
-            )
+        self.put_back(handle, handle._impl.value)  # the page shows what it sent
         name_fn = self.names.get(message.uuid)
         name = name_fn() if name_fn is not None else str(getattr(handle, "label", "") or "input")
         text = f"{name}: {problem}; refused"
         self.gui._thread_executor.submit(self.refused, text)
 
 
-def enforce_rules(gui: viser.GuiApi, refused: Refused) -> InputRules:
+def enforce_rules(gui: viser.GuiApi, refused: Refused, closed: threading.Event) -> InputRules:
     """Check every value update ``gui``'s page sends against its input's rules
     (:func:`rule_broken`) before viser stores it: refused ones are put back on the page and
     ``refused(message)`` is called (in viser's callback thread); the rest go to viser as
-    before."""
-    return InputRules(gui, refused)
+    before. ``closed``: set when the tab closes."""
+    return InputRules(gui, refused, closed)

@@ -79,7 +79,7 @@ class EditorTab:
         gui = client.gui
         gui.configure_theme(control_width="large", dark_mode=False)
         self.header = Header(self)
-        self.rules = enforce_rules(gui, self._refused)
+        self.rules = enforce_rules(gui, self._refused, self.closed)
         self.player = Player(self)
         tabs = gui.add_tab_group()
         with tabs.add_tab("Edit", viser.Icon.PENCIL):

@@ -109,13 +109,21 @@ class ElementPanel:
         try:
             tab.session.set_field(tab.session.selected, path, value)
         except EditError:
-            tab.refresh()  # put the field back to the kick's value
+            tab.rules.put_back(self.h.fields[path], self._value(path))  # the kick's value
+            tab.refresh()
             raise
         tab.say("")
         tab.refresh(validate=False)
         elapsed = time.perf_counter() - t0
         tab.refresh_validation()
         return elapsed
+
+    def _value(self, path: str) -> Any:
+        """The selected element's value of field ``path``."""
+        s = self.tab.session
+        e = s.kick.elements[s.selected]
+        body, _, name = path.partition(".")
+        return getattr(e.pose(body), name) if name else getattr(e, path)
 
     def update(self) -> None:
         s = self.tab.session

@@ -174,6 +174,10 @@ class WalkSteps:
         try:
             tab.session.set_walk_field(path, value)
         except EditError:
+            spec = tab.session.kick.walk
+            handle = self.fields.get(path)
+            if spec is not None and handle is not None:  # the sequence's value, put back
+                tab.rules.put_back(handle, {p: v for p, v, _ in walk_fields(spec)}[path])
             tab.refresh()
             raise
         tab.say("")
