@@ -31,7 +31,7 @@ from designer.sim.record import Recording, qpos_names
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import replay_trial, run_trials, summarize
 
-from .markdown import EMPTY, Markdown, text
+from .markdown import EMPTY, Markdown, md, text
 
 Progress = Callable[[float], None]
 
@@ -225,7 +225,7 @@ def _play(outcome: SimOutcome, robot: Robot, rec: Recording | None, plots: bool 
         outcome.step_t, outcome.step_names, outcome.step_supports = None, (), ()
 
 
-def play_readout(outcome: SimOutcome, t: float) -> str | None:
+def play_readout(outcome: SimOutcome, t: float) -> Markdown | None:
     """What a recorded play is doing at ``t`` (s, the play's clock), from its own recorded
     steps and times (not the preview's clock): ``walking to the ball`` before the alignment,
     ``kicking`` until it walks on, then ``walking on``, and after the play's end ``the ball
@@ -239,16 +239,17 @@ def play_readout(outcome: SimOutcome, t: float) -> str | None:
     end = figures.get("sim_time_s")
     i = max(int(np.searchsorted(outcome.step_t, t, side="right")) - 1, 0)
     name, support = outcome.step_names[i], outcome.step_supports[i]
-    step = f"step **{i}** {name}" + ("" if support == "double" else f" ({support} support)")
+    foot = EMPTY if support == "double" else md(" ({} support)", support)
+    step = md("step **{}** {}{}", i, name, foot)
     if isinstance(end, int | float) and t > end + 1e-9:
-        return f"after the play: the ball rolls on (last: {step})"
+        return md("after the play: the ball rolls on (last: {})", step)
     if not isinstance(align, int | float) or t < align:
         phase = "walking to the ball"
     elif not isinstance(total, int | float) or t < align + total:
         phase = "kicking"
     else:
         phase = "walking on"
-    return f"{phase} · {step}"
+    return md("{} · {}", phase, step)
 
 
 def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:

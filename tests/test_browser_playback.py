@@ -80,7 +80,7 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
             t, text = tab.player.t, tab.player.h.now.content
         # the step the play's walk was in at t, from its recorded step starts
         i = int(np.searchsorted(o.step_t, t, side="right")) - 1
-        assert f"play: {phase} · step **{i}** {o.step_names[i]}" in text, (t, text)
+        assert f"play: {phase} · step **{i}** {o.step_names[i]}" in text.replace("\\", ""), text
         page.get_by_text(f"{phase} · step {i} {o.step_names[i]}").first.wait_for(timeout=30000)
     assert o.step_names[i] != "close-up step"  # the robot has not met the ball yet
 

@@ -492,15 +492,17 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
         ),
         step_supports=("left", "right", "right", "left", "right", "left"),
     )
-    assert (
-        play_readout(o, 0.1)
-        == "walking to the ball · step **0** start (weight shift) (left support)"
-    )
-    assert play_readout(o, 4.0) == "walking to the ball · step **1** walk step (right support)"
-    assert play_readout(o, 5.0) == "kicking · step **2** support step (right support)"
-    assert play_readout(o, 5.3) == "kicking · step **3** kick step (left support)"
-    assert play_readout(o, 6.0) == "walking on · step **5** walk step (left support)"
-    assert play_readout(o, 7.0) == (
+
+    def readout(t: float) -> str | None:  # as the page shows it (markdown's escapes dropped)
+        r = play_readout(o, t)
+        return None if r is None else r.replace("\\", "")
+
+    assert readout(0.1) == "walking to the ball · step **0** start (weight shift) (left support)"
+    assert readout(4.0) == "walking to the ball · step **1** walk step (right support)"
+    assert readout(5.0) == "kicking · step **2** support step (right support)"
+    assert readout(5.3) == "kicking · step **3** kick step (left support)"
+    assert readout(6.0) == "walking on · step **5** walk step (left support)"
+    assert readout(7.0) == (
         "after the play: the ball rolls on (last: step **5** walk step (left support))"
     )
     assert play_readout(SimOutcome(figures={}), 1.0) is None  # a kick simulated alone

@@ -43,7 +43,7 @@ def test_values_outside_an_inputs_rules_are_refused_on_the_server(designer: Desi
     before = set(designer.context.tabs)
     with ws(designer, own_origin(designer)) as conn:
         conn.send(msgspec.msgpack.encode(CAMERA))
-        assert gui_text(conn, "darwin_op / front_right")
+        assert gui_text(conn, "front_right")
         new = wait_for(lambda: set(designer.context.tabs) - before, "the tab")
         tab = designer.context.tabs[next(iter(new))]
         trials = tab.simulate.h.trials

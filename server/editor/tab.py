@@ -256,7 +256,7 @@ class EditorTab:
             self.view.show_sample(s.kick, traj, k, support)
             played = play_readout(o, t) if self.sim_visible() and o is not None else None
             if played is not None:  # the recorded play, on its own clock and steps
-                self.player.show(t, f"t = {t:.2f} s · play: {played}")
+                self.player.show(t, md("t = {:.2f} s · play: {}", t, played))
                 return
             step = preview.walk.steps[e].name
             self.player.show(
