@@ -20,7 +20,6 @@ from .test_browser import (
     open_editor,
     open_path,
     page,
-    scrub,
     set_number,
 )
 
@@ -55,10 +54,20 @@ def test_opening_another_kick_clears_the_simulation_results(designer: Any, page:
     page.get_by_text(first_line[:30]).first.wait_for(state="detached", timeout=30000)
 
 
-def _scrub_to(page: Any, tab: Any, t: float, end: float) -> None:
-    """Click the timeline at ``t`` of ``end`` s; wait until the tab's time is near it."""
-    scrub(page, t / end)
-    wait_for(lambda: abs(tab.player.t - t) < 0.3, f"the timeline near {t:.2f} s")
+def _time_to(page: Any, tab: Any, t: float) -> None:
+    """Type ``t`` (s) into the timeline's time box; wait until the tab's time is near it."""
+    box = page.locator(
+        "xpath=//label[normalize-space()='Time (s)']"
+        "/following::input[contains(@class, 'mantine-NumberInput-input')][1]"
+    )
+    box.click()
+    box.fill(f"{t:.2f}")
+    box.press("Enter")
+    wait_for(
+        lambda: abs(tab.player.t - t) < 0.02,
+        f"the timeline at {t:.2f} s",
+        state=lambda: f"at {tab.player.t:.2f} s of {tab.player.h.scrubber.max:.2f} s",
+    )
 
 
 def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page: Any) -> None:
@@ -73,9 +82,8 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
         o.figures["align_time_s"] + o.figures["start_time_s"],
     )
     assert o.step_t is not None and align > 1.0
-    end = tab.player.h.scrubber.max
     for wanted, phase in ((0.5 * align, "walking to the ball"), (contact - 0.1, "kicking")):
-        _scrub_to(page, tab, wanted, end)
+        _time_to(page, tab, wanted)
         with tab.lock:
             t, text = tab.player.t, tab.player.h.now.content
         # the step the play's walk was in at t, from its recorded step starts
