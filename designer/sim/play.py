@@ -43,6 +43,7 @@ from ..platform import Robot
 from ..playable import walk_refusal
 from ..walk import WalkController
 from ..walk.controller import joint_targets
+from ..walk.queue import Played
 from .loop import (
     BALL_STOP_SPEED_MPS,
     ROLL_LIMIT_S,
@@ -294,7 +295,8 @@ def play_run(
     every = max(1, round(robot.control_rate / RECORD_RATE_HZ))
     roll_ticks = math.ceil(ROLL_LIMIT_S / ctrl_dt)
     recorder = Recorder(built.model, robot, (n_ticks + roll_ticks) // every + 3) if record else None
-    t, last = _play_ticks(loop, controller, st, recorder, every, n_ticks, ctrl_dt, after_s)
+    steps: list[tuple[float, str, str]] = []  # (start s, name, support) of each step played
+    t, last = _play_ticks(loop, controller, st, (recorder, steps), every, n_ticks, ctrl_dt, after_s)
     distance, heading = _play_end(loop, st, recorder, every, last, t + ctrl_dt, perturbation)
     end = (t + ctrl_dt, distance, heading)
     result = _play_result(
@@ -302,7 +304,10 @@ def play_run(
     )
     if recorder is not None and st.ball0 is None:
         recorder.add(t + ctrl_dt, loop.data, last.sensors, last.target, NO_ZMP)  # where it ended
-    return PlayRun(result, recorder.finish(result, kick) if recorder is not None else None)
+    recording = recorder.finish(result, kick) if recorder is not None else None
+    if recording is not None:
+        recording.arrays.update(step_arrays(steps))
+    return PlayRun(result, recording)
 
 
 def _play_result(
@@ -340,17 +345,27 @@ def _play_ticks(
     loop: Loop,
     controller: Approach,
     st: _PlayState,
-    recorder: Recorder | None,
+    recording: tuple[Recorder | None, list[tuple[float, str, str]]],
     every: int,
     n_ticks: int,
     ctrl_dt: float,
     after_s: float,
 ) -> tuple[float, Period]:
     """The play's control ticks until it is over or the robot fell; returns the start time of
-    the last tick (s) and the last period stepped."""
+    the last tick (s) and the last period stepped. ``recording``: the recorder (None: nothing
+    recorded) and the list the steps the walk plays are added to while recording
+    (:func:`_step_label`)."""
+    recorder, steps = recording
+    last_step: list[object] = [_NOT_STARTED]
 
     def before_physics(t: float, tick: int, sensors: Sensors, target: FloatArray) -> None:
-        if recorder is not None and tick % every == 0:
+        if recorder is None:
+            return
+        played = controller.hybrid.walk.current()
+        if played is not last_step[0]:
+            last_step[0] = played
+            steps.append(_step_label(t, played))
+        if tick % every == 0:
             recorder.add(t, loop.data, sensors, target, NO_ZMP)
 
     t = 0.0
@@ -409,6 +424,28 @@ def _play_end(
         ang = math.atan2(float(travel[1]), float(travel[0])) - st.direction
         heading = math.degrees((ang + math.pi) % (2 * math.pi) - math.pi)
     return distance, heading
+
+
+_NOT_STARTED = object()
+
+
+def _step_label(t: float, played: Played | None) -> tuple[float, str, str]:
+    """(start s, name, support foot) of the walk step ``played`` from ``t`` (``standing``,
+    double support, when the walk stands)."""
+    if played is None:
+        return (t, "standing", "double")
+    return (t, played.step.name, played.step.support)
+
+
+def step_arrays(steps: list[tuple[float, str, str]]) -> dict[str, np.ndarray]:
+    """A recorded play's steps as recording arrays: ``step_t`` (k,) the start of each step the
+    walk played (s, the play's clock), ``step_name`` and ``step_support`` (k,) its name
+    (:data:`designer.walk.step.STEP_NAMES`, or ``standing``) and support foot."""
+    return {
+        "step_t": np.array([s[0] for s in steps], dtype=float),
+        "step_name": np.array([s[1] for s in steps], dtype=str),
+        "step_support": np.array([s[2] for s in steps], dtype=str),
+    }
 
 
 @dataclass(frozen=True)

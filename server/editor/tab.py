@@ -33,9 +33,11 @@ from ..markdown import md
 from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
+from ..simulation import play_readout
 from ..store import StoreError
 from .common import element_at, kick_from_path
 from .context import EditorContext
+from .inputs import enforce_rules
 from .live import LivePanel
 from .panels.check import Check
 from .panels.compare import ComparePanel
@@ -77,6 +79,7 @@ class EditorTab:
         gui = client.gui
         gui.configure_theme(control_width="large", dark_mode=False)
         self.header = Header(self)
+        self.rules = enforce_rules(gui, self._refused, self.closed)
         self.player = Player(self)
         tabs = gui.add_tab_group()
         with tabs.add_tab("Edit", viser.Icon.PENCIL):
@@ -149,6 +152,12 @@ class EditorTab:
             self.refresh()
 
         return self.guard(cb)
+
+    def _refused(self, message: str) -> None:
+        """An update the page sent that broke its input's rules (:mod:`server.editor.inputs`):
+        said (the field is put back by the check itself)."""
+        with self.lock:
+            self.say(message, error=True)
 
     def say(self, text: str, error: bool = False) -> None:
         """Show a message in the header (and as a notification for errors)."""
@@ -245,6 +254,10 @@ class EditorTab:
         if preview.walk is not None:
             support = preview.walk.support_at(k)
             self.view.show_sample(s.kick, traj, k, support)
+            played = play_readout(o, t) if self.sim_visible() and o is not None else None
+            if played is not None:  # the recorded play, on its own clock and steps
+                self.player.show(t, md("t = {:.2f} s · play: {}", t, played))
+                return
             step = preview.walk.steps[e].name
             self.player.show(
                 t, md("t = {:.2f} s · step **{}** {} ({} support){}", t, e, step, support, after)
@@ -277,10 +290,12 @@ class EditorTab:
     # ------------------------------------------------------------------ session changes
 
     def replace_session(self, session: EditorSession) -> None:
-        """Edit ``session`` from now on (Open, New): the simulation is dropped, time is 0."""
+        """Edit ``session`` from now on (Open, New): the simulation and robustness results
+        are dropped (and the comparison when the robot changes), time is 0."""
         old_robot = self.session.robot
         self.session = session
         self.simulate.forget()
+        self.robustness.forget()
         self.player.t = 0.0
         if session.robot is not old_robot:
             self.robot_changed()
@@ -294,6 +309,7 @@ class EditorTab:
         self.view.build(self.session.robot)
         self.view.frame(self.session.preview(validate=False).traj)
         self.player.robot_changed()
+        self.compare.forget()
         self.plots.robot_changed()
         self.files.robot_changed()
         self.live.robot_changed()
