@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from .kick.model import Pose
     from .kickfile import Element, Kick, dump_kick, load_kick, parse_kick, save_kick
     from .mirror import mirror_kick
-    from .platform import Robot, list_robots, load_robot
+    from .robot.platform import Robot, list_robots, load_robot
     from .trajectory import Trajectory, generate
     from .validate import Report, check_file, validate_kick
 
@@ -39,15 +39,15 @@ _MODULE_OF = {
     "Pose": "kick.model",
     "Problem": "errors",
     "Report": "validate",
-    "Robot": "platform",
+    "Robot": "robot.platform",
     "Trajectory": "trajectory",
     "UnknownRobotError": "errors",
     "check_file": "validate",
     "dump_kick": "kickfile",
     "generate": "trajectory",
-    "list_robots": "platform",
+    "list_robots": "robot.platform",
     "load_kick": "kickfile",
-    "load_robot": "platform",
+    "load_robot": "robot.platform",
     "mirror_kick": "mirror",
     "parse_kick": "kickfile",
     "save_kick": "kickfile",

@@ -14,13 +14,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .frames import pose_to_transform
-from .ik import AnalyticLegIK, NumericLegIK
 from .interpolate import interpolate
 from .kick.model import Pose
 from .kickfile import Element, Kick, Profile, Support, load_kick
-from .platform import Robot, list_robots, load_robot
 from .preview import PreviewParams, _gains
 from .preview_boundary import solve_boundary
+from .robot.ik import AnalyticLegIK, NumericLegIK
+from .robot.platform import Robot, list_robots, load_robot
 from .trajectory import generate, stance_of
 from .validate import validate_kick
 

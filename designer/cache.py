@@ -2,11 +2,11 @@
 
 Solvers, scenes, settled stances and prepared plans are costly to build and depend only on the
 robot (and a few inputs). They are kept in :class:`RobotCache` instances keyed by
-:attr:`designer.platform.Robot.key`, the robot's identity (platform id, folder, the state of its
-files, and a serial number no other :class:`~designer.platform.Robot` object ever gets), never by
-``id()``, which a new object may reuse once the old one is freed. Each cache holds a few entries
-per robot for a few robots, least recently used first out; one lock guards it, and a value being
-built for a key is built once while other threads asking for that key wait for it.
+:attr:`designer.robot.platform.Robot.key`, the robot's identity (platform id, folder, the state of
+its files, and a serial number no other :class:`~designer.robot.platform.Robot` object ever gets),
+never by ``id()``, which a new object may reuse once the old one is freed. Each cache holds a few
+entries per robot for a few robots, least recently used first out; one lock guards it, and a value
+being built for a key is built once while other threads asking for that key wait for it.
 
 What is cached is shared between threads (editor tabs, API requests): its arrays are made
 read-only with :func:`freeze`, as pink and mink do, so that a caller that wants to change one
@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any, Generic, TypeVar
 import numpy as np
 
 if TYPE_CHECKING:
-    from .platform import Robot
+    from .robot.platform import Robot
 
 V = TypeVar("V")
 T = TypeVar("T")
@@ -34,7 +34,7 @@ _MISSING: Any = object()
 
 class RobotCache(Generic[V]):
     """An LRU cache of values derived from robots: at most ``per_robot`` values (by sub-key)
-    for each of at most ``robots`` robots (by :attr:`~designer.platform.Robot.key`).
+    for each of at most ``robots`` robots (by :attr:`~designer.robot.platform.Robot.key`).
 
     ``name`` says what is cached (for ``repr``). Thread-safe; :meth:`get` builds a missing value
     once, outside the lock, while other threads asking for the same key wait for it.

@@ -5,7 +5,7 @@ Joint values come in one of two unit systems (``units``):
 * ``model`` (default): the model's joint names (``model.xml`` order) and angles in radians, zero
   at the straight pose, MJCF axes;
 * ``robot``: the robot's own joint names, signs, zeros and servo units from the platform's
-  ``[joint_map]`` (:mod:`designer.joint_map`): DARwIn-OP and OP3 in Dynamixel position ticks,
+  ``[joint_map]`` (:mod:`designer.robot.joint_map`): DARwIn-OP and OP3 in Dynamixel position ticks,
   NAO and NimbRo-OP2X in radians of their own conventions.
 
 Formats:
@@ -36,9 +36,9 @@ import yaml
 
 from .errors import ExportFormatError, OptionError
 from .frames import FloatArray
-from .joint_map import JointMap, JointMapError
 from .kickfile import Kick
 from .playable import check_playable
+from .robot.joint_map import JointMap, JointMapError
 from .trajectory import Trajectory
 
 TRAJECTORY_FORMAT = "kick-designer.trajectory/1"
@@ -204,14 +204,14 @@ def export_bytes(
     played_by: str = "stationary",
 ) -> bytes:
     """The trajectory in format ``fmt`` and ``units`` (see module docstring); ``joint_map``
-    (the robot's, :attr:`designer.platform.Robot.joint_map`) is needed for ``units="robot"``.
+    (the robot's, :attr:`designer.robot.platform.Robot.joint_map`) is needed for ``units="robot"``.
     ``played_by``: the controller whose trajectory ``traj`` is (a key of
     :data:`designer.playable.PLAYED_BY`: ``"preview"`` for a preview kick's hybrid motion,
     :func:`designer.preview_motion.preview_kick_motion`); a kick it does not play is refused.
 
     Raises :class:`designer.errors.NotPlayableError` for a type without a controller yet,
     :class:`designer.errors.ExportFormatError` / :class:`designer.errors.OptionError` for an
-    unknown format or units, :class:`designer.joint_map.JointMapError` for robot units without
+    unknown format or units, :class:`designer.robot.joint_map.JointMapError` for robot units without
     a joint map or with a servo value out of range."""
     check_playable(kick, played_by)
     if fmt not in FORMATS:

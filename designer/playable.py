@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from .errors import NotPlayableError, Problem
 from .kickfile import Kick
-from .platform import Robot
+from .robot.platform import Robot
 
 PLAYABLE_TYPES: frozenset[str] = frozenset({"stationary", "walk_kick", "preview"})
 """Kick types some controller of this version plays (``walk_kick``: with its ``walk`` sequence)."""

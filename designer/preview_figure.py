@@ -20,7 +20,7 @@ from .cache import readonly
 from .controllers.hybrid import HybridController
 from .frames import FloatArray, IntArray
 from .kickfile import Kick
-from .platform import Robot
+from .robot.platform import Robot
 
 PLOT_DPI = 100
 MODES = ("walk", "handing_over", "preview")

@@ -49,10 +49,10 @@ from .cache import readonly
 from .errors import KickDesignerError
 from .frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
 from .kickfile import Kick
-from .platform import Robot
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights
 from .preview_handover import copies_for, hand_back, reactive_steps, step_reference
+from .robot.platform import Robot
 from .trajectory import Trajectory, generate
 from .walk.controller import joint_targets, match_com
 from .walk.planner import StepPlanner

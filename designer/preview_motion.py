@@ -25,7 +25,7 @@ from .cache import readonly
 from .controllers.hybrid import HybridController
 from .errors import KickDesignerError
 from .kickfile import Kick
-from .platform import Robot
+from .robot.platform import Robot
 from .trajectory import Trajectory
 from .walk.controller import joint_targets
 from .walk.sample import WalkPoses, concat_poses

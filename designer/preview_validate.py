@@ -31,12 +31,12 @@ import numpy as np
 from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kickfile import Kick
-from .platform import Robot
 from .playable import walk_refusal
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import solve_boundary
 from .preview_kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
 from .preview_motion import kick_part, preview_kick_motion
+from .robot.platform import Robot
 from .support_polygon import polygon_margin, support_polygon
 from .trajectory import Trajectory
 from .trajectory_checks import check_collisions, check_coupling, check_reach, check_speed

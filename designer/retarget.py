@@ -50,12 +50,12 @@ import numpy as np
 
 from .errors import Problem
 from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
-from .ik import AnalyticLegIK, NumericLegIK, solver_for
 from .interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
 from .kick.model import Pose
 from .kickfile import BODIES, MAX_DURATION_S, Element, Kick
-from .platform import Robot, RobotKey
-from .servo_line import joint_speed_limits
+from .robot.ik import AnalyticLegIK, NumericLegIK, solver_for
+from .robot.platform import Robot, RobotKey
+from .robot.servo_line import joint_speed_limits
 from .support_polygon import element_support_polygons, polygon_margin
 from .trajectory import Trajectory, generate, stance_of
 from .validate import Report, validate_kick

@@ -9,7 +9,7 @@ from scipy.spatial import ConvexHull
 from .cache import RobotCache, readonly
 from .frames import FloatArray, IntArray, pose_to_transform
 from .kickfile import Kick
-from .platform import Robot
+from .robot.platform import Robot
 from .trajectory import Trajectory
 
 SUPPORT_POLYGONS_PER_ROBOT = 512

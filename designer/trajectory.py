@@ -18,7 +18,6 @@ from .frames import (
     pose_to_transform,
     transform_to_pose,
 )
-from .ik import LegSolution, sole_in_torso, solver_for
 from .interpolate import (
     BRAKE_FRACTION,
     SWING_SPEEDUP,
@@ -31,8 +30,9 @@ from .interpolate import (
 from .kick.model import Pose
 from .kickfile import BODIES, Kick
 from .limits import check_samples
-from .platform import Robot, RobotKey
 from .playable import check_playable
+from .robot.ik import LegSolution, sole_in_torso, solver_for
+from .robot.platform import Robot, RobotKey
 from .zmp import cart_table_zmp
 
 

@@ -10,8 +10,8 @@ import numpy as np
 
 from .errors import Problem
 from .frames import BoolArray
-from .platform import Robot
-from .servo_line import joint_speed_limits
+from .robot.platform import Robot
+from .robot.servo_line import joint_speed_limits
 from .trajectory import Trajectory
 
 
@@ -109,7 +109,8 @@ def check_coupling(robot: Robot, traj: Trajectory) -> list[Problem]:
 
 def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
     """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
-    voltage (:func:`designer.servo_line.joint_speed_limits`, what the simulated servo reaches)."""
+    voltage (:func:`designer.robot.servo_line.joint_speed_limits`, what the simulated servo
+    reaches)."""
     if len(traj.t) < 2:
         return []
     speed = np.abs(np.gradient(traj.q, traj.t, axis=0))

@@ -40,7 +40,7 @@ from .errors import KickFileError, TuneError
 from .frames import FloatArray
 from .kick.model import POSE_FIELDS
 from .kickfile import Kick, kick_from_dict
-from .platform import Robot, load_robot
+from .robot.platform import Robot, load_robot
 from .sim.pool import Executor, ExecutorMap, LocalExecutor
 from .sim.run import SimOptions, simulate
 from .sim.trials import trial_perturbation

@@ -20,8 +20,8 @@ import numpy as np
 from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kickfile import Kick
-from .platform import Robot
-from .servo_line import joint_speed_limits
+from .robot.platform import Robot
+from .robot.servo_line import joint_speed_limits
 from .walk import WalkController
 from .walk.controller import joint_targets
 from .walk.se2 import pose_relative
@@ -111,7 +111,7 @@ def check_walk_kick(
     joint limits along the whole sequence and the steps' stance limits; a joint target turning
     faster than its servo's no-load speed (at the supply voltage, as
     :func:`designer.trajectory_checks.check_speed` judges an element table's:
-    :func:`designer.servo_line.joint_speed_limits`) is a warning (the strike is meant to be as
+    :func:`designer.robot.servo_line.joint_speed_limits`) is a warning (the strike is meant to be as
     fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
     its field, value and rule."""
     motion = walk_kick_motion(kick, robot)

@@ -26,7 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from .frames import FloatArray
-from .platform import Robot
+from .robot.platform import Robot
 
 GRAVITY = 9.81  # m/s²
 

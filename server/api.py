@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from fastapi import FastAPI
 
-from designer.platform import robots_dir as default_robots_dir
+from designer.robot.platform import robots_dir as default_robots_dir
 
 from .addresses import token_problem
 from .errors import ApiError, CatchAllMiddleware, PathScrubber, error_response, install_handlers

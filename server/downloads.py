@@ -9,7 +9,7 @@ from fastapi.responses import Response
 from designer.export import MEDIA_TYPES, ExportFormat, ExportUnits, download_name, export_bytes
 from designer.kickfile import Kick
 from designer.limits import check_samples
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.trajectory import generate
 from designer.validate import validate_kick
 

@@ -30,7 +30,7 @@ import numpy as np
 import trimesh
 
 from designer.errors import KickDesignerError
-from designer.platform import Robot
+from designer.robot.platform import Robot
 
 from .meshes import MANIFEST, MeshManifestError, read_manifest
 

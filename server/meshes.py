@@ -34,7 +34,7 @@ import numpy as np
 
 from designer.errors import PlatformError
 from designer.files import FileAccessError, regular_file_inside
-from designer.platform import Robot
+from designer.robot.platform import Robot
 
 log = logging.getLogger(__name__)
 

@@ -31,7 +31,7 @@ from designer.frames import (
     wxyz_to_matrix,
 )
 from designer.kickfile import BODIES, Kick
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.strike import strike_axis
 from designer.support_polygon import support_polygon
 from designer.trajectory import Trajectory
@@ -90,7 +90,8 @@ FIELDS = {
     "adult": Field(14.0, 9.0, 2.6, 0.6, (1.0, 4.0), (3.0, 6.0), 2.1, 3.0, 1.0),
     "spl": Field(9.0, 6.0, 1.5, 0.5, (0.6, 2.2), (1.65, 4.0), 1.3, 1.5, 0.7),
 }
-"""The field of each platform size class (:attr:`designer.platform.PlatformSpec.size_class`)."""
+"""The field of each platform size class
+(:attr:`designer.robot.platform.PlatformSpec.size_class`)."""
 
 TURF_COLOR = (60, 140, 70)
 LINE_COLOR = (250, 250, 250)

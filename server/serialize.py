@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from designer.kickfile import Kick
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.trajectory import Trajectory
 
 from .store import StoredKick

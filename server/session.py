@@ -25,8 +25,8 @@ from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimit
 from designer.kick.model import POSE_FIELDS
 from designer.kickfile import BODIES, Element, Kick, kick_from_dict, parse_kick
 from designer.mirror import mirror_kick
-from designer.platform import Robot, load_robot
 from designer.retarget import Retargeted, retarget
+from designer.robot.platform import Robot, load_robot
 from designer.support_polygon import element_support_polygons, support_polygon
 from designer.trajectory import Trajectory, generate
 from designer.validate import Report, validate_kick

@@ -18,7 +18,7 @@ import numpy as np
 from designer.errors import CancelledError, OptionError
 from designer.kickfile import Kick
 from designer.limits import check_simulation
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.sim.play import (
     check_play_kick,
     play_run,

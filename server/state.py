@@ -15,7 +15,7 @@ from fastapi import Depends, Request
 
 from designer.errors import CancelledError, KickFileError, PlatformError, Problem, UnknownRobotError
 from designer.kickfile import Kick, parse_kick
-from designer.platform import Robot, load_robot
+from designer.robot.platform import Robot, load_robot
 
 from .errors import ApiError, PathScrubber
 from .jobs import JobLimiter

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 import pytest
 
 from designer.kickfile import Kick, load_kick
-from designer.platform import Robot, list_robots, load_robot
+from designer.robot.platform import Robot, list_robots, load_robot
 
 if TYPE_CHECKING:
     import viser

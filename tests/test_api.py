@@ -19,7 +19,7 @@ from fastapi.testclient import TestClient
 from starlette.types import Receive, Scope, Send
 
 from designer.kickfile import parse_kick
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from server.api import create_app
 
 from .conftest import KICKS, ROOT

@@ -14,7 +14,7 @@ from typing import Any
 
 import pytest
 
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from server.editor.player import COLLISION_LABEL
 from server.meshes import (
     ENV_VAR,

@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from designer import ik
 from designer.cache import RobotCache
 from designer.controllers.stationary import prepare
 from designer.kickfile import Kick, dump_kick
-from designer.platform import ROBOT_CACHE_SIZE, Robot, load_robot
+from designer.robot import ik
+from designer.robot.platform import ROBOT_CACHE_SIZE, Robot, load_robot
 from designer.sim import run as sim_run
 from designer.sim import trials as sim_trials
 from designer.sim import world

@@ -11,7 +11,7 @@ import pytest
 
 from designer.cli import main
 from designer.kickfile import Kick
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.sim import pool
 from designer.sim.robustness import Grid, robustness
 from designer.sim.trials import run_trials, summarize

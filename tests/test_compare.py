@@ -10,7 +10,7 @@ import pytest
 
 from designer.cli import main
 from designer.errors import WorkLimitError
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from designer.sim.compare import (
     CONTROLLERS,
     CompareError,

@@ -23,7 +23,7 @@ from designer.errors import (
 )
 from designer.export import export_bytes
 from designer.kickfile import Kick, kick_from_dict
-from designer.platform import Robot, load_robot
+from designer.robot.platform import Robot, load_robot
 from designer.sim.sensors import Sensors
 from designer.sim.world import scene_for
 from designer.trajectory import generate

@@ -11,9 +11,9 @@ from designer import load_kick
 from designer.cli import main
 from designer.errors import OptionError
 from designer.export import export_bytes
-from designer.joint_map import JointMapError
 from designer.kickfile import Kick
-from designer.platform import DEFAULT_ROBOTS_DIR, Robot
+from designer.robot.joint_map import JointMapError
+from designer.robot.platform import DEFAULT_ROBOTS_DIR, Robot
 from designer.trajectory import Trajectory, generate
 
 from .conftest import KICKS

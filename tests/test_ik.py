@@ -4,8 +4,8 @@ import pytest
 
 from designer.errors import UnreachableError
 from designer.frames import pose_to_transform
-from designer.ik import AnalyticLegIK, NumericLegIK, leg_ik, solver_for
-from designer.platform import Robot
+from designer.robot.ik import AnalyticLegIK, NumericLegIK, leg_ik, solver_for
+from designer.robot.platform import Robot
 
 
 def random_reachable(robot: Robot, n: int, seed: int = 3):
@@ -88,7 +88,7 @@ def test_unreachable_pose_raises_typed_error(darwin):
 def test_numeric_ik_remembers_solutions_and_is_thread_safe():
     import threading
 
-    from designer.platform import load_robot
+    from designer.robot.platform import load_robot
 
     robot = load_robot("nao")
     _, T = random_reachable(robot, 12, seed=11)
@@ -130,7 +130,7 @@ def test_numeric_ik_remembers_solutions_and_is_thread_safe():
 def test_shared_hip_joint_leaves_the_support_foot_exact(support):
     """NAO's HipYawPitch cannot meet a lifted, pitched foot under a shifted torso exactly: what it
     cannot meet goes to the foot in the air, the sole on the ground is met."""
-    from designer.platform import load_robot
+    from designer.robot.platform import load_robot
 
     nao = load_robot("nao")
     sign = 1.0 if support == "left" else -1.0

@@ -22,7 +22,7 @@ from starlette.types import Message, Scope
 
 from designer.errors import CancelledError
 from designer.kickfile import parse_kick
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from server import simulation
 from server.api import create_app
 from server.jobs import BusyError, JobLimiter

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from server.editor.live import SLIDER_STEPS, slider_range
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from designer.platform import DEFAULT_ROBOTS_DIR, load_robot
+from designer.robot.platform import DEFAULT_ROBOTS_DIR, load_robot
 from server import meshes
 from server.meshes import ENV_VAR, MANIFEST, MeshSet, find_mesh_set, mesh_roots, read_manifest
 

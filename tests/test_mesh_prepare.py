@@ -16,7 +16,7 @@ import pytest
 import trimesh
 
 from designer.cli import main
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from server.mesh_prepare import MeshPrepareError, prepare
 from server.meshes import ENV_VAR, find_mesh_set, view_model
 

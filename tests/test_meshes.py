@@ -17,7 +17,7 @@ import pytest
 import trimesh
 
 import server.meshes
-from designer.platform import Robot, list_robots, load_robot
+from designer.robot.platform import Robot, list_robots, load_robot
 from server.meshes import (
     ENV_VAR,
     MANIFEST,

@@ -10,7 +10,7 @@ import pytest
 
 from designer.controllers.stationary import prepare
 from designer.kickfile import Kick, load_kick
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.sim import perturb
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import trial_perturbation

@@ -6,7 +6,7 @@ import pinocchio as pin
 import pytest
 
 from designer.errors import PlatformError, UnknownRobotError
-from designer.platform import REQUIRED_SITES, list_robots, load_robot
+from designer.robot.platform import REQUIRED_SITES, list_robots, load_robot
 
 from .conftest import ROBOT_IDS, ROOT
 

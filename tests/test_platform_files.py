@@ -13,7 +13,7 @@ import trimesh
 
 from designer.cli import main
 from designer.errors import KickDesignerError, PlatformError, UnknownRobotError
-from designer.platform import DEFAULT_ROBOTS_DIR, list_robots, load_robot
+from designer.robot.platform import DEFAULT_ROBOTS_DIR, list_robots, load_robot
 
 
 @pytest.fixture
@@ -120,7 +120,7 @@ def test_a_platform_without_joint_map_loads(robots: Path) -> None:
     assert load_robot("darwin_op", robots).joint_map is None
 
 
-# --- files the model names (designer/mjcf_files.py) ---------------------------------------------
+# --- files the model names (designer/robot/mjcf_files.py) -----------------------------------------
 
 
 def _plant(robots: Path, xml: str) -> Path:

@@ -9,7 +9,7 @@ import pytest
 
 from designer.cli import main
 from designer.kickfile import load_kick
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from designer.sim.play import PlayError, play
 from designer.sim.world import scene_for
 from designer.walk import WalkController

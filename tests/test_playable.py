@@ -16,8 +16,8 @@ from designer.cli import main
 from designer.errors import NotPlayableError
 from designer.export import export_bytes
 from designer.kickfile import Kick, dump_kick, load_kick
-from designer.platform import load_robot
 from designer.playable import PLAYABLE_TYPES, check_playable, not_playable
+from designer.robot.platform import load_robot
 from designer.sim.run import simulate
 from designer.trajectory import generate
 from designer.validate import validate_kick

@@ -251,7 +251,7 @@ def test_bench_has_its_preview_rows():
     """``kick-designer bench`` reports the gain computation for N = 150 and the eq. 15 solve
     (figures only: no timing is asserted)."""
     from designer.bench import bench_preview
-    from designer.platform import load_robot
+    from designer.robot.platform import load_robot
 
     figures = bench_preview(load_robot("darwin_op"))
     assert set(figures) == {

@@ -7,7 +7,6 @@ import itertools
 import numpy as np
 import pytest
 
-from designer.platform import WalkSpec, load_robot
 from designer.preview import PreviewError, PreviewParams
 from designer.preview_boundary import NO_BOUNDARY
 from designer.preview_handover import (
@@ -19,6 +18,7 @@ from designer.preview_handover import (
     walk_entry_state,
     walk_jerk,
 )
+from designer.robot.platform import WalkSpec, load_robot
 from designer.walk import Handover, StepPlanner, StepQueue
 from designer.walk.step import Step, other
 from designer.walk.zmp import ComState

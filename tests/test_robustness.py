@@ -14,7 +14,7 @@ import pytest
 from designer.cli import main
 from designer.kickfile import Kick
 from designer.limits import MAX_ROBUSTNESS_SIM_SECONDS
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.sim.robustness import (
     DEPTHS_M,
     PUSH_SCALES,

@@ -11,8 +11,8 @@ import pytest
 
 from designer.errors import OptionError
 from designer.frames import matrix_to_rpy, wxyz_to_matrix
-from designer.platform import load_robot
-from designer.servo_line import (
+from designer.robot.platform import load_robot
+from designer.robot.servo_line import (
     ServoBank,
     ServoParams,
     check_servo_model,

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from designer.kickfile import load_kick
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from designer.sim.live import LiveKickError, LiveWalk, has_walk
 from designer.walk.errors import WalkCommandError
 

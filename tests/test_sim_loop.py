@@ -11,7 +11,7 @@ from designer import load_robot
 from designer.controllers.protocol import SensorSample
 from designer.errors import OptionError
 from designer.frames import FloatArray
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.sim.loop import FALL_COS, Loop, ServoedModel, push_force, servoed_model, settle
 from designer.sim.perturb import Push
 from designer.sim.world import place_ball, scene_for

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from designer.kickfile import load_kick
-from designer.platform import load_robot
+from designer.robot.platform import load_robot
 from designer.sim.render import RenderError, _ensure_gl, cameras
 from designer.sim.run import SimOptions, simulate
 from designer.sim.world import scene_for

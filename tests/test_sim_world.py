@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from designer.kickfile import Kick
-from designer.platform import list_robots, load_robot
+from designer.robot.platform import list_robots, load_robot
 from designer.sim.calibration import roll_distance
 from designer.sim.world import (
     BALL,

@@ -118,7 +118,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
 
 
 def test_the_video_renderer_takes_a_played_walk_kick() -> None:
-    from designer.platform import load_robot
+    from designer.robot.platform import load_robot
     from designer.sim.play import play_run
 
     gl_or_skip()

@@ -16,7 +16,7 @@ from designer.controllers.stabilizer import Channel
 from designer.controllers.stationary import StationaryKickController, prepare
 from designer.controllers.tilt import TiltEstimator
 from designer.kickfile import load_kick
-from designer.platform import GainSpec, load_robot
+from designer.robot.platform import GainSpec, load_robot
 
 from .conftest import ROOT
 from .test_architecture import import_graph
@@ -71,8 +71,8 @@ def _imports_mujoco(module: str) -> bool:
 
 MODEL_LOADERS = {
     "designer.frames",
-    "designer.ik",
-    "designer.platform",
+    "designer.robot.ik",
+    "designer.robot.platform",
     "designer.trajectory_checks",
 }
 """The modules a controller reaches that use MuJoCo, as a library only: the robot model parsed

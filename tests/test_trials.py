@@ -11,10 +11,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from designer import platform
 from designer.errors import CancelledError, KickDesignerError, TrialWorkerError
 from designer.kickfile import Kick
-from designer.platform import Robot
+from designer.robot import platform
+from designer.robot.platform import Robot
 from designer.sim import pool
 from designer.sim.trials import replay_trial, run_trials, summarize
 

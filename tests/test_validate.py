@@ -94,7 +94,7 @@ def test_polygon_margin_signs():
 
 def test_coupled_joints_stay_equal_even_in_a_joint_swing():
     from designer.kickfile import load_kick
-    from designer.platform import load_robot
+    from designer.robot.platform import load_robot
     from designer.trajectory import generate
     from designer.trajectory_checks import check_coupling
 

@@ -12,8 +12,8 @@ import pytest
 from designer.errors import KickFileError
 from designer.kickfile import FORMAT, FORMAT_V2, dump_kick, kick_schema, load_kick, parse_kick
 from designer.mirror import mirror_kick
-from designer.platform import load_robot
-from designer.servo_line import joint_speed_limits
+from designer.robot.platform import load_robot
+from designer.robot.servo_line import joint_speed_limits
 from designer.validate import validate_kick
 from designer.walk.kick import FrontWalkKick, front_kick_steps
 from designer.walk.planner import StepPlanner
@@ -129,7 +129,7 @@ def test_shipped_walk_kicks_validate(path: Any) -> None:
 
 def test_walk_kick_speed_warnings_judge_the_dc_servo_as_element_tables_are() -> None:
     """A walk-kick's speed warnings name the same no-load speed as an element table's
-    (:func:`designer.servo_line.joint_speed_limits`, the DC motor at the supply voltage: 5.24
+    (:func:`designer.robot.servo_line.joint_speed_limits`, the DC motor at the supply voltage: 5.24
     rad/s for darwin_op's MX-28), not the datasheet's 5.76 rad/s."""
     robot = load_robot("darwin_op")
     limit = float(joint_speed_limits(robot)[robot.joint_names.index("r_knee")])

@@ -7,7 +7,7 @@ import pinocchio as pin
 
 from designer.frames import pose_to_transform
 from designer.kickfile import Kick
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.trajectory import base_configuration, generate
 from designer.validate import trajectory_zmp
 from designer.zmp import cart_table_zmp, multibody_zmp

@@ -20,7 +20,7 @@ from ..files import FileAccessError, atomic_write, read_regular
 from ..kickfile import FORMAT, MAX_FILE_BYTES, Kick, cap_problems, load_kick
 
 if TYPE_CHECKING:
-    from ..platform import Robot
+    from ..robot.platform import Robot
     from ..sim.pool import Executor
 
 KICK_FORMAT_PREFIX = FORMAT.rsplit("/", 1)[0] + "/"
@@ -111,8 +111,8 @@ def load_checked(
     printing why not on stderr: 2 for a missing or unreadable file, 1 for a kick that fails
     validation (unless ``force``: then its problems are printed as warnings and it is used) or
     whose type has no controller yet."""
-    from ..platform import load_robot
     from ..playable import not_playable, walk_kick_elsewhere
+    from ..robot.platform import load_robot
     from ..validate import validate_kick
 
     try:

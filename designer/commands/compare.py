@@ -57,7 +57,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..errors import KickDesignerError
-    from ..platform import load_robot
+    from ..robot.platform import load_robot
     from ..sim.compare import compare, figure6_of, figure6_path, figure8_png, shipped_kicks
     from ..sim.trials import progress_bar
 

@@ -48,8 +48,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..export import export_bytes
-    from ..joint_map import JointMapError
-    from ..platform import load_robot
+    from ..robot.joint_map import JointMapError
+    from ..robot.platform import load_robot
     from ..trajectory import generate
     from ..validate import check_file
 

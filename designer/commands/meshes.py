@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
         return fail(
             NAME, f"needs the web extra ({exc.name} is not installed): pip install '.[web]'"
         )
-    from ..platform import load_robot
+    from ..robot.platform import load_robot
 
     robot = load_robot(args.robot, args.robots)
     if args.out is not None:

@@ -17,7 +17,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def summary(robot_id: str, robots: str | None) -> dict[str, object]:
-    from ..platform import load_robot
+    from ..robot.platform import load_robot
 
     robot = load_robot(robot_id, robots)
     return {
@@ -34,7 +34,7 @@ def summary(robot_id: str, robots: str | None) -> dict[str, object]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..platform import list_robots, robots_dir
+    from ..robot.platform import list_robots, robots_dir
 
     root = robots_dir(args.robots)
     if not root.is_dir():

@@ -75,7 +75,7 @@ def _fail(message: str) -> int:
 
 def opened_kick(args: argparse.Namespace, kicks_dir: Path) -> tuple[str | None, str | None]:
     """(kick to open, None), or (None, the usage error naming the known robots or kicks)."""
-    from designer.platform import list_robots
+    from designer.robot.platform import list_robots
     from server.store import KickStore
 
     robots = list_robots(args.robots)

@@ -22,8 +22,8 @@ from .common import (
 
 if TYPE_CHECKING:
     from ..kickfile import Kick
-    from ..platform import Robot
-    from ..servo_line import ServoModel
+    from ..robot.platform import Robot
+    from ..robot.servo_line import ServoModel
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"

@@ -91,7 +91,7 @@ def _summary(r: object) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..platform import load_robot
+    from ..robot.platform import load_robot
     from ..sim.loop import check_timestep
     from ..sim.walk_run import (
         WalkCommand,

@@ -42,9 +42,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..frames import FloatArray, pose_to_transform
-from ..ik import solver_for
 from ..kickfile import Kick
-from ..platform import Robot
+from ..robot.ik import solver_for
+from ..robot.platform import Robot
 from ..strike import strike_axis
 from ..trajectory import generate
 from ..walk import WalkController

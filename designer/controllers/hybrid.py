@@ -23,9 +23,9 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from ..kickfile import Kick
-from ..platform import Robot
 from ..preview_handover import walk_jerk
 from ..preview_kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
+from ..robot.platform import Robot
 from ..trajectory import Trajectory, generate
 from ..walk import WalkController
 from ..walk.kick import FrontWalkKick

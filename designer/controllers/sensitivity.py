@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..frames import FloatArray, pose_to_transform
-from ..ik import solver_for
 from ..kickfile import Kick
-from ..platform import Robot
+from ..robot.ik import solver_for
+from ..robot.platform import Robot
 from ..trajectory import Trajectory
 
 EPS = 1e-3

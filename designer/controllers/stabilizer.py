@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..platform import GainSpec, StabilizerSpec
+from ..robot.platform import GainSpec, StabilizerSpec
 
 
 class Channel:

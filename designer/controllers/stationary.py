@@ -19,7 +19,7 @@ import numpy as np
 from ..errors import ControllerStateError
 from ..frames import FloatArray
 from ..kickfile import Kick
-from ..platform import Robot
+from ..robot.platform import Robot
 from ..trajectory import Trajectory, generate
 from ..zmp import GRAVITY
 from .compensation import holding_torques, sag_offsets

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 from ..errors import KickDesignerError, NotPlayableError
 from ..kickfile import Kick, dump_kick, load_kick, parse_kick
-from ..platform import Robot, load_robot
+from ..robot.platform import Robot, load_robot
 from ..walk.align import kick_point
 from ..walk.planner import StepPlanner
 from ..walkkick import front_walk_kick

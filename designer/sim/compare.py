@@ -22,7 +22,7 @@ from typing import Any
 from ..errors import KickDesignerError, WorkLimitError
 from ..kickfile import Kick, dump_kick, load_kick
 from ..limits import MAX_COMPARE_SIM_SECONDS, SIM_OVERHEAD_S
-from ..platform import DEFAULT_ROBOTS_DIR, Robot
+from ..robot.platform import DEFAULT_ROBOTS_DIR, Robot
 from . import pool
 from .play import PlayResult, PlaySpec, check_play_kick, check_trials, play_seconds, run_play_trial
 from .play import summarize as summarize_plays

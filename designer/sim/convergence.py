@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from ..controllers.stationary import prepare
 from ..kickfile import Kick, load_kick
-from ..platform import Robot, load_robot
+from ..robot.platform import Robot, load_robot
 from .loop import IMPACT_SUBSTEPS
 from .run import SimOptions, simulate
 from .world import TIMESTEP_S

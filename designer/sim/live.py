@@ -44,9 +44,9 @@ from ..controllers.hybrid import HybridController
 from ..errors import KickDesignerError
 from ..frames import FloatArray
 from ..kickfile import Kick
-from ..platform import Robot
 from ..playable import walk_refusal
-from ..servo_line import ServoModel, check_servo_model
+from ..robot.platform import Robot
+from ..robot.servo_line import ServoModel, check_servo_model
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from ..walk.errors import WalkCommandError

@@ -28,8 +28,8 @@ import numpy as np
 from ..controllers.protocol import Controller
 from ..errors import OptionError
 from ..frames import FloatArray
-from ..platform import Robot
-from ..servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
+from ..robot.platform import Robot
+from ..robot.servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
 from .perturb import Perturbation, Push
 from .sensors import Sensors, read_sensors
 from .servo import apply_servo_params

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import OptionError
 from ..frames import FloatArray
-from ..platform import Robot
+from ..robot.platform import Robot
 
 MASS_RANGE = 0.10
 FRICTION_RANGE = 0.30

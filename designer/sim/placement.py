@@ -14,7 +14,7 @@ import numpy as np
 
 from ..frames import FloatArray
 from ..kickfile import Kick
-from ..platform import Robot
+from ..robot.platform import Robot
 from ..strike import strike_axis
 
 TOLERANCE_M = 1e-9

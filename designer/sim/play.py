@@ -39,8 +39,8 @@ from ..errors import KickDesignerError, OptionError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import check_simulation
-from ..platform import Robot
 from ..playable import walk_refusal
+from ..robot.platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from ..walk.queue import Played
@@ -477,7 +477,7 @@ def play_trial_run(spec: PlaySpec, record: bool = False) -> PlayRun:
     """One play trial (in whichever process): nominal, or randomised by :func:`trial_setup`
     (deterministic in the seed and index); ``record`` keeps its time series (the same figures)."""
     from ..kickfile import parse_kick
-    from ..platform import load_robot
+    from ..robot.platform import load_robot
 
     robot = load_robot(spec.robot_id, spec.robots_dir)
     kick = parse_kick(spec.kick_json)

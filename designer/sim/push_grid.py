@@ -20,8 +20,8 @@ import numpy as np
 from ..controllers.stationary import Plan, prepare
 from ..errors import KickDesignerError
 from ..kickfile import Kick, load_kick
-from ..platform import Robot, load_robot
-from ..servo_line import ServoModel
+from ..robot.platform import Robot, load_robot
+from ..robot.servo_line import ServoModel
 from .perturb import PUSH_DURATION_S, lateral_push
 from .run import SimOptions, simulate
 from .support import single_support_spans

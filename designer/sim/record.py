@@ -23,7 +23,7 @@ import numpy as np
 
 from ..frames import FloatArray
 from ..kickfile import Kick
-from ..platform import Robot
+from ..robot.platform import Robot
 from .sensors import Sensors
 from .world import BALL
 

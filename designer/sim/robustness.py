@@ -34,7 +34,7 @@ from ..cache import readonly
 from ..frames import FloatArray
 from ..kickfile import Kick, dump_kick
 from ..limits import MAX_ROBUSTNESS_SIM_SECONDS, check_simulation
-from ..platform import Robot, load_robot
+from ..robot.platform import Robot, load_robot
 from ..strike import strike_axis
 from . import pool
 from .perturb import PUSH_DURATION_S, Push, lateral_push

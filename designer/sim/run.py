@@ -21,9 +21,9 @@ from ..controllers.stationary import Plan, StationaryKickController, prepare
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import check_simulation
-from ..platform import Robot
 from ..playable import check_playable
-from ..servo_line import ServoModel
+from ..robot.platform import Robot
+from ..robot.servo_line import ServoModel
 from ..strike import strike_axis
 from .loop import (
     BALL_STOP_HOLD_S,

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import mujoco
 
-from ..servo_line import ServoParams
+from ..robot.servo_line import ServoParams
 
 
 def apply_servo_params(model: mujoco.MjModel, params: ServoParams) -> None:

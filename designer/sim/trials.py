@@ -20,9 +20,9 @@ from ..controllers.stationary import Plan, prepare
 from ..errors import OptionError
 from ..kickfile import Kick, dump_kick, parse_kick
 from ..limits import check_simulation
-from ..platform import Robot, load_robot
 from ..playable import check_playable
-from ..servo_line import ServoModel
+from ..robot.platform import Robot, load_robot
+from ..robot.servo_line import ServoModel
 from ..strike import strike_axis
 from . import perturb, pool
 from .result import SimResult, stats

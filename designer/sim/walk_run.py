@@ -32,9 +32,9 @@ from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
 from ..kickfile import Kick
 from ..limits import MAX_SIM_SECONDS
-from ..platform import Robot
 from ..preview_kick import BALL_CONTACT_BEFORE_M, ball_in_support
-from ..servo_line import ServoModel
+from ..robot.platform import Robot
+from ..robot.servo_line import ServoModel
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
 from ..walk.errors import WalkCommandError

@@ -18,7 +18,7 @@ import numpy as np
 from ..cache import RobotCache, freeze
 from ..errors import PlatformError
 from ..frames import FloatArray, matrix_to_wxyz, pose_to_transform
-from ..platform import Robot
+from ..robot.platform import Robot
 
 # Artificial turf (calibration: designer/sim/README.md).
 TURF_SLIDING_FRICTION = 1.0  # foot and ball on turf, Coulomb coefficient

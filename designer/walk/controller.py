@@ -6,7 +6,7 @@ joint targets (rad, ``robot.joint_names`` order). Between them: the velocity com
 (:meth:`~WalkController.set_command`, :meth:`~WalkController.start`,
 :meth:`~WalkController.stop`), the :class:`~designer.walk.planner.StepPlanner` that turns it into
 steps, the :class:`~designer.walk.queue.StepQueue` whose analytic COM moves the torso, the swing
-feet, and the leg IK (:func:`designer.ik.solver_for`). Starting makes one weight-shift step in
+feet, and the leg IK (:func:`designer.robot.ik.solver_for`). Starting makes one weight-shift step in
 place; stopping closes the feet and lets the COM come to rest. The open-loop hip roll
 compensation of the paper's authors' walk (``hip_roll_compensation_deg`` added to the support
 hip's roll during single support, faded in and out over a tenth of it) can be switched off.
@@ -29,8 +29,8 @@ from numpy.typing import ArrayLike
 from ..controllers.protocol import SensorSample
 from ..controllers.stabilizer import Channel
 from ..frames import FloatArray, pose_to_transform
-from ..ik import LegSolution, solver_for
-from ..platform import Robot
+from ..robot.ik import LegSolution, solver_for
+from ..robot.platform import Robot
 from ..trajectory import center_of_mass
 from .errors import WalkError
 from .kick import WalkKick, walk_kick_steps

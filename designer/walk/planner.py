@@ -2,7 +2,7 @@
 
 A command ``(vx, vy, vyaw)`` (m/s, m/s, rad/s) in the frame of the feet's midpoint is clamped to
 the platform's velocity limits and reached at most at its acceleration limits (both from
-``[walk]``: :attr:`designer.platform.WalkSpec.velocity_limits`, ``acceleration_limits``; the
+``[walk]``: :attr:`designer.robot.platform.WalkSpec.velocity_limits`, ``acceleration_limits``; the
 velocity changes once per step, by at most ``acceleration·t_step``). A step of period ``T`` at
 velocity ``v`` moves the feet's midpoint by ``d = v·T``: the swing foot lands where the support
 foot is carried by ``d`` about the walk's centre line (``support ⊕ (0, ±foot_y) ⊕ d/2 ⊕ d/2 ⊕
@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
-from ..platform import WalkSpec
+from ..robot.platform import WalkSpec
 from .errors import WalkCommandError
 from .se2 import interpolate, pose_global, pose_relative
 from .step import Pose2, Side, Step, other

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..frames import FloatArray, IntArray
-from ..platform import WalkSpec
+from ..robot.platform import WalkSpec
 from .errors import WalkError
 from .queue import Played
 from .se2 import wrap

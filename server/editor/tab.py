@@ -25,8 +25,8 @@ import viser
 
 from designer.errors import KickDesignerError
 from designer.kickfile import Kick
-from designer.platform import list_robots, load_robot
 from designer.preview_motion import played_kick
+from designer.robot.platform import list_robots, load_robot
 from designer.trajectory import Trajectory
 
 from ..markdown import md

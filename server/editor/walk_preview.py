@@ -25,7 +25,7 @@ import numpy as np
 from designer.cache import freeze
 from designer.frames import FloatArray, IntArray, pose_to_transform
 from designer.kickfile import Kick
-from designer.platform import Robot
+from designer.robot.platform import Robot
 from designer.trajectory import Trajectory, center_of_mass
 from designer.walk import WalkController
 from designer.walk.align import STRIKE_DEPTH_M

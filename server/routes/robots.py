@@ -7,7 +7,7 @@ from typing import Any
 from fastapi import APIRouter
 
 from designer.errors import PlatformError
-from designer.platform import list_robots, load_robot
+from designer.robot.platform import list_robots, load_robot
 
 from ..serialize import robot_detail, robot_summary
 from ..state import State, robot_or_error

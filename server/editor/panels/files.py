@@ -12,7 +12,7 @@ import viser
 
 from designer.errors import KickFileError
 from designer.kickfile import Kick, dump_kick, parse_kick
-from designer.platform import list_robots, load_robot
+from designer.robot.platform import list_robots, load_robot
 
 from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditorSession

@@ -36,8 +36,8 @@ from viser import uplot
 from designer.errors import KickDesignerError
 from designer.frames import FloatArray
 from designer.kickfile import Kick
-from designer.platform import Robot
 from designer.preview_validate import standing_preview
+from designer.robot.platform import Robot
 
 from ...session import Preview, support_bounds
 from ..player import TIME_LABEL

@@ -25,9 +25,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from .cache import readonly
-from .errors import FieldError, PlatformError
-from .frames import FloatArray
+from ..cache import readonly
+from ..errors import FieldError, PlatformError
+from ..frames import FloatArray
 
 ROBOT_JOINT_NAME = r"^[A-Za-z][A-Za-z0-9_]{0,63}$"
 """A robot's own joint name: a letter, then letters, digits or underscores (64 at most)."""

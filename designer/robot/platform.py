@@ -24,17 +24,17 @@ import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from .cache import readonly
-from .errors import PlatformError, UnknownRobotError
-from .files import FileAccessError, read_regular
-from .frames import FloatArray, IntArray
+from ..cache import readonly
+from ..errors import PlatformError, UnknownRobotError
+from ..files import FileAccessError, read_regular
+from ..frames import FloatArray, IntArray
+from ..kick.model import NAME_PATTERN, Pose
 from .joint_map import JointMap, JointMapSpec, resolve_joint_map
-from .kick.model import NAME_PATTERN, Pose
 from .mjcf_files import check_model_files
 
 REQUIRED_SITES = ("torso", "left_sole", "right_sole", "imu")
 NAME_RE = re.compile(NAME_PATTERN)
-DEFAULT_ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
+DEFAULT_ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
 
 _SPEC = ConfigDict(extra="forbid", frozen=True)
 MODEL_RULE = (
@@ -45,7 +45,7 @@ MODEL_RULE = (
 
 class MotorSpec(BaseModel):
     """The servo's DC motor at the platform's supply voltage (``[servo.motor]``), for the
-    default servo model (:mod:`designer.servo_line`): figures at the servo's horn, per servo.
+    default servo model (:mod:`designer.robot.servo_line`): figures at the servo's horn, per servo.
 
     ``armature_kgm2`` the rotor's inertia reflected through the gearbox (rotor inertia x gear
     ratio²), ``frictionloss_nm`` the dry friction at the horn; either, left out, keeps the
@@ -276,7 +276,7 @@ class PlatformSpec(BaseModel):
     joint_map: JointMapSpec | None = Field(
         default=None,
         description="the robot's own joint names, signs, zeros and servo units"
-        " (designer/joint_map.py); absent: exports in model units only",
+        " (designer/robot/joint_map.py); absent: exports in model units only",
     )
 
     @field_validator("model")
@@ -310,7 +310,8 @@ class Robot:
     columns of a leg's six joints (hip yaw, roll, pitch, knee, ankle pitch, roll order as listed
     in the platform) in that joint order. ``files_state`` is the state of ``platform.toml`` and
     the model file it was read from (:func:`file_state`). ``joint_map`` maps the joints to the
-    robot's own names and servo units (:mod:`designer.joint_map`), None without ``[joint_map]``.
+    robot's own names and servo units (:mod:`designer.robot.joint_map`), None without
+    ``[joint_map]``.
 
     A robot is shared between threads: its arrays are read-only and ``leg_index`` is a read-only
     mapping; ``mj_model`` and ``pin_model`` cannot be frozen, so never change them (copy the
@@ -360,8 +361,8 @@ class Robot:
 
     def model_spec(self) -> mujoco.MjSpec:
         """A fresh :class:`mujoco.MjSpec` of the platform's model, its files checked first
-        (:func:`designer.mjcf_files.check_model_files`: a file swapped for a FIFO or a link out
-        of the folder since the robot was loaded is refused, :class:`PlatformError`)."""
+        (:func:`designer.robot.mjcf_files.check_model_files`: a file swapped for a FIFO or a link
+        out of the folder since the robot was loaded is refused, :class:`PlatformError`)."""
         check_model_files(self.folder, self.spec.model, self.folder.name)
         return mujoco.MjSpec.from_file(str(self.model_path))
 

@@ -29,9 +29,9 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from .cache import RobotCache, freeze, readonly
-from .errors import PlatformError, UnreachableError
-from .frames import BoolArray, FloatArray, IntArray
+from ..cache import RobotCache, freeze, readonly
+from ..errors import PlatformError, UnreachableError
+from ..frames import BoolArray, FloatArray, IntArray
 from .platform import Robot
 
 SIDES = ("left", "right")

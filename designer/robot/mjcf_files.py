@@ -23,8 +23,8 @@ import posixpath
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from .errors import PlatformError
-from .files import FileAccessError, read_regular, regular_file_inside
+from ..errors import PlatformError
+from ..files import FileAccessError, read_regular, regular_file_inside
 
 MAX_MODEL_BYTES = 16 * 1024 * 1024
 """Size limit of each MJCF file (the model and what it includes), bytes."""

@@ -30,9 +30,9 @@ from typing import Literal
 
 import numpy as np
 
-from .cache import readonly
-from .errors import OptionError
-from .frames import FloatArray
+from ..cache import readonly
+from ..errors import OptionError
+from ..frames import FloatArray
 from .platform import Robot
 
 ServoModel = Literal["dc", "ideal"]
