@@ -23,16 +23,16 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from .errors import KickDesignerError, KickFileError, PlatformError, Problem, UnknownRobotError
+    from .kick.io import Element, Kick, dump_kick, load_kick, parse_kick, save_kick
+    from .kick.mirror import mirror_kick
     from .kick.model import Pose
-    from .kickfile import Element, Kick, dump_kick, load_kick, parse_kick, save_kick
-    from .mirror import mirror_kick
     from .robot.platform import Robot, list_robots, load_robot
     from .trajectory import Trajectory, generate
     from .validate import Report, check_file, validate_kick
 
 _MODULE_OF = {
-    "Element": "kickfile",
-    "Kick": "kickfile",
+    "Element": "kick.io",
+    "Kick": "kick.io",
     "KickDesignerError": "errors",
     "KickFileError": "errors",
     "PlatformError": "errors",
@@ -43,14 +43,14 @@ _MODULE_OF = {
     "Trajectory": "trajectory",
     "UnknownRobotError": "errors",
     "check_file": "validate",
-    "dump_kick": "kickfile",
+    "dump_kick": "kick.io",
     "generate": "trajectory",
     "list_robots": "robot.platform",
-    "load_kick": "kickfile",
+    "load_kick": "kick.io",
     "load_robot": "robot.platform",
-    "mirror_kick": "mirror",
-    "parse_kick": "kickfile",
-    "save_kick": "kickfile",
+    "mirror_kick": "kick.mirror",
+    "parse_kick": "kick.io",
+    "save_kick": "kick.io",
     "validate_kick": "validate",
 }
 """Each public name and the module of ``designer`` that defines it."""

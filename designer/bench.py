@@ -15,8 +15,8 @@ import numpy as np
 
 from .frames import pose_to_transform
 from .interpolate import interpolate
+from .kick.io import Element, Kick, Profile, Support, load_kick
 from .kick.model import Pose
-from .kickfile import Element, Kick, Profile, Support, load_kick
 from .preview import PreviewParams, _gains
 from .preview_boundary import solve_boundary
 from .robot.ik import AnalyticLegIK, NumericLegIK

@@ -20,7 +20,7 @@ from collections.abc import Sequence
 
 from .errors import KickDesignerError, KickFileError, NotPlayableError, WorkLimitError
 from .files import FileAccessError
-from .kickfile import cap_problems
+from .kick.io import cap_problems
 
 COMMANDS = (
     "validate",

@@ -36,8 +36,8 @@ import yaml
 
 from .errors import ExportFormatError, OptionError
 from .frames import FloatArray
-from .kickfile import Kick
-from .playable import check_playable
+from .kick.io import Kick
+from .kick.playable import check_playable
 from .robot.joint_map import JointMap, JointMapError
 from .trajectory import Trajectory
 
@@ -206,7 +206,7 @@ def export_bytes(
     """The trajectory in format ``fmt`` and ``units`` (see module docstring); ``joint_map``
     (the robot's, :attr:`designer.robot.platform.Robot.joint_map`) is needed for ``units="robot"``.
     ``played_by``: the controller whose trajectory ``traj`` is (a key of
-    :data:`designer.playable.PLAYED_BY`: ``"preview"`` for a preview kick's hybrid motion,
+    :data:`designer.kick.playable.PLAYED_BY`: ``"preview"`` for a preview kick's hybrid motion,
     :func:`designer.preview_motion.preview_kick_motion`); a kick it does not play is refused.
 
     Raises :class:`designer.errors.NotPlayableError` for a type without a controller yet,

@@ -26,8 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .frames import FloatArray, IntArray
+from .kick.io import BODIES, Kick
 from .kick.model import Pose
-from .kickfile import BODIES, Kick
 
 SWING_SPEEDUP = 2.0
 BRAKE_FRACTION = 0.25

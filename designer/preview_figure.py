@@ -19,7 +19,7 @@ import numpy as np
 from .cache import readonly
 from .controllers.hybrid import HybridController
 from .frames import FloatArray, IntArray
-from .kickfile import Kick
+from .kick.io import Kick
 from .robot.platform import Robot
 
 PLOT_DPI = 100

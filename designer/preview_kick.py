@@ -2,7 +2,7 @@
 the ZMP preview sub-controller, between two switches with the analytic walk.
 
 A kick file of type ``preview`` describes the feet with the stationary kick's KICK_i elements
-(:mod:`designer.kickfile`), sampled by :func:`designer.trajectory.generate` at the control rate
+(:mod:`designer.kick.io`), sampled by :func:`designer.trajectory.generate` at the control rate
 (profiles ``smooth``, ``swing``, ``joint_swing`` as for the stationary kick). Here:
 
 - **Feet**: the file's poses are read relative to the **support foot** of the kick (the foot
@@ -48,7 +48,7 @@ from numpy.typing import ArrayLike
 from .cache import readonly
 from .errors import KickDesignerError
 from .frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
-from .kickfile import Kick
+from .kick.io import Kick
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights
 from .preview_handover import copies_for, hand_back, reactive_steps, step_reference

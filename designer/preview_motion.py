@@ -24,7 +24,7 @@ import numpy as np
 from .cache import readonly
 from .controllers.hybrid import HybridController
 from .errors import KickDesignerError
-from .kickfile import Kick
+from .kick.io import Kick
 from .robot.platform import Robot
 from .trajectory import Trajectory
 from .walk.controller import joint_targets

@@ -30,8 +30,8 @@ import numpy as np
 
 from .errors import KickDesignerError, Problem
 from .frames import FloatArray
-from .kickfile import Kick
-from .playable import walk_refusal
+from .kick.io import Kick
+from .kick.playable import walk_refusal
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import solve_boundary
 from .preview_kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support

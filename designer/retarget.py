@@ -51,8 +51,8 @@ import numpy as np
 from .errors import Problem
 from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
 from .interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
+from .kick.io import BODIES, MAX_DURATION_S, Element, Kick
 from .kick.model import Pose
-from .kickfile import BODIES, MAX_DURATION_S, Element, Kick
 from .robot.ik import AnalyticLegIK, NumericLegIK, solver_for
 from .robot.platform import Robot, RobotKey
 from .robot.servo_line import joint_speed_limits

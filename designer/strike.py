@@ -4,7 +4,7 @@ tuner's search."""
 from __future__ import annotations
 
 from .interpolate import SWING_PROFILES
-from .kickfile import Kick
+from .kick.io import Kick
 
 
 def first_strike(kick: Kick) -> int | None:

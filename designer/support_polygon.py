@@ -8,7 +8,7 @@ from scipy.spatial import ConvexHull
 
 from .cache import RobotCache, readonly
 from .frames import FloatArray, IntArray, pose_to_transform
-from .kickfile import Kick
+from .kick.io import Kick
 from .robot.platform import Robot
 from .trajectory import Trajectory
 

@@ -27,10 +27,10 @@ from .interpolate import (
     keyframes,
     swing_shape,
 )
+from .kick.io import BODIES, Kick
 from .kick.model import Pose
-from .kickfile import BODIES, Kick
+from .kick.playable import check_playable
 from .limits import check_samples
-from .playable import check_playable
 from .robot.ik import LegSolution, sole_in_torso, solver_for
 from .robot.platform import Robot, RobotKey
 from .zmp import cart_table_zmp

@@ -38,8 +38,8 @@ from scipy.optimize import Bounds, differential_evolution
 from .controllers.stationary import prepare
 from .errors import KickFileError, TuneError
 from .frames import FloatArray
+from .kick.io import Kick, kick_from_dict
 from .kick.model import POSE_FIELDS
-from .kickfile import Kick, kick_from_dict
 from .robot.platform import Robot, load_robot
 from .sim.pool import Executor, ExecutorMap, LocalExecutor
 from .sim.run import SimOptions, simulate

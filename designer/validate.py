@@ -19,9 +19,9 @@ import numpy as np
 from .cache import readonly
 from .errors import KickFileError, PlatformError, Problem, UnknownRobotError
 from .frames import FloatArray, pose_to_transform
+from .kick.io import BODIES, Kick, load_kick, parse_kick
 from .kick.model import POSE_FIELDS
-from .kickfile import BODIES, Kick, load_kick, parse_kick
-from .playable import not_playable, walk_refusal
+from .kick.playable import not_playable, walk_refusal
 from .preview_validate import check_preview_balance, check_preview_motion
 from .robot.platform import Robot, load_robot
 from .support_polygon import support_margins

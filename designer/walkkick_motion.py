@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import KickDesignerError, Problem
 from .frames import FloatArray
-from .kickfile import Kick
+from .kick.io import Kick
 from .robot.platform import Robot
 from .robot.servo_line import joint_speed_limits
 from .walk import WalkController

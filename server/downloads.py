@@ -7,7 +7,7 @@ from __future__ import annotations
 from fastapi.responses import Response
 
 from designer.export import MEDIA_TYPES, ExportFormat, ExportUnits, download_name, export_bytes
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.limits import check_samples
 from designer.robot.platform import Robot
 from designer.trajectory import generate

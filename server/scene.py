@@ -30,7 +30,7 @@ from designer.frames import (
     rpy_to_wxyz,
     wxyz_to_matrix,
 )
-from designer.kickfile import BODIES, Kick
+from designer.kick.io import BODIES, Kick
 from designer.robot.platform import Robot
 from designer.strike import strike_axis
 from designer.support_polygon import support_polygon

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.trajectory import Trajectory
 

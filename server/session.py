@@ -1,7 +1,7 @@
 """One editing session (one browser tab): its own copy of a kick, undo/redo, selection, preview.
 
 Pure logic with no web code, so it is tested without a browser. Every edit builds a new
-:class:`~designer.kickfile.Kick` through the core's own checks (:func:`kick_from_dict`), so a value
+:class:`~designer.kick.io.Kick` through the core's own checks (:func:`kick_from_dict`), so a value
 that breaks the file format's rules (its type, range or units) is refused with the core's message
 naming the field, the value and the rule, and nothing changes. A well-formed value that the robot
 cannot play (an unreachable pose, a joint limit, a joint too fast, the COM off its support) is
@@ -22,9 +22,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimitError
+from designer.kick.io import BODIES, Element, Kick, kick_from_dict, parse_kick
+from designer.kick.mirror import mirror_kick
 from designer.kick.model import POSE_FIELDS
-from designer.kickfile import BODIES, Element, Kick, kick_from_dict, parse_kick
-from designer.mirror import mirror_kick
 from designer.retarget import Retargeted, retarget
 from designer.robot.platform import Robot, load_robot
 from designer.support_polygon import element_support_polygons, support_polygon

@@ -16,7 +16,7 @@ from typing import Any, cast
 import numpy as np
 
 from designer.errors import CancelledError, OptionError
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.limits import check_simulation
 from designer.robot.platform import Robot
 from designer.sim.play import (

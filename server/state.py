@@ -14,7 +14,7 @@ import anyio.to_thread
 from fastapi import Depends, Request
 
 from designer.errors import CancelledError, KickFileError, PlatformError, Problem, UnknownRobotError
-from designer.kickfile import Kick, parse_kick
+from designer.kick.io import Kick, parse_kick
 from designer.robot.platform import Robot, load_robot
 
 from .errors import ApiError, PathScrubber

@@ -3,7 +3,7 @@
 Every stored version has a revision, the first 16 hex digits of the SHA-256 of its bytes (the
 HTTP ``ETag``). Replacing or deleting a kick needs the revision it was read at (``If-Match``): a
 stale one is refused with :class:`ConflictError` and nothing is written. Saves are atomic
-(:func:`designer.kickfile.atomic_write`); each replaced or deleted version is kept under
+(:func:`designer.kick.io.atomic_write`); each replaced or deleted version is kept under
 ``kicks/.history/<robot>/<name>/``: the oldest (the kick's first stored version) for good, plus
 the newest :data:`HISTORY_KEEP` (:func:`history_to_prune`). The last simulated
 figures of a kick are kept under ``kicks/.results/<robot>/<name>.json`` with the revision they
@@ -54,8 +54,8 @@ from designer.files import (
     open_subfolder,
     read_regular,
 )
+from designer.kick.io import MAX_FILE_BYTES, Kick, dump_kick, parse_json, parse_kick
 from designer.kick.model import NAME_PATTERN
-from designer.kickfile import MAX_FILE_BYTES, Kick, dump_kick, parse_json, parse_kick
 
 HISTORY_KEEP = 20
 """Replaced versions kept per kick besides the first one (newest first)."""

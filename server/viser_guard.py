@@ -77,7 +77,7 @@ from websockets.frames import Close
 from websockets.http11 import Request, Response
 
 from designer.errors import KickDesignerError
-from designer.kickfile import MAX_FILE_BYTES
+from designer.kick.io import MAX_FILE_BYTES
 
 PAGE_PREFIXES = ("/kick/",)
 """Paths served as viser's page too (the editor's ``/kick/<robot>/<name>`` addresses: the page

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import pytest
 
-from designer.kickfile import Kick, load_kick
+from designer.kick.io import Kick, load_kick
 from designer.robot.platform import Robot, list_robots, load_robot
 
 if TYPE_CHECKING:

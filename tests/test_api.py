@@ -18,7 +18,7 @@ import pytest
 from fastapi.testclient import TestClient
 from starlette.types import Receive, Scope, Send
 
-from designer.kickfile import parse_kick
+from designer.kick.io import parse_kick
 from designer.robot.platform import load_robot
 from server.api import create_app
 

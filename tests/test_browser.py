@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 
 import pytest
 
-from designer.kickfile import BODIES, parse_kick
+from designer.kick.io import BODIES, parse_kick
 from server.bench import BROWSER_ARGS as ARGS
 from server.bench import CHROMIUM
 from server.editor import UNSAVED_TEXT

@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from designer.kickfile import dump_kick
+from designer.kick.io import dump_kick
 from server.markdown import text
 
 from .conftest import wait_for

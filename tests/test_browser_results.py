@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 
 from designer.interpolate import sample_times
-from designer.kickfile import parse_kick
+from designer.kick.io import parse_kick
 from server.simulation import run_label as simulation_label
 
 from .conftest import wait_for

@@ -20,7 +20,7 @@ from urllib.parse import parse_qs, quote, urlsplit
 
 import pytest
 
-from designer.kickfile import Kick, dump_kick, load_kick
+from designer.kick.io import Kick, dump_kick, load_kick
 from server.markdown import text
 
 from .conftest import KICKS, wait_for

@@ -17,7 +17,7 @@ import pytest
 
 from designer.cache import RobotCache
 from designer.controllers.stationary import prepare
-from designer.kickfile import Kick, dump_kick
+from designer.kick.io import Kick, dump_kick
 from designer.robot import ik
 from designer.robot.platform import ROBOT_CACHE_SIZE, Robot, load_robot
 from designer.sim import run as sim_run

@@ -11,7 +11,7 @@ import pytest
 from designer.cli import main
 from designer.commands.common import plural
 from designer.commands.schema import schema_text
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 
 from .conftest import KICKS, ROOT
 from .test_kickfile import BAD

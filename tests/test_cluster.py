@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 
 from designer.cli import main
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.sim import pool
 from designer.sim.robustness import Grid, robustness

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from designer.kickfile import dump_kick, parse_kick
+from designer.kick.io import dump_kick, parse_kick
 from designer.trajectory import generate
 from designer.validate import validate_kick
 from server.session import UNDO_LIMIT, EditError, EditorSession, blank_kick
@@ -445,7 +445,7 @@ def test_a_preview_kick_opens_as_its_element_table(store: KickStore) -> None:
 def test_an_undone_mirror_is_not_recorded_with_the_save(session: EditorSession) -> None:
     """The action a save records names what is still in the kick: a mirror undone is not,
     redone it is again, and an edit after it keeps it."""
-    from designer.kickfile import Kick
+    from designer.kick.io import Kick
     from server.editor.panels.files import save_action
 
     session.mirror()

@@ -22,7 +22,7 @@ from designer.errors import (
     TuneError,
 )
 from designer.export import export_bytes
-from designer.kickfile import Kick, kick_from_dict
+from designer.kick.io import Kick, kick_from_dict
 from designer.robot.platform import Robot, load_robot
 from designer.sim.sensors import Sensors
 from designer.sim.world import scene_for

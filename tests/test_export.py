@@ -11,7 +11,7 @@ from designer import load_kick
 from designer.cli import main
 from designer.errors import OptionError
 from designer.export import export_bytes
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot.joint_map import JointMapError
 from designer.robot.platform import DEFAULT_ROBOTS_DIR, Robot
 from designer.trajectory import Trajectory, generate

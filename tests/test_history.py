@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import re
 
-from designer.kick_diff import kick_changes
-from designer.kickfile import Kick, load_kick
+from designer.kick.diff import kick_changes
+from designer.kick.io import Kick, load_kick
 from server.editor.panels.history import changes_markdown, restore_preview
 from server.markdown import text
 

@@ -7,7 +7,7 @@ import pytest
 
 from designer import load_kick, load_robot
 from designer.controllers.hybrid import HybridController
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.preview_kick import PreviewKickError, kick_support, strike_element
 from designer.walk.zmp import ComState
 

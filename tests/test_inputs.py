@@ -11,7 +11,7 @@ import msgspec
 import pytest
 import viser
 
-from designer.kickfile import SAVED_DIGITS
+from designer.kick.io import SAVED_DIGITS
 from server.app import Designer
 from server.editor.inputs import number_input, rule_broken
 

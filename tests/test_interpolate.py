@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from designer.interpolate import SWING_SPEEDUP, interpolate, keyframes, sample_times
-from designer.kickfile import BODIES
+from designer.kick.io import BODIES
 from designer.trajectory import stance_of
 
 

@@ -21,7 +21,7 @@ from fastapi.testclient import TestClient
 from starlette.types import Message, Scope
 
 from designer.errors import CancelledError
-from designer.kickfile import parse_kick
+from designer.kick.io import parse_kick
 from designer.robot.platform import load_robot
 from server import simulation
 from server.api import create_app

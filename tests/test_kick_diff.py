@@ -1,9 +1,9 @@
-"""designer.kick_diff: the fields that changed between two versions of a kick."""
+"""designer.kick.diff: the fields that changed between two versions of a kick."""
 
 from __future__ import annotations
 
-from designer.kick_diff import MISSING, kick_changes
-from designer.kickfile import Kick, load_kick
+from designer.kick.diff import MISSING, kick_changes
+from designer.kick.io import Kick, load_kick
 
 from .conftest import KICKS
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.validate import check_file
 
 from .conftest import KICKS, ROBOT_IDS

@@ -5,9 +5,9 @@ from pathlib import Path
 
 import pytest
 
-from designer import kickfile
 from designer.errors import KickFileError
-from designer.kickfile import FORMAT, dump_kick, kick_schema, load_kick, parse_kick, save_kick
+from designer.kick import io as kick_io
+from designer.kick.io import FORMAT, dump_kick, kick_schema, load_kick, parse_kick, save_kick
 
 from .conftest import KICKS, ROOT
 
@@ -56,7 +56,7 @@ def test_every_problem_is_reported_not_just_the_first():
 
 def test_file_over_one_mebibyte_is_refused(tmp_path):
     big = tmp_path / "big.json"
-    big.write_text(" " * (kickfile.MAX_FILE_BYTES + 1))
+    big.write_text(" " * (kick_io.MAX_FILE_BYTES + 1))
     with pytest.raises(KickFileError, match="limit is 1048576"):
         load_kick(big)
 
@@ -103,7 +103,7 @@ def test_atomic_save_keeps_old_file_when_writing_fails(tmp_path, front_right, mo
     def broken_fsync(fd):
         raise OSError("disk full")
 
-    monkeypatch.setattr(kickfile.os, "fsync", broken_fsync)
+    monkeypatch.setattr(kick_io.os, "fsync", broken_fsync)
     with pytest.raises(OSError, match="disk full"):
         save_kick(front_right.model_copy(update={"description": "changed"}), out)
     assert out.read_bytes() == before
@@ -133,7 +133,7 @@ def test_deep_nesting_is_a_problem_not_a_recursion_error():
         with pytest.raises(KickFileError) as info:
             parse_kick(text)
         (problem,) = info.value.problems
-        assert f"nesting deeper than {kickfile.MAX_JSON_DEPTH} levels" in problem.message
+        assert f"nesting deeper than {kick_io.MAX_JSON_DEPTH} levels" in problem.message
 
 
 def test_deep_nesting_inside_a_field_names_the_field():
@@ -159,7 +159,7 @@ def test_huge_numbers_name_their_path_and_the_rule():
         parse_kick(text)
     (problem,) = info.value.problems
     assert problem.path == "elements[2].torso.x" and problem.element == 2
-    assert f"numbers may have at most {kickfile.MAX_NUMBER_DIGITS} digits" in problem.message
+    assert f"numbers may have at most {kick_io.MAX_NUMBER_DIGITS} digits" in problem.message
     assert len(problem.message) < 200
     text = json.dumps(doc).replace("12345", "0." + "3" * 5000, 1)
     with pytest.raises(KickFileError, match="at most 64 digits"):
@@ -173,7 +173,7 @@ def test_problem_count_and_excerpts_are_capped():
     with pytest.raises(KickFileError) as info:
         parse_kick(dup)
     problems = info.value.problems
-    assert len(problems) == kickfile.MAX_PROBLEMS + 1
+    assert len(problems) == kick_io.MAX_PROBLEMS + 1
     assert "more problems" in problems[-1].message
     assert len(str(info.value)) < 10_000
     doc = json.loads(_front_right_text())

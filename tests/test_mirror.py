@@ -1,5 +1,5 @@
-from designer.kickfile import load_kick
-from designer.mirror import mirror_kick
+from designer.kick.io import load_kick
+from designer.kick.mirror import mirror_kick
 from designer.validate import validate_kick
 
 from .conftest import KICKS

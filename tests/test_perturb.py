@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from designer.controllers.stationary import prepare
-from designer.kickfile import Kick, load_kick
+from designer.kick.io import Kick, load_kick
 from designer.robot.platform import Robot
 from designer.sim import perturb
 from designer.sim.run import SimOptions, simulate

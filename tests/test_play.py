@@ -8,7 +8,7 @@ import math
 import pytest
 
 from designer.cli import main
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.play import PlayError, play
 from designer.sim.world import scene_for

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from designer.errors import OptionError
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.play import RECORD_RATE_HZ, play, play_run, play_trials, replay_play_trial
 from designer.sim.record import qpos_names

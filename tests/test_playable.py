@@ -15,8 +15,8 @@ from fastapi.testclient import TestClient
 from designer.cli import main
 from designer.errors import NotPlayableError
 from designer.export import export_bytes
-from designer.kickfile import Kick, dump_kick, load_kick
-from designer.playable import PLAYABLE_TYPES, check_playable, not_playable
+from designer.kick.io import Kick, dump_kick, load_kick
+from designer.kick.playable import PLAYABLE_TYPES, check_playable, not_playable
 from designer.robot.platform import load_robot
 from designer.sim.run import simulate
 from designer.trajectory import generate

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from designer import load_kick, load_robot, validate_kick
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.preview_validate import check_preview_balance, standing_preview
 from designer.trajectory import generate
 

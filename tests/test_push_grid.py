@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from designer.errors import KickDesignerError
-from designer.kickfile import dump_kick, kick_from_dict, load_kick
+from designer.kick.io import dump_kick, kick_from_dict, load_kick
 from designer.robot.platform import load_robot
 from designer.sim.push_grid import PUSH_SCALES, PUSH_TIMES, grid_pushes, push_grid
 from designer.sim.run import simulate

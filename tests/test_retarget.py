@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from designer.kickfile import Kick, kick_from_dict, load_kick
+from designer.kick.io import Kick, kick_from_dict, load_kick
 from designer.retarget import fit_kick, retarget, scale_kick, stance_width
 from designer.robot.platform import Robot, list_robots, load_robot
 from designer.validate import check_support, validate_kick

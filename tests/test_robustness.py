@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from designer.cli import main
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.limits import MAX_ROBUSTNESS_SIM_SECONDS
 from designer.robot.platform import Robot
 from designer.sim.robustness import (

@@ -226,7 +226,7 @@ def test_validation_and_sag_compensation_use_the_simulated_motor_figures(robot) 
     no-load speed at the pack voltage (5.24 rad/s, not the 12 V 5.76), and the sag compensation
     asks no servo for more than its stall torque there (2.3 N·m, not the 12 V 2.5)."""
     from designer.controllers.compensation import sag_offsets
-    from designer.kickfile import kick_from_dict, load_kick
+    from designer.kick.io import kick_from_dict, load_kick
     from designer.trajectory import generate
     from designer.trajectory_checks import check_speed
 

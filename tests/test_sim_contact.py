@@ -11,7 +11,7 @@ import pytest
 
 from designer.cli import main
 from designer.errors import OptionError
-from designer.kickfile import kick_from_dict, load_kick
+from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import load_robot
 from designer.sim.convergence import OFFSETS_M, convergence
 from designer.sim.loop import IMPACT_SUBSTEPS

@@ -7,7 +7,7 @@ import math
 
 import pytest
 
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.live import LiveKickError, LiveWalk, has_walk
 from designer.walk.errors import WalkCommandError

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.render import RenderError, _ensure_gl, cameras
 from designer.sim.run import SimOptions, simulate

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot.platform import list_robots, load_robot
 from designer.sim.calibration import roll_distance
 from designer.sim.world import (

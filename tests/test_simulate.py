@@ -11,7 +11,7 @@ import pytest
 
 from designer.cli import main
 from designer.controllers.stationary import prepare
-from designer.kickfile import kick_from_dict, load_kick
+from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import list_robots, load_robot
 from designer.sim.perturb import lateral_push
 from designer.sim.result import METRIC_KEYS

@@ -17,7 +17,7 @@ import pytest
 from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import ClientConnection
 
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.sim.play import play
 from designer.sim.render import frames
 from designer.sim.world import scene_for

@@ -15,7 +15,7 @@ from designer.controllers.sensitivity import support_labels
 from designer.controllers.stabilizer import Channel
 from designer.controllers.stationary import StationaryKickController, prepare
 from designer.controllers.tilt import TiltEstimator
-from designer.kickfile import load_kick
+from designer.kick.io import load_kick
 from designer.robot.platform import GainSpec, load_robot
 
 from .conftest import ROOT

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from designer.kickfile import Kick, dump_kick, parse_kick
+from designer.kick.io import Kick, dump_kick, parse_kick
 from server.store import (
     HISTORY_KEEP,
     BadNameError,

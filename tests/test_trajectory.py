@@ -4,7 +4,7 @@ import pytest
 
 from designer import generate, load_kick, load_robot
 from designer.frames import pose_to_transform
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.zmp import cart_table_zmp
 
 from .conftest import KICKS

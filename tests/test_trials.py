@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from designer.errors import CancelledError, KickDesignerError, TrialWorkerError
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot import platform
 from designer.robot.platform import Robot
 from designer.sim import pool

@@ -10,7 +10,7 @@ import pytest
 
 from designer.cli import main
 from designer.errors import KickDesignerError
-from designer.kickfile import kick_from_dict, load_kick
+from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import load_robot
 from designer.sim.trials import run_trials
 from designer.tune import (

@@ -3,7 +3,7 @@ import json
 import numpy as np
 import pytest
 
-from designer.kickfile import parse_kick
+from designer.kick.io import parse_kick
 from designer.support_polygon import polygon_margin
 from designer.validate import check_bytes, check_file, validate_kick
 
@@ -93,7 +93,7 @@ def test_polygon_margin_signs():
 
 
 def test_coupled_joints_stay_equal_even_in_a_joint_swing():
-    from designer.kickfile import load_kick
+    from designer.kick.io import load_kick
     from designer.robot.platform import load_robot
     from designer.trajectory import generate
     from designer.trajectory_checks import check_coupling

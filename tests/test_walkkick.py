@@ -10,8 +10,8 @@ from typing import Any
 import pytest
 
 from designer.errors import KickFileError
-from designer.kickfile import FORMAT, FORMAT_V2, dump_kick, kick_schema, load_kick, parse_kick
-from designer.mirror import mirror_kick
+from designer.kick.io import FORMAT, FORMAT_V2, dump_kick, kick_schema, load_kick, parse_kick
+from designer.kick.mirror import mirror_kick
 from designer.robot.platform import load_robot
 from designer.robot.servo_line import joint_speed_limits
 from designer.validate import validate_kick

@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 
 from designer.frames import pose_to_transform
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.trajectory import base_configuration, generate
 from designer.validate import trajectory_zmp

@@ -3,6 +3,6 @@
 
 May import: any of ``designer``, and ``server`` (``serve``, ``meshes``) inside ``run``. At
 module level only what every ``--help`` needs (the standard library, :mod:`designer.errors`,
-:mod:`designer.files`, :mod:`designer.kickfile`, the sibling commands): ``designer.cli`` loads
+:mod:`designer.files`, :mod:`designer.kick.io`, the sibling commands): ``designer.cli`` loads
 every subcommand's module to list it, and a subcommand loads the rest in ``add_arguments`` or
 ``run``, so that a command pays only for what it runs."""

@@ -17,14 +17,14 @@ from typing import TYPE_CHECKING
 
 from ..errors import KickFileError, Problem
 from ..files import FileAccessError, atomic_write, read_regular
-from ..kickfile import FORMAT, MAX_FILE_BYTES, Kick, cap_problems, load_kick
+from ..kick.io import FORMAT, MAX_FILE_BYTES, Kick, cap_problems, load_kick
 
 if TYPE_CHECKING:
     from ..robot.platform import Robot
     from ..sim.pool import Executor
 
 KICK_FORMAT_PREFIX = FORMAT.rsplit("/", 1)[0] + "/"
-"""How every kick format's name begins (:data:`designer.kickfile.FORMATS`)."""
+"""How every kick format's name begins (:data:`designer.kick.io.FORMATS`)."""
 
 EXIT_INVALID = 1
 EXIT_USAGE = 2
@@ -111,7 +111,7 @@ def load_checked(
     printing why not on stderr: 2 for a missing or unreadable file, 1 for a kick that fails
     validation (unless ``force``: then its problems are printed as warnings and it is used) or
     whose type has no controller yet."""
-    from ..playable import not_playable, walk_kick_elsewhere
+    from ..kick.playable import not_playable, walk_kick_elsewhere
     from ..robot.platform import load_robot
     from ..validate import validate_kick
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import re
 
+from ..kick.io import dump_kick, parse_kick
+from ..kick.mirror import mirror_kick
 from ..kick.model import NAME_PATTERN
-from ..kickfile import dump_kick, parse_kick
-from ..mirror import mirror_kick
 from .common import OUTPUT_HELP, fail, load_or_exit, write_output
 
 NAME = "mirror"

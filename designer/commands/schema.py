@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from ..kickfile import kick_schema
+from ..kick.io import kick_schema
 
 NAME = "schema"
 HELP = "print the JSON Schema of kick files (a copy is kept at kicks/kick.schema.json)"

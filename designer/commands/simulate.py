@@ -21,7 +21,7 @@ from .common import (
 )
 
 if TYPE_CHECKING:
-    from ..kickfile import Kick
+    from ..kick.io import Kick
     from ..robot.platform import Robot
     from ..robot.servo_line import ServoModel
 

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from ..kickfile import dump_kick
+from ..kick.io import dump_kick
 from .common import OUTPUT_HELP, add_ray, check_output, executor_of, load_checked, write_output
 from .simulate import add_force
 

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 
 from ..errors import WorkLimitError
 from ..files import FileAccessError
-from ..kickfile import cap_problems
+from ..kick.io import cap_problems
 from .common import EXIT_INVALID, EXIT_USAGE, fail, plural
 
 if TYPE_CHECKING:

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 from .common import EXIT_INVALID, OUTPUT_HELP, check_output, fail, load_checked, write_output
 
 if TYPE_CHECKING:
-    from ..kickfile import Kick
+    from ..kick.io import Kick
 
 MAX_BALL_OFFSET_M = 0.05
 

@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..frames import FloatArray, pose_to_transform
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..robot.ik import solver_for
 from ..robot.platform import Robot
 from ..strike import strike_axis

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..preview_handover import walk_jerk
 from ..preview_kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
 from ..robot.platform import Robot

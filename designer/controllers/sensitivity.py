@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..frames import FloatArray, pose_to_transform
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..robot.ik import solver_for
 from ..robot.platform import Robot
 from ..trajectory import Trajectory

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import ControllerStateError
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..robot.platform import Robot
 from ..trajectory import Trajectory, generate
 from ..zmp import GRAVITY

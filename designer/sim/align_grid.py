@@ -20,7 +20,7 @@ import sys
 from dataclasses import dataclass
 
 from ..errors import KickDesignerError, NotPlayableError
-from ..kickfile import Kick, dump_kick, load_kick, parse_kick
+from ..kick.io import Kick, dump_kick, load_kick, parse_kick
 from ..robot.platform import Robot, load_robot
 from ..walk.align import kick_point
 from ..walk.planner import StepPlanner

@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 
 from ..controllers.stationary import StationaryKickController, prepare
-from ..kickfile import load_kick
+from ..kick.io import load_kick
 from ..robot.platform import load_robot
 from .loop import IMPACT_SUBSTEPS
 from .run import SimOptions, forget_settled_stances, simulate

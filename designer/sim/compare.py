@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import KickDesignerError, WorkLimitError
-from ..kickfile import Kick, dump_kick, load_kick
+from ..kick.io import Kick, dump_kick, load_kick
 from ..limits import MAX_COMPARE_SIM_SECONDS, SIM_OVERHEAD_S
 from ..robot.platform import DEFAULT_ROBOTS_DIR, Robot
 from . import pool

@@ -12,7 +12,7 @@ import sys
 from dataclasses import dataclass
 
 from ..controllers.stationary import prepare
-from ..kickfile import Kick, load_kick
+from ..kick.io import Kick, load_kick
 from ..robot.platform import Robot, load_robot
 from .loop import IMPACT_SUBSTEPS
 from .run import SimOptions, simulate

@@ -43,8 +43,8 @@ from ..controllers.approach import APPROACH_SPEED, Approach, approach_for, seen_
 from ..controllers.hybrid import HybridController
 from ..errors import KickDesignerError
 from ..frames import FloatArray
-from ..kickfile import Kick
-from ..playable import walk_refusal
+from ..kick.io import Kick
+from ..kick.playable import walk_refusal
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel, check_servo_model
 from ..walk import WalkController

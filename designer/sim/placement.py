@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..robot.platform import Robot
 from ..strike import strike_axis
 

@@ -37,9 +37,9 @@ from ..controllers.approach import SETTLE_S as STAND_S
 from ..controllers.approach import TRANSITION_S, Approach, approach_for, seen_ball
 from ..errors import KickDesignerError, OptionError
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
+from ..kick.playable import walk_refusal
 from ..limits import check_simulation
-from ..playable import walk_refusal
 from ..robot.platform import Robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets
@@ -476,7 +476,7 @@ def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbatio
 def play_trial_run(spec: PlaySpec, record: bool = False) -> PlayRun:
     """One play trial (in whichever process): nominal, or randomised by :func:`trial_setup`
     (deterministic in the seed and index); ``record`` keeps its time series (the same figures)."""
-    from ..kickfile import parse_kick
+    from ..kick.io import parse_kick
     from ..robot.platform import load_robot
 
     robot = load_robot(spec.robot_id, spec.robots_dir)
@@ -509,7 +509,7 @@ def _play_specs(
     randomize: bool,
     timestep: float | None,
 ) -> list[PlaySpec]:
-    from ..kickfile import dump_kick
+    from ..kick.io import dump_kick
 
     text = dump_kick(kick)
     return [

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..controllers.stationary import Plan, prepare
 from ..errors import KickDesignerError
-from ..kickfile import Kick, load_kick
+from ..kick.io import Kick, load_kick
 from ..robot.platform import Robot, load_robot
 from ..robot.servo_line import ServoModel
 from .perturb import PUSH_DURATION_S, lateral_push

@@ -22,7 +22,7 @@ import mujoco
 import numpy as np
 
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..robot.platform import Robot
 from .sensors import Sensors
 from .world import BALL

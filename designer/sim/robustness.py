@@ -32,7 +32,7 @@ import numpy as np
 
 from ..cache import readonly
 from ..frames import FloatArray
-from ..kickfile import Kick, dump_kick
+from ..kick.io import Kick, dump_kick
 from ..limits import MAX_ROBUSTNESS_SIM_SECONDS, check_simulation
 from ..robot.platform import Robot, load_robot
 from ..strike import strike_axis

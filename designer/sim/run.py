@@ -19,9 +19,9 @@ import numpy as np
 from ..cache import RobotCache, readonly
 from ..controllers.stationary import Plan, StationaryKickController, prepare
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
+from ..kick.playable import check_playable
 from ..limits import check_simulation
-from ..playable import check_playable
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel
 from ..strike import strike_axis

@@ -9,7 +9,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
 from .world import Scene
 
 MIN_FOOT_FORCE_FRACTION = 0.02  # of the robot's weight, for a foot to count as supporting

@@ -18,9 +18,9 @@ import numpy as np
 from ..cache import RobotCache, freeze
 from ..controllers.stationary import Plan, prepare
 from ..errors import OptionError
-from ..kickfile import Kick, dump_kick, parse_kick
+from ..kick.io import Kick, dump_kick, parse_kick
+from ..kick.playable import check_playable
 from ..limits import check_simulation
-from ..playable import check_playable
 from ..robot.platform import Robot, load_robot
 from ..robot.servo_line import ServoModel
 from ..strike import strike_axis

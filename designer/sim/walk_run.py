@@ -30,7 +30,7 @@ import numpy as np
 from ..controllers.hybrid import HybridController
 from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
-from ..kickfile import Kick
+from ..kick.io import Kick
 from ..limits import MAX_SIM_SECONDS
 from ..preview_kick import BALL_CONTACT_BEFORE_M, ball_in_support
 from ..robot.platform import Robot

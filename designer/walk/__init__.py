@@ -6,7 +6,7 @@ controller (:mod:`.controller`).
 May import: designer's base modules (errors, cache, frames), the robot model (platform, ik,
 trajectory), :mod:`designer.controllers.stabilizer` (the feedback channel) and
 :mod:`designer.controllers.protocol` (the sensors it reads); not the kick
-file format (:mod:`designer.kickfile`), nor :mod:`designer.sim` (no MuJoCo run)."""
+file format (:mod:`designer.kick.io`), nor :mod:`designer.sim` (no MuJoCo run)."""
 
 from .controller import WalkController, joint_targets
 from .errors import WalkCommandError, WalkError

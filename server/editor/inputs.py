@@ -12,7 +12,7 @@ it. The panels put a value the format refuses back the same way (:meth:`InputRul
 viser's number input limits both what it shows and what can be typed to its ``precision``
 (derived from ``step``: 3 decimals for a 0.001 step, 1 for 0.5), so a typed 0.2198 became 0.219
 and a file's −2.466° was shown as −2.5. :func:`number_input` gives a float field the kick file's
-own precision (:data:`designer.kickfile.SAVED_DIGITS`): what is typed is what is saved, and what
+own precision (:data:`designer.kick.io.SAVED_DIGITS`): what is typed is what is saved, and what
 is shown, retyped, changes nothing; ``step`` is then only what an arrow key adds.
 """
 
@@ -27,7 +27,7 @@ import viser
 from viser import _messages
 from viser.infra import ClientId
 
-from designer.kickfile import SAVED_DIGITS
+from designer.kick.io import SAVED_DIGITS
 
 from .common import short
 

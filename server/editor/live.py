@@ -46,7 +46,7 @@ import viser
 from viser import uplot
 
 from designer.errors import KickDesignerError
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.sim.live import LiveState, LiveWalk, has_walk, kick_kind
 from designer.sim.play import check_play_kick
 

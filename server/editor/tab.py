@@ -24,7 +24,7 @@ import numpy as np
 import viser
 
 from designer.errors import KickDesignerError
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.preview_motion import played_kick
 from designer.robot.platform import list_robots, load_robot
 from designer.trajectory import Trajectory

@@ -24,7 +24,7 @@ import numpy as np
 
 from designer.cache import freeze
 from designer.frames import FloatArray, IntArray, pose_to_transform
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.trajectory import Trajectory, center_of_mass
 from designer.walk import WalkController

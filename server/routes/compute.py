@@ -14,7 +14,7 @@ from fastapi.responses import Response
 from fastapi.types import DecoratedCallable
 
 from designer.errors import CancelledError, KickFileError
-from designer.kickfile import Kick, parse_kick
+from designer.kick.io import Kick, parse_kick
 from designer.limits import check_samples
 from designer.retarget import retarget
 from designer.trajectory import generate

@@ -12,7 +12,7 @@ from fastapi.responses import JSONResponse, Response
 
 from designer.errors import KickDesignerError, PlatformError, Problem
 from designer.export import ExportFormat, ExportUnits
-from designer.kickfile import Kick, kick_schema
+from designer.kick.io import Kick, kick_schema
 from designer.robot.platform import Robot, load_robot
 from designer.validate import validate_kick
 

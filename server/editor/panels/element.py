@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING, Any, get_args
 import viser
 
 from designer.errors import Problem
+from designer.kick.io import BODIES, Profile
 from designer.kick.model import POSE_FIELDS
-from designer.kickfile import BODIES, Profile
 
 from ...markdown import EMPTY, code, join, md
 from ...session import EditError

@@ -21,7 +21,7 @@ import viser
 from viser import uplot
 
 from designer.errors import KickDesignerError
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.preview_figure import MODES, HybridTrace, hybrid_trace
 from designer.sim.compare import FIGURE6_TRIGGER_S, FIGURE6_WALK
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
 import viser
 
 from designer.errors import KickFileError
-from designer.kickfile import Kick, dump_kick, parse_kick
+from designer.kick.io import Kick, dump_kick, parse_kick
 from designer.robot.platform import list_robots, load_robot
 
 from ...markdown import EMPTY, Markdown, code, md

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import time
 
-from designer.kick_diff import Change, kick_changes
-from designer.kickfile import Kick
+from designer.kick.diff import Change, kick_changes
+from designer.kick.io import Kick
 
 from ...markdown import Markdown, join, md
 from ...store import HistoryEntry

@@ -10,8 +10,8 @@ from typing import TYPE_CHECKING, Any, Literal, TypeVar, assert_never, get_args
 import viser
 
 from designer.errors import Problem
-from designer.kickfile import Kick
-from designer.playable import not_playable
+from designer.kick.io import Kick
+from designer.kick.playable import not_playable
 
 from ...markdown import EMPTY, Markdown, md
 from ..common import add_markdown, element_at, fit_rows, pick, set_markdown, short

@@ -35,7 +35,7 @@ from viser import uplot
 
 from designer.errors import KickDesignerError
 from designer.frames import FloatArray
-from designer.kickfile import Kick
+from designer.kick.io import Kick
 from designer.preview_validate import standing_preview
 from designer.robot.platform import Robot
 

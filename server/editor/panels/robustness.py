@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import viser
 
-from designer.playable import check_playable
+from designer.kick.playable import check_playable
 from designer.sim.robustness import Grid, Robustness, check_grid, plot_png, robustness
 
 from ...markdown import Markdown

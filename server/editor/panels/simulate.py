@@ -20,7 +20,7 @@ import numpy as np
 import viser
 
 from designer.errors import CancelledError
-from designer.playable import check_playable
+from designer.kick.playable import check_playable
 from designer.sim.render import frame_times, write_video
 from designer.sim.world import scene_for
 

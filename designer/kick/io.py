@@ -23,10 +23,10 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from .errors import KickFileError, Problem
-from .files import FileTooLargeError, atomic_write, read_regular
-from .kick.model import NAME_PATTERN, POSE_FIELDS, STRICT, Pose
-from .kick.walk_spec import WalkKickSpec
+from ..errors import KickFileError, Problem
+from ..files import FileTooLargeError, atomic_write, read_regular
+from .model import NAME_PATTERN, POSE_FIELDS, STRICT, Pose
+from .walk_spec import WalkKickSpec
 
 FORMAT = "kick-designer.kick/1"
 """The element-table format (stationary kicks and every file without ``walk``)."""

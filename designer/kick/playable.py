@@ -21,9 +21,13 @@ is played.
 
 from __future__ import annotations
 
-from .errors import NotPlayableError, Problem
-from .kickfile import Kick
-from .robot.platform import Robot
+from typing import TYPE_CHECKING
+
+from ..errors import NotPlayableError, Problem
+from .io import Kick
+
+if TYPE_CHECKING:  # an annotation only: the kick stays below the robot model
+    from ..robot.platform import Robot
 
 PLAYABLE_TYPES: frozenset[str] = frozenset({"stationary", "walk_kick", "preview"})
 """Kick types some controller of this version plays (``walk_kick``: with its ``walk`` sequence)."""

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from .kickfile import Kick
+from .io import Kick
 
 MISSING = "(none)"
 """Shown for a field or element one of the two versions does not have."""

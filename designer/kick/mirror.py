@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import re
 
-from .kick.model import Pose
-from .kickfile import Kick
+from .io import Kick
+from .model import Pose
 
 _SWAP = {"left": "right", "right": "left", "double": "double"}
 _WORDS = re.compile(r"\b(left|right|Left|Right|LEFT|RIGHT)\b")
