@@ -26,8 +26,8 @@ if TYPE_CHECKING:
     from .kick.io import Element, Kick, dump_kick, load_kick, parse_kick, save_kick
     from .kick.mirror import mirror_kick
     from .kick.model import Pose
+    from .motion.trajectory import Trajectory, generate
     from .robot.platform import Robot, list_robots, load_robot
-    from .trajectory import Trajectory, generate
     from .validate import Report, check_file, validate_kick
 
 _MODULE_OF = {
@@ -40,11 +40,11 @@ _MODULE_OF = {
     "Problem": "errors",
     "Report": "validate",
     "Robot": "robot.platform",
-    "Trajectory": "trajectory",
+    "Trajectory": "motion.trajectory",
     "UnknownRobotError": "errors",
     "check_file": "validate",
     "dump_kick": "kick.io",
-    "generate": "trajectory",
+    "generate": "motion.trajectory",
     "list_robots": "robot.platform",
     "load_kick": "kick.io",
     "load_robot": "robot.platform",

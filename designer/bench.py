@@ -14,14 +14,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .frames import pose_to_transform
-from .interpolate import interpolate
 from .kick.io import Element, Kick, Profile, Support, load_kick
 from .kick.model import Pose
+from .motion.interpolate import interpolate
+from .motion.trajectory import generate, stance_of
 from .preview import PreviewParams, _gains
 from .preview_boundary import solve_boundary
 from .robot.ik import AnalyticLegIK, NumericLegIK
 from .robot.platform import Robot, list_robots, load_robot
-from .trajectory import generate, stance_of
 from .validate import validate_kick
 
 if TYPE_CHECKING:

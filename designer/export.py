@@ -38,8 +38,8 @@ from .errors import ExportFormatError, OptionError
 from .frames import FloatArray
 from .kick.io import Kick
 from .kick.playable import check_playable
+from .motion.trajectory import Trajectory
 from .robot.joint_map import JointMap, JointMapError
-from .trajectory import Trajectory
 
 TRAJECTORY_FORMAT = "kick-designer.trajectory/1"
 ExportFormat = Literal["csv", "json", "npz", "ros2"]

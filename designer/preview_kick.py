@@ -2,8 +2,8 @@
 the ZMP preview sub-controller, between two switches with the analytic walk.
 
 A kick file of type ``preview`` describes the feet with the stationary kick's KICK_i elements
-(:mod:`designer.kick.io`), sampled by :func:`designer.trajectory.generate` at the control rate
-(profiles ``smooth``, ``swing``, ``joint_swing`` as for the stationary kick). Here:
+(:mod:`designer.kick.io`), sampled by :func:`designer.motion.trajectory.generate` at the control
+rate (profiles ``smooth``, ``swing``, ``joint_swing`` as for the stationary kick). Here:
 
 - **Feet**: the file's poses are read relative to the **support foot** of the kick (the foot
   standing in its single-support elements): the kick foot's pose in the support sole's frame is
@@ -49,11 +49,11 @@ from .cache import readonly
 from .errors import KickDesignerError
 from .frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
 from .kick.io import Kick
+from .motion.trajectory import Trajectory, generate
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights
 from .preview_handover import copies_for, hand_back, reactive_steps, step_reference
 from .robot.platform import Robot
-from .trajectory import Trajectory, generate
 from .walk.controller import joint_targets, match_com
 from .walk.planner import StepPlanner
 from .walk.queue import Handover

@@ -6,11 +6,11 @@ in the stance frame, triggers the file's kick at once (the walk starts in place,
 over at the end of the first walk step on the kick foot) and steps it open loop (no sensors)
 until the walk has taken the COM back and played ``AFTER_STEPS`` steps after the kick, then stops
 the walk and plays on until the robot stands. Its samples are a
-:class:`~designer.trajectory.Trajectory` at the platform's control rate, like a stationary kick's
-(:func:`designer.trajectory.generate`), so that :func:`designer.export.export_bytes` writes it in
-every format: ``q`` the controller's joint targets (rad, model order; the walk's hip roll
-compensation included), the feet and torso poses (m, rad) in the stance frame at the reset, ``com``
-the planned COM (x, y of the walk's or the preview's COM; z the cart-table height
+:class:`~designer.motion.trajectory.Trajectory` at the platform's control rate, like a stationary
+kick's (:func:`designer.motion.trajectory.generate`), so that :func:`designer.export.export_bytes`
+writes it in every format: ``q`` the controller's joint targets (rad, model order; the walk's hip
+roll compensation included), the feet and torso poses (m, rad) in the stance frame at the reset,
+``com`` the planned COM (x, y of the walk's or the preview's COM; z the cart-table height
 ``t_zmp² · g``), ``zmp`` the planned ZMP, ``element`` the kick element played (-1 while walking),
 ``boundaries`` the kick's element start times and end on the trajectory's clock.
 """
@@ -25,8 +25,8 @@ from .cache import readonly
 from .controllers.hybrid import HybridController
 from .errors import KickDesignerError
 from .kick.io import Kick
+from .motion.trajectory import Trajectory
 from .robot.platform import Robot
-from .trajectory import Trajectory
 from .walk.controller import joint_targets
 from .walk.sample import WalkPoses, concat_poses
 

@@ -32,13 +32,13 @@ from .errors import KickDesignerError, Problem
 from .frames import FloatArray
 from .kick.io import Kick
 from .kick.playable import walk_refusal
+from .motion.trajectory import Trajectory
 from .preview import PreviewParams, PreviewRun
 from .preview_boundary import solve_boundary
 from .preview_kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
 from .preview_motion import kick_part, preview_kick_motion
 from .robot.platform import Robot
 from .support_polygon import polygon_margin, support_polygon
-from .trajectory import Trajectory
 from .trajectory_checks import check_collisions, check_coupling, check_reach, check_speed
 from .walk.queue import Handover
 from .walk.zmp import ComState

@@ -9,8 +9,8 @@ from scipy.spatial import ConvexHull
 from .cache import RobotCache, readonly
 from .frames import FloatArray, IntArray, pose_to_transform
 from .kick.io import Kick
+from .motion.trajectory import Trajectory
 from .robot.platform import Robot
-from .trajectory import Trajectory
 
 SUPPORT_POLYGONS_PER_ROBOT = 512
 """Support polygons :func:`support_polygon` keeps per robot (by support and sole poses: an edit

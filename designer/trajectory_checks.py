@@ -10,9 +10,9 @@ import numpy as np
 
 from .errors import Problem
 from .frames import BoolArray
+from .motion.trajectory import Trajectory
 from .robot.platform import Robot
 from .robot.servo_line import joint_speed_limits
-from .trajectory import Trajectory
 
 
 def element_path(i: int, body: str | None = None) -> str:

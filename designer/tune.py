@@ -12,7 +12,7 @@ Its score, in metres, is one of (``score``):
     "trials":   score = mean(aᵢ) − FALL_PENALTY_M · falls − rock
 
 where d₀ is the ball's distance in the unperturbed run, aᵢ the ball's travel along the kick's
-strike axis in trial i (:func:`designer.strike.strike_axis`: forward for a front kick) less
+strike axis in trial i (:func:`designer.motion.strike.strike_axis`: forward for a front kick) less
 ``ACROSS_WEIGHT`` times its travel across it, so a ball rolling 2 m at 12° off counts
 1.96 − 0.5 · 0.42 = 1.75 m (a run that falls counts 0 m), ``falls`` counts the
 falls of all those runs, and ``rock = ROCK_PENALTY_M · max(0, 1 − m / MIN_COP_MARGIN_M)`` with
@@ -40,11 +40,11 @@ from .errors import KickFileError, TuneError
 from .frames import FloatArray
 from .kick.io import Kick, kick_from_dict
 from .kick.model import POSE_FIELDS
+from .motion.strike import first_strike, strike_axis
 from .robot.platform import Robot, load_robot
 from .sim.pool import Executor, ExecutorMap, LocalExecutor
 from .sim.run import SimOptions, simulate
 from .sim.trials import trial_perturbation
-from .strike import first_strike, strike_axis
 from .validate import validate_kick
 
 FALL_PENALTY_M = 0.5

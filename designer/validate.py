@@ -22,10 +22,11 @@ from .frames import FloatArray, pose_to_transform
 from .kick.io import BODIES, Kick, load_kick, parse_kick
 from .kick.model import POSE_FIELDS
 from .kick.playable import not_playable, walk_refusal
+from .motion.trajectory import Trajectory, base_configuration, generate
+from .motion.zmp import multibody_zmp
 from .preview_validate import check_preview_balance, check_preview_motion
 from .robot.platform import Robot, load_robot
 from .support_polygon import support_margins
-from .trajectory import Trajectory, base_configuration, generate
 from .trajectory_checks import (
     check_collisions,
     check_coupling,
@@ -35,7 +36,6 @@ from .trajectory_checks import (
     time_of,
 )
 from .walkkick_motion import check_walk_kick
-from .zmp import multibody_zmp
 
 SUPPORT_TOLERANCE_M = 1e-6
 SUPPORT_TOLERANCE_DEG = 1e-4
@@ -161,7 +161,7 @@ class Balance:
 
 def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
     """COM over the support polygon (stationary kicks: an error), the multibody ZMP inside it
-    (a warning, :func:`designer.zmp.multibody_zmp`: outside, the support foot would roll over
+    (a warning, :func:`designer.motion.zmp.multibody_zmp`: outside, the support foot would roll over
     its edge)."""
     errors: list[Problem] = []
     warnings: list[Problem] = []
@@ -202,7 +202,7 @@ def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
 
 def trajectory_zmp(robot: Robot, traj: Trajectory) -> FloatArray:
     """The multibody ZMP (n, 2), m, stance frame, of a generated kick (free flyer at the torso
-    poses, the trajectory's COM): :func:`designer.zmp.multibody_zmp`."""
+    poses, the trajectory's COM): :func:`designer.motion.zmp.multibody_zmp`."""
     base = base_configuration(pose_to_transform(np.asarray(traj.torso)))
     Q = robot.pin_configuration(base, np.asarray(traj.q))
     return multibody_zmp(robot, traj.t, Q, np.asarray(traj.com))

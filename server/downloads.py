@@ -9,8 +9,8 @@ from fastapi.responses import Response
 from designer.export import MEDIA_TYPES, ExportFormat, ExportUnits, download_name, export_bytes
 from designer.kick.io import Kick
 from designer.limits import check_samples
+from designer.motion.trajectory import generate
 from designer.robot.platform import Robot
-from designer.trajectory import generate
 from designer.validate import validate_kick
 
 from .errors import ApiError

@@ -31,10 +31,10 @@ from designer.frames import (
     wxyz_to_matrix,
 )
 from designer.kick.io import BODIES, Kick
+from designer.motion.strike import strike_axis
+from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
-from designer.strike import strike_axis
 from designer.support_polygon import support_polygon
-from designer.trajectory import Trajectory
 
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
 

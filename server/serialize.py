@@ -8,8 +8,8 @@ from typing import Any
 import numpy as np
 
 from designer.kick.io import Kick
+from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
-from designer.trajectory import Trajectory
 
 from .store import StoredKick
 

@@ -9,7 +9,7 @@ accepted, as it is in an uploaded file: the kick passes through an invalid state
 validation errors are shown (Check panel, the element's fields marked) until an edit fixes them.
 Save writes an invalid kick too, as ``PUT /api/kicks/...`` does, and says how many validation
 errors it has; what plays a kick (Simulate, export) refuses it while it is invalid. The preview
-(:class:`Preview`) is the core's :func:`~designer.trajectory.generate` and
+(:class:`Preview`) is the core's :func:`~designer.motion.trajectory.generate` and
 :func:`~designer.validate.validate_kick`, the same calls the HTTP API makes; saving goes through
 the same :class:`~server.store.KickStore` and revision check.
 """
@@ -25,10 +25,10 @@ from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimit
 from designer.kick.io import BODIES, Element, Kick, kick_from_dict, parse_kick
 from designer.kick.mirror import mirror_kick
 from designer.kick.model import POSE_FIELDS
+from designer.motion.trajectory import Trajectory, generate
 from designer.retarget import Retargeted, retarget
 from designer.robot.platform import Robot, load_robot
 from designer.support_polygon import element_support_polygons, support_polygon
-from designer.trajectory import Trajectory, generate
 from designer.validate import Report, validate_kick
 
 from .store import ConflictError, KickStore, NotFoundError, StoreError, check_name

@@ -14,8 +14,8 @@ from typing import Any
 
 import pytest
 
-from designer.interpolate import sample_times
 from designer.kick.io import parse_kick
+from designer.motion.interpolate import sample_times
 from server.simulation import run_label as simulation_label
 
 from .conftest import wait_for

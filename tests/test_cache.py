@@ -18,6 +18,7 @@ import pytest
 from designer.cache import RobotCache
 from designer.controllers.stationary import prepare
 from designer.kick.io import Kick, dump_kick
+from designer.motion.trajectory import generate
 from designer.robot import ik
 from designer.robot.platform import ROBOT_CACHE_SIZE, Robot, load_robot
 from designer.sim import run as sim_run
@@ -25,7 +26,6 @@ from designer.sim import trials as sim_trials
 from designer.sim import world
 from designer.sim.run import SimOptions, simulate
 from designer.sim.world import scene_for
-from designer.trajectory import generate
 
 from .conftest import ROOT
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from designer.kick.io import dump_kick, parse_kick
-from designer.trajectory import generate
+from designer.motion.trajectory import generate
 from designer.validate import validate_kick
 from server.session import UNDO_LIMIT, EditError, EditorSession, blank_kick
 from server.store import ConflictError, KickStore

@@ -23,10 +23,10 @@ from designer.errors import (
 )
 from designer.export import export_bytes
 from designer.kick.io import Kick, kick_from_dict
+from designer.motion.trajectory import generate
 from designer.robot.platform import Robot, load_robot
 from designer.sim.sensors import Sensors
 from designer.sim.world import scene_for
-from designer.trajectory import generate
 from designer.tune import tune
 
 from .conftest import ROOT

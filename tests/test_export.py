@@ -12,9 +12,9 @@ from designer.cli import main
 from designer.errors import OptionError
 from designer.export import export_bytes
 from designer.kick.io import Kick
+from designer.motion.trajectory import Trajectory, generate
 from designer.robot.joint_map import JointMapError
 from designer.robot.platform import DEFAULT_ROBOTS_DIR, Robot
-from designer.trajectory import Trajectory, generate
 
 from .conftest import KICKS
 

@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
 
-from designer.interpolate import SWING_SPEEDUP, interpolate, keyframes, sample_times
 from designer.kick.io import BODIES
-from designer.trajectory import stance_of
+from designer.motion.interpolate import SWING_SPEEDUP, interpolate, keyframes, sample_times
+from designer.motion.trajectory import stance_of
 
 
 def test_sample_times_cover_the_kick():

@@ -10,11 +10,11 @@ import pytest
 
 from designer.controllers.stationary import prepare
 from designer.kick.io import Kick, load_kick
+from designer.motion.strike import strike_axis
 from designer.robot.platform import Robot
 from designer.sim import perturb
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import trial_perturbation
-from designer.strike import strike_axis
 from tests.conftest import KICKS
 
 

@@ -17,9 +17,9 @@ from designer.errors import NotPlayableError
 from designer.export import export_bytes
 from designer.kick.io import Kick, dump_kick, load_kick
 from designer.kick.playable import PLAYABLE_TYPES, check_playable, not_playable
+from designer.motion.trajectory import generate
 from designer.robot.platform import load_robot
 from designer.sim.run import simulate
-from designer.trajectory import generate
 from designer.validate import validate_kick
 from server.api import create_app
 

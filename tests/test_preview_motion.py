@@ -136,8 +136,8 @@ def test_the_played_elements_reach_where_the_table_at_stance_height_does_not() -
     is what the editor draws (server.editor.tab.EditorTab.drawn)."""
     from typing import Any, cast
 
+    from designer.motion.trajectory import generate
     from designer.preview_motion import played_kick
-    from designer.trajectory import generate
     from server.editor.tab import EditorTab
 
     kick = load_kick(KICK)

@@ -227,7 +227,7 @@ def test_validation_and_sag_compensation_use_the_simulated_motor_figures(robot) 
     asks no servo for more than its stall torque there (2.3 N·m, not the 12 V 2.5)."""
     from designer.controllers.compensation import sag_offsets
     from designer.kick.io import kick_from_dict, load_kick
-    from designer.trajectory import generate
+    from designer.motion.trajectory import generate
     from designer.trajectory_checks import check_speed
 
     nu = robot.mj_model.nu

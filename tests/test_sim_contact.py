@@ -12,12 +12,12 @@ import pytest
 from designer.cli import main
 from designer.errors import OptionError
 from designer.kick.io import kick_from_dict, load_kick
+from designer.motion.strike import strike_axis
 from designer.robot.platform import load_robot
 from designer.sim.convergence import OFFSETS_M, convergence
 from designer.sim.loop import IMPACT_SUBSTEPS
 from designer.sim.run import SimOptions, simulate
 from designer.sim.world import TIMESTEP_S
-from designer.strike import strike_axis
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"

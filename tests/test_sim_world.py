@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from designer.kick.io import Kick
+from designer.motion.trajectory import generate
 from designer.robot.platform import list_robots, load_robot
 from designer.sim.calibration import roll_distance
 from designer.sim.world import (
@@ -18,7 +19,6 @@ from designer.sim.world import (
     scene_for,
     toe_line,
 )
-from designer.trajectory import generate
 
 
 def _stance_kick(robot_id: str) -> Kick:

@@ -12,12 +12,12 @@ import pytest
 from designer.cli import main
 from designer.controllers.stationary import prepare
 from designer.kick.io import kick_from_dict, load_kick
+from designer.motion.strike import strike_axis
 from designer.robot.platform import list_robots, load_robot
 from designer.sim.perturb import lateral_push
 from designer.sim.result import METRIC_KEYS
 from designer.sim.run import SimOptions, forget_settled_stances, simulate
 from designer.sim.trials import run_trials, summarize
-from designer.strike import strike_axis
 from designer.validate import validate_kick
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -5,7 +5,7 @@ import pytest
 from designer import generate, load_kick, load_robot
 from designer.frames import pose_to_transform
 from designer.kick.io import Kick
-from designer.zmp import cart_table_zmp
+from designer.motion.zmp import cart_table_zmp
 
 from .conftest import KICKS
 
@@ -153,7 +153,7 @@ def test_generated_com_equals_pinocchio_with_the_free_flyer_to_1e12(robot):
 
 
 def test_center_of_mass_at_random_configurations_equals_pinocchio(darwin):
-    from designer.trajectory import center_of_mass
+    from designer.motion.trajectory import center_of_mass
 
     rng = np.random.default_rng(5)
     n = 60
@@ -168,7 +168,7 @@ def test_com_scratch_data_is_kept_per_thread_and_robot(darwin):
     shared between threads."""
     import threading
 
-    from designer.trajectory import _com_data
+    from designer.motion.trajectory import _com_data
 
     model = darwin.pin_model
     here = _com_data(darwin, model, "full")
@@ -183,7 +183,7 @@ def test_com_scratch_data_is_kept_per_thread_and_robot(darwin):
 def test_legs_only_model_gives_the_full_com_at_stance_arms(robot):
     """With every joint but the legs' at its stance angle, center_of_mass runs on the reduced
     model (12 leg joints after the free flyer): the COM is pinocchio's full-model one."""
-    from designer.trajectory import center_of_mass, legs_model
+    from designer.motion.trajectory import center_of_mass, legs_model
 
     legs = legs_model(robot)
     assert legs.model.nq == 7 + 12

@@ -94,8 +94,8 @@ def test_polygon_margin_signs():
 
 def test_coupled_joints_stay_equal_even_in_a_joint_swing():
     from designer.kick.io import load_kick
+    from designer.motion.trajectory import generate
     from designer.robot.platform import load_robot
-    from designer.trajectory import generate
     from designer.trajectory_checks import check_coupling
 
     robot = load_robot("nao")

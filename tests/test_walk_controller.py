@@ -8,7 +8,7 @@ import pytest
 
 from designer import load_robot
 from designer.frames import pose_to_transform
-from designer.trajectory import base_configuration
+from designer.motion.trajectory import base_configuration
 from designer.walk import WalkController
 from designer.walk.controller import joint_targets
 from designer.walk.sample import walk_poses
@@ -143,7 +143,7 @@ def test_hip_roll_compensation_is_added_to_the_support_hip_only(darwin):
 
 
 def test_com_match_puts_the_full_body_com_over_the_analytic_com(darwin):
-    from designer.trajectory import center_of_mass
+    from designer.motion.trajectory import center_of_mass
     from designer.walk.controller import match_com
 
     c, _, _ = _run(darwin, (0.15, 0.03, 0.3), 2.0)

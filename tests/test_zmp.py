@@ -7,10 +7,10 @@ import pinocchio as pin
 
 from designer.frames import pose_to_transform
 from designer.kick.io import Kick
+from designer.motion.trajectory import base_configuration, generate
+from designer.motion.zmp import cart_table_zmp, multibody_zmp
 from designer.robot.platform import Robot
-from designer.trajectory import base_configuration, generate
 from designer.validate import trajectory_zmp
-from designer.zmp import cart_table_zmp, multibody_zmp
 
 
 def _rnea_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray) -> np.ndarray:

@@ -48,9 +48,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..export import export_bytes
+    from ..motion.trajectory import generate
     from ..robot.joint_map import JointMapError
     from ..robot.platform import load_robot
-    from ..trajectory import generate
     from ..validate import check_file
 
     if args.rate is not None and not 1 <= args.rate <= 2000:

@@ -43,10 +43,10 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray, pose_to_transform
 from ..kick.io import Kick
+from ..motion.strike import strike_axis
+from ..motion.trajectory import generate
 from ..robot.ik import solver_for
 from ..robot.platform import Robot
-from ..strike import strike_axis
-from ..trajectory import generate
 from ..walk import WalkController
 from ..walk.align import Aligner, Tolerance, correcting_command
 from ..walk.planner import StepPlanner

@@ -16,9 +16,9 @@ import numpy as np
 import pinocchio as pin
 
 from ..frames import FloatArray, pose_to_transform
+from ..motion.trajectory import Trajectory, base_configuration
 from ..robot.platform import Robot
 from ..robot.servo_line import joint_torque_scale
-from ..trajectory import Trajectory, base_configuration
 
 SIDES = ("left", "right")
 

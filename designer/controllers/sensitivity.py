@@ -13,9 +13,9 @@ import numpy as np
 
 from ..frames import FloatArray, pose_to_transform
 from ..kick.io import Kick
+from ..motion.trajectory import Trajectory
 from ..robot.ik import solver_for
 from ..robot.platform import Robot
-from ..trajectory import Trajectory
 
 EPS = 1e-3
 

@@ -19,9 +19,9 @@ import numpy as np
 from ..errors import ControllerStateError
 from ..frames import FloatArray
 from ..kick.io import Kick
+from ..motion.trajectory import Trajectory, generate
+from ..motion.zmp import GRAVITY
 from ..robot.platform import Robot
-from ..trajectory import Trajectory, generate
-from ..zmp import GRAVITY
 from .compensation import holding_torques, sag_offsets
 from .protocol import SensorSample
 from .sensitivity import body_rotation_jacobian, support_labels

@@ -14,8 +14,8 @@ import numpy as np
 
 from ..frames import FloatArray
 from ..kick.io import Kick
+from ..motion.strike import strike_axis
 from ..robot.platform import Robot
-from ..strike import strike_axis
 
 TOLERANCE_M = 1e-9
 

@@ -34,8 +34,8 @@ from ..cache import readonly
 from ..frames import FloatArray
 from ..kick.io import Kick, dump_kick
 from ..limits import MAX_ROBUSTNESS_SIM_SECONDS, check_simulation
+from ..motion.strike import strike_axis
 from ..robot.platform import Robot, load_robot
-from ..strike import strike_axis
 from . import pool
 from .perturb import PUSH_DURATION_S, Push, lateral_push
 from .push_grid import PUSH_SCALES, PUSH_TIMES, push_times

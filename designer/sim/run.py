@@ -22,9 +22,9 @@ from ..frames import FloatArray
 from ..kick.io import Kick
 from ..kick.playable import check_playable
 from ..limits import check_simulation
+from ..motion.strike import strike_axis
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel
-from ..strike import strike_axis
 from .loop import (
     BALL_STOP_HOLD_S,
     BALL_STOP_SPEED_MPS,

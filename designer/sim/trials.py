@@ -21,9 +21,9 @@ from ..errors import OptionError
 from ..kick.io import Kick, dump_kick, parse_kick
 from ..kick.playable import check_playable
 from ..limits import check_simulation
+from ..motion.strike import strike_axis
 from ..robot.platform import Robot, load_robot
 from ..robot.servo_line import ServoModel
-from ..strike import strike_axis
 from . import perturb, pool
 from .result import SimResult, stats
 from .run import Run, SimOptions, simulate

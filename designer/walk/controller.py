@@ -29,9 +29,9 @@ from numpy.typing import ArrayLike
 from ..controllers.protocol import SensorSample
 from ..controllers.stabilizer import Channel
 from ..frames import FloatArray, pose_to_transform
+from ..motion.trajectory import center_of_mass
 from ..robot.ik import LegSolution, solver_for
 from ..robot.platform import Robot
-from ..trajectory import center_of_mass
 from .errors import WalkError
 from .kick import WalkKick, walk_kick_steps
 from .planner import StepPlanner

@@ -25,9 +25,9 @@ import viser
 
 from designer.errors import KickDesignerError
 from designer.kick.io import Kick
+from designer.motion.trajectory import Trajectory
 from designer.preview_motion import played_kick
 from designer.robot.platform import list_robots, load_robot
-from designer.trajectory import Trajectory
 
 from ..markdown import md
 from ..memory import release_soon

@@ -5,10 +5,10 @@ controller's play of its step sequence from a standing start, sampled like a gen
 does (the walk controller, open loop, the kick triggered at once, stepped until the kick's last
 step has been played) and keeps, per control tick, the planned sole and torso poses beside the
 joint targets, so that the editor's timeline, robot, plots and markers work on it as on an
-element table: a :class:`~designer.trajectory.Trajectory` whose "elements" are the steps played
-(``start``, ``kick_support``, ``kick``, ``kick_after``...), its full-body COM (pinocchio) and
-cart-table ZMP as :func:`designer.trajectory.generate` computes them, plus the walk's own plan:
-its analytic COM and reference ZMP (the trapezoid of paper eq. 3) and, per sample, the support
+element table: a :class:`~designer.motion.trajectory.Trajectory` whose "elements" are the steps
+played (``start``, ``kick_support``, ``kick``, ``kick_after``...), its full-body COM (pinocchio) and
+cart-table ZMP as :func:`designer.motion.trajectory.generate` computes them, plus the walk's own
+plan: its analytic COM and reference ZMP (the trapezoid of paper eq. 3) and, per sample, the support
 (double, or the foot in single support).
 
 Frames and units: the stance frame of the standing start (origin on the ground between the
@@ -25,8 +25,9 @@ import numpy as np
 from designer.cache import freeze
 from designer.frames import FloatArray, IntArray, pose_to_transform
 from designer.kick.io import Kick
+from designer.motion.trajectory import Trajectory, center_of_mass
+from designer.motion.zmp import cart_table_zmp
 from designer.robot.platform import Robot
-from designer.trajectory import Trajectory, center_of_mass
 from designer.walk import WalkController
 from designer.walk.align import STRIKE_DEPTH_M
 from designer.walk.controller import joint_targets
@@ -34,7 +35,6 @@ from designer.walk.sample import SUPPORTS, WalkPoses, concat_poses
 from designer.walk.step import Step
 from designer.walkkick import front_walk_kick
 from designer.walkkick_motion import MAX_TICKS, WalkKickMotionError
-from designer.zmp import cart_table_zmp
 
 
 @dataclass(frozen=True)

@@ -16,8 +16,8 @@ from fastapi.types import DecoratedCallable
 from designer.errors import CancelledError, KickFileError
 from designer.kick.io import Kick, parse_kick
 from designer.limits import check_samples
+from designer.motion.trajectory import generate
 from designer.retarget import retarget
-from designer.trajectory import generate
 from designer.validate import validate_kick
 
 from .. import simulation

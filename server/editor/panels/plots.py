@@ -9,8 +9,8 @@ the cursor from the timeline slider's value, so it follows a scrub as it is drag
 playback at its frame rate without a redraw of the plots' data.
 
 Beside the full-body COM and its cart-table ZMP, a stationary kick shows the multibody ZMP
-that Check's balance rule judges (:func:`designer.zmp.multibody_zmp`, with every body's angular
-momentum: a swing leg moves it less than the cart-table model says), drawn once the edit is
+that Check's balance rule judges (:func:`designer.motion.zmp.multibody_zmp`, with every body's
+angular momentum: a swing leg moves it less than the cart-table model says), drawn once the edit is
 validated (the cart-table ZMP until then, for the few milliseconds validation takes). A kick
 played from the walk shows its controller's plan (dashed): a walk-kick file the walk's analytic
 COM and reference ZMP (paper eqs. 3-4), a ``preview`` kick the preview COM and the reference

@@ -10,7 +10,7 @@ element 0) to the element's target with a quintic Hermite curve of zero end acce
 With v0 = v1 = 0 this is the minimum-jerk profile. A ``swing`` element ends the kick foot (and
 the torso, if it moves: a lean adds to the strike) at v1 = 2·(p1 − p0)/d, the largest end
 speed for which the motion stays monotonic (p = p0 + Δ·(2τ³ − τ⁴)). A ``joint_swing`` moves
-the kick leg's joints on that profile instead (see :mod:`designer.trajectory`).
+the kick leg's joints on that profile instead (see :mod:`designer.motion.trajectory`).
 
 The element after a swing starts from that velocity and brakes it within a quarter of its
 duration: its velocity term becomes ``T_b·v0·h10(t/T_b)`` with T_b = d/4,
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .frames import FloatArray, IntArray
-from .kick.io import BODIES, Kick
-from .kick.model import Pose
+from ..frames import FloatArray, IntArray
+from ..kick.io import BODIES, Kick
+from ..kick.model import Pose
 
 SWING_SPEEDUP = 2.0
 BRAKE_FRACTION = 0.25
@@ -66,8 +66,9 @@ def boundary_velocities(kick: Kick, key: FloatArray) -> FloatArray:
     """Velocities at element boundaries, (k+1, 3, 6): zero except after a swing element, which
     ends the kick foot and the torso at twice their mean velocity.
 
-    A ``joint_swing`` gets the straight-line estimate here; :func:`designer.trajectory.generate`
-    replaces it with the foot velocity the joints really have.
+    A ``joint_swing`` gets the straight-line estimate here;
+    :func:`designer.motion.trajectory.generate` replaces it with the foot velocity the joints really
+    have.
     """
     vel = np.zeros_like(key)
     moving = [BODIES.index(f"{kick.kick_foot}_foot"), BODIES.index("torso")]

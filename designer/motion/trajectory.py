@@ -9,8 +9,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pinocchio as pin
 
-from .cache import RobotCache, freeze, readonly
-from .frames import (
+from ..cache import RobotCache, freeze, readonly
+from ..frames import (
     BoolArray,
     FloatArray,
     IntArray,
@@ -18,6 +18,12 @@ from .frames import (
     pose_to_transform,
     transform_to_pose,
 )
+from ..kick.io import BODIES, Kick
+from ..kick.model import Pose
+from ..kick.playable import check_playable
+from ..limits import check_samples
+from ..robot.ik import LegSolution, sole_in_torso, solver_for
+from ..robot.platform import Robot, RobotKey
 from .interpolate import (
     BRAKE_FRACTION,
     SWING_SPEEDUP,
@@ -27,12 +33,6 @@ from .interpolate import (
     keyframes,
     swing_shape,
 )
-from .kick.io import BODIES, Kick
-from .kick.model import Pose
-from .kick.playable import check_playable
-from .limits import check_samples
-from .robot.ik import LegSolution, sole_in_torso, solver_for
-from .robot.platform import Robot, RobotKey
 from .zmp import cart_table_zmp
 
 

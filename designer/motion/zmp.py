@@ -25,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .frames import FloatArray
-from .robot.platform import Robot
+from ..frames import FloatArray
+from ..robot.platform import Robot
 
 GRAVITY = 9.81  # m/s²
 
