@@ -4,7 +4,7 @@ Checks run on the generated trajectory (every sample, not only element ends). Ea
 the element's JSON path, the bad value and the rule. Warnings flag what is valid but suspicious.
 The trajectory checks every kick type shares are :mod:`designer.trajectory_checks`', the support
 polygons :mod:`designer.support_polygon`'s; a preview kick's own rule is
-:mod:`designer.preview_validate`'s, a walk-kick's :mod:`designer.walkkick_motion`'s.
+:mod:`designer.preview_validate`'s, a walk-kick's :mod:`designer.walk.kick_motion`'s.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from .trajectory_checks import (
     element_path,
     time_of,
 )
-from .walkkick_motion import check_walk_kick
+from .walk.kick_motion import check_walk_kick
 
 SUPPORT_TOLERANCE_M = 1e-6
 SUPPORT_TOLERANCE_DEG = 1e-4
@@ -278,7 +278,7 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
 
 
 def _walk_kick_problems(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:
-    """A walk-kick's step sequence checked along its motion (:mod:`designer.walkkick_motion`):
+    """A walk-kick's step sequence checked along its motion (:mod:`designer.walk.kick_motion`):
     (errors, warnings)."""
     refusal = walk_refusal(robot)
     if refusal is not None:

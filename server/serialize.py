@@ -84,7 +84,8 @@ def robot_detail(robot: Robot) -> dict[str, Any]:
 
 
 WALK_KICK_STEPS = 3
-"""A walk-kick file's steps: support, kick and close-up (``designer.walkkick.WalkKickSpec``)."""
+"""A walk-kick file's steps: support, kick and close-up
+(``designer.kick.walk_spec.WalkKickSpec``)."""
 
 
 def kick_entry(
@@ -94,7 +95,7 @@ def kick_entry(
 
     ``elements`` counts the element table, ``steps`` a walk-kick's step sequence (None for
     the others); ``duration_s`` is the element table's, or a walk-kick's sequence at
-    ``robot``'s walk period (:meth:`designer.walkkick.WalkKickSpec.duration`; None without
+    ``robot``'s walk period (:meth:`designer.kick.walk_spec.WalkKickSpec.duration`; None without
     the robot)."""
     k = stored.kick
     if last is not None:

@@ -361,7 +361,7 @@ def walk_session(store: KickStore) -> EditorSession:
 
 
 def test_a_walk_kick_file_opens_with_its_play_from_standing(walk_session: EditorSession) -> None:
-    from designer.walkkick_motion import walk_kick_motion
+    from designer.walk.kick_motion import walk_kick_motion
 
     s = walk_session
     p = s.preview()

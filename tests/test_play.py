@@ -25,9 +25,9 @@ from designer.walk.align import (
     standing_target,
 )
 from designer.walk.kick import FrontWalkKick, side_walk_kick
+from designer.walk.kick_spec import front_walk_kick
 from designer.walk.planner import StepPlanner
 from designer.walk.se2 import pose_global
-from designer.walkkick import front_walk_kick
 
 from .conftest import KICKS
 

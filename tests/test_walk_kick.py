@@ -174,7 +174,7 @@ def test_darwins_follow_through_does_not_pull_the_foot_back_through_the_ball(dar
     2 cm behind the strike, it turned back 4.8 cm (5.3 cm in play) and the lagging foot was
     braked on the ball (designer/walk/README.md)."""
     from designer.kick.io import load_kick
-    from designer.walkkick import front_walk_kick
+    from designer.walk.kick_spec import front_walk_kick
 
     from .conftest import KICKS
 

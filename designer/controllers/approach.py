@@ -285,7 +285,7 @@ class WalkKickApproach(_ApproachBase):
     def __init__(
         self, robot: Robot, kick: Kick, ball_radius: float, hybrid: HybridController | None = None
     ) -> None:
-        from ..walkkick import front_walk_kick
+        from ..walk.kick_spec import front_walk_kick
 
         assert kick.walk is not None
         super().__init__(robot, hybrid)

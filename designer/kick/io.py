@@ -1,5 +1,6 @@
 """Kick file formats ``kick-designer.kick/1`` and ``/2``: the element table of the paper's
-equation (1); version 2 adds the walk-kick's step sequence (``walk``, :mod:`designer.walkkick`).
+equation (1); version 2 adds the walk-kick's step sequence (``walk``,
+:mod:`designer.walk.kick_spec`).
 
 A kick is a list of elements; each element names its support foot and duration and gives the
 target poses of the left foot (site ``left_sole``), the torso (site ``torso``) and the right foot
@@ -100,7 +101,7 @@ class Kick(BaseModel):
     walk: WalkKickSpec | None = Field(
         default=None,
         description="format 2, type walk_kick: the step sequence played inside the walk "
-        "(metres, seconds, degrees; designer.walkkick)",
+        "(metres, seconds, degrees)",
     )
 
     @property

@@ -9,7 +9,7 @@ each has one now:
   (:class:`designer.controllers.approach.StationaryApproach`);
 - ``walk_kick``: with its step sequence (format 2, field ``walk``) it plays inside the walk
   (``kick-designer play FILE``; its joint targets from a standing start:
-  :func:`designer.walkkick_motion.walk_kick_motion`); a ``walk_kick`` that is only an element
+  :func:`designer.walk.kick_motion.walk_kick_motion`); a ``walk_kick`` that is only an element
   table is not playable;
 - ``preview``: the hybrid controller (:mod:`designer.controllers.hybrid`: the analytic walk with
   the ZMP preview sub-controller, ``kick-designer walk --preview-kick TIME FILE``, and
@@ -38,8 +38,8 @@ PLAYED_BY: dict[str, str] = {
         " walk after a stop: kick-designer play FILE)"
     ),
     "walk_kick": (
-        "the walk (kick-designer play FILE; its joint targets from a standing start:"
-        " designer.walkkick_motion.walk_kick_motion)"
+        "the walk (kick-designer play FILE; its joint targets from a standing start: the"
+        " editor's timeline)"
     ),
     "preview": (
         "the hybrid walk controller (kick-designer play FILE, kick-designer walk"
@@ -77,7 +77,7 @@ def walk_kick_elsewhere(kick: Kick) -> str | None:
     return (
         f"{kick.name} is a walk-kick (type 'walk_kick'): it plays inside the walk, not as an "
         "element table: use `kick-designer play FILE` (its joint targets from a standing start: "
-        "designer.walkkick_motion.walk_kick_motion)"
+        "the editor's timeline)"
     )
 
 

@@ -20,7 +20,7 @@ feet separation ``2·foot_y``, away from the other foot), metres, degrees and se
 - ``alignment``: the tolerances (m, m, deg) within which the ball must lie from the nominal kick
   point before the kick starts (:mod:`designer.walk.align`), the authors' 0.02 m, 0.01 m, 10°.
 
-:func:`designer.walkkick.front_walk_kick` turns it into the controller's
+:func:`designer.walk.kick_spec.front_walk_kick` turns it into the controller's
 :class:`~designer.walk.kick.WalkKick`: the file's numbers are the controller's (one source of
 truth). The ``out`` offsets default to 0
 and ``kind`` to ``front``: every earlier format 2 file loads unchanged (a reader before the side

@@ -23,8 +23,8 @@ from ..errors import KickDesignerError, NotPlayableError
 from ..kick.io import Kick, dump_kick, load_kick, parse_kick
 from ..robot.platform import Robot, load_robot
 from ..walk.align import kick_point
+from ..walk.kick_spec import front_walk_kick
 from ..walk.planner import StepPlanner
-from ..walkkick import front_walk_kick
 from . import pool
 from .play import PlayResult, check_play_kick, play
 from .world import scene_for

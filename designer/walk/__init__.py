@@ -1,12 +1,16 @@
 """The analytic-ZMP walk (paper section V.A): per-step ZMP and COM (:mod:`.zmp`), steps
 (:mod:`.step`), the step planner (:mod:`.planner`), the step queue with its COM handover
 (:mod:`.queue`), swing feet (:mod:`.swing`), sampled poses (:mod:`.sample`) and the
-controller (:mod:`.controller`).
+controller (:mod:`.controller`); its kicks: the walk-kick step sequence (:mod:`.kick`), a
+walk-kick file's sequence as that step sequence and back (:mod:`.kick_spec`), the alignment to a
+ball (:mod:`.align`) and a walk-kick's motion from a standing start with its rule
+(:mod:`.kick_motion`).
 
-May import: designer's base modules (errors, cache, frames), the robot model (platform, ik,
-trajectory), :mod:`designer.controllers.stabilizer` (the feedback channel) and
-:mod:`designer.controllers.protocol` (the sensors it reads); not the kick
-file format (:mod:`designer.kick.io`), nor :mod:`designer.sim` (no MuJoCo run)."""
+May import: designer's base modules (errors, cache, frames), the kick (:mod:`designer.kick`),
+the robot (:mod:`designer.robot`), the motion (:mod:`designer.motion`),
+:mod:`designer.controllers.stabilizer` (the feedback channel) and
+:mod:`designer.controllers.protocol` (the sensors it reads); not :mod:`designer.sim` (no MuJoCo
+run)."""
 
 from .controller import WalkController, joint_targets
 from .errors import WalkCommandError, WalkError

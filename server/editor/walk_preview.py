@@ -1,7 +1,7 @@
 """A walk-kick file (format ``kick-designer.kick/2``) as the editor previews it: the walk
 controller's play of its step sequence from a standing start, sampled like a generated kick.
 
-:func:`walk_kick_preview` plays the file as :func:`designer.walkkick_motion.walk_kick_motion`
+:func:`walk_kick_preview` plays the file as :func:`designer.walk.kick_motion.walk_kick_motion`
 does (the walk controller, open loop, the kick triggered at once, stepped until the kick's last
 step has been played) and keeps, per control tick, the planned sole and torso poses beside the
 joint targets, so that the editor's timeline, robot, plots and markers work on it as on an
@@ -31,10 +31,10 @@ from designer.robot.platform import Robot
 from designer.walk import WalkController
 from designer.walk.align import STRIKE_DEPTH_M
 from designer.walk.controller import joint_targets
+from designer.walk.kick_motion import MAX_TICKS, WalkKickMotionError
+from designer.walk.kick_spec import front_walk_kick
 from designer.walk.sample import SUPPORTS, WalkPoses, concat_poses
 from designer.walk.step import Step
-from designer.walkkick import front_walk_kick
-from designer.walkkick_motion import MAX_TICKS, WalkKickMotionError
 
 
 @dataclass(frozen=True)
@@ -76,8 +76,8 @@ def _ball(robot: Robot, kick: Kick, steps: tuple[Step, ...]) -> FloatArray:
 
 def walk_kick_preview(kick: Kick, robot: Robot) -> WalkKickPreview:
     """The walk-kick ``kick`` played by ``robot``'s walk controller from standing (see the
-    module docstring; the same play as :func:`designer.walkkick_motion.walk_kick_motion`, whose
-    joint targets these are). :class:`~designer.walkkick_motion.WalkKickMotionError` for a file
+    module docstring; the same play as :func:`designer.walk.kick_motion.walk_kick_motion`, whose
+    joint targets these are). :class:`~designer.walk.kick_motion.WalkKickMotionError` for a file
     without ``walk``; the walk's own errors (a platform without a walk) propagate."""
     if kick.walk is None:
         raise WalkKickMotionError(

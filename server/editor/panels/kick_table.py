@@ -170,8 +170,8 @@ def type_note(kick: Kick) -> Markdown:
     if kick.is_walk_kick:
         return Markdown(
             "*A walk-kick (format 2): its step sequence is played inside the walk. The timeline "
-            "plays the walk controller's joint targets from a standing start "
-            "(`designer.walkkick_motion`); Simulate runs `play` in MuJoCo.*"
+            "plays the walk controller's joint targets from a standing start; Simulate runs "
+            "`play` in MuJoCo.*"
         )
     problem = not_playable(kick)
     if problem is not None:

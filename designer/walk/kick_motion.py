@@ -17,16 +17,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import KickDesignerError, Problem
-from .frames import FloatArray
-from .kick.io import Kick
-from .robot.platform import Robot
-from .robot.servo_line import joint_speed_limits
-from .walk import WalkController
-from .walk.controller import joint_targets
-from .walk.se2 import pose_relative
-from .walk.step import Step
-from .walkkick import front_walk_kick
+from ..errors import KickDesignerError, Problem
+from ..frames import FloatArray
+from ..kick.io import Kick
+from ..robot.platform import Robot
+from ..robot.servo_line import joint_speed_limits
+from . import WalkController
+from .controller import joint_targets
+from .kick_spec import front_walk_kick
+from .se2 import pose_relative
+from .step import Step
 
 MAX_TICKS = 5000
 """Control ticks a walk-kick may take from standing (far beyond the five steps it needs)."""

@@ -5,8 +5,8 @@ are not part of the step sequence (:mod:`designer.walk.align` reads them from th
 
 from __future__ import annotations
 
-from .kick.walk_spec import CloseStep, KickStep, SupportStep, Swing, WalkKickSpec, ZmpShift
-from .walk.kick import WalkKick
+from ..kick.walk_spec import CloseStep, KickStep, SupportStep, Swing, WalkKickSpec, ZmpShift
+from .kick import WalkKick
 
 
 def front_walk_kick(spec: WalkKickSpec) -> WalkKick:
