@@ -18,8 +18,8 @@ from .kick.io import Element, Kick, Profile, Support, load_kick
 from .kick.model import Pose
 from .motion.interpolate import interpolate
 from .motion.trajectory import generate, stance_of
-from .preview import PreviewParams, _gains
-from .preview_boundary import solve_boundary
+from .preview.boundary import solve_boundary
+from .preview.control import PreviewParams, _gains
 from .robot.ik import AnalyticLegIK, NumericLegIK
 from .robot.platform import Robot, list_robots, load_robot
 from .validate import validate_kick

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import viser
 
-from designer.preview_figure import MODES
+from designer.preview.figure import MODES
 from server.editor.panels.figure6 import Figure6Plots
 from server.session import EditorSession
 from server.store import KickStore

@@ -8,7 +8,7 @@ import pytest
 from designer import load_kick, load_robot
 from designer.controllers.hybrid import HybridController
 from designer.kick.io import Kick
-from designer.preview_kick import PreviewKickError, kick_support, strike_element
+from designer.preview.kick import PreviewKickError, kick_support, strike_element
 from designer.walk.zmp import ComState
 
 KICK = "kicks/darwin_op/preview_front_right.json"

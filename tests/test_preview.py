@@ -9,7 +9,7 @@ import pytest
 
 from designer.cli import main
 from designer.errors import KickDesignerError
-from designer.preview import (
+from designer.preview.control import (
     MAX_HORIZON,
     PreviewError,
     augmented_system,

@@ -1,12 +1,12 @@
-"""Equation 15's finite-horizon preview problem (designer.preview_boundary)."""
+"""Equation 15's finite-horizon preview problem (designer.preview.boundary)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from designer.preview import PreviewError, PreviewParams, preview_gains, track
-from designer.preview_boundary import NO_BOUNDARY, BoundaryWeights, solve_boundary
+from designer.preview.boundary import NO_BOUNDARY, BoundaryWeights, solve_boundary
+from designer.preview.control import PreviewError, PreviewParams, preview_gains, track
 
 T, TZMP = 0.01, 0.165
 
@@ -20,7 +20,7 @@ def _square(duration: float) -> np.ndarray:
 
 def test_without_boundary_terms_it_is_the_preview_controller():
     """Two independent solutions of equation 11: the stationary gains from the DARE
-    (designer.preview.track, preview N) and the backward Riccati recursion over the whole
+    (designer.preview.control.track, preview N) and the backward Riccati recursion over the whole
     horizon agree to 1e-12 m once N covers the future that matters (N = 600: 6 s), from a
     moving start with a jerk, on two axes."""
     ref = _square(6.0)

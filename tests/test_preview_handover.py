@@ -7,9 +7,9 @@ import itertools
 import numpy as np
 import pytest
 
-from designer.preview import PreviewError, PreviewParams
-from designer.preview_boundary import NO_BOUNDARY
-from designer.preview_handover import (
+from designer.preview.boundary import NO_BOUNDARY
+from designer.preview.control import PreviewError, PreviewParams
+from designer.preview.handover import (
     PreviewPlan,
     copies_for,
     plan_preview,

@@ -10,7 +10,7 @@ import pytest
 
 from designer import load_kick, load_robot
 from designer.cli import main
-from designer.preview_figure import MODES, figure6_png, hybrid_trace
+from designer.preview.figure import MODES, figure6_png, hybrid_trace
 from designer.sim.walk_run import WalkCommand, WalkOptions, WalkResult, simulate_walk
 
 from .conftest import KICKS

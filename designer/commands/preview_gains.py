@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from .common import fail
 
 if TYPE_CHECKING:
-    from ..preview import PreviewGains
+    from ..preview.control import PreviewGains
 
 NAME = "preview-gains"
 HELP = (
@@ -24,7 +24,7 @@ PER_LINE = 4
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    from ..preview import MAX_HORIZON
+    from ..preview.control import MAX_HORIZON
 
     p.add_argument("--period", type=float, required=True, metavar="T", help="control period (s)")
     p.add_argument(
@@ -70,7 +70,7 @@ def gains_text(gains: PreviewGains) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..preview import PreviewError, preview_gains
+    from ..preview.control import PreviewError, preview_gains
 
     try:
         gains = preview_gains(

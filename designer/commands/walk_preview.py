@@ -112,7 +112,7 @@ def report(
     """The preview kick's timing line (from the hybrid controller run in the library: its plan
     does not depend on the sensors) and, with ``--plot``, Figure 6 written; returns the line and
     0, or an exit code after printing why the plot was not written."""
-    from ..preview_figure import figure6_png, hybrid_trace
+    from ..preview.figure import figure6_png, hybrid_trace
     from ..robot.platform import Robot
     from ..sim.walk_run import WalkCommand
 

@@ -332,7 +332,7 @@ class PreviewApproach(_ApproachBase):
         tolerance: Tolerance | None = None,
         hybrid: HybridController | None = None,
     ) -> None:
-        from ..preview_kick import ball_in_support, kick_support
+        from ..preview.kick import ball_in_support, kick_support
 
         super().__init__(robot, hybrid)
         self.robot = robot

@@ -24,8 +24,8 @@ from numpy.typing import ArrayLike
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory, generate
-from ..preview_handover import walk_jerk
-from ..preview_kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
+from ..preview.handover import walk_jerk
+from ..preview.kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
 from ..robot.platform import Robot
 from ..walk import WalkController
 from ..walk.kick import FrontWalkKick

@@ -32,7 +32,7 @@ from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..limits import MAX_SIM_SECONDS
-from ..preview_kick import BALL_CONTACT_BEFORE_M, ball_in_support
+from ..preview.kick import BALL_CONTACT_BEFORE_M, ball_in_support
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel
 from ..walk import WalkController

@@ -2,7 +2,7 @@
 controller plans across the switches walk → ZMP preview sub-controller → walk (paper Fig. 6,
 sections V.C-D), redrawn from the open kick on every edit.
 
-The trace is :func:`designer.preview_figure.hybrid_trace` (the library alone, no simulator):
+The trace is :func:`designer.preview.figure.hybrid_trace` (the library alone, no simulator):
 walking at :data:`designer.sim.compare.FIGURE6_WALK`, the kick triggered at
 :data:`designer.sim.compare.FIGURE6_TRIGGER_S`, the same figure ``compare --plot`` and ``walk
 --preview-kick --plot`` draw as an image. Two plots, x (forward) and y (left), m in the walk's
@@ -22,7 +22,7 @@ from viser import uplot
 
 from designer.errors import KickDesignerError
 from designer.kick.io import Kick
-from designer.preview_figure import MODES, HybridTrace, hybrid_trace
+from designer.preview.figure import MODES, HybridTrace, hybrid_trace
 from designer.sim.compare import FIGURE6_TRIGGER_S, FIGURE6_WALK
 
 from ...markdown import Markdown, md

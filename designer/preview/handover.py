@@ -9,7 +9,7 @@ continuous up to its acceleration.
 :class:`~designer.walk.step.Step` list, long kick steps included) are followed in the ZMP
 reference by ``copies`` reactive steps at the current walk velocity, planned by the walk's own
 :class:`~designer.walk.planner.StepPlanner` from the feet the preview steps leave; the
-boundary terms of equation 15 (:func:`designer.preview_boundary.solve_boundary`) pull the COM
+boundary terms of equation 15 (:func:`designer.preview.boundary.solve_boundary`) pull the COM
 at the switch ``T_r`` (the end of the preview steps) to the state the walk expects at the
 start of the first reactive step, its nominal (equation 14): ``x = C_i``, ``ẋ`` of
 :func:`~designer.walk.zmp.nominal_segment`, ``ẍ = 0``. :meth:`StepQueue.resume
@@ -29,14 +29,14 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .cache import readonly
-from .frames import FloatArray
-from .preview import PreviewError, PreviewParams, PreviewRun
-from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights, solve_boundary
-from .walk.planner import StepPlanner
-from .walk.queue import Handover
-from .walk.step import Pose2, Side, Step, other
-from .walk.zmp import ComState, nominal_segment
+from ..cache import readonly
+from ..frames import FloatArray
+from ..walk.planner import StepPlanner
+from ..walk.queue import Handover
+from ..walk.step import Pose2, Side, Step, other
+from ..walk.zmp import ComState, nominal_segment
+from .boundary import DEFAULT_WEIGHTS, BoundaryWeights, solve_boundary
+from .control import PreviewError, PreviewParams, PreviewRun
 
 MAX_PREVIEW_STEPS = 64
 """Preview steps one plan may hold."""
@@ -55,8 +55,8 @@ def step_reference(
     """The ZMP reference (n, 2) m of ``steps`` played one after another, sampled every ``dt``
     s from the first one's start: each step's trapezoid (eq. 3) from ``torso_start`` through
     its support point to ``torso_end``. ``whole_periods``: each period must be a whole number
-    of ``dt`` (else :class:`~designer.preview.PreviewError`); without, the steps are sampled on
-    the ``dt`` grid from the first one's start wherever their boundaries fall (op3's 0.30 s
+    of ``dt`` (else :class:`~designer.preview.control.PreviewError`); without, the steps are sampled
+    on the ``dt`` grid from the first one's start wherever their boundaries fall (op3's 0.30 s
     steps at 8 ms), ``round(Σ periods / dt)`` samples."""
     if not steps:
         raise PreviewError("steps", "[]", "must hold at least one step")

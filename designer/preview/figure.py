@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cache import readonly
-from .controllers.hybrid import HybridController
-from .frames import FloatArray, IntArray
-from .kick.io import Kick
-from .robot.platform import Robot
+from ..cache import readonly
+from ..controllers.hybrid import HybridController
+from ..frames import FloatArray, IntArray
+from ..kick.io import Kick
+from ..robot.platform import Robot
 
 PLOT_DPI = 100
 MODES = ("walk", "handing_over", "preview")

@@ -41,9 +41,9 @@ import numpy as np
 import scipy.linalg
 from numpy.typing import ArrayLike
 
-from .cache import readonly
-from .errors import OptionError
-from .frames import FloatArray
+from ..cache import readonly
+from ..errors import OptionError
+from ..frames import FloatArray
 
 MAX_HORIZON = 5000
 """Largest preview horizon N (samples) :func:`preview_gains` computes (50 s at 10 ms)."""

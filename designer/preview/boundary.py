@@ -13,10 +13,10 @@ enter the recursion as an extra state weight at that stage (they need not be the
 the reference goes on past ``T_r``, over the steps the walk will play, so that the COM near
 the switch already follows the walk's ZMP, as the paper puts N copies of reactive steps into
 its ZMP queue). With all ``Qt`` zero and a long horizon the solution is the preview
-controller's (:func:`designer.preview.track`, to the truncation of its preview at N).
+controller's (:func:`designer.preview.control.track`, to the truncation of its preview at N).
 
-Units: the cart-table model of :mod:`designer.preview` (state m, m/s, m/s²; jerk m/s³; ZMP m);
-weights ``Qt0`` 1/m², ``Qt1`` s²/m², ``Qt2`` s⁴/m², on the same scale as ``Qe`` (1/m²).
+Units: the cart-table model of :mod:`designer.preview.control` (state m, m/s, m/s²; jerk m/s³; ZMP
+m); weights ``Qt0`` 1/m², ``Qt1`` s²/m², ``Qt2`` s⁴/m², on the same scale as ``Qe`` (1/m²).
 Arrays are per axis: (n, axes).
 """
 
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .cache import readonly
-from .preview import (
+from ..cache import readonly
+from .control import (
     MAX_REFERENCE_SAMPLES,
     PreviewError,
     PreviewParams,

@@ -25,10 +25,10 @@ rate (profiles ``smooth``, ``swing``, ``joint_swing`` as for the stationary kick
   sole's centre in a ``left``/``right`` element, the midpoint of both soles in a ``double``
   one; each change of reference is a linear ramp over ``RAMP_S`` (or the element, if
   shorter), the first from the walk's ZMP at the handover.
-- **COM**: equation 15 (:func:`designer.preview_boundary.solve_boundary`) from the walk's COM
+- **COM**: equation 15 (:func:`designer.preview.boundary.solve_boundary`) from the walk's COM
   state at the handover (eq. 13), with ``copies`` reactive walk steps at the walk velocity after
   the kick in the reference, pulled at the switch back (the kick's end) to the state the walk
-  expects at the start of the first of them (eq. 14), as :func:`designer.preview_handover.
+  expects at the start of the first of them (eq. 14), as :func:`designer.preview.handover.
   plan_preview` does for walk steps.
 
 Positions m, angles rad, times s on the walk's clock; planar poses ``(x, y, yaw)``; 6D poses
@@ -45,21 +45,21 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .cache import readonly
-from .errors import KickDesignerError
-from .frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
-from .kick.io import Kick
-from .motion.trajectory import Trajectory, generate
-from .preview import PreviewParams, PreviewRun
-from .preview_boundary import DEFAULT_WEIGHTS, BoundaryWeights
-from .preview_handover import copies_for, hand_back, reactive_steps, step_reference
-from .robot.platform import Robot
-from .walk.controller import joint_targets, match_com
-from .walk.planner import StepPlanner
-from .walk.queue import Handover
-from .walk.sample import SUPPORTS, WalkPoses
-from .walk.step import Pose2, Side, Step, other
-from .walk.zmp import ComState
+from ..cache import readonly
+from ..errors import KickDesignerError
+from ..frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
+from ..kick.io import Kick
+from ..motion.trajectory import Trajectory, generate
+from ..robot.platform import Robot
+from ..walk.controller import joint_targets, match_com
+from ..walk.planner import StepPlanner
+from ..walk.queue import Handover
+from ..walk.sample import SUPPORTS, WalkPoses
+from ..walk.step import Pose2, Side, Step, other
+from ..walk.zmp import ComState
+from .boundary import DEFAULT_WEIGHTS, BoundaryWeights
+from .control import PreviewParams, PreviewRun
+from .handover import copies_for, hand_back, reactive_steps, step_reference
 
 BALL_AHEAD_M = 0.01
 """The kick's strike point (:func:`strike_in_support`, :meth:`PreviewKickPlan.strike_step`'s
