@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from .kick.model import Pose
     from .motion.trajectory import Trajectory, generate
     from .robot.platform import Robot, list_robots, load_robot
-    from .validate import Report, check_file, validate_kick
+    from .validate.report import Report, check_file, validate_kick
 
 _MODULE_OF = {
     "Element": "kick.io",
@@ -38,11 +38,11 @@ _MODULE_OF = {
     "PlatformError": "errors",
     "Pose": "kick.model",
     "Problem": "errors",
-    "Report": "validate",
+    "Report": "validate.report",
     "Robot": "robot.platform",
     "Trajectory": "motion.trajectory",
     "UnknownRobotError": "errors",
-    "check_file": "validate",
+    "check_file": "validate.report",
     "dump_kick": "kick.io",
     "generate": "motion.trajectory",
     "list_robots": "robot.platform",
@@ -51,7 +51,7 @@ _MODULE_OF = {
     "mirror_kick": "kick.mirror",
     "parse_kick": "kick.io",
     "save_kick": "kick.io",
-    "validate_kick": "validate",
+    "validate_kick": "validate.report",
 }
 """Each public name and the module of ``designer`` that defines it."""
 

@@ -22,7 +22,7 @@ from .preview.boundary import solve_boundary
 from .preview.control import PreviewParams, _gains
 from .robot.ik import AnalyticLegIK, NumericLegIK
 from .robot.platform import Robot, list_robots, load_robot
-from .validate import validate_kick
+from .validate.report import validate_kick
 
 if TYPE_CHECKING:
     from .sim.play import PlayResult

@@ -57,8 +57,8 @@ from .motion.trajectory import Trajectory, generate, stance_of
 from .robot.ik import AnalyticLegIK, NumericLegIK, solver_for
 from .robot.platform import Robot, RobotKey
 from .robot.servo_line import joint_speed_limits
-from .support_polygon import element_support_polygons, polygon_margin
-from .validate import Report, validate_kick
+from .validate.report import Report, validate_kick
+from .validate.support_polygon import element_support_polygons, polygon_margin
 
 
 def stance_width(robot: Robot) -> float:

@@ -3,8 +3,8 @@
 Differential evolution (:func:`scipy.optimize.differential_evolution`) over the kick foot's
 wind-up and strike poses (the element before the first ``swing``/``joint_swing`` element, and
 that element), the strike's duration and the torso pitch of both. Each candidate kick is
-validated (:func:`designer.validate.validate_kick`: reach, joint limits and speeds, balance) and
-simulated (:func:`designer.sim.run.simulate`): the unperturbed run and ``trials`` seeded
+validated (:func:`designer.validate.report.validate_kick`: reach, joint limits and speeds, balance)
+and simulated (:func:`designer.sim.run.simulate`): the unperturbed run and ``trials`` seeded
 randomised trials (trial ``i`` perturbed as ``kick-designer simulate --randomize --seed`` does).
 Its score, in metres, is one of (``score``):
 
@@ -45,7 +45,7 @@ from .robot.platform import Robot, load_robot
 from .sim.pool import Executor, ExecutorMap, LocalExecutor
 from .sim.run import SimOptions, simulate
 from .sim.trials import trial_perturbation
-from .validate import validate_kick
+from .validate.report import validate_kick
 
 FALL_PENALTY_M = 0.5
 ROCK_PENALTY_M = 0.5

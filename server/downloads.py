@@ -11,7 +11,7 @@ from designer.kick.io import Kick
 from designer.limits import check_samples
 from designer.motion.trajectory import generate
 from designer.robot.platform import Robot
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 
 from .errors import ApiError
 

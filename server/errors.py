@@ -130,7 +130,7 @@ def problems_json(
 
 
 def report_json(report: Any, scrub: PathScrubber = _DEFAULT_SCRUB) -> dict[str, Any]:
-    """A :class:`designer.validate.Report` as JSON, its problem lists bounded."""
+    """A :class:`designer.validate.report.Report` as JSON, its problem lists bounded."""
     doc: dict[str, Any] = report.to_json()
     doc["errors"] = problems_json(report.errors, scrub)
     doc["warnings"] = problems_json(report.warnings, scrub)

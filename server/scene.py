@@ -34,7 +34,7 @@ from designer.kick.io import BODIES, Kick
 from designer.motion.strike import strike_axis
 from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
-from designer.support_polygon import support_polygon
+from designer.validate.support_polygon import support_polygon
 
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
 

@@ -10,8 +10,8 @@ validation errors are shown (Check panel, the element's fields marked) until an 
 Save writes an invalid kick too, as ``PUT /api/kicks/...`` does, and says how many validation
 errors it has; what plays a kick (Simulate, export) refuses it while it is invalid. The preview
 (:class:`Preview`) is the core's :func:`~designer.motion.trajectory.generate` and
-:func:`~designer.validate.validate_kick`, the same calls the HTTP API makes; saving goes through
-the same :class:`~server.store.KickStore` and revision check.
+:func:`~designer.validate.report.validate_kick`, the same calls the HTTP API makes; saving goes
+through the same :class:`~server.store.KickStore` and revision check.
 """
 
 from __future__ import annotations
@@ -28,8 +28,8 @@ from designer.kick.model import POSE_FIELDS
 from designer.motion.trajectory import Trajectory, generate
 from designer.retarget import Retargeted, retarget
 from designer.robot.platform import Robot, load_robot
-from designer.support_polygon import element_support_polygons, support_polygon
-from designer.validate import Report, validate_kick
+from designer.validate.report import Report, validate_kick
+from designer.validate.support_polygon import element_support_polygons, support_polygon
 
 from .store import ConflictError, KickStore, NotFoundError, StoreError, check_name
 

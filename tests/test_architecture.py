@@ -205,7 +205,7 @@ def _fresh(code: str) -> object:
     return json.loads(done.stdout)
 
 
-HEAVY = ("mujoco", "pinocchio", "scipy", "designer.robot.platform", "designer.validate")
+HEAVY = ("mujoco", "pinocchio", "scipy", "designer.robot.platform", "designer.validate.report")
 
 
 def test_importing_designer_loads_none_of_its_modules() -> None:

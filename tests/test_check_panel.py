@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from designer.errors import Problem
-from designer.validate import Report
+from designer.validate.report import Report
 from server.editor.panels.check import report_markdown
 from server.markdown import text
 

@@ -3,7 +3,7 @@
 import pytest
 
 from designer.kick.io import load_kick
-from designer.validate import check_file
+from designer.validate.report import check_file
 
 from .conftest import KICKS, ROBOT_IDS
 

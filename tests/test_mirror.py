@@ -1,6 +1,6 @@
 from designer.kick.io import load_kick
 from designer.kick.mirror import mirror_kick
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 
 from .conftest import KICKS
 

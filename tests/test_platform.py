@@ -126,7 +126,7 @@ def test_joint_speed_limit_of_an_unknown_joint_is_refused(tmp_path):
 
 def test_joint_speed_limit_is_what_validation_checks(tmp_path):
     from designer.kick.io import load_kick
-    from designer.validate import validate_kick
+    from designer.validate.report import validate_kick
 
     folder = _with_servo_line(tmp_path, "joint_speed_limits = { r_knee = 1.0 }")
     robot = load_robot("darwin_op", folder)

@@ -20,7 +20,7 @@ from designer.kick.playable import PLAYABLE_TYPES, check_playable, not_playable
 from designer.motion.trajectory import generate
 from designer.robot.platform import load_robot
 from designer.sim.run import simulate
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 from server.api import create_app
 
 from .conftest import KICKS

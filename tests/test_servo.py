@@ -228,7 +228,7 @@ def test_validation_and_sag_compensation_use_the_simulated_motor_figures(robot) 
     from designer.controllers.compensation import sag_offsets
     from designer.kick.io import kick_from_dict, load_kick
     from designer.motion.trajectory import generate
-    from designer.trajectory_checks import check_speed
+    from designer.validate.trajectory_checks import check_speed
 
     nu = robot.mj_model.nu
     dc = ServoParams.from_platform(robot, nu)

@@ -96,7 +96,7 @@ def test_point_margin_matches_the_validators_margin():
     import numpy as np
 
     from designer.sim.support import point_margin
-    from designer.support_polygon import convex_hull, polygon_margin
+    from designer.validate.support_polygon import convex_hull, polygon_margin
 
     rng = np.random.default_rng(4)
     poly = convex_hull(rng.uniform(-0.1, 0.1, size=(12, 2)))

@@ -18,7 +18,7 @@ from designer.sim.perturb import lateral_push
 from designer.sim.result import METRIC_KEYS
 from designer.sim.run import SimOptions, forget_settled_stances, simulate
 from designer.sim.trials import run_trials, summarize
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"

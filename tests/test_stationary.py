@@ -73,7 +73,7 @@ MODEL_LOADERS = {
     "designer.frames",
     "designer.robot.ik",
     "designer.robot.platform",
-    "designer.trajectory_checks",
+    "designer.validate.trajectory_checks",
 }
 """The modules a controller reaches that use MuJoCo, as a library only: the robot model parsed
 from ``model.xml``, its kinematics, a rotation conversion, a trajectory's collision check."""

@@ -25,7 +25,7 @@ from designer.tune import (
     tune,
     values,
 )
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"

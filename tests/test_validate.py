@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from designer.kick.io import parse_kick
-from designer.support_polygon import polygon_margin
-from designer.validate import check_bytes, check_file, validate_kick
+from designer.validate.report import check_bytes, check_file, validate_kick
+from designer.validate.support_polygon import polygon_margin
 
 from .conftest import KICKS
 from .test_kickfile import BAD
@@ -96,7 +96,7 @@ def test_coupled_joints_stay_equal_even_in_a_joint_swing():
     from designer.kick.io import load_kick
     from designer.motion.trajectory import generate
     from designer.robot.platform import load_robot
-    from designer.trajectory_checks import check_coupling
+    from designer.validate.trajectory_checks import check_coupling
 
     robot = load_robot("nao")
     kick = load_kick(KICKS / "nao" / "front_right.json")

@@ -10,7 +10,7 @@ from designer.kick.io import Kick
 from designer.motion.trajectory import base_configuration, generate
 from designer.motion.zmp import cart_table_zmp, multibody_zmp
 from designer.robot.platform import Robot
-from designer.validate import trajectory_zmp
+from designer.validate.report import trajectory_zmp
 
 
 def _rnea_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray) -> np.ndarray:

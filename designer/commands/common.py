@@ -113,7 +113,7 @@ def load_checked(
     whose type has no controller yet."""
     from ..kick.playable import not_playable, walk_kick_elsewhere
     from ..robot.platform import load_robot
-    from ..validate import validate_kick
+    from ..validate.report import validate_kick
 
     try:
         kick = load_kick(path)

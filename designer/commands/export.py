@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     from ..motion.trajectory import generate
     from ..robot.joint_map import JointMapError
     from ..robot.platform import load_robot
-    from ..validate import check_file
+    from ..validate.report import check_file
 
     if args.rate is not None and not 1 <= args.rate <= 2000:
         print(

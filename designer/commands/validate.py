@@ -24,7 +24,7 @@ from ..kick.io import cap_problems
 from .common import EXIT_INVALID, EXIT_USAGE, fail, plural
 
 if TYPE_CHECKING:
-    from ..validate import Report
+    from ..validate.report import Report
 
 NAME = "validate"
 HELP = "check kick files (or folders of them, recursively) against the format and their robots"
@@ -105,7 +105,7 @@ class Outcome:
 
 
 def check(path: Path, robots: str | None) -> Outcome:
-    from ..validate import Report, check_file
+    from ..validate.report import Report, check_file
 
     try:
         _, report = check_file(path, robots)

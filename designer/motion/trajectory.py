@@ -292,7 +292,7 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SAMPLES`,
     :class:`designer.errors.NotPlayableError` for a walk-kick file (no element table).
     Never raises for unreachable poses: those samples are marked in ``legs[side].reachable``
-    and :func:`designer.validate.validate_kick` reports them.
+    and :func:`designer.validate.report.validate_kick` reports them.
     """
     if not kick.elements:  # a walk-kick file (format 2): no element table to generate
         check_playable(kick)

@@ -110,7 +110,7 @@ def check_walk_kick(
     """(errors, warnings, motion) of the walk-kick ``kick`` on ``robot``: errors for reach and
     joint limits along the whole sequence and the steps' stance limits; a joint target turning
     faster than its servo's no-load speed (at the supply voltage, as
-    :func:`designer.trajectory_checks.check_speed` judges an element table's:
+    :func:`designer.validate.trajectory_checks.check_speed` judges an element table's:
     :func:`designer.robot.servo_line.joint_speed_limits`) is a warning (the strike is meant to be as
     fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
     its field, value and rule."""

@@ -18,7 +18,7 @@ from designer.kick.io import Kick, parse_kick
 from designer.limits import check_samples
 from designer.motion.trajectory import generate
 from designer.retarget import retarget
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 
 from .. import simulation
 from ..downloads import download, export_file

@@ -14,7 +14,7 @@ from designer.errors import KickDesignerError, PlatformError, Problem
 from designer.export import ExportFormat, ExportUnits
 from designer.kick.io import Kick, kick_schema
 from designer.robot.platform import Robot, load_robot
-from designer.validate import validate_kick
+from designer.validate.report import validate_kick
 
 from ..downloads import download, export_file
 from ..errors import ApiError, problems_json, report_json

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import viser
 
-from designer.validate import Report
+from designer.validate.report import Report
 
 from ...markdown import Markdown, code, join, md
 from ..common import add_markdown, count, set_markdown, short

@@ -2,9 +2,9 @@
 
 Checks run on the generated trajectory (every sample, not only element ends). Each problem names
 the element's JSON path, the bad value and the rule. Warnings flag what is valid but suspicious.
-The trajectory checks every kick type shares are :mod:`designer.trajectory_checks`', the support
-polygons :mod:`designer.support_polygon`'s; a preview kick's own rule is
-:mod:`designer.preview_validate`'s, a walk-kick's :mod:`designer.walk.kick_motion`'s.
+The trajectory checks every kick type shares are :mod:`designer.validate.trajectory_checks`'s, the
+support polygons :mod:`designer.validate.support_polygon`'s; a preview kick's own rule is
+:mod:`designer.validate.preview`'s, a walk-kick's :mod:`designer.walk.kick_motion`'s.
 """
 
 from __future__ import annotations
@@ -16,16 +16,17 @@ from typing import Any
 
 import numpy as np
 
-from .cache import readonly
-from .errors import KickFileError, PlatformError, Problem, UnknownRobotError
-from .frames import FloatArray, pose_to_transform
-from .kick.io import BODIES, Kick, load_kick, parse_kick
-from .kick.model import POSE_FIELDS
-from .kick.playable import not_playable, walk_refusal
-from .motion.trajectory import Trajectory, base_configuration, generate
-from .motion.zmp import multibody_zmp
-from .preview_validate import check_preview_balance, check_preview_motion
-from .robot.platform import Robot, load_robot
+from ..cache import readonly
+from ..errors import KickFileError, PlatformError, Problem, UnknownRobotError
+from ..frames import FloatArray, pose_to_transform
+from ..kick.io import BODIES, Kick, load_kick, parse_kick
+from ..kick.model import POSE_FIELDS
+from ..kick.playable import not_playable, walk_refusal
+from ..motion.trajectory import Trajectory, base_configuration, generate
+from ..motion.zmp import multibody_zmp
+from ..robot.platform import Robot, load_robot
+from ..walk.kick_motion import check_walk_kick
+from .preview import check_preview_balance, check_preview_motion
 from .support_polygon import support_margins
 from .trajectory_checks import (
     check_collisions,
@@ -35,7 +36,6 @@ from .trajectory_checks import (
     element_path,
     time_of,
 )
-from .walk.kick_motion import check_walk_kick
 
 SUPPORT_TOLERANCE_M = 1e-6
 SUPPORT_TOLERANCE_DEG = 1e-4

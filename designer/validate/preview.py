@@ -28,20 +28,20 @@ from dataclasses import replace
 
 import numpy as np
 
-from .errors import KickDesignerError, Problem
-from .frames import FloatArray
-from .kick.io import Kick
-from .kick.playable import walk_refusal
-from .motion.trajectory import Trajectory
-from .preview.boundary import solve_boundary
-from .preview.control import PreviewParams, PreviewRun
-from .preview.kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
-from .preview.motion import kick_part, preview_kick_motion
-from .robot.platform import Robot
+from ..errors import KickDesignerError, Problem
+from ..frames import FloatArray
+from ..kick.io import Kick
+from ..kick.playable import walk_refusal
+from ..motion.trajectory import Trajectory
+from ..preview.boundary import solve_boundary
+from ..preview.control import PreviewParams, PreviewRun
+from ..preview.kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
+from ..preview.motion import kick_part, preview_kick_motion
+from ..robot.platform import Robot
+from ..walk.queue import Handover
+from ..walk.zmp import ComState
 from .support_polygon import polygon_margin, support_polygon
 from .trajectory_checks import check_collisions, check_coupling, check_reach, check_speed
-from .walk.queue import Handover
-from .walk.zmp import ComState
 
 LEAD_S = 0.5
 """Double support (s) before the kick in the standing check, the reference at the feet's middle."""

@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from .cache import RobotCache, readonly
-from .frames import FloatArray, IntArray, pose_to_transform
-from .kick.io import Kick
-from .motion.trajectory import Trajectory
-from .robot.platform import Robot
+from ..cache import RobotCache, readonly
+from ..frames import FloatArray, IntArray, pose_to_transform
+from ..kick.io import Kick
+from ..motion.trajectory import Trajectory
+from ..robot.platform import Robot
 
 SUPPORT_POLYGONS_PER_ROBOT = 512
 """Support polygons :func:`support_polygon` keeps per robot (by support and sole poses: an edit
@@ -66,7 +66,7 @@ def element_support_polygons(
 ) -> list[tuple[IntArray, FloatArray]]:
     """Per element: its samples (indices) and its support polygon (k, 2), m, from the sole poses
     at the element's end (a supporting foot does not move, see
-    :func:`designer.validate.check_support`)."""
+    :func:`designer.validate.report.check_support`)."""
     out = []
     for i, element in enumerate(kick.elements):
         sel = np.flatnonzero(traj.element == i)

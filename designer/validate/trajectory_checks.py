@@ -1,5 +1,5 @@
 """The checks of a generated trajectory that every kick type's rule shares
-(:mod:`designer.validate`, :mod:`designer.preview_validate`): reach and joint limits, joints
+(:mod:`designer.validate.report`, :mod:`designer.validate.preview`): reach and joint limits, joints
 driven by one motor, joint speeds, and the legs apart. Each problem names the element's JSON
 path, the bad value and the rule; angles in the messages are degrees, speeds rad/s."""
 
@@ -8,11 +8,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from .errors import Problem
-from .frames import BoolArray
-from .motion.trajectory import Trajectory
-from .robot.platform import Robot
-from .robot.servo_line import joint_speed_limits
+from ..errors import Problem
+from ..frames import BoolArray
+from ..motion.trajectory import Trajectory
+from ..robot.platform import Robot
+from ..robot.servo_line import joint_speed_limits
 
 
 def element_path(i: int, body: str | None = None) -> str:
