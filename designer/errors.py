@@ -105,7 +105,7 @@ class CancelledError(KickDesignerError):
 
 
 class ExportFormatError(KickDesignerError, ValueError):
-    """An export format that :mod:`designer.export` does not write."""
+    """An export format that :mod:`designer.tools.export` does not write."""
 
     def __init__(self, fmt: str, known: tuple[str, ...]) -> None:
         self.format = fmt
@@ -118,7 +118,7 @@ class ControllerStateError(KickDesignerError, RuntimeError):
 
 
 class TuneError(KickDesignerError):
-    """A kick that :mod:`designer.tune` cannot search (not stationary, no strike element)."""
+    """A kick that :mod:`designer.tools.tune` cannot search (not stationary, no strike element)."""
 
 
 class TrialWorkerError(KickDesignerError):

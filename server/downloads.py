@@ -1,16 +1,22 @@
 """Joint-trajectory exports as plain downloads: what ``GET /api/kicks/{robot}/{name}/export``
 (a stored kick) and ``POST /api/export`` (a kick in the body) share. Both call
-:func:`designer.export.export_bytes`, the function the CLI's ``export`` calls."""
+:func:`designer.tools.export.export_bytes`, the function the CLI's ``export`` calls."""
 
 from __future__ import annotations
 
 from fastapi.responses import Response
 
-from designer.export import MEDIA_TYPES, ExportFormat, ExportUnits, download_name, export_bytes
 from designer.kick.io import Kick
 from designer.limits import check_samples
 from designer.motion.trajectory import generate
 from designer.robot.platform import Robot
+from designer.tools.export import (
+    MEDIA_TYPES,
+    ExportFormat,
+    ExportUnits,
+    download_name,
+    export_bytes,
+)
 from designer.validate.report import validate_kick
 
 from .errors import ApiError
@@ -44,7 +50,7 @@ def download(
     headers: dict[str, str] | None = None,
 ) -> Response:
     """``data`` as an attachment (``Content-Disposition``) named after the robot, the kick and
-    the units (:func:`designer.export.download_name`), with the format's media type, so that a
+    the units (:func:`designer.tools.export.download_name`), with the format's media type, so that a
     plain link downloads it."""
     filename = download_name(robot, name, fmt, units)
     return Response(

@@ -26,8 +26,8 @@ from designer.kick.io import BODIES, Element, Kick, kick_from_dict, parse_kick
 from designer.kick.mirror import mirror_kick
 from designer.kick.model import POSE_FIELDS
 from designer.motion.trajectory import Trajectory, generate
-from designer.retarget import Retargeted, retarget
 from designer.robot.platform import Robot, load_robot
+from designer.tools.retarget import Retargeted, retarget
 from designer.validate.report import Report, validate_kick
 from designer.validate.support_polygon import element_support_polygons, support_polygon
 
@@ -326,7 +326,7 @@ class EditorSession:
 
     def retarget(self, robot_id: str, scale_time: bool = False) -> Retargeted:
         """Copy the kick to another platform: scaled, fitted within its limits and validated
-        there (:func:`designer.retarget.retarget`); what fitting changed is in
+        there (:func:`designer.tools.retarget.retarget`); what fitting changed is in
         ``adjustments``, what it could not fix in ``unresolved`` (and the Check panel)."""
         check_name(robot_id, "robot")
         dst = load_robot(robot_id, self.robots_dir)

@@ -15,7 +15,7 @@ import yaml
 from fastapi.testclient import TestClient
 
 from designer import generate, load_kick, load_robot
-from designer.export import export_bytes
+from designer.tools.export import export_bytes
 from server.api import create_app
 
 from .conftest import KICKS

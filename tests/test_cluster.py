@@ -15,7 +15,7 @@ from designer.robot.platform import Robot
 from designer.sim import pool
 from designer.sim.robustness import Grid, robustness
 from designer.sim.trials import run_trials, summarize
-from designer.tune import tune
+from designer.tools.tune import tune
 from tests.conftest import KICKS
 
 ray = pytest.importorskip("ray")

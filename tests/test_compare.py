@@ -94,7 +94,7 @@ def test_the_work_is_bounded_and_the_kicks_checked(tmp_path: Path) -> None:
 
 def test_bench_has_its_compare_rows() -> None:
     """``kick-designer bench --only compare``: the wall time of a small compare on the pool."""
-    from designer.bench import bench_compare
+    from designer.tools.bench import bench_compare
 
     figures = bench_compare(trials=1)
     assert figures["compare_wall_s_trials1"] > 0.0 and figures["compare_sim_x_wall"] > 0.0

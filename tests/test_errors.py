@@ -21,13 +21,13 @@ from designer.errors import (
     PlatformError,
     TuneError,
 )
-from designer.export import export_bytes
 from designer.kick.io import Kick, kick_from_dict
 from designer.motion.trajectory import generate
 from designer.robot.platform import Robot, load_robot
 from designer.sim.sensors import Sensors
 from designer.sim.world import scene_for
-from designer.tune import tune
+from designer.tools.export import export_bytes
+from designer.tools.tune import tune
 
 from .conftest import ROOT
 

@@ -10,11 +10,11 @@ import yaml
 from designer import load_kick
 from designer.cli import main
 from designer.errors import OptionError
-from designer.export import export_bytes
 from designer.kick.io import Kick
 from designer.motion.trajectory import Trajectory, generate
 from designer.robot.joint_map import JointMapError
 from designer.robot.platform import DEFAULT_ROBOTS_DIR, Robot
+from designer.tools.export import export_bytes
 
 from .conftest import KICKS
 

@@ -125,7 +125,7 @@ def test_bad_kicks_are_refused_by_name():
 def test_bench_has_its_hybrid_rows():
     """``kick-designer bench --only hybrid``: step times walking and in the kick, the trigger and
     the handover tick; the kick's ticks only index the plan (far cheaper than the walk's IK)."""
-    from designer.bench import bench_hybrid
+    from designer.tools.bench import bench_hybrid
 
     figures = bench_hybrid()
     keys = ("hybrid_walk_step_us", "hybrid_preview_step_us", "hybrid_trigger_ms")

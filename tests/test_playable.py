@@ -14,12 +14,12 @@ from fastapi.testclient import TestClient
 
 from designer.cli import main
 from designer.errors import NotPlayableError
-from designer.export import export_bytes
 from designer.kick.io import Kick, dump_kick, load_kick
 from designer.kick.playable import PLAYABLE_TYPES, check_playable, not_playable
 from designer.motion.trajectory import generate
 from designer.robot.platform import load_robot
 from designer.sim.run import simulate
+from designer.tools.export import export_bytes
 from designer.validate.report import validate_kick
 from server.api import create_app
 

@@ -250,8 +250,8 @@ def test_cli_bad_option_exits_2_with_a_message(capsys, extra, message):
 def test_bench_has_its_preview_rows():
     """``kick-designer bench`` reports the gain computation for N = 150 and the eq. 15 solve
     (figures only: no timing is asserted)."""
-    from designer.bench import bench_preview
     from designer.robot.platform import load_robot
+    from designer.tools.bench import bench_preview
 
     figures = bench_preview(load_robot("darwin_op"))
     assert set(figures) == {

@@ -13,9 +13,9 @@ import pytest
 from designer import load_kick, load_robot, validate_kick
 from designer.cli import main
 from designer.controllers.hybrid import HybridController
-from designer.export import export_bytes
 from designer.preview.kick import strike_in_support
 from designer.preview.motion import kick_part, preview_kick_motion
+from designer.tools.export import export_bytes
 
 from .conftest import KICKS
 

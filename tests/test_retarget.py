@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from designer.kick.io import Kick, kick_from_dict, load_kick
-from designer.retarget import fit_kick, retarget, scale_kick, stance_width
 from designer.robot.platform import Robot, list_robots, load_robot
+from designer.tools.retarget import fit_kick, retarget, scale_kick, stance_width
 from designer.validate.report import check_support, validate_kick
 
 from .conftest import KICKS

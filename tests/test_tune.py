@@ -1,4 +1,4 @@
-"""Kick search (designer/tune.py): what it changes, that it finds a longer kick, the CLI."""
+"""Kick search (designer/tools/tune.py): what it changes, that it finds a longer kick, the CLI."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from designer.errors import KickDesignerError
 from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import load_robot
 from designer.sim.trials import run_trials
-from designer.tune import (
+from designer.tools.tune import (
     ACROSS_WEIGHT,
     FALL_PENALTY_M,
     MIN_COP_MARGIN_M,

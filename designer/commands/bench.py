@@ -15,16 +15,16 @@ HELP = "measure generation, IK, simulation and editor speed on this machine"
 # (section, module, function): optional benchmarks of later layers; each is called with the
 # keyword arguments of ROBOT_ARGS that it names (bench_web measures the server's default kicks)
 OPTIONAL = (
-    ("cli", "designer.bench", "bench_cli"),
+    ("cli", "designer.tools.bench", "bench_cli"),
     ("simulation", "designer.sim.bench", "bench_sim"),
     ("web", "server.bench", "bench_web"),
-    ("walk", "designer.bench", "bench_walk"),
-    ("hybrid", "designer.bench", "bench_hybrid"),
-    ("play", "designer.bench", "bench_play"),
-    ("play_side", "designer.bench", "bench_play_side"),
-    ("compare", "designer.bench", "bench_compare"),
-    ("push_grid", "designer.bench", "bench_push_grid"),
-    ("retarget", "designer.bench", "bench_retarget"),
+    ("walk", "designer.tools.bench", "bench_walk"),
+    ("hybrid", "designer.tools.bench", "bench_hybrid"),
+    ("play", "designer.tools.bench", "bench_play"),
+    ("play_side", "designer.tools.bench", "bench_play_side"),
+    ("compare", "designer.tools.bench", "bench_compare"),
+    ("push_grid", "designer.tools.bench", "bench_push_grid"),
+    ("retarget", "designer.tools.bench", "bench_retarget"),
 )
 ROBOT_ARGS = ("robot_id", "robots", "trials")
 
@@ -64,7 +64,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if not 1 <= args.trials <= 100:
         return fail(NAME, f"--trials {args.trials}: must lie within [1, 100]")
-    from ..bench import bench_core
+    from ..tools.bench import bench_core
 
     given = {"robot_id": args.robot, "robots": args.robots, "trials": args.trials}
     results: dict[str, dict[str, float]] = {}

@@ -12,7 +12,7 @@ HELP = "export a valid kick as a joint trajectory for a robot's motion player"
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    from ..export import FORMATS, UNITS
+    from ..tools.export import FORMATS, UNITS
 
     p.add_argument("file", metavar="FILE", help="kick file")
     p.add_argument(
@@ -47,10 +47,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..export import export_bytes
     from ..motion.trajectory import generate
     from ..robot.joint_map import JointMapError
     from ..robot.platform import load_robot
+    from ..tools.export import export_bytes
     from ..validate.report import check_file
 
     if args.rate is not None and not 1 <= args.rate <= 2000:

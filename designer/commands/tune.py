@@ -70,7 +70,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..sim.trials import progress_bar
-    from ..tune import tune
+    from ..tools.tune import tune
 
     for name in ("iterations", "popsize", "jobs"):
         if getattr(args, name) is not None and getattr(args, name) < 1:

@@ -7,12 +7,13 @@ over at the end of the first walk step on the kick foot) and steps it open loop 
 until the walk has taken the COM back and played ``AFTER_STEPS`` steps after the kick, then stops
 the walk and plays on until the robot stands. Its samples are a
 :class:`~designer.motion.trajectory.Trajectory` at the platform's control rate, like a stationary
-kick's (:func:`designer.motion.trajectory.generate`), so that :func:`designer.export.export_bytes`
-writes it in every format: ``q`` the controller's joint targets (rad, model order; the walk's hip
-roll compensation included), the feet and torso poses (m, rad) in the stance frame at the reset,
-``com`` the planned COM (x, y of the walk's or the preview's COM; z the cart-table height
-``t_zmp² · g``), ``zmp`` the planned ZMP, ``element`` the kick element played (-1 while walking),
-``boundaries`` the kick's element start times and end on the trajectory's clock.
+kick's (:func:`designer.motion.trajectory.generate`), so that
+:func:`designer.tools.export.export_bytes` writes it in every format: ``q`` the controller's joint
+targets (rad, model order; the walk's hip roll compensation included), the feet and torso poses (m,
+rad) in the stance frame at the reset, ``com`` the planned COM (x, y of the walk's or the preview's
+COM; z the cart-table height ``t_zmp² · g``), ``zmp`` the planned ZMP, ``element`` the kick element
+played (-1 while walking), ``boundaries`` the kick's element start times and end on the trajectory's
+clock.
 """
 
 from __future__ import annotations

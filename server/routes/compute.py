@@ -17,7 +17,7 @@ from designer.errors import CancelledError, KickFileError
 from designer.kick.io import Kick, parse_kick
 from designer.limits import check_samples
 from designer.motion.trajectory import generate
-from designer.retarget import retarget
+from designer.tools.retarget import retarget
 from designer.validate.report import validate_kick
 
 from .. import simulation
@@ -137,8 +137,9 @@ async def post_export(
     rate: RateQuery = None,
     units: UnitsQuery = "model",
 ) -> Response:
-    """The same file as ``kick-designer export`` writes (:func:`designer.export.export_bytes`);
-    422 for an invalid kick (nothing exported), or robot units the platform cannot give."""
+    """The same file as ``kick-designer export`` writes
+    (:func:`designer.tools.export.export_bytes`); 422 for an invalid kick (nothing exported), or
+    robot units the platform cannot give."""
     state = get_state(request)
     body = await request.body()
 

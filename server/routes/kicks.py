@@ -11,9 +11,9 @@ from fastapi import APIRouter, Header, Query, Request
 from fastapi.responses import JSONResponse, Response
 
 from designer.errors import KickDesignerError, PlatformError, Problem
-from designer.export import ExportFormat, ExportUnits
 from designer.kick.io import Kick, kick_schema
 from designer.robot.platform import Robot, load_robot
+from designer.tools.export import ExportFormat, ExportUnits
 from designer.validate.report import validate_kick
 
 from ..downloads import download, export_file

@@ -2,7 +2,8 @@
 NPZ or ROS 2 ``JointTrajectory`` YAML, in the model's or the robot's own units, at a chosen rate,
 sent to the browser as a plain file download. The bytes come from
 :func:`server.downloads.export_file`, the function behind ``GET /api/kicks/.../export`` and
-``POST /api/export``, which calls :func:`designer.export.export_bytes`, the CLI's ``export``."""
+``POST /api/export``, which calls :func:`designer.tools.export.export_bytes`, the CLI's
+``export``."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from typing import TYPE_CHECKING
 import viser
 
 from designer.errors import OptionError
-from designer.export import FORMATS, UNITS, ExportFormat, ExportUnits, download_name
+from designer.tools.export import FORMATS, UNITS, ExportFormat, ExportUnits, download_name
 
 from ...downloads import export_file
 from ..common import pick
@@ -28,13 +29,13 @@ FORMAT_LABELS: dict[str, ExportFormat] = {
     "NPZ (numpy arrays)": "npz",
     "ROS 2 JointTrajectory (YAML)": "ros2",
 }
-"""The format picker's labels, by format (every format of :data:`designer.export.FORMATS`)."""
+"""The format picker's labels, by format (every format of :data:`designer.tools.export.FORMATS`)."""
 
 UNIT_LABELS: dict[str, ExportUnits] = {
     "model (rad, zero at the straight pose)": "model",
     "robot (its joint names, signs and servo units)": "robot",
 }
-"""The units picker's labels, by unit system (:data:`designer.export.UNITS`)."""
+"""The units picker's labels, by unit system (:data:`designer.tools.export.UNITS`)."""
 
 assert set(FORMAT_LABELS.values()) == set(FORMATS) and set(UNIT_LABELS.values()) == set(UNITS)
 

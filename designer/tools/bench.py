@@ -13,21 +13,21 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .frames import pose_to_transform
-from .kick.io import Element, Kick, Profile, Support, load_kick
-from .kick.model import Pose
-from .motion.interpolate import interpolate
-from .motion.trajectory import generate, stance_of
-from .preview.boundary import solve_boundary
-from .preview.control import PreviewParams, _gains
-from .robot.ik import AnalyticLegIK, NumericLegIK
-from .robot.platform import Robot, list_robots, load_robot
-from .validate.report import validate_kick
+from ..frames import pose_to_transform
+from ..kick.io import Element, Kick, Profile, Support, load_kick
+from ..kick.model import Pose
+from ..motion.interpolate import interpolate
+from ..motion.trajectory import generate, stance_of
+from ..preview.boundary import solve_boundary
+from ..preview.control import PreviewParams, _gains
+from ..robot.ik import AnalyticLegIK, NumericLegIK
+from ..robot.platform import Robot, list_robots, load_robot
+from ..validate.report import validate_kick
 
 if TYPE_CHECKING:
-    from .sim.play import PlayResult
+    from ..sim.play import PlayResult
 
-_KICKS = Path(__file__).resolve().parent.parent / "kicks"
+_KICKS = Path(__file__).resolve().parents[2] / "kicks"
 """The shipped kick library (``kicks/ROBOT/NAME.json``)."""
 
 
@@ -186,9 +186,9 @@ def bench_walk(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
     gyro feedback, walking at 0.15 m/s), and a walk in MuJoCo (3 s of commands at 0.15 m/s, the
     settle and the stop included) as a multiple of real time."""
 
-    from .sim.walk_run import WalkCommand, simulate_walk
-    from .sim.world import SETTLE_S
-    from .walk import WalkController
+    from ..sim.walk_run import WalkCommand, simulate_walk
+    from ..sim.world import SETTLE_S
+    from ..walk import WalkController
 
     robot = load_robot(robot_id, robots)
     walk = WalkController(robot)
@@ -222,7 +222,7 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     control rate, ms) and the tick that hands over (the preview plan: eq. 15, COM matching and
     the kick's IK, ms)."""
 
-    from .controllers.hybrid import HybridController
+    from ..controllers.hybrid import HybridController
 
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot.id / "preview_front_right.json")
@@ -262,8 +262,8 @@ def _timed_play(robot_id: str, robots: str | None, file: str) -> tuple[PlayResul
     """One nominal play of ``robot_id``'s shipped kick ``file`` (``kicks/ROBOT/FILE``) from
     0.5 m at a 20° bearing: its result and the simulated time (s, settle included) over the
     wall time (s) it took."""
-    from .sim.play import play
-    from .sim.world import SETTLE_S
+    from ..sim.play import play
+    from ..sim.world import SETTLE_S
 
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot_id / file)
@@ -315,8 +315,8 @@ def bench_compare(
     simulated time played (s, settles included) as a multiple of the wall time, the mean
     distance (m), start and total time (s) of each controller, and the preview kick's mean
     distance over the stationary kick's (issue 11's bar: ≥ 0.7 over 20 trials)."""
-    from .sim.compare import CONTROLLERS, compare
-    from .sim.world import SETTLE_S
+    from ..sim.compare import CONTROLLERS, compare
+    from ..sim.world import SETTLE_S
 
     robot = load_robot(robot_id, robots)
     t0 = time.perf_counter()
@@ -348,7 +348,7 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
     """The push grid (issue 9, :mod:`designer.sim.push_grid`) on ``robot_id``'s shipped front
     kick (right foot), serially on one core: falls with and without the stabiliser, falls only
     with it, and the grid's wall time (s) and runs per second."""
-    from .sim.push_grid import push_grid
+    from ..sim.push_grid import push_grid
 
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot_id / "front_right.json")
@@ -367,7 +367,7 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
 
 
 def bench_retarget(robots: str | None = None) -> dict[str, float]:
-    """Retarget (scale, fit, validate: :func:`designer.retarget.retarget`) every shipped
+    """Retarget (scale, fit, validate: :func:`designer.tools.retarget.retarget`) every shipped
     stationary kick to every other platform, once each (the first of a pair solves its IK
     afresh): per destination the wall time of its slowest pair (s), the total (s), and how
     many pairs validate there."""

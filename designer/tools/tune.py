@@ -35,17 +35,17 @@ from typing import Any, Literal
 import numpy as np
 from scipy.optimize import Bounds, differential_evolution
 
-from .controllers.stationary import prepare
-from .errors import KickFileError, TuneError
-from .frames import FloatArray
-from .kick.io import Kick, kick_from_dict
-from .kick.model import POSE_FIELDS
-from .motion.strike import first_strike, strike_axis
-from .robot.platform import Robot, load_robot
-from .sim.pool import Executor, ExecutorMap, LocalExecutor
-from .sim.run import SimOptions, simulate
-from .sim.trials import trial_perturbation
-from .validate.report import validate_kick
+from ..controllers.stationary import prepare
+from ..errors import KickFileError, TuneError
+from ..frames import FloatArray
+from ..kick.io import Kick, kick_from_dict
+from ..kick.model import POSE_FIELDS
+from ..motion.strike import first_strike, strike_axis
+from ..robot.platform import Robot, load_robot
+from ..sim.pool import Executor, ExecutorMap, LocalExecutor
+from ..sim.run import SimOptions, simulate
+from ..sim.trials import trial_perturbation
+from ..validate.report import validate_kick
 
 FALL_PENALTY_M = 0.5
 ROCK_PENALTY_M = 0.5

@@ -48,17 +48,17 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .errors import Problem
-from .frames import BoolArray, FloatArray, IntArray, pose_to_transform
-from .kick.io import BODIES, MAX_DURATION_S, Element, Kick
-from .kick.model import Pose
-from .motion.interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
-from .motion.trajectory import Trajectory, generate, stance_of
-from .robot.ik import AnalyticLegIK, NumericLegIK, solver_for
-from .robot.platform import Robot, RobotKey
-from .robot.servo_line import joint_speed_limits
-from .validate.report import Report, validate_kick
-from .validate.support_polygon import element_support_polygons, polygon_margin
+from ..errors import Problem
+from ..frames import BoolArray, FloatArray, IntArray, pose_to_transform
+from ..kick.io import BODIES, MAX_DURATION_S, Element, Kick
+from ..kick.model import Pose
+from ..motion.interpolate import BRAKE_FRACTION, SWING_PROFILES, interpolate
+from ..motion.trajectory import Trajectory, generate, stance_of
+from ..robot.ik import AnalyticLegIK, NumericLegIK, solver_for
+from ..robot.platform import Robot, RobotKey
+from ..robot.servo_line import joint_speed_limits
+from ..validate.report import Report, validate_kick
+from ..validate.support_polygon import element_support_polygons, polygon_margin
 
 
 def stance_width(robot: Robot) -> float:

@@ -34,12 +34,12 @@ from typing import Any, Literal
 import numpy as np
 import yaml
 
-from .errors import ExportFormatError, OptionError
-from .frames import FloatArray
-from .kick.io import Kick
-from .kick.playable import check_playable
-from .motion.trajectory import Trajectory
-from .robot.joint_map import JointMap, JointMapError
+from ..errors import ExportFormatError, OptionError
+from ..frames import FloatArray
+from ..kick.io import Kick
+from ..kick.playable import check_playable
+from ..motion.trajectory import Trajectory
+from ..robot.joint_map import JointMap, JointMapError
 
 TRAJECTORY_FORMAT = "kick-designer.trajectory/1"
 ExportFormat = Literal["csv", "json", "npz", "ros2"]
