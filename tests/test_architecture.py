@@ -1,4 +1,5 @@
-"""The packages' import graph has no cycle, and ``designer``'s public API loads on first use.
+"""The packages' import graph has no cycle, ``designer``'s packages import only downward
+(:data:`LAYERS`), and ``designer``'s public API loads on first use.
 
 The graph is read from the source with :mod:`ast`: every ``import`` and ``from ... import`` of a
 module, at module level or inside a function, is an edge to the module it names (``from a
@@ -155,6 +156,88 @@ def cycles(graph: Graph) -> list[list[str]]:
 def test_no_import_cycle(package: str) -> None:
     found = cycles(import_graph(ROOT, package))
     assert found == [], "import cycles:\n" + "\n".join(" → ".join(c) for c in found)
+
+
+LAYERS: tuple[frozenset[str], ...] = tuple(
+    frozenset(layer)
+    for layer in (
+        ("errors", "files", "limits", "cache", "frames"),
+        ("kick",),
+        ("robot",),
+        ("motion",),
+        ("walk",),
+        ("preview",),
+        ("validate",),
+        ("controllers",),
+        ("sim",),
+        ("tools",),
+        ("commands",),
+        ("cli",),
+    )
+)
+"""designer's packages and top-level modules, lowest first (see each package's docstring)."""
+
+MAY_IMPORT: dict[str, frozenset[str]] = {
+    name: layer.union(*LAYERS[:i]) - {name} for i, layer in enumerate(LAYERS) for name in layer
+}
+"""Each package or top-level module of ``designer`` → what of ``designer`` it may import: its
+own layer's other members and every layer below it."""
+
+
+def layer_violations(
+    graph: Graph, package: str, may_import: dict[str, frozenset[str]]
+) -> list[str]:
+    """Each import in ``graph`` from one part of ``package`` (its first dotted level below the
+    package) to another part that ``may_import`` does not allow, as ``"a.b -> c.d"``; a part
+    missing from ``may_import`` is one line too. Imports of the package itself are allowed (its
+    ``__init__`` holds the public API, loaded lazily), and an edge to a part's ``__init__`` is
+    left out when the importer names a module of that part too."""
+    found = []
+    prefix = package + "."
+    parts = {name.removeprefix(prefix).split(".")[0] for name in graph if name.startswith(prefix)}
+    found += [f"{part}: in no layer" for part in sorted(parts - set(may_import))]
+    for name in sorted(graph):
+        if not name.startswith(prefix):
+            continue
+        mine = name.removeprefix(prefix).split(".")[0]
+        targets = {t.removeprefix(prefix) for t in graph[name] if t.startswith(prefix)}
+        for target in sorted(targets):
+            theirs = target.split(".")[0]
+            if theirs == mine or theirs in may_import.get(mine, frozenset()):
+                continue
+            if target == theirs and any(t.startswith(theirs + ".") for t in targets):
+                continue
+            found.append(f"{name.removeprefix(prefix)} -> {target}")
+    return found
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="walk.controller imports controllers.stabilizer and controllers.protocol, and"
+    " preview.figure and preview.motion controllers.hybrid, while controllers.hybrid and"
+    " controllers.approach build on the walk and the preview (issue 20, item 1)",
+)
+def test_designer_imports_only_downward() -> None:
+    found = layer_violations(import_graph(ROOT, "designer"), "designer", MAY_IMPORT)
+    assert found == [], "imports against the layers:\n" + "\n".join(found)
+
+
+def test_a_layer_violation_and_an_unlisted_part_are_found(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        {
+            "pkg/__init__.py": "",
+            "pkg/base.py": "import json\n",
+            "pkg/low/__init__.py": "",
+            "pkg/low/a.py": "from .. import base\nfrom ..high import b\n",
+            "pkg/high/__init__.py": "",
+            "pkg/high/b.py": "from ..low.a import x\nfrom .. import base\n",
+            "pkg/extra.py": "",
+        },
+    )
+    layers = {"base": frozenset(), "low": frozenset({"base"}), "high": frozenset({"base", "low"})}
+    found = layer_violations(import_graph(tmp_path, "pkg"), "pkg", layers)
+    assert found == ["extra: in no layer", "low.a -> high.b"]
 
 
 def _write(root: Path, files: dict[str, str]) -> None:
