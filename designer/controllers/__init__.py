@@ -5,5 +5,5 @@ the hybrid walk → preview kick → walk controller (:mod:`.hybrid`) and the ap
 that walk to a ball and kick (:mod:`.approach`).
 
 May import: designer's base modules, the robot model, the kick file format, trajectories, the
-walk and the preview modules, the servos' figures (:mod:`designer.servo_line`); not
+walk and the preview modules, the servos' figures (:mod:`designer.robot.servo_line`); not
 :mod:`designer.sim` (tests/test_stationary.py checks it transitively)."""

@@ -64,7 +64,7 @@ def joint_servo_figures(robot: Robot) -> tuple[FloatArray, FloatArray]:
     """(kp N·m/rad, torque limit N·m) per joint in ``robot.joint_names`` order: the model's
     position actuators, else the platform's ``[servo]``; the torque limit is the default (DC)
     servo model's, the motor's stall torque at the supply voltage
-    (:func:`designer.servo_line.joint_torque_scale`), the most a simulated servo can hold."""
+    (:func:`designer.robot.servo_line.joint_torque_scale`), the most a simulated servo can hold."""
 
     m = robot.mj_model
     s = robot.spec.servo

@@ -1,8 +1,8 @@
 """The stationary kick controller (paper section III), free of any simulator.
 
 It plays a kick's trajectory (torso and feet poses through the leg IK, sampled at the platform's
-control rate by :func:`designer.trajectory.generate`) one tick at a time, and stabilises it from
-the IMU: gyro feedback on the support leg's ankle, knee and hip joints (the paper's authors'
+control rate by :func:`designer.motion.trajectory.generate`) one tick at a time, and stabilises it
+from the IMU: gyro feedback on the support leg's ankle, knee and hip joints (the paper's authors'
 BasicKick), and tilt feedback that rotates the body about the support foot, i.e. modulates the
 torso's position and angle, applied through the IK's sensitivity
 (:mod:`designer.controllers.sensitivity`). On a robot, feed :meth:`StationaryKickController.step`

@@ -247,7 +247,7 @@ FIGURE6_TRIGGER_S = 1.0
 
 
 def figure6_of(robot: Robot, kick: Kick) -> bytes:
-    """Figure 6 (:func:`designer.preview_figure.figure6_png`) of the preview ``kick`` from a
+    """Figure 6 (:func:`designer.preview.figure.figure6_png`) of the preview ``kick`` from a
     walk at :data:`FIGURE6_WALK`, triggered at :data:`FIGURE6_TRIGGER_S`."""
     from ..preview.figure import figure6_png, hybrid_trace
 

@@ -82,7 +82,7 @@ class LiveKickError(KickDesignerError):
 
 def has_walk(robot: Robot) -> bool:
     """True when ``robot``'s ``[walk]`` has the velocity limits the walk needs
-    (:func:`designer.playable.walk_refusal`)."""
+    (:func:`designer.kick.playable.walk_refusal`)."""
     return walk_refusal(robot) is None
 
 

@@ -93,8 +93,8 @@ def servoed_model(
     timestep: float | None = None,
 ) -> ServoedModel:
     """A new model of ``scene`` for ``robot``: ``perturbation`` applied to its bodies and servo
-    gains, the servos of ``servo_model`` (:func:`designer.servo_line.check_servo_model`) and the
-    physics step ``timestep`` (s; default ``TIMESTEP_S``, checked by :func:`check_timestep`
+    gains, the servos of ``servo_model`` (:func:`designer.robot.servo_line.check_servo_model`) and
+    the physics step ``timestep`` (s; default ``TIMESTEP_S``, checked by :func:`check_timestep`
     against the control period ``1 / robot.control_rate``)."""
     model = scene.new_model()
     checked = check_servo_model(servo_model)
@@ -240,7 +240,7 @@ class ImuChannel:
 class ServoDemand:
     """What the servos' P law asked for over a run: per actuator the largest position error
     |goal − q| (rad), and the time (s) in which some servo was asked for more than its stall
-    torque (an error beyond :attr:`designer.servo_line.ServoBank.saturation_error`)."""
+    torque (an error beyond :attr:`designer.robot.servo_line.ServoBank.saturation_error`)."""
 
     def __init__(self, servo: ServoBank, rows: int) -> None:
         self.saturation_error = servo.saturation_error

@@ -43,7 +43,7 @@ class SimResult:
     tilted or not) over the whole kick: never below 0, since the centre of pressure cannot
     leave the contact patch, and exactly 0 whenever a foot rocks on an edge.
     ``servo_model`` the servo model simulated (``"dc"``: the motor's torque–speed line;
-    ``"ideal"``: full torque at any speed; :mod:`designer.servo_line`).
+    ``"ideal"``: full torque at any speed; :mod:`designer.robot.servo_line`).
 
     Single support (the kick's elements that stand on one foot, while the other foot bears no
     weight), judged at every control tick: ``cop_margin_min_m`` least signed distance (m, > 0

@@ -75,7 +75,7 @@ class SimOptions:
     push is to come and the ball rolls away clear of it (the same physics, several times faster
     to step); ``servo_model`` ``"dc"`` (default: the servo's DC motor at the supply voltage,
     torque falling linearly with speed to none at the no-load speed) or ``"ideal"`` (full
-    torque up to the speed limit, the model before issue 9; :mod:`designer.servo_line`);
+    torque up to the speed limit, the model before issue 9; :mod:`designer.robot.servo_line`);
     ``timestep`` the physics step, s
     (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
     :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``

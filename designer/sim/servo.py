@@ -1,6 +1,6 @@
 """Position servos on MuJoCo actuators: :func:`apply_servo_params` writes the servo figures of
-:mod:`designer.servo_line` (the two servo models, ``"dc"`` and ``"ideal"``, are described there)
-into a model's position actuators and their joints."""
+:mod:`designer.robot.servo_line` (the two servo models, ``"dc"`` and ``"ideal"``, are described
+there) into a model's position actuators and their joints."""
 
 from __future__ import annotations
 

@@ -18,8 +18,8 @@ ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
 
 def point_margin(polygon: list[list[float]], x: float, y: float) -> float:
     """Signed distance (m) of the point (x, y) inside a counter-clockwise convex polygon, > 0
-    inside: the same quantity as :func:`designer.support_polygon.polygon_margin`, for one point
-    and a handful of vertices, where plain floats beat numpy's per-call overhead."""
+    inside: the same quantity as :func:`designer.validate.support_polygon.polygon_margin`, for one
+    point and a handful of vertices, where plain floats beat numpy's per-call overhead."""
     best = math.inf
     x0, y0 = polygon[-1]
     for x1, y1 in polygon:

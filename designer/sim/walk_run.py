@@ -1,8 +1,8 @@
 """One simulated walk: the :class:`~designer.walk.WalkController` driving the robot in MuJoCo.
 
 The same scene as the kick simulation (:func:`designer.sim.world.scene_for`: the platform on
-turf, the ball parked out of the way), the same servos (:mod:`designer.servo_line`, the DC motor
-model by default) and sensors (:mod:`designer.sim.sensors`). The robot is placed at the walk's
+turf, the ball parked out of the way), the same servos (:mod:`designer.robot.servo_line`, the DC
+motor model by default) and sensors (:mod:`designer.sim.sensors`). The robot is placed at the walk's
 stance, let settle for ``SETTLE_S``, then plays the commands in order: each
 :class:`WalkCommand` is a velocity (vx m/s, vy m/s, vyaw rad/s, in the feet's midpoint frame)
 held for ``seconds``; a non-zero command starts the walk (one weight-shift step first), a zero
@@ -128,8 +128,8 @@ class WalkOptions:
     ``record`` keep time series; ``kick`` ``(time s, foot)``: a front walk-kick
     (:meth:`designer.walk.WalkController.kick`) triggered at that time, with a ball put in front
     of the kick foot where the kick step will meet it (see :func:`place_kick_ball`);
-    ``walk_kick`` that kick's steps (a walk-kick file's, :func:`designer.walkkick.front_walk_kick`;
-    ``None``: the defaults)."""
+    ``walk_kick`` that kick's steps (a walk-kick file's,
+    :func:`designer.walk.kick_spec.front_walk_kick`; ``None``: the defaults)."""
 
     feedback: bool = True
     compensate: bool = True
@@ -251,7 +251,7 @@ def place_preview_ball(
 ) -> FloatArray:
     """Put the ball at rest where the preview kick planned in ``walk`` meets it, as after
     perfect alignment: the ball's place relative to the support sole
-    (:func:`designer.preview_kick.ball_in_support`, the one ``play`` aligns to) carried into
+    (:func:`designer.preview.kick.ball_in_support`, the one ``play`` aligns to) carried into
     the world by the support sole's actual pose (call it once the kick has taken over: the
     support foot stands), then moved by ``offset`` (forward, left; m, along the kick's
     direction). Returns the centre (3,), m."""

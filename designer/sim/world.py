@@ -240,8 +240,8 @@ def _build_scene(robot: Robot) -> Scene:
 
 
 def scene_for(robot: Robot) -> Scene:
-    """The cached scene of ``robot`` (keyed by :attr:`designer.platform.Robot.key`, built once,
-    thread-safe); its index arrays are read-only, its models are copied by each run."""
+    """The cached scene of ``robot`` (keyed by :attr:`designer.robot.platform.Robot.key`, built
+    once, thread-safe); its index arrays are read-only, its models are copied by each run."""
     return _SCENES.get(robot, lambda: _build_scene(robot))
 
 
