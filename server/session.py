@@ -17,7 +17,7 @@ through the same :class:`~server.store.KickStore` and revision check.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -32,9 +32,7 @@ from designer.validate.report import Report, validate_kick
 from designer.validate.support_polygon import element_support_polygons, support_polygon
 
 from .store import ConflictError, KickStore, NotFoundError, StoreError, check_name
-
-if TYPE_CHECKING:
-    from .editor.walk_preview import WalkKickPreview
+from .walk_preview import WalkKickPreview, walk_kick_preview
 
 UNDO_LIMIT = 100
 
@@ -56,7 +54,7 @@ class Preview:
     traj: Trajectory
     report: Report | None = None
     walk: WalkKickPreview | None = None
-    """A walk-kick file's play from standing (:mod:`server.editor.walk_preview`): ``traj`` is
+    """A walk-kick file's play from standing (:mod:`server.walk_preview`): ``traj`` is
     its ``traj``, its "elements" the steps played."""
 
 
@@ -477,12 +475,10 @@ def short_repr(value: Any) -> str:
 
 def _preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:
     """The preview of ``kick``: its generated trajectory, or for a walk-kick file (format 2) its
-    play from standing (:func:`server.editor.walk_preview.walk_kick_preview`); what cannot be
+    play from standing (:func:`server.walk_preview.walk_kick_preview`); what cannot be
     previewed is an :class:`EditError` (``refused: <reason>``)."""
     if not kick.is_walk_kick:
         return Preview(kick, _generate(kick, robot, refused))
-    from .editor.walk_preview import walk_kick_preview
-
     try:
         walk = walk_kick_preview(kick, robot)
     except KickDesignerError as exc:

@@ -139,20 +139,7 @@ def cycles(graph: Graph) -> list[list[str]]:
     return found
 
 
-@pytest.mark.parametrize(
-    "package",
-    [
-        "designer",
-        pytest.param(
-            "server",
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="server/editor/tab.py and its panels import each other, and session.py"
-                " the editor package (issue 20, item 4: the panels' narrow contract)",
-            ),
-        ),
-    ],
-)
+@pytest.mark.parametrize("package", ["designer", "server"])
 def test_no_import_cycle(package: str) -> None:
     found = cycles(import_graph(ROOT, package))
     assert found == [], "import cycles:\n" + "\n".join(" → ".join(c) for c in found)

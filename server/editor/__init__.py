@@ -4,8 +4,8 @@ The package holds one module per part of a tab: :mod:`.tab` (the wiring: session
 refresh), :mod:`.player` (the timeline and playback), :mod:`.context` (what all tabs share),
 :mod:`.common` (labels, the page's script) and one module per panel in :mod:`.panels`
 (``header``, ``kick_table``, ``element``, ``walk_steps``, ``plots``, ``check``, ``simulate``,
-``files``), each with its GUI handles in a frozen dataclass; :mod:`.walk_preview` plays a
-walk-kick file (format 2) from standing for the timeline, plots and scene.
+``files``), each with its GUI handles in a frozen dataclass. A walk-kick file's play from
+standing is :mod:`server.walk_preview` (compute only, below the session).
 """
 
 from .common import (

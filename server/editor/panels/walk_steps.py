@@ -2,7 +2,7 @@
 
 A walk-kick is not an element table but a step sequence played inside the walk (paper section
 IV; :mod:`designer.walk.kick_spec`). The panel shows the steps the walk plays from a standing start
-(:mod:`server.editor.walk_preview`) as a table, one row per step: its kind, the foot standing,
+(:mod:`server.walk_preview`) as a table, one row per step: its kind, the foot standing,
 its period and its start time; clicking a row moves the timeline to that step's start. Below,
 the file's numbers, each an input named after its field with the format's description as its
 hint: the support step's period and offset, the kick step's period, ZMP shift and swing (lift,
