@@ -227,6 +227,60 @@ def test_a_layer_violation_and_an_unlisted_part_are_found(tmp_path: Path) -> Non
     assert found == ["extra: in no layer", "low.a -> high.b"]
 
 
+PANELS = ("server.editor.player", "server.editor.live")
+"""The editor's panels outside ``server/editor/panels/`` (the timeline, the Live tab)."""
+
+
+def panel_imports(root: Path) -> dict[str, set[str]]:
+    """Each editor panel module (every module of ``server/editor/panels/`` and :data:`PANELS`)
+    → the tab and the other panel modules it imports, ``TYPE_CHECKING`` imports included: a
+    panel depends on :class:`server.editor.contract.TabApi` only."""
+    modules = _modules(root, "server")
+    panels = {
+        name
+        for name, (_, is_package) in modules.items()
+        if (name.startswith("server.editor.panels.") and not is_package) or name in PANELS
+    }
+    found = {}
+    for name in sorted(panels):
+        path, is_package = modules[name]
+        tree = ast.parse(path.read_text(encoding="utf-8"), str(path))
+        named = {
+            target
+            for node in ast.walk(tree)
+            if isinstance(node, (ast.Import, ast.ImportFrom))
+            for target in _imported(node, name, is_package)
+        }
+        found[name] = named & ((panels - {name}) | {"server.editor.tab"})
+    return found
+
+
+def test_no_panel_imports_the_tab_or_another_panel() -> None:
+    found = panel_imports(ROOT)
+    assert "server.editor.panels.check" in found and "server.editor.player" in found
+    assert {name: named for name, named in found.items() if named} == {}
+
+
+def test_a_panel_importing_a_sibling_is_found(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        {
+            "server/__init__.py": "",
+            "server/editor/__init__.py": "",
+            "server/editor/tab.py": "",
+            "server/editor/player.py": "from .panels.a import A\n",
+            "server/editor/panels/__init__.py": "",
+            "server/editor/panels/a.py": "import typing\nif typing.TYPE_CHECKING:\n"
+            "    from ..tab import EditorTab\n",
+            "server/editor/panels/b.py": "from ..contract import TabApi\n",
+        },
+    )
+    found = panel_imports(tmp_path)
+    assert found["server.editor.player"] == {"server.editor.panels.a"}
+    assert found["server.editor.panels.a"] == {"server.editor.tab"}  # TYPE_CHECKING counts
+    assert found["server.editor.panels.b"] == set()
+
+
 def _write(root: Path, files: dict[str, str]) -> None:
     for name, text in files.items():
         path = root / name

@@ -57,7 +57,7 @@ def test_kick_download_and_the_export_button_send_plain_files(designer: Any, pag
     assert kick == tab.session.kick
     page.get_by_text("Export joint trajectory", exact=True).first.click()  # open the folder
     set_number(page, "Rate (Hz)", 50)
-    wait_for(lambda: tab.files.export.h.rate.value == 50, "the typed rate")
+    wait_for(lambda: tab.export.h.rate.value == 50, "the typed rate")
     with page.expect_download(timeout=60000) as info:
         page.get_by_role("button", name="Export trajectory", exact=True).click()
     download = info.value

@@ -5,7 +5,6 @@ the other kick types do not."""
 from __future__ import annotations
 
 import threading
-from types import SimpleNamespace
 from typing import Any, cast
 
 import numpy as np
@@ -17,14 +16,14 @@ from server.store import KickStore
 
 
 class Host:
-    """What the panel uses of an editor tab: a real viser server's GUI, the session, and no
-    simulation shown."""
+    """What the panel uses of an editor tab (its part of :class:`server.editor.contract.TabApi`):
+    a real viser server's GUI, the session, and no simulation shown."""
 
     def __init__(self, server: viser.ViserServer, session: EditorSession) -> None:
         self.client = server
         self.session = session
         self.lock = threading.RLock()
-        self.simulate = SimpleNamespace(outcome=None)
+        self.sim_outcome = None
 
     def sim_visible(self) -> bool:
         return False

@@ -8,7 +8,7 @@ from __future__ import annotations
 import importlib.util
 import threading
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, Generic, TypeVar
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 import viser
@@ -17,9 +17,7 @@ from designer.errors import CancelledError, KickDesignerError
 
 from ..markdown import EMPTY, Markdown, md
 from .common import set_markdown, short
-
-if TYPE_CHECKING:
-    from .tab import EditorTab
+from .contract import TabApi
 
 T = TypeVar("T")
 
@@ -43,7 +41,7 @@ class PanelRun(Generic[T]):
 
     def __init__(
         self,
-        tab: EditorTab,
+        tab: TabApi,
         name: str,
         run: viser.GuiButtonHandle,
         cancel: viser.GuiButtonHandle,

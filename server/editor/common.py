@@ -59,6 +59,9 @@ def fit_rows(
             rows.append(b)
 
 
+TIME_LABEL = "Time (s)"
+"""The timeline's slider label (the plots' cursor script finds the slider by it)."""
+
 UNSAVED_TEXT = "unsaved changes"
 """The header's words (in bold) while the tab has unsaved changes."""
 

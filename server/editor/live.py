@@ -39,7 +39,7 @@ import math
 import threading
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import viser
@@ -54,9 +54,7 @@ from ..markdown import EMPTY, Markdown, join, md
 from ..scene import POLYGON_SEGMENTS, closed_loop
 from ..store import StoreError
 from .common import add_markdown, set_markdown
-
-if TYPE_CHECKING:
-    from .tab import EditorTab
+from .contract import TabApi
 
 FRAME_HZ = 30.0
 """Scene updates a second while live."""
@@ -162,7 +160,7 @@ def torso_frame(s: LiveState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 class LivePanel:
     """The Live tab of one browser tab: its simulation, thread and compute slot."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.sim: LiveWalk | None = None
         self.lock = threading.Lock()  # the simulation: the thread and the callbacks

@@ -8,19 +8,15 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import viser
 
 from ..markdown import Markdown
-from .common import add_markdown, set_markdown
-
-if TYPE_CHECKING:
-    from .tab import EditorTab
+from .common import TIME_LABEL, add_markdown, set_markdown
+from .contract import TabApi
 
 PLAY_FPS = 30.0
-TIME_LABEL = "Time (s)"
-"""The time slider's label (the plots' cursor script finds the slider by it)."""
 FOLLOW_LABEL = "Follow ball"
 COLLISION_LABEL = "Collision shapes"
 LIGHTING_LABEL = "Full lighting"
@@ -39,7 +35,7 @@ class TimelineHandles:
 class Player:
     """The tab's time ``t`` (s, 0 at the kick command) and its playback."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.t = 0.0
         self.playing = False
@@ -129,7 +125,7 @@ class Player:
         self.t = float(event.target.value)
         with self.tab.client.atomic():
             self.tab.show_time(self.t)
-            self.tab.kick_table.update()
+            self.tab.time_moved()
 
     def _set_button(self, playing: bool) -> None:
         self.h.play.label = "Pause" if playing else "Play"
@@ -164,7 +160,7 @@ class Player:
                 try:
                     with tab.client.atomic():
                         tab.show_time(t)
-                        tab.kick_table.update()
+                        tab.time_moved()
                 except Exception:
                     self.playing = False
                     return

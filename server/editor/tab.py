@@ -28,12 +28,13 @@ from designer.kick.io import Kick
 from designer.motion.trajectory import Trajectory
 from designer.preview.motion import played_kick
 from designer.robot.platform import list_robots, load_robot
+from designer.validate.report import Report
 
 from ..markdown import md
 from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
-from ..simulation import play_readout
+from ..simulation import SimOutcome, play_readout
 from ..store import StoreError
 from .common import element_at, kick_from_path
 from .context import EditorContext
@@ -42,6 +43,7 @@ from .live import LivePanel
 from .panels.check import Check
 from .panels.compare import ComparePanel
 from .panels.element import ElementPanel
+from .panels.export import ExportPanel
 from .panels.figure6 import Figure6Plots
 from .panels.files import Files
 from .panels.header import Header
@@ -97,6 +99,7 @@ class EditorTab:
             self.compare = ComparePanel(self)
         with tabs.add_tab("File", viser.Icon.FOLDER):
             self.files = Files(self)
+            self.export = ExportPanel(self)
         with tabs.add_tab("Live", viser.Icon.WALK):
             self.live = LivePanel(self)
         self.refresh()
@@ -204,7 +207,41 @@ class EditorTab:
             self.refresh_validation()
 
     def refresh_validation(self) -> None:
+        """Validate the kick and show the report (the Check panel, then :meth:`validated`)."""
         self.check.refresh()
+
+    # ------------------------------------------------------------------ events between panels
+
+    def validated(self, report: Report) -> None:
+        """The Check panel judged the kick: the element table counts the problems, the
+        element's fields mark the errors, the header shows the validity, the plots the
+        multibody ZMP the report judged."""
+        self.plots.validated()
+        self.kick_table.update(report.errors + report.warnings)
+        self.element.mark(report.errors)
+        self.header.update(report)
+
+    def time_moved(self) -> None:
+        """The timeline moved (scrub or playback): the table marks the element playing."""
+        self.kick_table.update()
+
+    def save(self) -> None:
+        """Save the kick (the header's Save: the File panel saves)."""
+        self.files.save()
+
+    @property
+    def time(self) -> float:
+        """The timeline's time, s (the player's)."""
+        return self.player.t
+
+    @time.setter
+    def time(self, t: float) -> None:
+        self.player.t = t
+
+    @property
+    def sim_outcome(self) -> SimOutcome | None:
+        """The Simulate panel's last outcome on this kick."""
+        return self.simulate.outcome
 
     def sim_visible(self) -> bool:
         """True when the simulated robot is shown: asked for, and simulated on this kick."""
@@ -312,6 +349,7 @@ class EditorTab:
         self.compare.forget()
         self.plots.robot_changed()
         self.files.robot_changed()
+        self.export.robot_changed()
         self.live.robot_changed()
 
     def _on_gizmo(self, body: str, phase: str, pose: tuple[float, ...]) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import viser
 
@@ -13,9 +13,7 @@ from designer.validate.report import Report
 
 from ...markdown import Markdown, code, join, md
 from ..common import add_markdown, count, set_markdown, short
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
 
 MAX_PROBLEM_BUTTONS = 16
 
@@ -64,7 +62,7 @@ class CheckHandles:
 class Check:
     """Validates the session's kick and shows the report."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         self.h = CheckHandles(
@@ -94,7 +92,6 @@ class Check:
         assert report is not None
         items = [*report.errors, *report.warnings]
         with tab.client.atomic():
-            tab.plots.validated()  # the multibody ZMP the report judged
             set_markdown(self.h.report, report_markdown(report))
             for i, b in enumerate(self.h.problems):
                 if i < len(items):
@@ -107,6 +104,4 @@ class Check:
                     self._elements[i] = p.element
                 else:
                     b.visible = False
-            tab.kick_table.update(report.errors + report.warnings)
-            tab.element.mark(report.errors)
-            tab.header.update(report)
+            tab.validated(report)  # the table, the fields, the header and the plots show it

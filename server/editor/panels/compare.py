@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import viser
@@ -32,9 +32,7 @@ from designer.sim.play import check_trials
 from ...markdown import Markdown, join, md
 from ..background import PanelRun, Progress, RunPanel, png_to_array
 from ..common import add_markdown
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
 
 DEFAULT_TRIALS = 5
 MAX_PANEL_TRIALS = 20
@@ -100,7 +98,7 @@ class CompareHandles:
 class ComparePanel(RunPanel):
     """The compare run of one tab: its worker thread, cancel event and last comparison."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.result: Comparison | None = None
         self.png: bytes | None = None  # the last Figure 8, as shown

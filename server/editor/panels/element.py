@@ -12,7 +12,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, get_args
+from typing import Any, get_args
 
 import viser
 
@@ -23,10 +23,8 @@ from designer.kick.model import POSE_FIELDS
 from ...markdown import EMPTY, code, join, md
 from ...session import EditError
 from ..common import add_markdown, set_markdown
+from ..contract import TabApi
 from ..inputs import number_input
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
 
 PROFILES: tuple[Profile, ...] = get_args(Profile)
 
@@ -82,7 +80,7 @@ def _build_fields(gui: viser.GuiApi, bodies: dict[str, viser.GuiFolderHandle]) -
 class ElementPanel:
     """The fields of the selected element; an edit regenerates and redraws, then validates."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.h = _build(tab.client.gui)
         for path, handle in self.h.fields.items():

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import viser
 
@@ -18,10 +17,8 @@ from designer.tools.export import FORMATS, UNITS, ExportFormat, ExportUnits, dow
 
 from ...downloads import export_file
 from ..common import pick
+from ..contract import TabApi
 from ..inputs import number_input
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
 
 FORMAT_LABELS: dict[str, ExportFormat] = {
     "CSV (time, one column a joint)": "csv",
@@ -54,7 +51,7 @@ class ExportHandles:
 class ExportPanel:
     """The export controls of one tab."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         with gui.add_folder("Export joint trajectory", expand_by_default=False):

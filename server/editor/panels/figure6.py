@@ -14,7 +14,6 @@ them gives the trigger, switch-in, strike and switch-out times. Hidden for other
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import viser
@@ -27,9 +26,7 @@ from designer.sim.compare import FIGURE6_TRIGGER_S, FIGURE6_WALK
 
 from ...markdown import Markdown, md
 from ..common import add_markdown, set_markdown
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
 
 _X_SCALE: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
 _COM_ZMP: tuple[uplot.Series, ...] = (
@@ -43,7 +40,7 @@ _MODE: tuple[uplot.Series, ...] = (
 )
 
 
-def trace_of(kick: Kick, tab: EditorTab) -> HybridTrace:
+def trace_of(kick: Kick, tab: TabApi) -> HybridTrace:
     """Figure 6's trace of ``kick`` on the tab's robot (:class:`KickDesignerError` when the
     hybrid controller cannot plan it)."""
     return hybrid_trace(tab.session.robot, [FIGURE6_WALK], kick, FIGURE6_TRIGGER_S)
@@ -78,7 +75,7 @@ class Figure6Handles:
 class Figure6Plots:
     """The live Figure 6 of the tab's open preview kick (hidden for other types)."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         zeros = (np.zeros(2), np.zeros(2), np.zeros(2))

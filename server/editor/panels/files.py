@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
+from typing import Any, Literal, assert_never, get_args
 
 import viser
 
@@ -18,11 +18,8 @@ from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditorSession
 from ...store import ConflictError, StoreError, check_name
 from ..common import add_markdown, count, pick, set_markdown, short
-from .export import ExportPanel
-from .history import history_labels, restore_preview
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
+from ..history import history_labels, restore_preview
 
 FileButton = Literal["Open", "New", "Revert", "Save", "Save as", "Download", "Mirror"]
 FILE_BUTTONS: tuple[FileButton, ...] = get_args(FileButton)
@@ -84,7 +81,7 @@ def _build(gui: viser.GuiApi, robots: tuple[str, ...], robot: str, name: str) ->
 class Files:
     """Opening, saving and transforming the tab's kick."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.modal: Any = None
         self._shown_name: tuple[str, str] | None = None
@@ -98,7 +95,6 @@ class Files:
         s = tab.session
         robots = tuple(list_robots(tab.ctx.robots_dir))
         self.h = _build(tab.client.gui, robots, s.robot.id, s.kick.name)
-        self.export = ExportPanel(tab)
         h = self.h
         h.robot.on_update(tab.guard(lambda _: self.refresh_kick_list()))
         for row in (h.open_row, h.save_row, h.io_row):
@@ -177,7 +173,6 @@ class Files:
 
     def robot_changed(self) -> None:
         self.h.robot.value = self.tab.session.robot.id
-        self.export.robot_changed()
 
     # ------------------------------------------------------------------ buttons
 

@@ -4,15 +4,13 @@ and the Undo / Redo / Save buttons."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, assert_never, get_args
+from typing import Any, Literal, assert_never, get_args
 
 import viser
 
 from ...markdown import EMPTY, code, md
 from ..common import MAX_MESSAGE_CHARS, UNSAVED_TEXT, add_markdown, count, pick, set_markdown, short
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
 
 TopButton = Literal["Undo", "Redo", "Save"]
 TOP_BUTTONS: tuple[TopButton, ...] = get_args(TopButton)
@@ -28,7 +26,7 @@ class HeaderHandles:
 class Header:
     """Status, message and the top buttons of one tab."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         self.last_message = ""
@@ -48,7 +46,7 @@ class Header:
             case "Redo":
                 self.redo()
             case "Save":
-                tab.files.save()
+                tab.save()
             case _:
                 assert_never(which)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, TypeVar, assert_never, get_args
+from typing import Any, Literal, TypeVar, assert_never, get_args
 
 import viser
 
@@ -15,9 +15,7 @@ from designer.kick.playable import not_playable
 
 from ...markdown import EMPTY, Markdown, md
 from ..common import add_markdown, element_at, fit_rows, pick, set_markdown, short
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
 
 LEGEND = Markdown(
     "Click a row to select its element (or use ← / → on the page). Each row: **#** the "
@@ -50,7 +48,7 @@ class KickTable:
     """The kick's fields and its element table; the table marks the selected element and the
     one playing at the timeline's time, and counts each element's problems."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         k = tab.session.kick
@@ -145,7 +143,7 @@ class KickTable:
             if p.element is not None:
                 counts[p.element] = counts.get(p.element, 0) + 1
         traj = s.preview(validate=False).traj
-        playing = element_at(traj.boundaries, self.tab.player.t)
+        playing = element_at(traj.boundaries, self.tab.time)
         self._fit_rows(len(s.kick.elements))
         for i, (e, b) in enumerate(zip(s.kick.elements, self.rows, strict=True)):
             mark = ("▶" if i == s.selected else "") + ("•" if i == playing else "")

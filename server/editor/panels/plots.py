@@ -40,11 +40,11 @@ from designer.robot.platform import Robot
 from designer.validate.preview import standing_preview
 
 from ...session import Preview, support_bounds
-from ..player import TIME_LABEL
+from ..common import TIME_LABEL
+from ..contract import TabApi
 
 if TYPE_CHECKING:
     from ...simulation import SimOutcome
-    from ..tab import EditorTab
 
 KICK_TIME_LABEL = "kick time (s)"
 """The x series' label of every plot over the kick's time: :data:`PLOT_CURSOR_SCRIPT` draws the
@@ -290,7 +290,7 @@ class PlotHandles:
 class Plots:
     """The tab's plots, redrawn from the session's preview (and the simulation when shown)."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         names = self.kick_leg()
@@ -320,7 +320,7 @@ class Plots:
     def simulated(self) -> Simulated | None:
         """The shown simulation's COM and ZMP at the plots' times, or None when the simulated
         robot is not shown (none run, hidden, or the kick edited since)."""
-        o = self.tab.simulate.outcome
+        o = self.tab.sim_outcome
         if o is None or not self.tab.sim_visible():
             return None
         traj = self.tab.session.preview(validate=False).traj

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import viser
@@ -18,9 +18,7 @@ from designer.sim.robustness import Grid, Robustness, check_grid, plot_png, robu
 from ...markdown import Markdown
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
+from ..contract import TabApi
 
 
 def grid_label(g: Grid) -> str:
@@ -75,7 +73,7 @@ class RobustnessHandles:
 class RobustnessPanel(RunPanel):
     """The robustness run of one tab: its worker thread, cancel event and last report."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.report: Robustness | None = None
         gui = tab.client.gui

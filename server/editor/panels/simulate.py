@@ -14,7 +14,7 @@ import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import viser
@@ -29,10 +29,7 @@ from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditError
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown, set_html, set_markdown
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
-
+from ..contract import TabApi
 
 VIDEO_SIZES: dict[str, tuple[int, int]] = {
     "320 × 240": (320, 240),
@@ -83,7 +80,7 @@ class Simulate(RunPanel):
     """The simulation of one tab: its outcome, whether it is shown, its background runs (the
     simulation or a trial's playback; the video)."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         self.outcome: simulation.SimOutcome | None = None
         self.show = False
@@ -224,7 +221,7 @@ class Simulate(RunPanel):
             if outcome.t is not None:
                 h.show.value = True
                 self.show = True
-                tab.player.t = 0.0
+                tab.time = 0.0
             self._show_runs()
             tab.refresh(validate=False)
             return simulation.outcome_markdown(outcome)
@@ -293,7 +290,7 @@ class Simulate(RunPanel):
             h = self.h
             h.show.value = True
             self.show = True
-            tab.player.t = 0.0
+            tab.time = 0.0
             self._show_runs()
             tab.refresh(validate=False)
             return md(

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any, Literal
 
 import viser
 from pydantic import BaseModel
@@ -28,10 +28,8 @@ from pydantic import BaseModel
 from ...markdown import Markdown
 from ...session import EditError
 from ..common import add_markdown, fit_rows
+from ..contract import TabApi
 from ..inputs import number_input
-
-if TYPE_CHECKING:
-    from ..tab import EditorTab
 
 LEGEND = Markdown(
     "A **walk-kick**: a step sequence played inside the walk (paper IV), here from a standing "
@@ -92,7 +90,7 @@ class WalkStepsHandles:
 class WalkSteps:
     """The step table and the step sequence's inputs (shown for walk-kick files only)."""
 
-    def __init__(self, tab: EditorTab) -> None:
+    def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
         with gui.add_folder("Walk-kick steps", visible=False) as folder:
@@ -157,7 +155,7 @@ class WalkSteps:
         def cb(_: Any) -> None:
             walk = self.tab.session.preview(validate=False).walk
             if walk is not None and i < len(walk.steps):
-                self.tab.player.t = float(walk.traj.boundaries[i])
+                self.tab.time = float(walk.traj.boundaries[i])
                 self.tab.refresh(validate=False)
 
         return self.tab.guard(cb)
@@ -206,7 +204,7 @@ class WalkSteps:
         if walk is None:
             return
         traj = walk.traj
-        k = min(max(round(self.tab.player.t * traj.rate), 0), len(traj.t) - 1)
+        k = min(max(round(self.tab.time * traj.rate), 0), len(traj.t) - 1)
         playing = int(traj.element[k])
         self._fit_rows(len(walk.steps))
         for i, (step, b) in enumerate(zip(walk.steps, self.rows, strict=True)):
