@@ -1,7 +1,9 @@
 """A panel's background run (the Simulate tab's simulation, trial playback and video, its
 Robustness and Compare views): one worker thread within one of the server's compute slots,
 cancelable, driving the panel's run and cancel buttons, its progress bar (per cent of ``total``
-units), its markdown result and its figure (a PNG; panels without one pass no image)."""
+units), its markdown result and its figure (a PNG; panels without one pass no image). The
+worker writes the progress, the result and the figure under the tab's lock, as every callback
+does."""
 
 from __future__ import annotations
 
@@ -105,10 +107,12 @@ class PanelRun(Generic[T]):
         generation = self.generation
         done = 0
 
-        def progress(k: int) -> None:
+        def progress(k: int) -> None:  # in the worker: the bar is the tab's, under its lock
             nonlocal done
-            done += k
-            self.progress.value = float(np.clip(100.0 * done / max(total, 1), 0, 100))
+            with tab.lock:
+                done += k
+                if generation == self.generation:
+                    self.progress.value = float(np.clip(100.0 * done / max(total, 1), 0, 100))
 
         self.progress.value = 0.0
         self.progress.visible = True

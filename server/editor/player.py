@@ -1,10 +1,16 @@
 """The timeline of one tab: the time slider, Play/Pause, the "now" line, the *Follow ball*
 camera toggle, the *Collision shapes* toggle (the model's primitive geoms instead of the
 robot's meshes) and the *Full lighting* toggle, and the playback thread that moves the time
-at wall-clock speed (:data:`PLAY_FPS` frames a second)."""
+at wall-clock speed (:data:`PLAY_FPS` frames a second).
+
+One playback loop runs at a time: each Play starts a new *generation* and a new thread, which
+first joins the thread of the generation before it (a loop ends as soon as its generation is
+no longer the player's; joined outside the tab's lock, which the old loop may be waiting for).
+A frame that fails stops the playback, is logged and said in the header, never swallowed."""
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from dataclasses import dataclass
@@ -16,7 +22,11 @@ from ..markdown import Markdown
 from .common import TIME_LABEL, add_markdown, set_markdown
 from .contract import TabApi
 
+LOG = logging.getLogger("kick_designer.editor")
+
 PLAY_FPS = 30.0
+JOIN_TIMEOUT_S = 5.0
+"""How long a closing tab waits for its playback thread (one frame takes milliseconds)."""
 FOLLOW_LABEL = "Follow ball"
 COLLISION_LABEL = "Collision shapes"
 LIGHTING_LABEL = "Full lighting"
@@ -39,6 +49,8 @@ class Player:
         self.tab = tab
         self.t = 0.0
         self.playing = False
+        self.generation = 0
+        """Bumped by every Play, Pause and stop: a loop of an older generation ends."""
         self._thread: threading.Thread | None = None
         gui = tab.client.gui
         with gui.add_folder("Timeline"):
@@ -134,39 +146,80 @@ class Player:
     def toggle(self) -> None:
         """Play from the current time (from 0 when at the end), or pause."""
         if self.playing:
-            self.playing = False
-            self._set_button(False)
+            self.pause()
             return
         self.playing = True
+        self.generation += 1
         self._set_button(True)
-        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._thread = threading.Thread(
+            target=self._loop,
+            args=(self.generation, self._thread),
+            name=f"player-{self.tab.client.client_id}-{self.generation}",
+            daemon=True,
+        )
         self._thread.start()
 
-    def stop(self) -> None:
+    def pause(self) -> None:
+        """Stop the playback where it is (its loop ends at its next frame)."""
         self.playing = False
+        self.generation += 1
+        self._set_button(False)
 
-    def _loop(self) -> None:
+    @property
+    def thread(self) -> threading.Thread | None:
+        """The thread of the latest Play (None before the first)."""
+        return self._thread
+
+    def stop(self) -> None:
+        """End the playback for good (the tab closes; called outside the tab's lock): its loop
+        ends and is joined."""
+        with self.tab.lock:
+            self.playing = False
+            self.generation += 1
+            thread = self._thread
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(JOIN_TIMEOUT_S)
+
+    def _current(self, generation: int) -> bool:
+        return generation == self.generation and not self.tab.closed.is_set()
+
+    def _loop(self, generation: int, before: threading.Thread | None) -> None:
+        """The playback thread of ``generation``: :meth:`_play`, its failure logged and said."""
+        try:
+            self._play(generation, before)
+        except Exception as exc:  # shown and logged; the tab goes on, paused
+            LOG.exception("playback stopped at t = %.3f s", self.t)
+            with self.tab.lock:
+                if self._current(generation):
+                    self.pause()
+                    self.tab.say(
+                        f"playback stopped at t = {self.t:.2f} s: {type(exc).__name__}: {exc}",
+                        error=True,
+                    )
+
+    def _play(self, generation: int, before: threading.Thread | None) -> None:
+        """After ``before`` (the previous loop's thread) has ended, move the time at wall-clock
+        speed until the timeline's end or until ``generation`` is no longer the player's."""
+        if before is not None:
+            before.join()  # its generation is over: it ends at its next frame
         tab = self.tab
         start_wall = time.monotonic()
         with tab.lock:
+            if not self._current(generation):
+                return
             duration = tab.timeline_end()
             start_t = 0.0 if self.t >= duration - 1e-6 else self.t
-        while self.playing:
+        while True:
             t = start_t + (time.monotonic() - start_wall)
             with tab.lock:
-                if t >= duration:
-                    t = duration
-                self.t = t
-                try:
-                    with tab.client.atomic():
-                        tab.show_time(t)
-                        tab.time_moved()
-                except Exception:
-                    self.playing = False
+                if not self._current(generation):
                     return
-            if t >= duration:
-                with tab.lock:
+                self.t = t = min(t, duration)
+                with tab.client.atomic():
+                    tab.show_time(t)
+                    tab.time_moved()
+                if t >= duration:
                     self.playing = False
                     self._set_button(False)
-                return
+                    return
             time.sleep(1.0 / PLAY_FPS)
