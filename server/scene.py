@@ -37,6 +37,7 @@ from designer.robot.platform import Robot
 from designer.validate.support_polygon import support_polygon
 
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
+from .viser_adapter import remove_scene, show_geom_groups
 
 PATH_POINTS = 200
 POLYGON_SEGMENTS = 12
@@ -197,14 +198,7 @@ class RobotView:
             node.remove()
         self._nodes.clear()
         if self.mj is not None:
-            for mg in self.mj._mesh_groups:
-                mg.handle.remove()
-            for h in self.mj.site_handles_by_group.values():
-                h.remove()
-            for fixed in self.mj._fixed_geom_handles.values():
-                fixed.remove()
-            for site in self.mj._fixed_site_handles.values():
-                site.remove()
+            remove_scene(self.mj)
         self.robot = robot
         # a copy of its own (mjviser rescales vis settings in place), with the meshes if any
         self.model, self.has_meshes = model_to_draw(robot)
@@ -290,16 +284,11 @@ class RobotView:
     def _set_geom_groups(self) -> None:
         """Meshes, or the primitive geoms when asked for or when there are no meshes. mjviser
         moves only visible nodes, so the ones shown are re-posed from its last body poses."""
-        mj = self.mj
-        assert mj is not None
+        assert self.mj is not None
         primitives = self.collision_shown or not self.has_meshes
-
-        def mutate() -> None:
-            mj.geom_groups_visible[PRIMITIVE_GROUP] = primitives
-            mj.geom_groups_visible[MESH_GROUP] = self.has_meshes and not primitives
-            mj._sync_visibilities()
-
-        mj._apply_visualization_change(mutate)
+        show_geom_groups(
+            self.mj, {PRIMITIVE_GROUP: primitives, MESH_GROUP: self.has_meshes and not primitives}
+        )
 
     def show_collision(self, shown: bool) -> None:
         """Draw the model's primitive geoms (its collision shapes and simple visuals) instead of

@@ -64,7 +64,6 @@ import time
 import zlib
 from collections.abc import Awaitable, Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 from urllib.parse import parse_qs, parse_qsl, urlencode, urlsplit
 
@@ -78,6 +77,8 @@ from websockets.http11 import Request, Response
 
 from designer.errors import KickDesignerError
 from designer.kick.io import MAX_FILE_BYTES
+
+from .viser_adapter import VISER_PAGE, is_viser_ws_handler
 
 PAGE_PREFIXES = ("/kick/",)
 """Paths served as viser's page too (the editor's ``/kick/<robot>/<name>`` addresses: the page
@@ -94,7 +95,6 @@ SERVER_PARAMS = frozenset({"websocket", "playbackPath"})
 address it connects to instead of the page's own) and ``playbackPath`` (a recording it fetches
 and plays instead of connecting). A page address holding one is redirected without them."""
 
-VISER_PAGE = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
 """The page viser serves (its only file: every other path is a 404)."""
 
 _LOADER_MODULE = b'e.type="module";'
@@ -645,7 +645,6 @@ class Guard:
 
 
 _PATCH_LOCK = threading.Lock()
-_VISER_HANDLER = "WebsockServer._background_worker.<locals>.ws_handler"
 
 
 def start_viser(
@@ -659,7 +658,7 @@ def start_viser(
     hooked: list[bool] = []
 
     def serve(handler: Any, *args: Any, **kwargs: Any) -> Any:
-        if getattr(handler, "__qualname__", "") == _VISER_HANDLER:
+        if is_viser_ws_handler(handler):
             kwargs["process_request"] = guard.wrap_process_request(kwargs.get("process_request"))
             kwargs["max_size"] = max_message_bytes
             handler = guard.wrap_handler(handler)

@@ -14,6 +14,7 @@ import viser
 from designer.kick.io import SAVED_DIGITS
 from server.app import Designer
 from server.editor.inputs import number_input, rule_broken
+from server.viser_adapter import handle_id
 
 from .conftest import wait_for
 from .test_viser_security import CAMERA, _start, gui_text, own_origin, ws
@@ -27,7 +28,7 @@ def designer(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Designer]:
 
 
 def _update(conn: Any, handle: Any, updates: dict[str, Any]) -> None:
-    message = {"type": "GuiUpdateMessage", "uuid": handle._impl.uuid, "updates": updates}
+    message = {"type": "GuiUpdateMessage", "uuid": handle_id(handle), "updates": updates}
     conn.send(msgspec.msgpack.encode(message))
 
 

@@ -24,11 +24,21 @@ from collections.abc import Callable
 from typing import Any
 
 import viser
-from viser import _messages
 from viser.infra import ClientId
 
 from designer.kick.io import SAVED_DIGITS
 
+from ..viser_adapter import (
+    GuiUpdate,
+    handle_id,
+    held_value,
+    hold_value,
+    in_callback_thread,
+    input_of,
+    intercept_gui_updates,
+    is_removed,
+    send_value,
+)
 from .common import short
 
 Refused = Callable[[str], None]
@@ -113,42 +123,36 @@ class InputRules:
         """Updates refused so far."""
         self._sent: dict[str, int] = {}
         """Value updates the page sent, by handle id."""
-        self._viser = gui._handle_gui_updates
-        gui._websock_interface.unregister_handler(_messages.GuiUpdateMessage, self._viser)
-        gui._websock_interface.register_handler(_messages.GuiUpdateMessage, self._checked)
+        self._viser = intercept_gui_updates(gui, self._checked)
 
     def name(self, handle: Any, fn: Callable[[], str]) -> None:
         """Name ``handle``'s field ``fn()`` in refusals (``elements[3].right_foot.z``)."""
-        self.names[handle._impl.uuid] = fn
+        self.names[handle_id(handle)] = fn
 
     def forget(self, handle: Any) -> None:
         """Drop ``handle``'s name (it is removed)."""
-        self.names.pop(handle._impl.uuid, None)
+        self.names.pop(handle_id(handle), None)
 
     def put_back(self, handle: Any, value: Any) -> None:
         """Hold ``value`` for ``handle`` (the server's value again, at once: a redraw sends it
         nothing) and send it to the page once the field has sent nothing newer for
         :data:`PUT_BACK_AFTER_S` (a newer value, kept or refused, decides instead)."""
-        uuid = handle._impl.uuid
-        handle._impl.value = value
+        uuid = handle_id(handle)
+        hold_value(handle, value)
         seen = self._sent.get(uuid, 0)
 
         def send() -> None:
-            if self._sent.get(uuid, 0) == seen and not (
-                handle._impl.removed or self.closed.is_set()
-            ):
-                self.gui._websock_interface.queue_message(
-                    _messages.GuiUpdateMessage(uuid, {"value": handle._impl.value})
-                )
+            if self._sent.get(uuid, 0) == seen and not (is_removed(handle) or self.closed.is_set()):
+                send_value(self.gui, handle)
 
         timer = threading.Timer(PUT_BACK_AFTER_S, send)
         timer.daemon = True
         timer.start()
 
-    async def _checked(self, client_id: ClientId, message: _messages.GuiUpdateMessage) -> None:
+    async def _checked(self, client_id: ClientId, message: GuiUpdate) -> None:
         self._sent[message.uuid] = self._sent.get(message.uuid, 0) + 1
-        handle = self.gui._gui_input_handle_from_uuid.get(message.uuid)
-        if handle is None or handle._impl.removed:
+        handle = input_of(self.gui, message.uuid)
+        if handle is None:
             return
         problem = ""
         if set(message.updates) != {"value"}:
@@ -160,11 +164,11 @@ class InputRules:
             await self._viser(client_id, message)
             return
         self.count += 1
-        self.put_back(handle, handle._impl.value)  # the page shows what it sent
+        self.put_back(handle, held_value(handle))  # the page shows what it sent
         name_fn = self.names.get(message.uuid)
         name = name_fn() if name_fn is not None else str(getattr(handle, "label", "") or "input")
         text = f"{name}: {problem}; refused"
-        self.gui._thread_executor.submit(self.refused, text)
+        in_callback_thread(self.gui, self.refused, text)
 
 
 def enforce_rules(gui: viser.GuiApi, refused: Refused, closed: threading.Event) -> InputRules:

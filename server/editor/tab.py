@@ -36,6 +36,7 @@ from ..scene import RobotView
 from ..session import EditError, EditorSession
 from ..simulation import SimOutcome, play_readout
 from ..store import StoreError
+from ..viser_adapter import client_of, request_path
 from .common import element_at, kick_from_path
 from .context import EditorContext
 from .inputs import enforce_rules
@@ -382,17 +383,14 @@ class EditorTab:
 def requested_kick(server: viser.ViserServer, client: viser.ClientHandle) -> tuple[str, str] | None:
     """The kick named by the address ``client``'s page was opened at (``/kick/<robot>/<name>``:
     viser's client opens its websocket at its page's path), else None."""
-    live = getattr(getattr(server, "_websock_server", None), "_live_connections", {})
-    connection = live.get(client.client_id)
-    request = getattr(connection, "request", None)
-    return kick_from_path(request.path) if request is not None else None
+    path = request_path(server, client.client_id)
+    return kick_from_path(path) if path is not None else None
 
 
 def tell_tab(server: viser.ViserServer, ctx: EditorContext, connection: object, text: str) -> None:
     """Show ``text`` as an error in the tab whose websocket is ``connection`` (as viser holds
     it), if that tab is still open."""
-    live = getattr(getattr(server, "_websock_server", None), "_live_connections", {})
-    client_id = next((cid for cid, conn in list(live.items()) if conn is connection), None)
+    client_id = client_of(server, connection)
     with ctx.lock:
         tab = ctx.tabs.get(client_id) if client_id is not None else None
     if tab is not None:
