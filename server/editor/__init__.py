@@ -1,11 +1,14 @@
 """The viser editor: one :class:`EditorTab` per browser tab, built in ``on_client_connect``.
 
 The package holds one module per part of a tab: :mod:`.tab` (the wiring: session, scene, lock,
-refresh), :mod:`.player` (the timeline and playback), :mod:`.context` (what all tabs share),
-:mod:`.common` (labels, the page's script) and one module per panel in :mod:`.panels`
-(``header``, ``kick_table``, ``element``, ``walk_steps``, ``plots``, ``check``, ``simulate``,
-``files``), each with its GUI handles in a frozen dataclass. A walk-kick file's play from
-standing is :mod:`server.walk_preview` (compute only, below the session).
+refresh, and the events between panels), :mod:`.contract` (:class:`~.contract.TabApi`, all a
+panel may use of its tab: no panel imports the tab or another panel), :mod:`.player` (the
+timeline and playback), :mod:`.background` (a panel's worker thread), :mod:`.context` (what all
+tabs share), :mod:`.common` (labels, the page's script), :mod:`.history` (the File tab's History
+text) and one module per panel in :mod:`.panels` (``header``, ``kick_table``, ``element``,
+``walk_steps``, ``plots``, ``figure6``, ``check``, ``simulate``, ``robustness``, ``compare``,
+``files``, ``export``), each with its GUI handles in a frozen dataclass. A walk-kick file's play
+from standing is :mod:`server.walk_preview` (compute only, below the session).
 """
 
 from .common import (

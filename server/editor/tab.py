@@ -5,7 +5,10 @@ owns an :class:`~server.session.EditorSession` (its copy of the kick, undo/redo)
 (``lock``) that every callback, the playback thread and the simulation's worker take. Handles
 are created once per tab (each panel's in its ``__init__``) and updated in place; an edit
 regenerates the trajectory and sends the plots, robot, markers and table in one
-``client.atomic()`` batch, then validates and updates the Check panel.
+``client.atomic()`` batch, then validates and updates the Check panel. Each panel is given the
+tab as a :class:`~server.editor.contract.TabApi` and reaches no other panel: the events between
+panels (:meth:`EditorTab.validated`, :meth:`EditorTab.time_moved`, :meth:`EditorTab.save`,
+:meth:`EditorTab.select`) are the tab's, which passes each on to the panels it concerns.
 
 Layout: the header (status, message, Undo/Redo/Save), the timeline, then the tabs of
 :data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields; a walk-kick
