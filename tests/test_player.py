@@ -86,5 +86,6 @@ def test_a_failing_frame_is_said_and_logged(
     assert thread is not None
     thread.join(timeout=10)
     assert not tab.player.playing and tab.player.h.play.label == "Play"
-    assert "playback stopped" in tab.last_message and "ValueError: no frame at" in tab.last_message
-    assert any("playback stopped" in r.getMessage() and r.exc_info for r in caplog.records)
+    assert "playback stopped at t = " in tab.last_message and "ValueError" in tab.last_message
+    logged = [r.exc_text or "" for r in caplog.records if "playback stopped" in r.getMessage()]
+    assert logged and "ValueError: no frame at" in logged[0]  # with its traceback

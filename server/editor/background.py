@@ -18,7 +18,7 @@ import viser
 from designer.errors import CancelledError, KickDesignerError
 
 from ..markdown import EMPTY, Markdown, md
-from .common import set_markdown, short
+from .common import LOG, set_markdown, short
 from .contract import TabApi
 
 T = TypeVar("T")
@@ -131,8 +131,11 @@ class PanelRun(Generic[T]):
                     text = md("**{} cancelled:** {}", self.name, exc)
                 elif isinstance(exc, KickDesignerError):
                     text = md("**{} failed:** {}", self.name, short(str(exc), 300))
-                else:
-                    text = md("**{} failed:** {}", self.name, type(exc).__name__)
+                else:  # not the designer's own error: a bug, logged with its traceback
+                    LOG.exception("the %s run failed", self.name)
+                    text = md(
+                        "**{} failed:** {} (in the server's log)", self.name, type(exc).__name__
+                    )
                 with tab.lock:
                     if generation == self.generation:
                         set_markdown(self.result, text)

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import logging
 import re
 from collections.abc import Callable
 from typing import Any, TypeVar
@@ -16,6 +17,9 @@ from ..markdown import EMPTY, Markdown
 from ..session import EditError
 
 MAX_MESSAGE_CHARS = 400
+
+LOG = logging.getLogger("kick_designer.editor")
+"""The editor's log: what a tab's threads could not do (also said in the tab)."""
 
 
 def add_markdown(

@@ -53,7 +53,7 @@ from designer.sim.play import check_play_kick
 from ..markdown import EMPTY, Markdown, join, md
 from ..scene import POLYGON_SEGMENTS, closed_loop
 from ..store import StoreError
-from .common import add_markdown, set_markdown
+from .common import LOG, add_markdown, set_markdown
 from .contract import TabApi
 
 FRAME_HZ = 30.0
@@ -474,8 +474,13 @@ class LivePanel:
                         self.tab.lock.release()
                 self.frames += 1
                 time.sleep(max(0.0, period - (time.perf_counter() - now)))
-        except Exception:  # a dead client: stop quietly
-            pass
+        except Exception as exc:  # logged, and said while the tab is open (else its client is gone)
+            LOG.exception("the live walk stopped")
+            if not self.tab.closed.is_set():
+                with self.tab.lock:
+                    self.tab.say(
+                        f"the live walk stopped: {type(exc).__name__} (in the server's log)", True
+                    )
         finally:
             self.running.clear()
             jobs.release()

@@ -10,7 +10,6 @@ A frame that fails stops the playback, is logged and said in the header, never s
 
 from __future__ import annotations
 
-import logging
 import threading
 import time
 from dataclasses import dataclass
@@ -19,10 +18,8 @@ from typing import Any
 import viser
 
 from ..markdown import Markdown
-from .common import TIME_LABEL, add_markdown, set_markdown
+from .common import LOG, TIME_LABEL, add_markdown, set_markdown
 from .contract import TabApi
-
-LOG = logging.getLogger("kick_designer.editor")
 
 PLAY_FPS = 30.0
 JOIN_TIMEOUT_S = 5.0
@@ -193,7 +190,8 @@ class Player:
                 if self._current(generation):
                     self.pause()
                     self.tab.say(
-                        f"playback stopped at t = {self.t:.2f} s: {type(exc).__name__}: {exc}",
+                        f"playback stopped at t = {self.t:.2f} s: {type(exc).__name__}"
+                        " (in the server's log)",
                         error=True,
                     )
 
