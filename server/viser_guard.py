@@ -4,7 +4,7 @@ viser 1.1.1 serves its client page and its websocket on one port through the ``w
 library (``websockets.asyncio.server.serve``, with a ``process_request`` that serves the page)
 and has no option for checking ``Origin``, ``Host`` or a token. :func:`start_viser` builds the
 :class:`viser.ViserServer` while ``websockets.asyncio.server.serve`` is wrapped: viser's own
-call (recognised by its handler, ``WebsockServer._background_worker.<locals>.ws_handler``)
+call (recognised by its handler: :func:`server.viser_adapter.is_viser_ws_handler`)
 gets :class:`Guard`'s ``process_request`` in front of viser's and its handler wrapped; any other
 call passes through unchanged, and the wrapper is removed as soon as viser has started. If viser
 ever stops calling ``serve`` that way, :func:`start_viser` refuses to run the editor unguarded.
