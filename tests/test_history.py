@@ -1,4 +1,4 @@
-"""The File tab's History text (server/editor/panels/history.py): what Restore would change."""
+"""The File tab's History text (server/editor/history.py): what Restore would change."""
 
 from __future__ import annotations
 
