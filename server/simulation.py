@@ -15,9 +15,11 @@ from typing import Any, cast
 
 import numpy as np
 
+from designer.controllers.stationary import prepare
 from designer.errors import CancelledError, OptionError
 from designer.kick.io import Kick
 from designer.limits import check_simulation
+from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
 from designer.sim.play import (
     check_play_kick,
@@ -29,7 +31,7 @@ from designer.sim.play import (
 from designer.sim.play import summarize as summarize_plays
 from designer.sim.record import Recording, qpos_names
 from designer.sim.run import SimOptions, simulate
-from designer.sim.trials import replay_trial, run_trials, summarize
+from designer.sim.trials import TrialOptions, replay_trial, run_trials, summarize
 
 from .markdown import EMPTY, Markdown, md, text
 
@@ -118,21 +120,28 @@ def run(
     seed: int = 0,
     progress: Progress | None = None,
     cancel: threading.Event | None = None,
+    *,
+    trajectory: Trajectory | None = None,
+    record: bool = True,
 ) -> SimOutcome:
-    """Simulate ``kick`` on ``robot`` (recorded, for playback); with ``trials`` > 1, also run
-    that many randomised trials (seeded) and report their statistics.
+    """Simulate ``kick`` on ``robot`` (``record``: recorded, for playback); with ``trials`` > 1,
+    also run that many randomised trials (seeded) and report their statistics.
+
+    The caller has checked that the kick plays (:func:`designer.kick.playable.check_playable`) and
+    bounded the work (:func:`check_work`); ``trajectory`` is the kick's generated trajectory
+    when the caller has one (its validation's): every run here starts from that one plan
+    (:func:`designer.controllers.stationary.prepare`), generated once.
 
     ``progress(fraction)`` is called as the parts finish. Runs in the caller's thread: the
-    server calls it from a worker thread so it stays responsive. Bounded by :func:`check_work`;
-    once ``cancel`` is set nothing more starts (:class:`designer.errors.CancelledError`): it is
-    checked before the simulation, before the trials and, by
-    :func:`designer.sim.trials.run_trials`, between trials.
+    server calls it from a worker thread so it stays responsive. Once ``cancel`` is set nothing
+    more starts (:class:`designer.errors.CancelledError`): it is checked before the simulation,
+    before the trials and, by :func:`designer.sim.trials.run_trials`, between trials.
     """
-    check_work(kick, trials)
     step = _Parts(runs_for(trials), progress).step
     if cancel is not None and cancel.is_set():
         raise CancelledError("cancelled before the simulation started")
-    run_ = simulate(kick, robot, SimOptions(record=True))
+    plan = prepare(robot, kick, trajectory)
+    run_ = simulate(kick, robot, SimOptions(record=record), plan=plan)
     step()
     figures = run_.result.to_json()
     outcome = SimOutcome(figures=figures, kick=kick, trials=[])
@@ -142,13 +151,7 @@ def run(
         if cancel is not None and cancel.is_set():
             raise CancelledError(f"cancelled before the {trials} trials started")
         results = run_trials(
-            kick,
-            robot,
-            trials,
-            seed=seed,
-            randomize=True,
-            progress=step,
-            cancel=cancel,
+            kick, robot, trials, TrialOptions(seed=seed), plan=plan, progress=step, cancel=cancel
         )
         stats = summarize(results)
         outcome.trials = stats.pop("runs")
@@ -278,7 +281,7 @@ def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
     if index is None:
         run_ = simulate(kick, robot, SimOptions(record=True))
     else:
-        run_ = replay_trial(kick, robot, outcome.seed, index)
+        run_ = replay_trial(kick, robot, index, TrialOptions(seed=outcome.seed))
     again = replace(outcome, shown=index, shown_figures=run_.result.to_json())
     _play(again, robot, run_.recording)
     return again

@@ -20,6 +20,7 @@ from starlette.types import Receive, Scope, Send
 
 from designer.kick.io import parse_kick
 from designer.robot.platform import load_robot
+from server import simulation
 from server.api import create_app
 
 from .conftest import KICKS, ROOT
@@ -371,6 +372,25 @@ def test_simulate_and_landing_figures(client: TestClient) -> None:
     assert trials.status_code == 200
     assert trials.json()["result"]["trials"]["trials"] == 2
     assert len(trials.json()["trials"]) == 2
+
+
+def test_simulate_records_only_what_it_returns(
+    client: TestClient, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The answer holds figures, not a time series: the run is simulated unrecorded, once, on
+    the trajectory its validation generated (one plan, no second generation)."""
+    real = simulation.simulate
+    seen: list[tuple[bool, bool]] = []
+
+    def spy(kick: Any, robot: Any, options: Any = None, plan: Any = None) -> Any:
+        seen.append((options.record, plan is not None))
+        return real(kick, robot, options, plan)
+
+    monkeypatch.setattr(simulation, "simulate", spy)
+    r = client.post("/api/simulate", content=front_right_bytes())
+    assert r.status_code == 200, r.text
+    assert seen == [(False, True)]
+    assert set(r.json()) == {"result", "trials"}
 
 
 @pytest.mark.parametrize("block", ["file", "symlink"])

@@ -14,7 +14,7 @@ from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.sim import pool
 from designer.sim.robustness import Grid, robustness
-from designer.sim.trials import run_trials, summarize
+from designer.sim.trials import TrialOptions, run_trials, summarize
 from designer.tools.tune import tune
 from tests.conftest import KICKS
 
@@ -31,8 +31,9 @@ def cluster() -> Iterator[pool.Executor]:
 def test_trials_on_ray_equal_the_pool(
     cluster: pool.Executor, darwin: Robot, front_right: Kick
 ) -> None:
-    on_ray = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=2, executor=cluster))
-    pooled = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=2))
+    options = TrialOptions(seed=11)
+    on_ray = summarize(run_trials(front_right, darwin, 3, options, jobs=2, executor=cluster))
+    pooled = summarize(run_trials(front_right, darwin, 3, TrialOptions(seed=11), jobs=2))
     assert on_ray == pooled
     assert pooled["distance_m"]["std"] > 0
 

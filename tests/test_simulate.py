@@ -4,7 +4,10 @@ effect under a push, determinism, impossible kicks, and the CLI."""
 from __future__ import annotations
 
 import json
+import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -12,12 +15,14 @@ import pytest
 from designer.cli import main
 from designer.controllers.stationary import prepare
 from designer.kick.io import kick_from_dict, load_kick
+from designer.kick.playable import check_playable, not_playable
 from designer.motion.strike import strike_axis
+from designer.motion.trajectory import generate
 from designer.robot.platform import list_robots, load_robot
 from designer.sim.perturb import lateral_push
 from designer.sim.result import METRIC_KEYS
 from designer.sim.run import SimOptions, forget_settled_stances, simulate
-from designer.sim.trials import run_trials, summarize
+from designer.sim.trials import TrialOptions, run_trials, summarize
 from designer.validate.report import validate_kick
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -99,14 +104,16 @@ def test_twenty_randomised_trials_fall_at_most_once_and_average_1_5_m(front) -> 
     least 1.5 m (the re-tuned kick: 1.77 ± 0.25 m, no falls at seed 7; it was tuned on 6
     trials of seed 0, so seed 7 is unseen; the kick tuned for the ideal servos: 1.38 ± 0.16 m)."""
     kick, robot, _ = front
-    doc = summarize(run_trials(kick, robot, 20, seed=7, randomize=True, jobs=2))
+    doc = summarize(run_trials(kick, robot, 20, TrialOptions(seed=7), jobs=2))
     assert doc["falls"] <= 1
     assert doc["distance_m"]["mean"] >= 1.5
 
 
 def test_twenty_randomised_unstabilised_trials_fall_at_most_once(front) -> None:
     kick, robot, _ = front
-    results = run_trials(kick, robot, 20, seed=7, randomize=True, stabilize=False, jobs=2)
+    results = run_trials(
+        kick, robot, 20, TrialOptions(seed=7, sim=SimOptions(stabilize=False)), jobs=2
+    )
     doc = summarize(results)
     assert doc["trials"] == 20 and len(doc["runs"]) == 20
     assert doc["falls"] <= 1
@@ -125,9 +132,9 @@ def test_stabiliser_saves_the_kick_from_a_push(front) -> None:
 
 def test_same_seed_same_numbers(front) -> None:
     kick, robot, _ = front
-    a = summarize(run_trials(kick, robot, 2, seed=3, randomize=True, jobs=1))
-    b = summarize(run_trials(kick, robot, 2, seed=3, randomize=True, jobs=2))
-    c = summarize(run_trials(kick, robot, 2, seed=4, randomize=True, jobs=1))
+    a = summarize(run_trials(kick, robot, 2, TrialOptions(seed=3), jobs=1))
+    b = summarize(run_trials(kick, robot, 2, TrialOptions(seed=3), jobs=2))
+    c = summarize(run_trials(kick, robot, 2, TrialOptions(seed=4), jobs=1))
     assert a == b
     assert a["runs"] != c["runs"]
 
@@ -299,3 +306,40 @@ def test_settled_stances_are_kept_per_servo_model(front) -> None:
     simulate(kick, robot, SimOptions(servo_model="ideal"), plan=plan)
     after_ideal = simulate(kick, robot, plan=plan).result
     assert after_ideal.to_json() == alone.to_json()
+
+
+def _spy(monkeypatch: pytest.MonkeyPatch, fn: Callable[..., Any]) -> list[tuple[Any, ...]]:
+    """The calls of ``fn`` (still called) from every loaded designer module that imported it."""
+    calls: list[tuple[Any, ...]] = []
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        calls.append(args)
+        return fn(*args, **kwargs)
+
+    for module in list(sys.modules.values()):
+        name = getattr(module, "__name__", "")
+        if name.startswith("designer") and getattr(module, fn.__name__, None) is fn:
+            monkeypatch.setattr(module, fn.__name__, spy)
+    return calls
+
+
+def test_cli_simulate_generates_and_checks_the_kick_once(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """One load, one validation, one trajectory: the single run, and the trials with the
+    recorded first trial, simulate the trajectory the validation generated; whether the kick
+    plays is asked once by the load (and reported by the validation: 2 calls of
+    ``not_playable``), never again by the simulation (no ``check_playable``)."""
+    generated = _spy(monkeypatch, generate)
+    asked = _spy(monkeypatch, not_playable)
+    checked = _spy(monkeypatch, check_playable)
+    assert main(["simulate", str(FRONT), "--json"]) == 0
+    assert (len(generated), len(asked), len(checked)) == (1, 2, 0)
+    capsys.readouterr()
+    generated.clear()
+    asked.clear()
+    out = tmp_path / "first.npz"
+    args = ["--trials", "2", "--randomize", "--jobs", "1", "--record", str(out)]
+    assert main(["simulate", str(FRONT), "--json", *args]) == 0
+    assert (len(generated), len(asked), len(checked)) == (1, 2, 0)
+    assert json.loads(capsys.readouterr().out)["trials"] == 2 and out.stat().st_size > 0

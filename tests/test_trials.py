@@ -16,14 +16,14 @@ from designer.kick.io import Kick
 from designer.robot import platform
 from designer.robot.platform import Robot
 from designer.sim import pool
-from designer.sim.trials import replay_trial, run_trials, summarize
+from designer.sim.trials import TrialOptions, replay_trial, run_trials, summarize
 
 HANG_GUARD_S = 300.0  # not a timing: a deadlocked worker never finishes
 
 
 def test_pool_results_equal_in_process_results_for_a_seed(darwin: Robot, front_right: Kick) -> None:
-    here = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=1))
-    pooled = summarize(run_trials(front_right, darwin, 3, seed=11, jobs=2))
+    here = summarize(run_trials(front_right, darwin, 3, TrialOptions(seed=11), jobs=1))
+    pooled = summarize(run_trials(front_right, darwin, 3, TrialOptions(seed=11), jobs=2))
     assert pooled == here
     assert pooled["distance_m"]["std"] > 0  # the trials really were perturbed
 
@@ -41,7 +41,7 @@ def test_trials_start_while_another_thread_holds_a_lock(darwin: Robot, front_rig
 
     def trials() -> None:
         try:
-            out.append(run_trials(front_right, darwin, 2, seed=1, jobs=2))
+            out.append(run_trials(front_right, darwin, 2, TrialOptions(seed=1), jobs=2))
         except BaseException as exc:  # reported below
             out.append(exc)
         finally:
@@ -117,12 +117,12 @@ def test_tune_maps_candidates_over_the_shared_pool_in_order() -> None:
 
 
 def test_a_replayed_trial_is_the_same_run_recorded(darwin: Robot, front_right: Kick) -> None:
-    ran = run_trials(front_right, darwin, 2, seed=5, jobs=1)
-    again = replay_trial(front_right, darwin, seed=5, index=1)
+    ran = run_trials(front_right, darwin, 2, TrialOptions(seed=5), jobs=1)
+    again = replay_trial(front_right, darwin, 1, TrialOptions(seed=5))
     assert again.result == ran[1]  # the same perturbation, the same figures
     assert again.result.perturbation is not None
     assert again.recording is not None
     t = again.recording.arrays["t"]
     assert t[-1] == pytest.approx(again.result.sim_time_s, abs=0.05)
     with pytest.raises(KickDesignerError, match="trial -1"):
-        replay_trial(front_right, darwin, seed=5, index=-1)
+        replay_trial(front_right, darwin, -1, TrialOptions(seed=5))

@@ -12,7 +12,7 @@ from designer.cli import main
 from designer.errors import KickDesignerError
 from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import load_robot
-from designer.sim.trials import run_trials
+from designer.sim.trials import TrialOptions, run_trials
 from designer.tools.tune import (
     ACROSS_WEIGHT,
     FALL_PENALTY_M,
@@ -99,7 +99,7 @@ def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
     forward for a front kick, less half its travel sideways), not the nominal run."""
     robot = load_robot("darwin_op")
     kick = load_kick(FRONT)
-    runs = run_trials(kick, robot, 3, seed=5, randomize=True, jobs=1)
+    runs = run_trials(kick, robot, 3, TrialOptions(seed=5), jobs=1)
     travel = [np.subtract(r.ball_end_m, r.ball_start_m) for r in runs]
     ahead = [
         0.0 if r.fell else t[0] - ACROSS_WEIGHT * abs(t[1])

@@ -13,6 +13,7 @@ import os
 import stat
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ..errors import KickFileError, Problem
@@ -20,6 +21,7 @@ from ..files import FileAccessError, atomic_write, read_regular
 from ..kick.io import FORMAT, MAX_FILE_BYTES, Kick, cap_problems, load_kick
 
 if TYPE_CHECKING:
+    from ..motion.trajectory import Trajectory
     from ..robot.platform import Robot
     from ..sim.pool import Executor
 
@@ -104,14 +106,31 @@ def print_problems(problems: list[Problem], source: str | None) -> None:
         print(p.format(source), file=sys.stderr)
 
 
+@dataclass(frozen=True)
+class Checked:
+    """A kick file loaded and validated once: the kick, its robot and the trajectory its
+    validation generated (None for a walk-kick file, which is checked by its steps)."""
+
+    kick: Kick
+    robot: Robot
+    trajectory: Trajectory | None
+
+
 def load_checked(
     command: str, path: str, robots: str | None, *, force: bool
 ) -> tuple[Kick, Robot] | int:
-    """The kick at ``path`` and its robot, validated against it; or the exit code after
-    printing why not on stderr: 2 for a missing or unreadable file, 1 for a kick that fails
-    validation (unless ``force``: then its problems are printed as warnings and it is used) or
-    whose type has no controller yet."""
+    """The kick at ``path`` and its robot, as :func:`load_validated`."""
+    checked = load_validated(command, path, robots, force=force)
+    return checked if isinstance(checked, int) else (checked.kick, checked.robot)
+
+
+def load_validated(command: str, path: str, robots: str | None, *, force: bool) -> Checked | int:
+    """The kick at ``path``, its robot and its generated trajectory, validated against it (a
+    :class:`Checked`); or the exit code after printing why not on stderr: 2 for a missing or
+    unreadable file, 1 for a kick that fails validation (unless ``force``: then its problems are
+    printed as warnings and it is used) or whose type has no controller yet."""
     from ..kick.playable import not_playable, walk_kick_elsewhere
+    from ..motion.trajectory import generate
     from ..robot.platform import load_robot
     from ..validate.report import validate_kick
 
@@ -129,7 +148,8 @@ def load_checked(
     if elsewhere is not None and command != "play":
         return fail(command, f"{path}: {elsewhere}", EXIT_INVALID)
     robot = load_robot(kick.robot, robots)
-    report = validate_kick(kick, robot)
+    traj = None if kick.is_walk_kick else generate(kick, robot)
+    report = validate_kick(kick, robot, traj)
     if not report.ok:
         if not force:
             print_problems(report.errors, path)
@@ -141,7 +161,7 @@ def load_checked(
             )
         for p in cap_problems(report.errors):
             print(f"warning (--force): {p.format(path)}", file=sys.stderr)
-    return kick, robot
+    return Checked(kick, robot, traj)
 
 
 def is_read_only(path: str | os.PathLike[str]) -> bool:

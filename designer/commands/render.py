@@ -52,10 +52,9 @@ def run(args: argparse.Namespace) -> int:
     placed = load_placed(NAME, args)
     if isinstance(placed, int):
         return placed
-    kick, robot, offset = placed
-    run_ = simulate(
-        kick, robot, SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
-    )
+    kick, robot, offset, plan = placed
+    options = SimOptions(ball_offset=offset, stabilize=not args.no_stabilizer, record=True)
+    run_ = simulate(kick, robot, options, plan=plan)
     if run_.recording is None:  # pragma: no cover - record=True always records
         return fail(NAME, "the simulation recorded nothing")
     try:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from .common import (
     OUTPUT_HELP,
@@ -15,12 +15,13 @@ from .common import (
     check_trials,
     executor_of,
     fail,
-    load_checked,
+    load_validated,
     plural,
     write_output,
 )
 
 if TYPE_CHECKING:
+    from ..controllers.stationary import Plan
     from ..kick.io import Kick
     from ..robot.platform import Robot
     from ..robot.servo_line import ServoModel
@@ -119,26 +120,37 @@ def ball_offset_or_exit(
     return offset
 
 
-def load_placed(
-    command: str, args: argparse.Namespace
-) -> tuple[Kick, Robot, tuple[float, float]] | int:
-    """``args.file``'s kick, its robot (:func:`~designer.commands.common.load_checked` with
-    ``args.robots`` and ``args.force``) and the checked ``args.ball_offset`` (m, forward and left:
-    :func:`ball_offset_or_exit`); or the exit code after printing why not."""
-    loaded = load_checked(command, args.file, args.robots, force=args.force)
+class Placed(NamedTuple):
+    """A kick file loaded, validated and placed once (:func:`load_placed`): the kick, its
+    robot, the checked ball offset (m, forward and left) and the kick's plan prepared from the
+    trajectory its validation generated (what every simulation of the command runs)."""
+
+    kick: Kick
+    robot: Robot
+    offset: tuple[float, float]
+    plan: Plan
+
+
+def load_placed(command: str, args: argparse.Namespace) -> Placed | int:
+    """``args.file``'s kick, its robot and plan (:func:`~designer.commands.common.load_validated`
+    with ``args.robots`` and ``args.force``) and the checked ``args.ball_offset``
+    (:func:`ball_offset_or_exit`); or the exit code after printing why not."""
+    from ..controllers.stationary import prepare
+
+    loaded = load_validated(command, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
-    kick, robot = loaded
+    kick, robot = loaded.kick, loaded.robot
     offset = ball_offset_or_exit(command, kick, robot, args.ball_offset)
     if isinstance(offset, int):
         return offset
-    return kick, robot, offset
+    return Placed(kick, robot, offset, prepare(robot, kick, loaded.trajectory))
 
 
 def run(args: argparse.Namespace) -> int:
     from ..sim.perturb import single_push
     from ..sim.run import SimOptions, simulate
-    from ..sim.trials import progress_bar, run_trials, summarize
+    from ..sim.trials import TrialOptions, progress_bar, replay_trial, run_trials, summarize
 
     if args.jobs is not None and args.jobs < 1:
         print("kick-designer simulate: --jobs must be at least 1", file=sys.stderr)
@@ -153,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
     placed = load_placed(NAME, args)
     if isinstance(placed, int):
         return placed
-    kick, robot, offset = placed
+    kick, robot, offset, plan = placed
     stabilize = not args.no_stabilizer
     single = args.trials == 1 and not args.randomize
     servo_model: ServoModel = "ideal" if args.ideal_servo else "dc"
@@ -182,6 +194,7 @@ def run(args: argparse.Namespace) -> int:
                 timestep=args.timestep,
                 push=push,
             ),
+            plan=plan,
         )
         if args.record and run_.recording is not None:
             code = write_output(
@@ -194,39 +207,25 @@ def run(args: argparse.Namespace) -> int:
         else:
             print(run_.result.summary())
         return 0
+    options = TrialOptions(
+        seed=args.seed,
+        randomize=args.randomize,
+        sim=SimOptions(ball_offset=offset, stabilize=stabilize, servo_model=servo_model),
+        robots_dir=args.robots,
+    )
     with progress_bar(args.trials, f"{robot.id}/{kick.name}") as bar:
         results = run_trials(
             kick,
             robot,
             args.trials,
-            seed=args.seed,
-            randomize=args.randomize,
-            stabilize=stabilize,
-            ball_offset=offset,
+            options,
+            plan=plan,
             jobs=args.jobs,
-            robots_dir=args.robots,
             progress=bar.update,
-            servo_model=servo_model,
             executor=executor_of(args),
         )
     if args.record:
-        from ..controllers.stationary import prepare
-        from ..sim.trials import trial_perturbation
-
-        plan = prepare(robot, kick)
-        pert = trial_perturbation(robot, plan, args.seed, 0) if args.randomize else None
-        rec = simulate(
-            kick,
-            robot,
-            SimOptions(
-                ball_offset=offset,
-                stabilize=stabilize,
-                perturbation=pert,
-                record=True,
-                servo_model=servo_model,
-            ),
-            plan=plan,
-        )
+        rec = replay_trial(kick, robot, 0, options, plan)
         if rec.recording is not None:
             code = write_output(
                 NAME, args.record, rec.recording.to_bytes(), force=args.force, inputs=[args.file]

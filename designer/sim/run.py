@@ -260,13 +260,18 @@ def simulate(
 ) -> Run:
     """Simulate ``kick`` on ``robot``; never raises for what the physics does (falls, misses).
 
+    ``plan`` is ``kick``'s prepared plan when the caller has one (its entry point checked that
+    the kick plays and generated its trajectory once: :func:`prepare` with that trajectory);
+    without one the kick is checked and prepared here.
+
     Raises :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`
     and :class:`designer.errors.NotPlayableError` for a kick type without a controller yet.
     """
-    check_playable(kick)
+    if plan is None:
+        check_playable(kick)
     check_simulation(kick.duration, 1, field="duration")
-    opts = options or SimOptions()
     plan = plan or prepare(robot, kick)
+    opts = options or SimOptions()
     pert = opts.perturbation
     built = servoed_model(scene_for(robot), robot, opts.servo_model, pert, opts.timestep)
     _start_settled(built, robot, plan, pert)

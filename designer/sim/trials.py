@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -23,7 +23,6 @@ from ..kick.playable import check_playable
 from ..limits import check_simulation
 from ..motion.strike import strike_axis
 from ..robot.platform import Robot, load_robot
-from ..robot.servo_line import ServoModel
 from . import perturb, pool
 from .result import SimResult, stats
 from .run import Run, SimOptions, simulate
@@ -32,18 +31,28 @@ from .world import scene_for
 
 
 @dataclass(frozen=True)
+class TrialOptions:
+    """What a set of trials runs: trial ``i`` of ``seed`` is ``sim`` (the options every trial
+    shares: ball offset, stabiliser, servo model, ...; :class:`designer.sim.run.SimOptions`)
+    with, when ``randomize``, the perturbation drawn from ``numpy.random.default_rng([seed, i])``
+    (:func:`trial_perturbation`); ``robots_dir`` the folder the workers load the robot from
+    (default: the robot's own). Picklable."""
+
+    seed: int = 0
+    randomize: bool = True
+    sim: SimOptions = field(default_factory=SimOptions)
+    robots_dir: str | None = None
+
+
+@dataclass(frozen=True)
 class TrialSpec:
     """Everything a worker needs to run trial ``index`` (picklable)."""
 
     kick_json: str
     robot_id: str
-    robots_dir: str | None
-    seed: int
+    robots_dir: str
     index: int
-    randomize: bool
-    stabilize: bool
-    ball_offset: tuple[float, float]
-    servo_model: ServoModel = "dc"
+    options: TrialOptions
 
 
 def single_support_window(kick: Kick) -> tuple[float, float]:
@@ -84,15 +93,10 @@ def trial_run(spec: TrialSpec, record: bool = False) -> Run:
     recording changes no figure)."""
     robot = load_robot(spec.robot_id, spec.robots_dir)
     plan = cached_plan(robot, spec.kick_json)
-    pert = trial_perturbation(robot, plan, spec.seed, spec.index) if spec.randomize else None
-    options = SimOptions(
-        ball_offset=spec.ball_offset,
-        stabilize=spec.stabilize,
-        perturbation=pert,
-        servo_model=spec.servo_model,
-        record=record,
-    )
-    return simulate(plan.kick, robot, options, plan=plan)
+    opts = spec.options
+    pert = trial_perturbation(robot, plan, opts.seed, spec.index) if opts.randomize else None
+    sim = replace(opts.sim, perturbation=pert, record=record)
+    return simulate(plan.kick, robot, sim, plan=plan)
 
 
 def run_trial(spec: TrialSpec) -> SimResult:
@@ -101,57 +105,36 @@ def run_trial(spec: TrialSpec) -> SimResult:
 
 
 def trial_specs(
-    kick: Kick,
-    robot: Robot,
-    trials: int,
-    seed: int = 0,
-    randomize: bool = True,
-    stabilize: bool = True,
-    ball_offset: tuple[float, float] = (0.0, 0.0),
-    robots_dir: str | None = None,
-    servo_model: ServoModel = "dc",
+    kick: Kick, robot: Robot, trials: int, options: TrialOptions, plan: Plan | None = None
 ) -> list[TrialSpec]:
-    """The specs of trials 0 … ``trials`` − 1 of ``seed`` (what :func:`run_trials` runs)."""
+    """The specs of trials 0 … ``trials`` − 1 (what :func:`run_trials` runs); ``plan``, the
+    kick's prepared plan if the caller has one, is what the trials of this process run (not
+    prepared again)."""
     kick_json = dump_kick(kick)
-    return [
-        TrialSpec(
-            kick_json,
-            robot.id,
-            robots_dir or str(robot.folder.parent),
-            seed,
-            i,
-            randomize,
-            stabilize,
-            ball_offset,
-            servo_model,
-        )
-        for i in range(trials)
-    ]
+    if plan is not None:
+        _PLANS.get(robot, lambda: freeze(plan), kick_json)
+    robots_dir = options.robots_dir or str(robot.folder.parent)
+    return [TrialSpec(kick_json, robot.id, robots_dir, i, options) for i in range(trials)]
 
 
 def replay_trial(
     kick: Kick,
     robot: Robot,
-    seed: int,
     index: int,
-    randomize: bool = True,
-    stabilize: bool = True,
-    ball_offset: tuple[float, float] = (0.0, 0.0),
-    robots_dir: str | None = None,
-    servo_model: ServoModel = "dc",
+    options: TrialOptions | None = None,
+    plan: Plan | None = None,
 ) -> Run:
-    """Trial ``index`` of :func:`run_trials` with ``seed`` (and the same options) run again in
-    this process, recorded: the same perturbation and the same figures, with its time series
-    for playback or a video."""
+    """Trial ``index`` of :func:`run_trials` with the same ``options`` run again in this
+    process, recorded: the same perturbation and the same figures, with its time series for
+    playback or a video; ``plan`` as in :func:`trial_specs`."""
     if not 0 <= index < MAX_TRIAL_INDEX:
         raise OptionError(
             "trial", f"trial {index}: must be a number from 0 to {MAX_TRIAL_INDEX - 1}"
         )
-    check_playable(kick)
+    if plan is None:
+        check_playable(kick)
     check_simulation(kick.duration, 1)
-    specs = trial_specs(
-        kick, robot, index + 1, seed, randomize, stabilize, ball_offset, robots_dir, servo_model
-    )
+    specs = trial_specs(kick, robot, index + 1, options or TrialOptions(), plan)
     return trial_run(specs[index], record=True)
 
 
@@ -159,29 +142,27 @@ def run_trials(
     kick: Kick,
     robot: Robot,
     trials: int,
-    seed: int = 0,
-    randomize: bool = True,
-    stabilize: bool = True,
-    ball_offset: tuple[float, float] = (0.0, 0.0),
+    options: TrialOptions | None = None,
+    *,
+    plan: Plan | None = None,
     jobs: int | None = None,
-    robots_dir: str | None = None,
     progress: Callable[[int], Any] | None = None,
-    servo_model: ServoModel = "dc",
     cancel: threading.Event | None = None,
     executor: pool.Executor | None = None,
 ) -> list[SimResult]:
-    """Run ``trials`` trials, at most ``jobs`` at a time (default: one per worker) on
-    ``executor`` (default: the shared worker pool, :mod:`designer.sim.pool`, where ``jobs=1``
-    runs them in this process; or a Ray cluster). Results in trial order, the same numbers
-    wherever they run. ``progress(k)`` is called as each trial finishes; ``servo_model`` as in
-    :class:`designer.sim.run.SimOptions`. Bounded by :func:`designer.limits.check_simulation`.
-    Once ``cancel`` is set no further trial starts (queued ones are cancelled; running ones
-    finish, their results dropped) and :class:`CancelledError` is raised."""
-    check_playable(kick)
+    """Run ``trials`` trials of ``options`` (default :class:`TrialOptions`), at most ``jobs`` at
+    a time (default: one per worker) on ``executor`` (default: the shared worker pool,
+    :mod:`designer.sim.pool`, where ``jobs=1`` runs them in this process; or a Ray cluster);
+    ``plan`` as in :func:`trial_specs` (given, the caller has checked that the kick plays).
+    Results in trial order, the same numbers wherever they
+    run. ``progress(k)`` is called as each trial finishes. Bounded by
+    :func:`designer.limits.check_simulation`. Once ``cancel`` is set no further trial starts
+    (queued ones are cancelled; running ones finish, their results dropped) and
+    :class:`CancelledError` is raised."""
+    if plan is None:
+        check_playable(kick)
     check_simulation(kick.duration, trials)
-    specs = trial_specs(
-        kick, robot, trials, seed, randomize, stabilize, ball_offset, robots_dir, servo_model
-    )
+    specs = trial_specs(kick, robot, trials, options or TrialOptions(), plan)
     runner = executor or pool.LocalExecutor()
     return runner.map(run_trial, specs, jobs=jobs, progress=progress, cancel=cancel, what="trials")
 

@@ -15,6 +15,7 @@ from fastapi.types import DecoratedCallable
 
 from designer.errors import CancelledError, KickFileError
 from designer.kick.io import Kick, parse_kick
+from designer.kick.playable import check_playable
 from designer.limits import check_samples
 from designer.motion.trajectory import generate
 from designer.tools.retarget import retarget
@@ -107,12 +108,17 @@ async def post_simulate(
         kick = parse_body(body)
         r = robot_or_error(state, kick.robot)
         simulation.check_work(kick, trials)
-        report = validate_kick(kick, r)
+        traj = None if kick.is_walk_kick else generate(kick, r)
+        report = validate_kick(kick, r, traj)
         if not report.ok:
             raise ApiError(422, "invalid kick", "the kick is invalid: not simulated", report.errors)
+        check_playable(kick)
         if cancel.is_set():
             raise CancelledError("the client left before the simulation started")
-        doc = simulation.run(kick, r, trials=trials, seed=seed, cancel=cancel).summary()
+        outcome = simulation.run(
+            kick, r, trials=trials, seed=seed, cancel=cancel, trajectory=traj, record=False
+        )
+        doc = outcome.summary()
         state.store.save_result_if_unchanged(kick, doc)
         return doc
 

@@ -13,6 +13,7 @@ import tempfile
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -180,7 +181,8 @@ class Simulate(RunPanel):
         if self.running():
             tab.say("a simulation is already running")
             return
-        report = tab.session.preview().report
+        preview = tab.session.preview()
+        report = preview.report
         if report is not None and not report.ok:
             tab.say("the kick is invalid: fix the errors in Check before simulating", True)
             return
@@ -198,7 +200,8 @@ class Simulate(RunPanel):
         else:
             check_playable(kick)  # refusals are shown by the caller (tab.guard)
             simulation.check_work(kick, trials)
-            runner = simulation.run
+            # the trajectory validated above, generated once
+            runner = partial(simulation.run, trajectory=preview.traj)
             what = "simulation(s)"
         parts = simulation.runs_for(trials)
 
