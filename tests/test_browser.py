@@ -188,7 +188,7 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
         timeout=120,
     )
     assert tab.simulate.outcome is not None
-    assert "distance_m" in tab.simulate.outcome.figures
+    assert tab.simulate.outcome.result.distance_m > 0.0
     page.get_by_role("tab", name="Simulate").click()
     page.get_by_text("Simulation result").first.wait_for(timeout=30000)
     page.get_by_text("Ball speed").first.wait_for(timeout=30000)  # read as a designer reads it

@@ -77,20 +77,18 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
     page.get_by_role("button", name="Simulate", exact=True).click()
     wait_for(lambda: locked(tab, tab.sim_visible), "the play shown", timeout=300)
     o = tab.simulate.outcome
-    align, contact = (
-        o.figures["align_time_s"],
-        o.figures["align_time_s"] + o.figures["start_time_s"],
-    )
-    assert o.step_t is not None and align > 1.0
+    align, contact = o.result.align_time_s, o.result.align_time_s + o.result.start_time_s
+    steps = o.steps
+    assert steps is not None and align > 1.0
     for wanted, phase in ((0.5 * align, "walking to the ball"), (contact - 0.1, "kicking")):
         _time_to(page, tab, wanted)
         with tab.lock:
             t, text = tab.player.t, tab.player.h.now.content
         # the step the play's walk was in at t, from its recorded step starts
-        i = int(np.searchsorted(o.step_t, t, side="right")) - 1
-        assert f"play: {phase} · step **{i}** {o.step_names[i]}" in text.replace("\\", ""), text
-        page.get_by_text(f"{phase} · step {i} {o.step_names[i]}").first.wait_for(timeout=30000)
-    assert o.step_names[i] != "close-up step"  # the robot has not met the ball yet
+        i = int(np.searchsorted(steps.t, t, side="right")) - 1
+        assert f"play: {phase} · step **{i}** {steps.names[i]}" in text.replace("\\", ""), text
+        page.get_by_text(f"{phase} · step {i} {steps.names[i]}").first.wait_for(timeout=30000)
+    assert steps.names[i] != "close-up step"  # the robot has not met the ball yet
 
 
 def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, page: Any) -> None:

@@ -16,7 +16,7 @@ import pytest
 
 from designer.kick.io import parse_kick
 from designer.motion.interpolate import sample_times
-from server.simulation import run_label as simulation_label
+from server.editor.panels.sim_markdown import run_label as simulation_label
 
 from .conftest import wait_for
 from .test_browser import (
@@ -137,7 +137,7 @@ def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, 
     page.get_by_text("Runs", exact=True).first.wait_for(timeout=30000)
     row = page.locator("tr").filter(has_text="trial 2").first
     row.wait_for(timeout=30000)
-    assert f"{o.trials[1]['distance_m']:.2f}" in row.inner_text()
+    assert f"{o.trials[1].distance_m:.2f}" in row.inner_text()
     perturbation = page.locator("li").filter(has_text="trial 2: push").first
     perturbation.wait_for(timeout=30000)
     assert "friction ×" in perturbation.inner_text()
@@ -152,9 +152,8 @@ def test_trials_table_plays_one_trial_back_and_renders_its_video(designer: Any, 
         timeout=300,
     )
     again = tab.simulate.outcome
-    assert again is not None and again.shown_figures is not None
-    for key in ("distance_m", "direction_deg", "fell", "start_time_s", "total_time_s"):
-        assert again.shown_figures[key] == o.trials[1][key], key
+    assert again is not None and again.shown_result is not None
+    assert again.shown_result.to_json() == o.trials[1].to_json()
     assert again.t is not None and tab.sim_visible()
     assert tab.player.h.scrubber.max >= float(again.t[-1]) - 0.05  # the timeline holds it
     page.get_by_text("Played back: trial 2").first.wait_for(timeout=30000)

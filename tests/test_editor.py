@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import shutil
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -298,22 +299,41 @@ def test_editor_errors_share_the_project_base() -> None:
     assert issubclass(EditError, KickDesignerError)
 
 
-def test_trial_summary_is_its_own_paragraph_with_plurals() -> None:
-    from server.simulation import SimOutcome, markdown
+def _sim_result(**figures: Any) -> Any:
+    """A SimResult of a made-up run: ``figures`` over a calm 2 m kick's."""
+    from designer.sim.result import SimResult
 
-    figures = {"distance_m": 2.0, "warnings": ["ZMP left the polygon"]}
-    text = markdown(SimOutcome(figures | {"trials": {"trials": 20, "falls": 1}}))
+    calm: dict[str, Any] = {
+        "distance_m": 2.0,
+        "direction_deg": 0.0,
+        "ball_speed_mps": 2.5,
+        "start_time_s": 0.8,
+        "total_time_s": 3.0,
+        "fell": False,
+        "max_torque_ratio": 0.8,
+        "zmp_margin_min_m": 0.01,
+    }
+    return SimResult(**(calm | figures))
+
+
+def test_trial_summary_is_its_own_paragraph_with_plurals() -> None:
+    from server.editor.panels.sim_markdown import markdown
+    from server.simulation import SimOutcome
+
+    result = _sim_result(warnings=("ZMP left the polygon",))
+    text = markdown(SimOutcome(result, stats={"trials": 20, "falls": 1}))
     lines = text.splitlines()
     i = next(k for k, line in enumerate(lines) if "randomised trials" in line)
     assert lines[i - 1] == "" and lines[i - 2].startswith("- warning")
     assert lines[i].endswith(": 1 fall")
-    assert markdown(SimOutcome(figures | {"trials": {"trials": 20, "falls": 0}})).count("0 falls")
+    assert markdown(SimOutcome(result, stats={"trials": 20, "falls": 0})).count("0 falls")
 
 
 def test_simulation_result_reads_as_a_designer_reads_it() -> None:
-    from server.simulation import FAIL, PASS, WARN, SimOutcome, markdown
+    from server.editor.panels.sim_markdown import FAIL, PASS, WARN, markdown
+    from server.simulation import SimOutcome
 
-    figures = {
+    figures: dict[str, Any] = {
         "distance_m": 2.384,
         "direction_deg": -3.04,
         "ball_speed_mps": 3.1,
@@ -329,7 +349,7 @@ def test_simulation_result_reads_as_a_designer_reads_it() -> None:
         "servo_model": "dc",
         "stabilized": True,
     }
-    text = markdown(SimOutcome(figures))
+    text = markdown(SimOutcome(_sim_result(**figures)))
     for raw in ("distance_m", "zmp_margin_min_m", "ball_speed_mps", "-0.000"):
         assert raw not in text, raw
     rows = {line.split("|")[2].strip(): line for line in text.splitlines() if line.count("|") >= 4}
@@ -345,11 +365,12 @@ def test_simulation_result_reads_as_a_designer_reads_it() -> None:
     assert FAIL in rows["Support foot tilt"] and "5.5°" in rows["Support foot tilt"]
     assert "0.0 mm" in rows["ZMP margin"]
     assert "the robot fell" in text.splitlines()[0]
-    stood = markdown(SimOutcome(figures | {"fell": False, "total_time_s": 3.2}))
+    stood = markdown(SimOutcome(_sim_result(**(figures | {"fell": False, "total_time_s": 3.2}))))
     fall_row = next(line for line in stood.splitlines() if "| Fall |" in line)
     assert "the robot stood" in stood and PASS in fall_row and "none" in fall_row
     stats = {"trials": 5, "falls": 0, "distance_m": {"mean": 2.1, "std": 0.15, "n": 5}}
-    assert "- distance: 2.10 ± 0.15 m (5 runs)" in markdown(SimOutcome(figures | {"trials": stats}))
+    fell = _sim_result(**figures)
+    assert "- distance: 2.10 ± 0.15 m (5 runs)" in markdown(SimOutcome(fell, stats=stats))
 
 
 # ---------------------------------------------------------------------- walk-kick files
@@ -476,13 +497,30 @@ def test_the_element_at_its_end_is_the_one_playing(session: EditorSession) -> No
 def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
     import numpy as np
 
-    from server.simulation import SimOutcome, play_readout
+    from designer.sim.play import PlayResult
+    from designer.sim.record import RecordedSteps
+    from server.editor.panels.sim_markdown import play_readout
+    from server.simulation import SimOutcome
 
-    figures = {"align_time_s": 4.5, "total_time_s": 1.2, "sim_time_s": 6.7}
-    o = SimOutcome(
-        figures=figures,
-        step_t=np.array([0.0, 0.24, 4.74, 5.04, 5.44, 5.69]),
-        step_names=(
+    played = PlayResult(
+        robot="darwin_op",
+        kick="walk_front_right",
+        type="walk_kick",
+        approach_m=0.5,
+        bearing_deg=0.0,
+        distance_m=1.0,
+        direction_deg=0.0,
+        align_time_s=4.5,
+        start_time_s=0.3,
+        total_time_s=1.2,
+        fell=False,
+        fall_time_s=None,
+        kicked=True,
+        sim_time_s=6.7,
+    )
+    steps = RecordedSteps(
+        np.array([0.0, 0.24, 4.74, 5.04, 5.44, 5.69]),
+        (
             "start (weight shift)",
             "walk step",
             "support step",
@@ -490,8 +528,9 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
             "close-up step",
             "walk step",
         ),
-        step_supports=("left", "right", "right", "left", "right", "left"),
+        ("left", "right", "right", "left", "right", "left"),
     )
+    o = SimOutcome(played, steps=steps)
 
     def readout(t: float) -> str | None:  # as the page shows it (markdown's escapes dropped)
         r = play_readout(o, t)
@@ -505,4 +544,4 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
     assert readout(7.0) == (
         "after the play: the ball rolls on (last: step **5** walk step (left support))"
     )
-    assert play_readout(SimOutcome(figures={}), 1.0) is None  # a kick simulated alone
+    assert play_readout(SimOutcome(_sim_result()), 1.0) is None  # a kick simulated alone

@@ -86,7 +86,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
     o: Any = sim.outcome
     assert o is not None and o.play_approach_m == 0.5, sim.h.result.content
     # the nominal play, recorded: the same figures as play's
-    assert o.figures | {"trials": None} == play(kick, robot, 0.5).to_json() | {"trials": None}
+    assert o.result.to_json() == play(kick, robot, 0.5).to_json()
     assert "**Play**" in sim.h.result.content and "Aligned after" in sim.h.result.content
     assert "2 randomised plays" in sim.h.result.content
     # the simulated robot and ball on the timeline, from the play's first command
@@ -99,7 +99,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
         tab.show_time(float(o.t[-1]))
         end_ball = np.array(tab.view.sim_ball.position)
     assert float(np.hypot(*(end_ball - start_ball)[:2])) == pytest.approx(
-        o.figures["distance_m"], abs=0.02
+        o.result.distance_m, abs=0.02
     )
     assert o.com is None  # not on the kick preview's clock: no COM/ZMP over the plots
     # the table of runs and the picker
@@ -111,7 +111,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
         sim.play_back(1)
     _finish(tab)
     again: Any = sim.outcome
-    assert again.shown == 1 and again.shown_figures == row, sim.h.result.content
+    assert again.shown == 1 and again.shown_result.to_json() == row.to_json(), sim.h.result.content
     assert "Played back: trial 2" in sim.h.result.content
     assert again.trials == o.trials and again.t is not None
     assert not np.array_equal(again.ball[-1], o.ball[-1])  # another run is shown

@@ -39,10 +39,63 @@ class Figures(Protocol):
 
 
 @dataclass(frozen=True)
+class RecordedSteps:
+    """A recorded play's steps: ``t`` (k,) the start of each, s on the recording's clock;
+    ``names`` (:data:`designer.walk.step.STEP_NAMES`, or ``standing``) and ``supports`` (the
+    support foot, or ``double``), one each."""
+
+    t: FloatArray
+    names: tuple[str, ...]
+    supports: tuple[str, ...]
+
+
+@dataclass(frozen=True)
 class Recording:
     """A finished recording: ``arrays`` by name (see module docstring)."""
 
     arrays: dict[str, np.ndarray]
+
+    @property
+    def t(self) -> FloatArray:
+        """(n,) sample times, s from the kick command (a play's: from its first command)."""
+        return np.asarray(self.arrays["t"], dtype=float)
+
+    @property
+    def qpos(self) -> FloatArray:
+        """(n, nq) the simulation's MuJoCo qpos, in :attr:`qpos_names` order."""
+        return np.asarray(self.arrays["qpos"], dtype=float)
+
+    @property
+    def qpos_names(self) -> list[str]:
+        """The names of :attr:`qpos`'s columns (:func:`qpos_names`)."""
+        return [str(n) for n in self.arrays["qpos_names"]]
+
+    @property
+    def ball(self) -> FloatArray:
+        """(n, 3) the ball's centre, m, world frame."""
+        return np.asarray(self.arrays["ball"], dtype=float)
+
+    @property
+    def com(self) -> FloatArray:
+        """(n, 3) the robot's centre of mass, m, world frame."""
+        return np.asarray(self.arrays["com"], dtype=float)
+
+    @property
+    def zmp(self) -> FloatArray:
+        """(n, 2) the measured centre of pressure, m, world frame (NaN while not measured)."""
+        return np.asarray(self.arrays["zmp"], dtype=float)
+
+    @property
+    def steps(self) -> RecordedSteps | None:
+        """A play's steps as the walk played them (:func:`designer.sim.play.step_arrays`), or
+        None for a kick simulated alone."""
+        if "step_t" not in self.arrays:
+            return None
+        return RecordedSteps(
+            np.asarray(self.arrays["step_t"], dtype=float),
+            tuple(str(n) for n in self.arrays["step_name"]),
+            tuple(str(n) for n in self.arrays["step_support"]),
+        )
 
     def to_bytes(self) -> bytes:
         buf = io.BytesIO()

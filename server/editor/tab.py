@@ -33,7 +33,6 @@ from ..markdown import md
 from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
-from ..simulation import play_readout
 from ..store import StoreError
 from .common import element_at, kick_from_path
 from .context import EditorContext
@@ -48,6 +47,7 @@ from .panels.header import Header
 from .panels.kick_table import KickTable
 from .panels.plots import Plots
 from .panels.robustness import RobustnessPanel
+from .panels.sim_markdown import play_readout
 from .panels.simulate import Simulate
 from .panels.walk_steps import WalkSteps
 from .player import Player

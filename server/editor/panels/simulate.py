@@ -17,7 +17,6 @@ from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import viser
 
 from designer.errors import CancelledError
@@ -30,6 +29,7 @@ from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditError
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown, set_html, set_markdown
+from . import sim_markdown
 
 if TYPE_CHECKING:
     from ..tab import EditorTab
@@ -230,7 +230,7 @@ class Simulate(RunPanel):
                 tab.player.t = 0.0
             self._show_runs()
             tab.refresh(validate=False)
-            return simulation.outcome_markdown(outcome)
+            return sim_markdown.outcome_markdown(outcome)
 
         self.job.start(parts, what, compute, finish, "")
 
@@ -241,7 +241,7 @@ class Simulate(RunPanel):
         o = self.outcome
         h = self.h
         has_trials = o is not None and bool(o.trials)
-        set_markdown(h.runs, simulation.trials_markdown(o) if o is not None else EMPTY)
+        set_markdown(h.runs, sim_markdown.trials_markdown(o) if o is not None else EMPTY)
         h.run_pick.visible = h.play_run.visible = has_trials
         if o is not None and has_trials:
             labels = self.run_labels()
@@ -255,9 +255,9 @@ class Simulate(RunPanel):
         o = self.outcome
         if o is None:
             return {}
-        out: dict[str, int | None] = {simulation.run_label(o, None): None}
+        out: dict[str, int | None] = {sim_markdown.run_label(o, None): None}
         for i in range(len(o.trials)):
-            out[simulation.run_label(o, i)] = i
+            out[sim_markdown.run_label(o, i)] = i
         return out
 
     def picked(self) -> int | None:
@@ -280,7 +280,7 @@ class Simulate(RunPanel):
             tab.say("the kick changed since the simulation: Simulate again first", True)
             return
         robot = tab.session.robot
-        label = simulation.run_label(o, index)
+        label = sim_markdown.run_label(o, index)
 
         def compute(
             progress: Progress, cancel: threading.Event, _: bool
@@ -302,7 +302,7 @@ class Simulate(RunPanel):
             return md(
                 "{}\n\n**Played back: {}** (re-simulated from seed {}); press Play or move the "
                 "timeline.",
-                simulation.outcome_markdown(again),
+                sim_markdown.outcome_markdown(again),
                 label,
                 again.seed,
             )
@@ -323,8 +323,8 @@ class Simulate(RunPanel):
         rec = o.recording
         robot = tab.session.robot
         size = VIDEO_SIZES.get(self.h.video_size.value, VIDEO_SIZES[DEFAULT_VIDEO_SIZE])
-        frames = len(frame_times(np.asarray(rec.arrays["t"]), VIDEO_FPS))
-        label = simulation.run_label(o, o.shown)
+        frames = len(frame_times(rec.t, VIDEO_FPS))
+        label = sim_markdown.run_label(o, o.shown)
         suffix = "" if o.shown is None else f"_trial{o.shown + 1}"
         name = f"{robot.id}_{o.kick.name if o.kick else 'kick'}{suffix}.mp4"
 
