@@ -1,5 +1,5 @@
 """Adapter between the server and the MuJoCo kick simulation in :mod:`designer.sim` (compute
-only: the Simulate panel's markdown is :mod:`server.editor.panels.sim_markdown`).
+only: the Simulate panel's markdown is :mod:`server.editor.sim_markdown`).
 
 The server never re-implements the simulation: it calls the package's public functions and keeps
 their typed results (:class:`SimOutcome`: :class:`designer.sim.result.SimResult` or a play's

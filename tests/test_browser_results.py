@@ -16,7 +16,7 @@ import pytest
 
 from designer.kick.io import parse_kick
 from designer.motion.interpolate import sample_times
-from server.editor.panels.sim_markdown import run_label as simulation_label
+from server.editor.sim_markdown import run_label as simulation_label
 
 from .conftest import wait_for
 from .test_browser import (

@@ -317,7 +317,7 @@ def _sim_result(**figures: Any) -> Any:
 
 
 def test_trial_summary_is_its_own_paragraph_with_plurals() -> None:
-    from server.editor.panels.sim_markdown import markdown
+    from server.editor.sim_markdown import markdown
     from server.simulation import SimOutcome
 
     result = _sim_result(warnings=("ZMP left the polygon",))
@@ -330,7 +330,7 @@ def test_trial_summary_is_its_own_paragraph_with_plurals() -> None:
 
 
 def test_simulation_result_reads_as_a_designer_reads_it() -> None:
-    from server.editor.panels.sim_markdown import FAIL, PASS, WARN, markdown
+    from server.editor.sim_markdown import FAIL, PASS, WARN, markdown
     from server.simulation import SimOutcome
 
     figures: dict[str, Any] = {
@@ -499,7 +499,7 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
 
     from designer.sim.play import PlayResult
     from designer.sim.record import RecordedSteps
-    from server.editor.panels.sim_markdown import play_readout
+    from server.editor.sim_markdown import play_readout
     from server.simulation import SimOutcome
 
     played = PlayResult(

@@ -47,10 +47,10 @@ from .panels.header import Header
 from .panels.kick_table import KickTable
 from .panels.plots import Plots
 from .panels.robustness import RobustnessPanel
-from .panels.sim_markdown import play_readout
 from .panels.simulate import Simulate
 from .panels.walk_steps import WalkSteps
 from .player import Player
+from .sim_markdown import play_readout
 
 
 class EditorTab:

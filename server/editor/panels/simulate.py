@@ -27,9 +27,9 @@ from designer.sim.world import scene_for
 from ... import simulation
 from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditError
+from .. import sim_markdown
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown, set_html, set_markdown
-from . import sim_markdown
 
 if TYPE_CHECKING:
     from ..tab import EditorTab

@@ -1,6 +1,7 @@
 """The Simulate panel's markdown of a simulation (:class:`server.simulation.SimOutcome`): the
 table of figures with units and a pass/fail colour, the trials' statistics, the table of runs,
-the run picker's labels and a recorded play's readout.
+the run picker's labels and a recorded play's readout. Text only, beside the panels: the
+Simulate panel and the tab's timeline readout share it, and no panel imports a sibling.
 
 Read from the typed results (:class:`designer.sim.result.SimResult`, a play's
 :class:`designer.sim.play.PlayResult`) and the recording's steps; the model's names, warnings
@@ -18,8 +19,8 @@ import numpy as np
 from designer.sim.play import PlayResult
 from designer.sim.result import SimResult
 
-from ...markdown import EMPTY, Markdown, md
-from ...simulation import RunResult, SimOutcome
+from ..markdown import EMPTY, Markdown, md
+from ..simulation import RunResult, SimOutcome
 
 PASS, WARN, FAIL = "🟢", "🟠", "🔴"
 """The pass/fail colours of the result table (markdown shows them as coloured discs)."""
