@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import sys
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -39,6 +40,22 @@ def wait_for(
         time.sleep(0.05)
     seen = f" ({state()})" if state is not None else ""
     raise AssertionError(f"timed out waiting for {what}{seen}")
+
+
+def spy_calls(monkeypatch: pytest.MonkeyPatch, fn: Callable[..., Any]) -> list[tuple[Any, ...]]:
+    """The calls of ``fn`` (still called, with its own result) from every loaded module of
+    ``designer`` and ``server`` that imported it: how often a real computation ran."""
+    calls: list[tuple[Any, ...]] = []
+
+    def spy(*args: Any, **kwargs: Any) -> Any:
+        calls.append(args)
+        return fn(*args, **kwargs)
+
+    for module in list(sys.modules.values()):
+        name = getattr(module, "__name__", "")
+        if name.startswith(("designer", "server")) and getattr(module, fn.__name__, None) is fn:
+            monkeypatch.setattr(module, fn.__name__, spy)
+    return calls
 
 
 @pytest.fixture(scope="session")

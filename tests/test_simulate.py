@@ -4,10 +4,7 @@ effect under a push, determinism, impossible kicks, and the CLI."""
 from __future__ import annotations
 
 import json
-import sys
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -24,6 +21,8 @@ from designer.sim.result import METRIC_KEYS
 from designer.sim.run import SimOptions, forget_settled_stances, simulate
 from designer.sim.trials import TrialOptions, run_trials, summarize
 from designer.validate.report import validate_kick
+
+from .conftest import spy_calls
 
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"
@@ -308,21 +307,6 @@ def test_settled_stances_are_kept_per_servo_model(front) -> None:
     assert after_ideal.to_json() == alone.to_json()
 
 
-def _spy(monkeypatch: pytest.MonkeyPatch, fn: Callable[..., Any]) -> list[tuple[Any, ...]]:
-    """The calls of ``fn`` (still called) from every loaded designer module that imported it."""
-    calls: list[tuple[Any, ...]] = []
-
-    def spy(*args: Any, **kwargs: Any) -> Any:
-        calls.append(args)
-        return fn(*args, **kwargs)
-
-    for module in list(sys.modules.values()):
-        name = getattr(module, "__name__", "")
-        if name.startswith("designer") and getattr(module, fn.__name__, None) is fn:
-            monkeypatch.setattr(module, fn.__name__, spy)
-    return calls
-
-
 def test_cli_simulate_generates_and_checks_the_kick_once(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -330,9 +314,9 @@ def test_cli_simulate_generates_and_checks_the_kick_once(
     recorded first trial, simulate the trajectory the validation generated; whether the kick
     plays is asked once by the load (and reported by the validation: 2 calls of
     ``not_playable``), never again by the simulation (no ``check_playable``)."""
-    generated = _spy(monkeypatch, generate)
-    asked = _spy(monkeypatch, not_playable)
-    checked = _spy(monkeypatch, check_playable)
+    generated = spy_calls(monkeypatch, generate)
+    asked = spy_calls(monkeypatch, not_playable)
+    checked = spy_calls(monkeypatch, check_playable)
     assert main(["simulate", str(FRONT), "--json"]) == 0
     assert (len(generated), len(asked), len(checked)) == (1, 2, 0)
     capsys.readouterr()

@@ -18,6 +18,8 @@ from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import ClientConnection
 
 from designer.kick.io import load_kick
+from designer.kick.playable import check_playable
+from designer.motion.trajectory import generate
 from designer.sim.play import play
 from designer.sim.render import frames
 from designer.sim.world import scene_for
@@ -25,15 +27,15 @@ from server.app import Designer, start
 from server.editor.tab import EditorTab
 from server.session import EditorSession
 
-from .conftest import KICKS, wait_for
+from .conftest import KICKS, spy_calls, wait_for
 from .test_sim_render import gl_or_skip
 from .test_viser_security import CAMERA, own_origin, ws
 
 
 @pytest.fixture
-def tab(tmp_path: Path) -> Iterator[EditorTab]:
-    """An editor tab (a websocket client connected to the designer) on walk_front_right
-    (opened on the default kick, front_right, first)."""
+def front_tab(tmp_path: Path) -> Iterator[EditorTab]:
+    """An editor tab (a websocket client connected to the designer) on its default kick,
+    front_right."""
     shutil.copytree(KICKS, tmp_path / "kicks")
     d: Designer = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks")
     try:
@@ -42,20 +44,46 @@ def tab(tmp_path: Path) -> Iterator[EditorTab]:
             # read what the tab sends (the scene on every redraw), as a page does: an unread
             # socket fills up and its close waits for the close timeout
             threading.Thread(target=_drain, args=(conn,), daemon=True).start()
-            t: EditorTab = wait_for(lambda: next(iter(d.context.tabs.values()), None), "the tab")
-            with t.lock:
-                t.simulate.start()  # the element-table kick, as before: a simulation
-            _finish(t)
-            o = t.simulate.outcome
-            assert o is not None and o.play_approach_m is None and o.com is not None
-            assert "**Simulation result**" in t.simulate.h.result.content
-            with t.lock:
-                t.replace_session(
-                    EditorSession.open(d.context.store, "darwin_op", "walk_front_right")
-                )
-            yield t
+            yield wait_for(lambda: next(iter(d.context.tabs.values()), None), "the tab")
     finally:
         d.stop()
+
+
+@pytest.fixture
+def tab(front_tab: EditorTab) -> EditorTab:
+    """The tab of :func:`front_tab` on walk_front_right after simulating front_right."""
+    t = front_tab
+    with t.lock:
+        t.simulate.start()  # the element-table kick, as before: a simulation
+    _finish(t)
+    o = t.simulate.outcome
+    assert o is not None and o.play_approach_m is None and o.com is not None
+    assert "**Simulation result**" in t.simulate.h.result.content
+    with t.lock:
+        t.replace_session(EditorSession.open(t.ctx.store, "darwin_op", "walk_front_right"))
+    return t
+
+
+def test_simulate_runs_the_validated_trajectory(
+    front_tab: EditorTab, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Simulate with trials checks the kick once and generates no trajectory in the server's
+    process: the nominal run starts from the one the tab's validation generated (the trials'
+    worker processes make their own from the kick's text)."""
+    t = front_tab
+    with t.lock:
+        t.session.preview()  # validated, as the page shows it before Simulate
+    generated = spy_calls(monkeypatch, generate)
+    checked = spy_calls(monkeypatch, check_playable)
+    inputs: Any = t.simulate.h
+    inputs.trials.value = 2
+    with t.lock:
+        t.simulate.start()
+    _finish(t)
+    o = t.simulate.outcome
+    assert o is not None and len(o.trials) == 2, t.simulate.h.result.content
+    assert (len(generated), len(checked)) == (0, 1)
+    assert o.summary()["result"]["trials"]["trials"] == 2
 
 
 def _drain(conn: ClientConnection) -> None:
