@@ -18,6 +18,8 @@ from websockets.exceptions import ConnectionClosed
 from websockets.sync.client import ClientConnection
 
 from designer.kick.io import load_kick
+from designer.kick.playable import check_playable
+from designer.motion.trajectory import generate
 from designer.sim.play import play
 from designer.sim.render import frames
 from designer.sim.world import scene_for
@@ -25,15 +27,15 @@ from server.app import Designer, start
 from server.editor.tab import EditorTab
 from server.session import EditorSession
 
-from .conftest import KICKS, wait_for
+from .conftest import KICKS, spy_calls, wait_for
 from .test_sim_render import gl_or_skip
 from .test_viser_security import CAMERA, own_origin, ws
 
 
 @pytest.fixture
-def tab(tmp_path: Path) -> Iterator[EditorTab]:
-    """An editor tab (a websocket client connected to the designer) on walk_front_right
-    (opened on the default kick, front_right, first)."""
+def front_tab(tmp_path: Path) -> Iterator[EditorTab]:
+    """An editor tab (a websocket client connected to the designer) on its default kick,
+    front_right."""
     shutil.copytree(KICKS, tmp_path / "kicks")
     d: Designer = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks")
     try:
@@ -42,20 +44,46 @@ def tab(tmp_path: Path) -> Iterator[EditorTab]:
             # read what the tab sends (the scene on every redraw), as a page does: an unread
             # socket fills up and its close waits for the close timeout
             threading.Thread(target=_drain, args=(conn,), daemon=True).start()
-            t: EditorTab = wait_for(lambda: next(iter(d.context.tabs.values()), None), "the tab")
-            with t.lock:
-                t.simulate.start()  # the element-table kick, as before: a simulation
-            _finish(t)
-            o = t.simulate.outcome
-            assert o is not None and o.play_approach_m is None and o.com is not None
-            assert "**Simulation result**" in t.simulate.h.result.content
-            with t.lock:
-                t.replace_session(
-                    EditorSession.open(d.context.store, "darwin_op", "walk_front_right")
-                )
-            yield t
+            yield wait_for(lambda: next(iter(d.context.tabs.values()), None), "the tab")
     finally:
         d.stop()
+
+
+@pytest.fixture
+def tab(front_tab: EditorTab) -> EditorTab:
+    """The tab of :func:`front_tab` on walk_front_right after simulating front_right."""
+    t = front_tab
+    with t.lock:
+        t.simulate.start()  # the element-table kick, as before: a simulation
+    _finish(t)
+    o = t.simulate.outcome
+    assert o is not None and o.play_approach_m is None and o.com is not None
+    assert "**Simulation result**" in t.simulate.h.result.content
+    with t.lock:
+        t.replace_session(EditorSession.open(t.ctx.store, "darwin_op", "walk_front_right"))
+    return t
+
+
+def test_simulate_runs_the_validated_trajectory(
+    front_tab: EditorTab, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Simulate with trials checks the kick once and generates no trajectory in the server's
+    process: the nominal run starts from the one the tab's validation generated (the trials'
+    worker processes make their own from the kick's text)."""
+    t = front_tab
+    with t.lock:
+        t.session.preview()  # validated, as the page shows it before Simulate
+    generated = spy_calls(monkeypatch, generate)
+    checked = spy_calls(monkeypatch, check_playable)
+    inputs: Any = t.simulate.h
+    inputs.trials.value = 2
+    with t.lock:
+        t.simulate.start()
+    _finish(t)
+    o = t.simulate.outcome
+    assert o is not None and len(o.trials) == 2, t.simulate.h.result.content
+    assert (len(generated), len(checked)) == (0, 1)
+    assert o.summary()["result"]["trials"]["trials"] == 2
 
 
 def _drain(conn: ClientConnection) -> None:
@@ -86,7 +114,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
     o: Any = sim.outcome
     assert o is not None and o.play_approach_m == 0.5, sim.h.result.content
     # the nominal play, recorded: the same figures as play's
-    assert o.figures | {"trials": None} == play(kick, robot, 0.5).to_json() | {"trials": None}
+    assert o.result.to_json() == play(kick, robot, 0.5).to_json()
     assert "**Play**" in sim.h.result.content and "Aligned after" in sim.h.result.content
     assert "2 randomised plays" in sim.h.result.content
     # the simulated robot and ball on the timeline, from the play's first command
@@ -99,7 +127,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
         tab.show_time(float(o.t[-1]))
         end_ball = np.array(tab.view.sim_ball.position)
     assert float(np.hypot(*(end_ball - start_ball)[:2])) == pytest.approx(
-        o.figures["distance_m"], abs=0.02
+        o.result.distance_m, abs=0.02
     )
     assert o.com is None  # not on the kick preview's clock: no COM/ZMP over the plots
     # the table of runs and the picker
@@ -111,7 +139,7 @@ def test_a_walk_kick_plays_back_on_the_timeline_with_its_runs(tab: EditorTab) ->
         sim.play_back(1)
     _finish(tab)
     again: Any = sim.outcome
-    assert again.shown == 1 and again.shown_figures == row, sim.h.result.content
+    assert again.shown == 1 and again.shown_result.to_json() == row.to_json(), sim.h.result.content
     assert "Played back: trial 2" in sim.h.result.content
     assert again.trials == o.trials and again.t is not None
     assert not np.array_equal(again.ball[-1], o.ball[-1])  # another run is shown

@@ -37,7 +37,7 @@ from ..markdown import md
 from ..memory import release_soon
 from ..scene import RobotView
 from ..session import EditError, EditorSession
-from ..simulation import SimOutcome, play_readout
+from ..simulation import SimOutcome
 from ..store import StoreError
 from ..viser_adapter import client_of, request_path
 from .common import element_at, kick_from_path
@@ -57,6 +57,7 @@ from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
 from .panels.walk_steps import WalkSteps
 from .player import Player
+from .sim_markdown import play_readout
 
 
 class EditorTab:

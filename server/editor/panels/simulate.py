@@ -13,10 +13,10 @@ import tempfile
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import viser
 
 from designer.errors import CancelledError
@@ -27,6 +27,7 @@ from designer.sim.world import scene_for
 from ... import simulation
 from ...markdown import EMPTY, Markdown, code, md
 from ...session import EditError
+from .. import sim_markdown
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown, set_html, set_markdown
 from ..contract import TabApi
@@ -177,7 +178,8 @@ class Simulate(RunPanel):
         if self.running():
             tab.say("a simulation is already running")
             return
-        report = tab.session.preview().report
+        preview = tab.session.preview()
+        report = preview.report
         if report is not None and not report.ok:
             tab.say("the kick is invalid: fix the errors in Check before simulating", True)
             return
@@ -195,7 +197,8 @@ class Simulate(RunPanel):
         else:
             check_playable(kick)  # refusals are shown by the caller (tab.guard)
             simulation.check_work(kick, trials)
-            runner = simulation.run
+            # the trajectory validated above, generated once
+            runner = partial(simulation.run, trajectory=preview.traj)
             what = "simulation(s)"
         parts = simulation.runs_for(trials)
 
@@ -224,7 +227,7 @@ class Simulate(RunPanel):
                 tab.time = 0.0
             self._show_runs()
             tab.refresh(validate=False)
-            return simulation.outcome_markdown(outcome)
+            return sim_markdown.outcome_markdown(outcome)
 
         self.job.start(parts, what, compute, finish, "")
 
@@ -235,7 +238,7 @@ class Simulate(RunPanel):
         o = self.outcome
         h = self.h
         has_trials = o is not None and bool(o.trials)
-        set_markdown(h.runs, simulation.trials_markdown(o) if o is not None else EMPTY)
+        set_markdown(h.runs, sim_markdown.trials_markdown(o) if o is not None else EMPTY)
         h.run_pick.visible = h.play_run.visible = has_trials
         if o is not None and has_trials:
             labels = self.run_labels()
@@ -249,9 +252,9 @@ class Simulate(RunPanel):
         o = self.outcome
         if o is None:
             return {}
-        out: dict[str, int | None] = {simulation.run_label(o, None): None}
+        out: dict[str, int | None] = {sim_markdown.run_label(o, None): None}
         for i in range(len(o.trials)):
-            out[simulation.run_label(o, i)] = i
+            out[sim_markdown.run_label(o, i)] = i
         return out
 
     def picked(self) -> int | None:
@@ -274,7 +277,7 @@ class Simulate(RunPanel):
             tab.say("the kick changed since the simulation: Simulate again first", True)
             return
         robot = tab.session.robot
-        label = simulation.run_label(o, index)
+        label = sim_markdown.run_label(o, index)
 
         def compute(
             progress: Progress, cancel: threading.Event, _: bool
@@ -296,7 +299,7 @@ class Simulate(RunPanel):
             return md(
                 "{}\n\n**Played back: {}** (re-simulated from seed {}); press Play or move the "
                 "timeline.",
-                simulation.outcome_markdown(again),
+                sim_markdown.outcome_markdown(again),
                 label,
                 again.seed,
             )
@@ -317,8 +320,8 @@ class Simulate(RunPanel):
         rec = o.recording
         robot = tab.session.robot
         size = VIDEO_SIZES.get(self.h.video_size.value, VIDEO_SIZES[DEFAULT_VIDEO_SIZE])
-        frames = len(frame_times(np.asarray(rec.arrays["t"]), VIDEO_FPS))
-        label = simulation.run_label(o, o.shown)
+        frames = len(frame_times(rec.t, VIDEO_FPS))
+        label = sim_markdown.run_label(o, o.shown)
         suffix = "" if o.shown is None else f"_trial{o.shown + 1}"
         name = f"{robot.id}_{o.kick.name if o.kick else 'kick'}{suffix}.mp4"
 
