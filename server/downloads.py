@@ -19,7 +19,7 @@ from designer.tools.export import (
 )
 from designer.validate.report import validate_kick
 
-from .errors import ApiError
+from .http_errors import ApiError
 
 
 def export_file(

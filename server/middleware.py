@@ -33,7 +33,7 @@ from urllib.parse import parse_qs, urlsplit
 from starlette.datastructures import Headers
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from .errors import error_body
+from .http_errors import error_body
 
 LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "[::1]")
 """The default allowed hosts: loopback names, any port."""

@@ -14,7 +14,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
+from .web_bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
 
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
 WIDTH, HEIGHT = 1600, 900

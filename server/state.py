@@ -17,9 +17,9 @@ from designer.errors import CancelledError, KickFileError, PlatformError, Proble
 from designer.kick.io import Kick, parse_kick
 from designer.robot.platform import Robot, load_robot
 
-from .errors import ApiError, PathScrubber
+from .body_limit import MAX_BODY_BYTES
+from .http_errors import ApiError, PathScrubber
 from .jobs import JobLimiter
-from .limits import MAX_BODY_BYTES
 from .store import KickStore, check_name
 
 T = TypeVar("T")

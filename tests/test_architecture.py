@@ -201,7 +201,7 @@ def layer_violations(
 @pytest.mark.xfail(
     strict=True,
     reason="walk.controller imports controllers.stabilizer and controllers.protocol, and"
-    " preview.figure and preview.motion controllers.hybrid, while controllers.hybrid and"
+    " preview.figure and preview.standing_motion controllers.hybrid, while controllers.hybrid and"
     " controllers.approach build on the walk and the preview (issue 20, item 1)",
 )
 def test_designer_imports_only_downward() -> None:
@@ -365,3 +365,60 @@ def test_help_loads_no_simulator_kinematics_or_validation() -> None:
         "'COMMAND' in out.getvalue()]))"
     )
     assert loaded == [True]
+
+
+NAMED_AFTER_WHAT_THEY_SERVE = ("designer/commands", "server/editor/panels")
+"""Folders whose modules are named after a subcommand or an editor panel, so they may share a
+name with the library module that does the work (``commands/export.py`` and ``tools/export.py``)."""
+
+
+def module_names(roots: list[Path], exempt: tuple[Path, ...] = ()) -> dict[str, list[str]]:
+    """Each module's or package's last dotted name under ``roots`` → its files (a package as its
+    ``__init__.py``), leaving out the roots' own ``__init__.py`` and the modules directly in a
+    folder of ``exempt`` (that folder itself still counts)."""
+    names: dict[str, list[str]] = {}
+    for root in roots:
+        for path in sorted(root.rglob("*.py")):
+            if path == root / "__init__.py":
+                continue
+            if path.name != "__init__.py" and path.parent in exempt:
+                continue
+            name = path.parent.name if path.name == "__init__.py" else path.stem
+            names.setdefault(name, []).append(path.relative_to(root.parent).as_posix())
+    return names
+
+
+def shared_names(roots: list[Path], exempt: tuple[Path, ...] = ()) -> dict[str, list[str]]:
+    """The names of :func:`module_names` that more than one module or package holds."""
+    return {n: files for n, files in module_names(roots, exempt).items() if len(files) > 1}
+
+
+def test_no_two_modules_share_a_name() -> None:
+    exempt = tuple(ROOT / folder for folder in NAMED_AFTER_WHAT_THEY_SERVE)
+    found = shared_names([ROOT / "designer", ROOT / "server"], exempt)
+    assert found == {}, "modules of the same name:\n" + "\n".join(
+        f"{name}: {', '.join(files)}" for name, files in sorted(found.items())
+    )
+
+
+def test_a_shared_name_and_a_module_named_as_a_package_are_found(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        {
+            "pkg/__init__.py": "",
+            "pkg/motion/__init__.py": "",
+            "pkg/walk/__init__.py": "",
+            "pkg/walk/zmp.py": "",
+            "pkg/walk/motion.py": "",
+            "pkg/sim/__init__.py": "",
+            "pkg/sim/zmp.py": "",
+            "pkg/commands/__init__.py": "",
+            "pkg/commands/walk.py": "",
+        },
+    )
+    found = shared_names([tmp_path / "pkg"], (tmp_path / "pkg" / "commands",))
+    assert found == {
+        "motion": ["pkg/motion/__init__.py", "pkg/walk/motion.py"],
+        "zmp": ["pkg/sim/zmp.py", "pkg/walk/zmp.py"],
+    }
+    assert "walk" in shared_names([tmp_path / "pkg"])

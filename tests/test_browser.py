@@ -15,9 +15,9 @@ from typing import Any, TypeVar
 import pytest
 
 from designer.kick.io import BODIES, parse_kick
-from server.bench import BROWSER_ARGS as ARGS
-from server.bench import CHROMIUM
 from server.editor import UNSAVED_TEXT
+from server.web_bench import BROWSER_ARGS as ARGS
+from server.web_bench import CHROMIUM
 
 from .conftest import KICKS, ROOT, wait_for
 

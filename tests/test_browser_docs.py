@@ -16,7 +16,7 @@ import pytest
 import uvicorn
 
 from server.api import create_app
-from server.bench import BROWSER_ARGS, CHROMIUM
+from server.web_bench import BROWSER_ARGS, CHROMIUM
 
 from .conftest import KICKS
 

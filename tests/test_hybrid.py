@@ -8,8 +8,8 @@ import pytest
 from designer import load_kick, load_robot
 from designer.controllers.hybrid import HybridController
 from designer.kick.io import Kick
-from designer.preview.kick import PreviewKickError, kick_support, strike_element
-from designer.walk.zmp import ComState
+from designer.preview.kick_plan import PreviewKickError, kick_support, strike_element
+from designer.walk.analytic_zmp import ComState
 
 KICK = "kicks/darwin_op/preview_front_right.json"
 JUMP = (1e-3, 1e-2, 0.1)  # the bounds: m, m/s, m/s²

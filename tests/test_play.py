@@ -24,8 +24,8 @@ from designer.walk.align import (
     route_command,
     standing_target,
 )
-from designer.walk.kick import FrontWalkKick, side_walk_kick
 from designer.walk.kick_spec import front_walk_kick
+from designer.walk.kick_steps import FrontWalkKick, side_walk_kick
 from designer.walk.planner import StepPlanner
 from designer.walk.se2 import pose_global
 
@@ -294,7 +294,7 @@ def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
     function): 1 cm inside the toe line of the kick foot at its stance beside the support foot,
     kicked straight ahead, not the swing's end pose (aimed past the ball, turned)."""
     from designer.controllers.approach import PreviewApproach
-    from designer.preview.kick import BALL_CONTACT_BEFORE_M, ball_ahead, ball_in_support
+    from designer.preview.kick_plan import BALL_CONTACT_BEFORE_M, ball_ahead, ball_in_support
 
     robot = load_robot("darwin_op")
     kick = load_kick(PREVIEW_RIGHT)

@@ -20,8 +20,8 @@ from designer.preview.handover import (
 )
 from designer.robot.platform import WalkSpec, load_robot
 from designer.walk import Handover, StepPlanner, StepQueue
+from designer.walk.analytic_zmp import ComState
 from designer.walk.step import Step, other
-from designer.walk.zmp import ComState
 
 DT = 0.01  # darwin_op's control period (100 Hz), the authors' preview period
 KICK_PERIOD = 0.6  # a long kick step, as the paper's preview kick inserts

@@ -13,8 +13,8 @@ import pytest
 from designer import load_kick, load_robot, validate_kick
 from designer.cli import main
 from designer.controllers.hybrid import HybridController
-from designer.preview.kick import strike_in_support
-from designer.preview.motion import kick_part, preview_kick_motion
+from designer.preview.kick_plan import strike_in_support
+from designer.preview.standing_motion import kick_part, preview_kick_motion
 from designer.tools.export import export_bytes
 
 from .conftest import KICKS
@@ -137,7 +137,7 @@ def test_the_played_elements_reach_where_the_table_at_stance_height_does_not() -
     from typing import Any, cast
 
     from designer.motion.trajectory import generate
-    from designer.preview.motion import played_kick
+    from designer.preview.standing_motion import played_kick
     from server.editor.tab import EditorTab
 
     kick = load_kick(KICK)

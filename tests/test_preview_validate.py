@@ -8,7 +8,7 @@ import pytest
 from designer import load_kick, load_robot, validate_kick
 from designer.kick.io import Kick
 from designer.motion.trajectory import generate
-from designer.validate.preview import check_preview_balance, standing_preview
+from designer.validate.preview_rules import check_preview_balance, standing_preview
 
 from .conftest import KICKS
 

@@ -1,4 +1,4 @@
-"""designer.sim.live: the walk stepped live (commands move the torso, every kick type of the
+"""designer.sim.live_walk: the walk stepped live (commands move the torso, every kick type of the
 library moves the ball with play's controllers, bad commands are refused by name)."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import pytest
 
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
-from designer.sim.live import LiveKickError, LiveWalk, has_walk
-from designer.walk.errors import WalkCommandError
+from designer.sim.live_walk import LiveKickError, LiveWalk, has_walk
+from designer.walk.walk_errors import WalkCommandError
 
 from .conftest import KICKS
 

@@ -9,11 +9,16 @@ import pytest
 from designer import load_robot
 from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
 from designer.walk import StepPlanner, WalkController
-from designer.walk.errors import WalkError
-from designer.walk.kick import FrontWalkKick, front_kick_steps, side_walk_kick, walk_kick_steps
+from designer.walk.kick_steps import (
+    FrontWalkKick,
+    front_kick_steps,
+    side_walk_kick,
+    walk_kick_steps,
+)
 from designer.walk.se2 import pose_relative
 from designer.walk.step import Side
 from designer.walk.swing import foot_poses
+from designer.walk.walk_errors import WalkError
 
 
 @pytest.fixture(scope="module")

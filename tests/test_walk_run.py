@@ -17,7 +17,7 @@ from designer.sim.walk_run import (
     simulate_walk,
     walk_trials,
 )
-from designer.walk.errors import WalkCommandError
+from designer.walk.walk_errors import WalkCommandError
 
 
 @pytest.fixture(scope="module")

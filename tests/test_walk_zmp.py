@@ -7,8 +7,8 @@ import itertools
 import numpy as np
 import pytest
 
+from designer.walk.analytic_zmp import ComState, continuous_segment, nominal_segment
 from designer.walk.queue import Handover, standing_segment
-from designer.walk.zmp import ComState, continuous_segment, nominal_segment
 
 T, TAU, PH = 0.25, 0.165, (0.1, 0.9)  # darwin_op's [walk]
 

@@ -15,9 +15,9 @@ from designer.kick.mirror import mirror_kick
 from designer.robot.platform import load_robot
 from designer.robot.servo_line import joint_speed_limits
 from designer.validate.report import validate_kick
-from designer.walk.kick import FrontWalkKick, front_kick_steps
 from designer.walk.kick_motion import walk_kick_motion
 from designer.walk.kick_spec import front_walk_kick, spec_of
+from designer.walk.kick_steps import FrontWalkKick, front_kick_steps
 from designer.walk.planner import StepPlanner
 from designer.walk.se2 import pose_relative
 

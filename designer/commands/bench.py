@@ -16,8 +16,8 @@ HELP = "measure generation, IK, simulation and editor speed on this machine"
 # keyword arguments of ROBOT_ARGS that it names (bench_web measures the server's default kicks)
 OPTIONAL = (
     ("cli", "designer.tools.bench", "bench_cli"),
-    ("simulation", "designer.sim.bench", "bench_sim"),
-    ("web", "server.bench", "bench_web"),
+    ("simulation", "designer.sim.physics_bench", "bench_sim"),
+    ("web", "server.web_bench", "bench_web"),
     ("walk", "designer.tools.bench", "bench_walk"),
     ("hybrid", "designer.tools.bench", "bench_hybrid"),
     ("play", "designer.tools.bench", "bench_play"),

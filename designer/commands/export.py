@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
                 f"--rate {args.rate:g}: a preview kick is exported at the hybrid controller's"
                 f" control rate, {robot.control_rate:g} Hz for {robot.id} (omit --rate)",
             )
-        from ..preview.motion import preview_kick_motion
+        from ..preview.standing_motion import preview_kick_motion
 
         traj = preview_kick_motion(kick, robot)
     else:

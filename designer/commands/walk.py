@@ -100,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
         simulate_walk,
         walk_trials,
     )
-    from ..walk.errors import WalkCommandError
+    from ..walk.walk_errors import WalkCommandError
 
     code = check_trials(NAME, args, "walks")
     if code:

@@ -27,7 +27,7 @@ the robot walks after the ball again. Three kinds:
   (:class:`designer.controllers.hybrid.HybridController`: walk → preview kick → walk without
   stopping), triggered at a walk step on the kick foot whose landing of the other foot (the
   kick's support) lies within the tolerances of where the kick meets the ball
-  (:func:`designer.preview.kick.ball_in_support`).
+  (:func:`designer.preview.kick_plan.ball_in_support`).
 
 Planar poses ``(x, y, yaw)`` m, m, rad in the walk's frame (:mod:`designer.walk.se2`).
 """
@@ -332,7 +332,7 @@ class PreviewApproach(_ApproachBase):
         tolerance: Tolerance | None = None,
         hybrid: HybridController | None = None,
     ) -> None:
-        from ..preview.kick import ball_in_support, kick_support
+        from ..preview.kick_plan import ball_in_support, kick_support
 
         super().__init__(robot, hybrid)
         self.robot = robot
@@ -342,7 +342,7 @@ class PreviewApproach(_ApproachBase):
         self.support: Side = kick_support(kick)
         self.ball_from_support: Pose2 = ball_in_support(kick, robot, ball_radius)
         """The ball (x, y) and kick direction (yaw) in the support sole's frame where the kick
-        meets it (:func:`designer.preview.kick.ball_in_support`, where ``walk --preview-kick``
+        meets it (:func:`designer.preview.kick_plan.ball_in_support`, where ``walk --preview-kick``
         puts the ball)."""
         self._triggered = False
 

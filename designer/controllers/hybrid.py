@@ -7,7 +7,7 @@ targets (rad, ``robot.joint_names`` order); no simulator inside. It walks with a
 :meth:`start`, :meth:`stop`). :meth:`~HybridController.preview_kick` triggers a kick file of type
 ``preview``: at the end of the next walk step on the kick foot (so that the kick stands on the
 other foot) the walk hands its COM over (eq. 13) to the ZMP preview sub-controller, which plays
-the kick's long step (:func:`designer.preview.kick.plan_preview_kick`: feet from the file's
+the kick's long step (:func:`designer.preview.kick_plan.plan_preview_kick`: feet from the file's
 elements, ZMP reference at the support polygon's centre, equation 15 towards the walk's state)
 and hands the COM back (eq. 14) to the walk, which walks on at its command, all without
 stopping. The plan is made once, when the walk hands over (one tick of a few ms); the kick's
@@ -25,10 +25,10 @@ from ..frames import FloatArray
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory, generate
 from ..preview.handover import walk_jerk
-from ..preview.kick import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
+from ..preview.kick_plan import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
 from ..robot.platform import Robot
 from ..walk import WalkController
-from ..walk.kick import FrontWalkKick
+from ..walk.kick_steps import FrontWalkKick
 from ..walk.queue import Played, StepQueue
 from ..walk.sample import SUPPORTS, WalkPoses
 from ..walk.se2 import wrap

@@ -1,7 +1,7 @@
 """The walk-kick in a kick file (format ``kick-designer.kick/2``, type ``walk_kick``).
 
 A walk-kick (paper section IV) is not an element table: it is a step sequence played inside
-the walk (:mod:`designer.walk.kick`). ``kind`` says which: ``front`` (the kick foot swings
+the walk (:mod:`designer.walk.kick_steps`). ``kind`` says which: ``front`` (the kick foot swings
 forward, its toe meets the ball, which leaves along the feet) or ``side`` (the paper's "two
 normal steps and one special step": the kick foot swings outward and its outer edge pushes the
 ball away to its side, at 90° to the feet). The file holds the three steps and the kick step's
@@ -21,7 +21,7 @@ feet separation ``2·foot_y``, away from the other foot), metres, degrees and se
   point before the kick starts (:mod:`designer.walk.align`), the authors' 0.02 m, 0.01 m, 10°.
 
 :func:`designer.walk.kick_spec.front_walk_kick` turns it into the controller's
-:class:`~designer.walk.kick.WalkKick`: the file's numbers are the controller's (one source of
+:class:`~designer.walk.kick_steps.WalkKick`: the file's numbers are the controller's (one source of
 truth). The ``out`` offsets default to 0
 and ``kind`` to ``front``: every earlier format 2 file loads unchanged (a reader before the side
 kick refuses ``kind: side`` by name).

@@ -12,7 +12,7 @@ reference by ``copies`` reactive steps at the current walk velocity, planned by 
 boundary terms of equation 15 (:func:`designer.preview.boundary.solve_boundary`) pull the COM
 at the switch ``T_r`` (the end of the preview steps) to the state the walk expects at the
 start of the first reactive step, its nominal (equation 14): ``x = C_i``, ``ẋ`` of
-:func:`~designer.walk.zmp.nominal_segment`, ``ẍ = 0``. :meth:`StepQueue.resume
+:func:`~designer.walk.analytic_zmp.nominal_segment`, ``ẍ = 0``. :meth:`StepQueue.resume
 <designer.walk.queue.StepQueue.resume>` then takes the COM back from the preview's state.
 
 The ZMP reference of every step is its trapezoid of equation 3 (support point in single
@@ -31,10 +31,10 @@ from numpy.typing import ArrayLike
 
 from ..cache import readonly
 from ..frames import FloatArray
+from ..walk.analytic_zmp import ComState, nominal_segment
 from ..walk.planner import StepPlanner
 from ..walk.queue import Handover
 from ..walk.step import Pose2, Side, Step, other
-from ..walk.zmp import ComState, nominal_segment
 from .boundary import DEFAULT_WEIGHTS, BoundaryWeights, solve_boundary
 from .control import PreviewError, PreviewParams, PreviewRun
 

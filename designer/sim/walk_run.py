@@ -32,14 +32,14 @@ from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..limits import MAX_SIM_SECONDS
-from ..preview.kick import BALL_CONTACT_BEFORE_M, ball_in_support
+from ..preview.kick_plan import BALL_CONTACT_BEFORE_M, ball_in_support
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel
 from ..walk import WalkController
 from ..walk.controller import joint_targets, match_com
-from ..walk.errors import WalkCommandError
-from ..walk.kick import FrontWalkKick
+from ..walk.kick_steps import FrontWalkKick
 from ..walk.step import Side, Step, other
+from ..walk.walk_errors import WalkCommandError
 from . import perturb
 from .loop import ROLL_LIMIT_S, Loop, clear_of_ball, roll_out, servoed_model, settle
 from .perturb import Perturbation
@@ -74,7 +74,8 @@ class WalkCommand:
 def check_commands(robot: Robot, commands: Sequence[WalkCommand]) -> tuple[WalkCommand, ...]:
     """``commands`` if every value is a finite number within the platform's walk limits (and the
     durations positive, at most ``MAX_COMMAND_SECONDS`` each, ``MAX_COMMANDS`` of them), else
-    :class:`designer.walk.errors.WalkCommandError` naming the command, field, value and limit."""
+    :class:`designer.walk.walk_errors.WalkCommandError` naming the command, field, value and
+    limit."""
     if not commands:
         raise WalkCommandError("commands: give at least one command (VX VY VYAW SECONDS)")
     if len(commands) > MAX_COMMANDS:
@@ -251,7 +252,7 @@ def place_preview_ball(
 ) -> FloatArray:
     """Put the ball at rest where the preview kick planned in ``walk`` meets it, as after
     perfect alignment: the ball's place relative to the support sole
-    (:func:`designer.preview.kick.ball_in_support`, the one ``play`` aligns to) carried into
+    (:func:`designer.preview.kick_plan.ball_in_support`, the one ``play`` aligns to) carried into
     the world by the support sole's actual pose (call it once the kick has taken over: the
     support foot stands), then moved by ``offset`` (forward, left; m, along the kick's
     direction). Returns the centre (3,), m."""
@@ -454,7 +455,7 @@ def simulate_walk(
 ) -> WalkRun:
     """Walk ``robot`` through ``commands`` in MuJoCo; never raises for what the physics does.
 
-    Raises :class:`designer.walk.errors.WalkCommandError` for a command beyond the limits and
+    Raises :class:`designer.walk.walk_errors.WalkCommandError` for a command beyond the limits and
     :class:`designer.errors.WorkLimitError` beyond :data:`designer.limits.MAX_SIM_SECONDS`."""
     commands = check_commands(robot, commands)
     check_walk_work(commands, 1, "commands")

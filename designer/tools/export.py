@@ -207,7 +207,8 @@ def export_bytes(
     (the robot's, :attr:`designer.robot.platform.Robot.joint_map`) is needed for ``units="robot"``.
     ``played_by``: the controller whose trajectory ``traj`` is (a key of
     :data:`designer.kick.playable.PLAYED_BY`: ``"preview"`` for a preview kick's hybrid motion,
-    :func:`designer.preview.motion.preview_kick_motion`); a kick it does not play is refused.
+    :func:`designer.preview.standing_motion.preview_kick_motion`); a kick it does not play is
+    refused.
 
     Raises :class:`designer.errors.NotPlayableError` for a type without a controller yet,
     :class:`designer.errors.ExportFormatError` / :class:`designer.errors.OptionError` for an

@@ -4,7 +4,7 @@ Checks run on the generated trajectory (every sample, not only element ends). Ea
 the element's JSON path, the bad value and the rule. Warnings flag what is valid but suspicious.
 The trajectory checks every kick type shares are :mod:`designer.validate.trajectory_checks`'s, the
 support polygons :mod:`designer.validate.support_polygon`'s; a preview kick's own rule is
-:mod:`designer.validate.preview`'s, a walk-kick's :mod:`designer.walk.kick_motion`'s.
+:mod:`designer.validate.preview_rules`'s, a walk-kick's :mod:`designer.walk.kick_motion`'s.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from ..motion.trajectory import Trajectory, base_configuration, generate
 from ..motion.zmp import multibody_zmp
 from ..robot.platform import Robot, load_robot
 from ..walk.kick_motion import check_walk_kick
-from .preview import check_preview_balance, check_preview_motion
+from .preview_rules import check_preview_balance, check_preview_motion
 from .support_polygon import support_margins
 from .trajectory_checks import (
     check_collisions,

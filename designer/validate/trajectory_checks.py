@@ -1,6 +1,6 @@
 """The checks of a generated trajectory that every kick type's rule shares
-(:mod:`designer.validate.report`, :mod:`designer.validate.preview`): reach and joint limits, joints
-driven by one motor, joint speeds, and the legs apart. Each problem names the element's JSON
+(:mod:`designer.validate.report`, :mod:`designer.validate.preview_rules`): reach and joint limits,
+joints driven by one motor, joint speeds, and the legs apart. Each problem names the element's JSON
 path, the bad value and the rule; angles in the messages are degrees, speeds rad/s."""
 
 from __future__ import annotations

@@ -12,12 +12,12 @@ the robot (:mod:`designer.robot`), the motion (:mod:`designer.motion`),
 :mod:`designer.controllers.protocol` (the sensors it reads); not :mod:`designer.sim` (no MuJoCo
 run)."""
 
+from .analytic_zmp import ComSegment, ComState, continuous_segment, nominal_segment
 from .controller import WalkController, joint_targets
-from .errors import WalkCommandError, WalkError
 from .planner import StepPlanner
 from .queue import Handover, Played, StepQueue
 from .step import Step
-from .zmp import ComSegment, ComState, continuous_segment, nominal_segment
+from .walk_errors import WalkCommandError, WalkError
 
 __all__ = [
     "ComSegment",

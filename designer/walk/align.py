@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from .controller import WalkController
-from .kick import WalkKick
+from .kick_steps import WalkKick
 from .se2 import pose_global, pose_relative
 from .step import Pose2, Side, other
 
@@ -124,7 +124,7 @@ def standing_target(
     ``ball_xy`` (m) kicked toward ``direction`` (rad): the kick foot's strike pose lies
     ``strike_ahead`` ahead and ``2·foot_y + strike_out`` beside it, the ball at
     :func:`ball_offset` from it; the standing foot faces ``direction`` less the kick's
-    :meth:`~designer.walk.kick.WalkKick.ball_angle` (a side kick: 90° to it)."""
+    :meth:`~designer.walk.kick_steps.WalkKick.ball_angle` (a side kick: 90° to it)."""
     offset = ball_offset(kick, kick_foot, foot_y, toe_m, ball_radius, half_width_m)
     yaw = direction - kick.ball_angle(kick_foot)
     b = np.asarray(ball_xy, dtype=float)

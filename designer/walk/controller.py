@@ -32,13 +32,13 @@ from ..frames import FloatArray, pose_to_transform
 from ..motion.trajectory import center_of_mass
 from ..robot.ik import LegSolution, solver_for
 from ..robot.platform import Robot
-from .errors import WalkError
-from .kick import WalkKick, walk_kick_steps
+from .kick_steps import WalkKick, walk_kick_steps
 from .planner import StepPlanner
 from .queue import Handover, Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
 from .se2 import pose_relative, wrap
 from .step import Pose2, Side, Step, other
+from .walk_errors import WalkError
 
 COMPENSATION_FADE = 0.1
 """Fraction of single support over which the hip roll compensation fades in and out."""
@@ -212,7 +212,7 @@ class WalkController:
     def kick(
         self, foot: Side, kick: WalkKick | None = None, support_target: Pose2 | None = None
     ) -> None:
-        """Walk-kick with ``foot`` (paper section IV; :mod:`designer.walk.kick`; ``kick``:
+        """Walk-kick with ``foot`` (paper section IV; :mod:`designer.walk.kick_steps`; ``kick``:
         its steps, front or side, default the front kick's): its
         steps are queued as soon as a step on ``foot`` comes next (at most one normal step
         first), then walking resumes at the command. Starts the walk when standing.

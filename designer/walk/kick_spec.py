@@ -1,16 +1,16 @@
 """A walk-kick file's step sequence (:class:`~designer.kick.walk_spec.WalkKickSpec`, format
-``kick-designer.kick/2``) as the walk controller's :class:`~designer.walk.kick.WalkKick`, and
+``kick-designer.kick/2``) as the walk controller's :class:`~designer.walk.kick_steps.WalkKick`, and
 back: the same numbers in the same units (metres, seconds). The file's alignment tolerances
 are not part of the step sequence (:mod:`designer.walk.align` reads them from the file)."""
 
 from __future__ import annotations
 
 from ..kick.walk_spec import CloseStep, KickStep, SupportStep, Swing, WalkKickSpec, ZmpShift
-from .kick import WalkKick
+from .kick_steps import WalkKick
 
 
 def front_walk_kick(spec: WalkKickSpec) -> WalkKick:
-    """The controller's step sequence (:class:`~designer.walk.kick.WalkKick`, front or side)
+    """The controller's step sequence (:class:`~designer.walk.kick_steps.WalkKick`, front or side)
     for the file's ``spec`` (same numbers, same units)."""
     k = spec.kick_step
     return WalkKick(

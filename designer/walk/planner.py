@@ -24,9 +24,9 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from ..robot.platform import WalkSpec
-from .errors import WalkCommandError
 from .se2 import interpolate, pose_global, pose_relative
 from .step import Pose2, Side, Step, other
+from .walk_errors import WalkCommandError
 
 TURN_SLOWDOWN_RAD = 0.6
 """The authors' ``vaFactor`` (rad per step; UPennalizers ``Walk.lua`` ``set_velocity``): turning

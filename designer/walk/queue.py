@@ -1,11 +1,11 @@
 """The step queue: steps played one after another with a continuous analytic COM.
 
-Each step, when it starts, gets its :class:`~designer.walk.zmp.ComSegment` from
-:func:`~designer.walk.zmp.continuous_segment`: it starts from the COM's position and velocity at
-that instant and ends with the divergent component ``ξ = x + τ·ẋ`` of the next queued step's
-nominal start (the paper's boundary conditions, eq. 14), or at rest over ``C_{i+1}`` when
-nothing follows. With the queue empty the robot stands: the ZMP holds still at the capture
-point ``ξ`` and the COM settles onto it (``x = ξ + (x0 − ξ)·e^{−t/τ}``).
+Each step, when it starts, gets its :class:`~designer.walk.analytic_zmp.ComSegment` from
+:func:`~designer.walk.analytic_zmp.continuous_segment`: it starts from the COM's position and
+velocity at that instant and ends with the divergent component ``ξ = x + τ·ẋ`` of the next
+queued step's nominal start (the paper's boundary conditions, eq. 14), or at rest over
+``C_{i+1}`` when nothing follows. With the queue empty the robot stands: the ZMP holds still at
+the capture point ``ξ`` and the COM settles onto it (``x = ξ + (x0 − ξ)·e^{−t/τ}``).
 
 Handing over (the preview kick of the next issue): :meth:`StepQueue.state` gives the COM
 state (position, velocity, acceleration: eq. 13's initial value) at any time of the current
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .analytic_zmp import ComSegment, ComState, continuous_segment, nominal_segment
 from .se2 import interpolate
 from .step import Pose2, Side, Step
-from .zmp import ComSegment, ComState, continuous_segment, nominal_segment
 
 StepSource = Callable[[], "Step | None"]
 """Plans the step after the last one queued (``None``: no more steps)."""

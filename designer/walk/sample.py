@@ -1,8 +1,8 @@
 """Poses of a played walk, vectorised over sample times.
 
 From played steps (:class:`~designer.walk.queue.Played`) and the platform's ``[walk]``: both
-soles (:mod:`designer.walk.swing`), the COM and ZMP (:mod:`designer.walk.zmp`) and the torso.
-The torso site follows the analytic COM point: position ``x_COM + Rz(yaw)·(−foot_x, 0)`` at
+soles (:mod:`designer.walk.swing`), the COM and ZMP (:mod:`designer.walk.analytic_zmp`) and the
+torso. The torso site follows the analytic COM point: position ``x_COM + Rz(yaw)·(−foot_x, 0)`` at
 height ``body_height``, pitch ``body_tilt``, roll 0, yaw turning linearly over each step from
 its ``torso_start`` to its ``torso_end`` yaw. Poses (n, 6) ``(x, y, z, roll, pitch, yaw)`` in m
 and rad, in the walk's world frame; COM and ZMP (n, 2) m.
@@ -18,10 +18,10 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray, IntArray
 from ..robot.platform import WalkSpec
-from .errors import WalkError
 from .queue import Played
 from .se2 import wrap
 from .swing import foot_poses, single_support_phase
+from .walk_errors import WalkError
 
 SUPPORTS = ("double", "left", "right")
 

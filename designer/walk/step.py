@@ -1,10 +1,10 @@
 """One walking step (the paper's equation 2), as the planner makes it and the queue plays it.
 
 ``STEP_i = {SF_i, L_i, R_i, L_{i+1}, R_{i+1}, t_STEP^i}`` plus what the analytic COM of
-:mod:`designer.walk.zmp` needs: the torso points ``C_i`` (start) and ``C_{i+1}`` (end), where the
-ZMP ramps start and end, and the support point (ZMP in single support). All poses are planar
-``(x, y, yaw)`` in m, m, rad in the walk's world frame (:mod:`designer.walk.se2`); feet are sole
-centres.
+:mod:`designer.walk.analytic_zmp` needs: the torso points ``C_i`` (start) and ``C_{i+1}``
+(end), where the ZMP ramps start and end, and the support point (ZMP in single support). All
+poses are planar ``(x, y, yaw)`` in m, m, rad in the walk's world frame
+(:mod:`designer.walk.se2`); feet are sole centres.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The Live tab: the tab's robot walks in MuJoCo in real time on the server, drawn in its scene.
 
-Each browser tab runs its own :class:`designer.sim.live.LiveWalk` in a background thread that
+Each browser tab runs its own :class:`designer.sim.live_walk.LiveWalk` in a background thread that
 holds one of the server's compute slots (:class:`server.jobs.JobLimiter`, shared with the API
 and the other tabs) while it runs: Start is refused with a message when none is free, and
 Pause, a robot change and the tab's disconnection stop the thread and give the slot back.
@@ -20,7 +20,7 @@ its type (``stationary``; ``walk-kick, front`` / ``side``:
 format 2 with its step sequence; ``preview``; left and right, whatever the store holds; read
 again at each Start and robot change), and *Kick the ball* plays the one picked at the ball
 where it lies with the approach controller ``play`` uses
-(:func:`designer.controllers.approach.approach_for`, :meth:`designer.sim.live.LiveWalk.kick`):
+(:func:`designer.controllers.approach.approach_for`, :meth:`designer.sim.live_walk.LiveWalk.kick`):
 the robot walks to the ball and aligns; a walk-kick kicks inside the walk, a stationary kick
 stops the walk, settles, kicks and walks on, a preview kick is the hybrid controller's; then the
 robot walks on at the command. Each kick's result (ball distance and direction, ``play``'s
@@ -47,7 +47,7 @@ from viser import uplot
 
 from designer.errors import KickDesignerError
 from designer.kick.io import Kick
-from designer.sim.live import LiveState, LiveWalk, has_walk, kick_kind
+from designer.sim.live_walk import LiveState, LiveWalk, has_walk, kick_kind
 from designer.sim.play import check_play_kick
 
 from ..markdown import EMPTY, Markdown, join, md

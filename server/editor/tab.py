@@ -29,7 +29,7 @@ import viser
 from designer.errors import KickDesignerError
 from designer.kick.io import Kick
 from designer.motion.trajectory import Trajectory
-from designer.preview.motion import played_kick
+from designer.preview.standing_motion import played_kick
 from designer.robot.platform import list_robots, load_robot
 from designer.validate.report import Report
 
@@ -316,8 +316,8 @@ class EditorTab:
     def drawn(self, kick: Kick, traj: Trajectory) -> Trajectory:
         """The samples the robot is drawn from: ``traj``, but for a ``preview`` kick what the
         hybrid controller plays of its elements from standing
-        (:func:`designer.preview.motion.played_kick`, on the element table's clock; computed
-        once per kick): its element poses are the walk's posture plus a change, relative to
+        (:func:`designer.preview.standing_motion.played_kick`, on the element table's clock;
+        computed once per kick): its element poses are the walk's posture plus a change, relative to
         the support foot, and solved at the platform's stance height they stretch the legs."""
         if kick.type != "preview":
             return traj

@@ -17,7 +17,7 @@ from designer.tools.export import ExportFormat, ExportUnits
 from designer.validate.report import validate_kick
 
 from ..downloads import download, export_file
-from ..errors import ApiError, problems_json, report_json
+from ..http_errors import ApiError, problems_json, report_json
 from ..serialize import kick_entry
 from ..state import AppState, State, get_state, parse_body, robot_or_error, run_job
 from ..store import StoreError, check_name

@@ -16,7 +16,7 @@ from fastapi.openapi.docs import (
 )
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse, Response
 
-from ..errors import ApiError
+from ..http_errors import ApiError
 from ..state import State
 from ..store import check_name
 

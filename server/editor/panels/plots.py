@@ -15,7 +15,7 @@ validated (the cart-table ZMP until then, for the few milliseconds validation ta
 played from the walk shows its controller's plan (dashed): a walk-kick file the walk's analytic
 COM and reference ZMP (paper eqs. 3-4), a ``preview`` kick the preview COM and the reference
 ZMP of the ZMP preview sub-controller played standing
-(:func:`designer.validate.preview.standing_preview`, what Check's preview rule judges; the
+(:func:`designer.validate.preview_rules.standing_preview`, what Check's preview rule judges; the
 paper's Figure 6 in the walk is ``kick-designer walk --preview-kick ... --plot``).
 While the simulated robot is shown (Simulate, on the kick as it is), the simulated COM and
 measured ZMP (the MuJoCo recording's, the same run the Simulate panel reports) are drawn over
@@ -37,7 +37,7 @@ from designer.errors import KickDesignerError
 from designer.frames import FloatArray
 from designer.kick.io import Kick
 from designer.robot.platform import Robot
-from designer.validate.preview import standing_preview
+from designer.validate.preview_rules import standing_preview
 
 from ...session import Preview, support_bounds
 from ..common import TIME_LABEL

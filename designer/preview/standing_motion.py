@@ -45,7 +45,7 @@ class PreviewMotionError(KickDesignerError):
 def preview_kick_motion(kick: Kick, robot: Robot) -> Trajectory:
     """The preview kick ``kick`` played by ``robot``'s hybrid controller from standing, as a
     trajectory at the control rate (see the module docstring). Raises
-    :class:`designer.preview.kick.PreviewKickError` for a kick the controller refuses and
+    :class:`designer.preview.kick_plan.PreviewKickError` for a kick the controller refuses and
     :class:`PreviewMotionError` if it has not finished within ``MAX_TICKS``."""
     h = HybridController(robot, feedback=False)
     h.reset()
@@ -141,7 +141,7 @@ def played_kick(kick: Kick, robot: Robot) -> Trajectory:
     of :func:`preview_kick_motion`) on the element table's clock: time 0 at the kick's first
     element, ``boundaries`` the elements' start times and the kick's end (s); poses in the
     stance frame at the reset (m, rad). A preview file's element poses are the walk's posture
-    plus a change, relative to the support foot (:mod:`designer.preview.kick`), so the table
+    plus a change, relative to the support foot (:mod:`designer.preview.kick_plan`), so the table
     itself, solved at the platform's stance height, is no posture the robot takes (darwin_op's
     torso 0.314 m over the ground is beyond its legs' reach): this is what the editor shows."""
     part = kick_part(preview_kick_motion(kick, robot))

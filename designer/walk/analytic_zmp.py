@@ -44,7 +44,7 @@ from numpy.typing import ArrayLike
 
 from ..cache import readonly
 from ..frames import FloatArray
-from .errors import WalkError
+from .walk_errors import WalkError
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@
 A preview kick is balanced dynamically by the ZMP preview sub-controller, not statically (its
 first single-support element starts with the COM between the feet), so the stationary rule (the
 kinematic COM inside the support polygon) does not apply. Instead the kick is played standing,
-in its stance frame, as :mod:`designer.preview.kick` plays it from the walk: from rest over the
+in its stance frame, as :mod:`designer.preview.kick_plan` plays it from the walk: from rest over the
 middle of the feet, after ``LEAD_S`` of double support in which the preview controller may
 shift the COM ahead of the first single support (in the walk, the step before the kick does
 that: from rest, a single support from the first instant cannot be balanced), the ZMP
@@ -15,7 +15,7 @@ the preview horizon). Errors:
   in which all the kick's COM motion must stay), at any sample;
 - the preview **ZMP** (the cart-table ZMP of the planned COM, what the sub-controller asks of
   the ground) leaves the element's support polygon in a single-support element, apart from its
-  first and last ``designer.preview.kick.RAMP_S`` (lift-off and touch-down, where the reference
+  first and last ``designer.preview.kick_plan.RAMP_S`` (lift-off and touch-down, where the reference
   ramps from and the controller's preview already leaves towards the next polygon, as the
   walk's ZMP trapezoid does in its double-support phases).
 
@@ -35,11 +35,11 @@ from ..kick.playable import walk_refusal
 from ..motion.trajectory import Trajectory
 from ..preview.boundary import solve_boundary
 from ..preview.control import PreviewParams, PreviewRun
-from ..preview.kick import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
-from ..preview.motion import kick_part, preview_kick_motion
+from ..preview.kick_plan import PREVIEW_S, RAMP_S, PreviewKickError, kick_samples, kick_support
+from ..preview.standing_motion import kick_part, preview_kick_motion
 from ..robot.platform import Robot
+from ..walk.analytic_zmp import ComState
 from ..walk.queue import Handover
-from ..walk.zmp import ComState
 from .support_polygon import polygon_margin, support_polygon
 from .trajectory_checks import check_collisions, check_coupling, check_reach, check_speed
 
@@ -138,8 +138,8 @@ def check_preview_balance(
 
 def check_preview_motion(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:
     """(errors, warnings) of the preview kick along what the hybrid controller plays from
-    standing (:func:`designer.preview.motion.preview_kick_motion`, the kick's samples): reach
-    and joint limits, coupled joints and the legs apart are errors, joint speeds beyond the
+    standing (:func:`designer.preview.standing_motion.preview_kick_motion`, the kick's samples):
+    reach and joint limits, coupled joints and the legs apart are errors, joint speeds beyond the
     servos' no-load speeds warnings. A preview kick's feet are the file's relative to the
     support foot and its torso the walk's posture plus the file's change from the stance, so
     these are checked on that motion, not on the element table (whose torso stands at the

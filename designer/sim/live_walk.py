@@ -49,8 +49,8 @@ from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel, check_servo_model
 from ..walk import WalkController
 from ..walk.controller import joint_targets
-from ..walk.errors import WalkCommandError
 from ..walk.step import Side
+from ..walk.walk_errors import WalkCommandError
 from .loop import Loop, servoed_model, settle
 from .play import PlayError, check_play_kick
 from .support import SupportMeter

@@ -51,12 +51,12 @@ from ..frames import FloatArray, IntArray, pose_to_transform, transform_to_pose
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory, generate
 from ..robot.platform import Robot
+from ..walk.analytic_zmp import ComState
 from ..walk.controller import joint_targets, match_com
 from ..walk.planner import StepPlanner
 from ..walk.queue import Handover
 from ..walk.sample import SUPPORTS, WalkPoses
 from ..walk.step import Pose2, Side, Step, other
-from ..walk.zmp import ComState
 from .boundary import DEFAULT_WEIGHTS, BoundaryWeights
 from .control import PreviewParams, PreviewRun
 from .handover import copies_for, hand_back, reactive_steps, step_reference

@@ -27,8 +27,8 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 
 from designer.errors import CancelledError, KickDesignerError, Problem, WorkLimitError
 
+from .body_limit import TrackedSend
 from .jobs import BusyError
-from .limits import TrackedSend
 from .store import StoreError
 
 LOG = logging.getLogger("kick_designer.api")
