@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+from typing import TYPE_CHECKING
 
 from .common import (
     EXIT_USAGE,
@@ -19,6 +20,9 @@ from .common import (
     write_output,
 )
 from .simulate import add_force
+
+if TYPE_CHECKING:
+    from ..sim.robustness import Grid, Robustness
 
 NAME = "robustness"
 HELP = (
@@ -67,10 +71,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_force(p, "; also replace a read-only OUT.png")
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..sim.robustness import Grid, check_grid, plot_png, robustness
-    from ..sim.trials import progress_bar
-
+def _check_options(args: argparse.Namespace) -> int:
+    """The exit code of the first refused option (``--jobs``, ``--grid``, ``--plot``), else 0."""
     if args.jobs is not None and args.jobs < 1:
         return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
     for label, value in zip(("DEPTHS", "SIDES", "TIMES"), args.grid, strict=True):
@@ -79,9 +81,45 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         if importlib.util.find_spec("matplotlib") is None:
             return fail(NAME, "--plot needs matplotlib: pip install -e '.[plot]'")
-        code = check_output(NAME, args.plot, force=args.force, inputs=[args.file])
-        if code:
-            return code
+        return check_output(NAME, args.plot, force=args.force, inputs=[args.file])
+    return 0
+
+
+def _print_grids(grid: Grid, report: Robustness) -> None:
+    """The placement grid's distances (F: fell) per stabiliser setting, rows depth, columns side
+    (cm)."""
+    for k, label in enumerate(("on", "off")):
+        print(f"  ball placement, stabiliser {label}: distance m (F: fell); rows depth cm,")
+        print("    columns side cm " + " ".join(f"{v * 100:+6.0f}" for v in grid.sides_m))
+        for i, depth in enumerate(grid.depths_m):
+            cells = [
+                "     F" if report.placement_fell[k, i, j] else f"{d:6.2f}"
+                for j, d in enumerate(report.placement_distance_m[k, i])
+            ]
+            print(f"    {depth * 100:+4.0f}{' ' * 14}" + " ".join(cells))
+
+
+def _print_pushes(grid: Grid, report: Robustness) -> None:
+    """The push falls per stabiliser setting, side and push scale."""
+    for k, label in enumerate(("on", "off")):
+        for m, side in enumerate(("left", "right")):
+            falls = [int(report.push_fell[k, m, n].sum()) for n in range(len(grid.push_scales))]
+            text = ", ".join(
+                f"{scale:g}x {force:.1f} N: {f}/{len(report.push_times_s)}"
+                for scale, force, f in zip(
+                    grid.push_scales, report.push_force_n, falls, strict=True
+                )
+            )
+            print(f"    stabiliser {label}, push {side}: falls {text}")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..sim.robustness import Grid, check_grid, plot_png, robustness
+    from ..sim.trials import progress_bar
+
+    code = _check_options(args)
+    if code:
+        return code
     loaded = load_checked(NAME, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
@@ -112,15 +150,7 @@ def run(args: argparse.Namespace) -> int:
     s = doc["summary"]
     who = "nominal robot" if args.seed is None else f"robot of trial 0, seed {args.seed}"
     print(f"{robot.id}/{kick.name}: {plural(grid.runs, 'run')} ({who}, on {runner.name})")
-    for k, label in enumerate(("on", "off")):
-        print(f"  ball placement, stabiliser {label}: distance m (F: fell); rows depth cm,")
-        print("    columns side cm " + " ".join(f"{v * 100:+6.0f}" for v in grid.sides_m))
-        for i, depth in enumerate(grid.depths_m):
-            cells = [
-                "     F" if report.placement_fell[k, i, j] else f"{d:6.2f}"
-                for j, d in enumerate(report.placement_distance_m[k, i])
-            ]
-            print(f"    {depth * 100:+4.0f}{' ' * 14}" + " ".join(cells))
+    _print_grids(grid, report)
     print(
         f"  placement falls: {s['placement_falls']['on']}/{s['placement_cells']} stabilised,"
         f" {s['placement_falls']['off']}/{s['placement_cells']} unstabilised"
@@ -130,16 +160,7 @@ def run(args: argparse.Namespace) -> int:
         f" {s['push_falls']['off']}/{s['push_cells']} unstabilised;"
         f" {s['push_falls_only_stabilised']} where only the stabilised robot falls"
     )
-    for k, label in enumerate(("on", "off")):
-        for m, side in enumerate(("left", "right")):
-            falls = [int(report.push_fell[k, m, n].sum()) for n in range(len(grid.push_scales))]
-            text = ", ".join(
-                f"{scale:g}x {force:.1f} N: {f}/{len(report.push_times_s)}"
-                for scale, force, f in zip(
-                    grid.push_scales, report.push_force_n, falls, strict=True
-                )
-            )
-            print(f"    stabiliser {label}, push {side}: falls {text}")
+    _print_pushes(grid, report)
     if args.plot:
         print(f"  heat maps written to {args.plot}")
     return 0

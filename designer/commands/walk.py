@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from . import walk_preview
 from .common import (
@@ -18,6 +19,12 @@ from .common import (
     plural,
     write_output,
 )
+
+if TYPE_CHECKING:
+    from ..kick.io import Kick
+    from ..robot.platform import Robot
+    from ..sim.walk_run import WalkCommand, WalkOptions
+    from ..walk.step import Side
 
 NAME = "walk"
 HELP = "walk a robot in MuJoCo through velocity commands: distance, heading, speed, falls"
@@ -90,16 +97,93 @@ def _summary(r: object) -> str:
     )
 
 
+def _kick_option(args: argparse.Namespace, total_s: float) -> tuple[float, Side] | int | None:
+    """``--kick TIME FOOT`` as ``(time s, foot)``, ``None`` without it, or the exit code of its
+    refusal (a time outside ``[0, total_s]``, a foot other than left or right)."""
+    if args.kick is None:
+        return None
+    when, foot = args.kick
+    try:
+        at = float(when)
+    except ValueError:
+        at = math.nan
+    if not (math.isfinite(at) and 0.0 <= at <= total_s):
+        return fail(NAME, f"--kick TIME {when}: must be a number from 0 to {total_s:g} s")
+    if foot not in ("left", "right"):
+        return fail(NAME, f"--kick FOOT {foot!r}: must be left or right")
+    return (at, foot)
+
+
+def _write_recording(args: argparse.Namespace, data: bytes) -> int:
+    """Write ``--record``'s file; the exit code (0 when written)."""
+    return write_output(
+        NAME, args.record, data, force=args.force, inputs=walk_preview.preview_input(args)
+    )
+
+
+def _run_once(
+    args: argparse.Namespace,
+    robot: Robot,
+    commands: list[WalkCommand],
+    options: WalkOptions,
+    preview: tuple[float, Kick] | None,
+) -> int:
+    """One walk without randomisation: its summary (or JSON), its recording and the preview
+    kick's report; the exit code."""
+    from ..sim.walk_run import simulate_walk
+
+    done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
+    if args.record and done.recording is not None:
+        code = _write_recording(args, done.recording.to_bytes())
+        if code:
+            return code
+    print(json.dumps(done.result.to_json(), indent=2) if args.json else _summary(done.result))
+    if preview is not None:
+        line, code = walk_preview.report(
+            NAME, args, robot, list(commands), *preview, done.result.ball_contact_s
+        )
+        if not args.json:
+            print(line)
+        if code:
+            return code
+    return 0
+
+
+def _run_trials(
+    args: argparse.Namespace, robot: Robot, commands: list[WalkCommand], options: WalkOptions
+) -> int:
+    """``--trials N`` walks (randomised with ``--randomize``): their summary (or JSON) and the
+    first trial's recording; the exit code."""
+    from ..sim.walk_run import simulate_walk, walk_trial_perturbation, walk_trials
+
+    trials = walk_trials(robot, commands, args.trials, args.seed, args.randomize, options)
+    if args.record:
+        duration = float(sum(c.seconds for c in commands))
+        pert = walk_trial_perturbation(robot, args.seed, 0, duration)
+        rec = simulate_walk(robot, commands, replace(options, perturbation=pert, record=True))
+        if rec.recording is not None:
+            code = _write_recording(args, rec.recording.to_bytes())
+            if code:
+                return code
+    doc = trials.to_json()
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    d, h = doc["distance_m"], doc["heading_change_deg"]
+    assert isinstance(d, dict) and isinstance(h, dict)
+    print(
+        f"{robot.id}: {plural(len(trials.runs), 'trial')} (randomised, seed {args.seed}),"
+        f" {plural(trials.falls, 'fall')}; distance {d['mean']:.3f} ± {d['std']:.3f} m,"
+        f" heading {h['mean']:+.1f} ± {h['std']:.1f} deg"
+    )
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    from ..errors import OptionError
     from ..robot.platform import load_robot
     from ..sim.loop import check_timestep
-    from ..sim.walk_run import (
-        WalkCommand,
-        WalkOptions,
-        check_commands,
-        simulate_walk,
-        walk_trials,
-    )
+    from ..sim.walk_run import WalkCommand, WalkOptions, check_commands
     from ..walk.walk_errors import WalkCommandError
 
     code = check_trials(NAME, args, "walks")
@@ -117,24 +201,12 @@ def run(args: argparse.Namespace) -> int:
         check_commands(robot, commands)
     except WalkCommandError as exc:
         return fail(NAME, exc.message, EXIT_INVALID)
-    kick = None
-    if args.kick is not None:
-        when, foot = args.kick
-        try:
-            at = float(when)
-        except ValueError:
-            at = math.nan
-        total = sum(c.seconds for c in commands)
-        if not (math.isfinite(at) and 0.0 <= at <= total):
-            return fail(NAME, f"--kick TIME {when}: must be a number from 0 to {total:g} s")
-        if foot not in ("left", "right"):
-            return fail(NAME, f"--kick FOOT {foot!r}: must be left or right")
-        kick = (at, foot)
+    kick = _kick_option(args, sum(c.seconds for c in commands))
+    if isinstance(kick, int):
+        return kick
     preview = walk_preview.parse(NAME, args, sum(c.seconds for c in commands), robot.id)
     if isinstance(preview, int):
         return preview
-    from ..errors import OptionError
-
     dx, dy = (0.0, 0.0) if args.ball_offset is None else args.ball_offset
     options = WalkOptions(
         feedback=not args.no_feedback, kick=kick, preview_kick=preview, timestep=args.timestep,
@@ -146,53 +218,5 @@ def run(args: argparse.Namespace) -> int:
         except OptionError as exc:
             return fail(NAME, f"--timestep {args.timestep:g}: {exc.message}")
     if args.trials == 1 and not args.randomize:
-        done = simulate_walk(robot, commands, replace(options, record=bool(args.record)))
-        if args.record and done.recording is not None:
-            code = write_output(
-                NAME,
-                args.record,
-                done.recording.to_bytes(),
-                force=args.force,
-                inputs=walk_preview.preview_input(args),
-            )
-            if code:
-                return code
-        print(json.dumps(done.result.to_json(), indent=2) if args.json else _summary(done.result))
-        if preview is not None:
-            line, code = walk_preview.report(
-                NAME, args, robot, list(commands), *preview, done.result.ball_contact_s
-            )
-            if not args.json:
-                print(line)
-            if code:
-                return code
-        return 0
-    trials = walk_trials(robot, commands, args.trials, args.seed, args.randomize, options)
-    if args.record:
-        from ..sim.walk_run import walk_trial_perturbation
-
-        duration = float(sum(c.seconds for c in commands))
-        pert = walk_trial_perturbation(robot, args.seed, 0, duration)
-        rec = simulate_walk(robot, commands, replace(options, perturbation=pert, record=True))
-        if rec.recording is not None:
-            code = write_output(
-                NAME,
-                args.record,
-                rec.recording.to_bytes(),
-                force=args.force,
-                inputs=walk_preview.preview_input(args),
-            )
-            if code:
-                return code
-    doc = trials.to_json()
-    if args.json:
-        print(json.dumps(doc, indent=2))
-        return 0
-    d, h = doc["distance_m"], doc["heading_change_deg"]
-    assert isinstance(d, dict) and isinstance(h, dict)
-    print(
-        f"{robot.id}: {plural(len(trials.runs), 'trial')} (randomised, seed {args.seed}),"
-        f" {plural(trials.falls, 'fall')}; distance {d['mean']:.3f} ± {d['std']:.3f} m,"
-        f" heading {h['mean']:+.1f} ± {h['std']:.1f} deg"
-    )
-    return 0
+        return _run_once(args, robot, commands, options, preview)
+    return _run_trials(args, robot, commands, options)

@@ -441,19 +441,24 @@ def _read_spec(folder: Path) -> PlatformSpec:
     return spec
 
 
-def _build(folder: Path, files_state: FileState = ()) -> Robot:
-    spec = _read_spec(folder)
+def _load_models(folder: Path, spec: PlatformSpec) -> tuple[mujoco.MjModel, pin.Model]:
+    """The platform's MJCF model as MuJoCo and pinocchio load it; a :class:`PlatformError`
+    naming the file (relative to the platforms folder) when either refuses it."""
     model_path = folder / spec.model
-    shown_model = _shown(folder, spec.model)
     check_model_files(folder, spec.model, folder.name)  # a FIFO would block the loaders
     try:
         mj_model = mujoco.MjModel.from_xml_path(str(model_path))
         pin_model = pin.buildModelFromMJCF(str(model_path))
     except (ValueError, RuntimeError, OSError) as exc:
         text = str(exc).replace(str(folder.parent) + os.sep, "")
-        raise PlatformError(f"{shown_model}: {text}") from None
+        raise PlatformError(f"{_shown(folder, spec.model)}: {text}") from None
+    return mj_model, pin_model
 
-    where = _shown(folder, "platform.toml")
+
+def _model_joints(mj_model: mujoco.MjModel, shown_model: str) -> tuple[str, ...]:
+    """The model's hinge joints after the root's free joint, in model order, once the model
+    keeps the rules (a free ``torso`` root, the required sites, hinges only, one position
+    actuator per joint named after it); else a :class:`PlatformError` naming the rule."""
     if mj_model.njnt < 1 or mj_model.jnt_type[0] != mujoco.mjtJoint.mjJNT_FREE:
         raise PlatformError(f"{shown_model}: the root body must carry a free joint")
     if mujoco.mj_id2name(mj_model, mujoco.mjtObj.mjOBJ_BODY, mj_model.jnt_bodyid[0]) != "torso":
@@ -481,8 +486,12 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
     missing = [j for j in joint_names if j not in actuated]
     if missing:
         raise PlatformError(f"{shown_model}: joints without a position actuator: {missing}")
+    return joint_names
 
-    index = {name: i for i, name in enumerate(joint_names)}
+
+def _check_spec_joints(spec: PlatformSpec, index: dict[str, int], where: str) -> None:
+    """A :class:`PlatformError` for a joint that ``platform.toml`` names (legs, servo speed
+    limits, coupled pairs, stance) and the model lacks, or a stance joint that is a leg's."""
     for side in ("left", "right"):
         for name in getattr(spec.legs, side):
             if name not in index:
@@ -503,6 +512,10 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
         if name in leg_joints:
             raise PlatformError(f"{where}: stance.joints: {name!r} is a leg joint (set by IK)")
 
+
+def _check_foot_polygon(spec: PlatformSpec, where: str) -> None:
+    """A :class:`PlatformError` unless the foot polygon (sole frame, m) runs counter-clockwise
+    (a positive shoelace area)."""
     poly = np.asarray(spec.foot.polygon, dtype=float)
     area = 0.5 * float(
         np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
@@ -510,23 +523,45 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
     if area <= 0:
         raise PlatformError(f"{where}: foot.polygon must run counter-clockwise (x forward, y left)")
 
+
+def _joint_limits(mj_model: mujoco.MjModel) -> tuple[FloatArray, FloatArray]:
+    """(lower, upper) of the hinge joints (rad), ±π for an unlimited joint."""
     lower = mj_model.jnt_range[1:, 0].copy()
     upper = mj_model.jnt_range[1:, 1].copy()
     limited = mj_model.jnt_limited[1:].astype(bool)
     lower[~limited] = -np.pi
     upper[~limited] = np.pi
+    return lower, upper
+
+
+def _pin_index(pin_model: pin.Model, joint_names: tuple[str, ...], shown_model: str) -> list[int]:
+    """Each joint's index in pinocchio's configuration vector, in ``joint_names``' order."""
+    pin_index = []
+    for name in joint_names:
+        if not pin_model.existJointName(name):
+            raise PlatformError(f"{shown_model}: pinocchio does not see joint {name!r}")
+        pin_index.append(pin_model.joints[pin_model.getJointId(name)].idx_q)
+    return pin_index
+
+
+def _build(folder: Path, files_state: FileState = ()) -> Robot:
+    spec = _read_spec(folder)
+    shown_model = _shown(folder, spec.model)
+    mj_model, pin_model = _load_models(folder, spec)
+    where = _shown(folder, "platform.toml")
+    joint_names = _model_joints(mj_model, shown_model)
+    index = {name: i for i, name in enumerate(joint_names)}
+    _check_spec_joints(spec, index, where)
+    _check_foot_polygon(spec, where)
+
+    lower, upper = _joint_limits(mj_model)
     speed_limits = np.full(len(joint_names), spec.servo.speed_limit_rad_s)
     for name, limit in spec.servo.joint_speed_limits.items():
         speed_limits[index[name]] = limit
     q_stance = np.zeros(len(joint_names))
     for name, deg in spec.stance.joints.items():
         q_stance[index[name]] = np.radians(deg)
-
-    pin_index = []
-    for name in joint_names:
-        if not pin_model.existJointName(name):
-            raise PlatformError(f"{shown_model}: pinocchio does not see joint {name!r}")
-        pin_index.append(pin_model.joints[pin_model.getJointId(name)].idx_q)
+    pin_index = _pin_index(pin_model, joint_names, shown_model)
 
     leg_length = _leg_length(mj_model, spec)
     joint_map = (
