@@ -88,9 +88,9 @@ def import_graph(root: Path, package: str) -> Graph:
     return graph
 
 
-def cycles(graph: Graph) -> list[list[str]]:
-    """One cycle (``[a, b, ..., a]``) through each strongly connected group of modules that
-    import each other (Tarjan's algorithm, then the shortest way back to its first member)."""
+def strongly_connected(graph: Graph) -> list[list[str]]:
+    """The groups of more than one module that import each other, each sorted (Tarjan's
+    algorithm)."""
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     stack: list[str] = []
@@ -118,25 +118,34 @@ def cycles(graph: Graph) -> list[list[str]]:
     for v in sorted(graph):
         if v not in index:
             visit(v)
-    found = []
-    for group in groups:
-        start, members = group[0], set(group)
-        came_from: dict[str, str] = {}  # breadth first from start, until it is reached again
-        frontier = [start]
-        while start not in came_from:
-            reached = []
-            for v in frontier:
-                for w in sorted(graph[v] & members):
-                    if w not in came_from:
-                        came_from[w] = v
-                        reached.append(w)
-            frontier = reached
-        back, v = [], came_from[start]
-        while v != start:
-            back.append(v)
-            v = came_from[v]
-        found.append([start, *reversed(back), start])
-    return found
+    return groups
+
+
+def shortest_cycle(graph: Graph, group: list[str]) -> list[str]:
+    """The shortest way from ``group``'s first member back to itself within ``group`` (breadth
+    first), as ``[a, b, ..., a]``."""
+    start, members = group[0], set(group)
+    came_from: dict[str, str] = {}  # breadth first from start, until it is reached again
+    frontier = [start]
+    while start not in came_from:
+        reached = []
+        for v in frontier:
+            for w in sorted(graph[v] & members):
+                if w not in came_from:
+                    came_from[w] = v
+                    reached.append(w)
+        frontier = reached
+    back, v = [], came_from[start]
+    while v != start:
+        back.append(v)
+        v = came_from[v]
+    return [start, *reversed(back), start]
+
+
+def cycles(graph: Graph) -> list[list[str]]:
+    """One cycle (``[a, b, ..., a]``) through each strongly connected group of modules that
+    import each other (:func:`strongly_connected`, then :func:`shortest_cycle`)."""
+    return [shortest_cycle(graph, group) for group in strongly_connected(graph)]
 
 
 @pytest.mark.parametrize("package", ["designer", "server"])

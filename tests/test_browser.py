@@ -761,6 +761,19 @@ def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_ti
     wait_for(lambda: cursors_at(page, end), "the cursors at the end")
 
 
+def toggle_full_lighting(page: Any, tab: Any) -> None:
+    """This designer opens tabs in plain lighting (software WebGL); the toggle turns full
+    lighting on and off again."""
+    lighting = page.locator(
+        "xpath=//label[normalize-space()='Full lighting']/following::input[@type='checkbox'][1]"
+    )
+    assert not lighting.is_checked() and not tab.view.full_lighting
+    lighting.check()
+    wait_for(lambda: tab.view.full_lighting, "full lighting")
+    lighting.uncheck()
+    wait_for(lambda: not tab.view.full_lighting, "plain lighting")
+
+
 def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
     designer: Any, page: Any
 ) -> None:
@@ -793,15 +806,7 @@ def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
         lambda: "simulated COM x" in kick_plots(page, "c.series.map(s => s.label)")[0],
         "the simulated COM drawn in the page",
     )
-    # this designer opens tabs in plain lighting (software WebGL); the toggle turns full on
-    lighting = page.locator(
-        "xpath=//label[normalize-space()='Full lighting']/following::input[@type='checkbox'][1]"
-    )
-    assert not lighting.is_checked() and not tab.view.full_lighting
-    lighting.check()
-    wait_for(lambda: tab.view.full_lighting, "full lighting")
-    lighting.uncheck()
-    wait_for(lambda: not tab.view.full_lighting, "plain lighting")
+    toggle_full_lighting(page, tab)
     # Follow ball: the camera keeps the simulated ball in view as the kick plays
     camera = tab.client.camera
     start = types.SimpleNamespace(

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+from typing import TYPE_CHECKING
 
 from .common import (
     EXIT_INVALID,
@@ -18,6 +19,11 @@ from .common import (
     fail,
     write_output,
 )
+
+if TYPE_CHECKING:
+    from ..kick.io import Kick
+    from ..robot.platform import Robot
+    from ..sim.compare import Comparison
 
 NAME = "compare"
 HELP = (
@@ -55,11 +61,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_ray(p)
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..errors import KickDesignerError
-    from ..robot.platform import load_robot
-    from ..sim.compare import compare, figure6_of, figure6_path, figure8_png, shipped_kicks
-    from ..sim.trials import progress_bar
+def _check_options(args: argparse.Namespace) -> int:
+    """The exit code of the first refused option (``--trials``, ``--jobs``, ``--approach``,
+    ``--plot``), else 0."""
+    from ..sim.compare import figure6_path
 
     if args.trials < 1:
         return fail(NAME, f"--trials {args.trials}: must be at least 1", EXIT_USAGE)
@@ -75,6 +80,29 @@ def run(args: argparse.Namespace) -> int:
             code = check_output(NAME, path, force=args.force)
             if code:
                 return code
+    return 0
+
+
+def _write_plots(args: argparse.Namespace, result: Comparison, robot: Robot, preview: Kick) -> int:
+    """Write ``--plot``'s Figure 8 and, beside it, the preview kick's Figure 6; the exit code."""
+    from ..sim.compare import figure6_of, figure6_path, figure8_png
+
+    code = write_output(NAME, args.plot, figure8_png(result), force=args.force)
+    if code:
+        return code
+    fig6 = str(figure6_path(args.plot))
+    return write_output(NAME, fig6, figure6_of(robot, preview), force=args.force)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..errors import KickDesignerError
+    from ..robot.platform import load_robot
+    from ..sim.compare import compare, figure6_path, shipped_kicks
+    from ..sim.trials import progress_bar
+
+    code = _check_options(args)
+    if code:
+        return code
     try:
         robot = load_robot(args.robot, args.robots)
         kicks = shipped_kicks(robot)
@@ -92,11 +120,7 @@ def run(args: argparse.Namespace) -> int:
     except KickDesignerError as exc:
         return fail(NAME, str(exc), EXIT_INVALID)
     if args.plot:
-        code = write_output(NAME, args.plot, figure8_png(result), force=args.force)
-        if code:
-            return code
-        fig6 = str(figure6_path(args.plot))
-        code = write_output(NAME, fig6, figure6_of(robot, kicks["preview"]), force=args.force)
+        code = _write_plots(args, result, robot, kicks["preview"])
         if code:
             return code
     if args.json:

@@ -60,18 +60,19 @@ def preview_input(args: argparse.Namespace) -> list[str]:
     return [] if args.preview_kick is None else [args.preview_kick[1]]
 
 
-def parse(
-    name: str, args: argparse.Namespace, total_s: float, robot_id: str
-) -> tuple[float, Kick] | int | None:
-    """``(time, kick)`` for ``--preview-kick``, ``None`` without it, or an exit code after
-    printing why not (a bad TIME, an unreadable or invalid FILE, a kick of another type or
-    robot, --plot without --preview-kick or an unwritable OUT.png)."""
-    if args.preview_kick is None:
-        if args.plot:
-            return fail(name, "--plot draws the preview kick's Figure 6: give --preview-kick")
-        if args.ball_offset is not None:
-            return fail(name, "--ball-offset moves the preview kick's ball: give --preview-kick")
-        return None
+def _without_preview(name: str, args: argparse.Namespace) -> int | None:
+    """``None``, or the exit code after refusing an option that needs ``--preview-kick``
+    (``--plot``, ``--ball-offset``)."""
+    if args.plot:
+        return fail(name, "--plot draws the preview kick's Figure 6: give --preview-kick")
+    if args.ball_offset is not None:
+        return fail(name, "--ball-offset moves the preview kick's ball: give --preview-kick")
+    return None
+
+
+def _check_companions(name: str, args: argparse.Namespace) -> int:
+    """The exit code after refusing an option given with ``--preview-kick`` (a ``--ball-offset``
+    beyond ``MAX_BALL_OFFSET_M``, a ``--kick`` too), else 0."""
     if args.ball_offset is not None and not all(
         math.isfinite(v) and abs(v) <= MAX_BALL_OFFSET_M for v in args.ball_offset
     ):
@@ -80,6 +81,20 @@ def parse(
         return fail(name, f"--ball-offset {dx:g} {dy:g}: {rule}")
     if args.kick is not None:
         return fail(name, "--kick and --preview-kick: give one kick")
+    return 0
+
+
+def parse(
+    name: str, args: argparse.Namespace, total_s: float, robot_id: str
+) -> tuple[float, Kick] | int | None:
+    """``(time, kick)`` for ``--preview-kick``, ``None`` without it, or an exit code after
+    printing why not (a bad TIME, an unreadable or invalid FILE, a kick of another type or
+    robot, --plot without --preview-kick or an unwritable OUT.png)."""
+    if args.preview_kick is None:
+        return _without_preview(name, args)
+    code = _check_companions(name, args)
+    if code:
+        return code
     when, path = args.preview_kick
     try:
         at = float(when)

@@ -224,6 +224,28 @@ def _too_deep(outside_strings: str) -> bool:
     return max(accumulate(map(_BRACKET_DELTA.__getitem__, brackets)), default=0) > MAX_JSON_DEPTH
 
 
+def _follow_token(stack: list[list[Any]], string: str | None, punct: str | None) -> None:
+    """Carry :func:`_depth_problem`'s open containers (non-empty ``stack``) past one token
+    other than an opening bracket: a closing bracket, a comma (next key or index), a colon, or
+    a string (an object's key where one is expected)."""
+    top = stack[-1]
+    if punct in ("}", "]"):
+        stack.pop()
+    elif punct == ",":
+        if top[0]:
+            top[2] = True
+        else:
+            top[1] += 1
+    elif punct == ":":
+        if top[0]:
+            top[2] = False
+    elif string is not None and top[0] and top[2]:
+        try:
+            top[1] = json.loads(string)
+        except ValueError:
+            top[1] = string.strip('"')
+
+
 def _depth_problem(text: str) -> Problem:
     """The path of the first container nested deeper than :data:`MAX_JSON_DEPTH`, found by an
     iterative token scan (keys and indices as far as the text is well-formed)."""
@@ -234,23 +256,8 @@ def _depth_problem(text: str) -> Problem:
             if len(stack) >= MAX_JSON_DEPTH:
                 break
             stack.append([punct == "{", None if punct == "{" else 0, punct == "{"])
-        elif punct in ("}", "]"):
-            if stack:
-                stack.pop()
-        elif punct == ",":
-            if stack:
-                if stack[-1][0]:
-                    stack[-1][2] = True
-                else:
-                    stack[-1][1] += 1
-        elif punct == ":":
-            if stack and stack[-1][0]:
-                stack[-1][2] = False
-        elif string is not None and stack and stack[-1][0] and stack[-1][2]:
-            try:
-                stack[-1][1] = json.loads(string)
-            except ValueError:
-                stack[-1][1] = string.strip('"')
+        elif stack:
+            _follow_token(stack, string, punct)
     path = ""
     for _, key, _ in stack:
         if key is None:

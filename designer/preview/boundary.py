@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..cache import readonly
+from ..frames import FloatArray
 from .control import (
     MAX_REFERENCE_SAMPLES,
     PreviewError,
@@ -62,6 +63,45 @@ NO_BOUNDARY = BoundaryWeights(0.0, 0.0, 0.0)
 """No boundary terms: equation 11 alone, over the finite horizon."""
 
 
+def _checked_reference(reference: ArrayLike, switch: int) -> FloatArray:
+    """``reference`` as (n, axes) ZMP samples (m), once it is finite with 2 ≤ n ≤
+    ``MAX_REFERENCE_SAMPLES`` and ``switch`` a sample index in [1, n − 1]; else a
+    :class:`PreviewError` naming the field."""
+    ref = np.asarray(reference, dtype=float)
+    if ref.ndim == 1:
+        ref = ref[:, None]
+    if ref.ndim != 2 or not 2 <= len(ref) <= MAX_REFERENCE_SAMPLES:
+        raise PreviewError(
+            "reference",
+            f"shape {ref.shape}",
+            f"must be (n,) or (n, axes) with 2 ≤ n ≤ {MAX_REFERENCE_SAMPLES}",
+        )
+    if not np.all(np.isfinite(ref)):
+        raise PreviewError("reference", "non-finite values", "must be finite (m)")
+    n = len(ref)
+    if isinstance(switch, bool) or not isinstance(switch, int | np.integer):
+        raise PreviewError("switch", switch, "must be a sample index")
+    if not 0 < switch < n:
+        raise PreviewError("switch", switch, f"must be in [1, {n - 1}] (the reference's samples)")
+    return ref
+
+
+def _roll_out(
+    F: FloatArray, G: FloatArray, gains: FloatArray, feed: FloatArray, s: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """(states (n, 3, axes), jerks (n, axes)) of the augmented system ``s' = F s + G Δu`` from
+    ``s`` (7, axes) under ``Δu = −gains[k]·s − feed[k]``."""
+    n, m = feed.shape
+    states = np.empty((n, 3, m))
+    jerks = np.empty((n, m))
+    for k in range(n):
+        du = -(gains[k] @ s) - feed[k]
+        states[k] = s[:3]
+        jerks[k] = s[6] + du
+        s = F @ s + np.outer(G, du)
+    return states, jerks
+
+
 def solve_boundary(
     params: PreviewParams,
     reference: ArrayLike,
@@ -77,22 +117,8 @@ def solve_boundary(
     terms pulling the state at sample ``switch`` (0 < switch < n) toward ``target`` (3,) or
     (3, axes) (eq. 14). ``params.horizon`` is not used (the whole reference is known); its
     weights ``qe``, ``qx``, ``r`` are. Returns the run over all n samples."""
-    ref = np.asarray(reference, dtype=float)
-    if ref.ndim == 1:
-        ref = ref[:, None]
-    if ref.ndim != 2 or not 2 <= len(ref) <= MAX_REFERENCE_SAMPLES:
-        raise PreviewError(
-            "reference",
-            f"shape {ref.shape}",
-            f"must be (n,) or (n, axes) with 2 ≤ n ≤ {MAX_REFERENCE_SAMPLES}",
-        )
-    if not np.all(np.isfinite(ref)):
-        raise PreviewError("reference", "non-finite values", "must be finite (m)")
+    ref = _checked_reference(reference, switch)
     n, m = ref.shape
-    if isinstance(switch, bool) or not isinstance(switch, int | np.integer):
-        raise PreviewError("switch", switch, "must be a sample index")
-    if not 0 < switch < n:
-        raise PreviewError("switch", switch, f"must be in [1, {n - 1}] (the reference's samples)")
     x0 = as_axes(state, (3, m), "state")
     goal = as_axes(target, (3, m), "target")
     u0 = as_axes(jerk, (m,), "jerk")
@@ -137,13 +163,7 @@ def solve_boundary(
     s[:3] = x0
     s[3:6] = np.linalg.solve(A, x0 - np.outer(B, u0))
     s[6] = u0
-    states = np.empty((n, 3, m))
-    jerks = np.empty((n, m))
-    for k in range(n):
-        du = -(gains[k] @ s) - feed[k]
-        states[k] = s[:3]
-        jerks[k] = s[6] + du
-        s = F @ s + np.outer(G, du)
+    states, jerks = _roll_out(F, G, gains, feed, s)
     if not np.all(np.isfinite(states)):
         raise PreviewError("weights", weights, "the boundary problem is ill-conditioned")
     zmp = np.einsum("i,kim->km", C, states)

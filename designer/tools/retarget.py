@@ -462,6 +462,82 @@ def _answerable(problem: Problem, traj: Trajectory, owner: IntArray, element: in
     return int(owner[min(s, len(owner) - 1)])
 
 
+def _fit_round(
+    current: Kick,
+    robot: Robot,
+    traj: Trajectory,
+    report: Report,
+    fits: list[_ElementFit],
+    scale: float,
+) -> bool:
+    """One round of fitting: change ``fits`` against ``report``'s errors on ``current`` (its
+    trajectory ``traj``); whether anything changed."""
+    changed = False
+    reach: set[int] = set()
+    owner = _owner(current, traj.element, traj.t, traj.boundaries)
+    for p in report.errors:
+        if p.element is not None and ("unreachable" in p.message or "its limit" in p.message):
+            reach.add(_answerable(p, traj, owner, p.element))
+    for i in sorted(reach):  # samples the screen passed, the full solver not: a step further
+        cost = fits[i].torso_level + fits[i].foot_level + 1
+        changed |= _fit_key(fits[i], _previous(current, robot, i), robot, scale, cost)
+    changed |= _lengthen_for_speed(current, robot, traj, fits)  # 2. joint speeds
+    for p in report.errors:
+        if p.element is None or p.element in reach:
+            continue
+        changed |= _fit_problem(p, current, robot, traj, owner, fits, scale)
+    return changed
+
+
+def _lengthen_for_speed(
+    current: Kick, robot: Robot, traj: Trajectory, fits: list[_ElementFit]
+) -> bool:
+    """Lengthen the elements whose joints outrun the servos (at most ``MAX_DURATION_S``);
+    whether any changed."""
+    changed = False
+    for i, factor in _speed_factors(current, robot, traj).items():
+        fit = fits[i]
+        longer = min(MAX_DURATION_S, fit.duration * factor)
+        if longer > fit.duration + 1e-9:
+            fit.duration = longer
+            fit.why.add("speed")
+            changed = True
+    return changed
+
+
+def _fit_problem(
+    p: Problem,
+    current: Kick,
+    robot: Robot,
+    traj: Trajectory,
+    owner: IntArray,
+    fits: list[_ElementFit],
+    scale: float,
+) -> bool:
+    """Answer one error of element ``p.element``: legs that collide move the swing foot away,
+    a centre of mass outside the support polygon shifts the torso; whether a fit changed."""
+    assert p.element is not None
+    i = p.element
+    fit = fits[i]
+    if "the legs collide" in p.message:  # 3. move the swing foot away
+        j = _answerable(p, traj, owner, i)
+        target = fits[j] if _swing_foot(fits[j].source) else (fits[j - 1] if j else None)
+        if target is None or not _swing_foot(target.source):
+            return False
+        depth = _DEPTH.search(p.message)
+        step = float(depth.group(1)) / 1000 + 0.003 if depth else COLLISION_STEP_M
+        target.foot_shift_m += max(step, COLLISION_STEP_M / 2) / scale
+        target.why.add("collision")
+        return True
+    if "centre of mass" in p.message:  # 4. the torso over the support polygon
+        (dx, dy), early = _com_shift(current, robot, traj, i)
+        for f in (fit, fits[i - 1]) if early and i else (fit,):
+            f.torso_shift = (f.torso_shift[0] + dx, f.torso_shift[1] + dy)
+            f.why.add("balance")
+        return True
+    return False
+
+
 def fit_kick(kick: Kick, robot: Robot, *, max_rounds: int = MAX_ROUNDS) -> Retargeted:
     """Fit a (scaled) stationary ``kick`` within ``robot``'s limits; see the module docstring.
 
@@ -478,45 +554,7 @@ def fit_kick(kick: Kick, robot: Robot, *, max_rounds: int = MAX_ROUNDS) -> Retar
     traj = generate(current, robot)
     report = validate_kick(current, robot, traj)
     for _ in range(max_rounds):
-        if report.ok:
-            break
-        changed = False
-        reach: set[int] = set()
-        owner = _owner(current, traj.element, traj.t, traj.boundaries)
-        for p in report.errors:
-            if p.element is not None and ("unreachable" in p.message or "its limit" in p.message):
-                reach.add(_answerable(p, traj, owner, p.element))
-        for i in sorted(reach):  # samples the screen passed, the full solver not: a step further
-            cost = fits[i].torso_level + fits[i].foot_level + 1
-            changed |= _fit_key(fits[i], _previous(current, robot, i), robot, scale, cost)
-        for i, factor in _speed_factors(current, robot, traj).items():  # 2. joint speeds
-            fit = fits[i]
-            longer = min(MAX_DURATION_S, fit.duration * factor)
-            if longer > fit.duration + 1e-9:
-                fit.duration = longer
-                fit.why.add("speed")
-                changed = True
-        for p in report.errors:
-            if p.element is None or p.element in reach:
-                continue
-            i = p.element
-            fit = fits[i]
-            if "the legs collide" in p.message:  # 3. move the swing foot away
-                j = _answerable(p, traj, owner, i)
-                target = fits[j] if _swing_foot(fits[j].source) else (fits[j - 1] if j else None)
-                if target is not None and _swing_foot(target.source):
-                    depth = _DEPTH.search(p.message)
-                    step = float(depth.group(1)) / 1000 + 0.003 if depth else COLLISION_STEP_M
-                    target.foot_shift_m += max(step, COLLISION_STEP_M / 2) / scale
-                    target.why.add("collision")
-                    changed = True
-            elif "centre of mass" in p.message:  # 4. the torso over the support polygon
-                (dx, dy), early = _com_shift(current, robot, traj, i)
-                for f in (fit, fits[i - 1]) if early and i else (fit,):
-                    f.torso_shift = (f.torso_shift[0] + dx, f.torso_shift[1] + dy)
-                    f.why.add("balance")
-                changed = True
-        if not changed:
+        if report.ok or not _fit_round(current, robot, traj, report, fits, scale):
             break
         current = _settle(kick, fits, robot, scale)
         traj = generate(current, robot)

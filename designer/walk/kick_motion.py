@@ -104,19 +104,10 @@ def _step_at(motion: WalkKickMotion, t: float) -> int:
     return max(0, int(np.searchsorted(motion.step_times, t, side="right")) - 1)
 
 
-def check_walk_kick(
-    kick: Kick, robot: Robot
-) -> tuple[list[Problem], list[Problem], WalkKickMotion]:
-    """(errors, warnings, motion) of the walk-kick ``kick`` on ``robot``: errors for reach and
-    joint limits along the whole sequence and the steps' stance limits; a joint target turning
-    faster than its servo's no-load speed (at the supply voltage, as
-    :func:`designer.validate.trajectory_checks.check_speed` judges an element table's:
-    :func:`designer.robot.servo_line.joint_speed_limits`) is a warning (the strike is meant to be as
-    fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
-    its field, value and rule."""
-    motion = walk_kick_motion(kick, robot)
+def _reach_problems(motion: WalkKickMotion, robot: Robot) -> list[Problem]:
+    """Errors of ``motion``: the first sample the IK cannot reach, each joint beyond its
+    limits (its worst value, degrees)."""
     problems: list[Problem] = []
-    warnings: list[Problem] = []
     if not motion.reachable.all():
         s = int(np.flatnonzero(~motion.reachable)[0])
         problems.append(
@@ -134,67 +125,101 @@ def check_walk_kick(
                     f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]°",
                 )
             )
-    if len(motion.t) > 1:
-        limits = joint_speed_limits(robot)  # the DC servo's, as check_speed judges a table's
-        speed = np.abs(np.diff(motion.q, axis=0)) / np.diff(motion.t)[:, None]
-        for j, name in enumerate(robot.joint_names):
-            top = float(speed[:, j].max())
-            if top > limits[j] * (1 + 1e-6):
-                s = int(speed[:, j].argmax())
-                step = motion.steps[_step_at(motion, float(motion.t[s]))]
-                warnings.append(
-                    Problem(
-                        _PERIOD_PATHS.get(step.kind, "walk"),
-                        f"joint {name}'s target turns at {top:.2f} rad/s at t={motion.t[s]:.2f} s"
-                        f" from standing (the {step.name}), over its servo's no-load speed"
-                        f" of {limits[j]:.2f} rad/s: the servo lags its target there",
-                        severity="warning",
-                    )
+    return problems
+
+
+def _speed_warnings(motion: WalkKickMotion, robot: Robot) -> list[Problem]:
+    """A warning per joint whose target turns faster than its servo's no-load speed (rad/s),
+    at its fastest sample, naming the step."""
+    warnings: list[Problem] = []
+    if len(motion.t) <= 1:
+        return warnings
+    limits = joint_speed_limits(robot)  # the DC servo's, as check_speed judges a table's
+    speed = np.abs(np.diff(motion.q, axis=0)) / np.diff(motion.t)[:, None]
+    for j, name in enumerate(robot.joint_names):
+        top = float(speed[:, j].max())
+        if top > limits[j] * (1 + 1e-6):
+            s = int(speed[:, j].argmax())
+            step = motion.steps[_step_at(motion, float(motion.t[s]))]
+            warnings.append(
+                Problem(
+                    _PERIOD_PATHS.get(step.kind, "walk"),
+                    f"joint {name}'s target turns at {top:.2f} rad/s at t={motion.t[s]:.2f} s"
+                    f" from standing (the {step.name}), over its servo's no-load speed"
+                    f" of {limits[j]:.2f} rad/s: the servo lags its target there",
+                    severity="warning",
                 )
+            )
+    return warnings
+
+
+def _stance_problems(step: Step, robot: Robot) -> list[Problem]:
+    """Errors of a walk-kick's support, kick or close-up ``step`` (others pass): its swing
+    foot's landing and its strike point beyond the platform's stance limits (m, relative to
+    the support foot)."""
+    path = _STEP_PATHS.get(step.kind)
+    if path is None:
+        return []
+    problems: list[Problem] = []
     sp = robot.spec.walk
+    base = step.foot_end(step.support)
+    rel = pose_relative(step.foot_end(step.swing), base)
+    lo_x, hi_x = sp.stance_limit_x_m
+    if not lo_x - 1e-9 <= rel[0] <= hi_x + 1e-9:
+        problems.append(
+            Problem(
+                path,
+                f"the {step.kind} step puts the {step.swing} foot {rel[0]:.3f} m ahead of the"
+                f" {step.support} foot: {robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
+            )
+        )
+    sign = 1.0 if step.swing == "left" else -1.0
+    lo_y, hi_y = sp.stance_limit_y_m
+    apart = sign * float(rel[1])
+    if not lo_y - 1e-9 <= apart <= hi_y + 1e-9:
+        problems.append(
+            Problem(
+                _OUT_PATHS[step.kind],
+                f"the {step.kind} step puts the feet {apart:.3f} m apart: {robot.id}'s "
+                f"stance_limit_y_m is [{lo_y}, {hi_y}] m",
+            )
+        )
+    if step.via is None:
+        return problems
+    via = pose_relative(step.via, base)
+    if not lo_x - 1e-9 <= via[0] <= hi_x + 1e-9:
+        problems.append(
+            Problem(
+                "walk.kick_step.swing.strike_ahead",
+                f"the strike point {via[0]:.3f} m ahead of the {step.support} foot: "
+                f"{robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
+            )
+        )
+    apart = sign * float(via[1])
+    if not lo_y - 1e-9 <= apart <= hi_y + 1e-9:
+        problems.append(
+            Problem(
+                "walk.kick_step.swing.strike_out",
+                f"the strike point {apart:.3f} m beside the {step.support} foot: "
+                f"{robot.id}'s stance_limit_y_m is [{lo_y}, {hi_y}] m",
+            )
+        )
+    return problems
+
+
+def check_walk_kick(
+    kick: Kick, robot: Robot
+) -> tuple[list[Problem], list[Problem], WalkKickMotion]:
+    """(errors, warnings, motion) of the walk-kick ``kick`` on ``robot``: errors for reach and
+    joint limits along the whole sequence and the steps' stance limits; a joint target turning
+    faster than its servo's no-load speed (at the supply voltage, as
+    :func:`designer.validate.trajectory_checks.check_speed` judges an element table's:
+    :func:`designer.robot.servo_line.joint_speed_limits`) is a warning (the strike is meant to be as
+    fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
+    its field, value and rule."""
+    motion = walk_kick_motion(kick, robot)
+    problems = _reach_problems(motion, robot)
+    warnings = _speed_warnings(motion, robot)
     for step in motion.steps:
-        path = _STEP_PATHS.get(step.kind)
-        if path is None:
-            continue
-        base = step.foot_end(step.support)
-        rel = pose_relative(step.foot_end(step.swing), base)
-        lo_x, hi_x = sp.stance_limit_x_m
-        if not lo_x - 1e-9 <= rel[0] <= hi_x + 1e-9:
-            problems.append(
-                Problem(
-                    path,
-                    f"the {step.kind} step puts the {step.swing} foot {rel[0]:.3f} m ahead of the"
-                    f" {step.support} foot: {robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
-                )
-            )
-        sign = 1.0 if step.swing == "left" else -1.0
-        lo_y, hi_y = sp.stance_limit_y_m
-        apart = sign * float(rel[1])
-        if not lo_y - 1e-9 <= apart <= hi_y + 1e-9:
-            problems.append(
-                Problem(
-                    _OUT_PATHS[step.kind],
-                    f"the {step.kind} step puts the feet {apart:.3f} m apart: {robot.id}'s "
-                    f"stance_limit_y_m is [{lo_y}, {hi_y}] m",
-                )
-            )
-        if step.via is not None:
-            via = pose_relative(step.via, base)
-            if not lo_x - 1e-9 <= via[0] <= hi_x + 1e-9:
-                problems.append(
-                    Problem(
-                        "walk.kick_step.swing.strike_ahead",
-                        f"the strike point {via[0]:.3f} m ahead of the {step.support} foot: "
-                        f"{robot.id}'s stance_limit_x_m is [{lo_x}, {hi_x}] m",
-                    )
-                )
-            apart = sign * float(via[1])
-            if not lo_y - 1e-9 <= apart <= hi_y + 1e-9:
-                problems.append(
-                    Problem(
-                        "walk.kick_step.swing.strike_out",
-                        f"the strike point {apart:.3f} m beside the {step.support} foot: "
-                        f"{robot.id}'s stance_limit_y_m is [{lo_y}, {hi_y}] m",
-                    )
-                )
+        problems += _stance_problems(step, robot)
     return problems, warnings, motion
