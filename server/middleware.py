@@ -172,27 +172,12 @@ class RequestGuard:
             return
 
         if method not in SAFE_METHODS:
-            refusal = self._cross_origin(headers, host, scheme)
+            refusal = self._write_refusal(headers, host, scheme)
             if refusal is not None:
-                await self._refuse(send, 403, "cross-origin request refused", refusal)
+                await self._refuse(send, *refusal)
                 return
-            if self._has_body(headers):
-                media = headers.get("content-type", "").split(";", 1)[0].strip().lower()
-                if media not in self.body_types:
-                    shown = headers.get("content-type", "(none)")[:80]
-                    await self._refuse(
-                        send,
-                        415,
-                        "unsupported media type",
-                        f"Content-Type {shown!r} is not accepted: send the body as "
-                        f"{', '.join(sorted(self.body_types))}",
-                    )
-                    return
 
-        extra = list(_SECURITY_HEADERS)
-        if set_cookie and self.token is not None:
-            cookie = f"{TOKEN_COOKIE}={self.token.decode()}; Path=/; HttpOnly; SameSite=Strict"
-            extra.append((b"set-cookie", cookie.encode()))
+        extra = self._response_headers(set_cookie)
 
         async def send_with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
@@ -203,6 +188,35 @@ class RequestGuard:
         await self.app(scope, receive, send_with_headers)
 
     # ------------------------------------------------------------------ checks
+
+    def _write_refusal(
+        self, headers: Headers, host: tuple[str, int | None], scheme: str
+    ) -> tuple[int, str, str] | None:
+        """(status, error, detail) refusing a request that may write (not a safe method): from
+        another origin, or with a body of a type other than ``body_types``; else ``None``."""
+        refusal = self._cross_origin(headers, host, scheme)
+        if refusal is not None:
+            return 403, "cross-origin request refused", refusal
+        if self._has_body(headers):
+            media = headers.get("content-type", "").split(";", 1)[0].strip().lower()
+            if media not in self.body_types:
+                shown = headers.get("content-type", "(none)")[:80]
+                return (
+                    415,
+                    "unsupported media type",
+                    f"Content-Type {shown!r} is not accepted: send the body as "
+                    f"{', '.join(sorted(self.body_types))}",
+                )
+        return None
+
+    def _response_headers(self, set_cookie: bool) -> list[tuple[bytes, bytes]]:
+        """The headers added to every answer: the security headers, and the token's cookie
+        when ``set_cookie`` (the token came in the query of a GET)."""
+        extra = list(_SECURITY_HEADERS)
+        if set_cookie and self.token is not None:
+            cookie = f"{TOKEN_COOKIE}={self.token.decode()}; Path=/; HttpOnly; SameSite=Strict"
+            extra.append((b"set-cookie", cookie.encode()))
+        return extra
 
     def _host_ok(self, host: str, port: int | None, scheme: str) -> bool:
         if self.any_host:

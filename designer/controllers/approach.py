@@ -523,9 +523,6 @@ class StationaryApproach(_ApproachBase):
         t = self._t
         self._t += self.dt
         elapsed = t - self._phase_t
-        plan = self.plan
-        sag0 = plan.targets[0] - plan.trajectory.q[0]
-        sag1 = plan.targets[-1] - plan.trajectory.q[-1]
         if self.phase in ("approach", "walking"):
             return self._walk_step(sensors)
         if self.phase == "stopping":
@@ -534,16 +531,32 @@ class StationaryApproach(_ApproachBase):
             self._enter("settle")
             elapsed = 0.0
         if self.phase == "settle":
-            if elapsed < SETTLE_S:
-                return self._walk_step(sensors)
-            if not self._aligned_standing():
-                self._enter("approach")  # slipped out of the tolerances: correcting steps
-                self.walk.start()
-                return self._walk_step(sensors)
-            self._planned = self.walk.poses().torso[0].copy()
-            self._from = self._stance_poses()
-            self._enter("to_kick")
+            q = self._settle_step(sensors, elapsed)
+            if q is not None:
+                return q
             elapsed = 0.0
+        return self._kick_step(sensors, t, elapsed)
+
+    def _settle_step(self, sensors: SensorSample, elapsed: float) -> FloatArray | None:
+        """The ``settle`` phase ``elapsed`` s in: the walk's targets while the robot settles
+        (or steps again to correct its alignment), ``None`` once it enters ``to_kick``."""
+        if elapsed < SETTLE_S:
+            return self._walk_step(sensors)
+        if not self._aligned_standing():
+            self._enter("approach")  # slipped out of the tolerances: correcting steps
+            self.walk.start()
+            return self._walk_step(sensors)
+        self._planned = self.walk.poses().torso[0].copy()
+        self._from = self._stance_poses()
+        self._enter("to_kick")
+        return None
+
+    def _kick_step(self, sensors: SensorSample, t: float, elapsed: float) -> FloatArray:
+        """The targets of the phases from standing to the walk again (``to_kick``, ``kick``,
+        ``to_walk``), ``elapsed`` s into the current one at time ``t`` (s)."""
+        plan = self.plan
+        sag0 = plan.targets[0] - plan.trajectory.q[0]
+        sag1 = plan.targets[-1] - plan.trajectory.q[-1]
         assert self._from is not None
         if self.phase == "to_kick":
             s = (elapsed + self.dt) / TRANSITION_S
