@@ -431,3 +431,70 @@ def test_a_shared_name_and_a_module_named_as_a_package_are_found(tmp_path: Path)
         "zmp": ["pkg/sim/zmp.py", "pkg/walk/zmp.py"],
     }
     assert "walk" in shared_names([tmp_path / "pkg"])
+
+
+MAX_FUNCTION_LINES = 60
+"""The most lines a function of ``designer/`` or ``server/`` may span, from its ``def`` to its
+last line (docstring included, decorators not)."""
+
+LATER = "(issue 20: split after the panel/data-path work)"
+
+LONG_FUNCTIONS: dict[str, str] = {
+    "designer/commands/simulate.py::add_arguments": LATER,
+    "designer/commands/simulate.py::run": LATER,
+    "designer/commands/tune.py::run": LATER,
+    "designer/preview/boundary.py::solve_boundary": LATER,
+    "designer/preview/kick_plan.py::kick_samples": LATER,
+    "designer/sim/physics_bench.py::bench_sim": LATER,
+    "server/api.py::create_app": LATER,
+    "server/app.py::start": LATER,
+    "server/editor/background.py::PanelRun.start": LATER,
+    "server/http_errors.py::install_handlers": LATER,
+    "server/scene.py::RobotView.build": LATER,
+}
+"""The functions still over :data:`MAX_FUNCTION_LINES`, each with why: the list can only
+shrink (a function split below the limit must leave it)."""
+
+
+def function_lengths(root: Path, top: str) -> dict[str, int]:
+    """Each function and method under ``root/top`` as ``"path::Class.name"`` → its lines."""
+    found: dict[str, int] = {}
+
+    def visit(node: ast.AST, path: str, prefix: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                name = prefix + child.name
+                assert child.end_lineno is not None
+                found[f"{path}::{name}"] = child.end_lineno - child.lineno + 1
+                visit(child, path, name + ".")
+            elif isinstance(child, ast.ClassDef):
+                visit(child, path, prefix + child.name + ".")
+            else:
+                visit(child, path, prefix)
+
+    for file in sorted((root / top).rglob("*.py")):
+        path = file.relative_to(root).as_posix()
+        visit(ast.parse(file.read_text(encoding="utf-8")), path, "")
+    return found
+
+
+def long_functions(root: Path, tops: tuple[str, ...], limit: int) -> dict[str, int]:
+    """The functions of :func:`function_lengths` over ``limit`` lines."""
+    return {name: n for top in tops for name, n in function_lengths(root, top).items() if n > limit}
+
+
+def test_functions_fit_in_sixty_lines() -> None:
+    found = long_functions(ROOT, ("designer", "server"), MAX_FUNCTION_LINES)
+    new = sorted(set(found) - set(LONG_FUNCTIONS))
+    assert new == [], f"functions over {MAX_FUNCTION_LINES} lines: " + ", ".join(
+        f"{name} ({found[name]})" for name in new
+    )
+    shrunk = sorted(set(LONG_FUNCTIONS) - set(found))
+    assert shrunk == [], "within the limit now, take them off LONG_FUNCTIONS: " + ", ".join(shrunk)
+
+
+def test_a_long_method_is_found_by_its_class(tmp_path: Path) -> None:
+    body = "\n".join(f"        x = {i}" for i in range(60))
+    code = f"class A:\n    def long(self):\n{body}\n\n    def short(self):\n        pass\n"
+    _write(tmp_path, {"pkg/a.py": code})
+    assert long_functions(tmp_path, ("pkg",), 60) == {"pkg/a.py::A.long": 61}
