@@ -36,6 +36,26 @@ from .store import KickStore
 __all__ = ["ApiError", "AppState", "create_app", "error_response"]
 
 
+def _app_state(
+    kicks_dir: str | os.PathLike[str],
+    robots_dir: str | os.PathLike[str] | None,
+    editor_url: str | None,
+    jobs: JobLimiter | None,
+) -> AppState:
+    """What the routes share: the kick store, the robots folder, the editor's address, the job
+    limiter and a scrubber that shows the two folders' paths as ``""`` and ``robots/``."""
+    robots_path = str(robots_dir) if robots_dir is not None else None
+    store = KickStore(os.fspath(kicks_dir))
+    scrub = PathScrubber([(store.root, ""), (default_robots_dir(robots_path), "robots/")])
+    return AppState(
+        store=store,
+        robots_dir=robots_path,
+        editor_url=editor_url,
+        jobs=jobs if jobs is not None else JobLimiter(),
+        scrub=scrub,
+    )
+
+
 def create_app(
     kicks_dir: str | os.PathLike[str],
     robots_dir: str | os.PathLike[str] | None = None,
@@ -69,16 +89,7 @@ def create_app(
         raise ValueError(f"token: {problem}")
     hosts = tuple(allowed_hosts) if allowed_hosts is not None else LOOPBACK_HOSTS
     host_patterns([h for h in hosts if h != "*"])  # ValueError now, not at the first request
-    robots_path = str(robots_dir) if robots_dir is not None else None
-    store = KickStore(os.fspath(kicks_dir))
-    scrub = PathScrubber([(store.root, ""), (default_robots_dir(robots_path), "robots/")])
-    state = AppState(
-        store=store,
-        robots_dir=robots_path,
-        editor_url=editor_url,
-        jobs=jobs if jobs is not None else JobLimiter(),
-        scrub=scrub,
-    )
+    state = _app_state(kicks_dir, robots_dir, editor_url, jobs)
     app = FastAPI(
         title="kick-designer",
         version="0.1.0",
@@ -91,7 +102,7 @@ def create_app(
         redoc_url=None,
     )
     app.state.designer = state
-    install_handlers(app, scrub)
+    install_handlers(app, state.scrub)
     for module in (robots, kicks, compute, pages):
         app.include_router(module.router)
     # the last added is the outermost: catch-all, then the guard, then the body limit

@@ -167,6 +167,28 @@ def _etag(rev: str) -> str:
     return f'"{rev}"'
 
 
+def request_problems(exc: RequestValidationError) -> list[Problem]:
+    """One problem per field FastAPI refused, at its path in the request (the body's, the
+    query's, ...) and with the value it got (cut to 80 characters)."""
+    problems = []
+    for item in exc.errors():
+        loc = [str(k) for k in item.get("loc", ())]
+        where = ".".join(loc[1:]) if len(loc) > 1 else ".".join(loc)
+        got = item.get("input")
+        got_text = "" if got is None else f" (got {got!r:.80})"
+        problems.append(Problem(where, f"{item.get('msg', 'invalid')}{got_text}"))
+    return problems
+
+
+def _http_detail(request: Request, exc: StarletteHTTPException) -> str:
+    """The detail of Starlette's refusal: a 404 or 405 names the method and path."""
+    if exc.status_code == 404:
+        return f"no endpoint {request.method} {request.url.path}: see /docs"
+    if exc.status_code == 405:
+        return f"{request.method} is not allowed on {request.url.path}: see /docs"
+    return str(exc.detail)
+
+
 def install_handlers(app: FastAPI, scrub: PathScrubber) -> None:
     """Register the handlers mapping the project's errors to JSON bodies."""
 
@@ -207,23 +229,13 @@ def install_handlers(app: FastAPI, scrub: PathScrubber) -> None:
 
     @app.exception_handler(RequestValidationError)
     async def _request_error(_: Request, exc: RequestValidationError) -> JSONResponse:
-        problems = []
-        for item in exc.errors():
-            loc = [str(k) for k in item.get("loc", ())]
-            where = ".".join(loc[1:]) if len(loc) > 1 else ".".join(loc)
-            got = item.get("input")
-            got_text = "" if got is None else f" (got {got!r:.80})"
-            problems.append(Problem(where, f"{item.get('msg', 'invalid')}{got_text}"))
+        problems = request_problems(exc)
         detail = "; ".join(f"{p.path}: {p.message}" for p in problems[:3])
         return error_response(422, "invalid request", detail, problems, scrub=scrub)
 
     @app.exception_handler(StarletteHTTPException)
     async def _http_error(request: Request, exc: StarletteHTTPException) -> JSONResponse:
-        detail = str(exc.detail)
-        if exc.status_code == 404:
-            detail = f"no endpoint {request.method} {request.url.path}: see /docs"
-        elif exc.status_code == 405:
-            detail = f"{request.method} is not allowed on {request.url.path}: see /docs"
+        detail = _http_detail(request, exc)
         headers = dict(exc.headers) if exc.headers else None
         return error_response(
             exc.status_code, str(exc.detail).lower(), detail, headers=headers, scrub=scrub

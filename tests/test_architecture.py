@@ -442,14 +442,10 @@ LATER = "(issue 20: split after the panel/data-path work)"
 LONG_FUNCTIONS: dict[str, str] = {
     "designer/commands/simulate.py::add_arguments": LATER,
     "designer/commands/simulate.py::run": LATER,
-    "designer/commands/tune.py::run": LATER,
     "designer/preview/boundary.py::solve_boundary": LATER,
     "designer/preview/kick_plan.py::kick_samples": LATER,
-    "designer/sim/physics_bench.py::bench_sim": LATER,
-    "server/api.py::create_app": LATER,
     "server/app.py::start": LATER,
     "server/editor/background.py::PanelRun.start": LATER,
-    "server/http_errors.py::install_handlers": LATER,
     "server/scene.py::RobotView.build": LATER,
 }
 """The functions still over :data:`MAX_FUNCTION_LINES`, each with why: the list can only

@@ -68,10 +68,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_force(p, "; also replace a read-only OUT")
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..sim.trials import progress_bar
-    from ..tools.tune import tune
-
+def _check_options(args: argparse.Namespace) -> int:
+    """2 after printing the first refused count (``--iterations``, ``--popsize``, ``--jobs``,
+    ``--trials``) or ``--span``, else 0."""
     for name in ("iterations", "popsize", "jobs"):
         if getattr(args, name) is not None and getattr(args, name) < 1:
             print(f"kick-designer tune: --{name} must be at least 1", file=sys.stderr)
@@ -83,7 +82,16 @@ def run(args: argparse.Namespace) -> int:
         if value <= 0:
             print(f"kick-designer tune: --span {unit} = {value}: must be > 0", file=sys.stderr)
             return 2
-    code = check_output(NAME, args.output, force=args.force, inputs=[args.file])
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..sim.trials import progress_bar
+    from ..tools.tune import tune
+
+    code = _check_options(args) or check_output(
+        NAME, args.output, force=args.force, inputs=[args.file]
+    )
     if code:
         return code
     loaded = load_checked(NAME, args.file, args.robots, force=args.force)
