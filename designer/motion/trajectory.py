@@ -177,18 +177,11 @@ def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray
     return torso[:, :3, 3] + (torso[:, :3, :3] @ local[:, :, None])[:, :, 0]
 
 
-def joint_trajectory(
-    robot: Robot, path: PoseTrajectory
-) -> tuple[FloatArray, dict[str, LegSolution]]:
-    """Joint angles (n, nj) for a pose trajectory: leg IK, other joints at their stance angles
-    (a new, writable array)."""
-    return _joint_trajectory(robot, path, pose_to_transform(path.poses))
-
-
 def _joint_trajectory(
     robot: Robot, path: PoseTrajectory, T: FloatArray
 ) -> tuple[FloatArray, dict[str, LegSolution]]:
-    """:func:`joint_trajectory` for the poses' transforms ``T`` (n, 3 bodies, 4, 4)."""
+    """Joint angles (n, nj) for a pose trajectory from its poses' transforms ``T`` (n, 3
+    bodies, 4, 4): leg IK, other joints at their stance angles (a new, writable array)."""
     soles = {"left": T[:, 0], "right": T[:, 2]}
     legs = solver_for(robot).solve(T[:, 1], soles)
     q = np.repeat(robot.q_stance[None], len(path.t), axis=0)
