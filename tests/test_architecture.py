@@ -442,9 +442,7 @@ LATER = "(issue 20: split after the panel/data-path work)"
 LONG_FUNCTIONS: dict[str, str] = {
     "designer/commands/simulate.py::add_arguments": LATER,
     "designer/commands/simulate.py::run": LATER,
-    "designer/preview/boundary.py::solve_boundary": LATER,
-    "designer/preview/kick_plan.py::kick_samples": LATER,
-    "server/app.py::start": LATER,
+    "server/app.py::start": "the start-up sequence (viser, the guard, uvicorn): not split yet",
     "server/editor/background.py::PanelRun.start": LATER,
     "server/scene.py::RobotView.build": LATER,
 }

@@ -102,6 +102,21 @@ def _roll_out(
     return states, jerks
 
 
+def _augmented(
+    A: FloatArray, B: FloatArray, C: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(F (7, 7), G (7,), c (7,)) of the cart-table model ``A, B, C`` augmented with the
+    previous state and jerk, ``s = (x, x_prev, u_prev)``: ``s' = F s + G Δu``, ZMP ``c·s``."""
+    F = np.zeros((7, 7))
+    F[:3, :3] = A
+    F[:3, 6] = B
+    F[3:6, :3] = np.eye(3)
+    F[6, 6] = 1.0
+    G = np.concatenate([B, np.zeros(3), [1.0]])
+    c = np.concatenate([C, np.zeros(4)])
+    return F, G, c
+
+
 def solve_boundary(
     params: PreviewParams,
     reference: ArrayLike,
@@ -125,14 +140,7 @@ def solve_boundary(
 
     model = cart_table(params.period, params.t_zmp)
     A, B, C = model.A, model.B, model.C
-    # s = (x, x_prev, u_prev); s' = F s + G Δu
-    F = np.zeros((7, 7))
-    F[:3, :3] = A
-    F[:3, 6] = B
-    F[3:6, :3] = np.eye(3)
-    F[6, 6] = 1.0
-    G = np.concatenate([B, np.zeros(3), [1.0]])
-    c = np.concatenate([C, np.zeros(4)])
+    F, G, c = _augmented(A, B, C)
     D = np.hstack([np.eye(3), -np.eye(3), np.zeros((3, 1))])
     Q_error = params.qe * np.outer(c, c)
     Q_moves = params.qx * D.T @ D

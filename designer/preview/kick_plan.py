@@ -206,6 +206,48 @@ class KickSamples:
         return len(self.element)
 
 
+def _torso_offset(robot: Robot, torso_file: FloatArray) -> FloatArray:
+    """(n, 4) change of the file's torso poses (n, 6) from ``robot``'s stance: height (m), roll,
+    pitch, yaw (rad)."""
+    stance = robot.stance_pose("torso")
+    return np.stack(
+        [
+            torso_file[:, 2] - stance.z,
+            torso_file[:, 3] - math.radians(stance.roll),
+            torso_file[:, 4] - math.radians(stance.pitch),
+            torso_file[:, 5] - math.radians(stance.yaw),
+        ],
+        axis=1,
+    )
+
+
+def _zmp_reference(
+    codes: IntArray,
+    element: IntArray,
+    feet: Mapping[Side, FloatArray],
+    start_zmp: ArrayLike,
+    dt: float,
+) -> FloatArray:
+    """The ZMP reference (n, 2) in the walk's world frame (m): each element's support centre
+    (``codes``, indices of :data:`SUPPORTS`, with the feet where the element starts), reached
+    by a ramp of ``RAMP_S`` from the previous one (from ``start_zmp`` before the first);
+    ``element`` (n,) is each sample's element and ``dt`` the period (s)."""
+    reference = np.zeros((len(element), 2))
+    previous = np.asarray(start_zmp, dtype=float)
+    ramp = max(1, round(RAMP_S / dt))
+    for e in range(len(codes)):
+        rows = np.flatnonzero(element == e)
+        if not len(rows):
+            continue
+        a = rows[0]
+        centre = _centre(codes[e], feet["left"][a], feet["right"][a])
+        m = min(ramp, len(rows))
+        w = np.minimum((np.arange(len(rows)) + 1) / m, 1.0)
+        reference[rows] = previous + w[:, None] * (centre - previous)
+        previous = centre
+    return reference
+
+
 def kick_samples(
     kick: Kick, robot: Robot, start: Handover, trajectory: Trajectory | None = None
 ) -> KickSamples:
@@ -240,34 +282,11 @@ def kick_samples(
     kick_world = transform_to_pose(T_sup_w[None] @ pose_to_transform(rel))
     sup_world = np.repeat(transform_to_pose(T_sup_w)[None], n, axis=0)
     feet = {standing: sup_world, kick.kick_foot: kick_world}
-    stance = robot.stance_pose("torso")
-    torso_file = traj.torso[idx]
-    offset = np.stack(
-        [
-            torso_file[:, 2] - stance.z,
-            torso_file[:, 3] - math.radians(stance.roll),
-            torso_file[:, 4] - math.radians(stance.pitch),
-            torso_file[:, 5] - math.radians(stance.yaw),
-        ],
-        axis=1,
-    )
+    offset = _torso_offset(robot, traj.torso[idx])
     element = np.asarray(traj.element[idx], dtype=int)
     codes = np.array([SUPPORTS.index(e.support) for e in kick.elements], dtype=int)
     support = codes[element]
-    # ZMP reference: each element's support centre, ramps between them
-    reference = np.zeros((n, 2))
-    previous = np.asarray(start.state.zmp, dtype=float)
-    ramp = max(1, round(RAMP_S / dt))
-    for e in range(len(kick.elements)):
-        rows = np.flatnonzero(element == e)
-        if not len(rows):
-            continue
-        a = rows[0]
-        centre = _centre(codes[e], feet["left"][a], feet["right"][a])
-        m = min(ramp, len(rows))
-        w = np.minimum((np.arange(len(rows)) + 1) / m, 1.0)
-        reference[rows] = previous + w[:, None] * (centre - previous)
-        previous = centre
+    reference = _zmp_reference(codes, element, feet, start.state.zmp, dt)
     strike_e = strike_element(kick)
     strike = min(n - 1, round(float(traj.boundaries[strike_e + 1]) / dt))
     return KickSamples(
