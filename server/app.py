@@ -21,6 +21,7 @@ from types import FrameType
 
 import uvicorn
 import viser
+from fastapi import FastAPI
 
 from designer.sim import pool
 
@@ -71,6 +72,58 @@ def access_token(host: str, token: str | None) -> str | None:
     return None if addresses.is_loopback(host) else secrets.token_urlsafe(16)
 
 
+def _listen(host: str, port: int) -> socket.socket:
+    """A socket bound to ``host:port`` (port 0: a free one) and listening; ``OSError`` when the
+    address is taken or not this machine's."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM)
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host, port))
+        sock.listen(2048)  # uvicorn's backlog: a client may connect once the URL is printed
+    except OSError:
+        sock.close()
+        raise
+    return sock
+
+
+def _policy(
+    hosts: frozenset[str], ports: tuple[int, int], token: str | None, max_tabs: int
+) -> Policy:
+    """The guard's policy for the editor on ``ports`` (viser's, then the API's): the accepted
+    hosts, the origins of both servers, the token and its cookie (named after viser's port)."""
+    vport = ports[0]
+    origins = frozenset(addresses.url(h, p, "").lower() for h in hosts for p in ports)
+    return Policy(
+        hosts=hosts,
+        origins=origins,
+        token=token,
+        cookie=f"kick_designer_token_{vport}",
+        max_tabs=max_tabs,
+        page_head=PAGE_SCRIPT,
+    )
+
+
+def _http_server(
+    app: FastAPI, sock: socket.socket, background: bool
+) -> tuple[uvicorn.Server, threading.Thread | None]:
+    """uvicorn serving ``app`` on ``sock``, run in a daemon thread when ``background`` (else the
+    caller runs it)."""
+    config = uvicorn.Config(
+        app,
+        http=HeaderDeadlineProtocol,
+        log_level="warning",
+        access_log=False,
+        timeout_graceful_shutdown=GRACEFUL_S,
+    )
+    server = uvicorn.Server(config)
+    thread = None
+    if background:
+        thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+        thread.start()
+    return server, thread
+
+
 def start(
     host: str = "127.0.0.1",
     port: int = 8000,
@@ -112,28 +165,13 @@ def start(
     query = f"?token={token}" if token else ""
     shown = addresses.display_addresses(host)
     editor_urls = [addresses.url(h, vport, "/" + query) for h in shown]
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
-    sock = socket.socket(family, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
     try:
-        sock.bind((host, port))
-        sock.listen(2048)  # uvicorn's backlog: a client may connect once the URL is printed
+        sock = _listen(host, port)
     except OSError:
-        sock.close()
         vs.stop()
         raise
     actual = sock.getsockname()[1]
-    origins = frozenset(addresses.url(h, p, "").lower() for h in hosts for p in (vport, actual))
-    guard.set_policy(
-        Policy(
-            hosts=hosts,
-            origins=origins,
-            token=token,
-            cookie=f"kick_designer_token_{vport}",
-            max_tabs=max_tabs,
-            page_head=PAGE_SCRIPT,
-        )
-    )
+    guard.set_policy(_policy(hosts, (vport, actual), token, max_tabs))
     app = create_app(
         kicks,
         robots,
@@ -142,18 +180,7 @@ def start(
         token=token,
         jobs=jobs,
     )
-    config = uvicorn.Config(
-        app,
-        http=HeaderDeadlineProtocol,
-        log_level="warning",
-        access_log=False,
-        timeout_graceful_shutdown=GRACEFUL_S,
-    )
-    server = uvicorn.Server(config)
-    thread = None
-    if background:
-        thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
-        thread.start()
+    server, thread = _http_server(app, sock, background)
     urls = [addresses.url(h, actual, "/" + query) for h in shown]
     designer = Designer(
         url=urls[0],
