@@ -2,7 +2,7 @@
 
 viser is not an ASGI app, so it listens on its own port; both share the store and the core.
 Both answer only the addresses they were started on (``Host``), and viser's websocket only the
-designer's own pages (``Origin``, :mod:`server.viser_guard`). Bound to anything but loopback,
+designer's own pages (``Origin``, :mod:`server.guard.viser_guard`). Bound to anything but loopback,
 both require an access token (given, or generated and put in the printed URLs).
 """
 
@@ -26,13 +26,13 @@ from fastapi import FastAPI
 from designer.sim import pool
 
 from . import addresses
-from .api import create_app
-from .editor import PAGE_SCRIPT, EditorContext, install
-from .editor.tab import tell_tab
-from .http_protocol import HeaderDeadlineProtocol
+from .editor.context import EditorContext
+from .editor.tab import PAGE_SCRIPT, install, tell_tab
+from .guard.viser_guard import MAX_TABS, Guard, Policy, start_viser
+from .http.api import create_app
+from .http.http_protocol import HeaderDeadlineProtocol
 from .jobs import JobLimiter
 from .store import KickStore
-from .viser_guard import MAX_TABS, Guard, Policy, start_viser
 
 GRACEFUL_S = 10
 """How long a stopping server waits for requests still running (s) before closing them."""

@@ -17,8 +17,8 @@ from designer.errors import CancelledError, KickFileError, PlatformError, Proble
 from designer.kick.io import Kick, parse_kick
 from designer.robot.platform import Robot, load_robot
 
-from .body_limit import MAX_BODY_BYTES
-from .http_errors import ApiError, PathScrubber
+from .http.body_limit import MAX_BODY_BYTES
+from .http.http_errors import ApiError, PathScrubber
 from .jobs import JobLimiter
 from .store import KickStore, check_name
 

@@ -21,7 +21,7 @@ from starlette.types import Receive, Scope, Send
 from designer.kick.io import parse_kick
 from designer.robot.platform import load_robot
 from server import simulation
-from server.api import create_app
+from server.http.api import create_app
 
 from .conftest import KICKS, ROOT
 
@@ -481,7 +481,7 @@ def test_error_bodies_are_bounded(client: TestClient) -> None:
 def test_unexpected_exceptions_leave_no_trace_in_the_body(
     caplog: pytest.LogCaptureFixture,
 ) -> None:
-    from server.http_errors import CatchAllMiddleware
+    from server.http.http_errors import CatchAllMiddleware
 
     async def broken(scope: Scope, receive: Receive, send: Send) -> None:
         raise RuntimeError("secret /home/someone/kicks/x.json")
@@ -511,7 +511,7 @@ def test_docs_use_local_assets(client: TestClient) -> None:
 
 
 def test_server_paths_are_scrubbed(kicks_dir: Path) -> None:
-    from server.http_errors import PathScrubber
+    from server.http.http_errors import PathScrubber
 
     scrub = PathScrubber([(kicks_dir, "")])
     assert scrub(f"{kicks_dir}/darwin_op/x.json is outside the store") == (

@@ -16,7 +16,7 @@ from fastapi.testclient import TestClient
 
 from designer import generate, load_kick, load_robot
 from designer.tools.export import export_bytes
-from server.api import create_app
+from server.http.api import create_app
 
 from .conftest import KICKS
 from .test_api import BAD_KICKS, BASE, JSON, assert_error, front_right_bytes

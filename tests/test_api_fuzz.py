@@ -19,7 +19,7 @@ import schemathesis
 from hypothesis import HealthCheck, settings
 from schemathesis.checks import not_a_server_error
 
-from server.api import create_app
+from server.http.api import create_app
 
 from .conftest import KICKS
 

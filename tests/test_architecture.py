@@ -444,7 +444,7 @@ LONG_FUNCTIONS: dict[str, str] = {
     "designer/commands/simulate.py::run": LATER,
     "server/app.py::start": "the start-up sequence (viser, the guard, uvicorn): not split yet",
     "server/editor/background.py::PanelRun.start": LATER,
-    "server/scene.py::RobotView.build": LATER,
+    "server/editor/scene.py::RobotView.build": LATER,
 }
 """The functions still over :data:`MAX_FUNCTION_LINES`, each with why: the list can only
 shrink (a function split below the limit must leave it)."""

@@ -9,7 +9,7 @@ from typing import Any, cast
 import viser
 
 from server.editor.background import PanelRun, Progress
-from server.markdown import md
+from server.editor.markdown import md
 from server.store import KickStore
 
 from .conftest import wait_for

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import pytest
 
 from designer.kick.io import BODIES, parse_kick
-from server.editor import UNSAVED_TEXT
+from server.editor.common import UNSAVED_TEXT
 from server.web_bench import BROWSER_ARGS as ARGS
 from server.web_bench import CHROMIUM
 
@@ -538,7 +538,7 @@ def in_view(camera: Any, point: Any, margin: float = 0.9) -> bool:
 def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) -> None:
     import numpy as np
 
-    from server.scene import FIELDS
+    from server.editor.scene import FIELDS
 
     tab = open_editor(designer, page)
     view = tab.view

@@ -15,7 +15,7 @@ from urllib.parse import urlsplit
 import pytest
 import uvicorn
 
-from server.api import create_app
+from server.http.api import create_app
 from server.web_bench import BROWSER_ARGS, CHROMIUM
 
 from .conftest import KICKS

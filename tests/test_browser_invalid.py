@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from designer.kick.io import dump_kick
-from server.markdown import text
+from server.editor.markdown import text
 
 from .conftest import wait_for
 from .test_browser import browser, designer, open_editor, page, set_number

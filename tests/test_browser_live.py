@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from server.editor.live import KEY_FRACTION
-from server.markdown import text as md_text
+from server.editor.markdown import text as md_text
 
 from .conftest import wait_for
 from .test_browser import browser, designer, open_editor, page

@@ -15,8 +15,7 @@ from typing import Any
 import pytest
 
 from designer.robot.platform import load_robot
-from server.editor.player import COLLISION_LABEL
-from server.meshes import (
+from server.editor.meshes import (
     ENV_VAR,
     MANIFEST,
     MESH_GROUP,
@@ -24,6 +23,7 @@ from server.meshes import (
     find_mesh_set,
     read_primitive_bodies,
 )
+from server.editor.player import COLLISION_LABEL
 
 from .conftest import KICKS, wait_for
 from .test_browser import PAGE_WAIT_MS, browser, open_path, page  # noqa: F401  (fixtures)

@@ -21,7 +21,7 @@ from urllib.parse import parse_qs, quote, urlsplit
 import pytest
 
 from designer.kick.io import Kick, dump_kick, load_kick
-from server.markdown import text
+from server.editor.markdown import text
 
 from .conftest import KICKS, wait_for
 from .test_browser import PAGE_WAIT_MS, browser, designer, open_editor, open_path, page

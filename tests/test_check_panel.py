@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from designer.errors import Problem
 from designer.validate.report import Report
+from server.editor.markdown import text
 from server.editor.panels.check import report_markdown
-from server.markdown import text
 
 
 def test_the_verdict_the_margins_and_the_problems_are_separate_paragraphs() -> None:

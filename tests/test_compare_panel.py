@@ -13,7 +13,7 @@ import viser
 from designer.errors import KickDesignerError
 from server.editor.context import EditorContext
 from server.editor.panels.compare import ComparePanel
-from server.session import EditorSession
+from server.editor.session import EditorSession
 from server.store import KickStore
 
 PNG = b"\x89PNG\r\n\x1a\n"

@@ -13,7 +13,7 @@ import pytest
 from designer.kick.io import dump_kick, parse_kick
 from designer.motion.trajectory import generate
 from designer.validate.report import validate_kick
-from server.session import UNDO_LIMIT, EditError, EditorSession, blank_kick
+from server.editor.session import UNDO_LIMIT, EditError, EditorSession, blank_kick
 from server.store import ConflictError, KickStore
 
 from .conftest import KICKS

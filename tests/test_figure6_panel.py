@@ -13,7 +13,7 @@ import viser
 
 from designer.preview.figure import MODES
 from server.editor.panels.figure6 import Figure6Plots
-from server.session import EditorSession
+from server.editor.session import EditorSession
 from server.store import KickStore
 
 

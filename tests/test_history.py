@@ -7,7 +7,7 @@ import re
 from designer.kick.diff import kick_changes
 from designer.kick.io import Kick, load_kick
 from server.editor.history import changes_markdown, restore_preview
-from server.markdown import text
+from server.editor.markdown import text
 
 from .conftest import KICKS
 

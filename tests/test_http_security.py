@@ -17,9 +17,9 @@ import httpx
 import pytest
 from fastapi.testclient import TestClient
 
-from server.api import create_app
 from server.app import Designer, start
-from server.http_protocol import HeaderDeadlineProtocol
+from server.http.api import create_app
+from server.http.http_protocol import HeaderDeadlineProtocol
 
 from .conftest import KICKS
 

@@ -24,7 +24,7 @@ from designer.errors import CancelledError
 from designer.kick.io import parse_kick
 from designer.robot.platform import load_robot
 from server import simulation
-from server.api import create_app
+from server.http.api import create_app
 from server.jobs import BusyError, JobLimiter
 
 from .conftest import KICKS

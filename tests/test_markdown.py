@@ -1,4 +1,4 @@
-"""server.markdown: text from elsewhere shown literally in the editor's markdown, and every
+"""server.editor.markdown: text from elsewhere shown literally in the editor's markdown, and every
 markdown block of the editor fed only through it."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from markdown_it import MarkdownIt
 
-from server.markdown import EMPTY, Markdown, code, join, md, text
+from server.editor.markdown import EMPTY, Markdown, code, join, md, text
 
 from .conftest import ROOT
 

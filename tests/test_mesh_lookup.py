@@ -1,6 +1,6 @@
-"""Where server/meshes.py looks for a robot's mesh files: the roots in KICK_DESIGNER_MESHES, then
-only the project's own ``<repository root>/../shared/meshes``; a file counts only as a regular
-file inside its root (no link out of it, no FIFO)."""
+"""Where server/editor/meshes.py looks for a robot's mesh files: the roots in
+KICK_DESIGNER_MESHES, then only the project's own ``<repository root>/../shared/meshes``; a file
+counts only as a regular file inside its root (no link out of it, no FIFO)."""
 
 from __future__ import annotations
 
@@ -12,8 +12,15 @@ from pathlib import Path
 import pytest
 
 from designer.robot.platform import DEFAULT_ROBOTS_DIR, load_robot
-from server import meshes
-from server.meshes import ENV_VAR, MANIFEST, MeshSet, find_mesh_set, mesh_roots, read_manifest
+from server.editor import meshes
+from server.editor.meshes import (
+    ENV_VAR,
+    MANIFEST,
+    MeshSet,
+    find_mesh_set,
+    mesh_roots,
+    read_manifest,
+)
 
 from .conftest import ROOT
 

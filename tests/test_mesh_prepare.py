@@ -1,4 +1,4 @@
-"""``kick-designer meshes prepare`` (server/mesh_prepare.py): a mesh set built from sources.
+"""``kick-designer meshes prepare`` (server/editor/mesh_prepare.py): a mesh set built from sources.
 
 The sources are made here: trimesh primitives written as STL in millimetres with a licence file,
 for a copy of darwin_op's folder whose manifest names them."""
@@ -17,8 +17,8 @@ import trimesh
 
 from designer.cli import main
 from designer.robot.platform import load_robot
-from server.mesh_prepare import MeshPrepareError, prepare
-from server.meshes import ENV_VAR, find_mesh_set, view_model
+from server.editor.mesh_prepare import MeshPrepareError, prepare
+from server.editor.meshes import ENV_VAR, find_mesh_set, view_model
 
 from .test_meshes import ROBOTS, isolate
 
@@ -179,7 +179,7 @@ def test_a_robot_without_a_manifest_is_refused(tmp_path: Path) -> None:
 
 
 def test_the_shipped_manifests_hold_a_build_plan() -> None:
-    from server.mesh_prepare import read_plan
+    from server.editor.mesh_prepare import read_plan
 
     for robot_id in ("op3", "darwin_op"):
         plan = read_plan(ROBOTS / robot_id / "meshes.toml")

@@ -1,4 +1,4 @@
-"""The robots' visual meshes (server/meshes.py): manifests, the view model, and placement.
+"""The robots' visual meshes (server/editor/meshes.py): manifests, the view model, and placement.
 
 The mesh files are not in the repository: placement is checked on the real sets when they are
 found (``KICK_DESIGNER_MESHES`` or ``shared/meshes``), and the plumbing on small sets made here,
@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 import trimesh
 
-import server.meshes
+import server.editor.meshes
 from designer.robot.platform import Robot, list_robots, load_robot
-from server.meshes import (
+from server.editor.meshes import (
     ENV_VAR,
     MANIFEST,
     MESH_GROUP,
@@ -37,10 +37,10 @@ WITH_MESHES = ("op3", "darwin_op")
 
 def isolate(monkeypatch: pytest.MonkeyPatch, where: Path) -> None:
     """Confine the mesh lookup to ``$KICK_DESIGNER_MESHES`` (unset here): the shared folder,
-    present or not, is not seen (``server.meshes.SHARED_MESHES`` pointed at ``where``, which
+    present or not, is not seen (``server.editor.meshes.SHARED_MESHES`` pointed at ``where``, which
     does not exist)."""
     monkeypatch.delenv(ENV_VAR, raising=False)
-    monkeypatch.setattr(server.meshes, "SHARED_MESHES", where / "no_shared_meshes")
+    monkeypatch.setattr(server.editor.meshes, "SHARED_MESHES", where / "no_shared_meshes")
 
 
 @pytest.fixture
@@ -138,7 +138,7 @@ def test_an_incomplete_set_leaves_the_primitives(small_op3: Path) -> None:
 def test_a_broken_mesh_file_leaves_the_primitives(
     small_op3: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from server.meshes import model_to_draw
+    from server.editor.meshes import model_to_draw
 
     robot = load_robot("op3")
     assert model_to_draw(robot)[1]

@@ -21,7 +21,7 @@ from designer.robot.platform import load_robot
 from designer.sim.run import simulate
 from designer.tools.export import export_bytes
 from designer.validate.report import validate_kick
-from server.api import create_app
+from server.http.api import create_app
 
 from .conftest import KICKS
 

@@ -11,7 +11,7 @@ import numpy as np
 import viser
 
 from server.editor.panels.plots import Plots
-from server.session import EditorSession
+from server.editor.session import EditorSession
 from server.store import KickStore
 
 

@@ -18,7 +18,7 @@ import pytest
 
 from designer.cli import main
 from designer.commands.serve import announce
-from server import addresses
+from server.guard import addresses
 
 from .conftest import KICKS, ROOT
 

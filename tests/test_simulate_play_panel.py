@@ -24,8 +24,8 @@ from designer.sim.play import play
 from designer.sim.render import frames
 from designer.sim.world import scene_for
 from server.app import Designer, start
+from server.editor.session import EditorSession
 from server.editor.tab import EditorTab
-from server.session import EditorSession
 
 from .conftest import KICKS, spy_calls, wait_for
 from .test_sim_render import gl_or_skip

@@ -1,5 +1,5 @@
-"""server.viser_guard's page: viser's page served with a new script nonce each response and its
-Content-Security-Policy, security headers on every response, and page addresses naming another
+"""server.guard.viser_guard's page: viser's page served with a new script nonce each response and
+its Content-Security-Policy, security headers on every response, and page addresses naming another
 server redirected; plain HTTP against the real designer (the browser's side:
 tests/test_browser_xss.py)."""
 
@@ -15,8 +15,8 @@ from typing import Any
 import pytest
 
 from server.app import Designer, start
-from server.editor import PAGE_SCRIPT
-from server.viser_guard import (
+from server.editor.tab import PAGE_SCRIPT
+from server.guard.viser_guard import (
     VISER_PAGE,
     GuardError,
     PageTemplate,
@@ -134,7 +134,7 @@ def test_the_editor_does_not_start_on_a_page_of_another_shape(
     tmp_path: Any, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A viser whose page the guard cannot give nonces: no editor (not one without the policy)."""
-    import server.viser_guard as guard_module
+    import server.guard.viser_guard as guard_module
 
     changed = tmp_path / "index.html"
     changed.write_bytes(VISER_PAGE.read_bytes().replace(b'e.type="module";', b"e.type='module';"))

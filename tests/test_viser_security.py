@@ -23,8 +23,8 @@ from websockets.sync.client import ClientConnection, connect
 from websockets.sync.connection import Connection
 
 from server.app import Designer, access_token, start
-from server.markdown import text
-from server.viser_guard import Limits, Meter
+from server.editor.markdown import text
+from server.guard.viser_guard import Limits, Meter
 
 from .conftest import KICKS, wait_for
 
@@ -114,7 +114,7 @@ def _strings(value: Any) -> Iterator[str]:
 
 def gui_text(conn: Connection, wanted: str, timeout: float = 30.0) -> bool:
     """Read frames until a GUI message (a markdown, an update of one) holds ``wanted``, as
-    text or as markdown (escaped: :func:`server.markdown.text`)."""
+    text or as markdown (escaped: :func:`server.editor.markdown.text`)."""
     forms = (wanted, text(wanted))
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:

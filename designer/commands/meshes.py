@@ -1,9 +1,9 @@
 """``kick-designer meshes prepare --robot ID SOURCE_DIR [-o OUT]``: build a robot's visual mesh
-set for the editor from one's own copies of its sources (``server/mesh_prepare.py``).
+set for the editor from one's own copies of its sources (``server/editor/mesh_prepare.py``).
 
 SOURCE_DIR holds the source files the robot's ``meshes.toml`` names (``source``, else ``file``)
 and its ``licences``; the set is written to ``OUT/<robot id>/`` (default: the first folder the
-editor looks in, see ``server/meshes.py``). Needs the ``web`` extra (trimesh,
+editor looks in, see ``server/editor/meshes.py``). Needs the ``web`` extra (trimesh,
 fast-simplification).
 """
 
@@ -47,8 +47,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     try:
-        from server.mesh_prepare import MeshPrepareError, prepare
-        from server.meshes import MeshManifestError, mesh_roots
+        from server.editor.mesh_prepare import MeshPrepareError, prepare
+        from server.editor.meshes import MeshManifestError, mesh_roots
     except ModuleNotFoundError as exc:
         return fail(
             NAME, f"needs the web extra ({exc.name} is not installed): pip install '.[web]'"

@@ -60,7 +60,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def access_token(value: str) -> str:
     """``--token``'s value, or :class:`argparse.ArgumentTypeError` naming the rule it breaks
     (argparse then prints one usage line and exits 2)."""
-    from server.addresses import token_problem
+    from server.guard.addresses import token_problem
 
     problem = token_problem(value)
     if problem is not None:
@@ -96,7 +96,7 @@ def opened_kick(args: argparse.Namespace, kicks_dir: Path) -> tuple[str | None, 
 def announce(designer: Designer, host: str) -> list[str]:
     """The lines ``serve`` prints: every address of the editor and the API, and for a host
     that is not loopback the warning."""
-    from server import addresses
+    from server.guard import addresses
 
     lines = [f"kick-designer: 3D editor at {u}" for u in designer.editor_urls]
     lines += [f"kick-designer: kick library and API at {u} (docs at /docs)" for u in designer.urls]

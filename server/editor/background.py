@@ -17,9 +17,9 @@ import viser
 
 from designer.errors import CancelledError, KickDesignerError
 
-from ..markdown import EMPTY, Markdown, md
 from .common import LOG, set_markdown, short
 from .contract import TabApi
+from .markdown import EMPTY, Markdown, md
 
 T = TypeVar("T")
 

@@ -1,5 +1,5 @@
 """Small things every panel of the editor uses: labels, message helpers, its markdown blocks
-(made and set only here, from :class:`server.markdown.Markdown`), the page's script."""
+(made and set only here, from :class:`server.editor.markdown.Markdown`), the page's script."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ import viser
 
 from designer.frames import FloatArray
 
-from ..markdown import EMPTY, Markdown
-from ..session import EditError
+from .markdown import EMPTY, Markdown
+from .session import EditError
 
 MAX_MESSAGE_CHARS = 400
 
@@ -25,13 +25,14 @@ LOG = logging.getLogger("kick_designer.editor")
 def add_markdown(
     gui: viser.GuiApi, content: Markdown = EMPTY, visible: bool = True
 ) -> viser.GuiMarkdownHandle:
-    """A markdown block showing ``content`` (built by :mod:`server.markdown`: text from elsewhere
-    escaped). The editor makes its markdown blocks only here and through :func:`set_markdown`."""
+    """A markdown block showing ``content`` (built by :mod:`server.editor.markdown`: text from
+    elsewhere escaped). The editor makes its markdown blocks only here and through
+    :func:`set_markdown`."""
     return gui.add_markdown(content, visible=visible)
 
 
 def set_markdown(handle: viser.GuiMarkdownHandle, content: Markdown) -> None:
-    """Show ``content`` (:class:`~server.markdown.Markdown`) in ``handle``; sent only if it
+    """Show ``content`` (:class:`~server.editor.markdown.Markdown`) in ``handle``; sent only if it
     changed."""
     if handle.content != content:
         handle.content = content
@@ -79,9 +80,9 @@ BEFOREUNLOAD_SCRIPT = (
     f"if ({UNSAVED_CHECK}) {{ e.preventDefault(); e.returnValue = ''; }}"
     "});</script>"
 )
-"""Added to viser's page (:class:`server.viser_guard.Policy` ``page_head``): the browser asks
+"""Added to viser's page (:class:`server.guard.viser_guard.Policy` ``page_head``): the browser asks
 before leaving or reloading a tab with unsaved changes. No script sent to the GUI runs (the
-page's Content-Security-Policy runs only the page's own, :mod:`server.viser_guard`), so the
+page's Content-Security-Policy runs only the page's own, :mod:`server.guard.viser_guard`), so the
 page's own script reads the header."""
 
 KEYS_SCRIPT = """<script>(() => {

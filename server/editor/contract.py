@@ -20,11 +20,11 @@ import viser
 
 from designer.validate.report import Report
 
-from ..scene import RobotView
-from ..session import EditorSession
 from ..simulation import SimOutcome
 from .context import EditorContext
 from .inputs import InputRules
+from .scene import RobotView
+from .session import EditorSession
 
 
 class TabApi(Protocol):

@@ -9,8 +9,8 @@ import time
 from designer.kick.diff import Change, kick_changes
 from designer.kick.io import Kick
 
-from ..markdown import Markdown, join, md
 from ..store import HistoryEntry
+from .markdown import Markdown, join, md
 
 NOT_RECORDED = "action not recorded"
 """Shown for versions saved before the store recorded actions."""

@@ -50,11 +50,11 @@ from designer.kick.io import Kick
 from designer.sim.live_walk import LiveState, LiveWalk, has_walk, kick_kind
 from designer.sim.play import check_play_kick
 
-from ..markdown import EMPTY, Markdown, join, md
-from ..scene import POLYGON_SEGMENTS, closed_loop
 from ..store import StoreError
 from .common import LOG, add_markdown, set_markdown
 from .contract import TabApi
+from .markdown import EMPTY, Markdown, join, md
+from .scene import POLYGON_SEGMENTS, closed_loop
 
 FRAME_HZ = 30.0
 """Scene updates a second while live."""

@@ -17,9 +17,9 @@ from typing import Any
 
 import viser
 
-from ..markdown import Markdown
 from .common import LOG, TIME_LABEL, add_markdown, set_markdown
 from .contract import TabApi
+from .markdown import Markdown
 
 PLAY_FPS = 30.0
 JOIN_TIMEOUT_S = 5.0

@@ -5,8 +5,8 @@ Simulate panel and the tab's timeline readout share it, and no panel imports a s
 
 Read from the typed results (:class:`designer.sim.result.SimResult`, a play's
 :class:`designer.sim.play.PlayResult`) and the recording's steps; the model's names, warnings
-and step names enter through :mod:`server.markdown`'s :func:`~server.markdown.md` and
-:func:`~server.markdown.text`.
+and step names enter through :mod:`server.editor.markdown`'s :func:`~server.editor.markdown.md` and
+:func:`~server.editor.markdown.text`.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ import numpy as np
 from designer.sim.play import PlayResult
 from designer.sim.result import SimResult
 
-from ..markdown import EMPTY, Markdown, md
 from ..simulation import RunResult, SimOutcome
+from .markdown import EMPTY, Markdown, md
 
 PASS, WARN, FAIL = "🟢", "🟠", "🔴"
 """The pass/fail colours of the result table (markdown shows them as coloured discs)."""

@@ -1,7 +1,7 @@
 """One browser tab of the editor: its session, scene, panels and timeline, and their wiring.
 
 Every handle is made on ``client.gui`` / ``client.scene``, so tabs never share state; each tab
-owns an :class:`~server.session.EditorSession` (its copy of the kick, undo/redo) and a lock
+owns an :class:`~server.editor.session.EditorSession` (its copy of the kick, undo/redo) and a lock
 (``lock``) that every callback, the playback thread and the simulation's worker take. Handles
 are created once per tab (each panel's in its ``__init__``) and updated in place; an edit
 regenerates the trajectory and sends the plots, robot, markers and table in one
@@ -33,17 +33,16 @@ from designer.preview.standing_motion import played_kick
 from designer.robot.platform import list_robots, load_robot
 from designer.validate.report import Report
 
-from ..markdown import md
 from ..memory import release_soon
-from ..scene import RobotView
-from ..session import EditError, EditorSession
 from ..simulation import SimOutcome
 from ..store import StoreError
 from ..viser_adapter import client_of, request_path
+from .common import PAGE_SCRIPT as EDITOR_SCRIPT
 from .common import element_at, kick_from_path
 from .context import EditorContext
 from .inputs import enforce_rules
-from .live import LivePanel
+from .live import LIVE_KEYS_SCRIPT, LivePanel
+from .markdown import md
 from .panels.check import Check
 from .panels.compare import ComparePanel
 from .panels.element import ElementPanel
@@ -52,12 +51,18 @@ from .panels.figure6 import Figure6Plots
 from .panels.files import Files
 from .panels.header import Header
 from .panels.kick_table import KickTable
-from .panels.plots import Plots
+from .panels.plots import PLOT_CURSOR_SCRIPT, Plots
 from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
 from .panels.walk_steps import WalkSteps
 from .player import Player
+from .scene import RobotView
+from .session import EditError, EditorSession
 from .sim_markdown import play_readout
+
+PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT + PLOT_CURSOR_SCRIPT
+"""Everything the designer adds to viser's page: the editor's scripts, the Live tab's keys and
+the plots' time cursor."""
 
 
 class EditorTab:

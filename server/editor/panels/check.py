@@ -11,9 +11,9 @@ import viser
 
 from designer.validate.report import Report
 
-from ...markdown import Markdown, code, join, md
 from ..common import add_markdown, count, set_markdown, short
 from ..contract import TabApi
+from ..markdown import Markdown, code, join, md
 
 MAX_PROBLEM_BUTTONS = 16
 

@@ -29,10 +29,10 @@ from designer.sim.compare import (
 )
 from designer.sim.play import check_trials
 
-from ...markdown import Markdown, join, md
 from ..background import PanelRun, Progress, RunPanel, png_to_array
 from ..common import add_markdown
 from ..contract import TabApi
+from ..markdown import Markdown, join, md
 
 DEFAULT_TRIALS = 5
 MAX_PANEL_TRIALS = 20

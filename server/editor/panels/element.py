@@ -5,7 +5,7 @@ A value that breaks the file format's rules is refused (the field is put back, t
 the field, the value and the rule); a well-formed value the robot cannot play is kept, and the
 validation's errors on the selected element are shown here: the body's folder and the field are
 marked ``⚠`` (the field's hint holds the message) and the list below the fields says why, as
-they are for an uploaded file with the same problem (:mod:`server.session`)."""
+they are for an uploaded file with the same problem (:mod:`server.editor.session`)."""
 
 from __future__ import annotations
 
@@ -20,11 +20,11 @@ from designer.errors import Problem
 from designer.kick.io import BODIES, Profile
 from designer.kick.model import POSE_FIELDS
 
-from ...markdown import EMPTY, code, join, md
-from ...session import EditError
 from ..common import add_markdown, set_markdown
 from ..contract import TabApi
 from ..inputs import number_input
+from ..markdown import EMPTY, code, join, md
+from ..session import EditError
 
 PROFILES: tuple[Profile, ...] = get_args(Profile)
 

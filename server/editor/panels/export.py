@@ -1,7 +1,7 @@
 """The File tab's joint-trajectory export: the kick's generated joint trajectory as CSV, JSON,
 NPZ or ROS 2 ``JointTrajectory`` YAML, in the model's or the robot's own units, at a chosen rate,
 sent to the browser as a plain file download. The bytes come from
-:func:`server.downloads.export_file`, the function behind ``GET /api/kicks/.../export`` and
+:func:`server.http.downloads.export_file`, the function behind ``GET /api/kicks/.../export`` and
 ``POST /api/export``, which calls :func:`designer.tools.export.export_bytes`, the CLI's
 ``export``."""
 
@@ -15,7 +15,7 @@ import viser
 from designer.errors import OptionError
 from designer.tools.export import FORMATS, UNITS, ExportFormat, ExportUnits, download_name
 
-from ...downloads import export_file
+from ...http.downloads import export_file
 from ..common import pick
 from ..contract import TabApi
 from ..inputs import number_input

@@ -24,9 +24,9 @@ from designer.kick.io import Kick
 from designer.preview.figure import MODES, HybridTrace, hybrid_trace
 from designer.sim.compare import FIGURE6_TRIGGER_S, FIGURE6_WALK
 
-from ...markdown import Markdown, md
 from ..common import add_markdown, set_markdown
 from ..contract import TabApi
+from ..markdown import Markdown, md
 
 _X_SCALE: dict[str, uplot.Scale] = {"x": {"time": False, "auto": True}}
 _COM_ZMP: tuple[uplot.Series, ...] = (

@@ -14,12 +14,12 @@ from designer.errors import KickFileError
 from designer.kick.io import Kick, dump_kick, parse_kick
 from designer.robot.platform import list_robots, load_robot
 
-from ...markdown import EMPTY, Markdown, code, md
-from ...session import EditorSession
 from ...store import ConflictError, StoreError, check_name
 from ..common import add_markdown, count, pick, set_markdown, short
 from ..contract import TabApi
 from ..history import history_labels, restore_preview
+from ..markdown import EMPTY, Markdown, code, md
+from ..session import EditorSession
 
 FileButton = Literal["Open", "New", "Revert", "Save", "Save as", "Download", "Mirror"]
 FILE_BUTTONS: tuple[FileButton, ...] = get_args(FileButton)

@@ -8,9 +8,9 @@ from typing import Any, Literal, assert_never, get_args
 
 import viser
 
-from ...markdown import EMPTY, code, md
 from ..common import MAX_MESSAGE_CHARS, UNSAVED_TEXT, add_markdown, count, pick, set_markdown, short
 from ..contract import TabApi
+from ..markdown import EMPTY, code, md
 
 TopButton = Literal["Undo", "Redo", "Save"]
 TOP_BUTTONS: tuple[TopButton, ...] = get_args(TopButton)

@@ -13,9 +13,9 @@ from designer.errors import Problem
 from designer.kick.io import Kick
 from designer.kick.playable import not_playable
 
-from ...markdown import EMPTY, Markdown, md
 from ..common import add_markdown, element_at, fit_rows, pick, set_markdown, short
 from ..contract import TabApi
+from ..markdown import EMPTY, Markdown, md
 
 LEGEND = Markdown(
     "Click a row to select its element (or use ← / → on the page). Each row: **#** the "

@@ -39,9 +39,9 @@ from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.validate.preview_rules import standing_preview
 
-from ...session import Preview, support_bounds
 from ..common import TIME_LABEL
 from ..contract import TabApi
+from ..session import Preview, support_bounds
 
 if TYPE_CHECKING:
     from ...simulation import SimOutcome

@@ -15,10 +15,10 @@ import viser
 from designer.kick.playable import check_playable
 from designer.sim.robustness import Grid, Robustness, check_grid, plot_png, robustness
 
-from ...markdown import Markdown
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown
 from ..contract import TabApi
+from ..markdown import Markdown
 
 
 def grid_label(g: Grid) -> str:

@@ -25,12 +25,12 @@ from designer.sim.render import frame_times, write_video
 from designer.sim.world import scene_for
 
 from ... import simulation
-from ...markdown import EMPTY, Markdown, code, md
-from ...session import EditError
 from .. import sim_markdown
 from ..background import PanelRun, Progress, RunPanel
 from ..common import add_markdown, set_html, set_markdown
 from ..contract import TabApi
+from ..markdown import EMPTY, Markdown, code, md
+from ..session import EditError
 
 VIDEO_SIZES: dict[str, tuple[int, int]] = {
     "320 × 240": (320, 240),

@@ -25,11 +25,11 @@ from typing import Any, Literal
 import viser
 from pydantic import BaseModel
 
-from ...markdown import Markdown
-from ...session import EditError
 from ..common import add_markdown, fit_rows
 from ..contract import TabApi
 from ..inputs import number_input
+from ..markdown import Markdown
+from ..session import EditError
 
 LEGEND = Markdown(
     "A **walk-kick**: a step sequence played inside the walk (paper IV), here from a standing "

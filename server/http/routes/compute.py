@@ -21,11 +21,11 @@ from designer.motion.trajectory import generate
 from designer.tools.retarget import retarget
 from designer.validate.report import validate_kick
 
-from .. import simulation
+from ... import simulation
+from ...state import get_state, parse_body, robot_or_error, run_job
 from ..downloads import download, export_file
 from ..http_errors import ApiError, problems_json, report_json
 from ..serialize import trajectory_json
-from ..state import get_state, parse_body, robot_or_error, run_job
 from .kicks import KICK_BODY, FormatQuery, RateQuery, UnitsQuery
 
 MAX_TRIALS = 20
@@ -44,7 +44,7 @@ def _kick_post(
     **extra: Any,
 ) -> Callable[[DecoratedCallable], DecoratedCallable]:
     """``router.post(path)`` for a computation on a kick sent in the body: the body described
-    as :data:`server.routes.kicks.KICK_BODY`, the 415 and 503 answers plus ``responses``."""
+    as :data:`server.http.routes.kicks.KICK_BODY`, the 415 and 503 answers plus ``responses``."""
     return router.post(
         path,
         summary=summary,

@@ -1,7 +1,7 @@
 """A robot's mesh set built from the user's own copies of its sources (``kick-designer meshes
 prepare``).
 
-The robot's ``meshes.toml`` says what the set holds (:mod:`server.meshes`) and, for this,
+The robot's ``meshes.toml`` says what the set holds (:mod:`server.editor.meshes`) and, for this,
 where each file comes from: ``source_units`` (``"m"`` or ``"mm"``: the sources' length unit),
 optional ``faces`` (the most triangles a mesh keeps, default :data:`DEFAULT_FACES`),
 ``licences`` (the licence files to copy with the set, by the names the set keeps them under),
@@ -13,7 +13,7 @@ where it has more than ``faces`` triangles, and written as binary STL. The set a
 ``OUT/<robot id>/`` whole or not at all.
 
 Server-side, not in :mod:`designer`: the sets are drawn by the editor only (physics never uses
-them), the manifest and the lookup roots are :mod:`server.meshes`' and trimesh comes with the
+them), the manifest and the lookup roots are :mod:`server.editor.meshes`' and trimesh comes with the
 ``web`` extra; ``import designer`` stays free of it.
 """
 

@@ -11,7 +11,7 @@ from designer.kick.io import Kick
 from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
 
-from .store import StoredKick
+from ..store import StoredKick
 
 
 def _floats(a: np.ndarray, digits: int = 6) -> list[Any]:

@@ -27,9 +27,9 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 
 from designer.errors import CancelledError, KickDesignerError, Problem, WorkLimitError
 
+from ..jobs import BusyError
+from ..store import StoreError
 from .body_limit import TrackedSend
-from .jobs import BusyError
-from .store import StoreError
 
 LOG = logging.getLogger("kick_designer.api")
 

@@ -78,7 +78,7 @@ from websockets.http11 import Request, Response
 from designer.errors import KickDesignerError
 from designer.kick.io import MAX_FILE_BYTES
 
-from .viser_adapter import VISER_PAGE, is_viser_ws_handler
+from ..viser_adapter import VISER_PAGE, is_viser_ws_handler
 
 PAGE_PREFIXES = ("/kick/",)
 """Paths served as viser's page too (the editor's ``/kick/<robot>/<name>`` addresses: the page

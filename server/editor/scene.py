@@ -4,8 +4,8 @@ The viewer's world frame is the stance frame (:mod:`designer.frames`: origin on 
 between the feet, x forward, y left, z up; metres). The robot is drawn with mjviser's
 :class:`ViserMujocoScene` built on the tab's own ``client`` (its ``scene``/``atomic``/``flush``
 are all mjviser uses), so every tab has its own robot. Where the platform has a mesh set
-(:mod:`server.meshes`), the robot is drawn with its meshes and the model's primitive geoms (its
-collision shapes) are shown instead on request (:meth:`RobotView.show_collision`). Scene nodes
+(:mod:`server.editor.meshes`), the robot is drawn with its meshes and the model's primitive geoms
+(its collision shapes) are shown instead on request (:meth:`RobotView.show_collision`). Scene nodes
 are created once (meshes included); edits only move existing handles. Quaternions here are
 viser's (w, x, y, z); conversions go through :mod:`designer.frames`.
 """
@@ -36,8 +36,8 @@ from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
 from designer.validate.support_polygon import support_polygon
 
+from ..viser_adapter import remove_scene, show_geom_groups
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
-from .viser_adapter import remove_scene, show_geom_groups
 
 PATH_POINTS = 200
 POLYGON_SEGMENTS = 12

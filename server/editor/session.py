@@ -31,8 +31,8 @@ from designer.tools.retarget import Retargeted, retarget
 from designer.validate.report import Report, validate_kick
 from designer.validate.support_polygon import element_support_polygons, support_polygon
 
-from .store import ConflictError, KickStore, NotFoundError, StoreError, check_name
-from .walk_preview import WalkKickPreview, walk_kick_preview
+from ..store import ConflictError, KickStore, NotFoundError, StoreError, check_name
+from ..walk_preview import WalkKickPreview, walk_kick_preview
 
 UNDO_LIMIT = 100
 

@@ -2,9 +2,9 @@
 
 Every endpoint calls the core library (:mod:`designer`) and the store (:mod:`server.store`), the
 same functions the viser editor calls. :func:`create_app` assembles the routers of
-:mod:`server.routes`, the error handlers of :mod:`server.http_errors` and the middleware of
-:mod:`server.middleware` (Host, token, Origin and Content-Type checks) and
-:mod:`server.body_limit` (body size). Bad requests get a 4xx with a JSON body
+:mod:`server.http.routes`, the error handlers of :mod:`server.http.http_errors` and the middleware
+of :mod:`server.http.middleware` (Host, token, Origin and Content-Type checks) and
+:mod:`server.http.body_limit` (body size). Bad requests get a 4xx with a JSON body
 ``{"error": ..., "detail": ..., "problems": [{"path", "message", "severity", "element"}]}``;
 the problems are the core's own messages, naming the field, the value and the rule.
 """
@@ -18,7 +18,10 @@ from fastapi import FastAPI
 
 from designer.robot.platform import robots_dir as default_robots_dir
 
-from .addresses import token_problem
+from ..guard.addresses import token_problem
+from ..jobs import JobLimiter
+from ..state import AppState
+from ..store import KickStore
 from .body_limit import MAX_BODY_BYTES, BodyLimitMiddleware
 from .http_errors import (
     ApiError,
@@ -27,11 +30,8 @@ from .http_errors import (
     error_response,
     install_handlers,
 )
-from .jobs import JobLimiter
 from .middleware import LOOPBACK_HOSTS, RequestGuard, host_patterns
 from .routes import compute, kicks, pages, robots
-from .state import AppState
-from .store import KickStore
 
 __all__ = ["ApiError", "AppState", "create_app", "error_response"]
 
