@@ -25,9 +25,9 @@ from fastapi import FastAPI
 
 from designer.sim import pool
 
-from . import addresses
 from .editor.context import EditorContext
 from .editor.tab import PAGE_SCRIPT, install, tell_tab
+from .guard import addresses
 from .guard.viser_guard import MAX_TABS, Guard, Policy, start_viser
 from .http.api import create_app
 from .http.http_protocol import HeaderDeadlineProtocol

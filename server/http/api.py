@@ -20,7 +20,6 @@ from designer.robot.platform import robots_dir as default_robots_dir
 
 from ..guard.addresses import token_problem
 from ..jobs import JobLimiter
-from ..state import AppState
 from ..store import KickStore
 from .body_limit import MAX_BODY_BYTES, BodyLimitMiddleware
 from .http_errors import (
@@ -32,6 +31,7 @@ from .http_errors import (
 )
 from .middleware import LOOPBACK_HOSTS, RequestGuard, host_patterns
 from .routes import compute, kicks, pages, robots
+from .state import AppState
 
 __all__ = ["ApiError", "AppState", "create_app", "error_response"]
 

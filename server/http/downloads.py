@@ -32,7 +32,7 @@ def export_file(
 ) -> bytes:
     """``kick`` exported on ``robot`` at ``rate`` Hz (default: the control rate); 422 for work
     beyond the limits, an invalid kick (``shown`` names it) or what the joint map refuses.
-    Blocks: call it in a job (:func:`server.state.run_job`)."""
+    Blocks: call it in a job (:func:`server.http.state.run_job`)."""
     rate_hz = rate or robot.control_rate
     check_samples(kick.duration, rate_hz, "rate")
     report = validate_kick(kick, robot)

@@ -22,10 +22,10 @@ from designer.tools.retarget import retarget
 from designer.validate.report import validate_kick
 
 from ... import simulation
-from ...state import get_state, parse_body, robot_or_error, run_job
 from ..downloads import download, export_file
 from ..http_errors import ApiError, problems_json, report_json
 from ..serialize import trajectory_json
+from ..state import get_state, parse_body, robot_or_error, run_job
 from .kicks import KICK_BODY, FormatQuery, RateQuery, UnitsQuery
 
 MAX_TRIALS = 20

@@ -16,11 +16,11 @@ from designer.robot.platform import Robot, load_robot
 from designer.tools.export import ExportFormat, ExportUnits
 from designer.validate.report import validate_kick
 
-from ...state import AppState, State, get_state, parse_body, robot_or_error, run_job
 from ...store import StoreError, check_name
 from ..downloads import download, export_file
 from ..http_errors import ApiError, problems_json, report_json
 from ..serialize import kick_entry
+from ..state import AppState, State, get_state, parse_body, robot_or_error, run_job
 
 LOG = logging.getLogger("kick_designer.api")
 KICK_BODY = {

@@ -16,9 +16,9 @@ from fastapi.openapi.docs import (
 )
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, RedirectResponse, Response
 
-from ...state import State
 from ...store import check_name
 from ..http_errors import ApiError
+from ..state import State
 
 STATIC_DIR = Path(__file__).resolve().parent.parent.parent / "static"
 DOCS_ASSETS_URL = "/docs-assets"

@@ -9,8 +9,8 @@ from fastapi import APIRouter
 from designer.errors import PlatformError
 from designer.robot.platform import list_robots, load_robot
 
-from ...state import State, robot_or_error
 from ..serialize import robot_detail, robot_summary
+from ..state import State, robot_or_error
 
 router = APIRouter(prefix="/api/robots", tags=["robots"])
 

@@ -17,10 +17,10 @@ from designer.errors import CancelledError, KickFileError, PlatformError, Proble
 from designer.kick.io import Kick, parse_kick
 from designer.robot.platform import Robot, load_robot
 
-from .http.body_limit import MAX_BODY_BYTES
-from .http.http_errors import ApiError, PathScrubber
-from .jobs import JobLimiter
-from .store import KickStore, check_name
+from ..jobs import JobLimiter
+from ..store import KickStore, check_name
+from .body_limit import MAX_BODY_BYTES
+from .http_errors import ApiError, PathScrubber
 
 T = TypeVar("T")
 DISCONNECT_POLL_S = 0.1
