@@ -134,7 +134,7 @@ def read_primitive_bodies(path: Path) -> tuple[str, ...]:
     return tuple(value)
 
 
-SHARED_MESHES = Path(__file__).resolve().parent.parent.parent / "shared" / "meshes"
+SHARED_MESHES = Path(__file__).resolve().parents[3] / "shared" / "meshes"
 """The project's shared mesh sets: ``<repository root>/../shared/meshes``."""
 
 

@@ -20,7 +20,7 @@ from ...store import check_name
 from ..http_errors import ApiError
 from ..state import State
 
-STATIC_DIR = Path(__file__).resolve().parent.parent.parent / "static"
+STATIC_DIR = Path(__file__).resolve().parents[3] / "static"
 DOCS_ASSETS_URL = "/docs-assets"
 DOCS_ASSETS = {
     "swagger-ui-bundle.js": "text/javascript",
