@@ -23,6 +23,8 @@ from server.http.api import create_app
 
 from .conftest import KICKS
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 _TMP = Path(tempfile.mkdtemp(prefix="kick-fuzz-"))
 shutil.copytree(KICKS, _TMP / "kicks")
 # schemathesis's in-process client sends Host: testserver: the app is told it listens there

@@ -31,6 +31,8 @@ from designer.walk.se2 import pose_global
 
 from .conftest import KICKS
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 WALK_RIGHT = KICKS / "darwin_op" / "walk_front_right.json"
 SIDE_RIGHT = KICKS / "darwin_op" / "walk_side_right.json"
 

@@ -14,6 +14,8 @@ from designer.robot.platform import load_robot
 from designer.sim.push_grid import PUSH_SCALES, PUSH_TIMES, grid_pushes, push_grid
 from designer.sim.run import simulate
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"
 

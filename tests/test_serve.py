@@ -22,6 +22,8 @@ from server.guard import addresses
 
 from .conftest import KICKS, ROOT
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 
 @pytest.mark.parametrize(
     ("argv", "named"),

@@ -24,6 +24,8 @@ from designer.validate.report import validate_kick
 
 from .conftest import spy_calls
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 ROOT = Path(__file__).resolve().parent.parent
 FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"
 

@@ -28,6 +28,8 @@ from server.guard.viser_guard import Limits, Meter
 
 from .conftest import KICKS, wait_for
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 PROTOCOL = f"viser-v{viser.__version__}"
 CAMERA = {
     "type": "ViewerCameraMessage",

@@ -19,6 +19,8 @@ from designer.sim.walk_run import (
 )
 from designer.walk.walk_errors import WalkCommandError
 
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
 
 @pytest.fixture(scope="module")
 def darwin():
