@@ -161,6 +161,7 @@ LAYERS: tuple[frozenset[str], ...] = tuple(
         ("kick",),
         ("robot",),
         ("motion",),
+        ("feedback",),
         ("walk",),
         ("preview",),
         ("validate",),
@@ -207,12 +208,6 @@ def layer_violations(
     return found
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="walk.controller imports controllers.stabilizer and controllers.protocol, and"
-    " preview.figure and preview.standing_motion controllers.hybrid, while controllers.hybrid and"
-    " controllers.approach build on the walk and the preview (issue 20, item 1)",
-)
 def test_designer_imports_only_downward() -> None:
     found = layer_violations(import_graph(ROOT, "designer"), "designer", MAY_IMPORT)
     assert found == [], "imports against the layers:\n" + "\n".join(found)

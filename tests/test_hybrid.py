@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from designer import load_kick, load_robot
-from designer.controllers.hybrid import HybridController
 from designer.kick.io import Kick
+from designer.preview.hybrid import HybridController
 from designer.preview.kick_plan import PreviewKickError, kick_support, strike_element
 from designer.walk.analytic_zmp import ComState
 

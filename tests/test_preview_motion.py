@@ -12,7 +12,7 @@ import pytest
 
 from designer import load_kick, load_robot, validate_kick
 from designer.cli import main
-from designer.controllers.hybrid import HybridController
+from designer.preview.hybrid import HybridController
 from designer.preview.kick_plan import strike_in_support
 from designer.preview.standing_motion import kick_part, preview_kick_motion
 from designer.tools.export import export_bytes

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from designer import load_robot
-from designer.controllers.protocol import SensorSample
 from designer.errors import OptionError
+from designer.feedback.protocol import SensorSample
 from designer.frames import FloatArray
 from designer.robot.platform import Robot
 from designer.sim.loop import FALL_COS, Loop, ServoedModel, push_force, servoed_model, settle

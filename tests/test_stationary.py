@@ -12,9 +12,9 @@ import pytest
 
 from designer.controllers.compensation import holding_torques
 from designer.controllers.sensitivity import support_labels
-from designer.controllers.stabilizer import Channel
 from designer.controllers.stationary import StationaryKickController, prepare
-from designer.controllers.tilt import TiltEstimator
+from designer.feedback.stabilizer import Channel
+from designer.feedback.tilt import TiltEstimator
 from designer.kick.io import load_kick
 from designer.robot.platform import GainSpec, load_robot
 

@@ -24,7 +24,7 @@ the robot walks after the ball again. Three kinds:
   the walk's stance in :data:`TRANSITION_S` and starts walking. Standing, the alignment is
   checked once more; out of the tolerances (the robot slipped) it walks again to correct.
 - :class:`PreviewApproach` (``preview`` files): the hybrid controller
-  (:class:`designer.controllers.hybrid.HybridController`: walk → preview kick → walk without
+  (:class:`designer.preview.hybrid.HybridController`: walk → preview kick → walk without
   stopping), triggered at a walk step on the kick foot whose landing of the other foot (the
   kick's support) lies within the tolerances of where the kick meets the ball
   (:func:`designer.preview.kick_plan.ball_in_support`).
@@ -41,10 +41,12 @@ from typing import Literal, Protocol
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..feedback.protocol import SensorSample
 from ..frames import FloatArray, pose_to_transform
 from ..kick.io import Kick
 from ..motion.strike import strike_axis
 from ..motion.trajectory import generate
+from ..preview.hybrid import HybridController
 from ..robot.ik import solver_for
 from ..robot.platform import Robot
 from ..walk import WalkController
@@ -53,8 +55,6 @@ from ..walk.planner import StepPlanner
 from ..walk.sample import WalkPoses
 from ..walk.se2 import pose_global, pose_relative
 from ..walk.step import Pose2, Side, other
-from .hybrid import HybridController
-from .protocol import SensorSample
 from .stationary import Plan, StationaryKickController, prepare
 
 STATIONARY_GAP_M = 0.01

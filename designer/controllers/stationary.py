@@ -17,16 +17,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ControllerStateError
+from ..feedback.protocol import SensorSample
+from ..feedback.stabilizer import Correction, Stabilizer
+from ..feedback.tilt import TiltEstimator
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory, generate
 from ..motion.zmp import GRAVITY
 from ..robot.platform import Robot
 from .compensation import holding_torques, sag_offsets
-from .protocol import SensorSample
 from .sensitivity import body_rotation_jacobian, support_labels
-from .stabilizer import Correction, Stabilizer
-from .tilt import TiltEstimator
 
 _LEG_SLOTS = {"hip_roll": 1, "knee": 3, "ankle_pitch": 4, "ankle_roll": 5}
 _MODES = ("double", "left", "right")  # support modes, Plan.mode's values index this

@@ -11,7 +11,7 @@ each has one now:
   (``kick-designer play FILE``; its joint targets from a standing start:
   :func:`designer.walk.kick_motion.walk_kick_motion`); a ``walk_kick`` that is only an element
   table is not playable;
-- ``preview``: the hybrid controller (:mod:`designer.controllers.hybrid`: the analytic walk with
+- ``preview``: the hybrid controller (:mod:`designer.preview.hybrid`: the analytic walk with
   the ZMP preview sub-controller, ``kick-designer walk --preview-kick TIME FILE``, and
   ``kick-designer play FILE`` aligned to the ball) plays it from the walk.
 

@@ -1,6 +1,6 @@
 """Figure 6 of the paper: the COM and ZMP across the switches walk → preview kick → walk.
 
-:func:`hybrid_trace` runs the :class:`~designer.controllers.hybrid.HybridController` (the
+:func:`hybrid_trace` runs the :class:`~designer.preview.hybrid.HybridController` (the
 library alone: the planned COM is the controllers' own, as in the paper's figure) through walk
 commands with a preview kick triggered at a time, and keeps, every control tick, the COM and ZMP
 the active sub-controller plans and which one it is; :func:`figure6_png` draws x and y over
@@ -17,10 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..cache import readonly
-from ..controllers.hybrid import HybridController
 from ..frames import FloatArray, IntArray
 from ..kick.io import Kick
 from ..robot.platform import Robot
+from .hybrid import HybridController
 
 PLOT_DPI = 100
 MODES = ("walk", "handing_over", "preview")

@@ -1,7 +1,7 @@
 """A preview kick's motion without a simulator: the hybrid controller's joint targets from a
 standing start, what ``export`` writes for a kick file of type ``preview``.
 
-:func:`preview_kick_motion` resets :class:`~designer.controllers.hybrid.HybridController` standing
+:func:`preview_kick_motion` resets :class:`~designer.preview.hybrid.HybridController` standing
 in the stance frame, triggers the file's kick at once (the walk starts in place, the kick takes
 over at the end of the first walk step on the kick foot) and steps it open loop (no sensors)
 until the walk has taken the COM back and played ``AFTER_STEPS`` steps after the kick, then stops
@@ -23,13 +23,13 @@ from dataclasses import replace
 import numpy as np
 
 from ..cache import readonly
-from ..controllers.hybrid import HybridController
 from ..errors import KickDesignerError
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory
 from ..robot.platform import Robot
 from ..walk.controller import joint_targets
 from ..walk.sample import WalkPoses, concat_poses
+from .hybrid import HybridController
 
 AFTER_STEPS = 2
 """Walk steps played after the kick before the walk is stopped."""

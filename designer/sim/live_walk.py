@@ -40,11 +40,11 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from ..controllers.approach import APPROACH_SPEED, Approach, approach_for, seen_ball
-from ..controllers.hybrid import HybridController
 from ..errors import KickDesignerError
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..kick.playable import walk_refusal
+from ..preview.hybrid import HybridController
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel, check_servo_model
 from ..walk import WalkController

@@ -4,7 +4,7 @@
 servos written into it, a trial's perturbation applied, the physics step checked);
 :func:`settle` stands the robot at a pose under its servos. :meth:`Loop.tick` is one control
 period: the sensors (the IMU as a trial's perturbation makes it read, :class:`ImuChannel`),
-the controller's step (:class:`designer.controllers.protocol.Controller`), the servo goals
+the controller's step (:class:`designer.feedback.protocol.Controller`), the servo goals
 ramped toward its targets, the pushes on the torso, and the physics steps of the period,
 ``IMPACT_SUBSTEPS`` times finer while a robot geom could meet the ball (:class:`ImpactWindow`),
 watching for the first robot–ball contact; :meth:`Loop.fallen` is the fall test. ``simulate``,
@@ -25,8 +25,8 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from ..controllers.protocol import Controller
 from ..errors import OptionError
+from ..feedback.protocol import Controller
 from ..frames import FloatArray
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoBank, ServoModel, ServoParams, check_servo_model

@@ -27,11 +27,11 @@ from functools import partial
 import mujoco
 import numpy as np
 
-from ..controllers.hybrid import HybridController
 from ..errors import OptionError, WorkLimitError
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..limits import MAX_SIM_SECONDS
+from ..preview.hybrid import HybridController
 from ..preview.kick_plan import BALL_CONTACT_BEFORE_M, ball_in_support
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel
@@ -142,7 +142,7 @@ class WalkOptions:
     kick: tuple[float, Side] | None = None
     preview_kick: tuple[float, Kick] | None = None
     """``(time s, kick)``: a preview kick (a kick file of type ``preview``) triggered at that
-    time, played by :class:`designer.controllers.hybrid.HybridController` (the walk with the
+    time, played by :class:`designer.preview.hybrid.HybridController` (the walk with the
     ZMP preview sub-controller), the ball put where its kick foot strikes."""
     walk_kick: FrontWalkKick | None = None
     ball_offset_m: tuple[float, float] = (0.0, 0.0)

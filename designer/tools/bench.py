@@ -222,7 +222,7 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     control rate, ms) and the tick that hands over (the preview plan: eq. 15, COM matching and
     the kick's IK, ms)."""
 
-    from ..controllers.hybrid import HybridController
+    from ..preview.hybrid import HybridController
 
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot.id / "preview_front_right.json")

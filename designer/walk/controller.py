@@ -26,8 +26,8 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..controllers.protocol import SensorSample
-from ..controllers.stabilizer import Channel
+from ..feedback.protocol import SensorSample
+from ..feedback.stabilizer import Channel
 from ..frames import FloatArray, pose_to_transform
 from ..motion.trajectory import center_of_mass
 from ..robot.ik import LegSolution, solver_for
@@ -91,7 +91,7 @@ def match_com(robot: Robot, poses: WalkPoses, iterations: int = COM_ITERATIONS) 
 class GyroFeedback:
     """The authors' walk gyro feedback (``[walk.imu]``, their ``motion_legs``): the IMU's roll
     and pitch rates (rad/s), turned into the support foot's yaw, each through a
-    ``{alpha, gain, deadband, max}`` channel (:class:`designer.controllers.stabilizer.Channel`)
+    ``{alpha, gain, deadband, max}`` channel (:class:`designer.feedback.stabilizer.Channel`)
     into offsets (rad) of the support leg's hip roll, knee, ankle pitch and ankle roll; standing,
     the knee and ankle pitch offsets go to both legs. Signs as the stationary kick's: a forward
     pitch rate (ω_y > 0) adds to the ankle pitch and knee angles."""
@@ -287,7 +287,7 @@ class WalkController:
 
     def hand_over(self) -> Handover:
         """Hand the COM to another sub-controller (the preview kick,
-        :mod:`designer.controllers.hybrid`) at the end of the current step: no step is planned
+        :mod:`designer.preview.hybrid`) at the end of the current step: no step is planned
         after it until :meth:`resume`. Returns the queue's :meth:`~StepQueue.hand_over`."""
         self._held = True
         return self.queue.hand_over()

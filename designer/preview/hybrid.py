@@ -21,6 +21,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..feedback.protocol import SensorSample
 from ..frames import FloatArray
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory, generate
@@ -33,7 +34,6 @@ from ..walk.queue import Played, StepQueue
 from ..walk.sample import SUPPORTS, WalkPoses
 from ..walk.se2 import wrap
 from ..walk.step import Pose2, Side, Step
-from .protocol import SensorSample
 
 Mode = Literal["walk", "handing_over", "preview"]
 
