@@ -1,9 +1,10 @@
-"""The controllers, free of any simulator: what they read and are (:mod:`.protocol`: the
-``SensorSample`` and ``Controller`` protocols), the stationary kick controller
-(:mod:`.stationary`, with its sag compensation, IK sensitivity, tilt estimate and stabiliser),
-the hybrid walk → preview kick → walk controller (:mod:`.hybrid`) and the approach controllers
-that walk to a ball and kick (:mod:`.approach`).
+"""The kick controllers, free of any simulator: the stationary kick controller
+(:mod:`.stationary`, with its sag compensation and IK sensitivity) and the approach controllers
+that walk to a ball and kick with each of the three kick types (:mod:`.approach`). What a
+controller reads and is, the stabiliser and the tilt estimate are in :mod:`designer.feedback`;
+the walk's controller in :mod:`designer.walk`, the hybrid walk → preview kick → walk controller
+in :mod:`designer.preview.hybrid`.
 
 May import: designer's base modules, the robot model, the kick file format, trajectories, the
-walk and the preview modules, the servos' figures (:mod:`designer.robot.servo_line`); not
-:mod:`designer.sim` (tests/test_stationary.py checks it transitively)."""
+feedback, the walk and the preview; not :mod:`designer.sim` (tests/test_stationary.py checks it
+transitively)."""

@@ -1,10 +1,11 @@
-"""The ZMP preview kick (paper sections V.B and V.C): Kajita's preview controller
+"""The ZMP preview kick in the walk (paper section V): Kajita's preview controller
 (:mod:`.control`), the boundary condition of eq. 15 (:mod:`.boundary`), the switches between the
-walk and the preview controller (:mod:`.handover`), a preview kick file's plan (:mod:`.kick`),
-its motion from a standing start (:mod:`.motion`) and the paper's Figure 6 (:mod:`.figure`).
+walk and the preview controller (:mod:`.handover`), a preview kick file's plan
+(:mod:`.kick_plan`), the hybrid walk → preview kick → walk controller that plays it
+(:mod:`.hybrid`), its motion from a standing start (:mod:`.standing_motion`) and the paper's
+Figure 6 (:mod:`.figure`).
 
 May import: designer's base modules (errors, cache, frames), the kick (:mod:`designer.kick`),
-the robot (:mod:`designer.robot`), the motion (:mod:`designer.motion`) and the walk
-(:mod:`designer.walk`); :mod:`.motion` and :mod:`.figure` also the hybrid controller
-(:mod:`designer.preview.hybrid`), which itself builds on :mod:`.kick` and :mod:`.handover`:
-no module cycle, but the two packages import each other (issue 20 wants one direction)."""
+the robot (:mod:`designer.robot`), the motion (:mod:`designer.motion`), the feedback
+(:mod:`designer.feedback`) and the walk (:mod:`designer.walk`); not the controllers or the
+simulator."""

@@ -2,7 +2,7 @@
 the dispatch from a file or its bytes (:mod:`.report`), the checks of a generated trajectory every
 kick type's rule shares (:mod:`.trajectory_checks`: reach, coupled joints, speed, collisions),
 support polygons and margins (:mod:`.support_polygon`) and a preview kick's own rule
-(:mod:`.preview`). A walk-kick's rule is the walk's
+(:mod:`.preview_rules`). A walk-kick's rule is the walk's
 (:func:`designer.walk.kick_motion.check_walk_kick`).
 
 May import: designer's base modules, the kick, the robot, the motion, the walk and the preview

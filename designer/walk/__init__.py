@@ -8,9 +8,8 @@ ball (:mod:`.align`) and a walk-kick's motion from a standing start with its rul
 
 May import: designer's base modules (errors, cache, frames), the kick (:mod:`designer.kick`),
 the robot (:mod:`designer.robot`), the motion (:mod:`designer.motion`),
-:mod:`designer.feedback.stabilizer` (the feedback channel) and
-:mod:`designer.feedback.protocol` (the sensors it reads); not :mod:`designer.sim` (no MuJoCo
-run)."""
+the feedback (:mod:`designer.feedback`: the gyro feedback channel, the sensors it reads); not
+:mod:`designer.sim` (no MuJoCo run)."""
 
 from .analytic_zmp import ComSegment, ComState, continuous_segment, nominal_segment
 from .controller import WalkController, joint_targets
