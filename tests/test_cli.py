@@ -14,7 +14,7 @@ from designer.commands.schema import schema_text
 from designer.kick.io import load_kick
 
 from .conftest import KICKS, ROOT
-from .test_kickfile import BAD
+from .kick.test_io import BAD
 
 
 def test_validate_exit_codes(capsys):

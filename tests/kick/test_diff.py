@@ -1,0 +1,46 @@
+"""designer.kick.diff: the fields that changed between two versions of a kick."""
+
+from __future__ import annotations
+
+from designer.kick.diff import MISSING, kick_changes
+from designer.kick.io import Kick, load_kick
+
+from ..conftest import KICKS
+
+
+def kick() -> Kick:
+    return load_kick(KICKS / "darwin_op" / "front_right.json")
+
+
+def test_same_kick_has_no_change() -> None:
+    assert kick_changes(kick(), kick()) == []
+
+
+def test_changed_fields_are_named_old_to_new() -> None:
+    old = kick()
+    els = list(old.elements)
+    right = els[3].right_foot.model_copy(update={"x": 0.123})
+    els[3] = els[3].model_copy(update={"duration": 0.9, "right_foot": right})
+    new = old.model_copy(update={"elements": els, "description": "tuned"})
+    changes = kick_changes(old, new)
+    where = [c.where for c in changes]
+    label = old.elements[3].label
+    assert where == [
+        f"element 3 ({label}) · duration",
+        f"element 3 ({label}) · right_foot.x",
+        "description",
+    ]
+    assert changes[0].new == "0.9" and changes[0].old == f"{old.elements[3].duration:g}"
+    assert changes[1].line().endswith("→ 0.123")
+    assert changes[2].new == "tuned"
+
+
+def test_added_and_removed_elements_are_one_change_each() -> None:
+    old = kick()
+    new = old.model_copy(update={"elements": old.elements[:-1]})
+    changes = kick_changes(old, new)
+    assert len(changes) == 1
+    assert changes[0].where.startswith(f"element {len(old.elements) - 1}")
+    assert changes[0].new == MISSING and changes[0].old.startswith("an element (")
+    back = kick_changes(new, old)
+    assert back[0].old == MISSING

@@ -1,0 +1,38 @@
+from designer.kick.io import load_kick
+from designer.kick.mirror import mirror_kick
+from designer.validate.report import validate_kick
+
+from ..conftest import KICKS
+
+
+def test_mirror_swaps_sides_and_negates_lateral_values(front_right):
+    left = mirror_kick(front_right)
+    assert left.name == "front_left" and left.kick_foot == "left"
+    for a, b in zip(front_right.elements, left.elements, strict=True):
+        assert {a.support, b.support} <= {"left", "right", "double"}
+        assert (a.support, b.support) in {
+            ("left", "right"),
+            ("right", "left"),
+            ("double", "double"),
+        }
+        assert b.left_foot.y == -a.right_foot.y and b.left_foot.x == a.right_foot.x
+        assert b.torso.roll == -a.torso.roll and b.torso.yaw == -a.torso.yaw
+        assert b.torso.pitch == a.torso.pitch
+
+
+def test_mirror_twice_is_identity(front_right):
+    assert mirror_kick(mirror_kick(front_right)) == front_right
+
+
+def test_shipped_left_kicks_are_mirrors_that_validate(robot):
+    right = load_kick(KICKS / robot.id / "front_right.json")
+    left = load_kick(KICKS / robot.id / "front_left.json")
+    assert mirror_kick(right) == left
+    assert validate_kick(left, robot).ok
+
+
+def test_mirror_swaps_left_and_right_in_words(front_right):
+    left = mirror_kick(front_right)
+    assert "left foot" in left.description or "Left" in left.description
+    assert left.elements[0].label == "shift torso over right foot"
+    assert "right" not in left.elements[1].label

@@ -1,0 +1,74 @@
+"""The stabiliser against side pushes (issue 9, item 3): the push grid on darwin_op's front
+kick, and the stabilised support foot flat on the ground."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from designer.errors import KickDesignerError
+from designer.kick.io import dump_kick, kick_from_dict, load_kick
+from designer.robot.platform import load_robot
+from designer.sim.push_grid import PUSH_SCALES, PUSH_TIMES, grid_pushes, push_grid
+from designer.sim.run import simulate
+
+from ..conftest import ROOT
+
+pytestmark = pytest.mark.slow  # among the suite's longest (README: Tests)
+
+FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"
+
+
+@pytest.fixture(scope="module")
+def front():
+    kick = load_kick(FRONT)
+    return kick, load_robot(kick.robot)
+
+
+@pytest.fixture(scope="module")
+def grid(front):
+    kick, robot = front
+    return push_grid(kick, robot)
+
+
+def test_the_grid_spans_single_support_both_ways(front) -> None:
+    kick, _ = front
+    pushes = grid_pushes(kick)
+    assert len(pushes) == len(PUSH_SCALES) * PUSH_TIMES * 2 == 48
+    times = sorted({p.time_s for p in pushes})
+    assert times[0] == pytest.approx(0.6)  # the foot lifts 0.6 s after the kick command
+    assert times[-1] == pytest.approx(2.7598 - 0.1, abs=1e-3)  # ends 0.1 s before it lands
+    assert {p.sign for p in pushes} == {-1.0, 1.0}
+    doc = json.loads(dump_kick(kick))
+    for e in doc["elements"]:
+        e["support"] = "double"
+    with pytest.raises(KickDesignerError, match="no single support"):
+        grid_pushes(kick_from_dict(doc))
+
+
+def test_stabilised_support_foot_stays_flat(front) -> None:
+    """With the stabiliser on the support sole tilts at most 2 deg and its centre of pressure
+    stays 5 mm inside the sole through single support (the authors' gains taken as rad per
+    rad/s rocked it 7 deg onto its edge, 15 deg with the ideal servos)."""
+    kick, robot = front
+    on = simulate(kick, robot).result
+    assert on.stabilized and on.servo_model == "dc" and not on.fell
+    assert on.support_tilt_max_deg is not None and on.support_tilt_max_deg <= 2.0
+    assert on.cop_margin_min_m is not None and on.cop_margin_min_m >= 0.005
+
+
+def test_stabiliser_cuts_the_falls_of_the_push_grid_and_adds_none(grid) -> None:
+    """48 side pushes (3-5x the trial push, 8 times, both ways): with the stabiliser the kick
+    re-tuned for the DC servos (issue 9 item 6) falls 15 times against 33 without, and never
+    where it stands without. The authors' gains as rad per rad/s: 24 against 40 of 96, 3 falls
+    of their own."""
+    assert grid.falls_off >= 10  # the grid does push the unstabilised robot over
+    assert grid.worse == ()
+
+
+def test_stabiliser_falls_at_most_half_as_often(grid) -> None:
+    """Issue 9's bar: at most half the unstabilised falls (15 against 33; the authors' ankle and
+    hip channels alone fall 18 times: the swing leg's counterweight, ``swing_hip_roll``, saves
+    the 4x pushes over the support foot's outer edge; designer/sim/README.md)."""
+    assert 2 * grid.falls_on <= grid.falls_off, (grid.falls_on, grid.falls_off)

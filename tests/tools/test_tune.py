@@ -1,0 +1,137 @@
+"""Kick search (designer/tools/tune.py): what it changes, that it finds a longer kick, the CLI."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from designer.cli import main
+from designer.errors import KickDesignerError
+from designer.kick.io import kick_from_dict, load_kick
+from designer.robot.platform import load_robot
+from designer.sim.trials import TrialOptions, run_trials
+from designer.tools.tune import (
+    ACROSS_WEIGHT,
+    FALL_PENALTY_M,
+    MIN_COP_MARGIN_M,
+    ROCK_PENALTY_M,
+    Score,
+    evaluate,
+    knobs,
+    strike_element,
+    tune,
+    values,
+)
+from designer.validate.report import validate_kick
+
+from ..conftest import ROOT
+
+FRONT = ROOT / "kicks" / "darwin_op" / "front_right.json"
+
+
+def _slowed(seconds: float = 0.3):
+    """The shipped front kick with a slower strike: it rolls the ball about 1 m."""
+    kick = load_kick(FRONT)
+    doc = kick.model_dump()
+    doc["elements"][strike_element(kick)]["duration"] = seconds
+    return kick_from_dict(doc)
+
+
+def test_knobs_are_the_kick_foot_in_the_wind_up_and_the_strike() -> None:
+    kick = load_kick(FRONT)
+    ks = knobs(kick)
+    paths = [k.path for k in ks]
+    assert strike_element(kick) == 3
+    assert "elements[2].right_foot.x" in paths and "elements[3].right_foot.pitch" in paths
+    assert "elements[3].duration" in paths and "elements[2].torso.pitch" in paths
+    assert not any("left_foot" in p for p in paths)  # the support foot stays where it is
+    assert values(kick, ks)[paths.index("elements[3].duration")] == kick.elements[3].duration
+
+
+def test_tune_finds_a_longer_kick_and_changes_only_its_knobs() -> None:
+    robot = load_robot("darwin_op")
+    slow = _slowed()
+    result = tune(
+        slow, robot, iterations=2, popsize=1, trials=0, spans=(0.01, 8.0, 0.1), score="nominal"
+    )
+    assert result.after.value > result.before.value + 0.2
+    assert result.after.distance_m > result.before.distance_m
+    assert validate_kick(result.kick, robot).ok
+    before, after = slow.model_dump(), result.kick.model_dump()
+    for k in result.knobs:  # within the search range, then blank them out
+        for doc in (before, after):
+            target = doc["elements"][k.element]
+            target = target[k.body] if k.body else target
+            doc.setdefault("_knobs", []).append(target.pop(k.field))
+        assert abs(after["_knobs"][-1] - before["_knobs"][-1]) <= k.span + 1e-9
+    before.pop("_knobs"), after.pop("_knobs")
+    assert before == after  # nothing else moved
+
+
+def test_a_kick_without_a_swing_element_has_nothing_to_tune() -> None:
+    doc = load_kick(FRONT).model_dump()
+    for e in doc["elements"]:
+        e["profile"] = "smooth"
+    with pytest.raises(KickDesignerError, match="nothing to tune"):
+        knobs(kick_from_dict(doc))
+
+
+def test_cli_tune_writes_the_tuned_kick(tmp_path, capsys) -> None:
+    src = tmp_path / "slow.json"
+    src.write_text(json.dumps(_slowed().model_dump()))
+    out = tmp_path / "tuned.json"
+    args = ["tune", str(src), "-o", str(out), "--iterations", "1", "--popsize", "1"]
+    assert main([*args, "--trials", "0", "--span", "0.01", "8", "0.1", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["improved"] and doc["after"]["score_m"] > doc["before"]["score_m"]
+    assert load_kick(out).elements[3].duration != 0.3
+    assert main([*args, "--iterations", "0"]) == 2
+    assert "--iterations must be at least 1" in capsys.readouterr().err
+    assert main([*args, "--span", "0.01", "0", "0.1"]) == 2
+    assert "--span DEG = 0.0: must be > 0" in capsys.readouterr().err
+
+
+def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
+    """``score="trials"`` (the default) scores the mean over the same randomised trials that
+    ``simulate --trials K --randomize --seed S`` runs (the ball's travel along the strike axis,
+    forward for a front kick, less half its travel sideways), not the nominal run."""
+    robot = load_robot("darwin_op")
+    kick = load_kick(FRONT)
+    runs = run_trials(kick, robot, 3, TrialOptions(seed=5), jobs=1)
+    travel = [np.subtract(r.ball_end_m, r.ball_start_m) for r in runs]
+    ahead = [
+        0.0 if r.fell else t[0] - ACROSS_WEIGHT * abs(t[1])
+        for r, t in zip(runs, travel, strict=True)
+    ]
+    mean = sum(ahead) / 3
+    assert all(a <= r.distance_m + 1e-9 for a, r in zip(ahead, runs, strict=True))
+    falls = sum(r.fell for r in runs)
+    score = evaluate(kick, robot, trials=3, seed=5)
+    assert score.mode == "trials" and score.trials == 3 and score.falls == falls
+    assert score.trial_mean_m == pytest.approx(mean, abs=1e-12)
+    assert score.cop_margin_m is not None and score.cop_margin_m >= MIN_COP_MARGIN_M
+    assert score.value == pytest.approx(mean - FALL_PENALTY_M * (falls + score.fell))
+    assert abs(score.value - score.distance_m) > 1e-6  # not the nominal run's distance
+    nominal = evaluate(kick, robot, trials=3, seed=5, score="nominal")
+    assert nominal.value == pytest.approx(score.distance_m - FALL_PENALTY_M * falls)
+    assert score.to_json()["trial_mean_m"] == pytest.approx(mean, abs=1e-6)
+
+
+def test_cli_tune_score_option(tmp_path, capsys) -> None:
+    out = tmp_path / "tuned.json"
+    args = ["tune", str(FRONT), "-o", str(out), "--iterations", "1", "--popsize", "1"]
+    with pytest.raises(SystemExit) as exit_:
+        main([*args, "--score", "mean"])
+    assert exit_.value.code == 2
+    assert "invalid choice: 'mean'" in capsys.readouterr().err
+
+
+def test_a_support_foot_on_its_edge_costs_score() -> None:
+    flat = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.006)
+    rocking = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.0)
+    half = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.0025)
+    assert flat.value == pytest.approx(1.5)
+    assert rocking.value == pytest.approx(1.5 - ROCK_PENALTY_M)
+    assert half.value == pytest.approx(1.5 - ROCK_PENALTY_M / 2)

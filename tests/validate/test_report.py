@@ -1,0 +1,150 @@
+import json
+
+import numpy as np
+import pytest
+
+from designer.kick.io import parse_kick
+from designer.validate.report import check_bytes, check_file, validate_kick
+from designer.validate.support_polygon import polygon_margin
+
+from ..conftest import KICKS
+from ..kick.test_io import BAD
+
+# robot-level corpus: file -> (exact JSON path, a fragment of the rule)
+ROBOT_LEVEL = {
+    "unknown_robot": ("robot", "unknown robot 'terminator': known robots are darwin_op"),
+    "unreachable": (
+        "elements[3].right_foot",
+        "unreachable for darwin_op: the leg would need 0.274 m, its reach is 0.186 m",
+    ),
+    "support_moves": ("elements[2].left_foot.x", "the left foot supports the robot"),
+    "feet_collide": ("elements[1]", "the legs collide"),
+    "com_outside": ("elements[1].torso", "outside the support polygon (left support"),
+    "too_fast": ("elements[3].duration", "MX-28's 5.24 rad/s no-load speed"),
+    "joint_limit": ("elements[3].right_foot", "joint r_hip_yaw would reach 71.7°, its limit is"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(ROBOT_LEVEL))
+def test_robot_level_corpus_reports_exact_path(name):
+    path, fragment = ROBOT_LEVEL[name]
+    kick, report = check_file(BAD / f"{name}.json")
+    assert kick is not None and not report.ok
+    hits = [p for p in report.errors if fragment in p.message]
+    assert hits, [p.format() for p in report.errors]
+    assert hits[0].path == path
+
+
+def test_shipped_kick_is_valid_with_margins(darwin, front_right):
+    report = validate_kick(front_right, darwin)
+    assert report.ok, [p.format() for p in report.errors]
+    assert report.com_margin_min_m > darwin.spec.com_margin_m
+
+
+def test_reach_is_checked_between_element_ends(darwin, front_right):
+    """Both ends reachable, the straight path between them not: the trajectory check catches it."""
+    doc = json.loads(front_right.model_dump_json())
+    e = doc["elements"][3]["right_foot"]
+    # lifting the torso high while the foot stays low is fine at the ends only if reach suffices
+    doc["elements"][2]["torso"]["z"] = 0.31
+    doc["elements"][3]["torso"]["z"] = 0.31
+    e["x"], e["z"] = 0.02, 0.0
+    report = validate_kick(parse_kick(json.dumps(doc)), darwin)
+    assert any("unreachable" in p.message for p in report.errors)
+
+
+def test_com_margin_error_then_warning_then_clean(darwin, front_right):
+    """Sliding the torso from the middle toward the support foot: error, then warning, then ok."""
+    states = []
+    for y in np.arange(0.0, 0.046, 0.002):
+        doc = json.loads(front_right.model_dump_json())
+        for e in doc["elements"][:6]:
+            e["torso"]["y"] = float(y)
+        report = validate_kick(parse_kick(json.dumps(doc)), darwin)
+        com = [p for p in report.errors if "support polygon" in p.message]
+        warn = [p for p in report.warnings if "mm inside the support polygon" in p.message]
+        states.append("error" if com else "warning" if warn else "ok")
+    assert states[0] == "error" and states[-1] == "ok"
+    assert "warning" in states
+    first_warning, last_error = (
+        states.index("warning"),
+        len(states) - 1 - states[::-1].index("error"),
+    )
+    assert last_error < first_warning
+
+
+def test_kick_standing_on_its_kick_foot_warns(darwin, front_right):
+    kick = front_right.model_copy(update={"kick_foot": "left"})
+    report = validate_kick(kick, darwin)
+    assert any(p.path == "kick_foot" for p in report.warnings)
+
+
+def test_check_bytes_runs_both_levels():
+    kick, report = check_bytes(b'{"format": "kick-designer.kick/1"')
+    assert kick is None and "malformed JSON" in report.errors[0].message
+    kick, report = check_bytes((KICKS / "darwin_op" / "front_right.json").read_bytes())
+    assert kick is not None and report.ok
+
+
+def test_polygon_margin_signs():
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    m = polygon_margin(square, np.array([[0.0, 0.0], [0.5, 0.0], [2.0, 0.0]]))
+    np.testing.assert_allclose(m, [1.0, 0.5, -1.0])
+
+
+def test_coupled_joints_stay_equal_even_in_a_joint_swing():
+    from designer.kick.io import load_kick
+    from designer.motion.trajectory import generate
+    from designer.robot.platform import load_robot
+    from designer.validate.trajectory_checks import check_coupling
+
+    robot = load_robot("nao")
+    kick = load_kick(KICKS / "nao" / "front_right.json")
+    elements = [
+        e.model_copy(update={"profile": "joint_swing"}) if e.profile == "swing" else e
+        for e in kick.elements
+    ]
+    traj = generate(kick.model_copy(update={"elements": elements}), robot)
+    assert check_coupling(robot, traj) == []
+    # a trajectory whose coupled joints part is reported, at the element where it happens
+    q = traj.q.copy()
+    q[100:, robot.joint_names.index("RHipYawPitch")] += 0.01
+    broken = check_coupling(robot, type(traj)(**{**traj.__dict__, "q": q}))
+    assert broken and "share one motor" in broken[0].message
+    assert broken[0].element == int(traj.element[100])
+
+
+STATIONARY = sorted(
+    p for p in KICKS.glob("*/*.json") if json.loads(p.read_text())["type"] == "stationary"
+)
+
+
+@pytest.mark.parametrize("path", STATIONARY, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_shipped_stationary_kicks_keep_the_zmp_on_the_support(path):
+    """The multibody ZMP (the centre of pressure the support foot needs) stays inside the support
+    polygon on every shipped stationary kick: no ZMP warning (the cart-table model's, which lumps
+    the swing leg at the COM's height, left it by 2-9 cm during the strike)."""
+    _, report = check_file(path)
+    assert report.ok, [p.format() for p in report.errors]
+    assert not [w for w in report.warnings if "ZMP" in w.message]
+    assert report.zmp_margin_min_m is not None and report.zmp_margin_min_m > 0.0
+
+
+def test_a_too_fast_element_gets_a_zmp_warning_saying_what_to_do(darwin, front_right):
+    elements = list(front_right.elements)
+    elements[0] = elements[0].model_copy(update={"duration": 0.3})  # the torso shift, was 0.6 s
+    fast = front_right.model_copy(update={"elements": elements})
+    report = validate_kick(fast, darwin)
+    warned = [w for w in report.warnings if "ZMP" in w.message]
+    assert len(warned) == 1, [w.format() for w in report.warnings]
+    w = warned[0]
+    assert w.path == "elements[0].duration" and w.element == 0
+    assert "mm outside the support polygon (double support, t=0." in w.message
+    assert "the support foot would roll over its edge" in w.message
+    assert "lengthen elements[0] from 0.300 s to at least" in w.message
+    assert "m/s²" in w.message
+    longer = float(w.message.split("to at least ")[1].split(" s")[0])
+    # the duration it names (a lower bound) with 10 % more brings the ZMP back in
+    elements[0] = elements[0].model_copy(update={"duration": longer * 1.1})
+    fixed = validate_kick(front_right.model_copy(update={"elements": elements}), darwin)
+    assert not [w for w in fixed.warnings if "ZMP" in w.message]
