@@ -5,7 +5,7 @@ so they are freed by the garbage collector's next full pass, not when the tab cl
 keeps freed heap pages for reuse instead of returning them. Opening and closing 40 tabs grew the
 server by ≈ 30 MB with no tab object left alive (tracemalloc: +64 KB of Python objects over 10
 tabs); a collection and ``malloc_trim(0)`` shortly after each close return it
-(tests/test_viser_security.py).
+(tests/server/guard/test_viser_security.py).
 """
 
 from __future__ import annotations

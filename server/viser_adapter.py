@@ -2,7 +2,7 @@
 calls these functions and touches no private name of either library.
 
 Each function names what it reaches. They are written against the versions ``pyproject.toml``
-pins (``viser>=1.1.1,<1.2``, ``mjviser>=0.0.14,<0.0.15``) and ``tests/test_viser_adapter.py``
+pins (``viser>=1.1.1,<1.2``, ``mjviser>=0.0.14,<0.0.15``) and ``tests/server/test_viser_adapter.py``
 tests each access against the installed ones, so that a new version that moved one fails
 there, by name, rather than in a browser.
 

@@ -97,7 +97,8 @@ def viser_server() -> Iterator[viser.ViserServer]:
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Every test that drives Chromium (it uses the ``browser`` fixture of
-    ``tests/test_browser.py``) is ``slow``: ``pytest -m "not slow"`` is the fast core."""
+    ``tests/server/editor/test_browser.py``) is ``slow``: ``pytest -m "not slow"`` is the fast
+    core."""
     for item in items:
         if "browser" in getattr(item, "fixturenames", ()):
             item.add_marker(pytest.mark.slow)

@@ -6,5 +6,5 @@ the walk's controller in :mod:`designer.walk`, the hybrid walk → preview kick 
 in :mod:`designer.preview.hybrid`.
 
 May import: designer's base modules, the robot model, the kick file format, trajectories, the
-feedback, the walk and the preview; not :mod:`designer.sim` (tests/test_stationary.py checks it
-transitively)."""
+feedback, the walk and the preview; not :mod:`designer.sim` (tests/controllers/test_stationary.py
+checks it transitively)."""

@@ -55,11 +55,11 @@ def test_accelerating_com_moves_zmp_backwards():
 def test_every_platform_generates_its_kicks(robot):
     for path in (KICKS / robot.id).glob("*.json"):
         kick = load_kick(path)
-        if kick.is_walk_kick:  # a step sequence, played inside the walk (tests/test_walkkick.py)
+        if kick.is_walk_kick:  # a step sequence, played in the walk (tests/walk/test_kick_spec.py)
             continue
         traj = generate(kick, robot)
         if kick.type == "preview":  # its torso is the walk's posture plus the file's change,
-            continue  # reachable along the hybrid motion (tests/test_preview_motion.py)
+            continue  # reachable along the hybrid motion (tests/preview/test_standing_motion.py)
         assert traj.reachable.all(), path
         assert traj.rate == robot.control_rate
         assert isinstance(kick, Kick)

@@ -28,7 +28,7 @@ def _stationary() -> list[Path]:
 
 # every shipped stationary kick to every other analytic-IK platform; to the numeric-IK ones
 # (up to 20 s a pair) the reference platform's right kicks (front and side: the left kicks
-# are their mirrors, tests/test_mirror.py), darwin_op/front_right -> nao in
+# are their mirrors, tests/kick/test_mirror.py), darwin_op/front_right -> nao in
 # test_darwin_to_nao_was_unreachable_and_is_fitted. Every pair (the left kicks and the other
 # platforms' to nao and nimbro_op2x too) is retargeted by ``kick-designer bench --only
 # retarget`` (retarget_matrix_valid of retarget_matrix_pairs)

@@ -8,7 +8,7 @@ from typing import Any
 from ...conftest import wait_for
 from .test_browser import PAGE_WAIT_MS, browser, designer, open_editor, open_path, page
 
-__all__ = ["browser", "designer", "page"]  # the fixtures, shared with tests/test_browser.py
+__all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
 
 
 def _type(field: Any, text: str) -> None:

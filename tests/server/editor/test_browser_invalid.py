@@ -1,7 +1,7 @@
 """In Chromium: a typed value the robot cannot reach is kept and shown as errors, the same
 errors as the same kick uploaded (issue 12: typed and uploaded invalid values are consistent).
 
-Values that break the file format's rules stay refused (tests/test_editor.py)."""
+Values that break the file format's rules stay refused (tests/server/editor/test_session.py)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from server.editor.markdown import text
 from ...conftest import wait_for
 from .test_browser import browser, designer, open_editor, page, set_number
 
-__all__ = ["browser", "designer", "page"]  # the fixtures, shared with tests/test_browser.py
+__all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
 
 
 def _errors(tab: Any) -> list[dict[str, Any]]:

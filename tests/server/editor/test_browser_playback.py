@@ -23,7 +23,7 @@ from .test_browser import (
     set_number,
 )
 
-__all__ = ["browser", "designer", "page"]  # the fixtures, shared with tests/test_browser.py
+__all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
 
 
 def test_opening_another_kick_clears_the_simulation_results(designer: Any, page: Any) -> None:

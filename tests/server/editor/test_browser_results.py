@@ -1,7 +1,7 @@
 """Real-browser tests (Debian's Chromium, Playwright) of the editor's results and files: the
 joint-trajectory export as a plain download, the readable history with its diff, the trials
 table with one trial played back, and the rendered video download. Same set-up as
-``tests/test_browser.py`` (its fixtures)."""
+``tests/server/editor/test_browser.py`` (its fixtures)."""
 
 from __future__ import annotations
 

@@ -26,7 +26,7 @@ from server.editor.markdown import text
 from ...conftest import KICKS, wait_for
 from .test_browser import PAGE_WAIT_MS, browser, designer, open_editor, open_path, page
 
-__all__ = ["browser", "designer", "page"]  # the fixtures, shared with tests/test_browser.py
+__all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
 
 
 class Beacon(ThreadingHTTPServer):

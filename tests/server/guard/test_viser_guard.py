@@ -1,7 +1,7 @@
 """server.guard.viser_guard's page: viser's page served with a new script nonce each response and
 its Content-Security-Policy, security headers on every response, and page addresses naming another
 server redirected; plain HTTP against the real designer (the browser's side:
-tests/test_browser_xss.py)."""
+tests/server/editor/test_browser_xss.py)."""
 
 from __future__ import annotations
 
