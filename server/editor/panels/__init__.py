@@ -7,4 +7,9 @@ and element operations), ``element`` (the selected element's fields), ``plots``,
 :mod:`server.editor.sim_markdown`) and ``files`` (open, save, upload,
 mirror, retarget, history). The Live tab (a robot walking in MuJoCo, issue 10) is its own
 module beside the package, :mod:`server.editor.live`.
+
+May import: :mod:`designer`, the server's top modules, ``server.editor``'s own modules
+(``contract``, ``common``, ``inputs``, ``markdown``, ``sim_markdown``, ``history``, ``background``,
+``session``, ``scene``) — never :mod:`server.editor.tab` nor another panel: a panel talks to its
+tab through :class:`server.editor.contract.TabApi` only (``tests/test_architecture.py``).
 """
