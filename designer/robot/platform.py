@@ -29,6 +29,7 @@ from ..errors import PlatformError, UnknownRobotError
 from ..files import FileAccessError, read_regular
 from ..frames import FloatArray, IntArray
 from ..kick.model import NAME_PATTERN, Pose
+from ..kick.playable import WALK_FIELDS
 from .joint_map import JointMap, JointMapSpec, resolve_joint_map
 from .mjcf_files import check_model_files
 
@@ -190,14 +191,7 @@ class WalkSpec(BaseModel):
 
     def require_limits(self, where: str = "walk") -> None:
         """Raise :class:`PlatformError` naming the first missing velocity limit or delta."""
-        for name in (
-            "step_limit_x_m",
-            "step_limit_y_m",
-            "step_limit_yaw_deg",
-            "step_delta_x_m",
-            "step_delta_y_m",
-            "step_delta_yaw_deg",
-        ):
+        for name in WALK_FIELDS:
             if getattr(self, name) is None:
                 raise PlatformError(
                     f"{where}.{name}: not set: the walk needs the platform's velocity limits and"
