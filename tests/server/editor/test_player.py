@@ -5,34 +5,20 @@ and a frame that fails is said and logged, never swallowed."""
 from __future__ import annotations
 
 import logging
-import shutil
 import threading
-from collections.abc import Iterator
-from pathlib import Path
 
-import msgspec
 import pytest
 
-from server.app import Designer, start
 from server.editor.tab import EditorTab
 
-from ...conftest import KICKS, wait_for
-from ..guard.test_viser_security import CAMERA, own_origin, ws
-from .panels.test_simulate import _drain
+from ...conftest import wait_for
+from .panels.test_simulate import front_tab as front_tab
 
 
 @pytest.fixture
-def tab(tmp_path: Path) -> Iterator[EditorTab]:
-    """An editor tab on the default kick (front_right)."""
-    shutil.copytree(KICKS, tmp_path / "kicks")
-    d: Designer = start(host="127.0.0.1", port=0, viser_port=0, kicks_dir=tmp_path / "kicks")
-    try:
-        with ws(d, own_origin(d)) as conn:
-            conn.send(msgspec.msgpack.encode(CAMERA))
-            threading.Thread(target=_drain, args=(conn,), daemon=True).start()
-            yield wait_for(lambda: next(iter(d.context.tabs.values()), None), "the tab")
-    finally:
-        d.stop()
+def tab(front_tab: EditorTab) -> EditorTab:
+    """An editor tab on the default kick (front_right): the Simulate panel tests' tab."""
+    return front_tab
 
 
 def _players() -> list[threading.Thread]:
