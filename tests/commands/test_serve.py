@@ -7,6 +7,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -91,6 +92,10 @@ def _serve(tmp_path: Path, *options: str) -> tuple[subprocess.Popen[str], list[s
             proc.wait(timeout=10)
             raise AssertionError(proc.stderr.read() if proc.stderr else "serve exited")
         lines.append(line)
+    # keep reading both pipes: a full pipe (the server's log lines) would block serve's exit
+    for pipe in (proc.stdout, proc.stderr):
+        if pipe is not None:
+            threading.Thread(target=pipe.read, daemon=True).start()
     return proc, lines
 
 
