@@ -15,6 +15,7 @@ import secrets
 import signal
 import socket
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import FrameType
@@ -209,21 +210,28 @@ def freeze_startup_objects() -> None:
     gc.freeze()
 
 
-def _interrupt(signum: int, frame: FrameType | None) -> None:
-    raise KeyboardInterrupt
+def serve_forever(designer: Designer, ready: Callable[[], None] | None = None) -> None:
+    """Run uvicorn in this thread until SIGINT or SIGTERM, then stop viser and the trial pool
+    (its forkserver, resource tracker and workers). ``ready`` is called once both signals are
+    caught (print the addresses there): a signal that arrives before uvicorn has installed its
+    own handlers still stops it. Without that, a SIGINT in uvicorn's start-up cancelled its
+    lifespan task, which uvicorn swallows, and the server ran on (a CI run hung on it); and
+    SIGTERM's default action ended the process at once, skipping every ``finally`` and
+    ``atexit``, so the pool's processes outlived it."""
 
+    def stop(signum: int, frame: FrameType | None) -> None:
+        server = designer.http_server
+        server.force_exit = server.should_exit  # a second signal: do not wait for clients
+        server.should_exit = True
 
-def serve_forever(designer: Designer) -> None:
-    """Run uvicorn in this thread until SIGINT or SIGTERM (both raise
-    :class:`KeyboardInterrupt` once uvicorn has shut down), then stop viser and the trial pool
-    (its forkserver, resource tracker and workers). SIGTERM's default action would end the
-    process at once, skipping every ``finally`` and ``atexit``: the pool's processes then
-    outlived it."""
-    freeze_startup_objects()
-    previous = signal.signal(signal.SIGTERM, _interrupt)
+    previous = {sig: signal.signal(sig, stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
+        freeze_startup_objects()
+        if ready is not None:
+            ready()
         designer.http_server.run(sockets=[designer._socket])  # type: ignore[attr-defined]
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         designer.viser_server.stop()
         pool.shutdown()

@@ -10,7 +10,6 @@ or one generated and printed in the URLs).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -141,10 +140,12 @@ def run(args: argparse.Namespace) -> int:
         )
     except OSError as exc:
         return _fail(f"cannot listen on {args.host}: {exc.strerror or exc}")
-    print(f"kick-designer: opening {args.robot}/{kick}")
-    for line in announce(designer, args.host):
-        print(line)
-    sys.stdout.flush()
-    with contextlib.suppress(KeyboardInterrupt):
-        serve_forever(designer)
+
+    def ready() -> None:
+        print(f"kick-designer: opening {args.robot}/{kick}")
+        for line in announce(designer, args.host):
+            print(line)
+        sys.stdout.flush()
+
+    serve_forever(designer, ready)
     return 0

@@ -124,6 +124,16 @@ def test_serve_prints_urls_with_the_token(tmp_path: Path) -> None:
         _stop(proc, signal.SIGINT)
 
 
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_as_soon_as_the_addresses_are_printed_stops_serve(
+    tmp_path: Path, sig: signal.Signals
+) -> None:
+    """The addresses are printed before uvicorn has started: a signal then (a user's quick
+    Ctrl-C, a supervisor's stop) must still end the process, with status 0."""
+    proc, _ = _serve(tmp_path)
+    assert _stop(proc, sig) == 0
+
+
 def _children() -> dict[int, list[int]]:
     """Every process's children, from /proc (pid -> child pids)."""
     out: dict[int, list[int]] = {}
