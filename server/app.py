@@ -125,6 +125,18 @@ def _http_server(
     return server, thread
 
 
+def _start_editor(
+    host: str, viser_port: int, ctx: EditorContext
+) -> tuple[viser.ViserServer, Guard]:
+    """viser on ``host:viser_port`` behind a new guard (its policy set once the API's port is
+    known), with the editor installed for every tab that connects."""
+    guard = Guard()
+    vs = start_viser(host, viser_port, guard)
+    install(vs, ctx)
+    guard.on_refused = functools.partial(tell_tab, vs, ctx)
+    return vs, guard
+
+
 def start(
     host: str = "127.0.0.1",
     port: int = 8000,
@@ -158,10 +170,7 @@ def start(
         jobs=jobs,
         full_lighting=full_lighting,
     )
-    guard = Guard()
-    vs = start_viser(host, viser_port, guard)
-    install(vs, ctx)
-    guard.on_refused = functools.partial(tell_tab, vs, ctx)
+    vs, guard = _start_editor(host, viser_port, ctx)
     vport = vs.get_port()
     query = f"?token={token}" if token else ""
     shown = addresses.display_addresses(host)
@@ -184,17 +193,7 @@ def start(
     server, thread = _http_server(app, sock, background)
     urls = [addresses.url(h, actual, "/" + query) for h in shown]
     designer = Designer(
-        url=urls[0],
-        editor_url=editor_urls[0],
-        viser_server=vs,
-        http_server=server,
-        http_thread=thread,
-        context=ctx,
-        guard=guard,
-        token=token,
-        urls=urls,
-        editor_urls=editor_urls,
-        kicks_dir=kicks,
+        urls[0], editor_urls[0], vs, server, thread, ctx, guard, token, urls, editor_urls, kicks
     )
     designer._socket = sock  # type: ignore[attr-defined]
     return designer

@@ -9,11 +9,13 @@ show (the timeline moves to that element's end) and saves the page as a 256-colo
 from __future__ import annotations
 
 import argparse
+import io
 import shutil
 import tempfile
 import time
 from pathlib import Path
 
+from .app import DEFAULT_KICKS, start
 from .web_bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
 
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
@@ -28,8 +30,6 @@ def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) ->
     """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out`` (its
     gizmos hidden unless ``gizmos``)."""
     from playwright.sync_api import sync_playwright
-
-    from .app import DEFAULT_KICKS, start
 
     tmp = Path(tempfile.mkdtemp(prefix="kick-shot-"))
     try:
@@ -76,8 +76,6 @@ def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) ->
 def _save_small(png: bytes, out: Path) -> None:
     """Write the screenshot ``png`` to ``out`` in 256 colours (Pillow, which viser's mjviser
     and matplotlib install): half the bytes, for the repository."""
-    import io
-
     from PIL import Image
 
     image = Image.open(io.BytesIO(png)).convert("RGB")

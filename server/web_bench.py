@@ -32,6 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from .app import DEFAULT_KICKS, freeze_startup_objects, start
+
 CHROMIUM = Path("/usr/bin/chromium")
 EDITS = 200
 WARMUP_EDITS = 20
@@ -264,8 +266,6 @@ def _live_speed(designer: object) -> dict[str, float]:
 
 def bench_web() -> dict[str, float]:
     """Run both measurements on a private copy of the kick library; figures by name."""
-    from .app import DEFAULT_KICKS, freeze_startup_objects, start
-
     tmp = Path(tempfile.mkdtemp(prefix="kick-bench-"))
     try:
         shutil.copytree(DEFAULT_KICKS, tmp / "kicks")

@@ -437,8 +437,6 @@ LATER = "(issue 20: split after the panel/data-path work)"
 LONG_FUNCTIONS: dict[str, str] = {
     "designer/commands/simulate.py::add_arguments": LATER,
     "designer/commands/simulate.py::run": LATER,
-    "server/app.py::start": "the start-up sequence (viser, the guard, uvicorn): not split yet",
-    "server/editor/background.py::PanelRun.start": LATER,
     "server/editor/scene.py::RobotView.build": LATER,
 }
 """The functions still over :data:`MAX_FUNCTION_LINES`, each with why: the list can only
@@ -487,3 +485,58 @@ def test_a_long_method_is_found_by_its_class(tmp_path: Path) -> None:
     code = f"class A:\n    def long(self):\n{body}\n\n    def short(self):\n        pass\n"
     _write(tmp_path, {"pkg/a.py": code})
     assert long_functions(tmp_path, ("pkg",), 60) == {"pkg/a.py::A.long": 61}
+
+
+OPTIONAL_IMPORTS = frozenset(
+    {"matplotlib", "ray", "imageio", "playwright", "PIL", "httpx", "mujoco", "fcntl"}
+)
+"""Top-level names a function may import where it needs them: the optional extras (plot,
+cluster, video, test), MuJoCo's GL back ends (``mujoco.osmesa``: loading it needs the library)
+and POSIX-only ``fcntl``."""
+
+LAZY_FOLDERS = ("designer/commands",)
+"""The CLI's subcommands import their library where they run, so that ``--help`` loads none."""
+
+
+def local_imports(roots: list[Path], exempt: tuple[Path, ...] = ()) -> list[str]:
+    """``file:line module`` of every import inside a function under ``roots`` (but not under
+    ``exempt``) of a module outside :data:`OPTIONAL_IMPORTS`."""
+    found = []
+    for root in roots:
+        for path in sorted(root.rglob("*.py")):
+            if any(path.is_relative_to(e) for e in exempt):
+                continue
+            tree = ast.parse(path.read_text(encoding="utf-8"))
+            for fn in ast.walk(tree):
+                if not isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    continue
+                for node in _imports(fn):
+                    if isinstance(node, ast.ImportFrom):
+                        name = "." * node.level + (node.module or "")
+                    else:
+                        name = node.names[0].name
+                    if name.split(".")[0] not in OPTIONAL_IMPORTS:
+                        found.append(f"{path.relative_to(root.parent)}:{node.lineno} {name}")
+    return sorted(set(found))
+
+
+def test_functions_import_only_optional_extras() -> None:
+    exempt = tuple(ROOT / folder for folder in LAZY_FOLDERS)
+    found = local_imports([ROOT / "designer", ROOT / "server"], exempt)
+    assert found == [], "function-local imports (move them to the module's top):\n" + "\n".join(
+        found
+    )
+
+
+def test_a_function_local_import_is_found(tmp_path: Path) -> None:
+    _write(
+        tmp_path,
+        {
+            "pkg/__init__.py": "",
+            "pkg/a.py": "def f():\n    from .b import g\n    import matplotlib\n    return g\n",
+            "pkg/b.py": "import os\n\ndef g():\n    if TYPE_CHECKING:\n        import sys\n",
+            "pkg/commands/c.py": "def run():\n    from ..a import f\n",
+        },
+    )
+    found = local_imports([tmp_path / "pkg"], (tmp_path / "pkg" / "commands",))
+    assert found == ["pkg/a.py:2 .b"]

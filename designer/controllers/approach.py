@@ -47,10 +47,12 @@ from ..kick.io import Kick
 from ..motion.strike import strike_axis
 from ..motion.trajectory import generate
 from ..preview.hybrid import HybridController
+from ..preview.kick_plan import ball_in_support, kick_support
 from ..robot.ik import solver_for
 from ..robot.platform import Robot
 from ..walk import WalkController
 from ..walk.align import Aligner, Tolerance, correcting_command
+from ..walk.kick_spec import front_walk_kick
 from ..walk.planner import StepPlanner
 from ..walk.sample import WalkPoses
 from ..walk.se2 import pose_global, pose_relative
@@ -285,8 +287,6 @@ class WalkKickApproach(_ApproachBase):
     def __init__(
         self, robot: Robot, kick: Kick, ball_radius: float, hybrid: HybridController | None = None
     ) -> None:
-        from ..walk.kick_spec import front_walk_kick
-
         assert kick.walk is not None
         super().__init__(robot, hybrid)
         spec = front_walk_kick(kick.walk)
@@ -332,8 +332,6 @@ class PreviewApproach(_ApproachBase):
         tolerance: Tolerance | None = None,
         hybrid: HybridController | None = None,
     ) -> None:
-        from ..preview.kick_plan import ball_in_support, kick_support
-
         super().__init__(robot, hybrid)
         self.robot = robot
         self.kick = kick

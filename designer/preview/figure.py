@@ -10,6 +10,7 @@ frame (the stance frame at the start).
 
 from __future__ import annotations
 
+import io
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -94,8 +95,6 @@ def figure6_png(trace: HybridTrace, title: str = "") -> bytes:
     """Figure 6 as PNG bytes: COM (black line) and ZMP (red dashed) x and y over time, the
     preview sub-controller's span shaded, the trigger and the strike marked. Needs matplotlib
     (the ``plot`` extra); draws with the Agg canvas, never a window or pyplot's state."""
-    import io
-
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 

@@ -13,6 +13,7 @@ one batch. Distances m, times s; the paper's figures (its Table I) beside them.
 
 from __future__ import annotations
 
+import io
 import threading
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -22,6 +23,7 @@ from typing import Any
 from ..errors import KickDesignerError, WorkLimitError
 from ..kick.io import Kick, dump_kick, load_kick
 from ..limits import MAX_COMPARE_SIM_SECONDS, SIM_OVERHEAD_S
+from ..preview.figure import figure6_png, hybrid_trace
 from ..robot.platform import DEFAULT_ROBOTS_DIR, Robot
 from . import pool
 from .play import PlayResult, PlaySpec, check_play_kick, check_trials, play_seconds, run_play_trial
@@ -212,8 +214,6 @@ def figure8_png(comparison: Comparison) -> bytes:
     """The paper's Figure 8 as PNG bytes: box plots of the ball distances (m) of each
     controller's trials, the paper's means marked. Needs matplotlib (the ``plot`` extra);
     draws with the Agg canvas, never a window."""
-    import io
-
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -249,8 +249,6 @@ FIGURE6_TRIGGER_S = 1.0
 def figure6_of(robot: Robot, kick: Kick) -> bytes:
     """Figure 6 (:func:`designer.preview.figure.figure6_png`) of the preview ``kick`` from a
     walk at :data:`FIGURE6_WALK`, triggered at :data:`FIGURE6_TRIGGER_S`."""
-    from ..preview.figure import figure6_png, hybrid_trace
-
     return figure6_png(hybrid_trace(robot, [FIGURE6_WALK], kick, FIGURE6_TRIGGER_S))
 
 

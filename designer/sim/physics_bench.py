@@ -11,7 +11,7 @@ import numpy as np
 
 from ..controllers.stationary import Plan, StationaryKickController, prepare
 from ..kick.io import Kick, load_kick
-from ..robot.platform import Robot, load_robot
+from ..robot.platform import DEFAULT_ROBOTS_DIR, Robot, load_robot
 from .loop import IMPACT_SUBSTEPS
 from .run import SimOptions, forget_settled_stances, simulate
 from .sensors import Sensors
@@ -21,8 +21,6 @@ OLD_TIMESTEP_S = 0.002  # the step before issue 9 (no finer steps at the impact)
 
 
 def _kick_path(robot_id: str) -> str:
-    from ..robot.platform import DEFAULT_ROBOTS_DIR
-
     return str(DEFAULT_ROBOTS_DIR.parent / "kicks" / robot_id / "front_right.json")
 
 

@@ -37,13 +37,14 @@ from ..controllers.approach import SETTLE_S as STAND_S
 from ..controllers.approach import TRANSITION_S, Approach, approach_for, seen_ball
 from ..errors import KickDesignerError, OptionError
 from ..frames import FloatArray
-from ..kick.io import Kick
+from ..kick.io import Kick, dump_kick, parse_kick
 from ..kick.playable import walk_refusal
 from ..limits import check_simulation
-from ..robot.platform import Robot
+from ..robot.platform import Robot, load_robot
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from ..walk.queue import Played
+from . import pool
 from .loop import (
     BALL_STOP_SPEED_MPS,
     ROLL_LIMIT_S,
@@ -56,7 +57,10 @@ from .loop import (
 )
 from .perturb import Perturbation
 from .record import NO_ZMP, Recorder, Recording
+from .result import stats
 from .sensors import Sensors
+from .trials import MAX_TRIAL_INDEX
+from .walk_run import walk_trial_perturbation
 from .world import scene_for
 
 APPROACH_LIMIT_S = 10.0
@@ -466,8 +470,6 @@ def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbatio
     """Trial ``index`` of ``seed``: the ball's bearing (deg, uniform within
     ±:data:`MAX_BEARING_DEG`) and the walk's perturbation
     (:func:`designer.sim.walk_run.walk_trial_perturbation`, its push within the approach)."""
-    from .walk_run import walk_trial_perturbation
-
     rng = np.random.default_rng([seed, index, 1])
     bearing = float(rng.uniform(-MAX_BEARING_DEG, MAX_BEARING_DEG))
     return bearing, walk_trial_perturbation(robot, seed, index, 3.0)
@@ -476,9 +478,6 @@ def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbatio
 def play_trial_run(spec: PlaySpec, record: bool = False) -> PlayRun:
     """One play trial (in whichever process): nominal, or randomised by :func:`trial_setup`
     (deterministic in the seed and index); ``record`` keeps its time series (the same figures)."""
-    from ..kick.io import parse_kick
-    from ..robot.platform import load_robot
-
     robot = load_robot(spec.robot_id, spec.robots_dir)
     kick = parse_kick(spec.kick_json)
     if not spec.randomize:
@@ -509,8 +508,6 @@ def _play_specs(
     randomize: bool,
     timestep: float | None,
 ) -> list[PlaySpec]:
-    from ..kick.io import dump_kick
-
     text = dump_kick(kick)
     return [
         PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize, timestep)
@@ -530,8 +527,6 @@ def replay_play_trial(
     """Trial ``index`` of :func:`play_trials` with ``seed`` (and the same options) played
     again in this process, recorded: the same bearing and perturbation (:func:`trial_setup`),
     so the same figures, with its time series for playback or a video."""
-    from .trials import MAX_TRIAL_INDEX
-
     if not (isinstance(index, int) and 0 <= index < MAX_TRIAL_INDEX):
         raise OptionError(
             "trial", f"trial {index!r}: must be a number from 0 to {MAX_TRIAL_INDEX - 1}"
@@ -565,8 +560,6 @@ def play_trials(
     by :func:`designer.limits.check_simulation` for all of them (each :data:`PLAY_SECONDS`).
     ``progress(k)`` as plays finish; once ``cancel`` is set no further play starts
     (:class:`designer.errors.CancelledError`), as in :func:`designer.sim.trials.run_trials`."""
-    from . import pool
-
     check_play_kick(kick, robot)
     check_trials(trials)
     check_simulation(play_seconds(kick), trials, "trials")
@@ -578,8 +571,6 @@ def play_trials(
 
 def summarize(results: list[PlayResult]) -> dict[str, object]:
     """The ``play --trials --json`` document, shaped like ``simulate --trials --json``."""
-    from .result import stats
-
     return {
         "trials": len(results),
         "falls": sum(r.fell for r in results),

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
 from ..cache import RobotCache, freeze
 from ..controllers.stationary import Plan, prepare
@@ -184,8 +185,6 @@ def summarize(results: list[SimResult]) -> dict[str, Any]:
 
 def progress_bar(total: int, label: str, unit: str = "trial") -> Any:
     """A tqdm bar on stderr when it is a terminal, else a silent stand-in."""
-    from tqdm import tqdm
-
     return tqdm(
         total=total, desc=label, file=sys.stderr, disable=not sys.stderr.isatty(), unit=unit
     )

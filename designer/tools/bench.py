@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import time
@@ -9,7 +10,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from statistics import median
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,12 +20,17 @@ from ..motion.interpolate import interpolate
 from ..motion.trajectory import generate, stance_of
 from ..preview.boundary import solve_boundary
 from ..preview.control import PreviewParams, _gains
+from ..preview.hybrid import HybridController
 from ..robot.ik import AnalyticLegIK, NumericLegIK
 from ..robot.platform import Robot, list_robots, load_robot
+from ..sim.compare import CONTROLLERS, compare
+from ..sim.play import PlayResult, play
+from ..sim.push_grid import push_grid
+from ..sim.walk_run import WalkCommand, simulate_walk
+from ..sim.world import SETTLE_S
 from ..validate.report import validate_kick
-
-if TYPE_CHECKING:
-    from ..sim.play import PlayResult
+from ..walk import WalkController
+from .retarget import retarget
 
 _KICKS = Path(__file__).resolve().parents[2] / "kicks"
 """The shipped kick library (``kicks/ROBOT/NAME.json``)."""
@@ -186,10 +191,6 @@ def bench_walk(robot_id: str = "darwin_op", robots: str | None = None) -> dict[s
     gyro feedback, walking at 0.15 m/s), and a walk in MuJoCo (3 s of commands at 0.15 m/s, the
     settle and the stop included) as a multiple of real time."""
 
-    from ..sim.walk_run import WalkCommand, simulate_walk
-    from ..sim.world import SETTLE_S
-    from ..walk import WalkController
-
     robot = load_robot(robot_id, robots)
     walk = WalkController(robot)
     walk.set_command(0.15, 0.0, 0.0)
@@ -221,8 +222,6 @@ def bench_hybrid(robot_id: str = "darwin_op", robots: str | None = None) -> dict
     while the preview sub-controller plays the kick, the trigger (the kick generated at the
     control rate, ms) and the tick that hands over (the preview plan: eq. 15, COM matching and
     the kick's IK, ms)."""
-
-    from ..preview.hybrid import HybridController
 
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot.id / "preview_front_right.json")
@@ -262,9 +261,6 @@ def _timed_play(robot_id: str, robots: str | None, file: str) -> tuple[PlayResul
     """One nominal play of ``robot_id``'s shipped kick ``file`` (``kicks/ROBOT/FILE``) from
     0.5 m at a 20° bearing: its result and the simulated time (s, settle included) over the
     wall time (s) it took."""
-    from ..sim.play import play
-    from ..sim.world import SETTLE_S
-
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot_id / file)
     t0 = time.perf_counter()
@@ -315,9 +311,6 @@ def bench_compare(
     simulated time played (s, settles included) as a multiple of the wall time, the mean
     distance (m), start and total time (s) of each controller, and the preview kick's mean
     distance over the stationary kick's (issue 11's bar: ≥ 0.7 over 20 trials)."""
-    from ..sim.compare import CONTROLLERS, compare
-    from ..sim.world import SETTLE_S
-
     robot = load_robot(robot_id, robots)
     t0 = time.perf_counter()
     result = compare(robot, trials, seed=0)
@@ -348,8 +341,6 @@ def bench_push_grid(robot_id: str = "darwin_op", robots: str | None = None) -> d
     """The push grid (issue 9, :mod:`designer.sim.push_grid`) on ``robot_id``'s shipped front
     kick (right foot), serially on one core: falls with and without the stabiliser, falls only
     with it, and the grid's wall time (s) and runs per second."""
-    from ..sim.push_grid import push_grid
-
     robot = load_robot(robot_id, robots)
     kick = load_kick(_KICKS / robot_id / "front_right.json")
     t0 = time.perf_counter()
@@ -371,10 +362,6 @@ def bench_retarget(robots: str | None = None) -> dict[str, float]:
     stationary kick to every other platform, once each (the first of a pair solves its IK
     afresh): per destination the wall time of its slowest pair (s), the total (s), and how
     many pairs validate there."""
-    import json
-
-    from .retarget import retarget
-
     kicks = [
         load_kick(p)
         for p in sorted(_KICKS.glob("*/*.json"))

@@ -91,6 +91,34 @@ class PanelRun(Generic[T]):
         slot; ``finish`` (under the tab's lock) keeps the result and gives the markdown shown,
         followed by ``no_figure`` when there is no figure. False, with the reason said, when a
         run is going or every compute slot is busy."""
+        if not self._claim_slot():
+            return False
+        self.cancel_event = cancel = threading.Event()
+        generation = self.generation
+        progress = self._progress(total, generation)
+        self._show_running(total, noun)
+        plot = importlib.util.find_spec("matplotlib") is not None and self.image is not None
+
+        def work() -> None:
+            try:
+                result, png = compute(progress, cancel, plot)
+                image = None if png is None else png_to_array(png)
+            except Exception as exc:  # shown in the panel: the tab goes on either way
+                self._show(generation, self._failure(exc))
+                return
+            finally:
+                self.tab.ctx.jobs.release()
+            with self.tab.lock:
+                if generation == self.generation:  # else cleared: another kick is open
+                    self._show_figure(image, no_figure, finish(result, png))
+                self._idle()
+
+        self.thread = threading.Thread(target=work, daemon=True)
+        self.thread.start()
+        return True
+
+    def _claim_slot(self) -> bool:
+        """Take one of the shared compute slots for a new run, or say why not."""
         tab = self.tab
         if self.running() or tab.closed.is_set():
             tab.say(f"a {self.name} run is already going")
@@ -103,68 +131,56 @@ class PanelRun(Generic[T]):
                 True,
             )
             return False
-        self.cancel_event = cancel = threading.Event()
-        generation = self.generation
+        return True
+
+    def _progress(self, total: int, generation: int) -> Callable[[int], None]:
+        """The worker's progress callback: ``k`` more units done, shown on the bar under the
+        tab's lock while the run is still the panel's."""
         done = 0
 
-        def progress(k: int) -> None:  # in the worker: the bar is the tab's, under its lock
+        def progress(k: int) -> None:
             nonlocal done
-            with tab.lock:
+            with self.tab.lock:
                 done += k
                 if generation == self.generation:
                     self.progress.value = float(np.clip(100.0 * done / max(total, 1), 0, 100))
 
+        return progress
+
+    def _show_running(self, total: int, noun: str) -> None:
         self.progress.value = 0.0
         self.progress.visible = True
         for button in (self.run, *self.also):
             button.disabled = True
         self.cancel_button.visible = True
         set_markdown(self.result, md("running {} {}…", total, noun))
-        plot = importlib.util.find_spec("matplotlib") is not None
 
-        def work() -> None:
-            try:
-                result, png = compute(progress, cancel, plot and self.image is not None)
-                image = None if png is None else png_to_array(png)
-            except Exception as exc:  # shown in the panel: the tab goes on either way
-                if isinstance(exc, CancelledError):
-                    text = md("**{} cancelled:** {}", self.name, exc)
-                elif isinstance(exc, KickDesignerError):
-                    text = md("**{} failed:** {}", self.name, short(str(exc), 300))
-                else:  # not the designer's own error: a bug, logged with its traceback
-                    LOG.exception("the %s run failed", self.name)
-                    text = md(
-                        "**{} failed:** {} (in the server's log)", self.name, type(exc).__name__
-                    )
-                with tab.lock:
-                    if generation == self.generation:
-                        set_markdown(self.result, text)
-                    self._idle()
-                return
-            finally:
-                jobs.release()
-            with tab.lock:
-                if generation != self.generation:  # cleared: another kick is open
-                    self._idle()
-                    return
-                text = finish(result, png)
-                if self.image is None:
-                    pass  # a panel without a figure
-                elif image is None:
-                    text = md(
-                        "{}\n\n({}: matplotlib, the `plot` extra, is not installed)",
-                        text,
-                        no_figure,
-                    )
-                else:
-                    self.image.image = image
-                    self.image.visible = True
+    def _failure(self, exc: Exception) -> Markdown:
+        """What the panel says of a run that raised ``exc``."""
+        if isinstance(exc, CancelledError):
+            return md("**{} cancelled:** {}", self.name, exc)
+        if isinstance(exc, KickDesignerError):
+            return md("**{} failed:** {}", self.name, short(str(exc), 300))
+        LOG.exception("the %s run failed", self.name)  # not the designer's own error: a bug
+        return md("**{} failed:** {} (in the server's log)", self.name, type(exc).__name__)
+
+    def _show(self, generation: int, text: Markdown) -> None:
+        """Show ``text`` as the result of run ``generation`` (unless cleared since) and
+        end the run's display."""
+        with self.tab.lock:
+            if generation == self.generation:
                 set_markdown(self.result, text)
-                self._idle()
+            self._idle()
 
-        self.thread = threading.Thread(target=work, daemon=True)
-        self.thread.start()
-        return True
+    def _show_figure(self, image: Any, no_figure: str, text: Markdown) -> None:
+        """Show the result ``text`` and the run's figure (``image``, an array or None), or
+        say why there is none. Under the tab's lock."""
+        if self.image is not None and image is None:
+            text = md("{}\n\n({}: matplotlib, the `plot` extra, is not installed)", text, no_figure)
+        elif self.image is not None:
+            self.image.image = image
+            self.image.visible = True
+        set_markdown(self.result, text)
 
     def _idle(self) -> None:
         for button in (self.run, *self.also):

@@ -45,6 +45,7 @@ import numpy as np
 import viser
 from viser import uplot
 
+from designer.controllers.approach import STATIONARY_TOLERANCE
 from designer.errors import KickDesignerError
 from designer.kick.io import Kick
 from designer.sim.live_walk import LiveState, LiveWalk, has_walk, kick_kind
@@ -591,11 +592,11 @@ def kick_label(kick: Kick) -> str:
 
 def kick_plan(kick: Kick) -> str:
     """What the robot does for ``kick`` (the status line while it runs)."""
-    from designer.controllers.approach import STATIONARY_TOLERANCE as T
-
     if kick.type == "stationary":
+        t = STATIONARY_TOLERANCE
         return (
-            f"walking to the ball, stopping within ±{T.x_m:g} m, ±{T.y_m:g} m, ±{T.yaw_deg:g}°"
+            f"walking to the ball, stopping within ±{t.x_m:g} m, ±{t.y_m:g} m,"
+            f" ±{t.yaw_deg:g}°"
             " of the kick's place, settling, kicking, then walking on"
         )
     if kick.type == "preview":
