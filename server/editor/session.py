@@ -448,7 +448,7 @@ class EditorSession:
         """Load a history entry of the stored kick into the working copy (Save to keep it)."""
         if self.origin is None:
             raise EditError("this kick has no history in the store")
-        data = store.read_history(self.origin.robot, self.origin.name, entry)
+        data = store.history.read(self.origin.robot, self.origin.name, entry)
         try:
             kick = parse_kick(data, entry)
         except KickFileError as exc:

@@ -120,7 +120,7 @@ class Files:
         """List the stored kick's earlier versions (time, action, revision), newest first."""
         tab = self.tab
         o = tab.session.origin
-        entries = tab.ctx.store.history(o.robot, o.name) if o else []
+        entries = tab.ctx.store.history.entries(o.robot, o.name) if o else []
         self._history = history_labels(entries)
         labels = tuple(self._history) or ("",)
         self.h.history.options = labels
@@ -147,7 +147,7 @@ class Files:
             return
         if self._version is None or self._version[0] != entry:
             try:
-                data = tab.ctx.store.read_history(o.robot, o.name, entry)
+                data = tab.ctx.store.history.read(o.robot, o.name, entry)
                 version = parse_kick(data, entry)
             except (StoreError, KickFileError) as exc:
                 self._diffed = None

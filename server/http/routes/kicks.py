@@ -59,7 +59,7 @@ def kick_listing(state: AppState, robot: str) -> list[dict[str, Any]]:
         item: dict[str, Any] = {"robot": robot, "name": name}
         try:
             stored = state.store.get(robot, name)
-            out.append(kick_entry(stored, state.store.last_result(robot, name), platform))
+            out.append(kick_entry(stored, state.store.results.last(robot, name), platform))
         except StoreError as exc:
             problems = problems_json(exc.problems, state.scrub)
             out.append(item | {"error": state.scrub(exc.message)[:300], "problems": problems})
@@ -157,7 +157,7 @@ def delete_kick(
     "/api/kicks/{robot}/{name}/history", summary="Replaced versions of a kick, newest first"
 )
 def get_history(robot: str, name: str, state: State) -> list[dict[str, Any]]:
-    return [e.to_json() for e in state.store.history(robot, name)]
+    return [e.to_json() for e in state.store.history.entries(robot, name)]
 
 
 @router.get(
@@ -166,7 +166,7 @@ def get_history(robot: str, name: str, state: State) -> list[dict[str, Any]]:
     response_model=Kick,
 )
 def get_history_entry(robot: str, name: str, entry: str, state: State) -> Response:
-    return Response(state.store.read_history(robot, name, entry), media_type="application/json")
+    return Response(state.store.history.read(robot, name, entry), media_type="application/json")
 
 
 @router.get(

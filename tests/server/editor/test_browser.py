@@ -120,7 +120,7 @@ def test_edit_duration_plots_save(designer: Any, page: Any) -> None:
     wait_for(lambda: parse_kick(path.read_bytes()).elements[0].duration == 0.9, "the saved file")
     page.get_by_text("saved darwin_op/front_right").first.wait_for(timeout=30000)
     assert not tab.session.dirty
-    assert len(designer.context.store.history("darwin_op", "front_right")) >= 1
+    assert len(designer.context.store.history.entries("darwin_op", "front_right")) >= 1
 
 
 def test_pose_field_moves_ik_preview_and_gizmo(designer: Any, page: Any) -> None:

@@ -195,7 +195,7 @@ def test_revert_and_restore_history(session: EditorSession, store: KickStore) ->
     session.set_field(0, "duration", 0.9)
     session.revert(store)
     assert session.kick.elements[0].duration == 0.8
-    (entry,) = store.history("darwin_op", "front_right")
+    (entry,) = store.history.entries("darwin_op", "front_right")
     session.restore(store, entry.id)
     assert session.kick == original
     assert session.dirty
@@ -258,7 +258,7 @@ def test_mirror_then_save_as_the_old_name_is_refused(
     # confirmed (the revision the user was shown): replaced, the old version kept in history
     session.save(store, name="front_right", replace=err.value.current)
     assert parse_kick(right.read_bytes()).kick_foot == "left"
-    assert store.history("darwin_op", "front_right")
+    assert store.history.entries("darwin_op", "front_right")
     # a revision that is no longer current is refused
     with pytest.raises(ConflictError):
         session.save(store, name="front_left", replace="0" * 16)

@@ -1,19 +1,16 @@
-"""The kick store: revisions, If-Match checks, history, strict names."""
+"""server.store.library: revisions, If-Match checks, strict names, links refused."""
 
 from __future__ import annotations
 
-import json
 import os
-import shutil
 import stat
 import threading
 from pathlib import Path
 
 import pytest
 
-from designer.kick.io import Kick, dump_kick, parse_kick
+from designer.kick.io import dump_kick, parse_kick
 from server.store import (
-    HISTORY_KEEP,
     BadNameError,
     ConflictError,
     KickStore,
@@ -22,18 +19,8 @@ from server.store import (
     revision_of,
 )
 
-from ..conftest import KICKS
-
-
-@pytest.fixture
-def store(tmp_path: Path) -> KickStore:
-    shutil.copytree(KICKS, tmp_path / "kicks")
-    return KickStore(tmp_path / "kicks")
-
-
-def longer(kick: Kick, seconds: float) -> Kick:
-    first = kick.elements[0].model_copy(update={"duration": seconds})
-    return kick.model_copy(update={"elements": [first, *kick.elements[1:]]})
+from ...conftest import KICKS
+from .conftest import longer
 
 
 def test_get_gives_bytes_and_content_hash(store: KickStore) -> None:
@@ -78,45 +65,11 @@ def test_create_and_delete(store: KickStore) -> None:
     with pytest.raises(NotFoundError):
         store.get("darwin_op", "new_one")
     # the deleted version is kept
-    (entry,) = store.history("darwin_op", "new_one")
-    assert parse_kick(store.read_history("darwin_op", "new_one", entry.id)) == kick
+    (entry,) = store.history.entries("darwin_op", "new_one")
+    assert parse_kick(store.history.read("darwin_op", "new_one", entry.id)) == kick
     # recreating after a delete with the old revision is a conflict (someone deleted it)
     with pytest.raises(ConflictError):
         store.put(kick, rev)
-
-
-def test_history_is_bounded_newest_first(store: KickStore) -> None:
-    base = store.get("darwin_op", "front_right")
-    rev = base.revision
-    durations = [round(0.5 + 0.01 * i, 2) for i in range(HISTORY_KEEP + 5)]
-    for d in durations:
-        rev, _ = store.put(longer(base.kick, d), rev)
-    entries = store.history("darwin_op", "front_right")
-    assert len(entries) == HISTORY_KEEP + 1  # the newest HISTORY_KEEP and the first
-    newest = parse_kick(store.read_history("darwin_op", "front_right", entries[0].id))
-    assert newest.elements[0].duration == durations[-2]  # the version replaced last
-    oldest_recent = parse_kick(store.read_history("darwin_op", "front_right", entries[-2].id))
-    assert oldest_recent.elements[0].duration == durations[-2 - HISTORY_KEEP + 1]
-    assert [e.saved for e in entries] == sorted((e.saved for e in entries), reverse=True)
-    assert [e.first for e in entries] == [False] * HISTORY_KEEP + [True]
-
-
-def test_repeated_saves_keep_the_first_version_restorable(store: KickStore) -> None:
-    original = store.get("darwin_op", "front_right")
-    rev = original.revision
-    for i in range(25):
-        rev, _ = store.put(longer(original.kick, round(0.5 + 0.01 * i, 2)), rev)
-    entries = store.history("darwin_op", "front_right")
-    first = entries[-1]
-    assert first.first and first.revision == original.revision
-    assert store.read_history("darwin_op", "front_right", first.id) == original.data
-    # restoring it is a save of its bytes, which keeps it (and the first) in the history
-    restored = parse_kick(store.read_history("darwin_op", "front_right", first.id))
-    rev, _ = store.put(restored, rev, "restore")
-    assert store.get("darwin_op", "front_right").data == original.data
-    assert rev == original.revision
-    after = store.history("darwin_op", "front_right")
-    assert len(after) == HISTORY_KEEP + 1 and after[-1].id == first.id
 
 
 @pytest.mark.parametrize(
@@ -143,12 +96,6 @@ def test_bad_names_never_reach_the_disk(store: KickStore, robot: str, name: str)
         store.delete(robot, name, "*")
 
 
-def test_bad_history_entry_ids(store: KickStore) -> None:
-    for entry in ("../front_right", "x", "20260101T000000.000000Z-../../a"):
-        with pytest.raises(BadNameError):
-            store.read_history("darwin_op", "front_right", entry)
-
-
 def test_concurrent_writers_with_same_revision_one_wins(store: KickStore) -> None:
     base = store.get("darwin_op", "front_right")
     results: list[str] = []
@@ -166,20 +113,7 @@ def test_concurrent_writers_with_same_revision_one_wins(store: KickStore) -> Non
     for t in threads:
         t.join()
     assert sorted(results) == ["conflict"] * 7 + ["ok"]
-    assert len(store.history("darwin_op", "front_right")) == 1
-
-
-def test_results_are_kept_with_their_revision(store: KickStore) -> None:
-    rev = store.get("darwin_op", "front_right").revision
-    store.save_result("darwin_op", "front_right", rev, {"distance_m": 1.5})
-    doc = store.last_result("darwin_op", "front_right")
-    assert doc is not None
-    assert doc["revision"] == rev
-    assert doc["result"] == {"distance_m": 1.5}
-    assert store.last_result("darwin_op", "front_left") is None
-
-
-# ---------------------------------------------------------------------------- hostile files
+    assert len(store.history.entries("darwin_op", "front_right")) == 1
 
 
 def test_store_error_is_a_kick_designer_error() -> None:
@@ -268,20 +202,6 @@ def test_lock_file_link_is_refused(store: KickStore, tmp_path: Path) -> None:
     assert store.get("darwin_op", "front_right").data == stored.data
 
 
-def test_history_folder_link_is_not_followed(store: KickStore, tmp_path: Path) -> None:
-    from server.store import UnsafeFileError
-
-    outside = tmp_path / "outside"
-    outside.mkdir()
-    (store.root / ".history" / "darwin_op").mkdir(parents=True, exist_ok=True)
-    (store.root / ".history" / "darwin_op" / "front_right").symlink_to(outside)
-    stored = store.get("darwin_op", "front_right")
-    with pytest.raises(UnsafeFileError):
-        store.put(longer(stored.kick, 0.9), stored.revision)
-    assert list(outside.iterdir()) == []
-    assert store.get("darwin_op", "front_right").data == stored.data
-
-
 def test_save_keeps_the_mode_of_the_replaced_file(store: KickStore) -> None:
     path = store.root / "darwin_op" / "front_right.json"
     path.chmod(0o644)
@@ -294,31 +214,3 @@ def test_save_keeps_the_mode_of_the_replaced_file(store: KickStore) -> None:
     finally:
         os.umask(old)
     assert stat.S_IMODE((store.root / "darwin_op" / "brand_new.json").stat().st_mode) == 0o644
-
-
-def test_history_lists_the_action_that_made_each_version(store: KickStore) -> None:
-    base = store.get("darwin_op", "front_right")
-    rev, _ = store.put(longer(base.kick, 0.7), base.revision, "save after retarget from nao")
-    rev, _ = store.put(longer(base.kick, 0.8), rev, "save")
-    newest, oldest = store.history("darwin_op", "front_right")
-    # the version saved with the retarget note, replaced by the last save
-    assert newest.action == "save after retarget from nao"
-    assert newest.created is not None and newest.created <= newest.saved
-    assert newest.to_json()["action"] == "save after retarget from nao"
-    # the shipped file was never saved through the store: listed, without an action
-    assert oldest.revision == base.revision
-    assert oldest.action is None and oldest.created is None
-    # the log keeps only revisions still stored, and is no history entry itself
-    log = store.root / ".history" / "darwin_op" / "front_right" / "actions.json"
-    assert set(json.loads(log.read_text())) == {rev, newest.revision}
-
-
-def test_an_unreadable_action_log_loses_the_notes_never_the_history(store: KickStore) -> None:
-    base = store.get("darwin_op", "front_right")
-    rev, _ = store.put(longer(base.kick, 0.7), base.revision, "save")
-    log = store.root / ".history" / "darwin_op" / "front_right" / "actions.json"
-    log.write_text("[not json")
-    store.put(longer(base.kick, 0.8), rev, "save as after upload of x.json")
-    entries = store.history("darwin_op", "front_right")
-    assert len(entries) == 2 and entries[0].action is None  # its note was lost with the log
-    assert json.loads(log.read_text())[revision_of(dump_kick(longer(base.kick, 0.8)).encode())]
