@@ -399,8 +399,7 @@ class PreviewApproach(_ApproachBase):
 
 class StationaryApproach(_ApproachBase):
     """A ``stationary`` file: walk to the ball, stop, the stationary kick, walk on (see the
-    module). ``phase`` says where it is; ``kick_started`` the time (s, this controller's clock
-    from the first :meth:`step`) the kick's plan started."""
+    module). ``phase`` says where it is."""
 
     def __init__(
         self,
@@ -433,7 +432,6 @@ class StationaryApproach(_ApproachBase):
         self._from: tuple[FloatArray, FloatArray, FloatArray] | None = None
         self._planned: FloatArray | None = None
         self._ball: tuple[FloatArray, float] | None = None
-        self.kick_started: float | None = None
         self.stops = 0
 
     @property
@@ -562,7 +560,6 @@ class StationaryApproach(_ApproachBase):
                 q = self._transition(self._from, self._kick_pose(0), s)
                 return q + _min_jerk(s) * sag0
             self.kicker.reset(plan)
-            self.kick_started = t
             self._enter("kick")
         if self.phase == "kick":
             if not self.kicker.done:

@@ -65,7 +65,6 @@ class HybridController:
         self._trajectory: Trajectory | None = None
         self.plan: PreviewKickPlan | None = None
         self.plans: list[PreviewKickPlan] = []
-        self.trigger_time: float | None = None
         self._k = 0
         self.last_poses: WalkPoses | None = None
 
@@ -124,7 +123,6 @@ class HybridController:
         kick_support(kick)
         self._kick = kick
         self._trajectory = trajectory or generate(kick, self.robot, self.robot.control_rate)
-        self.trigger_time = self.time
         self.walk.start()
 
     @property
