@@ -435,8 +435,6 @@ last line (docstring included, decorators not)."""
 LATER = "(issue 20: split after the panel/data-path work)"
 
 LONG_FUNCTIONS: dict[str, str] = {
-    "designer/commands/simulate.py::add_arguments": LATER,
-    "designer/commands/simulate.py::run": LATER,
     "server/editor/scene.py::RobotView.build": LATER,
 }
 """The functions still over :data:`MAX_FUNCTION_LINES`, each with why: the list can only

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from .common import (
     OUTPUT_HELP,
@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from ..kick.io import Kick
     from ..robot.platform import Robot
     from ..robot.servo_line import ServoModel
+    from ..sim.record import Recording
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -32,6 +33,30 @@ HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, t
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="kick file (.json)")
+    add_run_options(p)
+    add_trials(
+        p,
+        "masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth and side and ±10° of"
+        " bearing, a side push, gyro noise and bias, one control period of sensor latency"
+        " (designer/sim/README.md)",
+    )
+    p.add_argument(
+        "--jobs", type=int, default=None, metavar="J", help="processes (default: all cores)"
+    )
+    p.add_argument("--json", action="store_true", help="print JSON")
+    add_ray(p)
+    add_force(p)
+    p.add_argument(
+        "--record",
+        metavar="OUT.npz",
+        help="save the time series (of the first trial) for playback and plots. "
+        + OUTPUT_HELP.replace("OUT", "OUT.npz"),
+    )
+
+
+def add_run_options(p: argparse.ArgumentParser) -> None:
+    """What one simulation runs with: the ball's place, the stabiliser, the servo model, the
+    step and a push."""
     p.add_argument(
         "--ball-offset",
         nargs=2,
@@ -73,24 +98,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             "push the torso at T s after the kick command with the force FX FY, N (world frame:"
             " x forward, y left) for 0.1 s (single runs only)"
         ),
-    )
-    add_trials(
-        p,
-        "masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth and side and ±10° of"
-        " bearing, a side push, gyro noise and bias, one control period of sensor latency"
-        " (designer/sim/README.md)",
-    )
-    p.add_argument(
-        "--jobs", type=int, default=None, metavar="J", help="processes (default: all cores)"
-    )
-    p.add_argument("--json", action="store_true", help="print JSON")
-    add_ray(p)
-    add_force(p)
-    p.add_argument(
-        "--record",
-        metavar="OUT.npz",
-        help="save the time series (of the first trial) for playback and plots. "
-        + OUTPUT_HELP.replace("OUT", "OUT.npz"),
     )
 
 
@@ -147,11 +154,9 @@ def load_placed(command: str, args: argparse.Namespace) -> Placed | int:
     return Placed(kick, robot, offset, prepare(robot, kick, loaded.trajectory))
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..sim.perturb import single_push
-    from ..sim.run import SimOptions, simulate
-    from ..sim.trials import TrialOptions, progress_bar, replay_trial, run_trials, summarize
-
+def _usage_problem(args: argparse.Namespace) -> int:
+    """Exit 2 after saying what is wrong with the options alone (before the file is read),
+    else 0."""
     if args.jobs is not None and args.jobs < 1:
         print("kick-designer simulate: --jobs must be at least 1", file=sys.stderr)
         return 2
@@ -159,16 +164,12 @@ def run(args: argparse.Namespace) -> int:
     if code:
         return code
     if args.record:
-        code = check_output(NAME, args.record, force=args.force, inputs=[args.file])
-        if code:
-            return code
-    placed = load_placed(NAME, args)
-    if isinstance(placed, int):
-        return placed
-    kick, robot, offset, plan = placed
-    stabilize = not args.no_stabilizer
-    single = args.trials == 1 and not args.randomize
-    servo_model: ServoModel = "ideal" if args.ideal_servo else "dc"
+        return check_output(NAME, args.record, force=args.force, inputs=[args.file])
+    return 0
+
+
+def _single_only(args: argparse.Namespace, single: bool) -> int:
+    """Exit 2 when a single-run option meets trials (or ``--ray`` a single run), else 0."""
     for given, option in ((args.timestep, "--timestep"), (args.push, "--push")):
         if given is not None and not single:
             print(
@@ -181,36 +182,71 @@ def run(args: argparse.Namespace) -> int:
         return fail(
             NAME, "--ray runs randomised trials (--trials N --randomize); a single run runs here"
         )
-    if single:
-        push = single_push(*args.push) if args.push is not None else None
-        run_ = simulate(
-            kick,
-            robot,
-            SimOptions(
-                ball_offset=offset,
-                stabilize=stabilize,
-                record=bool(args.record),
-                servo_model=servo_model,
-                timestep=args.timestep,
-                push=push,
-            ),
-            plan=plan,
-        )
-        if args.record and run_.recording is not None:
-            code = write_output(
-                NAME, args.record, run_.recording.to_bytes(), force=args.force, inputs=[args.file]
-            )
-            if code:
-                return code
-        if args.json:
-            print(json.dumps(run_.result.to_json(), indent=2))
-        else:
-            print(run_.result.summary())
+    return 0
+
+
+def _record(args: argparse.Namespace, recording: Recording | None) -> int:
+    """Write ``--record``'s file when asked and there is a recording; the exit code."""
+    if not args.record or recording is None:
         return 0
+    return write_output(
+        NAME, args.record, recording.to_bytes(), force=args.force, inputs=[args.file]
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    code = _usage_problem(args)
+    if code:
+        return code
+    placed = load_placed(NAME, args)
+    if isinstance(placed, int):
+        return placed
+    single = args.trials == 1 and not args.randomize
+    code = _single_only(args, single)
+    if code:
+        return code
+    return _run_single(args, placed) if single else _run_trials(args, placed)
+
+
+def _run_single(args: argparse.Namespace, placed: Placed) -> int:
+    from ..sim.perturb import single_push
+    from ..sim.run import SimOptions, simulate
+
+    push = single_push(*args.push) if args.push is not None else None
+    options = SimOptions(
+        ball_offset=placed.offset,
+        stabilize=not args.no_stabilizer,
+        record=bool(args.record),
+        servo_model=_servo_model(args),
+        timestep=args.timestep,
+        push=push,
+    )
+    run_ = simulate(placed.kick, placed.robot, options, plan=placed.plan)
+    code = _record(args, run_.recording)
+    if code:
+        return code
+    if args.json:
+        print(json.dumps(run_.result.to_json(), indent=2))
+    else:
+        print(run_.result.summary())
+    return 0
+
+
+def _servo_model(args: argparse.Namespace) -> ServoModel:
+    return "ideal" if args.ideal_servo else "dc"
+
+
+def _run_trials(args: argparse.Namespace, placed: Placed) -> int:
+    from ..sim.run import SimOptions
+    from ..sim.trials import TrialOptions, progress_bar, replay_trial, run_trials, summarize
+
+    kick, robot, offset, plan = placed
     options = TrialOptions(
         seed=args.seed,
         randomize=args.randomize,
-        sim=SimOptions(ball_offset=offset, stabilize=stabilize, servo_model=servo_model),
+        sim=SimOptions(
+            ball_offset=offset, stabilize=not args.no_stabilizer, servo_model=_servo_model(args)
+        ),
         robots_dir=args.robots,
     )
     with progress_bar(args.trials, f"{robot.id}/{kick.name}") as bar:
@@ -225,30 +261,31 @@ def run(args: argparse.Namespace) -> int:
             executor=executor_of(args),
         )
     if args.record:
-        rec = replay_trial(kick, robot, 0, options, plan)
-        if rec.recording is not None:
-            code = write_output(
-                NAME, args.record, rec.recording.to_bytes(), force=args.force, inputs=[args.file]
-            )
-            if code:
-                return code
+        code = _record(args, replay_trial(kick, robot, 0, options, plan).recording)
+        if code:
+            return code
     doc = summarize(results)
     if args.json:
         print(json.dumps(doc, indent=2))
-        return 0
+    else:
+        _print_trials(args, f"{robot.id}/{kick.name}", doc)
+    return 0
+
+
+def _print_trials(args: argparse.Namespace, title: str, doc: dict[str, Any]) -> None:
+    """The text summary of ``simulate --trials``' document ``doc``."""
     d, s, tt = doc["distance_m"], doc["start_time_s"], doc["total_time_s"]
 
-    def ms(x: dict) -> str:
+    def ms(x: dict[str, Any]) -> str:
         return "n/a" if x["mean"] is None else f"{x['mean']:.2f} ± {x['std']:.2f}"
 
     print(
-        f"{robot.id}/{kick.name}: {plural(doc['trials'], 'trial')}"
+        f"{title}: {plural(doc['trials'], 'trial')}"
         f"{' (randomised, seed ' + str(args.seed) + ')' if args.randomize else ''},"
-        f" {plural(doc['falls'], 'fall')}, stabiliser {'on' if stabilize else 'off'}"
+        f" {plural(doc['falls'], 'fall')}, stabiliser {'off' if args.no_stabilizer else 'on'}"
     )
     print(f"  distance {ms(d)} m, start time {ms(s)} s, total time {ms(tt)} s")
     print(
         f"  direction {ms(doc['direction_deg'])} deg, ball speed {ms(doc['ball_speed_mps'])} m/s,"
         f" torque warnings in {plural(doc['torque_warnings'], 'trial')}"
     )
-    return 0
