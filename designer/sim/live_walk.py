@@ -27,8 +27,6 @@ cancels one not yet aligned (the same command again does not). Once the controll
 after the kick, the walk goes on at the last command. The kick's result (:class:`KickOutcome`)
 is the ball's travel from the alignment until it has come to rest, with ``play``'s alignment,
 start and total times.
-:meth:`LiveWalk.kick_in_place` keeps the earlier behaviour (the ball put where the kick step
-meets it, :func:`designer.sim.walk_run.place_kick_ball`, as ``walk --kick`` does).
 """
 
 from __future__ import annotations
@@ -54,7 +52,6 @@ from ..walk.walk_errors import WalkCommandError
 from .loop import Loop, servoed_model, settle
 from .play import PlayError, check_play_kick
 from .support import SupportMeter
-from .walk_run import place_kick_ball
 from .world import put_ball, scene_for
 
 MAX_STEP_S = 0.25
@@ -97,7 +94,7 @@ def kick_kind(kick: Kick) -> str:
 @dataclass(frozen=True)
 class KickOutcome:
     """One live kick: ``foot``; ``start`` the ball's centre (3,) m when the kick started
-    (aligned) or where the kick step met it; ``end`` where it came to rest (3,) m;
+    (aligned); ``end`` where it came to rest (3,) m;
     ``distance_m`` its straight-line travel; ``direction_deg`` its heading against the intended
     one (+ left); ``done`` the ball has come to rest (else still rolling, or given up:
     ``timed_out``). A library kick (:meth:`LiveWalk.kick`) also has ``kick`` the file's name,
@@ -229,12 +226,6 @@ class LiveWalk:
         self.command = (0.0, 0.0, 0.0)
         self.fell = False
         self.kick_outcome: KickOutcome | None = None
-        self._kick_foot: Side | None = None
-        self._kick_ball: FloatArray | None = None
-        self._kick_yaw = 0.0
-        self._kick_t = 0.0
-        self._rest_since: float | None = None
-        self._moved = False
         self._request: _Request | None = None
 
     @property
@@ -310,7 +301,7 @@ class LiveWalk:
                 f"{kick.name} refused: {r.kick.name} is under way (its ball {where}): "
                 "wait for its result"
             )
-        if self._kick_ball is not None or self._kick_foot is not None or self.walk.kicking:
+        if self.walk.kicking:
             raise LiveKickError(f"{kick.name} refused: a kick is under way: wait for its result")
         ix = self.scene.index
         torso = self.data.site_xpos[ix.torso_site, :2]
@@ -329,17 +320,6 @@ class LiveWalk:
         self._request = _Request(kick, approach, direction, self.t, limit)
         self.kick_outcome = None
         approach.start()
-
-    def kick_in_place(self, foot: Side) -> None:
-        """The controller's front walk-kick with ``foot`` at once, unaligned (starts the walk
-        when standing); the ball is put where the kick step meets it (see the module's
-        docstring)."""
-        if self._request is not None:
-            raise LiveKickError(f"{self._request.kick.name} is under way: wait for its result")
-        self.walk.kick(foot)
-        self._kick_foot = foot
-        self._kick_ball = None
-        self.kick_outcome = None
 
     # ------------------------------------------------------------------ stepping
 
@@ -412,8 +392,6 @@ class LiveWalk:
         if r is not None and r.walking_t is None:
             self._drive(r)
             r = self._request
-        elif self._kick_foot is not None and self._kick_ball is None:
-            self._place_kick_ball()
         controller = r.approach if r is not None and r.walking_t is None else self.hybrid
         loop.watch_contact = r is not None and r.align_t is not None and r.contact_t is None
         period = loop.tick(controller, self.t)
@@ -432,20 +410,6 @@ class LiveWalk:
                 return
         if r is not None and r.ball0 is not None:
             self._watch_request(r)
-        if self._kick_ball is not None:
-            self._watch_ball()
-
-    def _place_kick_ball(self) -> None:
-        """An unaligned walk-kick's ball put where its kick step meets it, once planned."""
-        step = next((s for s in self.walk.queue.pending if s.via is not None), None)
-        if step is not None and self.walk.last_poses is not None:
-            data = self.data
-            torso = self.walk.last_poses.torso[0]
-            self._kick_ball = place_kick_ball(self.scene, self.model, data, torso, step).copy()
-            self._kick_yaw = _yaw(data.xmat[self.scene.index.torso_body])
-            self._kick_t = self.t
-            self._rest_since = None
-            self._moved = False
 
     def _outcome(self, r: _Request, done: bool, failed: str = "") -> KickOutcome:
         """The library kick ``r``'s result now (its ball's travel since the alignment)."""
@@ -496,38 +460,6 @@ class LiveWalk:
         else:
             self.kick_outcome = self._outcome(r, done=False)
 
-    def _watch_ball(self) -> None:
-        assert self._kick_ball is not None and self._kick_foot is not None
-        ix = self.scene.index
-        a, d = ix.ball_qpos, ix.ball_dof
-        pos = self.data.qpos[a : a + 3]
-        speed = float(np.linalg.norm(self.data.qvel[d : d + 2]))
-        travel = pos[:2] - self._kick_ball[:2]
-        distance = float(math.hypot(*travel))
-        if distance > 0.01:
-            self._moved = True
-        heading = math.atan2(float(travel[1]), float(travel[0])) - self._kick_yaw
-        direction = math.degrees((heading + math.pi) % (2 * math.pi) - math.pi)
-        at_rest = self._moved and speed < BALL_REST_SPEED_MPS
-        if at_rest:
-            self._rest_since = self.t if self._rest_since is None else self._rest_since
-        else:
-            self._rest_since = None
-        done = self._rest_since is not None and self.t - self._rest_since >= BALL_REST_HOLD_S
-        timed_out = not done and self.t - self._kick_t > KICK_TIMEOUT_S
-        self.kick_outcome = KickOutcome(
-            foot=self._kick_foot,
-            start=_xyz(self._kick_ball),
-            end=_xyz(pos),
-            distance_m=distance,
-            direction_deg=direction if self._moved else 0.0,
-            done=done or timed_out,
-            timed_out=timed_out,
-        )
-        if done or timed_out:
-            self._kick_ball = None
-            self._kick_foot = None
-
     # ------------------------------------------------------------------ reading
 
     def support_polygon(self) -> FloatArray:
@@ -573,7 +505,7 @@ class LiveWalk:
             ball=_ro(data.qpos[a : a + 3]),
             command=self.command,
             walking=bool(self.walk.active),
-            kicking=bool(self.walk.kicking or self._kick_ball is not None or r is not None),
+            kicking=bool(self.walk.kicking or r is not None),
             fell=self.fell,
             kick=self.kick_outcome,
             aligning=r.kick.name if r is not None and not r.aligned else "",

@@ -44,25 +44,6 @@ def test_turn_command_turns(live: LiveWalk) -> None:
     assert math.degrees(live.state().torso[2]) > 10.0
 
 
-def test_walk_kick_moves_the_ball_and_reports_it(live: LiveWalk) -> None:
-    live.reset()
-    live.set_command(0.1, 0.0, 0.0)
-    live.step(0.25)
-    live.step(0.25)
-    live.kick_in_place("right")
-    for _ in range(80):
-        live.step(0.25)
-        if live.kick_outcome is not None and live.kick_outcome.done:
-            break
-    k = live.kick_outcome
-    assert k is not None and k.done and not k.timed_out
-    assert k.foot == "right"
-    assert k.distance_m > 0.05
-    assert abs(k.direction_deg) < 45.0
-    moved = math.hypot(k.end[0] - k.start[0], k.end[1] - k.start[1])
-    assert moved == pytest.approx(k.distance_m)
-
-
 def test_place_ball_puts_it_on_the_ground(live: LiveWalk) -> None:
     live.reset()
     ball = live.place_ball((1.0, -0.5))
