@@ -123,17 +123,3 @@ class TuneError(KickDesignerError):
 
 class TrialWorkerError(KickDesignerError):
     """A worker process of the trial pool died (killed, out of memory) while running trials."""
-
-
-class UnreachableError(KickDesignerError):
-    """A foot pose the leg cannot reach, with the leg length it would need."""
-
-    def __init__(self, leg: str, sample: int, needed: float, reach: float) -> None:
-        self.leg = leg
-        self.sample = sample
-        self.needed = needed
-        self.reach = reach
-        super().__init__(
-            f"{leg} leg unreachable at sample {sample}: "
-            f"the leg would need {needed:.3f} m, its reach is {reach:.3f} m"
-        )

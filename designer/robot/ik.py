@@ -30,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..cache import RobotCache, freeze, readonly
-from ..errors import PlatformError, UnreachableError
+from ..errors import PlatformError
 from ..frames import BoolArray, FloatArray, IntArray
 from .platform import Robot
 
@@ -471,20 +471,6 @@ def _fk_data(robot: Robot) -> pin.Data:
 def make_ik(robot: Robot) -> AnalyticLegIK | NumericLegIK:
     """The solver the platform asks for (``legs.ik``)."""
     return AnalyticLegIK(robot) if robot.spec.legs.ik == "analytic" else NumericLegIK(robot)
-
-
-def leg_ik(
-    robot: Robot, torso: FloatArray, soles: dict[str, FloatArray], strict: bool = True
-) -> dict[str, LegSolution]:
-    """Solve both legs; with ``strict``, raise :class:`UnreachableError` at the first bad sample."""
-    solution = solver_for(robot).solve(torso, soles)
-    if strict:
-        for side, sol in solution.items():
-            bad = np.flatnonzero(~sol.reachable)
-            if bad.size:
-                i = int(bad[0])
-                raise UnreachableError(side, i, float(sol.needed[i]), sol.reach)
-    return solution
 
 
 SOLVER_CACHE_ROBOTS = 8

@@ -299,11 +299,4 @@ class ExecutorMap:
         return self.executor.map(func, list(items), jobs=self.jobs, what="candidates")
 
 
-class PoolMap(ExecutorMap):
-    """:class:`ExecutorMap` on the local pool (``jobs=1``: in this process)."""
-
-    def __init__(self, jobs: int) -> None:
-        super().__init__(LocalExecutor(), max(1, jobs))
-
-
 atexit.register(shutdown)

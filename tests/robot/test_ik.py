@@ -2,9 +2,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from designer.errors import UnreachableError
 from designer.frames import pose_to_transform
-from designer.robot.ik import AnalyticLegIK, NumericLegIK, leg_ik, solver_for
+from designer.robot.ik import AnalyticLegIK, NumericLegIK, solver_for
 from designer.robot.platform import Robot
 
 
@@ -71,18 +70,6 @@ def test_analytic_and_numeric_agree(darwin):
     for side in ("left", "right"):
         np.testing.assert_allclose(a[side].q, q_true[:, darwin.leg_index[side]], atol=1e-9)
         np.testing.assert_allclose(n[side].q, a[side].q, atol=1e-6)
-
-
-def test_unreachable_pose_raises_typed_error(darwin):
-    torso = pose_to_transform(np.array([[0.0, 0.0, 0.27, 0.0, 0.0, 0.0]]))
-    left = pose_to_transform(np.array([[0.0, 0.037, 0.0, 0, 0, 0]]))
-    right = pose_to_transform(np.array([[0.0, -0.037, -0.05, 0, 0, 0]]))
-    with pytest.raises(UnreachableError) as info:
-        leg_ik(darwin, torso, {"left": left, "right": right})
-    err = info.value
-    assert err.leg == "right" and err.sample == 0
-    assert err.needed > err.reach == pytest.approx(0.186)
-    assert "its reach is 0.186 m" in str(err)
 
 
 def test_numeric_ik_remembers_solutions_and_is_thread_safe():

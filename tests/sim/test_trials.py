@@ -105,13 +105,16 @@ def test_the_pool_is_shared_between_calls(darwin: Robot, front_right: Kick) -> N
 
 
 def test_tune_maps_candidates_over_the_shared_pool_in_order() -> None:
-    """tune --jobs hands scipy's differential evolution a PoolMap (the same pool as trials)."""
+    """tune --jobs hands scipy's differential evolution an ExecutorMap on the local pool (the
+    same pool as trials)."""
     from scipy.optimize import Bounds, differential_evolution, rosen
 
-    assert pool.PoolMap(2)(abs, [-3, 1, -2, 5]) == [3, 1, 2, 5]
+    assert pool.ExecutorMap(pool.LocalExecutor(), 2)(abs, [-3, 1, -2, 5]) == [3, 1, 2, 5]
     bounds = Bounds([-2.0, -2.0], [2.0, 2.0])
     kw: dict[str, Any] = {"maxiter": 3, "popsize": 4, "seed": 1, "polish": False}
-    pooled = differential_evolution(rosen, bounds, workers=pool.PoolMap(2), **kw)
+    pooled = differential_evolution(
+        rosen, bounds, workers=pool.ExecutorMap(pool.LocalExecutor(), 2), **kw
+    )
     here = differential_evolution(rosen, bounds, workers=map, **kw)
     assert np.array_equal(pooled.x, here.x)
 
