@@ -64,7 +64,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def _check_options(args: argparse.Namespace) -> int:
     """The exit code of the first refused option (``--trials``, ``--jobs``, ``--approach``,
     ``--plot``), else 0."""
-    from ..sim.compare import figure6_path
+    from ..sim.compare import figure6_path, shipped_paths
 
     if args.trials < 1:
         return fail(NAME, f"--trials {args.trials}: must be at least 1", EXIT_USAGE)
@@ -76,8 +76,9 @@ def _check_options(args: argparse.Namespace) -> int:
     if args.plot:
         if importlib.util.find_spec("matplotlib") is None:
             return fail(NAME, "--plot needs matplotlib: pip install -e '.[plot]'")
+        inputs = [str(path) for path in shipped_paths(args.robot).values()]
         for path in (args.plot, str(figure6_path(args.plot))):
-            code = check_output(NAME, path, force=args.force)
+            code = check_output(NAME, path, force=args.force, inputs=inputs)
             if code:
                 return code
     return 0

@@ -51,14 +51,19 @@ class CompareError(KickDesignerError):
     """The comparison cannot run (a missing or wrong kick file; the message names it)."""
 
 
+def shipped_paths(robot_id: str, kicks_dir: Path | None = None) -> dict[str, Path]:
+    """Where each controller's kick file (:data:`SHIPPED`) of ``robot_id`` lies in
+    ``kicks_dir`` (default the shipped ``kicks/``)."""
+    folder = (kicks_dir or DEFAULT_KICKS_DIR) / robot_id
+    return {controller: folder / SHIPPED[controller] for controller in CONTROLLERS}
+
+
 def shipped_kicks(robot: Robot, kicks_dir: Path | None = None) -> dict[str, Kick]:
     """The kick file of each controller (:data:`SHIPPED`) from ``kicks_dir/<robot>/`` (default
     the shipped ``kicks/``); :class:`CompareError` naming a file that is missing, unreadable or
     not of its controller's type."""
-    folder = (kicks_dir or DEFAULT_KICKS_DIR) / robot.id
     out: dict[str, Kick] = {}
-    for controller in CONTROLLERS:
-        path = folder / SHIPPED[controller]
+    for controller, path in shipped_paths(robot.id, kicks_dir).items():
         if not path.is_file():
             raise CompareError(f"{path}: no {LABELS[controller]} file for {robot.id}")
         try:

@@ -19,6 +19,7 @@ from designer.sim.compare import (
     compare_seconds,
     figure6_path,
     shipped_kicks,
+    shipped_paths,
 )
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -73,6 +74,11 @@ def test_compare_refusals(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     missing = tmp_path / "nowhere" / "out.png"
     assert main(["compare", "--trials", "1", "--plot", str(missing)]) == 2
     assert "does not exist" in capsys.readouterr().err
+    kick = shipped_paths("darwin_op")["stationary"]
+    before = kick.read_bytes()
+    assert main(["compare", "--trials", "1", "--plot", str(kick), "--force"]) == 2
+    assert "is the input file" in capsys.readouterr().err
+    assert kick.read_bytes() == before
 
 
 def test_the_work_is_bounded_and_the_kicks_checked(tmp_path: Path) -> None:
