@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -11,6 +12,7 @@ import pytest
 from designer.cli import main
 from designer.errors import WorkLimitError
 from designer.robot.platform import load_robot
+from designer.sim import compare as compare_module
 from designer.sim.compare import (
     CONTROLLERS,
     CompareError,
@@ -21,6 +23,8 @@ from designer.sim.compare import (
     shipped_kicks,
     shipped_paths,
 )
+
+from ..conftest import KICKS
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -74,7 +78,15 @@ def test_compare_refusals(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     missing = tmp_path / "nowhere" / "out.png"
     assert main(["compare", "--trials", "1", "--plot", str(missing)]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_the_plot_never_replaces_a_compared_kick(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.copytree(KICKS, tmp_path / "kicks")
+    monkeypatch.setattr(compare_module, "DEFAULT_KICKS_DIR", tmp_path / "kicks")
     kick = shipped_paths("darwin_op")["stationary"]
+    assert kick.is_relative_to(tmp_path)
     before = kick.read_bytes()
     assert main(["compare", "--trials", "1", "--plot", str(kick), "--force"]) == 2
     assert "is the input file" in capsys.readouterr().err
