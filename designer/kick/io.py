@@ -1,13 +1,20 @@
-"""Kick file formats ``kick-designer.kick/1`` and ``/2``: the element table of the paper's
-equation (1); version 2 adds the walk-kick's step sequence (``walk``,
-:mod:`designer.walk.kick_spec`).
+"""Kick file formats ``kick-designer.kick/1``, ``/2`` and ``/3``: the element table of the
+paper's equation (1); version 2 adds the walk-kick's step sequence (``walk``,
+:mod:`designer.walk.kick_spec`); version 3 adds what a keyframe engine such as the paper's
+authors' BasicKick does (:mod:`designer.tools.upenn_import`): the ``step`` profile (the targets
+set at the element's start, the servos left to get there), the ``linear`` profile (constant
+speed), per-element ``joint_offsets`` added
+after the IK (degrees), the kick's ``beyond_reach`` rule (``straighten``: a leg asked beyond
+its reach points straight at the target, a validation warning instead of an error) and its
+``joint_speed`` rule (``saturate``: targets faster than the servos are a warning, the servos lag).
 
 A kick is a list of elements; each element names its support foot and duration and gives the
 target poses of the left foot (site ``left_sole``), the torso (site ``torso``) and the right foot
 (site ``right_sole``) at the END of the element, in the stance frame (see :mod:`designer.frames`).
 Element 0 starts from the robot's stance pose.
 
-Version 2 is version 1 plus the optional field ``walk`` (a
+Version 3 is version 2 plus those; versions 1 and 2 load unchanged, and a version 1 or 2
+file using them is refused by name. Version 2 is version 1 plus the optional field ``walk`` (a
 :class:`~designer.kick.walk_spec.WalkKickSpec`, only for type ``walk_kick``, whose element
 table may then be empty); version 1 files load unchanged. The pose and the name rule are
 :mod:`designer.kick.model`'s.
@@ -20,26 +27,36 @@ import math
 import os
 import re
 from itertools import accumulate
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import KickFileError, Problem
 from ..files import FileTooLargeError, atomic_write, read_regular
-from .model import NAME_PATTERN, POSE_FIELDS, STRICT, Pose
+from .model import NAME_PATTERN, POSE_FIELDS, STRICT, Degrees, Pose
 from .walk_spec import WalkKickSpec
 
 FORMAT = "kick-designer.kick/1"
 """The element-table format (stationary kicks and every file without ``walk``)."""
 FORMAT_V2 = "kick-designer.kick/2"
 """Version 2: a ``walk_kick`` with its step sequence in ``walk``."""
-FORMATS = (FORMAT, FORMAT_V2)
+FORMAT_V3 = "kick-designer.kick/3"
+"""Version 3: version 2 plus the ``linear`` and ``step`` profiles, ``joint_offsets``,
+``beyond_reach`` and ``joint_speed``."""
+FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3)
+MAX_JOINT_OFFSETS = 32
+"""Joints an element's ``joint_offsets`` may name."""
 MAX_FILE_BYTES = 1024 * 1024
 MAX_DURATION_S = 10.0
 BODIES = ("left_foot", "torso", "right_foot")
 
 Support = Literal["left", "right", "double"]
-Profile = Literal["smooth", "swing", "joint_swing"]
+Profile = Literal["smooth", "swing", "joint_swing", "linear", "step"]
+V3_PROFILES = ("linear", "step")
+"""The profiles of format 3."""
+BeyondReach = Literal["refuse", "straighten"]
+JointSpeed = Literal["limit", "saturate"]
+JointName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
 
 
 class Element(BaseModel):
@@ -62,12 +79,24 @@ class Element(BaseModel):
             "speed); 'joint_swing' (the kick leg's joints move from their start to their end "
             "angles, each ending at its peak speed, twice its mean: the foot follows the leg's "
             "arc, as a keyframe kick does, and is fastest for the servos' speed). In both swings "
-            "a moving torso also ends at its peak speed"
+            "a moving torso also ends at its peak speed; 'step' (format 3: every target is set "
+            "at the element's start and held, the servos move there at their own speed, as a "
+            "keyframe engine's step target; the authors' BasicKick kick element); 'linear' (format 3: "
+            "every body at constant speed from start to end, as BasicKick's other elements)"
         ),
     )
     left_foot: Pose = Field(description="left sole pose at the end of the element")
     torso: Pose = Field(description="torso pose at the end of the element")
     right_foot: Pose = Field(description="right sole pose at the end of the element")
+    joint_offsets: dict[JointName, Degrees] = Field(
+        default_factory=dict,
+        max_length=MAX_JOINT_OFFSETS,
+        description=(
+            "format 3: degrees added to these joints after the leg IK at the end of the element "
+            "(interpolated with its profile from the previous element's offsets; a joint not "
+            "named has 0), as the authors' hip-roll compensation"
+        ),
+    )
 
     def pose(self, body: str) -> Pose:
         return getattr(self, body)
@@ -84,8 +113,9 @@ class Kick(BaseModel):
         json_schema_extra={"$schema": "https://json-schema.org/draft/2020-12/schema"},
     )
 
-    format: Literal["kick-designer.kick/1", "kick-designer.kick/2"] = Field(
-        description="file format and version (2: a walk_kick with its step sequence in 'walk')"
+    format: Literal["kick-designer.kick/1", "kick-designer.kick/2", "kick-designer.kick/3"] = Field(
+        description="file format and version (2: a walk_kick with its step sequence in 'walk'; "
+        "3: the 'step' profile, 'joint_offsets', 'beyond_reach' and 'joint_speed')"
     )
     name: str = Field(pattern=NAME_PATTERN, description="kick name, also the file name")
     robot: str = Field(pattern=NAME_PATTERN, description="platform id (a folder of robots/)")
@@ -103,6 +133,22 @@ class Kick(BaseModel):
         description="format 2, type walk_kick: the step sequence played inside the walk "
         "(metres, seconds, degrees)",
     )
+    beyond_reach: BeyondReach = Field(
+        default="refuse",
+        description=(
+            "format 3: what a leg asked beyond its reach does: 'refuse' (a validation error) or "
+            "'straighten' (it points straight at the target, as the authors' IK does; "
+            "validation warns with the shortfall in metres)"
+        ),
+    )
+    joint_speed: JointSpeed = Field(
+        default="limit",
+        description=(
+            "format 3: joint targets faster than the servos' no-load speed are 'limit' (a "
+            "validation error) or 'saturate' (a warning: the servos lag behind their targets, "
+            "as under a keyframe engine such as the authors' BasicKick)"
+        ),
+    )
 
     @property
     def is_walk_kick(self) -> bool:
@@ -119,7 +165,7 @@ def kick_schema() -> dict[str, Any]:
     """The JSON Schema of kick files (draft 2020-12), with units in the descriptions."""
     schema = Kick.model_json_schema()
     schema["$id"] = "https://kick-designer.dev/kick.schema.json"
-    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1 and /2"
+    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1, /2 and /3"
     return schema
 
 
@@ -423,10 +469,10 @@ def parse_kick(data: bytes | str, source: str | None = None) -> Kick:
 def _version_problems(doc: dict[str, Any]) -> list[Problem]:
     """What format 2's rules refuse, with paths: ``walk`` only in format 2 and type walk_kick,
     an empty element table only beside ``walk``."""
-    problems = []
+    problems = _v3_problems(doc)
     walk = doc.get("walk")
     if walk is not None:
-        if doc.get("format") != FORMAT_V2:
+        if doc.get("format") not in (FORMAT_V2, FORMAT_V3):
             problems.append(
                 Problem(
                     "walk",
@@ -453,6 +499,29 @@ def _version_problems(doc: dict[str, Any]) -> list[Problem]:
     return problems
 
 
+def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
+    """Format 3's fields (``beyond_reach``, ``joint_offsets``, profile ``step``) in a file of
+    an earlier version, with their paths."""
+    if doc.get("format") == FORMAT_V3:
+        return []
+    found = []
+    why = f"needs format {FORMAT_V3!r} (the file says {excerpt(doc.get('format'))})"
+    for key in ("beyond_reach", "joint_speed"):
+        if key in doc:
+            found.append(Problem(key, f"the {key.replace('_', ' ')} rule {why}"))
+    elements = doc.get("elements")
+    for i, e in enumerate(elements if isinstance(elements, list) else []):
+        if not isinstance(e, dict):
+            continue
+        if "joint_offsets" in e:
+            found.append(Problem(f"elements[{i}].joint_offsets", f"joint offsets {why}", element=i))
+        if e.get("profile") in V3_PROFILES:
+            found.append(
+                Problem(f"elements[{i}].profile", f"profile {e['profile']!r} {why}", element=i)
+            )
+    return found
+
+
 def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
     """Build a :class:`Kick` from parsed JSON; raise :class:`KickFileError` on any problem."""
     problems, fatal = _walk(doc)
@@ -465,8 +534,8 @@ def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
         problems.append(
             Problem(
                 "format",
-                f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r} and "
-                f"{FORMAT_V2!r}",
+                f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r}, "
+                f"{FORMAT_V2!r} and {FORMAT_V3!r}",
             )
         )
         raise _refuse(problems, source)
@@ -527,7 +596,14 @@ def dump_kick(kick: Kick) -> str:
     doc = _clean(kick.model_dump(mode="json"))
     if doc.get("walk") is None:
         doc.pop("walk", None)
+    if kick.format != FORMAT_V3:  # earlier versions are written as they always were
+        doc.pop("beyond_reach", None)
+        doc.pop("joint_speed", None)
     for element in doc["elements"]:
+        if not element.get("joint_offsets"):
+            element.pop("joint_offsets", None)
+        else:
+            element["joint_offsets"] = {k: float(v) for k, v in element["joint_offsets"].items()}
         for body in BODIES:
             element[body] = {k: float(element[body][k]) for k in POSE_FIELDS}
         element["duration"] = float(element["duration"])

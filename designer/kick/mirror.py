@@ -23,6 +23,20 @@ def mirror_text(text: str) -> str:
     return _WORDS.sub(lambda m: _WORD_SWAP[m.group(0)], text)
 
 
+_SIDE_PREFIX = re.compile(r"^(l|r|L|R)(_)")
+
+
+def mirror_joint(name: str, degrees: float) -> tuple[str, float]:
+    """A joint offset's mirror image: the other leg's joint (``l_``/``r_`` prefixes, the words
+    left and right swapped), its angle negated for a roll or yaw joint (about x or z)."""
+    other = _SIDE_PREFIX.sub(
+        lambda m: {"l": "r", "r": "l", "L": "R", "R": "L"}[m.group(1)] + m.group(2), name
+    )
+    other = _mirror_name(mirror_text(other))
+    lower = name.lower()
+    return other, -degrees if ("roll" in lower or "yaw" in lower) else degrees
+
+
 def _mirror_name(name: str) -> str:
     return re.sub(r"(left|right)", lambda m: _SWAP[m.group(0)], name)
 
@@ -41,6 +55,7 @@ def mirror_kick(kick: Kick, name: str | None = None) -> Kick:
                 "left_foot": mirror_pose(e.right_foot),
                 "right_foot": mirror_pose(e.left_foot),
                 "torso": mirror_pose(e.torso),
+                "joint_offsets": dict(mirror_joint(k, v) for k, v in e.joint_offsets.items()),
             }
         )
         for e in kick.elements

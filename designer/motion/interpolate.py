@@ -12,6 +12,11 @@ the torso, if it moves: a lean adds to the strike) at v1 = 2·(p1 − p0)/d, the
 speed for which the motion stays monotonic (p = p0 + Δ·(2τ³ − τ⁴)). A ``joint_swing`` moves
 the kick leg's joints on that profile instead (see :mod:`designer.motion.trajectory`).
 
+A ``linear`` element (format 3) moves every body at constant speed, ``p = p0 + τ·(p1 − p0)``
+(BasicKick's interpolation). A ``step`` element (format 3) is at its targets from its first sample to its last: the poses
+jump at its start, as a keyframe engine's step target (the servos then move as fast as they
+can; the authors' BasicKick kick element).
+
 The element after a swing starts from that velocity and brakes it within a quarter of its
 duration: its velocity term becomes ``T_b·v0·h10(t/T_b)`` with T_b = d/4,
 which has slope v0 at t = 0 and vanishes with its first two derivatives at T_b. Velocity and
@@ -79,6 +84,17 @@ def boundary_velocities(kick: Kick, key: FloatArray) -> FloatArray:
     return vel
 
 
+def element_shape(kick: Kick, t: FloatArray, element: IntArray, bounds: FloatArray) -> FloatArray:
+    """Each sample's progress (n,) from its element's start value (0) to its end value (1):
+    minimum-jerk for every profile but ``linear`` (τ) and ``step`` (1 throughout), as the joint
+    offsets move."""
+    durations = np.array([e.duration for e in kick.elements])
+    tau = np.clip((t - bounds[element]) / durations[element], 0.0, 1.0)
+    shape = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+    profiles = np.array([e.profile for e in kick.elements])[element]
+    return np.where(profiles == "step", 1.0, np.where(profiles == "linear", tau, shape))
+
+
 def sample_times(total: float, rate: float) -> FloatArray:
     """Sample instants 0, 1/rate, ..., up to and including ``total`` (s)."""
     n = int(np.floor(total * rate + 1e-9))
@@ -119,6 +135,16 @@ def interpolate(
     weights[rows, idx + 1] = h01
     weights[rows, k1 + idx] = brake * h10
     weights[rows, k1 + idx + 1] = d * h11
+    linear = np.array([e.profile == "linear" for e in kick.elements])[idx]
+    weights[rows[linear], idx[linear]] = 1.0 - tau[linear]
+    weights[rows[linear], idx[linear] + 1] = tau[linear]
+    weights[rows[linear], k1 + idx[linear]] = 0.0
+    weights[rows[linear], k1 + idx[linear] + 1] = 0.0
+    step = np.array([e.profile == "step" for e in kick.elements])[idx]
+    weights[rows[step], idx[step]] = 0.0
+    weights[rows[step], idx[step] + 1] = 1.0
+    weights[rows[step], k1 + idx[step]] = 0.0
+    weights[rows[step], k1 + idx[step] + 1] = 0.0
     basis = np.concatenate([key.reshape(k1, -1), vel.reshape(k1, -1)])
     poses = (weights @ basis).reshape(len(t), *key.shape[1:])
     return PoseTrajectory(t=t, poses=poses, element=idx, boundaries=bounds)

@@ -29,6 +29,7 @@ from .interpolate import (
     SWING_SPEEDUP,
     PoseTrajectory,
     boundary_velocities,
+    element_shape,
     interpolate,
     keyframes,
     swing_shape,
@@ -279,6 +280,21 @@ def _apply_joint_swings(
     )
 
 
+def joint_offsets(kick: Kick, robot: Robot, path: PoseTrajectory) -> FloatArray:
+    """The elements' ``joint_offsets`` at each sample (n, joints), rad: each element moves them
+    from the previous element's (0 before the first) to its own on its profile's shape
+    (:func:`designer.motion.interpolate.element_shape`); joints the robot lacks are left out
+    (validation reports them)."""
+    names = {n: j for j, n in enumerate(robot.joint_names)}
+    ends = np.zeros((len(kick.elements) + 1, len(names)))
+    for i, e in enumerate(kick.elements):
+        for name, deg in e.joint_offsets.items():
+            if name in names:
+                ends[i + 1, names[name]] = np.radians(deg)
+    shape = element_shape(kick, path.t, path.element, path.boundaries)[:, None]
+    return ends[path.element] + shape * (ends[path.element + 1] - ends[path.element])
+
+
 def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     """Generate ``kick`` on ``robot`` at ``rate`` Hz (default: the platform's control rate).
 
@@ -298,6 +314,8 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     q, legs = _joint_trajectory(robot, path, T)
     if swing_ends:  # they move the kick foot, never the torso
         path, q, legs = _apply_joint_swings(kick, robot, path, q, legs, swing_ends)
+    if any(e.joint_offsets for e in kick.elements):
+        q = q + joint_offsets(kick, robot, path)
     com = center_of_mass(robot, T[:, 1], q)
     return freeze(
         Trajectory(

@@ -33,7 +33,9 @@ from .trajectory_checks import (
     check_coupling,
     check_reach,
     check_speed,
+    check_steps,
     element_path,
+    step_jumps,
     time_of,
 )
 
@@ -110,6 +112,21 @@ def check_support(kick: Kick, robot: Robot) -> list[Problem]:
                     )
         previous = {b: element.pose(b) for b in BODIES}
     return problems
+
+
+def check_joint_offsets(kick: Kick, robot: Robot) -> list[Problem]:
+    """Every joint an element's ``joint_offsets`` names is one of the robot's."""
+    known = set(robot.joint_names)
+    return [
+        Problem(
+            f"{element_path(i)}.joint_offsets.{name}",
+            f"{name!r} is not a joint of {robot.id} (its joints: {', '.join(robot.joint_names)})",
+            element=i,
+        )
+        for i, e in enumerate(kick.elements)
+        for name in e.joint_offsets
+        if name not in known
+    ]
 
 
 def check_kick_shape(kick: Kick) -> list[Problem]:
@@ -261,11 +278,19 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
             com_margin_min_m=balance[1],
             zmp_margin_min_m=balance[2],
         )
-    reach = check_reach(robot, traj)
+    straighten = kick.beyond_reach == "straighten"
+    reach = check_reach(robot, traj, straighten)
     errors += [p for p in reach if p.severity == "error"]
     warnings += [p for p in reach if p.severity == "warning"]
     errors += check_coupling(robot, traj)
-    errors += check_speed(robot, traj)
+    errors += check_joint_offsets(kick, robot)
+    steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
+    warnings += check_steps(robot, traj, steps, [kick.elements[i].duration for i in steps])
+    speed = check_speed(
+        robot, traj, straighten, step_jumps(traj, steps), kick.joint_speed == "saturate"
+    )
+    errors += [p for p in speed if p.severity == "error"]
+    warnings += [p for p in speed if p.severity == "warning"]
     errors += check_collisions(robot, traj)
     found = check_balance(kick, robot, traj)
     return Report(

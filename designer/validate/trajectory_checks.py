@@ -34,23 +34,59 @@ def _first_per_element(traj: Trajectory, mask: BoolArray) -> list[int]:
     return [int(s) for s in samples[first]]
 
 
-def check_reach(robot: Robot, traj: Trajectory) -> list[Problem]:
-    """Every sample reachable by both legs, within joint limits (and warnings of IK residuals)."""
+def _unreachable(robot: Robot, traj: Trajectory, side: str, straighten: bool) -> list[Problem]:
+    """One problem per element where ``side``'s leg misses its target: an error, or with
+    ``straighten`` (format 3 ``beyond_reach``) a warning naming the shortfall when the target
+    only lies beyond the leg's length (the leg then points straight at it)."""
+    sol = traj.legs[side]
+    body = f"{side}_foot"
+    problems = []
+    for s in _first_per_element(traj, ~sol.reachable):
+        i = int(traj.element[s])
+        in_element = (traj.element == i) & ~sol.reachable
+        worst = float(sol.needed[in_element].max())
+        if worst > sol.reach and straighten:
+            t = traj.t[in_element]
+            problems.append(
+                Problem(
+                    element_path(i, body),
+                    f"beyond {robot.id}'s reach by {worst - sol.reach:.3f} m (the leg would "
+                    f"need {worst:.3f} m, its reach is {sol.reach:.3f} m, for {t[-1] - t[0]:.2f}"
+                    f" s from t={t[0]:.2f} s): the leg straightens toward the target "
+                    "(beyond_reach 'straighten')",
+                    severity="warning",
+                    element=i,
+                )
+            )
+            continue
+        if worst > sol.reach:
+            rule = f"the leg would need {worst:.3f} m, its reach is {sol.reach:.3f} m"
+        else:
+            rule = f"no leg configuration reaches the pose ({time_of(traj, s)})"
+        problems.append(
+            Problem(element_path(i, body), f"unreachable for {robot.id}: {rule}", element=i)
+        )
+    return problems
+
+
+def straightened(robot: Robot, traj: Trajectory) -> BoolArray:
+    """Samples (n,) where a leg is only beyond its length: with ``beyond_reach`` 'straighten'
+    its joint angles (the leg pointing at the target) are what is played."""
+    out = np.ones(len(traj.t), dtype=bool)
+    for sol in traj.legs.values():
+        out &= sol.reachable | (sol.needed > sol.reach)
+    return out
+
+
+def check_reach(robot: Robot, traj: Trajectory, straighten: bool = False) -> list[Problem]:
+    """Every sample reachable by both legs, within joint limits (and warnings of IK residuals).
+    ``straighten``: a leg asked only beyond its length is a warning, and its straightened joint
+    angles are held to the limits too."""
     problems = []
     for side in ("left", "right"):
         sol = traj.legs[side]
         body = f"{side}_foot"
-        for s in _first_per_element(traj, ~sol.reachable):
-            i = int(traj.element[s])
-            in_element = (traj.element == i) & ~sol.reachable
-            worst = float(sol.needed[in_element].max())
-            if worst > sol.reach:
-                rule = f"the leg would need {worst:.3f} m, its reach is {sol.reach:.3f} m"
-            else:
-                rule = f"no leg configuration reaches the pose ({time_of(traj, s)})"
-            problems.append(
-                Problem(element_path(i, body), f"unreachable for {robot.id}: {rule}", element=i)
-            )
+        problems += _unreachable(robot, traj, side, straighten)
         if sol.error_rad is not None and sol.error_m is not None:
             off = sol.reachable & ((sol.error_rad > 1e-4) | (sol.error_m > 1e-6))
             for s in _first_per_element(traj, off):
@@ -66,7 +102,7 @@ def check_reach(robot: Robot, traj: Trajectory) -> list[Problem]:
                         element=i,
                     )
                 )
-    ok = traj.reachable[:, None]
+    ok = (straightened(robot, traj) if straighten else traj.reachable)[:, None]
     low = (traj.q < robot.lower - 1e-9) & ok
     high = (traj.q > robot.upper + 1e-9) & ok
     for j, name in enumerate(robot.joint_names):
@@ -107,15 +143,25 @@ def check_coupling(robot: Robot, traj: Trajectory) -> list[Problem]:
     return problems
 
 
-def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
+def check_speed(
+    robot: Robot,
+    traj: Trajectory,
+    straighten: bool = False,
+    jumps: BoolArray | None = None,
+    saturate: bool = False,
+) -> list[Problem]:
     """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
     voltage (:func:`designer.robot.servo_line.joint_speed_limits`, what the simulated servo
-    reaches)."""
+    reaches). ``jumps`` (n,): samples where a ``step`` element sets its targets (their jump is
+    :func:`check_steps`'s); ``straighten``: the straightened legs' speeds count; ``saturate``
+    (format 3 ``joint_speed``): warnings, the servos lagging their targets."""
     if len(traj.t) < 2:
         return []
     speed = np.abs(np.gradient(traj.q, traj.t, axis=0))
     # unreachable samples are reported by check_reach; their stretched legs say nothing of speed
-    bad = ~traj.reachable
+    bad = ~(straightened(robot, traj) if straighten else traj.reachable)
+    if jumps is not None:
+        bad = bad | jumps
     speed[bad | np.roll(bad, 1) | np.roll(bad, -1)] = 0.0
     limits = joint_speed_limits(robot)
     over = speed > limits
@@ -131,11 +177,17 @@ def check_speed(robot: Robot, traj: Trajectory) -> list[Problem]:
         for s in _first_per_element(traj, over[:, j]):
             i = int(traj.element[s])
             peak = float(speed[traj.element == i, j].max())
+            fix = (
+                "the servo lags its target (joint_speed 'saturate')"
+                if saturate
+                else "lengthen the element or shorten the motion"
+            )
             problems.append(
                 Problem(
                     element_path(i, "duration"),
                     f"joint {name} would turn at {peak:.2f} rad/s, over the {whose} no-load"
-                    " speed: lengthen the element or shorten the motion",
+                    f" speed: {fix}",
+                    severity="warning" if saturate else "error",
                     element=i,
                 )
             )
@@ -188,6 +240,51 @@ def check_collisions(robot: Robot, traj: Trajectory) -> list[Problem]:
                 element_path(i),
                 f"the legs collide ({time_of(traj, s)}, "
                 f"{depth[traj.element == i].max() * 1000:.1f} mm deep): move the feet apart",
+                element=i,
+            )
+        )
+    return problems
+
+
+def step_jumps(traj: Trajectory, steps: list[int]) -> BoolArray:
+    """Samples (n,) where an element of ``steps`` (the ``step`` profile's elements) begins: its
+    targets jump there."""
+    jumps = np.zeros(len(traj.t), dtype=bool)
+    for i in steps:
+        first = np.flatnonzero(traj.element == i)
+        if first.size and first[0] > 0:
+            jumps[first[0]] = True
+    return jumps
+
+
+def check_steps(
+    robot: Robot, traj: Trajectory, steps: list[int], durations: list[float]
+) -> list[Problem]:
+    """A warning per ``step`` element (indices ``steps``, their ``durations`` s): how far its
+    targets jump and the time the fastest joint needs at the servo's no-load speed (the servos
+    saturate on purpose, as a keyframe engine's; ``simulate`` shows what they reach)."""
+    limits = joint_speed_limits(robot)
+    problems = []
+    for i, duration in zip(steps, durations, strict=True):
+        first = np.flatnonzero(traj.element == i)
+        if not first.size or first[0] == 0:
+            continue
+        s = int(first[0])
+        jump = np.abs(traj.q[s] - traj.q[s - 1])
+        j = int(np.argmax(jump / limits))
+        need = float(jump[j] / limits[j])
+        late = (
+            f", longer than the element's {duration:.2f} s: the servos do not get there"
+            if need > duration
+            else ""
+        )
+        problems.append(
+            Problem(
+                element_path(i, "profile"),
+                f"'step': the targets jump at {time_of(traj, s)}, joint {robot.joint_names[j]} by "
+                f"{np.degrees(jump[j]):.1f}°, which takes it {need:.2f} s at its no-load "
+                f"{limits[j]:.2f} rad/s{late}",
+                severity="warning",
                 element=i,
             )
         )
