@@ -39,6 +39,7 @@ COMMANDS = (
     "play",
     "compare",
     "meshes",
+    "import_",
 )
 
 

@@ -81,8 +81,9 @@ class Element(BaseModel):
             "arc, as a keyframe kick does, and is fastest for the servos' speed). In both swings "
             "a moving torso also ends at its peak speed; 'step' (format 3: every target is set "
             "at the element's start and held, the servos move there at their own speed, as a "
-            "keyframe engine's step target; the authors' BasicKick kick element); 'linear' (format 3: "
-            "every body at constant speed from start to end, as BasicKick's other elements)"
+            "keyframe engine's step target; the authors' BasicKick kick element); 'linear' "
+            "(format 3: every body at constant speed from start to end, as BasicKick's other "
+            "elements)"
         ),
     )
     left_foot: Pose = Field(description="left sole pose at the end of the element")

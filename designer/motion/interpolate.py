@@ -13,9 +13,9 @@ speed for which the motion stays monotonic (p = p0 + Δ·(2τ³ − τ⁴)). A `
 the kick leg's joints on that profile instead (see :mod:`designer.motion.trajectory`).
 
 A ``linear`` element (format 3) moves every body at constant speed, ``p = p0 + τ·(p1 − p0)``
-(BasicKick's interpolation). A ``step`` element (format 3) is at its targets from its first sample to its last: the poses
-jump at its start, as a keyframe engine's step target (the servos then move as fast as they
-can; the authors' BasicKick kick element).
+(BasicKick's interpolation). A ``step`` element (format 3) is at its targets from its first
+sample to its last: the poses jump at its start, as a keyframe engine's step target (the servos
+then move as fast as they can; the authors' BasicKick kick element).
 
 The element after a swing starts from that velocity and brakes it within a quarter of its
 duration: its velocity term becomes ``T_b·v0·h10(t/T_b)`` with T_b = d/4,

@@ -38,12 +38,12 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from ..errors import KickDesignerError
-from ..kick.io import FORMAT_V2, FORMAT_V3, Element, Kick
+from ..kick.io import Element, Kick
 from ..kick.model import Pose
 from ..kick.walk_spec import (
     Alignment,
@@ -68,6 +68,9 @@ ELEMENT_TYPES = {
     6: "stabilise",
 }
 """BasicKick's element types (the first entry of a ``kick.def`` row)."""
+
+
+Side = Literal["left", "right"]
 
 
 class UpennImportError(KickDesignerError):
@@ -215,7 +218,7 @@ def _hip_roll(st: _State, state: int, count: int, kind: int, comp: float) -> Non
 
 
 def _element(
-    st: _State, kind: int, duration: float, support_leg: str, walk: WalkFigures, robot: Robot
+    st: _State, kind: int, duration: float, support_leg: Side, walk: WalkFigures, robot: Robot
 ) -> Element:
     torso = pose_global((-walk.foot_x, 0.0, 0.0), st.body)
     feet = {}
@@ -223,7 +226,9 @@ def _element(
         u = pose_global(walk.support_comp[side], st.feet[side])
         feet[side] = _pose(u[0], u[1], st.z[side], 0.0, st.pitch[side], u[2])
     grounded = all(st.z[s] == 0.0 and st.pitch[s] == 0.0 for s in ("left", "right"))
-    support = "double" if kind in (1, 6) and grounded else support_leg
+    support: Literal["left", "right", "double"] = (
+        "double" if kind in (1, 6) and grounded else support_leg
+    )
     hips = {getattr(robot.spec.legs, s)[1]: st.hip_roll[s] for s in ("left", "right")}
     label = ELEMENT_TYPES[kind] + (
         f" (type {kind}: moves, lands or lifts)" if kind in (2, 3) else f" (type {kind})"
@@ -251,7 +256,7 @@ def stationary_kick(
     leg = _number(entry.get("supportLeg"), f"{where}.supportLeg")
     if leg not in (0.0, 1.0):
         raise UpennImportError(f"{where}.supportLeg: {leg:g}: 0 (left) or 1 (right)")
-    support_leg = "left" if leg == 0.0 else "right"
+    support_leg: Side = "left" if leg == 0.0 else "right"
     stance = {s: robot.stance_pose(f"{s}_foot") for s in ("left", "right")}
     st = _State(
         feet={s: np.array([p.x, p.y, math.radians(p.yaw)]) for s, p in stance.items()},
@@ -271,9 +276,9 @@ def stationary_kick(
         kind, duration = _apply_row(st, row, here, walk)
         _hip_roll(st, i + 1, len(rows), kind, hip_roll_comp)
         elements.append(_element(st, kind, duration, support_leg, walk, robot))
-    kick_foot = "right" if support_leg == "left" else "left"
+    kick_foot: Side = "right" if support_leg == "left" else "left"
     return Kick(
-        format=FORMAT_V3,
+        format="kick-designer.kick/3",
         name=kick_name(key, "upenn_"),
         robot=robot.id,
         type="stationary",
@@ -362,7 +367,7 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
         raise UpennImportError(
             f"{where}: step types {types}: the format holds [1, 2 or 3, 1] (normal, kick, normal)"
         )
-    kick_foot = "right" if kick["support"] == "left" else "left"
+    kick_foot: Side = "right" if kick["support"] == "left" else "left"
     standing = kick["support"]
     if support["support"] != kick_foot or close["support"] != kick_foot:
         raise UpennImportError(
@@ -392,7 +397,7 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
     )
     notes = _walk_notes(steps, walk)
     return Kick(
-        format=FORMAT_V2,
+        format="kick-designer.kick/2",
         name=kick_name(key, "upenn_walk_"),
         robot=robot.id,
         type="walk_kick",
@@ -435,9 +440,10 @@ def import_tables(
 ) -> tuple[list[Kick], list[str]]:
     """The kick files of an evaluated configuration (:func:`designer.tools.upenn_lua.read_lua`):
     one stationary kick per ``kick.def`` entry, one walk-kick per ``walk.walkKickDef`` entry of
-    the three-step structure, by table key (Lua keeps no order), and why each other walk-kick entry was left
-    out (named in ``only``, it is refused instead); ``walk_config`` gives the walk figures (default: the
-    file's own ``walk`` table). ``only``: the table keys to import (all when empty)."""
+    the three-step structure, by table key (Lua keeps no order), and why each other walk-kick
+    entry was left out (named in ``only``, it is refused instead). ``walk_config`` gives the walk
+    figures (default: the file's own ``walk`` table); ``only``: the table keys to import (all
+    when empty)."""
     defs, walk_defs = table_entries(config)
     if not defs and not walk_defs:
         raise UpennImportError("neither kick.def nor walk.walkKickDef: nothing to import")
@@ -447,8 +453,11 @@ def import_tables(
         raise UpennImportError(f"--kick {unknown[0]!r}: not in the file (it has {known})")
     source = walk_config if walk_config is not None else config
     walk = walk_figures(source, "walk" if walk_config is None else "--walk's walk")
-    kick_table = config.get("kick") if isinstance(config.get("kick"), dict) else {}
-    comp = kick_table.get("hipRollCompensation", math.radians(5.0))  # BasicKick's default
+    kick_table = config.get("kick")
+    comp = (kick_table if isinstance(kick_table, dict) else {}).get(
+        "hipRollCompensation",
+        math.radians(5.0),  # BasicKick's default
+    )
     comp = _number(comp, "kick.hipRollCompensation")
     kicks = [
         stationary_kick(key, entry, walk, robot, comp)

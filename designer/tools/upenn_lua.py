@@ -224,8 +224,10 @@ def evaluate_lua(
 
 
 def _returned(result: Any) -> tuple[Any, Any, Any]:
+    """(env, kind, message) of the sandbox's answer: the env alone, or nil and the error."""
     if isinstance(result, tuple):
-        return (*result, None, None)[:3]
+        padded = (*result, None, None)
+        return padded[0], padded[1], padded[2]
     return result, None, None
 
 
