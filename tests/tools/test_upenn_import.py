@@ -1,0 +1,227 @@
+"""The authors' kick tables imported (designer.tools.upenn_import): the fixtures' kick.def and
+walk.walkKickDef entries become kick files whose numbers are the authors' figures of
+../shared/upenn/authors_2012.toml, element type by element type; the real files when
+KICK_DESIGNER_UPENN names the authors' folder."""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip("lupa")
+
+from designer.kick.io import Kick, dump_kick, parse_kick
+from designer.robot.platform import Robot, load_robot
+from designer.tools.upenn_import import UpennImportError, import_tables, kick_name
+from designer.tools.upenn_lua import evaluate_lua, read_lua
+from designer.validate.report import validate_kick
+
+from ..conftest import ROOT
+
+FIXTURES = Path(__file__).parent / "upenn"
+AUTHORS = ROOT.parent / "shared" / "upenn" / "authors_2012.toml"
+STATIONARY = ("kickForwardLeft", "kickForwardRight", "kickSideLeft", "kickSideRight")
+WALK_KICKS = ("FrontLeft", "FrontRight", "SideLeft", "SideRight")
+
+
+@pytest.fixture(scope="module")
+def authors() -> dict[str, Any]:
+    if not AUTHORS.is_file():
+        pytest.skip(f"{AUTHORS}: the authors' figures are not on this machine")
+    return tomllib.loads(AUTHORS.read_text(encoding="utf-8"))
+
+
+@pytest.fixture(scope="module")
+def darwin() -> Robot:
+    return load_robot("darwin_op")
+
+
+def _imported(kick_file: Path, walk_file: Path, robot: Robot) -> dict[str, Kick]:
+    walk = read_lua(walk_file)
+    stationary, _ = import_tables(read_lua(kick_file), walk, robot, STATIONARY)
+    walking, _ = import_tables(walk, None, robot, WALK_KICKS)
+    return {k.name: k for k in stationary + walking}
+
+
+@pytest.fixture(scope="module")
+def imported(darwin: Robot) -> dict[str, Kick]:
+    return _imported(FIXTURES / "Config_Test_Kick.lua", FIXTURES / "Config_Test_Walk.lua", darwin)
+
+
+def _check_stationary(
+    kick: Kick, table: dict[str, Any], authors: dict[str, Any], robot: Robot
+) -> None:
+    """Element by element, the kick file's numbers against the authors' row (toml: degrees)."""
+    walk = authors["walk"]
+    assert kick.kick_foot == ("right" if table["support_leg"] == 0 else "left")
+    assert kick.format == "kick-designer.kick/3" and kick.beyond_reach == "straighten"
+    previous = {s: robot.stance_pose(f"{s}_foot") for s in ("left", "right")}
+    hip_roll = {"left": robot.spec.legs.left[1], "right": robot.spec.legs.right[1]}
+    rows = table["elements"]
+    for i, (row, e) in enumerate(zip(rows, kick.elements, strict=True)):
+        kind, duration, torso = row[0], row[1], row[2]
+        assert e.duration == duration
+        # the torso: uBody moved -footX along its heading, height, bodyTilt
+        assert e.torso.x == pytest.approx(torso[0] - walk["foot_x"], abs=1e-12)
+        assert e.torso.y == pytest.approx(torso[1], abs=1e-12)
+        assert e.torso.pitch == pytest.approx(walk["body_tilt_deg"])
+        if kind == 1 and len(row) > 3:
+            assert e.torso.z == pytest.approx(row[3])
+        if kind == 6:
+            assert e.torso.z == pytest.approx(walk["body_height"])
+        assert e.profile == ("step" if kind in (4, 5) else "linear")
+        if kind in (2, 3, 4, 5):
+            side = "left" if kind in (2, 4) else "right"
+            still = "right" if side == "left" else "left"
+            before, after = previous[side], e.pose(f"{side}_foot")
+            dx, dy, da = row[3]
+            yaw = math.radians(before.yaw)  # the offset is taken in the foot's own frame
+            assert after.x - before.x == pytest.approx(dx * math.cos(yaw) - dy * math.sin(yaw))
+            assert after.y - before.y == pytest.approx(dx * math.sin(yaw) + dy * math.cos(yaw))
+            # the toml gives the side kicks' bare radians as degrees to 4 decimals
+            assert math.remainder(after.yaw - before.yaw - da, 360.0) == pytest.approx(0, abs=1e-4)
+            assert (after.z, after.pitch) == pytest.approx((row[4], row[5]))
+            assert e.pose(f"{still}_foot") == previous[still]
+            assert e.support == ("left" if table["support_leg"] == 0 else "right")
+        previous = {s: e.pose(f"{s}_foot") for s in ("left", "right")}
+        # BasicKick's hip-roll compensation: in over the third element, out over the last
+        comp = authors["kick"]["hip_roll_compensation_deg"]
+        third = rows[2][0]
+        on = 2 <= i < len(rows) - 1 and third in (2, 3)
+        want = {}
+        if on and third == 2:
+            want = {hip_roll["right"]: -comp}
+        elif on and third == 3:
+            want = {hip_roll["left"]: comp}
+        assert e.joint_offsets == pytest.approx(want)
+
+
+def test_the_stationary_kicks_are_the_authors_figures(
+    imported: dict[str, Kick], authors: dict[str, Any], darwin: Robot
+) -> None:
+    for key in STATIONARY:
+        kick = imported[kick_name(key, "upenn_")]
+        _check_stationary(kick, authors["kick_def"][key], authors, darwin)
+        assert dump_kick(parse_kick(dump_kick(kick))) == dump_kick(kick)
+
+
+def test_the_walk_kicks_are_the_authors_figures(
+    imported: dict[str, Kick], authors: dict[str, Any]
+) -> None:
+    for key in WALK_KICKS:
+        kick = imported[kick_name(key, "upenn_walk_")]
+        support, kicking, close = authors["walk_kick"][key]["steps"]
+        standing = "left" if kicking[2] == 0 else "right"
+        out = 1.0 if standing == "left" else -1.0  # +y is outward from the left foot
+        spec = kick.walk
+        assert spec is not None and kick.format == "kick-designer.kick/2"
+        assert kick.kick_foot == ("right" if standing == "left" else "left")
+        assert spec.kind == ("front" if kicking[1] == 2 else "side")
+        assert spec.support_step.period == support[0]
+        assert spec.support_step.ahead == support[6][0]
+        assert spec.support_step.out == pytest.approx(out * support[6][1])
+        assert spec.kick_step.period == kicking[0]
+        assert spec.kick_step.zmp_shift.x == kicking[4][0]
+        assert spec.kick_step.zmp_shift.y == pytest.approx(out * kicking[4][1])
+        swing = spec.kick_step.swing
+        assert swing.height == kicking[3]
+        assert (swing.strike_ahead, swing.land_ahead) == (kicking[6][0], kicking[7][0])
+        assert swing.strike_out == pytest.approx(-out * kicking[6][1])
+        assert swing.land_out == pytest.approx(-out * kicking[7][1])
+        assert swing.strike_phase == authors["walk"]["walk_kick_ph"]
+        assert spec.close_step.ahead == close[6][0]
+        yaws = [s[6][2] for s in (support, kicking)] + [kicking[7][2]]
+        if any(yaws):  # what the format cannot hold is said
+            assert "foot yaw" in kick.description
+
+
+def test_a_walk_kick_of_another_structure_is_left_out_or_refused(darwin: Robot) -> None:
+    walk = read_lua(FIXTURES / "Config_Test_Walk.lua")
+    kicks, skipped = import_tables(walk, None, darwin)
+    assert sorted(k.name for k in kicks) == sorted(kick_name(k, "upenn_walk_") for k in WALK_KICKS)
+    assert len(skipped) == 1 and "FrontLeft2" in skipped[0] and "4 steps" in skipped[0]
+    with pytest.raises(UpennImportError, match=r"walkKickDef\['FrontLeft2'\]: 4 steps"):
+        import_tables(walk, None, darwin, ["FrontLeft2"])
+
+
+def test_bad_tables_are_refused_by_entry_and_rule(darwin: Robot) -> None:
+    walk = read_lua(FIXTURES / "Config_Test_Walk.lua")
+    cases = {
+        "kick = {def = {k = {supportLeg = 2, def = {{1, 0.6, {0, 0, 0}}}}}}": "supportLeg: 2",
+        "kick = {def = {k = {supportLeg = 0, def = {{7, 0.6, {0, 0, 0}}}}}}": "element type 7",
+        "kick = {def = {k = {supportLeg = 0, def = {{3, 0.6, {0, 0, 0}}}}}}": "type 3 needs 6",
+        "kick = {def = {k = {supportLeg = 0, def = {{1, 'x', {0, 0, 0}}}}}}": "'x' is not a finite",
+        "kick = {def = {k = {supportLeg = 0, def = {{1, 0.6, {0, 0}}}}}}": "not a table of 3",
+        "x = 1": "nothing to import",
+    }
+    for source, rule in cases.items():
+        with pytest.raises(UpennImportError, match=rule):
+            import_tables(evaluate_lua(source, "t.lua"), walk, darwin)
+    with pytest.raises(UpennImportError, match="pass --walk"):
+        import_tables(read_lua(FIXTURES / "Config_Test_Kick.lua"), None, darwin)
+    with pytest.raises(UpennImportError, match="--kick 'kickBack': not in the file"):
+        import_tables(read_lua(FIXTURES / "Config_Test_Kick.lua"), walk, darwin, ["kickBack"])
+
+
+def _robotis_feet(tmp_path: Path) -> Path:
+    """A copy of the shipped platforms with darwin_op's soles 9.5 mm outward of the ankles, as
+    ROBOTIS' description has them (robot.urdf MP_ANKLE2_L/R collision boxes, y ±0.0465 with
+    the ankles at ±0.037)."""
+    robots = tmp_path / "robots"
+    shutil.copytree(ROOT / "robots", robots)
+    model = robots / "darwin_op" / "model.xml"
+    text = model.read_text()
+    for side, y in (("l", 0.0095), ("r", -0.0095)):
+        old = f'<geom name="{side}_foot" class="sole" type="box" pos="0 0 -0.0285"'
+        assert old in text
+        text = text.replace(old, old.replace('pos="0 0 ', f'pos="0 {y} '))
+    model.write_text(text)
+    platform = robots / "darwin_op" / "platform.toml"
+    old = "polygon = [[0.052, 0.033], [-0.052, 0.033], [-0.052, -0.033], [0.052, -0.033]]"
+    new = "polygon = [[0.052, 0.0425], [-0.052, 0.0425], [-0.052, -0.0235], [0.052, -0.0235]]"
+    assert old in platform.read_text()
+    platform.write_text(platform.read_text().replace(old, new))
+    return robots
+
+
+@pytest.mark.slow
+def test_the_stationary_kicks_validate_but_for_the_feet_meeting(
+    imported: dict[str, Kick], tmp_path: Path
+) -> None:
+    """On the shipped model only the legs' collision is an error (its soles centred on the
+    ankles: 4 mm apart at the stance, and the authors land the kick foot 1 cm inward); with
+    ROBOTIS' soles they validate, the shortfall of the straightened legs a warning."""
+    shipped = load_robot("darwin_op")
+    robotis = load_robot("darwin_op", _robotis_feet(tmp_path))
+    for key in STATIONARY:
+        kick = imported[kick_name(key, "upenn_")]
+        report = validate_kick(kick, shipped)
+        assert report.errors and all("the legs collide" in p.message for p in report.errors)
+        report = validate_kick(kick, robotis)
+        assert report.ok, [p.message for p in report.errors]
+        assert any("straightens toward the target" in p.message for p in report.warnings)
+
+
+def test_the_authors_real_files(darwin: Robot, authors: dict[str, Any]) -> None:
+    """KICK_DESIGNER_UPENN: the authors' checkout (Player/Config/...) or a folder holding
+    Config_OP_Kick.lua and Config_OP_Walk.lua."""
+    folder = os.environ.get("KICK_DESIGNER_UPENN")
+    if not folder:
+        pytest.skip("KICK_DESIGNER_UPENN does not name the authors' folder")
+    base = Path(folder)
+    kick_file, walk_file = base / "Config_OP_Kick.lua", base / "Config_OP_Walk.lua"
+    if not kick_file.is_file():
+        kick_file = base / "Player/Config/Kick/Config_OP_Kick.lua"
+        walk_file = base / "Player/Config/Walk/Config_OP_Walk.lua"
+    kicks = _imported(kick_file, walk_file, darwin)
+    for key in STATIONARY:
+        _check_stationary(
+            kicks[kick_name(key, "upenn_")], authors["kick_def"][key], authors, darwin
+        )
+    test_the_walk_kicks_are_the_authors_figures(kicks, authors)
