@@ -1,11 +1,14 @@
-"""``kick-designer compare --robot ID [--trials N] [--seed S] [--json] [--plot OUT.png]
-[--ray ADDRESS]``: Table I of the paper in simulation (:mod:`designer.sim.compare`)."""
+"""``kick-designer compare --robot ID [--kicks shipped|authors] [--upenn DIR] [--trials N]
+[--seed S] [--json] [--plot OUT.png] [--ray ADDRESS]``: Table I of the paper in simulation
+(:mod:`designer.sim.compare`); ``--kicks authors`` plays the paper's authors' own kick tables
+(:func:`designer.tools.upenn_import.authors_kicks`)."""
 
 from __future__ import annotations
 
 import argparse
 import importlib.util
 import json
+import os
 from typing import TYPE_CHECKING
 
 from .common import (
@@ -35,6 +38,21 @@ HELP = (
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--robot", default="darwin_op", help="platform (default darwin_op)")
+    p.add_argument(
+        "--kicks",
+        choices=["shipped", "authors"],
+        default="shipped",
+        help="shipped: the platform's kick files (default); authors: the paper's authors' "
+        "stationary kick and front walk-kick imported from their UPennalizers files (--upenn), "
+        "the shipped preview kick",
+    )
+    p.add_argument(
+        "--upenn",
+        metavar="DIR",
+        default=None,
+        help="with --kicks authors: the authors' UPennalizers checkout, or a folder holding "
+        "Config_OP_Kick.lua and Config_OP_Walk.lua (default: $KICK_DESIGNER_UPENN)",
+    )
     p.add_argument(
         "--trials", type=int, default=20, metavar="N", help="randomised plays per controller (20)"
     )
@@ -68,6 +86,15 @@ def _check_options(args: argparse.Namespace) -> int:
 
     if args.trials < 1:
         return fail(NAME, f"--trials {args.trials}: must be at least 1", EXIT_USAGE)
+    if args.kicks == "authors":
+        if importlib.util.find_spec("lupa") is None:
+            return fail(NAME, "--kicks authors needs the import extra: pip install -e '.[import]'")
+        if not (args.upenn or os.environ.get("KICK_DESIGNER_UPENN")):
+            return fail(
+                NAME,
+                "--kicks authors: name the authors' UPennalizers folder with --upenn DIR or "
+                "$KICK_DESIGNER_UPENN",
+            )
     if args.jobs is not None and args.jobs < 1:
         return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
     code = check_approach(NAME, args.approach)
@@ -95,10 +122,21 @@ def _write_plots(args: argparse.Namespace, result: Comparison, robot: Robot, pre
     return write_output(NAME, fig6, figure6_of(robot, preview), force=args.force)
 
 
+def _kicks(args: argparse.Namespace, robot: Robot) -> dict[str, Kick]:
+    """The kick of each controller: the shipped files, or the authors' (``--kicks``)."""
+    from ..sim.compare import shipped_kicks
+
+    if args.kicks == "shipped":
+        return shipped_kicks(robot)
+    from ..tools.upenn_import import authors_kicks
+
+    return authors_kicks(robot, args.upenn or os.environ["KICK_DESIGNER_UPENN"])
+
+
 def run(args: argparse.Namespace) -> int:
     from ..errors import KickDesignerError
     from ..robot.platform import load_robot
-    from ..sim.compare import compare, figure6_path, shipped_kicks
+    from ..sim.compare import compare, figure6_path
     from ..sim.trials import progress_bar
 
     code = _check_options(args)
@@ -106,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
         return code
     try:
         robot = load_robot(args.robot, args.robots)
-        kicks = shipped_kicks(robot)
+        kicks = _kicks(args, robot)
         with progress_bar(3 * args.trials, f"compare {robot.id}", "play") as bar:
             result = compare(
                 robot,

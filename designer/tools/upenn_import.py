@@ -35,9 +35,11 @@ degrees; lengths metres; durations seconds.
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -55,7 +57,9 @@ from ..kick.walk_spec import (
     ZmpShift,
 )
 from ..robot.platform import Robot
+from ..sim.compare import shipped_kicks
 from ..walk.se2 import pose_global
+from .upenn_lua import read_lua
 
 SOURCE = "UPennalizers (UPenn-RoboCup/UPennalizers)"
 """Where the tables come from (their release 2012, commit a90b332)."""
@@ -349,31 +353,12 @@ def _walk_notes(steps: list[dict[str, Any]], walk: WalkFigures) -> list[str]:
     return notes
 
 
-def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
-    """The walk-kick file of ``walk.walkKickDef[key]``: a support step (the kick foot standing),
-    a kick step (stepType 2 front, 3 side) and a close-up step. :class:`UpennImportError` when
-    the entry has another structure (the close-range entries step back first)."""
-    where = f"walk.walkKickDef[{key!r}]"
-    if not isinstance(rows, list) or len(rows) != 3:
-        count = len(rows) if isinstance(rows, list) else 0
-        raise UpennImportError(
-            f"{where}: {count} steps: the walk-kick format holds a support step, a kick step "
-            "and a close-up step (3)"
-        )
-    steps = [_step(r, f"{where}[{i + 1}]", walk.t_step) for i, r in enumerate(rows)]
+def _walk_spec(steps: list[dict[str, Any]], kick_foot: Side, walk: WalkFigures) -> WalkKickSpec:
+    """The walk-kick format's sequence of the authors' three steps (support, kick, close-up);
+    lateral offsets as outward from the foot they move or shift."""
     support, kick, close = steps
-    if support["type"] != 1 or kick["type"] not in (2, 3) or close["type"] != 1:
-        types = [s["type"] for s in steps]
-        raise UpennImportError(
-            f"{where}: step types {types}: the format holds [1, 2 or 3, 1] (normal, kick, normal)"
-        )
-    kick_foot: Side = "right" if kick["support"] == "left" else "left"
-    standing = kick["support"]
-    if support["support"] != kick_foot or close["support"] != kick_foot:
-        raise UpennImportError(
-            f"{where}: the first and last steps must stand on the kick foot ({kick_foot})"
-        )
-    spec = WalkKickSpec(
+    standing: Side = "left" if kick_foot == "right" else "right"
+    return WalkKickSpec(
         kind="front" if kick["type"] == 2 else "side",
         support_step=SupportStep(
             period=support["period"],
@@ -395,6 +380,32 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
         close_step=CloseStep(ahead=close["pos1"][0]),
         alignment=Alignment(),
     )
+
+
+def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
+    """The walk-kick file of ``walk.walkKickDef[key]``: a support step (the kick foot standing),
+    a kick step (stepType 2 front, 3 side) and a close-up step. :class:`UpennImportError` when
+    the entry has another structure (the close-range entries step back first)."""
+    where = f"walk.walkKickDef[{key!r}]"
+    if not isinstance(rows, list) or len(rows) != 3:
+        count = len(rows) if isinstance(rows, list) else 0
+        raise UpennImportError(
+            f"{where}: {count} steps: the walk-kick format holds a support step, a kick step "
+            "and a close-up step (3)"
+        )
+    steps = [_step(r, f"{where}[{i + 1}]", walk.t_step) for i, r in enumerate(rows)]
+    support, kick, close = steps
+    if support["type"] != 1 or kick["type"] not in (2, 3) or close["type"] != 1:
+        types = [s["type"] for s in steps]
+        raise UpennImportError(
+            f"{where}: step types {types}: the format holds [1, 2 or 3, 1] (normal, kick, normal)"
+        )
+    kick_foot: Side = "right" if kick["support"] == "left" else "left"
+    if support["support"] != kick_foot or close["support"] != kick_foot:
+        raise UpennImportError(
+            f"{where}: the first and last steps must stand on the kick foot ({kick_foot})"
+        )
+    spec = _walk_spec(steps, kick_foot, walk)
     notes = _walk_notes(steps, walk)
     return Kick(
         format="kick-designer.kick/2",
@@ -475,3 +486,43 @@ def import_tables(
                 raise
             skipped.append(exc.message)
     return kicks, skipped
+
+
+# ---------------------------------------------------------------- Table I, the authors' way
+
+AUTHORS_KICKS = {"stationary": "kickForwardRight", "walk_kick": "FrontRight"}
+"""The authors' table entries Table I plays (the right foot, as the shipped kicks; the preview
+kick has no table of theirs: the shipped one plays)."""
+KICK_FILE = "Config_OP_Kick.lua"
+WALK_FILE = "Config_OP_Walk.lua"
+
+
+def authors_files(folder: str | os.PathLike[str]) -> tuple[Path, Path]:
+    """(kick, walk) configuration files in ``folder``: the authors' checkout
+    (``Player/Config/Kick/``, ``Player/Config/Walk/``) or a folder holding both files."""
+    base = Path(folder)
+    for kick, walk in (
+        (base / KICK_FILE, base / WALK_FILE),
+        (base / "Player/Config/Kick" / KICK_FILE, base / "Player/Config/Walk" / WALK_FILE),
+    ):
+        if kick.is_file() and walk.is_file():
+            return kick, walk
+    raise UpennImportError(
+        f"{base}: neither {KICK_FILE} and {WALK_FILE} nor Player/Config/Kick/{KICK_FILE} and "
+        f"Player/Config/Walk/{WALK_FILE} (the authors' UPennalizers checkout)"
+    )
+
+
+def authors_kicks(robot: Robot, folder: str | os.PathLike[str]) -> dict[str, Kick]:
+    """Table I's kicks the authors' way: their stationary kick and front walk-kick imported
+    from ``folder`` (:func:`authors_files`), the shipped preview kick
+    (:func:`designer.sim.compare.shipped_kicks`)."""
+    kick_file, walk_file = authors_files(folder)
+    walk = read_lua(walk_file)
+    stationary, _ = import_tables(read_lua(kick_file), walk, robot, [AUTHORS_KICKS["stationary"]])
+    walking, _ = import_tables(walk, None, robot, [AUTHORS_KICKS["walk_kick"]])
+    return {
+        "stationary": stationary[0],
+        "walk_kick": walking[0],
+        "preview": shipped_kicks(robot)["preview"],
+    }
