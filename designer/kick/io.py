@@ -404,7 +404,7 @@ def _pydantic_problems(error: ValidationError) -> list[Problem]:
         elif kind == "missing":
             message = f"missing required field {loc[-1]!r}"
         elif kind in _BOUNDS:
-            unit = _UNITS.get(str(loc[-1]), "")
+            unit = "°" if "joint_offsets" in loc else _UNITS.get(str(loc[-1]), "")
             limit = next(iter(item["ctx"].values()))
             message = (
                 f"{excerpt(item['input'])}{unit} breaks the rule: must be {_BOUNDS[kind]} "

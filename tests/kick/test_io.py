@@ -243,3 +243,50 @@ def test_save_refuses_a_link_and_a_missing_folder(tmp_path, front_right):
     with pytest.raises(FileAccessError, match="does not exist"):
         save_kick(front_right, tmp_path / "no" / "such" / "k.json")
     assert not (tmp_path / "no").exists()
+
+
+def _v3(doc: dict) -> dict:
+    """``doc`` (a format 1 kick) as format 3 with a step element, joint offsets and the rules."""
+    doc = json.loads(json.dumps(doc))
+    doc["format"] = "kick-designer.kick/3"
+    doc["beyond_reach"] = "straighten"
+    doc["joint_speed"] = "saturate"
+    doc["elements"][1]["profile"] = "step"
+    doc["elements"][2]["profile"] = "linear"
+    doc["elements"][1]["joint_offsets"] = {"r_hip_roll": -5.0}
+    return doc
+
+
+def test_format_3_loads_saves_stably_and_earlier_files_are_written_as_before():
+    doc = json.loads((KICKS / "darwin_op" / "front_right.json").read_text())
+    v1 = parse_kick(json.dumps(doc))
+    assert v1.beyond_reach == "refuse" and v1.joint_speed == "limit"
+    text = dump_kick(v1)
+    assert "beyond_reach" not in text and "joint_offsets" not in text and "joint_speed" not in text
+    v3 = parse_kick(json.dumps(_v3(doc)))
+    assert v3.elements[1].profile == "step" and v3.elements[1].joint_offsets == {"r_hip_roll": -5.0}
+    assert v3.beyond_reach == "straighten" and v3.joint_speed == "saturate"
+    saved = dump_kick(v3)
+    assert dump_kick(parse_kick(saved)) == saved
+    assert '"beyond_reach": "straighten"' in saved and '"joint_offsets"' in saved
+    assert '"joint_offsets"' not in json.dumps(json.loads(saved)["elements"][0])
+
+
+def test_format_3_fields_in_an_earlier_version_are_refused_by_name():
+    doc = _v3(json.loads((KICKS / "darwin_op" / "front_right.json").read_text()))
+    doc["format"] = FORMAT
+    with pytest.raises(KickFileError) as info:
+        parse_kick(json.dumps(doc))
+    found = {p.path: p.message for p in info.value.problems}
+    assert set(found) == {
+        "beyond_reach",
+        "joint_speed",
+        "elements[1].profile",
+        "elements[1].joint_offsets",
+        "elements[2].profile",
+    }
+    assert all("needs format 'kick-designer.kick/3'" in m for m in found.values())
+    doc["format"] = "kick-designer.kick/3"
+    doc["elements"][1]["joint_offsets"] = {"r_hip_roll": 200.0}
+    with pytest.raises(KickFileError, match=r"200\.0° breaks the rule"):
+        parse_kick(json.dumps(doc))

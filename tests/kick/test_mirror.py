@@ -36,3 +36,17 @@ def test_mirror_swaps_left_and_right_in_words(front_right):
     assert "left foot" in left.description or "Left" in left.description
     assert left.elements[0].label == "shift torso over right foot"
     assert "right" not in left.elements[1].label
+
+
+def test_joint_offsets_mirror_to_the_other_leg_with_roll_and_yaw_negated(front_right):
+    kick = front_right
+    offsets = {"r_hip_roll": -5.0, "r_knee": 3.0, "l_hip_yaw": 2.0}
+    first = kick.elements[0].model_copy(update={"joint_offsets": offsets})
+    kick = kick.model_copy(update={"format": "kick-designer.kick/3", "elements": [first]})
+    mirrored = mirror_kick(kick)
+    assert mirrored.elements[0].joint_offsets == {
+        "l_hip_roll": 5.0,
+        "l_knee": 3.0,
+        "r_hip_yaw": -2.0,
+    }
+    assert mirror_kick(mirrored).elements[0].joint_offsets == offsets

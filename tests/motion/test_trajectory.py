@@ -196,3 +196,44 @@ def test_legs_only_model_gives_the_full_com_at_stance_arms(robot):
     poses = np.concatenate([rng.normal(size=(n, 3)), rng.uniform(-3, 3, (n, 3))], axis=1)
     got = center_of_mass(robot, pose_to_transform(poses), q)
     np.testing.assert_allclose(got, _reference_com(robot, poses, q), rtol=0, atol=1e-12)
+
+
+def _format_3(kick: Kick, profiles: dict[int, str], offsets: dict[int, dict[str, float]]) -> Kick:
+    elements = [
+        e.model_copy(
+            update={"profile": profiles.get(i, e.profile), "joint_offsets": offsets.get(i, {})}
+        )
+        for i, e in enumerate(kick.elements)
+    ]
+    return kick.model_copy(update={"format": "kick-designer.kick/3", "elements": elements})
+
+
+def test_a_step_element_holds_its_targets_and_a_linear_one_moves_at_constant_speed(
+    darwin, front_right
+):
+    kick = _format_3(front_right, {1: "step", 2: "linear"}, {})
+    traj = generate(kick, darwin, rate=100)
+    body = kick.kick_foot + "_foot"
+    step = traj.element == 1
+    target = np.array(kick.elements[1].pose(body).as_tuple()[:3])
+    assert np.allclose(traj.pose(body)[step, :3], target, atol=1e-12)
+    before = np.flatnonzero(step)[0] - 1  # the last sample of element 0: still at its end
+    assert np.allclose(
+        traj.pose(body)[before, :3], kick.elements[0].pose(body).as_tuple()[:3], atol=1e-3
+    )
+    linear = np.flatnonzero(traj.element == 2)
+    v = np.diff(traj.pose(body)[linear, :3], axis=0)
+    assert np.allclose(v, v[0], atol=1e-12) and np.abs(v[0]).max() > 0
+
+
+def test_joint_offsets_are_added_after_the_ik_on_the_element_profile(darwin, front_right):
+    plain = generate(_format_3(front_right, {1: "linear"}, {}), darwin, rate=100)
+    kick = _format_3(front_right, {1: "linear"}, {1: {"l_hip_roll": 4.0}, 2: {"l_hip_roll": 4.0}})
+    traj = generate(kick, darwin, rate=100)
+    j = darwin.joint_names.index("l_hip_roll")
+    extra = np.degrees(traj.q[:, j] - plain.q[:, j])
+    assert np.allclose(extra[traj.element == 0], 0.0) and np.allclose(extra[traj.element == 2], 4.0)
+    ramp = extra[traj.element == 1]
+    assert np.allclose(np.diff(ramp), np.diff(ramp)[0]) and 0.0 <= ramp[0] < ramp[-1] <= 4.0
+    others = [k for k in range(len(darwin.joint_names)) if k != j]
+    assert np.allclose(traj.q[:, others], plain.q[:, others])

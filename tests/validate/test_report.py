@@ -148,3 +148,45 @@ def test_a_too_fast_element_gets_a_zmp_warning_saying_what_to_do(darwin, front_r
     elements[0] = elements[0].model_copy(update={"duration": longer * 1.1})
     fixed = validate_kick(front_right.model_copy(update={"elements": elements}), darwin)
     assert not [w for w in fixed.warnings if "ZMP" in w.message]
+
+
+def _as_v3(kick, **rules):
+    return kick.model_copy(update={"format": "kick-designer.kick/3", **rules})
+
+
+def test_beyond_reach_straighten_makes_the_shortfall_a_warning_and_keeps_joint_limits(darwin):
+    kick, report = check_file(BAD / "unreachable.json")
+    assert kick is not None and any("unreachable" in p.message for p in report.errors)
+    report = validate_kick(_as_v3(kick, beyond_reach="straighten"), darwin)
+    assert not any("unreachable" in p.message for p in report.errors)
+    hits = [p for p in report.warnings if "straightens toward the target" in p.message]
+    assert hits and hits[0].path == "elements[3].right_foot"
+    assert "beyond darwin_op's reach by 0.088 m (the leg would need 0.274 m" in hits[0].message
+
+
+def test_joint_speed_saturate_makes_over_speed_a_warning(darwin):
+    kick, report = check_file(BAD / "too_fast.json")
+    assert kick is not None
+    fast = [p for p in report.errors if "no-load speed" in p.message]
+    assert fast
+    report = validate_kick(_as_v3(kick, joint_speed="saturate"), darwin)
+    assert not any("no-load speed" in p.message for p in report.errors)
+    lagging = [p for p in report.warnings if "the servo lags its target" in p.message]
+    assert [p.path for p in lagging] == [p.path for p in fast]
+
+
+def test_a_step_element_warns_of_its_jump_and_an_unknown_joint_offset_is_an_error(
+    darwin, front_right
+):
+    elements = list(front_right.elements)
+    elements[3] = elements[3].model_copy(
+        update={"profile": "step", "joint_offsets": {"r_hip_rol": 2.0}}
+    )
+    kick = _as_v3(front_right, elements=elements, joint_speed="saturate")
+    report = validate_kick(kick, darwin)
+    steps = [p for p in report.warnings if p.path == "elements[3].profile"]
+    assert len(steps) == 1 and "'step': the targets jump at t=" in steps[0].message
+    assert "at its no-load 5.24 rad/s" in steps[0].message
+    unknown = [p for p in report.errors if "joint_offsets" in p.path]
+    assert [p.path for p in unknown] == ["elements[3].joint_offsets.r_hip_rol"]
+    assert "'r_hip_rol' is not a joint of darwin_op" in unknown[0].message

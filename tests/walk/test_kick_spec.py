@@ -10,7 +10,15 @@ from typing import Any
 import pytest
 
 from designer.errors import KickFileError
-from designer.kick.io import FORMAT, FORMAT_V2, dump_kick, kick_schema, load_kick, parse_kick
+from designer.kick.io import (
+    FORMAT,
+    FORMAT_V2,
+    FORMAT_V3,
+    dump_kick,
+    kick_schema,
+    load_kick,
+    parse_kick,
+)
 from designer.kick.mirror import mirror_kick
 from designer.robot.platform import load_robot
 from designer.robot.servo_line import joint_speed_limits
@@ -113,7 +121,7 @@ def test_bad_walk_values_are_named(
 
 def test_schema_describes_the_walk_kick_with_units() -> None:
     schema = kick_schema()
-    assert schema["properties"]["format"]["enum"] == [FORMAT, FORMAT_V2]
+    assert schema["properties"]["format"]["enum"] == [FORMAT, FORMAT_V2, FORMAT_V3]
     defs = schema["$defs"]
     assert "seconds" in defs["KickStep"]["properties"]["period"]["description"]
     assert "metres" in defs["Swing"]["properties"]["height"]["description"]
