@@ -62,7 +62,8 @@ def test_every_subcommand_has_help_and_its_arguments_only_in_its_own_parser(caps
         main(["--help"])
     assert exc.value.code == 0
     listed = capsys.readouterr().out
-    assert all(name.replace("_", "-") in listed for name in COMMANDS)
+    # a module named after a Python keyword carries a trailing underscore (import_: import)
+    assert all(name.rstrip("_").replace("_", "-") in listed for name in COMMANDS)
     for name in ("export", "preview-gains"):
         with pytest.raises(SystemExit):
             main([name, "--help"])
