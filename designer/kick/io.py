@@ -6,7 +6,9 @@ set at the element's start, the servos left to get there), the ``linear`` profil
 speed), per-element ``joint_offsets`` added
 after the IK (degrees), the kick's ``beyond_reach`` rule (``straighten``: a leg asked beyond
 its reach points straight at the target, a validation warning instead of an error) and its
-``joint_speed`` rule (``saturate``: targets faster than the servos are a warning, the servos lag).
+``joint_speed`` rule (``saturate``: targets faster than the servos are a warning, the servos lag)
+and a walk-kick's ``stance_limits`` rule (``warning``: its steps are not held to the walk's
+stance limits, as the authors' walk does not hold its walk-kick steps).
 
 A kick is a list of elements; each element names its support foot and duration and gives the
 target poses of the left foot (site ``left_sole``), the torso (site ``torso``) and the right foot
@@ -41,8 +43,8 @@ FORMAT = "kick-designer.kick/1"
 FORMAT_V2 = "kick-designer.kick/2"
 """Version 2: a ``walk_kick`` with its step sequence in ``walk``."""
 FORMAT_V3 = "kick-designer.kick/3"
-"""Version 3: version 2 plus the ``linear`` and ``step`` profiles, ``joint_offsets``,
-``beyond_reach`` and ``joint_speed``."""
+"""Version 3: version 2 plus the ``linear`` and ``step`` profiles, ``joint_offsets`` and the
+rules ``beyond_reach``, ``joint_speed`` and ``stance_limits``."""
 FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3)
 MAX_JOINT_OFFSETS = 32
 """Joints an element's ``joint_offsets`` may name."""
@@ -56,6 +58,7 @@ V3_PROFILES = ("linear", "step")
 """The profiles of format 3."""
 BeyondReach = Literal["refuse", "straighten"]
 JointSpeed = Literal["limit", "saturate"]
+StanceLimits = Literal["error", "warning"]
 JointName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
 
 
@@ -116,7 +119,8 @@ class Kick(BaseModel):
 
     format: Literal["kick-designer.kick/1", "kick-designer.kick/2", "kick-designer.kick/3"] = Field(
         description="file format and version (2: a walk_kick with its step sequence in 'walk'; "
-        "3: the 'step' profile, 'joint_offsets', 'beyond_reach' and 'joint_speed')"
+        "3: the 'linear' and 'step' profiles, 'joint_offsets' and the rules 'beyond_reach', "
+        "'joint_speed' and 'stance_limits')"
     )
     name: str = Field(pattern=NAME_PATTERN, description="kick name, also the file name")
     robot: str = Field(pattern=NAME_PATTERN, description="platform id (a folder of robots/)")
@@ -148,6 +152,14 @@ class Kick(BaseModel):
             "format 3: joint targets faster than the servos' no-load speed are 'limit' (a "
             "validation error) or 'saturate' (a warning: the servos lag behind their targets, "
             "as under a keyframe engine such as the authors' BasicKick)"
+        ),
+    )
+    stance_limits: StanceLimits = Field(
+        default="error",
+        description=(
+            "format 3, walk-kicks: a step or strike point beyond the walk's stance limits is an "
+            "'error' or a 'warning' (the authors' walk sets its walk-kick steps without the "
+            "stance limits its other steps are clamped to)"
         ),
     )
 
@@ -507,7 +519,7 @@ def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
         return []
     found = []
     why = f"needs format {FORMAT_V3!r} (the file says {excerpt(doc.get('format'))})"
-    for key in ("beyond_reach", "joint_speed"):
+    for key in ("beyond_reach", "joint_speed", "stance_limits"):
         if key in doc:
             found.append(Problem(key, f"the {key.replace('_', ' ')} rule {why}"))
     elements = doc.get("elements")
@@ -600,6 +612,7 @@ def dump_kick(kick: Kick) -> str:
     if kick.format != FORMAT_V3:  # earlier versions are written as they always were
         doc.pop("beyond_reach", None)
         doc.pop("joint_speed", None)
+        doc.pop("stance_limits", None)
     for element in doc["elements"]:
         if not element.get("joint_offsets"):
             element.pop("joint_offsets", None)

@@ -3,10 +3,13 @@
 
 A ``kick.def`` entry becomes a stationary kick (format 3) element by element as the authors'
 ``Player/Motion/BasicKick.lua`` plays it; a ``walk.walkKickDef`` entry of a support, a kick and a
-close-up step becomes a walk-kick file (format 2). The mapping (README "Importing the authors'
-kicks"): the kick's frame is the stance frame (feet where the platform's ``[stance]`` puts
-them, ``uBody`` starting at their midpoint); BasicKick's state (``uBody``, ``zBody``,
-``bodyRoll``; per foot ``u``, ``z`` and pitch ``a``) is carried over the elements:
+close-up step becomes a walk-kick file (format 3: its ``walk``, the ``straighten`` rule, and
+stance limits as warnings: the authors' walk, NaoV4Walk.lua ``check_walkkick``, sets its
+walk-kick steps without the clamp of ``step_left_destination``). The mapping (README
+"Importing the authors' kicks"): the kick's frame is the stance frame (feet where the
+platform's ``[stance]`` puts them, ``uBody`` starting at their midpoint); BasicKick's state
+(``uBody``, ``zBody``, ``bodyRoll``; per foot ``u``, ``z`` and pitch ``a``) is carried over the
+elements:
 
 - type 1 (COM slide): ``uBody`` to the element's ``[x, y, a]``, the body height and roll to
   its 4th and 5th entries when given; type 6 (stabilise): ``uBody`` likewise, height back to
@@ -408,7 +411,7 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
     spec = _walk_spec(steps, kick_foot, walk)
     notes = _walk_notes(steps, walk)
     return Kick(
-        format="kick-designer.kick/2",
+        format="kick-designer.kick/3",
         name=kick_name(key, "upenn_walk_"),
         robot=robot.id,
         type="walk_kick",
@@ -421,6 +424,8 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
         ),
         elements=[],
         walk=spec,
+        beyond_reach="straighten",
+        stance_limits="warning",
     )
 
 

@@ -39,13 +39,16 @@ class WalkKickMotionError(KickDesignerError):
 @dataclass(frozen=True)
 class WalkKickMotion:
     """Joint targets ``q`` (n, nj) rad at times ``t`` (n,) s from a standing start, the
-    ``reachable`` (n,) flag of the legs' IK, the kick's ``steps`` and their start times (s)."""
+    ``reachable`` (n,) flag of the legs' IK, ``beyond`` (n,) m how far the farther leg's target
+    lies beyond the leg's length (negative within it), the kick's ``steps`` and their start
+    times (s)."""
 
     t: FloatArray
     q: FloatArray
     reachable: np.ndarray
     steps: tuple[Step, ...]
     step_times: tuple[float, ...]
+    beyond: FloatArray
 
 
 def walk_kick_motion(kick: Kick, robot: Robot) -> WalkKickMotion:
@@ -57,7 +60,7 @@ def walk_kick_motion(kick: Kick, robot: Robot) -> WalkKickMotion:
         )
     walk = WalkController(robot, feedback=False)
     walk.kick(kick.kick_foot, front_walk_kick(kick.walk))
-    ts, qs, ok = [], [], []
+    ts, qs, ok, beyond = [], [], [], []
     seen_kick = False
     for _ in range(MAX_TICKS):
         t = walk.time
@@ -67,6 +70,7 @@ def walk_kick_motion(kick: Kick, robot: Robot) -> WalkKickMotion:
         ts.append(t)
         qs.append(q[0])
         ok.append(bool(all(sol.reachable[0] for sol in legs.values())))
+        beyond.append(max(float(sol.needed[0]) - sol.reach for sol in legs.values()))
         seen_kick = seen_kick or walk.kicking
         if seen_kick and not walk.kicking:
             break
@@ -77,6 +81,7 @@ def walk_kick_motion(kick: Kick, robot: Robot) -> WalkKickMotion:
         reachable=np.asarray(ok),
         steps=tuple(p.step for p in played),
         step_times=tuple(float(p.time) for p in played),
+        beyond=np.asarray(beyond),
     )
 
 
@@ -104,15 +109,32 @@ def _step_at(motion: WalkKickMotion, t: float) -> int:
     return max(0, int(np.searchsorted(motion.step_times, t, side="right")) - 1)
 
 
-def _reach_problems(motion: WalkKickMotion, robot: Robot) -> list[Problem]:
-    """Errors of ``motion``: the first sample the IK cannot reach, each joint beyond its
-    limits (its worst value, degrees)."""
+def _reach_problems(motion: WalkKickMotion, robot: Robot, straighten: bool) -> list[Problem]:
+    """Problems of ``motion``: the first sample the IK cannot reach (with ``straighten``, format
+    3 ``beyond_reach``, a warning naming the shortfall when every such target only lies beyond
+    the leg's length: the leg straightens toward it), each joint beyond its limits (its worst
+    value, degrees)."""
     problems: list[Problem] = []
     if not motion.reachable.all():
-        s = int(np.flatnonzero(~motion.reachable)[0])
-        problems.append(
-            Problem("walk", f"unreachable for {robot.id} at t={motion.t[s]:.2f} s from standing")
-        )
+        bad = ~motion.reachable
+        s = int(np.flatnonzero(bad)[0])
+        if straighten and bool((motion.beyond[bad] > 0).all()):
+            worst = int(np.flatnonzero(bad)[np.argmax(motion.beyond[bad])])
+            problems.append(
+                Problem(
+                    "walk",
+                    f"beyond {robot.id}'s reach by up to {motion.beyond[worst]:.3f} m (at "
+                    f"t={motion.t[worst]:.2f} s from standing, first at t={motion.t[s]:.2f} s):"
+                    " the leg straightens toward the target (beyond_reach 'straighten')",
+                    severity="warning",
+                )
+            )
+        else:
+            problems.append(
+                Problem(
+                    "walk", f"unreachable for {robot.id} at t={motion.t[s]:.2f} s from standing"
+                )
+            )
     for j, name in enumerate(robot.joint_names):
         col = motion.q[:, j]
         lo, hi = robot.lower[j], robot.upper[j]
@@ -218,8 +240,15 @@ def check_walk_kick(
     fast as the servos go: they saturate, and ``play`` simulates what they reach). Each names
     its field, value and rule."""
     motion = walk_kick_motion(kick, robot)
-    problems = _reach_problems(motion, robot)
-    warnings = _speed_warnings(motion, robot)
-    for step in motion.steps:
-        problems += _stance_problems(step, robot)
+    reach = _reach_problems(motion, robot, kick.beyond_reach == "straighten")
+    problems = [p for p in reach if p.severity == "error"]
+    warnings = [p for p in reach if p.severity == "warning"] + _speed_warnings(motion, robot)
+    stance = [p for step in motion.steps for p in _stance_problems(step, robot)]
+    if kick.stance_limits == "warning":  # format 3: the authors' walk does not clamp these
+        warnings += [
+            Problem(p.path, f"{p.message} (stance_limits 'warning')", severity="warning")
+            for p in stance
+        ]
+    else:
+        problems += stance
     return problems, warnings, motion

@@ -120,7 +120,8 @@ def test_the_walk_kicks_are_the_authors_figures(
         standing = "left" if kicking[2] == 0 else "right"
         out = 1.0 if standing == "left" else -1.0  # +y is outward from the left foot
         spec = kick.walk
-        assert spec is not None and kick.format == "kick-designer.kick/2"
+        assert spec is not None and kick.format == "kick-designer.kick/3"
+        assert kick.beyond_reach == "straighten" and kick.stance_limits == "warning"
         assert kick.kick_foot == ("right" if standing == "left" else "left")
         assert spec.kind == ("front" if kicking[1] == 2 else "side")
         assert spec.support_step.period == support[0]
@@ -225,3 +226,42 @@ def test_the_authors_real_files(darwin: Robot, authors: dict[str, Any]) -> None:
             kicks[kick_name(key, "upenn_")], authors["kick_def"][key], authors, darwin
         )
     test_the_walk_kicks_are_the_authors_figures(kicks, authors)
+
+
+def _authors_walk(tmp_path: Path, walk: dict[str, Any]) -> Path:
+    """A copy of the shipped platforms with darwin_op's [walk] at the authors' body height,
+    tZmp, footX and step height (toml ``walk``), as issue 22 item 2 sets them."""
+    robots = tmp_path / "robots_walk"
+    shutil.copytree(ROOT / "robots", robots)
+    platform = robots / "darwin_op" / "platform.toml"
+    lines = []
+    figures = {
+        "t_zmp_s": walk["t_zmp"],
+        "body_height_m": walk["body_height"],
+        "foot_x_m": walk["foot_x"],
+        "step_height_m": walk["step_height"],
+    }
+    for line in platform.read_text().splitlines():
+        key = line.split("=", 1)[0].strip()
+        lines.append(f"{key} = {figures.pop(key)}" if key in figures else line)
+    assert not figures, figures
+    platform.write_text("\n".join(lines) + "\n")
+    return robots
+
+
+def test_the_walk_kicks_validate_at_the_authors_walk(
+    imported: dict[str, Kick], authors: dict[str, Any], tmp_path: Path
+) -> None:
+    """At the authors' walk the imported walk-kicks validate: their legs straighten toward the
+    strike (a warning) and their steps lie beyond the stance limits the authors' walk does not
+    hold them to (warnings; as errors the 0.12 m strike breaks stance_limit_x_m)."""
+    robot = load_robot("darwin_op", _authors_walk(tmp_path, authors["walk"]))
+    for key in WALK_KICKS:
+        kick = imported[kick_name(key, "upenn_walk_")]
+        report = validate_kick(kick, robot)
+        assert report.ok, [p.format() for p in report.errors]
+        assert any("(stance_limits 'warning')" in p.message for p in report.warnings)
+        assert any("the leg straightens toward the target" in p.message for p in report.warnings)
+    front = imported[kick_name("FrontRight", "upenn_walk_")]
+    strict = validate_kick(front.model_copy(update={"stance_limits": "error"}), robot)
+    assert [p.path for p in strict.errors] == ["walk.kick_step.swing.strike_ahead"]
