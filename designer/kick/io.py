@@ -512,21 +512,28 @@ def _version_problems(doc: dict[str, Any]) -> list[Problem]:
     return problems
 
 
+V3_DEFAULTS = {"beyond_reach": "refuse", "joint_speed": "limit", "stance_limits": "error"}
+"""Format 3's rules and their defaults, which an earlier version may hold (as
+``Kick.model_dump`` writes them) but not change."""
+
+
 def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
-    """Format 3's fields (``beyond_reach``, ``joint_offsets``, profile ``step``) in a file of
-    an earlier version, with their paths."""
+    """Format 3's fields set to other than their defaults (the rules, ``joint_offsets``, the
+    ``linear`` and ``step`` profiles) in a file of an earlier version, with their paths."""
     if doc.get("format") == FORMAT_V3:
         return []
     found = []
     why = f"needs format {FORMAT_V3!r} (the file says {excerpt(doc.get('format'))})"
-    for key in ("beyond_reach", "joint_speed", "stance_limits"):
-        if key in doc:
-            found.append(Problem(key, f"the {key.replace('_', ' ')} rule {why}"))
+    for key, default in V3_DEFAULTS.items():
+        if key in doc and doc[key] != default:
+            found.append(
+                Problem(key, f"the {key.replace('_', ' ')} rule {excerpt(doc[key])} {why}")
+            )
     elements = doc.get("elements")
     for i, e in enumerate(elements if isinstance(elements, list) else []):
         if not isinstance(e, dict):
             continue
-        if "joint_offsets" in e:
+        if e.get("joint_offsets"):
             found.append(Problem(f"elements[{i}].joint_offsets", f"joint offsets {why}", element=i))
         if e.get("profile") in V3_PROFILES:
             found.append(
