@@ -22,7 +22,15 @@ from typing import Any
 import numpy as np
 
 from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimitError
-from designer.kick.io import BODIES, Element, Kick, kick_from_dict, parse_kick
+from designer.kick.io import (
+    BODIES,
+    FORMAT_V3,
+    V3_PROFILES,
+    Element,
+    Kick,
+    kick_from_dict,
+    parse_kick,
+)
 from designer.kick.mirror import mirror_kick
 from designer.kick.model import POSE_FIELDS
 from designer.motion.trajectory import Trajectory, generate
@@ -193,6 +201,8 @@ class EditorSession:
             target["duration"] = _number(value, f"elements[{element}].duration")
         elif len(parts) == 1 and parts[0] in ("support", "profile", "label"):
             target[parts[0]] = value
+            if parts[0] == "profile" and value in V3_PROFILES:  # a format 3 profile
+                doc["format"] = FORMAT_V3
         else:
             raise EditError(f"elements[{element}].{path}: not an editable field")
         self._replace(self._rebuild(doc), coalesce)

@@ -397,7 +397,13 @@ def test_rows_dropdown_and_legend_select_elements_under_their_gizmos(
     own profile."""
     tab = open_editor(designer, page)
     assert tab.session.selected == 0
-    assert tuple(tab.element.h.fields["profile"].options) == ("smooth", "swing", "joint_swing")
+    assert tuple(tab.element.h.fields["profile"].options) == (
+        "smooth",
+        "swing",
+        "joint_swing",
+        "linear",
+        "step",
+    )
     page.get_by_text("the number of validation problems in it").first.wait_for(timeout=30000)
     page.get_by_text("marks the selected element").first.wait_for(timeout=30000)
     element_row(page, 2).click()

@@ -43,6 +43,13 @@ def test_field_edit_regenerates_the_same_as_the_core(session: EditorSession) -> 
     assert p.report.to_json() == validate_kick(session.kick, session.robot, core).to_json()
 
 
+def test_a_format_3_profile_makes_the_kick_format_3(session: EditorSession) -> None:
+    assert session.kick.format == "kick-designer.kick/1"
+    session.set_field(3, "profile", "step")
+    assert session.kick.format == "kick-designer.kick/3"
+    assert session.kick.elements[3].profile == "step"
+
+
 def test_bad_value_is_refused_with_the_core_message(session: EditorSession) -> None:
     kick = session.kick
     with pytest.raises(EditError) as err:
