@@ -486,11 +486,11 @@ def test_a_long_method_is_found_by_its_class(tmp_path: Path) -> None:
 
 
 OPTIONAL_IMPORTS = frozenset(
-    {"matplotlib", "ray", "imageio", "playwright", "PIL", "httpx", "mujoco", "fcntl"}
+    {"matplotlib", "ray", "imageio", "playwright", "PIL", "httpx", "mujoco", "fcntl", "lupa"}
 )
 """Top-level names a function may import where it needs them: the optional extras (plot,
-cluster, video, test), MuJoCo's GL back ends (``mujoco.osmesa``: loading it needs the library)
-and POSIX-only ``fcntl``."""
+cluster, video, test, import), MuJoCo's GL back ends (``mujoco.osmesa``: loading it needs the
+library) and POSIX-only ``fcntl``."""
 
 LAZY_FOLDERS = ("designer/commands",)
 """The CLI's subcommands import their library where they run, so that ``--help`` loads none."""

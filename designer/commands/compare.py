@@ -104,6 +104,10 @@ def _check_options(args: argparse.Namespace) -> int:
         if importlib.util.find_spec("matplotlib") is None:
             return fail(NAME, "--plot needs matplotlib: pip install -e '.[plot]'")
         inputs = [str(path) for path in shipped_paths(args.robot).values()]
+        if args.kicks == "authors":  # their Lua files are inputs too
+            from ..tools.upenn_import import authors_candidates
+
+            inputs += [str(p) for p in authors_candidates(_upenn(args))]
         for path in (args.plot, str(figure6_path(args.plot))):
             code = check_output(NAME, path, force=args.force, inputs=inputs)
             if code:
@@ -130,7 +134,12 @@ def _kicks(args: argparse.Namespace, robot: Robot) -> dict[str, Kick]:
         return shipped_kicks(robot)
     from ..tools.upenn_import import authors_kicks
 
-    return authors_kicks(robot, args.upenn or os.environ["KICK_DESIGNER_UPENN"])
+    return authors_kicks(robot, _upenn(args))
+
+
+def _upenn(args: argparse.Namespace) -> str:
+    """The authors' folder: ``--upenn`` or ``$KICK_DESIGNER_UPENN``."""
+    return str(args.upenn or os.environ["KICK_DESIGNER_UPENN"])
 
 
 def run(args: argparse.Namespace) -> int:

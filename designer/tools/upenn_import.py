@@ -502,14 +502,24 @@ KICK_FILE = "Config_OP_Kick.lua"
 WALK_FILE = "Config_OP_Walk.lua"
 
 
-def authors_files(folder: str | os.PathLike[str]) -> tuple[Path, Path]:
-    """(kick, walk) configuration files in ``folder``: the authors' checkout
-    (``Player/Config/Kick/``, ``Player/Config/Walk/``) or a folder holding both files."""
+def authors_candidates(folder: str | os.PathLike[str]) -> list[Path]:
+    """Where the authors' kick and walk configuration may lie in ``folder``, in pairs: a folder
+    holding both files, or their checkout (``Player/Config/Kick/``, ``Player/Config/Walk/``)."""
     base = Path(folder)
-    for kick, walk in (
-        (base / KICK_FILE, base / WALK_FILE),
-        (base / "Player/Config/Kick" / KICK_FILE, base / "Player/Config/Walk" / WALK_FILE),
-    ):
+    return [
+        base / KICK_FILE,
+        base / WALK_FILE,
+        base / "Player/Config/Kick" / KICK_FILE,
+        base / "Player/Config/Walk" / WALK_FILE,
+    ]
+
+
+def authors_files(folder: str | os.PathLike[str]) -> tuple[Path, Path]:
+    """(kick, walk) configuration files in ``folder`` (:func:`authors_candidates`, the first
+    pair that exists)."""
+    base = Path(folder)
+    paths = authors_candidates(folder)
+    for kick, walk in zip(paths[::2], paths[1::2], strict=True):
         if kick.is_file() and walk.is_file():
             return kick, walk
     raise UpennImportError(
