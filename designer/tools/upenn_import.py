@@ -19,7 +19,8 @@ elements:
   entries, ``linear``.
 - types 4 and 5 (kick): the same targets set at once (``step``: BasicKick does not interpolate
   them, the servos get there as fast as they can).
-- frames: torso at ``uBody`` moved ``−footX`` along its heading, height ``zBody``, roll
+- frames: torso at ``uBody`` (``supportX`` ahead of the feet' start) moved ``−footX`` along
+  its heading, height ``zBody``, roll
   ``bodyRoll``, pitch ``walk.bodyTilt``, yaw ``uBody.a``; each sole at its ``u`` moved by
   ``walk.supportCompL/R``, height ``z``, pitch ``a``; the hip-roll compensation
   (``kick.hipRollCompensation``) as ``joint_offsets`` on the support leg's hip roll: ramped in
@@ -92,6 +93,7 @@ class WalkFigures:
     body_height: float
     body_tilt: float
     foot_x: float
+    support_x: float
     t_step: float
     step_height: float
     walk_kick_ph: float
@@ -140,6 +142,7 @@ def walk_figures(config: dict[str, Any], where: str = "walk") -> WalkFigures:
         body_height=get("bodyHeight"),
         body_tilt=get("bodyTilt"),
         foot_x=get("footX"),
+        support_x=get("supportX", 0.0),
         t_step=get("tStep"),
         step_height=get("stepHeight"),
         walk_kick_ph=get("walkKickPh", 0.5),
@@ -227,7 +230,10 @@ def _hip_roll(st: _State, state: int, count: int, kind: int, comp: float) -> Non
 def _element(
     st: _State, kind: int, duration: float, support_leg: Side, walk: WalkFigures, robot: Robot
 ) -> Element:
-    torso = pose_global((-walk.foot_x, 0.0, 0.0), st.body)
+    # BasicKick starts the feet at x = -supportX from uBody's origin; here they start at the
+    # platform's stance, so uBody's origin lies supportX ahead of them
+    body = st.body + np.array([walk.support_x, 0.0, 0.0])
+    torso = pose_global((-walk.foot_x, 0.0, 0.0), body)
     feet = {}
     for side in ("left", "right"):
         u = pose_global(walk.support_comp[side], st.feet[side])
