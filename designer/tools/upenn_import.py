@@ -49,7 +49,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..errors import KickDesignerError
-from ..kick.io import Element, Kick
+from ..kick.io import Element, Kick, excerpt
 from ..kick.model import Pose
 from ..kick.walk_spec import (
     Alignment,
@@ -63,6 +63,7 @@ from ..kick.walk_spec import (
 from ..robot.platform import Robot
 from ..sim.compare import shipped_kicks
 from ..walk.se2 import pose_global
+from ..walk.step import Side
 from .upenn_lua import read_lua
 
 SOURCE = "UPennalizers (UPenn-RoboCup/UPennalizers)"
@@ -76,9 +77,6 @@ ELEMENT_TYPES = {
     6: "stabilise",
 }
 """BasicKick's element types (the first entry of a ``kick.def`` row)."""
-
-
-Side = Literal["left", "right"]
 
 
 class UpennImportError(KickDesignerError):
@@ -108,13 +106,8 @@ def _number(value: Any, where: str) -> float:
 
 def _vector(value: Any, where: str, n: int) -> tuple[float, ...]:
     if not isinstance(value, list) or len(value) < n:
-        raise UpennImportError(f"{where}: {_short(value)} is not a table of {n} numbers")
+        raise UpennImportError(f"{where}: {excerpt(value)} is not a table of {n} numbers")
     return tuple(_number(v, f"{where}[{k + 1}]") for k, v in enumerate(value[:n]))
-
-
-def _short(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:59] + "…"
 
 
 def walk_figures(config: dict[str, Any], where: str = "walk") -> WalkFigures:
@@ -285,7 +278,7 @@ def stationary_kick(
     for i, row in enumerate(rows):
         here = f"{where}.def[{i + 1}]"
         if not isinstance(row, list):
-            raise UpennImportError(f"{here}: {_short(row)} is not an element row")
+            raise UpennImportError(f"{here}: {excerpt(row)} is not an element row")
         kind, duration = _apply_row(st, row, here, walk)
         _hip_roll(st, i + 1, len(rows), kind, hip_roll_comp)
         elements.append(_element(st, kind, duration, support_leg, walk, robot))
@@ -321,7 +314,7 @@ def _outward(side: str, y: float) -> float:
 def _step(row: Any, where: str, t_step: float) -> dict[str, Any]:
     if not isinstance(row, list) or len(row) < 7:
         raise UpennImportError(
-            f"{where}: {_short(row)}: a step row is {{tStep, stepType, supportLeg, stepHeight, "
+            f"{where}: {excerpt(row)}: a step row is {{tStep, stepType, supportLeg, stepHeight, "
             "supportMod, shiftFactor, footPos1[, footPos2]}"
         )
     leg = _number(row[2], f"{where}[3]")
@@ -448,7 +441,7 @@ def table_entries(config: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any
         if found is None or found == []:
             return {}
         if not isinstance(found, dict):
-            raise UpennImportError(f"{owner}.{key}: {_short(found)} is not a table by name")
+            raise UpennImportError(f"{owner}.{key}: {excerpt(found)} is not a table by name")
         return found
 
     return table("kick", "def"), table("walk", "walkKickDef")
