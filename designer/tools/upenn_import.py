@@ -44,12 +44,12 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from ..errors import KickDesignerError
-from ..kick.io import Element, Kick, excerpt
+from ..kick.io import Element, Kick, Support, excerpt
 from ..kick.model import Pose
 from ..kick.walk_spec import (
     Alignment,
@@ -232,9 +232,7 @@ def _element(
         u = pose_global(walk.support_comp[side], st.feet[side])
         feet[side] = _pose(u[0], u[1], st.z[side], 0.0, st.pitch[side], u[2])
     grounded = all(st.z[s] == 0.0 and st.pitch[s] == 0.0 for s in ("left", "right"))
-    support: Literal["left", "right", "double"] = (
-        "double" if kind in (1, 6) and grounded else support_leg
-    )
+    support: Support = "double" if kind in (1, 6) and grounded else support_leg
     hips = {getattr(robot.spec.legs, s)[1]: st.hip_roll[s] for s in ("left", "right")}
     label = ELEMENT_TYPES[kind] + (
         f" (type {kind}: moves, lands or lifts)" if kind in (2, 3) else f" (type {kind})"
