@@ -405,7 +405,8 @@ _UNITS = {
 }
 
 
-def _pydantic_problems(error: ValidationError) -> list[Problem]:
+def pydantic_problems(error: ValidationError) -> list[Problem]:
+    """A model's validation error as problems with JSON paths, the value and the rule."""
     problems = []
     for item in error.errors(include_url=False):
         loc = tuple(k for k in item["loc"] if not (isinstance(k, str) and k.startswith("function")))
@@ -565,7 +566,7 @@ def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
     try:
         kick = Kick.model_validate(doc)
     except ValidationError as exc:
-        problems.extend(_pydantic_problems(exc))
+        problems.extend(pydantic_problems(exc))
         raise _refuse(problems, source) from None
     if problems:
         raise _refuse(problems, source)

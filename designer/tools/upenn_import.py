@@ -47,9 +47,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from pydantic import ValidationError
 
 from ..errors import KickDesignerError
-from ..kick.io import Element, Kick, Support, excerpt
+from ..kick.io import Element, Kick, Support, excerpt, pydantic_problems
 from ..kick.model import Pose
 from ..kick.walk_spec import (
     Alignment,
@@ -279,7 +280,10 @@ def stationary_kick(
             raise UpennImportError(f"{here}: {excerpt(row)} is not an element row")
         kind, duration = _apply_row(st, row, here, walk)
         _hip_roll(st, i + 1, len(rows), kind, hip_roll_comp)
-        elements.append(_element(st, kind, duration, support_leg, walk, robot))
+        try:
+            elements.append(_element(st, kind, duration, support_leg, walk, robot))
+        except ValidationError as exc:
+            raise _refused(here, exc) from None
     kick_foot: Side = "right" if support_leg == "left" else "left"
     return Kick(
         format="kick-designer.kick/3",
@@ -405,7 +409,10 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
         raise UpennImportError(
             f"{where}: the first and last steps must stand on the kick foot ({kick_foot})"
         )
-    spec = _walk_spec(steps, kick_foot, walk)
+    try:
+        spec = _walk_spec(steps, kick_foot, walk)
+    except ValidationError as exc:
+        raise _refused(where, exc) from None
     notes = _walk_notes(steps, walk)
     return Kick(
         format="kick-designer.kick/3",
@@ -488,6 +495,13 @@ def import_tables(
                 raise
             skipped.append(exc.message)
     return kicks, skipped
+
+
+def _refused(where: str, exc: ValidationError) -> UpennImportError:
+    """A value the kick format refuses (a duration over 10 s, an angle beyond 180°) as the
+    error naming the table entry and the kick file's field."""
+    first = pydantic_problems(exc)[0]
+    return UpennImportError(f"{where}: in a kick file, {first.path or 'the kick'}: {first.message}")
 
 
 # ---------------------------------------------------------------- Table I, the authors' way

@@ -160,6 +160,12 @@ def test_bad_tables_are_refused_by_entry_and_rule(darwin: Robot) -> None:
         "kick = {def = {k = {supportLeg = 0, def = {{1, 'x', {0, 0, 0}}}}}}": "'x' is not a finite",
         "kick = {def = {k = {supportLeg = 0, def = {{1, 0.6, {0, 0}}}}}}": "not a table of 3",
         "x = 1": "nothing to import",
+        "kick = {def = {k = {supportLeg = 0, def = {{1, 0.5, {0, 0, 0}}, {1, 20, {0, 0, 0}}}}}}": (
+            r"kick.def\['k'\].def\[2\]: in a kick file, duration: 20.0 s breaks the rule: must be"
+        ),
+        "kick = {def = {k = {supportLeg = 0, def = {{3, 0.5, {0, 0, 0}, {0, 0, 0}, 0, 4}}}}}": (
+            r"def\[1\]: in a kick file, pitch: 229.18\d+° breaks the rule"
+        ),
     }
     for source, rule in cases.items():
         with pytest.raises(UpennImportError, match=rule):
