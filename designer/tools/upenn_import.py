@@ -180,9 +180,10 @@ def _pose(x: float, y: float, z: float, roll: float, pitch: float, yaw: float) -
 
 def _apply_row(st: _State, row: list[Any], where: str, walk: WalkFigures) -> tuple[int, float]:
     """Move ``st`` to the end of BasicKick element ``row``; its (type, duration)."""
-    kind = int(_number(row[0] if row else None, f"{where}[1]"))
-    if kind not in ELEMENT_TYPES:
-        raise UpennImportError(f"{where}[1]: element type {kind}: BasicKick knows 1 to 6")
+    raw = _number(row[0] if row else None, f"{where}[1]")
+    if raw not in ELEMENT_TYPES:
+        raise UpennImportError(f"{where}[1]: element type {raw:g}: BasicKick knows 1 to 6")
+    kind = int(raw)
     duration = _number(row[1] if len(row) > 1 else None, f"{where}[2]")
     st.body = np.array(_vector(row[2] if len(row) > 2 else None, f"{where}[3]", 3))
     if kind == 1:
@@ -324,7 +325,7 @@ def _step(row: Any, where: str, t_step: float) -> dict[str, Any]:
         raise UpennImportError(f"{where}[3]: supportLeg {leg:g}: 0 (left) or 1 (right)")
     step = {
         "period": _number(row[0], f"{where}[1]"),
-        "type": int(_number(row[1], f"{where}[2]")),
+        "type": _number(row[1], f"{where}[2]"),
         "support": "left" if leg == 0.0 else "right",
         "height": _number(row[3], f"{where}[4]"),
         "mod": _vector(row[4], f"{where}[5]", 2),
@@ -400,9 +401,9 @@ def walk_kick(key: str, rows: Any, walk: WalkFigures, robot: Robot) -> Kick:
     steps = [_step(r, f"{where}[{i + 1}]", walk.t_step) for i, r in enumerate(rows)]
     support, kick, close = steps
     if support["type"] != 1 or kick["type"] not in (2, 3) or close["type"] != 1:
-        types = [s["type"] for s in steps]
+        types = ", ".join(f"{s['type']:g}" for s in steps)
         raise UpennImportError(
-            f"{where}: step types {types}: the format holds [1, 2 or 3, 1] (normal, kick, normal)"
+            f"{where}: step types [{types}]: the format holds [1, 2 or 3, 1] (normal, kick, normal)"
         )
     kick_foot: Side = "right" if kick["support"] == "left" else "left"
     if support["support"] != kick_foot or close["support"] != kick_foot:
