@@ -50,6 +50,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..errors import KickDesignerError
+from ..frames import rpy_to_matrix
 from ..kick.io import Element, Kick, Support, excerpt, pydantic_problems
 from ..kick.model import Pose
 from ..kick.walk_spec import (
@@ -61,6 +62,7 @@ from ..kick.walk_spec import (
     WalkKickSpec,
     ZmpShift,
 )
+from ..robot.ik import AnalyticLegIK, solver_for
 from ..robot.platform import Robot
 from ..sim.compare import shipped_kicks
 from ..walk.se2 import pose_global
@@ -78,6 +80,12 @@ ELEMENT_TYPES = {
     6: "stabilise",
 }
 """BasicKick's element types (the first entry of a ``kick.def`` row)."""
+
+
+AUTHORS_HIP_X_M = 0.0
+"""Where the authors' leg IK puts the hips ahead of the torso origin, m: 0
+(Lib/Platform/OP/Kinematics/OPKinematics.cpp ``inverse_leg``: ``xHipOffset[0] = 0``, though
+OPKinematics.h defines ``hipOffsetX = .008``)."""
 
 
 class UpennImportError(KickDesignerError):
@@ -222,6 +230,17 @@ def _hip_roll(st: _State, state: int, count: int, kind: int, comp: float) -> Non
             st.hip_roll["left"] = 0.0
 
 
+def hip_shift(robot: Robot) -> float:
+    """How far (m, along the torso's x axis) the model's torso site must lie ahead of the
+    authors' torso for its hips to be where the authors' IK puts them
+    (:data:`AUTHORS_HIP_X_M` less the model's hip x in the torso frame; darwin_op: 0.008 m);
+    0 for a robot without the standard leg."""
+    solver = solver_for(robot)
+    if not isinstance(solver, AnalyticLegIK):
+        return 0.0
+    return AUTHORS_HIP_X_M - float(solver.geometry["left"].hip[0])
+
+
 def _element(
     st: _State, kind: int, duration: float, support_leg: Side, walk: WalkFigures, robot: Robot
 ) -> Element:
@@ -229,6 +248,11 @@ def _element(
     # platform's stance, so uBody's origin lies supportX ahead of them
     body = st.body + np.array([walk.support_x, 0.0, 0.0])
     torso = pose_global((-walk.foot_x, 0.0, 0.0), body)
+    rpy = (st.roll, walk.body_tilt, float(torso[2]))
+    # the torso site where the authors' IK's hips are the model's: their joint angles
+    centre = np.array([torso[0], torso[1], st.z_body]) + rpy_to_matrix(rpy) @ np.array(
+        [hip_shift(robot), 0.0, 0.0]
+    )
     feet = {}
     for side in ("left", "right"):
         u = pose_global(walk.support_comp[side], st.feet[side])
@@ -245,7 +269,7 @@ def _element(
         duration=duration,
         profile="step" if kind in (4, 5) else "linear",
         left_foot=feet["left"],
-        torso=_pose(torso[0], torso[1], st.z_body, st.roll, walk.body_tilt, torso[2]),
+        torso=_pose(centre[0], centre[1], centre[2], st.roll, walk.body_tilt, torso[2]),
         right_foot=feet["right"],
         joint_offsets={k: math.degrees(v) for k, v in hips.items() if v != 0.0},
     )

@@ -12,6 +12,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import pytest
 
 pytest.importorskip("lupa")
@@ -54,6 +55,14 @@ def imported(darwin: Robot) -> dict[str, Kick]:
     return _imported(FIXTURES / "Config_Test_Kick.lua", FIXTURES / "Config_Test_Walk.lua", darwin)
 
 
+def _model_hip_x(robot: Robot) -> float:
+    """The left hip's x in the torso frame of ``robot``'s model.xml, m (darwin_op: −0.008)."""
+    model = robot.mj_model
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "l_hip_yaw_link")
+    assert model.body_parentid[body] == mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
+    return float(model.body_pos[body][0])
+
+
 def _check_stationary(
     kick: Kick, table: dict[str, Any], authors: dict[str, Any], robot: Robot
 ) -> None:
@@ -67,14 +76,17 @@ def _check_stationary(
     for i, (row, e) in enumerate(zip(rows, kick.elements, strict=True)):
         kind, duration, torso = row[0], row[1], row[2]
         assert e.duration == duration
-        # the torso: uBody moved -footX along its heading, height, bodyTilt
-        assert e.torso.x == pytest.approx(torso[0] - walk["foot_x"], abs=1e-12)
+        # the torso: uBody moved -footX along its heading, height, bodyTilt; then moved along
+        # its own x axis by the model's hip x (the authors' IK puts the hips at x = 0)
+        tilt = math.radians(walk["body_tilt_deg"])
+        ahead = -_model_hip_x(robot)
+        assert e.torso.x == pytest.approx(torso[0] - walk["foot_x"] + ahead * math.cos(tilt))
         assert e.torso.y == pytest.approx(torso[1], abs=1e-12)
         assert e.torso.pitch == pytest.approx(walk["body_tilt_deg"])
         if kind == 1 and len(row) > 3:
-            assert e.torso.z == pytest.approx(row[3])
+            assert e.torso.z == pytest.approx(row[3] - ahead * math.sin(tilt))
         if kind == 6:
-            assert e.torso.z == pytest.approx(walk["body_height"])
+            assert e.torso.z == pytest.approx(walk["body_height"] - ahead * math.sin(tilt))
         assert e.profile == ("step" if kind in (4, 5) else "linear")
         if kind in (2, 3, 4, 5):
             side = "left" if kind in (2, 4) else "right"
