@@ -36,14 +36,20 @@ DESIGNER = ROOT / "designer"
 CLI = DESIGNER / "commands"
 
 
+ATTRIBUTE_PROTOCOL = frozenset({"__getattr__", "_no_attributes"})
+"""Functions that refuse an attribute with ``AttributeError`` because their caller's protocol
+says so: a module's ``__getattr__`` (Python's) and the Lua sandbox's attribute filter
+(:mod:`designer.tools.upenn_lua`, lupa's ``attribute_filter``)."""
+
+
 def _raised_names(path: Path) -> list[tuple[int, str]]:
     """(line, class name) of every ``raise Name(...)`` in a module, but the ``AttributeError``
-    of a module's ``__getattr__`` (Python's attribute protocol asks for that one)."""
+    of the functions of :data:`ATTRIBUTE_PROTOCOL` (the protocol that calls them asks for it)."""
     tree = ast.parse(path.read_text())
     protocol = {
         id(node)
         for f in tree.body
-        if isinstance(f, ast.FunctionDef) and f.name == "__getattr__"
+        if isinstance(f, ast.FunctionDef) and f.name in ATTRIBUTE_PROTOCOL
         for node in ast.walk(f)
     }
     out = []
