@@ -146,18 +146,19 @@ def clear_of_ball(
     return True
 
 
-def _ball_within_reach(
+def ball_distances(
     model: mujoco.MjModel,
     data: mujoco.MjData,
     ball_geom: int,
-    robot_geoms: np.ndarray,
-    reach: FloatArray,
-) -> bool:
-    """True when some robot geom ``robot_geoms[i]`` is nearer the ball than ``reach[i]`` (m)."""
-    for g, r in zip(robot_geoms.tolist(), reach.tolist(), strict=True):
-        if mujoco.mj_geomDistance(model, data, ball_geom, g, r, None) < r:
-            return True
-    return False
+    robot_geoms: Sequence[int],
+    reach: Sequence[float],
+) -> list[float]:
+    """Per robot geom ``robot_geoms[i]``, its distance to the ball (m, MuJoCo's
+    ``mj_geomDistance`` at the last forward pass's positions), or ``reach[i]`` when farther."""
+    return [
+        mujoco.mj_geomDistance(model, data, ball_geom, g, r, None)
+        for g, r in zip(robot_geoms, reach, strict=True)
+    ]
 
 
 class ImpactWindow:
@@ -178,32 +179,51 @@ class ImpactWindow:
             )
         self.substeps = substeps
         self._geoms = np.asarray(index.robot_geoms)
+        self._geom_ids: list[int] = self._geoms.tolist()
         self._ball_geom = index.ball_geom
         self._ball_q = index.ball_qpos
         self._last_geoms = data.geom_xpos[self._geoms].copy()
         self._last_ball = data.qpos[self._ball_q : self._ball_q + 3].copy()
+        self.clear = True
+        """Every robot geom was over ``BALL_CLEARANCE_M`` from the ball at the last
+        :meth:`near` asked to judge it (True when it was not asked)."""
 
-    def near(self, model: mujoco.MjModel, data: mujoco.MjData, watch: bool = True) -> bool:
+    def near(
+        self, model: mujoco.MjModel, data: mujoco.MjData, watch: bool = True, clear: bool = False
+    ) -> bool:
         """True when the coming control period should step finer; call once a period, before
-        stepping it (``watch`` False: the ball is not in play, only the positions are kept)."""
+        stepping it (``watch`` False: the ball is not in play, only the positions are kept).
+        ``clear``: also judge whether every robot geom is over ``BALL_CLEARANCE_M`` from the
+        ball (:attr:`clear`, the test of :func:`clear_of_ball`), from the same distances."""
         geoms = data.geom_xpos[self._geoms]
         ball = data.qpos[self._ball_q : self._ball_q + 3]
         # numpy.linalg.norm's own sums (the same numbers), without its per-call overhead
         d, b = geoms - self._last_geoms, ball - self._last_ball
         moved = np.sqrt(np.add.reduce(d * d, axis=1)) + math.sqrt(b.dot(b))
         self._last_geoms, self._last_ball = geoms.copy(), ball.copy()
-        if not watch or self.substeps == 1:
+        self.clear = True
+        watch = watch and self.substeps > 1
+        if not (watch or clear):
             return False
-        return _ball_within_reach(
-            model, data, self._ball_geom, self._geoms, IMPACT_REACH_M + 2.0 * moved
-        )
+        reach = (IMPACT_REACH_M + 2.0 * moved).tolist()
+        limit = [max(r, BALL_CLEARANCE_M) for r in reach] if clear else reach
+        dist = ball_distances(model, data, self._ball_geom, self._geom_ids, limit)
+        if clear:
+            self.clear = min(dist) >= BALL_CLEARANCE_M
+        return watch and any(x < r for x, r in zip(dist, reach, strict=True))
 
     def steps(
-        self, model: mujoco.MjModel, data: mujoco.MjData, dt: float, nsub: int, watch: bool = True
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        dt: float,
+        nsub: int,
+        watch: bool = True,
+        clear: bool = False,
     ) -> tuple[float, int, bool]:
         """The coming period's physics step (s) and number of steps, and whether it is finer;
-        sets ``model.opt.timestep``."""
-        near = self.near(model, data, watch)
+        sets ``model.opt.timestep`` (``clear``: see :meth:`near`)."""
+        near = self.near(model, data, watch, clear)
         step_dt, n = (dt / self.substeps, nsub * self.substeps) if near else (dt, nsub)
         model.opt.timestep = step_dt
         return step_dt, n, near
@@ -289,8 +309,10 @@ class Period(NamedTuple):
 class Loop:
     """One run's control ticks on ``built``: ``perturbation`` (its IMU error; its push among
     ``pushes``, the forces on the torso), ``impact_substeps`` (1: never finer), and ``bulk``
-    (a period whose goals stay put and in which no ball contact can start is stepped in one
-    MuJoCo call; ``demand`` then judges it at its end). Set before a tick: :attr:`fine` (the
+    (no ball contact can start in a period stepped at the base step with every robot geom over
+    ``BALL_CLEARANCE_M`` from the ball, so its steps are not searched for one; if its goals
+    also stay put, it is stepped in one MuJoCo call, and ``demand`` judges it at its end).
+    Set before a tick: :attr:`fine` (the
     ball is in play: step finer near it) and :attr:`watch_contact` (look for robot–ball
     contacts). Create it once the ball is placed (the impact window starts from there)."""
 
@@ -338,50 +360,62 @@ class Loop:
 
     def physics(self, sensors: Sensors, target: FloatArray, t: float) -> Period:
         """Step the control period starting at ``t`` toward ``target`` (see :meth:`tick`)."""
-        model, data, built = self.model, self.data, self.built
-        step_dt, n_steps, near = self.window.steps(model, data, built.dt, built.nsub, self.fine)
+        model, data, built, bulk = self.model, self.data, self.built, self.bulk
+        watch = self.watch_contact
+        step_dt, n_steps, near = self.window.steps(
+            model, data, built.dt, built.nsub, self.fine, clear=watch and bulk
+        )
         rows = self.servo.ramp(target, n_steps, step_dt)
         if self.pushes:
             data.xfrc_applied[self.index.torso_body, :3] = push_force(self.pushes, t)
-        watch = self.watch_contact
         contact_t, geom = None, -1
-        if (
-            self.bulk
-            and np.array_equal(rows[0], rows[-1])
-            and (
-                not watch
-                or (
-                    not near and clear_of_ball(model, data, self.index.ball_geom, self._robot_geoms)
-                )
-            )
-        ):
+        if watch and not (bulk and not near and self.window.clear):
+            # a ball contact can start in this period: look for it after every step
+            contact_t, geom = self._watched_steps(rows, t, step_dt)
+        elif bulk and np.array_equal(rows[0], rows[-1]):
             # goals reached and no ball contact can start within the period: one MuJoCo call
             data.ctrl[:] = rows[-1]
             mujoco.mj_step(model, data, nstep=n_steps)
             if self.demand is not None:
-                self.demand.lengths[:] = self._length
+                self.demand.lengths[0] = self._length
             rows = rows[-1:]
         else:
-            contact_t, geom = self._steps(rows, t, step_dt, watch)
+            self._steps(rows)
         if self.demand is not None:
             self.demand.add(rows, step_dt, n_steps)
         return Period(sensors, target, near, contact_t, geom)
 
-    def _steps(
-        self, rows: FloatArray, t: float, step_dt: float, watch: bool
-    ) -> tuple[float | None, int]:
-        """One physics step per row of servo goals; the first robot–ball contact (time s, robot
-        geom) when ``watch``."""
+    def _steps(self, rows: FloatArray) -> None:
+        """One physics step per row of servo goals (the per-step loop: a force that changes
+        every physics step belongs here, and in :meth:`_watched_steps`)."""
         model, data, step = self.model, self.data, mujoco.mj_step
         ctrl, length = self._ctrl, self._length  # views of data's own arrays
+        if self.demand is None:
+            for row in rows:
+                ctrl[:] = row
+                step(model, data)
+            return
+        lengths = self.demand.lengths
+        for j, row in enumerate(rows):
+            ctrl[:] = row
+            step(model, data)
+            lengths[j] = length
+
+    def _watched_steps(
+        self, rows: FloatArray, t: float, step_dt: float
+    ) -> tuple[float | None, int]:
+        """:meth:`_steps`, watching for the first robot–ball contact after every step: its time
+        (s) and robot geom (None, -1: none)."""
+        model, data, step = self.model, self.data, mujoco.mj_step
+        ctrl, length = self._ctrl, self._length
         lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
-        for j in range(len(rows)):
-            ctrl[:] = rows[j]
+        for j, row in enumerate(rows):
+            ctrl[:] = row
             step(model, data)
             if lengths is not None:
                 lengths[j] = length
-            if watch and contact_t is None and data.ncon:
+            if contact_t is None and data.ncon:
                 g = data.contact.geom
                 hit = self._touches[g[:, 0], g[:, 1]].nonzero()[0]
                 if hit.size:
