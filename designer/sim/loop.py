@@ -200,7 +200,7 @@ class ImpactWindow:
         # numpy.linalg.norm's own sums (the same numbers), without its per-call overhead
         d, b = geoms - self._last_geoms, ball - self._last_ball
         moved = np.sqrt(np.add.reduce(d * d, axis=1)) + math.sqrt(b.dot(b))
-        self._last_geoms, self._last_ball = geoms.copy(), ball.copy()
+        self._last_geoms, self._last_ball = geoms, ball.copy()  # geoms: a new array
         self.clear = True
         watch = watch and self.substeps > 1
         if not (watch or clear):
@@ -275,8 +275,8 @@ class ServoDemand:
         their end) against :attr:`lengths`."""
         err = np.abs(rows - self.lengths[: len(rows)])
         np.maximum(self.max_error, err.max(axis=0), out=self.max_error)
-        over = (err > self.saturation_error).any(axis=1)
-        self.saturated_s += int(over.sum()) * step_dt * (n_steps if len(rows) == 1 else 1)
+        over = np.count_nonzero((err > self.saturation_error).any(axis=1))
+        self.saturated_s += over * step_dt * (n_steps if len(rows) == 1 else 1)
 
     @property
     def ratio(self) -> FloatArray:
@@ -341,7 +341,7 @@ class Loop:
         self._robot_geoms = np.asarray(ix.robot_geoms)
         touches = np.zeros((self.model.ngeom, self.model.ngeom), dtype=bool)  # [g1, g2]
         touches[ix.ball_geom, ix.robot_geoms] = touches[ix.robot_geoms, ix.ball_geom] = True
-        self._touches = touches
+        self._touches: list[list[bool]] = touches.tolist()
         self._ctrl, self._length = self.data.ctrl, self.data.actuator_length
 
     def tick(
@@ -372,7 +372,7 @@ class Loop:
         if watch and not (bulk and not near and self.window.clear):
             # a ball contact can start in this period: look for it after every step
             contact_t, geom = self._watched_steps(rows, t, step_dt)
-        elif bulk and np.array_equal(rows[0], rows[-1]):
+        elif bulk and not (rows[0] != rows[-1]).any():
             # goals reached and no ball contact can start within the period: one MuJoCo call
             data.ctrl[:] = rows[-1]
             mujoco.mj_step(model, data, nstep=n_steps)
@@ -407,7 +407,7 @@ class Loop:
         """:meth:`_steps`, watching for the first robot–ball contact after every step: its time
         (s) and robot geom (None, -1: none)."""
         model, data, step = self.model, self.data, mujoco.mj_step
-        ctrl, length = self._ctrl, self._length
+        ctrl, length, touches = self._ctrl, self._length, self._touches
         lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
         for j, row in enumerate(rows):
@@ -415,12 +415,13 @@ class Loop:
             step(model, data)
             if lengths is not None:
                 lengths[j] = length
-            if contact_t is None and data.ncon:
-                g = data.contact.geom
-                hit = self._touches[g[:, 0], g[:, 1]].nonzero()[0]
-                if hit.size:
-                    contact_t = t + (j + 1) * step_dt
-                    geom = int(g[hit[0]].sum()) - self.index.ball_geom  # the pair's robot geom
+            if contact_t is None:
+                # plain lists: a handful of contacts a step, where numpy's per-call cost rules
+                for g1, g2 in data.contact.geom.tolist():
+                    if touches[g1][g2]:
+                        contact_t = t + (j + 1) * step_dt
+                        geom = g1 + g2 - self.index.ball_geom  # the pair's robot geom
+                        break
         return contact_t, geom
 
     def fallen(self) -> bool:

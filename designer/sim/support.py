@@ -106,13 +106,15 @@ class SupportMeter:
         geom = data.contact.geom[:n]
         on = self.side_of_pair[geom[:, 0], geom[:, 1]]
         f = self._f
-        force = {0: 0.0, 1: 0.0}
+        force = [0.0, 0.0]
         moment = np.zeros(2)
+        pos = data.contact.pos
+        sides = on.tolist()
         for i in np.flatnonzero(on >= 0).tolist():
             mujoco.mj_contactForce(model, data, i, f)
-            force[int(on[i])] += f[0]
-            if on[i] == k:
-                moment += f[0] * data.contact.pos[i, :2]
+            force[sides[i]] += f[0]
+            if sides[i] == k:
+                moment += f[0] * pos[i, :2]
         if force[k] <= self.min_force or force[1 - k] > self.min_force:
             return math.nan, math.nan
         site = self.sites[k]
