@@ -17,6 +17,7 @@ HELP = "measure generation, IK, simulation and editor speed on this machine"
 OPTIONAL = (
     ("cli", "designer.tools.bench", "bench_cli"),
     ("simulation", "designer.sim.physics_bench", "bench_sim"),
+    ("trials", "designer.sim.batch_bench", "bench_trials"),
     ("web", "server.web_bench", "bench_web"),
     ("walk", "designer.tools.bench", "bench_walk"),
     ("hybrid", "designer.tools.bench", "bench_hybrid"),
@@ -38,6 +39,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             "core",
             "cli",
             "simulation",
+            "trials",
             "web",
             "walk",
             "hybrid",

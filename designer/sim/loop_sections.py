@@ -12,7 +12,7 @@ Units: s.
 from __future__ import annotations
 
 import time
-from collections import Counter
+from collections import defaultdict
 from collections.abc import Callable, Sequence
 from functools import wraps
 from types import TracebackType
@@ -27,7 +27,7 @@ class Sections:
 
     def __init__(self, hooks: Sequence[Hook]) -> None:
         self.hooks = tuple(hooks)
-        self.seconds: Counter[str] = Counter()
+        self.seconds: dict[str, float] = defaultdict(float)
         self._saved: list[tuple[object, str, Any]] = []
         self._inner = [0.0]  # time of the sections called from the running one, a stack
 

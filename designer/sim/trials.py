@@ -47,13 +47,16 @@ class TrialOptions:
 
 @dataclass(frozen=True)
 class TrialSpec:
-    """Everything a worker needs to run trial ``index`` (picklable)."""
+    """Everything a worker needs to run trial ``index`` (picklable): the kick's file text, its
+    robot, and the kick's prepared ``plan`` (read-only), so that no worker generates the
+    trajectory again (None: the worker prepares it from ``kick_json``, once per process)."""
 
     kick_json: str
     robot_id: str
     robots_dir: str
     index: int
     options: TrialOptions
+    plan: Plan | None = field(default=None, repr=False, compare=False)
 
 
 def single_support_window(kick: Kick) -> tuple[float, float]:
@@ -93,7 +96,7 @@ def trial_run(spec: TrialSpec, record: bool = False) -> Run:
     """Run one trial (in whichever process); ``record`` keeps its time series (the same run:
     recording changes no figure)."""
     robot = load_robot(spec.robot_id, spec.robots_dir)
-    plan = cached_plan(robot, spec.kick_json)
+    plan = spec.plan if spec.plan is not None else cached_plan(robot, spec.kick_json)
     opts = spec.options
     pert = trial_perturbation(robot, plan, opts.seed, spec.index) if opts.randomize else None
     sim = replace(opts.sim, perturbation=pert, record=record)
@@ -108,14 +111,17 @@ def run_trial(spec: TrialSpec) -> SimResult:
 def trial_specs(
     kick: Kick, robot: Robot, trials: int, options: TrialOptions, plan: Plan | None = None
 ) -> list[TrialSpec]:
-    """The specs of trials 0 … ``trials`` − 1 (what :func:`run_trials` runs); ``plan``, the
-    kick's prepared plan if the caller has one, is what the trials of this process run (not
-    prepared again)."""
+    """The specs of trials 0 … ``trials`` − 1 (what :func:`run_trials` runs), each carrying the
+    kick's prepared plan: ``plan`` if the caller has one (not prepared again), else prepared
+    here once (:func:`cached_plan`); the workers run it as it is."""
     kick_json = dump_kick(kick)
     if plan is not None:
         _PLANS.get(robot, lambda: freeze(plan), kick_json)
+    frozen = cached_plan(robot, kick_json)
     robots_dir = options.robots_dir or str(robot.folder.parent)
-    return [TrialSpec(kick_json, robot.id, robots_dir, i, options) for i in range(trials)]
+    return [
+        TrialSpec(kick_json, robot.id, robots_dir, i, options, frozen) for i in range(trials)
+    ]
 
 
 def replay_trial(

@@ -6,6 +6,7 @@ import multiprocessing
 import os
 import signal
 import threading
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -16,7 +17,14 @@ from designer.kick.io import Kick
 from designer.robot import platform
 from designer.robot.platform import Robot
 from designer.sim import pool
-from designer.sim.trials import TrialOptions, replay_trial, run_trials, summarize
+from designer.sim.trials import (
+    TrialOptions,
+    replay_trial,
+    run_trial,
+    run_trials,
+    summarize,
+    trial_specs,
+)
 
 HANG_GUARD_S = 300.0  # not a timing: a deadlocked worker never finishes
 
@@ -129,3 +137,15 @@ def test_a_replayed_trial_is_the_same_run_recorded(darwin: Robot, front_right: K
     assert t[-1] == pytest.approx(again.result.sim_time_s, abs=0.05)
     with pytest.raises(KickDesignerError, match="trial -1"):
         replay_trial(front_right, darwin, -1, TrialOptions(seed=5))
+
+
+def test_workers_run_the_plan_the_spec_carries_without_preparing_it(
+    darwin: Robot, front_right: Kick
+) -> None:
+    """Each spec carries the kick's prepared plan: a worker given a spec whose kick text it
+    could not parse still runs the trial, with the figures of the in-process run."""
+    specs = trial_specs(front_right, darwin, 2, TrialOptions(seed=3))
+    assert all(s.plan is specs[0].plan is not None for s in specs)
+    unparsable = [replace(s, kick_json="not a kick") for s in specs]
+    pooled = pool.LocalExecutor().map(run_trial, unparsable, jobs=2)
+    assert pooled == [run_trial(s) for s in specs]
