@@ -8,8 +8,8 @@ import types
 from designer.sim.loop_sections import Sections
 
 
-def _module() -> types.ModuleType:
-    m = types.ModuleType("timed")
+def _module() -> types.SimpleNamespace:
+    m = types.SimpleNamespace()
 
     def inner() -> None:
         time.sleep(0.05)
