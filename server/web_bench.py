@@ -8,7 +8,8 @@
   validation panel's update. Measured with the tab in plain lighting, then again in full
   lighting (``*_full_lighting``: this machine's software WebGL draws on the server's cores).
   ``edit_spaced_*_ms``: the same in plain lighting with a 100 ms pause before each edit, as
-  typed.
+  typed. ``*_over_preview``: a figure with the validation over the same statistic of the same
+  edits without it (the baseline measured in the same run).
 * ``gc_pause_max_ms``: the longest garbage-collector pause during those edits (the start's
   objects frozen, as ``serve`` does: :func:`server.app.freeze_startup_objects`).
 * ``validate_rps``: ``POST /api/validate`` requests per second with 8 concurrent clients on
@@ -166,13 +167,19 @@ def _edits(tab: Any, interval: float = 0.0) -> dict[str, float]:
             preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
             total.append(time.perf_counter() - t0)
     ms = 1000.0
-    return {
+    out = {
         "gc_pause_max_ms": max(pauses, default=0.0) * ms,
         "edit_to_preview_median_ms": median(preview) * ms,
         "edit_to_preview_p95_ms": _percentile(preview, 95) * ms,
         "edit_with_validation_median_ms": median(total) * ms,
         "edit_with_validation_p95_ms": _percentile(total, 95) * ms,
     }
+    # each over the same edits' path without the validation (the baseline of this run)
+    for stat in ("median", "p95"):
+        out[f"edit_with_validation_{stat}_over_preview"] = (
+            out[f"edit_with_validation_{stat}_ms"] / out[f"edit_to_preview_{stat}_ms"]
+        )
+    return out
 
 
 def _validate_throughput(url: str, body: bytes) -> dict[str, float]:

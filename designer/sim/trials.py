@@ -119,9 +119,7 @@ def trial_specs(
         _PLANS.get(robot, lambda: freeze(plan), kick_json)
     frozen = cached_plan(robot, kick_json)
     robots_dir = options.robots_dir or str(robot.folder.parent)
-    return [
-        TrialSpec(kick_json, robot.id, robots_dir, i, options, frozen) for i in range(trials)
-    ]
+    return [TrialSpec(kick_json, robot.id, robots_dir, i, options, frozen) for i in range(trials)]
 
 
 def replay_trial(

@@ -27,7 +27,7 @@ from ..motion.zmp import multibody_zmp
 from ..robot.platform import Robot, load_robot
 from ..walk.kick_motion import check_walk_kick
 from .preview_rules import check_preview_balance, check_preview_motion
-from .support_polygon import support_margins
+from .support_polygon import element_support_polygons, margins_in
 from .trajectory_checks import (
     check_collisions,
     check_coupling,
@@ -182,9 +182,10 @@ def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
     its edge)."""
     errors: list[Problem] = []
     warnings: list[Problem] = []
-    com_margin = support_margins(kick, robot, traj, traj.com[:, :2])
+    polygons = element_support_polygons(kick, robot, traj)
+    com_margin = margins_in(polygons, traj.com[:, :2])
     zmp = trajectory_zmp(robot, traj)
-    zmp_margin = support_margins(kick, robot, traj, zmp)
+    zmp_margin = margins_in(polygons, zmp)
     need = robot.spec.com_margin_m
     for i, element in enumerate(kick.elements):
         sel = np.flatnonzero(traj.element == i)

@@ -79,9 +79,10 @@ def element_support_polygons(
     return out
 
 
-def support_margins(kick: Kick, robot: Robot, traj: Trajectory, points: FloatArray) -> FloatArray:
-    """Margin (n,) of ground points inside each sample's support polygon, m."""
-    margin = np.empty(len(traj.t))
-    for sel, poly in element_support_polygons(kick, robot, traj):
+def margins_in(polygons: list[tuple[IntArray, FloatArray]], points: FloatArray) -> FloatArray:
+    """Margin (n,) of ground points (n, 2) inside the support polygons of
+    :func:`element_support_polygons` (each over its samples), m."""
+    margin = np.empty(len(points))
+    for sel, poly in polygons:
         margin[sel] = polygon_margin(poly, points[sel])
     return margin

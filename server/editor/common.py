@@ -38,6 +38,15 @@ def set_markdown(handle: viser.GuiMarkdownHandle, content: Markdown) -> None:
         handle.content = content
 
 
+def assign(handle: Any, **props: str | bool | float) -> None:
+    """Set each of ``props`` (plain values: text, flags, numbers) on the viser ``handle`` where
+    it differs from what the handle holds: viser casts every assigned value against the prop's
+    type hints before it finds it unchanged, which costs far more than the comparison."""
+    for name, value in props.items():
+        if getattr(handle, name) != value:
+            setattr(handle, name, value)
+
+
 def set_html(handle: viser.GuiHtmlHandle, html: str) -> None:
     """Show ``html`` in an HTML block: the designer's own markup only, no text from elsewhere
     (there is no escaping here; an HTML block is for media the server made)."""

@@ -11,7 +11,7 @@ import viser
 
 from designer.validate.report import Report
 
-from ..common import add_markdown, count, set_markdown, short
+from ..common import add_markdown, assign, count, set_markdown, short
 from ..contract import TabApi
 from ..markdown import Markdown, code, join, md
 
@@ -98,10 +98,9 @@ class Check:
                     p = items[i]
                     mark = "[error]" if p.severity == "error" else "[warning]"
                     where = f"E{p.element}" if p.element is not None else "kick"
-                    b.label = short(f"{mark} {where} · {p.path}: {p.message}", 60)
-                    b.hint = p.message
-                    b.visible = True
+                    label = short(f"{mark} {where} · {p.path}: {p.message}", 60)
+                    assign(b, label=label, hint=p.message, visible=True)
                     self._elements[i] = p.element
                 else:
-                    b.visible = False
+                    assign(b, visible=False)
             tab.validated(report)  # the table, the fields, the header and the plots show it
