@@ -42,7 +42,7 @@ from .perturb import Perturbation, Push
 from .record import NO_ZMP, Recorder, Recording
 from .result import SimResult
 from .sensors import Sensors
-from .support import ZMP_SAMPLE_S, SupportMeter, single_support_spans
+from .support import ZMP_SAMPLE_S, FootContacts, SupportMeter, single_support_spans
 from .world import Scene, SceneIndex, place_ball, scene_for
 
 BALL_SPEED_WINDOW_S = 0.05
@@ -208,10 +208,11 @@ class _KickWatch:
             self.ball_speed = max(self.ball_speed, speed)
         if self.fell_t is None and loop.fallen():
             self.fell_t = now
+        feet = None
         if self.fell_t is None and self.spans:
-            self._support(model, data, now)
+            feet = self._support(model, data, now)
         if self.fell_t is None and now <= self.duration and tick % self.zmp_every == 0:
-            margin = self.meter.measure(model, data)[1]
+            margin = self.meter.measure(model, data, feet)[1]
             if not math.isnan(margin):
                 self.zmp_min = min(self.zmp_min, margin)
         at_rest = done and self.fell_t is None and _at_rest(data.qvel)
@@ -223,15 +224,21 @@ class _KickWatch:
             self.stopped_since = None
         return at_rest
 
-    def _support(self, model: mujoco.MjModel, data: mujoco.MjData, now: float) -> None:
-        """The support foot's CoP margin and tilt, within a single-support span."""
+    def _support(
+        self, model: mujoco.MjModel, data: mujoco.MjData, now: float
+    ) -> FootContacts | None:
+        """The support foot's CoP margin and tilt, within a single-support span; the feet's
+        contacts it read (None outside a span)."""
         spans = self.spans
         while spans and now > spans[0][1] + 1e-9:
             spans.pop(0)
-        if spans and now >= spans[0][0] - 1e-9:
-            margin, tilt = self.meter.single_support(model, data, spans[0][2])
-            if not math.isnan(margin):
-                self.cop_min, self.tilt_max = min(self.cop_min, margin), max(self.tilt_max, tilt)
+        if not (spans and now >= spans[0][0] - 1e-9):
+            return None
+        feet = self.meter.foot_contacts(model, data)
+        margin, tilt = self.meter.single_support(model, data, spans[0][2], feet)
+        if not math.isnan(margin):
+            self.cop_min, self.tilt_max = min(self.cop_min, margin), max(self.tilt_max, tilt)
+        return feet
 
     def over(self, now: float, done: bool) -> bool:
         """The kick is over: played, the ball stopped, the robot at rest or fallen."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -41,6 +42,15 @@ def single_support_spans(kick: Kick) -> tuple[tuple[float, float, str], ...]:
     return tuple(spans)
 
 
+class FootContacts(NamedTuple):
+    """The feet's contacts with the floor at one state: their ``rows`` in ``data.contact``, their
+    ``sides`` (0 left, 1 right) and normal ``forces`` (N), in MuJoCo's contact order."""
+
+    rows: list[int]
+    sides: list[int]
+    forces: list[float]
+
+
 class SupportMeter:
     """Centre of pressure and support margin of one scene, read from MuJoCo's contacts."""
 
@@ -54,31 +64,45 @@ class SupportMeter:
             feet = np.asarray(ix.foot_geoms[side], dtype=int)
             self.side_of_pair[ix.floor_geom, feet] = k
             self.side_of_pair[feet, ix.floor_geom] = k
+        self._pairs: list[list[int]] = self.side_of_pair.tolist()
         self.sites = [ix.sole_sites["left"], ix.sole_sites["right"]]
         self.polygons = [scene.robot.foot_polygon(side) for side in ("left", "right")]
         self.min_force = MIN_FOOT_FORCE_FRACTION * weight_n
         self._f = np.zeros(6)
         self._hulls: dict[bytes, np.ndarray] = {}
 
-    def measure(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[FloatArray, float]:
-        """(CoP (2,) m, margin m) now; NaNs when no foot bears weight."""
+    def foot_contacts(self, model: mujoco.MjModel, data: mujoco.MjData) -> FootContacts:
+        """The feet's contacts with the floor now (MuJoCo's contact order)."""
+        rows: list[int] = []
+        sides: list[int] = []
+        forces: list[float] = []
         n = data.ncon
-        if n == 0:
-            return np.full(2, math.nan), math.nan
-        contact = data.contact
-        geom = contact.geom[:n]
-        side = self.side_of_pair[geom[:, 0], geom[:, 1]]
-        feet = np.flatnonzero(side >= 0)
-        force = np.empty(len(feet))
-        f = self._f
-        for j, i in enumerate(feet.tolist()):
-            mujoco.mj_contactForce(model, data, i, f)
-            force[j] = f[0]
+        if n:
+            pairs, f = self._pairs, self._f
+            # plain lists: a handful of contacts, where numpy's per-call cost rules
+            for i, (g1, g2) in enumerate(data.contact.geom[:n].tolist()):
+                side = pairs[g1][g2]
+                if side >= 0:
+                    mujoco.mj_contactForce(model, data, i, f)
+                    rows.append(i)
+                    sides.append(side)
+                    forces.append(float(f[0]))
+        return FootContacts(rows, sides, forces)
+
+    def measure(
+        self, model: mujoco.MjModel, data: mujoco.MjData, feet: FootContacts | None = None
+    ) -> tuple[FloatArray, float]:
+        """(CoP (2,) m, margin m) now; NaNs when no foot bears weight. ``feet``: this state's
+        :meth:`foot_contacts`, when the caller has them."""
+        rows, sides, forces = feet if feet is not None else self.foot_contacts(model, data)
+        force = np.array(forces)
         total = float(force.sum())
         if total <= self.min_force:
             return np.full(2, math.nan), math.nan
-        cop = force @ contact.pos[feet, :2] / total
-        per_foot = np.bincount(side[feet], weights=force, minlength=2)
+        cop = force @ data.contact.pos[rows, :2] / total
+        per_foot = [0.0, 0.0]  # summed in contact order, as numpy.bincount does
+        for side, x in zip(sides, forces, strict=True):
+            per_foot[side] += x
         corners = [
             data.site_xpos[site, :2] + poly @ data.site_xmat[site].reshape(3, 3)[:2, :2].T
             for k, (site, poly) in enumerate(zip(self.sites, self.polygons, strict=True))
@@ -90,37 +114,36 @@ class SupportMeter:
         return cop, point_margin(polygon.tolist(), float(cop[0]), float(cop[1]))
 
     def single_support(
-        self, model: mujoco.MjModel, data: mujoco.MjData, side: str
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        side: str,
+        feet: FootContacts | None = None,
     ) -> tuple[float, float]:
-        """(margin m, tilt deg) of the ``side`` foot standing alone now.
+        """(margin m, tilt deg) of the ``side`` foot standing alone now (``feet`` as in
+        :meth:`measure`).
 
         margin: the signed distance (> 0 inside) of the centre of pressure of the foot's ground
         contacts to the edge of its sole outline, both in the sole's own plane (0 when the foot
         rocks on an edge: the pressure is all on it); tilt: the angle between the sole's normal
         and the vertical. Both NaN unless the foot bears weight and the other foot none (over
         ``MIN_FOOT_FORCE_FRACTION`` of the robot's weight)."""
-        n = data.ncon
-        if n == 0:
-            return math.nan, math.nan
+        rows, sides, forces = feet if feet is not None else self.foot_contacts(model, data)
         k = 0 if side == "left" else 1
-        geom = data.contact.geom[:n]
-        on = self.side_of_pair[geom[:, 0], geom[:, 1]]
-        f = self._f
         force = [0.0, 0.0]
-        moment = np.zeros(2)
+        mx = my = 0.0
         pos = data.contact.pos
-        sides = on.tolist()
-        for i in np.flatnonzero(on >= 0).tolist():
-            mujoco.mj_contactForce(model, data, i, f)
-            force[sides[i]] += f[0]
-            if sides[i] == k:
-                moment += f[0] * pos[i, :2]
+        for i, on, f in zip(rows, sides, forces, strict=True):
+            force[on] += f
+            if on == k:
+                px, py = pos[i, :2].tolist()
+                mx, my = mx + f * px, my + f * py
         if force[k] <= self.min_force or force[1 - k] > self.min_force:
             return math.nan, math.nan
         site = self.sites[k]
         R = data.site_xmat[site].reshape(3, 3)
         # the centre of pressure (on the ground) seen from the sole, in the sole's plane
-        cop = np.array([*(moment / force[k]), 0.0])
+        cop = np.array([mx / force[k], my / force[k], 0.0])
         local = R.T @ (cop - data.site_xpos[site])
         tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2])))))
         margin = point_margin(self.polygons[k].tolist(), float(local[0]), float(local[1]))
