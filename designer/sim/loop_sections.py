@@ -25,14 +25,17 @@ Hook = tuple[object, str, str]
 class Sections:
     """Self time per section of the functions ``hooks`` name, while active (:attr:`seconds`)."""
 
-    def __init__(self, hooks: Sequence[Hook]) -> None:
+    def __init__(
+        self, hooks: Sequence[Hook], clock: Callable[[], float] = time.perf_counter
+    ) -> None:
         self.hooks = tuple(hooks)
+        self.clock = clock
         self.seconds: dict[str, float] = defaultdict(float)
         self._saved: list[tuple[object, str, Any]] = []
         self._inner = [0.0]  # time of the sections called from the running one, a stack
 
     def _timed(self, fn: Callable[..., Any], section: str) -> Callable[..., Any]:
-        seconds, inner, clock = self.seconds, self._inner, time.perf_counter
+        seconds, inner, clock = self.seconds, self._inner, self.clock
 
         @wraps(fn)
         def timed(*args: Any, **kwargs: Any) -> Any:

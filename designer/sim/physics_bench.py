@@ -40,14 +40,18 @@ SECTIONS: tuple[Hook, ...] = (
     (ImuChannel, "read", "sensors"),
     (ImpactWindow, "steps", "contact_detection"),
     (Loop, "_watched_steps", "contact_detection"),
+    (Loop, "_steps", "per_step"),
     (run_module, "clear_of_ball", "contact_detection"),
     (Recorder, "add", "recording"),
     (run_module._KickWatch, "measure", "measure"),
     (run_module, "roll_out", "roll_out"),
     (run_module, "_kick_ticks", "loop"),
 )
-"""The loop's sections (``loop``: the rest of the tick loop; ``measure``: the run's figures,
-ZMP, CoP, falls; ``roll_out``: the ball's roll on the field alone, its Python)."""
+"""The loop's sections: ``mujoco`` every ``mj_step``; ``contact_detection`` the impact window
+(its distances) and the steps watched for a ball contact (their Python: controls, servo
+positions, the contact list); ``per_step`` the other per-step loops' Python; ``measure`` the
+run's figures (ZMP, CoP, falls); ``roll_out`` the ball's roll on the field alone (its Python);
+``loop`` the rest of the tick loop (and the timers' own cost, about 0.2 µs a timed call)."""
 
 
 def _kick_path(robot_id: str) -> str:
@@ -111,23 +115,28 @@ def _warm(kick: Kick, robot: Robot, plan: Plan, options: SimOptions, repeats: in
     return LoopFigures(wall, cpu, sim_t, trace.steps, mujoco_s, identical)
 
 
-def loop_breakdown(kick: Kick, robot: Robot, plan: Plan) -> dict[str, float]:
-    """Share of the tick loop's time (recording on) per section of :data:`SECTIONS`, and the
-    timed loop's wall time (s)."""
+def loop_breakdown(kick: Kick, robot: Robot, plan: Plan, repeats: int) -> dict[str, float]:
+    """Share of the tick loop's time (recording on) per section of :data:`SECTIONS`: each
+    section's least wall time over ``repeats`` runs (the run least disturbed by other
+    processes, per section), over their sum; and that sum (s)."""
     options = SimOptions(record=True)
     simulate(kick, robot, options, plan=plan)
-    with Sections(SECTIONS) as sections:
-        simulate(kick, robot, options, plan=plan)
-    total = sum(sections.seconds.values())
-    out = {f"loop_share_{name}": s / total for name, s in sorted(sections.seconds.items())}
-    out["loop_breakdown_wall_s"] = total
+    least: dict[str, float] = {}
+    for _ in range(repeats):
+        with Sections(SECTIONS) as sections:
+            simulate(kick, robot, options, plan=plan)
+        for name, spent in sections.seconds.items():
+            least[name] = min(least.get(name, np.inf), spent)
+    total = sum(least.values())
+    out = {f"loop_share_{name}": s / total for name, s in sorted(least.items())}
+    out["loop_breakdown_s"] = total
     return out
 
 
-def _controller_step_us(robot: Robot, plan: Plan) -> float:
-    """The stationary controller's mean step time (µs) over ``plan``'s ticks, fixed sensors."""
+def _controller_step_us(robot: Robot, plan: Plan, repeats: int) -> float:
+    """The stationary controller's mean step CPU time (µs) over ``plan``'s ticks, fixed sensors
+    (best of ``repeats`` passes)."""
     controller = StationaryKickController(robot)
-    controller.reset(plan)
     nj = len(robot.joint_names)
     s = Sensors(
         0.0,
@@ -137,21 +146,26 @@ def _controller_step_us(robot: Robot, plan: Plan) -> float:
         np.array([1.0, 0.0, 0.0, 0.0]),
     )
     ticks = len(plan.trajectory.t)
-    t0 = time.perf_counter()
-    for _ in range(ticks):
-        controller.step(s)
-    return (time.perf_counter() - t0) / ticks * 1e6
+    best = np.inf
+    for _ in range(repeats):
+        controller.reset(plan)
+        t0 = time.thread_time()
+        for _ in range(ticks):
+            controller.step(s)
+        best = min(best, time.thread_time() - t0)
+    return float(best) / ticks * 1e6
 
 
-def _cold_wall_s(kick: Kick, robot: Robot, plan: Plan, repeats: int) -> float:
-    """Best wall time (s) of a stance's first run (its 0.6 s settle included)."""
-    cold = np.inf
+def _cold(kick: Kick, robot: Robot, plan: Plan, repeats: int) -> tuple[float, float]:
+    """Best wall and CPU time (s) of a stance's first run (its 0.6 s settle included)."""
+    wall = cpu = np.inf
     for _ in range(repeats):
         forget_settled_stances()
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         simulate(kick, robot, SimOptions(), plan=plan)
-        cold = min(cold, time.perf_counter() - t0)
-    return float(cold)
+        cpu = min(cpu, time.thread_time() - c0)
+        wall = min(wall, time.perf_counter() - t0)
+    return float(wall), float(cpu)
 
 
 def bench_sim(robot_id: str = "darwin_op", repeats: int = 7) -> dict[str, float]:
@@ -160,10 +174,10 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 7) -> dict[str, float]
     kick = load_kick(_kick_path(robot_id))
     plan = prepare(robot, kick)
     standing = _standing_steps_per_s(robot, plan, repeats)
-    cold = _cold_wall_s(kick, robot, plan, repeats)
+    cold, cold_cpu = _cold(kick, robot, plan, repeats)
     run = _warm(kick, robot, plan, SimOptions(), repeats)
     old = _warm(kick, robot, plan, SimOptions(timestep=OLD_TIMESTEP_S, impact_substeps=1), repeats)
-    step_us = _controller_step_us(robot, plan)
+    step_us = _controller_step_us(robot, plan, repeats)
     mujoco_step_us = run.mujoco_s / run.steps * 1e6
     out = {
         "kick_steps_per_s": run.steps / run.cpu_s,
@@ -183,11 +197,11 @@ def bench_sim(robot_id: str = "darwin_op", repeats: int = 7) -> dict[str, float]
         "kick_wall_time_s_old_2ms_step": old.wall_s,
         "loop_efficiency_old_2ms_step": old.efficiency,
         "kick_first_run_wall_time_s": cold,
-        "kick_first_run_over_mujoco": cold / run.mujoco_s,
+        "kick_first_run_cpu_over_mujoco": cold_cpu / run.mujoco_s,
         "mujoco_standing_steps_per_s": standing,
         "controller_step_us": step_us,
         "controller_step_over_mujoco_step": step_us / mujoco_step_us,
     }
-    out.update(loop_breakdown(kick, robot, plan))
-    out["loop_breakdown_wall_over_mujoco"] = out["loop_breakdown_wall_s"] / run.mujoco_s
+    out.update(loop_breakdown(kick, robot, plan, repeats))
+    out["loop_breakdown_over_mujoco"] = out["loop_breakdown_s"] / run.mujoco_s
     return {k: float(np.round(v, 4)) for k, v in out.items()}
