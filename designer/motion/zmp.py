@@ -22,6 +22,8 @@ foot needs, which must lie inside the support polygon for the foot not to roll o
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pinocchio as pin
 
@@ -66,11 +68,16 @@ def multibody_zmp(
     if n < 3:
         return com[:, :2].copy()
     dt = np.diff(t)
-    momentum = np.empty((n - 1, 6))
-    for k in range(n - 1):
-        v = pin.difference(model, configurations[k], configurations[k + 1]) / dt[k]
-        mid = pin.interpolate(model, configurations[k], configurations[k + 1], 0.5)
-        momentum[k] = pin.computeCentroidalMomentum(model, data, mid, v).vector
+    pairs = list(pairwise(configurations))
+    steps = np.array([pin.difference(model, a, b) for a, b in pairs])
+    velocity = steps / dt[:, None]  # one division for all intervals (the same figures)
+    mids = [pin.interpolate(model, a, b, 0.5) for a, b in pairs]
+    momentum = np.array(
+        [
+            pin.computeCentroidalMomentum(model, data, mid, v).vector
+            for mid, v in zip(mids, velocity, strict=True)
+        ]
+    )
     rate = np.empty((n, 6))
     rate[1:-1] = np.diff(momentum, axis=0) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
     rate[0], rate[-1] = rate[1], rate[-2]

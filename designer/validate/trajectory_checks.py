@@ -222,10 +222,11 @@ def check_collisions(robot: Robot, traj: Trajectory) -> list[Problem]:
     hits = np.zeros(n, dtype=bool)
     depth = np.zeros(n)
     data.qpos[:7] = (0, 0, 0, 1, 0, 0, 0)  # self-collision does not depend on the base pose
-    for s in range(n):
-        data.qpos[7:] = traj.q[s]
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_collision(model, data)
+    joints, kinematics, collision = data.qpos[7:], mujoco.mj_kinematics, mujoco.mj_collision
+    for s, q in enumerate(traj.q):
+        joints[:] = q
+        kinematics(model, data)
+        collision(model, data)
         if data.ncon:
             pairs = data.contact.geom[: data.ncon]
             mask = across[pairs[:, 0], pairs[:, 1]]
