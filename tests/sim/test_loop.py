@@ -3,6 +3,8 @@ servo ramp, pushes, physics, contact watch), the servo demand and the fall test,
 
 from __future__ import annotations
 
+from typing import Any
+
 import mujoco
 import numpy as np
 import pytest
@@ -11,9 +13,12 @@ from designer import load_robot
 from designer.errors import OptionError
 from designer.feedback.protocol import SensorSample
 from designer.frames import FloatArray
-from designer.robot.platform import Robot
+from designer.kick.io import load_kick
+from designer.robot.platform import DEFAULT_ROBOTS_DIR, Robot
+from designer.sim import loop
 from designer.sim.loop import FALL_COS, Loop, ServoedModel, push_force, servoed_model, settle
 from designer.sim.perturb import Push
+from designer.sim.run import simulate
 from designer.sim.world import place_ball, scene_for
 from designer.walk import WalkController
 from designer.walk.controller import joint_targets
@@ -136,3 +141,34 @@ def test_the_fall_test_is_the_torso_tilt_or_height(robot) -> None:
 def test_the_physics_step_is_checked_against_the_control_period(robot) -> None:
     with pytest.raises(OptionError, match=r"timestep 0\.5 s: must be between"):
         servoed_model(scene_for(robot), robot, timestep=0.5)
+
+
+@pytest.mark.parametrize("robot_id", ["nao", "op3", "nimbro_op2x"])  # darwin_op's ball is
+def test_periods_not_searched_for_a_contact_give_the_same_run(  # never clear before contact
+    robot_id: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A simulate run steps a period clear of the ball without looking for a contact after
+    every step; with every period searched (no geom ever counts as clear) each figure is the
+    same: no contact starts in a period the loop does not search."""
+    robot = load_robot(robot_id)
+    kick = load_kick(DEFAULT_ROBOTS_DIR.parent / "kicks" / robot_id / "front_right.json")
+    steps, unsearched = loop.Loop._steps, []
+
+    def counted(self: loop.Loop, rows: FloatArray) -> None:
+        unsearched.append(self.watch_contact)
+        steps(self, rows)
+
+    monkeypatch.setattr(loop.Loop, "_steps", counted)
+    fast = simulate(kick, robot).result
+    assert any(unsearched)  # some period watched for a contact was stepped unsearched
+    near = loop.ImpactWindow.near
+
+    def never_clear(self: loop.ImpactWindow, *args: Any, **kwargs: Any) -> bool:
+        finer = near(self, *args, **kwargs)
+        self.clear = False  # every period searched, as before issue 25
+        return finer
+
+    monkeypatch.setattr(loop.ImpactWindow, "near", never_clear)
+    searched = simulate(kick, robot).result
+    assert searched == fast
+    assert fast.start_time_s is not None  # the kick met the ball
