@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from .io import Kick
+from .io import Element, Kick
 from .model import Pose
 
 _SWAP = {"left": "right", "right": "left", "double": "double"}
@@ -41,25 +41,29 @@ def _mirror_name(name: str) -> str:
     return re.sub(r"(left|right)", lambda m: _SWAP[m.group(0)], name)
 
 
+def mirror_element(e: Element) -> Element:
+    """The mirror image of one element: the feet swap (each reflected), the torso is reflected,
+    the support swaps sides, the label swaps the words left and right, the joint offsets go to
+    the other leg's joints (:func:`mirror_joint`)."""
+    return e.model_copy(
+        update={
+            "label": mirror_text(e.label),
+            "support": _SWAP[e.support],
+            "left_foot": mirror_pose(e.right_foot),
+            "right_foot": mirror_pose(e.left_foot),
+            "torso": mirror_pose(e.torso),
+            "joint_offsets": dict(mirror_joint(k, v) for k, v in e.joint_offsets.items()),
+        }
+    )
+
+
 def mirror_kick(kick: Kick, name: str | None = None) -> Kick:
     """The mirror image of ``kick``; left and right swap everywhere. Mirroring twice is identity.
 
     The name swaps ``left``/``right`` (``front_right`` → ``front_left``) unless ``name`` is given;
     labels and the description swap the words left and right.
     """
-    elements = [
-        e.model_copy(
-            update={
-                "label": mirror_text(e.label),
-                "support": _SWAP[e.support],
-                "left_foot": mirror_pose(e.right_foot),
-                "right_foot": mirror_pose(e.left_foot),
-                "torso": mirror_pose(e.torso),
-                "joint_offsets": dict(mirror_joint(k, v) for k, v in e.joint_offsets.items()),
-            }
-        )
-        for e in kick.elements
-    ]
+    elements = [mirror_element(e) for e in kick.elements]
     return kick.model_copy(
         update={
             "name": name or _mirror_name(kick.name),

@@ -21,6 +21,7 @@ import viser
 from designer.validate.report import Report
 
 from ..simulation import SimOutcome
+from .compared import Compared
 from .context import EditorContext
 from .inputs import InputRules
 from .scene import RobotView
@@ -56,6 +57,11 @@ class TabApi(Protocol):
     @property
     def sim_outcome(self) -> SimOutcome | None:
         """The last simulation of the kick (None before one, and after another kick is open)."""
+        ...
+
+    @property
+    def compared(self) -> Compared | None:
+        """The kick compared with the edited one (*Compare with*), None when none is."""
         ...
 
     def guard(self, fn: Callable[[Any], None]) -> Callable[[Any], None]:

@@ -17,14 +17,105 @@ from typing import Any
 
 import viser
 
+from designer.kick.io import Kick
+
 from .common import LOG, TIME_LABEL, add_markdown, set_markdown
 from .contract import TabApi
-from .markdown import Markdown
+from .markdown import EMPTY, Markdown, join, md
 
 PLAY_FPS = 30.0
 JOIN_TIMEOUT_S = 5.0
 """How long a closing tab waits for its playback thread (one frame takes milliseconds)."""
+SPEED_LABEL = "Speed"
+LOOP_LABEL = "Loop"
+SPEEDS = (0.1, 1.0)
+"""The playback speed's range (× wall-clock time)."""
+STEP_BUTTONS = ("◀ frame", "frame ▶")
+"""The frame-stepping buttons: one sample back or on."""
+BOUNDARY_LABEL = "Boundary drag"
+"""The hidden text box the page's script writes a dragged element boundary into
+(``element:duration``, s), which the server applies as that element's new duration."""
+BLOCK_COLORS = ("#e7f0ff", "#fff1e0")
+SELECTED_BLOCK = "#9ec5ff"
 FOLLOW_LABEL = "Follow ball"
+
+BLOCKS_SCRIPT = f"""<script>(() => {{
+  const field = label => document.evaluate(
+    "//label[normalize-space()='" + label + "']/following::input[1]",
+    document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+  const type = (box, value) => {{
+    const set = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
+    set.call(box, value);
+    box.dispatchEvent(new Event("input", {{bubbles: true}}));
+  }};
+  setInterval(() => {{  // the boundary box is the script's, not the user's
+    const box = field("{BOUNDARY_LABEL}");
+    const row = box && box.closest(".mantine-Stack-root, .mantine-Flex-root, div");
+    if (row && row.parentElement && row.parentElement.style.display !== "none")
+      row.parentElement.style.display = "none";
+  }}, 250);
+  let drag = null;  // [element, its block, the bar's width px, the kick's duration s, x0]
+  addEventListener("mousedown", e => {{
+    const b = e.target.closest && e.target.closest("[data-kd-element]");
+    if (!b) return;
+    const r = b.getBoundingClientRect();
+    if (r.right - e.clientX > 6) return;  // only the block's right edge: its end
+    const bar = b.parentElement.getBoundingClientRect();
+    drag = [b.dataset.kdElement, b, bar.width, parseFloat(b.parentElement.dataset.kdDuration),
+            e.clientX, parseFloat(b.dataset.kdDuration)];
+    e.preventDefault(); e.stopPropagation();
+  }}, true);
+  addEventListener("mouseup", e => {{
+    if (!drag) return;
+    const [i, b, width, total, x0, d0] = drag;
+    drag = null;
+    const d = Math.max(0.01, d0 + (e.clientX - x0) / width * total);
+    const box = field("{BOUNDARY_LABEL}");
+    if (box && Math.abs(e.clientX - x0) > 2) type(box, i + ":" + d.toFixed(3));
+    e.preventDefault(); e.stopPropagation();
+  }}, true);
+  addEventListener("click", e => {{
+    const b = e.target.closest && e.target.closest("[data-kd-element]");
+    if (!b) return;
+    const i = b.dataset.kdElement;
+    const row = Array.from(document.querySelectorAll("button"))
+      .find(x => new RegExp("^[▶•]*\\s*" + i + " · ").test(x.textContent.trim()));
+    if (row) row.click();
+  }});
+}})();</script>"""
+"""Added to viser's page: a click on an element's block of the timeline selects it (as a click
+on its row), and dragging a block's right edge changes its duration (written into
+:data:`BOUNDARY_LABEL`'s box, which the script hides)."""
+
+
+def element_blocks(kick: Kick, selected: int) -> Markdown:
+    """The timeline's element blocks: one per element, its width its share of the kick's
+    duration, its number and label on it, the selected one highlighted."""
+    total = max(kick.duration, 1e-9)
+    spans = [
+        md(
+            '<span data-kd-element="{}" data-kd-duration="{}" title="{} {}" style="display:'
+            "inline-block;box-sizing:border-box;width:{:.3f}%;overflow:hidden;white-space:nowrap;"
+            "font-size:11px;padding:2px 3px;border:1px solid #888;border-right:4px solid #555;"
+            'cursor:pointer;background:{}">{} {}</span>',
+            i,
+            e.duration,
+            i,
+            e.label,
+            100.0 * e.duration / total,
+            Markdown(SELECTED_BLOCK if i == selected else BLOCK_COLORS[i % 2]),
+            i,
+            e.label,
+        )
+        for i, e in enumerate(kick.elements)
+    ]
+    if not spans:
+        return EMPTY
+    return join("", [md('<span data-kd-duration="{}" style="display:flex">', total), *spans]) + (
+        Markdown("</span>")
+    )
+
+
 COLLISION_LABEL = "Collision shapes"
 LIGHTING_LABEL = "Full lighting"
 
@@ -33,6 +124,11 @@ LIGHTING_LABEL = "Full lighting"
 class TimelineHandles:
     scrubber: viser.GuiSliderHandle[float]
     play: viser.GuiButtonHandle
+    blocks: viser.GuiMarkdownHandle
+    boundary: viser.GuiTextHandle
+    step: viser.GuiButtonGroupHandle
+    speed: viser.GuiSliderHandle[float]
+    loop: viser.GuiCheckboxHandle
     now: viser.GuiMarkdownHandle
     follow: viser.GuiCheckboxHandle
     collision: viser.GuiCheckboxHandle
@@ -53,7 +149,16 @@ class Player:
         with gui.add_folder("Timeline"):
             self.h = TimelineHandles(
                 scrubber=gui.add_slider(TIME_LABEL, min=0.0, max=1.0, step=0.01, initial_value=0.0),
+                blocks=add_markdown(gui),
+                boundary=gui.add_text(BOUNDARY_LABEL, initial_value=""),
                 play=gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY),
+                step=gui.add_button_group("Step", STEP_BUTTONS),
+                speed=gui.add_slider(
+                    SPEED_LABEL, min=SPEEDS[0], max=SPEEDS[1], step=0.05, initial_value=1.0
+                ),
+                loop=gui.add_checkbox(
+                    LOOP_LABEL, initial_value=False, hint="Play again from the start at the end."
+                ),
                 now=add_markdown(gui),
                 follow=gui.add_checkbox(
                     FOLLOW_LABEL,
@@ -78,6 +183,8 @@ class Player:
             )
         self.h.scrubber.on_update(tab.guard(self._on_scrub))
         self.h.play.on_click(tab.guard(lambda _: self.toggle()))
+        self.h.step.on_click(tab.guard(self._on_step))
+        self.h.boundary.on_update(tab.guard(self._on_boundary))
         self.h.follow.on_update(tab.guard(self._on_follow))
         self.h.collision.on_update(tab.guard(self._on_collision))
         self.h.lighting.on_update(tab.guard(self._on_lighting))
@@ -135,6 +242,49 @@ class Player:
         with self.tab.client.atomic():
             self.tab.show_time(self.t)
             self.tab.time_moved()
+
+    def show_blocks(self, kick: Kick, selected: int) -> None:
+        """The element blocks of ``kick`` (none for a walk-kick's steps)."""
+        set_markdown(self.h.blocks, element_blocks(kick, selected))
+
+    def _on_boundary(self, event: Any) -> None:
+        """A dragged block edge (``element:duration``): that element's new duration."""
+        if event.client is None or not self.h.boundary.value:
+            return
+        text = str(self.h.boundary.value)
+        self.h.boundary.value = ""
+        element, _, duration = text.partition(":")
+        if not element.isdigit():
+            self.tab.say(f"{BOUNDARY_LABEL}: {text!r} is not element:duration", error=True)
+            return
+        self.tab.session.set_field(int(element), "duration", duration)
+        self.tab.select(int(element))
+
+    def _on_step(self, event: Any) -> None:
+        self.step(-1 if event.target.value == STEP_BUTTONS[0] else 1)
+
+    def step(self, frames: int) -> None:
+        """Pause and move the time ``frames`` samples (one sample: the slider's step)."""
+        if self.playing:
+            self.pause()
+        step = float(self.h.scrubber.step)
+        k = round(self.t / step) + frames
+        self.t = min(max(k * step, 0.0), float(self.h.scrubber.max))
+        with self.tab.client.atomic():
+            self.tab.show_time(self.t)
+            self.tab.time_moved()
+
+    def move_to(self, t: float) -> None:
+        """Move the time to ``t`` (s, within the timeline) and show it (a click on a plot)."""
+        self.t = min(max(float(t), 0.0), float(self.h.scrubber.max))
+        with self.tab.client.atomic():
+            self.tab.show_time(self.t)
+            self.tab.time_moved()
+
+    @property
+    def speed(self) -> float:
+        """The playback speed (× wall-clock), within :data:`SPEEDS`."""
+        return min(max(float(self.h.speed.value), SPEEDS[0]), SPEEDS[1])
 
     def _set_button(self, playing: bool) -> None:
         self.h.play.label = "Pause" if playing else "Play"
@@ -208,10 +358,12 @@ class Player:
             duration = tab.timeline_end()
             start_t = 0.0 if self.t >= duration - 1e-6 else self.t
         while True:
-            t = start_t + (time.monotonic() - start_wall)
             with tab.lock:
                 if not self._current(generation):
                     return
+                t = start_t + (time.monotonic() - start_wall) * self.speed
+                if t >= duration and bool(self.h.loop.value):
+                    start_t, start_wall, t = 0.0, time.monotonic(), 0.0  # again from the start
                 self.t = t = min(t, duration)
                 with tab.client.atomic():
                     tab.show_time(t)

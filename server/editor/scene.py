@@ -37,6 +37,8 @@ from designer.robot.platform import Robot
 from designer.validate.support_polygon import support_polygon
 
 from ..viser_adapter import remove_scene, show_geom_groups
+from .camera import FRAME_DIRECTION, Preset, beside, preset_direction
+from .gizmo_drag import DragStart, GizmoFrame, dragged_pose, gizmo_rotation
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
 
 PATH_POINTS = 200
@@ -166,8 +168,40 @@ def robot_height(model: mujoco.MjModel, data: mujoco.MjData) -> float:
     return float((data.geom_xpos[body, 2] + model.geom_rbound[body]).max())
 
 
-SIM_OFFSET_LEGS = 2.0  # the simulated robot stands this many leg lengths to the preview's right
+def link_pairs(model: mujoco.MjModel) -> np.ndarray:
+    """(parent, child) body ids (k, 2) of every link between two bodies of the robot (the world
+    body and what hangs on it directly left out): a ghost robot's lines."""
+    pairs = [(int(model.body_parentid[b]), b) for b in range(1, model.nbody)]
+    return np.array([p for p in pairs if p[0] != 0], dtype=int).reshape(-1, 2)
+
+
+def gizmo_bodies(choice: GizmoChoice, support: str, kick_foot: str) -> tuple[str, ...]:
+    """The bodies whose gizmos are shown for ``choice`` in an element of ``support``: the
+    moving foot (the one off the ground, the kick foot in double support), one body, or all."""
+    if choice == "all":
+        return BODIES
+    if choice == "moving foot":
+        moving = {"left": "right", "right": "left"}.get(support, kick_foot)
+        return (f"{moving}_foot",)
+    return (choice,)
+
+
+SIM_OFFSET_LEGS = 2.0
+"""The simulated robot stands this many leg lengths beside the preview (:func:`camera.beside`)."""
 PARK_DEPTH_M = 100.0
+GHOSTS = ("previous", "next", "saved", "compare")
+"""The ghost robots: the neighbouring elements' end poses (onion skin), the saved version and the
+kick compared with, each drawn as its links (lines between the bodies' origins)."""
+GHOST_COLORS = {
+    "previous": (120, 120, 255),
+    "next": (255, 150, 60),
+    "saved": (150, 150, 150),
+    "compare": (0, 170, 170),
+}
+COMPARE_COLOR = GHOST_COLORS["compare"]
+GizmoChoice = str
+"""Which gizmos are shown: ``moving foot`` (the element's swing foot, the kick foot in double
+support), a body of :data:`designer.kick.io.BODIES`, or ``all``."""
 
 
 class RobotView:
@@ -187,6 +221,15 @@ class RobotView:
         self._follow: tuple[np.ndarray, np.ndarray] | None = None
         """While following: the camera's position and look-at point (m) when following began
         (the view :meth:`restore_view` returns to)."""
+        self.gizmos_for: GizmoChoice = "moving foot"
+        self.gizmo_frame: GizmoFrame = "world"
+        self.snap = False
+        self._placed: dict[str, tuple[float, ...]] = {}
+        """Each gizmo's body pose (m, degrees) as last placed."""
+        self._drags: dict[str, DragStart] = {}
+        """The gizmos being dragged, from their drag's start."""
+        self._framing: tuple[np.ndarray, float] = (np.zeros(3), 1.0)
+        """The framing view's look-at point (m) and distance (m), from the last :meth:`frame`."""
         self.build(robot)
 
     # ------------------------------------------------------------------ construction
@@ -209,7 +252,7 @@ class RobotView:
             self._set_geom_groups()
             self._xpos = np.zeros((2, self.model.nbody, 3))
             self._xmat = np.tile(np.eye(3), (2, self.model.nbody, 1, 1))
-            self.sim_offset = np.array([0.0, -SIM_OFFSET_LEGS * robot.leg_length, 0.0])
+            self.sim_offset = beside(SIM_OFFSET_LEGS * robot.leg_length)
             self._sim_hidden = True
             self.mj.camera_tracking_enabled = False
             site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, "torso")
@@ -268,6 +311,25 @@ class RobotView:
                 color=BALL_COLOR,
                 visible=False,
             )
+            self._links = link_pairs(self.model)
+            self.ghosts = {
+                name: scene.add_line_segments(
+                    f"/ghost/{name}",
+                    np.zeros((max(len(self._links), 1), 2, 3)),
+                    colors=GHOST_COLORS[name],
+                    thickness=4.0,
+                    thickness_units="screen",
+                    visible=False,
+                )
+                for name in GHOSTS
+            }
+            self.compare_com = scene.add_icosphere(
+                "/compare/com", radius=0.012 * size / 0.22, color=COMPARE_COLOR, visible=False
+            )
+            self.compare_zmp = scene.add_icosphere(
+                "/compare/zmp", radius=0.008 * size / 0.22, color=COMPARE_COLOR, visible=False
+            )
+            self._nodes += [*self.ghosts.values(), self.compare_com, self.compare_zmp]
             self._nodes += [self.com, self.com_ground, self.zmp, self.polygon, self.path]
             self._nodes.append(self.sim_ball)
             for body in BODIES:
@@ -313,8 +375,18 @@ class RobotView:
         def cb(event: Any) -> None:
             if event.client is None:
                 return  # moved by the server, not dragged
-            pose = viser_to_pose(event.target.position, event.target.wxyz)
-            self.on_gizmo(body, str(event.phase), pose)
+            phase = str(event.phase)
+            position = np.asarray(event.target.position, dtype=float)
+            wxyz = np.asarray(event.target.wxyz, dtype=float)
+            start = self._drags.get(body)
+            if phase == "start" or start is None:
+                placed = self._placed.get(body) or viser_to_pose(position, wxyz)
+                start = DragStart(placed, position, gizmo_rotation(placed, self.gizmo_frame))
+                self._drags[body] = start
+            pose = dragged_pose(start, position, wxyz, self.snap)
+            if phase == "end":
+                self._drags.pop(body, None)
+            self.on_gizmo(body, phase, pose)
 
         return cb
 
@@ -388,15 +460,33 @@ class RobotView:
         self.data.qpos[:] = self.qpos_at(traj, 0)
         mujoco.mj_kinematics(self.model, self.data)
         height = max(robot_height(self.model, self.data), 0.1)
-        camera = self.client.camera
-        fov = float(camera.fov or np.radians(75.0))
+        fov = float(self.client.camera.fov or np.radians(75.0))
         target = np.array([0.1 * height, 0.0, 0.4 * height])
-        direction = np.array([0.55, -0.75, 0.35])
-        direction /= np.linalg.norm(direction)
-        distance = 1.1 * height / np.tan(fov / 2)
-        camera.position = target + distance * direction
-        camera.look_at = target
+        self._framing = (target, 1.1 * height / np.tan(fov / 2))
+        self.look_from(FRAME_DIRECTION)
+
+    def look_from(self, direction: np.ndarray, at: np.ndarray | None = None) -> None:
+        """Point the camera at ``at`` (m; the framing view's look-at point by default) from
+        ``direction`` (unit, look-at point → camera) at the framing view's distance."""
+        target, distance = self._framing
+        target = target if at is None else np.asarray(at, dtype=float)
+        camera = self.client.camera
+        with self.client.atomic():
+            camera.position = target + distance * np.asarray(direction, dtype=float)
+            camera.look_at = target
         self._follow = None  # a follow goes on from this view
+
+    def preset(self, preset: Preset, kick_foot: str) -> None:
+        """Look from ``preset`` (:data:`server.editor.camera.PRESETS`) at the framing view's
+        look-at point (*follow kick foot* starts there; :meth:`follow_foot` moves it)."""
+        self.look_from(preset_direction(preset, kick_foot))
+
+    def follow_foot(self, kick: Kick, traj: Trajectory, k: int) -> None:
+        """Look at the kick foot at sample ``k`` from the framing view's direction and distance
+        (its height the framing view's look-at height)."""
+        foot = traj.pose(f"{kick.kick_foot}_foot")[int(np.clip(k, 0, len(traj.t) - 1)), :3]
+        target = np.array([foot[0], foot[1], self._framing[0][2]])
+        self.look_from(FRAME_DIRECTION, at=target)
 
     def follow(self, point: np.ndarray) -> None:
         """Point the tab's camera at ``point`` (m, stance frame) horizontally, keeping the view
@@ -437,15 +527,24 @@ class RobotView:
                 camera.look_at = look_at
 
     def place_gizmos(self, kick: Kick, element: int) -> None:
-        """Put the gizmos on the element's target poses (and show them)."""
+        """Put the gizmos on the element's target poses, oriented in the frame chosen
+        (:attr:`gizmo_frame`), and show those chosen (:attr:`gizmos_for`); a gizmo being dragged
+        stays in the user's hand."""
         e = kick.elements[element]
-        positions, quats = pose_to_viser([e.pose(body).as_tuple() for body in BODIES])
-        for body, pos, wxyz in zip(BODIES, positions, quats, strict=True):
+        shown = gizmo_bodies(self.gizmos_for, e.support, kick.kick_foot)
+        for body in BODIES:
+            pose = e.pose(body).as_tuple()
+            self._placed[body] = pose
             g = self._gizmos[body]
-            g.position = pos
-            g.wxyz = wxyz
-            if not g.visible:
-                g.visible = True
+            if body not in self._drags:
+                g.position = np.asarray(pose[:3], dtype=float)
+                g.wxyz = matrix_to_wxyz(gizmo_rotation(pose, self.gizmo_frame))
+            if g.visible != (body in shown):
+                g.visible = body in shown
+
+    def drop_drags(self) -> None:
+        """Forget the drags under way (a refused drag: the gizmo goes back to its pose)."""
+        self._drags.clear()
 
     def hide_gizmos(self) -> None:
         """Hide the gizmos (a kick without element poses: a walk-kick's step sequence)."""
@@ -455,6 +554,32 @@ class RobotView:
 
     def gizmo(self, body: str) -> Any:
         return self._gizmos[body]
+
+    def show_ghost(self, name: str, qpos: np.ndarray | None) -> None:
+        """Draw ghost ``name`` (:data:`GHOSTS`) at a full MuJoCo qpos (nq,), or hide it."""
+        g = self.ghosts[name]
+        if qpos is None:
+            if g.visible:
+                g.visible = False
+            return
+        self.data.qpos[:] = qpos[: self.model.nq]
+        mujoco.mj_kinematics(self.model, self.data)
+        if len(self._links):
+            g.points = self.data.xpos[self._links].astype(np.float32)
+        if not g.visible:
+            g.visible = True
+
+    def show_compare_markers(self, com: np.ndarray | None, zmp: np.ndarray | None) -> None:
+        """The compared kick's COM (m, 3) and ZMP (m, 2) in its colour, or hidden."""
+        for marker, p in ((self.compare_com, com), (self.compare_zmp, zmp)):
+            if p is None:
+                if marker.visible:
+                    marker.visible = False
+                continue
+            xyz = np.asarray(p, dtype=float)
+            marker.position = (xyz[0], xyz[1], xyz[2] if len(xyz) > 2 else 0.004)
+            if not marker.visible:
+                marker.visible = True
 
     def show_sim(self, qpos: np.ndarray | None, ball: np.ndarray | None) -> None:
         """Set the simulated state (robot qpos, ball centre m) shown beside the preview; ``None``

@@ -106,7 +106,7 @@ class EditorSession:
             robots_dir=robots_dir,
             saved_kick=stored.kick,
         )
-        session._preview = _preview_of(stored.kick, robot, "cannot open")
+        session._preview = preview_of(stored.kick, robot, "cannot open")
         return session
 
     @classmethod
@@ -142,7 +142,7 @@ class EditorSession:
         """The trajectory (and report) of the current kick, computed once per kick."""
         p = self._preview
         if p is None or p.kick is not self.kick:
-            p = _preview_of(self.kick, self.robot, "cannot preview")
+            p = preview_of(self.kick, self.robot, "cannot preview")
         if validate and p.report is None:
             p = replace(p, report=validate_kick(p.kick, self.robot, p.traj))
         self._preview = p
@@ -164,7 +164,7 @@ class EditorSession:
         preview = (
             Preview(kick, traj)
             if traj is not None
-            else _preview_of(kick, robot or self.robot, "refused")
+            else preview_of(kick, robot or self.robot, "refused")
         )
         if coalesce is None or coalesce != self._coalesce or not self._undo:
             self._undo.append((self.kick, self.robot, self.selected))
@@ -380,7 +380,7 @@ class EditorSession:
             robot = load_robot(kick.robot, self.robots_dir)
         except KickDesignerError as exc:
             raise EditError(f"upload refused: robot: {exc}", [Problem("robot", str(exc))]) from None
-        preview = _preview_of(kick, robot, "upload refused")
+        preview = preview_of(kick, robot, "upload refused")
         changed = robot.id != self.robot.id
         self._replace(kick, robot=robot if changed else None, traj=preview.traj)
         self._preview = preview
@@ -483,7 +483,7 @@ def short_repr(value: Any) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
-def _preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:
+def preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:
     """The preview of ``kick``: its generated trajectory, or for a walk-kick file (format 2) its
     play from standing (:func:`server.walk_preview.walk_kick_preview`); what cannot be
     previewed is an :class:`EditError` (``refused: <reason>``)."""

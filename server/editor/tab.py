@@ -39,6 +39,7 @@ from ..store import StoreError
 from ..viser_adapter import client_of, request_path
 from .common import PAGE_SCRIPT as EDITOR_SCRIPT
 from .common import element_at, kick_from_path
+from .compared import Compared
 from .context import EditorContext
 from .inputs import enforce_rules
 from .live import LIVE_KEYS_SCRIPT, LivePanel
@@ -49,18 +50,20 @@ from .panels.element import ElementPanel
 from .panels.export import ExportPanel
 from .panels.figure6 import Figure6Plots
 from .panels.files import Files
+from .panels.gizmo_options import GizmoOptions
 from .panels.header import Header
 from .panels.kick_table import KickTable
 from .panels.plots import PLOT_CURSOR_SCRIPT, Plots
 from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
+from .panels.view_options import ViewOptions
 from .panels.walk_steps import WalkSteps
-from .player import Player
+from .player import BLOCKS_SCRIPT, Player
 from .scene import RobotView
 from .session import EditError, EditorSession
 from .sim_markdown import play_readout
 
-PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT + PLOT_CURSOR_SCRIPT
+PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT + PLOT_CURSOR_SCRIPT + BLOCKS_SCRIPT
 """Everything the designer adds to viser's page: the editor's scripts, the Live tab's keys and
 the plots' time cursor."""
 
@@ -93,9 +96,11 @@ class EditorTab:
         self.header = Header(self)
         self.rules = enforce_rules(gui, self._refused, self.closed)
         self.player = Player(self)
+        self.view_options = ViewOptions(self)
         tabs = gui.add_tab_group()
         with tabs.add_tab("Edit", viser.Icon.PENCIL):
             self.kick_table = KickTable(self)
+            self.gizmo_options = GizmoOptions(self)
             self.element = ElementPanel(self)
             self.walk_steps = WalkSteps(self)
         with tabs.add_tab("Plots", viser.Icon.CHART_LINE):
@@ -204,6 +209,8 @@ class EditorTab:
             else:
                 self.view.place_ball(s.kick, traj)
                 self.view.place_gizmos(s.kick, s.selected)
+            self.view_options.update()
+            self.player.show_blocks(s.kick, s.selected)
             self.show_time(self.player.t)
             self.kick_table.update()
             self.element.update()
@@ -238,6 +245,7 @@ class EditorTab:
     def save(self) -> None:
         """Save the kick (the header's Save: the File panel saves)."""
         self.files.save()
+        self.view_options.list_sources()
 
     @property
     def time(self) -> float:
@@ -247,6 +255,11 @@ class EditorTab:
     @time.setter
     def time(self, t: float) -> None:
         self.player.t = t
+
+    @property
+    def compared(self) -> Compared | None:
+        """The kick compared (the View folder's *Compare with*)."""
+        return self.view_options.compared
 
     @property
     def sim_outcome(self) -> SimOutcome | None:
@@ -296,6 +309,9 @@ class EditorTab:
                 self.view.follow(self.view.sim_ball.position)  # the ball as drawn
         else:
             self.view.show_sim(None, None)
+        self.view_options.show_time(t)
+        if self.view_options.preset == "follow kick foot" and not self.player.following:
+            self.view.follow_foot(s.kick, traj, k)
         e = int(traj.element[k])
         after = " (after the kick: the simulated ball rolls on)" if t > traj.t[-1] + 1e-9 else ""
         if preview.walk is not None:
@@ -343,6 +359,7 @@ class EditorTab:
         self.session = session
         self.simulate.forget()
         self.robustness.forget()
+        self.view_options.list_sources()
         self.player.t = 0.0
         if session.robot is not old_robot:
             self.robot_changed()
@@ -357,6 +374,8 @@ class EditorTab:
         self.view.frame(self.session.preview(validate=False).traj)
         self.player.robot_changed()
         self.compare.forget()
+        self.view_options.forget()
+        self.view_options.list_sources()
         self.plots.robot_changed()
         self.files.robot_changed()
         self.export.robot_changed()
@@ -373,6 +392,7 @@ class EditorTab:
                 self.say("")
             except EditError as exc:
                 self.say(exc.message, error=phase == "end")
+                self.view.drop_drags()
                 self.view.place_gizmos(s.kick, s.selected)  # snap back: refused, visibly
             if phase == "end":
                 s.end_gesture()

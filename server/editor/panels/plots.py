@@ -40,6 +40,7 @@ from designer.robot.platform import Robot
 from designer.validate.preview_rules import standing_preview
 
 from ..common import TIME_LABEL
+from ..compared import held_at
 from ..contract import TabApi
 from ..session import Preview, support_bounds
 
@@ -122,6 +123,27 @@ PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
       }}
     }}
   }};
+  const setTime = t => {{  // as a user types the time into the timeline's box
+    const box = document.evaluate(
+      "//label[normalize-space()='{TIME_LABEL}']" +
+      "/following::input[contains(@class, 'mantine-NumberInput-input')][1]",
+      document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+    if (!box) return;
+    const set = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
+    box.focus();
+    set.call(box, t.toFixed(3));
+    box.dispatchEvent(new Event("input", {{bubbles: true}}));
+    box.dispatchEvent(new KeyboardEvent("keydown", {{key: "Enter", bubbles: true}}));
+    box.blur();
+  }};
+  const clickable = chart => {{
+    if (chart._kdClick) return;
+    chart._kdClick = true;
+    chart.over.addEventListener("click", e => {{
+      const t = chart.posToVal(e.offsetX, "x");
+      if (Number.isFinite(t)) setTime(Math.max(0, t));
+    }});
+  }};
   const draw = () => {{
     const charts = (window.__viserTestpoints || {{}}).uplots || {{}};
     const slider = timeline();
@@ -130,6 +152,7 @@ PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
       const chart = entry.chart;
       if (!chart.series.length || chart.series[0].label !== "{KICK_TIME_LABEL}") continue;
       boundaries(chart);
+      clickable(chart);
       const cursor = chart.over.querySelector(".{CURSOR_CLASS}") ||
         line(chart, "{CURSOR_CLASS}", "z-index:5;border-left:2px solid {CURSOR_COLOR}");
       const x = Number.isFinite(t) ? chart.valToPos(t, "x") : NaN;
@@ -143,11 +166,13 @@ PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
   requestAnimationFrame(draw);
 }})();</script>"""
 """Added to viser's page: in every plot over the kick's time, the element boundaries (dashed
-lines, each element's number at its start) and a vertical cursor at the timeline slider's
-value (its ``aria-valuenow``, so it moves as the slider is dragged and as the server moves it
-during playback). viser keeps each uPlot chart in ``window.__viserTestpoints.uplots``; viser
-runs no script sent to the GUI, so the page's own script draws them, as DOM lines over the
-chart: an edit sends data only (new axes would rebuild the charts and drop the user's zoom)."""
+lines, each element's number at its start), a click that moves the timeline to the time
+clicked (typed into the timeline's time box, as a user would) and a vertical cursor at the
+timeline slider's value (its ``aria-valuenow``, so it moves as the slider is dragged and as the
+server moves it during playback). viser keeps each uPlot chart in
+``window.__viserTestpoints.uplots``; viser runs no script sent to the GUI, so the page's own
+script draws them, as DOM lines over the chart: an edit sends data only (new axes would
+rebuild the charts and drop the user's zoom)."""
 
 
 def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
@@ -164,12 +189,17 @@ def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
     return tuple(out)
 
 
+COMPARED_COLOR = "#00aaaa"
+"""The kick compared (*Compare with*): its curves, as its ghost robot in the 3D view."""
+
+
 def com_zmp_series(
-    axis: str, plan: str | None, simulated: bool, multibody: bool = False
+    axis: str, plan: str | None, simulated: bool, multibody: bool = False, compared: bool = False
 ) -> tuple[uplot.Series, ...]:
     """The COM/ZMP plot's series; with ``multibody`` the multibody ZMP Check judges, with
-    ``plan`` (its name: ``walk``, ``preview``) the plan's COM and reference ZMP too, and with
-    ``simulated`` the simulated COM and measured ZMP."""
+    ``plan`` (its name: ``walk``, ``preview``) the plan's COM and reference ZMP too, with
+    ``simulated`` the simulated COM and measured ZMP, and with ``compared`` the compared
+    kick's COM and ZMP."""
     extra: tuple[tuple[str, str, bool], ...] = ()
     if multibody:
         extra += ((f"multibody ZMP {axis}", MULTIBODY_ZMP_COLOR, False),)
@@ -183,6 +213,11 @@ def com_zmp_series(
             (f"simulated COM {axis}", SIM_COM_COLOR, False),
             (f"simulated ZMP {axis}", SIM_ZMP_COLOR, False),
         )
+    if compared:
+        extra += (
+            (f"compared COM {axis}", COMPARED_COLOR, False),
+            (f"compared ZMP {axis}", COMPARED_COLOR, True),
+        )
     return _series(
         (f"COM {axis}", "#d0309f", False),
         (f"ZMP {axis}", "#20a050", False),
@@ -192,10 +227,14 @@ def com_zmp_series(
     )
 
 
-def joint_series(names: tuple[str, ...], limits: bool) -> tuple[uplot.Series, ...]:
-    """One series per kick-leg joint (labelled with its name), and with ``limits`` the dashed
-    0 % and 100 % lines of the range plot."""
+def joint_series(
+    names: tuple[str, ...], limits: bool, compared: bool = False
+) -> tuple[uplot.Series, ...]:
+    """One series per kick-leg joint (labelled with its name), with ``limits`` the dashed
+    0 % and 100 % lines of the range plot, with ``compared`` the compared kick's joints."""
     colored = [(n, JOINT_COLORS[i % len(JOINT_COLORS)], False) for i, n in enumerate(names)]
+    if compared:
+        colored += [(f"compared {n}", COMPARED_COLOR, True) for n in names]
     if limits:
         colored += [("lower limit", "#c03030", True), ("upper limit", "#c03030", True)]
     return _series(*colored)
@@ -370,7 +409,11 @@ class Plots:
             if sim is not None:
                 zmp = sim.zmp[:, a] if sim.zmp is not None else hold(traj.zmp[:, a], n)
                 data += [sim.com[:, a], zmp]
-            series = com_zmp_series(axis, plan[0] if plan else None, simulated, multibody)
+            c = self.tab.compared
+            if c is not None:
+                data += [held_at(c.traj, c.traj.com[:, a], t), held_at(c.traj, c.traj.zmp[:, a], t)]
+            plan_name = plan[0] if plan else None
+            series = com_zmp_series(axis, plan_name, simulated, multibody, c is not None)
             self._set(handle, data, series)
         if not joints:
             return
@@ -379,10 +422,18 @@ class Plots:
         q = hold(np.degrees(traj.q[:, index]), n)
         lower = np.degrees(s.robot.lower[index])
         upper = np.degrees(s.robot.upper[index])
-        self._set(self.h.joints, [t, element, *q.T], joint_series(names, False))
-        share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
+        c = self.tab.compared
+        qc = [] if c is None else list(held_at(c.traj, np.degrees(c.traj.q[:, index]), t).T)
+        self._set(self.h.joints, [t, element, *q.T, *qc], joint_series(names, False, bool(qc)))
+        span = np.maximum(upper - lower, 1e-9)
+        share = 100.0 * (q - lower) / span
+        sc = list((100.0 * (np.array(qc).T - lower) / span).T) if qc else []
         limits = [np.zeros(n), np.full(n, 100.0)]
-        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, True))
+        self._set(
+            self.h.ranges,
+            [t, element, *share.T, *sc, *limits],
+            joint_series(names, True, bool(qc)),
+        )
 
     @staticmethod
     def _set(

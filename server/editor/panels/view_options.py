@@ -1,0 +1,211 @@
+"""The *View* folder: the camera (*Camera* presets, *Reset view*), the *Onion skin* and the
+kick compared (*Compare with*, its figures beside the edited kick's).
+
+*Onion skin* draws ghost robots (their links as lines) at the end poses of the elements before
+and after the selected one, and the saved version of the kick at the timeline's time. *Compare
+with* picks another kick of the robot in the store, or an earlier version of this kick, and
+draws it at the timeline's time (ghost robot, COM and ZMP markers in its colour; the plots add
+its COM, ZMP and kick-leg joints), with a table of both kicks' figures
+(:func:`server.editor.compared.side_by_side`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import viser
+
+from designer.errors import KickDesignerError
+from designer.kick.io import Kick, parse_kick
+from designer.motion.trajectory import Trajectory
+from designer.validate.report import validate_kick
+
+from ..camera import PRESETS, Preset
+from ..common import add_markdown, pick, set_markdown
+from ..compared import HISTORY_PREFIX, NONE, Compared, sample_at, side_by_side
+from ..contract import TabApi
+from ..history import history_labels
+from ..markdown import EMPTY
+from ..session import EditError, preview_of
+
+ONION_LABEL = "Onion skin"
+COMPARE_LABEL = "Compare with"
+RESET_LABEL = "Reset view"
+CAMERA_LABEL = "Camera"
+
+
+@dataclass(frozen=True)
+class ViewHandles:
+    camera: viser.GuiDropdownHandle[str]
+    reset: viser.GuiButtonHandle
+    onion: viser.GuiCheckboxHandle
+    compare: viser.GuiDropdownHandle[str]
+    table: viser.GuiMarkdownHandle
+
+
+class ViewOptions:
+    """The tab's camera, ghosts and comparison."""
+
+    def __init__(self, tab: TabApi) -> None:
+        self.tab = tab
+        gui = tab.client.gui
+        with gui.add_folder("View"):
+            self.h = ViewHandles(
+                camera=gui.add_dropdown(CAMERA_LABEL, PRESETS, initial_value=PRESETS[0]),
+                reset=gui.add_button(RESET_LABEL, icon=viser.Icon.HOME),
+                onion=gui.add_checkbox(
+                    ONION_LABEL,
+                    initial_value=False,
+                    hint="Ghost robots at the end poses of the elements before (blue) and after "
+                    "(orange) the selected one, and the saved version (grey) at the timeline's "
+                    "time.",
+                ),
+                compare=gui.add_dropdown(COMPARE_LABEL, (NONE,), initial_value=NONE),
+                table=add_markdown(gui),
+            )
+        self.compared: Compared | None = None
+        self._saved: tuple[Kick | None, Trajectory | None] = (None, None)
+        self._sources: dict[str, tuple[str, str]] = {}
+        """Picker label → (kick name, history entry id or "")."""
+        self.h.camera.on_update(tab.guard(self._on_camera))
+        self.h.reset.on_click(tab.guard(lambda _: self.reset_view()))
+        self.h.onion.on_update(tab.guard(self._on_onion))
+        self.h.compare.on_update(tab.guard(self._on_compare))
+        self.list_sources()
+
+    # ------------------------------------------------------------------ camera
+
+    @property
+    def preset(self) -> Preset:
+        return pick(self.h.camera.value, PRESETS)
+
+    def _on_camera(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.tab.view.preset(self.preset, self.tab.session.kick.kick_foot)
+        self.tab.show_time(self.tab.time)
+
+    def reset_view(self) -> None:
+        """Back to the framing view (the camera picker to its first choice)."""
+        self.h.camera.value = PRESETS[0]
+        self.tab.view.frame(self.tab.session.preview(validate=False).traj)
+
+    # ------------------------------------------------------------------ onion skin
+
+    @property
+    def onion(self) -> bool:
+        return bool(self.h.onion.value)
+
+    def _on_onion(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.update()
+        self.tab.show_time(self.tab.time)
+
+    def _saved_traj(self) -> Trajectory | None:
+        """The saved version's preview (computed once per saved kick), None when there is none
+        to show (never saved, or not previewable)."""
+        s = self.tab.session
+        saved = s.saved_kick
+        if saved is None or saved.is_walk_kick:
+            return None
+        if self._saved[0] is not saved:
+            try:
+                traj: Trajectory | None = preview_of(saved, s.robot, "cannot show").traj
+            except EditError:
+                traj = None
+            self._saved = (saved, traj)
+        return self._saved[1]
+
+    # ------------------------------------------------------------------ comparison
+
+    def list_sources(self) -> None:
+        """The picker's choices: nothing, the robot's other kicks in the store, then the
+        earlier versions of this kick."""
+        s = self.tab.session
+        store = self.tab.ctx.store
+        sources: dict[str, tuple[str, str]] = {}
+        try:
+            for name in store.names(s.robot.id):
+                if name != s.kick.name:
+                    sources[name] = (name, "")
+            if s.origin is not None:
+                for label, entry in history_labels(
+                    store.history(s.origin.robot, s.origin.name)
+                ).items():
+                    sources[HISTORY_PREFIX + label] = (s.origin.name, entry)
+        except KickDesignerError:
+            pass
+        self._sources = sources
+        options = (NONE, *sources)
+        if tuple(self.h.compare.options) != options:
+            self.h.compare.options = options
+        if self.compared is not None and self.compared.label not in sources:
+            self.forget()
+
+    def _on_compare(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.compare(str(event.target.value))
+        self.tab.refresh(validate=False)
+
+    def compare(self, label: str) -> None:
+        """Compare with the picker's choice ``label`` (:data:`NONE`: nothing)."""
+        if label == NONE or label not in self._sources:
+            self.forget()
+            return
+        s = self.tab.session
+        name, entry = self._sources[label]
+        store = self.tab.ctx.store
+        if entry:
+            kick = parse_kick(store.read_history(s.robot.id, name, entry), entry)
+        else:
+            kick = store.get(s.robot.id, name).kick
+        if kick.is_walk_kick:
+            raise EditError(f"{label}: a walk-kick plays its steps, not elements: not compared")
+        traj = preview_of(kick, s.robot, f"{label} not compared").traj
+        self.compared = Compared(label, kick, traj, validate_kick(kick, s.robot, traj))
+        self.h.compare.value = label
+
+    def forget(self) -> None:
+        """Compare with nothing (another robot, the kick compared gone)."""
+        self.compared = None
+        self.h.compare.value = NONE
+        self.tab.view.show_ghost("compare", None)
+        self.tab.view.show_compare_markers(None, None)
+        set_markdown(self.h.table, EMPTY)
+
+    # ------------------------------------------------------------------ drawing
+
+    def update(self) -> None:
+        """The onion skin's neighbours (at the selected element) and the comparison table."""
+        s = self.tab.session
+        view = self.tab.view
+        traj = s.preview(validate=False).traj
+        n = len(s.kick.elements)
+        for name, i in (("previous", s.selected - 1), ("next", s.selected + 1)):
+            shown = self.onion and n > 0 and 0 <= i < n and s.kick.type != "preview"
+            k = sample_at(traj, float(traj.boundaries[i + 1])) if shown else 0
+            view.show_ghost(name, view.qpos_at(traj, k) if shown else None)
+        c = self.compared
+        if c is None or not s.kick.elements:
+            set_markdown(self.h.table, EMPTY)
+            return
+        report = s.preview(validate=False).report
+        set_markdown(self.h.table, side_by_side(s.kick.name, s.kick, traj, report, c))
+
+    def show_time(self, t: float) -> None:
+        """The ghosts that move with the time: the saved version (onion skin) and the kick
+        compared, with its COM and ZMP."""
+        view = self.tab.view
+        saved = self._saved_traj() if self.onion else None
+        shown = None if saved is None else view.qpos_at(saved, sample_at(saved, t))
+        view.show_ghost("saved", shown)
+        c = self.compared
+        if c is None:
+            return
+        k = sample_at(c.traj, t)
+        view.show_ghost("compare", view.qpos_at(c.traj, k))
+        view.show_compare_markers(c.traj.com[k], np.asarray(c.traj.zmp[k], dtype=float))
