@@ -48,11 +48,13 @@ BLOCKS_SCRIPT = f"""<script>(() => {{
     set.call(box, value);
     box.dispatchEvent(new Event("input", {{bubbles: true}}));
   }};
-  setInterval(() => {{  // the boundary box is the script's, not the user's
+  setInterval(() => {{  // the boundary box is the script's, not the user's: hidden
+    const label = document.evaluate("//label[normalize-space()='{BOUNDARY_LABEL}']",
+      document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
     const box = field("{BOUNDARY_LABEL}");
-    const row = box && box.closest(".mantine-Stack-root, .mantine-Flex-root, div");
-    if (row && row.parentElement && row.parentElement.style.display !== "none")
-      row.parentElement.style.display = "none";
+    let row = box;
+    while (row && label && !row.contains(label)) row = row.parentElement;
+    if (row && row.style.display !== "none") row.style.display = "none";
   }}, 250);
   let drag = null;  // [element, its block, the bar's width px, the kick's duration s, x0]
   addEventListener("mousedown", e => {{
@@ -111,9 +113,8 @@ def element_blocks(kick: Kick, selected: int) -> Markdown:
     ]
     if not spans:
         return EMPTY
-    return join("", [md('<span data-kd-duration="{}" style="display:flex">', total), *spans]) + (
-        Markdown("</span>")
-    )
+    head = md('<span data-kd-duration="{}" style="display:flex">', total)
+    return join("", [head, *spans, Markdown("</span>")])
 
 
 COLLISION_LABEL = "Collision shapes"

@@ -31,8 +31,8 @@ from designer.kick.io import (
     kick_from_dict,
     parse_kick,
 )
-from designer.kick.mirror import mirror_kick
-from designer.kick.model import POSE_FIELDS
+from designer.kick.mirror import mirror_element, mirror_kick
+from designer.kick.model import POSE_FIELDS, Pose
 from designer.motion.trajectory import Trajectory, generate
 from designer.robot.platform import Robot, load_robot
 from designer.tools.retarget import Retargeted, retarget
@@ -327,6 +327,38 @@ class EditorSession:
         els = list(self.kick.elements)
         els[i], els[j] = els[j], els[i]
         self._with_elements(els, j)
+
+    def paste_poses(self, i: int, poses: dict[str, Pose]) -> None:
+        """Give element ``i`` the target poses ``poses`` (body → pose: a copied element's)."""
+        self._check_index(i)
+        els = list(self.kick.elements)
+        els[i] = els[i].model_copy(update={f"{b}": p for b, p in poses.items() if b in BODIES})
+        self._with_elements(els, i)
+
+    def mirror_element(self, i: int) -> None:
+        """Mirror element ``i`` alone in the sagittal plane (its feet swap, reflected; its
+        support swaps sides): :func:`designer.kick.mirror.mirror_element`."""
+        self._check_index(i)
+        els = list(self.kick.elements)
+        els[i] = mirror_element(els[i])
+        self._with_elements(els, i)
+
+    def split_element(self, i: int, t: float, poses: dict[str, Pose]) -> None:
+        """Split element ``i`` at ``t`` s after its start into two: the first ending at
+        ``poses`` (the bodies' poses at that time) after ``t``, the second the rest of its
+        duration ending at the element's own poses; both keep its support and profile."""
+        self._check_index(i)
+        e = self.kick.elements[i]
+        if not 0.0 < t < e.duration:
+            raise EditError(
+                f"elements[{i}]: split at {t:.3f} s is not inside the element (0 to "
+                f"{e.duration:g} s): move the timeline into it"
+            )
+        head = round(t, 4)
+        first = e.model_copy(update={"duration": head, **poses})
+        second = e.model_copy(update={"duration": round(e.duration - head, 4)})
+        els = list(self.kick.elements)
+        self._with_elements([*els[:i], first, second, *els[i + 1 :]], i)
 
     def mirror(self) -> None:
         """Mirror left/right in place (the name swaps left/right; Save as to keep both)."""

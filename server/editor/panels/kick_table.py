@@ -7,15 +7,19 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal, TypeVar, assert_never, get_args
 
+import numpy as np
 import viser
 
 from designer.errors import Problem
-from designer.kick.io import Kick
+from designer.frames import FloatArray
+from designer.kick.io import BODIES, Kick
+from designer.kick.model import Pose
 from designer.kick.playable import not_playable
 
 from ..common import add_markdown, element_at, fit_rows, pick, set_markdown, short
 from ..contract import TabApi
 from ..markdown import EMPTY, Markdown, md
+from ..session import EditError
 
 LEGEND = Markdown(
     "Click a row to select its element (or use ← / → on the page). Each row: **#** the "
@@ -31,6 +35,10 @@ _H = TypeVar("_H")
 
 ElementOp = Literal["◀", "▶", "Add", "Insert", "Dup", "Del", "↑", "↓"]
 ELEMENT_OPS: tuple[ElementOp, ...] = get_args(ElementOp)
+KeyframeOp = Literal["Copy pose", "Paste pose", "Mirror element", "Split at time"]
+KEYFRAME_OPS: tuple[KeyframeOp, ...] = get_args(KeyframeOp)
+"""The keyframe operations on the selected element: copy its three target poses, paste the
+copied ones into it, mirror it alone, split it in two at the timeline's time."""
 
 
 @dataclass(frozen=True)
@@ -42,6 +50,7 @@ class KickTableHandles:
     legend: viser.GuiMarkdownHandle
     element_pick: viser.GuiDropdownHandle[str]
     ops: viser.GuiButtonGroupHandle
+    keyframe: viser.GuiButtonGroupHandle
 
 
 class KickTable:
@@ -62,12 +71,16 @@ class KickTable:
             legend=_in(folder, lambda: add_markdown(gui, LEGEND)),
             element_pick=gui.add_dropdown("Element", ("0",), initial_value="0"),
             ops=gui.add_button_group("", ELEMENT_OPS),
+            keyframe=gui.add_button_group("Keyframe", KEYFRAME_OPS),
         )
         s = lambda: tab.session  # noqa: E731 - the session is replaced on Open / New
         self.h.kick_type.on_update(tab.on_input(lambda v: s().set_kick_field("type", v)))
         self.h.kick_foot.on_update(tab.on_input(lambda v: s().set_kick_field("kick_foot", v)))
         self.h.element_pick.on_update(tab.guard(self._on_pick))
         self.h.ops.on_click(tab.guard(self._on_op))
+        self.h.keyframe.on_click(tab.guard(self._on_keyframe))
+        self.clipboard: dict[str, Pose] | None = None
+        """The poses Copy pose took (body → pose), None before one."""
         self.rows: list[viser.GuiButtonHandle] = []
         """One button per element, in order (made and removed as the kick grows or shrinks)."""
         self._problems: tuple[Any, list[Problem]] = (None, [])
@@ -87,6 +100,36 @@ class KickTable:
     def _fit_rows(self, n: int) -> None:
         """Exactly ``n`` row buttons."""
         fit_rows(self.tab.client.gui, self.h.rows_folder, self.rows, n, "row", self._row_click)
+
+    def _on_keyframe(self, event: Any) -> None:
+        self.keyframe(pick(event.target.value, KEYFRAME_OPS))
+
+    def keyframe(self, op: KeyframeOp) -> None:
+        """Run one keyframe operation on the selected element; the timeline goes to its end."""
+        s = self.tab.session
+        i = s.selected
+        e = s.kick.elements[i]
+        match op:
+            case "Copy pose":
+                self.clipboard = {b: e.pose(b) for b in BODIES}
+                self.tab.say(f"copied the poses of element {i} ({e.label})")
+                return
+            case "Paste pose":
+                if self.clipboard is None:
+                    raise EditError("Paste pose: nothing copied yet (Copy pose first)")
+                s.paste_poses(i, self.clipboard)
+            case "Mirror element":
+                s.mirror_element(i)
+            case "Split at time":
+                traj = s.preview(validate=False).traj
+                start = float(traj.boundaries[i])
+                k = int(np.clip(round(self.tab.time * traj.rate), 0, len(traj.t) - 1))
+                poses = {b: pose_of(traj.pose(b)[k]) for b in BODIES}
+                s.split_element(i, self.tab.time - start, poses)
+            case _:
+                assert_never(op)
+        self.tab.say("")
+        self.tab.select(s.selected)
 
     def _on_op(self, event: Any) -> None:
         self.apply(pick(event.target.value, ELEMENT_OPS))
@@ -117,7 +160,7 @@ class KickTable:
             case _:
                 assert_never(op)
         self.tab.say("")
-        self.tab.refresh()
+        self.tab.select(s.selected)  # the timeline to the element now selected's end
 
     def update_kick_fields(self) -> None:
         k = self.tab.session.kick
@@ -188,3 +231,10 @@ def _in(folder: viser.GuiFolderHandle, make: Callable[[], _H]) -> _H:
     """``make()`` inside ``folder``."""
     with folder:
         return make()
+
+
+def pose_of(sample: FloatArray) -> Pose:
+    """A kick-file pose (m, degrees) from a trajectory's pose sample (m, rad)."""
+    x, y, z = (round(float(v), 5) for v in sample[:3])
+    roll, pitch, yaw = (round(float(np.degrees(v)), 3) for v in sample[3:6])
+    return Pose(x=x, y=y, z=z, roll=roll, pitch=pitch, yaw=yaw)
