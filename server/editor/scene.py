@@ -542,6 +542,11 @@ class RobotView:
             if g.visible != (body in shown):
                 g.visible = body in shown
 
+    @property
+    def dragging(self) -> bool:
+        """True while a gizmo is being dragged."""
+        return bool(self._drags)
+
     def drop_drags(self) -> None:
         """Forget the drags under way (a refused drag: the gizmo goes back to its pose)."""
         self._drags.clear()

@@ -541,6 +541,29 @@ def in_view(camera: Any, point: Any, margin: float = 0.9) -> bool:
     return bool(np.degrees(np.arccos(np.clip(cos, -1, 1))) < margin * np.degrees(camera.fov) / 2)
 
 
+def project(page: Any, camera: Any, point: Any) -> tuple[float, float]:
+    """The page's pixel (x, y) where the tab's camera draws ``point`` (m): a pinhole of the
+    camera's vertical field of view over the scene's canvas (OpenCV axes, ``wxyz``)."""
+    import numpy as np
+
+    from designer.frames import wxyz_to_matrix
+
+    box = page.locator("canvas").first.bounding_box()
+    R = wxyz_to_matrix(np.asarray(camera.wxyz, dtype=float))
+    p = R.T @ (np.asarray(point, dtype=float) - np.asarray(camera.position, dtype=float))
+    f = box["height"] / 2 / np.tan(camera.fov / 2)
+    return (
+        float(box["x"] + box["width"] / 2 + f * p[0] / p[2]),
+        float(box["y"] + box["height"] / 2 + f * p[1] / p[2]),
+    )
+
+
+def pick_option(page: Any, label: str, option: str) -> None:
+    """Pick ``option`` in the dropdown labelled ``label``."""
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
 def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) -> None:
     import numpy as np
 

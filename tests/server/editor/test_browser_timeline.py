@@ -1,0 +1,136 @@
+"""In Chromium: the timeline (issue 23, items 7 and 3): the element blocks with their labels (a
+click selects, the timeline goes to the element's end; dragging a block's end changes its
+duration), *Speed*, *Loop*, frame stepping, a click on a plot moves the time, and the element
+operations (Dup) move the time to the selected element's end."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import pytest
+
+from ...conftest import wait_for
+from .test_browser import (
+    browser,
+    designer,
+    element_row,
+    kick_plots,
+    locked,
+    open_editor,
+    page,
+    plots_tab,
+    set_number,
+)
+
+__all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
+
+
+def _block(page: Any, i: int) -> Any:
+    return page.locator(f"[data-kd-element='{i}']")
+
+
+def _end(tab: Any, i: int) -> float:
+    return float(tab.session.preview(validate=False).traj.boundaries[i + 1])
+
+
+def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    kick = tab.session.kick
+    # one block per element, its label on it, its width its share of the duration
+    widths = []
+    for i, e in enumerate(kick.elements):
+        assert e.label in _block(page, i).inner_text()
+        widths.append(_block(page, i).bounding_box()["width"])
+    total = sum(widths)
+    for w, e in zip(widths, kick.elements, strict=True):
+        assert w / total == pytest.approx(e.duration / kick.duration, abs=0.01)
+    # a click on a block selects its element and moves the time to its end
+    _block(page, 3).click()
+    wait_for(
+        lambda: locked(
+            tab, lambda: tab.session.selected == 3 and tab.player.t == pytest.approx(_end(tab, 3))
+        ),
+        "element 3 selected, the time at its end",
+    )
+    # frame stepping: one sample on, one back
+    rate = tab.session.preview(validate=False).traj.rate
+    at = tab.player.t
+    page.get_by_role("button", name="frame ▶", exact=True).click()
+    wait_for(lambda: tab.player.t == pytest.approx(at + 1 / rate, abs=1e-6), "one frame on")
+    page.get_by_role("button", name="◀ frame", exact=True).click()
+    wait_for(lambda: tab.player.t == pytest.approx(at, abs=1e-6), "one frame back")
+    # Speed 0.25×: the time moves a quarter as fast as the wall clock
+    set_number(page, "Speed", 0.25)
+    wait_for(lambda: tab.player.speed == 0.25, "the speed set")
+    with tab.lock:
+        tab.player.t = 0.0
+    page.get_by_role("button", name="Play", exact=True).click()
+    wait_for(lambda: tab.player.playing and tab.player.t > 0.0, "playing")
+    wall0, t0 = time.monotonic(), tab.player.t
+    time.sleep(2.0)
+    with tab.lock:
+        wall1, t1 = time.monotonic(), tab.player.t
+    assert 0.15 < (t1 - t0) / (wall1 - wall0) < 0.35
+    # Loop: past the end, the playback goes on from the start
+    page.locator(
+        "xpath=//label[normalize-space()='Loop']/following::input[@type='checkbox'][1]"
+    ).check()
+    wait_for(lambda: tab.player.h.loop.value, "Loop on")
+    set_number(page, "Speed", 1.0)
+    with tab.lock:
+        tab.player.t = tab.player.h.scrubber.max - 0.3
+    seen: list[float] = []
+    wait_for(
+        lambda: (seen.append(tab.player.t) or True) and len(seen) > 2 and seen[-1] < seen[-2],
+        "the playback wrapped to the start",
+    )
+    assert tab.player.playing
+    page.get_by_role("button", name="Pause", exact=True).click()
+    wait_for(lambda: not tab.player.playing, "paused")
+    # a click on a plot moves the time to the time clicked
+    plots_tab(page)
+    over = page.locator(".u-over").first
+    box = over.bounding_box()
+    page.mouse.click(box["x"] + 0.5 * box["width"], box["y"] + 0.5 * box["height"])
+    clicked = kick_plots(page, f"c.posToVal({0.5 * box['width']}, 'x')")[0]
+    wait_for(
+        lambda: abs(tab.player.t - clicked) < 0.02,
+        "the time at the click",
+        state=lambda: f"t = {tab.player.t}, clicked {clicked}",
+    )
+    # Dup selects the copy and moves the time to its end
+    page.get_by_role("tab", name="Edit").click()
+    element_row(page, 1).click()
+    wait_for(lambda: tab.session.selected == 1, "element 1 selected")
+    page.get_by_role("button", name="Dup", exact=True).click()
+    wait_for(
+        lambda: locked(
+            tab, lambda: tab.session.selected == 2 and tab.player.t == pytest.approx(_end(tab, 2))
+        ),
+        "the copy selected, the time at its end",
+    )
+
+
+def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    kick = tab.session.kick
+    block = _block(page, 1).bounding_box()
+    bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
+    x, y = block["x"] + block["width"] - 2, block["y"] + block["height"] / 2
+    page.mouse.move(x, y)
+    page.mouse.down()
+    for i in range(1, 5):
+        page.mouse.move(x + 10 * i, y)
+    page.mouse.up()
+    wanted = kick.elements[1].duration + 40 / bar * kick.duration
+    wait_for(
+        lambda: abs(tab.session.kick.elements[1].duration - wanted) < 0.02,
+        "element 1 longer by the drag",
+        state=lambda: f"{tab.session.kick.elements[1].duration} s, wanted {wanted:.3f} s",
+    )
+    assert [e.duration for e in tab.session.kick.elements[2:]] == [
+        e.duration for e in kick.elements[2:]
+    ]
+    assert tab.session.selected == 1
+    assert "Boundary drag" not in page.locator("body").inner_text()  # the script's box: hidden
