@@ -311,11 +311,11 @@ class RobotView:
                 color=BALL_COLOR,
                 visible=False,
             )
-            self._links = link_pairs(self.model)
+            self.links = link_pairs(self.model)
             self.ghosts = {
                 name: scene.add_line_segments(
                     f"/ghost/{name}",
-                    np.zeros((max(len(self._links), 1), 2, 3)),
+                    np.zeros((max(len(self.links), 1), 2, 3)),
                     colors=GHOST_COLORS[name],
                     thickness=4.0,
                     thickness_units="screen",
@@ -569,8 +569,8 @@ class RobotView:
             return
         self.data.qpos[:] = qpos[: self.model.nq]
         mujoco.mj_kinematics(self.model, self.data)
-        if len(self._links):
-            g.points = self.data.xpos[self._links].astype(np.float32)
+        if len(self.links):
+            g.points = self.data.xpos[self.links].astype(np.float32)
         if not g.visible:
             g.visible = True
 

@@ -22,8 +22,14 @@ from designer.sim.result import SimResult
 from ..simulation import RunResult, SimOutcome
 from .markdown import EMPTY, Markdown, md
 
-PASS, WARN, FAIL = "🟢", "🟠", "🔴"
-"""The pass/fail colours of the result table (markdown shows them as coloured discs)."""
+
+def _word(word: str, colour: str) -> str:
+    return f'<span style="color:{colour};font-weight:bold">{word}</span>'
+
+
+PASS, WARN, FAIL = _word("pass", "#2b8a3e"), _word("near", "#d9480f"), _word("fail", "#c92a2a")
+"""The result table's verdicts: a word in a colour (green, orange, red). Not emoji: headless
+Chromium and many Linux desktops without a colour emoji font draw those as empty boxes."""
 
 COP_MARGIN_BAR_M = 0.005
 """A single-support centre-of-pressure margin at or above this passes (issue 9's bar)."""
@@ -32,7 +38,7 @@ TILT_BAR_DEG = 2.0
 """A support-foot tilt at or below this passes (issue 9's bar: the foot stays flat)."""
 
 LEGEND = (
-    f"{PASS} within the bar · {WARN} near it (look closer) · {FAIL} failed. Bars: no fall, "
+    f"{PASS}: within the bar · {WARN}: near it (look closer) · {FAIL}: failed. Bars: no fall, "
     f"servo torque ≤ 100 % of stall, centre-of-pressure margin ≥ {COP_MARGIN_BAR_M * 1000:g} mm "
     f"and support-foot tilt ≤ {TILT_BAR_DEG:g}° through single support."
 )
@@ -99,7 +105,7 @@ def trials_markdown(outcome: SimOutcome) -> Markdown:
     for index, r in runs:
         mark = "▶" if index == outcome.shown else ""
         name = "nominal" if index is None else f"trial {index + 1}"
-        fell = f"{FAIL} fell" if r.fell else "no"
+        fell = f"{FAIL}: fell" if r.fell else "no"
         lines.append(
             f"| {mark} | {name} | {_unit(r.distance_m)} | {_unit(r.direction_deg, 1)} | "
             f"{fell} | {_unit(r.start_time_s)} | {_unit(r.total_time_s)} |"
@@ -180,7 +186,7 @@ def markdown(outcome: SimOutcome) -> Markdown:
     r = outcome.result
     if not isinstance(r, SimResult):
         return play_markdown(outcome)
-    verdict = f"{FAIL} the robot fell" if r.fell else f"{PASS} the robot stood"
+    verdict = f"{FAIL}: the robot fell" if r.fell else f"{PASS}: the robot stood"
     lines = [f"**Simulation result** · {verdict}", "", *_table(result_rows(r)), ""]
     setup = [
         "DC-motor servos" if r.servo_model == "dc" else "ideal servos",
@@ -261,9 +267,9 @@ def play_markdown(outcome: SimOutcome) -> Markdown:
     if not isinstance(r, PlayResult):
         return markdown(outcome)
     verdict = (
-        f"{FAIL} the robot fell"
+        f"{FAIL}: the robot fell"
         if r.fell
-        else (f"{PASS} kicked" if r.kicked else f"{FAIL} never met the ball")
+        else (f"{PASS}: kicked" if r.kicked else f"{FAIL}: never met the ball")
     )
     where = f" ({r.approach_m:.2f} m approach at {r.bearing_deg:+.0f}°)"
     lines = [
@@ -309,6 +315,8 @@ def _stats(value: dict[str, Any], unit: str) -> str:
     mean, std, n = value.get("mean"), value.get("std"), value.get("n")
     if isinstance(mean, int | float) and isinstance(std, int | float):
         runs = f" ({n} runs)" if isinstance(n, int) else ""
+        if n == 1:  # one run has no spread to show
+            return f"{mean:.2f} {unit} (1 run)"
         return f"{mean:.2f} ± {std:.2f} {unit}{runs}"
     return "n/a (no run measured it)"
 

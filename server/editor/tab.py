@@ -167,6 +167,7 @@ class EditorTab:
             if event.client is None:
                 return
             fn(event.target.value)
+            self.say("")  # an edit went through: a refusal or note said before is no longer true
             self.refresh()
 
         return self.guard(cb)

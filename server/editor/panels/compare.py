@@ -45,6 +45,8 @@ def table_markdown(result: Comparison) -> Markdown:
     def ms(x: object, digits: int = 2) -> str:
         if not isinstance(x, dict) or x.get("mean") is None:
             return "n/a"
+        if x.get("n") == 1 or result.trials == 1:  # one trial: no spread to show
+            return f"{x['mean']:.{digits}f}"
         return f"{x['mean']:.{digits}f} ± {x['std']:.{digits}f}"
 
     lines = [

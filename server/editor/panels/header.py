@@ -51,13 +51,12 @@ class Header:
                 assert_never(which)
 
     def undo(self) -> None:
-        if not self.tab.session.undo():
-            self.say("nothing to undo")
+        """Undo one step; what was said of the step undone (a mirror's note) is cleared."""
+        self.say("" if self.tab.session.undo() else "nothing to undo")
         self.tab.refresh()
 
     def redo(self) -> None:
-        if not self.tab.session.redo():
-            self.say("nothing to redo")
+        self.say("" if self.tab.session.redo() else "nothing to redo")
         self.tab.refresh()
 
     def say(self, text: str, error: bool = False) -> None:

@@ -59,13 +59,13 @@ def test_reset_view_presets_and_the_simulated_robot_beside_the_preview(
     for i in range(1, 8):
         page.mouse.move(box["x"] + box["width"] * (0.3 + 0.04 * i), box["y"] + box["height"] * 0.4)
     page.mouse.up()
-    wait_for(
-        lambda: np.linalg.norm(camera.position - framed[0]) > 0.05, "the camera orbited", 60
-    )
+    wait_for(lambda: np.linalg.norm(camera.position - framed[0]) > 0.05, "the camera orbited", 60)
     page.get_by_role("button", name="Reset view", exact=True).click()
     wait_for(
-        lambda: np.allclose(camera.position, framed[0], atol=2e-3)
-        and np.allclose(camera.look_at, framed[1], atol=2e-3),
+        lambda: (
+            np.allclose(camera.position, framed[0], atol=2e-3)
+            and np.allclose(camera.look_at, framed[1], atol=2e-3)
+        ),
         "the framing view back",
         state=lambda: f"camera at {camera.position}, looking at {camera.look_at}",
     )

@@ -94,10 +94,12 @@ def test_one_gizmo_world_and_local_frames_and_snapping(designer: Any, page: Any)
     before = _pose(tab)
     axis = rpy_to_matrix(np.radians(before[3:6]))[:, 0]
     wait_for(
-        lambda: locked(
-            tab, lambda: np.allclose(tab.view.gizmo("right_foot").wxyz[[1, 2]], 0.0, atol=1e-9)
-        )
-        and abs(tab.view.gizmo("right_foot").wxyz[3]) > 0.2,
+        lambda: (
+            locked(
+                tab, lambda: np.allclose(tab.view.gizmo("right_foot").wxyz[[1, 2]], 0.0, atol=1e-9)
+            )
+            and abs(tab.view.gizmo("right_foot").wxyz[3]) > 0.2
+        ),
         "the gizmo turned with the foot",
     )
     _drag_x_arrow(page, tab, axis, 40)

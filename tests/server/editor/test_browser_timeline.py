@@ -55,11 +55,11 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
     )
     # frame stepping: one sample on, one back
     rate = tab.session.preview(validate=False).traj.rate
-    at = tab.player.t
+    k = round(tab.player.t * rate)  # the sample shown (an element's end falls between two)
     page.get_by_role("button", name="frame ▶", exact=True).click()
-    wait_for(lambda: tab.player.t == pytest.approx(at + 1 / rate, abs=1e-6), "one frame on")
+    wait_for(lambda: tab.player.t == pytest.approx((k + 1) / rate, abs=1e-6), "one frame on")
     page.get_by_role("button", name="◀ frame", exact=True).click()
-    wait_for(lambda: tab.player.t == pytest.approx(at, abs=1e-6), "one frame back")
+    wait_for(lambda: tab.player.t == pytest.approx(k / rate, abs=1e-6), "one frame back")
     # Speed 0.25×: the time moves a quarter as fast as the wall clock
     set_number(page, "Speed", 0.25)
     wait_for(lambda: tab.player.speed == 0.25, "the speed set")
