@@ -3,7 +3,8 @@
 Starts a designer on a private copy of the kick library, opens the kick in headless Chromium
 (Debian's ``chromium``, software WebGL) at 1600 × 900, selects an element so that its gizmos
 show (the timeline moves to that element's end) and saves the page as a 256-colour PNG
-(default ``static/editor.png``, which the README shows).
+(default ``static/editor.png``, which the README shows); ``--onion`` turns the onion skin on,
+``--compare NAME`` compares the kick with another of the robot.
 """
 
 from __future__ import annotations
@@ -26,9 +27,18 @@ SETTLE_S = LIGHTING_SETTLE_S
 lighting, whose environment map software WebGL takes about 10 s to prepare."""
 
 
-def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) -> None:
+def take(
+    out: Path,
+    robot: str,
+    kick: str,
+    element: int,
+    gizmos: bool = True,
+    onion: bool = False,
+    compare: str | None = None,
+) -> None:
     """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out`` (its
-    gizmos hidden unless ``gizmos``)."""
+    gizmos hidden unless ``gizmos``; the onion skin on with ``onion``, and ``compare`` — a kick
+    of the robot — compared with)."""
     from playwright.sync_api import sync_playwright
 
     tmp = Path(tempfile.mkdtemp(prefix="kick-shot-"))
@@ -55,6 +65,11 @@ def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) ->
                     tab = next(iter(ctx.tabs.values()))
                     with tab.lock:
                         tab.select(min(element, len(tab.session.kick.elements) - 1))
+                        if onion or compare:
+                            tab.view_options.h.onion.value = onion
+                            if compare:
+                                tab.view_options.compare(compare)
+                            tab.refresh(validate=False)
                         if not gizmos:
                             tab.view.hide_gizmos()
                     # viser's "software WebGL" notice is about this headless browser, not the
@@ -90,11 +105,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--no-gizmos", dest="gizmos", action="store_false", help="hide the element's gizmos"
     )
+    parser.add_argument("--onion", action="store_true", help="the onion skin on")
+    parser.add_argument("--compare", help="a kick of the robot to compare with")
     args = parser.parse_args(argv)
     robot, _, name = args.kick.partition("/")
     if not name:
         parser.error(f"--kick {args.kick!r}: give ROBOT/NAME, e.g. darwin_op/front_right")
-    take(args.out, robot, name, args.element, args.gizmos)
+    take(args.out, robot, name, args.element, args.gizmos, args.onion, args.compare)
     print(args.out)
 
 

@@ -120,8 +120,13 @@ def _editor_tab(designer: object) -> Iterator[Any]:
             browser.close()
 
 
+COMPARED_KICK = "front_left"
+"""The kick the measured tab compares its kick with (*Compare with*), the onion skin on."""
+
+
 def _edit_latency(designer: object) -> dict[str, float]:
-    """Field edits in an editor tab with a browser attached, in plain lighting (the figures
+    """Field edits in an editor tab with a browser attached, the onion skin and a kick compared
+    shown (:data:`COMPARED_KICK`), in plain lighting (the figures
     without suffix: software WebGL then takes less of the machine's cores, 0.4 of a core idle
     against 1.2) and again in full lighting (``_full_lighting``: this machine's software WebGL
     drawing shadows and the environment map on the cores the server runs on)."""
@@ -132,8 +137,11 @@ def _edit_latency(designer: object) -> dict[str, float]:
         with tab.lock:
             while len(tab.session.kick.elements) > 6:
                 tab.session.delete_element(len(tab.session.kick.elements) - 2)
-            tab.refresh()
             tab.session.select(0)
+            # the onion skin's ghosts and a kick compared (ghost, COM and ZMP, plots, table) on
+            tab.view_options.h.onion.value = True
+            tab.view_options.compare(COMPARED_KICK)
+            tab.refresh()
         for full, suffix in ((False, ""), (True, "_full_lighting")):
             with tab.lock:
                 tab.view.set_lighting(full)

@@ -130,24 +130,44 @@ def _reach_problems(motion: WalkKickMotion, robot: Robot, straighten: bool) -> l
                 )
             )
         else:
+            path, step = _step_field(motion, s)
             problems.append(
                 Problem(
-                    "walk", f"unreachable for {robot.id} at t={motion.t[s]:.2f} s from standing"
+                    path,
+                    f"unreachable for {robot.id} at t={motion.t[s]:.2f} s from standing (the "
+                    f"{step})",
                 )
             )
     for j, name in enumerate(robot.joint_names):
         col = motion.q[:, j]
         lo, hi = robot.lower[j], robot.upper[j]
         if col.min() < lo - 1e-9 or col.max() > hi + 1e-9:
-            worst = col.min() if col.min() < lo - 1e-9 else col.max()
+            s = int(col.argmin() if col.min() < lo - 1e-9 else col.argmax())
+            path, step = _step_field(motion, s)
             problems.append(
                 Problem(
-                    "walk",
-                    f"joint {name} would reach {np.degrees(worst):.1f}°, its limit is "
+                    path,
+                    f"joint {name} would reach {np.degrees(col[s]):.1f}° at t={motion.t[s]:.2f} s"
+                    f" from standing (the {step}), its limit is "
                     f"[{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]°",
                 )
             )
     return problems
+
+
+def _step_field(motion: WalkKickMotion, s: int) -> tuple[str, str]:
+    """The file's fields that shape the step playing at sample ``s`` (``walk`` for the walk's
+    own steps) and the step's name."""
+    step = motion.steps[_step_at(motion, float(motion.t[s]))]
+    return _STEP_GROUPS.get(step.kind, "walk"), step.name
+
+
+_STEP_GROUPS = {
+    "kick_support": "walk.support_step",
+    "kick": "walk.kick_step.swing",
+    "kick_after": "walk.close_step",
+}
+"""The file's fields (a group) that shape each kind of step of the sequence."""
 
 
 def _speed_warnings(motion: WalkKickMotion, robot: Robot) -> list[Problem]:

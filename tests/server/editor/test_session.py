@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import json
 import shutil
 from pathlib import Path
@@ -432,7 +434,10 @@ def test_a_walk_kick_edit_is_checked_by_the_formats_rules(walk_session: EditorSe
     s.set_walk_field("kick_step.swing.height", 0.04)
     report = s.preview().report
     assert report is not None and not report.ok
-    assert any(p.path == "walk" and "hip_pitch" in p.message for p in report.errors)
+    # naming the field that shapes the step and the time (issue 23, item 9)
+    hip = [p for p in report.errors if "hip_pitch" in p.message]
+    assert hip and all(p.path == "walk.kick_step.swing" for p in hip), hip
+    assert all(re.search(r"at t=\d+\.\d\d s from standing \(the kick", p.message) for p in hip), hip
     assert s.undo() and s.undo()
     assert s.kick == kick and not s.dirty
 
