@@ -94,9 +94,19 @@ before leaving or reloading a tab with unsaved changes. No script sent to the GU
 page's Content-Security-Policy runs only the page's own, :mod:`server.guard.viser_guard`), so the
 page's own script reads the header."""
 
-KEYS_SCRIPT = """<script>(() => {
-  const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
-    ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName) || t.getAttribute("role") === "slider");
+TYPING_JS = """const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
+    ["TEXTAREA", "SELECT"].includes(t.tagName) || t.getAttribute("role") === "slider" ||
+    (t.tagName === "INPUT" &&
+     !["checkbox", "radio", "button", "submit", "reset", "file", "range"].includes(t.type)));"""
+"""JavaScript: ``typing(target)``, true when a key pressed in ``target`` is the field's (text,
+numbers, a slider, a list); a checkbox or a button clicked last keeps no keys (the page's keys
+work again after a click on a panel's toggle or button)."""
+
+KEYS_SCRIPT = (
+    """<script>(() => {
+  """
+    + TYPING_JS
+    + """
   const click = label => {
     const b = Array.from(document.querySelectorAll("button"))
       .find(b => b.textContent.trim() === label && !b.disabled);
@@ -119,6 +129,7 @@ KEYS_SCRIPT = """<script>(() => {
     if (e.code === "Space" && !typing(e.target)) e.preventDefault();
   }, true);
 })();</script>"""
+)
 """Added to viser's page: the editor's keys, as desktop editors have them. Ctrl+Z undo,
 Ctrl+Shift+Z or Ctrl+Y redo, Space play/pause, ← / → the previous / next element (viser's
 own camera keeps W/A/S/D/Q/E and ↑ / ↓). They click the GUI's own buttons (Undo, Redo,

@@ -52,7 +52,7 @@ from designer.sim.live_walk import LiveState, LiveWalk, has_walk, kick_kind
 from designer.sim.play import check_play_kick
 
 from ..store import StoreError
-from .common import LOG, add_markdown, set_markdown
+from .common import LOG, TYPING_JS, add_markdown, set_markdown
 from .contract import TabApi
 from .markdown import EMPTY, Markdown, join, md
 from .scene import POLYGON_SEGMENTS, closed_loop
@@ -85,9 +85,11 @@ PLOT_HZ = 4.0
 """Rolling plot updates a second (each sends the plotted window)."""
 NO_KICKS = "(no playable kick files)"
 
-LIVE_KEYS_SCRIPT = """<script>(() => {
-  const typing = t => t instanceof HTMLElement && (t.isContentEditable ||
-    ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName) || t.getAttribute("role") === "slider");
+LIVE_KEYS_SCRIPT = (
+    """<script>(() => {
+  """
+    + TYPING_JS
+    + """
   addEventListener("keydown", e => {
     if (typing(e.target) || e.altKey || e.metaKey || e.ctrlKey) return;
     const k = e.key.toUpperCase();
@@ -99,6 +101,7 @@ LIVE_KEYS_SCRIPT = """<script>(() => {
     e.preventDefault(); e.stopImmediatePropagation();
   }, true);
 })();</script>"""
+)
 """Added to viser's page: while the Live tab is shown (its W/A/S/D/Q/E/X buttons are on the
 page), those keys click them instead of moving viser's camera; elsewhere the camera keeps
 them."""

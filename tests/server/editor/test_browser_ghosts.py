@@ -109,8 +109,9 @@ def test_compare_with_another_kick_and_an_earlier_version(designer: Any, page: A
     assert "compared r_knee" in labels
     # the figures side by side
     table = tab.view_options.h.table.content
-    assert "front\\_right" in table and "front\\_left" in table and "duration (s)" in table
+    assert "front\\_right" in table and "front\\_left" in table
     page.get_by_text("kick foot peak speed (m/s)").first.wait_for(timeout=30000)
+    page.get_by_text("ZMP margin, least (mm)").first.wait_for(timeout=30000)
     # an earlier version of this kick: an edit saved, then compare with the one replaced
     page.get_by_role("tab", name="Edit").click()
     set_number(page, "Duration (s)", 0.5)

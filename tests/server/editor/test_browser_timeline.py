@@ -20,7 +20,6 @@ from .test_browser import (
     open_editor,
     page,
     plots_tab,
-    set_number,
 )
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
@@ -28,6 +27,17 @@ __all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_brow
 
 def _block(page: Any, i: int) -> Any:
     return page.locator(f"[data-kd-element='{i}']")
+
+
+def _set_speed(page: Any, speed: float) -> None:
+    """Type ``speed`` into the Speed slider's box."""
+    box = page.locator(
+        "xpath=//label[normalize-space()='Speed']"
+        "/following::input[contains(@class, 'mantine-NumberInput-input')][1]"
+    )
+    box.click()
+    box.fill(f"{speed:g}")
+    box.press("Enter")
 
 
 def _end(tab: Any, i: int) -> float:
@@ -61,7 +71,7 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
     page.get_by_role("button", name="◀ frame", exact=True).click()
     wait_for(lambda: tab.player.t == pytest.approx(k / rate, abs=1e-6), "one frame back")
     # Speed 0.25×: the time moves a quarter as fast as the wall clock
-    set_number(page, "Speed", 0.25)
+    _set_speed(page, 0.25)
     wait_for(lambda: tab.player.speed == 0.25, "the speed set")
     with tab.lock:
         tab.player.t = 0.0
@@ -77,7 +87,7 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
         "xpath=//label[normalize-space()='Loop']/following::input[@type='checkbox'][1]"
     ).check()
     wait_for(lambda: tab.player.h.loop.value, "Loop on")
-    set_number(page, "Speed", 1.0)
+    _set_speed(page, 1.0)
     with tab.lock:
         tab.player.t = tab.player.h.scrubber.max - 0.3
     seen: list[float] = []
