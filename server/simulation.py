@@ -197,9 +197,9 @@ def run_play(
     cancel: threading.Event | None = None,
     approach: float = PLAY_APPROACH_M,
 ) -> SimOutcome:
-    """Play the walk-kick file ``kick`` on ``robot`` as ``kick-designer play`` does
-    (:func:`designer.sim.play.play_run`: ``approach`` m before the ball, walk to it, align,
-    kick inside the walk), recorded for playback; with ``trials`` > 1 also that many randomised
+    """Play ``kick`` (a walk-kick file or a preview kick) on ``robot`` as ``kick-designer play``
+    does (:func:`designer.sim.play.play_run`: ``approach`` m before the ball, walk to it, align,
+    kick inside the walk or with the hybrid controller), recorded for playback; with ``trials`` > 1 also that many randomised
     plays of ``seed`` (:func:`designer.sim.play.play_trials`, in this thread). ``progress`` and
     ``cancel`` as in :func:`run`; bounded by :func:`check_play_work`."""
     check_play_work(kick, robot, trials)

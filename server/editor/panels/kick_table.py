@@ -222,7 +222,8 @@ def type_note(kick: Kick) -> Markdown:
             "*A preview kick: its elements are played by the hybrid walk controller from the "
             "walk (walk → ZMP preview → walk, paper V.D: `kick-designer walk --preview-kick TIME "
             "FILE`); the timeline plays them standing from the stance, and Check applies the "
-            "preview COM rule. Simulate plays stationary kicks only.*"
+            "preview COM rule. Simulate plays them as `play` does: walking to the ball, the "
+            "hybrid controller kicking.*"
         )
     return EMPTY
 

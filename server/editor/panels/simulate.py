@@ -1,8 +1,8 @@
 """The Simulate tab: simulate the kick in MuJoCo (and randomised trials) in a worker thread,
 within the server's compute slots and work limits, then play the simulated robot and ball back
-beside the preview. A walk-kick file is played as ``kick-designer play`` plays it
-(:func:`server.simulation.run_play`: from 0.5 m before the ball, walk to it, align, kick inside
-the walk; randomised plays with Trials > 1), recorded: the robot walking to the ball and kicking
+beside the preview. A walk-kick file or a preview kick is played as ``kick-designer play``
+plays it (:func:`server.simulation.run_play`: from 0.5 m before the ball, walk to it, align,
+kick inside the walk or with the hybrid controller; randomised plays with Trials > 1), recorded: the robot walking to the ball and kicking
 is played back in the scene on the timeline (the play's clock, from its first command), its
 runs listed and any one played back again or rendered to a video, as a simulation's."""
 
@@ -186,8 +186,9 @@ class Simulate(RunPanel):
         kick, robot = tab.session.kick, tab.session.robot
         trials = int(h.trials.value)
         seed = int(h.seed.value)
-        if kick.is_walk_kick:
-            # a walk-kick file: played as ``kick-designer play`` plays it, recorded
+        if kick.is_walk_kick or kick.type == "preview":
+            # a walk-kick file or a preview kick: played from the walk as ``kick-designer play``
+            # plays it (as the Live tab and Compare do), recorded
             simulation.check_play_work(kick, robot, trials)
             runner: Callable[..., simulation.SimOutcome] = simulation.run_play
             what = (
