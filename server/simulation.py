@@ -199,9 +199,10 @@ def run_play(
 ) -> SimOutcome:
     """Play ``kick`` (a walk-kick file or a preview kick) on ``robot`` as ``kick-designer play``
     does (:func:`designer.sim.play.play_run`: ``approach`` m before the ball, walk to it, align,
-    kick inside the walk or with the hybrid controller), recorded for playback; with ``trials`` > 1 also that many randomised
-    plays of ``seed`` (:func:`designer.sim.play.play_trials`, in this thread). ``progress`` and
-    ``cancel`` as in :func:`run`; bounded by :func:`check_play_work`."""
+    kick inside the walk or with the hybrid controller), recorded for playback; with ``trials``
+    > 1 also that many randomised plays of ``seed`` (:func:`designer.sim.play.play_trials`, in
+    this thread). ``progress`` and ``cancel`` as in :func:`run`; bounded by
+    :func:`check_play_work`."""
     check_play_work(kick, robot, trials)
     step = _Parts(runs_for(trials), progress).step
     if cancel is not None and cancel.is_set():

@@ -112,8 +112,7 @@ class Files:
         robot = self.h.robot.value
         names = tuple(tab.ctx.store.names(robot)) or ("",)
         self.h.kick.options = names
-        current = tab.session.kick.name if tab.session.robot.id == robot else names[0]
-        self.h.kick.value = current if current in names else names[0]
+        self.h.kick.value = picked_kick(tab.session, robot, names)
         self.refresh_history()
 
     def refresh_history(self) -> None:
@@ -290,9 +289,11 @@ class Files:
                     lambda: self.save(name=name, replace=current),
                 )
                 return
+            free = free_name(tab.ctx.store.names(s.robot.id), name or s.kick.name)
+            self.h.new_name.value = free
             tab.say(
-                f"not saved: {exc.message}. Your edits are kept; Save as another name, or "
-                f"Revert to load the stored version.",
+                f"not saved: {exc.message}. Your edits are kept; Save as {free} (free: in the "
+                f"Name field now) or another name, or Revert to load the stored version.",
                 error=True,
             )
             return
@@ -368,3 +369,24 @@ def save_action(
     kept = [a for a, made in actions if made is None or session.in_effect(made)]
     done = list(dict.fromkeys(kept))  # once each, in order
     return what + (" after " + ", ".join(done) if done else "")
+
+
+def picked_kick(session: EditorSession, robot: str, names: tuple[str, ...]) -> str:
+    """The kick the File tab's picker shows among ``robot``'s ``names``: the stored kick the
+    session's came from (after a Mirror it is still the one being edited), else the session's
+    kick's name where ``robot`` has one (another robot picked keeps the name), else the
+    first."""
+    o = session.origin
+    if o is not None and o.robot == robot and o.name in names:
+        return o.name
+    return session.kick.name if session.kick.name in names else names[0]
+
+
+def free_name(taken: list[str] | tuple[str, ...], name: str) -> str:
+    """``name``, or ``name_2``, ``name_3``... the first not in ``taken``."""
+    if name not in taken:
+        return name
+    n = 2
+    while f"{name}_{n}" in taken:
+        n += 1
+    return f"{name}_{n}"

@@ -2,9 +2,10 @@
 within the server's compute slots and work limits, then play the simulated robot and ball back
 beside the preview. A walk-kick file or a preview kick is played as ``kick-designer play``
 plays it (:func:`server.simulation.run_play`: from 0.5 m before the ball, walk to it, align,
-kick inside the walk or with the hybrid controller; randomised plays with Trials > 1), recorded: the robot walking to the ball and kicking
-is played back in the scene on the timeline (the play's clock, from its first command), its
-runs listed and any one played back again or rendered to a video, as a simulation's."""
+kick inside the walk or with the hybrid controller; randomised plays with Trials > 1), recorded:
+the robot walking to the ball and kicking is played back in the scene on the timeline (the
+play's clock, from its first command), its runs listed and any one played back again or
+rendered to a video, as a simulation's."""
 
 from __future__ import annotations
 

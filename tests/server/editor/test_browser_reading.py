@@ -1,14 +1,29 @@
-"""In Chromium: reading the editor (issue 23, items 10, 11, 13 and 15): a note is cleared when it
-stops being true (a mirror's after its undo), the page's keys work after a click on a panel's
-toggle, and a one-trial simulation's verdicts are coloured words, not emoji, with no "± 0.00"."""
+"""In Chromium: reading the editor and its panels (issue 23, items 10, 11, 13, 14 and 15): a note
+is cleared when it stops being true (a mirror's after its undo), the page's keys work after a
+click on a panel's toggle, a one-trial simulation's verdicts are coloured words, not emoji, with
+no "± 0.00", and a preview kick simulates from the Simulate tab with trials."""
 
 from __future__ import annotations
 
 import re
 from typing import Any
 
+import pytest
+
+from server.simulation import PLAY_APPROACH_M
+
 from ...conftest import wait_for
-from .test_browser import browser, designer, file_tab, locked, open_editor, page, set_number
+from .test_browser import (
+    PAGE_WAIT_MS,
+    browser,
+    designer,
+    file_tab,
+    locked,
+    open_editor,
+    open_path,
+    page,
+    set_number,
+)
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
 
@@ -62,3 +77,40 @@ def test_one_trial_shows_words_in_colour_and_no_spread(designer: Any, page: Any)
     verdict.wait_for(timeout=30000)
     colour = verdict.evaluate("e => getComputedStyle(e).color")
     assert colour in ("rgb(43, 138, 62)", "rgb(217, 72, 15)", "rgb(201, 42, 42)"), colour
+
+
+def test_a_preview_kick_simulates_from_the_simulate_tab_with_trials(
+    designer: Any, page: Any
+) -> None:
+    """Item 14: a preview kick is played as ``play`` plays it (walk to the ball, the hybrid
+    controller's kick), with randomised trials, and played back on the timeline."""
+    tab = open_path(designer, page, "/kick/darwin_op/preview_front_right")
+    page.get_by_text("darwin_op / preview_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    page.get_by_role("tab", name="Simulate").click()
+    set_number(page, "Trials", 2)
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(lambda: locked(tab, tab.sim_visible), "the play shown", timeout=600)
+    o = tab.simulate.outcome
+    assert o is not None and o.play_approach_m == PLAY_APPROACH_M
+    assert o.trials is not None and len(o.trials) == 2
+    assert o.t is not None and tab.timeline_end() == pytest.approx(float(o.t[-1]))
+    assert o.result.kicked or o.result.fell  # a play's own verdict, not a stationary run's
+    page.get_by_text("Simulation result").first.wait_for(timeout=30000)
+
+
+def test_the_kick_picker_after_a_mirror_and_a_free_name_on_save(designer: Any, page: Any) -> None:
+    """Item 12: after Mirror the picker still shows the stored kick being edited; Save under the
+    mirrored name (taken) suggests a free one; another robot picked keeps the kick's name."""
+    tab = open_editor(designer, page)
+    file_tab(page)
+    page.get_by_role("button", name="Mirror", exact=True).click()
+    wait_for(lambda: tab.session.kick.name == "front_left", "the mirror")
+    wait_for(lambda: tab.files.h.kick.value == "front_right", "the picker on the kick edited")
+    page.get_by_role("button", name="Save", exact=True).last.click()
+    page.get_by_text("Save as front_left_2 (free").first.wait_for(timeout=30000)
+    name = page.get_by_label("Name", exact=True)
+    wait_for(lambda: name.input_value() == "front_left_2", "the free name suggested")
+    page.get_by_label("Robot", exact=True).click()
+    page.get_by_role("option", name="op3", exact=True).click()
+    wait_for(lambda: tab.files.h.robot.value == "op3", "op3 picked")
+    wait_for(lambda: tab.files.h.kick.value == "front_left", "the kick's name kept for op3")
