@@ -81,8 +81,11 @@ class Header:
         report = report if report is not None else s.preview(validate=False).report
         rev = s.origin.revision if s.origin else "not saved"
         duration = s.kick.duration
-        if s.kick.is_walk_kick:  # its steps from standing, as the timeline plays them
-            duration = float(s.preview(validate=False).traj.t[-1])
+        played = EMPTY
+        if s.kick.walk is not None:  # its sequence, as the library page lists it
+            duration = s.kick.walk.duration(s.robot.spec.walk.t_step_s)
+            traj = s.preview(validate=False).traj
+            played = md(" · {:.2f} s played from standing", float(traj.t[-1]))
         dirty = md(" · **{}**", UNSAVED_TEXT) if s.dirty else EMPTY
         state = EMPTY
         if report is not None:
@@ -92,12 +95,13 @@ class Header:
         set_markdown(
             self.h.status,
             md(
-                "**{} / {}** ({}, {} foot, {:.2f} s) · revision {}{}{}",
+                "**{} / {}** ({}, {} foot, {:.2f} s{}) · revision {}{}{}",
                 s.robot.id,
                 s.kick.name,
                 s.kick.type,
                 s.kick.kick_foot,
                 duration,
+                played,
                 code(rev),
                 dirty,
                 state,

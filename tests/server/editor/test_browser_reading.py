@@ -114,3 +114,18 @@ def test_the_kick_picker_after_a_mirror_and_a_free_name_on_save(designer: Any, p
     page.get_by_role("option", name="op3", exact=True).click()
     wait_for(lambda: tab.files.h.robot.value == "op3", "op3 picked")
     wait_for(lambda: tab.files.h.kick.value == "front_left", "the kick's name kept for op3")
+
+
+def test_a_walk_kicks_duration_reads_the_same_on_the_library_page_and_in_the_editor(
+    designer: Any, page: Any
+) -> None:
+    """Item 15: the library page's duration of a walk-kick is the editor's header's."""
+    page.goto(designer.url)
+    row = page.locator("#robot-darwin_op tr", has_text="walk_front_right").first
+    row.wait_for(timeout=30000)
+    listed = row.locator("td.num").filter(has_text=re.compile(r"^\d+\.\d\d$")).first.inner_text()
+    tab = open_path(designer, page, "/kick/darwin_op/walk_front_right")
+    page.get_by_text("darwin_op / walk_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    header = locked(tab, lambda: tab.header.h.status.content).replace("\\", "")
+    assert f"foot, {listed} s" in header, (listed, header)
+    assert "played from standing" in header
