@@ -288,7 +288,12 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
     warnings += check_steps(robot, traj, steps, [kick.elements[i].duration for i in steps])
     speed = check_speed(
-        robot, traj, straighten, step_jumps(traj, steps), kick.joint_speed == "saturate"
+        robot,
+        traj,
+        straighten,
+        step_jumps(traj, steps),
+        kick.joint_speed == "saturate",
+        kick=kick,
     )
     errors += [p for p in speed if p.severity == "error"]
     warnings += [p for p in speed if p.severity == "warning"]

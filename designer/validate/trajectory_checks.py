@@ -5,12 +5,15 @@ path, the bad value and the rule; angles in the messages are degrees, speeds rad
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
 from ..errors import Problem
-from ..frames import BoolArray
-from ..motion.trajectory import Trajectory
+from ..frames import BoolArray, FloatArray
+from ..kick.io import MAX_DURATION_S, Kick
+from ..motion.trajectory import Trajectory, generate
 from ..robot.platform import Robot
 from ..robot.servo_line import joint_speed_limits
 
@@ -143,29 +146,94 @@ def check_coupling(robot: Robot, traj: Trajectory) -> list[Problem]:
     return problems
 
 
+def joint_speeds(
+    robot: Robot, traj: Trajectory, straighten: bool = False, jumps: BoolArray | None = None
+) -> FloatArray:
+    """Each joint's speed (n, nj), rad/s, at each sample of ``traj``; 0 next to a sample whose
+    leg misses its target (reported by :func:`check_reach`: a stretched leg says nothing of
+    speed; with ``straighten`` the straightened legs' speeds count) and at ``jumps`` (n,), where
+    a ``step`` element sets its targets (their jump is :func:`check_steps`'s)."""
+    speed = np.abs(np.gradient(traj.q, traj.t, axis=0))
+    bad = ~(straightened(robot, traj) if straighten else traj.reachable)
+    if jumps is not None:
+        bad = bad | jumps
+    speed[bad | np.roll(bad, 1) | np.roll(bad, -1)] = 0.0
+    return speed
+
+
+MAX_SPEED_SEARCHES = 8
+"""Joint-speed problems of one kick whose fixing duration is searched (the others say only to
+lengthen the element)."""
+SEARCH_STEP_S = 0.001
+"""The searched duration's resolution, s."""
+
+
+def least_duration(kick: Kick, robot: Robot, i: int, j: int, limit: float) -> float | None:
+    """The least duration (s, to :data:`SEARCH_STEP_S`) of element ``i`` of ``kick``, the other
+    elements unchanged, at which joint ``j`` stays within ``limit`` (rad/s) through element
+    ``i`` (each candidate generated: its profiles and the legs' IK; its speeds as
+    :func:`check_speed` judges them), None when none up to the format's
+    :data:`designer.kick.io.MAX_DURATION_S` does (the speed comes from elsewhere)."""
+    straighten = kick.beyond_reach == "straighten"
+    steps = [k for k, e in enumerate(kick.elements) if e.profile == "step"]
+
+    def fast(duration: float) -> bool:
+        elements = list(kick.elements)
+        elements[i] = elements[i].model_copy(update={"duration": duration})
+        traj = generate(kick.model_copy(update={"elements": elements}), robot)
+        speed = joint_speeds(robot, traj, straighten, step_jumps(traj, steps))
+        return bool(speed[traj.element == i, j].max() > limit)
+
+    lo = kick.elements[i].duration
+    hi = lo
+    while fast(hi):
+        if hi >= MAX_DURATION_S:
+            return None
+        lo, hi = hi, min(2.0 * hi, MAX_DURATION_S)
+    while hi - lo > SEARCH_STEP_S:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if fast(mid) else (lo, mid)
+    return math.ceil(hi / SEARCH_STEP_S - 1e-9) * SEARCH_STEP_S
+
+
+def _speed_fix(kick: Kick | None, robot: Robot, i: int, j: int, limit: float) -> str:
+    """What a speed problem of element ``i``'s joint ``j`` says to do: lengthen the element to
+    the least duration that fixes it when ``kick`` is given (:func:`least_duration`)."""
+    if kick is None:
+        return "lengthen the element or shorten the motion"
+    least = least_duration(kick, robot, i, j, limit)
+    if least is None:
+        return (
+            "no duration of this element alone brings it under (the speed comes from the "
+            "elements around it): shorten the motion"
+        )
+    return (
+        f"lengthen elements[{i}] from {kick.elements[i].duration:g} s to at least {least:.3f} s,"
+        " or shorten the motion"
+    )
+
+
 def check_speed(
     robot: Robot,
     traj: Trajectory,
     straighten: bool = False,
     jumps: BoolArray | None = None,
     saturate: bool = False,
+    kick: Kick | None = None,
 ) -> list[Problem]:
     """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
     voltage (:func:`designer.robot.servo_line.joint_speed_limits`, what the simulated servo
     reaches). ``jumps`` (n,): samples where a ``step`` element sets its targets (their jump is
     :func:`check_steps`'s); ``straighten``: the straightened legs' speeds count; ``saturate``
-    (format 3 ``joint_speed``): warnings, the servos lagging their targets."""
+    (format 3 ``joint_speed``): warnings, the servos lagging their targets. Given the ``kick``
+    ``traj`` was generated from, an error says the least duration of its element that fixes it
+    (the first :data:`MAX_SPEED_SEARCHES` of them)."""
     if len(traj.t) < 2:
         return []
-    speed = np.abs(np.gradient(traj.q, traj.t, axis=0))
-    # unreachable samples are reported by check_reach; their stretched legs say nothing of speed
-    bad = ~(straightened(robot, traj) if straighten else traj.reachable)
-    if jumps is not None:
-        bad = bad | jumps
-    speed[bad | np.roll(bad, 1) | np.roll(bad, -1)] = 0.0
+    speed = joint_speeds(robot, traj, straighten, jumps)
     limits = joint_speed_limits(robot)
     over = speed > limits
-    problems = []
+    problems: list[Problem] = []
     for j in np.flatnonzero(over.any(axis=0)):
         name = robot.joint_names[j]
         limit = float(limits[j])
@@ -177,10 +245,11 @@ def check_speed(
         for s in _first_per_element(traj, over[:, j]):
             i = int(traj.element[s])
             peak = float(speed[traj.element == i, j].max())
+            searched = kick if len(problems) < MAX_SPEED_SEARCHES else None
             fix = (
                 "the servo lags its target (joint_speed 'saturate')"
                 if saturate
-                else "lengthen the element or shorten the motion"
+                else _speed_fix(searched, robot, i, int(j), limit)
             )
             problems.append(
                 Problem(

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from designer.kick.io import parse_kick
+from designer.robot.platform import load_robot
 from designer.validate.report import check_bytes, check_file, validate_kick
 from designer.validate.support_polygon import polygon_margin
 
@@ -190,3 +191,30 @@ def test_a_step_element_warns_of_its_jump_and_an_unknown_joint_offset_is_an_erro
     unknown = [p for p in report.errors if "joint_offsets" in p.path]
     assert [p.path for p in unknown] == ["elements[3].joint_offsets.r_hip_rol"]
     assert "'r_hip_rol' is not a joint of darwin_op" in unknown[0].message
+
+
+def test_a_joint_speed_problem_says_the_least_duration_that_fixes_it():
+    """Issue 23, item 9: the duration a speed problem names fixes that element's speeds, and
+    one millisecond less does not (the least); speed carried in from a neighbour says so."""
+    import re
+
+    kick, report = check_file(BAD / "too_fast.json")
+    assert kick is not None
+    robot = load_robot(kick.robot)
+    named = {}
+    for p in report.errors:
+        m = re.search(r"lengthen elements\[(\d+)\] from [\d.]+ s to at least ([\d.]+) s", p.message)
+        if m:
+            named[int(m[1])] = max(named.get(int(m[1]), 0.0), float(m[2]))
+    assert named == {3: pytest.approx(named[3])} and named[3] > kick.elements[3].duration
+
+    def speed_problems(duration: float) -> list[str]:
+        doc = json.loads(kick.model_dump_json())
+        doc["elements"][3]["duration"] = duration
+        again = validate_kick(parse_kick(json.dumps(doc)), robot)
+        return [p.message for p in again.errors if "no-load" in p.message and p.element == 3]
+
+    assert speed_problems(named[3]) == []
+    assert speed_problems(round(named[3] - 0.001, 3))
+    carried = [p.message for p in report.errors if p.element == 4 and "no-load" in p.message]
+    assert carried and all("comes from the elements around it" in m for m in carried)
