@@ -261,8 +261,8 @@ def play_rows(r: PlayResult) -> list[Row]:
 
 
 def play_markdown(outcome: SimOutcome) -> Markdown:
-    """A walk-kick file's play as a designer reads it: the setup, a table of figures with
-    units and a pass/fail colour, and the randomised plays' statistics."""
+    """A walk-kick file's or a preview kick's play as a designer reads it: the setup, a table of
+    figures with units and a verdict word in its colour, and the randomised plays' statistics."""
     r = outcome.result
     if not isinstance(r, PlayResult):
         return markdown(outcome)
@@ -272,8 +272,10 @@ def play_markdown(outcome: SimOutcome) -> Markdown:
         else (f"{PASS}: kicked" if r.kicked else f"{FAIL}: never met the ball")
     )
     where = f" ({r.approach_m:.2f} m approach at {r.bearing_deg:+.0f}°)"
+    preview = outcome.kick is not None and outcome.kick.type == "preview"
+    how = "the hybrid controller's kick" if preview else "kick inside the walk"
     lines = [
-        f"**Play**{where}: walk to the ball, align, kick inside the walk · {verdict}",
+        f"**Play**{where}: walk to the ball, align, {how} · {verdict}",
         "",
         *_table(play_rows(r)),
     ]

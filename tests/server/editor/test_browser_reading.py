@@ -23,6 +23,7 @@ from .test_browser import (
     open_path,
     page,
     set_number,
+    text_field,
 )
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
@@ -95,7 +96,9 @@ def test_a_preview_kick_simulates_from_the_simulate_tab_with_trials(
     assert o.trials is not None and len(o.trials) == 2
     assert o.t is not None and tab.timeline_end() == pytest.approx(float(o.t[-1]))
     assert o.result.kicked or o.result.fell  # a play's own verdict, not a stationary run's
-    page.get_by_text("Simulation result").first.wait_for(timeout=30000)
+    page.get_by_text("walk to the ball, align, the hybrid controller's kick").first.wait_for(
+        timeout=30000
+    )
 
 
 def test_the_kick_picker_after_a_mirror_and_a_free_name_on_save(designer: Any, page: Any) -> None:
@@ -108,7 +111,7 @@ def test_the_kick_picker_after_a_mirror_and_a_free_name_on_save(designer: Any, p
     wait_for(lambda: tab.files.h.kick.value == "front_right", "the picker on the kick edited")
     page.get_by_role("button", name="Save", exact=True).last.click()
     page.get_by_text("Save as front_left_2 (free").first.wait_for(timeout=30000)
-    name = page.get_by_label("Name", exact=True)
+    name = text_field(page, "Name")
     wait_for(lambda: name.input_value() == "front_left_2", "the free name suggested")
     page.get_by_label("Robot", exact=True).click()
     page.get_by_role("option", name="op3", exact=True).click()
