@@ -66,7 +66,7 @@ def take(
                     with tab.lock:
                         tab.select(min(element, len(tab.session.kick.elements) - 1))
                         if onion or compare:
-                            tab.view_options.h.onion.value = onion
+                            tab.view_options.show_onion(onion)
                             if compare:
                                 tab.view_options.compare(compare)
                             tab.refresh(validate=False)

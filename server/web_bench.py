@@ -139,7 +139,7 @@ def _edit_latency(designer: object) -> dict[str, float]:
                 tab.session.delete_element(len(tab.session.kick.elements) - 2)
             tab.session.select(0)
             # the onion skin's ghosts and a kick compared (ghost, COM and ZMP, plots, table) on
-            tab.view_options.h.onion.value = True
+            tab.view_options.show_onion(True)
             tab.view_options.compare(COMPARED_KICK)
             tab.refresh()
         for full, suffix in ((False, ""), (True, "_full_lighting")):

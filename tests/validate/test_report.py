@@ -201,7 +201,7 @@ def test_a_joint_speed_problem_says_the_least_duration_that_fixes_it():
     kick, report = check_file(BAD / "too_fast.json")
     assert kick is not None
     robot = load_robot(kick.robot)
-    named = {}
+    named: dict[int, float] = {}
     for p in report.errors:
         m = re.search(r"lengthen elements\[(\d+)\] from [\d.]+ s to at least ([\d.]+) s", p.message)
         if m:

@@ -98,6 +98,12 @@ class ViewOptions:
     def onion(self) -> bool:
         return bool(self.h.onion.value)
 
+    def show_onion(self, on: bool) -> None:
+        """Turn the onion skin on or off (as its toggle does)."""
+        self.h.onion.value = on
+        self.update()
+        self.tab.show_time(self.tab.time)
+
     def _on_onion(self, event: Any) -> None:
         if event.client is None:
             return

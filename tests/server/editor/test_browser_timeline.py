@@ -91,10 +91,12 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
     with tab.lock:
         tab.player.t = tab.player.h.scrubber.max - 0.3
     seen: list[float] = []
-    wait_for(
-        lambda: (seen.append(tab.player.t) or True) and len(seen) > 2 and seen[-1] < seen[-2],
-        "the playback wrapped to the start",
-    )
+
+    def wrapped() -> bool:
+        seen.append(tab.player.t)
+        return len(seen) > 2 and seen[-1] < seen[-2]
+
+    wait_for(wrapped, "the playback wrapped to the start")
     assert tab.player.playing
     page.get_by_role("button", name="Pause", exact=True).click()
     wait_for(lambda: not tab.player.playing, "paused")
