@@ -15,6 +15,7 @@ import shutil
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from .app import DEFAULT_KICKS, start
 from .web_bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
@@ -62,16 +63,7 @@ def take(
                     if not ctx.tabs:
                         raise SystemExit("the editor tab never connected")
                     page.get_by_text(f"{robot} / {kick}").first.wait_for(timeout=PAGE_WAIT_S * 1000)
-                    tab = next(iter(ctx.tabs.values()))
-                    with tab.lock:
-                        tab.select(min(element, len(tab.session.kick.elements) - 1))
-                        if onion or compare:
-                            tab.view_options.show_onion(onion)
-                            if compare:
-                                tab.view_options.compare(compare)
-                            tab.refresh(validate=False)
-                        if not gizmos:
-                            tab.view.hide_gizmos()
+                    _pose(next(iter(ctx.tabs.values())), element, gizmos, onion, compare)
                     # viser's "software WebGL" notice is about this headless browser, not the
                     # editor: close it
                     notices = page.locator(".mantine-Notification-closeButton")
@@ -86,6 +78,20 @@ def take(
             designer.stop()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _pose(tab: Any, element: int, gizmos: bool, onion: bool, compare: str | None) -> None:
+    """Select ``element`` in ``tab`` (an :class:`server.editor.tab.EditorTab`), the onion skin
+    on with ``onion``, ``compare`` compared with, the gizmos hidden unless ``gizmos``."""
+    with tab.lock:
+        tab.select(min(element, len(tab.session.kick.elements) - 1))
+        if onion or compare:
+            tab.view_options.show_onion(onion)
+            if compare:
+                tab.view_options.compare(compare)
+            tab.refresh(validate=False)
+        if not gizmos:
+            tab.view.hide_gizmos()
 
 
 def _save_small(png: bytes, out: Path) -> None:

@@ -22,6 +22,7 @@ import viser
 
 from designer.errors import CancelledError
 from designer.kick.playable import check_playable
+from designer.motion.trajectory import Trajectory
 from designer.sim.render import frame_times, write_video
 from designer.sim.world import scene_for
 
@@ -171,6 +172,25 @@ class Simulate(RunPanel):
             o is None or o.recording is None or stale or self.video_job.running()
         )
 
+    def _runner(
+        self, trials: int, traj: Trajectory
+    ) -> tuple[Callable[..., simulation.SimOutcome], str]:
+        """The run for the tab's kick (refused when it cannot be run so, or beyond the work
+        limits) and what it is called: a walk-kick file or a preview kick played from the walk
+        as ``kick-designer play`` plays it (as the Live tab and Compare do), recorded; a
+        stationary kick simulated from its trajectory ``traj`` (validated, generated once)."""
+        kick, robot = self.tab.session.kick, self.tab.session.robot
+        if kick.is_walk_kick or kick.type == "preview":
+            simulation.check_play_work(kick, robot, trials)
+            what = (
+                f"play(s) of {kick.name}: walking to the ball "
+                f"{simulation.PLAY_APPROACH_M:g} m ahead, aligning, kicking"
+            )
+            return simulation.run_play, what
+        check_playable(kick)  # refusals are shown by the caller (tab.guard)
+        simulation.check_work(kick, trials)
+        return partial(simulation.run, trajectory=traj), "simulation(s)"
+
     def start(self) -> None:
         """Start the simulation in a worker thread (refused, with the reason, when invalid,
         not playable, beyond the work limits or when every compute slot is busy)."""
@@ -187,21 +207,7 @@ class Simulate(RunPanel):
         kick, robot = tab.session.kick, tab.session.robot
         trials = int(h.trials.value)
         seed = int(h.seed.value)
-        if kick.is_walk_kick or kick.type == "preview":
-            # a walk-kick file or a preview kick: played from the walk as ``kick-designer play``
-            # plays it (as the Live tab and Compare do), recorded
-            simulation.check_play_work(kick, robot, trials)
-            runner: Callable[..., simulation.SimOutcome] = simulation.run_play
-            what = (
-                f"play(s) of {kick.name}: walking to the ball "
-                f"{simulation.PLAY_APPROACH_M:g} m ahead, aligning, kicking"
-            )
-        else:
-            check_playable(kick)  # refusals are shown by the caller (tab.guard)
-            simulation.check_work(kick, trials)
-            # the trajectory validated above, generated once
-            runner = partial(simulation.run, trajectory=preview.traj)
-            what = "simulation(s)"
+        runner, what = self._runner(trials, preview.traj)
         parts = simulation.runs_for(trials)
 
         def compute(

@@ -17,13 +17,14 @@ from server.store import KickStore
 
 class Host:
     """What the panel uses of an editor tab (its part of :class:`server.editor.contract.TabApi`):
-    a real viser server's GUI, the session, and no simulation shown."""
+    a real viser server's GUI, the session, no simulation shown and no kick compared."""
 
     def __init__(self, server: viser.ViserServer, session: EditorSession) -> None:
         self.client = server
         self.session = session
         self.lock = threading.RLock()
         self.sim_outcome = None
+        self.compared: Any = None
 
     def sim_visible(self) -> bool:
         return False
@@ -65,3 +66,35 @@ def test_walk_and_preview_kicks_plot_no_multibody_zmp(
         session.preview(validate=True)
         plots.update()
         assert "multibody ZMP x" not in _labels(plots.h.x), name
+
+
+def test_a_kick_compared_is_plotted_in_its_colour_at_the_plots_times(
+    viser_server: viser.ViserServer, kick_store: KickStore
+) -> None:
+    """*Compare with* (issue 23, item 5): the compared kick's COM, ZMP and kick-leg joints, at
+    the edited kick's times (its last sample held after its end)."""
+    from designer.validate.report import validate_kick
+    from server.editor.compared import Compared
+    from server.editor.panels.plots import COMPARED_COLOR
+
+    session = EditorSession.open(kick_store, "darwin_op", "front_right")
+    session.set_field(0, "duration", 1.0)  # longer than the compared kick
+    host = Host(viser_server, session)
+    other = EditorSession.open(kick_store, "darwin_op", "side_right").preview(validate=False)
+    host.compared = Compared(
+        "side_right", other.kick, other.traj, validate_kick(other.kick, session.robot)
+    )
+    plots = Plots(cast(Any, host))
+    plots.update()
+    labels = _labels(plots.h.x)
+    k = labels.index("compared COM x")
+    assert plots.h.x.series[k]["stroke"] == COMPARED_COLOR
+    t = np.asarray(plots.h.x.data[0])
+    drawn = np.asarray(plots.h.x.data[k])
+    c = other.traj
+    inside = t <= c.t[-1]
+    np.testing.assert_allclose(drawn[inside], np.interp(t[inside], c.t, c.com[:, 0]), atol=1e-9)
+    assert (drawn[~inside] == c.com[-1, 0]).all() and (~inside).any()
+    joints = _labels(plots.h.joints)
+    assert "compared r_knee" in joints and len(plots.h.joints.data) == len(joints)
+    assert len(plots.h.ranges.data) == len(_labels(plots.h.ranges))
