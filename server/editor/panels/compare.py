@@ -39,8 +39,9 @@ MAX_PANEL_TRIALS = 20
 
 
 def table_markdown(result: Comparison) -> Markdown:
-    """Table I as markdown: each controller's falls and mean ± std distance (m), start and
-    total time (s) over its trials, beside the paper's means."""
+    """Table I as markdown, one column per controller (narrow enough for the panel): its kick,
+    falls and mean ± std distance (m), start and total time (s) over its trials (the mean
+    alone for one trial), then the paper's means."""
 
     def ms(x: object, digits: int = 2) -> str:
         if not isinstance(x, dict) or x.get("mean") is None:
@@ -59,30 +60,21 @@ def table_markdown(result: Comparison) -> Markdown:
             result.approach_m,
         ),
         Markdown(""),
-        Markdown(
-            "| controller | falls | distance m | start s | total s "
-            "| paper distance / start / total |"
-        ),
-        Markdown("|---|---|---|---|---|---|"),
+        md("| | {} | {} | {} |", *(Markdown(LABELS[c]) for c in CONTROLLERS)),
+        Markdown("|:--|--:|--:|--:|"),
     ]
-    for c in CONTROLLERS:
-        s = result.summary(c)
-        p = PAPER[c]
-        lines.append(
-            md(
-                "| {} ({}) | {}/{} | {} | {} | {} | {:.2f} / {:.2f} / {:.2f} |",
-                Markdown(LABELS[c]),  # the designer's words
-                result.kicks[c],
-                s["falls"],
-                s["trials"],
-                Markdown(ms(s["distance_m"])),  # numbers
-                Markdown(ms(s["start_time_s"])),
-                Markdown(ms(s["total_time_s"])),
-                p["distance_m"],
-                p["start_time_s"],
-                p["total_time_s"],
-            )
-        )
+    summaries = [result.summary(c) for c in CONTROLLERS]
+    rows: list[tuple[str, list[str]]] = [
+        ("kick", [str(result.kicks[c]) for c in CONTROLLERS]),
+        ("falls", [f"{s['falls']}/{s['trials']}" for s in summaries]),
+        ("distance m", [ms(s["distance_m"]) for s in summaries]),
+        ("start s", [ms(s["start_time_s"]) for s in summaries]),
+        ("total s", [ms(s["total_time_s"]) for s in summaries]),
+        ("paper: distance m", [f"{PAPER[c]['distance_m']:.2f}" for c in CONTROLLERS]),
+        ("paper: start s", [f"{PAPER[c]['start_time_s']:.2f}" for c in CONTROLLERS]),
+        ("paper: total s", [f"{PAPER[c]['total_time_s']:.2f}" for c in CONTROLLERS]),
+    ]
+    lines += [md("| {} | {} | {} | {} |", name, *values) for name, values in rows]
     return join("\n", lines)
 
 

@@ -72,6 +72,9 @@ def test_compare_view_shows_the_three_controllers_and_figure8(host: Host) -> Non
     for name in ("stationary kick", "walk-kick", "preview kick"):
         assert name in text
     assert "| falls |" in text and "4.11" in text  # markdown table, the paper's figure beside
+    assert "± 0.00" not in text  # one trial: the mean alone (issue 23, item 15)
+    header = next(line for line in text.splitlines() if line.startswith("| |"))
+    assert header.count("|") == 5  # a column per controller: within the panel's width
     assert panel.png is not None and panel.png.startswith(PNG)
     assert panel.h.image.visible and panel.h.image.image.shape[0] > 100
     # Figure 6 beside it: the shipped preview kick's COM and ZMP across the switches
