@@ -569,8 +569,9 @@ class RobotView:
             return
         self.data.qpos[:] = qpos[: self.model.nq]
         mujoco.mj_kinematics(self.model, self.data)
-        if len(self.links):
-            g.points = self.data.xpos[self.links].astype(np.float32)
+        points = self.data.xpos[self.links].astype(np.float32)
+        if len(self.links) and not np.array_equal(points, g.points):  # sent only when moved
+            g.points = points
         if not g.visible:
             g.visible = True
 
@@ -582,7 +583,9 @@ class RobotView:
                     marker.visible = False
                 continue
             xyz = np.asarray(p, dtype=float)
-            marker.position = (xyz[0], xyz[1], xyz[2] if len(xyz) > 2 else 0.004)
+            where = np.array([xyz[0], xyz[1], xyz[2] if len(xyz) > 2 else 0.004])
+            if not np.array_equal(where, marker.position):  # sent only when moved
+                marker.position = where
             if not marker.visible:
                 marker.visible = True
 
