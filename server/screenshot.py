@@ -89,7 +89,7 @@ def _pose(tab: Any, element: int, gizmos: bool, onion: bool, compare: str | None
             tab.view_options.show_onion(onion)
             if compare:
                 tab.view_options.compare(compare)
-            tab.refresh(validate=False)
+            tab.refresh()
         if not gizmos:
             tab.view.hide_gizmos()
 

@@ -211,7 +211,6 @@ class EditorTab:
                 self.view.place_ball(s.kick, traj)
                 self.view.place_gizmos(s.kick, s.selected)
             self.view_options.update()
-            self.player.show_blocks(s.kick, s.selected)
             self.show_time(self.player.t)
             self.kick_table.update()
             self.element.update()
@@ -233,8 +232,12 @@ class EditorTab:
     def validated(self, report: Report) -> None:
         """The Check panel judged the kick: the element table counts the problems, the
         element's fields mark the errors, the header shows the validity, the plots the
-        multibody ZMP the report judged."""
+        multibody ZMP the report judged; the timeline's blocks and the comparison's table
+        follow the kick here, after its preview is shown (the preview is what an edit waits
+        for)."""
         self.plots.validated()
+        self.player.show_blocks(self.session.kick, self.session.selected)
+        self.view_options.show_table()
         self.kick_table.update(report.errors + report.warnings)
         self.element.mark(report.errors)
         self.header.update(report)

@@ -1,4 +1,5 @@
 import json
+import re
 
 import numpy as np
 import pytest
@@ -196,8 +197,6 @@ def test_a_step_element_warns_of_its_jump_and_an_unknown_joint_offset_is_an_erro
 def test_a_joint_speed_problem_says_the_least_duration_that_fixes_it():
     """Issue 23, item 9: the duration a speed problem names fixes that element's speeds, and
     one millisecond less does not (the least); speed carried in from a neighbour says so."""
-    import re
-
     kick, report = check_file(BAD / "too_fast.json")
     assert kick is not None
     robot = load_robot(kick.robot)

@@ -156,6 +156,7 @@ class ViewOptions:
             return
         self.compare(str(event.target.value))
         self.tab.refresh(validate=False)
+        self.show_table()
 
     def compare(self, label: str) -> None:
         """Compare with the picker's choice ``label`` (:data:`NONE`: nothing)."""
@@ -186,7 +187,7 @@ class ViewOptions:
     # ------------------------------------------------------------------ drawing
 
     def update(self) -> None:
-        """The onion skin's neighbours (at the selected element) and the comparison table."""
+        """The onion skin's neighbours (at the selected element)."""
         s = self.tab.session
         view = self.tab.view
         traj = s.preview(validate=False).traj
@@ -195,12 +196,17 @@ class ViewOptions:
             shown = self.onion and n > 0 and 0 <= i < n and s.kick.type != "preview"
             k = sample_at(traj, float(traj.boundaries[i + 1])) if shown else 0
             view.show_ghost(name, view.qpos_at(traj, k) if shown else None)
+
+    def show_table(self) -> None:
+        """The edited kick's figures beside the compared kick's (none without a comparison)."""
+        s = self.tab.session
         c = self.compared
         if c is None or not s.kick.elements:
             set_markdown(self.h.table, EMPTY)
             return
-        report = s.preview(validate=False).report
-        set_markdown(self.h.table, side_by_side(s.kick.name, s.kick, traj, report, c))
+        preview = s.preview(validate=False)
+        table = side_by_side(s.kick.name, s.kick, preview.traj, preview.report, c)
+        set_markdown(self.h.table, table)
 
     def show_time(self, t: float) -> None:
         """The ghosts that move with the time: the saved version (onion skin) and the kick

@@ -10,7 +10,9 @@ from typing import Any, cast
 import numpy as np
 import viser
 
-from server.editor.panels.plots import Plots
+from designer.validate.report import validate_kick
+from server.editor.compared import Compared
+from server.editor.panels.plots import COMPARED_COLOR, Plots
 from server.editor.session import EditorSession
 from server.store import KickStore
 
@@ -73,10 +75,6 @@ def test_a_kick_compared_is_plotted_in_its_colour_at_the_plots_times(
 ) -> None:
     """*Compare with* (issue 23, item 5): the compared kick's COM, ZMP and kick-leg joints, at
     the edited kick's times (its last sample held after its end)."""
-    from designer.validate.report import validate_kick
-    from server.editor.compared import Compared
-    from server.editor.panels.plots import COMPARED_COLOR
-
     session = EditorSession.open(kick_store, "darwin_op", "front_right")
     session.set_field(0, "duration", 1.0)  # longer than the compared kick
     host = Host(viser_server, session)
