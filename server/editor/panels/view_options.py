@@ -139,7 +139,7 @@ class ViewOptions:
                     sources[name] = (name, "")
             if s.origin is not None:
                 for label, entry in history_labels(
-                    store.history(s.origin.robot, s.origin.name)
+                    store.history.entries(s.origin.robot, s.origin.name)
                 ).items():
                     sources[HISTORY_PREFIX + label] = (s.origin.name, entry)
         except KickDesignerError:
@@ -167,7 +167,7 @@ class ViewOptions:
         name, entry = self._sources[label]
         store = self.tab.ctx.store
         if entry:
-            kick = parse_kick(store.read_history(s.robot.id, name, entry), entry)
+            kick = parse_kick(store.history.read(s.robot.id, name, entry), entry)
         else:
             kick = store.get(s.robot.id, name).kick
         if kick.is_walk_kick:
