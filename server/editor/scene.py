@@ -1,4 +1,5 @@
-"""The 3D view of one tab: the robot drawn from its MuJoCo model, markers, foot path, gizmos.
+"""The 3D view of one tab: the robot drawn from its MuJoCo model, markers, foot path, gizmos,
+the ghost robots (onion skin, the saved version, the kick compared) and the camera's views.
 
 The viewer's world frame is the stance frame (:mod:`designer.frames`: origin on the ground
 between the feet, x forward, y left, z up; metres). The robot is drawn with mjviser's

@@ -10,7 +10,9 @@ tab as a :class:`~server.editor.contract.TabApi` and reaches no other panel: the
 panels (:meth:`EditorTab.validated`, :meth:`EditorTab.time_moved`, :meth:`EditorTab.save`,
 :meth:`EditorTab.select`) are the tab's, which passes each on to the panels it concerns.
 
-Layout: the header (status, message, Undo/Redo/Save), the timeline, then the tabs of
+Layout: the header (status, message, Undo/Redo/Save), the timeline (its element blocks, Speed,
+Loop, frame steps), the View folder (camera presets and Reset view, Onion skin, Compare with:
+:mod:`server.editor.panels.view_options`), then the tabs of
 :data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields; a walk-kick
 file's step table and step sequence instead), *Plots*,
 *Check*, *Simulate*, *File* and *Live* (the robot walking in MuJoCo: its own module,
