@@ -31,6 +31,16 @@ def add_markdown(
     return gui.add_markdown(content, visible=visible)
 
 
+HELP_LABEL = "?"
+"""The folder a section's help text is folded into (closed until clicked)."""
+
+
+def add_help(gui: viser.GuiApi, content: Markdown) -> viser.GuiMarkdownHandle:
+    """A section's help text, folded away in a closed :data:`HELP_LABEL` folder."""
+    with gui.add_folder(HELP_LABEL, expand_by_default=False):
+        return add_markdown(gui, content)
+
+
 def set_markdown(handle: viser.GuiMarkdownHandle, content: Markdown) -> None:
     """Show ``content`` (:class:`~server.editor.markdown.Markdown`) in ``handle``; sent only if it
     changed."""

@@ -16,7 +16,7 @@ from designer.kick.io import BODIES, Kick
 from designer.kick.model import Pose
 from designer.kick.playable import not_playable
 
-from ..common import add_markdown, element_at, fit_rows, pick, set_markdown, short
+from ..common import add_help, add_markdown, element_at, fit_rows, pick, set_markdown, short
 from ..contract import TabApi
 from ..markdown import EMPTY, Markdown, md
 from ..session import EditError
@@ -68,7 +68,7 @@ class KickTable:
             kick_foot=gui.add_dropdown("Kick foot", ("left", "right"), initial_value=k.kick_foot),
             note=add_markdown(gui),
             rows_folder=(folder := gui.add_folder("Elements")),
-            legend=_in(folder, lambda: add_markdown(gui, LEGEND)),
+            legend=_in(folder, lambda: add_help(gui, LEGEND)),
             element_pick=gui.add_dropdown("Element", ("0",), initial_value="0"),
             ops=gui.add_button_group("", ELEMENT_OPS),
             keyframe=gui.add_button_group("Keyframe", KEYFRAME_OPS),

@@ -25,7 +25,7 @@ from typing import Any, Literal
 import viser
 from pydantic import BaseModel
 
-from ..common import add_markdown, fit_rows
+from ..common import add_help, fit_rows
 from ..contract import TabApi
 from ..inputs import number_input
 from ..markdown import Markdown
@@ -94,7 +94,7 @@ class WalkSteps:
         self.tab = tab
         gui = tab.client.gui
         with gui.add_folder("Walk-kick steps", visible=False) as folder:
-            legend = add_markdown(gui, LEGEND)
+            legend = add_help(gui, LEGEND)
             rows_folder = gui.add_folder("Steps played")
             fields_folder = gui.add_folder("Step sequence")
         self.h = WalkStepsHandles(folder, legend, rows_folder, fields_folder)

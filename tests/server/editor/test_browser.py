@@ -404,7 +404,10 @@ def test_rows_dropdown_and_legend_select_elements_under_their_gizmos(
         "linear",
         "step",
     )
-    page.get_by_text("the number of validation problems in it").first.wait_for(timeout=30000)
+    legend = page.get_by_text("the number of validation problems in it").first
+    assert not legend.is_visible()  # folded away behind its "?" (issue 23, item 15)
+    page.get_by_text("?", exact=True).first.click()
+    legend.wait_for(timeout=30000)
     page.get_by_text("marks the selected element").first.wait_for(timeout=30000)
     element_row(page, 2).click()
     wait_for(lambda: tab.session.selected == 2, "element 2 selected by its row")
