@@ -18,6 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from .app import DEFAULT_KICKS, start
+from .editor.camera import PRESETS
+from .editor.common import pick
 from .web_bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
 
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
@@ -36,10 +38,11 @@ def take(
     gizmos: bool = True,
     onion: bool = False,
     compare: str | None = None,
+    camera: str | None = None,
 ) -> None:
     """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out`` (its
     gizmos hidden unless ``gizmos``; the onion skin on with ``onion``, and ``compare`` — a kick
-    of the robot — compared with)."""
+    of the robot — compared with; ``camera`` one of the View folder's presets)."""
     from playwright.sync_api import sync_playwright
 
     tmp = Path(tempfile.mkdtemp(prefix="kick-shot-"))
@@ -63,7 +66,11 @@ def take(
                     if not ctx.tabs:
                         raise SystemExit("the editor tab never connected")
                     page.get_by_text(f"{robot} / {kick}").first.wait_for(timeout=PAGE_WAIT_S * 1000)
-                    _pose(next(iter(ctx.tabs.values())), element, gizmos, onion, compare)
+                    tab = next(iter(ctx.tabs.values()))
+                    _pose(tab, element, gizmos, onion, compare)
+                    if camera is not None:
+                        with tab.lock:
+                            tab.view_options.look(pick(camera, PRESETS))
                     # viser's "software WebGL" notice is about this headless browser, not the
                     # editor: close it
                     notices = page.locator(".mantine-Notification-closeButton")
@@ -113,11 +120,12 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--onion", action="store_true", help="the onion skin on")
     parser.add_argument("--compare", help="a kick of the robot to compare with")
+    parser.add_argument("--camera", choices=PRESETS, help="the camera's view")
     args = parser.parse_args(argv)
     robot, _, name = args.kick.partition("/")
     if not name:
         parser.error(f"--kick {args.kick!r}: give ROBOT/NAME, e.g. darwin_op/front_right")
-    take(args.out, robot, name, args.element, args.gizmos, args.onion, args.compare)
+    take(args.out, robot, name, args.element, args.gizmos, args.onion, args.compare, args.camera)
     print(args.out)
 
 

@@ -194,10 +194,10 @@ GHOSTS = ("previous", "next", "saved", "compare")
 """The ghost robots: the neighbouring elements' end poses (onion skin), the saved version and the
 kick compared with, each drawn as its links (lines between the bodies' origins)."""
 GHOST_COLORS = {
-    "previous": (120, 120, 255),
-    "next": (255, 150, 60),
-    "saved": (150, 150, 150),
-    "compare": (0, 170, 170),
+    "previous": (20, 70, 255),
+    "next": (255, 110, 0),
+    "saved": (60, 60, 60),
+    "compare": (0, 160, 160),
 }
 COMPARE_COLOR = GHOST_COLORS["compare"]
 GizmoChoice = str
@@ -318,7 +318,7 @@ class RobotView:
                     f"/ghost/{name}",
                     np.zeros((max(len(self.links), 1), 2, 3)),
                     colors=GHOST_COLORS[name],
-                    thickness=4.0,
+                    thickness=8.0,
                     thickness_units="screen",
                     visible=False,
                 )

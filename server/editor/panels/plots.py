@@ -189,7 +189,7 @@ def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:
     return tuple(out)
 
 
-COMPARED_COLOR = "#00aaaa"
+COMPARED_COLOR = "#00a0a0"
 """The kick compared (*Compare with*): its curves, as its ghost robot in the 3D view."""
 
 

@@ -84,7 +84,12 @@ class ViewOptions:
     def _on_camera(self, event: Any) -> None:
         if event.client is None:
             return
-        self.tab.view.preset(self.preset, self.tab.session.kick.kick_foot)
+        self.look(self.preset)
+
+    def look(self, preset: Preset) -> None:
+        """Look from ``preset`` (as the *Camera* picker does)."""
+        self.h.camera.value = preset
+        self.tab.view.preset(preset, self.tab.session.kick.kick_foot)
         self.tab.show_time(self.tab.time)
 
     def reset_view(self) -> None:
