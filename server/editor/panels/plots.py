@@ -425,15 +425,9 @@ class Plots:
         c = self.tab.compared
         qc = [] if c is None else list(held_at(c.traj, np.degrees(c.traj.q[:, index]), t).T)
         self._set(self.h.joints, [t, element, *q.T, *qc], joint_series(names, False, bool(qc)))
-        span = np.maximum(upper - lower, 1e-9)
-        share = 100.0 * (q - lower) / span
-        sc = list((100.0 * (np.array(qc).T - lower) / span).T) if qc else []
+        share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
         limits = [np.zeros(n), np.full(n, 100.0)]
-        self._set(
-            self.h.ranges,
-            [t, element, *share.T, *sc, *limits],
-            joint_series(names, True, bool(qc)),
-        )
+        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, True))
 
     @staticmethod
     def _set(
