@@ -3,7 +3,8 @@
 Starts a designer on a private copy of the kick library, opens the kick in headless Chromium
 (Debian's ``chromium``, software WebGL) at 1600 × 900, selects an element so that its gizmos
 show (the timeline moves to that element's end) and saves the page as a 256-colour PNG
-(default ``static/editor.png``, which the README shows).
+(default ``static/editor.png``, which the README shows); ``--onion`` turns the onion skin on,
+``--compare NAME`` compares the kick with another of the robot.
 """
 
 from __future__ import annotations
@@ -14,8 +15,11 @@ import shutil
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from .app import DEFAULT_KICKS, start
+from .editor.camera import PRESETS
+from .editor.common import pick
 from .web_bench import BROWSER_ARGS, CHROMIUM, LIGHTING_SETTLE_S
 
 DEFAULT_OUT = Path(__file__).resolve().parent.parent / "static" / "editor.png"
@@ -26,9 +30,19 @@ SETTLE_S = LIGHTING_SETTLE_S
 lighting, whose environment map software WebGL takes about 10 s to prepare."""
 
 
-def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) -> None:
+def take(
+    out: Path,
+    robot: str,
+    kick: str,
+    element: int,
+    gizmos: bool = True,
+    onion: bool = False,
+    compare: str | None = None,
+    camera: str | None = None,
+) -> None:
     """Save the editor showing ``robot``/``kick`` with ``element`` selected to ``out`` (its
-    gizmos hidden unless ``gizmos``)."""
+    gizmos hidden unless ``gizmos``; the onion skin on with ``onion``, and ``compare`` — a kick
+    of the robot — compared with; ``camera`` one of the View folder's presets)."""
     from playwright.sync_api import sync_playwright
 
     tmp = Path(tempfile.mkdtemp(prefix="kick-shot-"))
@@ -53,10 +67,10 @@ def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) ->
                         raise SystemExit("the editor tab never connected")
                     page.get_by_text(f"{robot} / {kick}").first.wait_for(timeout=PAGE_WAIT_S * 1000)
                     tab = next(iter(ctx.tabs.values()))
-                    with tab.lock:
-                        tab.select(min(element, len(tab.session.kick.elements) - 1))
-                        if not gizmos:
-                            tab.view.hide_gizmos()
+                    _pose(tab, element, gizmos, onion, compare)
+                    if camera is not None:
+                        with tab.lock:
+                            tab.view_options.look(pick(camera, PRESETS))
                     # viser's "software WebGL" notice is about this headless browser, not the
                     # editor: close it
                     notices = page.locator(".mantine-Notification-closeButton")
@@ -71,6 +85,20 @@ def take(out: Path, robot: str, kick: str, element: int, gizmos: bool = True) ->
             designer.stop()
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _pose(tab: Any, element: int, gizmos: bool, onion: bool, compare: str | None) -> None:
+    """Select ``element`` in ``tab`` (an :class:`server.editor.tab.EditorTab`), the onion skin
+    on with ``onion``, ``compare`` compared with, the gizmos hidden unless ``gizmos``."""
+    with tab.lock:
+        tab.select(min(element, len(tab.session.kick.elements) - 1))
+        if onion or compare:
+            tab.view_options.show_onion(onion)
+            if compare:
+                tab.view_options.compare(compare)
+            tab.refresh()
+        if not gizmos:
+            tab.view.hide_gizmos()
 
 
 def _save_small(png: bytes, out: Path) -> None:
@@ -90,11 +118,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--no-gizmos", dest="gizmos", action="store_false", help="hide the element's gizmos"
     )
+    parser.add_argument("--onion", action="store_true", help="the onion skin on")
+    parser.add_argument("--compare", help="a kick of the robot to compare with")
+    parser.add_argument("--camera", choices=PRESETS, help="the camera's view")
     args = parser.parse_args(argv)
     robot, _, name = args.kick.partition("/")
     if not name:
         parser.error(f"--kick {args.kick!r}: give ROBOT/NAME, e.g. darwin_op/front_right")
-    take(args.out, robot, name, args.element, args.gizmos)
+    take(args.out, robot, name, args.element, args.gizmos, args.onion, args.compare, args.camera)
     print(args.out)
 
 

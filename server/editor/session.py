@@ -31,8 +31,8 @@ from designer.kick.io import (
     kick_from_dict,
     parse_kick,
 )
-from designer.kick.mirror import mirror_kick
-from designer.kick.model import POSE_FIELDS
+from designer.kick.mirror import mirror_element, mirror_kick
+from designer.kick.model import POSE_FIELDS, Pose
 from designer.motion.trajectory import Trajectory, generate
 from designer.robot.platform import Robot, load_robot
 from designer.tools.retarget import Retargeted, retarget
@@ -106,7 +106,7 @@ class EditorSession:
             robots_dir=robots_dir,
             saved_kick=stored.kick,
         )
-        session._preview = _preview_of(stored.kick, robot, "cannot open")
+        session._preview = preview_of(stored.kick, robot, "cannot open")
         return session
 
     @classmethod
@@ -142,7 +142,7 @@ class EditorSession:
         """The trajectory (and report) of the current kick, computed once per kick."""
         p = self._preview
         if p is None or p.kick is not self.kick:
-            p = _preview_of(self.kick, self.robot, "cannot preview")
+            p = preview_of(self.kick, self.robot, "cannot preview")
         if validate and p.report is None:
             p = replace(p, report=validate_kick(p.kick, self.robot, p.traj))
         self._preview = p
@@ -164,7 +164,7 @@ class EditorSession:
         preview = (
             Preview(kick, traj)
             if traj is not None
-            else _preview_of(kick, robot or self.robot, "refused")
+            else preview_of(kick, robot or self.robot, "refused")
         )
         if coalesce is None or coalesce != self._coalesce or not self._undo:
             self._undo.append((self.kick, self.robot, self.selected))
@@ -328,6 +328,38 @@ class EditorSession:
         els[i], els[j] = els[j], els[i]
         self._with_elements(els, j)
 
+    def paste_poses(self, i: int, poses: dict[str, Pose]) -> None:
+        """Give element ``i`` the target poses ``poses`` (body → pose: a copied element's)."""
+        self._check_index(i)
+        els = list(self.kick.elements)
+        els[i] = els[i].model_copy(update={f"{b}": p for b, p in poses.items() if b in BODIES})
+        self._with_elements(els, i)
+
+    def mirror_element(self, i: int) -> None:
+        """Mirror element ``i`` alone in the sagittal plane (its feet swap, reflected; its
+        support swaps sides): :func:`designer.kick.mirror.mirror_element`."""
+        self._check_index(i)
+        els = list(self.kick.elements)
+        els[i] = mirror_element(els[i])
+        self._with_elements(els, i)
+
+    def split_element(self, i: int, t: float, poses: dict[str, Pose]) -> None:
+        """Split element ``i`` at ``t`` s after its start into two: the first ending at
+        ``poses`` (the bodies' poses at that time) after ``t``, the second the rest of its
+        duration ending at the element's own poses; both keep its support and profile."""
+        self._check_index(i)
+        e = self.kick.elements[i]
+        if not 0.0 < t < e.duration:
+            raise EditError(
+                f"elements[{i}]: split at {t:.3f} s is not inside the element (0 to "
+                f"{e.duration:g} s): move the timeline into it"
+            )
+        head = round(t, 4)
+        first = e.model_copy(update={"duration": head, **poses})
+        second = e.model_copy(update={"duration": round(e.duration - head, 4)})
+        els = list(self.kick.elements)
+        self._with_elements([*els[:i], first, second, *els[i + 1 :]], i)
+
     def mirror(self) -> None:
         """Mirror left/right in place (the name swaps left/right; Save as to keep both)."""
         self._replace(mirror_kick(self.kick))
@@ -380,7 +412,7 @@ class EditorSession:
             robot = load_robot(kick.robot, self.robots_dir)
         except KickDesignerError as exc:
             raise EditError(f"upload refused: robot: {exc}", [Problem("robot", str(exc))]) from None
-        preview = _preview_of(kick, robot, "upload refused")
+        preview = preview_of(kick, robot, "upload refused")
         changed = robot.id != self.robot.id
         self._replace(kick, robot=robot if changed else None, traj=preview.traj)
         self._preview = preview
@@ -483,7 +515,7 @@ def short_repr(value: Any) -> str:
     return text if len(text) <= 80 else text[:77] + "..."
 
 
-def _preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:
+def preview_of(kick: Kick, robot: Robot, refused: str) -> Preview:
     """The preview of ``kick``: its generated trajectory, or for a walk-kick file (format 2) its
     play from standing (:func:`server.walk_preview.walk_kick_preview`); what cannot be
     previewed is an :class:`EditError` (``refused: <reason>``)."""

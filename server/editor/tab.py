@@ -10,7 +10,9 @@ tab as a :class:`~server.editor.contract.TabApi` and reaches no other panel: the
 panels (:meth:`EditorTab.validated`, :meth:`EditorTab.time_moved`, :meth:`EditorTab.save`,
 :meth:`EditorTab.select`) are the tab's, which passes each on to the panels it concerns.
 
-Layout: the header (status, message, Undo/Redo/Save), the timeline, then the tabs of
+Layout: the header (status, message, Undo/Redo/Save), the timeline (its element blocks, Speed,
+Loop, frame steps), the View folder (camera presets and Reset view, Onion skin, Compare with:
+:mod:`server.editor.panels.view_options`), then the tabs of
 :data:`TABS`: *Edit* (kick fields, the element table, the selected element's fields; a walk-kick
 file's step table and step sequence instead), *Plots*,
 *Check*, *Simulate*, *File* and *Live* (the robot walking in MuJoCo: its own module,
@@ -39,6 +41,7 @@ from ..store import StoreError
 from ..viser_adapter import client_of, request_path
 from .common import PAGE_SCRIPT as EDITOR_SCRIPT
 from .common import element_at, kick_from_path
+from .compared import Compared
 from .context import EditorContext
 from .inputs import enforce_rules
 from .live import LIVE_KEYS_SCRIPT, LivePanel
@@ -49,18 +52,20 @@ from .panels.element import ElementPanel
 from .panels.export import ExportPanel
 from .panels.figure6 import Figure6Plots
 from .panels.files import Files
+from .panels.gizmo_options import GizmoOptions
 from .panels.header import Header
 from .panels.kick_table import KickTable
 from .panels.plots import PLOT_CURSOR_SCRIPT, Plots
 from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
+from .panels.view_options import ViewOptions
 from .panels.walk_steps import WalkSteps
-from .player import Player
+from .player import BLOCKS_SCRIPT, Player
 from .scene import RobotView
 from .session import EditError, EditorSession
 from .sim_markdown import play_readout
 
-PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT + PLOT_CURSOR_SCRIPT
+PAGE_SCRIPT = EDITOR_SCRIPT + LIVE_KEYS_SCRIPT + PLOT_CURSOR_SCRIPT + BLOCKS_SCRIPT
 """Everything the designer adds to viser's page: the editor's scripts, the Live tab's keys and
 the plots' time cursor."""
 
@@ -93,9 +98,11 @@ class EditorTab:
         self.header = Header(self)
         self.rules = enforce_rules(gui, self._refused, self.closed)
         self.player = Player(self)
+        self.view_options = ViewOptions(self)
         tabs = gui.add_tab_group()
         with tabs.add_tab("Edit", viser.Icon.PENCIL):
             self.kick_table = KickTable(self)
+            self.gizmo_options = GizmoOptions(self)
             self.element = ElementPanel(self)
             self.walk_steps = WalkSteps(self)
         with tabs.add_tab("Plots", viser.Icon.CHART_LINE):
@@ -162,6 +169,7 @@ class EditorTab:
             if event.client is None:
                 return
             fn(event.target.value)
+            self.say("")  # an edit went through: a refusal or note said before is no longer true
             self.refresh()
 
         return self.guard(cb)
@@ -204,6 +212,7 @@ class EditorTab:
             else:
                 self.view.place_ball(s.kick, traj)
                 self.view.place_gizmos(s.kick, s.selected)
+            self.view_options.update()
             self.show_time(self.player.t)
             self.kick_table.update()
             self.element.update()
@@ -225,8 +234,12 @@ class EditorTab:
     def validated(self, report: Report) -> None:
         """The Check panel judged the kick: the element table counts the problems, the
         element's fields mark the errors, the header shows the validity, the plots the
-        multibody ZMP the report judged."""
+        multibody ZMP the report judged; the timeline's blocks and the comparison's table
+        follow the kick here, after its preview is shown (the preview is what an edit waits
+        for)."""
         self.plots.validated()
+        self.player.show_blocks(self.session.kick, self.session.selected)
+        self.view_options.show_table()
         self.kick_table.update(report.errors + report.warnings)
         self.element.mark(report.errors)
         self.header.update(report)
@@ -238,6 +251,7 @@ class EditorTab:
     def save(self) -> None:
         """Save the kick (the header's Save: the File panel saves)."""
         self.files.save()
+        self.view_options.list_sources()
 
     @property
     def time(self) -> float:
@@ -247,6 +261,11 @@ class EditorTab:
     @time.setter
     def time(self, t: float) -> None:
         self.player.t = t
+
+    @property
+    def compared(self) -> Compared | None:
+        """The kick compared (the View folder's *Compare with*)."""
+        return self.view_options.compared
 
     @property
     def sim_outcome(self) -> SimOutcome | None:
@@ -296,6 +315,9 @@ class EditorTab:
                 self.view.follow(self.view.sim_ball.position)  # the ball as drawn
         else:
             self.view.show_sim(None, None)
+        self.view_options.show_time(t)
+        if self.view_options.preset == "follow kick foot" and not self.player.following:
+            self.view.follow_foot(s.kick, traj, k)
         e = int(traj.element[k])
         after = " (after the kick: the simulated ball rolls on)" if t > traj.t[-1] + 1e-9 else ""
         if preview.walk is not None:
@@ -343,6 +365,7 @@ class EditorTab:
         self.session = session
         self.simulate.forget()
         self.robustness.forget()
+        self.view_options.list_sources()
         self.player.t = 0.0
         if session.robot is not old_robot:
             self.robot_changed()
@@ -357,6 +380,8 @@ class EditorTab:
         self.view.frame(self.session.preview(validate=False).traj)
         self.player.robot_changed()
         self.compare.forget()
+        self.view_options.forget()
+        self.view_options.list_sources()
         self.plots.robot_changed()
         self.files.robot_changed()
         self.export.robot_changed()
@@ -373,6 +398,7 @@ class EditorTab:
                 self.say("")
             except EditError as exc:
                 self.say(exc.message, error=phase == "end")
+                self.view.drop_drags()
                 self.view.place_gizmos(s.kick, s.selected)  # snap back: refused, visibly
             if phase == "end":
                 s.end_gesture()

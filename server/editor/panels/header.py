@@ -51,13 +51,12 @@ class Header:
                 assert_never(which)
 
     def undo(self) -> None:
-        if not self.tab.session.undo():
-            self.say("nothing to undo")
+        """Undo one step; what was said of the step undone (a mirror's note) is cleared."""
+        self.say("" if self.tab.session.undo() else "nothing to undo")
         self.tab.refresh()
 
     def redo(self) -> None:
-        if not self.tab.session.redo():
-            self.say("nothing to redo")
+        self.say("" if self.tab.session.redo() else "nothing to redo")
         self.tab.refresh()
 
     def say(self, text: str, error: bool = False) -> None:
@@ -82,8 +81,11 @@ class Header:
         report = report if report is not None else s.preview(validate=False).report
         rev = s.origin.revision if s.origin else "not saved"
         duration = s.kick.duration
-        if s.kick.is_walk_kick:  # its steps from standing, as the timeline plays them
-            duration = float(s.preview(validate=False).traj.t[-1])
+        played = EMPTY
+        if s.kick.walk is not None:  # its sequence, as the library page lists it
+            duration = s.kick.walk.duration(s.robot.spec.walk.t_step_s)
+            traj = s.preview(validate=False).traj
+            played = md(" · {:.2f} s played from standing", float(traj.t[-1]))
         dirty = md(" · **{}**", UNSAVED_TEXT) if s.dirty else EMPTY
         state = EMPTY
         if report is not None:
@@ -93,12 +95,13 @@ class Header:
         set_markdown(
             self.h.status,
             md(
-                "**{} / {}** ({}, {} foot, {:.2f} s) · revision {}{}{}",
+                "**{} / {}** ({}, {} foot, {:.2f} s{}) · revision {}{}{}",
                 s.robot.id,
                 s.kick.name,
                 s.kick.type,
                 s.kick.kick_foot,
                 duration,
+                played,
                 code(rev),
                 dirty,
                 state,

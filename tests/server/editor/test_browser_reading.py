@@ -1,0 +1,134 @@
+"""In Chromium: reading the editor and its panels (issue 23, items 10, 11, 13, 14 and 15): a note
+is cleared when it stops being true (a mirror's after its undo), the page's keys work after a
+click on a panel's toggle, a one-trial simulation's verdicts are coloured words, not emoji, with
+no "± 0.00", and a preview kick simulates from the Simulate tab with trials."""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+import pytest
+
+from server.simulation import PLAY_APPROACH_M
+
+from ...conftest import wait_for
+from .test_browser import (
+    PAGE_WAIT_MS,
+    browser,
+    designer,
+    file_tab,
+    locked,
+    open_editor,
+    open_path,
+    page,
+    set_number,
+    text_field,
+)
+
+__all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
+
+EMOJI = re.compile("[\U0001f300-\U0001faff\u2600-\u27bf]")
+"""Pictographs (the coloured discs the result table used), which headless Chromium draws as
+empty boxes."""
+
+
+def test_a_mirror_note_clears_on_undo_and_keys_work_after_a_toggle(
+    designer: Any, page: Any
+) -> None:
+    tab = open_editor(designer, page)
+    file_tab(page)
+    page.get_by_role("button", name="Mirror", exact=True).click()
+    wait_for(lambda: tab.session.kick.name == "front_left", "the mirror")
+    page.get_by_text("mirrored: now front_left").first.wait_for(timeout=30000)
+    page.get_by_role("button", name="Undo", exact=True).click()
+    wait_for(lambda: tab.session.kick.name == "front_right", "the mirror undone")
+    wait_for(lambda: locked(tab, lambda: tab.last_message == ""), "the note cleared")
+    page.get_by_text("mirrored: now front_left").first.wait_for(state="detached", timeout=30000)
+    # a click on a toggle (Follow ball) leaves the focus on its checkbox: → still selects
+    follow = page.locator(
+        "xpath=//label[normalize-space()='Follow ball']/following::input[@type='checkbox'][1]"
+    )
+    follow.check()
+    follow.uncheck()
+    wait_for(lambda: not tab.player.following, "Follow ball off")
+    assert page.evaluate("document.activeElement.type") == "checkbox"
+    page.keyboard.press("ArrowRight")
+    wait_for(lambda: tab.session.selected == 1, "→ selects the next element")
+    page.keyboard.press("Space")
+    wait_for(lambda: tab.player.playing, "Space plays")
+    page.keyboard.press("Space")
+    wait_for(lambda: not tab.player.playing, "Space pauses")
+
+
+def test_one_trial_shows_words_in_colour_and_no_spread(designer: Any, page: Any) -> None:
+    tab = open_editor(designer, page)
+    page.get_by_role("tab", name="Simulate").click()
+    set_number(page, "Trials", 1)
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(
+        lambda: locked(tab, lambda: tab.simulate.outcome is not None), "the simulation", timeout=300
+    )
+    page.get_by_text("Simulation result").first.wait_for(timeout=30000)
+    shown = page.locator("body").inner_text()
+    assert not EMOJI.search(shown), EMOJI.findall(shown)
+    assert "± 0.00" not in shown
+    # the verdicts: a word, in its colour
+    verdict = page.locator("span", has_text=re.compile(r"^(pass|near|fail)$")).first
+    verdict.wait_for(timeout=30000)
+    colour = verdict.evaluate("e => getComputedStyle(e).color")
+    assert colour in ("rgb(43, 138, 62)", "rgb(217, 72, 15)", "rgb(201, 42, 42)"), colour
+
+
+def test_a_preview_kick_simulates_from_the_simulate_tab_with_trials(
+    designer: Any, page: Any
+) -> None:
+    """Item 14: a preview kick is played as ``play`` plays it (walk to the ball, the hybrid
+    controller's kick), with randomised trials, and played back on the timeline."""
+    tab = open_path(designer, page, "/kick/darwin_op/preview_front_right")
+    page.get_by_text("darwin_op / preview_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    page.get_by_role("tab", name="Simulate").click()
+    set_number(page, "Trials", 2)
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(lambda: locked(tab, tab.sim_visible), "the play shown", timeout=600)
+    o = tab.simulate.outcome
+    assert o is not None and o.play_approach_m == PLAY_APPROACH_M
+    assert o.trials is not None and len(o.trials) == 2
+    assert o.t is not None and tab.timeline_end() == pytest.approx(float(o.t[-1]))
+    assert o.result.kicked or o.result.fell  # a play's own verdict, not a stationary run's
+    page.get_by_text("walk to the ball, align, the hybrid controller's kick").first.wait_for(
+        timeout=30000
+    )
+
+
+def test_the_kick_picker_after_a_mirror_and_a_free_name_on_save(designer: Any, page: Any) -> None:
+    """Item 12: after Mirror the picker still shows the stored kick being edited; Save under the
+    mirrored name (taken) suggests a free one; another robot picked keeps the kick's name."""
+    tab = open_editor(designer, page)
+    file_tab(page)
+    page.get_by_role("button", name="Mirror", exact=True).click()
+    wait_for(lambda: tab.session.kick.name == "front_left", "the mirror")
+    wait_for(lambda: tab.files.h.kick.value == "front_right", "the picker on the kick edited")
+    page.get_by_role("button", name="Save", exact=True).last.click()
+    page.get_by_text("Save as front_left_2 (free").first.wait_for(timeout=30000)
+    name = text_field(page, "Name")
+    wait_for(lambda: name.input_value() == "front_left_2", "the free name suggested")
+    page.get_by_label("Robot", exact=True).click()
+    page.get_by_role("option", name="op3", exact=True).click()
+    wait_for(lambda: tab.files.h.robot.value == "op3", "op3 picked")
+    wait_for(lambda: tab.files.h.kick.value == "front_left", "the kick's name kept for op3")
+
+
+def test_a_walk_kicks_duration_reads_the_same_on_the_library_page_and_in_the_editor(
+    designer: Any, page: Any
+) -> None:
+    """Item 15: the library page's duration of a walk-kick is the editor's header's."""
+    page.goto(designer.url)
+    row = page.locator("#robot-darwin_op tr", has_text="walk_front_right").first
+    row.wait_for(timeout=30000)
+    listed = row.locator("td.num").filter(has_text=re.compile(r"^\d+\.\d\d$")).first.inner_text()
+    tab = open_path(designer, page, "/kick/darwin_op/walk_front_right")
+    page.get_by_text("darwin_op / walk_front_right").first.wait_for(timeout=PAGE_WAIT_MS)
+    header = locked(tab, lambda: tab.header.h.status.content).replace("\\", "")
+    assert f"foot, {listed} s" in header, (listed, header)
+    assert "played from standing" in header
