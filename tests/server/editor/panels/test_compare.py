@@ -3,6 +3,7 @@ the three controllers' table and Figure 8, cancel, and the refusals."""
 
 from __future__ import annotations
 
+import re
 import threading
 from collections.abc import Callable
 from typing import Any, cast
@@ -68,7 +69,7 @@ def test_compare_view_shows_the_three_controllers_and_figure8(host: Host) -> Non
     assert panel.thread is not None
     panel.thread.join(timeout=600)
     assert panel.result is not None, panel.h.result.content
-    text = panel.h.result.content
+    text = re.sub(r"\\(.)", r"\1", panel.h.result.content)  # as shown: escapes undone
     for name in ("stationary kick", "walk-kick", "preview kick"):
         assert name in text
     assert "| falls |" in text and "4.11" in text  # markdown table, the paper's figure beside
