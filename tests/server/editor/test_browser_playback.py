@@ -4,6 +4,7 @@ ball in view and gives the view back when it is unticked (15)."""
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 import numpy as np
@@ -35,7 +36,7 @@ def test_opening_another_kick_clears_the_simulation_results(designer: Any, page:
         lambda: locked(tab, lambda: tab.simulate.outcome is not None), "the simulation", timeout=300
     )
     shown = wait_for(lambda: locked(tab, lambda: tab.simulate.h.result.content), "the result")
-    first_line = shown.splitlines()[0].replace("*", "")
+    first_line = re.sub(r"<[^>]+>", "", shown.splitlines()[0]).replace("*", "")  # as shown
     page.get_by_text(first_line[:30]).first.wait_for(timeout=30000)
     assert not tab.simulate.h.render.disabled  # a video of it may be rendered
 
