@@ -62,7 +62,7 @@ def _ball(robot: Robot, kick: Kick, steps: tuple[Step, ...]) -> FloatArray:
     """The ball's centre where the kick step's foot strikes (its ``via`` pose, the toe
     ``STRIKE_DEPTH_M`` into the ball, as the aligner aims it); in front of the kick foot's
     start when the sequence has no strike."""
-    r = robot.spec.ball.diameter_m / 2
+    r = robot.ball.diameter_m / 2
     toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
     via = next((s.via for s in steps if s.via is not None), None)
     if via is None:

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..errors import KickFileError, Problem
+from ..errors import FieldError, KickFileError, Problem
 from ..files import FileAccessError, atomic_write, read_regular
 from ..kick.io import FORMAT, MAX_FILE_BYTES, Kick, cap_problems, load_kick
 
@@ -259,6 +259,32 @@ def load_or_exit(command: str, path: str) -> Kick | int:
     except KickFileError as exc:
         print_problems(exc.problems, exc.source)
         return fail(command, f"{path} is not a valid kick file", EXIT_INVALID)
+
+
+def add_field_choice(p: argparse.ArgumentParser) -> None:
+    """``--ball NAME`` and ``--surface NAME``: records of ``robots/balls.toml`` and
+    ``robots/surfaces.toml`` to play on instead of the platform's own."""
+    p.add_argument(
+        "--ball",
+        metavar="NAME",
+        default=None,
+        help="the ball, a record of robots/balls.toml (default: the platform's [ball])",
+    )
+    p.add_argument(
+        "--surface",
+        metavar="NAME",
+        default=None,
+        help="the playing surface, a record of robots/surfaces.toml (default: the platform's)",
+    )
+
+
+def on_field_or_exit(command: str, robot: Robot, args: argparse.Namespace) -> Robot | int:
+    """``robot`` on ``args.ball`` and ``args.surface`` (:meth:`Robot.field_named`), or the usage
+    exit code after naming the unknown record."""
+    try:
+        return robot.field_named(getattr(args, "ball", None), getattr(args, "surface", None))
+    except FieldError as exc:
+        return fail(command, str(exc))
 
 
 def add_ray(p: argparse.ArgumentParser) -> None:

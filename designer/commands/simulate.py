@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 from .common import (
     OUTPUT_HELP,
+    add_field_choice,
     add_ray,
     add_trials,
     check_output,
@@ -16,6 +17,7 @@ from .common import (
     executor_of,
     fail,
     load_validated,
+    on_field_or_exit,
     plural,
     write_output,
 )
@@ -55,8 +57,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
-    """What one simulation runs with: the ball's place, the stabiliser, the servo model, the
-    step and a push."""
+    """What one simulation runs with: the ball's place, the ball and the surface, the
+    stabiliser, the servo model, the step and a push."""
     p.add_argument(
         "--ball-offset",
         nargs=2,
@@ -68,6 +70,7 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
             " (the toe line for front kicks); default 0 0"
         ),
     )
+    add_field_choice(p)
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
     p.add_argument(
         "--ideal-servo",
@@ -147,7 +150,10 @@ def load_placed(command: str, args: argparse.Namespace) -> Placed | int:
     loaded = load_validated(command, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
-    kick, robot = loaded.kick, loaded.robot
+    kick = loaded.kick
+    robot = on_field_or_exit(command, loaded.robot, args)
+    if isinstance(robot, int):
+        return robot
     offset = ball_offset_or_exit(command, kick, robot, args.ball_offset)
     if isinstance(offset, int):
         return offset
@@ -220,6 +226,8 @@ def _run_single(args: argparse.Namespace, placed: Placed) -> int:
         servo_model=_servo_model(args),
         timestep=args.timestep,
         push=push,
+        ball=placed.robot.ball,
+        surface=placed.robot.surface,
     )
     run_ = simulate(placed.kick, placed.robot, options, plan=placed.plan)
     code = _record(args, run_.recording)
@@ -245,7 +253,11 @@ def _run_trials(args: argparse.Namespace, placed: Placed) -> int:
         seed=args.seed,
         randomize=args.randomize,
         sim=SimOptions(
-            ball_offset=offset, stabilize=not args.no_stabilizer, servo_model=_servo_model(args)
+            ball_offset=offset,
+            stabilize=not args.no_stabilizer,
+            servo_model=_servo_model(args),
+            ball=robot.ball,
+            surface=robot.surface,
         ),
         robots_dir=args.robots,
     )

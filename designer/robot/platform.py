@@ -7,17 +7,18 @@ it.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import os
 import re
 import threading
 import tomllib
 from collections import OrderedDict
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 from types import MappingProxyType
-from typing import Annotated, Literal
+from typing import Annotated, Literal, TypeVar
 
 import mujoco
 import numpy as np
@@ -25,19 +26,21 @@ import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..cache import readonly
-from ..errors import PlatformError, UnknownRobotError
+from ..errors import FieldError, PlatformError, UnknownRobotError
 from ..files import FileAccessError, read_regular
 from ..frames import FloatArray, IntArray
 from ..kick.model import NAME_PATTERN, Pose
 from ..kick.playable import WALK_FIELDS
 from .joint_map import JointMap, JointMapSpec, resolve_joint_map
 from .mjcf_files import check_model_files
+from .playing_field import Ball, Surface, load_balls, load_surfaces, pick
 
 REQUIRED_SITES = ("torso", "left_sole", "right_sole", "imu")
 NAME_RE = re.compile(NAME_PATTERN)
 DEFAULT_ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
 
 _SPEC = ConfigDict(extra="forbid", frozen=True)
+R = TypeVar("R")
 MODEL_RULE = (
     "must be a relative path to a file inside the platform folder ('model.xml', 'mjcf/robot.xml'):"
     " no absolute path, no '..', no backslash"
@@ -100,9 +103,18 @@ class FootSpec(BaseModel):
 
 
 class BallSpec(BaseModel):
+    """``[ball]``: the platform's ball, a record of ``robots/balls.toml``
+    (:mod:`designer.robot.playing_field`)."""
+
     model_config = _SPEC
-    diameter_m: float = Field(default=0.065, gt=0)
-    mass_kg: float = Field(default=0.055, gt=0)
+    name: str = "spl_street_hockey"
+
+
+class SurfaceSpec(BaseModel):
+    """``[surface]``: the platform's playing surface, a record of ``robots/surfaces.toml``."""
+
+    model_config = _SPEC
+    name: str = "spl_turf"
 
 
 Range = tuple[float, float]
@@ -265,6 +277,7 @@ class PlatformSpec(BaseModel):
     stance: StanceSpec
     foot: FootSpec
     ball: BallSpec = BallSpec()
+    surface: SurfaceSpec = SurfaceSpec()
     walk: WalkSpec
     stabilizer: StabilizerSpec
     joint_map: JointMapSpec | None = Field(
@@ -326,6 +339,8 @@ class Robot:
     pin_q_index: IntArray = field(repr=False)
     mass: float
     leg_length: float
+    ball: Ball
+    surface: Surface
     files_state: FileState = ()
     joint_map: JointMap | None = field(default=None, repr=False)
     serial: int = field(init=False, repr=False)
@@ -348,6 +363,31 @@ class Robot:
     @property
     def id(self) -> str:
         return self.spec.id
+
+    def on_field(self, ball: Ball | None = None, surface: Surface | None = None) -> Robot:
+        """This robot with another ball or surface (None: its own): the same robot otherwise,
+        one object per (robot, ball, surface), so caches keyed by :attr:`key` keep it."""
+        ball, surface = ball or self.ball, surface or self.surface
+        if ball == self.ball and surface == self.surface:
+            return self
+        key = (self.key, ball, surface)
+        with _CACHE_LOCK:
+            found = _ON_FIELD.get(key)
+            if found is None:
+                found = dataclasses.replace(self, ball=ball, surface=surface)
+                _ON_FIELD[key] = found
+                while len(_ON_FIELD) > ON_FIELD_CACHE_SIZE:
+                    _ON_FIELD.popitem(last=False)
+            return found
+
+    def field_named(self, ball: str | None = None, surface: str | None = None) -> Robot:
+        """:meth:`on_field` by record names (``robots/balls.toml``, ``robots/surfaces.toml`` of
+        the robot's platforms folder); :class:`designer.errors.FieldError` naming ``ball`` or
+        ``surface`` for an unknown name."""
+        root = self.folder.parent
+        b = pick(load_balls(root), ball, "ball") if ball is not None else None
+        s = pick(load_surfaces(root), surface, "surface") if surface is not None else None
+        return self.on_field(b, s)
 
     @property
     def model_path(self) -> Path:
@@ -561,6 +601,8 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
     joint_map = (
         None if spec.joint_map is None else resolve_joint_map(spec.joint_map, joint_names, where)
     )
+    ball = _record(load_balls, folder, spec.ball.name, "ball")
+    surface = _record(load_surfaces, folder, spec.surface.name, "surface")
     return Robot(
         spec=spec,
         folder=folder,
@@ -578,9 +620,20 @@ def _build(folder: Path, files_state: FileState = ()) -> Robot:
         pin_q_index=np.array(pin_index),
         mass=float(sum(pin_model.inertias[i].mass for i in range(pin_model.njoints))),
         leg_length=leg_length,
+        ball=ball,
+        surface=surface,
         files_state=files_state,
         joint_map=joint_map,
     )
+
+
+def _record(load: Callable[[Path], dict[str, R]], folder: Path, name: str, table: str) -> R:
+    """The record ``name`` of ``[table] name`` in ``folder``'s platform.toml;
+    :class:`PlatformError` naming the file and field when there is none."""
+    try:
+        return pick(load(folder.parent), name, table)
+    except FieldError as exc:
+        raise PlatformError(f"{_shown(folder, 'platform.toml')}: {table}.name: {exc}") from None
 
 
 def _leg_length(mj_model: mujoco.MjModel, spec: PlatformSpec) -> float:
@@ -619,6 +672,9 @@ ROBOT_CACHE_SIZE = 16
 
 _CACHE: OrderedDict[Path, Robot] = OrderedDict()
 _CACHE_LOCK = threading.Lock()
+ON_FIELD_CACHE_SIZE = 32
+"""Robots on another ball or surface (:meth:`Robot.on_field`) that are kept."""
+_ON_FIELD: OrderedDict[tuple[object, ...], Robot] = OrderedDict()
 
 
 def file_state(folder: Path, model: str) -> FileState:

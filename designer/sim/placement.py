@@ -48,11 +48,11 @@ def ball_centre(robot: Robot, kick: Kick, offset: tuple[float, float]) -> FloatA
     centre = np.array([pose.x, pose.y])
     u = np.asarray(strike_axis(kick), dtype=float)
     reach = float(((_sole_outline(robot, side) - centre) @ u).max())
-    return centre + (reach + robot.spec.ball.diameter_m / 2) * u + np.asarray(offset, dtype=float)
+    return centre + (reach + robot.ball.diameter_m / 2) * u + np.asarray(offset, dtype=float)
 
 
 def _worst(robot: Robot, kick: Kick, offset: tuple[float, float]) -> tuple[float, str]:
-    r = robot.spec.ball.diameter_m / 2
+    r = robot.ball.diameter_m / 2
     point = ball_centre(robot, kick, offset)
     return min(
         (_clearance(point, _sole_outline(robot, side)) - r, side) for side in ("left", "right")
@@ -79,7 +79,7 @@ def ball_offset_problem(robot: Robot, kick: Kick, offset: tuple[float, float]) -
     sign = float(u[0] if axis == "DX" else u[1])
     limit = round(hi * sign, 4) + 0.0  # no "-0.0000"
     rule = f"{axis} ≥ {limit:.4f} m" if sign > 0 else f"{axis} ≤ {limit:.4f} m"
-    r = robot.spec.ball.diameter_m / 2
+    r = robot.ball.diameter_m / 2
     return (
         f"--ball-offset {offset[0]:g} {offset[1]:g} puts the ball {-overlap * 1000:.1f} mm into "
         f"the {side} foot: the ball (radius {r:.4f} m) must clear both soles, so with this "

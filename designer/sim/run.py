@@ -24,6 +24,7 @@ from ..kick.playable import check_playable
 from ..limits import check_simulation
 from ..motion.strike import strike_axis
 from ..robot.platform import Robot
+from ..robot.playing_field import Ball, Surface
 from ..robot.servo_line import ServoModel
 from .loop import (
     BALL_STOP_HOLD_S,
@@ -79,7 +80,9 @@ class SimOptions:
     ``timestep`` the physics step, s
     (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
     :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``
-    in every control period in which a robot geom could meet the ball (1: no finer steps).
+    in every control period in which a robot geom could meet the ball (1: no finer steps);
+    ``ball`` and ``surface`` the records played on (None: the robot's own;
+    :meth:`designer.robot.platform.Robot.on_field`).
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -92,6 +95,8 @@ class SimOptions:
     servo_model: ServoModel = "dc"
     timestep: float | None = None
     impact_substeps: int = IMPACT_SUBSTEPS
+    ball: Ball | None = None
+    surface: Surface | None = None
 
 
 @dataclass(frozen=True)
@@ -279,6 +284,7 @@ def simulate(
     check_simulation(kick.duration, 1, field="duration")
     plan = plan or prepare(robot, kick)
     opts = options or SimOptions()
+    robot = robot.on_field(opts.ball, opts.surface)
     pert = opts.perturbation
     built = servoed_model(scene_for(robot), robot, opts.servo_model, pert, opts.timestep)
     _start_settled(built, robot, plan, pert)
@@ -339,7 +345,16 @@ def _kick_ticks(
             )
             b = loop.built
             t, watch.stopped_since = roll_out(
-                b.scene, data, opts.perturbation, tick + 1, n_ticks, ctrl_dt, b.nsub, b.dt, rec
+                b.scene,
+                data,
+                opts.perturbation,
+                tick + 1,
+                n_ticks,
+                ctrl_dt,
+                b.nsub,
+                b.dt,
+                rec,
+                opts.impact_substeps,
             )
             break
     return t + ctrl_dt

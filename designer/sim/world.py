@@ -1,9 +1,10 @@
-"""The simulated kick scene: a robot platform, artificial turf and a ball.
+"""The simulated kick scene: a robot platform, its playing surface and its ball.
 
 Built with :class:`mujoco.MjSpec` from the platform's ``model.xml``: a ground plane (the stance
-frame of :mod:`designer.frames`: origin midway between the feet, x forward, y left, z up), a
-ball whose diameter and mass come from ``[ball]`` of ``platform.toml``, and the contact
-parameters calibrated in ``designer/sim/README.md``. The robot starts at its stance pose (the
+frame of :mod:`designer.frames`: origin midway between the feet, x forward, y left, z up), the
+robot's ball and surface (records of ``robots/balls.toml`` and ``robots/surfaces.toml``,
+:mod:`designer.robot.playing_field`), and contact parameters derived from their figures
+(``designer/sim/README.md``). The robot starts at its stance pose (the
 first sample of the kick's trajectory), is let settle, and the ball is then put at rest in front
 of the kick foot.
 """
@@ -19,15 +20,17 @@ from ..cache import RobotCache, freeze
 from ..errors import PlatformError
 from ..frames import FloatArray, matrix_to_wxyz, pose_to_transform
 from ..robot.platform import Robot
+from ..robot.playing_field import Ball, Surface, contact_solref, rolling_lever_m
 
-# Artificial turf (calibration: designer/sim/README.md).
-TURF_SLIDING_FRICTION = 1.0  # foot and ball on turf, Coulomb coefficient
-TURF_TORSIONAL_FRICTION = 0.005  # m
-# Rolling resistance, ball on turf: MuJoCo's rolling friction is a lever arm (m); the lever arm
-# over the radius is the dimensionless rolling-resistance coefficient, the same for every ball
-# (a 65 mm ball: 0.0030 m), so that any platform's ball rolls as far at the same speed.
-BALL_ROLLING_RESISTANCE = 0.0030 / 0.0325
-BALL_SOLREF = (0.005, 0.5)  # ball against the robot: firm, restitution ~0.4 (README)
+# The contact model (designer/sim/README.md, "The ball and the surface"): elliptic friction cones
+# with MuJoCo's impratio 10 make the friction constraints hard enough that the rolling resistance
+# gives a constant deceleration down to a few cm/s (pyramidal cones fade below 0.3 m/s).
+FRICTION_CONE = mujoco.mjtCone.mjCONE_ELLIPTIC
+IMPRATIO = 10.0
+CONTACT_IMPEDANCE = 0.95
+"""solimp's constant d of the ball's contacts: a linear spring-damper
+(:func:`designer.robot.playing_field.contact_solref`)."""
+BALL_SOLIMP = (CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0)
 TIMESTEP_S = 0.001  # s; ball contacts step IMPACT_SUBSTEPS times finer (designer/sim/loop.py)
 SETTLE_S = 0.6
 
@@ -85,18 +88,35 @@ def _add_visuals(spec: mujoco.MjSpec) -> None:
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
 
 
-def add_field(spec: mujoco.MjSpec, diameter_m: float, mass_kg: float) -> None:
-    """Add the turf plane, the ball and their contact pair to ``spec`` (ball at x = 1 m)."""
+def ball_restitution(ball: Ball, surface: Surface) -> tuple[float, float]:
+    """The ball's coefficient of restitution against the robot (its own, on a rigid surface)
+    and against the ground (the surface's figure for it when there is one, else its own)."""
+    on_ground = surface.ball_restitution or ball.restitution
+    return ball.restitution.nominal, on_ground.nominal
+
+
+def add_field(spec: mujoco.MjSpec, ball: Ball, surface: Surface) -> None:
+    """Add the playing surface (a plane), ``ball`` at x = 1 m and their contact pair to
+    ``spec``, with the contact options of the module (elliptic cones, ``IMPRATIO``). The floor's
+    priority makes ``surface``'s friction govern the feet; the ball's its contacts with the
+    robot (``ball``'s restitution and contact time)."""
     spec.option.timestep = TIMESTEP_S
+    spec.option.cone = FRICTION_CONE
+    spec.option.impratio = IMPRATIO
     _add_visuals(spec)
+    mu = surface.sliding_friction.nominal
+    tor = surface.torsional_friction_m
     floor = spec.worldbody.add_geom()
     floor.name = FLOOR
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
     floor.size = [25.0, 25.0, 0.05]
-    floor.friction = [TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION, 0.0001]
+    floor.friction = [mu, tor, 0.0001]
+    floor.priority = 1
     floor.material = "turf"
-    radius = diameter_m / 2
-    rolling = BALL_ROLLING_RESISTANCE * radius
+    radius = ball.radius_m
+    rolling = rolling_lever_m(ball, surface)
+    e_robot, e_ground = ball_restitution(ball, surface)
+    contact_time = ball.contact_time_s.nominal
     body = spec.worldbody.add_body()
     body.name = BALL
     body.pos = [1.0, 0.0, radius]
@@ -105,32 +125,36 @@ def add_field(spec: mujoco.MjSpec, diameter_m: float, mass_kg: float) -> None:
     geom.name = BALL
     geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
     geom.size = [radius, 0.0, 0.0]
-    geom.mass = mass_kg
+    geom.mass = ball.mass_kg
+    if ball.construction == "shell":
+        geom.typeinertia = mujoco.mjtGeomInertia.mjINERTIA_SHELL
     geom.rgba = [1.0, 0.45, 0.05, 1.0]
     geom.condim = 6
-    geom.friction = [TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION, rolling]
-    geom.solref = list(BALL_SOLREF)
-    geom.priority = 1  # the ball's parameters govern its contacts with the robot
+    geom.friction = [mu, tor, rolling]
+    geom.solref = list(contact_solref(e_robot, contact_time, CONTACT_IMPEDANCE))
+    geom.solimp = list(BALL_SOLIMP)
+    geom.priority = 2  # the ball's parameters govern its contacts with the robot
     pair = spec.add_pair()
     pair.geomname1 = BALL
     pair.geomname2 = FLOOR
     pair.condim = 6
-    mu, tor = TURF_SLIDING_FRICTION, TURF_TORSIONAL_FRICTION
     pair.friction = [mu, mu, tor, rolling, rolling]
-    pair.solref = [0.02, 1.0]
+    pair.solref = list(contact_solref(e_ground, contact_time, CONTACT_IMPEDANCE))
+    pair.solimp = list(BALL_SOLIMP)
 
 
-def field_spec(diameter_m: float, mass_kg: float) -> mujoco.MjSpec:
-    """The field alone: turf and ball, the same contact parameters as the robot's scene."""
+def field_spec(ball: Ball, surface: Surface) -> mujoco.MjSpec:
+    """The field alone: the surface and the ball, the same contact parameters as the robot's
+    scene."""
     spec = mujoco.MjSpec()
-    add_field(spec, diameter_m, mass_kg)
+    add_field(spec, ball, surface)
     return spec
 
 
 def build_spec(robot: Robot) -> mujoco.MjSpec:
     """The scene's :class:`mujoco.MjSpec`: platform model + turf + ball (not yet placed)."""
     spec = robot.model_spec()
-    add_field(spec, robot.spec.ball.diameter_m, robot.spec.ball.mass_kg)
+    add_field(spec, robot.ball, robot.surface)
     return spec
 
 
@@ -232,8 +256,7 @@ _SHARED_OPTIONS = (
 
 def _build_scene(robot: Robot) -> Scene:
     model = build_spec(robot).compile()
-    ball = robot.spec.ball
-    field = field_spec(ball.diameter_m, ball.mass_kg).compile()
+    field = field_spec(robot.ball, robot.surface).compile()
     for name in _SHARED_OPTIONS:  # the robot's model may choose its integrator and solver
         setattr(field.opt, name, getattr(model.opt, name))
     return Scene(robot=robot, model=model, index=freeze(_index(model, robot)), field=field)

@@ -156,7 +156,7 @@ def ball_at_kick(robot: Robot, kick: Kick, traj: Trajectory) -> np.ndarray:
     corners = robot.foot_polygon(side) @ R.T
     u = np.asarray(strike_axis(kick), dtype=float)
     reach = float((corners @ u).max())
-    r = robot.spec.ball.diameter_m / 2
+    r = robot.ball.diameter_m / 2
     xy = pose[:2] + (reach + r) * u
     return np.array([xy[0], xy[1], r])
 
@@ -303,12 +303,12 @@ class RobotView:
                 thickness_units="world",
             )
             self.ball = scene.add_icosphere(
-                "/ball", radius=robot.spec.ball.diameter_m / 2, color=BALL_COLOR
+                "/ball", radius=robot.ball.diameter_m / 2, color=BALL_COLOR
             )
             self._nodes += [self.turf, self.field_lines, self.ball]
             self.sim_ball = scene.add_icosphere(
                 "/sim/ball",
-                radius=robot.spec.ball.diameter_m / 2,
+                radius=robot.ball.diameter_m / 2,
                 color=BALL_COLOR,
                 visible=False,
             )

@@ -79,7 +79,8 @@ def robot_detail(robot: Robot) -> dict[str, Any]:
             b: robot.stance_pose(b).model_dump() for b in ("left_foot", "torso", "right_foot")
         },
         "foot_polygon_m": [list(p) for p in spec.foot.polygon],
-        "ball": spec.ball.model_dump(),
+        "ball": robot.ball.model_dump(),
+        "surface": robot.surface.model_dump(),
     }
 
 

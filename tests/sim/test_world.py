@@ -9,7 +9,6 @@ import pytest
 from designer.kick.io import Kick
 from designer.motion.trajectory import generate
 from designer.robot.platform import list_robots, load_robot
-from designer.sim.calibration import roll_distance
 from designer.sim.world import (
     BALL,
     FLOOR,
@@ -41,9 +40,9 @@ def test_scene_has_ball_of_platform_size_and_turf() -> None:
     scene = scene_for(robot)
     m = scene.model
     ball = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, BALL)
-    assert m.geom_size[ball, 0] == pytest.approx(robot.spec.ball.diameter_m / 2)
+    assert m.geom_size[ball, 0] == pytest.approx(robot.ball.diameter_m / 2)
     body = m.geom_bodyid[ball]
-    assert m.body_mass[body] == pytest.approx(robot.spec.ball.mass_kg)
+    assert m.body_mass[body] == pytest.approx(robot.ball.mass_kg)
     assert m.geom_condim[ball] == 6 and m.geom_friction[ball, 2] > 0  # rolling resistance
     assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, FLOOR) >= 0
     assert m.npair == 1
@@ -74,22 +73,18 @@ def test_robot_stands_settled_at_stance_with_ball_at_toe(robot_id: str) -> None:
     assert centre[2] == pytest.approx(scene.ball_radius)
 
 
-@pytest.mark.parametrize("robot_id", list_robots())
-def test_every_platforms_ball_rolled_at_2_mps_stops_after_2_5_to_4_m(robot_id: str) -> None:
-    """The calibration holds for each platform's ball (65 mm street-hockey ball, size-5 ball)."""
-    ball = load_robot(robot_id).spec.ball
-    result = roll_distance(2.0, ball.diameter_m, ball.mass_kg)
-    assert result.stopped
-    assert 2.5 <= result.distance_m <= 4.0
-
-
-def test_rolling_resistance_is_what_stops_the_ball() -> None:
-    slow, fast = roll_distance(1.0), roll_distance(2.0)
-    # constant deceleration: distance grows with the square of the speed
-    assert fast.distance_m / slow.distance_m == pytest.approx(4.0, rel=0.25)
-    # a ball launched sliding (no spin) loses speed to friction before it rolls
-    assert roll_distance(2.0, rolling=False).distance_m < fast.distance_m
-    assert np.isfinite(fast.time_s)
+def test_surface_friction_governs_the_feet_and_the_ball_its_robot_contacts() -> None:
+    """The floor's priority gives the surface's friction to foot contacts (MuJoCo would take the
+    larger of the two geoms'); the ball's priority gives its own contact to the robot."""
+    robot = load_robot("darwin_op")
+    m = scene_for(robot).model
+    floor = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, FLOOR)
+    ball = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, BALL)
+    feet = scene_for(robot).index.foot_geoms["right"]
+    assert m.geom_priority[floor] > m.geom_priority[feet].max()
+    assert m.geom_priority[ball] > m.geom_priority[floor]
+    assert m.geom_friction[floor, 0] == pytest.approx(robot.surface.sliding_friction.nominal)
+    assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
 
 
 def test_point_margin_matches_the_validators_margin():

@@ -588,7 +588,7 @@ def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) 
     assert tab.simulate.outcome is None
     ball = np.asarray(view.ball.position)
     foot = tab.session.preview(validate=False).traj.right_foot[0]
-    radius = tab.session.robot.spec.ball.diameter_m / 2
+    radius = tab.session.robot.ball.diameter_m / 2
     assert ball[2] == pytest.approx(radius)
     assert ball[1] == pytest.approx(foot[1], abs=1e-6)
     assert radius < ball[0] - foot[0] < radius + 0.1

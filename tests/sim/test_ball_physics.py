@@ -1,0 +1,90 @@
+"""The contact model meets each platform's ball and surface sources, at the loop's steps and
+4x finer: restitution within 0.05 over 0.5-3 m/s, rolling deceleration within 10 % from 1.5
+down to 0.05 m/s."""
+
+from __future__ import annotations
+
+import mujoco
+import pytest
+
+from designer.robot.platform import list_robots, load_robot
+from designer.sim.ball_physics import (
+    DECELERATION_TOLERANCE,
+    RESTITUTION_TOLERANCE,
+    RollBand,
+    ball_report,
+    drop_test,
+    roll_speeds,
+    roll_test,
+)
+from designer.sim.loop import IMPACT_SUBSTEPS
+from designer.sim.world import TIMESTEP_S
+
+
+@pytest.mark.parametrize("robot_id", list_robots())
+def test_each_platforms_ball_meets_its_sources_at_both_steps(robot_id: str) -> None:
+    robot = load_robot(robot_id)
+    report = ball_report(robot.ball, robot.surface)
+    assert report["ok"]
+    ground = (robot.surface.ball_restitution or robot.ball.restitution).nominal
+    for key in ("drop", "drop_finer"):
+        assert len(report[key]) == 10
+        for d in report[key]:
+            source = ground if d["target"] == "ground" else robot.ball.restitution.nominal
+            assert abs(d["restitution"] - source) <= RESTITUTION_TOLERANCE
+    decel = robot.surface.rolling_deceleration_mps2.nominal
+    for key in ("roll", "roll_finer"):
+        assert [r["band_mps"][1] for r in report[key]][-1] == 0.05
+        for r in report[key]:
+            assert r["deceleration_mps2"] == pytest.approx(decel, rel=DECELERATION_TOLERANCE)
+
+
+@pytest.mark.parametrize("end", ["low", "high"])
+def test_the_ends_of_the_ranges_hold_too(end: str) -> None:
+    """``simulate --uncertainty`` runs at each end: the model meets them as well."""
+    for robot_id in ("darwin_op", "nao"):
+        robot = load_robot(robot_id)
+        ball = robot.ball.model_copy(
+            update={
+                "restitution": robot.ball.restitution.at(end),  # type: ignore[arg-type]
+                "contact_time_s": robot.ball.contact_time_s.at(end),  # type: ignore[arg-type]
+            }
+        )
+        decel = robot.surface.rolling_deceleration_mps2.at(end)  # type: ignore[arg-type]
+        surface = robot.surface.model_copy(update={"rolling_deceleration_mps2": decel})
+        assert all(d.ok for d in drop_test(ball, surface, TIMESTEP_S / IMPACT_SUBSTEPS))
+        assert all(r.ok for r in roll_test(ball, surface))
+
+
+def test_a_rolled_ball_goes_v_squared_over_2a_and_a_sliding_one_less() -> None:
+    robot = load_robot("darwin_op")
+    a = robot.surface.rolling_deceleration_mps2.nominal
+    _, _, x = roll_speeds(robot.ball, robot.surface, 1.0, TIMESTEP_S)
+    assert x[-1] == pytest.approx(1.0 / (2 * a), rel=0.05)
+    _, _, slid = roll_speeds(robot.ball, robot.surface, 1.0, TIMESTEP_S, rolling=False)
+    assert slid[-1] < 0.8 * x[-1]  # a ball launched without spin loses energy before it rolls
+
+
+def test_pyramidal_cones_roll_short_which_is_why_the_scene_uses_elliptic() -> None:
+    """The reason for ``world.FRICTION_CONE``: in MuJoCo's default pyramidal cone the rolling
+    and sliding friction share the normal force, and the fast-decelerating turf rolls ~9 %
+    short of its figure on average; the elliptic cone meets it within 2 %."""
+    from designer.sim import world
+
+    robot = load_robot("op3")
+    surface = robot.surface.model_copy(
+        update={"rolling_deceleration_mps2": robot.surface.rolling_deceleration_mps2.at("high")}
+    )
+    elliptic = roll_test(robot.ball, surface)
+    old = world.FRICTION_CONE
+    try:
+        world.FRICTION_CONE = mujoco.mjtCone.mjCONE_PYRAMIDAL
+        pyramidal = roll_test(robot.ball, surface)
+    finally:
+        world.FRICTION_CONE = old
+
+    def mean_ratio(bands: list[RollBand]) -> float:
+        return sum(r.deceleration_mps2 / r.expected for r in bands) / len(bands)
+
+    assert mean_ratio(elliptic) == pytest.approx(1.0, abs=0.02)
+    assert mean_ratio(pyramidal) < 0.93
