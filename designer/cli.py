@@ -38,6 +38,7 @@ COMMANDS = (
     "walk",
     "play",
     "compare",
+    "ball",
     "meshes",
     "import_",
 )

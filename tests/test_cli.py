@@ -12,6 +12,7 @@ from designer.cli import main
 from designer.commands.common import plural
 from designer.commands.schema import schema_text
 from designer.kick.io import load_kick
+from designer.robot.platform import load_robot
 
 from .conftest import KICKS, ROOT
 from .kick.test_io import BAD
@@ -297,7 +298,8 @@ def test_ball_offset_into_the_foot_is_refused_with_the_limit(capsys):
     assert main(["simulate", kick, "--ball-offset", "-0.01", "0"]) == 2
     err = capsys.readouterr().err
     assert "puts the ball 10.0 mm into the right foot" in err
-    assert "DX ≥ 0.0000 m" in err and "radius 0.0325 m" in err
+    radius = load_robot("darwin_op").ball.radius_m  # the platform's ball (robots/balls.toml)
+    assert "DX ≥ 0.0000 m" in err and f"radius {radius:.4f} m" in err
     side = str(KICKS / "darwin_op" / "side_right.json")
     assert main(["render", side, "-o", "x.mp4", "--ball-offset", "0", "0.01"]) == 2
     assert "DY ≤ 0.0000 m" in capsys.readouterr().err

@@ -15,11 +15,13 @@ from .common import (
     EXIT_INVALID,
     EXIT_USAGE,
     add_approach,
+    add_field_choice,
     add_ray,
     check_approach,
     check_output,
     executor_of,
     fail,
+    on_field_or_exit,
     write_output,
 )
 
@@ -58,6 +60,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
     add_approach(p)
+    add_field_choice(p)
     p.add_argument(
         "--jobs",
         type=int,
@@ -152,7 +155,10 @@ def run(args: argparse.Namespace) -> int:
     if code:
         return code
     try:
-        robot = load_robot(args.robot, args.robots)
+        own = load_robot(args.robot, args.robots)
+        robot = on_field_or_exit(NAME, own, args)
+        if isinstance(robot, int):
+            return robot
         kicks = _kicks(args, robot)
         with progress_bar(3 * args.trials, f"compare {robot.id}", "play") as bar:
             result = compare(

@@ -9,11 +9,13 @@ import json
 from .common import (
     EXIT_INVALID,
     add_approach,
+    add_field_choice,
     add_trials,
     check_approach,
     check_trials,
     fail,
     load_checked,
+    on_field_or_exit,
     plural,
 )
 
@@ -32,6 +34,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="a stationary, walk_kick (format kick-designer.kick/2) or preview kick file",
     )
     add_approach(p)
+    add_field_choice(p)
     add_trials(
         p,
         "the ball's bearing uniform within ±30 deg, and the walk's perturbation (masses,"
@@ -65,7 +68,10 @@ def run(args: argparse.Namespace) -> int:
     loaded = load_checked(NAME, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
-    kick, robot = loaded
+    kick, own = loaded
+    robot = on_field_or_exit(NAME, own, args)
+    if isinstance(robot, int):
+        return robot
     try:
         if args.trials == 1 and not args.randomize:
             result: PlayResult = play(kick, robot, args.approach, timestep=args.timestep)

@@ -195,7 +195,17 @@ def compare(
     compare_seconds(chosen, trials)
     robots_dir = str(robot.folder.parent)
     specs = [
-        PlaySpec(dump_kick(chosen[c]), robot.id, robots_dir, approach, seed, i, True)
+        PlaySpec(
+            dump_kick(chosen[c]),
+            robot.id,
+            robots_dir,
+            approach,
+            seed,
+            i,
+            True,
+            ball=robot.ball,
+            surface=robot.surface,
+        )
         for c in CONTROLLERS
         for i in range(trials)
     ]

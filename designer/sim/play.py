@@ -41,6 +41,7 @@ from ..kick.io import Kick, dump_kick, parse_kick
 from ..kick.playable import walk_refusal
 from ..limits import check_simulation
 from ..robot.platform import Robot, load_robot
+from ..robot.playing_field import Ball, Surface
 from ..walk import WalkController
 from ..walk.controller import joint_targets
 from ..walk.queue import Played
@@ -454,7 +455,8 @@ def step_arrays(steps: list[tuple[float, str, str]]) -> dict[str, np.ndarray]:
 
 @dataclass(frozen=True)
 class PlaySpec:
-    """Everything a worker needs to run play trial ``index`` (picklable)."""
+    """Everything a worker needs to run play trial ``index`` (picklable); ``ball`` and
+    ``surface`` the records played on (None: the robot's own)."""
 
     kick_json: str
     robot_id: str
@@ -464,6 +466,8 @@ class PlaySpec:
     index: int
     randomize: bool
     timestep: float | None = None
+    ball: Ball | None = None
+    surface: Surface | None = None
 
 
 def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbation]:
@@ -478,7 +482,7 @@ def trial_setup(robot: Robot, seed: int, index: int) -> tuple[float, Perturbatio
 def play_trial_run(spec: PlaySpec, record: bool = False) -> PlayRun:
     """One play trial (in whichever process): nominal, or randomised by :func:`trial_setup`
     (deterministic in the seed and index); ``record`` keeps its time series (the same figures)."""
-    robot = load_robot(spec.robot_id, spec.robots_dir)
+    robot = load_robot(spec.robot_id, spec.robots_dir).on_field(spec.ball, spec.surface)
     kick = parse_kick(spec.kick_json)
     if not spec.randomize:
         return play_run(kick, robot, spec.approach, timestep=spec.timestep, record=record)
@@ -509,8 +513,9 @@ def _play_specs(
     timestep: float | None,
 ) -> list[PlaySpec]:
     text = dump_kick(kick)
+    folder, ball, surface = str(robot.folder.parent), robot.ball, robot.surface
     return [
-        PlaySpec(text, robot.id, str(robot.folder.parent), approach, seed, i, randomize, timestep)
+        PlaySpec(text, robot.id, folder, approach, seed, i, randomize, timestep, ball, surface)
         for i in range(trials)
     ]
 
