@@ -18,6 +18,10 @@ METRIC_KEYS = (
     "zmp_margin_min_m",
     "cop_margin_min_m",
     "support_tilt_max_deg",
+    "launch_speed_mps",
+    "launch_angle_deg",
+    "spin_rps",
+    "foot_speed_mps",
 )
 
 
@@ -33,8 +37,10 @@ class SimResult:
     """One run. Distances m, times s (from the kick command), angles deg, speeds m/s.
 
     ``distance_m`` ball travel on the ground (start to rest); ``direction_deg`` its heading vs
-    the robot's forward axis (+ to the left); ``ball_speed_mps`` peak ground speed within 50 ms
-    of the first contact; ``start_time_s`` kick command to first robot–ball contact;
+    the robot's forward axis (+ to the left); ``ball_speed_mps`` the ball's ground speed just
+    after the strike, the robot–ball contact that gave it the most impulse (a brush before it
+    does not count; :mod:`designer.sim.contact_log`); ``start_time_s`` kick command to the
+    strike;
     ``total_time_s`` kick command to the robot settled in stance (None if it fell or never
     settled); ``fell`` torso below the platform's ``fall_height_m`` or tilted past 45°;
     ``max_torque_ratio`` peak torque the servos' P law asked for over their stall torque (> 1:
@@ -51,6 +57,12 @@ class SimResult:
     sole's plane: how far the pressure could still move before the foot tips (0 while it rocks
     on an edge); ``support_tilt_max_deg`` the largest angle between the support sole's normal
     and the vertical (0: flat on the ground). None when no tick was in single support.
+
+    The strike (None without one): ``launch_speed_mps`` the ball's 3D speed just after it,
+    ``launch_angle_deg`` up from the ground, ``spin_rps`` its spin (revolutions/s),
+    ``foot_speed_mps`` the striking geom's speed as it met the ball, ``strike_impulse_ns`` the
+    normal impulse (N·s); ``first_touch_s`` the first robot–ball contact (s), ``touches`` the
+    number of contacts; ``contact_body`` the striking body.
     """
 
     distance_m: float
@@ -63,7 +75,14 @@ class SimResult:
     zmp_margin_min_m: float | None
     cop_margin_min_m: float | None = None
     support_tilt_max_deg: float | None = None
+    launch_speed_mps: float | None = None
+    launch_angle_deg: float | None = None
+    spin_rps: float | None = None
+    foot_speed_mps: float | None = None
     # more detail
+    strike_impulse_ns: float | None = None
+    first_touch_s: float | None = None
+    touches: int = 0
     kick: str = ""
     robot: str = ""
     stabilized: bool = True

@@ -26,6 +26,7 @@ from ..motion.strike import strike_axis
 from ..robot.platform import Robot
 from ..robot.playing_field import Ball, Surface
 from ..robot.servo_line import ServoModel
+from .contact_log import ContactLog
 from .loop import (
     BALL_STOP_HOLD_S,
     BALL_STOP_SPEED_MPS,
@@ -46,7 +47,6 @@ from .sensors import Sensors
 from .support import ZMP_SAMPLE_S, FootContacts, SupportMeter, single_support_spans
 from .world import Scene, SceneIndex, place_ball, scene_for
 
-BALL_SPEED_WINDOW_S = 0.05
 SETTLE_ANG_VEL = 0.1  # rad/s
 SETTLE_LIN_VEL = 0.02  # m/s
 MIN_TRAVEL_FOR_HEADING_M = 0.01
@@ -103,6 +103,11 @@ class SimOptions:
 class Run:
     result: SimResult
     recording: Recording | None = field(default=None, repr=False)
+
+
+def body_name(model: mujoco.MjModel, geom: int) -> str | None:
+    """The name of the body of ``geom``."""
+    return mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(model.geom_bodyid[geom]))
 
 
 def _at_rest(qvel: FloatArray) -> bool:
@@ -188,7 +193,6 @@ class _KickWatch:
         self.meter, self.duration = meter, duration
         self.contact_t: float | None = None
         self.contact_body: str | None = None
-        self.ball_speed = 0.0
         self.fell_t: float | None = None
         self.settled_t: float | None = None
         self.stopped_since: float | None = None
@@ -200,8 +204,7 @@ class _KickWatch:
     def contact(self, loop: Loop, period: Period) -> None:
         """The first robot–ball contact, in ``period``: its time and robot body."""
         self.contact_t = period.contact_t
-        body = loop.model.geom_bodyid[period.contact_geom]
-        self.contact_body = mujoco.mj_id2name(loop.model, mujoco.mjtObj.mjOBJ_BODY, body)
+        self.contact_body = body_name(loop.model, period.contact_geom)
 
     def measure(self, loop: Loop, tick: int, now: float, done: bool) -> bool:
         """The period ending at ``now`` judged (``done``: the controller has sent its last
@@ -209,8 +212,6 @@ class _KickWatch:
         model, data, ix = loop.model, loop.data, loop.index
         ball_vel = data.qvel[ix.ball_dof : ix.ball_dof + 2]
         speed = math.hypot(float(ball_vel[0]), float(ball_vel[1]))
-        if self.contact_t is not None and now <= self.contact_t + BALL_SPEED_WINDOW_S + 1e-9:
-            self.ball_speed = max(self.ball_speed, speed)
         if self.fell_t is None and loop.fallen():
             self.fell_t = now
         feet = None
@@ -297,9 +298,15 @@ def simulate(
     ctrl_dt = built.nsub * built.dt  # a whole number of physics steps per control period
     n_ticks = math.ceil(limit / ctrl_dt)
     recorder = Recorder(built.model, robot, n_ticks + 1) if opts.record else None
-    loop = Loop(built, pert, pushes, opts.impact_substeps, bulk=True, demand=True)
+    ix = built.scene.index
+    mass = float(built.model.body_mass[ix.ball_body])
+    contacts = ContactLog(ix.ball_geom, ix.ball_dof, mass)
+    loop = Loop(
+        built, pert, pushes, opts.impact_substeps, bulk=True, demand=True, contacts=contacts
+    )
     watch = _KickWatch(kick, SupportMeter(built.scene, built.weight_n), duration, ctrl_dt)
     end_t = _kick_ticks(loop, controller, watch, recorder, n_ticks, ctrl_dt, opts)
+    contacts.finish(built.data, end_t)
     loop.end()
     result = _result(kick, robot, plan, opts, loop, watch, ball0, end_t)
     recording = recorder.finish(result, kick) if recorder is not None else None
@@ -325,11 +332,13 @@ def _kick_ticks(
         recorder.add(t, data, sensors, target, cop)
 
     t = 0.0
+    log = loop.contacts
     for tick in range(n_ticks):
         t = tick * ctrl_dt
-        loop.watch_contact = watch.contact_t is None
+        # every contact while the kick plays (and until the last one ends) is logged
+        loop.watch_contact = t <= duration or (log is not None and log.touching)
         period = loop.tick(controller, t, partial(record, t) if recorder is not None else None)
-        if period.contact_t is not None:
+        if period.contact_t is not None and watch.contact_t is None:
             watch.contact(loop, period)
         now = t + ctrl_dt
         at_rest = watch.measure(loop, tick, now, controller.done)
@@ -389,11 +398,13 @@ def _result(
     saturated_s = loop.demand.saturated_s
     warnings = _warnings(robot, plan, loop, watch, worst, worst_joint)
     fell_t, cop_min, tilt_max, zmp_min = watch.fell_t, watch.cop_min, watch.tilt_max, watch.zmp_min
+    assert loop.contacts is not None
+    strike = loop.contacts.strike()
     return SimResult(
         distance_m=distance,
         direction_deg=heading,
-        ball_speed_mps=watch.ball_speed,
-        start_time_s=watch.contact_t,
+        ball_speed_mps=strike.ball_speed_mps if strike else 0.0,
+        start_time_s=strike.time_s if strike else None,
         total_time_s=watch.settled_t if fell_t is None else None,
         fell=fell_t is not None,
         max_torque_ratio=float(max_ratio[worst]),
@@ -404,8 +415,15 @@ def _result(
         robot=robot.id,
         stabilized=opts.stabilize,
         servo_model=loop.built.servo_model,
+        launch_speed_mps=strike.launch_speed_mps if strike else None,
+        launch_angle_deg=strike.launch_angle_deg if strike else None,
+        spin_rps=strike.spin_rps if strike else None,
+        foot_speed_mps=strike.foot_speed_mps if strike else None,
+        strike_impulse_ns=strike.impulse_ns if strike else None,
+        first_touch_s=watch.contact_t,
+        touches=len(loop.contacts.episodes),
         ball_stopped=watch.stopped_since is not None,
-        contact_body=watch.contact_body,
+        contact_body=body_name(model, strike.geom) if strike else None,
         max_torque_joint=worst_joint,
         saturated_time_s=saturated_s,
         torque_warning=bool(max_ratio[worst] > 1.0),

@@ -60,15 +60,10 @@ def test_every_shipped_stationary_kick_stays_up_and_moves_the_ball(path: Path) -
         assert travel[0] > 0.05
 
 
-@pytest.mark.xfail(
-    reason="physics under the DC servos (issue 9 item 6): the kick re-tuned on the mean of"
-    " randomised trials rolls 1.65 m nominal (1.83 m mean over 20 trials at seed 0): at contact"
-    " the kick knee turns at 4.5 of its 5.24 rad/s no-load speed, where the MX-28 at 11.1 V has"
-    " 13 % of its stall torque left (ideal servos: 5.4 rad/s, 2.10 m)",
-    strict=True,
-)
 def test_darwin_front_kick_goes_1_8_m_straight(front) -> None:
-    """Issue 9's bar: at least 1.8 m nominal, within 15 degrees of straight."""
+    """Issue 9's bar: at least 1.8 m nominal, within 15 degrees of straight. Met since the
+    paper's ball (a tennis ball, restitution 0.745) rolls on its carpet (0.35 m/s², issue 21):
+    on the old 0.29-restitution street-hockey ball and unsourced turf it rolled 1.65 m."""
     kick, robot, plan = front
     result = simulate(kick, robot, plan=plan).result
     assert not result.fell
