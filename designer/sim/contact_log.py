@@ -44,8 +44,9 @@ class Episode:
 @dataclass(frozen=True)
 class Strike:
     """The contact that launched the ball: its time (s from the kick command), robot geom, the
-    ball's change of momentum (N·s), its ground speed and 3D speed just after (m/s), its launch angle up from the ground
-    (deg), its spin (revolutions per second) and the foot's speed at contact (m/s)."""
+    ball's change of momentum (N·s), its ground speed and 3D speed just after (m/s), its
+    launch angle up from the ground (deg), its spin (revolutions per second) and the foot's
+    speed at contact (m/s)."""
 
     time_s: float
     geom: int
