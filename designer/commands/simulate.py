@@ -28,6 +28,8 @@ if TYPE_CHECKING:
     from ..robot.platform import Robot
     from ..robot.servo_line import ServoModel
     from ..sim.record import Recording
+    from ..sim.run import SimOptions
+    from ..sim.uncertainty import Uncertainty
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -36,6 +38,15 @@ HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, t
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="kick file (.json)")
     add_run_options(p)
+    p.add_argument(
+        "--uncertainty",
+        action="store_true",
+        help=(
+            "also run the kick at the low and high end of every ranged figure (ball restitution"
+            " and contact time, rolling deceleration, friction, servo armature and friction,"
+            " gains) and report the distance as nominal and range (single runs only)"
+        ),
+    )
     add_trials(
         p,
         "masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth and side and ±10° of"
@@ -176,7 +187,12 @@ def _usage_problem(args: argparse.Namespace) -> int:
 
 def _single_only(args: argparse.Namespace, single: bool) -> int:
     """Exit 2 when a single-run option meets trials (or ``--ray`` a single run), else 0."""
-    for given, option in ((args.timestep, "--timestep"), (args.push, "--push")):
+    uncertain = args.uncertainty or None
+    for given, option in (
+        (args.timestep, "--timestep"),
+        (args.push, "--push"),
+        (uncertain, "--uncertainty"),
+    ):
         if given is not None and not single:
             print(
                 f"kick-designer simulate: {option} applies to single runs only"
@@ -233,11 +249,28 @@ def _run_single(args: argparse.Namespace, placed: Placed) -> int:
     code = _record(args, run_.recording)
     if code:
         return code
+    doc, line = run_.result.to_json(), None
+    if args.uncertainty:
+        spread = _uncertainty(placed, options)
+        doc["uncertainty"], line = spread.to_json(), spread.line()
     if args.json:
-        print(json.dumps(run_.result.to_json(), indent=2))
+        print(json.dumps(doc, indent=2))
     else:
         print(run_.result.summary())
+        if line is not None:
+            print(f"  distance with its uncertainty: {line}")
     return 0
+
+
+def _uncertainty(placed: Placed, options: SimOptions) -> Uncertainty:
+    """``--uncertainty``: the kick at both ends of every ranged figure, with a progress bar."""
+    from ..sim.trials import progress_bar
+    from ..sim.uncertainty import ranged_figures, uncertainty
+
+    kick, robot = placed.kick, placed.robot
+    runs = 1 + 2 * len(ranged_figures(robot)[0])
+    with progress_bar(runs, f"{robot.id}/{kick.name} uncertainty", "run") as bar:
+        return uncertainty(kick, robot, options, plan=placed.plan, progress=bar.update)
 
 
 def _servo_model(args: argparse.Namespace) -> ServoModel:

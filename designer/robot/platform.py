@@ -61,6 +61,26 @@ class MotorSpec(BaseModel):
     no_load_speed_rad_s: float = Field(gt=0, description="rad/s at supply_v")
     armature_kgm2: float | None = Field(default=None, ge=0, description="kg·m²")
     frictionloss_nm: float | None = Field(default=None, ge=0, description="N·m")
+    armature_range_kgm2: tuple[float, float] | None = Field(
+        default=None, description="(low, high) kg·m² when armature_kgm2 is an estimate"
+    )
+    frictionloss_range_nm: tuple[float, float] | None = Field(
+        default=None, description="(low, high) N·m when frictionloss_nm is an estimate"
+    )
+
+    @model_validator(mode="after")
+    def _ranges(self) -> MotorSpec:
+        for name in ("armature", "frictionloss"):
+            unit = "kgm2" if name == "armature" else "nm"
+            value, bounds = getattr(self, f"{name}_{unit}"), getattr(self, f"{name}_range_{unit}")
+            if bounds is None:
+                continue
+            if value is None or not (0.0 <= bounds[0] <= value <= bounds[1]):
+                raise SpecValueError(
+                    f"{name}_range_{unit} {list(bounds)}: needs {name}_{unit} set and"
+                    f" 0 <= low <= {name}_{unit} ({value}) <= high"
+                )
+        return self
 
 
 class ServoSpec(BaseModel):

@@ -1,0 +1,59 @@
+"""``simulate --uncertainty``: the kick at both ends of every ranged figure, one at a time."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from designer.cli import main
+from designer.kick.io import load_kick
+from designer.robot.platform import load_robot
+from designer.sim.run import simulate
+from designer.sim.uncertainty import ranged_figures, uncertainty
+
+from ..conftest import KICKS
+
+
+def test_the_side_kick_with_its_uncertainty() -> None:
+    robot = load_robot("darwin_op")
+    kick = load_kick(KICKS / "darwin_op" / "side_right.json")
+    u = uncertainty(kick, robot)
+    assert u.nominal_m == simulate(kick, robot).result.distance_m
+    assert u.low_m <= u.nominal_m <= u.high_m
+    spreads = {s.name: s for s in u.spreads}
+    assert set(spreads) == {
+        "ball restitution",
+        "ball contact time",
+        "rolling deceleration",
+        "friction",
+        "armature",
+        "servo friction",
+        "gain",
+    }
+    roll = spreads["rolling deceleration"]
+    decel = robot.surface.rolling_deceleration_mps2
+    assert (roll.low_value, roll.high_value) == (decel.low, decel.high)
+    assert roll.low_m > u.nominal_m > roll.high_m  # a slower-stopping surface rolls farther
+    # the ball rolls out at v²/2a: the distance scales about as 1/a once it rolls
+    assert roll.low_m / roll.high_m > 1.5
+    assert u.most == max(u.spreads, key=lambda s: s.spread_m).name
+    assert u.line().startswith(f"{u.nominal_m:.2f} m ({u.low_m:.2f}–{u.high_m:.2f} m; most from")
+
+
+def test_platforms_without_published_servo_figures_say_so() -> None:
+    figures, fixed = ranged_figures(load_robot("nao"))
+    assert "armature" not in figures and fixed == ("armature", "servo friction")
+    figures, fixed = ranged_figures(load_robot("darwin_op"))
+    assert "armature" in figures and fixed == ()
+
+
+def test_simulate_uncertainty_json_and_its_refusal(capsys: pytest.CaptureFixture[str]) -> None:
+    kick = str(KICKS / "darwin_op" / "side_right.json")
+    assert main(["simulate", kick, "--uncertainty", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    u = doc["uncertainty"]
+    assert u["nominal_m"] == pytest.approx(doc["distance_m"], abs=1e-4)
+    assert u["low_m"] <= u["nominal_m"] <= u["high_m"] and len(u["parameters"]) == 7
+    assert main(["simulate", kick, "--uncertainty", "--trials", "2", "--randomize"]) == 2
+    assert "--uncertainty applies to single runs only" in capsys.readouterr().err
