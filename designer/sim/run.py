@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import partial
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -192,7 +193,6 @@ class _KickWatch:
     def __init__(self, kick: Kick, meter: SupportMeter, duration: float, ctrl_dt: float) -> None:
         self.meter, self.duration = meter, duration
         self.contact_t: float | None = None
-        self.contact_body: str | None = None
         self.fell_t: float | None = None
         self.settled_t: float | None = None
         self.stopped_since: float | None = None
@@ -201,10 +201,9 @@ class _KickWatch:
         self.cop_min, self.tilt_max = math.inf, -math.inf
         self.zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
 
-    def contact(self, loop: Loop, period: Period) -> None:
-        """The first robot–ball contact, in ``period``: its time and robot body."""
+    def contact(self, period: Period) -> None:
+        """The first robot–ball contact, in ``period``: its time."""
         self.contact_t = period.contact_t
-        self.contact_body = body_name(loop.model, period.contact_geom)
 
     def measure(self, loop: Loop, tick: int, now: float, done: bool) -> bool:
         """The period ending at ``now`` judged (``done``: the controller has sent its last
@@ -339,7 +338,7 @@ def _kick_ticks(
         loop.watch_contact = t <= duration or (log is not None and log.touching)
         period = loop.tick(controller, t, partial(record, t) if recorder is not None else None)
         if period.contact_t is not None and watch.contact_t is None:
-            watch.contact(loop, period)
+            watch.contact(period)
         now = t + ctrl_dt
         at_rest = watch.measure(loop, tick, now, controller.done)
         if watch.over(now, controller.done):
@@ -399,12 +398,10 @@ def _result(
     warnings = _warnings(robot, plan, loop, watch, worst, worst_joint)
     fell_t, cop_min, tilt_max, zmp_min = watch.fell_t, watch.cop_min, watch.tilt_max, watch.zmp_min
     assert loop.contacts is not None
-    strike = loop.contacts.strike()
     return SimResult(
         distance_m=distance,
         direction_deg=heading,
-        ball_speed_mps=strike.ball_speed_mps if strike else 0.0,
-        start_time_s=strike.time_s if strike else None,
+        **_strike_figures(model, loop.contacts),
         total_time_s=watch.settled_t if fell_t is None else None,
         fell=fell_t is not None,
         max_torque_ratio=float(max_ratio[worst]),
@@ -415,15 +412,8 @@ def _result(
         robot=robot.id,
         stabilized=opts.stabilize,
         servo_model=loop.built.servo_model,
-        launch_speed_mps=strike.launch_speed_mps if strike else None,
-        launch_angle_deg=strike.launch_angle_deg if strike else None,
-        spin_rps=strike.spin_rps if strike else None,
-        foot_speed_mps=strike.foot_speed_mps if strike else None,
-        strike_impulse_ns=strike.impulse_ns if strike else None,
         first_touch_s=watch.contact_t,
-        touches=len(loop.contacts.episodes),
         ball_stopped=watch.stopped_since is not None,
-        contact_body=body_name(model, strike.geom) if strike else None,
         max_torque_joint=worst_joint,
         saturated_time_s=saturated_s,
         torque_warning=bool(max_ratio[worst] > 1.0),
@@ -434,6 +424,25 @@ def _result(
         warnings=warnings,
         perturbation=pert.to_json() if pert is not None else None,
     )
+
+
+def _strike_figures(model: mujoco.MjModel, contacts: ContactLog) -> dict[str, Any]:
+    """The strike's fields of :class:`SimResult` (:meth:`ContactLog.strike`; a ball never
+    touched: speed 0, the rest None)."""
+    strike = contacts.strike()
+    if strike is None:
+        return {"ball_speed_mps": 0.0, "start_time_s": None, "touches": 0}
+    return {
+        "ball_speed_mps": strike.ball_speed_mps,
+        "start_time_s": strike.time_s,
+        "launch_speed_mps": strike.launch_speed_mps,
+        "launch_angle_deg": strike.launch_angle_deg,
+        "spin_rps": strike.spin_rps,
+        "foot_speed_mps": strike.foot_speed_mps,
+        "strike_impulse_ns": strike.impulse_ns,
+        "touches": len(contacts.episodes),
+        "contact_body": body_name(model, strike.geom),
+    }
 
 
 def _warnings(
