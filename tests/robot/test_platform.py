@@ -153,3 +153,14 @@ def test_every_platform_maps_every_joint_to_the_robot_with_sources(robot_id):
     assert ticks.shape == (1, len(robot.joint_names))
     readme = (ROOT / "robots" / robot_id / "README.md").read_text()
     assert "## Joint map" in readme, f"{robot_id}: README.md has no 'Joint map' section"
+
+
+def test_a_servo_range_must_hold_its_estimate(tmp_path):
+    shutil.copytree(ROOT / "robots" / "darwin_op", tmp_path / "darwin_op")
+    toml = tmp_path / "darwin_op" / "platform.toml"
+    text = toml.read_text()
+    toml.write_text(
+        text.replace("armature_range_kgm2 = [0.002, 0.008]", "armature_range_kgm2 = [0.006, 0.008]")
+    )
+    with pytest.raises(PlatformError, match=r"servo.motor: .*armature_range_kgm2 \[0.006, 0.008\]"):
+        load_robot("darwin_op", tmp_path)

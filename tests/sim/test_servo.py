@@ -58,7 +58,8 @@ def test_the_default_servo_is_the_mx28_motor_at_11_1_v(robot) -> None:
     assert np.allclose(model.actuator_forcerange[:, 1], 2.3)
     assert np.allclose(params.speed_limit, 5.24)
     assert np.allclose(model.dof_damping[dof], 2.3 / 5.24)
-    assert np.allclose(model.dof_armature[dof], 0.002)
+    # BAM's identified MX-64 armature (0.0110-0.0123 kg·m², models m1-m6) x 2.5 / 6.0 N·m
+    assert np.allclose(model.dof_armature[dof], 0.005)
     assert np.allclose(model.dof_frictionloss[dof], 0.04)
     assert scene.model.dof_damping[dof[0]] == pytest.approx(0.3)  # template untouched
     with pytest.raises(OptionError, match="servo_model 'x'"):
