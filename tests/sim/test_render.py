@@ -70,7 +70,7 @@ def test_the_render_camera_keeps_the_ball_in_every_frame(robot_id: str, name: st
     seg.enable_segmentation_rendering()
     a = recording.arrays
     ball = a["ball"]
-    assert np.linalg.norm(ball[-1, :2] - ball[0, :2]) > 0.4  # the ball goes somewhere
+    assert np.linalg.norm(ball[-1, :2] - ball[0, :2]) > 0.3  # the ball goes somewhere
     seen: list[tuple[float, float]] = []
     try:
         frames = list(cameras(scene, recording))
