@@ -136,11 +136,26 @@ def result_rows(r: SimResult) -> list[Row]:
     rows.append(("", "Direction", Markdown(_direction(r.direction_deg))))
     speed = _finite(r.ball_speed_mps)
     if speed is not None:
-        rows.append(("", "Ball speed", md("{:.2f} m/s (peak, just after contact)", speed)))
+        rows.append(
+            ("", "Ball speed", md("{:.2f} m/s (on the ground, just after the strike)", speed))
+        )
+    launch, angle, foot = (
+        _finite(r.launch_speed_mps),
+        _finite(r.launch_angle_deg),
+        _finite(r.foot_speed_mps),
+    )
+    if launch is not None and angle is not None and foot is not None:
+        rows.append(
+            (
+                "",
+                "Launch",
+                md("{:.2f} m/s at {:.1f}° up; the foot met it at {:.2f} m/s", launch, angle, foot),
+            )
+        )
     start = _finite(r.start_time_s)
     start_colour = "" if start is not None else FAIL
     rows.append(
-        _seconds_row(start_colour, "Start time", start, "kick command → ball contact", "no contact")
+        _seconds_row(start_colour, "Start time", start, "kick command → the strike", "no contact")
     )
     rows.append(_total_time_row(r, "kick command → settled in stance", "did not settle in stance"))
     rows.append(_fall_row(r))

@@ -345,6 +345,9 @@ def test_simulation_result_reads_as_a_designer_reads_it() -> None:
         "distance_m": 2.384,
         "direction_deg": -3.04,
         "ball_speed_mps": 3.1,
+        "launch_speed_mps": 3.2,
+        "launch_angle_deg": 14.5,
+        "foot_speed_mps": 2.25,
         "start_time_s": 0.85,
         "total_time_s": None,
         "fell": True,
@@ -364,6 +367,7 @@ def test_simulation_result_reads_as_a_designer_reads_it() -> None:
     assert "2.38 m" in rows["Distance"]
     assert "3.0° right of forward" in rows["Direction"]
     assert "3.10 m/s" in rows["Ball speed"]
+    assert "3.20 m/s at 14.5° up" in rows["Launch"] and "2.25 m/s" in rows["Launch"]
     assert FAIL in rows["Fall"] and "2.10 s" in rows["Fall"]
     assert (
         WARN in rows["Peak servo torque"]
