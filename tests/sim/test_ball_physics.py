@@ -7,10 +7,12 @@ from __future__ import annotations
 import mujoco
 import pytest
 
-from designer.robot.platform import list_robots, load_robot
+from designer.kick.io import Kick
+from designer.robot.platform import Robot, list_robots, load_robot
 from designer.sim.ball_physics import (
     DECELERATION_TOLERANCE,
     RESTITUTION_TOLERANCE,
+    ROLL_BANDS_MPS,
     RollBand,
     ball_report,
     drop_test,
@@ -88,3 +90,24 @@ def test_pyramidal_cones_roll_short_which_is_why_the_scene_uses_elliptic() -> No
 
     assert mean_ratio(elliptic) == pytest.approx(1.0, abs=0.02)
     assert mean_ratio(pyramidal) < 0.93
+
+
+def test_a_kicked_ball_decelerates_as_its_surface_says_once_it_rolls(
+    darwin: Robot, front_right: Kick
+) -> None:
+    """The recorded front kick's ball (10 ms samples): once it has landed and rolls (below
+    1 m/s; above, the struck tennis ball still bounces and slides, as a real one does until
+    v = v0 / (1 + k)), each band's deceleration is within 10 % of the carpet's 0.35 m/s²."""
+    import numpy as np
+
+    from designer.sim.run import SimOptions, simulate
+
+    rec = simulate(front_right, darwin, SimOptions(record=True)).recording
+    assert rec is not None
+    t, ball = rec.arrays["t"], rec.arrays["ball"]
+    v = np.hypot(*np.gradient(ball[:, :2], t, axis=0).T)
+    after = np.arange(len(v)) > int(np.argmax(v > 0.5))  # after the strike
+    expected = darwin.surface.rolling_deceleration_mps2.nominal
+    for hi, lo in ROLL_BANDS_MPS[1:]:
+        i, j = int(np.argmax(after & (v <= hi))), int(np.argmax(after & (v <= lo)))
+        assert (v[i] - v[j]) / (t[j] - t[i]) == pytest.approx(expected, rel=DECELERATION_TOLERANCE)
