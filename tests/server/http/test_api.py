@@ -74,6 +74,8 @@ def test_robots(client: TestClient) -> None:
     knee = next(j for j in detail["joints"] if j["name"] == "l_knee")
     assert knee["lower_deg"] < knee["upper_deg"]
     assert detail["stance"]["torso"]["z"] > 0.1
+    assert detail["ball"]["id"] == "hl_kidsize_tennis" and detail["ball"]["sources"]
+    assert detail["surface"]["rolling_deceleration_mps2"]["nominal"] == 0.35
     body = assert_error(client.get("/api/robots/no_such_robot"), 404)
     assert "no_such_robot" in body["detail"]
     assert_error(client.get("/api/robots/Bad%20Id"), 422)
