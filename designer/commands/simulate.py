@@ -98,7 +98,7 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="S",
         help=(
-            "physics step, s (default 0.001); steps are 8x finer while the ball is within reach"
+            "physics step, s (default 0.001); steps are 16x finer while the ball is within reach"
             " of the robot (single runs only)"
         ),
     )

@@ -44,7 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         metavar="S",
-        help="physics step, s (default 0.001; a preview kick's ball contact steps 8x finer)",
+        help="physics step, s (default 0.001; a preview kick's ball contact steps 16x finer)",
     )
     p.add_argument(
         "--plot",

@@ -35,7 +35,7 @@ from .sensors import Sensors, read_sensors
 from .servo import apply_servo_params
 from .world import SETTLE_S, TIMESTEP_S, Scene, SceneIndex, park_ball, place_robot, put_ball
 
-IMPACT_SUBSTEPS = 8  # physics steps per base step while the ball is within reach of the robot
+IMPACT_SUBSTEPS = 16  # physics steps per base step while the ball is within reach of the robot
 MAX_IMPACT_SUBSTEPS = 64
 IMPACT_REACH_M = 0.005  # margin of the finer steps' window beyond the motion of one period
 MIN_TIMESTEP_S = 2e-5  # finer steps cost minutes per kick and resolve nothing more
