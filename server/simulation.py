@@ -162,9 +162,10 @@ def run(
     if trials > 1:
         if cancel is not None and cancel.is_set():
             raise CancelledError(f"cancelled before the {trials} trials started")
-        results = run_trials(
-            kick, robot, trials, TrialOptions(seed=seed), plan=plan, progress=step, cancel=cancel
-        )
+        # the trials' workers load the robot by id: its ball and surface go with them
+        field = SimOptions(ball=robot.ball, surface=robot.surface)
+        options = TrialOptions(seed=seed, sim=field)
+        results = run_trials(kick, robot, trials, options, plan=plan, progress=step, cancel=cancel)
         outcome.trials = tuple(results)
         outcome.stats = _without_runs(summarize(results))
     return outcome
