@@ -114,3 +114,20 @@ def test_mirror_writes_a_new_kick_and_refuses_its_input(kick: Path, tmp_path: Pa
     assert main(["mirror", str(kick), str(out)]) == 0
     assert main(["mirror", str(kick), str(out)]) == 2  # now a kick file
     assert main(["mirror", str(kick), str(out), "--force"]) == 0
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["simulate", "front_right.json", "--ball", "beach"],
+        ["play", "front_right.json", "--ball", "beach"],
+        ["compare", "--robot", "darwin_op", "--ball", "beach"],
+        ["ball", "--robot", "darwin_op", "--ball", "beach"],
+    ],
+)
+def test_every_command_that_plays_a_ball_refuses_an_unknown_one(
+    args: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    kick = str(KICKS / "darwin_op" / "front_right.json")
+    assert main([kick if a == "front_right.json" else a for a in args]) == 2
+    assert "ball 'beach': unknown; known are" in capsys.readouterr().err
