@@ -111,13 +111,13 @@ class Surface(BaseModel):
         return self
 
 
-def rolling_lever_m(ball: Ball, surface: Surface) -> float:
-    """MuJoCo's rolling-friction lever arm (m) that decelerates ``ball`` rolling without
-    slipping on ``surface`` at its rolling deceleration a: the torque μ·m·g about the contact
-    slows the spin and, through the sliding friction that keeps it rolling, the ball:
-    a = μ·g / (r·(1 + I/(m·r²))), so μ = a·r·(1 + k) / g."""
+def rolling_torque_nm(ball: Ball, surface: Surface) -> float:
+    """The rolling-resistance torque (N·m) that decelerates ``ball`` rolling without slipping on
+    ``surface`` at its rolling deceleration a, whatever its speed: about the contact point
+    M = I_c·a/r with I_c = m·r²·(1 + k) (k = I/(m·r²)), so M = a·m·r·(1 + k) (a lever arm
+    μ = M/(m·g) in MuJoCo's terms)."""
     a = surface.rolling_deceleration_mps2.nominal
-    return a * ball.radius_m * (1.0 + ball.inertia_factor) / GRAVITY
+    return a * ball.mass_kg * ball.radius_m * (1.0 + ball.inertia_factor)
 
 
 def _exit(zeta: float) -> tuple[float, float]:

@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from ..robot.playing_field import Ball, Ranged, Surface
-from .loop import IMPACT_SUBSTEPS
+from .loop import IMPACT_SUBSTEPS, RollingResistance
 from .world import BALL, TIMESTEP_S, field_spec
 
 DROP_SPEEDS_MPS = (0.5, 1.0, 1.5, 2.0, 3.0)
@@ -28,6 +28,8 @@ DECELERATION_TOLERANCE = 0.10
 """Relative."""
 FOOT = "foot"
 STOP_SPEED_MPS = 0.005
+PERIOD_S = 0.01
+"""The control period the roll-out test sets the rolling resistance at (darwin_op's, nao's)."""
 Target = Literal["ground", "foot"]
 
 
@@ -139,11 +141,17 @@ def drop_test(
 
 
 def roll_speeds(
-    ball: Ball, surface: Surface, speed_mps: float, timestep: float, rolling: bool = True
+    ball: Ball,
+    surface: Surface,
+    speed_mps: float,
+    timestep: float,
+    rolling: bool = True,
+    period_s: float = PERIOD_S,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The ball set going along +x at ``speed_mps`` on the surface (spinning as it rolls when
-    ``rolling``, else sliding), until it stops: times (s), ground speeds (m/s) and distances
-    from the start (m), every 10 steps."""
+    ``rolling``, else sliding), its rolling resistance set every ``period_s`` as the loop sets
+    it (:class:`designer.sim.loop.RollingResistance`), until it stops: times (s), ground speeds
+    (m/s) and distances from the start (m), every period."""
     model = _field(ball, surface, timestep)
     data = mujoco.MjData(model)
     joint = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, BALL)
@@ -156,10 +164,12 @@ def roll_speeds(
     data.qvel[d] = speed_mps
     if rolling:
         data.qvel[d + 4] = speed_mps / r  # ω_y = v / r rolls toward +x
-    every = 10
-    n = int(30.0 / timestep / every)
+    every = max(1, round(period_s / timestep))
+    resistance = RollingResistance.of(ball, surface, int(model.jnt_bodyid[joint]), a, d)
+    n = int(30.0 / period_s)
     t, v, x = np.empty(n), np.empty(n), np.empty(n)
     for i in range(n):
+        resistance.apply(data, every * timestep)
         mujoco.mj_step(model, data, nstep=every)
         t[i], v[i] = data.time, math.hypot(*data.qvel[d : d + 2])
         x[i] = math.hypot(*data.qpos[a : a + 2])

@@ -20,13 +20,12 @@ from ..cache import RobotCache, freeze
 from ..errors import PlatformError
 from ..frames import FloatArray, matrix_to_wxyz, pose_to_transform
 from ..robot.platform import Robot
-from ..robot.playing_field import Ball, Surface, contact_solref, rolling_lever_m
+from ..robot.playing_field import Ball, Surface, contact_solref
 
-# The contact model (designer/sim/README.md, "The ball and the surface"): elliptic friction cones
-# with MuJoCo's impratio 10 make the friction constraints hard enough that the rolling resistance
-# gives a constant deceleration down to a few cm/s (pyramidal cones fade below 0.3 m/s).
-FRICTION_CONE = mujoco.mjtCone.mjCONE_ELLIPTIC
-IMPRATIO = 10.0
+# The contact model (designer/sim/README.md, "The ball and the surface"). The ball's rolling
+# resistance is not MuJoCo's rolling friction (a soft constraint whose deceleration fades at low
+# speed in the default pyramidal cone; the elliptic cone holds it but changes the feet's contacts
+# the walk was fitted under): designer.sim.loop.rolling_resistance applies it as a torque.
 CONTACT_IMPEDANCE = 0.95
 """solimp's constant d of the ball's contacts: a linear spring-damper
 (:func:`designer.robot.playing_field.contact_solref`)."""
@@ -97,12 +96,10 @@ def ball_restitution(ball: Ball, surface: Surface) -> tuple[float, float]:
 
 def add_field(spec: mujoco.MjSpec, ball: Ball, surface: Surface) -> None:
     """Add the playing surface (a plane), ``ball`` at x = 1 m and their contact pair to
-    ``spec``, with the contact options of the module (elliptic cones, ``IMPRATIO``). The floor's
-    priority makes ``surface``'s friction govern the feet; the ball's its contacts with the
-    robot (``ball``'s restitution and contact time)."""
+    ``spec``. The floor's priority makes ``surface``'s friction govern the feet; the ball's its
+    contacts with the robot (``ball``'s restitution and contact time). Sliding and torsional
+    friction only (condim 4): the rolling resistance is a torque (``loop.rolling_resistance``)."""
     spec.option.timestep = TIMESTEP_S
-    spec.option.cone = FRICTION_CONE
-    spec.option.impratio = IMPRATIO
     _add_visuals(spec)
     mu = surface.sliding_friction.nominal
     tor = surface.torsional_friction_m
@@ -114,7 +111,6 @@ def add_field(spec: mujoco.MjSpec, ball: Ball, surface: Surface) -> None:
     floor.priority = 1
     floor.material = "turf"
     radius = ball.radius_m
-    rolling = rolling_lever_m(ball, surface)
     e_robot, e_ground = ball_restitution(ball, surface)
     contact_time = ball.contact_time_s.nominal
     body = spec.worldbody.add_body()
@@ -129,16 +125,16 @@ def add_field(spec: mujoco.MjSpec, ball: Ball, surface: Surface) -> None:
     if ball.construction == "shell":
         geom.typeinertia = mujoco.mjtGeomInertia.mjINERTIA_SHELL
     geom.rgba = [1.0, 0.45, 0.05, 1.0]
-    geom.condim = 6
-    geom.friction = [mu, tor, rolling]
+    geom.condim = 4
+    geom.friction = [mu, tor, 0.0]
     geom.solref = list(contact_solref(e_robot, contact_time, CONTACT_IMPEDANCE))
     geom.solimp = list(BALL_SOLIMP)
     geom.priority = 2  # the ball's parameters govern its contacts with the robot
     pair = spec.add_pair()
     pair.geomname1 = BALL
     pair.geomname2 = FLOOR
-    pair.condim = 6
-    pair.friction = [mu, mu, tor, rolling, rolling]
+    pair.condim = 4
+    pair.friction = [mu, mu, tor, 0.0, 0.0]
     pair.solref = list(contact_solref(e_ground, contact_time, CONTACT_IMPEDANCE))
     pair.solimp = list(BALL_SOLIMP)
 

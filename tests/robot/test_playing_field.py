@@ -17,7 +17,7 @@ from designer.robot.playing_field import (
     contact_solref,
     load_balls,
     load_surfaces,
-    rolling_lever_m,
+    rolling_torque_nm,
 )
 
 
@@ -84,9 +84,10 @@ def test_contact_solref_gives_the_restitution_of_a_contact_that_only_pushes(e: f
     assert math.exp(-zeta * math.pi / math.sqrt(1 - zeta**2)) < e
 
 
-def test_rolling_lever_gives_the_surfaces_deceleration() -> None:
+def test_rolling_torque_gives_the_surfaces_deceleration() -> None:
     balls, surfaces = load_balls(SHIPPED_DIR), load_surfaces(SHIPPED_DIR)
     ball, surface = balls["hl_kidsize_tennis"], surfaces["hl_carpet"]
-    mu = rolling_lever_m(ball, surface)
-    # a = μ g / (r (1 + 2/3)) for a shell
-    assert 9.81 * mu / (ball.radius_m * (5 / 3)) == pytest.approx(0.35)
+    torque = rolling_torque_nm(ball, surface)
+    # about the contact point the shell's inertia is m r² (1 + 2/3): a = M r / I_c
+    inertia = ball.mass_kg * ball.radius_m**2 * (5 / 3)
+    assert torque * ball.radius_m / inertia == pytest.approx(0.35)

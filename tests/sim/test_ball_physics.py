@@ -5,15 +5,17 @@ down to 0.05 m/s."""
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 import pytest
 
 from designer.kick.io import Kick
 from designer.robot.platform import Robot, list_robots, load_robot
+from designer.robot.playing_field import rolling_torque_nm
+from designer.sim import world
 from designer.sim.ball_physics import (
     DECELERATION_TOLERANCE,
     RESTITUTION_TOLERANCE,
     ROLL_BANDS_MPS,
-    RollBand,
     ball_report,
     drop_test,
     roll_speeds,
@@ -67,29 +69,35 @@ def test_a_rolled_ball_goes_v_squared_over_2a_and_a_sliding_one_less() -> None:
     assert slid[-1] < 0.8 * x[-1]  # a ball launched without spin loses energy before it rolls
 
 
-def test_pyramidal_cones_roll_short_which_is_why_the_scene_uses_elliptic() -> None:
-    """The reason for ``world.FRICTION_CONE``: in MuJoCo's default pyramidal cone the rolling
-    and sliding friction share the normal force, and the fast-decelerating turf rolls ~9 %
-    short of its figure on average; the elliptic cone meets it within 2 %."""
-    from designer.sim import world
-
-    robot = load_robot("op3")
-    surface = robot.surface.model_copy(
-        update={"rolling_deceleration_mps2": robot.surface.rolling_deceleration_mps2.at("high")}
-    )
-    elliptic = roll_test(robot.ball, surface)
-    old = world.FRICTION_CONE
-    try:
-        world.FRICTION_CONE = mujoco.mjtCone.mjCONE_PYRAMIDAL
-        pyramidal = roll_test(robot.ball, surface)
-    finally:
-        world.FRICTION_CONE = old
-
-    def mean_ratio(bands: list[RollBand]) -> float:
-        return sum(r.deceleration_mps2 / r.expected for r in bands) / len(bands)
-
-    assert mean_ratio(elliptic) == pytest.approx(1.0, abs=0.02)
-    assert mean_ratio(pyramidal) < 0.93
+def test_mujocos_own_rolling_friction_fades_which_is_why_the_loop_applies_a_torque() -> None:
+    """The reason for :class:`designer.sim.loop.RollingResistance`: MuJoCo's rolling friction
+    (condim 6, the same deceleration's lever arm) is a soft constraint that, in the default
+    pyramidal cone, slows the ball less and less below ~0.3 m/s; the torque holds it to 0.05."""
+    robot = load_robot("darwin_op")
+    ball, surface = robot.ball, robot.surface
+    lever = rolling_torque_nm(ball, surface) / (ball.mass_kg * 9.81)
+    spec = world.field_spec(ball, surface)
+    pair = spec.pairs[0]
+    pair.condim = 6
+    mu, tor = surface.sliding_friction.nominal, surface.torsional_friction_m
+    pair.friction = [mu, mu, tor, lever, lever]
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    r = ball.radius_m
+    data.qpos[:7] = (0.0, 0.0, r, 1.0, 0.0, 0.0, 0.0)
+    mujoco.mj_step(model, data, nstep=100)
+    data.qvel[:] = 0.0
+    data.qvel[0], data.qvel[4] = 0.3, 0.3 / r
+    speeds = []
+    for _ in range(1000):  # 10 s, every 10 ms
+        mujoco.mj_step(model, data, nstep=10)
+        speeds.append(float(np.hypot(*data.qvel[:2])))
+    # from 0.3 to 0.05 m/s at the carpet's constant 0.35 m/s² takes 0.71 s; it takes longer
+    slow = np.asarray(speeds)
+    took = (int(np.argmax(slow < 0.05)) - int(np.argmax(slow < 0.3))) * 0.01
+    assert took > 1.3 * (0.25 / surface.rolling_deceleration_mps2.nominal), took
+    torqued = roll_test(ball, surface)
+    assert all(abs(band.deceleration_mps2 / band.expected - 1) < 0.02 for band in torqued)
 
 
 def test_a_kicked_ball_decelerates_as_its_surface_says_once_it_rolls(

@@ -43,7 +43,8 @@ def test_scene_has_ball_of_platform_size_and_turf() -> None:
     assert m.geom_size[ball, 0] == pytest.approx(robot.ball.diameter_m / 2)
     body = m.geom_bodyid[ball]
     assert m.body_mass[body] == pytest.approx(robot.ball.mass_kg)
-    assert m.geom_condim[ball] == 6 and m.geom_friction[ball, 2] > 0  # rolling resistance
+    # sliding and torsional friction; the rolling resistance is loop.RollingResistance's torque
+    assert m.geom_condim[ball] == 4 and m.pair_dim[0] == 4
     assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, FLOOR) >= 0
     assert m.npair == 1
     assert 0.001 <= m.opt.timestep <= 0.002
@@ -84,7 +85,7 @@ def test_surface_friction_governs_the_feet_and_the_ball_its_robot_contacts() -> 
     assert m.geom_priority[floor] > m.geom_priority[feet].max()
     assert m.geom_priority[ball] > m.geom_priority[floor]
     assert m.geom_friction[floor, 0] == pytest.approx(robot.surface.sliding_friction.nominal)
-    assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert m.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL  # MuJoCo's default: the walk's
 
 
 def test_point_margin_matches_the_validators_margin():
