@@ -165,7 +165,7 @@ def roll_speeds(
     if rolling:
         data.qvel[d + 4] = speed_mps / r  # ω_y = v / r rolls toward +x
     every = max(1, round(period_s / timestep))
-    resistance = RollingResistance.of(ball, surface, int(model.jnt_bodyid[joint]), a, d)
+    resistance = RollingResistance.of(ball, surface, (int(model.jnt_bodyid[joint]), a, d))
     n = int(30.0 / period_s)
     t, v, x = np.empty(n), np.empty(n), np.empty(n)
     for i in range(n):

@@ -61,7 +61,8 @@ class Push:
 @dataclass(frozen=True)
 class Perturbation:
     """One trial's changes. ``mass_scale`` (nbody,) and ``kp_scale`` (nu,) multiply the model's
-    body masses/inertias and servo gains; ``friction_scale`` all contact friction;
+    body masses/inertias and servo gains; ``friction_scale`` all contact friction and the
+    ball's rolling resistance (``loop.RollingResistance``);
     ``ball_offset_m`` adds to the caller's ball offset (dx forward, dy left; world frame, m);
     ``ball_bearing_deg`` then turns the ball about the torso's vertical axis (counter-clockwise
     seen from above); ``gyro_bias_rps`` (3,) and Gaussian noise of ``gyro_noise_rps`` rms (from
