@@ -29,7 +29,9 @@ from ..errors import OptionError
 from ..feedback.protocol import Controller
 from ..frames import FloatArray
 from ..robot.platform import Robot
+from ..robot.playing_field import Ball, Surface, rolling_torque_nm
 from ..robot.servo_line import ServoBank, ServoModel, ServoParams, check_servo_model
+from .contact_log import ContactLog
 from .perturb import Perturbation, Push
 from .sensors import Sensors, read_sensors
 from .servo import apply_servo_params
@@ -40,6 +42,9 @@ MAX_IMPACT_SUBSTEPS = 64
 IMPACT_REACH_M = 0.005  # margin of the finer steps' window beyond the motion of one period
 MIN_TIMESTEP_S = 2e-5  # finer steps cost minutes per kick and resolve nothing more
 BALL_CLEARANCE_M = 0.03  # farther than this from every robot geom, no contact starts in 10 ms
+BOUNCE_SPEED_MPS = 0.05
+"""A ball within reach of the ground moving up or down faster than this bounces: its impact on
+the ground steps finer too (a rolling ball's vertical speed is ~0)."""
 FALL_TILT_DEG = 45.0
 """A robot whose torso is tilted past this from the vertical (or below ``fall_height_m``) fell."""
 FALL_COS = math.cos(math.radians(FALL_TILT_DEG))
@@ -161,6 +166,72 @@ def ball_distances(
     ]
 
 
+ROLL_CONTACT_M = 0.001
+"""The ball rolls on the ground (and its rolling resistance acts) while its lowest point is this
+close to it, m."""
+
+
+@dataclass(frozen=True)
+class RollingResistance:
+    """The ball's rolling resistance as a torque (N·m, world frame) against its horizontal spin,
+    set before each control period (:meth:`apply`): ``torque_nm`` =
+    :func:`designer.robot.playing_field.rolling_torque_nm`, a constant deceleration whatever the
+    speed (MuJoCo's rolling friction is a soft constraint that fades at low speed in the
+    pyramidal cone; designer/sim/README.md). ``body``, ``qpos``, ``dof``: the ball's body and
+    free joint addresses; ``contact_inertia`` m·r²·(1 + k), the ball's inertia about its contact
+    point (kg·m²), which bounds the torque so that it stops the spin within a period but never
+    reverses it."""
+
+    body: int
+    qpos: int
+    dof: int
+    radius: float
+    torque_nm: float
+    contact_inertia: float
+
+    @classmethod
+    def of(
+        cls,
+        ball: Ball,
+        surface: Surface,
+        addresses: tuple[int, int, int],
+        perturbation: Perturbation | None = None,
+    ) -> RollingResistance:
+        """The resistance of ``ball`` on ``surface`` at ``addresses`` (body, qpos, dof: in a
+        scene or its field model), scaled as a trial scales the contact friction (turf wear and
+        humidity move both)."""
+        scale = perturbation.friction_scale if perturbation is not None else 1.0
+        torque = rolling_torque_nm(ball, surface) * scale
+        inertia = ball.mass_kg * ball.radius_m**2 * (1.0 + ball.inertia_factor)
+        return cls(*addresses, ball.radius_m, torque, inertia)
+
+    def apply(self, data: mujoco.MjData, period_s: float) -> None:
+        """Set ``data.xfrc_applied[body]``'s torque for the coming ``period_s`` (s): against the
+        horizontal spin while the ball touches the ground, none in the air."""
+        torque = data.xfrc_applied[self.body, 3:6]
+        a = self.qpos
+        if data.qpos[a + 2] - self.radius > ROLL_CONTACT_M:
+            torque[:] = 0.0
+            return
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, data.qpos[a + 3 : a + 7])
+        spin = rot.reshape(3, 3) @ data.qvel[self.dof + 3 : self.dof + 6]  # world frame
+        rate = math.hypot(float(spin[0]), float(spin[1]))
+        if rate == 0.0:
+            torque[:] = 0.0
+            return
+        size = min(self.torque_nm, rate * self.contact_inertia / period_s)
+        torque[:2] = -size * spin[:2] / rate
+        torque[2] = 0.0
+
+
+def bouncing(height_m: float, vz_mps: float, moved_m: float) -> bool:
+    """The ball (its lowest point ``height_m`` above the ground, vertical speed ``vz_mps``,
+    moved ``moved_m`` in the last period) may meet the ground in a bounce within the coming
+    period."""
+    return abs(vz_mps) > BOUNCE_SPEED_MPS and height_m < IMPACT_REACH_M + 2.0 * moved_m
+
+
 class ImpactWindow:
     """Where the physics steps finer: a robot geom could meet the ball within the next control
     period (it is nearer than ``IMPACT_REACH_M`` plus twice what it and the ball moved in the
@@ -182,6 +253,7 @@ class ImpactWindow:
         self._geom_ids: list[int] = self._geoms.tolist()
         self._ball_geom = index.ball_geom
         self._ball_q = index.ball_qpos
+        self._ball_vz = index.ball_dof + 2
         self._last_geoms = data.geom_xpos[self._geoms].copy()
         self._last_ball = data.qpos[self._ball_q : self._ball_q + 3].copy()
         self.clear = True
@@ -199,18 +271,23 @@ class ImpactWindow:
         ball = data.qpos[self._ball_q : self._ball_q + 3]
         # numpy.linalg.norm's own sums (the same numbers), without its per-call overhead
         d, b = geoms - self._last_geoms, ball - self._last_ball
-        moved = np.sqrt(np.add.reduce(d * d, axis=1)) + math.sqrt(b.dot(b))
+        ball_moved = math.sqrt(b.dot(b))
+        moved = np.sqrt(np.add.reduce(d * d, axis=1)) + ball_moved
         self._last_geoms, self._last_ball = geoms, ball.copy()  # geoms: a new array
         self.clear = True
         watch = watch and self.substeps > 1
         if not (watch or clear):
             return False
+        radius = float(model.geom_size[self._ball_geom, 0])
+        bounce = watch and bouncing(
+            float(ball[2]) - radius, float(data.qvel[self._ball_vz]), ball_moved
+        )
         reach = (IMPACT_REACH_M + 2.0 * moved).tolist()
         limit = [max(r, BALL_CLEARANCE_M) for r in reach] if clear else reach
         dist = ball_distances(model, data, self._ball_geom, self._geom_ids, limit)
         if clear:
             self.clear = min(dist) >= BALL_CLEARANCE_M
-        return watch and any(x < r for x, r in zip(dist, reach, strict=True))
+        return bounce or (watch and any(x < r for x, r in zip(dist, reach, strict=True)))
 
     def steps(
         self,
@@ -311,7 +388,8 @@ class Loop:
     ``pushes``, the forces on the torso), ``impact_substeps`` (1: never finer), and ``bulk``
     (no ball contact can start in a period stepped at the base step with every robot geom over
     ``BALL_CLEARANCE_M`` from the ball, so its steps are not searched for one; if its goals
-    also stay put, it is stepped in one MuJoCo call, and ``demand`` judges it at its end).
+    also stay put, it is stepped in one MuJoCo call, and ``demand`` judges it at its end),
+    ``contacts`` (every watched physics step's robot–ball contacts logged).
     Set before a tick: :attr:`fine` (the
     ball is in play: step finer near it) and :attr:`watch_contact` (look for robot–ball
     contacts). Create it once the ball is placed (the impact window starts from there)."""
@@ -324,6 +402,7 @@ class Loop:
         impact_substeps: int = IMPACT_SUBSTEPS,
         bulk: bool = False,
         demand: bool = False,
+        contacts: ContactLog | None = None,
     ) -> None:
         self.built = built
         self.index = ix = built.scene.index
@@ -337,6 +416,10 @@ class Loop:
         )
         self.fine = True
         self.watch_contact = False
+        self.contacts = contacts
+        robot = built.scene.robot
+        addresses = (ix.ball_body, ix.ball_qpos, ix.ball_dof)
+        self.rolling = RollingResistance.of(robot.ball, robot.surface, addresses, perturbation)
         self.fall_z = built.scene.robot.spec.fall_height_m
         self._robot_geoms = np.asarray(ix.robot_geoms)
         touches = np.zeros((self.model.ngeom, self.model.ngeom), dtype=bool)  # [g1, g2]
@@ -365,6 +448,7 @@ class Loop:
         step_dt, n_steps, near = self.window.steps(
             model, data, built.dt, built.nsub, self.fine, clear=watch and bulk
         )
+        self.rolling.apply(data, step_dt * n_steps)
         rows = self.servo.ramp(target, n_steps, step_dt)
         if self.pushes:
             data.xfrc_applied[self.index.torso_body, :3] = push_force(self.pushes, t)
@@ -410,18 +494,23 @@ class Loop:
         ctrl, length, touches = self._ctrl, self._length, self._touches
         lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
+        log = self.contacts
         for j, row in enumerate(rows):
             ctrl[:] = row
             step(model, data)
             if lengths is not None:
                 lengths[j] = length
-            if contact_t is None:
+            if contact_t is None or log is not None:
                 # plain lists: a handful of contacts a step, where numpy's per-call cost rules
-                for g1, g2 in data.contact.geom.tolist():
-                    if touches[g1][g2]:
-                        contact_t = t + (j + 1) * step_dt
-                        geom = g1 + g2 - self.index.ball_geom  # the pair's robot geom
-                        break
+                hits = [
+                    i for i, (g1, g2) in enumerate(data.contact.geom.tolist()) if touches[g1][g2]
+                ]
+                if hits and contact_t is None:
+                    g1, g2 = data.contact.geom[hits[0]].tolist()
+                    contact_t = t + (j + 1) * step_dt
+                    geom = g1 + g2 - self.index.ball_geom  # the pair's robot geom
+                if log is not None and (hits or log.touching):
+                    log.step(model, data, t + (j + 1) * step_dt, step_dt, np.asarray(hits, int))
         return contact_t, geom
 
     def fallen(self) -> bool:
@@ -447,9 +536,12 @@ def roll_out(
     nsub: int,
     dt: float,
     record: Callable[[float], None] | None = None,
+    substeps: int = IMPACT_SUBSTEPS,
 ) -> tuple[float, float | None]:
     """Continue the ball of the scene ``data`` alone on the scene's field (turf + ball, the
-    physics step ``dt``, ``perturbation``'s friction) from control tick ``first_tick`` until
+    physics step ``dt``, ``substeps`` times finer while it bounces (:func:`bouncing`), its
+    rolling resistance (:class:`RollingResistance`), ``perturbation``'s friction) from control
+    tick ``first_tick`` until
     it has stopped for ``BALL_STOP_HOLD_S`` or ``n_ticks``; the ball's final state is written
     back into ``data``. ``record(t)`` is called at the start of every tick, as the scene's loop
     does. Returns (start time of the last tick s, time the ball stopped s or None)."""
@@ -465,12 +557,21 @@ def roll_out(
     fdata.qacc_warmstart[:] = data.qacc_warmstart[d : d + 6]
     stopped_since = None
     t = (first_tick - 1) * ctrl_dt
+    radius, moved = scene.ball_radius, 0.0
+    body = int(field.jnt_bodyid[0])  # the field's one joint is the ball's
+    robot = scene.robot
+    rolling = RollingResistance.of(robot.ball, robot.surface, (body, 0, 0), perturbation)
     for tick in range(first_tick, n_ticks):
         t = tick * ctrl_dt
         data.qpos[a : a + 7] = fdata.qpos
         if record is not None:
             record(t)
-        mujoco.mj_step(field, fdata, nstep=nsub)
+        rolling.apply(fdata, ctrl_dt)
+        before = fdata.qpos[:3].copy()
+        fine = substeps > 1 and bouncing(float(before[2]) - radius, float(fdata.qvel[2]), moved)
+        field.opt.timestep = dt / substeps if fine else dt
+        mujoco.mj_step(field, fdata, nstep=nsub * substeps if fine else nsub)
+        moved = float(np.linalg.norm(fdata.qpos[:3] - before))
         now = t + ctrl_dt
         if math.hypot(float(fdata.qvel[0]), float(fdata.qvel[1])) < BALL_STOP_SPEED_MPS:
             stopped_since = now if stopped_since is None else stopped_since
