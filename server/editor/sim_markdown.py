@@ -125,6 +125,16 @@ def _direction(deg: float | None) -> str:
     return f"{abs(deg):.1f}° {side} of forward" if side else "straight forward (0.0°)"
 
 
+def _launch_row(r: SimResult) -> list[Row]:
+    """The strike's launch: speed and angle, and the foot's speed as it met the ball."""
+    launch, angle = _finite(r.launch_speed_mps), _finite(r.launch_angle_deg)
+    foot = _finite(r.foot_speed_mps)
+    if launch is None or angle is None or foot is None:
+        return []
+    text = md("{:.2f} m/s at {:.1f}° up; the foot met it at {:.2f} m/s", launch, angle, foot)
+    return [("", "Launch", text)]
+
+
 def result_rows(r: SimResult) -> list[Row]:
     """The rows of one run's figures."""
     rows: list[Row] = []
@@ -139,19 +149,7 @@ def result_rows(r: SimResult) -> list[Row]:
         rows.append(
             ("", "Ball speed", md("{:.2f} m/s (on the ground, just after the strike)", speed))
         )
-    launch, angle, foot = (
-        _finite(r.launch_speed_mps),
-        _finite(r.launch_angle_deg),
-        _finite(r.foot_speed_mps),
-    )
-    if launch is not None and angle is not None and foot is not None:
-        rows.append(
-            (
-                "",
-                "Launch",
-                md("{:.2f} m/s at {:.1f}° up; the foot met it at {:.2f} m/s", launch, angle, foot),
-            )
-        )
+    rows += _launch_row(r)
     start = _finite(r.start_time_s)
     start_colour = "" if start is not None else FAIL
     rows.append(
