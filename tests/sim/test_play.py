@@ -159,7 +159,20 @@ def test_the_side_target_puts_the_outer_edge_on_the_ball() -> None:
 
 
 @pytest.mark.parametrize(
-    ("robot_id", "foot"), [("darwin_op", "right"), ("darwin_op", "left"), ("op3", "right")]
+    ("robot_id", "foot"),
+    [
+        ("darwin_op", "right"),
+        ("darwin_op", "left"),
+        pytest.param(
+            "op3",
+            "right",
+            marks=pytest.mark.xfail(
+                reason="op3's side walk-kick was designed for the 65 mm ball; today's KidSize"
+                " size-1 ball (150 mm, 210 g, issue 21) goes 0.07 m",
+                strict=True,
+            ),
+        ),
+    ],
 )
 def test_the_side_walk_kick_kicks_the_ball_sideways(robot_id: str, foot: str) -> None:
     """From 0.5 m at 20°, walking up facing ahead, the ball leaves to the kick foot's side

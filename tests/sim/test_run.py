@@ -255,7 +255,8 @@ def test_the_dc_servo_is_the_default_and_kicks_slower_than_the_ideal_one(front) 
     assert len(sim_run._SETTLED) == 2  # each servo model settles its own stance
     assert default.to_json()["servo_model"] == "dc" and ideal.servo_model == "ideal"
     assert not default.fell and not ideal.fell
-    # the kick re-tuned for the DC servos: ball 1.72 against 1.95 m/s, 1.65 against 2.10 m
+    # the kick re-tuned for the DC servos, on the paper's ball and carpet (issue 21): ball 2.38
+    # against 2.68 m/s, 3.45 against 4.29 m (before: 1.72 against 1.95 m/s, 1.65 against 2.10 m)
     assert default.ball_speed_mps < 0.92 * ideal.ball_speed_mps
     assert default.distance_m < 0.85 * ideal.distance_m
 

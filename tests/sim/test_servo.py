@@ -58,8 +58,9 @@ def test_the_default_servo_is_the_mx28_motor_at_11_1_v(robot) -> None:
     assert np.allclose(model.actuator_forcerange[:, 1], 2.3)
     assert np.allclose(params.speed_limit, 5.24)
     assert np.allclose(model.dof_damping[dof], 2.3 / 5.24)
-    # BAM's identified MX-64 armature (0.0110-0.0123 kg·m², models m1-m6) x 2.5 / 6.0 N·m
-    assert np.allclose(model.dof_armature[dof], 0.005)
+    # the estimate the walk was fitted under (BAM's identified MX-64 x 2.5 / 6.0, 0.005, lies in
+    # its range 0.002-0.008: simulate --uncertainty)
+    assert np.allclose(model.dof_armature[dof], 0.002)
     assert np.allclose(model.dof_frictionloss[dof], 0.04)
     assert scene.model.dof_damping[dof[0]] == pytest.approx(0.3)  # template untouched
     with pytest.raises(OptionError, match="servo_model 'x'"):
