@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 from .common import (
     OUTPUT_HELP,
+    add_field_choice,
     add_ray,
     add_trials,
     check_output,
@@ -16,6 +17,7 @@ from .common import (
     executor_of,
     fail,
     load_validated,
+    on_field_or_exit,
     plural,
     write_output,
 )
@@ -26,6 +28,8 @@ if TYPE_CHECKING:
     from ..robot.platform import Robot
     from ..robot.servo_line import ServoModel
     from ..sim.record import Recording
+    from ..sim.run import SimOptions
+    from ..sim.uncertainty import Uncertainty
 
 NAME = "simulate"
 HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, times, falls"
@@ -34,6 +38,15 @@ HELP = "simulate a stationary kick with a ball in MuJoCo: distance, direction, t
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE", help="kick file (.json)")
     add_run_options(p)
+    p.add_argument(
+        "--uncertainty",
+        action="store_true",
+        help=(
+            "also run the kick at the low and high end of every ranged figure (ball restitution"
+            " and contact time, rolling deceleration, friction, servo armature and friction,"
+            " gains) and report the distance as nominal and range (single runs only)"
+        ),
+    )
     add_trials(
         p,
         "masses ±10%%, friction ±30%%, gains ±10%%, ball ±2 cm in depth and side and ±10° of"
@@ -55,8 +68,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
-    """What one simulation runs with: the ball's place, the stabiliser, the servo model, the
-    step and a push."""
+    """What one simulation runs with: the ball's place, the ball and the surface, the
+    stabiliser, the servo model, the step and a push."""
     p.add_argument(
         "--ball-offset",
         nargs=2,
@@ -68,6 +81,7 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
             " (the toe line for front kicks); default 0 0"
         ),
     )
+    add_field_choice(p)
     p.add_argument("--no-stabilizer", action="store_true", help="switch the IMU feedback off")
     p.add_argument(
         "--ideal-servo",
@@ -84,7 +98,7 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="S",
         help=(
-            "physics step, s (default 0.001); steps are 8x finer while the ball is within reach"
+            "physics step, s (default 0.001); steps are 16x finer while the ball is within reach"
             " of the robot (single runs only)"
         ),
     )
@@ -147,7 +161,10 @@ def load_placed(command: str, args: argparse.Namespace) -> Placed | int:
     loaded = load_validated(command, args.file, args.robots, force=args.force)
     if isinstance(loaded, int):
         return loaded
-    kick, robot = loaded.kick, loaded.robot
+    kick = loaded.kick
+    robot = on_field_or_exit(command, loaded.robot, args)
+    if isinstance(robot, int):
+        return robot
     offset = ball_offset_or_exit(command, kick, robot, args.ball_offset)
     if isinstance(offset, int):
         return offset
@@ -170,7 +187,12 @@ def _usage_problem(args: argparse.Namespace) -> int:
 
 def _single_only(args: argparse.Namespace, single: bool) -> int:
     """Exit 2 when a single-run option meets trials (or ``--ray`` a single run), else 0."""
-    for given, option in ((args.timestep, "--timestep"), (args.push, "--push")):
+    uncertain = args.uncertainty or None
+    for given, option in (
+        (args.timestep, "--timestep"),
+        (args.push, "--push"),
+        (uncertain, "--uncertainty"),
+    ):
         if given is not None and not single:
             print(
                 f"kick-designer simulate: {option} applies to single runs only"
@@ -220,16 +242,35 @@ def _run_single(args: argparse.Namespace, placed: Placed) -> int:
         servo_model=_servo_model(args),
         timestep=args.timestep,
         push=push,
+        ball=placed.robot.ball,
+        surface=placed.robot.surface,
     )
     run_ = simulate(placed.kick, placed.robot, options, plan=placed.plan)
     code = _record(args, run_.recording)
     if code:
         return code
+    doc, line = run_.result.to_json(), None
+    if args.uncertainty:
+        spread = _uncertainty(placed, options)
+        doc["uncertainty"], line = spread.to_json(), spread.line()
     if args.json:
-        print(json.dumps(run_.result.to_json(), indent=2))
+        print(json.dumps(doc, indent=2))
     else:
         print(run_.result.summary())
+        if line is not None:
+            print(f"  distance with its uncertainty: {line}")
     return 0
+
+
+def _uncertainty(placed: Placed, options: SimOptions) -> Uncertainty:
+    """``--uncertainty``: the kick at both ends of every ranged figure, with a progress bar."""
+    from ..sim.trials import progress_bar
+    from ..sim.uncertainty import ranged_figures, uncertainty
+
+    kick, robot = placed.kick, placed.robot
+    runs = 1 + 2 * len(ranged_figures(robot)[0])
+    with progress_bar(runs, f"{robot.id}/{kick.name} uncertainty", "run") as bar:
+        return uncertainty(kick, robot, options, plan=placed.plan, progress=bar.update)
 
 
 def _servo_model(args: argparse.Namespace) -> ServoModel:
@@ -245,7 +286,11 @@ def _run_trials(args: argparse.Namespace, placed: Placed) -> int:
         seed=args.seed,
         randomize=args.randomize,
         sim=SimOptions(
-            ball_offset=offset, stabilize=not args.no_stabilizer, servo_model=_servo_model(args)
+            ball_offset=offset,
+            stabilize=not args.no_stabilizer,
+            servo_model=_servo_model(args),
+            ball=robot.ball,
+            surface=robot.surface,
         ),
         robots_dir=args.robots,
     )

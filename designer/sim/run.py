@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import partial
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -24,7 +25,9 @@ from ..kick.playable import check_playable
 from ..limits import check_simulation
 from ..motion.strike import strike_axis
 from ..robot.platform import Robot
+from ..robot.playing_field import Ball, Surface
 from ..robot.servo_line import ServoModel
+from .contact_log import ContactLog
 from .loop import (
     BALL_STOP_HOLD_S,
     BALL_STOP_SPEED_MPS,
@@ -45,7 +48,6 @@ from .sensors import Sensors
 from .support import ZMP_SAMPLE_S, FootContacts, SupportMeter, single_support_spans
 from .world import Scene, SceneIndex, place_ball, scene_for
 
-BALL_SPEED_WINDOW_S = 0.05
 SETTLE_ANG_VEL = 0.1  # rad/s
 SETTLE_LIN_VEL = 0.02  # m/s
 MIN_TRAVEL_FOR_HEADING_M = 0.01
@@ -79,7 +81,9 @@ class SimOptions:
     ``timestep`` the physics step, s
     (default ``TIMESTEP_S``; from ``MIN_TIMESTEP_S`` to the control period, else
     :class:`designer.errors.OptionError`); ``impact_substeps`` physics steps per ``timestep``
-    in every control period in which a robot geom could meet the ball (1: no finer steps).
+    in every control period in which a robot geom could meet the ball (1: no finer steps);
+    ``ball`` and ``surface`` the records played on (None: the robot's own;
+    :meth:`designer.robot.platform.Robot.on_field`).
     """
 
     ball_offset: tuple[float, float] = (0.0, 0.0)
@@ -92,12 +96,19 @@ class SimOptions:
     servo_model: ServoModel = "dc"
     timestep: float | None = None
     impact_substeps: int = IMPACT_SUBSTEPS
+    ball: Ball | None = None
+    surface: Surface | None = None
 
 
 @dataclass(frozen=True)
 class Run:
     result: SimResult
     recording: Recording | None = field(default=None, repr=False)
+
+
+def body_name(model: mujoco.MjModel, geom: int) -> str | None:
+    """The name of the body of ``geom``."""
+    return mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(model.geom_bodyid[geom]))
 
 
 def _at_rest(qvel: FloatArray) -> bool:
@@ -182,8 +193,6 @@ class _KickWatch:
     def __init__(self, kick: Kick, meter: SupportMeter, duration: float, ctrl_dt: float) -> None:
         self.meter, self.duration = meter, duration
         self.contact_t: float | None = None
-        self.contact_body: str | None = None
-        self.ball_speed = 0.0
         self.fell_t: float | None = None
         self.settled_t: float | None = None
         self.stopped_since: float | None = None
@@ -192,11 +201,9 @@ class _KickWatch:
         self.cop_min, self.tilt_max = math.inf, -math.inf
         self.zmp_every = max(1, round(ZMP_SAMPLE_S / ctrl_dt))
 
-    def contact(self, loop: Loop, period: Period) -> None:
-        """The first robot–ball contact, in ``period``: its time and robot body."""
+    def contact(self, period: Period) -> None:
+        """The first robot–ball contact, in ``period``: its time."""
         self.contact_t = period.contact_t
-        body = loop.model.geom_bodyid[period.contact_geom]
-        self.contact_body = mujoco.mj_id2name(loop.model, mujoco.mjtObj.mjOBJ_BODY, body)
 
     def measure(self, loop: Loop, tick: int, now: float, done: bool) -> bool:
         """The period ending at ``now`` judged (``done``: the controller has sent its last
@@ -204,8 +211,6 @@ class _KickWatch:
         model, data, ix = loop.model, loop.data, loop.index
         ball_vel = data.qvel[ix.ball_dof : ix.ball_dof + 2]
         speed = math.hypot(float(ball_vel[0]), float(ball_vel[1]))
-        if self.contact_t is not None and now <= self.contact_t + BALL_SPEED_WINDOW_S + 1e-9:
-            self.ball_speed = max(self.ball_speed, speed)
         if self.fell_t is None and loop.fallen():
             self.fell_t = now
         feet = None
@@ -279,6 +284,7 @@ def simulate(
     check_simulation(kick.duration, 1, field="duration")
     plan = plan or prepare(robot, kick)
     opts = options or SimOptions()
+    robot = robot.on_field(opts.ball, opts.surface)
     pert = opts.perturbation
     built = servoed_model(scene_for(robot), robot, opts.servo_model, pert, opts.timestep)
     _start_settled(built, robot, plan, pert)
@@ -291,9 +297,15 @@ def simulate(
     ctrl_dt = built.nsub * built.dt  # a whole number of physics steps per control period
     n_ticks = math.ceil(limit / ctrl_dt)
     recorder = Recorder(built.model, robot, n_ticks + 1) if opts.record else None
-    loop = Loop(built, pert, pushes, opts.impact_substeps, bulk=True, demand=True)
+    ix = built.scene.index
+    mass = float(built.model.body_mass[ix.ball_body])
+    contacts = ContactLog(ix.ball_geom, ix.ball_dof, mass)
+    loop = Loop(
+        built, pert, pushes, opts.impact_substeps, bulk=True, demand=True, contacts=contacts
+    )
     watch = _KickWatch(kick, SupportMeter(built.scene, built.weight_n), duration, ctrl_dt)
     end_t = _kick_ticks(loop, controller, watch, recorder, n_ticks, ctrl_dt, opts)
+    contacts.finish(built.data, end_t)
     loop.end()
     result = _result(kick, robot, plan, opts, loop, watch, ball0, end_t)
     recording = recorder.finish(result, kick) if recorder is not None else None
@@ -319,12 +331,14 @@ def _kick_ticks(
         recorder.add(t, data, sensors, target, cop)
 
     t = 0.0
+    log = loop.contacts
     for tick in range(n_ticks):
         t = tick * ctrl_dt
-        loop.watch_contact = watch.contact_t is None
+        # every contact while the kick plays (and until the last one ends) is logged
+        loop.watch_contact = t <= duration or (log is not None and log.touching)
         period = loop.tick(controller, t, partial(record, t) if recorder is not None else None)
-        if period.contact_t is not None:
-            watch.contact(loop, period)
+        if period.contact_t is not None and watch.contact_t is None:
+            watch.contact(period)
         now = t + ctrl_dt
         at_rest = watch.measure(loop, tick, now, controller.done)
         if watch.over(now, controller.done):
@@ -339,7 +353,16 @@ def _kick_ticks(
             )
             b = loop.built
             t, watch.stopped_since = roll_out(
-                b.scene, data, opts.perturbation, tick + 1, n_ticks, ctrl_dt, b.nsub, b.dt, rec
+                b.scene,
+                data,
+                opts.perturbation,
+                tick + 1,
+                n_ticks,
+                ctrl_dt,
+                b.nsub,
+                b.dt,
+                rec,
+                opts.impact_substeps,
             )
             break
     return t + ctrl_dt
@@ -374,11 +397,11 @@ def _result(
     saturated_s = loop.demand.saturated_s
     warnings = _warnings(robot, plan, loop, watch, worst, worst_joint)
     fell_t, cop_min, tilt_max, zmp_min = watch.fell_t, watch.cop_min, watch.tilt_max, watch.zmp_min
+    assert loop.contacts is not None
     return SimResult(
         distance_m=distance,
         direction_deg=heading,
-        ball_speed_mps=watch.ball_speed,
-        start_time_s=watch.contact_t,
+        **_strike_figures(model, loop.contacts),
         total_time_s=watch.settled_t if fell_t is None else None,
         fell=fell_t is not None,
         max_torque_ratio=float(max_ratio[worst]),
@@ -389,8 +412,8 @@ def _result(
         robot=robot.id,
         stabilized=opts.stabilize,
         servo_model=loop.built.servo_model,
+        first_touch_s=watch.contact_t,
         ball_stopped=watch.stopped_since is not None,
-        contact_body=watch.contact_body,
         max_torque_joint=worst_joint,
         saturated_time_s=saturated_s,
         torque_warning=bool(max_ratio[worst] > 1.0),
@@ -401,6 +424,25 @@ def _result(
         warnings=warnings,
         perturbation=pert.to_json() if pert is not None else None,
     )
+
+
+def _strike_figures(model: mujoco.MjModel, contacts: ContactLog) -> dict[str, Any]:
+    """The strike's fields of :class:`SimResult` (:meth:`ContactLog.strike`; a ball never
+    touched: speed 0, the rest None)."""
+    strike = contacts.strike()
+    if strike is None:
+        return {"ball_speed_mps": 0.0, "start_time_s": None, "touches": 0}
+    return {
+        "ball_speed_mps": strike.ball_speed_mps,
+        "start_time_s": strike.time_s,
+        "launch_speed_mps": strike.launch_speed_mps,
+        "launch_angle_deg": strike.launch_angle_deg,
+        "spin_rps": strike.spin_rps,
+        "foot_speed_mps": strike.foot_speed_mps,
+        "strike_impulse_ns": strike.impulse_ns,
+        "touches": len(contacts.episodes),
+        "contact_body": body_name(model, strike.geom),
+    }
 
 
 def _warnings(
