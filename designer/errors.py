@@ -60,6 +60,11 @@ class PlatformError(KickDesignerError):
     """A robot platform folder that is missing or malformed."""
 
 
+class SpecValueError(PlatformError, ValueError):
+    """A ``platform.toml`` value, or a ball's or surface's record, against its rule (raised
+    inside pydantic's validation, which names the table and field)."""
+
+
 class UnknownRobotError(PlatformError):
     """A robot id that no platform folder provides."""
 

@@ -26,7 +26,7 @@ import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from ..cache import readonly
-from ..errors import FieldError, PlatformError, UnknownRobotError
+from ..errors import FieldError, PlatformError, SpecValueError, UnknownRobotError
 from ..files import FileAccessError, read_regular
 from ..frames import FloatArray, IntArray
 from ..kick.model import NAME_PATTERN, Pose
@@ -138,11 +138,6 @@ class SurfaceSpec(BaseModel):
 
 
 Range = tuple[float, float]
-
-
-class SpecValueError(PlatformError, ValueError):
-    """A ``platform.toml`` value against its rule (raised inside validation, which names the
-    table and field)."""
 
 
 class GainSpec(BaseModel):

@@ -15,7 +15,7 @@ from typing import Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..errors import FieldError, PlatformError
+from ..errors import FieldError, PlatformError, SpecValueError
 from ..files import FileAccessError, read_regular
 
 BALLS_FILE = "balls.toml"
@@ -39,7 +39,7 @@ class Ranged(BaseModel):
     @model_validator(mode="after")
     def _ordered(self) -> Ranged:
         if not (self.low <= self.nominal <= self.high):
-            raise ValueError(
+            raise SpecValueError(
                 f"needs low <= nominal <= high, got {self.low} <= {self.nominal} <= {self.high}"
             )
         return self
@@ -71,9 +71,9 @@ class Ball(BaseModel):
     @model_validator(mode="after")
     def _bounded(self) -> Ball:
         if not (self.restitution.low >= 0.05 and self.restitution.high <= 0.98):
-            raise ValueError("restitution: needs 0.05 <= low and high <= 0.98")
+            raise SpecValueError("restitution: needs 0.05 <= low and high <= 0.98")
         if not (self.contact_time_s.low >= 0.0005 and self.contact_time_s.high <= 0.05):
-            raise ValueError("contact_time_s: needs 0.0005 s <= low and high <= 0.05 s")
+            raise SpecValueError("contact_time_s: needs 0.0005 s <= low and high <= 0.05 s")
         return self
 
     @property
@@ -104,10 +104,10 @@ class Surface(BaseModel):
     @model_validator(mode="after")
     def _bounded(self) -> Surface:
         if not (self.sliding_friction.low >= 0.05 and self.sliding_friction.high <= 3.0):
-            raise ValueError("sliding_friction: needs 0.05 <= low and high <= 3")
+            raise SpecValueError("sliding_friction: needs 0.05 <= low and high <= 3")
         r = self.rolling_deceleration_mps2
         if not (r.low >= 0.01 and r.high <= 5.0):
-            raise ValueError("rolling_deceleration_mps2: needs 0.01 <= low and high <= 5 m/s²")
+            raise SpecValueError("rolling_deceleration_mps2: needs 0.01 <= low and high <= 5 m/s²")
         return self
 
 
