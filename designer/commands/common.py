@@ -116,6 +116,10 @@ class Checked:
     trajectory: Trajectory | None
 
 
+WALK_KICK_COMMANDS = ("play", "tune")
+"""The commands that take a walk-kick (format 2, played inside the walk)."""
+
+
 def load_checked(
     command: str, path: str, robots: str | None, *, force: bool
 ) -> tuple[Kick, Robot] | int:
@@ -145,7 +149,7 @@ def load_validated(command: str, path: str, robots: str | None, *, force: bool) 
     if unplayable is not None:
         return fail(command, f"{path}: {unplayable.message}", EXIT_INVALID)
     elsewhere = walk_kick_elsewhere(kick)
-    if elsewhere is not None and command != "play":
+    if elsewhere is not None and command not in WALK_KICK_COMMANDS:
         return fail(command, f"{path}: {elsewhere}", EXIT_INVALID)
     robot = load_robot(kick.robot, robots)
     traj = None if kick.is_walk_kick else generate(kick, robot)

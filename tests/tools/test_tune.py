@@ -1,4 +1,5 @@
-"""Kick search (designer/tools/tune.py): what it changes, that it finds a longer kick, the CLI."""
+"""Kick search by differential evolution (designer/tools/tune.py, ``tune --sampler de``): what it
+changes, that it finds a longer kick, the CLI."""
 
 from __future__ import annotations
 
@@ -12,18 +13,17 @@ from designer.errors import KickDesignerError
 from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import load_robot
 from designer.sim.trials import TrialOptions, run_trials
-from designer.tools.tune import (
+from designer.tools.candidate import (
     ACROSS_WEIGHT,
     FALL_PENALTY_M,
     MIN_COP_MARGIN_M,
     ROCK_PENALTY_M,
     Score,
     evaluate,
-    knobs,
-    strike_element,
-    tune,
-    values,
 )
+from designer.tools.knobs import element_knobs as knobs
+from designer.tools.knobs import get_value, strike_element, values
+from designer.tools.tune import tune
 from designer.validate.report import validate_kick
 
 from ..conftest import ROOT
@@ -61,12 +61,14 @@ def test_tune_finds_a_longer_kick_and_changes_only_its_knobs() -> None:
     assert validate_kick(result.kick, robot).ok
     before, after = slow.model_dump(), result.kick.model_dump()
     for k in result.knobs:  # within the search range, then blank them out
+        assert k.low - 1e-9 <= get_value(after, k.path) <= k.high + 1e-9
+        assert k.low < get_value(before, k.path) < k.high
         for doc in (before, after):
-            target = doc["elements"][k.element]
-            target = target[k.body] if k.body else target
-            doc.setdefault("_knobs", []).append(target.pop(k.field))
-        assert abs(after["_knobs"][-1] - before["_knobs"][-1]) <= k.span + 1e-9
-    before.pop("_knobs"), after.pop("_knobs")
+            *parents, field = k.path.replace("[", ".").replace("]", "").split(".")
+            node = doc
+            for p in parents:
+                node = node[int(p)] if p.isdigit() else node[p]
+            node.pop(field)
     assert before == after  # nothing else moved
 
 
@@ -82,7 +84,8 @@ def test_cli_tune_writes_the_tuned_kick(tmp_path, capsys) -> None:
     src = tmp_path / "slow.json"
     src.write_text(json.dumps(_slowed().model_dump()))
     out = tmp_path / "tuned.json"
-    args = ["tune", str(src), "-o", str(out), "--iterations", "1", "--popsize", "1"]
+    args = ["tune", str(src), "-o", str(out), "--sampler", "de", "--iterations", "1", "--popsize"]
+    args.append("1")
     assert main([*args, "--trials", "0", "--span", "0.01", "8", "0.1", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["improved"] and doc["after"]["score_m"] > doc["before"]["score_m"]
