@@ -49,9 +49,10 @@ HEARTBEAT_S = 2
 GRACE_S = 10
 """A candidate without a heartbeat for this long is failed and asked again (s)."""
 SAMPLERS = ("tpe", "cmaes", "nsga2", "de")
-PRUNE_PERCENTILE = 25.0
+PRUNE_PERCENTILE = 75.0
+"""Optuna's percentile kept: a candidate in the bottom quarter at a step is pruned."""
 PRUNE_STARTUP = 5
-"""Candidates finished before pruning starts."""
+"""Finished candidates (with figures at the step) before pruning starts."""
 DEFAULT_BATCH = 8
 
 
@@ -153,7 +154,9 @@ def make_sampler(name: str, seed: int, spec: StudySpec, batch: int) -> optuna.sa
 def _pruner(prune: bool, spec: StudySpec) -> optuna.pruners.BasePruner:
     if not prune or len(spec.objectives) > 1:  # Optuna prunes single-objective studies only
         return optuna.pruners.NopPruner()
-    return optuna.pruners.PercentilePruner(PRUNE_PERCENTILE, n_startup_trials=PRUNE_STARTUP)
+    return optuna.pruners.PercentilePruner(
+        PRUNE_PERCENTILE, n_startup_trials=PRUNE_STARTUP, n_min_trials=PRUNE_STARTUP
+    )
 
 
 def open_study(
@@ -176,6 +179,8 @@ def open_study(
     if not study.user_attrs:
         for key, value in spec.attrs().items():
             study.set_user_attr(key, value)
+        with _quiet():  # the objectives' names, as optuna-dashboard shows them
+            study.set_metric_names([o.name for o in spec.objectives])
         x0 = values(spec.kick, spec.knobs)
         if all(k.low <= v <= k.high for k, v in zip(spec.knobs, x0, strict=True)):
             params = {k.path: float(v) for k, v in zip(spec.knobs, x0, strict=True)}
