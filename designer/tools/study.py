@@ -249,10 +249,17 @@ class _Candidate:
     steps: list[StepFigures]
 
 
-def _ask(study: optuna.Study, spec: StudySpec, counts: RunCounts) -> _Candidate | None:
-    """One candidate of the sampler; None (told invalid) when its kick breaks the file's rules."""
+def _ask(
+    study: optuna.Study,
+    storage: optuna.storages.RDBStorage,
+    spec: StudySpec,
+    counts: RunCounts,
+) -> _Candidate | None:
+    """One candidate of the sampler, its first heartbeat recorded at once (a trial that never
+    had one is never found stale); None (told invalid) when its kick breaks the file's rules."""
     with _quiet():
         trial = study.ask()
+    storage.record_heartbeat(trial._trial_id)
     x = [trial.suggest_float(k.path, k.low, k.high) for k in spec.knobs]
     try:
         kick = with_values(spec.kick, spec.knobs, x)
@@ -334,6 +341,7 @@ def result_of(trial: FrozenTrial) -> dict[str, Any]:
 
 def _run_batch(
     study: optuna.Study,
+    storage: optuna.storages.RDBStorage,
     spec: StudySpec,
     robot: Robot,
     n: int,
@@ -343,7 +351,7 @@ def _run_batch(
 ) -> None:
     """Ask ``n`` candidates and run them step by step to the end or their pruning."""
     seed = spec.trial_seed
-    asked = [_ask(study, spec, counts) for _ in range(n)]
+    asked = [_ask(study, storage, spec, counts) for _ in range(n)]
     alive = [c for c in asked if c is not None]
     ids.update(c.trial._trial_id for c in alive)
     try:
@@ -399,7 +407,7 @@ def run_study(
         while done < candidates:
             n = min(batch, candidates - done)
             before = counts.complete + counts.pruned + counts.invalid
-            _run_batch(study, spec, robot, n, run, ids, counts)
+            _run_batch(study, storage, spec, robot, n, run, ids, counts)
             done += n
             if progress is not None:
                 progress(counts.complete + counts.pruned + counts.invalid - before)
