@@ -75,3 +75,26 @@ def test_compare_on_ray_equals_the_pool(cluster: pool.Executor, darwin: Robot) -
     pooled = compare(darwin, trials=1, seed=5, jobs=2)
     assert on_ray.executor == "ray local" and pooled.executor == "pool"
     assert on_ray.to_json() == pooled.to_json()
+
+
+def test_a_tune_study_on_ray_equals_the_pool(
+    cluster: pool.Executor, darwin: Robot, front_right: Kick, tmp_path: Any
+) -> None:
+    from designer.tools.knobs import default_knobs
+    from designer.tools.objectives import parse_objectives
+    from designer.tools.study import StudySpec, open_storage, open_study, run_study, storage_url
+
+    spec = StudySpec(
+        front_right,
+        default_knobs(front_right),
+        parse_objectives("score", "stationary"),
+        1,
+        "trials",
+    )
+    histories = []
+    for name, where in (("ray", cluster), ("pool", pool.LocalExecutor())):
+        storage = open_storage(storage_url(str(tmp_path / f"{name}.db"), tmp_path))
+        study = open_study(storage, "s", spec, "tpe", seed=2, batch=3)
+        run_study(study, storage, darwin, 3, batch=3, executor=where, jobs=2)
+        histories.append([(t.state, t.params, t.values) for t in study.get_trials()])
+    assert histories[0] == histories[1] and len(histories[0]) == 3

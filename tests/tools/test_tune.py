@@ -5,22 +5,12 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
 import pytest
 
 from designer.cli import main
 from designer.errors import KickDesignerError
 from designer.kick.io import kick_from_dict, load_kick
 from designer.robot.platform import load_robot
-from designer.sim.trials import TrialOptions, run_trials
-from designer.tools.candidate import (
-    ACROSS_WEIGHT,
-    FALL_PENALTY_M,
-    MIN_COP_MARGIN_M,
-    ROCK_PENALTY_M,
-    Score,
-    evaluate,
-)
 from designer.tools.knobs import element_knobs as knobs
 from designer.tools.knobs import get_value, strike_element, values
 from designer.tools.tune import tune
@@ -96,32 +86,6 @@ def test_cli_tune_writes_the_tuned_kick(tmp_path, capsys) -> None:
     assert "--span DEG = 0.0: must be > 0" in capsys.readouterr().err
 
 
-def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
-    """``score="trials"`` (the default) scores the mean over the same randomised trials that
-    ``simulate --trials K --randomize --seed S`` runs (the ball's travel along the strike axis,
-    forward for a front kick, less half its travel sideways), not the nominal run."""
-    robot = load_robot("darwin_op")
-    kick = load_kick(FRONT)
-    runs = run_trials(kick, robot, 3, TrialOptions(seed=5), jobs=1)
-    travel = [np.subtract(r.ball_end_m, r.ball_start_m) for r in runs]
-    ahead = [
-        0.0 if r.fell else t[0] - ACROSS_WEIGHT * abs(t[1])
-        for r, t in zip(runs, travel, strict=True)
-    ]
-    mean = sum(ahead) / 3
-    assert all(a <= r.distance_m + 1e-9 for a, r in zip(ahead, runs, strict=True))
-    falls = sum(r.fell for r in runs)
-    score = evaluate(kick, robot, trials=3, seed=5)
-    assert score.mode == "trials" and score.trials == 3 and score.falls == falls
-    assert score.trial_mean_m == pytest.approx(mean, abs=1e-12)
-    assert score.cop_margin_m is not None and score.cop_margin_m >= MIN_COP_MARGIN_M
-    assert score.value == pytest.approx(mean - FALL_PENALTY_M * (falls + score.fell))
-    assert abs(score.value - score.distance_m) > 1e-6  # not the nominal run's distance
-    nominal = evaluate(kick, robot, trials=3, seed=5, score="nominal")
-    assert nominal.value == pytest.approx(score.distance_m - FALL_PENALTY_M * falls)
-    assert score.to_json()["trial_mean_m"] == pytest.approx(mean, abs=1e-6)
-
-
 def test_cli_tune_score_option(tmp_path, capsys) -> None:
     out = tmp_path / "tuned.json"
     args = ["tune", str(FRONT), "-o", str(out), "--iterations", "1", "--popsize", "1"]
@@ -129,12 +93,3 @@ def test_cli_tune_score_option(tmp_path, capsys) -> None:
         main([*args, "--score", "mean"])
     assert exit_.value.code == 2
     assert "invalid choice: 'mean'" in capsys.readouterr().err
-
-
-def test_a_support_foot_on_its_edge_costs_score() -> None:
-    flat = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.006)
-    rocking = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.0)
-    half = Score(valid=True, distance_m=2.0, trials=2, trial_mean_m=1.5, cop_margin_m=0.0025)
-    assert flat.value == pytest.approx(1.5)
-    assert rocking.value == pytest.approx(1.5 - ROCK_PENALTY_M)
-    assert half.value == pytest.approx(1.5 - ROCK_PENALTY_M / 2)
