@@ -26,8 +26,9 @@ OPTIONAL = (
     ("compare", "designer.tools.bench", "bench_compare"),
     ("push_grid", "designer.tools.bench", "bench_push_grid"),
     ("retarget", "designer.tools.bench", "bench_retarget"),
+    ("tune", "designer.tools.tune_bench", "bench_tune"),
 )
-ROBOT_ARGS = ("robot_id", "robots", "trials")
+ROBOT_ARGS = ("robot_id", "robots", "trials", "candidates")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -48,6 +49,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
             "compare",
             "push_grid",
             "retarget",
+            "tune",
         ],
         help="run one section",
     )
@@ -58,7 +60,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="N",
         help=(
             "randomised trials per controller of the compare section (default 2; 20 gives the"
-            " issue's Table I figures, about 4 min on one core)"
+            " issue's Table I figures, about 4 min on one core); also the tune section's"
+            " trials per candidate"
+        ),
+    )
+    p.add_argument(
+        "--candidates",
+        type=int,
+        default=30,
+        metavar="N",
+        help=(
+            "the tune section's budget: about N candidates per sampler (default 30; the issue's"
+            " figure: --candidates 200 --trials 8)"
         ),
     )
 
@@ -68,7 +81,14 @@ def run(args: argparse.Namespace) -> int:
         return fail(NAME, f"--trials {args.trials}: must lie within [1, 100]")
     from ..tools.bench import bench_core
 
-    given = {"robot_id": args.robot, "robots": args.robots, "trials": args.trials}
+    if not 1 <= args.candidates <= 10_000:
+        return fail(NAME, f"--candidates {args.candidates}: must lie within [1, 10000]")
+    given = {
+        "robot_id": args.robot,
+        "robots": args.robots,
+        "trials": args.trials,
+        "candidates": args.candidates,
+    }
     results: dict[str, dict[str, float]] = {}
     if args.only in (None, "core"):
         results["core"] = bench_core(args.robot, args.robots)

@@ -72,6 +72,7 @@ def _quiet() -> Iterator[None]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         warnings.filterwarnings("ignore", message="Heartbeat of storage", category=UserWarning)
+        warnings.filterwarnings("ignore", message="Constraints have been set", category=UserWarning)
         yield
 
 
@@ -83,7 +84,7 @@ def open_storage(url: str) -> optuna.storages.RDBStorage:
         kwargs = {"connect_args": {"timeout": 60}}  # another process may hold the write lock
     with _quiet():
         try:
-            return optuna.storages.RDBStorage(
+            storage = optuna.storages.RDBStorage(
                 url,
                 engine_kwargs=kwargs,
                 heartbeat_interval=HEARTBEAT_S,
@@ -94,6 +95,10 @@ def open_storage(url: str) -> optuna.storages.RDBStorage:
             )
         except Exception as exc:  # SQLAlchemy's errors: a bad URL, a missing driver, no server
             raise TuneError(f"--storage {url}: cannot open it: {exc}") from None
+    if url.startswith("sqlite:"):  # write-ahead log: readers do not wait for a writer
+        with storage.engine.connect() as conn:
+            conn.exec_driver_sql("PRAGMA journal_mode=WAL")
+    return storage
 
 
 @dataclass(frozen=True)
@@ -145,9 +150,7 @@ def make_sampler(name: str, seed: int, spec: StudySpec, batch: int) -> optuna.sa
         if name == "cmaes":
             if len(spec.objectives) > 1:
                 raise TuneError("--sampler cmaes: optimises one objective (nsga2 or tpe: many)")
-            x0 = dict(zip((k.path for k in spec.knobs), values(spec.kick, spec.knobs), strict=True))
-            inside = all(k.low <= x0[k.path] <= k.high for k in spec.knobs)
-            return optuna.samplers.CmaEsSampler(x0=x0 if inside else None, seed=seed)
+            return optuna.samplers.CmaEsSampler(seed=seed)  # from the ranges' centre
     raise TuneError(f"--sampler {name!r}: must be one of {', '.join(SAMPLERS)}")
 
 
@@ -295,7 +298,8 @@ def _step_done(study: optuna.Study, spec: StudySpec, c: _Candidate, counts: RunC
         c.trial.report(spec.objectives[0].figure(score_of(c.steps, spec.score)), step)
         if step < spec.trials and c.trial.should_prune():
             _record(c, spec)
-            study.tell(c.trial, state=TrialState.PRUNED)
+            with _quiet():
+                study.tell(c.trial, state=TrialState.PRUNED)
             counts.pruned += 1
             counts.saved += spec.trials - step
             return False
