@@ -107,6 +107,10 @@ def _add_search(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--popsize", type=int, default=5, metavar="P", help="de: candidates per knob (5)"
     )
+    _add_trials(p)
+
+
+def _add_trials(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--trials",
         type=int,

@@ -30,6 +30,7 @@ def test_a_walk_kicks_knobs_are_its_walk_section_around_its_values() -> None:
         assert k.low <= v <= k.high and k.high > k.low
     height = next(k for k in ks if k.path.endswith("swing.height"))
     assert height.unit == "m" and height.high - height.low == pytest.approx(0.02)
+    assert kick.walk is not None
     assert now[[k.path for k in ks].index("walk.kick_step.period")] == kick.walk.kick_step.period
 
 
@@ -50,7 +51,8 @@ def test_with_values_sets_exactly_the_knobs(front_right: Kick) -> None:
     assert before == after
     walk = load_kick(WALK)
     k = parse_knob(walk, "walk.kick_step.swing.strike_phase=0.4:0.8")
-    assert with_values(walk, (k,), [0.55]).walk.kick_step.swing.strike_phase == 0.55
+    spec = with_values(walk, (k,), [0.55]).walk
+    assert spec is not None and spec.kick_step.swing.strike_phase == 0.55
     with pytest.raises(KickFileError):  # the file's own rules still hold
         with_values(walk, (parse_knob(walk, "walk.kick_step.period=0:1"),), [0.0])
 

@@ -4,6 +4,7 @@ changes, that it finds a longer kick, the CLI."""
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import pytest
 
@@ -55,7 +56,7 @@ def test_tune_finds_a_longer_kick_and_changes_only_its_knobs() -> None:
         assert k.low < get_value(before, k.path) < k.high
         for doc in (before, after):
             *parents, field = k.path.replace("[", ".").replace("]", "").split(".")
-            node = doc
+            node: Any = doc
             for p in parents:
                 node = node[int(p)] if p.isdigit() else node[p]
             node.pop(field)
