@@ -265,6 +265,15 @@ class EditorSession:
         }
         self._replace(self._rebuild(doc), coalesce)
 
+    def set_kick(self, kick: Kick) -> None:
+        """Make ``kick`` (a tuned candidate of this kick: the same robot and name) the working
+        copy as one undo step, unsaved."""
+        if kick.robot != self.robot.id or kick.name != self.kick.name:
+            raise EditError(
+                f"{kick.robot}/{kick.name}: not a candidate of {self.robot.id}/{self.kick.name}"
+            )
+        self._replace(kick)
+
     def _check_index(self, i: int) -> None:
         if not 0 <= i < len(self.kick.elements):
             raise EditError(f"element {i} does not exist (the kick has {len(self.kick.elements)})")

@@ -58,6 +58,7 @@ from .panels.kick_table import KickTable
 from .panels.plots import PLOT_CURSOR_SCRIPT, Plots
 from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
+from .panels.tune import TunePanel
 from .panels.view_options import ViewOptions
 from .panels.walk_steps import WalkSteps
 from .player import BLOCKS_SCRIPT, Player
@@ -114,6 +115,7 @@ class EditorTab:
             self.simulate = Simulate(self)
             self.robustness = RobustnessPanel(self)
             self.compare = ComparePanel(self)
+            self.tune = TunePanel(self)
         with tabs.add_tab("File", viser.Icon.FOLDER):
             self.files = Files(self)
             self.export = ExportPanel(self)
@@ -366,6 +368,7 @@ class EditorTab:
         self.simulate.forget()
         self.robustness.forget()
         self.view_options.list_sources()
+        self.tune.forget()
         self.player.t = 0.0
         if session.robot is not old_robot:
             self.robot_changed()
@@ -413,6 +416,7 @@ class EditorTab:
         self.simulate.cancel()  # a running simulation starts no further trial, a video no frame
         self.robustness.cancel()  # nor a robustness grid a further run
         self.compare.cancel()  # nor a comparison a further play
+        self.tune.cancel()  # nor a study a further candidate
 
 
 def requested_kick(server: viser.ViserServer, client: viser.ClientHandle) -> tuple[str, str] | None:
