@@ -216,7 +216,7 @@ def _print_knobs(args: argparse.Namespace, kick: Any) -> int:
 def _run_study(args: argparse.Namespace, loaded: Any) -> int:
     import optuna
 
-    from ..sim.trials import progress_bar
+    from ..sim.trials import cached_plan, progress_bar
     from ..tools.objectives import parse_objectives
     from ..tools.study import StudySpec, open_study, pick_trial, run_study, summary, trial_kick
 
@@ -230,6 +230,8 @@ def _run_study(args: argparse.Namespace, loaded: Any) -> int:
         score=args.score,
         trial_seed=args.seed,
     )
+    if loaded.trajectory is not None and kick.type == "stationary":  # candidate 0, run here
+        cached_plan(robot, dump_kick(kick), loaded.trajectory)  # by its validated trajectory
     storage = _storage(args)
     name = args.study or f"{robot.id}/{kick.name}"
     study = open_study(storage, name, spec, args.sampler, args.seed, not args.no_prune, args.batch)

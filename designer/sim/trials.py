@@ -23,6 +23,7 @@ from ..kick.io import Kick, dump_kick, parse_kick
 from ..kick.playable import check_playable
 from ..limits import check_simulation
 from ..motion.strike import strike_axis
+from ..motion.trajectory import Trajectory
 from ..robot.platform import Robot, load_robot
 from . import perturb, pool
 from .result import SimResult, stats
@@ -87,9 +88,12 @@ PLANS_PER_ROBOT = 2
 _PLANS: RobotCache[Plan] = RobotCache("trial plans", PLANS_PER_ROBOT, 2)
 
 
-def cached_plan(robot: Robot, kick_json: str) -> Plan:
-    """The prepared plan (read-only) of the kick file text ``kick_json``, cached per robot."""
-    return _PLANS.get(robot, lambda: freeze(prepare(robot, parse_kick(kick_json))), kick_json)
+def cached_plan(robot: Robot, kick_json: str, trajectory: Trajectory | None = None) -> Plan:
+    """The prepared plan (read-only) of the kick file text ``kick_json``, cached per robot;
+    ``trajectory`` its generated trajectory when the caller has it (not generated again)."""
+    return _PLANS.get(
+        robot, lambda: freeze(prepare(robot, parse_kick(kick_json), trajectory)), kick_json
+    )
 
 
 def trial_run(spec: TrialSpec, record: bool = False) -> Run:

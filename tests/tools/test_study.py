@@ -309,3 +309,21 @@ def test_a_played_kicks_pareto_front_validates_and_plays(
         "falls<=0,max:distance",
     )
     assert validate_kick(load_kick(out), darwin).ok
+
+
+def test_tune_generates_the_files_trajectory_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The file's kick is validated and then run as candidate 0 on the trajectory its
+    validation generated (``--sampler de`` as well: its score before the search)."""
+    from designer.motion.trajectory import generate
+    from designer.sim.trials import _PLANS
+
+    from ..conftest import spy_calls
+
+    _PLANS.clear()
+    calls = spy_calls(monkeypatch, generate)
+    args = ["--storage", str(tmp_path / "s.db"), "--trials", "0", "--candidates", "1"]
+    doc = _tune(capsys, str(FRONT), *args)
+    assert doc["candidates"] == 1 and doc["pareto"][0]["candidate"] == 0
+    assert len(calls) == 1
