@@ -234,7 +234,9 @@ def test_a_study_survives_kill_9_and_resumes(tmp_path: Path) -> None:
     assert sum(t.state in FINISHED for t in after) == done + 4  # nothing finished was lost
     assert not [t for t in after if t.state == optuna.trial.TrialState.RUNNING]
     finished = [t.params for t in after if t.state in FINISHED]
-    assert all(p in finished for p in stale)  # the killed candidates were asked again and ran
+    # the killed candidates were asked again and ran (with the knob values they had drawn: one
+    # killed while drawing them keeps those it had, the sampler draws the rest)
+    assert all(any(p.items() <= f.items() for f in finished) for p in stale)
 
 
 @pytest.mark.slow
