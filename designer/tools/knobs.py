@@ -16,6 +16,7 @@ search draws it from, in the field's unit (m, deg, s; ``1`` for a phase). The de
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from typing import Any
@@ -26,6 +27,7 @@ from ..errors import KickFileError, TuneError
 from ..frames import FloatArray
 from ..kick.io import Kick, kick_from_dict
 from ..kick.model import POSE_FIELDS
+from ..kick.walk_spec import WalkKickSpec
 from ..motion.strike import first_strike
 
 DIGITS = {"m": 5, "deg": 3, "s": 4, "1": 4}
@@ -47,22 +49,6 @@ WALK_SPANS: dict[str, tuple[str, float]] = {
     "walk.close_step.ahead": ("m", 0.02),
 }
 """A walk-kick's default knobs: path → (unit, ± span around the file's value)."""
-
-WALK_BOUNDS: dict[str, tuple[float, float]] = {
-    "period": (0.06, 2.0),
-    "ahead": (-0.2, 0.3),
-    "out": (-0.05, 0.15),
-    "x": (-0.1, 0.1),
-    "y": (-0.1, 0.1),
-    "height": (0.0, 0.15),
-    "strike_ahead": (-0.2, 0.3),
-    "strike_out": (-0.05, 0.15),
-    "land_ahead": (-0.2, 0.3),
-    "land_out": (-0.05, 0.15),
-    "strike_phase": (0.01, 0.99),
-}
-"""The walk section's rules (:mod:`designer.kick.walk_spec`) by field name: a default knob's
-range is clipped to them."""
 
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+)\])?")
 
@@ -168,14 +154,30 @@ def element_knobs(
     return tuple(out)
 
 
+def walk_rule(path: str) -> tuple[float, float]:
+    """The range the walk section's rules (:class:`~designer.kick.walk_spec.WalkKickSpec`'s
+    field constraints) allow the number at ``walk.<...>`` ``path``; an exclusive bound moved in
+    by the unit's rounding step."""
+    model: Any = WalkKickSpec
+    *parents, leaf = path.split(".")[1:]
+    for name in parents:
+        model = model.model_fields[name].annotation
+    lo, hi, step = -math.inf, math.inf, 10.0 ** -DIGITS[WALK_SPANS[path][0]]
+    for rule in model.model_fields[leaf].metadata:  # annotated_types' Ge, Gt, Le, Lt
+        ge, gt, le, lt = (getattr(rule, n, None) for n in ("ge", "gt", "le", "lt"))
+        lo = float(ge) if ge is not None else float(gt) + step if gt is not None else lo
+        hi = float(le) if le is not None else float(lt) - step if lt is not None else hi
+    return lo, hi
+
+
 def walk_knobs(kick: Kick, scale: float = 1.0) -> tuple[Knob, ...]:
-    """A walk-kick's default knobs (:data:`WALK_SPANS` × ``scale``, clipped to
-    :data:`WALK_BOUNDS`)."""
+    """A walk-kick's default knobs (:data:`WALK_SPANS` × ``scale``, clipped to the walk
+    section's rules, :func:`walk_rule`)."""
     doc = kick.model_dump()
     out = []
     for path, (unit, span) in WALK_SPANS.items():
         k = _around(doc, path, unit, span * scale)
-        lo, hi = WALK_BOUNDS[path.rsplit(".", 1)[1]]
+        lo, hi = walk_rule(path)
         out.append(Knob(k.path, unit, max(k.low, lo), min(k.high, hi)))
     return tuple(out)
 

@@ -12,6 +12,8 @@ from designer.tools.knobs import (
     get_value,
     parse_knob,
     values,
+    walk_knobs,
+    walk_rule,
     with_values,
 )
 
@@ -72,3 +74,16 @@ def test_with_values_sets_exactly_the_knobs(front_right: Kick) -> None:
 def test_a_bad_knob_is_refused_by_name(front_right: Kick, text: str, message: str) -> None:
     with pytest.raises(TuneError, match=message.replace("[", r"\[")):
         parse_knob(front_right, text)
+
+
+def test_a_walk_kicks_ranges_are_clipped_to_the_files_rules() -> None:
+    """Wide spans stop at the walk section's own bounds (read from its model), so a candidate
+    at either end of every range still loads."""
+    kick = load_kick(WALK)
+    assert walk_rule("walk.kick_step.swing.strike_phase") == pytest.approx((1e-4, 1 - 1e-4))
+    assert walk_rule("walk.kick_step.swing.height") == (0.0, 0.15)
+    wide = walk_knobs(kick, scale=100.0)
+    for k in wide:
+        assert (k.low, k.high) == walk_rule(k.path)
+    for end in ("low", "high"):
+        with_values(kick, wide, [getattr(k, end) for k in wide])  # loads: no KickFileError
