@@ -299,6 +299,8 @@ def _read_back(args: argparse.Namespace) -> int:
             print(json.dumps(rows, indent=2))
         for r in [] if args.json else rows:
             print(f"{r['study']}: {r['kick']}, {r['candidates']} candidates, {r['objectives']}")
+        if not rows and not args.json:
+            print(f"no studies in {storage.url}")
         return 0
     name = args.show or args.best
     try:

@@ -1,9 +1,9 @@
 """Kick searches as Optuna studies that persist, resume, prune and share a storage.
 
 A study (:func:`open_study`) keeps every candidate of one kick's search: its knob values
-(Optuna's params, named by the knobs' paths), its objectives' values, its figures (user
-attributes ``figures``, ``objective_figures``, ``simulations``) and its trials as steps
-(:mod:`designer.tools.candidate`). The study's own attributes hold the kick searched, the knobs,
+(Optuna's params, named by the knobs' paths), its objectives' values, its figures (the user
+attribute ``result``: :func:`result_of`), whether it is valid (Optuna's constraint
+``invalid``) and its trials as steps (intermediate values, :mod:`designer.tools.candidate`). The study's own attributes hold the kick searched, the knobs,
 the objectives, the trials per candidate and the score mode; a run on an existing study must
 ask the same (:class:`StudySpec`). The storage is any SQLAlchemy URL (default: a SQLite file
 :data:`STUDIES_FILE` beside the kick library); workers on several machines share one study
