@@ -2,12 +2,12 @@
 
 A study (:func:`open_study`) keeps every candidate of one kick's search: its knob values
 (Optuna's params, named by the knobs' paths), its objectives' values, its figures (the user
-attribute ``result``: :func:`result_of`), whether it is valid (Optuna's constraint
-``invalid``) and its trials as steps (intermediate values, :mod:`designer.tools.candidate`). The study's own attributes hold the kick searched, the knobs,
-the objectives, the trials per candidate and the score mode; a run on an existing study must
-ask the same (:class:`StudySpec`). The storage is any SQLAlchemy URL (default: a SQLite file
-:data:`STUDIES_FILE` beside the kick library); workers on several machines share one study
-through it, each a :func:`run_study`.
+attribute ``result``: :func:`result_of`), whether it is valid (Optuna's constraint ``invalid``)
+and its trials as steps (intermediate values, :mod:`designer.tools.candidate`). The study's own
+attributes hold the kick searched, the knobs, the objectives, the trials per candidate and the
+score mode; a run on an existing study must ask the same (:class:`StudySpec`). The storage is
+any SQLAlchemy URL (default: a SQLite file :data:`STUDIES_FILE` beside the kick library);
+workers on several machines share one study through it, each a :func:`run_study`.
 
 :func:`run_study` asks ``batch`` candidates of the sampler at a time and runs their steps
 together (step ``k`` of every candidate still running, on the executor: the local pool or
