@@ -161,6 +161,7 @@ def test_the_same_seed_gives_the_same_study_in_one_process_and_on_the_pool(
     assert len({json.dumps(h[1]) for h in studies[0]}) == 6
 
 
+@pytest.mark.slow
 def test_pruning_stops_low_candidates_and_counts_the_simulations_saved(
     tmp_path: Path, darwin: Robot
 ) -> None:
