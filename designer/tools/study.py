@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import optuna
 from optuna.trial import FrozenTrial, Trial, TrialState
 
@@ -162,6 +163,13 @@ def _pruner(prune: bool, spec: StudySpec) -> optuna.pruners.BasePruner:
     )
 
 
+def sampler_seed(seed: int, held: int) -> int:
+    """The sampler's seed for a run with ``--seed`` ``seed`` on a study holding ``held``
+    candidates: numpy's :class:`~numpy.random.SeedSequence` of both, so two workers with other
+    seeds never draw alike (``seed + held`` would: 1 + 2 = 2 + 1)."""
+    return int(np.random.SeedSequence([seed, held]).generate_state(1)[0])
+
+
 def open_study(
     storage: optuna.storages.BaseStorage,
     name: str,
@@ -173,8 +181,9 @@ def open_study(
 ) -> optuna.Study:
     """The study ``name`` in ``storage``, made for ``spec`` when new (the kick's own knob values
     its first candidate), else checked to search what ``spec`` says; its sampler seeded with
-    ``seed`` plus the candidates it holds (a resumed study does not ask the same again). The
-    randomised trials' seed is that of the run that made the study (``spec.trial_seed``)."""
+    :func:`sampler_seed` of ``seed`` and the candidates it holds (a resumed study does not ask
+    the same again). The randomised trials' seed is that of the run that made the study
+    (``spec.trial_seed``)."""
     directions = [o.sense for o in spec.objectives]
     study = optuna.create_study(
         storage=storage, study_name=name, directions=directions, load_if_exists=True
@@ -189,7 +198,7 @@ def open_study(
             params = {k.path: float(v) for k, v in zip(spec.knobs, x0, strict=True)}
             study.enqueue_trial(params, skip_if_exists=True)
     _check_same(study, spec)
-    study.sampler = make_sampler(sampler, seed + len(study.trials), spec, batch)
+    study.sampler = make_sampler(sampler, sampler_seed(seed, len(study.trials)), spec, batch)
     study.pruner = _pruner(prune, spec)
     return study
 
