@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import threading
-from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
 import pinocchio as pin
 
-from ..cache import RobotCache, freeze, readonly
+from ..cache import freeze
 from ..frames import (
     BoolArray,
     FloatArray,
@@ -23,7 +21,7 @@ from ..kick.model import Pose
 from ..kick.playable import check_playable
 from ..limits import check_samples
 from ..robot.ik import LegSolution, sole_in_torso, solver_for
-from ..robot.platform import Robot, RobotKey
+from ..robot.platform import Robot
 from .interpolate import (
     BRAKE_FRACTION,
     SWING_SPEEDUP,
@@ -34,6 +32,7 @@ from .interpolate import (
     keyframes,
     swing_shape,
 )
+from .legs_model import IDENTITY_BASE, legs_model, thread_data
 from .zmp import cart_table_zmp
 
 
@@ -81,76 +80,6 @@ def base_configuration(torso: FloatArray) -> FloatArray:
     return np.concatenate([torso[:, :3, 3], matrix_to_xyzw(torso[:, :3, :3])], axis=1)
 
 
-COM_DATA_ROBOTS = 8
-"""Robots whose pinocchio data for :func:`center_of_mass` each thread keeps."""
-
-_THREAD = threading.local()
-_IDENTITY_BASE = readonly(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))  # xyz, quaternion xyzw
-
-
-@dataclass(frozen=True)
-class LegsModel:
-    """The robot with every joint but the legs' locked at its stance angle (pinocchio's
-    ``buildReducedModel``): the same centre of mass for configurations whose other joints stand
-    at the stance, from 12 moving joints instead of all of them. ``joints`` (12,) are the columns
-    of the robot's joint vector that it takes, in its configuration order after the free flyer;
-    ``others`` the columns it locks."""
-
-    model: pin.Model
-    joints: IntArray
-    others: IntArray
-
-
-_LEGS_MODELS: RobotCache[LegsModel] = RobotCache("legs-only pinocchio models")
-
-
-def legs_model(robot: Robot) -> LegsModel:
-    """``robot``'s :class:`LegsModel` (built once per robot)."""
-    return _LEGS_MODELS.get(robot, lambda: _build_legs_model(robot))
-
-
-def _build_legs_model(robot: Robot) -> LegsModel:
-    model = pin.Model(robot.pin_model)
-    # MJCF sites and bodies named like a body or a joint (``torso``) make frames of the same
-    # name, which buildReducedModel cannot tell apart: in the copy, the second of a name and on
-    # get their frame type as a suffix (the COM does not use frames)
-    seen: set[str] = set()
-    for i, frame in enumerate(model.frames):
-        if frame.name in seen:
-            frame.name = f"{frame.name}#{frame.type}"
-            model.frames[i] = frame
-        seen.add(frame.name)
-    legs = set(robot.spec.legs.left) | set(robot.spec.legs.right)
-    locked = [n for n in robot.joint_names if n not in legs]
-    reference = robot.pin_configuration(_IDENTITY_BASE[None], robot.q_stance[None])[0]
-    reduced = pin.buildReducedModel(model, [model.getJointId(n) for n in locked], reference)
-    column = {n: i for i, n in enumerate(robot.joint_names)}
-    kept = sorted((reduced.joints[reduced.getJointId(n)].idx_q, n) for n in legs)
-    return LegsModel(
-        model=reduced,
-        joints=readonly(np.array([column[n] for _, n in kept])),
-        others=readonly(np.array([column[n] for n in locked], dtype=np.intp)),
-    )
-
-
-def _com_data(robot: Robot, model: pin.Model, which: str) -> pin.Data:
-    """This thread's pinocchio data of ``model``, ``robot``'s model ``which`` (a new
-    ``createData()`` costs ~80 µs; pinocchio data is scratch space, never shared between
-    threads)."""
-    cache: OrderedDict[tuple[RobotKey, str], pin.Data] | None = getattr(_THREAD, "com_data", None)
-    if cache is None:
-        cache = _THREAD.com_data = OrderedDict()
-    key = (robot.key, which)
-    data = cache.get(key)
-    if data is None:
-        data = cache[key] = model.createData()
-        while len(cache) > 2 * COM_DATA_ROBOTS:
-            cache.popitem(last=False)
-    else:
-        cache.move_to_end(key)
-    return data
-
-
 def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray:
     """Full-body COM (n, 3), m, in the frame of the torso transforms (n, 4, 4) (the stance frame
     for a kick), for joint angles (n, nj), rad.
@@ -167,12 +96,12 @@ def center_of_mass(robot: Robot, torso: FloatArray, q: FloatArray) -> FloatArray
     ):
         model, which = legs.model, "legs"
         Q = np.empty((len(q), model.nq))
-        Q[:, :7] = _IDENTITY_BASE
+        Q[:, :7] = IDENTITY_BASE
         Q[:, 7:] = q[:, legs.joints]
     else:
         model, which = robot.pin_model, "full"
-        Q = robot.pin_configuration(_IDENTITY_BASE[None], q)
-    data = _com_data(robot, model, which)
+        Q = robot.pin_configuration(IDENTITY_BASE[None], q)
+    data = thread_data(robot, model, which)
     com = pin.centerOfMass
     local = np.array([com(model, data, qi, False) for qi in Q]).reshape(-1, 3)
     return torso[:, :3, 3] + (torso[:, :3, :3] @ local[:, :, None])[:, :, 0]

@@ -29,6 +29,7 @@ import pinocchio as pin
 
 from ..frames import FloatArray
 from ..robot.platform import Robot
+from .legs_model import legs_configurations, legs_model, thread_data
 
 GRAVITY = 9.81  # m/s²
 
@@ -59,14 +60,21 @@ def multibody_zmp(
     samples, the centroidal momentum (``pin.computeCentroidalMomentum``) is taken at each
     interval's midpoint (``pin.interpolate``), and its rate at each sample is the difference of
     the two neighbouring midpoints' (second order); the first and last samples take their
-    neighbour's rate. Fewer than three samples: the COM's ground projection."""
-    model = robot.pin_model
-    data = model.createData()
+    neighbour's rate. Fewer than three samples: the COM's ground projection. When every joint
+    but the legs' stands at its stance angle (a kick), the calls are on :func:`legs_model` (the
+    same momentum to rounding, in half the time)."""
     n = len(t)
     if com is None:
+        model, data = robot.pin_model, thread_data(robot, robot.pin_model, "full")
         com = np.array([pin.centerOfMass(model, data, qi, False) for qi in configurations])
     if n < 3:
         return com[:, :2].copy()
+    legs = legs_configurations(robot, configurations)
+    if legs is not None:  # the other joints at the stance: the same momentum, 12 joints
+        model, configurations = legs_model(robot).model, legs
+        data = thread_data(robot, model, "legs")
+    else:
+        model, data = robot.pin_model, thread_data(robot, robot.pin_model, "full")
     dt = np.diff(t)
     pairs = list(pairwise(configurations))
     steps = np.array([pin.difference(model, a, b) for a, b in pairs])

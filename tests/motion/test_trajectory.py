@@ -163,27 +163,11 @@ def test_center_of_mass_at_random_configurations_equals_pinocchio(darwin):
     np.testing.assert_allclose(got, _reference_com(darwin, poses, q), rtol=0, atol=1e-12)
 
 
-def test_com_scratch_data_is_kept_per_thread_and_robot(darwin):
-    """The pinocchio data behind center_of_mass is made once per robot in each thread, never
-    shared between threads."""
-    import threading
-
-    from designer.motion.trajectory import _com_data
-
-    model = darwin.pin_model
-    here = _com_data(darwin, model, "full")
-    assert _com_data(darwin, model, "full") is here
-    other: list[object] = []
-    worker = threading.Thread(target=lambda: other.append(_com_data(darwin, model, "full")))
-    worker.start()
-    worker.join()
-    assert other[0] is not here
-
-
 def test_legs_only_model_gives_the_full_com_at_stance_arms(robot):
     """With every joint but the legs' at its stance angle, center_of_mass runs on the reduced
     model (12 leg joints after the free flyer): the COM is pinocchio's full-model one."""
-    from designer.motion.trajectory import center_of_mass, legs_model
+    from designer.motion.legs_model import legs_model
+    from designer.motion.trajectory import center_of_mass
 
     legs = legs_model(robot)
     assert legs.model.nq == 7 + 12

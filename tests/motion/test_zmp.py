@@ -4,13 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+import pytest
 
 from designer.frames import pose_to_transform
-from designer.kick.io import Kick
+from designer.kick.io import Kick, load_kick
+from designer.motion.legs_model import legs_configurations, legs_model
 from designer.motion.trajectory import base_configuration, generate
 from designer.motion.zmp import cart_table_zmp, multibody_zmp
 from designer.robot.platform import Robot
 from designer.validate.report import trajectory_zmp
+
+from ..conftest import KICKS
 
 
 def _rnea_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray) -> np.ndarray:
@@ -32,15 +36,41 @@ def _rnea_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-def test_multibody_zmp_matches_inverse_dynamics(front_right: Kick, darwin: Robot) -> None:
-    traj = generate(front_right, darwin, rate=400)
-    Q = darwin.pin_configuration(
-        base_configuration(pose_to_transform(np.asarray(traj.torso))), np.asarray(traj.q)
-    )
-    ours = multibody_zmp(darwin, traj.t, Q)[1:-1]
-    rnea = _rnea_zmp(darwin, traj.t, Q)
+@pytest.mark.parametrize("arms", ["stance", "moved"])
+def test_multibody_zmp_matches_inverse_dynamics(robot: Robot, arms: str) -> None:
+    """Every robot's front_right kick, on the legs-only model (the arms at the stance) and on
+    the full one (an arm joint swinging through the kick): pinocchio's RNEA base wrench gives
+    the same ZMP within 0.1 mm at every interior sample."""
+    kick = load_kick(KICKS / robot.id / "front_right.json")
+    traj = generate(kick, robot, rate=400)
+    q = np.array(traj.q)
+    if arms == "moved":
+        legs = legs_model(robot)
+        q[:, legs.others[0]] += 0.5 * np.sin(2 * np.pi * traj.t / traj.t[-1])
+        assert legs_configurations(robot, robot.pin_configuration(np.zeros((1, 7)), q)) is None
+    Q = robot.pin_configuration(base_configuration(pose_to_transform(np.asarray(traj.torso))), q)
+    ours = multibody_zmp(robot, traj.t, Q)[1:-1]
+    rnea = _rnea_zmp(robot, traj.t, Q)
     # two algorithms, two finite-difference stencils: the same point within 0.1 mm
     assert np.abs(ours - rnea).max() < 1e-4
+    # and the strike moves it: the check is not of two points standing still
+    assert np.ptp(rnea, axis=0).max() > 5e-3
+
+
+def test_the_legs_only_model_gives_the_full_models_zmp(front_right: Kick, darwin: Robot) -> None:
+    """With the arms at the stance the momentum is taken on the legs-only model: the full
+    model's ZMP (the arms nudged by 1e-12 rad, which sends it there) to 1e-9 m."""
+    traj = generate(front_right, darwin)
+    base = base_configuration(pose_to_transform(np.asarray(traj.torso)))
+    Q = darwin.pin_configuration(base, np.asarray(traj.q))
+    nudged = np.array(traj.q)
+    nudged[:, legs_model(darwin).others] += 1e-12
+    Q_full = darwin.pin_configuration(base, nudged)
+    assert legs_configurations(darwin, Q) is not None
+    assert legs_configurations(darwin, Q_full) is None
+    np.testing.assert_allclose(
+        multibody_zmp(darwin, traj.t, Q), multibody_zmp(darwin, traj.t, Q_full), rtol=0, atol=1e-9
+    )
 
 
 def test_at_rest_the_zmp_is_below_the_com(darwin: Robot) -> None:
