@@ -76,8 +76,9 @@ class TabApi(Protocol):
         """Show a message in the header (and as a notification for errors)."""
         ...
 
-    def refresh(self, validate: bool = True) -> None:
-        """Regenerate the preview and redraw every panel (then validate, unless told not to)."""
+    def refresh(self, validate: bool = True, validation_follows: bool = False) -> None:
+        """Regenerate the preview and redraw every panel (then validate, unless told not to;
+        ``validation_follows``: the caller validates next)."""
         ...
 
     def refresh_validation(self) -> None:

@@ -195,15 +195,19 @@ class EditorTab:
 
     # ------------------------------------------------------------------ refresh
 
-    def refresh(self, validate: bool = True) -> None:
+    def refresh(self, validate: bool = True, validation_follows: bool = False) -> None:
         """Regenerate and redraw: plots, robot, markers, path, gizmos, table, fields, the
-        simulation panel (marked out of date after an edit) and every field showing the name."""
+        simulation panel (marked out of date after an edit) and every field showing the name.
+        With ``validate``, or ``validation_follows`` (the caller validates next), the COM/ZMP
+        plots of a kick not validated yet are left to :meth:`validated`: drawn once, with the
+        multibody ZMP."""
         s = self.session
         preview = s.preview(validate=False)
         traj = preview.traj
+        later = (validate or validation_follows) and preview.report is None
         with self.client.atomic():
             self.player.set_range(self.timeline_end(), traj.rate)
-            self.plots.update()
+            self.plots.update(com=not (later and self.plots.shows_multibody_zmp()))
             self.figure6.update()
             self.view.show_path(s.kick, traj)
             if preview.walk is not None:  # a walk-kick: no element poses to drag

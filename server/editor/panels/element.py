@@ -111,7 +111,7 @@ class ElementPanel:
             tab.refresh()
             raise
         tab.say("")
-        tab.refresh(validate=False)
+        tab.refresh(validate=False, validation_follows=True)
         elapsed = time.perf_counter() - t0
         tab.refresh_validation()
         return elapsed

@@ -10,8 +10,9 @@ playback at its frame rate without a redraw of the plots' data.
 
 Beside the full-body COM and its cart-table ZMP, a stationary kick shows the multibody ZMP
 that Check's balance rule judges (:func:`designer.motion.zmp.multibody_zmp`, with every body's
-angular momentum: a swing leg moves it less than the cart-table model says), drawn once the edit is
-validated (the cart-table ZMP until then, for the few milliseconds validation takes). A kick
+angular momentum: a swing leg moves it less than the cart-table model says). An edit that is
+validated next (a field, a step) has its COM/ZMP plots drawn once, with the validation's ZMP; a
+redraw before the kick is validated carries the cart-table ZMP in its place. A kick
 played from the walk shows its controller's plan (dashed): a walk-kick file the walk's analytic
 COM and reference ZMP (paper eqs. 3-4), a ``preview`` kick the preview COM and the reference
 ZMP of the ZMP preview sub-controller played standing
@@ -38,6 +39,7 @@ from designer.frames import FloatArray
 from designer.kick.io import Kick
 from designer.robot.platform import Robot
 from designer.validate.preview_rules import standing_preview
+from designer.validate.report import Report
 
 from ..common import TIME_LABEL
 from ..compared import held_at
@@ -346,6 +348,7 @@ class Plots:
         )
         self._plan: tuple[Kick | None, tuple[str, FloatArray, FloatArray] | None] = (None, None)
         self._sim: tuple[object, Kick | None, Simulated | None] = (None, None, None)
+        self._judged: Report | None = None  # the report whose ZMP the COM/ZMP plots carry
 
     def kick_leg(self) -> tuple[str, ...]:
         """The kick leg's joint names (``[legs]`` of ``platform.toml``, hip to ankle)."""
@@ -374,25 +377,50 @@ class Plots:
         return s.kick.type == "stationary" and bool(s.kick.elements)
 
     def validated(self) -> None:
-        """The kick was validated: draw the multibody ZMP the report judged, if shown (the
-        COM/ZMP plots only: the joints' are unchanged)."""
-        if self.shows_multibody_zmp():
+        """The kick was validated: draw the multibody ZMP the report judged, if shown and not
+        drawn yet (the COM/ZMP plots only: the joints' are unchanged)."""
+        report = self.tab.session.preview(validate=False).report
+        if self.shows_multibody_zmp() and report is not self._judged:
             self.update(joints=False)
 
-    def update(self, joints: bool = True) -> None:
-        """Redraw the COM/ZMP plots and, with ``joints``, the kick leg's joint plots."""
+    def update(self, joints: bool = True, com: bool = True) -> None:
+        """Redraw the COM/ZMP plots (with ``com``) and the kick leg's joint plots (with
+        ``joints``)."""
         s = self.tab.session
         preview = s.preview(validate=False)
         traj = preview.traj
-        b = support_bounds(s.kick, s.robot, traj, preview.walk)
-        if self._plan[0] is not s.kick:
-            self._plan = (s.kick, planned(preview, s.robot))
-        plan = self._plan[1]
         sim = self.simulated()
         t = sim.t if sim is not None else traj.t
         n = len(t)
         element = np.full(n, -1.0)  # -1: after the kick (the simulation's roll)
         element[: len(traj.t)] = traj.element
+        if com:
+            self._update_com(preview, sim, t, element)
+        if not joints:
+            return
+        names = self.kick_leg()
+        index = [s.robot.joint_names.index(name) for name in names]
+        q = hold(np.degrees(traj.q[:, index]), n)
+        lower = np.degrees(s.robot.lower[index])
+        upper = np.degrees(s.robot.upper[index])
+        c = self.tab.compared
+        qc = [] if c is None else list(held_at(c.traj, np.degrees(c.traj.q[:, index]), t).T)
+        self._set(self.h.joints, [t, element, *q.T, *qc], joint_series(names, False, bool(qc)))
+        share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
+        limits = [np.zeros(n), np.full(n, 100.0)]
+        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, True))
+
+    def _update_com(
+        self, preview: Preview, sim: Simulated | None, t: FloatArray, element: FloatArray
+    ) -> None:
+        """Redraw the COM/ZMP plots at times ``t`` (the samples' ``element`` indices)."""
+        s = self.tab.session
+        traj = preview.traj
+        n = len(t)
+        b = support_bounds(s.kick, s.robot, traj, preview.walk)
+        if self._plan[0] is not s.kick:
+            self._plan = (s.kick, planned(preview, s.robot))
+        plan = self._plan[1]
         # a stationary kick's multibody ZMP, once validated (until then, the cart-table one)
         multibody = self.shows_multibody_zmp()
         report = preview.report
@@ -415,19 +443,7 @@ class Plots:
             plan_name = plan[0] if plan else None
             series = com_zmp_series(axis, plan_name, simulated, multibody, c is not None)
             self._set(handle, data, series)
-        if not joints:
-            return
-        names = self.kick_leg()
-        index = [s.robot.joint_names.index(name) for name in names]
-        q = hold(np.degrees(traj.q[:, index]), n)
-        lower = np.degrees(s.robot.lower[index])
-        upper = np.degrees(s.robot.upper[index])
-        c = self.tab.compared
-        qc = [] if c is None else list(held_at(c.traj, np.degrees(c.traj.q[:, index]), t).T)
-        self._set(self.h.joints, [t, element, *q.T, *qc], joint_series(names, False, bool(qc)))
-        share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
-        limits = [np.zeros(n), np.full(n, 100.0)]
-        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, True))
+        self._judged = report if multibody else None
 
     @staticmethod
     def _set(

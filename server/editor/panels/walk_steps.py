@@ -179,7 +179,7 @@ class WalkSteps:
             tab.refresh()
             raise
         tab.say("")
-        tab.refresh(validate=False)
+        tab.refresh(validate=False, validation_follows=True)
         tab.refresh_validation()
 
     # ------------------------------------------------------------------ drawing

@@ -96,3 +96,29 @@ def test_a_kick_compared_is_plotted_in_its_colour_at_the_plots_times(
     joints = _labels(plots.h.joints)
     assert "compared r_knee" in joints and len(plots.h.joints.data) == len(joints)
     assert len(plots.h.ranges.data) == len(_labels(plots.h.ranges))
+
+
+def test_an_edit_validated_next_sends_its_com_zmp_plots_once(
+    viser_server: viser.ViserServer, kick_store: KickStore
+) -> None:
+    """An edit the tab validates next (``refresh(validation_follows=True)``) redraws the joint
+    plots only; validation draws the COM/ZMP plots, with the multibody ZMP, once: a second
+    ``validated`` of the same report sends nothing."""
+    session = EditorSession.open(kick_store, "darwin_op", "front_right")
+    plots = Plots(cast(Any, Host(viser_server, session)))
+    plots.update()
+    before_x, before_joints = plots.h.x.data, plots.h.joints.data
+    session.set_field(3, "duration", 0.2)
+    plots.update(com=False)
+    assert plots.h.x.data is before_x  # the COM/ZMP plots not sent with the preview
+    assert plots.h.joints.data is not before_joints
+    report = session.preview(validate=True).report
+    assert report is not None and report.zmp is not None
+    plots.validated()
+    drawn = plots.h.x.data
+    assert drawn is not before_x
+    k = _labels(plots.h.x).index("multibody ZMP x")
+    np.testing.assert_allclose(np.asarray(drawn[k]), report.zmp[:, 0], atol=1e-12)
+    assert len(drawn[0]) == len(session.preview(validate=False).traj.t)
+    plots.validated()
+    assert plots.h.x.data is drawn  # already carries this report's ZMP
