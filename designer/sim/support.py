@@ -9,12 +9,18 @@ import mujoco
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from ..frames import FloatArray
+from ..cache import RobotCache, readonly
+from ..frames import FloatArray, IntArray
 from ..kick.io import Kick
 from .world import Scene
 
 MIN_FOOT_FORCE_FRACTION = 0.02  # of the robot's weight, for a foot to count as supporting
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
+HULLS_PER_ROBOT = 4096
+"""Which corners make the two feet's convex hull (:meth:`SupportMeter._hull`), kept per robot
+across runs by the feet's relative placement (a kick's double supports need about 11)."""
+
+_HULLS: RobotCache[IntArray] = RobotCache("double-support hull vertices", HULLS_PER_ROBOT, 8)
 
 
 def point_margin(polygon: list[list[float]], x: float, y: float) -> float:
@@ -69,7 +75,6 @@ class SupportMeter:
         self.polygons = [scene.robot.foot_polygon(side) for side in ("left", "right")]
         self.min_force = MIN_FOOT_FORCE_FRACTION * weight_n
         self._f = np.zeros(6)
-        self._hulls: dict[bytes, np.ndarray] = {}
 
     def foot_contacts(self, model: mujoco.MjModel, data: mujoco.MjData) -> FootContacts:
         """The feet's contacts with the floor now (MuJoCo's contact order)."""
@@ -150,11 +155,10 @@ class SupportMeter:
         return margin, tilt
 
     def _hull(self, points: FloatArray) -> FloatArray:
-        """Convex hull of both feet's corners; which corners make the hull is cached while the
-        corners keep their places relative to each other to 1 mm (the hull itself always uses
-        the exact corners)."""
+        """Convex hull of both feet's corners; which corners make the hull is cached for the
+        robot (every run's meter shares it) while the corners keep their places relative to each
+        other to 1 mm (the hull itself always uses the exact corners)."""
         key = np.round(points - points[0], 3).tobytes()
-        vertices = self._hulls.get(key)
-        if vertices is None:
-            vertices = self._hulls[key] = ConvexHull(points).vertices
+        robot = self.scene.robot
+        vertices = _HULLS.get(robot, lambda: readonly(ConvexHull(points).vertices), key)
         return points[vertices]
