@@ -61,15 +61,39 @@ def convex_hull(points: FloatArray) -> FloatArray:
     return points[ConvexHull(points).vertices]
 
 
+ELEMENT_POLYGONS_PER_ROBOT = 8
+"""Trajectories whose :func:`element_support_polygons` are kept per robot (the editor's plots
+and its validation ask for the same trajectory's, one after the other)."""
+
+_ELEMENT_POLYGONS: RobotCache[tuple[Kick, Trajectory, list[tuple[IntArray, FloatArray]]]] = (
+    RobotCache("element support polygons", ELEMENT_POLYGONS_PER_ROBOT, 8)
+)
+
+
 def element_support_polygons(
     kick: Kick, robot: Robot, traj: Trajectory
 ) -> list[tuple[IntArray, FloatArray]]:
     """Per element: its samples (indices) and its support polygon (k, 2), m, from the sole poses
     at the element's end (a supporting foot does not move, see
-    :func:`designer.validate.report.check_support`)."""
+    :func:`designer.validate.report.check_support`). Kept for the last few trajectories of the
+    robot (by identity: an entry holds its kick and trajectory, whose ids no other object then
+    takes); read-only: shared."""
+    held = _ELEMENT_POLYGONS.get(
+        robot,
+        lambda: (kick, traj, _element_support_polygons(kick, robot, traj)),
+        (id(kick), id(traj)),
+    )
+    if held[0] is kick and held[1] is traj:
+        return held[2]
+    return _element_support_polygons(kick, robot, traj)
+
+
+def _element_support_polygons(
+    kick: Kick, robot: Robot, traj: Trajectory
+) -> list[tuple[IntArray, FloatArray]]:
     out = []
     for i, element in enumerate(kick.elements):
-        sel = np.flatnonzero(traj.element == i)
+        sel = readonly(np.flatnonzero(traj.element == i))
         if sel.size:
             last = sel[-1]
             poly = support_polygon(
