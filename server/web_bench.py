@@ -5,8 +5,9 @@
   through :meth:`EditorTab.edit_field`, back to back (the tab's lock held): the time
   from the field's change to the regenerated trajectory, joint plots, robot, markers, table and
   fields being sent (flushed), before validation runs. ``edit_with_validation_*_ms`` adds the
-  validation panel's update and the COM/ZMP plots, sent once with the multibody ZMP it judged. Measured with the tab in plain lighting, then again in full
-  lighting (``*_full_lighting``: this machine's software WebGL draws on the server's cores).
+  validation panel's update and the COM/ZMP plots, sent once with the multibody ZMP it judged.
+  Measured with the tab in plain lighting, then again in full lighting (``*_full_lighting``:
+  this machine's software WebGL draws on the server's cores).
   ``edit_spaced_*_ms``: the same in plain lighting with a 100 ms pause before each edit, as
   typed. ``*_over_preview``: a figure with the validation over the same statistic of the same
   edits without it (the baseline measured in the same run).
