@@ -432,11 +432,8 @@ MAX_FUNCTION_LINES = 60
 """The most lines a function of ``designer/`` or ``server/`` may span, from its ``def`` to its
 last line (docstring included, decorators not)."""
 
-LATER = "(issue 20: split after the panel/data-path work)"
 
-LONG_FUNCTIONS: dict[str, str] = {
-    "server/editor/scene.py::RobotView.build": LATER,
-}
+LONG_FUNCTIONS: dict[str, str] = {}
 """The functions still over :data:`MAX_FUNCTION_LINES`, each with why: the list can only
 shrink (a function split below the limit must leave it)."""
 

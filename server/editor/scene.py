@@ -237,7 +237,6 @@ class RobotView:
 
     def build(self, robot: Robot) -> None:
         """(Re)build every node for ``robot`` (only when the tab switches robot)."""
-        scene = self.client.scene
         for node in self._nodes:
             node.remove()
         self._nodes.clear()
@@ -263,86 +262,106 @@ class RobotView:
             self._site_to_body = np.linalg.inv(local)
             self._qadr = self.model.jnt_qposadr[1:]
             size = max(robot.leg_length, 0.1)
-            self.com = scene.add_icosphere(
-                "/markers/com", radius=0.012 * size / 0.22, color=(255, 60, 200)
-            )
-            self.com_ground = scene.add_icosphere(
-                "/markers/com_ground", radius=0.008 * size / 0.22, color=(255, 60, 200)
-            )
-            self.zmp = scene.add_icosphere(
-                "/markers/zmp", radius=0.008 * size / 0.22, color=(20, 200, 80)
-            )
-            self.polygon = scene.add_line_segments(
-                "/markers/support",
-                np.zeros((POLYGON_SEGMENTS, 2, 3)),
-                colors=(20, 200, 80),
-                thickness=3.0,
+            self._add_markers(size)
+            self._add_field(robot)
+            self._add_ghosts(size)
+            self._add_gizmos(size)
+
+    def _add_markers(self, size: float) -> None:
+        """The COM (and its ground point), the ZMP, the support polygon and the kick path,
+        scaled to the robot's leg length ``size`` (m)."""
+        scene = self.client.scene
+        self.com = scene.add_icosphere(
+            "/markers/com", radius=0.012 * size / 0.22, color=(255, 60, 200)
+        )
+        self.com_ground = scene.add_icosphere(
+            "/markers/com_ground", radius=0.008 * size / 0.22, color=(255, 60, 200)
+        )
+        self.zmp = scene.add_icosphere(
+            "/markers/zmp", radius=0.008 * size / 0.22, color=(20, 200, 80)
+        )
+        self.polygon = scene.add_line_segments(
+            "/markers/support",
+            np.zeros((POLYGON_SEGMENTS, 2, 3)),
+            colors=(20, 200, 80),
+            thickness=3.0,
+            thickness_units="screen",
+        )
+        self.path = scene.add_line_segments(
+            "/markers/kick_path",
+            np.zeros((PATH_POINTS - 1, 2, 3)),
+            colors=(230, 50, 50),
+            thickness=2.0,
+            thickness_units="screen",
+        )
+        self._nodes += [self.com, self.com_ground, self.zmp, self.polygon, self.path]
+
+    def _add_field(self, robot: Robot) -> None:
+        """The field of ``robot``'s league (turf and lines) and the balls (the preview's and the
+        simulated one's)."""
+        scene = self.client.scene
+        self.field = field_of(robot)
+        f = self.field
+        centre = field_centre(f)
+        self.turf = scene.add_box(
+            "/field/turf",
+            color=TURF_COLOR,
+            dimensions=(f.length + 2 * f.border, f.width + 2 * f.border, 0.01),
+            position=(float(centre[0]), float(centre[1]), -0.0051),
+        )
+        self.field_lines = scene.add_line_segments(
+            "/field/lines",
+            field_lines(f),
+            colors=LINE_COLOR,
+            thickness=f.line,
+            thickness_units="world",
+        )
+        self.ball = scene.add_icosphere("/ball", radius=robot.ball.diameter_m / 2, color=BALL_COLOR)
+        self._nodes += [self.turf, self.field_lines, self.ball]
+        self.sim_ball = scene.add_icosphere(
+            "/sim/ball",
+            radius=robot.ball.diameter_m / 2,
+            color=BALL_COLOR,
+            visible=False,
+        )
+        self._nodes.append(self.sim_ball)
+
+    def _add_ghosts(self, size: float) -> None:
+        """The onion skin's and the compared kick's ghosts and markers (hidden until asked)."""
+        scene = self.client.scene
+        self.links = link_pairs(self.model)
+        self.ghosts = {
+            name: scene.add_line_segments(
+                f"/ghost/{name}",
+                np.zeros((max(len(self.links), 1), 2, 3)),
+                colors=GHOST_COLORS[name],
+                thickness=8.0,
                 thickness_units="screen",
-            )
-            self.path = scene.add_line_segments(
-                "/markers/kick_path",
-                np.zeros((PATH_POINTS - 1, 2, 3)),
-                colors=(230, 50, 50),
-                thickness=2.0,
-                thickness_units="screen",
-            )
-            self.field = field_of(robot)
-            f = self.field
-            centre = field_centre(f)
-            self.turf = scene.add_box(
-                "/field/turf",
-                color=TURF_COLOR,
-                dimensions=(f.length + 2 * f.border, f.width + 2 * f.border, 0.01),
-                position=(float(centre[0]), float(centre[1]), -0.0051),
-            )
-            self.field_lines = scene.add_line_segments(
-                "/field/lines",
-                field_lines(f),
-                colors=LINE_COLOR,
-                thickness=f.line,
-                thickness_units="world",
-            )
-            self.ball = scene.add_icosphere(
-                "/ball", radius=robot.ball.diameter_m / 2, color=BALL_COLOR
-            )
-            self._nodes += [self.turf, self.field_lines, self.ball]
-            self.sim_ball = scene.add_icosphere(
-                "/sim/ball",
-                radius=robot.ball.diameter_m / 2,
-                color=BALL_COLOR,
                 visible=False,
             )
-            self.links = link_pairs(self.model)
-            self.ghosts = {
-                name: scene.add_line_segments(
-                    f"/ghost/{name}",
-                    np.zeros((max(len(self.links), 1), 2, 3)),
-                    colors=GHOST_COLORS[name],
-                    thickness=8.0,
-                    thickness_units="screen",
-                    visible=False,
-                )
-                for name in GHOSTS
-            }
-            self.compare_com = scene.add_icosphere(
-                "/compare/com", radius=0.012 * size / 0.22, color=COMPARE_COLOR, visible=False
+            for name in GHOSTS
+        }
+        self.compare_com = scene.add_icosphere(
+            "/compare/com", radius=0.012 * size / 0.22, color=COMPARE_COLOR, visible=False
+        )
+        self.compare_zmp = scene.add_icosphere(
+            "/compare/zmp", radius=0.008 * size / 0.22, color=COMPARE_COLOR, visible=False
+        )
+        self._nodes += [*self.ghosts.values(), self.compare_com, self.compare_zmp]
+
+    def _add_gizmos(self, size: float) -> None:
+        """One transform gizmo per body a kick element poses."""
+        scene = self.client.scene
+        for body in BODIES:
+            g = scene.add_transform_controls(
+                f"/gizmo/{body}",
+                scale=0.6 * size,
+                line_width=2.0,
+                depth_test=False,
             )
-            self.compare_zmp = scene.add_icosphere(
-                "/compare/zmp", radius=0.008 * size / 0.22, color=COMPARE_COLOR, visible=False
-            )
-            self._nodes += [*self.ghosts.values(), self.compare_com, self.compare_zmp]
-            self._nodes += [self.com, self.com_ground, self.zmp, self.polygon, self.path]
-            self._nodes.append(self.sim_ball)
-            for body in BODIES:
-                g = scene.add_transform_controls(
-                    f"/gizmo/{body}",
-                    scale=0.6 * size,
-                    line_width=2.0,
-                    depth_test=False,
-                )
-                g.on_update(self._gizmo_callback(body))
-                self._gizmos[body] = g
-                self._nodes.append(g)
+            g.on_update(self._gizmo_callback(body))
+            self._gizmos[body] = g
+            self._nodes.append(g)
 
     def _set_geom_groups(self) -> None:
         """Meshes, or the primitive geoms when asked for or when there are no meshes. mjviser
