@@ -705,6 +705,19 @@ def scrub(page: Any, fraction: float) -> None:
     page.mouse.click(box["x"] + fraction * box["width"], box["y"] + box["height"] / 2)
 
 
+def page_timeline_seconds(page: Any) -> float:
+    """The kick's duration (s) as the page's timeline shows it: its blocks' total and its
+    slider's end, or -1 while they disagree (one of them not redrawn yet)."""
+    blocks = page.locator("span[data-kd-duration]").first.get_attribute("data-kd-duration")
+    slider = page.locator(
+        "xpath=//label[normalize-space()='Time (s)']/following::*[@role='slider'][1]"
+    ).get_attribute("aria-valuemax")
+    if blocks is None or slider is None:
+        return -1.0
+    shown = float(blocks.replace("\\", ""))
+    return shown if abs(shown - float(slider)) < 0.01 else -1.0
+
+
 def cursors_at(page: Any, t: float, tol: float = 0.02) -> bool:
     """True when every plot's cursor line is drawn at ``t`` (s, within ``tol``: about a pixel)."""
     times = kick_plots(page, CURSOR_TIME_JS)
@@ -777,9 +790,20 @@ def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_ti
     set_number(page, "Duration (s)", 5.0)
     wait_for(lambda: tab.player.h.scrubber.max > end + 4, "the longer kick")
     end = tab.player.h.scrubber.max
+    # the page shows the longer kick's timeline (its blocks and its slider) before the click: a
+    # click while they are redrawn lands on whatever moved under it (a loaded machine lags)
+    wait_for(lambda: abs(page_timeline_seconds(page) - end) < 0.01, "the longer kick's timeline")
     plots_tab(page)
-    scrub(page, 0.0)
-    wait_for(lambda: tab.player.t == 0.0, "the scrub to the start")
+    # to the start with the slider's Home key (a click on the track's very first pixel may land
+    # on its border, outside the track)
+    page.locator(
+        "xpath=//label[normalize-space()='Time (s)']/following::*[@role='slider'][1]"
+    ).press("Home")
+    wait_for(
+        lambda: tab.player.t == 0.0,
+        "the scrub to the start",
+        state=lambda: f"t {tab.player.t}",
+    )
     page.get_by_role("button", name="Play", exact=True).click()
     wait_for(lambda: tab.player.t > 1.0, "the playback past 1 s", timeout=60)
     with tab.lock:  # paused at once (a click could land seconds later in a slow page)
