@@ -4,6 +4,7 @@ import shutil
 import stat
 import subprocess
 import sys
+import types
 from pathlib import Path
 
 import pytest
@@ -82,6 +83,25 @@ def test_bench_cli_section_times_the_help_start(capsys):
     figures = json.loads(capsys.readouterr().out)
     assert list(figures) == ["cli"] and list(figures["cli"]) == ["cli_startup_s"]
     assert figures["cli"]["cli_startup_s"] > 0
+
+
+def test_bench_json_is_all_its_stdout(capsys, monkeypatch):
+    """What a measured section prints (viser's banner when the web section starts a designer)
+    goes to stderr: ``bench --json``'s stdout stays one JSON document."""
+    from designer.commands import bench
+
+    def chatty() -> dict[str, float]:
+        print("(viser) Server stopped")
+        return {"x": 1.0}
+
+    section = types.ModuleType("chatty_section")
+    section.chatty = chatty  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "chatty_section", section)
+    monkeypatch.setattr(bench, "OPTIONAL", (("cli", "chatty_section", "chatty"),))
+    assert main(["bench", "--only", "cli", "--json"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out) == {"cli": {"x": 1.0}}
+    assert "Server stopped" in err
 
 
 def test_schema_command_matches_published_copy(capsys):

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import inspect
 import json
+import sys
+from typing import Any
 
 from .common import fail
 
@@ -79,8 +82,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     if not 1 <= args.trials <= 100:
         return fail(NAME, f"--trials {args.trials}: must lie within [1, 100]")
-    from ..tools.bench import bench_core
-
     if not 1 <= args.candidates <= 10_000:
         return fail(NAME, f"--candidates {args.candidates}: must lie within [1, 10000]")
     given = {
@@ -89,6 +90,23 @@ def run(args: argparse.Namespace) -> int:
         "trials": args.trials,
         "candidates": args.candidates,
     }
+    # what the measured code prints (viser's banner, say) goes to stderr: stdout is the figures
+    with contextlib.redirect_stdout(sys.stderr):
+        results = _measure(args, given)
+    if args.json:
+        print(json.dumps(results, indent=2))
+    else:
+        for section, figures in results.items():
+            print(f"[{section}]")
+            for key, value in figures.items():
+                print(f"  {key:<32}{value:>14.4g}")
+    return 0
+
+
+def _measure(args: argparse.Namespace, given: dict[str, Any]) -> dict[str, dict[str, float]]:
+    """The figures of every section ``args.only`` asks for (all by default), by section."""
+    from ..tools.bench import bench_core
+
     results: dict[str, dict[str, float]] = {}
     if args.only in (None, "core"):
         results["core"] = bench_core(args.robot, args.robots)
@@ -101,11 +119,4 @@ def run(args: argparse.Namespace) -> int:
             continue
         takes = inspect.signature(fn).parameters
         results[section] = fn(**{k: given[k] for k in ROBOT_ARGS if k in takes})
-    if args.json:
-        print(json.dumps(results, indent=2))
-    else:
-        for section, figures in results.items():
-            print(f"[{section}]")
-            for key, value in figures.items():
-                print(f"  {key:<32}{value:>14.4g}")
-    return 0
+    return results
