@@ -21,6 +21,7 @@ import numbers
 import re
 import string
 from collections.abc import Iterable
+from functools import lru_cache
 from typing import Any
 
 _ESCAPES = str.maketrans({c: "\\" + c for c in string.punctuation})
@@ -66,9 +67,14 @@ def code(value: object) -> Markdown:
 
 class _Formatter(string.Formatter):
     def format_field(self, value: Any, format_spec: str) -> str:
+        kind = type(value)
+        if kind is Markdown and not format_spec:
+            return str(value)
+        formatted = format(value, format_spec)
+        if kind is float or kind is int:  # the common numbers, without the ABC's check
+            return formatted
         if isinstance(value, Markdown) and not format_spec:
             return value
-        formatted = format(value, format_spec)
         if isinstance(value, numbers.Number) and not isinstance(value, bool):
             return formatted  # digits, sign, point, exponent, inf, nan: never markup
         return text(formatted)
@@ -77,11 +83,54 @@ class _Formatter(string.Formatter):
 _FORMATTER = _Formatter()
 
 
+Field = tuple[str, int | None, str]
+"""A parsed template's piece: the literal text before a field, the field's positional index
+(None: the literal ends the template), its format spec."""
+
+TEMPLATES_KEPT = 256
+"""Parsed :func:`md` templates kept (the designer's own: a few dozen)."""
+
+
+@lru_cache(maxsize=TEMPLATES_KEPT)
+def _parsed(template: str) -> tuple[Field, ...] | None:
+    """``template`` as (literal, positional index, format spec) pieces when each field is a
+    plain positional one (``{}``, ``{0}``, with a spec free of nested fields, no conversion);
+    None otherwise (:func:`md` then formats it with :class:`string.Formatter`)."""
+    pieces: list[Field] = []
+    auto = 0
+    numbered = False
+    for literal, name, spec, conversion in _FORMATTER.parse(template):
+        if name is None:
+            pieces.append((literal, None, ""))
+            continue
+        if conversion or "{" in (spec or ""):
+            return None
+        if name == "":
+            index, auto = auto, auto + 1
+        elif name.isdigit():
+            index, numbered = int(name), True
+        else:
+            return None
+        pieces.append((literal, index, spec or ""))
+    if numbered and auto:
+        return None  # mixed numbering: string.Formatter's error
+    return tuple(pieces)
+
+
 def md(template: str, /, *args: Any, **kwargs: Any) -> Markdown:
     """``template.format(*args, **kwargs)`` where ``template`` is the designer's own markdown
     and every argument is escaped (:func:`text`, after its format spec and conversion are
     applied) but numbers and :class:`Markdown` values."""
-    return Markdown(_FORMATTER.vformat(template, args, kwargs))
+    pieces = None if kwargs else _parsed(template)
+    if pieces is None:
+        return Markdown(_FORMATTER.vformat(template, args, kwargs))
+    field = _FORMATTER.format_field
+    out = []
+    for literal, index, spec in pieces:
+        out.append(literal)
+        if index is not None:
+            out.append(field(args[index], spec))
+    return Markdown("".join(out))
 
 
 def join(separator: str, parts: Iterable[Markdown]) -> Markdown:

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from markdown_it import MarkdownIt
 
+from server.editor import markdown as markdown_module
 from server.editor.markdown import EMPTY, Markdown, code, join, md, text
 
 from ...conftest import ROOT
@@ -86,6 +87,51 @@ def test_code_spans_show_the_literal_text(value: str) -> None:
 
 def test_code_of_blank_text_is_plain_text() -> None:
     assert code("") == "" and code("  ") == " "
+
+
+def _md_templates() -> list[str]:
+    """Every string-literal template the server passes to :func:`md`."""
+    out = []
+    for path in sorted((ROOT / "server").rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Name)
+                and node.func.id == "md"
+                and node.args
+                and isinstance(node.args[0], ast.Constant)
+                and isinstance(node.args[0].value, str)
+            ):
+                out.append(node.args[0].value)
+    return out
+
+
+def test_md_formats_as_string_formatter_does() -> None:
+    """The parsed-template path of md (positional fields) gives string.Formatter's own text for
+    each of the server's templates and for templates it leaves to the formatter."""
+    templates = _md_templates()
+    assert len(templates) > 30
+    slow = markdown_module._FORMATTER.vformat
+    values: list[object] = [*PAYLOADS, 1.25, -3, 7, True, Markdown("**m**"), None]
+    for template in templates:
+        fields = sum(1 for _, name, _, _ in string.Formatter().parse(template) if name is not None)
+        for k in range(len(values)):
+            args = [values[(k + j) % len(values)] for j in range(fields)]
+            try:
+                want = slow(template, args, {})
+            except (ValueError, TypeError):  # a number spec on text: both refuse it
+                with pytest.raises((ValueError, TypeError)):
+                    md(template, *args)
+                continue
+            assert md(template, *args) == want, template
+    for template, args in [
+        ("{0} {0} {1:>5}", ("a*", 2.5)),
+        ("{!r} {:.3}", ("a_b", "<abc>")),  # conversions: the formatter's path
+        ("{{literal}} {}", ("x",)),
+        ("{a} {b}", ()),
+    ]:
+        kwargs = {"a": "<i>", "b": 3} if "{a}" in template else {}
+        assert md(template, *args, **kwargs) == slow(template, args, kwargs)
 
 
 def _calls(tree: ast.AST) -> list[tuple[int, str]]:
