@@ -10,7 +10,8 @@ being built for a key is built once while other threads asking for that key wait
 
 What is cached is shared between threads (editor tabs, API requests): its arrays are made
 read-only with :func:`freeze`, as pink and mink do, so that a caller that wants to change one
-must copy it.
+must copy it. Scratch space that a computation writes (MuJoCo's ``MjData``, pinocchio's data) is
+never shared: :func:`thread_scratch` keeps one per thread.
 """
 
 from __future__ import annotations
@@ -111,6 +112,27 @@ class RobotCache(Generic[V]):
             inner.popitem(last=False)
         while len(self._entries) > self.robots:
             self._entries.popitem(last=False)
+
+
+_THREAD = threading.local()
+
+
+def thread_scratch(namespace: str, key: Hashable, build: Callable[[], V], keep: int) -> V:
+    """This thread's scratch object for ``key`` in ``namespace`` (``build()`` the first time;
+    the thread keeps the ``keep`` most recently used of the namespace): data a computation
+    writes, reused by the thread's next computation instead of allocated again."""
+    caches: dict[str, OrderedDict[Hashable, Any]] | None = getattr(_THREAD, "scratch", None)
+    if caches is None:
+        caches = _THREAD.scratch = {}
+    cache = caches.setdefault(namespace, OrderedDict())
+    value = cache.get(key, _MISSING)
+    if value is _MISSING:
+        value = cache[key] = build()
+        while len(cache) > keep:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(key)
+    return value
 
 
 def readonly(array: np.ndarray) -> np.ndarray:

@@ -4,21 +4,18 @@ whose other joints stand still at the stance, from 12 moving joints instead of a
 
 from __future__ import annotations
 
-import threading
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from ..cache import RobotCache, readonly
+from ..cache import RobotCache, readonly, thread_scratch
 from ..frames import FloatArray, IntArray
-from ..robot.platform import Robot, RobotKey
+from ..robot.platform import Robot
 
 COM_DATA_ROBOTS = 8
 """Robots whose pinocchio data (:func:`thread_data`) each thread keeps."""
 
-_THREAD = threading.local()
 IDENTITY_BASE = readonly(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]))  # xyz, quaternion xyzw
 
 
@@ -71,18 +68,9 @@ def thread_data(robot: Robot, model: pin.Model, which: str) -> pin.Data:
     """This thread's pinocchio data of ``model``, ``robot``'s model ``which`` (a new
     ``createData()`` costs ~80 µs; pinocchio data is scratch space, never shared between
     threads)."""
-    cache: OrderedDict[tuple[RobotKey, str], pin.Data] | None = getattr(_THREAD, "com_data", None)
-    if cache is None:
-        cache = _THREAD.com_data = OrderedDict()
-    key = (robot.key, which)
-    data = cache.get(key)
-    if data is None:
-        data = cache[key] = model.createData()
-        while len(cache) > 2 * COM_DATA_ROBOTS:
-            cache.popitem(last=False)
-    else:
-        cache.move_to_end(key)
-    return data
+    return thread_scratch(
+        "pinocchio data", (robot.key, which), model.createData, 2 * COM_DATA_ROBOTS
+    )
 
 
 def legs_configurations(robot: Robot, configurations: FloatArray) -> FloatArray | None:

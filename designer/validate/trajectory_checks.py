@@ -10,6 +10,7 @@ import math
 import mujoco
 import numpy as np
 
+from ..cache import RobotCache, freeze, thread_scratch
 from ..errors import Problem
 from ..frames import BoolArray, FloatArray
 from ..kick.io import MAX_DURATION_S, Kick
@@ -278,15 +279,36 @@ def _leg_geoms(model: mujoco.MjModel, first_joint: str) -> set[int]:
     }
 
 
+_ACROSS: RobotCache[BoolArray] = RobotCache("legs' geom pairs")
+MJ_DATA_ROBOTS = 8
+"""Robots whose MuJoCo data :func:`check_collisions` keeps per thread (a new ``MjData`` of a
+robot costs about as much as the check of a kick's samples)."""
+
+
+def _across(robot: Robot) -> BoolArray:
+    """``robot``'s geom pairs (ngeom, ngeom) of a left-leg geom and a right-leg geom (read-only,
+    kept per robot)."""
+
+    def build() -> BoolArray:
+        model = robot.mj_model
+        left = list(_leg_geoms(model, robot.spec.legs.left[0]))
+        right = list(_leg_geoms(model, robot.spec.legs.right[0]))
+        across = np.zeros((model.ngeom, model.ngeom), dtype=bool)
+        across[np.ix_(left, right)] = True
+        across |= across.T
+        return freeze(across)
+
+    return _ACROSS.get(robot, build)
+
+
 def check_collisions(robot: Robot, traj: Trajectory) -> list[Problem]:
     """The legs (feet included) do not touch each other at any sample (MuJoCo collision)."""
     model = robot.mj_model
-    data = mujoco.MjData(model)
-    left = list(_leg_geoms(model, robot.spec.legs.left[0]))
-    right = list(_leg_geoms(model, robot.spec.legs.right[0]))
-    across = np.zeros((model.ngeom, model.ngeom), dtype=bool)
-    across[np.ix_(left, right)] = True
-    across |= across.T
+    held: tuple[mujoco.MjModel, mujoco.MjData] = thread_scratch(
+        "collision data", robot.key, lambda: (model, mujoco.MjData(model)), MJ_DATA_ROBOTS
+    )
+    data = held[1] if held[0] is model else mujoco.MjData(model)
+    across = _across(robot)
     n = len(traj.t)
     hits = np.zeros(n, dtype=bool)
     depth = np.zeros(n)
