@@ -495,11 +495,14 @@ class Loop:
         lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
         log = self.contacts
+        sensed, found = data.sensordata, self.index.ball_contact_adr
         for j, row in enumerate(rows):
             ctrl[:] = row
             step(model, data)
             if lengths is not None:
                 lengths[j] = length
+            if not (sensed[found] or (log is not None and log.touching)):
+                continue  # no robot–ball contact after this step, none open: nothing to log
             if contact_t is None or log is not None:
                 # plain lists: a handful of contacts a step, where numpy's per-call cost rules
                 hits = [

@@ -35,6 +35,10 @@ SETTLE_S = 0.6
 
 FLOOR = "floor"
 BALL = "ball"
+BALL_CONTACT = "ball_contact"
+"""The scene's contact sensor: how many of the ball's contacts are with the robot (MuJoCo's
+``contact`` sensor, ``found``) after every physics step: the loop reads the contact list only
+after a step it counts one in (:class:`designer.sim.loop.Loop`)."""
 
 
 @dataclass(frozen=True)
@@ -54,6 +58,7 @@ class SceneIndex:
     ball_qpos: int
     ball_dof: int
     floor_geom: int
+    ball_contact_adr: int
     joint_qpos: np.ndarray
     joint_dof: np.ndarray
     act_of_joint: np.ndarray
@@ -147,9 +152,31 @@ def field_spec(ball: Ball, surface: Surface) -> mujoco.MjSpec:
     return spec
 
 
+def add_ball_contact_sensor(spec: mujoco.MjSpec, robot: Robot) -> None:
+    """Add :data:`BALL_CONTACT` to ``spec`` (before the ball is added): the number of contacts
+    between the ball's geom and the robot's bodies (the subtree of its one root body)."""
+    roots = spec.worldbody.bodies
+    if len(roots) != 1:
+        raise PlatformError(
+            f"{robot.model_path}: the robot must hang from one root body, found"
+            f" {len(roots)} ({', '.join(b.name for b in roots)})"
+        )
+    sensor = spec.add_sensor()
+    sensor.name = BALL_CONTACT
+    sensor.type = mujoco.mjtSensor.mjSENS_CONTACT
+    sensor.objtype = mujoco.mjtObj.mjOBJ_GEOM
+    sensor.objname = BALL
+    sensor.reftype = mujoco.mjtObj.mjOBJ_XBODY  # the root's subtree: every robot body
+    sensor.refname = roots[0].name
+    sensor.intprm[0] = 1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)
+    sensor.intprm[2] = 1  # one value: the count
+
+
 def build_spec(robot: Robot) -> mujoco.MjSpec:
-    """The scene's :class:`mujoco.MjSpec`: platform model + turf + ball (not yet placed)."""
+    """The scene's :class:`mujoco.MjSpec`: platform model + turf + ball (not yet placed) + the
+    ball's contact sensor (:data:`BALL_CONTACT`)."""
     spec = robot.model_spec()
+    add_ball_contact_sensor(spec, robot)
     add_field(spec, robot.ball, robot.surface)
     return spec
 
@@ -196,6 +223,7 @@ def _index(model: mujoco.MjModel, robot: Robot) -> SceneIndex:
         ball_qpos=int(model.jnt_qposadr[ball_joint]),
         ball_dof=int(model.jnt_dofadr[ball_joint]),
         floor_geom=floor,
+        ball_contact_adr=sensor(BALL_CONTACT),
         joint_qpos=model.jnt_qposadr[jids].copy(),
         joint_dof=model.jnt_dofadr[jids].copy(),
         act_of_joint=act_of_joint,

@@ -172,3 +172,32 @@ def test_periods_not_searched_for_a_contact_give_the_same_run(  # never clear be
     searched = simulate(kick, robot).result
     assert searched == fast
     assert fast.start_time_s is not None  # the kick met the ball
+
+
+@pytest.mark.parametrize("robot_id", ["darwin_op", "op3"])
+def test_the_ball_contact_sensor_counts_the_robot_ball_contacts_after_every_step(
+    robot_id: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The loop reads the contact list only after a step whose contact sensor counts a
+    robot–ball contact: over a whole kick, after every physics step of the scene, the sensor's
+    count is the number of robot–ball pairs in MuJoCo's contact list (the list the loop read
+    after every step before the sensor)."""
+    robot = load_robot(robot_id)
+    kick = load_kick(DEFAULT_ROBOTS_DIR.parent / "kicks" / robot_id / "front_right.json")
+    ix = scene_for(robot).index
+    robot_geoms = set(ix.robot_geoms.tolist())
+    step = mujoco.mj_step
+    counts: list[tuple[float, int]] = []
+
+    def counted(m: mujoco.MjModel, d: mujoco.MjData, nstep: int = 1) -> None:
+        step(m, d, nstep=nstep)
+        if m.nbody > 2:  # the scene (the field alone has no robot)
+            pairs = d.contact.geom[: d.ncon].tolist()
+            ball = [p for p in pairs if ix.ball_geom in p and set(p) & robot_geoms]
+            counts.append((float(d.sensordata[ix.ball_contact_adr]), len(ball)))
+
+    monkeypatch.setattr(mujoco, "mj_step", counted)
+    result = simulate(kick, robot).result
+    assert result.start_time_s is not None  # the kick met the ball
+    assert any(n for _, n in counts)  # steps with the ball touching the robot were seen
+    assert all(sensed == n for sensed, n in counts)
