@@ -10,7 +10,9 @@
   this machine's software WebGL draws on the server's cores).
   ``edit_spaced_*_ms``: the same in plain lighting with a 100 ms pause before each edit, as
   typed. ``*_over_preview``: a figure with the validation over the same statistic of the same
-  edits without it (the baseline measured in the same run).
+  edits without it (the baseline measured in the same run). ``edit_with_validation_cpu_*_ms``:
+  the serving thread's CPU time for the same edits (other processes' load, the browser's
+  drawing and viser's sending thread do not count in it).
 * ``gc_pause_max_ms``: the longest garbage-collector pause during those edits (the start's
   objects frozen, as ``serve`` does: :func:`server.app.freeze_startup_objects`).
 * ``validate_rps``: ``POST /api/validate`` requests per second with 8 concurrent clients on
@@ -163,7 +165,7 @@ def _edits(tab: Any, interval: float = 0.0) -> dict[str, float]:
     with tab.lock:
         for i in range(WARMUP_EDITS):  # caches, the page's first draws of the plots
             tab.edit_field("duration", 0.6 + 0.001 * i)
-    preview, total = [], []
+    preview, total, cpu = [], [], []
     with _gc_pauses() as pauses, tab.lock:
         for i in range(EDITS):
             if interval > 0:
@@ -172,9 +174,10 @@ def _edits(tab: Any, interval: float = 0.0) -> dict[str, float]:
                     time.sleep(interval)
                 finally:
                     tab.lock.acquire()
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             preview.append(tab.edit_field("duration", 0.55 + 0.001 * (i % 50)))
             total.append(time.perf_counter() - t0)
+            cpu.append(time.thread_time() - c0)
     ms = 1000.0
     out = {
         "gc_pause_max_ms": max(pauses, default=0.0) * ms,
@@ -182,6 +185,8 @@ def _edits(tab: Any, interval: float = 0.0) -> dict[str, float]:
         "edit_to_preview_p95_ms": _percentile(preview, 95) * ms,
         "edit_with_validation_median_ms": median(total) * ms,
         "edit_with_validation_p95_ms": _percentile(total, 95) * ms,
+        "edit_with_validation_cpu_median_ms": median(cpu) * ms,
+        "edit_with_validation_cpu_p95_ms": _percentile(cpu, 95) * ms,
     }
     # each over the same edits' path without the validation (the baseline of this run)
     for stat in ("median", "p95"):
