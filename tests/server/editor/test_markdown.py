@@ -124,14 +124,15 @@ def test_md_formats_as_string_formatter_does() -> None:
                     md(template, *args)
                 continue
             assert md(template, *args) == want, template
-    for template, args in [
+    others: list[tuple[str, tuple[object, ...]]] = [
         ("{0} {0} {1:>5}", ("a*", 2.5)),
         ("{!r} {:.3}", ("a_b", "<abc>")),  # conversions: the formatter's path
         ("{{literal}} {}", ("x",)),
         ("{a} {b}", ()),
-    ]:
+    ]
+    for template, extra in others:
         kwargs = {"a": "<i>", "b": 3} if "{a}" in template else {}
-        assert md(template, *args, **kwargs) == slow(template, args, kwargs)
+        assert md(template, *extra, **kwargs) == slow(template, extra, kwargs)
 
 
 def _calls(tree: ast.AST) -> list[tuple[int, str]]:
