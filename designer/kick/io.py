@@ -1,5 +1,6 @@
-"""Kick file formats ``kick-designer.kick/1``, ``/2`` and ``/3``: the element table of the
-paper's equation (1); version 2 adds the walk-kick's step sequence (``walk``,
+"""Kick file formats ``kick-designer.kick/1`` to ``/4``: the element table of the
+paper's equation (1); version 4 is version 3 plus what its constant :data:`FORMAT_V4` says;
+version 2 adds the walk-kick's step sequence (``walk``,
 :mod:`designer.walk.kick_spec`); version 3 adds what a keyframe engine such as the paper's
 authors' BasicKick does (:mod:`designer.tools.upenn_import`): the ``step`` profile (the targets
 set at the element's start, the servos left to get there), the ``linear`` profile (constant
@@ -45,7 +46,11 @@ FORMAT_V2 = "kick-designer.kick/2"
 FORMAT_V3 = "kick-designer.kick/3"
 """Version 3: version 2 plus the ``linear`` and ``step`` profiles, ``joint_offsets`` and the
 rules ``beyond_reach``, ``joint_speed`` and ``stance_limits``."""
-FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3)
+FORMAT_V4 = "kick-designer.kick/4"
+"""Version 4: version 3 plus per-element ``joint_targets`` (arms and head)."""
+FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3, FORMAT_V4)
+V3_AND_LATER = (FORMAT_V3, FORMAT_V4)
+"""The formats that hold format 3's fields."""
 MAX_JOINT_OFFSETS = 32
 """Joints an element's ``joint_offsets`` may name."""
 MAX_FILE_BYTES = 1024 * 1024
@@ -117,10 +122,15 @@ class Kick(BaseModel):
         json_schema_extra={"$schema": "https://json-schema.org/draft/2020-12/schema"},
     )
 
-    format: Literal["kick-designer.kick/1", "kick-designer.kick/2", "kick-designer.kick/3"] = Field(
+    format: Literal[
+        "kick-designer.kick/1",
+        "kick-designer.kick/2",
+        "kick-designer.kick/3",
+        "kick-designer.kick/4",
+    ] = Field(
         description="file format and version (2: a walk_kick with its step sequence in 'walk'; "
         "3: the 'linear' and 'step' profiles, 'joint_offsets' and the rules 'beyond_reach', "
-        "'joint_speed' and 'stance_limits')"
+        "'joint_speed' and 'stance_limits'; 4: per-element 'joint_targets')"
     )
     name: str = Field(pattern=NAME_PATTERN, description="kick name, also the file name")
     robot: str = Field(pattern=NAME_PATTERN, description="platform id (a folder of robots/)")
@@ -178,7 +188,7 @@ def kick_schema() -> dict[str, Any]:
     """The JSON Schema of kick files (draft 2020-12), with units in the descriptions."""
     schema = Kick.model_json_schema()
     schema["$id"] = "https://kick-designer.dev/kick.schema.json"
-    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1, /2 and /3"
+    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1 to /4"
     return schema
 
 
@@ -486,7 +496,7 @@ def _version_problems(doc: dict[str, Any]) -> list[Problem]:
     problems = _v3_problems(doc)
     walk = doc.get("walk")
     if walk is not None:
-        if doc.get("format") not in (FORMAT_V2, FORMAT_V3):
+        if doc.get("format") not in (FORMAT_V2, *V3_AND_LATER):
             problems.append(
                 Problem(
                     "walk",
@@ -521,7 +531,7 @@ V3_DEFAULTS = {"beyond_reach": "refuse", "joint_speed": "limit", "stance_limits"
 def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
     """Format 3's fields set to other than their defaults (the rules, ``joint_offsets``, the
     ``linear`` and ``step`` profiles) in a file of an earlier version, with their paths."""
-    if doc.get("format") == FORMAT_V3:
+    if doc.get("format") in V3_AND_LATER:
         return []
     found = []
     why = f"needs format {FORMAT_V3!r} (the file says {excerpt(doc.get('format'))})"
@@ -555,8 +565,8 @@ def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
         problems.append(
             Problem(
                 "format",
-                f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r}, "
-                f"{FORMAT_V2!r} and {FORMAT_V3!r}",
+                f"unknown format version {excerpt(fmt)}: this tool reads "
+                f"{', '.join(map(repr, FORMATS[:-1]))} and {FORMATS[-1]!r}",
             )
         )
         raise _refuse(problems, source)
@@ -617,7 +627,7 @@ def dump_kick(kick: Kick) -> str:
     doc = _clean(kick.model_dump(mode="json"))
     if doc.get("walk") is None:
         doc.pop("walk", None)
-    if kick.format != FORMAT_V3:  # earlier versions are written as they always were
+    if kick.format not in V3_AND_LATER:  # earlier versions are written as they always were
         doc.pop("beyond_reach", None)
         doc.pop("joint_speed", None)
         doc.pop("stance_limits", None)
