@@ -33,7 +33,18 @@ def run(args: argparse.Namespace) -> int:
     kick = load_or_exit(NAME, args.input)
     if isinstance(kick, int):
         return kick
-    text = dump_kick(mirror_kick(kick, args.name))
+    joints = None
+    if any(e.joint_targets or e.joint_offsets for e in kick.elements):
+        # joint angles mirror by the robot's joint axes (designer.robot.mirror_joints)
+        from ..errors import PlatformError
+        from ..robot.mirror_joints import mirror_joints
+        from ..robot.platform import load_robot
+
+        try:
+            joints = mirror_joints(load_robot(kick.robot))
+        except PlatformError as exc:
+            return fail(NAME, f"{args.input}: its joint angles mirror by its robot's axes: {exc}")
+    text = dump_kick(mirror_kick(kick, args.name, joints))
     parse_kick(text, args.output)  # the mirrored kick is a valid file (KickFileError: exit 1)
     data = text.encode("utf-8")
     return write_output(NAME, args.output, data, force=args.force, inputs=[args.input])

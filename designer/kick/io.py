@@ -47,12 +47,15 @@ FORMAT_V3 = "kick-designer.kick/3"
 """Version 3: version 2 plus the ``linear`` and ``step`` profiles, ``joint_offsets`` and the
 rules ``beyond_reach``, ``joint_speed`` and ``stance_limits``."""
 FORMAT_V4 = "kick-designer.kick/4"
-"""Version 4: version 3 plus per-element ``joint_targets`` (arms and head)."""
+"""Version 4: version 3 plus per-element ``joint_targets``: the angles (degrees) of the joints
+the leg IK does not drive (arms, head) at the element's end."""
 FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3, FORMAT_V4)
 V3_AND_LATER = (FORMAT_V3, FORMAT_V4)
 """The formats that hold format 3's fields."""
 MAX_JOINT_OFFSETS = 32
 """Joints an element's ``joint_offsets`` may name."""
+MAX_JOINT_TARGETS = 32
+"""Joints an element's ``joint_targets`` may name."""
 MAX_FILE_BYTES = 1024 * 1024
 MAX_DURATION_S = 10.0
 BODIES = ("left_foot", "torso", "right_foot")
@@ -65,6 +68,9 @@ BeyondReach = Literal["refuse", "straighten"]
 JointSpeed = Literal["limit", "saturate"]
 StanceLimits = Literal["error", "warning"]
 JointName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
+JointDegrees = Annotated[
+    float, Field(ge=-180.0, le=180.0, description="the joint's angle, degrees, in [-180, 180]")
+]
 
 
 class Element(BaseModel):
@@ -104,6 +110,18 @@ class Element(BaseModel):
             "format 3: degrees added to these joints after the leg IK at the end of the element "
             "(interpolated with its profile from the previous element's offsets; a joint not "
             "named has 0), as the authors' hip-roll compensation"
+        ),
+    )
+    # ---- format 4: joints the leg IK does not drive (arms, head)
+    joint_targets: dict[JointName, JointDegrees] = Field(
+        default_factory=dict,
+        max_length=MAX_JOINT_TARGETS,
+        description=(
+            "format 4: the angles, degrees, of joints the leg IK does not drive (arms, head) "
+            "at the end of the element, by the platform's joint name (robots/<id>/model.xml), "
+            "reached with the element's profile from the previous element's (the platform's "
+            "stance angles before the first); a joint not named is at its stance angle, as the "
+            "authors swing the arms in their kick (qLArm, qRArm)"
         ),
     )
 
@@ -427,7 +445,8 @@ def pydantic_problems(error: ValidationError) -> list[Problem]:
         elif kind == "missing":
             message = f"missing required field {loc[-1]!r}"
         elif kind in _BOUNDS:
-            unit = "°" if "joint_offsets" in loc else _UNITS.get(str(loc[-1]), "")
+            joints = "joint_offsets" in loc or "joint_targets" in loc
+            unit = "°" if joints else _UNITS.get(str(loc[-1]), "")
             limit = next(iter(item["ctx"].values()))
             message = (
                 f"{excerpt(item['input'])}{unit} breaks the rule: must be {_BOUNDS[kind]} "
@@ -493,7 +512,7 @@ def parse_kick(data: bytes | str, source: str | None = None) -> Kick:
 def _version_problems(doc: dict[str, Any]) -> list[Problem]:
     """What format 2's rules refuse, with paths: ``walk`` only in format 2 and type walk_kick,
     an empty element table only beside ``walk``."""
-    problems = _v3_problems(doc)
+    problems = _v3_problems(doc) + _v4_problems(doc)
     walk = doc.get("walk")
     if walk is not None:
         if doc.get("format") not in (FORMAT_V2, *V3_AND_LATER):
@@ -526,6 +545,19 @@ def _version_problems(doc: dict[str, Any]) -> list[Problem]:
 V3_DEFAULTS = {"beyond_reach": "refuse", "joint_speed": "limit", "stance_limits": "error"}
 """Format 3's rules and their defaults, which an earlier version may hold (as
 ``Kick.model_dump`` writes them) but not change."""
+
+
+def _v4_problems(doc: dict[str, Any]) -> list[Problem]:
+    """Format 4's ``joint_targets`` in a file of an earlier version, with their paths."""
+    if doc.get("format") == FORMAT_V4:
+        return []
+    why = f"need format {FORMAT_V4!r} (the file says {excerpt(doc.get('format'))})"
+    elements = doc.get("elements")
+    return [
+        Problem(f"elements[{i}].joint_targets", f"joint targets {why}", element=i)
+        for i, e in enumerate(elements if isinstance(elements, list) else [])
+        if isinstance(e, dict) and e.get("joint_targets")
+    ]
 
 
 def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
@@ -636,6 +668,10 @@ def dump_kick(kick: Kick) -> str:
             element.pop("joint_offsets", None)
         else:
             element["joint_offsets"] = {k: float(v) for k, v in element["joint_offsets"].items()}
+        if not element.get("joint_targets"):
+            element.pop("joint_targets", None)
+        else:
+            element["joint_targets"] = {k: float(v) for k, v in element["joint_targets"].items()}
         for body in BODIES:
             element[body] = {k: float(element[body][k]) for k in POSE_FIELDS}
         element["duration"] = float(element["duration"])

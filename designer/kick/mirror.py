@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 
 from .io import Element, Kick
 from .model import Pose
@@ -23,28 +24,43 @@ def mirror_text(text: str) -> str:
     return _WORDS.sub(lambda m: _WORD_SWAP[m.group(0)], text)
 
 
-_SIDE_PREFIX = re.compile(r"^(l|r|L|R)(_)")
+_SIDE_PREFIX = re.compile(r"^(l|r|L|R)(_|(?=[A-Z][a-z]))")
+
+JointMirror = Mapping[str, tuple[str, float]]
+"""Joint name → (the joint of its mirror image, the sign its angle takes): a robot's, from its
+model's axes (:func:`designer.robot.mirror_joints.mirror_joints`)."""
 
 
-def mirror_joint(name: str, degrees: float) -> tuple[str, float]:
-    """A joint offset's mirror image: the other leg's joint (``l_``/``r_`` prefixes, the words
-    left and right swapped), its angle negated for a roll or yaw joint (about x or z)."""
+def mirror_joint_name(name: str) -> str:
+    """The other side's joint name: ``l_``/``r_`` and ``L``/``R`` (before a capital: NAO's
+    ``LShoulderRoll``) prefixes and the words left and right swapped."""
     other = _SIDE_PREFIX.sub(
         lambda m: {"l": "r", "r": "l", "L": "R", "R": "L"}[m.group(1)] + m.group(2), name
     )
-    other = _mirror_name(mirror_text(other))
+    return _mirror_name(mirror_text(other))
+
+
+def mirror_joint(name: str, degrees: float, joints: JointMirror | None = None) -> tuple[str, float]:
+    """A joint angle's mirror image: by the robot's ``joints`` when it names the joint, else by
+    name: the other side's joint (:func:`mirror_joint_name`), its angle negated for a roll, yaw
+    or pan joint (about x or z)."""
+    if joints is not None and name in joints:
+        other, sign = joints[name]
+        return other, sign * degrees
     lower = name.lower()
-    return other, -degrees if ("roll" in lower or "yaw" in lower) else degrees
+    negate = any(w in lower for w in ("roll", "yaw", "pan"))
+    return mirror_joint_name(name), -degrees if negate else degrees
 
 
 def _mirror_name(name: str) -> str:
     return re.sub(r"(left|right)", lambda m: _SWAP[m.group(0)], name)
 
 
-def mirror_element(e: Element) -> Element:
+def mirror_element(e: Element, joints: JointMirror | None = None) -> Element:
     """The mirror image of one element: the feet swap (each reflected), the torso is reflected,
-    the support swaps sides, the label swaps the words left and right, the joint offsets go to
-    the other leg's joints (:func:`mirror_joint`)."""
+    the support swaps sides, the label swaps the words left and right, the joint offsets and
+    targets go to the other side's joints with their signs (:func:`mirror_joint`, by the
+    robot's ``joints`` when given)."""
     return e.model_copy(
         update={
             "label": mirror_text(e.label),
@@ -52,18 +68,20 @@ def mirror_element(e: Element) -> Element:
             "left_foot": mirror_pose(e.right_foot),
             "right_foot": mirror_pose(e.left_foot),
             "torso": mirror_pose(e.torso),
-            "joint_offsets": dict(mirror_joint(k, v) for k, v in e.joint_offsets.items()),
+            "joint_offsets": dict(mirror_joint(k, v, joints) for k, v in e.joint_offsets.items()),
+            "joint_targets": dict(mirror_joint(k, v, joints) for k, v in e.joint_targets.items()),
         }
     )
 
 
-def mirror_kick(kick: Kick, name: str | None = None) -> Kick:
+def mirror_kick(kick: Kick, name: str | None = None, joints: JointMirror | None = None) -> Kick:
     """The mirror image of ``kick``; left and right swap everywhere. Mirroring twice is identity.
+    Joint angles mirror by the robot's ``joints`` when given (else by their names).
 
     The name swaps ``left``/``right`` (``front_right`` → ``front_left``) unless ``name`` is given;
     labels and the description swap the words left and right.
     """
-    elements = [mirror_element(e) for e in kick.elements]
+    elements = [mirror_element(e, joints) for e in kick.elements]
     return kick.model_copy(
         update={
             "name": name or _mirror_name(kick.name),

@@ -224,6 +224,27 @@ def joint_offsets(kick: Kick, robot: Robot, path: PoseTrajectory) -> FloatArray:
     return ends[path.element] + shape * (ends[path.element + 1] - ends[path.element])
 
 
+def joint_targets(kick: Kick, robot: Robot, path: PoseTrajectory) -> tuple[IntArray, FloatArray]:
+    """The columns (k,) of the joints the leg IK does not drive (arms, head) that an element's
+    ``joint_targets`` names, and their angles at each sample (n, k), rad: each element moves
+    them from the previous element's targets (the stance before the first) to its own with its
+    profile's shape (:func:`designer.motion.interpolate.element_shape`); a joint an element does
+    not name is at its stance angle there. Leg joints and joints the robot lacks are left out
+    (validation reports them)."""
+    column = {n: j for j, n in enumerate(robot.joint_names)}
+    legs = set(robot.spec.legs.left) | set(robot.spec.legs.right)
+    named = {n for e in kick.elements for n in e.joint_targets if n in column and n not in legs}
+    cols = np.array(sorted(column[n] for n in named), dtype=np.intp)
+    ends = np.repeat(robot.q_stance[cols][None], len(kick.elements) + 1, axis=0)
+    where = {j: k for k, j in enumerate(cols)}
+    for i, e in enumerate(kick.elements):
+        for name, deg in e.joint_targets.items():
+            if name in named:
+                ends[i + 1, where[column[name]]] = np.radians(deg)
+    shape = element_shape(kick, path.t, path.element, path.boundaries)[:, None]
+    return cols, ends[path.element] + shape * (ends[path.element + 1] - ends[path.element])
+
+
 def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
     """Generate ``kick`` on ``robot`` at ``rate`` Hz (default: the platform's control rate).
 
@@ -245,6 +266,9 @@ def generate(kick: Kick, robot: Robot, rate: float | None = None) -> Trajectory:
         path, q, legs = _apply_joint_swings(kick, robot, path, q, legs, swing_ends)
     if any(e.joint_offsets for e in kick.elements):
         q = q + joint_offsets(kick, robot, path)
+    if any(e.joint_targets for e in kick.elements):  # arms and head (format 4)
+        cols, angles = joint_targets(kick, robot, path)
+        q[:, cols] = angles
     com = center_of_mass(robot, T[:, 1], q)
     return freeze(
         Trajectory(

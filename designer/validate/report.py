@@ -129,6 +129,30 @@ def check_joint_offsets(kick: Kick, robot: Robot) -> list[Problem]:
     ]
 
 
+def check_joint_targets(kick: Kick, robot: Robot) -> list[Problem]:
+    """Every joint an element's ``joint_targets`` names is one of the robot's joints the leg IK
+    does not drive (arms, head)."""
+    legs = set(robot.spec.legs.left) | set(robot.spec.legs.right)
+    free = [n for n in robot.joint_names if n not in legs]
+    problems = []
+    for i, e in enumerate(kick.elements):
+        for name in e.joint_targets:
+            if name in legs:
+                why = "a leg joint: the leg IK drives it (joint_offsets add to it)"
+            elif name not in robot.joint_names:
+                why = f"not a joint of {robot.id}"
+            else:
+                continue
+            problems.append(
+                Problem(
+                    f"{element_path(i)}.joint_targets.{name}",
+                    f"{name!r} is {why}; targets are for {', '.join(free)}",
+                    element=i,
+                )
+            )
+    return problems
+
+
 def check_kick_shape(kick: Kick) -> list[Problem]:
     """Warnings about the element sequence as a whole."""
     other = "left" if kick.kick_foot == "right" else "right"
@@ -285,6 +309,7 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     warnings += [p for p in reach if p.severity == "warning"]
     errors += check_coupling(robot, traj)
     errors += check_joint_offsets(kick, robot)
+    errors += check_joint_targets(kick, robot)
     steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
     warnings += check_steps(robot, traj, steps, [kick.elements[i].duration for i in steps])
     speed = check_speed(

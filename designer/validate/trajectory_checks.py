@@ -23,6 +23,15 @@ def element_path(i: int, body: str | None = None) -> str:
     return f"elements[{i}]" + (f".{body}" if body else "")
 
 
+def joint_path(robot: Robot, i: int, name: str) -> str:
+    """The JSON path a joint's problem in element ``i`` names: the foot of its leg for a leg
+    joint (the IK drives it from that pose), else the element's ``joint_targets`` entry."""
+    for side in ("left", "right"):
+        if name in getattr(robot.spec.legs, side):
+            return element_path(i, f"{side}_foot")
+    return element_path(i, f"joint_targets.{name}")
+
+
 def time_of(traj: Trajectory, sample: int) -> str:
     """``t=… s``: the time of ``sample`` of ``traj``, as problem messages give it."""
     return f"t={traj.t[sample]:.2f} s"
@@ -115,10 +124,9 @@ def check_reach(robot: Robot, traj: Trajectory, straighten: bool = False) -> lis
             in_element = traj.element == i
             values = np.degrees(traj.q[in_element, j])
             worst = values.min() if low[in_element, j].any() else values.max()
-            side = "left" if j in robot.leg_index["left"] else "right"
             problems.append(
                 Problem(
-                    element_path(i, f"{side}_foot"),
+                    joint_path(robot, i, name),
                     f"joint {name} would reach {worst:.1f}°, its limit is "
                     f"[{np.degrees(robot.lower[j]):.1f}, {np.degrees(robot.upper[j]):.1f}]°",
                     element=i,

@@ -34,6 +34,7 @@ from designer.kick.io import (
 from designer.kick.mirror import mirror_element, mirror_kick
 from designer.kick.model import POSE_FIELDS, Pose
 from designer.motion.trajectory import Trajectory, generate
+from designer.robot.mirror_joints import mirror_joints
 from designer.robot.platform import Robot, load_robot
 from designer.tools.retarget import Retargeted, retarget
 from designer.validate.report import Report, validate_kick
@@ -349,7 +350,7 @@ class EditorSession:
         support swaps sides): :func:`designer.kick.mirror.mirror_element`."""
         self._check_index(i)
         els = list(self.kick.elements)
-        els[i] = mirror_element(els[i])
+        els[i] = mirror_element(els[i], mirror_joints(self.robot))
         self._with_elements(els, i)
 
     def split_element(self, i: int, t: float, poses: dict[str, Pose]) -> None:
@@ -371,7 +372,7 @@ class EditorSession:
 
     def mirror(self) -> None:
         """Mirror left/right in place (the name swaps left/right; Save as to keep both)."""
-        self._replace(mirror_kick(self.kick))
+        self._replace(mirror_kick(self.kick, joints=mirror_joints(self.robot)))
 
     def retarget(self, robot_id: str, scale_time: bool = False) -> Retargeted:
         """Copy the kick to another platform: scaled, fitted within its limits and validated

@@ -290,3 +290,50 @@ def test_format_3_fields_in_an_earlier_version_are_refused_by_name():
     doc["elements"][1]["joint_offsets"] = {"r_hip_roll": 200.0}
     with pytest.raises(KickFileError, match=r"200\.0° breaks the rule"):
         parse_kick(json.dumps(doc))
+
+
+def _v4(doc: dict) -> dict:
+    """``doc`` (a format 1 darwin_op kick) as format 4 with arm and head targets."""
+    doc = json.loads(json.dumps(doc))
+    doc["format"] = "kick-designer.kick/4"
+    doc["elements"][1]["joint_targets"] = {"l_sho_pitch": -30.0, "r_sho_roll": -40.0}
+    doc["elements"][2]["joint_targets"] = {"head_pan": 12.5}
+    return doc
+
+
+def test_format_4_joint_targets_round_trip_and_old_files_have_none():
+    doc = json.loads((KICKS / "darwin_op" / "front_right.json").read_text())
+    old = parse_kick(json.dumps(doc))
+    assert all(e.joint_targets == {} for e in old.elements)
+    assert "joint_targets" not in dump_kick(old)
+    v4 = parse_kick(json.dumps(_v4(doc)))
+    assert v4.elements[1].joint_targets == {"l_sho_pitch": -30.0, "r_sho_roll": -40.0}
+    saved = dump_kick(v4)
+    assert dump_kick(parse_kick(saved)) == saved
+    assert parse_kick(saved) == v4
+    assert '"joint_targets"' not in json.dumps(json.loads(saved)["elements"][0])
+    # format 3's fields are format 4's too
+    v34 = _v3(doc) | {"format": "kick-designer.kick/4"}
+    assert parse_kick(json.dumps(v34)).elements[1].joint_offsets == {"r_hip_roll": -5.0}
+
+
+def test_joint_targets_in_format_3_are_refused_by_name_and_degrees_bounded():
+    doc = _v4(json.loads((KICKS / "darwin_op" / "front_right.json").read_text()))
+    doc["format"] = "kick-designer.kick/3"
+    with pytest.raises(KickFileError) as info:
+        parse_kick(json.dumps(doc))
+    found = {p.path: p.message for p in info.value.problems}
+    assert set(found) == {"elements[1].joint_targets", "elements[2].joint_targets"}
+    assert all("need format 'kick-designer.kick/4'" in m for m in found.values())
+    doc["format"] = "kick-designer.kick/4"
+    doc["elements"][1]["joint_targets"] = {"l_sho_pitch": -181.0}
+    rule = r"joint_targets\.l_sho_pitch: -181\.0° breaks the rule"
+    with pytest.raises(KickFileError, match=rule):
+        parse_kick(json.dumps(doc))
+
+
+def test_schema_gives_joint_targets_in_degrees_per_joint_name():
+    element = kick_schema()["$defs"]["Element"]["properties"]["joint_targets"]
+    (per_joint,) = element["patternProperties"].values()
+    assert "degrees" in per_joint["description"] and per_joint["maximum"] == 180.0
+    assert "format 4" in element["description"]

@@ -1,5 +1,7 @@
 from designer.kick.io import load_kick
 from designer.kick.mirror import mirror_kick
+from designer.robot.mirror_joints import mirror_joints
+from designer.robot.platform import load_robot
 from designer.validate.report import validate_kick
 
 from ..conftest import KICKS
@@ -50,3 +52,21 @@ def test_joint_offsets_mirror_to_the_other_leg_with_roll_and_yaw_negated(front_r
         "r_hip_yaw": -2.0,
     }
     assert mirror_kick(mirrored).elements[0].joint_offsets == offsets
+
+
+def test_mirror_swaps_arm_targets_with_the_robots_signs(front_right):
+    els = list(front_right.elements)
+    els[2] = els[2].model_copy(
+        update={"joint_targets": {"l_sho_pitch": -30.0, "r_sho_roll": -40.0, "head_pan": 10.0}}
+    )
+    kick = front_right.model_copy(update={"format": "kick-designer.kick/4", "elements": els})
+    joints = mirror_joints(load_robot("darwin_op"))
+    left = mirror_kick(kick, joints=joints)
+    assert left.elements[2].joint_targets == {
+        "r_sho_pitch": -30.0,
+        "l_sho_roll": 40.0,
+        "head_pan": -10.0,
+    }
+    assert mirror_kick(left, joints=joints) == kick
+    # without a robot, by name: roll, yaw and pan negate
+    assert mirror_kick(kick).elements[2].joint_targets == left.elements[2].joint_targets

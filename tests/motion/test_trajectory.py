@@ -221,3 +221,34 @@ def test_joint_offsets_are_added_after_the_ik_on_the_element_profile(darwin, fro
     assert np.allclose(np.diff(ramp), np.diff(ramp)[0]) and 0.0 <= ramp[0] < ramp[-1] <= 4.0
     others = [k for k in range(len(darwin.joint_names)) if k != j]
     assert np.allclose(traj.q[:, others], plain.q[:, others])
+
+
+def with_arms(kick: Kick, targets: dict[int, dict[str, float]]) -> Kick:
+    """``kick`` as format 4 with ``targets`` (element → joint → degrees) as joint_targets."""
+    elements = [
+        e.model_copy(update={"joint_targets": targets.get(i, {})})
+        for i, e in enumerate(kick.elements)
+    ]
+    return kick.model_copy(update={"format": "kick-designer.kick/4", "elements": elements})
+
+
+def test_arm_targets_drive_the_arm_joints_and_move_the_com(darwin, front_right):
+    """The arms reach their targets at their elements' ends (from the stance before, on the
+    element's profile, back to the stance where an element names none); the legs are the IK's as
+    without arms; the COM is pinocchio's full-model one with the arm angles, and it moves."""
+    plain = generate(front_right, darwin, rate=100)
+    kick = with_arms(front_right, {1: {"l_sho_pitch": -60.0, "r_sho_pitch": 60.0}})
+    traj = generate(kick, darwin, rate=100)
+    lj, rj = darwin.joint_names.index("l_sho_pitch"), darwin.joint_names.index("r_sho_pitch")
+    end_1 = np.flatnonzero(traj.element == 1)[-1]
+    assert np.degrees(traj.q[end_1, [lj, rj]]) == pytest.approx([-60.0, 60.0], abs=0.5)
+    assert np.allclose(traj.q[traj.element == 0][:, [lj, rj]], darwin.q_stance[[lj, rj]])
+    assert np.allclose(traj.q[-1, [lj, rj]], darwin.q_stance[[lj, rj]])
+    legs = np.concatenate([darwin.leg_index["left"], darwin.leg_index["right"]])
+    assert np.array_equal(traj.q[:, legs], plain.q[:, legs])
+    np.testing.assert_allclose(
+        traj.com, _reference_com(darwin, traj.torso, traj.q), rtol=0, atol=1e-12
+    )
+    moved = np.abs(traj.com[end_1] - plain.com[end_1])
+    assert moved.max() > 1e-3  # m: the arms' swing moves the whole-body COM
+    assert not np.allclose(traj.zmp, plain.zmp)

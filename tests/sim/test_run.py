@@ -324,3 +324,21 @@ def test_cli_simulate_generates_and_checks_the_kick_once(
     assert main(["simulate", str(FRONT), "--json", *args]) == 0
     assert (len(generated), len(asked), len(checked)) == (1, 2, 0)
     assert json.loads(capsys.readouterr().out)["trials"] == 2 and out.stat().st_size > 0
+
+
+def test_arm_targets_actuate_the_simulated_arms(front) -> None:
+    """Format 4 joint targets reach MuJoCo: the controller sends them (ctrl) and the servoed arm
+    follows (qpos) to within a few degrees at its element's end, as the stance without them."""
+    kick, robot, _ = front
+    elements = list(kick.elements)
+    elements[1] = elements[1].model_copy(update={"joint_targets": {"l_sho_pitch": -45.0}})
+    arms = kick.model_copy(update={"format": "kick-designer.kick/4", "elements": elements})
+    run = simulate(arms, robot, SimOptions(record=True)).recording
+    assert run is not None
+    t_end = sum(e.duration for e in elements[:2])
+    s = int(np.searchsorted(run.arrays["t"], t_end))
+    ctrl = np.degrees(run.arrays["ctrl"][s, robot.joint_names.index("l_sho_pitch")])
+    qpos = np.degrees(run.qpos[s, run.qpos_names.index("l_sho_pitch")])
+    assert ctrl == pytest.approx(-45.0, abs=1.0)
+    assert qpos == pytest.approx(-45.0, abs=5.0)
+    assert np.degrees(run.qpos[0, run.qpos_names.index("l_sho_pitch")]) == pytest.approx(0, abs=2)

@@ -196,3 +196,26 @@ def test_export_command_in_robot_units(tmp_path: Path, capsys: pytest.CaptureFix
     err = capsys.readouterr().err
     assert "units: robot darwin_op has no [joint_map]" in err and "Traceback" not in err
     assert main(["export", kick, "--robots", str(robots), "-o", str(missing)]) == 0
+
+
+def test_exports_carry_the_arm_targets_in_robot_units(darwin: Robot, front_right: Kick) -> None:
+    """An arm target shows in the export's arm column: radians in the CSV, the servo's ticks in
+    robot units (the joint map's conversion of the same angle)."""
+    from ..motion.test_trajectory import with_arms
+
+    kick = with_arms(front_right, {1: {"l_sho_pitch": -45.0}})
+    traj = generate(kick, darwin, rate=100)
+    end = int(np.flatnonzero(traj.element == 1)[-1])
+    j = darwin.joint_names.index("l_sho_pitch")
+    text = export_bytes(kick, traj, "csv").decode()
+    csv = np.loadtxt(io.StringIO(text), delimiter=",", skiprows=1)
+    assert np.degrees(csv[end, 1 + j]) == pytest.approx(-45.0, abs=0.5)
+    assert jm_ticks(darwin, csv[end, 1:])[j] != jm_ticks(darwin, darwin.q_stance)[j]
+    robot_csv = export_bytes(kick, traj, "csv", "robot", darwin.joint_map).decode()
+    ticks = np.loadtxt(io.StringIO(robot_csv), delimiter=",", skiprows=1)
+    assert ticks[end, 1 + j] == jm_ticks(darwin, traj.q[end])[j]
+
+
+def jm_ticks(robot: Robot, q: np.ndarray) -> np.ndarray:
+    assert robot.joint_map is not None
+    return robot.joint_map.to_robot(q[None])[0]

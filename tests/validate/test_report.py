@@ -217,3 +217,27 @@ def test_a_joint_speed_problem_says_the_least_duration_that_fixes_it():
     assert speed_problems(round(named[3] - 0.001, 3))
     carried = [p.message for p in report.errors if p.element == 4 and "no-load" in p.message]
     assert carried and all("comes from the elements around it" in m for m in carried)
+
+
+def test_joint_targets_name_arm_and_head_joints_and_keep_their_limits(darwin, front_right):
+    """A leg joint or an unknown joint in joint_targets is refused by its path; an arm target
+    beyond the joint's limit is a limit error at the target's path, an arm too fast for its
+    servo a speed error; the kick with arms within both validates."""
+    elements = list(front_right.elements)
+    elements[1] = elements[1].model_copy(
+        update={"joint_targets": {"l_knee": 10.0, "l_shoulder": 5.0, "l_el": -170.0}}
+    )
+    kick = front_right.model_copy(update={"format": "kick-designer.kick/4", "elements": elements})
+    errors = {p.path: p.message for p in validate_kick(kick, darwin).errors}
+    assert "a leg joint: the leg IK drives it" in errors["elements[1].joint_targets.l_knee"]
+    assert "not a joint of darwin_op" in errors["elements[1].joint_targets.l_shoulder"]
+    assert (
+        "joint l_el would reach -170.0°, its limit is [-160.0, 0.0]°"
+        in (errors["elements[1].joint_targets.l_el"])
+    )
+    elements[1] = elements[1].model_copy(update={"joint_targets": {"l_el": -90.0}})
+    fast = validate_kick(kick.model_copy(update={"elements": elements}), darwin).errors
+    assert [p.path for p in fast] == ["elements[2].duration"]  # back to the stance's -30°
+    assert "joint l_el would turn at" in fast[0].message
+    elements[1] = elements[1].model_copy(update={"joint_targets": {"l_el": -40.0}})
+    assert validate_kick(kick.model_copy(update={"elements": elements}), darwin).ok
