@@ -232,8 +232,8 @@ def joint_targets(kick: Kick, robot: Robot, path: PoseTrajectory) -> tuple[IntAr
     not name is at its stance angle there. Leg joints and joints the robot lacks are left out
     (validation reports them)."""
     column = {n: j for j, n in enumerate(robot.joint_names)}
-    legs = set(robot.spec.legs.left) | set(robot.spec.legs.right)
-    named = {n for e in kick.elements for n in e.joint_targets if n in column and n not in legs}
+    free = set(robot.free_joints)
+    named = {n for e in kick.elements for n in e.joint_targets if n in free}
     cols = np.array(sorted(column[n] for n in named), dtype=np.intp)
     ends = np.repeat(robot.q_stance[cols][None], len(kick.elements) + 1, axis=0)
     where = {j: k for k, j in enumerate(cols)}

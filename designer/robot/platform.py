@@ -416,6 +416,13 @@ class Robot:
         return mujoco.MjSpec.from_file(str(self.model_path))
 
     @property
+    def free_joints(self) -> tuple[str, ...]:
+        """The joints the leg IK does not drive (arms, head), in ``model.xml`` order: those a
+        kick's ``joint_targets`` set (format 4)."""
+        legs = set(self.spec.legs.left) | set(self.spec.legs.right)
+        return tuple(n for n in self.joint_names if n not in legs)
+
+    @property
     def control_rate(self) -> float:
         return self.spec.control_rate_hz
 

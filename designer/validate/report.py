@@ -132,17 +132,16 @@ def check_joint_offsets(kick: Kick, robot: Robot) -> list[Problem]:
 def check_joint_targets(kick: Kick, robot: Robot) -> list[Problem]:
     """Every joint an element's ``joint_targets`` names is one of the robot's joints the leg IK
     does not drive (arms, head)."""
-    legs = set(robot.spec.legs.left) | set(robot.spec.legs.right)
-    free = [n for n in robot.joint_names if n not in legs]
+    free = robot.free_joints
     problems = []
     for i, e in enumerate(kick.elements):
         for name in e.joint_targets:
-            if name in legs:
-                why = "a leg joint: the leg IK drives it (joint_offsets add to it)"
-            elif name not in robot.joint_names:
-                why = f"not a joint of {robot.id}"
-            else:
+            if name in free:
                 continue
+            if name in robot.joint_names:
+                why = "a leg joint: the leg IK drives it (joint_offsets add to it)"
+            else:
+                why = f"not a joint of {robot.id}"
             problems.append(
                 Problem(
                     f"{element_path(i)}.joint_targets.{name}",

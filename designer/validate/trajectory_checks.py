@@ -169,6 +169,14 @@ def joint_speeds(
     return speed
 
 
+def kick_joint_speeds(kick: Kick, robot: Robot, traj: Trajectory) -> FloatArray:
+    """The joint speeds (n, nj), rad/s, that validation judges for ``kick``'s ``traj``
+    (:func:`joint_speeds` with the kick's ``beyond_reach`` rule and its ``step`` elements'
+    jumps left out)."""
+    steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
+    return joint_speeds(robot, traj, kick.beyond_reach == "straighten", step_jumps(traj, steps))
+
+
 MAX_SPEED_SEARCHES = 8
 """Joint-speed problems of one kick whose fixing duration is searched (the others say only to
 lengthen the element)."""

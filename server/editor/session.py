@@ -25,6 +25,8 @@ from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimit
 from designer.kick.io import (
     BODIES,
     FORMAT_V3,
+    FORMAT_V4,
+    V3_AND_LATER,
     V3_PROFILES,
     Element,
     Kick,
@@ -190,8 +192,9 @@ class EditorSession:
             raise EditError(first.format(), exc.problems) from None
 
     def set_field(self, element: int, path: str, value: Any, coalesce: Any = None) -> None:
-        """Set ``path`` (``duration``, ``support``, ``profile``, ``label`` or ``<body>.<field>``,
-        metres and degrees) of element ``element``."""
+        """Set ``path`` (``duration``, ``support``, ``profile``, ``label``, ``<body>.<field>``,
+        metres and degrees, or ``joint_targets.<joint>``, degrees, for one of
+        :attr:`designer.robot.platform.Robot.free_joints`) of element ``element``."""
         self._check_index(element)
         doc = self.kick.model_dump(mode="python")
         target = doc["elements"][element]
@@ -202,8 +205,12 @@ class EditorSession:
             target["duration"] = _number(value, f"elements[{element}].duration")
         elif len(parts) == 1 and parts[0] in ("support", "profile", "label"):
             target[parts[0]] = value
-            if parts[0] == "profile" and value in V3_PROFILES:  # a format 3 profile
-                doc["format"] = FORMAT_V3
+            if parts[0] == "profile" and value in V3_PROFILES and doc["format"] not in V3_AND_LATER:
+                doc["format"] = FORMAT_V3  # a format 3 profile
+        elif len(parts) == 2 and parts[0] == "joint_targets" and parts[1] in self.robot.free_joints:
+            where = f"elements[{element}].{path}"
+            target["joint_targets"] = {**target["joint_targets"], parts[1]: _number(value, where)}
+            doc["format"] = FORMAT_V4  # joint targets are format 4's
         else:
             raise EditError(f"elements[{element}].{path}: not an editable field")
         self._replace(self._rebuild(doc), coalesce)

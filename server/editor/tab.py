@@ -386,6 +386,7 @@ class EditorTab:
         self.view.build(self.session.robot)
         self.view.frame(self.session.preview(validate=False).traj)
         self.player.robot_changed()
+        self.element.robot_changed()
         self.compare.forget()
         self.view_options.forget()
         self.view_options.list_sources()

@@ -1,5 +1,8 @@
-"""The selected element's fields: label, support, duration, profile, and the 6D target pose of
-each body (left foot, torso, right foot; m and degrees, stance frame).
+"""The selected element's fields: label, support, duration, profile, the 6D target pose of
+each body (left foot, torso, right foot; m and degrees, stance frame), and the angle (degrees)
+of each joint the leg IK does not drive (arms, head: *Arms and head*, the element's
+``joint_targets``, format 4; a joint it does not name shows its stance angle, and setting one
+makes the kick format 4).
 
 A value that breaks the file format's rules is refused (the field is put back, the message names
 the field, the value and the rule); a well-formed value the robot cannot play is kept, and the
@@ -9,6 +12,7 @@ they are for an uploaded file with the same problem (:mod:`server.editor.session
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -17,7 +21,7 @@ from typing import Any, get_args
 import viser
 
 from designer.errors import Problem
-from designer.kick.io import BODIES, Profile
+from designer.kick.io import BODIES, SAVED_DIGITS, Profile
 from designer.kick.model import POSE_FIELDS
 
 from ..common import add_markdown, set_markdown
@@ -28,6 +32,9 @@ from ..session import EditError
 
 PROFILES: tuple[Profile, ...] = get_args(Profile)
 
+
+JOINT_TARGETS = "joint_targets."
+"""The path prefix of the *Arms and head* fields (``joint_targets.l_sho_pitch``)."""
 
 MARK = "⚠"
 """Prefixed to the folder of a body, and to the hint of a field, that an error names."""
@@ -43,6 +50,9 @@ class ElementHandles:
     """Each body's pose folder."""
     problems: viser.GuiMarkdownHandle
     """The selected element's validation errors (empty when it has none)."""
+    joints: viser.GuiFolderHandle
+    """*Arms and head*: a field ``joint_targets.<joint>`` per joint of the robot the leg IK does
+    not drive (rebuilt when the robot changes: :meth:`ElementPanel.robot_changed`)."""
 
 
 def _title(body: str) -> str:
@@ -53,8 +63,11 @@ def _build(gui: viser.GuiApi) -> ElementHandles:
     with gui.add_folder("Selected element") as folder:
         bodies: dict[str, viser.GuiFolderHandle] = {}
         fields = _build_fields(gui, bodies)
+        joints = gui.add_folder("Arms and head", expand_by_default=False)
         problems = add_markdown(gui)
-        return ElementHandles(folder=folder, fields=fields, bodies=bodies, problems=problems)
+        return ElementHandles(
+            folder=folder, fields=fields, bodies=bodies, problems=problems, joints=joints
+        )
 
 
 def _build_fields(gui: viser.GuiApi, bodies: dict[str, viser.GuiFolderHandle]) -> dict[str, Any]:
@@ -84,8 +97,29 @@ class ElementPanel:
         self.tab = tab
         self.h = _build(tab.client.gui)
         for path, handle in self.h.fields.items():
-            handle.on_update(self._field_cb(path))
-            tab.rules.name(handle, self._name(path))
+            self._wire(path, handle)
+        self.robot_changed()
+
+    def _wire(self, path: str, handle: Any) -> None:
+        handle.on_update(self._field_cb(path))
+        self.tab.rules.name(handle, self._name(path))
+
+    def robot_changed(self) -> None:
+        """One field (degrees) per joint of the robot the leg IK does not drive, in
+        *Arms and head* (the old robot's removed)."""
+        for path in [p for p in self.h.fields if p.startswith(JOINT_TARGETS)]:
+            handle = self.h.fields.pop(path)
+            self.tab.rules.forget(handle)
+            handle.remove()
+        gui = self.tab.client.gui
+        with self.h.joints:
+            for name in self.tab.session.robot.free_joints:
+                path = JOINT_TARGETS + name
+                handle = number_input(
+                    gui, f"{name} (°)", initial_value=0.0, min=-180.0, max=180.0, step=0.5
+                )
+                self.h.fields[path] = handle
+                self._wire(path, handle)
 
     def _name(self, path: str) -> Callable[[], str]:
         """The field's name in a refusal: ``elements[<selected>].<path>``."""
@@ -121,7 +155,16 @@ class ElementPanel:
         s = self.tab.session
         e = s.kick.elements[s.selected]
         body, _, name = path.partition(".")
+        if body + "." == JOINT_TARGETS:
+            return self._joint_value(e.joint_targets, name)
         return getattr(e.pose(body), name) if name else getattr(e, path)
+
+    def _joint_value(self, targets: dict[str, float], name: str) -> float:
+        """A joint's target in an element's ``targets``, else its stance angle, degrees."""
+        robot = self.tab.session.robot
+        if name in targets:
+            return targets[name]
+        return round(math.degrees(robot.q_stance[robot.joint_names.index(name)]), SAVED_DIGITS)
 
     def update(self) -> None:
         s = self.tab.session
@@ -140,6 +183,8 @@ class ElementPanel:
             pose = e.pose(body)
             for name in POSE_FIELDS:
                 f[f"{body}.{name}"].value = getattr(pose, name)
+        for name in s.robot.free_joints:
+            f[JOINT_TARGETS + name].value = self._joint_value(e.joint_targets, name)
         report = s.preview(validate=False).report  # validated already: mark this element
         if report is not None:
             self.mark(report.errors)

@@ -1,6 +1,9 @@
 """The Plots tab, over the kick's time (s, 0 at the kick command): COM and ZMP against the
-support polygon's bounds (x forward, y left; m, stance frame), and every joint of the kick leg at
-once, in degrees and as a share of its range (0 % its lower limit, 100 % its upper one).
+support polygon's bounds (x forward, y left; m, stance frame), and the joints the *Joints*
+picker shows (the kick leg, the support leg, the arms and head, or one joint) at once: in degrees
+(one joint: with its limits), as a share of their range (0 % the lower limit, 100 % the upper
+one) and their speed as a share of the servo's no-load speed (100 %: the limit Check judges,
+the speeds it judges).
 
 Every plot shows the element boundaries (dashed vertical lines, each element's number at its
 start) and the timeline's time as a vertical cursor, both drawn in the browser by
@@ -28,7 +31,7 @@ robot."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import viser
@@ -38,8 +41,10 @@ from designer.errors import KickDesignerError
 from designer.frames import FloatArray
 from designer.kick.io import Kick
 from designer.robot.platform import Robot
+from designer.robot.servo_line import joint_speed_limits
 from designer.validate.preview_rules import standing_preview
 from designer.validate.report import Report
+from designer.validate.trajectory_checks import kick_joint_speeds
 
 from ..common import TIME_LABEL
 from ..compared import held_at
@@ -48,6 +53,14 @@ from ..session import Preview, support_bounds
 
 if TYPE_CHECKING:
     from ...simulation import SimOutcome
+
+JOINTS_TITLE = "Joints (°)"
+RANGES_TITLE = "Joints in their range (%: 0 lower limit, 100 upper)"
+SPEEDS_TITLE = "Joint speeds (% of the servo's no-load speed)"
+PICKER_HINT = (
+    "the joints the three joint plots show: the kick leg, the support leg, the arms and head, "
+    "or one joint (its angle with its limits)"
+)
 
 KICK_TIME_LABEL = "kick time (s)"
 """The x series' label of every plot over the kick's time: :data:`PLOT_CURSOR_SCRIPT` draws the
@@ -229,17 +242,47 @@ def com_zmp_series(
     )
 
 
+LIMIT_LINES = ("lower limit", "upper limit")
+SPEED_LINE = ("no-load speed",)
+
+
 def joint_series(
-    names: tuple[str, ...], limits: bool, compared: bool = False
+    names: tuple[str, ...], limits: tuple[str, ...] = (), compared: bool = False
 ) -> tuple[uplot.Series, ...]:
-    """One series per kick-leg joint (labelled with its name), with ``limits`` the dashed
-    0 % and 100 % lines of the range plot, with ``compared`` the compared kick's joints."""
+    """One series per joint shown (labelled with its name), with ``compared`` the compared
+    kick's joints, then the dashed ``limits`` lines (:data:`LIMIT_LINES`: a joint's range;
+    :data:`SPEED_LINE`: the servo's no-load speed)."""
     colored = [(n, JOINT_COLORS[i % len(JOINT_COLORS)], False) for i, n in enumerate(names)]
     if compared:
         colored += [(f"compared {n}", COMPARED_COLOR, True) for n in names]
-    if limits:
-        colored += [("lower limit", "#c03030", True), ("upper limit", "#c03030", True)]
+    colored += [(label, "#c03030", True) for label in limits]
     return _series(*colored)
+
+
+JOINT_GROUPS = ("kick leg", "support leg", "arms and head")
+"""The joint picker's groups; each joint of the robot follows them as an option of its own."""
+
+
+def shown_joints(kick: Kick, robot: Robot, pick: str) -> tuple[str, ...]:
+    """The joints the picker's ``pick`` shows: a group of :data:`JOINT_GROUPS` (the legs hip to
+    ankle, as ``[legs]`` lists them; the arms and head in ``model.xml`` order) or one joint (an
+    unknown pick: the kick leg)."""
+    legs = robot.spec.legs
+    kick_leg, support_leg = (
+        (legs.right, legs.left)
+        if kick.kick_foot == "right"
+        else (
+            legs.left,
+            legs.right,
+        )
+    )
+    if pick == "arms and head":
+        return robot.free_joints
+    if pick == "support leg":
+        return tuple(support_leg)
+    if pick in robot.joint_names:
+        return (pick,)
+    return tuple(kick_leg)
 
 
 def plot_axes(y_label: str) -> tuple[uplot.Axis, ...]:
@@ -324,8 +367,11 @@ def _plot(
 class PlotHandles:
     x: viser.GuiUplotHandle
     y: viser.GuiUplotHandle
+    picker: viser.GuiDropdownHandle[str]
+    """*Joints*: the joints the three joint plots show (:func:`shown_joints`)."""
     joints: viser.GuiUplotHandle
     ranges: viser.GuiUplotHandle
+    speeds: viser.GuiUplotHandle
 
 
 class Plots:
@@ -334,30 +380,44 @@ class Plots:
     def __init__(self, tab: TabApi) -> None:
         self.tab = tab
         gui = tab.client.gui
-        names = self.kick_leg()
+        names = self.shown()
         self.h = PlotHandles(
             x=_plot(gui, "COM and ZMP, x (m) — forward", com_zmp_series("x", None, False), "m"),
             y=_plot(gui, "COM and ZMP, y (m) — left", com_zmp_series("y", None, False), "m"),
-            joints=_plot(gui, "Kick leg joints (°)", joint_series(names, False), "°"),
-            ranges=_plot(
-                gui,
-                "Kick leg joints in their range (%: 0 lower limit, 100 upper)",
-                joint_series(names, True),
-                "% of range",
+            picker=gui.add_dropdown(
+                "Joints", self._options(), initial_value=JOINT_GROUPS[0], hint=PICKER_HINT
             ),
+            joints=_plot(gui, JOINTS_TITLE, joint_series(names), "°"),
+            ranges=_plot(gui, RANGES_TITLE, joint_series(names, LIMIT_LINES), "% of range"),
+            speeds=_plot(gui, SPEEDS_TITLE, joint_series(names, SPEED_LINE), "% of no-load"),
         )
+        self.h.picker.on_update(tab.guard(self._picked))
         self._plan: tuple[Kick | None, tuple[str, FloatArray, FloatArray] | None] = (None, None)
         self._sim: tuple[object, Kick | None, Simulated | None] = (None, None, None)
         self._judged: Report | None = None  # the report whose ZMP the COM/ZMP plots carry
 
-    def kick_leg(self) -> tuple[str, ...]:
-        """The kick leg's joint names (``[legs]`` of ``platform.toml``, hip to ankle)."""
-        s = self.tab.session
-        legs = s.robot.spec.legs
-        return tuple(legs.right if s.kick.kick_foot == "right" else legs.left)
+    def _options(self) -> tuple[str, ...]:
+        return (*JOINT_GROUPS, *self.tab.session.robot.joint_names)
+
+    def shown(self) -> tuple[str, ...]:
+        """The joints the joint plots show (the picker's choice; the kick leg before it is
+        built)."""
+        h = getattr(self, "h", None)
+        pick = h.picker.value if h is not None else JOINT_GROUPS[0]
+        return shown_joints(self.tab.session.kick, self.tab.session.robot, pick)
+
+    def _picked(self, event: Any) -> None:
+        if event.client is not None:
+            self.update(com=False)
 
     def robot_changed(self) -> None:
-        """Nothing to rebuild: :meth:`update` labels the new robot's joints."""
+        """The picker lists the new robot's joints (a joint it lacks: back to the kick leg);
+        :meth:`update` labels them."""
+        options = self._options()
+        if tuple(self.h.picker.options) != options:
+            if self.h.picker.value not in options:
+                self.h.picker.value = JOINT_GROUPS[0]
+            self.h.picker.options = options
 
     def simulated(self) -> Simulated | None:
         """The shown simulation's COM and ZMP at the plots' times, or None when the simulated
@@ -398,17 +458,34 @@ class Plots:
             self._update_com(preview, sim, t, element)
         if not joints:
             return
-        names = self.kick_leg()
+        self._update_joints(preview, t, element)
+
+    def _update_joints(self, preview: Preview, t: FloatArray, element: FloatArray) -> None:
+        """Redraw the joint plots of the picked joints at times ``t``: degrees (one joint: with
+        its limits), share of the range, and speed as a share of the servo's no-load speed
+        (what Check judges)."""
+        s, traj, n = self.tab.session, preview.traj, len(t)
+        names = self.shown()
         index = [s.robot.joint_names.index(name) for name in names]
         q = hold(np.degrees(traj.q[:, index]), n)
         lower = np.degrees(s.robot.lower[index])
         upper = np.degrees(s.robot.upper[index])
         c = self.tab.compared
         qc = [] if c is None else list(held_at(c.traj, np.degrees(c.traj.q[:, index]), t).T)
-        self._set(self.h.joints, [t, element, *q.T, *qc], joint_series(names, False, bool(qc)))
+        one = LIMIT_LINES if len(names) == 1 else ()
+        bounds = [np.full(n, lower[0]), np.full(n, upper[0])] if one else []
+        series = joint_series(names, one, bool(qc))
+        self._set(self.h.joints, [t, element, *q.T, *qc, *bounds], series)
         share = 100.0 * (q - lower) / np.maximum(upper - lower, 1e-9)
         limits = [np.zeros(n), np.full(n, 100.0)]
-        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, True))
+        self._set(self.h.ranges, [t, element, *share.T, *limits], joint_series(names, LIMIT_LINES))
+        speed = kick_joint_speeds(s.kick, s.robot, traj)[:, index] if s.kick.elements else None
+        no_load = joint_speed_limits(s.robot)[index]
+        pct = np.zeros((n, len(index))) if speed is None else hold(100.0 * speed / no_load, n)
+        pct[len(traj.t) :] = 0.0  # standing in its end pose after the kick
+        self._set(
+            self.h.speeds, [t, element, *pct.T, np.full(n, 100.0)], joint_series(names, SPEED_LINE)
+        )
 
     def _update_com(
         self, preview: Preview, sim: Simulated | None, t: FloatArray, element: FloatArray

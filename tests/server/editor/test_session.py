@@ -560,3 +560,22 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
         "after the play: the ball rolls on (last: step **5** walk step (left support))"
     )
     assert play_readout(SimOutcome(_sim_result()), 1.0) is None  # a kick simulated alone
+
+
+def test_an_arm_target_makes_the_kick_format_4_and_an_unknown_joint_is_refused(
+    kick_store: KickStore,
+) -> None:
+    session = EditorSession.open(kick_store, "darwin_op", "front_right")
+    session.set_field(2, "joint_targets.l_sho_pitch", -30.0)
+    assert session.kick.format == "kick-designer.kick/4"
+    assert session.kick.elements[2].joint_targets == {"l_sho_pitch": -30.0}
+    session.set_field(2, "profile", "step")  # a format 3 profile keeps format 4
+    assert session.kick.format == "kick-designer.kick/4"
+    j = session.robot.joint_names.index("l_sho_pitch")
+    traj = session.preview(validate=False).traj
+    assert traj.q[traj.element == 2][-1, j] == pytest.approx(np.radians(-30.0))
+    for bad in ("joint_targets.l_knee", "joint_targets.nose"):
+        with pytest.raises(EditError, match="not an editable field"):
+            session.set_field(2, bad, 5.0)
+    with pytest.raises(EditError, match=r"joint_targets\.l_sho_pitch: -200\.0° breaks the rule"):
+        session.set_field(2, "joint_targets.l_sho_pitch", -200.0)

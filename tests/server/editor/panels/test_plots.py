@@ -8,9 +8,12 @@ import threading
 from typing import Any, cast
 
 import numpy as np
+import pytest
 import viser
 
+from designer.robot.servo_line import joint_speed_limits
 from designer.validate.report import validate_kick
+from designer.validate.trajectory_checks import joint_speeds
 from server.editor.compared import Compared
 from server.editor.panels.plots import COMPARED_COLOR, Plots
 from server.editor.session import EditorSession
@@ -30,6 +33,9 @@ class Host:
 
     def sim_visible(self) -> bool:
         return False
+
+    def guard(self, fn: Any) -> Any:
+        return fn
 
 
 def _labels(handle: Any) -> list[str]:
@@ -122,3 +128,37 @@ def test_an_edit_validated_next_sends_its_com_zmp_plots_once(
     assert len(drawn[0]) == len(session.preview(validate=False).traj.t)
     plots.validated()
     assert plots.h.x.data is drawn  # already carries this report's ZMP
+
+
+def test_the_joint_picker_shows_every_joint_its_range_and_its_speed(
+    viser_server: viser.ViserServer, kick_store: KickStore
+) -> None:
+    """*Joints* (issue 23, item 2): the kick leg by default; the support leg, the arms and head
+    or one joint (its angle with its limit lines, degrees) on demand; the speed plot is the
+    speed Check judges as a share of the servo's no-load speed, with the 100 % line."""
+    session = EditorSession.open(kick_store, "darwin_op", "front_right")
+    robot = session.robot
+    plots = Plots(cast(Any, Host(viser_server, session)))
+    plots.update()
+    leg = list(robot.spec.legs.right)
+    assert _labels(plots.h.joints)[2:] == leg
+    assert _labels(plots.h.speeds)[2:] == [*leg, "no-load speed"]
+    traj = session.preview(validate=False).traj
+    knee = robot.joint_names.index("r_knee")
+    expected = 100 * joint_speeds(robot, traj)[:, knee] / joint_speed_limits(robot)[knee]
+    np.testing.assert_allclose(np.asarray(plots.h.speeds.data[2 + 3]), expected, atol=1e-9)
+    assert expected.max() > 10.0  # the kick leg moves
+    plots.h.picker.value = "arms and head"
+    plots.update(com=False)
+    assert _labels(plots.h.joints)[2:] == list(robot.free_joints)
+    plots.h.picker.value = "support leg"
+    plots.update(com=False)
+    assert _labels(plots.h.ranges)[2:] == [*robot.spec.legs.left, "lower limit", "upper limit"]
+    plots.h.picker.value = "l_el"
+    session.set_field(1, "joint_targets.l_el", -90.0)
+    plots.update(com=False)
+    assert _labels(plots.h.joints)[2:] == ["l_el", "lower limit", "upper limit"]
+    data = [np.asarray(d) for d in plots.h.joints.data]
+    assert data[2].min() == pytest.approx(-90.0, abs=0.5)  # the target reached
+    assert (data[3] == -160.0).all() and (data[4] == 0.0).all()  # its limits, degrees
+    assert np.asarray(plots.h.speeds.data[2]).max() > 10.0  # the arm moves
