@@ -688,7 +688,7 @@ def kick_plots(page: Any, expr: str) -> list[Any]:
     return list(page.evaluate(f"{PLOTS_JS}.map(c => {expr})"))
 
 
-def plots_tab(page: Any, n: int = 4) -> None:
+def plots_tab(page: Any, n: int = 5) -> None:
     """Show the Plots tab and wait for its ``n`` plots to be laid out."""
     page.get_by_role("tab", name="Plots").click(timeout=PAGE_WAIT_MS)  # a hang guard
     wait_for(lambda: len(kick_plots(page, "1")) == n, f"the {n} plots drawn", timeout=120)
@@ -738,12 +738,12 @@ def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_ti
     titles = kick_plots(page, "c.root.querySelector('.u-title').textContent")
     labels = kick_plots(page, "c.series.slice(1).map(s => s.label)")
     # every joint of the kick leg at once, each labelled, in degrees and in its range
-    assert labels[titles.index("Kick leg joints (°)")] == ["element", *leg]
-    ranges = next(i for i, t in enumerate(titles) if t.startswith("Kick leg joints in their range"))
+    assert labels[titles.index("Joints (°)")] == ["element", *leg]
+    ranges = next(i for i, t in enumerate(titles) if t.startswith("Joints in their range"))
     assert labels[ranges] == ["element", *leg, "lower limit", "upper limit"]
     drawn = kick_plots(page, "Array.from(c.data[5])")  # the knee (after t and element)
     index = tab.session.robot.joint_names.index(leg[3])
-    assert drawn[titles.index("Kick leg joints (°)")] == pytest.approx(
+    assert drawn[titles.index("Joints (°)")] == pytest.approx(
         np.degrees(traj.q[:, index]), abs=1e-9
     )
     # the element boundaries: dashed lines at each element's start (its number there) and at
@@ -758,7 +758,7 @@ def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_ti
             "Array.from(c.over.querySelectorAll('.kd-element-boundary'))"
             ".map(l => [c.posToVal(parseFloat(l.style.left), 'x'), l.dataset.element || null])",
         )
-        return len(lines) == 4 and all(
+        return len(lines) == 5 and all(
             len(drawn) == len(traj.boundaries)
             and np.allclose([x for x, _ in drawn], traj.boundaries, atol=0.03)
             and [e for _, e in drawn] == numbers
@@ -769,7 +769,7 @@ def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_ti
     # no tick label (nor anything else) is cut by a plot's edge (polled: a redraw may be under
     # way)
     wait_for(
-        lambda: kick_plots(page, EDGE_INK_JS) == [0] * 4,
+        lambda: kick_plots(page, EDGE_INK_JS) == [0] * 5,
         "no ink on the plots' edges",
         state=lambda: f"edge ink {kick_plots(page, EDGE_INK_JS)} in {titles}",
     )
