@@ -116,6 +116,17 @@ def test_mirror_command(tmp_path):
     assert load_kick(out) == load_kick(KICKS / "darwin_op" / "front_left.json")
 
 
+def test_mirror_command_mirrors_arm_targets_by_the_robots_axes(tmp_path):
+    doc = json.loads((KICKS / "op3" / "front_left.json").read_text())
+    doc["format"] = "kick-designer.kick/4"
+    doc["elements"][1]["joint_targets"] = {"l_el": 40.0, "r_sho_pitch": -20.0}
+    src, out = tmp_path / "in.json", tmp_path / "out.json"
+    src.write_text(json.dumps(doc))
+    assert main(["mirror", str(src), str(out)]) == 0
+    # OP3's elbows turn about x: the angle negates (the name alone says nothing of it)
+    assert load_kick(out).elements[1].joint_targets == {"r_el": -40.0, "l_sho_pitch": -20.0}
+
+
 def test_export_command_and_refusal(tmp_path, capsys):
     out = tmp_path / "k.csv"
     args = ["export", str(KICKS / "darwin_op" / "front_right.json"), "--format", "csv"]

@@ -44,3 +44,16 @@ def test_added_and_removed_elements_are_one_change_each() -> None:
     assert changes[0].new == MISSING and changes[0].old.startswith("an element (")
     back = kick_changes(new, old)
     assert back[0].old == MISSING
+
+
+def test_an_arm_target_is_one_change_by_its_joint() -> None:
+    old = kick()
+    els = list(old.elements)
+    els[1] = els[1].model_copy(update={"joint_targets": {"l_sho_pitch": -30.0}})
+    new = old.model_copy(update={"format": "kick-designer.kick/4", "elements": els})
+    lines = [c.line() for c in kick_changes(old, new)]
+    label = old.elements[1].label
+    assert lines == [
+        f"element 1 ({label}) · joint_targets.l_sho_pitch: {MISSING} → -30",
+        "format: kick-designer.kick/1 → kick-designer.kick/4",
+    ]
