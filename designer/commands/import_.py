@@ -38,6 +38,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--robot", default="darwin_op", help="platform (default darwin_op)")
     p.add_argument(
+        "--arms",
+        action="store_true",
+        help="move darwin_op's arms as BasicKick does (kick.qLArm, qRArm, armGain: format 4 "
+        "joint_targets); without it the arms keep the stance",
+    )
+    p.add_argument(
         "-o",
         "--output",
         required=True,
@@ -76,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
         robot = load_robot(args.robot, args.robots)
         config = read_lua(args.file)
         walk = read_lua(args.walk) if args.walk else None
-        kicks, skipped = import_tables(config, walk, robot, args.kick)
+        kicks, skipped = import_tables(config, walk, robot, args.kick, arms=args.arms)
     except KickDesignerError as exc:
         return fail(NAME, str(exc), EXIT_INVALID)
     for note in skipped:

@@ -30,9 +30,11 @@ elements:
   its length (their kick targets lie beyond it by design); its ``joint_speed`` is ``saturate``:
   BasicKick sends its targets whatever the servos can follow.
 
-Not mapped (each a line of the kick's description when it applies): the arm poses and swing
-(``kick.qLArm``, ``armGain``), the gyro feedback (the platform's ``[stabilizer]`` is used), the
-per-robot calibration (``kickXComp``). Angles in the Lua files are radians, in kick files
+With ``arms`` (``--arms``), darwin_op's arms as BasicKick's ``motion_arms`` moves them
+(:func:`arm_targets`, format 4 ``joint_targets``). Not mapped (each a line of the kick's
+description when it applies): the arm poses and swing without ``arms`` (``kick.qLArm``,
+``armGain``), the arms' gyro feedback, the gyro feedback (the platform's ``[stabilizer]`` is
+used), the per-robot calibration (``kickXComp``). Angles in the Lua files are radians, in kick files
 degrees; lengths metres; durations seconds.
 """
 
@@ -86,6 +88,61 @@ AUTHORS_HIP_X_M = 0.0
 """Where the authors' leg IK puts the hips ahead of the torso origin, m: 0
 (Lib/Platform/OP/Kinematics/OPKinematics.cpp ``inverse_leg``: ``xHipOffset[0] = 0``, though
 OPKinematics.h defines ``hipOffsetX = .008``)."""
+
+
+ARM_JOINTS = {
+    "left": ("l_sho_pitch", "l_sho_roll", "l_el"),
+    "right": ("r_sho_pitch", "r_sho_roll", "r_el"),
+}
+"""darwin_op's arm joints in the order of the authors' ``qLArm`` / ``qRArm`` (shoulder pitch,
+shoulder roll, elbow)."""
+AUTHORS_ARM_ZERO_DEG = (90.0, 0.0, 0.0)
+"""darwin_op's model angle = the authors' less this, degrees: their shoulder pitch is 0 with the
+arm forward (NAO's convention), the model's with it down; roll and elbow share their zero
+(robots/darwin_op/README.md, "Joint map": the servos' ``posZero`` and ``dirReverse`` against
+the model's map)."""
+ARM_SWING_MAX_DEG = 50.0
+"""BasicKick's arm swing: the shoulder pitches move by ``footRel / armGain`` times this, at most
+this either way (``footRel`` the left foot's x less the right foot's in the body frame, m)."""
+
+
+@dataclass(frozen=True)
+class Arms:
+    """What BasicKick reads of ``kick`` for the arms: ``left``/``right`` the ``qLArm`` /
+    ``qRArm`` pose (rad, the authors' convention), ``gain`` ``armGain`` (m)."""
+
+    left: tuple[float, ...]
+    right: tuple[float, ...]
+    gain: float
+
+
+def arms_of(kick_table: dict[str, Any]) -> Arms:
+    """The kick table's arm figures (``kick.qLArm``, ``qRArm``, ``armGain``)."""
+    gain = _number(kick_table.get("armGain"), "kick.armGain")
+    if gain <= 0.0:
+        raise UpennImportError(f"kick.armGain: {gain:g}: must be > 0 (metres of foot travel)")
+    return Arms(
+        left=_vector(kick_table.get("qLArm"), "kick.qLArm", 3),
+        right=_vector(kick_table.get("qRArm"), "kick.qRArm", 3),
+        gain=gain,
+    )
+
+
+def arm_targets(st: _State, arms: Arms) -> dict[str, float]:
+    """darwin_op's arm joint targets, degrees, at BasicKick's state ``st``: the kick's arm pose
+    with the shoulder pitches swung against the feet (``motion_arms``: the left arm forward as
+    the right foot goes ahead, the right one back); the gyro's arm feedback is not mapped."""
+    a = float(st.body[2])
+    apart = st.feet["left"][:2] - st.feet["right"][:2]
+    foot_rel = math.cos(a) * apart[0] + math.sin(a) * apart[1]  # along the body's heading
+    swing = math.radians(ARM_SWING_MAX_DEG)
+    angle = min(swing, max(-swing, foot_rel / arms.gain * swing))
+    out = {}
+    for side, pose, sign in (("left", arms.left, 1.0), ("right", arms.right, -1.0)):
+        q = (pose[0] + sign * angle, pose[1], pose[2])
+        for name, value, zero in zip(ARM_JOINTS[side], q, AUTHORS_ARM_ZERO_DEG, strict=True):
+            out[name] = math.degrees(value) - zero
+    return out
 
 
 class UpennImportError(KickDesignerError):
@@ -242,7 +299,13 @@ def hip_shift(robot: Robot) -> float:
 
 
 def _element(
-    st: _State, kind: int, duration: float, support_leg: Side, walk: WalkFigures, robot: Robot
+    st: _State,
+    kind: int,
+    duration: float,
+    support_leg: Side,
+    walk: WalkFigures,
+    robot: Robot,
+    arms: Arms | None = None,
 ) -> Element:
     # BasicKick starts the feet at x = -supportX from uBody's origin; here they start at the
     # platform's stance, so uBody's origin lies supportX ahead of them
@@ -272,14 +335,22 @@ def _element(
         torso=_pose(centre[0], centre[1], centre[2], st.roll, walk.body_tilt, torso[2]),
         right_foot=feet["right"],
         joint_offsets={k: math.degrees(v) for k, v in hips.items() if v != 0.0},
+        joint_targets={} if arms is None else arm_targets(st, arms),
     )
 
 
 def stationary_kick(
-    key: str, entry: Any, walk: WalkFigures, robot: Robot, hip_roll_comp: float
+    key: str,
+    entry: Any,
+    walk: WalkFigures,
+    robot: Robot,
+    hip_roll_comp: float,
+    arms: Arms | None = None,
 ) -> Kick:
     """The kick file of ``kick.def[key]`` (``entry``: its ``supportLeg`` and ``def``) on
-    ``robot``, played as BasicKick plays it (module docstring); ``hip_roll_comp`` rad."""
+    ``robot``, played as BasicKick plays it (module docstring); ``hip_roll_comp`` rad; with
+    ``arms`` the arms as BasicKick moves them (format 4 ``joint_targets``, darwin_op's joints:
+    :func:`arm_targets`)."""
     where = f"kick.def[{key!r}]"
     if not isinstance(entry, dict) or not isinstance(entry.get("def"), list) or not entry["def"]:
         raise UpennImportError(f"{where}: needs 'supportLeg' and a non-empty 'def' table")
@@ -306,12 +377,18 @@ def stationary_kick(
         kind, duration = _apply_row(st, row, here, walk)
         _hip_roll(st, i + 1, len(rows), kind, hip_roll_comp)
         try:
-            elements.append(_element(st, kind, duration, support_leg, walk, robot))
+            elements.append(_element(st, kind, duration, support_leg, walk, robot, arms))
         except ValidationError as exc:
             raise _refused(here, exc) from None
     kick_foot: Side = "right" if support_leg == "left" else "left"
+    arm_note = (
+        "the arm pose and swing (qLArm, qRArm, armGain) as joint_targets, the arms' gyro "
+        "feedback not; "
+        if arms is not None
+        else "the arm pose and swing (qLArm, armGain), "
+    )
     return Kick(
-        format="kick-designer.kick/3",
+        format="kick-designer.kick/3" if arms is None else "kick-designer.kick/4",
         name=kick_name(key, "upenn_"),
         robot=robot.id,
         type="stationary",
@@ -320,9 +397,9 @@ def stationary_kick(
             f"Imported from {SOURCE} Config_OP_Kick.lua kick.def[{key!r}] as BasicKick.lua plays "
             f"it (kick-designer import upenn): walk.bodyHeight {walk.body_height:g} m, bodyTilt "
             f"{math.degrees(walk.body_tilt):g}°, footX {walk.foot_x:g} m, hipRollCompensation "
-            f"{math.degrees(hip_roll_comp):g}°; feet from {robot.id}'s stance. Not mapped: the "
-            "arm pose and swing (qLArm, armGain), the kick's gyro feedback (the platform's "
-            "[stabilizer] plays), kickXComp calibration."
+            f"{math.degrees(hip_roll_comp):g}°; feet from {robot.id}'s stance. Not mapped: "
+            f"{arm_note}the kick's gyro feedback (the platform's [stabilizer] plays), kickXComp "
+            "calibration."
         ),
         elements=elements,
         beyond_reach="straighten",
@@ -482,13 +559,15 @@ def import_tables(
     walk_config: dict[str, Any] | None,
     robot: Robot,
     only: Sequence[str] = (),
+    arms: bool = False,
 ) -> tuple[list[Kick], list[str]]:
     """The kick files of an evaluated configuration (:func:`designer.tools.upenn_lua.read_lua`):
     one stationary kick per ``kick.def`` entry, one walk-kick per ``walk.walkKickDef`` entry of
     the three-step structure, by table key (Lua keeps no order), and why each other walk-kick
     entry was left out (named in ``only``, it is refused instead). ``walk_config`` gives the walk
     figures (default: the file's own ``walk`` table); ``only``: the table keys to import (all
-    when empty)."""
+    when empty); ``arms``: the stationary kicks move the arms as BasicKick does (format 4,
+    darwin_op only: :data:`AUTHORS_ARM_ZERO_DEG`)."""
     defs, walk_defs = table_entries(config)
     if not defs and not walk_defs:
         raise UpennImportError("neither kick.def nor walk.walkKickDef: nothing to import")
@@ -504,8 +583,16 @@ def import_tables(
         math.radians(5.0),  # BasicKick's default
     )
     comp = _number(comp, "kick.hipRollCompensation")
+    arm_figures = None
+    if arms and defs:
+        if robot.id != "darwin_op":
+            raise UpennImportError(
+                f"--arms: the authors' arm angles are mapped to darwin_op's model only (not "
+                f"{robot.id}: robots/darwin_op/README.md, Joint map)"
+            )
+        arm_figures = arms_of(kick_table if isinstance(kick_table, dict) else {})
     kicks = [
-        stationary_kick(key, entry, walk, robot, comp)
+        stationary_kick(key, entry, walk, robot, comp, arm_figures)
         for key, entry in sorted(defs.items())
         if not only or key in only
     ]

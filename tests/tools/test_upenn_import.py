@@ -283,3 +283,29 @@ def test_the_walk_kicks_validate_at_the_authors_walk(
     front = imported[kick_name("FrontRight", "upenn_walk_")]
     strict = validate_kick(front.model_copy(update={"stance_limits": "error"}), robot)
     assert [p.path for p in strict.errors] == ["walk.kick_step.swing.strike_ahead"]
+
+
+def test_arms_as_basickick_moves_them(darwin: Robot, authors: dict[str, Any]) -> None:
+    """``arms``: every element holds the authors' kick arm pose (qLArm, qRArm on darwin_op's
+    model: shoulder pitch less 90°), the shoulder pitches swung by footRel / armGain · 50° (at
+    most 50°) against the feet: at the forward-right kick's strike the right foot is ahead, the
+    left arm forward and the right one back by the full 50°."""
+    walk = read_lua(FIXTURES / "Config_Test_Walk.lua")
+    config = read_lua(FIXTURES / "Config_Test_Kick.lua")
+    (kick,), _ = import_tables(config, walk, darwin, ["kickForwardRight"], arms=True)
+    assert kick.format == "kick-designer.kick/4" and "as joint_targets" in kick.description
+    left, right = authors["kick"]["q_larm_deg"], authors["kick"]["q_rarm_deg"]
+    first = kick.elements[0].joint_targets  # feet side by side: no swing
+    assert first["l_sho_pitch"] == pytest.approx(left[0] - 90.0)
+    for side, figures in (("l", left), ("r", right)):
+        assert first[f"{side}_sho_roll"] == pytest.approx(figures[1])
+        assert first[f"{side}_el"] == pytest.approx(figures[2])
+    strike = next(e for e in kick.elements if e.profile == "step").joint_targets
+    assert strike["l_sho_pitch"] == pytest.approx(left[0] - 90.0 - 50.0)
+    assert strike["r_sho_pitch"] == pytest.approx(right[0] - 90.0 + 50.0)
+    saved = dump_kick(kick)
+    assert dump_kick(parse_kick(saved)) == saved
+    plain, _ = import_tables(config, walk, darwin, ["kickForwardRight"])
+    assert plain[0].format == "kick-designer.kick/3" and not plain[0].elements[0].joint_targets
+    with pytest.raises(UpennImportError, match="darwin_op's model only"):
+        import_tables(config, walk, load_robot("op3"), ["kickForwardRight"], arms=True)
