@@ -1,5 +1,5 @@
 """``kick-designer import upenn FILE.lua [--walk WALK.lua] [--kick NAME]... [--robot ID]
--o OUT [--force]``: the paper's authors' kick tables as kick files
+[--arms] -o OUT [--force]``: the paper's authors' kick tables as kick files
 (:mod:`designer.tools.upenn_import`, the Lua evaluated by :mod:`designer.tools.upenn_lua`)."""
 
 from __future__ import annotations
