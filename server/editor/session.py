@@ -16,6 +16,7 @@ through the same :class:`~server.store.KickStore` and revision check.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -26,6 +27,7 @@ from designer.kick.io import (
     BODIES,
     FORMAT_V3,
     FORMAT_V4,
+    SAVED_DIGITS,
     V3_AND_LATER,
     V3_PROFILES,
     Element,
@@ -208,12 +210,20 @@ class EditorSession:
             if parts[0] == "profile" and value in V3_PROFILES and doc["format"] not in V3_AND_LATER:
                 doc["format"] = FORMAT_V3  # a format 3 profile
         elif len(parts) == 2 and parts[0] == "joint_targets" and parts[1] in self.robot.free_joints:
-            where = f"elements[{element}].{path}"
-            target["joint_targets"] = {**target["joint_targets"], parts[1]: _number(value, where)}
+            degrees = _number(value, f"elements[{element}].{path}")
+            if parts[1] not in target["joint_targets"] and degrees == self.stance_degrees(parts[1]):
+                return  # the stance angle the field shows, retyped: no change
+            target["joint_targets"] = {**target["joint_targets"], parts[1]: degrees}
             doc["format"] = FORMAT_V4  # joint targets are format 4's
         else:
             raise EditError(f"elements[{element}].{path}: not an editable field")
         self._replace(self._rebuild(doc), coalesce)
+
+    def stance_degrees(self, joint: str) -> float:
+        """A joint's stance angle, degrees, to the kick file's precision (what an *Arms and
+        head* field shows for an element that names no target for it)."""
+        robot = self.robot
+        return round(math.degrees(robot.q_stance[robot.joint_names.index(joint)]), SAVED_DIGITS)
 
     def set_walk_field(self, path: str, value: Any, coalesce: Any = None) -> None:
         """Set ``walk.<path>`` of a walk-kick file's step sequence (``support_step.period``,

@@ -12,7 +12,6 @@ they are for an uploaded file with the same problem (:mod:`server.editor.session
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -21,7 +20,7 @@ from typing import Any, get_args
 import viser
 
 from designer.errors import Problem
-from designer.kick.io import BODIES, SAVED_DIGITS, Profile
+from designer.kick.io import BODIES, Profile
 from designer.kick.model import POSE_FIELDS
 
 from ..common import add_markdown, set_markdown
@@ -161,10 +160,7 @@ class ElementPanel:
 
     def _joint_value(self, targets: dict[str, float], name: str) -> float:
         """A joint's target in an element's ``targets``, else its stance angle, degrees."""
-        robot = self.tab.session.robot
-        if name in targets:
-            return targets[name]
-        return round(math.degrees(robot.q_stance[robot.joint_names.index(name)]), SAVED_DIGITS)
+        return targets[name] if name in targets else self.tab.session.stance_degrees(name)
 
     def update(self) -> None:
         s = self.tab.session

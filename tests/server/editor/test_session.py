@@ -566,6 +566,9 @@ def test_an_arm_target_makes_the_kick_format_4_and_an_unknown_joint_is_refused(
     kick_store: KickStore,
 ) -> None:
     session = EditorSession.open(kick_store, "darwin_op", "front_right")
+    shipped = session.kick
+    session.set_field(2, "joint_targets.l_sho_roll", 15.0)  # its stance angle, retyped
+    assert session.kick == shipped and session.stance_degrees("l_sho_roll") == 15.0
     session.set_field(2, "joint_targets.l_sho_pitch", -30.0)
     assert session.kick.format == "kick-designer.kick/4"
     assert session.kick.elements[2].joint_targets == {"l_sho_pitch": -30.0}
