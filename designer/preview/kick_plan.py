@@ -363,6 +363,20 @@ class PreviewKickPlan:
         return replace(last, support=other(self.kick.kick_foot), via=via, kind="preview_kick")
 
 
+def _with_free_joints(
+    kick: Kick, robot: Robot, q: FloatArray, trajectory: Trajectory | None
+) -> FloatArray:
+    """``q`` (n, nj; the kick's samples at the control period) with the joints the leg IK does
+    not drive (arms, head) at the kick's generated angles (its ``joint_targets``), sample by
+    sample as :func:`kick_samples` takes the feet."""
+    traj = trajectory if trajectory is not None else generate(kick, robot, robot.control_rate)
+    idx = np.minimum(np.arange(len(q)), len(traj.t) - 1)
+    cols = [robot.joint_names.index(n) for n in robot.free_joints]
+    out = q.copy()
+    out[:, cols] = traj.q[np.ix_(idx, cols)]
+    return out
+
+
 def _pose2(a: ArrayLike) -> Pose2:
     v = np.asarray(a, dtype=float)
     return (float(v[0]), float(v[1]), float(v[2]))
@@ -423,6 +437,8 @@ def plan_preview_kick(
     )
     poses = _kick_poses(robot, start, samples, run, dt)
     q, _ = joint_targets(robot, poses, compensate)
+    if any(e.joint_targets for e in kick.elements):  # the arms and head of the file (format 4)
+        q = _with_free_joints(kick, robot, q, trajectory)
     return PreviewKickPlan(
         kick, start, samples, tuple(resume), dt, run, n, target, finish, poses, readonly(q),
         _pose2(velocity),

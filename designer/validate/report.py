@@ -175,6 +175,17 @@ def check_kick_shape(kick: Kick) -> list[Problem]:
                     element=i,
                 )
             )
+        if kick.type == "preview" and i == len(kick.elements) - 1 and e.joint_targets:
+            warnings.append(
+                Problem(
+                    element_path(i, "joint_targets"),
+                    f"{', '.join(e.joint_targets)}: the walk resumes after a preview kick with "
+                    "the arms and head at the stance: they jump back there at the switch (end "
+                    "the kick at the stance: no targets in its last element)",
+                    severity="warning",
+                    element=i,
+                )
+            )
         if e.profile == "swing" and e.support == "double":
             warnings.append(
                 Problem(

@@ -7,6 +7,7 @@ import pytest
 
 from designer import load_kick, load_robot
 from designer.kick.io import Kick
+from designer.motion.trajectory import generate
 from designer.preview.hybrid import HybridController
 from designer.preview.kick_plan import PreviewKickError, kick_support, strike_element
 from designer.walk.analytic_zmp import ComState
@@ -131,3 +132,31 @@ def test_bench_has_its_hybrid_rows():
     keys = ("hybrid_walk_step_us", "hybrid_preview_step_us", "hybrid_trigger_ms")
     assert all(figures[k] > 0 for k in (*keys, "hybrid_handover_plan_ms"))
     assert figures["hybrid_preview_step_us"] < figures["hybrid_walk_step_us"]
+
+
+def test_a_preview_kicks_arm_targets_are_in_its_joint_targets():
+    """Format 4 joint_targets reach the hybrid controller's targets during the preview kick
+    (the kick's generated arm angles, sample by sample)."""
+    robot = load_robot("darwin_op")
+    kick = load_kick(KICK)
+    els = list(kick.elements)
+    i = strike_element(kick)
+    els[i] = els[i].model_copy(update={"joint_targets": {"l_sho_pitch": -40.0}})
+    arms = kick.model_copy(update={"format": "kick-designer.kick/4", "elements": els})
+    h = HybridController(robot)
+    h.reset()
+    h.start()
+    for _ in range(round(2.0 / h.dt)):
+        h.step()
+    h.preview_kick(arms)
+    for _ in range(round(3.0 / h.dt)):  # the kick starts after a step on the kick foot
+        h.step()
+        if h.plan is not None:
+            break
+    plan = h.plan
+    assert plan is not None
+    traj = generate(arms, robot, robot.control_rate)
+    j = robot.joint_names.index("l_sho_pitch")
+    k = plan.samples.strike
+    assert np.degrees(plan.q[k, j]) == pytest.approx(-40.0, abs=0.5)
+    np.testing.assert_allclose(plan.q[:, j], traj.q[: len(plan.q), j], atol=1e-12)

@@ -241,3 +241,15 @@ def test_joint_targets_name_arm_and_head_joints_and_keep_their_limits(darwin, fr
     assert "joint l_el would turn at" in fast[0].message
     elements[1] = elements[1].model_copy(update={"joint_targets": {"l_el": -40.0}})
     assert validate_kick(kick.model_copy(update={"elements": elements}), darwin).ok
+
+
+def test_a_preview_kick_ending_off_the_stance_arms_is_warned():
+    kick, _ = check_file(KICKS / "darwin_op" / "preview_front_right.json")
+    assert kick is not None
+    els = list(kick.elements)
+    els[-1] = els[-1].model_copy(update={"joint_targets": {"r_sho_pitch": 10.0}})
+    arms = kick.model_copy(update={"format": "kick-designer.kick/4", "elements": els})
+    warned = [
+        p for p in validate_kick(arms, load_robot("darwin_op")).warnings if "jump back" in p.message
+    ]
+    assert [p.path for p in warned] == [f"elements[{len(els) - 1}].joint_targets"]
