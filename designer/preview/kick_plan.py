@@ -371,7 +371,7 @@ def _with_free_joints(
     sample as :func:`kick_samples` takes the feet."""
     traj = trajectory if trajectory is not None else generate(kick, robot, robot.control_rate)
     idx = np.minimum(np.arange(len(q)), len(traj.t) - 1)
-    cols = [robot.joint_names.index(n) for n in robot.free_joints]
+    cols = np.array([robot.joint_names.index(n) for n in robot.free_joints], dtype=np.intp)
     out = q.copy()
     out[:, cols] = traj.q[np.ix_(idx, cols)]
     return out

@@ -410,6 +410,12 @@ class Plots:
         if event.client is not None:
             self.update(com=False)
 
+    def pick(self, choice: str) -> None:
+        """Show ``choice`` (a group of :data:`JOINT_GROUPS` or a joint) in the joint plots, as
+        the picker does."""
+        self.h.picker.value = choice
+        self.update(com=False)
+
     def robot_changed(self) -> None:
         """The picker lists the new robot's joints (a joint it lacks: back to the kick leg);
         :meth:`update` labels them."""

@@ -148,15 +148,12 @@ def test_the_joint_picker_shows_every_joint_its_range_and_its_speed(
     expected = 100 * joint_speeds(robot, traj)[:, knee] / joint_speed_limits(robot)[knee]
     np.testing.assert_allclose(np.asarray(plots.h.speeds.data[2 + 3]), expected, atol=1e-9)
     assert expected.max() > 10.0  # the kick leg moves
-    plots.h.picker.value = "arms and head"
-    plots.update(com=False)
+    plots.pick("arms and head")
     assert _labels(plots.h.joints)[2:] == list(robot.free_joints)
-    plots.h.picker.value = "support leg"
-    plots.update(com=False)
+    plots.pick("support leg")
     assert _labels(plots.h.ranges)[2:] == [*robot.spec.legs.left, "lower limit", "upper limit"]
-    plots.h.picker.value = "l_el"
     session.set_field(1, "joint_targets.l_el", -90.0)
-    plots.update(com=False)
+    plots.pick("l_el")
     assert _labels(plots.h.joints)[2:] == ["l_el", "lower limit", "upper limit"]
     data = [np.asarray(d) for d in plots.h.joints.data]
     assert data[2].min() == pytest.approx(-90.0, abs=0.5)  # the target reached
