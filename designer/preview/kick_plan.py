@@ -368,7 +368,9 @@ def _with_free_joints(
 ) -> FloatArray:
     """``q`` (n, nj; the kick's samples at the control period) with the joints the leg IK does
     not drive (arms, head) at the kick's generated angles (its ``joint_targets``), sample by
-    sample as :func:`kick_samples` takes the feet."""
+    sample as :func:`kick_samples` takes the feet; ``q`` itself when it names none."""
+    if not any(e.joint_targets for e in kick.elements):
+        return q
     traj = trajectory if trajectory is not None else generate(kick, robot, robot.control_rate)
     idx = np.minimum(np.arange(len(q)), len(traj.t) - 1)
     cols = np.array([robot.joint_names.index(n) for n in robot.free_joints], dtype=np.intp)
@@ -436,9 +438,7 @@ def plan_preview_kick(
         last_support=standing,
     )
     poses = _kick_poses(robot, start, samples, run, dt)
-    q, _ = joint_targets(robot, poses, compensate)
-    if any(e.joint_targets for e in kick.elements):  # the arms and head of the file (format 4)
-        q = _with_free_joints(kick, robot, q, trajectory)
+    q = _with_free_joints(kick, robot, joint_targets(robot, poses, compensate)[0], trajectory)
     return PreviewKickPlan(
         kick, start, samples, tuple(resume), dt, run, n, target, finish, poses, readonly(q),
         _pose2(velocity),

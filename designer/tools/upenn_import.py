@@ -339,6 +339,26 @@ def _element(
     )
 
 
+def _description(
+    key: str, walk: WalkFigures, robot: Robot, hip_roll_comp: float, arms: bool
+) -> str:
+    """A stationary import's description: its source, the figures it read, what is not mapped."""
+    arm_note = (
+        "the arm pose and swing (qLArm, qRArm, armGain) as joint_targets, the arms' gyro "
+        "feedback not; "
+        if arms
+        else "the arm pose and swing (qLArm, armGain), "
+    )
+    return (
+        f"Imported from {SOURCE} Config_OP_Kick.lua kick.def[{key!r}] as BasicKick.lua plays "
+        f"it (kick-designer import upenn): walk.bodyHeight {walk.body_height:g} m, bodyTilt "
+        f"{math.degrees(walk.body_tilt):g}°, footX {walk.foot_x:g} m, hipRollCompensation "
+        f"{math.degrees(hip_roll_comp):g}°; feet from {robot.id}'s stance. Not mapped: "
+        f"{arm_note}the kick's gyro feedback (the platform's [stabilizer] plays), kickXComp "
+        "calibration."
+    )
+
+
 def stationary_kick(
     key: str,
     entry: Any,
@@ -381,26 +401,13 @@ def stationary_kick(
         except ValidationError as exc:
             raise _refused(here, exc) from None
     kick_foot: Side = "right" if support_leg == "left" else "left"
-    arm_note = (
-        "the arm pose and swing (qLArm, qRArm, armGain) as joint_targets, the arms' gyro "
-        "feedback not; "
-        if arms is not None
-        else "the arm pose and swing (qLArm, armGain), "
-    )
     return Kick(
         format="kick-designer.kick/3" if arms is None else "kick-designer.kick/4",
         name=kick_name(key, "upenn_"),
         robot=robot.id,
         type="stationary",
         kick_foot=kick_foot,
-        description=(
-            f"Imported from {SOURCE} Config_OP_Kick.lua kick.def[{key!r}] as BasicKick.lua plays "
-            f"it (kick-designer import upenn): walk.bodyHeight {walk.body_height:g} m, bodyTilt "
-            f"{math.degrees(walk.body_tilt):g}°, footX {walk.foot_x:g} m, hipRollCompensation "
-            f"{math.degrees(hip_roll_comp):g}°; feet from {robot.id}'s stance. Not mapped: "
-            f"{arm_note}the kick's gyro feedback (the platform's [stabilizer] plays), kickXComp "
-            "calibration."
-        ),
+        description=_description(key, walk, robot, hip_roll_comp, arms is not None),
         elements=elements,
         beyond_reach="straighten",
         joint_speed="saturate",
