@@ -1,5 +1,5 @@
 """``kick-designer import upenn FILE.lua [--walk WALK.lua] [--kick NAME]... [--robot ID]
--o OUT [--force]``: the paper's authors' kick tables as kick files
+[--arms] -o OUT [--force]``: the paper's authors' kick tables as kick files
 (:mod:`designer.tools.upenn_import`, the Lua evaluated by :mod:`designer.tools.upenn_lua`)."""
 
 from __future__ import annotations
@@ -37,6 +37,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="import only this table entry (kickForwardRight, FrontRight, ...); repeatable",
     )
     p.add_argument("--robot", default="darwin_op", help="platform (default darwin_op)")
+    p.add_argument(
+        "--arms",
+        action="store_true",
+        help="move darwin_op's arms as BasicKick does (kick.qLArm, qRArm, armGain: format 4 "
+        "joint_targets); without it the arms keep the stance",
+    )
     p.add_argument(
         "-o",
         "--output",
@@ -76,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
         robot = load_robot(args.robot, args.robots)
         config = read_lua(args.file)
         walk = read_lua(args.walk) if args.walk else None
-        kicks, skipped = import_tables(config, walk, robot, args.kick)
+        kicks, skipped = import_tables(config, walk, robot, args.kick, arms=args.arms)
     except KickDesignerError as exc:
         return fail(NAME, str(exc), EXIT_INVALID)
     for note in skipped:

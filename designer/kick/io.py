@@ -1,5 +1,6 @@
-"""Kick file formats ``kick-designer.kick/1``, ``/2`` and ``/3``: the element table of the
-paper's equation (1); version 2 adds the walk-kick's step sequence (``walk``,
+"""Kick file formats ``kick-designer.kick/1`` to ``/4``: the element table of the
+paper's equation (1); version 4 is version 3 plus what its constant :data:`FORMAT_V4` says;
+version 2 adds the walk-kick's step sequence (``walk``,
 :mod:`designer.walk.kick_spec`); version 3 adds what a keyframe engine such as the paper's
 authors' BasicKick does (:mod:`designer.tools.upenn_import`): the ``step`` profile (the targets
 set at the element's start, the servos left to get there), the ``linear`` profile (constant
@@ -15,7 +16,10 @@ target poses of the left foot (site ``left_sole``), the torso (site ``torso``) a
 (site ``right_sole``) at the END of the element, in the stance frame (see :mod:`designer.frames`).
 Element 0 starts from the robot's stance pose.
 
-Version 3 is version 2 plus those; versions 1 and 2 load unchanged, and a version 1 or 2
+Version 4 is version 3 plus per-element ``joint_targets`` (degrees, by joint name: the arms and
+head, which the leg IK does not drive, at the element's end; :mod:`designer.motion.trajectory`);
+versions 1 to 3 load unchanged, and an earlier file using them is refused by name. Version 3 is
+version 2 plus those of version 3; versions 1 and 2 load unchanged, and a version 1 or 2
 file using them is refused by name. Version 2 is version 1 plus the optional field ``walk`` (a
 :class:`~designer.kick.walk_spec.WalkKickSpec`, only for type ``walk_kick``, whose element
 table may then be empty); version 1 files load unchanged. The pose and the name rule are
@@ -45,9 +49,16 @@ FORMAT_V2 = "kick-designer.kick/2"
 FORMAT_V3 = "kick-designer.kick/3"
 """Version 3: version 2 plus the ``linear`` and ``step`` profiles, ``joint_offsets`` and the
 rules ``beyond_reach``, ``joint_speed`` and ``stance_limits``."""
-FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3)
+FORMAT_V4 = "kick-designer.kick/4"
+"""Version 4: version 3 plus per-element ``joint_targets``: the angles (degrees) of the joints
+the leg IK does not drive (arms, head) at the element's end."""
+FORMATS = (FORMAT, FORMAT_V2, FORMAT_V3, FORMAT_V4)
+V3_AND_LATER = (FORMAT_V3, FORMAT_V4)
+"""The formats that hold format 3's fields."""
 MAX_JOINT_OFFSETS = 32
 """Joints an element's ``joint_offsets`` may name."""
+MAX_JOINT_TARGETS = 32
+"""Joints an element's ``joint_targets`` may name."""
 MAX_FILE_BYTES = 1024 * 1024
 MAX_DURATION_S = 10.0
 BODIES = ("left_foot", "torso", "right_foot")
@@ -60,6 +71,9 @@ BeyondReach = Literal["refuse", "straighten"]
 JointSpeed = Literal["limit", "saturate"]
 StanceLimits = Literal["error", "warning"]
 JointName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")]
+JointDegrees = Annotated[
+    float, Field(ge=-180.0, le=180.0, description="the joint's angle, degrees, in [-180, 180]")
+]
 
 
 class Element(BaseModel):
@@ -101,6 +115,18 @@ class Element(BaseModel):
             "named has 0), as the authors' hip-roll compensation"
         ),
     )
+    # ---- format 4: joints the leg IK does not drive (arms, head)
+    joint_targets: dict[JointName, JointDegrees] = Field(
+        default_factory=dict,
+        max_length=MAX_JOINT_TARGETS,
+        description=(
+            "format 4: the angles, degrees, of joints the leg IK does not drive (arms, head) "
+            "at the end of the element, by the platform's joint name (robots/<id>/model.xml), "
+            "reached with the element's profile from the previous element's (the platform's "
+            "stance angles before the first); a joint not named is at its stance angle, as the "
+            "authors swing the arms in their kick (qLArm, qRArm)"
+        ),
+    )
 
     def pose(self, body: str) -> Pose:
         return getattr(self, body)
@@ -117,10 +143,15 @@ class Kick(BaseModel):
         json_schema_extra={"$schema": "https://json-schema.org/draft/2020-12/schema"},
     )
 
-    format: Literal["kick-designer.kick/1", "kick-designer.kick/2", "kick-designer.kick/3"] = Field(
+    format: Literal[
+        "kick-designer.kick/1",
+        "kick-designer.kick/2",
+        "kick-designer.kick/3",
+        "kick-designer.kick/4",
+    ] = Field(
         description="file format and version (2: a walk_kick with its step sequence in 'walk'; "
         "3: the 'linear' and 'step' profiles, 'joint_offsets' and the rules 'beyond_reach', "
-        "'joint_speed' and 'stance_limits')"
+        "'joint_speed' and 'stance_limits'; 4: per-element 'joint_targets')"
     )
     name: str = Field(pattern=NAME_PATTERN, description="kick name, also the file name")
     robot: str = Field(pattern=NAME_PATTERN, description="platform id (a folder of robots/)")
@@ -178,7 +209,7 @@ def kick_schema() -> dict[str, Any]:
     """The JSON Schema of kick files (draft 2020-12), with units in the descriptions."""
     schema = Kick.model_json_schema()
     schema["$id"] = "https://kick-designer.dev/kick.schema.json"
-    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1, /2 and /3"
+    schema["title"] = "kick-designer kick file, formats kick-designer.kick/1 to /4"
     return schema
 
 
@@ -417,7 +448,8 @@ def pydantic_problems(error: ValidationError) -> list[Problem]:
         elif kind == "missing":
             message = f"missing required field {loc[-1]!r}"
         elif kind in _BOUNDS:
-            unit = "°" if "joint_offsets" in loc else _UNITS.get(str(loc[-1]), "")
+            joints = "joint_offsets" in loc or "joint_targets" in loc
+            unit = "°" if joints else _UNITS.get(str(loc[-1]), "")
             limit = next(iter(item["ctx"].values()))
             message = (
                 f"{excerpt(item['input'])}{unit} breaks the rule: must be {_BOUNDS[kind]} "
@@ -483,10 +515,10 @@ def parse_kick(data: bytes | str, source: str | None = None) -> Kick:
 def _version_problems(doc: dict[str, Any]) -> list[Problem]:
     """What format 2's rules refuse, with paths: ``walk`` only in format 2 and type walk_kick,
     an empty element table only beside ``walk``."""
-    problems = _v3_problems(doc)
+    problems = _v3_problems(doc) + _v4_problems(doc)
     walk = doc.get("walk")
     if walk is not None:
-        if doc.get("format") not in (FORMAT_V2, FORMAT_V3):
+        if doc.get("format") not in (FORMAT_V2, *V3_AND_LATER):
             problems.append(
                 Problem(
                     "walk",
@@ -518,10 +550,23 @@ V3_DEFAULTS = {"beyond_reach": "refuse", "joint_speed": "limit", "stance_limits"
 ``Kick.model_dump`` writes them) but not change."""
 
 
+def _v4_problems(doc: dict[str, Any]) -> list[Problem]:
+    """Format 4's ``joint_targets`` in a file of an earlier version, with their paths."""
+    if doc.get("format") == FORMAT_V4:
+        return []
+    why = f"need format {FORMAT_V4!r} (the file says {excerpt(doc.get('format'))})"
+    elements = doc.get("elements")
+    return [
+        Problem(f"elements[{i}].joint_targets", f"joint targets {why}", element=i)
+        for i, e in enumerate(elements if isinstance(elements, list) else [])
+        if isinstance(e, dict) and e.get("joint_targets")
+    ]
+
+
 def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
     """Format 3's fields set to other than their defaults (the rules, ``joint_offsets``, the
     ``linear`` and ``step`` profiles) in a file of an earlier version, with their paths."""
-    if doc.get("format") == FORMAT_V3:
+    if doc.get("format") in V3_AND_LATER:
         return []
     found = []
     why = f"needs format {FORMAT_V3!r} (the file says {excerpt(doc.get('format'))})"
@@ -555,8 +600,8 @@ def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
         problems.append(
             Problem(
                 "format",
-                f"unknown format version {excerpt(fmt)}: this tool reads {FORMAT!r}, "
-                f"{FORMAT_V2!r} and {FORMAT_V3!r}",
+                f"unknown format version {excerpt(fmt)}: this tool reads "
+                f"{', '.join(map(repr, FORMATS[:-1]))} and {FORMATS[-1]!r}",
             )
         )
         raise _refuse(problems, source)
@@ -617,7 +662,7 @@ def dump_kick(kick: Kick) -> str:
     doc = _clean(kick.model_dump(mode="json"))
     if doc.get("walk") is None:
         doc.pop("walk", None)
-    if kick.format != FORMAT_V3:  # earlier versions are written as they always were
+    if kick.format not in V3_AND_LATER:  # earlier versions are written as they always were
         doc.pop("beyond_reach", None)
         doc.pop("joint_speed", None)
         doc.pop("stance_limits", None)
@@ -626,6 +671,10 @@ def dump_kick(kick: Kick) -> str:
             element.pop("joint_offsets", None)
         else:
             element["joint_offsets"] = {k: float(v) for k, v in element["joint_offsets"].items()}
+        if not element.get("joint_targets"):
+            element.pop("joint_targets", None)
+        else:
+            element["joint_targets"] = {k: float(v) for k, v in element["joint_targets"].items()}
         for body in BODIES:
             element[body] = {k: float(element[body][k]) for k in POSE_FIELDS}
         element["duration"] = float(element["duration"])

@@ -363,6 +363,22 @@ class PreviewKickPlan:
         return replace(last, support=other(self.kick.kick_foot), via=via, kind="preview_kick")
 
 
+def _with_free_joints(
+    kick: Kick, robot: Robot, q: FloatArray, trajectory: Trajectory | None
+) -> FloatArray:
+    """``q`` (n, nj; the kick's samples at the control period) with the joints the leg IK does
+    not drive (arms, head) at the kick's generated angles (its ``joint_targets``), sample by
+    sample as :func:`kick_samples` takes the feet; ``q`` itself when it names none."""
+    if not any(e.joint_targets for e in kick.elements):
+        return q
+    traj = trajectory if trajectory is not None else generate(kick, robot, robot.control_rate)
+    idx = np.minimum(np.arange(len(q)), len(traj.t) - 1)
+    cols = np.array([robot.joint_names.index(n) for n in robot.free_joints], dtype=np.intp)
+    out = q.copy()
+    out[:, cols] = traj.q[np.ix_(idx, cols)]
+    return out
+
+
 def _pose2(a: ArrayLike) -> Pose2:
     v = np.asarray(a, dtype=float)
     return (float(v[0]), float(v[1]), float(v[2]))
@@ -422,7 +438,7 @@ def plan_preview_kick(
         last_support=standing,
     )
     poses = _kick_poses(robot, start, samples, run, dt)
-    q, _ = joint_targets(robot, poses, compensate)
+    q = _with_free_joints(kick, robot, joint_targets(robot, poses, compensate)[0], trajectory)
     return PreviewKickPlan(
         kick, start, samples, tuple(resume), dt, run, n, target, finish, poses, readonly(q),
         _pose2(velocity),

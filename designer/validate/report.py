@@ -129,6 +129,29 @@ def check_joint_offsets(kick: Kick, robot: Robot) -> list[Problem]:
     ]
 
 
+def check_joint_targets(kick: Kick, robot: Robot) -> list[Problem]:
+    """Every joint an element's ``joint_targets`` names is one of the robot's joints the leg IK
+    does not drive (arms, head)."""
+    free = robot.free_joints
+    problems = []
+    for i, e in enumerate(kick.elements):
+        for name in e.joint_targets:
+            if name in free:
+                continue
+            if name in robot.joint_names:
+                why = "a leg joint: the leg IK drives it (joint_offsets add to it)"
+            else:
+                why = f"not a joint of {robot.id}"
+            problems.append(
+                Problem(
+                    f"{element_path(i)}.joint_targets.{name}",
+                    f"{name!r} is {why}; targets are for {', '.join(free)}",
+                    element=i,
+                )
+            )
+    return problems
+
+
 def check_kick_shape(kick: Kick) -> list[Problem]:
     """Warnings about the element sequence as a whole."""
     other = "left" if kick.kick_foot == "right" else "right"
@@ -148,6 +171,17 @@ def check_kick_shape(kick: Kick) -> list[Problem]:
                 Problem(
                     element_path(i, "support"),
                     f"{e.support!r}: the robot stands on its kick foot",
+                    severity="warning",
+                    element=i,
+                )
+            )
+        if kick.type == "preview" and i == len(kick.elements) - 1 and e.joint_targets:
+            warnings.append(
+                Problem(
+                    element_path(i, "joint_targets"),
+                    f"{', '.join(e.joint_targets)}: the walk resumes after a preview kick with "
+                    "the arms and head at the stance: they jump back there at the switch (end "
+                    "the kick at the stance: no targets in its last element)",
                     severity="warning",
                     element=i,
                 )
@@ -285,6 +319,7 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
     warnings += [p for p in reach if p.severity == "warning"]
     errors += check_coupling(robot, traj)
     errors += check_joint_offsets(kick, robot)
+    errors += check_joint_targets(kick, robot)
     steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
     warnings += check_steps(robot, traj, steps, [kick.elements[i].duration for i in steps])
     speed = check_speed(

@@ -16,6 +16,7 @@ through the same :class:`~server.store.KickStore` and revision check.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -25,6 +26,9 @@ from designer.errors import KickDesignerError, KickFileError, Problem, WorkLimit
 from designer.kick.io import (
     BODIES,
     FORMAT_V3,
+    FORMAT_V4,
+    SAVED_DIGITS,
+    V3_AND_LATER,
     V3_PROFILES,
     Element,
     Kick,
@@ -34,6 +38,7 @@ from designer.kick.io import (
 from designer.kick.mirror import mirror_element, mirror_kick
 from designer.kick.model import POSE_FIELDS, Pose
 from designer.motion.trajectory import Trajectory, generate
+from designer.robot.mirror_joints import mirror_joints
 from designer.robot.platform import Robot, load_robot
 from designer.tools.retarget import Retargeted, retarget
 from designer.validate.report import Report, validate_kick
@@ -189,8 +194,9 @@ class EditorSession:
             raise EditError(first.format(), exc.problems) from None
 
     def set_field(self, element: int, path: str, value: Any, coalesce: Any = None) -> None:
-        """Set ``path`` (``duration``, ``support``, ``profile``, ``label`` or ``<body>.<field>``,
-        metres and degrees) of element ``element``."""
+        """Set ``path`` (``duration``, ``support``, ``profile``, ``label``, ``<body>.<field>``,
+        metres and degrees, or ``joint_targets.<joint>``, degrees, for one of
+        :attr:`designer.robot.platform.Robot.free_joints`) of element ``element``."""
         self._check_index(element)
         doc = self.kick.model_dump(mode="python")
         target = doc["elements"][element]
@@ -201,11 +207,23 @@ class EditorSession:
             target["duration"] = _number(value, f"elements[{element}].duration")
         elif len(parts) == 1 and parts[0] in ("support", "profile", "label"):
             target[parts[0]] = value
-            if parts[0] == "profile" and value in V3_PROFILES:  # a format 3 profile
-                doc["format"] = FORMAT_V3
+            if parts[0] == "profile" and value in V3_PROFILES and doc["format"] not in V3_AND_LATER:
+                doc["format"] = FORMAT_V3  # a format 3 profile
+        elif len(parts) == 2 and parts[0] == "joint_targets" and parts[1] in self.robot.free_joints:
+            degrees = _number(value, f"elements[{element}].{path}")
+            if parts[1] not in target["joint_targets"] and degrees == self.stance_degrees(parts[1]):
+                return  # the stance angle the field shows, retyped: no change
+            target["joint_targets"] = {**target["joint_targets"], parts[1]: degrees}
+            doc["format"] = FORMAT_V4  # joint targets are format 4's
         else:
             raise EditError(f"elements[{element}].{path}: not an editable field")
         self._replace(self._rebuild(doc), coalesce)
+
+    def stance_degrees(self, joint: str) -> float:
+        """A joint's stance angle, degrees, to the kick file's precision (what an *Arms and
+        head* field shows for an element that names no target for it)."""
+        robot = self.robot
+        return round(math.degrees(robot.q_stance[robot.joint_names.index(joint)]), SAVED_DIGITS)
 
     def set_walk_field(self, path: str, value: Any, coalesce: Any = None) -> None:
         """Set ``walk.<path>`` of a walk-kick file's step sequence (``support_step.period``,
@@ -349,7 +367,7 @@ class EditorSession:
         support swaps sides): :func:`designer.kick.mirror.mirror_element`."""
         self._check_index(i)
         els = list(self.kick.elements)
-        els[i] = mirror_element(els[i])
+        els[i] = mirror_element(els[i], mirror_joints(self.robot))
         self._with_elements(els, i)
 
     def split_element(self, i: int, t: float, poses: dict[str, Pose]) -> None:
@@ -371,7 +389,7 @@ class EditorSession:
 
     def mirror(self) -> None:
         """Mirror left/right in place (the name swaps left/right; Save as to keep both)."""
-        self._replace(mirror_kick(self.kick))
+        self._replace(mirror_kick(self.kick, joints=mirror_joints(self.robot)))
 
     def retarget(self, robot_id: str, scale_time: bool = False) -> Retargeted:
         """Copy the kick to another platform: scaled, fitted within its limits and validated
