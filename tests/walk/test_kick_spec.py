@@ -14,6 +14,7 @@ from designer.kick.io import (
     FORMAT,
     FORMAT_V2,
     FORMAT_V3,
+    FORMAT_V4,
     dump_kick,
     kick_schema,
     load_kick,
@@ -121,7 +122,7 @@ def test_bad_walk_values_are_named(
 
 def test_schema_describes_the_walk_kick_with_units() -> None:
     schema = kick_schema()
-    assert schema["properties"]["format"]["enum"] == [FORMAT, FORMAT_V2, FORMAT_V3]
+    assert schema["properties"]["format"]["enum"] == [FORMAT, FORMAT_V2, FORMAT_V3, FORMAT_V4]
     defs = schema["$defs"]
     assert "seconds" in defs["KickStep"]["properties"]["period"]["description"]
     assert "metres" in defs["Swing"]["properties"]["height"]["description"]
