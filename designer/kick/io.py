@@ -40,6 +40,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from ..errors import KickFileError, Problem
 from ..files import FileTooLargeError, atomic_write, read_regular
 from .model import NAME_PATTERN, POSE_FIELDS, STRICT, Degrees, Pose
+from .via import MAX_VIA, VIA_PROFILES, ViaPose, via_problems
 from .walk_spec import WalkKickSpec
 
 FORMAT = "kick-designer.kick/1"
@@ -125,6 +126,20 @@ class Element(BaseModel):
             "reached with the element's profile from the previous element's (the platform's "
             "stance angles before the first); a joint not named is at its stance angle, as the "
             "authors swing the arms in their kick (qLArm, qRArm)"
+        ),
+    )
+
+    # format 4, issue 23 item 1: the path between the poses
+    via: list[ViaPose] = Field(
+        default_factory=list,
+        max_length=MAX_VIA,
+        description=(
+            "format 4: poses the swing foot (the foot not in support) or the torso passes "
+            "through during the element, each at a fraction t of its duration (the pose: "
+            "stance frame, metres and degrees, as the target poses); a body's times increase. "
+            "The body moves from its start pose through them to its target on a quintic spline "
+            "with the element's end velocities and zero end accelerations (velocity and "
+            "acceleration continuous); profiles " + " and ".join(map(repr, VIA_PROFILES))
         ),
     )
 
@@ -550,19 +565,6 @@ V3_DEFAULTS = {"beyond_reach": "refuse", "joint_speed": "limit", "stance_limits"
 ``Kick.model_dump`` writes them) but not change."""
 
 
-def _v4_problems(doc: dict[str, Any]) -> list[Problem]:
-    """Format 4's ``joint_targets`` in a file of an earlier version, with their paths."""
-    if doc.get("format") == FORMAT_V4:
-        return []
-    why = f"need format {FORMAT_V4!r} (the file says {excerpt(doc.get('format'))})"
-    elements = doc.get("elements")
-    return [
-        Problem(f"elements[{i}].joint_targets", f"joint targets {why}", element=i)
-        for i, e in enumerate(elements if isinstance(elements, list) else [])
-        if isinstance(e, dict) and e.get("joint_targets")
-    ]
-
-
 def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
     """Format 3's fields set to other than their defaults (the rules, ``joint_offsets``, the
     ``linear`` and ``step`` profiles) in a file of an earlier version, with their paths."""
@@ -586,6 +588,26 @@ def _v3_problems(doc: dict[str, Any]) -> list[Problem]:
                 Problem(f"elements[{i}].profile", f"profile {e['profile']!r} {why}", element=i)
             )
     return found
+
+
+V4_ELEMENT_FIELDS = {"joint_targets": "joint targets", "via": "via poses"}
+"""Format 4's element fields, and what a refusal calls them."""
+
+
+def _v4_problems(doc: dict[str, Any]) -> list[Problem]:
+    """Format 4's element fields (``joint_targets``, ``via``) in a file of an earlier version,
+    with their paths."""
+    if doc.get("format") == FORMAT_V4:
+        return []
+    why = f"need format {FORMAT_V4!r} (the file says {excerpt(doc.get('format'))})"
+    elements = doc.get("elements")
+    return [
+        Problem(f"elements[{i}].{key}", f"{what} {why}", element=i)
+        for i, e in enumerate(elements if isinstance(elements, list) else [])
+        if isinstance(e, dict)
+        for key, what in V4_ELEMENT_FIELDS.items()
+        if e.get(key)
+    ]
 
 
 def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
@@ -613,6 +635,7 @@ def kick_from_dict(doc: Any, source: str | None = None) -> Kick:
     except ValidationError as exc:
         problems.extend(pydantic_problems(exc))
         raise _refuse(problems, source) from None
+    problems.extend(via_problems(kick))
     if problems:
         raise _refuse(problems, source)
     return kick
@@ -675,6 +698,11 @@ def dump_kick(kick: Kick) -> str:
             element.pop("joint_targets", None)
         else:
             element["joint_targets"] = {k: float(v) for k, v in element["joint_targets"].items()}
+        if not element.get("via"):
+            element.pop("via", None)
+        for via in element.get("via", []):
+            via["t"] = float(via["t"])
+            via["pose"] = {k: float(via["pose"][k]) for k in POSE_FIELDS}
         for body in BODIES:
             element[body] = {k: float(element[body][k]) for k in POSE_FIELDS}
         element["duration"] = float(element["duration"])

@@ -17,6 +17,9 @@ A ``linear`` element (format 3) moves every body at constant speed, ``p = p0 + �
 sample to its last: the poses jump at its start, as a keyframe engine's step target (the servos
 then move as fast as they can; the authors' BasicKick kick element).
 
+An element with via poses (format 4) moves each body that has them through them on a quintic
+spline with the same end velocities and zero end accelerations (:mod:`designer.motion.via_path`).
+
 The element after a swing starts from that velocity and brakes it within a quarter of its
 duration: its velocity term becomes ``T_b·v0·h10(t/T_b)`` with T_b = d/4,
 which has slope v0 at t = 0 and vanishes with its first two derivatives at T_b. Velocity and
@@ -33,6 +36,7 @@ import numpy as np
 from ..frames import FloatArray, IntArray
 from ..kick.io import BODIES, Kick
 from ..kick.model import Pose
+from .via_path import apply_vias
 
 SWING_SPEEDUP = 2.0
 BRAKE_FRACTION = 0.25
@@ -147,4 +151,6 @@ def interpolate(
     weights[rows[step], k1 + idx[step] + 1] = 0.0
     basis = np.concatenate([key.reshape(k1, -1), vel.reshape(k1, -1)])
     poses = (weights @ basis).reshape(len(t), *key.shape[1:])
+    if any(e.via for e in kick.elements):  # format 4: the bodies with via poses pass them
+        poses = apply_vias(kick, key, vel, t, idx, bounds, poses)
     return PoseTrajectory(t=t, poses=poses, element=idx, boundaries=bounds)
