@@ -19,7 +19,7 @@ MISSING = "(none)"
 @dataclass(frozen=True)
 class Change:
     """One changed field: ``where`` (``element 3 (kick) · right_foot.x``, ``description``,
-    ``walk.steps[1].x``), its value ``old`` and ``new`` as text (:data:`MISSING` when absent)."""
+    ``walk.steps[1].x``, ``element 4 (retract) · via[0].pose.z``), its value ``old`` and ``new`` as text (:data:`MISSING` when absent)."""
 
     where: str
     old: str
@@ -101,4 +101,6 @@ def _element(e: dict[str, Any] | None) -> str:
 
 
 def _show(value: Any) -> str:
+    if isinstance(value, dict) and {"t", "body", "pose"} <= value.keys():  # a via pose
+        return f"a via pose ({value['body']} at t={_text(value['t'])})"
     return MISSING if value is ... else _text(value)

@@ -7,6 +7,7 @@ from collections.abc import Mapping
 
 from .io import Element, Kick
 from .model import Pose
+from .via import ViaPose
 
 _SWAP = {"left": "right", "right": "left", "double": "double"}
 _WORDS = re.compile(r"\b(left|right|Left|Right|LEFT|RIGHT)\b")
@@ -56,11 +57,19 @@ def _mirror_name(name: str) -> str:
     return re.sub(r"(left|right)", lambda m: _SWAP[m.group(0)], name)
 
 
+_BODY_SWAP = {"left_foot": "right_foot", "right_foot": "left_foot", "torso": "torso"}
+
+
+def mirror_via(via: ViaPose) -> ViaPose:
+    """A via pose's mirror image: the other foot's (the torso's stays the torso's), reflected."""
+    return via.model_copy(update={"body": _BODY_SWAP[via.body], "pose": mirror_pose(via.pose)})
+
+
 def mirror_element(e: Element, joints: JointMirror | None = None) -> Element:
     """The mirror image of one element: the feet swap (each reflected), the torso is reflected,
     the support swaps sides, the label swaps the words left and right, the joint offsets and
     targets go to the other side's joints with their signs (:func:`mirror_joint`, by the
-    robot's ``joints`` when given)."""
+    robot's ``joints`` when given), the via poses to the other foot (:func:`mirror_via`)."""
     return e.model_copy(
         update={
             "label": mirror_text(e.label),
@@ -70,6 +79,7 @@ def mirror_element(e: Element, joints: JointMirror | None = None) -> Element:
             "torso": mirror_pose(e.torso),
             "joint_offsets": dict(mirror_joint(k, v, joints) for k, v in e.joint_offsets.items()),
             "joint_targets": dict(mirror_joint(k, v, joints) for k, v in e.joint_targets.items()),
+            "via": [mirror_via(v) for v in e.via],
         }
     )
 

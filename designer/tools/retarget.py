@@ -10,6 +10,10 @@ stance pose of the same body and mapped onto the destination's stance pose:
 * angle offsets (roll, pitch, yaw, degrees) are kept, so a torso leaning 5° further forward
   than its stance still does on the new robot.
 
+Via poses (format 4) are mapped the same way, each by its body's stance poses; fitting (below)
+changes the element's end poses and durations only, the via poses stay as scaled (their
+fractions of the element kept).
+
 A foot resting at its stance pose therefore rests at the new robot's stance pose, exactly, so
 support constraints stay satisfied. Durations are kept unless ``scale_time`` is set, in which
 case they scale by ``√s`` (equal Froude number: the same motion at a dynamically similar speed).
@@ -101,8 +105,18 @@ def scale_kick(
             b: retarget_pose(e.pose(b), src_robot.stance_pose(b), dst_robot.stance_pose(b), s, w)
             for b in BODIES
         }
+        via = [
+            v.model_copy(
+                update={
+                    "pose": retarget_pose(
+                        v.pose, src_robot.stance_pose(v.body), dst_robot.stance_pose(v.body), s, w
+                    )
+                }
+            )
+            for v in e.via
+        ]
         duration = min(MAX_DURATION_S, e.duration * t_scale)
-        elements.append(e.model_copy(update={"duration": duration, **poses}))
+        elements.append(e.model_copy(update={"duration": duration, "via": via, **poses}))
     description = kick.description
     note = f"Retargeted from {src_robot.id} (leg x{s:.3f}, stance width x{w:.3f}" + (
         f", time x{t_scale:.3f})" if scale_time else ")"

@@ -38,6 +38,7 @@ from .trajectory_checks import (
     step_jumps,
     time_of,
 )
+from .via_checks import check_via_reach
 
 SUPPORT_TOLERANCE_M = 1e-6
 SUPPORT_TOLERANCE_DEG = 1e-4
@@ -314,7 +315,7 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
             zmp_margin_min_m=balance[2],
         )
     straighten = kick.beyond_reach == "straighten"
-    reach = check_reach(robot, traj, straighten)
+    reach = check_reach(robot, traj, straighten) + check_via_reach(kick, robot, traj, straighten)
     errors += [p for p in reach if p.severity == "error"]
     warnings += [p for p in reach if p.severity == "warning"]
     errors += check_coupling(robot, traj)

@@ -37,6 +37,7 @@ from designer.kick.io import (
 )
 from designer.kick.mirror import mirror_element, mirror_kick
 from designer.kick.model import POSE_FIELDS, Pose
+from designer.kick.via import MIN_VIA_GAP, ViaPose
 from designer.motion.trajectory import Trajectory, generate
 from designer.robot.mirror_joints import mirror_joints
 from designer.robot.platform import Robot, load_robot
@@ -272,16 +273,49 @@ class EditorSession:
         if body not in BODIES:
             raise EditError(f"{body!r} is not one of {', '.join(BODIES)}")
         doc = self.kick.model_dump(mode="python")
-        if len(pose) != len(POSE_FIELDS):
-            raise EditError(
-                f"elements[{element}].{body}: {len(pose)} values, a pose has "
-                f"{len(POSE_FIELDS)} ({', '.join(POSE_FIELDS)})"
-            )
-        doc["elements"][element][body] = {
-            k: _number(v, f"elements[{element}].{body}.{k}")
-            for k, v in zip(POSE_FIELDS, pose, strict=True)
-        }
+        doc["elements"][element][body] = _pose_doc(element, body, pose)
         self._replace(self._rebuild(doc), coalesce)
+
+    # ------------------------------------------------------------------ via poses (format 4)
+
+    def add_via(self, element: int, body: str, t: float, pose: tuple[float, ...]) -> int:
+        """Give element ``element`` a via pose of ``body`` (m, degrees) at fraction ``t`` of its
+        duration; the kick becomes format 4. Returns the new via pose's index (the element's via
+        poses are kept in time order); the format's via rules refuse it by name."""
+        self._check_index(element)
+        doc = self.kick.model_dump(mode="python")
+        vias = doc["elements"][element]["via"]
+        new = {"t": round(float(t), 4), "body": body, "pose": _pose_doc(element, "via", pose)}
+        index = sum(v["t"] <= new["t"] for v in vias)
+        vias.insert(index, new)
+        doc["format"] = FORMAT_V4
+        self._replace(self._rebuild(doc))
+        return index
+
+    def set_via(
+        self, element: int, index: int, pose: tuple[float, ...], coalesce: Any = None
+    ) -> None:
+        """Move via pose ``index`` of element ``element`` to ``pose`` (m, degrees)."""
+        doc = self._via_doc(element, index)
+        path = f"via[{index}].pose"
+        doc["elements"][element]["via"][index]["pose"] = _pose_doc(element, path, pose)
+        self._replace(self._rebuild(doc), coalesce)
+
+    def delete_via(self, element: int, index: int) -> None:
+        """Remove via pose ``index`` of element ``element`` (the kick stays format 4)."""
+        doc = self._via_doc(element, index)
+        del doc["elements"][element]["via"][index]
+        self._replace(self._rebuild(doc))
+
+    def _via_doc(self, element: int, index: int) -> dict[str, Any]:
+        self._check_index(element)
+        count = len(self.kick.elements[element].via)
+        if not 0 <= index < count:
+            raise EditError(
+                f"elements[{element}].via[{index}] does not exist (the element has {count} via "
+                "poses)"
+            )
+        return self.kick.model_dump(mode="python")
 
     def set_kick(self, kick: Kick) -> None:
         """Make ``kick`` (a tuned candidate of this kick: the same robot and name) the working
@@ -311,7 +345,9 @@ class EditorSession:
     def add_element(self) -> None:
         """Append a copy of the last element holding its end pose for 0.5 s (double support)."""
         last = self.kick.elements[-1]
-        new = last.model_copy(update={"label": "hold", "duration": 0.5, "profile": "smooth"})
+        new = last.model_copy(
+            update={"label": "hold", "duration": 0.5, "profile": "smooth", "via": []}
+        )
         els = list(self.kick.elements)
         self._with_elements([*els, new], len(els))
 
@@ -373,7 +409,9 @@ class EditorSession:
     def split_element(self, i: int, t: float, poses: dict[str, Pose]) -> None:
         """Split element ``i`` at ``t`` s after its start into two: the first ending at
         ``poses`` (the bodies' poses at that time) after ``t``, the second the rest of its
-        duration ending at the element's own poses; both keep its support and profile."""
+        duration ending at the element's own poses; both keep its support and profile, and each
+        the via poses within it (their times rescaled; one within 1 % of the split is left
+        out)."""
         self._check_index(i)
         e = self.kick.elements[i]
         if not 0.0 < t < e.duration:
@@ -382,8 +420,11 @@ class EditorSession:
                 f"{e.duration:g} s): move the timeline into it"
             )
         head = round(t, 4)
-        first = e.model_copy(update={"duration": head, **poses})
-        second = e.model_copy(update={"duration": round(e.duration - head, 4)})
+        f = head / e.duration
+        first = e.model_copy(update={"duration": head, "via": _rescaled(e.via, 0.0, f), **poses})
+        second = e.model_copy(
+            update={"duration": round(e.duration - head, 4), "via": _rescaled(e.via, f, 1.0)}
+        )
         els = list(self.kick.elements)
         self._with_elements([*els[:i], first, second, *els[i + 1 :]], i)
 
@@ -534,6 +575,31 @@ def _number(value: Any, path: str) -> float:
         return float(value)
     except (TypeError, ValueError):
         raise EditError(f"{path}: {short_repr(value)} is not a number") from None
+
+
+def _pose_doc(element: int, body: str, pose: tuple[float, ...]) -> dict[str, float]:
+    """A pose's fields (m, degrees) from its six values, each a number, or :class:`EditError`
+    naming ``elements[element].body``."""
+    if len(pose) != len(POSE_FIELDS):
+        raise EditError(
+            f"elements[{element}].{body}: {len(pose)} values, a pose has "
+            f"{len(POSE_FIELDS)} ({', '.join(POSE_FIELDS)})"
+        )
+    return {
+        k: _number(v, f"elements[{element}].{body}.{k}")
+        for k, v in zip(POSE_FIELDS, pose, strict=True)
+    }
+
+
+def _rescaled(vias: list[ViaPose], start: float, end: float) -> list[ViaPose]:
+    """The via poses between fractions ``start`` and ``end`` of an element, as fractions of that
+    part (one within :data:`MIN_VIA_GAP` of its ends left out)."""
+    out = []
+    for v in vias:
+        t = round((v.t - start) / (end - start), 4)
+        if MIN_VIA_GAP <= t <= 1.0 - MIN_VIA_GAP:
+            out.append(v.model_copy(update={"t": t}))
+    return out
 
 
 def short_repr(value: Any) -> str:

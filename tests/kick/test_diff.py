@@ -6,6 +6,7 @@ from designer.kick.diff import MISSING, kick_changes
 from designer.kick.io import Kick, load_kick
 
 from ..conftest import KICKS
+from .via_helpers import with_via
 
 
 def kick() -> Kick:
@@ -44,6 +45,21 @@ def test_added_and_removed_elements_are_one_change_each() -> None:
     assert changes[0].new == MISSING and changes[0].old.startswith("an element (")
     back = kick_changes(new, old)
     assert back[0].old == MISSING
+
+
+def test_via_poses_added_and_moved_are_named() -> None:
+    old = kick()
+    added = with_via(old, 4, "right_foot", 0.5, z=0.02)
+    label = old.elements[4].label
+    assert [c.line() for c in kick_changes(old, added)] == [
+        f"element 4 ({label}) · via[0]: (none) → a via pose (right_foot at t=0.5)",
+        "format: kick-designer.kick/1 → kick-designer.kick/4",
+    ]
+    moved = with_via(old, 4, "right_foot", 0.5, z=0.05)
+    z = old.elements[4].right_foot.z
+    assert [c.line() for c in kick_changes(added, moved)] == [
+        f"element 4 ({label}) · via[0].pose.z: {z + 0.02:g} → {z + 0.05:g}"
+    ]
 
 
 def test_an_arm_target_is_one_change_by_its_joint() -> None:

@@ -1,10 +1,13 @@
-from designer.kick.io import load_kick
+import json
+
+from designer.kick.io import dump_kick, kick_from_dict, load_kick
 from designer.kick.mirror import mirror_kick
 from designer.robot.mirror_joints import mirror_joints
 from designer.robot.platform import load_robot
 from designer.validate.report import validate_kick
 
 from ..conftest import KICKS
+from .via_helpers import with_via
 
 
 def test_mirror_swaps_sides_and_negates_lateral_values(front_right):
@@ -52,6 +55,20 @@ def test_joint_offsets_mirror_to_the_other_leg_with_roll_and_yaw_negated(front_r
         "r_hip_yaw": -2.0,
     }
     assert mirror_kick(mirrored).elements[0].joint_offsets == offsets
+
+
+def test_via_poses_mirror_to_the_other_foot_reflected(front_right):
+    kick = with_via(front_right, 4, "right_foot", 0.5, y=-0.01, roll=4.0, yaw=3.0)
+    kick = with_via(kick, 4, "torso", 0.3, y=0.01)
+    mirrored = mirror_kick(kick)
+    foot, torso = mirrored.elements[4].via
+    source = kick.elements[4].via[0].pose
+    assert foot.body == "left_foot" and foot.t == 0.5 and torso.body == "torso"
+    assert (foot.pose.y, foot.pose.roll, foot.pose.yaw) == (-source.y, -source.roll, -source.yaw)
+    assert foot.pose.x == source.x and foot.pose.pitch == source.pitch
+    assert torso.pose.y == -kick.elements[4].via[1].pose.y
+    assert mirror_kick(mirrored) == kick
+    assert kick_from_dict(json.loads(dump_kick(mirrored))) == mirrored  # it obeys the via rules
 
 
 def test_mirror_swaps_arm_targets_with_the_robots_signs(front_right):

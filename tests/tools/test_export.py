@@ -10,13 +10,17 @@ import yaml
 from designer import load_kick
 from designer.cli import main
 from designer.errors import OptionError
-from designer.kick.io import Kick
+from designer.frames import pose_to_transform
+from designer.kick.io import Kick, save_kick
 from designer.motion.trajectory import Trajectory, generate
+from designer.robot.ik import sole_in_torso
 from designer.robot.joint_map import JointMapError
 from designer.robot.platform import DEFAULT_ROBOTS_DIR, Robot
 from designer.tools.export import export_bytes
 
 from ..conftest import KICKS
+from ..kick.via_helpers import with_via
+from ..motion.test_interpolate import on_grid
 
 
 def test_csv_header_and_rows(darwin, front_right):
@@ -196,6 +200,30 @@ def test_export_command_in_robot_units(tmp_path: Path, capsys: pytest.CaptureFix
     err = capsys.readouterr().err
     assert "units: robot darwin_op has no [joint_map]" in err and "Traceback" not in err
     assert main(["export", kick, "--robots", str(robots), "-o", str(missing)]) == 0
+
+
+def test_export_samples_pass_through_a_via_pose(tmp_path: Path, darwin: Robot) -> None:
+    """A via pose's kick file, exported by the CLI at 1 kHz: the exported joint angles at the via
+    time put the foot (forward kinematics, pinocchio) on the via pose."""
+    plain = on_grid(load_kick(KICKS / "darwin_op" / "front_right.json"))
+    kick = with_via(plain, 4, "right_foot", 0.5, z=0.02, x=-0.01)
+    path = tmp_path / "via.json"
+    save_kick(kick, path)
+    out = tmp_path / "via_export.json"
+    assert main(["export", str(path), "--format", "json", "--rate", "1000", "-o", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    t = np.asarray(doc["time_s"])
+    q = np.asarray(doc["q_rad"])
+    t_via = float(np.sum([e.duration for e in kick.elements[:4]])) + 0.5 * kick.elements[4].duration
+    s = int(np.argmin(np.abs(t - t_via)))
+    assert abs(t[s] - t_via) < 1e-9
+    traj = generate(kick, darwin, rate=1000)
+    torso = pose_to_transform(traj.torso[s])
+    sole = torso @ sole_in_torso(darwin, "right", q[s : s + 1, darwin.leg_index["right"]])[0]
+    want = kick.elements[4].via[0].pose
+    np.testing.assert_allclose(sole[:3, 3], [want.x, want.y, want.z], atol=1e-5)
+    before = generate(plain, darwin, rate=1000)
+    assert np.abs(q[s] - before.q[s]).max() > np.radians(1.0)  # the via changed the export
 
 
 def test_exports_carry_the_arm_targets_in_robot_units(darwin: Robot, front_right: Kick) -> None:

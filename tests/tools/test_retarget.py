@@ -15,6 +15,7 @@ from designer.tools.retarget import fit_kick, retarget, scale_kick, stance_width
 from designer.validate.report import check_support, validate_kick
 
 from ..conftest import KICKS
+from ..kick.via_helpers import with_via
 
 OTHERS = [r for r in list_robots() if r != "darwin_op"]
 NUMERIC = {r for r in list_robots() if load_robot(r).spec.legs.ik == "numeric"}
@@ -141,3 +142,19 @@ def test_what_cannot_be_fitted_is_explained_per_element(front_right: Kick, darwi
         assert p.message.startswith("cannot be fitted to nimbro_op2x: ")
         assert "(tried: torso step" in p.message
     assert any("no-load speed" in p.message for p in result.unresolved)
+
+
+def test_via_poses_are_scaled_and_kept_through_fitting(front_right: Kick, darwin: Robot) -> None:
+    kick = with_via(front_right, 4, "right_foot", 0.5, z=0.01, x=-0.005)
+    kick = with_via(kick, 4, "torso", 0.3, x=0.003)
+    dst = load_robot("op3")
+    s = dst.leg_length / darwin.leg_length
+    fitted = retarget(kick, darwin, dst)
+    assert fitted.kick.format == "kick-designer.kick/4"
+    foot, torso = fitted.kick.elements[4].via
+    assert (foot.body, foot.t, torso.body, torso.t) == ("right_foot", 0.5, "torso", 0.3)
+    src, dst_st = darwin.stance_pose("right_foot"), dst.stance_pose("right_foot")
+    source = kick.elements[4].via[0].pose
+    assert foot.pose.z - dst_st.z == pytest.approx((source.z - src.z) * s)
+    assert foot.pose.x - dst_st.x == pytest.approx((source.x - src.x) * s)
+    kick_from_dict(fitted.kick.model_dump(mode="json"))  # within the via rules

@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from designer.kick.io import dump_kick, parse_kick
+from designer.kick.io import BODIES, dump_kick, parse_kick
+from designer.kick.model import POSE_FIELDS, Pose
 from designer.motion.trajectory import generate
 from designer.validate.report import validate_kick
 from server.editor.session import UNDO_LIMIT, EditError, EditorSession, blank_kick
@@ -560,6 +561,61 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
         "after the play: the ball rolls on (last: step **5** walk step (left support))"
     )
     assert play_readout(SimOutcome(_sim_result()), 1.0) is None  # a kick simulated alone
+
+
+def test_via_poses_add_move_delete_as_undo_steps(session: EditorSession, store: KickStore) -> None:
+    foot = session.kick.elements[4].right_foot.as_tuple()
+    lifted = (foot[0], foot[1], foot[2] + 0.02, *foot[3:])
+    before = session.preview().traj
+    assert session.add_via(4, "right_foot", 0.5, lifted) == 0
+    assert session.kick.format == "kick-designer.kick/4"
+    assert session.add_via(4, "torso", 0.25, session.kick.elements[4].torso.as_tuple()) == 0
+    assert [(v.body, v.t) for v in session.kick.elements[4].via] == [
+        ("torso", 0.25),
+        ("right_foot", 0.5),
+    ]
+    moved = session.preview().traj
+    assert np.abs(moved.right_foot[:, 2] - before.right_foot[:, 2]).max() > 0.01
+    higher = (lifted[0], lifted[1], lifted[2] + 0.01, *lifted[3:])
+    for z in (0.002, 0.006, 0.01):  # one drag: one undo step
+        session.set_via(4, 1, (*higher[:2], lifted[2] + z, *higher[3:]), coalesce=("via", 4, 1))
+    session.end_gesture()
+    assert session.kick.elements[4].via[1].pose.z == pytest.approx(lifted[2] + 0.01)
+    session.undo()
+    assert session.kick.elements[4].via[1].pose.z == pytest.approx(lifted[2])
+    session.delete_via(4, 0)
+    assert [v.body for v in session.kick.elements[4].via] == ["right_foot"]
+    with pytest.raises(EditError, match=r"elements\[4\]\.via\[3\] does not exist"):
+        session.delete_via(4, 3)
+    with pytest.raises(EditError, match="'left_foot' stands on the ground"):
+        session.add_via(4, "left_foot", 0.3, lifted)
+    session.set_field(5, "profile", "linear")  # a format 3 profile keeps format 4
+    assert session.kick.format == "kick-designer.kick/4"
+    session.save(store)
+    assert store.get("darwin_op", "front_right").kick.elements[4].via[0].pose.z == pytest.approx(
+        lifted[2]
+    )
+
+
+def test_split_keeps_each_part_its_via_poses(session: EditorSession) -> None:
+    foot = session.kick.elements[4].right_foot.as_tuple()
+    session.add_via(4, "right_foot", 0.25, foot)
+    session.add_via(4, "right_foot", 0.75, foot)
+    d = session.kick.elements[4].duration
+    traj = session.preview().traj
+    s = int(np.argmin(np.abs(traj.t - (traj.boundaries[4] + d / 2))))
+    poses = {b: _pose(traj.pose(b)[s]) for b in BODIES}
+    session.split_element(4, d / 2, poses)
+    first, second = session.kick.elements[4], session.kick.elements[5]
+    assert [v.t for v in first.via] == [0.5] and [v.t for v in second.via] == [0.5]
+    session.add_element()  # the hold copies the last element's poses, not its via poses
+    assert session.kick.elements[-1].via == []
+
+
+def _pose(p: np.ndarray) -> Pose:
+    """A kick-file pose (m, degrees) from a trajectory's (m, rad)."""
+    values = [*p[:3], *np.degrees(p[3:])]
+    return Pose(**{k: float(v) for k, v in zip(POSE_FIELDS, values, strict=True)})
 
 
 def test_an_arm_target_makes_the_kick_format_4_and_an_unknown_joint_is_refused(
