@@ -19,7 +19,8 @@ MISSING = "(none)"
 @dataclass(frozen=True)
 class Change:
     """One changed field: ``where`` (``element 3 (kick) · right_foot.x``, ``description``,
-    ``walk.steps[1].x``, ``element 4 (retract) · via[0].pose.z``), its value ``old`` and ``new`` as text (:data:`MISSING` when absent)."""
+    ``walk.steps[1].x``, ``element 4 (retract) · via[0].pose.z``), its value ``old`` and
+    ``new`` as text (:data:`MISSING` when absent)."""
 
     where: str
     old: str

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from designer.kick.io import BODIES
+from designer.kick.model import POSE_FIELDS
 from designer.motion.interpolate import interpolate
 from designer.motion.trajectory import generate, stance_of
 from tests.kick.via_helpers import with_via
@@ -74,8 +75,8 @@ def test_a_via_pose_on_the_smooth_path_leaves_it_unchanged(darwin, swing_kick):
     here = before.poses[s, BODIES.index("right_foot")].copy()
     target = np.array(swing_kick.elements[e].right_foot.as_tuple())
     delta = here - np.concatenate([target[:3], np.radians(target[3:])])
-    names = ("x", "y", "z", "roll", "pitch", "yaw")
-    change = {n: float(d if i < 3 else np.degrees(d)) for i, (n, d) in enumerate(zip(names, delta))}
+    delta[3:] = np.degrees(delta[3:])
+    change = {n: float(d) for n, d in zip(POSE_FIELDS, delta, strict=True)}
     kick = with_via(swing_kick, e, "right_foot", f, **change)
     after = interpolate(kick, stance_of(darwin), RATE)
     np.testing.assert_allclose(after.poses, before.poses, atol=1e-9)
