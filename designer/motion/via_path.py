@@ -13,6 +13,8 @@ other profiles interpolate them).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline
 
@@ -26,13 +28,10 @@ def via_spline(times: FloatArray, poses: FloatArray, v0: FloatArray, v1: FloatAr
     """The quintic spline through ``poses`` (m, 6: m and rad) at ``times`` (m,) s, with first
     derivatives ``v0`` and ``v1`` (6,) and zero second derivatives at the first and last time."""
     zero = np.zeros(poses.shape[1])
-    return make_interp_spline(
-        times,
-        poses,
-        k=VIA_DEGREE,
-        bc_type=([(1, v0), (2, zero)], [(1, v1), (2, zero)]),
-        axis=0,
-    )
+    # (derivative order, value) pairs at each end: scipy takes them, scipy-stubs types only
+    # the named conditions
+    ends: Any = ([(1, v0), (2, zero)], [(1, v1), (2, zero)])
+    return make_interp_spline(times, poses, k=VIA_DEGREE, bc_type=ends, axis=0)
 
 
 def via_knots(kick: Kick, i: int, body: str, key: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -12,6 +12,7 @@ import numpy as np
 import viser
 
 from designer.frames import FloatArray
+from designer.kick.model import Pose
 
 from .markdown import EMPTY, Markdown
 from .session import EditError
@@ -249,3 +250,10 @@ def element_at(boundaries: FloatArray, t: float) -> int:
     stands in that element's target poses, so the element is that one, not the next."""
     i = int(np.searchsorted(boundaries, t, side="left")) - 1
     return int(np.clip(i, 0, len(boundaries) - 2))
+
+
+def pose_of(sample: FloatArray) -> Pose:
+    """A kick-file pose (m, degrees) from a trajectory's pose sample (m, rad)."""
+    x, y, z = (round(float(v), 5) for v in sample[:3])
+    roll, pitch, yaw = (round(float(np.degrees(v)), 3) for v in sample[3:6])
+    return Pose(x=x, y=y, z=z, roll=roll, pitch=pitch, yaw=yaw)

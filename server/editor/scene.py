@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import mujoco
@@ -31,7 +32,8 @@ from designer.frames import (
     rpy_to_wxyz,
     wxyz_to_matrix,
 )
-from designer.kick.io import BODIES, Kick
+from designer.kick.io import BODIES, Element, Kick
+from designer.kick.via import MAX_VIA
 from designer.motion.strike import strike_axis
 from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
@@ -41,10 +43,14 @@ from ..viser_adapter import remove_scene, show_geom_groups
 from .camera import FRAME_DIRECTION, Preset, beside, preset_direction
 from .gizmo_drag import DragStart, GizmoFrame, dragged_pose, gizmo_rotation
 from .meshes import MESH_GROUP, PRIMITIVE_GROUP, model_to_draw
+from .via_handles import ViaHandles, via_key
 
 PATH_POINTS = 200
 POLYGON_SEGMENTS = 12
 GizmoCallback = Callable[[str, str, tuple[float, ...]], None]
+ViaCallback = Callable[[int, str, tuple[float, ...] | None], None]
+"""A via handle's event: its index, the phase (``start``, ``update``, ``end`` of a drag, or
+``click`` on its dot, without a pose) and the pose dragged to (m, degrees)."""
 COLORS = {
     "left_foot": (40, 120, 255),
     "torso": (250, 180, 30),
@@ -208,9 +214,16 @@ support), a body of :data:`designer.kick.io.BODIES`, or ``all``."""
 class RobotView:
     """The robot, COM/ZMP markers, support polygon, kick-foot path and gizmos of one tab."""
 
-    def __init__(self, client: viser.ClientHandle, robot: Robot, on_gizmo: GizmoCallback) -> None:
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        robot: Robot,
+        on_gizmo: GizmoCallback,
+        on_via: ViaCallback | None = None,
+    ) -> None:
         self.client = client
         self.on_gizmo = on_gizmo
+        self.on_via = on_via
         self._gizmos: dict[str, Any] = {}
         self._nodes: list[Any] = []
         self.robot: Robot | None = None
@@ -226,9 +239,11 @@ class RobotView:
         self.gizmo_frame: GizmoFrame = "world"
         self.snap = False
         self._placed: dict[str, tuple[float, ...]] = {}
-        """Each gizmo's body pose (m, degrees) as last placed."""
+        """Each gizmo's body pose (m, degrees) as last placed (via handles: :func:`via_key`)."""
         self._drags: dict[str, DragStart] = {}
-        """The gizmos being dragged, from their drag's start."""
+        """The gizmos (and via handles) being dragged, from their drag's start."""
+        self.via_selected: int | None = None
+        """The via pose of the selected element picked (its dot drawn white), None if none."""
         self._framing: tuple[np.ndarray, float] = (np.zeros(3), 1.0)
         """The framing view's look-at point (m) and distance (m), from the last :meth:`frame`."""
         self.build(robot)
@@ -359,9 +374,28 @@ class RobotView:
                 line_width=2.0,
                 depth_test=False,
             )
-            g.on_update(self._gizmo_callback(body))
+            g.on_update(self._drag_callback(body, partial(self._gizmo_moved, body)))
             self._gizmos[body] = g
             self._nodes.append(g)
+        self.vias = ViaHandles(
+            scene,
+            size,
+            COLORS,
+            lambda k: self._drag_callback(via_key(k), partial(self._via_moved, k)),
+            self._via_clicked,
+        )
+        self._nodes += self.vias.nodes
+
+    def _gizmo_moved(self, body: str, phase: str, pose: tuple[float, ...]) -> None:
+        self.on_gizmo(body, phase, pose)
+
+    def _via_moved(self, k: int, phase: str, pose: tuple[float, ...]) -> None:
+        if self.on_via is not None:
+            self.on_via(k, phase, pose)
+
+    def _via_clicked(self, k: int) -> None:
+        if self.on_via is not None:
+            self.on_via(k, "click", None)
 
     def _set_geom_groups(self) -> None:
         """Meshes, or the primitive geoms when asked for or when there are no meshes. mjviser
@@ -391,22 +425,28 @@ class RobotView:
             scene.configure_default_lights(enabled=True, cast_shadow=self.full_lighting)
             scene.configure_environment_map("city" if self.full_lighting else None)
 
-    def _gizmo_callback(self, body: str) -> Callable[[Any], None]:
+    def _drag_callback(
+        self, key: str, moved: Callable[[str, tuple[float, ...]], None]
+    ) -> Callable[[Any], None]:
+        """A transform control's callback: the pose it is dragged to (from the pose placed at
+        the drag's start, in the frame shown, snapped when asked) handed to ``moved(phase,
+        pose)``; ``key`` names the drag (a body, or :func:`via_key`)."""
+
         def cb(event: Any) -> None:
             if event.client is None:
                 return  # moved by the server, not dragged
             phase = str(event.phase)
             position = np.asarray(event.target.position, dtype=float)
             wxyz = np.asarray(event.target.wxyz, dtype=float)
-            start = self._drags.get(body)
+            start = self._drags.get(key)
             if phase == "start" or start is None:
-                placed = self._placed.get(body) or viser_to_pose(position, wxyz)
+                placed = self._placed.get(key) or viser_to_pose(position, wxyz)
                 start = DragStart(placed, position, gizmo_rotation(placed, self.gizmo_frame))
-                self._drags[body] = start
+                self._drags[key] = start
             pose = dragged_pose(start, position, wxyz, self.snap)
             if phase == "end":
-                self._drags.pop(body, None)
-            self.on_gizmo(body, phase, pose)
+                self._drags.pop(key, None)
+            moved(phase, pose)
 
         return cb
 
@@ -561,6 +601,15 @@ class RobotView:
                 g.wxyz = matrix_to_wxyz(gizmo_rotation(pose, self.gizmo_frame))
             if g.visible != (body in shown):
                 g.visible = body in shown
+        self.place_vias(e)
+
+    def place_vias(self, element: Element | None) -> None:
+        """Put the via handles on ``element``'s via poses (hide them for None)."""
+        dragged = {k for k in range(MAX_VIA) if via_key(k) in self._drags}
+        placed = self.vias.place(element, self.gizmo_frame, self.via_selected, dragged)
+        for k in range(MAX_VIA):
+            self._placed.pop(via_key(k), None)
+        self._placed.update({via_key(k): pose for k, pose in placed.items()})
 
     @property
     def dragging(self) -> bool:
@@ -576,6 +625,7 @@ class RobotView:
         for g in self._gizmos.values():
             if g.visible:
                 g.visible = False
+        self.place_vias(None)
 
     def gizmo(self, body: str) -> Any:
         return self._gizmos[body]

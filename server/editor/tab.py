@@ -59,6 +59,7 @@ from .panels.plots import PLOT_CURSOR_SCRIPT, Plots
 from .panels.robustness import RobustnessPanel
 from .panels.simulate import Simulate
 from .panels.tune import TunePanel
+from .panels.via_poses import ViaPoses
 from .panels.view_options import ViewOptions
 from .panels.walk_steps import WalkSteps
 from .player import BLOCKS_SCRIPT, Player
@@ -92,7 +93,7 @@ class EditorTab:
         self.session, opening_problem = self._initial_session(wanted)
         self._played: tuple[Kick, Trajectory] | None = None  # a preview kick's played motion
         client.scene.set_up_direction("+z")
-        self.view = RobotView(client, self.session.robot, self._on_gizmo)
+        self.view = RobotView(client, self.session.robot, self._on_gizmo, self._on_via)
         self.view.frame(self.session.preview(validate=False).traj)
         gui = client.gui
         gui.configure_theme(control_width="large", dark_mode=False)
@@ -104,6 +105,7 @@ class EditorTab:
         with tabs.add_tab("Edit", viser.Icon.PENCIL):
             self.kick_table = KickTable(self)
             self.gizmo_options = GizmoOptions(self)
+            self.via_poses = ViaPoses(self)
             self.element = ElementPanel(self)
             self.walk_steps = WalkSteps(self)
         with tabs.add_tab("Plots", viser.Icon.CHART_LINE):
@@ -217,12 +219,15 @@ class EditorTab:
                 self.view.hide_gizmos()
             else:
                 self.view.place_ball(s.kick, traj)
+                self.via_poses.update()  # the via pose picked, before the handles are placed
                 self.view.place_gizmos(s.kick, s.selected)
             self.view_options.update()
             self.show_time(self.player.t)
             self.kick_table.update()
             self.element.update()
             self.walk_steps.update()
+            if preview.walk is not None:
+                self.via_poses.update()  # hidden
             self.kick_table.update_kick_fields()
             self.header.update()
             self.simulate.update()
@@ -408,6 +413,29 @@ class EditorTab:
                 self.say(exc.message, error=phase == "end")
                 self.view.drop_drags()
                 self.view.place_gizmos(s.kick, s.selected)  # snap back: refused, visibly
+            if phase == "end":
+                s.end_gesture()
+            self.refresh(validate=phase == "end")
+
+    def _on_via(self, k: int, phase: str, pose: tuple[float, ...] | None) -> None:
+        """A via handle's event: a click picks via pose ``k``; a drag moves it (one undo step)."""
+        with self.lock:
+            if self.closed.is_set():
+                return
+            s = self.session
+            if phase in ("click", "start"):
+                s.end_gesture()
+                if k < len(s.kick.elements[s.selected].via):
+                    self.via_poses.picked(k)
+                return
+            assert pose is not None
+            try:
+                s.set_via(s.selected, k, pose, coalesce=("via", s.selected, k))
+                self.say("")
+            except EditError as exc:
+                self.say(exc.message, error=phase == "end")
+                self.view.drop_drags()
+                self.view.place_vias(s.kick.elements[s.selected])  # snap back: refused
             if phase == "end":
                 s.end_gesture()
             self.refresh(validate=phase == "end")

@@ -11,12 +11,20 @@ import numpy as np
 import viser
 
 from designer.errors import Problem
-from designer.frames import FloatArray
 from designer.kick.io import BODIES, Kick
 from designer.kick.model import Pose
 from designer.kick.playable import not_playable
 
-from ..common import add_help, add_markdown, element_at, fit_rows, pick, set_markdown, short
+from ..common import (
+    add_help,
+    add_markdown,
+    element_at,
+    fit_rows,
+    pick,
+    pose_of,
+    set_markdown,
+    short,
+)
 from ..contract import TabApi
 from ..markdown import EMPTY, Markdown, md
 from ..session import EditError
@@ -232,10 +240,3 @@ def _in(folder: viser.GuiFolderHandle, make: Callable[[], _H]) -> _H:
     """``make()`` inside ``folder``."""
     with folder:
         return make()
-
-
-def pose_of(sample: FloatArray) -> Pose:
-    """A kick-file pose (m, degrees) from a trajectory's pose sample (m, rad)."""
-    x, y, z = (round(float(v), 5) for v in sample[:3])
-    roll, pitch, yaw = (round(float(np.degrees(v)), 3) for v in sample[3:6])
-    return Pose(x=x, y=y, z=z, roll=roll, pitch=pitch, yaw=yaw)
