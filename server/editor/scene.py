@@ -309,7 +309,15 @@ class RobotView:
             thickness=2.0,
             thickness_units="screen",
         )
-        self._nodes += [self.com, self.com_ground, self.zmp, self.polygon, self.path]
+        self.via_path = scene.add_line_segments(
+            "/markers/via_path",
+            np.zeros((PATH_POINTS - 1, 2, 3)),
+            colors=COLORS["torso"],
+            thickness=2.0,
+            thickness_units="screen",
+            visible=False,
+        )
+        self._nodes += [self.com, self.com_ground, self.zmp, self.polygon, self.path, self.via_path]
 
     def _add_field(self, robot: Robot) -> None:
         """The field of ``robot``'s league (turf and lines) and the balls (the preview's and the
@@ -508,6 +516,25 @@ class RobotView:
         self.path.points = np.stack([pts[:-1], pts[1:]], axis=1)
         color = COLORS[f"{kick.kick_foot}_foot"]
         self.path.colors = np.broadcast_to(np.array(color, dtype=np.uint8), (PATH_POINTS - 1, 2, 3))
+
+    def show_via_path(self, kick: Kick, traj: Trajectory, element: int | None) -> None:
+        """The path of the body other than the kick foot that has via poses in ``element`` (the
+        torso, or a swing foot that is not the kick foot) over that element, so that its via
+        handles sit on a drawn path; hidden when there is none (or for None)."""
+        e = kick.elements[element] if element is not None else None
+        bodies = sorted({v.body for v in e.via} - {f"{kick.kick_foot}_foot"}) if e else []
+        if not bodies or element is None:
+            if self.via_path.visible:
+                self.via_path.visible = False
+            return
+        poses = traj.pose(bodies[0])
+        ts = np.linspace(traj.boundaries[element], traj.boundaries[element + 1], PATH_POINTS)
+        pts = np.stack([np.interp(ts, traj.t, poses[:, i]) for i in range(3)], axis=1)
+        self.via_path.points = np.stack([pts[:-1], pts[1:]], axis=1)
+        color = np.array(COLORS[bodies[0]], dtype=np.uint8)
+        self.via_path.colors = np.broadcast_to(color, (PATH_POINTS - 1, 2, 3))
+        if not self.via_path.visible:
+            self.via_path.visible = True
 
     def place_ball(self, kick: Kick, traj: Trajectory) -> None:
         """The ball where the kick meets it (:func:`ball_at_kick`), before any simulation."""

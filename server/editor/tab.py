@@ -217,10 +217,12 @@ class EditorTab:
             if preview.walk is not None:  # a walk-kick: no element poses to drag
                 self.view.ball.position = preview.walk.ball
                 self.view.hide_gizmos()
+                self.view.show_via_path(s.kick, traj, None)
             else:
                 self.view.place_ball(s.kick, traj)
                 self.via_poses.update()  # the via pose picked, before the handles are placed
                 self.view.place_gizmos(s.kick, s.selected)
+                self.view.show_via_path(s.kick, traj, s.selected)
             self.view_options.update()
             self.show_time(self.player.t)
             self.kick_table.update()

@@ -1,7 +1,7 @@
 """In Chromium: via poses (issue 23, item 1): *Add via at time* adds one where the kick foot is
 at the timeline's time (the path stays), its handle is drawn there, dragging the handle's z
 arrow lifts the pose and the drawn path (one undo step), Save writes it as format 4, *Delete
-via* removes it."""
+via* removes it; a torso's via pose gets the torso's path drawn over the element."""
 
 from __future__ import annotations
 
@@ -98,3 +98,10 @@ def test_add_drag_undo_save_and_delete_a_via_pose(designer: Any, page: Any) -> N
     page.get_by_role("button", name="Delete via", exact=True).click()
     wait_for(lambda: _vias(tab) == [], "the via pose deleted")
     wait_for(lambda: locked(tab, lambda: not tab.view.vias.controls[0].visible), "handle hidden")
+    # with the torso's gizmo shown, Add via adds the torso's: its path over the element is drawn
+    page.get_by_role("button", name="Add via at time", exact=True).click()
+    wait_for(lambda: [v.body for v in _vias(tab)] == ["torso"], "the torso's via pose")
+    wait_for(lambda: locked(tab, lambda: tab.view.via_path.visible), "the torso's path drawn")
+    points = np.array(locked(tab, lambda: tab.view.via_path.points), dtype=float).reshape(-1, 3)
+    p = _vias(tab)[0].pose
+    assert np.linalg.norm(points - [p.x, p.y, p.z], axis=1).min() < 0.003
