@@ -19,11 +19,11 @@ Element 0 starts from the robot's stance pose.
 Version 4 is version 3 plus per-element ``joint_targets`` (degrees, by joint name: the arms and
 head, which the leg IK does not drive, at the element's end; :mod:`designer.motion.trajectory`)
 and ``via`` poses (:mod:`designer.kick.via`); versions 1 to 3 load unchanged, and an earlier
-file using them is refused by name. Version 3 is version 2 plus those of version 3; versions 1 and 2 load unchanged, and a version 1 or 2
-file using them is refused by name. Version 2 is version 1 plus the optional field ``walk`` (a
-:class:`~designer.kick.walk_spec.WalkKickSpec`, only for type ``walk_kick``, whose element
-table may then be empty); version 1 files load unchanged. The pose and the name rule are
-:mod:`designer.kick.model`'s.
+file using them is refused by name. Version 3 is version 2 plus those of version 3; versions 1
+and 2 load unchanged, and a version 1 or 2 file using them is refused by name. Version 2 is
+version 1 plus the optional field ``walk`` (a :class:`~designer.kick.walk_spec.WalkKickSpec`,
+only for type ``walk_kick``, whose element table may then be empty); version 1 files load
+unchanged. The pose and the name rule are :mod:`designer.kick.model`'s.
 """
 
 from __future__ import annotations
