@@ -22,6 +22,7 @@ from designer.kick.io import Kick
 from designer.limits import check_simulation
 from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
+from designer.robot.playing_field import Ball, Surface
 from designer.sim.play import (
     PlayResult,
     check_play_kick,
@@ -35,6 +36,7 @@ from designer.sim.record import RecordedSteps, Recording, qpos_names
 from designer.sim.result import SimResult
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import TrialOptions, replay_trial, run_trials, summarize
+from designer.sim.uncertainty import Uncertainty, uncertainty, uncertainty_runs
 
 Progress = Callable[[float], None]
 
@@ -64,6 +66,9 @@ class SimOutcome:
     start, m; ``t`` from the play's first command (the approach walk, the kick, the ball's roll:
     not the kick preview's clock, so ``com`` and ``zmp`` are None and the plots show none);
     ``steps`` the steps as the walk played them (None for a kick simulated alone).
+
+    ``field_ball`` and ``field_surface`` the ball and surface records played on (the robot's
+    own unless another was chosen: :meth:`designer.robot.platform.Robot.on_field`).
     """
 
     result: RunResult
@@ -81,6 +86,12 @@ class SimOutcome:
     zmp: np.ndarray | None = None
     steps: RecordedSteps | None = None
     play_approach_m: float | None = None
+    field_ball: Ball | None = None
+    field_surface: Surface | None = None
+
+    def on_field(self, robot: Robot) -> Robot:
+        """``robot`` on the ball and surface this outcome was played on."""
+        return robot.on_field(self.field_ball, self.field_surface)
 
     def summary(self) -> dict[str, Any]:
         """The figures' JSON as ``/api/simulate`` answers and the store keeps it: ``result``
@@ -157,18 +168,50 @@ def run(
     plan = prepare(robot, kick, trajectory)
     run_ = simulate(kick, robot, SimOptions(record=record), plan=plan)
     step()
-    outcome = SimOutcome(run_.result, kick=kick, seed=seed)
+    outcome = SimOutcome(run_.result, kick=kick, seed=seed, **_field(robot))
     _play(outcome, robot, run_.recording)
     if trials > 1:
         if cancel is not None and cancel.is_set():
             raise CancelledError(f"cancelled before the {trials} trials started")
-        # the trials' workers load the robot by id: its ball and surface go with them
-        field = SimOptions(ball=robot.ball, surface=robot.surface)
-        options = TrialOptions(seed=seed, sim=field)
+        options = _trial_options(robot, seed)
         results = run_trials(kick, robot, trials, options, plan=plan, progress=step, cancel=cancel)
         outcome.trials = tuple(results)
         outcome.stats = _without_runs(summarize(results))
     return outcome
+
+
+def _field(robot: Robot) -> dict[str, Any]:
+    """The :class:`SimOutcome` fields of the ball and surface ``robot`` plays on."""
+    return {"field_ball": robot.ball, "field_surface": robot.surface}
+
+
+def _trial_options(robot: Robot, seed: int) -> TrialOptions:
+    """The trials of ``seed`` on ``robot``'s ball and surface (the trials' workers load the
+    robot by id: its ball and surface go with them)."""
+    return TrialOptions(seed=seed, sim=SimOptions(ball=robot.ball, surface=robot.surface))
+
+
+def check_uncertainty_work(kick: Kick, robot: Robot) -> None:
+    """:class:`designer.errors.WorkLimitError` (field ``uncertainty``) when
+    :func:`run_uncertainty` would simulate more than :data:`designer.limits.MAX_SIM_SECONDS`."""
+    check_simulation(kick.duration, uncertainty_runs(robot), field="uncertainty")
+
+
+def run_uncertainty(
+    kick: Kick,
+    robot: Robot,
+    progress: Callable[[int], object] | None = None,
+    cancel: threading.Event | None = None,
+    *,
+    trajectory: Trajectory | None = None,
+) -> Uncertainty:
+    """``kick``'s distance with its uncertainty on ``robot`` (its ball and surface), as
+    ``simulate --uncertainty`` gives it (:func:`designer.sim.uncertainty.uncertainty`: nominal
+    and at both ends of every ranged figure); ``progress(1)`` after each run, nothing more
+    starts once ``cancel`` is set; ``trajectory`` as in :func:`run`."""
+    check_uncertainty_work(kick, robot)
+    plan = prepare(robot, kick, trajectory)
+    return uncertainty(kick, robot, plan=plan, progress=progress, cancel=cancel)
 
 
 def _without_runs(doc: dict[str, Any]) -> dict[str, Any]:
@@ -210,7 +253,9 @@ def run_play(
         raise CancelledError("cancelled before the play started")
     run_ = play_run(kick, robot, approach, record=True)
     step()
-    outcome = SimOutcome(run_.result, kick=kick, seed=seed, play_approach_m=approach)
+    outcome = SimOutcome(
+        run_.result, kick=kick, seed=seed, play_approach_m=approach, **_field(robot)
+    )
     _play(outcome, robot, run_.recording, plots=False)
     if trials > 1:
         if cancel is not None and cancel.is_set():
@@ -243,8 +288,8 @@ def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
     :func:`designer.sim.trials.replay_trial`: the trial's seed and index give the same
     perturbation, so the same run), or the unperturbed run (``index`` None: simulated again,
     recorded); a walk-kick file's play trial by :func:`designer.sim.play.replay_play_trial`.
-    Figures and trials are ``outcome``'s; :class:`designer.errors.OptionError` for a trial it
-    does not have."""
+    Figures and trials are ``outcome``'s, and so are the ball and surface (``robot`` is put on
+    them); :class:`designer.errors.OptionError` for a trial it does not have."""
     kick = outcome.kick
     if kick is None:
         raise OptionError("trial", "nothing was simulated: Simulate first")
@@ -252,6 +297,7 @@ def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
         raise OptionError(
             "trial", f"trial {index + 1}: this simulation has {len(outcome.trials)} trial(s)"
         )
+    robot = outcome.on_field(robot)
     approach = outcome.play_approach_m
     if approach is not None:  # a walk-kick file's play
         if index is None:
@@ -264,7 +310,7 @@ def replay(outcome: SimOutcome, robot: Robot, index: int | None) -> SimOutcome:
     if index is None:
         run_ = simulate(kick, robot, SimOptions(record=True))
     else:
-        run_ = replay_trial(kick, robot, index, TrialOptions(seed=outcome.seed))
+        run_ = replay_trial(kick, robot, index, _trial_options(robot, outcome.seed))
     again = replace(outcome, shown=index, shown_result=run_.result)
     _play(again, robot, run_.recording)
     return again

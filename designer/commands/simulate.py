@@ -265,10 +265,10 @@ def _run_single(args: argparse.Namespace, placed: Placed) -> int:
 def _uncertainty(placed: Placed, options: SimOptions) -> Uncertainty:
     """``--uncertainty``: the kick at both ends of every ranged figure, with a progress bar."""
     from ..sim.trials import progress_bar
-    from ..sim.uncertainty import ranged_figures, uncertainty
+    from ..sim.uncertainty import uncertainty, uncertainty_runs
 
     kick, robot = placed.kick, placed.robot
-    runs = 1 + 2 * len(ranged_figures(robot)[0])
+    runs = uncertainty_runs(robot)
     with progress_bar(runs, f"{robot.id}/{kick.name} uncertainty", "run") as bar:
         return uncertainty(kick, robot, options, plan=placed.plan, progress=bar.update)
 

@@ -11,6 +11,7 @@ nominal. Units: m.
 from __future__ import annotations
 
 import dataclasses
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -18,6 +19,7 @@ from typing import Any, Literal
 import numpy as np
 
 from ..controllers.stationary import Plan
+from ..errors import CancelledError
 from ..kick.io import Kick
 from ..limits import check_simulation
 from ..robot.platform import Robot
@@ -177,33 +179,48 @@ def ranged_figures(robot: Robot) -> tuple[dict[str, Variant], tuple[str, ...]]:
     return out, tuple(fixed)
 
 
+def uncertainty_runs(robot: Robot) -> int:
+    """The simulations :func:`uncertainty` makes on ``robot``: the nominal one and both ends of
+    each ranged figure."""
+    return 1 + 2 * len(ranged_figures(robot)[0])
+
+
 def uncertainty(
     kick: Kick,
     robot: Robot,
     options: SimOptions | None = None,
     plan: Plan | None = None,
     progress: Callable[[int], object] | None = None,
+    cancel: threading.Event | None = None,
 ) -> Uncertainty:
-    """``kick`` on ``robot`` (``options``: its ball offset, stabiliser, servo model) nominal
-    and at both ends of each of :func:`ranged_figures`, one at a time; bounded by
-    :func:`designer.limits.check_simulation` for all the runs. ``progress(1)`` after each run."""
+    """``kick`` on ``robot`` (``options``: its ball offset, stabiliser, servo model, ball and
+    surface) nominal and at both ends of each of :func:`ranged_figures`, one at a time; bounded
+    by :func:`designer.limits.check_simulation` for all the runs. ``progress(1)`` after each
+    run; once ``cancel`` is set no further run starts (:class:`designer.errors.CancelledError`)."""
     base = options or SimOptions()
     robot = robot.on_field(base.ball, base.surface)
     figures, fixed = ranged_figures(robot)
-    check_simulation(kick.duration, 1 + 2 * len(figures), field="uncertainty")
+    runs = uncertainty_runs(robot)
+    check_simulation(kick.duration, runs, field="uncertainty")
     opts = dataclasses.replace(base, ball=None, surface=None, record=False, perturbation=None)
-    nominal = simulate(kick, robot, opts, plan=plan).result.distance_m
-    if progress is not None:
-        progress(1)
+
+    def go(runner: Robot, pert: Perturbation | None) -> float:
+        if cancel is not None and cancel.is_set():
+            raise CancelledError(f"cancelled: the uncertainty's {runs} runs stopped early")
+        distance = simulate(
+            kick, runner, dataclasses.replace(opts, perturbation=pert), plan=plan
+        ).result.distance_m
+        if progress is not None:
+            progress(1)
+        return distance
+
+    nominal = go(robot, None)
     spreads = []
     for name, variant in figures.items():
         ends: dict[End, tuple[float, float]] = {}
         for end in ENDS:
             runner, pert, value = variant(end)
-            run = simulate(kick, runner, dataclasses.replace(opts, perturbation=pert), plan=plan)
-            ends[end] = (value, run.result.distance_m)
-            if progress is not None:
-                progress(1)
+            ends[end] = (value, go(runner, pert))
         (lo_v, lo_m), (hi_v, hi_m) = ends["low"], ends["high"]
         spreads.append(Spread(name, lo_v, hi_v, lo_m, hi_m))
     every = [nominal, *(d for s in spreads for d in (s.low_m, s.high_m))]

@@ -229,6 +229,7 @@ class RobotView:
         self.robot: Robot | None = None
         self.mj: ViserMujocoScene | None = None
         self.sim_ball: Any = None
+        self.sim_ball_radius = 0.0  # m, as drawn
         self.has_meshes = False
         self.collision_shown = False
         self.full_lighting = True
@@ -341,13 +342,23 @@ class RobotView:
         )
         self.ball = scene.add_icosphere("/ball", radius=robot.ball.diameter_m / 2, color=BALL_COLOR)
         self._nodes += [self.turf, self.field_lines, self.ball]
+        self.sim_ball_radius = robot.ball.radius_m
         self.sim_ball = scene.add_icosphere(
-            "/sim/ball",
-            radius=robot.ball.diameter_m / 2,
-            color=BALL_COLOR,
-            visible=False,
+            "/sim/ball", radius=self.sim_ball_radius, color=BALL_COLOR, visible=False
         )
         self._nodes.append(self.sim_ball)
+
+    def size_sim_ball(self, radius: float) -> None:
+        """Draw the simulated ball with ``radius`` (m): the ball the simulation played with
+        (another record than the robot's own when one was chosen)."""
+        old = self.sim_ball
+        if old is None or radius == self.sim_ball_radius:
+            return
+        self.sim_ball_radius = radius
+        self.sim_ball = self.client.scene.add_icosphere(
+            "/sim/ball", radius=radius, color=BALL_COLOR, visible=False
+        )
+        self._nodes = [self.sim_ball if n is old else n for n in self._nodes]
 
     def _add_ghosts(self, size: float) -> None:
         """The onion skin's and the compared kick's ghosts and markers (hidden until asked)."""

@@ -16,8 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from designer.robot.playing_field import Ball, Surface
 from designer.sim.play import PlayResult
 from designer.sim.result import SimResult
+from designer.sim.uncertainty import Uncertainty
 
 from ..simulation import RunResult, SimOutcome
 from .markdown import EMPTY, Markdown, md
@@ -208,9 +210,65 @@ def markdown(outcome: SimOutcome) -> Markdown:
     if r.contact_body:
         setup.append(md("ball struck by {}", r.contact_body))
     lines.append("*" + ", ".join(setup) + "* · " + LEGEND)
+    lines += ["", field_line(outcome)]
     lines += [md("- warning: {}", w) for w in r.warnings]
     lines += _trials_lines(outcome.stats)
     return Markdown("\n".join(lines))  # the model's names and the warnings escaped
+
+
+def ball_label(ball: Ball) -> str:
+    """A ball record as the picker lists it: its name, league and years."""
+    return f"{ball.name}: {ball.league}, {ball.years}"
+
+
+def surface_label(surface: Surface) -> str:
+    """A surface record as the picker lists it: its name."""
+    return surface.name
+
+
+def field_line(outcome: SimOutcome) -> Markdown:
+    """The ball and surface a simulation was played on (empty when unknown)."""
+    ball, surface = outcome.field_ball, outcome.field_surface
+    if ball is None or surface is None:
+        return EMPTY
+    return md(
+        "*Ball*: {} ({:.0f} mm, {:.0f} g) · *surface*: {}",
+        ball.name,
+        ball.diameter_m * 1000,
+        ball.mass_kg * 1000,
+        surface.name,
+    )
+
+
+def uncertainty_markdown(u: Uncertainty, ball: Ball, surface: Surface) -> Markdown:
+    """A kick's distance with its uncertainty (``simulate --uncertainty``'s line), on ``ball``
+    and ``surface``, and each ranged figure's distances at its low and high end."""
+    lines = [
+        md("**Distance with its uncertainty**: {}", u.line()),
+        "",
+        md(
+            "*{}* on *{}*; each figure at its low / high end, the rest nominal:",
+            ball.name,
+            surface.name,
+        ),
+        "",
+        "| figure | low | high | distances (m) |",
+        "|---|---|---|---|",
+    ]
+    for s in u.spreads:
+        lines.append(
+            md(
+                "| {} | {:.4g} | {:.4g} | {:.2f} / {:.2f} |",
+                s.name,
+                s.low_value,
+                s.high_value,
+                s.low_m,
+                s.high_m,
+            )
+        )
+    if u.fixed:
+        lines += ["", md("Not ranged on this robot (model values): {}", ", ".join(u.fixed))]
+    return Markdown("\n".join(lines))
 
 
 def _seconds_row(colour: str, name: str, seconds: float | None, meaning: str, missing: str) -> Row:
@@ -291,6 +349,8 @@ def play_markdown(outcome: SimOutcome) -> Markdown:
         f"**Play**{where}: walk to the ball, align, {how} · {verdict}",
         "",
         *_table(play_rows(r)),
+        "",
+        field_line(outcome),
     ]
     lines += _trials_lines(outcome.stats, "plays")
     return Markdown("\n".join(lines))  # numbers and the designer's words only

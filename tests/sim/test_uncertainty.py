@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import json
+import threading
 
 import pytest
 
 from designer.cli import main
+from designer.errors import CancelledError
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.run import simulate
-from designer.sim.uncertainty import ranged_figures, uncertainty
+from designer.sim.uncertainty import ranged_figures, uncertainty, uncertainty_runs
 
 from ..conftest import KICKS
 
@@ -57,3 +59,20 @@ def test_simulate_uncertainty_json_and_its_refusal(capsys: pytest.CaptureFixture
     assert u["low_m"] <= u["nominal_m"] <= u["high_m"] and len(u["parameters"]) == 7
     assert main(["simulate", kick, "--uncertainty", "--trials", "2", "--randomize"]) == 2
     assert "--uncertainty applies to single runs only" in capsys.readouterr().err
+
+
+def test_a_cancelled_uncertainty_starts_no_further_run() -> None:
+    """Once ``cancel`` is set no further run starts: the runs done are reported, then
+    :class:`CancelledError` (the editor's *Cancel uncertainty*)."""
+    robot = load_robot("darwin_op")
+    kick = load_kick(KICKS / "darwin_op" / "side_right.json")
+    cancel = threading.Event()
+    done: list[int] = []
+
+    def progress(k: int) -> None:
+        done.append(k)
+        cancel.set()  # after the nominal run
+
+    with pytest.raises(CancelledError, match="stopped early"):
+        uncertainty(kick, robot, progress=progress, cancel=cancel)
+    assert done == [1] and uncertainty_runs(robot) == 15

@@ -5,7 +5,13 @@ plays it (:func:`server.simulation.run_play`: from 0.5 m before the ball, walk t
 kick inside the walk or with the hybrid controller; randomised plays with Trials > 1), recorded:
 the robot walking to the ball and kicking is played back in the scene on the timeline (the
 play's clock, from its first command), its runs listed and any one played back again or
-rendered to a video, as a simulation's."""
+rendered to a video, as a simulation's.
+
+The ball and the surface (records of ``robots/balls.toml`` and ``robots/surfaces.toml``, the
+robot's platform's by default) are chosen as ``simulate --ball/--surface`` chooses them
+(:meth:`designer.robot.platform.Robot.field_named`) and go with the simulation, its trials and
+its playback; *Distance with its uncertainty* runs ``simulate --uncertainty``'s function
+(:func:`server.simulation.run_uncertainty`) on them, in a compute slot, cancelable."""
 
 from __future__ import annotations
 
@@ -23,7 +29,10 @@ import viser
 from designer.errors import CancelledError
 from designer.kick.playable import check_playable
 from designer.motion.trajectory import Trajectory
+from designer.robot.platform import Robot
+from designer.robot.playing_field import load_balls, load_surfaces
 from designer.sim.render import frame_times, write_video
+from designer.sim.uncertainty import uncertainty_runs
 from designer.sim.world import scene_for
 
 from ... import simulation
@@ -49,6 +58,8 @@ only downloaded."""
 
 @dataclass(frozen=True)
 class SimulateHandles:
+    ball: viser.GuiDropdownHandle[str]
+    surface: viser.GuiDropdownHandle[str]
     trials: viser.GuiNumberHandle[int]
     seed: viser.GuiNumberHandle[int]
     run: viser.GuiButtonHandle
@@ -60,6 +71,10 @@ class SimulateHandles:
     runs: viser.GuiMarkdownHandle
     run_pick: viser.GuiDropdownHandle[str]
     play_run: viser.GuiButtonHandle
+    spread: viser.GuiButtonHandle
+    spread_cancel: viser.GuiButtonHandle
+    spread_progress: Any
+    spread_result: viser.GuiMarkdownHandle
     video_size: viser.GuiDropdownHandle[str]
     render: viser.GuiButtonHandle
     render_cancel: viser.GuiButtonHandle
@@ -88,8 +103,13 @@ class Simulate(RunPanel):
         self.outcome: simulation.SimOutcome | None = None
         self.show = False
         self.video: Video | None = None
+        self.balls: dict[str, str] = {}
+        """The ball picker's labels → record ids (:meth:`list_field`); so ``surfaces``."""
+        self.surfaces: dict[str, str] = {}
         gui = tab.client.gui
         self.h = SimulateHandles(
+            ball=gui.add_dropdown("Ball", ("",), initial_value=""),
+            surface=gui.add_dropdown("Surface", ("",), initial_value=""),
             trials=gui.add_number("Trials", initial_value=1, min=1, max=20, step=1),
             seed=gui.add_number("Seed", initial_value=0, min=0, max=2**31 - 1, step=1),
             run=gui.add_button("Simulate", icon=viser.Icon.PLAYER_PLAY),
@@ -103,6 +123,10 @@ class Simulate(RunPanel):
             runs=add_markdown(gui),
             run_pick=gui.add_dropdown("Run", (NOMINAL,), initial_value=NOMINAL, visible=False),
             play_run=gui.add_button("Play back this run", visible=False),
+            spread=gui.add_button("Distance with its uncertainty", icon=viser.Icon.CHART_DOTS),
+            spread_cancel=gui.add_button("Cancel uncertainty", visible=False, color="red"),
+            spread_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
+            spread_result=add_markdown(gui),
             video_size=gui.add_dropdown(
                 "Video size", tuple(VIDEO_SIZES), initial_value=DEFAULT_VIDEO_SIZE
             ),
@@ -122,11 +146,17 @@ class Simulate(RunPanel):
         self.video_job: PanelRun[Video] = PanelRun(
             tab, "video", h.render, h.render_cancel, h.render_progress, h.video_status, None
         )
+        self.spread_job: PanelRun[Any] = PanelRun(
+            tab, "uncertainty", h.spread, h.spread_cancel, h.spread_progress, h.spread_result, None
+        )
+        self.list_field()
         h.run.on_click(tab.guard(lambda _: self.start()))
         h.cancel.on_click(tab.guard(lambda _: self.job.cancel()))
         h.play_run.on_click(tab.guard(lambda _: self.play_back(self.picked())))
         h.render.on_click(tab.guard(lambda _: self.render()))
         h.render_cancel.on_click(tab.guard(lambda _: self.video_job.cancel()))
+        h.spread.on_click(tab.guard(lambda _: self.start_uncertainty()))
+        h.spread_cancel.on_click(tab.guard(lambda _: self.spread_job.cancel()))
         h.video_download.on_click(tab.guard(lambda _: self.download_video()))
         h.show.on_update(tab.guard(self._on_show))
 
@@ -134,12 +164,15 @@ class Simulate(RunPanel):
         """Start no further part of the simulation or the video (the tab closes, or Cancel)."""
         self.job.cancel()
         self.video_job.cancel()
+        self.spread_job.cancel()
 
     def forget(self) -> None:
         """Drop the outcome, its result, runs and video (another kick or robot was opened): a
         simulation or video still running is cancelled and shows nothing."""
         self.job.clear()
         self.video_job.clear()
+        self.spread_job.clear()
+        self.list_field()
         self.outcome = None
         self.show = False
         self.video = None
@@ -149,6 +182,27 @@ class Simulate(RunPanel):
         h.video.visible = h.video_download.visible = False
         self._show_runs()
         self.update()
+
+    def list_field(self) -> None:
+        """List the balls and surfaces of the robot's platforms folder in the pickers, each
+        set to the robot's own (its platform's ``[ball]`` and ``[surface]``)."""
+        robot = self.tab.session.robot
+        root = robot.folder.parent
+        self.balls = {sim_markdown.ball_label(b): k for k, b in load_balls(root).items()}
+        self.surfaces = {sim_markdown.surface_label(v): k for k, v in load_surfaces(root).items()}
+        h = self.h
+        h.ball.options = tuple(self.balls)
+        h.ball.value = sim_markdown.ball_label(robot.ball)
+        h.surface.options = tuple(self.surfaces)
+        h.surface.value = sim_markdown.surface_label(robot.surface)
+
+    def field_robot(self) -> Robot:
+        """The tab's robot on the ball and surface picked (``simulate --ball/--surface``)."""
+        h = self.h
+        ball, surface = self.balls.get(h.ball.value), self.surfaces.get(h.surface.value)
+        if ball is None or surface is None:
+            raise EditError(f"pick a ball and a surface of the lists (got {h.ball.value!r})")
+        return self.tab.session.robot.field_named(ball, surface)
 
     def visible(self) -> bool:
         """True when the simulated robot is shown: asked for, and simulated on this kick."""
@@ -173,13 +227,14 @@ class Simulate(RunPanel):
         )
 
     def _runner(
-        self, trials: int, traj: Trajectory
+        self, robot: Robot, trials: int, traj: Trajectory
     ) -> tuple[Callable[..., simulation.SimOutcome], str]:
-        """The run for the tab's kick (refused when it cannot be run so, or beyond the work
-        limits) and what it is called: a walk-kick file or a preview kick played from the walk
-        as ``kick-designer play`` plays it (as the Live tab and Compare do), recorded; a
-        stationary kick simulated from its trajectory ``traj`` (validated, generated once)."""
-        kick, robot = self.tab.session.kick, self.tab.session.robot
+        """The run for the tab's kick on ``robot`` (refused when it cannot be run so, or
+        beyond the work limits) and what it is called: a walk-kick file or a preview kick
+        played from the walk as ``kick-designer play`` plays it (as the Live tab and Compare
+        do), recorded; a stationary kick simulated from its trajectory ``traj`` (validated,
+        generated once)."""
+        kick = self.tab.session.kick
         if kick.is_walk_kick or kick.type == "preview":
             simulation.check_play_work(kick, robot, trials)
             what = (
@@ -204,10 +259,10 @@ class Simulate(RunPanel):
         if report is not None and not report.ok:
             tab.say("the kick is invalid: fix the errors in Check before simulating", True)
             return
-        kick, robot = tab.session.kick, tab.session.robot
+        kick, robot = tab.session.kick, self.field_robot()
         trials = int(h.trials.value)
         seed = int(h.seed.value)
-        runner, what = self._runner(trials, preview.traj)
+        runner, what = self._runner(robot, trials, preview.traj)
         parts = simulation.runs_for(trials)
 
         def compute(
@@ -228,7 +283,9 @@ class Simulate(RunPanel):
 
         def finish(outcome: simulation.SimOutcome, _: bytes | None) -> Markdown:
             self.outcome = outcome
-            tab.ctx.store.save_result_if_unchanged(kick, outcome.summary())
+            if robot is tab.session.robot:  # the library keeps the robot's own ball's figures
+                tab.ctx.store.save_result_if_unchanged(kick, outcome.summary())
+            tab.view.size_sim_ball(robot.ball.radius_m)
             if outcome.t is not None:
                 h.show.value = True
                 self.show = True
@@ -238,6 +295,38 @@ class Simulate(RunPanel):
             return sim_markdown.outcome_markdown(outcome)
 
         self.job.start(parts, what, compute, finish, "")
+
+    def start_uncertainty(self) -> None:
+        """Run the kick at both ends of every ranged figure on the ball and surface picked
+        (``simulate --uncertainty``: several simulations) in a worker thread in a compute slot,
+        then show its line; refused, with the reason, for an invalid kick, a walk-kick or
+        preview kick (a stationary kick's alone, as the command), or beyond the work bound."""
+        tab = self.tab
+        kick = tab.session.kick
+        if kick.is_walk_kick or kick.type == "preview":
+            tab.say("the uncertainty runs a stationary kick alone (simulate --uncertainty)", True)
+            return
+        preview = tab.session.preview()
+        if preview.report is not None and not preview.report.ok:
+            tab.say("the kick is invalid: fix the errors in Check before simulating", True)
+            return
+        check_playable(kick)
+        robot = self.field_robot()
+        simulation.check_uncertainty_work(kick, robot)
+
+        def compute(
+            progress: Progress, cancel: threading.Event, _: bool
+        ) -> tuple[simulation.Uncertainty, None]:
+            u = simulation.run_uncertainty(kick, robot, progress, cancel, trajectory=preview.traj)
+            return u, None
+
+        def finish(u: simulation.Uncertainty, _: bytes | None) -> Markdown:
+            return sim_markdown.uncertainty_markdown(u, robot.ball, robot.surface)
+
+        runs = uncertainty_runs(robot)
+        self.spread_job.start(
+            runs, "simulations (each ranged figure at both ends)", compute, finish, ""
+        )
 
     # ------------------------------------------------------------------ runs
 
@@ -326,7 +415,7 @@ class Simulate(RunPanel):
             tab.say("nothing simulated on this kick: Simulate first, then Render video", True)
             return
         rec = o.recording
-        robot = tab.session.robot
+        robot = o.on_field(tab.session.robot)
         size = VIDEO_SIZES.get(self.h.video_size.value, VIDEO_SIZES[DEFAULT_VIDEO_SIZE])
         frames = len(frame_times(rec.t, VIDEO_FPS))
         label = sim_markdown.run_label(o, o.shown)
