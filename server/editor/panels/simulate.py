@@ -107,38 +107,7 @@ class Simulate(RunPanel):
         """The ball picker's labels → record ids (:meth:`list_field`); so ``surfaces``."""
         self.surfaces: dict[str, str] = {}
         gui = tab.client.gui
-        self.h = SimulateHandles(
-            ball=gui.add_dropdown("Ball", ("",), initial_value=""),
-            surface=gui.add_dropdown("Surface", ("",), initial_value=""),
-            trials=gui.add_number("Trials", initial_value=1, min=1, max=20, step=1),
-            seed=gui.add_number("Seed", initial_value=0, min=0, max=2**31 - 1, step=1),
-            run=gui.add_button("Simulate", icon=viser.Icon.PLAYER_PLAY),
-            cancel=gui.add_button("Cancel simulation", visible=False, color="red"),
-            progress=gui.add_progress_bar(0.0, visible=False, animated=True),
-            show=gui.add_checkbox(
-                "Show simulated robot and ball (beside the preview)", initial_value=False
-            ),
-            stale=add_markdown(gui),
-            result=add_markdown(gui),
-            runs=add_markdown(gui),
-            run_pick=gui.add_dropdown("Run", (NOMINAL,), initial_value=NOMINAL, visible=False),
-            play_run=gui.add_button("Play back this run", visible=False),
-            spread=gui.add_button("Distance with its uncertainty", icon=viser.Icon.CHART_DOTS),
-            spread_cancel=gui.add_button("Cancel uncertainty", visible=False, color="red"),
-            spread_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
-            spread_result=add_markdown(gui),
-            video_size=gui.add_dropdown(
-                "Video size", tuple(VIDEO_SIZES), initial_value=DEFAULT_VIDEO_SIZE
-            ),
-            render=gui.add_button("Render video", icon=viser.Icon.MOVIE, disabled=True),
-            render_cancel=gui.add_button("Cancel video", visible=False, color="red"),
-            render_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
-            video_status=add_markdown(gui),
-            video_download=gui.add_button(
-                "Download video", icon=viser.Icon.DOWNLOAD, visible=False
-            ),
-            video=gui.add_html("", visible=False),
-        )
+        self.h = _handles(gui)
         h = self.h
         self.job: PanelRun[Any] = PanelRun(
             tab, "simulation", h.run, h.cancel, h.progress, h.result, None, also=(h.play_run,)
@@ -472,6 +441,40 @@ class Simulate(RunPanel):
             return
         self.show = bool(event.target.value) and self.outcome is not None
         self.tab.refresh(validate=False)
+
+
+def _handles(gui: viser.GuiApi) -> SimulateHandles:
+    """The Simulate tab's inputs, buttons and outputs, in the order shown."""
+    return SimulateHandles(
+        ball=gui.add_dropdown("Ball", ("",), initial_value=""),
+        surface=gui.add_dropdown("Surface", ("",), initial_value=""),
+        trials=gui.add_number("Trials", initial_value=1, min=1, max=20, step=1),
+        seed=gui.add_number("Seed", initial_value=0, min=0, max=2**31 - 1, step=1),
+        run=gui.add_button("Simulate", icon=viser.Icon.PLAYER_PLAY),
+        cancel=gui.add_button("Cancel simulation", visible=False, color="red"),
+        progress=gui.add_progress_bar(0.0, visible=False, animated=True),
+        show=gui.add_checkbox(
+            "Show simulated robot and ball (beside the preview)", initial_value=False
+        ),
+        stale=add_markdown(gui),
+        result=add_markdown(gui),
+        runs=add_markdown(gui),
+        run_pick=gui.add_dropdown("Run", (NOMINAL,), initial_value=NOMINAL, visible=False),
+        play_run=gui.add_button("Play back this run", visible=False),
+        spread=gui.add_button("Distance with its uncertainty", icon=viser.Icon.CHART_DOTS),
+        spread_cancel=gui.add_button("Cancel uncertainty", visible=False, color="red"),
+        spread_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
+        spread_result=add_markdown(gui),
+        video_size=gui.add_dropdown(
+            "Video size", tuple(VIDEO_SIZES), initial_value=DEFAULT_VIDEO_SIZE
+        ),
+        render=gui.add_button("Render video", icon=viser.Icon.MOVIE, disabled=True),
+        render_cancel=gui.add_button("Cancel video", visible=False, color="red"),
+        render_progress=gui.add_progress_bar(0.0, visible=False, animated=True),
+        video_status=add_markdown(gui),
+        video_download=gui.add_button("Download video", icon=viser.Icon.DOWNLOAD, visible=False),
+        video=gui.add_html("", visible=False),
+    )
 
 
 NOMINAL = "nominal (unperturbed)"
