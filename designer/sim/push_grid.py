@@ -5,7 +5,7 @@ Each push is :func:`designer.sim.perturb.lateral_push` (the randomised trials' p
 the platform's mass and stance COM height) times ``scale``, to the left (+1) or the right (−1),
 starting at one of ``n_times`` evenly spaced times from the start of single support to its end
 less the push's 0.1 s: by default 3, 4 and 5 times the trial push × 8 times × 2 directions = 48
-pushes. Run as ``python -m designer.sim.push_grid KICK.json [--json]``.
+pushes. Run as ``python -m designer.sim.push_grid KICK.json [--timestep S] [--json]``.
 """
 
 from __future__ import annotations
@@ -73,14 +73,18 @@ def falls_under(
     stabilize: bool,
     plan: Plan | None = None,
     servo_model: ServoModel = "dc",
+    timestep: float | None = None,
 ) -> tuple[bool, ...]:
-    """Whether the robot falls under each push, one simulation per push (nominal otherwise)."""
+    """Whether the robot falls under each push, one simulation per push (nominal otherwise;
+    ``timestep`` the physics step, s, None the scene's)."""
     plan = plan or prepare(robot, kick)
     com = float(plan.trajectory.com[0, 2])
     out = []
     for p in pushes:
         push = lateral_push(robot, com, p.time_s, p.sign, p.scale)
-        opts = SimOptions(stabilize=stabilize, push=push, servo_model=servo_model)
+        opts = SimOptions(
+            stabilize=stabilize, push=push, servo_model=servo_model, timestep=timestep
+        )
         out.append(simulate(kick, robot, opts, plan=plan).result.fell)
     return tuple(out)
 
@@ -129,12 +133,14 @@ def push_grid(
     scales: tuple[float, ...] = PUSH_SCALES,
     n_times: int = PUSH_TIMES,
     servo_model: ServoModel = "dc",
+    timestep: float | None = None,
 ) -> PushGrid:
-    """The whole grid, stabiliser on and off (2 × 48 runs by default, serially)."""
+    """The whole grid, stabiliser on and off (2 × 48 runs by default, serially; ``timestep``
+    the physics step, s, None the scene's)."""
     plan = prepare(robot, kick)
     pushes = grid_pushes(kick, scales, n_times)
-    on = falls_under(kick, robot, pushes, True, plan, servo_model)
-    off = falls_under(kick, robot, pushes, False, plan, servo_model)
+    on = falls_under(kick, robot, pushes, True, plan, servo_model, timestep)
+    off = falls_under(kick, robot, pushes, False, plan, servo_model, timestep)
     return PushGrid(pushes, on, off)
 
 
@@ -142,12 +148,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m designer.sim.push_grid", description=__doc__)
     ap.add_argument("kick", metavar="KICK.json")
     ap.add_argument("--ideal-servo", action="store_true", help="the ideal servo model")
+    ap.add_argument("--timestep", type=float, default=None, help="physics step, s")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     kick = load_kick(args.kick)
-    grid = push_grid(
-        kick, load_robot(kick.robot), servo_model="ideal" if args.ideal_servo else "dc"
-    )
+    servo: ServoModel = "ideal" if args.ideal_servo else "dc"
+    grid = push_grid(kick, load_robot(kick.robot), servo_model=servo, timestep=args.timestep)
     if args.json:
         print(json.dumps(grid.to_json(), indent=2))
         return 0
