@@ -163,15 +163,7 @@ def test_the_side_target_puts_the_outer_edge_on_the_ball() -> None:
     [
         ("darwin_op", "right"),
         ("darwin_op", "left"),
-        pytest.param(
-            "op3",
-            "right",
-            marks=pytest.mark.xfail(
-                reason="op3's side walk-kick was designed for the 65 mm ball; today's KidSize"
-                " size-1 ball (150 mm, 210 g, issue 21) goes 0.07 m",
-                strict=True,
-            ),
-        ),
+        ("op3", "right"),
     ],
 )
 def test_the_side_walk_kick_kicks_the_ball_sideways(robot_id: str, foot: str) -> None:
