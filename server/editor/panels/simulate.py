@@ -27,6 +27,7 @@ from typing import Any
 import viser
 
 from designer.errors import CancelledError
+from designer.kick.io import Kick
 from designer.kick.playable import check_playable
 from designer.motion.trajectory import Trajectory
 from designer.robot.platform import Robot
@@ -106,6 +107,8 @@ class Simulate(RunPanel):
         self.balls: dict[str, str] = {}
         """The ball picker's labels → record ids (:meth:`list_field`); so ``surfaces``."""
         self.surfaces: dict[str, str] = {}
+        self.spread_kick: Kick | None = None
+        """The kick the distance with its uncertainty shown was computed on (None: none)."""
         gui = tab.client.gui
         self.h = _handles(gui)
         h = self.h
@@ -141,6 +144,7 @@ class Simulate(RunPanel):
         self.job.clear()
         self.video_job.clear()
         self.spread_job.clear()
+        self.spread_kick = None
         self.list_field()
         self.outcome = None
         self.show = False
@@ -179,18 +183,23 @@ class Simulate(RunPanel):
         return self.show and o is not None and o.t is not None and o.kick == self.tab.session.kick
 
     def update(self) -> None:
-        """Mark the result out of date when the kick changed since it was simulated."""
+        """Mark the result (and the distance with its uncertainty) out of date when the kick
+        changed since it was simulated."""
         o = self.outcome
-        stale = o is not None and o.kick != self.tab.session.kick
-        set_markdown(
-            self.h.stale,
-            Markdown(
+        kick = self.tab.session.kick
+        stale = o is not None and o.kick != kick
+        notes = []
+        if stale:
+            notes.append(
                 "**Out of date**: the kick changed since this simulation (its robot and ball are "
                 "hidden); Simulate again, or Undo back to the simulated kick."
             )
-            if stale
-            else EMPTY,
-        )
+        if self.spread_kick is not None and self.spread_kick != kick:
+            notes.append(
+                "**Out of date**: the distance with its uncertainty below is of the kick "
+                "before your edits."
+            )
+        set_markdown(self.h.stale, Markdown("\n\n".join(notes)))
         self.h.render.disabled = (
             o is None or o.recording is None or stale or self.video_job.running()
         )
@@ -290,6 +299,8 @@ class Simulate(RunPanel):
             return u, None
 
         def finish(u: simulation.Uncertainty, _: bytes | None) -> Markdown:
+            self.spread_kick = kick
+            self.update()
             return sim_markdown.uncertainty_markdown(u, robot.ball, robot.surface)
 
         runs = uncertainty_runs(robot)

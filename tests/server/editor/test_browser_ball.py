@@ -24,6 +24,7 @@ from .test_browser import (
     open_editor,
     page,
     pick_option,
+    set_number,
 )
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, imported for pytest
@@ -84,7 +85,7 @@ def test_another_ball_reaches_the_simulation(designer: Any, page: Any) -> None:
 def test_the_uncertainty_line_appears_with_its_range(designer: Any, page: Any) -> None:
     """*Distance with its uncertainty* can be cancelled; run through, it shows the kick's
     distance with the low and high ends (``simulate --uncertainty``'s line) and each figure's
-    row, and gives its compute slot back."""
+    row, gives its compute slot back, and is marked out of date after an edit."""
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
     button = page.get_by_role("button", name="Distance with its uncertainty", exact=True)
@@ -104,3 +105,8 @@ def test_the_uncertainty_line_appears_with_its_range(designer: Any, page: Any) -
     assert found.group(4) in tab.simulate.h.spread_result.content
     assert "rolling deceleration" in tab.simulate.h.spread_result.content
     wait_for(lambda: designer.context.jobs.running == 0, "the compute slot given back")
+    # an edit leaves it of the kick before: said so
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 0.65)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.65, "the edit")
+    assert "of the kick before your edits" in tab.simulate.h.stale.content
