@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import TYPE_CHECKING
 
 from .common import (
     EXIT_INVALID,
@@ -18,6 +19,11 @@ from .common import (
     on_field_or_exit,
     plural,
 )
+
+if TYPE_CHECKING:
+    from ..kick.io import Kick
+    from ..robot.platform import Robot
+    from ..sim.uncertainty import Uncertainty
 
 NAME = "play"
 HELP = (
@@ -47,6 +53,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="S",
         help="physics step, s (default the scene's 0.001; at most the control period)",
     )
+    p.add_argument(
+        "--uncertainty",
+        action="store_true",
+        help=(
+            "also play the kick at the low and high end of every ranged figure (as simulate"
+            " --uncertainty) and report the distance as nominal and range (single plays only)"
+        ),
+    )
     p.add_argument("--force", action="store_true", help="play a kick that fails validation")
     p.add_argument("--json", action="store_true", help="print JSON")
 
@@ -55,13 +69,51 @@ def _fmt(x: float | None, spec: str, unit: str) -> str:
     return "n/a" if x is None else f"{x:{spec}} {unit}"
 
 
+def _uncertainty(kick: Kick, robot: Robot, args: argparse.Namespace) -> Uncertainty:
+    """``--uncertainty``: the play at both ends of every ranged figure, with a progress bar."""
+    from ..sim.trials import progress_bar
+    from ..sim.uncertainty import play_uncertainty, uncertainty_runs
+
+    runs = uncertainty_runs(robot)
+    with progress_bar(runs, f"{robot.id}/{kick.name} uncertainty", "play") as bar:
+        return play_uncertainty(kick, robot, args.approach, args.timestep, bar.update)
+
+
+def _play_once(kick: Kick, robot: Robot, args: argparse.Namespace) -> None:
+    """One play (and ``--uncertainty``'s), printed as text or JSON."""
+    from ..sim.play import play
+
+    result = play(kick, robot, args.approach, timestep=args.timestep)
+    doc, line = result.to_json(), None
+    if args.uncertainty:
+        spread = _uncertainty(kick, robot, args)
+        doc["uncertainty"], line = spread.to_json(), spread.line()
+    if args.json:
+        print(json.dumps(doc, indent=2))
+        return
+    fell = f"FELL at {result.fall_time_s:.2f} s" if result.fell else "no fall"
+    print(
+        f"{kick.name} on {robot.id}: ball {_fmt(result.distance_m, '.3f', 'm')} at"
+        f" {_fmt(result.direction_deg, '+.1f', 'deg')}, start"
+        f" {_fmt(result.start_time_s, '.2f', 's')}, total"
+        f" {_fmt(result.total_time_s, '.2f', 's')}, aligned at"
+        f" {_fmt(result.align_time_s, '.2f', 's')}, {fell}"
+    )
+    if line is not None:
+        print(f"  distance with its uncertainty: {line}")
+
+
 def run(args: argparse.Namespace) -> int:
     from ..errors import KickDesignerError
-    from ..sim.play import PlayResult, play, play_trials, summarize
+    from ..sim.play import play_trials, summarize
 
     code = check_trials(NAME, args, "plays")
     if code:
         return code
+    if args.uncertainty and (args.trials > 1 or args.randomize):
+        return fail(
+            NAME, "--uncertainty applies to single plays only (not with --trials or --randomize)"
+        )
     code = check_approach(NAME, args.approach)
     if code:
         return code
@@ -74,18 +126,7 @@ def run(args: argparse.Namespace) -> int:
         return robot
     try:
         if args.trials == 1 and not args.randomize:
-            result: PlayResult = play(kick, robot, args.approach, timestep=args.timestep)
-            if args.json:
-                print(json.dumps(result.to_json(), indent=2))
-            else:
-                fell = f"FELL at {result.fall_time_s:.2f} s" if result.fell else "no fall"
-                print(
-                    f"{kick.name} on {robot.id}: ball {_fmt(result.distance_m, '.3f', 'm')} at"
-                    f" {_fmt(result.direction_deg, '+.1f', 'deg')}, start"
-                    f" {_fmt(result.start_time_s, '.2f', 's')}, total"
-                    f" {_fmt(result.total_time_s, '.2f', 's')}, aligned at"
-                    f" {_fmt(result.align_time_s, '.2f', 's')}, {fell}"
-                )
+            _play_once(kick, robot, args)
             return 0
         results = play_trials(
             kick, robot, args.trials, args.approach, args.seed, args.randomize,

@@ -25,6 +25,7 @@ from ..limits import check_simulation
 from ..robot.platform import Robot
 from ..robot.playing_field import Ranged
 from .perturb import GAIN_RANGE, Perturbation
+from .play import play, play_seconds
 from .run import SimOptions, simulate
 from .world import scene_for
 
@@ -185,34 +186,29 @@ def uncertainty_runs(robot: Robot) -> int:
     return 1 + 2 * len(ranged_figures(robot)[0])
 
 
-def uncertainty(
-    kick: Kick,
+Distance = Callable[[Robot, Perturbation | None], float]
+"""One run of the kick on a robot (a ranged figure at one end) with a perturbation: metres."""
+
+
+def spread(
+    distance: Distance,
     robot: Robot,
-    options: SimOptions | None = None,
-    plan: Plan | None = None,
     progress: Callable[[int], object] | None = None,
     cancel: threading.Event | None = None,
 ) -> Uncertainty:
-    """``kick`` on ``robot`` (``options``: its ball offset, stabiliser, servo model, ball and
-    surface) nominal and at both ends of each of :func:`ranged_figures`, one at a time; bounded
-    by :func:`designer.limits.check_simulation` for all the runs. ``progress(1)`` after each
-    run; once ``cancel`` is set no further run starts (:class:`designer.errors.CancelledError`)."""
-    base = options or SimOptions()
-    robot = robot.on_field(base.ball, base.surface)
+    """``distance`` on ``robot`` nominal and at both ends of each of :func:`ranged_figures`,
+    one at a time (the caller has bounded the work). ``progress(1)`` after each run; once
+    ``cancel`` is set no further run starts (:class:`designer.errors.CancelledError`)."""
     figures, fixed = ranged_figures(robot)
     runs = uncertainty_runs(robot)
-    check_simulation(kick.duration, runs, field="uncertainty")
-    opts = dataclasses.replace(base, ball=None, surface=None, record=False, perturbation=None)
 
     def go(runner: Robot, pert: Perturbation | None) -> float:
         if cancel is not None and cancel.is_set():
             raise CancelledError(f"cancelled: the uncertainty's {runs} runs stopped early")
-        distance = simulate(
-            kick, runner, dataclasses.replace(opts, perturbation=pert), plan=plan
-        ).result.distance_m
+        out = distance(runner, pert)
         if progress is not None:
             progress(1)
-        return distance
+        return out
 
     nominal = go(robot, None)
     spreads = []
@@ -225,3 +221,46 @@ def uncertainty(
         spreads.append(Spread(name, lo_v, hi_v, lo_m, hi_m))
     every = [nominal, *(d for s in spreads for d in (s.low_m, s.high_m))]
     return Uncertainty(nominal, min(every), max(every), tuple(spreads), fixed)
+
+
+def uncertainty(
+    kick: Kick,
+    robot: Robot,
+    options: SimOptions | None = None,
+    plan: Plan | None = None,
+    progress: Callable[[int], object] | None = None,
+    cancel: threading.Event | None = None,
+) -> Uncertainty:
+    """The stationary ``kick`` simulated on ``robot`` (``options``: its ball offset,
+    stabiliser, servo model, ball and surface) as :func:`spread` runs it; bounded by
+    :func:`designer.limits.check_simulation` for all the runs."""
+    base = options or SimOptions()
+    robot = robot.on_field(base.ball, base.surface)
+    check_simulation(kick.duration, uncertainty_runs(robot), field="uncertainty")
+    opts = dataclasses.replace(base, ball=None, surface=None, record=False, perturbation=None)
+
+    def distance(runner: Robot, pert: Perturbation | None) -> float:
+        options = dataclasses.replace(opts, perturbation=pert)
+        return simulate(kick, runner, options, plan=plan).result.distance_m
+
+    return spread(distance, robot, progress, cancel)
+
+
+def play_uncertainty(
+    kick: Kick,
+    robot: Robot,
+    approach: float,
+    timestep: float | None = None,
+    progress: Callable[[int], object] | None = None,
+    cancel: threading.Event | None = None,
+) -> Uncertainty:
+    """``kick`` (any type) played on ``robot`` on its ball and surface from ``approach`` m
+    (:func:`designer.sim.play.play`) as :func:`spread` runs it; a play that never reaches the
+    ball counts 0 m. Bounded by :func:`designer.limits.check_simulation` for all the plays."""
+    check_simulation(play_seconds(kick), uncertainty_runs(robot), field="uncertainty")
+
+    def distance(runner: Robot, pert: Perturbation | None) -> float:
+        result = play(kick, runner, approach, perturbation=pert, timestep=timestep)
+        return result.distance_m or 0.0
+
+    return spread(distance, robot, progress, cancel)

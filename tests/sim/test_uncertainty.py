@@ -1,4 +1,5 @@
-"""``simulate --uncertainty``: the kick at both ends of every ranged figure, one at a time."""
+"""``simulate --uncertainty`` and ``play --uncertainty``: the kick at both ends of every ranged
+figure, one at a time."""
 
 from __future__ import annotations
 
@@ -76,3 +77,19 @@ def test_a_cancelled_uncertainty_starts_no_further_run() -> None:
     with pytest.raises(CancelledError, match="stopped early"):
         uncertainty(kick, robot, progress=progress, cancel=cancel)
     assert done == [1] and uncertainty_runs(robot) == 15
+
+
+@pytest.mark.slow
+def test_play_uncertainty_of_a_walk_kick(capsys: pytest.CaptureFixture[str]) -> None:
+    """``play --uncertainty``: a walk-kick (which ``simulate`` does not run) played nominal and
+    at both ends of every ranged figure; the nominal is the plain play's distance."""
+    kick = str(KICKS / "darwin_op" / "walk_front_right.json")
+    assert main(["play", kick, "--uncertainty", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    u = doc["uncertainty"]
+    assert u["nominal_m"] == pytest.approx(doc["distance_m"], abs=1e-4)
+    assert u["low_m"] < u["nominal_m"] < u["high_m"] and len(u["parameters"]) == 7
+    roll = next(p for p in u["parameters"] if p["name"] == "rolling deceleration")
+    assert roll["low"]["distance_m"] > u["nominal_m"] > roll["high"]["distance_m"]
+    assert main(["play", kick, "--uncertainty", "--trials", "2", "--randomize"]) == 2
+    assert "--uncertainty applies to single plays only" in capsys.readouterr().err
