@@ -36,7 +36,7 @@ from designer.sim.record import RecordedSteps, Recording, qpos_names
 from designer.sim.result import SimResult
 from designer.sim.run import SimOptions, simulate
 from designer.sim.trials import TrialOptions, replay_trial, run_trials, summarize
-from designer.sim.uncertainty import Uncertainty, uncertainty, uncertainty_runs
+from designer.sim.uncertainty import Uncertainty, play_uncertainty, uncertainty, uncertainty_runs
 
 Progress = Callable[[float], None]
 
@@ -191,10 +191,21 @@ def _trial_options(robot: Robot, seed: int) -> TrialOptions:
     return TrialOptions(seed=seed, sim=SimOptions(ball=robot.ball, surface=robot.surface))
 
 
+def _plays(kick: Kick) -> bool:
+    """Whether ``kick`` is played (a walk-kick or a preview kick), not simulated standing."""
+    return kick.is_walk_kick or kick.type == "preview"
+
+
 def check_uncertainty_work(kick: Kick, robot: Robot) -> None:
-    """:class:`designer.errors.WorkLimitError` (field ``uncertainty``) when
+    """:class:`designer.sim.play.PlayError` when a walk-kick or preview ``kick`` cannot be
+    played on ``robot``; :class:`designer.errors.WorkLimitError` (field ``uncertainty``) when
     :func:`run_uncertainty` would simulate more than :data:`designer.limits.MAX_SIM_SECONDS`."""
-    check_simulation(kick.duration, uncertainty_runs(robot), field="uncertainty")
+    runs = uncertainty_runs(robot)
+    if _plays(kick):
+        check_play_kick(kick, robot)
+        check_simulation(play_seconds(kick), runs, field="uncertainty")
+    else:
+        check_simulation(kick.duration, runs, field="uncertainty")
 
 
 def run_uncertainty(
@@ -205,11 +216,15 @@ def run_uncertainty(
     *,
     trajectory: Trajectory | None = None,
 ) -> Uncertainty:
-    """``kick``'s distance with its uncertainty on ``robot`` (its ball and surface), as
-    ``simulate --uncertainty`` gives it (:func:`designer.sim.uncertainty.uncertainty`: nominal
-    and at both ends of every ranged figure); ``progress(1)`` after each run, nothing more
-    starts once ``cancel`` is set; ``trajectory`` as in :func:`run`."""
+    """``kick``'s distance with its uncertainty on ``robot`` (its ball and surface), nominal
+    and at both ends of every ranged figure: a stationary kick as ``simulate --uncertainty``
+    gives it (:func:`designer.sim.uncertainty.uncertainty`), a walk-kick or preview kick as
+    ``play --uncertainty`` does (:func:`designer.sim.uncertainty.play_uncertainty`, from
+    :data:`PLAY_APPROACH_M`); ``progress(1)`` after each run, nothing more starts once
+    ``cancel`` is set; ``trajectory`` as in :func:`run`."""
     check_uncertainty_work(kick, robot)
+    if _plays(kick):
+        return play_uncertainty(kick, robot, PLAY_APPROACH_M, progress=progress, cancel=cancel)
     plan = prepare(robot, kick, trajectory)
     return uncertainty(kick, robot, plan=plan, progress=progress, cancel=cancel)
 

@@ -10,8 +10,9 @@ rendered to a video, as a simulation's.
 The ball and the surface (records of ``robots/balls.toml`` and ``robots/surfaces.toml``, the
 robot's platform's by default) are chosen as ``simulate --ball/--surface`` chooses them
 (:meth:`designer.robot.platform.Robot.field_named`) and go with the simulation, its trials and
-its playback; *Distance with its uncertainty* runs ``simulate --uncertainty``'s function
-(:func:`server.simulation.run_uncertainty`) on them, in a compute slot, cancelable."""
+its playback; *Distance with its uncertainty* runs ``simulate --uncertainty``'s function (a
+walk-kick's or preview kick's: ``play --uncertainty``'s; :func:`server.simulation.run_uncertainty`)
+on them, in a compute slot, cancelable."""
 
 from __future__ import annotations
 
@@ -276,19 +277,17 @@ class Simulate(RunPanel):
 
     def start_uncertainty(self) -> None:
         """Run the kick at both ends of every ranged figure on the ball and surface picked
-        (``simulate --uncertainty``: several simulations) in a worker thread in a compute slot,
-        then show its line; refused, with the reason, for an invalid kick, a walk-kick or
-        preview kick (a stationary kick's alone, as the command), or beyond the work bound."""
+        (``simulate --uncertainty``, a walk-kick's or preview kick's plays as ``play
+        --uncertainty``: several simulations) in a worker thread in a compute slot, then show
+        its line; refused, with the reason, for an invalid kick or beyond the work bound."""
         tab = self.tab
         kick = tab.session.kick
-        if kick.is_walk_kick or kick.type == "preview":
-            tab.say("the uncertainty runs a stationary kick alone (simulate --uncertainty)", True)
-            return
         preview = tab.session.preview()
         if preview.report is not None and not preview.report.ok:
             tab.say("the kick is invalid: fix the errors in Check before simulating", True)
             return
-        check_playable(kick)
+        if not (kick.is_walk_kick or kick.type == "preview"):
+            check_playable(kick)
         robot = self.field_robot()
         simulation.check_uncertainty_work(kick, robot)
 
