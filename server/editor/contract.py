@@ -4,7 +4,8 @@ A panel (each module of :mod:`server.editor.panels`, the :class:`~server.editor.
 and the :class:`~server.editor.live.LivePanel`) is handed an object of this protocol and uses
 nothing else of the tab: the session, the scene, the context all tabs share, the lock, a
 refresh, a message, and the few events between panels (:meth:`TabApi.select`,
-:meth:`TabApi.validated`, :meth:`TabApi.time_moved`, :meth:`TabApi.save`, the simulation shown).
+:meth:`TabApi.validated`, :meth:`TabApi.time_moved`, :meth:`TabApi.save`,
+:meth:`TabApi.simulated`, the simulation shown).
 The tab (:class:`server.editor.tab.EditorTab`) passes each event on to the panels it concerns,
 so no panel module imports or reaches another (``tests/test_architecture.py`` checks the
 imports).
@@ -101,6 +102,11 @@ class TabApi(Protocol):
 
     def save(self) -> None:
         """Save the kick (the header's Save: the File panel does it)."""
+        ...
+
+    def simulated(self, outcome: SimOutcome) -> None:
+        """The Simulate panel's event: a simulation finished with ``outcome``; *Compare with*
+        offers it once another follows."""
         ...
 
     def sim_visible(self) -> bool:

@@ -22,7 +22,7 @@ from designer.sim.result import SimResult
 from designer.sim.uncertainty import Uncertainty
 
 from ..simulation import RunResult, SimOutcome
-from .markdown import EMPTY, Markdown, md
+from .markdown import EMPTY, Markdown, join, md
 
 
 def _word(word: str, colour: str) -> str:
@@ -420,3 +420,56 @@ def play_readout(outcome: SimOutcome, t: float) -> Markdown | None:
     else:
         phase = "walking on"
     return md("{} · {}", phase, step)
+
+
+def _run_figures(outcome: SimOutcome) -> dict[str, str]:
+    """One simulation's figures by row name (m, °, s, %, mm): the unperturbed run's, then its
+    randomised trials' falls and mean distance."""
+    r = outcome.result
+    fell = "no"
+    if r.fell:
+        fall_t = _finite(r.fall_time_s)
+        fell = "at " + _unit(fall_t) + " s" if fall_t is not None else "yes"
+    rows = {
+        "kick": outcome.kick.name if outcome.kick is not None else "—",
+        "distance (m)": _unit(r.distance_m),
+        "direction (°)": _unit(r.direction_deg, 1),
+        "start time (s)": _unit(r.start_time_s),
+        "total time (s)": _unit(r.total_time_s),
+        "fell": fell,
+    }
+    if isinstance(r, SimResult):
+        torque = _finite(r.max_torque_ratio)
+        cop, zmp = _finite(r.cop_margin_min_m), _finite(r.zmp_margin_min_m)
+        rows |= {
+            "ball speed (m/s)": _unit(r.ball_speed_mps),
+            "peak servo torque (% of stall)": "—" if torque is None else f"{100 * torque:.0f}",
+            "balance margin (mm)": "—" if cop is None else f"{1000 * cop:.1f}",
+            "support foot tilt (°)": _unit(r.support_tilt_max_deg, 1),
+            "ZMP margin (mm)": "—" if zmp is None else f"{1000 * zmp:.1f}",
+        }
+    else:
+        rows["aligned after (s)"] = _unit(r.align_time_s)
+    stats = outcome.stats
+    if stats is not None:
+        rows["randomised trials: falls"] = f"{stats.get('falls')} of {stats.get('trials')}"
+        distance = stats.get("distance_m")
+        if isinstance(distance, dict):
+            rows["trials' distance"] = _stats(distance, "m")
+    return rows
+
+
+def runs_side_by_side(
+    mine: tuple[str, SimOutcome | None], other: tuple[str, SimOutcome]
+) -> Markdown:
+    """Two simulations' figures side by side (``(label, outcome)`` each; ``mine`` the tab's
+    latest, None before one): one row per figure either has, "—" where one has none."""
+    a = _run_figures(mine[1]) if mine[1] is not None else {}
+    b = _run_figures(other[1])
+    names = list(dict.fromkeys([*b, *a]))
+    lines = [
+        md("| simulation | {} | {} |", mine[0], other[0]),
+        Markdown("|:--|--:|--:|"),
+    ]
+    lines += [md("| {} | {} | {} |", n, a.get(n, "—"), b.get(n, "—")) for n in names]
+    return join("\n", lines)

@@ -266,6 +266,10 @@ class EditorTab:
         self.files.save()
         self.view_options.list_sources()
 
+    def simulated(self, outcome: SimOutcome) -> None:
+        """A simulation finished: the View folder keeps it to compare with."""
+        self.view_options.add_run(outcome)
+
     @property
     def time(self) -> float:
         """The timeline's time, s (the player's)."""
@@ -396,7 +400,7 @@ class EditorTab:
         self.element.robot_changed()
         self.compare.forget()
         self.view_options.forget()
-        self.view_options.list_sources()
+        self.view_options.drop_runs()
         self.plots.robot_changed()
         self.files.robot_changed()
         self.export.robot_changed()

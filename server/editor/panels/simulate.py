@@ -262,6 +262,7 @@ class Simulate(RunPanel):
 
         def finish(outcome: simulation.SimOutcome, _: bytes | None) -> Markdown:
             self.outcome = outcome
+            tab.simulated(outcome)
             if robot is tab.session.robot:  # the library keeps the robot's own ball's figures
                 tab.ctx.store.save_result_if_unchanged(kick, outcome.summary())
             tab.view.size_sim_ball(robot.ball.radius_m)

@@ -1,12 +1,15 @@
 """The *View* folder: the camera (*Camera* presets, *Reset view*), the *Onion skin* and the
-kick compared (*Compare with*, its figures beside the edited kick's).
+kick or simulation compared (*Compare with*, its figures beside the edited kick's).
 
 *Onion skin* draws ghost robots (their links as lines) at the end poses of the elements before
 and after the selected one, and the saved version of the kick at the timeline's time. *Compare
 with* picks another kick of the robot in the store, or an earlier version of this kick, and
 draws it at the timeline's time (ghost robot, COM and ZMP markers in its colour; the plots add
 its COM, ZMP and kick-leg joints), with a table of both kicks' figures
-(:func:`server.editor.compared.side_by_side`).
+(:func:`server.editor.compared.side_by_side`). It also offers the tab's earlier simulations
+(:data:`RUN_PREFIX`, the newest :data:`RUNS_KEPT`, of this robot): their results beside the
+latest simulation's (:func:`server.editor.sim_markdown.runs_side_by_side`), and the kick each
+simulated drawn as a kick compared (a walk-kick's run: its results alone).
 """
 
 from __future__ import annotations
@@ -22,18 +25,25 @@ from designer.kick.io import Kick, parse_kick
 from designer.motion.trajectory import Trajectory
 from designer.validate.report import validate_kick
 
+from ...simulation import SimOutcome
+from .. import sim_markdown
 from ..camera import PRESETS, Preset
 from ..common import add_markdown, pick, set_markdown
 from ..compared import HISTORY_PREFIX, NONE, Compared, sample_at, side_by_side
 from ..contract import TabApi
 from ..history import history_labels
-from ..markdown import EMPTY
+from ..markdown import EMPTY, join
 from ..session import EditError, preview_of
 
 ONION_LABEL = "Onion skin"
 COMPARE_LABEL = "Compare with"
 RESET_LABEL = "Reset view"
 CAMERA_LABEL = "Camera"
+RUN_PREFIX = "run "
+"""Starts the *Compare with* label of one of the tab's earlier simulations (``run 2:
+front_right, 1.65 m``); no kick name has a space."""
+RUNS_KEPT = 8
+"""How many of its simulations a tab keeps to compare with (the oldest dropped first)."""
 
 
 @dataclass(frozen=True)
@@ -69,6 +79,11 @@ class ViewOptions:
         self._saved: tuple[Kick | None, Trajectory | None] = (None, None)
         self._sources: dict[str, tuple[str, str]] = {}
         """Picker label → (kick name, history entry id or "")."""
+        self.runs: dict[str, SimOutcome] = {}
+        """The tab's simulations of this robot, oldest first, by their picker label."""
+        self._simulations = 0
+        self.run: tuple[str, SimOutcome] | None = None
+        """The simulation compared (its label, its outcome), None when none is."""
         self.h.camera.on_update(tab.guard(self._on_camera))
         self.h.reset.on_click(tab.guard(lambda _: self.reset_view()))
         self.h.onion.on_update(tab.guard(self._on_onion))
@@ -150,11 +165,43 @@ class ViewOptions:
         except KickDesignerError:
             pass
         self._sources = sources
-        options = (NONE, *sources)
+        options = (NONE, *sources, *self._earlier_runs())
         if tuple(self.h.compare.options) != options:
             self.h.compare.options = options
-        if self.compared is not None and self.compared.label not in sources:
+        shown = self.run[0] if self.run is not None else None
+        if shown is None and self.compared is not None:
+            shown = self.compared.label
+        if shown is not None and shown not in options:
             self.forget()
+
+    def _earlier_runs(self) -> list[str]:
+        """The labels of the tab's simulations but the one the Simulate tab shows."""
+        if not self.runs:
+            return []
+        latest = self.tab.sim_outcome
+        return [
+            label
+            for label, o in self.runs.items()
+            if latest is None or o.result is not latest.result
+        ]
+
+    def add_run(self, outcome: SimOutcome) -> None:
+        """Keep ``outcome`` (a simulation just finished) to compare with later."""
+        self._simulations += 1
+        r = outcome.result
+        name = outcome.kick.name if outcome.kick is not None else "kick"
+        distance = "no distance" if r.distance_m is None else f"{r.distance_m:.2f} m"
+        label = f"{RUN_PREFIX}{self._simulations}: {name}, {distance}"
+        self.runs[label] = outcome
+        while len(self.runs) > RUNS_KEPT:
+            del self.runs[next(iter(self.runs))]
+        self.list_sources()
+        self.show_table()
+
+    def drop_runs(self) -> None:
+        """Forget the tab's simulations (another robot: they were of the one before)."""
+        self.runs.clear()
+        self.list_sources()
 
     def _on_compare(self, event: Any) -> None:
         if event.client is None:
@@ -165,9 +212,13 @@ class ViewOptions:
 
     def compare(self, label: str) -> None:
         """Compare with the picker's choice ``label`` (:data:`NONE`: nothing)."""
+        if label in self.runs:
+            self._compare_run(label, self.runs[label])
+            return
         if label == NONE or label not in self._sources:
             self.forget()
             return
+        self.run = None
         s = self.tab.session
         name, entry = self._sources[label]
         store = self.tab.ctx.store
@@ -181,9 +232,22 @@ class ViewOptions:
         self.compared = Compared(label, kick, traj, validate_kick(kick, s.robot, traj))
         self.h.compare.value = label
 
+    def _compare_run(self, label: str, outcome: SimOutcome) -> None:
+        """Compare with the simulation ``outcome``: its results, and the kick it simulated
+        drawn as a kick compared (not a walk-kick's steps)."""
+        kick = outcome.kick
+        self.forget()
+        self.run = (label, outcome)
+        if kick is not None and not kick.is_walk_kick:
+            s = self.tab.session
+            traj = preview_of(kick, s.robot, f"{label} not compared").traj
+            self.compared = Compared(label, kick, traj, validate_kick(kick, s.robot, traj))
+        self.h.compare.value = label
+
     def forget(self) -> None:
-        """Compare with nothing (another robot, the kick compared gone)."""
+        """Compare with nothing (another robot, the kick or simulation compared gone)."""
         self.compared = None
+        self.run = None
         self.h.compare.value = NONE
         self.tab.view.show_ghost("compare", None)
         self.tab.view.show_compare_markers(None, None)
@@ -203,15 +267,22 @@ class ViewOptions:
             view.show_ghost(name, view.qpos_at(traj, k) if shown else None)
 
     def show_table(self) -> None:
-        """The edited kick's figures beside the compared kick's (none without a comparison)."""
+        """The edited kick's figures beside the compared kick's, and the latest simulation's
+        results beside the simulation compared (none without a comparison)."""
         s = self.tab.session
         c = self.compared
-        if c is None or not s.kick.elements:
-            set_markdown(self.h.table, EMPTY)
-            return
-        preview = s.preview(validate=False)
-        table = side_by_side(s.kick.name, s.kick, preview.traj, preview.report, c)
-        set_markdown(self.h.table, table)
+        tables = []
+        if c is not None and s.kick.elements:
+            preview = s.preview(validate=False)
+            tables.append(side_by_side(s.kick.name, s.kick, preview.traj, preview.report, c))
+        if self.run is not None:
+            latest = self.tab.sim_outcome
+            mine = "not simulated yet" if latest is None else "latest simulation"
+            for label, o in self.runs.items():
+                if latest is not None and o.result is latest.result:
+                    mine = label
+            tables.append(sim_markdown.runs_side_by_side((mine, latest), self.run))
+        set_markdown(self.h.table, join("\n\n", tables) if tables else EMPTY)
 
     def show_time(self, t: float) -> None:
         """The ghosts that move with the time: the saved version (onion skin) and the kick

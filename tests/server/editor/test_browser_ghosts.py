@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from server.editor.compared import HISTORY_PREFIX
+from server.editor.panels.view_options import RUN_PREFIX
 
 from ...conftest import wait_for
 from .test_browser import (
@@ -129,3 +130,49 @@ def test_compare_with_another_kick_and_an_earlier_version(designer: Any, page: A
     assert tab.compared.kick.elements[0].duration != 0.5  # the version before the edit
     pick_option(page, "Compare with", "nothing")
     wait_for(lambda: locked(tab, lambda: _drawn(tab, "compare") is None), "nothing compared")
+
+
+def _simulate(page: Any, tab: Any, runs: int) -> Any:
+    """Simulate from the Simulate tab; the outcome once the tab has ``runs`` simulations."""
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_role("button", name="Simulate", exact=True).click()
+    wait_for(
+        lambda: locked(tab, lambda: len(tab.view_options.runs) == runs),
+        f"simulation {runs}",
+        timeout=300,
+    )
+    return tab.simulate.outcome
+
+
+@pytest.mark.slow
+def test_compare_with_an_earlier_simulation_side_by_side(designer: Any, page: Any) -> None:
+    """Item 5: a second simulation run compared: its results beside the latest one's, the kick
+    it simulated drawn as a ghost."""
+    tab = open_editor(designer, page)
+    first = _simulate(page, tab, 1)
+    simulated = tab.session.kick
+    assert not [o for o in tab.view_options.h.compare.options if o.startswith(RUN_PREFIX)]
+    page.get_by_role("tab", name="Edit").click()
+    set_number(page, "Duration (s)", 0.5)
+    wait_for(lambda: tab.session.kick.elements[0].duration == 0.5, "the edit")
+    second = _simulate(page, tab, 2)
+    assert second.result is not first.result
+    runs = [o for o in tab.view_options.h.compare.options if o.startswith(RUN_PREFIX)]
+    assert runs == [
+        f"{RUN_PREFIX}1: front_right, {first.result.distance_m:.2f} m"
+    ]  # not the latest
+    pick_option(page, "Compare with", runs[0])
+    wait_for(lambda: locked(tab, lambda: tab.view_options.run is not None), "run 1 compared")
+    c = tab.compared
+    assert c is not None and c.kick == simulated  # the kick run 1 simulated, as a ghost
+    assert _drawn(tab, "compare") is not None
+    # the results side by side: run 2's (the latest) and run 1's, in the page
+    page.get_by_text("peak servo torque (% of stall)").first.wait_for(timeout=30000)
+    row = page.locator("tr", has_text="distance (m)").first
+    cells = row.locator("td").all_inner_texts()
+    assert cells[1:] == [f"{second.result.distance_m:.2f}", f"{first.result.distance_m:.2f}"]
+    header = row.locator("xpath=ancestor::table[1]//th").all_inner_texts()
+    assert header[1:] == [f"{RUN_PREFIX}2: front_right, {second.result.distance_m:.2f} m", runs[0]]
+    pick_option(page, "Compare with", "nothing")
+    wait_for(lambda: locked(tab, lambda: tab.view_options.run is None), "nothing compared")
+    assert _drawn(tab, "compare") is None
