@@ -124,7 +124,7 @@ PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
     if (x.length && e[x.length - 1] >= 0) at.push([x[x.length - 1], null]);
     for (const [t, n] of at) {{
       const px = chart.valToPos(t, "x");
-      if (!(px >= 0 && px <= chart.over.clientWidth)) continue;
+      if (!(px >= -1 && px <= chart.over.clientWidth + 1)) continue;  // a pixel of rounding
       const el = line(chart, "{BOUNDARY_CLASS}", "border-left:1px dashed {BOUNDARY_COLOR};" +
         "z-index:4");
       el.style.left = px + "px";
@@ -159,19 +159,41 @@ PLOT_CURSOR_SCRIPT = f"""<script>(() => {{
       if (Number.isFinite(t)) setTime(Math.max(0, t));
     }});
   }};
+  const enlarged = new WeakMap();  // an enlarged plot's .u-over -> its uPlot chart
+  const chartOf = over => {{  // the chart React's UplotReact keeps in a ref, over's ancestor
+    if (enlarged.has(over)) return enlarged.get(over);
+    let el = over, fiber = null;
+    for (; el && !fiber; el = el.parentElement) {{
+      const key = Object.keys(el).find(k => k.startsWith("__reactFiber$"));
+      if (key) fiber = el[key];
+    }}
+    let chart = null;
+    for (let depth = 0; fiber && !chart && depth < 8; fiber = fiber.return, depth++) {{
+      for (let h = fiber.memoizedState; h && typeof h === "object" && "next" in h; h = h.next) {{
+        const v = h.memoizedState;
+        if (v && typeof v === "object" && v.current && v.current.over === over) {{
+          chart = v.current;
+          break;
+        }}
+      }}
+    }}
+    if (chart) enlarged.set(over, chart);
+    return chart;
+  }};
   const draw = () => {{
-    const charts = (window.__viserTestpoints || {{}}).uplots || {{}};
+    const inline = Object.values((window.__viserTestpoints || {{}}).uplots || {{}});
+    const modal = Array.from(document.querySelectorAll(".mantine-Modal-body .u-over"));
+    const charts = inline.map(e => e.chart).concat(modal.map(chartOf).filter(c => c));
     const slider = timeline();
     const t = slider ? parseFloat(slider.getAttribute("aria-valuenow")) : NaN;
-    for (const entry of Object.values(charts)) {{
-      const chart = entry.chart;
+    for (const chart of charts) {{
       if (!chart.series.length || chart.series[0].label !== "{KICK_TIME_LABEL}") continue;
       boundaries(chart);
       clickable(chart);
       const cursor = chart.over.querySelector(".{CURSOR_CLASS}") ||
         line(chart, "{CURSOR_CLASS}", "z-index:5;border-left:2px solid {CURSOR_COLOR}");
       const x = Number.isFinite(t) ? chart.valToPos(t, "x") : NaN;
-      const shown = Number.isFinite(x) && x >= 0 && x <= chart.over.clientWidth;
+      const shown = Number.isFinite(x) && x >= -1 && x <= chart.over.clientWidth + 1;
       cursor.style.display = shown ? "" : "none";
       if (shown) cursor.style.left = x + "px";
       cursor.dataset.t = String(t);
@@ -187,7 +209,9 @@ timeline slider's value (its ``aria-valuenow``, so it moves as the slider is dra
 server moves it during playback). viser keeps each uPlot chart in
 ``window.__viserTestpoints.uplots``; viser runs no script sent to the GUI, so the page's own
 script draws them, as DOM lines over the chart: an edit sends data only (new axes would
-rebuild the charts and drop the user's zoom)."""
+rebuild the charts and drop the user's zoom). A plot enlarged (viser's *Expand plot* button
+opens it in a modal, a second chart viser does not list) has them too: its chart is the one
+viser's React component keeps beside the modal's plot area."""
 
 
 def _series(*labels_colors: tuple[str, str, bool]) -> tuple[uplot.Series, ...]:

@@ -18,10 +18,13 @@ from .test_browser import (
     browser,
     designer,
     file_tab,
+    kick_plots,
     locked,
     open_editor,
     open_path,
     page,
+    plots_tab,
+    scrub,
     set_number,
     text_field,
 )
@@ -132,3 +135,55 @@ def test_a_walk_kicks_duration_reads_the_same_on_the_library_page_and_in_the_edi
     header = locked(tab, lambda: tab.header.h.status.content).replace("\\", "")
     assert f"foot, {listed} s" in header, (listed, header)
     assert "played from standing" in header
+
+
+ENLARGED_JS = """() => {
+  const over = document.querySelector(".mantine-Modal-body .u-over");
+  if (!over) return null;
+  const at = l => parseFloat(l.style.left) / over.clientWidth;
+  const cursor = over.querySelector(".kd-time-cursor");
+  return {
+    width: over.clientWidth,
+    cursor: cursor && cursor.style.display !== "none" ? at(cursor) : null,
+    boundaries: Array.from(over.querySelectorAll(".kd-element-boundary")).map(at),
+  };
+}"""
+"""JavaScript: the enlarged plot's width (px), where its cursor and element lines are drawn (a
+share of its plot area's width: the plot spans the kick's time, 0 to the end)."""
+
+
+def test_an_enlarged_plot_has_the_cursor_and_the_element_lines(designer: Any, page: Any) -> None:
+    """Item 15: a plot enlarged (viser's Expand plot) shows the timeline's cursor and the
+    element boundaries, and a click on it moves the time."""
+    tab = open_editor(designer, page)
+    plots_tab(page)
+    end = float(tab.player.h.scrubber.max)
+    scrub(page, 0.5)
+    wait_for(lambda: abs(tab.player.t - 0.5 * end) < 0.05 * end, "the scrub")
+    inline = float(kick_plots(page, "c.over.clientWidth")[0])
+    plot = page.locator(".uplot-container").first
+    plot.hover()
+    plot.locator("button").first.click()  # viser's Expand plot, shown on hover
+    traj = tab.session.preview(validate=False).traj
+    shares = [float(b) / end for b in traj.boundaries]
+
+    def drawn() -> bool:
+        shown = page.evaluate(ENLARGED_JS)
+        return (
+            shown is not None
+            and shown["cursor"] is not None
+            and abs(shown["cursor"] - tab.player.t / end) < 0.01
+            and len(shown["boundaries"]) == len(shares)
+            and all(abs(a - b) < 0.01 for a, b in zip(shown["boundaries"], shares, strict=True))
+        )
+
+    wait_for(
+        drawn,
+        "the cursor and element lines on the enlarged plot",
+        state=lambda: f"{page.evaluate(ENLARGED_JS)} t {tab.player.t / end} {shares}",
+    )
+    assert page.evaluate(ENLARGED_JS)["width"] > 1.5 * inline
+    box = page.locator(".mantine-Modal-body .u-over").bounding_box()
+    assert box is not None
+    page.mouse.click(box["x"] + 0.25 * box["width"], box["y"] + box["height"] / 2)
+    wait_for(lambda: abs(tab.player.t - 0.25 * end) < 0.02 * end, "the click's time")
