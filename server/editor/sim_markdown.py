@@ -39,11 +39,13 @@ COP_MARGIN_BAR_M = 0.005
 TILT_BAR_DEG = 2.0
 """A support-foot tilt at or below this passes (issue 9's bar: the foot stays flat)."""
 
-LEGEND = (
+LEGEND = Markdown(
     f"{PASS}: within the bar · {WARN}: near it (look closer) · {FAIL}: failed. Bars: no fall, "
     f"servo torque ≤ 100 % of stall, centre-of-pressure margin ≥ {COP_MARGIN_BAR_M * 1000:g} mm "
     f"and support-foot tilt ≤ {TILT_BAR_DEG:g}° through single support."
 )
+"""What the result table's verdict words mean: the Simulate tab's help (folded behind its
+"?")."""
 
 Row = tuple[str, str, Markdown]
 """(colour or "", figure, value with its unit and meaning) of a result table."""
@@ -209,7 +211,7 @@ def markdown(outcome: SimOutcome) -> Markdown:
     ]
     if r.contact_body:
         setup.append(md("ball struck by {}", r.contact_body))
-    lines.append("*" + ", ".join(setup) + "* · " + LEGEND)
+    lines.append("*" + ", ".join(setup) + "*")
     lines += ["", field_line(outcome)]
     lines += [md("- warning: {}", w) for w in r.warnings]
     lines += _trials_lines(outcome.stats)

@@ -40,7 +40,7 @@ from designer.sim.world import scene_for
 from ... import simulation
 from .. import sim_markdown
 from ..background import PanelRun, Progress, RunPanel
-from ..common import add_markdown, set_html, set_markdown
+from ..common import add_help, add_markdown, set_html, set_markdown
 from ..contract import TabApi
 from ..markdown import EMPTY, Markdown, code, md
 from ..session import EditError
@@ -70,6 +70,7 @@ class SimulateHandles:
     show: viser.GuiCheckboxHandle
     stale: viser.GuiMarkdownHandle
     result: viser.GuiMarkdownHandle
+    legend: viser.GuiMarkdownHandle
     runs: viser.GuiMarkdownHandle
     run_pick: viser.GuiDropdownHandle[str]
     play_run: viser.GuiButtonHandle
@@ -469,6 +470,7 @@ def _handles(gui: viser.GuiApi) -> SimulateHandles:
         ),
         stale=add_markdown(gui),
         result=add_markdown(gui),
+        legend=add_help(gui, sim_markdown.LEGEND),
         runs=add_markdown(gui),
         run_pick=gui.add_dropdown("Run", (NOMINAL,), initial_value=NOMINAL, visible=False),
         play_run=gui.add_button("Play back this run", visible=False),

@@ -10,6 +10,7 @@ from typing import Any
 
 import pytest
 
+from server.editor.common import HELP_LABEL
 from server.simulation import PLAY_APPROACH_M
 
 from ...conftest import wait_for
@@ -187,3 +188,17 @@ def test_an_enlarged_plot_has_the_cursor_and_the_element_lines(designer: Any, pa
     assert box is not None
     page.mouse.click(box["x"] + 0.25 * box["width"], box["y"] + box["height"] / 2)
     wait_for(lambda: abs(tab.player.t - 0.25 * end) < 0.02 * end, "the click's time")
+
+
+def test_the_simulate_tabs_help_is_folded_behind_a_question_mark(designer: Any, page: Any) -> None:
+    """Item 15: the Simulate tab's legend of the verdicts is folded away until its "?" is
+    clicked (as the element table's)."""
+    open_editor(designer, page)
+    page.get_by_role("tab", name="Simulate").click()
+    page.get_by_role("button", name="Simulate", exact=True).wait_for(timeout=30000)
+    legend = page.get_by_text("Bars: no fall")
+    assert not legend.first.is_visible()
+    fold = page.locator(f"text='{HELP_LABEL}'").filter(visible=True)
+    assert fold.count() == 1  # the Simulate tab's own, the others' in their hidden tabs
+    fold.first.click()
+    legend.first.wait_for(state="visible", timeout=30000)
