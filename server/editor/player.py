@@ -35,6 +35,13 @@ STEP_BUTTONS = ("◀ frame", "frame ▶")
 BOUNDARY_LABEL = "Boundary drag"
 """The hidden text box the page's script writes a dragged element boundary into
 (``element:duration``, s), which the server applies as that element's new duration."""
+SHOWN_LABEL = "Frame shown"
+"""The hidden text box the page's script writes each playback frame's number into once it has
+drawn it (the now line carries it as ``data-kd-frame``): the playback sends its next frame
+then, so the page never holds frames it has not drawn ahead of a Pause."""
+FRAME_WAIT_S = 3.0
+"""How long (s) a playback frame waits at most for the page to draw the one before (a page
+without the script, or hidden: the playback goes on at this pace)."""
 BLOCK_COLORS = ("#e7f0ff", "#fff1e0")
 SELECTED_BLOCK = "#9ec5ff"
 FOLLOW_LABEL = "Follow ball"
@@ -48,14 +55,26 @@ BLOCKS_SCRIPT = f"""<script>(() => {{
     set.call(box, value);
     box.dispatchEvent(new Event("input", {{bubbles: true}}));
   }};
-  setInterval(() => {{  // the boundary box is the script's, not the user's: hidden
-    const label = document.evaluate("//label[normalize-space()='{BOUNDARY_LABEL}']",
-      document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
-    const box = field("{BOUNDARY_LABEL}");
-    let row = box;
-    while (row && label && !row.contains(label)) row = row.parentElement;
-    if (row && row.style.display !== "none") row.style.display = "none";
+  setInterval(() => {{  // the boundary and frame boxes are the script's, not the user's: hidden
+    for (const name of ["{BOUNDARY_LABEL}", "{SHOWN_LABEL}"]) {{
+      const label = document.evaluate("//label[normalize-space()='" + name + "']",
+        document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
+      let row = field(name);
+      while (row && label && !row.contains(label)) row = row.parentElement;
+      if (row && row.style.display !== "none") row.style.display = "none";
+    }}
   }}, 250);
+  let shown = null;  // the playback frame last reported drawn
+  new MutationObserver(() => {{
+    const now = document.querySelector("[data-kd-frame]");
+    const frame = now && now.dataset.kdFrame;
+    if (!frame || frame === shown) return;
+    shown = frame;
+    setTimeout(() => {{  // after the task that applies the frame (and draws it) ends
+      const box = field("{SHOWN_LABEL}");
+      if (box) type(box, frame);
+    }}, 0);
+  }}).observe(document.documentElement, {{subtree: true, childList: true}});
   let drag = null;  // [element, its block, the bar's width px, the kick's duration s, x0]
   addEventListener("mousedown", e => {{
     const b = e.target.closest && e.target.closest("[data-kd-element]");
@@ -86,8 +105,9 @@ BLOCKS_SCRIPT = f"""<script>(() => {{
   }});
 }})();</script>"""
 """Added to viser's page: a click on an element's block of the timeline selects it (as a click
-on its row), and dragging a block's right edge changes its duration (written into
-:data:`BOUNDARY_LABEL`'s box, which the script hides)."""
+on its row), dragging a block's right edge changes its duration (written into
+:data:`BOUNDARY_LABEL`'s box, which the script hides), and each playback frame drawn is
+reported (:data:`SHOWN_LABEL`'s box, hidden too)."""
 
 
 def element_blocks(kick: Kick, selected: int) -> Markdown:
@@ -127,6 +147,7 @@ class TimelineHandles:
     play: viser.GuiButtonHandle
     blocks: viser.GuiMarkdownHandle
     boundary: viser.GuiTextHandle
+    shown: viser.GuiTextHandle
     step: viser.GuiButtonGroupHandle
     speed: viser.GuiSliderHandle[float]
     loop: viser.GuiCheckboxHandle
@@ -146,12 +167,19 @@ class Player:
         self.generation = 0
         """Bumped by every Play, Pause and stop: a loop of an older generation ends."""
         self._thread: threading.Thread | None = None
+        self.frame = 0
+        """The number of the last playback frame sent (the now line carries it)."""
+        self._drawn = threading.Event()
+        """Set when the page has drawn playback frame :attr:`frame`."""
+        self.paced = False
+        """True once the page reports the frames it draws: each waits for the one before."""
         gui = tab.client.gui
         with gui.add_folder("Timeline"):
             self.h = TimelineHandles(
                 scrubber=gui.add_slider(TIME_LABEL, min=0.0, max=1.0, step=0.01, initial_value=0.0),
                 blocks=add_markdown(gui),
                 boundary=gui.add_text(BOUNDARY_LABEL, initial_value=""),
+                shown=gui.add_text(SHOWN_LABEL, initial_value=""),
                 play=gui.add_button("Play", icon=viser.Icon.PLAYER_PLAY),
                 step=gui.add_button_group("Step", STEP_BUTTONS),
                 speed=gui.add_slider(
@@ -186,6 +214,7 @@ class Player:
         self.h.play.on_click(tab.guard(lambda _: self.toggle()))
         self.h.step.on_click(tab.guard(self._on_step))
         self.h.boundary.on_update(tab.guard(self._on_boundary))
+        self.h.shown.on_update(self._on_shown)  # not under the tab's lock: a playback waits
         self.h.follow.on_update(tab.guard(self._on_follow))
         self.h.collision.on_update(tab.guard(self._on_collision))
         self.h.lighting.on_update(tab.guard(self._on_lighting))
@@ -232,9 +261,19 @@ class Player:
         self.t = min(self.t, end)
 
     def show(self, t: float, text: Markdown) -> None:
-        """Put the slider at ``t`` and the "now" line to ``text``."""
+        """Put the slider at ``t`` and the "now" line to ``text`` (with the playback frame's
+        number, for the page to report it drawn)."""
         self.h.scrubber.value = round(t, 4)
-        set_markdown(self.h.now, text)
+        set_markdown(self.h.now, md('{}<span data-kd-frame="{}"></span>', text, self.frame))
+
+    def _on_shown(self, event: Any) -> None:
+        """The page drew playback frame ``value``: the next may be sent."""
+        if event.client is None:
+            return
+        self.paced = True  # the page reports what it draws: wait for it from now on
+        value = str(self.h.shown.value)
+        if value.isdigit() and int(value) >= self.frame:
+            self._drawn.set()
 
     def _on_scrub(self, event: Any) -> None:
         if event.client is None:
@@ -358,6 +397,7 @@ class Player:
                 return
             duration = tab.timeline_end()
             start_t = 0.0 if self.t >= duration - 1e-6 else self.t
+        time.sleep(1.0 / PLAY_FPS)  # Play's button goes to the page alone, ahead of a frame
         while True:
             with tab.lock:
                 if not self._current(generation):
@@ -366,6 +406,9 @@ class Player:
                 if t >= duration and bool(self.h.loop.value):
                     start_t, start_wall, t = 0.0, time.monotonic(), 0.0  # again from the start
                 self.t = t = min(t, duration)
+                self.frame += 1
+                self._drawn.clear()
+                sent = time.monotonic()
                 with tab.client.atomic():
                     tab.show_time(t)
                     tab.time_moved()
@@ -373,4 +416,6 @@ class Player:
                     self.playing = False
                     self._set_button(False)
                     return
-            time.sleep(1.0 / PLAY_FPS)
+            if self.paced:
+                self._drawn.wait(FRAME_WAIT_S)
+            time.sleep(max(0.0, sent + 1.0 / PLAY_FPS - time.monotonic()))

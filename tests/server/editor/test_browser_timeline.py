@@ -10,6 +10,8 @@ from typing import Any
 
 import pytest
 
+from server.editor import player
+
 from ...conftest import wait_for
 from .test_browser import (
     browser,
@@ -146,3 +148,37 @@ def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) ->
     ]
     assert tab.session.selected == 1
     assert "Boundary drag" not in page.locator("body").inner_text()  # the script's box: hidden
+
+
+SHOWN_FRAME_JS = (
+    "(() => { const f = document.querySelector('[data-kd-frame]'); "
+    "return f ? parseInt(f.dataset.kdFrame, 10) : -1; })()"
+)
+"""JavaScript: the number of the playback frame the page shows (-1 before any)."""
+
+
+def test_playback_sends_a_frame_only_once_the_page_has_drawn_the_one_before(
+    designer: Any, page: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Item 7 (Space without lag): the page holds no playback frame it has not drawn ahead of
+    a Pause (a page drawing software WebGL at a frame a second would otherwise queue thirty),
+    and Space pauses."""
+    # a loaded machine's page may take seconds a frame: no frame goes on unreported here
+    monkeypatch.setattr(player, "FRAME_WAIT_S", 120.0)
+    tab = open_editor(designer, page)
+    with tab.lock:
+        tab.player.h.loop.value = True
+    page.mouse.click(5, 5)  # the focus on the page, not in a field
+    page.keyboard.press("Space")
+    wait_for(lambda: tab.player.playing, "Space plays")
+    wait_for(lambda: tab.player.paced, "the page reporting the frames it draws")
+    start = tab.player.frame
+    samples = []
+    while tab.player.frame < start + 5:
+        sent = tab.player.frame  # read first: the page has drawn the frame before it
+        samples.append((sent, page.evaluate(SHOWN_FRAME_JS)))
+        time.sleep(0.1)
+    behind = [(sent, shown) for sent, shown in samples if shown < sent - 1]
+    assert not behind, (behind, len(samples))
+    page.keyboard.press("Space")
+    wait_for(lambda: not tab.player.playing, "Space pauses")
