@@ -1,7 +1,8 @@
 """The timeline of one tab: the time slider, Play/Pause, the "now" line, the *Follow ball*
 camera toggle, the *Collision shapes* toggle (the model's primitive geoms instead of the
 robot's meshes) and the *Full lighting* toggle, and the playback thread that moves the time
-at wall-clock speed (:data:`PLAY_FPS` frames a second).
+at wall-clock speed (:data:`PLAY_FPS` frames a second at most; once the page reports the frames
+it draws, each frame waits for the page to have drawn the one before, :data:`SHOWN_LABEL`).
 
 One playback loop runs at a time: each Play starts a new *generation* and a new thread, which
 first joins the thread of the generation before it (a loop ends as soon as its generation is

@@ -202,3 +202,23 @@ def test_the_simulate_tabs_help_is_folded_behind_a_question_mark(designer: Any, 
     assert fold.count() == 1  # the Simulate tab's own, the others' in their hidden tabs
     fold.first.click()
     legend.first.wait_for(state="visible", timeout=30000)
+
+
+def test_the_kick_picker_after_a_retarget_and_a_free_name_on_save(designer: Any, page: Any) -> None:
+    """Item 12: after Retarget the picker shows the robot and the name of the kick being
+    edited, and Save (op3 has a front_right) suggests a free name."""
+    tab = open_editor(designer, page)
+    file_tab(page)
+    pick = page.get_by_label("To robot", exact=True)
+    pick.click()
+    page.get_by_role("option", name="op3", exact=True).click()
+    page.get_by_role("button", name="Retarget", exact=True).click()
+    wait_for(lambda: locked(tab, lambda: tab.session.robot.id == "op3"), "the retarget")
+    wait_for(
+        lambda: (tab.files.h.robot.value, tab.files.h.kick.value) == ("op3", "front_right"),
+        "the picker on the kick edited",
+    )
+    page.get_by_role("button", name="Save", exact=True).last.click()
+    page.get_by_text("Save as front_right_2 (free").first.wait_for(timeout=30000)
+    name = text_field(page, "Name")
+    wait_for(lambda: name.input_value() == "front_right_2", "the free name suggested")

@@ -31,6 +31,22 @@ def _block(page: Any, i: int) -> Any:
     return page.locator(f"[data-kd-element='{i}']")
 
 
+def _played_speed(tab: Any) -> float:
+    """The playback's time over the wall clock's, from one frame's time to one 2 s later. The
+    time moves a frame at a time, each once the page drew the one before (a loaded machine's
+    page may draw one every second or two)."""
+    seen_at = [(time.monotonic(), tab.player.t)]
+
+    def moved() -> bool:
+        if tab.player.t != seen_at[-1][1]:
+            seen_at.append((time.monotonic(), tab.player.t))
+        return len(seen_at) >= 3 and seen_at[-1][0] - seen_at[1][0] > 2.0
+
+    wait_for(moved, "two frames 2 s apart", timeout=120)
+    (wall0, t0), (wall1, t1) = seen_at[1], seen_at[-1]
+    return float((t1 - t0) / (wall1 - wall0))
+
+
 def _set_speed(page: Any, speed: float) -> None:
     """Type ``speed`` into the Speed slider's box."""
     box = page.locator(
@@ -79,11 +95,7 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
         tab.player.t = 0.0
     page.get_by_role("button", name="Play", exact=True).click()
     wait_for(lambda: tab.player.playing and tab.player.t > 0.0, "playing")
-    wall0, t0 = time.monotonic(), tab.player.t
-    time.sleep(2.0)
-    with tab.lock:
-        wall1, t1 = time.monotonic(), tab.player.t
-    assert 0.15 < (t1 - t0) / (wall1 - wall0) < 0.35
+    assert 0.15 < _played_speed(tab) < 0.35
     # Loop: past the end, the playback goes on from the start
     page.locator(
         "xpath=//label[normalize-space()='Loop']/following::input[@type='checkbox'][1]"
