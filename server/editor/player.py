@@ -168,12 +168,9 @@ class Player:
         self.generation = 0
         """Bumped by every Play, Pause and stop: a loop of an older generation ends."""
         self._thread: threading.Thread | None = None
-        self.frame = 0
-        """The number of the last playback frame sent (the now line carries it)."""
-        self._drawn = threading.Event()
-        """Set when the page has drawn playback frame :attr:`frame`."""
-        self.paced = False
-        """True once the page reports the frames it draws: each waits for the one before."""
+        self.frame = 0  # the last playback frame sent (the now line carries its number)
+        self._drawn = threading.Event()  # set once the page has drawn frame `frame`
+        self.paced = False  # the page reports the frames it draws: each waits for the last
         gui = tab.client.gui
         with gui.add_folder("Timeline"):
             self.h = TimelineHandles(
