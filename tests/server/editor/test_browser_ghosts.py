@@ -119,8 +119,13 @@ def test_compare_with_another_kick_and_an_earlier_version(designer: Any, page: A
     wait_for(lambda: tab.session.kick.elements[0].duration == 0.5, "the edit")
     page.get_by_role("button", name="Save", exact=True).first.click()
     wait_for(lambda: not tab.session.dirty, "saved")
-    earlier = [o for o in tab.view_options.h.compare.options if o.startswith(HISTORY_PREFIX)]
-    assert earlier
+    earlier = wait_for(  # listed once the save's callback is done (under the tab's lock)
+        lambda: locked(
+            tab,
+            lambda: [o for o in tab.view_options.h.compare.options if o.startswith(HISTORY_PREFIX)],
+        ),
+        "the earlier version listed",
+    )
     pick_option(page, "Compare with", earlier[0])
     wait_for(
         lambda: locked(tab, lambda: tab.compared is not None and tab.compared.label == earlier[0]),
