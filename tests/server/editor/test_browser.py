@@ -279,9 +279,12 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
         lambda: tab.player.h.scrubber.max == pytest.approx(outcome.t[-1], abs=0.02), "the range"
     )
     assert "valid" in tab.header.h.status.content  # the header keeps its validation state
-    # Play from just before the kick's end runs on past it
+    # Play from just before the kick's end runs on past it (at 0.1x: the page draws a frame in
+    # 0.3-2 s in software WebGL and playback waits for it, so at 1x the timeline's last second
+    # could end before the page shows Pause)
     with tab.lock:
         tab.player.t = kick_end - 0.1
+        tab.player.h.speed.value = 0.1
     page.get_by_role("button", name="Play", exact=True).click()
     wait_for(lambda: tab.player.t > kick_end + 0.3, "playback past the kick's end", timeout=20)
     # the slider follows the playback a frame later
