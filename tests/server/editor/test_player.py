@@ -21,8 +21,10 @@ def tab(front_tab: EditorTab) -> EditorTab:
     return front_tab
 
 
-def _players() -> list[threading.Thread]:
-    return [t for t in threading.enumerate() if t.name.startswith("player-") and t.is_alive()]
+def _players(tab: EditorTab) -> list[threading.Thread]:
+    """The live playback threads of ``tab`` (another test's tab may still be ending its own)."""
+    prefix = f"player-{tab.client.client_id}-"
+    return [t for t in threading.enumerate() if t.name.startswith(prefix) and t.is_alive()]
 
 
 def test_pause_then_play_at_once_leaves_one_loop(tab: EditorTab) -> None:
@@ -42,7 +44,7 @@ def test_pause_then_play_at_once_leaves_one_loop(tab: EditorTab) -> None:
         t = player.t
     wait_for(lambda: player.t > t + 0.05, "the second playback moving")
     assert not first.is_alive()  # joined: its generation is over
-    assert _players() == [second]
+    assert _players(tab) == [second]
     with tab.lock:
         player.toggle()  # pause
     second.join(timeout=5)
