@@ -449,9 +449,9 @@ class EditorTab:
     # ------------------------------------------------------------------ teardown
 
     def close(self) -> None:
+        self.closed.set()  # first: queued callbacks and the tab's threads see it at once
         self.player.stop()
         self.live.close()
-        self.closed.set()
         self.simulate.cancel()  # a running simulation starts no further trial, a video no frame
         self.robustness.cancel()  # nor a robustness grid a further run
         self.compare.cancel()  # nor a comparison a further play

@@ -446,8 +446,7 @@ def test_a_message_flood_closes_the_tab_and_its_queue(designer: Designer) -> Non
                 conn.recv(timeout=30)
         assert err.value.rcvd is not None and err.value.rcvd.code == 1002
         assert "more than 400 messages at once" in err.value.rcvd.reason
-    wait_for(lambda: not designer.context.tabs, "the flooding tab to close")
-    assert tab.closed.is_set()
+    wait_for(lambda: not designer.context.tabs and tab.closed.is_set(), "the flooding tab to close")
     ran: list[bool] = []
     tab.guard(lambda _: ran.append(True))(None)  # what is still queued for it does nothing
     assert not ran
