@@ -75,7 +75,8 @@ BLOCKS_SCRIPT = f"""<script>(() => {{
       const box = field("{SHOWN_LABEL}");
       if (box) type(box, frame);
     }}, 0);
-  }}).observe(document.documentElement, {{subtree: true, childList: true}});
+  }}).observe(document.documentElement,  // React may re-render the line or patch its number
+    {{subtree: true, childList: true, attributes: true, attributeFilter: ["data-kd-frame"]}});
   let drag = null;  // [element, its block, the bar's width px, the kick's duration s, x0]
   addEventListener("mousedown", e => {{
     const b = e.target.closest && e.target.closest("[data-kd-element]");
@@ -171,6 +172,7 @@ class Player:
         self.frame = 0  # the last playback frame sent (the now line carries its number)
         self._drawn = threading.Event()  # set once the page has drawn frame `frame`
         self.paced = False  # the page reports the frames it draws: each waits for the last
+        self.unreported = 0  # frames sent on after FRAME_WAIT_S with no report of the last
         gui = tab.client.gui
         with gui.add_folder("Timeline"):
             self.h = TimelineHandles(
@@ -414,6 +416,6 @@ class Player:
                     self.playing = False
                     self._set_button(False)
                     return
-            if self.paced:
-                self._drawn.wait(FRAME_WAIT_S)
+            if self.paced and not self._drawn.wait(FRAME_WAIT_S):
+                self.unreported += 1
             time.sleep(max(0.0, sent + 1.0 / PLAY_FPS - time.monotonic()))

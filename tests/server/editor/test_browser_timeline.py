@@ -192,5 +192,6 @@ def test_playback_sends_a_frame_only_once_the_page_has_drawn_the_one_before(
         time.sleep(0.1)
     behind = [(sent, shown) for sent, shown in samples if shown < sent - 1]
     assert not behind, (behind, len(samples))
+    assert tab.player.unreported == 0  # each frame went on at the page's report, none timed out
     page.keyboard.press("Space")
     wait_for(lambda: not tab.player.playing, "Space pauses")
