@@ -92,6 +92,19 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
     assert steps.names[i] != "close-up step"  # the robot has not met the ball yet
 
 
+def _out_of_view_spells(samples: list[tuple[float, bool, float, int]]) -> list[int]:
+    """The playback frames each run of consecutive samples ``(_, seen, _, frame)`` not seen
+    spans."""
+    spells, start = [], None
+    for _, seen, _, frame in samples:
+        if not seen and start is None:
+            start = frame
+        elif seen and start is not None:
+            spells.append(frame - start)
+            start = None
+    return spells + ([samples[-1][3] - start + 1] if start is not None else [])
+
+
 def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
@@ -117,7 +130,7 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     with tab.lock:
         tab.player.t = 0.0
     page.get_by_role("button", name="Play", exact=True).click()
-    samples: list[tuple[float, bool, float]] = []
+    samples: list[tuple[float, bool, float, int]] = []
 
     def sample() -> bool:
         if tab.player.playing:
@@ -125,14 +138,17 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
                 ball = tab.view.sim_ball.position.copy()
                 seen = in_view(camera, ball, margin=1.0)
                 d = float(np.linalg.norm(camera.position - camera.look_at))
-            samples.append((tab.player.t, seen, d))
+            samples.append((tab.player.t, seen, d, tab.player.frame))
         return not tab.player.playing and tab.player.t > o.t[-1] - 0.02
 
     wait_for(sample, "the playback to the simulation's end", timeout=120)
-    assert samples and all(seen for _, seen, _ in samples), samples
+    # the camera is the page's report, which may come a frame after the ball moved: the ball
+    # may be out of that view until the next frame, never longer
+    assert samples and samples[-1][1], samples
+    assert max(_out_of_view_spells(samples), default=0) <= 1, samples
     zoomed = samples[0][2]  # the zoom as it settled (the wheel's zoom eases out)
     assert zoomed > 1.5 * distance  # the user's zoom, not the view from before it
-    assert all(abs(d - zoomed) < 0.05 * zoomed for _, _, d in samples), samples  # kept
+    assert all(abs(d - zoomed) < 0.05 * zoomed for _, _, d, _ in samples), samples  # kept
     ball_end = o.ball[-1] + tab.view.sim_offset
     assert camera.look_at[:2] == pytest.approx(ball_end[:2], abs=0.01)
     # unticked: the camera goes back to the view from before Follow ball was ticked
