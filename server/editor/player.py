@@ -20,7 +20,7 @@ import viser
 
 from designer.kick.io import Kick
 
-from .common import LOG, TIME_LABEL, add_markdown, set_markdown
+from .common import LOG, TIME_LABEL, add_markdown, assign, set_markdown
 from .contract import TabApi
 from .markdown import EMPTY, Markdown, join, md
 
@@ -256,8 +256,7 @@ class Player:
 
     def set_range(self, end: float, rate: float) -> None:
         """The slider's range, 0…``end`` s, in steps of one sample at ``rate`` Hz."""
-        self.h.scrubber.max = max(end, 0.01)
-        self.h.scrubber.step = 1.0 / rate
+        assign(self.h.scrubber, max=max(end, 0.01), step=1.0 / rate)
         self.t = min(self.t, end)
 
     def show(self, t: float, text: Markdown) -> None:

@@ -270,6 +270,8 @@ class RobotView:
             self._xmat = np.tile(np.eye(3), (2, self.model.nbody, 1, 1))
             self.sim_offset = beside(SIM_OFFSET_LEGS * robot.leg_length)
             self._sim_hidden = True
+            self._drawn: tuple[np.ndarray, np.ndarray] | None = None
+            """The body poses (both robots) last sent to mjviser: the same again is not sent."""
             self.mj.camera_tracking_enabled = False
             site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, "torso")
             local = np.eye(4)
@@ -491,11 +493,17 @@ class RobotView:
 
     def show_qpos(self, qpos: np.ndarray) -> None:
         """Draw the preview robot at a full MuJoCo qpos (nq,), and the simulated one as last set
-        by :meth:`show_sim`: one scene update for both."""
+        by :meth:`show_sim`: one scene update for both, none when both stand where they were
+        last drawn (an edit that leaves the timeline's pose unchanged: mjviser would cast each
+        of its ~50 batched poses against viser's type hints and flush to find them unchanged)."""
         assert self.mj is not None
         self._pose_env(qpos, 0)
         if self._sim_hidden:
             self._park_sim()
+        drawn = self._drawn
+        if drawn is not None and all(map(np.array_equal, drawn, (self._xpos, self._xmat))):
+            return
+        self._drawn = (self._xpos.copy(), self._xmat.copy())
         self.mj.update_from_arrays(self._xpos.copy(), self._xmat.copy())
 
     def _park_sim(self) -> None:
@@ -511,9 +519,9 @@ class RobotView:
         with self.client.atomic():
             self.show_qpos(self.qpos_at(traj, k))
             com = traj.com[k]
-            self.com.position = com
-            self.com_ground.position = (com[0], com[1], 0.002)
-            self.zmp.position = (traj.zmp[k, 0], traj.zmp[k, 1], 0.003)
+            place(self.com, com)
+            place(self.com_ground, (com[0], com[1], 0.002))
+            place(self.zmp, (traj.zmp[k, 0], traj.zmp[k, 1], 0.003))
             if support is None:
                 support = kick.elements[int(traj.element[k])].support
             poly = support_polygon(self.robot, support, traj.left_foot[k], traj.right_foot[k])
@@ -550,7 +558,7 @@ class RobotView:
     def place_ball(self, kick: Kick, traj: Trajectory) -> None:
         """The ball where the kick meets it (:func:`ball_at_kick`), before any simulation."""
         assert self.robot is not None
-        self.ball.position = ball_at_kick(self.robot, kick, traj)
+        place(self.ball, ball_at_kick(self.robot, kick, traj))
 
     def frame(self, traj: Trajectory) -> None:
         """Point the tab's camera at the whole robot (standing at the kick's start) and the ball,
@@ -635,8 +643,7 @@ class RobotView:
             self._placed[body] = pose
             g = self._gizmos[body]
             if body not in self._drags:
-                g.position = np.asarray(pose[:3], dtype=float)
-                g.wxyz = matrix_to_wxyz(gizmo_rotation(pose, self.gizmo_frame))
+                place(g, pose[:3], matrix_to_wxyz(gizmo_rotation(pose, self.gizmo_frame)))
             if g.visible != (body in shown):
                 g.visible = body in shown
         self.place_vias(e)
@@ -707,6 +714,15 @@ class RobotView:
         self._sim_hidden = qpos is None
         if qpos is not None:
             self._pose_env(qpos, 1)
+
+
+def place(handle: Any, position: ArrayLike | None = None, wxyz: ArrayLike | None = None) -> None:
+    """Set a scene node's ``position`` (m) and ``wxyz`` (quaternion) where they differ from what
+    it holds: viser casts each assigned pose before it finds it unchanged, at several times the
+    cost of this comparison."""
+    for name, value in (("position", position), ("wxyz", wxyz)):
+        if value is not None and not np.array_equal(getattr(handle, name), value):
+            setattr(handle, name, value)
 
 
 def closed_loop(poly: np.ndarray, segments: int, z: float) -> np.ndarray:

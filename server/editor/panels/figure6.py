@@ -24,7 +24,7 @@ from designer.kick.io import Kick
 from designer.preview.figure import MODES, HybridTrace, hybrid_trace
 from designer.sim.compare import FIGURE6_TRIGGER_S, FIGURE6_WALK
 
-from ..common import add_markdown, set_markdown
+from ..common import add_markdown, assign, set_markdown
 from ..contract import TabApi
 from ..markdown import Markdown, md
 
@@ -115,7 +115,7 @@ class Figure6Plots:
 
     def _show(self, visible: bool) -> None:
         for handle in (self.h.title, self.h.x, self.h.y, self.h.mode, self.h.caption):
-            handle.visible = visible
+            assign(handle, visible=visible)
 
     def update(self) -> None:
         """Redraw from the session's kick (traced again only when the kick changed)."""
