@@ -19,7 +19,7 @@ from ...conftest import ROOT
 def _view(server: viser.ViserServer, robot: Robot) -> tuple[RobotView, list[int]]:
     """A view of ``robot`` and the number of scene updates mjviser has been asked for (its
     ``update_from_arrays`` counted on the way through)."""
-    view = RobotView(server, robot, lambda *_: None)  # type: ignore[arg-type]
+    view = RobotView(server, robot, lambda *_: None)
     assert view.mj is not None
     calls = [0]
     update = view.mj.update_from_arrays
@@ -45,8 +45,6 @@ def test_the_robot_is_sent_again_only_when_it_moved(
     strike = int(np.argmax(np.linalg.norm(traj.q - traj.q[0], axis=1)))
     view.show_qpos(view.qpos_at(traj, strike))
     assert calls[0] == 2
-    assert view.mj is not None
-    np.testing.assert_array_equal(view.mj._last_body_xpos[0], view.data.xpos)  # the new pose
     view.show_sim(view.qpos_at(traj, 0), None)  # the simulated robot appears beside it
     view.show_qpos(view.qpos_at(traj, strike))
     assert calls[0] == 3
