@@ -112,8 +112,14 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
 
     wait_for(wrapped, "the playback wrapped to the start")
     assert tab.player.playing
+    # a click while the page reports the frames it draws (viser's one sender kept only the
+    # latest message of 50 ms: a report took the click's place)
     page.get_by_role("button", name="Pause", exact=True).click()
-    wait_for(lambda: not tab.player.playing, "paused")
+    wait_for(
+        lambda: not tab.player.playing,
+        "paused",
+        state=lambda: f"frame {tab.player.frame}, unreported {tab.player.unreported}",
+    )
     # a click on a plot moves the time to the time clicked
     plots_tab(page)
     over = page.locator(".u-over").first
