@@ -38,17 +38,12 @@ BOUNDARY_LABEL = "Boundary drag"
 (``element:duration``, s), which the server applies as that element's new duration."""
 SHOWN_LABEL = "Frame shown"
 """The hidden text box the page's script writes each playback frame's number into once it has
-drawn it (``frame.n``, n the report's own number; the now line carries the frame's as
-``data-kd-frame``): the playback sends its next frame then, so the page never holds frames it
-has not drawn ahead of a Pause."""
+drawn it (the now line carries it as ``data-kd-frame``): the playback sends its next frame
+then, so the page never holds frames it has not drawn ahead of a Pause."""
 REPORT_QUIET_MS = 100
 """The page reports no frame within this long (ms) of the user's own input (a click, a key):
 viser's panel sends all its inputs' messages through one sender that keeps only the latest of
 each 50 ms, so a report right after a click would take the click's place."""
-REPORT_AGAIN_MS = 500
-"""A report not followed by a newer frame within this long (ms) is sent again (twice at most):
-one that a click's message took the place of does not hold the playback for
-:data:`FRAME_WAIT_S`."""
 FRAME_WAIT_S = 3.0
 """How long (s) a playback frame waits at most for the page to draw the one before (a page
 without the script, or hidden: the playback goes on at this pace)."""
@@ -76,28 +71,26 @@ BLOCKS_SCRIPT = f"""<script>(() => {{
   }}, 250);
   // viser's panel sends every input's messages through one sender that keeps only the latest
   // message of each 50 ms: a report typed just after a click would take the click's place.
-  // So no report goes out within QUIET_MS of the user's own input, and one not followed by a
-  // newer frame is sent again (numbered: the page may send the same frame twice).
-  const QUIET_MS = {REPORT_QUIET_MS}, AGAIN_MS = {REPORT_AGAIN_MS};
-  let quietUntil = 0, shown = null, sent = 0;
+  // So no report goes out within QUIET_MS of the user's own input.
+  const QUIET_MS = {REPORT_QUIET_MS};
+  let quietUntil = 0, shown = null;
   for (const kind of ["pointerdown", "pointerup", "keydown", "keyup", "input", "wheel"])
     addEventListener(kind, e => {{
       if (e.isTrusted) quietUntil = performance.now() + QUIET_MS;
     }}, true);
-  const report = (frame, tries) => {{
+  const report = frame => {{
     if (frame !== shown) return;  // a newer frame is shown: it is reported instead
     const wait = quietUntil - performance.now();
-    if (wait > 0) return void setTimeout(() => report(frame, tries), wait);
+    if (wait > 0) return void setTimeout(() => report(frame), wait);
     const box = field("{SHOWN_LABEL}");
-    if (box) type(box, frame + "." + (++sent));
-    if (tries > 0) setTimeout(() => report(frame, tries - 1), AGAIN_MS);
+    if (box) type(box, frame);
   }};
   new MutationObserver(() => {{
     const now = document.querySelector("[data-kd-frame]");
     const frame = now && now.dataset.kdFrame;
     if (!frame || frame === shown) return;
     shown = frame;
-    setTimeout(() => report(frame, 2), 0);  // after the task that applies (and draws) it
+    setTimeout(() => report(frame), 0);  // after the task that applies (and draws) it
   }}).observe(document.documentElement,  // React may re-render the line or patch its number
     {{subtree: true, childList: true, attributes: true, attributeFilter: ["data-kd-frame"]}});
   let drag = null;  // [element, its block, the bar's width px, the kick's duration s, x0]
@@ -293,7 +286,7 @@ class Player:
         if event.client is None:
             return
         self.paced = True  # the page reports what it draws: wait for it from now on
-        value = str(self.h.shown.value).partition(".")[0]  # frame.report
+        value = str(self.h.shown.value)
         if value.isdigit() and int(value) >= self.frame:
             self._drawn.set()
 

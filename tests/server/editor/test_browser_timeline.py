@@ -144,10 +144,25 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
     )
 
 
+def _settled_box(page: Any, i: int) -> Any:
+    """Block ``i``'s bounding box once the page's script has hidden its boxes and the block has
+    stayed put for 0.3 s (a scrollbar that comes and goes as the panel fills moves it)."""
+    boxes = [_block(page, i).bounding_box()]
+
+    def settled() -> bool:
+        time.sleep(0.3)
+        boxes.append(_block(page, i).bounding_box())
+        hidden = "Frame shown" not in page.locator("body").inner_text()
+        return hidden and boxes[-1] == boxes[-2]
+
+    wait_for(settled, f"block {i} to settle", state=lambda: str(boxes[-3:]))
+    return boxes[-1]
+
+
 def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     kick = tab.session.kick
-    block = _block(page, 1).bounding_box()
+    block = _settled_box(page, 1)
     bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
     x, y = block["x"] + block["width"] - 2, block["y"] + block["height"] / 2
     page.mouse.move(x, y)
