@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import re
 import shutil
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
 import pytest
@@ -547,6 +547,23 @@ def in_view(camera: Any, point: Any, margin: float = 0.9) -> bool:
     return bool(np.degrees(np.arccos(np.clip(cos, -1, 1))) < margin * np.degrees(camera.fov) / 2)
 
 
+def longest_out_of_view(samples: Sequence[tuple[Any, ...]]) -> int:
+    """The most playback frames one run of consecutive samples ``(_, seen, ..., frame)`` not
+    seen spans (a sample's last item is the frame it was taken at). The camera is the page's
+    report, which may come a frame after the ball moved: a camera that follows keeps it at 1."""
+    spells, start = [0], None
+    for sample in samples:
+        seen, frame = sample[1], sample[-1]
+        if not seen and start is None:
+            start = frame
+        elif seen and start is not None:
+            spells.append(frame - start)
+            start = None
+    if start is not None:
+        spells.append(samples[-1][-1] - start + 1)
+    return max(spells)
+
+
 def project(page: Any, camera: Any, point: Any) -> tuple[float, float]:
     """The page's pixel (x, y) where the tab's camera draws ``point`` (m): a pinhole of the
     camera's vertical field of view over the scene's canvas (OpenCV axes, ``wxyz``)."""
@@ -881,18 +898,19 @@ def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
         tab.player.t = 0.0
     page.get_by_role("button", name="Play", exact=True).click()
     ball_start = o.ball[0] + tab.view.sim_offset
-    samples: list[tuple[float, bool]] = []
+    samples: list[tuple[float, bool, int]] = []
 
     def sample() -> bool:
         if tab.player.playing:
             with tab.lock:
                 ball = tab.view.sim_ball.position.copy()
+                frame = tab.player.frame
             if np.linalg.norm(ball[:2] - ball_start[:2]) > 0.05:  # kicked, rolling
-                samples.append((tab.player.t, in_view(camera, ball, margin=1.0)))
+                samples.append((tab.player.t, in_view(camera, ball, margin=1.0), frame))
         return not tab.player.playing and tab.player.t > o.t[-1] - 0.02
 
     wait_for(sample, "the playback to the simulation's end", timeout=120)
-    assert samples and all(seen for _, seen in samples), samples
+    assert samples and samples[-1][1] and longest_out_of_view(samples) <= 1, samples
     wait_for(lambda: in_view(camera, ball_end), "the ball at rest in view")
     assert camera.look_at[:2] == pytest.approx(ball_end[:2], abs=0.01)
     # an edit: the simulated curves go with the simulated robot

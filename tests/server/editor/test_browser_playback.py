@@ -18,6 +18,7 @@ from .test_browser import (
     file_tab,
     in_view,
     locked,
+    longest_out_of_view,
     open_editor,
     open_path,
     page,
@@ -92,19 +93,6 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
     assert steps.names[i] != "close-up step"  # the robot has not met the ball yet
 
 
-def _out_of_view_spells(samples: list[tuple[float, bool, float, int]]) -> list[int]:
-    """The playback frames each run of consecutive samples ``(_, seen, _, frame)`` not seen
-    spans."""
-    spells, start = [], None
-    for _, seen, _, frame in samples:
-        if not seen and start is None:
-            start = frame
-        elif seen and start is not None:
-            spells.append(frame - start)
-            start = None
-    return spells + ([samples[-1][3] - start + 1] if start is not None else [])
-
-
 def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
@@ -145,7 +133,7 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     # the camera is the page's report, which may come a frame after the ball moved: the ball
     # may be out of that view until the next frame, never longer
     assert samples and samples[-1][1], samples
-    assert max(_out_of_view_spells(samples), default=0) <= 1, samples
+    assert longest_out_of_view(samples) <= 1, samples
     zoomed = samples[0][2]  # the zoom as it settled (the wheel's zoom eases out)
     assert zoomed > 1.5 * distance  # the user's zoom, not the view from before it
     assert all(abs(d - zoomed) < 0.05 * zoomed for _, _, d, _ in samples), samples  # kept
