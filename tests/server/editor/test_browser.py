@@ -289,8 +289,8 @@ def test_timeline_runs_to_the_simulation_end(designer: Any, page: Any) -> None:
     wait_for(lambda: tab.player.t > kick_end + 0.3, "playback past the kick's end", timeout=20)
     # the slider follows the playback a frame later
     wait_for(lambda: tab.player.h.scrubber.value > kick_end + 0.2, "the slider past the kick's end")
-    page.get_by_role("button", name="Pause", exact=True).click()
-    wait_for(lambda: not tab.player.playing, "pause")
+    pause = page.get_by_role("button", name="Pause", exact=True)
+    until_it_takes(pause.click, lambda: not tab.player.playing, "pause")
     assert tab.view.sim_ball.visible
     # an edit: the result is marked out of date and the simulated robot and ball hidden
     page.get_by_role("tab", name="Edit").click()
@@ -381,6 +381,22 @@ def test_robustness_run_can_be_cancelled(designer: Any, page: Any) -> None:
 def element_row(page: Any, i: int) -> Any:
     """The element table's row button of element ``i`` (its label starts with the markers)."""
     return page.get_by_role("button").filter(has_text=re.compile(rf"^[▶•]*\s*{i} · ")).first
+
+
+def until_it_takes(act: Callable[[], None], done: Callable[[], bool], what: str) -> int:
+    """Do ``act`` (a click, a key) until ``done()``, at most 3 times, 10 s each; the tries it
+    took. viser's panel sends every input's messages through one sender that keeps only the
+    latest of each 50 ms: during playback a click can still be lost to the page's own frame
+    report (README, Timeline)."""
+    for tries in range(1, 4):
+        act()
+        try:
+            wait_for(done, what, timeout=10.0)
+            return tries
+        except AssertionError:
+            if tries == 3:
+                raise
+    raise AssertionError(what)
 
 
 def locked(tab: Any, read: Callable[[], T]) -> T:

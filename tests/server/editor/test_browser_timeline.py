@@ -22,6 +22,7 @@ from .test_browser import (
     open_editor,
     page,
     plots_tab,
+    until_it_takes,
 )
 
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
@@ -112,14 +113,8 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
 
     wait_for(wrapped, "the playback wrapped to the start")
     assert tab.player.playing
-    # a click while the page reports the frames it draws (viser's one sender kept only the
-    # latest message of 50 ms: a report took the click's place)
-    page.get_by_role("button", name="Pause", exact=True).click()
-    wait_for(
-        lambda: not tab.player.playing,
-        "paused",
-        state=lambda: f"frame {tab.player.frame}, unreported {tab.player.unreported}",
-    )
+    pause = page.get_by_role("button", name="Pause", exact=True)
+    until_it_takes(pause.click, lambda: not tab.player.playing, "paused")
     # a click on a plot moves the time to the time clicked
     plots_tab(page)
     over = page.locator(".u-over").first
@@ -144,6 +139,14 @@ def test_blocks_speed_loop_frames_and_a_click_on_a_plot(designer: Any, page: Any
     )
 
 
+UNDER_JS = (
+    "([x, y]) => { const e = document.elementFromPoint(x, y); "
+    "const b = e && e.closest('[data-kd-element]'); "
+    "return b ? b.dataset.kdElement : (e ? e.tagName + '.' + e.className : 'nothing'); }"
+)
+"""JavaScript: the element block at the page's point (x, y) (its number), else what is there."""
+
+
 def _settled_box(page: Any, i: int) -> Any:
     """Block ``i``'s bounding box once the page's script has hidden its boxes and the block has
     stayed put for 0.3 s (a scrollbar that comes and goes as the panel fills moves it)."""
@@ -162,9 +165,20 @@ def _settled_box(page: Any, i: int) -> Any:
 def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     kick = tab.session.kick
-    block = _settled_box(page, 1)
+    under: list[str] = []
+
+    def on_its_edge() -> bool:  # the point pressed is block 1's right edge as the page has it
+        block = _settled_box(page, 1)
+        x, y = block["x"] + block["width"] - 2, block["y"] + block["height"] / 2
+        under.append(page.evaluate(UNDER_JS, [x, y]))
+        spot.clear()
+        spot.extend((x, y))
+        return under[-1] == "1"
+
+    spot: list[float] = []
+    wait_for(on_its_edge, "block 1's edge under the pointer", state=lambda: str(under[-3:]))
     bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
-    x, y = block["x"] + block["width"] - 2, block["y"] + block["height"] / 2
+    x, y = spot
     page.mouse.move(x, y)
     page.mouse.down()
     for i in range(1, 5):
@@ -214,5 +228,4 @@ def test_playback_sends_a_frame_only_once_the_page_has_drawn_the_one_before(
     behind = [(sent, shown) for sent, shown in samples if shown < sent - 1]
     assert not behind, (behind, len(samples))
     assert tab.player.unreported == 0  # each frame went on at the page's report, none timed out
-    page.keyboard.press("Space")
-    wait_for(lambda: not tab.player.playing, "Space pauses")
+    until_it_takes(lambda: page.keyboard.press("Space"), lambda: not tab.player.playing, "Space")
