@@ -179,16 +179,22 @@ def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) ->
     wait_for(on_its_edge, "block 1's edge under the pointer", state=lambda: str(under[-3:]))
     bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
     x, y = spot
-    page.mouse.move(x, y)
-    page.mouse.down()
-    for i in range(1, 5):
-        page.mouse.move(x + 10 * i, y)
-    page.mouse.up()
     wanted = kick.elements[1].duration + 40 / bar * kick.duration
-    wait_for(
+
+    def drag() -> None:
+        if tab.session.kick.elements[1].duration != kick.elements[1].duration:
+            return  # an earlier drag took, late: not twice
+        page.mouse.move(x, y)
+        page.mouse.down()
+        for i in range(1, 5):
+            page.mouse.move(x + 10 * i, y)
+        page.mouse.up()
+
+    # the drag's message can be lost as a click can (README, Timeline): up to 3 drags
+    until_it_takes(
+        drag,
         lambda: abs(tab.session.kick.elements[1].duration - wanted) < 0.02,
         "element 1 longer by the drag",
-        state=lambda: f"{tab.session.kick.elements[1].duration} s, wanted {wanted:.3f} s",
     )
     assert [e.duration for e in tab.session.kick.elements[2:]] == [
         e.duration for e in kick.elements[2:]
