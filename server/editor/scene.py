@@ -504,7 +504,7 @@ class RobotView:
         if drawn is not None and all(map(np.array_equal, drawn, (self._xpos, self._xmat))):
             return
         self._drawn = (self._xpos.copy(), self._xmat.copy())
-        self.mj.update_from_arrays(self._xpos.copy(), self._xmat.copy())
+        self.mj.update_from_arrays(*self._drawn)
 
     def _park_sim(self) -> None:
         """Hide the simulated robot (far below the ground)."""

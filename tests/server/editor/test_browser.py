@@ -383,20 +383,25 @@ def element_row(page: Any, i: int) -> Any:
     return page.get_by_role("button").filter(has_text=re.compile(rf"^[▶•]*\s*{i} · ")).first
 
 
-def until_it_takes(act: Callable[[], None], done: Callable[[], bool], what: str) -> int:
-    """Do ``act`` (a click, a key) until ``done()``, at most 3 times, 10 s each; the tries it
-    took. viser's panel sends every input's messages through one sender that keeps only the
-    latest of each 50 ms: during playback a click can still be lost to the page's own frame
-    report (README, Timeline)."""
-    for tries in range(1, 4):
+def until_it_takes(
+    act: Callable[[], None],
+    done: Callable[[], bool],
+    what: str,
+    state: Callable[[], str] | None = None,
+) -> None:
+    """Do ``act`` (a click, a key) until ``done()``, at most 3 times, 10 s each (``state``: what
+    the last wait's error says was seen). viser's panel sends every input's messages through
+    one sender that keeps only the latest of each 50 ms: a click can still be lost now and then
+    (README, Timeline)."""
+    for _ in range(2):
         act()
         try:
             wait_for(done, what, timeout=10.0)
-            return tries
+            return
         except AssertionError:
-            if tries == 3:
-                raise
-    raise AssertionError(what)
+            pass
+    act()
+    wait_for(done, what, timeout=10.0, state=state)
 
 
 def locked(tab: Any, read: Callable[[], T]) -> T:

@@ -149,7 +149,8 @@ UNDER_JS = (
 
 def _settled_box(page: Any, i: int) -> Any:
     """Block ``i``'s bounding box once the page's script has hidden its boxes and the block has
-    stayed put for 0.3 s (a scrollbar that comes and goes as the panel fills moves it)."""
+    stayed put for 0.3 s (a drag right after the tab opened missed the block's edge under load:
+    what moved it was not found)."""
     boxes = [_block(page, i).bounding_box()]
 
     def settled() -> bool:
@@ -167,18 +168,14 @@ def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) ->
     kick = tab.session.kick
     under: list[str] = []
 
-    def on_its_edge() -> bool:  # the point pressed is block 1's right edge as the page has it
+    def edge() -> tuple[float, float] | None:  # block 1's right edge, as the page has it
         block = _settled_box(page, 1)
         x, y = block["x"] + block["width"] - 2, block["y"] + block["height"] / 2
         under.append(page.evaluate(UNDER_JS, [x, y]))
-        spot.clear()
-        spot.extend((x, y))
-        return under[-1] == "1"
+        return (x, y) if under[-1] == "1" else None
 
-    spot: list[float] = []
-    wait_for(on_its_edge, "block 1's edge under the pointer", state=lambda: str(under[-3:]))
+    x, y = wait_for(edge, "block 1's edge under the pointer", state=lambda: str(under[-3:]))
     bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
-    x, y = spot
     wanted = kick.elements[1].duration + 40 / bar * kick.duration
 
     def drag() -> None:
@@ -195,6 +192,7 @@ def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) ->
         drag,
         lambda: abs(tab.session.kick.elements[1].duration - wanted) < 0.02,
         "element 1 longer by the drag",
+        state=lambda: f"{tab.session.kick.elements[1].duration} s, wanted {wanted:.3f} s",
     )
     assert [e.duration for e in tab.session.kick.elements[2:]] == [
         e.duration for e in kick.elements[2:]
