@@ -174,6 +174,12 @@ class WalkSpec(BaseModel):
     single-support ZMP point from the support sole centre (y toward the body's middle);
     ``stance_limit_*``: the swing foot's pose relative to the support foot (y: the feet's
     separation; yaw: how far the feet may splay, toward the inside turned negative).
+    ``support_front_m`` … ``support_side_y_m``: the authors' velocity-based support point
+    modulation (BasicWalk ``supportMod``, in the torso's frame, y to the left): walking forward
+    faster than ``support_front_from_m`` per step the single-support ZMP point moves
+    ``support_front_m`` forward, walking backward ``support_back_m``; sidestepping faster than
+    ``support_side_from_m`` per step it moves (``support_side_x_m``, ±``support_side_y_m``) toward
+    the side of the motion (the sidestep's modulation wins over the forward one).
     The ``step_*`` limits are optional so platforms without a tuned walk still load; the walk
     refuses them (:meth:`require_limits`).
     """
@@ -190,6 +196,12 @@ class WalkSpec(BaseModel):
     support_y_m: float = Field(default=0.0, ge=-0.5, le=0.5)
     step_height_m: float = Field(gt=0, le=1, description="swing foot lift at mid-swing, m")
     hip_roll_compensation_deg: float = Field(default=0.0, ge=0, le=20)
+    support_front_m: float = Field(default=0.0, ge=-0.1, le=0.1, description="ZMP x, fast fwd")
+    support_back_m: float = Field(default=0.0, ge=-0.1, le=0.1, description="ZMP x, backward")
+    support_side_x_m: float = Field(default=0.0, ge=-0.1, le=0.1, description="ZMP x, sidestep")
+    support_side_y_m: float = Field(default=0.0, ge=-0.1, le=0.1, description="ZMP y, sidestep")
+    support_front_from_m: float = Field(default=0.06, ge=0, description="m per step")
+    support_side_from_m: float = Field(default=0.015, ge=0, description="m per step")
     step_limit_x_m: Range | None = Field(default=None, description="m per step (back, fwd)")
     step_limit_y_m: Range | None = Field(default=None, description="m per step (right, left)")
     step_limit_yaw_deg: Range | None = Field(default=None, description="deg per step")

@@ -100,6 +100,22 @@ class StepPlanner:
         y = self.spec.foot_y_m
         return pose_global((0.0, y, 0.0), origin), pose_global((0.0, -y, 0.0), origin)
 
+    def support_mod(self, support: Side, velocity: ArrayLike) -> tuple[float, float]:
+        """The authors' velocity-based support point modulation (BasicWalk ``supportMod``) for a
+        step at ``velocity`` (3,) m/s: (x forward, y outward from the body's middle), m, as
+        :meth:`step_to` takes it (:class:`~designer.robot.platform.WalkSpec`)."""
+        sp = self.spec
+        d = np.asarray(velocity, dtype=float) * self.period
+        x, y = 0.0, 0.0
+        if d[0] > sp.support_front_from_m:
+            x = sp.support_front_m
+        elif d[0] < 0.0:
+            x = sp.support_back_m
+        if abs(d[1]) > sp.support_side_from_m:
+            x, y = sp.support_side_x_m, float(np.sign(d[1])) * sp.support_side_y_m
+        outward = 1.0 if support == "left" else -1.0
+        return x, outward * y
+
     def swing_target(
         self, support: Side, left: ArrayLike, right: ArrayLike, velocity: ArrayLike
     ) -> FloatArray:
@@ -148,9 +164,11 @@ class StepPlanner:
             target = pose_global((0.0, sign * 2 * self.spec.foot_y_m, 0.0), base)
         else:
             target = self.swing_target(support, left, right, velocity)
+        mod = (0.0, 0.0) if together else self.support_mod(support, velocity)
         return self.step_to(
-            support, left, right, torso, target, period=period, step_height=step_height, kind=kind
-        )
+            support, left, right, torso, target, period=period, step_height=step_height,
+            kind=kind, support_mod=mod,
+        )  # fmt: skip
 
     def step_to(
         self,
