@@ -157,7 +157,9 @@ class WalkResult:
     ``distance_m`` straight-line displacement of the torso site on the ground from time 0 to
     the end; ``displacement_m`` the same as (dx, dy) in the start frame (x forward, y left);
     ``heading_change_deg`` the torso's yaw change (unwrapped, + counter-clockwise);
-    ``mean_speed_mps`` ``distance_m`` over the commanded time; ``fell`` / ``fall_time_s``;
+    ``mean_speed_mps`` ``distance_m`` over the commanded time; ``mean_lateral_mps`` the
+    displacement's y (left) over it; ``mean_yaw_rate_radps`` the heading change (rad, + counter-
+    clockwise) over it; ``fell`` / ``fall_time_s``;
     ``zmp_margin_min_m`` least signed distance of the measured centre of pressure inside the
     bearing feet's support polygon (None when never measured); ``steps`` steps played;
     ``stopped`` the walk had stopped and the robot stood at the end; ``commanded_s`` the
@@ -169,6 +171,8 @@ class WalkResult:
     displacement_m: tuple[float, float]
     heading_change_deg: float
     mean_speed_mps: float
+    mean_lateral_mps: float
+    mean_yaw_rate_radps: float
     fell: bool
     fall_time_s: float | None
     zmp_margin_min_m: float | None
@@ -563,6 +567,8 @@ def _walk_result(
         displacement_m=local,
         heading_change_deg=math.degrees(st.turned),
         mean_speed_mps=distance / commanded,
+        mean_lateral_mps=local[1] / commanded,
+        mean_yaw_rate_radps=st.turned / commanded,
         fell=st.fell_t is not None,
         fall_time_s=st.fell_t,
         zmp_margin_min_m=st.zmp_min if math.isfinite(st.zmp_min) else None,
