@@ -26,7 +26,12 @@ from designer.walk.controller import joint_targets
 from designer.walk.sample import WalkPoses
 from server.editor.meshes import find_mesh_set
 
-URDF_AT_MODEL_ZERO_DEG = {"LShoulderRoll": 45.0, "RShoulderRoll": -45.0, "LElbow": 90.0, "RElbow": -90.0}
+URDF_AT_MODEL_ZERO_DEG = {
+    "LShoulderRoll": 45.0,
+    "RShoulderRoll": -45.0,
+    "LElbow": 90.0,
+    "RElbow": -90.0,
+}
 """robot.urdf's joint angles at this model's q = 0 (the joint map's offsets)."""
 
 SIDES = (("l", "L"), ("r", "R"))
@@ -58,7 +63,7 @@ BODY_COM_AXES = (2, 0, 1)
 (-0.0235, 0, -0.0353); as written it lies 3.9 cm right of the mid-plane."""
 
 KEPT: dict[str, tuple[str, str]] = {
-    f"{s}_hip_yaw_link": ("mass", "URDF 0.167 (left) / 0.197 (right) kg, a servo pair's mass") for s in "lr"
+    f"{s}_hip_yaw_link": ("mass", "URDF 0.167 / 0.197 kg (left / right): a servo pair") for s in "lr"
 } | {f"{s}_hip_roll_link": ("mass", "URDF 0.119 kg, the thigh's figure repeated") for s in "lr"} | {
     "neck": ("com", "URDF's lies outside the neck's collision box"),
     "l_lower_arm": ("com", "URDF's is the joint origin (a placeholder)"),
@@ -183,12 +188,18 @@ def test_total_mass_is_robotis_published_figure() -> None:
     assert load_robot("darwin_op").mj_model.body_mass.sum() == pytest.approx(2.9, rel=0.01)
 
 
-def stance_q(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    """(torso pose (6,), joint angles (nj,)) at the walk's stance: ``[walk]`` body height and
-    tilt, the feet ``foot_y_m`` either side under the torso point ``foot_x_m`` behind it."""
+AUTHORS_STANCE = (0.295, 20.0, -0.020)
+"""The authors' walk stance: bodyHeight m, bodyTilt deg, footX m (Config_OP_Walk.lua)."""
+
+
+def stance_q(
+    robot: Robot, height: float, tilt_deg: float, foot_x: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(torso pose (6,), joint angles (nj,)) at a walk stance: torso at ``height`` m pitched
+    ``tilt_deg``, the feet ``foot_y_m`` either side under the point ``foot_x`` m from it."""
     w = robot.spec.walk
-    torso = np.array([[0.0, 0.0, w.body_height_m, 0.0, np.radians(w.body_tilt_deg), 0.0]])
-    feet = {s: np.array([[w.foot_x_m, k * w.foot_y_m, 0, 0, 0, 0]]) for s, k in (("l", 1), ("r", -1))}
+    torso = np.array([[0.0, 0.0, height, 0.0, np.radians(tilt_deg), 0.0]])
+    feet = {s: np.array([[foot_x, k * w.foot_y_m, 0, 0, 0, 0]]) for s, k in (("l", 1), ("r", -1))}
     given = {"t": np.zeros(1), "left": feet["l"], "right": feet["r"], "torso": torso}
     rest = {f.name: np.zeros((1, 2)) for f in fields(WalkPoses) if f.name not in given}
     poses = WalkPoses(**given | rest)  # type: ignore[arg-type]
@@ -204,18 +215,16 @@ def test_whole_body_com_at_the_authors_stance_matches_the_urdf(overlay: Overlay)
     within 3.5 mm: the authors' footX = -0.020 is the COM's offset (4.8 mm with the former
     guessed COMs)."""
     robot = load_robot("darwin_op")
-    w = robot.spec.walk
-    assert (w.body_height_m, w.body_tilt_deg) == (0.295, 20.0)
-    torso, q = stance_q(robot)
+    torso, q = stance_q(robot, *AUTHORS_STANCE)
     com = center_of_mass(robot, pose_to_transform(torso[None]), q[None])[0]
     T = pose_to_transform(torso)
     pm, pd = overlay.pm, overlay.pd
     qu = pin.neutral(pm)
     for urdf, mj in JOINTS.items():
         offset = np.radians(URDF_AT_MODEL_ZERO_DEG.get(urdf, 0.0))
-        qu[pm.joints[pm.getJointId(urdf)].idx_q] = offset + overlay.sign(urdf, mj) * q[
-            robot.joint_names.index(mj)
-        ]
+        qu[pm.joints[pm.getJointId(urdf)].idx_q] = (
+            offset + overlay.sign(urdf, mj) * q[robot.joint_names.index(mj)]
+        )
     pin.forwardKinematics(pm, pd, qu)
     pin.updateFramePlacements(pm, pd)
     torso_urdf = overlay.d.xpos[mujoco.mj_name2id(overlay.m, mujoco.mjtObj.mjOBJ_BODY, "torso")]
@@ -232,5 +241,15 @@ def test_whole_body_com_at_the_authors_stance_matches_the_urdf(overlay: Overlay)
     com_urdf = (T[:3, :3] @ (moment / total)) + T[:3, 3]
     assert abs(com[0] - com_urdf[0]) < 5e-4, (com, com_urdf)
     np.testing.assert_allclose(com[1:], com_urdf[1:], atol=2e-3)
-    assert abs(com[0] - w.foot_x_m) < 0.0035, (com, w.foot_x_m)
+    assert abs(com[0] - AUTHORS_STANCE[2]) < 0.0035, com
+
+
+def test_foot_x_is_the_com_offset_at_the_shipped_stance() -> None:
+    """``[walk]`` ``foot_x_m`` is measured, not fitted: the COM's offset from the torso site
+    (within 1 mm) at the shipped body height and tilt, the feet under the torso site."""
+    robot = load_robot("darwin_op")
+    w = robot.spec.walk
+    torso, q = stance_q(robot, w.body_height_m, w.body_tilt_deg, 0.0)
+    com = center_of_mass(robot, pose_to_transform(torso[None]), q[None])[0]
+    assert abs(com[0] - w.foot_x_m) < 0.001, (com, w.foot_x_m)
     assert abs(com[1]) < 1e-3
