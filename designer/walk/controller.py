@@ -33,6 +33,7 @@ from ..motion.trajectory import center_of_mass
 from ..robot.ik import LegSolution, solver_for
 from ..robot.platform import Robot
 from .kick_steps import WalkKick, walk_kick_steps
+from .landing import LandingCorrection
 from .planner import StepPlanner
 from .queue import Handover, Played, StepQueue
 from .sample import SUPPORTS, WalkPoses, walk_poses
@@ -152,7 +153,9 @@ class GyroFeedback:
 class WalkController:
     """Walks ``robot`` (needs ``[walk]`` with its limits) at a commanded velocity; with
     ``feedback`` (and ``[walk.imu]``) the gyro feedback of :class:`GyroFeedback` is added to
-    the joint targets whenever :meth:`step` is given sensors."""
+    the joint targets whenever :meth:`step` is given sensors; with ``landing`` the swing
+    targets are corrected by the measured landings (:class:`~designer.walk.landing.
+    LandingCorrection`, from the sensors' joint encoders)."""
 
     def __init__(
         self,
@@ -160,6 +163,7 @@ class WalkController:
         compensate: bool = True,
         com_match: bool = False,
         feedback: bool = True,
+        landing: bool = True,
     ) -> None:
         spec = robot.spec.walk
         spec.require_limits(f"{robot.id}/platform.toml: walk")
@@ -168,6 +172,7 @@ class WalkController:
         self.compensate = compensate
         self.com_match = com_match
         self.feedback = GyroFeedback(robot) if feedback else None
+        self.landing = LandingCorrection(robot) if landing else None
         self.dt = 1.0 / robot.control_rate
         self.planner = StepPlanner(spec)
         self.queue = StepQueue(spec.t_zmp_s)
@@ -192,6 +197,8 @@ class WalkController:
         self._held = False
         if self.feedback is not None:
             self.feedback.reset()
+        if self.landing is not None:
+            self.landing.reset()
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None:
         """The walk velocity (m/s, m/s, rad/s) in the feet's midpoint frame, clamped to the
@@ -346,6 +353,15 @@ class WalkController:
         poses = self.poses()
         if self.com_match:
             poses = match_com(self.robot, poses)
+        current = self.queue.current
+        if self.landing is not None and current is not None:
+            if sensors is not None:
+                self.landing.measure(current, self.queue.time, np.asarray(sensors.q))
+            if poses.support[0] != 0:
+                swing = other(current.step.support)
+                feet = poses.left if swing == "left" else poses.right
+                moved = self.landing.swing_pose(current, self.queue.time, feet[0])[None]
+                poses = replace(poses, **{swing: moved})
         self.last_poses = poses
         q, _ = joint_targets(self.robot, poses, self.compensate)
         out = q[0]

@@ -1,0 +1,114 @@
+"""The swing foot's landing, measured by the encoders, and the swing targets corrected by it.
+
+A position servo lags its target (the DC servo model: the back-EMF line and the P gain), and a
+swing leg's joints go out and back within the 0.2 s of single support: the hip flexes and
+extends, the knee bends and straightens. Lagging, the foot lands where the joints were some
+tens of ms before: darwin_op at the authors' body height lands 3 to 5 cm short of its target
+(the knee target turns at 12-15 rad/s, the MX-28 gives 5.24), op3 lands 3 cm beyond it (its hip
+still flexed when the knee has straightened). The walk's plan is open loop (the authors'), so
+each landing error is lost stride: 0.37x and 1.6x the command (designer/walk/README.md).
+
+:class:`LandingCorrection` measures each landing when the landed foot takes the weight (the
+start of the next single support, both feet on the ground): the landed sole's planar pose in the
+other sole's frame from the joint encoders (pinocchio forward kinematics, no world estimate
+needed), against the plan's. The error, ``GAIN`` of it a step, accumulates into a per-foot
+offset of that foot's swing target in the support sole's frame, faded in along the swing with
+its ground profile (none at lift-off, all of it at touchdown); the COM plan (the ZMP on the real
+feet) is not changed. Steady, the servos then put the foot where the plan wants it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..frames import FloatArray
+from ..robot.ik import sole_in_torso
+from ..robot.platform import Robot
+from .queue import Played
+from .se2 import pose_global, pose_relative, wrap
+from .step import Side, other
+from .swing import ground_profile, single_support_phase
+
+GAIN = 0.5
+"""Fraction of a measured landing error taken into the offset each step: the offset converges
+geometrically (halving the remaining error each step) without overshooting a steady error."""
+
+LIMIT = np.array([0.05, 0.05, 0.3])
+"""Largest offset (m forward, m left, rad yaw) in the support sole's frame."""
+
+KINDS = ("walk",)
+"""Step kinds whose landings are measured and corrected (not the start, stop and kick steps)."""
+
+
+def planar(T: FloatArray) -> FloatArray:
+    """(x, y, yaw) (3,) of a transform (4, 4): its translation's x, y and its yaw."""
+    return np.array([T[0, 3], T[1, 3], np.arctan2(T[1, 0], T[0, 0])])
+
+
+def measured_landing(robot: Robot, q: FloatArray, landed: Side) -> FloatArray:
+    """The ``landed`` sole's planar pose (3,) (m, m, rad) in the other sole's frame, from joint
+    angles ``q`` (nj,) rad (``robot.joint_names`` order), both soles taken as flat on the ground."""
+    soles = {
+        side: sole_in_torso(robot, side, q[robot.leg_index[side]][None])[0]
+        for side in (landed, other(landed))
+    }
+    rel = np.linalg.solve(soles[other(landed)], soles[landed])
+    return planar(rel)
+
+
+class LandingCorrection:
+    """Per-foot swing target offsets (x, y, yaw in the support sole's frame) learnt from the
+    measured landings (module docstring)."""
+
+    def __init__(self, robot: Robot) -> None:
+        self.robot = robot
+        self.reset()
+
+    def reset(self) -> None:
+        self.offset: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self.errors: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self._measured: Played | None = None
+
+    def measure(self, current: Played, time: float, q: FloatArray) -> None:
+        """Once a step (``current``, being played at walk time ``time`` s), when single support
+        starts: the landing of its support foot, which the step before swung, against the plan;
+        ``q`` the joint encoders (nj,) rad."""
+        step = current.step
+        if current is self._measured or step.kind not in KINDS:
+            return
+        if time - current.time < step.ph_single[0] * step.period:
+            return
+        self._measured = current
+        landed = step.support
+        plan = pose_relative(step.foot_start(landed), step.foot_start(other(landed)))
+        err = np.asarray(plan) - measured_landing(self.robot, q, landed)
+        err[2] = float(wrap(err[2]))
+        self.errors[landed] = err
+        self.offset[landed] = np.clip(self.offset[landed] + GAIN * err, -LIMIT, LIMIT)
+
+    def _within_stance(self, rel: FloatArray, swing: Side) -> FloatArray:
+        """``rel`` (swing sole in the support sole's frame) clamped to the stance limits, as the
+        planner clamps its targets (:meth:`designer.walk.planner.StepPlanner.swing_target`)."""
+        sp = self.robot.spec.walk
+        sign = 1.0 if swing == "left" else -1.0
+        out = np.array(rel, dtype=float)
+        out[0] = np.clip(out[0], *sp.stance_limit_x_m)
+        out[1] = sign * np.clip(sign * out[1], *sp.stance_limit_y_m)
+        out[2] = sign * np.clip(sign * out[2], *np.radians(sp.stance_limit_yaw_deg))
+        return out
+
+    def swing_pose(self, current: Played, time: float, planned: FloatArray) -> FloatArray:
+        """The swing foot's target pose (6,) for planned pose ``planned`` (6,) (walk frame) at
+        walk time ``time`` s of step ``current``: moved by the foot's offset in the support
+        sole's frame, scaled by the swing's ground profile."""
+        step = current.step
+        out = np.array(planned, dtype=float)
+        if step.kind not in KINDS:
+            return out
+        swing = other(step.support)
+        s, _ = single_support_phase(step, [time - current.time])
+        h, _ = ground_profile(s)
+        base = np.asarray(step.foot_start(step.support), dtype=float)
+        rel = pose_relative(out[[0, 1, 5]], base) + h[0] * self.offset[swing]
+        out[[0, 1, 5]] = pose_global(self._within_stance(rel, swing), base)
+        return out
