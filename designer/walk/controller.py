@@ -356,7 +356,9 @@ class WalkController:
         current = self.queue.current
         if self.landing is not None and current is not None:
             if sensors is not None:
-                self.landing.measure(current, self.queue.time, np.asarray(sensors.q))
+                history = self.queue.played()
+                previous = history[-2] if len(history) > 1 else None
+                self.landing.measure(current, previous, self.queue.time, np.asarray(sensors.q))
             if poses.support[0] != 0:
                 swing = other(current.step.support)
                 feet = poses.left if swing == "left" else poses.right

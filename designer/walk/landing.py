@@ -29,15 +29,18 @@ from .se2 import pose_global, pose_relative, wrap
 from .step import Side, other
 from .swing import ground_profile, single_support_phase
 
-GAIN = 0.5
+GAIN = 0.8
 """Fraction of a measured landing error taken into the offset each step: the offset converges
 geometrically (halving the remaining error each step) without overshooting a steady error."""
 
 LIMIT = np.array([0.05, 0.05, 0.3])
 """Largest offset (m forward, m left, rad yaw) in the support sole's frame."""
 
-KINDS = ("walk",)
-"""Step kinds whose landings are measured and corrected (not the start, stop and kick steps)."""
+MEASURED = ("walk",)
+"""Step kinds whose landings are measured (the walking steps; a kick step's swing is its own)."""
+
+CORRECTED = ("walk", "stop", "kick_support", "kick", "kick_after")
+"""Step kinds whose swing targets take the offsets (all but the start's step in place)."""
 
 
 def planar(T: FloatArray) -> FloatArray:
@@ -69,12 +72,12 @@ class LandingCorrection:
         self.errors: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self._measured: Played | None = None
 
-    def measure(self, current: Played, time: float, q: FloatArray) -> None:
+    def measure(self, current: Played, previous: Played | None, time: float, q: FloatArray) -> None:
         """Once a step (``current``, being played at walk time ``time`` s), when single support
-        starts: the landing of its support foot, which the step before swung, against the plan;
+        starts: the landing of its support foot, which ``previous`` swung, against the plan;
         ``q`` the joint encoders (nj,) rad."""
         step = current.step
-        if current is self._measured or step.kind not in KINDS:
+        if current is self._measured or previous is None or previous.step.kind not in MEASURED:
             return
         if time - current.time < step.ph_single[0] * step.period:
             return
@@ -103,7 +106,7 @@ class LandingCorrection:
         sole's frame, scaled by the swing's ground profile."""
         step = current.step
         out = np.array(planned, dtype=float)
-        if step.kind not in KINDS:
+        if step.kind not in CORRECTED:
             return out
         swing = other(step.support)
         s, _ = single_support_phase(step, [time - current.time])

@@ -63,12 +63,13 @@ BODY_COM_AXES = (2, 0, 1)
 (-0.0235, 0, -0.0353); as written it lies 3.9 cm right of the mid-plane."""
 
 KEPT: dict[str, tuple[str, str]] = {
-    f"{s}_hip_yaw_link": ("mass", "URDF 0.167 / 0.197 kg (left / right): a servo pair") for s in "lr"
-} | {f"{s}_hip_roll_link": ("mass", "URDF 0.119 kg, the thigh's figure repeated") for s in "lr"} | {
     "neck": ("com", "URDF's lies outside the neck's collision box"),
     "l_lower_arm": ("com", "URDF's is the joint origin (a placeholder)"),
     "r_lower_arm": ("com", "URDF's is the joint origin (a placeholder)"),
-}  # fmt: skip
+}
+for _s in "lr":
+    KEPT[f"{_s}_hip_yaw_link"] = ("mass", "URDF 0.167 / 0.197 kg (left / right): a servo pair")
+    KEPT[f"{_s}_hip_roll_link"] = ("mass", "URDF 0.119 kg, the thigh's figure repeated")
 """What the model keeps of its own (body -> (figure, why)); robots/darwin_op/README.md."""
 
 LATERAL_ZEROED = {"torso", "head", "ankle_link", "upper_arm"}

@@ -174,7 +174,7 @@ def test_validate_checks_reach_and_stance_limits_along_the_sequence() -> None:
     high = kick.walk.model_copy(
         update={
             "kick_step": kick.walk.kick_step.model_copy(
-                update={"swing": kick.walk.kick_step.swing.model_copy(update={"height": 0.06})}
+                update={"swing": kick.walk.kick_step.swing.model_copy(update={"height": 0.10})}
             )
         }
     )

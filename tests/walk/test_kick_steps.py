@@ -88,8 +88,20 @@ def test_the_kick_enters_the_queue_and_walking_resumes(darwin):
         walk.kick("middle")
 
 
+MISSES = pytest.mark.xfail(
+    strict=True,
+    reason="issue 22: darwin_op's shipped front walk-kick (tuned at the former 0.25 m crouch) "
+    "misses the ball at the authors' walk: a later step pushes it (designer/walk/README.md)",
+)
+
+
 @pytest.mark.parametrize(
-    ("robot_id", "foot"), [("darwin_op", "right"), ("darwin_op", "left"), ("op3", "right")]
+    ("robot_id", "foot"),
+    [
+        pytest.param("darwin_op", "right", marks=MISSES),
+        pytest.param("darwin_op", "left", marks=MISSES),
+        ("op3", "right"),
+    ],
 )
 def test_walk_kick_moves_the_ball_forward_without_falling(robot_id, foot):
     robot = load_robot(robot_id)

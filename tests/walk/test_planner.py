@@ -20,14 +20,17 @@ def spec():
 
 
 def test_darwin_walk_table_parses_with_units(spec):
-    # the authors' values, and those fitted in MuJoCo (platform.toml says which)
-    assert spec.t_step_s == 0.25 and spec.t_zmp_s == 0.140 and spec.ph_single == (0.1, 0.9)
-    assert spec.foot_x_m == 0.0 and spec.support_y_m == 0.010
+    # the authors' values (Config_OP_Walk.lua), the forward limit measured (platform.toml says why)
+    assert spec.t_step_s == 0.25 and spec.t_zmp_s == 0.165 and spec.ph_single == (0.1, 0.9)
+    assert spec.body_height_m == 0.295 and spec.step_height_m == 0.035
+    assert spec.foot_x_m == -0.020 and spec.support_y_m == 0.010
     assert spec.hip_roll_compensation_deg == 4.0
+    assert (spec.support_front_m, spec.support_back_m) == (0.03, -0.02)
+    assert (spec.support_side_x_m, spec.support_side_y_m) == (-0.005, 0.02)
     assert spec.imu is not None and spec.imu.knee.gain == pytest.approx(1.2 * 0.0800, abs=1e-3)
     lo, hi = spec.velocity_limits  # per-step limits over t_step
     np.testing.assert_allclose(lo, [-0.12, -0.12, -1.6], atol=1e-4)
-    np.testing.assert_allclose(hi, [0.20, 0.12, 1.6], atol=1e-4)
+    np.testing.assert_allclose(hi, [0.24, 0.12, 1.6], atol=1e-4)
     np.testing.assert_allclose(spec.acceleration_limits, [0.32, 0.32, 2.4], atol=1e-3)
 
 

@@ -1,0 +1,142 @@
+"""The swing foot's measured landing and the swing target correction (designer/walk/landing.py),
+and what it buys in MuJoCo: the walk goes where it is told (issue 22, item 3)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from designer.frames import pose_to_transform
+from designer.robot.ik import solver_for
+from designer.robot.platform import Robot, load_robot
+from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
+from designer.walk.controller import WalkController
+from designer.walk.landing import GAIN, LIMIT, LandingCorrection, measured_landing
+from designer.walk.queue import Played
+from designer.walk.se2 import pose_global, pose_relative
+from designer.walk.step import other
+
+
+def legs_q(robot: Robot, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """Joint angles (nj,) putting the soles at planar poses ``left``, ``right`` (3,) under the
+    walk's torso (its height and tilt, between the feet)."""
+    w = robot.spec.walk
+    mid = (left + right) / 2
+    torso = np.array([[mid[0], mid[1], w.body_height_m, 0.0, np.radians(w.body_tilt_deg), 0.0]])
+    feet = {}
+    for side, p in (("left", left), ("right", right)):
+        feet[side] = pose_to_transform(np.array([[p[0], p[1], 0.0, 0.0, 0.0, p[2]]]))
+    legs = solver_for(robot).solve(pose_to_transform(torso), feet)
+    q = robot.q_stance.copy()
+    for side, sol in legs.items():
+        q[robot.leg_index[side]] = sol.q[0]
+    return q
+
+
+def test_the_measured_landing_is_the_soles_relative_pose(darwin):
+    """Within 1 mm and 1 mrad: the encoders' forward kinematics (pinocchio) against the poses
+    the analytic IK solved for."""
+    left, right = np.array([0.05, 0.04, 0.1]), np.array([-0.01, -0.035, -0.05])
+    q = legs_q(darwin, left, right)
+    np.testing.assert_allclose(
+        measured_landing(darwin, q, "left"), pose_relative(left, right), atol=1e-3
+    )
+    np.testing.assert_allclose(
+        measured_landing(darwin, q, "right"), pose_relative(right, left), atol=1e-3
+    )
+
+
+def walking_steps(robot: Robot) -> tuple[Played, Played]:
+    """(previous, current): two walking steps of the controller's own plan, the current one
+    at its start."""
+    walk = WalkController(robot, feedback=False)
+    walk.set_command(0.1, 0.0, 0.0)
+    walk.start()
+    while True:
+        walk.step()
+        history = walk.queue.played()
+        if len(history) > 1 and history[-1].step.kind == history[-2].step.kind == "walk":
+            return history[-2], history[-1]
+
+
+def test_a_short_landing_moves_the_swing_target_by_half_the_error_once_a_step(darwin):
+    previous, current = walking_steps(darwin)
+    step = current.step
+    landed = step.support
+    base = np.asarray(step.foot_start(other(landed)))
+    planned = np.asarray(step.foot_start(landed))
+    short = pose_global(pose_relative(planned, base) - [0.02, 0.0, 0.0], base)  # 2 cm short
+    feet = {landed: short, other(landed): base}
+    q = legs_q(darwin, feet["left"], feet["right"])
+    fix = LandingCorrection(darwin)
+    single = current.time + step.ph_single[0] * step.period
+    fix.measure(current, previous, single - 0.01, q)  # double support: not yet
+    assert not fix.offset[landed].any()
+    fix.measure(current, previous, single, q)
+    np.testing.assert_allclose(fix.offset[landed], [GAIN * 0.02, 0, 0], atol=1e-6)
+    fix.measure(current, previous, single + 0.05, q)  # once a step
+    np.testing.assert_allclose(fix.offset[landed], [GAIN * 0.02, 0, 0], atol=1e-6)
+    for _ in range(20):  # a new measurement each time: bounded
+        fix._measured = None
+        fix.measure(current, previous, single, q)
+    assert fix.offset[landed][0] == pytest.approx(min(20 * GAIN * 0.02, LIMIT[0]))
+
+
+def test_the_offset_fades_in_along_the_swing_within_the_stance_limits(darwin):
+    _, current = walking_steps(darwin)
+    step = current.step
+    swing = other(step.support)
+    fix = LandingCorrection(darwin)
+    fix.offset[swing] = np.array([0.01, 0.0, 0.0])
+    base = np.asarray(step.foot_start(step.support))
+    end = np.zeros(6)
+    end[[0, 1, 5]] = step.foot_end(swing)
+    lift_off = current.time + step.ph_single[0] * step.period
+    touchdown = current.time + step.ph_single[1] * step.period
+    start = np.zeros(6)
+    start[[0, 1, 5]] = step.foot_start(swing)
+    np.testing.assert_allclose(fix.swing_pose(current, lift_off, start), start, atol=1e-12)
+    moved = pose_relative(fix.swing_pose(current, touchdown, end)[[0, 1, 5]], base)
+    np.testing.assert_allclose(moved - pose_relative(end[[0, 1, 5]], base), [0.01, 0, 0], atol=1e-9)
+    fix.offset[swing] = np.array([0.5, 0.0, 0.0])  # beyond the stance limit: clamped to it
+    moved = pose_relative(fix.swing_pose(current, touchdown, end)[[0, 1, 5]], base)
+    assert moved[0] == pytest.approx(darwin.spec.walk.stance_limit_x_m[1])
+
+
+SPEEDS = {
+    "darwin_op": [(0.16, 0.0), (0.0, 0.06)],
+    "op3": [(0.12, 0.0), (0.0, 0.05)],
+}
+"""Commands (vx, vy m/s) walked 10 s: half the platform's forward and sideways limits."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot_id", list(SPEEDS))
+def test_the_walk_goes_where_it_is_told_forward_and_sideways(robot_id):
+    """Within 15 % of the command (issue 22 item 3; before the landing correction darwin_op
+    made 0.37x at the authors' walk, op3 1.6x forward)."""
+    robot = load_robot(robot_id)
+    for vx, vy in SPEEDS[robot_id]:
+        r = simulate_walk(robot, [WalkCommand(vx, vy, 0.0, 10.0)]).result
+        assert not r.fell
+        got = r.displacement_m[0] / r.commanded_s if vx else r.mean_lateral_mps
+        want = vx or vy
+        assert abs(got - want) < 0.15 * want, (robot_id, vx, vy, got)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("timestep", [0.001, 0.00025])
+def test_the_authors_walk_at_top_speed_sideways_and_starting_and_stopping(darwin, timestep):
+    """darwin_op at the authors' [walk] (body height 0.295, tilt 20 deg, tZmp 0.165, step height
+    0.035): 20 s at the top forward speed, a sidestep, stops and starts, no fall, at the default
+    physics step and a 4x finer one (issue 22 item 2)."""
+    opts = WalkOptions(timestep=timestep)
+    top = float(darwin.spec.walk.velocity_limits[1][0])
+    forward = simulate_walk(darwin, [WalkCommand(top, 0.0, 0.0, 20.0)], opts).result
+    assert not forward.fell and forward.stopped
+    assert forward.displacement_m[0] / forward.commanded_s > 0.85 * top
+    side = simulate_walk(darwin, [WalkCommand(0.0, 0.1, 0.0, 4.0)], opts).result
+    assert not side.fell and side.displacement_m[1] > 0.3
+    go, stand = WalkCommand(0.15, 0.0, 0.0, 2.0), WalkCommand(0.0, 0.0, 0.0, 1.0)
+    again = simulate_walk(darwin, [go, stand, go, stand, go], opts).result
+    assert not again.fell and again.stopped and again.displacement_m[0] > 0.6
