@@ -14,9 +14,6 @@ class SensorSample(Protocol):
     which also has the time, the encoders and the IMU's orientation)."""
 
     @property
-    def q(self) -> FloatArray: ...  # joint encoder angles, rad, robot.joint_names order
-
-    @property
     def gyro(self) -> FloatArray: ...  # rad/s, IMU (torso) frame
 
     @property

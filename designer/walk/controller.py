@@ -355,15 +355,18 @@ class WalkController:
             poses = match_com(self.robot, poses)
         current = self.queue.current
         if self.landing is not None and current is not None:
-            if sensors is not None:
+            encoders = getattr(sensors, "q", None)  # the simulator's sensors; not an IMU alone
+            if encoders is not None:
                 history = self.queue.played()
                 previous = history[-2] if len(history) > 1 else None
-                self.landing.measure(current, previous, self.queue.time, np.asarray(sensors.q))
+                self.landing.measure(current, previous, self.queue.time, np.asarray(encoders))
             if poses.support[0] != 0:
-                swing = other(current.step.support)
-                feet = poses.left if swing == "left" else poses.right
-                moved = self.landing.swing_pose(current, self.queue.time, feet[0])[None]
-                poses = replace(poses, **{swing: moved})
+                if current.step.support == "right":
+                    moved = self.landing.swing_pose(current, self.queue.time, poses.left[0])
+                    poses = replace(poses, left=moved[None])
+                else:
+                    moved = self.landing.swing_pose(current, self.queue.time, poses.right[0])
+                    poses = replace(poses, right=moved[None])
         self.last_poses = poses
         q, _ = joint_targets(self.robot, poses, self.compensate)
         out = q[0]

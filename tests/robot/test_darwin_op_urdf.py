@@ -92,8 +92,10 @@ def urdf_inertials(urdf: Path) -> dict[str, tuple[float, np.ndarray]]:
         inertial = link.find("inertial")
         if inertial is None:
             continue
-        mass = float(inertial.find("mass").get("value"))  # type: ignore[union-attr]
-        com = np.array([float(v) for v in inertial.find("origin").get("xyz").split()])  # type: ignore[union-attr]
+        mass_el, origin = inertial.find("mass"), inertial.find("origin")
+        assert mass_el is not None and origin is not None, link.get("name")
+        mass = float(mass_el.attrib["value"])
+        com = np.array([float(v) for v in origin.attrib["xyz"].split()])
         if link.get("name") == "MP_BODY":
             com = com[list(BODY_COM_AXES)]
         out[str(link.get("name"))] = (mass, com)

@@ -156,7 +156,7 @@ def test_walk_command_json_and_errors(capsys, tmp_path):
         assert z["qpos"].shape[0] > 100 and z["commands"].shape == (1, 4)
     assert main(["walk", "--robot", "darwin_op", "--command", "0.9", "0", "0", "1"]) == 1
     err = capsys.readouterr().err
-    assert "vx 0.9 m/s" in err and "0.2]" in err and "Traceback" not in err
+    assert "vx 0.9 m/s" in err and "0.24]" in err and "Traceback" not in err
     one = ["walk", "--robot", "darwin_op", "--command", "0.1", "0", "0", "1"]
     assert main([*one, "--trials", "3"]) == 2
     assert "--randomize" in capsys.readouterr().err
