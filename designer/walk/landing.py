@@ -11,10 +11,14 @@ each landing error is lost stride: 0.37x and 1.6x the command (designer/walk/REA
 :class:`LandingCorrection` measures each landing when the landed foot takes the weight (the
 start of the next single support, both feet on the ground): the landed sole's planar pose in the
 other sole's frame from the joint encoders (pinocchio forward kinematics, no world estimate
-needed), against the plan's. The error, ``GAIN`` of it a step, accumulates into a per-foot
-offset of that foot's swing target in the support sole's frame, faded in along the swing with
-its ground profile (none at lift-off, all of it at touchdown); the COM plan (the ZMP on the real
-feet) is not changed. Steady, the servos then put the foot where the plan wants it.
+needed), against the plan's. A lag's error grows with the swing's travel, so it is kept as a
+fraction of the travel the swing planned (per foot: x and y per metre of the step's length, yaw per
+radian of its turn, in the support sole's frame; ``GAIN`` of each new measurement a step), and
+each swing's target moves by that fraction of its own planned travel: nothing for a step in
+place, a little for the short correcting steps before a kick, in full for a stride. The offset
+is faded in along the swing with its ground profile (none at lift-off, all of it at touchdown)
+and kept within the stance limits; the COM plan (the ZMP on the real feet) is not changed.
+Steady, the servos then put the foot where the plan wants it.
 """
 
 from __future__ import annotations
@@ -26,15 +30,20 @@ from ..robot.ik import sole_in_torso
 from ..robot.platform import Robot
 from .queue import Played
 from .se2 import pose_global, pose_relative, wrap
-from .step import Side, other
+from .step import Side, Step, other
 from .swing import ground_profile, single_support_phase
 
 GAIN = 0.8
 """Fraction of a measured landing error taken into the offset each step: the offset converges
 geometrically (halving the remaining error each step) without overshooting a steady error."""
 
-LIMIT = np.array([0.05, 0.05, 0.3])
-"""Largest offset (m forward, m left, rad yaw) in the support sole's frame."""
+LIMIT = 1.0
+"""Largest correction, as a fraction of the planned travel (the foot asked to go at most twice
+as far as planned, or not at all)."""
+
+TRAVEL = np.array([0.01, 0.01, np.radians(3.0)])
+"""Least planned travel (:func:`travel_size`: m, m, rad) for a landing to be measured along an
+axis: below it the error is not the swing's lag."""
 
 MEASURED = ("walk",)
 """Step kinds whose landings are measured (the walking steps; a kick step's swing is its own)."""
@@ -46,6 +55,14 @@ CORRECTED = ("walk", "stop", "kick_support", "kick", "kick_after")
 def planar(T: FloatArray) -> FloatArray:
     """(x, y, yaw) (3,) of a transform (4, 4): its translation's x, y and its yaw."""
     return np.array([T[0, 3], T[1, 3], np.arctan2(T[1, 0], T[0, 0])])
+
+
+def travel_size(travel: FloatArray) -> FloatArray:
+    """(d, d, |yaw|) (3,): a swing's planned planar travel ``travel`` (3,) (m, m, rad) as the
+    size the errors scale with: its length for x and y (a sidestep's lag also leaves the foot
+    behind or ahead), its turn for yaw."""
+    d = float(np.hypot(travel[0], travel[1]))
+    return np.array([d, d, abs(float(travel[2]))])
 
 
 def measured_landing(robot: Robot, q: FloatArray, landed: Side) -> FloatArray:
@@ -68,7 +85,7 @@ class LandingCorrection:
         self.reset()
 
     def reset(self) -> None:
-        self.offset: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self.gain: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self.errors: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self._measured: Played | None = None
 
@@ -83,11 +100,28 @@ class LandingCorrection:
             return
         self._measured = current
         landed = step.support
-        plan = pose_relative(step.foot_start(landed), step.foot_start(other(landed)))
+        base = previous.step.foot_start(other(landed))
+        plan = pose_relative(previous.step.foot_end(landed), base)
+        travel = plan - pose_relative(previous.step.foot_start(landed), base)
+        travel[2] = float(wrap(travel[2]))
         err = np.asarray(plan) - measured_landing(self.robot, q, landed)
         err[2] = float(wrap(err[2]))
         self.errors[landed] = err
-        self.offset[landed] = np.clip(self.offset[landed] + GAIN * err, -LIMIT, LIMIT)
+        size = travel_size(travel)
+        along = size >= TRAVEL
+        step_gain = np.where(along, err / np.where(along, size, 1.0), 0.0)
+        self.gain[landed] = np.clip(self.gain[landed] + GAIN * step_gain, -LIMIT, LIMIT)
+
+    def offset(self, step: Step) -> FloatArray:
+        """The swing target's offset (3,) (m, m, rad in the support sole's frame) for ``step``:
+        the swing foot's correction times its planned travel."""
+        swing = other(step.support)
+        base = step.foot_start(step.support)
+        travel = pose_relative(step.foot_end(swing), base) - pose_relative(
+            step.foot_start(swing), base
+        )
+        travel[2] = float(wrap(travel[2]))
+        return np.asarray(self.gain[swing] * travel_size(travel))
 
     def _within_stance(self, rel: FloatArray, swing: Side) -> FloatArray:
         """``rel`` (swing sole in the support sole's frame) clamped to the stance limits, as the
@@ -112,6 +146,6 @@ class LandingCorrection:
         s, _ = single_support_phase(step, [time - current.time])
         h, _ = ground_profile(s)
         base = np.asarray(step.foot_start(step.support), dtype=float)
-        rel = pose_relative(out[[0, 1, 5]], base) + h[0] * self.offset[swing]
+        rel = pose_relative(out[[0, 1, 5]], base) + h[0] * self.offset(step)
         out[[0, 1, 5]] = pose_global(self._within_stance(rel, swing), base)
         return out

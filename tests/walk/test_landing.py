@@ -61,45 +61,51 @@ def walking_steps(robot: Robot) -> tuple[Played, Played]:
 
 def test_a_short_landing_moves_the_swing_target_by_half_the_error_once_a_step(darwin):
     previous, current = walking_steps(darwin)
-    step = current.step
-    landed = step.support
-    base = np.asarray(step.foot_start(other(landed)))
-    planned = np.asarray(step.foot_start(landed))
-    short = pose_global(pose_relative(planned, base) - [0.02, 0.0, 0.0], base)  # 2 cm short
+    landed = current.step.support
+    base = np.asarray(previous.step.foot_start(other(landed)))
+    planned = np.asarray(previous.step.foot_end(landed))
+    travel = pose_relative(planned, base) - pose_relative(previous.step.foot_start(landed), base)
+    length = float(np.hypot(travel[0], travel[1]))
+    assert length > 0.015
+    short = pose_global(pose_relative(planned, base) - [0.01, 0.0, 0.0], base)  # 1 cm short
     feet = {landed: short, other(landed): base}
     q = legs_q(darwin, feet["left"], feet["right"])
     fix = LandingCorrection(darwin)
-    single = current.time + step.ph_single[0] * step.period
+    single = current.time + current.step.ph_single[0] * current.step.period
     fix.measure(current, previous, single - 0.01, q)  # double support: not yet
-    assert not fix.offset[landed].any()
+    assert not fix.gain[landed].any()
     fix.measure(current, previous, single, q)
-    np.testing.assert_allclose(fix.offset[landed], [GAIN * 0.02, 0, 0], atol=1e-6)
+    want = GAIN * 0.01 / length  # a fraction of the step's length
+    np.testing.assert_allclose(fix.gain[landed], [want, 0, 0], atol=2e-3)
     fix.measure(current, previous, single + 0.05, q)  # once a step
-    np.testing.assert_allclose(fix.offset[landed], [GAIN * 0.02, 0, 0], atol=1e-6)
-    for _ in range(20):  # a new measurement each time: bounded
+    np.testing.assert_allclose(fix.gain[landed], [want, 0, 0], atol=2e-3)
+    for _ in range(200):  # a new measurement each time: bounded
         fix._measured = None
         fix.measure(current, previous, single, q)
-    assert fix.offset[landed][0] == pytest.approx(min(20 * GAIN * 0.02, LIMIT[0]))
+    assert fix.gain[landed][0] == pytest.approx(LIMIT)
 
 
 def test_the_offset_fades_in_along_the_swing_within_the_stance_limits(darwin):
     _, current = walking_steps(darwin)
     step = current.step
     swing = other(step.support)
-    fix = LandingCorrection(darwin)
-    fix.offset[swing] = np.array([0.01, 0.0, 0.0])
     base = np.asarray(step.foot_start(step.support))
-    end = np.zeros(6)
+    start, end = np.zeros(6), np.zeros(6)
+    start[[0, 1, 5]] = step.foot_start(swing)
     end[[0, 1, 5]] = step.foot_end(swing)
+    rel_start, rel_end = pose_relative(start[[0, 1, 5]], base), pose_relative(end[[0, 1, 5]], base)
+    length = float(np.hypot(*(rel_end - rel_start)[:2]))
+    fix = LandingCorrection(darwin)
+    fix.gain[swing] = np.array([0.2, 0.0, 0.0])  # 20 % of the step's length further forward
     lift_off = current.time + step.ph_single[0] * step.period
     touchdown = current.time + step.ph_single[1] * step.period
-    start = np.zeros(6)
-    start[[0, 1, 5]] = step.foot_start(swing)
     np.testing.assert_allclose(fix.swing_pose(current, lift_off, start), start, atol=1e-12)
     moved = pose_relative(fix.swing_pose(current, touchdown, end)[[0, 1, 5]], base)
-    np.testing.assert_allclose(moved - pose_relative(end[[0, 1, 5]], base), [0.01, 0, 0], atol=1e-9)
-    fix.offset[swing] = np.array([0.5, 0.0, 0.0])  # beyond the stance limit: clamped to it
-    moved = pose_relative(fix.swing_pose(current, touchdown, end)[[0, 1, 5]], base)
+    np.testing.assert_allclose(moved - rel_end, [0.2 * length, 0, 0], atol=1e-9)
+    fix.gain[swing] = np.array([LIMIT, 0.0, 0.0])
+    far = end.copy()
+    far[0] += 0.2  # beyond the stance limit: clamped to it
+    moved = pose_relative(fix.swing_pose(current, touchdown, far)[[0, 1, 5]], base)
     assert moved[0] == pytest.approx(darwin.spec.walk.stance_limit_x_m[1])
 
 
