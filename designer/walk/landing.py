@@ -11,14 +11,13 @@ each landing error is lost stride: 0.37x and 1.6x the command (designer/walk/REA
 :class:`LandingCorrection` measures each landing when the landed foot takes the weight (the
 start of the next single support, both feet on the ground): the landed sole's planar pose in the
 other sole's frame from the joint encoders (pinocchio forward kinematics, no world estimate
-needed), against the plan's. A lag's error grows with the swing's travel, so it is kept as a
-fraction of the travel the swing planned (per foot: x and y per metre of the step's length, yaw per
-radian of its turn, in the support sole's frame; ``GAIN`` of each new measurement a step), and
-each swing's target moves by that fraction of its own planned travel: nothing for a step in
-place, a little for the short correcting steps before a kick, in full for a stride. The offset
-is faded in along the swing with its ground profile (none at lift-off, all of it at touchdown)
-and kept within the stance limits; the COM plan (the ZMP on the real feet) is not changed.
-Steady, the servos then put the foot where the plan wants it.
+needed), against the plan's. ``GAIN`` of the error a step goes into a per-foot offset of that foot's
+swing target (x, y, yaw in the support sole's frame), learnt on the swings' travel (a moving
+average of their length and turn): a swing shorter than those takes the offset scaled down in
+proportion (nothing for a step in place, a little for the short correcting steps before a
+kick). The offset is faded in along the swing with its ground profile (none at lift-off, all of
+it at touchdown) and kept within the stance limits; the COM plan (the ZMP on the real feet) is
+not changed. Steady, the servos then put the foot where the plan wants it.
 """
 
 from __future__ import annotations
@@ -37,9 +36,8 @@ GAIN = 0.8
 """Fraction of a measured landing error taken into the offset each step: the offset converges
 geometrically (halving the remaining error each step) without overshooting a steady error."""
 
-LIMIT = 1.0
-"""Largest correction, as a fraction of the planned travel (the foot asked to go at most twice
-as far as planned, or not at all)."""
+LIMIT = np.array([0.05, 0.05, 0.3])
+"""Largest offset (m forward, m left, rad yaw) in the support sole's frame."""
 
 TRAVEL = np.array([0.01, 0.01, np.radians(3.0)])
 """Least planned travel (:func:`travel_size`: m, m, rad) for a landing to be measured along an
@@ -85,7 +83,8 @@ class LandingCorrection:
         self.reset()
 
     def reset(self) -> None:
-        self.gain: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self.offsets: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self.sizes: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self.errors: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self._measured: Played | None = None
 
@@ -102,26 +101,31 @@ class LandingCorrection:
         landed = step.support
         base = previous.step.foot_start(other(landed))
         plan = pose_relative(previous.step.foot_end(landed), base)
-        travel = plan - pose_relative(previous.step.foot_start(landed), base)
-        travel[2] = float(wrap(travel[2]))
+        size = travel_size(plan - pose_relative(previous.step.foot_start(landed), base))
         err = np.asarray(plan) - measured_landing(self.robot, q, landed)
         err[2] = float(wrap(err[2]))
         self.errors[landed] = err
-        size = travel_size(travel)
         along = size >= TRAVEL
-        step_gain = np.where(along, err / np.where(along, size, 1.0), 0.0)
-        self.gain[landed] = np.clip(self.gain[landed] + GAIN * step_gain, -LIMIT, LIMIT)
+        # the offset at full size, and the travel it was learnt at (both moving averages)
+        offset = self.offsets[landed] + GAIN * err
+        self.offsets[landed] = np.where(along, np.clip(offset, -LIMIT, LIMIT), self.offsets[landed])
+        self.sizes[landed] = np.where(
+            along, self.sizes[landed] + GAIN * (size - self.sizes[landed]), self.sizes[landed]
+        )
 
     def offset(self, step: Step) -> FloatArray:
         """The swing target's offset (3,) (m, m, rad in the support sole's frame) for ``step``:
-        the swing foot's correction times its planned travel."""
+        the swing foot's learnt offset, scaled down for a swing shorter than those it was learnt
+        on."""
         swing = other(step.support)
         base = step.foot_start(step.support)
         travel = pose_relative(step.foot_end(swing), base) - pose_relative(
             step.foot_start(swing), base
         )
         travel[2] = float(wrap(travel[2]))
-        return np.asarray(self.gain[swing] * travel_size(travel))
+        learnt = self.sizes[swing]
+        scale = np.clip(travel_size(travel) / np.where(learnt > 0, learnt, 1.0), 0.0, 1.0)
+        return np.asarray(self.offsets[swing] * np.where(learnt > 0, scale, 0.0))
 
     def _within_stance(self, rel: FloatArray, swing: Side) -> FloatArray:
         """``rel`` (swing sole in the support sole's frame) clamped to the stance limits, as the

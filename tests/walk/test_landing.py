@@ -66,23 +66,22 @@ def test_a_short_landing_moves_the_swing_target_by_half_the_error_once_a_step(da
     planned = np.asarray(previous.step.foot_end(landed))
     travel = pose_relative(planned, base) - pose_relative(previous.step.foot_start(landed), base)
     length = float(np.hypot(travel[0], travel[1]))
-    assert length > 0.015
     short = pose_global(pose_relative(planned, base) - [0.01, 0.0, 0.0], base)  # 1 cm short
     feet = {landed: short, other(landed): base}
     q = legs_q(darwin, feet["left"], feet["right"])
     fix = LandingCorrection(darwin)
     single = current.time + current.step.ph_single[0] * current.step.period
     fix.measure(current, previous, single - 0.01, q)  # double support: not yet
-    assert not fix.gain[landed].any()
+    assert not fix.offsets[landed].any()
     fix.measure(current, previous, single, q)
-    want = GAIN * 0.01 / length  # a fraction of the step's length
-    np.testing.assert_allclose(fix.gain[landed], [want, 0, 0], atol=2e-3)
+    np.testing.assert_allclose(fix.offsets[landed], [GAIN * 0.01, 0, 0], atol=1e-3)
+    assert fix.sizes[landed][0] == pytest.approx(GAIN * length)
     fix.measure(current, previous, single + 0.05, q)  # once a step
-    np.testing.assert_allclose(fix.gain[landed], [want, 0, 0], atol=2e-3)
-    for _ in range(200):  # a new measurement each time: bounded
-        fix._measured = None
+    np.testing.assert_allclose(fix.offsets[landed], [GAIN * 0.01, 0, 0], atol=1e-3)
+    for _ in range(40):  # the same error each step (the servos never follow): it integrates,
+        fix._measured = None  # bounded
         fix.measure(current, previous, single, q)
-    assert fix.gain[landed][0] == pytest.approx(LIMIT)
+    assert fix.offsets[landed][0] == pytest.approx(LIMIT[0])
 
 
 def test_the_offset_fades_in_along_the_swing_within_the_stance_limits(darwin):
@@ -96,13 +95,14 @@ def test_the_offset_fades_in_along_the_swing_within_the_stance_limits(darwin):
     rel_start, rel_end = pose_relative(start[[0, 1, 5]], base), pose_relative(end[[0, 1, 5]], base)
     length = float(np.hypot(*(rel_end - rel_start)[:2]))
     fix = LandingCorrection(darwin)
-    fix.gain[swing] = np.array([0.2, 0.0, 0.0])  # 20 % of the step's length further forward
+    fix.offsets[swing] = np.array([0.01, 0.0, 0.0])
+    fix.sizes[swing] = np.array([2 * length, 2 * length, 0.0])  # learnt on strides twice as long
     lift_off = current.time + step.ph_single[0] * step.period
     touchdown = current.time + step.ph_single[1] * step.period
     np.testing.assert_allclose(fix.swing_pose(current, lift_off, start), start, atol=1e-12)
     moved = pose_relative(fix.swing_pose(current, touchdown, end)[[0, 1, 5]], base)
-    np.testing.assert_allclose(moved - rel_end, [0.2 * length, 0, 0], atol=1e-9)
-    fix.gain[swing] = np.array([LIMIT, 0.0, 0.0])
+    np.testing.assert_allclose(moved - rel_end, [0.005, 0, 0], atol=1e-9)  # half of it
+    fix.sizes[swing] = np.array([length, length, 0.0])
     far = end.copy()
     far[0] += 0.2  # beyond the stance limit: clamped to it
     moved = pose_relative(fix.swing_pose(current, touchdown, far)[[0, 1, 5]], base)
