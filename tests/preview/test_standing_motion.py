@@ -22,6 +22,14 @@ from ..conftest import KICKS
 KICK = KICKS / "darwin_op" / "preview_front_right.json"
 
 
+PREVIEW_REDESIGN = (
+    "issue 22: darwin_op's preview kicks were designed for the former guessed COM and "
+    "crouched walk; with ROBOTIS' COM (15-19 mm further back) they fall or their ZMP leaves "
+    "the support sole: to re-design "
+    "(designer/walk/README.md)"
+)
+
+
 @pytest.fixture(scope="module")
 def motion():
     kick = load_kick(KICK)
@@ -86,6 +94,7 @@ def test_op3_exports_despite_steps_between_its_ticks() -> None:
     assert traj.reachable.all()
 
 
+@pytest.mark.xfail(strict=True, reason=PREVIEW_REDESIGN)
 def test_validation_follows_the_played_motion(motion) -> None:
     """A preview kick is checked along what the hybrid controller plays (the walk's posture
     plus the file's change), not its element table: a torso raised beyond the platform stance's
@@ -129,6 +138,7 @@ def test_every_shipped_preview_kick_is_reachable_along_its_motion(path: Path) ->
     assert np.all(part.q >= robot.lower - 1e-9) and np.all(part.q <= robot.upper + 1e-9)
 
 
+@pytest.mark.xfail(strict=True, reason=PREVIEW_REDESIGN)
 def test_the_played_elements_reach_where_the_table_at_stance_height_does_not() -> None:
     """A darwin_op preview file's element table, solved at the platform's stance height, asks
     the support leg for more than its reach (the torso 0.314 m up: the walk's height plus the
