@@ -99,7 +99,9 @@ def test_the_cli_refuses_with_the_reason(
 
 def test_the_api_refuses_with_422(tmp_path: Path) -> None:
     shutil.copytree(KICKS, tmp_path / "kicks")
-    kick = relabelled("preview")
+    # a preview file (valid) under a stationary file's name: the stationary kick's front_right
+    # relabelled is not valid as a preview kick at the authors' walk height (issue 22)
+    kick = load_kick(PREVIEW).model_copy(update={"name": "front_right"})
     (tmp_path / "kicks" / "darwin_op" / "front_right.json").write_text(dump_kick(kick))
     app = create_app(tmp_path / "kicks")
     headers = {"Content-Type": "application/json"}
