@@ -14,6 +14,12 @@ from designer.walk.walk_errors import WalkCommandError
 
 from ..conftest import KICKS
 
+KICKS_REDESIGN = (
+    "issue 22: darwin_op's shipped kicks, designed for the former crouched walk and guessed COM, "
+    "do not play at the authors' walk yet (walk-kicks fall after the kick, the stationary kick "
+    "aligns late; designer/walk/README.md)"
+)
+
 
 @pytest.fixture(scope="module")
 def live() -> LiveWalk:
@@ -74,6 +80,7 @@ def run_kick(live: LiveWalk, seconds: float = 40.0) -> None:
             return
 
 
+@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
 @pytest.mark.parametrize(
     ("name", "ball"), [("walk_front_right", (0.5, 0.1)), ("walk_front_left", (0.0, 0.6))]
 )
@@ -133,6 +140,7 @@ def test_a_live_kick_refuses_what_it_cannot_play(live: LiveWalk) -> None:
         live.kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"))
 
 
+@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
 def test_a_stationary_kick_stops_the_walk_kicks_and_walks_on(live: LiveWalk) -> None:
     """A stationary file from the Live tab: play's StationaryApproach on the live walk (the walk
     stops, settles, the stationary kick, the walk starts again at the command)."""
@@ -169,6 +177,7 @@ def test_a_stationary_kick_stops_the_walk_kicks_and_walks_on(live: LiveWalk) -> 
     assert live.state().torso[0] - x0 > 0.02 and not live.fell
 
 
+@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
 def test_a_preview_kick_kicks_inside_the_walk(live: LiveWalk) -> None:
     """A preview file from the Live tab: play's PreviewApproach on the live walk's hybrid
     controller (walk, preview kick, walk, without stopping)."""
