@@ -22,4 +22,4 @@ def test_the_sliders_end_on_their_steps_within_the_walk_limits() -> None:
             assert v == round(v, 6)
     low, high = slider_range(*load_robot("darwin_op").spec.walk.velocity_limits)
     assert high[2] == 1.59 and low[2] == -1.59
-    assert high[0] == 0.2  # a limit on the grid stays
+    assert high[0] == 0.24  # a limit on the grid stays

@@ -435,7 +435,7 @@ def test_a_walk_kick_edit_is_checked_by_the_formats_rules(walk_session: EditorSe
     assert s.kick.walk is not None and s.kick.walk.kick_step.period == 0.5
     assert s.dirty and s.preview().traj.t[-1] == pytest.approx(before + 0.1, abs=0.011)
     # a lift the hip cannot reach: accepted, and the validation says why, as the CLI does
-    s.set_walk_field("kick_step.swing.height", 0.04)
+    s.set_walk_field("kick_step.swing.height", 0.10)  # at the authors' body height 0.295 m
     report = s.preview().report
     assert report is not None and not report.ok
     # naming the field that shapes the step and the time (issue 23, item 9)
