@@ -28,14 +28,6 @@ KICK_PERIOD = 0.6  # a long kick step, as the paper's preview kick inserts
 JUMP = (1e-3, 1e-2, 0.1)  # the issue's bounds: m, m/s, m/s²
 
 
-PREVIEW_REDESIGN = (
-    "issue 22: darwin_op's preview kicks were designed for the former guessed COM and "
-    "crouched walk; with ROBOTIS' COM (15-19 mm further back) they fall or their ZMP leaves "
-    "the support sole: to re-design "
-    "(designer/walk/README.md)"
-)
-
-
 def _spec() -> WalkSpec:
     return load_robot("darwin_op").spec.walk
 
@@ -67,12 +59,19 @@ def _walk(spec: WalkSpec, command: np.ndarray, n_steps: int = 12):
 
 
 def _kick_steps(planner: StepPlanner, h: Handover, v: np.ndarray) -> list[Step]:
-    """A support step and a long kick step at the walk velocity (the walk-kick's two steps)."""
+    """A support step and a long kick step at the walk velocity (the walk-kick's two steps),
+    their ZMP at the support sole's point as a preview kick's is (its elements' support centres,
+    ``designer.preview.kick_plan``): without the walk's sidestep support modulation
+    (``StepPlanner.support_mod``), which is the walk's, for its 0.25 s steps."""
     assert h.last_support is not None
     torso = planner.torso_point(h.left, h.right)
-    support = planner.step(other(h.last_support), h.left, h.right, torso, v, kind="support")
-    kick = planner.step(
-        other(support.support), support.left_end, support.right_end, support.torso_end, v,
+    s1 = other(h.last_support)
+    target = planner.swing_target(s1, h.left, h.right, v)
+    support = planner.step_to(s1, h.left, h.right, torso, target, kind="support")
+    s2 = other(s1)
+    left, right = support.left_end, support.right_end
+    kick = planner.step_to(
+        s2, left, right, support.torso_end, planner.swing_target(s2, left, right, v),
         period=KICK_PERIOD, kind="kick",
     )  # fmt: skip
     return [support, kick]
@@ -112,8 +111,22 @@ def _jumps(a, b) -> np.ndarray:
     )
 
 
-@pytest.mark.xfail(strict=False, reason=PREVIEW_REDESIGN)
-@pytest.mark.parametrize("command", _grid())
+SIDESTEP_MOD = pytest.mark.xfail(
+    strict=False,
+    reason="issue 22: sidestepping right at full speed (vy -0.12 m/s) the walk's steps carry the "
+    "authors' sidestep support modulation (support_side_y_m 0.02 m: the resumed walk's ZMP 2 cm "
+    "off the sole's point); meeting its eq. 14 state from a 0.6 s kick step takes the kick "
+    "step's ZMP 1.6-2.0 cm outside the support sole (0 cases fail with the modulation off, "
+    "measured; not darwin_op's COM: this test is the LIPM alone)",
+)
+
+
+def _cases() -> list[object]:
+    lo = _spec().velocity_limits[0][1]
+    return [pytest.param(c, marks=SIDESTEP_MOD) if c[1] == lo else c for c in _grid()]
+
+
+@pytest.mark.parametrize("command", _cases())
 def test_com_is_continuous_across_both_switches(command):
     """Walk → preview: the preview starts from the walk's COM position, velocity and
     acceleration at its step's end (eq. 13). Preview → walk: with eq. 15's boundary terms and the

@@ -22,14 +22,6 @@ from ..conftest import KICKS
 KICK = KICKS / "darwin_op" / "preview_front_right.json"
 
 
-PREVIEW_REDESIGN = (
-    "issue 22: darwin_op's preview kicks were designed for the former guessed COM and "
-    "crouched walk; with ROBOTIS' COM (15-19 mm further back) they fall or their ZMP leaves "
-    "the support sole: to re-design "
-    "(designer/walk/README.md)"
-)
-
-
 @pytest.fixture(scope="module")
 def motion():
     kick = load_kick(KICK)
@@ -94,7 +86,6 @@ def test_op3_exports_despite_steps_between_its_ticks() -> None:
     assert traj.reachable.all()
 
 
-@pytest.mark.xfail(strict=True, reason=PREVIEW_REDESIGN)
 def test_validation_follows_the_played_motion(motion) -> None:
     """A preview kick is checked along what the hybrid controller plays (the walk's posture
     plus the file's change), not its element table: a torso raised beyond the platform stance's
@@ -108,7 +99,9 @@ def test_validation_follows_the_played_motion(motion) -> None:
         kick.duration * robot.control_rate
     )
     data = kick.model_dump()
-    data["elements"][1]["right_foot"]["pitch"] = 89.0  # an ankle beyond its limit
+    # the sole 89 deg toe-down in the wind-up: the ankle would reach -98.6 deg (limit 70; toe-up
+    # 89 deg is within the limits at the walk's 0.295 m, the hip yaw taking the wind-up's twist)
+    data["elements"][1]["right_foot"]["pitch"] = -89.0
     bad = kick.model_validate(data)
     report = validate_kick(bad, robot)
     assert any("limit" in p.message and p.path.startswith("elements[") for p in report.errors)
@@ -138,12 +131,11 @@ def test_every_shipped_preview_kick_is_reachable_along_its_motion(path: Path) ->
     assert np.all(part.q >= robot.lower - 1e-9) and np.all(part.q <= robot.upper + 1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason=PREVIEW_REDESIGN)
-def test_the_played_elements_reach_where_the_table_at_stance_height_does_not() -> None:
-    """A darwin_op preview file's element table, solved at the platform's stance height, asks
-    the support leg for more than its reach (the torso 0.314 m up: the walk's height plus the
-    file's change); what the hybrid controller plays of it, on the table's clock, reaches and
-    is what the editor draws (server.editor.tab.EditorTab.drawn)."""
+def test_the_played_elements_are_at_the_walks_height() -> None:
+    """A darwin_op preview file's element table is solved at the platform's stance height
+    (0.269 m); what the hybrid controller plays of it, on the table's clock, puts the torso at
+    the walk's height (0.295 m) plus the file's change, reaches, and is what the editor draws
+    (server.editor.tab.EditorTab.drawn)."""
     from typing import Any, cast
 
     from designer.motion.trajectory import generate
@@ -153,7 +145,7 @@ def test_the_played_elements_reach_where_the_table_at_stance_height_does_not() -
     kick = load_kick(KICK)
     robot = load_robot(kick.robot)
     table = generate(kick, robot, robot.control_rate)
-    assert not table.legs["left"].reachable.all()  # the stretched legs the view showed
+    assert table.torso[30, 2] == pytest.approx(kick.elements[1].torso.z, abs=1e-6)
     played = played_kick(kick, robot)
     assert all(sol.reachable.all() for sol in played.legs.values())
     assert played.t[0] == 0.0 and played.t[-1] == pytest.approx(kick.duration, abs=0.011)
