@@ -80,7 +80,6 @@ def run_kick(live: LiveWalk, seconds: float = 40.0) -> None:
             return
 
 
-@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
 @pytest.mark.parametrize(
     ("name", "ball"), [("walk_front_right", (0.5, 0.1)), ("walk_front_left", (0.0, 0.6))]
 )

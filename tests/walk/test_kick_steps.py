@@ -6,9 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from designer import load_robot
+from designer import load_kick, load_robot
 from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
 from designer.walk import StepPlanner, WalkController
+from designer.walk.kick_spec import front_walk_kick
 from designer.walk.kick_steps import (
     FrontWalkKick,
     front_kick_steps,
@@ -19,6 +20,8 @@ from designer.walk.se2 import pose_relative
 from designer.walk.step import Side
 from designer.walk.swing import foot_poses
 from designer.walk.walk_errors import WalkError
+
+from ..conftest import KICKS
 
 
 @pytest.fixture(scope="module")
@@ -88,26 +91,21 @@ def test_the_kick_enters_the_queue_and_walking_resumes(darwin):
         walk.kick("middle")
 
 
-MISSES = pytest.mark.xfail(
-    strict=True,
-    reason="issue 22: darwin_op's shipped front walk-kick (tuned at the former 0.25 m crouch) "
-    "misses the ball at the authors' walk: a later step pushes it (designer/walk/README.md)",
-)
+def _walk_spec(path):
+    kick = load_kick(path)
+    assert kick.walk is not None
+    return kick.walk
 
 
 @pytest.mark.parametrize(
-    ("robot_id", "foot"),
-    [
-        pytest.param("darwin_op", "right", marks=MISSES),
-        pytest.param("darwin_op", "left", marks=MISSES),
-        ("op3", "right"),
-    ],
+    ("robot_id", "foot"), [("darwin_op", "right"), ("darwin_op", "left"), ("op3", "right")]
 )
 def test_walk_kick_moves_the_ball_forward_without_falling(robot_id, foot):
+    """The platform's shipped front walk-kick file's steps, triggered in a walk at 0.1 m/s."""
     robot = load_robot(robot_id)
-    run = simulate_walk(
-        robot, [WalkCommand(0.1, 0.0, 0.0, 4.0)], WalkOptions(kick=(1.5, foot), record=True)
-    )
+    spec = front_walk_kick(_walk_spec(KICKS / robot_id / f"walk_front_{foot}.json"))
+    options = WalkOptions(kick=(1.5, foot), walk_kick=spec, record=True)
+    run = simulate_walk(robot, [WalkCommand(0.1, 0.0, 0.0, 4.0)], options)
     r = run.result
     assert not r.fell and r.stopped
     assert r.ball_contact_s is not None and 1.5 < r.ball_contact_s < 3.0
@@ -191,11 +189,6 @@ def test_darwins_follow_through_does_not_pull_the_foot_back_through_the_ball(dar
     the kick foot's planned path turns back by under 2 cm (1.7 cm from the stance). Landing
     2 cm behind the strike, it turned back 4.8 cm (5.3 cm in play) and the lagging foot was
     braked on the ball (designer/walk/README.md)."""
-    from designer.kick.io import load_kick
-    from designer.walk.kick_spec import front_walk_kick
-
-    from ..conftest import KICKS
-
     kick = load_kick(KICKS / "darwin_op" / f"walk_front_{foot}.json")
     assert kick.walk is not None
     planner = StepPlanner(darwin.spec.walk)
