@@ -15,9 +15,10 @@ from designer.walk.walk_errors import WalkCommandError
 from ..conftest import KICKS
 
 KICKS_REDESIGN = (
-    "issue 22: darwin_op's shipped kicks, designed for the former crouched walk and guessed COM, "
-    "do not play at the authors' walk yet (walk-kicks fall after the kick, the stationary kick "
-    "aligns late; designer/walk/README.md)"
+    "issue 22: darwin_op's stationary and preview kicks do not play at the authors' walk yet "
+    "(the stationary stop ends with the toe in the ball: play sights it from the actual torso, "
+    "0.7-1.4 cm behind the planned one; the preview kicks' ZMP leaves the support sole; "
+    "designer/walk/README.md)"
 )
 
 
