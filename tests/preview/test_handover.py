@@ -112,18 +112,22 @@ def _jumps(a, b) -> np.ndarray:
 
 
 SIDESTEP_MOD = pytest.mark.xfail(
-    strict=False,
+    strict=True,
     reason="issue 22: sidestepping right at full speed (vy -0.12 m/s) the walk's steps carry the "
     "authors' sidestep support modulation (support_side_y_m 0.02 m: the resumed walk's ZMP 2 cm "
     "off the sole's point); meeting its eq. 14 state from a 0.6 s kick step takes the kick "
     "step's ZMP 1.6-2.0 cm outside the support sole (0 cases fail with the modulation off, "
-    "measured; not darwin_op's COM: this test is the LIPM alone)",
+    "measured; forward while turning it holds; not darwin_op's COM: the test is the LIPM alone)",
 )
 
 
 def _cases() -> list[object]:
     lo = _spec().velocity_limits[0][1]
-    return [pytest.param(c, marks=SIDESTEP_MOD) if c[1] == lo else c for c in _grid()]
+    # walking forward and turning, the sidestep to the right passes (measured)
+    return [
+        pytest.param(c, marks=SIDESTEP_MOD) if c[1] == lo and not (c[0] > 0 and c[2] != 0) else c
+        for c in _grid()
+    ]
 
 
 @pytest.mark.parametrize("command", _cases())
