@@ -79,13 +79,14 @@ walk's top speeds at once, where a randomised robot falls on the way."""
 class GaitAverage:
     """The ball's place and the kick direction as seen over the last gait cycles (two steps of
     ``period`` s at ``dt`` s a tick each), walk frame (m, m; the direction rad). The walk frame
-    is fixed to the ground, so a ball at rest is seen in one place but for the torso's sway
-    against its plan (perfect perception through the torso site) and the walk's slow drift from
-    its plan (steps longer or shorter than planned). On op3 the torso sways ±1.2 cm sideways
-    beyond the plan, so the sighting alternates by 2.5 cm with the steps' parity, more than the
-    1 cm tolerance, and the kick step, always judged at one parity, never aligned. A cycle's mean
-    cancels the sway but lags the drift by half a cycle; the estimate is the last cycle's mean
-    carried on by half the change from the cycle before (no lag for a steady drift)."""
+    is fixed to the ground, so a ball at rest is seen in one place but for the support sole's
+    landing off its plan, alternating with the steps' parity (perfect perception from the
+    support sole, :func:`sighting_sole`), and the walk's slow drift from its plan (steps longer
+    or shorter than planned). Sighted from the torso, op3's ±1.2 cm sideways sway beyond the
+    plan made the sighting alternate by 2.5 cm, more than the 1 cm tolerance, and the kick
+    step, always judged at one parity, never aligned. A cycle's mean cancels the alternation but
+    lags the drift by half a cycle; the estimate is the last cycle's mean carried on by half the
+    change from the cycle before (no lag for a steady drift)."""
 
     def __init__(self, period: float, dt: float) -> None:
         self.n = max(1, round(2.0 * period / dt))
@@ -154,8 +155,9 @@ class Approach(Protocol):
         ...
 
     @property
-    def planned_torso(self) -> FloatArray | None:
-        """The planned torso pose (6,) now (walk frame), ``None`` before the first step."""
+    def sighting_sole(self) -> tuple[Side, FloatArray] | None:
+        """The sole the ball is sighted from now and its planned pose (6,; walk frame), ``None``
+        before the first step (:func:`sighting_sole`)."""
         ...
 
     @property
@@ -229,7 +231,7 @@ class _ApproachBase(ABC):
     """What the three approach controllers share: the hybrid controller they drive (``hybrid``,
     its walk ``walk``), the thin delegations to it (:meth:`start`, :meth:`set_command`,
     :meth:`step`) and the state :class:`Approach` reports (``walking_again``, ``align_error``,
-    ``planned_torso``, ``attempts``). ``hybrid``: the walk to drive from where it is now;
+    ``sighting_sole``, ``attempts``). ``hybrid``: the walk to drive from where it is now;
     default a new one for ``robot``, standing at the walk's stance."""
 
     def __init__(self, robot: Robot, hybrid: HybridController | None) -> None:
@@ -263,10 +265,11 @@ class _ApproachBase(ABC):
         return self.walk.last_poses
 
     @property
-    def planned_torso(self) -> FloatArray | None:
-        """The planned torso pose (6,; m, rad) now (walk frame), ``None`` before the first step."""
+    def sighting_sole(self) -> tuple[Side, FloatArray] | None:
+        """The sole the ball is sighted from now and its planned pose (6,; m, rad; walk frame):
+        :func:`sighting_sole` of the poses the last :meth:`step` played."""
         p = self._last_poses()
-        return None if p is None else p.torso[0]
+        return None if p is None else sighting_sole(p)
 
     def start(self) -> None:
         """Start the walk (it stands until then)."""
@@ -430,7 +433,8 @@ class StationaryApproach(_ApproachBase):
         self._phase_t = 0.0
         self._t = 0.0
         self._from: tuple[FloatArray, FloatArray, FloatArray] | None = None
-        self._planned: FloatArray | None = None
+        self._planned: tuple[Side, FloatArray] | None = None
+        """Standing and kicking: the kick's support sole, sighted from (planted throughout)."""
         self._ball: tuple[FloatArray, float] | None = None
         self.stops = 0
 
@@ -447,10 +451,10 @@ class StationaryApproach(_ApproachBase):
         return self.ball_from_foot[2]
 
     @property
-    def planned_torso(self) -> FloatArray | None:
+    def sighting_sole(self) -> tuple[Side, FloatArray] | None:
         if self._planned is not None:
             return self._planned
-        return super().planned_torso
+        return super().sighting_sole
 
     def foot_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
         """Where the kick sole must stand (3,) for the ball at ``ball_xy`` kicked toward
@@ -542,7 +546,9 @@ class StationaryApproach(_ApproachBase):
             self._enter("approach")  # slipped out of the tolerances: correcting steps
             self.walk.start()
             return self._walk_step(sensors)
-        self._planned = self.walk.poses().torso[0].copy()
+        support = other(self.kick.kick_foot)
+        p = self.walk.poses()
+        self._planned = (support, (p.left if support == "left" else p.right)[0].copy())
         self._from = self._stance_poses()
         self._enter("to_kick")
         return None
@@ -616,15 +622,27 @@ def approach_for(
     return WalkKickApproach(robot, kick, ball_radius, hybrid=hybrid)
 
 
+def sighting_sole(poses: WalkPoses) -> tuple[Side, FloatArray]:
+    """The sole the ball is sighted from at the first sample of ``poses`` and its planned pose
+    (6,; m, rad; walk frame): the step's support foot (standing, when both are planted, the
+    left). A planted sole stands where the walk planned it unless it slipped, so the ball seen
+    from it is where the kick needs it; the torso sags behind its plan under the servos' load
+    (darwin_op standing after the walk's stop: 0.7-1.4 cm back, 3 deg less tilted), and the
+    ball seen from the torso led the stop that much too far, into the ball."""
+    side: Side = "right" if int(poses.support_side[0]) == 2 else "left"
+    return side, (poses.left if side == "left" else poses.right)[0]
+
+
 def seen_ball(
-    ball_xy: ArrayLike, direction: float, actual_torso: ArrayLike, planned_torso: ArrayLike
+    ball_xy: ArrayLike, direction: float, actual_sole: ArrayLike, planned_sole: ArrayLike
 ) -> FloatArray:
     """The ball (x, y) and the kick direction (3,) as the controller sees them (walk frame,
     m, m, rad): the ball at ``ball_xy`` (world, m) to be kicked toward ``direction`` (world,
-    rad), relative to the torso's actual planar pose ``actual_torso`` (x, y, yaw; world),
-    carried onto its planned pose ``planned_torso`` (6,: x, y, z, roll, pitch, yaw; walk
-    frame). Perfect perception, as ``play`` and the live walk feed :meth:`Approach.update`."""
+    rad), relative to the sighting sole's actual planar pose ``actual_sole`` (x, y, yaw;
+    world), carried onto its planned pose ``planned_sole`` (6,: x, y, z, roll, pitch, yaw;
+    walk frame; :attr:`Approach.sighting_sole`). Perfect perception and proprioception, as
+    ``play`` and the live walk feed :meth:`Approach.update`."""
     b = np.asarray(ball_xy, dtype=float)
-    p = np.asarray(planned_torso, dtype=float)
-    rel = pose_relative((float(b[0]), float(b[1]), direction), _pose(actual_torso))
+    p = np.asarray(planned_sole, dtype=float)
+    rel = pose_relative((float(b[0]), float(b[1]), direction), _pose(actual_sole))
     return np.asarray(pose_global(rel, (float(p[0]), float(p[1]), float(p[5]))))

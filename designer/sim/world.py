@@ -11,6 +11,7 @@ of the kick foot.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -303,6 +304,14 @@ def place_robot(
     data.qpos[scene.index.joint_qpos] = q
     data.qvel[:] = 0.0
     mujoco.mj_forward(model, data)
+
+
+def sole_pose(index: SceneIndex, data: mujoco.MjData, side: str) -> tuple[float, float, float]:
+    """The ``side`` sole site's planar pose (x, y m, yaw rad), world frame."""
+    site = index.sole_sites[side]
+    R = data.site_xmat[site]
+    return (float(data.site_xpos[site][0]), float(data.site_xpos[site][1]),
+            math.atan2(float(R[3]), float(R[0])))  # fmt: skip
 
 
 def toe_line(scene: Scene, data: mujoco.MjData, side: str) -> tuple[float, float]:

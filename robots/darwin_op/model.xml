@@ -89,7 +89,7 @@
                 <body name="l_foot">
                   <joint name="l_ankle_roll" axis="1 0 0" range="-45 45"/>
                   <inertial pos="-0.0005 0.0095 -0.026" mass="0.0794" diaginertia="3e-5 6e-5 8e-5"/>
-                  <geom name="l_foot" class="sole" type="box" pos="0 0 -0.0285" size="0.052 0.033 0.005"/>
+                  <geom name="l_foot" class="sole" type="box" pos="-0.0005 0.0095 -0.0295" size="0.052 0.033 0.004"/>
                   <site name="left_sole" pos="0 0 -0.0335" size="0.006" rgba="0 0 1 1"/>
                 </body>
               </body>
@@ -118,7 +118,7 @@
                 <body name="r_foot">
                   <joint name="r_ankle_roll" axis="1 0 0" range="-45 45"/>
                   <inertial pos="-0.0005 -0.0095 -0.026" mass="0.0794" diaginertia="3e-5 6e-5 8e-5"/>
-                  <geom name="r_foot" class="sole" type="box" pos="0 0 -0.0285" size="0.052 0.033 0.005"/>
+                  <geom name="r_foot" class="sole" type="box" pos="-0.0005 -0.0095 -0.0295" size="0.052 0.033 0.004"/>
                   <site name="right_sole" pos="0 0 -0.0335" size="0.006" rgba="0 0 1 1"/>
                 </body>
               </body>

@@ -256,3 +256,42 @@ def test_foot_x_is_the_com_offset_at_the_shipped_stance() -> None:
     com = center_of_mass(robot, pose_to_transform(torso[None]), q[None])[0]
     assert abs(com[0] - w.foot_x_m) < 0.001, (com, w.foot_x_m)
     assert abs(com[1]) < 1e-3
+
+
+FOOT_BOX_SIZE_M = (0.008, 0.066, 0.104)
+"""robot.urdf's MP_ANKLE2 collision box (thickness, width, length in its link frame)."""
+URDF_SOLE_GAP_M = 0.0035
+"""robot.urdf's foot box ends 30 mm below the ankle roll axis, its own l_sole frame 33 mm and the
+authors' footHeight (this model's sole site, the IK's) 33.5 mm: the model's box keeps ROBOTIS'
+size and its place in the sole plane, its bottom on the sole site."""
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_foot_box_and_sole_polygon_are_robotis(overlay: Overlay, side: str) -> None:
+    """The sole's collision box (model.xml) and outline ([foot] polygon) are robot.urdf's
+    MP_ANKLE2 box: 0.104 x 0.066 x 0.008 m, centred 9.5 mm outboard of the ankle and 0.5 mm
+    behind it (within 0.2 mm), its bottom on the sole plane 33.5 mm below the ankle."""
+    s, S = side[0], side[0].upper()
+    m, d = overlay.m, overlay.d
+    g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{s}_foot")
+    link = pin.SE3(overlay.pd.oMf[overlay.pm.getFrameId(f"MP_ANKLE2_{S}")])
+    collision = ET.parse(urdf_path()).getroot().find(f"link[@name='MP_ANKLE2_{S}']/collision")
+    assert collision is not None
+    origin, box = collision.find("origin"), collision.find("geometry/box")
+    assert origin is not None and box is not None
+    size = np.array([float(v) for v in box.attrib["size"].split()])
+    np.testing.assert_allclose(size, FOOT_BOX_SIZE_M)
+    centre = link.act(np.array([float(v) for v in origin.attrib["xyz"].split()])) + overlay.shift
+    world_size = np.abs(link.rotation) @ size  # the box's extents along world x, y, z
+    np.testing.assert_allclose(2 * m.geom_size[g], world_size, atol=1e-6)
+    got = d.geom_xpos[g]
+    np.testing.assert_allclose(got[:2], centre[:2], atol=2e-4)
+    ankle = overlay.anchor(f"{s}_ankle_roll")[0]
+    assert abs(ankle[1] - got[1]) == pytest.approx(0.0095, abs=2e-4)
+    sole = d.site_xpos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{side}_sole")]
+    assert got[2] - m.geom_size[g][2] == pytest.approx(sole[2], abs=1e-9)
+    assert (centre[2] - world_size[2] / 2) - sole[2] == pytest.approx(URDF_SOLE_GAP_M, abs=2e-4)
+    poly = load_robot("darwin_op").foot_polygon(side)
+    lo, hi = got[:2] - sole[:2] - m.geom_size[g][:2], got[:2] - sole[:2] + m.geom_size[g][:2]
+    np.testing.assert_allclose(poly.min(axis=0), lo, atol=1e-9)
+    np.testing.assert_allclose(poly.max(axis=0), hi, atol=1e-9)

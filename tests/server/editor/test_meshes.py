@@ -187,9 +187,9 @@ def world_vertices(m: mujoco.MjModel, d: mujoco.MjData, geom: int | np.integer) 
 
 
 FEET = {"op3": ("l_foot", "r_foot"), "darwin_op": ("l_foot", "r_foot")}
-FOOT_CENTRE_MM = {"op3": 3.0, "darwin_op": 11.0}
-"""How far (mm) the foot mesh's outline centre may lie from the model's sole box: DARwIn-OP's
-real sole is 10 mm outboard of its ankle (robot.urdf's l_sole), the model's box is centred."""
+FOOT_CENTRE_MM = {"op3": 3.0, "darwin_op": 3.0}
+"""How far (mm) the foot mesh's outline centre may lie from the model's sole box (DARwIn-OP's:
+robot.urdf's, 9.5 mm outboard of the ankle)."""
 
 
 def posed(robot: Robot, m: mujoco.MjModel, pose: str) -> mujoco.MjData:
