@@ -22,7 +22,9 @@ the robot walks after the ball again. Three kinds:
   :class:`designer.controllers.stationary.StationaryKickController` on the plan of
   :func:`designer.controllers.stationary.prepare` (the path ``simulate`` plays), moves back to
   the walk's stance in :data:`TRANSITION_S` and starts walking. Standing, the alignment is
-  checked once more; out of the tolerances (the robot slipped) it walks again to correct.
+  checked once more, the ball seen from the kick sole: out of :data:`STANDING_GAP_M` or the
+  tolerances sideways and in yaw (the stop landed off its plan, the robot slipped) it walks
+  again to correct.
 - :class:`PreviewApproach` (``preview`` files): the hybrid controller
   (:class:`designer.preview.hybrid.HybridController`: walk → preview kick → walk without
   stopping), triggered at a walk step on the kick foot whose landing of the other foot (the
@@ -59,12 +61,22 @@ from ..walk.se2 import pose_global, pose_relative
 from ..walk.step import Pose2, Side, other
 from .stationary import Plan, StationaryKickController, prepare
 
-STATIONARY_GAP_M = 0.01
-"""The stationary kick: the walk stops with the kick foot's striking edge this far short of the
-ball (``simulate`` puts the ball touching it; a stop into the ball would push it)."""
+STATIONARY_GAP_M = 0.005
+"""The stationary kick: the walk's stop is aimed to leave the kick foot's striking edge this far
+short of the ball (``simulate`` puts the ball touching it; a stop into the ball would push it).
+The stop lands the kick foot 2-3 cm short of that aim (darwin_op: its closing step touches
+down about 60 ms after the step ends, the knee still lagging), so the robot stands with the
+ball 2.5-4 cm ahead, within :data:`STANDING_GAP_M`."""
 STATIONARY_TOLERANCE = Tolerance(0.01, 0.01, 10.0)
-"""The stationary kick's alignment tolerances (m forward, m sideways, deg): ±0.01 m about the
-gap keeps the ball between touching the foot and 0.02 m ahead of it."""
+"""The stationary kick's alignment tolerances (m forward, m sideways, deg) of the stop it aims
+(the predicted stop within ±0.01 m of the gap)."""
+STANDING_GAP_M = (0.0, 0.04)
+"""The stationary kick, standing after the stop: the ball's gap ahead of the kick foot's
+striking edge it kicks from without walking again (m; the sideways and yaw tolerances are
+:data:`STATIONARY_TOLERANCE`'s): the range the shipped darwin_op front kicks hold (measured:
+``simulate --ball-offset DX 0`` at DX 0 / 0.01 / 0.02 / 0.03 / 0.04 m: 3.36 / 3.10 / 3.21 / 3.11 /
+3.00 m; at 0.05 m: 2.08 m). Out of it the robot walks again to correct; those short steps land
+short too, and their swing met the ball."""
 SETTLE_S = 0.2
 """The stationary kick: standing after the walk's stop before the move to the kick's stance, s."""
 TRANSITION_S = 0.4
@@ -420,6 +432,7 @@ class StationaryApproach(_ApproachBase):
         self.plan = plan if plan is not None else prepare(robot, kick)
         self.kicker = StationaryKickController(robot)
         self.tolerance = tolerance
+        self.gap = gap
         self.dt = 1.0 / robot.control_rate
         axis = np.asarray(strike_axis(kick), dtype=float)
         reach = _reach(robot, kick.kick_foot, axis) + ball_radius + gap
@@ -452,8 +465,15 @@ class StationaryApproach(_ApproachBase):
 
     @property
     def sighting_sole(self) -> tuple[Side, FloatArray] | None:
+        """Walking, the step's support sole; standing on both feet before the kick, the kick
+        sole (the ball's gap is the kick sole's: the stop's last landing is off its plan by
+        2-3 cm, which the other sole does not see); during the kick, its support sole."""
         if self._planned is not None:
             return self._planned
+        p = self._last_poses()
+        if p is not None and self.phase == "settle" and int(p.support_side[0]) == 0:
+            foot = self.kick.kick_foot
+            return foot, (p.left if foot == "left" else p.right)[0]
         return super().sighting_sole
 
     def foot_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
@@ -586,12 +606,19 @@ class StationaryApproach(_ApproachBase):
         return self._walk_step(sensors)
 
     def _aligned_standing(self) -> bool:
-        """Standing: the kick sole (planned) within the tolerances of the ball's (seen) target."""
+        """Standing: the ball (seen) lies :data:`STANDING_GAP_M` ahead of the kick sole's
+        striking edge (planned), within the tolerances sideways and in yaw."""
         if self._ball is None:
             return True
         q = self.walk.queue
         target = self.foot_target(*self._ball)
-        return self.tolerance.holds(pose_relative(target, self._kick_foot(q.left, q.right)))
+        error = np.asarray(pose_relative(target, self._kick_foot(q.left, q.right)))
+        u = np.asarray(self.ball_from_foot[:2]) / math.hypot(*self.ball_from_foot[:2])
+        gap = self.gap + float(error[:2] @ u)  # the ball's gap ahead of the striking edge
+        across = float(error[0] * -u[1] + error[1] * u[0])
+        lo, hi = STANDING_GAP_M
+        tol = self.tolerance
+        return lo <= gap <= hi and tol.holds((0.0, across, error[2]))
 
 
 def _midpoint(p: WalkPoses) -> Pose2:
