@@ -56,6 +56,7 @@ from ..walk.controller import joint_targets, match_com
 from ..walk.planner import StepPlanner
 from ..walk.queue import Handover
 from ..walk.sample import SUPPORTS, WalkPoses
+from ..walk.se2 import pose_global
 from ..walk.step import Pose2, Side, Step, other
 from .boundary import DEFAULT_WEIGHTS, BoundaryWeights
 from .control import PreviewParams, PreviewRun
@@ -174,12 +175,18 @@ def _min_jerk(s: FloatArray) -> FloatArray:
     return np.asarray(s**3 * (10 - 15 * s + 6 * s**2))
 
 
-def _centre(code: int, left: FloatArray, right: FloatArray) -> FloatArray:
+def _centre(code: int, left: FloatArray, right: FloatArray, robot: Robot) -> FloatArray:
+    """The support's centre (2,) m, walk frame: the support sole outline's centre
+    (:meth:`~designer.robot.platform.Robot.foot_centre`), or the midpoint of both soles'."""
+    soles = {
+        side: np.asarray(pose_global((*robot.foot_centre(side), 0.0), (f[0], f[1], f[5])))[:2]
+        for side, f in (("left", left), ("right", right))
+    }
     if code == 1:
-        return left[:2].copy()
+        return soles["left"]
     if code == 2:
-        return right[:2].copy()
-    return 0.5 * (left[:2] + right[:2])
+        return soles["right"]
+    return 0.5 * (soles["left"] + soles["right"])
 
 
 @dataclass(frozen=True)
@@ -227,9 +234,11 @@ def _zmp_reference(
     feet: Mapping[Side, FloatArray],
     start_zmp: ArrayLike,
     dt: float,
+    robot: Robot,
 ) -> FloatArray:
     """The ZMP reference (n, 2) in the walk's world frame (m): each element's support centre
-    (``codes``, indices of :data:`SUPPORTS`, with the feet where the element starts), reached
+    (``codes``, indices of :data:`SUPPORTS`, with the feet where the element starts; the centre
+    of ``robot``'s sole outline, :func:`_centre`), reached
     by a ramp of ``RAMP_S`` from the previous one (from ``start_zmp`` before the first);
     ``element`` (n,) is each sample's element and ``dt`` the period (s)."""
     reference = np.zeros((len(element), 2))
@@ -240,7 +249,7 @@ def _zmp_reference(
         if not len(rows):
             continue
         a = rows[0]
-        centre = _centre(codes[e], feet["left"][a], feet["right"][a])
+        centre = _centre(codes[e], feet["left"][a], feet["right"][a], robot)
         m = min(ramp, len(rows))
         w = np.minimum((np.arange(len(rows)) + 1) / m, 1.0)
         reference[rows] = previous + w[:, None] * (centre - previous)
@@ -286,7 +295,7 @@ def kick_samples(
     element = np.asarray(traj.element[idx], dtype=int)
     codes = np.array([SUPPORTS.index(e.support) for e in kick.elements], dtype=int)
     support = codes[element]
-    reference = _zmp_reference(codes, element, feet, start.state.zmp, dt)
+    reference = _zmp_reference(codes, element, feet, start.state.zmp, dt, robot)
     strike_e = strike_element(kick)
     strike = min(n - 1, round(float(traj.boundaries[strike_e + 1]) / dt))
     return KickSamples(

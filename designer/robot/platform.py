@@ -448,6 +448,18 @@ class Robot:
             poly = poly[::-1] * np.array([1.0, -1.0])
         return poly
 
+    def foot_centre(self, side: str) -> FloatArray:
+        """The centre (area centroid, (2,) m) of the ``side`` sole outline in its sole frame:
+        where a support point on the sole lies farthest from every edge of a box-like foot
+        (darwin_op's: 9.5 mm outboard of the ankle, ROBOTIS' foot)."""
+        p = self.foot_polygon(side)
+        x, y = p[:, 0], p[:, 1]
+        cross = x * np.roll(y, -1) - np.roll(x, -1) * y
+        area = 0.5 * float(cross.sum())
+        cx = float(((x + np.roll(x, -1)) * cross).sum()) / (6.0 * area)
+        cy = float(((y + np.roll(y, -1)) * cross).sum()) / (6.0 * area)
+        return np.array([cx, cy])
+
     def pin_configuration(self, base: FloatArray, q: FloatArray) -> FloatArray:
         """Pinocchio configurations (n, nq) from base poses (n, 7: xyz, xyzw) and joints (n, nj)."""
         n = q.shape[0]

@@ -29,15 +29,16 @@ from ..conftest import KICKS
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
-STOPS_ON_THE_BALL = pytest.mark.xfail(
+PREVIEW_MISSES = pytest.mark.xfail(
     strict=True,
-    reason="issue 22: at the authors' walk darwin_op's stationary kick meets the ball while "
-    "the walk stops (its toe 1.6 cm past the predicted stop) and never completes "
+    reason="issue 22: at the authors' walk darwin_op's preview_front_right misses the ball in "
+    "compare's randomised trial (seed 3: 0.01 m, no contact; play from 0.5 m: 1.97 m; the ball "
+    "1 cm nearer in walk --preview-kick: 0.13 m): the preview kicks want re-designing "
     "(designer/walk/README.md)",
 )
 
 
-@STOPS_ON_THE_BALL
+@PREVIEW_MISSES
 def test_compare_plays_each_controller_and_reports_like_simulate_trials() -> None:
     robot = load_robot("darwin_op")
     done: list[int] = []
@@ -119,7 +120,6 @@ def test_the_work_is_bounded_and_the_kicks_checked(tmp_path: Path) -> None:
         shipped_kicks(robot, tmp_path)
 
 
-@STOPS_ON_THE_BALL
 def test_bench_has_its_compare_rows() -> None:
     """``kick-designer bench --only compare``: the wall time of a small compare on the pool."""
     from designer.tools.bench import bench_compare

@@ -14,10 +14,15 @@ from designer.walk.walk_errors import WalkCommandError
 
 from ..conftest import KICKS
 
-KICKS_REDESIGN = (
-    "issue 22: darwin_op's stationary and preview kicks do not play at the authors' walk yet "
-    "(the stationary stop ends with the toe in the ball: play sights it from the actual torso, "
-    "0.7-1.4 cm behind the planned one; the preview kicks' ZMP leaves the support sole; "
+STOP_MEETS_THE_BALL = (
+    "issue 22: approached slowly from 0.2 m (the walk at 0.05 m/s), darwin_op's walk stop, "
+    "aimed 5 mm short of the ball (predicted 12 mm), meets it with the swinging kick foot and "
+    "pushes it 0.25 m; the swing reaches 1-2 cm beyond its landing (the landing correction's "
+    "offset, the knee's lag) and lands 2-3 cm short (designer/walk/README.md)"
+)
+PREVIEW_REDESIGN = (
+    "issue 22: darwin_op's preview kicks do not play at the authors' walk yet (from 0.3 m ahead "
+    "preview_front_right rolls the ball 0.37 m; the ball 1 cm nearer than planned: 0.13 m; "
     "designer/walk/README.md)"
 )
 
@@ -140,7 +145,7 @@ def test_a_live_kick_refuses_what_it_cannot_play(live: LiveWalk) -> None:
         live.kick(load_kick(KICKS / "darwin_op" / "walk_front_right.json"))
 
 
-@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
+@pytest.mark.xfail(strict=True, reason=STOP_MEETS_THE_BALL)
 def test_a_stationary_kick_stops_the_walk_kicks_and_walks_on(live: LiveWalk) -> None:
     """A stationary file from the Live tab: play's StationaryApproach on the live walk (the walk
     stops, settles, the stationary kick, the walk starts again at the command)."""
@@ -177,7 +182,7 @@ def test_a_stationary_kick_stops_the_walk_kicks_and_walks_on(live: LiveWalk) -> 
     assert live.state().torso[0] - x0 > 0.02 and not live.fell
 
 
-@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
+@pytest.mark.xfail(strict=True, reason=PREVIEW_REDESIGN)
 def test_a_preview_kick_kicks_inside_the_walk(live: LiveWalk) -> None:
     """A preview file from the Live tab: play's PreviewApproach on the live walk's hybrid
     controller (walk, preview kick, walk, without stopping)."""

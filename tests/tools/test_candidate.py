@@ -28,14 +28,6 @@ FRONT = KICKS / "darwin_op" / "front_right.json"
 WALK = KICKS / "darwin_op" / "walk_front_right.json"
 
 
-KICKS_REDESIGN = (
-    "issue 22: darwin_op's front_right with ROBOTIS' COM stands on the edge of its support: "
-    "simulate's CoP margin is 0 mm (the tune's floor 5 mm; the torso 1 cm forward gives 4.3 mm, "
-    "more exceeds the MX-28's speed); to re-design (designer/walk/README.md)"
-)
-
-
-@pytest.mark.xfail(strict=True, reason=KICKS_REDESIGN)
 def test_trials_score_is_the_mean_distance_of_the_randomised_trials() -> None:
     """``score="trials"`` (the default) scores the mean over the same randomised trials that
     ``simulate --trials K --randomize --seed S`` runs (the ball's travel along the strike axis,
