@@ -164,3 +164,19 @@ def test_a_servo_range_must_hold_its_estimate(tmp_path):
     )
     with pytest.raises(PlatformError, match=r"servo.motor: .*armature_range_kgm2 \[0.006, 0.008\]"):
         load_robot("darwin_op", tmp_path)
+
+
+
+@pytest.mark.parametrize("robot_id", ROBOT_IDS)
+def test_foot_centre_is_the_sole_outline_centroid(robot_id: str) -> None:
+    """Each platform's sole centre is its outline's area centroid (for these box soles the
+    middle of their extents), mirrored for the right foot; darwin_op's (ROBOTIS' box) lies
+    9.5 mm outboard of the ankle and 0.5 mm behind it."""
+    robot = load_robot(robot_id)
+    for side in ("left", "right"):
+        poly = robot.foot_polygon(side)
+        middle = 0.5 * (poly.min(axis=0) + poly.max(axis=0))
+        np.testing.assert_allclose(robot.foot_centre(side), middle, atol=1e-12)
+    np.testing.assert_allclose(robot.foot_centre("right"), robot.foot_centre("left") * [1, -1])
+    if robot_id == "darwin_op":
+        np.testing.assert_allclose(robot.foot_centre("left"), [-0.0005, 0.0095], atol=1e-12)

@@ -188,41 +188,15 @@ def test_bad_tables_are_refused_by_entry_and_rule(darwin: Robot) -> None:
         import_tables(read_lua(FIXTURES / "Config_Test_Kick.lua"), walk, darwin, ["kickBack"])
 
 
-def _robotis_feet(tmp_path: Path) -> Path:
-    """A copy of the shipped platforms with darwin_op's soles 9.5 mm outward of the ankles, as
-    ROBOTIS' description has them (robot.urdf MP_ANKLE2_L/R collision boxes, y ±0.0465 with
-    the ankles at ±0.037)."""
-    robots = tmp_path / "robots"
-    shutil.copytree(ROOT / "robots", robots)
-    model = robots / "darwin_op" / "model.xml"
-    text = model.read_text()
-    for side, y in (("l", 0.0095), ("r", -0.0095)):
-        old = f'<geom name="{side}_foot" class="sole" type="box" pos="0 0 -0.0285"'
-        assert old in text
-        text = text.replace(old, old.replace('pos="0 0 ', f'pos="0 {y} '))
-    model.write_text(text)
-    platform = robots / "darwin_op" / "platform.toml"
-    old = "polygon = [[0.052, 0.033], [-0.052, 0.033], [-0.052, -0.033], [0.052, -0.033]]"
-    new = "polygon = [[0.052, 0.0425], [-0.052, 0.0425], [-0.052, -0.0235], [0.052, -0.0235]]"
-    assert old in platform.read_text()
-    platform.write_text(platform.read_text().replace(old, new))
-    return robots
-
-
 @pytest.mark.slow
-def test_the_stationary_kicks_validate_but_for_the_feet_meeting(
-    imported: dict[str, Kick], tmp_path: Path
-) -> None:
-    """On the shipped model only the legs' collision is an error (its soles centred on the
-    ankles: 4 mm apart at the stance, and the authors land the kick foot 1 cm inward); with
-    ROBOTIS' soles they validate, the shortfall of the straightened legs a warning."""
-    shipped = load_robot("darwin_op")
-    robotis = load_robot("darwin_op", _robotis_feet(tmp_path))
+def test_the_stationary_kicks_validate_on_robotis_feet(imported: dict[str, Kick]) -> None:
+    """With ROBOTIS' soles (robot.urdf's MP_ANKLE2 boxes, 9.5 mm outboard of the ankles;
+    tests/robot/test_darwin_op_urdf.py) the authors' stationary kicks validate, the shortfall of
+    the straightened legs a warning (centred on the ankles the soles stood 4 mm apart at the
+    stance, and the authors land the kick foot 1 cm inward: the legs collided)."""
+    robot = load_robot("darwin_op")
     for key in STATIONARY:
-        kick = imported[kick_name(key, "upenn_")]
-        report = validate_kick(kick, shipped)
-        assert report.errors and all("the legs collide" in p.message for p in report.errors)
-        report = validate_kick(kick, robotis)
+        report = validate_kick(imported[kick_name(key, "upenn_")], robot)
         assert report.ok, [p.message for p in report.errors]
         assert any("straightens toward the target" in p.message for p in report.warnings)
 
