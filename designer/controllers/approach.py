@@ -82,6 +82,16 @@ SETTLE_S = 0.2
 TRANSITION_S = 0.4
 """The stationary kick: the move from the walk's stance to the kick's and back, s each."""
 
+PREVIEW_AIM_M = 0.01
+"""The preview kick: the support foot is aligned to stand this much nearer than where the kick
+meets the ball (the ball this far beyond it along the kick), within :data:`PREVIEW_TOLERANCE`:
+the ball then lies 0-2 cm beyond that point, where the shipped darwin_op preview kicks hold it
+(measured: ``walk --command 0.12 0 0 3.5 --preview-kick 1.5 FILE --ball-offset DX 0`` at DX
+-0.01 / 0 / 0.01 / 0.02 / 0.03 m: 0.33 / 2.33 / 2.13 / 1.83 / 1.66 m; 1 cm nearer the lifting
+kick foot meets the ball)."""
+PREVIEW_TOLERANCE = Tolerance(0.01, 0.01, 10.0)
+"""The preview kick's alignment tolerances (m forward, m sideways, deg)."""
+
 APPROACH_SPEED = (0.12, 0.05, 0.6)
 """The fastest the approach walks (vx m/s, vy m/s, vyaw rad/s, each ±; within the platform's
 limits): the correcting steps toward a ball far away would otherwise walk and turn at the
@@ -350,13 +360,19 @@ class PreviewApproach(_ApproachBase):
         super().__init__(robot, hybrid)
         self.robot = robot
         self.kick = kick
-        self.tolerance = tolerance or Tolerance()
+        self.tolerance = tolerance or PREVIEW_TOLERANCE
         self.trajectory = generate(kick, robot, robot.control_rate)
         self.support: Side = kick_support(kick)
-        self.ball_from_support: Pose2 = ball_in_support(kick, robot, ball_radius)
-        """The ball (x, y) and kick direction (yaw) in the support sole's frame where the kick
-        meets it (:func:`designer.preview.kick_plan.ball_in_support`, where ``walk --preview-kick``
-        puts the ball)."""
+        x, y, yaw = ball_in_support(kick, robot, ball_radius)
+        self.ball_from_support: Pose2 = (
+            x + PREVIEW_AIM_M * math.cos(yaw),
+            y + PREVIEW_AIM_M * math.sin(yaw),
+            yaw,
+        )
+        """The ball (x, y) and kick direction (yaw) in the support sole's frame the approach
+        aligns to: :data:`PREVIEW_AIM_M` beyond where the kick meets it
+        (:func:`designer.preview.kick_plan.ball_in_support`, where ``walk --preview-kick`` puts
+        the ball)."""
         self._triggered = False
 
     @property

@@ -267,10 +267,11 @@ size and its place in the sole plane, its bottom on the sole site."""
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
-def test_foot_box_and_sole_polygon_are_robotis(overlay: Overlay, side: str) -> None:
+def test_foot_box_and_sole_polygon_are_robotis(side: str) -> None:
     """The sole's collision box (model.xml) and outline ([foot] polygon) are robot.urdf's
     MP_ANKLE2 box: 0.104 x 0.066 x 0.008 m, centred 9.5 mm outboard of the ankle and 0.5 mm
     behind it (within 0.2 mm), its bottom on the sole plane 33.5 mm below the ankle."""
+    overlay = Overlay(load_robot("darwin_op"), urdf_path())  # at q = 0 (the module's is moved)
     s, S = side[0], side[0].upper()
     m, d = overlay.m, overlay.d
     g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{s}_foot")

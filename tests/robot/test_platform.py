@@ -166,7 +166,6 @@ def test_a_servo_range_must_hold_its_estimate(tmp_path):
         load_robot("darwin_op", tmp_path)
 
 
-
 @pytest.mark.parametrize("robot_id", ROBOT_IDS)
 def test_foot_centre_is_the_sole_outline_centroid(robot_id: str) -> None:
     """Each platform's sole centre is its outline's area centroid (for these box soles the

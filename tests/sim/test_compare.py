@@ -29,16 +29,6 @@ from ..conftest import KICKS
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
-PREVIEW_MISSES = pytest.mark.xfail(
-    strict=True,
-    reason="issue 22: at the authors' walk darwin_op's preview_front_right misses the ball in "
-    "compare's randomised trial (seed 3: 0.01 m, no contact; play from 0.5 m: 1.97 m; the ball "
-    "1 cm nearer in walk --preview-kick: 0.13 m): the preview kicks want re-designing "
-    "(designer/walk/README.md)",
-)
-
-
-@PREVIEW_MISSES
 def test_compare_plays_each_controller_and_reports_like_simulate_trials() -> None:
     robot = load_robot("darwin_op")
     done: list[int] = []

@@ -298,20 +298,22 @@ def test_a_stationary_file_stops_kicks_and_walks_on() -> None:
 
 def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
     """play aligns the support foot to the ball's place ``walk --preview-kick`` uses (one
-    function): 1 cm inside the toe line of the kick foot at its stance beside the support foot,
-    kicked straight ahead, not the swing's end pose (aimed past the ball, turned)."""
-    from designer.controllers.approach import PreviewApproach
+    function), aimed PREVIEW_AIM_M beyond it: 1 cm inside the toe line of the kick foot at its
+    stance beside the support foot, kicked straight ahead, not the swing's end pose (aimed past
+    the ball, turned)."""
+    from designer.controllers.approach import PREVIEW_AIM_M, PreviewApproach
     from designer.preview.kick_plan import BALL_CONTACT_BEFORE_M, ball_ahead, ball_in_support
 
     robot = load_robot("darwin_op")
     kick = load_kick(PREVIEW_RIGHT)
     radius = scene_for(robot).ball_radius
     a = PreviewApproach(robot, kick, radius)
-    assert a.ball_from_support == pytest.approx(ball_in_support(kick, robot, radius))
+    meets = ball_in_support(kick, robot, radius)
+    assert a.ball_from_support == pytest.approx((meets[0] + PREVIEW_AIM_M, *meets[1:]))
     left, right = robot.stance_pose("left_foot"), robot.stance_pose("right_foot")
     toe = float(robot.foot_polygon("right")[:, 0].max())
     x, y, yaw = a.ball_from_support
-    assert x == pytest.approx(
+    assert x - PREVIEW_AIM_M == pytest.approx(
         right.x - left.x + ball_ahead(robot) + toe + radius - BALL_CONTACT_BEFORE_M
     )
     assert y == pytest.approx(right.y - left.y) and yaw == pytest.approx(0.0)
