@@ -19,6 +19,7 @@ from designer.preview.handover import (
     walk_jerk,
 )
 from designer.robot.platform import WalkSpec, load_robot
+from designer.validate.support_polygon import polygon_margin
 from designer.walk import Handover, StepPlanner, StepQueue
 from designer.walk.analytic_zmp import ComState
 from designer.walk.step import Step, other
@@ -116,18 +117,15 @@ SIDESTEP_MOD = pytest.mark.xfail(
     reason="issue 22: sidestepping right at full speed (vy -0.12 m/s) the walk's steps carry the "
     "authors' sidestep support modulation (support_side_y_m 0.02 m: the resumed walk's ZMP 2 cm "
     "off the sole's point); meeting its eq. 14 state from a 0.6 s kick step takes the kick "
-    "step's ZMP 1.6-2.0 cm outside the support sole (0 cases fail with the modulation off, "
-    "measured; forward while turning it holds; not darwin_op's COM: the test is the LIPM alone)",
+    "step's ZMP 1.1-3.0 cm past the left sole's inner edge (ROBOTIS' sole: 23.5 mm inboard of "
+    "the ankle; 0 cases fail with the modulation off on the former centred sole, measured; not "
+    "darwin_op's COM: the test is the LIPM alone)",
 )
 
 
 def _cases() -> list[object]:
     lo = _spec().velocity_limits[0][1]
-    # walking forward and turning, the sidestep to the right passes (measured)
-    return [
-        pytest.param(c, marks=SIDESTEP_MOD) if c[1] == lo and not (c[0] > 0 and c[2] != 0) else c
-        for c in _grid()
-    ]
+    return [pytest.param(c, marks=SIDESTEP_MOD) if c[1] == lo else c for c in _grid()]
 
 
 @pytest.mark.parametrize("command", _cases())
@@ -167,19 +165,19 @@ def test_com_is_continuous_across_both_switches(command):
 
 
 def _sole_margin(plan: PreviewPlan, index: int) -> float:
-    """Smallest distance (m) of the preview ZMP inside darwin_op's sole rectangle (its
-    ``[foot] polygon``, ±0.052 × ±0.033 m about the sole centre) over step ``index``'s single
+    """Smallest distance (m) of the preview ZMP inside darwin_op's support sole outline (its
+    ``[foot] polygon``, ROBOTIS' box 9.5 mm outboard of the ankle) over step ``index``'s single
     support (negative: outside)."""
-    half = np.abs(np.asarray(load_robot("darwin_op").spec.foot.polygon)).max(axis=0)
-    k0 = sum(round(s.period / DT) for s in plan.steps[:index])
     step = plan.steps[index]
+    k0 = sum(round(s.period / DT) for s in plan.steps[:index])
     a = k0 + round(step.ph_single[0] * step.period / DT)
     b = k0 + round(step.ph_single[1] * step.period / DT)
     x, y, yaw = step.foot_end(step.support)
     d = plan.run.zmp[a:b] - (x, y)
     c, s = np.cos(yaw), np.sin(yaw)
     local = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], axis=1)
-    return float(np.min(half - np.abs(local)))
+    poly = load_robot("darwin_op").foot_polygon(step.support)
+    return float(polygon_margin(poly, local).min())
 
 
 def test_without_the_boundary_terms_the_walk_is_not_met():

@@ -100,9 +100,12 @@ def test_the_kick_foot_follows_the_file_relative_to_the_support_foot():
     )  # fmt: skip
     # the support foot never moves during the kick
     assert np.ptp(plan.samples.left, axis=0).max() < 1e-12
-    # the ZMP reference is at the left sole in single support
+    # the ZMP reference is at the left sole outline's centre in single support (ROBOTIS' foot:
+    # 9.5 mm outboard of the ankle)
     single = plan.samples.support == 1
-    np.testing.assert_allclose(plan.samples.reference[single][5:], left[None, :2].repeat(
+    cx, cy = load_robot("darwin_op").foot_centre("left")
+    centre = left[:2] + np.array([c * cx - s * cy, s * cx + c * cy])
+    np.testing.assert_allclose(plan.samples.reference[single][5:], centre[None].repeat(
         single.sum() - 5, axis=0), atol=1e-12)  # fmt: skip
 
 

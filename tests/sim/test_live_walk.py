@@ -22,7 +22,7 @@ STOP_MEETS_THE_BALL = (
 )
 PREVIEW_REDESIGN = (
     "issue 22: darwin_op's preview kicks do not play at the authors' walk yet (from 0.3 m ahead "
-    "preview_front_right rolls the ball 0.37 m; the ball 1 cm nearer than planned: 0.13 m; "
+    "in the live walk preview_front_right rolls the ball 0.07 m; play from 0.5 m ahead 1.76 m; "
     "designer/walk/README.md)"
 )
 

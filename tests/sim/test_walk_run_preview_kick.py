@@ -27,11 +27,11 @@ TOTAL_BAR_S = 1.3  # from alignment to walking again
 CONVERGED = 0.05  # relative change of the distance at a 4x finer physics step
 
 
-pytestmark = pytest.mark.xfail(
-    strict=False,
-    reason="issue 22: darwin_op's preview kicks were designed for the former guessed COM and "
-    "crouched walk; with ROBOTIS' COM (15-19 mm further back) they fall or their ZMP leaves "
-    "the support sole: to re-design "
+NEARER_MEETS_THE_LIFT = pytest.mark.xfail(
+    strict=True,
+    reason="issue 22: with the ball 1 cm nearer than where darwin_op's preview kick meets it, "
+    "the lifting kick foot (its toe 1.2 cm forward and up before the wind-up pulls it back) "
+    "meets the ball first: 0.33 m walking, a fall standing; play aligns the ball 0-2 cm beyond "
     "(designer/walk/README.md)",
 )
 
@@ -73,7 +73,9 @@ def test_the_preview_kick_is_as_fast_as_the_paper_asks(kicked) -> None:
 
 
 @pytest.mark.parametrize(
-    "offset", [(0.01, 0.0), (-0.01, 0.0), (0.0, 0.01)], ids=["far", "near", "aside"]
+    "offset",
+    [(0.01, 0.0), pytest.param((-0.01, 0.0), marks=NEARER_MEETS_THE_LIFT), (0.0, 0.01)],
+    ids=["far", "near", "aside"],
 )
 def test_the_strength_holds_when_the_ball_moves_a_centimetre(offset) -> None:
     r = _kick(KICK, offset)
@@ -81,6 +83,7 @@ def test_the_strength_holds_when_the_ball_moves_a_centimetre(offset) -> None:
     assert r.ball_distance_m is not None and r.ball_distance_m >= NEAR_BAR_M, r.ball_distance_m
 
 
+@NEARER_MEETS_THE_LIFT
 def test_standing_the_ball_placed_nearer_is_put_clear_of_the_kick_foot() -> None:
     """Standing, the kick foot stands level with the support foot and the ball's place (1 cm
     inside the kick foot's stance toe line) 1 cm nearer would overlap it: the ball is put where
