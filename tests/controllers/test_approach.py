@@ -37,7 +37,7 @@ def test_the_sighting_sole_is_the_step_support_then_the_kick_support() -> None:
     assert approach.sighting_sole is None  # before the first step
     approach.set_command(0.1, 0.0, 0.0)
     approach.start()
-    seen = set()
+    seen: set[str] = set()
     for _ in range(60):
         approach.step(None)  # type: ignore[arg-type]
         poses = approach.walk.last_poses
