@@ -101,14 +101,13 @@ walk's top speeds at once, where a randomised robot falls on the way."""
 class GaitAverage:
     """The ball's place and the kick direction as seen over the last gait cycles (two steps of
     ``period`` s at ``dt`` s a tick each), walk frame (m, m; the direction rad). The walk frame
-    is fixed to the ground, so a ball at rest is seen in one place but for the support sole's
-    landing off its plan, alternating with the steps' parity (perfect perception from the
-    support sole, :func:`sighting_sole`), and the walk's slow drift from its plan (steps longer
-    or shorter than planned). Sighted from the torso, op3's ±1.2 cm sideways sway beyond the
-    plan made the sighting alternate by 2.5 cm, more than the 1 cm tolerance, and the kick
-    step, always judged at one parity, never aligned. A cycle's mean cancels the alternation but
-    lags the drift by half a cycle; the estimate is the last cycle's mean carried on by half the
-    change from the cycle before (no lag for a steady drift)."""
+    is fixed to the ground, so a ball at rest is seen in one place but for the torso's sway
+    against its plan (perfect perception through the torso site) and the walk's slow drift from
+    its plan (steps longer or shorter than planned). On op3 the torso sways ±1.2 cm sideways
+    beyond the plan, so the sighting alternates by 2.5 cm with the steps' parity, more than the
+    1 cm tolerance, and the kick step, always judged at one parity, never aligned. A cycle's mean
+    cancels the sway but lags the drift by half a cycle; the estimate is the last cycle's mean
+    carried on by half the change from the cycle before (no lag for a steady drift)."""
 
     def __init__(self, period: float, dt: float) -> None:
         self.n = max(1, round(2.0 * period / dt))
@@ -149,6 +148,8 @@ def approach_command(error: ArrayLike, period: float) -> FloatArray:
 
 
 Phase = Literal["approach", "stopping", "settle", "to_kick", "kick", "to_walk", "walking"]
+Sighted = Literal["torso", "left", "right"]
+"""What the approach sights the ball from: the torso site, or a sole site."""
 
 
 class Approach(Protocol):
@@ -177,9 +178,9 @@ class Approach(Protocol):
         ...
 
     @property
-    def sighting_sole(self) -> tuple[Side, FloatArray] | None:
-        """The sole the ball is sighted from now and its planned pose (6,; walk frame), ``None``
-        before the first step (:func:`sighting_sole`)."""
+    def sighted_from(self) -> tuple[Sighted, FloatArray] | None:
+        """What the ball is sighted from now (the torso, or a sole) and its planned pose (6,;
+        walk frame), ``None`` before the first step."""
         ...
 
     @property
@@ -253,7 +254,7 @@ class _ApproachBase(ABC):
     """What the three approach controllers share: the hybrid controller they drive (``hybrid``,
     its walk ``walk``), the thin delegations to it (:meth:`start`, :meth:`set_command`,
     :meth:`step`) and the state :class:`Approach` reports (``walking_again``, ``align_error``,
-    ``sighting_sole``, ``attempts``). ``hybrid``: the walk to drive from where it is now;
+    ``sighted_from``, ``attempts``). ``hybrid``: the walk to drive from where it is now;
     default a new one for ``robot``, standing at the walk's stance."""
 
     def __init__(self, robot: Robot, hybrid: HybridController | None) -> None:
@@ -287,11 +288,13 @@ class _ApproachBase(ABC):
         return self.walk.last_poses
 
     @property
-    def sighting_sole(self) -> tuple[Side, FloatArray] | None:
-        """The sole the ball is sighted from now and its planned pose (6,; m, rad; walk frame):
-        :func:`sighting_sole` of the poses the last :meth:`step` played."""
+    def sighted_from(self) -> tuple[Sighted, FloatArray] | None:
+        """The torso and its planned pose (6,; m, rad; walk frame) the last :meth:`step` played:
+        the walking approaches sight the ball from the torso (their alignment was measured and
+        tuned so: sighted from the support sole instead, op3's front walk-kick from 0.5 m at
+        ±20° rolled the ball 0.12 / 0.21 m against over 0.3 m)."""
         p = self._last_poses()
-        return None if p is None else sighting_sole(p)
+        return None if p is None else ("torso", p.torso[0])
 
     def start(self) -> None:
         """Start the walk (it stands until then)."""
@@ -462,7 +465,7 @@ class StationaryApproach(_ApproachBase):
         self._phase_t = 0.0
         self._t = 0.0
         self._from: tuple[FloatArray, FloatArray, FloatArray] | None = None
-        self._planned: tuple[Side, FloatArray] | None = None
+        self._planned: tuple[Sighted, FloatArray] | None = None
         """Standing and kicking: the kick's support sole, sighted from (planted throughout)."""
         self._ball: tuple[FloatArray, float] | None = None
         self.stops = 0
@@ -480,17 +483,20 @@ class StationaryApproach(_ApproachBase):
         return self.ball_from_foot[2]
 
     @property
-    def sighting_sole(self) -> tuple[Side, FloatArray] | None:
-        """Walking, the step's support sole; standing on both feet before the kick, the kick
-        sole (the ball's gap is the kick sole's: the stop's last landing is off its plan by
-        2-3 cm, which the other sole does not see); during the kick, its support sole."""
+    def sighted_from(self) -> tuple[Sighted, FloatArray] | None:
+        """A planted sole, not the torso (:func:`sighting_sole`): walking, the step's support
+        sole; standing on both feet before the kick, the kick sole (the ball's gap is the kick
+        sole's: the stop's last landing is off its plan by 2-3 cm, which the other sole does not
+        see); during the kick, its support sole."""
         if self._planned is not None:
             return self._planned
         p = self._last_poses()
-        if p is not None and self.phase == "settle" and int(p.support_side[0]) == 0:
+        if p is None:
+            return None
+        if self.phase == "settle" and int(p.support_side[0]) == 0:
             foot = self.kick.kick_foot
             return foot, (p.left if foot == "left" else p.right)[0]
-        return super().sighting_sole
+        return sighting_sole(p)
 
     def foot_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
         """Where the kick sole must stand (3,) for the ball at ``ball_xy`` kicked toward
@@ -681,10 +687,10 @@ def seen_ball(
 ) -> FloatArray:
     """The ball (x, y) and the kick direction (3,) as the controller sees them (walk frame,
     m, m, rad): the ball at ``ball_xy`` (world, m) to be kicked toward ``direction`` (world,
-    rad), relative to the sighting sole's actual planar pose ``actual_sole`` (x, y, yaw;
+    rad), relative to the sighted body's actual planar pose ``actual_sole`` (x, y, yaw;
     world), carried onto its planned pose ``planned_sole`` (6,: x, y, z, roll, pitch, yaw;
-    walk frame; :attr:`Approach.sighting_sole`). Perfect perception and proprioception, as
-    ``play`` and the live walk feed :meth:`Approach.update`."""
+    walk frame; :attr:`Approach.sighted_from`: the torso or a sole). Perfect perception and
+    proprioception, as ``play`` and the live walk feed :meth:`Approach.update`."""
     b = np.asarray(ball_xy, dtype=float)
     p = np.asarray(planned_sole, dtype=float)
     rel = pose_relative((float(b[0]), float(b[1]), direction), _pose(actual_sole))

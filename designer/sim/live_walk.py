@@ -10,22 +10,22 @@ finer steps at the ball); the commands, the ball and the front walk-kick can cha
 Frames: the world frame is the walk's stance frame at :meth:`LiveWalk.reset` (origin on the
 ground between the feet, x forward, y left, z up); lengths m, angles rad, times s since reset.
 
-A kick (:meth:`LiveWalk.kick`) plays any playable kick file of the robot's library at the ball
-where it lies, with the controller ``kick-designer play`` uses (:mod:`designer.sim.play`): the
-approach controller of the file's type (:func:`designer.controllers.approach.approach_for`, given
-the live walk's own controller to drive from where it walks now) — a ``walk_kick`` file (front or
-side) aligned online and kicked inside the walk; a ``stationary`` file: the walk stops, settles, the
+A kick (:meth:`LiveWalk.kick`) plays any playable kick file of the robot's library at the ball where
+it lies, with the controller ``kick-designer play`` uses (:mod:`designer.sim.play`): the approach
+controller of the file's type (:func:`designer.controllers.approach.approach_for`, given the live
+walk's own controller to drive from where it walks now) — a ``walk_kick`` file (front or side)
+aligned online and kicked inside the walk; a ``stationary`` file: the walk stops, settles, the
 stationary kick controller plays the kick, the walk starts again; a ``preview`` file: the hybrid
-controller's preview kick inside the walk. The ball's position relative to the robot's planted sole
-is the simulator's (perfect perception, carried into the walk's frame by
-:func:`designer.controllers.approach.seen_ball`, as ``play``). The kick is aimed from the robot's
-torso to the ball at the request, turned by the kick's own direction (a front kick kicks the ball
-on, away from the robot; a side kick across that line, to the kick foot's side). A request the robot
-cannot align within ``ALIGN_LIMIT_S`` (plus the ball's distance at the approach's forward speed cap)
-is given up; a new velocity command cancels one not yet aligned (the same command again does not).
-Once the controller walks again after the kick, the walk goes on at the last command. The kick's
-result (:class:`KickOutcome`) is the ball's travel from the alignment until it has come to rest,
-with ``play``'s alignment, start and total times.
+controller's preview kick inside the walk. The ball's position relative to the robot's torso, or for
+a stationary kick its planted sole, is the simulator's (perfect perception, carried into the walk's
+frame by :func:`designer.controllers.approach.seen_ball`, as ``play``). The kick is aimed from the
+robot's torso to the ball at the request, turned by the kick's own direction (a front kick kicks the
+ball on, away from the robot; a side kick across that line, to the kick foot's side). A request the
+robot cannot align within ``ALIGN_LIMIT_S`` (plus the ball's distance at the approach's forward
+speed cap) is given up; a new velocity command cancels one not yet aligned (the same command again
+does not). Once the controller walks again after the kick, the walk goes on at the last command. The
+kick's result (:class:`KickOutcome`) is the ball's travel from the alignment until it has come to
+rest, with ``play``'s alignment, start and total times.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ from ..walk.walk_errors import WalkCommandError
 from .loop import Loop, servoed_model, settle
 from .play import PlayError, check_play_kick
 from .support import SupportMeter
-from .world import put_ball, scene_for, sole_pose
+from .world import put_ball, scene_for, sighted_pose
 
 MAX_STEP_S = 0.25
 """At most this much simulated time per :meth:`LiveWalk.step` call: a caller that fell behind
@@ -346,11 +346,11 @@ class LiveWalk:
             self._end_request(f"not aligned within {r.limit_s:.1f} s")
             self._resume_command()
             return
-        sighting = approach.sighting_sole
+        sighting = approach.sighted_from
         if sighting is None:
             return
-        side, planned = sighting
-        seen = seen_ball(self._ball()[:2], r.direction, sole_pose(ix, data, side), planned)
+        body, planned = sighting
+        seen = seen_ball(self._ball()[:2], r.direction, sighted_pose(ix, data, body), planned)
         approach.update(seen[:2], float(seen[2]))
         if approach.triggered and approach.attempts != r.attempts:
             # aligned (again: a stationary kick that stood out of the tolerances re-aligns;

@@ -4,12 +4,12 @@ The robot stands at the walk's stance (the scene of :func:`designer.sim.world.sc
 servos), the ball ``approach`` m ahead of the feet's midpoint at ``bearing`` (deg, + to the left),
 to be kicked toward the robot's starting heading (world +x; a side kick sideways). After settling,
 the approach controller of the file's type (:mod:`designer.controllers.approach`: the ball's
-position relative to the robot's planted sole from the simulator, perfect perception) walks to the
-ball, aligns within the tolerances and kicks: a ``walk_kick`` file inside the walk (its step
-sequence), a ``stationary`` file after stopping the walk (the stationary kick controller, as
-``simulate`` plays it), a ``preview`` file with the hybrid controller (walk → preview kick → walk);
-then the robot walks after the ball at ``AFTER_SPEED`` m/s for ``AFTER_S`` s, and the ball's roll is
-finished on the field alone until it stops.
+position relative to the robot's torso, or for a stationary kick its planted sole, from the
+simulator, perfect perception) walks to the ball, aligns within the tolerances and kicks: a
+``walk_kick`` file inside the walk (its step sequence), a ``stationary`` file after stopping the
+walk (the stationary kick controller, as ``simulate`` plays it), a ``preview`` file with the hybrid
+controller (walk → preview kick → walk); then the robot walks after the ball at ``AFTER_SPEED`` m/s
+for ``AFTER_S`` s, and the ball's roll is finished on the field alone until it stops.
 
 Figures (:class:`PlayResult`), times in s from the first command: ``align_time_s`` when the
 alignment is reached (the kick is started; a stationary kick: the walk's stop is commanded, and
@@ -62,7 +62,7 @@ from .result import stats
 from .sensors import Sensors
 from .trials import MAX_TRIAL_INDEX
 from .walk_run import walk_trial_perturbation
-from .world import scene_for, sole_pose
+from .world import scene_for, sighted_pose
 
 APPROACH_LIMIT_S = 10.0
 """Simulated seconds the robot has to reach the alignment before the run gives up."""
@@ -204,12 +204,12 @@ def _drive(controller: Approach, st: _PlayState, loop: Loop, t: float, after_s: 
     data, ix = loop.data, loop.index
     if st.walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
         return True
-    sighting = controller.sighting_sole
+    sighting = controller.sighted_from
     if st.walking_t is None and sighting is not None:
-        # the ball relative to the robot (its planted sole), carried into the walk's frame
-        side, planned = sighting
+        # the ball relative to the robot (its torso or planted sole), carried into the walk's frame
+        body, planned = sighting
         a = ix.ball_qpos
-        seen = seen_ball(data.qpos[a : a + 2], st.direction, sole_pose(ix, data, side), planned)
+        seen = seen_ball(data.qpos[a : a + 2], st.direction, sighted_pose(ix, data, body), planned)
         controller.update(seen[:2], float(seen[2]))
         if controller.triggered and controller.attempts != st.attempts:
             # alignment reached (again, when a stationary kick stood out of the tolerances

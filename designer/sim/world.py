@@ -306,10 +306,14 @@ def place_robot(
     mujoco.mj_forward(model, data)
 
 
-def sole_pose(index: SceneIndex, data: mujoco.MjData, side: str) -> tuple[float, float, float]:
-    """The ``side`` sole site's planar pose (x, y m, yaw rad), world frame."""
-    site = index.sole_sites[side]
-    R = data.site_xmat[site]
+def sighted_pose(index: SceneIndex, data: mujoco.MjData, body: str) -> tuple[float, float, float]:
+    """The planar pose (x, y m, yaw rad; world frame) of what an approach sights the ball from:
+    ``"torso"`` (the torso site, the torso body's yaw) or a side's sole site."""
+    if body == "torso":
+        site, R = index.torso_site, data.xmat[index.torso_body]
+    else:
+        site = index.sole_sites[body]
+        R = data.site_xmat[site]
     return (float(data.site_xpos[site][0]), float(data.site_xpos[site][1]),
             math.atan2(float(R[3]), float(R[0])))  # fmt: skip
 

@@ -34,7 +34,7 @@ def test_the_sighting_sole_is_the_step_support_then_the_kick_support() -> None:
     robot = load_robot("darwin_op")
     kick = load_kick(KICKS / "darwin_op" / "front_right.json")
     approach = StationaryApproach(robot, kick, 0.0325)
-    assert approach.sighting_sole is None  # before the first step
+    assert approach.sighted_from is None  # before the first step
     approach.set_command(0.1, 0.0, 0.0)
     approach.start()
     seen: set[str] = set()
@@ -46,7 +46,7 @@ def test_the_sighting_sole_is_the_step_support_then_the_kick_support() -> None:
         if int(poses.support_side[0]):
             assert side == SUPPORTS[int(poses.support_side[0])]
         np.testing.assert_array_equal(pose, (poses.left if side == "left" else poses.right)[0])
-        got = approach.sighting_sole
+        got = approach.sighted_from
         assert got is not None and got[0] == side
         seen.add(side)
     assert seen == {"left", "right"}
@@ -57,6 +57,6 @@ def test_the_sighting_sole_is_the_step_support_then_the_kick_support() -> None:
     approach._enter("settle")
     approach._settle_step(None, 1.0)  # type: ignore[arg-type]
     assert approach.phase == "to_kick"
-    got = approach.sighting_sole
+    got = approach.sighted_from
     assert got is not None and got[0] == "left"  # front_right: the left sole supports
     np.testing.assert_array_equal(got[1], approach.walk.poses().left[0])
