@@ -290,9 +290,8 @@ class _ApproachBase(ABC):
     @property
     def sighted_from(self) -> tuple[Sighted, FloatArray] | None:
         """The torso and its planned pose (6,; m, rad; walk frame) the last :meth:`step` played:
-        the walking approaches sight the ball from the torso (their alignment was measured and
-        tuned so: sighted from the support sole instead, op3's front walk-kick from 0.5 m at
-        ±20° rolled the ball 0.12 / 0.21 m against over 0.3 m)."""
+        the walk-kick approach sights the ball from the torso (its alignment, paper IV, was
+        measured and tuned so, :class:`GaitAverage`)."""
         p = self._last_poses()
         return None if p is None else ("torso", p.torso[0])
 
@@ -390,6 +389,15 @@ class PreviewApproach(_ApproachBase):
         """The poses the last :meth:`step` played: the hybrid controller's (the preview kick's
         samples while it plays, else the walk's)."""
         return self.hybrid.last_poses
+
+    @property
+    def sighted_from(self) -> tuple[Sighted, FloatArray] | None:
+        """The step's support sole (:func:`sighting_sole`): the kick is aligned by where the
+        support foot lands against the ball (measured, ``play`` from 0.5 m: preview_front_right
+        1.76 m, preview_front_left 0.37 m, no fall; sighted from the torso 0.08 m and a fall,
+        2.25 m)."""
+        p = self._last_poses()
+        return None if p is None else sighting_sole(p)
 
     def support_target(self, ball_xy: ArrayLike, direction: float) -> FloatArray:
         """Where the kick's support sole must stand (3,) for the ball at ``ball_xy`` kicked
