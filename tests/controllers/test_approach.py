@@ -6,7 +6,13 @@ import math
 
 import numpy as np
 
-from designer.controllers.approach import StationaryApproach, seen_ball, sighting_sole
+from designer.controllers.approach import (
+    PreviewApproach,
+    StationaryApproach,
+    WalkKickApproach,
+    seen_ball,
+    sighting_sole,
+)
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.walk.sample import SUPPORTS
@@ -60,3 +66,26 @@ def test_the_sighting_sole_is_the_step_support_then_the_kick_support() -> None:
     got = approach.sighted_from
     assert got is not None and got[0] == "left"  # front_right: the left sole supports
     np.testing.assert_array_equal(got[1], approach.walk.poses().left[0])
+
+
+def test_the_walk_kick_sights_from_the_torso_the_preview_kick_from_the_support_sole() -> None:
+    """The walk-kick approach keeps the torso its alignment was tuned on; the preview approach
+    sights from the step's support sole, as the stationary one walking."""
+    robot = load_robot("darwin_op")
+    for cls, name, expect in (
+        (WalkKickApproach, "walk_front_right", "torso"),
+        (PreviewApproach, "preview_front_right", "support"),
+    ):
+        approach = cls(robot, load_kick(KICKS / "darwin_op" / f"{name}.json"), 0.0325)
+        approach.set_command(0.1, 0.0, 0.0)
+        approach.start()
+        for _ in range(30):
+            approach.step(None)  # type: ignore[arg-type]
+        got = approach.sighted_from
+        poses = approach.walk.last_poses
+        assert got is not None and poses is not None
+        if expect == "torso":
+            assert got[0] == "torso"
+            np.testing.assert_array_equal(got[1], poses.torso[0])
+        else:
+            assert got[0] == sighting_sole(poses)[0]
