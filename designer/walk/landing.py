@@ -46,8 +46,12 @@ axis: below it the error is not the swing's lag."""
 MEASURED = ("walk",)
 """Step kinds whose landings are measured (the walking steps; a kick step's swing is its own)."""
 
-CORRECTED = ("walk", "stop", "kick_support", "kick", "kick_after")
-"""Step kinds whose swing targets take the offsets (all but the start's step in place)."""
+CORRECTED = ("walk", "stop", "kick_support", "kick_after")
+"""Step kinds whose swing targets take the offsets (all but the start's step in place and the
+kick step: its swing is the kick's own motion, not the walking swing whose lag the offsets
+were learnt on; moved by them op3's kick foot, which lands walking 3 cm beyond its target, met
+the ball 3 cm short: ``play`` op3 walk_front_right from 0.5 m at +/-20 deg 0.24 / 0.19 m, not
+moved 0.32 / 0.31 m)."""
 
 
 def planar(T: FloatArray) -> FloatArray:

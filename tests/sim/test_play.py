@@ -5,11 +5,13 @@ from __future__ import annotations
 import json
 import math
 
+import numpy as np
 import pytest
 
 from designer.cli import main
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
+from designer.sim.placement import _clearance, _sole_outline
 from designer.sim.play import PlayError, play
 from designer.sim.world import scene_for
 from designer.walk import WalkController
@@ -216,8 +218,10 @@ def test_the_side_aim_holds_back_only_on_the_balls_side() -> None:
     assert aligner.side_aim((0.3, -0.2, 0.0)) == pytest.approx([0.3, -0.2, 0.0])
 
 
-# the side kick's share of the ±5 cm, ±20° grid (the report has all 27 placements)
-SIDE_PLACEMENTS = [(0.05, -0.05, 20.0), (-0.05, 0.05, -20.0), (0.0, 0.05, 20.0)]
+# the side kick's share of the ±5 cm, ±20° grid (the report has all 27 placements); toward the
+# kick foot only +2 cm: at +5 cm the ball starts 22 mm inside ROBOTIS' right sole (12 mm inside
+# the old, narrower box) and MuJoCo throws it out 0.3-1 m before the first step
+SIDE_PLACEMENTS = [(0.05, -0.05, 20.0), (-0.05, 0.02, -20.0), (0.0, 0.02, 20.0)]
 
 
 @pytest.mark.parametrize(("dx", "dy", "dth"), SIDE_PLACEMENTS)
@@ -227,6 +231,9 @@ def test_balls_around_the_side_kick_point_are_kicked_sideways(
     robot = load_robot("darwin_op")
     kick = load_kick(SIDE_RIGHT)
     x, y = _nominal_ball("darwin_op", SIDE_RIGHT, "right")
+    start = np.array([x + dx, y + dy])
+    for side in ("left", "right"):  # the ball starts clear of both soles
+        assert _clearance(start, _sole_outline(robot, side)) > robot.ball.diameter_m / 2
     r = play(kick, robot, ball_xy=(x + dx, y + dy), direction_deg=-90.0 + dth)
     assert not r.fell and r.kicked
     assert r.distance_m is not None and r.distance_m > 0.1
