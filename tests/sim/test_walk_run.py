@@ -39,11 +39,8 @@ def test_short_forward_walk_moves_the_torso_forward_without_falling(darwin):
     assert r.steps >= 8
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 22: turning at the authors' walk drifts 0.16 m in 2.5 s (the stance foot "
-    "turns back 7.6 deg on the ground each closing step; designer/walk/README.md)",
-)
+# with the former guessed sole box it drifted 0.15 m in 2.5 s (the stance foot turned back on
+# the ground each closing step); on ROBOTIS' wider sole 0.075 m, turning 153 deg / -146 deg
 def test_turning_in_place_turns_the_torso(darwin):
     r = simulate_walk(darwin, [WalkCommand(0.0, 0.0, 1.0, 2.5)]).result
     assert not r.fell
