@@ -108,10 +108,12 @@ def test_a_push_moves_the_torso_and_only_while_it_lasts(robot) -> None:
 
 def test_the_contact_watch_finds_the_foot_on_the_ball(robot) -> None:
     """A ball put into the right foot's toe: the first contact's
-    time lies within the period, its geom is the robot's; unwatched, none is reported."""
+    time lies within the period, its geom is the robot's; unwatched, none is reported. 2 cm in:
+    ROBOTIS' sole is 8 mm thick and at that height the 65 mm ball's surface lies 11 mm behind
+    its equator, so 1 cm into the toe line misses the box by 1.4 mm."""
     built, hold = _standing(robot)
     ix = built.scene.index
-    place_ball(built.scene, built.model, built.data, "right", (-0.01, 0.0))
+    place_ball(built.scene, built.model, built.data, "right", (-0.02, 0.0))
     gaps = [
         mujoco.mj_geomDistance(built.model, built.data, ix.ball_geom, int(g), 0.1, None)
         for g in ix.robot_geoms
