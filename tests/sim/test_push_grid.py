@@ -60,10 +60,10 @@ def test_stabilised_support_foot_stays_flat(front) -> None:
 
 # measured on the kick re-balanced over ROBOTIS' sole (issue 22; designer/sim/README.md, "The push
 # grid on ROBOTIS' sole"): 17 falls against 33, 2 where the unstabilised robot stands (4x and 5x
-# toward the inner edge at 1.49 s; the 4x one stands with the swing leg's counterweight off)
+# toward the inner edge at 1.49 s, just after the strike); the gains were tuned on the former model
 GRID_ON_ROBOTIS_SOLE = pytest.mark.xfail(
-    reason="ROBOTIS' sole: 17 falls against 33 stabilised, 2 of the stabiliser's own (the swing"
-    " leg's counterweight, its gains tuned on the former model)",
+    reason="ROBOTIS' sole: 17 falls against 33 stabilised, 2 of the stabiliser's own (4x and 5x"
+    " toward the inner edge at 1.49 s); the gains are the former model's",
     strict=True,
 )
 
