@@ -36,6 +36,32 @@ def point_margin(polygon: list[list[float]], x: float, y: float) -> float:
     return best
 
 
+HULL_STABLE_M = 0.002
+"""A corner this near the line through a hull edge (m) could be in or out of the hull once the
+corners move by the cache key's 1 mm rounding (:meth:`SupportMeter._hull`)."""
+
+
+def stable_hull(points: FloatArray) -> IntArray:
+    """Indices of the convex hull's vertices of ``points`` (n, 2) m, counter-clockwise, if every
+    other corner lies farther than :data:`HULL_STABLE_M` from the lines through the hull's
+    edges (the choice holds under the cache's rounding); else an empty array. With ROBOTIS'
+    soles (darwin_op) the feet's toe corners lie nearly in line: the choice taken from the
+    first run's corners made a trial's ZMP margin differ by 8 µm between a fresh worker and a
+    process that had simulated before."""
+    vertices = np.asarray(ConvexHull(points).vertices, dtype=np.intp)
+    a = points[vertices]
+    edge = np.roll(a, -1, axis=0) - a
+    rel = points[None, :, :] - a[:, None, :]
+    cross = edge[:, None, 0] * rel[..., 1] - edge[:, None, 1] * rel[..., 0]
+    dist = np.abs(cross) / np.linalg.norm(edge, axis=1)[:, None]
+    ends = np.zeros(dist.shape, dtype=bool)
+    k = np.arange(len(vertices))
+    ends[k, vertices] = True
+    ends[k, np.roll(vertices, -1)] = True
+    stable = bool(np.all(ends | (dist > HULL_STABLE_M)))
+    return vertices if stable else np.zeros(0, dtype=np.intp)
+
+
 def single_support_spans(kick: Kick) -> tuple[tuple[float, float, str], ...]:
     """(start s, end s, support side) of each element of ``kick`` that stands on one foot, in
     kick time (0 at the kick command)."""
@@ -157,8 +183,9 @@ class SupportMeter:
     def _hull(self, points: FloatArray) -> FloatArray:
         """Convex hull of both feet's corners; which corners make the hull is cached for the
         robot (every run's meter shares it) while the corners keep their places relative to each
-        other to 1 mm (the hull itself always uses the exact corners)."""
+        other to 1 mm, unless that choice could change within the 1 mm (:func:`stable_hull`):
+        then Qhull finds it from the exact corners each time (the hull itself always uses the
+        exact corners), so no figure depends on which run saw the placement first."""
         key = np.round(points - points[0], 3).tobytes()
-        robot = self.scene.robot
-        vertices = _HULLS.get(robot, lambda: readonly(ConvexHull(points).vertices), key)
-        return points[vertices]
+        vertices = _HULLS.get(self.scene.robot, lambda: readonly(stable_hull(points)), key)
+        return points[vertices if len(vertices) else ConvexHull(points).vertices]
