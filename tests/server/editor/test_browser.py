@@ -12,6 +12,7 @@ import shutil
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
+import numpy as np
 import pytest
 
 from designer.kick.io import BODIES, parse_kick
@@ -451,13 +452,20 @@ def test_rows_dropdown_and_legend_select_elements_under_their_gizmos(
         "element 3 selected and the timeline at its end",
     )
     with tab.lock:
-        k = round(tab.player.t * traj.rate)
+        t = tab.player.t
+        k = round(t * traj.rate)
         gizmos = {body: tab.view.gizmo(body).position.copy() for body in BODIES}
+    strike = tab.session.kick.elements[3]
     for body in BODIES:
-        drawn = traj.pose(body)[k, :3]  # where the previewed robot's body is now
-        # within the foot's travel in half a sample at the strike's peak speed (the end time
-        # falls between samples); at time 0 the kick foot's gizmo was centimetres from the foot
-        assert gizmos[body] == pytest.approx(drawn, abs=0.006), body
+        target = strike.pose(body).as_tuple()[:3]  # the gizmo stands on the element's end pose
+        assert gizmos[body] == pytest.approx(target, abs=1e-6), body
+        # the robot is drawn at the sample nearest the end time, which falls between samples:
+        # within the body's travel over that gap at the speed it has there (the kick foot
+        # ~1.8 m/s at the strike); at time 0 the kick foot's gizmo was centimetres from the foot
+        path = traj.pose(body)[:, :3]
+        speed = max(float(np.linalg.norm(path[j + 1] - path[j])) * traj.rate for j in (k - 1, k))
+        travel = speed * abs(t - traj.t[k])
+        assert gizmos[body] == pytest.approx(path[k], abs=travel + 0.001), body
     at_start = traj.pose("right_foot")[0, :3]
     assert abs(gizmos["right_foot"] - at_start).max() > 0.03
     # the element dropdown's ◀ and ▶ select the same way, the timeline with them
@@ -557,8 +565,6 @@ def test_landing_links_open_the_kick_in_the_tab_that_follows_them(
 def in_view(camera: Any, point: Any, margin: float = 0.9) -> bool:
     """True when ``point`` (m) lies within the camera's vertical field of view (times
     ``margin``) around its viewing direction (+z of its OpenCV-convention frame, ``wxyz``)."""
-    import numpy as np
-
     from designer.frames import wxyz_to_matrix
 
     eye = np.asarray(camera.position, dtype=float)
@@ -588,8 +594,6 @@ def longest_out_of_view(samples: Sequence[tuple[Any, ...]]) -> int:
 def project(page: Any, camera: Any, point: Any) -> tuple[float, float]:
     """The page's pixel (x, y) where the tab's camera draws ``point`` (m): a pinhole of the
     camera's vertical field of view over the scene's canvas (OpenCV axes, ``wxyz``)."""
-    import numpy as np
-
     from designer.frames import wxyz_to_matrix
 
     box = page.locator("canvas").first.bounding_box()
@@ -609,8 +613,6 @@ def pick_option(page: Any, label: str, option: str) -> None:
 
 
 def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) -> None:
-    import numpy as np
-
     from server.editor.scene import FIELDS
 
     tab = open_editor(designer, page)
@@ -770,8 +772,6 @@ def test_plots_show_elements_the_kick_leg_unclipped_labels_and_cursors_on_the_ti
 ) -> None:
     """One editor tab's Plots: every joint of the kick leg, the element boundaries and no
     clipped label; then the cursors follow the timeline on a scrub and on playback."""
-    import numpy as np
-
     tab = open_editor(designer, page)
     plots_tab(page)
     traj = tab.session.preview(validate=False).traj
@@ -875,8 +875,6 @@ def test_simulated_com_zmp_over_the_plan_and_the_camera_follows_the_ball(
     designer: Any, page: Any
 ) -> None:
     import types
-
-    import numpy as np
 
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
