@@ -27,7 +27,9 @@ wind-up, NimbRo-OP2X's knees are slower). Each element is changed only as far as
    toward the destination's stance in quarters; the torso's rise, then its angles, its forward
    and last its sideways offset (the weight shift) in steps. The least-changed candidate that
    both legs reach within their limits (with ``JOINT_MARGIN_DEG`` to spare) is kept; an
-   element whose samples between its ends still fail is shrunk one step further;
+   element whose samples between its ends still fail moves to the least-changed candidate
+   beyond it for which they pass (the least-changed one reached, if none does): a support leg
+   out of reach is the torso's to answer, not the swinging foot's;
 2. *joint speeds* (the servo's no-load speed, as validation checks it): the element whose motion
    is too fast (for the follow-through after a swing, the swing) is lengthened by the ratio of
    the peak speed to the limit, +3 %;
@@ -48,6 +50,7 @@ from __future__ import annotations
 import math
 import re
 import threading
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -309,24 +312,19 @@ def _reachable(robot: Robot, torso: FloatArray, soles: dict[str, FloatArray]) ->
     return ok
 
 
-def _fit_key(
+def _reachable_levels(
     fit: _ElementFit, previous: dict[str, Pose], robot: Robot, scale: float, min_cost: int
-) -> bool:
-    """Move ``fit`` to the least-changed levels (cost = torso level + foot level ≥ ``min_cost``,
-    no lower than the levels it has) whose end pose both legs reach; False if none does."""
+) -> Iterator[tuple[int, int]]:
+    """The (torso, foot) levels whose end pose both legs reach, least changed first (cost =
+    torso level + foot level ≥ ``min_cost``, no lower than the levels ``fit`` has)."""
     swing = _swing_foot(fit.source)
     feet = range(len(_FOOT_LEVELS)) if swing is not None else range(1)
     candidates = sorted(
-        (
-            (tl + fl, tl, fl)
-            for tl in range(fit.torso_level, len(_TORSO_LEVELS))
-            for fl in feet
-            if fl >= fit.foot_level and tl + fl >= min_cost
-        ),
+        (tl + fl, tl, fl)
+        for tl in range(fit.torso_level, len(_TORSO_LEVELS))
+        for fl in feet
+        if fl >= fit.foot_level and tl + fl >= min_cost
     )
-    if not candidates:
-        return False
-    chosen = None
     for start in range(0, len(candidates), CANDIDATE_BATCH):
         batch = candidates[start : start + CANDIDATE_BATCH]
         rows = []
@@ -339,15 +337,37 @@ def _fit_key(
         key[..., 3:] = np.radians(key[..., 3:])
         T = pose_to_transform(key)
         ok = _reachable(robot, T[:, 1], {"left": T[:, 0], "right": T[:, 2]})
-        if ok.any():
-            chosen = batch[int(np.argmax(ok))]
+        yield from ((tl, fl) for (_, tl, fl), reached in zip(batch, ok, strict=True) if reached)
+
+
+def _fit_key(
+    fit: _ElementFit,
+    previous: dict[str, Pose],
+    robot: Robot,
+    scale: float,
+    min_cost: int,
+    clears: Callable[[], bool] | None = None,
+) -> bool:
+    """Move ``fit`` to the least-changed levels (:func:`_reachable_levels`) whose end pose both
+    legs reach and, given ``clears`` (called with ``fit`` at the candidate's levels), that it
+    accepts; to the least-changed reachable one if it accepts none. False if none reaches."""
+    chosen = None
+    held = fit.torso_level, fit.foot_level
+    for levels in _reachable_levels(fit, previous, robot, scale, min_cost):
+        chosen = chosen or levels
+        if clears is None:
+            break
+        fit.torso_level, fit.foot_level = levels
+        accepted = clears()
+        fit.torso_level, fit.foot_level = held
+        if accepted:
+            chosen = levels
             break
     if chosen is None:
         return False
-    _, tl, fl = chosen
-    if (tl, fl) != (fit.torso_level, fit.foot_level):
+    if chosen != held:
         fit.why.add("reach")
-    fit.torso_level, fit.foot_level = tl, fl
+    fit.torso_level, fit.foot_level = chosen
     return True
 
 
@@ -455,7 +475,12 @@ def _settle(kick: Kick, fits: list[_ElementFit], robot: Robot, scale: float) -> 
         moved = False
         for i in sorted(_interior_failures(current, robot)):
             cost = fits[i].torso_level + fits[i].foot_level + 1
-            moved |= _fit_key(fits[i], _previous(current, robot, i), robot, scale, cost)
+
+            def clears(i: int = i) -> bool:
+                return i not in _interior_failures(_chain(kick, fits, robot, scale), robot)
+
+            previous = _previous(current, robot, i)
+            moved |= _fit_key(fits[i], previous, robot, scale, cost, clears)
         if not moved:
             break
         current = _chain(kick, fits, robot, scale)
