@@ -427,6 +427,8 @@ class PreviewApproach(_ApproachBase):
             landing = current.step.foot_end(self.support)
             self._error = np.asarray(pose_relative(target, landing))
             if self.tolerance.holds(self._error):
+                if walk.landing is not None:  # the step lands the support foot at the target
+                    walk.landing.land_at(current.step, target)
                 self.hybrid.preview_kick(self.kick, self.trajectory)
                 self._triggered = True
                 return

@@ -18,6 +18,20 @@ proportion (nothing for a step in place, a little for the short correcting steps
 kick). The offset is faded in along the swing with its ground profile (none at lift-off, all of
 it at touchdown) and kept within the stance limits; the COM plan (the ZMP on the real feet) is
 not changed. Steady, the servos then put the foot where the plan wants it.
+
+Scaled through zero, the offset under-corrects short swings: a step in place lags too (the
+raw lag, plan less encoders plus the offset applied, is 1.0 cm for a step in place, 1.8-2.1 cm
+for 2 cm, 2.5 cm for 4 cm and 2.4-3.5 cm for the 6 cm strides: ``play`` darwin_op
+preview_front_left), so a short step lands about 1 cm short where a stride lands within 3 mm.
+:meth:`LandingCorrection.expected_error` predicts it for a planned step, the raw lag taken as
+linear in the travel between the step in place's (``in_place``, learnt from the landings too
+short to correct, pooled over both feet, y and yaw mirrored) and the learnt travel's: the error
+``(1 - s)·in_place + s·residual`` at ``s`` of the learnt travel, ``residual`` what the strides
+still miss. The walk itself is left as it lands (a floor for short steps everywhere was tried:
+designer/walk/README.md); a controller that needs one step's foot at a given place asks for it
+(:meth:`LandingCorrection.land_at`: the preview kick's support foot,
+:class:`designer.controllers.approach.PreviewApproach`), and that step's offset moves the
+target there and makes up the predicted error.
 """
 
 from __future__ import annotations
@@ -29,7 +43,7 @@ from ..robot.ik import sole_in_torso
 from ..robot.platform import Robot
 from .queue import Played
 from .se2 import pose_global, pose_relative, wrap
-from .step import Side, Step, other
+from .step import Pose2, Side, Step, other
 from .swing import ground_profile, single_support_phase
 
 GAIN = 0.8
@@ -67,6 +81,22 @@ def travel_size(travel: FloatArray) -> FloatArray:
     return np.array([d, d, abs(float(travel[2]))])
 
 
+def mirrored(v: FloatArray, side: Side) -> FloatArray:
+    """A planar offset (3,) (x, y, yaw) of the ``side`` foot as the left foot's, or back: y
+    and yaw negated for the right foot."""
+    return np.asarray(v if side == "left" else v * np.array([1.0, -1.0, -1.0]))
+
+
+def swing_travel(step: Step) -> FloatArray:
+    """``step``'s swing foot's planned planar travel (3,; m, m, rad) in its support sole's
+    frame."""
+    swing = other(step.support)
+    base = step.foot_start(step.support)
+    travel = pose_relative(step.foot_end(swing), base) - pose_relative(step.foot_start(swing), base)
+    travel[2] = float(wrap(travel[2]))
+    return np.asarray(travel)
+
+
 def measured_landing(robot: Robot, q: FloatArray, landed: Side) -> FloatArray:
     """The ``landed`` sole's planar pose (3,) (m, m, rad) in the other sole's frame, from joint
     angles ``q`` (nj,) rad (``robot.joint_names`` order), both soles taken as flat on the ground."""
@@ -90,6 +120,14 @@ class LandingCorrection:
         self.offsets: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self.sizes: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self.errors: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self.residuals: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        """Per foot, the landing error (3,) left along the axes corrected (moving average)."""
+        self.in_place = np.zeros(3)
+        """The raw lag (3,) of a step in place (plan less landing plus the offset applied, m,
+        m, rad; the left foot's: a right foot's y and yaw mirrored), from the landings too
+        short to correct along an axis (moving average; the walk's start steps in place)."""
+        self._in_place_seen = np.zeros(3, dtype=bool)
+        self._exact: tuple[Step, FloatArray] | None = None
         self._measured: Played | None = None
 
     def measure(self, current: Played, previous: Played | None, time: float, q: FloatArray) -> None:
@@ -110,6 +148,14 @@ class LandingCorrection:
         err[2] = float(wrap(err[2]))
         self.errors[landed] = err
         along = size >= TRAVEL
+        applied = self.offset(previous.step) if previous.step.kind in CORRECTED else np.zeros(3)
+        raw = mirrored(err + applied, landed)
+        learnt = self.in_place + GAIN * (raw - self.in_place)
+        known = np.where(self._in_place_seen, learnt, raw)
+        self.in_place = np.where(along, self.in_place, known)
+        self._in_place_seen |= ~along
+        residual = self.residuals[landed]
+        self.residuals[landed] = np.where(along, residual + GAIN * (err - residual), residual)
         # the offset at full size, and the travel it was learnt at (both moving averages)
         offset = self.offsets[landed] + GAIN * err
         self.offsets[landed] = np.where(along, np.clip(offset, -LIMIT, LIMIT), self.offsets[landed])
@@ -117,19 +163,43 @@ class LandingCorrection:
             along, self.sizes[landed] + GAIN * (size - self.sizes[landed]), self.sizes[landed]
         )
 
+    def _scale(self, swing: Side, travel: FloatArray) -> FloatArray:
+        """(3,) a ``swing`` foot's planned travel (3,; m, m, rad in the support sole's frame) as
+        a fraction (0-1) of the travel its offset was learnt on (0 before any was)."""
+        learnt = self.sizes[swing]
+        scale = np.clip(travel_size(travel) / np.where(learnt > 0, learnt, 1.0), 0.0, 1.0)
+        return np.asarray(np.where(learnt > 0, scale, 0.0))
+
     def offset(self, step: Step) -> FloatArray:
         """The swing target's offset (3,) (m, m, rad in the support sole's frame) for ``step``:
         the swing foot's learnt offset, scaled down for a swing shorter than those it was learnt
-        on."""
+        on; for the step of :meth:`land_at`, moved there."""
         swing = other(step.support)
+        travel = swing_travel(step)
+        offset = self.offsets[swing] * self._scale(swing, travel)
+        if self._exact is not None and step is self._exact[0]:
+            offset = offset + self._exact[1] + self.expected_error(swing, travel)
+        return np.asarray(offset)
+
+    def land_at(self, step: Step, pose: Pose2) -> None:
+        """Land ``step``'s swing foot at planar pose ``pose`` (walk frame; near its planned
+        landing): its offset moves the target there and makes up the error
+        :meth:`expected_error` predicts (a controller's, for the one step whose landing it
+        needs, such as the preview kick's support foot)."""
         base = step.foot_start(step.support)
-        travel = pose_relative(step.foot_end(swing), base) - pose_relative(
-            step.foot_start(swing), base
+        rel = np.asarray(pose_relative(pose, base)) - pose_relative(
+            step.foot_end(other(step.support)), base
         )
-        travel[2] = float(wrap(travel[2]))
-        learnt = self.sizes[swing]
-        scale = np.clip(travel_size(travel) / np.where(learnt > 0, learnt, 1.0), 0.0, 1.0)
-        return np.asarray(self.offsets[swing] * np.where(learnt > 0, scale, 0.0))
+        rel[2] = float(wrap(rel[2]))
+        self._exact = (step, rel)
+
+    def expected_error(self, swing: Side, travel: FloatArray) -> FloatArray:
+        """Where the ``swing`` foot, planned to travel ``travel`` (3,; m, m, rad in the support
+        sole's frame) in a walking step, is expected to land short of its plan (3,): plan less
+        landing in the support sole's frame, with the offset :meth:`swing_pose` gives it
+        (module docstring)."""
+        s = self._scale(swing, travel)
+        return np.asarray((1.0 - s) * mirrored(self.in_place, swing) + s * self.residuals[swing])
 
     def _within_stance(self, rel: FloatArray, swing: Side) -> FloatArray:
         """``rel`` (swing sole in the support sole's frame) clamped to the stance limits, as the

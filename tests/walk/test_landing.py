@@ -3,6 +3,8 @@ and what it buys in MuJoCo: the walk goes where it is told (issue 22, item 3).""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -146,3 +148,40 @@ def test_the_authors_walk_at_top_speed_sideways_and_starting_and_stopping(darwin
     go, stand = WalkCommand(0.15, 0.0, 0.0, 2.0), WalkCommand(0.0, 0.0, 0.0, 1.0)
     again = simulate_walk(darwin, [go, stand, go, stand, go], opts).result
     assert not again.fell and again.stopped and again.displacement_m[0] > 0.6
+
+
+def test_a_step_in_place_teaches_its_lag_and_land_at_makes_it_up(darwin):
+    """The raw lag of a landing too short to correct (here 1 cm) is what a step in place of
+    either foot is expected to land short by (mirrored); :meth:`land_at` moves that step's
+    swing target at touchdown by the way to the pose asked for and by the error predicted."""
+    previous, current = walking_steps(darwin)
+    landed = current.step.support
+    base = np.asarray(previous.step.foot_start(other(landed)))
+    planned = np.asarray(previous.step.foot_end(landed))
+    # the same landing as a step in place: the foot planned to end where it started
+    in_place = replace(previous.step, **{f"{landed}_start": tuple(planned)})
+    short = pose_global(pose_relative(planned, base) - [0.01, 0.0, 0.0], base)
+    feet = {landed: short, other(landed): base}
+    fix = LandingCorrection(darwin)
+    single = current.time + current.step.ph_single[0] * current.step.period
+    played = Played(previous.time, in_place, previous.segment)
+    fix.measure(current, played, single, legs_q(darwin, feet["left"], feet["right"]))
+    assert not fix.offsets[landed].any()  # too short to correct
+    np.testing.assert_allclose(fix.in_place, [0.01, 0, 0], atol=1e-3)
+    for side in ("left", "right"):  # the servos' lag, either foot
+        np.testing.assert_allclose(fix.expected_error(side, np.zeros(3)), [0.01, 0, 0], atol=1e-3)
+    step = current.step
+    swing = other(step.support)
+    support = np.asarray(step.foot_start(step.support))
+    end = np.zeros(6)
+    end[[0, 1, 5]] = step.foot_end(swing)
+    rel_end = pose_relative(end[[0, 1, 5]], support)
+    travel = rel_end - pose_relative(step.foot_start(swing), support)
+    expected = fix.expected_error(swing, travel)
+    assert expected[0] > 0.0  # nothing learnt for this foot's strides: the lag in place
+    fix.land_at(step, pose_global(rel_end + np.array([0.004, 0.0, 0.0]), support))
+    touchdown = current.time + step.ph_single[1] * step.period
+    moved = pose_relative(fix.swing_pose(current, touchdown, end)[[0, 1, 5]], support)
+    np.testing.assert_allclose(moved - rel_end, expected + np.array([0.004, 0.0, 0.0]), atol=1e-9)
+    other_step = replace(step)  # any other step: no such offset
+    assert not fix.offset(other_step).any()
