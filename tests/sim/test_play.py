@@ -332,16 +332,11 @@ def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
 STATIONARY_PLAY_M = 1.85  # front_right's mean over compare --trials 20 (README, Table I)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 22: at the authors' walk darwin_op's preview_front_right from 0.5 m at -20 deg "
-    "rolls the ball 0.09 m (from straight ahead 1.76 m; walk --preview-kick 2.33 m): the "
-    "preview kicks want re-designing for the approach's handover (designer/walk/README.md)",
-)
 def test_a_preview_file_kicks_inside_the_walk() -> None:
     """From 0.5 m at -20°, at least 0.7 of the stationary kick's distance in ``compare`` (issue
     11's bar; measured 1.45 m, 0.78 of it; 0.81 m before the follow-through), within the
-    paper's times."""
+    paper's times. At the authors' walk (issue 22) 0.09 m, the kick's support foot landing
+    short of the trigger's target; landed there (``LandingCorrection.land_at``) 1.44 m."""
     robot = load_robot("darwin_op")
     r = play(load_kick(PREVIEW_RIGHT), robot, approach=0.5, bearing_deg=-20.0)
     assert r.type == "preview" and not r.fell and r.kicked
