@@ -29,7 +29,9 @@ the robot walks after the ball again. Three kinds:
   (:class:`designer.preview.hybrid.HybridController`: walk → preview kick → walk without
   stopping), triggered at a walk step on the kick foot whose landing of the other foot (the
   kick's support) lies within the tolerances of where the kick meets the ball
-  (:func:`designer.preview.kick_plan.ball_in_support`).
+  (:func:`designer.preview.kick_plan.ball_in_support`); that step then lands the support foot
+  there (:meth:`designer.walk.landing.LandingCorrection.land_at`: the way from its planned
+  landing, and what a short step is expected to land short by).
 
 Planar poses ``(x, y, yaw)`` m, m, rad in the walk's frame (:mod:`designer.walk.se2`).
 """
@@ -90,7 +92,10 @@ the ball then lies 0-2 cm beyond that point, where the shipped darwin_op preview
 -0.01 / 0 / 0.01 / 0.02 / 0.03 m: 0.33 / 2.33 / 2.13 / 1.83 / 1.66 m; 1 cm nearer the lifting
 kick foot meets the ball)."""
 PREVIEW_TOLERANCE = Tolerance(0.01, 0.01, 10.0)
-"""The preview kick's alignment tolerances (m forward, m sideways, deg)."""
+"""The preview kick's alignment tolerances (m forward, m sideways, deg) of the planned landing
+of the kick's support foot; the step then lands it at the target. Tighter (0.005 m forward)
+the approach walks on and its kick foot pushes the ball (measured in ``play``: darwin_op
+preview_front_left never aligned, preview_front_right 0.12 m)."""
 
 APPROACH_SPEED = (0.12, 0.05, 0.6)
 """The fastest the approach walks (vx m/s, vy m/s, vyaw rad/s, each ±; within the platform's
@@ -393,9 +398,9 @@ class PreviewApproach(_ApproachBase):
     @property
     def sighted_from(self) -> tuple[Sighted, FloatArray] | None:
         """The step's support sole (:func:`sighting_sole`): the kick is aligned by where the
-        support foot lands against the ball (measured, ``play`` from 0.5 m: preview_front_right
-        1.76 m, preview_front_left 0.37 m, no fall; sighted from the torso 0.08 m and a fall,
-        2.25 m)."""
+        support foot lands against the ball (measured, ``play`` from 0.5 m, before the support
+        foot landed at the target: preview_front_right 1.76 m, preview_front_left 0.37 m, no
+        fall; sighted from the torso 0.08 m and a fall, 2.25 m)."""
         p = self._last_poses()
         return None if p is None else sighting_sole(p)
 
