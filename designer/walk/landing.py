@@ -37,13 +37,14 @@ target there and makes up the predicted error.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from ..robot.ik import sole_in_torso
 from ..robot.platform import Robot
 from .queue import Played
 from .se2 import pose_global, pose_relative, wrap
-from .step import Pose2, Side, Step, other
+from .step import Side, Step, other
 from .swing import ground_profile, single_support_phase
 
 GAIN = 0.8
@@ -181,15 +182,13 @@ class LandingCorrection:
             offset = offset + self._exact[1] + self.expected_error(swing, travel)
         return np.asarray(offset)
 
-    def land_at(self, step: Step, pose: Pose2) -> None:
+    def land_at(self, step: Step, pose: ArrayLike) -> None:
         """Land ``step``'s swing foot at planar pose ``pose`` (walk frame; near its planned
         landing): its offset moves the target there and makes up the error
         :meth:`expected_error` predicts (a controller's, for the one step whose landing it
         needs, such as the preview kick's support foot)."""
         base = step.foot_start(step.support)
-        rel = np.asarray(pose_relative(pose, base)) - pose_relative(
-            step.foot_end(other(step.support)), base
-        )
+        rel = pose_relative(pose, base) - pose_relative(step.foot_end(other(step.support)), base)
         rel[2] = float(wrap(rel[2]))
         self._exact = (step, rel)
 

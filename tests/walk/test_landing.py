@@ -159,7 +159,11 @@ def test_a_step_in_place_teaches_its_lag_and_land_at_makes_it_up(darwin):
     base = np.asarray(previous.step.foot_start(other(landed)))
     planned = np.asarray(previous.step.foot_end(landed))
     # the same landing as a step in place: the foot planned to end where it started
-    in_place = replace(previous.step, **{f"{landed}_start": tuple(planned)})
+    pose = (float(planned[0]), float(planned[1]), float(planned[2]))
+    if landed == "left":
+        in_place = replace(previous.step, left_start=pose)
+    else:
+        in_place = replace(previous.step, right_start=pose)
     short = pose_global(pose_relative(planned, base) - [0.01, 0.0, 0.0], base)
     feet = {landed: short, other(landed): base}
     fix = LandingCorrection(darwin)
