@@ -22,7 +22,8 @@ STOP_MEETS_THE_BALL = (
 )
 PREVIEW_REDESIGN = (
     "issue 22: darwin_op's preview kicks do not play at the authors' walk yet (from 0.3 m ahead "
-    "in the live walk preview_front_right rolls the ball 0.07 m; play from 0.5 m ahead 1.76 m; "
+    "in the live walk preview_front_right rolls the ball 0.13 m, struck 0.39 s after the trigger; "
+    "play from 0.5 m ahead 1.92 m; "
     "designer/walk/README.md)"
 )
 
