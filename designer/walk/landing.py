@@ -141,6 +141,8 @@ class LandingCorrection:
         if time - current.time < step.ph_single[0] * step.period:
             return
         self._measured = current
+        if abs(previous.time + previous.step.period - current.time) > 1e-6:
+            return  # another controller played between them (a preview kick): not a landing
         landed = step.support
         base = previous.step.foot_start(other(landed))
         plan = pose_relative(previous.step.foot_end(landed), base)
