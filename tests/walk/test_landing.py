@@ -189,3 +189,23 @@ def test_a_step_in_place_teaches_its_lag_and_land_at_makes_it_up(darwin):
     np.testing.assert_allclose(moved - rel_end, expected + np.array([0.004, 0.0, 0.0]), atol=1e-9)
     other_step = replace(step)  # any other step: no such offset
     assert not fix.offset(other_step).any()
+
+
+def test_no_landing_is_measured_across_a_gap_in_the_walk(darwin):
+    """A step resumed after another controller played (a preview kick) is not measured against
+    the step played before it: that one swung the other foot, a second or more before."""
+    previous, current = walking_steps(darwin)
+    landed = current.step.support
+    base = np.asarray(previous.step.foot_start(other(landed)))
+    planned = np.asarray(previous.step.foot_end(landed))
+    short = pose_global(pose_relative(planned, base) - [0.01, 0.0, 0.0], base)
+    feet = {landed: short, other(landed): base}
+    q = legs_q(darwin, feet["left"], feet["right"])
+    before = replace(previous, time=previous.time - 1.0)  # a kick of 1 s between them
+    fix = LandingCorrection(darwin)
+    single = current.time + current.step.ph_single[0] * current.step.period
+    fix.measure(current, before, single, q)
+    assert not fix.offsets[landed].any() and not fix.in_place.any()
+    fix._measured = None
+    fix.measure(current, previous, single, q)  # played one after the other: measured
+    assert fix.offsets[landed][0] > 0.0
