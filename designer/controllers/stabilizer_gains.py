@@ -1,21 +1,21 @@
 """The stationary kick's support-leg gyro channels derived from the model (issue 22): the
 ``[stabilizer]`` ``ankle``, ``knee`` (pitch rate) and ``ankle_roll``, ``hip_roll`` (roll rate)
-gains and limits from the robot's mass, its COM over single support, its sole and its servos.
+gains and limits from the robot's mass, inertia and COM over single support, its sole and its
+servos.
 
 A body rolling (or pitching) at θ̇ about the support ankle moves its centre of mass at h·θ̇
 (h: the COM's height over the ankle axis), so its capture point lies h·θ̇/ω beyond the COM
 (ω = √(g/z), z the COM's height over the ground). The support leg stops the capture point when
-it puts the centre of pressure there: a moment m·g·h·θ̇/ω on the sole. The leg's joints of one
-plane are in series, so the offsets of its channels add up in that moment (measured: the knee
-channel at 3.5× the ankle's capture gain alone puts the unpushed kick's centre of pressure on the
-sole's edge, designer/sim/README.md); a position servo of stiffness kp turns an offset into
-kp × offset, so the plane's channels together ask m·g·h/(kp·ω) rad per rad/s. The sole carries
-that moment only while the centre of pressure stays on it: at most m·g·d, d the COM's least
-distance over single support to the nearer sole edge across (roll) or along (pitch) the foot,
-so the channels together ask at most m·g·d/kp rad; beyond it the foot only rocks on its edge.
-Each plane's gain and limit are shared between its two channels in the ratio of the paper's
-authors' BasicKick gains (Config_OP_Kick.lua: ankleImuParamX 0.2, kneeImuParamX 0.7;
-ankleImuParamY 0.7, hipImuParamY 0.3; ../shared/upenn/authors_2012.toml).
+it puts the centre of pressure there, h·θ̇/ω off the COM. A channel's offset δ (rad) makes its
+servo push kp·δ at once; how far that moves the support sole's centre of pressure, s (m per rad),
+is the rigid-contact response of the whole body to that torque (pinocchio's mass matrix and sole
+Jacobian, the sole fixed, at rest): at the ankle nearly kp/(m·g), at the knee and the hip roll a
+part of it. The plane's two channels, shared in the ratio r of the paper's authors' BasicKick gains
+(Config_OP_Kick.lua: ankleImuParamX 0.2, kneeImuParamX 0.7; ankleImuParamY 0.7, hipImuParamY 0.3;
+../shared/upenn/authors_2012.toml), then have the gains r·(h/ω)/Σ r·s rad per rad/s. The sole
+carries the shift only while the centre of pressure stays on it, d: the COM's least distance over
+single support to the nearer sole edge across (roll) or along (pitch) the foot; the channels'
+limits r·d/Σ r·s keep it there (beyond it the foot only rocks on its edge).
 """
 
 from __future__ import annotations
@@ -24,40 +24,50 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
-from ..motion.trajectory import Trajectory
+from ..errors import KickDesignerError
+from ..frames import FloatArray, pose_to_transform
+from ..motion.trajectory import Trajectory, base_configuration
 from ..motion.zmp import GRAVITY
 from ..robot.ik import leg_geometry
 from ..robot.platform import Robot
+from .compensation import joint_servo_figures
 
 PITCH_SHARES = {"ankle": 0.2, "knee": 0.7}
-"""The authors' kick pitch-rate gains (ankleImuParamX, kneeImuParamX): the split of the pitch
-plane's gain and limit."""
+"""The authors' kick pitch-rate gains (ankleImuParamX, kneeImuParamX): the pitch plane's split."""
 ROLL_SHARES = {"ankle_roll": 0.7, "hip_roll": 0.3}
 """The authors' kick roll-rate gains (ankleImuParamY, hipImuParamY): the split in roll."""
+_JOINTS = {
+    "ankle": "ankle_pitch",
+    "knee": "knee",
+    "ankle_roll": "ankle_roll",
+    "hip_roll": "hip_roll",
+}
+_SAMPLES = 12  # single-support samples the sole response is averaged over
 
 
 @dataclass(frozen=True)
 class DerivedChannel:
-    """One channel from the model: ``gain`` rad per rad/s, ``max_deg`` its limit, deg."""
+    """One channel from the model: ``gain`` rad per rad/s, ``max_deg`` its limit, deg, and
+    ``cop_m_per_rad``: the support sole's centre-of-pressure shift per rad of its offset."""
 
     gain: float
     max_deg: float
+    cop_m_per_rad: float
 
 
 @dataclass(frozen=True)
 class SupportFeedback:
     """The support leg's gyro channels derived from one kick's single support, and the figures
-    they rest on (SI: kg, m, 1/s, N·m/rad). ``channels`` by ``[stabilizer]`` key."""
+    they rest on (SI: kg, m, 1/s). ``channels`` by ``[stabilizer]`` key."""
 
     mass_kg: float
     com_height_m: float  # z: the COM over the ground, mean over single support
     com_over_ankle_m: float  # h: the COM over the ankle axis
     omega: float  # √(g/z), 1/s
-    kp: float  # the servo's position gain, N·m/rad
     edge_across_m: float  # least COM distance to the sole's nearer side edge
     edge_along_m: float  # least COM distance to the sole's heel or toe edge
-    plane_gain: float  # m·g·h / (kp·ω): each plane's channels together, rad per rad/s
     channels: dict[str, DerivedChannel]
 
 
@@ -77,37 +87,83 @@ def _edge_distances(
     return float(across.min()), float(along.min())
 
 
-def _shared(gain: float, limit_deg: float, shares: dict[str, float]) -> dict[str, DerivedChannel]:
-    total = sum(shares.values())
-    return {k: DerivedChannel(gain * w / total, limit_deg * w / total) for k, w in shares.items()}
+def sole_response(robot: Robot, traj: Trajectory, side: str, samples: FloatArray) -> FloatArray:
+    """The ``side`` sole's centre-of-pressure shift (m per rad of servo offset; columns x, y in
+    the world-aligned sole frame) for each leg joint of that side (rows in the platform's leg
+    order), the sole fixed and the body at rest, averaged over the sample indices ``samples``."""
+    model = robot.pin_model
+    data = model.createData()
+    frame = model.getFrameId(f"{side}_sole", pin.FrameType.OP_FRAME)
+    cols = robot.leg_index[side]
+    v_index = [model.joints[model.getJointId(robot.joint_names[c])].idx_v for c in cols]
+    kp = joint_servo_figures(robot)[0][cols]
+    Q = robot.pin_configuration(
+        base_configuration(pose_to_transform(traj.torso[samples])), traj.q[samples]
+    )
+    out = np.zeros((len(cols), 2))
+    for q in Q:
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        J = pin.getFrameJacobian(model, data, frame, pin.LOCAL_WORLD_ALIGNED)
+        MinvJt = np.linalg.solve(M, J.T)
+        # the sole's wrench on the robot per unit joint torque: -(J M^-1 J^T)^-1 J M^-1
+        W = -np.linalg.solve(J @ MinvJt, MinvJt.T)[:, v_index]
+        out += np.stack([W[4], -W[3]], axis=1) * kp[:, None]  # (m_y, -m_x) / F_z: the CoP shift
+    return out / (len(Q) * robot.mass * GRAVITY)
 
 
-def support_feedback(robot: Robot, traj: Trajectory, supports: list[str]) -> SupportFeedback:
+def _plane(
+    shares: dict[str, float], s: dict[str, float], reach: float, edge: float
+) -> dict[str, DerivedChannel]:
+    """One plane's channels: ``reach`` the capture point's offset per rad/s (h/ω, m·s),
+    ``edge`` the sole left (m), ``s`` each channel's CoP shift per rad (signed as its plane's
+    ankle's)."""
+    lever = sum(w * s[k] for k, w in shares.items())
+    return {
+        k: DerivedChannel(w * reach / lever, math.degrees(w * edge / lever), s[k])
+        for k, w in shares.items()
+    }
+
+
+def support_feedback(
+    robot: Robot, traj: Trajectory, supports: list[str], kick_name: str = ""
+) -> SupportFeedback:
     """The support leg's channels for ``traj``'s single support (``supports``: one label per
-    sample, ``left``, ``right`` or ``double``); :class:`ValueError` without single support."""
+    sample, ``left``, ``right`` or ``double``); :class:`KickDesignerError` naming ``kick_name``
+    without single support."""
     labels = np.asarray(supports)
     sides = [s for s in ("left", "right") if (labels == s).any()]
     if not sides:
-        raise ValueError("no single support: the support leg's channels rest on one foot")
-    m, kp = robot.mass, robot.spec.servo.kp
+        raise KickDesignerError(
+            f"kick {kick_name!r}: no single support: the support leg's channels rest on one foot"
+        )
     edges = [_edge_distances(robot, traj, side, labels == side) for side in sides]
     across, along = min(e[0] for e in edges), min(e[1] for e in edges)
     z = float(traj.com[labels != "double", 2].mean())
     h = z - min(-float(leg_geometry(robot, side).ankle_to_sole[2]) for side in sides)
     omega = math.sqrt(GRAVITY / z)
-    gain = m * GRAVITY * h / (kp * omega)
-    budget = m * GRAVITY / kp  # rad of offset per m of centre-of-pressure travel
+    side = sides[0]
+    on = np.flatnonzero(labels == side)
+    response = sole_response(
+        robot, traj, side, on[np.linspace(0, len(on) - 1, _SAMPLES).astype(int)]
+    )
+    slot = {"hip_roll": 1, "knee": 3, "ankle_pitch": 4, "ankle_roll": 5}
+    s = {}
+    for plane, ankle in ((0, "ankle"), (1, "ankle_roll")):
+        sign = math.copysign(1.0, response[slot[_JOINTS[ankle]], plane])
+        for key in PITCH_SHARES if plane == 0 else ROLL_SHARES:
+            s[key] = sign * float(response[slot[_JOINTS[key]], plane])
     return SupportFeedback(
-        mass_kg=m,
+        mass_kg=robot.mass,
         com_height_m=z,
         com_over_ankle_m=h,
         omega=omega,
-        kp=kp,
         edge_across_m=across,
         edge_along_m=along,
-        plane_gain=gain,
         channels={
-            **_shared(gain, math.degrees(budget * along), PITCH_SHARES),
-            **_shared(gain, math.degrees(budget * across), ROLL_SHARES),
+            **_plane(PITCH_SHARES, s, h / omega, along),
+            **_plane(ROLL_SHARES, s, h / omega, across),
         },
     )

@@ -12,6 +12,7 @@ import pytest
 
 from designer.controllers.sensitivity import support_labels
 from designer.controllers.stabilizer_gains import PITCH_SHARES, ROLL_SHARES, support_feedback
+from designer.errors import KickDesignerError
 from designer.kick.io import dump_kick, kick_from_dict, load_kick
 from designer.motion.trajectory import generate
 from designer.robot.platform import load_robot
@@ -31,10 +32,9 @@ def front():
 
 def test_darwin_op_gains_are_the_derivation_on_its_front_kick(front) -> None:
     """ROBOTIS' model (2.925 kg, the COM 0.176 m over the ankle, 29.4 mm from the sole's inner
-    edge): 0.0617 rad per rad/s for each plane, 4.02 deg across and 4.48 deg along the foot."""
+    edge, 32.7 mm from the heel): ``[stabilizer]`` holds what the model gives."""
     robot, traj, supports = front
     derived = support_feedback(robot, traj, supports)
-    assert derived.plane_gain == pytest.approx(0.0617, abs=5e-4)
     spec = robot.spec.stabilizer
     for name, channel in derived.channels.items():
         shipped = getattr(spec, name)
@@ -43,31 +43,51 @@ def test_darwin_op_gains_are_the_derivation_on_its_front_kick(front) -> None:
         assert shipped.max_deg == pytest.approx(channel.max_deg, abs=0.01), name
 
 
-def test_each_plane_shares_the_capture_point_moment(front) -> None:
+def test_each_plane_puts_the_cop_on_the_capture_point_up_to_the_edge(front) -> None:
     robot, traj, supports = front
     d = support_feedback(robot, traj, supports)
-    g = 9.81
-    h = d.com_over_ankle_m
-    assert d.plane_gain == pytest.approx(d.mass_kg * g * h / (d.kp * math.sqrt(g / d.com_height_m)))
+    reach = d.com_over_ankle_m / d.omega  # capture point offset per rad/s, m·s
+    assert d.omega == pytest.approx(math.sqrt(9.81 / d.com_height_m))
     for shares, edge in ((PITCH_SHARES, d.edge_along_m), (ROLL_SHARES, d.edge_across_m)):
-        assert sum(d.channels[k].gain for k in shares) == pytest.approx(d.plane_gain)
-        limit = sum(d.channels[k].max_deg for k in shares)
-        assert limit == pytest.approx(math.degrees(d.mass_kg * g * edge / d.kp))
+        ch = [d.channels[k] for k in shares]
+        assert sum(c.gain * c.cop_m_per_rad for c in ch) == pytest.approx(reach)
+        assert sum(math.radians(c.max_deg) * c.cop_m_per_rad for c in ch) == pytest.approx(edge)
+        ratio = [w / sum(shares.values()) for w in shares.values()]
+        gains = [c.gain / sum(x.gain for x in ch) for c in ch]
+        assert gains == pytest.approx(ratio)
     # the support sole: the COM's nearer edges lie inside ROBOTIS' 0.104 x 0.066 m box
     assert 0.0 < d.edge_across_m < 0.033 and 0.0 < d.edge_along_m < 0.052
 
 
-def test_heavier_robot_or_softer_servo_asks_for_more(front) -> None:
+def test_the_ankle_moves_the_cop_as_its_servo_pushes(front) -> None:
+    """An ankle offset moves the sole's centre of pressure by about kp / (m·g) per rad (the foot
+    takes the servo's whole torque; measured in MuJoCo 10 ms after a 1 deg step: 6.9 mm in roll,
+    6.7 mm in pitch, against 7.3); the knee and the hip roll move it by less (a hip roll offset
+    turns the torso and the light leg more than it presses the sole)."""
+    robot, traj, supports = front
+    d = support_feedback(robot, traj, supports)
+    direct = robot.spec.servo.kp / (robot.mass * 9.81)
+    for ankle in ("ankle", "ankle_roll"):
+        assert d.channels[ankle].cop_m_per_rad == pytest.approx(direct, rel=0.2)
+    assert 0.0 < d.channels["knee"].cop_m_per_rad < 0.6 * d.channels["ankle"].cop_m_per_rad
+    assert 0.0 < d.channels["hip_roll"].cop_m_per_rad < 0.2 * d.channels["ankle_roll"].cop_m_per_rad
+
+
+def test_a_narrower_sole_limits_the_roll_channels_only(front) -> None:
+    """The left sole's inner edge 10 mm farther out: the COM is 10 mm nearer the edge, the roll
+    channels' limits shrink in that proportion, and no gain changes."""
     robot, traj, supports = front
     base = support_feedback(robot, traj, supports)
-    heavy = support_feedback(dataclasses.replace(robot, mass=2 * robot.mass), traj, supports)
-    servo = robot.spec.servo.model_copy(update={"kp": 2 * robot.spec.servo.kp})
-    stiff = dataclasses.replace(robot, spec=robot.spec.model_copy(update={"servo": servo}))
-    soft = support_feedback(stiff, traj, supports)
+    poly = [[x, y + 0.010 if y < 0 else y] for x, y in robot.spec.foot.polygon]
+    foot = robot.spec.foot.model_copy(update={"polygon": poly})
+    narrow = dataclasses.replace(robot, spec=robot.spec.model_copy(update={"foot": foot}))
+    d = support_feedback(narrow, traj, supports)
+    assert d.edge_across_m == pytest.approx(base.edge_across_m - 0.010)
+    scale = d.edge_across_m / base.edge_across_m
     for name, c in base.channels.items():
-        assert heavy.channels[name].gain == pytest.approx(2 * c.gain)
-        assert heavy.channels[name].max_deg == pytest.approx(2 * c.max_deg)
-        assert soft.channels[name].gain == pytest.approx(c.gain / 2)
+        assert d.channels[name].gain == pytest.approx(c.gain)
+        expected = c.max_deg * (scale if name in ROLL_SHARES else 1.0)
+        assert d.channels[name].max_deg == pytest.approx(expected)
 
 
 def test_no_single_support_is_an_error(front) -> None:
@@ -77,5 +97,5 @@ def test_no_single_support_is_an_error(front) -> None:
         e["support"] = "double"
     kick = kick_from_dict(doc)
     traj = generate(kick, robot)
-    with pytest.raises(ValueError, match="no single support"):
-        support_feedback(robot, traj, support_labels(kick, traj))
+    with pytest.raises(KickDesignerError, match="no single support"):
+        support_feedback(robot, traj, support_labels(kick, traj), kick.name)
