@@ -58,29 +58,31 @@ def test_stabilised_support_foot_stays_flat(front) -> None:
     assert on.cop_margin_min_m is not None and on.cop_margin_min_m >= 0.005
 
 
-# measured on the kick re-balanced over ROBOTIS' sole (issue 22; designer/sim/README.md, "The push
-# grid on ROBOTIS' sole"): 17 falls against 33, 2 where the unstabilised robot stands (4x and 5x
-# toward the inner edge at 1.49 s, just after the strike); the gains were tuned on the former model
-GRID_ON_ROBOTIS_SOLE = pytest.mark.xfail(
-    reason="ROBOTIS' sole: 17 falls against 33 stabilised, 2 of the stabiliser's own (4x and 5x"
-    " toward the inner edge at 1.49 s); the gains are the former model's",
+# measured with the gains derived for ROBOTIS' model (designer/controllers/stabilizer_gains.py;
+# designer/sim/README.md, "The push grid on ROBOTIS' sole"): 16 falls against 33, at the default
+# step and at half of it, one where the unstabilised robot stands (5x toward the inner edge at
+# 1.49 s): there the unstabilised robot falls at 3-3.5x and stands at 3.75-5x (its swing foot,
+# set down by the push, catches it and the rebound stays on the support foot), and the stabilised
+# one's fall is decided by its state before the push (cut from 0.6 s on it stands, from 1.0 s on
+# it falls): not a gain the channels can be derived to
+OWN_FALL_AT_THE_STRIKE = pytest.mark.xfail(
+    reason="ROBOTIS' model: 1 fall of the stabiliser's own of 48 (5x toward the inner edge at"
+    " 1.49 s, where the unstabilised robot falls at 3-3.5x and stands at 3.75-5x)",
     strict=True,
 )
 
 
-@GRID_ON_ROBOTIS_SOLE
+@OWN_FALL_AT_THE_STRIKE
 def test_stabiliser_cuts_the_falls_of_the_push_grid_and_adds_none(grid) -> None:
     """48 side pushes (3-5x the trial push, 8 times, both ways): with the stabiliser the kick
-    re-tuned for the DC servos (issue 9 item 6) falls 15 times against 33 without, and never
-    where it stands without. The authors' gains as rad per rad/s: 24 against 40 of 96, 3 falls
-    of their own."""
+    re-tuned for the DC servos (issue 9 item 6) fell 15 times against 33 without on the former
+    model, and never where it stands without. The authors' gains as rad per rad/s: 24 against
+    40 of 96, 3 falls of their own."""
     assert grid.falls_off >= 10  # the grid does push the unstabilised robot over
     assert grid.worse == ()
 
 
-@GRID_ON_ROBOTIS_SOLE
 def test_stabiliser_falls_at_most_half_as_often(grid) -> None:
-    """Issue 9's bar: at most half the unstabilised falls (15 against 33; the authors' ankle and
-    hip channels alone fall 18 times: the swing leg's counterweight, ``swing_hip_roll``, saves
-    the 4x pushes over the support foot's outer edge; designer/sim/README.md)."""
+    """Issue 9's bar: at most half the unstabilised falls (the gains derived for ROBOTIS' model:
+    16 against 33; the gains tuned on the former model: 17 against 33; designer/sim/README.md)."""
     assert 2 * grid.falls_on <= grid.falls_off, (grid.falls_on, grid.falls_off)
