@@ -27,12 +27,13 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import KickDesignerError
-from ..frames import FloatArray, pose_to_transform
+from ..frames import FloatArray, IntArray, pose_to_transform
 from ..motion.trajectory import Trajectory, base_configuration
 from ..motion.zmp import GRAVITY
 from ..robot.ik import leg_geometry
 from ..robot.platform import Robot
 from .compensation import joint_servo_figures
+from .stationary import LEG_SLOTS
 
 PITCH_SHARES = {"ankle": 0.2, "knee": 0.7}
 """The authors' kick pitch-rate gains (ankleImuParamX, kneeImuParamX): the pitch plane's split."""
@@ -87,7 +88,7 @@ def _edge_distances(
     return float(across.min()), float(along.min())
 
 
-def sole_response(robot: Robot, traj: Trajectory, side: str, samples: FloatArray) -> FloatArray:
+def sole_response(robot: Robot, traj: Trajectory, side: str, samples: IntArray) -> FloatArray:
     """The ``side`` sole's centre-of-pressure shift (m per rad of servo offset; columns x, y in
     the world-aligned sole frame) for each leg joint of that side (rows in the platform's leg
     order), the sole fixed and the body at rest, averaged over the sample indices ``samples``."""
@@ -149,12 +150,11 @@ def support_feedback(
     response = sole_response(
         robot, traj, side, on[np.linspace(0, len(on) - 1, _SAMPLES).astype(int)]
     )
-    slot = {"hip_roll": 1, "knee": 3, "ankle_pitch": 4, "ankle_roll": 5}
     s = {}
     for plane, ankle in ((0, "ankle"), (1, "ankle_roll")):
-        sign = math.copysign(1.0, response[slot[_JOINTS[ankle]], plane])
+        sign = math.copysign(1.0, response[LEG_SLOTS[_JOINTS[ankle]], plane])
         for key in PITCH_SHARES if plane == 0 else ROLL_SHARES:
-            s[key] = sign * float(response[slot[_JOINTS[key]], plane])
+            s[key] = sign * float(response[LEG_SLOTS[_JOINTS[key]], plane])
     return SupportFeedback(
         mass_kg=robot.mass,
         com_height_m=z,

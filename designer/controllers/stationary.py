@@ -28,7 +28,8 @@ from ..robot.platform import Robot
 from .compensation import holding_torques, sag_offsets
 from .sensitivity import body_rotation_jacobian, support_labels
 
-_LEG_SLOTS = {"hip_roll": 1, "knee": 3, "ankle_pitch": 4, "ankle_roll": 5}
+LEG_SLOTS = {"hip_roll": 1, "knee": 3, "ankle_pitch": 4, "ankle_roll": 5}
+"""The stabiliser's joint slots: their index in a leg's six joints (the platform's order)."""
 _MODES = ("double", "left", "right")  # support modes, Plan.mode's values index this
 # per support mode, the sign of the swing leg's hip roll that abducts it (joint axes +x: the
 # right leg swings out at a negative angle, the left at a positive one)
@@ -54,11 +55,11 @@ def _support_rows(robot: Robot, legs: tuple[str, ...]) -> dict[str, np.ndarray]:
     the other leg in single support (none in double support)."""
     rows = {
         slot: np.array([robot.leg_index[side][k] for side in legs], dtype=int)
-        for slot, k in _LEG_SLOTS.items()
+        for slot, k in LEG_SLOTS.items()
     }
     swing = [side for side in ("left", "right") if side not in legs]
     rows["swing_hip_roll"] = np.array(
-        [robot.leg_index[side][_LEG_SLOTS["hip_roll"]] for side in swing], dtype=int
+        [robot.leg_index[side][LEG_SLOTS["hip_roll"]] for side in swing], dtype=int
     )
     return rows
 

@@ -129,6 +129,13 @@ def test_sag_compensation_pushes_the_support_knee_straighter(setup) -> None:
     assert tau[k, knee] < -0.5
 
 
+def _first_tick(spec: GainSpec | None, signal: float) -> float:
+    """A channel's output (rad) on its first tick at ``signal`` (rad/s), from rest."""
+    assert spec is not None
+    x = min(max(abs(spec.gain * signal) - spec.deadband, 0.0), np.radians(spec.max_deg))
+    return spec.alpha * x
+
+
 def test_gyro_feedback_signs_and_switch(setup) -> None:
     robot, _, plan, _ = setup
     k_single = int(np.flatnonzero(plan.mode == 1)[0])  # left support
@@ -146,18 +153,21 @@ def test_gyro_feedback_signs_and_switch(setup) -> None:
     quiet = targets(True, (0.0, 0.0, 0.0))
     assert np.allclose(quiet, plan.targets[k_single], atol=1e-3)
     forward = targets(True, (0.0, 1.0, 0.0))  # pitching forward at 1 rad/s
-    # support ankle pushes the body back: gain 0.04 rad per rad/s, alpha 0.6
-    assert forward[ankle] > quiet[ankle] + 0.02
+    # support ankle pushes the body back (darwin_op: 0.6 x 0.0312 rad at 1 rad/s)
+    st = robot.spec.stabilizer
+    assert forward[ankle] - quiet[ankle] == pytest.approx(_first_tick(st.ankle, 1.0), rel=0.05)
     assert forward[kick_ankle] == pytest.approx(quiet[kick_ankle], abs=1e-3)
     right = targets(True, (1.0, 0.0, 0.0))  # rolling right
-    assert right[ankle_roll] > quiet[ankle_roll] + 0.05
+    assert right[ankle_roll] - quiet[ankle_roll] == pytest.approx(
+        _first_tick(st.ankle_roll, 1.0), rel=0.05
+    )
     off = targets(False, (1.0, 1.0, 0.0))
     assert np.allclose(off, plan.targets[k_single])
 
 
 def test_swing_leg_abducts_only_toward_the_support_foots_outer_edge(setup) -> None:
-    """The swing channel (darwin_op: 0.8 rad per rad/s of θ̇ + ω·θ_err less 0.24 rad, alpha 0.9,
-    so 0.5 rad at 1 rad/s): on the left
+    """The swing channel (darwin_op: 0.8 rad per rad/s of θ̇ + ω·θ_err less 0.48 rad, alpha 0.9,
+    so 0.29 rad at 1 rad/s): on the left
     foot, rolling left (ω_x < 0, over the outer edge) swings the right leg out (its hip roll
     more negative); rolling right, toward the swing leg, leaves it alone; the support leg's
     hip roll takes no part in it."""
@@ -174,7 +184,10 @@ def test_swing_leg_abducts_only_toward_the_support_foots_outer_edge(setup) -> No
 
     quiet = targets((0.0, 0.0, 0.0))
     left = targets((-1.0, 0.0, 0.0))
-    assert left[swing_hip] < quiet[swing_hip] - 0.4  # 0.9 * (0.8 - 0.24) rad outward
+    # at least the gyro's part, 0.9 * (0.8 - 0.48) rad (the tilt error adds ω·θ_err to it)
+    outward = _first_tick(robot.spec.stabilizer.swing_hip_roll, 1.0)
+    assert outward > 0.2
+    assert left[swing_hip] < quiet[swing_hip] - 0.95 * outward
     right = targets((1.0, 0.0, 0.0))
     assert right[swing_hip] == pytest.approx(quiet[swing_hip], abs=1e-6)
     double = StationaryKickController(robot)
