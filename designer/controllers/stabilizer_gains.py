@@ -20,19 +20,24 @@ limits r·d/Σ r·s keep it there (beyond it the foot only rocks on its edge).
 
 from __future__ import annotations
 
+import argparse
+import json
 import math
-from dataclasses import dataclass
+import sys
+from dataclasses import asdict, dataclass
 
 import numpy as np
 import pinocchio as pin
 
 from ..errors import KickDesignerError
 from ..frames import FloatArray, IntArray, pose_to_transform
-from ..motion.trajectory import Trajectory, base_configuration
+from ..kick.io import load_kick
+from ..motion.trajectory import Trajectory, base_configuration, generate
 from ..motion.zmp import GRAVITY
 from ..robot.ik import leg_geometry
-from ..robot.platform import Robot
+from ..robot.platform import Robot, load_robot
 from .compensation import joint_servo_figures
+from .sensitivity import support_labels
 from .stationary import LEG_SLOTS
 
 PITCH_SHARES = {"ankle": 0.2, "knee": 0.7}
@@ -167,3 +172,37 @@ def support_feedback(
             **_plane(ROLL_SHARES, s, h / omega, across),
         },
     )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m designer.controllers.stabilizer_gains KICK.json [--json]``: the channels
+    derived on a kick, as ``[stabilizer]`` lines (or JSON), with the figures they rest on."""
+    ap = argparse.ArgumentParser(
+        prog="python -m designer.controllers.stabilizer_gains", description=__doc__
+    )
+    ap.add_argument("kick", metavar="KICK.json")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    try:
+        kick = load_kick(args.kick)
+        robot = load_robot(kick.robot)
+        traj = generate(kick, robot)
+        derived = support_feedback(robot, traj, support_labels(kick, traj), kick.name)
+    except KickDesignerError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(json.dumps(asdict(derived), indent=2))
+        return 0
+    figures = {k: v for k, v in asdict(derived).items() if k != "channels"}
+    print("# " + ", ".join(f"{k} {v:.4g}" for k, v in figures.items()))
+    for name, c in derived.channels.items():
+        print(
+            f"{name} = {{ gain = {c.gain:.4f}, max_deg = {c.max_deg:.2f} }}"
+            f"  # CoP {c.cop_m_per_rad * math.pi / 180 * 1000:.2f} mm per deg"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -11,7 +11,12 @@ import math
 import pytest
 
 from designer.controllers.sensitivity import support_labels
-from designer.controllers.stabilizer_gains import PITCH_SHARES, ROLL_SHARES, support_feedback
+from designer.controllers.stabilizer_gains import (
+    PITCH_SHARES,
+    ROLL_SHARES,
+    main,
+    support_feedback,
+)
 from designer.errors import KickDesignerError
 from designer.kick.io import dump_kick, kick_from_dict, load_kick
 from designer.motion.trajectory import generate
@@ -99,3 +104,15 @@ def test_no_single_support_is_an_error(front) -> None:
     traj = generate(kick, robot)
     with pytest.raises(KickDesignerError, match="no single support"):
         support_feedback(robot, traj, support_labels(kick, traj), kick.name)
+
+
+def test_the_command_prints_the_channels(capsys, tmp_path) -> None:
+    assert main([str(KICK), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    shipped = load_robot("darwin_op").spec.stabilizer.ankle_roll
+    assert shipped is not None
+    assert doc["channels"]["ankle_roll"]["gain"] == pytest.approx(shipped.gain, rel=0.01)
+    assert main([str(KICK)]) == 0
+    assert "hip_roll = { gain = 0.02" in capsys.readouterr().out
+    assert main([str(tmp_path / "missing.json")]) == 1
+    assert "no such file" in capsys.readouterr().err
