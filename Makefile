@@ -22,7 +22,7 @@ typecheck: $(STAMP)
 	$(BIN)/mypy designer server tests
 
 test: $(STAMP) lint typecheck
-	$(BIN)/pytest -n 2
+	$(BIN)/pytest -n 2 --durations=15
 
 serve: $(STAMP)
 	$(BIN)/kick-designer serve

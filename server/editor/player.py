@@ -57,8 +57,12 @@ BLOCKS_SCRIPT = f"""<script>(() => {{
     document, null, XPathResult.FIRST_ORDERED_NODE_TYPE, null).singleNodeValue;
   const type = (box, value) => {{
     const set = Object.getOwnPropertyDescriptor(HTMLInputElement.prototype, "value").set;
-    set.call(box, value);
-    box.dispatchEvent(new Event("input", {{bubbles: true}}));
+    const put = text => {{
+      set.call(box, text);
+      box.dispatchEvent(new Event("input", {{bubbles: true}}));
+    }};
+    if (box.value === value) put("");  // the same text again (a drag repeated): React sends
+    put(value);  // only a change
   }};
   setInterval(() => {{  // the boundary and frame boxes are the script's, not the user's: hidden
     for (const name of ["{BOUNDARY_LABEL}", "{SHOWN_LABEL}"]) {{

@@ -11,6 +11,7 @@ import re
 import shutil
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
+from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 
 import pytest
 
@@ -67,12 +68,24 @@ def page(browser: Any, request: pytest.FixtureRequest) -> Iterator[Any]:
 
 PAGE_WAIT_MS = 90000
 """How long a page may take to appear (ms) before a test gives up."""
+TEST_DPR = 0.5
+"""The 3D view's pixel ratio in these tests (viser's ``fixedDpr`` page option): Chromium draws
+WebGL in software here and redraws the view every frame, so half the resolution (a quarter of
+the pixels) takes about a third off these tests' time (README, Tests). Nothing here reads the
+view's pixels: positions are read from the page's layout and the server's state."""
+
+
+def editor_address(url: str) -> str:
+    """``url`` (the designer's editor address) with the 3D view at :data:`TEST_DPR`."""
+    parts = urlsplit(url)
+    query = [*parse_qsl(parts.query, keep_blank_values=True), ("fixedDpr", str(TEST_DPR))]
+    return urlunsplit(parts._replace(query=urlencode(query)))
 
 
 def open_editor(designer: Any, page: Any) -> Any:
     """Open a new editor tab and return its server-side :class:`EditorTab`."""
     before = set(designer.context.tabs)
-    page.goto(designer.editor_url)
+    page.goto(editor_address(designer.editor_url))
     guard = designer.guard
     new = wait_for(
         lambda: set(designer.context.tabs) - before,
@@ -324,11 +337,11 @@ def test_token_and_tab_limit_in_the_browser(browser: Any, tmp_path: Any) -> None
         assert response.status == 403
         assert "access token" in bare.content()
         first = contexts[1].new_page()
-        first.goto(d.editor_url)
+        first.goto(editor_address(d.editor_url))
         first.get_by_text("darwin_op / front_right").first.wait_for(timeout=PAGE_WAIT_MS)
         assert len(d.context.tabs) == 1
         second = contexts[2].new_page()
-        second.goto(d.editor_url)
+        second.goto(editor_address(d.editor_url))
         second.get_by_text("already serves 1 editor tabs").first.wait_for(timeout=PAGE_WAIT_MS)
         assert len(d.context.tabs) == 1
     finally:
@@ -537,7 +550,7 @@ def test_landing_links_open_the_kick_in_the_tab_that_follows_them(
         before = set(designer.context.tabs)
         link.click()  # this tab follows the link while another opens the plain editor
         plain = other.new_page()
-        plain.goto(designer.editor_url)
+        plain.goto(editor_address(designer.editor_url))
         new = wait_for(
             lambda: (
                 len(set(designer.context.tabs) - before) == 2
@@ -650,10 +663,8 @@ def test_field_ball_and_framing_before_any_simulation(designer: Any, page: Any) 
 
 def open_path(designer: Any, page: Any, path: str) -> Any:
     """Open the editor at ``path`` (``/kick/<robot>/<name>``) and return its tab."""
-    from urllib.parse import urlsplit, urlunsplit
-
     before = set(designer.context.tabs)
-    page.goto(urlunsplit(urlsplit(designer.editor_url)._replace(path=path)))
+    page.goto(editor_address(urlunsplit(urlsplit(designer.editor_url)._replace(path=path))))
     new = wait_for(lambda: set(designer.context.tabs) - before, "the editor tab to connect")
     return designer.context.tabs[next(iter(new))]
 

@@ -174,13 +174,15 @@ def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) ->
         under.append(page.evaluate(UNDER_JS, [x, y]))
         return (x, y) if under[-1] == "1" else None
 
-    x, y = wait_for(edge, "block 1's edge under the pointer", state=lambda: str(under[-3:]))
-    bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
-    wanted = kick.elements[1].duration + 40 / bar * kick.duration
+    wanted: list[float] = []  # the duration each drag asks for
 
     def drag() -> None:
         if tab.session.kick.elements[1].duration != kick.elements[1].duration:
             return  # an earlier drag took, late: not twice
+        # the edge as the page has it now: the panel's layout may have moved since a drag before
+        x, y = wait_for(edge, "block 1's edge under the pointer", state=lambda: str(under[-3:]))
+        bar = sum(_block(page, i).bounding_box()["width"] for i in range(len(kick.elements)))
+        wanted.append(kick.elements[1].duration + 40 / bar * kick.duration)
         page.mouse.move(x, y)
         page.mouse.down()
         for i in range(1, 5):
@@ -190,9 +192,9 @@ def test_dragging_a_blocks_end_changes_its_duration(designer: Any, page: Any) ->
     # the drag's message can be lost as a click can (README, Timeline): up to 3 drags
     until_it_takes(
         drag,
-        lambda: abs(tab.session.kick.elements[1].duration - wanted) < 0.02,
+        lambda: bool(wanted) and abs(tab.session.kick.elements[1].duration - wanted[-1]) < 0.02,
         "element 1 longer by the drag",
-        state=lambda: f"{tab.session.kick.elements[1].duration} s, wanted {wanted:.3f} s",
+        state=lambda: f"{tab.session.kick.elements[1].duration} s, wanted {wanted} s",
     )
     assert [e.duration for e in tab.session.kick.elements[2:]] == [
         e.duration for e in kick.elements[2:]
