@@ -754,9 +754,27 @@ def scrub(page: Any, fraction: float) -> None:
         "xpath=//label[normalize-space()='Time (s)']"
         "/following::*[contains(@class, 'mantine-Slider-track')][1]"
     )
-    box = track.bounding_box()
-    assert box is not None
-    page.mouse.click(box["x"] + fraction * box["width"], box["y"] + box["height"] / 2)
+    boxes: list[Any] = []
+
+    def point() -> tuple[float, float] | None:  # the track settled, and the slider at the point
+        boxes.append(track.bounding_box())
+        if len(boxes) < 2 or boxes[-1] is None or boxes[-1] != boxes[-2]:
+            return None
+        x = boxes[-1]["x"] + fraction * boxes[-1]["width"]
+        y = boxes[-1]["y"] + boxes[-1]["height"] / 2
+        return (x, y) if page.evaluate(ON_SLIDER_JS, [x, y]) else None
+
+    # the panel's layout can still move as a tab's plots arrive: a click measured before that
+    # would miss the track
+    x, y = wait_for(point, "the timeline's slider to settle", state=lambda: str(boxes[-2:]))
+    page.mouse.click(x, y)
+
+
+ON_SLIDER_JS = (
+    "([x, y]) => { const e = document.elementFromPoint(x, y);"
+    " return !!(e && e.closest('.mantine-Slider-root')); }"
+)
+"""JavaScript: whether a Mantine slider is what the page has at the point ``[x, y]`` (px)."""
 
 
 def page_timeline_seconds(page: Any) -> float:
