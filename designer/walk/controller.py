@@ -174,7 +174,7 @@ class WalkController:
         self.feedback = GyroFeedback(robot) if feedback else None
         self.landing = LandingCorrection(robot) if landing else None
         self.dt = 1.0 / robot.control_rate
-        self.planner = StepPlanner(spec)
+        self.planner = StepPlanner(spec, (robot.foot_polygon("left"), robot.foot_polygon("right")))
         self.queue = StepQueue(spec.t_zmp_s)
         self.last_poses: WalkPoses | None = None
         self.reset()

@@ -17,13 +17,14 @@ the single-support ZMP the support foot's. Poses are planar (:mod:`designer.walk
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from ..robot.platform import WalkSpec
+from .clearance import clearing_shift, placed, separations
 from .se2 import interpolate, pose_global, pose_relative
 from .step import Pose2, Side, Step, other
 from .walk_errors import WalkCommandError
@@ -41,9 +42,14 @@ def _pose(a: ArrayLike) -> Pose2:
 
 @dataclass(frozen=True)
 class StepPlanner:
-    """Plans steps for ``spec`` (a platform's ``[walk]``; needs its limits)."""
+    """Plans steps for ``spec`` (a platform's ``[walk]``; needs its limits); with ``soles``
+    (the left and right sole outlines (k, 2) m in their sole frames, a platform's
+    :meth:`~designer.robot.platform.Robot.foot_polygon`) a walking step's swing foot is moved
+    outward until its sole is as far from the support sole as two parallel soles at the least
+    feet separation (``stance_limit_y_m[0]``) are (:meth:`sole_clearance`)."""
 
     spec: WalkSpec
+    soles: tuple[FloatArray, FloatArray] | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         self.spec.require_limits()
@@ -138,7 +144,28 @@ class StepPlanner:
         rel[1] = sign * np.clip(sign * rel[1], lo_y, hi_y)
         lo_a, hi_a = np.radians(sp.stance_limit_yaw_deg)
         rel[2] = sign * np.clip(sign * rel[2], lo_a, hi_a)
+        if self.soles is not None:
+            fixed, moving = self._outlines(support)
+            shift = clearing_shift(
+                fixed, placed(moving, rel), (0.0, sign), self.sole_clearance(support)
+            )
+            rel[1] += sign * shift
         return pose_global(rel, base)
+
+    def _outlines(self, support: Side) -> tuple[FloatArray, FloatArray]:
+        """(support sole outline, swing sole outline) (k, 2) m in their sole frames."""
+        assert self.soles is not None
+        left, right = self.soles
+        return (left, right) if support == "left" else (right, left)
+
+    def sole_clearance(self, support: Side) -> float:
+        """The gap (m) between the soles of feet side by side (parallel) at the least feet
+        separation ``stance_limit_y_m[0]``: the least a walking step leaves between its swing
+        and support soles."""
+        fixed, moving = self._outlines(support)
+        sign = 1.0 if support == "right" else -1.0
+        at = placed(moving, (0.0, sign * self.spec.stance_limit_y_m[0], 0.0))
+        return float(separations(fixed, at)[0].max())
 
     def step(
         self,
