@@ -125,32 +125,46 @@ class StepPlanner:
     def swing_target(
         self, support: Side, left: ArrayLike, right: ArrayLike, velocity: ArrayLike
     ) -> FloatArray:
-        """Where the swing foot lands (3,) at ``velocity`` (3,), within the stance limits."""
-        sp = self.spec
-        d = np.asarray(velocity, dtype=float) * self.period
+        """Where the swing foot lands (3,) at ``velocity`` (3,), within the stance limits; with
+        ``soles``, moved outward to keep :meth:`sole_clearance` from the support sole, and by
+        as much again as the support foot was moved when it was placed from the swing foot's
+        start (at the same velocity), so a turn does not drift to the side of the moved foot."""
         swing = other(support)
         sign = 1.0 if swing == "left" else -1.0
-        foot = np.asarray(left if support == "left" else right, dtype=float)
+        base = np.asarray(left if support == "left" else right, dtype=float)
+        rel = self._limited(support, base, velocity)
+        if self.soles is not None:
+            start = np.asarray(left if swing == "left" else right, dtype=float)
+            given_back = self._clearing(swing, self._limited(swing, start, velocity))
+            rel[1] += sign * (self._clearing(support, rel) + given_back)
+        return pose_global(rel, base)
+
+    def _limited(self, support: Side, foot: FloatArray, velocity: ArrayLike) -> FloatArray:
+        """The swing foot's landing (3,) at ``velocity`` relative to support sole pose ``foot``
+        (3,), within the stance limits."""
+        sp = self.spec
+        d = np.asarray(velocity, dtype=float) * self.period
+        sign = 1.0 if other(support) == "left" else -1.0
         # sideways and turning, the leading foot takes two steps' worth, the trailing one closes
         for k in (1, 2):
             d[k] = 2.0 * d[k] if sign * d[k] > 0 else 0.0
         centre = pose_global((0.0, sign * sp.foot_y_m, 0.0), foot)
         ahead = pose_global(0.5 * d, pose_global(0.5 * d, centre))
         target = pose_global((0.0, sign * sp.foot_y_m, 0.0), ahead)
-        base = np.asarray(left if support == "left" else right, dtype=float)
-        rel = pose_relative(target, base)
+        rel = pose_relative(target, foot)
         rel[0] = np.clip(rel[0], *sp.stance_limit_x_m)
         lo_y, hi_y = sp.stance_limit_y_m
         rel[1] = sign * np.clip(sign * rel[1], lo_y, hi_y)
         lo_a, hi_a = np.radians(sp.stance_limit_yaw_deg)
         rel[2] = sign * np.clip(sign * rel[2], lo_a, hi_a)
-        if self.soles is not None:
-            fixed, moving = self._outlines(support)
-            shift = clearing_shift(
-                fixed, placed(moving, rel), (0.0, sign), self.sole_clearance(support)
-            )
-            rel[1] += sign * shift
-        return pose_global(rel, base)
+        return rel
+
+    def _clearing(self, support: Side, rel: FloatArray) -> float:
+        """How far (m) the swing foot at ``rel`` (3,) from the support sole must move outward
+        to keep :meth:`sole_clearance` from it."""
+        fixed, moving = self._outlines(support)
+        sign = 1.0 if support == "right" else -1.0
+        return clearing_shift(fixed, placed(moving, rel), (0.0, sign), self.sole_clearance(support))
 
     def _outlines(self, support: Side) -> tuple[FloatArray, FloatArray]:
         """(support sole outline, swing sole outline) (k, 2) m in their sole frames."""
