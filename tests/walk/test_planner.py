@@ -10,8 +10,8 @@ from designer import load_robot
 from designer.errors import KickDesignerError, PlatformError
 from designer.robot.platform import WalkSpec
 from designer.walk import StepPlanner, WalkCommandError, WalkController
-from designer.walk.planner import TURN_SLOWDOWN_RAD
 from designer.walk.clearance import placed, separations
+from designer.walk.planner import TURN_SLOWDOWN_RAD
 from designer.walk.se2 import pose_relative
 
 
