@@ -16,6 +16,9 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 
+TOLERANCE_M = 1e-9
+"""Rounding allowance (m) of a clearance already met."""
+
 
 def placed(outline: ArrayLike, pose: ArrayLike) -> FloatArray:
     """The corners (k, 2) m of ``outline`` (k, 2) at planar pose ``pose`` (3,)."""
@@ -45,9 +48,10 @@ def clearing_shift(
     fixed: FloatArray, moving: FloatArray, direction: ArrayLike, clearance: float
 ) -> float:
     """The least distance t ≥ 0 (m) to move polygon ``moving`` along unit ``direction`` (2,)
-    so that it is at least ``clearance`` (m) apart from ``fixed`` (both (k, 2), one frame)."""
+    so that it is at least ``clearance`` (m) apart from ``fixed`` (both (k, 2), one frame); 0
+    within :data:`TOLERANCE_M` of it (feet side by side at the least separation stay put)."""
     gaps, n = separations(fixed, moving)
-    if float(gaps.max()) >= clearance:
+    if float(gaps.max()) >= clearance - TOLERANCE_M:
         return 0.0
     rate = n @ np.asarray(direction, dtype=float)
     ok = rate > 1e-9
