@@ -45,7 +45,7 @@ def separations(fixed: FloatArray, moving: FloatArray) -> tuple[FloatArray, Floa
 
 
 def clearing_shift(
-    fixed: FloatArray, moving: FloatArray, direction: ArrayLike, clearance: float
+    fixed: FloatArray, moving: FloatArray, direction: ArrayLike, clearance: float = 0.0
 ) -> float:
     """The least distance t ≥ 0 (m) to move polygon ``moving`` along unit ``direction`` (2,)
     so that it is at least ``clearance`` (m) apart from ``fixed`` (both (k, 2), one frame); 0

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 
 from ..frames import FloatArray
 from ..robot.platform import WalkSpec
-from .clearance import clearing_shift, placed, separations
+from .clearance import clearing_shift, placed
 from .se2 import interpolate, pose_global, pose_relative
 from .step import Pose2, Side, Step, other
 from .walk_errors import WalkCommandError
@@ -45,8 +45,7 @@ class StepPlanner:
     """Plans steps for ``spec`` (a platform's ``[walk]``; needs its limits); with ``soles``
     (the left and right sole outlines (k, 2) m in their sole frames, a platform's
     :meth:`~designer.robot.platform.Robot.foot_polygon`) a walking step's swing foot is moved
-    outward until its sole is as far from the support sole as two parallel soles at the least
-    feet separation (``stance_limit_y_m[0]``) are (:meth:`sole_clearance`)."""
+    outward until its sole does not overlap the support sole (:meth:`swing_target`)."""
 
     spec: WalkSpec
     soles: tuple[FloatArray, FloatArray] | None = field(default=None, compare=False)
@@ -126,7 +125,7 @@ class StepPlanner:
         self, support: Side, left: ArrayLike, right: ArrayLike, velocity: ArrayLike
     ) -> FloatArray:
         """Where the swing foot lands (3,) at ``velocity`` (3,), within the stance limits; with
-        ``soles``, moved outward to keep :meth:`sole_clearance` from the support sole, and by
+        ``soles``, moved outward until its sole does not overlap the support sole, and by
         as much again as the support foot was moved when it was placed from the swing foot's
         start (at the same velocity), so a turn does not drift to the side of the moved foot."""
         swing = other(support)
@@ -161,25 +160,16 @@ class StepPlanner:
 
     def _clearing(self, support: Side, rel: FloatArray) -> float:
         """How far (m) the swing foot at ``rel`` (3,) from the support sole must move outward
-        to keep :meth:`sole_clearance` from it."""
+        so that the soles do not overlap."""
         fixed, moving = self._outlines(support)
         sign = 1.0 if support == "right" else -1.0
-        return clearing_shift(fixed, placed(moving, rel), (0.0, sign), self.sole_clearance(support))
+        return clearing_shift(fixed, placed(moving, rel), (0.0, sign))
 
     def _outlines(self, support: Side) -> tuple[FloatArray, FloatArray]:
         """(support sole outline, swing sole outline) (k, 2) m in their sole frames."""
         assert self.soles is not None
         left, right = self.soles
         return (left, right) if support == "left" else (right, left)
-
-    def sole_clearance(self, support: Side) -> float:
-        """The gap (m) between the soles of feet side by side (parallel) at the least feet
-        separation ``stance_limit_y_m[0]``: the least a walking step leaves between its swing
-        and support soles."""
-        fixed, moving = self._outlines(support)
-        sign = 1.0 if support == "right" else -1.0
-        at = placed(moving, (0.0, sign * self.spec.stance_limit_y_m[0], 0.0))
-        return float(separations(fixed, at)[0].max())
 
     def step(
         self,

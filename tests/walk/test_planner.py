@@ -163,11 +163,9 @@ def test_steady_velocity_is_the_commanded_one(spec, command):
 
     for k in range(0, 8, 2):
         v = pose_relative(mid(steps[k + 1], True), mid(steps[k], False)) / (2 * spec.t_step_s)
-        # turning in place, the leading foot turns about its own side of the centre line and
-        # lands outward by the sole clearance, the closing foot by as much: the midpoint
-        # circles about 16 mm off it (0.016 m/s in its own frame at 1 rad/s, not a drift)
-        tol = [1.2e-2, 1.2e-2] if command[2] else [2e-3, 2e-3]
-        assert np.all(np.abs(v - command) <= [*tol, 2e-3])
+        # turning in place, the leading foot turns about its own side of the centre line: the
+        # midpoint circles about 9 mm off it (a drift below 0.01 m/s at 1 rad/s)
+        assert np.all(np.abs(v - command) <= [2e-3, 1e-2 if command[2] else 2e-3, 2e-3])
 
 
 @pytest.mark.parametrize("robot_id", ["darwin_op", "op3"])
@@ -176,15 +174,13 @@ def test_turning_steps_keep_the_soles_apart(robot_id):
     walk = WalkController(robot)
     planner = walk.planner
     left, right = planner.stance()
-    clearance = planner.sole_clearance("right")
-    assert clearance > 0.0
     for support in ("right", "left", "right", "left"):
         target = planner.swing_target(support, left, right, (0.0, 0.0, 1.0))
         left, right = (target, right) if support == "right" else (left, target)
         gap = separations(
             placed(robot.foot_polygon("left"), left), placed(robot.foot_polygon("right"), right)
         )[0].max()
-        assert gap >= clearance - 1e-9
+        assert gap >= -1e-9  # the soles may touch, never overlap
     # walking straight the stance is kept as it was (the soles already that far apart)
     plain = StepPlanner(robot.spec.walk)
     l0, r0 = plain.stance()
