@@ -34,6 +34,7 @@ from ..walk.queue import Played, StepQueue
 from ..walk.sample import SUPPORTS, WalkPoses
 from ..walk.se2 import wrap
 from ..walk.step import Pose2, Side, Step
+from .posture import PostureFeedback
 
 Mode = Literal["walk", "handing_over", "preview"]
 
@@ -52,6 +53,7 @@ class HybridController:
     ) -> None:
         self.robot = robot
         self.walk = WalkController(robot, compensate, com_match, feedback)
+        self.posture = PostureFeedback(robot) if feedback else None
         self.compensate = compensate
         self.dt = self.walk.dt
         self.reset()
@@ -66,7 +68,10 @@ class HybridController:
         self.plan: PreviewKickPlan | None = None
         self.plans: list[PreviewKickPlan] = []
         self._k = 0
+        self._fade: tuple[float, float] | None = None  # the posture's fade: start, length (s)
         self.last_poses: WalkPoses | None = None
+        if self.posture is not None:
+            self.posture.reset()
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None:
         self.walk.set_command(vx, vy, vyaw)
@@ -167,6 +172,8 @@ class HybridController:
         ``sensors`` (``gyro`` rad/s, IMU frame) feed the walk's gyro feedback, in the kick too."""
         if self.mode == "walk" and self._kick is not None:
             self._try_hand_over()
+        if sensors is not None and self.posture is not None:
+            self.posture.observe(sensors)
         plan = self.plan
         # the first tick at or after the handover (a step's end falls between two ticks when
         # the step period is not a whole number of control periods: op3's 0.30 s at 8 ms)
@@ -176,12 +183,22 @@ class HybridController:
             self._k = 0
         if self.mode == "preview" and plan is not None:
             if self._k >= plan.switch:
-                self.walk.resume(plan.finish, plan.resume_steps[:2], plan.velocity)
+                steps = plan.resume_steps[:2]
+                self.walk.resume(plan.finish, steps, plan.velocity)
                 self.mode = "walk"
+                self._fade = (self.walk.time, sum(s.period for s in steps))
             else:
                 return self._preview_step(plan, sensors)
+        t = self.walk.time
         out = self.walk.step(sensors)
         self.last_poses = self.walk.last_poses
+        if self._fade is not None:
+            start, length = self._fade
+            weight = 1.0 - (t - start) / length if length > 0 else 0.0
+            if weight <= 0.0:
+                self._fade = None
+            elif sensors is not None and self.posture is not None and self.last_poses:
+                out += self.posture.correction(self.last_poses, weight, self.compensate)
         return out
 
     def _preview_step(self, plan: PreviewKickPlan, sensors: SensorSample | None) -> FloatArray:
@@ -199,6 +216,8 @@ class HybridController:
                 foot = p.left if support == "left" else p.right
                 yaw = float(wrap(foot[k, 5] - p.torso[k, 5]))
             fb.apply(out, sensors.gyro, yaw, support)
+        if sensors is not None and self.posture is not None and k >= plan.samples.strike:
+            out += self.posture.correction(self.last_poses, 1.0, self.compensate)
         self._k += 1
         return out
 
