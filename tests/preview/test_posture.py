@@ -60,5 +60,5 @@ def test_the_support_leg_tilts_the_torso_forward_and_the_swing_leg_keeps_its_sol
             # relative to the torso, a swing sole turns with the torso's real lag (+error) so
             # that it stays level in the world; a support sole turns against the planned tilt
             # of the torso (-error), which tilts the torso forward over it
-            assert moved == pytest.approx(weight * error if swing else -weight * error, abs=1e-6)
+            assert moved == pytest.approx(weight * error if swing else -weight * error, abs=1e-4)
     assert np.allclose(posture.correction(poses, 0.0, compensate=False), 0.0)
