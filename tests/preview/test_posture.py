@@ -32,7 +32,8 @@ def _at_rest(pitch: float) -> _Imu:
 
 def _sole_pitch(robot: Robot, side: str, q: FloatArray) -> float:
     """The ``side`` sole's pitch in the torso frame (rad) for joint targets ``q`` (nj,)."""
-    return float(transform_to_pose(sole_in_torso(robot, side, q[None, robot.leg_index[side]]))[0, 4])
+    sole = sole_in_torso(robot, side, q[None, robot.leg_index[side]])
+    return float(transform_to_pose(sole)[0, 4])
 
 
 @pytest.mark.parametrize("support", ["double", "left", "right"])

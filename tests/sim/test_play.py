@@ -346,7 +346,6 @@ def test_a_preview_file_kicks_inside_the_walk() -> None:
     assert r.total_time_s is not None and r.total_time_s <= 1.3
 
 
-
 PREVIEW_LEFT = KICKS / "darwin_op" / "preview_front_left.json"
 
 
@@ -358,6 +357,7 @@ def test_the_left_preview_kick_walks_on_after_its_strong_strike(timestep: float 
     r = play(load_kick(PREVIEW_LEFT), load_robot("darwin_op"), approach=0.5, timestep=timestep)
     assert r.kicked and not r.fell, r.fall_time_s
     assert r.distance_m is not None and r.distance_m > 1.0
+
 
 def test_trials_are_shaped_like_simulate_trials() -> None:
     from designer.sim.play import play_trials, summarize
