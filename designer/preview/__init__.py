@@ -2,7 +2,8 @@
 (:mod:`.control`), the boundary condition of eq. 15 (:mod:`.boundary`), the switches between the
 walk and the preview controller (:mod:`.handover`), a preview kick file's plan
 (:mod:`.kick_plan`), the hybrid walk → preview kick → walk controller that plays it
-(:mod:`.hybrid`), its motion from a standing start (:mod:`.standing_motion`) and the paper's
+(:mod:`.hybrid`), the torso's posture feedback it adds from the strike on (:mod:`.posture`),
+its motion from a standing start (:mod:`.standing_motion`) and the paper's
 Figure 6 (:mod:`.figure`).
 
 May import: designer's base modules (errors, cache, frames), the kick (:mod:`designer.kick`),
