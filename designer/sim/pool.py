@@ -2,10 +2,14 @@
 
 The pool is created on first use with one worker per core and kept until the program exits
 (:func:`shutdown`, registered with :mod:`atexit`), so each worker imports MuJoCo and pinocchio
-and loads a platform once, not once per request. Workers start with ``forkserver`` where the
-platform has it, else ``spawn``: never ``fork``, which copies a multi-threaded server's locks in
-whatever state its other threads hold them. The forkserver preloads :mod:`designer.sim.trials`,
-so a new worker starts with the libraries already imported.
+and loads a platform once, not once per request. A process that runs only its main thread when
+the pool starts (a command-line run) forks its workers: they start with the libraries, the
+robot, its scene and the kick's plan already loaded (about 1 s of imports saved per pool, the
+whole of its start-up). Once any other thread runs (a server, a progress bar's monitor), workers
+start with ``forkserver`` where the platform has it, else ``spawn``: never ``fork``, which copies
+a multi-threaded process's locks in whatever state its other threads hold them. The forkserver
+preloads :mod:`designer.sim.trials`, so a new worker starts with the libraries already
+imported.
 
 Where a batch of runs goes is chosen in one place, :func:`executor`: an :class:`Executor` maps a
 picklable function over items, in order, on the local pool (:class:`LocalExecutor`, the
@@ -38,8 +42,12 @@ _LOCK = threading.Lock()
 
 
 def start_method() -> str:
-    """``forkserver`` where available, else ``spawn`` (never ``fork``)."""
-    return "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+    """``fork`` while this process runs its main thread alone (and the platform forks); else
+    ``forkserver`` where available, else ``spawn`` (never ``fork`` with other threads)."""
+    methods = multiprocessing.get_all_start_methods()
+    if threading.active_count() == 1 and "fork" in methods:
+        return "fork"
+    return "forkserver" if "forkserver" in methods else "spawn"
 
 
 def context() -> BaseContext:

@@ -192,7 +192,10 @@ def summarize(results: list[SimResult]) -> dict[str, Any]:
 
 
 def progress_bar(total: int, label: str, unit: str = "trial") -> Any:
-    """A tqdm bar on stderr when it is a terminal, else a silent stand-in."""
+    """A tqdm bar on stderr when it is a terminal, else a silent stand-in. tqdm's monitor thread
+    (it only retunes the refresh of bars that stall) stays off: with it running, the pool could
+    not fork its workers from a command-line run (:func:`designer.sim.pool.start_method`)."""
+    tqdm.monitor_interval = 0
     return tqdm(
         total=total, desc=label, file=sys.stderr, disable=not sys.stderr.isatty(), unit=unit
     )

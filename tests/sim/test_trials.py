@@ -5,6 +5,8 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import subprocess
+import sys
 import threading
 from dataclasses import replace
 from typing import Any
@@ -26,6 +28,8 @@ from designer.sim.trials import (
     trial_specs,
 )
 
+from ..conftest import ROOT
+
 HANG_GUARD_S = 300.0  # not a timing: a deadlocked worker never finishes
 
 
@@ -37,8 +41,29 @@ def test_pool_results_equal_in_process_results_for_a_seed(darwin: Robot, front_r
 
 
 def test_workers_never_fork_a_multi_threaded_parent() -> None:
-    assert pool.start_method() in ("forkserver", "spawn")
-    assert pool.context().get_start_method() != "fork"
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait, daemon=True)  # as a server's threads
+    other.start()
+    try:
+        assert pool.start_method() in ("forkserver", "spawn")
+        assert pool.context().get_start_method() != "fork"
+    finally:
+        stop.set()
+        other.join()
+
+
+def test_a_single_threaded_command_line_run_forks_its_workers() -> None:
+    """A process with only its main thread (a command-line run, its progress bar created) forks:
+    its workers start with what it has loaded instead of importing it all again."""
+    code = (
+        "from designer.sim import pool, trials\n"
+        "with trials.progress_bar(2, 'x'):\n"
+        "    print(pool.start_method(), pool.context().get_start_method())\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert out.stdout.split() == ["fork", "fork"]
 
 
 def test_trials_start_while_another_thread_holds_a_lock(darwin: Robot, front_right: Kick) -> None:
