@@ -3,27 +3,21 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
 
 import mujoco
 import numpy as np
-from scipy.spatial import ConvexHull
 
-from ..cache import RobotCache, readonly
-from ..frames import FloatArray, IntArray
+from ..frames import FloatArray
 from ..kick.io import Kick
 from .world import Scene
 
 MIN_FOOT_FORCE_FRACTION = 0.02  # of the robot's weight, for a foot to count as supporting
 ZMP_SAMPLE_S = 0.02  # the measured ZMP margin is sampled at 50 Hz
-HULLS_PER_ROBOT = 4096
-"""Which corners make the two feet's convex hull (:meth:`SupportMeter._hull`), kept per robot
-across runs by the feet's relative placement (a kick's double supports need about 11)."""
-
-_HULLS: RobotCache[IntArray] = RobotCache("double-support hull vertices", HULLS_PER_ROBOT, 8)
 
 
-def point_margin(polygon: list[list[float]], x: float, y: float) -> float:
+def point_margin(polygon: Sequence[Sequence[float]], x: float, y: float) -> float:
     """Signed distance (m) of the point (x, y) inside a counter-clockwise convex polygon, > 0
     inside: the same quantity as :func:`designer.validate.support_polygon.polygon_margin`, for one
     point and a handful of vertices, where plain floats beat numpy's per-call overhead."""
@@ -36,30 +30,29 @@ def point_margin(polygon: list[list[float]], x: float, y: float) -> float:
     return best
 
 
-HULL_STABLE_M = 0.002
-"""A corner this near the line through a hull edge (m) could be in or out of the hull once the
-corners move by the cache key's 1 mm rounding (:meth:`SupportMeter._hull`)."""
+def hull_margin(points: Sequence[Sequence[float]], x: float, y: float) -> float:
+    """Signed distance (m, > 0 inside) of the point (x, y) to the convex hull of ``points``
+    ((x, y) pairs, m): :func:`point_margin` on the hull's polygon, counter-clockwise.
 
+    The hull by Andrew's monotone chain on the corners sorted by (x, y), a corner dropped when
+    it does not turn the chain left (cross product ≤ 0): for the feet's 8 corners on every
+    measured tick, in plain floats, where a Qhull call (scipy) costs ~100 µs. Corners in line
+    (the feet's toes side by side) give the same edge line whichever of them the chain keeps."""
+    pts = sorted(map(tuple, points))
 
-def stable_hull(points: FloatArray) -> IntArray:
-    """Indices of the convex hull's vertices of ``points`` (n, 2) m, counter-clockwise, if every
-    other corner lies farther than :data:`HULL_STABLE_M` from the lines through the hull's
-    edges (the choice holds under the cache's rounding); else an empty array. With ROBOTIS'
-    soles (darwin_op) the feet's toe corners lie nearly in line: the choice taken from the
-    first run's corners made a trial's ZMP margin differ by 8 µm between a fresh worker and a
-    process that had simulated before."""
-    vertices = np.asarray(ConvexHull(points).vertices, dtype=np.intp)
-    a = points[vertices]
-    edge = np.roll(a, -1, axis=0) - a
-    rel = points[None, :, :] - a[:, None, :]
-    cross = edge[:, None, 0] * rel[..., 1] - edge[:, None, 1] * rel[..., 0]
-    dist = np.abs(cross) / np.linalg.norm(edge, axis=1)[:, None]
-    ends = np.zeros(dist.shape, dtype=bool)
-    k = np.arange(len(vertices))
-    ends[k, vertices] = True
-    ends[k, np.roll(vertices, -1)] = True
-    stable = bool(np.all(ends | (dist > HULL_STABLE_M)))
-    return vertices if stable else np.zeros(0, dtype=np.intp)
+    def chain(ordered: list[tuple[float, ...]]) -> list[tuple[float, ...]]:
+        out: list[tuple[float, ...]] = []
+        for px, py in ordered:
+            while len(out) >= 2:
+                (ax, ay), (bx, by) = out[-2], out[-1]
+                if (bx - ax) * (py - ay) - (by - ay) * (px - ax) > 0.0:
+                    break
+                out.pop()
+            out.append((px, py))
+        return out[:-1]
+
+    hull = chain(pts) + chain(pts[::-1])
+    return point_margin(hull, x, y)
 
 
 def single_support_spans(kick: Kick) -> tuple[tuple[float, float, str], ...]:
@@ -141,8 +134,10 @@ class SupportMeter:
         ]
         if not corners:  # weight spread thin over both feet (a robot landing or falling)
             return cop, math.nan
-        polygon = corners[0] if len(corners) == 1 else self._hull(np.concatenate(corners))
-        return cop, point_margin(polygon.tolist(), float(cop[0]), float(cop[1]))
+        x, y = float(cop[0]), float(cop[1])
+        if len(corners) == 1:
+            return cop, point_margin(corners[0].tolist(), x, y)
+        return cop, hull_margin(np.concatenate(corners).tolist(), x, y)
 
     def single_support(
         self,
@@ -179,13 +174,3 @@ class SupportMeter:
         tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2])))))
         margin = point_margin(self.polygons[k].tolist(), float(local[0]), float(local[1]))
         return margin, tilt
-
-    def _hull(self, points: FloatArray) -> FloatArray:
-        """Convex hull of both feet's corners; which corners make the hull is cached for the
-        robot (every run's meter shares it) while the corners keep their places relative to each
-        other to 1 mm, unless that choice could change within the 1 mm (:func:`stable_hull`):
-        then Qhull finds it from the exact corners each time (the hull itself always uses the
-        exact corners), so no figure depends on which run saw the placement first."""
-        key = np.round(points - points[0], 3).tobytes()
-        vertices = _HULLS.get(self.scene.robot, lambda: readonly(stable_hull(points)), key)
-        return points[vertices if len(vertices) else ConvexHull(points).vertices]
