@@ -69,11 +69,12 @@ def page(browser: Any, request: pytest.FixtureRequest) -> Iterator[Any]:
 
 PAGE_WAIT_MS = 90000
 """How long a page may take to appear (ms) before a test gives up."""
-TEST_DPR = 0.5
+TEST_DPR = 0.25
 """The 3D view's pixel ratio in these tests (viser's ``fixedDpr`` page option): Chromium draws
-WebGL in software here and redraws the view every frame, so half the resolution (a quarter of
-the pixels) takes about a third off these tests' time (README, Tests). Nothing here reads the
-view's pixels: positions are read from the page's layout and the server's state."""
+WebGL in software here and redraws the view every frame, so a quarter of the resolution (a
+sixteenth of the pixels) takes about a third off these tests' time against half (README, Tests).
+Nothing here reads the view's pixels: positions are read from the page's layout and the
+server's state."""
 
 
 def editor_address(url: str) -> str:
