@@ -10,7 +10,8 @@ height, so during a kick's strike it overstates the ZMP's excursion (by 3–12 c
 kicks).
 
 Multibody ZMP (:func:`multibody_zmp`): the same moment balance with the rate of the centroidal
-angular momentum L_G (pinocchio, every body's own inertia and motion) added::
+angular momentum L_G (every body's own inertia and motion, pinocchio's model;
+:mod:`designer.motion.centroidal` gives its formula, vectorised over the samples) added::
 
     p_x = c_x − (c_z · ṗ_x + L̇_y) / (ṗ_z + m·g)
     p_y = c_y − (c_z · ṗ_y − L̇_x) / (ṗ_z + m·g)
@@ -22,14 +23,13 @@ foot needs, which must lie inside the support polygon for the foot not to roll o
 
 from __future__ import annotations
 
-from itertools import pairwise
-
 import numpy as np
 import pinocchio as pin
 
 from ..frames import FloatArray
 from ..robot.platform import Robot
-from .legs_model import legs_configurations, legs_model, thread_data
+from .centroidal import body_tree, interval_momentum
+from .legs_model import legs_configurations, thread_data
 
 GRAVITY = 9.81  # m/s²
 
@@ -54,15 +54,14 @@ def multibody_zmp(
     """Multibody ZMP (n, 2) on the ground, m, of pinocchio configurations (n, nq) of ``robot``
     (free flyer in the stance frame, z up) sampled at ``t`` (n,) s; see the module docstring.
     ``com`` (n, 3), m: the configurations' centre of mass when the caller has it (a generated
-    trajectory's), else computed here.
+    trajectory's), else computed here (pinocchio, one call a sample).
 
-    Velocities are finite differences on the configuration manifold (``pin.difference``) between
-    samples, the centroidal momentum (``pin.computeCentroidalMomentum``) is taken at each
-    interval's midpoint (``pin.interpolate``), and its rate at each sample is the difference of
-    the two neighbouring midpoints' (second order); the first and last samples take their
-    neighbour's rate. Fewer than three samples: the COM's ground projection. When every joint
-    but the legs' stands at its stance angle (a kick), the calls are on :func:`legs_model` (the
-    same momentum to rounding, in half the time)."""
+    The centroidal momentum is taken at each interval's midpoint, vectorised over the samples
+    (:func:`designer.motion.centroidal.interval_momentum`), and its rate at each sample is the
+    difference of the two neighbouring midpoints' (second order); the first and last samples
+    take their neighbour's rate. Fewer than three samples: the COM's ground projection. When
+    every joint but the legs' stands at its stance angle (a kick), the momentum is that of the
+    :func:`legs_model` (the same to rounding, from 12 joints)."""
     n = len(t)
     if com is None:
         model, data = robot.pin_model, thread_data(robot, robot.pin_model, "full")
@@ -71,21 +70,9 @@ def multibody_zmp(
         return com[:, :2].copy()
     legs = legs_configurations(robot, configurations)
     if legs is not None:  # the other joints at the stance: the same momentum, 12 joints
-        model, configurations = legs_model(robot).model, legs
-        data = thread_data(robot, model, "legs")
-    else:
-        model, data = robot.pin_model, thread_data(robot, robot.pin_model, "full")
+        configurations = legs
+    momentum = interval_momentum(body_tree(robot, legs is not None), t, configurations)
     dt = np.diff(t)
-    pairs = list(pairwise(configurations))
-    steps = np.array([pin.difference(model, a, b) for a, b in pairs])
-    velocity = steps / dt[:, None]  # one division for all intervals (the same figures)
-    mids = [pin.interpolate(model, a, b, 0.5) for a, b in pairs]
-    momentum = np.array(
-        [
-            pin.computeCentroidalMomentum(model, data, mid, v).vector
-            for mid, v in zip(mids, velocity, strict=True)
-        ]
-    )
     rate = np.empty((n, 6))
     rate[1:-1] = np.diff(momentum, axis=0) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
     rate[0], rate[-1] = rate[1], rate[-2]

@@ -18,11 +18,11 @@ import numpy as np
 
 from ..cache import readonly
 from ..errors import KickFileError, PlatformError, Problem, UnknownRobotError
-from ..frames import FloatArray, pose_to_transform
+from ..frames import FloatArray, rpy_to_wxyz, wxyz_to_xyzw
 from ..kick.io import BODIES, Kick, load_kick, parse_kick
 from ..kick.model import POSE_FIELDS
 from ..kick.playable import not_playable, walk_refusal
-from ..motion.trajectory import Trajectory, base_configuration, generate
+from ..motion.trajectory import Trajectory, generate
 from ..motion.zmp import multibody_zmp
 from ..robot.platform import Robot, load_robot
 from ..walk.kick_motion import check_walk_kick
@@ -256,7 +256,8 @@ def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
 def trajectory_zmp(robot: Robot, traj: Trajectory) -> FloatArray:
     """The multibody ZMP (n, 2), m, stance frame, of a generated kick (free flyer at the torso
     poses, the trajectory's COM): :func:`designer.motion.zmp.multibody_zmp`."""
-    base = base_configuration(pose_to_transform(np.asarray(traj.torso)))
+    torso = np.asarray(traj.torso)  # the free flyer's quaternions straight from the roll-pitch-yaw
+    base = np.concatenate([torso[:, :3], wxyz_to_xyzw(rpy_to_wxyz(torso[:, 3:]))], axis=1)
     Q = robot.pin_configuration(base, np.asarray(traj.q))
     return multibody_zmp(robot, traj.t, Q, np.asarray(traj.com))
 

@@ -1,4 +1,5 @@
-"""The multibody ZMP (pinocchio's centroidal momentum) against pinocchio's RNEA base wrench."""
+"""The multibody ZMP (the centroidal momentum vectorised over the samples) against pinocchio: its
+RNEA base wrench, and its centroidal momentum taken one sample at a time."""
 
 from __future__ import annotations
 
@@ -8,10 +9,10 @@ import pytest
 
 from designer.frames import pose_to_transform
 from designer.kick.io import Kick, load_kick
-from designer.motion.legs_model import legs_configurations, legs_model
-from designer.motion.trajectory import base_configuration, generate
+from designer.motion.legs_model import legs_configurations, legs_model, thread_data
+from designer.motion.trajectory import Trajectory, base_configuration, generate
 from designer.motion.zmp import cart_table_zmp, multibody_zmp
-from designer.robot.platform import Robot
+from designer.robot.platform import Robot, load_robot
 from designer.validate.report import trajectory_zmp
 
 from ..conftest import KICKS
@@ -34,6 +35,82 @@ def _rnea_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray) -> np.ndarray:
         n = base.rotation @ tau[3:6] + np.cross(base.translation, f)
         out.append((-n[1] / f[2], n[0] / f[2]))
     return np.array(out)
+
+
+def _pinocchio_zmp(robot: Robot, t: np.ndarray, Q: np.ndarray, com: np.ndarray) -> np.ndarray:
+    """The same ZMP with pinocchio's centroidal momentum, one sample at a time: velocities by
+    ``pin.difference`` over each interval, ``pin.computeCentroidalMomentum`` at its midpoint
+    (``pin.interpolate``), the rate at each sample from the neighbouring midpoints."""
+    model = robot.pin_model
+    data = thread_data(robot, model, "full")
+    pairs = list(zip(Q[:-1], Q[1:], np.diff(t), strict=True))
+    momentum = np.array(
+        [
+            pin.computeCentroidalMomentum(
+                model, data, pin.interpolate(model, a, b, 0.5), pin.difference(model, a, b) / h
+            ).vector
+            for a, b, h in pairs
+        ]
+    )
+    dt = np.diff(t)
+    rate = np.empty((len(t), 6))
+    rate[1:-1] = np.diff(momentum, axis=0) / (0.5 * (dt[1:] + dt[:-1]))[:, None]
+    rate[0], rate[-1] = rate[1], rate[-2]
+    force_z = rate[:, 2] + robot.mass * 9.81
+    px = com[:, 0] - (com[:, 2] * rate[:, 0] + rate[:, 4]) / force_z
+    py = com[:, 1] - (com[:, 2] * rate[:, 1] - rate[:, 3]) / force_z
+    return np.stack([px, py], axis=1)
+
+
+SHIPPED = [
+    p.relative_to(KICKS).as_posix()
+    for rid in ("darwin_op", "op3", "nao")
+    for p in sorted((KICKS / rid).glob("*.json"))
+    if load_kick(p).elements  # walk-kick files have no element table to generate
+]
+
+
+def _configurations(robot: Robot, traj: Trajectory, arms: bool, turn: float) -> np.ndarray:
+    """The trajectory's configurations, with the joints the legs model locks swinging through
+    0.3 rad (``arms``) and the torso turning about all three axes by up to ``turn`` rad."""
+    q = np.array(traj.q)
+    phase = 2 * np.pi * traj.t / traj.t[-1]
+    if arms:
+        q[:, legs_model(robot).others] += 0.3 * np.sin(phase)[:, None]
+    torso = pose_to_transform(np.asarray(traj.torso))
+    wave = turn * np.sin(phase[:, None] * np.array([1.0, 2.0, 3.0]))
+    torso[:, :3, :3] = (
+        pose_to_transform(np.pad(wave, ((0, 0), (3, 0))))[:, :3, :3] @ (torso[:, :3, :3])
+    )
+    return robot.pin_configuration(base_configuration(torso), q)
+
+
+def _check_against_pinocchio(robot: Robot, traj: Trajectory, Q: np.ndarray) -> None:
+    data = robot.pin_model.createData()
+    com = np.array([pin.centerOfMass(robot.pin_model, data, x) for x in Q])
+    ours = multibody_zmp(robot, traj.t, Q, com)
+    assert np.abs(ours - _pinocchio_zmp(robot, traj.t, Q, com)).max() < 1e-4
+    assert np.ptp(ours, axis=0).max() > 5e-3  # the kick moves it: not two points standing still
+
+
+@pytest.mark.parametrize("arms", [False, True], ids=["arms_at_stance", "arms_swinging"])
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_shipped_kick_has_pinocchios_zmp(name: str, arms: bool) -> None:
+    """Every shipped kick of darwin_op, op3 and nao (the numeric IK) at its control rate, on
+    the legs-only model (the arms at the stance) and on the full one (the arms swinging):
+    pinocchio's centroidal momentum taken one sample at a time gives the same ZMP within 0.1 mm
+    (the same midpoint scheme: to 1e-7 m)."""
+    robot = load_robot(name.split("/")[0])
+    traj = generate(load_kick(KICKS / name), robot)
+    _check_against_pinocchio(robot, traj, _configurations(robot, traj, arms, 0.0))
+
+
+def test_a_turning_torso_gives_pinocchios_zmp(robot: Robot) -> None:
+    """With the torso turning about all three axes (±0.1 rad, up to 2.5 rad/s) through every
+    robot's front_right kick, the two still agree within 0.1 mm: the base's interval motion
+    (the chord and the orientation's geodesic here, pinocchio's screw) differs by O(Δt²)."""
+    traj = generate(load_kick(KICKS / robot.id / "front_right.json"), robot)
+    _check_against_pinocchio(robot, traj, _configurations(robot, traj, True, 0.1))
 
 
 @pytest.mark.parametrize("arms", ["stance", "moved"])
