@@ -69,6 +69,7 @@ NOT_COMPARED: dict[str, frozenset[str]] = {
             "ik_numeric_remembered_us_per_sample",
             "ik_numeric_over_analytic",
             "generate_front_right_ms",
+            "multibody_zmp_front_right_ms",
             "preview_gains_ms_n150",
             "preview_boundary_solve_ms",
         }

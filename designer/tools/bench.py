@@ -28,7 +28,7 @@ from ..sim.play import PlayResult, play
 from ..sim.push_grid import push_grid
 from ..sim.walk_run import WalkCommand, simulate_walk
 from ..sim.world import SETTLE_S
-from ..validate.report import validate_kick
+from ..validate.report import trajectory_zmp, validate_kick
 from ..walk import WalkController
 from .retarget import retarget
 
@@ -156,15 +156,21 @@ a joint-space swing)."""
 
 
 def _bench_shipped(robot: Robot) -> dict[str, float]:
-    """Generation (ms) of the robot's shipped :data:`SHIPPED_KICK` at its control rate, and
-    its samples, when the kick library has one."""
+    """Generation (ms) of the robot's shipped :data:`SHIPPED_KICK` at its control rate, its
+    samples, and the multibody ZMP of the generated kick that validation judges (ms,
+    :func:`designer.validate.report.trajectory_zmp`), when the kick library has one."""
     path = _KICKS / robot.id / SHIPPED_KICK
     if not path.is_file():
         return {}
     kick = load_kick(path)
     gen_s = timed(lambda: generate(kick, robot), 50)
-    n = len(generate(kick, robot).t)
-    return {"generate_front_right_ms": gen_s * 1e3, "front_right_samples": float(n)}
+    traj = generate(kick, robot)
+    zmp_s = timed(lambda: trajectory_zmp(robot, traj), 50)
+    return {
+        "generate_front_right_ms": gen_s * 1e3,
+        "front_right_samples": float(len(traj.t)),
+        "multibody_zmp_front_right_ms": zmp_s * 1e3,
+    }
 
 
 def bench_preview(robot: Robot, horizon: int = 150) -> dict[str, float]:
