@@ -218,9 +218,8 @@ def check_balance(kick: Kick, robot: Robot, traj: Trajectory) -> Balance:
     errors: list[Problem] = []
     warnings: list[Problem] = []
     polygons = element_support_polygons(kick, robot, traj)
-    com_margin = margins_in(polygons, traj.com[:, :2])
     zmp = trajectory_zmp(robot, traj)
-    zmp_margin = margins_in(polygons, zmp)
+    com_margin, zmp_margin = margins_in(polygons, np.stack([traj.com[:, :2], zmp]))
     need = robot.spec.com_margin_m
     for i, element in enumerate(kick.elements):
         sel = np.flatnonzero(traj.element == i)

@@ -49,11 +49,22 @@ def polygon_margin(vertices: FloatArray, points: FloatArray) -> FloatArray:
 
     With unit outward edge normals n_j, margin = −max_j n_j·(p − v_j).
     """
-    edges = np.roll(vertices, -1, axis=0) - vertices
+    normals, offsets = edge_planes(vertices)
+    return -(points @ normals.T - offsets).max(axis=1)
+
+
+def edge_planes(vertices: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The unit outward normals n_j (k, 2) of a counter-clockwise convex polygon's edges and
+    their offsets n_j·v_j (k,), m: a point p is inside where every n_j·p − n_j·v_j ≤ 0."""
+    return _planes(vertices, np.roll(vertices, -1, axis=0))
+
+
+def _planes(vertices: FloatArray, following: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """:func:`edge_planes` of the edges from ``vertices`` (k, 2) to ``following`` (k, 2)."""
+    edges = following - vertices
     normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    offsets = np.einsum("kd,kd->k", normals, vertices)
-    return -(points @ normals.T - offsets).max(axis=1)
+    return normals, np.einsum("kd,kd->k", normals, vertices)
 
 
 def convex_hull(points: FloatArray) -> FloatArray:
@@ -104,9 +115,18 @@ def _element_support_polygons(
 
 
 def margins_in(polygons: list[tuple[IntArray, FloatArray]], points: FloatArray) -> FloatArray:
-    """Margin (n,) of ground points (n, 2) inside the support polygons of
-    :func:`element_support_polygons` (each over its samples), m."""
-    margin = np.empty(len(points))
-    for sel, poly in polygons:
-        margin[sel] = polygon_margin(poly, points[sel])
-    return margin
+    """Margin (…, n) of ground points (…, n, 2) inside the support polygons of
+    :func:`element_support_polygons` (each over its samples), m: :func:`polygon_margin`'s
+    figures, every polygon's edges at once."""
+    vertices = np.concatenate([poly for _, poly in polygons])
+    sizes = np.array([len(poly) for _, poly in polygons])
+    owner = np.repeat(np.arange(len(polygons)), sizes)
+    following = np.arange(1, len(vertices) + 1)
+    following[np.cumsum(sizes) - 1] -= sizes  # each polygon's last vertex closes on its first
+    normals, offsets = _planes(vertices, vertices[following])
+    polygon = np.empty(points.shape[-2], dtype=np.intp)
+    for k, (sel, _) in enumerate(polygons):
+        polygon[sel] = k
+    distance = points @ normals.T - offsets
+    # another element's edges do not bound a sample's margin
+    return -np.where(owner[None, :] != polygon[:, None], -np.inf, distance).max(axis=-1)

@@ -3,11 +3,25 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from designer.kick.io import Kick
+from designer.kick.io import Kick, load_kick
 from designer.motion.trajectory import generate
-from designer.robot.platform import Robot
-from designer.validate.support_polygon import element_support_polygons, support_polygon
+from designer.robot.platform import Robot, load_robot
+from designer.validate.support_polygon import (
+    element_support_polygons,
+    margins_in,
+    polygon_margin,
+    support_polygon,
+)
+
+from ..conftest import KICKS
+
+SHIPPED = [
+    p.relative_to(KICKS).as_posix()
+    for p in sorted(KICKS.glob("*/*.json"))
+    if load_kick(p).type == "stationary"
+]
 
 
 def test_a_trajectorys_element_polygons_are_found_once(front_right: Kick, darwin: Robot) -> None:
@@ -29,3 +43,24 @@ def test_a_trajectorys_element_polygons_are_found_once(front_right: Kick, darwin
     for (s1, p1), (s2, p2) in zip(first, other, strict=True):
         np.testing.assert_array_equal(s1, s2)
         np.testing.assert_array_equal(p1, p2)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_margins_in_gives_polygon_margins_figures_bit_for_bit(name: str) -> None:
+    """Every polygon's edges at once, for the COM and for points scattered around it in one
+    call: each element's :func:`polygon_margin` (its own polygon only) to the last bit, inside
+    and outside (the figures validation prints and the goldens hold)."""
+    kick = load_kick(KICKS / name)
+    robot = load_robot(kick.robot)
+    traj = generate(kick, robot)
+    polygons = element_support_polygons(kick, robot, traj)
+    com = np.asarray(traj.com[:, :2])
+    scattered = com + np.random.default_rng(0).normal(0.0, 0.05, com.shape)
+    together = margins_in(polygons, np.stack([com, scattered]))
+    for points, margins in zip((com, scattered), together, strict=True):
+        want = np.empty(len(points))
+        for sel, poly in polygons:
+            want[sel] = polygon_margin(poly, points[sel])
+        assert (want < 0).any() or points is com  # the scattered points leave the polygons
+        np.testing.assert_array_equal(margins, want)
+        np.testing.assert_array_equal(margins_in(polygons, points), want)
