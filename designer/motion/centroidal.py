@@ -114,8 +114,8 @@ def build_body_tree(robot_id: str, model: pin.Model) -> BodyTree:
         groups.append((start, stop, axis))
         start = stop
     joints = order[1:]
-    a_ = np.array([axes[j] for j in joints])
-    K = np.cross(a_[:, None, :], -np.eye(3)[None])  # K·x = a × x
+    unit_axes = np.array([axes[j] for j in joints])
+    K = np.cross(unit_axes[:, None, :], -np.eye(3)[None])  # K·x = a × x
     P = np.array([model.jointPlacements[j].rotation for j in joints])
     inertias = [model.inertias[j] for j in order]
     return freeze(
@@ -130,7 +130,7 @@ def build_body_tree(robot_id: str, model: pin.Model) -> BodyTree:
             P=_per_body(P),
             PK=_per_body(P @ K),
             PK2=_per_body(P @ K @ K),
-            axis=_per_body(np.einsum("kij,kj->ki", P, a_)),
+            axis=_per_body(np.einsum("kij,kj->ki", P, unit_axes)),
             ancestors=_ancestors([index[model.parents[j]] for j in joints]),
         )
     )
