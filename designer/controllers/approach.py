@@ -381,6 +381,7 @@ class PreviewApproach(_ApproachBase):
         (:func:`designer.preview.kick_plan.ball_in_support`, where ``walk --preview-kick`` puts
         the ball)."""
         self._triggered = False
+        self._aimed = False
 
     @property
     def triggered(self) -> bool:
@@ -411,8 +412,29 @@ class PreviewApproach(_ApproachBase):
         inverse = pose_relative((0.0, 0.0, 0.0), self.ball_from_support)
         return pose_global(inverse, (float(b[0]), float(b[1]), direction))
 
+    def strike_offset(self, ball_xy: ArrayLike, direction: float) -> FloatArray | None:
+        """Once the kick plays (its support sole planted, the ball sighted from it): how far
+        (2,; m forward, m left in the support sole's frame) the ball at ``ball_xy`` lies beyond
+        where the aim wanted it (:attr:`ball_from_support`), forward only (a ball nearer than the
+        aim still lies on the swing, aimed past it: :data:`PREVIEW_AIM_M`'s figures; pulled back
+        to it, op3's preview kicks lost 8-10 %); ``None`` before."""
+        h = self.hybrid
+        if h.mode != "preview" or h.plan is None:
+            return None
+        s = h.plan.samples
+        sole = (s.left if self.support == "left" else s.right)[0]
+        b = np.asarray(ball_xy, dtype=float)
+        seen = pose_relative((float(b[0]), float(b[1]), direction), _pose(sole[[0, 1, 5]]))
+        off = np.asarray(seen[:2]) - np.asarray(self.ball_from_support[:2])
+        off[0] = max(float(off[0]), 0.0)
+        return off
+
     def update(self, ball_xy: ArrayLike, direction: float) -> None:
         if self._triggered:
+            offset = None if self._aimed else self.strike_offset(ball_xy, direction)
+            if offset is not None:  # the strike aimed at the ball seen from the planted sole
+                self._aimed = True
+                self.hybrid.aim_strike(offset)
             if not self._after and not self.hybrid.kicking:
                 self._after = True
             return

@@ -28,7 +28,14 @@ from ..frames import FloatArray
 from ..kick.io import Kick
 from ..motion.trajectory import Trajectory, generate
 from ..preview.handover import walk_jerk
-from ..preview.kick_plan import PreviewKickError, PreviewKickPlan, kick_support, plan_preview_kick
+from ..preview.kick_plan import (
+    PreviewKickError,
+    PreviewKickPlan,
+    aim_strike,
+    kick_support,
+    plan_preview_kick,
+    strike_element,
+)
 from ..robot.platform import Robot
 from ..walk import WalkController
 from ..walk.kick_steps import FrontWalkKick
@@ -142,6 +149,26 @@ class HybridController:
         it meets the ball), once planned; ``None`` before."""
         return self.plan.strike_step() if self.plan is not None and self.kicking else None
 
+    def aim_strike(self, offset: ArrayLike) -> bool:
+        """Move the planned kick's strike by ``offset`` (2,; m forward, m left in its support
+        sole's frame; :func:`designer.preview.kick_plan.aim_strike`): the ball seen from the
+        landed support foot lies that far from where the plan meets it. Only before the kick
+        foot starts toward the strike (the element before the strike element); True if the
+        plan was made again."""
+        plan = self.plan
+        if plan is None or self.mode == "walk" or self._trajectory is None:
+            return False
+        traj = self._trajectory
+        rise = float(traj.boundaries[max(strike_element(plan.kick) - 1, 0)])
+        if self.mode == "preview" and self._k * self.dt >= rise:
+            return False
+        self.plan = aim_strike(
+            plan, self.robot, self.walk.planner, offset,
+            compensate=self.compensate, trajectory=traj,
+        )  # fmt: skip
+        self.plans[-1] = self.plan
+        return True
+
     def _try_hand_over(self) -> None:
         kick = self._kick
         walk = self.walk
@@ -166,7 +193,7 @@ class HybridController:
             trajectory=self._trajectory,
         )
         self.plans.append(self.plan)
-        self._kick = None
+        self._kick = None  # the trajectory stays: aim_strike plans with it
         self.mode = "handing_over"
 
     def step(self, sensors: SensorSample | None = None) -> FloatArray:

@@ -87,6 +87,10 @@ RAMP_S = 0.05
 PREVIEW_S = 1.5
 """The authors' preview horizon (s): N = PREVIEW_S / T samples."""
 SWING_PROFILES = ("swing", "joint_swing")
+STRIKE_SHIFT_LIMIT_M = 0.03
+"""The farthest (m, each of x and y in the support sole's frame) :func:`plan_preview_kick`'s
+``strike_offset`` moves the kick foot's strike (:func:`strike_weight`): the ball as the trigger
+may leave it (its 1 cm tolerance) plus a landing as far off again, with margin."""
 
 
 class PreviewKickError(KickDesignerError, ValueError):
@@ -163,6 +167,22 @@ def ball_in_support(kick: Kick, robot: Robot, ball_radius: float) -> Pose2:
     toe = float(robot.foot_polygon(kick.kick_foot)[:, 0].max())
     ahead = toe + ball_radius - BALL_CONTACT_BEFORE_M
     return (x + ahead * math.cos(yaw), y + ahead * math.sin(yaw), yaw)
+
+
+def strike_weight(kick: Kick, trajectory: Trajectory, t: FloatArray) -> FloatArray:
+    """(n,) how much of a strike offset the kick foot takes at times ``t`` (s from the kick's
+    start): nothing until the element before the strike element (:func:`strike_element`; the lift
+    stays where the foot leaves the ground), rising on a minimum-jerk curve over that element to
+    all of it through the strike element, falling over the element after it to nothing (the foot
+    lands where the file lands it)."""
+    b = np.asarray(trajectory.boundaries, dtype=float)
+    e = strike_element(kick)
+    rise0, rise1 = b[max(e - 1, 0)], b[e]
+    fall0 = b[e + 1]
+    fall1 = b[min(e + 2, len(b) - 1)]
+    up = _min_jerk((t - rise0) / (rise1 - rise0)) if rise1 > rise0 else (t >= rise0).astype(float)
+    down = 1.0 - _min_jerk((t - fall0) / (fall1 - fall0)) if fall1 > fall0 else np.ones_like(t)
+    return np.asarray(np.where(t < fall0, up, down))
 
 
 def _planar_transform(p: ArrayLike) -> FloatArray:
@@ -258,12 +278,24 @@ def _zmp_reference(
 
 
 def kick_samples(
-    kick: Kick, robot: Robot, start: Handover, trajectory: Trajectory | None = None
+    kick: Kick,
+    robot: Robot,
+    start: Handover,
+    trajectory: Trajectory | None = None,
+    strike_offset: ArrayLike = (0.0, 0.0),
 ) -> KickSamples:
     """Sample ``kick`` (type ``preview``) at ``robot``'s control period from the walk's
     ``start`` handover (feet, ZMP): feet relative to the support foot, torso offsets and ZMP
     reference as the module describes. ``trajectory``: the kick's generated trajectory at the
-    control rate (default: generated here)."""
+    control rate (default: generated here). ``strike_offset`` (2,; m forward, m left in the
+    support sole's frame): the kick foot's strike moved by it (:func:`strike_weight`; the ball
+    seen there, not where the plan expected it), within :data:`STRIKE_SHIFT_LIMIT_M`."""
+    shift = np.asarray(strike_offset, dtype=float)
+    if shift.shape != (2,) or not np.all(np.abs(shift) <= STRIKE_SHIFT_LIMIT_M + 1e-12):
+        raise PreviewKickError(
+            f"strike_offset: {shift.tolist()} m: must be (x, y), each within"
+            f" ±{STRIKE_SHIFT_LIMIT_M} m"
+        )
     standing = kick_support(kick)
     dt = 1.0 / robot.control_rate
     n = round(kick.duration / dt)
@@ -287,6 +319,7 @@ def kick_samples(
     first = float(traj.boundaries[1])
     fade = 1.0 - _min_jerk(t / first)
     rel[:, [0, 1, 5]] += fade[:, None] * delta
+    rel[:, :2] += strike_weight(kick, traj, t)[:, None] * shift
     T_sup_w = _planar_transform(sup_w)
     kick_world = transform_to_pose(T_sup_w[None] @ pose_to_transform(rel))
     sup_world = np.repeat(transform_to_pose(T_sup_w)[None], n, axis=0)
@@ -298,6 +331,7 @@ def kick_samples(
     reference = _zmp_reference(codes, element, feet, start.state.zmp, dt, robot)
     strike_e = strike_element(kick)
     strike = min(n - 1, round(float(traj.boundaries[strike_e + 1]) / dt))
+    sx, sy, syaw = strike_in_support(kick, robot)
     return KickSamples(
         left=readonly(feet["left"]),
         right=readonly(feet["right"]),
@@ -306,7 +340,7 @@ def kick_samples(
         element=readonly(element),
         reference=readonly(reference),
         strike=strike,
-        strike_in_support=strike_in_support(kick, robot),
+        strike_in_support=(sx + float(shift[0]), sy + float(shift[1]), syaw),
     )
 
 
@@ -321,7 +355,9 @@ class PreviewKickPlan:
     (eq. 14); ``finish`` what the walk resumes from (the preview's COM state at the switch and
     the feet the kick leaves); ``poses`` the kick's sole, torso, COM and ZMP samples (n);
     ``q`` (n, nj) the joint targets (rad) before feedback; ``velocity`` the walk velocity
-    (m/s, m/s, rad/s) of the reactive steps."""
+    (m/s, m/s, rad/s) of the reactive steps; ``reachable`` whether the leg IK reaches every
+    sample's soles; ``strike_offset`` (x, y m in the support sole's frame) how far the strike
+    was moved (:func:`kick_samples`); ``jerk`` the walk's COM jerk (2,) m/s³ at the handover."""
 
     kick: Kick
     start: Handover
@@ -335,6 +371,9 @@ class PreviewKickPlan:
     poses: WalkPoses
     q: FloatArray
     velocity: tuple[float, float, float]
+    reachable: bool = True
+    strike_offset: tuple[float, float] = (0.0, 0.0)
+    jerk: tuple[float, float] = (0.0, 0.0)
 
     def state_at(self, k: int) -> ComState:
         """The preview COM at sample ``k`` (x, y per field)."""
@@ -405,13 +444,15 @@ def plan_preview_kick(
     copies: int | None = None,
     compensate: bool = True,
     trajectory: Trajectory | None = None,
+    strike_offset: ArrayLike = (0.0, 0.0),
 ) -> PreviewKickPlan:
     """Plan ``kick`` (type ``preview``) taken over from the walk at ``start`` (its
     :meth:`~designer.walk.queue.StepQueue.hand_over`, with the walk's ``jerk`` (2,) m/s³ there),
     handing back to ``planner``'s walk at ``velocity`` (3,) (m/s, m/s, rad/s) after it, with
     ``copies`` reactive steps in the ZMP queue (default: the preview horizon's, plus one) and
     equation 15's ``weights``. ``compensate``: the walk's hip roll compensation in the targets.
-    The handover's last support must be the kick foot (the kick stands on the other)."""
+    ``strike_offset``: the kick foot's strike moved (:func:`kick_samples`). The handover's last
+    support must be the kick foot (the kick stands on the other)."""
     if kick.type != "preview":
         raise PreviewKickError(f"type: {kick.type!r}: the preview sub-controller plays 'preview'")
     standing = kick_support(kick)
@@ -424,7 +465,7 @@ def plan_preview_kick(
     dt = 1.0 / robot.control_rate
     tau = spec.t_zmp_s
     params = PreviewParams(dt, tau, max(1, round(PREVIEW_S / dt)))
-    samples = kick_samples(kick, robot, start, trajectory)
+    samples = kick_samples(kick, robot, start, trajectory, strike_offset)
     n = samples.n
     left_end = _pose2(samples.left[-1, [0, 1, 5]])
     right_end = _pose2(samples.right[-1, [0, 1, 5]])
@@ -447,10 +488,15 @@ def plan_preview_kick(
         last_support=standing,
     )
     poses = _kick_poses(robot, start, samples, run, dt)
-    q = _with_free_joints(kick, robot, joint_targets(robot, poses, compensate)[0], trajectory)
+    q_legs, legs = joint_targets(robot, poses, compensate)
+    q = _with_free_joints(kick, robot, q_legs, trajectory)
+    reachable = all(bool(np.all(sol.reachable)) for sol in legs.values())
+    shift = np.asarray(strike_offset, dtype=float)
+    j = np.asarray(jerk, dtype=float)
     return PreviewKickPlan(
         kick, start, samples, tuple(resume), dt, run, n, target, finish, poses, readonly(q),
-        _pose2(velocity),
+        _pose2(velocity), reachable, (float(shift[0]), float(shift[1])),
+        (float(j[0]), float(j[1])),
     )  # fmt: skip
 
 
@@ -502,3 +548,34 @@ def _kick_poses(
     w = np.minimum(w_in, np.where(k >= last_start, w_out, 1.0))
     torso[:, :2] += w[:, None] * (matched.torso[:, :2] - torso[:, :2])
     return replace(poses, torso=torso)
+
+
+AIM_HALVINGS = 3
+""":func:`aim_strike`: how often an offset the legs cannot reach is halved before the strike is
+left where it was planned."""
+
+
+def aim_strike(
+    plan: PreviewKickPlan,
+    robot: Robot,
+    planner: StepPlanner,
+    offset: ArrayLike,
+    *,
+    compensate: bool = True,
+    trajectory: Trajectory | None = None,
+) -> PreviewKickPlan:
+    """``plan`` made again from its handover with the kick foot's strike moved by ``offset``
+    (2,; m forward, m left in the support sole's frame: where the ball was seen against where
+    the plan expected it), clipped to :data:`STRIKE_SHIFT_LIMIT_M` and halved (up to
+    :data:`AIM_HALVINGS` times) while the leg IK cannot reach it; ``plan`` itself if no offset
+    is reachable. The COM plan is the same (the offset is nothing at every ZMP change)."""
+    shift = np.clip(np.asarray(offset, dtype=float), -STRIKE_SHIFT_LIMIT_M, STRIKE_SHIFT_LIMIT_M)
+    for _ in range(AIM_HALVINGS + 1):
+        aimed = plan_preview_kick(
+            plan.kick, robot, plan.start, planner, plan.velocity, plan.jerk,
+            compensate=compensate, trajectory=trajectory, strike_offset=shift,
+        )  # fmt: skip
+        if aimed.reachable:
+            return aimed
+        shift = 0.5 * shift
+    return plan
