@@ -163,3 +163,49 @@ def test_a_preview_kicks_arm_targets_are_in_its_joint_targets():
     k = plan.samples.strike
     assert np.degrees(plan.q[k, j]) == pytest.approx(-40.0, abs=0.5)
     np.testing.assert_allclose(plan.q[:, j], traj.q[: len(plan.q), j], atol=1e-12)
+
+
+def _local_kick_foot(plan, k: int) -> np.ndarray:
+    """The right (kick) sole's x, y in the left (support) sole's frame at sample ``k``."""
+    left, right = plan.samples.left[k], plan.samples.right[k]
+    rel = right[:2] - left[:2]
+    c, s = np.cos(left[5]), np.sin(left[5])
+    return np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]])
+
+
+def test_the_strike_follows_a_ball_seen_beyond_the_aim():
+    """aim_strike before the wind-up: the kick foot meets the ball where it was seen (the strike
+    moved by the offset), leaves the ground and lands where it did, on the same COM plan."""
+    robot = load_robot("darwin_op")
+    kick = load_kick(KICK)
+    h = HybridController(robot)
+    h.reset()
+    h.set_command(0.12, 0.0, 0.0)
+    h.start()
+    for i in range(round(4.0 / h.dt)):
+        if i == round(2.0 / h.dt):
+            h.preview_kick(kick)
+        h.step()
+        if h.mode == "handing_over":
+            break
+    before = h.plan
+    assert before is not None and h.mode == "handing_over"
+    assert h.aim_strike((0.02, 0.005))
+    after = h.plan
+    assert after is not before and h.plans[-1] is after
+    k = after.samples.strike
+    np.testing.assert_allclose(
+        _local_kick_foot(after, k) - _local_kick_foot(before, k), [0.02, 0.005], atol=1e-9
+    )
+    np.testing.assert_allclose(
+        np.array(after.strike_in_support) - before.strike_in_support, [0.02, 0.005, 0.0]
+    )
+    for j in (0, 5, after.samples.n - 1):  # the lift's start and the landing stay
+        np.testing.assert_allclose(_local_kick_foot(after, j), _local_kick_foot(before, j))
+    np.testing.assert_allclose(after.run.state, before.run.state)
+    assert not np.allclose(after.q[k], before.q[k])
+    # a far offset is held to the limit; once the foot winds up, the strike stays
+    assert h.aim_strike((0.5, 0.0))
+    assert h.plan is not None and h.plan.strike_offset[0] <= 0.03 + 1e-12
+    h.mode, h._k = "preview", after.samples.strike
+    assert not h.aim_strike((0.01, 0.0))
