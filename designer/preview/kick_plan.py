@@ -277,6 +277,17 @@ def _zmp_reference(
     return reference
 
 
+def _strike_shift(strike_offset: ArrayLike) -> FloatArray:
+    """``strike_offset`` as (2,) m, or :class:`PreviewKickError` beyond the limit."""
+    shift = np.asarray(strike_offset, dtype=float)
+    if shift.shape != (2,) or not np.all(np.abs(shift) <= STRIKE_SHIFT_LIMIT_M + 1e-12):
+        raise PreviewKickError(
+            f"strike_offset: {shift.tolist()} m: must be (x, y), each within"
+            f" ±{STRIKE_SHIFT_LIMIT_M} m"
+        )
+    return shift
+
+
 def kick_samples(
     kick: Kick,
     robot: Robot,
@@ -290,12 +301,7 @@ def kick_samples(
     control rate (default: generated here). ``strike_offset`` (2,; m forward, m left in the
     support sole's frame): the kick foot's strike moved by it (:func:`strike_weight`; the ball
     seen there, not where the plan expected it), within :data:`STRIKE_SHIFT_LIMIT_M`."""
-    shift = np.asarray(strike_offset, dtype=float)
-    if shift.shape != (2,) or not np.all(np.abs(shift) <= STRIKE_SHIFT_LIMIT_M + 1e-12):
-        raise PreviewKickError(
-            f"strike_offset: {shift.tolist()} m: must be (x, y), each within"
-            f" ±{STRIKE_SHIFT_LIMIT_M} m"
-        )
+    shift = _strike_shift(strike_offset)
     standing = kick_support(kick)
     dt = 1.0 / robot.control_rate
     n = round(kick.duration / dt)
@@ -427,6 +433,16 @@ def _with_free_joints(
     return out
 
 
+def _kick_targets(
+    kick: Kick, robot: Robot, poses: WalkPoses, compensate: bool, trajectory: Trajectory | None
+) -> tuple[FloatArray, bool]:
+    """The kick's joint targets (n, nj) rad for its ``poses`` (:func:`_with_free_joints`), and
+    whether the leg IK reaches every sample's soles."""
+    q_legs, legs = joint_targets(robot, poses, compensate)
+    reachable = all(bool(np.all(sol.reachable)) for sol in legs.values())
+    return _with_free_joints(kick, robot, q_legs, trajectory), reachable
+
+
 def _pose2(a: ArrayLike) -> Pose2:
     v = np.asarray(a, dtype=float)
     return (float(v[0]), float(v[1]), float(v[2]))
@@ -480,19 +496,12 @@ def plan_preview_kick(
     )
     run, target, reached = hand_back(params, reference, start, n, resume[0], weights, jerk)
     finish = Handover(
-        time=start.time + n * dt,
-        state=reached,
-        left=left_end,
-        right=right_end,
-        torso_yaw=start.torso_yaw,
-        last_support=standing,
-    )
+        time=start.time + n * dt, state=reached, left=left_end, right=right_end,
+        torso_yaw=start.torso_yaw, last_support=standing,
+    )  # fmt: skip
     poses = _kick_poses(robot, start, samples, run, dt)
-    q_legs, legs = joint_targets(robot, poses, compensate)
-    q = _with_free_joints(kick, robot, q_legs, trajectory)
-    reachable = all(bool(np.all(sol.reachable)) for sol in legs.values())
-    shift = np.asarray(strike_offset, dtype=float)
-    j = np.asarray(jerk, dtype=float)
+    q, reachable = _kick_targets(kick, robot, poses, compensate, trajectory)
+    shift, j = _strike_shift(strike_offset), np.asarray(jerk, dtype=float)
     return PreviewKickPlan(
         kick, start, samples, tuple(resume), dt, run, n, target, finish, poses, readonly(q),
         _pose2(velocity), reachable, (float(shift[0]), float(shift[1])),
