@@ -31,7 +31,10 @@ the robot walks after the ball again. Three kinds:
   kick's support) lies within the tolerances of where the kick meets the ball
   (:func:`designer.preview.kick_plan.ball_in_support`); that step then lands the support foot
   there (:meth:`designer.walk.landing.LandingCorrection.land_at`: the way from its planned
-  landing, and what a short step is expected to land short by).
+  landing, and what a short step is expected to land short by). At the kick's first tick the
+  ball, seen from the planted support sole, moves the strike by how far it lies beyond the aim
+  (:meth:`PreviewApproach.strike_offset`, :meth:`designer.preview.hybrid.HybridController.
+  aim_strike`).
 
 Planar poses ``(x, y, yaw)`` m, m, rad in the walk's frame (:mod:`designer.walk.se2`).
 """

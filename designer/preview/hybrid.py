@@ -10,7 +10,9 @@ other foot) the walk hands its COM over (eq. 13) to the ZMP preview sub-controll
 the kick's long step (:func:`designer.preview.kick_plan.plan_preview_kick`: feet from the file's
 elements, ZMP reference at the support polygon's centre, equation 15 towards the walk's state)
 and hands the COM back (eq. 14) to the walk, which walks on at its command, all without
-stopping. The plan is made once, when the walk hands over (one tick of a few ms); the kick's
+stopping. The plan is made when the walk hands over (one tick of a few ms), and once more
+if the caller moves its strike (:meth:`~HybridController.aim_strike`: the ball seen from the
+landed support foot, before the wind-up); the kick's
 ticks then only index it and add the walk's gyro feedback and, from the strike on, the torso's
 posture feedback (:mod:`designer.preview.posture`), which goes on into the walk, faded out over
 its first two resumed steps.
