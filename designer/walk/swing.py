@@ -60,11 +60,21 @@ def brake_profile(w: FloatArray, v0: float) -> tuple[FloatArray, FloatArray]:
     return b, db
 
 
+def return_profile(w: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """r(w) = w·(1 − w)⁴ and dr/dw on [0, 1]: the follow-through of an axis on which the kick
+    foot lands where it struck, in units of its strike velocity (r'(0) = 1, r(0) = r(1) = 0,
+    r'(1) = 0): it turns back at w = 1/5, (1/5)(4/5)⁴ = 0.082 of the strike velocity beyond
+    the strike (w·(1 − w)³: 0.105, at 1/4), so the target pulls back less far through the
+    ball (designer/walk/README.md)."""
+    return w * (1 - w) ** 4, (1 - w) ** 3 * (1 - 5 * w)
+
+
 def kick_poses(step: Step, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
     """(poses, velocities) (n, 6) of a kick step's swing foot: in single support it goes from
     its start pose to ``step.via`` by :func:`strike_profile` (at its peak speed when it gets
     there, at phase ``strike_phase``), then on by :func:`brake_profile` (its velocity carried
-    on, braked to rest) to its end pose; it lifts as a walking step does."""
+    on, braked to rest) to its end pose, or by :func:`return_profile` back to the strike pose
+    on an axis where it lands where it struck; it lifts as a walking step does."""
     assert step.via is not None
     t = np.atleast_1d(np.asarray(t, dtype=float))
     start = np.asarray(step.foot_start(step.swing), dtype=float)
@@ -97,9 +107,9 @@ def kick_poses(step: Step, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
             dout[later, k] = db * span / (1.0 - sk)
         else:  # no net motion on this axis: the strike velocity braked to rest and back
             v = float(v_strike[k])
-            ww = w[later]
-            out[later, k] = via[k] + v * ww * (1 - ww) ** 3
-            dout[later, k] = v * ((1 - ww) ** 3 - 3 * ww * (1 - ww) ** 2) / (1.0 - sk)
+            r, dr = return_profile(w[later])
+            out[later, k] = via[k] + v * r
+            dout[later, k] = v * dr / (1.0 - sk)
     out[:, 2] = wrap(out[:, 2])
     v_lift, dv = lift_profile(s)
     poses[:, [0, 1, 5]] = out

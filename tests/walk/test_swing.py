@@ -7,7 +7,7 @@ import pytest
 
 from designer import load_robot
 from designer.walk import StepPlanner
-from designer.walk.swing import foot_poses
+from designer.walk.swing import foot_poses, return_profile
 
 
 @pytest.fixture(scope="module")
@@ -59,3 +59,14 @@ def test_support_foot_stays(step):
     poses, vel = foot_poses(step, "left", t)
     np.testing.assert_array_equal(poses[:, [0, 1, 5]], np.tile(step.left_start, (51, 1)))
     assert np.all(poses[:, 2] == 0) and np.all(vel == 0)
+
+
+def test_the_return_profile_leaves_at_the_strike_velocity_and_comes_back_to_rest():
+    """The follow-through of an axis landing where it struck: r(0) = r(1) = 0, r'(0) = 1,
+    r'(1) = 0, its turn-back 0.082 of the strike velocity at w = 1/5 (w(1-w)^3: 0.105)."""
+    w = np.linspace(0.0, 1.0, 100001)
+    r, dr = return_profile(w)
+    assert r[0] == r[-1] == 0.0 and dr[0] == 1.0 and dr[-1] == 0.0
+    np.testing.assert_allclose(np.gradient(r, w), dr, atol=1e-4)
+    assert w[np.argmax(r)] == pytest.approx(0.2, abs=1e-4)
+    assert r.max() == pytest.approx(0.2 * 0.8**4) and r.max() < 0.083
