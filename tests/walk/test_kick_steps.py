@@ -186,8 +186,9 @@ def test_the_walk_plays_a_side_kick_and_walks_on(darwin):
 @pytest.mark.parametrize("foot", ["right", "left"])
 def test_darwins_follow_through_does_not_pull_the_foot_back_through_the_ball(darwin, foot):
     """The shipped darwin_op front walk-kicks land where they strike: after the strike point
-    the kick foot's planned path turns back by under 2 cm (1.9 cm from the stance, strike at
-    0.55 of the single support; 2.3 cm at 0.5). Landing 2 cm behind the strike, it turned back
+    the kick foot's planned path turns back by under 2 cm (1.8 cm from the stance, strike at
+    half the single support, return ``w(1-w)^4``; ``w(1-w)^3``: 2.3 cm, so the strike at 0.55:
+    1.9 cm). Landing 2 cm behind the strike, it turned back
     4.8 cm (5.3 cm in play) and the lagging foot was braked on the ball; landing 0.5-2 cm
     beyond it, 4.0-2.8 cm (designer/walk/README.md)."""
     kick = load_kick(KICKS / "darwin_op" / f"walk_front_{foot}.json")
