@@ -495,13 +495,14 @@ class Loop:
         lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
         log = self.contacts
+        touching = log is not None and log.touching  # an episode open; changes in log.step only
         sensed, found = data.sensordata, self.index.ball_contact_adr
         for j, row in enumerate(rows):
             ctrl[:] = row
             step(model, data)
             if lengths is not None:
                 lengths[j] = length
-            if not (sensed[found] or (log is not None and log.touching)):
+            if not (sensed[found] or touching):
                 continue  # no robot–ball contact after this step, none open: nothing to log
             if contact_t is None or log is not None:
                 # plain lists: a handful of contacts a step, where numpy's per-call cost rules
@@ -512,8 +513,9 @@ class Loop:
                     g1, g2 = data.contact.geom[hits[0]].tolist()
                     contact_t = t + (j + 1) * step_dt
                     geom = g1 + g2 - self.index.ball_geom  # the pair's robot geom
-                if log is not None and (hits or log.touching):
+                if log is not None and (hits or touching):
                     log.step(model, data, t + (j + 1) * step_dt, step_dt, np.asarray(hits, int))
+                    touching = log.touching
         return contact_t, geom
 
     def fallen(self) -> bool:
