@@ -1,4 +1,5 @@
-"""``kick-designer play FILE [--approach 0.5] [--trials N --randomize] [--seed S] [--json]``:
+"""``kick-designer play FILE [--approach 0.5] [--trials N --randomize] [--seed S] [--jobs J]
+[--json]``:
 walk to the ball, align and kick with the file's controller, walk after the ball."""
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ from typing import TYPE_CHECKING
 
 from .common import (
     EXIT_INVALID,
+    EXIT_USAGE,
     add_approach,
     add_field_choice,
     add_trials,
@@ -45,6 +47,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         p,
         "the ball's bearing uniform within ±30 deg, and the walk's perturbation (masses,"
         " friction, gains, a side push, gyro noise and bias, latency)",
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="J",
+        help="processes for --trials (default: all cores)",
     )
     p.add_argument(
         "--timestep",
@@ -110,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
     code = check_trials(NAME, args, "plays")
     if code:
         return code
+    if args.jobs is not None and args.jobs < 1:
+        return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
     if args.uncertainty and (args.trials > 1 or args.randomize):
         return fail(
             NAME, "--uncertainty applies to single plays only (not with --trials or --randomize)"
@@ -130,7 +141,7 @@ def run(args: argparse.Namespace) -> int:
             return 0
         results = play_trials(
             kick, robot, args.trials, args.approach, args.seed, args.randomize,
-            timestep=args.timestep,
+            jobs=args.jobs, timestep=args.timestep,
         )  # fmt: skip
     except KickDesignerError as exc:
         return fail(NAME, str(exc), EXIT_INVALID)
