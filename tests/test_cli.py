@@ -324,10 +324,24 @@ def test_trials_without_randomize_or_below_one_are_refused(args, runs, capsys):
     assert "--trials 0: must be at least 1" in capsys.readouterr().err
 
 
-def test_play_refuses_fewer_than_one_job(capsys):
-    kick = str(KICKS / "darwin_op" / "walk_front_right.json")
-    assert main(["play", kick, "--trials", "2", "--randomize", "--jobs", "0"]) == 2
-    assert "kick-designer play: --jobs 0: must be at least 1" in capsys.readouterr().err
+@pytest.mark.parametrize(
+    "args",
+    [
+        [
+            "play",
+            str(KICKS / "darwin_op" / "walk_front_right.json"),
+            "--trials",
+            "2",
+            "--randomize",
+        ],
+        ["simulate", str(KICKS / "darwin_op" / "front_right.json"), "--trials", "2", "--randomize"],
+        ["compare", "--robot", "darwin_op", "--trials", "2"],
+        ["robustness", str(KICKS / "darwin_op" / "front_right.json")],
+    ],
+)
+def test_fewer_than_one_job_is_refused_in_the_same_words(args, capsys):
+    assert main([*args, "--jobs", "0"]) == 2
+    assert f"kick-designer {args[0]}: --jobs 0: must be at least 1" in capsys.readouterr().err
 
 
 def test_ball_offset_into_the_foot_is_refused_with_the_limit(capsys):

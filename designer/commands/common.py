@@ -78,6 +78,20 @@ def check_trials(command: str, args: argparse.Namespace, runs: str) -> int:
     return 0
 
 
+def add_jobs(p: argparse.ArgumentParser, runs: str) -> None:
+    """``--jobs J``: how many processes run the command's ``runs`` (default: ``None``, the
+    pool's own choice, as each command's help says)."""
+    p.add_argument("--jobs", type=int, default=None, metavar="J", help=runs)
+
+
+def check_jobs(command: str, jobs: int | None) -> int:
+    """0 when ``jobs`` (see :func:`add_jobs`) is unset or at least 1; else the usage exit code
+    after saying so."""
+    if jobs is not None and jobs < 1:
+        return fail(command, f"--jobs {jobs}: must be at least 1")
+    return 0
+
+
 MAX_APPROACH_M = 3.0
 """The farthest a play may start from the ball (m)."""
 

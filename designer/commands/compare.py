@@ -16,8 +16,10 @@ from .common import (
     EXIT_USAGE,
     add_approach,
     add_field_choice,
+    add_jobs,
     add_ray,
     check_approach,
+    check_jobs,
     check_output,
     executor_of,
     fail,
@@ -61,13 +63,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="randomisation seed (default 0)")
     add_approach(p)
     add_field_choice(p)
-    p.add_argument(
-        "--jobs",
-        type=int,
-        default=None,
-        metavar="J",
-        help="plays at a time (default: one per worker; 1 runs them in this process)",
-    )
+    add_jobs(p, "plays at a time (default: one per worker; 1 runs them in this process)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument(
         "--plot",
@@ -98,8 +94,8 @@ def _check_options(args: argparse.Namespace) -> int:
                 "--kicks authors: name the authors' UPennalizers folder with --upenn DIR or "
                 "$KICK_DESIGNER_UPENN",
             )
-    if args.jobs is not None and args.jobs < 1:
-        return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
+    if code := check_jobs(NAME, args.jobs):
+        return code
     code = check_approach(NAME, args.approach)
     if code:
         return code

@@ -10,11 +10,12 @@ from typing import TYPE_CHECKING
 
 from .common import (
     EXIT_INVALID,
-    EXIT_USAGE,
     add_approach,
     add_field_choice,
+    add_jobs,
     add_trials,
     check_approach,
+    check_jobs,
     check_trials,
     fail,
     load_checked,
@@ -48,13 +49,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "the ball's bearing uniform within ±30 deg, and the walk's perturbation (masses,"
         " friction, gains, a side push, gyro noise and bias, latency)",
     )
-    p.add_argument(
-        "--jobs",
-        type=int,
-        default=None,
-        metavar="J",
-        help="processes for --trials (default: all cores)",
-    )
+    add_jobs(p, "processes for --trials (default: all cores)")
     p.add_argument(
         "--timestep",
         type=float,
@@ -119,8 +114,8 @@ def run(args: argparse.Namespace) -> int:
     code = check_trials(NAME, args, "plays")
     if code:
         return code
-    if args.jobs is not None and args.jobs < 1:
-        return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
+    if code := check_jobs(NAME, args.jobs):
+        return code
     if args.uncertainty and (args.trials > 1 or args.randomize):
         return fail(
             NAME, "--uncertainty applies to single plays only (not with --trials or --randomize)"

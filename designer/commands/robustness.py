@@ -9,9 +9,10 @@ import json
 from typing import TYPE_CHECKING
 
 from .common import (
-    EXIT_USAGE,
     OUTPUT_HELP,
+    add_jobs,
     add_ray,
+    check_jobs,
     check_output,
     executor_of,
     fail,
@@ -43,9 +44,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="write heat maps of the grids as a PNG (needs the plot extra: matplotlib). "
         + OUTPUT_HELP.replace("OUT", "OUT.png"),
     )
-    p.add_argument(
-        "--jobs", type=int, default=None, metavar="J", help="runs at a time (default: all cores)"
-    )
+    add_jobs(p, "runs at a time (default: all cores)")
     p.add_argument(
         "--seed",
         type=int,
@@ -73,8 +72,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def _check_options(args: argparse.Namespace) -> int:
     """The exit code of the first refused option (``--jobs``, ``--grid``, ``--plot``), else 0."""
-    if args.jobs is not None and args.jobs < 1:
-        return fail(NAME, f"--jobs {args.jobs}: must be at least 1", EXIT_USAGE)
+    if code := check_jobs(NAME, args.jobs):
+        return code
     for label, value in zip(("DEPTHS", "SIDES", "TIMES"), args.grid, strict=True):
         if not 1 <= value <= MAX_GRID:
             return fail(NAME, f"--grid {label} = {value}: must be from 1 to {MAX_GRID}")

@@ -10,8 +10,10 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 from .common import (
     OUTPUT_HELP,
     add_field_choice,
+    add_jobs,
     add_ray,
     add_trials,
+    check_jobs,
     check_output,
     check_trials,
     executor_of,
@@ -53,9 +55,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         " bearing, a side push, gyro noise and bias, one control period of sensor latency"
         " (designer/sim/README.md)",
     )
-    p.add_argument(
-        "--jobs", type=int, default=None, metavar="J", help="processes (default: all cores)"
-    )
+    add_jobs(p, "processes (default: all cores)")
     p.add_argument("--json", action="store_true", help="print JSON")
     add_ray(p)
     add_force(p)
@@ -174,9 +174,8 @@ def load_placed(command: str, args: argparse.Namespace) -> Placed | int:
 def _usage_problem(args: argparse.Namespace) -> int:
     """Exit 2 after saying what is wrong with the options alone (before the file is read),
     else 0."""
-    if args.jobs is not None and args.jobs < 1:
-        print("kick-designer simulate: --jobs must be at least 1", file=sys.stderr)
-        return 2
+    if code := check_jobs(NAME, args.jobs):
+        return code
     code = check_trials(NAME, args, "simulations")
     if code:
         return code
