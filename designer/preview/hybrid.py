@@ -165,9 +165,8 @@ class HybridController:
         if self.mode == "preview" and self._k * self.dt >= rise:
             return False
         self.plan = aim_strike(
-            plan, self.robot, self.walk.planner, offset,
-            compensate=self.compensate, trajectory=traj,
-        )  # fmt: skip
+            plan, self.robot, offset, compensate=self.compensate, trajectory=traj
+        )
         self.plans[-1] = self.plan
         return True
 

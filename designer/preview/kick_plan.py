@@ -567,24 +567,29 @@ left where it was planned."""
 def aim_strike(
     plan: PreviewKickPlan,
     robot: Robot,
-    planner: StepPlanner,
     offset: ArrayLike,
     *,
     compensate: bool = True,
     trajectory: Trajectory | None = None,
 ) -> PreviewKickPlan:
-    """``plan`` made again from its handover with the kick foot's strike moved by ``offset``
-    (2,; m forward, m left in the support sole's frame: where the ball was seen against where
-    the plan expected it), clipped to :data:`STRIKE_SHIFT_LIMIT_M` and halved (up to
-    :data:`AIM_HALVINGS` times) while the leg IK cannot reach it; ``plan`` itself if no offset
-    is reachable. The COM plan is the same (the offset is nothing at every ZMP change)."""
+    """``plan`` with the kick foot's strike moved by ``offset`` (2,; m forward, m left in the
+    support sole's frame: where the ball was seen against where the plan expected it), clipped
+    to :data:`STRIKE_SHIFT_LIMIT_M` and halved (up to :data:`AIM_HALVINGS` times) while the leg
+    IK cannot reach it; ``plan`` itself if no offset is reachable. The COM plan (``run``, the
+    reactive steps, the switch back) is ``plan``'s: the offset moves the kick foot in single
+    support only, where the ZMP reference stands on the other foot, so only the feet, the
+    COM-matched torso and the joint targets are made again (what :func:`plan_preview_kick`
+    would give for the same ``strike_offset``)."""
     shift = np.clip(np.asarray(offset, dtype=float), -STRIKE_SHIFT_LIMIT_M, STRIKE_SHIFT_LIMIT_M)
     for _ in range(AIM_HALVINGS + 1):
-        aimed = plan_preview_kick(
-            plan.kick, robot, plan.start, planner, plan.velocity, plan.jerk,
-            compensate=compensate, trajectory=trajectory, strike_offset=shift,
-        )  # fmt: skip
-        if aimed.reachable:
-            return aimed
+        samples = kick_samples(plan.kick, robot, plan.start, trajectory, shift)
+        poses = _kick_poses(robot, plan.start, samples, plan.run, plan.dt)
+        q, reachable = _kick_targets(plan.kick, robot, poses, compensate, trajectory)
+        if reachable:
+            moved = _strike_shift(shift)
+            return replace(
+                plan, samples=samples, poses=poses, q=readonly(q), reachable=True,
+                strike_offset=(float(moved[0]), float(moved[1])),
+            )  # fmt: skip
         shift = 0.5 * shift
     return plan

@@ -9,7 +9,12 @@ from designer import load_kick, load_robot
 from designer.kick.io import Kick
 from designer.motion.trajectory import generate
 from designer.preview.hybrid import HybridController
-from designer.preview.kick_plan import PreviewKickError, kick_support, strike_element
+from designer.preview.kick_plan import (
+    PreviewKickError,
+    kick_support,
+    plan_preview_kick,
+    strike_element,
+)
 from designer.walk.analytic_zmp import ComState
 
 KICK = "kicks/darwin_op/preview_front_right.json"
@@ -204,6 +209,16 @@ def test_the_strike_follows_a_ball_seen_beyond_the_aim():
         np.testing.assert_allclose(_local_kick_foot(after, j), _local_kick_foot(before, j))
     np.testing.assert_allclose(after.run.state, before.run.state)
     assert not np.allclose(after.q[k], before.q[k])
+    # what a whole new plan with the same offset gives: the same COM plan, feet and targets
+    full = plan_preview_kick(
+        kick, robot, before.start, h.walk.planner, before.velocity, before.jerk,
+        compensate=h.compensate, trajectory=h._trajectory, strike_offset=(0.02, 0.005),
+    )  # fmt: skip
+    assert full.strike_offset == after.strike_offset
+    np.testing.assert_array_equal(full.samples.reference, after.samples.reference)
+    np.testing.assert_array_equal(full.run.state, after.run.state)
+    np.testing.assert_array_equal(full.samples.right, after.samples.right)
+    np.testing.assert_allclose(full.q, after.q, atol=1e-12)
     # a far offset is held to the limit; once the foot winds up, the strike stays
     assert h.aim_strike((0.5, 0.0))
     assert h.plan is not None and h.plan.strike_offset[0] <= 0.03 + 1e-12
