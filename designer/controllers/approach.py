@@ -169,6 +169,13 @@ class Approach(Protocol):
         ...
 
     @property
+    def kick_begun(self) -> bool:
+        """The kick's own motion has begun: a walk-kick's first step (its support step), the
+        preview controller's kick, a stationary kick file's first element (after the walk's
+        stop, the stand and the move to the kick's stance)."""
+        ...
+
+    @property
     def walking_again(self) -> bool:
         """After the kick, the robot walks (after the ball) again."""
         ...
@@ -277,6 +284,11 @@ class _ApproachBase(ABC):
         """The alignment has been reached and the kick started."""
 
     @property
+    @abstractmethod
+    def kick_begun(self) -> bool:
+        """The kick's own motion has begun (:attr:`Approach.kick_begun`)."""
+
+    @property
     def walking_again(self) -> bool:
         """After the kick, the robot walks (after the ball) again."""
         return self._after
@@ -339,6 +351,11 @@ class WalkKickApproach(_ApproachBase):
         return self.aligner.triggered
 
     @property
+    def kick_begun(self) -> bool:
+        current = self.walk.queue.current
+        return self._after or (current is not None and current.step.kind.startswith("kick"))
+
+    @property
     def default_direction(self) -> float:
         return self._direction  # 0 for a front walk-kick, sideways for a side walk-kick
 
@@ -389,6 +406,10 @@ class PreviewApproach(_ApproachBase):
     @property
     def triggered(self) -> bool:
         return self._triggered
+
+    @property
+    def kick_begun(self) -> bool:
+        return self._after or self.hybrid.mode == "preview"
 
     @property
     def default_direction(self) -> float:
@@ -513,6 +534,10 @@ class StationaryApproach(_ApproachBase):
     @property
     def triggered(self) -> bool:
         return self.phase != "approach"
+
+    @property
+    def kick_begun(self) -> bool:
+        return self.phase in ("kick", "to_walk", "walking")
 
     @property
     def attempts(self) -> int:

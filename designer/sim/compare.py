@@ -125,8 +125,8 @@ class Comparison:
 
     def summary(self, controller: str) -> dict[str, object]:
         """``controller``'s figures, shaped like ``simulate --trials --json`` (``trials``,
-        ``falls``, ``distance_m``, ``start_time_s``, ``total_time_s`` with ``mean``, ``std``,
-        ``n``, and ``runs``), with its ``kick`` and the ``paper``'s figures."""
+        ``falls``, ``distance_m``, ``start_time_s``, ``total_time_s``, ``wait_time_s`` with
+        ``mean``, ``std``, ``n``, and ``runs``), with its ``kick`` and the ``paper``'s figures."""
         doc = summarize_plays(list(self.results[controller]))
         return {"kick": self.kicks[controller], **doc, "paper": dict(PAPER[controller])}
 

@@ -17,7 +17,11 @@ when it stood out of the tolerances and aligned again, the last time); ``start_t
 alignment reached → the kick foot meets the ball (first contact); ``total_time_s`` alignment
 reached → walking after the ball again (a walk-kick: the kick's last step, the close-up, has
 been played and the queue plays walking steps; a preview kick: the walk has taken the COM back;
-a stationary kick: back at the walk's stance and the walk started); ``distance_m`` the ball's
+a stationary kick: back at the walk's stance and the walk started); ``wait_time_s`` alignment
+reached → the kick's own motion begins (a walk-kick: its first step, once the walk step under way
+has ended; a preview kick: the preview controller's, at the same step boundary; a stationary
+kick: its first element, after the walk's stop, the stand and the move to the kick's stance), so
+``total_time_s − wait_time_s`` is the kick's own length; ``distance_m`` the ball's
 travel on the ground from the alignment to where it stops; ``direction_deg`` its direction
 against the intended one (+ to the left); ``fell`` as the kick simulation judges it (torso
 below ``fall_height_m`` or tilted past 45°).
@@ -102,6 +106,7 @@ class PlayResult:
     align_time_s: float | None
     start_time_s: float | None
     total_time_s: float | None
+    wait_time_s: float | None
     fell: bool
     fall_time_s: float | None
     kicked: bool
@@ -188,6 +193,7 @@ class _PlayState:
     direction: float
     attempts: int = 0
     align_t: float | None = None
+    begin_t: float | None = None
     contact_t: float | None = None
     walking_t: float | None = None
     fell_t: float | None = None
@@ -215,8 +221,10 @@ def _drive(controller: Approach, st: _PlayState, loop: Loop, t: float, after_s: 
             # alignment reached (again, when a stationary kick stood out of the tolerances
             # and re-aligned: its figures count from the alignment that started the kick)
             st.attempts = controller.attempts
-            st.align_t, st.contact_t = t, None
+            st.align_t, st.begin_t, st.contact_t = t, None, None
             st.ball0 = data.qpos[a : a + 2].copy()
+        if st.align_t is not None and st.begin_t is None and controller.kick_begun:
+            st.begin_t = t
         if controller.walking_again and st.align_t is not None:
             st.walking_t = t
             controller.set_command(AFTER_SPEED, 0.0, 0.0)
@@ -334,6 +342,7 @@ def _play_result(
         align_time_s=st.align_t,
         start_time_s=st.since_align(st.contact_t),
         total_time_s=st.since_align(st.walking_t),
+        wait_time_s=st.since_align(st.begin_t),
         fell=st.fell_t is not None,
         fall_time_s=st.fell_t,
         kicked=st.contact_t is not None,
@@ -580,5 +589,6 @@ def summarize(results: list[PlayResult]) -> dict[str, object]:
         "direction_deg": stats([r.direction_deg for r in results]),
         "start_time_s": stats([r.start_time_s for r in results]),
         "total_time_s": stats([r.total_time_s for r in results]),
+        "wait_time_s": stats([r.wait_time_s for r in results]),
         "runs": [r.to_json() for r in results],
     }

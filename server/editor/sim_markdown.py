@@ -329,6 +329,13 @@ def play_rows(r: PlayResult) -> list[Row]:
             "no contact",
         ),
         _total_time_row(r, "aligned → walking after the ball", "did not walk on"),
+        _seconds_row(
+            "",
+            "Kick began",
+            _finite(r.wait_time_s),
+            "aligned → the kick's own motion",
+            "not begun",
+        ),
         _fall_row(r),
     ]
 

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 
 from designer.cli import main
+from designer.controllers.approach import SETTLE_S as STAND_S
+from designer.controllers.approach import TRANSITION_S
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.placement import _clearance, _sole_outline
@@ -301,6 +303,20 @@ def test_a_stationary_file_stops_kicks_and_walks_on() -> None:
     assert walk_kick.total_time_s is not None
     assert r.total_time_s > 3.0 * walk_kick.total_time_s
     assert r.start_time_s > 2.0 and r.total_time_s > r.start_time_s
+    # the wait (the stop, the stand, the move to the kick's stance) ends where the file's first
+    # element starts: after it, the file's elements and the move back to the walk's stance
+    tick = 1.0 / robot.control_rate
+    assert r.wait_time_s is not None and r.wait_time_s > STAND_S + TRANSITION_S
+    kick = load_kick(STATIONARY_RIGHT)
+    own = kick.duration + TRANSITION_S
+    assert r.total_time_s - r.wait_time_s == pytest.approx(own, abs=2 * tick)
+    # a walk-kick waits for the walk's step under way to end, then plays its own steps: the
+    # support step, the kick step and the walk step that closes it
+    assert walk_kick.wait_time_s is not None and 0.0 < walk_kick.wait_time_s <= 0.3
+    spec = load_kick(WALK_RIGHT).walk
+    assert spec is not None
+    steps = spec.support_step.period + spec.kick_step.period + robot.spec.walk.t_step_s
+    assert walk_kick.total_time_s - walk_kick.wait_time_s == pytest.approx(steps, abs=2 * tick)
 
 
 def test_the_preview_target_is_where_walk_preview_kick_puts_the_ball() -> None:
@@ -344,6 +360,11 @@ def test_a_preview_file_kicks_inside_the_walk() -> None:
     assert r.direction_deg is not None and abs(r.direction_deg) < 20.0
     assert r.start_time_s is not None and r.start_time_s <= 1.0
     assert r.total_time_s is not None and r.total_time_s <= 1.3
+    # the walk's step under way ends before the preview controller takes over; then the kick
+    # file's own length until the walk takes the COM back
+    assert r.wait_time_s is not None and 0.0 < r.wait_time_s <= 0.3
+    own = r.total_time_s - r.wait_time_s
+    assert own == pytest.approx(load_kick(PREVIEW_RIGHT).duration, abs=2.0 / robot.control_rate)
 
 
 PREVIEW_LEFT = KICKS / "darwin_op" / "preview_front_left.json"
@@ -366,7 +387,7 @@ def test_trials_are_shaped_like_simulate_trials() -> None:
     runs = play_trials(kick, load_robot("darwin_op"), 2, approach=0.3, seed=1, jobs=1)
     doc = summarize(runs)
     assert doc["trials"] == 2 and isinstance(doc["falls"], int)
-    for key in ("distance_m", "start_time_s", "total_time_s"):
+    for key in ("distance_m", "start_time_s", "total_time_s", "wait_time_s"):
         figure = doc[key]
         assert isinstance(figure, dict) and {"mean", "std"} <= set(figure)
     bearings = [r.bearing_deg for r in runs]

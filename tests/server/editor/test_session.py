@@ -529,6 +529,7 @@ def test_a_plays_readout_is_on_its_own_clock_and_steps() -> None:
         align_time_s=4.5,
         start_time_s=0.3,
         total_time_s=1.2,
+        wait_time_s=0.26,
         fell=False,
         fall_time_s=None,
         kicked=True,
