@@ -239,15 +239,18 @@ class WalkSpec(BaseModel):
 
     @property
     def velocity_limits(self) -> tuple[FloatArray, FloatArray]:
-        """(lowest, highest) walk velocity (vx m/s, vy m/s, vyaw rad/s): step limits / t_step."""
+        """(lowest, highest) walk velocity (vx m/s, vy m/s, vyaw rad/s): step limits / t_step,
+        the turn also at most half the feet's yaw splay limit a step (|vyaw| ≤
+        ``stance_limit_yaw_deg[1]`` / 2 / t_step). Turning, the leading foot lands turned by
+        two steps' turn against the support foot and the step planner (as the authors' walk)
+        clamps that to the splay limit: a faster command turns no faster (darwin_op's velLimitA
+        of 0.4 rad a step would be 1.6 rad/s, its 30° splay allows 1.05)."""
         self.require_limits()
         assert self.step_limit_x_m and self.step_limit_y_m and self.step_limit_yaw_deg
-        lo = np.array(
-            [self.step_limit_x_m[0], self.step_limit_y_m[0], np.radians(self.step_limit_yaw_deg[0])]
-        )
-        hi = np.array(
-            [self.step_limit_x_m[1], self.step_limit_y_m[1], np.radians(self.step_limit_yaw_deg[1])]
-        )
+        turn = np.radians(self.stance_limit_yaw_deg[1]) / 2.0
+        yaw_lo, yaw_hi = np.radians(self.step_limit_yaw_deg)
+        lo = np.array([self.step_limit_x_m[0], self.step_limit_y_m[0], max(yaw_lo, -turn)])
+        hi = np.array([self.step_limit_x_m[1], self.step_limit_y_m[1], min(yaw_hi, turn)])
         return lo / self.t_step_s, hi / self.t_step_s
 
     @property

@@ -59,8 +59,8 @@ def test_sidestep_moves_the_torso_sideways(darwin):
     assert not right.fell and right.displacement_m[1] < -0.1
 
 
-# each leg of the course: forward at the top speed (m/s, s), 1 rad/s in place (s), 0.1 m/s
-# sideways (s)
+# each leg of the course: forward at the top speed (m/s, s), in place at the top turning rate
+# (darwin_op 1.05, op3 0.87 rad/s; s), 0.1 m/s sideways (s)
 COURSE = {"darwin_op": (0.20, 14.0, 5.0, 8.0), "op3": (0.24, 8.0, 7.0, 6.0)}
 
 
@@ -72,7 +72,8 @@ def test_the_course_two_metres_half_turn_half_metre_sidestep_start_and_stop(robo
     top, fwd_s, turn_s, side_s = COURSE[robot_id]
     forward = simulate_walk(robot, [WalkCommand(top, 0.0, 0.0, fwd_s)]).result
     assert not forward.fell and forward.stopped and forward.displacement_m[0] >= 2.0
-    turn = simulate_walk(robot, [WalkCommand(0.0, 0.0, 1.0, turn_s)]).result
+    top_turn = float(robot.spec.walk.velocity_limits[1][2])
+    turn = simulate_walk(robot, [WalkCommand(0.0, 0.0, top_turn, turn_s)]).result
     assert not turn.fell and turn.stopped and turn.heading_change_deg >= 180.0
     side = simulate_walk(robot, [WalkCommand(0.0, 0.1, 0.0, side_s)]).result
     assert not side.fell and side.stopped and side.displacement_m[1] >= 0.5

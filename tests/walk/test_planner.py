@@ -30,8 +30,12 @@ def test_darwin_walk_table_parses_with_units(spec):
     assert (spec.support_side_x_m, spec.support_side_y_m) == (-0.005, 0.02)
     assert spec.imu is not None and spec.imu.knee.gain == pytest.approx(1.2 * 0.0800, abs=1e-3)
     lo, hi = spec.velocity_limits  # per-step limits over t_step
-    np.testing.assert_allclose(lo, [-0.12, -0.12, -1.6], atol=1e-4)
-    np.testing.assert_allclose(hi, [0.24, 0.12, 1.6], atol=1e-4)
+    # the turn: half the feet's 30° splay a step (1.05 rad/s), below velLimitA's 0.4 rad (1.6)
+    turn = np.radians(15.0) / 0.25
+    np.testing.assert_allclose(lo, [-0.12, -0.12, -turn], atol=1e-4)
+    np.testing.assert_allclose(hi, [0.24, 0.12, turn], atol=1e-4)
+    wide = WalkSpec.model_validate({**spec.model_dump(), "stance_limit_yaw_deg": (0.0, 60.0)})
+    np.testing.assert_allclose(wide.velocity_limits[1][2], 1.6, atol=1e-4)  # the step limit
     np.testing.assert_allclose(spec.acceleration_limits, [0.32, 0.32, 2.4], atol=1e-3)
 
 

@@ -9,8 +9,9 @@ from server.editor.live import SLIDER_STEPS, slider_range
 
 
 def test_the_sliders_end_on_their_steps_within_the_walk_limits() -> None:
-    """darwin_op's yaw limit, 22.9183° a 0.25 s step, is 1.599999 rad/s: the slider showed
-    -1.599999 … 1.599999."""
+    """darwin_op's turning limit, half its 30° feet splay a 0.25 s step, is 1.047198 rad/s:
+    the slider ends on its step below it (before, at velLimitA's 1.599999 rad/s, it showed
+    -1.599999 … 1.599999)."""
     for robot_id in ("darwin_op", "op3"):
         lo, hi = load_robot(robot_id).spec.walk.velocity_limits
         low, high = slider_range(lo, hi)
@@ -21,5 +22,5 @@ def test_the_sliders_end_on_their_steps_within_the_walk_limits() -> None:
             assert abs(v / step - round(v / step)) < 1e-9
             assert v == round(v, 6)
     low, high = slider_range(*load_robot("darwin_op").spec.walk.velocity_limits)
-    assert high[2] == 1.59 and low[2] == -1.59
+    assert high[2] == 1.04 and low[2] == -1.04
     assert high[0] == 0.24  # a limit on the grid stays
