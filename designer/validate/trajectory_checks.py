@@ -195,7 +195,10 @@ def least_duration(kick: Kick, robot: Robot, i: int, j: int, limit: float) -> fl
     steps = [k for k, e in enumerate(kick.elements) if e.profile == "step"]
 
     def fast(duration: float) -> bool:
-        elements = list(kick.elements)
+        # the kick up to the element after i: element i's samples and their speeds are those of
+        # the whole kick (an element moves from its predecessor's end velocity to its own; the
+        # next one's first sample closes i's last difference), the rest is not generated
+        elements = list(kick.elements[: i + 2])
         elements[i] = elements[i].model_copy(update={"duration": duration})
         traj = generate(kick.model_copy(update={"elements": elements}), robot)
         speed = joint_speeds(robot, traj, straighten, step_jumps(traj, steps))
