@@ -81,8 +81,13 @@ def test_every_subcommand_has_help_and_its_arguments_only_in_its_own_parser(caps
 def test_bench_cli_section_times_the_help_start(capsys):
     assert main(["bench", "--only", "cli", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
-    assert list(figures) == ["cli"] and list(figures["cli"]) == ["cli_startup_s"]
-    assert figures["cli"]["cli_startup_s"] > 0
+    cli = figures["cli"]
+    assert list(figures) == ["cli"]
+    assert list(cli) == ["cli_startup_s", "cli_startup_in_mujoco_steps", "baseline_mujoco_step_us"]
+    assert cli["cli_startup_s"] > 0
+    # the start over one raw MuJoCo step measured in the same run (designer/tools/bench_baseline)
+    steps = cli["cli_startup_s"] / (cli["baseline_mujoco_step_us"] * 1e-6)
+    assert cli["cli_startup_in_mujoco_steps"] == pytest.approx(steps, rel=1e-3)
 
 
 def test_bench_json_is_all_its_stdout(capsys, monkeypatch):
@@ -100,7 +105,8 @@ def test_bench_json_is_all_its_stdout(capsys, monkeypatch):
     monkeypatch.setattr(bench, "OPTIONAL", (("cli", "chatty_section", "chatty"),))
     assert main(["bench", "--only", "cli", "--json"]) == 0
     out, err = capsys.readouterr()
-    assert json.loads(out) == {"cli": {"x": 1.0}}
+    doc = json.loads(out)
+    assert list(doc) == ["cli"] and doc["cli"]["x"] == 1.0  # with the run's baseline beside it
     assert "Server stopped" in err
 
 

@@ -119,4 +119,8 @@ def _measure(args: argparse.Namespace, given: dict[str, Any]) -> dict[str, dict[
             continue
         takes = inspect.signature(fn).parameters
         results[section] = fn(**{k: given[k] for k in ROBOT_ARGS if k in takes})
+    from ..robot.platform import load_robot
+    from ..tools.bench_baseline import add_baselines
+
+    add_baselines(results, load_robot(args.robot, args.robots))
     return results
