@@ -78,10 +78,10 @@ def check_trials(command: str, args: argparse.Namespace, runs: str) -> int:
     return 0
 
 
-def add_jobs(p: argparse.ArgumentParser, runs: str) -> None:
-    """``--jobs J``: how many processes run the command's ``runs`` (default: ``None``, the
-    pool's own choice, as each command's help says)."""
-    p.add_argument("--jobs", type=int, default=None, metavar="J", help=runs)
+def add_jobs(p: argparse.ArgumentParser, help_text: str) -> None:
+    """``--jobs J``: how many processes run the command's simulations (``help_text`` says
+    which, and the default: ``None``, the pool's own choice)."""
+    p.add_argument("--jobs", type=int, default=None, metavar="J", help=help_text)
 
 
 def check_jobs(command: str, jobs: int | None) -> int:

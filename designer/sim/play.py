@@ -208,6 +208,8 @@ def _drive(controller: Approach, st: _PlayState, loop: Loop, t: float, after_s: 
     """Before the tick at ``t``: the ball seen by the approach, the alignment and walking-again
     times; True when the play is over (not aligned in time, or walked after the ball)."""
     data, ix = loop.data, loop.index
+    if st.align_t is not None and st.begin_t is None and controller.kick_begun:
+        st.begin_t = t  # whether or not the ball is sighted now
     if st.walking_t is None and not controller.triggered and t > APPROACH_LIMIT_S:
         return True
     sighting = controller.sighted_from
@@ -223,8 +225,6 @@ def _drive(controller: Approach, st: _PlayState, loop: Loop, t: float, after_s: 
             st.attempts = controller.attempts
             st.align_t, st.begin_t, st.contact_t = t, None, None
             st.ball0 = data.qpos[a : a + 2].copy()
-        if st.align_t is not None and st.begin_t is None and controller.kick_begun:
-            st.begin_t = t
         if controller.walking_again and st.align_t is not None:
             st.walking_t = t
             controller.set_command(AFTER_SPEED, 0.0, 0.0)
