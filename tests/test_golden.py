@@ -72,6 +72,17 @@ NOT_COMPARED: dict[str, frozenset[str]] = {
             "multibody_zmp_front_right_ms",
             "preview_gains_ms_n150",
             "preview_boundary_solve_ms",
+            # the same over one raw MuJoCo step of the run (designer/tools/bench_baseline.py)
+            "generate_in_mujoco_steps",
+            "validate_in_mujoco_steps",
+            "ik_analytic_per_sample_in_mujoco_steps",
+            "ik_numeric_per_sample_in_mujoco_steps",
+            "ik_numeric_remembered_per_sample_in_mujoco_steps",
+            "generate_front_right_in_mujoco_steps",
+            "multibody_zmp_front_right_in_mujoco_steps",
+            "preview_gains_n150_in_mujoco_steps",
+            "preview_boundary_solve_in_mujoco_steps",
+            "baseline_mujoco_step_us",
         }
     ),
 }
