@@ -193,17 +193,33 @@ def _edits(tab: Any, interval: float = 0.0) -> dict[str, float]:
         out[f"edit_with_validation_{stat}_over_preview"] = (
             out[f"edit_with_validation_{stat}_ms"] / out[f"edit_to_preview_{stat}_ms"]
         )
+    out["gc_pause_max_over_preview_median"] = (
+        out["gc_pause_max_ms"] / out["edit_to_preview_median_ms"]
+    )
     return out
 
 
-def _validate_throughput(url: str, body: bytes) -> dict[str, float]:
+def _validate_figures(url: str, body: bytes) -> dict[str, float]:
+    """``POST /api/validate`` of ``body`` from :data:`CLIENTS` concurrent clients, and its
+    baseline in the same run: one client's requests/s (``validate_rps_one_client``) and the
+    ratio of the two (``validate_rps_over_one_client``: how the server's compute slots scale)."""
+    one = _validate_throughput(url, body, 1)["validate_rps"]
+    out = _validate_throughput(url, body, CLIENTS)
+    out["validate_rps_one_client"] = one
+    out["validate_rps_over_one_client"] = out["validate_rps"] / one if one > 0 else float("nan")
+    return out
+
+
+def _validate_throughput(url: str, body: bytes, clients: int) -> dict[str, float]:
+    """Requests/s answered 200 by ``POST /api/validate`` of ``body`` from ``clients``
+    concurrent clients over :data:`LOAD_S` s, with the errors and the 503s (busy)."""
     import httpx
 
-    counts = [0] * CLIENTS
-    errors = [0] * CLIENTS
-    busy = [0] * CLIENTS  # 503: beyond the server's compute slots (one per core), by design
+    counts = [0] * clients
+    errors = [0] * clients
+    busy = [0] * clients  # 503: beyond the server's compute slots (one per core), by design
     stop = threading.Event()
-    go = threading.Barrier(CLIENTS + 1)
+    go = threading.Barrier(clients + 1)
 
     def worker(i: int) -> None:
         headers = {"Content-Type": "application/json"}
@@ -219,7 +235,7 @@ def _validate_throughput(url: str, body: bytes) -> dict[str, float]:
                 else:
                     errors[i] += 1
 
-    threads = [threading.Thread(target=worker, args=(i,), daemon=True) for i in range(CLIENTS)]
+    threads = [threading.Thread(target=worker, args=(i,), daemon=True) for i in range(clients)]
     for t in threads:
         t.start()
     go.wait()
@@ -231,7 +247,7 @@ def _validate_throughput(url: str, body: bytes) -> dict[str, float]:
     elapsed = time.perf_counter() - t0
     return {
         "validate_rps": sum(counts) / elapsed,
-        "validate_clients": float(CLIENTS),
+        "validate_clients": float(clients),
         "validate_errors": float(sum(errors)),
         "validate_busy_503": float(sum(busy)),
     }
@@ -300,7 +316,7 @@ def bench_web() -> dict[str, float]:
             # the 8 clients run in another process, so they do not share the server's GIL
             ctx = multiprocessing.get_context("spawn")
             with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
-                out |= pool.submit(_validate_throughput, designer.url, body).result()
+                out |= pool.submit(_validate_figures, designer.url, body).result()
         finally:
             designer.stop()
     finally:
