@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from ..controllers.stationary import Plan, StationaryKickController, prepare
+from ..frames import FloatArray
 from ..kick.io import Kick, load_kick
 from ..robot.platform import DEFAULT_ROBOTS_DIR, Robot, load_robot
 from ..robot.servo_line import ServoBank
@@ -58,21 +59,36 @@ def _kick_path(robot_id: str) -> str:
     return str(DEFAULT_ROBOTS_DIR.parent / "kicks" / robot_id / "front_right.json")
 
 
-def _standing_steps_per_s(robot: Robot, plan: Plan, repeats: int) -> float:
-    """MuJoCo steps per second of ``robot`` standing in ``plan``'s first pose (best of
-    ``repeats`` runs of 5000 steps)."""
+def standing_step_s(
+    robot: Robot, torso: FloatArray, q: FloatArray, repeats: int, steps: int = 5000
+) -> tuple[float, float]:
+    """One raw ``mj_step`` of ``robot``'s kick scene with the robot standing at ``torso`` (x, y,
+    z, roll, pitch, yaw; m, rad) and ``q`` (rad), its servos holding ``q``, the ball on the
+    field: s, the best of ``repeats`` runs of ``steps`` steps, each from that same state; and
+    the scene's time step, s."""
     scene = scene_for(robot)
     model = scene.new_model()
     data = mujoco.MjData(model)
-    place_robot(scene, model, data, plan.trajectory.torso[0], plan.trajectory.q[0])
-    data.ctrl[scene.index.act_of_joint] = plan.trajectory.q[0]
-    n = 5000
+    place_robot(scene, model, data, torso, q)
+    data.ctrl[scene.index.act_of_joint] = q
+    start = mujoco.MjData(model)
+    mujoco.mj_copyData(start, model, data)
     best = np.inf
     for _ in range(repeats):
+        mujoco.mj_copyData(data, model, start)
         t0 = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=n)
+        mujoco.mj_step(model, data, nstep=steps)
         best = min(best, time.perf_counter() - t0)
-    return n / best
+    return float(best) / steps, float(model.opt.timestep)
+
+
+def _standing_steps_per_s(robot: Robot, plan: Plan, repeats: int) -> float:
+    """MuJoCo steps per second of ``robot`` standing in ``plan``'s first pose (best of
+    ``repeats`` runs of 5000 steps: :func:`standing_step_s`)."""
+    traj = plan.trajectory
+    return (
+        1.0 / standing_step_s(robot, np.asarray(traj.torso[0]), np.asarray(traj.q[0]), repeats)[0]
+    )
 
 
 @dataclass(frozen=True)

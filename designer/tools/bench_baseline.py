@@ -7,7 +7,7 @@ measured time T (:data:`TIMES`, s per unit of the figure) is also given as
 ``generate_in_mujoco_steps``), and every simulated-over-wall rate x (:data:`RATES`, a
 multiple of real time) as ``<key>_over_mujoco`` = x / x_mujoco, x_mujoco = Δt / t_step the
 real-time multiple of raw ``mj_step`` at the scene's own step Δt: t_step is one ``mj_step`` of
-the robot's kick scene standing at the walk's stance, measured in the same run
+the robot's kick scene standing at the platform's stance, measured in the same run
 (:func:`mujoco_step_s`), so that figures from a loaded machine still compare. Simulated
 durations (a play's start and total time, a walk's distance) are outcomes, not times of this
 machine, and get none.
@@ -15,16 +15,13 @@ machine, and get none.
 
 from __future__ import annotations
 
-import math
 import re
-import time
 from fnmatch import fnmatch
 
-import mujoco
 import numpy as np
 
 from ..robot.platform import Robot
-from ..sim.world import place_robot, scene_for
+from ..sim.physics_bench import standing_step_s
 
 TIMES: dict[str, float] = {
     "generate_ms": 1e-3,
@@ -65,24 +62,12 @@ STEPS = 2000
 
 
 def mujoco_step_s(robot: Robot, repeats: int = 5) -> tuple[float, float]:
-    """One raw ``mj_step`` of ``robot``'s kick scene (the robot at the walk's stance, at rest,
-    the ball on the field), s (the best of ``repeats`` runs of :data:`STEPS` steps from the same
-    state), and the scene's time step Δt, s."""
-    scene = scene_for(robot)
-    model = scene.new_model()
-    data = mujoco.MjData(model)
+    """One raw ``mj_step`` of ``robot``'s kick scene with the robot standing at the platform's
+    ``[stance]``, its servos holding it (:func:`designer.sim.physics_bench.standing_step_s`, :data:`STEPS` steps a run), s,
+    and the scene's time step, s."""
     torso = np.array(robot.stance_pose("torso").as_tuple(), dtype=float)
     torso[3:] = np.radians(torso[3:])
-    place_robot(scene, model, data, torso, np.asarray(robot.q_stance))
-    start = mujoco.MjData(model)
-    mujoco.mj_copyData(start, model, data)
-    best = math.inf
-    for _ in range(repeats):
-        mujoco.mj_copyData(data, model, start)
-        t0 = time.perf_counter()
-        mujoco.mj_step(model, data, nstep=STEPS)
-        best = min(best, time.perf_counter() - t0)
-    return best / STEPS, float(model.opt.timestep)
+    return standing_step_s(robot, torso, np.asarray(robot.q_stance), repeats, STEPS)
 
 
 def unitless(key: str) -> str:
