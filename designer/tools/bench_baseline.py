@@ -63,8 +63,8 @@ STEPS = 2000
 
 def mujoco_step_s(robot: Robot, repeats: int = 5) -> tuple[float, float]:
     """One raw ``mj_step`` of ``robot``'s kick scene with the robot standing at the platform's
-    ``[stance]``, its servos holding it (:func:`designer.sim.physics_bench.standing_step_s`, :data:`STEPS` steps a run), s,
-    and the scene's time step, s."""
+    ``[stance]``, its servos holding it (:func:`designer.sim.physics_bench.standing_step_s`,
+    :data:`STEPS` steps a run), s, and the scene's time step, s."""
     torso = np.array(robot.stance_pose("torso").as_tuple(), dtype=float)
     torso[3:] = np.radians(torso[3:])
     return standing_step_s(robot, torso, np.asarray(robot.q_stance), repeats, STEPS)
