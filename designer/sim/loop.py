@@ -334,26 +334,75 @@ class ImuChannel:
         return self._seen[0]
 
 
+DEMAND_BUFFER_ROWS = 4096
+"""Physics steps whose servo goals and positions :class:`ServoDemand` keeps before judging them
+together (one numpy pass over many periods instead of one a period)."""
+
+
 class ServoDemand:
     """What the servos' P law asked for over a run: per actuator the largest position error
     |goal − q| (rad), and the time (s) in which some servo was asked for more than its stall
-    torque (an error beyond :attr:`designer.robot.servo_line.ServoBank.saturation_error`)."""
+    torque (an error beyond :attr:`designer.robot.servo_line.ServoBank.saturation_error`).
+
+    Each period's goals and the positions after its steps are kept (:meth:`lengths`,
+    :meth:`add`) and judged in batches of up to ``DEMAND_BUFFER_ROWS`` steps, the periods'
+    saturated times summed in period order; :attr:`max_error`, :attr:`saturated_s` and
+    :attr:`ratio` judge what is kept first."""
 
     def __init__(self, servo: ServoBank, rows: int) -> None:
         self.saturation_error = servo.saturation_error
         nu = len(self.saturation_error)
-        self.max_error = np.zeros(nu)
-        self.lengths = np.zeros((rows, nu))
-        """The actuators' positions after each physics step of the period (rad)."""
-        self.saturated_s = 0.0
+        capacity = max(rows, DEMAND_BUFFER_ROWS)
+        self._goals = np.empty((capacity, nu))
+        self._lengths = np.empty((capacity, nu))
+        self._used = 0
+        self._periods: list[tuple[int, float, int]] = []  # rows, step s, steps a row stands for
+        self._max_error = np.zeros(nu)
+        self._saturated_s = 0.0
+
+    def lengths(self, rows: int) -> FloatArray:
+        """Where the coming period writes the actuators' positions after each of its ``rows``
+        physics steps (rad; a view of the kept batch, judged first if it is full)."""
+        if self._used + rows > len(self._lengths):
+            self._judge()
+        return self._lengths[self._used : self._used + rows]
 
     def add(self, rows: FloatArray, step_dt: float, n_steps: int) -> None:
-        """Judge the period's goals ``rows`` (one row: ``n_steps`` steps in one call, judged at
-        their end) against :attr:`lengths`."""
-        err = np.abs(rows - self.lengths[: len(rows)])
-        np.maximum(self.max_error, err.max(axis=0), out=self.max_error)
-        over = np.count_nonzero((err > self.saturation_error).any(axis=1))
-        self.saturated_s += over * step_dt * (n_steps if len(rows) == 1 else 1)
+        """Keep the period's goals ``rows`` (one row: ``n_steps`` steps in one call, judged at
+        their end), to be judged against the positions written in :meth:`lengths`."""
+        n, used = len(rows), self._used
+        self._goals[used : used + n] = rows
+        self._periods.append((n, step_dt, n_steps if n == 1 else 1))
+        self._used = used + n
+
+    def _judge(self) -> None:
+        """Judge the kept periods and empty the batch."""
+        used = self._used
+        if not used:
+            return
+        err = np.abs(self._goals[:used] - self._lengths[:used])
+        np.maximum(self._max_error, err.max(axis=0), out=self._max_error)
+        over = (err > self.saturation_error).any(axis=1)
+        starts = np.cumsum([0] + [n for n, _, _ in self._periods[:-1]])
+        counts = np.add.reduceat(over, starts, dtype=np.intp).tolist()
+        total = self._saturated_s
+        for count, (_, step_dt, weight) in zip(counts, self._periods, strict=True):
+            total += count * step_dt * weight
+        self._saturated_s = total
+        self._used = 0
+        self._periods.clear()
+
+    @property
+    def max_error(self) -> FloatArray:
+        """Per actuator, the largest |goal − q| so far, rad."""
+        self._judge()
+        return self._max_error
+
+    @property
+    def saturated_s(self) -> float:
+        """The time in which some servo was asked for more than its stall torque so far, s."""
+        self._judge()
+        return self._saturated_s
 
     @property
     def ratio(self) -> FloatArray:
@@ -452,47 +501,48 @@ class Loop:
         rows = self.servo.ramp(target, n_steps, step_dt)
         if self.pushes:
             data.xfrc_applied[self.index.torso_body, :3] = push_force(self.pushes, t)
+        demand = self.demand
+        lengths = demand.lengths(len(rows)) if demand is not None else None
         contact_t, geom = None, -1
         if watch and not (bulk and not near and self.window.clear):
             # a ball contact can start in this period: look for it after every step
-            contact_t, geom = self._watched_steps(rows, t, step_dt)
+            contact_t, geom = self._watched_steps(rows, t, step_dt, lengths)
         elif bulk and not (rows[0] != rows[-1]).any():
             # goals reached and no ball contact can start within the period: one MuJoCo call
             data.ctrl[:] = rows[-1]
             mujoco.mj_step(model, data, nstep=n_steps)
-            if self.demand is not None:
-                self.demand.lengths[0] = self._length
+            if lengths is not None:
+                lengths[0] = self._length
             rows = rows[-1:]
         else:
-            self._steps(rows)
-        if self.demand is not None:
-            self.demand.add(rows, step_dt, n_steps)
+            self._steps(rows, lengths)
+        if demand is not None:
+            demand.add(rows, step_dt, n_steps)
         return Period(sensors, target, near, contact_t, geom)
 
-    def _steps(self, rows: FloatArray) -> None:
-        """One physics step per row of servo goals (the per-step loop: a force that changes
-        every physics step belongs here, and in :meth:`_watched_steps`)."""
+    def _steps(self, rows: FloatArray, lengths: FloatArray | None) -> None:
+        """One physics step per row of servo goals, the actuators' positions after each written
+        to ``lengths`` (the per-step loop: a force that changes every physics step belongs
+        here, and in :meth:`_watched_steps`)."""
         model, data, step = self.model, self.data, mujoco.mj_step
         ctrl, length = self._ctrl, self._length  # views of data's own arrays
-        if self.demand is None:
+        if lengths is None:
             for row in rows:
                 ctrl[:] = row
                 step(model, data)
             return
-        lengths = self.demand.lengths
         for j, row in enumerate(rows):
             ctrl[:] = row
             step(model, data)
             lengths[j] = length
 
     def _watched_steps(
-        self, rows: FloatArray, t: float, step_dt: float
+        self, rows: FloatArray, t: float, step_dt: float, lengths: FloatArray | None
     ) -> tuple[float | None, int]:
         """:meth:`_steps`, watching for the first robot–ball contact after every step: its time
         (s) and robot geom (None, -1: none)."""
         model, data, step = self.model, self.data, mujoco.mj_step
         ctrl, length, touches = self._ctrl, self._length, self._touches
-        lengths = self.demand.lengths if self.demand is not None else None
         contact_t, geom = None, -1
         log = self.contacts
         touching = log is not None and log.touching  # an episode open; changes in log.step only

@@ -37,6 +37,7 @@ SECTIONS: tuple[Hook, ...] = (
     (StationaryKickController, "step", "controller"),
     (ServoBank, "ramp", "servo"),
     (ServoDemand, "add", "servo"),
+    (ServoDemand, "_judge", "servo"),
     (loop_module, "read_sensors", "sensors"),
     (ImuChannel, "read", "sensors"),
     (ImpactWindow, "steps", "contact_detection"),

@@ -92,6 +92,26 @@ def test_the_servo_demand_sees_a_target_beyond_the_stall_torque(robot) -> None:
     assert float(loop.demand.ratio.max()) > 1.0 and loop.demand.saturated_s > 0.0
 
 
+def test_the_servo_demand_judged_in_batches_is_judged_as_each_period(
+    robot, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The demand keeps periods and judges them in batches: with a batch smaller than a few
+    periods (judged many times, across period boundaries) its figures are those of one batch
+    for the whole run, to the last bit."""
+    figures = []
+    for rows in (loop.DEMAND_BUFFER_ROWS, 1):  # 1: a batch as long as the longest period
+        monkeypatch.setattr(loop, "DEMAND_BUFFER_ROWS", rows)
+        built, hold = _standing(robot)
+        run = Loop(built, demand=True)
+        far = _Hold(hold.q + 0.5)
+        for k in range(30):
+            run.tick(far if k % 7 < 4 else hold, k / robot.control_rate)
+        assert run.demand is not None
+        figures.append((run.demand.max_error.copy(), run.demand.saturated_s))
+    assert np.array_equal(figures[0][0], figures[1][0]) and figures[0][1] == figures[1][1]
+    assert figures[0][1] > 0.0
+
+
 def test_a_push_moves_the_torso_and_only_while_it_lasts(robot) -> None:
     push = Push(0.0, (0.0, 30.0, 0.0), 0.05)
     assert np.array_equal(push_force([push, push], 0.01), [0.0, 60.0, 0.0])
@@ -156,9 +176,9 @@ def test_periods_not_searched_for_a_contact_give_the_same_run(  # never clear be
     kick = load_kick(DEFAULT_ROBOTS_DIR.parent / "kicks" / robot_id / "front_right.json")
     steps, unsearched = loop.Loop._steps, []
 
-    def counted(self: loop.Loop, rows: FloatArray) -> None:
+    def counted(self: loop.Loop, rows: FloatArray, lengths: FloatArray | None) -> None:
         unsearched.append(self.watch_contact)
-        steps(self, rows)
+        steps(self, rows, lengths)
 
     monkeypatch.setattr(loop.Loop, "_steps", counted)
     fast = simulate(kick, robot).result
