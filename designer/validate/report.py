@@ -10,6 +10,7 @@ support polygons :mod:`designer.validate.support_polygon`'s; a preview kick's ow
 from __future__ import annotations
 
 import os
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,7 @@ from ..walk.kick_motion import check_walk_kick
 from .preview_rules import check_preview_balance, check_preview_motion
 from .support_polygon import element_support_polygons, margins_in
 from .trajectory_checks import (
+    MAX_SPEED_SEARCHES,
     check_collisions,
     check_coupling,
     check_reach,
@@ -60,6 +62,10 @@ class Report:
     zmp: FloatArray | None = field(default=None, repr=False, compare=False)
     """The multibody ZMP (n, 2) the balance rule judged, m, stance frame, at the trajectory's
     samples (stationary kicks; None for the others and in JSON)."""
+    unsearched: int = 0
+    """Joint-speed errors whose least fixing duration a full validation searches and this one
+    did not (``validate_kick(search=False)``): they say only to lengthen the element. 0: the
+    report is complete."""
 
     @property
     def ok(self) -> bool:
@@ -294,8 +300,21 @@ def _zmp_warning(
     )
 
 
-def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> Report:
-    """Check ``kick`` against ``robot`` (see module docstring); ``traj`` reuses a generation."""
+def validate_kick(
+    kick: Kick,
+    robot: Robot,
+    traj: Trajectory | None = None,
+    *,
+    search: bool = True,
+    cancel: threading.Event | None = None,
+) -> Report:
+    """Check ``kick`` against ``robot`` (see module docstring); ``traj`` reuses a generation.
+
+    ``search`` False leaves out the one costly part, the search of each joint-speed error's
+    least fixing duration (:func:`designer.validate.trajectory_checks.least_duration`, a few
+    generations each): every verdict is the same, :attr:`Report.unsearched` counts the errors
+    left unsearched. ``cancel``: set, the search stops with
+    :class:`designer.errors.CancelledError`."""
     errors: list[Problem] = []
     if kick.robot != robot.id:
         errors.append(Problem("robot", f"{kick.robot!r} is not the robot {robot.id!r} checked"))
@@ -329,9 +348,11 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
         straighten,
         step_jumps(traj, steps),
         kick.joint_speed == "saturate",
-        kick=kick,
+        kick=kick if search else None,
+        cancel=cancel,
     )
-    errors += [p for p in speed if p.severity == "error"]
+    speed_errors = [p for p in speed if p.severity == "error"]
+    errors += speed_errors
     warnings += [p for p in speed if p.severity == "warning"]
     errors += check_collisions(robot, traj)
     found = check_balance(kick, robot, traj)
@@ -341,6 +362,7 @@ def validate_kick(kick: Kick, robot: Robot, traj: Trajectory | None = None) -> R
         com_margin_min_m=found.com_margin_min_m,
         zmp_margin_min_m=found.zmp_margin_min_m,
         zmp=readonly(found.zmp),
+        unsearched=0 if search else min(len(speed_errors), MAX_SPEED_SEARCHES),
     )
 
 

@@ -6,12 +6,13 @@ path, the bad value and the rule; angles in the messages are degrees, speeds rad
 from __future__ import annotations
 
 import math
+import threading
 
 import mujoco
 import numpy as np
 
 from ..cache import RobotCache, freeze, thread_scratch
-from ..errors import Problem
+from ..errors import CancelledError, Problem
 from ..frames import BoolArray, FloatArray
 from ..kick.io import MAX_DURATION_S, Kick
 from ..motion.trajectory import Trajectory, generate
@@ -185,16 +186,27 @@ SEARCH_STEP_S = 0.001
 """The searched duration's resolution, s."""
 
 
-def least_duration(kick: Kick, robot: Robot, i: int, j: int, limit: float) -> float | None:
+def least_duration(
+    kick: Kick,
+    robot: Robot,
+    i: int,
+    j: int,
+    limit: float,
+    cancel: threading.Event | None = None,
+) -> float | None:
     """The least duration (s, to :data:`SEARCH_STEP_S`) of element ``i`` of ``kick``, the other
     elements unchanged, at which joint ``j`` stays within ``limit`` (rad/s) through element
     ``i`` (each candidate generated: its profiles and the legs' IK; its speeds as
     :func:`check_speed` judges them), None when none up to the format's
-    :data:`designer.kick.io.MAX_DURATION_S` does (the speed comes from elsewhere)."""
+    :data:`designer.kick.io.MAX_DURATION_S` does (the speed comes from elsewhere).
+
+    Raises :class:`designer.errors.CancelledError` when ``cancel`` is set before a candidate."""
     straighten = kick.beyond_reach == "straighten"
     steps = [k for k, e in enumerate(kick.elements) if e.profile == "step"]
 
     def fast(duration: float) -> bool:
+        if cancel is not None and cancel.is_set():
+            raise CancelledError(f"the search of elements[{i}]'s least duration was cancelled")
         # the kick up to the element after i: element i's samples and their speeds are those of
         # the whole kick (an element moves from its predecessor's end velocity to its own; the
         # next one's first sample closes i's last difference), the rest is not generated
@@ -216,12 +228,23 @@ def least_duration(kick: Kick, robot: Robot, i: int, j: int, limit: float) -> fl
     return math.ceil(hi / SEARCH_STEP_S - 1e-9) * SEARCH_STEP_S
 
 
-def _speed_fix(kick: Kick | None, robot: Robot, i: int, j: int, limit: float) -> str:
+UNSEARCHED_FIX = "lengthen the element or shorten the motion"
+"""What a speed problem says to do when its least duration is not searched."""
+
+
+def _speed_fix(
+    kick: Kick | None,
+    robot: Robot,
+    i: int,
+    j: int,
+    limit: float,
+    cancel: threading.Event | None = None,
+) -> str:
     """What a speed problem of element ``i``'s joint ``j`` says to do: lengthen the element to
     the least duration that fixes it when ``kick`` is given (:func:`least_duration`)."""
     if kick is None:
-        return "lengthen the element or shorten the motion"
-    least = least_duration(kick, robot, i, j, limit)
+        return UNSEARCHED_FIX
+    least = least_duration(kick, robot, i, j, limit, cancel)
     if least is None:
         return (
             "no duration of this element alone brings it under (the speed comes from the "
@@ -240,6 +263,7 @@ def check_speed(
     jumps: BoolArray | None = None,
     saturate: bool = False,
     kick: Kick | None = None,
+    cancel: threading.Event | None = None,
 ) -> list[Problem]:
     """Joint speeds within the servo's no-load speed: the DC motor's at the platform's supply
     voltage (:func:`designer.robot.servo_line.joint_speed_limits`, what the simulated servo
@@ -247,7 +271,7 @@ def check_speed(
     :func:`check_steps`'s); ``straighten``: the straightened legs' speeds count; ``saturate``
     (format 3 ``joint_speed``): warnings, the servos lagging their targets. Given the ``kick``
     ``traj`` was generated from, an error says the least duration of its element that fixes it
-    (the first :data:`MAX_SPEED_SEARCHES` of them)."""
+    (the first :data:`MAX_SPEED_SEARCHES` of them; ``cancel`` as in :func:`least_duration`)."""
     if len(traj.t) < 2:
         return []
     speed = joint_speeds(robot, traj, straighten, jumps)
@@ -269,7 +293,7 @@ def check_speed(
             fix = (
                 "the servo lags its target (joint_speed 'saturate')"
                 if saturate
-                else _speed_fix(searched, robot, i, int(j), limit)
+                else _speed_fix(searched, robot, i, int(j), limit, cancel)
             )
             problems.append(
                 Problem(

@@ -145,14 +145,26 @@ class EditorSession:
         return bool(self._redo)
 
     def preview(self, validate: bool = True) -> Preview:
-        """The trajectory (and report) of the current kick, computed once per kick."""
+        """The trajectory (and report) of the current kick, computed once per kick. The report
+        leaves the joint-speed errors' least durations unsearched (``validate_kick(search=False)``,
+        :attr:`designer.validate.report.Report.unsearched`): :meth:`searched` completes it."""
         p = self._preview
         if p is None or p.kick is not self.kick:
             p = preview_of(self.kick, self.robot, "cannot preview")
         if validate and p.report is None:
-            p = replace(p, report=validate_kick(p.kick, self.robot, p.traj))
+            p = replace(p, report=validate_kick(p.kick, self.robot, p.traj, search=False))
         self._preview = p
         return p
+
+    def searched(self, kick: Kick, report: Report) -> bool:
+        """Keep ``report``, ``kick``'s full validation (searched in the background, for the
+        ``kick`` of an earlier :meth:`preview`), when ``kick`` is still the working copy and
+        its preview the one validated; True when kept."""
+        p = self._preview
+        if p is None or p.kick is not kick or kick is not self.kick or p.report is None:
+            return False
+        self._preview = replace(p, report=report)
+        return True
 
     # ------------------------------------------------------------------ edits
 

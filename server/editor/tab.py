@@ -456,6 +456,7 @@ class EditorTab:
         self.robustness.cancel()  # nor a robustness grid a further run
         self.compare.cancel()  # nor a comparison a further play
         self.tune.cancel()  # nor a study a further candidate
+        self.check.cancel()  # nor the least-duration search a further generation
 
 
 def requested_kick(server: viser.ViserServer, client: viser.ClientHandle) -> tuple[str, str] | None:

@@ -1,13 +1,16 @@
 import json
 import re
+import threading
 
 import numpy as np
 import pytest
 
+from designer.errors import CancelledError
 from designer.kick.io import parse_kick
 from designer.robot.platform import load_robot
 from designer.validate.report import check_bytes, check_file, validate_kick
 from designer.validate.support_polygon import polygon_margin
+from designer.validate.trajectory_checks import MAX_SPEED_SEARCHES, UNSEARCHED_FIX
 
 from ..conftest import KICKS
 from ..kick.test_io import BAD
@@ -217,6 +220,31 @@ def test_a_joint_speed_problem_says_the_least_duration_that_fixes_it():
     assert speed_problems(round(named[3] - 0.001, 3))
     carried = [p.message for p in report.errors if p.element == 4 and "no-load" in p.message]
     assert carried and all("comes from the elements around it" in m for m in carried)
+
+
+def test_a_report_without_the_search_gives_every_verdict_and_counts_what_it_left():
+    """``search=False`` (the editor's first report) finds the same problems in the same order;
+    only the searched speed fixes say less, and ``unsearched`` counts them. A set ``cancel``
+    stops the search."""
+    kick, _ = check_file(BAD / "too_fast.json")
+    assert kick is not None
+    robot = load_robot(kick.robot)
+    full, quick = validate_kick(kick, robot), validate_kick(kick, robot, search=False)
+    assert full.unsearched == 0
+    assert [(p.path, p.severity) for p in quick.errors] == [
+        (p.path, p.severity) for p in full.errors
+    ]
+    assert quick.warnings == full.warnings and quick.ok == full.ok
+    changed = [(a, b) for a, b in zip(full.errors, quick.errors, strict=True) if a != b]
+    searched_fix = ("to at least", "comes from the elements around it")
+    assert changed and all(any(f in a.message for f in searched_fix) for a, _ in changed)
+    assert all(b.message.endswith(UNSEARCHED_FIX) for _, b in changed)
+    searched = [p for p in full.errors if "no-load" in p.message]
+    assert quick.unsearched == min(len(searched), MAX_SPEED_SEARCHES) > 0
+    stop = threading.Event()
+    stop.set()
+    with pytest.raises(CancelledError, match=r"elements\[3\]'s least duration was cancelled"):
+        validate_kick(kick, robot, cancel=stop)
 
 
 def test_joint_targets_name_arm_and_head_joints_and_keep_their_limits(darwin, front_right):

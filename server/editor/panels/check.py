@@ -1,27 +1,43 @@
 """The Check tab: the validation report (errors, warnings, COM and ZMP margins) and one button
-per problem that selects its element (the timeline moves to the element's end)."""
+per problem that selects its element (the timeline moves to the element's end).
+
+An edit's report is shown at once without the search of each joint-speed error's least fixing
+duration (a few generations each: seconds on a robot whose leg IK is numeric); that search runs
+next in a worker thread holding one compute slot, and its report replaces the first while the
+kick is still the one edited. A newer kick cancels it."""
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import viser
 
-from designer.validate.report import Report
+from designer.errors import CancelledError
+from designer.kick.io import Kick
+from designer.motion.trajectory import Trajectory
+from designer.validate.report import Report, validate_kick
 
-from ..common import add_markdown, assign, count, set_markdown, short
+from ..common import LOG, add_markdown, assign, count, set_markdown, short
 from ..contract import TabApi
 from ..markdown import Markdown, code, join, md
 
 MAX_PROBLEM_BUTTONS = 16
 
 
-def report_markdown(report: Report) -> Markdown:
+SEARCHING = "searching the least duration that fixes {}…"
+BUSY = (
+    "the least duration that fixes {} is not searched: every compute slot is busy (edit again"
+    " to retry)"
+)
+
+
+def report_markdown(report: Report, note: str | None = None) -> Markdown:
     """The Check tab's text of a validation ``report``: the verdict with its error and warning
     counts, the COM and ZMP margins (mm), each its own paragraph, then one list item a
-    problem (its severity, the field it names, its message)."""
+    problem (its severity, the field it names, its message), then ``note`` in italics."""
     if report.ok and not report.warnings:
         verdict = md("**valid**, no warnings")
     else:
@@ -50,7 +66,18 @@ def report_markdown(report: Report) -> Markdown:
     ]
     if problems:
         paragraphs.append(join("\n", problems))
+    if note:
+        paragraphs.append(md("_{}_", note))
     return join("\n\n", paragraphs)
+
+
+@dataclass(frozen=True)
+class Search:
+    """A running search of a kick's least fixing durations: the ``kick`` and its ``cancel``."""
+
+    kick: Kick
+    cancel: threading.Event
+    thread: threading.Thread
 
 
 @dataclass(frozen=True)
@@ -74,6 +101,9 @@ class Check:
         for i, b in enumerate(self.h.problems):
             b.on_click(tab.guard(self._problem_click(i)))
         self._elements: list[int | None] = [None] * MAX_PROBLEM_BUTTONS
+        self.search: Search | None = None
+        """The last search started (its thread may have ended)."""
+        self._refused = False  # a search found every slot busy: retried when one of ours ends
 
     def _problem_click(self, i: int) -> Callable[[Any], None]:
         def cb(_: Any) -> None:
@@ -86,13 +116,20 @@ class Check:
 
     def refresh(self) -> None:
         """Validate (cached by the session) and show the report, the table's problem counts and
-        the header's state."""
+        the header's state; a report whose least durations are unsearched starts their
+        search."""
         tab = self.tab
-        report = tab.session.preview(validate=True).report
+        preview = tab.session.preview(validate=True)
+        report = preview.report
         assert report is not None
+        note = None
+        if report.unsearched:
+            errors = count(report.unsearched, "joint-speed error")
+            started = self._search(preview.kick, preview.traj)
+            note = (SEARCHING if started else BUSY).format(errors)
         items = [*report.errors, *report.warnings]
         with tab.client.atomic():
-            set_markdown(self.h.report, report_markdown(report))
+            set_markdown(self.h.report, report_markdown(report, note))
             for i, b in enumerate(self.h.problems):
                 if i < len(items):
                     p = items[i]
@@ -104,3 +141,50 @@ class Check:
                 else:
                     assign(b, visible=False)
             tab.validated(report)  # the table, the fields, the header and the plots show it
+
+    def _search(self, kick: Kick, traj: Trajectory) -> bool:
+        """Search ``kick``'s least fixing durations in a worker thread holding a compute slot
+        (the search of an earlier kick cancelled): True when it runs, False when every slot
+        is busy. Under the tab's lock."""
+        tab, running = self.tab, self.search
+        if running is not None and running.thread.is_alive():
+            if running.kick is kick:
+                return True
+            running.cancel.set()
+        jobs = tab.ctx.jobs
+        self._refused = not jobs.try_acquire()
+        if self._refused:
+            return False
+        robot, cancel = tab.session.robot, threading.Event()
+
+        def work() -> None:
+            report = None
+            try:
+                report = validate_kick(kick, robot, traj, cancel=cancel)
+            except CancelledError:
+                pass
+            except Exception:  # the first report stays: the tab goes on
+                LOG.exception("the least-duration search failed")
+            finally:
+                jobs.release()
+            with tab.lock:
+                if tab.closed.is_set():
+                    return
+                kept = (
+                    report is not None
+                    and not cancel.is_set()
+                    and tab.session.searched(kick, report)
+                )
+                if kept or self._refused:
+                    self._refused = False
+                    self.refresh()  # the searched report, or the search a busy slot refused
+
+        thread = threading.Thread(target=work, name="least-duration search", daemon=True)
+        self.search = Search(kick, cancel, thread)
+        thread.start()
+        return True
+
+    def cancel(self) -> None:
+        """Stop a running search at its next candidate (the tab closes)."""
+        if self.search is not None:
+            self.search.cancel.set()
