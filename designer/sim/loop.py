@@ -347,7 +347,8 @@ class ServoDemand:
     Each period's goals and the positions after its steps are kept (:meth:`lengths`,
     :meth:`add`) and judged in batches of up to ``DEMAND_BUFFER_ROWS`` steps, the periods'
     saturated times summed in period order; :attr:`max_error`, :attr:`saturated_s` and
-    :attr:`ratio` judge what is kept first."""
+    :attr:`ratio` judge what is kept first (read them between periods: a period's positions
+    are kept from :meth:`lengths` to :meth:`add`)."""
 
     def __init__(self, servo: ServoBank, rows: int) -> None:
         self.saturation_error = servo.saturation_error
