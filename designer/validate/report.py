@@ -342,28 +342,37 @@ def validate_kick(
     errors += check_joint_targets(kick, robot)
     steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
     warnings += check_steps(robot, traj, steps, [kick.elements[i].duration for i in steps])
+    speed_errors, speed_warnings, unsearched = _speed_problems(kick, robot, traj, search, cancel)
+    errors += speed_errors + check_collisions(robot, traj)
+    found = check_balance(kick, robot, traj)
+    return Report(
+        errors + found.errors,
+        warnings + speed_warnings + found.warnings,
+        com_margin_min_m=found.com_margin_min_m,
+        zmp_margin_min_m=found.zmp_margin_min_m,
+        zmp=readonly(found.zmp),
+        unsearched=unsearched,
+    )
+
+
+def _speed_problems(
+    kick: Kick, robot: Robot, traj: Trajectory, search: bool, cancel: threading.Event | None
+) -> tuple[list[Problem], list[Problem], int]:
+    """A stationary kick's joint speeds judged (errors, warnings) and the errors whose least
+    fixing duration was left unsearched (``search`` False)."""
+    steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
     speed = check_speed(
         robot,
         traj,
-        straighten,
+        kick.beyond_reach == "straighten",
         step_jumps(traj, steps),
         kick.joint_speed == "saturate",
         kick=kick if search else None,
         cancel=cancel,
     )
-    speed_errors = [p for p in speed if p.severity == "error"]
-    errors += speed_errors
-    warnings += [p for p in speed if p.severity == "warning"]
-    errors += check_collisions(robot, traj)
-    found = check_balance(kick, robot, traj)
-    return Report(
-        errors + found.errors,
-        warnings + found.warnings,
-        com_margin_min_m=found.com_margin_min_m,
-        zmp_margin_min_m=found.zmp_margin_min_m,
-        zmp=readonly(found.zmp),
-        unsearched=0 if search else min(len(speed_errors), MAX_SPEED_SEARCHES),
-    )
+    errors = [p for p in speed if p.severity == "error"]
+    unsearched = 0 if search else min(len(errors), MAX_SPEED_SEARCHES)
+    return errors, [p for p in speed if p.severity == "warning"], unsearched
 
 
 def _walk_kick_problems(kick: Kick, robot: Robot) -> tuple[list[Problem], list[Problem]]:

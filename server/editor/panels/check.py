@@ -124,9 +124,8 @@ class Check:
         assert report is not None
         note = None
         if report.unsearched:
-            errors = count(report.unsearched, "joint-speed error")
-            started = self._search(preview.kick, preview.traj)
-            note = (SEARCHING if started else BUSY).format(errors)
+            note = self._search(preview.kick, preview.traj)
+            note = note and note.format(count(report.unsearched, "joint-speed error"))
         items = [*report.errors, *report.warnings]
         with tab.client.atomic():
             set_markdown(self.h.report, report_markdown(report, note))
@@ -142,19 +141,20 @@ class Check:
                     assign(b, visible=False)
             tab.validated(report)  # the table, the fields, the header and the plots show it
 
-    def _search(self, kick: Kick, traj: Trajectory) -> bool:
+    def _search(self, kick: Kick, traj: Trajectory) -> str | None:
         """Search ``kick``'s least fixing durations in a worker thread holding a compute slot
-        (the search of an earlier kick cancelled): True when it runs, False when every slot
-        is busy. Under the tab's lock."""
+        (the search of an earlier kick cancelled). What the report says of it: ``SEARCHING``
+        while it runs, ``BUSY`` when every slot is busy, None when it ended without a report
+        (it failed: in the log). Under the tab's lock."""
         tab, running = self.tab, self.search
-        if running is not None and running.thread.is_alive():
-            if running.kick is kick:
-                return True
+        if running is not None and running.kick is kick and not running.cancel.is_set():
+            return SEARCHING if running.thread.is_alive() else None
+        if running is not None:
             running.cancel.set()
         jobs = tab.ctx.jobs
         self._refused = not jobs.try_acquire()
         if self._refused:
-            return False
+            return BUSY
         robot, cancel = tab.session.robot, threading.Event()
 
         def work() -> None:
@@ -182,7 +182,7 @@ class Check:
         thread = threading.Thread(target=work, name="least-duration search", daemon=True)
         self.search = Search(kick, cancel, thread)
         thread.start()
-        return True
+        return SEARCHING
 
     def cancel(self) -> None:
         """Stop a running search at its next candidate (the tab closes)."""
