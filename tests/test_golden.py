@@ -70,6 +70,8 @@ NOT_COMPARED: dict[str, frozenset[str]] = {
             "ik_numeric_over_analytic",
             "generate_front_right_ms",
             "multibody_zmp_front_right_ms",
+            "validate_speed_errors_unsearched_ms",
+            "validate_speed_errors_searched_ms",
             "preview_gains_ms_n150",
             "preview_boundary_solve_ms",
             # the same over one raw MuJoCo step of the run (designer/tools/bench_baseline.py)
@@ -80,6 +82,8 @@ NOT_COMPARED: dict[str, frozenset[str]] = {
             "ik_numeric_remembered_per_sample_in_mujoco_steps",
             "generate_front_right_in_mujoco_steps",
             "multibody_zmp_front_right_in_mujoco_steps",
+            "validate_speed_errors_unsearched_in_mujoco_steps",
+            "validate_speed_errors_searched_in_mujoco_steps",
             "preview_gains_n150_in_mujoco_steps",
             "preview_boundary_solve_in_mujoco_steps",
             "baseline_mujoco_step_us",

@@ -155,10 +155,17 @@ SHIPPED_KICK = "front_right.json"
 a joint-space swing)."""
 
 
+SPEED_ERROR_DURATION_S = 0.1
+"""The shipped kick's first element squeezed to this (s) for the validation of a kick with
+joint-speed errors."""
+
+
 def _bench_shipped(robot: Robot) -> dict[str, float]:
     """Generation (ms) of the robot's shipped :data:`SHIPPED_KICK` at its control rate, its
     samples, and the multibody ZMP of the generated kick that validation judges (ms,
-    :func:`designer.validate.report.trajectory_zmp`), when the kick library has one."""
+    :func:`designer.validate.report.trajectory_zmp`), when the kick library has one; the same
+    kick with its first element at :data:`SPEED_ERROR_DURATION_S` validated without and with
+    the search of its speed errors' least durations (ms; the searches)."""
     path = _KICKS / robot.id / SHIPPED_KICK
     if not path.is_file():
         return {}
@@ -166,10 +173,25 @@ def _bench_shipped(robot: Robot) -> dict[str, float]:
     gen_s = timed(lambda: generate(kick, robot), 50)
     traj = generate(kick, robot)
     zmp_s = timed(lambda: trajectory_zmp(robot, traj), 50)
+    # the first element squeezed to SPEED_ERROR_DURATION_S: joints too fast, their fixing
+    # durations searched (validate, the API) or left to the editor's background search
+    elements = list(kick.elements)
+    elements[0] = elements[0].model_copy(update={"duration": SPEED_ERROR_DURATION_S})
+    fast = kick.model_copy(update={"elements": elements})
+    fast_traj = generate(fast, robot)
+    first_s = timed(lambda: validate_kick(fast, robot, fast_traj, search=False), 10)
+    t0 = time.perf_counter()  # once, no warm-up: a numeric IK would remember the candidates
+    validate_kick(fast, robot, fast_traj)
+    searched_s = time.perf_counter() - t0
     return {
         "generate_front_right_ms": gen_s * 1e3,
         "front_right_samples": float(len(traj.t)),
         "multibody_zmp_front_right_ms": zmp_s * 1e3,
+        "validate_speed_errors_unsearched_ms": first_s * 1e3,
+        "validate_speed_errors_searched_ms": searched_s * 1e3,
+        "speed_error_searches": float(
+            validate_kick(fast, robot, fast_traj, search=False).unsearched
+        ),
     }
 
 

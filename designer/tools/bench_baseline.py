@@ -31,6 +31,8 @@ TIMES: dict[str, float] = {
     "ik_numeric_remembered_us_per_sample": 1e-6,
     "generate_front_right_ms": 1e-3,
     "multibody_zmp_front_right_ms": 1e-3,
+    "validate_speed_errors_unsearched_ms": 1e-3,
+    "validate_speed_errors_searched_ms": 1e-3,
     "preview_gains_ms_n*": 1e-3,
     "preview_boundary_solve_ms": 1e-3,
     "cli_startup_s": 1.0,
