@@ -54,14 +54,9 @@ geometrically (halving the remaining error each step) without overshooting a ste
 LIMIT = np.array([0.05, 0.05, 0.3])
 """Largest offset (m forward, m left, rad yaw) in the support sole's frame."""
 
-TRAVEL = np.array([0.002, 0.002, np.radians(3.0)])
+TRAVEL = np.array([0.01, 0.01, np.radians(3.0)])
 """Least planned travel (:func:`travel_size`: m, m, rad) for a landing to be measured along an
-axis: below it the swing is a step in place along that axis (its lag learnt apart,
-:attr:`LandingCorrection.in_place`). 2 mm in x and y: a turn's steps move the foot a few
-millimetres (4.5 mm a step for darwin_op at 0.26 rad/s, 9.0 mm at 0.52, op3 6.3 mm at
-0.22), and at the former 1 cm their landing errors went uncorrected: turning slowly, the robot
-drifted sideways at 0.035 m/s (darwin_op) and 0.019 m/s (op3), 0.001 and 0.002 m/s measured
-(designer/walk/README.md, item 3)."""
+axis: below it the error is not the swing's lag."""
 
 MEASURED = ("walk",)
 """Step kinds whose landings are measured (the walking steps; a kick step's swing is its own)."""

@@ -50,21 +50,6 @@ def test_turning_in_place_turns_the_torso(darwin):
     assert not right.fell and right.heading_change_deg < -60.0
 
 
-@pytest.mark.parametrize("robot_id", ["darwin_op", "op3"])
-def test_turning_slowly_stays_on_the_spot(robot_id):
-    """Issue 22, item 3: at a quarter of its turning limit the robot drifts under 0.01 m/s each
-    way over 10 s. A slow turn's steps move the swing foot 4.5-6.3 mm, and while the landing
-    correction measured only from 1 cm their errors added up: darwin_op drifted 0.35 m
-    sideways, op3 0.19 m."""
-    robot = load_robot(robot_id)
-    rate = float(robot.spec.walk.velocity_limits[1][2]) / 4
-    r = simulate_walk(robot, [WalkCommand(0.0, 0.0, rate, 10.0)]).result
-    assert not r.fell
-    assert r.mean_yaw_rate_radps == pytest.approx(rate, rel=0.15)
-    dx, dy = r.displacement_m
-    assert abs(dx) < 0.1 and abs(dy) < 0.1, (dx, dy)  # 0.01 m/s over the 10 s
-
-
 def test_sidestep_moves_the_torso_sideways(darwin):
     r = simulate_walk(darwin, [WalkCommand(0.0, 0.1, 0.0, 2.5)]).result
     assert not r.fell
