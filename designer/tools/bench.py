@@ -179,6 +179,7 @@ def _bench_shipped(robot: Robot) -> dict[str, float]:
     elements[0] = elements[0].model_copy(update={"duration": SPEED_ERROR_DURATION_S})
     fast = kick.model_copy(update={"elements": elements})
     fast_traj = generate(fast, robot)
+    searches = validate_kick(fast, robot, fast_traj, search=False).unsearched
     first_s = timed(lambda: validate_kick(fast, robot, fast_traj, search=False), 10)
     t0 = time.perf_counter()  # once, no warm-up: a numeric IK would remember the candidates
     validate_kick(fast, robot, fast_traj)
@@ -189,9 +190,7 @@ def _bench_shipped(robot: Robot) -> dict[str, float]:
         "multibody_zmp_front_right_ms": zmp_s * 1e3,
         "validate_speed_errors_unsearched_ms": first_s * 1e3,
         "validate_speed_errors_searched_ms": searched_s * 1e3,
-        "speed_error_searches": float(
-            validate_kick(fast, robot, fast_traj, search=False).unsearched
-        ),
+        "speed_error_searches": float(searches),
     }
 
 

@@ -342,7 +342,9 @@ def validate_kick(
     errors += check_joint_targets(kick, robot)
     steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
     warnings += check_steps(robot, traj, steps, [kick.elements[i].duration for i in steps])
-    speed_errors, speed_warnings, unsearched = _speed_problems(kick, robot, traj, search, cancel)
+    speed_errors, speed_warnings, unsearched = _speed_problems(
+        kick, robot, traj, steps, search, cancel
+    )
     errors += speed_errors + check_collisions(robot, traj)
     found = check_balance(kick, robot, traj)
     return Report(
@@ -356,11 +358,16 @@ def validate_kick(
 
 
 def _speed_problems(
-    kick: Kick, robot: Robot, traj: Trajectory, search: bool, cancel: threading.Event | None
+    kick: Kick,
+    robot: Robot,
+    traj: Trajectory,
+    steps: list[int],
+    search: bool,
+    cancel: threading.Event | None,
 ) -> tuple[list[Problem], list[Problem], int]:
-    """A stationary kick's joint speeds judged (errors, warnings) and the errors whose least
-    fixing duration was left unsearched (``search`` False)."""
-    steps = [i for i, e in enumerate(kick.elements) if e.profile == "step"]
+    """A stationary kick's joint speeds judged (errors, warnings; ``steps`` its ``step``
+    elements) and the errors whose least fixing duration was left unsearched (``search``
+    False)."""
     speed = check_speed(
         robot,
         traj,
