@@ -21,9 +21,11 @@ are stored as their size and sha256, an ``.npz`` as each array's dtype, shape an
 bytes (the zip itself holds write times), with a few whole CSV files in
 ``tests/golden/export/whole/`` so that a failure can be read as a diff.
 
-The figures come from floating point: the goldens are tied to this machine kind's builds of
-MuJoCo, pinocchio, numpy and scipy (x86-64, the versions ``make venv`` installs). Another
-build may differ in the last digits, which this test reports as a difference.
+The figures come from floating point: the goldens are tied to the builds of MuJoCo, pinocchio,
+numpy and scipy that ``make venv`` installs on x86-64, and the commands run with the CPU
+kernels of numpy and its BLAS held to AVX2's (:data:`PORTABLE_FLOATS`), so that an AVX-512
+machine gives the same bytes. Another build may differ in the last digits, which this test
+reports as a difference.
 
 Regenerate with ``python -m tests.golden_update`` (it renders every case twice, in two fresh
 processes in opposite orders, and writes only when both agree; ``--subprocess`` makes the second
@@ -230,10 +232,23 @@ def run_subprocess(argv: list[str]) -> tuple[int, str, str]:
     return done.returncode, done.stdout.decode(), done.stderr.decode()
 
 
+PORTABLE_FLOATS = {
+    "OPENBLAS_CORETYPE": "Haswell",
+    "OPENBLAS_NUM_THREADS": "1",
+    "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR",
+}
+"""The commands' floating point made the same on every x86-64 machine with AVX2: numpy's and
+scipy's OpenBLAS pick their kernels by the CPU (an AVX-512 machine's and an AVX2 machine's
+exported joint angles differed in the last bits, and the kicks' simulated figures by 1e-4), and
+numpy dispatches its own loops by it; both are held to the AVX2 ones (MuJoCo and pinocchio are
+compiled for a fixed instruction set)."""
+
+
 def cli_env() -> dict[str, str]:
     """The environment the commands run in: this one without ``KICK_DESIGNER_ROBOTS`` (the
-    shipped robots/)."""
-    return {k: v for k, v in os.environ.items() if k != "KICK_DESIGNER_ROBOTS"}
+    shipped robots/), with :data:`PORTABLE_FLOATS`."""
+    env = {k: v for k, v in os.environ.items() if k != "KICK_DESIGNER_ROBOTS"}
+    return env | PORTABLE_FLOATS
 
 
 @contextlib.contextmanager
