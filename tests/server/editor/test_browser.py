@@ -196,7 +196,16 @@ def test_simulate_in_background_then_playback(designer: Any, page: Any) -> None:
     # the UI stays responsive while it runs: an edit goes through meanwhile
     page.get_by_role("tab", name="Edit").click()
     set_number(page, "Duration (s)", 0.65)
-    wait_for(lambda: tab.session.kick.elements[0].duration == 0.65, "an edit during the run")
+    field = page.get_by_label("Duration (s)", exact=True).first
+    wait_for(
+        lambda: tab.session.kick.elements[0].duration == 0.65,
+        "an edit during the run",
+        state=lambda: (
+            f"duration {tab.session.kick.elements[0].duration}, the field shows"
+            f" {field.input_value()!r}, simulating {tab.simulate.running()},"
+            f" last message {tab.last_message!r}"
+        ),
+    )
     wait_for(
         lambda: locked(tab, lambda: tab.simulate.outcome is not None),
         "the simulation result",

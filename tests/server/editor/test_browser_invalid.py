@@ -18,9 +18,16 @@ from .test_browser import browser, designer, open_editor, page, set_number
 __all__ = ["browser", "designer", "page"]  # the fixtures, shared with test_browser.py
 
 
-def _errors(tab: Any) -> list[dict[str, Any]]:
+def _searched(tab: Any) -> Any:
+    """The editor's report when it is complete (no least duration left to search), else None."""
     report = tab.session.preview().report
-    assert report is not None
+    return report if report is not None and report.unsearched == 0 else None
+
+
+def _errors(tab: Any) -> list[dict[str, Any]]:
+    """The editor's errors once the background search of the joint-speed errors' least
+    durations has completed the report (before it, their fixes read "lengthen the element")."""
+    report = wait_for(lambda: _searched(tab), "the searched report")
     return [p.to_json() for p in report.errors]
 
 
