@@ -15,9 +15,13 @@ needed), against the plan's. ``GAIN`` of the error a step goes into a per-foot o
 swing target (x, y, yaw in the support sole's frame), learnt on the swings' travel (a moving
 average of their length and turn): a swing shorter than those takes the offset scaled down in
 proportion (nothing for a step in place, a little for the short correcting steps before a
-kick). The offset is faded in along the swing with its ground profile (none at lift-off, all of
-it at touchdown) and kept within the stance limits; the COM plan (the ZMP on the real feet) is
-not changed. Steady, the servos then put the foot where the plan wants it.
+kick). A slow turn's steps move the swing foot only a few mm (4.5 mm a step for darwin_op at a
+quarter of its turning limit), too little for that offset to learn from, yet their x and y
+errors add up (darwin_op drifted 0.035 m/s sideways): a turning step's (:func:`turning`) go
+into a second per-foot offset, the turn offset (x, y), which only turning steps take, scaled by
+their turn. The offsets are faded in along the swing with its ground profile (none at
+lift-off, all of it at touchdown) and kept within the stance limits; the COM plan (the ZMP on
+the real feet) is not changed. Steady, the servos then put the foot where the plan wants it.
 
 Scaled through zero, the offset under-corrects short swings: a step in place lags too (the
 raw lag, plan less encoders plus the offset applied, is 1.0 cm for a step in place, 1.8-2.1 cm
@@ -57,6 +61,18 @@ LIMIT = np.array([0.05, 0.05, 0.3])
 TRAVEL = np.array([0.01, 0.01, np.radians(3.0)])
 """Least planned travel (:func:`travel_size`: m, m, rad) for a landing to be measured along an
 axis: below it the error is not the swing's lag."""
+
+TURN_TRAVEL_M = 0.002
+"""A turning step (planned to turn ``TRAVEL[2]`` or more, its swing foot travelling less than
+``TRAVEL[0]``) has its landing's x and y measured from this much travel (m) on: into the turn
+offsets, which only turning steps take."""
+
+
+def turning(size: FloatArray) -> bool:
+    """A swing of travel size ``size`` (:func:`travel_size`) is a turning step: it turns
+    ``TRAVEL[2]`` or more while its foot travels from ``TURN_TRAVEL_M`` to under ``TRAVEL[0]``."""
+    return bool(size[2] >= TRAVEL[2] and TURN_TRAVEL_M <= size[0] < TRAVEL[0])
+
 
 MEASURED = ("walk",)
 """Step kinds whose landings are measured (the walking steps; a kick step's swing is its own)."""
@@ -121,6 +137,10 @@ class LandingCorrection:
         self.offsets: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self.sizes: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         self.errors: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
+        self.turn_offsets: dict[str, FloatArray] = {"left": np.zeros(2), "right": np.zeros(2)}
+        """Per foot, the x and y offset (2,) learnt on turning steps (:func:`turning`), at the
+        turn ``turn_sizes`` (rad, moving average)."""
+        self.turn_sizes: dict[str, float] = {"left": 0.0, "right": 0.0}
         self.residuals: dict[str, FloatArray] = {"left": np.zeros(3), "right": np.zeros(3)}
         """Per foot, the landing error (3,) left along the axes corrected (moving average)."""
         self.in_place = np.zeros(3)
@@ -165,6 +185,10 @@ class LandingCorrection:
         self.sizes[landed] = np.where(
             along, self.sizes[landed] + GAIN * (size - self.sizes[landed]), self.sizes[landed]
         )
+        if turning(size):
+            turn = self.turn_offsets[landed] + GAIN * err[:2]
+            self.turn_offsets[landed] = np.clip(turn, -LIMIT[:2], LIMIT[:2])
+            self.turn_sizes[landed] += GAIN * (float(size[2]) - self.turn_sizes[landed])
 
     def _scale(self, swing: Side, travel: FloatArray) -> FloatArray:
         """(3,) a ``swing`` foot's planned travel (3,; m, m, rad in the support sole's frame) as
@@ -180,6 +204,10 @@ class LandingCorrection:
         swing = other(step.support)
         travel = swing_travel(step)
         offset = self.offsets[swing] * self._scale(swing, travel)
+        size = travel_size(travel)
+        if turning(size) and self.turn_sizes[swing] > 0.0:
+            scale = min(float(size[2]) / self.turn_sizes[swing], 1.0)
+            offset[:2] += self.turn_offsets[swing] * scale
         if self._exact is not None and step is self._exact[0]:
             offset = offset + self._exact[1] + self.expected_error(swing, travel)
         return np.asarray(offset)

@@ -13,7 +13,15 @@ from designer.robot.ik import solver_for
 from designer.robot.platform import Robot, load_robot
 from designer.sim.walk_run import WalkCommand, WalkOptions, simulate_walk
 from designer.walk.controller import WalkController
-from designer.walk.landing import GAIN, LIMIT, LandingCorrection, measured_landing
+from designer.walk.landing import (
+    GAIN,
+    LIMIT,
+    LandingCorrection,
+    measured_landing,
+    swing_travel,
+    travel_size,
+    turning,
+)
 from designer.walk.queue import Played
 from designer.walk.se2 import pose_global, pose_relative
 from designer.walk.step import other
@@ -48,11 +56,13 @@ def test_the_measured_landing_is_the_soles_relative_pose(darwin):
     )
 
 
-def walking_steps(robot: Robot) -> tuple[Played, Played]:
-    """(previous, current): two walking steps of the controller's own plan, the current one
-    at its start."""
+def walking_steps(
+    robot: Robot, command: tuple[float, float, float] = (0.1, 0.0, 0.0)
+) -> tuple[Played, Played]:
+    """(previous, current): two walking steps of the controller's own plan under ``command``
+    (m/s, m/s, rad/s), the current one at its start."""
     walk = WalkController(robot, feedback=False)
-    walk.set_command(0.1, 0.0, 0.0)
+    walk.set_command(*command)
     walk.start()
     while True:
         walk.step()
@@ -109,6 +119,47 @@ def test_the_offset_fades_in_along_the_swing_within_the_stance_limits(darwin):
     far[0] += 0.2  # beyond the stance limit: clamped to it
     moved = pose_relative(fix.swing_pose(current, touchdown, far)[[0, 1, 5]], base)
     assert moved[0] == pytest.approx(darwin.spec.walk.stance_limit_x_m[1])
+
+
+def test_a_slow_turns_landing_is_measured_in_x_and_y_for_turning_steps_only(darwin):
+    """A slow turn's steps move the swing foot a few mm (under the 1 cm from which a stride's
+    landing is measured): their x and y errors go into the turn offsets, which only turning
+    steps take; a stride's offset is left as it was."""
+    turn = 0.25 * float(darwin.spec.walk.velocity_limits[1][2])
+    previous, current = walking_steps(darwin, (0.0, 0.0, turn))
+    assert turning(travel_size(swing_travel(previous.step)))
+    landed = current.step.support
+    base = np.asarray(previous.step.foot_start(other(landed)))
+    planned = pose_relative(np.asarray(previous.step.foot_end(landed)), base)
+    off = pose_global(planned - [0.0, 0.004, 0.0], base)  # landed 4 mm to the right
+    feet = {landed: off, other(landed): base}
+    fix = LandingCorrection(darwin)
+    single = current.time + current.step.ph_single[0] * current.step.period
+    fix.measure(current, previous, single, legs_q(darwin, feet["left"], feet["right"]))
+    np.testing.assert_allclose(fix.turn_offsets[landed], [0.0, GAIN * 0.004], atol=5e-4)
+    assert not fix.offsets[landed][:2].any()  # a stride's offset: untouched
+    assert fix.turn_sizes[landed] > 0.0
+    np.testing.assert_allclose(fix.offset(previous.step)[:2], fix.turn_offsets[landed], atol=1e-12)
+    _, stride = walking_steps(darwin)
+    assert not turning(travel_size(swing_travel(stride.step)))
+    fix.turn_offsets[other(stride.step.support)][:] = [0.01, 0.01]
+    assert not fix.offset(stride.step)[:2].any()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot_id", ["darwin_op", "op3"])
+def test_turning_slowly_the_walk_stays_on_the_spot(robot_id):
+    """A quarter of the turning limit for 10 s, either way: within 0.01 m/s of standing still
+    forward and sideways, and 15 % of the turn rate (issue 22 item 3; before the turn offsets
+    darwin_op drifted 0.035 m/s sideways, op3 0.019)."""
+    robot = load_robot(robot_id)
+    turn = 0.25 * float(robot.spec.walk.velocity_limits[1][2])
+    for w in (turn, -turn):
+        r = simulate_walk(robot, [WalkCommand(0.0, 0.0, w, 10.0)]).result
+        assert not r.fell
+        drift = np.abs(r.displacement_m[:2]) / r.commanded_s  # forward, left
+        assert (drift < 0.01).all(), (robot_id, w, r.displacement_m)
+        assert abs(r.mean_yaw_rate_radps - w) < 0.15 * abs(w), (robot_id, w)
 
 
 SPEEDS = {
