@@ -214,7 +214,7 @@ class NumericLegIK:
     one sole is flat on the ground (z = 0) and the other is not, the grounded sole's residual is
     weighted ``SUPPORT_WEIGHT`` times, so what the shared joint cannot meet goes to the foot in
     the air, never to the support foot. Each sample starts from the previous solution, then from
-    fixed bent-knee seeds. Solutions are remembered per target (both soles in the torso frame,
+    fixed bent-knee seeds (not for a target no pose reaches: :meth:`beyond_reach`). Solutions are remembered per target (both soles in the torso frame,
     bit for bit, and which is on the ground), so regenerating a kick after an edit re-solves
     only the samples whose targets changed. One solve runs at a time (the pinocchio data is
     shared): threads queue on a lock.
@@ -256,6 +256,7 @@ class NumericLegIK:
         turned = [seed + np.tile([a, b, 0, 0, 0, 0], 2) for a in (-0.6, 0.6) for b in (-0.2, 0.2)]
         self.seeds = [np.clip(t, self.lower, self.upper) for t in (seed, *turned)]
         self.hips = {side: self._hip(side) for side in SIDES}
+        self.chain_reach = {side: self._chain_reach(side) for side in SIDES}
         self.coupled = bool(robot.spec.legs.coupled)
         # residual weights per side, by support code (0 none or both, 1 left, 2 right on the
         # ground): only a coupled pair of legs has a leftover to place
@@ -268,6 +269,7 @@ class NumericLegIK:
         )
         shared = (self.v_index, self.q_index, self.groups, self.lower, self.upper)
         freeze((*shared, self.q_base, self.seeds, self.hips, self._weights))
+        freeze(tuple(self.chain_reach.values()))
         self._lock = threading.Lock()
         self._memo: OrderedDict[bytes, tuple[FloatArray, list[tuple[float, float]]]] = OrderedDict()
 
@@ -275,6 +277,37 @@ class NumericLegIK:
         jid = self.model.getJointId(getattr(self.robot.spec.legs, side)[2])
         pin.forwardKinematics(self.model, self.data, self.q_base)
         return self.data.oMi[jid].translation.copy()
+
+    def _chain_reach(self, side: str) -> tuple[FloatArray, FloatArray, float]:
+        """The ``side`` leg's first joint's origin (3,) in the torso frame (m), the transform
+        (4, 4) from its sole frame to its last joint's frame, and the chain's largest reach
+        (m): the sum of the distances between consecutive joint origins (each joint turns its
+        link about an axis through its own origin, so by the triangle inequality no pose puts
+        the last joint's origin farther than that from the first's)."""
+        ids = [self.model.getJointId(n) for n in getattr(self.robot.spec.legs, side)]
+        pin.forwardKinematics(self.model, self.data, self.q_base)
+        first = self.data.oMi[ids[0]].translation.copy()
+        reach = sum(
+            float(np.linalg.norm(self.model.jointPlacements[j].translation)) for j in ids[1:]
+        )
+        frame = self.model.frames[self.frames[side]]
+        if frame.parentJoint != ids[-1]:
+            raise PlatformError(
+                f"{self.robot.folder / 'model.xml'}: site {side}_sole must be on the body of the"
+                f" {side} leg's last joint {self.model.names[ids[-1]]!r}"
+            )
+        return first, frame.placement.inverse().homogeneous, reach
+
+    def beyond_reach(self, rel: dict[str, FloatArray]) -> dict[str, BoolArray]:
+        """Per side, the samples whose sole target ``rel[side]`` (n, 4, 4; torso frame) no joint
+        angles reach: its last joint's origin farther from the first's than the chain's
+        largest reach (:meth:`_chain_reach`; 1e-9 m of rounding allowed)."""
+        out = {}
+        for side, targets in rel.items():
+            first, sole_to_last, reach = self.chain_reach[side]
+            last = (targets @ sole_to_last)[:, :3, 3]
+            out[side] = np.linalg.norm(last - first, axis=1) > reach + 1e-9
+        return out
 
     def _residual(
         self,
@@ -321,6 +354,7 @@ class NumericLegIK:
         out = np.zeros((n, 12))
         err_m = {side: np.zeros(n) for side in SIDES}
         err_rad = {side: np.zeros(n) for side in SIDES}
+        beyond = self.beyond_reach(rel)
         q12 = self.seeds[0].copy()
         for i in range(n):
             key = both[i].tobytes() + support[i].tobytes()
@@ -334,7 +368,12 @@ class NumericLegIK:
                 guess = 2 * out[i - 1] - out[i - 2] if i >= 2 else q12
                 errors: list[tuple[float, float]] = []
                 for sides, expand in self.groups:
-                    q12, group_errors = self._solve_group(guess, sides, expand, targets, weights)
+                    # a group none of whose targets any pose reaches: the seeds cannot make it
+                    # exact, the warm start's nearest pose is kept
+                    seeded = not all(beyond[s][i] for s in sides)
+                    q12, group_errors = self._solve_group(
+                        guess, sides, expand, targets, weights, seeded
+                    )
                     errors += group_errors
                     guess = q12
                 hit = (readonly(q12.copy()), errors)
@@ -364,12 +403,14 @@ class NumericLegIK:
         expand: FloatArray,
         targets: dict[str, pin.SE3],
         weights: dict[str, FloatArray],
+        seeded: bool = True,
     ) -> tuple[FloatArray, list[tuple[float, float]]]:
-        """Solve one group from the previous solution, then from the seeds until one is exact."""
+        """Solve one group from the previous solution, then (``seeded``) from the seeds until
+        one is exact."""
         cols: IntArray = expand.argmax(axis=0)  # the leg joint each unknown stands for
         touched = expand.any(axis=1)
         best: tuple[float, FloatArray, list[tuple[float, float]]] | None = None
-        for start in (q12, *self.seeds):
+        for start in (q12, *self.seeds) if seeded else (q12,):
             z, err = self._lm(q12, start[cols], sides, expand, cols, targets, weights)
             full = q12.copy()
             full[touched] = (expand @ z)[touched]

@@ -4,7 +4,7 @@ import pytest
 
 from designer.frames import pose_to_transform
 from designer.robot.ik import AnalyticLegIK, NumericLegIK, solver_for
-from designer.robot.platform import Robot
+from designer.robot.platform import Robot, load_robot
 
 
 def random_reachable(robot: Robot, n: int, seed: int = 3):
@@ -60,6 +60,54 @@ def test_round_trip_ik_fk_on_every_platform(robot):
         dR = np.einsum("nji,njk->nik", back[site][:, :3, :3], T[site][:, :3, :3])
         angle = np.arccos(np.clip((np.trace(dR, axis1=1, axis2=2) - 1) / 2, -1, 1))
         assert angle.max() < 1e-5
+
+
+def test_no_pose_of_the_legs_is_beyond_the_chains_reach(robot):
+    """The numeric solver's beyond-reach test is sound on every platform: sole poses the joints
+    reach (over their whole ranges, straight knees included) are never flagged; a sole pushed
+    farther than the chain's largest reach is."""
+    rng = np.random.default_rng(7)
+    n = 400
+    q = np.repeat(robot.q_stance[None], n, axis=0)
+    for side in ("left", "right"):
+        idx = robot.leg_index[side]
+        q[:, idx] = rng.uniform(robot.lower[idx], robot.upper[idx], size=(n, 6))
+        q[: n // 4, idx[3]] = np.clip(0.0, robot.lower[idx[3]], robot.upper[idx[3]])
+    for a, b in robot.spec.legs.coupled:
+        q[:, robot.joint_names.index(b)] = q[:, robot.joint_names.index(a)]
+    _, T = random_reachable(robot, 1)
+    torso = np.linalg.inv(T["torso"][0])
+    soles = _fk(robot, q)
+    ik = NumericLegIK(robot)
+    rel = {side: torso @ soles[f"{side}_sole"] for side in ("left", "right")}
+    for side, beyond in ik.beyond_reach(rel).items():
+        assert not beyond.any(), side
+    first, _, reach = ik.chain_reach["left"]
+    far = rel["left"][:1].copy()
+    away = far[0, :3, 3] - first
+    far[0, :3, 3] = first + away / np.linalg.norm(away) * (reach + 0.2)  # the sole 0.2 m beyond
+    assert ik.beyond_reach({"left": far})["left"].all()
+
+
+def test_a_target_beyond_reach_is_solved_without_the_seeds(monkeypatch):
+    """A leg whose target no pose reaches is solved from its warm start alone (the seeds can
+    only move its nearest pose by 1e-7 of its error), and still reported unreachable."""
+    nimbro = load_robot("nimbro_op2x")
+    _, T = random_reachable(nimbro, 1)
+    ik = NumericLegIK(nimbro)
+    calls: list[int] = []
+    lm = ik._lm
+
+    def counted(*args: object) -> object:
+        calls.append(1)
+        return lm(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(ik, "_lm", counted)
+    down = T["left_sole"].copy()
+    down[0, 2, 3] -= 0.3  # 30 cm below a reachable pose: beyond the leg
+    sol = ik.solve(T["torso"], {"left": down, "right": T["right_sole"]})
+    assert not sol["left"].reachable[0] and sol["right"].reachable[0]
+    assert len(calls) == 2  # one solve a leg: no seed for the left one, none needed on the right
 
 
 def test_analytic_and_numeric_agree(darwin):
