@@ -237,11 +237,12 @@ PORTABLE_FLOATS = {
     "OPENBLAS_NUM_THREADS": "1",
     "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR",
 }
-"""The commands' floating point made the same on every x86-64 machine with AVX2: numpy's and
-scipy's OpenBLAS pick their kernels by the CPU (an AVX-512 machine's and an AVX2 machine's
-exported joint angles differed in the last bits, and the kicks' simulated figures by 1e-4), and
-numpy dispatches its own loops by it; both are held to the AVX2 ones (MuJoCo and pinocchio are
-compiled for a fixed instruction set)."""
+"""The commands' floating point held to the same CPU kernels on every x86-64 machine with AVX2:
+numpy's and scipy's OpenBLAS pick their kernels by the CPU (``OPENBLAS_CORETYPE=Sandybridge``
+moves the exported joint angles' last bits on an AVX2 VM, whose goldens differed from the
+previous VM's in 18 files, darwin_op's simulated distance by 3e-4 m), and numpy dispatches its
+own loops by it; both are held to the AVX2 ones (MuJoCo and pinocchio are compiled for a fixed
+instruction set)."""
 
 
 def cli_env() -> dict[str, str]:
