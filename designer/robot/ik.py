@@ -214,9 +214,10 @@ class NumericLegIK:
     one sole is flat on the ground (z = 0) and the other is not, the grounded sole's residual is
     weighted ``SUPPORT_WEIGHT`` times, so what the shared joint cannot meet goes to the foot in
     the air, never to the support foot. Each sample starts from the previous solution, then from
-    fixed bent-knee seeds (not for a target no pose reaches: :meth:`beyond_reach`). Solutions are remembered per target (both soles in the torso frame,
-    bit for bit, and which is on the ground), so regenerating a kick after an edit re-solves
-    only the samples whose targets changed. One solve runs at a time (the pinocchio data is
+    fixed bent-knee seeds (not for a target no pose reaches: :meth:`beyond_reach`). Solutions
+    are remembered per target (both soles in the torso frame, bit for bit, and which is on the
+    ground), so regenerating a kick after an edit re-solves only the samples whose targets
+    changed. One solve runs at a time (the pinocchio data is
     shared): threads queue on a lock.
     """
 
