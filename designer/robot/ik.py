@@ -21,6 +21,8 @@ Poses are 4x4 transforms of the torso site and the sole sites in one common fram
 
 from __future__ import annotations
 
+import itertools
+import math
 import threading
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -284,12 +286,16 @@ class NumericLegIK:
         (4, 4) from its sole frame to its last joint's frame, and the chain's largest reach
         (m): the sum of the distances between consecutive joint origins (each joint turns its
         link about an axis through its own origin, so by the triangle inequality no pose puts
-        the last joint's origin farther than that from the first's)."""
+        the last joint's origin farther than that from the first's); infinite when another
+        joint lies between two of the leg's (no bound is known then)."""
         ids = [self.model.getJointId(n) for n in getattr(self.robot.spec.legs, side)]
         pin.forwardKinematics(self.model, self.data, self.q_base)
         first = self.data.oMi[ids[0]].translation.copy()
-        reach = sum(
-            float(np.linalg.norm(self.model.jointPlacements[j].translation)) for j in ids[1:]
+        serial = all(self.model.parents[b] == a for a, b in itertools.pairwise(ids))
+        reach = (
+            sum(float(np.linalg.norm(self.model.jointPlacements[j].translation)) for j in ids[1:])
+            if serial
+            else math.inf
         )
         frame = self.model.frames[self.frames[side]]
         if frame.parentJoint != ids[-1]:
