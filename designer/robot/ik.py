@@ -286,23 +286,18 @@ class NumericLegIK:
         (4, 4) from its sole frame to its last joint's frame, and the chain's largest reach
         (m): the sum of the distances between consecutive joint origins (each joint turns its
         link about an axis through its own origin, so by the triangle inequality no pose puts
-        the last joint's origin farther than that from the first's); infinite when another
-        joint lies between two of the leg's (no bound is known then)."""
+        the last joint's origin farther than that from the first's); infinite (no bound known)
+        when another joint lies between two of the leg's or the sole is not on the last's body."""
         ids = [self.model.getJointId(n) for n in getattr(self.robot.spec.legs, side)]
         pin.forwardKinematics(self.model, self.data, self.q_base)
         first = self.data.oMi[ids[0]].translation.copy()
+        frame = self.model.frames[self.frames[side]]
         serial = all(self.model.parents[b] == a for a, b in itertools.pairwise(ids))
         reach = (
             sum(float(np.linalg.norm(self.model.jointPlacements[j].translation)) for j in ids[1:])
-            if serial
+            if serial and frame.parentJoint == ids[-1]
             else math.inf
         )
-        frame = self.model.frames[self.frames[side]]
-        if frame.parentJoint != ids[-1]:
-            raise PlatformError(
-                f"{self.robot.folder / 'model.xml'}: site {side}_sole must be on the body of the"
-                f" {side} leg's last joint {self.model.names[ids[-1]]!r}"
-            )
         return first, frame.placement.inverse().homogeneous, reach
 
     def beyond_reach(self, rel: dict[str, FloatArray]) -> dict[str, BoolArray]:

@@ -142,7 +142,9 @@ def test_a_slow_turns_landing_is_measured_in_x_and_y_for_turning_steps_only(darw
     np.testing.assert_allclose(fix.offset(previous.step)[:2], fix.turn_offsets[landed], atol=1e-12)
     _, stride = walking_steps(darwin)
     assert not turning(travel_size(swing_travel(stride.step)))
-    fix.turn_offsets[other(stride.step.support)][:] = [0.01, 0.01]
+    swing = other(stride.step.support)
+    fix.turn_offsets[swing][:] = [0.01, 0.01]
+    fix.turn_sizes[swing] = 0.1  # learnt: a turning step would take it
     assert not fix.offset(stride.step)[:2].any()
 
 
