@@ -8,8 +8,11 @@ the kick's own (0 for a front kick; a side kick's ∓90°); ``play`` then walks 
 aligns online and kicks. A placement counts as kicked when the robot does not fall, the foot
 meets the ball, and the ball leaves within :data:`DIRECTION_TOLERANCE_DEG` of the intended
 direction. By default 3 × 3 × 3 = 27 placements: ``dx, dy ∈ {−0.05, 0, +0.05}`` m, ``dth ∈
-{−20, 0, +20}`` deg. Run as ``python -m designer.sim.align_grid KICK.json [KICK.json ...]
-[--json] [--jobs J] [--timestep S]``.
+{−20, 0, +20}`` deg. A placement whose ball would start inside the robot standing at the stance
+(a side kick's ball 5 cm toward its kick foot) is not placeable: it is reported, with the body
+and the depth, and not played (:func:`designer.sim.play.start_overlap`). Run as
+``python -m designer.sim.align_grid KICK.json [KICK.json ...] [--json] [--jobs J]
+[--timestep S]``.
 """
 
 from __future__ import annotations
@@ -26,8 +29,8 @@ from ..walk.align import kick_point
 from ..walk.kick_spec import front_walk_kick
 from ..walk.planner import StepPlanner
 from . import pool
-from .play import PlayResult, check_play_kick, play
-from .world import scene_for
+from .play import PlayResult, check_play_kick, play, start_overlap
+from .world import Overlap, scene_for
 
 OFFSETS_M = (-0.05, 0.0, 0.05)
 """The ball's offsets from the nominal kick point, m, in x and in y (the issue's ±5 cm)."""
@@ -108,69 +111,102 @@ def kicked(r: PlayResult) -> bool:
     )
 
 
+def start_overlaps(kick: Kick, robot: Robot) -> tuple[Overlap | None, ...]:
+    """Per placement of :func:`placements`, where its ball would start inside ``robot`` at the
+    walk's stance (None: it starts clear and is played)."""
+    x, y = nominal_ball(kick, robot)
+    return tuple(start_overlap(robot, (x + p.dx, y + p.dy)) for p in placements())
+
+
 @dataclass(frozen=True)
 class AlignGrid:
-    """One kick's grid: each placement's play."""
+    """One kick's grid: each placement's play (None: not placeable, its ball would start
+    inside the robot where ``overlaps`` says)."""
 
     robot: str
     kick: str
     placements: tuple[Placement, ...]
-    results: tuple[PlayResult, ...]
+    results: tuple[PlayResult | None, ...]
+    overlaps: tuple[Overlap | None, ...]
+
+    @property
+    def played(self) -> tuple[PlayResult, ...]:
+        """The placeable placements' plays."""
+        return tuple(r for r in self.results if r is not None)
 
     @property
     def kicked(self) -> int:
-        return sum(kicked(r) for r in self.results)
+        return sum(kicked(r) for r in self.played)
 
     @property
     def falls(self) -> int:
-        return sum(r.fell for r in self.results)
+        return sum(r.fell for r in self.played)
 
     def to_json(self) -> dict[str, object]:
+        grid: list[dict[str, object]] = []
+        for p, r, o in zip(self.placements, self.results, self.overlaps, strict=True):
+            if r is None:
+                assert o is not None
+                overlap = {"overlap_body": o.body, "overlap_depth_m": round(o.depth_m, 6)}
+                grid.append({**vars(p), "ok": False, "placeable": False, **overlap})
+            else:
+                grid.append({**vars(p), "ok": kicked(r), "placeable": True, **r.to_json()})
         return {
             "robot": self.robot,
             "kick": self.kick,
             "placements": len(self.results),
+            "placeable": len(self.played),
             "kicked": self.kicked,
             "falls": self.falls,
-            "grid": [
-                {**vars(p), "ok": kicked(r), **r.to_json()}
-                for p, r in zip(self.placements, self.results, strict=True)
-            ],
+            "grid": grid,
         }
 
     def table(self) -> str:
         """One line per placement, then the summary."""
-        lines = [f"{self.robot}/{self.kick}: {self.kicked} of {len(self.results)} kicked"
+        played = self.played
+        lines = [f"{self.robot}/{self.kick}: {self.kicked} of {len(played)} placeable kicked"
                  f" within {DIRECTION_TOLERANCE_DEG:g}°, {self.falls} falls"]  # fmt: skip
-        dist = [r.distance_m for r in self.results if kicked(r) and r.distance_m is not None]
-        dirs = [abs(r.direction_deg) for r in self.results if kicked(r) and r.direction_deg]
+        if len(played) < len(self.results):
+            lines[0] += f" ({len(self.results) - len(played)} not placeable)"
+        dist = [r.distance_m for r in played if kicked(r) and r.distance_m is not None]
+        dirs = [abs(r.direction_deg) for r in played if kicked(r) and r.direction_deg]
         if dist:
             lines[0] += (
                 f"; ball {min(dist):.2f}–{max(dist):.2f} m, within {max(dirs, default=0.0):.1f}°"
             )
-        for p, r in zip(self.placements, self.results, strict=True):
+        for p, r, o in zip(self.placements, self.results, self.overlaps, strict=True):
+            where = f"  dx {p.dx * 100:+3.0f} cm dy {p.dy * 100:+3.0f} cm dth {p.dth:+3.0f}°:"
+            if r is None:
+                assert o is not None
+                lines.append(f"{where} NOT PLACEABLE: the ball would start"
+                             f" {o.depth_m * 1e3:.1f} mm inside {o.body}")  # fmt: skip
+                continue
             d = "—" if r.distance_m is None else f"{r.distance_m:.2f} m"
             a = "—" if r.direction_deg is None else f"{r.direction_deg:+.1f}°"
             flag = "ok" if kicked(r) else ("FELL" if r.fell else "MISSED")
-            lines.append(
-                f"  dx {p.dx * 100:+3.0f} cm dy {p.dy * 100:+3.0f} cm dth {p.dth:+3.0f}°:"
-                f" {flag:6s} {d:>7s} {a:>7s}"
-            )
+            lines.append(f"{where} {flag:6s} {d:>7s} {a:>7s}")
         return "\n".join(lines)
 
 
 def align_grid(
     kick: Kick, robot: Robot, jobs: int | None = None, timestep: float | None = None
 ) -> AlignGrid:
-    """Play every placement of :func:`placements` for walk-kick ``kick`` on the local pool."""
+    """Play every placeable placement of :func:`placements` for walk-kick ``kick`` on the local
+    pool (:func:`start_overlaps`: the others are reported, not played)."""
     check_play_kick(kick, robot)
     if kick.walk is None:
         raise NotPlayableError(f"{kick.name}: not a walk-kick with its step sequence")
     grid = placements()
+    overlaps = start_overlaps(kick, robot)
     text = dump_kick(kick)
-    specs = [GridSpec(text, robot.id, str(robot.folder.parent), p, timestep) for p in grid]
-    results = pool.LocalExecutor().map(play_placement, specs, jobs=jobs, what="placements")
-    return AlignGrid(robot.id, kick.name, grid, tuple(results))
+    specs = [
+        GridSpec(text, robot.id, str(robot.folder.parent), p, timestep)
+        for p, o in zip(grid, overlaps, strict=True)
+        if o is None
+    ]
+    played = iter(pool.LocalExecutor().map(play_placement, specs, jobs=jobs, what="placements"))
+    results = tuple(next(played) if o is None else None for o in overlaps)
+    return AlignGrid(robot.id, kick.name, grid, results, overlaps)
 
 
 def main(argv: list[str] | None = None) -> int:

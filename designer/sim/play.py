@@ -35,6 +35,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 from functools import partial
 
+import mujoco
 import numpy as np
 
 from ..controllers.approach import SETTLE_S as STAND_S
@@ -66,7 +67,7 @@ from .result import stats
 from .sensors import Sensors
 from .trials import MAX_TRIAL_INDEX
 from .walk_run import walk_trial_perturbation
-from .world import scene_for, sighted_pose
+from .world import Overlap, ball_overlap, place_robot, put_ball, scene_for, sighted_pose
 
 APPROACH_LIMIT_S = 10.0
 """Simulated seconds the robot has to reach the alignment before the run gives up."""
@@ -239,18 +240,52 @@ def _play_start(
     ball: FloatArray,
     perturbation: Perturbation | None,
     timestep: float | None,
+    field: tuple[str, str] = ("ball_xy", "ball_xy"),
 ) -> tuple[ServoedModel, Approach]:
     """The servoed model with the robot settled at the walk's stance and the ball at rest at
-    ``ball`` (m, stance frame), and the approach controller of ``kick``'s type."""
+    ``ball`` (m, stance frame), and the approach controller of ``kick``'s type; an
+    :class:`designer.errors.OptionError` naming ``field`` (the option, and how its value reads)
+    when the ball would start inside the robot."""
     scene = scene_for(robot)
     built = servoed_model(scene, robot, "dc", perturbation, timestep)
     controller = approach_for(robot, kick, scene.ball_radius)
+    torso, q0 = _stance(robot)
+    place_robot(scene, built.model, built.data, torso, q0)
+    put_ball(scene, built.model, built.data, ball)
+    overlap = ball_overlap(scene, built.model, built.data)
+    if overlap is not None:
+        raise OptionError(field[0], f"{field[1]}: {overlap_message(ball, overlap)}")
+    settle(built, torso, q0, ball)
+    return built, controller
+
+
+def _stance(robot: Robot) -> tuple[FloatArray, FloatArray]:
+    """The walk's stance: the torso pose (x, y, z, roll, pitch, yaw; m, rad) and the joint
+    angles (rad, ``robot.joint_names`` order) the robot starts a play from."""
     stance = WalkController(robot)
     stance.reset()
     poses = stance.poses()
-    q0 = joint_targets(robot, poses, compensate=False)[0][0]
-    settle(built, poses.torso[0], q0, ball)
-    return built, controller
+    return poses.torso[0], joint_targets(robot, poses, compensate=False)[0][0]
+
+
+def overlap_message(ball: FloatArray, overlap: Overlap) -> str:
+    """Why a ball at ``ball`` (x, y; m, stance frame) cannot start a play."""
+    return (
+        f"the ball at ({float(ball[0]):+.3f}, {float(ball[1]):+.3f}) m would start"
+        f" {overlap.depth_m * 1e3:.1f} mm inside the robot's {overlap.body} at the walk's"
+        " stance: a play's ball must start clear of the robot"
+    )
+
+
+def start_overlap(robot: Robot, ball: tuple[float, float] | FloatArray) -> Overlap | None:
+    """Where a ball at ``ball`` (x, y; m, stance frame) would overlap ``robot`` standing at the
+    walk's stance (:func:`designer.sim.world.ball_overlap`), None when it starts clear."""
+    scene = scene_for(robot)
+    model = scene.model
+    data = mujoco.MjData(model)
+    place_robot(scene, model, data, *_stance(robot))
+    put_ball(scene, model, data, ball)
+    return ball_overlap(scene, model, data)
 
 
 def _ball_start(
@@ -290,7 +325,12 @@ def play_run(
     limit_s = play_seconds(kick)
     check_simulation(limit_s, 1, "approach")
     ball = _ball_start(approach, bearing_deg, ball_xy)
-    built, controller = _play_start(kick, robot, ball, perturbation, timestep)
+    where = (
+        ("approach", f"approach {approach:g} m at bearing {bearing_deg:g} deg")
+        if ball_xy is None
+        else ("ball_xy", f"ball_xy ({ball_xy[0]:g}, {ball_xy[1]:g}) m")
+    )
+    built, controller = _play_start(kick, robot, ball, perturbation, timestep, where)
     if direction_deg is None:
         direction = controller.default_direction
     else:

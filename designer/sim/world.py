@@ -365,6 +365,30 @@ def put_ball(
     mujoco.mj_forward(model, data)
 
 
+@dataclass(frozen=True)
+class Overlap:
+    """The ball overlapping the robot: ``body`` the robot body of the geom it enters deepest,
+    ``depth_m`` how deep (m, > 0)."""
+
+    body: str
+    depth_m: float
+
+
+def ball_overlap(scene: Scene, model: mujoco.MjModel, data: mujoco.MjData) -> Overlap | None:
+    """Where the ball overlaps a robot collision geom at ``data``'s positions (the last forward
+    pass's; MuJoCo's signed ``mj_geomDistance``), None when it is clear of every one."""
+    ix = scene.index
+    deepest, geom = 0.0, -1
+    for g in ix.robot_geoms.tolist():
+        d = mujoco.mj_geomDistance(model, data, ix.ball_geom, g, 0.0, None)
+        if d < deepest:
+            deepest, geom = d, g
+    if geom < 0:
+        return None
+    body = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(model.geom_bodyid[geom]))
+    return Overlap(body or f"body {int(model.geom_bodyid[geom])}", -deepest)
+
+
 def park_ball(scene: Scene, data: mujoco.MjData) -> None:
     """Move the ball out of the way (3 m behind the robot), at rest."""
     a, d = scene.index.ball_qpos, scene.index.ball_dof

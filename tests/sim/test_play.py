@@ -14,7 +14,8 @@ from designer.controllers.approach import TRANSITION_S
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.placement import _clearance, _sole_outline
-from designer.sim.play import PlayError, play
+from designer.errors import OptionError
+from designer.sim.play import PlayError, play, start_overlap
 from designer.sim.world import scene_for
 from designer.walk import WalkController
 from designer.walk.align import (
@@ -218,6 +219,42 @@ def test_the_side_aim_holds_back_only_on_the_balls_side() -> None:
     assert half == pytest.approx([0.3 - 0.5 * hold, 1.5 * SIDE_HOLD_Y_M, 0.0])
     assert aligner.side_aim((0.3, SIDE_HOLD_Y_M, 0.0)) == pytest.approx([0.3, SIDE_HOLD_Y_M, 0.0])
     assert aligner.side_aim((0.3, -0.2, 0.0)) == pytest.approx([0.3, -0.2, 0.0])
+
+
+def test_a_ball_inside_the_robot_at_the_start_is_refused_by_name() -> None:
+    """A play whose ball would start inside the robot standing at the walk's stance is refused
+    before any physics (MuJoCo would throw the ball out at the first step), naming the option,
+    its value, the body and the depth."""
+    robot = load_robot("darwin_op")
+    kick = load_kick(SIDE_RIGHT)
+    with pytest.raises(OptionError) as inside:
+        play(kick, robot, ball_xy=(0.0, -0.091))
+    assert inside.value.field == "ball_xy"
+    text = str(inside.value)
+    assert "ball_xy (0, -0.091) m" in text and "inside the robot's r_foot" in text
+    assert "4.6 mm" in text
+    with pytest.raises(OptionError) as between:
+        play(kick, robot, approach=0.0)
+    assert between.value.field == "approach" and "approach 0 m at bearing 0 deg" in str(
+        between.value
+    )
+    assert start_overlap(robot, (0.0, -0.105)) is None  # a few mm beside the foot: played
+
+
+def test_the_grid_reports_the_side_kicks_balls_inside_the_kick_foot() -> None:
+    """darwin_op's side kick: its nominal ball lies 3 cm beside the kick foot's sole, so the
+    grid's 9 placements 5 cm toward the foot would start inside the foot's collision box (4.6 mm,
+    whatever dx); they are reported, not played. A front kick's grid has none."""
+    from designer.sim.align_grid import placements, start_overlaps
+
+    robot = load_robot("darwin_op")
+    side = start_overlaps(load_kick(SIDE_RIGHT), robot)
+    inside = [p for p, o in zip(placements(), side, strict=True) if o is not None]
+    assert {(p.dy, o.body) for p, o in zip(placements(), side, strict=True) if o} == {
+        (0.05, "r_foot")
+    }
+    assert len(inside) == 9
+    assert all(o is None for o in start_overlaps(load_kick(WALK_RIGHT), robot))
 
 
 # the side kick's share of the ±5 cm, ±20° grid (the report has all 27 placements); toward the
