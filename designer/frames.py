@@ -103,6 +103,13 @@ def matrix_to_wxyz(R: ArrayLike) -> FloatArray:
     return quat
 
 
+def wxyz_vertical(q: ArrayLike) -> tuple[float, float, float]:
+    """The world's vertical (its unit z axis) in the frame of one MuJoCo/viser quaternion
+    ``(w, x, y, z)``: the third row of its rotation matrix ``R`` (body to world)."""
+    w, x, y, z = (float(v) for v in np.asarray(q, dtype=float).reshape(4))
+    return 2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)
+
+
 def pose_to_transform(pose: ArrayLike) -> FloatArray:
     """Homogeneous transforms ``[..., 4, 4]`` from poses ``[..., (x, y, z, roll, pitch, yaw)]``."""
     pose = np.asarray(pose, dtype=float)

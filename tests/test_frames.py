@@ -109,3 +109,12 @@ def test_closed_form_inverse_and_quaternions_equal_scipy():
     assert wxyz.shape == (3, 200, 4)
     same_up_to_sign(wxyz.reshape(-1, 4), expected_wxyz)
     same_up_to_sign(np.array([matrix_to_wxyz(m) for m in R.reshape(-1, 3, 3)]), expected_wxyz)
+
+
+def test_the_vertical_in_a_quaternions_frame_is_its_matrixs_third_row():
+    from designer.frames import rpy_to_wxyz, wxyz_to_matrix, wxyz_vertical
+
+    rng = np.random.default_rng(3)
+    for rpy in rng.uniform(-np.pi / 2, np.pi / 2, (20, 3)):
+        q = rpy_to_wxyz(rpy)
+        np.testing.assert_allclose(wxyz_vertical(q), wxyz_to_matrix(q)[2], atol=1e-12)

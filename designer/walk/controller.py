@@ -32,6 +32,7 @@ from ..frames import FloatArray, pose_to_transform
 from ..motion.trajectory import center_of_mass
 from ..robot.ik import LegSolution, solver_for
 from ..robot.platform import Robot
+from .heading import HeadingHold
 from .kick_steps import WalkKick, walk_kick_steps
 from .landing import LandingCorrection
 from .planner import StepPlanner
@@ -164,6 +165,7 @@ class WalkController:
         com_match: bool = False,
         feedback: bool = True,
         landing: bool = True,
+        heading: bool = True,
     ) -> None:
         spec = robot.spec.walk
         spec.require_limits(f"{robot.id}/platform.toml: walk")
@@ -173,6 +175,7 @@ class WalkController:
         self.com_match = com_match
         self.feedback = GyroFeedback(robot) if feedback else None
         self.landing = LandingCorrection(robot) if landing else None
+        self.heading = HeadingHold() if heading else None
         self.dt = 1.0 / robot.control_rate
         self.planner = StepPlanner(spec, (robot.foot_polygon("left"), robot.foot_polygon("right")))
         self.queue = StepQueue(spec.t_zmp_s)
@@ -199,6 +202,9 @@ class WalkController:
             self.feedback.reset()
         if self.landing is not None:
             self.landing.reset()
+        if self.heading is not None:
+            self.heading.reset()
+        self._held_turns: dict[int, tuple[Step, float]] = {}  # id: a planned step, its held turn
 
     def set_command(self, vx: float, vy: float, vyaw: float) -> None:
         """The walk velocity (m/s, m/s, rad/s) in the feet's midpoint frame, clamped to the
@@ -290,13 +296,35 @@ class WalkController:
             self.stopping = False
             return None
         self.velocity = self.planner.ramp(self.velocity, self.command)
-        return self.planner.step(support, left, right, torso, self.velocity)
+        velocity = self.velocity
+        if self.heading is None or self.heading.rate == 0.0:
+            return self.planner.step(support, left, right, torso, velocity)
+        rate = self.heading.rate
+        step = self.planner.step(support, left, right, torso, velocity + np.array([0, 0, rate]))
+        self._held_turns[id(step)] = (step, rate * step.period)  # rad
+        return step
+
+    def _boundary(self) -> None:
+        """After a tick in which a step ended: the heading's measurement at its end (the IMU's
+        yaw this tick, the plan's torso yaw at the step's end)."""
+        q = self.queue
+        if self.heading is None:
+            return
+        history = q.played()
+        ended = history[-2] if q.current is not None and len(history) > 1 else history[-1]
+        walking = ended.step.kind == "walk"
+        planned = self._held_turns.pop(id(ended.step), None)
+        held = planned[1] if planned is not None and planned[0] is ended.step else 0.0
+        self.heading.observe(ended.step.period, float(ended.step.torso_end[2]), held, walking)
 
     def hand_over(self) -> Handover:
         """Hand the COM to another sub-controller (the preview kick,
         :mod:`designer.preview.hybrid`) at the end of the current step: no step is planned
         after it until :meth:`resume`. Returns the queue's :meth:`~StepQueue.hand_over`."""
         self._held = True
+        self._held_turns.clear()
+        if self.heading is not None:
+            self.heading.forget()
         return self.queue.hand_over()
 
     def resume(self, handover: Handover, steps: Sequence[Step], velocity: ArrayLike) -> None:
@@ -380,5 +408,13 @@ class WalkController:
                 foot = poses.left if support == "left" else poses.right
                 yaw = float(wrap(foot[0, 5] - poses.torso[0, 5]))
             fb.apply(out, sensors.gyro, yaw, support)
+        quat = getattr(sensors, "quat", None)  # the IMU's orientation; not on the protocol
+        sensed = False
+        if sensors is not None and quat is not None and self.heading is not None:
+            self.heading.integrate(sensors.gyro, quat, self.dt)
+            sensed = True
+        before = self.queue.current
         self.queue.advance(self.dt, self._next_step)
+        if sensed and before is not None and self.queue.current is not before:
+            self._boundary()
         return out
