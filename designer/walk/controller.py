@@ -156,7 +156,9 @@ class WalkController:
     ``feedback`` (and ``[walk.imu]``) the gyro feedback of :class:`GyroFeedback` is added to
     the joint targets whenever :meth:`step` is given sensors; with ``landing`` the swing
     targets are corrected by the measured landings (:class:`~designer.walk.landing.
-    LandingCorrection`, from the sensors' joint encoders)."""
+    LandingCorrection`, from the sensors' joint encoders); with ``heading`` the walking steps
+    hold the intended heading against the robot's drift (:class:`~designer.walk.heading.
+    HeadingHold`, from the gyro and the IMU's orientation)."""
 
     def __init__(
         self,
