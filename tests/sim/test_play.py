@@ -11,10 +11,10 @@ import pytest
 from designer.cli import main
 from designer.controllers.approach import SETTLE_S as STAND_S
 from designer.controllers.approach import TRANSITION_S
+from designer.errors import OptionError
 from designer.kick.io import load_kick
 from designer.robot.platform import load_robot
 from designer.sim.placement import _clearance, _sole_outline
-from designer.errors import OptionError
 from designer.sim.play import PlayError, play, start_overlap
 from designer.sim.world import scene_for
 from designer.walk import WalkController
