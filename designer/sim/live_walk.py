@@ -45,12 +45,12 @@ from ..preview.hybrid import HybridController
 from ..robot.platform import Robot
 from ..robot.servo_line import ServoModel, check_servo_model
 from ..walk import WalkController
-from ..walk.controller import joint_targets
 from ..walk.step import Side
 from ..walk.walk_errors import WalkCommandError
 from .loop import Loop, servoed_model, settle
 from .play import PlayError, check_play_kick
 from .support import SupportMeter
+from .walk_run import walk_stance
 from .world import put_ball, scene_for, sighted_pose
 
 MAX_STEP_S = 0.25
@@ -217,8 +217,7 @@ class LiveWalk:
         self.model, self.data = built.model, built.data
         self.meter = SupportMeter(self.scene, built.weight_n)
         self.hybrid = HybridController(self.robot)
-        poses = self.walk.poses()
-        settle(built, poses.torso[0], joint_targets(self.robot, poses, compensate=False)[0][0])
+        settle(built, *walk_stance(self.robot, self.walk))
         # the live walk steps at the base step throughout (no finer steps at the ball)
         self.loop = Loop(built, impact_substeps=1)
         self.t = 0.0

@@ -48,7 +48,6 @@ from ..limits import check_simulation
 from ..robot.platform import Robot, load_robot
 from ..robot.playing_field import Ball, Surface
 from ..walk import WalkController
-from ..walk.controller import joint_targets
 from ..walk.queue import Played
 from . import pool
 from .loop import (
@@ -66,7 +65,7 @@ from .record import NO_ZMP, Recorder, Recording
 from .result import stats
 from .sensors import Sensors
 from .trials import MAX_TRIAL_INDEX
-from .walk_run import walk_trial_perturbation
+from .walk_run import walk_stance, walk_trial_perturbation
 from .world import Overlap, ball_overlap, place_robot, put_ball, scene_for, sighted_pose
 
 APPROACH_LIMIT_S = 10.0
@@ -260,12 +259,10 @@ def _play_start(
 
 
 def _stance(robot: Robot) -> tuple[FloatArray, FloatArray]:
-    """The walk's stance: the torso pose (x, y, z, roll, pitch, yaw; m, rad) and the joint
-    angles (rad, ``robot.joint_names`` order) the robot starts a play from."""
-    stance = WalkController(robot)
-    stance.reset()
-    poses = stance.poses()
-    return poses.torso[0], joint_targets(robot, poses, compensate=False)[0][0]
+    """The walk's stance a play starts from (:func:`designer.sim.walk_run.walk_stance`)."""
+    walk = WalkController(robot)
+    walk.reset()
+    return walk_stance(robot, walk)
 
 
 def overlap_message(ball: FloatArray, overlap: Overlap) -> str:

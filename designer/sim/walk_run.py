@@ -353,8 +353,8 @@ def _kick_step(walk: WalkController | HybridController) -> Step | None:
     return next((s for s in walk.queue.pending if s.via is not None), None)
 
 
-def _stance(
-    robot: Robot, walk: WalkController | HybridController, com_match: bool
+def walk_stance(
+    robot: Robot, walk: WalkController | HybridController, com_match: bool = False
 ) -> tuple[FloatArray, FloatArray]:
     """The walk's first torso pose (6,) and joint angles (rad): where the robot settles."""
     poses = walk.poses()
@@ -468,7 +468,7 @@ def simulate_walk(
     built = servoed_model(scene_for(robot), robot, opts.servo_model, pert, opts.timestep)
     walk = _controller(robot, opts)
     walk.reset()
-    settle(built, *_stance(robot, walk, opts.com_match))
+    settle(built, *walk_stance(robot, walk, opts.com_match))
     ctrl_dt = 1.0 / robot.control_rate  # not rounded to whole physics steps (as before)
     n_ticks = math.ceil(walk_duration(commands) / ctrl_dt - 1e-9)
     recorder = Recorder(built.model, robot, n_ticks + 1) if opts.record else None

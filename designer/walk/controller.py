@@ -307,8 +307,8 @@ class WalkController:
         return step
 
     def _boundary(self) -> None:
-        """After a tick in which a step ended: the heading's measurement at its end (the IMU's
-        yaw this tick, the plan's torso yaw at the step's end)."""
+        """After a tick in which a step ended: the heading's measurement at its end (the gyro's
+        turn integrated to this tick, the plan's torso yaw at the step's end)."""
         q = self.queue
         if self.heading is None:
             return

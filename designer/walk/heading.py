@@ -37,12 +37,17 @@ from ..frames import wxyz_vertical
 from .se2 import wrap
 
 KP = 0.8
-"""The PI law's proportional gain on the heading's error, 1/s (about half its error a step
-closes, with the two steps the plan runs ahead)."""
+"""The PI law's proportional gain on the heading's error, 1/s: a fifth of the error a 0.25 s
+step, which the plan takes two steps later. Chosen from the walks in MuJoCo, not from a kick's
+figure (designer/walk/README.md, "The heading hold": ``KP`` 1.2 with ``KI`` 0.3 made op3's
+forward walk weave ±0.1 rad)."""
 KI = 0.1
-"""The PI law's integral gain, 1/s²: a steady drift is cancelled within a few seconds."""
+"""The PI law's integral gain, 1/s²: against a steady drift of 0.07 rad/s the heading's error
+halves about every 5 s after its peak, under 0.1° after 30 s (``tests/walk/test_heading.py``'s
+model of a robot making 0.86 of its planned turns)."""
 LIMIT_RAD_S = 0.2
-"""Largest held rate, rad/s."""
+"""Largest held rate, rad/s (a fifth of darwin_op's turning limit; the largest drift measured,
+op3 sidestepping, was 0.14 rad/s)."""
 
 
 def vertical_rate(gyro: ArrayLike, quat: ArrayLike) -> float:
