@@ -115,6 +115,16 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     wait_for(
         lambda: np.linalg.norm(camera.position - camera.look_at) > 1.5 * distance, "zoomed out"
     )
+    # the wheel's zoom eases out over several frames: wait until the page's camera holds still
+    # (the same distance for ten polls, half a second) before playing
+    readings: list[float] = []
+
+    def settled() -> bool:
+        readings.append(float(np.linalg.norm(camera.position - camera.look_at)))
+        last = readings[-10:]
+        return len(last) == 10 and max(last) - min(last) < 1e-3 * last[-1]
+
+    wait_for(settled, "the zoom settled", state=lambda: f"{readings[-10:]}")
     with tab.lock:
         tab.player.t = 0.0
     page.get_by_role("button", name="Play", exact=True).click()
@@ -134,7 +144,7 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     # may be out of that view until the next frame, never longer
     assert samples and samples[-1][1], samples
     assert longest_out_of_view(samples) <= 1, samples
-    zoomed = samples[0][2]  # the zoom as it settled (the wheel's zoom eases out)
+    zoomed = readings[-1]  # the zoom as it settled
     assert zoomed > 1.5 * distance  # the user's zoom, not the view from before it
     assert all(abs(d - zoomed) < 0.05 * zoomed for _, _, d, _ in samples), samples  # kept
     ball_end = o.ball[-1] + tab.view.sim_offset
