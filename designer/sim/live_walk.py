@@ -484,7 +484,7 @@ class LiveWalk:
         ix = self.scene.index
         data = self.data
         torso = data.site_xpos[ix.torso_site]
-        cop = self.meter.measure(self.model, data)[0]
+        cop = self.meter.cop(self.model, data)
         a = ix.ball_qpos
         r = self._request
         phase, err = "", None

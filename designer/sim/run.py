@@ -327,7 +327,7 @@ def _kick_ticks(
 
     def record(t: float, sensors: Sensors, target: FloatArray) -> None:
         assert recorder is not None
-        cop = meter.measure(loop.model, data)[0] if t <= duration else np.full(2, math.nan)
+        cop = meter.cop(loop.model, data) if t <= duration else np.full(2, math.nan)
         recorder.add(t, data, sensors, target, cop)
 
     t = 0.0

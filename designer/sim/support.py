@@ -113,17 +113,28 @@ class SupportMeter:
                     forces.append(float(f[0]))
         return FootContacts(rows, sides, forces)
 
+    def cop(
+        self, model: mujoco.MjModel, data: mujoco.MjData, feet: FootContacts | None = None
+    ) -> FloatArray:
+        """The CoP now (2,), m, world frame, as :meth:`measure` gives it, without the margin."""
+        rows, _, forces = feet if feet is not None else self.foot_contacts(model, data)
+        force = np.array(forces)
+        total = float(force.sum())
+        if total <= self.min_force:
+            return np.full(2, math.nan)
+        out: FloatArray = force @ data.contact.pos[rows, :2] / total
+        return out
+
     def measure(
         self, model: mujoco.MjModel, data: mujoco.MjData, feet: FootContacts | None = None
     ) -> tuple[FloatArray, float]:
         """(CoP (2,) m, margin m) now; NaNs when no foot bears weight. ``feet``: this state's
         :meth:`foot_contacts`, when the caller has them."""
-        rows, sides, forces = feet if feet is not None else self.foot_contacts(model, data)
-        force = np.array(forces)
-        total = float(force.sum())
-        if total <= self.min_force:
-            return np.full(2, math.nan), math.nan
-        cop = force @ data.contact.pos[rows, :2] / total
+        feet = feet if feet is not None else self.foot_contacts(model, data)
+        cop = self.cop(model, data, feet)
+        if math.isnan(cop[0]):
+            return cop, math.nan
+        sides, forces = feet.sides, feet.forces
         per_foot = [0.0, 0.0]  # summed in contact order, as numpy.bincount does
         for side, x in zip(sides, forces, strict=True):
             per_foot[side] += x

@@ -523,7 +523,7 @@ def _walk_ticks(
         loop.fine = fine_ball and st.ball0 is not None
         loop.watch_contact = st.ball0 is not None and st.contact_t is None
         if recorder is not None:
-            recorder.add(t, data, sensors, target, meter.measure(model, data)[0])
+            recorder.add(t, data, sensors, target, meter.cop(model, data))
 
     tick = 0
     for tick in range(n_ticks):

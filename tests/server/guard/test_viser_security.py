@@ -167,7 +167,12 @@ def test_own_origin_gets_the_gui(designer: Designer) -> None:
 def test_foreign_origin_is_refused_before_any_message(
     designer: Designer, origin: str | None
 ) -> None:
-    wait_for(lambda: not designer.context.tabs, "earlier tabs to close")
+    # an earlier test's tab closes on the server's loop: both its session and its count gone
+    wait_for(
+        lambda: not designer.context.tabs and designer.guard.open_tabs == 0,
+        "earlier tabs to close",
+        state=lambda: f"{len(designer.context.tabs)} tabs, open_tabs {designer.guard.open_tabs}",
+    )
     err = refused(lambda: ws(designer, origin))
     assert err.response.status_code == 403
     assert b"Origin" in err.response.body
