@@ -143,11 +143,9 @@ def clear_of_ball(
     model: mujoco.MjModel, data: mujoco.MjData, ball_geom: int, robot_geoms: np.ndarray
 ) -> bool:
     """True when every robot geom is over ``BALL_CLEARANCE_M`` from the ball."""
-    gaps = sphere_gaps(model, data, ball_geom, robot_geoms).tolist()
-    for g, gap in zip(robot_geoms.tolist(), gaps, strict=True):
-        if gap < BALL_CLEARANCE_M and (
-            mujoco.mj_geomDistance(model, data, ball_geom, g, BALL_CLEARANCE_M, None)
-            < BALL_CLEARANCE_M
+    for g in robot_geoms:
+        if mujoco.mj_geomDistance(model, data, ball_geom, int(g), BALL_CLEARANCE_M, None) < (
+            BALL_CLEARANCE_M
         ):
             return False
     return True
@@ -159,32 +157,13 @@ def ball_distances(
     ball_geom: int,
     robot_geoms: Sequence[int],
     reach: Sequence[float],
-    lower: Sequence[float] | None = None,
 ) -> list[float]:
     """Per robot geom ``robot_geoms[i]``, its distance to the ball (m, MuJoCo's
-    ``mj_geomDistance`` at the last forward pass's positions), or ``reach[i]`` when farther.
-
-    ``lower[i]``: a lower bound of that distance (m); a geom with ``lower[i] >= reach[i]`` is
-    not asked, its answer ``reach[i]`` as MuJoCo's would be (:func:`sphere_gaps`)."""
-    if lower is None:
-        lower = [-math.inf] * len(reach)
+    ``mj_geomDistance`` at the last forward pass's positions), or ``reach[i]`` when farther."""
     return [
-        mujoco.mj_geomDistance(model, data, ball_geom, g, r, None) if lo < r else r
-        for g, r, lo in zip(robot_geoms, reach, lower, strict=True)
+        mujoco.mj_geomDistance(model, data, ball_geom, g, r, None)
+        for g, r in zip(robot_geoms, reach, strict=True)
     ]
-
-
-def sphere_gaps(
-    model: mujoco.MjModel, data: mujoco.MjData, ball_geom: int, geoms: np.ndarray
-) -> FloatArray:
-    """Per geom of ``geoms`` (robot geoms: boxes, meshes, capsules), the gap between its bounding
-    sphere and the ball's (m): |c_g − c_b| − r_g − r_b, with the centres ``geom_xpos`` and the
-    radii ``geom_rbound`` MuJoCo's own broad phase tests. No point of the two geoms is nearer
-    than that, so it bounds their distance from below."""
-    gap = data.geom_xpos[geoms] - data.geom_xpos[ball_geom]
-    radii = model.geom_rbound[geoms] + model.geom_rbound[ball_geom]
-    out: FloatArray = np.sqrt(np.add.reduce(gap * gap, axis=1)) - radii
-    return out
 
 
 ROLL_CONTACT_M = 0.001
@@ -303,13 +282,9 @@ class ImpactWindow:
         bounce = watch and bouncing(
             float(ball[2]) - radius, float(data.qvel[self._ball_vz]), ball_moved
         )
-        reach_m = IMPACT_REACH_M + 2.0 * moved
-        limit_m = np.maximum(reach_m, BALL_CLEARANCE_M) if clear else reach_m
-        gaps = sphere_gaps(model, data, self._ball_geom, self._geoms)
-        if not (gaps < limit_m).any():
-            return bounce  # every geom beyond its limit: clear, and none within reach
-        reach, limit = reach_m.tolist(), limit_m.tolist()
-        dist = ball_distances(model, data, self._ball_geom, self._geom_ids, limit, gaps.tolist())
+        reach = (IMPACT_REACH_M + 2.0 * moved).tolist()
+        limit = [max(r, BALL_CLEARANCE_M) for r in reach] if clear else reach
+        dist = ball_distances(model, data, self._ball_geom, self._geom_ids, limit)
         if clear:
             self.clear = min(dist) >= BALL_CLEARANCE_M
         return bounce or (watch and any(x < r for x, r in zip(dist, reach, strict=True)))

@@ -9,7 +9,7 @@ import pytest
 
 from designer import load_robot
 from designer.errors import OptionError
-from designer.sim.loop import IMPACT_SUBSTEPS, ImpactWindow, ball_distances, sphere_gaps
+from designer.sim.loop import IMPACT_SUBSTEPS, ImpactWindow
 from designer.sim.world import TIMESTEP_S, Scene, scene_for
 
 
@@ -52,33 +52,3 @@ def test_a_bad_substep_count_is_refused_by_name() -> None:
     data = mujoco.MjData(scene.new_model())
     with pytest.raises(OptionError, match="impact_substeps 0: must be a whole number"):
         ImpactWindow(data, scene.index, 0)
-
-
-@pytest.mark.parametrize("robot_id", ["darwin_op", "op3"])
-def test_bounding_sphere_gaps_bound_mujocos_distances_and_skip_only_far_geoms(
-    robot_id: str,
-) -> None:
-    """The gaps never exceed mj_geomDistance (so a skipped geom is truly beyond its reach) and
-    the distances asked with them are MuJoCo's own, the ball all around the robot's legs."""
-    scene = scene_for(load_robot(robot_id))
-    model = scene.new_model()
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
-    geoms = np.asarray(scene.index.robot_geoms)
-    ids = geoms.tolist()
-    ball = scene.index.ball_geom
-    centre = data.geom_xpos[geoms].mean(axis=0)
-    rng = np.random.default_rng(0)
-    skipped = asked = 0
-    for xyz in centre + rng.uniform(-0.2, 0.2, (200, 3)):
-        x, y, z = (float(v) for v in xyz)
-        _ball_at(scene, model, data, (x, y, z))
-        gaps = sphere_gaps(model, data, ball, geoms)
-        exact = [mujoco.mj_geomDistance(model, data, ball, g, 10.0, None) for g in ids]
-        assert (gaps <= np.asarray(exact) + 1e-12).all()
-        reach = [0.03] * len(ids)
-        filtered = ball_distances(model, data, ball, ids, reach, gaps.tolist())
-        assert filtered == ball_distances(model, data, ball, ids, reach)
-        skipped += int((gaps >= 0.03).sum())
-        asked += int((gaps < 0.03).sum())
-    assert skipped > 0 and asked > 0  # both branches met
