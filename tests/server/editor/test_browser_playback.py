@@ -8,7 +8,6 @@ import re
 from typing import Any
 
 import numpy as np
-import pytest
 
 from ...conftest import wait_for
 from .test_browser import (
@@ -93,6 +92,20 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
     assert steps.names[i] != "close-up step"  # the robot has not met the ball yet
 
 
+def held_still(camera: Any, what: str) -> tuple[np.ndarray, np.ndarray]:
+    """The page's camera (position, look-at) once it has held still for ten polls (half a
+    second): a view the page eases into is not the view it settles on."""
+    seen: list[np.ndarray] = []
+
+    def still() -> bool:
+        seen.append(np.concatenate([camera.position, camera.look_at]))
+        last = seen[-10:]
+        return len(last) == 10 and all(np.allclose(v, last[-1], atol=1e-4) for v in last)
+
+    wait_for(still, what, state=lambda: f"{seen[-10:]}")
+    return seen[-1][:3].copy(), seen[-1][3:].copy()
+
+
 def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, page: Any) -> None:
     tab = open_editor(designer, page)
     page.get_by_role("tab", name="Simulate").click()
@@ -100,7 +113,7 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     wait_for(lambda: locked(tab, tab.sim_visible), "the simulation shown", timeout=180)
     o = tab.simulate.outcome
     camera = tab.client.camera
-    before = (camera.position.copy(), camera.look_at.copy())
+    before = held_still(camera, "the view before Follow ball")
     follow = page.locator(
         "xpath=//label[normalize-space()='Follow ball']/following::input[@type='checkbox'][1]"
     )
@@ -116,15 +129,7 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
         lambda: np.linalg.norm(camera.position - camera.look_at) > 1.5 * distance, "zoomed out"
     )
     # the wheel's zoom eases out over several frames: wait until the page's camera holds still
-    # (the same distance for ten polls, half a second) before playing
-    readings: list[float] = []
-
-    def settled() -> bool:
-        readings.append(float(np.linalg.norm(camera.position - camera.look_at)))
-        last = readings[-10:]
-        return len(last) == 10 and max(last) - min(last) < 1e-3 * last[-1]
-
-    wait_for(settled, "the zoom settled", state=lambda: f"{readings[-10:]}")
+    position, look_at = held_still(camera, "the zoom settled")
     with tab.lock:
         tab.player.t = 0.0
     page.get_by_role("button", name="Play", exact=True).click()
@@ -144,11 +149,16 @@ def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, pag
     # may be out of that view until the next frame, never longer
     assert samples and samples[-1][1], samples
     assert longest_out_of_view(samples) <= 1, samples
-    zoomed = readings[-1]  # the zoom as it settled
+    zoomed = float(np.linalg.norm(position - look_at))  # the zoom as it settled
     assert zoomed > 1.5 * distance  # the user's zoom, not the view from before it
     assert all(abs(d - zoomed) < 0.05 * zoomed for _, _, d, _ in samples), samples  # kept
     ball_end = o.ball[-1] + tab.view.sim_offset
-    assert camera.look_at[:2] == pytest.approx(ball_end[:2], abs=0.01)
+    # the page reports its camera a frame after the ball's last move
+    wait_for(
+        lambda: np.allclose(camera.look_at[:2], ball_end[:2], atol=0.01),
+        "the camera on the ball at its end",
+        state=lambda: f"looking at {camera.look_at}, the ball at {ball_end}",
+    )
     # unticked: the camera goes back to the view from before Follow ball was ticked
     follow.uncheck()
     wait_for(lambda: not tab.player.following, "Follow ball off")
