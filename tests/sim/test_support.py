@@ -28,9 +28,17 @@ def test_the_double_support_margin_is_that_of_the_feet_s_exact_hull(
     data.ctrl[scene.index.act_of_joint] = traj.q[0]
     mujoco.mj_step(model, data, nstep=300)
     weight = float(model.body_mass[1:].sum()) * 9.81
-    first = SupportMeter(scene, weight).measure(model, data)
+    meter = SupportMeter(scene, weight)
+    first = meter.measure(model, data)
     second = SupportMeter(scene, weight).measure(model, data)
     assert second[1] == first[1] > 0  # standing on both feet, the CoP inside
+    # the CoP alone (the recorder's) is the measurement's, bit for bit, from the same contacts
+    assert np.array_equal(meter.cop(model, data), first[0])
+    feet = meter.foot_contacts(model, data)
+    # between the feet, the force-weighted mean of their contact points
+    assert min(feet.sides) == 0 and max(feet.sides) == 1
+    mean = np.average(data.contact.pos[feet.rows, :2], axis=0, weights=feet.forces)
+    assert meter.cop(model, data, feet) == pytest.approx(mean, abs=1e-12)
     corners = np.concatenate(
         [
             data.site_xpos[s, :2] + p @ data.site_xmat[s].reshape(3, 3)[:2, :2].T
@@ -67,3 +75,17 @@ def test_hull_margin_is_the_margin_of_qhull_s_hull() -> None:
                 point_margin(exact.tolist(), x, y), abs=1e-15
             )
     assert hull_margin(toes.tolist(), 0.1, 0.07) > hull_margin(inside.tolist(), 0.1, 0.07)
+
+
+def test_no_cop_in_the_air(darwin: Robot) -> None:
+    """A robot whose feet bear no weight has no CoP (NaN) and no margin."""
+    scene = scene_for(darwin)
+    model = scene.new_model()
+    data = mujoco.MjData(model)
+    torso = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])  # hung 1 m up: nothing touches the floor
+    place_robot(scene, model, data, torso, np.zeros(model.nu))
+    mujoco.mj_forward(model, data)
+    meter = SupportMeter(scene, float(model.body_mass[1:].sum()) * 9.81)
+    assert np.isnan(meter.cop(model, data)).all()
+    cop, margin = meter.measure(model, data)
+    assert np.isnan(cop).all() and np.isnan(margin)
