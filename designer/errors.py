@@ -46,6 +46,22 @@ class KickDesignerError(Exception):
         super().__init__(message)
         self.message = message
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled as its class, ``args`` and attributes, not by calling ``__init__`` again
+        (whose signature differs by class): an error raised in a pool's worker reaches the
+        caller as itself, with its message and field."""
+        return (_rebuild, (type(self), self.args, self.__dict__))
+
+
+def _rebuild(
+    cls: type[KickDesignerError], args: tuple[Any, ...], state: dict[str, Any]
+) -> KickDesignerError:
+    """An error of :meth:`KickDesignerError.__reduce__`, unpickled."""
+    error = cls.__new__(cls)
+    error.args = args
+    error.__dict__.update(state)
+    return error
+
 
 class KickFileError(KickDesignerError):
     """A kick file that cannot be read: every problem found is in ``problems``."""

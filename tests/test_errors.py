@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 import builtins
 import importlib
+import pickle
 import shutil
 import typing
 from pathlib import Path
@@ -86,6 +87,23 @@ def test_every_error_class_has_its_message() -> None:
     assert len(classes) >= 10
     err = ExportFormatError("xml", ("csv", "json", "npz"))
     assert err.message == str(err) == "format 'xml': choose one of csv, json, npz"
+
+
+def test_errors_survive_pickling_whatever_their_init() -> None:
+    """A pool's worker sends its error back pickled: class, message and attributes kept,
+    though the constructors' signatures differ (``__init__`` is not called again)."""
+    cases = [
+        ExportFormatError("xml", ("csv", "json", "npz")),
+        errors.OptionError("timestep", "timestep 5 s: too long"),
+        errors.KickFileError([errors.Problem("elements[0].duration", "-1: must be > 0")], "k.json"),
+        errors.UnknownRobotError("r2d2", ["darwin_op"]),
+        KickDesignerError("plain"),
+    ]
+    for err in cases:
+        back = pickle.loads(pickle.dumps(err))
+        assert type(back) is type(err)
+        assert str(back) == str(err) and back.message == err.message
+        assert back.__dict__ == err.__dict__
 
 
 def test_an_unknown_export_format_is_a_typed_error(darwin: Robot, front_right: Kick) -> None:

@@ -165,6 +165,14 @@ def _windowed(
     return cast(list[R], results)  # every slot is filled
 
 
+def check_jobs(jobs: int | None) -> int | None:
+    """``jobs`` if it is unset (None: every worker) or a whole number of at least 1; else
+    :class:`designer.errors.OptionError` naming ``jobs``."""
+    if jobs is not None and not (isinstance(jobs, int) and jobs >= 1):
+        raise OptionError("jobs", f"jobs {jobs!r}: must be a whole number of at least 1")
+    return jobs
+
+
 class LocalExecutor:
     """The shared process pool of this machine (:func:`shared_pool`); ``jobs=1`` runs the items
     in this process."""
@@ -182,7 +190,7 @@ class LocalExecutor:
         what: str = "runs",
     ) -> list[R]:
         todo = list(items)
-        jobs = max(1, min(jobs or workers(), len(todo) or 1))
+        jobs = max(1, min(check_jobs(jobs) or workers(), len(todo) or 1))
         if jobs == 1:
             out: list[R] = []
             for item in todo:
@@ -265,6 +273,7 @@ class RayExecutor:
         cancel: threading.Event | None = None,
         what: str = "runs",
     ) -> list[R]:
+        check_jobs(jobs)
         ray = self._ray()
         todo = list(items)
         if jobs is None:
@@ -274,7 +283,7 @@ class RayExecutor:
         try:
             return _windowed(
                 todo,
-                max(1, jobs),
+                jobs,
                 submit=lambda item: remote.remote(func_ref, item),
                 finished=lambda refs: ray.wait(refs, num_returns=1, timeout=CANCEL_POLL_S)[0],
                 result=ray.get,

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from designer.errors import CancelledError, KickDesignerError, TrialWorkerError
+from designer.errors import CancelledError, KickDesignerError, OptionError, TrialWorkerError
 from designer.kick.io import Kick
 from designer.robot import platform
 from designer.robot.platform import Robot
@@ -174,3 +174,23 @@ def test_workers_run_the_plan_the_spec_carries_without_preparing_it(
     unparsable = [replace(s, kick_json="not a kick") for s in specs]
     pooled = pool.LocalExecutor().map(run_trial, unparsable, jobs=2)
     assert pooled == [run_trial(s) for s in specs]
+
+
+def _refuse(value: float) -> float:
+    """A pool item that raises one of the project's errors (in the worker)."""
+    raise OptionError("timestep", f"timestep {value:g} s: must be between 2e-05 s and 0.01 s")
+
+
+def test_an_error_raised_in_a_worker_reaches_the_caller_as_itself() -> None:
+    """A worker's OptionError comes back with its class, field and message (it once failed to
+    unpickle, broke the pool and read "a trial worker died"), and the pool stays usable."""
+    with pytest.raises(OptionError, match=r"^timestep [56] s: must be between") as err:
+        pool.LocalExecutor().map(_refuse, [5.0, 6.0], jobs=2)
+    assert err.value.field == "timestep"
+    assert pool.LocalExecutor().map(abs, [-3, 2], jobs=2) == [3, 2]
+
+
+@pytest.mark.parametrize("jobs", [0, -1, 1.5])
+def test_jobs_below_one_are_refused_by_name(jobs: Any) -> None:
+    with pytest.raises(OptionError, match=rf"^jobs {jobs!r}: must be a whole number of at least 1"):
+        pool.LocalExecutor().map(abs, [-1, 2], jobs=jobs)
