@@ -9,7 +9,9 @@ from designer.frames import (
     rpy_to_matrix,
     rpy_to_wxyz,
     transform_to_pose,
+    wxyz_to_matrix,
     wxyz_to_xyzw,
+    wxyz_vertical,
     xyzw_to_wxyz,
 )
 
@@ -112,8 +114,6 @@ def test_closed_form_inverse_and_quaternions_equal_scipy():
 
 
 def test_the_vertical_in_a_quaternions_frame_is_its_matrixs_third_row():
-    from designer.frames import rpy_to_wxyz, wxyz_to_matrix, wxyz_vertical
-
     rng = np.random.default_rng(3)
     for rpy in rng.uniform(-np.pi / 2, np.pi / 2, (20, 3)):
         q = rpy_to_wxyz(rpy)
