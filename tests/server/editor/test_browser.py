@@ -767,6 +767,8 @@ def scrub(page: Any, fraction: float) -> None:
     boxes: list[Any] = []
 
     def point() -> tuple[float, float] | None:  # the track settled, and the slider at the point
+        # the GUI panel scrolls: a track above or below the viewport cannot be clicked
+        track.scroll_into_view_if_needed(timeout=PAGE_WAIT_MS)
         boxes.append(track.bounding_box())
         if len(boxes) < 2 or boxes[-1] is None or boxes[-1] != boxes[-2]:
             return None
