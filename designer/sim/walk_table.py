@@ -1,7 +1,8 @@
 """The walk's command table (issue 22 item 3): does the walk go where it is told?
 
-Per platform, 16 commands walked 10 s each in MuJoCo: a quarter, half, three quarters and all
-of the forward limit, of the sideways limit either way, and of the turning limit
+Per platform, 24 commands walked 10 s each in MuJoCo: a twentieth, a tenth, a quarter, half,
+three quarters and all of the forward limit, of the sideways limit either way, and of the turning
+limit
 (``WalkSpec.velocity_limits``). Each is judged as item 3 asks: the achieved forward speed
 (``displacement_m[0]`` over the commanded time), sideways speed (``mean_lateral_mps``) and turn
 rate (``mean_yaw_rate_radps``) each within :data:`SHARE` of the command or :data:`FLOOR` of
@@ -21,8 +22,10 @@ from ..robot.platform import Robot, load_robot
 from . import pool
 from .walk_run import WalkCommand, WalkOptions, simulate_walk
 
-FRACTIONS = (0.25, 0.5, 0.75, 1.0)
-"""The commands' fractions of each limit."""
+FRACTIONS = (0.05, 0.1, 0.25, 0.5, 0.75, 1.0)
+"""The commands' fractions of each limit: from a creep (item 3 asks from 0; there darwin_op
+walks backward, its steps too short for the landing correction to learn from:
+designer/walk/README.md, "Creeping") to the limit."""
 SECONDS = 10.0
 """How long each command is walked, s."""
 SHARE = 0.15

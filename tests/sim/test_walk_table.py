@@ -7,17 +7,17 @@ import pytest
 from designer.robot.platform import load_robot
 from designer.sim.walk_table import Row, Spec, commands, main, walk_row, within
 
+FRACTIONS = (0.05, 0.1, 0.25, 0.5, 0.75, 1)
 
-def test_the_commands_are_quarters_of_each_limit():
+
+def test_the_commands_go_from_a_creep_to_each_limit():
     robot = load_robot("darwin_op")
     lo, hi = robot.spec.walk.velocity_limits
     table = commands(robot)
-    assert len(table) == 16 and len(set(table)) == 16
-    assert [c[0] for c in table if c[0]] == pytest.approx([f * hi[0] for f in (0.25, 0.5, 0.75, 1)])
+    assert len(table) == 24 and len(set(table)) == 24
+    assert [c[0] for c in table if c[0]] == pytest.approx([f * hi[0] for f in FRACTIONS])
     assert sorted(c[1] for c in table if c[1]) == pytest.approx(
-        sorted(
-            [f * lo[1] for f in (0.25, 0.5, 0.75, 1)] + [f * hi[1] for f in (0.25, 0.5, 0.75, 1)]
-        )
+        sorted([f * lo[1] for f in FRACTIONS] + [f * hi[1] for f in FRACTIONS])
     )
     assert max(c[2] for c in table) == pytest.approx(hi[2])
     assert all(sum(1 for v in c if v) == 1 for c in table)  # one axis at a time
