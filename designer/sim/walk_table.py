@@ -2,11 +2,11 @@
 
 Per platform, 24 commands walked 10 s each in MuJoCo: a twentieth, a tenth, a quarter, half,
 three quarters and all of the forward limit, of the sideways limit either way, and of the
-turning limit (``WalkSpec.velocity_limits``). Each is judged as item 3 asks: the achieved forward speed
-(``displacement_m[0]`` over the commanded time), sideways speed (``mean_lateral_mps``) and turn
-rate (``mean_yaw_rate_radps``) each within :data:`SHARE` of the command or :data:`FLOOR` of
-it, whichever is larger (m/s, m/s, rad/s), and no fall. Run as ``python -m
-designer.sim.walk_table [--robot ID ...] [--jobs J] [--timestep S] [--json]``.
+turning limit (``WalkSpec.velocity_limits``). Each is judged as item 3 asks: the achieved
+forward speed (``displacement_m[0]`` over the commanded time), sideways speed
+(``mean_lateral_mps``) and turn rate (``mean_yaw_rate_radps``) each within :data:`SHARE` of the
+command or :data:`FLOOR` of it, whichever is larger (m/s, m/s, rad/s), and no fall. Run as
+``python -m designer.sim.walk_table [--robot ID ...] [--jobs J] [--timestep S] [--json]``.
 """
 
 from __future__ import annotations
