@@ -5,6 +5,7 @@ ball in view and gives the view back when it is unticked (15)."""
 from __future__ import annotations
 
 import re
+import time
 from typing import Any
 
 import numpy as np
@@ -92,18 +93,26 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
     assert steps.names[i] != "close-up step"  # the robot has not met the ball yet
 
 
+STILL_S = 3.0
+"""How long (s) the page's camera must hold still to be taken as settled: a page drawing software
+WebGL on 2 loaded cores draws (and reports its camera) only every second or two, so half a
+second of polls fell between two frames of the wheel's easing (the CI run of 2026-12-25 15:05:
+the settled zoom differed from the one kept in the playback)."""
+
+
 def held_still(camera: Any, what: str) -> tuple[np.ndarray, np.ndarray]:
-    """The page's camera (position, look-at) once it has held still for ten polls (half a
-    second): a view the page eases into is not the view it settles on."""
-    seen: list[np.ndarray] = []
+    """The page's camera (position, look-at) once it has held still for :data:`STILL_S`: a view
+    the page eases into is not the view it settles on."""
+    seen: list[tuple[float, np.ndarray]] = []
 
     def still() -> bool:
-        seen.append(np.concatenate([camera.position, camera.look_at]))
-        last = seen[-10:]
-        return len(last) == 10 and all(np.allclose(v, last[-1], atol=1e-4) for v in last)
+        now, view = time.monotonic(), np.concatenate([camera.position, camera.look_at])
+        if not seen or not np.allclose(view, seen[-1][1], atol=1e-4):
+            seen.append((now, view))  # the view changed: its time starts now
+        return now - seen[-1][0] >= STILL_S
 
-    wait_for(still, what, state=lambda: f"{seen[-10:]}")
-    return seen[-1][:3].copy(), seen[-1][3:].copy()
+    wait_for(still, what, state=lambda: f"{[v for _, v in seen[-5:]]}")
+    return seen[-1][1][:3].copy(), seen[-1][1][3:].copy()
 
 
 def test_follow_ball_keeps_the_ball_in_view_at_the_users_zoom(designer: Any, page: Any) -> None:
