@@ -166,9 +166,10 @@ def _windowed(
 
 
 def check_jobs(jobs: int | None) -> int | None:
-    """``jobs`` if it is unset (None: every worker) or a whole number of at least 1; else
-    :class:`designer.errors.OptionError` naming ``jobs``."""
-    if jobs is not None and not (isinstance(jobs, int) and jobs >= 1):
+    """``jobs`` if it is unset (None: every worker) or a whole number of at least 1 (not a
+    bool); else :class:`designer.errors.OptionError` naming ``jobs``."""
+    whole = isinstance(jobs, int) and not isinstance(jobs, bool)
+    if jobs is not None and not (whole and jobs >= 1):
         raise OptionError("jobs", f"jobs {jobs!r}: must be a whole number of at least 1")
     return jobs
 

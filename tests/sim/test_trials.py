@@ -190,7 +190,7 @@ def test_an_error_raised_in_a_worker_reaches_the_caller_as_itself() -> None:
     assert pool.LocalExecutor().map(abs, [-3, 2], jobs=2) == [3, 2]
 
 
-@pytest.mark.parametrize("jobs", [0, -1, 1.5])
+@pytest.mark.parametrize("jobs", [0, -1, 1.5, True])
 def test_jobs_below_one_are_refused_by_name(jobs: Any) -> None:
     with pytest.raises(OptionError, match=rf"^jobs {jobs!r}: must be a whole number of at least 1"):
         pool.LocalExecutor().map(abs, [-1, 2], jobs=jobs)

@@ -96,7 +96,7 @@ def test_a_walk_kick_plays_readout_names_the_plays_own_step(designer: Any, page:
 STILL_S = 3.0
 """How long (s) the page's camera must hold still to be taken as settled: a page drawing software
 WebGL on 2 loaded cores draws (and reports its camera) only every second or two, so half a
-second of polls fell between two frames of the wheel's easing (the CI run of 2026-12-25 15:05:
+second of polls fell between two frames of the wheel's easing (a fresh-clone CI run at 5d2e827:
 the settled zoom differed from the one kept in the playback)."""
 
 
